@@ -1,0 +1,137 @@
+/* Camera model: eqs. (7)-(10) of the paper, corrected as in the design notes. */
+#include "acal/camera.h"
+#include "acal/geometry.h"
+#include "acal_math.h"
+
+uint32_t acal_model_mask(acal_model model) {
+  uint32_t base = (1u << ACAL_P_U0) | (1u << ACAL_P_V0) | (1u << ACAL_P_FX) | (1u << ACAL_P_FY) |
+                  (1u << ACAL_P_W1) | (1u << ACAL_P_W2) | (1u << ACAL_P_W3) |
+                  (1u << ACAL_P_T1) | (1u << ACAL_P_T2) | (1u << ACAL_P_T3);
+  switch (model) {
+    case ACAL_MODEL_NONE: return base;
+    case ACAL_MODEL_RADIAL: return base | (1u << ACAL_P_K1);
+    case ACAL_MODEL_FULL: return base | (1u << ACAL_P_K1) | (1u << ACAL_P_P1) | (1u << ACAL_P_P2);
+  }
+  return 0;
+}
+
+const char *acal_model_name(acal_model model) {
+  switch (model) {
+    case ACAL_MODEL_NONE: return "none";
+    case ACAL_MODEL_RADIAL: return "radial";
+    case ACAL_MODEL_FULL: return "radial+tangential";
+  }
+  return 0;
+}
+
+/* eqs. (9)-(10) */
+void acal_compensate(const acal_camera *c, acal_real u, acal_real v,
+                     acal_real *ubar, acal_real *vbar, acal_real J[14]) {
+  acal_real x = u - c->u0, y = v - c->v0;
+  acal_real k = c->fy / c->fx, k2 = k * k;
+  acal_real r2 = k2 * x * x + y * y;
+  acal_real rad = 1 + c->k1 * r2;
+  *ubar = x * rad + c->p1 * (3 * x * x + y * y / k2) + 2 * c->p2 * x * y;
+  *vbar = y * rad + 2 * c->p1 * x * y + c->p2 * (k2 * x * x + 3 * y * y);
+  if (!J) return;
+  /* partials in x, y and k, then the chain rule to u0, v0, fx, fy */
+  acal_real ux = rad + 2 * c->k1 * k2 * x * x + 6 * c->p1 * x + 2 * c->p2 * y;
+  acal_real uy = 2 * c->k1 * x * y + 2 * c->p1 * y / k2 + 2 * c->p2 * x;
+  acal_real vx = 2 * c->k1 * k2 * x * y + 2 * c->p1 * y + 2 * c->p2 * k2 * x;
+  acal_real vy = rad + 2 * c->k1 * y * y + 2 * c->p1 * x + 6 * c->p2 * y;
+  acal_real uk = 2 * c->k1 * k * x * x * x - 2 * c->p1 * y * y / (k2 * k);
+  acal_real vk = 2 * c->k1 * k * x * x * y + 2 * c->p2 * k * x * x;
+  acal_real kfx = -c->fy / (c->fx * c->fx), kfy = 1 / c->fx;
+  J[0] = -ux; J[1] = -uy; J[2] = uk * kfx; J[3] = uk * kfy;
+  J[4] = x * r2; J[5] = 3 * x * x + y * y / k2; J[6] = 2 * x * y;
+  J[7] = -vx; J[8] = -vy; J[9] = vk * kfx; J[10] = vk * kfy;
+  J[11] = y * r2; J[12] = 2 * x * y; J[13] = k2 * x * x + 3 * y * y;
+}
+
+int acal_distort(const acal_camera *c, acal_real ubar, acal_real vbar,
+                 acal_real *u, acal_real *v) {
+  /* Newton on (u, v); the Jacobian in (u, v) is the x, y block of (9)-(10). */
+  acal_real uu = c->u0 + ubar, vv = c->v0 + vbar;
+  acal_real tol = R_C(1e3) * ACAL_EPS * (1 + R_FABS(ubar) + R_FABS(vbar));
+  for (int it = 0; it < 50; it++) {
+    acal_real cu, cv, J[14];
+    acal_compensate(c, uu, vv, &cu, &cv, J);
+    acal_real fu = cu - ubar, fv = cv - vbar;
+    /* d/du = -d/du0 */
+    acal_real a = -J[0], b = -J[1], cc = -J[7], d = -J[8];
+    acal_real det = a * d - b * cc;
+    if (!(R_FABS(det) > ACAL_EPS)) return -1;
+    acal_real du = (d * fu - b * fv) / det, dv = (a * fv - cc * fu) / det;
+    uu -= du; vv -= dv;
+    if (!acal_isfinite(uu) || !acal_isfinite(vv)) return -1;
+    if (R_FABS(du) + R_FABS(dv) <= tol) { *u = uu; *v = vv; return 0; }
+  }
+  return -1;
+}
+
+/* eq. (7), corrected: t_c0j = R_cg^T (R_g0j - I) t_cg + R_cg^T t_g0j */
+void acal_station_frame_make(const acal_real Rcg[9], const acal_real tcg[3],
+                             const acal_real Rg[9], const acal_real tg[3],
+                             acal_station_frame *f) {
+  acal_real T[9], RgI[9], s[3];
+  acal_mat3_mul(Rg, Rcg, T);
+  acal_mat3_tmul(Rcg, T, f->W);
+  for (int k = 0; k < 9; k++) RgI[k] = Rg[k] - ((k % 4 == 0) ? R_C(1) : R_C(0));
+  acal_mat3_tmul(Rcg, RgI, f->C);
+  acal_mat3_vec(RgI, tcg, s);
+  for (int k = 0; k < 3; k++) s[k] += tg[k];
+  acal_mat3_tvec(Rcg, s, f->b);
+}
+
+int acal_project(const acal_camera *cam, const acal_station_frame *f,
+                 const acal_real X[3], acal_real *ubar, acal_real *vbar) {
+  acal_real Y[3];
+  acal_mat3_vec(f->W, X, Y);
+  for (int k = 0; k < 3; k++) Y[k] += f->b[k];
+  if (!(Y[2] > 0)) return -1;
+  *ubar = cam->fx * Y[0] / Y[2];
+  *vbar = cam->fy * Y[1] / Y[2];
+  return 0;
+}
+
+int acal_residual(const acal_camera *cam, const acal_station_frame *f,
+                  const acal_real X[3], acal_real u, acal_real v, acal_real r[2],
+                  acal_real Jg[2 * ACAL_NUM_GLOBAL], acal_real Jx[6]) {
+  acal_real Y[3];
+  acal_mat3_vec(f->W, X, Y);
+  for (int k = 0; k < 3; k++) Y[k] += f->b[k];
+  if (!(Y[2] > 0)) return -1;
+  acal_real iz = 1 / Y[2];
+  acal_real xn = Y[0] * iz, yn = Y[1] * iz;
+  acal_real ub, vb, Jc[14];
+  acal_compensate(cam, u, v, &ub, &vb, Jg ? Jc : 0);
+  r[0] = ub - cam->fx * xn;
+  r[1] = vb - cam->fy * yn;
+  if (!Jg && !Jx) return 0;
+  /* d r / d Y (projection part enters with a minus sign) */
+  acal_real P[6] = {-cam->fx * iz, 0, cam->fx * xn * iz,
+                    0, -cam->fy * iz, cam->fy * yn * iz};
+  if (Jx) { /* dY/dX = W */
+    for (int rr = 0; rr < 2; rr++)
+      for (int c = 0; c < 3; c++)
+        Jx[3 * rr + c] = P[3 * rr] * f->W[c] + P[3 * rr + 1] * f->W[3 + c] + P[3 * rr + 2] * f->W[6 + c];
+  }
+  if (Jg) {
+    const int n = ACAL_NUM_GLOBAL;
+    for (int c = 0; c < 7; c++) { Jg[c] = Jc[c]; Jg[n + c] = Jc[7 + c]; }
+    Jg[ACAL_P_FX] -= xn;
+    Jg[n + ACAL_P_FY] -= yn;
+    /* dY/dw = [Y]x - W [X]x for R_cg exp([w]x) at w = 0 */
+    acal_real Yx[9] = {0, -Y[2], Y[1], Y[2], 0, -Y[0], -Y[1], Y[0], 0};
+    acal_real Xx[9] = {0, -X[2], X[1], X[2], 0, -X[0], -X[1], X[0], 0};
+    acal_real WX[9], G[9];
+    acal_mat3_mul(f->W, Xx, WX);
+    for (int k = 0; k < 9; k++) G[k] = Yx[k] - WX[k];
+    for (int rr = 0; rr < 2; rr++)
+      for (int c = 0; c < 3; c++) {
+        Jg[n * rr + ACAL_P_W1 + c] = P[3 * rr] * G[c] + P[3 * rr + 1] * G[3 + c] + P[3 * rr + 2] * G[6 + c];
+        Jg[n * rr + ACAL_P_T1 + c] = P[3 * rr] * f->C[c] + P[3 * rr + 1] * f->C[3 + c] + P[3 * rr + 2] * f->C[6 + c];
+      }
+  }
+  return 0;
+}

@@ -1,0 +1,225 @@
+/* Calibration data and the session-file reader (interfaces.md). */
+#include "acal/problem.h"
+#include "acal/geometry.h"
+#include "acal_math.h"
+#include <string.h>
+
+acal_status acal_problem_init(acal_problem *p, uint32_t abi) {
+  if (!p) return ACAL_ERR_ARGUMENT;
+  if (abi != ACAL_ABI) return ACAL_ERR_ABI_MISMATCH;
+  p->abi = abi;
+  p->width = p->height = 0;
+  p->num_stations = p->num_points = p->num_obs = 0;
+  p->finished = 0;
+  p->line_no = 0;
+  p->header_seen = 0;
+  for (int j = 0; j < ACAL_MAX_STATIONS; j++) p->stations[j].has_pose = 0;
+  memset(p->seen, 0, sizeof p->seen);
+  return ACAL_OK;
+}
+
+acal_status acal_problem_set_image(acal_problem *p, int32_t w, int32_t h) {
+  if (!p) return ACAL_ERR_ARGUMENT;
+  if (w <= 0 || h <= 0 || w > 65535 || h > 65535) return ACAL_ERR_NO_IMAGE;
+  p->width = w; p->height = h;
+  p->finished = 0;
+  return ACAL_OK;
+}
+
+static int finite3(const acal_real *a, int n) {
+  for (int k = 0; k < n; k++) if (!acal_isfinite(a[k])) return 0;
+  return 1;
+}
+
+acal_status acal_problem_add_pose_matrix(acal_problem *p, int32_t j, const acal_real R[9], const acal_real t[3]) {
+  if (!p || !R || !t) return ACAL_ERR_ARGUMENT;
+  if (j < 0 || j >= ACAL_MAX_STATIONS) return ACAL_ERR_LIMIT;
+  if (!finite3(R, 9) || !finite3(t, 3)) return ACAL_ERR_NUMBER;
+  acal_real RtR[9];
+  acal_mat3_tmul(R, R, RtR);
+  for (int k = 0; k < 9; k++)
+    if (R_FABS(RtR[k] - ((k % 4 == 0) ? R_C(1) : R_C(0))) > R_C(1e-3)) return ACAL_ERR_QUATERNION;
+  if (acal_mat3_det(R) < 0) return ACAL_ERR_QUATERNION;
+  acal_station *s = &p->stations[j];
+  if (s->has_pose) return ACAL_ERR_DUPLICATE;
+  for (int k = 0; k < 9; k++) s->R_bg[k] = R[k];
+  if (acal_rot_orthonormalize(s->R_bg) != 0) return ACAL_ERR_QUATERNION;
+  for (int k = 0; k < 3; k++) s->t_bg[k] = t[k];
+  s->has_pose = 1;
+  if (j + 1 > p->num_stations) p->num_stations = j + 1;
+  p->finished = 0;
+  return ACAL_OK;
+}
+
+acal_status acal_problem_add_pose(acal_problem *p, int32_t j, const acal_real t[3], const acal_real q[4]) {
+  if (!p || !t || !q) return ACAL_ERR_ARGUMENT;
+  if (!finite3(q, 4)) return ACAL_ERR_NUMBER;
+  acal_real n = R_SQRT(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  /* interfaces.md: renormalise small deviations, reject large ones */
+  if (!(R_FABS(n - 1) <= R_C(1e-3))) return ACAL_ERR_QUATERNION;
+  acal_real qn[4] = {q[0] / n, q[1] / n, q[2] / n, q[3] / n}, R[9];
+  acal_rot_from_quat(qn, R);
+  return acal_problem_add_pose_matrix(p, j, R, t);
+}
+
+acal_status acal_problem_add_obs(acal_problem *p, int32_t j, int32_t i, acal_real u, acal_real v) {
+  if (!p) return ACAL_ERR_ARGUMENT;
+  if (j < 0 || j >= ACAL_MAX_STATIONS || i < 0 || i >= ACAL_MAX_POINTS) return ACAL_ERR_LIMIT;
+  if (!acal_isfinite(u) || !acal_isfinite(v)) return ACAL_ERR_NUMBER;
+  size_t bit = (size_t)j * ACAL_MAX_POINTS + (size_t)i;
+  if (p->seen[bit / 8] & (1u << (bit % 8))) return ACAL_ERR_DUPLICATE;
+  if (p->num_obs >= ACAL_MAX_OBS) return ACAL_ERR_LIMIT;
+  p->seen[bit / 8] |= (uint8_t)(1u << (bit % 8));
+  acal_obs *o = &p->obs[p->num_obs++];
+  o->u = u; o->v = v; o->station = (uint16_t)j; o->point = (uint16_t)i;
+  if (j + 1 > p->num_stations) p->num_stations = j + 1;
+  if (i + 1 > p->num_points) p->num_points = i + 1;
+  p->finished = 0;
+  return ACAL_OK;
+}
+
+acal_status acal_problem_finish(acal_problem *p) {
+  if (!p) return ACAL_ERR_ARGUMENT;
+  if (p->abi != ACAL_ABI) return ACAL_ERR_ABI_MISMATCH;
+  if (p->width <= 0 || p->height <= 0) return ACAL_ERR_NO_IMAGE;
+  if (p->num_obs == 0) return ACAL_ERR_EMPTY;
+  for (int k = 0; k < p->num_obs; k++)
+    if (!p->stations[p->obs[k].station].has_pose) return ACAL_ERR_NO_POSE;
+  const acal_station *s0 = &p->stations[0];
+  if (!s0->has_pose) return ACAL_ERR_NO_POSE;
+  for (int j = 0; j < p->num_stations; j++) {
+    acal_station *s = &p->stations[j];
+    if (s->has_pose) acal_motion_from_poses(s0->R_bg, s0->t_bg, s->R_bg, s->t_bg, s->R_g0j, s->t_g0j);
+  }
+  p->finished = 1;
+  return ACAL_OK;
+}
+
+/* ---- session reader ---- */
+
+int acal_parse_real(const char *s, size_t len, acal_real *out) {
+  /* Decimal only (no hex, inf or nan): strtod would pull malloc into newlib. */
+  size_t k = 0;
+  int neg = 0;
+  if (k < len && (s[k] == '+' || s[k] == '-')) neg = (s[k++] == '-');
+  uint64_t mant = 0;
+  int digits = 0, exp10 = 0, any = 0;
+  while (k < len && s[k] >= '0' && s[k] <= '9') {
+    any = 1;
+    if (digits < 19) { mant = mant * 10 + (uint64_t)(s[k] - '0'); if (mant) digits++; }
+    else exp10++;
+    k++;
+  }
+  if (k < len && s[k] == '.') {
+    k++;
+    while (k < len && s[k] >= '0' && s[k] <= '9') {
+      any = 1;
+      if (digits < 19) { mant = mant * 10 + (uint64_t)(s[k] - '0'); if (mant) digits++; exp10--; }
+      k++;
+    }
+  }
+  if (!any) return -1;
+  if (k < len && (s[k] == 'e' || s[k] == 'E')) {
+    k++;
+    int eneg = 0, e = 0, edig = 0;
+    if (k < len && (s[k] == '+' || s[k] == '-')) eneg = (s[k++] == '-');
+    while (k < len && s[k] >= '0' && s[k] <= '9') {
+      if (e < 10000) e = e * 10 + (s[k] - '0');
+      edig = 1; k++;
+    }
+    if (!edig) return -1;
+    exp10 += eneg ? -e : e;
+  }
+  if (k != len) return -1;
+  acal_real x = (acal_real)mant;
+  if (mant != 0) {
+    if (exp10 > 400) return -1;
+    if (exp10 < -400) x = 0;
+    /* split the power so that 10^exp10 itself cannot overflow in float */
+    else if (exp10 < 0) { int h = exp10 / 2; x = x * R_POW(R_C(10), (acal_real)h) * R_POW(R_C(10), (acal_real)(exp10 - h)); }
+    else if (exp10 > 0) x *= R_POW(R_C(10), (acal_real)exp10);
+  }
+  if (!acal_isfinite(x)) return -1;
+  *out = neg ? -x : x;
+  return 0;
+}
+
+static int is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f'; }
+
+#define MAX_FIELDS 10
+
+/* Split into blank-separated fields, stopping at '#'. Returns the field count,
+ * or -1 if there are more than MAX_FIELDS. */
+static int split(const char *line, size_t len, const char *f[], size_t flen[]) {
+  int n = 0;
+  size_t k = 0;
+  while (k < len && line[k] != '#') {
+    if (is_blank(line[k])) { k++; continue; }
+    size_t b = k;
+    while (k < len && !is_blank(line[k]) && line[k] != '#') k++;
+    if (n == MAX_FIELDS) return -1;
+    f[n] = line + b; flen[n] = k - b; n++;
+  }
+  return n;
+}
+
+static int field_is(const char *f, size_t n, const char *word) {
+  size_t w = strlen(word);
+  return n == w && memcmp(f, word, w) == 0;
+}
+
+static int parse_index(const char *s, size_t len, int32_t *out) {
+  if (len == 0 || len > 9) return -1;
+  int32_t v = 0;
+  for (size_t k = 0; k < len; k++) {
+    if (s[k] < '0' || s[k] > '9') return -1;
+    v = v * 10 + (s[k] - '0');
+  }
+  *out = v;
+  return 0;
+}
+
+acal_status acal_session_line(acal_problem *p, const char *line, size_t len) {
+  if (!p || (!line && len)) return ACAL_ERR_ARGUMENT;
+  p->line_no++;
+  for (size_t k = 0; k < len; k++) if (line[k] == '\0') return ACAL_ERR_SYNTAX;
+  const char *f[MAX_FIELDS];
+  size_t fl[MAX_FIELDS];
+  int n = split(line, len, f, fl);
+  if (n < 0) return ACAL_ERR_SYNTAX;
+  if (n == 0) return ACAL_OK;
+  if (!p->header_seen) {
+    if (n == 2 && field_is(f[0], fl[0], "acal-session") && field_is(f[1], fl[1], "1")) {
+      p->header_seen = 1;
+      return ACAL_OK;
+    }
+    return ACAL_ERR_HEADER;
+  }
+  if (field_is(f[0], fl[0], "acal-session")) return ACAL_ERR_HEADER;
+  if (field_is(f[0], fl[0], "image")) {
+    int32_t w, h;
+    if (n != 3) return ACAL_ERR_SYNTAX;
+    if (parse_index(f[1], fl[1], &w) || parse_index(f[2], fl[2], &h)) return ACAL_ERR_NUMBER;
+    if (p->width > 0) return ACAL_ERR_DUPLICATE;
+    return acal_problem_set_image(p, w, h);
+  }
+  if (field_is(f[0], fl[0], "pose")) {
+    int32_t j;
+    acal_real v[7];
+    if (n != 9) return ACAL_ERR_SYNTAX;
+    if (parse_index(f[1], fl[1], &j)) return ACAL_ERR_NUMBER;
+    for (int k = 0; k < 7; k++)
+      if (acal_parse_real(f[2 + k], fl[2 + k], &v[k])) return ACAL_ERR_NUMBER;
+    return acal_problem_add_pose(p, j, v, v + 3);
+  }
+  if (field_is(f[0], fl[0], "obs")) {
+    int32_t j, i;
+    acal_real u, v;
+    if (n != 5) return ACAL_ERR_SYNTAX;
+    if (parse_index(f[1], fl[1], &j) || parse_index(f[2], fl[2], &i)) return ACAL_ERR_NUMBER;
+    if (acal_parse_real(f[3], fl[3], &u) || acal_parse_real(f[4], fl[4], &v)) return ACAL_ERR_NUMBER;
+    return acal_problem_add_obs(p, j, i, u, v);
+  }
+  if (fl[0] >= 2 && f[0][0] == 'x' && f[0][1] == '-') return ACAL_OK; /* vendor extension */
+  return ACAL_ERR_UNKNOWN_LINE;
+}

@@ -1,0 +1,374 @@
+/* Refinement (Sec. II) and Gauss-Markov covariances (Appendix).
+ *
+ * The normal equations have the bordered block-diagonal form (15):
+ *   [ A_1            B_1 ] [dx_1]   [e_1]
+ *   [      ...       ... ] [ .. ] = [...]
+ *   [           A_N  B_N ] [dx_N]   [e_N]
+ *   [ B_1^T ... B_N^T B_0] [dx_0]   [e_0]
+ * with A_i (3x3) for point i, B_i (3 x m) and B_0 (m x m) for the m active
+ * camera and hand-eye parameters.  They are accumulated observation by
+ * observation (no Jacobian is stored) and solved by the reduction (22)-(23).
+ * Damping is Levenberg-Marquardt with Nielsen's update [Madsen, Nielsen,
+ * Tingleff, "Methods for non-linear least squares problems", 2004].
+ */
+#include "acal/calibrate.h"
+#include "acal/geometry.h"
+#include "acal_math.h"
+#include "linalg.h"
+#include <string.h>
+
+void acal_workspace_set_model(acal_workspace *ws, acal_model model) {
+  uint32_t mask = acal_model_mask(model);
+  ws->m = 0;
+  for (int k = 0; k < ACAL_NUM_GLOBAL; k++)
+    if (mask & (1u << k)) ws->active[ws->m++] = k;
+}
+
+/* Sum of squared residuals at (cam, R, t, X); -1 if a point is behind. */
+static int cost_at(const acal_problem *p, const acal_camera *cam, const acal_real R[9],
+                   const acal_real t[3], const acal_real (*X)[3], acal_real *cost) {
+  acal_station_frame f;
+  int last = -1;
+  acal_real c = 0;
+  for (int k = 0; k < p->num_obs; k++) {
+    const acal_obs *o = &p->obs[k];
+    if (o->station != last) {
+      const acal_station *s = &p->stations[o->station];
+      acal_station_frame_make(R, t, s->R_g0j, s->t_g0j, &f);
+      last = o->station;
+    }
+    acal_real r[2];
+    if (acal_residual(cam, &f, X[o->point], o->u, o->v, r, 0, 0)) return -1;
+    c += r[0] * r[0] + r[1] * r[1];
+  }
+  if (!acal_isfinite(c)) return -1;
+  *cost = c;
+  return 0;
+}
+
+acal_status acal_normal_equations(const acal_problem *p, const acal_result *res,
+                                  acal_workspace *ws, acal_real *cost) {
+  const int m = ws->m, N = p->num_points;
+  memset(ws->B0, 0, sizeof ws->B0);
+  memset(ws->e0, 0, sizeof ws->e0);
+  for (int i = 0; i < N; i++) {
+    acal_point_block *b = &ws->pt[i];
+    memset(b->A, 0, sizeof b->A);
+    memset(b->B, 0, sizeof b->B);
+    memset(b->e, 0, sizeof b->e);
+    b->nobs = 0;
+  }
+  acal_station_frame f;
+  int last = -1;
+  acal_real c = 0;
+  for (int k = 0; k < p->num_obs; k++) {
+    const acal_obs *o = &p->obs[k];
+    if (o->station != last) {
+      const acal_station *s = &p->stations[o->station];
+      acal_station_frame_make(res->R_cg, res->t_cg, s->R_g0j, s->t_g0j, &f);
+      last = o->station;
+    }
+    acal_real r[2], Jg[2 * ACAL_NUM_GLOBAL], Jx[6], Ja[2 * ACAL_NUM_GLOBAL];
+    if (acal_residual(&res->camera, &f, res->X[o->point], o->u, o->v, r, Jg, Jx))
+      return ACAL_ERR_POINT_BEHIND;
+    for (int a = 0; a < m; a++) {
+      Ja[a] = Jg[ws->active[a]];
+      Ja[m + a] = Jg[ACAL_NUM_GLOBAL + ws->active[a]];
+    }
+    c += r[0] * r[0] + r[1] * r[1];
+    acal_point_block *b = &ws->pt[o->point];
+    b->nobs++;
+    for (int a = 0; a < 3; a++) {
+      for (int d = a; d < 3; d++) b->A[3 * a + d] += Jx[a] * Jx[d] + Jx[3 + a] * Jx[3 + d];
+      for (int d = 0; d < m; d++) b->B[a * m + d] += Jx[a] * Ja[d] + Jx[3 + a] * Ja[m + d];
+      b->e[a] -= Jx[a] * r[0] + Jx[3 + a] * r[1];
+    }
+    for (int a = 0; a < m; a++) {
+      for (int d = a; d < m; d++) ws->B0[a * m + d] += Ja[a] * Ja[d] + Ja[m + a] * Ja[m + d];
+      ws->e0[a] -= Ja[a] * r[0] + Ja[m + a] * r[1];
+    }
+  }
+  /* mirror the upper triangles */
+  for (int a = 0; a < m; a++)
+    for (int d = 0; d < a; d++) ws->B0[a * m + d] = ws->B0[d * m + a];
+  for (int i = 0; i < N; i++) {
+    acal_real *A = ws->pt[i].A;
+    A[3] = A[1]; A[6] = A[2]; A[7] = A[5];
+  }
+  if (!acal_isfinite(c)) return ACAL_ERR_DIVERGED;
+  *cost = c;
+  return ACAL_OK;
+}
+
+/* A_i^-1 B_i (3 x m) */
+static void ainv_b(const acal_workspace *ws, int i, acal_real *T) {
+  const int m = ws->m;
+  const acal_point_block *b = &ws->pt[i];
+  for (int r = 0; r < 3; r++)
+    for (int d = 0; d < m; d++)
+      T[r * m + d] = b->Ainv[3 * r] * b->B[d] + b->Ainv[3 * r + 1] * b->B[m + d] + b->Ainv[3 * r + 2] * b->B[2 * m + d];
+}
+
+/* S = B0 - sum B_i^T A_i^-1 B_i and rhs = e0 - sum B_i^T A_i^-1 e_i, eq. (23),
+ * with A_i and B0 damped by (1 + lambda) on the diagonal.  Leaves A_i^-1 in
+ * ws->pt[i].Ainv. */
+static acal_status reduce(const acal_problem *p, acal_workspace *ws, acal_real lambda, acal_real *rhs) {
+  const int m = ws->m, N = p->num_points;
+  for (int a = 0; a < m * m; a++) ws->S[a] = ws->B0[a];
+  for (int a = 0; a < m; a++) { ws->S[a * m + a] *= 1 + lambda; rhs[a] = ws->e0[a]; }
+  for (int i = 0; i < N; i++) {
+    acal_point_block *b = &ws->pt[i];
+    acal_real A[9];
+    for (int k = 0; k < 9; k++) A[k] = b->A[k];
+    for (int k = 0; k < 3; k++) A[4 * k] *= 1 + lambda;
+    if (acal_sym3_inverse(A, b->Ainv)) return ACAL_ERR_SINGULAR;
+    /* T = A_i^-1 B_i (3 x m), then S -= B_i^T T, rhs -= T^T e_i */
+    acal_real T[3 * ACAL_NUM_GLOBAL];
+    ainv_b(ws, i, T);
+    for (int a = 0; a < m; a++) {
+      for (int d = a; d < m; d++)
+        ws->S[a * m + d] -= b->B[a] * T[d] + b->B[m + a] * T[m + d] + b->B[2 * m + a] * T[2 * m + d];
+      rhs[a] -= T[a] * b->e[0] + T[m + a] * b->e[1] + T[2 * m + a] * b->e[2];
+    }
+  }
+  for (int a = 0; a < m; a++)
+    for (int d = 0; d < a; d++) ws->S[a * m + d] = ws->S[d * m + a];
+  return ACAL_OK;
+}
+
+acal_status acal_reduce_solve(const acal_problem *p, acal_workspace *ws, acal_real lambda) {
+  const int m = ws->m, N = p->num_points;
+  acal_real rhs[ACAL_NUM_GLOBAL], dx[ACAL_NUM_GLOBAL], L[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL];
+  acal_status st = reduce(p, ws, lambda, rhs);
+  if (st) return st;
+  for (int a = 0; a < m * m; a++) L[a] = ws->S[a];
+  if (acal_spd_solve(m, L, rhs, dx)) return ACAL_ERR_SINGULAR; /* eq. (23) */
+  for (int k = 0; k < ACAL_NUM_GLOBAL; k++) ws->dx0[k] = 0;
+  for (int a = 0; a < m; a++) ws->dx0[ws->active[a]] = dx[a];
+  for (int i = 0; i < N; i++) { /* eq. (22): dx_i = A_i^-1 (e_i - B_i dx_0) */
+    const acal_point_block *b = &ws->pt[i];
+    acal_real r[3];
+    for (int k = 0; k < 3; k++) {
+      acal_real s = b->e[k];
+      for (int d = 0; d < m; d++) s -= b->B[k * m + d] * dx[d];
+      r[k] = s;
+    }
+    acal_mat3_vec(b->Ainv, r, ws->dX[i]);
+  }
+  return ACAL_OK;
+}
+
+/* x (+) dx: additive except the rotation, R_cg exp([dw]x). */
+static void apply_step(const acal_real *dx0, const acal_real (*dX)[3], int N, acal_real scale,
+                       acal_camera *cam, acal_real R[9], acal_real t[3], acal_real (*X)[3]) {
+  cam->u0 += scale * dx0[ACAL_P_U0]; cam->v0 += scale * dx0[ACAL_P_V0];
+  cam->fx += scale * dx0[ACAL_P_FX]; cam->fy += scale * dx0[ACAL_P_FY];
+  cam->k1 += scale * dx0[ACAL_P_K1];
+  cam->p1 += scale * dx0[ACAL_P_P1]; cam->p2 += scale * dx0[ACAL_P_P2];
+  acal_real w[3] = {scale * dx0[ACAL_P_W1], scale * dx0[ACAL_P_W2], scale * dx0[ACAL_P_W3]}, E[9];
+  acal_rot_from_axis_angle(w, E);
+  acal_mat3_mul(R, E, R);
+  acal_rot_orthonormalize(R);
+  for (int k = 0; k < 3; k++) t[k] += scale * dx0[ACAL_P_T1 + k];
+  for (int i = 0; i < N; i++)
+    for (int k = 0; k < 3; k++) X[i][k] += scale * dX[i][k];
+}
+
+static acal_status check_sizes(const acal_problem *p, const acal_workspace *ws, acal_summary *s) {
+  s->equations = 2 * p->num_obs;
+  s->unknowns = ws->m + 3 * p->num_points;
+  if (s->equations <= s->unknowns) return ACAL_ERR_NO_REDUNDANCY;
+  return ACAL_OK;
+}
+
+const char *acal_stop_name(acal_stop s) {
+  switch (s) {
+    case ACAL_STOP_NONE: return "none";
+    case ACAL_STOP_DECREMENT: return "small decrement";
+    case ACAL_STOP_GRADIENT: return "small gradient";
+    case ACAL_STOP_ZERO_COST: return "zero residual";
+    case ACAL_STOP_NO_PROGRESS: return "no progress";
+    case ACAL_STOP_MAX_ITERATIONS: return "maximum iterations";
+  }
+  return "?";
+}
+
+acal_status acal_refine(const acal_problem *p, const acal_options *o,
+                        acal_workspace *ws, acal_result *res) {
+  if (!p || !o || !ws || !res) return ACAL_ERR_ARGUMENT;
+  if (!p->finished) return ACAL_ERR_ARGUMENT;
+  if (!acal_model_name(o->model) || o->max_iterations < 0) return ACAL_ERR_ARGUMENT;
+  acal_summary *s = &res->summary;
+  acal_workspace_set_model(ws, o->model);
+  res->model = o->model;
+  if (o->model < ACAL_MODEL_FULL) { res->camera.p1 = res->camera.p2 = 0; }
+  if (o->model < ACAL_MODEL_RADIAL) res->camera.k1 = 0;
+  acal_status st = check_sizes(p, ws, s);
+  if (st) return st;
+  const int N = p->num_points, m = ws->m;
+  acal_real cost;
+  st = acal_normal_equations(p, res, ws, &cost);
+  if (st) return st;
+  s->initial_cost = cost;
+  s->iterations = 0;
+  s->stop = ACAL_STOP_MAX_ITERATIONS;
+  acal_real lambda = o->initial_lambda, nu = 2;
+  acal_real size = (acal_real)(p->width > p->height ? p->width : p->height);
+  acal_real zero_cost = (acal_real)s->equations * (R_C(100) * ACAL_EPS * size) * (R_C(100) * ACAL_EPS * size);
+  while (s->iterations < o->max_iterations) {
+    if (cost <= zero_cost) { s->stop = ACAL_STOP_ZERO_COST; break; }
+    acal_real gmax = 0; /* scaled gradient */
+    for (int a = 0; a < m; a++) {
+      acal_real g = R_FABS(ws->e0[a]) / R_SQRT(ws->B0[a * m + a] + ACAL_EPS);
+      if (g > gmax) gmax = g;
+    }
+    for (int i = 0; i < N; i++)
+      for (int k = 0; k < 3; k++) {
+        acal_real g = R_FABS(ws->pt[i].e[k]) / R_SQRT(ws->pt[i].A[4 * k] + ACAL_EPS);
+        if (g > gmax) gmax = g;
+      }
+    if (gmax <= o->gradient_tolerance * R_SQRT(cost)) { s->stop = ACAL_STOP_GRADIENT; break; }
+    s->iterations++;
+    st = acal_reduce_solve(p, ws, lambda);
+    if (st == ACAL_ERR_SINGULAR) {
+      lambda = (lambda > 0 ? lambda : R_C(1e-6)) * nu; nu *= 2;
+      if (lambda > R_C(1e12)) return ACAL_ERR_SINGULAR;
+      continue;
+    }
+    if (st) return st;
+    acal_real pred = 0; /* dx . e, the Gauss-Newton model's half decrease, >= 0 */
+    for (int a = 0; a < m; a++) pred += ws->dx0[ws->active[a]] * ws->e0[a];
+    for (int i = 0; i < N; i++)
+      for (int k = 0; k < 3; k++) pred += ws->dX[i][k] * ws->pt[i].e[k];
+    acal_camera cam = res->camera;
+    acal_real R[9], t[3];
+    memcpy(R, res->R_cg, sizeof R);
+    memcpy(t, res->t_cg, sizeof t);
+    memcpy(ws->Xtrial, res->X, (size_t)N * sizeof ws->Xtrial[0]);
+    apply_step(ws->dx0, (const acal_real(*)[3])ws->dX, N, 1, &cam, R, t, ws->Xtrial);
+    acal_real new_cost;
+    int ok = cost_at(p, &cam, R, t, (const acal_real(*)[3])ws->Xtrial, &new_cost) == 0;
+    int converged = pred <= o->decrement_tolerance * cost;
+    if (ok && new_cost < cost) {
+      acal_real rho = (cost - new_cost) / (2 * pred > 0 ? 2 * pred : 1);
+      acal_real f = 1 - (2 * rho - 1) * (2 * rho - 1) * (2 * rho - 1);
+      lambda *= (f > R_C(1) / 3) ? f : R_C(1) / 3;
+      nu = 2;
+      res->camera = cam;
+      memcpy(res->R_cg, R, sizeof R);
+      memcpy(res->t_cg, t, sizeof t);
+      memcpy(res->X, ws->Xtrial, (size_t)N * sizeof res->X[0]);
+      st = acal_normal_equations(p, res, ws, &cost);
+      if (st) return st;
+      if (converged) { s->stop = ACAL_STOP_DECREMENT; break; }
+    } else {
+      if (converged) { s->stop = ACAL_STOP_DECREMENT; break; }
+      lambda = (lambda > 0 ? lambda : R_C(1e-6)) * nu; nu *= 2;
+      if (lambda > R_C(1e12)) { s->stop = ACAL_STOP_NO_PROGRESS; break; }
+    }
+  }
+  s->final_cost = cost;
+  s->rms_px = R_SQRT(cost / (acal_real)s->equations);
+  s->sigma0_px = R_SQRT(cost / (acal_real)(s->equations - s->unknowns));
+  acal_rot_to_rpy(res->R_cg, res->rpy);
+  return ACAL_OK;
+}
+
+acal_status acal_covariance(const acal_problem *p, acal_workspace *ws, acal_result *res) {
+  if (!p || !ws || !res || !p->finished) return ACAL_ERR_ARGUMENT;
+  acal_workspace_set_model(ws, res->model);
+  acal_summary *s = &res->summary;
+  acal_status st = check_sizes(p, ws, s);
+  if (st) return st;
+  const int m = ws->m, N = p->num_points;
+  acal_real cost, rhs[ACAL_NUM_GLOBAL];
+  st = acal_normal_equations(p, res, ws, &cost);
+  if (st) return st;
+  st = reduce(p, ws, 0, rhs);
+  if (st) return st;
+  acal_real work[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL];
+  if (acal_spd_inverse(m, ws->S, ws->D, work)) return ACAL_ERR_SINGULAR; /* eq. (24) */
+  acal_real s2 = cost / (acal_real)(s->equations - s->unknowns); /* eq. (21) */
+  s->final_cost = cost;
+  s->rms_px = R_SQRT(cost / (acal_real)s->equations);
+  s->sigma0_px = R_SQRT(s2);
+  for (int k = 0; k < ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL; k++) res->cov_global[k] = 0;
+  for (int a = 0; a < m; a++) /* eq. (25) */
+    for (int d = 0; d < m; d++)
+      res->cov_global[ws->active[a] * ACAL_NUM_GLOBAL + ws->active[d]] = s2 * ws->D[a * m + d];
+  const acal_real *C = res->cov_global;
+  for (int k = 0; k < 7; k++) res->sigma_camera[k] = R_SQRT(C[k * ACAL_NUM_GLOBAL + k]);
+  for (int k = 0; k < 3; k++) res->sigma_t[k] = R_SQRT(C[(ACAL_P_T1 + k) * (ACAL_NUM_GLOBAL + 1)]);
+  /* rpy sigma: Cov_rpy = E^-1 Cov_w E^-T */
+  acal_real Einv[9], Cw[9], T[9], Crpy[9];
+  acal_rot_to_rpy(res->R_cg, res->rpy);
+  for (int a = 0; a < 3; a++)
+    for (int d = 0; d < 3; d++) Cw[3 * a + d] = C[(ACAL_P_W1 + a) * ACAL_NUM_GLOBAL + ACAL_P_W1 + d];
+  if (acal_rpy_from_body_rate(res->rpy, Einv) == 0) {
+    acal_mat3_mul(Einv, Cw, T);
+    acal_mat3_mult(T, Einv, Crpy);
+    for (int k = 0; k < 3; k++) res->sigma_rpy[k] = R_SQRT(Crpy[4 * k]);
+  } else {
+    for (int k = 0; k < 3; k++) res->sigma_rpy[k] = R_HUGE; /* gimbal lock */
+  }
+  for (int i = 0; i < N; i++) { /* eq. (26): A^-1 + A^-1 B D B^T A^-1 */
+    const acal_point_block *b = &ws->pt[i];
+    acal_real G[3 * ACAL_NUM_GLOBAL]; /* A^-1 B_i D */
+    acal_real T3[3 * ACAL_NUM_GLOBAL];
+    ainv_b(ws, i, T3);
+    for (int r = 0; r < 3; r++)
+      for (int d = 0; d < m; d++) {
+        acal_real v = 0;
+        for (int e = 0; e < m; e++) v += T3[r * m + e] * ws->D[e * m + d];
+        G[r * m + d] = v;
+      }
+    for (int r = 0; r < 3; r++)
+      for (int c = 0; c < 3; c++) {
+        acal_real v = b->Ainv[3 * r + c];
+        for (int d = 0; d < m; d++) v += G[r * m + d] * T3[c * m + d];
+        res->cov_X[i][3 * r + c] = s2 * v;
+      }
+    for (int k = 0; k < 3; k++) res->sigma_X[i][k] = R_SQRT(res->cov_X[i][4 * k]);
+  }
+  res->has_covariance = 1;
+  return ACAL_OK;
+}
+
+acal_status acal_covariance_points(const acal_workspace *ws, const acal_result *res,
+                                   int i, int k, acal_real cov[9]) {
+  if (!ws || !res || !cov || !res->has_covariance) return ACAL_ERR_ARGUMENT;
+  if (i < 0 || k < 0 || i >= res->num_points || k >= res->num_points) return ACAL_ERR_ARGUMENT;
+  if (i == k) { for (int a = 0; a < 9; a++) cov[a] = res->cov_X[i][a]; return ACAL_OK; }
+  const int m = ws->m;
+  acal_real Ti[3 * ACAL_NUM_GLOBAL], Tk[3 * ACAL_NUM_GLOBAL];
+  ainv_b(ws, i, Ti);
+  ainv_b(ws, k, Tk);
+  acal_real s2 = res->summary.sigma0_px * res->summary.sigma0_px;
+  for (int r = 0; r < 3; r++) /* eq. (27) */
+    for (int c = 0; c < 3; c++) {
+      acal_real v = 0;
+      for (int a = 0; a < m; a++)
+        for (int d = 0; d < m; d++) v += Ti[r * m + a] * ws->D[a * m + d] * Tk[c * m + d];
+      cov[3 * r + c] = s2 * v;
+    }
+  return ACAL_OK;
+}
+
+acal_status acal_covariance_point_global(const acal_workspace *ws, const acal_result *res,
+                                         int i, acal_real cov[3 * ACAL_NUM_GLOBAL]) {
+  if (!ws || !res || !cov || !res->has_covariance) return ACAL_ERR_ARGUMENT;
+  if (i < 0 || i >= res->num_points) return ACAL_ERR_ARGUMENT;
+  const int m = ws->m;
+  acal_real T[3 * ACAL_NUM_GLOBAL];
+  ainv_b(ws, i, T);
+  acal_real s2 = res->summary.sigma0_px * res->summary.sigma0_px;
+  for (int k = 0; k < 3 * ACAL_NUM_GLOBAL; k++) cov[k] = 0;
+  /* eq. (28), with the minus sign of the block inverse that the text drops */
+  for (int r = 0; r < 3; r++)
+    for (int d = 0; d < m; d++) {
+      acal_real v = 0;
+      for (int a = 0; a < m; a++) v += T[r * m + a] * ws->D[a * m + d];
+      cov[r * ACAL_NUM_GLOBAL + ws->active[d]] = -s2 * v;
+    }
+  return ACAL_OK;
+}

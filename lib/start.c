@@ -1,0 +1,329 @@
+/* Closed-form start (Sec. II): no initial guess from a person.
+ *
+ * 1. Pure translations from station 0 image every point i as the "virtual
+ *    points" v_j = t_g0j seen by one camera:  p_ij ~ M v_j + K X_i0 with
+ *    M = K R_cg^T.  One homogeneous fit of M and all fourth columns together
+ *    (the per-point unknowns eliminated by the same reduction as eq. (23))
+ *    gives u0, v0, fx, fy, R_cg and the points seen at the translations.
+ * 2. With those, the compound motions make (13)-(14) linear in t_cg.
+ * 3. The remaining points follow from a linear triangulation over all
+ *    stations.
+ * Distortion starts at zero.  Every failure of the conditions this needs has
+ * its own status instead of a wrong answer.
+ */
+#include "acal/calibrate.h"
+#include "acal/geometry.h"
+#include "acal_math.h"
+#include "linalg.h"
+#include <string.h>
+
+void acal_options_default(acal_options *o) {
+  o->model = ACAL_MODEL_FULL;
+  o->translation_max_deg = R_C(0.05);
+  o->coplanar_ratio = R_C(0.02);
+#if ACAL_REAL_IS_FLOAT
+  o->min_eig_ratio = R_C(1e-4);
+  o->decrement_tolerance = R_C(1e-6);
+  o->gradient_tolerance = R_C(1e-5);
+#else
+  o->min_eig_ratio = R_C(1e-6);
+  o->decrement_tolerance = R_C(1e-12);
+  o->gradient_tolerance = R_C(1e-10);
+#endif
+  o->max_iterations = 50;
+  o->initial_lambda = R_C(1e-6);
+  o->skip_refinement = 0;
+}
+
+/* Stations: 1 = pure translation with observations, 2 = compound with
+ * observations, 0 = unused. Station 0 is a translation by definition. */
+static void classify(const acal_problem *p, const acal_options *o, acal_workspace *ws,
+                     acal_summary *s) {
+  acal_real thr = o->translation_max_deg * ACAL_PI / 180;
+  memset(ws->is_translation, 0, sizeof ws->is_translation);
+  for (int k = 0; k < p->num_obs; k++) ws->is_translation[p->obs[k].station] = 3;
+  s->translations = s->compounds = 0;
+  for (int j = 0; j < p->num_stations; j++) {
+    if (ws->is_translation[j] != 3) continue;
+    int tr = (j == 0) || acal_rot_angle(p->stations[j].R_g0j) <= thr;
+    ws->is_translation[j] = tr ? 1 : 2;
+    if (j > 0) { if (tr) s->translations++; else s->compounds++; }
+  }
+}
+
+/* Do the virtual points span 3-D?  Ratio of smallest to largest singular
+ * value of the centred set. */
+static acal_real virtual_point_spread(const acal_problem *p, const acal_workspace *ws, acal_real c[3],
+                                      acal_real *mean_dist) {
+  int n = 0;
+  c[0] = c[1] = c[2] = 0;
+  for (int j = 0; j < p->num_stations; j++)
+    if (ws->is_translation[j] == 1) {
+      for (int k = 0; k < 3; k++) c[k] += p->stations[j].t_g0j[k];
+      n++;
+    }
+  for (int k = 0; k < 3; k++) c[k] /= (acal_real)n;
+  acal_real C[9] = {0}, w[3], V[9];
+  acal_real md = 0;
+  for (int j = 0; j < p->num_stations; j++)
+    if (ws->is_translation[j] == 1) {
+      acal_real d[3];
+      for (int k = 0; k < 3; k++) d[k] = p->stations[j].t_g0j[k] - c[k];
+      for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 3; b++) C[3 * a + b] += d[a] * d[b];
+      md += acal_vec3_norm(d);
+    }
+  *mean_dist = md / (acal_real)n;
+  acal_sym_eig(3, C, w, V);
+  if (!(w[2] > 0)) return 0;
+  return R_SQRT((w[0] > 0 ? w[0] : 0) / w[2]);
+}
+
+acal_status acal_initial_estimate(const acal_problem *p, const acal_options *o,
+                                  acal_workspace *ws, acal_result *res) {
+  if (!p || !o || !ws || !res) return ACAL_ERR_ARGUMENT;
+  if (!p->finished) return ACAL_ERR_ARGUMENT;
+  if (!acal_model_name(o->model) || !(o->translation_max_deg >= 0) || !(o->coplanar_ratio >= 0))
+    return ACAL_ERR_ARGUMENT;
+  memset(&res->summary, 0, sizeof res->summary);
+  res->has_covariance = 0;
+  res->model = o->model;
+  const int N = p->num_points;
+  res->num_points = N;
+  classify(p, o, ws, &res->summary);
+
+  /* observation counts per point: at translations (pt.nobs) and in all */
+  int32_t total[ACAL_MAX_POINTS];
+  for (int i = 0; i < N; i++) { ws->pt[i].nobs = 0; total[i] = 0; }
+  for (int k = 0; k < p->num_obs; k++) {
+    const acal_obs *ob = &p->obs[k];
+    total[ob->point]++;
+    if (ws->is_translation[ob->station] == 1) ws->pt[ob->point].nobs++;
+  }
+  for (int i = 0; i < N; i++) if (total[i] < 2) return ACAL_ERR_POINT_SEEN_RARELY;
+
+  /* --- Lemma 1 (a), as the start really needs it --- */
+  if (res->summary.translations < 3) return ACAL_ERR_FEW_TRANSLATIONS;
+  acal_real vc[3], vscale;
+  if (virtual_point_spread(p, ws, vc, &vscale) < o->coplanar_ratio) return ACAL_ERR_TRANSLATIONS_COPLANAR;
+  vscale = R_SQRT(R_C(3)) / vscale;
+  int anchors = 0, eqs = 0;
+  acal_real cu = 0, cv = 0;
+  for (int k = 0; k < p->num_obs; k++) {
+    const acal_obs *ob = &p->obs[k];
+    if (ws->is_translation[ob->station] == 1 && ws->pt[ob->point].nobs >= 2) {
+      cu += ob->u; cv += ob->v; eqs += 2;
+    }
+  }
+  for (int i = 0; i < N; i++) if (ws->pt[i].nobs >= 2) anchors++;
+  /* 8 + 3 N unknowns in the homogeneous fit, up to scale */
+  if (anchors == 0 || eqs < 8 + 3 * anchors) return ACAL_ERR_FEW_TRANSLATIONS;
+  cu /= (acal_real)(eqs / 2); cv /= (acal_real)(eqs / 2);
+  acal_real md = 0;
+  for (int k = 0; k < p->num_obs; k++) {
+    const acal_obs *ob = &p->obs[k];
+    if (ws->is_translation[ob->station] == 1 && ws->pt[ob->point].nobs >= 2)
+      md += R_SQRT((ob->u - cu) * (ob->u - cu) + (ob->v - cv) * (ob->v - cv));
+  }
+  md /= (acal_real)(eqs / 2);
+  acal_real iscale = (md > 0) ? R_SQRT(R_C(2)) / md : R_C(1); /* Hartley normalisation */
+
+  /* Accumulate the fit's normal matrix in bordered block form: G (9x9) for
+   * M, H_i (3x9, in pt.B) and A_i (3x3) for the fourth column of point i. */
+  acal_real G[81];
+  memset(G, 0, sizeof G);
+  for (int i = 0; i < N; i++) { memset(ws->pt[i].A, 0, sizeof ws->pt[i].A); memset(ws->pt[i].B, 0, sizeof ws->pt[i].B); }
+  for (int k = 0; k < p->num_obs; k++) {
+    const acal_obs *ob = &p->obs[k];
+    acal_point_block *b = &ws->pt[ob->point];
+    if (ws->is_translation[ob->station] != 1 || b->nobs < 2) continue;
+    const acal_real *t = p->stations[ob->station].t_g0j;
+    acal_real v[3] = {(t[0] - vc[0]) * vscale, (t[1] - vc[1]) * vscale, (t[2] - vc[2]) * vscale};
+    acal_real un = (ob->u - cu) * iscale, vn = (ob->v - cv) * iscale;
+    /* rows: un (M3.v + m3) - (M1.v + m1) = 0 and vn (M3.v + m3) - (M2.v + m2) = 0 */
+    acal_real a[2][9] = {{-v[0], -v[1], -v[2], 0, 0, 0, un * v[0], un * v[1], un * v[2]},
+                         {0, 0, 0, -v[0], -v[1], -v[2], vn * v[0], vn * v[1], vn * v[2]}};
+    acal_real c[2][3] = {{-1, 0, un}, {0, -1, vn}};
+    for (int r = 0; r < 2; r++) {
+      for (int x = 0; x < 9; x++)
+        for (int y = 0; y < 9; y++) G[9 * x + y] += a[r][x] * a[r][y];
+      for (int x = 0; x < 3; x++) {
+        for (int y = 0; y < 9; y++) b->B[9 * x + y] += c[r][x] * a[r][y];
+        for (int y = 0; y < 3; y++) b->A[3 * x + y] += c[r][x] * c[r][y];
+      }
+    }
+  }
+  /* eliminate the fourth columns: G -= H_i^T A_i^-1 H_i */
+  for (int i = 0; i < N; i++) {
+    acal_point_block *b = &ws->pt[i];
+    if (b->nobs < 2) continue;
+    if (acal_sym3_inverse(b->A, b->Ainv)) return ACAL_ERR_PERSPECTIVE_ILL_CONDITIONED;
+    acal_real T[27];
+    for (int x = 0; x < 3; x++)
+      for (int y = 0; y < 9; y++)
+        T[9 * x + y] = b->Ainv[3 * x] * b->B[y] + b->Ainv[3 * x + 1] * b->B[9 + y] + b->Ainv[3 * x + 2] * b->B[18 + y];
+    for (int x = 0; x < 9; x++)
+      for (int y = 0; y < 9; y++)
+        G[9 * x + y] -= b->B[x] * T[y] + b->B[9 + x] * T[9 + y] + b->B[18 + x] * T[18 + y];
+  }
+  acal_real w[9], V[81];
+  acal_sym_eig(9, G, w, V);
+  /* the null direction must be unique: second eigenvalue clear of zero */
+  if (!(w[8] > 0) || w[1] < o->min_eig_ratio * w[8]) return ACAL_ERR_PERSPECTIVE_ILL_CONDITIONED;
+  acal_real Mn[9];
+  for (int k = 0; k < 9; k++) Mn[k] = V[9 * k];
+
+  /* Undo the normalisations: M = Tinv (vscale Mn); m4 = Tinv (m4n - vscale Mn vc) */
+  acal_real M[9];
+  for (int k = 0; k < 9; k++) M[k] = Mn[k] * vscale;
+  acal_real Mvc[3];
+  acal_mat3_vec(M, vc, Mvc);
+  for (int k = 0; k < 3; k++) { /* Tinv = [[1/s,0,cu],[0,1/s,cv],[0,0,1]] */
+    acal_real r0 = M[k], r1 = M[3 + k], r2 = M[6 + k];
+    M[k] = r0 / iscale + cu * r2;
+    M[3 + k] = r1 / iscale + cv * r2;
+  }
+  /* m4 for each anchor, kept in res->X for now */
+  int positive = 0;
+  for (int i = 0; i < N; i++) {
+    acal_point_block *b = &ws->pt[i];
+    if (b->nobs < 2) continue;
+    acal_real hm[3], m4[3];
+    for (int x = 0; x < 3; x++) {
+      hm[x] = 0;
+      for (int y = 0; y < 9; y++) hm[x] += b->B[9 * x + y] * Mn[y];
+    }
+    acal_mat3_vec(b->Ainv, hm, m4);
+    for (int x = 0; x < 3; x++) m4[x] = -m4[x] - Mvc[x];
+    res->X[i][0] = m4[0] / iscale + cu * m4[2];
+    res->X[i][1] = m4[1] / iscale + cv * m4[2];
+    res->X[i][2] = m4[2];
+  }
+  /* M = lambda K R_cg^T: |row 3| = |lambda|; the sign puts the points in front */
+  acal_real lam = acal_vec3_norm(M + 6);
+  if (!(lam > 0)) return ACAL_ERR_PERSPECTIVE_ILL_CONDITIONED;
+  for (int i = 0; i < N; i++) if (ws->pt[i].nobs >= 2) positive += (res->X[i][2] > 0) ? 1 : -1;
+  if (positive < 0) lam = -lam;
+  for (int k = 0; k < 9; k++) M[k] /= lam;
+  for (int i = 0; i < N; i++)
+    if (ws->pt[i].nobs >= 2) for (int k = 0; k < 3; k++) res->X[i][k] /= lam;
+
+  /* RQ by Gram-Schmidt from the last row: M = K Q, Q = R_cg^T */
+  acal_real Q[9], q[3];
+  acal_camera *cam = &res->camera;
+  for (int k = 0; k < 3; k++) Q[6 + k] = M[6 + k];
+  cam->v0 = acal_vec3_dot(M + 3, Q + 6);
+  for (int k = 0; k < 3; k++) q[k] = M[3 + k] - cam->v0 * Q[6 + k];
+  cam->fy = acal_vec3_norm(q);
+  for (int k = 0; k < 3; k++) Q[3 + k] = q[k] / cam->fy;
+  cam->u0 = acal_vec3_dot(M, Q + 6);
+  acal_real skew = acal_vec3_dot(M, Q + 3);
+  for (int k = 0; k < 3; k++) q[k] = M[k] - skew * Q[3 + k] - cam->u0 * Q[6 + k];
+  cam->fx = acal_vec3_norm(q);
+  for (int k = 0; k < 3; k++) Q[k] = q[k] / cam->fx;
+  cam->k1 = cam->p1 = cam->p2 = 0;
+  if (!(cam->fx > 0) || !(cam->fy > 0) || !acal_isfinite(cam->u0) || !acal_isfinite(cam->v0))
+    return ACAL_ERR_PERSPECTIVE_ILL_CONDITIONED;
+  if (acal_mat3_det(Q) < 0) return ACAL_ERR_MIRRORED;
+  for (int a = 0; a < 3; a++)
+    for (int b = 0; b < 3; b++) res->R_cg[3 * a + b] = Q[3 * b + a];
+  if (acal_rot_orthonormalize(res->R_cg)) return ACAL_ERR_MIRRORED;
+  /* X_i0 = K^-1 m4 (zero skew) */
+  for (int i = 0; i < N; i++) {
+    if (ws->pt[i].nobs < 2) continue;
+    acal_real *X = res->X[i];
+    acal_real Z = X[2];
+    X[0] = (X[0] - cam->u0 * Z) / cam->fx;
+    X[1] = (X[1] - cam->v0 * Z) / cam->fy;
+  }
+
+  /* --- Lemma 1 (b): t_cg, linear in the compound motions --- */
+  acal_real Nt[9] = {0}, bt[3] = {0};
+  int compound_eqs = 0;
+  acal_station_frame f;
+  acal_real zero[3] = {0, 0, 0};
+  int last = -1;
+  for (int k = 0; k < p->num_obs; k++) {
+    const acal_obs *ob = &p->obs[k];
+    if (ws->is_translation[ob->station] != 2 || ws->pt[ob->point].nobs < 2) continue;
+    if (ob->station != last) {
+      acal_station_frame_make(res->R_cg, zero, p->stations[ob->station].R_g0j,
+                              p->stations[ob->station].t_g0j, &f);
+      last = ob->station;
+    }
+    /* X_cj = W X + b(t=0) + C t */
+    acal_real a[3];
+    acal_mat3_vec(f.W, res->X[ob->point], a);
+    for (int x = 0; x < 3; x++) a[x] += f.b[x];
+    acal_real xn[2] = {(ob->u - cam->u0) / cam->fx, (ob->v - cam->v0) / cam->fy};
+    for (int r = 0; r < 2; r++) {
+      acal_real row[3], rhs = a[r] - xn[r] * a[2];
+      for (int x = 0; x < 3; x++) row[x] = xn[r] * f.C[6 + x] - f.C[3 * r + x];
+      for (int x = 0; x < 3; x++) {
+        for (int y = 0; y < 3; y++) Nt[3 * x + y] += row[x] * row[y];
+        bt[x] += row[x] * rhs;
+      }
+      compound_eqs++;
+    }
+  }
+  if (compound_eqs == 0) return ACAL_ERR_NO_COMPOUND_MOTION;
+  {
+    acal_real Nc[9], ev[3], EV[9];
+    memcpy(Nc, Nt, sizeof Nc);
+    acal_sym_eig(3, Nc, ev, EV);
+    if (!(ev[2] > 0) || ev[0] < o->min_eig_ratio * ev[2]) return ACAL_ERR_ROTATION_AXES;
+    acal_real Ni[9];
+    if (acal_sym3_inverse(Nt, Ni)) return ACAL_ERR_ROTATION_AXES;
+    acal_mat3_vec(Ni, bt, res->t_cg);
+  }
+
+  /* --- the other points: linear triangulation over all their stations --- */
+  for (int i = 0; i < N; i++) {
+    if (ws->pt[i].nobs >= 2) continue;
+    acal_real Np[9] = {0}, bp[3] = {0}, Ni[9];
+    last = -1;
+    for (int k = 0; k < p->num_obs; k++) {
+      const acal_obs *ob = &p->obs[k];
+      if (ob->point != i) continue;
+      acal_station_frame_make(res->R_cg, res->t_cg, p->stations[ob->station].R_g0j,
+                              p->stations[ob->station].t_g0j, &f);
+      acal_real xn[2] = {(ob->u - cam->u0) / cam->fx, (ob->v - cam->v0) / cam->fy};
+      for (int r = 0; r < 2; r++) {
+        acal_real row[3], rhs = f.b[r] - xn[r] * f.b[2];
+        for (int x = 0; x < 3; x++) row[x] = xn[r] * f.W[6 + x] - f.W[3 * r + x];
+        for (int x = 0; x < 3; x++) {
+          for (int y = 0; y < 3; y++) Np[3 * x + y] += row[x] * row[y];
+          bp[x] += row[x] * rhs;
+        }
+      }
+    }
+    if (acal_sym3_inverse(Np, Ni)) return ACAL_ERR_POINT_SEEN_RARELY;
+    acal_mat3_vec(Ni, bp, res->X[i]);
+  }
+
+  /* every observed point must be in front of the camera */
+  last = -1;
+  for (int k = 0; k < p->num_obs; k++) {
+    const acal_obs *ob = &p->obs[k];
+    if (ob->station != last) {
+      acal_station_frame_make(res->R_cg, res->t_cg, p->stations[ob->station].R_g0j,
+                              p->stations[ob->station].t_g0j, &f);
+      last = ob->station;
+    }
+    acal_real ub, vb;
+    if (acal_project(cam, &f, res->X[ob->point], &ub, &vb)) return ACAL_ERR_POINT_BEHIND;
+  }
+  acal_rot_to_rpy(res->R_cg, res->rpy);
+  return ACAL_OK;
+}
+
+acal_status acal_calibrate(const acal_problem *p, const acal_options *o,
+                           acal_workspace *ws, acal_result *res) {
+  if (!p || !o || !ws || !res) return ACAL_ERR_ARGUMENT;
+  if (p->abi != ACAL_ABI) return ACAL_ERR_ABI_MISMATCH;
+  acal_status st = acal_initial_estimate(p, o, ws, res);
+  if (st == ACAL_OK && !o->skip_refinement) st = acal_refine(p, o, ws, res);
+  if (st == ACAL_OK) st = acal_covariance(p, ws, res);
+  res->summary.status = st;
+  return st;
+}

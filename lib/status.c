@@ -1,0 +1,33 @@
+/* Status texts. */
+#include "acal/status.h"
+
+const char *acal_strerror(acal_status s) {
+  switch (s) {
+    case ACAL_OK: return "success";
+    case ACAL_ERR_ARGUMENT: return "invalid argument (NULL pointer, unfinished problem or option out of range)";
+    case ACAL_ERR_ABI_MISMATCH: return "caller was built with other ACAL_MAX_* limits or scalar type than the library";
+    case ACAL_ERR_LIMIT: return "input exceeds a compile-time limit (ACAL_MAX_POINTS, ACAL_MAX_STATIONS or ACAL_MAX_OBS)";
+    case ACAL_ERR_SYNTAX: return "malformed line (wrong number of fields)";
+    case ACAL_ERR_HEADER: return "missing or unsupported header (expected \"acal-session 1\" first)";
+    case ACAL_ERR_NUMBER: return "non-numeric or non-finite number";
+    case ACAL_ERR_QUATERNION: return "rotation is not unit (|q| - 1 > 1e-3) or not a rotation";
+    case ACAL_ERR_DUPLICATE: return "duplicate pose, observation or image line";
+    case ACAL_ERR_UNKNOWN_LINE: return "unknown line kind (vendor lines must start with x-)";
+    case ACAL_ERR_NO_POSE: return "a station with observations (or station 0) has no pose";
+    case ACAL_ERR_NO_IMAGE: return "image size missing or invalid";
+    case ACAL_ERR_EMPTY: return "no observations";
+    case ACAL_ERR_FEW_TRANSLATIONS: return "too few pure translations from station 0 (or too few points seen at them) for the perspective matrix";
+    case ACAL_ERR_TRANSLATIONS_COPLANAR: return "the pure translations from station 0 are coplanar: virtual points do not span 3-D";
+    case ACAL_ERR_PERSPECTIVE_ILL_CONDITIONED: return "perspective matrix of the virtual points is not determined (ill-conditioned)";
+    case ACAL_ERR_MIRRORED: return "perspective matrix is a reflection: check the pose convention (T_bg, base <- gripper)";
+    case ACAL_ERR_NO_COMPOUND_MOTION: return "no compound motion (station with rotation) sees a located point: t_cg undetermined";
+    case ACAL_ERR_ROTATION_AXES: return "rotation axes of the compound motions are parallel or along t_cg: t_cg undetermined";
+    case ACAL_ERR_POINT_SEEN_RARELY: return "a point is seen too rarely (or from too narrow a baseline) to be located";
+    case ACAL_ERR_POINT_BEHIND: return "a point lies behind the camera at a station where it is observed";
+    case ACAL_ERR_SINGULAR: return "normal equations singular: some parameters are not determined by the motions";
+    case ACAL_ERR_DIVERGED: return "refinement produced non-finite values";
+    case ACAL_ERR_NO_REDUNDANCY: return "no redundancy: equations do not exceed unknowns";
+    case ACAL_STATUS_COUNT: break;
+  }
+  return "unknown status";
+}
