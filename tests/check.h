@@ -1,0 +1,18 @@
+/* Minimal test harness: each CHECK prints on failure; each test prints one
+ * PASS/FAIL line; main prints "N passed, N failed". */
+#ifndef ACAL_TESTS_CHECK_H
+#define ACAL_TESTS_CHECK_H
+#include <stdio.h>
+#include <math.h>
+
+extern int check_failures_in_test;
+#define CHECK(cond, ...) do { if (!(cond)) { check_failures_in_test++; \
+  fprintf(stdout, "    %s:%d: check failed: %s: ", __FILE__, __LINE__, #cond); \
+  fprintf(stdout, __VA_ARGS__); fputc('\n', stdout); } } while (0)
+#define CHECK_NEAR(a, b, tol, what) CHECK(fabs((double)(a) - (double)(b)) <= (tol), \
+  "%s: %.12g vs %.12g (tol %.3g)", what, (double)(a), (double)(b), (double)(tol))
+
+typedef void (*test_fn)(void);
+typedef struct { const char *name; test_fn fn; } test_case;
+int run_tests(const char *suite, const test_case *t, int n, int argc, char **argv);
+#endif

@@ -1,0 +1,154 @@
+/* Geometry and camera model: conventions, round trips, analytic Jacobians
+ * against central finite differences. */
+#include <string.h>
+#include "acal/acal.h"
+#include "check.h"
+
+#if ACAL_REAL_IS_FLOAT
+#define TOL(d, f) (f)
+#else
+#define TOL(d, f) (d)
+#endif
+#define PI 3.14159265358979323846
+
+static void test_rpy_convention(void) {
+  /* R = Rz(g) Ry(b) Rx(a): rotate ex by Rx then Ry then Rz */
+  acal_real rpy[3] = {0, 0, (acal_real)(PI / 2)}, R[9], x[3] = {1, 0, 0}, y[3];
+  acal_rot_from_rpy(rpy, R);
+  acal_mat3_vec(R, x, y);
+  CHECK_NEAR(y[1], 1, TOL(1e-12, 1e-6), "Rz(90) ex = ey");
+  acal_real r2[3] = {(acal_real)0.3, (acal_real)-0.7, (acal_real)2.1}, R2[9], back[3];
+  acal_rot_from_rpy(r2, R2);
+  acal_rot_to_rpy(R2, back);
+  for (int k = 0; k < 3; k++) CHECK_NEAR(back[k], r2[k], TOL(1e-12, 1e-5), "rpy round trip");
+  /* explicit product */
+  acal_real Rx[9] = {1, 0, 0, 0, (acal_real)cos(0.3), (acal_real)-sin(0.3), 0, (acal_real)sin(0.3), (acal_real)cos(0.3)};
+  acal_real Ry[9] = {(acal_real)cos(-0.7), 0, (acal_real)sin(-0.7), 0, 1, 0, (acal_real)-sin(-0.7), 0, (acal_real)cos(-0.7)};
+  acal_real Rz[9] = {(acal_real)cos(2.1), (acal_real)-sin(2.1), 0, (acal_real)sin(2.1), (acal_real)cos(2.1), 0, 0, 0, 1}, P[9];
+  acal_mat3_mul(Ry, Rx, P);
+  acal_mat3_mul(Rz, P, P);
+  for (int k = 0; k < 9; k++) CHECK_NEAR(P[k], R2[k], TOL(1e-12, 1e-6), "Rz Ry Rx");
+}
+
+static void test_quaternion_axis_angle(void) {
+  acal_real q[4] = {(acal_real)0.5, (acal_real)0.5, (acal_real)-0.5, (acal_real)0.5}, R[9], q2[4], w[3], R2[9];
+  acal_rot_from_quat(q, R);
+  acal_rot_to_quat(R, q2);
+  for (int k = 0; k < 4; k++) CHECK_NEAR(q2[k], q[k], TOL(1e-12, 1e-6), "quat round trip");
+  acal_rot_to_axis_angle(R, w);
+  CHECK_NEAR(acal_vec3_norm(w), 2 * PI / 3, TOL(1e-12, 1e-5), "angle 120 deg");
+  acal_rot_from_axis_angle(w, R2);
+  for (int k = 0; k < 9; k++) CHECK_NEAR(R2[k], R[k], TOL(1e-12, 1e-6), "exp(log R)");
+  /* near pi */
+  acal_real wp[3] = {0, (acal_real)(PI - 1e-4), 0}, Rp[9], wb[3];
+  acal_rot_from_axis_angle(wp, Rp);
+  acal_rot_to_axis_angle(Rp, wb);
+  CHECK_NEAR(fabs((double)wb[1]), PI - 1e-4, TOL(1e-9, 1e-3), "log near pi");
+  /* Hamilton: q = (cos t/2, sin t/2 ez) rotates ex towards ey */
+  acal_real qz[4] = {(acal_real)cos(PI / 8), 0, 0, (acal_real)sin(PI / 8)}, Rz[9];
+  acal_rot_from_quat(qz, Rz);
+  CHECK_NEAR(Rz[3], sin(PI / 4), TOL(1e-12, 1e-6), "Hamilton convention");
+}
+
+static void test_motion_from_poses(void) {
+  /* pure translation d of the flange (base frame): t_g0j = -R_bg0^T d */
+  acal_real R0[9], t0[3] = {100, 200, 300}, q[4] = {(acal_real)0.9, (acal_real)0.1, (acal_real)-0.3, (acal_real)0.2};
+  acal_real n = (acal_real)sqrt(0.81 + 0.01 + 0.09 + 0.04);
+  for (int k = 0; k < 4; k++) q[k] /= n;
+  acal_rot_from_quat(q, R0);
+  acal_real d[3] = {10, -20, 5}, tj[3] = {t0[0] + d[0], t0[1] + d[1], t0[2] + d[2]}, Rg[9], tg[3], e[3];
+  acal_motion_from_poses(R0, t0, R0, tj, Rg, tg);
+  acal_mat3_tvec(R0, d, e);
+  for (int k = 0; k < 3; k++) CHECK_NEAR(tg[k], -e[k], TOL(1e-10, 1e-3), "t_g0j = -R^T d");
+  CHECK_NEAR(acal_rot_angle(Rg), 0, TOL(1e-12, 1e-5), "R_g0j = I");
+}
+
+static acal_camera test_camera(void) {
+  acal_camera c = {(acal_real)318.2, (acal_real)241.7, 500, 507, (acal_real)1.7e-7, (acal_real)3.1e-6, (acal_real)-2.2e-6};
+  return c;
+}
+
+static void test_distort_inverts_compensate(void) {
+  acal_camera c = test_camera();
+  for (int k = 0; k < 25; k++) {
+    acal_real ub = (acal_real)(-300 + 25 * k), vb = (acal_real)(220 - 18 * k), u, v, cu, cv;
+    CHECK(acal_distort(&c, ub, vb, &u, &v) == 0, "distort converges at %g %g", (double)ub, (double)vb);
+    acal_compensate(&c, u, v, &cu, &cv, 0);
+    CHECK_NEAR(cu, ub, TOL(1e-9, 2e-3), "compensate(distort(u))");
+    CHECK_NEAR(cv, vb, TOL(1e-9, 2e-3), "compensate(distort(v))");
+  }
+}
+
+/* Finite differences are checked in double only at tight tolerance; the
+ * float build checks the same code at a looser one. */
+static void test_jacobian_fd(void) {
+  acal_camera c = test_camera();
+  acal_real rpy[3] = {(acal_real)0.1, (acal_real)-0.07, (acal_real)1.6}, Rcg[9], tcg[3] = {40, 20, 51};
+  acal_rot_from_rpy(rpy, Rcg);
+  acal_real w[3] = {(acal_real)0.05, (acal_real)0.1, (acal_real)-0.08}, Rg[9], tg[3] = {12, -7, 9};
+  acal_rot_from_axis_angle(w, Rg);
+  acal_real X[3] = {-10, 5, 180}, u = (acal_real)401.3, v = (acal_real)177.9;
+  acal_station_frame f;
+  acal_station_frame_make(Rcg, tcg, Rg, tg, &f);
+  acal_real r[2], Jg[2 * ACAL_NUM_GLOBAL], Jx[6];
+  CHECK(acal_residual(&c, &f, X, u, v, r, Jg, Jx) == 0, "residual");
+  const double hs[ACAL_NUM_GLOBAL] = {1e-3, 1e-3, 1e-3, 1e-3, 1e-10, 1e-8, 1e-8, 1e-6, 1e-6, 1e-6, 1e-4, 1e-4, 1e-4};
+  for (int p = 0; p < ACAL_NUM_GLOBAL; p++) {
+    acal_real rp[2], rm[2];
+    for (int sgn = -1; sgn <= 1; sgn += 2) {
+      acal_camera cc = c;
+      acal_real R2[9], t2[3] = {tcg[0], tcg[1], tcg[2]};
+      memcpy(R2, Rcg, sizeof R2);
+      acal_real h = (acal_real)(sgn * hs[p] * (ACAL_REAL_IS_FLOAT ? 300 : 1));
+      acal_real *cp[7] = {&cc.u0, &cc.v0, &cc.fx, &cc.fy, &cc.k1, &cc.p1, &cc.p2};
+      if (p < 7) *cp[p] += h;
+      else if (p < 10) {
+        acal_real dw[3] = {0, 0, 0}, E[9];
+        dw[p - 7] = h;
+        acal_rot_from_axis_angle(dw, E);
+        acal_mat3_mul(Rcg, E, R2);
+      } else t2[p - 10] += h;
+      acal_station_frame f2;
+      acal_station_frame_make(R2, t2, Rg, tg, &f2);
+      acal_residual(&cc, &f2, X, u, v, sgn < 0 ? rm : rp, 0, 0);
+    }
+    for (int rr = 0; rr < 2; rr++) {
+      double h = hs[p] * (ACAL_REAL_IS_FLOAT ? 300 : 1);
+      double fd = ((double)rp[rr] - (double)rm[rr]) / (2 * h);
+      double an = Jg[rr * ACAL_NUM_GLOBAL + p];
+      double tol = TOL(1e-6, 2e-2) * (fabs(an) + fabs(fd)) + TOL(1e-9, 1e-4) / h; /* rounding floor */
+      CHECK(fabs(fd - an) <= tol, "d r%d / d p%d: analytic %.10g fd %.10g", rr, p, an, fd);
+    }
+  }
+  for (int k = 0; k < 3; k++) {
+    acal_real Xp[3] = {X[0], X[1], X[2]}, Xm[3] = {X[0], X[1], X[2]}, rp[2], rm[2];
+    double h = ACAL_REAL_IS_FLOAT ? 1e-2 : 1e-5;
+    Xp[k] += (acal_real)h; Xm[k] -= (acal_real)h;
+    acal_residual(&c, &f, Xp, u, v, rp, 0, 0);
+    acal_residual(&c, &f, Xm, u, v, rm, 0, 0);
+    for (int rr = 0; rr < 2; rr++) {
+      double fd = ((double)rp[rr] - (double)rm[rr]) / (2 * h), an = Jx[3 * rr + k];
+      CHECK(fabs(fd - an) <= TOL(1e-6, 2e-2) * (fabs(an) + 1e-3), "d r%d / d X%d: %.10g vs %.10g", rr, k, an, fd);
+    }
+  }
+}
+
+static void test_model_masks(void) {
+  CHECK(acal_model_mask(ACAL_MODEL_NONE) == 0x1F8Fu, "none mask %x", acal_model_mask(ACAL_MODEL_NONE));
+  CHECK(acal_model_mask(ACAL_MODEL_FULL) == 0x1FFFu, "full mask");
+  CHECK(!strcmp(acal_model_name(ACAL_MODEL_FULL), "radial+tangential"), "name");
+  CHECK(acal_model_name((acal_model)7) == NULL, "invalid model");
+  for (int s = 0; s < ACAL_STATUS_COUNT; s++) CHECK(strlen(acal_strerror((acal_status)s)) > 5, "text for %d", s);
+}
+
+int main(int argc, char **argv) {
+  static const test_case t[] = {
+    {"rpy_convention", test_rpy_convention},
+    {"quaternion_axis_angle", test_quaternion_axis_angle},
+    {"motion_from_poses", test_motion_from_poses},
+    {"distort_inverts_compensate", test_distort_inverts_compensate},
+    {"jacobian_fd", test_jacobian_fd},
+    {"model_masks", test_model_masks},
+  };
+  return run_tests(ACAL_REAL_IS_FLOAT ? "model-float" : "model-double", t, (int)(sizeof t / sizeof t[0]), argc, argv);
+}

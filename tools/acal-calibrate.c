@@ -1,0 +1,116 @@
+/* acal-calibrate: self-calibrate camera, distortion and hand-eye transform
+ * from a session file. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "common.h"
+
+static const char *usage =
+  "usage: acal-calibrate SESSION [options]\n"
+  "Closed-form start and Gauss-Newton refinement of the camera's intrinsics,\n"
+  "lens distortion, hand-eye transform and point coordinates, with a sigma\n"
+  "for each (Gauss-Markov).\n"
+  "\n"
+  "  --model M            none | radial | full (radial+tangential, default)\n"
+  "  --json               print the result JSON (interfaces.md) instead of text\n"
+  "  -o, --out FILE       also write the result JSON to FILE\n"
+  "  --truth FILE         result JSON of the true values, printed beside them\n"
+  "  --start-only         closed-form start without refinement\n"
+  "  --max-iterations N   refinement limit (default 50)\n"
+  "  --translation-deg D  rotation below which a station is a pure translation\n"
+  "                       (default 0.05)\n"
+  "  -h, --help           this text\n"
+  "Exit status: 0 calibrated, 1 calibration failed (reason on stderr),\n"
+  "2 bad input (file:line: reason) or bad arguments.\n";
+
+static acal_problem problem;
+static acal_workspace ws;
+static acal_result res, truth;
+
+#define R2D (180.0 / 3.14159265358979323846)
+
+static void row(const char *name, double v, double s, int has_truth, double t, const char *unit) {
+  printf("  %-8s %14.6g  +- %-11.4g", name, v, s);
+  if (has_truth) printf(" true %14.6g  err %+.4g", t, v - t);
+  printf(" %s\n", unit);
+}
+
+int main(int argc, char **argv) {
+  const char *prog = "acal-calibrate", *session = NULL, *out = NULL, *truth_path = NULL;
+  int json = 0;
+  acal_options o;
+  acal_options_default(&o);
+  for (int k = 1; k < argc; k++) {
+    const char *a = argv[k];
+    const char *v = (k + 1 < argc) ? argv[k + 1] : NULL;
+    if (!strcmp(a, "-h") || !strcmp(a, "--help")) { fputs(usage, stdout); return 0; }
+#define NEED() do { if (!v) { fprintf(stderr, "%s: %s needs a value (see --help)\n", prog, a); return 2; } k++; } while (0)
+    if (!strcmp(a, "--json")) json = 1;
+    else if (!strcmp(a, "--start-only")) o.skip_refinement = 1;
+    else if (!strcmp(a, "-o") || !strcmp(a, "--out")) { NEED(); out = v; }
+    else if (!strcmp(a, "--truth")) { NEED(); truth_path = v; }
+    else if (!strcmp(a, "--max-iterations")) { NEED(); o.max_iterations = (int)tool_arg_long(prog, a, v, 0, 100000); }
+    else if (!strcmp(a, "--translation-deg")) { NEED(); o.translation_max_deg = (acal_real)tool_arg_double(prog, a, v); }
+    else if (!strcmp(a, "--model")) {
+      NEED();
+      if (!strcmp(v, "none")) o.model = ACAL_MODEL_NONE;
+      else if (!strcmp(v, "radial")) o.model = ACAL_MODEL_RADIAL;
+      else if (!strcmp(v, "full") || !strcmp(v, "radial+tangential")) o.model = ACAL_MODEL_FULL;
+      else { fprintf(stderr, "%s: --model expects none, radial or full\n", prog); return 2; }
+    } else if (a[0] == '-' && a[1]) { fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a); return 2; }
+    else if (!session) session = a;
+    else { fprintf(stderr, "%s: one session file only (see --help)\n", prog); return 2; }
+  }
+  if (!session) { fprintf(stderr, "%s: no session file given\n%s", prog, usage); return 2; }
+  if (tool_load_session(session, &problem)) return 2;
+  int has_truth = 0;
+  if (truth_path) {
+    if (tool_read_result_json(truth_path, &truth)) return 2;
+    has_truth = 1;
+  }
+  acal_status st = acal_calibrate(&problem, &o, &ws, &res);
+  if (st) { fprintf(stderr, "%s: %s: calibration failed: %s\n", prog, session, acal_strerror(st)); return 1; }
+  if (out) {
+    FILE *f = fopen(out, "w");
+    if (!f) { perror(out); return 2; }
+    tool_write_result_json(f, &res, &problem, 1);
+    if (fclose(f)) { perror(out); return 2; }
+  }
+  if (json) { tool_write_result_json(stdout, &res, &problem, 1); return 0; }
+  const acal_summary *s = &res.summary;
+  printf("activecal (%s build): %s, model %s\n", ACAL_REAL_IS_FLOAT ? "float" : "double", session,
+         acal_model_name(res.model));
+  printf("  stations: %d translations + %d compound + station 0; %d observations of %d points\n",
+         s->translations, s->compounds, problem.num_obs, (int)problem.num_points);
+  printf("  refinement: %d iterations (%s), rms %.4f px, sigma0 %.4f px, n = %d, m = %d\n",
+         s->iterations, acal_stop_name(s->stop), (double)s->rms_px, (double)s->sigma0_px, s->equations, s->unknowns);
+  const acal_camera *c = &res.camera, *tc = &truth.camera;
+  printf("camera\n");
+  row("fx", c->fx, res.sigma_camera[ACAL_P_FX], has_truth, tc->fx, "px");
+  row("fy", c->fy, res.sigma_camera[ACAL_P_FY], has_truth, tc->fy, "px");
+  row("u0", c->u0, res.sigma_camera[ACAL_P_U0], has_truth, tc->u0, "px");
+  row("v0", c->v0, res.sigma_camera[ACAL_P_V0], has_truth, tc->v0, "px");
+  row("k1", c->k1, res.sigma_camera[ACAL_P_K1], has_truth, tc->k1, "px^-2");
+  row("p1", c->p1, res.sigma_camera[ACAL_P_P1], has_truth, tc->p1, "px^-1");
+  row("p2", c->p2, res.sigma_camera[ACAL_P_P2], has_truth, tc->p2, "px^-1");
+  printf("hand-eye (X_g = R_cg X_c + t_cg)\n");
+  static const char *rn[3] = {"alpha", "beta", "gamma"}, *tn[3] = {"t_x", "t_y", "t_z"};
+  for (int k = 0; k < 3; k++) row(rn[k], res.rpy[k] * R2D, res.sigma_rpy[k] * R2D, has_truth, truth.rpy[k] * R2D, "deg");
+  for (int k = 0; k < 3; k++) row(tn[k], res.t_cg[k], res.sigma_t[k], has_truth, truth.t_cg[k], "mm");
+  if (has_truth) {
+    acal_real D[9];
+    acal_mat3_tmul(truth.R_cg, res.R_cg, D);
+    printf("  rotation error %.5f deg, translation error %.4f mm\n", acal_rot_angle(D) * R2D,
+           sqrt(pow(res.t_cg[0] - truth.t_cg[0], 2) + pow(res.t_cg[1] - truth.t_cg[1], 2) + pow(res.t_cg[2] - truth.t_cg[2], 2)));
+  }
+  int show = res.num_points < 8 ? res.num_points : 8;
+  printf("points in <c0> (mm)%s\n", res.num_points > show ? ", first 8" : "");
+  for (int i = 0; i < show; i++) {
+    printf("  %3d  %10.4f %10.4f %10.4f  +- %.4f %.4f %.4f", i, res.X[i][0], res.X[i][1], res.X[i][2],
+           res.sigma_X[i][0], res.sigma_X[i][1], res.sigma_X[i][2]);
+    if (has_truth && i < truth.num_points)
+      printf("  err %+.4f %+.4f %+.4f", res.X[i][0] - truth.X[i][0], res.X[i][1] - truth.X[i][1], res.X[i][2] - truth.X[i][2]);
+    printf("\n");
+  }
+  return 0;
+}

@@ -1,0 +1,85 @@
+/* acal-sim: the paper's simulated robot cell (Sec. IV-A) as a session file
+ * and its ground truth as result JSON. */
+#include <stdlib.h>
+#include <string.h>
+#include "common.h"
+#include "sim.h"
+
+static const char *usage =
+  "usage: acal-sim [options]\n"
+  "Simulate a camera on a robot gripper tracking points of unknown position\n"
+  "(Wei, Arbter, Hirzinger 1998, Sec. IV-A) and write an acal-session file.\n"
+  "\n"
+  "  -o, --out FILE        session file (default: standard output)\n"
+  "  --truth FILE          write the true parameters as result JSON\n"
+  "  --points N            tracked points (default 2: 16 mm apart, 180 mm away)\n"
+  "  --motions SET         minimal (Lemma 1: 5 translations + 2 compound),\n"
+  "                        initial (along/about the gripper axes, default),\n"
+  "                        large (about 143 stations)\n"
+  "  --distortion M        M0|none (default), M1|radial, M2|full\n"
+  "  --noise PX            image noise sigma per coordinate (default 0.5)\n"
+  "  --robot-noise-t MM    robot translation noise along Y_g (default 0.05)\n"
+  "  --robot-noise-r DEG   robot rotation noise about Y_g (default 0.03)\n"
+  "  --image WxH           image size (default 640x480)\n"
+  "  --seed N              random seed (default 1)\n"
+  "  -h, --help            this text\n"
+  "Exit status: 0 written, 2 bad arguments or output error.\n";
+
+static acal_problem problem;
+static acal_result truth;
+
+int main(int argc, char **argv) {
+  const char *prog = "acal-sim", *out = NULL, *truth_path = NULL;
+  sim_config c;
+  sim_config_default(&c);
+  for (int k = 1; k < argc; k++) {
+    const char *a = argv[k];
+    const char *v = (k + 1 < argc) ? argv[k + 1] : NULL;
+    if (!strcmp(a, "-h") || !strcmp(a, "--help")) { fputs(usage, stdout); return 0; }
+#define NEED() do { if (!v) { fprintf(stderr, "%s: %s needs a value (see --help)\n", prog, a); return 2; } k++; } while (0)
+    if (!strcmp(a, "-o") || !strcmp(a, "--out")) { NEED(); out = v; }
+    else if (!strcmp(a, "--truth")) { NEED(); truth_path = v; }
+    else if (!strcmp(a, "--points")) { NEED(); c.points = (int)tool_arg_long(prog, a, v, 1, ACAL_MAX_POINTS); }
+    else if (!strcmp(a, "--motions")) {
+      NEED();
+      if (!strcmp(v, "minimal")) c.motions = SIM_MINIMAL;
+      else if (!strcmp(v, "initial")) c.motions = SIM_INITIAL;
+      else if (!strcmp(v, "large")) c.motions = SIM_LARGE;
+      else { fprintf(stderr, "%s: --motions expects minimal, initial or large\n", prog); return 2; }
+    } else if (!strcmp(a, "--distortion")) {
+      NEED();
+      if (!strcmp(v, "M0") || !strcmp(v, "none")) c.model = ACAL_MODEL_NONE;
+      else if (!strcmp(v, "M1") || !strcmp(v, "radial")) c.model = ACAL_MODEL_RADIAL;
+      else if (!strcmp(v, "M2") || !strcmp(v, "full")) c.model = ACAL_MODEL_FULL;
+      else { fprintf(stderr, "%s: --distortion expects M0, M1 or M2\n", prog); return 2; }
+    } else if (!strcmp(a, "--noise")) { NEED(); c.noise_px = tool_arg_double(prog, a, v); }
+    else if (!strcmp(a, "--robot-noise-t")) { NEED(); c.robot_t_mm = tool_arg_double(prog, a, v); }
+    else if (!strcmp(a, "--robot-noise-r")) { NEED(); c.robot_r_deg = tool_arg_double(prog, a, v); }
+    else if (!strcmp(a, "--seed")) { NEED(); c.seed = (uint64_t)tool_arg_long(prog, a, v, 0, 0x7fffffffL); }
+    else if (!strcmp(a, "--image")) {
+      NEED();
+      if (sscanf(v, "%dx%d", &c.width, &c.height) != 2 || c.width < 16 || c.height < 16 || c.width > 65535 || c.height > 65535) {
+        fprintf(stderr, "%s: --image expects WxH, e.g. 640x480\n", prog); return 2;
+      }
+    } else { fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a); return 2; }
+  }
+  if (c.noise_px < 0 || c.robot_t_mm < 0 || c.robot_r_deg < 0) {
+    fprintf(stderr, "%s: noise levels must be >= 0\n", prog); return 2;
+  }
+  char err[256];
+  if (sim_generate(&c, &problem, &truth, err, sizeof err)) { fprintf(stderr, "%s: %s\n", prog, err); return 2; }
+  char comment[256];
+  snprintf(comment, sizeof comment, "acal-sim --points %d --motions %s --distortion M%d --noise %g --seed %llu",
+           c.points, c.motions == SIM_MINIMAL ? "minimal" : c.motions == SIM_INITIAL ? "initial" : "large",
+           (int)c.model, c.noise_px, (unsigned long long)c.seed);
+  FILE *f = out ? fopen(out, "w") : stdout;
+  if (!f) { perror(out); return 2; }
+  if (sim_write_session(f, &problem, comment) || (out && fclose(f))) { fprintf(stderr, "%s: write error\n", prog); return 2; }
+  if (truth_path) {
+    FILE *t = fopen(truth_path, "w");
+    if (!t) { perror(truth_path); return 2; }
+    tool_write_result_json(t, &truth, &problem, 0);
+    if (fclose(t)) { perror(truth_path); return 2; }
+  }
+  return 0;
+}

@@ -1,0 +1,281 @@
+/* Host-side helpers shared by the tools. */
+#include "common.h"
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+int tool_load_session(const char *path, acal_problem *p) {
+  FILE *f = fopen(path, "r");
+  if (!f) { fprintf(stderr, "%s: %s\n", path, strerror(errno)); return -1; }
+  acal_status st = acal_problem_init(p, ACAL_ABI);
+  if (st) { fprintf(stderr, "%s: %s\n", path, acal_strerror(st)); fclose(f); return -1; }
+  char *line = NULL;
+  size_t cap = 0;
+  ssize_t n;
+  while ((n = getline(&line, &cap, f)) >= 0) {
+    st = acal_session_line(p, line, (size_t)n);
+    if (st) {
+      fprintf(stderr, "%s:%d: %s\n", path, (int)p->line_no, acal_strerror(st));
+      free(line); fclose(f);
+      return -1;
+    }
+  }
+  free(line);
+  int rd_err = ferror(f);
+  fclose(f);
+  if (rd_err) { fprintf(stderr, "%s: read error\n", path); return -1; }
+  if (!p->header_seen) { fprintf(stderr, "%s:1: %s\n", path, acal_strerror(ACAL_ERR_HEADER)); return -1; }
+  st = acal_problem_finish(p);
+  if (st) { fprintf(stderr, "%s:%d: %s\n", path, (int)p->line_no, acal_strerror(st)); return -1; }
+  return 0;
+}
+
+static double rad2deg(double x) { return x * 180.0 / 3.14159265358979323846; }
+
+static void jnum(FILE *f, double x) {
+  if (isfinite(x)) fprintf(f, "%.10g", x);
+  else fprintf(f, "null");
+}
+
+void tool_write_result_json(FILE *f, const acal_result *r, const acal_problem *p, int with_sigma) {
+  const acal_camera *c = &r->camera;
+  fprintf(f, "{\n  \"model\": \"%s\",\n", acal_model_name(r->model));
+  fprintf(f, "  \"camera\": {\"fx\": "); jnum(f, c->fx);
+  fprintf(f, ", \"fy\": "); jnum(f, c->fy);
+  fprintf(f, ", \"u0\": "); jnum(f, c->u0);
+  fprintf(f, ", \"v0\": "); jnum(f, c->v0);
+  fprintf(f, ", \"k1\": "); jnum(f, c->k1);
+  fprintf(f, ", \"p1\": "); jnum(f, c->p1);
+  fprintf(f, ", \"p2\": "); jnum(f, c->p2);
+  fprintf(f, "},\n  \"hand_eye\": {\"R\": [");
+  for (int a = 0; a < 3; a++) {
+    fprintf(f, "%s[", a ? ", " : "");
+    for (int b = 0; b < 3; b++) { if (b) fprintf(f, ", "); jnum(f, r->R_cg[3 * a + b]); }
+    fprintf(f, "]");
+  }
+  fprintf(f, "], \"t\": [");
+  for (int k = 0; k < 3; k++) { if (k) fprintf(f, ", "); jnum(f, r->t_cg[k]); }
+  fprintf(f, "], \"rpy_deg\": [");
+  for (int k = 0; k < 3; k++) { if (k) fprintf(f, ", "); jnum(f, rad2deg(r->rpy[k])); }
+  fprintf(f, "]},\n  \"points\": [");
+  for (int i = 0; i < r->num_points; i++)
+    fprintf(f, "%s[%.6f, %.6f, %.6f]", i ? ", " : "", (double)r->X[i][0], (double)r->X[i][1], (double)r->X[i][2]);
+  fprintf(f, "]");
+  if (with_sigma && r->has_covariance) {
+    static const char *names[7] = {"u0", "v0", "fx", "fy", "k1", "p1", "p2"};
+    fprintf(f, ",\n  \"sigma\": {");
+    for (int k = 0; k < 7; k++) { fprintf(f, "%s\"%s\": ", k ? ", " : "", names[k]); jnum(f, r->sigma_camera[k]); }
+    fprintf(f, ", \"rpy_deg\": [");
+    for (int k = 0; k < 3; k++) { if (k) fprintf(f, ", "); jnum(f, rad2deg(r->sigma_rpy[k])); }
+    fprintf(f, "], \"t\": [");
+    for (int k = 0; k < 3; k++) { if (k) fprintf(f, ", "); jnum(f, r->sigma_t[k]); }
+    fprintf(f, "], \"points\": [");
+    for (int i = 0; i < r->num_points; i++)
+      fprintf(f, "%s[%.6g, %.6g, %.6g]", i ? ", " : "", (double)r->sigma_X[i][0], (double)r->sigma_X[i][1], (double)r->sigma_X[i][2]);
+    fprintf(f, "]},\n  \"sigma0_px\": "); jnum(f, r->summary.sigma0_px);
+    fprintf(f, ",\n  \"rms_px\": "); jnum(f, r->summary.rms_px);
+    fprintf(f, ",\n  \"iterations\": %d", r->summary.iterations);
+    fprintf(f, ",\n  \"stop\": \"%s\"", acal_stop_name(r->summary.stop));
+  }
+  if (p) {
+    int used = 0;
+    for (int j = 0; j < p->num_stations; j++) used += p->stations[j].has_pose;
+    fprintf(f, ",\n  \"stations\": %d,\n  \"observations\": %d", used, (int)p->num_obs);
+  }
+  fprintf(f, "\n}\n");
+}
+
+/* ---- a small JSON reader: enough for result files ---- */
+
+typedef struct jv { /* value */
+  char type; /* n number, s string, a array, o object, b bool, z null */
+  double num;
+  char *str;
+  struct jv **items; char **keys; int count;
+} jv;
+
+typedef struct { const char *s; const char *err; } jp;
+
+static void jskip(jp *p) { while (*p->s && isspace((unsigned char)*p->s)) p->s++; }
+
+static jv *jnew(char t) { jv *v = calloc(1, sizeof *v); if (v) v->type = t; return v; }
+
+static void jfree(jv *v) {
+  if (!v) return;
+  for (int k = 0; k < v->count; k++) { jfree(v->items[k]); if (v->keys) free(v->keys[k]); }
+  free(v->items); free(v->keys); free(v->str); free(v);
+}
+
+static char *jstring(jp *p) {
+  if (*p->s != '"') { p->err = "expected string"; return NULL; }
+  const char *b = ++p->s;
+  while (*p->s && *p->s != '"') { if (*p->s == '\\' && p->s[1]) p->s++; p->s++; }
+  if (*p->s != '"') { p->err = "unterminated string"; return NULL; }
+  size_t n = (size_t)(p->s - b);
+  char *out = malloc(n + 1);
+  if (!out) { p->err = "out of memory"; return NULL; }
+  memcpy(out, b, n); out[n] = 0;
+  p->s++;
+  return out;
+}
+
+static jv *jvalue(jp *p, int depth);
+
+static int jpush(jv *v, jv *item, char *key) {
+  jv **ni = realloc(v->items, (size_t)(v->count + 1) * sizeof *ni);
+  if (!ni) return -1;
+  v->items = ni;
+  if (key || v->keys) {
+    char **nk = realloc(v->keys, (size_t)(v->count + 1) * sizeof *nk);
+    if (!nk) return -1;
+    v->keys = nk; v->keys[v->count] = key;
+  }
+  v->items[v->count++] = item;
+  return 0;
+}
+
+static jv *jvalue(jp *p, int depth) {
+  jskip(p);
+  if (depth > 64) { p->err = "nesting too deep"; return NULL; }
+  char c = *p->s;
+  if (c == '{' || c == '[') {
+    jv *v = jnew(c == '{' ? 'o' : 'a');
+    if (!v) { p->err = "out of memory"; return NULL; }
+    p->s++;
+    jskip(p);
+    char close = c == '{' ? '}' : ']';
+    if (*p->s == close) { p->s++; return v; }
+    for (;;) {
+      char *key = NULL;
+      jskip(p);
+      if (c == '{') {
+        key = jstring(p);
+        if (!key) { jfree(v); return NULL; }
+        jskip(p);
+        if (*p->s != ':') { p->err = "expected ':'"; free(key); jfree(v); return NULL; }
+        p->s++;
+      }
+      jv *item = jvalue(p, depth + 1);
+      if (!item || jpush(v, item, key)) { free(key); jfree(item); jfree(v); if (!p->err) p->err = "out of memory"; return NULL; }
+      jskip(p);
+      if (*p->s == ',') { p->s++; continue; }
+      if (*p->s == close) { p->s++; return v; }
+      p->err = "expected ',' or closing bracket";
+      jfree(v);
+      return NULL;
+    }
+  }
+  if (c == '"') {
+    jv *v = jnew('s');
+    if (!v) { p->err = "out of memory"; return NULL; }
+    v->str = jstring(p);
+    if (!v->str) { jfree(v); return NULL; }
+    return v;
+  }
+  if (!strncmp(p->s, "true", 4) || !strncmp(p->s, "false", 5)) {
+    jv *v = jnew('b');
+    if (v) v->num = (*p->s == 't');
+    p->s += (*p->s == 't') ? 4 : 5;
+    return v;
+  }
+  if (!strncmp(p->s, "null", 4)) { p->s += 4; return jnew('z'); }
+  char *end;
+  double x = strtod(p->s, &end);
+  if (end == p->s) { p->err = "unexpected character"; return NULL; }
+  p->s = end;
+  jv *v = jnew('n');
+  if (v) v->num = x;
+  return v;
+}
+
+static const jv *jget(const jv *o, const char *key) {
+  if (!o || o->type != 'o') return NULL;
+  for (int k = 0; k < o->count; k++) if (!strcmp(o->keys[k], key)) return o->items[k];
+  return NULL;
+}
+
+static int jnumber(const jv *v, acal_real *out) {
+  if (!v || v->type != 'n') return -1;
+  *out = (acal_real)v->num;
+  return 0;
+}
+
+int tool_read_result_json(const char *path, acal_result *r) {
+  FILE *f = fopen(path, "rb");
+  if (!f) { fprintf(stderr, "%s: %s\n", path, strerror(errno)); return -1; }
+  fseek(f, 0, SEEK_END);
+  long n = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  if (n < 0 || n > (64L << 20)) { fprintf(stderr, "%s: unreadable or too large\n", path); fclose(f); return -1; }
+  char *buf = malloc((size_t)n + 1);
+  if (!buf) { fclose(f); return -1; }
+  size_t got = fread(buf, 1, (size_t)n, f);
+  fclose(f);
+  buf[got] = 0;
+  jp p = {buf, NULL};
+  jv *root = jvalue(&p, 0);
+  int rc = -1;
+  const char *what = p.err;
+  memset(r, 0, sizeof *r);
+  if (root) {
+    const jv *cam = jget(root, "camera"), *he = jget(root, "hand_eye"), *pts = jget(root, "points");
+    const jv *model = jget(root, "model");
+    const jv *R = jget(he, "R"), *t = jget(he, "t");
+    what = "missing or malformed camera, hand_eye or points";
+    if (cam && R && t && pts && R->type == 'a' && R->count == 3 && t->type == 'a' && t->count == 3 &&
+        pts->type == 'a' && pts->count <= ACAL_MAX_POINTS &&
+        !jnumber(jget(cam, "fx"), &r->camera.fx) && !jnumber(jget(cam, "fy"), &r->camera.fy) &&
+        !jnumber(jget(cam, "u0"), &r->camera.u0) && !jnumber(jget(cam, "v0"), &r->camera.v0)) {
+      jnumber(jget(cam, "k1"), &r->camera.k1);
+      jnumber(jget(cam, "p1"), &r->camera.p1);
+      jnumber(jget(cam, "p2"), &r->camera.p2);
+      rc = 0;
+      for (int a = 0; a < 3 && !rc; a++) {
+        const jv *row = R->items[a];
+        if (row->type != 'a' || row->count != 3) { rc = -1; break; }
+        for (int b = 0; b < 3; b++) if (jnumber(row->items[b], &r->R_cg[3 * a + b])) rc = -1;
+        if (jnumber(t->items[a], &r->t_cg[a])) rc = -1;
+      }
+      r->num_points = pts->count;
+      for (int i = 0; i < pts->count && !rc; i++) {
+        const jv *x = pts->items[i];
+        if (x->type != 'a' || x->count != 3) { rc = -1; break; }
+        for (int k = 0; k < 3; k++) if (jnumber(x->items[k], &r->X[i][k])) rc = -1;
+      }
+      r->model = ACAL_MODEL_FULL;
+      if (model && model->type == 's') {
+        if (!strcmp(model->str, "none")) r->model = ACAL_MODEL_NONE;
+        else if (!strcmp(model->str, "radial")) r->model = ACAL_MODEL_RADIAL;
+      }
+      acal_rot_to_rpy(r->R_cg, r->rpy);
+    }
+  }
+  if (rc) fprintf(stderr, "%s: %s\n", path, what ? what : "bad result JSON");
+  jfree(root);
+  free(buf);
+  return rc;
+}
+
+long tool_arg_long(const char *prog, const char *opt, const char *s, long lo, long hi) {
+  char *end;
+  errno = 0;
+  long v = strtol(s, &end, 10);
+  if (errno || end == s || *end || v < lo || v > hi) {
+    fprintf(stderr, "%s: %s expects an integer in %ld..%ld, got '%s' (see --help)\n", prog, opt, lo, hi, s);
+    exit(2);
+  }
+  return v;
+}
+
+double tool_arg_double(const char *prog, const char *opt, const char *s) {
+  char *end;
+  errno = 0;
+  double v = strtod(s, &end);
+  if (errno || end == s || *end || !isfinite(v)) {
+    fprintf(stderr, "%s: %s expects a number, got '%s' (see --help)\n", prog, opt, s);
+    exit(2);
+  }
+  return v;
+}

@@ -1,0 +1,23 @@
+/* Host-side helpers shared by the tools: session files, result JSON. */
+#ifndef ACAL_TOOLS_COMMON_H
+#define ACAL_TOOLS_COMMON_H
+#include <stdio.h>
+#include "acal/acal.h"
+
+/* Read a session file into p (finished).  On failure prints
+ * "path:line: reason" to stderr and returns -1. */
+int tool_load_session(const char *path, acal_problem *p);
+
+/* Write the result JSON of interfaces.md. */
+void tool_write_result_json(FILE *f, const acal_result *r, const acal_problem *p, int with_sigma);
+
+/* Read the parts of a result JSON that the tools compare (model, camera,
+ * hand_eye, points).  Returns 0, or -1 with a message on stderr. */
+int tool_read_result_json(const char *path, acal_result *r);
+
+/* Parse an int/double option value, exiting with status 2 and a usage hint
+ * on garbage. */
+long tool_arg_long(const char *prog, const char *opt, const char *s, long lo, long hi);
+double tool_arg_double(const char *prog, const char *opt, const char *s);
+
+#endif

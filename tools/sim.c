@@ -1,0 +1,216 @@
+/* The paper's simulated cell, Sec. IV-A: f about 500 px, camera 68 mm from the
+ * flange with a non-trivial rotation, points about 180 mm in front, robot
+ * noise along/about Y_g applied to the true motion, image noise, and the
+ * distortion models M0/M1/M2 at the paper's magnitudes. */
+#include "sim.h"
+#include <math.h>
+#include <string.h>
+
+void sim_rng_seed(sim_rng *r, uint64_t seed) { r->s = seed * 0x9E3779B97F4A7C15ull + 1; r->has_spare = 0; }
+
+static uint64_t next(sim_rng *r) {
+  uint64_t z = (r->s += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+double sim_uniform(sim_rng *r) { return (double)(next(r) >> 11) * (1.0 / 9007199254740992.0); }
+
+double sim_gauss(sim_rng *r) {
+  if (r->has_spare) { r->has_spare = 0; return r->spare; }
+  double u, v, s;
+  do {
+    u = 2 * sim_uniform(r) - 1;
+    v = 2 * sim_uniform(r) - 1;
+    s = u * u + v * v;
+  } while (s >= 1 || s == 0);
+  double m = sqrt(-2 * log(s) / s);
+  r->spare = v * m; r->has_spare = 1;
+  return u * m;
+}
+
+void sim_config_default(sim_config *c) {
+  c->points = 2;
+  c->motions = SIM_INITIAL;
+  c->model = ACAL_MODEL_NONE;
+  c->noise_px = 0.5;
+  c->robot_t_mm = 0.05;
+  c->robot_r_deg = 0.03;
+  c->seed = 1;
+  c->width = 640;
+  c->height = 480;
+}
+
+#define DEG (3.14159265358979323846 / 180)
+
+/* A station as a motion of the gripper relative to station 0, expressed in
+ * the station-0 gripper frame: rotation (axis-angle, rad) then translation. */
+typedef struct { double w[3], d[3]; } motion;
+
+static int add_motion(motion *m, int n, int max, double wx, double wy, double wz,
+                      double dx, double dy, double dz) {
+  if (n >= max) return n;
+  m[n].w[0] = wx; m[n].w[1] = wy; m[n].w[2] = wz;
+  m[n].d[0] = dx; m[n].d[1] = dy; m[n].d[2] = dz;
+  return n + 1;
+}
+
+static int make_motions(sim_motions set, motion *m, int max) {
+  int n = 0;
+  n = add_motion(m, n, max, 0, 0, 0, 0, 0, 0); /* station 0 */
+  if (set == SIM_MINIMAL) {
+    /* Lemma 1: 5 translations, no more than 3 coplanar; 2 compound motions */
+    n = add_motion(m, n, max, 0, 0, 0, 20, 0, 0);
+    n = add_motion(m, n, max, 0, 0, 0, 0, 20, 0);
+    n = add_motion(m, n, max, 0, 0, 0, 0, 0, 20);
+    n = add_motion(m, n, max, 0, 0, 0, 15, 15, 15);
+    n = add_motion(m, n, max, 0, 0, 0, -15, 10, -10);
+    n = add_motion(m, n, max, 8 * DEG, 0, 0, 0, 0, 0);
+    n = add_motion(m, n, max, 0, 8 * DEG, 0, 0, 0, 0);
+  } else if (set == SIM_INITIAL) {
+    /* translations along and rotations about the gripper axes */
+    for (int a = 1; a <= 4; a++)
+      for (int s = -1; s <= 1; s += 2) {
+        double d = 15.0 * a * s, r = 3.0 * a * s * DEG;
+        n = add_motion(m, n, max, 0, 0, 0, d, 0, 0);
+        n = add_motion(m, n, max, 0, 0, 0, 0, d, 0);
+        n = add_motion(m, n, max, 0, 0, 0, 0, 0, 0.67 * d);
+        n = add_motion(m, n, max, r, 0, 0, 0, 0, 0);
+        n = add_motion(m, n, max, 0, r, 0, 0, 0, 0);
+        n = add_motion(m, n, max, 0, 0, 1.5 * r, 0, 0, 0);
+      }
+  } else {
+    /* about 143 stations: a translation grid at three depths, and rotations
+     * about each gripper axis at three depths */
+    for (int z = -1; z <= 1; z++)
+      for (int y = -2; y <= 2; y++)
+        for (int x = -2; x <= 2; x++)
+          if (x || y || z) n = add_motion(m, n, max, 0, 0, 0, 25.0 * x, 25.0 * y, 40.0 * z);
+    static const double ang[4] = {3, 6, 9, 12};
+    for (int z = -1; z <= 1; z++)
+      for (int k = 0; k < 4; k++)
+        for (int s = -1; s <= 1; s += 2) {
+          if (z == 0 && k == 3) continue;
+          n = add_motion(m, n, max, s * ang[k] * DEG, 0, 0, 0, 0, 40.0 * z);
+          n = add_motion(m, n, max, 0, s * ang[k] * DEG, 0, 0, 0, 40.0 * z);
+          n = add_motion(m, n, max, 0, 0, s * 2 * ang[k] * DEG, 0, 0, 40.0 * z);
+        }
+  }
+  return n;
+}
+
+static void mat_from_w(const double w[3], acal_real R[9]) {
+  acal_real wr[3] = {(acal_real)w[0], (acal_real)w[1], (acal_real)w[2]};
+  acal_rot_from_axis_angle(wr, R);
+}
+
+int sim_generate(const sim_config *c, acal_problem *p, acal_result *truth, char *err, size_t errlen) {
+  enum { MAXM = 256 };
+  static motion mv[MAXM];
+  int nm = make_motions(c->motions, mv, MAXM);
+  if (c->points < 1 || c->points > ACAL_MAX_POINTS) {
+    snprintf(err, errlen, "--points must be 1..%d (ACAL_MAX_POINTS)", ACAL_MAX_POINTS);
+    return -1;
+  }
+  if (nm > ACAL_MAX_STATIONS) {
+    snprintf(err, errlen, "motion set has %d stations, ACAL_MAX_STATIONS is %d", nm, ACAL_MAX_STATIONS);
+    return -1;
+  }
+  sim_rng rng;
+  sim_rng_seed(&rng, c->seed);
+  memset(truth, 0, sizeof *truth);
+  acal_camera *cam = &truth->camera;
+  cam->fx = 500; cam->fy = 503; cam->u0 = c->width / 2.0 - 3.5; cam->v0 = c->height / 2.0 + 2.25;
+  /* distortion magnitudes of Sec. IV-A-3 at the image corner: M1 radial 6.6 px;
+   * M2 radial 12.0 px and tangential 2.3 px */
+  double rx = c->width / 2.0, ry = c->height / 2.0, rc = sqrt(rx * rx + ry * ry);
+  if (c->model == ACAL_MODEL_RADIAL) cam->k1 = (acal_real)(6.6 / (rc * rc * rc));
+  if (c->model == ACAL_MODEL_FULL) {
+    cam->k1 = (acal_real)(12.0 / (rc * rc * rc));
+    double tx = 3 * rx * rx + ry * ry + 2 * rx * ry; /* |tangential| at the corner for p1 = p2 */
+    cam->p1 = (acal_real)(2.3 / tx * 0.8);
+    cam->p2 = (acal_real)(-2.3 / tx * 0.6);
+  }
+  truth->model = c->model;
+  acal_real rpy[3] = {(acal_real)(6 * DEG), (acal_real)(-4 * DEG), (acal_real)(92 * DEG)};
+  acal_rot_from_rpy(rpy, truth->R_cg);
+  acal_rot_to_rpy(truth->R_cg, truth->rpy);
+  /* |t_cg| = 68 mm */
+  truth->t_cg[0] = 40; truth->t_cg[1] = 20; truth->t_cg[2] = (acal_real)sqrt(68.0 * 68 - 40 * 40 - 20 * 20);
+  truth->num_points = c->points;
+  for (int i = 0; i < c->points; i++) {
+    if (c->points <= 2) { /* the paper's two points, 16 mm apart */
+      truth->X[i][0] = (acal_real)(i == 0 ? -8 : 8);
+      truth->X[i][1] = 2;
+      truth->X[i][2] = 180;
+    } else {
+      truth->X[i][0] = (acal_real)(-55 + 110 * sim_uniform(&rng));
+      truth->X[i][1] = (acal_real)(-40 + 80 * sim_uniform(&rng));
+      truth->X[i][2] = (acal_real)(170 + 20 * sim_uniform(&rng));
+    }
+  }
+  /* Robot base frame: flange at (600, 0, 450) mm looking down. */
+  acal_real R0[9] = {1, 0, 0, 0, -1, 0, 0, 0, -1}, t0[3] = {600, 0, 450};
+  acal_status st = acal_problem_init(p, ACAL_ABI);
+  if (!st) st = acal_problem_set_image(p, c->width, c->height);
+  if (st) { snprintf(err, errlen, "%s", acal_strerror(st)); return -1; }
+  for (int j = 0; j < nm; j++) {
+    /* nominal pose T_bg_j = T_bg_0 * (Rm, d), the motion in station-0 gripper frame */
+    acal_real Rm[9], Rj[9], tj[3], d[3] = {(acal_real)mv[j].d[0], (acal_real)mv[j].d[1], (acal_real)mv[j].d[2]};
+    mat_from_w(mv[j].w, Rm);
+    acal_mat3_mul(R0, Rm, Rj);
+    acal_mat3_vec(R0, d, tj);
+    for (int k = 0; k < 3; k++) tj[k] += t0[k];
+    /* the robot really goes to T_bg_j * noise (along / about Y_g); the session records the nominal pose */
+    acal_real Rt[9], tt[3];
+    memcpy(Rt, Rj, sizeof Rt);
+    memcpy(tt, tj, sizeof tt);
+    if (j > 0) {
+      double wn[3] = {0, c->robot_r_deg * DEG * sim_gauss(&rng), 0};
+      acal_real Rn[9], dn[3] = {0, (acal_real)(c->robot_t_mm * sim_gauss(&rng)), 0}, dt[3];
+      mat_from_w(wn, Rn);
+      acal_mat3_mul(Rj, Rn, Rt);
+      acal_mat3_vec(Rj, dn, dt);
+      for (int k = 0; k < 3; k++) tt[k] += dt[k];
+    }
+    st = acal_problem_add_pose_matrix(p, j, Rj, tj);
+    if (st) { snprintf(err, errlen, "station %d: %s", j, acal_strerror(st)); return -1; }
+    acal_real Rg[9], tg[3];
+    acal_motion_from_poses(R0, t0, Rt, tt, Rg, tg);
+    acal_station_frame f;
+    acal_station_frame_make(truth->R_cg, truth->t_cg, Rg, tg, &f);
+    for (int i = 0; i < c->points; i++) {
+      acal_real ub, vb, u, v;
+      if (acal_project(cam, &f, truth->X[i], &ub, &vb)) continue;
+      if (acal_distort(cam, ub, vb, &u, &v)) continue;
+      u += (acal_real)(c->noise_px * sim_gauss(&rng));
+      v += (acal_real)(c->noise_px * sim_gauss(&rng));
+      if (u < 0 || v < 0 || u > c->width - 1 || v > c->height - 1) continue; /* out of view */
+      st = acal_problem_add_obs(p, j, i, u, v);
+      if (st) { snprintf(err, errlen, "obs %d %d: %s", j, i, acal_strerror(st)); return -1; }
+    }
+  }
+  st = acal_problem_finish(p);
+  if (st) { snprintf(err, errlen, "%s", acal_strerror(st)); return -1; }
+  return 0;
+}
+
+int sim_write_session(FILE *f, const acal_problem *p, const char *comment) {
+  fprintf(f, "acal-session 1\n");
+  if (comment) fprintf(f, "# %s\n", comment);
+  fprintf(f, "image %d %d\n", (int)p->width, (int)p->height);
+  for (int j = 0; j < p->num_stations; j++) {
+    const acal_station *s = &p->stations[j];
+    if (!s->has_pose) continue;
+    acal_real q[4];
+    acal_rot_to_quat(s->R_bg, q);
+    fprintf(f, "pose %d %.9g %.9g %.9g %.12f %.12f %.12f %.12f\n", j, (double)s->t_bg[0],
+            (double)s->t_bg[1], (double)s->t_bg[2], (double)q[0], (double)q[1], (double)q[2], (double)q[3]);
+  }
+  for (int k = 0; k < p->num_obs; k++) {
+    const acal_obs *o = &p->obs[k];
+    fprintf(f, "obs %d %d %.6f %.6f\n", o->station, o->point, (double)o->u, (double)o->v);
+  }
+  return ferror(f) ? -1 : 0;
+}

@@ -1,0 +1,35 @@
+/* The paper's simulated robot cell (Sec. IV-A), shared by acal-sim, the
+ * tests and the benchmarks. */
+#ifndef ACAL_TOOLS_SIM_H
+#define ACAL_TOOLS_SIM_H
+#include <stdint.h>
+#include <stdio.h>
+#include "acal/acal.h"
+
+typedef enum { SIM_MINIMAL = 0, SIM_INITIAL = 1, SIM_LARGE = 2 } sim_motions;
+
+typedef struct sim_config {
+  int points;            /* N, default 2 (16 mm apart, 180 mm away) */
+  sim_motions motions;   /* motion set, default SIM_INITIAL */
+  acal_model model;      /* distortion of the simulated lens: M0 none, M1 radial, M2 full */
+  double noise_px;       /* image noise sigma per coordinate, default 0.5 */
+  double robot_t_mm;     /* translation noise along Y_g, default 0.05 */
+  double robot_r_deg;    /* rotation noise about Y_g, default 0.03 */
+  uint64_t seed;
+  int width, height;     /* image, default 640 x 480 */
+} sim_config;
+
+void sim_config_default(sim_config *c);
+/* Fill p (finished) with the simulated session and truth with the true
+ * parameters. Returns 0, or -1 with a message in err. */
+int sim_generate(const sim_config *c, acal_problem *p, acal_result *truth, char *err, size_t errlen);
+/* Write p as an acal-session 1 file. */
+int sim_write_session(FILE *f, const acal_problem *p, const char *comment);
+
+/* Deterministic random numbers (splitmix64 + Box-Muller). */
+typedef struct sim_rng { uint64_t s; int has_spare; double spare; } sim_rng;
+void sim_rng_seed(sim_rng *r, uint64_t seed);
+double sim_uniform(sim_rng *r);   /* [0, 1) */
+double sim_gauss(sim_rng *r);     /* N(0, 1) */
+
+#endif
