@@ -184,7 +184,7 @@ static acal_status check_sizes(const acal_problem *p, const acal_workspace *ws, 
 const char *acal_stop_name(acal_stop s) {
   switch (s) {
     case ACAL_STOP_NONE: return "none";
-    case ACAL_STOP_DECREMENT: return "small decrement";
+    case ACAL_STOP_SMALL_STEP: return "small step";
     case ACAL_STOP_GRADIENT: return "small gradient";
     case ACAL_STOP_ZERO_COST: return "zero residual";
     case ACAL_STOP_NO_PROGRESS: return "no progress";
@@ -236,7 +236,7 @@ acal_status acal_refine(const acal_problem *p, const acal_options *o,
       continue;
     }
     if (st) return st;
-    acal_real pred = 0; /* dx . e, the Gauss-Newton model's half decrease, >= 0 */
+    acal_real pred = 0; /* dx . e = dx^T (N + lambda diag N) dx >= dx^T N dx */
     for (int a = 0; a < m; a++) pred += ws->dx0[ws->active[a]] * ws->e0[a];
     for (int i = 0; i < N; i++)
       for (int k = 0; k < 3; k++) pred += ws->dX[i][k] * ws->pt[i].e[k];
@@ -248,8 +248,14 @@ acal_status acal_refine(const acal_problem *p, const acal_options *o,
     apply_step(ws->dx0, (const acal_real(*)[3])ws->dX, N, 1, &cam, R, t, ws->Xtrial);
     acal_real new_cost;
     int ok = cost_at(p, &cam, R, t, (const acal_real(*)[3])ws->Xtrial, &new_cost) == 0;
-    int converged = pred <= o->decrement_tolerance * cost;
-    if (ok && new_cost < cost) {
+    acal_real s2 = cost / (acal_real)(s->equations - s->unknowns);
+    /* Rounding noise of an evaluated cost: each residual carries an error of
+     * about eps * image size.  Below it a cost comparison says nothing (it
+     * matters in the float build only), so such a step counts as converged
+     * and is taken unless it measurably increases the cost. */
+    acal_real resolution = 2 * R_SQRT((acal_real)s->equations * cost) * ACAL_EPS * size;
+    int converged = pred <= o->step_sigma_tolerance * o->step_sigma_tolerance * s2 || pred <= resolution;
+    if (ok && (new_cost < cost || (converged && new_cost <= cost + resolution))) {
       acal_real rho = (cost - new_cost) / (2 * pred > 0 ? 2 * pred : 1);
       acal_real f = 1 - (2 * rho - 1) * (2 * rho - 1) * (2 * rho - 1);
       lambda *= (f > R_C(1) / 3) ? f : R_C(1) / 3;
@@ -260,9 +266,9 @@ acal_status acal_refine(const acal_problem *p, const acal_options *o,
       memcpy(res->X, ws->Xtrial, (size_t)N * sizeof res->X[0]);
       st = acal_normal_equations(p, res, ws, &cost);
       if (st) return st;
-      if (converged) { s->stop = ACAL_STOP_DECREMENT; break; }
+      if (converged) { s->stop = ACAL_STOP_SMALL_STEP; break; }
     } else {
-      if (converged) { s->stop = ACAL_STOP_DECREMENT; break; }
+      if (converged) { s->stop = ACAL_STOP_SMALL_STEP; break; }
       lambda = (lambda > 0 ? lambda : R_C(1e-6)) * nu; nu *= 2;
       if (lambda > R_C(1e12)) { s->stop = ACAL_STOP_NO_PROGRESS; break; }
     }

@@ -23,13 +23,12 @@ void acal_options_default(acal_options *o) {
   o->coplanar_ratio = R_C(0.02);
 #if ACAL_REAL_IS_FLOAT
   o->min_eig_ratio = R_C(1e-4);
-  o->decrement_tolerance = R_C(1e-6);
   o->gradient_tolerance = R_C(1e-5);
 #else
   o->min_eig_ratio = R_C(1e-6);
-  o->decrement_tolerance = R_C(1e-12);
   o->gradient_tolerance = R_C(1e-10);
 #endif
+  o->step_sigma_tolerance = R_C(0.01);
   o->max_iterations = 50;
   o->initial_lambda = R_C(1e-6);
   o->skip_refinement = 0;

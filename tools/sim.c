@@ -6,14 +6,17 @@
 #include <math.h>
 #include <string.h>
 
-void sim_rng_seed(sim_rng *r, uint64_t seed) { r->s = seed * 0x9E3779B97F4A7C15ull + 1; r->has_spare = 0; }
-
-static uint64_t next(sim_rng *r) {
-  uint64_t z = (r->s += 0x9E3779B97F4A7C15ull);
+static uint64_t mix64(uint64_t z) {
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
   return z ^ (z >> 31);
 }
+
+/* splitmix64 walks s0 + k*golden: start each seed at a scrambled offset so
+ * that neighbouring seeds do not give shifted copies of one stream. */
+void sim_rng_seed(sim_rng *r, uint64_t seed) { r->s = mix64(mix64(seed) + 0x632BE59BD9B4E019ull); r->has_spare = 0; }
+
+static uint64_t next(sim_rng *r) { return mix64(r->s += 0x9E3779B97F4A7C15ull); }
 
 double sim_uniform(sim_rng *r) { return (double)(next(r) >> 11) * (1.0 / 9007199254740992.0); }
 

@@ -27,9 +27,11 @@ typedef struct acal_options {
    * Default 1e-6 (double), 1e-4 (float). */
   acal_real min_eig_ratio;
   int max_iterations;             /* linear solves in the refinement; default 50 */
-  /* Stop when the Gauss-Newton decrement -dx.g (predicted cost reduction)
-   * <= decrement_tolerance * cost. Default 1e-12 (double), 1e-6 (float). */
-  acal_real decrement_tolerance;
+  /* Stop when the step is this small in units of the estimates' own
+   * standard deviations: dx^T N dx <= (step_sigma_tolerance * sigma0)^2 with
+   * sigma0^2 = cost / (n - m), so no parameter moves by more than this
+   * fraction of its sigma.  Default 0.01. */
+  acal_real step_sigma_tolerance;
   /* Stop when max_k |g_k| / sqrt(N_kk) <= gradient_tolerance * sqrt(cost / n)
    * (the scaled gradient is at rounding level). Default 1e-10 / 1e-5. */
   acal_real gradient_tolerance;
@@ -39,7 +41,7 @@ typedef struct acal_options {
 
 typedef enum acal_stop {
   ACAL_STOP_NONE = 0,         /* no refinement ran */
-  ACAL_STOP_DECREMENT,        /* predicted decrease below decrement_tolerance */
+  ACAL_STOP_SMALL_STEP,       /* step below step_sigma_tolerance sigmas */
   ACAL_STOP_GRADIENT,         /* gradient at rounding level */
   ACAL_STOP_ZERO_COST,        /* residuals at rounding level (exact data) */
   ACAL_STOP_NO_PROGRESS,      /* damping grew without a cost decrease */

@@ -1,0 +1,97 @@
+# activecal: GNU make.  `make` builds the double library and tools into
+# build/, `make REAL=float` into build-float/.  `make test` builds and runs
+# the whole suite in both precisions, under ASan and UBSan.
+
+REAL ?= double
+ifeq ($(REAL),float)
+  B := build-float
+  REALDEF := -DACAL_REAL_FLOAT=1
+else ifeq ($(REAL),double)
+  B := build
+  REALDEF :=
+else
+  $(error REAL must be double or float)
+endif
+
+CC ?= cc
+CXX ?= c++
+# Host limits: fit the shared real data (476 points) and the benchmarks.
+HOST_LIMITS ?= -DACAL_MAX_POINTS=1024 -DACAL_MAX_STATIONS=256
+WARN := -Wall -Wextra -Werror
+CFLAGS ?= -O2 -g
+LIB_CFLAGS := -std=c11 $(WARN) -Iinclude $(REALDEF) $(HOST_LIMITS)
+TOOL_CFLAGS := $(LIB_CFLAGS) -D_POSIX_C_SOURCE=200809L -Itools
+SAN := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+EIGEN_INC ?= /usr/include/eigen3
+
+LIB_SRC := $(wildcard lib/*.c)
+LIB_OBJ := $(LIB_SRC:lib/%.c=$(B)/obj/%.o)
+SAN_OBJ := $(LIB_SRC:lib/%.c=$(B)/san/obj/%.o)
+TOOLS := acal-sim acal-calibrate acal-bench
+TOOL_COMMON := tools/common.c tools/sim.c
+TOOL_HDR := tools/common.h tools/sim.h
+HDR := $(wildcard include/acal/*.h) $(wildcard lib/*.h)
+UNIT_TESTS := test_model test_session test_solver
+
+.PHONY: all lib tools test test-one demo bench deps clean check-heap
+all: lib tools
+lib: $(B)/libactivecal.a
+tools: $(TOOLS:%=$(B)/bin/%)
+
+$(B)/obj/%.o: lib/%.c $(HDR)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) $(LIB_CFLAGS) -c $< -o $@
+$(B)/libactivecal.a: $(LIB_OBJ)
+	rm -f $@ && ar rcs $@ $^
+$(B)/bin/%: tools/%.c $(TOOL_COMMON) $(TOOL_HDR) $(B)/libactivecal.a
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) $(TOOL_CFLAGS) $< $(TOOL_COMMON) $(B)/libactivecal.a -lm -o $@
+
+# ---- sanitized test build ----
+$(B)/san/obj/%.o: lib/%.c $(HDR)
+	@mkdir -p $(dir $@)
+	$(CC) -O1 -g $(SAN) $(LIB_CFLAGS) -c $< -o $@
+$(B)/san/libactivecal.a: $(SAN_OBJ)
+	rm -f $@ && ar rcs $@ $^
+$(B)/san/bin/%: tools/%.c $(TOOL_COMMON) $(TOOL_HDR) $(B)/san/libactivecal.a
+	@mkdir -p $(dir $@)
+	$(CC) -O1 -g $(SAN) $(TOOL_CFLAGS) $< $(TOOL_COMMON) $(B)/san/libactivecal.a -lm -o $@
+$(B)/san/test/%: tests/%.c tests/check.c tests/check.h $(TOOL_COMMON) $(TOOL_HDR) $(B)/san/libactivecal.a
+	@mkdir -p $(dir $@)
+	$(CC) -O1 -g $(SAN) $(TOOL_CFLAGS) -Itests $< tests/check.c $(TOOL_COMMON) $(B)/san/libactivecal.a -lm -o $@
+$(B)/san/test/test_eigen: tests/test_eigen.cpp tests/check.c tests/check.h $(TOOL_COMMON) $(TOOL_HDR) $(B)/san/libactivecal.a
+	@mkdir -p $(dir $@)
+	@test -f $(EIGEN_INC)/Eigen/Dense || { echo "FAIL eigen: $(EIGEN_INC)/Eigen/Dense not found (Debian: libeigen3-dev; make deps installs it)"; exit 1; }
+	$(CC) -O1 -g $(SAN) $(TOOL_CFLAGS) -c tests/check.c -o $(B)/san/test/check.o
+	for f in $(TOOL_COMMON); do $(CC) -O1 -g $(SAN) $(TOOL_CFLAGS) -c $$f -o $(B)/san/test/$$(basename $$f .c).o || exit 1; done
+	$(CXX) -std=c++17 -O1 -g $(SAN) $(WARN) -Wno-deprecated-copy -Iinclude -Itools -Itests -isystem $(EIGEN_INC) $(REALDEF) $(HOST_LIMITS) \
+	  $< $(B)/san/test/check.o $(B)/san/test/common.o $(B)/san/test/sim.o $(B)/san/libactivecal.a -lm -o $@
+
+TEST_BINS := $(UNIT_TESTS:%=$(B)/san/test/%) $(TOOLS:%=$(B)/san/bin/%)
+ifeq ($(REAL),double)
+  TEST_BINS += $(B)/san/test/test_eigen
+endif
+
+# Build the test binaries of one precision (used by `make test`).
+test-build: $(TEST_BINS) $(B)/libactivecal.a
+
+test: deps
+	$(MAKE) REAL=double test-build
+	$(MAKE) REAL=float test-build
+	sh tests/run.sh
+
+deps:
+	@sh tests/deps.sh
+
+demo: deps
+	$(MAKE) REAL=double tools
+	sh tools/demo.sh build/bin
+
+bench: deps
+	$(MAKE) REAL=double tools
+	$(MAKE) REAL=float tools
+	build/bin/acal-bench --json build/bench.json
+	build-float/bin/acal-bench --json build/bench.json --append
+
+clean:
+	rm -rf build build-float

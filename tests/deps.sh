@@ -1,0 +1,16 @@
+#!/bin/sh
+# Install what the build and tests need on a Debian machine, if missing.
+need=""
+command -v cc >/dev/null 2>&1 || need="$need build-essential"
+command -v c++ >/dev/null 2>&1 || need="$need g++"
+command -v make >/dev/null 2>&1 || need="$need make"
+[ -f /usr/include/eigen3/Eigen/Dense ] || need="$need libeigen3-dev"
+[ -z "$need" ] && exit 0
+if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
+  echo "deps: installing$need"
+  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $need >/dev/null || {
+    echo "deps: apt-get install$need failed" >&2; exit 1; }
+else
+  echo "deps: missing$need; install them (Debian: apt-get install$need)" >&2
+  exit 1
+fi

@@ -1,0 +1,359 @@
+/* Closed-form start, refinement and covariances on simulated and real data. */
+#include <stdlib.h>
+#include <string.h>
+#include "acal/acal.h"
+#include "check.h"
+#include "common.h"
+#include "sim.h"
+
+#if ACAL_REAL_IS_FLOAT
+#define TOL(d, f) (f)
+#else
+#define TOL(d, f) (d)
+#endif
+#define R2D (180.0 / 3.14159265358979323846)
+
+static acal_problem P, Q;
+static acal_workspace WS;
+static acal_result RES, TRUTH;
+
+static void gen(sim_config *c) {
+  char err[200];
+  int rc = sim_generate(c, &P, &TRUTH, err, sizeof err);
+  CHECK(rc == 0, "sim: %s", err);
+}
+
+static double rot_err_deg(const acal_real A[9], const acal_real B[9]) {
+  acal_real D[9];
+  acal_mat3_tmul(A, B, D);
+  return acal_rot_angle(D) * R2D;
+}
+
+/* Largest relative error over all parameters (angles in rad relative to 1,
+ * t_cg and points relative to their norms). */
+static double max_rel_err(const acal_result *r, const acal_result *t) {
+  double e = 0, x;
+  const acal_real *a = &r->camera.u0, *b = &t->camera.u0;
+  for (int k = 0; k < 4; k++) { x = fabs((double)a[k] - (double)b[k]) / fabs((double)b[k]); if (x > e) e = x; }
+  x = rot_err_deg(r->R_cg, t->R_cg) / R2D; if (x > e) e = x;
+  double tn = acal_vec3_norm(t->t_cg);
+  for (int k = 0; k < 3; k++) { x = fabs((double)r->t_cg[k] - (double)t->t_cg[k]) / tn; if (x > e) e = x; }
+  for (int i = 0; i < t->num_points; i++) {
+    double n = acal_vec3_norm(t->X[i]);
+    for (int k = 0; k < 3; k++) { x = fabs((double)r->X[i][k] - (double)t->X[i][k]) / n; if (x > e) e = x; }
+  }
+  return e;
+}
+
+static void test_noise_free_exact(void) {
+  static const int npts[2] = {2, 20};
+  for (int a = 0; a < 2; a++) {
+    sim_config c;
+    sim_config_default(&c);
+    c.noise_px = 0; c.robot_t_mm = 0; c.robot_r_deg = 0; c.points = npts[a];
+    gen(&c);
+    acal_options o;
+    acal_options_default(&o);
+    o.model = ACAL_MODEL_NONE;
+    acal_status st = acal_initial_estimate(&P, &o, &WS, &RES);
+    CHECK(st == ACAL_OK, "start: %s", acal_strerror(st));
+    double es = max_rel_err(&RES, &TRUTH);
+    CHECK(es <= TOL(1e-6, 2e-3), "N=%d closed-form start relative error %.3g", npts[a], es);
+    st = acal_refine(&P, &o, &WS, &RES);
+    CHECK(st == ACAL_OK, "refine: %s", acal_strerror(st));
+    double er = max_rel_err(&RES, &TRUTH);
+    CHECK(er <= TOL(1e-9, 2e-4), "N=%d refined relative error %.3g (stop: %s after %d)", npts[a], er,
+          acal_stop_name(RES.summary.stop), RES.summary.iterations);
+    printf("    N=%d noise-free: start %.2e, refined %.2e relative, %d iterations (%s)\n", npts[a], es, er,
+           RES.summary.iterations, acal_stop_name(RES.summary.stop));
+  }
+  /* with lens distortion the start (which ignores it) is approximate and the
+   * refinement must recover everything, distortion included */
+  sim_config c;
+  sim_config_default(&c);
+  c.noise_px = 0; c.robot_t_mm = 0; c.robot_r_deg = 0; c.points = 20; c.model = ACAL_MODEL_FULL;
+  c.motions = SIM_LARGE;
+  gen(&c);
+  acal_options o;
+  acal_options_default(&o);
+  acal_status st = acal_calibrate(&P, &o, &WS, &RES);
+  CHECK(st == ACAL_OK, "M2: %s", acal_strerror(st));
+  double er = max_rel_err(&RES, &TRUTH);
+  const acal_real *d = &RES.camera.k1, *dt = &TRUTH.camera.k1;
+  for (int k = 0; k < 3; k++) {
+    double x = fabs((double)d[k] - (double)dt[k]) / fabs((double)dt[k]);
+    if (x > er) er = x;
+  }
+  CHECK(er <= TOL(1e-9, 1e-2), "M2 noise-free refined relative error %.3g", er);
+  printf("    N=20 M2 noise-free: refined %.2e relative (distortion included), %d iterations (%s)\n", er,
+         RES.summary.iterations, acal_stop_name(RES.summary.stop));
+}
+
+/* M0, M1 and M2 data at 0.5 px, 2 and 20 points, 200 seeds each. */
+static void test_convergence_rate(void) {
+  int seeds = 200;
+  for (int set = SIM_INITIAL; set <= SIM_LARGE; set++)
+  for (int model = 0; model < 3; model++)
+    for (int a = 0; a < 2; a++) {
+      int ok = 0, worst = 0, hist[4] = {0};
+      for (int s = 0; s < seeds; s++) {
+        sim_config c;
+        sim_config_default(&c);
+        c.model = (acal_model)model;
+        c.points = a ? 20 : 2;
+        c.motions = (sim_motions)set;
+        c.seed = 1000 + (uint64_t)s;
+        gen(&c);
+        acal_options o;
+        acal_options_default(&o);
+        o.model = (acal_model)model;
+        o.max_iterations = 10;
+        acal_status st = acal_calibrate(&P, &o, &WS, &RES);
+        int it = RES.summary.iterations;
+        if (st == ACAL_OK && RES.summary.stop != ACAL_STOP_MAX_ITERATIONS && RES.summary.stop != ACAL_STOP_NO_PROGRESS) ok++;
+        if (it > worst) worst = it;
+        hist[it <= 3 ? 0 : it <= 5 ? 1 : it <= 10 ? 2 : 3]++;
+      }
+      CHECK(ok >= seeds * 99 / 100, "%s M%d N=%d: %d of %d converged within 10 iterations", set == SIM_LARGE ? "large" : "initial", model, a ? 20 : 2, ok, seeds);
+      printf("    %-7s M%d N=%2d: %d/%d converged within 10 (<=3: %d, 4-5: %d, 6-10: %d), worst %d\n", set == SIM_LARGE ? "large" : "initial", model,
+             a ? 20 : 2, ok, seeds, hist[0], hist[1], hist[2], worst);
+    }
+}
+
+/* Copy stations of P that keep() accepts into Q (poses and observations). */
+static void subset(int (*keep)(int j, const acal_station *s), int extra_point) {
+  acal_problem_init(&Q, ACAL_ABI);
+  acal_problem_set_image(&Q, P.width, P.height);
+  for (int j = 0; j < P.num_stations; j++)
+    if (P.stations[j].has_pose && keep(j, &P.stations[j]))
+      acal_problem_add_pose_matrix(&Q, j, P.stations[j].R_bg, P.stations[j].t_bg);
+  for (int k = 0; k < P.num_obs; k++) {
+    const acal_obs *o = &P.obs[k];
+    if (Q.stations[o->station].has_pose) acal_problem_add_obs(&Q, o->station, o->point, o->u, o->v);
+  }
+  (void)extra_point;
+  CHECK(acal_problem_finish(&Q) == ACAL_OK, "subset finish");
+}
+
+static int is_translation(const acal_station *s) { return acal_rot_angle(s->R_g0j) < 1e-6; }
+/* gripper-frame translation direction: t_g0j = -d in the station-0 gripper frame */
+static int keep_few_translations(int j, const acal_station *s) { return !is_translation(s) || j <= 2; }
+static int keep_coplanar(int j, const acal_station *s) { (void)j; return !is_translation(s) || fabs((double)s->t_g0j[2]) < 1e-6; }
+static int keep_translations_only(int j, const acal_station *s) { (void)j; return is_translation(s); }
+static int keep_z_rotations(int j, const acal_station *s) {
+  (void)j;
+  if (is_translation(s)) return 1;
+  acal_real w[3];
+  acal_rot_to_axis_angle(s->R_g0j, w);
+  return fabs((double)w[0]) < 1e-9 && fabs((double)w[1]) < 1e-9 && fabs((double)s->t_g0j[0]) < 1e-6 && fabs((double)s->t_g0j[1]) < 1e-6;
+}
+static int keep_all(int j, const acal_station *s) { (void)j; (void)s; return 1; }
+
+static acal_status calibrate_q(void) {
+  acal_options o;
+  acal_options_default(&o);
+  return acal_calibrate(&Q, &o, &WS, &RES);
+}
+
+static void expect_status(acal_status got, acal_status want, const char *what) {
+  CHECK(got == want, "%s: got '%s', want '%s'", what, acal_strerror(got), acal_strerror(want));
+}
+
+static void test_lemma1_violations(void) {
+  sim_config c;
+  sim_config_default(&c);
+  c.motions = SIM_INITIAL;
+  c.points = 4;
+  gen(&c);
+  subset(keep_all, 0);
+  expect_status(calibrate_q(), ACAL_OK, "complete set");
+  subset(keep_few_translations, 0);
+  expect_status(calibrate_q(), ACAL_ERR_FEW_TRANSLATIONS, "two translations");
+  subset(keep_coplanar, 0);
+  expect_status(calibrate_q(), ACAL_ERR_TRANSLATIONS_COPLANAR, "translations in the gripper x-y plane");
+  subset(keep_translations_only, 0);
+  expect_status(calibrate_q(), ACAL_ERR_NO_COMPOUND_MOTION, "no compound motion");
+  subset(keep_z_rotations, 0);
+  expect_status(calibrate_q(), ACAL_ERR_ROTATION_AXES, "all rotations about gripper z");
+
+  /* a point seen once */
+  subset(keep_all, 0);
+  acal_problem_add_obs(&Q, 3, 4, 100, 100);
+  acal_problem_finish(&Q);
+  expect_status(calibrate_q(), ACAL_ERR_POINT_SEEN_RARELY, "point seen once");
+
+  /* a point that the data put behind the camera: its images through the
+   * pinhole from Z < 0, at compound stations only */
+  subset(keep_all, 0);
+  acal_real Xb[3] = {20, 10, -150};
+  int added = 0;
+  for (int j = 0; j < Q.num_stations; j++) {
+    const acal_station *s = &Q.stations[j];
+    if (!s->has_pose || is_translation(s)) continue;
+    acal_station_frame f;
+    acal_station_frame_make(TRUTH.R_cg, TRUTH.t_cg, s->R_g0j, s->t_g0j, &f);
+    acal_real Y[3];
+    acal_mat3_vec(f.W, Xb, Y);
+    for (int k = 0; k < 3; k++) Y[k] += f.b[k];
+    acal_real u = TRUTH.camera.u0 + TRUTH.camera.fx * Y[0] / Y[2], v = TRUTH.camera.v0 + TRUTH.camera.fy * Y[1] / Y[2];
+    if (acal_problem_add_obs(&Q, j, 4, u, v) == ACAL_OK) added++;
+  }
+  CHECK(added >= 4, "behind-point observations %d", added);
+  acal_problem_finish(&Q);
+  expect_status(calibrate_q(), ACAL_ERR_POINT_BEHIND, "point behind the camera");
+
+  /* the wrong pose convention (inverted poses) must not give an answer */
+  acal_problem_init(&Q, ACAL_ABI);
+  acal_problem_set_image(&Q, P.width, P.height);
+  for (int j = 0; j < P.num_stations; j++) {
+    acal_real Ri[9], ti[3];
+    for (int a = 0; a < 3; a++) for (int b = 0; b < 3; b++) Ri[3 * a + b] = P.stations[j].R_bg[3 * b + a];
+    acal_mat3_vec(Ri, P.stations[j].t_bg, ti);
+    for (int k = 0; k < 3; k++) ti[k] = -ti[k];
+    acal_problem_add_pose_matrix(&Q, j, Ri, ti);
+  }
+  for (int k = 0; k < P.num_obs; k++) acal_problem_add_obs(&Q, P.obs[k].station, P.obs[k].point, P.obs[k].u, P.obs[k].v);
+  acal_problem_finish(&Q);
+  acal_status st = calibrate_q();
+  CHECK(st != ACAL_OK || RES.summary.sigma0_px > 5, "inverted poses accepted: %s, sigma0 %g", acal_strerror(st), (double)RES.summary.sigma0_px);
+  printf("    inverted pose convention -> %s\n", acal_strerror(st));
+
+  /* unfinished problem, bad options */
+  acal_problem_init(&Q, ACAL_ABI);
+  expect_status(calibrate_q(), ACAL_ERR_ARGUMENT, "unfinished problem");
+}
+
+/* Gauss-Markov sigma against the Monte-Carlo spread: the uncertainties must
+ * be honest, not just small. */
+static void test_covariance_honest(void) {
+  enum { RUNS = ACAL_REAL_IS_FLOAT ? 100 : 200 };
+  double sum[6] = {0}, sum2[6] = {0}, sig[6] = {0};
+  int n = 0;
+  for (int s = 0; s < RUNS; s++) {
+    sim_config c;
+    sim_config_default(&c);
+    c.motions = SIM_LARGE;
+    c.robot_t_mm = 0; c.robot_r_deg = 0; /* the theorem's assumption: image noise only */
+    c.seed = 5000 + (uint64_t)s;
+    gen(&c);
+    acal_options o;
+    acal_options_default(&o);
+    o.model = ACAL_MODEL_NONE;
+    if (acal_calibrate(&P, &o, &WS, &RES) != ACAL_OK) continue;
+    double e[6] = {RES.camera.fx - TRUTH.camera.fx, RES.camera.u0 - TRUTH.camera.u0, RES.camera.v0 - TRUTH.camera.v0,
+                   RES.t_cg[0] - TRUTH.t_cg[0], RES.t_cg[2] - TRUTH.t_cg[2], RES.X[0][2] - TRUTH.X[0][2]};
+    double g[6] = {RES.sigma_camera[ACAL_P_FX], RES.sigma_camera[ACAL_P_U0], RES.sigma_camera[ACAL_P_V0],
+                   RES.sigma_t[0], RES.sigma_t[2], RES.sigma_X[0][2]};
+    for (int k = 0; k < 6; k++) { sum[k] += e[k]; sum2[k] += e[k] * e[k]; sig[k] += g[k]; }
+    n++;
+  }
+  CHECK(n == RUNS, "%d of %d runs calibrated", n, RUNS);
+  static const char *name[6] = {"fx", "u0", "v0", "t_x", "t_z", "Z_0"};
+  for (int k = 0; k < 6; k++) {
+    double mc = sqrt(sum2[k] / n - (sum[k] / n) * (sum[k] / n)), gm = sig[k] / n;
+    printf("    %-4s Monte-Carlo sigma %.4g, Gauss-Markov sigma %.4g (ratio %.2f), mean error %+.3g\n", name[k], mc, gm, gm / mc, sum[k] / n);
+    CHECK(gm / mc > 0.8 && gm / mc < 1.25, "%s: GM %.4g vs MC %.4g", name[k], gm, mc);
+  }
+}
+
+static void test_cross_covariance(void) {
+  sim_config c;
+  sim_config_default(&c);
+  c.points = 5;
+  c.motions = SIM_LARGE;
+  gen(&c);
+  acal_options o;
+  acal_options_default(&o);
+  CHECK(acal_calibrate(&P, &o, &WS, &RES) == ACAL_OK, "calibrate");
+  acal_real A[9], B[9], G[3 * ACAL_NUM_GLOBAL];
+  CHECK(acal_covariance_points(&WS, &RES, 1, 1, A) == ACAL_OK, "diag");
+  for (int k = 0; k < 9; k++) CHECK_NEAR(A[k], RES.cov_X[1][k], 1e-12, "diagonal block is cov_X");
+  CHECK(acal_covariance_points(&WS, &RES, 1, 3, A) == ACAL_OK && acal_covariance_points(&WS, &RES, 3, 1, B) == ACAL_OK, "cross");
+  for (int a = 0; a < 3; a++)
+    for (int b = 0; b < 3; b++) CHECK_NEAR(A[3 * a + b], B[3 * b + a], TOL(1e-12, 1e-6) * (fabs((double)A[3 * a + b]) + 1e-6), "Cov(i,k) = Cov(k,i)^T");
+  CHECK(acal_covariance_point_global(&WS, &RES, 2, G) == ACAL_OK, "point-global");
+  CHECK(G[ACAL_P_FX] != 0 && G[ACAL_P_K1] != 0, "point-global filled");
+  CHECK(acal_covariance_points(&WS, &RES, 1, 99, A) == ACAL_ERR_ARGUMENT, "index checked");
+  /* correlation coefficients within [-1, 1] */
+  for (int i = 0; i < 3; i++) {
+    double s1 = RES.sigma_X[2][i];
+    double sf = RES.sigma_camera[ACAL_P_FX];
+    double r = G[i * ACAL_NUM_GLOBAL + ACAL_P_FX] / (s1 * sf);
+    CHECK(fabs(r) <= 1 + 1e-6, "correlation %g", r);
+  }
+}
+
+static const char *data_dir(void) {
+  const char *d = getenv("ACAL_DATA");
+  return d ? d : "../shared/data";
+}
+
+static void test_real_kuka(void) {
+  char path[512];
+  snprintf(path, sizeof path, "%s/rwhe-kuka1/session.acal", data_dir());
+  FILE *f = fopen(path, "r");
+  CHECK(f != NULL, "real data missing: %s (set ACAL_DATA to the shared data folder)", path);
+  if (!f) return;
+  fclose(f);
+  CHECK(tool_load_session(path, &P) == 0, "load %s", path);
+  acal_options o;
+  acal_options_default(&o);
+  acal_status st = acal_calibrate(&P, &o, &WS, &RES);
+  CHECK(st == ACAL_OK, "calibrate kuka: %s", acal_strerror(st));
+  if (st) return;
+  /* board: id = r*28 + c, 20 mm squares */
+  double s2 = 0, smax = 0, smean = 0;
+  int n = 0;
+  for (int r = 0; r < 17; r++)
+    for (int c = 0; c < 28; c++) {
+      int i = r * 28 + c;
+      int nb[2] = {c + 1 < 28 ? i + 1 : -1, r + 1 < 17 ? i + 28 : -1};
+      for (int k = 0; k < 2; k++) {
+        if (nb[k] < 0) continue;
+        acal_real d[3] = {RES.X[i][0] - RES.X[nb[k]][0], RES.X[i][1] - RES.X[nb[k]][1], RES.X[i][2] - RES.X[nb[k]][2]};
+        double e = acal_vec3_norm(d) - 20.0;
+        s2 += e * e; smean += e; n++;
+        if (fabs(e) > smax) smax = fabs(e);
+      }
+    }
+  double rms = sqrt(s2 / n);
+  acal_real dd[3] = {RES.X[0][0] - RES.X[475][0], RES.X[0][1] - RES.X[475][1], RES.X[0][2] - RES.X[475][2]};
+  double diag = acal_vec3_norm(dd);
+  printf("    kuka: %d translations, %d compound; fx %.1f fy %.1f u0 %.1f v0 %.1f; t_cg (%.2f %.2f %.2f) mm +- (%.2f %.2f %.2f)\n",
+         RES.summary.translations, RES.summary.compounds, (double)RES.camera.fx, (double)RES.camera.fy, (double)RES.camera.u0,
+         (double)RES.camera.v0, (double)RES.t_cg[0], (double)RES.t_cg[1], (double)RES.t_cg[2],
+         (double)RES.sigma_t[0], (double)RES.sigma_t[1], (double)RES.sigma_t[2]);
+  printf("    kuka: %d iterations (%s), rms %.3f px; neighbour spacing mean %+.4f mm, rms error %.4f mm, max %.4f mm; diagonal 0-475 %.3f mm (nominal 627.694)\n",
+         RES.summary.iterations, acal_stop_name(RES.summary.stop), (double)RES.summary.rms_px, smean / n, rms, smax, diag);
+  CHECK(rms < 0.15, "neighbour spacing rms error %.4f mm", rms);
+  CHECK(fabs(diag - 627.694) < 3.0, "diagonal %.3f mm", diag);
+  CHECK(fabs((double)RES.camera.fx - 2068) < 30, "fx %.1f", (double)RES.camera.fx);
+  double rpy_ref[3] = {-92.694, 1.797, -91.313};
+  for (int k = 0; k < 3; k++) CHECK(fabs(RES.rpy[k] * R2D - rpy_ref[k]) < 0.5, "rpy %d %.3f", k, RES.rpy[k] * R2D);
+}
+
+static void test_real_ic_coplanar(void) {
+  char path[512];
+  snprintf(path, sizeof path, "%s/ic-10x10/session.acal", data_dir());
+  FILE *f = fopen(path, "r");
+  CHECK(f != NULL, "real data missing: %s (set ACAL_DATA to the shared data folder)", path);
+  if (!f) return;
+  fclose(f);
+  CHECK(tool_load_session(path, &P) == 0, "load %s", path);
+  acal_options o;
+  acal_options_default(&o);
+  expect_status(acal_calibrate(&P, &o, &WS, &RES), ACAL_ERR_TRANSLATIONS_COPLANAR, "ic-10x10");
+}
+
+int main(int argc, char **argv) {
+  static const test_case t[] = {
+    {"noise_free_exact", test_noise_free_exact},
+    {"convergence_rate", test_convergence_rate},
+    {"lemma1_violations", test_lemma1_violations},
+    {"covariance_honest", test_covariance_honest},
+    {"cross_covariance", test_cross_covariance},
+    {"real_kuka", test_real_kuka},
+    {"real_ic_coplanar", test_real_ic_coplanar},
+  };
+  return run_tests(ACAL_REAL_IS_FLOAT ? "solver-float" : "solver-double", t, (int)(sizeof t / sizeof t[0]), argc, argv);
+}
