@@ -28,6 +28,7 @@ LIB_SRC := $(wildcard lib/*.c)
 LIB_OBJ := $(LIB_SRC:lib/%.c=$(B)/obj/%.o)
 SAN_OBJ := $(LIB_SRC:lib/%.c=$(B)/san/obj/%.o)
 TOOLS := acal-sim acal-calibrate acal-bench
+C_TOOLS := acal-sim acal-calibrate
 TOOL_COMMON := tools/common.c tools/sim.c
 TOOL_HDR := tools/common.h tools/sim.h
 HDR := $(wildcard include/acal/*.h) $(wildcard lib/*.h)
@@ -43,6 +44,12 @@ $(B)/obj/%.o: lib/%.c $(HDR)
 	$(CC) $(CFLAGS) $(LIB_CFLAGS) -c $< -o $@
 $(B)/libactivecal.a: $(LIB_OBJ)
 	rm -f $@ && ar rcs $@ $^
+$(B)/bin/acal-bench: tools/acal-bench.cpp $(TOOL_COMMON) $(TOOL_HDR) $(B)/libactivecal.a
+	@mkdir -p $(dir $@)
+	@test -f $(EIGEN_INC)/Eigen/Dense || { echo "acal-bench needs Eigen: $(EIGEN_INC)/Eigen/Dense not found (make deps)"; exit 1; }
+	$(CC) $(CFLAGS) $(TOOL_CFLAGS) -c tools/sim.c -o $(B)/obj/tools-sim.o
+	$(CXX) -std=c++17 -O2 -g $(WARN) -Iinclude -Itools -isystem $(EIGEN_INC) $(REALDEF) $(HOST_LIMITS) -DNDEBUG \
+	  $< $(B)/obj/tools-sim.o $(B)/libactivecal.a -lm -o $@
 $(B)/bin/%: tools/%.c $(TOOL_COMMON) $(TOOL_HDR) $(B)/libactivecal.a
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) $(TOOL_CFLAGS) $< $(TOOL_COMMON) $(B)/libactivecal.a -lm -o $@
@@ -67,7 +74,7 @@ $(B)/san/test/test_eigen: tests/test_eigen.cpp tests/check.c tests/check.h $(TOO
 	$(CXX) -std=c++17 -O1 -g $(SAN) $(WARN) -Wno-deprecated-copy -Iinclude -Itools -Itests -isystem $(EIGEN_INC) $(REALDEF) $(HOST_LIMITS) \
 	  $< $(B)/san/test/check.o $(B)/san/test/common.o $(B)/san/test/sim.o $(B)/san/libactivecal.a -lm -o $@
 
-TEST_BINS := $(UNIT_TESTS:%=$(B)/san/test/%) $(TOOLS:%=$(B)/san/bin/%)
+TEST_BINS := $(UNIT_TESTS:%=$(B)/san/test/%) $(C_TOOLS:%=$(B)/san/bin/%)
 ifeq ($(REAL),double)
   TEST_BINS += $(B)/san/test/test_eigen
 endif

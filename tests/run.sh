@@ -1,0 +1,34 @@
+#!/bin/sh
+# Run every test program of both precisions; each prints PASS/FAIL lines.
+# A program that crashes or exits non-zero without a FAIL line counts as a
+# failure of its own.  Ends with "N passed, N failed".
+top=$(cd "$(dirname "$0")/.." && pwd)
+cd "$top" || exit 1
+export ACAL_DATA="${ACAL_DATA:-$top/../shared/data}"
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+log=$(mktemp)
+trap 'rm -f "$log"' EXIT
+pass=0 fail=0
+run() { # name command...
+  name=$1; shift
+  out=$("$@" 2>&1); rc=$?
+  printf '%s\n' "$out"
+  p=$(printf '%s\n' "$out" | grep -c '^PASS ')
+  f=$(printf '%s\n' "$out" | grep -c '^FAIL ')
+  if [ "$rc" != 0 ] && [ "$f" = 0 ]; then
+    echo "FAIL $name: exited with status $rc"
+    f=1
+  fi
+  pass=$((pass + p)); fail=$((fail + f))
+}
+for b in build build-float; do
+  for t in test_model test_session test_solver; do
+    run "$b/$t" "$b/san/test/$t"
+  done
+  run "$b/cli" sh tests/test_cli.sh "$b/san/bin"
+done
+run "build/test_eigen" build/san/test/test_eigen
+run "no-heap" sh tests/test_noheap.sh build/libactivecal.a build-float/libactivecal.a
+echo "$pass passed, $fail failed"
+[ "$fail" = 0 ]

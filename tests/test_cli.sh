@@ -1,0 +1,55 @@
+#!/bin/sh
+# The tools' contracts: --help, exit statuses 0/1/2, file:line messages.
+bin=$1
+data=${ACAL_DATA:-../shared/data}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+t() { # name expected-status command...
+  name=$1 want=$2; shift 2
+  "$@" >"$tmp/out" 2>"$tmp/err"; rc=$?
+  if [ "$rc" = "$want" ]; then echo "PASS cli/$name"; else echo "FAIL cli/$name: exit $rc, want $want: $(head -c 300 "$tmp/err")"; fi
+}
+has() { # name file pattern
+  if grep -q -- "$3" "$2"; then echo "PASS cli/$1"; else echo "FAIL cli/$1: '$3' not in $(head -c 300 "$2")"; fi
+}
+t sim-help 0 "$bin/acal-sim" --help
+has sim-help-text "$tmp/out" "usage: acal-sim"
+t calibrate-help 0 "$bin/acal-calibrate" --help
+has calibrate-help-text "$tmp/out" "Exit status"
+t sim-bad-option 2 "$bin/acal-sim" --bogus
+t sim-bad-number 2 "$bin/acal-sim" --noise abc
+t sim-writes 0 "$bin/acal-sim" --points 3 --motions large --seed 7 -o "$tmp/s.acal" --truth "$tmp/truth.json"
+has sim-session-header "$tmp/s.acal" "^acal-session 1"
+has sim-truth-json "$tmp/truth.json" '"hand_eye"'
+t calibrate-ok 0 "$bin/acal-calibrate" "$tmp/s.acal" --truth "$tmp/truth.json" --model none -o "$tmp/r.json"
+has calibrate-prints-sigma "$tmp/out" "+-"
+has calibrate-prints-truth "$tmp/out" "rotation error"
+for key in '"model"' '"camera"' '"sigma"' '"sigma0_px"' '"rms_px"' '"iterations"' '"stations"' '"observations"' '"rpy_deg"'; do
+  has "result-json-$key" "$tmp/r.json" "$key"
+done
+t calibrate-json 0 "$bin/acal-calibrate" "$tmp/s.acal" --json
+has calibrate-json-stdout "$tmp/out" '"points"'
+t truth-roundtrip 0 "$bin/acal-calibrate" "$tmp/s.acal" --truth "$tmp/r.json"
+t calibrate-no-file 2 "$bin/acal-calibrate" "$tmp/missing.acal"
+t calibrate-no-args 2 "$bin/acal-calibrate"
+t calibrate-bad-model 2 "$bin/acal-calibrate" "$tmp/s.acal" --model fancy
+printf 'acal-session 1\nimage 640 480\npose 0 0 0 0 1 0 0 0\nobs 0 0 12 nan\n' > "$tmp/bad.acal"
+t calibrate-bad-input 2 "$bin/acal-calibrate" "$tmp/bad.acal"
+has bad-input-names-line "$tmp/err" "bad.acal:4: non-numeric"
+printf 'acal-session 1\nimage 640 480\npose 0 0 0 0 1 0 0 0\nobs 0 0 12 13\nobs 7 0 1 1\n' > "$tmp/nopose.acal"
+t calibrate-obs-without-pose 2 "$bin/acal-calibrate" "$tmp/nopose.acal"
+has obs-without-pose-reason "$tmp/err" "has no pose"
+printf 'garbage\n' > "$tmp/garbage.acal"
+t calibrate-garbage 2 "$bin/acal-calibrate" "$tmp/garbage.acal"
+: > "$tmp/empty.acal"
+t calibrate-empty-file 2 "$bin/acal-calibrate" "$tmp/empty.acal"
+"$bin/acal-sim" --motions large --seed 3 -o "$tmp/s2.acal"
+awk '($1 != "pose" && $1 != "obs") || $2 <= 2' "$tmp/s2.acal" > "$tmp/one.acal"
+t calibrate-fails-named 1 "$bin/acal-calibrate" "$tmp/one.acal"
+has failure-reason "$tmp/err" "calibration failed: too few pure translations"
+if [ -f "$data/ic-10x10/session.acal" ]; then
+  t ic-coplanar-refused 1 "$bin/acal-calibrate" "$data/ic-10x10/session.acal"
+  has ic-coplanar-reason "$tmp/err" "coplanar"
+else
+  echo "FAIL cli/ic-coplanar-refused: shared data not found at $data"
+fi

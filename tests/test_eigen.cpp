@@ -1,0 +1,133 @@
+// Eigen cross-check of the reduction solver: the same normal equations
+// assembled densely from per-observation Jacobians and solved with LDLT give
+// the same step, and the dense inverse gives the same covariance blocks.
+#include <Eigen/Dense>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+extern "C" {
+#include "acal/acal.h"
+#include "check.h"
+#include "sim.h"
+}
+
+static acal_problem P;
+static acal_workspace WS;
+static acal_result RES, TRUTH;
+
+typedef Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic> Mat;
+typedef Eigen::Matrix<double, Eigen::Dynamic, 1> Vec;
+
+// Dense J and r at RES for the active globals then 3 per point.
+static void dense_system(const acal_workspace &ws, Mat &J, Vec &r) {
+  const int m = ws.m, N = P.num_points, cols = m + 3 * N;
+  J = Mat::Zero(2 * P.num_obs, cols);
+  r = Vec::Zero(2 * P.num_obs);
+  for (int k = 0; k < P.num_obs; k++) {
+    const acal_obs &o = P.obs[k];
+    acal_station_frame f;
+    acal_station_frame_make(RES.R_cg, RES.t_cg, P.stations[o.station].R_g0j, P.stations[o.station].t_g0j, &f);
+    acal_real rr[2], Jg[2 * ACAL_NUM_GLOBAL], Jx[6];
+    acal_residual(&RES.camera, &f, RES.X[o.point], o.u, o.v, rr, Jg, Jx);
+    for (int a = 0; a < 2; a++) {
+      r(2 * k + a) = rr[a];
+      for (int c = 0; c < m; c++) J(2 * k + a, c) = Jg[a * ACAL_NUM_GLOBAL + ws.active[c]];
+      for (int c = 0; c < 3; c++) J(2 * k + a, m + 3 * o.point + c) = Jx[3 * a + c];
+    }
+  }
+}
+
+static void setup(acal_model model) {
+  sim_config c;
+  sim_config_default(&c);
+  c.points = 20;
+  c.motions = SIM_LARGE;
+  c.model = model;
+  char err[200];
+  CHECK(sim_generate(&c, &P, &TRUTH, err, sizeof err) == 0, "sim: %s", err);
+}
+
+static void test_step_matches_ldlt() {
+  for (int model = 0; model < 3; model++) {
+    setup((acal_model)model);
+    acal_options o;
+    acal_options_default(&o);
+    o.model = (acal_model)model;
+    CHECK(acal_initial_estimate(&P, &o, &WS, &RES) == ACAL_OK, "start");
+    RES.model = o.model;
+    acal_workspace_set_model(&WS, o.model);
+    acal_real cost;
+    CHECK(acal_normal_equations(&P, &RES, &WS, &cost) == ACAL_OK, "normal equations");
+    for (double lambda : {0.0, 1e-3}) {
+      CHECK(acal_reduce_solve(&P, &WS, (acal_real)lambda) == ACAL_OK, "reduce");
+      Mat J; Vec r;
+      dense_system(WS, J, r);
+      Mat N = J.transpose() * J;
+      Vec g = -J.transpose() * r;
+      N.diagonal() *= 1 + lambda;
+      // Jacobi scaling keeps the reference accurate too
+      Vec d = N.diagonal().cwiseSqrt().cwiseInverse();
+      Mat Ns = d.asDiagonal() * N * d.asDiagonal();
+      Vec step = d.asDiagonal() * Ns.ldlt().solve(d.asDiagonal() * g);
+      Vec red(step.size());
+      for (int c = 0; c < WS.m; c++) red(c) = WS.dx0[WS.active[c]];
+      for (int i = 0; i < P.num_points; i++)
+        for (int c = 0; c < 3; c++) red(WS.m + 3 * i + c) = WS.dX[i][c];
+      Vec D = N.diagonal().cwiseSqrt();
+      double rel = (D.asDiagonal() * (red - step)).norm() / (D.asDiagonal() * step).norm();
+      CHECK(rel <= 1e-10, "model %d lambda %g: step relative difference %.3g", model, lambda, rel);
+      std::printf("    model %d lambda %g: reduction vs dense LDLT step, relative difference %.2e (m=%d, N=%d)\n",
+                  model, lambda, rel, WS.m, (int)P.num_points);
+      // the accumulated blocks are the dense ones
+      double eB0 = 0;
+      for (int a = 0; a < WS.m; a++)
+        for (int b = 0; b < WS.m; b++)
+          eB0 = std::fmax(eB0, std::fabs(WS.B0[a * WS.m + b] - N(a, b) / (a == b ? 1 + lambda : 1)) / std::sqrt(N(a, a) * N(b, b)));
+      CHECK(eB0 <= 1e-12, "B0 differs from J^T J: %.3g", eB0);
+    }
+  }
+}
+
+static void test_covariance_matches_dense_inverse() {
+  setup(ACAL_MODEL_FULL);
+  acal_options o;
+  acal_options_default(&o);
+  CHECK(acal_calibrate(&P, &o, &WS, &RES) == ACAL_OK, "calibrate");
+  Mat J; Vec r;
+  dense_system(WS, J, r);
+  Mat N = J.transpose() * J;
+  Vec d = N.diagonal().cwiseSqrt().cwiseInverse();
+  Mat Ns = d.asDiagonal() * N * d.asDiagonal();
+  Mat Ninv = d.asDiagonal() * Ns.ldlt().solve(Mat::Identity(N.rows(), N.cols())) * d.asDiagonal();
+  double s2 = r.squaredNorm() / (double)(r.size() - N.rows());
+  CHECK(std::fabs(std::sqrt(s2) - RES.summary.sigma0_px) <= 1e-9 * std::sqrt(s2), "sigma0 %.12g vs %.12g", std::sqrt(s2), (double)RES.summary.sigma0_px);
+  Mat C = s2 * Ninv;
+  const int m = WS.m;
+  double worst = 0;
+  auto rel = [&](double a, int i, int j) {  // relative to the correlation scale
+    return std::fabs(a - C(i, j)) / std::sqrt(C(i, i) * C(j, j));
+  };
+  for (int a = 0; a < m; a++)  // eq. (25)
+    for (int b = 0; b < m; b++)
+      worst = std::fmax(worst, rel(RES.cov_global[WS.active[a] * ACAL_NUM_GLOBAL + WS.active[b]], a, b));
+  for (int i = 0; i < P.num_points; i++)  // eq. (26)
+    for (int a = 0; a < 3; a++)
+      for (int b = 0; b < 3; b++) worst = std::fmax(worst, rel(RES.cov_X[i][3 * a + b], m + 3 * i + a, m + 3 * i + b));
+  acal_real X[9], G[3 * ACAL_NUM_GLOBAL];
+  CHECK(acal_covariance_points(&WS, &RES, 2, 7, X) == ACAL_OK, "eq. (27)");
+  for (int a = 0; a < 3; a++)
+    for (int b = 0; b < 3; b++) worst = std::fmax(worst, rel(X[3 * a + b], m + 6 + a, m + 21 + b));
+  CHECK(acal_covariance_point_global(&WS, &RES, 4, G) == ACAL_OK, "eq. (28)");
+  for (int a = 0; a < 3; a++)
+    for (int b = 0; b < m; b++) worst = std::fmax(worst, rel(G[a * ACAL_NUM_GLOBAL + WS.active[b]], m + 12 + a, b));
+  CHECK(worst <= 1e-8, "covariance blocks differ from the dense inverse by %.3g (correlation units)", worst);
+  std::printf("    covariance blocks (24)-(28) vs dense inverse: worst difference %.2e in correlation units\n", worst);
+}
+
+int main(int argc, char **argv) {
+  static const test_case t[] = {
+    {"step_matches_ldlt", test_step_matches_ldlt},
+    {"covariance_matches_dense_inverse", test_covariance_matches_dense_inverse},
+  };
+  return run_tests("eigen-double", t, (int)(sizeof t / sizeof t[0]), argc, argv);
+}

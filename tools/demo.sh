@@ -1,0 +1,28 @@
+#!/bin/sh
+# make demo: simulate the paper's robot cell, self-calibrate, show the
+# estimates beside the truth; then the real KUKA data if it is present.
+set -e
+bin=${1:-build/bin}
+out=build/demo
+data=${ACAL_DATA:-../shared/data}
+mkdir -p "$out"
+echo "== 1. The paper's simulated cell (Sec. IV-A): 2 points 16 mm apart, 180 mm away,"
+echo "==    143 stations, radial lens distortion (M1), 0.5 px image noise, robot noise"
+echo "$ $bin/acal-sim --points 2 --motions large --distortion M1 --seed 1 -o $out/session.acal --truth $out/truth.json"
+"$bin/acal-sim" --points 2 --motions large --distortion M1 --seed 1 -o "$out/session.acal" --truth "$out/truth.json"
+echo "$ $bin/acal-calibrate $out/session.acal --model radial --truth $out/truth.json -o $out/result.json"
+"$bin/acal-calibrate" "$out/session.acal" --model radial --truth "$out/truth.json" -o "$out/result.json"
+echo
+echo "== 2. Twenty points, radial+tangential distortion (M2)"
+"$bin/acal-sim" --points 20 --motions large --distortion M2 --seed 2 -o "$out/session20.acal" --truth "$out/truth20.json"
+"$bin/acal-calibrate" "$out/session20.acal" --model full --truth "$out/truth20.json" | head -24
+if [ -f "$data/rwhe-kuka1/session.acal" ]; then
+  echo
+  echo "== 3. Real data: a KUKA arm, 476 chessboard corners used as points of unknown position"
+  echo "$ $bin/acal-calibrate $data/rwhe-kuka1/session.acal -o $out/kuka.json"
+  "$bin/acal-calibrate" "$data/rwhe-kuka1/session.acal" -o "$out/kuka.json" | head -20
+  echo "   (target-based OpenCV reference: fx 2067.4, fy 2068.2, t_cg (258.2 33.1 -103.2) mm from"
+  echo "    calibrateHandEye, (250.7 34.9 -104.4) mm from a joint fit through the robot poses)"
+fi
+echo
+echo "Result files are in $out/ (result JSON as in interfaces.md)."
