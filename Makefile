@@ -80,7 +80,7 @@ ifeq ($(REAL),double)
 endif
 
 # Build the test binaries of one precision (used by `make test`).
-test-build: $(TEST_BINS) $(B)/libactivecal.a
+test-build: $(TEST_BINS) lib tools
 
 test: deps
 	$(MAKE) REAL=double test-build

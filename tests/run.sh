@@ -29,6 +29,7 @@ for b in build build-float; do
   run "$b/cli" sh tests/test_cli.sh "$b/san/bin"
 done
 run "build/test_eigen" build/san/test/test_eigen
+run "readme-example" sh tests/test_readme.sh
 run "no-heap" sh tests/test_noheap.sh build/libactivecal.a build-float/libactivecal.a
 echo "$pass passed, $fail failed"
 [ "$fail" = 0 ]
