@@ -27,8 +27,8 @@ EIGEN_INC ?= /usr/include/eigen3
 LIB_SRC := $(wildcard lib/*.c)
 LIB_OBJ := $(LIB_SRC:lib/%.c=$(B)/obj/%.o)
 SAN_OBJ := $(LIB_SRC:lib/%.c=$(B)/san/obj/%.o)
-TOOLS := acal-sim acal-calibrate acal-bench
-C_TOOLS := acal-sim acal-calibrate
+TOOLS := acal-sim acal-calibrate acal-mc acal-bench
+C_TOOLS := acal-sim acal-calibrate acal-mc
 TOOL_COMMON := tools/common.c tools/sim.c
 TOOL_HDR := tools/common.h tools/sim.h
 HDR := $(wildcard include/acal/*.h) $(wildcard lib/*.h)

@@ -53,3 +53,9 @@ if [ -f "$data/ic-10x10/session.acal" ]; then
 else
   echo "FAIL cli/ic-coplanar-refused: shared data not found at $data"
 fi
+if [ -x "$bin/acal-mc" ]; then
+  t mc-help 0 "$bin/acal-mc" --help
+  t mc-runs 0 "$bin/acal-mc" --runs 3 --motions large
+  has mc-reports-sigmas "$tmp/out" "GM/MC"
+  t mc-bad-arg 2 "$bin/acal-mc" --runs 0
+fi

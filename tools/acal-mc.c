@@ -1,0 +1,118 @@
+/* acal-mc: Monte-Carlo runs of the simulated cell: estimation errors against
+ * the truth, and the Gauss-Markov sigmas against the Monte-Carlo spread. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "common.h"
+#include "sim.h"
+
+static const char *usage =
+  "usage: acal-mc [options]\n"
+  "Run the simulated cell (acal-sim's model) RUNS times with different seeds,\n"
+  "calibrate each, and print per parameter: mean error, rms error, the\n"
+  "Monte-Carlo sigma and the mean Gauss-Markov sigma; plus the hand-eye\n"
+  "rotation and translation errors.\n"
+  "\n"
+  "  --runs N             runs (default 100)\n"
+  "  --points N           points (default 2)\n"
+  "  --motions SET        minimal | initial (default) | large\n"
+  "  --distortion M       simulated lens: M0 (default), M1, M2\n"
+  "  --model M            estimated model: none (default), radial, full\n"
+  "  --noise PX           image noise (default 0.5)\n"
+  "  --robot-noise-t MM   (default 0.05)    --robot-noise-r DEG  (default 0.03)\n"
+  "  --seed N             first seed (default 1)\n"
+  "  -h, --help           this text\n"
+  "Exit status: 0 done (failed runs are counted and reported), 2 bad arguments.\n";
+
+static acal_problem problem;
+static acal_workspace ws;
+static acal_result res, truth;
+
+#define R2D (180.0 / 3.14159265358979323846)
+enum { NP = 13 };
+
+int main(int argc, char **argv) {
+  const char *prog = "acal-mc";
+  sim_config c;
+  sim_config_default(&c);
+  acal_options o;
+  acal_options_default(&o);
+  o.model = ACAL_MODEL_NONE;
+  long runs = 100;
+  for (int k = 1; k < argc; k++) {
+    const char *a = argv[k], *v = (k + 1 < argc) ? argv[k + 1] : NULL;
+    if (!strcmp(a, "-h") || !strcmp(a, "--help")) { fputs(usage, stdout); return 0; }
+#define NEED() do { if (!v) { fprintf(stderr, "%s: %s needs a value (see --help)\n", prog, a); return 2; } k++; } while (0)
+    if (!strcmp(a, "--runs")) { NEED(); runs = tool_arg_long(prog, a, v, 1, 10000000); }
+    else if (!strcmp(a, "--points")) { NEED(); c.points = (int)tool_arg_long(prog, a, v, 1, ACAL_MAX_POINTS); }
+    else if (!strcmp(a, "--motions")) {
+      NEED();
+      if (!strcmp(v, "minimal")) c.motions = SIM_MINIMAL;
+      else if (!strcmp(v, "initial")) c.motions = SIM_INITIAL;
+      else if (!strcmp(v, "large")) c.motions = SIM_LARGE;
+      else { fprintf(stderr, "%s: --motions expects minimal, initial or large\n", prog); return 2; }
+    } else if (!strcmp(a, "--distortion")) {
+      NEED();
+      if (!strcmp(v, "M0")) c.model = ACAL_MODEL_NONE;
+      else if (!strcmp(v, "M1")) c.model = ACAL_MODEL_RADIAL;
+      else if (!strcmp(v, "M2")) c.model = ACAL_MODEL_FULL;
+      else { fprintf(stderr, "%s: --distortion expects M0, M1 or M2\n", prog); return 2; }
+    } else if (!strcmp(a, "--model")) {
+      NEED();
+      if (!strcmp(v, "none")) o.model = ACAL_MODEL_NONE;
+      else if (!strcmp(v, "radial")) o.model = ACAL_MODEL_RADIAL;
+      else if (!strcmp(v, "full")) o.model = ACAL_MODEL_FULL;
+      else { fprintf(stderr, "%s: --model expects none, radial or full\n", prog); return 2; }
+    } else if (!strcmp(a, "--noise")) { NEED(); c.noise_px = tool_arg_double(prog, a, v); }
+    else if (!strcmp(a, "--robot-noise-t")) { NEED(); c.robot_t_mm = tool_arg_double(prog, a, v); }
+    else if (!strcmp(a, "--robot-noise-r")) { NEED(); c.robot_r_deg = tool_arg_double(prog, a, v); }
+    else if (!strcmp(a, "--seed")) { NEED(); c.seed = (uint64_t)tool_arg_long(prog, a, v, 0, 0x7fffffffL); }
+    else { fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a); return 2; }
+  }
+  static const char *name[NP] = {"u0", "v0", "fx", "fy", "k1", "p1", "p2", "alpha", "beta", "gamma", "t_x", "t_y", "t_z"};
+  static const char *unit[NP] = {"px", "px", "px", "px", "px^-2", "px^-1", "px^-1", "deg", "deg", "deg", "mm", "mm", "mm"};
+  double s1[NP] = {0}, s2[NP] = {0}, sg[NP] = {0};
+  double rot2 = 0, rotmax = 0, tr2 = 0, trmax = 0, it_sum = 0;
+  long ok = 0, failed = 0, it_max = 0;
+  uint64_t seed0 = c.seed;
+  char err[256];
+  for (long r = 0; r < runs; r++) {
+    c.seed = seed0 + (uint64_t)r;
+    if (sim_generate(&c, &problem, &truth, err, sizeof err)) { fprintf(stderr, "%s: %s\n", prog, err); return 2; }
+    acal_status st = acal_calibrate(&problem, &o, &ws, &res);
+    if (st) { failed++; continue; }
+    ok++;
+    double e[NP], g[NP];
+    const acal_real *ec = &res.camera.u0, *tc = &truth.camera.u0;
+    for (int k = 0; k < 7; k++) { e[k] = (double)ec[k] - (double)tc[k]; g[k] = res.sigma_camera[k]; }
+    for (int k = 0; k < 3; k++) {
+      e[7 + k] = (res.rpy[k] - truth.rpy[k]) * R2D; g[7 + k] = res.sigma_rpy[k] * R2D;
+      e[10 + k] = res.t_cg[k] - truth.t_cg[k]; g[10 + k] = res.sigma_t[k];
+    }
+    for (int k = 0; k < NP; k++) { s1[k] += e[k]; s2[k] += e[k] * e[k]; sg[k] += g[k]; }
+    acal_real D[9];
+    acal_mat3_tmul(truth.R_cg, res.R_cg, D);
+    double re = acal_rot_angle(D) * R2D, te = sqrt(e[10] * e[10] + e[11] * e[11] + e[12] * e[12]);
+    rot2 += re * re; tr2 += te * te;
+    if (re > rotmax) rotmax = re;
+    if (te > trmax) trmax = te;
+    it_sum += res.summary.iterations;
+    if (res.summary.iterations > it_max) it_max = res.summary.iterations;
+  }
+  printf("acal-mc (%s build): %ld runs, %d points, motions %s, data M%d, model %s, noise %g px, robot %g mm / %g deg\n",
+         ACAL_REAL_IS_FLOAT ? "float" : "double", runs, c.points,
+         c.motions == SIM_MINIMAL ? "minimal" : c.motions == SIM_INITIAL ? "initial" : "large", (int)c.model,
+         acal_model_name(o.model), c.noise_px, c.robot_t_mm, c.robot_r_deg);
+  printf("calibrated %ld, failed %ld; iterations mean %.2f, max %ld\n", ok, failed, ok ? it_sum / ok : 0.0, it_max);
+  if (!ok) return 0;
+  printf("%-6s %12s %12s %12s %12s %7s  %s\n", "param", "mean err", "rms err", "MC sigma", "GM sigma", "GM/MC", "unit");
+  uint32_t mask = acal_model_mask(o.model);
+  for (int k = 0; k < NP; k++) {
+    if (!(mask & (1u << k)) && k < 7) continue;
+    double mean = s1[k] / ok, rms = sqrt(s2[k] / ok), mc = sqrt(fmax(0, s2[k] / ok - mean * mean)), gm = sg[k] / ok;
+    printf("%-6s %12.4g %12.4g %12.4g %12.4g %7.2f  %s\n", name[k], mean, rms, mc, gm, mc > 0 ? gm / mc : 0, unit[k]);
+  }
+  printf("hand-eye rotation error: rms %.4f deg, max %.4f deg\n", sqrt(rot2 / ok), rotmax);
+  printf("hand-eye translation error |dt|: rms %.4f mm, max %.4f mm\n", sqrt(tr2 / ok), trmax);
+  return 0;
+}
