@@ -32,7 +32,7 @@ C_TOOLS := acal-sim acal-calibrate acal-mc
 TOOL_COMMON := tools/common.c tools/sim.c
 TOOL_HDR := tools/common.h tools/sim.h
 HDR := $(wildcard include/acal/*.h) $(wildcard lib/*.h)
-UNIT_TESTS := test_model test_session test_solver
+UNIT_TESTS := test_model test_session test_solver test_reliability
 
 .PHONY: all lib tools test test-one demo bench deps clean check-heap
 all: lib tools

@@ -13,6 +13,8 @@
 #define R_ASIN asinf
 #define R_ACOS acosf
 #define R_POW powf
+#define R_LOG logf
+#define R_EXP expf
 #define R_HUGE HUGE_VALF
 #else
 #define R_SQRT sqrt
@@ -23,6 +25,8 @@
 #define R_ASIN asin
 #define R_ACOS acos
 #define R_POW pow
+#define R_LOG log
+#define R_EXP exp
 #define R_HUGE HUGE_VAL
 #endif
 #define R_C(x) ((acal_real)(x))

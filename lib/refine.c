@@ -24,8 +24,24 @@ void acal_workspace_set_model(acal_workspace *ws, acal_model model) {
     if (mask & (1u << k)) ws->active[ws->m++] = k;
 }
 
-/* Sum of squared residuals at (cam, R, t, X); -1 if a point is behind. */
-static int cost_at(const acal_problem *p, const acal_camera *cam, const acal_real R[9],
+/* Loss of one 2-D residual and its IRLS weight (the factor on J^T J). */
+static acal_real obs_loss(const acal_workspace *ws, const acal_real r[2], acal_real *weight) {
+  acal_real r2 = r[0] * r[0] + r[1] * r[1];
+  *weight = 1;
+  if (ws->loss == ACAL_LOSS_NONE) return r2;
+  acal_real c = ws->loss_width * ws->loss_sigma, c2 = c * c;
+  if (ws->loss == ACAL_LOSS_HUBER) {
+    if (r2 <= c2) return r2;
+    acal_real a = R_SQRT(r2);
+    *weight = c / a;
+    return 2 * c * a - c2;
+  }
+  *weight = 1 / (1 + r2 / c2); /* Cauchy */
+  return c2 * R_LOG(1 + r2 / c2);
+}
+
+/* Objective at (cam, R, t, X); -1 if a point is behind. */
+static int cost_at(const acal_problem *p, const acal_workspace *ws, const acal_camera *cam, const acal_real R[9],
                    const acal_real t[3], const acal_real (*X)[3], acal_real *cost) {
   acal_station_frame f;
   int last = -1;
@@ -37,9 +53,10 @@ static int cost_at(const acal_problem *p, const acal_camera *cam, const acal_rea
       acal_station_frame_make(R, t, s->R_g0j, s->t_g0j, &f);
       last = o->station;
     }
-    acal_real r[2];
+    acal_real r[2], w;
+    if (ws->rejected[k]) continue;
     if (acal_residual(cam, &f, X[o->point], o->u, o->v, r, 0, 0)) return -1;
-    c += r[0] * r[0] + r[1] * r[1];
+    c += obs_loss(ws, r, &w);
   }
   if (!acal_isfinite(c)) return -1;
   *cost = c;
@@ -68,14 +85,19 @@ acal_status acal_normal_equations(const acal_problem *p, const acal_result *res,
       acal_station_frame_make(res->R_cg, res->t_cg, s->R_g0j, s->t_g0j, &f);
       last = o->station;
     }
-    acal_real r[2], Jg[2 * ACAL_NUM_GLOBAL], Jx[6], Ja[2 * ACAL_NUM_GLOBAL];
+    acal_real r[2], Jg[2 * ACAL_NUM_GLOBAL], Jx[6], Ja[2 * ACAL_NUM_GLOBAL], w;
+    if (ws->rejected[k]) continue;
     if (acal_residual(&res->camera, &f, res->X[o->point], o->u, o->v, r, Jg, Jx))
       return ACAL_ERR_POINT_BEHIND;
+    c += obs_loss(ws, r, &w);
+    /* IRLS: the weight scales the residual and both Jacobian rows by sqrt(w) */
+    acal_real sw = R_SQRT(w);
+    r[0] *= sw; r[1] *= sw;
+    for (int a = 0; a < 6; a++) Jx[a] *= sw;
     for (int a = 0; a < m; a++) {
-      Ja[a] = Jg[ws->active[a]];
-      Ja[m + a] = Jg[ACAL_NUM_GLOBAL + ws->active[a]];
+      Ja[a] = Jg[ws->active[a]] * sw;
+      Ja[m + a] = Jg[ACAL_NUM_GLOBAL + ws->active[a]] * sw;
     }
-    c += r[0] * r[0] + r[1] * r[1];
     acal_point_block *b = &ws->pt[o->point];
     b->nobs++;
     for (int a = 0; a < 3; a++) {
@@ -175,10 +197,32 @@ static void apply_step(const acal_real *dx0, const acal_real (*dX)[3], int N, ac
 }
 
 static acal_status check_sizes(const acal_problem *p, const acal_workspace *ws, acal_summary *s) {
-  s->equations = 2 * p->num_obs;
+  s->equations = 2 * (p->num_obs - ws->num_rejected);
   s->unknowns = ws->m + 3 * p->num_points;
   if (s->equations <= s->unknowns) return ACAL_ERR_NO_REDUNDANCY;
   return ACAL_OK;
+}
+
+const char *acal_param_name(int k) {
+  static const char *names[ACAL_NUM_GLOBAL] = {"u0", "v0", "fx", "fy", "k1", "p1", "p2",
+                                               "rot_x", "rot_y", "rot_z", "t_x", "t_y", "t_z"};
+  return (k >= 0 && k < ACAL_NUM_GLOBAL) ? names[k] : "?";
+}
+
+const char *acal_param_motion_hint(int k) {
+  switch (k) {
+    case ACAL_P_U0: case ACAL_P_V0:
+      return "translations that move the points over the whole image, edges included";
+    case ACAL_P_FX: case ACAL_P_FY:
+      return "translations along the optical axis (several object depths)";
+    case ACAL_P_K1: case ACAL_P_P1: case ACAL_P_P2:
+      return "stations that bring the points near the image edges and corners";
+    case ACAL_P_W1: case ACAL_P_W2: case ACAL_P_W3:
+      return "larger pure translations in three non-coplanar directions";
+    case ACAL_P_T1: case ACAL_P_T2: case ACAL_P_T3:
+      return "larger rotations about at least two different axes, not along t_cg";
+  }
+  return "?";
 }
 
 const char *acal_stop_name(acal_stop s) {
@@ -247,7 +291,7 @@ acal_status acal_refine(const acal_problem *p, const acal_options *o,
     memcpy(ws->Xtrial, res->X, (size_t)N * sizeof ws->Xtrial[0]);
     apply_step(ws->dx0, (const acal_real(*)[3])ws->dX, N, 1, &cam, R, t, ws->Xtrial);
     acal_real new_cost;
-    int ok = cost_at(p, &cam, R, t, (const acal_real(*)[3])ws->Xtrial, &new_cost) == 0;
+    int ok = cost_at(p, ws, &cam, R, t, (const acal_real(*)[3])ws->Xtrial, &new_cost) == 0;
     acal_real s2 = cost / (acal_real)(s->equations - s->unknowns);
     /* Rounding noise of an evaluated cost: each residual carries an error of
      * about eps * image size.  Below it a cost comparison says nothing (it
@@ -294,6 +338,16 @@ acal_status acal_covariance(const acal_problem *p, acal_workspace *ws, acal_resu
   if (st) return st;
   acal_real work[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL];
   if (acal_spd_inverse(m, ws->S, ws->D, work)) return ACAL_ERR_SINGULAR; /* eq. (24) */
+  { /* conditioning of S scaled to unit diagonal, and variance inflation */
+    acal_real ev[ACAL_NUM_GLOBAL], V[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL];
+    for (int a = 0; a < m; a++)
+      for (int d = 0; d < m; d++)
+        work[a * m + d] = ws->S[a * m + d] / R_SQRT(ws->S[a * m + a] * ws->S[d * m + d]);
+    acal_sym_eig(m, work, ev, V);
+    s->condition = (ev[0] > 0) ? ev[m - 1] / ev[0] : R_HUGE;
+    for (int k = 0; k < ACAL_NUM_GLOBAL; k++) s->inflation[k] = 0;
+    for (int a = 0; a < m; a++) s->inflation[ws->active[a]] = ws->D[a * m + a] * ws->S[a * m + a];
+  }
   acal_real s2 = cost / (acal_real)(s->equations - s->unknowns); /* eq. (21) */
   s->final_cost = cost;
   s->rms_px = R_SQRT(cost / (acal_real)s->equations);

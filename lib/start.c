@@ -15,6 +15,7 @@
 #include "acal/geometry.h"
 #include "acal_math.h"
 #include "linalg.h"
+#include "reliability.h"
 #include <string.h>
 
 void acal_options_default(acal_options *o) {
@@ -31,6 +32,13 @@ void acal_options_default(acal_options *o) {
   o->step_sigma_tolerance = R_C(0.01);
   o->max_iterations = 50;
   o->initial_lambda = R_C(1e-6);
+  o->max_inflation = R_C(1e4);
+  o->max_condition = 0;
+  o->loss = ACAL_LOSS_NONE;
+  o->loss_width = 0;
+  o->reject_outliers = 0;
+  o->w_critical = R_C(3.29);
+  o->max_sigma_px = 2;
   o->skip_refinement = 0;
 }
 
@@ -86,6 +94,7 @@ acal_status acal_initial_estimate(const acal_problem *p, const acal_options *o,
     return ACAL_ERR_ARGUMENT;
   memset(&res->summary, 0, sizeof res->summary);
   res->has_covariance = 0;
+  acal_workspace_reset(ws);
   res->model = o->model;
   const int N = p->num_points;
   res->num_points = N;
@@ -320,9 +329,38 @@ acal_status acal_calibrate(const acal_problem *p, const acal_options *o,
                            acal_workspace *ws, acal_result *res) {
   if (!p || !o || !ws || !res) return ACAL_ERR_ARGUMENT;
   if (p->abi != ACAL_ABI) return ACAL_ERR_ABI_MISMATCH;
+  if (o->loss < ACAL_LOSS_NONE || o->loss > ACAL_LOSS_CAUCHY || !(o->loss_width >= 0) || !(o->w_critical > 0))
+    return ACAL_ERR_ARGUMENT;
   acal_status st = acal_initial_estimate(p, o, ws, res);
-  if (st == ACAL_OK && !o->skip_refinement) st = acal_refine(p, o, ws, res);
+  if (st == ACAL_OK && !o->skip_refinement) {
+    if (o->loss != ACAL_LOSS_NONE) {
+      /* M-estimate: robust sigma from the residuals, refine, twice (the
+       * start's residuals overstate sigma) */
+      ws->loss = o->loss;
+      ws->loss_width = o->loss_width > 0 ? o->loss_width : (o->loss == ACAL_LOSS_HUBER ? R_C(1.345) : R_C(2.385));
+      for (int round = 0; round < 2 && st == ACAL_OK; round++) {
+        ws->loss_sigma = acal_robust_sigma(p, ws, res);
+        st = acal_refine(p, o, ws, res);
+      }
+    }
+    if (st == ACAL_OK && o->reject_outliers) {
+      /* data snooping on least-squares solutions until nothing is significant */
+      ws->loss = ACAL_LOSS_NONE;
+      for (int round = 0; round < 50 && st == ACAL_OK; round++) {
+        st = acal_refine(p, o, ws, res);
+        if (st == ACAL_OK) st = acal_covariance(p, ws, res);
+        if (st == ACAL_OK && acal_snoop(p, ws, res, o->w_critical) == 0) break;
+      }
+    } else if (st == ACAL_OK && o->loss == ACAL_LOSS_NONE) {
+      st = acal_refine(p, o, ws, res);
+    }
+  }
   if (st == ACAL_OK) st = acal_covariance(p, ws, res);
+  res->summary.rejected = ws->num_rejected;
+  if (st == ACAL_OK) {
+    acal_assess(p, o, res);
+    if (o->max_condition > 0 && !(res->summary.condition <= o->max_condition)) st = ACAL_ERR_ILL_CONDITIONED;
+  }
   res->summary.status = st;
   return st;
 }

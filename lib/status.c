@@ -27,6 +27,7 @@ const char *acal_strerror(acal_status s) {
     case ACAL_ERR_SINGULAR: return "normal equations singular: some parameters are not determined by the motions";
     case ACAL_ERR_DIVERGED: return "refinement produced non-finite values";
     case ACAL_ERR_NO_REDUNDANCY: return "no redundancy: equations do not exceed unknowns";
+    case ACAL_ERR_ILL_CONDITIONED: return "motions leave some parameters nearly undetermined (condition above max_condition; see summary.weak)";
     case ACAL_STATUS_COUNT: break;
   }
   return "unknown status";

@@ -19,6 +19,12 @@ static const char *usage =
   "  --max-iterations N   refinement limit (default 50)\n"
   "  --translation-deg D  rotation below which a station is a pure translation\n"
   "                       (default 0.05)\n"
+  "  --loss L             none (default) | huber | cauchy: robust loss by IRLS\n"
+  "  --reject-outliers    data snooping (Baarda's w-test), reject and re-solve;\n"
+  "                       the rejected observations are listed in the JSON\n"
+  "  --w-critical W       w-test critical value (default 3.29)\n"
+  "  --max-condition C    fail (exit 1) if the scaled reduced system's condition\n"
+  "                       number exceeds C; weak parameters are always warned about\n"
   "  -h, --help           this text\n"
   "Exit status: 0 calibrated, 1 calibration failed (reason on stderr),\n"
   "2 bad input (file:line: reason) or bad arguments.\n";
@@ -51,7 +57,16 @@ int main(int argc, char **argv) {
     else if (!strcmp(a, "--truth")) { NEED(); truth_path = v; }
     else if (!strcmp(a, "--max-iterations")) { NEED(); o.max_iterations = (int)tool_arg_long(prog, a, v, 0, 100000); }
     else if (!strcmp(a, "--translation-deg")) { NEED(); o.translation_max_deg = (acal_real)tool_arg_double(prog, a, v); }
-    else if (!strcmp(a, "--model")) {
+    else if (!strcmp(a, "--reject-outliers")) o.reject_outliers = 1;
+    else if (!strcmp(a, "--w-critical")) { NEED(); o.w_critical = (acal_real)tool_arg_double(prog, a, v); }
+    else if (!strcmp(a, "--max-condition")) { NEED(); o.max_condition = (acal_real)tool_arg_double(prog, a, v); }
+    else if (!strcmp(a, "--loss")) {
+      NEED();
+      if (!strcmp(v, "none")) o.loss = ACAL_LOSS_NONE;
+      else if (!strcmp(v, "huber")) o.loss = ACAL_LOSS_HUBER;
+      else if (!strcmp(v, "cauchy")) o.loss = ACAL_LOSS_CAUCHY;
+      else { fprintf(stderr, "%s: --loss expects none, huber or cauchy\n", prog); return 2; }
+    } else if (!strcmp(a, "--model")) {
       NEED();
       if (!strcmp(v, "none")) o.model = ACAL_MODEL_NONE;
       else if (!strcmp(v, "radial")) o.model = ACAL_MODEL_RADIAL;
@@ -69,14 +84,19 @@ int main(int argc, char **argv) {
     has_truth = 1;
   }
   acal_status st = acal_calibrate(&problem, &o, &ws, &res);
-  if (st) { fprintf(stderr, "%s: %s: calibration failed: %s\n", prog, session, acal_strerror(st)); return 1; }
+  if (st) {
+    fprintf(stderr, "%s: %s: calibration failed: %s\n", prog, session, acal_strerror(st));
+    if (st == ACAL_ERR_ILL_CONDITIONED) tool_print_weak(stderr, &res);
+    return 1;
+  }
+  tool_print_weak(stderr, &res);
   if (out) {
     FILE *f = fopen(out, "w");
     if (!f) { perror(out); return 2; }
-    tool_write_result_json(f, &res, &problem, 1);
+    tool_write_result_json(f, &res, &problem, &ws, 1);
     if (fclose(f)) { perror(out); return 2; }
   }
-  if (json) { tool_write_result_json(stdout, &res, &problem, 1); return 0; }
+  if (json) { tool_write_result_json(stdout, &res, &problem, &ws, 1); return 0; }
   const acal_summary *s = &res.summary;
   printf("activecal (%s build): %s, model %s\n", ACAL_REAL_IS_FLOAT ? "float" : "double", session,
          acal_model_name(res.model));
@@ -84,6 +104,7 @@ int main(int argc, char **argv) {
          s->translations, s->compounds, problem.num_obs, (int)problem.num_points);
   printf("  refinement: %d iterations (%s), rms %.4f px, sigma0 %.4f px, n = %d, m = %d\n",
          s->iterations, acal_stop_name(s->stop), (double)s->rms_px, (double)s->sigma0_px, s->equations, s->unknowns);
+  printf("  condition of the reduced system %.3g; %d observations rejected as outliers\n", (double)s->condition, s->rejected);
   const acal_camera *c = &res.camera, *tc = &truth.camera;
   printf("camera\n");
   row("fx", c->fx, res.sigma_camera[ACAL_P_FX], has_truth, tc->fx, "px");

@@ -22,6 +22,8 @@ static const char *usage =
   "  --robot-noise-r DEG   robot rotation noise about Y_g (default 0.03)\n"
   "  --image WxH           image size (default 640x480)\n"
   "  --seed N              random seed (default 1)\n"
+  "  --outliers F          replace a fraction F of the observations by gross\n"
+  "                        errors of 10..50 px (wrong correspondences)\n"
   "  -h, --help            this text\n"
   "Exit status: 0 written, 2 bad arguments or output error.\n";
 
@@ -30,6 +32,7 @@ static acal_result truth;
 
 int main(int argc, char **argv) {
   const char *prog = "acal-sim", *out = NULL, *truth_path = NULL;
+  double outliers = 0;
   sim_config c;
   sim_config_default(&c);
   for (int k = 1; k < argc; k++) {
@@ -55,6 +58,7 @@ int main(int argc, char **argv) {
     } else if (!strcmp(a, "--noise")) { NEED(); c.noise_px = tool_arg_double(prog, a, v); }
     else if (!strcmp(a, "--robot-noise-t")) { NEED(); c.robot_t_mm = tool_arg_double(prog, a, v); }
     else if (!strcmp(a, "--robot-noise-r")) { NEED(); c.robot_r_deg = tool_arg_double(prog, a, v); }
+    else if (!strcmp(a, "--outliers")) { NEED(); outliers = tool_arg_double(prog, a, v); }
     else if (!strcmp(a, "--seed")) { NEED(); c.seed = (uint64_t)tool_arg_long(prog, a, v, 0, 0x7fffffffL); }
     else if (!strcmp(a, "--image")) {
       NEED();
@@ -63,11 +67,12 @@ int main(int argc, char **argv) {
       }
     } else { fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a); return 2; }
   }
-  if (c.noise_px < 0 || c.robot_t_mm < 0 || c.robot_r_deg < 0) {
+  if (c.noise_px < 0 || c.robot_t_mm < 0 || c.robot_r_deg < 0 || outliers < 0 || outliers > 1) {
     fprintf(stderr, "%s: noise levels must be >= 0\n", prog); return 2;
   }
   char err[256];
   if (sim_generate(&c, &problem, &truth, err, sizeof err)) { fprintf(stderr, "%s: %s\n", prog, err); return 2; }
+  if (outliers > 0) sim_inject_outliers(&problem, outliers, 10, 50, c.seed, NULL);
   char comment[256];
   snprintf(comment, sizeof comment, "acal-sim --points %d --motions %s --distortion M%d --noise %g --seed %llu",
            c.points, c.motions == SIM_MINIMAL ? "minimal" : c.motions == SIM_INITIAL ? "initial" : "large",
@@ -78,7 +83,7 @@ int main(int argc, char **argv) {
   if (truth_path) {
     FILE *t = fopen(truth_path, "w");
     if (!t) { perror(truth_path); return 2; }
-    tool_write_result_json(t, &truth, &problem, 0);
+    tool_write_result_json(t, &truth, &problem, NULL, 0);
     if (fclose(t)) { perror(truth_path); return 2; }
   }
   return 0;

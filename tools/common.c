@@ -39,7 +39,8 @@ static void jnum(FILE *f, double x) {
   else fprintf(f, "null");
 }
 
-void tool_write_result_json(FILE *f, const acal_result *r, const acal_problem *p, int with_sigma) {
+void tool_write_result_json(FILE *f, const acal_result *r, const acal_problem *p, const acal_workspace *ws,
+                            int with_sigma) {
   const acal_camera *c = &r->camera;
   fprintf(f, "{\n  \"model\": \"%s\",\n", acal_model_name(r->model));
   fprintf(f, "  \"camera\": {\"fx\": "); jnum(f, c->fx);
@@ -78,6 +79,29 @@ void tool_write_result_json(FILE *f, const acal_result *r, const acal_problem *p
     fprintf(f, ",\n  \"rms_px\": "); jnum(f, r->summary.rms_px);
     fprintf(f, ",\n  \"iterations\": %d", r->summary.iterations);
     fprintf(f, ",\n  \"stop\": \"%s\"", acal_stop_name(r->summary.stop));
+    fprintf(f, ",\n  \"condition\": "); jnum(f, r->summary.condition);
+    fprintf(f, ",\n  \"warnings\": [");
+    int first = 1;
+    for (int k = 0; k < ACAL_NUM_GLOBAL; k++)
+      if (r->summary.weak & (1u << k)) {
+        fprintf(f, "%s{\"parameter\": \"%s\", \"sigma_effect_px\": ", first ? "" : ", ", acal_param_name(k));
+        jnum(f, r->summary.sigma_effect_px[k]);
+        fprintf(f, ", \"inflation\": ");
+        jnum(f, r->summary.inflation[k]);
+        fprintf(f, ", \"add\": \"%s\"}", acal_param_motion_hint(k));
+        first = 0;
+      }
+    fprintf(f, "]");
+    if (ws && p) {
+      fprintf(f, ",\n  \"rejected\": [");
+      first = 1;
+      for (int k = 0; k < p->num_obs; k++)
+        if (ws->rejected[k]) {
+          fprintf(f, "%s[%d, %d]", first ? "" : ", ", p->obs[k].station, p->obs[k].point);
+          first = 0;
+        }
+      fprintf(f, "]");
+    }
   }
   if (p) {
     int used = 0;
@@ -85,6 +109,14 @@ void tool_write_result_json(FILE *f, const acal_result *r, const acal_problem *p
     fprintf(f, ",\n  \"stations\": %d,\n  \"observations\": %d", used, (int)p->num_obs);
   }
   fprintf(f, "\n}\n");
+}
+
+void tool_print_weak(FILE *f, const acal_result *r) {
+  for (int k = 0; k < ACAL_NUM_GLOBAL; k++)
+    if (r->summary.weak & (1u << k))
+      fprintf(f, "warning: %s is weakly determined by these motions: 1 sigma moves the image corner by %.2f px"
+              " (variance inflation %.3g); add %s\n", acal_param_name(k), (double)r->summary.sigma_effect_px[k],
+              (double)r->summary.inflation[k], acal_param_motion_hint(k));
 }
 
 /* ---- a small JSON reader: enough for result files ---- */

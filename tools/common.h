@@ -9,7 +9,12 @@
 int tool_load_session(const char *path, acal_problem *p);
 
 /* Write the result JSON of interfaces.md. */
-void tool_write_result_json(FILE *f, const acal_result *r, const acal_problem *p, int with_sigma);
+/* Write the result JSON of interfaces.md; with ws, also the rejected
+ * observations ("rejected": [[j, i], ...]). */
+void tool_write_result_json(FILE *f, const acal_result *r, const acal_problem *p, const acal_workspace *ws,
+                            int with_sigma);
+/* Print one warning line per weak parameter to f (nothing if none). */
+void tool_print_weak(FILE *f, const acal_result *r);
 
 /* Read the parts of a result JSON that the tools compare (model, camera,
  * hand_eye, points).  Returns 0, or -1 with a message on stderr. */

@@ -43,6 +43,25 @@ void sim_config_default(sim_config *c) {
   c->seed = 1;
   c->width = 640;
   c->height = 480;
+  c->rot_scale = c->depth_scale = c->spread_scale = 1;
+}
+
+int sim_inject_outliers(acal_problem *p, double fraction, double min_px, double max_px, uint64_t seed,
+                        unsigned char *flags) {
+  sim_rng rng;
+  sim_rng_seed(&rng, seed ^ 0x5eedull);
+  int n = 0;
+  for (int k = 0; k < p->num_obs; k++) {
+    int out = sim_uniform(&rng) < fraction;
+    if (flags) flags[k] = (unsigned char)out;
+    if (!out) continue;
+    double a = 2 * 3.14159265358979323846 * sim_uniform(&rng);
+    double mag = min_px + (max_px - min_px) * sim_uniform(&rng);
+    p->obs[k].u += (acal_real)(mag * cos(a));
+    p->obs[k].v += (acal_real)(mag * sin(a));
+    n++;
+  }
+  return n;
 }
 
 #define DEG (3.14159265358979323846 / 180)
@@ -51,16 +70,20 @@ void sim_config_default(sim_config *c) {
  * the station-0 gripper frame: rotation (axis-angle, rad) then translation. */
 typedef struct { double w[3], d[3]; } motion;
 
+static double g_rs = 1, g_ds = 1; /* scales of the motion set being built */
+
 static int add_motion(motion *m, int n, int max, double wx, double wy, double wz,
                       double dx, double dy, double dz) {
   if (n >= max) return n;
+  wx *= g_rs; wy *= g_rs; wz *= g_rs; dz *= g_ds;
   m[n].w[0] = wx; m[n].w[1] = wy; m[n].w[2] = wz;
   m[n].d[0] = dx; m[n].d[1] = dy; m[n].d[2] = dz;
   return n + 1;
 }
 
-static int make_motions(sim_motions set, motion *m, int max) {
+static int make_motions(sim_motions set, motion *m, int max, double rs, double ds) {
   int n = 0;
+  g_rs = rs; g_ds = ds;
   n = add_motion(m, n, max, 0, 0, 0, 0, 0, 0); /* station 0 */
   if (set == SIM_MINIMAL) {
     /* Lemma 1: 5 translations, no more than 3 coplanar; 2 compound motions */
@@ -111,7 +134,7 @@ static void mat_from_w(const double w[3], acal_real R[9]) {
 int sim_generate(const sim_config *c, acal_problem *p, acal_result *truth, char *err, size_t errlen) {
   enum { MAXM = 256 };
   static motion mv[MAXM];
-  int nm = make_motions(c->motions, mv, MAXM);
+  int nm = make_motions(c->motions, mv, MAXM, c->rot_scale, c->depth_scale);
   if (c->points < 1 || c->points > ACAL_MAX_POINTS) {
     snprintf(err, errlen, "--points must be 1..%d (ACAL_MAX_POINTS)", ACAL_MAX_POINTS);
     return -1;
@@ -148,8 +171,8 @@ int sim_generate(const sim_config *c, acal_problem *p, acal_result *truth, char 
       truth->X[i][1] = 2;
       truth->X[i][2] = 180;
     } else {
-      truth->X[i][0] = (acal_real)(-55 + 110 * sim_uniform(&rng));
-      truth->X[i][1] = (acal_real)(-40 + 80 * sim_uniform(&rng));
+      truth->X[i][0] = (acal_real)(c->spread_scale * (-55 + 110 * sim_uniform(&rng)));
+      truth->X[i][1] = (acal_real)(c->spread_scale * (-40 + 80 * sim_uniform(&rng)));
       truth->X[i][2] = (acal_real)(170 + 20 * sim_uniform(&rng));
     }
   }

@@ -17,12 +17,21 @@ typedef struct sim_config {
   double robot_r_deg;    /* rotation noise about Y_g, default 0.03 */
   uint64_t seed;
   int width, height;     /* image, default 640 x 480 */
+  /* Degenerate cells for reliability tests (defaults 1): scale of all
+   * rotation angles, of the translations along the gripper z axis, and of
+   * the point spread around the optical axis. */
+  double rot_scale, depth_scale, spread_scale;
 } sim_config;
 
 void sim_config_default(sim_config *c);
 /* Fill p (finished) with the simulated session and truth with the true
  * parameters. Returns 0, or -1 with a message in err. */
 int sim_generate(const sim_config *c, acal_problem *p, acal_result *truth, char *err, size_t errlen);
+/* Replace a fraction of the observations by gross errors of min..max px in a
+ * random direction; flags (may be NULL, p->num_obs entries) marks them.
+ * Returns the number injected. */
+int sim_inject_outliers(acal_problem *p, double fraction, double min_px, double max_px, uint64_t seed,
+                        unsigned char *flags);
 /* Write p as an acal-session 1 file. */
 int sim_write_session(FILE *f, const acal_problem *p, const char *comment);
 

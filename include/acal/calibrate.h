@@ -12,6 +12,14 @@
 #include "acal/camera.h"
 #include "acal/problem.h"
 
+/* Robust loss on the 2-D residual r of one observation, applied by
+ * iteratively reweighted least squares inside the same reduction. */
+typedef enum acal_loss {
+  ACAL_LOSS_NONE = 0,   /* least squares */
+  ACAL_LOSS_HUBER = 1,  /* quadratic to c sigma, linear beyond */
+  ACAL_LOSS_CAUCHY = 2  /* (c sigma)^2 log(1 + |r|^2 / (c sigma)^2) */
+} acal_loss;
+
 typedef struct acal_options {
   acal_model model;               /* distortion model to estimate; default ACAL_MODEL_FULL */
   /* Station classification: a station whose rotation from station 0 is below
@@ -36,7 +44,27 @@ typedef struct acal_options {
    * (the scaled gradient is at rounding level). Default 1e-10 / 1e-5. */
   acal_real gradient_tolerance;
   acal_real initial_lambda;       /* LM damping relative to diag(N); default 1e-6 */
+  /* A global whose variance inflation exceeds this is reported weak
+   * (summary.weak); default 1e4, i.e. correlations multiply its sigma by 100. */
+  acal_real max_inflation;
+  /* If > 0: a condition number of the scaled reduced system above this makes
+   * the calibration fail with ACAL_ERR_ILL_CONDITIONED instead of warning.
+   * Default 0 (warn only). */
+  acal_real max_condition;
   int skip_refinement;            /* 1: closed-form start only */
+  /* Outliers.  loss != NONE refines with the robust loss first (its sigma
+   * estimated robustly from the residuals); reject_outliers then runs data
+   * snooping: Baarda's w-test w = e / (sigma0 sqrt(q_vv)) on every residual,
+   * rejection of the observations above w_critical, least-squares re-solve,
+   * until none is above.  Rejected observations are flagged in
+   * acal_workspace.rejected and counted in summary.rejected. */
+  acal_loss loss;                 /* default ACAL_LOSS_NONE */
+  acal_real loss_width;           /* c in robust sigmas; 0 = 1.345 (Huber), 2.385 (Cauchy) */
+  int reject_outliers;            /* default 0 */
+  acal_real w_critical;           /* default 3.29 (two-sided alpha = 0.001) */
+  /* A global is weak when a 1-sigma change of it moves the image at the
+   * corner by more than this many pixels; default 2. */
+  acal_real max_sigma_px;
 } acal_options;
 
 typedef enum acal_stop {
@@ -61,6 +89,19 @@ typedef struct acal_summary {
   acal_real initial_cost, final_cost; /* sum of squared residuals, px^2 */
   acal_real rms_px;           /* sqrt(cost / n) */
   acal_real sigma0_px;        /* sqrt(cost / (n - m)), eq. (21) */
+  /* Conditioning of the reduced system (23) at the solution, after scaling
+   * it to unit diagonal: largest / smallest eigenvalue. */
+  acal_real condition;
+  /* Variance inflation of each global (ACAL_P_* order): how much its variance
+   * grows through correlation with the others, (S^-1)_kk S_kk >= 1. */
+  acal_real inflation[ACAL_NUM_GLOBAL];
+  /* Image effect of each global's sigma: how far a 1-sigma change moves a
+   * point at the image corner, px (0 for excluded parameters). */
+  acal_real sigma_effect_px[ACAL_NUM_GLOBAL];
+  /* ACAL_P_* bits of the weak globals: inflation above max_inflation or
+   * sigma_effect_px above max_sigma_px */
+  uint32_t weak;
+  int rejected;               /* observations rejected as outliers */
 } acal_summary;
 
 typedef struct acal_result {
@@ -99,6 +140,11 @@ typedef struct acal_workspace {
   int32_t active[ACAL_NUM_GLOBAL];                  /* active global indices */
   int32_t m;                                        /* their count */
   uint8_t is_translation[ACAL_MAX_STATIONS];
+  /* robust loss in force for acal_normal_equations(): kind and sigma (px) */
+  int32_t loss;
+  acal_real loss_sigma, loss_width;
+  int32_t num_rejected;
+  uint8_t rejected[ACAL_MAX_OBS];                   /* 1: observation k left out as an outlier */
 } acal_workspace;
 
 void acal_options_default(acal_options *o);
@@ -118,6 +164,11 @@ acal_status acal_refine(const acal_problem *p, const acal_options *o,
 /* Gauss-Markov covariances at res, eqs. (21), (24)-(26). */
 acal_status acal_covariance(const acal_problem *p, acal_workspace *ws, acal_result *res);
 
+/* Short name of global parameter k ("fx", "t_z", "rot_x", ...) and the kind
+ * of motion that constrains it; for reports of weak parameters. */
+const char *acal_param_name(int k);
+const char *acal_param_motion_hint(int k);
+
 /* Cross-covariances on request, valid after acal_covariance() with the same ws:
  * eq. (27) between points i and k (3x3), eq. (28) between point i and the
  * globals (3 x ACAL_NUM_GLOBAL, ACAL_P_* columns). */
@@ -132,6 +183,8 @@ acal_status acal_covariance_point_global(const acal_workspace *ws, const acal_re
  * diagonal), writing ws->dx0 and ws->dX.  ws->active/m must be set
  * (acal_workspace_set_model). */
 void acal_workspace_set_model(acal_workspace *ws, acal_model model);
+/* No loss, no rejections; acal_initial_estimate() calls it. */
+void acal_workspace_reset(acal_workspace *ws);
 acal_status acal_normal_equations(const acal_problem *p, const acal_result *res,
                                   acal_workspace *ws, acal_real *cost);
 acal_status acal_reduce_solve(const acal_problem *p, acal_workspace *ws, acal_real lambda);

@@ -30,6 +30,7 @@ typedef enum acal_status {
   ACAL_ERR_SINGULAR,          /* normal equations singular (parameters not determined) */
   ACAL_ERR_DIVERGED,          /* refinement produced non-finite values */
   ACAL_ERR_NO_REDUNDANCY,     /* n - m <= 0: no variance estimate possible */
+  ACAL_ERR_ILL_CONDITIONED,   /* reduced system too ill-conditioned (options.max_condition) */
   ACAL_STATUS_COUNT
 } acal_status;
 
