@@ -34,7 +34,7 @@ TOOL_HDR := tools/common.h tools/sim.h
 HDR := $(wildcard include/acal/*.h) $(wildcard lib/*.h)
 UNIT_TESTS := test_model test_session test_solver test_reliability
 
-.PHONY: all lib tools test test-one demo bench deps clean check-heap
+.PHONY: all lib tools test test-build demo bench deps clean fuzz fuzz-smoke fuzz-build lint valgrind
 all: lib tools
 lib: $(B)/libactivecal.a
 tools: $(TOOLS:%=$(B)/bin/%)
@@ -83,9 +83,40 @@ endif
 test-build: $(TEST_BINS) lib tools
 
 test: deps
-	$(MAKE) REAL=double test-build
-	$(MAKE) REAL=float test-build
+	$(MAKE) REAL=double test-build fuzz-build
+	$(MAKE) REAL=float test-build fuzz-build
 	sh tests/run.sh
+
+# ---- fuzzing (libFuzzer; clang) ----
+CLANG ?= clang
+FUZZ_LIMITS := -DACAL_MAX_POINTS=16 -DACAL_MAX_STATIONS=64
+FUZZ_TARGETS := session solver
+FUZZ_SECONDS ?= 300
+fuzz-build: $(FUZZ_TARGETS:%=$(B)/fuzz/fuzz_%)
+$(B)/fuzz/fuzz_%: tests/fuzz/fuzz_%.c $(LIB_SRC) $(HDR) tools/sim.c tools/sim.h
+	@mkdir -p $(dir $@)
+	$(CLANG) -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -std=c11 $(WARN) \
+	  -Iinclude -Itools $(REALDEF) $(FUZZ_LIMITS) $< $(LIB_SRC) tools/sim.c -lm -o $@
+# make fuzz [FUZZ_SECONDS=N]: each target, both precisions, N seconds each
+fuzz: deps
+	$(MAKE) REAL=double fuzz-build
+	$(MAKE) REAL=float fuzz-build
+	for b in build build-float; do for t in $(FUZZ_TARGETS); do \
+	  sh tests/fuzz/run.sh $$b/fuzz/fuzz_$$t $$t $(FUZZ_SECONDS) || exit 1; done; done
+fuzz-smoke:
+	$(MAKE) FUZZ_SECONDS=10 fuzz
+
+# ---- static analysis ----
+LINT_SRC := $(wildcard lib/*.c port/linux/*.c)
+lint: deps
+	cppcheck --quiet --error-exitcode=1 --enable=warning,performance,portability --std=c11 \
+	  --suppress=missingIncludeSystem --inline-suppr -Iinclude -Ilib $(LINT_SRC)
+	clang-tidy --quiet $(LINT_SRC) -- -std=c11 -Iinclude -Ilib $(HOST_LIMITS)
+	@echo "lint: clean"
+
+# ---- valgrind memcheck on the tools ----
+valgrind: tools
+	sh tests/test_valgrind.sh $(B)/bin
 
 deps:
 	@sh tests/deps.sh

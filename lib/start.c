@@ -115,25 +115,25 @@ acal_status acal_initial_estimate(const acal_problem *p, const acal_options *o,
   acal_real vc[3], vscale;
   if (virtual_point_spread(p, ws, vc, &vscale) < o->coplanar_ratio) return ACAL_ERR_TRANSLATIONS_COPLANAR;
   vscale = R_SQRT(R_C(3)) / vscale;
-  int anchors = 0, eqs = 0;
+  int anchors = 0, eqs = 0, used = 0;
   acal_real cu = 0, cv = 0;
   for (int k = 0; k < p->num_obs; k++) {
     const acal_obs *ob = &p->obs[k];
     if (ws->is_translation[ob->station] == 1 && ws->pt[ob->point].nobs >= 2) {
-      cu += ob->u; cv += ob->v; eqs += 2;
+      cu += ob->u; cv += ob->v; eqs += 2; used++;
     }
   }
   for (int i = 0; i < N; i++) if (ws->pt[i].nobs >= 2) anchors++;
   /* 8 + 3 N unknowns in the homogeneous fit, up to scale */
   if (anchors == 0 || eqs < 8 + 3 * anchors) return ACAL_ERR_FEW_TRANSLATIONS;
-  cu /= (acal_real)(eqs / 2); cv /= (acal_real)(eqs / 2);
+  cu /= (acal_real)used; cv /= (acal_real)used;
   acal_real md = 0;
   for (int k = 0; k < p->num_obs; k++) {
     const acal_obs *ob = &p->obs[k];
     if (ws->is_translation[ob->station] == 1 && ws->pt[ob->point].nobs >= 2)
       md += R_SQRT((ob->u - cu) * (ob->u - cu) + (ob->v - cv) * (ob->v - cv));
   }
-  md /= (acal_real)(eqs / 2);
+  md /= (acal_real)used;
   acal_real iscale = (md > 0) ? R_SQRT(R_C(2)) / md : R_C(1); /* Hartley normalisation */
 
   /* Accumulate the fit's normal matrix in bordered block form: G (9x9) for
@@ -289,7 +289,6 @@ acal_status acal_initial_estimate(const acal_problem *p, const acal_options *o,
   for (int i = 0; i < N; i++) {
     if (ws->pt[i].nobs >= 2) continue;
     acal_real Np[9] = {0}, bp[3] = {0}, Ni[9];
-    last = -1;
     for (int k = 0; k < p->num_obs; k++) {
       const acal_obs *ob = &p->obs[k];
       if (ob->point != i) continue;

@@ -59,3 +59,14 @@ if [ -x "$bin/acal-mc" ]; then
   has mc-reports-sigmas "$tmp/out" "GM/MC"
   t mc-bad-arg 2 "$bin/acal-mc" --runs 0
 fi
+"$bin/acal-sim" --points 10 --motions large --outliers 0.05 --seed 5 -o "$tmp/out.acal"
+t robust-calibrate 0 "$bin/acal-calibrate" "$tmp/out.acal" --loss cauchy --reject-outliers -o "$tmp/rob.json"
+has robust-reports-rejections "$tmp/out" "observations rejected as outliers"
+has robust-json-rejected "$tmp/rob.json" '"rejected": \[\['
+t bad-loss 2 "$bin/acal-calibrate" "$tmp/out.acal" --loss quadratic
+"$bin/acal-sim" --points 2 --motions initial --seed 5 -o "$tmp/weak.acal"
+t weak-warns 0 "$bin/acal-calibrate" "$tmp/weak.acal"
+has weak-warning-names-parameter "$tmp/err" "warning: fx is weakly determined"
+has weak-warning-names-motion "$tmp/err" "translations along the optical axis"
+t ill-conditioned-error 1 "$bin/acal-calibrate" "$tmp/weak.acal" --max-condition 10
+has ill-conditioned-reason "$tmp/err" "nearly undetermined"
