@@ -13,7 +13,7 @@ acal_status acal_problem_init(acal_problem *p, uint32_t abi) {
   p->finished = 0;
   p->line_no = 0;
   p->header_seen = 0;
-  for (int j = 0; j < ACAL_MAX_STATIONS; j++) p->stations[j].has_pose = 0;
+  for (int j = 0; j < ACAL_MAX_STATIONS; j++) p->stations[j].has_pose = p->stations[j].is_motion = 0;
   memset(p->seen, 0, sizeof p->seen);
   return ACAL_OK;
 }
@@ -42,10 +42,11 @@ acal_status acal_problem_add_pose_matrix(acal_problem *p, int32_t j, const acal_
   if (acal_mat3_det(R) < 0) return ACAL_ERR_QUATERNION;
   acal_station *s = &p->stations[j];
   if (s->has_pose) return ACAL_ERR_DUPLICATE;
-  for (int k = 0; k < 9; k++) s->R_bg[k] = R[k];
-  if (acal_rot_orthonormalize(s->R_bg) != 0) return ACAL_ERR_QUATERNION;
-  for (int k = 0; k < 3; k++) s->t_bg[k] = t[k];
+  for (int k = 0; k < 9; k++) s->R_g0j[k] = R[k];
+  if (acal_rot_orthonormalize(s->R_g0j) != 0) return ACAL_ERR_QUATERNION;
+  for (int k = 0; k < 3; k++) s->t_g0j[k] = t[k];
   s->has_pose = 1;
+  s->is_motion = 0;
   if (j + 1 > p->num_stations) p->num_stations = j + 1;
   p->finished = 0;
   return ACAL_OK;
@@ -85,13 +86,40 @@ acal_status acal_problem_finish(acal_problem *p) {
   if (p->num_obs == 0) return ACAL_ERR_EMPTY;
   for (int k = 0; k < p->num_obs; k++)
     if (!p->stations[p->obs[k].station].has_pose) return ACAL_ERR_NO_POSE;
-  const acal_station *s0 = &p->stations[0];
+  acal_station *s0 = &p->stations[0];
   if (!s0->has_pose) return ACAL_ERR_NO_POSE;
+  if (!s0->is_motion) {
+    for (int k = 0; k < 9; k++) p->R_bg0[k] = s0->R_g0j[k];
+    for (int k = 0; k < 3; k++) p->t_bg0[k] = s0->t_g0j[k];
+  }
   for (int j = 0; j < p->num_stations; j++) {
     acal_station *s = &p->stations[j];
-    if (s->has_pose) acal_motion_from_poses(s0->R_bg, s0->t_bg, s->R_bg, s->t_bg, s->R_g0j, s->t_g0j);
+    if (!s->has_pose || s->is_motion) continue;
+    acal_real R[9], t[3];
+    acal_motion_from_poses(p->R_bg0, p->t_bg0, s->R_g0j, s->t_g0j, R, t);
+    for (int k = 0; k < 9; k++) s->R_g0j[k] = R[k];
+    for (int k = 0; k < 3; k++) s->t_g0j[k] = t[k];
+    s->is_motion = 1;
   }
   p->finished = 1;
+  return ACAL_OK;
+}
+
+acal_status acal_problem_pose(const acal_problem *p, int32_t j, acal_real R[9], acal_real t[3]) {
+  if (!p || !R || !t || j < 0 || j >= ACAL_MAX_STATIONS) return ACAL_ERR_ARGUMENT;
+  const acal_station *s = &p->stations[j];
+  if (!s->has_pose) return ACAL_ERR_NO_POSE;
+  if (!s->is_motion) {
+    for (int k = 0; k < 9; k++) R[k] = s->R_g0j[k];
+    for (int k = 0; k < 3; k++) t[k] = s->t_g0j[k];
+    return ACAL_OK;
+  }
+  /* T_bg_j = T_bg_0 inv(H_g0j) = (R0 H^T, t0 - R0 H^T t_H) */
+  acal_real Q[9], u[3];
+  acal_mat3_mult(p->R_bg0, s->R_g0j, Q);
+  acal_mat3_vec(Q, s->t_g0j, u);
+  for (int k = 0; k < 9; k++) R[k] = Q[k];
+  for (int k = 0; k < 3; k++) t[k] = p->t_bg0[k] - u[k];
   return ACAL_OK;
 }
 

@@ -54,7 +54,7 @@ static int cost_at(const acal_problem *p, const acal_workspace *ws, const acal_c
       last = o->station;
     }
     acal_real r[2], w;
-    if (ws->rejected[k]) continue;
+    if (acal_obs_rejected(ws, k)) continue;
     if (acal_residual(cam, &f, X[o->point], o->u, o->v, r, 0, 0)) return -1;
     c += obs_loss(ws, r, &w);
   }
@@ -86,7 +86,7 @@ acal_status acal_normal_equations(const acal_problem *p, const acal_result *res,
       last = o->station;
     }
     acal_real r[2], Jg[2 * ACAL_NUM_GLOBAL], Jx[6], Ja[2 * ACAL_NUM_GLOBAL], w;
-    if (ws->rejected[k]) continue;
+    if (acal_obs_rejected(ws, k)) continue;
     if (acal_residual(&res->camera, &f, res->X[o->point], o->u, o->v, r, Jg, Jx))
       return ACAL_ERR_POINT_BEHIND;
     c += obs_loss(ws, r, &w);

@@ -28,7 +28,7 @@ acal_real acal_robust_sigma(const acal_problem *p, const acal_workspace *ws, con
     n = 0;
     for (int k = 0; k < p->num_obs; k++) {
       const acal_obs *o = &p->obs[k];
-      if (ws->rejected[k]) continue;
+      if (acal_obs_rejected(ws, k)) continue;
       if (o->station != last) {
         acal_station_frame_make(res->R_cg, res->t_cg, p->stations[o->station].R_g0j, p->stations[o->station].t_g0j, &f);
         last = o->station;
@@ -94,7 +94,7 @@ int acal_snoop(const acal_problem *p, acal_workspace *ws, const acal_result *res
     int last = -1, rejected = 0;
     for (int k = 0; k < p->num_obs; k++) {
       const acal_obs *o = &p->obs[k];
-      if (ws->rejected[k]) continue;
+      if (acal_obs_rejected(ws, k)) continue;
       if (o->station != last) {
         acal_station_frame_make(res->R_cg, res->t_cg, p->stations[o->station].R_g0j, p->stations[o->station].t_g0j, &f);
         last = o->station;
@@ -105,7 +105,7 @@ int acal_snoop(const acal_problem *p, acal_workspace *ws, const acal_result *res
        * inflates its neighbours' w (masking), so those wait for the re-solve.
        * A point keeps at least 3 observations. */
       if (w > w_critical && w >= R_C(0.5) * wmax && ws->pt[o->point].nobs > 3) {
-        ws->rejected[k] = 1;
+        ws->rejected[k >> 3] |= (uint8_t)(1u << (k & 7));
         ws->pt[o->point].nobs--;
         ws->num_rejected++;
         rejected++;

@@ -62,8 +62,8 @@ static void test_outlier_target(void) {
     CHECK(st == ACAL_OK, "robust: %s", acal_strerror(st));
     errs e1 = errors();
     for (int k = 0; k < P.num_obs; k++) {
-      if (OUT[k]) caught += WS.rejected[k];
-      else { good++; good_rejected += WS.rejected[k]; }
+      if (OUT[k]) caught += acal_obs_rejected(&WS, k);
+      else { good++; good_rejected += acal_obs_rejected(&WS, k); }
     }
     CHECK(RES.summary.rejected == WS.num_rejected, "summary count");
     double a0[5] = {e0.f, e0.c, e0.rot, e0.t, e0.X}, a1[5] = {e1.f, e1.c, e1.rot, e1.t, e1.X}, an[5] = {en.f, en.c, en.rot, en.t, en.X};

@@ -30,7 +30,10 @@ static void test_good(void) {
   CHECK(P.num_obs == 3 && P.num_points == 4 && P.num_stations == 2, "counts %d %d %d", (int)P.num_obs, (int)P.num_points, (int)P.num_stations);
   CHECK_NEAR(P.obs[2].u, 100, 1e-9, "1e2");
   CHECK_NEAR(P.obs[2].v, 20, 1e-9, "2E+1");
-  CHECK_NEAR(P.stations[1].t_bg[0], 15, 1e-9, "1.5e1");
+  acal_real Rb[9], tb[3];
+  CHECK(acal_problem_pose(&P, 1, Rb, tb) == ACAL_OK, "pose back");
+  CHECK_NEAR(tb[0], 15, 1e-9, "1.5e1 (T_bg recovered after finish)");
+  CHECK_NEAR(Rb[7], 1, 1e-6, "R_bg recovered");
   /* H_g01 for R_1 = Rx(90): t = R1^T (t0 - t1) */
   CHECK_NEAR(P.stations[1].t_g0j[0], -14, 1e-6, "t_g01 x");
 }
@@ -78,7 +81,8 @@ static void test_errors(void) {
 static void test_small_quaternion_error_renormalised(void) {
   acal_status st = feed(GOOD_HEAD "pose 1 0 0 0 1.0000005 0 0 0\nobs 0 0 1 1\nobs 1 0 1 1\n");
   CHECK(st == ACAL_OK, "%s", acal_strerror(st));
-  const acal_real *R = P.stations[1].R_bg;
+  acal_real R[9], t[3];
+  acal_problem_pose(&P, 1, R, t);
   CHECK_NEAR(R[0], 1, 1e-6, "renormalised");
 }
 
@@ -89,6 +93,18 @@ static void test_keeps_good_data(void) {
   /* the caller may carry on after a bad line */
   CHECK(acal_session_line(&P, "obs 0 2 3 3", 11) == ACAL_OK, "continue");
   CHECK(acal_problem_finish(&P) == ACAL_OK, "finish");
+}
+
+static void test_add_after_finish(void) {
+  /* a daemon adds stations one by one and finishes after each */
+  CHECK(feed(GOOD_HEAD "obs 0 0 1 1\n") == ACAL_OK, "first");
+  acal_real t[3] = {11, 2, 3}, q[4] = {1, 0, 0, 0};
+  CHECK(acal_problem_add_pose(&P, 1, t, q) == ACAL_OK, "pose 1");
+  CHECK(acal_problem_add_obs(&P, 1, 0, 2, 2) == ACAL_OK, "obs 1");
+  CHECK(acal_problem_finish(&P) == ACAL_OK, "finish again");
+  CHECK_NEAR(P.stations[1].t_g0j[0], -10, 1e-9, "H_g01 from the kept T_bg0");
+  CHECK_NEAR(P.stations[0].t_g0j[0], 0, 1e-9, "station 0 stays identity");
+  CHECK(acal_problem_finish(&P) == ACAL_OK && fabs((double)P.stations[1].t_g0j[0] + 10) < 1e-9, "finish is idempotent");
 }
 
 static void test_abi_and_limits(void) {
@@ -121,6 +137,7 @@ int main(int argc, char **argv) {
     {"errors", test_errors},
     {"small_quaternion_error_renormalised", test_small_quaternion_error_renormalised},
     {"keeps_good_data", test_keeps_good_data},
+    {"add_after_finish", test_add_after_finish},
     {"abi_and_limits", test_abi_and_limits},
     {"parse_real", test_parse_real},
   };

@@ -125,8 +125,11 @@ static void subset(int (*keep)(int j, const acal_station *s), int extra_point) {
   acal_problem_init(&Q, ACAL_ABI);
   acal_problem_set_image(&Q, P.width, P.height);
   for (int j = 0; j < P.num_stations; j++)
-    if (P.stations[j].has_pose && keep(j, &P.stations[j]))
-      acal_problem_add_pose_matrix(&Q, j, P.stations[j].R_bg, P.stations[j].t_bg);
+    if (P.stations[j].has_pose && keep(j, &P.stations[j])) {
+      acal_real R[9], t[3];
+      acal_problem_pose(&P, j, R, t);
+      acal_problem_add_pose_matrix(&Q, j, R, t);
+    }
   for (int k = 0; k < P.num_obs; k++) {
     const acal_obs *o = &P.obs[k];
     if (Q.stations[o->station].has_pose) acal_problem_add_obs(&Q, o->station, o->point, o->u, o->v);
@@ -206,9 +209,10 @@ static void test_lemma1_violations(void) {
   acal_problem_init(&Q, ACAL_ABI);
   acal_problem_set_image(&Q, P.width, P.height);
   for (int j = 0; j < P.num_stations; j++) {
-    acal_real Ri[9], ti[3];
-    for (int a = 0; a < 3; a++) for (int b = 0; b < 3; b++) Ri[3 * a + b] = P.stations[j].R_bg[3 * b + a];
-    acal_mat3_vec(Ri, P.stations[j].t_bg, ti);
+    acal_real Ri[9], ti[3], Rb[9], tb[3];
+    acal_problem_pose(&P, j, Rb, tb);
+    for (int a = 0; a < 3; a++) for (int b = 0; b < 3; b++) Ri[3 * a + b] = Rb[3 * b + a];
+    acal_mat3_vec(Ri, tb, ti);
     for (int k = 0; k < 3; k++) ti[k] = -ti[k];
     acal_problem_add_pose_matrix(&Q, j, Ri, ti);
   }

@@ -96,7 +96,7 @@ void tool_write_result_json(FILE *f, const acal_result *r, const acal_problem *p
       fprintf(f, ",\n  \"rejected\": [");
       first = 1;
       for (int k = 0; k < p->num_obs; k++)
-        if (ws->rejected[k]) {
+        if (acal_obs_rejected(ws, k)) {
           fprintf(f, "%s[%d, %d]", first ? "" : ", ", p->obs[k].station, p->obs[k].point);
           first = 0;
         }

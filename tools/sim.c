@@ -229,10 +229,11 @@ int sim_write_session(FILE *f, const acal_problem *p, const char *comment) {
   for (int j = 0; j < p->num_stations; j++) {
     const acal_station *s = &p->stations[j];
     if (!s->has_pose) continue;
-    acal_real q[4];
-    acal_rot_to_quat(s->R_bg, q);
-    fprintf(f, "pose %d %.9g %.9g %.9g %.12f %.12f %.12f %.12f\n", j, (double)s->t_bg[0],
-            (double)s->t_bg[1], (double)s->t_bg[2], (double)q[0], (double)q[1], (double)q[2], (double)q[3]);
+    acal_real q[4], R[9], t[3];
+    acal_problem_pose(p, j, R, t);
+    acal_rot_to_quat(R, q);
+    fprintf(f, "pose %d %.9g %.9g %.9g %.12f %.12f %.12f %.12f\n", j, (double)t[0],
+            (double)t[1], (double)t[2], (double)q[0], (double)q[1], (double)q[2], (double)q[3]);
   }
   for (int k = 0; k < p->num_obs; k++) {
     const acal_obs *o = &p->obs[k];

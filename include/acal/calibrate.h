@@ -144,8 +144,13 @@ typedef struct acal_workspace {
   int32_t loss;
   acal_real loss_sigma, loss_width;
   int32_t num_rejected;
-  uint8_t rejected[ACAL_MAX_OBS];                   /* 1: observation k left out as an outlier */
+  uint8_t rejected[(ACAL_MAX_OBS + 7) / 8];         /* bit k: observation k left out as an outlier */
 } acal_workspace;
+
+/* 1 if observation k (index into acal_problem.obs) was rejected as an outlier. */
+static inline int acal_obs_rejected(const acal_workspace *ws, int k) {
+  return (ws->rejected[k >> 3] >> (k & 7)) & 1;
+}
 
 void acal_options_default(acal_options *o);
 

@@ -26,8 +26,7 @@ static void copy_from_base(void) {
   for (int j = 0; j < BASE.num_stations; j++) {
     if (!BASE.stations[j].has_pose) continue;
     acal_real R[9], t[3], w[3] = {0, 0, 0}, E[9];
-    memcpy(R, BASE.stations[j].R_bg, sizeof R);
-    memcpy(t, BASE.stations[j].t_bg, sizeof t);
+    acal_problem_pose(&BASE, j, R, t);
     unsigned op = byte();
     if (op < 16) continue;                 /* station lost */
     if (op < 40) {                          /* pose disturbed */
