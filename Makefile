@@ -27,14 +27,14 @@ EIGEN_INC ?= /usr/include/eigen3
 LIB_SRC := $(wildcard lib/*.c)
 LIB_OBJ := $(LIB_SRC:lib/%.c=$(B)/obj/%.o)
 SAN_OBJ := $(LIB_SRC:lib/%.c=$(B)/san/obj/%.o)
-TOOLS := acal-sim acal-calibrate acal-mc acal-bench
-C_TOOLS := acal-sim acal-calibrate acal-mc
+TOOLS := acal-sim acal-calibrate acal-mc acal-compare acal-bench
+C_TOOLS := acal-sim acal-calibrate acal-mc acal-compare
 TOOL_COMMON := tools/common.c tools/sim.c
 TOOL_HDR := tools/common.h tools/sim.h
 HDR := $(wildcard include/acal/*.h) $(wildcard lib/*.h)
 UNIT_TESTS := test_model test_session test_solver test_reliability
 
-.PHONY: all lib tools test test-build demo bench deps clean fuzz fuzz-smoke fuzz-build lint valgrind
+.PHONY: all lib tools test test-build demo bench deps clean fuzz fuzz-smoke fuzz-build lint valgrind cross firmware-test
 all: lib tools
 lib: $(B)/libactivecal.a
 tools: $(TOOLS:%=$(B)/bin/%)
@@ -106,6 +106,14 @@ fuzz: deps
 fuzz-smoke:
 	$(MAKE) FUZZ_SECONDS=10 fuzz
 
+# ---- firmware: Cortex-M cross build and the calibration on an emulated MCU ----
+cross: deps
+	sh port/mps2/cross.sh build-cross
+firmware-test: deps
+	$(MAKE) REAL=double tools
+	sh port/mps2/cross.sh build-cross > /dev/null
+	sh port/mps2/firmware-test.sh build-cross
+
 # ---- static analysis ----
 LINT_SRC := $(wildcard lib/*.c port/linux/*.c)
 lint: deps
@@ -132,4 +140,4 @@ bench: deps
 	build-float/bin/acal-bench --json build/bench.json --append
 
 clean:
-	rm -rf build build-float
+	rm -rf build build-float build-cross

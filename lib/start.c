@@ -328,7 +328,7 @@ acal_status acal_calibrate(const acal_problem *p, const acal_options *o,
                            acal_workspace *ws, acal_result *res) {
   if (!p || !o || !ws || !res) return ACAL_ERR_ARGUMENT;
   if (p->abi != ACAL_ABI) return ACAL_ERR_ABI_MISMATCH;
-  if (o->loss < ACAL_LOSS_NONE || o->loss > ACAL_LOSS_CAUCHY || !(o->loss_width >= 0) || !(o->w_critical > 0))
+  if ((unsigned)o->loss > (unsigned)ACAL_LOSS_CAUCHY || !(o->loss_width >= 0) || !(o->w_critical > 0))
     return ACAL_ERR_ARGUMENT;
   acal_status st = acal_initial_estimate(p, o, ws, res);
   if (st == ACAL_OK && !o->skip_refinement) {

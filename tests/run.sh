@@ -35,6 +35,12 @@ for b in build build-float; do
   for t in session solver; do run "fuzz-smoke $b $t" sh tests/fuzz/run.sh "$b/fuzz/fuzz_$t" "$t" "${FUZZ_SMOKE_SECONDS:-10}"; done
 done
 run "valgrind" sh tests/test_valgrind.sh build/bin
+if out=$(sh port/mps2/cross.sh build-cross 2>&1); then
+  echo "PASS cross/build-and-budget: $(printf '%s\n' "$out" | grep '^budget')"; pass=$((pass + 1))
+else
+  printf '%s\n' "$out" | tail -20; echo "FAIL cross/build-and-budget"; fail=$((fail + 1))
+fi
+run "firmware" sh port/mps2/firmware-test.sh build-cross
 run "lint" sh tests/test_lint.sh
 echo "$pass passed, $fail failed"
 [ "$fail" = 0 ]

@@ -276,6 +276,18 @@ int tool_read_result_json(const char *path, acal_result *r) {
         if (x->type != 'a' || x->count != 3) { rc = -1; break; }
         for (int k = 0; k < 3; k++) if (jnumber(x->items[k], &r->X[i][k])) rc = -1;
       }
+      const jv *sg = jget(root, "sigma");
+      if (sg) { /* optional: sigmas of the camera and the hand-eye transform */
+        static const char *cn[7] = {"u0", "v0", "fx", "fy", "k1", "p1", "p2"};
+        for (int k = 0; k < 7; k++) jnumber(jget(sg, cn[k]), &r->sigma_camera[k]);
+        const jv *st = jget(sg, "t"), *sr = jget(sg, "rpy_deg");
+        for (int k = 0; k < 3; k++) {
+          if (st && st->type == 'a' && st->count == 3) jnumber(st->items[k], &r->sigma_t[k]);
+          if (sr && sr->type == 'a' && sr->count == 3 && !jnumber(sr->items[k], &r->sigma_rpy[k]))
+            r->sigma_rpy[k] = (acal_real)(r->sigma_rpy[k] / 57.29577951308232);
+        }
+        r->has_covariance = 1;
+      }
       r->model = ACAL_MODEL_FULL;
       if (model && model->type == 's') {
         if (!strcmp(model->str, "none")) r->model = ACAL_MODEL_NONE;

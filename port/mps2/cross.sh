@@ -1,0 +1,56 @@
+#!/bin/sh
+# make cross: the core built for Cortex-M4F (float) and Cortex-M7 (double) at
+# -Os and -O2, with the firmware budget's limits; size and stack report; fails
+# if the library needs more than libm and the C string functions, or if the
+# M4F build exceeds the budget (flash 48 KiB, static RAM 64 KiB, stack 4 KiB;
+# the stack is measured on the emulator by make firmware-test).
+set -e
+CC=${ARM_CC:-arm-none-eabi-gcc}
+out=${1:-build-cross}
+LIMITS="-DACAL_MAX_POINTS=16 -DACAL_MAX_STATIONS=256 -DACAL_MAX_OBS=2048"
+command -v "$CC" >/dev/null || { echo "cross: $CC not found (Debian: gcc-arm-none-eabi libnewlib-arm-none-eabi; make deps-cross)" >&2; exit 1; }
+M4F="-mcpu=cortex-m4 -mfpu=fpv4-sp-d16 -mfloat-abi=hard -mthumb -DACAL_REAL_FLOAT=1 -Wdouble-promotion"
+M7="-mcpu=cortex-m7 -mfpu=fpv5-d16 -mfloat-abi=hard -mthumb"
+status=0
+report=$out/report.txt
+mkdir -p "$out"
+: > "$report"
+for cfg in m4f-float-Os m4f-float-O2 m7-double-Os m7-double-O2; do
+  case $cfg in m4f*) arch=$M4F;; *) arch=$M7;; esac
+  opt=-${cfg##*-}
+  d=$out/$cfg
+  rm -rf "$d"; mkdir -p "$d"
+  for f in lib/*.c; do
+    "$CC" $arch $opt -std=c11 -Wall -Wextra -Werror -ffunction-sections -fdata-sections -fstack-usage \
+      -Iinclude $LIMITS -c "$f" -o "$d/$(basename "$f" .c).o"
+  done
+  arm-none-eabi-ar rcs "$d/libactivecal.a" "$d"/*.o
+  # static RAM a calibration needs: the three caller-owned structs
+  printf '#include "acal/acal.h"\nacal_problem p; acal_workspace w; acal_result r;\n' > "$d/ram.c"
+  "$CC" $arch $opt -std=c11 -Iinclude $LIMITS -fno-common -c "$d/ram.c" -o "$d/ram.obj"
+  ram=$(arm-none-eabi-size "$d/ram.obj" | awk 'NR == 2 {print $2 + $3}')
+  {
+    echo "== $cfg ($CC $opt, ACAL_MAX_POINTS=16 ACAL_MAX_STATIONS=256 ACAL_MAX_OBS=2048)"
+    arm-none-eabi-size "$d"/*.o | awk 'NR == 1 {printf "%-16s %8s %8s %8s\n", "object", "text", "data", "bss"; next}
+      {n = $6; sub(".*/", "", n); printf "%-16s %8d %8d %8d\n", n, $1, $2, $3; t += $1; dd += $2; b += $3}
+      END {printf "%-16s %8d %8d %8d   (flash %d bytes = %.1f KiB)\n", "total", t, dd, b, t + dd, (t + dd) / 1024}'
+    echo "static RAM for acal_problem + acal_workspace + acal_result: $ram bytes ($(echo "$ram" | awk '{printf "%.1f", $1/1024}') KiB)"
+    echo "largest stack frames (-fstack-usage):"
+    cat "$d"/*.su | sort -t'	' -k2 -n -r | head -5 | awk -F'\t' '{n = $1; sub(".*/", "", n); printf "  %6d  %s\n", $2, n}'
+  } >> "$report"
+  # symbols from outside the library: libm and the C string functions only
+  def=$(arm-none-eabi-nm --defined-only "$d/libactivecal.a" | awk 'NF == 3 {print $3}' | sort -u)
+  ext=$(arm-none-eabi-nm -u "$d/libactivecal.a" | awk 'NF >= 1 && $NF !~ /:$/ {print $NF}' | sort -u | grep -vxF "$def" || true)
+  extra=$(printf '%s\n' "$ext" | grep -vE '^(sqrtf?|fabsf?|sinf?|cosf?|sincosf?|atan2f?|asinf?|acosf?|powf?|logf?|expf?|mem(set|cpy|move|cmp)|strlen|__aeabi_.*|__stack_chk_fail)$' | grep -v '^$' || true)
+  echo "external symbols: $(echo $ext)" >> "$report"
+  if [ -n "$extra" ]; then echo "FAIL $cfg: the library needs $(echo $extra)" >> "$report"; status=1; fi
+  if [ "$cfg" = m4f-float-Os ]; then
+    flash=$(arm-none-eabi-size "$d"/*.o | awk 'NR > 1 {t += $1 + $2} END {print t}')
+    if [ "$flash" -gt 49152 ]; then echo "FAIL budget: flash $flash > 49152" >> "$report"; status=1; fi
+    if [ "$ram" -gt 65536 ]; then echo "FAIL budget: static RAM $ram > 65536" >> "$report"; status=1; fi
+    echo "budget (M4F float -Os): flash $flash <= 49152, static RAM $ram <= 65536" >> "$report"
+  fi
+  echo >> "$report"
+done
+cat "$report"
+exit $status
