@@ -27,7 +27,10 @@ EIGEN_INC ?= /usr/include/eigen3
 LIB_SRC := $(wildcard lib/*.c)
 LIB_OBJ := $(LIB_SRC:lib/%.c=$(B)/obj/%.o)
 SAN_OBJ := $(LIB_SRC:lib/%.c=$(B)/san/obj/%.o)
-TOOLS := acal-sim acal-calibrate acal-mc acal-compare acal-bench
+TOOLS := acal-sim acal-calibrate acal-mc acal-compare
+ifeq ($(REAL),double)
+  TOOLS += acal-bench
+endif
 C_TOOLS := acal-sim acal-calibrate acal-mc acal-compare
 TOOL_COMMON := tools/common.c tools/sim.c
 TOOL_HDR := tools/common.h tools/sim.h
@@ -44,12 +47,24 @@ $(B)/obj/%.o: lib/%.c $(HDR)
 	$(CC) $(CFLAGS) $(LIB_CFLAGS) -c $< -o $@
 $(B)/libactivecal.a: $(LIB_OBJ)
 	rm -f $@ && ar rcs $@ $^
-$(B)/bin/acal-bench: tools/acal-bench.cpp $(TOOL_COMMON) $(TOOL_HDR) $(B)/libactivecal.a
+# acal-bench runs the double and the float library in one process: the float
+# objects and their glue are linked into one relocatable object whose symbols
+# get an f_ prefix (all but the glue's entry point).
+$(B)/obj/bench-float.o: $(LIB_SRC) $(HDR) tools/bench_float.c tools/bench_float.h
+	@rm -rf $(B)/obj/float && mkdir -p $(B)/obj/float
+	for f in $(LIB_SRC) tools/bench_float.c; do \
+	  $(CC) $(CFLAGS) -std=c11 $(WARN) -Iinclude -Itools -D_POSIX_C_SOURCE=200809L -DACAL_REAL_FLOAT=1 $(HOST_LIMITS) \
+	    -c $$f -o $(B)/obj/float/$$(basename $$f .c).o || exit 1; done
+	rm -f $(B)/obj/float/all.o && ld -r -o $(B)/obj/float-all.o $(B)/obj/float/*.o && mv $(B)/obj/float-all.o $(B)/obj/float/all.o
+	nm -g --defined-only $(B)/obj/float/all.o | awk '$$3 != "bench_float_refine" {print $$3, "f_" $$3}' > $(B)/obj/float/rename.map
+	objcopy --redefine-syms=$(B)/obj/float/rename.map $(B)/obj/float/all.o $@
+$(B)/bin/acal-bench: tools/acal-bench.cpp tools/bench_float.h $(TOOL_COMMON) $(TOOL_HDR) $(B)/libactivecal.a $(B)/obj/bench-float.o
 	@mkdir -p $(dir $@)
 	@test -f $(EIGEN_INC)/Eigen/Dense || { echo "acal-bench needs Eigen: $(EIGEN_INC)/Eigen/Dense not found (make deps)"; exit 1; }
+	@test -f /usr/include/ceres/ceres.h || { echo "acal-bench needs Ceres: libceres-dev (make deps)"; exit 1; }
 	$(CC) $(CFLAGS) $(TOOL_CFLAGS) -c tools/sim.c -o $(B)/obj/tools-sim.o
-	$(CXX) -std=c++17 -O2 -g $(WARN) -Iinclude -Itools -isystem $(EIGEN_INC) $(REALDEF) $(HOST_LIMITS) -DNDEBUG \
-	  $< $(B)/obj/tools-sim.o $(B)/libactivecal.a -lm -o $@
+	$(CXX) -std=c++17 -O2 -g -Wall -Wextra -Iinclude -Itools -isystem $(EIGEN_INC) $(REALDEF) $(HOST_LIMITS) -DNDEBUG \
+	  $< $(B)/obj/tools-sim.o $(B)/obj/bench-float.o $(B)/libactivecal.a -lceres -lglog -lm -o $@
 $(B)/bin/%: tools/%.c $(TOOL_COMMON) $(TOOL_HDR) $(B)/libactivecal.a
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) $(TOOL_CFLAGS) $< $(TOOL_COMMON) $(B)/libactivecal.a -lm -o $@
@@ -66,6 +81,10 @@ $(B)/san/bin/%: tools/%.c $(TOOL_COMMON) $(TOOL_HDR) $(B)/san/libactivecal.a
 $(B)/san/test/%: tests/%.c tests/check.c tests/check.h $(TOOL_COMMON) $(TOOL_HDR) $(B)/san/libactivecal.a
 	@mkdir -p $(dir $@)
 	$(CC) -O1 -g $(SAN) $(TOOL_CFLAGS) -Itests $< tests/check.c $(TOOL_COMMON) $(B)/san/libactivecal.a -lm -o $@
+# not sanitized: ASan brings its own allocator
+$(B)/test/test_noalloc: tests/test_noalloc.c tests/check.c tests/check.h tools/sim.c tools/sim.h $(B)/libactivecal.a
+	@mkdir -p $(dir $@)
+	$(CC) -O1 -g $(TOOL_CFLAGS) -Itests $< tests/check.c tools/sim.c $(B)/libactivecal.a -lm -o $@
 $(B)/san/test/test_eigen: tests/test_eigen.cpp tests/check.c tests/check.h $(TOOL_COMMON) $(TOOL_HDR) $(B)/san/libactivecal.a
 	@mkdir -p $(dir $@)
 	@test -f $(EIGEN_INC)/Eigen/Dense || { echo "FAIL eigen: $(EIGEN_INC)/Eigen/Dense not found (Debian: libeigen3-dev; make deps installs it)"; exit 1; }
@@ -74,7 +93,7 @@ $(B)/san/test/test_eigen: tests/test_eigen.cpp tests/check.c tests/check.h $(TOO
 	$(CXX) -std=c++17 -O1 -g $(SAN) $(WARN) -Wno-deprecated-copy -Iinclude -Itools -Itests -isystem $(EIGEN_INC) $(REALDEF) $(HOST_LIMITS) \
 	  $< $(B)/san/test/check.o $(B)/san/test/common.o $(B)/san/test/sim.o $(B)/san/libactivecal.a -lm -o $@
 
-TEST_BINS := $(UNIT_TESTS:%=$(B)/san/test/%) $(C_TOOLS:%=$(B)/san/bin/%)
+TEST_BINS := $(UNIT_TESTS:%=$(B)/san/test/%) $(C_TOOLS:%=$(B)/san/bin/%) $(B)/test/test_noalloc
 ifeq ($(REAL),double)
   TEST_BINS += $(B)/san/test/test_eigen
 endif
@@ -135,9 +154,7 @@ demo: deps
 
 bench: deps
 	$(MAKE) REAL=double tools
-	$(MAKE) REAL=float tools
 	build/bin/acal-bench --json build/bench.json
-	build-float/bin/acal-bench --json build/bench.json --append
 
 clean:
 	rm -rf build build-float build-cross

@@ -121,17 +121,23 @@ int acal_residual(const acal_camera *cam, const acal_station_frame *f,
     for (int c = 0; c < 7; c++) { Jg[c] = Jc[c]; Jg[n + c] = Jc[7 + c]; }
     Jg[ACAL_P_FX] -= xn;
     Jg[n + ACAL_P_FY] -= yn;
-    /* dY/dw = [Y]x - W [X]x for R_cg exp([w]x) at w = 0 */
-    acal_real Yx[9] = {0, -Y[2], Y[1], Y[2], 0, -Y[0], -Y[1], Y[0], 0};
-    acal_real Xx[9] = {0, -X[2], X[1], X[2], 0, -X[0], -X[1], X[0], 0};
-    acal_real WX[9], G[9];
-    acal_mat3_mul(f->W, Xx, WX);
-    for (int k = 0; k < 9; k++) G[k] = Yx[k] - WX[k];
-    for (int rr = 0; rr < 2; rr++)
-      for (int c = 0; c < 3; c++) {
-        Jg[n * rr + ACAL_P_W1 + c] = P[3 * rr] * G[c] + P[3 * rr + 1] * G[3 + c] + P[3 * rr + 2] * G[6 + c];
-        Jg[n * rr + ACAL_P_T1 + c] = P[3 * rr] * f->C[c] + P[3 * rr + 1] * f->C[3 + c] + P[3 * rr + 2] * f->C[6 + c];
+    /* dY/dw = [Y]x - W [X]x for R_cg exp([w]x) at w = 0, so with the
+     * projection row a: a [Y]x - (a W) [X]x = a x Y - Jx_row x X */
+    for (int rr = 0; rr < 2; rr++) {
+      const acal_real *a = P + 3 * rr;
+      acal_real *jx = Jx ? Jx + 3 * rr : 0, aw[3];
+      if (!jx) {
+        for (int c = 0; c < 3; c++) aw[c] = a[0] * f->W[c] + a[1] * f->W[3 + c] + a[2] * f->W[6 + c];
+        jx = aw;
       }
+      acal_real u1[3], u2[3];
+      acal_vec3_cross(a, Y, u1);
+      acal_vec3_cross(jx, X, u2);
+      for (int c = 0; c < 3; c++) {
+        Jg[n * rr + ACAL_P_W1 + c] = u1[c] - u2[c];
+        Jg[n * rr + ACAL_P_T1 + c] = a[0] * f->C[c] + a[1] * f->C[3 + c] + a[2] * f->C[6 + c];
+      }
+    }
   }
   return 0;
 }

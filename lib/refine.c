@@ -40,31 +40,9 @@ static acal_real obs_loss(const acal_workspace *ws, const acal_real r[2], acal_r
   return c2 * R_LOG(1 + r2 / c2);
 }
 
-/* Objective at (cam, R, t, X); -1 if a point is behind. */
-static int cost_at(const acal_problem *p, const acal_workspace *ws, const acal_camera *cam, const acal_real R[9],
-                   const acal_real t[3], const acal_real (*X)[3], acal_real *cost) {
-  acal_station_frame f;
-  int last = -1;
-  acal_real c = 0;
-  for (int k = 0; k < p->num_obs; k++) {
-    const acal_obs *o = &p->obs[k];
-    if (o->station != last) {
-      const acal_station *s = &p->stations[o->station];
-      acal_station_frame_make(R, t, s->R_g0j, s->t_g0j, &f);
-      last = o->station;
-    }
-    acal_real r[2], w;
-    if (acal_obs_rejected(ws, k)) continue;
-    if (acal_residual(cam, &f, X[o->point], o->u, o->v, r, 0, 0)) return -1;
-    c += obs_loss(ws, r, &w);
-  }
-  if (!acal_isfinite(c)) return -1;
-  *cost = c;
-  return 0;
-}
-
-acal_status acal_normal_equations(const acal_problem *p, const acal_result *res,
-                                  acal_workspace *ws, acal_real *cost) {
+/* The blocks of (15) and the objective at (cam, R, t, X). */
+static acal_status accumulate(const acal_problem *p, acal_workspace *ws, const acal_camera *cam,
+                              const acal_real R[9], const acal_real t[3], const acal_real (*X)[3], acal_real *cost) {
   const int m = ws->m, N = p->num_points;
   memset(ws->B0, 0, sizeof ws->B0);
   memset(ws->e0, 0, sizeof ws->e0);
@@ -82,12 +60,12 @@ acal_status acal_normal_equations(const acal_problem *p, const acal_result *res,
     const acal_obs *o = &p->obs[k];
     if (o->station != last) {
       const acal_station *s = &p->stations[o->station];
-      acal_station_frame_make(res->R_cg, res->t_cg, s->R_g0j, s->t_g0j, &f);
+      acal_station_frame_make(R, t, s->R_g0j, s->t_g0j, &f);
       last = o->station;
     }
     acal_real r[2], Jg[2 * ACAL_NUM_GLOBAL], Jx[6], Ja[2 * ACAL_NUM_GLOBAL], w;
     if (acal_obs_rejected(ws, k)) continue;
-    if (acal_residual(&res->camera, &f, res->X[o->point], o->u, o->v, r, Jg, Jx))
+    if (acal_residual(cam, &f, X[o->point], o->u, o->v, r, Jg, Jx))
       return ACAL_ERR_POINT_BEHIND;
     c += obs_loss(ws, r, &w);
     /* IRLS: the weight scales the residual and both Jacobian rows by sqrt(w) */
@@ -120,6 +98,11 @@ acal_status acal_normal_equations(const acal_problem *p, const acal_result *res,
   if (!acal_isfinite(c)) return ACAL_ERR_DIVERGED;
   *cost = c;
   return ACAL_OK;
+}
+
+acal_status acal_normal_equations(const acal_problem *p, const acal_result *res,
+                                  acal_workspace *ws, acal_real *cost) {
+  return accumulate(p, ws, &res->camera, res->R_cg, res->t_cg, (const acal_real(*)[3])res->X, cost);
 }
 
 /* A_i^-1 B_i (3 x m) */
@@ -290,8 +273,10 @@ acal_status acal_refine(const acal_problem *p, const acal_options *o,
     memcpy(t, res->t_cg, sizeof t);
     memcpy(ws->Xtrial, res->X, (size_t)N * sizeof ws->Xtrial[0]);
     apply_step(ws->dx0, (const acal_real(*)[3])ws->dX, N, 1, &cam, R, t, ws->Xtrial);
+    /* the trial's normal equations, which also give its cost: an accepted step
+     * (the usual case) then needs no second pass over the observations */
     acal_real new_cost;
-    int ok = cost_at(p, ws, &cam, R, t, (const acal_real(*)[3])ws->Xtrial, &new_cost) == 0;
+    int ok = accumulate(p, ws, &cam, R, t, (const acal_real(*)[3])ws->Xtrial, &new_cost) == ACAL_OK;
     acal_real s2 = cost / (acal_real)(s->equations - s->unknowns);
     /* Rounding noise of an evaluated cost: each residual carries an error of
      * about eps * image size.  Below it a cost comparison says nothing (it
@@ -308,10 +293,11 @@ acal_status acal_refine(const acal_problem *p, const acal_options *o,
       memcpy(res->R_cg, R, sizeof R);
       memcpy(res->t_cg, t, sizeof t);
       memcpy(res->X, ws->Xtrial, (size_t)N * sizeof res->X[0]);
-      st = acal_normal_equations(p, res, ws, &cost);
-      if (st) return st;
+      cost = new_cost;
       if (converged) { s->stop = ACAL_STOP_SMALL_STEP; break; }
     } else {
+      st = acal_normal_equations(p, res, ws, &cost); /* back to the blocks at res */
+      if (st) return st;
       if (converged) { s->stop = ACAL_STOP_SMALL_STEP; break; }
       lambda = (lambda > 0 ? lambda : R_C(1e-6)) * nu; nu *= 2;
       if (lambda > R_C(1e12)) { s->stop = ACAL_STOP_NO_PROGRESS; break; }

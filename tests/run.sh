@@ -27,6 +27,7 @@ for b in build build-float; do
     run "$b/$t" "$b/san/test/$t"
   done
   run "$b/cli" sh tests/test_cli.sh "$b/san/bin"
+  run "$b/noalloc" "$b/test/test_noalloc"
 done
 run "build/test_eigen" build/san/test/test_eigen
 run "readme-example" sh tests/test_readme.sh

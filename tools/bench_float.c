@@ -1,0 +1,48 @@
+/* The float build's calibration behind one plain function, so that
+ * acal-bench can run the double and the float library in one process: this
+ * file, the float library and its sim are compiled with ACAL_REAL_FLOAT=1 and
+ * their symbols renamed (objcopy, see the Makefile). */
+#include <string.h>
+#include <time.h>
+#include "acal/acal.h"
+#include "bench_float.h"
+
+static acal_problem P;
+static acal_workspace WS;
+static acal_result RES, START;
+
+static double now(void) {
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+int bench_float_refine(const bench_session *s, int model, double min_seconds, int min_reps, bench_figures *out) {
+  if (acal_problem_init(&P, ACAL_ABI) || acal_problem_set_image(&P, s->width, s->height)) return -1;
+  for (int j = 0; j < s->num_stations; j++) {
+    if (!s->has_pose[j]) continue;
+    acal_real R[9], t[3];
+    for (int k = 0; k < 9; k++) R[k] = (acal_real)s->R[12 * j + k];
+    for (int k = 0; k < 3; k++) t[k] = (acal_real)s->R[12 * j + 9 + k];
+    if (acal_problem_add_pose_matrix(&P, j, R, t)) return -1;
+  }
+  for (int k = 0; k < s->num_obs; k++)
+    if (acal_problem_add_obs(&P, s->obs_station[k], s->obs_point[k], (acal_real)s->uv[2 * k], (acal_real)s->uv[2 * k + 1])) return -1;
+  if (acal_problem_finish(&P)) return -1;
+  acal_options o;
+  acal_options_default(&o);
+  o.model = (acal_model)model;
+  if (acal_initial_estimate(&P, &o, &WS, &START)) return -1;
+  int reps = 0;
+  double t0 = now(), t1;
+  do {
+    RES = START;
+    if (acal_refine(&P, &o, &WS, &RES)) return -1;
+    reps++;
+    t1 = now();
+  } while (reps < min_reps || t1 - t0 < min_seconds);
+  out->seconds = (t1 - t0) / reps;
+  out->iterations = RES.summary.iterations;
+  out->final_cost = (double)RES.summary.final_cost;
+  return 0;
+}
