@@ -136,9 +136,11 @@ firmware-test: deps
 # ---- static analysis ----
 LINT_SRC := $(wildcard lib/*.c port/linux/*.c)
 lint: deps
-	cppcheck --quiet --error-exitcode=1 --enable=warning,performance,portability --std=c11 \
-	  --suppress=missingIncludeSystem --inline-suppr -Iinclude -Ilib $(LINT_SRC)
+	for real in "" "-DACAL_REAL_FLOAT=1"; do \
+	  cppcheck --quiet --error-exitcode=1 --enable=warning,performance,portability --std=c11 \
+	    --suppress=missingIncludeSystem --inline-suppr -Iinclude -Ilib $(HOST_LIMITS) $$real $(LINT_SRC) || exit 1; done
 	clang-tidy --quiet $(LINT_SRC) -- -std=c11 -Iinclude -Ilib $(HOST_LIMITS)
+	clang-tidy --quiet $(LINT_SRC) -- -std=c11 -Iinclude -Ilib $(HOST_LIMITS) -DACAL_REAL_FLOAT=1
 	@echo "lint: clean"
 
 # ---- valgrind memcheck on the tools ----

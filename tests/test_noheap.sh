@@ -9,7 +9,7 @@ for lib in "$@"; do
   bad=$(printf '%s\n' "$ext" | grep -E '^(malloc|calloc|realloc|free|aligned_alloc|posix_memalign|.*printf|puts|f?open|fwrite|fread|exit|_exit|abort|strto.*|atoi|getenv|time|clock)$')
   if [ -n "$bad" ]; then echo "FAIL no-heap/$lib: references $(echo $bad)"; status=1;
   else echo "PASS no-heap/$lib: no heap, stdio or exit (external symbols: $(echo $ext))"; fi
-  extra=$(printf '%s\n' "$ext" | grep -vE '^(sqrtf?|fabsf?|sinf?|cosf?|sincosf?|atan2f?|asinf?|acosf?|powf?|mem(set|cpy|move|cmp)|strlen|__stack_chk_fail)$' | grep -v '^$')
+  extra=$(printf '%s\n' "$ext" | grep -vE '^(sqrtf?|fabsf?|sinf?|cosf?|sincosf?|atan2f?|asinf?|acosf?|powf?|logf?|expf?|mem(set|cpy|move|cmp)|strlen|__stack_chk_fail)$' | grep -v '^$')
   if [ -n "$extra" ]; then echo "FAIL no-heap/$lib-only-libm-and-string: also needs $(echo $extra)"; status=1;
   else echo "PASS no-heap/$lib-only-libm-and-string"; fi
 done

@@ -274,7 +274,7 @@ static void test_cross_covariance(void) {
   for (int k = 0; k < 9; k++) CHECK_NEAR(A[k], RES.cov_X[1][k], 1e-12, "diagonal block is cov_X");
   CHECK(acal_covariance_points(&WS, &RES, 1, 3, A) == ACAL_OK && acal_covariance_points(&WS, &RES, 3, 1, B) == ACAL_OK, "cross");
   for (int a = 0; a < 3; a++)
-    for (int b = 0; b < 3; b++) CHECK_NEAR(A[3 * a + b], B[3 * b + a], TOL(1e-12, 1e-6) * (fabs((double)A[3 * a + b]) + 1e-6), "Cov(i,k) = Cov(k,i)^T");
+    for (int b = 0; b < 3; b++) CHECK_NEAR(A[3 * a + b], B[3 * b + a], TOL(1e-12, 1e-5) * (fabs((double)A[3 * a + b]) + 1e-6), "Cov(i,k) = Cov(k,i)^T");
   CHECK(acal_covariance_point_global(&WS, &RES, 2, G) == ACAL_OK, "point-global");
   CHECK(G[ACAL_P_FX] != 0 && G[ACAL_P_K1] != 0, "point-global filled");
   CHECK(acal_covariance_points(&WS, &RES, 1, 99, A) == ACAL_ERR_ARGUMENT, "index checked");

@@ -48,6 +48,12 @@ for cfg in m4f-float-O2 m7-double-O2; do
   else
     echo "FAIL firmware/$cfg-matches-host-double:"; cat "$fw/$cfg.compare"; status=1
   fi
+  lt=$(grep -o '"check_loop_ticks": [0-9]*' "$fw/$cfg.json" | grep -o '[0-9]*$')
+  if [ -n "$lt" ] && [ "$lt" -ge 49500 ] && [ "$lt" -le 50500 ]; then
+    echo "PASS firmware/$cfg-clock: 2 000 000 loop instructions = $lt SysTick ticks (40 instructions a tick)"
+  else
+    echo "FAIL firmware/$cfg-clock: 2 000 000 loop instructions = '$lt' ticks, want about 50000"; status=1
+  fi
   ins=$(grep -o '"calibrate_instructions": [0-9]*' "$fw/$cfg.json" | grep -o '[0-9]*$')
   stk=$(grep -o '"stack_bytes": [0-9]*' "$fw/$cfg.json" | grep -o '[0-9]*$')
   ram=$(grep -o '"static_bytes": [0-9]*' "$fw/$cfg.json" | grep -o '[0-9]*$')

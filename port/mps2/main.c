@@ -43,6 +43,10 @@ int main(void) {
   SYST_CVR = 0;
   SYST_CSR = 7; /* processor clock, interrupt, enable */
   while (SYST_CVR == 0) {} /* the first reload: before it the count reads 0 */
+  /* check the clock: a loop of 2 000 000 instructions (subs + bne) */
+  uint64_t c0 = ticks();
+  __asm volatile("mov r0, %0\n1: subs r0, r0, #1\n bne 1b" ::"r"(1000000) : "r0", "cc");
+  uint64_t loop_ticks = ticks() - c0;
   uint64_t t0 = ticks();
   acal_status st = acal_problem_init(&problem, ACAL_ABI);
   const char *s = session_text;
@@ -86,6 +90,7 @@ int main(void) {
   /* newlib-nano's printf has no %llu */
   printf("  \"firmware\": {\"parse_instructions\": %lu, \"calibrate_instructions\": %lu, \"stack_bytes\": %u,\n",
          (unsigned long)((t1 - t0) * 40), (unsigned long)((t2 - t1) * 40), stack_used);
+  printf("    \"check_loop_instructions\": 2000000, \"check_loop_ticks\": %lu,\n", (unsigned long)loop_ticks);
   printf("    \"static_bytes\": %u, \"real\": \"%s\"}\n}\n",
          (unsigned)(sizeof problem + sizeof workspace + sizeof result), ACAL_REAL_IS_FLOAT ? "float" : "double");
   return 0;
