@@ -35,7 +35,7 @@ C_TOOLS := acal-sim acal-calibrate acal-mc acal-compare
 TOOL_COMMON := tools/common.c tools/sim.c
 TOOL_HDR := tools/common.h tools/sim.h
 HDR := $(wildcard include/acal/*.h) $(wildcard lib/*.h)
-UNIT_TESTS := test_model test_session test_solver test_reliability
+UNIT_TESTS := test_model test_session test_solver test_reliability test_identify
 
 .PHONY: all lib tools test test-build demo bench deps clean fuzz fuzz-smoke fuzz-build lint valgrind cross firmware-test
 all: lib tools

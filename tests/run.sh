@@ -26,6 +26,7 @@ for b in build build-float; do
   for t in test_model test_session test_solver test_reliability; do
     run "$b/$t" "$b/san/test/$t"
   done
+  run "$b/identify" sh tests/test_identify.sh "$b/san/test/test_identify"
   run "$b/cli" sh tests/test_cli.sh "$b/san/bin"
   run "$b/noalloc" "$b/test/test_noalloc"
 done

@@ -33,6 +33,10 @@ t truth-roundtrip 0 "$bin/acal-calibrate" "$tmp/s.acal" --truth "$tmp/r.json"
 t calibrate-no-file 2 "$bin/acal-calibrate" "$tmp/missing.acal"
 t calibrate-no-args 2 "$bin/acal-calibrate"
 t calibrate-bad-model 2 "$bin/acal-calibrate" "$tmp/s.acal" --model fancy
+t calibrate-auto 0 "$bin/acal-calibrate" "$tmp/s.acal" -o "$tmp/auto.json"
+has auto-prints-ftest "$tmp/out" "model identification (F-test"
+has auto-json-identification "$tmp/auto.json" '"identification": {"F1"'
+t calibrate-bad-alpha 2 "$bin/acal-calibrate" "$tmp/s.acal" --alpha 2
 printf 'acal-session 1\nimage 640 480\npose 0 0 0 0 1 0 0 0\nobs 0 0 12 nan\n' > "$tmp/bad.acal"
 t calibrate-bad-input 2 "$bin/acal-calibrate" "$tmp/bad.acal"
 has bad-input-names-line "$tmp/err" "bad.acal:4: non-numeric"

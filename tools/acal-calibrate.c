@@ -11,7 +11,9 @@ static const char *usage =
   "lens distortion, hand-eye transform and point coordinates, with a sigma\n"
   "for each (Gauss-Markov).\n"
   "\n"
-  "  --model M            none | radial | full (radial+tangential, default)\n"
+  "  --model M            auto (default): identify the distortion model by the\n"
+  "                       F-test of Sec. III-A; or none | radial | full\n"
+  "  --alpha A            significance of the F-test (default 0.01)\n"
   "  --json               print the result JSON (interfaces.md) instead of text\n"
   "  -o, --out FILE       also write the result JSON to FILE\n"
   "  --truth FILE         result JSON of the true values, printed beside them\n"
@@ -43,7 +45,8 @@ static void row(const char *name, double v, double s, int has_truth, double t, c
 
 int main(int argc, char **argv) {
   const char *prog = "acal-calibrate", *session = NULL, *out = NULL, *truth_path = NULL;
-  int json = 0;
+  int json = 0, identify = 1;
+  double alpha = 0.01;
   acal_options o;
   acal_options_default(&o);
   for (int k = 1; k < argc; k++) {
@@ -68,10 +71,16 @@ int main(int argc, char **argv) {
       else { fprintf(stderr, "%s: --loss expects none, huber or cauchy\n", prog); return 2; }
     } else if (!strcmp(a, "--model")) {
       NEED();
-      if (!strcmp(v, "none")) o.model = ACAL_MODEL_NONE;
+      identify = 0;
+      if (!strcmp(v, "auto")) identify = 1;
+      else if (!strcmp(v, "none")) o.model = ACAL_MODEL_NONE;
       else if (!strcmp(v, "radial")) o.model = ACAL_MODEL_RADIAL;
       else if (!strcmp(v, "full") || !strcmp(v, "radial+tangential")) o.model = ACAL_MODEL_FULL;
-      else { fprintf(stderr, "%s: --model expects none, radial or full\n", prog); return 2; }
+      else { fprintf(stderr, "%s: --model expects auto, none, radial or full\n", prog); return 2; }
+    } else if (!strcmp(a, "--alpha")) {
+      NEED();
+      alpha = tool_arg_double(prog, a, v);
+      if (!(alpha > 0 && alpha < 1)) { fprintf(stderr, "%s: --alpha must be in (0, 1)\n", prog); return 2; }
     } else if (a[0] == '-' && a[1]) { fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a); return 2; }
     else if (!session) session = a;
     else { fprintf(stderr, "%s: one session file only (see --help)\n", prog); return 2; }
@@ -83,7 +92,9 @@ int main(int argc, char **argv) {
     if (tool_read_result_json(truth_path, &truth)) return 2;
     has_truth = 1;
   }
-  acal_status st = acal_calibrate(&problem, &o, &ws, &res);
+  acal_identification id;
+  acal_status st = identify ? acal_identify(&problem, &o, (acal_real)alpha, &ws, &res, &id)
+                            : acal_calibrate(&problem, &o, &ws, &res);
   if (st) {
     fprintf(stderr, "%s: %s: calibration failed: %s\n", prog, session, acal_strerror(st));
     if (st == ACAL_ERR_ILL_CONDITIONED) tool_print_weak(stderr, &res);
@@ -93,10 +104,10 @@ int main(int argc, char **argv) {
   if (out) {
     FILE *f = fopen(out, "w");
     if (!f) { perror(out); return 2; }
-    tool_write_result_json(f, &res, &problem, &ws, 1);
+    tool_write_result_json(f, &res, &problem, &ws, identify ? &id : NULL, 1);
     if (fclose(f)) { perror(out); return 2; }
   }
-  if (json) { tool_write_result_json(stdout, &res, &problem, &ws, 1); return 0; }
+  if (json) { tool_write_result_json(stdout, &res, &problem, &ws, identify ? &id : NULL, 1); return 0; }
   const acal_summary *s = &res.summary;
   printf("activecal (%s build): %s, model %s\n", ACAL_REAL_IS_FLOAT ? "float" : "double", session,
          acal_model_name(res.model));
@@ -105,6 +116,12 @@ int main(int argc, char **argv) {
   printf("  refinement: %d iterations (%s), rms %.4f px, sigma0 %.4f px, n = %d, m = %d\n",
          s->iterations, acal_stop_name(s->stop), (double)s->rms_px, (double)s->sigma0_px, s->equations, s->unknowns);
   printf("  condition of the reduced system %.3g; %d observations rejected as outliers\n", (double)s->condition, s->rejected);
+  if (identify) {
+    printf("  model identification (F-test, alpha %g): F1 %.3f (critical %.3f), F2 %.3f (critical %.3f), n - m = %d -> %s\n",
+           alpha, (double)id.F1, (double)id.F1_crit, (double)id.F2, (double)id.F2_crit, id.dof, acal_model_name(id.chosen));
+    printf("    sum of squares: none %.4f, radial %.4f, radial+tangential %.4f px^2\n", (double)id.cost[0],
+           (double)id.cost[1], (double)id.cost[2]);
+  }
   const acal_camera *c = &res.camera, *tc = &truth.camera;
   printf("camera\n");
   row("fx", c->fx, res.sigma_camera[ACAL_P_FX], has_truth, tc->fx, "px");

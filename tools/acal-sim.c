@@ -83,7 +83,7 @@ int main(int argc, char **argv) {
   if (truth_path) {
     FILE *t = fopen(truth_path, "w");
     if (!t) { perror(truth_path); return 2; }
-    tool_write_result_json(t, &truth, &problem, NULL, 0);
+    tool_write_result_json(t, &truth, &problem, NULL, NULL, 0);
     if (fclose(t)) { perror(truth_path); return 2; }
   }
   return 0;

@@ -40,7 +40,7 @@ static void jnum(FILE *f, double x) {
 }
 
 void tool_write_result_json(FILE *f, const acal_result *r, const acal_problem *p, const acal_workspace *ws,
-                            int with_sigma) {
+                            const acal_identification *id, int with_sigma) {
   const acal_camera *c = &r->camera;
   fprintf(f, "{\n  \"model\": \"%s\",\n", acal_model_name(r->model));
   fprintf(f, "  \"camera\": {\"fx\": "); jnum(f, c->fx);
@@ -102,6 +102,18 @@ void tool_write_result_json(FILE *f, const acal_result *r, const acal_problem *p
         }
       fprintf(f, "]");
     }
+  }
+  if (id) {
+    fprintf(f, ",\n  \"identification\": {\"F1\": "); jnum(f, id->F1);
+    fprintf(f, ", \"F2\": "); jnum(f, id->F2);
+    fprintf(f, ", \"F1_crit\": "); jnum(f, id->F1_crit);
+    fprintf(f, ", \"F2_crit\": "); jnum(f, id->F2_crit);
+    fprintf(f, ", \"alpha\": "); jnum(f, id->alpha);
+    fprintf(f, ", \"dof\": %d, \"chosen\": \"%s\", \"sum_of_squares\": {\"none\": ", id->dof, acal_model_name(id->chosen));
+    jnum(f, id->cost[0]);
+    fprintf(f, ", \"radial\": "); jnum(f, id->cost[1]);
+    fprintf(f, ", \"radial+tangential\": "); jnum(f, id->cost[2]);
+    fprintf(f, "}}");
   }
   if (p) {
     int used = 0;

@@ -10,9 +10,10 @@ int tool_load_session(const char *path, acal_problem *p);
 
 /* Write the result JSON of interfaces.md. */
 /* Write the result JSON of interfaces.md; with ws, also the rejected
- * observations ("rejected": [[j, i], ...]). */
+ * observations ("rejected": [[j, i], ...]); with id, the "identification"
+ * object. */
 void tool_write_result_json(FILE *f, const acal_result *r, const acal_problem *p, const acal_workspace *ws,
-                            int with_sigma);
+                            const acal_identification *id, int with_sigma);
 /* Print one warning line per weak parameter to f (nothing if none). */
 void tool_print_weak(FILE *f, const acal_result *r);
 

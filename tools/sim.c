@@ -112,7 +112,7 @@ static int make_motions(sim_motions set, motion *m, int max, double rs, double d
     for (int z = -1; z <= 1; z++)
       for (int y = -2; y <= 2; y++)
         for (int x = -2; x <= 2; x++)
-          if (x || y || z) n = add_motion(m, n, max, 0, 0, 0, 25.0 * x, 25.0 * y, 40.0 * z);
+          if (x || y || z) n = add_motion(m, n, max, 0, 0, 0, 40.0 * x, 30.0 * y, 40.0 * z);
     static const double ang[4] = {3, 6, 9, 12};
     for (int z = -1; z <= 1; z++)
       for (int k = 0; k < 4; k++)

@@ -8,4 +8,5 @@
 #include "acal/camera.h"
 #include "acal/problem.h"
 #include "acal/calibrate.h"
+#include "acal/identify.h"
 #endif

@@ -1,0 +1,113 @@
+/* Model identification by the F-test, Sec. III-A, eqs. (16)-(19). */
+#include "acal/identify.h"
+#include "acal_math.h"
+
+/* log Gamma(x), x > 0: Lanczos (g = 7, n = 9), about 15 digits; own code so
+ * that no libm global (signgam) is touched. */
+static acal_real log_gamma(acal_real x) {
+  static const double c[9] = {0.99999999999980993, 676.5203681218851, -1259.1392167224028,
+                              771.32342877765313, -176.61502916214059, 12.507343278686905,
+                              -0.13857109526572012, 9.9843695780195716e-6, 1.5056327351493116e-7};
+  if (x < R_C(0.5)) /* reflection */
+    return R_LOG(ACAL_PI / R_FABS(R_SIN(ACAL_PI * x))) - log_gamma(1 - x);
+  x -= 1;
+  acal_real s = (acal_real)c[0], t = x + R_C(7.5);
+  for (int k = 1; k < 9; k++) s += (acal_real)c[k] / (x + (acal_real)k);
+  return R_C(0.91893853320467274) + (x + R_C(0.5)) * R_LOG(t) - t + R_LOG(s);
+}
+
+/* Continued fraction for I_x(a, b) (modified Lentz), Numerical Recipes 6.4. */
+static acal_real betacf(acal_real a, acal_real b, acal_real x) {
+  const acal_real tiny = R_C(1e-30), eps = R_C(4) * ACAL_EPS;
+  acal_real qab = a + b, qap = a + 1, qam = a - 1, c = 1, d = 1 - qab * x / qap;
+  if (R_FABS(d) < tiny) d = tiny;
+  d = 1 / d;
+  acal_real h = d;
+  for (int m = 1; m <= 300; m++) {
+    acal_real m2 = (acal_real)(2 * m);
+    acal_real aa = (acal_real)m * (b - (acal_real)m) * x / ((qam + m2) * (a + m2));
+    d = 1 + aa * d; if (R_FABS(d) < tiny) d = tiny;
+    c = 1 + aa / c; if (R_FABS(c) < tiny) c = tiny;
+    d = 1 / d; h *= d * c;
+    aa = -(a + (acal_real)m) * (qab + (acal_real)m) * x / ((a + m2) * (qap + m2));
+    d = 1 + aa * d; if (R_FABS(d) < tiny) d = tiny;
+    c = 1 + aa / c; if (R_FABS(c) < tiny) c = tiny;
+    d = 1 / d;
+    acal_real del = d * c;
+    h *= del;
+    if (R_FABS(del - 1) <= eps) break;
+  }
+  return h;
+}
+
+acal_real acal_betai(acal_real a, acal_real b, acal_real x) {
+  if (!(a > 0) || !(b > 0) || !(x >= 0) || !(x <= 1)) return (acal_real)NAN;
+  if (x == 0 || x == 1) return x;
+  acal_real lbt = log_gamma(a + b) - log_gamma(a) - log_gamma(b) + a * R_LOG(x) + b * R_LOG(1 - x);
+  acal_real bt = R_EXP(lbt);
+  /* the continued fraction converges fast for x < (a + 1) / (a + b + 2) */
+  if (x < (a + 1) / (a + b + 2)) return bt * betacf(a, b, x) / a;
+  return 1 - bt * betacf(b, a, 1 - x) / b;
+}
+
+acal_real acal_f_cdf(acal_real x, acal_real d1, acal_real d2) {
+  if (!(d1 > 0) || !(d2 > 0) || acal_isfinite(x) == 0) return (acal_real)NAN;
+  if (x <= 0) return 0;
+  return acal_betai(d1 / 2, d2 / 2, d1 * x / (d1 * x + d2));
+}
+
+acal_real acal_f_quantile(acal_real p, acal_real d1, acal_real d2) {
+  if (!(p > 0) || !(p < 1) || !(d1 > 0) || !(d2 > 0)) return (acal_real)NAN;
+  /* bisection on y = d1 x / (d1 x + d2) in (0, 1), where the cdf is I_y(d1/2, d2/2):
+   * monotone and bounded, so it cannot fail; then x = d2 y / (d1 (1 - y)) */
+  acal_real lo = 0, hi = 1;
+  for (int it = 0; it < 200; it++) {
+    acal_real mid = R_C(0.5) * (lo + hi);
+    if (mid <= lo || mid >= hi) break;
+    if (acal_betai(d1 / 2, d2 / 2, mid) < p) lo = mid; else hi = mid;
+  }
+  acal_real y = R_C(0.5) * (lo + hi);
+  return d2 * y / (d1 * (1 - y));
+}
+
+acal_status acal_identify(const acal_problem *p, const acal_options *o, acal_real alpha,
+                          acal_workspace *ws, acal_result *res, acal_identification *id) {
+  if (!p || !o || !ws || !res || !id || !(alpha > 0) || !(alpha < 1)) return ACAL_ERR_ARGUMENT;
+  acal_options oo = *o;
+  id->alpha = alpha;
+  id->F1 = id->F2 = id->F1_crit = id->F2_crit = 0;
+  id->dof = 0;
+  int dof[3] = {0, 0, 0};
+  /* full first: its redundancy is the test's denominator */
+  for (int k = 2; k >= 0; k--) {
+    oo.model = (acal_model)k;
+    id->run_status[k] = acal_calibrate(p, &oo, ws, res);
+    id->cost[k] = id->run_status[k] == ACAL_OK ? res->summary.final_cost : 0;
+    dof[k] = res->summary.equations - res->summary.unknowns;
+  }
+  int ok_none = id->run_status[0] == ACAL_OK, ok_rad = id->run_status[1] == ACAL_OK, ok_full = id->run_status[2] == ACAL_OK;
+  if (!ok_none && !ok_rad && !ok_full) return id->run_status[2];
+  acal_model chosen = ACAL_MODEL_NONE;
+  if (ok_full && ok_none && ok_rad) {
+    id->dof = dof[2];
+    acal_real s2 = id->cost[2] / (acal_real)id->dof;
+    id->F1 = (id->cost[0] - id->cost[2]) / 3 / s2;  /* eq. (16) */
+    id->F2 = (id->cost[1] - id->cost[2]) / 2 / s2;  /* eq. (17) */
+    id->F1_crit = acal_f_quantile(1 - alpha, 3, (acal_real)id->dof);
+    id->F2_crit = acal_f_quantile(1 - alpha, 2, (acal_real)id->dof);
+    if (id->F1 <= id->F1_crit) chosen = ACAL_MODEL_NONE;
+    else if (id->F2 <= id->F2_crit) chosen = ACAL_MODEL_RADIAL;
+    else chosen = ACAL_MODEL_FULL;
+  } else if (ok_rad && ok_none) { /* full not calibratable: radial against none, F(1, n - m) */
+    id->dof = dof[1];
+    id->F1 = (id->cost[0] - id->cost[1]) / (id->cost[1] / (acal_real)id->dof);
+    id->F1_crit = acal_f_quantile(1 - alpha, 1, (acal_real)id->dof);
+    chosen = id->F1 <= id->F1_crit ? ACAL_MODEL_NONE : ACAL_MODEL_RADIAL;
+  } else {
+    chosen = ok_none ? ACAL_MODEL_NONE : ok_rad ? ACAL_MODEL_RADIAL : ACAL_MODEL_FULL;
+  }
+  id->chosen = chosen;
+  if (chosen == ACAL_MODEL_NONE && ok_none) return ACAL_OK; /* the last run: res holds it */
+  oo.model = chosen;
+  return acal_calibrate(p, &oo, ws, res);
+}

@@ -1,0 +1,105 @@
+/* Model identification: the F quantile against independent values, and the
+ * rate of correct identification on simulated data. */
+#include <stdlib.h>
+#include <string.h>
+#include "acal/acal.h"
+#include "check.h"
+#include "sim.h"
+
+#if ACAL_REAL_IS_FLOAT
+#define REL 2e-4
+#else
+#define REL 1e-7
+#endif
+
+static acal_problem P;
+static acal_workspace WS;
+static acal_result RES, TRUTH;
+
+static void test_f_quantile_tables(void) {
+  /* printed tables (3 or 4 digits) */
+  static const struct { double p, d1, d2, q, tol; } t[] = {
+    {0.99, 2, 60, 4.977, 5e-4}, {0.99, 3, 60, 4.126, 5e-4}, {0.99, 3, 120, 3.949, 5e-4},
+    {0.95, 2, 10, 4.103, 5e-4}, {0.95, 1, 1, 161.45, 5e-3}, {0.99, 10, 10, 4.849, 5e-4},
+  };
+  for (size_t k = 0; k < sizeof t / sizeof t[0]; k++) {
+    double q = acal_f_quantile((acal_real)t[k].p, (acal_real)t[k].d1, (acal_real)t[k].d2);
+    CHECK(fabs(q - t[k].q) <= t[k].tol * t[k].q + 1e-3, "F_%.2f(%g, %g) = %.5f, table %.4f", t[k].p, t[k].d1, t[k].d2, q, t[k].q);
+  }
+  /* exact closed forms: F(2, d2) has cdf 1 - (1 + 2x/d2)^(-d2/2) */
+  for (int d2 = 1; d2 < 400; d2 += 37) {
+    double p = 0.9, x = (pow(1 - p, -2.0 / d2) - 1) * d2 / 2;
+    double q = acal_f_quantile((acal_real)p, 2, (acal_real)d2);
+    CHECK(fabs(q - x) <= REL * 10 * x, "F_0.9(2, %d) = %.10g, closed form %.10g", d2, q, x);
+  }
+  /* betai symmetry I_x(a,b) = 1 - I_{1-x}(b,a), and I_x(1,1) = x */
+  CHECK_NEAR(acal_betai(1, 1, (acal_real)0.3), 0.3, REL * 10, "I_x(1,1)");
+  CHECK_NEAR(acal_betai((acal_real)2.5, 4, (acal_real)0.2) + acal_betai(4, (acal_real)2.5, (acal_real)0.8), 1, REL * 10, "symmetry");
+  CHECK(isnan((double)acal_f_quantile(0, 2, 3)) && isnan((double)acal_f_quantile((acal_real)0.5, -1, 3)), "invalid arguments give NaN");
+}
+
+/* Values computed independently by scipy.stats.f.ppf (Debian python3-scipy),
+ * in a file named by ACAL_SCIPY_F (tests/test_identify.sh writes it). */
+static void test_f_quantile_scipy(void) {
+  const char *path = getenv("ACAL_SCIPY_F");
+  CHECK(path != NULL, "ACAL_SCIPY_F not set: run through tests/test_identify.sh, which needs python3-scipy");
+  if (!path) return;
+  FILE *f = fopen(path, "r");
+  CHECK(f != NULL, "cannot open %s", path);
+  if (!f) return;
+  double p, d1, d2, q;
+  int n = 0;
+  double worst = 0;
+  while (fscanf(f, "%lf %lf %lf %lf", &p, &d1, &d2, &q) == 4) {
+    double ours = acal_f_quantile((acal_real)p, (acal_real)d1, (acal_real)d2);
+    double rel = fabs(ours - q) / q;
+    if (rel > worst) worst = rel;
+    CHECK(rel <= REL * 100, "F_%g(%g, %g): %.10g, scipy %.10g", p, d1, d2, ours, q);
+    n++;
+  }
+  fclose(f);
+  CHECK(n >= 50, "only %d scipy values", n);
+  printf("    %d quantiles against scipy, largest relative difference %.2e\n", n, worst);
+}
+
+/* Reduced Fig. 4: correct identification at 0.5 px (noise well within 20%
+ * of the distortion: M1 6.6 px, M2 12.0 / 2.3 px at the image corner).  The
+ * two points of the paper's cell reach the image edges but not the corners,
+ * where the tangential terms live: M2 is tested with 20 points. */
+static void test_identification_rate(void) {
+  int runs = 30;
+  for (int model = 0; model < 3; model++) {
+    int correct = 0;
+    for (int s = 0; s < runs; s++) {
+      sim_config c;
+      sim_config_default(&c);
+      c.points = model == 2 ? 20 : 2;
+      c.model = (acal_model)model;
+      c.motions = SIM_LARGE;
+      c.seed = 700 + (uint64_t)s;
+      char err[100];
+      CHECK(sim_generate(&c, &P, &TRUTH, err, sizeof err) == 0, "sim");
+      acal_options o;
+      acal_options_default(&o);
+      acal_identification id;
+      acal_status st = acal_identify(&P, &o, (acal_real)0.01, &WS, &RES, &id);
+      CHECK(st == ACAL_OK, "identify: %s", acal_strerror(st));
+      CHECK(RES.model == id.chosen, "result holds the chosen model");
+      if (id.chosen == (acal_model)model) correct++;
+      if (s == 0)
+        printf("    M%d seed %d: F1 %.2f (crit %.3f), F2 %.2f (crit %.3f), dof %d -> %s\n", model, 700 + s, (double)id.F1,
+               (double)id.F1_crit, (double)id.F2, (double)id.F2_crit, id.dof, acal_model_name(id.chosen));
+    }
+    printf("    M%d data, %d points, 0.5 px: %d of %d identified correctly\n", model, model == 2 ? 20 : 2, correct, runs);
+    CHECK(correct >= runs * 9 / 10, "M%d: %d of %d correct", model, correct, runs);
+  }
+}
+
+int main(int argc, char **argv) {
+  static const test_case t[] = {
+    {"f_quantile_tables", test_f_quantile_tables},
+    {"f_quantile_scipy", test_f_quantile_scipy},
+    {"identification_rate", test_identification_rate},
+  };
+  return run_tests(ACAL_REAL_IS_FLOAT ? "identify-float" : "identify-double", t, 3, argc, argv);
+}
