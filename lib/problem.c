@@ -2,6 +2,7 @@
 #include "acal/problem.h"
 #include "acal/geometry.h"
 #include "acal_math.h"
+#include "text.h"
 #include <string.h>
 
 acal_status acal_problem_init(acal_problem *p, uint32_t abi) {
@@ -172,79 +173,43 @@ int acal_parse_real(const char *s, size_t len, acal_real *out) {
   return 0;
 }
 
-static int is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f'; }
-
-#define MAX_FIELDS 10
-
-/* Split into blank-separated fields, stopping at '#'. Returns the field count,
- * or -1 if there are more than MAX_FIELDS. */
-static int split(const char *line, size_t len, const char *f[], size_t flen[]) {
-  int n = 0;
-  size_t k = 0;
-  while (k < len && line[k] != '#') {
-    if (is_blank(line[k])) { k++; continue; }
-    size_t b = k;
-    while (k < len && !is_blank(line[k]) && line[k] != '#') k++;
-    if (n == MAX_FIELDS) return -1;
-    f[n] = line + b; flen[n] = k - b; n++;
-  }
-  return n;
-}
-
-static int field_is(const char *f, size_t n, const char *word) {
-  size_t w = strlen(word);
-  return n == w && memcmp(f, word, w) == 0;
-}
-
-static int parse_index(const char *s, size_t len, int32_t *out) {
-  if (len == 0 || len > 9) return -1;
-  int32_t v = 0;
-  for (size_t k = 0; k < len; k++) {
-    if (s[k] < '0' || s[k] > '9') return -1;
-    v = v * 10 + (s[k] - '0');
-  }
-  *out = v;
-  return 0;
-}
-
 acal_status acal_session_line(acal_problem *p, const char *line, size_t len) {
   if (!p || (!line && len)) return ACAL_ERR_ARGUMENT;
   p->line_no++;
-  for (size_t k = 0; k < len; k++) if (line[k] == '\0') return ACAL_ERR_SYNTAX;
-  const char *f[MAX_FIELDS];
-  size_t fl[MAX_FIELDS];
-  int n = split(line, len, f, fl);
+  const char *f[ACAL_TEXT_MAX_FIELDS];
+  size_t fl[ACAL_TEXT_MAX_FIELDS];
+  int n = acal_text_split(line, len, f, fl);
   if (n < 0) return ACAL_ERR_SYNTAX;
   if (n == 0) return ACAL_OK;
   if (!p->header_seen) {
-    if (n == 2 && field_is(f[0], fl[0], "acal-session") && field_is(f[1], fl[1], "1")) {
+    if (n == 2 && acal_text_is(f[0], fl[0], "acal-session") && acal_text_is(f[1], fl[1], "1")) {
       p->header_seen = 1;
       return ACAL_OK;
     }
     return ACAL_ERR_HEADER;
   }
-  if (field_is(f[0], fl[0], "acal-session")) return ACAL_ERR_HEADER;
-  if (field_is(f[0], fl[0], "image")) {
+  if (acal_text_is(f[0], fl[0], "acal-session")) return ACAL_ERR_HEADER;
+  if (acal_text_is(f[0], fl[0], "image")) {
     int32_t w, h;
     if (n != 3) return ACAL_ERR_SYNTAX;
-    if (parse_index(f[1], fl[1], &w) || parse_index(f[2], fl[2], &h)) return ACAL_ERR_NUMBER;
+    if (acal_text_index(f[1], fl[1], &w) || acal_text_index(f[2], fl[2], &h)) return ACAL_ERR_NUMBER;
     if (p->width > 0) return ACAL_ERR_DUPLICATE;
     return acal_problem_set_image(p, w, h);
   }
-  if (field_is(f[0], fl[0], "pose")) {
+  if (acal_text_is(f[0], fl[0], "pose")) {
     int32_t j;
     acal_real v[7];
     if (n != 9) return ACAL_ERR_SYNTAX;
-    if (parse_index(f[1], fl[1], &j)) return ACAL_ERR_NUMBER;
+    if (acal_text_index(f[1], fl[1], &j)) return ACAL_ERR_NUMBER;
     for (int k = 0; k < 7; k++)
       if (acal_parse_real(f[2 + k], fl[2 + k], &v[k])) return ACAL_ERR_NUMBER;
     return acal_problem_add_pose(p, j, v, v + 3);
   }
-  if (field_is(f[0], fl[0], "obs")) {
+  if (acal_text_is(f[0], fl[0], "obs")) {
     int32_t j, i;
     acal_real u, v;
     if (n != 5) return ACAL_ERR_SYNTAX;
-    if (parse_index(f[1], fl[1], &j) || parse_index(f[2], fl[2], &i)) return ACAL_ERR_NUMBER;
+    if (acal_text_index(f[1], fl[1], &j) || acal_text_index(f[2], fl[2], &i)) return ACAL_ERR_NUMBER;
     if (acal_parse_real(f[3], fl[3], &u) || acal_parse_real(f[4], fl[4], &v)) return ACAL_ERR_NUMBER;
     return acal_problem_add_obs(p, j, i, u, v);
   }

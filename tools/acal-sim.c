@@ -4,6 +4,7 @@
 #include <string.h>
 #include "common.h"
 #include "sim.h"
+#include "plan_io.h"
 
 static const char *usage =
   "usage: acal-sim [options]\n"
@@ -22,12 +23,14 @@ static const char *usage =
   "  --robot-noise-r DEG   robot rotation noise about Y_g (default 0.03)\n"
   "  --image WxH           image size (default 640x480)\n"
   "  --seed N              random seed (default 1)\n"
+  "  --plan FILE           execute a plan (acal-plan) instead of a motion set\n"
   "  --outliers F          replace a fraction F of the observations by gross\n"
   "                        errors of 10..50 px (wrong correspondences)\n"
   "  -h, --help            this text\n"
   "Exit status: 0 written, 2 bad arguments or output error.\n";
 
 static acal_problem problem;
+static acal_plan plan;
 static acal_result truth;
 
 int main(int argc, char **argv) {
@@ -58,7 +61,11 @@ int main(int argc, char **argv) {
     } else if (!strcmp(a, "--noise")) { NEED(); c.noise_px = tool_arg_double(prog, a, v); }
     else if (!strcmp(a, "--robot-noise-t")) { NEED(); c.robot_t_mm = tool_arg_double(prog, a, v); }
     else if (!strcmp(a, "--robot-noise-r")) { NEED(); c.robot_r_deg = tool_arg_double(prog, a, v); }
-    else if (!strcmp(a, "--outliers")) { NEED(); outliers = tool_arg_double(prog, a, v); }
+    else if (!strcmp(a, "--plan")) {
+      NEED();
+      if (tool_load_plan(v, &plan)) return 2;
+      c.plan = &plan;
+    } else if (!strcmp(a, "--outliers")) { NEED(); outliers = tool_arg_double(prog, a, v); }
     else if (!strcmp(a, "--seed")) { NEED(); c.seed = (uint64_t)tool_arg_long(prog, a, v, 0, 0x7fffffffL); }
     else if (!strcmp(a, "--image")) {
       NEED();

@@ -44,6 +44,7 @@ void sim_config_default(sim_config *c) {
   c->width = 640;
   c->height = 480;
   c->rot_scale = c->depth_scale = c->spread_scale = 1;
+  c->plan = NULL;
 }
 
 int sim_inject_outliers(acal_problem *p, double fraction, double min_px, double max_px, uint64_t seed,
@@ -134,7 +135,7 @@ static void mat_from_w(const double w[3], acal_real R[9]) {
 int sim_generate(const sim_config *c, acal_problem *p, acal_result *truth, char *err, size_t errlen) {
   enum { MAXM = 256 };
   static motion mv[MAXM];
-  int nm = make_motions(c->motions, mv, MAXM, c->rot_scale, c->depth_scale);
+  int nm = c->plan ? c->plan->num_stations : make_motions(c->motions, mv, MAXM, c->rot_scale, c->depth_scale);
   if (c->points < 1 || c->points > ACAL_MAX_POINTS) {
     snprintf(err, errlen, "--points must be 1..%d (ACAL_MAX_POINTS)", ACAL_MAX_POINTS);
     return -1;
@@ -181,13 +182,28 @@ int sim_generate(const sim_config *c, acal_problem *p, acal_result *truth, char 
   acal_status st = acal_problem_init(p, ACAL_ABI);
   if (!st) st = acal_problem_set_image(p, c->width, c->height);
   if (st) { snprintf(err, errlen, "%s", acal_strerror(st)); return -1; }
+  if (c->plan) { /* a plan made for this cell starts where the cell does */
+    const acal_plan_station *s0 = &c->plan->st[0];
+    acal_real D[9];
+    acal_mat3_tmul(R0, s0->R_bg, D);
+    double dt = fabs((double)(s0->t_bg[0] - t0[0])) + fabs((double)(s0->t_bg[1] - t0[1])) + fabs((double)(s0->t_bg[2] - t0[2]));
+    if (c->plan->num_stations < 1 || acal_rot_angle(D) > 1e-4 || dt > 1e-2) {
+      snprintf(err, errlen, "the plan's station 0 is not this cell's station 0 (plan made for another session?)");
+      return -1;
+    }
+  }
   for (int j = 0; j < nm; j++) {
-    /* nominal pose T_bg_j = T_bg_0 * (Rm, d), the motion in station-0 gripper frame */
-    acal_real Rm[9], Rj[9], tj[3], d[3] = {(acal_real)mv[j].d[0], (acal_real)mv[j].d[1], (acal_real)mv[j].d[2]};
-    mat_from_w(mv[j].w, Rm);
-    acal_mat3_mul(R0, Rm, Rj);
-    acal_mat3_vec(R0, d, tj);
-    for (int k = 0; k < 3; k++) tj[k] += t0[k];
+    acal_real Rj[9], tj[3];
+    if (c->plan) {
+      memcpy(Rj, c->plan->st[j].R_bg, sizeof Rj);
+      memcpy(tj, c->plan->st[j].t_bg, sizeof tj);
+    } else { /* nominal pose T_bg_j = T_bg_0 * (Rm, d), the motion in station-0 gripper frame */
+      acal_real Rm[9], d[3] = {(acal_real)mv[j].d[0], (acal_real)mv[j].d[1], (acal_real)mv[j].d[2]};
+      mat_from_w(mv[j].w, Rm);
+      acal_mat3_mul(R0, Rm, Rj);
+      acal_mat3_vec(R0, d, tj);
+      for (int k = 0; k < 3; k++) tj[k] += t0[k];
+    }
     /* the robot really goes to T_bg_j * noise (along / about Y_g); the session records the nominal pose */
     acal_real Rt[9], tt[3];
     memcpy(Rt, Rj, sizeof Rt);

@@ -21,6 +21,8 @@ typedef struct sim_config {
    * rotation angles, of the translations along the gripper z axis, and of
    * the point spread around the optical axis. */
   double rot_scale, depth_scale, spread_scale;
+  /* If set, the stations are the plan's (acal-plan) instead of the motion set. */
+  const acal_plan *plan;
 } sim_config;
 
 void sim_config_default(sim_config *c);

@@ -9,4 +9,5 @@
 #include "acal/problem.h"
 #include "acal/calibrate.h"
 #include "acal/identify.h"
+#include "acal/plan.h"
 #endif

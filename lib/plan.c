@@ -1,0 +1,223 @@
+/* Motion planning (Sec. III-B, IV-A-5); the algorithm is in docs/planning.md.
+ * All geometry is in the robot base frame; the initial calibration gives the
+ * camera at station 0 (T_bc0 = T_bg0 H_cg) and the points. */
+#include "acal/plan.h"
+#include "acal/geometry.h"
+#include "acal_math.h"
+#include "text.h"
+#include <string.h>
+
+#define DEG (ACAL_PI / 180)
+
+void acal_plan_limits_default(acal_plan_limits *lim, const acal_problem *p, const acal_result *initial) {
+  acal_real zbar = 0;
+  for (int i = 0; i < initial->num_points; i++) zbar += initial->X[i][2];
+  zbar = initial->num_points ? zbar / (acal_real)initial->num_points : 1;
+  for (int k = 0; k < 3; k++) {
+    lim->box_min[k] = p->t_bg0[k] - 200;
+    lim->box_max[k] = p->t_bg0[k] + 200;
+  }
+  lim->max_tilt_deg = 20;
+  lim->min_depth = R_C(0.75) * zbar;
+  lim->max_depth = R_C(1.25) * zbar;
+  lim->margin_px = 20;
+  lim->depth_levels = 3;
+  lim->grid = 0;
+  lim->min_points_per_level = 25;
+  lim->gamma_max_deg = 15;
+  lim->gamma_step_deg = 5;
+  lim->alpha_step_deg = 45;
+}
+
+typedef struct {
+  const acal_problem *p;
+  const acal_result *r;
+  const acal_plan_limits *lim;
+  acal_real Rbc0[9], tbc0[3];  /* camera at station 0 in the base frame */
+  acal_real Cb[3];             /* the points' centroid, base frame */
+  acal_plan *plan;
+} planner;
+
+static void point_base(const planner *pl, int i, acal_real Pb[3]) {
+  acal_mat3_vec(pl->Rbc0, pl->r->X[i], Pb);
+  for (int k = 0; k < 3; k++) Pb[k] += pl->tbc0[k];
+}
+
+/* Are all points in front of and inside the image (with the margin) for a
+ * camera at (R, t)?  Ideal projection: the distortion is small at the margin. */
+static int in_view(const planner *pl, const acal_real Rbc[9], const acal_real tbc[3]) {
+  const acal_camera *c = &pl->r->camera;
+  acal_real m = pl->lim->margin_px, w = (acal_real)pl->p->width - 1, h = (acal_real)pl->p->height - 1;
+  for (int i = 0; i < pl->r->num_points; i++) {
+    acal_real Pb[3], d[3], q[3];
+    point_base(pl, i, Pb);
+    for (int k = 0; k < 3; k++) d[k] = Pb[k] - tbc[k];
+    acal_mat3_tvec(Rbc, d, q);
+    if (!(q[2] > 0)) return 0;
+    acal_real u = c->u0 + c->fx * q[0] / q[2], v = c->v0 + c->fy * q[1] / q[2];
+    if (u < m || v < m || u > w - m || v > h - m) return 0;
+  }
+  return 1;
+}
+
+/* Add the station whose camera is at (Rbc, tbc), if the limits allow it. */
+static acal_status add_camera(planner *pl, const acal_real Rbc[9], const acal_real tbc[3], int kind, int level) {
+  acal_plan *plan = pl->plan;
+  acal_real Rbg[9], tbg[3], d[9];
+  acal_mat3_mult(Rbc, pl->r->R_cg, Rbg); /* T_bg = T_bc inv(H_cg) */
+  acal_mat3_vec(Rbg, pl->r->t_cg, tbg);
+  for (int k = 0; k < 3; k++) tbg[k] = tbc[k] - tbg[k];
+  int ok = in_view(pl, Rbc, tbc);
+  for (int k = 0; k < 3; k++) ok = ok && tbg[k] >= pl->lim->box_min[k] && tbg[k] <= pl->lim->box_max[k];
+  acal_mat3_tmul(pl->p->R_bg0, Rbg, d);
+  ok = ok && acal_rot_angle(d) <= pl->lim->max_tilt_deg * DEG + R_C(1e-6);
+  if (!ok) { plan->skipped++; return ACAL_OK; }
+  if (plan->num_stations >= ACAL_MAX_STATIONS) return ACAL_ERR_LIMIT;
+  acal_plan_station *s = &plan->st[plan->num_stations++];
+  memcpy(s->R_bg, Rbg, sizeof s->R_bg);
+  memcpy(s->t_bg, tbg, sizeof s->t_bg);
+  s->kind = (uint8_t)kind;
+  s->level = (uint8_t)level;
+  return ACAL_OK;
+}
+
+acal_status acal_plan_motions(const acal_problem *p, const acal_result *r, const acal_plan_limits *lim,
+                              acal_plan *plan) {
+  if (!p || !r || !lim || !plan || !p->finished || r->num_points < 1) return ACAL_ERR_ARGUMENT;
+  if (lim->depth_levels < 1 || lim->depth_levels > 5 || !(lim->min_depth > 0) || !(lim->max_depth >= lim->min_depth) ||
+      !(lim->gamma_step_deg > 0) || !(lim->alpha_step_deg > 0) || !(lim->gamma_max_deg >= 0) || lim->grid < 0 ||
+      !(lim->margin_px >= 0) || lim->min_points_per_level < 1)
+    return ACAL_ERR_ARGUMENT;
+  planner pl = {p, r, lim, {0}, {0}, {0}, plan};
+  acal_mat3_mul(p->R_bg0, r->R_cg, pl.Rbc0);
+  acal_mat3_vec(p->R_bg0, r->t_cg, pl.tbc0);
+  for (int k = 0; k < 3; k++) pl.tbc0[k] += p->t_bg0[k];
+  acal_real Xc[3] = {0, 0, 0}; /* centroid in <c0> */
+  const int N = r->num_points;
+  for (int i = 0; i < N; i++) for (int k = 0; k < 3; k++) Xc[k] += r->X[i][k] / (acal_real)N;
+  acal_mat3_vec(pl.Rbc0, Xc, pl.Cb);
+  for (int k = 0; k < 3; k++) pl.Cb[k] += pl.tbc0[k];
+  plan->width = p->width;
+  plan->height = p->height;
+  plan->num_stations = 0;
+  plan->skipped = 0;
+  /* station 0 stays the reference */
+  acal_plan_station *s0 = &plan->st[plan->num_stations++];
+  memcpy(s0->R_bg, p->R_bg0, sizeof s0->R_bg);
+  memcpy(s0->t_bg, p->t_bg0, sizeof s0->t_bg);
+  s0->kind = ACAL_PLAN_REFERENCE;
+  s0->level = 0;
+  int g = lim->grid;
+  if (g == 0) { g = 2; while (g * g * N < lim->min_points_per_level) g++; }
+  const acal_camera *c = &r->camera;
+  /* one pixel inside the margin, so that the grid's outer stations pass in_view() */
+  acal_real m = lim->margin_px + 1, w = (acal_real)p->width - 1, h = (acal_real)p->height - 1;
+  for (int l = 0; l < lim->depth_levels; l++) {
+    acal_real d = lim->depth_levels == 1 ? lim->min_depth
+                  : lim->min_depth + (lim->max_depth - lim->min_depth) * (acal_real)l / (acal_real)(lim->depth_levels - 1);
+    /* translations: the centroid's camera coordinates (x, y, d) for which every
+     * point stays inside the margins, on a g x g grid over that range */
+    acal_real xlo = -R_HUGE, xhi = R_HUGE, ylo = -R_HUGE, yhi = R_HUGE;
+    for (int i = 0; i < N; i++) {
+      acal_real q[3] = {r->X[i][0] - Xc[0], r->X[i][1] - Xc[1], r->X[i][2] - Xc[2]};
+      acal_real z = d + q[2];
+      if (!(z > 0)) { xlo = R_HUGE; break; }
+      acal_real a = (m - c->u0) * z / c->fx - q[0], b = (w - m - c->u0) * z / c->fx - q[0];
+      acal_real e = (m - c->v0) * z / c->fy - q[1], f = (h - m - c->v0) * z / c->fy - q[1];
+      if (a > xlo) xlo = a;
+      if (b < xhi) xhi = b;
+      if (e > ylo) ylo = e;
+      if (f < yhi) yhi = f;
+    }
+    if (xlo <= xhi && ylo <= yhi) {
+      for (int a = 0; a < g; a++)
+        for (int b = 0; b < g; b++) {
+          acal_real x = xlo + (xhi - xlo) * (acal_real)b / (acal_real)(g - 1);
+          acal_real y = ylo + (yhi - ylo) * (acal_real)a / (acal_real)(g - 1);
+          acal_real cc[3] = {x, y, d}, tbc[3];
+          acal_mat3_vec(pl.Rbc0, cc, tbc);
+          for (int k = 0; k < 3; k++) tbc[k] = pl.Cb[k] - tbc[k];
+          acal_status st = add_camera(&pl, pl.Rbc0, tbc, ACAL_PLAN_TRANSLATION, l);
+          if (st) return st;
+        }
+    } else {
+      plan->skipped += g * g;
+    }
+    /* rotations: on the sphere of radius d around the centroid, looking at it;
+     * tilt gamma about the axis at azimuth alpha in the image plane */
+    for (acal_real gam = lim->gamma_step_deg; gam <= lim->gamma_max_deg + R_C(1e-6); gam += lim->gamma_step_deg)
+      for (acal_real alp = 0; alp < 360 - R_C(1e-6); alp += lim->alpha_step_deg) {
+        acal_real ac[3] = {R_COS(alp * DEG), R_SIN(alp * DEG), 0}, ab[3], Rr[9], Rbc[9], tbc[3];
+        acal_mat3_vec(pl.Rbc0, ac, ab);
+        for (int k = 0; k < 3; k++) ab[k] *= gam * DEG;
+        acal_rot_from_axis_angle(ab, Rr);
+        acal_mat3_mul(Rr, pl.Rbc0, Rbc);
+        acal_real zc[3] = {0, 0, d};
+        acal_mat3_vec(Rbc, zc, tbc);
+        for (int k = 0; k < 3; k++) tbc[k] = pl.Cb[k] - tbc[k];
+        acal_status st = add_camera(&pl, Rbc, tbc, ACAL_PLAN_ROTATION, l);
+        if (st) return st;
+      }
+  }
+  return ACAL_OK;
+}
+
+/* ---- plan file ---- */
+
+void acal_plan_init(acal_plan *plan) {
+  plan->width = plan->height = 0;
+  plan->num_stations = plan->skipped = 0;
+  plan->header_seen = plan->line_no = 0;
+}
+
+acal_status acal_plan_line(acal_plan *plan, const char *line, size_t len) {
+  if (!plan || (!line && len)) return ACAL_ERR_ARGUMENT;
+  plan->line_no++;
+  const char *f[ACAL_TEXT_MAX_FIELDS];
+  size_t fl[ACAL_TEXT_MAX_FIELDS];
+  int n = acal_text_split(line, len, f, fl);
+  if (n < 0) return ACAL_ERR_SYNTAX;
+  if (n == 0) return ACAL_OK;
+  if (!plan->header_seen) {
+    if (n == 2 && acal_text_is(f[0], fl[0], "acal-plan") && acal_text_is(f[1], fl[1], "1")) {
+      plan->header_seen = 1;
+      return ACAL_OK;
+    }
+    return ACAL_ERR_HEADER;
+  }
+  if (acal_text_is(f[0], fl[0], "image")) {
+    int32_t w, h;
+    if (n != 3) return ACAL_ERR_SYNTAX;
+    if (acal_text_index(f[1], fl[1], &w) || acal_text_index(f[2], fl[2], &h)) return ACAL_ERR_NUMBER;
+    if (plan->width > 0) return ACAL_ERR_DUPLICATE;
+    if (w <= 0 || h <= 0 || w > 65535 || h > 65535) return ACAL_ERR_NO_IMAGE;
+    plan->width = w; plan->height = h;
+    return ACAL_OK;
+  }
+  if (acal_text_is(f[0], fl[0], "station")) {
+    int32_t j, level;
+    acal_real v[7];
+    if (n != 11) return ACAL_ERR_SYNTAX;
+    if (acal_text_index(f[1], fl[1], &j) || acal_text_index(f[3], fl[3], &level) || level > 255) return ACAL_ERR_NUMBER;
+    int kind = acal_text_is(f[2], fl[2], "reference") ? ACAL_PLAN_REFERENCE
+               : acal_text_is(f[2], fl[2], "translation") ? ACAL_PLAN_TRANSLATION
+               : acal_text_is(f[2], fl[2], "rotation") ? ACAL_PLAN_ROTATION : -1;
+    if (kind < 0) return ACAL_ERR_SYNTAX;
+    for (int k = 0; k < 7; k++)
+      if (acal_parse_real(f[4 + k], fl[4 + k], &v[k])) return ACAL_ERR_NUMBER;
+    if (j != plan->num_stations) return ACAL_ERR_DUPLICATE; /* stations in order 0, 1, 2, ... */
+    if (j >= ACAL_MAX_STATIONS) return ACAL_ERR_LIMIT;
+    if ((j == 0) != (kind == ACAL_PLAN_REFERENCE)) return ACAL_ERR_SYNTAX;
+    acal_real nq = R_SQRT(v[3] * v[3] + v[4] * v[4] + v[5] * v[5] + v[6] * v[6]);
+    if (!(R_FABS(nq - 1) <= R_C(1e-3))) return ACAL_ERR_QUATERNION;
+    acal_real q[4] = {v[3] / nq, v[4] / nq, v[5] / nq, v[6] / nq};
+    acal_plan_station *s = &plan->st[plan->num_stations++];
+    acal_rot_from_quat(q, s->R_bg);
+    for (int k = 0; k < 3; k++) s->t_bg[k] = v[k];
+    s->kind = (uint8_t)kind;
+    s->level = (uint8_t)level;
+    return ACAL_OK;
+  }
+  if (fl[0] >= 2 && f[0][0] == 'x' && f[0][1] == '-') return ACAL_OK;
+  return ACAL_ERR_UNKNOWN_LINE;
+}

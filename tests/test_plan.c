@@ -1,0 +1,149 @@
+/* Motion planning: the plan keeps its limits, round-trips through the plan
+ * file, and (reduced Table II) reduces the sigmas of the intrinsics and the
+ * points at least 2x with about the same number of stations. */
+#include <stdlib.h>
+#include <string.h>
+#include "acal/acal.h"
+#include "check.h"
+#include "plan_io.h"
+#include "sim.h"
+
+static acal_problem P;
+static acal_workspace WS;
+static acal_result INIT, FINAL, TRUTH;
+static acal_plan PLAN, BACK;
+
+static int initial_calibration(uint64_t seed) {
+  sim_config c;
+  sim_config_default(&c);
+  c.motions = SIM_INITIAL;
+  c.seed = seed;
+  char err[100];
+  if (sim_generate(&c, &P, &TRUTH, err, sizeof err)) return -1;
+  acal_options o;
+  acal_options_default(&o);
+  o.model = ACAL_MODEL_NONE;
+  return acal_calibrate(&P, &o, &WS, &INIT) == ACAL_OK ? 0 : -1;
+}
+
+static void test_limits_and_file(void) {
+  CHECK(initial_calibration(11) == 0, "initial calibration");
+  acal_plan_limits lim;
+  acal_plan_limits_default(&lim, &P, &INIT);
+  CHECK(acal_plan_motions(&P, &INIT, &lim, &PLAN) == ACAL_OK, "plan");
+  /* at least 25 image points per depth level with the default limits */
+  for (int l = 0; l < lim.depth_levels; l++) {
+    int n = 0;
+    for (int j = 0; j < PLAN.num_stations; j++) n += (PLAN.st[j].kind == ACAL_PLAN_TRANSLATION && PLAN.st[j].level == l) * INIT.num_points;
+    CHECK(n >= 25, "level %d: %d image points", l, n);
+  }
+  /* tighter limits are kept */
+  lim.max_tilt_deg = 12;
+  for (int k = 0; k < 3; k++) { lim.box_min[k] = P.t_bg0[k] - 120; lim.box_max[k] = P.t_bg0[k] + 120; }
+  CHECK(acal_plan_motions(&P, &INIT, &lim, &PLAN) == ACAL_OK, "plan");
+  int nt = 0, nr = 0;
+  for (int j = 0; j < PLAN.num_stations; j++) {
+    const acal_plan_station *s = &PLAN.st[j];
+    nt += s->kind == ACAL_PLAN_TRANSLATION; nr += s->kind == ACAL_PLAN_ROTATION;
+    for (int k = 0; k < 3; k++) CHECK(s->t_bg[k] >= lim.box_min[k] - 1e-6 && s->t_bg[k] <= lim.box_max[k] + 1e-6, "station %d outside the box", j);
+    acal_real D[9];
+    acal_mat3_tmul(P.R_bg0, s->R_bg, D);
+    CHECK(acal_rot_angle(D) * 57.2958 <= lim.max_tilt_deg + 1e-3, "station %d tilt %.2f deg", j, acal_rot_angle(D) * 57.2958);
+  }
+  CHECK(PLAN.st[0].kind == ACAL_PLAN_REFERENCE, "station 0 is the reference");
+  CHECK(nt >= 3 * 4 && nr >= 8, "%d translations, %d rotations", nt, nr);
+  printf("    plan: %d stations (%d translations, %d rotations), %d candidates dropped by the limits\n", (int)PLAN.num_stations, nt, nr, (int)PLAN.skipped);
+  /* the file round trip */
+  FILE *f = tmpfile();
+  CHECK(f && tool_write_plan(f, &PLAN, "test") == 0, "write");
+  rewind(f);
+  acal_plan_init(&BACK);
+  char line[512];
+  acal_status st = ACAL_OK;
+  while (st == ACAL_OK && fgets(line, sizeof line, f)) st = acal_plan_line(&BACK, line, strlen(line));
+  fclose(f);
+  CHECK(st == ACAL_OK && BACK.num_stations == PLAN.num_stations, "read back: %s", acal_strerror(st));
+  for (int j = 0; j < PLAN.num_stations && j < BACK.num_stations; j++)
+    for (int k = 0; k < 3; k++) CHECK(fabs((double)(BACK.st[j].t_bg[k] - PLAN.st[j].t_bg[k])) < 1e-3, "station %d position", j);
+  /* executing it: the points stay in view */
+  sim_config c;
+  sim_config_default(&c);
+  c.plan = &PLAN;
+  c.seed = 11;
+  char err[100];
+  CHECK(sim_generate(&c, &P, &TRUTH, err, sizeof err) == 0, "sim --plan: %s", err);
+  CHECK(P.num_obs >= PLAN.num_stations * 2 * 95 / 100, "%d of %d observations in view", (int)P.num_obs, (int)PLAN.num_stations * 2);
+}
+
+static void test_plan_file_errors(void) {
+  static const struct { const char *text; acal_status want; } c[] = {
+    {"acal-plan 2\n", ACAL_ERR_HEADER},
+    {"acal-plan 1\nstation 0 translation 0 0 0 0 1 0 0 0\n", ACAL_ERR_SYNTAX},       /* station 0 must be the reference */
+    {"acal-plan 1\nstation 1 reference 0 0 0 0 1 0 0 0\n", ACAL_ERR_DUPLICATE},      /* out of order */
+    {"acal-plan 1\nstation 0 reference 0 0 0 0 2 0 0 0\n", ACAL_ERR_QUATERNION},
+    {"acal-plan 1\nstation 0 reference 0 0 0 nan 1 0 0 0\n", ACAL_ERR_NUMBER},
+    {"acal-plan 1\nstation 0 sideways 0 0 0 0 1 0 0 0\n", ACAL_ERR_SYNTAX},
+    {"acal-plan 1\nwhatever\n", ACAL_ERR_UNKNOWN_LINE},
+    {"acal-plan 1\nx-note ok\nimage 640 480\nstation 0 reference 0 1 2 3 1 0 0 0\n", ACAL_OK},
+  };
+  for (size_t k = 0; k < sizeof c / sizeof c[0]; k++) {
+    acal_plan_init(&BACK);
+    acal_status st = ACAL_OK;
+    for (const char *s = c[k].text; *s && st == ACAL_OK;) {
+      const char *e = strchr(s, '\n');
+      st = acal_plan_line(&BACK, s, (size_t)(e - s));
+      s = e + 1;
+    }
+    CHECK(st == c[k].want, "case %d: '%s', want '%s'", (int)k, acal_strerror(st), acal_strerror(c[k].want));
+  }
+}
+
+/* Reduced Table II: the initial set (49 stations) against a plan of about
+ * the same size (grid 3, one tilt of 15 deg: 52 stations). */
+static void test_planning_reduces_sigmas(void) {
+  enum { RUNS = 5 };
+  double ratio[5] = {0};
+  static const char *name[5] = {"u0", "v0", "fx", "fy", "points"};
+  int stations_initial = 0, stations_planned = 0;
+  for (int s = 0; s < RUNS; s++) {
+    CHECK(initial_calibration(50 + (uint64_t)s) == 0, "initial calibration");
+    stations_initial = 0;
+    for (int j = 0; j < P.num_stations; j++) stations_initial += P.stations[j].has_pose;
+    acal_plan_limits lim;
+    acal_plan_limits_default(&lim, &P, &INIT);
+    lim.grid = 3;
+    lim.gamma_step_deg = 15;
+    CHECK(acal_plan_motions(&P, &INIT, &lim, &PLAN) == ACAL_OK, "plan");
+    stations_planned = PLAN.num_stations;
+    sim_config c;
+    sim_config_default(&c);
+    c.plan = &PLAN;
+    c.seed = 50 + (uint64_t)s;
+    char err[100];
+    CHECK(sim_generate(&c, &P, &TRUTH, err, sizeof err) == 0, "sim: %s", err);
+    acal_options o;
+    acal_options_default(&o);
+    o.model = ACAL_MODEL_NONE;
+    CHECK(acal_calibrate(&P, &o, &WS, &FINAL) == ACAL_OK, "planned calibration");
+    for (int k = 0; k < 4; k++) ratio[k] += (double)INIT.sigma_camera[k] / (double)FINAL.sigma_camera[k] / RUNS;
+    double a = 0, b = 0;
+    for (int i = 0; i < INIT.num_points; i++)
+      for (int k = 0; k < 3; k++) { a += (double)INIT.sigma_X[i][k]; b += (double)FINAL.sigma_X[i][k]; }
+    ratio[4] += a / b / RUNS;
+  }
+  printf("    stations: initial %d, planned %d\n", stations_initial, stations_planned);
+  CHECK(abs(stations_planned - stations_initial) <= stations_initial / 10, "station counts %d vs %d", stations_planned, stations_initial);
+  for (int k = 0; k < 5; k++) {
+    printf("    sigma %-6s initial / planned = %.2f\n", name[k], ratio[k]);
+    CHECK(ratio[k] >= 2, "%s: sigma reduced only %.2fx", name[k], ratio[k]);
+  }
+}
+
+int main(int argc, char **argv) {
+  static const test_case t[] = {
+    {"limits_and_file", test_limits_and_file},
+    {"plan_file_errors", test_plan_file_errors},
+    {"planning_reduces_sigmas", test_planning_reduces_sigmas},
+  };
+  return run_tests(ACAL_REAL_IS_FLOAT ? "plan-float" : "plan-double", t, 3, argc, argv);
+}
