@@ -27,15 +27,15 @@ EIGEN_INC ?= /usr/include/eigen3
 LIB_SRC := $(wildcard lib/*.c)
 LIB_OBJ := $(LIB_SRC:lib/%.c=$(B)/obj/%.o)
 SAN_OBJ := $(LIB_SRC:lib/%.c=$(B)/san/obj/%.o)
-TOOLS := acal-sim acal-calibrate acal-mc acal-compare acal-plan
+TOOLS := acal-sim acal-calibrate acal-mc acal-compare acal-plan acal-active
 ifeq ($(REAL),double)
   TOOLS += acal-bench
 endif
-C_TOOLS := acal-sim acal-calibrate acal-mc acal-compare acal-plan
+C_TOOLS := acal-sim acal-calibrate acal-mc acal-compare acal-plan acal-active
 TOOL_COMMON := tools/common.c tools/sim.c tools/plan_io.c
 TOOL_HDR := tools/common.h tools/sim.h tools/plan_io.h
 HDR := $(wildcard include/acal/*.h) $(wildcard lib/*.h)
-UNIT_TESTS := test_model test_session test_solver test_reliability test_identify test_plan
+UNIT_TESTS := test_model test_session test_solver test_reliability test_identify test_plan test_active
 
 .PHONY: all lib tools test test-build demo bench deps clean fuzz fuzz-smoke fuzz-build lint valgrind cross firmware-test
 all: lib tools

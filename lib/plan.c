@@ -158,6 +158,22 @@ acal_status acal_plan_motions(const acal_problem *p, const acal_result *r, const
         acal_status st = add_camera(&pl, Rbc, tbc, ACAL_PLAN_ROTATION, l);
         if (st) return st;
       }
+    /* rolls about the line of sight through the centroid: the rotations
+     * above all have axes in the image plane, and a roll is what makes the
+     * components of t_cg across the optical axis visible */
+    for (int k = -2; k <= 2; k++) {
+      if (k == 0) continue;
+      acal_real ang = lim->max_tilt_deg * (acal_real)k / 2 * DEG, zc[3] = {0, 0, 1}, ab[3], Rr[9], Rbc[9], tbc[3];
+      acal_mat3_vec(pl.Rbc0, zc, ab);
+      for (int q = 0; q < 3; q++) ab[q] *= ang;
+      acal_rot_from_axis_angle(ab, Rr);
+      acal_mat3_mul(Rr, pl.Rbc0, Rbc);
+      acal_real zd[3] = {0, 0, d};
+      acal_mat3_vec(Rbc, zd, tbc);
+      for (int q = 0; q < 3; q++) tbc[q] = pl.Cb[q] - tbc[q];
+      acal_status st = add_camera(&pl, Rbc, tbc, ACAL_PLAN_ROTATION, l);
+      if (st) return st;
+    }
   }
   return ACAL_OK;
 }

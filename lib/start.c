@@ -113,7 +113,9 @@ acal_status acal_initial_estimate(const acal_problem *p, const acal_options *o,
   /* --- Lemma 1 (a), as the start really needs it --- */
   if (res->summary.translations < 3) return ACAL_ERR_FEW_TRANSLATIONS;
   acal_real vc[3], vscale;
-  if (virtual_point_spread(p, ws, vc, &vscale) < o->coplanar_ratio) return ACAL_ERR_TRANSLATIONS_COPLANAR;
+  acal_real spread = virtual_point_spread(p, ws, vc, &vscale);
+  if (!(vscale > R_C(1e-3))) return ACAL_ERR_FEW_TRANSLATIONS; /* the robot did not move */
+  if (spread < o->coplanar_ratio) return ACAL_ERR_TRANSLATIONS_COPLANAR;
   vscale = R_SQRT(R_C(3)) / vscale;
   int anchors = 0, eqs = 0, used = 0;
   acal_real cu = 0, cv = 0;

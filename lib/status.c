@@ -28,6 +28,8 @@ const char *acal_strerror(acal_status s) {
     case ACAL_ERR_DIVERGED: return "refinement produced non-finite values";
     case ACAL_ERR_NO_REDUNDANCY: return "no redundancy: equations do not exceed unknowns";
     case ACAL_ERR_ILL_CONDITIONED: return "motions leave some parameters nearly undetermined (condition above max_condition; see summary.weak)";
+    case ACAL_ERR_STATE: return "call not valid in the active procedure's current state";
+    case ACAL_ERR_STALE_STATION: return "report for a station other than the one requested (stale or out of order)";
     case ACAL_STATUS_COUNT: break;
   }
   return "unknown status";

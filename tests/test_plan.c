@@ -99,11 +99,12 @@ static void test_plan_file_errors(void) {
 }
 
 /* Reduced Table II: the initial set (49 stations) against a plan of about
- * the same size (grid 3, one tilt of 15 deg: 52 stations). */
+ * the same size (3 levels of: 3 x 3 translations, one tilt of 15 deg at 4
+ * azimuths, 4 rolls: 52 stations). */
 static void test_planning_reduces_sigmas(void) {
   enum { RUNS = 5 };
-  double ratio[5] = {0};
-  static const char *name[5] = {"u0", "v0", "fx", "fy", "points"};
+  double ratio[6] = {0};
+  static const char *name[6] = {"u0", "v0", "fx", "fy", "points", "t_cg"};
   int stations_initial = 0, stations_planned = 0;
   for (int s = 0; s < RUNS; s++) {
     CHECK(initial_calibration(50 + (uint64_t)s) == 0, "initial calibration");
@@ -113,6 +114,7 @@ static void test_planning_reduces_sigmas(void) {
     acal_plan_limits_default(&lim, &P, &INIT);
     lim.grid = 3;
     lim.gamma_step_deg = 15;
+    lim.alpha_step_deg = 90;
     CHECK(acal_plan_motions(&P, &INIT, &lim, &PLAN) == ACAL_OK, "plan");
     stations_planned = PLAN.num_stations;
     sim_config c;
@@ -130,11 +132,14 @@ static void test_planning_reduces_sigmas(void) {
     for (int i = 0; i < INIT.num_points; i++)
       for (int k = 0; k < 3; k++) { a += (double)INIT.sigma_X[i][k]; b += (double)FINAL.sigma_X[i][k]; }
     ratio[4] += a / b / RUNS;
+    ratio[5] += (double)(INIT.sigma_t[0] + INIT.sigma_t[1] + INIT.sigma_t[2]) /
+                (double)(FINAL.sigma_t[0] + FINAL.sigma_t[1] + FINAL.sigma_t[2]) / RUNS;
   }
   printf("    stations: initial %d, planned %d\n", stations_initial, stations_planned);
   CHECK(abs(stations_planned - stations_initial) <= stations_initial / 10, "station counts %d vs %d", stations_planned, stations_initial);
-  for (int k = 0; k < 5; k++) {
+  for (int k = 0; k < 6; k++) {
     printf("    sigma %-6s initial / planned = %.2f\n", name[k], ratio[k]);
+    if (k == 5) break; /* t_cg: reported, no target */
     CHECK(ratio[k] >= 2, "%s: sigma reduced only %.2fx", name[k], ratio[k]);
   }
 }

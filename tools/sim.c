@@ -132,6 +132,45 @@ static void mat_from_w(const double w[3], acal_real R[9]) {
   acal_rot_from_axis_angle(wr, R);
 }
 
+/* Robot base frame: flange at (600, 0, 450) mm looking down at station 0. */
+static const acal_real R0[9] = {1, 0, 0, 0, -1, 0, 0, 0, -1}, t0[3] = {600, 0, 450};
+
+void sim_base_pose(acal_real R[9], acal_real t[3]) {
+  memcpy(R, R0, sizeof R0);
+  memcpy(t, t0, sizeof t0);
+}
+
+int sim_observe(const sim_config *c, const acal_result *truth, sim_rng *rng, const acal_real Rj[9], const acal_real tj[3],
+                int is_station0, int *point, acal_real *u, acal_real *v) {
+  /* the robot really goes to T_bg_j * noise (along / about Y_g); the caller records the nominal pose */
+  acal_real Rt[9], tt[3];
+  memcpy(Rt, Rj, sizeof Rt);
+  memcpy(tt, tj, sizeof tt);
+  if (!is_station0) {
+    double wn[3] = {0, c->robot_r_deg * DEG * sim_gauss(rng), 0};
+    acal_real Rn[9], dn[3] = {0, (acal_real)(c->robot_t_mm * sim_gauss(rng)), 0}, dt[3];
+    mat_from_w(wn, Rn);
+    acal_mat3_mul(Rj, Rn, Rt);
+    acal_mat3_vec(Rj, dn, dt);
+    for (int k = 0; k < 3; k++) tt[k] += dt[k];
+  }
+  acal_real Rg[9], tg[3];
+  acal_motion_from_poses(R0, t0, Rt, tt, Rg, tg);
+  acal_station_frame f;
+  acal_station_frame_make(truth->R_cg, truth->t_cg, Rg, tg, &f);
+  int n = 0;
+  for (int i = 0; i < truth->num_points; i++) {
+    acal_real ub, vb, uu, vv;
+    if (acal_project(&truth->camera, &f, truth->X[i], &ub, &vb)) continue;
+    if (acal_distort(&truth->camera, ub, vb, &uu, &vv)) continue;
+    uu += (acal_real)(c->noise_px * sim_gauss(rng));
+    vv += (acal_real)(c->noise_px * sim_gauss(rng));
+    if (uu < 0 || vv < 0 || uu > c->width - 1 || vv > c->height - 1) continue; /* out of view */
+    point[n] = i; u[n] = uu; v[n] = vv; n++;
+  }
+  return n;
+}
+
 int sim_generate(const sim_config *c, acal_problem *p, acal_result *truth, char *err, size_t errlen) {
   enum { MAXM = 256 };
   static motion mv[MAXM];
@@ -177,8 +216,6 @@ int sim_generate(const sim_config *c, acal_problem *p, acal_result *truth, char 
       truth->X[i][2] = (acal_real)(170 + 20 * sim_uniform(&rng));
     }
   }
-  /* Robot base frame: flange at (600, 0, 450) mm looking down. */
-  acal_real R0[9] = {1, 0, 0, 0, -1, 0, 0, 0, -1}, t0[3] = {600, 0, 450};
   acal_status st = acal_problem_init(p, ACAL_ABI);
   if (!st) st = acal_problem_set_image(p, c->width, c->height);
   if (st) { snprintf(err, errlen, "%s", acal_strerror(st)); return -1; }
@@ -204,33 +241,14 @@ int sim_generate(const sim_config *c, acal_problem *p, acal_result *truth, char 
       acal_mat3_vec(R0, d, tj);
       for (int k = 0; k < 3; k++) tj[k] += t0[k];
     }
-    /* the robot really goes to T_bg_j * noise (along / about Y_g); the session records the nominal pose */
-    acal_real Rt[9], tt[3];
-    memcpy(Rt, Rj, sizeof Rt);
-    memcpy(tt, tj, sizeof tt);
-    if (j > 0) {
-      double wn[3] = {0, c->robot_r_deg * DEG * sim_gauss(&rng), 0};
-      acal_real Rn[9], dn[3] = {0, (acal_real)(c->robot_t_mm * sim_gauss(&rng)), 0}, dt[3];
-      mat_from_w(wn, Rn);
-      acal_mat3_mul(Rj, Rn, Rt);
-      acal_mat3_vec(Rj, dn, dt);
-      for (int k = 0; k < 3; k++) tt[k] += dt[k];
-    }
     st = acal_problem_add_pose_matrix(p, j, Rj, tj);
     if (st) { snprintf(err, errlen, "station %d: %s", j, acal_strerror(st)); return -1; }
-    acal_real Rg[9], tg[3];
-    acal_motion_from_poses(R0, t0, Rt, tt, Rg, tg);
-    acal_station_frame f;
-    acal_station_frame_make(truth->R_cg, truth->t_cg, Rg, tg, &f);
-    for (int i = 0; i < c->points; i++) {
-      acal_real ub, vb, u, v;
-      if (acal_project(cam, &f, truth->X[i], &ub, &vb)) continue;
-      if (acal_distort(cam, ub, vb, &u, &v)) continue;
-      u += (acal_real)(c->noise_px * sim_gauss(&rng));
-      v += (acal_real)(c->noise_px * sim_gauss(&rng));
-      if (u < 0 || v < 0 || u > c->width - 1 || v > c->height - 1) continue; /* out of view */
-      st = acal_problem_add_obs(p, j, i, u, v);
-      if (st) { snprintf(err, errlen, "obs %d %d: %s", j, i, acal_strerror(st)); return -1; }
+    static int pt[ACAL_MAX_POINTS];
+    static acal_real us[ACAL_MAX_POINTS], vs[ACAL_MAX_POINTS];
+    int n = sim_observe(c, truth, &rng, Rj, tj, j == 0, pt, us, vs);
+    for (int k = 0; k < n; k++) {
+      st = acal_problem_add_obs(p, j, pt[k], us[k], vs[k]);
+      if (st) { snprintf(err, errlen, "obs %d %d: %s", j, pt[k], acal_strerror(st)); return -1; }
     }
   }
   st = acal_problem_finish(p);

@@ -25,10 +25,24 @@ typedef struct sim_config {
   const acal_plan *plan;
 } sim_config;
 
+/* Deterministic random numbers (splitmix64 + Box-Muller). */
+typedef struct sim_rng { uint64_t s; int has_spare; double spare; } sim_rng;
+void sim_rng_seed(sim_rng *r, uint64_t seed);
+double sim_uniform(sim_rng *r);   /* [0, 1) */
+double sim_gauss(sim_rng *r);     /* N(0, 1) */
+
 void sim_config_default(sim_config *c);
 /* Fill p (finished) with the simulated session and truth with the true
  * parameters. Returns 0, or -1 with a message in err. */
 int sim_generate(const sim_config *c, acal_problem *p, acal_result *truth, char *err, size_t errlen);
+/* The station-0 flange pose of the simulated cell. */
+void sim_base_pose(acal_real R[9], acal_real t[3]);
+/* The robot moves to the nominal flange pose (Rj, tj) with c's robot noise
+ * (none at station 0) and the camera sees truth's points with c's image noise
+ * and truth's lens: the observations in view, returned as their count (at most
+ * truth->num_points entries of point, u, v). */
+int sim_observe(const sim_config *c, const acal_result *truth, sim_rng *rng, const acal_real Rj[9], const acal_real tj[3],
+                int is_station0, int *point, acal_real *u, acal_real *v);
 /* Replace a fraction of the observations by gross errors of min..max px in a
  * random direction; flags (may be NULL, p->num_obs entries) marks them.
  * Returns the number injected. */
@@ -36,11 +50,5 @@ int sim_inject_outliers(acal_problem *p, double fraction, double min_px, double 
                         unsigned char *flags);
 /* Write p as an acal-session 1 file. */
 int sim_write_session(FILE *f, const acal_problem *p, const char *comment);
-
-/* Deterministic random numbers (splitmix64 + Box-Muller). */
-typedef struct sim_rng { uint64_t s; int has_spare; double spare; } sim_rng;
-void sim_rng_seed(sim_rng *r, uint64_t seed);
-double sim_uniform(sim_rng *r);   /* [0, 1) */
-double sim_gauss(sim_rng *r);     /* N(0, 1) */
 
 #endif

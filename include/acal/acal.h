@@ -10,4 +10,5 @@
 #include "acal/calibrate.h"
 #include "acal/identify.h"
 #include "acal/plan.h"
+#include "acal/active.h"
 #endif

@@ -31,6 +31,9 @@ typedef enum acal_status {
   ACAL_ERR_DIVERGED,          /* refinement produced non-finite values */
   ACAL_ERR_NO_REDUNDANCY,     /* n - m <= 0: no variance estimate possible */
   ACAL_ERR_ILL_CONDITIONED,   /* reduced system too ill-conditioned (options.max_condition) */
+  /* Active procedure. */
+  ACAL_ERR_STATE,             /* call not valid in the procedure's current state */
+  ACAL_ERR_STALE_STATION,     /* report for a station other than the one requested */
   ACAL_STATUS_COUNT
 } acal_status;
 

@@ -1,0 +1,161 @@
+/* The active self-calibration procedure as a state machine (Sec. III). */
+#include "acal/active.h"
+#include "acal/geometry.h"
+#include "acal_math.h"
+#include <string.h>
+
+void acal_active_config_default(acal_active_config *c) {
+  acal_options_default(&c->options);
+  c->identify = 1;
+  c->alpha = R_C(0.01);
+  c->plan = 1;
+  c->default_limits = 1;
+  memset(&c->limits, 0, sizeof c->limits);
+  c->step_mm = 15;
+  c->step_deg = 3;
+  c->steps = 4;
+}
+
+const char *acal_active_state_name(acal_active_state s) {
+  switch (s) {
+    case ACAL_ACTIVE_IDLE: return "idle";
+    case ACAL_ACTIVE_MOVE: return "move";
+    case ACAL_ACTIVE_COMPUTE: return "compute";
+    case ACAL_ACTIVE_DONE: return "done";
+    case ACAL_ACTIVE_FAILED: return "failed";
+    case ACAL_ACTIVE_ABORTED: return "aborted";
+  }
+  return "?";
+}
+
+/* Initial station j (>= 1): the k-th amplitude of one of 12 axis motions,
+ * T_bg_j = T_bg_0 (R_m, d) in the station-0 gripper frame. */
+static void initial_pose(const acal_active *a, int j, acal_real R[9], acal_real t[3]) {
+  int m = (j - 1) % 12, k = (j - 1) / 12 + 1;
+  acal_real s = (m % 2) ? -1 : 1, w[3] = {0, 0, 0}, d[3] = {0, 0, 0}, Rm[9];
+  int axis = (m / 2) % 3;
+  if (m < 6) d[axis] = s * (acal_real)k * a->cfg.step_mm;
+  else w[axis] = s * (acal_real)k * a->cfg.step_deg * ACAL_PI / 180 * (axis == 2 ? R_C(1.5) : R_C(1));
+  acal_rot_from_axis_angle(w, Rm);
+  acal_mat3_mul(a->R_bg0, Rm, R);
+  acal_mat3_vec(a->R_bg0, d, t);
+  for (int c = 0; c < 3; c++) t[c] += a->t_bg0[c];
+}
+
+static void set_target(acal_active *a) {
+  if (a->phase == ACAL_PHASE_INITIAL) {
+    if (a->station == 0) { memcpy(a->target_R, a->R_bg0, sizeof a->target_R); memcpy(a->target_t, a->t_bg0, sizeof a->target_t); }
+    else initial_pose(a, a->station, a->target_R, a->target_t);
+  } else {
+    memcpy(a->target_R, a->plan.st[a->station].R_bg, sizeof a->target_R);
+    memcpy(a->target_t, a->plan.st[a->station].t_bg, sizeof a->target_t);
+  }
+}
+
+static acal_status begin_phase(acal_active *a, int phase, int stations, int32_t w, int32_t h) {
+  acal_status st = acal_problem_init(&a->problem, ACAL_ABI);
+  if (!st) st = acal_problem_set_image(&a->problem, w, h);
+  if (st) return st;
+  if (stations > ACAL_MAX_STATIONS) return ACAL_ERR_LIMIT;
+  a->phase = phase;
+  a->station = 0;
+  a->num_stations = stations;
+  a->skipped = 0;
+  a->state = ACAL_ACTIVE_MOVE;
+  set_target(a);
+  return ACAL_OK;
+}
+
+static acal_status fail(acal_active *a, acal_status st) {
+  a->state = ACAL_ACTIVE_FAILED;
+  a->status = st;
+  return st;
+}
+
+acal_status acal_active_start(acal_active *a, const acal_active_config *c, const acal_real R_bg[9],
+                              const acal_real t_bg[3], int32_t width, int32_t height, uint32_t abi) {
+  if (!a || !c || !R_bg || !t_bg) return ACAL_ERR_ARGUMENT;
+  if (abi != ACAL_ABI) return ACAL_ERR_ABI_MISMATCH;
+  if (c->steps < 1 || !(c->step_mm > 0) || !(c->step_deg > 0) || !(c->alpha > 0) || !(c->alpha < 1)) return ACAL_ERR_ARGUMENT;
+  a->cfg = *c;
+  a->status = ACAL_OK;
+  memcpy(a->R_bg0, R_bg, sizeof a->R_bg0);
+  memcpy(a->t_bg0, t_bg, sizeof a->t_bg0);
+  acal_status st = begin_phase(a, ACAL_PHASE_INITIAL, 1 + 12 * c->steps, width, height);
+  if (st) { a->state = ACAL_ACTIVE_IDLE; return st; }
+  return ACAL_OK;
+}
+
+static void advance(acal_active *a) {
+  a->station++;
+  if (a->station >= a->num_stations) a->state = ACAL_ACTIVE_COMPUTE;
+  else set_target(a);
+}
+
+acal_status acal_active_report(acal_active *a, int32_t station, const acal_real R_bg[9], const acal_real t_bg[3],
+                               int32_t n, const uint16_t *point, const acal_real *u, const acal_real *v) {
+  if (!a || !R_bg || !t_bg || n < 0 || (n > 0 && (!point || !u || !v))) return ACAL_ERR_ARGUMENT;
+  if (a->state != ACAL_ACTIVE_MOVE) return ACAL_ERR_STATE;
+  if (station != a->station) return ACAL_ERR_STALE_STATION;
+  /* validate everything before changing anything: a bad report loses nothing */
+  for (int k = 0; k < n; k++) {
+    if (point[k] >= ACAL_MAX_POINTS) return ACAL_ERR_LIMIT;
+    if (!acal_isfinite(u[k]) || !acal_isfinite(v[k])) return ACAL_ERR_NUMBER;
+  }
+  if (a->problem.num_obs + n > ACAL_MAX_OBS) return ACAL_ERR_LIMIT;
+  acal_status st = acal_problem_add_pose_matrix(&a->problem, station, R_bg, t_bg);
+  if (st) return st;
+  for (int k = 0; k < n; k++) {
+    st = acal_problem_add_obs(&a->problem, station, point[k], u[k], v[k]);
+    if (st && st != ACAL_ERR_DUPLICATE) return st; /* a point twice in one frame: keep the first */
+  }
+  advance(a);
+  return ACAL_OK;
+}
+
+acal_status acal_active_skip(acal_active *a, int32_t station) {
+  if (!a) return ACAL_ERR_ARGUMENT;
+  if (a->state != ACAL_ACTIVE_MOVE) return ACAL_ERR_STATE;
+  if (station != a->station) return ACAL_ERR_STALE_STATION;
+  if (station == 0) return fail(a, ACAL_ERR_NO_POSE); /* no reference station, no calibration */
+  a->skipped++;
+  advance(a);
+  return ACAL_OK;
+}
+
+acal_status acal_active_compute(acal_active *a) {
+  if (!a) return ACAL_ERR_ARGUMENT;
+  if (a->state != ACAL_ACTIVE_COMPUTE) return ACAL_ERR_STATE;
+  acal_status st = acal_problem_finish(&a->problem);
+  if (st) return fail(a, st);
+  acal_options o = a->cfg.options;
+  if (a->phase == ACAL_PHASE_INITIAL) {
+    st = a->cfg.identify ? acal_identify(&a->problem, &o, a->cfg.alpha, &a->ws, &a->initial, &a->id)
+                         : acal_calibrate(&a->problem, &o, &a->ws, &a->initial);
+    if (st) return fail(a, st);
+    if (!a->cfg.plan) {
+      a->result = a->initial;
+      a->state = ACAL_ACTIVE_DONE;
+      return ACAL_OK;
+    }
+    acal_plan_limits lim = a->cfg.limits;
+    if (a->cfg.default_limits) acal_plan_limits_default(&lim, &a->problem, &a->initial);
+    st = acal_plan_motions(&a->problem, &a->initial, &lim, &a->plan);
+    if (st) return fail(a, st);
+    st = begin_phase(a, ACAL_PHASE_PLANNED, a->plan.num_stations, a->problem.width, a->problem.height);
+    if (st) return fail(a, st);
+    return ACAL_OK;
+  }
+  /* the planned data show the lens better than the initial ones: identify
+   * again (the initial choice only shaped the plan) */
+  o.model = a->initial.model;
+  st = a->cfg.identify ? acal_identify(&a->problem, &o, a->cfg.alpha, &a->ws, &a->result, &a->id)
+                       : acal_calibrate(&a->problem, &o, &a->ws, &a->result);
+  if (st) return fail(a, st);
+  a->state = ACAL_ACTIVE_DONE;
+  return ACAL_OK;
+}
+
+void acal_active_abort(acal_active *a) {
+  if (a && a->state != ACAL_ACTIVE_DONE && a->state != ACAL_ACTIVE_FAILED) a->state = ACAL_ACTIVE_ABORTED;
+}

@@ -1,0 +1,121 @@
+/* The active procedure as a state machine, driven by the simulated cell. */
+#include <string.h>
+#include "acal/acal.h"
+#include "check.h"
+#include "sim.h"
+
+static acal_active A;
+static acal_result TRUTH;
+static acal_problem SCRATCH;
+
+/* Drive a to DONE/FAILED with the simulated robot and camera. */
+static int drive(acal_active *a, const sim_config *c, sim_rng *rng, int skip_every) {
+  uint16_t pts[ACAL_MAX_POINTS];
+  int pi[ACAL_MAX_POINTS];
+  acal_real u[ACAL_MAX_POINTS], v[ACAL_MAX_POINTS];
+  int steps = 0;
+  while (a->state == ACAL_ACTIVE_MOVE || a->state == ACAL_ACTIVE_COMPUTE) {
+    if (++steps > 10000) return -1;
+    if (a->state == ACAL_ACTIVE_COMPUTE) { acal_active_compute(a); continue; }
+    if (skip_every && a->station > 0 && a->station % skip_every == 0) {
+      CHECK(acal_active_skip(a, a->station) == ACAL_OK, "skip");
+      continue;
+    }
+    int n = sim_observe(c, &TRUTH, rng, a->target_R, a->target_t, a->station == 0 && a->phase == ACAL_PHASE_INITIAL, pi, u, v);
+    for (int k = 0; k < n; k++) pts[k] = (uint16_t)pi[k];
+    acal_status st = acal_active_report(a, a->station, a->target_R, a->target_t, n, pts, u, v);
+    CHECK(st == ACAL_OK, "report station %d: %s", (int)a->station, acal_strerror(st));
+    if (st) return -1;
+  }
+  return 0;
+}
+
+static void make_truth(sim_config *c) {
+  char err[100];
+  CHECK(sim_generate(c, &SCRATCH, &TRUTH, err, sizeof err) == 0, "sim: %s", err);
+}
+
+static void test_full_procedure(void) {
+  sim_config c;
+  sim_config_default(&c);
+  c.model = ACAL_MODEL_RADIAL;
+  c.seed = 5;
+  make_truth(&c);
+  sim_rng rng;
+  sim_rng_seed(&rng, 5);
+  acal_active_config cfg;
+  acal_active_config_default(&cfg);
+  acal_real R0[9], t0[3];
+  sim_base_pose(R0, t0);
+  CHECK(acal_active_start(&A, &cfg, R0, t0, c.width, c.height, ACAL_ABI) == ACAL_OK, "start");
+  CHECK(A.state == ACAL_ACTIVE_MOVE && A.station == 0, "station 0 first");
+  CHECK(drive(&A, &c, &rng, 0) == 0, "drive");
+  CHECK(A.state == ACAL_ACTIVE_DONE, "state %s: %s", acal_active_state_name(A.state), acal_strerror(A.status));
+  CHECK(A.id.chosen == ACAL_MODEL_RADIAL, "identified %s", acal_model_name(A.id.chosen));
+  CHECK(A.result.model == A.id.chosen, "final model");
+  printf("    initial: %d stations, sigma fx %.3f u0 %.3f; planned: %d stations, sigma fx %.3f u0 %.3f; fx error %.3f px\n",
+         1 + 12 * cfg.steps, (double)A.initial.sigma_camera[ACAL_P_FX], (double)A.initial.sigma_camera[ACAL_P_U0],
+         (int)A.plan.num_stations, (double)A.result.sigma_camera[ACAL_P_FX], (double)A.result.sigma_camera[ACAL_P_U0],
+         (double)(A.result.camera.fx - TRUTH.camera.fx));
+  CHECK(A.result.sigma_camera[ACAL_P_FX] * 2 < A.initial.sigma_camera[ACAL_P_FX], "planning improved fx");
+  CHECK(fabs((double)(A.result.camera.fx - TRUTH.camera.fx)) < 5 * A.result.sigma_camera[ACAL_P_FX] + 0.5, "fx near the truth");
+  acal_real D[9];
+  acal_mat3_tmul(TRUTH.R_cg, A.result.R_cg, D);
+  CHECK(acal_rot_angle(D) * 57.3 < 0.5, "hand-eye rotation error %.3f deg", acal_rot_angle(D) * 57.3);
+}
+
+static void test_misuse_and_faults(void) {
+  sim_config c;
+  sim_config_default(&c);
+  c.seed = 6;
+  make_truth(&c);
+  sim_rng rng;
+  sim_rng_seed(&rng, 6);
+  acal_active_config cfg;
+  acal_active_config_default(&cfg);
+  cfg.plan = 0;
+  acal_real R0[9], t0[3];
+  sim_base_pose(R0, t0);
+  CHECK(acal_active_compute(&A) == ACAL_ERR_STATE || A.state != ACAL_ACTIVE_COMPUTE, "compute out of turn");
+  CHECK(acal_active_start(&A, &cfg, R0, t0, c.width, c.height, ACAL_ABI ^ 1) == ACAL_ERR_ABI_MISMATCH, "abi");
+  CHECK(acal_active_start(&A, &cfg, R0, t0, c.width, c.height, ACAL_ABI) == ACAL_OK, "start");
+  uint16_t p[2] = {0, 1};
+  acal_real u[2] = {300, 310}, v[2] = {200, (acal_real)NAN};
+  CHECK(acal_active_report(&A, 3, R0, t0, 0, p, u, v) == ACAL_ERR_STALE_STATION, "stale station");
+  CHECK(acal_active_report(&A, 0, R0, t0, 2, p, u, v) == ACAL_ERR_NUMBER, "NaN observation");
+  CHECK(A.state == ACAL_ACTIVE_MOVE && A.station == 0 && A.problem.num_obs == 0, "a bad report changes nothing");
+  CHECK(acal_active_compute(&A) == ACAL_ERR_STATE, "compute while moving");
+  /* lost stations: every 5th skipped, still calibrates */
+  CHECK(drive(&A, &c, &rng, 5) == 0, "drive");
+  CHECK(A.state == ACAL_ACTIVE_DONE, "with lost stations: %s (%s)", acal_active_state_name(A.state), acal_strerror(A.status));
+  CHECK(A.skipped > 0, "stations skipped");
+  /* abort */
+  CHECK(acal_active_start(&A, &cfg, R0, t0, c.width, c.height, ACAL_ABI) == ACAL_OK, "restart");
+  acal_active_abort(&A);
+  CHECK(A.state == ACAL_ACTIVE_ABORTED, "aborted");
+  CHECK(acal_active_report(&A, 0, R0, t0, 0, p, u, v) == ACAL_ERR_STATE, "no report after abort");
+  /* station 0 lost: nothing to calibrate against */
+  CHECK(acal_active_start(&A, &cfg, R0, t0, c.width, c.height, ACAL_ABI) == ACAL_OK, "restart");
+  CHECK(acal_active_skip(&A, 0) == ACAL_ERR_NO_POSE && A.state == ACAL_ACTIVE_FAILED, "station 0 cannot be skipped");
+  /* a robot that never moves: every report at station 0's pose -> a named failure */
+  CHECK(acal_active_start(&A, &cfg, R0, t0, c.width, c.height, ACAL_ABI) == ACAL_OK, "restart");
+  while (A.state == ACAL_ACTIVE_MOVE) {
+    int pi[ACAL_MAX_POINTS];
+    uint16_t pts[ACAL_MAX_POINTS];
+    acal_real uu[ACAL_MAX_POINTS], vv[ACAL_MAX_POINTS];
+    int n = sim_observe(&c, &TRUTH, &rng, R0, t0, 1, pi, uu, vv);
+    for (int k = 0; k < n; k++) pts[k] = (uint16_t)pi[k];
+    acal_active_report(&A, A.station, R0, t0, n, pts, uu, vv);
+  }
+  acal_active_compute(&A);
+  CHECK(A.state == ACAL_ACTIVE_FAILED && A.status != ACAL_OK, "robot stood still: %s", acal_strerror(A.status));
+  printf("    robot that never moved -> %s\n", acal_strerror(A.status));
+}
+
+int main(int argc, char **argv) {
+  static const test_case t[] = {
+    {"full_procedure", test_full_procedure},
+    {"misuse_and_faults", test_misuse_and_faults},
+  };
+  return run_tests(ACAL_REAL_IS_FLOAT ? "active-float" : "active-double", t, 2, argc, argv);
+}

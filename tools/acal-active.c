@@ -1,0 +1,113 @@
+/* acal-active: the whole active self-calibration (initial motions, initial
+ * calibration, identification, planned motions, final calibration) driven
+ * through the library's state machine against the simulated cell. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "common.h"
+#include "sim.h"
+
+static const char *usage =
+  "usage: acal-active [options]\n"
+  "Run the complete active procedure (acal_active_*) against the simulated cell\n"
+  "of acal-sim: the state machine asks for flange poses, the simulated robot\n"
+  "moves there (with its noise) and the simulated camera reports the points.\n"
+  "Prints the initial and the final calibration beside the truth.\n"
+  "\n"
+  "  --points N          points (default 2)\n"
+  "  --distortion M      M0 (default), M1, M2\n"
+  "  --noise PX          image noise (default 0.5)\n"
+  "  --seed N            (default 1)\n"
+  "  --no-plan           stop after the initial calibration\n"
+  "  --step-mm MM        initial translation step (default 15)\n"
+  "  --step-deg DEG      initial rotation step (default 3)\n"
+  "  -o, --out FILE      write the final result JSON\n"
+  "  -h, --help          this text\n"
+  "Exit status: 0 calibrated, 1 the procedure failed (reason on stderr), 2 bad arguments.\n";
+
+static acal_active act;
+static acal_problem scratch;
+static acal_result truth;
+
+static void show(const char *what, const acal_result *r, int stations) {
+  const acal_camera *c = &r->camera;
+  acal_real D[9];
+  acal_mat3_tmul(truth.R_cg, r->R_cg, D);
+  double dt = 0;
+  for (int k = 0; k < 3; k++) dt += ((double)r->t_cg[k] - truth.t_cg[k]) * ((double)r->t_cg[k] - truth.t_cg[k]);
+  printf("%-8s %3d stations, model %-17s fx %8.3f +- %-6.3f (err %+7.3f)  u0 %8.3f +- %-6.3f (err %+7.3f)\n", what, stations,
+         acal_model_name(r->model), (double)c->fx, (double)r->sigma_camera[ACAL_P_FX], (double)(c->fx - truth.camera.fx),
+         (double)c->u0, (double)r->sigma_camera[ACAL_P_U0], (double)(c->u0 - truth.camera.u0));
+  printf("%-8s hand-eye error %.4f deg, %.4f mm; sigma t_cg %.3f %.3f %.3f mm\n", "", acal_rot_angle(D) * 57.29577951,
+         sqrt(dt), (double)r->sigma_t[0], (double)r->sigma_t[1], (double)r->sigma_t[2]);
+}
+
+int main(int argc, char **argv) {
+  const char *prog = "acal-active", *out = NULL;
+  sim_config c;
+  sim_config_default(&c);
+  acal_active_config cfg;
+  acal_active_config_default(&cfg);
+  for (int k = 1; k < argc; k++) {
+    const char *a = argv[k], *v = (k + 1 < argc) ? argv[k + 1] : NULL;
+    if (!strcmp(a, "-h") || !strcmp(a, "--help")) { fputs(usage, stdout); return 0; }
+#define NEED() do { if (!v) { fprintf(stderr, "%s: %s needs a value (see --help)\n", prog, a); return 2; } k++; } while (0)
+    if (!strcmp(a, "--points")) { NEED(); c.points = (int)tool_arg_long(prog, a, v, 1, ACAL_MAX_POINTS); }
+    else if (!strcmp(a, "--noise")) { NEED(); c.noise_px = tool_arg_double(prog, a, v); }
+    else if (!strcmp(a, "--seed")) { NEED(); c.seed = (uint64_t)tool_arg_long(prog, a, v, 0, 0x7fffffffL); }
+    else if (!strcmp(a, "--no-plan")) cfg.plan = 0;
+    else if (!strcmp(a, "--step-mm")) { NEED(); cfg.step_mm = (acal_real)tool_arg_double(prog, a, v); }
+    else if (!strcmp(a, "--step-deg")) { NEED(); cfg.step_deg = (acal_real)tool_arg_double(prog, a, v); }
+    else if (!strcmp(a, "-o") || !strcmp(a, "--out")) { NEED(); out = v; }
+    else if (!strcmp(a, "--distortion")) {
+      NEED();
+      if (!strcmp(v, "M0")) c.model = ACAL_MODEL_NONE;
+      else if (!strcmp(v, "M1")) c.model = ACAL_MODEL_RADIAL;
+      else if (!strcmp(v, "M2")) c.model = ACAL_MODEL_FULL;
+      else { fprintf(stderr, "%s: --distortion expects M0, M1 or M2\n", prog); return 2; }
+    } else { fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a); return 2; }
+  }
+  char err[200];
+  if (sim_generate(&c, &scratch, &truth, err, sizeof err)) { fprintf(stderr, "%s: %s\n", prog, err); return 2; }
+  sim_rng rng;
+  sim_rng_seed(&rng, c.seed ^ 0xac7ull);
+  acal_real R0[9], t0[3];
+  sim_base_pose(R0, t0);
+  acal_status st = acal_active_start(&act, &cfg, R0, t0, c.width, c.height, ACAL_ABI);
+  if (st) { fprintf(stderr, "%s: %s\n", prog, acal_strerror(st)); return 2; }
+  int initial_stations = 0;
+  static int pi[ACAL_MAX_POINTS];
+  static uint16_t pts[ACAL_MAX_POINTS];
+  static acal_real u[ACAL_MAX_POINTS], v[ACAL_MAX_POINTS];
+  while (act.state == ACAL_ACTIVE_MOVE || act.state == ACAL_ACTIVE_COMPUTE) {
+    if (act.state == ACAL_ACTIVE_COMPUTE) {
+      if (act.phase == ACAL_PHASE_INITIAL) initial_stations = act.num_stations - act.skipped;
+      acal_active_compute(&act);
+      continue;
+    }
+    int n = sim_observe(&c, &truth, &rng, act.target_R, act.target_t, act.phase == ACAL_PHASE_INITIAL && act.station == 0, pi, u, v);
+    for (int k = 0; k < n; k++) pts[k] = (uint16_t)pi[k];
+    /* the simulated robot reports its nominal pose as measured; its error is in the images */
+    st = acal_active_report(&act, act.station, act.target_R, act.target_t, n, pts, u, v);
+    if (st) { fprintf(stderr, "%s: station %d: %s\n", prog, (int)act.station, acal_strerror(st)); return 1; }
+  }
+  if (act.state != ACAL_ACTIVE_DONE) {
+    fprintf(stderr, "%s: the procedure %s: %s\n", prog, acal_active_state_name(act.state), acal_strerror(act.status));
+    return 1;
+  }
+  printf("acal-active (%s build): %d points, lens M%d, %.2f px noise; truth fx %.3f u0 %.3f\n",
+         ACAL_REAL_IS_FLOAT ? "float" : "double", c.points, (int)c.model, c.noise_px, (double)truth.camera.fx, (double)truth.camera.u0);
+  show("initial", &act.initial, initial_stations);
+  if (cfg.plan) show("final", &act.result, act.num_stations - act.skipped);
+  if (cfg.identify)
+    printf("model identification of the final data: F1 %.2f (crit %.2f), F2 %.2f (crit %.2f) -> %s\n", (double)act.id.F1,
+           (double)act.id.F1_crit, (double)act.id.F2, (double)act.id.F2_crit, acal_model_name(act.id.chosen));
+  tool_print_weak(stderr, &act.result);
+  if (out) {
+    FILE *f = fopen(out, "w");
+    if (!f) { perror(out); return 2; }
+    tool_write_result_json(f, &act.result, &act.problem, &act.ws, cfg.identify ? &act.id : NULL, 1);
+    if (fclose(f)) { perror(out); return 2; }
+  }
+  return 0;
+}
