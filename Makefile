@@ -109,7 +109,7 @@ test: deps
 # ---- fuzzing (libFuzzer; clang) ----
 CLANG ?= clang
 FUZZ_LIMITS := -DACAL_MAX_POINTS=16 -DACAL_MAX_STATIONS=64
-FUZZ_TARGETS := session solver
+FUZZ_TARGETS := session solver plan
 FUZZ_SECONDS ?= 300
 fuzz-build: $(FUZZ_TARGETS:%=$(B)/fuzz/fuzz_%)
 $(B)/fuzz/fuzz_%: tests/fuzz/fuzz_%.c $(LIB_SRC) $(HDR) tools/sim.c tools/sim.h

@@ -310,6 +310,25 @@ acal_status acal_refine(const acal_problem *p, const acal_options *o,
   return ACAL_OK;
 }
 
+/* sigma_camera, sigma_t and sigma_rpy from cov_global */
+static void global_sigmas(acal_result *res) {
+  const acal_real *C = res->cov_global;
+  for (int k = 0; k < 7; k++) res->sigma_camera[k] = R_SQRT(C[k * ACAL_NUM_GLOBAL + k]);
+  for (int k = 0; k < 3; k++) res->sigma_t[k] = R_SQRT(C[(ACAL_P_T1 + k) * (ACAL_NUM_GLOBAL + 1)]);
+  /* rpy sigma: Cov_rpy = E^-1 Cov_w E^-T */
+  acal_real Einv[9], Cw[9], T[9], Crpy[9];
+  acal_rot_to_rpy(res->R_cg, res->rpy);
+  for (int a = 0; a < 3; a++)
+    for (int d = 0; d < 3; d++) Cw[3 * a + d] = C[(ACAL_P_W1 + a) * ACAL_NUM_GLOBAL + ACAL_P_W1 + d];
+  if (acal_rpy_from_body_rate(res->rpy, Einv) == 0) {
+    acal_mat3_mul(Einv, Cw, T);
+    acal_mat3_mult(T, Einv, Crpy);
+    for (int k = 0; k < 3; k++) res->sigma_rpy[k] = R_SQRT(Crpy[4 * k]);
+  } else {
+    for (int k = 0; k < 3; k++) res->sigma_rpy[k] = R_HUGE; /* gimbal lock */
+  }
+}
+
 acal_status acal_covariance(const acal_problem *p, acal_workspace *ws, acal_result *res) {
   if (!p || !ws || !res || !p->finished) return ACAL_ERR_ARGUMENT;
   acal_workspace_set_model(ws, res->model);
@@ -342,21 +361,7 @@ acal_status acal_covariance(const acal_problem *p, acal_workspace *ws, acal_resu
   for (int a = 0; a < m; a++) /* eq. (25) */
     for (int d = 0; d < m; d++)
       res->cov_global[ws->active[a] * ACAL_NUM_GLOBAL + ws->active[d]] = s2 * ws->D[a * m + d];
-  const acal_real *C = res->cov_global;
-  for (int k = 0; k < 7; k++) res->sigma_camera[k] = R_SQRT(C[k * ACAL_NUM_GLOBAL + k]);
-  for (int k = 0; k < 3; k++) res->sigma_t[k] = R_SQRT(C[(ACAL_P_T1 + k) * (ACAL_NUM_GLOBAL + 1)]);
-  /* rpy sigma: Cov_rpy = E^-1 Cov_w E^-T */
-  acal_real Einv[9], Cw[9], T[9], Crpy[9];
-  acal_rot_to_rpy(res->R_cg, res->rpy);
-  for (int a = 0; a < 3; a++)
-    for (int d = 0; d < 3; d++) Cw[3 * a + d] = C[(ACAL_P_W1 + a) * ACAL_NUM_GLOBAL + ACAL_P_W1 + d];
-  if (acal_rpy_from_body_rate(res->rpy, Einv) == 0) {
-    acal_mat3_mul(Einv, Cw, T);
-    acal_mat3_mult(T, Einv, Crpy);
-    for (int k = 0; k < 3; k++) res->sigma_rpy[k] = R_SQRT(Crpy[4 * k]);
-  } else {
-    for (int k = 0; k < 3; k++) res->sigma_rpy[k] = R_HUGE; /* gimbal lock */
-  }
+  global_sigmas(res);
   for (int i = 0; i < N; i++) { /* eq. (26): A^-1 + A^-1 B D B^T A^-1 */
     const acal_point_block *b = &ws->pt[i];
     acal_real G[3 * ACAL_NUM_GLOBAL]; /* A^-1 B_i D */
@@ -416,5 +421,79 @@ acal_status acal_covariance_point_global(const acal_workspace *ws, const acal_re
       for (int a = 0; a < m; a++) v += T[r * m + a] * ws->D[a * m + d];
       cov[r * ACAL_NUM_GLOBAL + ws->active[d]] = -s2 * v;
     }
+  return ACAL_OK;
+}
+
+/* Station-clustered ("sandwich") covariance: the robot's pose error at a
+ * station moves every point seen there the same way, which the Gauss-Markov
+ * theorem's independent-noise assumption misses.  With the per-station
+ * gradients g_s = J_s^T r_s, Cov = G/(G-1) sum_s (N^-1 g_s)(N^-1 g_s)^T; the
+ * solves N^-1 g_s are the reduction (22)-(23) with the blocks of
+ * acal_covariance().  Observations are clustered by runs of one station. */
+acal_status acal_covariance_station_robust(const acal_problem *p, acal_workspace *ws, acal_result *res) {
+  if (!p || !ws || !res || !res->has_covariance) return ACAL_ERR_ARGUMENT;
+  const int m = ws->m, N = p->num_points;
+  acal_real C0[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL], g0[ACAL_NUM_GLOBAL];
+  memset(C0, 0, sizeof C0);
+  for (int i = 0; i < N; i++) memset(res->cov_X[i], 0, sizeof res->cov_X[i]);
+  memset(g0, 0, sizeof g0);
+  for (int i = 0; i < N; i++) ws->dX[i][0] = ws->dX[i][1] = ws->dX[i][2] = 0; /* per-point gradients */
+  acal_station_frame f;
+  int clusters = 0, last = -1, have = 0;
+  for (int k = 0; k <= p->num_obs; k++) {
+    const acal_obs *o = k < p->num_obs ? &p->obs[k] : 0;
+    if (o && acal_obs_rejected(ws, k)) continue;
+    if (have && (!o || o->station != last)) { /* close the cluster: h = D (g0 - sum T_i^T g_i) */
+      acal_real v[ACAL_NUM_GLOBAL], h[ACAL_NUM_GLOBAL], T[3 * ACAL_NUM_GLOBAL];
+      for (int a = 0; a < m; a++) v[a] = g0[a];
+      for (int i = 0; i < N; i++) {
+        const acal_real *gi = ws->dX[i];
+        if (gi[0] == 0 && gi[1] == 0 && gi[2] == 0) continue;
+        ainv_b(ws, i, T);
+        for (int a = 0; a < m; a++) v[a] -= T[a] * gi[0] + T[m + a] * gi[1] + T[2 * m + a] * gi[2];
+      }
+      for (int a = 0; a < m; a++) {
+        h[a] = 0;
+        for (int d = 0; d < m; d++) h[a] += ws->D[a * m + d] * v[d];
+      }
+      for (int a = 0; a < m; a++)
+        for (int d = 0; d < m; d++) C0[a * m + d] += h[a] * h[d];
+      for (int i = 0; i < N; i++) { /* dx_i = A_i^-1 g_i - T_i h, eq. (22) */
+        acal_real *gi = ws->dX[i];
+        if (gi[0] == 0 && gi[1] == 0 && gi[2] == 0) continue;
+        ainv_b(ws, i, T);
+        acal_real dx[3];
+        acal_mat3_vec(ws->pt[i].Ainv, gi, dx);
+        for (int r = 0; r < 3; r++)
+          for (int d = 0; d < m; d++) dx[r] -= T[r * m + d] * h[d];
+        for (int r = 0; r < 3; r++)
+          for (int c = 0; c < 3; c++) res->cov_X[i][3 * r + c] += dx[r] * dx[c];
+        gi[0] = gi[1] = gi[2] = 0;
+      }
+      memset(g0, 0, sizeof g0);
+      clusters++;
+      have = 0;
+    }
+    if (!o) break;
+    if (o->station != last) {
+      acal_station_frame_make(res->R_cg, res->t_cg, p->stations[o->station].R_g0j, p->stations[o->station].t_g0j, &f);
+      last = o->station;
+    }
+    acal_real r[2], Jg[2 * ACAL_NUM_GLOBAL], Jx[6];
+    if (acal_residual(&res->camera, &f, res->X[o->point], o->u, o->v, r, Jg, Jx)) return ACAL_ERR_POINT_BEHIND;
+    for (int a = 0; a < m; a++) g0[a] += Jg[ws->active[a]] * r[0] + Jg[ACAL_NUM_GLOBAL + ws->active[a]] * r[1];
+    for (int c = 0; c < 3; c++) ws->dX[o->point][c] += Jx[c] * r[0] + Jx[3 + c] * r[1];
+    have = 1;
+  }
+  if (clusters < 2) return ACAL_ERR_NO_REDUNDANCY;
+  acal_real corr = (acal_real)clusters / (acal_real)(clusters - 1);
+  for (int k = 0; k < ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL; k++) res->cov_global[k] = 0;
+  for (int a = 0; a < m; a++)
+    for (int d = 0; d < m; d++) res->cov_global[ws->active[a] * ACAL_NUM_GLOBAL + ws->active[d]] = corr * C0[a * m + d];
+  global_sigmas(res);
+  for (int i = 0; i < N; i++)
+    for (int k = 0; k < 9; k++) res->cov_X[i][k] *= corr;
+  for (int i = 0; i < N; i++)
+    for (int k = 0; k < 3; k++) res->sigma_X[i][k] = R_SQRT(res->cov_X[i][4 * k]);
   return ACAL_OK;
 }

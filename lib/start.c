@@ -39,6 +39,7 @@ void acal_options_default(acal_options *o) {
   o->reject_outliers = 0;
   o->w_critical = R_C(3.29);
   o->max_sigma_px = 2;
+  o->station_robust_sigma = 0;
   o->skip_refinement = 0;
 }
 
@@ -357,6 +358,7 @@ acal_status acal_calibrate(const acal_problem *p, const acal_options *o,
     }
   }
   if (st == ACAL_OK) st = acal_covariance(p, ws, res);
+  if (st == ACAL_OK && o->station_robust_sigma) st = acal_covariance_station_robust(p, ws, res);
   res->summary.rejected = ws->num_rejected;
   if (st == ACAL_OK) {
     acal_assess(p, o, res);

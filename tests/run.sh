@@ -34,7 +34,7 @@ run "build/test_eigen" build/san/test/test_eigen
 run "readme-example" sh tests/test_readme.sh
 run "no-heap" sh tests/test_noheap.sh build/libactivecal.a build-float/libactivecal.a
 for b in build build-float; do
-  for t in session solver; do run "fuzz-smoke $b $t" sh tests/fuzz/run.sh "$b/fuzz/fuzz_$t" "$t" "${FUZZ_SMOKE_SECONDS:-10}"; done
+  for t in session solver plan; do run "fuzz-smoke $b $t" sh tests/fuzz/run.sh "$b/fuzz/fuzz_$t" "$t" "${FUZZ_SMOKE_SECONDS:-10}"; done
 done
 run "valgrind" sh tests/test_valgrind.sh build/bin
 if out=$(sh port/mps2/cross.sh build-cross 2>&1); then

@@ -74,3 +74,26 @@ has weak-warning-names-parameter "$tmp/err" "warning: fx is weakly determined"
 has weak-warning-names-motion "$tmp/err" "translations along the optical axis"
 t ill-conditioned-error 1 "$bin/acal-calibrate" "$tmp/weak.acal" --max-condition 10
 has ill-conditioned-reason "$tmp/err" "nearly undetermined"
+# planning and the active procedure
+"$bin/acal-sim" --motions initial --seed 9 -o "$tmp/ini.acal" --truth "$tmp/ini-truth.json"
+"$bin/acal-calibrate" "$tmp/ini.acal" --model none -o "$tmp/ini.json" >/dev/null 2>&1
+t plan-help 0 "$bin/acal-plan" --help
+t plan-writes 0 "$bin/acal-plan" "$tmp/ini.acal" "$tmp/ini.json" -o "$tmp/p.plan"
+has plan-header "$tmp/p.plan" "^acal-plan 1"
+has plan-reference "$tmp/p.plan" "^station 0 reference"
+t plan-impossible 1 "$bin/acal-plan" "$tmp/ini.acal" "$tmp/ini.json" --box 0,0,0,1,1,1
+has plan-impossible-reason "$tmp/err" "widen the box"
+t plan-bad-depth 2 "$bin/acal-plan" "$tmp/ini.acal" "$tmp/ini.json" --depth 200,100
+t sim-executes-plan 0 "$bin/acal-sim" --plan "$tmp/p.plan" --seed 9 -o "$tmp/planned.acal" --truth "$tmp/planned-truth.json"
+t calibrate-planned 0 "$bin/acal-calibrate" "$tmp/planned.acal" --truth "$tmp/planned-truth.json"
+printf 'acal-plan 1\nstation 0 reference 0 1 2 3 1 0 0 0\nstation 2 rotation 0 1 2 3 1 0 0 0\n' > "$tmp/bad.plan"
+t sim-bad-plan 2 "$bin/acal-sim" --plan "$tmp/bad.plan"
+has sim-bad-plan-line "$tmp/err" "bad.plan:3:"
+printf 'acal-plan 1\nstation 0 reference 0 1 2 3 1 0 0 0\n' > "$tmp/other.plan"
+t sim-foreign-plan 2 "$bin/acal-sim" --plan "$tmp/other.plan"
+has sim-foreign-plan-reason "$tmp/err" "not this cell's station 0"
+t active-help 0 "$bin/acal-active" --help
+t active-runs 0 "$bin/acal-active" --distortion M1 --seed 3 -o "$tmp/active.json"
+has active-final "$tmp/out" "^final"
+has active-identified "$tmp/out" "-> radial"
+has active-json "$tmp/active.json" '"identification"'

@@ -260,6 +260,41 @@ static void test_covariance_honest(void) {
   }
 }
 
+/* With the robot's pose noise (shared by every point at a station) and many
+ * points, the Gauss-Markov sigmas are too small; the station-clustered ones
+ * match the Monte-Carlo spread. */
+static void test_covariance_station_robust(void) {
+  enum { RUNS = ACAL_REAL_IS_FLOAT ? 60 : 120 };
+  double sum[4] = {0}, sum2[4] = {0}, gm[4] = {0}, rb[4] = {0};
+  int n = 0;
+  for (int s = 0; s < RUNS; s++) {
+    sim_config c;
+    sim_config_default(&c);
+    c.motions = SIM_LARGE;
+    c.points = 20;
+    c.seed = 9000 + (uint64_t)s;
+    gen(&c);
+    acal_options o;
+    acal_options_default(&o);
+    o.model = ACAL_MODEL_NONE;
+    if (acal_calibrate(&P, &o, &WS, &RES) != ACAL_OK) continue;
+    double g[4] = {RES.sigma_camera[ACAL_P_FX], RES.sigma_camera[ACAL_P_U0], RES.sigma_t[0], RES.sigma_rpy[1]};
+    CHECK(acal_covariance_station_robust(&P, &WS, &RES) == ACAL_OK, "station robust");
+    double r[4] = {RES.sigma_camera[ACAL_P_FX], RES.sigma_camera[ACAL_P_U0], RES.sigma_t[0], RES.sigma_rpy[1]};
+    double e[4] = {RES.camera.fx - TRUTH.camera.fx, RES.camera.u0 - TRUTH.camera.u0, RES.t_cg[0] - TRUTH.t_cg[0], RES.rpy[1] - TRUTH.rpy[1]};
+    for (int k = 0; k < 4; k++) { sum[k] += e[k]; sum2[k] += e[k] * e[k]; gm[k] += g[k]; rb[k] += r[k]; }
+    n++;
+  }
+  CHECK(n == RUNS, "%d of %d calibrated", n, RUNS);
+  static const char *name[4] = {"fx", "u0", "t_x", "beta"};
+  for (int k = 0; k < 4; k++) {
+    double mc = sqrt(sum2[k] / n - (sum[k] / n) * (sum[k] / n));
+    printf("    20 points, robot noise: %-4s MC sigma %.4g; Gauss-Markov / MC %.2f; station-clustered / MC %.2f\n", name[k], mc,
+           gm[k] / n / mc, rb[k] / n / mc);
+    CHECK(rb[k] / n / mc > 0.8 && rb[k] / n / mc < 1.25, "%s: station-clustered %.2f of MC", name[k], rb[k] / n / mc);
+  }
+}
+
 static void test_cross_covariance(void) {
   sim_config c;
   sim_config_default(&c);
@@ -355,6 +390,7 @@ int main(int argc, char **argv) {
     {"convergence_rate", test_convergence_rate},
     {"lemma1_violations", test_lemma1_violations},
     {"covariance_honest", test_covariance_honest},
+    {"covariance_station_robust", test_covariance_station_robust},
     {"cross_covariance", test_cross_covariance},
     {"real_kuka", test_real_kuka},
     {"real_ic_coplanar", test_real_ic_coplanar},

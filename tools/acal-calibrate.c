@@ -18,6 +18,8 @@ static const char *usage =
   "  -o, --out FILE       also write the result JSON to FILE\n"
   "  --truth FILE         result JSON of the true values, printed beside them\n"
   "  --start-only         closed-form start without refinement\n"
+  "  --station-sigma      sigmas clustered by station (robot pose errors shared\n"
+  "                       by all points of a station) instead of Gauss-Markov\n"
   "  --max-iterations N   refinement limit (default 50)\n"
   "  --translation-deg D  rotation below which a station is a pure translation\n"
   "                       (default 0.05)\n"
@@ -56,6 +58,7 @@ int main(int argc, char **argv) {
 #define NEED() do { if (!v) { fprintf(stderr, "%s: %s needs a value (see --help)\n", prog, a); return 2; } k++; } while (0)
     if (!strcmp(a, "--json")) json = 1;
     else if (!strcmp(a, "--start-only")) o.skip_refinement = 1;
+    else if (!strcmp(a, "--station-sigma")) o.station_robust_sigma = 1;
     else if (!strcmp(a, "-o") || !strcmp(a, "--out")) { NEED(); out = v; }
     else if (!strcmp(a, "--truth")) { NEED(); truth_path = v; }
     else if (!strcmp(a, "--max-iterations")) { NEED(); o.max_iterations = (int)tool_arg_long(prog, a, v, 0, 100000); }

@@ -21,6 +21,14 @@ static const char *usage =
   "  --noise PX           image noise (default 0.5)\n"
   "  --robot-noise-t MM   (default 0.05)    --robot-noise-r DEG  (default 0.03)\n"
   "  --seed N             first seed (default 1)\n"
+  "  --identify           instead: identify the model of each run (F-test,\n"
+  "                       --alpha, default 0.01) and count the choices\n"
+  "  --planned            instead: the initial calibration of each run (its motion\n"
+  "                       set), a plan of about the same size (acal_plan_motions:\n"
+  "                       3 levels of 3x3 translations, one 15 deg tilt at 4\n"
+  "                       azimuths, 4 rolls), the planned calibration; mean sigmas\n"
+  "  --tsv                machine-readable output (for make paper)\n"
+  "  --station-sigma      station-clustered sigmas instead of Gauss-Markov\n"
   "  -h, --help           this text\n"
   "Exit status: 0 done (failed runs are counted and reported), 2 bad arguments.\n";
 
@@ -39,6 +47,8 @@ int main(int argc, char **argv) {
   acal_options_default(&o);
   o.model = ACAL_MODEL_NONE;
   long runs = 100;
+  int mode_identify = 0, mode_planned = 0, tsv = 0;
+  double alpha = 0.01;
   for (int k = 1; k < argc; k++) {
     const char *a = argv[k], *v = (k + 1 < argc) ? argv[k + 1] : NULL;
     if (!strcmp(a, "-h") || !strcmp(a, "--help")) { fputs(usage, stdout); return 0; }
@@ -66,6 +76,11 @@ int main(int argc, char **argv) {
     } else if (!strcmp(a, "--noise")) { NEED(); c.noise_px = tool_arg_double(prog, a, v); }
     else if (!strcmp(a, "--robot-noise-t")) { NEED(); c.robot_t_mm = tool_arg_double(prog, a, v); }
     else if (!strcmp(a, "--robot-noise-r")) { NEED(); c.robot_r_deg = tool_arg_double(prog, a, v); }
+    else if (!strcmp(a, "--identify")) mode_identify = 1;
+    else if (!strcmp(a, "--planned")) mode_planned = 1;
+    else if (!strcmp(a, "--tsv")) tsv = 1;
+    else if (!strcmp(a, "--station-sigma")) o.station_robust_sigma = 1;
+    else if (!strcmp(a, "--alpha")) { NEED(); alpha = tool_arg_double(prog, a, v); }
     else if (!strcmp(a, "--seed")) { NEED(); c.seed = (uint64_t)tool_arg_long(prog, a, v, 0, 0x7fffffffL); }
     else { fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a); return 2; }
   }
@@ -76,6 +91,62 @@ int main(int argc, char **argv) {
   long ok = 0, failed = 0, it_max = 0;
   uint64_t seed0 = c.seed;
   char err[256];
+  if (mode_identify) { /* Fig. 4: rate of correct identification */
+    long chosen[3] = {0, 0, 0}, fail = 0;
+    for (long r = 0; r < runs; r++) {
+      c.seed = seed0 + (uint64_t)r;
+      if (sim_generate(&c, &problem, &truth, err, sizeof err)) { fprintf(stderr, "%s: %s\n", prog, err); return 2; }
+      acal_identification id;
+      if (acal_identify(&problem, &o, (acal_real)alpha, &ws, &res, &id)) { fail++; continue; }
+      chosen[id.chosen]++;
+    }
+    double rate = (double)chosen[c.model] / (double)runs;
+    if (tsv) printf("identify\t%d\t%g\t%ld\t%ld\t%ld\t%ld\t%.4f\n", (int)c.model, c.noise_px, chosen[0], chosen[1], chosen[2], fail, rate);
+    else printf("acal-mc --identify: M%d data, %g px, %ld runs: none %ld, radial %ld, radial+tangential %ld, failed %ld; correct %.1f%%\n",
+                (int)c.model, c.noise_px, runs, chosen[0], chosen[1], chosen[2], fail, 100 * rate);
+    return 0;
+  }
+  if (mode_planned) { /* Table II: sigmas of the initial vs the planned calibration */
+    static acal_plan plan;
+    static acal_result initial;
+    double si[NP + 1] = {0}, sp[NP + 1] = {0};
+    long ok_runs = 0, st_init = 0, st_plan = 0;
+    for (long r = 0; r < runs; r++) {
+      c.seed = seed0 + (uint64_t)r;
+      c.plan = NULL;
+      if (sim_generate(&c, &problem, &truth, err, sizeof err)) { fprintf(stderr, "%s: %s\n", prog, err); return 2; }
+      if (acal_calibrate(&problem, &o, &ws, &initial)) continue;
+      acal_plan_limits lim;
+      acal_plan_limits_default(&lim, &problem, &initial);
+      lim.grid = 3; lim.gamma_step_deg = 15; lim.alpha_step_deg = 90;
+      if (acal_plan_motions(&problem, &initial, &lim, &plan)) continue;
+      st_init = 0;
+      for (int j = 0; j < problem.num_stations; j++) st_init += problem.stations[j].has_pose;
+      c.plan = &plan;
+      if (sim_generate(&c, &problem, &truth, err, sizeof err)) continue;
+      if (acal_calibrate(&problem, &o, &ws, &res)) continue;
+      st_plan = plan.num_stations;
+      for (int k = 0; k < 7; k++) { si[k] += initial.sigma_camera[k]; sp[k] += res.sigma_camera[k]; }
+      for (int k = 0; k < 3; k++) {
+        si[7 + k] += initial.sigma_rpy[k] * R2D; sp[7 + k] += res.sigma_rpy[k] * R2D;
+        si[10 + k] += initial.sigma_t[k]; sp[10 + k] += res.sigma_t[k];
+      }
+      double a = 0, b = 0;
+      for (int i = 0; i < truth.num_points; i++) for (int k = 0; k < 3; k++) { a += initial.sigma_X[i][k]; b += res.sigma_X[i][k]; }
+      si[NP] += a / (3 * truth.num_points); sp[NP] += b / (3 * truth.num_points);
+      ok_runs++;
+    }
+    if (!ok_runs) { fprintf(stderr, "%s: no run planned\n", prog); return 1; }
+    if (!tsv) printf("acal-mc --planned: %ld runs; stations initial %ld, planned %ld; mean sigmas\n%-6s %12s %12s %8s\n",
+                     ok_runs, st_init, st_plan, "param", "initial", "planned", "ratio");
+    for (int k = 0; k <= NP; k++) {
+      if (k < 7 && si[k] == 0) continue;
+      const char *nm = k == NP ? "points" : name[k];
+      if (tsv) printf("planned\t%s\t%.6g\t%.6g\t%ld\t%ld\n", nm, si[k] / ok_runs, sp[k] / ok_runs, st_init, st_plan);
+      else printf("%-6s %12.4g %12.4g %8.2f  %s\n", nm, si[k] / ok_runs, sp[k] / ok_runs, si[k] / sp[k], k == NP ? "mm" : unit[k]);
+    }
+    return 0;
+  }
   for (long r = 0; r < runs; r++) {
     c.seed = seed0 + (uint64_t)r;
     if (sim_generate(&c, &problem, &truth, err, sizeof err)) { fprintf(stderr, "%s: %s\n", prog, err); return 2; }
@@ -98,6 +169,15 @@ int main(int argc, char **argv) {
     if (te > trmax) trmax = te;
     it_sum += res.summary.iterations;
     if (res.summary.iterations > it_max) it_max = res.summary.iterations;
+  }
+  if (tsv) {
+    uint32_t mk = acal_model_mask(o.model);
+    for (int k = 0; k < NP; k++) {
+      if (!(mk & (1u << k)) && k < 7) continue;
+      double mean = ok ? s1[k] / ok : 0, mc = ok ? sqrt(fmax(0, s2[k] / ok - mean * mean)) : 0, gm = ok ? sg[k] / ok : 0;
+      printf("table1\t%s\t%s\t%.6g\t%.6g\t%.6g\t%ld\n", acal_model_name(o.model), name[k], mean, mc, gm, ok);
+    }
+    return 0;
   }
   printf("acal-mc (%s build): %ld runs, %d points, motions %s, data M%d, model %s, noise %g px, robot %g mm / %g deg\n",
          ACAL_REAL_IS_FLOAT ? "float" : "double", runs, c.points,

@@ -65,6 +65,9 @@ typedef struct acal_options {
   /* A global is weak when a 1-sigma change of it moves the image at the
    * corner by more than this many pixels; default 2. */
   acal_real max_sigma_px;
+  /* 1: sigmas from acal_covariance_station_robust() instead of the
+   * Gauss-Markov theorem; default 0. */
+  int station_robust_sigma;
 } acal_options;
 
 typedef enum acal_stop {
@@ -173,6 +176,14 @@ acal_status acal_covariance(const acal_problem *p, acal_workspace *ws, acal_resu
  * of motion that constrains it; for reports of weak parameters. */
 const char *acal_param_name(int k);
 const char *acal_param_motion_hint(int k);
+
+/* Station-clustered covariance (a "sandwich" with one cluster per station):
+ * replaces cov_global, cov_X and the sigmas computed by acal_covariance() (call
+ * it first) with estimates that also hold when the robot's pose errors, shared
+ * by every point at a station, matter.  Needs observations grouped by
+ * station (as sessions are written); the cross-covariances (27)-(28) stay
+ * Gauss-Markov. */
+acal_status acal_covariance_station_robust(const acal_problem *p, acal_workspace *ws, acal_result *res);
 
 /* Cross-covariances on request, valid after acal_covariance() with the same ws:
  * eq. (27) between points i and k (3x3), eq. (28) between point i and the

@@ -1,0 +1,123 @@
+"""Write the reproduction report (results.md and PNG plots) from acal-mc's TSV rows."""
+import sys
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+
+tsv, out, runs = sys.argv[1], sys.argv[2], sys.argv[3]
+rows = [l.rstrip("\n").split("\t") for l in open(tsv) if l.strip()]
+t1 = [r for r in rows if r[0] == "table1"]
+fig4 = [r for r in rows if r[0] == "identify"]
+t2 = [r for r in rows if r[0] == "planned"]
+
+# the paper's values (Wei, Arbter, Hirzinger 1998): Table I on M0 data, Table II
+paper_t1 = {  # model: {param: (Gauss-Markov, Monte-Carlo)}; angles in rad as printed
+    "none": {"t_x": (0.16, 0.16), "t_y": (0.16, 0.16), "t_z": (0.14, 0.13), "u0": (0.28, 0.30), "v0": (0.37, 0.32),
+             "fx": (0.50, 0.29), "fy": (0.42, 0.32), "alpha": (0.00021, 0.00022), "beta": (0.00050, 0.00053), "gamma": (0.00064, 0.00064)},
+    "radial": {"t_x": (0.16, 0.16), "t_y": (0.16, 0.16), "t_z": (0.14, None), "u0": (0.35, None), "v0": (0.47, None),
+               "fx": (0.55, None), "fy": (0.43, None), "alpha": (0.00025, 0.00024), "beta": (0.00058, 0.00058), "gamma": (0.00084, 0.00075)},
+    "radial+tangential": {"t_x": (0.16, 0.16), "t_y": (0.16, None), "t_z": (0.13, None), "u0": (0.90, None), "v0": (1.03, None),
+                          "fx": (0.99, None), "fy": (1.03, None), "alpha": (0.00065, 0.00062), "beta": (0.00173, 0.00164), "gamma": (0.00173, 0.00162)},
+}
+paper_t2 = {"t_x": (0.30, 0.16), "t_y": (0.30, 0.16), "t_z": (0.32, 0.12), "u0": (0.80, 0.28), "v0": (0.99, 0.37),
+            "fx": (1.05, 0.50), "fy": (1.16, 0.42), "alpha": (0.00055, 0.00021), "beta": (0.00150, 0.00050),
+            "gamma": (0.00168, 0.00064), "points": (0.28, 0.11)}
+
+md = []
+md.append("# The paper's experiments, reproduced\n")
+md.append("Made by `make paper` (`tools/paper.sh` and `tools/paper.py`) from `acal-mc` runs of the simulated cell "
+          f"(`acal-sim`'s model; 2 points 16 mm apart at 180 mm, f 500 px, robot noise 0.05 mm / 0.03 deg about "
+          f"Y_g, double build). {runs} Monte-Carlo runs per entry. The paper's values are beside ours. "
+          "Angles: the paper prints its rotation sigmas in radians; ours are converted to match.\n")
+
+md.append("## Table I: Gauss-Markov sigma against Monte-Carlo sigma (M0 data, 0.5 px, 141 stations)\n")
+md.append("Command: `acal-mc --runs N --motions large --distortion M0 --model none|radial|full`\n")
+md.append("| model | parameter | GM sigma | MC sigma | GM/MC | paper GM | paper MC | mean error |")
+md.append("| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: |")
+deg = 3.141592653589793 / 180
+worst = {}
+for r in t1:
+    model, p, mean, mc, gm = r[1], r[2], float(r[3]), float(r[4]), float(r[5])
+    scale = deg if p in ("alpha", "beta", "gamma") else 1.0
+    pg, pm = paper_t1.get(model, {}).get(p, (None, None))
+    f = lambda x: "" if x is None else f"{x:.4g}"
+    ratio = gm / mc if mc > 0 else float("nan")
+    if model == "none":
+        worst[p] = ratio
+    md.append(f"| {model} | {p} | {gm * scale:.4g} | {mc * scale:.4g} | {ratio:.2f} | {f(pg)} | {f(pm)} | {mean * scale:+.3g} |")
+md.append("")
+bad = {p: v for p, v in worst.items() if abs(v - 1) > 0.2}
+md.append("Target: for the correct model (`none` on M0 data), the Gauss-Markov sigma is within 20% of the "
+          f"Monte-Carlo sigma for every parameter. Measured GM/MC for the correct model: "
+          + ", ".join(f"{p} {v:.2f}" for p, v in worst.items()) + ". "
+          + ("All within 20%." if not bad else "Outside 20%: " + ", ".join(bad) + ". The Gauss-Markov theorem "
+             "assumes independent image noise; the robot noise (0.05 mm, 0.03 deg per station) is shared by all "
+             "points at a station and is not in the model, so the sigmas of the parameters it drives come out "
+             "optimistic. Without robot noise, `tests/test_solver.c` measures GM/MC 0.93-1.08.") + "\n")
+
+# Fig. 4
+plt.figure(figsize=(6, 4))
+target = {}
+for d in ("0", "1", "2"):
+    pts = sorted((float(r[2]), float(r[7])) for r in fig4 if r[1] == d)
+    if pts:
+        plt.plot([x for x, _ in pts], [100 * y for _, y in pts], "o-", label=f"M{d} data")
+        target[d] = pts
+plt.axhline(97, color="gray", ls="--", lw=0.8)
+plt.xlabel("image noise sigma (px)")
+plt.ylabel("correct identification (%)")
+plt.ylim(0, 102)
+plt.legend()
+plt.title("Fig. 4: F-test identification (alpha = 0.01)")
+plt.tight_layout()
+plt.savefig(f"{out}/img/fig4-identification.png", dpi=110)
+md.append("## Fig. 4: rate of correct identification against image noise\n")
+md.append("Command: `acal-mc --runs N --motions large --distortion M0|M1|M2 --noise S --identify`\n")
+md.append("![Fig. 4](img/fig4-identification.png)\n")
+md.append("| data | " + " | ".join(f"{x:g} px" for x, _ in target.get("0", [])) + " |")
+md.append("| --- |" + " ---: |" * len(target.get("0", [])))
+for d, pts in target.items():
+    md.append(f"| M{d} | " + " | ".join(f"{100 * y:.1f}%" for _, y in pts) + " |")
+md.append("")
+md.append("The paper reports more than 97% correct where the noise is within 20% of the distortion (M1: 6.6 px "
+          "radial, so up to 1.3 px; M2: 2.3 px tangential, so up to 0.46 px). In our cell the two points reach "
+          "the image edges but not the corners, where the tangential terms are largest. M2 data are therefore "
+          "often identified as radial: with two points the tangential part is only about 1 px where the points "
+          "are seen. `tests/test_identify.c` shows 100% for M2 with 20 points. Robot noise also inflates F1 a "
+          "little, which is why M0 data are not at the 99% that alpha = 0.01 would give.\n")
+
+# Table II
+md.append("## Table II: sigmas of the initial against the planned calibration\n")
+md.append("Command: `acal-mc --runs N --motions initial --planned` (the initial set: translations along and "
+          "rotations about the gripper axes; the plan: `acal_plan_motions()` with about the same number of "
+          "stations)\n")
+st = t2[0][4:6] if t2 else ["?", "?"]
+md.append(f"Stations: initial {st[0]}, planned {st[1]}.\n")
+md.append("| parameter | initial | planned | initial / planned | paper initial | paper improved | paper ratio |")
+md.append("| --- | ---: | ---: | ---: | ---: | ---: | ---: |")
+names, ratios = [], []
+for r in t2:
+    p, a, b = r[1], float(r[2]), float(r[3])
+    scale = deg if p in ("alpha", "beta", "gamma") else 1.0
+    pa, pb = paper_t2.get(p, (None, None))
+    pr = f"{pa / pb:.2f}" if pa else ""
+    md.append(f"| {p} | {a * scale:.4g} | {b * scale:.4g} | {a / b:.2f} | {pa if pa else ''} | {pb if pb else ''} | {pr} |")
+    names.append(p); ratios.append(a / b)
+md.append("")
+md.append("Target: planning reduces the sigmas of u0, v0, fx, fy and of the points at least 2x. The measured ratios "
+          "are in the table. Our initial set is a weaker start than the paper's 143 stations, so our ratios are larger.\n")
+plt.figure(figsize=(6, 3.5))
+plt.bar(names, ratios, color="tab:blue")
+plt.axhline(2, color="gray", ls="--", lw=0.8)
+plt.ylabel("sigma initial / planned")
+plt.yscale("log")
+plt.title("Table II: planning reduces the sigmas")
+plt.tight_layout()
+plt.savefig(f"{out}/img/table2-planning.png", dpi=110)
+md.append("![Table II](img/table2-planning.png)\n")
+
+md.append("## Fig. 5: 3-D reconstruction against the modified Tsai method\n")
+md.append("Not reproduced yet: the modified Tsai method of Sec. IV-B (radial alignment constraint on one point's "
+          "virtual points) is not implemented.\n")
+open(f"{out}/results.md", "w").write("\n".join(md) + "\n")
+print(f"paper: wrote {out}/results.md and {out}/img/*.png")

@@ -1,0 +1,24 @@
+#!/bin/sh
+# make paper: reproduce Sec. IV of the paper with the simulated cell and write
+# docs/results.md with PNG plots (tools/paper.py, matplotlib).
+# usage: tools/paper.sh [RUNS] [OUTDIR]   (defaults 1000, docs)
+set -e
+runs=${1:-1000}
+out=${2:-docs}
+bin=build/bin
+work=build/paper
+mkdir -p "$work" "$out/img"
+: > "$work/results.tsv"
+echo "paper: Table I ($runs runs per model)" >&2
+for m in none radial full; do
+  "$bin/acal-mc" --runs "$runs" --motions large --distortion M0 --model "$m" --tsv >> "$work/results.tsv"
+done
+echo "paper: Fig. 4 ($runs runs per point)" >&2
+for d in M0 M1 M2; do
+  for n in 0.1 0.25 0.5 0.75 1.0 1.25; do
+    "$bin/acal-mc" --runs "$runs" --motions large --distortion "$d" --noise "$n" --identify --tsv >> "$work/results.tsv"
+  done
+done
+echo "paper: Table II ($runs runs)" >&2
+"$bin/acal-mc" --runs "$runs" --motions initial --planned --tsv >> "$work/results.tsv"
+/usr/bin/python3 tools/paper.py "$work/results.tsv" "$out" "$runs"
