@@ -37,7 +37,7 @@ TOOL_HDR := tools/common.h tools/sim.h tools/plan_io.h
 HDR := $(wildcard include/acal/*.h) $(wildcard lib/*.h)
 UNIT_TESTS := test_model test_session test_solver test_reliability test_identify test_plan test_active
 
-.PHONY: all lib tools test test-build demo bench deps clean fuzz fuzz-smoke fuzz-build lint valgrind cross firmware-test
+.PHONY: all lib tools test test-build demo bench deps clean fuzz fuzz-smoke fuzz-build lint valgrind cross firmware-test paper
 all: lib tools
 lib: $(B)/libactivecal.a
 tools: $(TOOLS:%=$(B)/bin/%)
@@ -124,6 +124,12 @@ fuzz: deps
 	  sh tests/fuzz/run.sh $$b/fuzz/fuzz_$$t $$t $(FUZZ_SECONDS) || exit 1; done; done
 fuzz-smoke:
 	$(MAKE) FUZZ_SECONDS=10 fuzz
+
+# ---- the paper's experiments as a report: docs/results.md and docs/img/ ----
+PAPER_RUNS ?= 1000
+paper: deps
+	$(MAKE) REAL=double tools
+	sh tools/paper.sh $(PAPER_RUNS) docs
 
 # ---- firmware: Cortex-M cross build and the calibration on an emulated MCU ----
 cross: deps

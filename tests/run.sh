@@ -37,6 +37,7 @@ for b in build build-float; do
   for t in session solver plan; do run "fuzz-smoke $b $t" sh tests/fuzz/run.sh "$b/fuzz/fuzz_$t" "$t" "${FUZZ_SMOKE_SECONDS:-10}"; done
 done
 run "valgrind" sh tests/test_valgrind.sh build/bin
+run "paper-reduced" sh tests/test_paper.sh
 if out=$(sh port/mps2/cross.sh build-cross 2>&1); then
   echo "PASS cross/build-and-budget: $(printf '%s\n' "$out" | grep '^budget')"; pass=$((pass + 1))
 else

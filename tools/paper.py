@@ -7,6 +7,7 @@ import matplotlib.pyplot as plt
 tsv, out, runs = sys.argv[1], sys.argv[2], sys.argv[3]
 rows = [l.rstrip("\n").split("\t") for l in open(tsv) if l.strip()]
 t1 = [r for r in rows if r[0] == "table1"]
+t1s = {r[2]: float(r[5]) for r in rows if r[0] == "table1s"}  # station-clustered sigma, model none
 fig4 = [r for r in rows if r[0] == "identify"]
 t2 = [r for r in rows if r[0] == "planned"]
 
@@ -32,8 +33,8 @@ md.append("Made by `make paper` (`tools/paper.sh` and `tools/paper.py`) from `ac
 
 md.append("## Table I: Gauss-Markov sigma against Monte-Carlo sigma (M0 data, 0.5 px, 141 stations)\n")
 md.append("Command: `acal-mc --runs N --motions large --distortion M0 --model none|radial|full`\n")
-md.append("| model | parameter | GM sigma | MC sigma | GM/MC | paper GM | paper MC | mean error |")
-md.append("| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: |")
+md.append("| model | parameter | GM sigma | MC sigma | GM/MC | station sigma / MC | paper GM | paper MC | mean error |")
+md.append("| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |")
 deg = 3.141592653589793 / 180
 worst = {}
 for r in t1:
@@ -44,7 +45,8 @@ for r in t1:
     ratio = gm / mc if mc > 0 else float("nan")
     if model == "none":
         worst[p] = ratio
-    md.append(f"| {model} | {p} | {gm * scale:.4g} | {mc * scale:.4g} | {ratio:.2f} | {f(pg)} | {f(pm)} | {mean * scale:+.3g} |")
+    srat = f"{t1s[p] / mc:.2f}" if model == "none" and p in t1s and mc > 0 else ""
+    md.append(f"| {model} | {p} | {gm * scale:.4g} | {mc * scale:.4g} | {ratio:.2f} | {srat} | {f(pg)} | {f(pm)} | {mean * scale:+.3g} |")
 md.append("")
 bad = {p: v for p, v in worst.items() if abs(v - 1) > 0.2}
 md.append("Target: for the correct model (`none` on M0 data), the Gauss-Markov sigma is within 20% of the "
@@ -54,6 +56,13 @@ md.append("Target: for the correct model (`none` on M0 data), the Gauss-Markov s
              "assumes independent image noise; the robot noise (0.05 mm, 0.03 deg per station) is shared by all "
              "points at a station and is not in the model, so the sigmas of the parameters it drives come out "
              "optimistic. Without robot noise, `tests/test_solver.c` measures GM/MC 0.93-1.08.") + "\n")
+srs = {p: t1s[p] / next(float(r[4]) for r in t1 if r[1] == "none" and r[2] == p) for p in t1s
+       if any(r[1] == "none" and r[2] == p for r in t1)}
+md.append("The station-clustered covariance (`--station-sigma`, `acal_covariance_station_robust()`) "
+          "accounts for the robot noise: its sigma / MC for the correct model is "
+          + ", ".join(f"{p} {v:.2f}" for p, v in srs.items())
+          + ". With 20 points the effect is larger: there the Gauss-Markov sigmas are 0.45-0.6 of the spread, while "
+          "the station-clustered ones are 0.85-1.0 (`tests/test_solver.c: covariance_station_robust`).\n")
 
 # Fig. 4
 plt.figure(figsize=(6, 4))

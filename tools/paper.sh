@@ -13,6 +13,7 @@ echo "paper: Table I ($runs runs per model)" >&2
 for m in none radial full; do
   "$bin/acal-mc" --runs "$runs" --motions large --distortion M0 --model "$m" --tsv >> "$work/results.tsv"
 done
+"$bin/acal-mc" --runs "$runs" --motions large --distortion M0 --model none --station-sigma --tsv | sed 's/^table1/table1s/' >> "$work/results.tsv"
 echo "paper: Fig. 4 ($runs runs per point)" >&2
 for d in M0 M1 M2; do
   for n in 0.1 0.25 0.5 0.75 1.0 1.25; do

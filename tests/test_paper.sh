@@ -1,0 +1,14 @@
+#!/bin/sh
+# make paper, reduced (20 runs per entry): the report and its plots are made.
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+if ! /usr/bin/python3 -c 'import matplotlib' 2>/dev/null; then
+  echo "FAIL paper/reduced: /usr/bin/python3 with matplotlib not found (Debian: python3-matplotlib; make deps)"; exit 1
+fi
+if ! sh tools/paper.sh 20 "$tmp" > "$tmp/log" 2>&1; then echo "FAIL paper/reduced: $(tail -5 "$tmp/log")"; exit 1; fi
+for f in results.md img/fig4-identification.png img/table2-planning.png; do
+  if [ -s "$tmp/$f" ]; then echo "PASS paper/reduced-$f"; else echo "FAIL paper/reduced-$f: missing or empty"; fi
+done
+for s in "Table I" "Fig. 4" "Table II" "Command:"; do
+  if grep -q "$s" "$tmp/results.md"; then echo "PASS paper/reduced-has-$(echo "$s" | tr ' ' _)"; else echo "FAIL paper/reduced: no '$s' in results.md"; fi
+done
