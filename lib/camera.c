@@ -24,28 +24,43 @@ const char *acal_model_name(acal_model model) {
   return 0;
 }
 
-/* eqs. (9)-(10) */
-void acal_compensate(const acal_camera *c, acal_real u, acal_real v,
-                     acal_real *ubar, acal_real *vbar, acal_real J[14]) {
+void acal_camera_consts_make(const acal_camera *c, acal_camera_consts *q) {
+  q->k = c->fy / c->fx;
+  q->k2 = q->k * q->k;
+  q->ik2 = 1 / q->k2;
+  q->ik3 = q->ik2 / q->k;
+  q->kfx = -c->fy / (c->fx * c->fx);
+  q->kfy = 1 / c->fx;
+}
+
+/* eqs. (9)-(10), with the divisions done once per camera in q */
+static void compensate(const acal_camera *c, const acal_camera_consts *q, acal_real u, acal_real v,
+                       acal_real *ubar, acal_real *vbar, acal_real J[14]) {
   acal_real x = u - c->u0, y = v - c->v0;
-  acal_real k = c->fy / c->fx, k2 = k * k;
+  acal_real k = q->k, k2 = q->k2;
   acal_real r2 = k2 * x * x + y * y;
   acal_real rad = 1 + c->k1 * r2;
-  *ubar = x * rad + c->p1 * (3 * x * x + y * y / k2) + 2 * c->p2 * x * y;
+  *ubar = x * rad + c->p1 * (3 * x * x + y * y * q->ik2) + 2 * c->p2 * x * y;
   *vbar = y * rad + 2 * c->p1 * x * y + c->p2 * (k2 * x * x + 3 * y * y);
   if (!J) return;
   /* partials in x, y and k, then the chain rule to u0, v0, fx, fy */
   acal_real ux = rad + 2 * c->k1 * k2 * x * x + 6 * c->p1 * x + 2 * c->p2 * y;
-  acal_real uy = 2 * c->k1 * x * y + 2 * c->p1 * y / k2 + 2 * c->p2 * x;
+  acal_real uy = 2 * c->k1 * x * y + 2 * c->p1 * y * q->ik2 + 2 * c->p2 * x;
   acal_real vx = 2 * c->k1 * k2 * x * y + 2 * c->p1 * y + 2 * c->p2 * k2 * x;
   acal_real vy = rad + 2 * c->k1 * y * y + 2 * c->p1 * x + 6 * c->p2 * y;
-  acal_real uk = 2 * c->k1 * k * x * x * x - 2 * c->p1 * y * y / (k2 * k);
+  acal_real uk = 2 * c->k1 * k * x * x * x - 2 * c->p1 * y * y * q->ik3;
   acal_real vk = 2 * c->k1 * k * x * x * y + 2 * c->p2 * k * x * x;
-  acal_real kfx = -c->fy / (c->fx * c->fx), kfy = 1 / c->fx;
-  J[0] = -ux; J[1] = -uy; J[2] = uk * kfx; J[3] = uk * kfy;
-  J[4] = x * r2; J[5] = 3 * x * x + y * y / k2; J[6] = 2 * x * y;
-  J[7] = -vx; J[8] = -vy; J[9] = vk * kfx; J[10] = vk * kfy;
+  J[0] = -ux; J[1] = -uy; J[2] = uk * q->kfx; J[3] = uk * q->kfy;
+  J[4] = x * r2; J[5] = 3 * x * x + y * y * q->ik2; J[6] = 2 * x * y;
+  J[7] = -vx; J[8] = -vy; J[9] = vk * q->kfx; J[10] = vk * q->kfy;
   J[11] = y * r2; J[12] = 2 * x * y; J[13] = k2 * x * x + 3 * y * y;
+}
+
+void acal_compensate(const acal_camera *c, acal_real u, acal_real v,
+                     acal_real *ubar, acal_real *vbar, acal_real J[14]) {
+  acal_camera_consts q;
+  acal_camera_consts_make(c, &q);
+  compensate(c, &q, u, v, ubar, vbar, J);
 }
 
 int acal_distort(const acal_camera *c, acal_real ubar, acal_real vbar,
@@ -97,6 +112,14 @@ int acal_project(const acal_camera *cam, const acal_station_frame *f,
 int acal_residual(const acal_camera *cam, const acal_station_frame *f,
                   const acal_real X[3], acal_real u, acal_real v, acal_real r[2],
                   acal_real Jg[2 * ACAL_NUM_GLOBAL], acal_real Jx[6]) {
+  acal_camera_consts q;
+  acal_camera_consts_make(cam, &q);
+  return acal_residual_consts(cam, &q, f, X, u, v, r, Jg, Jx);
+}
+
+int acal_residual_consts(const acal_camera *cam, const acal_camera_consts *q, const acal_station_frame *f,
+                         const acal_real X[3], acal_real u, acal_real v, acal_real r[2],
+                         acal_real Jg[2 * ACAL_NUM_GLOBAL], acal_real Jx[6]) {
   acal_real Y[3];
   acal_mat3_vec(f->W, X, Y);
   for (int k = 0; k < 3; k++) Y[k] += f->b[k];
@@ -104,7 +127,7 @@ int acal_residual(const acal_camera *cam, const acal_station_frame *f,
   acal_real iz = 1 / Y[2];
   acal_real xn = Y[0] * iz, yn = Y[1] * iz;
   acal_real ub, vb, Jc[14];
-  acal_compensate(cam, u, v, &ub, &vb, Jg ? Jc : 0);
+  compensate(cam, q, u, v, &ub, &vb, Jg ? Jc : 0);
   r[0] = ub - cam->fx * xn;
   r[1] = vb - cam->fy * yn;
   if (!Jg && !Jx) return 0;

@@ -44,6 +44,8 @@ static acal_real obs_loss(const acal_workspace *ws, const acal_real r[2], acal_r
 static acal_status accumulate(const acal_problem *p, acal_workspace *ws, const acal_camera *cam,
                               const acal_real R[9], const acal_real t[3], const acal_real (*X)[3], acal_real *cost) {
   const int m = ws->m, N = p->num_points;
+  acal_camera_consts cq;
+  acal_camera_consts_make(cam, &cq);
   memset(ws->B0, 0, sizeof ws->B0);
   memset(ws->e0, 0, sizeof ws->e0);
   for (int i = 0; i < N; i++) {
@@ -65,7 +67,7 @@ static acal_status accumulate(const acal_problem *p, acal_workspace *ws, const a
     }
     acal_real r[2], Jg[2 * ACAL_NUM_GLOBAL], Jx[6], Ja[2 * ACAL_NUM_GLOBAL], w;
     if (acal_obs_rejected(ws, k)) continue;
-    if (acal_residual(cam, &f, X[o->point], o->u, o->v, r, Jg, Jx))
+    if (acal_residual_consts(cam, &cq, &f, X[o->point], o->u, o->v, r, Jg, Jx))
       return ACAL_ERR_POINT_BEHIND;
     c += obs_loss(ws, r, &w);
     /* IRLS: the weight scales the residual and both Jacobian rows by sqrt(w) */
@@ -267,6 +269,16 @@ acal_status acal_refine(const acal_problem *p, const acal_options *o,
     for (int a = 0; a < m; a++) pred += ws->dx0[ws->active[a]] * ws->e0[a];
     for (int i = 0; i < N; i++)
       for (int k = 0; k < 3; k++) pred += ws->dX[i][k] * ws->pt[i].e[k];
+    acal_real s2 = cost / (acal_real)(s->equations - s->unknowns);
+    if (pred <= o->step_sigma_tolerance * o->step_sigma_tolerance * s2 && lambda < R_C(1e-2)) {
+      /* a Gauss-Newton step below 0.01 sigma: the quadratic model is exact at
+       * that scale, so take it without a pass over the observations to verify
+       * it (acal_covariance() evaluates the final point anyway) */
+      apply_step(ws->dx0, (const acal_real(*)[3])ws->dX, N, 1, &res->camera, res->R_cg, res->t_cg, res->X);
+      cost -= pred;
+      s->stop = ACAL_STOP_SMALL_STEP;
+      break;
+    }
     acal_camera cam = res->camera;
     acal_real R[9], t[3];
     memcpy(R, res->R_cg, sizeof R);
@@ -277,7 +289,6 @@ acal_status acal_refine(const acal_problem *p, const acal_options *o,
      * (the usual case) then needs no second pass over the observations */
     acal_real new_cost;
     int ok = accumulate(p, ws, &cam, R, t, (const acal_real(*)[3])ws->Xtrial, &new_cost) == ACAL_OK;
-    acal_real s2 = cost / (acal_real)(s->equations - s->unknowns);
     /* Rounding noise of an evaluated cost: each residual carries an error of
      * about eps * image size.  Below it a cost comparison says nothing (it
      * matters in the float build only), so such a step counts as converged
@@ -293,6 +304,9 @@ acal_status acal_refine(const acal_problem *p, const acal_options *o,
       memcpy(res->R_cg, R, sizeof R);
       memcpy(res->t_cg, t, sizeof t);
       memcpy(res->X, ws->Xtrial, (size_t)N * sizeof res->X[0]);
+      /* the same test on the decrease the step achieved: no need to solve
+       * once more to learn that the next step is small too */
+      if (cost - new_cost <= o->step_sigma_tolerance * o->step_sigma_tolerance * s2) converged = 1;
       cost = new_cost;
       if (converged) { s->stop = ACAL_STOP_SMALL_STEP; break; }
     } else {

@@ -10,15 +10,20 @@ echo "== 1. The paper's simulated cell (Sec. IV-A): 2 points 16 mm apart, 180 mm
 echo "==    143 stations, radial lens distortion (M1), 0.5 px image noise, robot noise"
 echo "$ $bin/acal-sim --points 2 --motions large --distortion M1 --seed 1 -o $out/session.acal --truth $out/truth.json"
 "$bin/acal-sim" --points 2 --motions large --distortion M1 --seed 1 -o "$out/session.acal" --truth "$out/truth.json"
-echo "$ $bin/acal-calibrate $out/session.acal --model radial --truth $out/truth.json -o $out/result.json"
-"$bin/acal-calibrate" "$out/session.acal" --model radial --truth "$out/truth.json" -o "$out/result.json"
+echo "$ $bin/acal-calibrate $out/session.acal --truth $out/truth.json -o $out/result.json   (model by F-test)"
+"$bin/acal-calibrate" "$out/session.acal" --truth "$out/truth.json" -o "$out/result.json"
 echo
 echo "== 2. Twenty points, radial+tangential distortion (M2)"
 "$bin/acal-sim" --points 20 --motions large --distortion M2 --seed 2 -o "$out/session20.acal" --truth "$out/truth20.json"
 "$bin/acal-calibrate" "$out/session20.acal" --model full --truth "$out/truth20.json" | head -24
+echo
+echo "== 3. The whole active procedure: initial motions, calibration, model identification,"
+echo "==    planned motions, final calibration (the library's state machine driving the cell)"
+echo "$ $bin/acal-active --distortion M1 --seed 3"
+"$bin/acal-active" --distortion M1 --seed 3
 if [ -f "$data/rwhe-kuka1/session.acal" ]; then
   echo
-  echo "== 3. Real data: a KUKA arm, 476 chessboard corners used as points of unknown position"
+  echo "== 4. Real data: a KUKA arm, 476 chessboard corners used as points of unknown position"
   echo "$ $bin/acal-calibrate $data/rwhe-kuka1/session.acal -o $out/kuka.json"
   "$bin/acal-calibrate" "$data/rwhe-kuka1/session.acal" -o "$out/kuka.json" | head -20
   echo "   (target-based OpenCV reference: fx 2067.4, fy 2068.2, t_cg (258.2 33.1 -103.2) mm from"

@@ -74,4 +74,15 @@ int acal_residual(const acal_camera *cam, const acal_station_frame *f,
                   const acal_real X[3], acal_real u, acal_real v, acal_real r[2],
                   acal_real Jg[2 * ACAL_NUM_GLOBAL], acal_real Jx[6]);
 
+/* The camera's derived constants (k = fy/fx and the like), so that many
+ * residuals of one camera cost no divisions but one each. */
+typedef struct acal_camera_consts {
+  acal_real k, k2, ik2, ik3, kfx, kfy;
+} acal_camera_consts;
+void acal_camera_consts_make(const acal_camera *cam, acal_camera_consts *q);
+/* acal_residual() with the constants made beforehand. */
+int acal_residual_consts(const acal_camera *cam, const acal_camera_consts *q, const acal_station_frame *f,
+                         const acal_real X[3], acal_real u, acal_real v, acal_real r[2],
+                         acal_real Jg[2 * ACAL_NUM_GLOBAL], acal_real Jx[6]);
+
 #endif
