@@ -145,8 +145,11 @@ acal_status acal_plan_motions(const acal_problem *p, const acal_result *r, const
     }
     /* rotations: on the sphere of radius d around the centroid, looking at it;
      * tilt gamma about the axis at azimuth alpha in the image plane */
-    for (acal_real gam = lim->gamma_step_deg; gam <= lim->gamma_max_deg + R_C(1e-6); gam += lim->gamma_step_deg)
-      for (acal_real alp = 0; alp < 360 - R_C(1e-6); alp += lim->alpha_step_deg) {
+    int ngam = (int)(lim->gamma_max_deg / lim->gamma_step_deg + R_C(1e-6));
+    int nalp = (int)(360 / lim->alpha_step_deg - R_C(1e-6)) + 1;
+    for (int ig = 1; ig <= ngam; ig++)
+      for (int ia = 0; ia < nalp; ia++) {
+        acal_real gam = lim->gamma_step_deg * (acal_real)ig, alp = lim->alpha_step_deg * (acal_real)ia;
         acal_real ac[3] = {R_COS(alp * DEG), R_SIN(alp * DEG), 0}, ab[3], Rr[9], Rbc[9], tbc[3];
         acal_mat3_vec(pl.Rbc0, ac, ab);
         for (int k = 0; k < 3; k++) ab[k] *= gam * DEG;

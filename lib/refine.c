@@ -453,11 +453,11 @@ acal_status acal_covariance_station_robust(const acal_problem *p, acal_workspace
   memset(g0, 0, sizeof g0);
   for (int i = 0; i < N; i++) ws->dX[i][0] = ws->dX[i][1] = ws->dX[i][2] = 0; /* per-point gradients */
   acal_station_frame f;
-  int clusters = 0, last = -1, have = 0;
+  int clusters = 0, last = -1; /* last >= 0: a cluster is open */
   for (int k = 0; k <= p->num_obs; k++) {
     const acal_obs *o = k < p->num_obs ? &p->obs[k] : 0;
     if (o && acal_obs_rejected(ws, k)) continue;
-    if (have && (!o || o->station != last)) { /* close the cluster: h = D (g0 - sum T_i^T g_i) */
+    if (last >= 0 && (!o || o->station != last)) { /* close the cluster: h = D (g0 - sum T_i^T g_i) */
       acal_real v[ACAL_NUM_GLOBAL], h[ACAL_NUM_GLOBAL], T[3 * ACAL_NUM_GLOBAL];
       for (int a = 0; a < m; a++) v[a] = g0[a];
       for (int i = 0; i < N; i++) {
@@ -486,7 +486,6 @@ acal_status acal_covariance_station_robust(const acal_problem *p, acal_workspace
       }
       memset(g0, 0, sizeof g0);
       clusters++;
-      have = 0;
     }
     if (!o) break;
     if (o->station != last) {
@@ -497,7 +496,6 @@ acal_status acal_covariance_station_robust(const acal_problem *p, acal_workspace
     if (acal_residual(&res->camera, &f, res->X[o->point], o->u, o->v, r, Jg, Jx)) return ACAL_ERR_POINT_BEHIND;
     for (int a = 0; a < m; a++) g0[a] += Jg[ws->active[a]] * r[0] + Jg[ACAL_NUM_GLOBAL + ws->active[a]] * r[1];
     for (int c = 0; c < 3; c++) ws->dX[o->point][c] += Jx[c] * r[0] + Jx[3 + c] * r[1];
-    have = 1;
   }
   if (clusters < 2) return ACAL_ERR_NO_REDUNDANCY;
   acal_real corr = (acal_real)clusters / (acal_real)(clusters - 1);
