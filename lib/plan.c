@@ -81,6 +81,19 @@ static acal_status add_camera(planner *pl, const acal_real Rbc[9], const acal_re
   return ACAL_OK;
 }
 
+/* The camera turned from station 0's orientation by angle about axis (camera
+ * coordinates), at distance d from the centroid and looking at it. */
+static acal_status add_rotated(planner *pl, const acal_real axis[3], acal_real angle, acal_real d, int level) {
+  acal_real ab[3], Rr[9], Rbc[9], tbc[3], zd[3] = {0, 0, d};
+  acal_mat3_vec(pl->Rbc0, axis, ab);
+  for (int k = 0; k < 3; k++) ab[k] *= angle;
+  acal_rot_from_axis_angle(ab, Rr);
+  acal_mat3_mul(Rr, pl->Rbc0, Rbc);
+  acal_mat3_vec(Rbc, zd, tbc);
+  for (int k = 0; k < 3; k++) tbc[k] = pl->Cb[k] - tbc[k];
+  return add_camera(pl, Rbc, tbc, ACAL_PLAN_ROTATION, level);
+}
+
 acal_status acal_plan_motions(const acal_problem *p, const acal_result *r, const acal_plan_limits *lim,
                               acal_plan *plan) {
   if (!p || !r || !lim || !plan || !p->finished || r->num_points < 1) return ACAL_ERR_ARGUMENT;
@@ -149,32 +162,17 @@ acal_status acal_plan_motions(const acal_problem *p, const acal_result *r, const
     int nalp = (int)(360 / lim->alpha_step_deg - R_C(1e-6)) + 1;
     for (int ig = 1; ig <= ngam; ig++)
       for (int ia = 0; ia < nalp; ia++) {
-        acal_real gam = lim->gamma_step_deg * (acal_real)ig, alp = lim->alpha_step_deg * (acal_real)ia;
-        acal_real ac[3] = {R_COS(alp * DEG), R_SIN(alp * DEG), 0}, ab[3], Rr[9], Rbc[9], tbc[3];
-        acal_mat3_vec(pl.Rbc0, ac, ab);
-        for (int k = 0; k < 3; k++) ab[k] *= gam * DEG;
-        acal_rot_from_axis_angle(ab, Rr);
-        acal_mat3_mul(Rr, pl.Rbc0, Rbc);
-        acal_real zc[3] = {0, 0, d};
-        acal_mat3_vec(Rbc, zc, tbc);
-        for (int k = 0; k < 3; k++) tbc[k] = pl.Cb[k] - tbc[k];
-        acal_status st = add_camera(&pl, Rbc, tbc, ACAL_PLAN_ROTATION, l);
+        acal_real gam = lim->gamma_step_deg * (acal_real)ig * DEG, alp = lim->alpha_step_deg * (acal_real)ia * DEG;
+        acal_real axis[3] = {R_COS(alp), R_SIN(alp), 0};
+        acal_status st = add_rotated(&pl, axis, gam, d, l);
         if (st) return st;
       }
     /* rolls about the line of sight through the centroid: the rotations
      * above all have axes in the image plane, and a roll is what makes the
      * components of t_cg across the optical axis visible */
     for (int k = -2; k <= 2; k++) {
-      if (k == 0) continue;
-      acal_real ang = lim->max_tilt_deg * (acal_real)k / 2 * DEG, zc[3] = {0, 0, 1}, ab[3], Rr[9], Rbc[9], tbc[3];
-      acal_mat3_vec(pl.Rbc0, zc, ab);
-      for (int q = 0; q < 3; q++) ab[q] *= ang;
-      acal_rot_from_axis_angle(ab, Rr);
-      acal_mat3_mul(Rr, pl.Rbc0, Rbc);
-      acal_real zd[3] = {0, 0, d};
-      acal_mat3_vec(Rbc, zd, tbc);
-      for (int q = 0; q < 3; q++) tbc[q] = pl.Cb[q] - tbc[q];
-      acal_status st = add_camera(&pl, Rbc, tbc, ACAL_PLAN_ROTATION, l);
+      acal_real axis[3] = {0, 0, 1};
+      acal_status st = k ? add_rotated(&pl, axis, lim->max_tilt_deg * (acal_real)k / 2 * DEG, d, l) : ACAL_OK;
       if (st) return st;
     }
   }

@@ -61,10 +61,7 @@ int main(int argc, char **argv) {
     else if (!strcmp(a, "-o") || !strcmp(a, "--out")) { NEED(); out = v; }
     else if (!strcmp(a, "--distortion")) {
       NEED();
-      if (!strcmp(v, "M0")) c.model = ACAL_MODEL_NONE;
-      else if (!strcmp(v, "M1")) c.model = ACAL_MODEL_RADIAL;
-      else if (!strcmp(v, "M2")) c.model = ACAL_MODEL_FULL;
-      else { fprintf(stderr, "%s: --distortion expects M0, M1 or M2\n", prog); return 2; }
+      if (sim_parse_lens(v, &c.model)) { fprintf(stderr, "%s: --distortion expects M0, M1 or M2\n", prog); return 2; }
     } else { fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a); return 2; }
   }
   char err[200];

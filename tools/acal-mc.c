@@ -57,16 +57,10 @@ int main(int argc, char **argv) {
     else if (!strcmp(a, "--points")) { NEED(); c.points = (int)tool_arg_long(prog, a, v, 1, ACAL_MAX_POINTS); }
     else if (!strcmp(a, "--motions")) {
       NEED();
-      if (!strcmp(v, "minimal")) c.motions = SIM_MINIMAL;
-      else if (!strcmp(v, "initial")) c.motions = SIM_INITIAL;
-      else if (!strcmp(v, "large")) c.motions = SIM_LARGE;
-      else { fprintf(stderr, "%s: --motions expects minimal, initial or large\n", prog); return 2; }
+      if (sim_parse_motions(v, &c.motions)) { fprintf(stderr, "%s: --motions expects minimal, initial or large\n", prog); return 2; }
     } else if (!strcmp(a, "--distortion")) {
       NEED();
-      if (!strcmp(v, "M0")) c.model = ACAL_MODEL_NONE;
-      else if (!strcmp(v, "M1")) c.model = ACAL_MODEL_RADIAL;
-      else if (!strcmp(v, "M2")) c.model = ACAL_MODEL_FULL;
-      else { fprintf(stderr, "%s: --distortion expects M0, M1 or M2\n", prog); return 2; }
+      if (sim_parse_lens(v, &c.model)) { fprintf(stderr, "%s: --distortion expects M0, M1 or M2\n", prog); return 2; }
     } else if (!strcmp(a, "--model")) {
       NEED();
       if (!strcmp(v, "none")) o.model = ACAL_MODEL_NONE;

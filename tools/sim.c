@@ -33,6 +33,22 @@ double sim_gauss(sim_rng *r) {
   return u * m;
 }
 
+int sim_parse_motions(const char *w, sim_motions *out) {
+  if (!strcmp(w, "minimal")) *out = SIM_MINIMAL;
+  else if (!strcmp(w, "initial")) *out = SIM_INITIAL;
+  else if (!strcmp(w, "large")) *out = SIM_LARGE;
+  else return -1;
+  return 0;
+}
+
+int sim_parse_lens(const char *w, acal_model *out) {
+  if (!strcmp(w, "M0") || !strcmp(w, "none")) *out = ACAL_MODEL_NONE;
+  else if (!strcmp(w, "M1") || !strcmp(w, "radial")) *out = ACAL_MODEL_RADIAL;
+  else if (!strcmp(w, "M2") || !strcmp(w, "full")) *out = ACAL_MODEL_FULL;
+  else return -1;
+  return 0;
+}
+
 void sim_config_default(sim_config *c) {
   c->points = 2;
   c->motions = SIM_INITIAL;

@@ -35,6 +35,10 @@ void sim_config_default(sim_config *c);
 /* Fill p (finished) with the simulated session and truth with the true
  * parameters. Returns 0, or -1 with a message in err. */
 int sim_generate(const sim_config *c, acal_problem *p, acal_result *truth, char *err, size_t errlen);
+/* Option words: "minimal" | "initial" | "large"; "M0"|"none", "M1"|"radial",
+ * "M2"|"full".  0, or -1 for another word. */
+int sim_parse_motions(const char *word, sim_motions *out);
+int sim_parse_lens(const char *word, acal_model *out);
 /* The station-0 flange pose of the simulated cell. */
 void sim_base_pose(acal_real R[9], acal_real t[3]);
 /* The robot moves to the nominal flange pose (Rj, tj) with c's robot noise
