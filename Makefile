@@ -32,8 +32,8 @@ ifeq ($(REAL),double)
   TOOLS += acal-bench
 endif
 C_TOOLS := acal-sim acal-calibrate acal-mc acal-compare acal-plan acal-active
-TOOL_COMMON := tools/common.c tools/sim.c tools/plan_io.c
-TOOL_HDR := tools/common.h tools/sim.h tools/plan_io.h
+TOOL_COMMON := tools/common.c tools/sim.c tools/plan_io.c tools/tsai.c
+TOOL_HDR := tools/common.h tools/sim.h tools/plan_io.h tools/tsai.h
 HDR := $(wildcard include/acal/*.h) $(wildcard lib/*.h)
 UNIT_TESTS := test_model test_session test_solver test_reliability test_identify test_plan test_active
 

@@ -6,9 +6,13 @@ if ! /usr/bin/python3 -c 'import matplotlib' 2>/dev/null; then
   echo "FAIL paper/reduced: /usr/bin/python3 with matplotlib not found (Debian: python3-matplotlib; make deps)"; exit 1
 fi
 if ! sh tools/paper.sh 20 "$tmp" > "$tmp/log" 2>&1; then echo "FAIL paper/reduced: $(tail -5 "$tmp/log")"; exit 1; fi
-for f in results.md img/fig4-identification.png img/table2-planning.png; do
+for f in results.md img/fig4-identification.png img/table2-planning.png img/fig5-reconstruction.png; do
   if [ -s "$tmp/$f" ]; then echo "PASS paper/reduced-$f"; else echo "FAIL paper/reduced-$f: missing or empty"; fi
 done
-for s in "Table I" "Fig. 4" "Table II" "Command:"; do
+for s in "Table I" "Fig. 4" "Table II" "Fig. 5" "Command:"; do
   if grep -q "$s" "$tmp/results.md"; then echo "PASS paper/reduced-has-$(echo "$s" | tr ' ' _)"; else echo "FAIL paper/reduced: no '$s' in results.md"; fi
 done
+# activecal beats the modified Tsai method at 0.5 px (30 runs)
+line=$(build/bin/acal-mc --runs 30 --motions large --distortion M1 --noise 0.5 --fig5 --tsv)
+if echo "$line" | awk '{exit !($3 < $5 && $4 < $6)}'; then echo "PASS paper/fig5-activecal-beats-tsai-at-0.5px: $line" | tr '\t' ' ';
+else echo "FAIL paper/fig5-activecal-beats-tsai-at-0.5px: $line" | tr '\t' ' '; fi

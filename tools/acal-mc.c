@@ -5,6 +5,7 @@
 #include <string.h>
 #include "common.h"
 #include "sim.h"
+#include "tsai.h"
 
 static const char *usage =
   "usage: acal-mc [options]\n"
@@ -27,6 +28,10 @@ static const char *usage =
   "                       set), a plan of about the same size (acal_plan_motions:\n"
   "                       3 levels of 3x3 translations, one 15 deg tilt at 4\n"
   "                       azimuths, 4 rolls), the planned calibration; mean sigmas\n"
+  "  --fig5               instead: 3-D reconstruction error (rms, max; mm, in the\n"
+  "                       end-effector frame) of 172 test points seen exactly\n"
+  "                       from 4 test stations, with activecal's and the modified\n"
+  "                       Tsai method's calibration of the same data (Sec. IV-B)\n"
   "  --tsv                machine-readable output (for make paper)\n"
   "  --station-sigma      station-clustered sigmas instead of Gauss-Markov\n"
   "  -h, --help           this text\n"
@@ -47,7 +52,7 @@ int main(int argc, char **argv) {
   acal_options_default(&o);
   o.model = ACAL_MODEL_NONE;
   long runs = 100;
-  int mode_identify = 0, mode_planned = 0, tsv = 0;
+  int mode_identify = 0, mode_planned = 0, mode_fig5 = 0, tsv = 0;
   double alpha = 0.01;
   for (int k = 1; k < argc; k++) {
     const char *a = argv[k], *v = (k + 1 < argc) ? argv[k + 1] : NULL;
@@ -72,6 +77,7 @@ int main(int argc, char **argv) {
     else if (!strcmp(a, "--robot-noise-r")) { NEED(); c.robot_r_deg = tool_arg_double(prog, a, v); }
     else if (!strcmp(a, "--identify")) mode_identify = 1;
     else if (!strcmp(a, "--planned")) mode_planned = 1;
+    else if (!strcmp(a, "--fig5")) mode_fig5 = 1;
     else if (!strcmp(a, "--tsv")) tsv = 1;
     else if (!strcmp(a, "--station-sigma")) o.station_robust_sigma = 1;
     else if (!strcmp(a, "--alpha")) { NEED(); alpha = tool_arg_double(prog, a, v); }
@@ -98,6 +104,79 @@ int main(int argc, char **argv) {
     if (tsv) printf("identify\t%d\t%g\t%ld\t%ld\t%ld\t%ld\t%.4f\n", (int)c.model, c.noise_px, chosen[0], chosen[1], chosen[2], fail, rate);
     else printf("acal-mc --identify: M%d data, %g px, %ld runs: none %ld, radial %ld, radial+tangential %ld, failed %ld; correct %.1f%%\n",
                 (int)c.model, c.noise_px, runs, chosen[0], chosen[1], chosen[2], fail, 100 * rate);
+    return 0;
+  }
+  if (mode_fig5) { /* Fig. 5: 3-D reconstruction, activecal against the modified Tsai method */
+    static acal_result tsai, testpts;
+    enum { NT = 172, NS = 4 };
+    double e2[2] = {0, 0}, emax[2] = {0, 0};
+    long n_err[2] = {0, 0}, fails[2] = {0, 0};
+    acal_real R0[9], t0[3];
+    sim_base_pose(R0, t0);
+    /* test stations: +-20 mm along gripper x and y (nominal poses) */
+    acal_real Rs[NS][9], ts[NS][3], Rg[NS][9], tg[NS][3];
+    static const double d[NS][3] = {{20, 0, 0}, {-20, 0, 0}, {0, 20, 0}, {0, -20, 0}};
+    for (int j = 0; j < NS; j++) {
+      acal_real dd[3] = {(acal_real)d[j][0], (acal_real)d[j][1], (acal_real)d[j][2]};
+      memcpy(Rs[j], R0, sizeof R0);
+      acal_mat3_vec(R0, dd, ts[j]);
+      for (int k = 0; k < 3; k++) ts[j][k] += t0[k];
+      acal_motion_from_poses(R0, t0, Rs[j], ts[j], Rg[j], tg[j]);
+    }
+    o.model = ACAL_MODEL_RADIAL;
+    for (long r = 0; r < runs; r++) {
+      c.seed = seed0 + (uint64_t)r;
+      if (sim_generate(&c, &problem, &truth, err, sizeof err)) { fprintf(stderr, "%s: %s\n", prog, err); return 2; }
+      int ok_a = acal_calibrate(&problem, &o, &ws, &res) == ACAL_OK;
+      int ok_t = tsai_calibrate(&problem, 0, &tsai) == 0;
+      fails[0] += !ok_a; fails[1] += !ok_t;
+      /* test points in front of the camera, seen from the test stations */
+      sim_rng rng;
+      sim_rng_seed(&rng, c.seed ^ 0xf15ull);
+      testpts = truth;
+      testpts.num_points = NT;
+      for (int i = 0; i < NT; i++) {
+        testpts.X[i][0] = (acal_real)(-40 + 80 * sim_uniform(&rng));
+        testpts.X[i][1] = (acal_real)(-30 + 60 * sim_uniform(&rng));
+        testpts.X[i][2] = (acal_real)(160 + 40 * sim_uniform(&rng));
+      }
+      static int pi[NS][NT];
+      static acal_real pu[NS][NT], pv[NS][NT];
+      int cnt[NS];
+      /* the test images are exact: the error measured is the calibration's */
+      sim_config exact = c;
+      exact.noise_px = 0; exact.robot_t_mm = 0; exact.robot_r_deg = 0;
+      for (int j = 0; j < NS; j++) cnt[j] = sim_observe(&exact, &testpts, &rng, Rs[j], ts[j], 0, pi[j], pu[j], pv[j]);
+      for (int i = 0; i < NT; i++) {
+        acal_real Rk[NS][9], tk[NS][3], uk[NS], vk[NS];
+        int n = 0;
+        for (int j = 0; j < NS; j++)
+          for (int q = 0; q < cnt[j]; q++)
+            if (pi[j][q] == i) {
+              memcpy(Rk[n], Rg[j], sizeof Rk[n]); memcpy(tk[n], tg[j], sizeof tk[n]);
+              uk[n] = pu[j][q]; vk[n] = pv[j][q]; n++;
+            }
+        if (n < 2) continue;
+        acal_real Xt[3], Xg_true[3];
+        acal_mat3_vec(truth.R_cg, testpts.X[i], Xg_true);
+        for (int k = 0; k < 3; k++) Xg_true[k] += truth.t_cg[k];
+        for (int m = 0; m < 2; m++) {
+          const acal_result *cal = m ? &tsai : &res;
+          if (m ? !ok_t : !ok_a) continue;
+          if (tool_triangulate(cal, n, (const acal_real(*)[9])Rk, (const acal_real(*)[3])tk, uk, vk, Xt)) continue;
+          acal_real Xg[3];
+          acal_mat3_vec(cal->R_cg, Xt, Xg);
+          double e = 0;
+          for (int k = 0; k < 3; k++) e += pow((double)(Xg[k] + cal->t_cg[k] - Xg_true[k]), 2);
+          e2[m] += e; n_err[m]++;
+          if (sqrt(e) > emax[m]) emax[m] = sqrt(e);
+        }
+      }
+    }
+    double rms[2] = {n_err[0] ? sqrt(e2[0] / n_err[0]) : 0, n_err[1] ? sqrt(e2[1] / n_err[1]) : 0};
+    if (tsv) printf("fig5\t%g\t%.6g\t%.6g\t%.6g\t%.6g\t%ld\t%ld\n", c.noise_px, rms[0], emax[0], rms[1], emax[1], fails[0], fails[1]);
+    else printf("acal-mc --fig5: M%d data, %g px, %ld runs: activecal rms %.4f mm, max %.4f mm; modified Tsai rms %.4f mm, max %.4f mm (failed %ld / %ld)\n",
+                (int)c.model, c.noise_px, runs, rms[0], emax[0], rms[1], emax[1], fails[0], fails[1]);
     return 0;
   }
   if (mode_planned) { /* Table II: sigmas of the initial vs the planned calibration */

@@ -10,6 +10,7 @@ t1 = [r for r in rows if r[0] == "table1"]
 t1s = {r[2]: float(r[5]) for r in rows if r[0] == "table1s"}  # station-clustered sigma, model none
 fig4 = [r for r in rows if r[0] == "identify"]
 t2 = [r for r in rows if r[0] == "planned"]
+f5 = sorted(([float(x) for x in r[1:6]] for r in rows if r[0] == "fig5"), key=lambda v: v[0])
 
 # the paper's values (Wei, Arbter, Hirzinger 1998): Table I on M0 data, Table II
 paper_t1 = {  # model: {param: (Gauss-Markov, Monte-Carlo)}; angles in rad as printed
@@ -126,7 +127,31 @@ plt.savefig(f"{out}/img/table2-planning.png", dpi=110)
 md.append("![Table II](img/table2-planning.png)\n")
 
 md.append("## Fig. 5: 3-D reconstruction against the modified Tsai method\n")
-md.append("Not reproduced yet: the modified Tsai method of Sec. IV-B (radial alignment constraint on one point's "
-          "virtual points) is not implemented.\n")
+md.append("Command: `acal-mc --runs N --motions large --distortion M1 --noise S --fig5`. Both methods calibrate "
+          "the same M1 data. activecal uses all points and stations with the radial model. The modified Tsai "
+          "method (`tools/tsai.c`) uses the radial alignment constraint on point 0's virtual points, then refines "
+          "the image centre, focal lengths, k1 and pose jointly, then gets t_cg linearly from the rotations. Each "
+          "run has 172 test points at 160-200 mm, seen without noise from 4 test stations (+-20 mm along the "
+          "gripper x and y). They are triangulated with each calibration and compared in the end-effector frame, "
+          "so the error is the calibration's.\n")
+if f5:
+    plt.figure(figsize=(9, 3.5))
+    for k, (col, title) in enumerate(((1, "rms error"), (2, "max error"))):
+        plt.subplot(1, 2, k + 1)
+        plt.plot([v[0] for v in f5], [v[col] for v in f5], "o-", label="activecal")
+        plt.plot([v[0] for v in f5], [v[col + 2] for v in f5], "s--", label="modified Tsai")
+        plt.xlabel("image noise sigma (px)"); plt.ylabel("mm"); plt.title(f"Fig. 5({'ab'[k]}): {title}"); plt.legend()
+    plt.tight_layout()
+    plt.savefig(f"{out}/img/fig5-reconstruction.png", dpi=110)
+    md.append("![Fig. 5](img/fig5-reconstruction.png)\n")
+    md.append("| noise | activecal rms | activecal max | Tsai rms | Tsai max | activecal better in both |")
+    md.append("| ---: | ---: | ---: | ---: | ---: | --- |")
+    for v in f5:
+        md.append(f"| {v[0]:g} px | {v[1]:.3f} mm | {v[2]:.3f} mm | {v[3]:.3f} mm | {v[4]:.3f} mm | {'yes' if v[1] < v[3] and v[2] < v[4] else 'no'} |")
+    md.append("")
+    md.append("The paper, at 0.5 px, on its stereo cell and its own test set: Tsai 0.58 mm rms / 8.6 mm max, "
+              "its method 0.36 / 5.0 mm. Target: activecal better than the modified Tsai method in rms and max at "
+              "every noise level. Where the table says no, robot noise, which both methods suffer alike, "
+              "dominates at low image noise.\n")
 open(f"{out}/results.md", "w").write("\n".join(md) + "\n")
 print(f"paper: wrote {out}/results.md and {out}/img/*.png")

@@ -20,6 +20,10 @@ for d in M0 M1 M2; do
     "$bin/acal-mc" --runs "$runs" --motions large --distortion "$d" --noise "$n" --identify --tsv >> "$work/results.tsv"
   done
 done
+echo "paper: Fig. 5 ($runs runs per point)" >&2
+for n in 0.1 0.25 0.5 0.75 1.0 1.25; do
+  "$bin/acal-mc" --runs "$runs" --motions large --distortion M1 --noise "$n" --fig5 --tsv >> "$work/results.tsv"
+done
 echo "paper: Table II ($runs runs)" >&2
 "$bin/acal-mc" --runs "$runs" --motions initial --planned --tsv >> "$work/results.tsv"
 /usr/bin/python3 tools/paper.py "$work/results.tsv" "$out" "$runs"
