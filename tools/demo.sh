@@ -28,6 +28,11 @@ if [ -f "$data/rwhe-kuka1/session.acal" ]; then
   "$bin/acal-calibrate" "$data/rwhe-kuka1/session.acal" -o "$out/kuka.json" | head -20
   echo "   (target-based OpenCV reference: fx 2067.4, fy 2068.2, t_cg (258.2 33.1 -103.2) mm from"
   echo "    calibrateHandEye, (250.7 34.9 -104.4) mm from a joint fit through the robot poses)"
+  echo
+  echo "   The same with sigmas clustered by station (robot pose errors are shared by all points"
+  echo "   of a station; the two reference methods above differ by 7.5 mm in t_x):"
+  echo "$ $bin/acal-calibrate $data/rwhe-kuka1/session.acal --station-sigma"
+  "$bin/acal-calibrate" "$data/rwhe-kuka1/session.acal" --station-sigma 2>/dev/null | grep -E '^  (fx|u0|t_x|t_y|t_z) '
 fi
 echo
 echo "Result files are in $out/ (result JSON as in interfaces.md)."
