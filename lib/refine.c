@@ -60,11 +60,7 @@ static acal_status accumulate(const acal_problem *p, acal_workspace *ws, const a
   acal_real c = 0;
   for (int k = 0; k < p->num_obs; k++) {
     const acal_obs *o = &p->obs[k];
-    if (o->station != last) {
-      const acal_station *s = &p->stations[o->station];
-      acal_station_frame_make(R, t, s->R_g0j, s->t_g0j, &f);
-      last = o->station;
-    }
+    acal_station_frame_update(R, t, p->stations[o->station].R_g0j, p->stations[o->station].t_g0j, o->station, &last, &f);
     acal_real r[2], Jg[2 * ACAL_NUM_GLOBAL], Jx[6], Ja[2 * ACAL_NUM_GLOBAL], w;
     if (acal_obs_rejected(ws, k)) continue;
     if (acal_residual_consts(cam, &cq, &f, X[o->point], o->u, o->v, r, Jg, Jx))
@@ -488,10 +484,8 @@ acal_status acal_covariance_station_robust(const acal_problem *p, acal_workspace
       clusters++;
     }
     if (!o) break;
-    if (o->station != last) {
-      acal_station_frame_make(res->R_cg, res->t_cg, p->stations[o->station].R_g0j, p->stations[o->station].t_g0j, &f);
-      last = o->station;
-    }
+    acal_station_frame_update(res->R_cg, res->t_cg, p->stations[o->station].R_g0j, p->stations[o->station].t_g0j, o->station,
+                              &last, &f);
     acal_real r[2], Jg[2 * ACAL_NUM_GLOBAL], Jx[6];
     if (acal_residual(&res->camera, &f, res->X[o->point], o->u, o->v, r, Jg, Jx)) return ACAL_ERR_POINT_BEHIND;
     for (int a = 0; a < m; a++) g0[a] += Jg[ws->active[a]] * r[0] + Jg[ACAL_NUM_GLOBAL + ws->active[a]] * r[1];

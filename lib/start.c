@@ -257,11 +257,8 @@ acal_status acal_initial_estimate(const acal_problem *p, const acal_options *o,
   for (int k = 0; k < p->num_obs; k++) {
     const acal_obs *ob = &p->obs[k];
     if (ws->is_translation[ob->station] != 2 || ws->pt[ob->point].nobs < 2) continue;
-    if (ob->station != last) {
-      acal_station_frame_make(res->R_cg, zero, p->stations[ob->station].R_g0j,
-                              p->stations[ob->station].t_g0j, &f);
-      last = ob->station;
-    }
+    acal_station_frame_update(res->R_cg, zero, p->stations[ob->station].R_g0j, p->stations[ob->station].t_g0j, ob->station,
+                              &last, &f);
     /* X_cj = W X + b(t=0) + C t */
     acal_real a[3];
     acal_mat3_vec(f.W, res->X[ob->point], a);
@@ -315,11 +312,8 @@ acal_status acal_initial_estimate(const acal_problem *p, const acal_options *o,
   last = -1;
   for (int k = 0; k < p->num_obs; k++) {
     const acal_obs *ob = &p->obs[k];
-    if (ob->station != last) {
-      acal_station_frame_make(res->R_cg, res->t_cg, p->stations[ob->station].R_g0j,
-                              p->stations[ob->station].t_g0j, &f);
-      last = ob->station;
-    }
+    acal_station_frame_update(res->R_cg, res->t_cg, p->stations[ob->station].R_g0j, p->stations[ob->station].t_g0j, ob->station,
+                              &last, &f);
     acal_real ub, vb;
     if (acal_project(cam, &f, res->X[ob->point], &ub, &vb)) return ACAL_ERR_POINT_BEHIND;
   }

@@ -62,6 +62,16 @@ void acal_station_frame_make(const acal_real Rcg[9], const acal_real tcg[3],
                              const acal_real Rg[9], const acal_real tg[3],
                              acal_station_frame *f);
 
+/* For loops over observations: remake f only when the station changes
+ * (*last holds the station f was made for; start with -1). */
+static inline void acal_station_frame_update(const acal_real Rcg[9], const acal_real tcg[3], const acal_real Rg[9],
+                                             const acal_real tg[3], int station, int *last, acal_station_frame *f) {
+  if (station != *last) {
+    acal_station_frame_make(Rcg, tcg, Rg, tg, f);
+    *last = station;
+  }
+}
+
 /* Ideal (compensated) image of X_c0 at a station: returns 0, or -1 if the point
  * is not in front of the camera (Zc <= 0). */
 int acal_project(const acal_camera *cam, const acal_station_frame *f,
