@@ -37,7 +37,7 @@ TOOL_HDR := tools/common.h tools/sim.h tools/plan_io.h tools/tsai.h
 HDR := $(wildcard include/acal/*.h) $(wildcard lib/*.h)
 UNIT_TESTS := test_model test_session test_solver test_reliability test_identify test_plan test_active
 
-.PHONY: all lib tools test test-build demo bench deps clean fuzz fuzz-smoke fuzz-build lint valgrind cross firmware-test paper
+.PHONY: all lib tools test test-build demo bench deps clean fuzz fuzz-smoke fuzz-build lint valgrind cross firmware-test paper install install-one uninstall shared
 all: lib tools
 lib: $(B)/libactivecal.a
 tools: $(TOOLS:%=$(B)/bin/%)
@@ -163,6 +163,47 @@ demo: deps
 bench: deps
 	$(MAKE) REAL=double tools
 	build/bin/acal-bench --json build/bench.json
+
+# ---- install: static and shared library of both precisions, headers,
+# pkg-config files (activecal, activecal-float), the tools ----
+PREFIX ?= /usr/local
+DESTDIR ?=
+SOVERSION := 0
+SOVER_FULL := 0.1.0
+ifeq ($(REAL),float)
+  LIBNAME := activecal-float
+else
+  LIBNAME := activecal
+endif
+PIC_OBJ := $(LIB_SRC:lib/%.c=$(B)/pic/%.o)
+$(B)/pic/%.o: lib/%.c $(HDR)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -fPIC $(LIB_CFLAGS) -c $< -o $@
+$(B)/lib$(LIBNAME).so.$(SOVER_FULL): $(PIC_OBJ)
+	$(CC) -shared -Wl,-soname,lib$(LIBNAME).so.$(SOVERSION) $^ -lm -o $@
+shared: $(B)/lib$(LIBNAME).so.$(SOVER_FULL)
+$(B)/$(LIBNAME).pc: Makefile
+	@mkdir -p $(dir $@)
+	printf 'prefix=%s\nlibdir=$${prefix}/lib\nincludedir=$${prefix}/include\n\nName: %s\nDescription: Active self-calibration of robot hand cameras and hand-eye transforms (%s)\nVersion: %s\nLibs: -L$${libdir} -l%s -lm\nCflags: -I$${includedir} %s\n' \
+	  '$(PREFIX)' '$(LIBNAME)' '$(REAL)' '$(SOVER_FULL)' '$(LIBNAME)' '$(strip $(REALDEF) $(HOST_LIMITS))' > $@
+install-one: lib tools shared $(B)/$(LIBNAME).pc
+	install -d $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/include/acal $(DESTDIR)$(PREFIX)/bin
+	install -m 644 $(B)/libactivecal.a $(DESTDIR)$(PREFIX)/lib/lib$(LIBNAME).a
+	install -m 755 $(B)/lib$(LIBNAME).so.$(SOVER_FULL) $(DESTDIR)$(PREFIX)/lib/
+	ln -sf lib$(LIBNAME).so.$(SOVER_FULL) $(DESTDIR)$(PREFIX)/lib/lib$(LIBNAME).so.$(SOVERSION)
+	ln -sf lib$(LIBNAME).so.$(SOVERSION) $(DESTDIR)$(PREFIX)/lib/lib$(LIBNAME).so
+	install -m 644 include/acal/*.h $(DESTDIR)$(PREFIX)/include/acal/
+	install -m 644 $(B)/$(LIBNAME).pc $(DESTDIR)$(PREFIX)/lib/pkgconfig/
+	if [ "$(REAL)" = double ]; then install -m 755 $(TOOLS:%=$(B)/bin/%) $(DESTDIR)$(PREFIX)/bin/; fi
+install: deps
+	$(MAKE) REAL=double install-one
+	$(MAKE) REAL=float install-one
+uninstall:
+	for n in activecal activecal-float; do \
+	  rm -f $(DESTDIR)$(PREFIX)/lib/lib$$n.a $(DESTDIR)$(PREFIX)/lib/lib$$n.so $(DESTDIR)$(PREFIX)/lib/lib$$n.so.$(SOVERSION) \
+	    $(DESTDIR)$(PREFIX)/lib/lib$$n.so.$(SOVER_FULL) $(DESTDIR)$(PREFIX)/lib/pkgconfig/$$n.pc; done
+	rm -rf $(DESTDIR)$(PREFIX)/include/acal
+	rm -f $(addprefix $(DESTDIR)$(PREFIX)/bin/,acal-sim acal-calibrate acal-mc acal-compare acal-plan acal-active acal-bench)
 
 clean:
 	rm -rf build build-float build-cross

@@ -1,0 +1,29 @@
+#!/bin/sh
+# make install into a temporary DESTDIR, a program built against it with
+# pkg-config (both precisions, static and shared), then make uninstall.
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+prefix=/usr/local
+if ! command -v pkg-config >/dev/null 2>&1; then echo "FAIL install/pkg-config: pkg-config not installed (make deps)"; exit 1; fi
+if ! make -s install DESTDIR="$tmp/root" PREFIX=$prefix > "$tmp/log" 2>&1; then echo "FAIL install/make-install: $(tail -5 "$tmp/log")"; exit 1; fi
+echo "PASS install/make-install"
+for f in lib/libactivecal.a lib/libactivecal-float.a lib/libactivecal.so.0 lib/libactivecal-float.so lib/pkgconfig/activecal.pc lib/pkgconfig/activecal-float.pc include/acal/acal.h bin/acal-calibrate; do
+  if [ -e "$tmp/root$prefix/$f" ]; then echo "PASS install/has-$f"; else echo "FAIL install/has-$f"; fi
+done
+soname=$(objdump -p "$tmp/root$prefix/lib/libactivecal.so.0.1.0" 2>/dev/null | awk '/SONAME/ {print $2}')
+if [ "$soname" = libactivecal.so.0 ]; then echo "PASS install/soname"; else echo "FAIL install/soname: '$soname'"; fi
+awk '/^```c$/{on=1; next} /^```$/{on=0} on' README.md > "$tmp/app.c"
+build/bin/acal-sim --motions large --seed 3 -o "$tmp/s.acal"
+export PKG_CONFIG_PATH="$tmp/root$prefix/lib/pkgconfig" PKG_CONFIG_SYSROOT_DIR="$tmp/root"
+for pc in activecal activecal-float; do
+  flags=$(pkg-config --cflags --libs $pc) || { echo "FAIL install/$pc-pkg-config"; continue; }
+  if cc -std=c11 -Wall -Wextra -Werror "$tmp/app.c" $flags -o "$tmp/app-$pc" 2>"$tmp/err" &&
+     LD_LIBRARY_PATH="$tmp/root$prefix/lib" "$tmp/app-$pc" "$tmp/s.acal" > "$tmp/out" && grep -q '^fx ' "$tmp/out"; then
+    echo "PASS install/$pc-shared-build-and-run: $(cat "$tmp/out")"
+  else echo "FAIL install/$pc-shared-build-and-run: $(head -c 300 "$tmp/err") $(cat "$tmp/out")"; fi
+  if cc -std=c11 "$tmp/app.c" $(pkg-config --cflags $pc) "$tmp/root$prefix/lib/lib$pc.a" -lm -o "$tmp/apps-$pc" && "$tmp/apps-$pc" "$tmp/s.acal" | grep -q '^fx '; then
+    echo "PASS install/$pc-static"; else echo "FAIL install/$pc-static"; fi
+done
+make -s uninstall DESTDIR="$tmp/root" PREFIX=$prefix > /dev/null 2>&1
+left=$(find "$tmp/root" -type f -o -type l | head -5)
+if [ -z "$left" ]; then echo "PASS install/uninstall-removes-everything"; else echo "FAIL install/uninstall left: $left"; fi
