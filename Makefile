@@ -27,11 +27,11 @@ EIGEN_INC ?= /usr/include/eigen3
 LIB_SRC := $(wildcard lib/*.c)
 LIB_OBJ := $(LIB_SRC:lib/%.c=$(B)/obj/%.o)
 SAN_OBJ := $(LIB_SRC:lib/%.c=$(B)/san/obj/%.o)
-TOOLS := acal-sim acal-calibrate acal-mc acal-compare acal-plan acal-active
+TOOLS := acal-sim acal-calibrate acal-mc acal-compare acal-plan acal-active acal-export
 ifeq ($(REAL),double)
   TOOLS += acal-bench
 endif
-C_TOOLS := acal-sim acal-calibrate acal-mc acal-compare acal-plan acal-active
+C_TOOLS := acal-sim acal-calibrate acal-mc acal-compare acal-plan acal-active acal-export
 TOOL_COMMON := tools/common.c tools/sim.c tools/plan_io.c tools/tsai.c
 TOOL_HDR := tools/common.h tools/sim.h tools/plan_io.h tools/tsai.h
 HDR := $(wildcard include/acal/*.h) $(wildcard lib/*.h)
@@ -203,7 +203,7 @@ uninstall:
 	  rm -f $(DESTDIR)$(PREFIX)/lib/lib$$n.a $(DESTDIR)$(PREFIX)/lib/lib$$n.so $(DESTDIR)$(PREFIX)/lib/lib$$n.so.$(SOVERSION) \
 	    $(DESTDIR)$(PREFIX)/lib/lib$$n.so.$(SOVER_FULL) $(DESTDIR)$(PREFIX)/lib/pkgconfig/$$n.pc; done
 	rm -rf $(DESTDIR)$(PREFIX)/include/acal
-	rm -f $(addprefix $(DESTDIR)$(PREFIX)/bin/,acal-sim acal-calibrate acal-mc acal-compare acal-plan acal-active acal-bench)
+	rm -f $(addprefix $(DESTDIR)$(PREFIX)/bin/,acal-sim acal-calibrate acal-mc acal-compare acal-plan acal-active acal-export acal-bench)
 
 clean:
 	rm -rf build build-float build-cross

@@ -17,6 +17,8 @@ command -v qemu-system-arm >/dev/null 2>&1 || need="$need qemu-system-arm"
 [ -f /usr/include/ceres/ceres.h ] || need="$need libceres-dev"
 /usr/bin/python3 -c 'import scipy.stats' 2>/dev/null || need="$need python3-scipy"
 /usr/bin/python3 -c 'import matplotlib' 2>/dev/null || need="$need python3-matplotlib"
+/usr/bin/python3 -c 'import cv2' 2>/dev/null || need="$need python3-opencv"
+/usr/bin/python3 -c 'import yaml' 2>/dev/null || need="$need python3-yaml"
 [ -z "$need" ] && exit 0
 if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
   echo "deps: installing$need"

@@ -118,7 +118,8 @@ void tool_write_result_json(FILE *f, const acal_result *r, const acal_problem *p
   if (p) {
     int used = 0;
     for (int j = 0; j < p->num_stations; j++) used += p->stations[j].has_pose;
-    fprintf(f, ",\n  \"stations\": %d,\n  \"observations\": %d", used, (int)p->num_obs);
+    fprintf(f, ",\n  \"stations\": %d,\n  \"observations\": %d,\n  \"image\": [%d, %d]", used, (int)p->num_obs,
+            (int)p->width, (int)p->height);
   }
   fprintf(f, "\n}\n");
 }
@@ -246,7 +247,25 @@ static int jnumber(const jv *v, acal_real *out) {
   return 0;
 }
 
+static int read_image(const jv *root, int *w, int *h) {
+  const jv *im = jget(root, "image");
+  if (!im || im->type != 'a' || im->count != 2 || im->items[0]->type != 'n' || im->items[1]->type != 'n') return -1;
+  *w = (int)im->items[0]->num;
+  *h = (int)im->items[1]->num;
+  return 0;
+}
+
+int tool_read_result_json_image(const char *path, acal_result *r, int *w, int *h) {
+  *w = *h = 0;
+  return tool_read_result_json_ex(path, r, w, h);
+}
+
 int tool_read_result_json(const char *path, acal_result *r) {
+  int w, h;
+  return tool_read_result_json_ex(path, r, &w, &h);
+}
+
+int tool_read_result_json_ex(const char *path, acal_result *r, int *w, int *h) {
   FILE *f = fopen(path, "rb");
   if (!f) { fprintf(stderr, "%s: %s\n", path, strerror(errno)); return -1; }
   fseek(f, 0, SEEK_END);
@@ -306,6 +325,7 @@ int tool_read_result_json(const char *path, acal_result *r) {
         else if (!strcmp(model->str, "radial")) r->model = ACAL_MODEL_RADIAL;
       }
       acal_rot_to_rpy(r->R_cg, r->rpy);
+      if (read_image(root, w, h)) *w = *h = 0;
     }
   }
   if (rc) fprintf(stderr, "%s: %s\n", path, what ? what : "bad result JSON");

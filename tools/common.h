@@ -20,6 +20,9 @@ void tool_print_weak(FILE *f, const acal_result *r);
 /* Read the parts of a result JSON that the tools compare (model, camera,
  * hand_eye, points).  Returns 0, or -1 with a message on stderr. */
 int tool_read_result_json(const char *path, acal_result *r);
+/* The same, and the "image" size if the file has one (else 0 x 0). */
+int tool_read_result_json_image(const char *path, acal_result *r, int *w, int *h);
+int tool_read_result_json_ex(const char *path, acal_result *r, int *w, int *h);
 
 /* Parse an int/double option value, exiting with status 2 and a usage hint
  * on garbage. */

@@ -1,0 +1,177 @@
+/* acal-export: a calibration result in the forms other software reads. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "common.h"
+
+static const char *usage =
+  "usage: acal-export RESULT.json --format opencv|ros|json [--image WxH] [-o FILE]\n"
+  "Write a calibration result for other software:\n"
+  "  opencv  OpenCV FileStorage YAML: camera_matrix, distortion_coefficients\n"
+  "          (k1 k2 p1 p2 k3), image size, and the hand-eye transform\n"
+  "  ros     a ROS camera_info YAML (plumb_bob) and, in comments, the hand-eye\n"
+  "          transform as a static transform (metres, quaternion)\n"
+  "  json    the hand-eye transform as a 4x4 matrix, quaternion + translation\n"
+  "          (mm and m), and the OpenCV camera\n"
+  "activecal's model compensates MEASURED pixels (eqs. 9-10); OpenCV's distorts\n"
+  "IDEAL ones.  The OpenCV coefficients are a least-squares fit of OpenCV's model to\n"
+  "activecal's over a 41 x 41 grid of the whole image; the largest difference\n"
+  "in pixels is reported (stderr and the file's comments).\n"
+  "  --image WxH   image size (default: the \"image\" of the result, else 640x480)\n"
+  "  --grid FILE   also write activecal's compensation on the 41 x 41 grid:\n"
+  "                lines \"u v x y\" (measured pixel, ideal normalised point)\n"
+  "Exit status: 0 written, 2 bad input or arguments.\n";
+
+static acal_result r;
+
+/* Solve the 5x5 normal equations (Gaussian elimination). */
+static int solve5(double A[25], double b[5]) {
+  for (int c = 0; c < 5; c++) {
+    int p = c;
+    for (int q = c + 1; q < 5; q++) if (fabs(A[5 * q + c]) > fabs(A[5 * p + c])) p = q;
+    if (fabs(A[5 * p + c]) < 1e-300) return -1;
+    for (int k = 0; k < 5; k++) { double t = A[5 * c + k]; A[5 * c + k] = A[5 * p + k]; A[5 * p + k] = t; }
+    double t = b[c]; b[c] = b[p]; b[p] = t;
+    for (int q = c + 1; q < 5; q++) {
+      double f = A[5 * q + c] / A[5 * c + c];
+      for (int k = c; k < 5; k++) A[5 * q + k] -= f * A[5 * c + k];
+      b[q] -= f * b[c];
+    }
+  }
+  for (int q = 4; q >= 0; q--) {
+    double s = b[q];
+    for (int k = q + 1; k < 5; k++) s -= A[5 * q + k] * b[k];
+    b[q] = s / A[5 * q + q];
+  }
+  return 0;
+}
+
+/* OpenCV's distortion of an ideal normalised point. */
+static void cv_distort(const double d[5], double x, double y, double *xd, double *yd) {
+  double r2 = x * x + y * y, rad = 1 + d[0] * r2 + d[1] * r2 * r2 + d[4] * r2 * r2 * r2;
+  *xd = x * rad + 2 * d[2] * x * y + d[3] * (r2 + 2 * x * x);
+  *yd = y * rad + d[2] * (r2 + 2 * y * y) + 2 * d[3] * x * y;
+}
+
+/* Fit k1 k2 p1 p2 k3: for measured pixels (u, v) on a grid, activecal gives the
+ * ideal normalised point (ubar/fx, vbar/fy); OpenCV must map it back to (u, v).
+ * The model is linear in the coefficients. */
+static double fit_opencv(const acal_camera *c, int w, int h, double d[5]) {
+  double A[25] = {0}, b[5] = {0};
+  enum { G = 41 };
+  for (int pass = 0; pass < 2; pass++) {
+    double worst = 0;
+    for (int i = 0; i < G; i++)
+      for (int j = 0; j < G; j++) {
+        double u = (w - 1) * (double)i / (G - 1), v = (h - 1) * (double)j / (G - 1);
+        acal_real ub, vb;
+        acal_compensate(c, (acal_real)u, (acal_real)v, &ub, &vb, 0);
+        double x = ub / c->fx, y = vb / c->fy, r2 = x * x + y * y;
+        double tx = (u - c->u0) / c->fx - x, ty = (v - c->v0) / c->fy - y; /* xd - x */
+        if (pass == 0) {
+          double ru[5] = {x * r2, x * r2 * r2, 2 * x * y, r2 + 2 * x * x, x * r2 * r2 * r2};
+          double rv[5] = {y * r2, y * r2 * r2, r2 + 2 * y * y, 2 * x * y, y * r2 * r2 * r2};
+          for (int a = 0; a < 5; a++) {
+            for (int q = 0; q < 5; q++) A[5 * a + q] += ru[a] * ru[q] * c->fx * c->fx + rv[a] * rv[q] * c->fy * c->fy;
+            b[a] += ru[a] * tx * c->fx * c->fx + rv[a] * ty * c->fy * c->fy;
+          }
+        } else {
+          double xd, yd;
+          cv_distort(d, x, y, &xd, &yd);
+          double e = hypot((xd - x - tx) * c->fx, (yd - y - ty) * c->fy);
+          if (e > worst) worst = e;
+        }
+      }
+    if (pass == 0) {
+      for (int a = 0; a < 5; a++) A[6 * a] += 1e-12 * (A[6 * a] + 1); /* k3 may be nearly free */
+      if (solve5(A, b)) return -1;
+      memcpy(d, b, sizeof b);
+    } else {
+      return worst;
+    }
+  }
+  return -1;
+}
+
+int main(int argc, char **argv) {
+  const char *prog = "acal-export", *in = NULL, *fmt = NULL, *out = NULL, *grid = NULL;
+  int w = 0, h = 0;
+  for (int k = 1; k < argc; k++) {
+    const char *a = argv[k], *v = (k + 1 < argc) ? argv[k + 1] : NULL;
+    if (!strcmp(a, "-h") || !strcmp(a, "--help")) { fputs(usage, stdout); return 0; }
+    if (!strcmp(a, "--format") && v) { fmt = v; k++; }
+    else if ((!strcmp(a, "-o") || !strcmp(a, "--out")) && v) { out = v; k++; }
+    else if (!strcmp(a, "--grid") && v) { grid = v; k++; }
+    else if (!strcmp(a, "--image") && v) {
+      if (sscanf(v, "%dx%d", &w, &h) != 2 || w < 16 || h < 16) { fprintf(stderr, "%s: --image expects WxH\n", prog); return 2; }
+      k++;
+    } else if (a[0] == '-') { fprintf(stderr, "%s: unknown or incomplete option '%s' (see --help)\n", prog, a); return 2; }
+    else if (!in) in = a;
+    else { fprintf(stderr, "%s: one result file only\n", prog); return 2; }
+  }
+  if (!in || !fmt) { fputs(usage, stderr); return 2; }
+  if (strcmp(fmt, "opencv") && strcmp(fmt, "ros") && strcmp(fmt, "json")) {
+    fprintf(stderr, "%s: --format expects opencv, ros or json\n", prog); return 2;
+  }
+  int iw, ih;
+  if (tool_read_result_json_image(in, &r, &iw, &ih)) return 2;
+  if (!w) { w = iw > 0 ? iw : 640; h = ih > 0 ? ih : 480; }
+  const acal_camera *c = &r.camera;
+  double d[5];
+  double worst = fit_opencv(c, w, h, d);
+  if (worst < 0) { fprintf(stderr, "%s: the distortion fit failed\n", prog); return 2; }
+  acal_real q[4];
+  acal_rot_to_quat(r.R_cg, q);
+  FILE *f = out ? fopen(out, "w") : stdout;
+  if (!f) { perror(out); return 2; }
+  const char *conv =
+      "hand-eye: X_gripper = R X_camera + t (camera -> gripper/flange), t in mm; quaternion (w, x, y, z), Hamilton";
+  if (!strcmp(fmt, "opencv")) {
+    fprintf(f, "%%YAML:1.0\n---\n");
+    fprintf(f, "# activecal result %s, model %s. Pixels: origin at the centre of the top-left pixel.\n", in, acal_model_name(r.model));
+    fprintf(f, "# distortion_coefficients (k1 k2 p1 p2 k3) are OpenCV's model fitted to activecal's over the whole\n");
+    fprintf(f, "# %dx%d image; largest difference %.4f px.\n# %s\n", w, h, worst, conv);
+    fprintf(f, "image_width: %d\nimage_height: %d\n", w, h);
+    fprintf(f, "camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ %.10g, 0., %.10g, 0., %.10g, %.10g, 0., 0., 1. ]\n",
+            (double)c->fx, (double)c->u0, (double)c->fy, (double)c->v0);
+    fprintf(f, "distortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n   data: [ %.10g, %.10g, %.10g, %.10g, %.10g ]\n",
+            d[0], d[1], d[2], d[3], d[4]);
+    fprintf(f, "hand_eye_matrix: !!opencv-matrix\n   rows: 4\n   cols: 4\n   dt: d\n   data: [ ");
+    for (int a = 0; a < 3; a++) fprintf(f, "%.12g, %.12g, %.12g, %.10g, ", (double)r.R_cg[3 * a], (double)r.R_cg[3 * a + 1], (double)r.R_cg[3 * a + 2], (double)r.t_cg[a]);
+    fprintf(f, "0., 0., 0., 1. ]\n");
+  } else if (!strcmp(fmt, "ros")) {
+    fprintf(f, "# activecal result %s (ROS camera_info, plumb_bob); distortion fitted over the image, largest\n", in);
+    fprintf(f, "# difference %.4f px.  %s\n", worst, conv);
+    fprintf(f, "# static transform gripper -> camera (metres): x y z qx qy qz qw =\n#   %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n",
+            (double)r.t_cg[0] / 1000, (double)r.t_cg[1] / 1000, (double)r.t_cg[2] / 1000, (double)q[1], (double)q[2], (double)q[3], (double)q[0]);
+    fprintf(f, "image_width: %d\nimage_height: %d\ncamera_name: activecal\n", w, h);
+    fprintf(f, "camera_matrix:\n  rows: 3\n  cols: 3\n  data: [%.10g, 0, %.10g, 0, %.10g, %.10g, 0, 0, 1]\n", (double)c->fx, (double)c->u0, (double)c->fy, (double)c->v0);
+    fprintf(f, "distortion_model: plumb_bob\ndistortion_coefficients:\n  rows: 1\n  cols: 5\n  data: [%.10g, %.10g, %.10g, %.10g, %.10g]\n", d[0], d[1], d[2], d[3], d[4]);
+    fprintf(f, "rectification_matrix:\n  rows: 3\n  cols: 3\n  data: [1, 0, 0, 0, 1, 0, 0, 0, 1]\n");
+    fprintf(f, "projection_matrix:\n  rows: 3\n  cols: 4\n  data: [%.10g, 0, %.10g, 0, 0, %.10g, %.10g, 0, 0, 0, 1, 0]\n", (double)c->fx, (double)c->u0, (double)c->fy, (double)c->v0);
+  } else {
+    fprintf(f, "{\n  \"comment\": \"%s\",\n  \"hand_eye\": {\"matrix_mm\": [", conv);
+    for (int a = 0; a < 3; a++) fprintf(f, "[%.12g, %.12g, %.12g, %.10g], ", (double)r.R_cg[3 * a], (double)r.R_cg[3 * a + 1], (double)r.R_cg[3 * a + 2], (double)r.t_cg[a]);
+    fprintf(f, "[0, 0, 0, 1]],\n    \"quaternion_wxyz\": [%.12g, %.12g, %.12g, %.12g],\n", (double)q[0], (double)q[1], (double)q[2], (double)q[3]);
+    fprintf(f, "    \"translation_mm\": [%.10g, %.10g, %.10g], \"translation_m\": [%.10g, %.10g, %.10g]},\n",
+            (double)r.t_cg[0], (double)r.t_cg[1], (double)r.t_cg[2], (double)r.t_cg[0] / 1000, (double)r.t_cg[1] / 1000, (double)r.t_cg[2] / 1000);
+    fprintf(f, "  \"opencv\": {\"camera_matrix\": [[%.10g, 0, %.10g], [0, %.10g, %.10g], [0, 0, 1]], \"dist_coeffs\": [%.10g, %.10g, %.10g, %.10g, %.10g],\n",
+            (double)c->fx, (double)c->u0, (double)c->fy, (double)c->v0, d[0], d[1], d[2], d[3], d[4]);
+    fprintf(f, "             \"image\": [%d, %d], \"fit_max_error_px\": %.6g}\n}\n", w, h, worst);
+  }
+  if (out && fclose(f)) { perror(out); return 2; }
+  if (grid) {
+    FILE *g = fopen(grid, "w");
+    if (!g) { perror(grid); return 2; }
+    for (int i = 0; i < 41; i++)
+      for (int j = 0; j < 41; j++) {
+        double u = (w - 1) * (double)i / 40, v = (h - 1) * (double)j / 40;
+        acal_real ub, vb;
+        acal_compensate(c, (acal_real)u, (acal_real)v, &ub, &vb, 0);
+        fprintf(g, "%.6f %.6f %.12g %.12g\n", u, v, (double)ub / c->fx, (double)vb / c->fy);
+      }
+    if (fclose(g)) { perror(grid); return 2; }
+  }
+  fprintf(stderr, "%s: OpenCV distortion fitted over %dx%d, largest difference %.4f px\n", prog, w, h, worst);
+  return 0;
+}
