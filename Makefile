@@ -27,11 +27,11 @@ EIGEN_INC ?= /usr/include/eigen3
 LIB_SRC := $(wildcard lib/*.c)
 LIB_OBJ := $(LIB_SRC:lib/%.c=$(B)/obj/%.o)
 SAN_OBJ := $(LIB_SRC:lib/%.c=$(B)/san/obj/%.o)
-TOOLS := acal-sim acal-calibrate acal-mc acal-compare acal-plan acal-active acal-export
+TOOLS := acal-sim acal-calibrate acal-mc acal-compare acal-plan acal-active acal-export acal-report
 ifeq ($(REAL),double)
   TOOLS += acal-bench
 endif
-C_TOOLS := acal-sim acal-calibrate acal-mc acal-compare acal-plan acal-active acal-export
+C_TOOLS := acal-sim acal-calibrate acal-mc acal-compare acal-plan acal-active acal-export acal-report
 TOOL_COMMON := tools/common.c tools/sim.c tools/plan_io.c tools/tsai.c
 TOOL_HDR := tools/common.h tools/sim.h tools/plan_io.h tools/tsai.h
 HDR := $(wildcard include/acal/*.h) $(wildcard lib/*.h)
@@ -65,9 +65,10 @@ $(B)/bin/acal-bench: tools/acal-bench.cpp tools/bench_float.h $(TOOL_COMMON) $(T
 	$(CC) $(CFLAGS) $(TOOL_CFLAGS) -c tools/sim.c -o $(B)/obj/tools-sim.o
 	$(CXX) -std=c++17 -O2 -g -Wall -Wextra -Iinclude -Itools -isystem $(EIGEN_INC) $(REALDEF) $(HOST_LIMITS) -DNDEBUG \
 	  $< $(B)/obj/tools-sim.o $(B)/obj/bench-float.o $(B)/libactivecal.a -lceres -lglog -lm -o $@
+REPORT_PY := -DACAL_REPORT_PY='"$(CURDIR)/tools/report.py"'
 $(B)/bin/%: tools/%.c $(TOOL_COMMON) $(TOOL_HDR) $(B)/libactivecal.a
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS) $(TOOL_CFLAGS) $< $(TOOL_COMMON) $(B)/libactivecal.a -lm -o $@
+	$(CC) $(CFLAGS) $(TOOL_CFLAGS) $(REPORT_PY) $< $(TOOL_COMMON) $(B)/libactivecal.a -lm -o $@
 
 # ---- sanitized test build ----
 $(B)/san/obj/%.o: lib/%.c $(HDR)
@@ -77,7 +78,7 @@ $(B)/san/libactivecal.a: $(SAN_OBJ)
 	rm -f $@ && ar rcs $@ $^
 $(B)/san/bin/%: tools/%.c $(TOOL_COMMON) $(TOOL_HDR) $(B)/san/libactivecal.a
 	@mkdir -p $(dir $@)
-	$(CC) -O1 -g $(SAN) $(TOOL_CFLAGS) $< $(TOOL_COMMON) $(B)/san/libactivecal.a -lm -o $@
+	$(CC) -O1 -g $(SAN) $(TOOL_CFLAGS) $(REPORT_PY) $< $(TOOL_COMMON) $(B)/san/libactivecal.a -lm -o $@
 $(B)/san/test/%: tests/%.c tests/check.c tests/check.h $(TOOL_COMMON) $(TOOL_HDR) $(B)/san/libactivecal.a
 	@mkdir -p $(dir $@)
 	$(CC) -O1 -g $(SAN) $(TOOL_CFLAGS) -Itests $< tests/check.c $(TOOL_COMMON) $(B)/san/libactivecal.a -lm -o $@
@@ -203,7 +204,7 @@ uninstall:
 	  rm -f $(DESTDIR)$(PREFIX)/lib/lib$$n.a $(DESTDIR)$(PREFIX)/lib/lib$$n.so $(DESTDIR)$(PREFIX)/lib/lib$$n.so.$(SOVERSION) \
 	    $(DESTDIR)$(PREFIX)/lib/lib$$n.so.$(SOVER_FULL) $(DESTDIR)$(PREFIX)/lib/pkgconfig/$$n.pc; done
 	rm -rf $(DESTDIR)$(PREFIX)/include/acal
-	rm -f $(addprefix $(DESTDIR)$(PREFIX)/bin/,acal-sim acal-calibrate acal-mc acal-compare acal-plan acal-active acal-export acal-bench)
+	rm -f $(addprefix $(DESTDIR)$(PREFIX)/bin/,acal-sim acal-calibrate acal-mc acal-compare acal-plan acal-active acal-export acal-report acal-bench)
 
 clean:
 	rm -rf build build-float build-cross

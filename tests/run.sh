@@ -40,6 +40,7 @@ run "valgrind" sh tests/test_valgrind.sh build/bin
 run "paper-reduced" sh tests/test_paper.sh
 run "install" sh tests/test_install.sh
 run "export" sh tests/test_export.sh build/bin
+run "report" sh tests/test_report.sh build/bin
 if out=$(sh port/mps2/cross.sh build-cross 2>&1); then
   echo "PASS cross/build-and-budget: $(printf '%s\n' "$out" | grep '^budget')"; pass=$((pass + 1))
 else

@@ -1,0 +1,60 @@
+/* acal-report: a calibration report to look at: residual vectors over the
+ * image, per-station rms, image coverage, parameters with sigma bars, the
+ * F-test, tied together in report.md (plots by matplotlib). */
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include "common.h"
+
+static const char *usage =
+  "usage: acal-report SESSION RESULT.json -o DIR\n"
+  "Write DIR/report.md with PNG plots: residual vectors over the image,\n"
+  "per-station rms, image coverage, parameters with their sigma bars and the\n"
+  "F-test outcome.  The residuals are recomputed from the session and the\n"
+  "result (DIR/residuals.tsv); the plots need /usr/bin/python3 with matplotlib\n"
+  "(Debian python3-matplotlib).\n"
+  "Exit status: 0 written, 1 plotting failed, 2 bad input or arguments.\n";
+
+static acal_problem problem;
+static acal_result res;
+
+#ifndef ACAL_REPORT_PY
+#define ACAL_REPORT_PY "tools/report.py"
+#endif
+
+int main(int argc, char **argv) {
+  const char *prog = "acal-report", *session = NULL, *result = NULL, *dir = NULL;
+  for (int k = 1; k < argc; k++) {
+    const char *a = argv[k];
+    if (!strcmp(a, "-h") || !strcmp(a, "--help")) { fputs(usage, stdout); return 0; }
+    if ((!strcmp(a, "-o") || !strcmp(a, "--out")) && k + 1 < argc) { dir = argv[++k]; continue; }
+    if (a[0] == '-') { fprintf(stderr, "%s: unknown option '%s'\n%s", prog, a, usage); return 2; }
+    if (!session) session = a; else if (!result) result = a;
+    else { fprintf(stderr, "%s: too many files\n", prog); return 2; }
+  }
+  if (!session || !result || !dir) { fputs(usage, stderr); return 2; }
+  if (tool_load_session(session, &problem) || tool_read_result_json(result, &res)) return 2;
+  if (res.num_points != problem.num_points) { fprintf(stderr, "%s: %s has %d points, the session %d\n", prog, result, res.num_points, (int)problem.num_points); return 2; }
+  if (mkdir(dir, 0777) && errno != EEXIST) { perror(dir); return 2; }
+  char path[4096];
+  snprintf(path, sizeof path, "%s/residuals.tsv", dir);
+  FILE *f = fopen(path, "w");
+  if (!f) { perror(path); return 2; }
+  fprintf(f, "# station point u v residual_u residual_v rejected(0/1, from the result's rejected list)\n");
+  acal_station_frame fr;
+  for (int k = 0; k < problem.num_obs; k++) {
+    const acal_obs *o = &problem.obs[k];
+    acal_station_frame_make(res.R_cg, res.t_cg, problem.stations[o->station].R_g0j, problem.stations[o->station].t_g0j, &fr);
+    acal_real r[2];
+    if (acal_residual(&res.camera, &fr, res.X[o->point], o->u, o->v, r, 0, 0)) continue;
+    /* r = compensated - predicted; the vector to draw points from the measurement to the prediction */
+    fprintf(f, "%d %d %.4f %.4f %.5f %.5f %d\n", o->station, o->point, (double)o->u, (double)o->v, -(double)r[0], -(double)r[1], 0);
+  }
+  if (fclose(f)) { perror(path); return 2; }
+  char cmd[9000];
+  snprintf(cmd, sizeof cmd, "/usr/bin/python3 '%s' '%s' '%s' '%s'", ACAL_REPORT_PY, dir, session, result);
+  int rc = system(cmd);
+  if (rc != 0) { fprintf(stderr, "%s: plotting failed (needs /usr/bin/python3 with matplotlib)\n", prog); return 1; }
+  return 0;
+}
