@@ -195,7 +195,8 @@ install-one: lib tools shared $(B)/$(LIBNAME).pc
 	ln -sf lib$(LIBNAME).so.$(SOVERSION) $(DESTDIR)$(PREFIX)/lib/lib$(LIBNAME).so
 	install -m 644 include/acal/*.h $(DESTDIR)$(PREFIX)/include/acal/
 	install -m 644 $(B)/$(LIBNAME).pc $(DESTDIR)$(PREFIX)/lib/pkgconfig/
-	if [ "$(REAL)" = double ]; then install -m 755 $(TOOLS:%=$(B)/bin/%) $(DESTDIR)$(PREFIX)/bin/; fi
+	if [ "$(REAL)" = double ]; then install -m 755 $(TOOLS:%=$(B)/bin/%) $(DESTDIR)$(PREFIX)/bin/; \
+	  install -d $(DESTDIR)$(PREFIX)/share/activecal && install -m 644 tools/report.py $(DESTDIR)$(PREFIX)/share/activecal/; fi
 install: deps
 	$(MAKE) REAL=double install-one
 	$(MAKE) REAL=float install-one
@@ -203,7 +204,7 @@ uninstall:
 	for n in activecal activecal-float; do \
 	  rm -f $(DESTDIR)$(PREFIX)/lib/lib$$n.a $(DESTDIR)$(PREFIX)/lib/lib$$n.so $(DESTDIR)$(PREFIX)/lib/lib$$n.so.$(SOVERSION) \
 	    $(DESTDIR)$(PREFIX)/lib/lib$$n.so.$(SOVER_FULL) $(DESTDIR)$(PREFIX)/lib/pkgconfig/$$n.pc; done
-	rm -rf $(DESTDIR)$(PREFIX)/include/acal
+	rm -rf $(DESTDIR)$(PREFIX)/include/acal $(DESTDIR)$(PREFIX)/share/activecal
 	rm -f $(addprefix $(DESTDIR)$(PREFIX)/bin/,acal-sim acal-calibrate acal-mc acal-compare acal-plan acal-active acal-export acal-report acal-bench)
 
 clean:

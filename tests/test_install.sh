@@ -24,6 +24,12 @@ for pc in activecal activecal-float; do
   if cc -std=c11 "$tmp/app.c" $(pkg-config --cflags $pc) "$tmp/root$prefix/lib/lib$pc.a" -lm -o "$tmp/apps-$pc" && "$tmp/apps-$pc" "$tmp/s.acal" | grep -q '^fx '; then
     echo "PASS install/$pc-static"; else echo "FAIL install/$pc-static"; fi
 done
+# the installed report tool finds its installed plotting script
+"$tmp/root$prefix/bin/acal-sim" --points 4 --motions large -o "$tmp/r.acal"
+"$tmp/root$prefix/bin/acal-calibrate" "$tmp/r.acal" -o "$tmp/r.json" >/dev/null 2>&1
+if [ -s "$tmp/root$prefix/share/activecal/report.py" ] &&
+   "$tmp/root$prefix/bin/acal-report" "$tmp/r.acal" "$tmp/r.json" -o "$tmp/rep" >/dev/null 2>&1 && [ -s "$tmp/rep/report.md" ]; then
+  echo "PASS install/report-from-the-install"; else echo "FAIL install/report-from-the-install"; fi
 make -s uninstall DESTDIR="$tmp/root" PREFIX=$prefix > /dev/null 2>&1
 left=$(find "$tmp/root" -type f -o -type l | head -5)
 if [ -z "$left" ]; then echo "PASS install/uninstall-removes-everything"; else echo "FAIL install/uninstall left: $left"; fi

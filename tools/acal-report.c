@@ -52,8 +52,19 @@ int main(int argc, char **argv) {
     fprintf(f, "%d %d %.4f %.4f %.5f %.5f %d\n", o->station, o->point, (double)o->u, (double)o->v, -(double)r[0], -(double)r[1], 0);
   }
   if (fclose(f)) { perror(path); return 2; }
-  char cmd[9000];
-  snprintf(cmd, sizeof cmd, "/usr/bin/python3 '%s' '%s' '%s' '%s'", ACAL_REPORT_PY, dir, session, result);
+  /* the plotting script: installed beside the tools (PREFIX/share/activecal),
+   * else the source tree this program was built from */
+  char script[4096];
+  snprintf(script, sizeof script, "%s", ACAL_REPORT_PY);
+  const char *slash = strrchr(argv[0], '/');
+  if (slash) {
+    char cand[4096];
+    snprintf(cand, sizeof cand, "%.*s/../share/activecal/report.py", (int)(slash - argv[0]), argv[0]);
+    FILE *t = fopen(cand, "r");
+    if (t) { fclose(t); snprintf(script, sizeof script, "%s", cand); }
+  }
+  char cmd[16384];
+  snprintf(cmd, sizeof cmd, "/usr/bin/python3 '%s' '%s' '%s' '%s'", script, dir, session, result);
   int rc = system(cmd);
   if (rc != 0) { fprintf(stderr, "%s: plotting failed (needs /usr/bin/python3 with matplotlib)\n", prog); return 1; }
   return 0;
