@@ -78,8 +78,8 @@ acal_status acal_identify(const acal_problem *p, const acal_options *o, acal_rea
   id->F1 = id->F2 = id->F1_crit = id->F2_crit = 0;
   id->dof = 0;
   int dof[3] = {0, 0, 0};
-  /* full first: its redundancy is the test's denominator */
-  for (int k = 2; k >= 0; k--) {
+  /* full last: real lenses mostly need it, and then its run is the result */
+  for (int k = 0; k <= 2; k++) {
     oo.model = (acal_model)k;
     id->run_status[k] = acal_calibrate(p, &oo, ws, res);
     id->cost[k] = id->run_status[k] == ACAL_OK ? res->summary.final_cost : 0;
@@ -107,7 +107,7 @@ acal_status acal_identify(const acal_problem *p, const acal_options *o, acal_rea
     chosen = ok_none ? ACAL_MODEL_NONE : ok_rad ? ACAL_MODEL_RADIAL : ACAL_MODEL_FULL;
   }
   id->chosen = chosen;
-  if (chosen == ACAL_MODEL_NONE && ok_none) return ACAL_OK; /* the last run: res holds it */
+  if (chosen == ACAL_MODEL_FULL && ok_full) return ACAL_OK; /* the last run: res holds it */
   oo.model = chosen;
   return acal_calibrate(p, &oo, ws, res);
 }

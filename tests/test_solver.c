@@ -322,19 +322,22 @@ static void test_cross_covariance(void) {
   }
 }
 
-static const char *data_dir(void) {
+/* Load a session of the shared real data into P; a missing file fails the test. */
+static int load_real(const char *rel) {
   const char *d = getenv("ACAL_DATA");
-  return d ? d : "../shared/data";
+  char path[512];
+  snprintf(path, sizeof path, "%s/%s", d ? d : "../shared/data", rel);
+  FILE *f = fopen(path, "r");
+  CHECK(f != NULL, "real data missing: %s (set ACAL_DATA to the shared data folder)", path);
+  if (!f) return -1;
+  fclose(f);
+  int rc = tool_load_session(path, &P);
+  CHECK(rc == 0, "load %s", path);
+  return rc;
 }
 
 static void test_real_kuka(void) {
-  char path[512];
-  snprintf(path, sizeof path, "%s/rwhe-kuka1/session.acal", data_dir());
-  FILE *f = fopen(path, "r");
-  CHECK(f != NULL, "real data missing: %s (set ACAL_DATA to the shared data folder)", path);
-  if (!f) return;
-  fclose(f);
-  CHECK(tool_load_session(path, &P) == 0, "load %s", path);
+  if (load_real("rwhe-kuka1/session.acal")) return;
   acal_options o;
   acal_options_default(&o);
   acal_status st = acal_calibrate(&P, &o, &WS, &RES);
@@ -372,13 +375,7 @@ static void test_real_kuka(void) {
 }
 
 static void test_real_ic_coplanar(void) {
-  char path[512];
-  snprintf(path, sizeof path, "%s/ic-10x10/session.acal", data_dir());
-  FILE *f = fopen(path, "r");
-  CHECK(f != NULL, "real data missing: %s (set ACAL_DATA to the shared data folder)", path);
-  if (!f) return;
-  fclose(f);
-  CHECK(tool_load_session(path, &P) == 0, "load %s", path);
+  if (load_real("ic-10x10/session.acal")) return;
   acal_options o;
   acal_options_default(&o);
   expect_status(acal_calibrate(&P, &o, &WS, &RES), ACAL_ERR_TRANSLATIONS_COPLANAR, "ic-10x10");

@@ -17,6 +17,8 @@ static const char *usage =
   "  --points N          points (default 2)\n"
   "  --distortion M      M0 (default), M1, M2\n"
   "  --noise PX          image noise (default 0.5)\n"
+  "  --robot-noise-t MM  robot translation noise along Y_g (default 0.05)\n"
+  "  --robot-noise-r DEG robot rotation noise about Y_g (default 0.03)\n"
   "  --seed N            (default 1)\n"
   "  --no-plan           stop after the initial calibration\n"
   "  --step-mm MM        initial translation step (default 15)\n"
@@ -52,17 +54,12 @@ int main(int argc, char **argv) {
     const char *a = argv[k], *v = (k + 1 < argc) ? argv[k + 1] : NULL;
     if (!strcmp(a, "-h") || !strcmp(a, "--help")) { fputs(usage, stdout); return 0; }
 #define NEED() do { if (!v) { fprintf(stderr, "%s: %s needs a value (see --help)\n", prog, a); return 2; } k++; } while (0)
-    if (!strcmp(a, "--points")) { NEED(); c.points = (int)tool_arg_long(prog, a, v, 1, ACAL_MAX_POINTS); }
-    else if (!strcmp(a, "--noise")) { NEED(); c.noise_px = tool_arg_double(prog, a, v); }
-    else if (!strcmp(a, "--seed")) { NEED(); c.seed = (uint64_t)tool_arg_long(prog, a, v, 0, 0x7fffffffL); }
-    else if (!strcmp(a, "--no-plan")) cfg.plan = 0;
+    if (strcmp(a, "--motions") && tool_sim_option(prog, argc, argv, &k, &c)) continue;
+    if (!strcmp(a, "--no-plan")) cfg.plan = 0;
     else if (!strcmp(a, "--step-mm")) { NEED(); cfg.step_mm = (acal_real)tool_arg_double(prog, a, v); }
     else if (!strcmp(a, "--step-deg")) { NEED(); cfg.step_deg = (acal_real)tool_arg_double(prog, a, v); }
     else if (!strcmp(a, "-o") || !strcmp(a, "--out")) { NEED(); out = v; }
-    else if (!strcmp(a, "--distortion")) {
-      NEED();
-      if (sim_parse_lens(v, &c.model)) { fprintf(stderr, "%s: --distortion expects M0, M1 or M2\n", prog); return 2; }
-    } else { fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a); return 2; }
+    else { fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a); return 2; }
   }
   char err[200];
   if (sim_generate(&c, &scratch, &truth, err, sizeof err)) { fprintf(stderr, "%s: %s\n", prog, err); return 2; }

@@ -58,30 +58,20 @@ int main(int argc, char **argv) {
     const char *a = argv[k], *v = (k + 1 < argc) ? argv[k + 1] : NULL;
     if (!strcmp(a, "-h") || !strcmp(a, "--help")) { fputs(usage, stdout); return 0; }
 #define NEED() do { if (!v) { fprintf(stderr, "%s: %s needs a value (see --help)\n", prog, a); return 2; } k++; } while (0)
+    if (tool_sim_option(prog, argc, argv, &k, &c)) continue;
     if (!strcmp(a, "--runs")) { NEED(); runs = tool_arg_long(prog, a, v, 1, 10000000); }
-    else if (!strcmp(a, "--points")) { NEED(); c.points = (int)tool_arg_long(prog, a, v, 1, ACAL_MAX_POINTS); }
-    else if (!strcmp(a, "--motions")) {
-      NEED();
-      if (sim_parse_motions(v, &c.motions)) { fprintf(stderr, "%s: --motions expects minimal, initial or large\n", prog); return 2; }
-    } else if (!strcmp(a, "--distortion")) {
-      NEED();
-      if (sim_parse_lens(v, &c.model)) { fprintf(stderr, "%s: --distortion expects M0, M1 or M2\n", prog); return 2; }
-    } else if (!strcmp(a, "--model")) {
+    else if (!strcmp(a, "--model")) {
       NEED();
       if (!strcmp(v, "none")) o.model = ACAL_MODEL_NONE;
       else if (!strcmp(v, "radial")) o.model = ACAL_MODEL_RADIAL;
       else if (!strcmp(v, "full")) o.model = ACAL_MODEL_FULL;
       else { fprintf(stderr, "%s: --model expects none, radial or full\n", prog); return 2; }
-    } else if (!strcmp(a, "--noise")) { NEED(); c.noise_px = tool_arg_double(prog, a, v); }
-    else if (!strcmp(a, "--robot-noise-t")) { NEED(); c.robot_t_mm = tool_arg_double(prog, a, v); }
-    else if (!strcmp(a, "--robot-noise-r")) { NEED(); c.robot_r_deg = tool_arg_double(prog, a, v); }
-    else if (!strcmp(a, "--identify")) mode_identify = 1;
+    } else if (!strcmp(a, "--identify")) mode_identify = 1;
     else if (!strcmp(a, "--planned")) mode_planned = 1;
     else if (!strcmp(a, "--fig5")) mode_fig5 = 1;
     else if (!strcmp(a, "--tsv")) tsv = 1;
     else if (!strcmp(a, "--station-sigma")) o.station_robust_sigma = 1;
     else if (!strcmp(a, "--alpha")) { NEED(); alpha = tool_arg_double(prog, a, v); }
-    else if (!strcmp(a, "--seed")) { NEED(); c.seed = (uint64_t)tool_arg_long(prog, a, v, 0, 0x7fffffffL); }
     else { fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a); return 2; }
   }
   static const char *name[NP] = {"u0", "v0", "fx", "fy", "k1", "p1", "p2", "alpha", "beta", "gamma", "t_x", "t_y", "t_z"};

@@ -43,24 +43,14 @@ int main(int argc, char **argv) {
     const char *v = (k + 1 < argc) ? argv[k + 1] : NULL;
     if (!strcmp(a, "-h") || !strcmp(a, "--help")) { fputs(usage, stdout); return 0; }
 #define NEED() do { if (!v) { fprintf(stderr, "%s: %s needs a value (see --help)\n", prog, a); return 2; } k++; } while (0)
+    if (tool_sim_option(prog, argc, argv, &k, &c)) continue;
     if (!strcmp(a, "-o") || !strcmp(a, "--out")) { NEED(); out = v; }
     else if (!strcmp(a, "--truth")) { NEED(); truth_path = v; }
-    else if (!strcmp(a, "--points")) { NEED(); c.points = (int)tool_arg_long(prog, a, v, 1, ACAL_MAX_POINTS); }
-    else if (!strcmp(a, "--motions")) {
-      NEED();
-      if (sim_parse_motions(v, &c.motions)) { fprintf(stderr, "%s: --motions expects minimal, initial or large\n", prog); return 2; }
-    } else if (!strcmp(a, "--distortion")) {
-      NEED();
-      if (sim_parse_lens(v, &c.model)) { fprintf(stderr, "%s: --distortion expects M0, M1 or M2\n", prog); return 2; }
-    } else if (!strcmp(a, "--noise")) { NEED(); c.noise_px = tool_arg_double(prog, a, v); }
-    else if (!strcmp(a, "--robot-noise-t")) { NEED(); c.robot_t_mm = tool_arg_double(prog, a, v); }
-    else if (!strcmp(a, "--robot-noise-r")) { NEED(); c.robot_r_deg = tool_arg_double(prog, a, v); }
     else if (!strcmp(a, "--plan")) {
       NEED();
       if (tool_load_plan(v, &plan)) return 2;
       c.plan = &plan;
     } else if (!strcmp(a, "--outliers")) { NEED(); outliers = tool_arg_double(prog, a, v); }
-    else if (!strcmp(a, "--seed")) { NEED(); c.seed = (uint64_t)tool_arg_long(prog, a, v, 0, 0x7fffffffL); }
     else if (!strcmp(a, "--image")) {
       NEED();
       if (sscanf(v, "%dx%d", &c.width, &c.height) != 2 || c.width < 16 || c.height < 16 || c.width > 65535 || c.height > 65535) {

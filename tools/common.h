@@ -3,6 +3,7 @@
 #define ACAL_TOOLS_COMMON_H
 #include <stdio.h>
 #include "acal/acal.h"
+#include "sim.h"
 
 /* Read a session file into p (finished).  On failure prints
  * "path:line: reason" to stderr and returns -1. */
@@ -28,5 +29,11 @@ int tool_read_result_json_ex(const char *path, acal_result *r, int *w, int *h);
  * on garbage. */
 long tool_arg_long(const char *prog, const char *opt, const char *s, long lo, long hi);
 double tool_arg_double(const char *prog, const char *opt, const char *s);
+
+/* The simulated cell's options shared by the tools: --points, --motions,
+ * --distortion, --noise, --robot-noise-t, --robot-noise-r, --seed.  If argv[*k]
+ * is one, parse its value into c, advance *k past it and return 1; else 0.
+ * A missing or bad value exits with status 2 and a message. */
+int tool_sim_option(const char *prog, int argc, char **argv, int *k, sim_config *c);
 
 #endif
