@@ -6,7 +6,7 @@ const char *acal_strerror(acal_status s) {
     case ACAL_OK: return "success";
     case ACAL_ERR_ARGUMENT: return "invalid argument (NULL pointer, unfinished problem or option out of range)";
     case ACAL_ERR_ABI_MISMATCH: return "caller was built with other ACAL_MAX_* limits or scalar type than the library";
-    case ACAL_ERR_LIMIT: return "input exceeds a compile-time limit (ACAL_MAX_POINTS, ACAL_MAX_STATIONS or ACAL_MAX_OBS)";
+    case ACAL_ERR_LIMIT: return "input exceeds a compile-time limit (ACAL_MAX_POINTS, ACAL_MAX_STATIONS, ACAL_MAX_OBS or ACAL_MAX_FRAME_*)";
     case ACAL_ERR_SYNTAX: return "malformed line (wrong number of fields)";
     case ACAL_ERR_HEADER: return "missing or unsupported header (expected \"acal-session 1\" first)";
     case ACAL_ERR_NUMBER: return "non-numeric or non-finite number";
@@ -30,6 +30,9 @@ const char *acal_strerror(acal_status s) {
     case ACAL_ERR_ILL_CONDITIONED: return "motions leave some parameters nearly undetermined (condition above max_condition; see summary.weak)";
     case ACAL_ERR_STATE: return "call not valid in the active procedure's current state";
     case ACAL_ERR_STALE_STATION: return "report for a station other than the one requested (stale or out of order)";
+    case ACAL_ERR_FRAME: return "invalid frame (NULL pixels, zero size, or stride below width)";
+    case ACAL_ERR_NO_CONTRAST: return "frame has no contrast: black, saturated or covered (below min_contrast)";
+    case ACAL_ERR_BLOB_LIMIT: return "more dark runs or blobs than the tables hold (ACAL_MAX_RUNS or the caller's array); results are partial";
     case ACAL_STATUS_COUNT: break;
   }
   return "unknown status";

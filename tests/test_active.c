@@ -21,7 +21,7 @@ static int drive(acal_active *a, const sim_config *c, sim_rng *rng, int skip_eve
       CHECK(acal_active_skip(a, a->station) == ACAL_OK, "skip");
       continue;
     }
-    int n = sim_observe(c, &TRUTH, rng, a->target_R, a->target_t, a->station == 0 && a->phase == ACAL_PHASE_INITIAL, pi, u, v);
+    int n = sim_observe(c, &TRUTH, rng, a->target_R, a->target_t, (a->station == 0 && a->phase == ACAL_PHASE_INITIAL) ? 0 : 1, pi, u, v);
     for (int k = 0; k < n; k++) pts[k] = (uint16_t)pi[k];
     acal_status st = acal_active_report(a, a->station, a->target_R, a->target_t, n, pts, u, v);
     CHECK(st == ACAL_OK, "report station %d: %s", (int)a->station, acal_strerror(st));
@@ -103,7 +103,7 @@ static void test_misuse_and_faults(void) {
     int pi[ACAL_MAX_POINTS];
     uint16_t pts[ACAL_MAX_POINTS];
     acal_real uu[ACAL_MAX_POINTS], vv[ACAL_MAX_POINTS];
-    int n = sim_observe(&c, &TRUTH, &rng, R0, t0, 1, pi, uu, vv);
+    int n = sim_observe(&c, &TRUTH, &rng, R0, t0, 0, pi, uu, vv);
     for (int k = 0; k < n; k++) pts[k] = (uint16_t)pi[k];
     acal_active_report(&A, A.station, R0, t0, n, pts, uu, vv);
   }

@@ -97,3 +97,24 @@ t active-runs 0 "$bin/acal-active" --distortion M1 --seed 3 -o "$tmp/active.json
 has active-final "$tmp/out" "^final"
 has active-identified "$tmp/out" "-> radial"
 has active-json "$tmp/active.json" '"identification"'
+# frames: render, track, bad frames
+t render-help 0 "$bin/acal-render" --help
+t render-needs-dir 2 "$bin/acal-render"
+mkdir -p "$tmp/frames"
+t render-runs 0 "$bin/acal-render" --out-dir "$tmp/frames" --motions minimal --disc-radius 4
+t track-help 0 "$bin/acal-track" --help
+t track-no-frames 2 "$bin/acal-track"
+t track-finds-two 0 "$bin/acal-track" "$tmp/frames/station_000.pgm"
+has track-two-lines "$tmp/out" "^0 1 "
+t track-tracks 0 "$bin/acal-track" --track "$tmp/frames/station_000.pgm" "$tmp/frames/station_000.pgm"
+has track-id-stable "$tmp/out" "^1 1 "
+head -c 100 "$tmp/frames/station_000.pgm" > "$tmp/short.pgm"
+t track-truncated 2 "$bin/acal-track" "$tmp/short.pgm"
+has track-truncated-says "$tmp/err" "truncated"
+printf 'P5\n4 4\n65535\n' > "$tmp/deep.pgm"
+t track-16bit 2 "$bin/acal-track" "$tmp/deep.pgm"
+{ printf 'P5\n64 48\n255\n'; head -c 3072 /dev/zero; } > "$tmp/black.pgm"
+t track-black 1 "$bin/acal-track" "$tmp/black.pgm"
+has track-black-says "$tmp/err" "no contrast"
+t sim-images 0 "$bin/acal-sim" --images "$tmp/frames" --motions minimal -o "$tmp/img.acal"
+has sim-images-tracked "$tmp/err" "rendered and tracked"

@@ -79,7 +79,7 @@ int main(int argc, char **argv) {
       acal_active_compute(&act);
       continue;
     }
-    int n = sim_observe(&c, &truth, &rng, act.target_R, act.target_t, act.phase == ACAL_PHASE_INITIAL && act.station == 0, pi, u, v);
+    int n = sim_observe(&c, &truth, &rng, act.target_R, act.target_t, (act.phase == ACAL_PHASE_INITIAL && act.station == 0) ? 0 : 1, pi, u, v);
     for (int k = 0; k < n; k++) pts[k] = (uint16_t)pi[k];
     /* the simulated robot reports its nominal pose as measured; its error is in the images */
     st = acal_active_report(&act, act.station, act.target_R, act.target_t, n, pts, u, v);

@@ -136,7 +136,7 @@ int main(int argc, char **argv) {
       /* the test images are exact: the error measured is the calibration's */
       sim_config exact = c;
       exact.noise_px = 0; exact.robot_t_mm = 0; exact.robot_r_deg = 0;
-      for (int j = 0; j < NS; j++) cnt[j] = sim_observe(&exact, &testpts, &rng, Rs[j], ts[j], 0, pi[j], pu[j], pv[j]);
+      for (int j = 0; j < NS; j++) cnt[j] = sim_observe(&exact, &testpts, &rng, Rs[j], ts[j], j + 1, pi[j], pu[j], pv[j]);
       for (int i = 0; i < NT; i++) {
         acal_real Rk[NS][9], tk[NS][3], uk[NS], vk[NS];
         int n = 0;

@@ -5,6 +5,7 @@
 #include "common.h"
 #include "sim.h"
 #include "plan_io.h"
+#include "render.h"
 
 static const char *usage =
   "usage: acal-sim [options]\n"
@@ -26,26 +27,37 @@ static const char *usage =
   "  --plan FILE           execute a plan (acal-plan) instead of a motion set\n"
   "  --outliers F          replace a fraction F of the observations by gross\n"
   "                        errors of 10..50 px (wrong correspondences)\n"
+  "  --images DIR          observe through camera frames: render each station\n"
+  "                        (and frames along the motion between stations) with\n"
+  "                        acal-render's renderer, track the discs, and record\n"
+  "                        the tracked centres instead of noisy projections;\n"
+  "                        the station frames go to DIR/station_NNN.pgm\n"
+  RENDER_OPTIONS_HELP
   "  -h, --help            this text\n"
   "Exit status: 0 written, 2 bad arguments or output error.\n";
 
 static acal_problem problem;
 static acal_plan plan;
 static acal_result truth;
+static sim_camera camera;
 
 int main(int argc, char **argv) {
   const char *prog = "acal-sim", *out = NULL, *truth_path = NULL;
   double outliers = 0;
+  const char *images = NULL;
   sim_config c;
   sim_config_default(&c);
+  render_config rc;
+  render_config_default(&rc);
   for (int k = 1; k < argc; k++) {
     const char *a = argv[k];
     const char *v = (k + 1 < argc) ? argv[k + 1] : NULL;
     if (!strcmp(a, "-h") || !strcmp(a, "--help")) { fputs(usage, stdout); return 0; }
 #define NEED() do { if (!v) { fprintf(stderr, "%s: %s needs a value (see --help)\n", prog, a); return 2; } k++; } while (0)
-    if (tool_sim_option(prog, argc, argv, &k, &c)) continue;
+    if (tool_sim_option(prog, argc, argv, &k, &c) || render_option(prog, argc, argv, &k, &rc)) continue;
     if (!strcmp(a, "-o") || !strcmp(a, "--out")) { NEED(); out = v; }
     else if (!strcmp(a, "--truth")) { NEED(); truth_path = v; }
+    else if (!strcmp(a, "--images")) { NEED(); images = v; }
     else if (!strcmp(a, "--plan")) {
       NEED();
       if (tool_load_plan(v, &plan)) return 2;
@@ -61,13 +73,28 @@ int main(int argc, char **argv) {
   if (c.noise_px < 0 || c.robot_t_mm < 0 || c.robot_r_deg < 0 || outliers < 0 || outliers > 1) {
     fprintf(stderr, "%s: noise levels must be >= 0\n", prog); return 2;
   }
+  if (images) {
+    if (c.width > ACAL_MAX_FRAME_WIDTH || c.height > ACAL_MAX_FRAME_HEIGHT) {
+      fprintf(stderr, "%s: --images: frames above %dx%d\n", prog, ACAL_MAX_FRAME_WIDTH, ACAL_MAX_FRAME_HEIGHT); return 2;
+    }
+    sim_camera_init(&camera, c.width, c.height, c.seed);
+    camera.rc = rc;
+    camera.dir = images;
+    c.observe = sim_camera_observe;
+    c.observe_ctx = &camera;
+  }
   char err[256];
-  if (sim_generate(&c, &problem, &truth, err, sizeof err)) { fprintf(stderr, "%s: %s\n", prog, err); return 2; }
+  if (sim_generate(&c, &problem, &truth, err, sizeof err)) {
+    fprintf(stderr, "%s: %s%s%s\n", prog, err, camera.err[0] ? ": " : "", camera.err); return 2;
+  }
+  if (images)
+    fprintf(stderr, "%s: %d frames rendered and tracked; %d observations; track lost %d, ambiguous %d times at stations\n",
+            prog, camera.frames, problem.num_obs, camera.lost, camera.ambiguous);
   if (outliers > 0) sim_inject_outliers(&problem, outliers, 10, 50, c.seed, NULL);
   char comment[256];
-  snprintf(comment, sizeof comment, "acal-sim --points %d --motions %s --distortion M%d --noise %g --seed %llu",
+  snprintf(comment, sizeof comment, "acal-sim --points %d --motions %s --distortion M%d --noise %g --seed %llu%s",
            c.points, c.motions == SIM_MINIMAL ? "minimal" : c.motions == SIM_INITIAL ? "initial" : "large",
-           (int)c.model, c.noise_px, (unsigned long long)c.seed);
+           (int)c.model, c.noise_px, (unsigned long long)c.seed, images ? " --images (tracked centres)" : "");
   FILE *f = out ? fopen(out, "w") : stdout;
   if (!f) { perror(out); return 2; }
   if (sim_write_session(f, &problem, comment) || (out && fclose(f))) { fprintf(stderr, "%s: write error\n", prog); return 2; }

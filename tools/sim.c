@@ -50,6 +50,7 @@ int sim_parse_lens(const char *w, acal_model *out) {
 }
 
 void sim_config_default(sim_config *c) {
+  memset(c, 0, sizeof *c);
   c->points = 2;
   c->motions = SIM_INITIAL;
   c->model = ACAL_MODEL_NONE;
@@ -157,12 +158,12 @@ void sim_base_pose(acal_real R[9], acal_real t[3]) {
 }
 
 int sim_observe(const sim_config *c, const acal_result *truth, sim_rng *rng, const acal_real Rj[9], const acal_real tj[3],
-                int is_station0, int *point, acal_real *u, acal_real *v) {
+                int station, int *point, acal_real *u, acal_real *v) {
   /* the robot really goes to T_bg_j * noise (along / about Y_g); the caller records the nominal pose */
   acal_real Rt[9], tt[3];
   memcpy(Rt, Rj, sizeof Rt);
   memcpy(tt, tj, sizeof tt);
-  if (!is_station0) {
+  if (station != 0) {
     double wn[3] = {0, c->robot_r_deg * DEG * sim_gauss(rng), 0};
     acal_real Rn[9], dn[3] = {0, (acal_real)(c->robot_t_mm * sim_gauss(rng)), 0}, dt[3];
     mat_from_w(wn, Rn);
@@ -174,6 +175,7 @@ int sim_observe(const sim_config *c, const acal_result *truth, sim_rng *rng, con
   acal_motion_from_poses(R0, t0, Rt, tt, Rg, tg);
   acal_station_frame f;
   acal_station_frame_make(truth->R_cg, truth->t_cg, Rg, tg, &f);
+  if (c->observe) return c->observe(c->observe_ctx, truth, &f, station, point, u, v);
   int n = 0;
   for (int i = 0; i < truth->num_points; i++) {
     acal_real ub, vb, uu, vv;
@@ -261,7 +263,8 @@ int sim_generate(const sim_config *c, acal_problem *p, acal_result *truth, char 
     if (st) { snprintf(err, errlen, "station %d: %s", j, acal_strerror(st)); return -1; }
     static int pt[ACAL_MAX_POINTS];
     static acal_real us[ACAL_MAX_POINTS], vs[ACAL_MAX_POINTS];
-    int n = sim_observe(c, truth, &rng, Rj, tj, j == 0, pt, us, vs);
+    int n = sim_observe(c, truth, &rng, Rj, tj, j, pt, us, vs);
+    if (n < 0) { snprintf(err, errlen, "station %d: observer failed", j); return -1; }
     for (int k = 0; k < n; k++) {
       st = acal_problem_add_obs(p, j, pt[k], us[k], vs[k]);
       if (st) { snprintf(err, errlen, "obs %d %d: %s", j, pt[k], acal_strerror(st)); return -1; }

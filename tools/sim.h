@@ -23,6 +23,14 @@ typedef struct sim_config {
   double rot_scale, depth_scale, spread_scale;
   /* If set, the stations are the plan's (acal-plan) instead of the motion set. */
   const acal_plan *plan;
+  /* If set, the camera's observations at each station come from this
+   * observer (e.g. rendered frames and the tracker) instead of the exact
+   * projections plus noise: given the true camera frame of the station, it
+   * writes up to truth->num_points observations and returns their count, or
+   * -1 with a message in the context it owns. */
+  int (*observe)(void *ctx, const acal_result *truth, const acal_station_frame *f, int station,
+                 int *point, acal_real *u, acal_real *v);
+  void *observe_ctx;
 } sim_config;
 
 /* Deterministic random numbers (splitmix64 + Box-Muller). */
@@ -42,11 +50,11 @@ int sim_parse_lens(const char *word, acal_model *out);
 /* The station-0 flange pose of the simulated cell. */
 void sim_base_pose(acal_real R[9], acal_real t[3]);
 /* The robot moves to the nominal flange pose (Rj, tj) with c's robot noise
- * (none at station 0) and the camera sees truth's points with c's image noise
+ * (none at station 0, the reference) and the camera sees truth's points with c's image noise
  * and truth's lens: the observations in view, returned as their count (at most
  * truth->num_points entries of point, u, v). */
 int sim_observe(const sim_config *c, const acal_result *truth, sim_rng *rng, const acal_real Rj[9], const acal_real tj[3],
-                int is_station0, int *point, acal_real *u, acal_real *v);
+                int station, int *point, acal_real *u, acal_real *v);
 /* Replace a fraction of the observations by gross errors of min..max px in a
  * random direction; flags (may be NULL, p->num_obs entries) marks them.
  * Returns the number injected. */

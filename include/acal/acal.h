@@ -11,4 +11,5 @@
 #include "acal/identify.h"
 #include "acal/plan.h"
 #include "acal/active.h"
+#include "acal/blob.h"
 #endif

@@ -34,6 +34,10 @@ typedef enum acal_status {
   /* Active procedure. */
   ACAL_ERR_STATE,             /* call not valid in the procedure's current state */
   ACAL_ERR_STALE_STATION,     /* report for a station other than the one requested */
+  /* Feature extraction. */
+  ACAL_ERR_FRAME,             /* frame NULL, empty, or stride below width */
+  ACAL_ERR_NO_CONTRAST,       /* frame has no contrast (black, saturated, covered) */
+  ACAL_ERR_BLOB_LIMIT,        /* more runs or blobs than the tables hold */
   ACAL_STATUS_COUNT
 } acal_status;
 

@@ -1,0 +1,87 @@
+/* acal-bench-track: speed of blob detection and ROI tracking on rendered
+ * 640x480 frames, against a plain pass over the same pixels in the same
+ * process (the memory-read floor). */
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include "common.h"
+#include "render.h"
+
+static const char *usage =
+  "usage: acal-bench-track [--seconds S] [--image WxH]\n"
+  "Time full-frame detection and region-of-interest tracking of 4 discs on\n"
+  "rendered frames; print ms per frame, MB/s and the ratio to a plain pass\n"
+  "that sums every pixel of the frame (same process, same frames).\n";
+
+static double now(void) {
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static uint8_t img[ACAL_MAX_FRAME_WIDTH * ACAL_MAX_FRAME_HEIGHT];
+static acal_detect_work work;
+static acal_tracker tracker;
+static acal_result scene;
+static volatile uint64_t sink;
+
+int main(int argc, char **argv) {
+  double min_s = 0.5;
+  int w = 640, h = 480;
+  for (int k = 1; k < argc; k++) {
+    if (!strcmp(argv[k], "-h") || !strcmp(argv[k], "--help")) { fputs(usage, stdout); return 0; }
+    if (!strcmp(argv[k], "--seconds") && k + 1 < argc) min_s = tool_arg_double("acal-bench-track", "--seconds", argv[++k]);
+    else if (!strcmp(argv[k], "--image") && k + 1 < argc) {
+      if (sscanf(argv[++k], "%dx%d", &w, &h) != 2 || w < 64 || h < 64 || w > ACAL_MAX_FRAME_WIDTH || h > ACAL_MAX_FRAME_HEIGHT) {
+        fprintf(stderr, "acal-bench-track: bad --image\n"); return 2;
+      }
+    } else { fprintf(stderr, "acal-bench-track: bad argument '%s'\n%s", argv[k], usage); return 2; }
+  }
+  scene.camera.fx = 500; scene.camera.fy = 503; scene.camera.u0 = w / 2.0 - 3.5; scene.camera.v0 = h / 2.0 + 2.25;
+  scene.num_points = 4;
+  for (int i = 0; i < 4; i++) { scene.X[i][0] = (acal_real)(-40 + 27 * i); scene.X[i][1] = (acal_real)(i % 2 ? 15 : -15); scene.X[i][2] = 180; }
+  acal_station_frame f0;
+  memset(&f0, 0, sizeof f0);
+  f0.W[0] = f0.W[4] = f0.W[8] = 1;
+  render_config rc;
+  render_config_default(&rc);
+  sim_rng rng;
+  sim_rng_seed(&rng, 1);
+  render_frame(&rc, &scene, &f0, w, h, img, &rng, 0);
+  acal_frame fr = {img, w, h, w, 0, 0};
+  acal_detect_options o;
+  acal_detect_options_default(&o);
+  acal_blob b[16];
+  int n = 0;
+  if (acal_detect(&fr, &o, &work, b, 16, &n, NULL) || n != 4) { fprintf(stderr, "acal-bench-track: found %d of 4 discs\n", n); return 1; }
+  acal_tracker_init(&tracker, &o);
+  for (int i = 0; i < n; i++) acal_tracker_add(&tracker, &b[i], NULL);
+  double t0 = now(), base, full, roi;
+  long reps = 0;
+  do { /* baseline: read every pixel once */
+    uint64_t s = 0;
+    for (int k = 0; k < w * h; k++) s += img[k];
+    sink += s;
+    reps++;
+  } while (now() - t0 < min_s);
+  base = (now() - t0) / (double)reps;
+  t0 = now(); reps = 0;
+  do { acal_detect(&fr, &o, &work, b, 16, &n, NULL); reps++; } while (now() - t0 < min_s);
+  full = (now() - t0) / (double)reps;
+  t0 = now(); reps = 0;
+  do {
+    if (acal_tracker_update(&tracker, &fr, NULL, &work)) return 1;
+    reps++;
+  } while (now() - t0 < min_s);
+  roi = (now() - t0) / (double)reps;
+  for (int i = 0; i < 4; i++) if (tracker.track[i].state != ACAL_TRACK_OK) { fprintf(stderr, "acal-bench-track: track %d lost\n", i); return 1; }
+  double mb = (double)w * h / 1e6;
+  printf("blob detection and tracking, %dx%d frame, 4 discs of radius %.1f px, %s build\n", w, h,
+         (double)b[0].a, ACAL_REAL_IS_FLOAT ? "float" : "double");
+  printf("%-28s %10s %10s %8s\n", "", "ms/frame", "MB/s", "ratio");
+  printf("%-28s %10.4f %10.0f %8.2f\n", "baseline: sum of pixels", base * 1e3, mb / base, 1.0);
+  printf("%-28s %10.4f %10.0f %8.2f\n", "full-frame detection", full * 1e3, mb / full, full / base);
+  printf("%-28s %10.4f %10.0f %8.2f\n", "ROI tracking of 4 blobs", roi * 1e3, mb / roi, roi / base);
+  printf("ratio = time / baseline time; MB/s = frame size / time (ROI tracking reads only its regions)\n");
+  return 0;
+}

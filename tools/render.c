@@ -1,0 +1,297 @@
+/* Renderer of the simulated scene and the tracked simulated camera. */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <stdlib.h>
+#include "render.h"
+#include "common.h"
+
+void render_config_default(render_config *rc) {
+  rc->radius_mm = 3;
+  rc->blur_px = 1;
+  rc->noise_dn = 2;
+  rc->vignetting = 0.3;
+  rc->bg_dn = 200;
+  rc->fg_dn = 40;
+  rc->supersample = 6;
+  rc->normal_c0[0] = 0; rc->normal_c0[1] = 0; rc->normal_c0[2] = -1;
+}
+
+int render_true_centre(const acal_result *truth, const acal_station_frame *f, int i, acal_real *u, acal_real *v) {
+  acal_real ub, vb;
+  if (acal_project(&truth->camera, f, truth->X[i], &ub, &vb)) return -1;
+  return acal_distort(&truth->camera, ub, vb, u, v);
+}
+
+enum { PATCH = 512, MAXPIX = ACAL_MAX_FRAME_WIDTH * ACAL_MAX_FRAME_HEIGHT };
+static float radiance[MAXPIX];    /* illumination x reflectance */
+static float noisy[MAXPIX];       /* 1 where noise is drawn (margin mode) */
+static float cov[PATCH * PATCH], tmp[PATCH * PATCH];
+
+static void blur_patch(float *p, int w, int h, double sigma) {
+  if (sigma <= 0) return;
+  int r = (int)ceil(3 * sigma);
+  float k[64];
+  if (r > 31) r = 31;
+  double s = 0;
+  for (int i = -r; i <= r; i++) s += k[i + r] = (float)exp(-0.5 * i * i / (sigma * sigma));
+  for (int i = 0; i <= 2 * r; i++) k[i] = (float)(k[i] / s);
+  for (int y = 0; y < h; y++)
+    for (int x = 0; x < w; x++) {
+      float a = 0;
+      for (int i = -r; i <= r; i++) { int xx = x + i < 0 ? 0 : x + i >= w ? w - 1 : x + i; a += k[i + r] * p[y * w + xx]; }
+      tmp[y * w + x] = a;
+    }
+  for (int y = 0; y < h; y++)
+    for (int x = 0; x < w; x++) {
+      float a = 0;
+      for (int i = -r; i <= r; i++) { int yy = y + i < 0 ? 0 : y + i >= h ? h - 1 : y + i; a += k[i + r] * tmp[yy * w + x]; }
+      p[y * w + x] = a;
+    }
+}
+
+/* Fraction of each pixel of the box covered by disc i: the sample's ray,
+ * after compensating the lens, meets the disc's plane inside its radius. */
+static void disc_coverage(const render_config *rc, const acal_result *truth, const acal_station_frame *f, int i,
+                          int x0, int y0, int pw, int ph) {
+  acal_real C[3], n[3], n0[3] = {(acal_real)rc->normal_c0[0], (acal_real)rc->normal_c0[1], (acal_real)rc->normal_c0[2]};
+  acal_mat3_vec(f->W, truth->X[i], C);
+  for (int k = 0; k < 3; k++) C[k] += f->b[k];
+  acal_mat3_vec(f->W, n0, n);
+  double nc = (double)acal_vec3_dot(n, C), R2 = rc->radius_mm * rc->radius_mm;
+  int S = rc->supersample < 1 ? 1 : rc->supersample;
+  const acal_camera *cam = &truth->camera;
+  for (int y = 0; y < ph; y++)
+    for (int x = 0; x < pw; x++) {
+      int in = 0;
+      for (int sy = 0; sy < S; sy++)
+        for (int sx = 0; sx < S; sx++) {
+          acal_real u = (acal_real)(x0 + x - 0.5 + (sx + 0.5) / S), v = (acal_real)(y0 + y - 0.5 + (sy + 0.5) / S), ub, vb;
+          acal_compensate(cam, u, v, &ub, &vb, NULL);
+          double d[3] = {(double)ub / (double)cam->fx, (double)vb / (double)cam->fy, 1};
+          double nd = (double)n[0] * d[0] + (double)n[1] * d[1] + (double)n[2] * d[2];
+          if (fabs(nd) < 1e-12) continue;
+          double t = nc / nd, e2 = 0;
+          if (t <= 0) continue;
+          for (int k = 0; k < 3; k++) { double e = t * d[k] - (double)C[k]; e2 += e * e; }
+          in += e2 <= R2;
+        }
+      cov[y * pw + x] = (float)in / (float)(S * S);
+    }
+}
+
+void render_frame(const render_config *rc, const acal_result *truth, const acal_station_frame *f, int w, int h,
+                  uint8_t *img, sim_rng *rng, int margin) {
+  double cx = (w - 1) / 2.0, cy = (h - 1) / 2.0, rr = cx * cx + cy * cy;
+  for (int y = 0; y < h; y++)
+    for (int x = 0; x < w; x++) {
+      double r2 = ((x - cx) * (x - cx) + (y - cy) * (y - cy)) / rr;
+      radiance[y * w + x] = (float)(rc->bg_dn * (1 - rc->vignetting * r2));
+      noisy[y * w + x] = margin <= 0;
+    }
+  int pad = (int)ceil(3 * rc->blur_px) + 2;
+  for (int i = 0; i < truth->num_points; i++) {
+    /* the disc's box from points on its rim */
+    acal_real C[3], n[3], n0[3] = {(acal_real)rc->normal_c0[0], (acal_real)rc->normal_c0[1], (acal_real)rc->normal_c0[2]};
+    acal_mat3_vec(f->W, truth->X[i], C);
+    for (int k = 0; k < 3; k++) C[k] += f->b[k];
+    acal_mat3_vec(f->W, n0, n);
+    acal_real e1[3] = {1, 0, 0}, e2[3];
+    if (fabs((double)n[0]) > 0.9) { e1[0] = 0; e1[1] = 1; }
+    acal_vec3_cross(n, e1, e2);
+    acal_vec3_cross(e2, n, e1);
+    acal_real l1 = acal_vec3_norm(e1), l2 = acal_vec3_norm(e2);
+    double umin = 1e30, umax = -1e30, vmin = 1e30, vmax = -1e30;
+    int ok = 1;
+    for (int k = 0; k < 32 && ok; k++) {
+      double a = 2 * 3.14159265358979323846 * k / 32;
+      acal_real P[3], ub, vb, u, v;
+      for (int m = 0; m < 3; m++)
+        P[m] = C[m] + (acal_real)(rc->radius_mm * (cos(a) * (double)(e1[m] / l1) + sin(a) * (double)(e2[m] / l2)));
+      if (P[2] <= 0) { ok = 0; break; }
+      ub = truth->camera.fx * P[0] / P[2]; vb = truth->camera.fy * P[1] / P[2];
+      if (acal_distort(&truth->camera, ub, vb, &u, &v)) { ok = 0; break; }
+      if (u < umin) umin = u;
+      if (u > umax) umax = u;
+      if (v < vmin) vmin = v;
+      if (v > vmax) vmax = v;
+    }
+    if (!ok) continue;
+    int x0 = (int)floor(umin) - pad, x1 = (int)ceil(umax) + pad, y0 = (int)floor(vmin) - pad, y1 = (int)ceil(vmax) + pad;
+    if (x1 < 0 || y1 < 0 || x0 >= w || y0 >= h || x1 - x0 + 1 > PATCH || y1 - y0 + 1 > PATCH) continue;
+    int pw = x1 - x0 + 1, ph = y1 - y0 + 1;
+    disc_coverage(rc, truth, f, i, x0, y0, pw, ph);
+    blur_patch(cov, pw, ph, rc->blur_px);
+    float dark = (float)(1 - rc->fg_dn / rc->bg_dn);
+    for (int y = 0; y < ph; y++)
+      for (int x = 0; x < pw; x++) {
+        int X = x0 + x, Y = y0 + y;
+        if (X < 0 || Y < 0 || X >= w || Y >= h) continue;
+        radiance[Y * w + X] *= 1 - dark * cov[y * pw + x];
+      }
+    if (margin > 0)
+      for (int Y = y0 - margin; Y <= y1 + margin; Y++)
+        for (int X = x0 - margin; X <= x1 + margin; X++)
+          if (X >= 0 && Y >= 0 && X < w && Y < h) noisy[Y * w + X] = 1;
+  }
+  for (int k = 0; k < w * h; k++) {
+    double v = radiance[k] + (noisy[k] > 0 ? rc->noise_dn * sim_gauss(rng) : 0);
+    img[k] = (uint8_t)(v < 0 ? 0 : v > 255 ? 255 : floor(v + 0.5));
+  }
+}
+
+int write_pgm(const char *path, const uint8_t *img, int w, int h) {
+  FILE *f = fopen(path, "wb");
+  if (!f) return -1;
+  fprintf(f, "P5\n%d %d\n255\n", w, h);
+  size_t n = fwrite(img, 1, (size_t)w * (size_t)h, f);
+  return (fclose(f) || n != (size_t)w * (size_t)h) ? -1 : 0;
+}
+
+static int pgm_int(FILE *f, int *v) { /* a header number, skipping blanks and # comments */
+  int c;
+  for (;;) {
+    c = fgetc(f);
+    if (c == '#') { while (c != '\n' && c != EOF) c = fgetc(f); continue; }
+    if (c == ' ' || c == '\t' || c == '\n' || c == '\r') continue;
+    break;
+  }
+  if (c < '0' || c > '9') return -1;
+  long x = 0;
+  while (c >= '0' && c <= '9') { x = x * 10 + (c - '0'); if (x > 1000000) return -1; c = fgetc(f); }
+  *v = (int)x;
+  return 0; /* the one blank after the number was consumed */
+}
+
+int read_pgm(const char *path, uint8_t *img, size_t cap, int *w, int *h, char *err, size_t errlen) {
+  FILE *f = fopen(path, "rb");
+  if (!f) { snprintf(err, errlen, "%s: %s", path, strerror(errno)); return -1; }
+  int maxv = 0, ok = fgetc(f) == 'P' && fgetc(f) == '5';
+  if (!ok || pgm_int(f, w) || pgm_int(f, h) || pgm_int(f, &maxv)) {
+    snprintf(err, errlen, "%s: not a binary PGM (P5) file", path);
+    fclose(f); return -1;
+  }
+  if (maxv != 255 || *w < 1 || *h < 1) {
+    snprintf(err, errlen, "%s: PGM must be 8-bit (maxval 255) and non-empty, has %dx%d maxval %d", path, *w, *h, maxv);
+    fclose(f); return -1;
+  }
+  if ((size_t)*w * (size_t)*h > cap) {
+    snprintf(err, errlen, "%s: %dx%d frame exceeds the %zu-pixel buffer", path, *w, *h, cap);
+    fclose(f); return -1;
+  }
+  size_t n = fread(img, 1, (size_t)*w * (size_t)*h, f);
+  fclose(f);
+  if (n != (size_t)*w * (size_t)*h) { snprintf(err, errlen, "%s: truncated (%zu of %d pixels)", path, n, *w * *h); return -1; }
+  return 0;
+}
+
+/* ---- the tracked simulated camera ---- */
+static uint8_t frame[MAXPIX];
+static acal_detect_work work;
+
+void sim_camera_init(sim_camera *cam, int width, int height, uint64_t seed) {
+  memset(cam, 0, sizeof *cam);
+  render_config_default(&cam->rc);
+  acal_detect_options_default(&cam->det);
+  cam->width = width;
+  cam->height = height;
+  cam->step_px = 4;
+  cam->seed = seed;
+}
+
+/* Camera frame a fraction s of the way from a to b (rotation by the
+ * axis-angle of the relative rotation, translation linearly). */
+static void frame_between(const acal_station_frame *a, const acal_station_frame *b, double s, acal_station_frame *o) {
+  acal_real D[9], wv[3], Ds[9];
+  acal_mat3_mult(b->W, a->W, D); /* b = D a */
+  acal_rot_to_axis_angle(D, wv);
+  for (int k = 0; k < 3; k++) wv[k] *= (acal_real)s;
+  acal_rot_from_axis_angle(wv, Ds);
+  acal_mat3_mul(Ds, a->W, o->W);
+  for (int k = 0; k < 3; k++) o->b[k] = (acal_real)((1 - s) * (double)a->b[k] + s * (double)b->b[k]);
+}
+
+int sim_camera_observe(void *ctx, const acal_result *truth, const acal_station_frame *f, int station,
+                       int *point, acal_real *u, acal_real *v) {
+  sim_camera *cam = ctx;
+  sim_rng rng;
+  sim_rng_seed(&rng, cam->seed * 1000003u + (uint64_t)cam->frames);
+  if ((size_t)cam->width * (size_t)cam->height > (size_t)MAXPIX) {
+    snprintf(cam->err, sizeof cam->err, "image exceeds ACAL_MAX_FRAME_WIDTH x ACAL_MAX_FRAME_HEIGHT");
+    return -1;
+  }
+  acal_frame fr = {frame, cam->width, cam->height, cam->width, 0, 0};
+  if (!cam->have_prev) { /* reference station: detect, label in truth's order */
+    render_frame(&cam->rc, truth, f, cam->width, cam->height, frame, &rng, 0);
+    cam->frames++;
+    static acal_blob blobs[256];
+    int nb = 0;
+    acal_status s = acal_detect(&fr, &cam->det, &work, blobs, 256, &nb, NULL);
+    if (s) { snprintf(cam->err, sizeof cam->err, "station %d: detection: %s", station, acal_strerror(s)); return -1; }
+    acal_tracker_init(&cam->tr, &cam->det);
+    for (int i = 0; i < truth->num_points; i++) {
+      acal_real tu, tv;
+      int best = -1;
+      double bd = 9;
+      if (!render_true_centre(truth, f, i, &tu, &tv))
+        for (int k = 0; k < nb; k++) {
+          double d = pow((double)(blobs[k].u - tu), 2) + pow((double)(blobs[k].v - tv), 2);
+          if (d < bd) { bd = d; best = k; }
+        }
+      if (best < 0) { snprintf(cam->err, sizeof cam->err, "point %d not detected at the reference station", i); return -1; }
+      acal_tracker_add(&cam->tr, &blobs[best], NULL);
+    }
+    cam->have_prev = 1;
+  } else { /* stream frames along the path, tracking, up to this station */
+    double dmax = 0;
+    for (int i = 0; i < truth->num_points; i++) {
+      acal_real ua, va, ub, vb;
+      if (render_true_centre(truth, &cam->prev, i, &ua, &va) || render_true_centre(truth, f, i, &ub, &vb)) continue;
+      double d = hypot((double)(ub - ua), (double)(vb - va));
+      if (d > dmax) dmax = d;
+    }
+    int steps = (int)ceil(dmax / cam->step_px);
+    if (steps < 1) steps = 1;
+    for (int k = 1; k <= steps; k++) {
+      acal_station_frame g;
+      if (k == steps) g = *f;
+      else frame_between(&cam->prev, f, (double)k / steps, &g);
+      render_frame(&cam->rc, truth, &g, cam->width, cam->height, frame, &rng, k == steps ? 0 : 48);
+      cam->frames++;
+      acal_status s = acal_tracker_update(&cam->tr, &fr, NULL, &work);
+      if (s) { snprintf(cam->err, sizeof cam->err, "station %d: tracking: %s", station, acal_strerror(s)); return -1; }
+    }
+  }
+  cam->prev = *f;
+  if (cam->dir) {
+    char path[4096];
+    snprintf(path, sizeof path, "%s/station_%03d.pgm", cam->dir, station);
+    if (write_pgm(path, frame, cam->width, cam->height)) { snprintf(cam->err, sizeof cam->err, "cannot write %s", path); return -1; }
+  }
+  int n = 0;
+  for (int i = 0; i < cam->tr.num_tracks; i++) {
+    const acal_track *t = &cam->tr.track[i];
+    if (t->state == ACAL_TRACK_LOST) cam->lost++;
+    if (t->state == ACAL_TRACK_AMBIGUOUS) cam->ambiguous++;
+    if (t->state != ACAL_TRACK_OK) continue;
+    point[n] = i; u[n] = t->blob.u; v[n] = t->blob.v; n++;
+  }
+  return n;
+}
+
+int render_option(const char *prog, int argc, char **argv, int *k, render_config *rc) {
+  static const char *names[] = {"--disc-radius", "--blur", "--sensor-noise", "--vignetting"};
+  int which = -1;
+  for (int n = 0; n < 4; n++) if (!strcmp(argv[*k], names[n])) which = n;
+  if (which < 0) return 0;
+  if (*k + 1 >= argc) { fprintf(stderr, "%s: %s needs a value (see --help)\n", prog, argv[*k]); exit(2); }
+  const char *a = argv[*k];
+  double v = tool_arg_double(prog, a, argv[++*k]);
+  if (v < 0 || (which == 0 && v <= 0) || (which == 3 && v > 1)) { fprintf(stderr, "%s: %s out of range\n", prog, a); exit(2); }
+  if (which == 0) rc->radius_mm = v;
+  else if (which == 1) rc->blur_px = v;
+  else if (which == 2) rc->noise_dn = v;
+  else rc->vignetting = v;
+  return 1;
+}
