@@ -27,15 +27,15 @@ EIGEN_INC ?= /usr/include/eigen3
 LIB_SRC := $(wildcard lib/*.c)
 LIB_OBJ := $(LIB_SRC:lib/%.c=$(B)/obj/%.o)
 SAN_OBJ := $(LIB_SRC:lib/%.c=$(B)/san/obj/%.o)
-TOOLS := acal-sim acal-calibrate acal-mc acal-compare acal-plan acal-active acal-export acal-report acal-render acal-track acal-bench-track
+TOOLS := acal-sim acal-calibrate acal-mc acal-compare acal-plan acal-active acal-export acal-report acal-render acal-track acal-bench-track acal-canmsg
 ifeq ($(REAL),double)
   TOOLS += acal-bench
 endif
-C_TOOLS := acal-sim acal-calibrate acal-mc acal-compare acal-plan acal-active acal-export acal-report acal-render acal-track
+C_TOOLS := acal-sim acal-calibrate acal-mc acal-compare acal-plan acal-active acal-export acal-report acal-render acal-track acal-canmsg
 TOOL_COMMON := tools/common.c tools/sim.c tools/plan_io.c tools/tsai.c tools/render.c
 TOOL_HDR := tools/common.h tools/sim.h tools/plan_io.h tools/tsai.h tools/render.h
 HDR := $(wildcard include/acal/*.h) $(wildcard lib/*.h)
-UNIT_TESTS := test_model test_session test_solver test_reliability test_identify test_plan test_active test_blob
+UNIT_TESTS := test_model test_session test_solver test_reliability test_identify test_plan test_active test_blob test_can
 
 .PHONY: all lib tools test test-build demo bench deps clean fuzz fuzz-smoke fuzz-build lint valgrind cross firmware-test paper install install-one uninstall shared
 all: lib tools
@@ -110,7 +110,7 @@ test: deps
 # ---- fuzzing (libFuzzer; clang) ----
 CLANG ?= clang
 FUZZ_LIMITS := -DACAL_MAX_POINTS=16 -DACAL_MAX_STATIONS=64
-FUZZ_TARGETS := session solver plan blob
+FUZZ_TARGETS := session solver plan blob can
 FUZZ_SECONDS ?= 300
 fuzz-build: $(FUZZ_TARGETS:%=$(B)/fuzz/fuzz_%)
 $(B)/fuzz/fuzz_%: tests/fuzz/fuzz_%.c $(LIB_SRC) $(HDR) tools/sim.c tools/sim.h

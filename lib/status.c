@@ -33,6 +33,12 @@ const char *acal_strerror(acal_status s) {
     case ACAL_ERR_FRAME: return "invalid frame (NULL pixels, zero size, or stride below width)";
     case ACAL_ERR_NO_CONTRAST: return "frame has no contrast: black, saturated or covered (below min_contrast)";
     case ACAL_ERR_BLOB_LIMIT: return "more dark runs or blobs than the tables hold (ACAL_MAX_RUNS or the caller's array); results are partial";
+    case ACAL_ERR_CAN_FRAME: return "CAN frame not ours or of wrong length (this protocol uses 8-byte frames)";
+    case ACAL_ERR_CAN_SEQUENCE: return "CAN segmented message: frame out of order or from another message (message dropped)";
+    case ACAL_ERR_CAN_DUPLICATE: return "CAN segmented message: frame received twice (ignored)";
+    case ACAL_ERR_CAN_CRC: return "CAN segmented message: CRC mismatch (message dropped)";
+    case ACAL_ERR_TIMEOUT: return "timed out waiting for the robot or the camera";
+    case ACAL_ERR_DEVICE: return "device error: a CAN, camera or GPIO device failed or vanished";
     case ACAL_STATUS_COUNT: break;
   }
   return "unknown status";

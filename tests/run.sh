@@ -23,7 +23,7 @@ run() { # name command...
   pass=$((pass + p)); fail=$((fail + f))
 }
 for b in build build-float; do
-  for t in test_model test_session test_solver test_reliability test_plan test_active test_blob; do
+  for t in test_model test_session test_solver test_reliability test_plan test_active test_blob test_can; do
     run "$b/$t" "$b/san/test/$t"
   done
   run "$b/identify" sh tests/test_identify.sh "$b/san/test/test_identify"
@@ -34,7 +34,7 @@ run "build/test_eigen" build/san/test/test_eigen
 run "readme-example" sh tests/test_readme.sh
 run "no-heap" sh tests/test_noheap.sh build/libactivecal.a build-float/libactivecal.a
 for b in build build-float; do
-  for t in session solver plan blob; do run "fuzz-smoke $b $t" sh tests/fuzz/run.sh "$b/fuzz/fuzz_$t" "$t" "${FUZZ_SMOKE_SECONDS:-10}"; done
+  for t in session solver plan blob can; do run "fuzz-smoke $b $t" sh tests/fuzz/run.sh "$b/fuzz/fuzz_$t" "$t" "${FUZZ_SMOKE_SECONDS:-10}"; done
 done
 run "valgrind" sh tests/test_valgrind.sh build/bin
 run "paper-reduced" sh tests/test_paper.sh

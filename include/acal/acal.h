@@ -12,4 +12,5 @@
 #include "acal/plan.h"
 #include "acal/active.h"
 #include "acal/blob.h"
+#include "acal/can.h"
 #endif

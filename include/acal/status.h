@@ -38,6 +38,13 @@ typedef enum acal_status {
   ACAL_ERR_FRAME,             /* frame NULL, empty, or stride below width */
   ACAL_ERR_NO_CONTRAST,       /* frame has no contrast (black, saturated, covered) */
   ACAL_ERR_BLOB_LIMIT,        /* more runs or blobs than the tables hold */
+  /* CAN protocol. */
+  ACAL_ERR_CAN_FRAME,         /* not our identifier, or length other than 8 */
+  ACAL_ERR_CAN_SEQUENCE,      /* segmented frame out of order or of another message */
+  ACAL_ERR_CAN_DUPLICATE,     /* segmented frame received twice */
+  ACAL_ERR_CAN_CRC,           /* segmented message with a bad CRC */
+  ACAL_ERR_TIMEOUT,           /* the robot or the camera did not answer in time */
+  ACAL_ERR_DEVICE,            /* a device failed or vanished (port layer) */
   ACAL_STATUS_COUNT
 } acal_status;
 

@@ -1,0 +1,124 @@
+/* The CAN protocol: round trips, and the strict decoder's every rejection. */
+#include <string.h>
+#include "acal/acal.h"
+#include "check.h"
+#include "sim.h"
+
+static acal_can_ids IDS;
+
+static void test_round_trips(void) {
+  acal_can_ids_default(&IDS);
+  acal_can_frame f[ACAL_CAN_MAX_FRAMES];
+  acal_can_command c = {ACAL_CAN_CMD_START, 3, 0}, c2;
+  acal_can_encode_command(&IDS, &c, f);
+  CHECK(f[0].id == 0x401 && f[0].len == 8, "command id %x", (unsigned)f[0].id);
+  CHECK(acal_can_decode_command(&IDS, f, &c2) == ACAL_OK && c2.command == 1 && c2.model == 3 && c2.plan == 0, "command");
+  acal_can_status s = {ACAL_CAN_FAILED, ACAL_ERR_TIMEOUT, 7, 49, 40, 0, 255}, s2;
+  acal_can_encode_status(&IDS, &s, f);
+  CHECK(acal_can_decode_status(&IDS, f, &s2) == ACAL_OK && s2.state == s.state && s2.error == s.error && s2.station == 7 && s2.stations == 49 && s2.progress == 40 && s2.phase == 0 && s2.rejected == 255, "status");
+  acal_can_pose p, p2;
+  memset(&p, 0, sizeof p);
+  memset(&p2, 0, sizeof p2);
+  p.station = 17; p.t[0] = 600.125f; p.t[1] = -1.5f; p.t[2] = 450; p.q[0] = p.q[1] = p.q[3] = 0.5f; p.q[2] = -0.5f;
+  acal_can_encode_pose(&IDS, ACAL_CAN_POSE, 200, &p, f);
+  acal_can_rx rx;
+  acal_can_rx_init(&rx, &IDS, ACAL_CAN_POSE);
+  int done = 0;
+  for (int k = 0; k < ACAL_CAN_POSE_FRAMES; k++) CHECK(acal_can_rx_feed(&rx, &f[k], &done) == ACAL_OK, "frame %d", k);
+  CHECK(done && acal_can_rx_pose(&rx, &p2) == ACAL_OK && !memcmp(&p, &p2, sizeof p), "pose round trip");
+  acal_can_result r, r2;
+  memset(&r, 0, sizeof r);
+  r.valid = 1; r.model = 2; r.stations = 98; r.rms_px = 0.3f;
+  for (int k = 0; k < 13; k++) { r.value[k] = (float)k * 1.25f; r.sigma[k] = (float)k / 3; }
+  acal_can_encode_result(&IDS, 1, &r, f);
+  acal_can_rx_init(&rx, &IDS, ACAL_CAN_RESULT);
+  for (int k = 0; k < ACAL_CAN_RESULT_FRAMES; k++) acal_can_rx_feed(&rx, &f[k], &done);
+  CHECK(done && acal_can_rx_result(&rx, &r2) == ACAL_OK && !memcmp(r.value, r2.value, sizeof r.value) && !memcmp(r.sigma, r2.sigma, sizeof r.sigma), "result");
+  IDS.base = 0x7f0;
+  CHECK(acal_can_id(&IDS, ACAL_CAN_HEARTBEAT) == 0, "ids beyond 11 bits are refused");
+  acal_can_ids_default(&IDS);
+}
+
+static void test_rejections(void) {
+  acal_can_frame f[ACAL_CAN_POSE_FRAMES], g;
+  acal_can_pose p = {3, {1, 2, 3}, {1, 0, 0, 0}};
+  acal_can_encode_pose(&IDS, ACAL_CAN_POSE, 1, &p, f);
+  acal_can_rx rx;
+  acal_can_rx_init(&rx, &IDS, ACAL_CAN_POSE);
+  int done = 0;
+  g = f[0]; g.len = 7;
+  CHECK(acal_can_rx_feed(&rx, &g, &done) == ACAL_ERR_CAN_FRAME && rx.stats.bad_length == 1, "short frame");
+  g = f[0]; g.id = 0x432;
+  CHECK(acal_can_rx_feed(&rx, &g, &done) == ACAL_ERR_CAN_FRAME, "another node's id");
+  /* duplicate frame: ignored, the message still completes */
+  acal_can_rx_feed(&rx, &f[0], &done);
+  acal_can_rx_feed(&rx, &f[1], &done);
+  CHECK(acal_can_rx_feed(&rx, &f[1], &done) == ACAL_ERR_CAN_DUPLICATE && rx.stats.duplicate == 1, "duplicate");
+  for (int k = 2; k < ACAL_CAN_POSE_FRAMES; k++) acal_can_rx_feed(&rx, &f[k], &done);
+  CHECK(done && rx.stats.accepted == 1, "completes after a duplicate");
+  /* reordered: frames 0, 2, 1, ... drop the message */
+  acal_can_rx_feed(&rx, &f[0], &done);
+  CHECK(acal_can_rx_feed(&rx, &f[2], &done) == ACAL_ERR_CAN_SEQUENCE && rx.stats.out_of_order == 1, "out of order");
+  for (int k = 1; k < ACAL_CAN_POSE_FRAMES; k++) acal_can_rx_feed(&rx, &f[k], &done);
+  CHECK(!done && rx.stats.accepted == 1, "a reordered message is not delivered");
+  /* a frame of another message (counter) in the middle */
+  acal_can_frame h[ACAL_CAN_POSE_FRAMES];
+  acal_can_encode_pose(&IDS, ACAL_CAN_POSE, 2, &p, h);
+  acal_can_rx_feed(&rx, &f[0], &done);
+  CHECK(acal_can_rx_feed(&rx, &h[1], &done) == ACAL_ERR_CAN_SEQUENCE, "mixed counters");
+  /* corrupted payload: CRC */
+  acal_can_rx_feed(&rx, &f[0], &done);
+  for (int k = 1; k < ACAL_CAN_POSE_FRAMES; k++) {
+    g = f[k];
+    if (k == 4) g.data[3] ^= 0x10;
+    acal_status st = acal_can_rx_feed(&rx, &g, &done);
+    if (k == ACAL_CAN_POSE_FRAMES - 1) CHECK(st == ACAL_ERR_CAN_CRC && rx.stats.bad_crc == 1 && !done, "bad CRC: %s", acal_strerror(st));
+  }
+  /* a NaN in a pose with a good CRC */
+  p.t[1] = (float)NAN;
+  acal_can_encode_pose(&IDS, ACAL_CAN_POSE, 3, &p, f);
+  for (int k = 0; k < ACAL_CAN_POSE_FRAMES; k++) acal_can_rx_feed(&rx, &f[k], &done);
+  acal_can_pose q;
+  CHECK(done && acal_can_rx_pose(&rx, &q) == ACAL_ERR_NUMBER, "NaN pose is refused");
+  /* single-frame messages */
+  acal_can_command c = {9, 0, 0};
+  acal_can_encode_command(&IDS, &c, &g);
+  CHECK(acal_can_decode_command(&IDS, &g, &c) == ACAL_ERR_ARGUMENT, "unknown command");
+  g.len = 2;
+  CHECK(acal_can_decode_command(&IDS, &g, &c) == ACAL_ERR_CAN_FRAME, "short command");
+}
+
+/* Random frames into every decoder: valid statuses only. */
+static void test_random_frames(void) {
+  sim_rng rng;
+  sim_rng_seed(&rng, 4);
+  acal_can_rx rx[3];
+  acal_can_rx_init(&rx[0], &IDS, ACAL_CAN_MOTION);
+  acal_can_rx_init(&rx[1], &IDS, ACAL_CAN_POSE);
+  acal_can_rx_init(&rx[2], &IDS, ACAL_CAN_RESULT);
+  int delivered = 0;
+  for (int it = 0; it < 200000; it++) {
+    acal_can_frame f;
+    f.id = 0x400 + (uint32_t)(0x60 * sim_uniform(&rng));
+    f.len = (uint8_t)(sim_uniform(&rng) < 0.9 ? 8 : 9 * sim_uniform(&rng));
+    for (int b = 0; b < 8; b++) f.data[b] = (uint8_t)(256 * sim_uniform(&rng));
+    if (sim_uniform(&rng) < 0.5) f.data[0] = (uint8_t)(f.data[0] % 8);
+    for (int k = 0; k < 3; k++) {
+      int done = 0;
+      acal_status s = acal_can_rx_feed(&rx[k], &f, &done);
+      CHECK(s >= 0 && s < ACAL_STATUS_COUNT, "status");
+      delivered += done;
+    }
+  }
+  printf("    200000 random frames: %d messages passed the CRC (expected about 0)\n", delivered);
+  CHECK(delivered < 3, "%d random messages passed the CRC", delivered);
+}
+
+int main(int argc, char **argv) {
+  static const test_case t[] = {
+    {"round_trips", test_round_trips},
+    {"rejections", test_rejections},
+    {"random_frames", test_random_frames},
+  };
+  return run_tests(ACAL_REAL_IS_FLOAT ? "can-float" : "can-double", t, 3, argc, argv);
+}

@@ -1,0 +1,62 @@
+#!/bin/sh
+# Interoperability: frames written by our encoder (acal-canmsg sample) decode
+# to the same values with cantools reading tools/activecal.dbc, and frames
+# cantools encodes from the DBC decode with ours.  cantools comes from PyPI
+# into build/venv (made on first use).
+bin=${1:-build/bin}
+venv=${ACAL_VENV:-build/venv}
+if [ ! -x "$venv/bin/python" ] || ! "$venv/bin/python" -c 'import cantools' 2>/dev/null; then
+  python3 -m venv "$venv" >/dev/null 2>&1 || /usr/bin/python3 -m venv "$venv" >/dev/null 2>&1 ||
+    { echo "FAIL can-dbc/venv: python3 -m venv failed (Debian: python3-venv; make deps)"; exit 1; }
+  "$venv/bin/pip" install -q cantools >/dev/null 2>&1 || { echo "FAIL can-dbc/cantools: pip install cantools failed (PyPI reachable?)"; exit 1; }
+fi
+"$bin/acal-canmsg" sample > "${TMPDIR:-/tmp}/acal-sample.$$" || { echo "FAIL can-dbc/sample"; exit 1; }
+"$venv/bin/python" - tools/activecal.dbc "${TMPDIR:-/tmp}/acal-sample.$$" "$bin/acal-canmsg" <<'PY'
+import json, subprocess, sys, cantools
+db = cantools.database.load_file(sys.argv[1])
+groups, cur = [], None
+for line in open(sys.argv[2]):
+    if line.startswith("# "):
+        cur = (json.loads(line[2:]), []); groups.append(cur)
+    elif line.strip():
+        i, d = line.strip().split("#"); cur[1].append((int(i, 16), bytes.fromhex(d)))
+ok = True
+for want, frames in groups:
+    m = db.get_message_by_name(want["message"])
+    got = {}
+    for fid, data in frames:
+        if fid != m.frame_id: ok = False; print("    %s: id %x, DBC says %x" % (want["message"], fid, m.frame_id))
+        got.update(db.decode_message(fid, data, decode_choices=False))
+    bad = [k for k, v in want.items() if k != "message" and abs(float(got.get(k, float("nan"))) - float(v)) > 1e-6 * max(1.0, abs(float(v)))]
+    print("%s can-dbc/%s: %d frames, %d fields agree with cantools%s" % ("FAIL" if bad else "PASS", want["message"], len(frames),
+          len(want) - 1 - len(bad), (": " + ", ".join("%s ours %s cantools %s" % (k, want[k], got.get(k)) for k in bad)) if bad else ""))
+    ok &= not bad
+# the other way: a start command and a pose report encoded by cantools from the DBC
+cmd = db.get_message_by_name("ACAL_COMMAND")
+frames = ["%03X#%s" % (cmd.frame_id, cmd.encode({"Command": 1, "Plan": 0, "Model": 3}).hex())]
+pose = db.get_message_by_name("ACAL_POSE")
+vals = {"Tx": 600.0, "Ty": 1.5, "Tz": 450.25, "Qw": 0.0, "Qx": 1.0, "Qy": 0.0, "Qz": 0.0, "Station": 3}
+raw = []
+for k, names in enumerate([["Tx", "Station"], ["Ty"], ["Tz"], ["Qw"], ["Qx"], ["Qy"], ["Qz"]]):
+    sig = {"FrameIndex": k, "Counter": 5}
+    for n in names: sig[n] = vals[n]
+    if k == 6: sig["Crc"] = 0
+    raw.append(bytearray(pose.encode(sig, strict=False)))
+def crc16(data, crc=0xffff):
+    for b in data:
+        crc ^= b << 8
+        for _ in range(8): crc = ((crc << 1) ^ 0x1021) & 0xffff if crc & 0x8000 else (crc << 1) & 0xffff
+    return crc
+c = crc16(b"".join(bytes(r) for r in raw[:6]) + bytes(raw[6][:6]))
+raw[6][6], raw[6][7] = c & 0xff, c >> 8
+frames += ["%03X#%s" % (pose.frame_id, bytes(r).hex()) for r in raw]
+out = subprocess.run([sys.argv[3], "decode"], input="\n".join(frames) + "\n", capture_output=True, text=True)
+exp = ["command start model 3 plan 0", "pose station 3 t 600.0000 1.5000 450.2500 q 0.0000000 1.0000000 0.0000000 0.0000000"]
+got = out.stdout.strip().split("\n")
+print("%s can-dbc/cantools-to-ours: %s" % ("PASS" if got == exp and out.returncode == 0 else "FAIL", got if got != exp else "command and pose decode"))
+ok &= got == exp
+sys.exit(0 if ok else 1)
+PY
+rc=$?
+rm -f "${TMPDIR:-/tmp}/acal-sample.$$"
+exit $rc

@@ -1,0 +1,173 @@
+/* acal-canmsg: the activecal CAN protocol from the command line. */
+#include <stdlib.h>
+#include <string.h>
+#include "common.h"
+
+static const char *usage =
+  "usage: acal-canmsg [--base ID] [--node N] COMMAND ...\n"
+  "Encode and decode activecal CAN messages (docs/can-protocol.md).\n"
+  "\n"
+  "  start [--model auto|none|radial|full] [--no-plan]   a start command\n"
+  "  abort | status                                       abort, status request\n"
+  "      each prints the frame as cansend takes it: ID#HEXDATA\n"
+  "  decode [FILE]        read frames (cansend 'ID#HEX', candump '-L' or default\n"
+  "                       'can0  ID  [8]  B0 .. B7' lines) from FILE or standard\n"
+  "                       input; print each message, reassembling segmented ones;\n"
+  "                       rejected frames are reported with the reason\n"
+  "  sample               frames of every message with fixed example values, and\n"
+  "                       the values as JSON on lines starting with '#'\n"
+  "  --base ID            identifier base (default 0x400); --node N (default 1)\n"
+  "  -h, --help           this text\n"
+  "Exit status: 0 done, 1 a frame was rejected (decode), 2 bad arguments.\n";
+
+static void print_frames(const acal_can_frame *f, int n) {
+  for (int k = 0; k < n; k++) {
+    printf("%03X#", (unsigned)f[k].id);
+    for (int b = 0; b < f[k].len; b++) printf("%02X", f[k].data[b]);
+    printf("\n");
+  }
+}
+
+static int parse_line(const char *line, acal_can_frame *f) {
+  memset(f, 0, sizeof *f);
+  const char *h = strchr(line, '#');
+  unsigned id;
+  if (h) { /* [ (ts) iface ] ID#HEX */
+    const char *s = h;
+    while (s > line && s[-1] != ' ') s--;
+    if (sscanf(s, "%x#", &id) != 1) return -1;
+    const char *d = h + 1;
+    int n = 0;
+    while (d[0] && d[1] && d[0] != '\n' && d[0] != ' ' && n < 9) {
+      unsigned b;
+      if (sscanf(d, "%2x", &b) != 1) return -1;
+      if (n < 8) f->data[n] = (uint8_t)b;
+      n++; d += 2;
+    }
+    if (n > 8) return -1;
+    f->id = id; f->len = (uint8_t)n;
+    return 0;
+  }
+  char ifc[32];
+  unsigned len, b[8];
+  int got = sscanf(line, "%31s %x [%u] %x %x %x %x %x %x %x %x", ifc, &id, &len, &b[0], &b[1], &b[2], &b[3], &b[4], &b[5], &b[6], &b[7]);
+  if (got < 3 || len > 8 || got != 3 + (int)len) return -1;
+  f->id = id; f->len = (uint8_t)len;
+  for (unsigned k = 0; k < len; k++) f->data[k] = (uint8_t)b[k];
+  return 0;
+}
+
+static const char *pname[13] = {"fx", "fy", "u0", "v0", "k1", "p1", "p2", "roll", "pitch", "yaw", "tx", "ty", "tz"};
+
+int main(int argc, char **argv) {
+  const char *prog = "acal-canmsg";
+  acal_can_ids ids;
+  acal_can_ids_default(&ids);
+  int k = 1;
+  for (; k < argc; k++) {
+    if (!strcmp(argv[k], "-h") || !strcmp(argv[k], "--help")) { fputs(usage, stdout); return 0; }
+    if (!strcmp(argv[k], "--base") && k + 1 < argc) ids.base = (uint16_t)tool_arg_long(prog, "--base", argv[++k], 0, 0x7a0);
+    else if (!strcmp(argv[k], "--node") && k + 1 < argc) ids.node = (uint8_t)tool_arg_long(prog, "--node", argv[++k], 0, 15);
+    else break;
+  }
+  if (k >= argc) { fprintf(stderr, "%s: no command (see --help)\n", prog); return 2; }
+  const char *cmd = argv[k++];
+  acal_can_frame f[ACAL_CAN_MAX_FRAMES];
+  if (!strcmp(cmd, "start") || !strcmp(cmd, "abort") || !strcmp(cmd, "status")) {
+    acal_can_command c = {cmd[0] == 's' ? (cmd[1] == 't' && cmd[2] == 'a' && cmd[3] == 'r' ? ACAL_CAN_CMD_START : ACAL_CAN_CMD_STATUS) : ACAL_CAN_CMD_ABORT, 0, 1};
+    for (; k < argc; k++) {
+      if (!strcmp(argv[k], "--no-plan")) c.plan = 0;
+      else if (!strcmp(argv[k], "--model") && k + 1 < argc) {
+        const char *m = argv[++k];
+        c.model = !strcmp(m, "auto") ? 0 : !strcmp(m, "none") ? 1 : !strcmp(m, "radial") ? 2 : !strcmp(m, "full") ? 3 : 9;
+        if (c.model == 9) { fprintf(stderr, "%s: --model expects auto, none, radial or full\n", prog); return 2; }
+      } else { fprintf(stderr, "%s: unknown argument '%s'\n", prog, argv[k]); return 2; }
+    }
+    acal_can_encode_command(&ids, &c, f);
+    print_frames(f, 1);
+    return 0;
+  }
+  if (!strcmp(cmd, "sample")) {
+    acal_can_command c = {ACAL_CAN_CMD_START, 2, 1};
+    acal_can_encode_command(&ids, &c, f);
+    printf("# {\"message\": \"ACAL_COMMAND\", \"Command\": 1, \"Plan\": 1, \"Model\": 2}\n");
+    print_frames(f, 1);
+    acal_can_status s = {ACAL_CAN_MOVING, 17, 12, 49, 23, 1, 3};
+    acal_can_encode_status(&ids, &s, f);
+    printf("# {\"message\": \"ACAL_STATUS\", \"State\": 1, \"Phase\": 1, \"Error\": 17, \"Station\": 12, \"Stations\": 49, \"Progress\": 23, \"Rejected\": 3}\n");
+    print_frames(f, 1);
+    acal_can_heartbeat h = {ACAL_CAN_DONE, 200, 123456789u};
+    acal_can_encode_heartbeat(&ids, &h, f);
+    printf("# {\"message\": \"ACAL_HEARTBEAT\", \"State\": 4, \"Counter\": 200, \"UptimeMs\": 123456789}\n");
+    print_frames(f, 1);
+    acal_can_pose p = {42, {612.5f, -33.25f, 451.125f}, {0.0f, 1.0f, 0.0f, 0.0f}};
+    acal_can_encode_pose(&ids, ACAL_CAN_POSE, 7, &p, f);
+    printf("# {\"message\": \"ACAL_POSE\", \"Station\": 42, \"Counter\": 7, \"Tx\": 612.5, \"Ty\": -33.25, \"Tz\": 451.125, \"Qw\": 0, \"Qx\": 1, \"Qy\": 0, \"Qz\": 0}\n");
+    print_frames(f, ACAL_CAN_POSE_FRAMES);
+    acal_can_result r = {1, 2, 6, 98, 0.25f, 0.5f, {0}, {0}};
+    printf("# {\"message\": \"ACAL_RESULT\", \"Counter\": 9, \"Valid\": 1, \"Model\": 2, \"Iterations\": 6, \"StationsUsed\": 98, \"RmsPx\": 0.25, \"Sigma0Px\": 0.5");
+    for (int i = 0; i < 13; i++) {
+      r.value[i] = (float)(100 + i) / 8; r.sigma[i] = (float)(1 + i) / 64;
+      static const char *dbc[13] = {"Fx", "Fy", "U0", "V0", "K1", "P1", "P2", "Roll", "Pitch", "Yaw", "Tx", "Ty", "Tz"};
+      printf(", \"%s\": %.9g, \"Sigma%s\": %.9g", dbc[i], (double)r.value[i], dbc[i], (double)r.sigma[i]);
+    }
+    printf("}\n");
+    acal_can_encode_result(&ids, 9, &r, f);
+    print_frames(f, ACAL_CAN_RESULT_FRAMES);
+    return 0;
+  }
+  if (!strcmp(cmd, "decode")) {
+    FILE *in = k < argc ? fopen(argv[k], "r") : stdin;
+    if (!in) { perror(argv[k]); return 2; }
+    acal_can_rx rx[3];
+    acal_can_rx_init(&rx[0], &ids, ACAL_CAN_MOTION);
+    acal_can_rx_init(&rx[1], &ids, ACAL_CAN_POSE);
+    acal_can_rx_init(&rx[2], &ids, ACAL_CAN_RESULT);
+    char line[512];
+    int lineno = 0, bad = 0;
+    while (fgets(line, sizeof line, in)) {
+      lineno++;
+      if (line[0] == '#' || line[0] == '\n') continue;
+      acal_can_frame fr;
+      acal_can_msg m;
+      if (parse_line(line, &fr)) { fprintf(stderr, "%s: line %d: not a CAN frame\n", prog, lineno); bad = 1; continue; }
+      if (acal_can_classify(&ids, fr.id, &m)) continue; /* another node's traffic */
+      acal_status st = ACAL_OK;
+      if (m == ACAL_CAN_COMMAND) {
+        acal_can_command c;
+        if (!(st = acal_can_decode_command(&ids, &fr, &c))) printf("command %s model %d plan %d\n", c.command == 1 ? "start" : c.command == 2 ? "abort" : "status", c.model, c.plan);
+      } else if (m == ACAL_CAN_STATUS) {
+        acal_can_status s;
+        if (!(st = acal_can_decode_status(&ids, &fr, &s)))
+          printf("status state %d phase %d station %d/%d progress %d%% error %d (%s) rejected %d\n", s.state, s.phase, s.station, s.stations,
+                 s.progress, s.error, acal_strerror((acal_status)s.error), s.rejected);
+      } else if (m == ACAL_CAN_HEARTBEAT) {
+        acal_can_heartbeat h;
+        if (!(st = acal_can_decode_heartbeat(&ids, &fr, &h))) printf("heartbeat state %d counter %d uptime %u ms\n", h.state, h.counter, (unsigned)h.uptime_ms);
+      } else {
+        acal_can_rx *r = &rx[m == ACAL_CAN_MOTION ? 0 : m == ACAL_CAN_POSE ? 1 : 2];
+        int done = 0;
+        st = acal_can_rx_feed(r, &fr, &done);
+        if (done && m != ACAL_CAN_RESULT) {
+          acal_can_pose p;
+          if (!(st = acal_can_rx_pose(r, &p)))
+            printf("%s station %d t %.4f %.4f %.4f q %.7f %.7f %.7f %.7f\n", m == ACAL_CAN_MOTION ? "motion" : "pose", p.station, (double)p.t[0],
+                   (double)p.t[1], (double)p.t[2], (double)p.q[0], (double)p.q[1], (double)p.q[2], (double)p.q[3]);
+        } else if (done) {
+          acal_can_result res;
+          if (!(st = acal_can_rx_result(r, &res))) {
+            printf("result valid %d model %d iterations %d stations %d rms %.4f sigma0 %.4f", res.valid, res.model, res.iterations, res.stations,
+                   (double)res.rms_px, (double)res.sigma0_px);
+            for (int i = 0; i < 13; i++) printf(" %s %.7g+-%.3g", pname[i], (double)res.value[i], (double)res.sigma[i]);
+            printf("\n");
+          }
+        }
+      }
+      if (st) { fprintf(stderr, "%s: line %d: %s\n", prog, lineno, acal_strerror(st)); bad = 1; }
+    }
+    if (in != stdin) fclose(in);
+    return bad;
+  }
+  fprintf(stderr, "%s: unknown command '%s' (see --help)\n", prog, cmd);
+  return 2;
+}
