@@ -31,6 +31,7 @@ TOOLS := acal-sim acal-calibrate acal-mc acal-compare acal-plan acal-active acal
 ifeq ($(REAL),double)
   TOOLS += acal-bench
 endif
+DAEMONS := acald acal-robotsim
 C_TOOLS := acal-sim acal-calibrate acal-mc acal-compare acal-plan acal-active acal-export acal-report acal-render acal-track acal-canmsg
 TOOL_COMMON := tools/common.c tools/sim.c tools/plan_io.c tools/tsai.c tools/render.c
 TOOL_HDR := tools/common.h tools/sim.h tools/plan_io.h tools/tsai.h tools/render.h
@@ -40,7 +41,7 @@ UNIT_TESTS := test_model test_session test_solver test_reliability test_identify
 .PHONY: all lib tools test test-build demo bench deps clean fuzz fuzz-smoke fuzz-build lint valgrind cross firmware-test paper install install-one uninstall shared
 all: lib tools
 lib: $(B)/libactivecal.a
-tools: $(TOOLS:%=$(B)/bin/%)
+tools: $(TOOLS:%=$(B)/bin/%) $(DAEMONS:%=$(B)/bin/%)
 
 $(B)/obj/%.o: lib/%.c $(HDR)
 	@mkdir -p $(dir $@)
@@ -65,6 +66,13 @@ $(B)/bin/acal-bench: tools/acal-bench.cpp tools/bench_float.h $(TOOL_COMMON) $(T
 	$(CC) $(CFLAGS) $(TOOL_CFLAGS) -c tools/sim.c -o $(B)/obj/tools-sim.o
 	$(CXX) -std=c++17 -O2 -g -Wall -Wextra -Iinclude -Itools -isystem $(EIGEN_INC) $(REALDEF) $(HOST_LIMITS) -DNDEBUG \
 	  $< $(B)/obj/tools-sim.o $(B)/obj/bench-float.o $(B)/libactivecal.a -lceres -lglog -lm -o $@
+# ---- the Linux port layer and the programs that use it (libgpiod 1.6) ----
+PORT_SRC := $(wildcard port/linux/*.c)
+PORT_HDR := port/linux/acal_linux.h
+$(B)/bin/acald $(B)/bin/acal-robotsim: $(B)/bin/%: tools/%.c $(PORT_SRC) $(PORT_HDR) $(TOOL_COMMON) $(TOOL_HDR) $(B)/libactivecal.a
+	@mkdir -p $(dir $@)
+	@test -f /usr/include/gpiod.h || { echo "$@ needs libgpiod: /usr/include/gpiod.h not found (Debian: libgpiod-dev; make deps)"; exit 1; }
+	$(CC) $(CFLAGS) $(TOOL_CFLAGS) -Iport/linux $< $(PORT_SRC) $(TOOL_COMMON) $(B)/libactivecal.a -lgpiod -lm -o $@
 REPORT_PY := -DACAL_REPORT_PY='"$(CURDIR)/tools/report.py"'
 $(B)/bin/%: tools/%.c $(TOOL_COMMON) $(TOOL_HDR) $(B)/libactivecal.a
 	@mkdir -p $(dir $@)

@@ -19,6 +19,11 @@ command -v qemu-system-arm >/dev/null 2>&1 || need="$need qemu-system-arm"
 /usr/bin/python3 -c 'import matplotlib' 2>/dev/null || need="$need python3-matplotlib"
 /usr/bin/python3 -c 'import cv2' 2>/dev/null || need="$need python3-opencv"
 /usr/bin/python3 -c 'import yaml' 2>/dev/null || need="$need python3-yaml"
+command -v qemu-system-x86_64 >/dev/null 2>&1 || need="$need qemu-system-x86"
+[ -f /usr/include/gpiod.h ] || need="$need libgpiod-dev"
+command -v cansend >/dev/null 2>&1 || need="$need can-utils"
+command -v cpio >/dev/null 2>&1 || need="$need cpio"
+/usr/bin/python3 -c 'import ensurepip' 2>/dev/null || need="$need python3-venv"
 [ -z "$need" ] && exit 0
 if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
   echo "deps: installing$need"

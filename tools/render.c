@@ -26,7 +26,6 @@ int render_true_centre(const acal_result *truth, const acal_station_frame *f, in
 
 enum { PATCH = 512, MAXPIX = ACAL_MAX_FRAME_WIDTH * ACAL_MAX_FRAME_HEIGHT };
 static float radiance[MAXPIX];    /* illumination x reflectance */
-static float noisy[MAXPIX];       /* 1 where noise is drawn (margin mode) */
 static float cov[PATCH * PATCH], tmp[PATCH * PATCH];
 
 static void blur_patch(float *p, int w, int h, double sigma) {
@@ -81,18 +80,26 @@ static void disc_coverage(const render_config *rc, const acal_result *truth, con
     }
 }
 
+/* The noise-free vignetted surface, kept between frames of one size. */
+static float surface[MAXPIX];
+static int surface_w, surface_h;
+static double surface_bg = -1, surface_vig = -1;
+
 void render_frame(const render_config *rc, const acal_result *truth, const acal_station_frame *f, int w, int h,
                   uint8_t *img, sim_rng *rng, int margin) {
-  double cx = (w - 1) / 2.0, cy = (h - 1) / 2.0, rr = cx * cx + cy * cy;
-  for (int y = 0; y < h; y++)
-    for (int x = 0; x < w; x++) {
-      double r2 = ((x - cx) * (x - cx) + (y - cy) * (y - cy)) / rr;
-      radiance[y * w + x] = (float)(rc->bg_dn * (1 - rc->vignetting * r2));
-      noisy[y * w + x] = margin <= 0;
-    }
+  if (w != surface_w || h != surface_h || rc->bg_dn != surface_bg || rc->vignetting != surface_vig) {
+    double cx = (w - 1) / 2.0, cy = (h - 1) / 2.0, rr = cx * cx + cy * cy;
+    for (int y = 0; y < h; y++)
+      for (int x = 0; x < w; x++) {
+        double r2 = ((x - cx) * (x - cx) + (y - cy) * (y - cy)) / rr;
+        surface[y * w + x] = (float)(rc->bg_dn * (1 - rc->vignetting * r2));
+      }
+    surface_w = w; surface_h = h; surface_bg = rc->bg_dn; surface_vig = rc->vignetting;
+  }
+  /* the discs' boxes, from points on their rims */
+  static int bx[ACAL_MAX_POINTS][4], bok[ACAL_MAX_POINTS];
   int pad = (int)ceil(3 * rc->blur_px) + 2;
   for (int i = 0; i < truth->num_points; i++) {
-    /* the disc's box from points on its rim */
     acal_real C[3], n[3], n0[3] = {(acal_real)rc->normal_c0[0], (acal_real)rc->normal_c0[1], (acal_real)rc->normal_c0[2]};
     acal_mat3_vec(f->W, truth->X[i], C);
     for (int k = 0; k < 3; k++) C[k] += f->b[k];
@@ -117,28 +124,48 @@ void render_frame(const render_config *rc, const acal_result *truth, const acal_
       if (v < vmin) vmin = v;
       if (v > vmax) vmax = v;
     }
-    if (!ok) continue;
     int x0 = (int)floor(umin) - pad, x1 = (int)ceil(umax) + pad, y0 = (int)floor(vmin) - pad, y1 = (int)ceil(vmax) + pad;
-    if (x1 < 0 || y1 < 0 || x0 >= w || y0 >= h || x1 - x0 + 1 > PATCH || y1 - y0 + 1 > PATCH) continue;
-    int pw = x1 - x0 + 1, ph = y1 - y0 + 1;
+    bok[i] = ok && !(x1 < 0 || y1 < 0 || x0 >= w || y0 >= h || x1 - x0 + 1 > PATCH || y1 - y0 + 1 > PATCH);
+    bx[i][0] = x0; bx[i][1] = y0; bx[i][2] = x1; bx[i][3] = y1;
+  }
+  /* regions to render: the whole frame, or (margin mode) each disc's box
+   * plus the margin over a copy of the surface */
+  int nreg = 0;
+  static int reg[ACAL_MAX_POINTS + 1][4];
+  if (margin <= 0) { reg[0][0] = 0; reg[0][1] = 0; reg[0][2] = w - 1; reg[0][3] = h - 1; nreg = 1; }
+  else {
+    for (int k = 0; k < w * h; k++) img[k] = (uint8_t)floor(surface[k] + 0.5f);
+    for (int i = 0; i < truth->num_points; i++) {
+      if (!bok[i]) continue;
+      reg[nreg][0] = bx[i][0] - margin < 0 ? 0 : bx[i][0] - margin;
+      reg[nreg][1] = bx[i][1] - margin < 0 ? 0 : bx[i][1] - margin;
+      reg[nreg][2] = bx[i][2] + margin >= w ? w - 1 : bx[i][2] + margin;
+      reg[nreg][3] = bx[i][3] + margin >= h ? h - 1 : bx[i][3] + margin;
+      nreg++;
+    }
+  }
+  for (int r = 0; r < nreg; r++)
+    for (int Y = reg[r][1]; Y <= reg[r][3]; Y++)
+      memcpy(radiance + Y * w + reg[r][0], surface + Y * w + reg[r][0], sizeof(float) * (size_t)(reg[r][2] - reg[r][0] + 1));
+  float dark = (float)(1 - rc->fg_dn / rc->bg_dn);
+  for (int i = 0; i < truth->num_points; i++) {
+    if (!bok[i]) continue;
+    int x0 = bx[i][0], y0 = bx[i][1], pw = bx[i][2] - x0 + 1, ph = bx[i][3] - y0 + 1;
     disc_coverage(rc, truth, f, i, x0, y0, pw, ph);
     blur_patch(cov, pw, ph, rc->blur_px);
-    float dark = (float)(1 - rc->fg_dn / rc->bg_dn);
     for (int y = 0; y < ph; y++)
       for (int x = 0; x < pw; x++) {
         int X = x0 + x, Y = y0 + y;
         if (X < 0 || Y < 0 || X >= w || Y >= h) continue;
         radiance[Y * w + X] *= 1 - dark * cov[y * pw + x];
       }
-    if (margin > 0)
-      for (int Y = y0 - margin; Y <= y1 + margin; Y++)
-        for (int X = x0 - margin; X <= x1 + margin; X++)
-          if (X >= 0 && Y >= 0 && X < w && Y < h) noisy[Y * w + X] = 1;
   }
-  for (int k = 0; k < w * h; k++) {
-    double v = radiance[k] + (noisy[k] > 0 ? rc->noise_dn * sim_gauss(rng) : 0);
-    img[k] = (uint8_t)(v < 0 ? 0 : v > 255 ? 255 : floor(v + 0.5));
-  }
+  for (int r = 0; r < nreg; r++)
+    for (int Y = reg[r][1]; Y <= reg[r][3]; Y++)
+      for (int X = reg[r][0]; X <= reg[r][2]; X++) {
+        double v = radiance[Y * w + X] + rc->noise_dn * sim_gauss(rng);
+        img[Y * w + X] = (uint8_t)(v < 0 ? 0 : v > 255 ? 255 : floor(v + 0.5));
+      }
 }
 
 int write_pgm(const char *path, const uint8_t *img, int w, int h) {
@@ -251,6 +278,8 @@ int sim_camera_observe(void *ctx, const acal_result *truth, const acal_station_f
       double d = hypot((double)(ub - ua), (double)(vb - va));
       if (d > dmax) dmax = d;
     }
+    /* the robot stood still at the last station: no velocity to carry over */
+    for (int i = 0; i < cam->tr.num_tracks; i++) cam->tr.track[i].du = cam->tr.track[i].dv = 0;
     int steps = (int)ceil(dmax / cam->step_px);
     if (steps < 1) steps = 1;
     for (int k = 1; k <= steps; k++) {

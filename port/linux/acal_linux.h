@@ -1,0 +1,79 @@
+/* activecal's Linux port layer: SocketCAN, V4L2 capture and GPIO lines
+ * (libgpiod 1.6).  The only place of the project that makes OS calls.
+ * Functions return 0 on success and a negative errno on failure; err (if not
+ * NULL) receives a sentence naming the device and what went wrong. */
+#ifndef ACAL_LINUX_H
+#define ACAL_LINUX_H
+#include <stddef.h>
+#include <stdint.h>
+#include "acal/can.h"
+
+/* ---- SocketCAN ---- */
+typedef struct acal_socketcan {
+  int fd;
+  char ifname[32];
+  uint32_t error_frames;   /* CAN error frames seen (bus-off, no ack, ...) */
+  uint32_t last_error;     /* can_id of the last error frame (CAN_ERR_* class bits) */
+} acal_socketcan;
+
+/* Raw socket on ifname, receiving only our node's identifiers (ids) and
+ * error frames. */
+int acal_socketcan_open(acal_socketcan *s, const char *ifname, const acal_can_ids *ids, char *err, size_t errlen);
+int acal_socketcan_send(acal_socketcan *s, const acal_can_frame *f);
+/* 1 and a frame; 0 on timeout (timeout_ms < 0: wait forever); -EIO for an
+ * error frame (counted); -ENETDOWN / -ENODEV when the interface went away. */
+int acal_socketcan_recv(acal_socketcan *s, acal_can_frame *f, int timeout_ms);
+void acal_socketcan_close(acal_socketcan *s);
+
+/* ---- V4L2 capture ---- */
+enum { ACAL_V4L2_BUFFERS = 4 };
+typedef struct acal_v4l2 {
+  int fd;
+  char path[64];
+  int width, height, bytesperline;
+  uint32_t pixelformat;    /* negotiated fourcc (GREY, YUYV, ...) */
+  int streaming, nbuf;
+  struct { void *start; size_t length; } buf[ACAL_V4L2_BUFFERS];
+  uint32_t frames, sequence_gaps;
+  uint32_t last_sequence;
+  uint64_t last_timestamp_us;
+} acal_v4l2;
+
+/* Open path, check it is a streaming capture device, negotiate width x height
+ * in `fourcc` (0: GREY if offered, else YUYV, else RGB24/BGR24), map the
+ * buffers and start streaming.  The negotiated size may differ (see s). */
+int acal_v4l2_open(acal_v4l2 *s, const char *path, int width, int height, uint32_t fourcc, int fps, char *err, size_t errlen);
+/* The next frame as 8-bit grey into gray (s->width x s->height, stride
+ * width): 0; -ETIMEDOUT; -ENODEV when the device vanished; other -errno. */
+int acal_v4l2_grab(acal_v4l2 *s, uint8_t *gray, int timeout_ms, char *err, size_t errlen);
+/* Stop streaming, unmap, close (safe after a failure and twice). */
+void acal_v4l2_close(acal_v4l2 *s);
+/* Convert one frame to grey; -EINVAL for a format we do not read. */
+int acal_to_gray(uint32_t fourcc, const uint8_t *src, int width, int height, int bytesperline, uint8_t *gray);
+
+/* ---- GPIO lines (libgpiod 1.6) ---- */
+struct gpiod_chip;
+struct gpiod_line;
+typedef struct acal_gpio_line {
+  struct gpiod_chip *chip;
+  struct gpiod_line *line;
+  int output;
+} acal_gpio_line;
+
+/* chip: a name ("gpiochip0"), path or label; spec "CHIP:OFFSET" is parsed by
+ * acal_gpio_parse(). */
+int acal_gpio_parse(const char *spec, char *chip, size_t chiplen, unsigned *offset);
+int acal_gpio_open_output(acal_gpio_line *g, const char *chip, unsigned offset, int initial, char *err, size_t errlen);
+/* An input with edge events on both edges. */
+int acal_gpio_open_input(acal_gpio_line *g, const char *chip, unsigned offset, char *err, size_t errlen);
+int acal_gpio_set(acal_gpio_line *g, int value);
+int acal_gpio_get(acal_gpio_line *g);
+/* High for us microseconds, then low. */
+int acal_gpio_pulse(acal_gpio_line *g, unsigned us);
+/* 1 and *rising when an edge arrived, 0 on timeout, -errno. */
+int acal_gpio_wait_edge(acal_gpio_line *g, int timeout_ms, int *rising);
+/* The file descriptor for poll() of an input's edge events, or -1. */
+int acal_gpio_fd(const acal_gpio_line *g);
+void acal_gpio_close(acal_gpio_line *g);
+
+#endif

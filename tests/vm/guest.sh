@@ -1,0 +1,69 @@
+#!/bin/sh
+# Runs as the test guest's /init: load the drivers, run the port-layer and
+# daemon tests against them, print PASS/FAIL lines, end qemu.
+export PATH=/bin
+mount -t proc proc /proc; mount -t sysfs sys /sys; mount -t devtmpfs dev /dev
+mkdir -p /tmp /sys/kernel/config && mount -t tmpfs tmp /tmp
+echo "VMTEST-BEGIN $(uname -r)"
+for m in $(cat /modules.order); do insmod /modules/$m.ko 2>/tmp/insmod.err || echo "FAIL vm/insmod-$m: $(cat /tmp/insmod.err)"; done
+mount -t configfs none /sys/kernel/config
+insmod /modules/gpio-sim.ko 2>/tmp/insmod.err || echo "FAIL vm/insmod-gpio-sim: $(cat /tmp/insmod.err)"
+vmtool vcan vcan0 && echo "PASS vm/vcan0-created" || echo "FAIL vm/vcan0-created"
+
+port_test can vcan0
+cap=""
+for n in /sys/class/video4linux/*; do grep -q 'vid-cap' "$n/name" 2>/dev/null && { cap=/dev/$(basename "$n"); break; }; done
+[ -n "$cap" ] && echo "PASS vm/vivid-capture-node $cap" || { echo "FAIL vm/vivid-capture-node: none in /sys/class/video4linux"; ls /sys/class/video4linux; dmesg | grep -i -E 'vivid|video' | tail -5; }
+[ -n "$cap" ] && port_test v4l2 "$cap"
+
+g=/sys/kernel/config/gpio-sim/acal
+mkdir -p $g/bank0 && echo 8 > $g/bank0/num_lines && echo acal-sim > $g/bank0/label && echo 1 > $g/live
+chip=$(cat $g/bank0/chip_name 2>/dev/null); dev=$(cat $g/dev_name 2>/dev/null)
+[ -n "$chip" ] && echo "PASS vm/gpio-sim-live $chip" || echo "FAIL vm/gpio-sim-live: no chip"
+[ -n "$chip" ] && port_test gpio "$chip" "/sys/devices/platform/$dev/$chip" || { ls -l /dev/gpiochip* /sys/bus/gpio/devices/ 2>&1 | head; cat /sys/bus/gpio/devices/$chip/dev 2>&1; }
+
+# ---- the daemon end to end: acal-robotsim and acald on vcan0, cansend starts it ----
+A="--can vcan0 --steps 2 --once"
+run_e2e() { # name expected-status robotsim-options -- acald-options; start command
+  name=$1 want=$2 robot=$3 daemon=$4 start=$5 extra=$6
+  acal-robotsim --can vcan0 --exit-idle-ms 60000 $robot > /tmp/robot.log 2>&1 &
+  rp=$!
+  acald $A $daemon > /tmp/acald.log 2>&1 &
+  dp=$!
+  sleep 1
+  t0=$(date +%s)
+  cansend vcan0 "$start"
+  [ -n "$extra" ] && { sleep 3; cansend vcan0 "$extra"; }
+  wait $dp; rc=$?
+  t1=$(date +%s)
+  kill $rp 2>/dev/null; wait $rp 2>/dev/null
+  if [ "$rc" = "$want" ]; then echo "PASS vm/e2e-$name ($((t1 - t0)) s)"; else echo "FAIL vm/e2e-$name: acald exit $rc, want $want"; tail -5 /tmp/acald.log; tail -3 /tmp/robot.log; fi
+  grep '^acald: \(calibrated\|pose frames\|calibration\|the robot\)' /tmp/acald.log | sed 's/^/    /'
+}
+candump -L vcan0 > /tmp/candump.log 2>&1 &
+cdp=$!
+run_e2e calibrate 0 "" "--result /tmp/result.json" 401#0101000000000000
+kill $cdp 2>/dev/null
+if [ -f /tmp/result.json ]; then
+  echo "RESULT-JSON-BEGIN"; cat /tmp/result.json; echo "RESULT-JSON-END"
+  cp /tmp/result.json /tmp/good.json
+fi
+n=$(grep -c ' vcan0 ' /tmp/candump.log)
+acal-canmsg decode /tmp/candump.log > /tmp/decoded.txt 2>/tmp/decode.err
+grep -q '^result valid 1' /tmp/decoded.txt && echo "PASS vm/candump-shows-result ($n frames logged)" || echo "FAIL vm/candump-shows-result: $(tail -2 /tmp/decode.err)"
+grep '^result' /tmp/decoded.txt | sed 's/^/    /'
+
+# faults: each must leave the good result untouched
+run_e2e robot-silent 1 "--silent-after 3" "--result /tmp/result.json --timeout-ms 300 --retries 2" 401#0100000000000000
+cmp -s /tmp/result.json /tmp/good.json && echo "PASS vm/silent-keeps-last-good" || echo "FAIL vm/silent-keeps-last-good"
+run_e2e drops-duplicates 0 "--drop 0.03 --duplicate 0.1 --reorder 0.03 --stale 0.05 --seed 5" "--result /tmp/faulty.json --timeout-ms 400 --retries 10" 401#0100000000000000
+grep -q '"camera"' /tmp/faulty.json 2>/dev/null && echo "PASS vm/faulty-bus-result-written" || echo "FAIL vm/faulty-bus-result-written"
+run_e2e abort 3 "" "--result /tmp/result.json" 401#0100000000000000 401#0200000000000000
+cmp -s /tmp/result.json /tmp/good.json && echo "PASS vm/abort-keeps-last-good" || echo "FAIL vm/abort-keeps-last-good"
+ls /tmp/result.json.tmp.* >/dev/null 2>&1 && echo "FAIL vm/no-temporary-left" || echo "PASS vm/no-temporary-left"
+
+# last: the camera vanishes mid-stream (vivid unbound)
+[ -n "$cap" ] && port_test v4l2-unplug "$cap" /sys/bus/platform/drivers/vivid/unbind vivid.0
+echo "VMTEST-END"
+vmtool exit 0
+poweroff -f

@@ -1,0 +1,81 @@
+#!/bin/sh
+# make vmtest: the port layer and acald against real kernel drivers.  Boots a
+# Debian kernel (unpacked, not installed) under qemu with an initramfs of
+# busybox, the drivers' modules (vcan, vivid, gpio-sim built out of tree) and
+# static test programs; tests/vm/guest.sh runs inside.  Prints each test's
+# PASS/FAIL line; never skips: no qemu or kernel is a failure.
+top=$(cd "$(dirname "$0")/../.." && pwd)
+cd "$top" || exit 1
+cache=${ACAL_VM_CACHE:-$top/build/vm}
+out=$top/build/vmtest
+log=$out/console.log
+mkdir -p "$out"
+command -v qemu-system-x86_64 >/dev/null || { echo "FAIL vm/qemu: qemu-system-x86_64 missing (Debian: qemu-system-x86; make deps)"; exit 1; }
+[ -f /usr/lib/x86_64-linux-gnu/libgpiod.a ] || { echo "FAIL vm/libgpiod: libgpiod.a missing (Debian: libgpiod-dev)"; exit 1; }
+command -v cansend >/dev/null || { echo "FAIL vm/can-utils: cansend missing (Debian: can-utils)"; exit 1; }
+sh tests/vm/assets.sh "$cache" > "$out/assets.log" 2>&1 || { tail -5 "$out/assets.log"; echo "FAIL vm/assets: kernel, busybox or gpio-sim could not be had (see $out/assets.log)"; exit 1; }
+kver=$(cat "$cache/kver")
+root=$cache/root
+# static programs: the daemon, the robot, the protocol tool, the port tests
+rm -rf "$out/initramfs" && mkdir -p "$out/initramfs/bin" "$out/initramfs/proc" "$out/initramfs/sys" "$out/initramfs/dev" "$out/initramfs/tmp" "$out/initramfs/modules" "$out/initramfs/lib64" "$out/initramfs/lib/x86_64-linux-gnu"
+I=$out/initramfs
+CF="-std=c11 -O2 -Wall -Wextra -Werror -D_POSIX_C_SOURCE=200809L -Iinclude -Itools -Iport/linux -DACAL_MAX_POINTS=1024 -DACAL_MAX_STATIONS=256"
+LIB="lib/*.c tools/common.c tools/sim.c tools/plan_io.c tools/tsai.c tools/render.c"
+for p in acald acal-robotsim; do
+  gcc -static $CF tools/$p.c port/linux/*.c $LIB -lgpiod -lm -o "$I/bin/$p" 2>"$out/build.log" || { cat "$out/build.log"; echo "FAIL vm/build-$p"; exit 1; }
+done
+gcc -static $CF tools/acal-canmsg.c $LIB -lm -o "$I/bin/acal-canmsg" || { echo "FAIL vm/build-acal-canmsg"; exit 1; }
+gcc -static $CF tests/vm/port_test.c port/linux/*.c lib/*.c -lgpiod -lm -o "$I/bin/port_test" || { echo "FAIL vm/build-port_test"; exit 1; }
+gcc -static -O2 -Wall -Wextra -Werror tests/vm/vmtool.c -o "$I/bin/vmtool" || { echo "FAIL vm/build-vmtool"; exit 1; }
+cp "$root/bin/busybox" "$I/bin/busybox"
+for a in $("$I/bin/busybox" --list); do [ -e "$I/bin/$a" ] || ln -s busybox "$I/bin/$a"; done
+for p in cansend candump; do cp "$(command -v $p)" "$I/bin/"; done
+cp /lib64/ld-linux-x86-64.so.2 "$I/lib64/" && cp /lib/x86_64-linux-gnu/libc.so.6 "$I/lib/x86_64-linux-gnu/"
+: > "$I/modules.order"
+for m in can-dev vcan can can-raw rc-core cec mc videodev videobuf2-common videobuf2-v4l2 videobuf2-memops videobuf2-vmalloc \
+         videobuf2-dma-contig v4l2-dv-timings v4l2-tpg vivid configfs; do
+  f=$(find "$root/lib/modules/$kver" -name "$m.ko" | head -1)
+  [ -n "$f" ] || { echo "FAIL vm/module-$m: not in linux-image-$kver"; exit 1; }
+  cp "$f" "$I/modules/" && echo "$m" >> "$I/modules.order"
+done
+cp "$cache/gpio-sim/gpio-sim.ko" "$I/modules/"
+cp tests/vm/guest.sh "$I/init" && chmod +x "$I/init"
+(cd "$I" && find . | cpio -o -H newc 2>/dev/null | gzip -1) > "$out/initramfs.gz"
+accel=tcg
+grep -qE 'vmx|svm' /proc/cpuinfo && [ -w /dev/kvm ] && accel=kvm
+echo "vm: booting $kver under qemu ($accel)"
+timeout ${VMTEST_TIMEOUT:-900} qemu-system-x86_64 -accel $accel -cpu max -M q35 -m 1024 -smp 1 -nodefaults -display none -no-reboot \
+  -serial stdio -device isa-debug-exit,iobase=0xf4,iosize=0x04 -kernel "$root/boot/vmlinuz-$kver" -initrd "$out/initramfs.gz" \
+  -append "console=ttyS0 rdinit=/init panic=-1 quiet loglevel=3" > "$log" 2>&1
+qrc=$?
+tr -d '\r' < "$log" > "$log.txt"
+grep -E '^(PASS|FAIL) |^    ' "$log.txt"
+if ! grep -q '^VMTEST-END' "$log.txt"; then
+  tail -20 "$log.txt"
+  echo "FAIL vm/guest-completed: qemu exit $qrc without VMTEST-END (see $log)"
+  exit 1
+fi
+# the published result against the simulated cell's truth
+sed -n '/^RESULT-JSON-BEGIN/,/^RESULT-JSON-END/p' "$log.txt" | sed '1d;$d' > "$out/result.json"
+build/bin/acal-sim --truth "$out/truth.json" -o /dev/null || { echo "FAIL vm/truth"; exit 1; }
+python3 - "$out/result.json" "$out/truth.json" <<'PY'
+# Tolerances: the robot reports exact poses here and the tracker is good to
+# about 0.01 px, so the sigmas are tiny; the rendered discs' perspective bias
+# (docs/tracking.md, uncorrected) is a few 0.01 px and not in them.  Hence a
+# floor: 0.2 px on the intrinsics, 0.15 mm on t_cg, besides 5 sigma.
+import json, sys
+try:
+    r = json.load(open(sys.argv[1])); t = json.load(open(sys.argv[2]))
+except Exception as e:
+    print("FAIL vm/e2e-result-matches-truth: %s" % e); sys.exit(1)
+bad = []
+for k in ("fx", "fy", "u0", "v0"):
+    e, s = abs(r["camera"][k] - t["camera"][k]), r["sigma"][k]
+    print("    %-4s %.3f truth %.3f sigma %.3f px: error %.1f sigma" % (k, r["camera"][k], t["camera"][k], s, e / s if s else 0))
+    if e > max(5 * s, 0.2): bad.append(k)
+for i in range(3):
+    e, s = abs(r["hand_eye"]["t"][i] - t["hand_eye"]["t"][i]), r["sigma"]["t"][i]
+    print("    t%d   %.3f truth %.3f sigma %.3f mm: error %.1f sigma" % (i, r["hand_eye"]["t"][i], t["hand_eye"]["t"][i], s, e / s if s else 0))
+    if e > max(5 * s, 0.15): bad.append("t%d" % i)
+print(("FAIL" if bad else "PASS") + " vm/e2e-result-matches-truth: intrinsics within max(5 sigma, 0.2 px), t_cg within max(5 sigma, 0.15 mm)%s" % ((": " + ", ".join(bad)) if bad else ""))
+PY

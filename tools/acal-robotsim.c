@@ -1,0 +1,166 @@
+/* acal-robotsim: a robot on the CAN bus for acald.  It answers motion
+ * requests with pose reports of where it settled, with measurement noise and
+ * latency, and injects the faults of a real bus on request. */
+#define _GNU_SOURCE
+#include <errno.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+#include "acal_linux.h"
+#include "common.h"
+#include "sim.h"
+
+static const char *usage =
+  "usage: acal-robotsim --can IFACE [options]\n"
+  "A simulated robot for acald: starts at the simulated cell's station-0 flange\n"
+  "pose; each motion request (docs/can-protocol.md) moves it to the target and,\n"
+  "after the latency, it reports the pose it measured.  A request with a zero\n"
+  "quaternion is answered with the current pose.\n"
+  "\n"
+  "  --can IFACE           SocketCAN interface; required\n"
+  "  --base ID, --node N   identifiers of the acald node to serve (0x400, 1)\n"
+  "  --latency-ms MS       settle time before the report (default 20)\n"
+  "  --noise-t MM          measurement noise of the reported translation (default 0)\n"
+  "  --noise-r DEG         measurement noise of the reported rotation (default 0)\n"
+  "  --drop P              drop each reply frame with probability P\n"
+  "  --duplicate P         send each reply frame twice with probability P\n"
+  "  --reorder P           swap adjacent reply frames with probability P\n"
+  "  --stale P             first send a report for the previous station, with P\n"
+  "  --silent-after N      answer N requests, then stay silent (0: never answer)\n"
+  "  --exit-after-result   exit 0 when acald publishes a result, 1 when it reports\n"
+  "                        failed or aborted\n"
+  "  --exit-idle-ms MS     exit 1 after MS without traffic from acald (default 0: never)\n"
+  "  --seed N              random seed for noise and faults (default 1)\n"
+  "  -v, --verbose         log each request\n"
+  "  -h, --help            this text\n"
+  "Exit status: 0; 1 see above; 2 bad arguments or no CAN interface.\n";
+
+static double uni(uint64_t *s) { *s = *s * 6364136223846793005ull + 1442695040888963407ull; return (double)(*s >> 11) / 9007199254740992.0; }
+static double gauss(uint64_t *s) { double a = uni(s) + 1e-300, b = uni(s); return sqrt(-2 * log(a)) * cos(6.283185307179586 * b); }
+static long long now_ms(void) { struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t); return (long long)t.tv_sec * 1000 + t.tv_nsec / 1000000; }
+static volatile sig_atomic_t stop;
+static void on_signal(int s) { (void)s; stop = 1; }
+
+int main(int argc, char **argv) {
+  const char *prog = "acal-robotsim", *ifname = NULL;
+  acal_can_ids ids;
+  acal_can_ids_default(&ids);
+  double latency = 20, nt = 0, nr = 0, pdrop = 0, pdup = 0, preorder = 0, pstale = 0;
+  long silent_after = -1, exit_idle = 0;
+  int exit_after_result = 0, verbose = 0;
+  uint64_t seed = 1;
+  for (int k = 1; k < argc; k++) {
+    const char *a = argv[k], *v = k + 1 < argc ? argv[k + 1] : NULL;
+    if (!strcmp(a, "-h") || !strcmp(a, "--help")) { fputs(usage, stdout); return 0; }
+    if (!strcmp(a, "--exit-after-result")) { exit_after_result = 1; continue; }
+    if (!strcmp(a, "-v") || !strcmp(a, "--verbose")) { verbose = 1; continue; }
+    if (!v) { fprintf(stderr, "%s: unknown option or missing value '%s' (see --help)\n", prog, a); return 2; }
+    k++;
+    if (!strcmp(a, "--can")) ifname = v;
+    else if (!strcmp(a, "--base")) ids.base = (uint16_t)tool_arg_long(prog, a, v, 0, 0x7a0);
+    else if (!strcmp(a, "--node")) ids.node = (uint8_t)tool_arg_long(prog, a, v, 0, 15);
+    else if (!strcmp(a, "--latency-ms")) latency = tool_arg_double(prog, a, v);
+    else if (!strcmp(a, "--noise-t")) nt = tool_arg_double(prog, a, v);
+    else if (!strcmp(a, "--noise-r")) nr = tool_arg_double(prog, a, v);
+    else if (!strcmp(a, "--drop")) pdrop = tool_arg_double(prog, a, v);
+    else if (!strcmp(a, "--duplicate")) pdup = tool_arg_double(prog, a, v);
+    else if (!strcmp(a, "--reorder")) preorder = tool_arg_double(prog, a, v);
+    else if (!strcmp(a, "--stale")) pstale = tool_arg_double(prog, a, v);
+    else if (!strcmp(a, "--silent-after")) silent_after = tool_arg_long(prog, a, v, 0, 1000000);
+    else if (!strcmp(a, "--exit-idle-ms")) exit_idle = tool_arg_long(prog, a, v, 0, 100000000);
+    else if (!strcmp(a, "--seed")) seed = (uint64_t)tool_arg_long(prog, a, v, 0, 0x7fffffff);
+    else { fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a); return 2; }
+  }
+  if (!ifname) { fprintf(stderr, "%s: --can IFACE is required (see --help)\n", prog); return 2; }
+  uint64_t rng = seed * 2654435761u + 1;
+  acal_socketcan can;
+  char err[256];
+  if (acal_socketcan_open(&can, ifname, &ids, err, sizeof err)) { fprintf(stderr, "%s: %s\n", prog, err); return 2; }
+  signal(SIGINT, on_signal);
+  signal(SIGTERM, on_signal);
+  acal_real R[9], t[3];
+  sim_base_pose(R, t);
+  acal_can_rx rx;
+  acal_can_rx_init(&rx, &ids, ACAL_CAN_MOTION);
+  long answered = 0;
+  int last_station = -1, status = 0;
+  uint8_t counter = 0;
+  long long last_heard = now_ms();
+  acal_can_rx res;
+  acal_can_rx_init(&res, &ids, ACAL_CAN_RESULT);
+  while (!stop) {
+    acal_can_frame f;
+    int r = acal_socketcan_recv(&can, &f, 100);
+    if (r < 0 && r != -EIO) { fprintf(stderr, "%s: %s: %s\n", prog, ifname, strerror(-r)); status = 1; break; }
+    if (r <= 0) {
+      if (exit_idle && now_ms() - last_heard > exit_idle) { fprintf(stderr, "%s: acald silent for %ld ms\n", prog, exit_idle); status = 1; break; }
+      continue;
+    }
+    last_heard = now_ms();
+    acal_can_msg m;
+    if (acal_can_classify(&ids, f.id, &m)) continue;
+    int done = 0;
+    if (m == ACAL_CAN_RESULT && exit_after_result) {
+      if (acal_can_rx_feed(&res, &f, &done) == ACAL_OK && done) { fprintf(stderr, "%s: result published\n", prog); break; }
+      continue;
+    }
+    if (m == ACAL_CAN_STATUS && exit_after_result) {
+      acal_can_status s;
+      if (!acal_can_decode_status(&ids, &f, &s) && (s.state == ACAL_CAN_FAILED || s.state == ACAL_CAN_ABORTED)) {
+        fprintf(stderr, "%s: acald reports %s (error %d)\n", prog, s.state == ACAL_CAN_FAILED ? "failed" : "aborted", s.error);
+        status = 1;
+        break;
+      }
+      continue;
+    }
+    if (m != ACAL_CAN_MOTION || acal_can_rx_feed(&rx, &f, &done) != ACAL_OK || !done) continue;
+    acal_can_pose req;
+    if (acal_can_rx_pose(&rx, &req)) continue;
+    if (silent_after >= 0 && answered >= silent_after) { if (verbose) fprintf(stderr, "%s: silent (station %d)\n", prog, req.station); continue; }
+    double qn = 0;
+    for (int k = 0; k < 4; k++) qn += (double)req.q[k] * req.q[k];
+    if (qn > 0.5) { /* move; otherwise report where we are */
+      acal_real q[4] = {req.q[0], req.q[1], req.q[2], req.q[3]};
+      acal_real s = (acal_real)sqrt(qn);
+      for (int k = 0; k < 4; k++) q[k] /= s;
+      acal_rot_from_quat(q, R);
+      for (int k = 0; k < 3; k++) t[k] = req.t[k];
+    }
+    usleep((useconds_t)(latency * 1000));
+    /* the measured pose: the true one with measurement noise */
+    acal_real Rm[9], w[3], E[9], q[4];
+    for (int k = 0; k < 3; k++) w[k] = (acal_real)(nr * 0.017453292519943295 * gauss(&rng));
+    acal_rot_from_axis_angle(w, E);
+    acal_mat3_mul(R, E, Rm);
+    acal_rot_to_quat(Rm, q);
+    acal_can_pose rep;
+    memset(&rep, 0, sizeof rep);
+    rep.station = req.station;
+    for (int k = 0; k < 3; k++) rep.t[k] = (float)(t[k] + nt * gauss(&rng));
+    for (int k = 0; k < 4; k++) rep.q[k] = (float)q[k];
+    acal_can_frame out[ACAL_CAN_POSE_FRAMES];
+    if (pstale > 0 && last_station >= 0 && uni(&rng) < pstale) {
+      acal_can_pose old = rep;
+      old.station = (uint16_t)last_station;
+      acal_can_encode_pose(&ids, ACAL_CAN_POSE, counter++, &old, out);
+      for (int k = 0; k < ACAL_CAN_POSE_FRAMES; k++) acal_socketcan_send(&can, &out[k]);
+    }
+    acal_can_encode_pose(&ids, ACAL_CAN_POSE, counter++, &rep, out);
+    for (int k = 0; k + 1 < ACAL_CAN_POSE_FRAMES; k++)
+      if (preorder > 0 && uni(&rng) < preorder) { acal_can_frame x = out[k]; out[k] = out[k + 1]; out[k + 1] = x; k++; }
+    for (int k = 0; k < ACAL_CAN_POSE_FRAMES; k++) {
+      if (pdrop > 0 && uni(&rng) < pdrop) continue;
+      acal_socketcan_send(&can, &out[k]);
+      if (pdup > 0 && uni(&rng) < pdup) acal_socketcan_send(&can, &out[k]);
+    }
+    answered++;
+    last_station = req.station;
+    if (verbose) fprintf(stderr, "%s: station %d at %.2f %.2f %.2f\n", prog, req.station, (double)t[0], (double)t[1], (double)t[2]);
+  }
+  acal_socketcan_close(&can);
+  return status;
+}

@@ -1,0 +1,510 @@
+/* acald: the CAN-triggered calibration daemon.  A start command on the bus
+ * runs the library's active procedure (acal_active_*): motion requests to
+ * the robot, its measured pose reports, capture and tracking, calibration,
+ * model identification, planned motions, the final calibration, published
+ * on the bus and written atomically to the result file. */
+#define _GNU_SOURCE
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <poll.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+#include "acal_linux.h"
+#include "common.h"
+#include "render.h"
+#include "sim.h"
+
+static const char *usage =
+  "usage: acald --can IFACE [options]\n"
+  "Calibration daemon: waits for a start command on CAN (or the start button),\n"
+  "drives the robot through the active self-calibration by motion requests,\n"
+  "takes the robot's measured pose reports, captures and tracks the points,\n"
+  "calibrates, identifies the lens model, runs the planned motions, calibrates\n"
+  "again and publishes the result on CAN and in the result file.  Protocol:\n"
+  "docs/can-protocol.md, tools/activecal.dbc.\n"
+  "\n"
+  "  --can IFACE           SocketCAN interface (e.g. can0, vcan0); required\n"
+  "  --base ID             identifier base (default 0x400)\n"
+  "  --node N              node id 0..15 (default 1)\n"
+  "  --result FILE         result JSON, replaced atomically only by a successful\n"
+  "                        calibration (default acal-result.json)\n"
+  "  --camera SRC          sim (default): the simulated cell rendered at each\n"
+  "                        reported pose and tracked (acal-render's scene); or a\n"
+  "                        V4L2 device such as /dev/video0\n"
+  "  --image WxH           frame size (default 640x480; V4L2 may negotiate another)\n"
+  "  --points N, --distortion M, --seed N   the simulated cell (as acal-sim)\n"
+  "  --steps K             initial motions: K steps along/about each gripper axis\n"
+  "                        (default 4: 49 stations)\n"
+  "  --timeout-ms MS       wait for each pose report (default 5000)\n"
+  "  --retries N           motion requests re-sent per station before failing\n"
+  "                        (default 5)\n"
+  "  --heartbeat-ms MS     heartbeat period (default 1000; 0 off)\n"
+  "  --gpio-trigger C:L    camera trigger/strobe output, pulsed per capture\n"
+  "  --gpio-busy C:L       status output: 1 while a calibration runs\n"
+  "  --gpio-ok C:L         status output: 1 after a successful calibration,\n"
+  "                        0 after a failed or aborted one\n"
+  "  --gpio-start C:L      start-button input (rising edge = start command)\n"
+  "  --once                exit after one calibration: status 0 done, 1 failed,\n"
+  "                        3 aborted\n"
+  "  -v, --verbose         log each step on standard error\n"
+  "  -h, --help            this text\n"
+  "C:L is a GPIO chip (name, path or label) and line offset, e.g. gpiochip0:3.\n"
+  "Exit status: 0; 1 calibration failed (--once) or the CAN interface went away;\n"
+  "2 bad arguments or a device that cannot be opened; 3 aborted (--once).\n";
+
+typedef struct options {
+  const char *can, *result, *camera;
+  int width, height, steps, timeout_ms, retries, heartbeat_ms, once, verbose;
+  const char *gpio[4]; /* trigger busy ok start */
+  sim_config cell;
+} options;
+
+static options opt;
+static acal_active act;
+static acal_problem scratch;   /* sim_generate's session: only the truth is used */
+static acal_result truth;
+static sim_camera simcam;
+static acal_tracker tracker;
+static acal_detect_work work;
+static acal_v4l2 cam;
+static uint8_t gray[ACAL_MAX_FRAME_WIDTH * ACAL_MAX_FRAME_HEIGHT];
+static acal_gpio_line gpio[4];
+static int have_gpio[4];
+enum { G_TRIGGER, G_BUSY, G_OK, G_START };
+
+typedef struct daemon {
+  acal_socketcan can;
+  acal_can_ids ids;
+  acal_can_rx pose_rx;
+  acal_can_state state;
+  acal_status error;
+  int waiting;            /* a pose report for `expected` is due */
+  int expected, started, retries_left, capture_index;
+  long long deadline, next_heartbeat, t0;
+  uint8_t motion_counter, result_counter, hb_counter;
+  acal_can_pose request;
+  unsigned rejected;
+  acal_active_config cfg;
+} daemon_t;
+
+static daemon_t D;
+static volatile sig_atomic_t stop_requested;
+
+static long long now_ms(void) {
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (long long)t.tv_sec * 1000 + t.tv_nsec / 1000000;
+}
+
+#define LOG(...) do { if (opt.verbose) { fprintf(stderr, "acald: " __VA_ARGS__); fputc('\n', stderr); } } while (0)
+
+static void send_frames(const acal_can_frame *f, int n) {
+  for (int k = 0; k < n; k++) {
+    int r = acal_socketcan_send(&D.can, &f[k]);
+    if (r) fprintf(stderr, "acald: CAN send on %s: %s\n", D.can.ifname, strerror(-r));
+  }
+}
+
+static void send_status(void) {
+  acal_can_status s;
+  memset(&s, 0, sizeof s);
+  s.state = (uint8_t)D.state;
+  s.error = (uint8_t)D.error;
+  s.phase = (uint8_t)(act.phase == ACAL_PHASE_PLANNED);
+  s.station = (uint16_t)(act.station < 0 ? 0 : act.station);
+  s.stations = (uint16_t)act.num_stations;
+  int pct = act.num_stations ? 50 * act.station / act.num_stations : 0;
+  if (act.phase == ACAL_PHASE_PLANNED) pct += 50;
+  if (D.state == ACAL_CAN_DONE) pct = 100;
+  if (D.state == ACAL_CAN_IDLE) pct = 0;
+  s.progress = (uint8_t)(pct > 100 ? 100 : pct < 0 ? 0 : pct);
+  s.rejected = (uint8_t)(D.rejected > 255 ? 255 : D.rejected);
+  acal_can_frame f;
+  acal_can_encode_status(&D.ids, &s, &f);
+  send_frames(&f, 1);
+}
+
+static void set_state(acal_can_state s) {
+  if (D.state != s) LOG("state %d -> %d", (int)D.state, (int)s);
+  D.state = s;
+  send_status();
+}
+
+static void gpio_set(int which, int v) {
+  if (have_gpio[which]) acal_gpio_set(&gpio[which], v);
+}
+
+static void finish(acal_can_state s, acal_status err) {
+  D.waiting = 0;
+  D.error = err;
+  gpio_set(G_BUSY, 0);
+  if (s != ACAL_CAN_DONE) gpio_set(G_OK, 0);
+  set_state(s);
+  if (err) fprintf(stderr, "acald: calibration %s: %s\n", s == ACAL_CAN_ABORTED ? "aborted" : "failed", acal_strerror(err));
+}
+
+static void request_motion(int station, const acal_real R[9], const acal_real t[3]) {
+  memset(&D.request, 0, sizeof D.request);
+  D.request.station = (uint16_t)station;
+  if (R) {
+    acal_real q[4];
+    acal_rot_to_quat(R, q);
+    for (int k = 0; k < 4; k++) D.request.q[k] = (float)q[k];
+    for (int k = 0; k < 3; k++) D.request.t[k] = (float)t[k];
+  } /* else: q = 0, "stay and report where you are" */
+  D.expected = station;
+  D.waiting = 1;
+  D.retries_left = opt.retries;
+  D.deadline = now_ms() + opt.timeout_ms;
+  acal_can_frame f[ACAL_CAN_POSE_FRAMES];
+  acal_can_encode_pose(&D.ids, ACAL_CAN_MOTION, D.motion_counter++, &D.request, f);
+  send_frames(f, ACAL_CAN_POSE_FRAMES);
+  LOG("motion request station %d", station);
+}
+
+static void resend_motion(void) {
+  acal_can_frame f[ACAL_CAN_POSE_FRAMES];
+  acal_can_encode_pose(&D.ids, ACAL_CAN_MOTION, D.motion_counter++, &D.request, f);
+  send_frames(f, ACAL_CAN_POSE_FRAMES);
+  D.deadline = now_ms() + opt.timeout_ms;
+}
+
+static int write_result_atomically(const char *path) {
+  char tmp[4200];
+  snprintf(tmp, sizeof tmp, "%s.tmp.%d", path, (int)getpid());
+  FILE *f = fopen(tmp, "w");
+  if (!f) { fprintf(stderr, "acald: %s: %s\n", tmp, strerror(errno)); return -1; }
+  tool_write_result_json(f, &act.result, &act.problem, &act.ws, &act.id, 1);
+  int bad = fflush(f) != 0 || ferror(f);
+  bad |= fsync(fileno(f)) != 0;
+  bad |= fclose(f) != 0;
+  if (bad || rename(tmp, path)) {
+    fprintf(stderr, "acald: writing %s failed (%s); the previous result is kept\n", path, strerror(errno));
+    unlink(tmp);
+    return -1;
+  }
+  /* the rename itself must reach the disk: sync the directory */
+  char dir[4200];
+  snprintf(dir, sizeof dir, "%s", path);
+  char *slash = strrchr(dir, '/');
+  if (slash) *slash = 0; else snprintf(dir, sizeof dir, ".");
+  int dfd = open(dir, O_RDONLY | O_DIRECTORY);
+  if (dfd >= 0) { fsync(dfd); close(dfd); }
+  return 0;
+}
+
+static void publish(void) {
+  const acal_result *r = &act.result;
+  acal_can_result c;
+  memset(&c, 0, sizeof c);
+  c.valid = 1;
+  c.model = (uint8_t)r->model;
+  c.iterations = (uint8_t)(r->summary.iterations > 255 ? 255 : r->summary.iterations);
+  c.stations = (uint16_t)act.problem.num_stations;
+  c.rms_px = (float)r->summary.rms_px;
+  c.sigma0_px = (float)r->summary.sigma0_px;
+  const double deg = 57.29577951308232;
+  double v[13] = {r->camera.fx, r->camera.fy, r->camera.u0, r->camera.v0, r->camera.k1, r->camera.p1, r->camera.p2,
+                  r->rpy[0] * deg, r->rpy[1] * deg, r->rpy[2] * deg, r->t_cg[0], r->t_cg[1], r->t_cg[2]};
+  double s[13] = {r->sigma_camera[2], r->sigma_camera[3], r->sigma_camera[0], r->sigma_camera[1], r->sigma_camera[4],
+                  r->sigma_camera[5], r->sigma_camera[6], r->sigma_rpy[0] * deg, r->sigma_rpy[1] * deg, r->sigma_rpy[2] * deg,
+                  r->sigma_t[0], r->sigma_t[1], r->sigma_t[2]};
+  for (int k = 0; k < 13; k++) { c.value[k] = (float)v[k]; c.sigma[k] = (float)s[k]; }
+  int wrote = write_result_atomically(opt.result);
+  acal_can_frame f[ACAL_CAN_RESULT_FRAMES];
+  if (wrote) c.valid = 0; /* published, but flagged: it did not reach the disk */
+  acal_can_encode_result(&D.ids, D.result_counter++, &c, f);
+  send_frames(f, ACAL_CAN_RESULT_FRAMES);
+  if (wrote) { finish(ACAL_CAN_FAILED, ACAL_ERR_DEVICE); return; }
+  gpio_set(G_OK, 1);
+  finish(ACAL_CAN_DONE, ACAL_OK);
+  fprintf(stderr, "acald: calibrated (%s, %d stations, rms %.3f px): fx %.2f fy %.2f u0 %.2f v0 %.2f t_cg %.2f %.2f %.2f mm -> %s\n",
+          acal_model_name(r->model), act.problem.num_stations, (double)r->summary.rms_px, (double)r->camera.fx, (double)r->camera.fy,
+          (double)r->camera.u0, (double)r->camera.v0, (double)r->t_cg[0], (double)r->t_cg[1], (double)r->t_cg[2], opt.result);
+}
+
+/* The points at the station the robot reports: the simulated camera renders
+ * and tracks; a V4L2 camera is triggered, grabbed and tracked. */
+static int capture(const acal_real R[9], const acal_real t[3], uint16_t *pt, acal_real *u, acal_real *v, acal_status *why) {
+  if (have_gpio[G_TRIGGER]) acal_gpio_pulse(&gpio[G_TRIGGER], 100);
+  static int ip[ACAL_MAX_POINTS];
+  int n = 0;
+  if (!strcmp(opt.camera, "sim")) {
+    acal_real R0[9], t0[3], Rg[9], tg[3];
+    sim_base_pose(R0, t0);
+    acal_motion_from_poses(R0, t0, R, t, Rg, tg);
+    acal_station_frame f;
+    acal_station_frame_make(truth.R_cg, truth.t_cg, Rg, tg, &f);
+    n = sim_camera_observe(&simcam, &truth, &f, D.capture_index++, ip, u, v);
+    if (n < 0) { fprintf(stderr, "acald: camera: %s\n", simcam.err); *why = ACAL_ERR_DEVICE; return -1; }
+  } else {
+    char err[256];
+    int r = acal_v4l2_grab(&cam, gray, 2000, err, sizeof err);
+    if (r == -EAGAIN) r = acal_v4l2_grab(&cam, gray, 2000, err, sizeof err);
+    if (r) { fprintf(stderr, "acald: camera: %s\n", err); *why = r == -ETIMEDOUT ? ACAL_ERR_TIMEOUT : ACAL_ERR_DEVICE; return -1; }
+    acal_frame fr = {gray, cam.width, cam.height, cam.width, 0, 0};
+    if (D.capture_index++ == 0) {
+      static acal_blob blobs[ACAL_MAX_TRACKS];
+      int nb = 0;
+      acal_tracker_init(&tracker, NULL);
+      tracker.gate_px = 40;
+      acal_detect(&fr, &tracker.opt, &work, blobs, ACAL_MAX_TRACKS, &nb, NULL);
+      for (int k = 0; k < nb; k++) acal_tracker_add(&tracker, &blobs[k], NULL);
+    } else {
+      static acal_real pred[ACAL_MAX_TRACKS][2];
+      const acal_real (*pp)[2] = NULL;
+      if (act.phase == ACAL_PHASE_PLANNED) { /* predict with the initial calibration */
+        acal_real Rg[9], tg[3], ub, vb;
+        acal_motion_from_poses(act.R_bg0, act.t_bg0, R, t, Rg, tg);
+        acal_station_frame f;
+        acal_station_frame_make(act.initial.R_cg, act.initial.t_cg, Rg, tg, &f);
+        for (int k = 0; k < tracker.num_tracks; k++) {
+          pred[k][0] = pred[k][1] = (acal_real)NAN;
+          if (k < act.initial.num_points && !acal_project(&act.initial.camera, &f, act.initial.X[k], &ub, &vb))
+            acal_distort(&act.initial.camera, ub, vb, &pred[k][0], &pred[k][1]);
+        }
+        pp = (const acal_real(*)[2])pred;
+      }
+      acal_tracker_update(&tracker, &fr, pp, &work);
+    }
+    for (int k = 0; k < tracker.num_tracks; k++)
+      if (tracker.track[k].state == ACAL_TRACK_OK) { ip[n] = k; u[n] = tracker.track[k].blob.u; v[n] = tracker.track[k].blob.v; n++; }
+  }
+  for (int k = 0; k < n; k++) pt[k] = (uint16_t)ip[k];
+  return n;
+}
+
+static void advance(void) {
+  while (act.state == ACAL_ACTIVE_COMPUTE) {
+    set_state(ACAL_CAN_COMPUTING);
+    acal_active_compute(&act);
+    LOG("computed: state %s, %s", acal_active_state_name(act.state), acal_strerror(act.status));
+  }
+  if (act.state == ACAL_ACTIVE_MOVE) {
+    D.state = ACAL_CAN_MOVING;
+    request_motion(act.station, act.target_R, act.target_t);
+    send_status();
+  } else if (act.state == ACAL_ACTIVE_DONE) publish();
+  else if (act.state == ACAL_ACTIVE_FAILED) finish(ACAL_CAN_FAILED, act.status ? act.status : ACAL_ERR_SINGULAR);
+}
+
+static void on_pose(const acal_can_pose *p) {
+  acal_real q[4] = {p->q[0], p->q[1], p->q[2], p->q[3]}, R[9], t[3] = {p->t[0], p->t[1], p->t[2]};
+  acal_real nq = (acal_real)sqrt((double)(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]));
+  if (!(fabs((double)nq - 1) < 1e-3)) { D.rejected++; LOG("pose of station %d: not a unit quaternion", p->station); return; }
+  for (int k = 0; k < 4; k++) q[k] /= nq;
+  acal_rot_from_quat(q, R);
+  D.waiting = 0;
+  if (!D.started) {
+    acal_status st = acal_active_start(&act, &D.cfg, R, t, opt.width, opt.height, ACAL_ABI);
+    if (st) { finish(ACAL_CAN_FAILED, st); return; }
+    D.started = 1;
+  }
+  set_state(ACAL_CAN_CAPTURING);
+  static uint16_t pt[ACAL_MAX_POINTS];
+  static acal_real u[ACAL_MAX_POINTS], v[ACAL_MAX_POINTS];
+  acal_status why = ACAL_OK;
+  int n = capture(R, t, pt, u, v, &why);
+  if (n < 0) { finish(ACAL_CAN_FAILED, why); return; }
+  acal_status st = n > 0 ? acal_active_report(&act, act.station, R, t, n, pt, u, v) : acal_active_skip(&act, act.station);
+  if (st && n > 0) { LOG("station %d: %s; skipped", act.station, acal_strerror(st)); st = acal_active_skip(&act, act.station); }
+  if (st && act.state != ACAL_ACTIVE_FAILED) { finish(ACAL_CAN_FAILED, st); return; }
+  advance();
+}
+
+static void begin(const acal_can_command *c) {
+  if (D.state != ACAL_CAN_IDLE && D.state != ACAL_CAN_DONE && D.state != ACAL_CAN_FAILED && D.state != ACAL_CAN_ABORTED) {
+    LOG("start while busy: ignored");
+    D.error = ACAL_ERR_STATE;
+    send_status();
+    return;
+  }
+  acal_active_config_default(&D.cfg);
+  D.cfg.identify = c->model == 0;
+  D.cfg.options.model = c->model == 1 ? ACAL_MODEL_NONE : c->model == 2 ? ACAL_MODEL_RADIAL : ACAL_MODEL_FULL;
+  D.cfg.plan = c->plan;
+  D.cfg.steps = opt.steps;
+  memset(&act, 0, sizeof act);
+  D.started = 0;
+  D.error = ACAL_OK;
+  D.capture_index = 0;
+  if (!strcmp(opt.camera, "sim")) {
+    sim_camera_init(&simcam, opt.width, opt.height, opt.cell.seed);
+    simcam.step_px = 6;
+  }
+  gpio_set(G_BUSY, 1);
+  LOG("start: model %d plan %d", c->model, c->plan);
+  D.state = ACAL_CAN_MOVING;
+  request_motion(0, NULL, NULL); /* where is the robot? that is station 0 */
+  send_status();
+}
+
+static void on_frame(const acal_can_frame *f) {
+  acal_can_msg m;
+  if (acal_can_classify(&D.ids, f->id, &m)) return;
+  if (m == ACAL_CAN_COMMAND) {
+    acal_can_command c;
+    acal_status st = acal_can_decode_command(&D.ids, f, &c);
+    if (st) { D.rejected++; LOG("command rejected: %s", acal_strerror(st)); return; }
+    if (c.command == ACAL_CAN_CMD_START) begin(&c);
+    else if (c.command == ACAL_CAN_CMD_ABORT) {
+      if (D.state == ACAL_CAN_MOVING || D.state == ACAL_CAN_CAPTURING || D.state == ACAL_CAN_COMPUTING) {
+        acal_active_abort(&act);
+        finish(ACAL_CAN_ABORTED, ACAL_OK);
+      } else send_status();
+    } else send_status();
+  } else if (m == ACAL_CAN_POSE) {
+    int done = 0;
+    acal_status st = acal_can_rx_feed(&D.pose_rx, f, &done);
+    if (st) { D.rejected++; LOG("pose frame rejected: %s", acal_strerror(st)); return; }
+    if (!done) return;
+    acal_can_pose p;
+    if ((st = acal_can_rx_pose(&D.pose_rx, &p))) { D.rejected++; LOG("pose rejected: %s", acal_strerror(st)); return; }
+    if (!D.waiting || p.station != D.expected) {
+      D.pose_rx.stats.stale++;
+      D.rejected++;
+      LOG("stale pose report for station %d (waiting %d for %d)", p.station, D.waiting, D.expected);
+      return;
+    }
+    on_pose(&p);
+  }
+}
+
+static void on_signal(int s) { (void)s; stop_requested = 1; }
+
+static int open_gpio(void) {
+  for (int k = 0; k < 4; k++) {
+    if (!opt.gpio[k]) continue;
+    char chip[64], err[256];
+    unsigned off;
+    if (acal_gpio_parse(opt.gpio[k], chip, sizeof chip, &off)) { fprintf(stderr, "acald: GPIO '%s': expected CHIP:LINE\n", opt.gpio[k]); return -1; }
+    int r = k == G_START ? acal_gpio_open_input(&gpio[k], chip, off, err, sizeof err)
+                         : acal_gpio_open_output(&gpio[k], chip, off, 0, err, sizeof err);
+    if (r) { fprintf(stderr, "acald: %s\n", err); return -1; }
+    have_gpio[k] = 1;
+  }
+  return 0;
+}
+
+int main(int argc, char **argv) {
+  const char *prog = "acald";
+  memset(&opt, 0, sizeof opt);
+  opt.result = "acal-result.json";
+  opt.camera = "sim";
+  opt.width = 640; opt.height = 480; opt.steps = 4;
+  opt.timeout_ms = 5000; opt.retries = 5; opt.heartbeat_ms = 1000;
+  sim_config_default(&opt.cell);
+  memset(&D, 0, sizeof D);
+  acal_can_ids_default(&D.ids);
+  for (int k = 1; k < argc; k++) {
+    const char *a = argv[k], *v = k + 1 < argc ? argv[k + 1] : NULL;
+    if (!strcmp(a, "-h") || !strcmp(a, "--help")) { fputs(usage, stdout); return 0; }
+    if (!strcmp(a, "--once")) { opt.once = 1; continue; }
+    if (!strcmp(a, "-v") || !strcmp(a, "--verbose")) { opt.verbose = 1; continue; }
+    if (tool_sim_option(prog, argc, argv, &k, &opt.cell)) continue;
+    if (!v) { fprintf(stderr, "%s: unknown option or missing value '%s' (see --help)\n", prog, a); return 2; }
+    k++;
+    if (!strcmp(a, "--can")) opt.can = v;
+    else if (!strcmp(a, "--base")) D.ids.base = (uint16_t)tool_arg_long(prog, a, v, 0, 0x7a0);
+    else if (!strcmp(a, "--node")) D.ids.node = (uint8_t)tool_arg_long(prog, a, v, 0, 15);
+    else if (!strcmp(a, "--result")) opt.result = v;
+    else if (!strcmp(a, "--camera")) opt.camera = v;
+    else if (!strcmp(a, "--steps")) opt.steps = (int)tool_arg_long(prog, a, v, 1, 8);
+    else if (!strcmp(a, "--timeout-ms")) opt.timeout_ms = (int)tool_arg_long(prog, a, v, 10, 3600000);
+    else if (!strcmp(a, "--retries")) opt.retries = (int)tool_arg_long(prog, a, v, 0, 100);
+    else if (!strcmp(a, "--heartbeat-ms")) opt.heartbeat_ms = (int)tool_arg_long(prog, a, v, 0, 3600000);
+    else if (!strcmp(a, "--gpio-trigger")) opt.gpio[G_TRIGGER] = v;
+    else if (!strcmp(a, "--gpio-busy")) opt.gpio[G_BUSY] = v;
+    else if (!strcmp(a, "--gpio-ok")) opt.gpio[G_OK] = v;
+    else if (!strcmp(a, "--gpio-start")) opt.gpio[G_START] = v;
+    else if (!strcmp(a, "--image")) {
+      if (sscanf(v, "%dx%d", &opt.width, &opt.height) != 2 || opt.width < 64 || opt.height < 64 ||
+          opt.width > ACAL_MAX_FRAME_WIDTH || opt.height > ACAL_MAX_FRAME_HEIGHT) {
+        fprintf(stderr, "%s: --image expects WxH, 64x64 .. %dx%d\n", prog, ACAL_MAX_FRAME_WIDTH, ACAL_MAX_FRAME_HEIGHT); return 2;
+      }
+    } else { fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a); return 2; }
+  }
+  if (!opt.can) { fprintf(stderr, "%s: --can IFACE is required (see --help)\n", prog); return 2; }
+  char err[512];
+  if (!strcmp(opt.camera, "sim")) {
+    opt.cell.width = opt.width; opt.cell.height = opt.height;
+    if (sim_generate(&opt.cell, &scratch, &truth, err, sizeof err)) { fprintf(stderr, "%s: simulated cell: %s\n", prog, err); return 2; }
+  } else {
+    int r = acal_v4l2_open(&cam, opt.camera, opt.width, opt.height, 0, 25, err, sizeof err);
+    if (r) { fprintf(stderr, "%s: %s\n", prog, err); return 2; }
+    opt.width = cam.width; opt.height = cam.height;
+  }
+  if (open_gpio()) return 2;
+  int r = acal_socketcan_open(&D.can, opt.can, &D.ids, err, sizeof err);
+  if (r) { fprintf(stderr, "%s: %s\n", prog, err); return 2; }
+  acal_can_rx_init(&D.pose_rx, &D.ids, ACAL_CAN_POSE);
+  signal(SIGINT, on_signal);
+  signal(SIGTERM, on_signal);
+  D.t0 = now_ms();
+  D.next_heartbeat = D.t0;
+  LOG("listening on %s, command id 0x%03x", opt.can, (unsigned)acal_can_id(&D.ids, ACAL_CAN_COMMAND));
+  send_status();
+  int exit_status = 0;
+  while (!stop_requested) {
+    long long t = now_ms(), wake = t + 1000;
+    if (opt.heartbeat_ms && D.next_heartbeat < wake) wake = D.next_heartbeat;
+    if (D.waiting && D.deadline < wake) wake = D.deadline;
+    struct pollfd p[2] = {{D.can.fd, POLLIN, 0}, {acal_gpio_fd(&gpio[G_START]), POLLIN, 0}};
+    int np = have_gpio[G_START] ? 2 : 1;
+    int pr = poll(p, (nfds_t)np, wake > t ? (int)(wake - t) : 0);
+    if (pr < 0 && errno != EINTR) { perror("acald: poll"); exit_status = 1; break; }
+    if (pr > 0 && (p[0].revents & (POLLIN | POLLERR | POLLHUP))) {
+      acal_can_frame f;
+      r = acal_socketcan_recv(&D.can, &f, 0);
+      if (r == 1) on_frame(&f);
+      else if (r == -EIO) LOG("CAN error frame (class 0x%x)", (unsigned)D.can.last_error);
+      else if (r < 0) {
+        fprintf(stderr, "acald: CAN interface %s: %s; stopping (the result file is untouched)\n", opt.can, strerror(-r));
+        exit_status = 1;
+        break;
+      }
+    }
+    if (np == 2 && pr > 0 && (p[1].revents & POLLIN)) {
+      int rising = 0;
+      if (acal_gpio_wait_edge(&gpio[G_START], 0, &rising) == 1 && rising) {
+        acal_can_command c = {ACAL_CAN_CMD_START, 0, 1};
+        LOG("start button");
+        begin(&c);
+      }
+    }
+    t = now_ms();
+    if (D.waiting && t >= D.deadline) {
+      if (D.retries_left-- > 0) {
+        LOG("no pose report for station %d: request again (%d left)", D.expected, D.retries_left);
+        resend_motion();
+      } else {
+        fprintf(stderr, "acald: the robot did not report station %d after %d requests\n", D.expected, opt.retries + 1);
+        acal_active_abort(&act);
+        finish(ACAL_CAN_FAILED, ACAL_ERR_TIMEOUT);
+      }
+    }
+    if (opt.heartbeat_ms && t >= D.next_heartbeat) {
+      acal_can_heartbeat h = {(uint8_t)D.state, D.hb_counter++, (uint32_t)(t - D.t0)};
+      acal_can_frame f;
+      acal_can_encode_heartbeat(&D.ids, &h, &f);
+      send_frames(&f, 1);
+      D.next_heartbeat = t + opt.heartbeat_ms;
+    }
+    if (opt.once && (D.state == ACAL_CAN_DONE || D.state == ACAL_CAN_FAILED || D.state == ACAL_CAN_ABORTED)) {
+      exit_status = D.state == ACAL_CAN_DONE ? 0 : D.state == ACAL_CAN_FAILED ? 1 : 3;
+      break;
+    }
+  }
+  fprintf(stderr, "acald: pose frames accepted %u; rejected: length %u, crc %u, order %u, duplicate %u, stale %u\n",
+          (unsigned)D.pose_rx.stats.accepted, (unsigned)D.pose_rx.stats.bad_length, (unsigned)D.pose_rx.stats.bad_crc,
+          (unsigned)D.pose_rx.stats.out_of_order, (unsigned)D.pose_rx.stats.duplicate, (unsigned)D.pose_rx.stats.stale);
+  acal_socketcan_close(&D.can);
+  if (strcmp(opt.camera, "sim")) acal_v4l2_close(&cam);
+  for (int k = 0; k < 4; k++) if (have_gpio[k]) acal_gpio_close(&gpio[k]);
+  return exit_status;
+}
