@@ -38,7 +38,7 @@ TOOL_HDR := tools/common.h tools/sim.h tools/plan_io.h tools/tsai.h tools/render
 HDR := $(wildcard include/acal/*.h) $(wildcard lib/*.h)
 UNIT_TESTS := test_model test_session test_solver test_reliability test_identify test_plan test_active test_blob test_can
 
-.PHONY: all lib tools test test-build demo bench deps clean fuzz fuzz-smoke fuzz-build lint valgrind cross firmware-test paper install install-one uninstall shared
+.PHONY: vmtest all lib tools test test-build demo bench deps clean fuzz fuzz-smoke fuzz-build lint valgrind cross firmware-test paper install install-one uninstall shared
 all: lib tools
 lib: $(B)/libactivecal.a
 tools: $(TOOLS:%=$(B)/bin/%) $(DAEMONS:%=$(B)/bin/%)
@@ -72,7 +72,7 @@ PORT_HDR := port/linux/acal_linux.h
 $(B)/bin/acald $(B)/bin/acal-robotsim: $(B)/bin/%: tools/%.c $(PORT_SRC) $(PORT_HDR) $(TOOL_COMMON) $(TOOL_HDR) $(B)/libactivecal.a
 	@mkdir -p $(dir $@)
 	@test -f /usr/include/gpiod.h || { echo "$@ needs libgpiod: /usr/include/gpiod.h not found (Debian: libgpiod-dev; make deps)"; exit 1; }
-	$(CC) $(CFLAGS) $(TOOL_CFLAGS) -Iport/linux $< $(PORT_SRC) $(TOOL_COMMON) $(B)/libactivecal.a -lgpiod -lm -o $@
+	$(CC) $(CFLAGS) $(TOOL_CFLAGS) -D_DEFAULT_SOURCE -Iport/linux $< $(PORT_SRC) $(TOOL_COMMON) $(B)/libactivecal.a -lgpiod -lm -o $@
 REPORT_PY := -DACAL_REPORT_PY='"$(CURDIR)/tools/report.py"'
 $(B)/bin/%: tools/%.c $(TOOL_COMMON) $(TOOL_HDR) $(B)/libactivecal.a
 	@mkdir -p $(dir $@)
@@ -153,14 +153,19 @@ LINT_SRC := $(wildcard lib/*.c port/linux/*.c)
 lint: deps
 	for real in "" "-DACAL_REAL_FLOAT=1"; do \
 	  cppcheck --quiet --error-exitcode=1 --enable=warning,performance,portability --std=c11 \
-	    --suppress=missingIncludeSystem --inline-suppr -Iinclude -Ilib $(HOST_LIMITS) $$real $(LINT_SRC) || exit 1; done
-	clang-tidy --quiet $(LINT_SRC) -- -std=c11 -Iinclude -Ilib $(HOST_LIMITS)
-	clang-tidy --quiet $(LINT_SRC) -- -std=c11 -Iinclude -Ilib $(HOST_LIMITS) -DACAL_REAL_FLOAT=1
+	    --suppress=missingIncludeSystem --inline-suppr -Iinclude -Ilib -D_DEFAULT_SOURCE $(HOST_LIMITS) $$real $(LINT_SRC) || exit 1; done
+	clang-tidy --quiet $(LINT_SRC) -- -std=c11 -Iinclude -Ilib -D_DEFAULT_SOURCE $(HOST_LIMITS)
+	clang-tidy --quiet $(LINT_SRC) -- -std=c11 -Iinclude -Ilib -D_DEFAULT_SOURCE $(HOST_LIMITS) -DACAL_REAL_FLOAT=1
 	@echo "lint: clean"
 
 # ---- valgrind memcheck on the tools ----
 valgrind: tools
 	sh tests/test_valgrind.sh $(B)/bin
+
+# ---- the port layer and acald against real drivers in a qemu guest ----
+vmtest: deps
+	$(MAKE) REAL=double tools
+	sh tests/vm/run.sh
 
 deps:
 	@sh tests/deps.sh
@@ -204,8 +209,11 @@ install-one: lib tools shared $(B)/$(LIBNAME).pc
 	ln -sf lib$(LIBNAME).so.$(SOVERSION) $(DESTDIR)$(PREFIX)/lib/lib$(LIBNAME).so
 	install -m 644 include/acal/*.h $(DESTDIR)$(PREFIX)/include/acal/
 	install -m 644 $(B)/$(LIBNAME).pc $(DESTDIR)$(PREFIX)/lib/pkgconfig/
-	if [ "$(REAL)" = double ]; then install -m 755 $(TOOLS:%=$(B)/bin/%) $(DESTDIR)$(PREFIX)/bin/; \
-	  install -d $(DESTDIR)$(PREFIX)/share/activecal && install -m 644 tools/report.py $(DESTDIR)$(PREFIX)/share/activecal/; fi
+	if [ "$(REAL)" = double ]; then install -m 755 $(TOOLS:%=$(B)/bin/%) $(DAEMONS:%=$(B)/bin/%) $(DESTDIR)$(PREFIX)/bin/; \
+	  install -d $(DESTDIR)$(PREFIX)/share/activecal $(DESTDIR)$(PREFIX)/share/doc/activecal $(DESTDIR)$(PREFIX)/lib/systemd/system && \
+	  install -m 644 tools/report.py tools/activecal.dbc $(DESTDIR)$(PREFIX)/share/activecal/ && \
+	  install -m 644 docs/can-protocol.md $(DESTDIR)$(PREFIX)/share/doc/activecal/ && \
+	  sed 's|/usr/local|$(PREFIX)|g' tools/systemd/acald.service > $(DESTDIR)$(PREFIX)/lib/systemd/system/acald.service; fi
 install: deps
 	$(MAKE) REAL=double install-one
 	$(MAKE) REAL=float install-one
@@ -213,8 +221,9 @@ uninstall:
 	for n in activecal activecal-float; do \
 	  rm -f $(DESTDIR)$(PREFIX)/lib/lib$$n.a $(DESTDIR)$(PREFIX)/lib/lib$$n.so $(DESTDIR)$(PREFIX)/lib/lib$$n.so.$(SOVERSION) \
 	    $(DESTDIR)$(PREFIX)/lib/lib$$n.so.$(SOVER_FULL) $(DESTDIR)$(PREFIX)/lib/pkgconfig/$$n.pc; done
-	rm -rf $(DESTDIR)$(PREFIX)/include/acal $(DESTDIR)$(PREFIX)/share/activecal
-	rm -f $(addprefix $(DESTDIR)$(PREFIX)/bin/,acal-sim acal-calibrate acal-mc acal-compare acal-plan acal-active acal-export acal-report acal-bench)
+	rm -rf $(DESTDIR)$(PREFIX)/include/acal $(DESTDIR)$(PREFIX)/share/activecal $(DESTDIR)$(PREFIX)/share/doc/activecal
+	rm -f $(DESTDIR)$(PREFIX)/lib/systemd/system/acald.service
+	rm -f $(addprefix $(DESTDIR)$(PREFIX)/bin/,$(TOOLS) acal-bench $(DAEMONS))
 
 clean:
 	rm -rf build build-float build-cross

@@ -50,5 +50,7 @@ else
 fi
 run "firmware" sh port/mps2/firmware-test.sh build-cross
 run "lint" sh tests/test_lint.sh
+run "can-dbc" sh tests/test_can_dbc.sh build/bin
+run "vmtest" sh tests/vm/run.sh
 echo "$pass passed, $fail failed"
 [ "$fail" = 0 ]

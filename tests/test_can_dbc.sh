@@ -10,6 +10,22 @@ if [ ! -x "$venv/bin/python" ] || ! "$venv/bin/python" -c 'import cantools' 2>/d
     { echo "FAIL can-dbc/venv: python3 -m venv failed (Debian: python3-venv; make deps)"; exit 1; }
   "$venv/bin/pip" install -q cantools >/dev/null 2>&1 || { echo "FAIL can-dbc/cantools: pip install cantools failed (PyPI reachable?)"; exit 1; }
 fi
+# the daemons' command lines (the bus itself is tested in make vmtest)
+t() { name=$1 want=$2; shift 2; "$@" >/dev/null 2>"${TMPDIR:-/tmp}/acal-err.$$"; rc=$?
+  if [ $rc = "$want" ]; then echo "PASS can-cli/$name"; else echo "FAIL can-cli/$name: exit $rc, want $want: $(head -c 200 "${TMPDIR:-/tmp}/acal-err.$$")"; fi; }
+t acald-help 0 "$bin/acald" --help
+t acald-needs-can 2 "$bin/acald"
+t acald-no-such-interface 2 "$bin/acald" --can nosuchcan0
+t acald-bad-gpio 2 "$bin/acald" --can nosuchcan0 --gpio-busy nocolon
+t acald-no-such-camera 2 "$bin/acald" --can nosuchcan0 --camera /dev/nosuchvideo
+t robotsim-help 0 "$bin/acal-robotsim" --help
+t robotsim-needs-can 2 "$bin/acal-robotsim"
+t canmsg-help 0 "$bin/acal-canmsg" --help
+t canmsg-bad-model 2 "$bin/acal-canmsg" start --model fancy
+printf '401#01\n' | "$bin/acal-canmsg" decode >/dev/null 2>"${TMPDIR:-/tmp}/acal-err.$$"
+if [ $? = 1 ] && grep -q 'wrong length' "${TMPDIR:-/tmp}/acal-err.$$"; then echo "PASS can-cli/decode-short-frame-rejected"; else echo "FAIL can-cli/decode-short-frame-rejected"; fi
+[ "$("$bin/acal-canmsg" start)" = "401#0101000000000000" ] && echo "PASS can-cli/start-frame" || echo "FAIL can-cli/start-frame: $("$bin/acal-canmsg" start)"
+rm -f "${TMPDIR:-/tmp}/acal-err.$$"
 "$bin/acal-canmsg" sample > "${TMPDIR:-/tmp}/acal-sample.$$" || { echo "FAIL can-dbc/sample"; exit 1; }
 "$venv/bin/python" - tools/activecal.dbc "${TMPDIR:-/tmp}/acal-sample.$$" "$bin/acal-canmsg" <<'PY'
 import json, subprocess, sys, cantools

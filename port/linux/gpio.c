@@ -1,6 +1,5 @@
 /* GPIO lines through libgpiod 1.6: trigger/strobe and status outputs, a
  * start-button input with edge events. */
-#define _DEFAULT_SOURCE
 #include <errno.h>
 #include <gpiod.h>
 #include <stdio.h>

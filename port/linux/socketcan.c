@@ -1,5 +1,4 @@
 /* SocketCAN transport: raw socket, filters for our identifiers, error frames. */
-#define _DEFAULT_SOURCE
 #include <errno.h>
 #include <net/if.h>
 #include <poll.h>

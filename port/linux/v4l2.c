@@ -1,5 +1,4 @@
 /* V4L2 capture: capability check, format negotiation, mmap streaming. */
-#define _DEFAULT_SOURCE
 #include <errno.h>
 #include <fcntl.h>
 #include <poll.h>

@@ -19,7 +19,7 @@ root=$cache/root
 # static programs: the daemon, the robot, the protocol tool, the port tests
 rm -rf "$out/initramfs" && mkdir -p "$out/initramfs/bin" "$out/initramfs/proc" "$out/initramfs/sys" "$out/initramfs/dev" "$out/initramfs/tmp" "$out/initramfs/modules" "$out/initramfs/lib64" "$out/initramfs/lib/x86_64-linux-gnu"
 I=$out/initramfs
-CF="-std=c11 -O2 -Wall -Wextra -Werror -D_POSIX_C_SOURCE=200809L -Iinclude -Itools -Iport/linux -DACAL_MAX_POINTS=1024 -DACAL_MAX_STATIONS=256"
+CF="-std=c11 -O2 -Wall -Wextra -Werror -D_DEFAULT_SOURCE -Iinclude -Itools -Iport/linux -DACAL_MAX_POINTS=1024 -DACAL_MAX_STATIONS=256"
 LIB="lib/*.c tools/common.c tools/sim.c tools/plan_io.c tools/tsai.c tools/render.c"
 for p in acald acal-robotsim; do
   gcc -static $CF tools/$p.c port/linux/*.c $LIB -lgpiod -lm -o "$I/bin/$p" 2>"$out/build.log" || { cat "$out/build.log"; echo "FAIL vm/build-$p"; exit 1; }
