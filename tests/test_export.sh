@@ -3,15 +3,16 @@
 # coefficients to activecal's compensation over the whole image: within 0.05 px
 # on radial (M1) data; on the real KUKA calibration (1928x1208, tangential
 # terms) the five OpenCV coefficients reach only about 0.23 px at the corner,
-# so that case is held to 0.3 px.  ROS and OpenCV files parse.
+# so that case is held to 0.3 px, and OpenCV's 12-coefficient model
+# (--thin-prism) to 0.1 px.  ROS and OpenCV files parse.
 bin=${1:-build/bin}
 data=${ACAL_DATA:-../shared/data}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 py=/usr/bin/python3
 if ! "$py" -c 'import cv2, numpy' 2>/dev/null; then echo "FAIL export/opencv: $py with cv2 not found (Debian: python3-opencv; make deps)"; exit 1; fi
-check() { # name result.json tolerance
-  if ! "$bin/acal-export" "$2" --format json --grid "$tmp/grid" -o "$tmp/x.json" 2>"$tmp/err"; then echo "FAIL export/$1: $(cat "$tmp/err")"; return; fi
+check() { # name result.json tolerance [acal-export options]
+  if ! "$bin/acal-export" "$2" --format json $4 --grid "$tmp/grid" -o "$tmp/x.json" 2>"$tmp/err"; then echo "FAIL export/$1: $(cat "$tmp/err")"; return; fi
   out=$("$py" - "$tmp/x.json" "$tmp/grid" "$3" <<'PY'
 import json, sys
 import numpy as np, cv2
@@ -34,6 +35,7 @@ check m1 "$tmp/m1.json" 0.05
 if [ -f "$data/rwhe-kuka1/session.acal" ]; then
   "$bin/acal-calibrate" "$data/rwhe-kuka1/session.acal" -o "$tmp/kuka.json" >/dev/null 2>&1
   check kuka "$tmp/kuka.json" 0.3
+  check kuka-thin-prism "$tmp/kuka.json" 0.1 --thin-prism
 else echo "FAIL export/kuka: shared data not found at $data"; fi
 "$bin/acal-export" "$tmp/m1.json" --format ros -o "$tmp/ros.yaml" 2>/dev/null
 if "$py" -c "import yaml,sys; d=yaml.safe_load(open('$tmp/ros.yaml')); assert d['distortion_model']=='plumb_bob' and len(d['camera_matrix']['data'])==9 and len(d['projection_matrix']['data'])==12" 2>/dev/null; then

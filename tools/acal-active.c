@@ -63,32 +63,8 @@ int main(int argc, char **argv) {
   }
   char err[200];
   if (sim_generate(&c, &scratch, &truth, err, sizeof err)) { fprintf(stderr, "%s: %s\n", prog, err); return 2; }
-  sim_rng rng;
-  sim_rng_seed(&rng, c.seed ^ 0xac7ull);
-  acal_real R0[9], t0[3];
-  sim_base_pose(R0, t0);
-  acal_status st = acal_active_start(&act, &cfg, R0, t0, c.width, c.height, ACAL_ABI);
-  if (st) { fprintf(stderr, "%s: %s\n", prog, acal_strerror(st)); return 2; }
   int initial_stations = 0;
-  static int pi[ACAL_MAX_POINTS];
-  static uint16_t pts[ACAL_MAX_POINTS];
-  static acal_real u[ACAL_MAX_POINTS], v[ACAL_MAX_POINTS];
-  while (act.state == ACAL_ACTIVE_MOVE || act.state == ACAL_ACTIVE_COMPUTE) {
-    if (act.state == ACAL_ACTIVE_COMPUTE) {
-      if (act.phase == ACAL_PHASE_INITIAL) initial_stations = act.num_stations - act.skipped;
-      acal_active_compute(&act);
-      continue;
-    }
-    int n = sim_observe(&c, &truth, &rng, act.target_R, act.target_t, (act.phase == ACAL_PHASE_INITIAL && act.station == 0) ? 0 : 1, pi, u, v);
-    for (int k = 0; k < n; k++) pts[k] = (uint16_t)pi[k];
-    /* the simulated robot reports its nominal pose as measured; its error is in the images */
-    st = acal_active_report(&act, act.station, act.target_R, act.target_t, n, pts, u, v);
-    if (st) { fprintf(stderr, "%s: station %d: %s\n", prog, (int)act.station, acal_strerror(st)); return 1; }
-  }
-  if (act.state != ACAL_ACTIVE_DONE) {
-    fprintf(stderr, "%s: the procedure %s: %s\n", prog, acal_active_state_name(act.state), acal_strerror(act.status));
-    return 1;
-  }
+  if (sim_run_active(&c, &truth, &act, &cfg, &initial_stations, err, sizeof err)) { fprintf(stderr, "%s: %s\n", prog, err); return 1; }
   printf("acal-active (%s build): %d points, lens M%d, %.2f px noise; truth fx %.3f u0 %.3f\n",
          ACAL_REAL_IS_FLOAT ? "float" : "double", c.points, (int)c.model, c.noise_px, (double)truth.camera.fx, (double)truth.camera.u0);
   show("initial", &act.initial, initial_stations);

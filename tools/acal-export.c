@@ -17,6 +17,11 @@ static const char *usage =
   "IDEAL ones.  The OpenCV coefficients are a least-squares fit of OpenCV's model to\n"
   "activecal's over a 41 x 41 grid of the whole image; the largest difference\n"
   "in pixels is reported (stderr and the file's comments).\n"
+  "  --rational    OpenCV's rational model (k1 k2 p1 p2 k3 k4 k5 k6; ROS\n"
+  "                rational_polynomial)\n"
+  "  --thin-prism  the rational model plus thin prism s1..s4 (12 coefficients,\n"
+  "                cv::calibrateCamera's CALIB_THIN_PRISM_MODEL): the closest\n"
+  "                fit where tangential distortion is strong\n"
   "  --image WxH   image size (default: the \"image\" of the result, else 640x480)\n"
   "  --grid FILE   also write activecal's compensation on the 41 x 41 grid:\n"
   "                lines \"u v x y\" (measured pixel, ideal normalised point)\n"
@@ -24,40 +29,43 @@ static const char *usage =
 
 static acal_result r;
 
-/* Solve the 5x5 normal equations (Gaussian elimination). */
-static int solve5(double A[25], double b[5]) {
-  for (int c = 0; c < 5; c++) {
+/* Solve n x n normal equations (Gaussian elimination with pivoting). */
+static int solve(int n, double *A, double *b) {
+  for (int c = 0; c < n; c++) {
     int p = c;
-    for (int q = c + 1; q < 5; q++) if (fabs(A[5 * q + c]) > fabs(A[5 * p + c])) p = q;
-    if (fabs(A[5 * p + c]) < 1e-300) return -1;
-    for (int k = 0; k < 5; k++) { double t = A[5 * c + k]; A[5 * c + k] = A[5 * p + k]; A[5 * p + k] = t; }
+    for (int q = c + 1; q < n; q++) if (fabs(A[n * q + c]) > fabs(A[n * p + c])) p = q;
+    if (fabs(A[n * p + c]) < 1e-300) return -1;
+    for (int k = 0; k < n; k++) { double t = A[n * c + k]; A[n * c + k] = A[n * p + k]; A[n * p + k] = t; }
     double t = b[c]; b[c] = b[p]; b[p] = t;
-    for (int q = c + 1; q < 5; q++) {
-      double f = A[5 * q + c] / A[5 * c + c];
-      for (int k = c; k < 5; k++) A[5 * q + k] -= f * A[5 * c + k];
+    for (int q = c + 1; q < n; q++) {
+      double f = A[n * q + c] / A[n * c + c];
+      for (int k = c; k < n; k++) A[n * q + k] -= f * A[n * c + k];
       b[q] -= f * b[c];
     }
   }
-  for (int q = 4; q >= 0; q--) {
+  for (int q = n - 1; q >= 0; q--) {
     double s = b[q];
-    for (int k = q + 1; k < 5; k++) s -= A[5 * q + k] * b[k];
-    b[q] = s / A[5 * q + q];
+    for (int k = q + 1; k < n; k++) s -= A[n * q + k] * b[k];
+    b[q] = s / A[n * q + q];
   }
   return 0;
 }
 
-/* OpenCV's distortion of an ideal normalised point. */
-static void cv_distort(const double d[5], double x, double y, double *xd, double *yd) {
-  double r2 = x * x + y * y, rad = 1 + d[0] * r2 + d[1] * r2 * r2 + d[4] * r2 * r2 * r2;
-  *xd = x * rad + 2 * d[2] * x * y + d[3] * (r2 + 2 * x * x);
-  *yd = y * rad + d[2] * (r2 + 2 * y * y) + 2 * d[3] * x * y;
+/* OpenCV's distortion of an ideal normalised point: k1 k2 p1 p2 k3, and with
+ * the rational model k4 k5 k6 in the denominator (d[5..7], 0 otherwise). */
+static void cv_distort(const double d[12], double x, double y, double *xd, double *yd) {
+  double r2 = x * x + y * y, rad = (1 + d[0] * r2 + d[1] * r2 * r2 + d[4] * r2 * r2 * r2) /
+                                   (1 + d[5] * r2 + d[6] * r2 * r2 + d[7] * r2 * r2 * r2);
+  *xd = x * rad + 2 * d[2] * x * y + d[3] * (r2 + 2 * x * x) + d[8] * r2 + d[9] * r2 * r2;
+  *yd = y * rad + d[2] * (r2 + 2 * y * y) + 2 * d[3] * x * y + d[10] * r2 + d[11] * r2 * r2;
 }
 
 /* Fit k1 k2 p1 p2 k3: for measured pixels (u, v) on a grid, activecal gives the
  * ideal normalised point (ubar/fx, vbar/fy); OpenCV must map it back to (u, v).
  * The model is linear in the coefficients. */
-static double fit_opencv(const acal_camera *c, int w, int h, double d[5]) {
+static double fit_opencv(const acal_camera *c, int w, int h, double d[12]) {
   double A[25] = {0}, b[5] = {0};
+  memset(d, 0, 12 * sizeof d[0]);
   enum { G = 41 };
   for (int pass = 0; pass < 2; pass++) {
     double worst = 0;
@@ -84,7 +92,7 @@ static double fit_opencv(const acal_camera *c, int w, int h, double d[5]) {
       }
     if (pass == 0) {
       for (int a = 0; a < 5; a++) A[6 * a] += 1e-12 * (A[6 * a] + 1); /* k3 may be nearly free */
-      if (solve5(A, b)) return -1;
+      if (solve(5, A, b)) return -1;
       memcpy(d, b, sizeof b);
     } else {
       return worst;
@@ -93,13 +101,75 @@ static double fit_opencv(const acal_camera *c, int w, int h, double d[5]) {
   return -1;
 }
 
+/* The rational model is not linear in k4 k5 k6 (np = 8; 12 adds the thin
+ * prism s1..s4): Gauss-Newton (numeric
+ * Jacobian, light damping) on the pixel differences over the grid, from the
+ * five-coefficient fit.  Returns the largest difference, px. */
+static double fit_opencv_rational(const acal_camera *c, int w, int h, double d[12], int np) {
+  enum { G = 41 };
+  static double xs[G * G], ys[G * G], xt[G * G], yt[G * G];
+  int n = 0;
+  for (int i = 0; i < G; i++)
+    for (int j = 0; j < G; j++) {
+      double u = (w - 1) * (double)i / (G - 1), v = (h - 1) * (double)j / (G - 1);
+      acal_real ub, vb;
+      acal_compensate(c, (acal_real)u, (acal_real)v, &ub, &vb, 0);
+      xs[n] = ub / c->fx; ys[n] = vb / c->fy;
+      xt[n] = (u - c->u0) / c->fx; yt[n] = (v - c->v0) / c->fy;
+      n++;
+    }
+  double lambda = 1e-6;
+  for (int it = 0; it < 50; it++) {
+    double A[144] = {0}, g[12] = {0}, cost = 0;
+    for (int k = 0; k < n; k++) {
+      double xd, yd, J[2][12];
+      cv_distort(d, xs[k], ys[k], &xd, &yd);
+      double ex = (xd - xt[k]) * c->fx, ey = (yd - yt[k]) * c->fy;
+      cost += ex * ex + ey * ey;
+      for (int a = 0; a < np; a++) {
+        double dd[12], hx, hy, step = 1e-7;
+        memcpy(dd, d, sizeof dd);
+        dd[a] += step;
+        cv_distort(dd, xs[k], ys[k], &hx, &hy);
+        J[0][a] = (hx - xd) / step * c->fx; J[1][a] = (hy - yd) / step * c->fy;
+      }
+      for (int a = 0; a < np; a++) {
+        g[a] -= J[0][a] * ex + J[1][a] * ey;
+        for (int q = 0; q < np; q++) A[np * a + q] += J[0][a] * J[0][q] + J[1][a] * J[1][q];
+      }
+    }
+    for (int a = 0; a < np; a++) A[(np + 1) * a] *= 1 + lambda;
+    if (solve(np, A, g)) return -1;
+    double trial[12], tc = 0;
+    memcpy(trial, d, sizeof trial);
+    for (int a = 0; a < np; a++) trial[a] = d[a] + g[a];
+    for (int k = 0; k < n; k++) {
+      double xd, yd;
+      cv_distort(trial, xs[k], ys[k], &xd, &yd);
+      tc += pow((xd - xt[k]) * c->fx, 2) + pow((yd - yt[k]) * c->fy, 2);
+    }
+    if (tc < cost) { memcpy(d, trial, sizeof trial); lambda /= 10; if (cost - tc < 1e-12 * cost) break; }
+    else lambda *= 10;
+  }
+  double worst = 0;
+  for (int k = 0; k < n; k++) {
+    double xd, yd;
+    cv_distort(d, xs[k], ys[k], &xd, &yd);
+    double e = hypot((xd - xt[k]) * c->fx, (yd - yt[k]) * c->fy);
+    if (e > worst) worst = e;
+  }
+  return worst;
+}
+
 int main(int argc, char **argv) {
   const char *prog = "acal-export", *in = NULL, *fmt = NULL, *out = NULL, *grid = NULL;
-  int w = 0, h = 0;
+  int w = 0, h = 0, rational = 0;
   for (int k = 1; k < argc; k++) {
     const char *a = argv[k], *v = (k + 1 < argc) ? argv[k + 1] : NULL;
     if (!strcmp(a, "-h") || !strcmp(a, "--help")) { fputs(usage, stdout); return 0; }
     if (!strcmp(a, "--format") && v) { fmt = v; k++; }
+    else if (!strcmp(a, "--rational")) rational = 1;
+    else if (!strcmp(a, "--thin-prism")) rational = 2;
     else if ((!strcmp(a, "-o") || !strcmp(a, "--out")) && v) { out = v; k++; }
     else if (!strcmp(a, "--grid") && v) { grid = v; k++; }
     else if (!strcmp(a, "--image") && v) {
@@ -117,9 +187,14 @@ int main(int argc, char **argv) {
   if (tool_read_result_json_image(in, &r, &iw, &ih)) return 2;
   if (!w) { w = iw > 0 ? iw : 640; h = ih > 0 ? ih : 480; }
   const acal_camera *c = &r.camera;
-  double d[5];
+  double d[12];
   double worst = fit_opencv(c, w, h, d);
+  int nd = rational == 2 ? 12 : rational ? 8 : 5;
+  if (worst >= 0 && rational) worst = fit_opencv_rational(c, w, h, d, nd);
   if (worst < 0) { fprintf(stderr, "%s: the distortion fit failed\n", prog); return 2; }
+  char dl[400] = "";
+  for (int k = 0; k < nd; k++) snprintf(dl + strlen(dl), sizeof dl - strlen(dl), "%s%.10g", k ? ", " : "", d[k]);
+  const char *dnames = rational == 2 ? "k1 k2 p1 p2 k3 k4 k5 k6 s1 s2 s3 s4" : rational ? "k1 k2 p1 p2 k3 k4 k5 k6" : "k1 k2 p1 p2 k3";
   acal_real q[4];
   acal_rot_to_quat(r.R_cg, q);
   FILE *f = out ? fopen(out, "w") : stdout;
@@ -129,24 +204,25 @@ int main(int argc, char **argv) {
   if (!strcmp(fmt, "opencv")) {
     fprintf(f, "%%YAML:1.0\n---\n");
     fprintf(f, "# activecal result %s, model %s. Pixels: origin at the centre of the top-left pixel.\n", in, acal_model_name(r.model));
-    fprintf(f, "# distortion_coefficients (k1 k2 p1 p2 k3) are OpenCV's model fitted to activecal's over the whole\n");
+    fprintf(f, "# distortion_coefficients (%s) are OpenCV's model fitted to activecal's over the whole\n", dnames);
     fprintf(f, "# %dx%d image; largest difference %.4f px.\n# %s\n", w, h, worst, conv);
     fprintf(f, "image_width: %d\nimage_height: %d\n", w, h);
     fprintf(f, "camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ %.10g, 0., %.10g, 0., %.10g, %.10g, 0., 0., 1. ]\n",
             (double)c->fx, (double)c->u0, (double)c->fy, (double)c->v0);
-    fprintf(f, "distortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n   data: [ %.10g, %.10g, %.10g, %.10g, %.10g ]\n",
-            d[0], d[1], d[2], d[3], d[4]);
+    fprintf(f, "distortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: %d\n   dt: d\n   data: [ %s ]\n", nd, dl);
     fprintf(f, "hand_eye_matrix: !!opencv-matrix\n   rows: 4\n   cols: 4\n   dt: d\n   data: [ ");
     for (int a = 0; a < 3; a++) fprintf(f, "%.12g, %.12g, %.12g, %.10g, ", (double)r.R_cg[3 * a], (double)r.R_cg[3 * a + 1], (double)r.R_cg[3 * a + 2], (double)r.t_cg[a]);
     fprintf(f, "0., 0., 0., 1. ]\n");
   } else if (!strcmp(fmt, "ros")) {
-    fprintf(f, "# activecal result %s (ROS camera_info, plumb_bob); distortion fitted over the image, largest\n", in);
+    fprintf(f, "# activecal result %s (ROS camera_info, %s); distortion fitted over the image, largest\n", in,
+            rational ? "rational_polynomial" : "plumb_bob");
     fprintf(f, "# difference %.4f px.  %s\n", worst, conv);
     fprintf(f, "# static transform gripper -> camera (metres): x y z qx qy qz qw =\n#   %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n",
             (double)r.t_cg[0] / 1000, (double)r.t_cg[1] / 1000, (double)r.t_cg[2] / 1000, (double)q[1], (double)q[2], (double)q[3], (double)q[0]);
     fprintf(f, "image_width: %d\nimage_height: %d\ncamera_name: activecal\n", w, h);
     fprintf(f, "camera_matrix:\n  rows: 3\n  cols: 3\n  data: [%.10g, 0, %.10g, 0, %.10g, %.10g, 0, 0, 1]\n", (double)c->fx, (double)c->u0, (double)c->fy, (double)c->v0);
-    fprintf(f, "distortion_model: plumb_bob\ndistortion_coefficients:\n  rows: 1\n  cols: 5\n  data: [%.10g, %.10g, %.10g, %.10g, %.10g]\n", d[0], d[1], d[2], d[3], d[4]);
+    fprintf(f, "distortion_model: %s\ndistortion_coefficients:\n  rows: 1\n  cols: %d\n  data: [%s]\n",
+            rational ? "rational_polynomial" : "plumb_bob", nd, dl);
     fprintf(f, "rectification_matrix:\n  rows: 3\n  cols: 3\n  data: [1, 0, 0, 0, 1, 0, 0, 0, 1]\n");
     fprintf(f, "projection_matrix:\n  rows: 3\n  cols: 4\n  data: [%.10g, 0, %.10g, 0, 0, %.10g, %.10g, 0, 0, 0, 1, 0]\n", (double)c->fx, (double)c->u0, (double)c->fy, (double)c->v0);
   } else {
@@ -155,8 +231,8 @@ int main(int argc, char **argv) {
     fprintf(f, "[0, 0, 0, 1]],\n    \"quaternion_wxyz\": [%.12g, %.12g, %.12g, %.12g],\n", (double)q[0], (double)q[1], (double)q[2], (double)q[3]);
     fprintf(f, "    \"translation_mm\": [%.10g, %.10g, %.10g], \"translation_m\": [%.10g, %.10g, %.10g]},\n",
             (double)r.t_cg[0], (double)r.t_cg[1], (double)r.t_cg[2], (double)r.t_cg[0] / 1000, (double)r.t_cg[1] / 1000, (double)r.t_cg[2] / 1000);
-    fprintf(f, "  \"opencv\": {\"camera_matrix\": [[%.10g, 0, %.10g], [0, %.10g, %.10g], [0, 0, 1]], \"dist_coeffs\": [%.10g, %.10g, %.10g, %.10g, %.10g],\n",
-            (double)c->fx, (double)c->u0, (double)c->fy, (double)c->v0, d[0], d[1], d[2], d[3], d[4]);
+    fprintf(f, "  \"opencv\": {\"camera_matrix\": [[%.10g, 0, %.10g], [0, %.10g, %.10g], [0, 0, 1]], \"dist_coeffs\": [%s],\n",
+            (double)c->fx, (double)c->u0, (double)c->fy, (double)c->v0, dl);
     fprintf(f, "             \"image\": [%d, %d], \"fit_max_error_px\": %.6g}\n}\n", w, h, worst);
   }
   if (out && fclose(f)) { perror(out); return 2; }

@@ -24,6 +24,9 @@ static const char *usage =
   "  --seed N             first seed (default 1)\n"
   "  --identify           instead: identify the model of each run (F-test,\n"
   "                       --alpha, default 0.01) and count the choices\n"
+  "  --active             with --identify: run the whole active procedure\n"
+  "                       (acal-active: initial motions, plan, identification on\n"
+  "                       the final data); --motions is then not used\n"
   "  --planned            instead: the initial calibration of each run (its motion\n"
   "                       set), a plan of about the same size (acal_plan_motions:\n"
   "                       3 levels of 3x3 translations, one 15 deg tilt at 4\n"
@@ -52,7 +55,7 @@ int main(int argc, char **argv) {
   acal_options_default(&o);
   o.model = ACAL_MODEL_NONE;
   long runs = 100;
-  int mode_identify = 0, mode_planned = 0, mode_fig5 = 0, tsv = 0;
+  int mode_identify = 0, mode_planned = 0, mode_fig5 = 0, tsv = 0, active = 0;
   double alpha = 0.01;
   for (int k = 1; k < argc; k++) {
     const char *a = argv[k], *v = (k + 1 < argc) ? argv[k + 1] : NULL;
@@ -67,6 +70,7 @@ int main(int argc, char **argv) {
       else if (!strcmp(v, "full")) o.model = ACAL_MODEL_FULL;
       else { fprintf(stderr, "%s: --model expects none, radial or full\n", prog); return 2; }
     } else if (!strcmp(a, "--identify")) mode_identify = 1;
+    else if (!strcmp(a, "--active")) active = 1;
     else if (!strcmp(a, "--planned")) mode_planned = 1;
     else if (!strcmp(a, "--fig5")) mode_fig5 = 1;
     else if (!strcmp(a, "--tsv")) tsv = 1;
@@ -87,13 +91,20 @@ int main(int argc, char **argv) {
       c.seed = seed0 + (uint64_t)r;
       if (sim_generate(&c, &problem, &truth, err, sizeof err)) { fprintf(stderr, "%s: %s\n", prog, err); return 2; }
       acal_identification id;
-      if (acal_identify(&problem, &o, (acal_real)alpha, &ws, &res, &id)) { fail++; continue; }
+      if (active) { /* the whole procedure: identification on its final (planned) data */
+        static acal_active act;
+        acal_active_config cfg;
+        acal_active_config_default(&cfg);
+        cfg.alpha = (acal_real)alpha;
+        if (sim_run_active(&c, &truth, &act, &cfg, NULL, err, sizeof err)) { fail++; continue; }
+        id = act.id;
+      } else if (acal_identify(&problem, &o, (acal_real)alpha, &ws, &res, &id)) { fail++; continue; }
       chosen[id.chosen]++;
     }
     double rate = (double)chosen[c.model] / (double)runs;
-    if (tsv) printf("identify\t%d\t%g\t%ld\t%ld\t%ld\t%ld\t%.4f\n", (int)c.model, c.noise_px, chosen[0], chosen[1], chosen[2], fail, rate);
-    else printf("acal-mc --identify: M%d data, %g px, %ld runs: none %ld, radial %ld, radial+tangential %ld, failed %ld; correct %.1f%%\n",
-                (int)c.model, c.noise_px, runs, chosen[0], chosen[1], chosen[2], fail, 100 * rate);
+    if (tsv) printf("%s\t%d\t%g\t%ld\t%ld\t%ld\t%ld\t%.4f\n", active ? "identify-active" : "identify", (int)c.model, c.noise_px, chosen[0], chosen[1], chosen[2], fail, rate);
+    else printf("acal-mc --identify%s: M%d data, %g px, %ld runs: none %ld, radial %ld, radial+tangential %ld, failed %ld; correct %.1f%%\n",
+                active ? " --active" : "", (int)c.model, c.noise_px, runs, chosen[0], chosen[1], chosen[2], fail, 100 * rate);
     return 0;
   }
   if (mode_fig5) { /* Fig. 5: 3-D reconstruction, activecal against the modified Tsai method */

@@ -32,6 +32,8 @@ static const char *usage =
   "                        acal-render's renderer, track the discs, and record\n"
   "                        the tracked centres instead of noisy projections;\n"
   "                        the station frames go to DIR/station_NNN.pgm\n"
+  "  --perspective-correction  with --images: correct each centre by the\n"
+  "                        perspective offset of its disc (true normals)\n"
   RENDER_OPTIONS_HELP
   "  -h, --help            this text\n"
   "Exit status: 0 written, 2 bad arguments or output error.\n";
@@ -58,6 +60,7 @@ int main(int argc, char **argv) {
     if (!strcmp(a, "-o") || !strcmp(a, "--out")) { NEED(); out = v; }
     else if (!strcmp(a, "--truth")) { NEED(); truth_path = v; }
     else if (!strcmp(a, "--images")) { NEED(); images = v; }
+    else if (!strcmp(a, "--perspective-correction")) camera.correct_perspective = 1;
     else if (!strcmp(a, "--plan")) {
       NEED();
       if (tool_load_plan(v, &plan)) return 2;
@@ -77,7 +80,9 @@ int main(int argc, char **argv) {
     if (c.width > ACAL_MAX_FRAME_WIDTH || c.height > ACAL_MAX_FRAME_HEIGHT) {
       fprintf(stderr, "%s: --images: frames above %dx%d\n", prog, ACAL_MAX_FRAME_WIDTH, ACAL_MAX_FRAME_HEIGHT); return 2;
     }
+    int correct = camera.correct_perspective;
     sim_camera_init(&camera, c.width, c.height, c.seed);
+    camera.correct_perspective = correct;
     camera.rc = rc;
     camera.dir = images;
     c.observe = sim_camera_observe;

@@ -38,6 +38,12 @@ static const char *usage =
   "                        V4L2 device such as /dev/video0\n"
   "  --image WxH           frame size (default 640x480; V4L2 may negotiate another)\n"
   "  --points N, --distortion M, --seed N   the simulated cell (as acal-sim)\n"
+  "  --disc-normal X,Y,Z   the targets' plane normal in the station-0 camera frame\n"
+  "                        (default 0,0,-1: facing the camera at the start); the\n"
+  "                        final calibration corrects each centre by its disc's\n"
+  "                        perspective offset (docs/tracking.md) computed with the\n"
+  "                        initial calibration\n"
+  "  --no-perspective-correction   keep the raw centres\n"
   "  --steps K             initial motions: K steps along/about each gripper axis\n"
   "                        (default 4: 49 stations)\n"
   "  --timeout-ms MS       wait for each pose report (default 5000)\n"
@@ -61,6 +67,8 @@ typedef struct options {
   const char *can, *result, *camera;
   int width, height, steps, timeout_ms, retries, heartbeat_ms, once, verbose;
   const char *gpio[4]; /* trigger busy ok start */
+  int correct;          /* perspective correction of the final data */
+  acal_real normal_c0[3];
   sim_config cell;
 } options;
 
@@ -74,6 +82,10 @@ static acal_detect_work work;
 static acal_v4l2 cam;
 static uint8_t gray[ACAL_MAX_FRAME_WIDTH * ACAL_MAX_FRAME_HEIGHT];
 static acal_gpio_line gpio[4];
+/* the blob behind each observation, for the perspective correction */
+typedef struct obs_blob { int phase, station, point; acal_blob blob; } obs_blob; /* the procedure restarts station numbers per phase */
+static obs_blob blobrec[ACAL_MAX_OBS];
+static int nblobrec;
 static int have_gpio[4];
 enum { G_TRIGGER, G_BUSY, G_OK, G_START };
 
@@ -230,7 +242,8 @@ static void publish(void) {
 
 /* The points at the station the robot reports: the simulated camera renders
  * and tracks; a V4L2 camera is triggered, grabbed and tracked. */
-static int capture(const acal_real R[9], const acal_real t[3], uint16_t *pt, acal_real *u, acal_real *v, acal_status *why) {
+static int capture(const acal_real R[9], const acal_real t[3], uint16_t *pt, acal_real *u, acal_real *v, acal_blob *blob,
+                   acal_status *why) {
   if (have_gpio[G_TRIGGER]) acal_gpio_pulse(&gpio[G_TRIGGER], 100);
   static int ip[ACAL_MAX_POINTS];
   int n = 0;
@@ -242,6 +255,7 @@ static int capture(const acal_real R[9], const acal_real t[3], uint16_t *pt, aca
     acal_station_frame_make(truth.R_cg, truth.t_cg, Rg, tg, &f);
     n = sim_camera_observe(&simcam, &truth, &f, D.capture_index++, ip, u, v);
     if (n < 0) { fprintf(stderr, "acald: camera: %s\n", simcam.err); *why = ACAL_ERR_DEVICE; return -1; }
+    for (int k = 0; k < n; k++) blob[k] = simcam.tr.track[ip[k]].blob;
   } else {
     char err[256];
     int r = acal_v4l2_grab(&cam, gray, 2000, err, sizeof err);
@@ -273,14 +287,43 @@ static int capture(const acal_real R[9], const acal_real t[3], uint16_t *pt, aca
       acal_tracker_update(&tracker, &fr, pp, &work);
     }
     for (int k = 0; k < tracker.num_tracks; k++)
-      if (tracker.track[k].state == ACAL_TRACK_OK) { ip[n] = k; u[n] = tracker.track[k].blob.u; v[n] = tracker.track[k].blob.v; n++; }
+      if (tracker.track[k].state == ACAL_TRACK_OK) {
+        ip[n] = k; u[n] = tracker.track[k].blob.u; v[n] = tracker.track[k].blob.v; blob[n] = tracker.track[k].blob; n++;
+      }
   }
   for (int k = 0; k < n; k++) pt[k] = (uint16_t)ip[k];
   return n;
 }
 
+/* Before the final calibration: each centre plus its disc's perspective
+ * offset, with the disc normal carried to the station by the initial
+ * calibration (eq. 7: n_cj = W n_c0). */
+static void correct_perspective(void) {
+  acal_problem *p = &act.problem;
+  int corrected = 0;
+  double sum = 0;
+  for (int k = 0; k < p->num_obs; k++) {
+    acal_obs *o = &p->obs[k];
+    const obs_blob *b = NULL;
+    for (int r = 0; r < nblobrec && !b; r++) if (blobrec[r].phase == act.phase && blobrec[r].station == o->station && blobrec[r].point == o->point) b = &blobrec[r];
+    acal_real R[9], t[3], Rg[9], tg[3], n[3], du, dv;
+    if (!b || acal_problem_pose(p, o->station, R, t)) continue;
+    acal_motion_from_poses(act.R_bg0, act.t_bg0, R, t, Rg, tg);
+    acal_station_frame f;
+    acal_station_frame_make(act.initial.R_cg, act.initial.t_cg, Rg, tg, &f);
+    acal_mat3_vec(f.W, opt.normal_c0, n);
+    if (acal_blob_perspective_offset(&b->blob, &act.initial.camera, n, &du, &dv)) continue;
+    o->u = b->blob.u + du;
+    o->v = b->blob.v + dv;
+    sum += sqrt((double)(du * du + dv * dv));
+    corrected++;
+  }
+  LOG("perspective correction: %d of %d observations, mean offset %.4f px", corrected, p->num_obs, corrected ? sum / corrected : 0.0);
+}
+
 static void advance(void) {
   while (act.state == ACAL_ACTIVE_COMPUTE) {
+    if (opt.correct && act.phase == ACAL_PHASE_PLANNED) correct_perspective();
     set_state(ACAL_CAN_COMPUTING);
     acal_active_compute(&act);
     LOG("computed: state %s, %s", acal_active_state_name(act.state), acal_strerror(act.status));
@@ -308,10 +351,14 @@ static void on_pose(const acal_can_pose *p) {
   set_state(ACAL_CAN_CAPTURING);
   static uint16_t pt[ACAL_MAX_POINTS];
   static acal_real u[ACAL_MAX_POINTS], v[ACAL_MAX_POINTS];
+  static acal_blob blob[ACAL_MAX_POINTS];
   acal_status why = ACAL_OK;
-  int n = capture(R, t, pt, u, v, &why);
+  int n = capture(R, t, pt, u, v, blob, &why);
   if (n < 0) { finish(ACAL_CAN_FAILED, why); return; }
+  int station = act.station, phase = act.phase;
   acal_status st = n > 0 ? acal_active_report(&act, act.station, R, t, n, pt, u, v) : acal_active_skip(&act, act.station);
+  if (!st && n > 0)
+    for (int k = 0; k < n && nblobrec < ACAL_MAX_OBS; k++) blobrec[nblobrec++] = (obs_blob){phase, station, pt[k], blob[k]};
   if (st && n > 0) { LOG("station %d: %s; skipped", act.station, acal_strerror(st)); st = acal_active_skip(&act, act.station); }
   if (st && act.state != ACAL_ACTIVE_FAILED) { finish(ACAL_CAN_FAILED, st); return; }
   advance();
@@ -333,6 +380,7 @@ static void begin(const acal_can_command *c) {
   D.started = 0;
   D.error = ACAL_OK;
   D.capture_index = 0;
+  nblobrec = 0;
   if (!strcmp(opt.camera, "sim")) {
     sim_camera_init(&simcam, opt.width, opt.height, opt.cell.seed);
     simcam.step_px = 6;
@@ -398,6 +446,8 @@ int main(int argc, char **argv) {
   opt.camera = "sim";
   opt.width = 640; opt.height = 480; opt.steps = 4;
   opt.timeout_ms = 5000; opt.retries = 5; opt.heartbeat_ms = 1000;
+  opt.correct = 1;
+  opt.normal_c0[2] = -1;
   sim_config_default(&opt.cell);
   memset(&D, 0, sizeof D);
   acal_can_ids_default(&D.ids);
@@ -405,6 +455,7 @@ int main(int argc, char **argv) {
     const char *a = argv[k], *v = k + 1 < argc ? argv[k + 1] : NULL;
     if (!strcmp(a, "-h") || !strcmp(a, "--help")) { fputs(usage, stdout); return 0; }
     if (!strcmp(a, "--once")) { opt.once = 1; continue; }
+    if (!strcmp(a, "--no-perspective-correction")) { opt.correct = 0; continue; }
     if (!strcmp(a, "-v") || !strcmp(a, "--verbose")) { opt.verbose = 1; continue; }
     if (tool_sim_option(prog, argc, argv, &k, &opt.cell)) continue;
     if (!v) { fprintf(stderr, "%s: unknown option or missing value '%s' (see --help)\n", prog, a); return 2; }
@@ -413,6 +464,13 @@ int main(int argc, char **argv) {
     else if (!strcmp(a, "--base")) D.ids.base = (uint16_t)tool_arg_long(prog, a, v, 0, 0x7a0);
     else if (!strcmp(a, "--node")) D.ids.node = (uint8_t)tool_arg_long(prog, a, v, 0, 15);
     else if (!strcmp(a, "--result")) opt.result = v;
+    else if (!strcmp(a, "--disc-normal")) {
+      double x, y, z;
+      if (sscanf(v, "%lf,%lf,%lf", &x, &y, &z) != 3 || !(x * x + y * y + z * z > 1e-12)) {
+        fprintf(stderr, "%s: --disc-normal expects X,Y,Z, not all zero\n", prog); return 2;
+      }
+      opt.normal_c0[0] = (acal_real)x; opt.normal_c0[1] = (acal_real)y; opt.normal_c0[2] = (acal_real)z;
+    }
     else if (!strcmp(a, "--camera")) opt.camera = v;
     else if (!strcmp(a, "--steps")) opt.steps = (int)tool_arg_long(prog, a, v, 1, 8);
     else if (!strcmp(a, "--timeout-ms")) opt.timeout_ms = (int)tool_arg_long(prog, a, v, 10, 3600000);

@@ -9,6 +9,7 @@ rows = [l.rstrip("\n").split("\t") for l in open(tsv) if l.strip()]
 t1 = [r for r in rows if r[0] == "table1"]
 t1s = {r[2]: float(r[5]) for r in rows if r[0] == "table1s"}  # station-clustered sigma, model none
 fig4 = [r for r in rows if r[0] == "identify"]
+fig4a = [r for r in rows if r[0] == "identify-active"]
 t2 = [r for r in rows if r[0] == "planned"]
 f5 = sorted(([float(x) for x in r[1:6]] for r in rows if r[0] == "fig5"), key=lambda v: v[0])
 
@@ -95,6 +96,30 @@ md.append("The paper reports more than 97% correct where the noise is within 20%
           "often identified as radial: with two points the tangential part is only about 1 px where the points "
           "are seen. `tests/test_identify.c` shows 100% for M2 with 20 points. Robot noise also inflates F1 a "
           "little, which is why M0 data are not at the 99% that alpha = 0.01 would give.\n")
+
+if fig4a:
+    md.append("### The same test where activecal makes it: after the active procedure\n")
+    md.append("Command: `acal-mc --runs N --distortion M0|M1|M2 --noise S --identify --active`: the whole procedure "
+              "of `acal-active` (49 initial stations, the plan, about 133 stations in all), and the F-test on the final "
+              "data, as `acal-calibrate --model auto` and `acald` run it. The planned stations bring the points to the "
+              "image corners, where the distortion is.\n")
+    md.append("| data | noise | noise / distortion | none | radial | radial+tangential | correct |")
+    md.append("| --- | ---: | ---: | ---: | ---: | ---: | ---: |")
+    dist = {"0": None, "1": 6.6, "2": 2.3}
+    worst = None
+    for r in fig4a:
+        d, n = r[1], float(r[2])
+        cnt = [int(r[3]), int(r[4]), int(r[5])]
+        rate = float(r[7])
+        rel = f"{100 * n / dist[d]:.0f}%" if dist[d] else "-"
+        md.append(f"| M{d} | {n:g} px | {rel} | {cnt[0]} | {cnt[1]} | {cnt[2]} | {100 * rate:.1f}% |")
+        if dist[d] and n <= 0.2 * dist[d] + 1e-9 and (worst is None or rate < worst[0]):
+            worst = (rate, d, n)
+    md.append("")
+    if worst:
+        md.append(f"Target (at least 97% correct where the noise is within 20% of the distortion; M1 6.6 px radial, "
+                  f"M2 2.3 px tangential at the corner): the lowest rate in that range is {100 * worst[0]:.1f}% "
+                  f"(M{worst[1]} at {worst[2]:g} px), so the target is {'met' if worst[0] >= 0.97 else 'missed there'}.\n")
 
 # Table II
 md.append("## Table II: sigmas of the initial against the planned calibration\n")

@@ -20,6 +20,11 @@ for d in M0 M1 M2; do
     "$bin/acal-mc" --runs "$runs" --motions large --distortion "$d" --noise "$n" --identify --tsv >> "$work/results.tsv"
   done
 done
+echo "paper: Fig. 4 through the active procedure ($runs runs per point)" >&2
+for dn in "M0 0.5" "M0 1.0" "M1 0.5" "M1 1.0" "M1 1.3" "M2 0.1" "M2 0.25" "M2 0.35" "M2 0.46"; do
+  set -- $dn
+  "$bin/acal-mc" --runs "$runs" --distortion "$1" --noise "$2" --identify --active --tsv >> "$work/results.tsv"
+done
 echo "paper: Fig. 5 ($runs runs per point)" >&2
 for n in 0.1 0.25 0.5 0.75 1.0 1.25; do
   "$bin/acal-mc" --runs "$runs" --motions large --distortion M1 --noise "$n" --fig5 --tsv >> "$work/results.tsv"

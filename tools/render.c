@@ -304,7 +304,13 @@ int sim_camera_observe(void *ctx, const acal_result *truth, const acal_station_f
     if (t->state == ACAL_TRACK_LOST) cam->lost++;
     if (t->state == ACAL_TRACK_AMBIGUOUS) cam->ambiguous++;
     if (t->state != ACAL_TRACK_OK) continue;
-    point[n] = i; u[n] = t->blob.u; v[n] = t->blob.v; n++;
+    point[n] = i; u[n] = t->blob.u; v[n] = t->blob.v;
+    if (cam->correct_perspective) {
+      acal_real n0[3] = {(acal_real)cam->rc.normal_c0[0], (acal_real)cam->rc.normal_c0[1], (acal_real)cam->rc.normal_c0[2]}, nj[3], du, dv;
+      acal_mat3_vec(f->W, n0, nj);
+      if (!acal_blob_perspective_offset(&t->blob, &truth->camera, nj, &du, &dv)) { u[n] += du; v[n] += dv; }
+    }
+    n++;
   }
   return n;
 }

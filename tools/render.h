@@ -43,6 +43,8 @@ typedef struct sim_camera {
   const char *dir;           /* if set, each station's frame is written as DIR/station_NNN.pgm */
   int width, height;
   double step_px;            /* largest image motion between streamed frames (default 4) */
+  int correct_perspective;   /* add acal_blob_perspective_offset() with the discs' true
+                                normals (a real cell would use its calibration's) */
   int frames, lost, ambiguous; /* statistics */
   char err[4200];
   /* state */

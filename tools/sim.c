@@ -294,3 +294,33 @@ int sim_write_session(FILE *f, const acal_problem *p, const char *comment) {
   }
   return ferror(f) ? -1 : 0;
 }
+
+int sim_run_active(const sim_config *c, const acal_result *truth, acal_active *act, const acal_active_config *cfg,
+                   int *initial_stations, char *err, size_t errlen) {
+  sim_rng rng;
+  sim_rng_seed(&rng, c->seed ^ 0xac7ull);
+  acal_real R0[9], t0[3];
+  sim_base_pose(R0, t0);
+  acal_status st = acal_active_start(act, cfg, R0, t0, c->width, c->height, ACAL_ABI);
+  if (st) { snprintf(err, errlen, "%s", acal_strerror(st)); return -1; }
+  static int pi[ACAL_MAX_POINTS];
+  static uint16_t pts[ACAL_MAX_POINTS];
+  static acal_real u[ACAL_MAX_POINTS], v[ACAL_MAX_POINTS];
+  while (act->state == ACAL_ACTIVE_MOVE || act->state == ACAL_ACTIVE_COMPUTE) {
+    if (act->state == ACAL_ACTIVE_COMPUTE) {
+      if (act->phase == ACAL_PHASE_INITIAL && initial_stations) *initial_stations = act->num_stations - act->skipped;
+      acal_active_compute(act);
+      continue;
+    }
+    int n = sim_observe(c, truth, &rng, act->target_R, act->target_t, (act->phase == ACAL_PHASE_INITIAL && act->station == 0) ? 0 : 1, pi, u, v);
+    for (int k = 0; k < n; k++) pts[k] = (uint16_t)pi[k];
+    /* the simulated robot reports its nominal pose as measured; its error is in the images */
+    st = acal_active_report(act, act->station, act->target_R, act->target_t, n, pts, u, v);
+    if (st) { snprintf(err, errlen, "station %d: %s", (int)act->station, acal_strerror(st)); return -1; }
+  }
+  if (act->state != ACAL_ACTIVE_DONE) {
+    snprintf(err, errlen, "the procedure %s: %s", acal_active_state_name(act->state), acal_strerror(act->status));
+    return -1;
+  }
+  return 0;
+}

@@ -60,6 +60,11 @@ int sim_observe(const sim_config *c, const acal_result *truth, sim_rng *rng, con
  * Returns the number injected. */
 int sim_inject_outliers(acal_problem *p, double fraction, double min_px, double max_px, uint64_t seed,
                         unsigned char *flags);
+/* The complete active procedure (acal_active_*) against the cell of c and
+ * truth: the robot goes where the state machine asks, the camera reports.
+ * 0 when it is done; -1 with the reason in err. */
+int sim_run_active(const sim_config *c, const acal_result *truth, acal_active *act, const acal_active_config *cfg,
+                   int *initial_stations, char *err, size_t errlen);
 /* Write p as an acal-session 1 file. */
 int sim_write_session(FILE *f, const acal_problem *p, const char *comment);
 

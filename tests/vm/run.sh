@@ -72,10 +72,11 @@ bad = []
 for k in ("fx", "fy", "u0", "v0"):
     e, s = abs(r["camera"][k] - t["camera"][k]), r["sigma"][k]
     print("    %-4s %.3f truth %.3f sigma %.3f px: error %.1f sigma" % (k, r["camera"][k], t["camera"][k], s, e / s if s else 0))
-    if e > max(5 * s, 0.2): bad.append(k)
+    if e > max(5 * s, 0.2) or e > 1.0 or not s > 0: bad.append(k)
 for i in range(3):
     e, s = abs(r["hand_eye"]["t"][i] - t["hand_eye"]["t"][i]), r["sigma"]["t"][i]
     print("    t%d   %.3f truth %.3f sigma %.3f mm: error %.1f sigma" % (i, r["hand_eye"]["t"][i], t["hand_eye"]["t"][i], s, e / s if s else 0))
-    if e > max(5 * s, 0.15): bad.append("t%d" % i)
-print(("FAIL" if bad else "PASS") + " vm/e2e-result-matches-truth: intrinsics within max(5 sigma, 0.2 px), t_cg within max(5 sigma, 0.15 mm)%s" % ((": " + ", ".join(bad)) if bad else ""))
+    if e > max(5 * s, 0.15) or e > 0.5 or not s > 0: bad.append("t%d" % i)
+if not r.get("rms_px", 99) < 0.5: bad.append("rms %s px" % r.get("rms_px"))
+print(("FAIL" if bad else "PASS") + " vm/e2e-result-matches-truth: intrinsics within max(5 sigma, 0.2 px) and 1 px, t_cg within max(5 sigma, 0.15 mm) and 0.5 mm%s" % ((": " + ", ".join(bad)) if bad else ""))
 PY
