@@ -38,7 +38,7 @@ TOOL_HDR := tools/common.h tools/sim.h tools/plan_io.h tools/tsai.h tools/render
 HDR := $(wildcard include/acal/*.h) $(wildcard lib/*.h)
 UNIT_TESTS := test_model test_session test_solver test_reliability test_identify test_plan test_active test_blob test_can
 
-.PHONY: vmtest all lib tools test test-build demo bench deps clean fuzz fuzz-smoke fuzz-build lint valgrind cross firmware-test paper install install-one uninstall shared
+.PHONY: deb vmtest all lib tools test test-build demo bench deps clean fuzz fuzz-smoke fuzz-build lint valgrind cross firmware-test paper install install-one uninstall shared
 all: lib tools
 lib: $(B)/libactivecal.a
 tools: $(TOOLS:%=$(B)/bin/%) $(DAEMONS:%=$(B)/bin/%)
@@ -217,6 +217,9 @@ install-one: lib tools shared $(B)/$(LIBNAME).pc
 install: deps
 	$(MAKE) REAL=double install-one
 	$(MAKE) REAL=float install-one
+# make deb: a Debian package of the install (PREFIX=/usr) in build/
+deb: deps
+	sh tools/deb.sh build
 uninstall:
 	for n in activecal activecal-float; do \
 	  rm -f $(DESTDIR)$(PREFIX)/lib/lib$$n.a $(DESTDIR)$(PREFIX)/lib/lib$$n.so $(DESTDIR)$(PREFIX)/lib/lib$$n.so.$(SOVERSION) \

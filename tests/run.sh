@@ -39,6 +39,7 @@ done
 run "valgrind" sh tests/test_valgrind.sh build/bin
 run "paper-reduced" sh tests/test_paper.sh
 run "install" sh tests/test_install.sh
+run "deb" sh tests/test_deb.sh
 run "export" sh tests/test_export.sh build/bin
 run "report" sh tests/test_report.sh build/bin
 run "images" sh tests/test_images.sh build/bin

@@ -1,0 +1,78 @@
+/* The complete active self-calibration as one state machine: initial
+ * motions, initial calibration, model identification, planned motions, final
+ * calibration.  It never blocks and does no I/O: a host tool or the CAN
+ * daemon asks it where to move the robot, reports what the robot measured
+ * and the camera saw, and calls acal_active_compute() when it says so.
+ *
+ *   acal_active_start()                       -> MOVE (station 0 = here)
+ *   loop: MOVE:    move to a->target_R/t, then acal_active_report() (or
+ *                  acal_active_skip() if the station cannot be had)
+ *         COMPUTE: acal_active_compute()       -> MOVE (planned phase) or DONE
+ *   DONE: a->result; FAILED: a->status; acal_active_abort() at any time.
+ */
+#ifndef ACAL_ACTIVE_H
+#define ACAL_ACTIVE_H
+
+#include "acal/identify.h"
+#include "acal/plan.h"
+
+typedef enum acal_active_state {
+  ACAL_ACTIVE_IDLE = 0,
+  ACAL_ACTIVE_MOVE,      /* move to the target and report station a->station */
+  ACAL_ACTIVE_COMPUTE,   /* call acal_active_compute() */
+  ACAL_ACTIVE_DONE,      /* a->result holds the final calibration */
+  ACAL_ACTIVE_FAILED,    /* a->status says why */
+  ACAL_ACTIVE_ABORTED
+} acal_active_state;
+
+enum { ACAL_PHASE_INITIAL = 0, ACAL_PHASE_PLANNED = 1 };
+
+typedef struct acal_active_config {
+  acal_options options;   /* for both calibrations; options.model is used when identify = 0 */
+  int identify;           /* F-test in both calibrations; default 1 (the final one decides) */
+  acal_real alpha;        /* its significance; default 0.01 */
+  int plan;               /* planned second sequence; default 1 (0: done after the initial one) */
+  int default_limits;     /* 1 (default): acal_plan_limits_default() around the initial calibration */
+  acal_plan_limits limits;/* used when default_limits = 0 */
+  /* initial motions from station 0: translations along the gripper axes of
+   * +-k step_mm and rotations about them of +-k step_deg, k = 1..steps
+   * (z rotations 1.5x); defaults 15 mm, 3 deg, 4 (49 stations) */
+  acal_real step_mm, step_deg;
+  int steps;
+} acal_active_config;
+
+typedef struct acal_active {
+  acal_active_config cfg;
+  acal_active_state state;
+  acal_status status;            /* last error (FAILED) */
+  int32_t phase;                 /* ACAL_PHASE_* */
+  int32_t station;               /* station to move to and report (MOVE) */
+  int32_t num_stations;          /* stations of this phase */
+  int32_t skipped;               /* stations skipped in this phase */
+  acal_real target_R[9], target_t[3]; /* flange pose to move to (MOVE), base <- gripper, mm */
+  acal_real R_bg0[9], t_bg0[3];  /* station 0 */
+  acal_problem problem;
+  acal_workspace ws;
+  acal_result initial;           /* the initial calibration */
+  acal_result result;            /* the final calibration (DONE) */
+  acal_identification id;       /* of the last calibration run */
+  acal_plan plan;
+} acal_active;
+
+void acal_active_config_default(acal_active_config *c);
+/* Start at the robot's current flange pose, which becomes station 0. */
+acal_status acal_active_start(acal_active *a, const acal_active_config *c, const acal_real R_bg[9],
+                              const acal_real t_bg[3], int32_t width, int32_t height, uint32_t abi);
+/* The robot's MEASURED pose after it settled at station `station`, and the
+ * n points the camera saw there.  ACAL_ERR_STALE_STATION for any other
+ * station; bad data keep their own status and the state is unchanged. */
+acal_status acal_active_report(acal_active *a, int32_t station, const acal_real R_bg[9], const acal_real t_bg[3],
+                               int32_t n, const uint16_t *point, const acal_real *u, const acal_real *v);
+/* The station could not be reached or seen: go on without it. */
+acal_status acal_active_skip(acal_active *a, int32_t station);
+/* The calibration work of state COMPUTE (CPU only). */
+acal_status acal_active_compute(acal_active *a);
+void acal_active_abort(acal_active *a);
+const char *acal_active_state_name(acal_active_state s);
+
+#endif

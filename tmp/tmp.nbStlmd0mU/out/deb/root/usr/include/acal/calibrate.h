@@ -1,0 +1,208 @@
+/* Self-calibration: closed-form start (Sec. II), Gauss-Newton/Levenberg-
+ * Marquardt refinement on the bordered block-diagonal normal equations (15)
+ * solved by the reduction (22)-(23), and Gauss-Markov covariances (24)-(28).
+ *
+ * Storage: the caller owns acal_workspace and acal_result; their sizes are
+ * compile-time constants (sizeof) set by ACAL_MAX_POINTS and nothing is
+ * allocated.  A call never writes outside them.
+ */
+#ifndef ACAL_CALIBRATE_H
+#define ACAL_CALIBRATE_H
+
+#include "acal/camera.h"
+#include "acal/problem.h"
+
+/* Robust loss on the 2-D residual r of one observation, applied by
+ * iteratively reweighted least squares inside the same reduction. */
+typedef enum acal_loss {
+  ACAL_LOSS_NONE = 0,   /* least squares */
+  ACAL_LOSS_HUBER = 1,  /* quadratic to c sigma, linear beyond */
+  ACAL_LOSS_CAUCHY = 2  /* (c sigma)^2 log(1 + |r|^2 / (c sigma)^2) */
+} acal_loss;
+
+typedef struct acal_options {
+  acal_model model;               /* distortion model to estimate; default ACAL_MODEL_FULL */
+  /* Station classification: a station whose rotation from station 0 is below
+   * this angle counts as a pure translation (its virtual point enters the
+   * perspective-matrix fit). Default 0.05 deg. */
+  acal_real translation_max_deg;
+  /* Virtual points count as coplanar when their smallest spread (singular
+   * value of the centred point set) is below this fraction of the largest.
+   * Default 0.02. */
+  acal_real coplanar_ratio;
+  /* Smallest accepted ratio of eigenvalues, smallest/largest, of the scaled
+   * normal matrices of the linear start steps (t_cg; perspective matrix gap).
+   * Default 1e-6 (double), 1e-4 (float). */
+  acal_real min_eig_ratio;
+  int max_iterations;             /* linear solves in the refinement; default 50 */
+  /* Stop when the step is this small in units of the estimates' own
+   * standard deviations: dx^T N dx <= (step_sigma_tolerance * sigma0)^2 with
+   * sigma0^2 = cost / (n - m), so no parameter moves by more than this
+   * fraction of its sigma.  Default 0.01. */
+  acal_real step_sigma_tolerance;
+  /* Stop when max_k |g_k| / sqrt(N_kk) <= gradient_tolerance * sqrt(cost / n)
+   * (the scaled gradient is at rounding level). Default 1e-10 / 1e-5. */
+  acal_real gradient_tolerance;
+  acal_real initial_lambda;       /* LM damping relative to diag(N); default 1e-6 */
+  /* A global whose variance inflation exceeds this is reported weak
+   * (summary.weak); default 1e4, i.e. correlations multiply its sigma by 100. */
+  acal_real max_inflation;
+  /* If > 0: a condition number of the scaled reduced system above this makes
+   * the calibration fail with ACAL_ERR_ILL_CONDITIONED instead of warning.
+   * Default 0 (warn only). */
+  acal_real max_condition;
+  int skip_refinement;            /* 1: closed-form start only */
+  /* Outliers.  loss != NONE refines with the robust loss first (its sigma
+   * estimated robustly from the residuals); reject_outliers then runs data
+   * snooping: Baarda's w-test w = e / (sigma0 sqrt(q_vv)) on every residual,
+   * rejection of the observations above w_critical, least-squares re-solve,
+   * until none is above.  Rejected observations are flagged in
+   * acal_workspace.rejected and counted in summary.rejected. */
+  acal_loss loss;                 /* default ACAL_LOSS_NONE */
+  acal_real loss_width;           /* c in robust sigmas; 0 = 1.345 (Huber), 2.385 (Cauchy) */
+  int reject_outliers;            /* default 0 */
+  acal_real w_critical;           /* default 3.29 (two-sided alpha = 0.001) */
+  /* A global is weak when a 1-sigma change of it moves the image at the
+   * corner by more than this many pixels; default 2. */
+  acal_real max_sigma_px;
+  /* 1: sigmas from acal_covariance_station_robust() instead of the
+   * Gauss-Markov theorem; default 0. */
+  int station_robust_sigma;
+} acal_options;
+
+typedef enum acal_stop {
+  ACAL_STOP_NONE = 0,         /* no refinement ran */
+  ACAL_STOP_SMALL_STEP,       /* step below step_sigma_tolerance sigmas */
+  ACAL_STOP_GRADIENT,         /* gradient at rounding level */
+  ACAL_STOP_ZERO_COST,        /* residuals at rounding level (exact data) */
+  ACAL_STOP_NO_PROGRESS,      /* damping grew without a cost decrease */
+  ACAL_STOP_MAX_ITERATIONS
+} acal_stop;
+
+const char *acal_stop_name(acal_stop s);
+
+typedef struct acal_summary {
+  acal_status status;
+  acal_stop stop;
+  int iterations;             /* linear solves of the refinement */
+  int translations;           /* stations classified as pure translations (station 0 excluded) */
+  int compounds;              /* stations with rotation */
+  int equations;              /* n: 2 per observation used */
+  int unknowns;               /* m: active globals + 3 per point */
+  acal_real initial_cost, final_cost; /* sum of squared residuals, px^2 */
+  acal_real rms_px;           /* sqrt(cost / n) */
+  acal_real sigma0_px;        /* sqrt(cost / (n - m)), eq. (21) */
+  /* Conditioning of the reduced system (23) at the solution, after scaling
+   * it to unit diagonal: largest / smallest eigenvalue. */
+  acal_real condition;
+  /* Variance inflation of each global (ACAL_P_* order): how much its variance
+   * grows through correlation with the others, (S^-1)_kk S_kk >= 1. */
+  acal_real inflation[ACAL_NUM_GLOBAL];
+  /* Image effect of each global's sigma: how far a 1-sigma change moves a
+   * point at the image corner, px (0 for excluded parameters). */
+  acal_real sigma_effect_px[ACAL_NUM_GLOBAL];
+  /* ACAL_P_* bits of the weak globals: inflation above max_inflation or
+   * sigma_effect_px above max_sigma_px */
+  uint32_t weak;
+  int rejected;               /* observations rejected as outliers */
+} acal_summary;
+
+typedef struct acal_result {
+  acal_model model;
+  acal_camera camera;
+  acal_real R_cg[9], t_cg[3];          /* X_g = R_cg X_c + t_cg, mm */
+  acal_real rpy[3];                    /* of R_cg, rad */
+  int32_t num_points;
+  acal_real X[ACAL_MAX_POINTS][3];     /* points in <c0>, mm */
+  /* Gauss-Markov, eqs. (24)-(26), scaled by sigma0^2 (0 for excluded params) */
+  acal_real sigma_camera[7];           /* u0 v0 fx fy k1 p1 p2 */
+  acal_real sigma_rpy[3];              /* rad */
+  acal_real sigma_t[3];                /* mm */
+  acal_real sigma_X[ACAL_MAX_POINTS][3];
+  acal_real cov_global[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL]; /* ACAL_P_* order, w = body increment */
+  acal_real cov_X[ACAL_MAX_POINTS][9];
+  int has_covariance;
+  acal_summary summary;
+} acal_result;
+
+/* Per-point blocks of (15): A_i (3x3), B_i (3 x m, paper's layout) and e_i. */
+typedef struct acal_point_block {
+  acal_real A[9], B[3 * ACAL_NUM_GLOBAL], e[3];
+  acal_real Ainv[9];
+  int32_t nobs;
+} acal_point_block;
+
+typedef struct acal_workspace {
+  acal_point_block pt[ACAL_MAX_POINTS];
+  acal_real B0[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL], e0[ACAL_NUM_GLOBAL];
+  acal_real S[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL];   /* reduced matrix of (23) */
+  acal_real D[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL];   /* eq. (24) */
+  acal_real dx0[ACAL_NUM_GLOBAL];                   /* step of the globals, ACAL_P_* order */
+  acal_real dX[ACAL_MAX_POINTS][3];                 /* step of the points, eq. (22) */
+  acal_real Xtrial[ACAL_MAX_POINTS][3];
+  int32_t active[ACAL_NUM_GLOBAL];                  /* active global indices */
+  int32_t m;                                        /* their count */
+  uint8_t is_translation[ACAL_MAX_STATIONS];
+  /* robust loss in force for acal_normal_equations(): kind and sigma (px) */
+  int32_t loss;
+  acal_real loss_sigma, loss_width;
+  int32_t num_rejected;
+  uint8_t rejected[(ACAL_MAX_OBS + 7) / 8];         /* bit k: observation k left out as an outlier */
+} acal_workspace;
+
+/* 1 if observation k (index into acal_problem.obs) was rejected as an outlier. */
+static inline int acal_obs_rejected(const acal_workspace *ws, int k) {
+  return (ws->rejected[k >> 3] >> (k & 7)) & 1;
+}
+
+void acal_options_default(acal_options *o);
+
+/* The whole calibration: start, refinement, covariance. */
+acal_status acal_calibrate(const acal_problem *p, const acal_options *o,
+                           acal_workspace *ws, acal_result *res);
+
+/* Closed-form start only (Sec. II): fills res with zero distortion. */
+acal_status acal_initial_estimate(const acal_problem *p, const acal_options *o,
+                                  acal_workspace *ws, acal_result *res);
+
+/* Refine res in place (res must hold a start). */
+acal_status acal_refine(const acal_problem *p, const acal_options *o,
+                        acal_workspace *ws, acal_result *res);
+
+/* Gauss-Markov covariances at res, eqs. (21), (24)-(26). */
+acal_status acal_covariance(const acal_problem *p, acal_workspace *ws, acal_result *res);
+
+/* Short name of global parameter k ("fx", "t_z", "rot_x", ...) and the kind
+ * of motion that constrains it; for reports of weak parameters. */
+const char *acal_param_name(int k);
+const char *acal_param_motion_hint(int k);
+
+/* Station-clustered covariance (a "sandwich" with one cluster per station):
+ * replaces cov_global, cov_X and the sigmas computed by acal_covariance() (call
+ * it first) with estimates that also hold when the robot's pose errors, shared
+ * by every point at a station, matter.  Needs observations grouped by
+ * station (as sessions are written); the cross-covariances (27)-(28) stay
+ * Gauss-Markov. */
+acal_status acal_covariance_station_robust(const acal_problem *p, acal_workspace *ws, acal_result *res);
+
+/* Cross-covariances on request, valid after acal_covariance() with the same ws:
+ * eq. (27) between points i and k (3x3), eq. (28) between point i and the
+ * globals (3 x ACAL_NUM_GLOBAL, ACAL_P_* columns). */
+acal_status acal_covariance_points(const acal_workspace *ws, const acal_result *res,
+                                   int i, int k, acal_real cov[9]);
+acal_status acal_covariance_point_global(const acal_workspace *ws, const acal_result *res,
+                                         int i, acal_real cov[3 * ACAL_NUM_GLOBAL]);
+
+/* Low level, exposed for tests and benchmarks: accumulate the normal
+ * equations (15) at res (blocks into ws) and return the cost; then solve
+ * them by the reduction (22)-(23) with damping lambda (relative to the
+ * diagonal), writing ws->dx0 and ws->dX.  ws->active/m must be set
+ * (acal_workspace_set_model). */
+void acal_workspace_set_model(acal_workspace *ws, acal_model model);
+/* No loss, no rejections; acal_initial_estimate() calls it. */
+void acal_workspace_reset(acal_workspace *ws);
+acal_status acal_normal_equations(const acal_problem *p, const acal_result *res,
+                                  acal_workspace *ws, acal_real *cost);
+acal_status acal_reduce_solve(const acal_problem *p, acal_workspace *ws, acal_real lambda);
+
+#endif

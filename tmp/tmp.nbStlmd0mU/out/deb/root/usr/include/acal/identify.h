@@ -1,0 +1,43 @@
+/* Model identification (Sec. III-A): which distortion model the data
+ * support, by the F-tests (16)-(19) as corrected in the design notes.
+ *
+ *   F1 = [(E(none) - E(full)) / 3] / [E(full) / (n - m)]   ~ F(3, n - m)
+ *   F2 = [(E(radial) - E(full)) / 2] / [E(full) / (n - m)] ~ F(2, n - m)
+ *
+ * E is the sum of squared residuals of a calibration with that model, n the
+ * number of scalar equations and m all unknowns of the full model.  If F1 <=
+ * F_{1-alpha}(3, n - m) the data do not support any distortion ("none"); else
+ * if F2 <= F_{1-alpha}(2, n - m) only the radial term ("radial"); else
+ * "radial+tangential".  The F quantile is computed here (regularised
+ * incomplete beta and its inverse), with no outside library.
+ */
+#ifndef ACAL_IDENTIFY_H
+#define ACAL_IDENTIFY_H
+
+#include "acal/calibrate.h"
+
+typedef struct acal_identification {
+  acal_real alpha;             /* significance level, e.g. 0.01 */
+  acal_real F1, F2;            /* statistics (16), (17) */
+  acal_real F1_crit, F2_crit;  /* F_{1-alpha}(3, n-m), F_{1-alpha}(2, n-m) */
+  acal_real cost[3];           /* E for none, radial, full (px^2); 0 if that run failed */
+  acal_status run_status[3];   /* status of each model's calibration */
+  int dof;                     /* n - m of the full model */
+  acal_model chosen;
+} acal_identification;
+
+/* Regularised incomplete beta function I_x(a, b), a, b > 0, x in [0, 1]. */
+acal_real acal_betai(acal_real a, acal_real b, acal_real x);
+/* F distribution: P(F <= x) with (d1, d2) degrees of freedom, and its
+ * p-quantile (the x with P(F <= x) = p).  Return NaN for invalid arguments. */
+acal_real acal_f_cdf(acal_real x, acal_real d1, acal_real d2);
+acal_real acal_f_quantile(acal_real p, acal_real d1, acal_real d2);
+
+/* Calibrate with each model (options as given, model overridden), test, and
+ * leave the chosen model's calibration in res.  If the full model cannot be
+ * calibrated (e.g. singular), radial is tested against none with F(1, n-m);
+ * if that fails too, "none" is taken.  Fails only if no model calibrates. */
+acal_status acal_identify(const acal_problem *p, const acal_options *o, acal_real alpha,
+                          acal_workspace *ws, acal_result *res, acal_identification *id);
+
+#endif

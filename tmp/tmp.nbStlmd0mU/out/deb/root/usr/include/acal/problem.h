@@ -1,0 +1,65 @@
+/* Calibration data: robot poses and image observations, and the session-file
+ * reader (interfaces.md, "acal-session 1").  The reader takes one line at a
+ * time and does no I/O, so firmware can feed it from any transport. */
+#ifndef ACAL_PROBLEM_H
+#define ACAL_PROBLEM_H
+
+#include "acal/config.h"
+#include "acal/status.h"
+
+/* One transform per station, to keep firmware RAM small: the measured flange
+ * pose T_bg (base <- gripper, mm) as added, replaced in place by the paper's
+ * motion H_g0j = inv(T_bg_j) T_bg_0 when acal_problem_finish() runs
+ * (is_motion = 1).  acal_problem_pose() gives T_bg back at any time. */
+typedef struct acal_station {
+  acal_real R_g0j[9], t_g0j[3];
+  uint8_t has_pose;
+  uint8_t is_motion;
+} acal_station;
+
+typedef struct acal_obs {
+  acal_real u, v;    /* measured pixel */
+  uint16_t station;  /* j */
+  uint16_t point;    /* i */
+} acal_obs;
+
+typedef struct acal_problem {
+  uint32_t abi;                    /* ACAL_ABI of the caller, checked */
+  int32_t width, height;           /* image size, px (0 until given) */
+  int32_t num_stations;            /* highest station index + 1 */
+  int32_t num_points;              /* highest point index + 1 */
+  int32_t num_obs;
+  int32_t finished;                /* acal_problem_finish() succeeded */
+  /* session reader state */
+  int32_t line_no;                 /* lines fed so far (1-based number of the last) */
+  int32_t header_seen;
+  acal_real R_bg0[9], t_bg0[3];    /* T_bg of station 0, kept by acal_problem_finish() */
+  acal_station stations[ACAL_MAX_STATIONS];
+  acal_obs obs[ACAL_MAX_OBS];
+  uint8_t seen[(ACAL_MAX_STATIONS * ACAL_MAX_POINTS + 7) / 8]; /* duplicate-obs bitmap */
+} acal_problem;
+
+/* Empty problem. Call as acal_problem_init(p, ACAL_ABI). */
+acal_status acal_problem_init(acal_problem *p, uint32_t abi);
+acal_status acal_problem_set_image(acal_problem *p, int32_t width, int32_t height);
+/* Measured pose of station j: t (mm), q = (w, x, y, z) unit quaternion. */
+acal_status acal_problem_add_pose(acal_problem *p, int32_t j, const acal_real t[3], const acal_real q[4]);
+/* The same with a rotation matrix (must be orthonormal to 1e-3). */
+acal_status acal_problem_add_pose_matrix(acal_problem *p, int32_t j, const acal_real R[9], const acal_real t[3]);
+acal_status acal_problem_add_obs(acal_problem *p, int32_t j, int32_t i, acal_real u, acal_real v);
+/* Check consistency and compute the relative motions H_g0j.  More data may
+ * be added afterwards (call it again). */
+acal_status acal_problem_finish(acal_problem *p);
+/* The measured pose T_bg of station j (before or after finishing). */
+acal_status acal_problem_pose(const acal_problem *p, int32_t j, acal_real R[9], acal_real t[3]);
+
+/* Feed one line of a session file (without or with its newline; len bytes, no
+ * NUL needed).  On error p->line_no is the offending line's number and the
+ * problem keeps everything accepted before it. */
+acal_status acal_session_line(acal_problem *p, const char *line, size_t len);
+
+/* Number parser shared by the text formats: the whole token [s, s+len) must
+ * be a finite decimal number. Returns 0 or -1. */
+int acal_parse_real(const char *s, size_t len, acal_real *out);
+
+#endif
