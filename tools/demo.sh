@@ -21,9 +21,21 @@ echo "== 3. The whole active procedure: initial motions, calibration, model iden
 echo "==    planned motions, final calibration (the library's state machine driving the cell)"
 echo "$ $bin/acal-active --distortion M1 --seed 3"
 "$bin/acal-active" --distortion M1 --seed 3
+echo
+echo "== 4. The same cell through camera frames: dark discs rendered with perspective, lens,"
+echo "==    blur, vignetting and sensor noise; the tracker follows them along every motion"
+mkdir -p "$out/frames"
+echo "$ $bin/acal-sim --images $out/frames --distortion M1 -o $out/tracked.acal --truth $out/tracked-truth.json"
+"$bin/acal-sim" --images "$out/frames" --distortion M1 -o "$out/tracked.acal" --truth "$out/tracked-truth.json"
+echo "$ $bin/acal-track $out/frames/station_000.pgm"
+"$bin/acal-track" "$out/frames/station_000.pgm"
+echo "$ $bin/acal-calibrate $out/tracked.acal --truth $out/tracked-truth.json"
+"$bin/acal-calibrate" "$out/tracked.acal" --truth "$out/tracked-truth.json" 2>/dev/null | head -12
+echo "   (the initial motions keep the discs near the image centre, where the M1 lens barely"
+echo "    distorts: the F-test may keep model none here; step 3's planned stations reach the corners)"
 if [ -f "$data/rwhe-kuka1/session.acal" ]; then
   echo
-  echo "== 4. Real data: a KUKA arm, 476 chessboard corners used as points of unknown position"
+  echo "== 5. Real data: a KUKA arm, 476 chessboard corners used as points of unknown position"
   echo "$ $bin/acal-calibrate $data/rwhe-kuka1/session.acal -o $out/kuka.json"
   "$bin/acal-calibrate" "$data/rwhe-kuka1/session.acal" -o "$out/kuka.json" | head -20
   echo "   (target-based OpenCV reference: fx 2067.4, fy 2068.2, t_cg (258.2 33.1 -103.2) mm from"
