@@ -32,7 +32,10 @@ run_e2e() { # name expected-status robotsim-options -- acald-options; start comm
   dp=$!
   sleep 1
   t0=$(date +%s)
-  cansend vcan0 "$start"
+  case "$start" in
+    pull:*) echo pull-up > "${start#pull:}";;   # the start button: gpio-sim drives the input line
+    *) cansend vcan0 "$start";;
+  esac
   [ -n "$extra" ] && { sleep 3; cansend vcan0 "$extra"; }
   wait $dp; rc=$?
   t1=$(date +%s)
@@ -42,6 +45,7 @@ run_e2e() { # name expected-status robotsim-options -- acald-options; start comm
 }
 candump -L vcan0 > /tmp/candump.log 2>&1 &
 cdp=$!
+gdir=/sys/devices/platform/$dev/$chip
 run_e2e calibrate 0 "" "--result /tmp/result.json" 401#0101000000000000
 kill $cdp 2>/dev/null
 if [ -f /tmp/result.json ]; then
@@ -58,9 +62,33 @@ run_e2e robot-silent 1 "--silent-after 3" "--result /tmp/result.json --timeout-m
 cmp -s /tmp/result.json /tmp/good.json && echo "PASS vm/silent-keeps-last-good" || echo "FAIL vm/silent-keeps-last-good"
 run_e2e drops-duplicates 0 "--drop 0.03 --duplicate 0.1 --reorder 0.03 --stale 0.05 --seed 5" "--result /tmp/faulty.json --timeout-ms 400 --retries 10" 401#0100000000000000
 grep -q '"camera"' /tmp/faulty.json 2>/dev/null && echo "PASS vm/faulty-bus-result-written" || echo "FAIL vm/faulty-bus-result-written"
-run_e2e abort 3 "" "--result /tmp/result.json" 401#0100000000000000 401#0200000000000000
+run_e2e abort 3 "" "--result /tmp/result.json -v" 401#0100000000000000 401#0200000000000000
 cmp -s /tmp/result.json /tmp/good.json && echo "PASS vm/abort-keeps-last-good" || echo "FAIL vm/abort-keeps-last-good"
 ls /tmp/result.json.tmp.* >/dev/null 2>&1 && echo "FAIL vm/no-temporary-left" || echo "PASS vm/no-temporary-left"
+# the status lines: busy while running, ok after success (acald keeps running here;
+# the lines return to gpio-sim's pull when it exits)
+acal-robotsim --can vcan0 --exit-idle-ms 60000 > /tmp/robot.log 2>&1 &
+rp=$!
+acald --can vcan0 --steps 2 --result /tmp/gpio.json --gpio-busy $chip:2 --gpio-ok $chip:3 > /tmp/acald.log 2>&1 &
+dp=$!
+sleep 1; cansend vcan0 401#0100000000000000; sleep 3
+busy=$(cat $gdir/sim_gpio2/value)
+n=0; while [ ! -f /tmp/gpio.json ] && [ $n -lt 120 ]; do sleep 1; n=$((n + 1)); done; sleep 1
+ok=$(cat $gdir/sim_gpio3/value); idle=$(cat $gdir/sim_gpio2/value)
+kill $dp $rp 2>/dev/null; wait $dp $rp 2>/dev/null
+[ "$busy" = 1 ] && [ "$ok" = 1 ] && [ "$idle" = 0 ] && echo "PASS vm/e2e-gpio-status-lines: busy 1 while running; ok 1, busy 0 after success" ||
+  echo "FAIL vm/e2e-gpio-status-lines: busy $busy while running; ok $ok busy $idle after"
+# a second start while running is refused; the start button starts a run (aborted here)
+acal-robotsim --can vcan0 --exit-idle-ms 60000 > /tmp/robot.log 2>&1 &
+rp=$!
+acald $A -v --result /tmp/result.json > /tmp/acald.log 2>&1 &
+dp=$!
+sleep 1; cansend vcan0 401#0100000000000000; sleep 2; cansend vcan0 401#0100000000000000; sleep 1; cansend vcan0 401#0200000000000000
+wait $dp; kill $rp 2>/dev/null; wait $rp 2>/dev/null
+grep -q 'start while busy: ignored' /tmp/acald.log && echo "PASS vm/e2e-start-while-busy-refused" || { echo "FAIL vm/e2e-start-while-busy-refused"; tail -3 /tmp/acald.log; }
+run_e2e start-button 3 "" "--result /tmp/result.json -v --gpio-start $chip:4" pull:$gdir/sim_gpio4/pull 401#0200000000000000
+grep -q 'start button' /tmp/acald.log && echo "PASS vm/e2e-start-button-starts" || echo "FAIL vm/e2e-start-button-starts"
+cmp -s /tmp/result.json /tmp/good.json && echo "PASS vm/button-abort-keeps-last-good" || echo "FAIL vm/button-abort-keeps-last-good"
 
 # last: the camera vanishes mid-stream (vivid unbound)
 [ -n "$cap" ] && port_test v4l2-unplug "$cap" /sys/bus/platform/drivers/vivid/unbind vivid.0
