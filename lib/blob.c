@@ -16,6 +16,8 @@ void acal_detect_options_default(acal_detect_options *o) {
   o->centre = ACAL_CENTRE_WEIGHTED;
 }
 
+static int frame_ok(const acal_frame *f) { return f && f->px && f->width >= 1 && f->height >= 1 && f->stride >= f->width; }
+
 static int32_t find_root(acal_run *r, int32_t i) {
   while (r[i].parent != i) {
     r[i].parent = r[r[i].parent].parent; /* path halving */
@@ -243,7 +245,7 @@ acal_status acal_detect(const acal_frame *f, const acal_detect_options *o, acal_
   if (n) *n = 0;
   if (stats) *stats = st;
   if (!o || !w || !n || (max_blobs > 0 && !blobs) || max_blobs < 0) return ACAL_ERR_ARGUMENT;
-  if (!f || !f->px || f->width < 1 || f->height < 1 || f->stride < f->width) return ACAL_ERR_FRAME;
+  if (!frame_ok(f)) return ACAL_ERR_FRAME;
   if (f->width > ACAL_MAX_FRAME_WIDTH || f->height > ACAL_MAX_FRAME_HEIGHT) return ACAL_ERR_LIMIT;
   if (!(o->min_contrast > 0) || !(o->k_sigma >= 0) || o->window_px < 1 || !(o->min_area >= 1) ||
       !(o->max_area >= o->min_area) || !(o->max_axis_ratio >= 1) || !(o->min_fill > 0 && o->min_fill <= 1) ||
@@ -333,7 +335,7 @@ acal_status acal_tracker_add(acal_tracker *t, const acal_blob *b, int *id) {
 
 acal_status acal_tracker_update(acal_tracker *t, const acal_frame *f, const acal_real (*pred)[2], acal_detect_work *w) {
   if (!t || !w || !(t->gate_px > 0)) return ACAL_ERR_ARGUMENT;
-  if (!f || !f->px || f->width < 1 || f->height < 1 || f->stride < f->width) return ACAL_ERR_FRAME;
+  if (!frame_ok(f)) return ACAL_ERR_FRAME;
   for (int id = 0; id < t->num_tracks; id++) {
     acal_track *k = &t->track[id];
     acal_real pu = k->blob.u + k->du, pv = k->blob.v + k->dv;

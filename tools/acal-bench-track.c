@@ -3,7 +3,6 @@
  * process (the memory-read floor). */
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include "common.h"
 #include "render.h"
 
@@ -12,12 +11,6 @@ static const char *usage =
   "Time full-frame detection and region-of-interest tracking of 4 discs on\n"
   "rendered frames; print ms per frame, MB/s and the ratio to a plain pass\n"
   "that sums every pixel of the frame (same process, same frames).\n";
-
-static double now(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 static uint8_t img[ACAL_MAX_FRAME_WIDTH * ACAL_MAX_FRAME_HEIGHT];
 static acal_detect_work work;
@@ -32,9 +25,7 @@ int main(int argc, char **argv) {
     if (!strcmp(argv[k], "-h") || !strcmp(argv[k], "--help")) { fputs(usage, stdout); return 0; }
     if (!strcmp(argv[k], "--seconds") && k + 1 < argc) min_s = tool_arg_double("acal-bench-track", "--seconds", argv[++k]);
     else if (!strcmp(argv[k], "--image") && k + 1 < argc) {
-      if (sscanf(argv[++k], "%dx%d", &w, &h) != 2 || w < 64 || h < 64 || w > ACAL_MAX_FRAME_WIDTH || h > ACAL_MAX_FRAME_HEIGHT) {
-        fprintf(stderr, "acal-bench-track: bad --image\n"); return 2;
-      }
+      tool_arg_size("acal-bench-track", "--image", argv[++k], 64, ACAL_MAX_FRAME_WIDTH, ACAL_MAX_FRAME_HEIGHT, &w, &h);
     } else { fprintf(stderr, "acal-bench-track: bad argument '%s'\n%s", argv[k], usage); return 2; }
   }
   scene.camera.fx = 500; scene.camera.fy = 503; scene.camera.u0 = w / 2.0 - 3.5; scene.camera.v0 = h / 2.0 + 2.25;
@@ -56,24 +47,24 @@ int main(int argc, char **argv) {
   if (acal_detect(&fr, &o, &work, b, 16, &n, NULL) || n != 4) { fprintf(stderr, "acal-bench-track: found %d of 4 discs\n", n); return 1; }
   acal_tracker_init(&tracker, &o);
   for (int i = 0; i < n; i++) acal_tracker_add(&tracker, &b[i], NULL);
-  double t0 = now(), base, full, roi;
+  double t0 = tool_seconds(), base, full, roi;
   long reps = 0;
   do { /* baseline: read every pixel once */
     uint64_t s = 0;
     for (int k = 0; k < w * h; k++) s += img[k];
     sink += s;
     reps++;
-  } while (now() - t0 < min_s);
-  base = (now() - t0) / (double)reps;
-  t0 = now(); reps = 0;
-  do { acal_detect(&fr, &o, &work, b, 16, &n, NULL); reps++; } while (now() - t0 < min_s);
-  full = (now() - t0) / (double)reps;
-  t0 = now(); reps = 0;
+  } while (tool_seconds() - t0 < min_s);
+  base = (tool_seconds() - t0) / (double)reps;
+  t0 = tool_seconds(); reps = 0;
+  do { acal_detect(&fr, &o, &work, b, 16, &n, NULL); reps++; } while (tool_seconds() - t0 < min_s);
+  full = (tool_seconds() - t0) / (double)reps;
+  t0 = tool_seconds(); reps = 0;
   do {
     if (acal_tracker_update(&tracker, &fr, NULL, &work)) return 1;
     reps++;
-  } while (now() - t0 < min_s);
-  roi = (now() - t0) / (double)reps;
+  } while (tool_seconds() - t0 < min_s);
+  roi = (tool_seconds() - t0) / (double)reps;
   for (int i = 0; i < 4; i++) if (tracker.track[i].state != ACAL_TRACK_OK) { fprintf(stderr, "acal-bench-track: track %d lost\n", i); return 1; }
   double mb = (double)w * h / 1e6;
   printf("blob detection and tracking, %dx%d frame, 4 discs of radius %.1f px, %s build\n", w, h,

@@ -74,7 +74,7 @@ int main(int argc, char **argv) {
   const char *cmd = argv[k++];
   acal_can_frame f[ACAL_CAN_MAX_FRAMES];
   if (!strcmp(cmd, "start") || !strcmp(cmd, "abort") || !strcmp(cmd, "status")) {
-    acal_can_command c = {cmd[0] == 's' ? (cmd[1] == 't' && cmd[2] == 'a' && cmd[3] == 'r' ? ACAL_CAN_CMD_START : ACAL_CAN_CMD_STATUS) : ACAL_CAN_CMD_ABORT, 0, 1};
+    acal_can_command c = {!strcmp(cmd, "start") ? ACAL_CAN_CMD_START : !strcmp(cmd, "abort") ? ACAL_CAN_CMD_ABORT : ACAL_CAN_CMD_STATUS, 0, 1};
     for (; k < argc; k++) {
       if (!strcmp(argv[k], "--no-plan")) c.plan = 0;
       else if (!strcmp(argv[k], "--model") && k + 1 < argc) {

@@ -29,28 +29,6 @@ static const char *usage =
 
 static acal_result r;
 
-/* Solve n x n normal equations (Gaussian elimination with pivoting). */
-static int solve(int n, double *A, double *b) {
-  for (int c = 0; c < n; c++) {
-    int p = c;
-    for (int q = c + 1; q < n; q++) if (fabs(A[n * q + c]) > fabs(A[n * p + c])) p = q;
-    if (fabs(A[n * p + c]) < 1e-300) return -1;
-    for (int k = 0; k < n; k++) { double t = A[n * c + k]; A[n * c + k] = A[n * p + k]; A[n * p + k] = t; }
-    double t = b[c]; b[c] = b[p]; b[p] = t;
-    for (int q = c + 1; q < n; q++) {
-      double f = A[n * q + c] / A[n * c + c];
-      for (int k = c; k < n; k++) A[n * q + k] -= f * A[n * c + k];
-      b[q] -= f * b[c];
-    }
-  }
-  for (int q = n - 1; q >= 0; q--) {
-    double s = b[q];
-    for (int k = q + 1; k < n; k++) s -= A[n * q + k] * b[k];
-    b[q] = s / A[n * q + q];
-  }
-  return 0;
-}
-
 /* OpenCV's distortion of an ideal normalised point: k1 k2 p1 p2 k3, and with
  * the rational model k4 k5 k6 in the denominator (d[5..7], 0 otherwise). */
 static void cv_distort(const double d[12], double x, double y, double *xd, double *yd) {
@@ -92,7 +70,7 @@ static double fit_opencv(const acal_camera *c, int w, int h, double d[12]) {
       }
     if (pass == 0) {
       for (int a = 0; a < 5; a++) A[6 * a] += 1e-12 * (A[6 * a] + 1); /* k3 may be nearly free */
-      if (solve(5, A, b)) return -1;
+      if (tool_solve(5, A, b)) return -1;
       memcpy(d, b, sizeof b);
     } else {
       return worst;
@@ -139,7 +117,7 @@ static double fit_opencv_rational(const acal_camera *c, int w, int h, double d[1
       }
     }
     for (int a = 0; a < np; a++) A[(np + 1) * a] *= 1 + lambda;
-    if (solve(np, A, g)) return -1;
+    if (tool_solve(np, A, g)) return -1;
     double trial[12], tc = 0;
     memcpy(trial, d, sizeof trial);
     for (int a = 0; a < np; a++) trial[a] = d[a] + g[a];
@@ -173,7 +151,7 @@ int main(int argc, char **argv) {
     else if ((!strcmp(a, "-o") || !strcmp(a, "--out")) && v) { out = v; k++; }
     else if (!strcmp(a, "--grid") && v) { grid = v; k++; }
     else if (!strcmp(a, "--image") && v) {
-      if (sscanf(v, "%dx%d", &w, &h) != 2 || w < 16 || h < 16) { fprintf(stderr, "%s: --image expects WxH\n", prog); return 2; }
+      tool_arg_size(prog, a, v, 16, 65535, 65535, &w, &h);
       k++;
     } else if (a[0] == '-') { fprintf(stderr, "%s: unknown or incomplete option '%s' (see --help)\n", prog, a); return 2; }
     else if (!in) in = a;

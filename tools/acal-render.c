@@ -63,10 +63,7 @@ int main(int argc, char **argv) {
     else if (!strcmp(a, "--truth")) truth_path = argv[++k];
     else if (!strcmp(a, "--image")) {
       k++;
-      if (sscanf(v, "%dx%d", &c.width, &c.height) != 2 || c.width < 16 || c.height < 16 ||
-          c.width > ACAL_MAX_FRAME_WIDTH || c.height > ACAL_MAX_FRAME_HEIGHT) {
-        fprintf(stderr, "%s: --image expects WxH, 16x16 .. %dx%d\n", prog, ACAL_MAX_FRAME_WIDTH, ACAL_MAX_FRAME_HEIGHT); return 2;
-      }
+      tool_arg_size(prog, a, v, 16, ACAL_MAX_FRAME_WIDTH, ACAL_MAX_FRAME_HEIGHT, &c.width, &c.height);
     } else { fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a); return 2; }
   }
   if (!r.dir) { fprintf(stderr, "%s: --out-dir DIR is required (see --help)\n", prog); return 2; }

@@ -8,7 +8,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <unistd.h>
 #include "acal_linux.h"
 #include "common.h"
@@ -39,9 +38,7 @@ static const char *usage =
   "  -h, --help            this text\n"
   "Exit status: 0; 1 see above; 2 bad arguments or no CAN interface.\n";
 
-static double uni(uint64_t *s) { *s = *s * 6364136223846793005ull + 1442695040888963407ull; return (double)(*s >> 11) / 9007199254740992.0; }
-static double gauss(uint64_t *s) { double a = uni(s) + 1e-300, b = uni(s); return sqrt(-2 * log(a)) * cos(6.283185307179586 * b); }
-static long long now_ms(void) { struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t); return (long long)t.tv_sec * 1000 + t.tv_nsec / 1000000; }
+static long long now_ms(void) { return (long long)(tool_seconds() * 1000); }
 static volatile sig_atomic_t stop;
 static void on_signal(int s) { (void)s; stop = 1; }
 
@@ -76,7 +73,8 @@ int main(int argc, char **argv) {
     else { fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a); return 2; }
   }
   if (!ifname) { fprintf(stderr, "%s: --can IFACE is required (see --help)\n", prog); return 2; }
-  uint64_t rng = seed * 2654435761u + 1;
+  sim_rng rng;
+  sim_rng_seed(&rng, seed);
   acal_socketcan can;
   char err[256];
   if (acal_socketcan_open(&can, ifname, &ids, err, sizeof err)) { fprintf(stderr, "%s: %s\n", prog, err); return 2; }
@@ -133,17 +131,17 @@ int main(int argc, char **argv) {
     usleep((useconds_t)(latency * 1000));
     /* the measured pose: the true one with measurement noise */
     acal_real Rm[9], w[3], E[9], q[4];
-    for (int k = 0; k < 3; k++) w[k] = (acal_real)(nr * 0.017453292519943295 * gauss(&rng));
+    for (int k = 0; k < 3; k++) w[k] = (acal_real)(nr * 0.017453292519943295 * sim_gauss(&rng));
     acal_rot_from_axis_angle(w, E);
     acal_mat3_mul(R, E, Rm);
     acal_rot_to_quat(Rm, q);
     acal_can_pose rep;
     memset(&rep, 0, sizeof rep);
     rep.station = req.station;
-    for (int k = 0; k < 3; k++) rep.t[k] = (float)(t[k] + nt * gauss(&rng));
+    for (int k = 0; k < 3; k++) rep.t[k] = (float)(t[k] + nt * sim_gauss(&rng));
     for (int k = 0; k < 4; k++) rep.q[k] = (float)q[k];
     acal_can_frame out[ACAL_CAN_POSE_FRAMES];
-    if (pstale > 0 && last_station >= 0 && uni(&rng) < pstale) {
+    if (pstale > 0 && last_station >= 0 && sim_uniform(&rng) < pstale) {
       acal_can_pose old = rep;
       old.station = (uint16_t)last_station;
       acal_can_encode_pose(&ids, ACAL_CAN_POSE, counter++, &old, out);
@@ -151,11 +149,11 @@ int main(int argc, char **argv) {
     }
     acal_can_encode_pose(&ids, ACAL_CAN_POSE, counter++, &rep, out);
     for (int k = 0; k + 1 < ACAL_CAN_POSE_FRAMES; k++)
-      if (preorder > 0 && uni(&rng) < preorder) { acal_can_frame x = out[k]; out[k] = out[k + 1]; out[k + 1] = x; k++; }
+      if (preorder > 0 && sim_uniform(&rng) < preorder) { acal_can_frame x = out[k]; out[k] = out[k + 1]; out[k + 1] = x; k++; }
     for (int k = 0; k < ACAL_CAN_POSE_FRAMES; k++) {
-      if (pdrop > 0 && uni(&rng) < pdrop) continue;
+      if (pdrop > 0 && sim_uniform(&rng) < pdrop) continue;
       acal_socketcan_send(&can, &out[k]);
-      if (pdup > 0 && uni(&rng) < pdup) acal_socketcan_send(&can, &out[k]);
+      if (pdup > 0 && sim_uniform(&rng) < pdup) acal_socketcan_send(&can, &out[k]);
     }
     answered++;
     last_station = req.station;

@@ -68,9 +68,7 @@ int main(int argc, char **argv) {
     } else if (!strcmp(a, "--outliers")) { NEED(); outliers = tool_arg_double(prog, a, v); }
     else if (!strcmp(a, "--image")) {
       NEED();
-      if (sscanf(v, "%dx%d", &c.width, &c.height) != 2 || c.width < 16 || c.height < 16 || c.width > 65535 || c.height > 65535) {
-        fprintf(stderr, "%s: --image expects WxH, e.g. 640x480\n", prog); return 2;
-      }
+      tool_arg_size(prog, a, v, 16, 65535, 65535, &c.width, &c.height);
     } else { fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a); return 2; }
   }
   if (c.noise_px < 0 || c.robot_t_mm < 0 || c.robot_r_deg < 0 || outliers < 0 || outliers > 1) {

@@ -107,11 +107,7 @@ typedef struct daemon {
 static daemon_t D;
 static volatile sig_atomic_t stop_requested;
 
-static long long now_ms(void) {
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (long long)t.tv_sec * 1000 + t.tv_nsec / 1000000;
-}
+static long long now_ms(void) { return (long long)(tool_seconds() * 1000); }
 
 #define LOG(...) do { if (opt.verbose) { fprintf(stderr, "acald: " __VA_ARGS__); fputc('\n', stderr); } } while (0)
 
@@ -160,6 +156,14 @@ static void finish(acal_can_state s, acal_status err) {
   if (err) fprintf(stderr, "acald: calibration %s: %s\n", s == ACAL_CAN_ABORTED ? "aborted" : "failed", acal_strerror(err));
 }
 
+/* Send D.request (again) with a new counter and restart the wait. */
+static void send_request(void) {
+  acal_can_frame f[ACAL_CAN_POSE_FRAMES];
+  acal_can_encode_pose(&D.ids, ACAL_CAN_MOTION, D.motion_counter++, &D.request, f);
+  send_frames(f, ACAL_CAN_POSE_FRAMES);
+  D.deadline = now_ms() + opt.timeout_ms;
+}
+
 static void request_motion(int station, const acal_real R[9], const acal_real t[3]) {
   memset(&D.request, 0, sizeof D.request);
   D.request.station = (uint16_t)station;
@@ -172,18 +176,8 @@ static void request_motion(int station, const acal_real R[9], const acal_real t[
   D.expected = station;
   D.waiting = 1;
   D.retries_left = opt.retries;
-  D.deadline = now_ms() + opt.timeout_ms;
-  acal_can_frame f[ACAL_CAN_POSE_FRAMES];
-  acal_can_encode_pose(&D.ids, ACAL_CAN_MOTION, D.motion_counter++, &D.request, f);
-  send_frames(f, ACAL_CAN_POSE_FRAMES);
+  send_request();
   LOG("motion request station %d", station);
-}
-
-static void resend_motion(void) {
-  acal_can_frame f[ACAL_CAN_POSE_FRAMES];
-  acal_can_encode_pose(&D.ids, ACAL_CAN_MOTION, D.motion_counter++, &D.request, f);
-  send_frames(f, ACAL_CAN_POSE_FRAMES);
-  D.deadline = now_ms() + opt.timeout_ms;
 }
 
 static int write_result_atomically(const char *path) {
@@ -240,6 +234,15 @@ static void publish(void) {
           (double)r->camera.u0, (double)r->camera.v0, (double)r->t_cg[0], (double)r->t_cg[1], (double)r->t_cg[2], opt.result);
 }
 
+/* The camera frame (eq. 7) where the flange is at (R, t), station 0 being at
+ * (R0, t0), with cal's hand-eye transform. */
+static void frame_at(const acal_real R0[9], const acal_real t0[3], const acal_result *cal, const acal_real R[9],
+                     const acal_real t[3], acal_station_frame *f) {
+  acal_real Rg[9], tg[3];
+  acal_motion_from_poses(R0, t0, R, t, Rg, tg);
+  acal_station_frame_make(cal->R_cg, cal->t_cg, Rg, tg, f);
+}
+
 /* The points at the station the robot reports: the simulated camera renders
  * and tracks; a V4L2 camera is triggered, grabbed and tracked. */
 static int capture(const acal_real R[9], const acal_real t[3], uint16_t *pt, acal_real *u, acal_real *v, acal_blob *blob,
@@ -248,11 +251,10 @@ static int capture(const acal_real R[9], const acal_real t[3], uint16_t *pt, aca
   static int ip[ACAL_MAX_POINTS];
   int n = 0;
   if (!strcmp(opt.camera, "sim")) {
-    acal_real R0[9], t0[3], Rg[9], tg[3];
+    acal_real R0[9], t0[3];
     sim_base_pose(R0, t0);
-    acal_motion_from_poses(R0, t0, R, t, Rg, tg);
     acal_station_frame f;
-    acal_station_frame_make(truth.R_cg, truth.t_cg, Rg, tg, &f);
+    frame_at(R0, t0, &truth, R, t, &f);
     n = sim_camera_observe(&simcam, &truth, &f, D.capture_index++, ip, u, v);
     if (n < 0) { fprintf(stderr, "acald: camera: %s\n", simcam.err); *why = ACAL_ERR_DEVICE; return -1; }
     for (int k = 0; k < n; k++) blob[k] = simcam.tr.track[ip[k]].blob;
@@ -273,15 +275,11 @@ static int capture(const acal_real R[9], const acal_real t[3], uint16_t *pt, aca
       static acal_real pred[ACAL_MAX_TRACKS][2];
       const acal_real (*pp)[2] = NULL;
       if (act.phase == ACAL_PHASE_PLANNED) { /* predict with the initial calibration */
-        acal_real Rg[9], tg[3], ub, vb;
-        acal_motion_from_poses(act.R_bg0, act.t_bg0, R, t, Rg, tg);
         acal_station_frame f;
-        acal_station_frame_make(act.initial.R_cg, act.initial.t_cg, Rg, tg, &f);
-        for (int k = 0; k < tracker.num_tracks; k++) {
-          pred[k][0] = pred[k][1] = (acal_real)NAN;
-          if (k < act.initial.num_points && !acal_project(&act.initial.camera, &f, act.initial.X[k], &ub, &vb))
-            acal_distort(&act.initial.camera, ub, vb, &pred[k][0], &pred[k][1]);
-        }
+        frame_at(act.R_bg0, act.t_bg0, &act.initial, R, t, &f);
+        for (int k = 0; k < tracker.num_tracks; k++)
+          if (k >= act.initial.num_points || render_true_centre(&act.initial, &f, k, &pred[k][0], &pred[k][1]))
+            pred[k][0] = pred[k][1] = (acal_real)NAN;
         pp = (const acal_real(*)[2])pred;
       }
       acal_tracker_update(&tracker, &fr, pp, &work);
@@ -300,17 +298,20 @@ static int capture(const acal_real R[9], const acal_real t[3], uint16_t *pt, aca
  * calibration (eq. 7: n_cj = W n_c0). */
 static void correct_perspective(void) {
   acal_problem *p = &act.problem;
-  int corrected = 0;
+  int corrected = 0, last = -1;
   double sum = 0;
+  acal_station_frame f;
   for (int k = 0; k < p->num_obs; k++) {
     acal_obs *o = &p->obs[k];
     const obs_blob *b = NULL;
     for (int r = 0; r < nblobrec && !b; r++) if (blobrec[r].phase == act.phase && blobrec[r].station == o->station && blobrec[r].point == o->point) b = &blobrec[r];
-    acal_real R[9], t[3], Rg[9], tg[3], n[3], du, dv;
-    if (!b || acal_problem_pose(p, o->station, R, t)) continue;
-    acal_motion_from_poses(act.R_bg0, act.t_bg0, R, t, Rg, tg);
-    acal_station_frame f;
-    acal_station_frame_make(act.initial.R_cg, act.initial.t_cg, Rg, tg, &f);
+    acal_real R[9], t[3], n[3], du, dv;
+    if (!b) continue;
+    if (o->station != last) { /* observations come station by station */
+      if (acal_problem_pose(p, o->station, R, t)) continue;
+      frame_at(act.R_bg0, act.t_bg0, &act.initial, R, t, &f);
+      last = o->station;
+    }
     acal_mat3_vec(f.W, opt.normal_c0, n);
     if (acal_blob_perspective_offset(&b->blob, &act.initial.camera, n, &du, &dv)) continue;
     o->u = b->blob.u + du;
@@ -480,12 +481,8 @@ int main(int argc, char **argv) {
     else if (!strcmp(a, "--gpio-busy")) opt.gpio[G_BUSY] = v;
     else if (!strcmp(a, "--gpio-ok")) opt.gpio[G_OK] = v;
     else if (!strcmp(a, "--gpio-start")) opt.gpio[G_START] = v;
-    else if (!strcmp(a, "--image")) {
-      if (sscanf(v, "%dx%d", &opt.width, &opt.height) != 2 || opt.width < 64 || opt.height < 64 ||
-          opt.width > ACAL_MAX_FRAME_WIDTH || opt.height > ACAL_MAX_FRAME_HEIGHT) {
-        fprintf(stderr, "%s: --image expects WxH, 64x64 .. %dx%d\n", prog, ACAL_MAX_FRAME_WIDTH, ACAL_MAX_FRAME_HEIGHT); return 2;
-      }
-    } else { fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a); return 2; }
+    else if (!strcmp(a, "--image")) tool_arg_size(prog, a, v, 64, ACAL_MAX_FRAME_WIDTH, ACAL_MAX_FRAME_HEIGHT, &opt.width, &opt.height);
+    else { fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a); return 2; }
   }
   if (!opt.can) { fprintf(stderr, "%s: --can IFACE is required (see --help)\n", prog); return 2; }
   char err[512];
@@ -539,7 +536,7 @@ int main(int argc, char **argv) {
     if (D.waiting && t >= D.deadline) {
       if (D.retries_left-- > 0) {
         LOG("no pose report for station %d: request again (%d left)", D.expected, D.retries_left);
-        resend_motion();
+        send_request();
       } else {
         fprintf(stderr, "acald: the robot did not report station %d after %d requests\n", D.expected, opt.retries + 1);
         acal_active_abort(&act);

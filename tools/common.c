@@ -3,6 +3,7 @@
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
+#include <time.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -343,6 +344,46 @@ long tool_arg_long(const char *prog, const char *opt, const char *s, long lo, lo
     exit(2);
   }
   return v;
+}
+
+void tool_arg_size(const char *prog, const char *opt, const char *s, int lo, int maxw, int maxh, int *w, int *h) {
+  int a, b;
+  char extra;
+  if (sscanf(s, "%dx%d%c", &a, &b, &extra) != 2 || a < lo || b < lo || a > maxw || b > maxh) {
+    fprintf(stderr, "%s: %s expects WxH, %dx%d .. %dx%d, got '%s' (see --help)\n", prog, opt, lo, lo, maxw, maxh, s);
+    exit(2);
+  }
+  *w = a;
+  *h = b;
+}
+
+int tool_solve(int n, double *A, double *b) {
+  for (int c = 0; c < n; c++) {
+    int piv = c;
+    for (int r = c + 1; r < n; r++) if (fabs(A[r * n + c]) > fabs(A[piv * n + c])) piv = r;
+    if (fabs(A[piv * n + c]) < 1e-300) return -1;
+    if (piv != c) {
+      for (int k = 0; k < n; k++) { double t = A[c * n + k]; A[c * n + k] = A[piv * n + k]; A[piv * n + k] = t; }
+      double t = b[c]; b[c] = b[piv]; b[piv] = t;
+    }
+    for (int r = c + 1; r < n; r++) {
+      double f = A[r * n + c] / A[c * n + c];
+      for (int k = c; k < n; k++) A[r * n + k] -= f * A[c * n + k];
+      b[r] -= f * b[c];
+    }
+  }
+  for (int r = n - 1; r >= 0; r--) {
+    double s = b[r];
+    for (int k = r + 1; k < n; k++) s -= A[r * n + k] * b[k];
+    b[r] = s / A[r * n + r];
+  }
+  return 0;
+}
+
+double tool_seconds(void) {
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
 double tool_arg_double(const char *prog, const char *opt, const char *s) {

@@ -28,6 +28,14 @@ int tool_read_result_json_ex(const char *path, acal_result *r, int *w, int *h);
 /* Parse an int/double option value, exiting with status 2 and a usage hint
  * on garbage. */
 long tool_arg_long(const char *prog, const char *opt, const char *s, long lo, long hi);
+/* "WxH" with lo <= W <= maxw, lo <= H <= maxh into *w, *h; exits with status
+ * 2 and a message otherwise (as tool_arg_long). */
+void tool_arg_size(const char *prog, const char *opt, const char *s, int lo, int maxw, int maxh, int *w, int *h);
+/* Solve the n x n system A x = b in place (Gaussian elimination, partial
+ * pivoting): 0, or -1 if singular.  x is left in b. */
+int tool_solve(int n, double *A, double *b);
+/* Monotonic clock, seconds. */
+double tool_seconds(void);
 double tool_arg_double(const char *prog, const char *opt, const char *s);
 
 /* The simulated cell's options shared by the tools: --points, --motions,

@@ -82,6 +82,7 @@ static void disc_coverage(const render_config *rc, const acal_result *truth, con
 
 /* The noise-free vignetted surface, kept between frames of one size. */
 static float surface[MAXPIX];
+static uint8_t surface8[MAXPIX]; /* the same, quantised: the background of margin-mode frames */
 static int surface_w, surface_h;
 static double surface_bg = -1, surface_vig = -1;
 
@@ -93,6 +94,7 @@ void render_frame(const render_config *rc, const acal_result *truth, const acal_
       for (int x = 0; x < w; x++) {
         double r2 = ((x - cx) * (x - cx) + (y - cy) * (y - cy)) / rr;
         surface[y * w + x] = (float)(rc->bg_dn * (1 - rc->vignetting * r2));
+        surface8[y * w + x] = (uint8_t)floor(surface[y * w + x] + 0.5f);
       }
     surface_w = w; surface_h = h; surface_bg = rc->bg_dn; surface_vig = rc->vignetting;
   }
@@ -134,7 +136,7 @@ void render_frame(const render_config *rc, const acal_result *truth, const acal_
   static int reg[ACAL_MAX_POINTS + 1][4];
   if (margin <= 0) { reg[0][0] = 0; reg[0][1] = 0; reg[0][2] = w - 1; reg[0][3] = h - 1; nreg = 1; }
   else {
-    for (int k = 0; k < w * h; k++) img[k] = (uint8_t)floor(surface[k] + 0.5f);
+    memcpy(img, surface8, (size_t)w * (size_t)h);
     for (int i = 0; i < truth->num_points; i++) {
       if (!bok[i]) continue;
       reg[nreg][0] = bx[i][0] - margin < 0 ? 0 : bx[i][0] - margin;

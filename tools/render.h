@@ -25,7 +25,8 @@ void render_config_default(render_config *rc);
  * interest read. */
 void render_frame(const render_config *rc, const acal_result *truth, const acal_station_frame *f, int w, int h,
                   uint8_t *img, sim_rng *rng, int margin);
-/* The image of each disc's centre (distorted pixels); 0, or -1 if behind. */
+/* The image (distorted pixels) of point i of a result (the truth, or a
+ * calibration for predictions) from camera frame f; 0, or -1 if behind. */
 int render_true_centre(const acal_result *truth, const acal_station_frame *f, int i, acal_real *u, acal_real *v);
 
 /* Binary PGM (P5, maxval 255).  read_pgm: 0, or -1 with a reason in err. */
@@ -48,7 +49,7 @@ typedef struct sim_camera {
   int frames, lost, ambiguous; /* statistics */
   char err[4200];
   /* state */
-  int have_prev, station;
+  int have_prev;
   acal_station_frame prev;
   acal_tracker tr;
   uint64_t seed;

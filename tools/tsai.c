@@ -1,31 +1,8 @@
 /* The modified Tsai method (Sec. IV-B), for comparisons only. */
 #include "tsai.h"
+#include "common.h"
 #include <math.h>
 #include <string.h>
-
-/* Solve the n x n system A x = b (Gaussian elimination, partial pivoting). */
-static int solve(int n, double *A, double *b) {
-  for (int c = 0; c < n; c++) {
-    int piv = c;
-    for (int r = c + 1; r < n; r++) if (fabs(A[r * n + c]) > fabs(A[piv * n + c])) piv = r;
-    if (fabs(A[piv * n + c]) < 1e-300) return -1;
-    if (piv != c) {
-      for (int k = 0; k < n; k++) { double t = A[c * n + k]; A[c * n + k] = A[piv * n + k]; A[piv * n + k] = t; }
-      double t = b[c]; b[c] = b[piv]; b[piv] = t;
-    }
-    for (int r = c + 1; r < n; r++) {
-      double f = A[r * n + c] / A[c * n + c];
-      for (int k = c; k < n; k++) A[r * n + k] -= f * A[c * n + k];
-      b[r] -= f * b[c];
-    }
-  }
-  for (int r = n - 1; r >= 0; r--) {
-    double s = b[r];
-    for (int k = r + 1; k < n; k++) s -= A[r * n + k] * b[k];
-    b[r] = s / A[r * n + r];
-  }
-  return 0;
-}
 
 enum { MAXV = ACAL_MAX_STATIONS };
 
@@ -73,7 +50,7 @@ int tsai_calibrate(const acal_problem *p, int point, acal_result *out) {
       g[a] += row[a] * xd;
     }
   }
-  if (solve(7, N, g)) return -1;
+  if (tool_solve(7, N, g)) return -1;
   double nb = sqrt(g[4] * g[4] + g[5] * g[5] + g[6] * g[6]);
   if (!(nb > 0)) return -1;
   double Ty = 1 / nb, na = sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]), s = na * Ty;
@@ -107,7 +84,7 @@ int tsai_calibrate(const acal_problem *p, int point, acal_result *out) {
     double row[2] = {a, -xd}; /* fx a - xd Tz = xd c */
     for (int i = 0; i < 2; i++) { for (int k = 0; k < 2; k++) M[2 * i + k] += row[i] * row[k]; h[i] += row[i] * xd * c; }
   }
-  if (solve(2, M, h) || !(h[0] > 0)) return -1;
+  if (tool_solve(2, M, h) || !(h[0] > 0)) return -1;
   /* 3. joint refinement of u0, v0, fx, fy, k1 and the pose (Gauss-Newton, numeric Jacobian) */
   double q[11] = {u0, v0, h[0], h[0] / s, 0, 0, 0, 0, Tx, Ty, h[1]};
   static double r0[2 * MAXV], r1v[2 * MAXV], J[2 * MAXV][11];
@@ -137,7 +114,7 @@ int tsai_calibrate(const acal_problem *p, int point, acal_result *out) {
       for (int k = 0; k < 2 * vp.n; k++) sum -= J[k][a] * r0[k];
       b[a] = sum * sc[a];
     }
-    if (solve(11, A, b)) return -1;
+    if (tool_solve(11, A, b)) return -1;
     double q2[11];
     for (int a = 0; a < 11; a++) q2[a] = q[a] + b[a] * sc[a];
     residuals(&vp, q2, R0, r1v);
@@ -180,7 +157,7 @@ int tsai_calibrate(const acal_problem *p, int point, acal_result *out) {
       rows++;
     }
   }
-  if (rows < 3 || solve(3, Nt, bt)) return -1;
+  if (rows < 3 || tool_solve(3, Nt, bt)) return -1;
   for (int c = 0; c < 3; c++) out->t_cg[c] = (acal_real)bt[c];
   acal_rot_to_rpy(out->R_cg, out->rpy);
   return 0;
@@ -201,7 +178,7 @@ int tool_triangulate(const acal_result *r, int n, const acal_real (*Rg)[9], cons
       for (int c = 0; c < 3; c++) { for (int d = 0; d < 3; d++) A[3 * c + d] += row[c] * row[d]; b[c] += row[c] * rhs; }
     }
   }
-  if (solve(3, A, b)) return -1;
+  if (tool_solve(3, A, b)) return -1;
   for (int c = 0; c < 3; c++) X[c] = (acal_real)b[c];
   return 0;
 }
