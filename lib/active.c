@@ -10,6 +10,7 @@ void acal_active_config_default(acal_active_config *c) {
   c->alpha = R_C(0.01);
   c->plan = 1;
   c->default_limits = 1;
+  c->depth_levels = 0;
   memset(&c->limits, 0, sizeof c->limits);
   c->step_mm = 15;
   c->step_deg = 3;
@@ -76,7 +77,7 @@ acal_status acal_active_start(acal_active *a, const acal_active_config *c, const
                               const acal_real t_bg[3], int32_t width, int32_t height, uint32_t abi) {
   if (!a || !c || !R_bg || !t_bg) return ACAL_ERR_ARGUMENT;
   if (abi != ACAL_ABI) return ACAL_ERR_ABI_MISMATCH;
-  if (c->steps < 1 || !(c->step_mm > 0) || !(c->step_deg > 0) || !(c->alpha > 0) || !(c->alpha < 1)) return ACAL_ERR_ARGUMENT;
+  if (c->steps < 1 || c->depth_levels < 0 || c->depth_levels > 5 || !(c->step_mm > 0) || !(c->step_deg > 0) || !(c->alpha > 0) || !(c->alpha < 1)) return ACAL_ERR_ARGUMENT;
   a->cfg = *c;
   a->status = ACAL_OK;
   memcpy(a->R_bg0, R_bg, sizeof a->R_bg0);
@@ -139,7 +140,10 @@ acal_status acal_active_compute(acal_active *a) {
       return ACAL_OK;
     }
     acal_plan_limits lim = a->cfg.limits;
-    if (a->cfg.default_limits) acal_plan_limits_default(&lim, &a->problem, &a->initial);
+    if (a->cfg.default_limits) {
+      acal_plan_limits_default(&lim, &a->problem, &a->initial);
+      if (a->cfg.depth_levels) lim.depth_levels = a->cfg.depth_levels;
+    }
     st = acal_plan_motions(&a->problem, &a->initial, &lim, &a->plan);
     if (st) return fail(a, st);
     st = begin_phase(a, ACAL_PHASE_PLANNED, a->plan.num_stations, a->problem.width, a->problem.height);

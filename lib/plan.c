@@ -21,7 +21,10 @@ void acal_plan_limits_default(acal_plan_limits *lim, const acal_problem *p, cons
   lim->min_depth = R_C(0.75) * zbar;
   lim->max_depth = R_C(1.25) * zbar;
   lim->margin_px = 20;
-  lim->depth_levels = 3;
+  /* the most the paper allows: on its cell (two points), M2's 2.3 px of
+   * tangential distortion under 0.46 px of noise is identified in 91% of the
+   * runs with 3 levels, 97% with 4 and 99.5% with 5 (docs/planning.md) */
+  lim->depth_levels = 5;
   lim->grid = 0;
   lim->min_points_per_level = 25;
   lim->gamma_max_deg = 15;

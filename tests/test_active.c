@@ -64,6 +64,40 @@ static void test_full_procedure(void) {
   CHECK(acal_rot_angle(D) * 57.3 < 0.5, "hand-eye rotation error %.3f deg", acal_rot_angle(D) * 57.3);
 }
 
+static int max_level(const acal_plan *plan) {
+  int m = -1;
+  for (int j = 0; j < plan->num_stations; j++) if (plan->st[j].level > m) m = plan->st[j].level;
+  return m;
+}
+
+/* cfg.depth_levels sets the plan's levels; the default is the limits' 5 */
+static void test_plan_levels(void) {
+  sim_config c;
+  sim_config_default(&c);
+  c.seed = 7;
+  make_truth(&c);
+  acal_active_config cfg;
+  acal_active_config_default(&cfg);
+  acal_real R0[9], t0[3];
+  sim_base_pose(R0, t0);
+  int stations[2] = {0, 0};
+  for (int k = 0; k < 2; k++) {
+    cfg.depth_levels = k ? 3 : 0;
+    sim_rng rng;
+    sim_rng_seed(&rng, 7);
+    CHECK(acal_active_start(&A, &cfg, R0, t0, c.width, c.height, ACAL_ABI) == ACAL_OK, "start");
+    CHECK(drive(&A, &c, &rng, 0) == 0 && A.state == ACAL_ACTIVE_DONE, "levels %d: %s", (int)cfg.depth_levels, acal_strerror(A.status));
+    CHECK(max_level(&A.plan) == (k ? 2 : 4), "levels %d: deepest level index %d", (int)cfg.depth_levels, max_level(&A.plan));
+    stations[k] = (int)A.plan.num_stations;
+  }
+  CHECK(stations[1] < stations[0], "3 levels %d stations, default %d", stations[1], stations[0]);
+  printf("    planned stations: %d with the default 5 levels, %d with 3\n", stations[0], stations[1]);
+  cfg.depth_levels = 6;
+  CHECK(acal_active_start(&A, &cfg, R0, t0, c.width, c.height, ACAL_ABI) == ACAL_ERR_ARGUMENT, "6 levels refused");
+  cfg.depth_levels = -1;
+  CHECK(acal_active_start(&A, &cfg, R0, t0, c.width, c.height, ACAL_ABI) == ACAL_ERR_ARGUMENT, "-1 levels refused");
+}
+
 static void test_misuse_and_faults(void) {
   sim_config c;
   sim_config_default(&c);
@@ -115,7 +149,8 @@ static void test_misuse_and_faults(void) {
 int main(int argc, char **argv) {
   static const test_case t[] = {
     {"full_procedure", test_full_procedure},
+    {"plan_levels", test_plan_levels},
     {"misuse_and_faults", test_misuse_and_faults},
   };
-  return run_tests(ACAL_REAL_IS_FLOAT ? "active-float" : "active-double", t, 2, argc, argv);
+  return run_tests(ACAL_REAL_IS_FLOAT ? "active-float" : "active-double", t, 3, argc, argv);
 }

@@ -16,10 +16,12 @@ done
 line=$(build/bin/acal-mc --runs 30 --motions large --distortion M1 --noise 0.5 --fig5 --tsv)
 if echo "$line" | awk '{exit !($3 < $5 && $4 < $6)}'; then echo "PASS paper/fig5-activecal-beats-tsai-at-0.5px: $line" | tr '\t' ' ';
 else echo "FAIL paper/fig5-activecal-beats-tsai-at-0.5px: $line" | tr '\t' ' '; fi
-# identification after the active procedure, where the noise is 20% (M1) and 13% (M2) of the distortion (60 runs)
-for dn in "M1 1.3 1" "M2 0.3 2"; do
-  set -- $dn
-  line=$(build/bin/acal-mc --runs 60 --distortion $1 --noise $2 --identify --active --tsv)
-  if echo "$line" | awk '{exit !($8 >= 0.93)}'; then echo "PASS paper/identify-active-$1-$2px: $line" | tr '\t' ' ';
-  else echo "FAIL paper/identify-active-$1-$2px (want >= 93% of 60): $line" | tr '\t' ' '; fi
+# identification after the active procedure, where the noise is 20% of the
+# distortion (M1 6.6 px radial, M2 2.3 px tangential), 60 runs; 1000 runs give
+# 99% (M1) and 99.5% (M2), so 93% fails only for a real loss of power
+for bdn in "build M1 1.3" "build M2 0.46" "build-float M2 0.46"; do
+  set -- $bdn
+  line=$($1/bin/acal-mc --runs 60 --distortion $2 --noise $3 --identify --active --tsv)
+  if echo "$line" | awk '{exit !($8 >= 0.93)}'; then echo "PASS paper/identify-active-$1-$2-$3px: $line" | tr '\t' ' ';
+  else echo "FAIL paper/identify-active-$1-$2-$3px (want >= 93% of 60): $line" | tr '\t' ' '; fi
 done

@@ -112,6 +112,7 @@ static void test_planning_reduces_sigmas(void) {
     for (int j = 0; j < P.num_stations; j++) stations_initial += P.stations[j].has_pose;
     acal_plan_limits lim;
     acal_plan_limits_default(&lim, &P, &INIT);
+    lim.depth_levels = 3;
     lim.grid = 3;
     lim.gamma_step_deg = 15;
     lim.alpha_step_deg = 90;

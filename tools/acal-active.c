@@ -23,6 +23,7 @@ static const char *usage =
   "  --no-plan           stop after the initial calibration\n"
   "  --step-mm MM        initial translation step (default 15)\n"
   "  --step-deg DEG      initial rotation step (default 3)\n"
+  "  --levels L          depth levels of the plan, 1..5 (default 5)\n"
   "  -o, --out FILE      write the final result JSON\n"
   "  -h, --help          this text\n"
   "Exit status: 0 calibrated, 1 the procedure failed (reason on stderr), 2 bad arguments.\n";
@@ -58,6 +59,7 @@ int main(int argc, char **argv) {
     if (!strcmp(a, "--no-plan")) cfg.plan = 0;
     else if (!strcmp(a, "--step-mm")) { NEED(); cfg.step_mm = (acal_real)tool_arg_double(prog, a, v); }
     else if (!strcmp(a, "--step-deg")) { NEED(); cfg.step_deg = (acal_real)tool_arg_double(prog, a, v); }
+    else if (!strcmp(a, "--levels")) { NEED(); cfg.depth_levels = (int)tool_arg_long(prog, a, v, 1, 5); }
     else if (!strcmp(a, "-o") || !strcmp(a, "--out")) { NEED(); out = v; }
     else { fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a); return 2; }
   }

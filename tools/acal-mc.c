@@ -27,6 +27,8 @@ static const char *usage =
   "  --active             with --identify: run the whole active procedure\n"
   "                       (acal-active: initial motions, plan, identification on\n"
   "                       the final data); --motions is then not used\n"
+  "  --levels L           with --active: depth levels of the plan, 1..5\n"
+  "                       (default 5)\n"
   "  --planned            instead: the initial calibration of each run (its motion\n"
   "                       set), a plan of about the same size (acal_plan_motions:\n"
   "                       3 levels of 3x3 translations, one 15 deg tilt at 4\n"
@@ -55,7 +57,7 @@ int main(int argc, char **argv) {
   acal_options_default(&o);
   o.model = ACAL_MODEL_NONE;
   long runs = 100;
-  int mode_identify = 0, mode_planned = 0, mode_fig5 = 0, tsv = 0, active = 0;
+  int mode_identify = 0, mode_planned = 0, mode_fig5 = 0, tsv = 0, active = 0, levels = 0;
   double alpha = 0.01;
   for (int k = 1; k < argc; k++) {
     const char *a = argv[k], *v = (k + 1 < argc) ? argv[k + 1] : NULL;
@@ -71,6 +73,7 @@ int main(int argc, char **argv) {
       else { fprintf(stderr, "%s: --model expects none, radial or full\n", prog); return 2; }
     } else if (!strcmp(a, "--identify")) mode_identify = 1;
     else if (!strcmp(a, "--active")) active = 1;
+    else if (!strcmp(a, "--levels")) { NEED(); levels = (int)tool_arg_long(prog, a, v, 1, 5); }
     else if (!strcmp(a, "--planned")) mode_planned = 1;
     else if (!strcmp(a, "--fig5")) mode_fig5 = 1;
     else if (!strcmp(a, "--tsv")) tsv = 1;
@@ -96,6 +99,7 @@ int main(int argc, char **argv) {
         acal_active_config cfg;
         acal_active_config_default(&cfg);
         cfg.alpha = (acal_real)alpha;
+        cfg.depth_levels = levels;
         if (sim_run_active(&c, &truth, &act, &cfg, NULL, err, sizeof err)) { fail++; continue; }
         id = act.id;
       } else if (acal_identify(&problem, &o, (acal_real)alpha, &ws, &res, &id)) { fail++; continue; }
@@ -192,7 +196,7 @@ int main(int argc, char **argv) {
       if (acal_calibrate(&problem, &o, &ws, &initial)) continue;
       acal_plan_limits lim;
       acal_plan_limits_default(&lim, &problem, &initial);
-      lim.grid = 3; lim.gamma_step_deg = 15; lim.alpha_step_deg = 90;
+      lim.depth_levels = 3; lim.grid = 3; lim.gamma_step_deg = 15; lim.alpha_step_deg = 90;
       if (acal_plan_motions(&problem, &initial, &lim, &plan)) continue;
       st_init = 0;
       for (int j = 0; j < problem.num_stations; j++) st_init += problem.stations[j].has_pose;

@@ -12,7 +12,7 @@ static const char *usage =
   "as a plan file of flange poses; acal-sim --plan executes one.\n"
   "\n"
   "  -o, --out FILE        plan file (default: standard output)\n"
-  "  --levels L            depth levels, 1..5 (default 3)\n"
+  "  --levels L            depth levels, 1..5 (default 5)\n"
   "  --depth MIN,MAX       object distance range, mm (default 0.75x..1.25x the points')\n"
   "  --grid G              G x G translations per level (default: the least giving\n"
   "                        25 image points per level)\n"

@@ -46,6 +46,8 @@ static const char *usage =
   "  --no-perspective-correction   keep the raw centres\n"
   "  --steps K             initial motions: K steps along/about each gripper axis\n"
   "                        (default 4: 49 stations)\n"
+  "  --levels L            depth levels of the planned motions, 1..5 (default 5;\n"
+  "                        each level is about 44 stations)\n"
   "  --timeout-ms MS       wait for each pose report (default 5000)\n"
   "  --retries N           motion requests re-sent per station before failing\n"
   "                        (default 5)\n"
@@ -65,7 +67,7 @@ static const char *usage =
 
 typedef struct options {
   const char *can, *result, *camera;
-  int width, height, steps, timeout_ms, retries, heartbeat_ms, once, verbose;
+  int width, height, steps, levels, timeout_ms, retries, heartbeat_ms, once, verbose;
   const char *gpio[4]; /* trigger busy ok start */
   int correct;          /* perspective correction of the final data */
   acal_real normal_c0[3];
@@ -377,6 +379,7 @@ static void begin(const acal_can_command *c) {
   D.cfg.options.model = c->model == 1 ? ACAL_MODEL_NONE : c->model == 2 ? ACAL_MODEL_RADIAL : ACAL_MODEL_FULL;
   D.cfg.plan = c->plan;
   D.cfg.steps = opt.steps;
+  D.cfg.depth_levels = opt.levels;
   memset(&act, 0, sizeof act);
   D.started = 0;
   D.error = ACAL_OK;
@@ -474,6 +477,7 @@ int main(int argc, char **argv) {
     }
     else if (!strcmp(a, "--camera")) opt.camera = v;
     else if (!strcmp(a, "--steps")) opt.steps = (int)tool_arg_long(prog, a, v, 1, 8);
+    else if (!strcmp(a, "--levels")) opt.levels = (int)tool_arg_long(prog, a, v, 1, 5);
     else if (!strcmp(a, "--timeout-ms")) opt.timeout_ms = (int)tool_arg_long(prog, a, v, 10, 3600000);
     else if (!strcmp(a, "--retries")) opt.retries = (int)tool_arg_long(prog, a, v, 0, 100);
     else if (!strcmp(a, "--heartbeat-ms")) opt.heartbeat_ms = (int)tool_arg_long(prog, a, v, 0, 3600000);

@@ -10,6 +10,7 @@ t1 = [r for r in rows if r[0] == "table1"]
 t1s = {r[2]: float(r[5]) for r in rows if r[0] == "table1s"}  # station-clustered sigma, model none
 fig4 = [r for r in rows if r[0] == "identify"]
 fig4a = [r for r in rows if r[0] == "identify-active"]
+fig4l = [r for r in rows if r[0].startswith("identify-active-L")]
 t2 = [r for r in rows if r[0] == "planned"]
 f5 = sorted(([float(x) for x in r[1:6]] for r in rows if r[0] == "fig5"), key=lambda v: v[0])
 
@@ -100,9 +101,9 @@ md.append("The paper reports more than 97% correct where the noise is within 20%
 if fig4a:
     md.append("### The same test where activecal makes it: after the active procedure\n")
     md.append("Command: `acal-mc --runs N --distortion M0|M1|M2 --noise S --identify --active`: the whole procedure "
-              "of `acal-active` (49 initial stations, the plan, about 133 stations in all), and the F-test on the final "
-              "data, as `acal-calibrate --model auto` and `acald` run it. The planned stations bring the points to the "
-              "image corners, where the distortion is.\n")
+              "of `acal-active` (49 initial stations, then the default plan: 5 depth levels, 221 stations), and the "
+              "F-test on the final data, as `acal-calibrate --model auto` and `acald` run it. The planned stations "
+              "bring the points to the image corners, where the distortion is.\n")
     md.append("| data | noise | noise / distortion | none | radial | radial+tangential | correct |")
     md.append("| --- | ---: | ---: | ---: | ---: | ---: | ---: |")
     dist = {"0": None, "1": 6.6, "2": 2.3}
@@ -120,6 +121,16 @@ if fig4a:
         md.append(f"Target (at least 97% correct where the noise is within 20% of the distortion; M1 6.6 px radial, "
                   f"M2 2.3 px tangential at the corner): the lowest rate in that range is {100 * worst[0]:.1f}% "
                   f"(M{worst[1]} at {worst[2]:g} px), so the target is {'met' if worst[0] >= 0.97 else 'missed there'}.\n")
+    if fig4l:
+        md.append("Why the default plan has 5 depth levels, the most the paper allows: the same M2 test with fewer "
+                  "(`--levels L`; 3 levels are 133 planned stations, 4 are 177):\n")
+        md.append("| plan levels | noise | noise / distortion | radial | radial+tangential | correct |")
+        md.append("| ---: | ---: | ---: | ---: | ---: | ---: |")
+        for r in fig4l:
+            n = float(r[2])
+            md.append(f"| {r[0][len('identify-active-L'):]} | {n:g} px | {100 * n / 2.3:.0f}% | {r[4]} | {r[5]} | "
+                      f"{100 * float(r[7]):.1f}% |")
+        md.append("")
 
 # Table II
 md.append("## Table II: sigmas of the initial against the planned calibration\n")

@@ -25,6 +25,12 @@ for dn in "M0 0.5" "M0 1.0" "M1 0.5" "M1 1.0" "M1 1.3" "M2 0.1" "M2 0.25" "M2 0.
   set -- $dn
   "$bin/acal-mc" --runs "$runs" --distortion "$1" --noise "$2" --identify --active --tsv >> "$work/results.tsv"
 done
+echo "paper: the same with fewer plan levels ($runs runs per point)" >&2
+for l in 3 4; do
+  for n in 0.4 0.46; do
+    "$bin/acal-mc" --runs "$runs" --distortion M2 --noise "$n" --identify --active --levels "$l" --tsv | sed "s/^identify-active/identify-active-L$l/" >> "$work/results.tsv"
+  done
+done
 echo "paper: Fig. 5 ($runs runs per point)" >&2
 for n in 0.1 0.25 0.5 0.75 1.0 1.25; do
   "$bin/acal-mc" --runs "$runs" --motions large --distortion M1 --noise "$n" --fig5 --tsv >> "$work/results.tsv"

@@ -33,6 +33,8 @@ typedef struct acal_active_config {
   acal_real alpha;        /* its significance; default 0.01 */
   int plan;               /* planned second sequence; default 1 (0: done after the initial one) */
   int default_limits;     /* 1 (default): acal_plan_limits_default() around the initial calibration */
+  int depth_levels;       /* with default_limits: the plan's depth levels, 1..5;
+                             0 (default): acal_plan_limits_default()'s */
   acal_plan_limits limits;/* used when default_limits = 0 */
   /* initial motions from station 0: translations along the gripper axes of
    * +-k step_mm and rotations about them of +-k step_deg, k = 1..steps

@@ -11,7 +11,7 @@ typedef struct acal_plan_limits {
   acal_real max_tilt_deg;           /* largest flange rotation from station 0; default 20 */
   acal_real min_depth, max_depth;   /* object distance (points' centroid along the optical axis), mm */
   acal_real margin_px;              /* every point stays this far inside the image; default 20 */
-  int depth_levels;                 /* 3..5; default 3 */
+  int depth_levels;                 /* 1..5; default 5 */
   int grid;                         /* translations per level = grid^2; 0: the least giving
                                        min_points_per_level image points */
   int min_points_per_level;         /* default 25 (Sec. IV-A-5) */

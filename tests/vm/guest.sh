@@ -23,7 +23,9 @@ chip=$(cat $g/bank0/chip_name 2>/dev/null); dev=$(cat $g/dev_name 2>/dev/null)
 [ -n "$chip" ] && port_test gpio "$chip" "/sys/devices/platform/$dev/$chip" || { ls -l /dev/gpiochip* /sys/bus/gpio/devices/ 2>&1 | head; cat /sys/bus/gpio/devices/$chip/dev 2>&1; }
 
 # ---- the daemon end to end: acal-robotsim and acald on vcan0, cansend starts it ----
-A="--can vcan0 --steps 2 --once"
+# 3 plan levels (108 planned stations), not the default 5: TCG makes each station cost
+# about a second, and the levels change nothing the test checks
+A="--can vcan0 --steps 2 --levels 3 --once"
 run_e2e() { # name expected-status robotsim-options -- acald-options; start command
   name=$1 want=$2 robot=$3 daemon=$4 start=$5 extra=$6
   acal-robotsim --can vcan0 --exit-idle-ms 60000 $robot > /tmp/robot.log 2>&1 &
@@ -69,7 +71,7 @@ ls /tmp/result.json.tmp.* >/dev/null 2>&1 && echo "FAIL vm/no-temporary-left" ||
 # the lines return to gpio-sim's pull when it exits)
 acal-robotsim --can vcan0 --exit-idle-ms 60000 > /tmp/robot.log 2>&1 &
 rp=$!
-acald --can vcan0 --steps 2 --result /tmp/gpio.json --gpio-busy $chip:2 --gpio-ok $chip:3 > /tmp/acald.log 2>&1 &
+acald --can vcan0 --steps 2 --levels 3 --result /tmp/gpio.json --gpio-busy $chip:2 --gpio-ok $chip:3 > /tmp/acald.log 2>&1 &
 dp=$!
 sleep 1; cansend vcan0 401#0100000000000000; sleep 3
 busy=$(cat $gdir/sim_gpio2/value)
