@@ -33,9 +33,10 @@ static const char *usage =
   "  --node N              node id 0..15 (default 1)\n"
   "  --result FILE         result JSON, replaced atomically only by a successful\n"
   "                        calibration (default acal-result.json)\n"
-  "  --camera SRC          sim (default): the simulated cell rendered at each\n"
-  "                        reported pose and tracked (acal-render's scene); or a\n"
-  "                        V4L2 device such as /dev/video0\n"
+  "  --camera SRC          sim (default): the simulated cell rendered where the\n"
+  "                        robot was sent (its report carries its measurement\n"
+  "                        error) and tracked (acal-render's scene); or a V4L2\n"
+  "                        device such as /dev/video0\n"
   "  --image WxH           frame size (default 640x480; V4L2 may negotiate another)\n"
   "  --points N, --distortion M, --seed N   the simulated cell (as acal-sim)\n"
   "  --disc-normal X,Y,Z   the targets' plane normal in the station-0 camera frame\n"
@@ -245,18 +246,23 @@ static void frame_at(const acal_real R0[9], const acal_real t0[3], const acal_re
   acal_station_frame_make(cal->R_cg, cal->t_cg, Rg, tg, f);
 }
 
-/* The points at the station the robot reports: the simulated camera renders
- * and tracks; a V4L2 camera is triggered, grabbed and tracked. */
+/* The points at the station the robot reports at (R, t): the simulated camera
+ * renders and tracks; a V4L2 camera is triggered, grabbed and tracked. */
 static int capture(const acal_real R[9], const acal_real t[3], uint16_t *pt, acal_real *u, acal_real *v, acal_blob *blob,
                    acal_status *why) {
   if (have_gpio[G_TRIGGER]) acal_gpio_pulse(&gpio[G_TRIGGER], 100);
   static int ip[ACAL_MAX_POINTS];
   int n = 0;
   if (!strcmp(opt.camera, "sim")) {
+    /* the cell's robot goes where it is sent (station 0: where the cell
+     * starts) and reports that pose with its measurement error; rendering at
+     * the commanded pose lets that error reach the calibration as it would
+     * on a real cell */
     acal_real R0[9], t0[3];
     sim_base_pose(R0, t0);
+    int at_start = act.phase == ACAL_PHASE_INITIAL && act.station == 0;
     acal_station_frame f;
-    frame_at(R0, t0, &truth, R, t, &f);
+    frame_at(R0, t0, &truth, at_start ? R0 : act.target_R, at_start ? t0 : act.target_t, &f);
     n = sim_camera_observe(&simcam, &truth, &f, D.capture_index++, ip, u, v);
     if (n < 0) { fprintf(stderr, "acald: camera: %s\n", simcam.err); *why = ACAL_ERR_DEVICE; return -1; }
     for (int k = 0; k < n; k++) blob[k] = simcam.tr.track[ip[k]].blob;

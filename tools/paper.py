@@ -68,24 +68,29 @@ md.append("The station-clustered covariance (`--station-sigma`, `acal_covariance
           "the station-clustered ones are 0.85-1.0 (`tests/test_solver.c: covariance_station_robust`).\n")
 
 # Fig. 4
-plt.figure(figsize=(6, 4))
+plt.figure(figsize=(8, 4))
 target = {}
 for d in ("0", "1", "2"):
     pts = sorted((float(r[2]), float(r[7])) for r in fig4 if r[1] == d)
     if pts:
-        plt.plot([x for x, _ in pts], [100 * y for _, y in pts], "o-", label=f"M{d} data")
+        line, = plt.plot([x for x, _ in pts], [100 * y for _, y in pts], "o-", label=f"M{d} data, large set")
         target[d] = pts
+        apts = sorted((float(r[2]), float(r[7])) for r in fig4a if r[1] == d)
+        if apts:
+            plt.plot([x for x, _ in apts], [100 * y for _, y in apts], "s--", color=line.get_color(),
+                     label=f"M{d} data, active procedure")
 plt.axhline(97, color="gray", ls="--", lw=0.8)
 plt.xlabel("image noise sigma (px)")
 plt.ylabel("correct identification (%)")
 plt.ylim(0, 102)
-plt.legend()
+plt.legend(fontsize=8, loc="center left", bbox_to_anchor=(1.01, 0.5))
 plt.title("Fig. 4: F-test identification (alpha = 0.01)")
 plt.tight_layout()
 plt.savefig(f"{out}/img/fig4-identification.png", dpi=110)
 md.append("## Fig. 4: rate of correct identification against image noise\n")
 md.append("Command: `acal-mc --runs N --motions large --distortion M0|M1|M2 --noise S --identify`\n")
 md.append("![Fig. 4](img/fig4-identification.png)\n")
+md.append("Solid lines: the large motion set below; dashed: after the active procedure (the next table).\n")
 md.append("| data | " + " | ".join(f"{x:g} px" for x, _ in target.get("0", [])) + " |")
 md.append("| --- |" + " ---: |" * len(target.get("0", [])))
 for d, pts in target.items():

@@ -48,7 +48,8 @@ run_e2e() { # name expected-status robotsim-options -- acald-options; start comm
 candump -L vcan0 > /tmp/candump.log 2>&1 &
 cdp=$!
 gdir=/sys/devices/platform/$dev/$chip
-run_e2e calibrate 0 "" "--result /tmp/result.json" 401#0101000000000000
+# the robot reports its pose with the paper's measurement noise (the camera sees the true pose)
+run_e2e calibrate 0 "--noise-t 0.05 --noise-r 0.03" "--result /tmp/result.json" 401#0101000000000000
 kill $cdp 2>/dev/null
 if [ -f /tmp/result.json ]; then
   echo "RESULT-JSON-BEGIN"; cat /tmp/result.json; echo "RESULT-JSON-END"
