@@ -6,6 +6,7 @@
 
 void acal_active_config_default(acal_active_config *c) {
   acal_options_default(&c->options);
+  c->options.station_robust_sigma = 1;
   c->identify = 1;
   c->alpha = R_C(0.01);
   c->plan = 1;

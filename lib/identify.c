@@ -1,6 +1,7 @@
 /* Model identification by the F-test, Sec. III-A, eqs. (16)-(19). */
 #include "acal/identify.h"
 #include "acal_math.h"
+#include "linalg.h"
 
 /* log Gamma(x), x > 0: Lanczos (g = 7, n = 9), about 15 digits; own code so
  * that no libm global (signgam) is touched. */
@@ -70,6 +71,37 @@ acal_real acal_f_quantile(acal_real p, acal_real d1, acal_real d2) {
   return d2 * y / (d1 * (1 - y));
 }
 
+/* Wald statistic theta' V^-1 theta / q of the q distortion terms from
+ * ACAL_P_K1 + first, V from r's covariance; in correlation form, so that the
+ * terms' very different units do not matter.  -1 if V is singular. */
+static int wald(const acal_result *r, int first, int q, acal_real *W) {
+  const acal_real th[3] = {r->camera.k1, r->camera.p1, r->camera.p2};
+  acal_real s[3], z[3], C[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, Ci[9];
+  for (int a = 0; a < q; a++) {
+    int ia = ACAL_P_K1 + first + a;
+    s[a] = R_SQRT(r->cov_global[ia * ACAL_NUM_GLOBAL + ia]);
+    if (!(s[a] > 0) || !acal_isfinite(s[a])) return -1;
+    z[a] = th[first + a] / s[a];
+  }
+  for (int a = 0; a < q; a++)
+    for (int d = 0; d < q; d++)
+      C[3 * a + d] = r->cov_global[(ACAL_P_K1 + first + a) * ACAL_NUM_GLOBAL + ACAL_P_K1 + first + d] / (s[a] * s[d]);
+  if (acal_sym3_inverse(C, Ci)) return -1;
+  acal_real w = 0;
+  for (int a = 0; a < q; a++)
+    for (int d = 0; d < q; d++) w += z[a] * Ci[3 * a + d] * z[d];
+  *W = w / (acal_real)q;
+  return acal_isfinite(*W) ? 0 : -1;
+}
+
+/* Stations that carry observations: the clusters of the station-clustered
+ * covariance (runs of one station, as acal_covariance_station_robust()). */
+static int clusters(const acal_problem *p) {
+  int n = 0;
+  for (int k = 0; k < p->num_obs; k++) n += k == 0 || p->obs[k].station != p->obs[k - 1].station;
+  return n;
+}
+
 acal_status acal_identify(const acal_problem *p, const acal_options *o, acal_real alpha,
                           acal_workspace *ws, acal_result *res, acal_identification *id) {
   if (!p || !o || !ws || !res || !id || !(alpha > 0) || !(alpha < 1)) return ACAL_ERR_ARGUMENT;
@@ -88,7 +120,20 @@ acal_status acal_identify(const acal_problem *p, const acal_options *o, acal_rea
   int ok_none = id->run_status[0] == ACAL_OK, ok_rad = id->run_status[1] == ACAL_OK, ok_full = id->run_status[2] == ACAL_OK;
   if (!ok_none && !ok_rad && !ok_full) return id->run_status[2];
   acal_model chosen = ACAL_MODEL_NONE;
-  if (ok_full && ok_none && ok_rad) {
+  id->station_robust = 0;
+  acal_real W1, W2;
+  int G = clusters(p);
+  if (o->station_robust_sigma && ok_full && G > 2 && !wald(res, 0, 3, &W1) && !wald(res, 1, 2, &W2)) {
+    /* robot errors shared by a station's points: the F-test's independent
+     * noise does not hold, the station-clustered covariance does */
+    id->station_robust = 1;
+    id->dof = G - 1;
+    id->F1 = W1;
+    id->F2 = W2;
+    id->F1_crit = acal_f_quantile(1 - alpha, 3, (acal_real)id->dof);
+    id->F2_crit = acal_f_quantile(1 - alpha, 2, (acal_real)id->dof);
+    chosen = W1 <= id->F1_crit ? ACAL_MODEL_NONE : W2 <= id->F2_crit ? ACAL_MODEL_RADIAL : ACAL_MODEL_FULL;
+  } else if (ok_full && ok_none && ok_rad) {
     id->dof = dof[2];
     acal_real s2 = id->cost[2] / (acal_real)id->dof;
     id->F1 = (id->cost[0] - id->cost[2]) / 3 / s2;  /* eq. (16) */

@@ -95,11 +95,80 @@ static void test_identification_rate(void) {
   }
 }
 
+/* theta' V^-1 theta / q of the distortion terms [first, first + q) from the
+ * raw covariance block, by cofactors in double (not the library's scaled
+ * symmetric inverse) */
+static double wald_ref(const acal_result *r, int first, int q) {
+  const double th[3] = {(double)r->camera.k1, (double)r->camera.p1, (double)r->camera.p2};
+  double V[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, z[3] = {0, 0, 0};
+  for (int a = 0; a < q; a++) {
+    z[a] = th[first + a];
+    for (int d = 0; d < q; d++) V[a][d] = (double)r->cov_global[(ACAL_P_K1 + first + a) * ACAL_NUM_GLOBAL + ACAL_P_K1 + first + d];
+  }
+  double det = V[0][0] * (V[1][1] * V[2][2] - V[1][2] * V[2][1]) - V[0][1] * (V[1][0] * V[2][2] - V[1][2] * V[2][0]) +
+               V[0][2] * (V[1][0] * V[2][1] - V[1][1] * V[2][0]);
+  double I[3][3];
+  for (int a = 0; a < 3; a++)
+    for (int d = 0; d < 3; d++) {
+      int r0 = (d + 1) % 3, r1 = (d + 2) % 3, c0 = (a + 1) % 3, c1 = (a + 2) % 3;
+      I[a][d] = (V[r0][c0] * V[r1][c1] - V[r0][c1] * V[r1][c0]) / det;
+    }
+  double w = 0;
+  for (int a = 0; a < q; a++)
+    for (int d = 0; d < q; d++) w += z[a] * I[a][d] * z[d];
+  return w / q;
+}
+
+/* Robot noise (the paper's 0.05 mm, 0.03 deg) over little image noise
+ * (0.05 px): the F-test calls M0 data distorted too often, the
+ * station-clustered Wald test keeps to about alpha. */
+static void test_station_clustered(void) {
+  int runs = 40, correct[2] = {0, 0};
+  for (int s = 0; s < runs; s++) {
+    sim_config c;
+    sim_config_default(&c);
+    c.model = ACAL_MODEL_NONE;
+    c.motions = SIM_LARGE;
+    c.noise_px = 0.05;
+    c.seed = 900 + (uint64_t)s;
+    char err[100];
+    CHECK(sim_generate(&c, &P, &TRUTH, err, sizeof err) == 0, "sim");
+    for (int robust = 0; robust < 2; robust++) {
+      acal_options o;
+      acal_options_default(&o);
+      o.station_robust_sigma = robust;
+      acal_identification id;
+      acal_status st = acal_identify(&P, &o, (acal_real)0.01, &WS, &RES, &id);
+      CHECK(st == ACAL_OK, "identify: %s", acal_strerror(st));
+      CHECK(id.station_robust == robust, "test used: %d", id.station_robust);
+      correct[robust] += id.chosen == ACAL_MODEL_NONE;
+      if (robust && s < 5) {
+        int stations = 0;
+        for (int k = 0; k < P.num_obs; k++) stations += k == 0 || P.obs[k].station != P.obs[k - 1].station;
+        CHECK(id.dof == stations - 1, "dof %d, %d stations", id.dof, stations);
+        /* the statistics are those of the full model: recompute them from it */
+        acal_options of = o;
+        of.model = ACAL_MODEL_FULL;
+        CHECK(acal_calibrate(&P, &of, &WS, &RES) == ACAL_OK, "full model");
+        double w1 = wald_ref(&RES, 0, 3), w2 = wald_ref(&RES, 1, 2);
+        CHECK(fabs((double)id.F1 - w1) <= 1e-3 * w1 + 1e-6 && fabs((double)id.F2 - w2) <= 1e-3 * w2 + 1e-6,
+              "W1 %.6g (ref %.6g), W2 %.6g (ref %.6g)", (double)id.F1, w1, (double)id.F2, w2);
+        CHECK(fabs((double)id.F1_crit - (double)acal_f_quantile((acal_real)0.99, 3, (acal_real)id.dof)) < 1e-9, "critical value");
+      }
+    }
+  }
+  printf("    M0 data, 0.05 px image noise, robot noise 0.05 mm / 0.03 deg: correct %d of %d with the F-test, %d with the "
+         "station-clustered Wald test\n", correct[0], runs, correct[1]);
+  CHECK(correct[1] >= runs * 9 / 10, "clustered test: %d of %d", correct[1], runs);
+  CHECK(correct[1] > correct[0], "clustered %d, F-test %d", correct[1], correct[0]);
+}
+
 int main(int argc, char **argv) {
   static const test_case t[] = {
     {"f_quantile_tables", test_f_quantile_tables},
     {"f_quantile_scipy", test_f_quantile_scipy},
     {"identification_rate", test_identification_rate},
+    {"station_clustered", test_station_clustered},
   };
-  return run_tests(ACAL_REAL_IS_FLOAT ? "identify-float" : "identify-double", t, 3, argc, argv);
+  return run_tests(ACAL_REAL_IS_FLOAT ? "identify-float" : "identify-double", t, 4, argc, argv);
 }

@@ -24,6 +24,8 @@ static const char *usage =
   "  --step-mm MM        initial translation step (default 15)\n"
   "  --step-deg DEG      initial rotation step (default 3)\n"
   "  --levels L          depth levels of the plan, 1..5 (default 5)\n"
+  "  --gm-sigma          Gauss-Markov sigmas and the paper's F-test instead of\n"
+  "                      the station-clustered sigmas and Wald test (default)\n"
   "  -o, --out FILE      write the final result JSON\n"
   "  -h, --help          this text\n"
   "Exit status: 0 calibrated, 1 the procedure failed (reason on stderr), 2 bad arguments.\n";
@@ -57,6 +59,7 @@ int main(int argc, char **argv) {
 #define NEED() do { if (!v) { fprintf(stderr, "%s: %s needs a value (see --help)\n", prog, a); return 2; } k++; } while (0)
     if (strcmp(a, "--motions") && tool_sim_option(prog, argc, argv, &k, &c)) continue;
     if (!strcmp(a, "--no-plan")) cfg.plan = 0;
+    else if (!strcmp(a, "--gm-sigma")) cfg.options.station_robust_sigma = 0;
     else if (!strcmp(a, "--step-mm")) { NEED(); cfg.step_mm = (acal_real)tool_arg_double(prog, a, v); }
     else if (!strcmp(a, "--step-deg")) { NEED(); cfg.step_deg = (acal_real)tool_arg_double(prog, a, v); }
     else if (!strcmp(a, "--levels")) { NEED(); cfg.depth_levels = (int)tool_arg_long(prog, a, v, 1, 5); }
@@ -72,8 +75,9 @@ int main(int argc, char **argv) {
   show("initial", &act.initial, initial_stations);
   if (cfg.plan) show("final", &act.result, act.num_stations - act.skipped);
   if (cfg.identify)
-    printf("model identification of the final data: F1 %.2f (crit %.2f), F2 %.2f (crit %.2f) -> %s\n", (double)act.id.F1,
-           (double)act.id.F1_crit, (double)act.id.F2, (double)act.id.F2_crit, acal_model_name(act.id.chosen));
+    printf("model identification of the final data (%s): F1 %.2f (crit %.2f), F2 %.2f (crit %.2f) -> %s\n",
+           act.id.station_robust ? "station-clustered Wald test" : "F-test", (double)act.id.F1, (double)act.id.F1_crit,
+           (double)act.id.F2, (double)act.id.F2_crit, acal_model_name(act.id.chosen));
   tool_print_weak(stderr, &act.result);
   if (out) {
     FILE *f = fopen(out, "w");

@@ -19,7 +19,9 @@ static const char *usage =
   "  --truth FILE         result JSON of the true values, printed beside them\n"
   "  --start-only         closed-form start without refinement\n"
   "  --station-sigma      sigmas clustered by station (robot pose errors shared\n"
-  "                       by all points of a station) instead of Gauss-Markov\n"
+  "                       by all points of a station) instead of Gauss-Markov;\n"
+  "                       with --model auto, the matching Wald test instead of\n"
+  "                       the F-test\n"
   "  --max-iterations N   refinement limit (default 50)\n"
   "  --translation-deg D  rotation below which a station is a pure translation\n"
   "                       (default 0.05)\n"
@@ -120,8 +122,9 @@ int main(int argc, char **argv) {
          s->iterations, acal_stop_name(s->stop), (double)s->rms_px, (double)s->sigma0_px, s->equations, s->unknowns);
   printf("  condition of the reduced system %.3g; %d observations rejected as outliers\n", (double)s->condition, s->rejected);
   if (identify) {
-    printf("  model identification (F-test, alpha %g): F1 %.3f (critical %.3f), F2 %.3f (critical %.3f), n - m = %d -> %s\n",
-           alpha, (double)id.F1, (double)id.F1_crit, (double)id.F2, (double)id.F2_crit, id.dof, acal_model_name(id.chosen));
+    printf("  model identification (%s, alpha %g): F1 %.3f (critical %.3f), F2 %.3f (critical %.3f), %s = %d -> %s\n",
+           id.station_robust ? "station-clustered Wald test" : "F-test", alpha, (double)id.F1, (double)id.F1_crit,
+           (double)id.F2, (double)id.F2_crit, id.station_robust ? "stations - 1" : "n - m", id.dof, acal_model_name(id.chosen));
     printf("    sum of squares: none %.4f, radial %.4f, radial+tangential %.4f px^2\n", (double)id.cost[0],
            (double)id.cost[1], (double)id.cost[2]);
   }

@@ -38,7 +38,10 @@ static const char *usage =
   "                       from 4 test stations, with activecal's and the modified\n"
   "                       Tsai method's calibration of the same data (Sec. IV-B)\n"
   "  --tsv                machine-readable output (for make paper)\n"
-  "  --station-sigma      station-clustered sigmas instead of Gauss-Markov\n"
+  "  --station-sigma      station-clustered sigmas instead of Gauss-Markov (with\n"
+  "                       --identify: the station-clustered Wald test; with\n"
+  "                       --active it is the default, --gm-sigma turns it off)\n"
+  "  --gm-sigma           with --active: Gauss-Markov sigmas and the F-test\n"
   "  -h, --help           this text\n"
   "Exit status: 0 done (failed runs are counted and reported), 2 bad arguments.\n";
 
@@ -57,7 +60,7 @@ int main(int argc, char **argv) {
   acal_options_default(&o);
   o.model = ACAL_MODEL_NONE;
   long runs = 100;
-  int mode_identify = 0, mode_planned = 0, mode_fig5 = 0, tsv = 0, active = 0, levels = 0;
+  int mode_identify = 0, mode_planned = 0, mode_fig5 = 0, tsv = 0, active = 0, levels = 0, gm_sigma = 0;
   double alpha = 0.01;
   for (int k = 1; k < argc; k++) {
     const char *a = argv[k], *v = (k + 1 < argc) ? argv[k + 1] : NULL;
@@ -78,6 +81,7 @@ int main(int argc, char **argv) {
     else if (!strcmp(a, "--fig5")) mode_fig5 = 1;
     else if (!strcmp(a, "--tsv")) tsv = 1;
     else if (!strcmp(a, "--station-sigma")) o.station_robust_sigma = 1;
+    else if (!strcmp(a, "--gm-sigma")) gm_sigma = 1;
     else if (!strcmp(a, "--alpha")) { NEED(); alpha = tool_arg_double(prog, a, v); }
     else { fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a); return 2; }
   }
@@ -100,6 +104,7 @@ int main(int argc, char **argv) {
         acal_active_config_default(&cfg);
         cfg.alpha = (acal_real)alpha;
         cfg.depth_levels = levels;
+        if (gm_sigma) cfg.options.station_robust_sigma = 0;
         if (sim_run_active(&c, &truth, &act, &cfg, NULL, err, sizeof err)) { fail++; continue; }
         id = act.id;
       } else if (acal_identify(&problem, &o, (acal_real)alpha, &ws, &res, &id)) { fail++; continue; }

@@ -49,6 +49,9 @@ static const char *usage =
   "                        (default 4: 49 stations)\n"
   "  --levels L            depth levels of the planned motions, 1..5 (default 5;\n"
   "                        each level is about 44 stations)\n"
+  "  --gm-sigma            Gauss-Markov sigmas and the paper's F-test instead of\n"
+  "                        the station-clustered sigmas and Wald test (default;\n"
+  "                        docs/algorithm.md)\n"
   "  --timeout-ms MS       wait for each pose report (default 5000)\n"
   "  --retries N           motion requests re-sent per station before failing\n"
   "                        (default 5)\n"
@@ -68,7 +71,7 @@ static const char *usage =
 
 typedef struct options {
   const char *can, *result, *camera;
-  int width, height, steps, levels, timeout_ms, retries, heartbeat_ms, once, verbose;
+  int width, height, steps, levels, gm_sigma, timeout_ms, retries, heartbeat_ms, once, verbose;
   const char *gpio[4]; /* trigger busy ok start */
   int correct;          /* perspective correction of the final data */
   acal_real normal_c0[3];
@@ -386,6 +389,7 @@ static void begin(const acal_can_command *c) {
   D.cfg.plan = c->plan;
   D.cfg.steps = opt.steps;
   D.cfg.depth_levels = opt.levels;
+  if (opt.gm_sigma) D.cfg.options.station_robust_sigma = 0;
   memset(&act, 0, sizeof act);
   D.started = 0;
   D.error = ACAL_OK;
@@ -466,6 +470,7 @@ int main(int argc, char **argv) {
     if (!strcmp(a, "-h") || !strcmp(a, "--help")) { fputs(usage, stdout); return 0; }
     if (!strcmp(a, "--once")) { opt.once = 1; continue; }
     if (!strcmp(a, "--no-perspective-correction")) { opt.correct = 0; continue; }
+    if (!strcmp(a, "--gm-sigma")) { opt.gm_sigma = 1; continue; }
     if (!strcmp(a, "-v") || !strcmp(a, "--verbose")) { opt.verbose = 1; continue; }
     if (tool_sim_option(prog, argc, argv, &k, &opt.cell)) continue;
     if (!v) { fprintf(stderr, "%s: unknown option or missing value '%s' (see --help)\n", prog, a); return 2; }

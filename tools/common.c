@@ -110,6 +110,7 @@ void tool_write_result_json(FILE *f, const acal_result *r, const acal_problem *p
     fprintf(f, ", \"F1_crit\": "); jnum(f, id->F1_crit);
     fprintf(f, ", \"F2_crit\": "); jnum(f, id->F2_crit);
     fprintf(f, ", \"alpha\": "); jnum(f, id->alpha);
+    fprintf(f, ", \"test\": \"%s\"", id->station_robust ? "station-clustered Wald" : "F");
     fprintf(f, ", \"dof\": %d, \"chosen\": \"%s\", \"sum_of_squares\": {\"none\": ", id->dof, acal_model_name(id->chosen));
     jnum(f, id->cost[0]);
     fprintf(f, ", \"radial\": "); jnum(f, id->cost[1]);

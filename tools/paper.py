@@ -11,6 +11,7 @@ t1s = {r[2]: float(r[5]) for r in rows if r[0] == "table1s"}  # station-clustere
 fig4 = [r for r in rows if r[0] == "identify"]
 fig4a = [r for r in rows if r[0] == "identify-active"]
 fig4l = [r for r in rows if r[0].startswith("identify-active-L")]
+fig4g = [r for r in rows if r[0] == "identify-active-gm"]
 t2 = [r for r in rows if r[0] == "planned"]
 f5 = sorted(([float(x) for x in r[1:6]] for r in rows if r[0] == "fig5"), key=lambda v: v[0])
 
@@ -107,7 +108,8 @@ if fig4a:
     md.append("### The same test where activecal makes it: after the active procedure\n")
     md.append("Command: `acal-mc --runs N --distortion M0|M1|M2 --noise S --identify --active`: the whole procedure "
               "of `acal-active` (49 initial stations, then the default plan: 5 depth levels, 221 stations), and the "
-              "F-test on the final data, as `acal-calibrate --model auto` and `acald` run it. The planned stations "
+              "model test on the final data, as `acald` runs it: the station-clustered Wald test, which is "
+              "`acal-calibrate --model auto --station-sigma`. The planned stations "
               "bring the points to the image corners, where the distortion is.\n")
     md.append("| data | noise | noise / distortion | none | radial | radial+tangential | correct |")
     md.append("| --- | ---: | ---: | ---: | ---: | ---: | ---: |")
@@ -126,6 +128,19 @@ if fig4a:
         md.append(f"Target (at least 97% correct where the noise is within 20% of the distortion; M1 6.6 px radial, "
                   f"M2 2.3 px tangential at the corner): the lowest rate in that range is {100 * worst[0]:.1f}% "
                   f"(M{worst[1]} at {worst[2]:g} px), so the target is {'met' if worst[0] >= 0.97 else 'missed there'}.\n")
+    if fig4g:
+        md.append("The active procedure identifies with the station-clustered Wald test (`docs/algorithm.md`, "
+                  "\"Identification on a robot\"): the robot's pose error is shared by every point of a station, and "
+                  "where it outweighs the image noise the paper's F-test takes it for distortion. The same runs with "
+                  "the F-test (`--gm-sigma`), robot noise 0.05 mm / 0.03 deg in both:\n")
+        md.append("| data | noise | F-test | station-clustered Wald (default) |")
+        md.append("| --- | ---: | ---: | ---: |")
+        wald = {(r[1], r[2]): float(r[7]) for r in fig4a}
+        for r in fig4g:
+            w = wald.get((r[1], r[2]))
+            md.append(f"| M{r[1]} | {float(r[2]):g} px | {100 * float(r[7]):.1f}% | "
+                      + (f"{100 * w:.1f}%" if w is not None else "-") + " |")
+        md.append("")
     if fig4l:
         md.append("Why the default plan has 5 depth levels, the most the paper allows: the same M2 test with fewer "
                   "(`--levels L`; 3 levels are 133 planned stations, 4 are 177):\n")

@@ -28,7 +28,9 @@ typedef enum acal_active_state {
 enum { ACAL_PHASE_INITIAL = 0, ACAL_PHASE_PLANNED = 1 };
 
 typedef struct acal_active_config {
-  acal_options options;   /* for both calibrations; options.model is used when identify = 0 */
+  acal_options options;   /* for both calibrations; options.model is used when identify = 0;
+                             default: acal_options_default() with station_robust_sigma = 1
+                             (the robot's pose errors are shared by a station's points) */
   int identify;           /* F-test in both calibrations; default 1 (the final one decides) */
   acal_real alpha;        /* its significance; default 0.01 */
   int plan;               /* planned second sequence; default 1 (0: done after the initial one) */

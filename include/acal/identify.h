@@ -10,6 +10,13 @@
  * if F2 <= F_{1-alpha}(2, n - m) only the radial term ("radial"); else
  * "radial+tangential".  The F quantile is computed here (regularised
  * incomplete beta and its inverse), with no outside library.
+ *
+ * With options.station_robust_sigma the same two hypotheses (k1 = p1 = p2 =
+ * 0, p1 = p2 = 0) are tested by Wald statistics of the full model with its
+ * station-clustered covariance, W = theta' V^-1 theta / q ~ F(q, G - 1) for
+ * G stations.  A robot's pose error moves every point of a station alike;
+ * where it outweighs the image noise, the F-test takes that structure for
+ * distortion (docs/algorithm.md, "Identification on a robot").
  */
 #ifndef ACAL_IDENTIFY_H
 #define ACAL_IDENTIFY_H
@@ -22,7 +29,8 @@ typedef struct acal_identification {
   acal_real F1_crit, F2_crit;  /* F_{1-alpha}(3, n-m), F_{1-alpha}(2, n-m) */
   acal_real cost[3];           /* E for none, radial, full (px^2); 0 if that run failed */
   acal_status run_status[3];   /* status of each model's calibration */
-  int dof;                     /* n - m of the full model */
+  int dof;                     /* n - m of the full model (station_robust: stations - 1) */
+  int station_robust;          /* 1: F1, F2 are the station-clustered Wald statistics */
   acal_model chosen;
 } acal_identification;
 
