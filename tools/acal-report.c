@@ -1,6 +1,7 @@
 /* acal-report: a calibration report to look at: residual vectors over the
  * image, per-station rms, image coverage, parameters with sigma bars, the
- * F-test, tied together in report.md (plots by matplotlib). */
+ * model test (F or station-clustered Wald), tied together in report.md
+ * (plots by matplotlib). */
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,8 +12,9 @@ static const char *usage =
   "usage: acal-report SESSION RESULT.json -o DIR\n"
   "Write DIR/report.md with PNG plots: residual vectors over the image,\n"
   "per-station rms, image coverage, parameters with their sigma bars and the\n"
-  "F-test outcome.  The residuals are recomputed from the session and the\n"
-  "result (DIR/residuals.tsv); the plots need /usr/bin/python3 with matplotlib\n"
+  "model test's outcome (F or station-clustered Wald).  The residuals are\n"
+  "recomputed from the session and the result (DIR/residuals.tsv); the plots\n"
+  "need /usr/bin/python3 with matplotlib\n"
   "(Debian python3-matplotlib).\n"
   "Exit status: 0 written, 1 plotting failed, 2 bad input or arguments.\n";
 

@@ -56,12 +56,13 @@ ax[2].set_xticks(range(3)); ax[2].set_xticklabels([f"{n}\n{a:.2f}" for n, a in z
 plt.tight_layout(); plt.savefig(f"{d}/parameters.png", dpi=100); plt.close()
 
 idf = res.get("identification")
+test = "station-clustered Wald test" if idf and idf.get("test") == "station-clustered Wald" else "F-test"
 if idf:
     plt.figure(figsize=(5, 3))
     plt.bar([0, 1], [idf["F1"], idf["F2"]], color="tab:blue", label="statistic")
     plt.plot([-0.4, 0.4], [idf["F1_crit"]] * 2, "r-", [0.6, 1.4], [idf["F2_crit"]] * 2, "r-")
     plt.xticks([0, 1], ["F1 (any distortion)", "F2 (tangential)"]); plt.yscale("log")
-    plt.title(f"F-test, alpha {idf['alpha']}: {idf['chosen']}"); plt.tight_layout(); plt.savefig(f"{d}/ftest.png", dpi=100); plt.close()
+    plt.title(f"{test}, alpha {idf['alpha']}: {idf['chosen']}"); plt.tight_layout(); plt.savefig(f"{d}/ftest.png", dpi=100); plt.close()
 
 md = [f"# Calibration report\n", f"Session `{session}`, result `{result}`.\n",
       f"Model **{res['model']}**; rms {res.get('rms_px', 0):.3f} px, sigma0 {res.get('sigma0_px', 0):.3f} px, "
@@ -77,6 +78,6 @@ for wng in res.get("warnings", []):
     md.append(f"- warning: **{wng['parameter']}** is weakly determined ({wng['sigma_effect_px']:.2f} px at the corner); add {wng['add']}")
 md += ["", "![residuals](residuals.png)", "", "![per-station rms](stations.png)", "", "![coverage](coverage.png)", "", "![parameters](parameters.png)", ""]
 if idf:
-    md += [f"F-test: F1 {idf['F1']:.3g} (critical {idf['F1_crit']:.3g}), F2 {idf['F2']:.3g} (critical {idf['F2_crit']:.3g}) -> {idf['chosen']}", "", "![F-test](ftest.png)", ""]
+    md += [f"{test}: F1 {idf['F1']:.3g} (critical {idf['F1_crit']:.3g}), F2 {idf['F2']:.3g} (critical {idf['F2_crit']:.3g}) -> {idf['chosen']}", "", f"![{test}](ftest.png)", ""]
 open(f"{d}/report.md", "w").write("\n".join(md) + "\n")
 print(f"acal-report: wrote {d}/report.md and its plots")
