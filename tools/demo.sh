@@ -42,9 +42,12 @@ if [ -f "$data/rwhe-kuka1/session.acal" ]; then
   echo "    calibrateHandEye, (250.7 34.9 -104.4) mm from a joint fit through the robot poses)"
   echo
   echo "   The same with sigmas clustered by station (robot pose errors are shared by all points"
-  echo "   of a station; the two reference methods above differ by 7.5 mm in t_x):"
+  echo "   of a station; the two reference methods above differ by 7.5 mm in t_x), and the model"
+  echo "   test that goes with them. The board-based fit in the data's README finds no tangential"
+  echo "   distortion worth having (rms 0.1146 px radial, 0.1141 px radial+tangential): the F-test"
+  echo "   above took robot pose errors for it."
   echo "$ $bin/acal-calibrate $data/rwhe-kuka1/session.acal --station-sigma"
-  "$bin/acal-calibrate" "$data/rwhe-kuka1/session.acal" --station-sigma 2>/dev/null | grep -E '^  (fx|u0|t_x|t_y|t_z) '
+  "$bin/acal-calibrate" "$data/rwhe-kuka1/session.acal" --station-sigma 2>/dev/null | grep -E '^  (model identification|fx|u0|t_x|t_y|t_z) '
 fi
 echo
 echo "Result files are in $out/ (result JSON as in interfaces.md)."
