@@ -374,6 +374,36 @@ static void test_real_kuka(void) {
   for (int k = 0; k < 3; k++) CHECK(fabs(RES.rpy[k] * R2D - rpy_ref[k]) < 0.5, "rpy %d %.3f", k, RES.rpy[k] * R2D);
 }
 
+/* Robot pose errors dominate the KUKA residuals.  The board-based fit in the
+ * data's README finds no tangential distortion (rms 0.1146 px radial, 0.1141
+ * px with p1 p2); the F-test takes the robot errors for it, the
+ * station-clustered Wald test does not, and its principal point agrees with
+ * the board's radial fit (u0 958.9, v0 610.3). */
+static void test_real_kuka_identification(void) {
+  if (load_real("rwhe-kuka1/session.acal")) return;
+  acal_model chosen[2];
+  for (int robust = 0; robust < 2; robust++) {
+    acal_options o;
+    acal_options_default(&o);
+    o.station_robust_sigma = robust;
+    acal_identification id;
+    acal_status st = acal_identify(&P, &o, (acal_real)0.01, &WS, &RES, &id);
+    CHECK(st == ACAL_OK, "identify: %s", acal_strerror(st));
+    if (st) return;
+    chosen[robust] = id.chosen;
+    printf("    kuka, %s: F1 %.3f (crit %.3f), F2 %.3f (crit %.3f) -> %s; u0 %.2f +- %.2f, v0 %.2f +- %.2f\n",
+           robust ? "station-clustered Wald test" : "F-test", (double)id.F1, (double)id.F1_crit, (double)id.F2,
+           (double)id.F2_crit, acal_model_name(id.chosen), (double)RES.camera.u0, (double)RES.sigma_camera[ACAL_P_U0],
+           (double)RES.camera.v0, (double)RES.sigma_camera[ACAL_P_V0]);
+    if (robust) {
+      CHECK(fabs((double)RES.camera.u0 - 958.9) < 2 * RES.sigma_camera[ACAL_P_U0], "u0 %.2f", (double)RES.camera.u0);
+      CHECK(fabs((double)RES.camera.v0 - 610.3) < 2 * RES.sigma_camera[ACAL_P_V0], "v0 %.2f", (double)RES.camera.v0);
+    }
+  }
+  CHECK(chosen[0] == ACAL_MODEL_FULL, "F-test: %s", acal_model_name(chosen[0]));
+  CHECK(chosen[1] == ACAL_MODEL_RADIAL, "station-clustered Wald test: %s", acal_model_name(chosen[1]));
+}
+
 static void test_real_ic_coplanar(void) {
   if (load_real("ic-10x10/session.acal")) return;
   acal_options o;
@@ -390,6 +420,7 @@ int main(int argc, char **argv) {
     {"covariance_station_robust", test_covariance_station_robust},
     {"cross_covariance", test_cross_covariance},
     {"real_kuka", test_real_kuka},
+    {"real_kuka_identification", test_real_kuka_identification},
     {"real_ic_coplanar", test_real_ic_coplanar},
   };
   return run_tests(ACAL_REAL_IS_FLOAT ? "solver-float" : "solver-double", t, (int)(sizeof t / sizeof t[0]), argc, argv);
