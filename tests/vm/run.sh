@@ -59,10 +59,12 @@ fi
 sed -n '/^RESULT-JSON-BEGIN/,/^RESULT-JSON-END/p' "$log.txt" | sed '1d;$d' > "$out/result.json"
 build/bin/acal-sim --truth "$out/truth.json" -o /dev/null || { echo "FAIL vm/truth"; exit 1; }
 python3 - "$out/result.json" "$out/truth.json" <<'PY'
-# Tolerances: the robot reports exact poses here and the tracker is good to
-# about 0.01 px, so the sigmas are tiny; the rendered discs' perspective bias
-# (docs/tracking.md, uncorrected) is a few 0.01 px and not in them.  Hence a
-# floor: 0.2 px on the intrinsics, 0.15 mm on t_cg, besides 5 sigma.
+# Tolerances: the robot reports its poses with the paper's measurement noise
+# (0.05 mm, 0.03 deg), the sigmas are station-clustered (acald's default), so
+# each error must be within 5 sigma, with a floor (0.2 px on the intrinsics,
+# 0.15 mm on t_cg) for what no sigma holds (the discs' residual perspective
+# bias, docs/tracking.md); and each sigma must be small (1 px, 0.5 mm), so that
+# a calibration that pins nothing down cannot pass by its large sigmas.
 import json, sys
 try:
     r = json.load(open(sys.argv[1])); t = json.load(open(sys.argv[2]))
@@ -72,11 +74,11 @@ bad = []
 for k in ("fx", "fy", "u0", "v0"):
     e, s = abs(r["camera"][k] - t["camera"][k]), r["sigma"][k]
     print("    %-4s %.3f truth %.3f sigma %.3f px: error %.1f sigma" % (k, r["camera"][k], t["camera"][k], s, e / s if s else 0))
-    if e > max(5 * s, 0.2) or e > 1.0 or not s > 0: bad.append(k)
+    if e > max(5 * s, 0.2) or not 0 < s <= 1.0: bad.append(k)
 for i in range(3):
     e, s = abs(r["hand_eye"]["t"][i] - t["hand_eye"]["t"][i]), r["sigma"]["t"][i]
     print("    t%d   %.3f truth %.3f sigma %.3f mm: error %.1f sigma" % (i, r["hand_eye"]["t"][i], t["hand_eye"]["t"][i], s, e / s if s else 0))
-    if e > max(5 * s, 0.15) or e > 0.5 or not s > 0: bad.append("t%d" % i)
+    if e > max(5 * s, 0.15) or not 0 < s <= 0.5: bad.append("t%d" % i)
 if not r.get("rms_px", 99) < 0.5: bad.append("rms %s px" % r.get("rms_px"))
-print(("FAIL" if bad else "PASS") + " vm/e2e-result-matches-truth: intrinsics within max(5 sigma, 0.2 px) and 1 px, t_cg within max(5 sigma, 0.15 mm) and 0.5 mm%s" % ((": " + ", ".join(bad)) if bad else ""))
+print(("FAIL" if bad else "PASS") + " vm/e2e-result-matches-truth: intrinsics within max(5 sigma, 0.2 px) with sigma <= 1 px, t_cg within max(5 sigma, 0.15 mm) with sigma <= 0.5 mm%s" % ((": " + ", ".join(bad)) if bad else ""))
 PY
