@@ -161,6 +161,40 @@ acal_status acal_active_compute(acal_active *a) {
   return ACAL_OK;
 }
 
+/* The image of point at station j in this phase's data; 0 if seen. */
+static int seen_at(const acal_problem *p, int32_t j, int32_t point, acal_real *u, acal_real *v) {
+  for (int k = 0; k < p->num_obs; k++)
+    if (p->obs[k].station == j && p->obs[k].point == point) { *u = p->obs[k].u; *v = p->obs[k].v; return 1; }
+  return 0;
+}
+
+acal_status acal_active_predict(const acal_active *a, int32_t point, acal_real *u, acal_real *v) {
+  if (!a || !u || !v || point < 0 || point >= ACAL_MAX_POINTS) return ACAL_ERR_ARGUMENT;
+  if (a->state != ACAL_ACTIVE_MOVE) return ACAL_ERR_STATE;
+  if (a->phase == ACAL_PHASE_PLANNED) {
+    if (point >= a->initial.num_points) return ACAL_ERR_EMPTY;
+    acal_real Rg[9], tg[3], ub, vb;
+    acal_station_frame f;
+    acal_motion_from_poses(a->R_bg0, a->t_bg0, a->target_R, a->target_t, Rg, tg);
+    acal_station_frame_make(a->initial.R_cg, a->initial.t_cg, Rg, tg, &f);
+    if (acal_project(&a->initial.camera, &f, a->initial.X[point], &ub, &vb)) return ACAL_ERR_POINT_BEHIND;
+    return acal_distort(&a->initial.camera, ub, vb, u, v) ? ACAL_ERR_POINT_BEHIND : ACAL_OK;
+  }
+  /* initial phase: station j is step k of axis motion m (initial_pose()) */
+  int32_t j = a->station;
+  acal_real u1, v1, u2, v2;
+  if (j == 0) return ACAL_ERR_EMPTY;
+  int32_t k = (j - 1) / 12 + 1, j1 = k >= 2 ? j - 12 : 0, j2 = k >= 3 ? j - 24 : 0;
+  if (!seen_at(&a->problem, j1, point, &u1, &v1)) {
+    if (!seen_at(&a->problem, 0, point, &u1, &v1)) return ACAL_ERR_EMPTY; /* previous step lost: start over */
+    j1 = 0;
+  }
+  if (j1 == 0 || !seen_at(&a->problem, j2, point, &u2, &v2)) { *u = u1; *v = v1; return ACAL_OK; }
+  *u = 2 * u1 - u2;
+  *v = 2 * v1 - v2;
+  return ACAL_OK;
+}
+
 void acal_active_abort(acal_active *a) {
   if (a && a->state != ACAL_ACTIVE_DONE && a->state != ACAL_ACTIVE_FAILED) a->state = ACAL_ACTIVE_ABORTED;
 }

@@ -376,3 +376,77 @@ acal_status acal_tracker_update(acal_tracker *t, const acal_frame *f, const acal
   }
   return ACAL_OK;
 }
+
+/* Tracks with exactly one blob within the gate of ref + (su, sv); which[i]:
+ * that blob, -1 none, -2 several (which may be NULL). */
+static int relocate_count(const acal_tracker *t, const acal_blob *b, int nb, const acal_real (*ref)[2], acal_real su,
+                          acal_real sv, int *which) {
+  const acal_real g2 = t->gate_px * t->gate_px;
+  int n = 0;
+  for (int i = 0; i < t->num_tracks; i++) {
+    int m = 0, one = -1;
+    if (acal_isfinite(ref[i][0]) && acal_isfinite(ref[i][1]))
+      for (int k = 0; k < nb; k++) {
+        acal_real du = b[k].u - ref[i][0] - su, dv = b[k].v - ref[i][1] - sv;
+        if (du * du + dv * dv <= g2) { m++; one = k; }
+      }
+    n += m == 1;
+    if (which) which[i] = m == 1 ? one : m ? -2 : -1;
+  }
+  return n;
+}
+
+acal_status acal_tracker_relocate(acal_tracker *t, const acal_blob *blobs, int nb, const acal_real (*ref)[2]) {
+  if (!t || !ref || nb < 0 || (nb > 0 && !blobs) || !(t->gate_px > 0)) return ACAL_ERR_ARGUMENT;
+  int best = 0;
+  acal_real su = 0, sv = 0;
+  /* the shifts that (track, blob) pairs propose, from at most
+   * ACAL_RELOCATE_TRACKS tracks spread over the list: bounds the cost */
+  const int stride = t->num_tracks > ACAL_RELOCATE_TRACKS ? (t->num_tracks + ACAL_RELOCATE_TRACKS - 1) / ACAL_RELOCATE_TRACKS : 1;
+  for (int i = 0; i < t->num_tracks; i += stride)
+    for (int k = 0; k < nb; k++) {
+      acal_real u = blobs[k].u - ref[i][0], v = blobs[k].v - ref[i][1];
+      if (!acal_isfinite(u) || !acal_isfinite(v)) continue;
+      int c = relocate_count(t, blobs, nb, ref, u, v, NULL);
+      if (c > best) { best = c; su = u; sv = v; }
+    }
+  int rival = 0;
+  for (int i = 0; i < t->num_tracks && best > 0 && !rival; i += stride)
+    for (int k = 0; k < nb && !rival; k++) {
+      acal_real u = blobs[k].u - ref[i][0], v = blobs[k].v - ref[i][1];
+      if (!acal_isfinite(u) || !acal_isfinite(v)) continue;
+      if ((u - su) * (u - su) + (v - sv) * (v - sv) <= t->gate_px * t->gate_px) continue;
+      rival = relocate_count(t, blobs, nb, ref, u, v, NULL) == best;
+    }
+  int which[ACAL_MAX_TRACKS];
+  if (best > 0 && !rival) {
+    relocate_count(t, blobs, nb, ref, su, sv, which);
+    acal_real mu = 0, mv = 0; /* the mean shift of the matches: one noisy pair no longer sets it */
+    for (int i = 0; i < t->num_tracks; i++)
+      if (which[i] >= 0) { mu += blobs[which[i]].u - ref[i][0]; mv += blobs[which[i]].v - ref[i][1]; }
+    mu /= (acal_real)best;
+    mv /= (acal_real)best;
+    if (relocate_count(t, blobs, nb, ref, mu, mv, NULL) >= best) relocate_count(t, blobs, nb, ref, mu, mv, which);
+    uint8_t shared[ACAL_MAX_TRACKS]; /* one blob, one track */
+    for (int i = 0; i < t->num_tracks; i++) {
+      shared[i] = 0;
+      for (int j = 0; j < t->num_tracks; j++) shared[i] |= j != i && which[i] >= 0 && which[i] == which[j];
+    }
+    for (int i = 0; i < t->num_tracks; i++) if (shared[i]) which[i] = -2;
+  } else {
+    for (int i = 0; i < t->num_tracks; i++) which[i] = rival ? -2 : -1;
+  }
+  for (int i = 0; i < t->num_tracks; i++) {
+    acal_track *k = &t->track[i];
+    k->du = k->dv = 0;
+    if (which[i] >= 0) {
+      k->blob = blobs[which[i]];
+      k->state = ACAL_TRACK_OK;
+      k->frames_lost = 0;
+    } else {
+      k->state = which[i] == -1 ? ACAL_TRACK_LOST : ACAL_TRACK_AMBIGUOUS;
+      k->frames_lost++;
+    }
+  }
+  return ACAL_OK;
+}

@@ -2,6 +2,7 @@
 #include <string.h>
 #include "acal/acal.h"
 #include "check.h"
+#include "render.h"
 #include "sim.h"
 
 static acal_active A;
@@ -98,6 +99,91 @@ static void test_plan_levels(void) {
   CHECK(acal_active_start(&A, &cfg, R0, t0, c.width, c.height, ACAL_ABI) == ACAL_ERR_ARGUMENT, "-1 levels refused");
 }
 
+/* A camera triggered once per station, as a V4L2 camera in acald: no frames
+ * in between, so the points jump by up to ~170 px.  acal_active_predict()
+ * with acal_tracker_relocate() (initial phase) and acal_tracker_update()
+ * (planned phase) must find them, never under another point's id. */
+static void test_one_frame_per_station(void) {
+  enum { W = 640, H = 480 };
+  static uint8_t img[W * H];
+  static acal_detect_work work;
+  static acal_tracker tr;
+  static acal_blob b[64];
+  static acal_real ref[ACAL_MAX_TRACKS][2];
+  sim_config c;
+  sim_config_default(&c);
+  c.points = 6;
+  c.seed = 2;
+  make_truth(&c);
+  render_config rc;
+  render_config_default(&rc);
+  sim_rng rng;
+  sim_rng_seed(&rng, 2);
+  acal_active_config cfg;
+  acal_active_config_default(&cfg);
+  cfg.depth_levels = 1;
+  acal_real R0[9], t0[3];
+  sim_base_pose(R0, t0);
+  CHECK(acal_active_start(&A, &cfg, R0, t0, W, H, ACAL_ABI) == ACAL_OK, "start");
+  acal_frame f = {img, W, H, W, 0, 0};
+  int visible[2] = {0, 0}, found[2] = {0, 0}, wrong = 0, steps = 0;
+  while ((A.state == ACAL_ACTIVE_MOVE || A.state == ACAL_ACTIVE_COMPUTE) && ++steps < 1000) {
+    if (A.state == ACAL_ACTIVE_COMPUTE) { acal_active_compute(&A); continue; }
+    acal_real Rg[9], tg[3];
+    acal_station_frame g;
+    acal_motion_from_poses(R0, t0, A.target_R, A.target_t, Rg, tg);
+    acal_station_frame_make(TRUTH.R_cg, TRUTH.t_cg, Rg, tg, &g);
+    render_frame(&rc, &TRUTH, &g, W, H, img, &rng, 0);
+    int n = 0, first = A.phase == ACAL_PHASE_INITIAL && A.station == 0;
+    if (first) acal_tracker_init(&tr, NULL);
+    tr.gate_px = 15; /* below half the closest spacing of the points in the image */
+    CHECK(acal_detect(&f, &tr.opt, &work, b, 64, &n, NULL) == ACAL_OK, "detect");
+    if (first) { /* the tracks in the truth's order, for the checks */
+      for (int i = 0; i < TRUTH.num_points; i++) {
+        acal_real tu, tv;
+        int best = -1;
+        render_true_centre(&TRUTH, &g, i, &tu, &tv);
+        for (int k = 0; k < n; k++) if (hypot((double)(b[k].u - tu), (double)(b[k].v - tv)) < 2) best = k;
+        CHECK(best >= 0, "point %d at station 0", i);
+        if (best < 0) return;
+        acal_tracker_add(&tr, &b[best], NULL);
+      }
+    } else {
+      for (int i = 0; i < tr.num_tracks; i++)
+        if (acal_active_predict(&A, i, &ref[i][0], &ref[i][1])) ref[i][0] = ref[i][1] = (acal_real)NAN;
+      if (A.phase == ACAL_PHASE_INITIAL) CHECK(acal_tracker_relocate(&tr, b, n, (const acal_real(*)[2])ref) == ACAL_OK, "relocate");
+      else CHECK(acal_tracker_update(&tr, &f, (const acal_real(*)[2])ref, &work) == ACAL_OK, "update");
+    }
+    uint16_t pts[ACAL_MAX_TRACKS];
+    acal_real u[ACAL_MAX_TRACKS], v[ACAL_MAX_TRACKS];
+    int m = 0;
+    for (int i = 0; i < tr.num_tracks; i++) {
+      acal_real tu, tv;
+      int in_view = !render_true_centre(&TRUTH, &g, i, &tu, &tv) && tu > 12 && tv > 12 && tu < W - 13 && tv < H - 13;
+      for (int o = 0; o < TRUTH.num_points && in_view; o++) { /* two discs that touch in the image are no test */
+        acal_real ou, ov;
+        if (o != i && !render_true_centre(&TRUTH, &g, o, &ou, &ov)) in_view = hypot((double)(ou - tu), (double)(ov - tv)) > 30;
+      }
+      visible[A.phase] += in_view && !first;
+      if (tr.track[i].state != ACAL_TRACK_OK) continue;
+      if (hypot((double)(tr.track[i].blob.u - tu), (double)(tr.track[i].blob.v - tv)) > 1) { wrong++; continue; }
+      found[A.phase] += !first && in_view;
+      pts[m] = (uint16_t)i; u[m] = tr.track[i].blob.u; v[m] = tr.track[i].blob.v; m++;
+    }
+    acal_status st = m ? acal_active_report(&A, A.station, A.target_R, A.target_t, m, pts, u, v) : acal_active_skip(&A, A.station);
+    CHECK(st == ACAL_OK, "report: %s", acal_strerror(st));
+    if (st) return;
+  }
+  printf("    initial phase: %d of %d visible points found; planned: %d of %d; %d under a wrong id\n", found[0], visible[0],
+         found[1], visible[1], wrong);
+  CHECK(wrong == 0, "%d points under another point's id", wrong);
+  CHECK(found[0] >= visible[0] * 95 / 100 && found[1] >= visible[1] * 95 / 100, "found too few");
+  CHECK(A.state == ACAL_ACTIVE_DONE, "state %s: %s", acal_active_state_name(A.state), acal_strerror(A.status));
+  CHECK(fabs((double)(A.result.camera.fx - TRUTH.camera.fx)) < 2, "fx %.3f, truth %.3f", (double)A.result.camera.fx,
+        (double)TRUTH.camera.fx);
+  CHECK(acal_active_predict(&A, 0, &ref[0][0], &ref[0][1]) == ACAL_ERR_STATE, "no prediction when done");
+}
+
 static void test_misuse_and_faults(void) {
   sim_config c;
   sim_config_default(&c);
@@ -150,7 +236,8 @@ int main(int argc, char **argv) {
   static const test_case t[] = {
     {"full_procedure", test_full_procedure},
     {"plan_levels", test_plan_levels},
+    {"one_frame_per_station", test_one_frame_per_station},
     {"misuse_and_faults", test_misuse_and_faults},
   };
-  return run_tests(ACAL_REAL_IS_FLOAT ? "active-float" : "active-double", t, 3, argc, argv);
+  return run_tests(ACAL_REAL_IS_FLOAT ? "active-float" : "active-double", t, 4, argc, argv);
 }

@@ -244,6 +244,57 @@ static void test_tracking(void) {
   CHECK(tr.track[1].state == ACAL_TRACK_LOST, "a track with nothing near is lost: state %d", tr.track[1].state);
 }
 
+/* acal_tracker_relocate() on blob lists: a constellation moved far, with a
+ * spurious blob and a little change of shape, is found under the right ids;
+ * twin constellations and a blob two tracks claim are not guessed. */
+static void test_relocation(void) {
+  static acal_tracker tr;
+  acal_tracker_init(&tr, NULL);
+  tr.gate_px = 15;
+  static const acal_real ref[5][2] = {{100, 100}, {160, 110}, {130, 180}, {220, 150}, {90, 240}};
+  acal_blob b[12];
+  memset(b, 0, sizeof b);
+  for (int i = 0; i < 5; i++) { b[i].u = ref[i][0]; b[i].v = ref[i][1]; acal_tracker_add(&tr, &b[i], NULL); }
+  /* moved by (+170, +95), shape changed by up to 6 px, listed in another order, one spurious blob */
+  static const int order[5] = {3, 0, 4, 2, 1};
+  for (int k = 0; k < 5; k++) {
+    int i = order[k];
+    b[k].u = ref[i][0] + 170 + (acal_real)(i * 1.5); b[k].v = ref[i][1] + 95 - (acal_real)i;
+  }
+  b[5].u = 600; b[5].v = 50;
+  CHECK(acal_tracker_relocate(&tr, b, 6, ref) == ACAL_OK, "relocate");
+  for (int k = 0; k < 5; k++) {
+    int i = order[k];
+    CHECK(tr.track[i].state == ACAL_TRACK_OK && tr.track[i].blob.u == b[k].u && tr.track[i].blob.v == b[k].v,
+          "track %d: state %d at %.1f %.1f", i, tr.track[i].state, (double)tr.track[i].blob.u, (double)tr.track[i].blob.v);
+  }
+  /* a point out of view: the others are still found, it is lost */
+  CHECK(acal_tracker_relocate(&tr, b + 1, 5, ref) == ACAL_OK, "relocate");
+  CHECK(tr.track[3].state == ACAL_TRACK_LOST && tr.track[0].state == ACAL_TRACK_OK, "one out of view: states %d %d",
+        tr.track[3].state, tr.track[0].state);
+  /* two copies of the constellation 300 px apart: nothing tells them apart */
+  acal_blob two[10];
+  for (int i = 0; i < 5; i++) {
+    two[2 * i] = b[0]; two[2 * i].u = ref[i][0] + 50; two[2 * i].v = ref[i][1];
+    two[2 * i + 1] = two[2 * i]; two[2 * i + 1].u += 300;
+  }
+  CHECK(acal_tracker_relocate(&tr, two, 10, ref) == ACAL_OK, "relocate");
+  int amb = 0;
+  for (int i = 0; i < 5; i++) amb += tr.track[i].state == ACAL_TRACK_AMBIGUOUS;
+  CHECK(amb == 5, "twin constellations: %d of 5 ambiguous", amb);
+  /* two tracks whose gates hold the same single blob: neither takes it */
+  static const acal_real close_ref[2][2] = {{300, 300}, {312, 300}};
+  static acal_tracker t2;
+  acal_tracker_init(&t2, NULL);
+  t2.gate_px = 15;
+  for (int i = 0; i < 2; i++) { b[0].u = close_ref[i][0]; b[0].v = close_ref[i][1]; acal_tracker_add(&t2, &b[0], NULL); }
+  b[0].u = 306; b[0].v = 300;
+  CHECK(acal_tracker_relocate(&t2, b, 1, close_ref) == ACAL_OK && t2.track[0].state == ACAL_TRACK_AMBIGUOUS &&
+        t2.track[1].state == ACAL_TRACK_AMBIGUOUS, "one blob, two claims: states %d %d", t2.track[0].state, t2.track[1].state);
+  CHECK(acal_tracker_relocate(&tr, b, 0, ref) == ACAL_OK && tr.track[0].state == ACAL_TRACK_LOST, "no blobs: lost");
+  CHECK(acal_tracker_relocate(&tr, NULL, 3, ref) == ACAL_ERR_ARGUMENT, "blobs NULL refused");
+}
+
 int main(int argc, char **argv) {
   static const test_case t[] = {
     {"centre_accuracy", test_centre_accuracy},
@@ -251,6 +302,7 @@ int main(int argc, char **argv) {
     {"bad_frames", test_bad_frames},
     {"random_frames", test_random_frames},
     {"tracking", test_tracking},
+    {"relocation", test_relocation},
   };
-  return run_tests(ACAL_REAL_IS_FLOAT ? "blob-float" : "blob-double", t, 5, argc, argv);
+  return run_tests(ACAL_REAL_IS_FLOAT ? "blob-float" : "blob-double", t, 6, argc, argv);
 }

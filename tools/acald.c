@@ -249,10 +249,9 @@ static void frame_at(const acal_real R0[9], const acal_real t0[3], const acal_re
   acal_station_frame_make(cal->R_cg, cal->t_cg, Rg, tg, f);
 }
 
-/* The points at the station the robot reports at (R, t): the simulated camera
- * renders and tracks; a V4L2 camera is triggered, grabbed and tracked. */
-static int capture(const acal_real R[9], const acal_real t[3], uint16_t *pt, acal_real *u, acal_real *v, acal_blob *blob,
-                   acal_status *why) {
+/* The points at the station the robot reported: the simulated camera renders
+ * and tracks; a V4L2 camera is triggered, grabbed and tracked. */
+static int capture(uint16_t *pt, acal_real *u, acal_real *v, acal_blob *blob, acal_status *why) {
   if (have_gpio[G_TRIGGER]) acal_gpio_pulse(&gpio[G_TRIGGER], 100);
   static int ip[ACAL_MAX_POINTS];
   int n = 0;
@@ -271,29 +270,32 @@ static int capture(const acal_real R[9], const acal_real t[3], uint16_t *pt, aca
     for (int k = 0; k < n; k++) blob[k] = simcam.tr.track[ip[k]].blob;
   } else {
     char err[256];
-    int r = acal_v4l2_grab(&cam, gray, 2000, err, sizeof err);
+    int r = acal_v4l2_flush(&cam); /* frames from before the robot settled */
+    if (r >= 0) r = acal_v4l2_grab(&cam, gray, 2000, err, sizeof err);
+    else snprintf(err, sizeof err, "%s: device gone", cam.path);
     if (r == -EAGAIN) r = acal_v4l2_grab(&cam, gray, 2000, err, sizeof err);
     if (r) { fprintf(stderr, "acald: camera: %s\n", err); *why = r == -ETIMEDOUT ? ACAL_ERR_TIMEOUT : ACAL_ERR_DEVICE; return -1; }
     acal_frame fr = {gray, cam.width, cam.height, cam.width, 0, 0};
+    static acal_blob blobs[ACAL_MAX_TRACKS];
+    int nb = 0;
     if (D.capture_index++ == 0) {
-      static acal_blob blobs[ACAL_MAX_TRACKS];
-      int nb = 0;
       acal_tracker_init(&tracker, NULL);
-      tracker.gate_px = 40;
+      tracker.gate_px = 15; /* below half the closest spacing of the points in the image */
       acal_detect(&fr, &tracker.opt, &work, blobs, ACAL_MAX_TRACKS, &nb, NULL);
       for (int k = 0; k < nb; k++) acal_tracker_add(&tracker, &blobs[k], NULL);
     } else {
+      /* one frame a station: the points may have jumped far since the last;
+       * the procedure says where they should be */
       static acal_real pred[ACAL_MAX_TRACKS][2];
-      const acal_real (*pp)[2] = NULL;
-      if (act.phase == ACAL_PHASE_PLANNED) { /* predict with the initial calibration */
-        acal_station_frame f;
-        frame_at(act.R_bg0, act.t_bg0, &act.initial, R, t, &f);
-        for (int k = 0; k < tracker.num_tracks; k++)
-          if (k >= act.initial.num_points || render_true_centre(&act.initial, &f, k, &pred[k][0], &pred[k][1]))
-            pred[k][0] = pred[k][1] = (acal_real)NAN;
-        pp = (const acal_real(*)[2])pred;
+      for (int k = 0; k < tracker.num_tracks; k++)
+        if (acal_active_predict(&act, k, &pred[k][0], &pred[k][1])) pred[k][0] = pred[k][1] = (acal_real)NAN;
+      if (act.phase == ACAL_PHASE_INITIAL) { /* extrapolated: find the constellation in the whole frame */
+        acal_status s = acal_detect(&fr, &tracker.opt, &work, blobs, ACAL_MAX_TRACKS, &nb, NULL);
+        if (s && s != ACAL_ERR_BLOB_LIMIT) LOG("station %d: detection: %s", act.station, acal_strerror(s));
+        acal_tracker_relocate(&tracker, blobs, nb, (const acal_real(*)[2])pred);
+      } else {
+        acal_tracker_update(&tracker, &fr, (const acal_real(*)[2])pred, &work);
       }
-      acal_tracker_update(&tracker, &fr, pp, &work);
     }
     for (int k = 0; k < tracker.num_tracks; k++)
       if (tracker.track[k].state == ACAL_TRACK_OK) {
@@ -365,7 +367,7 @@ static void on_pose(const acal_can_pose *p) {
   static acal_real u[ACAL_MAX_POINTS], v[ACAL_MAX_POINTS];
   static acal_blob blob[ACAL_MAX_POINTS];
   acal_status why = ACAL_OK;
-  int n = capture(R, t, pt, u, v, blob, &why);
+  int n = capture(pt, u, v, blob, &why);
   if (n < 0) { finish(ACAL_CAN_FAILED, why); return; }
   int station = act.station, phase = act.phase;
   acal_status st = n > 0 ? acal_active_report(&act, act.station, R, t, n, pt, u, v) : acal_active_skip(&act, act.station);

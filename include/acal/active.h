@@ -74,6 +74,17 @@ acal_status acal_active_report(acal_active *a, int32_t station, const acal_real 
                                int32_t n, const uint16_t *point, const acal_real *u, const acal_real *v);
 /* The station could not be reached or seen: go on without it. */
 acal_status acal_active_skip(acal_active *a, int32_t station);
+/* Where point `point` should appear at the target of state MOVE, for a
+ * tracker (acal_tracker_update's pred, or acal_tracker_relocate's ref).
+ * Planned phase: projected with the initial calibration.  Initial phase: the
+ * motions go out along each axis in steps, so the point is extrapolated
+ * linearly from its images at the two previous steps of the same axis
+ * (station 0 counting as step 0); at the first step it is the station-0
+ * image, which the motion shifts by up to a step (relocate the constellation
+ * there).  ACAL_ERR_EMPTY if the point was not seen where needed,
+ * ACAL_ERR_POINT_BEHIND if it would be behind the camera, ACAL_ERR_STATE
+ * outside MOVE. */
+acal_status acal_active_predict(const acal_active *a, int32_t point, acal_real *u, acal_real *v);
 /* The calibration work of state COMPUTE (CPU only). */
 acal_status acal_active_compute(acal_active *a);
 void acal_active_abort(acal_active *a);

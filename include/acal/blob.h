@@ -33,6 +33,10 @@
 #ifndef ACAL_MAX_TRACKS
 #define ACAL_MAX_TRACKS ACAL_MAX_POINTS
 #endif
+/* Tracks that propose shifts in acal_tracker_relocate() (bounds its cost). */
+#ifndef ACAL_RELOCATE_TRACKS
+#define ACAL_RELOCATE_TRACKS 16
+#endif
 #define ACAL_BLOB_TILE 8
 #define ACAL_BLOB_TILES_X ((ACAL_MAX_FRAME_WIDTH + ACAL_BLOB_TILE - 1) / ACAL_BLOB_TILE)
 #define ACAL_BLOB_TILES_Y ((ACAL_MAX_FRAME_HEIGHT + ACAL_BLOB_TILE - 1) / ACAL_BLOB_TILE)
@@ -151,5 +155,21 @@ acal_status acal_tracker_add(acal_tracker *t, const acal_blob *b, int *id);
  * keep their last blob.  Returns the first error of acal_detect other than
  * ACAL_ERR_BLOB_LIMIT (which makes the track ambiguous). */
 acal_status acal_tracker_update(acal_tracker *t, const acal_frame *f, const acal_real (*pred)[2], acal_detect_work *w);
+/* Find every track again among nb blobs of a full-frame detection, when the
+ * points moved far but together and nothing predicts where: one frame per
+ * station of a robot motion before any calibration.  ref (num_tracks x 2)
+ * holds the tracks' positions in a reference frame (station 0; NaN: not
+ * sought).  The image shift that puts the most ref[i] + shift within gate_px
+ * of exactly one blob is tried from every (track, blob) pair and refined to
+ * their mean; each track then takes its blob (OK), or is LOST (none) or
+ * AMBIGUOUS (two or more, or a blob another track took).  If a shift more than
+ * gate_px away explains as many tracks, all are AMBIGUOUS: the constellation
+ * alone cannot tell.  The constellation may change its shape by up to
+ * gate_px (rotation, depth, an extrapolation's error), and gate_px must stay
+ * below half the closest spacing of the points in the image: a larger gate
+ * sees two candidates, or a wrong shift.  The shifts are proposed by up to
+ * ACAL_RELOCATE_TRACKS tracks, so the cost is at most
+ * 2 ACAL_RELOCATE_TRACKS nb^2 num_tracks distance tests. */
+acal_status acal_tracker_relocate(acal_tracker *t, const acal_blob *blobs, int nb, const acal_real (*ref)[2]);
 
 #endif

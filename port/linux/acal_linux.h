@@ -46,6 +46,10 @@ int acal_v4l2_open(acal_v4l2 *s, const char *path, int width, int height, uint32
 /* The next frame as 8-bit grey into gray (s->width x s->height, stride
  * width): 0; -ETIMEDOUT; -ENODEV when the device vanished; other -errno. */
 int acal_v4l2_grab(acal_v4l2 *s, uint8_t *gray, int timeout_ms, char *err, size_t errlen);
+/* Drop the frames already captured and waiting in the queue, so that the
+ * next acal_v4l2_grab() returns one exposed after this call (e.g. after the
+ * robot settled): the number dropped, or -ENODEV / other -errno. */
+int acal_v4l2_flush(acal_v4l2 *s);
 /* Stop streaming, unmap, close (safe after a failure and twice). */
 void acal_v4l2_close(acal_v4l2 *s);
 /* Convert one frame to grey; -EINVAL for a format we do not read. */

@@ -171,6 +171,26 @@ int acal_v4l2_grab(acal_v4l2 *s, uint8_t *gray, int timeout_ms, char *err, size_
   return ret;
 }
 
+int acal_v4l2_flush(acal_v4l2 *s) {
+  if (s->fd < 0) return -EBADF;
+  int n = 0;
+  for (; n < 4 * ACAL_V4L2_BUFFERS; n++) { /* bounded: a fast camera refills while we drain */
+    struct pollfd p = {s->fd, POLLIN, 0};
+    if (poll(&p, 1, 0) <= 0) break;
+    struct v4l2_buffer b;
+    memset(&b, 0, sizeof b);
+    b.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+    b.memory = V4L2_MEMORY_MMAP;
+    if (xioctl(s->fd, VIDIOC_DQBUF, &b) < 0) {
+      if (errno == EAGAIN && !(p.revents & (POLLERR | POLLHUP))) break;
+      return -ENODEV;
+    }
+    s->last_sequence = b.sequence; /* dropped on purpose: not a gap */
+    if (xioctl(s->fd, VIDIOC_QBUF, &b) < 0) return -ENODEV;
+  }
+  return n;
+}
+
 void acal_v4l2_close(acal_v4l2 *s) {
   if (s->fd < 0) return;
   if (s->streaming) {

@@ -1,4 +1,4 @@
-/* libFuzzer target: blob detection and tracking on arbitrary frames.  The
+/* libFuzzer target: blob detection, tracking and relocation on arbitrary frames.  The
  * first 4 bytes give width, stride padding and height; the rest are the
  * pixels (missing ones are taken as 0).  Blobs must lie inside the view. */
 #include <stdint.h>
@@ -32,6 +32,21 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   if (nb) {
     st = acal_tracker_update(&TR, &f, NULL, &WORK);
     if (st < 0 || st >= ACAL_STATUS_COUNT) abort();
+    /* relocation against the blobs themselves, moved by bytes of the input;
+     * every track that comes back OK must hold one of the blobs */
+    acal_real ref[8][2];
+    for (int k = 0; k < nb; k++) {
+      ref[k][0] = b[k].u + (acal_real)(int8_t)data[(4 + 2 * k) % size];
+      ref[k][1] = b[k].v + (acal_real)(int8_t)data[(5 + 2 * k) % size];
+    }
+    TR.gate_px = 1 + data[1] % 32;
+    st = acal_tracker_relocate(&TR, b, nb, (const acal_real(*)[2])ref);
+    if (st != ACAL_OK) abort();
+    for (int k = 0; k < TR.num_tracks; k++) {
+      int held = TR.track[k].state != ACAL_TRACK_OK;
+      for (int j = 0; j < nb && !held; j++) held = TR.track[k].blob.u == b[j].u && TR.track[k].blob.v == b[j].v;
+      if (!held) abort();
+    }
   }
   return 0;
 }

@@ -109,6 +109,18 @@ static void capture_run(const char *dev, uint32_t fourcc, int w, int h, int n, c
   snprintf(tn, sizeof tn, "v4l2/%s-%d-frames", name, n);
   T(tn, ok == n && mono && var > 10, "%d of %d frames (%d failed: %s), timestamps monotonic %d, grey variance %.1f", ok, n, bad, err, mono, var);
   printf("    %s: %d frames of %dx%d in %.1f s, sequence gaps %u\n", name, ok, w, h, secs, (unsigned)s.sequence_gaps);
+  /* frames queue up while nobody reads (a robot moving); after a flush the
+   * next frame is one exposed since (V4L2 timestamps are CLOCK_MONOTONIC) */
+  usleep(500000);
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  uint64_t t_flush = (uint64_t)ts.tv_sec * 1000000u + (uint64_t)ts.tv_nsec / 1000u;
+  int dropped = acal_v4l2_flush(&s);
+  r = acal_v4l2_grab(&s, gray, 3000, err, sizeof err);
+  long long age_ms = ((long long)t_flush - (long long)s.last_timestamp_us) / 1000;
+  snprintf(tn, sizeof tn, "v4l2/%s-flush", name);
+  T(tn, dropped >= 2 && r == 0 && age_ms < 100, "dropped %d, grab %d, the frame after the flush is %lld ms older than it (one frame: 40 ms; unflushed: 500)",
+    dropped, r, age_ms);
   acal_v4l2_close(&s);
   acal_v4l2_close(&s); /* twice is harmless */
 }
