@@ -11,6 +11,7 @@
 #include <unistd.h>
 #include "acal_linux.h"
 #include "common.h"
+#include "render.h"
 #include "sim.h"
 
 static const char *usage =
@@ -34,11 +35,59 @@ static const char *usage =
   "                        failed or aborted\n"
   "  --exit-idle-ms MS     exit 1 after MS without traffic from acald (default 0: never)\n"
   "  --seed N              random seed for noise and faults (default 1)\n"
+  "  --camera-out DEV      also be the camera: write the simulated cell (acald's\n"
+  "                        default scene, acal-render's look) as seen from where\n"
+  "                        the robot is to a V4L2 output such as a v4l2loopback\n"
+  "                        device, about 10 frames a second, for acald --camera\n"
+  "  --image WxH           its frame size (default 640x480)\n"
+  "  --points N, --distortion M   its cell (as acal-sim; default 2, M0)\n"
   "  -v, --verbose         log each request\n"
   "  -h, --help            this text\n"
   "Exit status: 0; 1 see above; 2 bad arguments or no CAN interface.\n";
 
 static long long now_ms(void) { return (long long)(tool_seconds() * 1000); }
+
+/* The camera on the flange (--camera-out): the cell rendered where the robot
+ * really is, the frame re-rendered only when it moves. */
+static struct {
+  acal_v4l2 out;
+  acal_result truth;
+  render_config rc;
+  sim_rng rng;
+  acal_real R0[9], t0[3];
+  int on;
+  long long next_ms;
+} cam;
+static acal_problem cam_scratch;
+static uint8_t cam_frame[ACAL_MAX_FRAME_WIDTH * ACAL_MAX_FRAME_HEIGHT];
+
+static int camera_open(const char *dev, sim_config *cell, int w, int h, char *err, size_t errlen) {
+  cell->width = w; cell->height = h;
+  if (sim_generate(cell, &cam_scratch, &cam.truth, err, errlen)) return -1;
+  if (acal_v4l2_output_open(&cam.out, dev, w, h, err, errlen)) return -1;
+  render_config_default(&cam.rc);
+  sim_rng_seed(&cam.rng, cell->seed * 1000003u);
+  sim_base_pose(cam.R0, cam.t0);
+  cam.on = 1;
+  return 0;
+}
+
+static void camera_render(const acal_real R[9], const acal_real t[3]) {
+  acal_real Rg[9], tg[3];
+  acal_station_frame f;
+  acal_motion_from_poses(cam.R0, cam.t0, R, t, Rg, tg);
+  acal_station_frame_make(cam.truth.R_cg, cam.truth.t_cg, Rg, tg, &f);
+  render_frame(&cam.rc, &cam.truth, &f, cam.out.width, cam.out.height, cam_frame, &cam.rng, 0);
+}
+
+/* A frame every 100 ms, so that a reader always has a fresh one. */
+static int camera_tick(int force) {
+  if (!cam.on || (!force && now_ms() < cam.next_ms)) return 0;
+  cam.next_ms = now_ms() + 100;
+  char err[256];
+  if (acal_v4l2_put(&cam.out, cam_frame, err, sizeof err)) { fprintf(stderr, "acal-robotsim: camera: %s\n", err); return -1; }
+  return 0;
+}
 static volatile sig_atomic_t stop;
 static void on_signal(int s) { (void)s; stop = 1; }
 
@@ -48,13 +97,17 @@ int main(int argc, char **argv) {
   acal_can_ids_default(&ids);
   double latency = 20, nt = 0, nr = 0, pdrop = 0, pdup = 0, preorder = 0, pstale = 0;
   long silent_after = -1, exit_idle = 0;
-  int exit_after_result = 0, verbose = 0;
+  int exit_after_result = 0, verbose = 0, width = 640, height = 480;
   uint64_t seed = 1;
+  const char *camera_out = NULL;
+  sim_config cell;
+  sim_config_default(&cell);
   for (int k = 1; k < argc; k++) {
     const char *a = argv[k], *v = k + 1 < argc ? argv[k + 1] : NULL;
     if (!strcmp(a, "-h") || !strcmp(a, "--help")) { fputs(usage, stdout); return 0; }
     if (!strcmp(a, "--exit-after-result")) { exit_after_result = 1; continue; }
     if (!strcmp(a, "-v") || !strcmp(a, "--verbose")) { verbose = 1; continue; }
+    if ((!strcmp(a, "--points") || !strcmp(a, "--distortion")) && tool_sim_option(prog, argc, argv, &k, &cell)) continue;
     if (!v) { fprintf(stderr, "%s: unknown option or missing value '%s' (see --help)\n", prog, a); return 2; }
     k++;
     if (!strcmp(a, "--can")) ifname = v;
@@ -70,6 +123,8 @@ int main(int argc, char **argv) {
     else if (!strcmp(a, "--silent-after")) silent_after = tool_arg_long(prog, a, v, 0, 1000000);
     else if (!strcmp(a, "--exit-idle-ms")) exit_idle = tool_arg_long(prog, a, v, 0, 100000000);
     else if (!strcmp(a, "--seed")) seed = (uint64_t)tool_arg_long(prog, a, v, 0, 0x7fffffff);
+    else if (!strcmp(a, "--camera-out")) camera_out = v;
+    else if (!strcmp(a, "--image")) tool_arg_size(prog, a, v, 64, ACAL_MAX_FRAME_WIDTH, ACAL_MAX_FRAME_HEIGHT, &width, &height);
     else { fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a); return 2; }
   }
   if (!ifname) { fprintf(stderr, "%s: --can IFACE is required (see --help)\n", prog); return 2; }
@@ -82,6 +137,12 @@ int main(int argc, char **argv) {
   signal(SIGTERM, on_signal);
   acal_real R[9], t[3];
   sim_base_pose(R, t);
+  if (camera_out) {
+    if (camera_open(camera_out, &cell, width, height, err, sizeof err)) { fprintf(stderr, "%s: %s\n", prog, err); return 2; }
+    camera_render(R, t);
+    if (camera_tick(1)) return 2; /* a reader can only open the device once it has a format and a frame */
+    fprintf(stderr, "%s: camera %s: first frame written (%dx%d GREY)\n", prog, camera_out, width, height);
+  }
   acal_can_rx rx;
   acal_can_rx_init(&rx, &ids, ACAL_CAN_MOTION);
   long answered = 0;
@@ -92,7 +153,8 @@ int main(int argc, char **argv) {
   acal_can_rx_init(&res, &ids, ACAL_CAN_RESULT);
   while (!stop) {
     acal_can_frame f;
-    int r = acal_socketcan_recv(&can, &f, 100);
+    if (camera_tick(0)) { status = 1; break; }
+    int r = acal_socketcan_recv(&can, &f, cam.on ? 20 : 100);
     if (r < 0 && r != -EIO) { fprintf(stderr, "%s: %s: %s\n", prog, ifname, strerror(-r)); status = 1; break; }
     if (r <= 0) {
       if (exit_idle && now_ms() - last_heard > exit_idle) { fprintf(stderr, "%s: acald silent for %ld ms\n", prog, exit_idle); status = 1; break; }
@@ -127,6 +189,7 @@ int main(int argc, char **argv) {
       for (int k = 0; k < 4; k++) q[k] /= s;
       acal_rot_from_quat(q, R);
       for (int k = 0; k < 3; k++) t[k] = req.t[k];
+      if (cam.on) camera_render(R, t);
     }
     usleep((useconds_t)(latency * 1000));
     /* the measured pose: the true one with measurement noise */
@@ -160,5 +223,6 @@ int main(int argc, char **argv) {
     if (verbose) fprintf(stderr, "%s: station %d at %.2f %.2f %.2f\n", prog, req.station, (double)t[0], (double)t[1], (double)t[2]);
   }
   acal_socketcan_close(&can);
+  if (cam.on) acal_v4l2_close(&cam.out);
   return status;
 }

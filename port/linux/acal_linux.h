@@ -46,6 +46,12 @@ int acal_v4l2_open(acal_v4l2 *s, const char *path, int width, int height, uint32
 /* The next frame as 8-bit grey into gray (s->width x s->height, stride
  * width): 0; -ETIMEDOUT; -ENODEV when the device vanished; other -errno. */
 int acal_v4l2_grab(acal_v4l2 *s, uint8_t *gray, int timeout_ms, char *err, size_t errlen);
+/* A video output fed by write(), such as a v4l2loopback device a simulated
+ * camera writes to: open path, check it is an output with read/write I/O and
+ * set width x height in 8-bit GREY (exactly, or -ENOTSUP). */
+int acal_v4l2_output_open(acal_v4l2 *s, const char *path, int width, int height, char *err, size_t errlen);
+/* Write one GREY frame (s->width x s->height, stride width): 0 or -errno. */
+int acal_v4l2_put(acal_v4l2 *s, const uint8_t *gray, char *err, size_t errlen);
 /* Drop the frames already captured and waiting in the queue, so that the
  * next acal_v4l2_grab() returns one exposed after this call (e.g. after the
  * robot settled): the number dropped, or -ENODEV / other -errno. */

@@ -171,6 +171,66 @@ int acal_v4l2_grab(acal_v4l2 *s, uint8_t *gray, int timeout_ms, char *err, size_
   return ret;
 }
 
+int acal_v4l2_output_open(acal_v4l2 *s, const char *path, int width, int height, char *err, size_t errlen) {
+  memset(s, 0, sizeof *s);
+  s->fd = -1;
+  snprintf(s->path, sizeof s->path, "%s", path);
+  int fd = open(path, O_RDWR | O_CLOEXEC);
+  if (fd < 0) { int e = errno; if (err) snprintf(err, errlen, "%s: %s", path, strerror(e)); return -e; }
+  s->fd = fd;
+  struct v4l2_capability cap;
+  memset(&cap, 0, sizeof cap);
+  if (xioctl(fd, VIDIOC_QUERYCAP, &cap) < 0) {
+    int e = errno; if (err) snprintf(err, errlen, "%s: not a V4L2 device (%s)", path, strerror(e));
+    acal_v4l2_close(s); return -e;
+  }
+  uint32_t caps = (cap.capabilities & V4L2_CAP_DEVICE_CAPS) ? cap.device_caps : cap.capabilities;
+  if (!(caps & V4L2_CAP_VIDEO_OUTPUT) || !(caps & V4L2_CAP_READWRITE)) {
+    if (err) snprintf(err, errlen, "%s (%s): not a video output with write()", path, (const char *)cap.card);
+    acal_v4l2_close(s); return -ENOTSUP;
+  }
+  struct v4l2_format fmt;
+  memset(&fmt, 0, sizeof fmt);
+  fmt.type = V4L2_BUF_TYPE_VIDEO_OUTPUT;
+  fmt.fmt.pix.width = (uint32_t)width;
+  fmt.fmt.pix.height = (uint32_t)height;
+  fmt.fmt.pix.pixelformat = V4L2_PIX_FMT_GREY;
+  fmt.fmt.pix.field = V4L2_FIELD_NONE;
+  fmt.fmt.pix.bytesperline = (uint32_t)width;
+  fmt.fmt.pix.sizeimage = (uint32_t)width * (uint32_t)height;
+  if (xioctl(fd, VIDIOC_S_FMT, &fmt) < 0) {
+    int e = errno; if (err) snprintf(err, errlen, "%s: VIDIOC_S_FMT (output): %s", path, strerror(e));
+    acal_v4l2_close(s); return -e;
+  }
+  if (fmt.fmt.pix.pixelformat != V4L2_PIX_FMT_GREY || fmt.fmt.pix.width != (uint32_t)width ||
+      fmt.fmt.pix.height != (uint32_t)height || fmt.fmt.pix.sizeimage != (uint32_t)width * (uint32_t)height) {
+    if (err) snprintf(err, errlen, "%s: the driver will not take %dx%d GREY", path, width, height);
+    acal_v4l2_close(s); return -ENOTSUP;
+  }
+  s->width = width;
+  s->height = height;
+  s->bytesperline = width;
+  s->pixelformat = V4L2_PIX_FMT_GREY;
+  return 0;
+}
+
+int acal_v4l2_put(acal_v4l2 *s, const uint8_t *gray, char *err, size_t errlen) {
+  if (s->fd < 0) return -EBADF;
+  size_t n = (size_t)s->width * (size_t)s->height, done = 0;
+  while (done < n) {
+    ssize_t w = write(s->fd, gray + done, n - done);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) {
+      int e = w < 0 ? errno : EIO;
+      if (err) snprintf(err, errlen, "%s: write: %s", s->path, strerror(e));
+      return -e;
+    }
+    done += (size_t)w;
+  }
+  s->frames++;
+  return 0;
+}
+
 int acal_v4l2_flush(acal_v4l2 *s) {
   if (s->fd < 0) return -EBADF;
   int n = 0;

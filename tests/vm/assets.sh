@@ -1,7 +1,8 @@
 #!/bin/sh
 # Fetch and build what the driver tests need into DIR (default build/vm):
-# the Debian kernel and its modules (unpacked, not installed), busybox, and a
-# gpio-sim module built out of tree (no Debian kernel ships gpio-sim).
+# the Debian kernel and its modules (unpacked, not installed), busybox, a
+# gpio-sim module built out of tree (no Debian kernel ships gpio-sim), and
+# v4l2loopback from Debian's DKMS source (a camera device a test can feed).
 # Downloads are cached in DIR/deb; rerunning only rebuilds what is missing.
 set -e
 dir=${1:-build/vm}
@@ -21,7 +22,7 @@ kdeb=$(apt-cache show "$kpkg" | awk '/^Version:/ {print $2; exit}')
 echo "$kver" > "$dir/kver"
 fetch "$kpkg"; fetch "linux-headers-$kver" "$kdeb"
 fetch "linux-headers-${kver%-amd64}-common" "$kdeb"; fetch linux-kbuild-6.1 "$kdeb"
-fetch linux-source-6.1 "$kdeb"; fetch busybox-static
+fetch linux-source-6.1 "$kdeb"; fetch busybox-static; fetch v4l2loopback-dkms
 if [ ! -f "$dir/root/boot/vmlinuz-$kver" ]; then
   log "unpacking $kpkg"
   rm -rf "$dir/root" && mkdir -p "$dir/root"
@@ -47,5 +48,13 @@ if [ ! -f "$dir/gpio-sim/gpio-sim.ko" ]; then
   printf 'obj-m := gpio-sim-all.o\ngpio-sim-all-y := gpio-sim.o irq_sim.o\nccflags-y := -DCONFIG_IRQ_SIM=1\n' > "$dir/gpio-sim/Kbuild"
   make -s -C "$kb" M="$dir/gpio-sim" modules >&2
   mv "$dir/gpio-sim/gpio-sim-all.ko" "$dir/gpio-sim/gpio-sim.ko"
+fi
+if [ ! -f "$dir/v4l2loopback/v4l2loopback.ko" ]; then
+  log "building v4l2loopback for $kver"
+  rm -rf "$dir/v4l2loopback" && mkdir -p "$dir/v4l2loopback/pkg"
+  dpkg -x "$dir/deb/v4l2loopback-dkms_"*.deb "$dir/v4l2loopback/pkg"
+  cp "$dir/v4l2loopback/pkg/usr/src/v4l2loopback-"*/v4l2loopback*.[ch] "$dir/v4l2loopback/"
+  echo 'obj-m := v4l2loopback.o' > "$dir/v4l2loopback/Kbuild"
+  make -s -C "$kb" M="$dir/v4l2loopback" modules >&2
 fi
 log "ready: kernel $kver in $dir"

@@ -30,6 +30,9 @@ run_e2e() { # name expected-status robotsim-options -- acald-options; start comm
   name=$1 want=$2 robot=$3 daemon=$4 start=$5 extra=$6
   acal-robotsim --can vcan0 --exit-idle-ms 60000 $robot > /tmp/robot.log 2>&1 &
   rp=$!
+  case "$robot" in *--camera-out*) # the camera device has a format only after the first frame
+    n=0; while ! grep -q 'first frame written' /tmp/robot.log && [ $n -lt 60 ]; do sleep 1; n=$((n + 1)); done;;
+  esac
   acald $A $daemon > /tmp/acald.log 2>&1 &
   dp=$!
   sleep 1
@@ -59,6 +62,18 @@ n=$(grep -c ' vcan0 ' /tmp/candump.log)
 acal-canmsg decode /tmp/candump.log > /tmp/decoded.txt 2>/tmp/decode.err
 grep -q '^result valid 1' /tmp/decoded.txt && echo "PASS vm/candump-shows-result ($n frames logged)" || echo "FAIL vm/candump-shows-result: $(tail -2 /tmp/decode.err)"
 grep '^result' /tmp/decoded.txt | sed 's/^/    /'
+
+# a camera device instead of the rendered one: acal-robotsim renders the cell
+# where it is into a v4l2loopback device, acald captures one frame a station
+# from it (the default 5 plan levels: 246 stations; one frame a station is fast)
+insmod /modules/v4l2loopback.ko video_nr=20 card_label=acal-camera exclusive_caps=0 2>/tmp/insmod.err ||
+  echo "FAIL vm/insmod-v4l2loopback: $(cat /tmp/insmod.err)"
+if [ -e /dev/video20 ]; then
+  run_e2e v4l2-camera 0 "--noise-t 0.05 --noise-r 0.03 --camera-out /dev/video20" "--levels 5 --camera /dev/video20 --result /tmp/camera.json" 401#0101000000000000
+  if [ -f /tmp/camera.json ]; then echo "CAMERA-RESULT-JSON-BEGIN"; cat /tmp/camera.json; echo "CAMERA-RESULT-JSON-END"; fi
+else
+  echo "FAIL vm/v4l2loopback-device: no /dev/video20"
+fi
 
 # faults: each must leave the good result untouched
 run_e2e robot-silent 1 "--silent-after 3" "--result /tmp/result.json --timeout-ms 300 --retries 2" 401#0100000000000000

@@ -13,7 +13,7 @@ mkdir -p "$out"
 command -v qemu-system-x86_64 >/dev/null || { echo "FAIL vm/qemu: qemu-system-x86_64 missing (Debian: qemu-system-x86; make deps)"; exit 1; }
 [ -f /usr/lib/x86_64-linux-gnu/libgpiod.a ] || { echo "FAIL vm/libgpiod: libgpiod.a missing (Debian: libgpiod-dev)"; exit 1; }
 command -v cansend >/dev/null || { echo "FAIL vm/can-utils: cansend missing (Debian: can-utils)"; exit 1; }
-sh tests/vm/assets.sh "$cache" > "$out/assets.log" 2>&1 || { tail -5 "$out/assets.log"; echo "FAIL vm/assets: kernel, busybox or gpio-sim could not be had (see $out/assets.log)"; exit 1; }
+sh tests/vm/assets.sh "$cache" > "$out/assets.log" 2>&1 || { tail -5 "$out/assets.log"; echo "FAIL vm/assets: kernel, busybox, gpio-sim or v4l2loopback could not be had (see $out/assets.log)"; exit 1; }
 kver=$(cat "$cache/kver")
 root=$cache/root
 # static programs: the daemon, the robot, the protocol tool, the port tests
@@ -38,7 +38,7 @@ for m in can-dev vcan can can-raw rc-core cec mc videodev videobuf2-common video
   [ -n "$f" ] || { echo "FAIL vm/module-$m: not in linux-image-$kver"; exit 1; }
   cp "$f" "$I/modules/" && echo "$m" >> "$I/modules.order"
 done
-cp "$cache/gpio-sim/gpio-sim.ko" "$I/modules/"
+cp "$cache/gpio-sim/gpio-sim.ko" "$cache/v4l2loopback/v4l2loopback.ko" "$I/modules/"
 cp tests/vm/guest.sh "$I/init" && chmod +x "$I/init"
 (cd "$I" && find . | cpio -o -H newc 2>/dev/null | gzip -1) > "$out/initramfs.gz"
 accel=tcg
@@ -55,10 +55,13 @@ if ! grep -q '^VMTEST-END' "$log.txt"; then
   echo "FAIL vm/guest-completed: qemu exit $qrc without VMTEST-END (see $log)"
   exit 1
 fi
-# the published result against the simulated cell's truth
-sed -n '/^RESULT-JSON-BEGIN/,/^RESULT-JSON-END/p' "$log.txt" | sed '1d;$d' > "$out/result.json"
+# the published results against the simulated cell's truth: the rendered
+# camera (e2e) and the camera on a v4l2loopback device (e2e-v4l2)
 build/bin/acal-sim --truth "$out/truth.json" -o /dev/null || { echo "FAIL vm/truth"; exit 1; }
-python3 - "$out/result.json" "$out/truth.json" <<'PY'
+for run in e2e:RESULT e2e-v4l2:CAMERA-RESULT; do
+name=${run%%:*} tag=${run#*:}
+sed -n "/^$tag-JSON-BEGIN/,/^$tag-JSON-END/p" "$log.txt" | sed '1d;$d' > "$out/$name.json"
+python3 - "$out/$name.json" "$out/truth.json" "$name" <<'PY'
 # Tolerances: the robot reports its poses with the paper's measurement noise
 # (0.05 mm, 0.03 deg), the sigmas are station-clustered (acald's default), so
 # each error must be within 5 sigma, with a floor (0.2 px on the intrinsics,
@@ -69,7 +72,7 @@ import json, sys
 try:
     r = json.load(open(sys.argv[1])); t = json.load(open(sys.argv[2]))
 except Exception as e:
-    print("FAIL vm/e2e-result-matches-truth: %s" % e); sys.exit(1)
+    print("FAIL vm/%s-result-matches-truth: %s" % (sys.argv[3], e)); sys.exit(1)
 bad = []
 for k in ("fx", "fy", "u0", "v0"):
     e, s = abs(r["camera"][k] - t["camera"][k]), r["sigma"][k]
@@ -80,5 +83,6 @@ for i in range(3):
     print("    t%d   %.3f truth %.3f sigma %.3f mm: error %.1f sigma" % (i, r["hand_eye"]["t"][i], t["hand_eye"]["t"][i], s, e / s if s else 0))
     if e > max(5 * s, 0.15) or not 0 < s <= 0.5: bad.append("t%d" % i)
 if not r.get("rms_px", 99) < 0.5: bad.append("rms %s px" % r.get("rms_px"))
-print(("FAIL" if bad else "PASS") + " vm/e2e-result-matches-truth: intrinsics within max(5 sigma, 0.2 px) with sigma <= 1 px, t_cg within max(5 sigma, 0.15 mm) with sigma <= 0.5 mm%s" % ((": " + ", ".join(bad)) if bad else ""))
+print(("FAIL" if bad else "PASS") + " vm/%s-result-matches-truth: intrinsics within max(5 sigma, 0.2 px) with sigma <= 1 px, t_cg within max(5 sigma, 0.15 mm) with sigma <= 0.5 mm%s" % (sys.argv[3], (": " + ", ".join(bad)) if bad else ""))
 PY
+done
