@@ -52,11 +52,13 @@ static int offered(int fd, uint32_t want) {
   }
 }
 
-int acal_v4l2_open(acal_v4l2 *s, const char *path, int width, int height, uint32_t fourcc, int fps, char *err, size_t errlen) {
+/* Open path and check that its device capabilities hold `need`: 0, or -errno
+ * with the device closed and a reason that names it (`what` it should be). */
+static int open_checked(acal_v4l2 *s, const char *path, int flags, uint32_t need, const char *what, char *err, size_t errlen) {
   memset(s, 0, sizeof *s);
   s->fd = -1;
   snprintf(s->path, sizeof s->path, "%s", path);
-  int fd = open(path, O_RDWR | O_NONBLOCK | O_CLOEXEC);
+  int fd = open(path, flags | O_CLOEXEC);
   if (fd < 0) { int e = errno; if (err) snprintf(err, errlen, "%s: %s", path, strerror(e)); return -e; }
   s->fd = fd;
   struct v4l2_capability cap;
@@ -66,10 +68,18 @@ int acal_v4l2_open(acal_v4l2 *s, const char *path, int width, int height, uint32
     acal_v4l2_close(s); return -e;
   }
   uint32_t caps = (cap.capabilities & V4L2_CAP_DEVICE_CAPS) ? cap.device_caps : cap.capabilities;
-  if (!(caps & V4L2_CAP_VIDEO_CAPTURE) || !(caps & V4L2_CAP_STREAMING)) {
-    if (err) snprintf(err, errlen, "%s (%s): not a streaming video capture device", path, (const char *)cap.card);
+  if ((caps & need) != need) {
+    if (err) snprintf(err, errlen, "%s (%s): not a %s", path, (const char *)cap.card, what);
     acal_v4l2_close(s); return -ENOTSUP;
   }
+  return 0;
+}
+
+int acal_v4l2_open(acal_v4l2 *s, const char *path, int width, int height, uint32_t fourcc, int fps, char *err, size_t errlen) {
+  int r = open_checked(s, path, O_RDWR | O_NONBLOCK, V4L2_CAP_VIDEO_CAPTURE | V4L2_CAP_STREAMING,
+                       "streaming video capture device", err, errlen);
+  if (r) return r;
+  int fd = s->fd;
   uint32_t pref[] = {V4L2_PIX_FMT_GREY, V4L2_PIX_FMT_YUYV, V4L2_PIX_FMT_UYVY, V4L2_PIX_FMT_RGB24, V4L2_PIX_FMT_BGR24};
   uint32_t pick = 0;
   if (fourcc) pick = offered(fd, fourcc) ? fourcc : 0;
@@ -172,23 +182,9 @@ int acal_v4l2_grab(acal_v4l2 *s, uint8_t *gray, int timeout_ms, char *err, size_
 }
 
 int acal_v4l2_output_open(acal_v4l2 *s, const char *path, int width, int height, char *err, size_t errlen) {
-  memset(s, 0, sizeof *s);
-  s->fd = -1;
-  snprintf(s->path, sizeof s->path, "%s", path);
-  int fd = open(path, O_RDWR | O_CLOEXEC);
-  if (fd < 0) { int e = errno; if (err) snprintf(err, errlen, "%s: %s", path, strerror(e)); return -e; }
-  s->fd = fd;
-  struct v4l2_capability cap;
-  memset(&cap, 0, sizeof cap);
-  if (xioctl(fd, VIDIOC_QUERYCAP, &cap) < 0) {
-    int e = errno; if (err) snprintf(err, errlen, "%s: not a V4L2 device (%s)", path, strerror(e));
-    acal_v4l2_close(s); return -e;
-  }
-  uint32_t caps = (cap.capabilities & V4L2_CAP_DEVICE_CAPS) ? cap.device_caps : cap.capabilities;
-  if (!(caps & V4L2_CAP_VIDEO_OUTPUT) || !(caps & V4L2_CAP_READWRITE)) {
-    if (err) snprintf(err, errlen, "%s (%s): not a video output with write()", path, (const char *)cap.card);
-    acal_v4l2_close(s); return -ENOTSUP;
-  }
+  int r = open_checked(s, path, O_RDWR, V4L2_CAP_VIDEO_OUTPUT | V4L2_CAP_READWRITE, "video output with write()", err, errlen);
+  if (r) return r;
+  int fd = s->fd;
   struct v4l2_format fmt;
   memset(&fmt, 0, sizeof fmt);
   fmt.type = V4L2_BUF_TYPE_VIDEO_OUTPUT;
