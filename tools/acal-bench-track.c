@@ -1,6 +1,6 @@
-/* acal-bench-track: speed of blob detection and ROI tracking on rendered
- * 640x480 frames, against a plain pass over the same pixels in the same
- * process (the memory-read floor). */
+/* acal-bench-track: speed of blob detection, ROI tracking and relocation on
+ * rendered 640x480 frames, against a plain pass over the same pixels in the
+ * same process (the memory-read floor). */
 #include <stdlib.h>
 #include <string.h>
 #include "common.h"
@@ -8,9 +8,10 @@
 
 static const char *usage =
   "usage: acal-bench-track [--seconds S] [--image WxH]\n"
-  "Time full-frame detection and region-of-interest tracking of 4 discs on\n"
-  "rendered frames; print ms per frame, MB/s and the ratio to a plain pass\n"
-  "that sums every pixel of the frame (same process, same frames).\n";
+  "Time full-frame detection, region-of-interest tracking and relocation\n"
+  "(acal_tracker_relocate) of 4 discs on rendered frames; print ms per frame,\n"
+  "MB/s and the ratio to a plain pass that sums every pixel of the frame (same\n"
+  "process, same frames).\n";
 
 static uint8_t img[ACAL_MAX_FRAME_WIDTH * ACAL_MAX_FRAME_HEIGHT];
 static acal_detect_work work;
@@ -66,6 +67,17 @@ int main(int argc, char **argv) {
   } while (tool_seconds() - t0 < min_s);
   roi = (tool_seconds() - t0) / (double)reps;
   for (int i = 0; i < 4; i++) if (tracker.track[i].state != ACAL_TRACK_OK) { fprintf(stderr, "acal-bench-track: track %d lost\n", i); return 1; }
+  /* relocation (one frame a station): the 4 tracks' predictions 80 px off, among the detected blobs */
+  acal_real ref[4][2];
+  for (int i = 0; i < 4; i++) { ref[i][0] = tracker.track[i].blob.u - 60; ref[i][1] = tracker.track[i].blob.v + 53; }
+  acal_detect(&fr, &o, &work, b, 16, &n, NULL);
+  t0 = tool_seconds(); reps = 0;
+  do {
+    if (acal_tracker_relocate(&tracker, b, n, (const acal_real(*)[2])ref)) return 1;
+    reps++;
+  } while (tool_seconds() - t0 < min_s);
+  double reloc = (tool_seconds() - t0) / (double)reps;
+  for (int i = 0; i < 4; i++) if (tracker.track[i].state != ACAL_TRACK_OK) { fprintf(stderr, "acal-bench-track: relocation lost track %d\n", i); return 1; }
   double mb = (double)w * h / 1e6;
   printf("blob detection and tracking, %dx%d frame, 4 discs of radius %.1f px, %s build\n", w, h,
          (double)b[0].a, ACAL_REAL_IS_FLOAT ? "float" : "double");
@@ -73,6 +85,8 @@ int main(int argc, char **argv) {
   printf("%-28s %10.4f %10.0f %8.2f\n", "baseline: sum of pixels", base * 1e3, mb / base, 1.0);
   printf("%-28s %10.4f %10.0f %8.2f\n", "full-frame detection", full * 1e3, mb / full, full / base);
   printf("%-28s %10.4f %10.0f %8.2f\n", "ROI tracking of 4 blobs", roi * 1e3, mb / roi, roi / base);
-  printf("ratio = time / baseline time; MB/s = frame size / time (ROI tracking reads only its regions)\n");
+  printf("%-28s %10.4f %10s %8.2f\n", "relocation of 4 tracks", reloc * 1e3, "-", reloc / base);
+  printf("ratio = time / baseline time; MB/s = frame size / time (ROI tracking reads only its regions;\n"
+         "relocation reads no pixels: it matches the blobs of a full-frame detection, not counted here)\n");
   return 0;
 }
