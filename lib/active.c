@@ -30,10 +30,18 @@ const char *acal_active_state_name(acal_active_state s) {
   return "?";
 }
 
-/* Initial station j (>= 1): the k-th amplitude of one of 12 axis motions,
- * T_bg_j = T_bg_0 (R_m, d) in the station-0 gripper frame. */
+/* Initial station j >= 1 is step k (1, 2, ...) of axis motion m (0..11);
+ * the same motion's previous step is station j - 12 (station 0 for k = 1). */
+enum { AXIS_MOTIONS = 12 };
+static int initial_step(int j, int *m) {
+  if (m) *m = (j - 1) % AXIS_MOTIONS;
+  return (j - 1) / AXIS_MOTIONS + 1;
+}
+
+/* Initial station j (>= 1): T_bg_j = T_bg_0 (R_m, d) in the station-0
+ * gripper frame, for step k of axis motion m. */
 static void initial_pose(const acal_active *a, int j, acal_real R[9], acal_real t[3]) {
-  int m = (j - 1) % 12, k = (j - 1) / 12 + 1;
+  int m, k = initial_step(j, &m);
   acal_real s = (m % 2) ? -1 : 1, w[3] = {0, 0, 0}, d[3] = {0, 0, 0}, Rm[9];
   int axis = (m / 2) % 3;
   if (m < 6) d[axis] = s * (acal_real)k * a->cfg.step_mm;
@@ -83,7 +91,7 @@ acal_status acal_active_start(acal_active *a, const acal_active_config *c, const
   a->status = ACAL_OK;
   memcpy(a->R_bg0, R_bg, sizeof a->R_bg0);
   memcpy(a->t_bg0, t_bg, sizeof a->t_bg0);
-  acal_status st = begin_phase(a, ACAL_PHASE_INITIAL, 1 + 12 * c->steps, width, height);
+  acal_status st = begin_phase(a, ACAL_PHASE_INITIAL, 1 + AXIS_MOTIONS * c->steps, width, height);
   if (st) { a->state = ACAL_ACTIVE_IDLE; return st; }
   return ACAL_OK;
 }
@@ -173,18 +181,18 @@ acal_status acal_active_predict(const acal_active *a, int32_t point, acal_real *
   if (a->state != ACAL_ACTIVE_MOVE) return ACAL_ERR_STATE;
   if (a->phase == ACAL_PHASE_PLANNED) {
     if (point >= a->initial.num_points) return ACAL_ERR_EMPTY;
-    acal_real Rg[9], tg[3], ub, vb;
+    acal_real ub, vb;
     acal_station_frame f;
-    acal_motion_from_poses(a->R_bg0, a->t_bg0, a->target_R, a->target_t, Rg, tg);
-    acal_station_frame_make(a->initial.R_cg, a->initial.t_cg, Rg, tg, &f);
+    acal_station_frame_at(a->initial.R_cg, a->initial.t_cg, a->R_bg0, a->t_bg0, a->target_R, a->target_t, &f);
     if (acal_project(&a->initial.camera, &f, a->initial.X[point], &ub, &vb)) return ACAL_ERR_POINT_BEHIND;
     return acal_distort(&a->initial.camera, ub, vb, u, v) ? ACAL_ERR_POINT_BEHIND : ACAL_OK;
   }
-  /* initial phase: station j is step k of axis motion m (initial_pose()) */
+  /* initial phase: the two previous steps of this station's axis motion */
   int32_t j = a->station;
   acal_real u1, v1, u2, v2;
   if (j == 0) return ACAL_ERR_EMPTY;
-  int32_t k = (j - 1) / 12 + 1, j1 = k >= 2 ? j - 12 : 0, j2 = k >= 3 ? j - 24 : 0;
+  int k = initial_step(j, NULL);
+  int32_t j1 = k >= 2 ? j - AXIS_MOTIONS : 0, j2 = k >= 3 ? j - 2 * AXIS_MOTIONS : 0;
   if (!seen_at(&a->problem, j1, point, &u1, &v1)) {
     if (!seen_at(&a->problem, 0, point, &u1, &v1)) return ACAL_ERR_EMPTY; /* previous step lost: start over */
     j1 = 0;

@@ -398,7 +398,7 @@ static int relocate_count(const acal_tracker *t, const acal_blob *b, int nb, con
 
 acal_status acal_tracker_relocate(acal_tracker *t, const acal_blob *blobs, int nb, const acal_real (*ref)[2]) {
   if (!t || !ref || nb < 0 || (nb > 0 && !blobs) || !(t->gate_px > 0)) return ACAL_ERR_ARGUMENT;
-  int best = 0;
+  int best = 0, rival = 0; /* rival: a shift more than a gate from the best explains as many */
   acal_real su = 0, sv = 0;
   /* the shifts that (track, blob) pairs propose, from at most
    * ACAL_RELOCATE_TRACKS tracks spread over the list: bounds the cost */
@@ -408,15 +408,8 @@ acal_status acal_tracker_relocate(acal_tracker *t, const acal_blob *blobs, int n
       acal_real u = blobs[k].u - ref[i][0], v = blobs[k].v - ref[i][1];
       if (!acal_isfinite(u) || !acal_isfinite(v)) continue;
       int c = relocate_count(t, blobs, nb, ref, u, v, NULL);
-      if (c > best) { best = c; su = u; sv = v; }
-    }
-  int rival = 0;
-  for (int i = 0; i < t->num_tracks && best > 0 && !rival; i += stride)
-    for (int k = 0; k < nb && !rival; k++) {
-      acal_real u = blobs[k].u - ref[i][0], v = blobs[k].v - ref[i][1];
-      if (!acal_isfinite(u) || !acal_isfinite(v)) continue;
-      if ((u - su) * (u - su) + (v - sv) * (v - sv) <= t->gate_px * t->gate_px) continue;
-      rival = relocate_count(t, blobs, nb, ref, u, v, NULL) == best;
+      if (c > best) { best = c; su = u; sv = v; rival = 0; }
+      else if (c == best && c > 0 && (u - su) * (u - su) + (v - sv) * (v - sv) > t->gate_px * t->gate_px) rival = 1;
     }
   int which[ACAL_MAX_TRACKS];
   if (best > 0 && !rival) {

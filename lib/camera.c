@@ -85,6 +85,14 @@ int acal_distort(const acal_camera *c, acal_real ubar, acal_real vbar,
 }
 
 /* eq. (7), corrected: t_c0j = R_cg^T (R_g0j - I) t_cg + R_cg^T t_g0j */
+void acal_station_frame_at(const acal_real Rcg[9], const acal_real tcg[3], const acal_real R_bg0[9],
+                           const acal_real t_bg0[3], const acal_real R_bg[9], const acal_real t_bg[3],
+                           acal_station_frame *f) {
+  acal_real Rg[9], tg[3];
+  acal_motion_from_poses(R_bg0, t_bg0, R_bg, t_bg, Rg, tg);
+  acal_station_frame_make(Rcg, tcg, Rg, tg, f);
+}
+
 void acal_station_frame_make(const acal_real Rcg[9], const acal_real tcg[3],
                              const acal_real Rg[9], const acal_real tg[3],
                              acal_station_frame *f) {

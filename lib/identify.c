@@ -94,11 +94,16 @@ static int wald(const acal_result *r, int first, int q, acal_real *W) {
   return acal_isfinite(*W) ? 0 : -1;
 }
 
-/* Stations that carry observations: the clusters of the station-clustered
- * covariance (runs of one station, as acal_covariance_station_robust()). */
-static int clusters(const acal_problem *p) {
-  int n = 0;
-  for (int k = 0; k < p->num_obs; k++) n += k == 0 || p->obs[k].station != p->obs[k - 1].station;
+/* The clusters of the station-clustered covariance: runs of one station in
+ * the observations outlier rejection kept, as acal_covariance_station_robust()
+ * forms them. */
+static int clusters(const acal_problem *p, const acal_workspace *ws) {
+  int n = 0, last = -1;
+  for (int k = 0; k < p->num_obs; k++) {
+    if (acal_obs_rejected(ws, k) || p->obs[k].station == last) continue;
+    last = p->obs[k].station;
+    n++;
+  }
   return n;
 }
 
@@ -122,7 +127,7 @@ acal_status acal_identify(const acal_problem *p, const acal_options *o, acal_rea
   acal_model chosen = ACAL_MODEL_NONE;
   id->station_robust = 0;
   acal_real W1, W2;
-  int G = clusters(p);
+  int G = clusters(p, ws);
   if (o->station_robust_sigma && ok_full && G > 2 && !wald(res, 0, 3, &W1) && !wald(res, 1, 2, &W2)) {
     /* robot errors shared by a station's points: the F-test's independent
      * noise does not hold, the station-clustered covariance does */

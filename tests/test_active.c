@@ -129,10 +129,8 @@ static void test_one_frame_per_station(void) {
   int visible[2] = {0, 0}, found[2] = {0, 0}, wrong = 0, steps = 0;
   while ((A.state == ACAL_ACTIVE_MOVE || A.state == ACAL_ACTIVE_COMPUTE) && ++steps < 1000) {
     if (A.state == ACAL_ACTIVE_COMPUTE) { acal_active_compute(&A); continue; }
-    acal_real Rg[9], tg[3];
     acal_station_frame g;
-    acal_motion_from_poses(R0, t0, A.target_R, A.target_t, Rg, tg);
-    acal_station_frame_make(TRUTH.R_cg, TRUTH.t_cg, Rg, tg, &g);
+    acal_station_frame_at(TRUTH.R_cg, TRUTH.t_cg, R0, t0, A.target_R, A.target_t, &g);
     render_frame(&rc, &TRUTH, &g, W, H, img, &rng, 0);
     int n = 0, first = A.phase == ACAL_PHASE_INITIAL && A.station == 0;
     if (first) acal_tracker_init(&tr, NULL);

@@ -73,10 +73,8 @@ static int camera_open(const char *dev, sim_config *cell, int w, int h, char *er
 }
 
 static void camera_render(const acal_real R[9], const acal_real t[3]) {
-  acal_real Rg[9], tg[3];
   acal_station_frame f;
-  acal_motion_from_poses(cam.R0, cam.t0, R, t, Rg, tg);
-  acal_station_frame_make(cam.truth.R_cg, cam.truth.t_cg, Rg, tg, &f);
+  acal_station_frame_at(cam.truth.R_cg, cam.truth.t_cg, cam.R0, cam.t0, R, t, &f);
   render_frame(&cam.rc, &cam.truth, &f, cam.out.width, cam.out.height, cam_frame, &cam.rng, 0);
 }
 

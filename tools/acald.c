@@ -240,15 +240,6 @@ static void publish(void) {
           (double)r->camera.u0, (double)r->camera.v0, (double)r->t_cg[0], (double)r->t_cg[1], (double)r->t_cg[2], opt.result);
 }
 
-/* The camera frame (eq. 7) where the flange is at (R, t), station 0 being at
- * (R0, t0), with cal's hand-eye transform. */
-static void frame_at(const acal_real R0[9], const acal_real t0[3], const acal_result *cal, const acal_real R[9],
-                     const acal_real t[3], acal_station_frame *f) {
-  acal_real Rg[9], tg[3];
-  acal_motion_from_poses(R0, t0, R, t, Rg, tg);
-  acal_station_frame_make(cal->R_cg, cal->t_cg, Rg, tg, f);
-}
-
 /* The points at the station the robot reported: the simulated camera renders
  * and tracks; a V4L2 camera is triggered, grabbed and tracked. */
 static int capture(uint16_t *pt, acal_real *u, acal_real *v, acal_blob *blob, acal_status *why) {
@@ -264,7 +255,7 @@ static int capture(uint16_t *pt, acal_real *u, acal_real *v, acal_blob *blob, ac
     sim_base_pose(R0, t0);
     int at_start = act.phase == ACAL_PHASE_INITIAL && act.station == 0;
     acal_station_frame f;
-    frame_at(R0, t0, &truth, at_start ? R0 : act.target_R, at_start ? t0 : act.target_t, &f);
+    acal_station_frame_at(truth.R_cg, truth.t_cg, R0, t0, at_start ? R0 : act.target_R, at_start ? t0 : act.target_t, &f);
     n = sim_camera_observe(&simcam, &truth, &f, D.capture_index++, ip, u, v);
     if (n < 0) { fprintf(stderr, "acald: camera: %s\n", simcam.err); *why = ACAL_ERR_DEVICE; return -1; }
     for (int k = 0; k < n; k++) blob[k] = simcam.tr.track[ip[k]].blob;
@@ -322,7 +313,7 @@ static void correct_perspective(void) {
     if (!b) continue;
     if (o->station != last) { /* observations come station by station */
       if (acal_problem_pose(p, o->station, R, t)) continue;
-      frame_at(act.R_bg0, act.t_bg0, &act.initial, R, t, &f);
+      acal_station_frame_at(act.initial.R_cg, act.initial.t_cg, act.R_bg0, act.t_bg0, R, t, &f);
       last = o->station;
     }
     acal_mat3_vec(f.W, opt.normal_c0, n);

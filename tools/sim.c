@@ -171,10 +171,8 @@ int sim_observe(const sim_config *c, const acal_result *truth, sim_rng *rng, con
     acal_mat3_vec(Rj, dn, dt);
     for (int k = 0; k < 3; k++) tt[k] += dt[k];
   }
-  acal_real Rg[9], tg[3];
-  acal_motion_from_poses(R0, t0, Rt, tt, Rg, tg);
   acal_station_frame f;
-  acal_station_frame_make(truth->R_cg, truth->t_cg, Rg, tg, &f);
+  acal_station_frame_at(truth->R_cg, truth->t_cg, R0, t0, Rt, tt, &f);
   if (c->observe) return c->observe(c->observe_ctx, truth, &f, station, point, u, v);
   int n = 0;
   for (int i = 0; i < truth->num_points; i++) {

@@ -169,7 +169,7 @@ acal_status acal_tracker_update(acal_tracker *t, const acal_frame *f, const acal
  * below half the closest spacing of the points in the image: a larger gate
  * sees two candidates, or a wrong shift.  The shifts are proposed by up to
  * ACAL_RELOCATE_TRACKS tracks, so the cost is at most
- * 2 ACAL_RELOCATE_TRACKS nb^2 num_tracks distance tests. */
+ * ACAL_RELOCATE_TRACKS nb^2 num_tracks distance tests. */
 acal_status acal_tracker_relocate(acal_tracker *t, const acal_blob *blobs, int nb, const acal_real (*ref)[2]);
 
 #endif

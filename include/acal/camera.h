@@ -62,6 +62,13 @@ void acal_station_frame_make(const acal_real Rcg[9], const acal_real tcg[3],
                              const acal_real Rg[9], const acal_real tg[3],
                              acal_station_frame *f);
 
+/* The frame of the station where the flange is at (R_bg, t_bg), station 0
+ * being at (R_bg0, t_bg0): acal_motion_from_poses() then
+ * acal_station_frame_make(). */
+void acal_station_frame_at(const acal_real Rcg[9], const acal_real tcg[3], const acal_real R_bg0[9],
+                           const acal_real t_bg0[3], const acal_real R_bg[9], const acal_real t_bg[3],
+                           acal_station_frame *f);
+
 /* For loops over observations: remake f only when the station changes
  * (*last holds the station f was made for; start with -1). */
 static inline void acal_station_frame_update(const acal_real Rcg[9], const acal_real tcg[3], const acal_real Rg[9],

@@ -146,6 +146,19 @@ int acal_v4l2_open(acal_v4l2 *s, const char *path, int width, int height, uint32
   return 0;
 }
 
+/* Dequeue the next filled buffer after a poll that gave revents: 0, -EAGAIN
+ * (none ready), or -ENODEV / -errno for a device that is gone. */
+static int dequeue(acal_v4l2 *s, short revents, struct v4l2_buffer *b) {
+  memset(b, 0, sizeof *b);
+  b->type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
+  b->memory = V4L2_MEMORY_MMAP;
+  if (xioctl(s->fd, VIDIOC_DQBUF, b) == 0) return 0;
+  int e = errno;
+  if (e == EAGAIN && !(revents & (POLLERR | POLLHUP))) return -EAGAIN;
+  if (e == EAGAIN || e == EPIPE || e == EIO || e == EINVAL) e = ENODEV; /* an unplugged device errors instead of delivering */
+  return -e;
+}
+
 int acal_v4l2_grab(acal_v4l2 *s, uint8_t *gray, int timeout_ms, char *err, size_t errlen) {
   if (s->fd < 0) return -EBADF;
   struct pollfd p = {s->fd, POLLIN, 0};
@@ -154,15 +167,11 @@ int acal_v4l2_grab(acal_v4l2 *s, uint8_t *gray, int timeout_ms, char *err, size_
   if (r < 0) { int e = errno; if (err) snprintf(err, errlen, "%s: poll: %s", s->path, strerror(e)); return -e; }
   if (r == 0) { if (err) snprintf(err, errlen, "%s: no frame within %d ms", s->path, timeout_ms); return -ETIMEDOUT; }
   struct v4l2_buffer b;
-  memset(&b, 0, sizeof b);
-  b.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
-  b.memory = V4L2_MEMORY_MMAP;
-  if (xioctl(s->fd, VIDIOC_DQBUF, &b) < 0) {
-    int e = errno;
-    if (e == EAGAIN && !(p.revents & (POLLERR | POLLHUP))) return -EAGAIN;
-    if (e == EAGAIN || e == EPIPE || e == EIO || e == EINVAL) e = ENODEV; /* an unplugged device errors instead of delivering */
-    if (err) snprintf(err, errlen, "%s: device gone (%s)", s->path, strerror(e));
-    return -e;
+  r = dequeue(s, p.revents, &b);
+  if (r == -EAGAIN) return r;
+  if (r) {
+    if (err) snprintf(err, errlen, "%s: device gone (%s)", s->path, strerror(-r));
+    return r;
   }
   int ret = 0;
   if (b.index >= (uint32_t)s->nbuf || (size_t)s->bytesperline * (size_t)s->height > s->buf[b.index].length) ret = -EIO;
@@ -234,13 +243,9 @@ int acal_v4l2_flush(acal_v4l2 *s) {
     struct pollfd p = {s->fd, POLLIN, 0};
     if (poll(&p, 1, 0) <= 0) break;
     struct v4l2_buffer b;
-    memset(&b, 0, sizeof b);
-    b.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
-    b.memory = V4L2_MEMORY_MMAP;
-    if (xioctl(s->fd, VIDIOC_DQBUF, &b) < 0) {
-      if (errno == EAGAIN && !(p.revents & (POLLERR | POLLHUP))) break;
-      return -ENODEV;
-    }
+    int r = dequeue(s, p.revents, &b);
+    if (r == -EAGAIN) break;
+    if (r) return r;
     s->last_sequence = b.sequence; /* dropped on purpose: not a gap */
     if (xioctl(s->fd, VIDIOC_QBUF, &b) < 0) return -ENODEV;
   }
