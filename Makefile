@@ -38,7 +38,7 @@ TOOL_HDR := tools/common.h tools/sim.h tools/plan_io.h tools/tsai.h tools/render
 HDR := $(wildcard include/acal/*.h) $(wildcard lib/*.h)
 UNIT_TESTS := test_model test_session test_solver test_reliability test_identify test_plan test_active test_blob test_can
 
-.PHONY: deb vmtest all lib tools test test-build demo bench deps clean fuzz fuzz-smoke fuzz-build lint valgrind cross firmware-test paper install install-one uninstall shared
+.PHONY: check check-build deb vmtest all lib tools test test-build demo bench deps clean fuzz fuzz-smoke fuzz-build lint valgrind cross firmware-test paper install install-one uninstall shared
 all: lib tools
 lib: $(B)/libactivecal.a
 tools: $(TOOLS:%=$(B)/bin/%) $(DAEMONS:%=$(B)/bin/%)
@@ -109,6 +109,18 @@ endif
 
 # Build the test binaries of one precision (used by `make test`).
 test-build: $(TEST_BINS) lib tools
+
+# The edit-compile-test loop: unit tests of both precisions, sanitized; no
+# apt, no VM, no fuzzing or shell suites.
+CHECK_BINS = $(UNIT_TESTS:%=$(B)/san/test/%) $(B)/test/test_noalloc
+ifeq ($(REAL),double)
+  CHECK_BINS += $(B)/san/test/test_eigen
+endif
+check-build: $(CHECK_BINS)
+check:
+	$(MAKE) REAL=double check-build
+	$(MAKE) REAL=float check-build
+	sh tests/run.sh check
 
 test: deps
 	$(MAKE) REAL=double test-build fuzz-build

@@ -2,6 +2,7 @@
 # Run every test program of both precisions; each prints PASS/FAIL lines.
 # A program that crashes or exits non-zero without a FAIL line counts as a
 # failure of its own.  Ends with "N passed, N failed".
+# `run.sh check` runs only the unit tests of both precisions (make check).
 top=$(cd "$(dirname "$0")/.." && pwd)
 cd "$top" || exit 1
 export ACAL_DATA="${ACAL_DATA:-$top/../shared/data}"
@@ -27,10 +28,14 @@ for b in build build-float; do
     run "$b/$t" "$b/san/test/$t"
   done
   run "$b/identify" sh tests/test_identify.sh "$b/san/test/test_identify"
-  run "$b/cli" sh tests/test_cli.sh "$b/san/bin"
+  [ "${1:-}" = check ] || run "$b/cli" sh tests/test_cli.sh "$b/san/bin"
   run "$b/noalloc" "$b/test/test_noalloc"
 done
 run "build/test_eigen" build/san/test/test_eigen
+if [ "${1:-}" = check ]; then
+  echo "$pass passed, $fail failed"
+  [ "$fail" = 0 ]; exit
+fi
 run "readme-example" sh tests/test_readme.sh
 run "no-heap" sh tests/test_noheap.sh build/libactivecal.a build-float/libactivecal.a
 for b in build build-float; do
