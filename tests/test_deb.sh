@@ -8,7 +8,7 @@ deb=$(sh tools/deb.sh "$tmp/out" 2>"$tmp/err") || { echo "FAIL deb/build: $(tail
 echo "PASS deb/build: $(basename "$deb")"
 dpkg-deb -c "$deb" > "$tmp/list"
 for f in ./usr/lib/libactivecal.so.0.1.0 ./usr/lib/libactivecal-float.a ./usr/include/acal/acal.h ./usr/lib/pkgconfig/activecal.pc \
-         ./usr/bin/acald ./usr/bin/acal-calibrate ./usr/lib/systemd/system/acald.service ./usr/share/activecal/activecal.dbc; do
+         ./usr/bin/acald ./usr/bin/acal-calibrate ./usr/lib/systemd/system/acald.service ./usr/share/activecal/activecal.dbc ./usr/share/doc/activecal/copyright; do
   if grep -q " $f\$" "$tmp/list"; then echo "PASS deb/has-$f"; else echo "FAIL deb/has-$f"; fi
 done
 dep=$(dpkg-deb -f "$deb" Depends)

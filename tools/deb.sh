@@ -30,5 +30,32 @@ Description: active self-calibration of a robot hand camera and its hand-eye tra
  hand-eye transform, point coordinates and their variances (Wei, Arbter and
  Hirzinger 1998).  Includes the CAN-triggered daemon acald and its systemd unit.
 CTL
+# Debian policy: the licence travels with the package (machine-readable copyright)
+install -d "$root/usr/share/doc/activecal"
+cat > "$root/usr/share/doc/activecal/copyright" <<CPY
+Format: https://www.debian.org/doc/packaging-manuals/copyright-format/1.0/
+Upstream-Name: activecal
+Source: activecal
+
+Files: *
+Copyright: activecal developers
+License: Apache-2.0
+
+License: Apache-2.0
+ Licensed under the Apache License, Version 2.0 (the "License");
+ you may not use this file except in compliance with the License.
+ You may obtain a copy of the License at
+ .
+     https://www.apache.org/licenses/LICENSE-2.0
+ .
+ Unless required by applicable law or agreed to in writing, software
+ distributed under the License is distributed on an "AS IS" BASIS,
+ WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+ See the License for the specific language governing permissions and
+ limitations under the License.
+ .
+ On Debian systems, the complete text of the Apache License, Version 2.0
+ can be found in "/usr/share/common-licenses/Apache-2.0".
+CPY
 dpkg-deb --root-owner-group --build "$root" "$out/activecal_${ver}_${arch}.deb" >/dev/null
 echo "$out/activecal_${ver}_${arch}.deb"

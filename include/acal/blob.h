@@ -61,7 +61,7 @@ typedef enum acal_centre_method {
 
 typedef struct acal_detect_options {
   int window_px;            /* local-statistics window (default 64) */
-  acal_real k_sigma;        /* dark: below local mean - max(k sigma, min_contrast/2) (default 2) */
+  acal_real k_sigma;        /* dark: below local mean - max(k sigma, min_contrast/2) (default 0.5) */
   acal_real min_contrast;   /* background - blob level, DN (default 20) */
   acal_real min_area;       /* px (default 12) */
   acal_real max_area;       /* px (default 20000) */
