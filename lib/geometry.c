@@ -1,4 +1,4 @@
-/* Rotations and rigid transforms; conventions of interfaces.md. */
+/* Rotations and rigid transforms; conventions of docs/conventions.md. */
 #include "acal/geometry.h"
 #include "acal_math.h"
 

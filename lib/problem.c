@@ -1,4 +1,4 @@
-/* Calibration data and the session-file reader (interfaces.md). */
+/* Calibration data and the session-file reader (docs/formats.md). */
 #include "acal/problem.h"
 #include "acal/geometry.h"
 #include "acal_math.h"
@@ -57,7 +57,7 @@ acal_status acal_problem_add_pose(acal_problem *p, int32_t j, const acal_real t[
   if (!p || !t || !q) return ACAL_ERR_ARGUMENT;
   if (!finite3(q, 4)) return ACAL_ERR_NUMBER;
   acal_real n = R_SQRT(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-  /* interfaces.md: renormalise small deviations, reject large ones */
+  /* docs/formats.md: renormalise small deviations, reject large ones */
   if (!(R_FABS(n - 1) <= R_C(1e-3))) return ACAL_ERR_QUATERNION;
   acal_real qn[4] = {q[0] / n, q[1] / n, q[2] / n, q[3] / n}, R[9];
   acal_rot_from_quat(qn, R);

@@ -14,7 +14,7 @@ static const char *usage =
   "  --model M            auto (default): identify the distortion model by the\n"
   "                       F-test of Sec. III-A; or none | radial | full\n"
   "  --alpha A            significance of the F-test (default 0.01)\n"
-  "  --json               print the result JSON (interfaces.md) instead of text\n"
+  "  --json               print the result JSON (docs/formats.md) instead of text\n"
   "  -o, --out FILE       also write the result JSON to FILE\n"
   "  --truth FILE         result JSON of the true values, printed beside them\n"
   "  --start-only         closed-form start without refinement\n"

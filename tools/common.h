@@ -9,8 +9,8 @@
  * "path:line: reason" to stderr and returns -1. */
 int tool_load_session(const char *path, acal_problem *p);
 
-/* Write the result JSON of interfaces.md. */
-/* Write the result JSON of interfaces.md; with ws, also the rejected
+/* Write the result JSON of docs/formats.md. */
+/* Write the result JSON of docs/formats.md; with ws, also the rejected
  * observations ("rejected": [[j, i], ...]); with id, the "identification"
  * object. */
 void tool_write_result_json(FILE *f, const acal_result *r, const acal_problem *p, const acal_workspace *ws,

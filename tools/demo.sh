@@ -50,4 +50,4 @@ if [ -f "$data/rwhe-kuka1/session.acal" ]; then
   "$bin/acal-calibrate" "$data/rwhe-kuka1/session.acal" --station-sigma 2>/dev/null | grep -E '^  (model identification|fx|u0|t_x|t_y|t_z) '
 fi
 echo
-echo "Result files are in $out/ (result JSON as in interfaces.md)."
+echo "Result files are in $out/ (result JSON as in docs/formats.md)."

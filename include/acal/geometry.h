@@ -1,4 +1,4 @@
-/* Rotations and rigid transforms (interfaces.md conventions).
+/* Rotations and rigid transforms (docs/conventions.md).
  *
  * Matrices are acal_real[9], row-major; vectors acal_real[3]; angles in radians.
  * A rigid transform (R, t) maps p to R p + t.
@@ -39,7 +39,7 @@ int acal_rot_orthonormalize(acal_real M[9]);
  * or -1 at gimbal lock (|cos beta| tiny). */
 int acal_rpy_from_body_rate(const acal_real rpy[3], acal_real Einv[9]);
 
-/* The paper's robot motion H_g0j = inv(T_bg_j) T_bg_0 (interfaces.md). */
+/* The paper's robot motion H_g0j = inv(T_bg_j) T_bg_0 (docs/conventions.md). */
 void acal_motion_from_poses(const acal_real R0[9], const acal_real t0[3],
                             const acal_real Rj[9], const acal_real tj[3],
                             acal_real Rg[9], acal_real tg[3]);

@@ -1,5 +1,5 @@
 /* Calibration data: robot poses and image observations, and the session-file
- * reader (interfaces.md, "acal-session 1").  The reader takes one line at a
+ * reader (docs/formats.md, "acal-session 1").  The reader takes one line at a
  * time and does no I/O, so firmware can feed it from any transport. */
 #ifndef ACAL_PROBLEM_H
 #define ACAL_PROBLEM_H
