@@ -9,11 +9,13 @@ acal_status acal_problem_init(acal_problem *p, uint32_t abi) {
   if (!p) return ACAL_ERR_ARGUMENT;
   if (abi != ACAL_ABI) return ACAL_ERR_ABI_MISMATCH;
   p->abi = abi;
+  p->mount = ACAL_MOUNT_EYE_IN_HAND;
   p->width = p->height = 0;
   p->num_stations = p->num_points = p->num_obs = 0;
   p->finished = 0;
   p->line_no = 0;
   p->header_seen = 0;
+  p->mount_seen = 0;
   for (int j = 0; j < ACAL_MAX_STATIONS; j++) p->stations[j].has_pose = p->stations[j].is_motion = 0;
   memset(p->seen, 0, sizeof p->seen);
   return ACAL_OK;
@@ -23,6 +25,17 @@ acal_status acal_problem_set_image(acal_problem *p, int32_t w, int32_t h) {
   if (!p) return ACAL_ERR_ARGUMENT;
   if (w <= 0 || h <= 0 || w > 65535 || h > 65535) return ACAL_ERR_NO_IMAGE;
   p->width = w; p->height = h;
+  p->finished = 0;
+  return ACAL_OK;
+}
+
+acal_status acal_problem_set_mount(acal_problem *p, int32_t mount) {
+  if (!p || (mount != ACAL_MOUNT_EYE_IN_HAND && mount != ACAL_MOUNT_EYE_TO_HAND)) return ACAL_ERR_ARGUMENT;
+  if (mount == p->mount) return ACAL_OK;
+  /* the stored motions were made for the other mount */
+  for (int j = 0; j < p->num_stations; j++)
+    if (p->stations[j].is_motion) return ACAL_ERR_STATE;
+  p->mount = mount;
   p->finished = 0;
   return ACAL_OK;
 }
@@ -97,7 +110,15 @@ acal_status acal_problem_finish(acal_problem *p) {
     acal_station *s = &p->stations[j];
     if (!s->has_pose || s->is_motion) continue;
     acal_real R[9], t[3];
-    acal_motion_from_poses(p->R_bg0, p->t_bg0, s->R_g0j, s->t_g0j, R, t);
+    if (p->mount == ACAL_MOUNT_EYE_TO_HAND) {
+      /* dual motion inv(T'_j) T'_0 with T' = inv(T_bg): T_bg_j inv(T_bg_0) */
+      acal_real u[3];
+      acal_mat3_mult(s->R_g0j, p->R_bg0, R);
+      acal_mat3_vec(R, p->t_bg0, u);
+      for (int k = 0; k < 3; k++) t[k] = s->t_g0j[k] - u[k];
+    } else {
+      acal_motion_from_poses(p->R_bg0, p->t_bg0, s->R_g0j, s->t_g0j, R, t);
+    }
     for (int k = 0; k < 9; k++) s->R_g0j[k] = R[k];
     for (int k = 0; k < 3; k++) s->t_g0j[k] = t[k];
     s->is_motion = 1;
@@ -115,8 +136,14 @@ acal_status acal_problem_pose(const acal_problem *p, int32_t j, acal_real R[9], 
     for (int k = 0; k < 3; k++) t[k] = s->t_g0j[k];
     return ACAL_OK;
   }
-  /* T_bg_j = T_bg_0 inv(H_g0j) = (R0 H^T, t0 - R0 H^T t_H) */
   acal_real Q[9], u[3];
+  if (p->mount == ACAL_MOUNT_EYE_TO_HAND) { /* T_bg_j = H' T_bg_0 */
+    acal_mat3_mul(s->R_g0j, p->R_bg0, R);
+    acal_mat3_vec(s->R_g0j, p->t_bg0, u);
+    for (int k = 0; k < 3; k++) t[k] = u[k] + s->t_g0j[k];
+    return ACAL_OK;
+  }
+  /* T_bg_j = T_bg_0 inv(H_g0j) = (R0 H^T, t0 - R0 H^T t_H) */
   acal_mat3_mult(p->R_bg0, s->R_g0j, Q);
   acal_mat3_vec(Q, s->t_g0j, u);
   for (int k = 0; k < 9; k++) R[k] = Q[k];
@@ -212,6 +239,15 @@ acal_status acal_session_line(acal_problem *p, const char *line, size_t len) {
     if (acal_text_index(f[1], fl[1], &j) || acal_text_index(f[2], fl[2], &i)) return ACAL_ERR_NUMBER;
     if (acal_parse_real(f[3], fl[3], &u) || acal_parse_real(f[4], fl[4], &v)) return ACAL_ERR_NUMBER;
     return acal_problem_add_obs(p, j, i, u, v);
+  }
+  if (acal_text_is(f[0], fl[0], "mount")) {
+    if (n != 2) return ACAL_ERR_SYNTAX;
+    int32_t m = acal_text_is(f[1], fl[1], "eye-in-hand") ? ACAL_MOUNT_EYE_IN_HAND
+                : acal_text_is(f[1], fl[1], "eye-to-hand") ? ACAL_MOUNT_EYE_TO_HAND : -1;
+    if (m < 0) return ACAL_ERR_SYNTAX;
+    if (p->mount_seen) return ACAL_ERR_DUPLICATE;
+    p->mount_seen = 1;
+    return acal_problem_set_mount(p, m);
   }
   if (fl[0] >= 2 && f[0][0] == 'x' && f[0][1] == '-') return ACAL_OK; /* vendor extension */
   return ACAL_ERR_UNKNOWN_LINE;

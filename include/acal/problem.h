@@ -10,7 +10,8 @@
 /* One transform per station, to keep firmware RAM small: the measured flange
  * pose T_bg (base <- gripper, mm) as added, replaced in place by the paper's
  * motion H_g0j = inv(T_bg_j) T_bg_0 when acal_problem_finish() runs
- * (is_motion = 1).  acal_problem_pose() gives T_bg back at any time. */
+ * (is_motion = 1); for eye-to-hand the dual motion T_bg_j inv(T_bg_0).
+ * acal_problem_pose() gives T_bg back at any time. */
 typedef struct acal_station {
   acal_real R_g0j[9], t_g0j[3];
   uint8_t has_pose;
@@ -23,8 +24,19 @@ typedef struct acal_obs {
   uint16_t point;    /* i */
 } acal_obs;
 
+/* Where the camera is (docs/formats.md, "mount").  Eye-to-hand is solved as
+ * the dual problem: with the poses inverted, T' = inv(T_bg), the fixed camera
+ * is "on the gripper" of a robot whose "base" is the flange, so the hand-eye
+ * result R_cg, t_cg is camera -> base and the points are fixed in the flange
+ * frame (acal_point_user_frame() gives them there). */
+typedef enum acal_mount {
+  ACAL_MOUNT_EYE_IN_HAND = 0,      /* the paper: camera on the flange, points in the cell */
+  ACAL_MOUNT_EYE_TO_HAND = 1       /* camera fixed in the cell, points on the flange */
+} acal_mount;
+
 typedef struct acal_problem {
   uint32_t abi;                    /* ACAL_ABI of the caller, checked */
+  int32_t mount;                   /* acal_mount; default eye-in-hand */
   int32_t width, height;           /* image size, px (0 until given) */
   int32_t num_stations;            /* highest station index + 1 */
   int32_t num_points;              /* highest point index + 1 */
@@ -33,6 +45,7 @@ typedef struct acal_problem {
   /* session reader state */
   int32_t line_no;                 /* lines fed so far (1-based number of the last) */
   int32_t header_seen;
+  int32_t mount_seen;              /* a mount line was read */
   acal_real R_bg0[9], t_bg0[3];    /* T_bg of station 0, kept by acal_problem_finish() */
   acal_station stations[ACAL_MAX_STATIONS];
   acal_obs obs[ACAL_MAX_OBS];
@@ -42,6 +55,9 @@ typedef struct acal_problem {
 /* Empty problem. Call as acal_problem_init(p, ACAL_ABI). */
 acal_status acal_problem_init(acal_problem *p, uint32_t abi);
 acal_status acal_problem_set_image(acal_problem *p, int32_t width, int32_t height);
+/* The camera mount (acal_mount).  Must be set before acal_problem_finish()
+ * first converts the poses: afterwards a different mount is ACAL_ERR_STATE. */
+acal_status acal_problem_set_mount(acal_problem *p, int32_t mount);
 /* Measured pose of station j: t (mm), q = (w, x, y, z) unit quaternion. */
 acal_status acal_problem_add_pose(acal_problem *p, int32_t j, const acal_real t[3], const acal_real q[4]);
 /* The same with a rotation matrix (must be orthonormal to 1e-3). */

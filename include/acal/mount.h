@@ -1,0 +1,22 @@
+/* The camera mount in the user's frames (docs/formats.md, "mount").
+ *
+ * The solver works in the paper's frames: points in <c0>, the hand-eye
+ * transform camera -> "gripper".  For eye-to-hand that "gripper" is the robot
+ * base (the problem is solved with inverted poses, see acal_mount), so
+ * acal_result.R_cg/t_cg is camera -> base and needs no conversion; the points
+ * do: users want them where they are fixed. */
+#ifndef ACAL_MOUNT_H
+#define ACAL_MOUNT_H
+
+#include "acal/calibrate.h"
+
+/* Point i of res in the frame it is fixed in: the robot base for eye-in-hand
+ * (X_b = R_bg0 (R_cg X + t_cg) + t_bg0), the flange for eye-to-hand
+ * (X_g = R_bg0^T (R_cb X + t_cb - t_bg0)), mm.  With cov (may be NULL) also
+ * its 3x3 covariance, propagated from the point's, the hand-eye's and their
+ * cross-covariance (eq. 28; needs acal_covariance() with the same ws and res).
+ * The measured pose of station 0 counts as exact. */
+acal_status acal_point_user_frame(const acal_problem *p, const acal_workspace *ws, const acal_result *res,
+                                  int i, acal_real X[3], acal_real cov[9]);
+
+#endif

@@ -1,0 +1,50 @@
+/* Results in the user's frames for both camera mounts (include/acal/mount.h). */
+#include "acal/mount.h"
+#include "acal/geometry.h"
+
+acal_status acal_point_user_frame(const acal_problem *p, const acal_workspace *ws, const acal_result *res,
+                                  int i, acal_real X[3], acal_real cov[9]) {
+  if (!p || !res || !X || i < 0 || i >= res->num_points || !p->finished) return ACAL_ERR_ARGUMENT;
+  const int to_hand = p->mount == ACAL_MOUNT_EYE_TO_HAND;
+  /* X_u = M (R Xc + t) + m: M = R_bg0 (in hand) or R_bg0^T (to hand) */
+  acal_real M[9], MR[9], y[3], z[3];
+  for (int k = 0; k < 9; k++) M[k] = to_hand ? p->R_bg0[3 * (k % 3) + k / 3] : p->R_bg0[k];
+  acal_mat3_vec(res->R_cg, res->X[i], y);
+  for (int k = 0; k < 3; k++) y[k] += res->t_cg[k] - (to_hand ? p->t_bg0[k] : 0);
+  acal_mat3_vec(M, y, z);
+  for (int k = 0; k < 3; k++) X[k] = z[k] + (to_hand ? 0 : p->t_bg0[k]);
+  if (!cov) return ACAL_OK;
+  if (!ws || !res->has_covariance) return ACAL_ERR_ARGUMENT;
+  /* Jacobian of X_u in [X (3), w (3), t (3)]; w is the body increment of R,
+   * R exp([w]x), so d(R exp(w) Xc)/dw = -R [Xc]x. */
+  acal_mat3_mul(M, res->R_cg, MR);
+  const acal_real *c = res->X[i];
+  acal_real Xx[9] = {0, -c[2], c[1], c[2], 0, -c[0], -c[1], c[0], 0}, Jw[9];
+  acal_mat3_mul(MR, Xx, Jw);
+  acal_real J[3][9];
+  for (int r = 0; r < 3; r++)
+    for (int k = 0; k < 3; k++) {
+      J[r][k] = MR[3 * r + k];
+      J[r][3 + k] = -Jw[3 * r + k];
+      J[r][6 + k] = M[3 * r + k];
+    }
+  /* joint covariance of [X, w, t]: cov_X, eq. (28), and the globals' block */
+  acal_real C[3 * ACAL_NUM_GLOBAL], S[9][9];
+  acal_status st = acal_covariance_point_global(ws, res, i, C);
+  if (st != ACAL_OK) return st;
+  const int g[6] = {ACAL_P_W1, ACAL_P_W2, ACAL_P_W3, ACAL_P_T1, ACAL_P_T2, ACAL_P_T3};
+  for (int a = 0; a < 3; a++)
+    for (int b = 0; b < 3; b++) S[a][b] = res->cov_X[i][3 * a + b];
+  for (int a = 0; a < 3; a++)
+    for (int b = 0; b < 6; b++) S[a][3 + b] = S[3 + b][a] = C[a * ACAL_NUM_GLOBAL + g[b]];
+  for (int a = 0; a < 6; a++)
+    for (int b = 0; b < 6; b++) S[3 + a][3 + b] = res->cov_global[g[a] * ACAL_NUM_GLOBAL + g[b]];
+  for (int r = 0; r < 3; r++)
+    for (int s = 0; s < 3; s++) {
+      acal_real v = 0;
+      for (int a = 0; a < 9; a++)
+        for (int b = 0; b < 9; b++) v += J[r][a] * S[a][b] * J[s][b];
+      cov[3 * r + s] = v;
+    }
+  return ACAL_OK;
+}

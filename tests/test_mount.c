@@ -1,0 +1,167 @@
+/* The camera mount: the session's mount line, eye-to-hand as the dual problem
+ * with inverted poses, and the points in the frame they are fixed in, with
+ * covariances that agree with the Monte-Carlo spread. */
+#include <string.h>
+#include "acal/acal.h"
+#include "check.h"
+#include "sim.h"
+
+#if ACAL_REAL_IS_FLOAT
+#define TOL(d, f) (f)
+#else
+#define TOL(d, f) (d)
+#endif
+
+static acal_problem P, Q;
+static acal_workspace W;
+static acal_result R1, R2, T;
+
+static acal_status feed(acal_problem *p, const char *text) {
+  acal_status st = acal_problem_init(p, ACAL_ABI);
+  const char *s = text;
+  while (!st && *s) {
+    const char *e = strchr(s, '\n');
+    size_t n = e ? (size_t)(e - s) : strlen(s);
+    st = acal_session_line(p, s, n);
+    s += n + (e ? 1 : 0);
+  }
+  return st ? st : acal_problem_finish(p);
+}
+
+static void test_mount_line(void) {
+  const char *head = "acal-session 1\nimage 640 480\n";
+  char buf[512];
+  snprintf(buf, sizeof buf, "%smount eye-to-hand\npose 0 1 2 3 1 0 0 0\nobs 0 0 1 1\n", head);
+  CHECK(feed(&P, buf) == ACAL_OK && P.mount == ACAL_MOUNT_EYE_TO_HAND, "eye-to-hand read");
+  snprintf(buf, sizeof buf, "%smount eye-in-hand\npose 0 1 2 3 1 0 0 0\nobs 0 0 1 1\n", head);
+  CHECK(feed(&P, buf) == ACAL_OK && P.mount == ACAL_MOUNT_EYE_IN_HAND, "eye-in-hand read");
+  snprintf(buf, sizeof buf, "%spose 0 1 2 3 1 0 0 0\nobs 0 0 1 1\n", head);
+  CHECK(feed(&P, buf) == ACAL_OK && P.mount == ACAL_MOUNT_EYE_IN_HAND, "default eye-in-hand");
+  snprintf(buf, sizeof buf, "%smount eye-on-hand\n", head);
+  CHECK(feed(&P, buf) == ACAL_ERR_SYNTAX && P.line_no == 3, "unknown mount word: line 3");
+  snprintf(buf, sizeof buf, "%smount\n", head);
+  CHECK(feed(&P, buf) == ACAL_ERR_SYNTAX, "mount without a word");
+  snprintf(buf, sizeof buf, "%smount eye-to-hand\nmount eye-to-hand\n", head);
+  CHECK(feed(&P, buf) == ACAL_ERR_DUPLICATE && P.line_no == 4, "second mount line");
+  /* the stored motions belong to one mount: changing it later is refused */
+  snprintf(buf, sizeof buf, "%spose 0 1 2 3 1 0 0 0\nobs 0 0 1 1\n", head);
+  CHECK(feed(&P, buf) == ACAL_OK, "finished");
+  CHECK(acal_problem_set_mount(&P, ACAL_MOUNT_EYE_TO_HAND) == ACAL_ERR_STATE, "mount after finish");
+  CHECK(acal_problem_set_mount(&P, ACAL_MOUNT_EYE_IN_HAND) == ACAL_OK, "same mount again is fine");
+  CHECK(acal_problem_set_mount(&P, 7) == ACAL_ERR_ARGUMENT, "mount 7");
+}
+
+static void invert(const acal_real R[9], const acal_real t[3], acal_real Ri[9], acal_real ti[3]) {
+  for (int a = 0; a < 3; a++)
+    for (int b = 0; b < 3; b++) Ri[3 * a + b] = R[3 * b + a];
+  acal_mat3_vec(Ri, t, ti);
+  for (int k = 0; k < 3; k++) ti[k] = -ti[k];
+}
+
+/* Q: the eye-in-hand data of P told as eye-to-hand with inverted poses.  The
+ * dual of the dual is the same problem, so the solutions agree exactly. */
+static void make_dual(const acal_problem *p, acal_problem *q) {
+  acal_problem_init(q, ACAL_ABI);
+  acal_problem_set_image(q, p->width, p->height);
+  acal_problem_set_mount(q, ACAL_MOUNT_EYE_TO_HAND);
+  for (int j = 0; j < p->num_stations; j++) {
+    acal_real Rb[9], tb[3], Ri[9], ti[3];
+    if (acal_problem_pose(p, j, Rb, tb) != ACAL_OK) continue;
+    invert(Rb, tb, Ri, ti);
+    acal_problem_add_pose_matrix(q, j, Ri, ti);
+  }
+  for (int k = 0; k < p->num_obs; k++)
+    acal_problem_add_obs(q, p->obs[k].station, p->obs[k].point, p->obs[k].u, p->obs[k].v);
+}
+
+static void test_dual_equivalence(void) {
+  sim_config c;
+  sim_config_default(&c);
+  c.points = 12;
+  c.model = ACAL_MODEL_RADIAL;
+  c.seed = 11;
+  char err[200];
+  CHECK(sim_generate(&c, &P, &T, err, sizeof err) == 0, "sim: %s", err);
+  make_dual(&P, &Q);
+  CHECK(acal_problem_finish(&Q) == ACAL_OK, "dual finishes");
+  acal_real Ra[9], ta[3], Rb[9], tb[3];
+  /* poses come back as given */
+  CHECK(acal_problem_pose(&P, 7, Ra, ta) == ACAL_OK && acal_problem_pose(&Q, 7, Rb, tb) == ACAL_OK, "poses");
+  acal_real Ri[9], ti[3];
+  invert(Ra, ta, Ri, ti);
+  for (int k = 0; k < 9; k++) CHECK_NEAR(Rb[k], Ri[k], TOL(1e-12, 1e-6), "eye-to-hand pose back (R)");
+  for (int k = 0; k < 3; k++) CHECK_NEAR(tb[k], ti[k], TOL(1e-9, 1e-3), "eye-to-hand pose back (t)");
+  acal_options o;
+  acal_options_default(&o);
+  o.model = ACAL_MODEL_RADIAL;
+  acal_status s1 = acal_calibrate(&P, &o, &W, &R1);
+  CHECK(s1 == ACAL_OK, "eye-in-hand: %s", acal_strerror(s1));
+  acal_real Xb[ACAL_MAX_POINTS > 16 ? 16 : ACAL_MAX_POINTS][3], Cb[16][9];
+  for (int i = 0; i < c.points; i++) CHECK(acal_point_user_frame(&P, &W, &R1, i, Xb[i], Cb[i]) == ACAL_OK, "base frame %d", i);
+  acal_status s2 = acal_calibrate(&Q, &o, &W, &R2);
+  CHECK(s2 == ACAL_OK, "eye-to-hand: %s", acal_strerror(s2));
+  for (int k = 0; k < 3; k++) CHECK_NEAR(R2.t_cg[k], R1.t_cg[k], TOL(1e-7, 1e-2), "same hand-eye t");
+  CHECK_NEAR(R2.camera.fx, R1.camera.fx, TOL(1e-7, 1e-2), "same fx");
+  /* eye-to-hand points in the flange frame = the eye-in-hand points in the base frame */
+  for (int i = 0; i < c.points; i++) {
+    acal_real Xg[3], Cg[9];
+    CHECK(acal_point_user_frame(&Q, &W, &R2, i, Xg, Cg) == ACAL_OK, "flange frame %d", i);
+    for (int k = 0; k < 3; k++) CHECK_NEAR(Xg[k], Xb[i][k], TOL(1e-7, 1e-2), "dual point");
+    for (int k = 0; k < 9; k++) CHECK_NEAR(Cg[k], Cb[i][k], TOL(1e-9, 1e-4) + TOL(1e-6, 1e-2) * fabs((double)Cb[i][k]), "dual covariance");
+  }
+  CHECK(acal_point_user_frame(&P, &W, &R1, c.points, Xb[0], NULL) == ACAL_ERR_ARGUMENT, "point beyond the result");
+}
+
+/* The base-frame points' sigmas against the Monte-Carlo spread: the
+ * propagation must include the hand-eye's uncertainty and its correlation
+ * with the point (eq. 28), or the z-scores come out far from 1. */
+static void test_user_frame_sigma(void) {
+  enum { RUNS = 60, NPT = 4 };
+  sim_config c;
+  sim_config_default(&c);
+  c.points = NPT;
+  c.robot_t_mm = c.robot_r_deg = 0;   /* Gauss-Markov holds exactly */
+  c.noise_px = 0.5;
+  acal_options o;
+  acal_options_default(&o);
+  o.model = ACAL_MODEL_NONE;
+  c.model = ACAL_MODEL_NONE;
+  double z2 = 0, z2_local = 0;
+  int n = 0;
+  for (int r = 0; r < RUNS; r++) {
+    char err[200];
+    c.seed = 100 + (uint64_t)r;
+    if (sim_generate(&c, &P, &T, err, sizeof err) != 0) { CHECK(0, "sim: %s", err); return; }
+    acal_status st = acal_calibrate(&P, &o, &W, &R1);
+    if (st != ACAL_OK) { CHECK(0, "run %d: %s", r, acal_strerror(st)); return; }
+    for (int i = 0; i < NPT; i++) {
+      acal_real X[3], C[9], Xt[3];
+      acal_point_user_frame(&P, &W, &R1, i, X, C);
+      acal_point_user_frame(&P, &W, &T, i, Xt, NULL);
+      for (int k = 0; k < 3; k++) {
+        double d = (double)(X[k] - Xt[k]);
+        z2 += d * d / (double)C[4 * k];
+        /* only the point's own covariance, rotated: what a naive propagation gives */
+        acal_real MR[9], L[9];
+        acal_mat3_mul(P.R_bg0, R1.R_cg, MR);
+        acal_mat3_mul(MR, R1.cov_X[i], L);
+        double v = 0;
+        for (int a = 0; a < 3; a++) v += (double)L[3 * k + a] * (double)MR[3 * k + a];
+        z2_local += d * d / v;
+        n++;
+      }
+    }
+  }
+  double zr = sqrt(z2 / n), zl = sqrt(z2_local / n);
+  printf("    base-frame points: z-score rms %.3f (full propagation), %.3f (point covariance only), %d runs\n", zr, zl, RUNS);
+  CHECK(zr > 0.75 && zr < 1.3, "z-score rms %.3f outside 0.75..1.3", zr);
+}
+
+int main(int argc, char **argv) {
+  static const test_case t[] = {
+      {"mount_line", test_mount_line},
+      {"dual_equivalence", test_dual_equivalence},
+      {"user_frame_sigma", test_user_frame_sigma},
+  };
+  return run_tests(ACAL_REAL_IS_FLOAT ? "mount-float" : "mount-double", t, 3, argc, argv);
+}
