@@ -88,6 +88,42 @@ static void test_rejections(void) {
   CHECK(acal_can_decode_command(&IDS, &g, &c) == ACAL_ERR_CAN_FRAME, "short command");
 }
 
+/* The status numbers travel in the status frame (byte 1): each name keeps its
+ * number for good (include/acal/status.h).  A renumbered or reordered enum fails
+ * here; a new status is appended there and pinned here. */
+static void test_status_numbers(void) {
+#define P(s, n) {s, n, #s}
+  static const struct { acal_status s; int number; const char *name; } pinned[] = {
+    P(ACAL_OK, 0), P(ACAL_ERR_ARGUMENT, 1), P(ACAL_ERR_ABI_MISMATCH, 2), P(ACAL_ERR_LIMIT, 3),
+    P(ACAL_ERR_SYNTAX, 4), P(ACAL_ERR_HEADER, 5), P(ACAL_ERR_NUMBER, 6), P(ACAL_ERR_QUATERNION, 7),
+    P(ACAL_ERR_DUPLICATE, 8), P(ACAL_ERR_UNKNOWN_LINE, 9), P(ACAL_ERR_NO_POSE, 10), P(ACAL_ERR_NO_IMAGE, 11),
+    P(ACAL_ERR_EMPTY, 12), P(ACAL_ERR_FEW_TRANSLATIONS, 13), P(ACAL_ERR_TRANSLATIONS_COPLANAR, 14),
+    P(ACAL_ERR_PERSPECTIVE_ILL_CONDITIONED, 15), P(ACAL_ERR_MIRRORED, 16),
+    P(ACAL_ERR_NO_COMPOUND_MOTION, 17), P(ACAL_ERR_ROTATION_AXES, 18), P(ACAL_ERR_POINT_SEEN_RARELY, 19),
+    P(ACAL_ERR_POINT_BEHIND, 20), P(ACAL_ERR_SINGULAR, 21), P(ACAL_ERR_DIVERGED, 22),
+    P(ACAL_ERR_NO_REDUNDANCY, 23), P(ACAL_ERR_ILL_CONDITIONED, 24), P(ACAL_ERR_STATE, 25),
+    P(ACAL_ERR_STALE_STATION, 26), P(ACAL_ERR_FRAME, 27), P(ACAL_ERR_NO_CONTRAST, 28),
+    P(ACAL_ERR_BLOB_LIMIT, 29), P(ACAL_ERR_CAN_FRAME, 30), P(ACAL_ERR_CAN_SEQUENCE, 31),
+    P(ACAL_ERR_CAN_DUPLICATE, 32), P(ACAL_ERR_CAN_CRC, 33), P(ACAL_ERR_TIMEOUT, 34), P(ACAL_ERR_DEVICE, 35),
+  };
+#undef P
+  const int n = (int)(sizeof pinned / sizeof pinned[0]);
+  CHECK(n == ACAL_STATUS_COUNT, "%d statuses pinned, ACAL_STATUS_COUNT is %d: pin the new one here", n, (int)ACAL_STATUS_COUNT);
+  CHECK(ACAL_STATUS_COUNT <= 256, "%d statuses do not fit the status frame's byte", (int)ACAL_STATUS_COUNT);
+  for (int k = 0; k < n; k++) {
+    CHECK((int)pinned[k].s == pinned[k].number, "%s is %d, on the wire it is %d", pinned[k].name, (int)pinned[k].s, pinned[k].number);
+    CHECK(strcmp(acal_strerror(pinned[k].s), "unknown status") != 0, "%s has no text", pinned[k].name);
+    for (int j = 0; j < k; j++)
+      CHECK(strcmp(acal_strerror(pinned[k].s), acal_strerror(pinned[j].s)) != 0, "%s and %s share a text", pinned[k].name, pinned[j].name);
+    acal_can_status st = {ACAL_CAN_FAILED, (uint8_t)pinned[k].s, 0, 0, 0, 0, 0}, back;
+    acal_can_frame f;
+    acal_can_encode_status(&IDS, &st, &f);
+    CHECK(f.data[1] == pinned[k].number && acal_can_decode_status(&IDS, &f, &back) == ACAL_OK && back.error == pinned[k].number,
+          "%s: byte 1 of the status frame is %d", pinned[k].name, f.data[1]);
+  }
+  CHECK(strcmp(acal_strerror(ACAL_STATUS_COUNT), "unknown status") == 0, "ACAL_STATUS_COUNT is not a status");
+}
+
 /* Random frames into every decoder: valid statuses only. */
 static void test_random_frames(void) {
   sim_rng rng;
@@ -119,6 +155,7 @@ int main(int argc, char **argv) {
     {"round_trips", test_round_trips},
     {"rejections", test_rejections},
     {"random_frames", test_random_frames},
+    {"status_numbers", test_status_numbers},
   };
-  return run_tests(ACAL_REAL_IS_FLOAT ? "can-float" : "can-double", t, 3, argc, argv);
+  return run_tests(ACAL_REAL_IS_FLOAT ? "can-float" : "can-double", t, (int)(sizeof t / sizeof t[0]), argc, argv);
 }

@@ -71,6 +71,18 @@ exp = ["command start model 3 plan 0", "pose station 3 t 600.0000 1.5000 450.250
 got = out.stdout.strip().split("\n")
 print("%s can-dbc/cantools-to-ours: %s" % ("PASS" if got == exp and out.returncode == 0 else "FAIL", got if got != exp else "command and pose decode"))
 ok &= got == exp
+# the status numbers: include/acal/status.h, the DBC's value table and the
+# protocol document's table name each number alike
+import os, re
+top = os.path.dirname(os.path.dirname(os.path.abspath(sys.argv[1])))
+hdr = dict((int(n), name) for name, n in re.findall(r"^\s*(ACAL_(?:OK|ERR_\w+))\s*=\s*(\d+)\s*,", open(os.path.join(top, "include/acal/status.h")).read(), re.M))
+dbc = dict((int(k), str(v)) for k, v in (db.get_message_by_name("ACAL_STATUS").get_signal_by_name("Error").choices or {}).items())
+doc = dict((int(n), name) for n, name in re.findall(r"^\| (\d+) \| `(ACAL_\w+)` \|", open(os.path.join(top, "docs/can-protocol.md")).read(), re.M))
+bad = ["%d: header %s, DBC %s, docs/can-protocol.md %s" % (n, hdr.get(n), dbc.get(n), doc.get(n))
+       for n in sorted(set(hdr) | set(dbc) | set(doc)) if not hdr.get(n) == dbc.get(n) == doc.get(n)]
+print("%s can-dbc/status-numbers: %d statuses%s" % ("FAIL" if bad or not hdr else "PASS", len(hdr),
+      (": " + "; ".join(bad)) if bad else " named alike in status.h, the DBC and the protocol document"))
+ok &= not bad and bool(hdr)
 sys.exit(0 if ok else 1)
 PY
 rc=$?

@@ -11,6 +11,9 @@
 #include <linux/can/error.h>
 #include <linux/can/raw.h>
 #include "acal_linux.h"
+/* struct can_frame's payload length is `len` (Linux 5.11 renamed it; can_dlc
+ * is the deprecated alias): any use of the old name below fails to compile. */
+#define can_dlc can_dlc_is_deprecated_use_len
 
 int acal_socketcan_open(acal_socketcan *s, const char *ifname, const acal_can_ids *ids, char *err, size_t errlen) {
   memset(s, 0, sizeof *s);
@@ -69,9 +72,9 @@ int acal_socketcan_open(acal_socketcan *s, const char *ifname, const acal_can_id
 int acal_socketcan_send(acal_socketcan *s, const acal_can_frame *f) {
   struct can_frame cf;
   memset(&cf, 0, sizeof cf);
-  if (f->len > 8 || f->id > CAN_SFF_MASK) return -EINVAL;
+  if (f->len > CAN_MAX_DLEN || f->id > CAN_SFF_MASK) return -EINVAL;
   cf.can_id = f->id;
-  cf.can_dlc = f->len;
+  cf.len = f->len;
   memcpy(cf.data, f->data, f->len);
   for (int tries = 0;; tries++) {
     ssize_t n = write(s->fd, &cf, sizeof cf);
@@ -107,7 +110,7 @@ int acal_socketcan_recv(acal_socketcan *s, acal_can_frame *f, int timeout_ms) {
   }
   memset(f, 0, sizeof *f);
   f->id = cf.can_id & CAN_SFF_MASK;
-  f->len = cf.can_dlc > 8 ? 8 : cf.can_dlc;
+  f->len = cf.len > CAN_MAX_DLEN ? CAN_MAX_DLEN : cf.len;
   memcpy(f->data, cf.data, f->len);
   return 1;
 }
