@@ -62,6 +62,11 @@ static acal_problem cam_scratch;
 static uint8_t cam_frame[ACAL_MAX_FRAME_WIDTH * ACAL_MAX_FRAME_HEIGHT];
 
 static int camera_open(const char *dev, sim_config *cell, int w, int h, char *err, size_t errlen) {
+  if ((size_t)w * (size_t)h > sizeof cam_frame) { /* --image is bounded; the renderer writes w x h here */
+    snprintf(err, errlen, "camera: %dx%d is larger than the %dx%d frames this build renders (ACAL_MAX_FRAME_WIDTH/HEIGHT)", w, h,
+             ACAL_MAX_FRAME_WIDTH, ACAL_MAX_FRAME_HEIGHT);
+    return -1;
+  }
   cell->width = w; cell->height = h;
   if (sim_generate(cell, &cam_scratch, &cam.truth, err, errlen)) return -1;
   if (acal_v4l2_output_open(&cam.out, dev, w, h, err, errlen)) return -1;
@@ -83,7 +88,7 @@ static int camera_tick(int force) {
   if (!cam.on || (!force && now_ms() < cam.next_ms)) return 0;
   cam.next_ms = now_ms() + 100;
   char err[256];
-  if (acal_v4l2_put(&cam.out, cam_frame, err, sizeof err)) { fprintf(stderr, "acal-robotsim: camera: %s\n", err); return -1; }
+  if (acal_v4l2_put(&cam.out, cam_frame, sizeof cam_frame, err, sizeof err)) { fprintf(stderr, "acal-robotsim: camera: %s\n", err); return -1; }
   return 0;
 }
 static volatile sig_atomic_t stop;

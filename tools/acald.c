@@ -262,10 +262,14 @@ static int capture(uint16_t *pt, acal_real *u, acal_real *v, acal_blob *blob, ac
   } else {
     char err[256];
     int r = acal_v4l2_flush(&cam); /* frames from before the robot settled */
-    if (r >= 0) r = acal_v4l2_grab(&cam, gray, 2000, err, sizeof err);
+    if (r >= 0) r = acal_v4l2_grab(&cam, gray, sizeof gray, 2000, err, sizeof err);
     else snprintf(err, sizeof err, "%s: device gone", cam.path);
-    if (r == -EAGAIN) r = acal_v4l2_grab(&cam, gray, 2000, err, sizeof err);
-    if (r) { fprintf(stderr, "acald: camera: %s\n", err); *why = r == -ETIMEDOUT ? ACAL_ERR_TIMEOUT : ACAL_ERR_DEVICE; return -1; }
+    if (r == -EAGAIN) r = acal_v4l2_grab(&cam, gray, sizeof gray, 2000, err, sizeof err);
+    if (r) {
+      fprintf(stderr, "acald: camera: %s\n", err);
+      *why = r == -ETIMEDOUT ? ACAL_ERR_TIMEOUT : r == -EOVERFLOW ? ACAL_ERR_LIMIT : ACAL_ERR_DEVICE;
+      return -1;
+    }
     acal_frame fr = {gray, cam.width, cam.height, cam.width, 0, 0};
     static acal_blob blobs[ACAL_MAX_TRACKS];
     int nb = 0;
@@ -500,6 +504,17 @@ int main(int argc, char **argv) {
   } else {
     int r = acal_v4l2_open(&cam, opt.camera, opt.width, opt.height, 0, 25, err, sizeof err);
     if (r) { fprintf(stderr, "%s: %s\n", prog, err); return 2; }
+    /* the driver may only offer modes larger than asked: the frame buffer
+     * and the detector's tables are sized at compile time */
+    if (cam.width > ACAL_MAX_FRAME_WIDTH || cam.height > ACAL_MAX_FRAME_HEIGHT) {
+      fprintf(stderr, "%s: camera %s delivers %dx%d frames (asked for %dx%d), larger than the %dx%d this build holds: "
+              "choose a smaller camera mode, or rebuild the library and the tools with -DACAL_MAX_FRAME_WIDTH=%d -DACAL_MAX_FRAME_HEIGHT=%d\n",
+              prog, opt.camera, cam.width, cam.height, opt.width, opt.height, ACAL_MAX_FRAME_WIDTH, ACAL_MAX_FRAME_HEIGHT,
+              cam.width > ACAL_MAX_FRAME_WIDTH ? cam.width : ACAL_MAX_FRAME_WIDTH,
+              cam.height > ACAL_MAX_FRAME_HEIGHT ? cam.height : ACAL_MAX_FRAME_HEIGHT);
+      acal_v4l2_close(&cam);
+      return 2;
+    }
     opt.width = cam.width; opt.height = cam.height;
   }
   if (open_gpio()) return 2;

@@ -41,17 +41,23 @@ typedef struct acal_v4l2 {
 
 /* Open path, check it is a streaming capture device, negotiate width x height
  * in `fourcc` (0: GREY if offered, else YUYV, else RGB24/BGR24), map the
- * buffers and start streaming.  The negotiated size may differ (see s). */
+ * buffers and start streaming.  The negotiated size may differ, larger too
+ * (a camera may offer only bigger modes): check s->width x s->height against
+ * what the caller can hold before grabbing. */
 int acal_v4l2_open(acal_v4l2 *s, const char *path, int width, int height, uint32_t fourcc, int fps, char *err, size_t errlen);
-/* The next frame as 8-bit grey into gray (s->width x s->height, stride
- * width): 0; -ETIMEDOUT; -ENODEV when the device vanished; other -errno. */
-int acal_v4l2_grab(acal_v4l2 *s, uint8_t *gray, int timeout_ms, char *err, size_t errlen);
+/* The next frame as 8-bit grey into gray, which holds `capacity` bytes
+ * (s->width x s->height, stride width): 0; -EOVERFLOW, before waiting, when
+ * the frame does not fit the capacity; -ETIMEDOUT; -ENODEV when the device
+ * vanished; other -errno. */
+int acal_v4l2_grab(acal_v4l2 *s, uint8_t *gray, size_t capacity, int timeout_ms, char *err, size_t errlen);
 /* A video output fed by write(), such as a v4l2loopback device a simulated
  * camera writes to: open path, check it is an output with read/write I/O and
  * set width x height in 8-bit GREY (exactly, or -ENOTSUP). */
 int acal_v4l2_output_open(acal_v4l2 *s, const char *path, int width, int height, char *err, size_t errlen);
-/* Write one GREY frame (s->width x s->height, stride width): 0 or -errno. */
-int acal_v4l2_put(acal_v4l2 *s, const uint8_t *gray, char *err, size_t errlen);
+/* Write one GREY frame (s->width x s->height, stride width) from gray, which
+ * holds `length` bytes: 0; -EOVERFLOW when the frame is larger than length;
+ * other -errno. */
+int acal_v4l2_put(acal_v4l2 *s, const uint8_t *gray, size_t length, char *err, size_t errlen);
 /* Drop the frames already captured and waiting in the queue, so that the
  * next acal_v4l2_grab() returns one exposed after this call (e.g. after the
  * robot settled): the number dropped, or -ENODEV / other -errno. */

@@ -21,6 +21,26 @@ static void fourcc_text(uint32_t f, char out[5]) {
   out[4] = 0;
 }
 
+/* Bytes per pixel of the packed formats acal_to_gray reads; 0 for others. */
+static int pixel_bytes(uint32_t fourcc) {
+  switch (fourcc) {
+    case V4L2_PIX_FMT_GREY: return 1;
+    case V4L2_PIX_FMT_YUYV: case V4L2_PIX_FMT_UYVY: return 2;
+    case V4L2_PIX_FMT_RGB24: case V4L2_PIX_FMT_BGR24: return 3;
+    default: return 0;
+  }
+}
+
+/* The frame fits `capacity` bytes of grey: 0, or -EOVERFLOW and a reason
+ * naming both sizes. */
+static int fits(const acal_v4l2 *s, size_t capacity, const char *what, char *err, size_t errlen) {
+  size_t need = (size_t)s->width * (size_t)s->height;
+  if (need <= capacity) return 0;
+  if (err) snprintf(err, errlen, "%s: a %dx%d frame (%zu bytes of grey) does not fit the caller's %zu-byte %s buffer", s->path,
+                    s->width, s->height, need, capacity, what);
+  return -EOVERFLOW;
+}
+
 int acal_to_gray(uint32_t fourcc, const uint8_t *src, int w, int h, int bpl, uint8_t *gray) {
   for (int y = 0; y < h; y++) {
     const uint8_t *r = src + (size_t)y * (size_t)bpl;
@@ -109,6 +129,13 @@ int acal_v4l2_open(acal_v4l2 *s, const char *path, int width, int height, uint32
   s->height = (int)fmt.fmt.pix.height;
   s->bytesperline = (int)fmt.fmt.pix.bytesperline;
   s->pixelformat = pick;
+  /* the conversion reads width pixels from each of height rows bytesperline
+   * apart: a row shorter than that would read past the buffer */
+  if (s->width <= 0 || s->height <= 0 || s->width > 65535 || s->height > 65535 ||
+      s->bytesperline < s->width * pixel_bytes(pick)) {
+    if (err) snprintf(err, errlen, "%s: driver negotiated an unusable format (%dx%d, %d bytes a row)", path, s->width, s->height, s->bytesperline);
+    acal_v4l2_close(s); return -EIO;
+  }
   if (fps > 0) { /* best effort: not every driver can */
     struct v4l2_streamparm parm;
     memset(&parm, 0, sizeof parm);
@@ -159,10 +186,11 @@ static int dequeue(acal_v4l2 *s, short revents, struct v4l2_buffer *b) {
   return -e;
 }
 
-int acal_v4l2_grab(acal_v4l2 *s, uint8_t *gray, int timeout_ms, char *err, size_t errlen) {
+int acal_v4l2_grab(acal_v4l2 *s, uint8_t *gray, size_t capacity, int timeout_ms, char *err, size_t errlen) {
   if (s->fd < 0) return -EBADF;
+  int r = fits(s, capacity, "grey", err, errlen);
+  if (r) return r;
   struct pollfd p = {s->fd, POLLIN, 0};
-  int r;
   do r = poll(&p, 1, timeout_ms); while (r < 0 && errno == EINTR);
   if (r < 0) { int e = errno; if (err) snprintf(err, errlen, "%s: poll: %s", s->path, strerror(e)); return -e; }
   if (r == 0) { if (err) snprintf(err, errlen, "%s: no frame within %d ms", s->path, timeout_ms); return -ETIMEDOUT; }
@@ -219,8 +247,10 @@ int acal_v4l2_output_open(acal_v4l2 *s, const char *path, int width, int height,
   return 0;
 }
 
-int acal_v4l2_put(acal_v4l2 *s, const uint8_t *gray, char *err, size_t errlen) {
+int acal_v4l2_put(acal_v4l2 *s, const uint8_t *gray, size_t length, char *err, size_t errlen) {
   if (s->fd < 0) return -EBADF;
+  int r = fits(s, length, "frame", err, errlen);
+  if (r) return r;
   size_t n = (size_t)s->width * (size_t)s->height, done = 0;
   while (done < n) {
     ssize_t w = write(s->fd, gray + done, n - done);

@@ -15,6 +15,21 @@ cap=""
 for n in /sys/class/video4linux/*; do grep -q 'vid-cap' "$n/name" 2>/dev/null && { cap=/dev/$(basename "$n"); break; }; done
 [ -n "$cap" ] && echo "PASS vm/vivid-capture-node $cap" || { echo "FAIL vm/vivid-capture-node: none in /sys/class/video4linux"; ls /sys/class/video4linux; dmesg | grep -i -E 'vivid|video' | tail -5; }
 [ -n "$cap" ] && port_test v4l2 "$cap"
+# a camera that offers only a mode beyond ACAL_MAX_FRAME_* (vivid's HDMI input at
+# 3840x2160): the port layer refuses to grab it into a smaller buffer; acald
+# refuses it at the start, naming both sizes and the limits to raise, before
+# it opens the bus; at the normal size it goes on (to the missing interface)
+if [ -n "$cap" ]; then
+  port_test v4l2-large "$cap"
+  acald --can nosuchcan0 --camera "$cap" > /tmp/big.log 2>&1; rc=$?
+  if [ $rc = 2 ] && grep -q '3840x2160' /tmp/big.log && grep -q 'DACAL_MAX_FRAME_WIDTH=3840 -DACAL_MAX_FRAME_HEIGHT=2160' /tmp/big.log &&
+     ! grep -q nosuchcan0 /tmp/big.log; then echo "PASS vm/acald-camera-beyond-limit-refused"; sed 's/^/    /' /tmp/big.log
+  else echo "FAIL vm/acald-camera-beyond-limit-refused: exit $rc, want 2 with the frame size error: $(head -c 300 /tmp/big.log)"; fi
+  port_test v4l2-normal "$cap"
+  acald --can nosuchcan0 --camera "$cap" > /tmp/normal.log 2>&1; rc=$?
+  if [ $rc = 2 ] && grep -q nosuchcan0 /tmp/normal.log && ! grep -q ACAL_MAX_FRAME /tmp/normal.log; then echo "PASS vm/acald-camera-normal-size-accepted"
+  else echo "FAIL vm/acald-camera-normal-size-accepted: exit $rc, want 2 for the missing CAN interface only: $(head -c 300 /tmp/normal.log)"; fi
+fi
 
 g=/sys/kernel/config/gpio-sim/acal
 mkdir -p $g/bank0 && echo 8 > $g/bank0/num_lines && echo acal-sim > $g/bank0/label && echo 1 > $g/live
@@ -71,6 +86,7 @@ insmod /modules/v4l2loopback.ko video_nr=20 card_label=acal-camera exclusive_cap
 if [ -e /dev/video20 ]; then
   run_e2e v4l2-camera 0 "--noise-t 0.05 --noise-r 0.03 --camera-out /dev/video20" "--levels 5 --camera /dev/video20 --result /tmp/camera.json" 401#0101000000000000
   if [ -f /tmp/camera.json ]; then echo "CAMERA-RESULT-JSON-BEGIN"; cat /tmp/camera.json; echo "CAMERA-RESULT-JSON-END"; fi
+  port_test v4l2-output /dev/video20
 else
   echo "FAIL vm/v4l2loopback-device: no /dev/video20"
 fi

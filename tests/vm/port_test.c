@@ -1,6 +1,9 @@
 /* The port layer against real kernel drivers (run inside the test guest):
  *   port_test can IFACE            SocketCAN on vcan
  *   port_test v4l2 DEVICE          V4L2 capture from vivid (GREY, YUYV)
+ *   port_test v4l2-large DEVICE    vivid set to a mode beyond ACAL_MAX_FRAME_* (left so)
+ *   port_test v4l2-normal DEVICE   vivid back to its webcam input
+ *   port_test v4l2-output DEVICE   the write() output path (v4l2loopback)
  *   port_test v4l2-unplug DEVICE UNBIND-FILE NAME   the device vanishing mid-stream
  *   port_test gpio CHIP SYSFS-DIR  libgpiod against gpio-sim
  * Each check prints a PASS or FAIL line. */
@@ -12,7 +15,10 @@
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
+#include <sys/ioctl.h>
+#include <linux/v4l2-dv-timings.h>
 #include <linux/videodev2.h>
+#include "acal/acal.h"
 #include "acal_linux.h"
 
 static int failures;
@@ -92,7 +98,7 @@ static void capture_run(const char *dev, uint32_t fourcc, int w, int h, int n, c
   double var = 0;
   long long t0 = now_ms();
   for (int k = 0; k < n; k++) {
-    r = acal_v4l2_grab(&s, gray, 3000, err, sizeof err);
+    r = acal_v4l2_grab(&s, gray, sizeof gray, 3000, err, sizeof err);
     if (r) { bad++; if (r != -EAGAIN) break; continue; }
     ok++;
     if (s.last_timestamp_us < last) mono = 0;
@@ -116,7 +122,7 @@ static void capture_run(const char *dev, uint32_t fourcc, int w, int h, int n, c
   clock_gettime(CLOCK_MONOTONIC, &ts);
   uint64_t t_flush = (uint64_t)ts.tv_sec * 1000000u + (uint64_t)ts.tv_nsec / 1000u;
   int dropped = acal_v4l2_flush(&s);
-  r = acal_v4l2_grab(&s, gray, 3000, err, sizeof err);
+  r = acal_v4l2_grab(&s, gray, sizeof gray, 3000, err, sizeof err);
   long long age_ms = ((long long)t_flush - (long long)s.last_timestamp_us) / 1000;
   snprintf(tn, sizeof tn, "v4l2/%s-flush", name);
   T(tn, dropped >= 2 && r == 0 && age_ms < 100, "dropped %d, grab %d, the frame after the flush is %lld ms older than it (one frame: 40 ms; unflushed: 500)",
@@ -142,18 +148,124 @@ static int v4l2_tests(const char *dev) {
   return 0;
 }
 
+/* vivid as a camera that offers only a mode larger than ACAL_MAX_FRAME_*
+ * (large), or as the webcam it starts as: its HDMI input at 3840x2160 with
+ * capture cropping, composing and scaling off, so that whatever size is asked
+ * the driver answers 3840x2160.  The mode is the device's, so it stays for the
+ * next program that opens it.  0, or -1 and a reason. */
+static int vivid_mode(const char *dev, int large, char *err, size_t errlen) {
+  int fd = open(dev, O_RDWR);
+  if (fd < 0) { snprintf(err, errlen, "open %s: %s", dev, strerror(errno)); return -1; }
+  int ncap = 0;
+  struct v4l2_queryctrl q;
+  memset(&q, 0, sizeof q);
+  for (q.id = V4L2_CTRL_FLAG_NEXT_CTRL; ioctl(fd, VIDIOC_QUERYCTRL, &q) == 0; q.id |= V4L2_CTRL_FLAG_NEXT_CTRL) {
+    const char *n = (const char *)q.name;
+    if (strcmp(n, "Enable Capture Cropping") && strcmp(n, "Enable Capture Composing") && strcmp(n, "Enable Capture Scaler")) continue;
+    struct v4l2_control c = {q.id, !large};
+    if (ioctl(fd, VIDIOC_S_CTRL, &c) == 0) ncap++;
+  }
+  unsigned input = 0;
+  if (large) {
+    struct v4l2_input in;
+    memset(&in, 0, sizeof in);
+    for (in.index = 0; ioctl(fd, VIDIOC_ENUMINPUT, &in) == 0 && !(in.capabilities & V4L2_IN_CAP_DV_TIMINGS); in.index++) {}
+    input = in.index;
+  }
+  int r = ioctl(fd, VIDIOC_S_INPUT, &input);
+  struct v4l2_dv_timings t = V4L2_DV_BT_CEA_3840X2160P30;
+  int rt = large && r == 0 ? ioctl(fd, VIDIOC_S_DV_TIMINGS, &t) : 0;
+  int e = errno;
+  close(fd);
+  if (ncap != 3 || r || rt) {
+    snprintf(err, errlen, "%s: %d of vivid's 3 crop/compose/scale controls set, input %u: %s, timings %s", dev, ncap, input,
+             r ? strerror(e) : "set", rt ? strerror(e) : "set");
+    return -1;
+  }
+  return 0;
+}
+
+static uint8_t big[3840 * 2160 + 4096];
+
+static int v4l2_large_test(const char *dev) {
+  char err[256] = "";
+  int r = vivid_mode(dev, 1, err, sizeof err);
+  T("v4l2/large-mode-set", r == 0, "%s", err);
+  if (r) return 1;
+  acal_v4l2 s;
+  r = acal_v4l2_open(&s, dev, 640, 480, V4L2_PIX_FMT_GREY, 25, err, sizeof err);
+  T("v4l2/camera-offers-only-a-larger-mode", r == 0 && s.width == 3840 && s.height == 2160, "r %d %s: asked 640x480, got %dx%d", r, err,
+    s.width, s.height);
+  if (r) return 1;
+  /* a caller's buffer of the default frame limits: the grab refuses the frame
+   * before waiting for it and writes nothing */
+  const size_t cap = (size_t)ACAL_MAX_FRAME_WIDTH * ACAL_MAX_FRAME_HEIGHT;
+  if (cap + 4096 > sizeof big || cap >= (size_t)s.width * (size_t)s.height) {
+    T("v4l2/grab-refuses-frame-beyond-capacity", 0, "ACAL_MAX_FRAME_* %dx%d: the test needs limits below 3840x2160", ACAL_MAX_FRAME_WIDTH,
+      ACAL_MAX_FRAME_HEIGHT);
+  } else {
+    memset(big, 0xa5, sizeof big);
+    long long t0 = now_ms();
+    r = acal_v4l2_grab(&s, big, cap, 5000, err, sizeof err);
+    long long dt = now_ms() - t0;
+    int intact = 1;
+    for (size_t i = 0; i < sizeof big; i++) intact &= big[i] == 0xa5;
+    char want[32];
+    snprintf(want, sizeof want, "%zu-byte", cap);
+    T("v4l2/grab-refuses-frame-beyond-capacity", r == -EOVERFLOW && strstr(err, "3840x2160") && strstr(err, want) && intact && dt < 1000,
+      "grab %d '%s', buffer untouched %d, after %lld ms", r, err, intact, dt);
+    printf("    %s\n", err);
+  }
+  /* the same frame into a buffer that holds it */
+  int k = 0;
+  do r = acal_v4l2_grab(&s, big, (size_t)s.width * (size_t)s.height, 20000, err, sizeof err); while (r == -EAGAIN && ++k < 5);
+  size_t dark = 0;
+  for (size_t i = 0; i < (size_t)s.width * (size_t)s.height; i++) dark += big[i] < 0x80;
+  T("v4l2/grab-large-frame-into-its-size", r == 0 && big[(size_t)s.width * (size_t)s.height] == 0xa5 && dark > 0,
+    "grab %d '%s', byte past the frame %#x, %zu dark pixels", r, err, big[(size_t)s.width * (size_t)s.height], dark);
+  acal_v4l2_close(&s);
+  return 0;
+}
+
+static int v4l2_normal_test(const char *dev) {
+  char err[256] = "";
+  int r = vivid_mode(dev, 0, err, sizeof err);
+  acal_v4l2 s;
+  if (!r) r = acal_v4l2_open(&s, dev, 640, 480, V4L2_PIX_FMT_GREY, 25, err, sizeof err);
+  T("v4l2/normal-mode-restored", r == 0 && s.width == 640 && s.height == 480, "r %d %s, %dx%d", r, err, s.width, s.height);
+  if (!r) acal_v4l2_close(&s);
+  return 0;
+}
+
+/* The output side: a frame is written only from a buffer that holds it. */
+static int v4l2_output_test(const char *dev) {
+  char err[256] = "";
+  acal_v4l2 o;
+  int r = acal_v4l2_output_open(&o, dev, 640, 480, err, sizeof err);
+  T("v4l2/output-open", r == 0, "%s", err);
+  if (r) return 1;
+  memset(gray, 128, 640 * 480);
+  uint32_t before = o.frames;
+  r = acal_v4l2_put(&o, gray, 640 * 480 - 1, err, sizeof err);
+  T("v4l2/put-refuses-frame-beyond-buffer", r == -EOVERFLOW && strstr(err, "640x480") && o.frames == before, "put %d '%s'", r, err);
+  r = acal_v4l2_put(&o, gray, 640 * 480, err, sizeof err);
+  T("v4l2/put-whole-frame", r == 0 && o.frames == before + 1, "put %d '%s'", r, err);
+  acal_v4l2_close(&o);
+  return 0;
+}
+
 static int unplug_test(const char *dev, const char *unbind, const char *name) {
   acal_v4l2 s;
   char err[256] = "";
   int r = acal_v4l2_open(&s, dev, 320, 240, V4L2_PIX_FMT_YUYV, 25, err, sizeof err);
   if (r) { T("v4l2/unplug", 0, "open: %s", err); return 1; }
-  for (int k = 0; k < 5; k++) acal_v4l2_grab(&s, gray, 3000, err, sizeof err);
+  for (int k = 0; k < 5; k++) acal_v4l2_grab(&s, gray, sizeof gray, 3000, err, sizeof err);
   int fd = open(unbind, O_WRONLY);
   ssize_t w = fd >= 0 ? write(fd, name, strlen(name)) : -1;
   if (fd >= 0) close(fd);
   long long t0 = now_ms();
   int k = 0;
-  for (r = 0; k < 50 && (r == 0 || r == -EAGAIN); k++) r = acal_v4l2_grab(&s, gray, 2000, err, sizeof err);
+  for (r = 0; k < 50 && (r == 0 || r == -EAGAIN); k++) r = acal_v4l2_grab(&s, gray, sizeof gray, 2000, err, sizeof err);
   long long dt = now_ms() - t0;
   T("v4l2/unplug-mid-stream-ends-with-error", w > 0 && r == -ENODEV && dt < 5000, "unbind %zd, grab %d (%s) after %d frames, %lld ms", w, r, err, k, dt);
   acal_v4l2_close(&s);
@@ -220,6 +332,9 @@ static int gpio_tests(const char *chip, const char *sysdir) {
 int main(int argc, char **argv) {
   if (argc >= 3 && !strcmp(argv[1], "can")) can_tests(argv[2]);
   else if (argc >= 3 && !strcmp(argv[1], "v4l2")) v4l2_tests(argv[2]);
+  else if (argc >= 3 && !strcmp(argv[1], "v4l2-large")) v4l2_large_test(argv[2]);
+  else if (argc >= 3 && !strcmp(argv[1], "v4l2-normal")) v4l2_normal_test(argv[2]);
+  else if (argc >= 3 && !strcmp(argv[1], "v4l2-output")) v4l2_output_test(argv[2]);
   else if (argc >= 5 && !strcmp(argv[1], "v4l2-unplug")) unplug_test(argv[2], argv[3], argv[4]);
   else if (argc >= 4 && !strcmp(argv[1], "gpio")) gpio_tests(argv[2], argv[3]);
   else { fprintf(stderr, "usage: see the top of tests/vm/port_test.c\n"); return 2; }
