@@ -36,7 +36,7 @@ static int pixel_bytes(uint32_t fourcc) {
 static int fits(const acal_v4l2 *s, size_t capacity, const char *what, char *err, size_t errlen) {
   size_t need = (size_t)s->width * (size_t)s->height;
   if (need <= capacity) return 0;
-  if (err) snprintf(err, errlen, "%s: a %dx%d frame (%zu bytes of grey) does not fit the caller's %zu-byte %s buffer", s->path,
+  if (err) snprintf(err, errlen, "%s: a %dx%d frame (%zu bytes) does not fit the caller's %zu-byte %s buffer", s->path,
                     s->width, s->height, need, capacity, what);
   return -EOVERFLOW;
 }
@@ -130,7 +130,8 @@ int acal_v4l2_open(acal_v4l2 *s, const char *path, int width, int height, uint32
   s->bytesperline = (int)fmt.fmt.pix.bytesperline;
   s->pixelformat = pick;
   /* the conversion reads width pixels from each of height rows bytesperline
-   * apart: a row shorter than that would read past the buffer */
+   * apart: shorter rows would read past the buffer (and sizes beyond 16 bits
+   * would overflow that arithmetic) */
   if (s->width <= 0 || s->height <= 0 || s->width > 65535 || s->height > 65535 ||
       s->bytesperline < s->width * pixel_bytes(pick)) {
     if (err) snprintf(err, errlen, "%s: driver negotiated an unusable format (%dx%d, %d bytes a row)", path, s->width, s->height, s->bytesperline);
