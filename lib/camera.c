@@ -3,18 +3,6 @@
 #include "acal/geometry.h"
 #include "acal_math.h"
 
-uint32_t acal_model_mask(acal_model model) {
-  uint32_t base = (1u << ACAL_P_U0) | (1u << ACAL_P_V0) | (1u << ACAL_P_FX) | (1u << ACAL_P_FY) |
-                  (1u << ACAL_P_W1) | (1u << ACAL_P_W2) | (1u << ACAL_P_W3) |
-                  (1u << ACAL_P_T1) | (1u << ACAL_P_T2) | (1u << ACAL_P_T3);
-  switch (model) {
-    case ACAL_MODEL_NONE: return base;
-    case ACAL_MODEL_RADIAL: return base | (1u << ACAL_P_K1);
-    case ACAL_MODEL_FULL: return base | (1u << ACAL_P_K1) | (1u << ACAL_P_P1) | (1u << ACAL_P_P2);
-  }
-  return 0;
-}
-
 const char *acal_model_name(acal_model model) {
   switch (model) {
     case ACAL_MODEL_NONE: return "none";
@@ -33,9 +21,10 @@ void acal_camera_consts_make(const acal_camera *c, acal_camera_consts *q) {
   q->kfy = 1 / c->fx;
 }
 
-/* eqs. (9)-(10), with the divisions done once per camera in q */
+/* eqs. (9)-(10), with the divisions done once per camera in q; J's rows are
+ * d ubar and d vbar, columns ACAL_P_* */
 static void compensate(const acal_camera *c, const acal_camera_consts *q, acal_real u, acal_real v,
-                       acal_real *ubar, acal_real *vbar, acal_real J[14]) {
+                       acal_real *ubar, acal_real *vbar, acal_real J[2 * ACAL_NUM_CAMERA]) {
   acal_real x = u - c->u0, y = v - c->v0;
   acal_real k = q->k, k2 = q->k2;
   acal_real r2 = k2 * x * x + y * y;
@@ -50,14 +39,15 @@ static void compensate(const acal_camera *c, const acal_camera_consts *q, acal_r
   acal_real vy = rad + 2 * c->k1 * y * y + 2 * c->p1 * x + 6 * c->p2 * y;
   acal_real uk = 2 * c->k1 * k * x * x * x - 2 * c->p1 * y * y * q->ik3;
   acal_real vk = 2 * c->k1 * k * x * x * y + 2 * c->p2 * k * x * x;
-  J[0] = -ux; J[1] = -uy; J[2] = uk * q->kfx; J[3] = uk * q->kfy;
-  J[4] = x * r2; J[5] = 3 * x * x + y * y * q->ik2; J[6] = 2 * x * y;
-  J[7] = -vx; J[8] = -vy; J[9] = vk * q->kfx; J[10] = vk * q->kfy;
-  J[11] = y * r2; J[12] = 2 * x * y; J[13] = k2 * x * x + 3 * y * y;
+  acal_real *Jv = J + ACAL_NUM_CAMERA;
+  J[ACAL_P_U0] = -ux; J[ACAL_P_V0] = -uy; J[ACAL_P_FX] = uk * q->kfx; J[ACAL_P_FY] = uk * q->kfy;
+  J[ACAL_P_K1] = x * r2; J[ACAL_P_P1] = 3 * x * x + y * y * q->ik2; J[ACAL_P_P2] = 2 * x * y;
+  Jv[ACAL_P_U0] = -vx; Jv[ACAL_P_V0] = -vy; Jv[ACAL_P_FX] = vk * q->kfx; Jv[ACAL_P_FY] = vk * q->kfy;
+  Jv[ACAL_P_K1] = y * r2; Jv[ACAL_P_P1] = 2 * x * y; Jv[ACAL_P_P2] = k2 * x * x + 3 * y * y;
 }
 
 void acal_compensate(const acal_camera *c, acal_real u, acal_real v,
-                     acal_real *ubar, acal_real *vbar, acal_real J[14]) {
+                     acal_real *ubar, acal_real *vbar, acal_real J[2 * ACAL_NUM_CAMERA]) {
   acal_camera_consts q;
   acal_camera_consts_make(c, &q);
   compensate(c, &q, u, v, ubar, vbar, J);
@@ -69,11 +59,11 @@ int acal_distort(const acal_camera *c, acal_real ubar, acal_real vbar,
   acal_real uu = c->u0 + ubar, vv = c->v0 + vbar;
   acal_real tol = R_C(1e3) * ACAL_EPS * (1 + R_FABS(ubar) + R_FABS(vbar));
   for (int it = 0; it < 50; it++) {
-    acal_real cu, cv, J[14];
+    acal_real cu, cv, J[2 * ACAL_NUM_CAMERA];
     acal_compensate(c, uu, vv, &cu, &cv, J);
     acal_real fu = cu - ubar, fv = cv - vbar;
     /* d/du = -d/du0 */
-    acal_real a = -J[0], b = -J[1], cc = -J[7], d = -J[8];
+    acal_real a = -J[ACAL_P_U0], b = -J[ACAL_P_V0], cc = -J[ACAL_NUM_CAMERA + ACAL_P_U0], d = -J[ACAL_NUM_CAMERA + ACAL_P_V0];
     acal_real det = a * d - b * cc;
     if (!(R_FABS(det) > ACAL_EPS)) return -1;
     acal_real du = (d * fu - b * fv) / det, dv = (a * fv - cc * fu) / det;
@@ -134,7 +124,7 @@ int acal_residual_consts(const acal_camera *cam, const acal_camera_consts *q, co
   if (!(Y[2] > 0)) return -1;
   acal_real iz = 1 / Y[2];
   acal_real xn = Y[0] * iz, yn = Y[1] * iz;
-  acal_real ub, vb, Jc[14];
+  acal_real ub, vb, Jc[2 * ACAL_NUM_CAMERA];
   compensate(cam, q, u, v, &ub, &vb, Jg ? Jc : 0);
   r[0] = ub - cam->fx * xn;
   r[1] = vb - cam->fy * yn;
@@ -149,7 +139,7 @@ int acal_residual_consts(const acal_camera *cam, const acal_camera_consts *q, co
   }
   if (Jg) {
     const int n = ACAL_NUM_GLOBAL;
-    for (int c = 0; c < 7; c++) { Jg[c] = Jc[c]; Jg[n + c] = Jc[7 + c]; }
+    for (int c = 0; c < ACAL_NUM_CAMERA; c++) { Jg[c] = Jc[c]; Jg[n + c] = Jc[ACAL_NUM_CAMERA + c]; }
     Jg[ACAL_P_FX] -= xn;
     Jg[n + ACAL_P_FY] -= yn;
     /* dY/dw = [Y]x - W [X]x for R_cg exp([w]x) at w = 0, so with the

@@ -121,7 +121,7 @@ void acal_can_encode_result(const acal_can_ids *ids, uint8_t counter, const acal
   put16(f[0].data + 6, r->stations);
   putf(f[1].data + 2, r->rms_px);
   putf(f[2].data + 2, r->sigma0_px);
-  for (int k = 0; k < 13; k++) { putf(f[3 + k].data + 2, r->value[k]); putf(f[16 + k].data + 2, r->sigma[k]); }
+  for (int k = 0; k < ACAL_CAN_RESULT_VALUES; k++) { putf(f[3 + k].data + 2, r->value[k]); putf(f[3 + ACAL_CAN_RESULT_VALUES + k].data + 2, r->sigma[k]); }
   seal(f, ACAL_CAN_RESULT_FRAMES, acal_can_id(ids, ACAL_CAN_RESULT), counter);
 }
 
@@ -179,6 +179,6 @@ acal_status acal_can_rx_result(const acal_can_rx *rx, acal_can_result *r) {
   r->stations = get16(b + 6);
   r->rms_px = getf(b + 8 + 2);
   r->sigma0_px = getf(b + 16 + 2);
-  for (int k = 0; k < 13; k++) { r->value[k] = getf(b + 8 * (3 + k) + 2); r->sigma[k] = getf(b + 8 * (16 + k) + 2); }
+  for (int k = 0; k < ACAL_CAN_RESULT_VALUES; k++) { r->value[k] = getf(b + 8 * (3 + k) + 2); r->sigma[k] = getf(b + 8 * (3 + ACAL_CAN_RESULT_VALUES + k) + 2); }
   return r->valid > 1 || r->model > 2 ? ACAL_ERR_NUMBER : ACAL_OK;
 }

@@ -1,7 +1,7 @@
 /* Private dense kernels for the small blocks (n <= ACAL_NUM_GLOBAL). */
 #ifndef ACAL_LINALG_H
 #define ACAL_LINALG_H
-#include "acal/config.h"
+#include "acal/camera.h"
 
 /* Symmetric eigen-decomposition by cyclic Jacobi: A (n x n, row-major) is
  * destroyed; eigenvalues ascending in w, eigenvectors as columns of V. */

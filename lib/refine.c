@@ -13,6 +13,7 @@
  */
 #include "acal/calibrate.h"
 #include "acal/geometry.h"
+#include "acal/params.h"
 #include "acal_math.h"
 #include "linalg.h"
 #include <string.h>
@@ -164,15 +165,17 @@ acal_status acal_reduce_solve(const acal_problem *p, acal_workspace *ws, acal_re
 /* x (+) dx: additive except the rotation, R_cg exp([dw]x). */
 static void apply_step(const acal_real *dx0, const acal_real (*dX)[3], int N, acal_real scale,
                        acal_camera *cam, acal_real R[9], acal_real t[3], acal_real (*X)[3]) {
-  cam->u0 += scale * dx0[ACAL_P_U0]; cam->v0 += scale * dx0[ACAL_P_V0];
-  cam->fx += scale * dx0[ACAL_P_FX]; cam->fy += scale * dx0[ACAL_P_FY];
-  cam->k1 += scale * dx0[ACAL_P_K1];
-  cam->p1 += scale * dx0[ACAL_P_P1]; cam->p2 += scale * dx0[ACAL_P_P2];
-  acal_real w[3] = {scale * dx0[ACAL_P_W1], scale * dx0[ACAL_P_W2], scale * dx0[ACAL_P_W3]}, E[9];
+  acal_real w[3] = {0, 0, 0}, E[9];
+  for (int k = 0; k < ACAL_NUM_GLOBAL; k++) {
+    const acal_param_info *p = &acal_params[k];
+    acal_real d = scale * dx0[k];
+    if (p->kind == ACAL_PARAM_CAMERA) *acal_camera_param(cam, k) += d;
+    else if (p->kind == ACAL_PARAM_ROTATION) w[p->index] = d;
+    else t[p->index] += d;
+  }
   acal_rot_from_axis_angle(w, E);
   acal_mat3_mul(R, E, R);
   acal_rot_orthonormalize(R);
-  for (int k = 0; k < 3; k++) t[k] += scale * dx0[ACAL_P_T1 + k];
   for (int i = 0; i < N; i++)
     for (int k = 0; k < 3; k++) X[i][k] += scale * dX[i][k];
 }
@@ -182,28 +185,6 @@ static acal_status check_sizes(const acal_problem *p, const acal_workspace *ws, 
   s->unknowns = ws->m + 3 * p->num_points;
   if (s->equations <= s->unknowns) return ACAL_ERR_NO_REDUNDANCY;
   return ACAL_OK;
-}
-
-const char *acal_param_name(int k) {
-  static const char *names[ACAL_NUM_GLOBAL] = {"u0", "v0", "fx", "fy", "k1", "p1", "p2",
-                                               "rot_x", "rot_y", "rot_z", "t_x", "t_y", "t_z"};
-  return (k >= 0 && k < ACAL_NUM_GLOBAL) ? names[k] : "?";
-}
-
-const char *acal_param_motion_hint(int k) {
-  switch (k) {
-    case ACAL_P_U0: case ACAL_P_V0:
-      return "translations that move the points over the whole image, edges included";
-    case ACAL_P_FX: case ACAL_P_FY:
-      return "translations along the optical axis (several object depths)";
-    case ACAL_P_K1: case ACAL_P_P1: case ACAL_P_P2:
-      return "stations that bring the points near the image edges and corners";
-    case ACAL_P_W1: case ACAL_P_W2: case ACAL_P_W3:
-      return "larger pure translations in three non-coplanar directions";
-    case ACAL_P_T1: case ACAL_P_T2: case ACAL_P_T3:
-      return "larger rotations about at least two different axes, not along t_cg";
-  }
-  return "?";
 }
 
 const char *acal_stop_name(acal_stop s) {
@@ -226,8 +207,7 @@ acal_status acal_refine(const acal_problem *p, const acal_options *o,
   acal_summary *s = &res->summary;
   acal_workspace_set_model(ws, o->model);
   res->model = o->model;
-  if (o->model < ACAL_MODEL_FULL) { res->camera.p1 = res->camera.p2 = 0; }
-  if (o->model < ACAL_MODEL_RADIAL) res->camera.k1 = 0;
+  acal_camera_restrict(&res->camera, o->model);
   acal_status st = check_sizes(p, ws, s);
   if (st) return st;
   const int N = p->num_points, m = ws->m;
@@ -323,7 +303,7 @@ acal_status acal_refine(const acal_problem *p, const acal_options *o,
 /* sigma_camera, sigma_t and sigma_rpy from cov_global */
 static void global_sigmas(acal_result *res) {
   const acal_real *C = res->cov_global;
-  for (int k = 0; k < 7; k++) res->sigma_camera[k] = R_SQRT(C[k * ACAL_NUM_GLOBAL + k]);
+  for (int k = 0; k < ACAL_NUM_CAMERA; k++) res->sigma_camera[k] = R_SQRT(C[k * ACAL_NUM_GLOBAL + k]);
   for (int k = 0; k < 3; k++) res->sigma_t[k] = R_SQRT(C[(ACAL_P_T1 + k) * (ACAL_NUM_GLOBAL + 1)]);
   /* rpy sigma: Cov_rpy = E^-1 Cov_w E^-T */
   acal_real Einv[9], Cw[9], T[9], Crpy[9];

@@ -121,8 +121,11 @@ void acal_assess(const acal_problem *p, const acal_options *o, acal_result *res)
   zbar = res->num_points ? zbar / (acal_real)res->num_points : 1;
   acal_real f = R_C(0.5) * (res->camera.fx + res->camera.fy);
   /* image effect at the corner of a 1-sigma change, px */
-  acal_real per[ACAL_NUM_GLOBAL] = {1, 1, rc / res->camera.fx, rc / res->camera.fy, rc * rc * rc, 2 * rc * rc, 2 * rc * rc,
-                                    f, f, f, f / zbar, f / zbar, f / zbar};
+  acal_real per[ACAL_NUM_GLOBAL] = {[ACAL_P_U0] = 1, [ACAL_P_V0] = 1, [ACAL_P_FX] = rc / res->camera.fx,
+                                    [ACAL_P_FY] = rc / res->camera.fy, [ACAL_P_K1] = rc * rc * rc,
+                                    [ACAL_P_P1] = 2 * rc * rc, [ACAL_P_P2] = 2 * rc * rc,
+                                    [ACAL_P_W1] = f, [ACAL_P_W2] = f, [ACAL_P_W3] = f,
+                                    [ACAL_P_T1] = f / zbar, [ACAL_P_T2] = f / zbar, [ACAL_P_T3] = f / zbar};
   s->weak = 0;
   for (int k = 0; k < ACAL_NUM_GLOBAL; k++) {
     acal_real var = res->cov_global[k * ACAL_NUM_GLOBAL + k];

@@ -13,6 +13,7 @@
  */
 #include "acal/calibrate.h"
 #include "acal/geometry.h"
+#include "acal/params.h"
 #include "acal_math.h"
 #include "linalg.h"
 #include "reliability.h"
@@ -232,7 +233,7 @@ acal_status acal_initial_estimate(const acal_problem *p, const acal_options *o,
   for (int k = 0; k < 3; k++) q[k] = M[k] - skew * Q[3 + k] - cam->u0 * Q[6 + k];
   cam->fx = acal_vec3_norm(q);
   for (int k = 0; k < 3; k++) Q[k] = q[k] / cam->fx;
-  cam->k1 = cam->p1 = cam->p2 = 0;
+  acal_camera_restrict(cam, ACAL_MODEL_NONE);
   if (!(cam->fx > 0) || !(cam->fy > 0) || !acal_isfinite(cam->u0) || !acal_isfinite(cam->v0))
     return ACAL_ERR_PERSPECTIVE_ILL_CONDITIONED;
   if (acal_mat3_det(Q) < 0) return ACAL_ERR_MIRRORED;

@@ -141,6 +141,42 @@ static void test_model_masks(void) {
   for (int s = 0; s < ACAL_STATUS_COUNT; s++) CHECK(strlen(acal_strerror((acal_status)s)) > 5, "text for %d", s);
 }
 
+/* The parameter table: every global has a distinct CAN slot and names, every
+ * acal_camera field one entry, and the accessors reach the right fields. */
+static void test_param_table(void) {
+  static acal_result r;
+  unsigned slots = 0, fields = 0;
+  CHECK(sizeof(acal_camera) == ACAL_NUM_CAMERA * sizeof(acal_real), "acal_camera has %d fields", ACAL_NUM_CAMERA);
+  for (int k = 0; k < ACAL_NUM_GLOBAL; k++) {
+    const acal_param_info *q = &acal_params[k];
+    CHECK(q->slot < ACAL_CAN_RESULT_VALUES && !(slots & (1u << q->slot)), "global %d: slot %d", k, q->slot);
+    slots |= 1u << q->slot;
+    CHECK(acal_param_at_slot(q->slot) == k, "global %d found at its slot", k);
+    CHECK(q->name && q->symbol && q->unit && q->json && q->can && strlen(q->hint) > 10, "global %d: names", k);
+    CHECK((q->kind == ACAL_PARAM_CAMERA) == (k < ACAL_NUM_CAMERA), "global %d: camera parameters first", k);
+    CHECK(q->scale == (q->kind == ACAL_PARAM_ROTATION ? ACAL_RAD2DEG : 1), "global %d: scale", k);
+    for (int d = 0; d < k; d++) CHECK(strcmp(q->name, acal_params[d].name) && strcmp(q->can, acal_params[d].can), "%d, %d: names differ", k, d);
+    if (k < ACAL_NUM_CAMERA) {
+      size_t off = (size_t)((char *)acal_camera_param(&r.camera, k) - (char *)&r.camera);
+      CHECK(off % sizeof(acal_real) == 0 && off < sizeof(acal_camera) && !(fields & (1u << (off / sizeof(acal_real)))), "global %d: field", k);
+      fields |= 1u << (off / sizeof(acal_real));
+    }
+  }
+  CHECK(acal_param_at_slot(ACAL_CAN_RESULT_VALUES) == -1, "no global beyond the slots");
+  r.camera.fx = 1000; r.camera.k1 = (acal_real)1e-7; r.rpy[1] = (acal_real)0.5; r.t_cg[2] = 42;
+  r.sigma_camera[ACAL_P_FY] = 2; r.sigma_rpy[2] = 3; r.sigma_t[0] = 4;
+  CHECK(acal_param_value(&r, ACAL_P_FX) == 1000 && acal_param_value(&r, ACAL_P_K1) == r.camera.k1, "camera values");
+  CHECK(acal_param_value(&r, ACAL_P_W2) == r.rpy[1] && acal_param_value(&r, ACAL_P_T3) == 42, "hand-eye values");
+  CHECK(acal_param_sigma(&r, ACAL_P_FY) == 2 && acal_param_sigma(&r, ACAL_P_W3) == 3 && acal_param_sigma(&r, ACAL_P_T1) == 4, "sigmas");
+  *acal_camera_param(&r.camera, ACAL_P_V0) = 7;
+  CHECK(r.camera.v0 == 7, "camera field v0");
+  r.camera.p1 = r.camera.p2 = 1;
+  acal_camera_restrict(&r.camera, ACAL_MODEL_RADIAL);
+  CHECK(r.camera.p1 == 0 && r.camera.p2 == 0 && r.camera.k1 != 0 && r.camera.fx == 1000, "radial keeps k1, drops p1 p2");
+  acal_camera_restrict(&r.camera, ACAL_MODEL_NONE);
+  CHECK(r.camera.k1 == 0 && r.camera.v0 == 7, "none drops k1");
+}
+
 int main(int argc, char **argv) {
   static const test_case t[] = {
     {"rpy_convention", test_rpy_convention},
@@ -149,6 +185,7 @@ int main(int argc, char **argv) {
     {"distort_inverts_compensate", test_distort_inverts_compensate},
     {"jacobian_fd", test_jacobian_fd},
     {"model_masks", test_model_masks},
+    {"param_table", test_param_table},
   };
   return run_tests(ACAL_REAL_IS_FLOAT ? "model-float" : "model-double", t, (int)(sizeof t / sizeof t[0]), argc, argv);
 }

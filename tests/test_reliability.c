@@ -5,7 +5,7 @@
 #include "check.h"
 #include "sim.h"
 
-#define R2D (180.0 / 3.14159265358979323846)
+#define R2D ACAL_RAD2DEG
 
 static acal_problem P;
 static acal_workspace WS;

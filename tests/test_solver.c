@@ -11,7 +11,7 @@
 #else
 #define TOL(d, f) (d)
 #endif
-#define R2D (180.0 / 3.14159265358979323846)
+#define R2D ACAL_RAD2DEG
 
 static acal_problem P, Q;
 static acal_workspace WS;

@@ -43,7 +43,7 @@ static void show(const char *what, const acal_result *r, int stations) {
   printf("%-8s %3d stations, model %-17s fx %8.3f +- %-6.3f (err %+7.3f)  u0 %8.3f +- %-6.3f (err %+7.3f)\n", what, stations,
          acal_model_name(r->model), (double)c->fx, (double)r->sigma_camera[ACAL_P_FX], (double)(c->fx - truth.camera.fx),
          (double)c->u0, (double)r->sigma_camera[ACAL_P_U0], (double)(c->u0 - truth.camera.u0));
-  printf("%-8s hand-eye error %.4f deg, %.4f mm; sigma t_cg %.3f %.3f %.3f mm\n", "", acal_rot_angle(D) * 57.29577951,
+  printf("%-8s hand-eye error %.4f deg, %.4f mm; sigma t_cg %.3f %.3f %.3f mm\n", "", acal_rot_angle(D) * ACAL_RAD2DEG,
          sqrt(dt), (double)r->sigma_t[0], (double)r->sigma_t[1], (double)r->sigma_t[2]);
 }
 

@@ -39,8 +39,6 @@ static acal_problem problem;
 static acal_workspace ws;
 static acal_result res, truth;
 
-#define R2D (180.0 / 3.14159265358979323846)
-
 static void row(const char *name, double v, double s, int has_truth, double t, const char *unit) {
   printf("  %-8s %14.6g  +- %-11.4g", name, v, s);
   if (has_truth) printf(" true %14.6g  err %+.4g", t, v - t);
@@ -128,23 +126,19 @@ int main(int argc, char **argv) {
     printf("    sum of squares: none %.4f, radial %.4f, radial+tangential %.4f px^2\n", (double)id.cost[0],
            (double)id.cost[1], (double)id.cost[2]);
   }
-  const acal_camera *c = &res.camera, *tc = &truth.camera;
   printf("camera\n");
-  row("fx", c->fx, res.sigma_camera[ACAL_P_FX], has_truth, tc->fx, "px");
-  row("fy", c->fy, res.sigma_camera[ACAL_P_FY], has_truth, tc->fy, "px");
-  row("u0", c->u0, res.sigma_camera[ACAL_P_U0], has_truth, tc->u0, "px");
-  row("v0", c->v0, res.sigma_camera[ACAL_P_V0], has_truth, tc->v0, "px");
-  row("k1", c->k1, res.sigma_camera[ACAL_P_K1], has_truth, tc->k1, "px^-2");
-  row("p1", c->p1, res.sigma_camera[ACAL_P_P1], has_truth, tc->p1, "px^-1");
-  row("p2", c->p2, res.sigma_camera[ACAL_P_P2], has_truth, tc->p2, "px^-1");
-  printf("hand-eye (X_g = R_cg X_c + t_cg)\n");
-  static const char *rn[3] = {"alpha", "beta", "gamma"}, *tn[3] = {"t_x", "t_y", "t_z"};
-  for (int k = 0; k < 3; k++) row(rn[k], res.rpy[k] * R2D, res.sigma_rpy[k] * R2D, has_truth, truth.rpy[k] * R2D, "deg");
-  for (int k = 0; k < 3; k++) row(tn[k], res.t_cg[k], res.sigma_t[k], has_truth, truth.t_cg[k], "mm");
+  for (int sl = 0; sl < ACAL_NUM_GLOBAL; sl++) { /* in slot order: camera first */
+    int k = acal_param_at_slot(sl);
+    const acal_param_info *q = &acal_params[k];
+    if (q->kind != ACAL_PARAM_CAMERA && sl > 0 && acal_params[acal_param_at_slot(sl - 1)].kind == ACAL_PARAM_CAMERA)
+      printf("hand-eye (X_g = R_cg X_c + t_cg)\n");
+    row(q->symbol, acal_param_value(&res, k) * q->scale, acal_param_sigma(&res, k) * q->scale, has_truth,
+        acal_param_value(&truth, k) * q->scale, q->unit);
+  }
   if (has_truth) {
     acal_real D[9];
     acal_mat3_tmul(truth.R_cg, res.R_cg, D);
-    printf("  rotation error %.5f deg, translation error %.4f mm\n", acal_rot_angle(D) * R2D,
+    printf("  rotation error %.5f deg, translation error %.4f mm\n", acal_rot_angle(D) * ACAL_RAD2DEG,
            sqrt(pow(res.t_cg[0] - truth.t_cg[0], 2) + pow(res.t_cg[1] - truth.t_cg[1], 2) + pow(res.t_cg[2] - truth.t_cg[2], 2)));
   }
   int show = res.num_points < 8 ? res.num_points : 8;

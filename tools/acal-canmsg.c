@@ -1,4 +1,5 @@
 /* acal-canmsg: the activecal CAN protocol from the command line. */
+#include <ctype.h>
 #include <stdlib.h>
 #include <string.h>
 #include "common.h"
@@ -57,7 +58,14 @@ static int parse_line(const char *line, acal_can_frame *f) {
   return 0;
 }
 
-static const char *pname[13] = {"fx", "fy", "u0", "v0", "k1", "p1", "p2", "roll", "pitch", "yaw", "tx", "ty", "tz"};
+/* The CAN result's signal name of slot s, in lower case ("fx", "roll"). */
+static const char *slot_name(int s) {
+  static char buf[32];
+  int k = acal_param_at_slot(s), n = 0;
+  for (const char *c = k >= 0 ? acal_params[k].can : "?"; *c && n < 31; c++) buf[n++] = (char)tolower((unsigned char)*c);
+  buf[n] = 0;
+  return buf;
+}
 
 int main(int argc, char **argv) {
   const char *prog = "acal-canmsg";
@@ -106,10 +114,10 @@ int main(int argc, char **argv) {
     print_frames(f, ACAL_CAN_POSE_FRAMES);
     acal_can_result r = {1, 2, 6, 98, 0.25f, 0.5f, {0}, {0}};
     printf("# {\"message\": \"ACAL_RESULT\", \"Counter\": 9, \"Valid\": 1, \"Model\": 2, \"Iterations\": 6, \"StationsUsed\": 98, \"RmsPx\": 0.25, \"Sigma0Px\": 0.5");
-    for (int i = 0; i < 13; i++) {
+    for (int i = 0; i < ACAL_CAN_RESULT_VALUES; i++) {
       r.value[i] = (float)(100 + i) / 8; r.sigma[i] = (float)(1 + i) / 64;
-      static const char *dbc[13] = {"Fx", "Fy", "U0", "V0", "K1", "P1", "P2", "Roll", "Pitch", "Yaw", "Tx", "Ty", "Tz"};
-      printf(", \"%s\": %.9g, \"Sigma%s\": %.9g", dbc[i], (double)r.value[i], dbc[i], (double)r.sigma[i]);
+      const char *dbc = acal_params[acal_param_at_slot(i)].can;
+      printf(", \"%s\": %.9g, \"Sigma%s\": %.9g", dbc, (double)r.value[i], dbc, (double)r.sigma[i]);
     }
     printf("}\n");
     acal_can_encode_result(&ids, 9, &r, f);
@@ -158,7 +166,7 @@ int main(int argc, char **argv) {
           if (!(st = acal_can_rx_result(r, &res))) {
             printf("result valid %d model %d iterations %d stations %d rms %.4f sigma0 %.4f", res.valid, res.model, res.iterations, res.stations,
                    (double)res.rms_px, (double)res.sigma0_px);
-            for (int i = 0; i < 13; i++) printf(" %s %.7g+-%.3g", pname[i], (double)res.value[i], (double)res.sigma[i]);
+            for (int i = 0; i < ACAL_CAN_RESULT_VALUES; i++) printf(" %s %.7g+-%.3g", slot_name(i), (double)res.value[i], (double)res.sigma[i]);
             printf("\n");
           }
         }

@@ -32,15 +32,13 @@ int main(int argc, char **argv) {
   if (ref.num_points != res.num_points) { fprintf(stderr, "acal-compare: %d vs %d points\n", ref.num_points, res.num_points); return 1; }
   double worst = 0;
   int bad = 0;
-  static const char *cn[7] = {"u0", "v0", "fx", "fy", "k1", "p1", "p2"};
-  const acal_real *ca = &ref.camera.u0, *cb = &res.camera.u0;
   printf("%-8s %16s %16s %12s %10s\n", "param", "reference", "result", "difference", "sigmas");
-  for (int k = 0; k < 7; k++) {
-    double s = ref.sigma_camera[k], d = (double)cb[k] - (double)ca[k];
+  for (int k = 0; k < ACAL_NUM_CAMERA; k++) {
+    double s = ref.sigma_camera[k], va = acal_param_value(&ref, k), vb = acal_param_value(&res, k), d = vb - va;
     if (s <= 0) { if (d != 0) bad++; continue; } /* excluded by the model: both must be 0 */
     double n = fabs(d) / s;
     if (n > worst) worst = n;
-    printf("%-8s %16.9g %16.9g %12.4g %10.4f\n", cn[k], (double)ca[k], (double)cb[k], d, n);
+    printf("%-8s %16.9g %16.9g %12.4g %10.4f\n", acal_params[k].name, va, vb, d, n);
   }
   acal_real D[9];
   acal_mat3_tmul(ref.R_cg, res.R_cg, D);
@@ -48,15 +46,14 @@ int main(int argc, char **argv) {
   if (srot > 0) {
     double n = ang / srot;
     if (n > worst) worst = n;
-    printf("%-8s %16s %16s %12.4g %10.4f  (angle, deg; vs the smallest rpy sigma)\n", "R_cg", "", "", ang * 57.29577951308232, n);
+    printf("%-8s %16s %16s %12.4g %10.4f  (angle, deg; vs the smallest rpy sigma)\n", "R_cg", "", "", ang * ACAL_RAD2DEG, n);
   }
-  static const char *tn[3] = {"t_x", "t_y", "t_z"};
-  for (int k = 0; k < 3; k++) {
-    double s = ref.sigma_t[k], d = (double)res.t_cg[k] - (double)ref.t_cg[k];
+  for (int k = ACAL_P_T1; k <= ACAL_P_T3; k++) {
+    double s = acal_param_sigma(&ref, k), va = acal_param_value(&ref, k), vb = acal_param_value(&res, k), d = vb - va;
     if (s <= 0) continue;
     double n = fabs(d) / s;
     if (n > worst) worst = n;
-    printf("%-8s %16.9g %16.9g %12.4g %10.4f\n", tn[k], (double)ref.t_cg[k], (double)res.t_cg[k], d, n);
+    printf("%-8s %16.9g %16.9g %12.4g %10.4f\n", acal_params[k].name, va, vb, d, n);
   }
   double pmax = 0;
   for (int i = 0; i < ref.num_points; i++)

@@ -49,8 +49,7 @@ static acal_problem problem;
 static acal_workspace ws;
 static acal_result res, truth;
 
-#define R2D (180.0 / 3.14159265358979323846)
-enum { NP = 13 };
+enum { NP = ACAL_NUM_GLOBAL };
 
 int main(int argc, char **argv) {
   const char *prog = "acal-mc";
@@ -85,8 +84,6 @@ int main(int argc, char **argv) {
     else if (!strcmp(a, "--alpha")) { NEED(); alpha = tool_arg_double(prog, a, v); }
     else { fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a); return 2; }
   }
-  static const char *name[NP] = {"u0", "v0", "fx", "fy", "k1", "p1", "p2", "alpha", "beta", "gamma", "t_x", "t_y", "t_z"};
-  static const char *unit[NP] = {"px", "px", "px", "px", "px^-2", "px^-1", "px^-1", "deg", "deg", "deg", "mm", "mm", "mm"};
   double s1[NP] = {0}, s2[NP] = {0}, sg[NP] = {0};
   double rot2 = 0, rotmax = 0, tr2 = 0, trmax = 0, it_sum = 0;
   long ok = 0, failed = 0, it_max = 0;
@@ -209,10 +206,9 @@ int main(int argc, char **argv) {
       if (sim_generate(&c, &problem, &truth, err, sizeof err)) continue;
       if (acal_calibrate(&problem, &o, &ws, &res)) continue;
       st_plan = plan.num_stations;
-      for (int k = 0; k < 7; k++) { si[k] += initial.sigma_camera[k]; sp[k] += res.sigma_camera[k]; }
-      for (int k = 0; k < 3; k++) {
-        si[7 + k] += initial.sigma_rpy[k] * R2D; sp[7 + k] += res.sigma_rpy[k] * R2D;
-        si[10 + k] += initial.sigma_t[k]; sp[10 + k] += res.sigma_t[k];
+      for (int k = 0; k < NP; k++) {
+        si[k] += acal_param_sigma(&initial, k) * acal_params[k].scale;
+        sp[k] += acal_param_sigma(&res, k) * acal_params[k].scale;
       }
       double a = 0, b = 0;
       for (int i = 0; i < truth.num_points; i++) for (int k = 0; k < 3; k++) { a += initial.sigma_X[i][k]; b += res.sigma_X[i][k]; }
@@ -223,10 +219,10 @@ int main(int argc, char **argv) {
     if (!tsv) printf("acal-mc --planned: %ld runs; stations initial %ld, planned %ld; mean sigmas\n%-6s %12s %12s %8s\n",
                      ok_runs, st_init, st_plan, "param", "initial", "planned", "ratio");
     for (int k = 0; k <= NP; k++) {
-      if (k < 7 && si[k] == 0) continue;
-      const char *nm = k == NP ? "points" : name[k];
+      if (k < ACAL_NUM_CAMERA && si[k] == 0) continue;
+      const char *nm = k == NP ? "points" : acal_params[k].symbol;
       if (tsv) printf("planned\t%s\t%.6g\t%.6g\t%ld\t%ld\n", nm, si[k] / ok_runs, sp[k] / ok_runs, st_init, st_plan);
-      else printf("%-6s %12.4g %12.4g %8.2f  %s\n", nm, si[k] / ok_runs, sp[k] / ok_runs, si[k] / sp[k], k == NP ? "mm" : unit[k]);
+      else printf("%-6s %12.4g %12.4g %8.2f  %s\n", nm, si[k] / ok_runs, sp[k] / ok_runs, si[k] / sp[k], k == NP ? "mm" : acal_params[k].unit);
     }
     return 0;
   }
@@ -237,16 +233,15 @@ int main(int argc, char **argv) {
     if (st) { failed++; continue; }
     ok++;
     double e[NP], g[NP];
-    const acal_real *ec = &res.camera.u0, *tc = &truth.camera.u0;
-    for (int k = 0; k < 7; k++) { e[k] = (double)ec[k] - (double)tc[k]; g[k] = res.sigma_camera[k]; }
-    for (int k = 0; k < 3; k++) {
-      e[7 + k] = (res.rpy[k] - truth.rpy[k]) * R2D; g[7 + k] = res.sigma_rpy[k] * R2D;
-      e[10 + k] = res.t_cg[k] - truth.t_cg[k]; g[10 + k] = res.sigma_t[k];
+    for (int k = 0; k < NP; k++) {
+      e[k] = ((double)acal_param_value(&res, k) - (double)acal_param_value(&truth, k)) * acal_params[k].scale;
+      g[k] = acal_param_sigma(&res, k) * acal_params[k].scale;
     }
     for (int k = 0; k < NP; k++) { s1[k] += e[k]; s2[k] += e[k] * e[k]; sg[k] += g[k]; }
     acal_real D[9];
     acal_mat3_tmul(truth.R_cg, res.R_cg, D);
-    double re = acal_rot_angle(D) * R2D, te = sqrt(e[10] * e[10] + e[11] * e[11] + e[12] * e[12]);
+    double re = acal_rot_angle(D) * ACAL_RAD2DEG;
+    double te = sqrt(e[ACAL_P_T1] * e[ACAL_P_T1] + e[ACAL_P_T2] * e[ACAL_P_T2] + e[ACAL_P_T3] * e[ACAL_P_T3]);
     rot2 += re * re; tr2 += te * te;
     if (re > rotmax) rotmax = re;
     if (te > trmax) trmax = te;
@@ -256,9 +251,9 @@ int main(int argc, char **argv) {
   if (tsv) {
     uint32_t mk = acal_model_mask(o.model);
     for (int k = 0; k < NP; k++) {
-      if (!(mk & (1u << k)) && k < 7) continue;
+      if (!(mk & (1u << k))) continue;
       double mean = ok ? s1[k] / ok : 0, mc = ok ? sqrt(fmax(0, s2[k] / ok - mean * mean)) : 0, gm = ok ? sg[k] / ok : 0;
-      printf("table1\t%s\t%s\t%.6g\t%.6g\t%.6g\t%ld\n", acal_model_name(o.model), name[k], mean, mc, gm, ok);
+      printf("table1\t%s\t%s\t%.6g\t%.6g\t%.6g\t%ld\n", acal_model_name(o.model), acal_params[k].symbol, mean, mc, gm, ok);
     }
     return 0;
   }
@@ -271,9 +266,10 @@ int main(int argc, char **argv) {
   printf("%-6s %12s %12s %12s %12s %7s  %s\n", "param", "mean err", "rms err", "MC sigma", "GM sigma", "GM/MC", "unit");
   uint32_t mask = acal_model_mask(o.model);
   for (int k = 0; k < NP; k++) {
-    if (!(mask & (1u << k)) && k < 7) continue;
+    if (!(mask & (1u << k))) continue;
     double mean = s1[k] / ok, rms = sqrt(s2[k] / ok), mc = sqrt(fmax(0, s2[k] / ok - mean * mean)), gm = sg[k] / ok;
-    printf("%-6s %12.4g %12.4g %12.4g %12.4g %7.2f  %s\n", name[k], mean, rms, mc, gm, mc > 0 ? gm / mc : 0, unit[k]);
+    printf("%-6s %12.4g %12.4g %12.4g %12.4g %7.2f  %s\n", acal_params[k].symbol, mean, rms, mc, gm, mc > 0 ? gm / mc : 0,
+           acal_params[k].unit);
   }
   printf("hand-eye rotation error: rms %.4f deg, max %.4f deg\n", sqrt(rot2 / ok), rotmax);
   printf("hand-eye translation error |dt|: rms %.4f mm, max %.4f mm\n", sqrt(tr2 / ok), trmax);

@@ -85,7 +85,7 @@ int main(int argc, char **argv) {
       const acal_blob *b = &blobs[i];
       printf("%d %d %.4f %.4f %.1f", fi, i, (double)b->u, (double)b->v, (double)b->area);
       if (verbose) printf("  a %.2f b %.2f angle %.1f fit %.3f contrast %.0f", (double)b->a, (double)b->b,
-                          (double)b->angle * 57.29577951308232, (double)b->fit_rms, (double)b->contrast);
+                          (double)b->angle * ACAL_RAD2DEG, (double)b->fit_rms, (double)b->contrast);
       printf("\n");
       if (track && fi == 0 && acal_tracker_add(&tracker, b, NULL)) { fprintf(stderr, "%s: more blobs than ACAL_MAX_TRACKS\n", prog); return 2; }
     }

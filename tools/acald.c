@@ -220,13 +220,11 @@ static void publish(void) {
   c.stations = (uint16_t)act.problem.num_stations;
   c.rms_px = (float)r->summary.rms_px;
   c.sigma0_px = (float)r->summary.sigma0_px;
-  const double deg = 57.29577951308232;
-  double v[13] = {r->camera.fx, r->camera.fy, r->camera.u0, r->camera.v0, r->camera.k1, r->camera.p1, r->camera.p2,
-                  r->rpy[0] * deg, r->rpy[1] * deg, r->rpy[2] * deg, r->t_cg[0], r->t_cg[1], r->t_cg[2]};
-  double s[13] = {r->sigma_camera[2], r->sigma_camera[3], r->sigma_camera[0], r->sigma_camera[1], r->sigma_camera[4],
-                  r->sigma_camera[5], r->sigma_camera[6], r->sigma_rpy[0] * deg, r->sigma_rpy[1] * deg, r->sigma_rpy[2] * deg,
-                  r->sigma_t[0], r->sigma_t[1], r->sigma_t[2]};
-  for (int k = 0; k < 13; k++) { c.value[k] = (float)v[k]; c.sigma[k] = (float)s[k]; }
+  for (int k = 0; k < ACAL_NUM_GLOBAL; k++) { /* in the reported unit, at its slot */
+    const acal_param_info *q = &acal_params[k];
+    c.value[q->slot] = (float)(acal_param_value(r, k) * q->scale);
+    c.sigma[q->slot] = (float)(acal_param_sigma(r, k) * q->scale);
+  }
   int wrote = write_result_atomically(opt.result);
   acal_can_frame f[ACAL_CAN_RESULT_FRAMES];
   if (wrote) c.valid = 0; /* published, but flagged: it did not reach the disk */

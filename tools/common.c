@@ -33,47 +33,55 @@ int tool_load_session(const char *path, acal_problem *p) {
   return 0;
 }
 
-static double rad2deg(double x) { return x * 180.0 / 3.14159265358979323846; }
-
 static void jnum(FILE *f, double x) {
   if (isfinite(x)) fprintf(f, "%.10g", x);
   else fprintf(f, "null");
 }
 
+/* The hand-eye globals of one kind, values or sigmas, as their JSON array
+ * ("t": [...]) in the reported unit (acal_params[].scale). */
+static void jparams(FILE *f, const acal_result *r, int kind, int sigma) {
+  for (int k = 0, n = 0; k < ACAL_NUM_GLOBAL; k++) {
+    if (acal_params[k].kind != kind) continue;
+    if (n++) fprintf(f, ", ");
+    else fprintf(f, "\"%s\": [", acal_params[k].json);
+    jnum(f, (double)(sigma ? acal_param_sigma(r, k) : acal_param_value(r, k)) * acal_params[k].scale);
+  }
+  fprintf(f, "]");
+}
+
 void tool_write_result_json(FILE *f, const acal_result *r, const acal_problem *p, const acal_workspace *ws,
                             const acal_identification *id, int with_sigma) {
-  const acal_camera *c = &r->camera;
   fprintf(f, "{\n  \"model\": \"%s\",\n", acal_model_name(r->model));
-  fprintf(f, "  \"camera\": {\"fx\": "); jnum(f, c->fx);
-  fprintf(f, ", \"fy\": "); jnum(f, c->fy);
-  fprintf(f, ", \"u0\": "); jnum(f, c->u0);
-  fprintf(f, ", \"v0\": "); jnum(f, c->v0);
-  fprintf(f, ", \"k1\": "); jnum(f, c->k1);
-  fprintf(f, ", \"p1\": "); jnum(f, c->p1);
-  fprintf(f, ", \"p2\": "); jnum(f, c->p2);
+  fprintf(f, "  \"camera\": {");
+  for (int s = 0, n = 0; s < ACAL_NUM_GLOBAL; s++) { /* in slot order */
+    int k = acal_param_at_slot(s);
+    if (k < 0 || acal_params[k].kind != ACAL_PARAM_CAMERA) continue;
+    fprintf(f, "%s\"%s\": ", n++ ? ", " : "", acal_params[k].json);
+    jnum(f, acal_param_value(r, k));
+  }
   fprintf(f, "},\n  \"hand_eye\": {\"R\": [");
   for (int a = 0; a < 3; a++) {
     fprintf(f, "%s[", a ? ", " : "");
     for (int b = 0; b < 3; b++) { if (b) fprintf(f, ", "); jnum(f, r->R_cg[3 * a + b]); }
     fprintf(f, "]");
   }
-  fprintf(f, "], \"t\": [");
-  for (int k = 0; k < 3; k++) { if (k) fprintf(f, ", "); jnum(f, r->t_cg[k]); }
-  fprintf(f, "], \"rpy_deg\": [");
-  for (int k = 0; k < 3; k++) { if (k) fprintf(f, ", "); jnum(f, rad2deg(r->rpy[k])); }
-  fprintf(f, "]},\n  \"points\": [");
+  fprintf(f, "], ");
+  jparams(f, r, ACAL_PARAM_TRANSLATION, 0);
+  fprintf(f, ", ");
+  jparams(f, r, ACAL_PARAM_ROTATION, 0);
+  fprintf(f, "},\n  \"points\": [");
   for (int i = 0; i < r->num_points; i++)
     fprintf(f, "%s[%.6f, %.6f, %.6f]", i ? ", " : "", (double)r->X[i][0], (double)r->X[i][1], (double)r->X[i][2]);
   fprintf(f, "]");
   if (with_sigma && r->has_covariance) {
-    static const char *names[7] = {"u0", "v0", "fx", "fy", "k1", "p1", "p2"};
     fprintf(f, ",\n  \"sigma\": {");
-    for (int k = 0; k < 7; k++) { fprintf(f, "%s\"%s\": ", k ? ", " : "", names[k]); jnum(f, r->sigma_camera[k]); }
-    fprintf(f, ", \"rpy_deg\": [");
-    for (int k = 0; k < 3; k++) { if (k) fprintf(f, ", "); jnum(f, rad2deg(r->sigma_rpy[k])); }
-    fprintf(f, "], \"t\": [");
-    for (int k = 0; k < 3; k++) { if (k) fprintf(f, ", "); jnum(f, r->sigma_t[k]); }
-    fprintf(f, "], \"points\": [");
+    for (int k = 0; k < ACAL_NUM_CAMERA; k++) { fprintf(f, "%s\"%s\": ", k ? ", " : "", acal_params[k].json); jnum(f, r->sigma_camera[k]); }
+    fprintf(f, ", ");
+    jparams(f, r, ACAL_PARAM_ROTATION, 1);
+    fprintf(f, ", ");
+    jparams(f, r, ACAL_PARAM_TRANSLATION, 1);
+    fprintf(f, ", \"points\": [");
     for (int i = 0; i < r->num_points; i++)
       fprintf(f, "%s[%.6g, %.6g, %.6g]", i ? ", " : "", (double)r->sigma_X[i][0], (double)r->sigma_X[i][1], (double)r->sigma_X[i][2]);
     fprintf(f, "]},\n  \"sigma0_px\": "); jnum(f, r->summary.sigma0_px);
@@ -268,6 +276,27 @@ int tool_read_result_json(const char *path, acal_result *r) {
 }
 
 int tool_read_result_json_ex(const char *path, acal_result *r, int *w, int *h) {
+  tool_result_file info;
+  int rc = tool_read_result_file(path, r, &info);
+  *w = info.width;
+  *h = info.height;
+  return rc;
+}
+
+/* Global k from a JSON object: a camera parameter is o's key, a hand-eye one
+ * entry index of o's array (divided by scale: the file is in the reported
+ * unit).  0, or -1 if absent. */
+static int jparam(const jv *o, int k, acal_real *out) {
+  const acal_param_info *p = &acal_params[k];
+  if (p->kind == ACAL_PARAM_CAMERA) return jnumber(jget(o, p->json), out);
+  const jv *a = jget(o, p->json);
+  if (!a || a->type != 'a' || a->count != 3 || jnumber(a->items[p->index], out)) return -1;
+  if (p->scale != 1) *out = (acal_real)(*out / p->scale);
+  return 0;
+}
+
+int tool_read_result_file(const char *path, acal_result *r, tool_result_file *info) {
+  memset(info, 0, sizeof *info);
   FILE *f = fopen(path, "rb");
   if (!f) { fprintf(stderr, "%s: %s\n", path, strerror(errno)); return -1; }
   fseek(f, 0, SEEK_END);
@@ -289,13 +318,12 @@ int tool_read_result_json_ex(const char *path, acal_result *r, int *w, int *h) {
     const jv *model = jget(root, "model");
     const jv *R = jget(he, "R"), *t = jget(he, "t");
     what = "missing or malformed camera, hand_eye or points";
-    if (cam && R && t && pts && R->type == 'a' && R->count == 3 && t->type == 'a' && t->count == 3 &&
-        pts->type == 'a' && pts->count <= ACAL_MAX_POINTS &&
-        !jnumber(jget(cam, "fx"), &r->camera.fx) && !jnumber(jget(cam, "fy"), &r->camera.fy) &&
-        !jnumber(jget(cam, "u0"), &r->camera.u0) && !jnumber(jget(cam, "v0"), &r->camera.v0)) {
-      jnumber(jget(cam, "k1"), &r->camera.k1);
-      jnumber(jget(cam, "p1"), &r->camera.p1);
-      jnumber(jget(cam, "p2"), &r->camera.p2);
+    int cam_ok = cam != NULL; /* the parameters of every model are required, the lens's optional */
+    for (int k = 0; k < ACAL_NUM_CAMERA && cam_ok; k++)
+      if (jparam(cam, k, acal_camera_param(&r->camera, k)) && (acal_params[k].models & ACAL_MODEL_BIT(ACAL_MODEL_NONE)))
+        cam_ok = 0;
+    if (cam_ok && R && t && pts && R->type == 'a' && R->count == 3 && t->type == 'a' && t->count == 3 &&
+        pts->type == 'a' && pts->count <= ACAL_MAX_POINTS) {
       rc = 0;
       for (int a = 0; a < 3 && !rc; a++) {
         const jv *row = R->items[a];
@@ -310,14 +338,21 @@ int tool_read_result_json_ex(const char *path, acal_result *r, int *w, int *h) {
         for (int k = 0; k < 3; k++) if (jnumber(x->items[k], &r->X[i][k])) rc = -1;
       }
       const jv *sg = jget(root, "sigma");
-      if (sg) { /* optional: sigmas of the camera and the hand-eye transform */
-        static const char *cn[7] = {"u0", "v0", "fx", "fy", "k1", "p1", "p2"};
-        for (int k = 0; k < 7; k++) jnumber(jget(sg, cn[k]), &r->sigma_camera[k]);
-        const jv *st = jget(sg, "t"), *sr = jget(sg, "rpy_deg");
-        for (int k = 0; k < 3; k++) {
-          if (st && st->type == 'a' && st->count == 3) jnumber(st->items[k], &r->sigma_t[k]);
-          if (sr && sr->type == 'a' && sr->count == 3 && !jnumber(sr->items[k], &r->sigma_rpy[k]))
-            r->sigma_rpy[k] = (acal_real)(r->sigma_rpy[k] / 57.29577951308232);
+      if (sg) { /* optional: sigmas of the camera, the hand-eye transform and the points */
+        for (int k = 0; k < ACAL_NUM_GLOBAL; k++) {
+          const acal_param_info *q = &acal_params[k];
+          acal_real *out = q->kind == ACAL_PARAM_CAMERA ? &r->sigma_camera[k]
+                           : q->kind == ACAL_PARAM_ROTATION ? &r->sigma_rpy[q->index] : &r->sigma_t[q->index];
+          if (!jparam(sg, k, out)) info->sigma_have |= 1u << k;
+        }
+        const jv *sp = jget(sg, "points");
+        if (sp && sp->type == 'a' && sp->count == pts->count) {
+          info->sigma_points = 1;
+          for (int i = 0; i < sp->count; i++) {
+            const jv *x = sp->items[i];
+            if (x->type != 'a' || x->count != 3) { info->sigma_points = 0; break; }
+            for (int k = 0; k < 3; k++) if (jnumber(x->items[k], &r->sigma_X[i][k])) info->sigma_points = 0;
+          }
         }
         r->has_covariance = 1;
       }
@@ -327,7 +362,7 @@ int tool_read_result_json_ex(const char *path, acal_result *r, int *w, int *h) {
         else if (!strcmp(model->str, "radial")) r->model = ACAL_MODEL_RADIAL;
       }
       acal_rot_to_rpy(r->R_cg, r->rpy);
-      if (read_image(root, w, h)) *w = *h = 0;
+      if (read_image(root, &info->width, &info->height)) info->width = info->height = 0;
     }
   }
   if (rc) fprintf(stderr, "%s: %s\n", path, what ? what : "bad result JSON");

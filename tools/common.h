@@ -24,6 +24,13 @@ int tool_read_result_json(const char *path, acal_result *r);
 /* The same, and the "image" size if the file has one (else 0 x 0). */
 int tool_read_result_json_image(const char *path, acal_result *r, int *w, int *h);
 int tool_read_result_json_ex(const char *path, acal_result *r, int *w, int *h);
+/* What a result file held besides the required parts. */
+typedef struct tool_result_file {
+  int width, height;   /* "image", 0 x 0 if absent */
+  uint32_t sigma_have; /* bit k: the "sigma" object has global k (acal_params[k]) */
+  int sigma_points;    /* 1: it has a sigma for every point ("points") */
+} tool_result_file;
+int tool_read_result_file(const char *path, acal_result *r, tool_result_file *info);
 
 /* Parse an int/double option value, exiting with status 2 and a usage hint
  * on garbage. */

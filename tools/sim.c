@@ -82,7 +82,6 @@ int sim_inject_outliers(acal_problem *p, double fraction, double min_px, double 
   return n;
 }
 
-#define DEG (3.14159265358979323846 / 180)
 
 /* A station as a motion of the gripper relative to station 0, expressed in
  * the station-0 gripper frame: rotation (axis-angle, rad) then translation. */
@@ -110,13 +109,13 @@ static int make_motions(sim_motions set, motion *m, int max, double rs, double d
     n = add_motion(m, n, max, 0, 0, 0, 0, 0, 20);
     n = add_motion(m, n, max, 0, 0, 0, 15, 15, 15);
     n = add_motion(m, n, max, 0, 0, 0, -15, 10, -10);
-    n = add_motion(m, n, max, 8 * DEG, 0, 0, 0, 0, 0);
-    n = add_motion(m, n, max, 0, 8 * DEG, 0, 0, 0, 0);
+    n = add_motion(m, n, max, 8 * ACAL_DEG2RAD, 0, 0, 0, 0, 0);
+    n = add_motion(m, n, max, 0, 8 * ACAL_DEG2RAD, 0, 0, 0, 0);
   } else if (set == SIM_INITIAL) {
     /* translations along and rotations about the gripper axes */
     for (int a = 1; a <= 4; a++)
       for (int s = -1; s <= 1; s += 2) {
-        double d = 15.0 * a * s, r = 3.0 * a * s * DEG;
+        double d = 15.0 * a * s, r = 3.0 * a * s * ACAL_DEG2RAD;
         n = add_motion(m, n, max, 0, 0, 0, d, 0, 0);
         n = add_motion(m, n, max, 0, 0, 0, 0, d, 0);
         n = add_motion(m, n, max, 0, 0, 0, 0, 0, 0.67 * d);
@@ -136,9 +135,9 @@ static int make_motions(sim_motions set, motion *m, int max, double rs, double d
       for (int k = 0; k < 4; k++)
         for (int s = -1; s <= 1; s += 2) {
           if (z == 0 && k == 3) continue;
-          n = add_motion(m, n, max, s * ang[k] * DEG, 0, 0, 0, 0, 40.0 * z);
-          n = add_motion(m, n, max, 0, s * ang[k] * DEG, 0, 0, 0, 40.0 * z);
-          n = add_motion(m, n, max, 0, 0, s * 2 * ang[k] * DEG, 0, 0, 40.0 * z);
+          n = add_motion(m, n, max, s * ang[k] * ACAL_DEG2RAD, 0, 0, 0, 0, 40.0 * z);
+          n = add_motion(m, n, max, 0, s * ang[k] * ACAL_DEG2RAD, 0, 0, 0, 40.0 * z);
+          n = add_motion(m, n, max, 0, 0, s * 2 * ang[k] * ACAL_DEG2RAD, 0, 0, 40.0 * z);
         }
   }
   return n;
@@ -164,7 +163,7 @@ int sim_observe(const sim_config *c, const acal_result *truth, sim_rng *rng, con
   memcpy(Rt, Rj, sizeof Rt);
   memcpy(tt, tj, sizeof tt);
   if (station != 0) {
-    double wn[3] = {0, c->robot_r_deg * DEG * sim_gauss(rng), 0};
+    double wn[3] = {0, c->robot_r_deg * ACAL_DEG2RAD * sim_gauss(rng), 0};
     acal_real Rn[9], dn[3] = {0, (acal_real)(c->robot_t_mm * sim_gauss(rng)), 0}, dt[3];
     mat_from_w(wn, Rn);
     acal_mat3_mul(Rj, Rn, Rt);
@@ -215,7 +214,7 @@ int sim_generate(const sim_config *c, acal_problem *p, acal_result *truth, char 
     cam->p2 = (acal_real)(-2.3 / tx * 0.6);
   }
   truth->model = c->model;
-  acal_real rpy[3] = {(acal_real)(6 * DEG), (acal_real)(-4 * DEG), (acal_real)(92 * DEG)};
+  acal_real rpy[3] = {(acal_real)(6 * ACAL_DEG2RAD), (acal_real)(-4 * ACAL_DEG2RAD), (acal_real)(92 * ACAL_DEG2RAD)};
   acal_rot_from_rpy(rpy, truth->R_cg);
   acal_rot_to_rpy(truth->R_cg, truth->rpy);
   /* |t_cg| = 68 mm */

@@ -32,7 +32,7 @@ int tsai_calibrate(const acal_problem *p, int point, acal_result *out) {
     const acal_obs *o = &p->obs[k];
     if (o->point != point || vp.n >= MAXV) continue;
     const acal_station *s = &p->stations[o->station];
-    if (acal_rot_angle(s->R_g0j) > 0.05 * 3.14159265358979 / 180) continue; /* pure translations only */
+    if (acal_rot_angle(s->R_g0j) > 0.05 * ACAL_DEG2RAD) continue; /* pure translations only */
     for (int c = 0; c < 3; c++) vp.w[vp.n][c] = s->t_g0j[c];
     vp.u[vp.n] = o->u; vp.v[vp.n] = o->v;
     vp.n++;
@@ -141,7 +141,7 @@ int tsai_calibrate(const acal_problem *p, int point, acal_result *out) {
   for (int k = 0; k < p->num_obs; k++) {
     const acal_obs *o = &p->obs[k];
     const acal_station *st = &p->stations[o->station];
-    if (o->point != point || acal_rot_angle(st->R_g0j) <= 0.05 * 3.14159265358979 / 180) continue;
+    if (o->point != point || acal_rot_angle(st->R_g0j) <= 0.05 * ACAL_DEG2RAD) continue;
     acal_station_frame f;
     acal_station_frame_make(out->R_cg, zero, st->R_g0j, st->t_g0j, &f);
     acal_real a[3];

@@ -8,6 +8,7 @@
 #include "acal/camera.h"
 #include "acal/problem.h"
 #include "acal/calibrate.h"
+#include "acal/params.h"
 #include "acal/identify.h"
 #include "acal/plan.h"
 #include "acal/active.h"

@@ -115,7 +115,7 @@ typedef struct acal_result {
   int32_t num_points;
   acal_real X[ACAL_MAX_POINTS][3];     /* points in <c0>, mm */
   /* Gauss-Markov, eqs. (24)-(26), scaled by sigma0^2 (0 for excluded params) */
-  acal_real sigma_camera[7];           /* u0 v0 fx fy k1 p1 p2 */
+  acal_real sigma_camera[ACAL_NUM_CAMERA]; /* u0 v0 fx fy k1 p1 p2 (ACAL_P_* order) */
   acal_real sigma_rpy[3];              /* rad */
   acal_real sigma_t[3];                /* mm */
   acal_real sigma_X[ACAL_MAX_POINTS][3];
@@ -173,7 +173,8 @@ acal_status acal_refine(const acal_problem *p, const acal_options *o,
 acal_status acal_covariance(const acal_problem *p, acal_workspace *ws, acal_result *res);
 
 /* Short name of global parameter k ("fx", "t_z", "rot_x", ...) and the kind
- * of motion that constrains it; for reports of weak parameters. */
+ * of motion that constrains it; for reports of weak parameters.  The rest of
+ * what is known of each global is in acal_params[] (acal/params.h). */
 const char *acal_param_name(int k);
 const char *acal_param_motion_hint(int k);
 

@@ -28,12 +28,17 @@ typedef enum acal_model {
   ACAL_MODEL_FULL = 2    /* k1 p1 p2 ("radial+tangential") */
 } acal_model;
 
-/* Index of each global parameter in Jacobians, covariances and masks.  The
- * rotation entries are a body-frame increment w of R_cg (R_cg exp([w]x)),
- * which has no gimbal lock; sigmas are reported in roll-pitch-yaw. */
+/* Index of each global parameter in Jacobians, covariances and masks; what
+ * each one is (name, unit, JSON key, CAN slot, models) is in acal_params[]
+ * (acal/params.h).  The camera and lens parameters come first, as fields of
+ * acal_camera; the rotation entries are a body-frame increment w of R_cg
+ * (R_cg exp([w]x)), which has no gimbal lock; sigmas are reported in
+ * roll-pitch-yaw. */
 enum {
   ACAL_P_U0, ACAL_P_V0, ACAL_P_FX, ACAL_P_FY, ACAL_P_K1, ACAL_P_P1, ACAL_P_P2,
-  ACAL_P_W1, ACAL_P_W2, ACAL_P_W3, ACAL_P_T1, ACAL_P_T2, ACAL_P_T3
+  ACAL_NUM_CAMERA, /* camera and lens parameters: ACAL_P_U0 .. ACAL_NUM_CAMERA - 1 */
+  ACAL_P_W1 = ACAL_NUM_CAMERA, ACAL_P_W2, ACAL_P_W3, ACAL_P_T1, ACAL_P_T2, ACAL_P_T3,
+  ACAL_NUM_GLOBAL  /* camera, lens and hand-eye parameters */
 };
 
 /* Bit mask over ACAL_P_* of the parameters a model estimates. */
@@ -41,10 +46,11 @@ uint32_t acal_model_mask(acal_model model);
 /* "none", "radial", "radial+tangential"; NULL for an invalid model. */
 const char *acal_model_name(acal_model model);
 
-/* Compensate a measured pixel, eqs. (9)-(10).  J (2x7, row-major, optional)
- * receives d(ubar, vbar)/d(u0, v0, fx, fy, k1, p1, p2). */
+/* Compensate a measured pixel, eqs. (9)-(10).  J (2 x ACAL_NUM_CAMERA,
+ * row-major, optional) receives d(ubar, vbar)/d(u0, v0, fx, fy, k1, p1, p2),
+ * columns ACAL_P_*. */
 void acal_compensate(const acal_camera *cam, acal_real u, acal_real v,
-                     acal_real *ubar, acal_real *vbar, acal_real J[14]);
+                     acal_real *ubar, acal_real *vbar, acal_real J[2 * ACAL_NUM_CAMERA]);
 
 /* Invert the compensation: the measured pixel whose compensation is
  * (ubar, vbar).  Newton iteration; returns 0, or -1 if it did not converge. */

@@ -34,7 +34,14 @@ typedef enum acal_can_msg {
 
 typedef struct acal_can_ids { uint16_t base; uint8_t node; } acal_can_ids; /* default 0x400, 1 */
 
-enum { ACAL_CAN_POSE_FRAMES = 7, ACAL_CAN_RESULT_FRAMES = 29, ACAL_CAN_MAX_FRAMES = 29 };
+/* The result message carries ACAL_CAN_RESULT_VALUES values and as many
+ * sigmas, one frame each, after three header frames. */
+enum {
+  ACAL_CAN_POSE_FRAMES = 7,
+  ACAL_CAN_RESULT_VALUES = 13,
+  ACAL_CAN_RESULT_FRAMES = 3 + 2 * ACAL_CAN_RESULT_VALUES,
+  ACAL_CAN_MAX_FRAMES = ACAL_CAN_RESULT_FRAMES
+};
 
 typedef enum acal_can_command_code { ACAL_CAN_CMD_START = 1, ACAL_CAN_CMD_ABORT = 2, ACAL_CAN_CMD_STATUS = 3 } acal_can_command_code;
 /* Daemon states as sent in the status and heartbeat messages. */
@@ -67,14 +74,15 @@ typedef struct acal_can_pose {
 } acal_can_pose;
 
 /* Parameter order of values and sigmas: fx fy u0 v0 k1 p1 p2 roll pitch yaw
- * (deg) tx ty tz (mm). */
+ * (deg) tx ty tz (mm), i.e. acal_params[k] goes to slot acal_params[k].slot
+ * in the unit acal_params[k].unit (acal/params.h). */
 typedef struct acal_can_result {
   uint8_t valid;    /* 1: a calibration that passed; 0: none (the values are 0) */
   uint8_t model;    /* acal_model */
   uint8_t iterations;
   uint16_t stations;
   float rms_px, sigma0_px;
-  float value[13], sigma[13];
+  float value[ACAL_CAN_RESULT_VALUES], sigma[ACAL_CAN_RESULT_VALUES];
 } acal_can_result;
 
 /* Counters of what the segmented-message decoder rejected. */

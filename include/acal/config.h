@@ -37,9 +37,6 @@ typedef double acal_real;
 #define ACAL_MAX_OBS (ACAL_MAX_POINTS * ACAL_MAX_STATIONS)
 #endif
 
-/* Camera and hand-eye parameters: u0 v0 fx fy k1 p1 p2, rotation (3), t_cg (3). */
-#define ACAL_NUM_GLOBAL 13
-
 #if ACAL_MAX_POINTS < 1 || ACAL_MAX_POINTS > 65535
 #error "ACAL_MAX_POINTS must be in 1..65535"
 #endif
