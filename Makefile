@@ -27,16 +27,17 @@ EIGEN_INC ?= /usr/include/eigen3
 LIB_SRC := $(wildcard lib/*.c)
 LIB_OBJ := $(LIB_SRC:lib/%.c=$(B)/obj/%.o)
 SAN_OBJ := $(LIB_SRC:lib/%.c=$(B)/san/obj/%.o)
-TOOLS := acal-sim acal-calibrate acal-mc acal-compare acal-plan acal-active acal-export acal-report acal-render acal-track acal-bench-track acal-canmsg
+# C_TOOLS, BENCH_TOOLS, DAEMONS, TOOL_HELPERS, UNIT_TESTS, FUZZ_TARGETS
+include tests/lists.mk
+TOOLS := $(C_TOOLS) $(BENCH_TOOLS)
 ifeq ($(REAL),double)
   TOOLS += acal-bench
 endif
-DAEMONS := acald acal-robotsim
-C_TOOLS := acal-sim acal-calibrate acal-mc acal-compare acal-plan acal-active acal-export acal-report acal-render acal-track acal-canmsg
-TOOL_COMMON := tools/common.c tools/sim.c tools/plan_io.c tools/tsai.c tools/render.c
-TOOL_HDR := tools/common.h tools/sim.h tools/plan_io.h tools/tsai.h tools/render.h
+TOOL_COMMON := $(TOOL_HELPERS:%=tools/%.c)
+TOOL_HDR := $(TOOL_HELPERS:%=tools/%.h)
+TOOL_LIB := $(B)/libacaltools.a
+SAN_TOOL_LIB := $(B)/san/libacaltools.a
 HDR := $(wildcard include/acal/*.h) $(wildcard lib/*.h)
-UNIT_TESTS := test_model test_session test_solver test_reliability test_identify test_plan test_active test_blob test_can
 
 .PHONY: deb vmtest all lib tools test test-build demo bench deps clean fuzz fuzz-smoke fuzz-build lint valgrind cross firmware-test paper install install-one uninstall shared
 all: lib tools
@@ -69,14 +70,25 @@ $(B)/bin/acal-bench: tools/acal-bench.cpp tools/bench_float.h $(TOOL_COMMON) $(T
 # ---- the Linux port layer and the programs that use it (libgpiod 1.6) ----
 PORT_SRC := $(wildcard port/linux/*.c)
 PORT_HDR := port/linux/acal_linux.h
-$(B)/bin/acald $(B)/bin/acal-robotsim: $(B)/bin/%: tools/%.c $(PORT_SRC) $(PORT_HDR) $(TOOL_COMMON) $(TOOL_HDR) $(B)/libactivecal.a
+$(DAEMONS:%=$(B)/bin/%): $(B)/bin/%: tools/%.c $(PORT_SRC) $(PORT_HDR) $(TOOL_HDR) $(TOOL_LIB) $(B)/libactivecal.a
 	@mkdir -p $(dir $@)
 	@test -f /usr/include/gpiod.h || { echo "$@ needs libgpiod: /usr/include/gpiod.h not found (Debian: libgpiod-dev; make deps)"; exit 1; }
-	$(CC) $(CFLAGS) $(TOOL_CFLAGS) -D_DEFAULT_SOURCE -Iport/linux $< $(PORT_SRC) $(TOOL_COMMON) $(B)/libactivecal.a -lgpiod -lm -o $@
+	$(CC) $(CFLAGS) $(TOOL_CFLAGS) -D_DEFAULT_SOURCE -Iport/linux $< $(PORT_SRC) $(TOOL_LIB) $(B)/libactivecal.a -lgpiod -lm -o $@
 REPORT_PY := -DACAL_REPORT_PY='"$(CURDIR)/tools/report.py"'
-$(B)/bin/%: tools/%.c $(TOOL_COMMON) $(TOOL_HDR) $(B)/libactivecal.a
+$(B)/bin/%: tools/%.c $(TOOL_HDR) $(TOOL_LIB) $(B)/libactivecal.a
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS) $(TOOL_CFLAGS) $(REPORT_PY) $< $(TOOL_COMMON) $(B)/libactivecal.a -lm -o $@
+	$(CC) $(CFLAGS) $(TOOL_CFLAGS) $(REPORT_PY) $< $(TOOL_LIB) $(B)/libactivecal.a -lm -o $@
+# ---- the tools' helpers, compiled once into an archive (and a sanitized one) ----
+$(B)/obj/tools/%.o: tools/%.c $(TOOL_HDR) $(HDR)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) $(TOOL_CFLAGS) -c $< -o $@
+$(B)/san/obj/tools/%.o: tools/%.c $(TOOL_HDR) $(HDR)
+	@mkdir -p $(dir $@)
+	$(CC) -O1 -g $(SAN) $(TOOL_CFLAGS) -c $< -o $@
+$(TOOL_LIB): $(TOOL_HELPERS:%=$(B)/obj/tools/%.o)
+$(SAN_TOOL_LIB): $(TOOL_HELPERS:%=$(B)/san/obj/tools/%.o)
+$(TOOL_LIB) $(SAN_TOOL_LIB):
+	rm -f $@ && ar rcs $@ $^
 
 # ---- sanitized test build ----
 $(B)/san/obj/%.o: lib/%.c $(HDR)
@@ -84,23 +96,22 @@ $(B)/san/obj/%.o: lib/%.c $(HDR)
 	$(CC) -O1 -g $(SAN) $(LIB_CFLAGS) -c $< -o $@
 $(B)/san/libactivecal.a: $(SAN_OBJ)
 	rm -f $@ && ar rcs $@ $^
-$(B)/san/bin/%: tools/%.c $(TOOL_COMMON) $(TOOL_HDR) $(B)/san/libactivecal.a
+$(B)/san/bin/%: tools/%.c $(TOOL_HDR) $(SAN_TOOL_LIB) $(B)/san/libactivecal.a
 	@mkdir -p $(dir $@)
-	$(CC) -O1 -g $(SAN) $(TOOL_CFLAGS) $(REPORT_PY) $< $(TOOL_COMMON) $(B)/san/libactivecal.a -lm -o $@
-$(B)/san/test/%: tests/%.c tests/check.c tests/check.h $(TOOL_COMMON) $(TOOL_HDR) $(B)/san/libactivecal.a
+	$(CC) -O1 -g $(SAN) $(TOOL_CFLAGS) $(REPORT_PY) $< $(SAN_TOOL_LIB) $(B)/san/libactivecal.a -lm -o $@
+$(B)/san/test/%: tests/%.c tests/check.c tests/check.h $(TOOL_HDR) $(SAN_TOOL_LIB) $(B)/san/libactivecal.a
 	@mkdir -p $(dir $@)
-	$(CC) -O1 -g $(SAN) $(TOOL_CFLAGS) -Itests $< tests/check.c $(TOOL_COMMON) $(B)/san/libactivecal.a -lm -o $@
+	$(CC) -O1 -g $(SAN) $(TOOL_CFLAGS) -Itests $< tests/check.c $(SAN_TOOL_LIB) $(B)/san/libactivecal.a -lm -o $@
 # not sanitized: ASan brings its own allocator
-$(B)/test/test_noalloc: tests/test_noalloc.c tests/check.c tests/check.h tools/sim.c tools/sim.h $(B)/libactivecal.a
+$(B)/test/test_noalloc: tests/test_noalloc.c tests/check.c tests/check.h $(TOOL_HDR) $(TOOL_LIB) $(B)/libactivecal.a
 	@mkdir -p $(dir $@)
-	$(CC) -O1 -g $(TOOL_CFLAGS) -Itests $< tests/check.c tools/sim.c $(B)/libactivecal.a -lm -o $@
-$(B)/san/test/test_eigen: tests/test_eigen.cpp tests/check.c tests/check.h $(TOOL_COMMON) $(TOOL_HDR) $(B)/san/libactivecal.a
+	$(CC) -O1 -g $(TOOL_CFLAGS) -Itests $< tests/check.c $(TOOL_LIB) $(B)/libactivecal.a -lm -o $@
+$(B)/san/test/test_eigen: tests/test_eigen.cpp tests/check.c tests/check.h $(TOOL_HDR) $(SAN_TOOL_LIB) $(B)/san/libactivecal.a
 	@mkdir -p $(dir $@)
 	@test -f $(EIGEN_INC)/Eigen/Dense || { echo "FAIL eigen: $(EIGEN_INC)/Eigen/Dense not found (Debian: libeigen3-dev; make deps installs it)"; exit 1; }
 	$(CC) -O1 -g $(SAN) $(TOOL_CFLAGS) -c tests/check.c -o $(B)/san/test/check.o
-	for f in $(TOOL_COMMON); do $(CC) -O1 -g $(SAN) $(TOOL_CFLAGS) -c $$f -o $(B)/san/test/$$(basename $$f .c).o || exit 1; done
 	$(CXX) -std=c++17 -O1 -g $(SAN) $(WARN) -Wno-deprecated-copy -Iinclude -Itools -Itests -isystem $(EIGEN_INC) $(REALDEF) $(HOST_LIMITS) \
-	  $< $(B)/san/test/check.o $(B)/san/test/common.o $(B)/san/test/sim.o $(B)/san/libactivecal.a -lm -o $@
+	  $< $(B)/san/test/check.o $(SAN_TOOL_LIB) $(B)/san/libactivecal.a -lm -o $@
 
 TEST_BINS := $(UNIT_TESTS:%=$(B)/san/test/%) $(C_TOOLS:%=$(B)/san/bin/%) $(B)/test/test_noalloc
 ifeq ($(REAL),double)
@@ -118,7 +129,6 @@ test: deps
 # ---- fuzzing (libFuzzer; clang) ----
 CLANG ?= clang
 FUZZ_LIMITS := -DACAL_MAX_POINTS=16 -DACAL_MAX_STATIONS=64
-FUZZ_TARGETS := session solver plan blob can
 FUZZ_SECONDS ?= 300
 fuzz-build: $(FUZZ_TARGETS:%=$(B)/fuzz/fuzz_%)
 $(B)/fuzz/fuzz_%: tests/fuzz/fuzz_%.c $(LIB_SRC) $(HDR) tools/sim.c tools/sim.h

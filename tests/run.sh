@@ -10,6 +10,10 @@ export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 log=$(mktemp)
 trap 'rm -f "$log"' EXIT
 pass=0 fail=0
+list() { sed -n "s/^$1 *= *//p" tests/lists.mk; } # a list of tests/lists.mk
+for v in UNIT_TESTS FUZZ_TARGETS; do
+  [ -n "$(list $v)" ] || { echo "FAIL lists: tests/lists.mk has no $v line"; fail=$((fail + 1)); }
+done
 run() { # name command...
   name=$1; shift
   out=$("$@" 2>&1); rc=$?
@@ -23,10 +27,10 @@ run() { # name command...
   pass=$((pass + p)); fail=$((fail + f))
 }
 for b in build build-float; do
-  for t in test_model test_session test_solver test_reliability test_plan test_active test_blob test_can; do
-    run "$b/$t" "$b/san/test/$t"
+  for t in $(list UNIT_TESTS); do
+    if [ -f "tests/$t.sh" ]; then run "$b/${t#test_}" sh "tests/$t.sh" "$b/san/test/$t"
+    else run "$b/$t" "$b/san/test/$t"; fi
   done
-  run "$b/identify" sh tests/test_identify.sh "$b/san/test/test_identify"
   run "$b/cli" sh tests/test_cli.sh "$b/san/bin"
   run "$b/noalloc" "$b/test/test_noalloc"
 done
@@ -34,7 +38,7 @@ run "build/test_eigen" build/san/test/test_eigen
 run "readme-example" sh tests/test_readme.sh
 run "no-heap" sh tests/test_noheap.sh build/libactivecal.a build-float/libactivecal.a
 for b in build build-float; do
-  for t in session solver plan blob can; do run "fuzz-smoke $b $t" sh tests/fuzz/run.sh "$b/fuzz/fuzz_$t" "$t" "${FUZZ_SMOKE_SECONDS:-10}"; done
+  for t in $(list FUZZ_TARGETS); do run "fuzz-smoke $b $t" sh tests/fuzz/run.sh "$b/fuzz/fuzz_$t" "$t" "${FUZZ_SMOKE_SECONDS:-10}"; done
 done
 run "valgrind" sh tests/test_valgrind.sh build/bin
 run "paper-reduced" sh tests/test_paper.sh

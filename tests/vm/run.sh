@@ -20,8 +20,8 @@ root=$cache/root
 rm -rf "$out/initramfs" && mkdir -p "$out/initramfs/bin" "$out/initramfs/proc" "$out/initramfs/sys" "$out/initramfs/dev" "$out/initramfs/tmp" "$out/initramfs/modules" "$out/initramfs/lib64" "$out/initramfs/lib/x86_64-linux-gnu"
 I=$out/initramfs
 CF="-std=c11 -O2 -Wall -Wextra -Werror -D_DEFAULT_SOURCE -Iinclude -Itools -Iport/linux -DACAL_MAX_POINTS=1024 -DACAL_MAX_STATIONS=256"
-LIB="lib/*.c tools/common.c tools/sim.c tools/plan_io.c tools/tsai.c tools/render.c"
-for p in acald acal-robotsim; do
+LIB="lib/*.c $(sed -n 's/^TOOL_HELPERS *= *//p' tests/lists.mk | sed 's|[^ ][^ ]*|tools/&.c|g')"
+for p in $(sed -n 's/^DAEMONS *= *//p' tests/lists.mk); do
   gcc -static $CF tools/$p.c port/linux/*.c $LIB -lgpiod -lm -o "$I/bin/$p" 2>"$out/build.log" || { cat "$out/build.log"; echo "FAIL vm/build-$p"; exit 1; }
 done
 gcc -static $CF tools/acal-canmsg.c $LIB -lm -o "$I/bin/acal-canmsg" || { echo "FAIL vm/build-acal-canmsg"; exit 1; }
