@@ -30,6 +30,19 @@ done
 t calibrate-json 0 "$bin/acal-calibrate" "$tmp/s.acal" --json
 has calibrate-json-stdout "$tmp/out" '"points"'
 t truth-roundtrip 0 "$bin/acal-calibrate" "$tmp/s.acal" --truth "$tmp/r.json"
+# acal-compare: values, points (in their sigmas) and the sigmas themselves
+t compare-help 0 "$bin/acal-compare" --help
+t compare-self 0 "$bin/acal-compare" "$tmp/r.json" "$tmp/r.json"
+has compare-self-agrees "$tmp/out" ": agree$"
+sed '/^  "points": \[\[/s/\[\[[^,]*,/[[999.0,/' "$tmp/r.json" > "$tmp/r-points.json"
+t compare-points-differ 1 "$bin/acal-compare" "$tmp/r.json" "$tmp/r-points.json"
+has compare-points-named "$tmp/out" "^points: largest coordinate difference .* (point 0)"
+sed '/^  "sigma": {/s/"fx": /"fx": 1/' "$tmp/r.json" > "$tmp/r-sigma.json"
+t compare-sigmas-differ 1 "$bin/acal-compare" "$tmp/r.json" "$tmp/r-sigma.json"
+has compare-sigmas-verdict "$tmp/out" "DIFFER$"
+t compare-sigma-band 0 "$bin/acal-compare" "$tmp/r.json" "$tmp/r-sigma.json" --sigma-ratio 1000
+t compare-bad-band 2 "$bin/acal-compare" "$tmp/r.json" "$tmp/r.json" --sigma-ratio 0.5
+t compare-reference-without-sigmas 2 "$bin/acal-compare" "$tmp/truth.json" "$tmp/r.json"
 t calibrate-no-file 2 "$bin/acal-calibrate" "$tmp/missing.acal"
 t calibrate-no-args 2 "$bin/acal-calibrate"
 t calibrate-bad-model 2 "$bin/acal-calibrate" "$tmp/s.acal" --model fancy

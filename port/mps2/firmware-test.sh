@@ -7,6 +7,7 @@
 out=${1:-build-cross}
 tol_float=${FW_TOL_FLOAT:-0.05}   # sigmas
 tol_double=${FW_TOL_DOUBLE:-0.001}
+sigma_ratio=${FW_SIGMA_RATIO:-1.01} # result / host sigma, every sigma
 fw=$out/fw
 mkdir -p "$fw"
 fail() { echo "FAIL firmware/$1"; exit 1; }
@@ -43,7 +44,7 @@ for cfg in m4f-float-O2 m7-double-O2; do
     echo "FAIL firmware/$cfg-run: exit $rc: $(head -c 400 "$fw/$cfg.json") $(head -c 300 "$fw/$cfg.qemu.log")"; status=1; continue
   fi
   echo "PASS firmware/$cfg-run on qemu $board"
-  if build/bin/acal-compare "$fw/host-double.json" "$fw/$cfg.json" --sigmas "$tol" > "$fw/$cfg.compare"; then
+  if build/bin/acal-compare "$fw/host-double.json" "$fw/$cfg.json" --sigmas "$tol" --sigma-ratio "$sigma_ratio" > "$fw/$cfg.compare"; then
     echo "PASS firmware/$cfg-matches-host-double: $(tail -1 "$fw/$cfg.compare")"
   else
     echo "FAIL firmware/$cfg-matches-host-double:"; cat "$fw/$cfg.compare"; status=1

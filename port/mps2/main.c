@@ -82,8 +82,14 @@ int main(void) {
   printf("  \"points\": [");
   for (int i = 0; i < result.num_points; i++)
     printf("%s[%.9g, %.9g, %.9g]", i ? ", " : "", d(result.X[i][0]), d(result.X[i][1]), d(result.X[i][2]));
-  printf("],\n  \"sigma\": {\"u0\": %.6g, \"v0\": %.6g, \"fx\": %.6g, \"fy\": %.6g, \"k1\": %.6g, \"p1\": %.6g, \"p2\": %.6g},\n",
+  printf("],\n  \"sigma\": {\"u0\": %.6g, \"v0\": %.6g, \"fx\": %.6g, \"fy\": %.6g, \"k1\": %.6g, \"p1\": %.6g, \"p2\": %.6g",
          d(sc[0]), d(sc[1]), d(sc[2]), d(sc[3]), d(sc[4]), d(sc[5]), d(sc[6]));
+  printf(", \"rpy_deg\": [%.6g, %.6g, %.6g], \"t\": [%.6g, %.6g, %.6g], \"points\": [", d(result.sigma_rpy[0]) * ACAL_RAD2DEG,
+         d(result.sigma_rpy[1]) * ACAL_RAD2DEG, d(result.sigma_rpy[2]) * ACAL_RAD2DEG, d(result.sigma_t[0]), d(result.sigma_t[1]),
+         d(result.sigma_t[2]));
+  for (int i = 0; i < result.num_points; i++)
+    printf("%s[%.6g, %.6g, %.6g]", i ? ", " : "", d(result.sigma_X[i][0]), d(result.sigma_X[i][1]), d(result.sigma_X[i][2]));
+  printf("]},\n");
   printf("  \"sigma0_px\": %.6g, \"iterations\": %d, \"observations\": %d,\n", d(result.summary.sigma0_px),
          result.summary.iterations, (int)problem.num_obs);
   /* SysTick runs at 25 MHz; with -icount shift=0 one instruction is 1 ns */
