@@ -48,7 +48,7 @@ static void test_limits_and_file(void) {
     for (int k = 0; k < 3; k++) CHECK(s->t_bg[k] >= lim.box_min[k] - 1e-6 && s->t_bg[k] <= lim.box_max[k] + 1e-6, "station %d outside the box", j);
     acal_real D[9];
     acal_mat3_tmul(P.R_bg0, s->R_bg, D);
-    CHECK(acal_rot_angle(D) * 57.2958 <= lim.max_tilt_deg + 1e-3, "station %d tilt %.2f deg", j, acal_rot_angle(D) * 57.2958);
+    CHECK(acal_rot_angle(D) * ACAL_RAD2DEG <= lim.max_tilt_deg + 1e-3, "station %d tilt %.2f deg", j, acal_rot_angle(D) * ACAL_RAD2DEG);
   }
   CHECK(PLAN.st[0].kind == ACAL_PLAN_REFERENCE, "station 0 is the reference");
   CHECK(nt >= 3 * 4 && nr >= 8, "%d translations, %d rotations", nt, nr);
