@@ -9,6 +9,7 @@
 #include "acal/problem.h"
 #include "acal/calibrate.h"
 #include "acal/mount.h"
+#include "acal/params.h"
 #include "acal/identify.h"
 #include "acal/plan.h"
 #include "acal/active.h"
