@@ -94,19 +94,6 @@ static int wald(const acal_result *r, int first, int q, acal_real *W) {
   return acal_isfinite(*W) ? 0 : -1;
 }
 
-/* The clusters of the station-clustered covariance: runs of one station in
- * the observations outlier rejection kept, as acal_covariance_station_robust()
- * forms them. */
-static int clusters(const acal_problem *p, const acal_workspace *ws) {
-  int n = 0, last = -1;
-  for (int k = 0; k < p->num_obs; k++) {
-    if (acal_obs_rejected(ws, k) || p->obs[k].station == last) continue;
-    last = p->obs[k].station;
-    n++;
-  }
-  return n;
-}
-
 acal_status acal_identify(const acal_problem *p, const acal_options *o, acal_real alpha,
                           acal_workspace *ws, acal_result *res, acal_identification *id) {
   if (!p || !o || !ws || !res || !id || !(alpha > 0) || !(alpha < 1)) return ACAL_ERR_ARGUMENT;
@@ -127,7 +114,9 @@ acal_status acal_identify(const acal_problem *p, const acal_options *o, acal_rea
   acal_model chosen = ACAL_MODEL_NONE;
   id->station_robust = 0;
   acal_real W1, W2;
-  int G = clusters(p, ws);
+  /* G: the stations of the full model's station-clustered covariance, which
+   * acal_calibrate() just computed (ok_full implies it succeeded) */
+  int G = ws->num_clusters;
   if (o->station_robust_sigma && ok_full && G > 2 && !wald(res, 0, 3, &W1) && !wald(res, 1, 2, &W2)) {
     /* robot errors shared by a station's points: the F-test's independent
      * noise does not hold, the station-clustered covariance does */

@@ -434,72 +434,112 @@ acal_status acal_covariance_point_global(const acal_workspace *ws, const acal_re
   return ACAL_OK;
 }
 
+/* The observations outlier rejection kept, in the order of their stations
+ * (a counting sort into ws->obs_order; station s owns
+ * obs_order[station_start[s] .. station_start[s + 1])), whatever the order
+ * they were added in.  Sets and returns ws->num_clusters, the number of
+ * stations with an observation. */
+static int order_by_station(const acal_problem *p, acal_workspace *ws) {
+  const int S = p->num_stations;
+  acal_obs_index *start = ws->station_start;
+  for (int s = 0; s <= S; s++) start[s] = 0;
+  for (int k = 0; k < p->num_obs; k++)
+    if (!acal_obs_rejected(ws, k)) start[p->obs[k].station + 1]++;
+  int clusters = 0;
+  for (int s = 0; s < S; s++) {
+    clusters += start[s + 1] > 0;
+    start[s + 1] = (acal_obs_index)(start[s + 1] + start[s]);
+  }
+  /* place each observation at its station's cursor; the cursors end at the
+   * next station's start, so shift them back by one station */
+  for (int k = 0; k < p->num_obs; k++)
+    if (!acal_obs_rejected(ws, k)) ws->obs_order[start[p->obs[k].station]++] = (acal_obs_index)k;
+  for (int s = S; s > 0; s--) start[s] = start[s - 1];
+  start[0] = 0;
+  ws->num_clusters = clusters;
+  return clusters;
+}
+
 /* Station-clustered ("sandwich") covariance: the robot's pose error at a
  * station moves every point seen there the same way, which the Gauss-Markov
- * theorem's independent-noise assumption misses.  With the per-station
- * gradients g_s = J_s^T r_s, Cov = G/(G-1) sum_s (N^-1 g_s)(N^-1 g_s)^T; the
- * solves N^-1 g_s are the reduction (22)-(23) with the blocks of
- * acal_covariance().  Observations are clustered by runs of one station. */
+ * theorem's independent-noise assumption misses.  One cluster per station,
+ * found by station index (sessions need not be grouped by station).  With the
+ * per-station scores g_s = sum J^T psi(r) over the station's observations,
+ * Cov = G/(G-1) sum_s (N^-1 g_s)(N^-1 g_s)^T.  Under a robust loss the score
+ * is IRLS-weighted, psi(r) = w(r) r, and N is the same weighted normal matrix
+ * (the bread of acal_covariance()); with w = 1 it is least squares.  The
+ * solves N^-1 g_s are the reduction (22)-(23): h_s = D (g0_s - sum_i T_i^T
+ * g_si) for the globals, A_i^-1 g_si - T_i h_s for point i (T_i = A_i^-1 B_i),
+ * so Cov(X_i) = T_i C0 T_i^T + sum_s [a a^T - a b^T - b a^T] with a = A_i^-1
+ * g_si, b = T_i h_s, C0 = sum_s h_s h_s^T: points not seen at a station get
+ * its T_i h_s term too. */
 acal_status acal_covariance_station_robust(const acal_problem *p, acal_workspace *ws, acal_result *res) {
   if (!p || !ws || !res || !res->has_covariance) return ACAL_ERR_ARGUMENT;
   const int m = ws->m, N = p->num_points;
-  acal_real C0[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL], g0[ACAL_NUM_GLOBAL];
+  if (order_by_station(p, ws) < 2) return ACAL_ERR_NO_REDUNDANCY;
+  acal_real C0[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL];
   memset(C0, 0, sizeof C0);
   for (int i = 0; i < N; i++) memset(res->cov_X[i], 0, sizeof res->cov_X[i]);
-  memset(g0, 0, sizeof g0);
-  for (int i = 0; i < N; i++) ws->dX[i][0] = ws->dX[i][1] = ws->dX[i][2] = 0; /* per-point gradients */
+  for (int i = 0; i < N; i++) ws->dX[i][0] = ws->dX[i][1] = ws->dX[i][2] = 0; /* per-point scores g_si */
   acal_station_frame f;
-  int clusters = 0, last = -1; /* last >= 0: a cluster is open */
-  for (int k = 0; k <= p->num_obs; k++) {
-    const acal_obs *o = k < p->num_obs ? &p->obs[k] : 0;
-    if (o && acal_obs_rejected(ws, k)) continue;
-    if (last >= 0 && (!o || o->station != last)) { /* close the cluster: h = D (g0 - sum T_i^T g_i) */
-      acal_real v[ACAL_NUM_GLOBAL], h[ACAL_NUM_GLOBAL], T[3 * ACAL_NUM_GLOBAL];
-      for (int a = 0; a < m; a++) v[a] = g0[a];
-      for (int i = 0; i < N; i++) {
-        const acal_real *gi = ws->dX[i];
-        if (gi[0] == 0 && gi[1] == 0 && gi[2] == 0) continue;
-        ainv_b(ws, i, T);
-        for (int a = 0; a < m; a++) v[a] -= T[a] * gi[0] + T[m + a] * gi[1] + T[2 * m + a] * gi[2];
+  int last = -1;
+  for (int s = 0; s < p->num_stations; s++) {
+    const int lo = ws->station_start[s], hi = ws->station_start[s + 1];
+    if (lo == hi) continue;
+    acal_real v[ACAL_NUM_GLOBAL], h[ACAL_NUM_GLOBAL], T[3 * ACAL_NUM_GLOBAL];
+    for (int a = 0; a < m; a++) v[a] = 0;
+    for (int q = lo; q < hi; q++) { /* v = g0_s - sum_i T_i^T g_si */
+      const acal_obs *o = &p->obs[ws->obs_order[q]];
+      acal_station_frame_update(res->R_cg, res->t_cg, p->stations[s].R_g0j, p->stations[s].t_g0j, s, &last, &f);
+      acal_real r[2], Jg[2 * ACAL_NUM_GLOBAL], Jx[6], gx[3];
+      if (acal_residual(&res->camera, &f, res->X[o->point], o->u, o->v, r, Jg, Jx)) return ACAL_ERR_POINT_BEHIND;
+      for (int a = 0; a < m; a++) v[a] += Jg[ws->active[a]] * r[0] + Jg[ACAL_NUM_GLOBAL + ws->active[a]] * r[1];
+      for (int c = 0; c < 3; c++) {
+        gx[c] = Jx[c] * r[0] + Jx[3 + c] * r[1];
+        ws->dX[o->point][c] += gx[c];
       }
-      for (int a = 0; a < m; a++) {
-        h[a] = 0;
-        for (int d = 0; d < m; d++) h[a] += ws->D[a * m + d] * v[d];
-      }
-      for (int a = 0; a < m; a++)
-        for (int d = 0; d < m; d++) C0[a * m + d] += h[a] * h[d];
-      for (int i = 0; i < N; i++) { /* dx_i = A_i^-1 g_i - T_i h, eq. (22) */
-        acal_real *gi = ws->dX[i];
-        if (gi[0] == 0 && gi[1] == 0 && gi[2] == 0) continue;
-        ainv_b(ws, i, T);
-        acal_real dx[3];
-        acal_mat3_vec(ws->pt[i].Ainv, gi, dx);
-        for (int r = 0; r < 3; r++)
-          for (int d = 0; d < m; d++) dx[r] -= T[r * m + d] * h[d];
-        for (int r = 0; r < 3; r++)
-          for (int c = 0; c < 3; c++) res->cov_X[i][3 * r + c] += dx[r] * dx[c];
-        gi[0] = gi[1] = gi[2] = 0;
-      }
-      memset(g0, 0, sizeof g0);
-      clusters++;
+      ainv_b(ws, o->point, T);
+      for (int a = 0; a < m; a++) v[a] -= T[a] * gx[0] + T[m + a] * gx[1] + T[2 * m + a] * gx[2];
     }
-    if (!o) break;
-    acal_station_frame_update(res->R_cg, res->t_cg, p->stations[o->station].R_g0j, p->stations[o->station].t_g0j, o->station,
-                              &last, &f);
-    acal_real r[2], Jg[2 * ACAL_NUM_GLOBAL], Jx[6];
-    if (acal_residual(&res->camera, &f, res->X[o->point], o->u, o->v, r, Jg, Jx)) return ACAL_ERR_POINT_BEHIND;
-    for (int a = 0; a < m; a++) g0[a] += Jg[ws->active[a]] * r[0] + Jg[ACAL_NUM_GLOBAL + ws->active[a]] * r[1];
-    for (int c = 0; c < 3; c++) ws->dX[o->point][c] += Jx[c] * r[0] + Jx[3 + c] * r[1];
+    for (int a = 0; a < m; a++) {
+      h[a] = 0;
+      for (int d = 0; d < m; d++) h[a] += ws->D[a * m + d] * v[d];
+    }
+    for (int a = 0; a < m; a++)
+      for (int d = 0; d < m; d++) C0[a * m + d] += h[a] * h[d];
+    for (int q = lo; q < hi; q++) { /* the a a^T - a b^T - b a^T of the points seen here */
+      const int i = p->obs[ws->obs_order[q]].point;
+      acal_real *gi = ws->dX[i];
+      if (gi[0] == 0 && gi[1] == 0 && gi[2] == 0) continue; /* done (or a zero score: no term) */
+      ainv_b(ws, i, T);
+      acal_real av[3], bv[3];
+      acal_mat3_vec(ws->pt[i].Ainv, gi, av);
+      for (int r = 0; r < 3; r++) {
+        bv[r] = 0;
+        for (int d = 0; d < m; d++) bv[r] += T[r * m + d] * h[d];
+      }
+      for (int r = 0; r < 3; r++)
+        for (int c = 0; c < 3; c++) res->cov_X[i][3 * r + c] += av[r] * av[c] - av[r] * bv[c] - bv[r] * av[c];
+      gi[0] = gi[1] = gi[2] = 0;
+    }
   }
-  if (clusters < 2) return ACAL_ERR_NO_REDUNDANCY;
-  acal_real corr = (acal_real)clusters / (acal_real)(clusters - 1);
+  const int G = ws->num_clusters;
+  acal_real corr = (acal_real)G / (acal_real)(G - 1);
   for (int k = 0; k < ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL; k++) res->cov_global[k] = 0;
   for (int a = 0; a < m; a++)
     for (int d = 0; d < m; d++) res->cov_global[ws->active[a] * ACAL_NUM_GLOBAL + ws->active[d]] = corr * C0[a * m + d];
   global_sigmas(res);
-  for (int i = 0; i < N; i++)
-    for (int k = 0; k < 9; k++) res->cov_X[i][k] *= corr;
-  for (int i = 0; i < N; i++)
+  for (int i = 0; i < N; i++) { /* + T_i C0 T_i^T, the globals' share of every station */
+    acal_real T[3 * ACAL_NUM_GLOBAL];
+    ainv_b(ws, i, T);
+    for (int r = 0; r < 3; r++)
+      for (int c = 0; c < 3; c++) {
+        acal_real x = 0;
+        for (int a = 0; a < m; a++)
+          for (int d = 0; d < m; d++) x += T[r * m + a] * C0[a * m + d] * T[c * m + d];
+        res->cov_X[i][3 * r + c] = corr * (res->cov_X[i][3 * r + c] + x);
+      }
     for (int k = 0; k < 3; k++) res->sigma_X[i][k] = R_SQRT(res->cov_X[i][4 * k]);
+  }
   return ACAL_OK;
 }

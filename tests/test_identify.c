@@ -143,8 +143,12 @@ static void test_station_clustered(void) {
       CHECK(id.station_robust == robust, "test used: %d", id.station_robust);
       correct[robust] += id.chosen == ACAL_MODEL_NONE;
       if (robust && s < 5) {
-        int stations = 0;
-        for (int k = 0; k < P.num_obs; k++) stations += k == 0 || P.obs[k].station != P.obs[k - 1].station;
+        int stations = 0; /* with an observation */
+        for (int j = 0; j < P.num_stations; j++) {
+          int seen = 0;
+          for (int k = 0; k < P.num_obs && !seen; k++) seen = P.obs[k].station == j;
+          stations += seen;
+        }
         CHECK(id.dof == stations - 1, "dof %d, %d stations", id.dof, stations);
         /* the statistics are those of the full model: recompute them from it */
         acal_options of = o;
@@ -163,12 +167,65 @@ static void test_station_clustered(void) {
   CHECK(correct[1] > correct[0], "clustered %d, F-test %d", correct[1], correct[0]);
 }
 
+/* The Wald test clusters by station whatever the order of the observations:
+ * the same statistics and dof (stations - 1) for the session as written, by
+ * point and shuffled. */
+static acal_problem Q;
+
+/* Double: relative difference.  Float: the refinement's path depends on the
+ * summation order, and it stops within 0.01 sigma (step_sigma_tolerance), so
+ * the difference of sqrt(q W), the distortion terms' standardized length. */
+#if ACAL_REAL_IS_FLOAT
+#define ORDER_TOL 1e-2
+#define ORDER_UNIT "sigma"
+static double order_diff(acal_real w, acal_real ref, int q) { return fabs(sqrt(q * (double)w) - sqrt(q * (double)ref)); }
+#else
+#define ORDER_TOL 1e-9
+#define ORDER_UNIT "relative"
+static double order_diff(acal_real w, acal_real ref, int q) { (void)q; return fabs((double)w - (double)ref) / (double)ref; }
+#endif
+
+static void test_station_clustered_order(void) {
+  sim_config c;
+  sim_config_default(&c);
+  c.model = ACAL_MODEL_RADIAL;
+  c.motions = SIM_LARGE;
+  c.points = 20;
+  c.seed = 5;
+  char err[100];
+  CHECK(sim_generate(&c, &P, &TRUTH, err, sizeof err) == 0, "sim: %s", err);
+  acal_options o;
+  acal_options_default(&o);
+  o.station_robust_sigma = 1;
+  static const char *name[3] = {"as written", "by point", "shuffled"};
+  acal_identification ref = {0};
+  double worst = 0;
+  for (int order = SIM_ORDER_AS_IS; order <= SIM_ORDER_SHUFFLED; order++) {
+    CHECK(sim_reorder_obs(&P, &Q, (sim_order)order, 23, err, sizeof err) == 0, "reorder: %s", err);
+    acal_identification id;
+    acal_status st = acal_identify(&Q, &o, (acal_real)0.01, &WS, &RES, &id);
+    CHECK(st == ACAL_OK, "%s: %s", name[order], acal_strerror(st));
+    if (st) return;
+    printf("    %-10s W1 %.6g, W2 %.6g, dof %d -> %s\n", name[order], (double)id.F1, (double)id.F2, id.dof,
+           acal_model_name(id.chosen));
+    CHECK(id.station_robust && id.dof == 140, "%s: dof %d for 141 stations", name[order], id.dof);
+    if (order == SIM_ORDER_AS_IS) { ref = id; continue; }
+    double d = fmax(order_diff(id.F1, ref.F1, 3), order_diff(id.F2, ref.F2, 2));
+    worst = fmax(worst, d);
+    CHECK(d <= ORDER_TOL, "%s: W1 %.9g, W2 %.9g; as written %.9g, %.9g", name[order], (double)id.F1, (double)id.F2,
+          (double)ref.F1, (double)ref.F2);
+    CHECK(id.dof == ref.dof && id.chosen == ref.chosen, "%s: dof %d, %s", name[order], id.dof, acal_model_name(id.chosen));
+  }
+  printf("    largest difference of a Wald statistic from the grouped order: %.2g (%s)\n", worst, ORDER_UNIT);
+}
+
 int main(int argc, char **argv) {
   static const test_case t[] = {
     {"f_quantile_tables", test_f_quantile_tables},
     {"f_quantile_scipy", test_f_quantile_scipy},
     {"identification_rate", test_identification_rate},
     {"station_clustered", test_station_clustered},
+    {"station_clustered_order", test_station_clustered_order},
   };
-  return run_tests(ACAL_REAL_IS_FLOAT ? "identify-float" : "identify-double", t, 4, argc, argv);
+  return run_tests(ACAL_REAL_IS_FLOAT ? "identify-float" : "identify-double", t, (int)(sizeof t / sizeof t[0]), argc, argv);
 }

@@ -264,14 +264,16 @@ static void test_covariance_honest(void) {
  * points, the Gauss-Markov sigmas are too small; the station-clustered ones
  * match the Monte-Carlo spread. */
 static void test_covariance_station_robust(void) {
-  enum { RUNS = ACAL_REAL_IS_FLOAT ? 60 : 120 };
+  enum { RUNS = ACAL_REAL_IS_FLOAT ? 60 : 120, NP = 20 };
   double sum[4] = {0}, sum2[4] = {0}, gm[4] = {0}, rb[4] = {0};
+  static double xs[3 * NP], xs2[3 * NP], xrb[3 * NP]; /* the points' coordinates */
+  memset(xs, 0, sizeof xs); memset(xs2, 0, sizeof xs2); memset(xrb, 0, sizeof xrb);
   int n = 0;
   for (int s = 0; s < RUNS; s++) {
     sim_config c;
     sim_config_default(&c);
     c.motions = SIM_LARGE;
-    c.points = 20;
+    c.points = NP;
     c.seed = 9000 + (uint64_t)s;
     gen(&c);
     acal_options o;
@@ -283,6 +285,10 @@ static void test_covariance_station_robust(void) {
     double r[4] = {RES.sigma_camera[ACAL_P_FX], RES.sigma_camera[ACAL_P_U0], RES.sigma_t[0], RES.sigma_rpy[1]};
     double e[4] = {RES.camera.fx - TRUTH.camera.fx, RES.camera.u0 - TRUTH.camera.u0, RES.t_cg[0] - TRUTH.t_cg[0], RES.rpy[1] - TRUTH.rpy[1]};
     for (int k = 0; k < 4; k++) { sum[k] += e[k]; sum2[k] += e[k] * e[k]; gm[k] += g[k]; rb[k] += r[k]; }
+    for (int k = 0; k < 3 * NP; k++) {
+      double x = RES.X[k / 3][k % 3] - TRUTH.X[k / 3][k % 3];
+      xs[k] += x; xs2[k] += x * x; xrb[k] += RES.sigma_X[k / 3][k % 3];
+    }
     n++;
   }
   CHECK(n == RUNS, "%d of %d calibrated", n, RUNS);
@@ -293,6 +299,64 @@ static void test_covariance_station_robust(void) {
            gm[k] / n / mc, rb[k] / n / mc);
     CHECK(rb[k] / n / mc > 0.8 && rb[k] / n / mc < 1.25, "%s: station-clustered %.2f of MC", name[k], rb[k] / n / mc);
   }
+  /* the points, most of them out of view at some stations: those stations'
+   * global errors move them too */
+  double lo = 1e9, hi = 0, mean = 0;
+  for (int k = 0; k < 3 * NP; k++) {
+    double ratio = xrb[k] / n / sqrt(xs2[k] / n - (xs[k] / n) * (xs[k] / n));
+    lo = fmin(lo, ratio); hi = fmax(hi, ratio); mean += ratio / (3 * NP);
+  }
+  printf("    20 points, robot noise: point coordinates, station-clustered / MC sigma %.3f on average (%.2f .. %.2f)\n", mean, lo, hi);
+  CHECK(mean > 0.95 && mean < 1.05 && lo > 0.7 && hi < 1.4, "points: station-clustered / MC %.3f (%.2f .. %.2f)", mean, lo, hi);
+}
+
+/* Sessions need not be grouped by station: the station-clustered sigmas of
+ * the same observations in another order (by point, shuffled) are those of
+ * the station-grouped order. */
+static acal_result REF;
+
+static double sigma_rel_diff(const acal_result *a, const acal_result *b) {
+  double e = 0;
+  const acal_real *x[4] = {a->sigma_camera, a->sigma_t, a->sigma_rpy, &a->sigma_X[0][0]};
+  const acal_real *y[4] = {b->sigma_camera, b->sigma_t, b->sigma_rpy, &b->sigma_X[0][0]};
+  const int n[4] = {7, 3, 3, 3 * a->num_points};
+  for (int g = 0; g < 4; g++)
+    for (int k = 0; k < n[g]; k++) {
+      double d = fabs((double)x[g][k] - (double)y[g][k]), r = fabs((double)y[g][k]);
+      if (d > 0) e = fmax(e, r > 0 ? d / r : 1);
+    }
+  return e;
+}
+
+static void test_covariance_station_robust_order(void) {
+  sim_config c;
+  sim_config_default(&c);
+  c.motions = SIM_LARGE;
+  c.points = 20;
+  c.seed = 5;
+  gen(&c);
+  acal_options o;
+  acal_options_default(&o);
+  o.model = ACAL_MODEL_NONE;
+  o.station_robust_sigma = 1;
+  static const char *name[3] = {"as written", "by point", "shuffled"};
+  double worst = 0;
+  for (int order = SIM_ORDER_AS_IS; order <= SIM_ORDER_SHUFFLED; order++) {
+    char err[100];
+    CHECK(sim_reorder_obs(&P, &Q, (sim_order)order, 17, err, sizeof err) == 0, "reorder: %s", err);
+    acal_status st = acal_calibrate(&Q, &o, &WS, &RES);
+    CHECK(st == ACAL_OK, "%s: %s", name[order], acal_strerror(st));
+    if (st) return;
+    CHECK(WS.num_clusters == 141, "%s: %d clusters for 141 stations", name[order], (int)WS.num_clusters);
+    printf("    %-10s sigma fx %.4f px, t %.4f %.4f %.4f mm, X_0 %.4f %.4f %.4f mm\n", name[order],
+           (double)RES.sigma_camera[ACAL_P_FX], (double)RES.sigma_t[0], (double)RES.sigma_t[1], (double)RES.sigma_t[2],
+           (double)RES.sigma_X[0][0], (double)RES.sigma_X[0][1], (double)RES.sigma_X[0][2]);
+    if (order == SIM_ORDER_AS_IS) { REF = RES; continue; }
+    double d = sigma_rel_diff(&RES, &REF);
+    worst = fmax(worst, d);
+    CHECK(d <= TOL(1e-9, 1e-3), "%s: sigmas differ from the station-grouped order by %.3g (relative)", name[order], d);
+  }
+  printf("    largest relative difference of a sigma from the grouped order: %.2g\n", worst);
 }
 
 static void test_cross_covariance(void) {
@@ -418,6 +482,7 @@ int main(int argc, char **argv) {
     {"lemma1_violations", test_lemma1_violations},
     {"covariance_honest", test_covariance_honest},
     {"covariance_station_robust", test_covariance_station_robust},
+    {"covariance_station_robust_order", test_covariance_station_robust_order},
     {"cross_covariance", test_cross_covariance},
     {"real_kuka", test_real_kuka},
     {"real_kuka_identification", test_real_kuka_identification},

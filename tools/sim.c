@@ -4,6 +4,7 @@
  * distortion models M0/M1/M2 at the paper's magnitudes. */
 #include "sim.h"
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 static uint64_t mix64(uint64_t z) {
@@ -320,5 +321,41 @@ int sim_run_active(const sim_config *c, const acal_result *truth, acal_active *a
     snprintf(err, errlen, "the procedure %s: %s", acal_active_state_name(act->state), acal_strerror(act->status));
     return -1;
   }
+  return 0;
+}
+
+static int cmp_u64(const void *a, const void *b) {
+  uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+  return (x > y) - (x < y);
+}
+
+int sim_reorder_obs(const acal_problem *p, acal_problem *q, sim_order order, uint64_t seed, char *err, size_t errlen) {
+  /* sort keys: (point, station) in the high bits for BY_POINT, a random
+   * number for SHUFFLED, the position for AS_IS; the index in the low bits */
+  uint64_t *key = malloc((size_t)(p->num_obs > 0 ? p->num_obs : 1) * sizeof *key);
+  if (!key) { snprintf(err, errlen, "out of memory"); return -1; }
+  sim_rng rng;
+  sim_rng_seed(&rng, seed ^ 0x0bdeull);
+  for (int k = 0; k < p->num_obs; k++) {
+    uint64_t hi = order == SIM_ORDER_BY_POINT ? ((uint64_t)p->obs[k].point << 16 | p->obs[k].station)
+                  : order == SIM_ORDER_SHUFFLED ? next(&rng) >> 32 : (uint64_t)k;
+    key[k] = hi << 32 | (uint64_t)k;
+  }
+  qsort(key, (size_t)p->num_obs, sizeof *key, cmp_u64);
+  acal_status st = acal_problem_init(q, ACAL_ABI);
+  if (!st && p->width > 0) st = acal_problem_set_image(q, p->width, p->height);
+  for (int j = 0; !st && j < p->num_stations; j++) {
+    if (!p->stations[j].has_pose) continue;
+    acal_real R[9], t[3];
+    st = acal_problem_pose(p, j, R, t);
+    if (!st) st = acal_problem_add_pose_matrix(q, j, R, t);
+  }
+  for (int k = 0; !st && k < p->num_obs; k++) {
+    const acal_obs *o = &p->obs[key[k] & 0xffffffffu];
+    st = acal_problem_add_obs(q, o->station, o->point, o->u, o->v);
+  }
+  free(key);
+  if (!st) st = acal_problem_finish(q);
+  if (st) { snprintf(err, errlen, "%s", acal_strerror(st)); return -1; }
   return 0;
 }

@@ -67,5 +67,11 @@ int sim_run_active(const sim_config *c, const acal_result *truth, acal_active *a
                    int *initial_stations, char *err, size_t errlen);
 /* Write p as an acal-session 1 file. */
 int sim_write_session(FILE *f, const acal_problem *p, const char *comment);
+/* Copy p into q (finished; poses through acal_problem_pose(), so two copies
+ * have identical poses) with the observations in another order: as they
+ * are, by point (point-major, as a tracker may write them), or shuffled by
+ * seed.  Sessions need not be grouped by station.  0, or -1 with err. */
+typedef enum { SIM_ORDER_AS_IS = 0, SIM_ORDER_BY_POINT = 1, SIM_ORDER_SHUFFLED = 2 } sim_order;
+int sim_reorder_obs(const acal_problem *p, acal_problem *q, sim_order order, uint64_t seed, char *err, size_t errlen);
 
 #endif

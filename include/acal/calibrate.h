@@ -132,6 +132,13 @@ typedef struct acal_point_block {
   int32_t nobs;
 } acal_point_block;
 
+/* An index into acal_problem.obs (or a count of observations). */
+#if ACAL_MAX_OBS <= 65535
+typedef uint16_t acal_obs_index;
+#else
+typedef uint32_t acal_obs_index;
+#endif
+
 typedef struct acal_workspace {
   acal_point_block pt[ACAL_MAX_POINTS];
   acal_real B0[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL], e0[ACAL_NUM_GLOBAL];
@@ -148,6 +155,12 @@ typedef struct acal_workspace {
   acal_real loss_sigma, loss_width;
   int32_t num_rejected;
   uint8_t rejected[(ACAL_MAX_OBS + 7) / 8];         /* bit k: observation k left out as an outlier */
+  /* acal_covariance_station_robust(): the observations it used grouped by
+   * station (station s: obs_order[station_start[s] .. station_start[s + 1])),
+   * and their number of stations, the clusters (the Wald test's G) */
+  acal_obs_index obs_order[ACAL_MAX_OBS];
+  acal_obs_index station_start[ACAL_MAX_STATIONS + 1];
+  int32_t num_clusters;
 } acal_workspace;
 
 /* 1 if observation k (index into acal_problem.obs) was rejected as an outlier. */
@@ -180,9 +193,9 @@ const char *acal_param_motion_hint(int k);
 /* Station-clustered covariance (a "sandwich" with one cluster per station):
  * replaces cov_global, cov_X and the sigmas computed by acal_covariance() (call
  * it first) with estimates that also hold when the robot's pose errors, shared
- * by every point at a station, matter.  Needs observations grouped by
- * station (as sessions are written); the cross-covariances (27)-(28) stay
- * Gauss-Markov. */
+ * by every point at a station, matter.  One cluster per station, in any
+ * order of the observations; sets ws->num_clusters.  The cross-covariances
+ * (27)-(28) stay Gauss-Markov. */
 acal_status acal_covariance_station_robust(const acal_problem *p, acal_workspace *ws, acal_result *res);
 
 /* Cross-covariances on request, valid after acal_covariance() with the same ws:
