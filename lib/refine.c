@@ -40,6 +40,15 @@ static acal_real obs_loss(const acal_workspace *ws, const acal_real r[2], acal_r
   return c2 * R_LOG(1 + r2 / c2);
 }
 
+/* Mean curvature tr(psi'(r)) / 2 of one observation's loss, where psi(r) =
+ * w r is its score and w obs_loss()'s weight: 1 for least squares and inside
+ * Huber's corner, w / 2 beyond it (psi = c r / |r|), w^2 for Cauchy. */
+static acal_real obs_curvature(const acal_workspace *ws, acal_real w) {
+  if (ws->loss == ACAL_LOSS_CAUCHY) return w * w;
+  if (ws->loss == ACAL_LOSS_HUBER && w < 1) return w / 2;
+  return 1;
+}
+
 /* The blocks of (15) and the objective at (cam, R, t, X). */
 static acal_status accumulate(const acal_problem *p, acal_workspace *ws, const acal_camera *cam,
                               const acal_real R[9], const acal_real t[3], const acal_real (*X)[3], acal_real *cost) {
@@ -467,12 +476,12 @@ static int order_by_station(const acal_problem *p, acal_workspace *ws) {
  * per-station scores g_s = sum J^T psi(r) over the station's observations,
  * Cov = G/(G-1) sum_s (N^-1 g_s)(N^-1 g_s)^T.  Under a robust loss the score
  * is IRLS-weighted, psi(r) = w(r) r, and N is the same weighted normal matrix
- * (the bread of acal_covariance()); with w = 1 it is least squares.  The
- * solves N^-1 g_s are the reduction (22)-(23): h_s = D (g0_s - sum_i T_i^T
- * g_si) for the globals, A_i^-1 g_si - T_i h_s for point i (T_i = A_i^-1 B_i),
- * so Cov(X_i) = T_i C0 T_i^T + sum_s [a a^T - a b^T - b a^T] with a = A_i^-1
- * g_si, b = T_i h_s, C0 = sum_s h_s h_s^T: points not seen at a station get
- * its T_i h_s term too. */
+ * (acal_covariance()'s) times the loss's relative curvature kappa (below);
+ * with w = 1 it is least squares.  The solves N^-1 g_s are the reduction
+ * (22)-(23): h_s = D (g0_s - sum_i T_i^T g_si) for the globals, A_i^-1 g_si -
+ * T_i h_s for point i (T_i = A_i^-1 B_i), so Cov(X_i) = T_i C0 T_i^T + sum_s
+ * [a a^T - a b^T - b a^T] with a = A_i^-1 g_si, b = T_i h_s, C0 = sum_s h_s
+ * h_s^T: points not seen at a station get its T_i h_s term too. */
 acal_status acal_covariance_station_robust(const acal_problem *p, acal_workspace *ws, acal_result *res) {
   if (!p || !ws || !res || !res->has_covariance) return ACAL_ERR_ARGUMENT;
   const int m = ws->m, N = p->num_points;
@@ -483,6 +492,7 @@ acal_status acal_covariance_station_robust(const acal_problem *p, acal_workspace
   for (int i = 0; i < N; i++) ws->dX[i][0] = ws->dX[i][1] = ws->dX[i][2] = 0; /* per-point scores g_si */
   acal_station_frame f;
   int last = -1;
+  acal_real sum_w = 0, sum_h = 0;
   for (int s = 0; s < p->num_stations; s++) {
     const int lo = ws->station_start[s], hi = ws->station_start[s + 1];
     if (lo == hi) continue;
@@ -491,8 +501,12 @@ acal_status acal_covariance_station_robust(const acal_problem *p, acal_workspace
     for (int q = lo; q < hi; q++) { /* v = g0_s - sum_i T_i^T g_si */
       const acal_obs *o = &p->obs[ws->obs_order[q]];
       acal_station_frame_update(res->R_cg, res->t_cg, p->stations[s].R_g0j, p->stations[s].t_g0j, s, &last, &f);
-      acal_real r[2], Jg[2 * ACAL_NUM_GLOBAL], Jx[6], gx[3];
+      acal_real r[2], Jg[2 * ACAL_NUM_GLOBAL], Jx[6], w, gx[3];
       if (acal_residual(&res->camera, &f, res->X[o->point], o->u, o->v, r, Jg, Jx)) return ACAL_ERR_POINT_BEHIND;
+      obs_loss(ws, r, &w); /* the score J^T w r: accumulate()'s sqrt(w) on both J and r */
+      sum_w += w;
+      sum_h += obs_curvature(ws, w);
+      r[0] *= w; r[1] *= w;
       for (int a = 0; a < m; a++) v[a] += Jg[ws->active[a]] * r[0] + Jg[ACAL_NUM_GLOBAL + ws->active[a]] * r[1];
       for (int c = 0; c < 3; c++) {
         gx[c] = Jx[c] * r[0] + Jx[3 + c] * r[1];
@@ -524,7 +538,11 @@ acal_status acal_covariance_station_robust(const acal_problem *p, acal_workspace
     }
   }
   const int G = ws->num_clusters;
-  acal_real corr = (acal_real)G / (acal_real)(G - 1);
+  /* the bread: the weighted normal matrix N times sum psi' / sum w, the
+   * loss's curvature relative to its IRLS weight (Huber, Robust Statistics,
+   * 1981, ch. 7), which for Cauchy on Gaussian residuals is 0.81 */
+  acal_real kappa = sum_h / sum_w;
+  acal_real corr = (acal_real)G / (acal_real)(G - 1) / (kappa * kappa);
   for (int k = 0; k < ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL; k++) res->cov_global[k] = 0;
   for (int a = 0; a < m; a++)
     for (int d = 0; d < m; d++) res->cov_global[ws->active[a] * ACAL_NUM_GLOBAL + ws->active[d]] = corr * C0[a * m + d];

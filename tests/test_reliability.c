@@ -115,6 +115,51 @@ static void test_robust_loss_without_rejection(void) {
   printf("    snooping on clean data: %d of %d observations rejected\n", RES.summary.rejected, (int)P.num_obs);
 }
 
+/* Station-clustered sigmas under a robust loss: the score is the weighted
+ * residual psi(r) = w(r) r and the bread the same weighted normal matrix
+ * (times the loss's curvature), so with 5% gross outliers and Cauchy the
+ * sigmas match the Monte-Carlo spread and the clean data's clustered sigmas. */
+static void test_station_robust_under_loss(void) {
+  enum { RUNS = ACAL_REAL_IS_FLOAT ? 60 : 120 };
+  static const char *name[4] = {"fx", "u0", "t_x", "t_z"};
+  double sum[4] = {0}, sum2[4] = {0}, rb[4] = {0}, clean[4] = {0}, gm[4] = {0};
+  int n = 0;
+  for (int s = 0; s < RUNS; s++) {
+    sim_config c;
+    sim_config_default(&c);
+    c.points = 10; c.motions = SIM_LARGE; c.seed = 1100 + (uint64_t)s;
+    gen(&c);
+    acal_options o;
+    acal_options_default(&o);
+    o.model = ACAL_MODEL_NONE;
+    o.station_robust_sigma = 1;
+    if (acal_calibrate(&P, &o, &WS, &RES) != ACAL_OK) continue;
+    const double c0[4] = {RES.sigma_camera[ACAL_P_FX], RES.sigma_camera[ACAL_P_U0], RES.sigma_t[0], RES.sigma_t[2]};
+    sim_inject_outliers(&P, 0.05, 10, 50, c.seed, OUT);
+    o.loss = ACAL_LOSS_CAUCHY;
+    o.station_robust_sigma = 0;
+    if (acal_calibrate(&P, &o, &WS, &RES) != ACAL_OK) continue;
+    const double g[4] = {RES.sigma_camera[ACAL_P_FX], RES.sigma_camera[ACAL_P_U0], RES.sigma_t[0], RES.sigma_t[2]};
+    acal_status st = acal_covariance_station_robust(&P, &WS, &RES);
+    CHECK(st == ACAL_OK, "station robust: %s", acal_strerror(st));
+    if (st) continue;
+    const double r[4] = {RES.sigma_camera[ACAL_P_FX], RES.sigma_camera[ACAL_P_U0], RES.sigma_t[0], RES.sigma_t[2]};
+    const double e[4] = {RES.camera.fx - TRUTH.camera.fx, RES.camera.u0 - TRUTH.camera.u0, RES.t_cg[0] - TRUTH.t_cg[0],
+                         RES.t_cg[2] - TRUTH.t_cg[2]};
+    for (int k = 0; k < 4; k++) { sum[k] += e[k]; sum2[k] += e[k] * e[k]; rb[k] += r[k]; clean[k] += c0[k]; gm[k] += g[k]; }
+    n++;
+  }
+  CHECK(n == RUNS, "%d of %d calibrated", n, RUNS);
+  if (n < 2) return;
+  for (int k = 0; k < 4; k++) {
+    double mc = sqrt(sum2[k] / n - (sum[k] / n) * (sum[k] / n)), ratio = rb[k] / n / mc, vs_clean = rb[k] / clean[k];
+    printf("    10 points, 5%% outliers, Cauchy: %-3s MC sigma %.4g; station-clustered %.4g (/MC %.2f, /clean data's %.2f), "
+           "Gauss-Markov %.4g\n", name[k], mc, rb[k] / n, ratio, vs_clean, gm[k] / n);
+    CHECK(ratio > 0.8 && ratio < 1.25, "%s: station-clustered %.2f of MC", name[k], ratio);
+    CHECK(vs_clean > 0.9 && vs_clean < 1.12, "%s: station-clustered %.2f of the clean data's", name[k], vs_clean);
+  }
+}
+
 static uint32_t weak_of(sim_config *c, acal_model model, acal_status *st) {
   gen(c);
   acal_options o;
@@ -185,6 +230,7 @@ int main(int argc, char **argv) {
   static const test_case t[] = {
     {"outlier_target", test_outlier_target},
     {"robust_loss_without_rejection", test_robust_loss_without_rejection},
+    {"station_robust_under_loss", test_station_robust_under_loss},
     {"ill_conditioning", test_ill_conditioning},
   };
   return run_tests(ACAL_REAL_IS_FLOAT ? "reliability-float" : "reliability-double", t, (int)(sizeof t / sizeof t[0]), argc, argv);

@@ -194,8 +194,10 @@ const char *acal_param_motion_hint(int k);
  * replaces cov_global, cov_X and the sigmas computed by acal_covariance() (call
  * it first) with estimates that also hold when the robot's pose errors, shared
  * by every point at a station, matter.  One cluster per station, in any
- * order of the observations; sets ws->num_clusters.  The cross-covariances
- * (27)-(28) stay Gauss-Markov. */
+ * order of the observations; sets ws->num_clusters.  Under the robust loss
+ * in ws (loss != NONE) it is the M-estimator's sandwich: IRLS-weighted
+ * scores and normal matrix.  The cross-covariances (27)-(28) stay
+ * Gauss-Markov. */
 acal_status acal_covariance_station_robust(const acal_problem *p, acal_workspace *ws, acal_result *res);
 
 /* Cross-covariances on request, valid after acal_covariance() with the same ws:
