@@ -1,6 +1,7 @@
 /* libFuzzer target: the solver on random but finite sessions.  The input
  * perturbs a valid simulated cell (drops, moves and corrupts observations,
- * disturbs poses) and picks the options; or, with the first byte odd, builds
+ * disturbs poses, may write them in point order) and picks the options
+ * (station-clustered sigmas among them); or, with the first byte odd, builds
  * a small session from the bytes alone.  Invariants as in fuzz_session.c. */
 #include <math.h>
 #include <stdint.h>
@@ -20,6 +21,8 @@ static size_t len;
 static unsigned byte(void) { return pos < len ? in[pos++] : 0; }
 static double sbyte(void) { return ((double)byte() - 127.5) / 127.5; } /* [-1, 1] */
 
+static int point_major; /* observations in point order, not grouped by station */
+
 static void copy_from_base(void) {
   acal_problem_init(&P, ACAL_ABI);
   acal_problem_set_image(&P, BASE.width, BASE.height);
@@ -36,15 +39,17 @@ static void copy_from_base(void) {
     }
     acal_problem_add_pose_matrix(&P, j, R, t);
   }
-  for (int k = 0; k < BASE.num_obs; k++) {
-    const acal_obs *o = &BASE.obs[k];
-    unsigned op = byte();
-    acal_real u = o->u, v = o->v;
-    if (op < 20) continue;                  /* lost frame */
-    if (op < 30) { u += (acal_real)(400 * sbyte()); v += (acal_real)(400 * sbyte()); }
-    if (op == 30) { u = (acal_real)1e30; }
-    acal_problem_add_obs(&P, o->station, op == 31 ? (o->point + 1) % ACAL_MAX_POINTS : o->point, u, v);
-  }
+  for (int pass = 0; pass < (point_major ? ACAL_MAX_POINTS : 1); pass++)
+    for (int k = 0; k < BASE.num_obs; k++) {
+      const acal_obs *o = &BASE.obs[k];
+      if (point_major && o->point != pass) continue;
+      unsigned op = byte();
+      acal_real u = o->u, v = o->v;
+      if (op < 20) continue;                  /* lost frame */
+      if (op < 30) { u += (acal_real)(400 * sbyte()); v += (acal_real)(400 * sbyte()); }
+      if (op == 30) { u = (acal_real)1e30; }
+      acal_problem_add_obs(&P, o->station, op == 31 ? (o->point + 1) % ACAL_MAX_POINTS : o->point, u, v);
+    }
 }
 
 static void from_bytes(void) {
@@ -79,7 +84,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   acal_options_default(&o);
   o.model = (acal_model)(byte() % 3);
   o.loss = (acal_loss)(byte() % 3);
-  o.reject_outliers = byte() & 1;
+  unsigned flags = byte();
+  o.reject_outliers = flags & 1;
+  o.station_robust_sigma = (flags >> 1) & 1;
+  point_major = (flags >> 2) & 1;
   o.max_iterations = 20;
   if (mode & 1) from_bytes(); else copy_from_base();
   if (acal_problem_finish(&P) != ACAL_OK) return 0;
