@@ -1,6 +1,7 @@
 // Eigen cross-check of the reduction solver: the same normal equations
 // assembled densely from per-observation Jacobians and solved with LDLT give
-// the same step, and the dense inverse gives the same covariance blocks.
+// the same step, and the dense inverse gives the same covariance blocks
+// (Gauss-Markov and station-clustered).
 #include <Eigen/Dense>
 #include <cmath>
 #include <cstdio>
@@ -124,10 +125,71 @@ static void test_covariance_matches_dense_inverse() {
   std::printf("    covariance blocks (24)-(28) vs dense inverse: worst difference %.2e in correlation units\n", worst);
 }
 
+// The station-clustered sandwich under Cauchy with 5% outliers, the
+// observations shuffled: the same as the dense M-estimator sandwich
+// G/(G-1)/kappa^2 N^-1 (sum_s g_s g_s^T) N^-1 with N = J^T W J, g_s the sum of
+// J^T w r over station s and kappa = sum psi' / sum w.
+static acal_problem Q;
+
+static void test_station_clustered_matches_dense() {
+  setup(ACAL_MODEL_FULL);
+  sim_inject_outliers(&P, 0.05, 10, 50, 3, nullptr);
+  char err[100];
+  CHECK(sim_reorder_obs(&P, &Q, SIM_ORDER_SHUFFLED, 5, err, sizeof err) == 0, "reorder: %s", err);
+  P = Q;
+  acal_options o;
+  acal_options_default(&o);
+  o.loss = ACAL_LOSS_CAUCHY;
+  o.station_robust_sigma = 1;
+  CHECK(acal_calibrate(&P, &o, &WS, &RES) == ACAL_OK, "calibrate");
+  Mat J; Vec r;
+  dense_system(WS, J, r);
+  const int m = WS.m, cols = (int)J.cols();
+  const double c2 = std::pow((double)WS.loss_width * (double)WS.loss_sigma, 2);
+  std::vector<Vec> g(P.num_stations, Vec::Zero(cols));
+  Mat N = Mat::Zero(cols, cols);
+  double sum_w = 0, sum_h = 0;
+  for (int k = 0; k < P.num_obs; k++) {
+    Mat Jk = J.middleRows(2 * k, 2);
+    Vec rk = r.segment(2 * k, 2);
+    double w = 1 / (1 + rk.squaredNorm() / c2);
+    N += w * Jk.transpose() * Jk;
+    g[P.obs[k].station] += w * Jk.transpose() * rk;
+    sum_w += w;
+    sum_h += w * w;  // tr(psi')/2 of Cauchy
+  }
+  Mat M = Mat::Zero(cols, cols);
+  int G = 0;
+  for (int s = 0; s < P.num_stations; s++)
+    if (g[s].squaredNorm() > 0) { M += g[s] * g[s].transpose(); G++; }
+  Vec d = N.diagonal().cwiseSqrt().cwiseInverse();
+  Mat Ns = d.asDiagonal() * N * d.asDiagonal();
+  Mat Ninv = d.asDiagonal() * Ns.ldlt().solve(Mat::Identity(cols, cols)) * d.asDiagonal();
+  double kappa = sum_h / sum_w;
+  Mat C = (double)G / (G - 1) / (kappa * kappa) * Ninv * M * Ninv;
+  CHECK(WS.num_clusters == G, "clusters %d, dense %d", (int)WS.num_clusters, G);
+  double worst = 0;
+  auto rel = [&](double a, int i, int j) { return std::fabs(a - C(i, j)) / std::sqrt(C(i, i) * C(j, j)); };
+  for (int a = 0; a < m; a++)
+    for (int b = 0; b < m; b++)
+      worst = std::fmax(worst, rel(RES.cov_global[WS.active[a] * ACAL_NUM_GLOBAL + WS.active[b]], a, b));
+  int missing = 0;
+  for (int i = 0; i < P.num_points; i++) {
+    for (int a = 0; a < 3; a++)
+      for (int b = 0; b < 3; b++) worst = std::fmax(worst, rel(RES.cov_X[i][3 * a + b], m + 3 * i + a, m + 3 * i + b));
+    missing += WS.pt[i].nobs < G;
+  }
+  CHECK(missing > 0, "every point seen at every station: the unseen stations' terms are not tested");
+  CHECK(worst <= 1e-10, "station-clustered covariance differs from the dense sandwich by %.3g (correlation units)", worst);
+  std::printf("    station-clustered covariance, Cauchy, 5%% outliers, shuffled, %d of %d points not seen at every station: "
+              "worst difference from the dense sandwich %.2e in correlation units\n", missing, (int)P.num_points, worst);
+}
+
 int main(int argc, char **argv) {
   static const test_case t[] = {
     {"step_matches_ldlt", test_step_matches_ldlt},
     {"covariance_matches_dense_inverse", test_covariance_matches_dense_inverse},
+    {"station_clustered_matches_dense", test_station_clustered_matches_dense},
   };
   return run_tests("eigen-double", t, (int)(sizeof t / sizeof t[0]), argc, argv);
 }
