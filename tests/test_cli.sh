@@ -131,3 +131,42 @@ t track-black 1 "$bin/acal-track" "$tmp/black.pgm"
 has track-black-says "$tmp/err" "no contrast"
 t sim-images 0 "$bin/acal-sim" --images "$tmp/frames" --motions minimal -o "$tmp/img.acal"
 has sim-images-tracked "$tmp/err" "rendered and tracked"
+# Eye-to-hand: an eye-in-hand session told with inverted poses and a mount
+# line is the same problem; the result says camera -> base and gives the
+# points in the flange frame, which are the eye-in-hand points in the base frame.
+t mount-sim 0 "$bin/acal-sim" --points 8 --seed 3 -o "$tmp/m.acal"
+if /usr/bin/python3 - "$tmp/m.acal" "$tmp/m2h.acal" <<'PY'
+import sys
+import numpy as np
+from scipy.spatial.transform import Rotation
+out = []
+for line in open(sys.argv[1]):
+    f = line.split()
+    if f and f[0] == 'pose':
+        t = np.array([float(x) for x in f[2:5]]); qw, qx, qy, qz = (float(x) for x in f[5:9])
+        Ri = Rotation.from_quat([qx, qy, qz, qw]).as_matrix().T
+        q = Rotation.from_matrix(Ri).as_quat()
+        line = 'pose %s %.9f %.9f %.9f %.12f %.12f %.12f %.12f\n' % (f[1], *(-Ri @ t), q[3], q[0], q[1], q[2])
+    out.append(line)
+    if f and f[0] == 'image': out.append('mount eye-to-hand\n')
+open(sys.argv[2], 'w').writelines(out)
+PY
+then
+  t mount-in-hand 0 "$bin/acal-calibrate" "$tmp/m.acal" --model none -o "$tmp/m.json"
+  t mount-to-hand 0 "$bin/acal-calibrate" "$tmp/m2h.acal" --model none -o "$tmp/m2h.json"
+  has mount-to-hand-text "$tmp/out" "camera -> base"
+  if /usr/bin/python3 - "$tmp/m.json" "$tmp/m2h.json" > "$tmp/mcmp" 2>&1 <<'PY'
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+assert a['mount'] == 'eye-in-hand' and b['mount'] == 'eye-to-hand' and b['points_frame'] == 'gripper', 'mount keys'
+assert 'hand_eye' not in b and 'camera_base' in b, 'camera_base replaces hand_eye'
+d = max(abs(x - y) for x, y in zip(a['hand_eye']['t'], b['camera_base']['t']))
+d = max([d] + [abs(x - y) for p, q in zip(a['points_base'], b['points']) for x, y in zip(p, q)])
+s = max(abs(x - y) / x for p, q in zip(a['sigma']['points_base'], b['sigma']['points']) for x, y in zip(p, q))
+assert d < 1e-3 and s < 1e-3, 'differ by %.3g mm, sigmas by %.3g relative' % (d, s)
+print('agree to %.2g mm, sigmas to %.2g' % (d, s))
+PY
+  then echo "PASS cli/mount-dual-agrees: $(cat "$tmp/mcmp")"; else echo "FAIL cli/mount-dual-agrees: $(tail -2 "$tmp/mcmp")"; fi
+else
+  echo "FAIL cli/mount-dual-session: /usr/bin/python3 with numpy and scipy needed (Debian: python3-scipy)"
+fi

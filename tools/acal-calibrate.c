@@ -131,7 +131,8 @@ int main(int argc, char **argv) {
     int k = acal_param_at_slot(sl);
     const acal_param_info *q = &acal_params[k];
     if (q->kind != ACAL_PARAM_CAMERA && sl > 0 && acal_params[acal_param_at_slot(sl - 1)].kind == ACAL_PARAM_CAMERA)
-      printf("hand-eye (X_g = R_cg X_c + t_cg)\n");
+      printf(problem.mount == ACAL_MOUNT_EYE_TO_HAND ? "camera -> base (eye-to-hand: X_b = R X_c + t)\n"
+                                                     : "hand-eye (X_g = R_cg X_c + t_cg)\n");
     row(q->symbol, acal_param_value(&res, k) * q->scale, acal_param_sigma(&res, k) * q->scale, has_truth,
         acal_param_value(&truth, k) * q->scale, q->unit);
   }
@@ -142,12 +143,19 @@ int main(int argc, char **argv) {
            sqrt(pow(res.t_cg[0] - truth.t_cg[0], 2) + pow(res.t_cg[1] - truth.t_cg[1], 2) + pow(res.t_cg[2] - truth.t_cg[2], 2)));
   }
   int show = res.num_points < 8 ? res.num_points : 8;
-  printf("points in <c0> (mm)%s\n", res.num_points > show ? ", first 8" : "");
+  /* eye-to-hand: in the flange frame the points are fixed in (acal_point_user_frame) */
+  const int to_hand = problem.mount == ACAL_MOUNT_EYE_TO_HAND;
+  printf("points in %s (mm)%s\n", to_hand ? "the flange frame" : "<c0>", res.num_points > show ? ", first 8" : "");
   for (int i = 0; i < show; i++) {
-    printf("  %3d  %10.4f %10.4f %10.4f  +- %.4f %.4f %.4f", i, res.X[i][0], res.X[i][1], res.X[i][2],
-           res.sigma_X[i][0], res.sigma_X[i][1], res.sigma_X[i][2]);
-    if (has_truth && i < truth.num_points)
-      printf("  err %+.4f %+.4f %+.4f", res.X[i][0] - truth.X[i][0], res.X[i][1] - truth.X[i][1], res.X[i][2] - truth.X[i][2]);
+    acal_real X[3], S[3], Xt[3], C[9];
+    for (int k = 0; k < 3; k++) { X[k] = res.X[i][k]; S[k] = res.sigma_X[i][k]; Xt[k] = i < truth.num_points ? truth.X[i][k] : 0; }
+    if (to_hand) {
+      if (acal_point_user_frame(&problem, &ws, &res, i, X, C) != ACAL_OK) continue;
+      for (int k = 0; k < 3; k++) S[k] = sqrt(fmax(C[4 * k], 0));
+      if (has_truth && i < truth.num_points) acal_point_user_frame(&problem, NULL, &truth, i, Xt, NULL);
+    }
+    printf("  %3d  %10.4f %10.4f %10.4f  +- %.4f %.4f %.4f", i, X[0], X[1], X[2], S[0], S[1], S[2]);
+    if (has_truth && i < truth.num_points) printf("  err %+.4f %+.4f %+.4f", X[0] - Xt[0], X[1] - Xt[1], X[2] - Xt[2]);
     printf("\n");
   }
   return 0;

@@ -60,7 +60,10 @@ void tool_write_result_json(FILE *f, const acal_result *r, const acal_problem *p
     fprintf(f, "%s\"%s\": ", n++ ? ", " : "", acal_params[k].json);
     jnum(f, acal_param_value(r, k));
   }
-  fprintf(f, "},\n  \"hand_eye\": {\"R\": [");
+  const int to_hand = p && p->mount == ACAL_MOUNT_EYE_TO_HAND;
+  if (p) fprintf(f, "},\n  \"mount\": \"%s\"", to_hand ? "eye-to-hand" : "eye-in-hand");
+  /* eye-to-hand: the solver's hand-eye transform is camera -> base (acal_mount) */
+  fprintf(f, "%s\n  \"%s\": {\"R\": [", p ? "," : "},", to_hand ? "camera_base" : "hand_eye");
   for (int a = 0; a < 3; a++) {
     fprintf(f, "%s[", a ? ", " : "");
     for (int b = 0; b < 3; b++) { if (b) fprintf(f, ", "); jnum(f, r->R_cg[3 * a + b]); }
@@ -70,10 +73,23 @@ void tool_write_result_json(FILE *f, const acal_result *r, const acal_problem *p
   jparams(f, r, ACAL_PARAM_TRANSLATION, 0);
   fprintf(f, ", ");
   jparams(f, r, ACAL_PARAM_ROTATION, 0);
-  fprintf(f, "},\n  \"points\": [");
+  /* points in <c0>; eye-to-hand reports them in the flange frame they are
+   * fixed in and keeps <c0> as points_camera, eye-in-hand adds points_base */
+  const int user = p && p->finished;
+  fprintf(f, "},\n  \"%s\": [", to_hand && user ? "points_camera" : "points");
   for (int i = 0; i < r->num_points; i++)
     fprintf(f, "%s[%.6f, %.6f, %.6f]", i ? ", " : "", (double)r->X[i][0], (double)r->X[i][1], (double)r->X[i][2]);
   fprintf(f, "]");
+  if (user) {
+    fprintf(f, ",\n  \"%s\": [", to_hand ? "points" : "points_base");
+    for (int i = 0; i < r->num_points; i++) {
+      acal_real X[3];
+      acal_point_user_frame(p, NULL, r, i, X, NULL);
+      fprintf(f, "%s[%.6f, %.6f, %.6f]", i ? ", " : "", (double)X[0], (double)X[1], (double)X[2]);
+    }
+    fprintf(f, "]");
+    if (to_hand) fprintf(f, ",\n  \"points_frame\": \"gripper\"");
+  }
   if (with_sigma && r->has_covariance) {
     fprintf(f, ",\n  \"sigma\": {");
     for (int k = 0; k < ACAL_NUM_CAMERA; k++) { fprintf(f, "%s\"%s\": ", k ? ", " : "", acal_params[k].json); jnum(f, r->sigma_camera[k]); }
@@ -81,10 +97,21 @@ void tool_write_result_json(FILE *f, const acal_result *r, const acal_problem *p
     jparams(f, r, ACAL_PARAM_ROTATION, 1);
     fprintf(f, ", ");
     jparams(f, r, ACAL_PARAM_TRANSLATION, 1);
-    fprintf(f, ", \"points\": [");
+    fprintf(f, ", \"%s\": [", to_hand && user ? "points_camera" : "points");
     for (int i = 0; i < r->num_points; i++)
       fprintf(f, "%s[%.6g, %.6g, %.6g]", i ? ", " : "", (double)r->sigma_X[i][0], (double)r->sigma_X[i][1], (double)r->sigma_X[i][2]);
-    fprintf(f, "]},\n  \"sigma0_px\": "); jnum(f, r->summary.sigma0_px);
+    fprintf(f, "]");
+    if (user && ws) { /* the user-frame points' sigmas include the hand-eye's share (eq. 28) */
+      fprintf(f, ", \"%s\": [", to_hand ? "points" : "points_base");
+      for (int i = 0; i < r->num_points; i++) {
+        acal_real X[3], C[9];
+        if (acal_point_user_frame(p, ws, r, i, X, C) != ACAL_OK) C[0] = C[4] = C[8] = NAN;
+        fprintf(f, "%s[%.6g, %.6g, %.6g]", i ? ", " : "", sqrt(fmax((double)C[0], 0)), sqrt(fmax((double)C[4], 0)),
+                sqrt(fmax((double)C[8], 0)));
+      }
+      fprintf(f, "]");
+    }
+    fprintf(f, "},\n  \"sigma0_px\": "); jnum(f, r->summary.sigma0_px);
     fprintf(f, ",\n  \"rms_px\": "); jnum(f, r->summary.rms_px);
     fprintf(f, ",\n  \"iterations\": %d", r->summary.iterations);
     fprintf(f, ",\n  \"stop\": \"%s\"", acal_stop_name(r->summary.stop));
@@ -314,10 +341,17 @@ int tool_read_result_file(const char *path, acal_result *r, tool_result_file *in
   const char *what = p.err;
   memset(r, 0, sizeof *r);
   if (root) {
-    const jv *cam = jget(root, "camera"), *he = jget(root, "hand_eye"), *pts = jget(root, "points");
+    /* eye-to-hand: camera -> base is the solver's hand-eye, points_camera its <c0> points */
+    const jv *mount = jget(root, "mount");
+    info->mount = mount && mount->type == 's' && !strcmp(mount->str, "eye-to-hand") ? ACAL_MOUNT_EYE_TO_HAND
+                                                                                    : ACAL_MOUNT_EYE_IN_HAND;
+    const int to_hand = info->mount == ACAL_MOUNT_EYE_TO_HAND;
+    const jv *cam = jget(root, "camera"), *he = jget(root, to_hand ? "camera_base" : "hand_eye");
+    const jv *pts = jget(root, "points_camera");
+    if (!pts) pts = jget(root, "points");
     const jv *model = jget(root, "model");
     const jv *R = jget(he, "R"), *t = jget(he, "t");
-    what = "missing or malformed camera, hand_eye or points";
+    what = to_hand ? "missing or malformed camera, camera_base or points" : "missing or malformed camera, hand_eye or points";
     int cam_ok = cam != NULL; /* the parameters of every model are required, the lens's optional */
     for (int k = 0; k < ACAL_NUM_CAMERA && cam_ok; k++)
       if (jparam(cam, k, acal_camera_param(&r->camera, k)) && (acal_params[k].models & ACAL_MODEL_BIT(ACAL_MODEL_NONE)))
@@ -345,7 +379,8 @@ int tool_read_result_file(const char *path, acal_result *r, tool_result_file *in
                            : q->kind == ACAL_PARAM_ROTATION ? &r->sigma_rpy[q->index] : &r->sigma_t[q->index];
           if (!jparam(sg, k, out)) info->sigma_have |= 1u << k;
         }
-        const jv *sp = jget(sg, "points");
+        const jv *sp = jget(sg, "points_camera");
+        if (!sp) sp = jget(sg, "points");
         if (sp && sp->type == 'a' && sp->count == pts->count) {
           info->sigma_points = 1;
           for (int i = 0; i < sp->count; i++) {

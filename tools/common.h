@@ -29,6 +29,7 @@ typedef struct tool_result_file {
   int width, height;   /* "image", 0 x 0 if absent */
   uint32_t sigma_have; /* bit k: the "sigma" object has global k (acal_params[k]) */
   int sigma_points;    /* 1: it has a sigma for every point ("points") */
+  int mount;           /* acal_mount of "mount" (eye-in-hand if absent) */
 } tool_result_file;
 int tool_read_result_file(const char *path, acal_result *r, tool_result_file *info);
 
