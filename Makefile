@@ -102,7 +102,21 @@ $(B)/san/test/test_eigen: tests/test_eigen.cpp tests/check.c tests/check.h $(TOO
 	$(CXX) -std=c++17 -O1 -g $(SAN) $(WARN) -Wno-deprecated-copy -Iinclude -Itools -Itests -isystem $(EIGEN_INC) $(REALDEF) $(HOST_LIMITS) \
 	  $< $(B)/san/test/check.o $(B)/san/test/common.o $(B)/san/test/sim.o $(B)/san/libactivecal.a -lm -o $@
 
-TEST_BINS := $(UNIT_TESTS:%=$(B)/san/test/%) $(C_TOOLS:%=$(B)/san/bin/%) $(B)/test/test_noalloc
+# The unit tests once more under clang's sanitizers: its UBSan also checks
+# float-to-int conversions (float-cast-overflow), which GCC's -fsanitize=undefined leaves out.
+CLANG ?= clang
+CLANG_SAN := $(SAN) -fsanitize=float-cast-overflow
+CLANG_SAN_OBJ := $(LIB_SRC:lib/%.c=$(B)/san-clang/obj/%.o)
+$(B)/san-clang/obj/%.o: lib/%.c $(HDR)
+	@mkdir -p $(dir $@)
+	$(CLANG) -O1 -g $(CLANG_SAN) $(LIB_CFLAGS) -c $< -o $@
+$(B)/san-clang/libactivecal.a: $(CLANG_SAN_OBJ)
+	rm -f $@ && ar rcs $@ $^
+$(B)/san-clang/test/%: tests/%.c tests/check.c tests/check.h $(TOOL_COMMON) $(TOOL_HDR) $(B)/san-clang/libactivecal.a
+	@mkdir -p $(dir $@)
+	$(CLANG) -O1 -g $(CLANG_SAN) $(TOOL_CFLAGS) -Itests $< tests/check.c $(TOOL_COMMON) $(B)/san-clang/libactivecal.a -lm -o $@
+
+TEST_BINS := $(UNIT_TESTS:%=$(B)/san/test/%) $(UNIT_TESTS:%=$(B)/san-clang/test/%) $(C_TOOLS:%=$(B)/san/bin/%) $(B)/test/test_noalloc
 ifeq ($(REAL),double)
   TEST_BINS += $(B)/san/test/test_eigen
 endif
@@ -116,7 +130,6 @@ test: deps
 	sh tests/run.sh
 
 # ---- fuzzing (libFuzzer; clang) ----
-CLANG ?= clang
 FUZZ_LIMITS := -DACAL_MAX_POINTS=16 -DACAL_MAX_STATIONS=64
 FUZZ_TARGETS := session solver plan blob can
 FUZZ_SECONDS ?= 300

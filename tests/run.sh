@@ -1,5 +1,6 @@
 #!/bin/sh
-# Run every test program of both precisions; each prints PASS/FAIL lines.
+# Run every test program of both precisions (the unit tests under GCC's and
+# clang's sanitizers); each prints PASS/FAIL lines.
 # A program that crashes or exits non-zero without a FAIL line counts as a
 # failure of its own.  Ends with "N passed, N failed".
 top=$(cd "$(dirname "$0")/.." && pwd)
@@ -25,8 +26,10 @@ run() { # name command...
 for b in build build-float; do
   for t in test_model test_session test_solver test_reliability test_plan test_active test_blob test_can; do
     run "$b/$t" "$b/san/test/$t"
+    run "$b/clang/$t" "$b/san-clang/test/$t"
   done
   run "$b/identify" sh tests/test_identify.sh "$b/san/test/test_identify"
+  run "$b/clang/identify" sh tests/test_identify.sh "$b/san-clang/test/test_identify"
   run "$b/cli" sh tests/test_cli.sh "$b/san/bin"
   run "$b/noalloc" "$b/test/test_noalloc"
 done
