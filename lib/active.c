@@ -176,30 +176,44 @@ static int seen_at(const acal_problem *p, int32_t j, int32_t point, acal_real *u
   return 0;
 }
 
+/* A prediction is of use to a tracker within the image widened by its own
+ * size on every side.  Beyond lies a point near the camera plane, whose
+ * finite projection may exceed any pixel coordinate (and int). */
+static int near_image(const acal_problem *p, acal_real u, acal_real v) {
+  acal_real w = (acal_real)p->width, h = (acal_real)p->height;
+  return u >= -w && u <= 2 * w && v >= -h && v <= 2 * h;
+}
+
 acal_status acal_active_predict(const acal_active *a, int32_t point, acal_real *u, acal_real *v) {
   if (!a || !u || !v || point < 0 || point >= ACAL_MAX_POINTS) return ACAL_ERR_ARGUMENT;
   if (a->state != ACAL_ACTIVE_MOVE) return ACAL_ERR_STATE;
+  acal_real pu, pv;
   if (a->phase == ACAL_PHASE_PLANNED) {
     if (point >= a->initial.num_points) return ACAL_ERR_EMPTY;
+    const acal_camera *c = &a->initial.camera;
     acal_real ub, vb;
     acal_station_frame f;
     acal_station_frame_at(a->initial.R_cg, a->initial.t_cg, a->R_bg0, a->t_bg0, a->target_R, a->target_t, &f);
-    if (acal_project(&a->initial.camera, &f, a->initial.X[point], &ub, &vb)) return ACAL_ERR_POINT_BEHIND;
-    return acal_distort(&a->initial.camera, ub, vb, u, v) ? ACAL_ERR_POINT_BEHIND : ACAL_OK;
+    if (acal_project(c, &f, a->initial.X[point], &ub, &vb)) return ACAL_ERR_POINT_BEHIND;
+    if (!near_image(&a->problem, c->u0 + ub, c->v0 + vb)) return ACAL_ERR_OUT_OF_VIEW;
+    if (acal_distort(c, ub, vb, &pu, &pv)) return ACAL_ERR_POINT_BEHIND;
+  } else {
+    /* initial phase: the two previous steps of this station's axis motion */
+    int32_t j = a->station;
+    acal_real u1, v1, u2, v2;
+    if (j == 0) return ACAL_ERR_EMPTY;
+    int k = initial_step(j, NULL);
+    int32_t j1 = k >= 2 ? j - AXIS_MOTIONS : 0, j2 = k >= 3 ? j - 2 * AXIS_MOTIONS : 0;
+    if (!seen_at(&a->problem, j1, point, &u1, &v1)) {
+      if (!seen_at(&a->problem, 0, point, &u1, &v1)) return ACAL_ERR_EMPTY; /* previous step lost: start over */
+      j1 = 0;
+    }
+    if (j1 == 0 || !seen_at(&a->problem, j2, point, &u2, &v2)) { pu = u1; pv = v1; }
+    else { pu = 2 * u1 - u2; pv = 2 * v1 - v2; }
   }
-  /* initial phase: the two previous steps of this station's axis motion */
-  int32_t j = a->station;
-  acal_real u1, v1, u2, v2;
-  if (j == 0) return ACAL_ERR_EMPTY;
-  int k = initial_step(j, NULL);
-  int32_t j1 = k >= 2 ? j - AXIS_MOTIONS : 0, j2 = k >= 3 ? j - 2 * AXIS_MOTIONS : 0;
-  if (!seen_at(&a->problem, j1, point, &u1, &v1)) {
-    if (!seen_at(&a->problem, 0, point, &u1, &v1)) return ACAL_ERR_EMPTY; /* previous step lost: start over */
-    j1 = 0;
-  }
-  if (j1 == 0 || !seen_at(&a->problem, j2, point, &u2, &v2)) { *u = u1; *v = v1; return ACAL_OK; }
-  *u = 2 * u1 - u2;
-  *v = 2 * v1 - v2;
+  if (!near_image(&a->problem, pu, pv)) return ACAL_ERR_OUT_OF_VIEW;
+  *u = pu;
+  *v = pv;
   return ACAL_OK;
 }
 

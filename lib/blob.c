@@ -334,7 +334,7 @@ acal_status acal_tracker_add(acal_tracker *t, const acal_blob *b, int *id) {
 }
 
 acal_status acal_tracker_update(acal_tracker *t, const acal_frame *f, const acal_real (*pred)[2], acal_detect_work *w) {
-  if (!t || !w || !(t->gate_px > 0)) return ACAL_ERR_ARGUMENT;
+  if (!t || !w || !(t->gate_px > 0) || !acal_isfinite(t->gate_px)) return ACAL_ERR_ARGUMENT;
   if (!frame_ok(f)) return ACAL_ERR_FRAME;
   for (int id = 0; id < t->num_tracks; id++) {
     acal_track *k = &t->track[id];
@@ -342,13 +342,17 @@ acal_status acal_tracker_update(acal_tracker *t, const acal_frame *f, const acal
     if (pred && acal_isfinite(pred[id][0]) && acal_isfinite(pred[id][1])) { pu = pred[id][0]; pv = pred[id][1]; }
     acal_real half = t->gate_px + R_C(1.5) * k->blob.a + 4;
     acal_real fx0 = pu - half - (acal_real)f->origin_x, fy0 = pv - half - (acal_real)f->origin_y;
-    int x0 = fx0 < 0 ? 0 : (int)fx0, y0 = fy0 < 0 ? 0 : (int)fy0;
     acal_real fx1 = fx0 + 2 * half, fy1 = fy0 + 2 * half;
-    int x1 = fx1 >= (acal_real)f->width ? f->width - 1 : (int)fx1, y1 = fy1 >= (acal_real)f->height ? f->height - 1 : (int)fy1;
+    /* a region that misses the frame (NaN included) is not converted: a
+     * finite prediction may lie beyond any int */
+    int inside = fx1 >= 0 && fy1 >= 0 && fx0 < (acal_real)f->width && fy0 < (acal_real)f->height;
+    int x0 = !inside || fx0 < 0 ? 0 : (int)fx0, y0 = !inside || fy0 < 0 ? 0 : (int)fy0;
+    int x1 = !inside || fx1 >= (acal_real)f->width ? f->width - 1 : (int)fx1;
+    int y1 = !inside || fy1 >= (acal_real)f->height ? f->height - 1 : (int)fy1;
     acal_track_state state = ACAL_TRACK_LOST;
     acal_blob best;
     memset(&best, 0, sizeof best);
-    if (acal_isfinite(pu) && acal_isfinite(pv) && fx1 >= 0 && fy1 >= 0 && x0 < f->width && y0 < f->height && x1 > x0 && y1 > y0) {
+    if (inside && x1 > x0 && y1 > y0) {
       acal_frame roi = {f->px + (size_t)y0 * (size_t)f->stride + (size_t)x0, x1 - x0 + 1, y1 - y0 + 1, f->stride,
                         f->origin_x + x0, f->origin_y + y0};
       acal_blob cand[4];

@@ -104,12 +104,22 @@ acal_status acal_plan_motions(const acal_problem *p, const acal_result *r, const
       !(lim->gamma_step_deg > 0) || !(lim->alpha_step_deg > 0) || !(lim->gamma_max_deg >= 0) || lim->grid < 0 ||
       !(lim->margin_px >= 0) || lim->min_points_per_level < 1)
     return ACAL_ERR_ARGUMENT;
+  const int N = r->num_points;
+  /* g x g translations per level: a grid of 1 has no spacing (divides by
+   * g - 1), and no level may need more stations than a plan holds; the
+   * counts are bounded before they become ints */
+  int g = lim->grid;
+  if (g == 0) { g = 2; while ((int64_t)g * g * N < lim->min_points_per_level && g * g <= ACAL_MAX_STATIONS) g++; }
+  if (g == 1 || (int64_t)g * g > ACAL_MAX_STATIONS) return ACAL_ERR_PLAN_GRID;
+  acal_real ngam_r = lim->gamma_max_deg / lim->gamma_step_deg, nalp_r = 360 / lim->alpha_step_deg;
+  if (!(nalp_r <= (acal_real)ACAL_MAX_STATIONS) || !(ngam_r * (nalp_r + 1) <= (acal_real)ACAL_MAX_STATIONS))
+    return ACAL_ERR_PLAN_STEP;
+  const int ngam = (int)(ngam_r + R_C(1e-6)), nalp = (int)(nalp_r - R_C(1e-6)) + 1;
   planner pl = {p, r, lim, {0}, {0}, {0}, plan};
   acal_mat3_mul(p->R_bg0, r->R_cg, pl.Rbc0);
   acal_mat3_vec(p->R_bg0, r->t_cg, pl.tbc0);
   for (int k = 0; k < 3; k++) pl.tbc0[k] += p->t_bg0[k];
   acal_real Xc[3] = {0, 0, 0}; /* centroid in <c0> */
-  const int N = r->num_points;
   for (int i = 0; i < N; i++) for (int k = 0; k < 3; k++) Xc[k] += r->X[i][k] / (acal_real)N;
   acal_mat3_vec(pl.Rbc0, Xc, pl.Cb);
   for (int k = 0; k < 3; k++) pl.Cb[k] += pl.tbc0[k];
@@ -123,8 +133,6 @@ acal_status acal_plan_motions(const acal_problem *p, const acal_result *r, const
   memcpy(s0->t_bg, p->t_bg0, sizeof s0->t_bg);
   s0->kind = ACAL_PLAN_REFERENCE;
   s0->level = 0;
-  int g = lim->grid;
-  if (g == 0) { g = 2; while (g * g * N < lim->min_points_per_level) g++; }
   const acal_camera *c = &r->camera;
   /* one pixel inside the margin, so that the grid's outer stations pass in_view() */
   acal_real m = lim->margin_px + 1, w = (acal_real)p->width - 1, h = (acal_real)p->height - 1;
@@ -161,8 +169,6 @@ acal_status acal_plan_motions(const acal_problem *p, const acal_result *r, const
     }
     /* rotations: on the sphere of radius d around the centroid, looking at it;
      * tilt gamma about the axis at azimuth alpha in the image plane */
-    int ngam = (int)(lim->gamma_max_deg / lim->gamma_step_deg + R_C(1e-6));
-    int nalp = (int)(360 / lim->alpha_step_deg - R_C(1e-6)) + 1;
     for (int ig = 1; ig <= ngam; ig++)
       for (int ia = 0; ia < nalp; ia++) {
         acal_real gam = lim->gamma_step_deg * (acal_real)ig * DEG, alp = lim->alpha_step_deg * (acal_real)ia * DEG;

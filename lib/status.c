@@ -39,6 +39,9 @@ const char *acal_strerror(acal_status s) {
     case ACAL_ERR_CAN_CRC: return "CAN segmented message: CRC mismatch (message dropped)";
     case ACAL_ERR_TIMEOUT: return "timed out waiting for the robot or the camera";
     case ACAL_ERR_DEVICE: return "device error: a CAN, camera or GPIO device failed or vanished";
+    case ACAL_ERR_OUT_OF_VIEW: return "predicted image position more than an image size outside the image (a point near the camera plane)";
+    case ACAL_ERR_PLAN_GRID: return "plan grid must be 0 (automatic) or 2 and more, with at most ACAL_MAX_STATIONS translations per level";
+    case ACAL_ERR_PLAN_STEP: return "plan rotation steps too small for their range (more rotations per level than ACAL_MAX_STATIONS)";
     case ACAL_STATUS_COUNT: break;
   }
   return "unknown status";

@@ -182,6 +182,58 @@ static void test_one_frame_per_station(void) {
   CHECK(acal_active_predict(&A, 0, &ref[0][0], &ref[0][1]) == ACAL_ERR_STATE, "no prediction when done");
 }
 
+/* acal_active_predict() for a point that lies nearly in the camera plane at
+ * the target (planned phase): its projection is finite but far outside the
+ * image (beyond what a tracker's pixel coordinates hold), and is refused by
+ * name instead of handed to the tracker. */
+static void test_prediction_near_camera_plane(void) {
+  sim_config c;
+  sim_config_default(&c);
+  c.seed = 8;
+  make_truth(&c);
+  sim_rng rng;
+  sim_rng_seed(&rng, 8);
+  acal_active_config cfg;
+  acal_active_config_default(&cfg);
+  cfg.depth_levels = 1;
+  acal_real R0[9], t0[3];
+  sim_base_pose(R0, t0);
+  CHECK(acal_active_start(&A, &cfg, R0, t0, c.width, c.height, ACAL_ABI) == ACAL_OK, "start");
+  for (int steps = 0; steps < 1000 && A.phase == ACAL_PHASE_INITIAL &&
+                      (A.state == ACAL_ACTIVE_MOVE || A.state == ACAL_ACTIVE_COMPUTE); steps++) {
+    if (A.state == ACAL_ACTIVE_COMPUTE) { acal_active_compute(&A); continue; }
+    int pi[ACAL_MAX_POINTS];
+    uint16_t pts[ACAL_MAX_POINTS];
+    acal_real u[ACAL_MAX_POINTS], v[ACAL_MAX_POINTS];
+    int n = sim_observe(&c, &TRUTH, &rng, A.target_R, A.target_t, A.station != 0, pi, u, v);
+    for (int k = 0; k < n; k++) pts[k] = (uint16_t)pi[k];
+    if (acal_active_report(&A, A.station, A.target_R, A.target_t, n, pts, u, v)) break;
+  }
+  CHECK(A.state == ACAL_ACTIVE_MOVE && A.phase == ACAL_PHASE_PLANNED, "planned phase: %s (%s)",
+        acal_active_state_name(A.state), acal_strerror(A.status));
+  if (A.phase != ACAL_PHASE_PLANNED) return;
+  /* the flange at station 0's orientation, moved so that point 0 sits at
+   * (50, 0, eps) mm in the camera: camera (base) = R_bg0 R_cg, moves with the flange */
+  acal_real Rbc0[9], want[3], d[3];
+  acal_mat3_mul(A.R_bg0, A.initial.R_cg, Rbc0);
+  static const double eps[] = {10, 1, 1e-2, 1e-4, 1e-6};
+  int refused = 0;
+  for (int e = 0; e < 5; e++) {
+    want[0] = A.initial.X[0][0] - 50; want[1] = A.initial.X[0][1]; want[2] = A.initial.X[0][2] - (acal_real)eps[e];
+    acal_mat3_vec(Rbc0, want, d);
+    memcpy(A.target_R, A.R_bg0, sizeof A.target_R);
+    for (int k = 0; k < 3; k++) A.target_t[k] = A.t_bg0[k] + d[k];
+    acal_real u = 0, v = 0;
+    acal_status st = acal_active_predict(&A, 0, &u, &v);
+    CHECK(st == ACAL_OK || st == ACAL_ERR_OUT_OF_VIEW || st == ACAL_ERR_POINT_BEHIND, "eps %g: %s", eps[e], acal_strerror(st));
+    if (st == ACAL_OK)
+      CHECK(u >= -c.width && u <= 2 * c.width && v >= -c.height && v <= 2 * c.height, "eps %g mm: predicted at %g %g",
+            eps[e], (double)u, (double)v);
+    refused += st == ACAL_ERR_OUT_OF_VIEW;
+  }
+  CHECK(refused >= 2, "%d of 5 refused as out of view", refused);
+}
+
 static void test_misuse_and_faults(void) {
   sim_config c;
   sim_config_default(&c);
@@ -235,7 +287,8 @@ int main(int argc, char **argv) {
     {"full_procedure", test_full_procedure},
     {"plan_levels", test_plan_levels},
     {"one_frame_per_station", test_one_frame_per_station},
+    {"prediction_near_camera_plane", test_prediction_near_camera_plane},
     {"misuse_and_faults", test_misuse_and_faults},
   };
-  return run_tests(ACAL_REAL_IS_FLOAT ? "active-float" : "active-double", t, 4, argc, argv);
+  return run_tests(ACAL_REAL_IS_FLOAT ? "active-float" : "active-double", t, 5, argc, argv);
 }

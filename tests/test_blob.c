@@ -244,6 +244,47 @@ static void test_tracking(void) {
   CHECK(tr.track[1].state == ACAL_TRACK_LOST, "a track with nothing near is lost: state %d", tr.track[1].state);
 }
 
+/* Predictions and tracks far outside the frame, finite but beyond any int
+ * (a point near the camera plane projects there): the track is lost, and no
+ * region of interest is converted from them (clang's float-cast-overflow
+ * sanitizer checks the conversions).  A gate that is not finite is refused. */
+static void test_huge_predictions(void) {
+  scene_init();
+  render_config rc;
+  render_config_default(&rc);
+  SCENE.num_points = 2;
+  SCENE.X[0][0] = -20; SCENE.X[0][1] = 0; SCENE.X[0][2] = 180;
+  SCENE.X[1][0] = 20; SCENE.X[1][1] = 5; SCENE.X[1][2] = 180;
+  sim_rng rng;
+  sim_rng_seed(&rng, 4);
+  render_frame(&rc, &SCENE, &ID, W, H, IMG, &rng, 0);
+  acal_frame f = {IMG, W, H, W, 0, 0};
+  static acal_tracker tr;
+  acal_tracker_init(&tr, NULL);
+  acal_blob b[4];
+  int n = 0;
+  CHECK(acal_detect(&f, &tr.opt, &WORK, b, 4, &n, NULL) == ACAL_OK && n == 2, "two discs");
+  for (int k = 0; k < n; k++) acal_tracker_add(&tr, &b[k], NULL);
+  static const double far[] = {2147483648.0, 4294967296.0, -4294967296.0, 1e30, -1e30};
+  for (int k = 0; k < 5; k++)
+    for (int axis = 0; axis < 2; axis++) {
+      acal_real pred[2][2] = {{b[0].u, b[0].v}, {b[1].u, b[1].v}};
+      pred[0][axis] = (acal_real)far[k];
+      CHECK(acal_tracker_update(&tr, &f, (const acal_real(*)[2])pred, &WORK) == ACAL_OK, "update");
+      CHECK(tr.track[0].state == ACAL_TRACK_LOST && tr.track[1].state == ACAL_TRACK_OK,
+            "prediction %g on axis %d: states %d %d", far[k], axis, tr.track[0].state, tr.track[1].state);
+    }
+  /* the constant-velocity prediction of a track started far away */
+  acal_blob away = b[1];
+  away.u = (acal_real)1e30;
+  int id = -1;
+  CHECK(acal_tracker_add(&tr, &away, &id) == ACAL_OK && id == 2, "add");
+  CHECK(acal_tracker_update(&tr, &f, NULL, &WORK) == ACAL_OK && tr.track[2].state == ACAL_TRACK_LOST &&
+        tr.track[0].state == ACAL_TRACK_OK, "track from far away: state %d", tr.track[2].state);
+  tr.gate_px = (acal_real)INFINITY;
+  CHECK(acal_tracker_update(&tr, &f, NULL, &WORK) == ACAL_ERR_ARGUMENT, "infinite gate refused");
+}
+
 /* acal_tracker_relocate() on blob lists: a constellation moved far, with a
  * spurious blob and a little change of shape, is found under the right ids;
  * twin constellations and a blob two tracks claim are not guessed. */
@@ -303,6 +344,7 @@ int main(int argc, char **argv) {
     {"random_frames", test_random_frames},
     {"tracking", test_tracking},
     {"relocation", test_relocation},
+    {"huge_predictions", test_huge_predictions},
   };
-  return run_tests(ACAL_REAL_IS_FLOAT ? "blob-float" : "blob-double", t, 6, argc, argv);
+  return run_tests(ACAL_REAL_IS_FLOAT ? "blob-float" : "blob-double", t, 7, argc, argv);
 }

@@ -98,6 +98,44 @@ static void test_plan_file_errors(void) {
   }
 }
 
+/* Limits that would divide by zero (a grid of 1) or overflow a count (a
+ * grid or rotation step that makes more stations per level than a plan
+ * holds, a tilt step too small to count) get named errors, not a plan that
+ * silently drops the stations. */
+static void test_bad_limits(void) {
+  CHECK(initial_calibration(11) == 0, "initial calibration");
+  acal_plan_limits def, lim;
+  acal_plan_limits_default(&def, &P, &INIT);
+  static const struct { int grid, min_points; double gamma_max, gamma_step, alpha_step; acal_status want; } c[] = {
+    {1, 25, 15, 5, 45, ACAL_ERR_PLAN_GRID},
+    {100000, 25, 15, 5, 45, ACAL_ERR_PLAN_GRID},
+    {0, 2147483647, 15, 5, 45, ACAL_ERR_PLAN_GRID},
+    {-1, 25, 15, 5, 45, ACAL_ERR_ARGUMENT},
+    {0, 25, 15, 1e-30, 45, ACAL_ERR_PLAN_STEP},
+    {0, 25, 15, 5, 1e-30, ACAL_ERR_PLAN_STEP},
+    {0, 25, 0, 5, 1e-30, ACAL_ERR_PLAN_STEP},
+    {0, 25, (double)INFINITY, 5, 45, ACAL_ERR_PLAN_STEP},
+    {0, 25, 15, 0.001, 45, ACAL_ERR_PLAN_STEP},
+    {2, 25, 15, 5, 45, ACAL_OK},
+    {0, 25, 0, 5, 720, ACAL_OK},
+  };
+  for (size_t k = 0; k < sizeof c / sizeof c[0]; k++) {
+    lim = def;
+    lim.grid = c[k].grid;
+    lim.min_points_per_level = c[k].min_points;
+    lim.gamma_max_deg = (acal_real)c[k].gamma_max;
+    lim.gamma_step_deg = (acal_real)c[k].gamma_step;
+    lim.alpha_step_deg = (acal_real)c[k].alpha_step;
+    acal_status st = acal_plan_motions(&P, &INIT, &lim, &PLAN);
+    CHECK(st == c[k].want, "case %d: '%s', want '%s'", (int)k, acal_strerror(st), acal_strerror(c[k].want));
+    if (st == ACAL_OK) {
+      int nt = 0;
+      for (int j = 0; j < PLAN.num_stations; j++) nt += PLAN.st[j].kind == ACAL_PLAN_TRANSLATION;
+      CHECK(nt > 0, "case %d: no translation planned", (int)k);
+    }
+  }
+}
+
 /* Reduced Table II: the initial set (49 stations) against a plan of about
  * the same size (3 levels of: 3 x 3 translations, one tilt of 15 deg at 4
  * azimuths, 4 rolls: 52 stations). */
@@ -149,7 +187,8 @@ int main(int argc, char **argv) {
   static const test_case t[] = {
     {"limits_and_file", test_limits_and_file},
     {"plan_file_errors", test_plan_file_errors},
+    {"bad_limits", test_bad_limits},
     {"planning_reduces_sigmas", test_planning_reduces_sigmas},
   };
-  return run_tests(ACAL_REAL_IS_FLOAT ? "plan-float" : "plan-double", t, 3, argc, argv);
+  return run_tests(ACAL_REAL_IS_FLOAT ? "plan-float" : "plan-double", t, 4, argc, argv);
 }

@@ -83,7 +83,7 @@ int main(int argc, char **argv) {
     for (int k = 0; k < 3; k++) { lim.box_min[k] = (acal_real)v[k]; lim.box_max[k] = (acal_real)v[3 + k]; }
   }
   acal_status st = acal_plan_motions(&problem, &initial, &lim, &plan);
-  if (st == ACAL_ERR_ARGUMENT) { fprintf(stderr, "%s: inconsistent limits: %s\n", prog, acal_strerror(st)); return 2; }
+  if (st == ACAL_ERR_ARGUMENT || st == ACAL_ERR_PLAN_GRID || st == ACAL_ERR_PLAN_STEP) { fprintf(stderr, "%s: inconsistent limits: %s\n", prog, acal_strerror(st)); return 2; }
   if (st) { fprintf(stderr, "%s: %s\n", prog, acal_strerror(st)); return 1; }
   int nt = 0, nr = 0;
   for (int j = 0; j < plan.num_stations; j++) { nt += plan.st[j].kind == ACAL_PLAN_TRANSLATION; nr += plan.st[j].kind == ACAL_PLAN_ROTATION; }

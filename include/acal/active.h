@@ -82,8 +82,10 @@ acal_status acal_active_skip(acal_active *a, int32_t station);
  * (station 0 counting as step 0); at the first step it is the station-0
  * image, which the motion shifts by up to a step (relocate the constellation
  * there).  ACAL_ERR_EMPTY if the point was not seen where needed,
- * ACAL_ERR_POINT_BEHIND if it would be behind the camera, ACAL_ERR_STATE
- * outside MOVE. */
+ * ACAL_ERR_POINT_BEHIND if it would be behind the camera,
+ * ACAL_ERR_OUT_OF_VIEW if it would lie more than the image's width or height
+ * outside the image (a point near the camera plane projects arbitrarily far),
+ * ACAL_ERR_STATE outside MOVE. */
 acal_status acal_active_predict(const acal_active *a, int32_t point, acal_real *u, acal_real *v);
 /* The calibration work of state COMPUTE (CPU only). */
 acal_status acal_active_compute(acal_active *a);

@@ -151,9 +151,11 @@ acal_status acal_tracker_add(acal_tracker *t, const acal_blob *b, int *id);
 /* Re-detect every track in f.  pred (optional, num_tracks x 2) gives each
  * point's predicted position, e.g. acal_project() with the current
  * calibration and the robot's motion; an entry with a NaN u falls back to
- * the track's own constant-velocity prediction.  Lost and ambiguous tracks
- * keep their last blob.  Returns the first error of acal_detect other than
- * ACAL_ERR_BLOB_LIMIT (which makes the track ambiguous). */
+ * the track's own constant-velocity prediction; one whose region of
+ * interest misses the frame, however far, loses the track.  Lost and
+ * ambiguous tracks keep their last blob.  ACAL_ERR_ARGUMENT for a gate_px
+ * that is not positive and finite; otherwise the first error of acal_detect
+ * other than ACAL_ERR_BLOB_LIMIT (which makes the track ambiguous). */
 acal_status acal_tracker_update(acal_tracker *t, const acal_frame *f, const acal_real (*pred)[2], acal_detect_work *w);
 /* Find every track again among nb blobs of a full-frame detection, when the
  * points moved far but together and nothing predicts where: one frame per

@@ -40,7 +40,12 @@ typedef struct acal_plan {
 void acal_plan_limits_default(acal_plan_limits *lim, const acal_problem *p, const acal_result *initial);
 
 /* Plan from an initial calibration of p.  ACAL_ERR_LIMIT if the plan would
- * exceed ACAL_MAX_STATIONS; ACAL_ERR_ARGUMENT for inconsistent limits. */
+ * exceed ACAL_MAX_STATIONS; ACAL_ERR_PLAN_GRID for a grid of 1 or one of
+ * more than ACAL_MAX_STATIONS translations per level (given or needed for
+ * min_points_per_level); ACAL_ERR_PLAN_STEP for rotation steps that make more
+ * than ACAL_MAX_STATIONS rotations per level (360 / alpha_step_deg, or
+ * gamma_max_deg / gamma_step_deg times the azimuths); ACAL_ERR_ARGUMENT for
+ * other inconsistent limits. */
 acal_status acal_plan_motions(const acal_problem *p, const acal_result *initial,
                               const acal_plan_limits *lim, acal_plan *plan);
 

@@ -45,6 +45,10 @@ typedef enum acal_status {
   ACAL_ERR_CAN_CRC,           /* segmented message with a bad CRC */
   ACAL_ERR_TIMEOUT,           /* the robot or the camera did not answer in time */
   ACAL_ERR_DEVICE,            /* a device failed or vanished (port layer) */
+  /* Appended: the numbers travel in the CAN status frame and never change. */
+  ACAL_ERR_OUT_OF_VIEW = 36,  /* predicted image position far outside the image */
+  ACAL_ERR_PLAN_GRID = 37,    /* plan grid of 1, or more translations per level than a plan holds */
+  ACAL_ERR_PLAN_STEP = 38,    /* plan rotation steps too small for their range */
   ACAL_STATUS_COUNT
 } acal_status;
 
