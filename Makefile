@@ -210,10 +210,16 @@ $(B)/pic/%.o: lib/%.c $(HDR)
 $(B)/lib$(LIBNAME).so.$(SOVER_FULL): $(PIC_OBJ)
 	$(CC) -shared -Wl,-soname,lib$(LIBNAME).so.$(SOVERSION) $^ -lm -o $@
 shared: $(B)/lib$(LIBNAME).so.$(SOVER_FULL)
-$(B)/$(LIBNAME).pc: Makefile
+# Cflags: the scalar type and every limit of acal/config.h (each #ifndef there)
+# with the value the library was built with, defaults included, so that a
+# program built with them passes the ACAL_ABI checks.
+$(B)/$(LIBNAME).pc: Makefile include/acal/config.h
 	@mkdir -p $(dir $@)
-	printf 'prefix=%s\nlibdir=$${prefix}/lib\nincludedir=$${prefix}/include\n\nName: %s\nDescription: Active self-calibration of robot hand cameras and hand-eye transforms (%s)\nVersion: %s\nLibs: -L$${libdir} -l%s -lm\nCflags: -I$${includedir} %s\n' \
-	  '$(PREFIX)' '$(LIBNAME)' '$(REAL)' '$(SOVER_FULL)' '$(LIBNAME)' '$(strip $(REALDEF) $(HOST_LIMITS))' > $@
+	lims=$$(for n in $$(sed -n 's/^#ifndef \(ACAL_[A-Z_]*\)$$/\1/p' include/acal/config.h | grep -vx ACAL_CONFIG_H); do \
+	  v=$$(printf '#include "acal/config.h"\n%s\n' $$n | $(CC) -E -P $(LIB_CFLAGS) -x c - | tail -n 1) && \
+	  printf ' -D%s=%s' $$n $$(($$v)) || exit 1; done) && \
+	printf 'prefix=%s\nlibdir=$${prefix}/lib\nincludedir=$${prefix}/include\n\nName: %s\nDescription: Active self-calibration of robot hand cameras and hand-eye transforms (%s)\nVersion: %s\nLibs: -L$${libdir} -l%s -lm\nCflags: -I$${includedir}%s%s\n' \
+	  '$(PREFIX)' '$(LIBNAME)' '$(REAL)' '$(SOVER_FULL)' '$(LIBNAME)' '$(if $(REALDEF), $(REALDEF))' "$$lims" > $@
 install-one: lib tools shared $(B)/$(LIBNAME).pc
 	install -d $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/include/acal $(DESTDIR)$(PREFIX)/bin
 	install -m 644 $(B)/libactivecal.a $(DESTDIR)$(PREFIX)/lib/lib$(LIBNAME).a

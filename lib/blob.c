@@ -16,6 +16,13 @@ void acal_detect_options_default(acal_detect_options *o) {
   o->centre = ACAL_CENTRE_WEIGHTED;
 }
 
+acal_status acal_detect_work_init(acal_detect_work *w, uint32_t abi) {
+  if (!w) return ACAL_ERR_ARGUMENT;
+  if (abi != ACAL_ABI) return ACAL_ERR_ABI_MISMATCH;
+  w->abi = abi;
+  return ACAL_OK;
+}
+
 static int frame_ok(const acal_frame *f) { return f && f->px && f->width >= 1 && f->height >= 1 && f->stride >= f->width; }
 
 static int32_t find_root(acal_run *r, int32_t i) {
@@ -245,6 +252,7 @@ acal_status acal_detect(const acal_frame *f, const acal_detect_options *o, acal_
   if (n) *n = 0;
   if (stats) *stats = st;
   if (!o || !w || !n || (max_blobs > 0 && !blobs) || max_blobs < 0) return ACAL_ERR_ARGUMENT;
+  if (w->abi != ACAL_ABI) return ACAL_ERR_ABI_MISMATCH;
   if (!frame_ok(f)) return ACAL_ERR_FRAME;
   if (f->width > ACAL_MAX_FRAME_WIDTH || f->height > ACAL_MAX_FRAME_HEIGHT) return ACAL_ERR_LIMIT;
   if (!(o->min_contrast > 0) || !(o->k_sigma >= 0) || o->window_px < 1 || !(o->min_area >= 1) ||
@@ -312,9 +320,11 @@ acal_status acal_blob_perspective_offset(const acal_blob *b, const acal_camera *
   return ACAL_OK;
 }
 
-acal_status acal_tracker_init(acal_tracker *t, const acal_detect_options *o) {
+acal_status acal_tracker_init(acal_tracker *t, const acal_detect_options *o, uint32_t abi) {
   if (!t) return ACAL_ERR_ARGUMENT;
+  if (abi != ACAL_ABI) return ACAL_ERR_ABI_MISMATCH; /* before the memset: the caller's struct may be smaller */
   memset(t, 0, sizeof *t);
+  t->abi = abi;
   if (o) t->opt = *o;
   else acal_detect_options_default(&t->opt);
   t->gate_px = 10;
@@ -323,6 +333,7 @@ acal_status acal_tracker_init(acal_tracker *t, const acal_detect_options *o) {
 
 acal_status acal_tracker_add(acal_tracker *t, const acal_blob *b, int *id) {
   if (!t || !b) return ACAL_ERR_ARGUMENT;
+  if (t->abi != ACAL_ABI) return ACAL_ERR_ABI_MISMATCH;
   if (t->num_tracks >= ACAL_MAX_TRACKS) return ACAL_ERR_LIMIT;
   acal_track *k = &t->track[t->num_tracks];
   memset(k, 0, sizeof *k);
@@ -334,7 +345,9 @@ acal_status acal_tracker_add(acal_tracker *t, const acal_blob *b, int *id) {
 }
 
 acal_status acal_tracker_update(acal_tracker *t, const acal_frame *f, const acal_real (*pred)[2], acal_detect_work *w) {
-  if (!t || !w || !(t->gate_px > 0) || !acal_isfinite(t->gate_px)) return ACAL_ERR_ARGUMENT;
+  if (!t || !w) return ACAL_ERR_ARGUMENT;
+  if (t->abi != ACAL_ABI || w->abi != ACAL_ABI) return ACAL_ERR_ABI_MISMATCH;
+  if (!(t->gate_px > 0) || !acal_isfinite(t->gate_px)) return ACAL_ERR_ARGUMENT;
   if (!frame_ok(f)) return ACAL_ERR_FRAME;
   for (int id = 0; id < t->num_tracks; id++) {
     acal_track *k = &t->track[id];
@@ -401,7 +414,9 @@ static int relocate_count(const acal_tracker *t, const acal_blob *b, int nb, con
 }
 
 acal_status acal_tracker_relocate(acal_tracker *t, const acal_blob *blobs, int nb, const acal_real (*ref)[2]) {
-  if (!t || !ref || nb < 0 || (nb > 0 && !blobs) || !(t->gate_px > 0)) return ACAL_ERR_ARGUMENT;
+  if (!t || !ref || nb < 0 || (nb > 0 && !blobs)) return ACAL_ERR_ARGUMENT;
+  if (t->abi != ACAL_ABI) return ACAL_ERR_ABI_MISMATCH;
+  if (!(t->gate_px > 0)) return ACAL_ERR_ARGUMENT;
   int best = 0, rival = 0; /* rival: a shift more than a gate from the best explains as many */
   acal_real su = 0, sv = 0;
   /* the shifts that (track, blob) pairs propose, from at most

@@ -133,7 +133,7 @@ static void test_one_frame_per_station(void) {
     acal_station_frame_at(TRUTH.R_cg, TRUTH.t_cg, R0, t0, A.target_R, A.target_t, &g);
     render_frame(&rc, &TRUTH, &g, W, H, img, &rng, 0);
     int n = 0, first = A.phase == ACAL_PHASE_INITIAL && A.station == 0;
-    if (first) acal_tracker_init(&tr, NULL);
+    if (first) CHECK(acal_tracker_init(&tr, NULL, ACAL_ABI) == ACAL_OK && acal_detect_work_init(&work, ACAL_ABI) == ACAL_OK, "init");
     tr.gate_px = 15; /* below half the closest spacing of the points in the image */
     CHECK(acal_detect(&f, &tr.opt, &work, b, 64, &n, NULL) == ACAL_OK, "detect");
     if (first) { /* the tracks in the truth's order, for the checks */

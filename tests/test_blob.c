@@ -194,7 +194,7 @@ static void test_tracking(void) {
   sim_rng_seed(&rng, 3);
   acal_frame f = {IMG, W, H, W, 0, 0};
   static acal_tracker tr;
-  acal_tracker_init(&tr, NULL);
+  acal_tracker_init(&tr, NULL, ACAL_ABI);
   render_frame(&rc, &SCENE, &ID, W, H, IMG, &rng, 0);
   acal_blob b[4];
   int n = 0;
@@ -260,7 +260,7 @@ static void test_huge_predictions(void) {
   render_frame(&rc, &SCENE, &ID, W, H, IMG, &rng, 0);
   acal_frame f = {IMG, W, H, W, 0, 0};
   static acal_tracker tr;
-  acal_tracker_init(&tr, NULL);
+  acal_tracker_init(&tr, NULL, ACAL_ABI);
   acal_blob b[4];
   int n = 0;
   CHECK(acal_detect(&f, &tr.opt, &WORK, b, 4, &n, NULL) == ACAL_OK && n == 2, "two discs");
@@ -290,7 +290,7 @@ static void test_huge_predictions(void) {
  * twin constellations and a blob two tracks claim are not guessed. */
 static void test_relocation(void) {
   static acal_tracker tr;
-  acal_tracker_init(&tr, NULL);
+  acal_tracker_init(&tr, NULL, ACAL_ABI);
   tr.gate_px = 15;
   static const acal_real ref[5][2] = {{100, 100}, {160, 110}, {130, 180}, {220, 150}, {90, 240}};
   acal_blob b[12];
@@ -326,7 +326,7 @@ static void test_relocation(void) {
   /* two tracks whose gates hold the same single blob: neither takes it */
   static const acal_real close_ref[2][2] = {{300, 300}, {312, 300}};
   static acal_tracker t2;
-  acal_tracker_init(&t2, NULL);
+  acal_tracker_init(&t2, NULL, ACAL_ABI);
   t2.gate_px = 15;
   for (int i = 0; i < 2; i++) { b[0].u = close_ref[i][0]; b[0].v = close_ref[i][1]; acal_tracker_add(&t2, &b[0], NULL); }
   b[0].u = 306; b[0].v = 300;
@@ -334,6 +334,53 @@ static void test_relocation(void) {
         t2.track[1].state == ACAL_TRACK_AMBIGUOUS, "one blob, two claims: states %d %d", t2.track[0].state, t2.track[1].state);
   CHECK(acal_tracker_relocate(&tr, b, 0, ref) == ACAL_OK && tr.track[0].state == ACAL_TRACK_LOST, "no blobs: lost");
   CHECK(acal_tracker_relocate(&tr, NULL, 3, ref) == ACAL_ERR_ARGUMENT, "blobs NULL refused");
+}
+
+/* The blob structs are sized by limits that callers set with -D: the
+ * fingerprint covers every limit (any single change changes it, the
+ * 640 x 480 build of docs/tracking.md included), and work or a tracker that
+ * was not initialised with the library's ACAL_ABI is refused, untouched.
+ * tests/test_install.sh links a program built with another frame limit. */
+static void test_abi(void) {
+  const uint32_t lim[10] = {(uint32_t)sizeof(acal_real), ACAL_MAX_POINTS, ACAL_MAX_STATIONS, ACAL_MAX_OBS,
+                            ACAL_MAX_FRAME_WIDTH, ACAL_MAX_FRAME_HEIGHT, ACAL_MAX_RUNS, ACAL_MAX_EDGE,
+                            ACAL_MAX_TRACKS, ACAL_RELOCATE_TRACKS};
+#define ABI_OF(l) ACAL_ABI_OF(l[0], l[1], l[2], l[3], l[4], l[5], l[6], l[7], l[8], l[9])
+  CHECK(ABI_OF(lim) == ACAL_ABI, "ACAL_ABI is the fingerprint of this build's limits");
+  for (int k = 0; k < 10; k++)
+    for (int c = 0; c < 4; c++) {
+      uint32_t l[10];
+      memcpy(l, lim, sizeof l);
+      l[k] = c == 0 ? l[k] + 1 : c == 1 ? l[k] * 2 : c == 2 ? l[k] / 2 : l[k] - 1;
+      if (l[k] != lim[k]) CHECK(ABI_OF(l) != ACAL_ABI, "limit %d changed from %u to %u: same fingerprint", k, lim[k], l[k]);
+    }
+  uint32_t vga[10];
+  memcpy(vga, lim, sizeof vga);
+  vga[4] = 640; vga[5] = 480; vga[6] = 2048; /* docs/tracking.md's 640 x 480 build */
+  CHECK(ABI_OF(vga) != ACAL_ABI, "640 x 480 build has the default's fingerprint");
+  vga[0] = (uint32_t)(sizeof(acal_real) == 4 ? 8 : 4);
+  memcpy(vga + 1, lim + 1, sizeof(uint32_t) * 9);
+  CHECK(ABI_OF(vga) != ACAL_ABI, "the other precision has this one's fingerprint");
+#undef ABI_OF
+  static acal_detect_work w; /* zero: not initialised */
+  static acal_tracker t;
+  acal_detect_options o;
+  acal_detect_options_default(&o);
+  acal_frame f = {IMG, W, H, W, 0, 0};
+  acal_blob b[2];
+  int n = 0;
+  acal_real ref[1][2] = {{0, 0}};
+  CHECK(acal_detect(&f, &o, &w, b, 2, &n, NULL) == ACAL_ERR_ABI_MISMATCH, "work not initialised");
+  CHECK(acal_detect_work_init(&w, ACAL_ABI ^ 1u) == ACAL_ERR_ABI_MISMATCH && w.abi == 0, "work: other ABI refused");
+  CHECK(acal_detect_work_init(NULL, ACAL_ABI) == ACAL_ERR_ARGUMENT, "work NULL");
+  CHECK(acal_tracker_add(&t, &b[0], NULL) == ACAL_ERR_ABI_MISMATCH, "tracker not initialised: add");
+  CHECK(acal_tracker_relocate(&t, b, 0, (const acal_real(*)[2])ref) == ACAL_ERR_ABI_MISMATCH, "tracker not initialised: relocate");
+  t.gate_px = 10;
+  CHECK(acal_tracker_update(&t, &f, NULL, &WORK) == ACAL_ERR_ABI_MISMATCH, "tracker not initialised: update");
+  CHECK(acal_tracker_init(&t, NULL, ACAL_ABI ^ 1u) == ACAL_ERR_ABI_MISMATCH && t.abi == 0 && t.gate_px == 10, "tracker: other ABI refused, untouched");
+  CHECK(acal_tracker_init(&t, NULL, ACAL_ABI) == ACAL_OK && acal_tracker_update(&t, &f, NULL, &w) == ACAL_ERR_ABI_MISMATCH,
+        "update with work not initialised");
+  CHECK(acal_detect_work_init(&w, ACAL_ABI) == ACAL_OK && acal_tracker_update(&t, &f, NULL, &w) == ACAL_OK, "initialised");
 }
 
 int main(int argc, char **argv) {
@@ -345,6 +392,8 @@ int main(int argc, char **argv) {
     {"tracking", test_tracking},
     {"relocation", test_relocation},
     {"huge_predictions", test_huge_predictions},
+    {"abi", test_abi},
   };
-  return run_tests(ACAL_REAL_IS_FLOAT ? "blob-float" : "blob-double", t, 7, argc, argv);
+  if (acal_detect_work_init(&WORK, ACAL_ABI)) { printf("FAIL blob: acal_detect_work_init\n"); return 1; }
+  return run_tests(ACAL_REAL_IS_FLOAT ? "blob-float" : "blob-double", t, 8, argc, argv);
 }

@@ -45,8 +45,11 @@ int main(int argc, char **argv) {
   acal_detect_options_default(&o);
   acal_blob b[16];
   int n = 0;
+  if (acal_detect_work_init(&work, ACAL_ABI) || acal_tracker_init(&tracker, &o, ACAL_ABI)) {
+    fprintf(stderr, "acal-bench-track: built with other limits than the library\n");
+    return 1;
+  }
   if (acal_detect(&fr, &o, &work, b, 16, &n, NULL) || n != 4) { fprintf(stderr, "acal-bench-track: found %d of 4 discs\n", n); return 1; }
-  acal_tracker_init(&tracker, &o);
   for (int i = 0; i < n; i++) acal_tracker_add(&tracker, &b[i], NULL);
   double t0 = tool_seconds(), base, full, roi;
   long reps = 0;

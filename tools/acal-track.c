@@ -59,7 +59,9 @@ int main(int argc, char **argv) {
     } else { fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a); return 2; }
   }
   if (!first) { fprintf(stderr, "%s: no frames given (see --help)\n", prog); return 2; }
-  if (acal_tracker_init(&tracker, &o)) return 2;
+  acal_status ist = acal_detect_work_init(&work, ACAL_ABI);
+  if (!ist) ist = acal_tracker_init(&tracker, &o, ACAL_ABI);
+  if (ist) { fprintf(stderr, "%s: %s\n", prog, acal_strerror(ist)); return 1; }
   tracker.gate_px = (acal_real)gate;
   printf("# frame id u v area\n");
   for (int k = first; k < argc; k++) {

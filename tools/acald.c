@@ -270,7 +270,7 @@ static int capture(uint16_t *pt, acal_real *u, acal_real *v, acal_blob *blob, ac
     static acal_blob blobs[ACAL_MAX_TRACKS];
     int nb = 0;
     if (D.capture_index++ == 0) {
-      acal_tracker_init(&tracker, NULL);
+      if (acal_detect_work_init(&work, ACAL_ABI) || acal_tracker_init(&tracker, NULL, ACAL_ABI)) { *why = ACAL_ERR_ABI_MISMATCH; return -1; }
       tracker.gate_px = 15; /* below half the closest spacing of the points in the image */
       acal_detect(&fr, &tracker.opt, &work, blobs, ACAL_MAX_TRACKS, &nb, NULL);
       for (int k = 0; k < nb; k++) acal_tracker_add(&tracker, &blobs[k], NULL);

@@ -256,9 +256,10 @@ int sim_camera_observe(void *ctx, const acal_result *truth, const acal_station_f
     cam->frames++;
     static acal_blob blobs[256];
     int nb = 0;
-    acal_status s = acal_detect(&fr, &cam->det, &work, blobs, 256, &nb, NULL);
+    acal_status s = acal_detect_work_init(&work, ACAL_ABI);
+    if (!s) s = acal_tracker_init(&cam->tr, &cam->det, ACAL_ABI);
+    if (!s) s = acal_detect(&fr, &cam->det, &work, blobs, 256, &nb, NULL);
     if (s) { snprintf(cam->err, sizeof cam->err, "station %d: detection: %s", station, acal_strerror(s)); return -1; }
-    acal_tracker_init(&cam->tr, &cam->det);
     for (int i = 0; i < truth->num_points; i++) {
       acal_real tu, tv;
       int best = -1;

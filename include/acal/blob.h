@@ -6,7 +6,10 @@
  *
  * Memory: no pixel-sized buffer.  Local statistics are integral images over
  * tiles of ACAL_BLOB_TILE x ACAL_BLOB_TILE pixels; components are runs.  The
- * caller owns the acal_detect_work struct (sized by the limits below).
+ * caller owns the acal_detect_work and acal_tracker structs, sized by the
+ * ACAL_MAX_FRAME_*, ACAL_MAX_RUNS, ACAL_MAX_EDGE and ACAL_MAX_TRACKS limits of
+ * acal/config.h, and initialises them with ACAL_ABI, which checks that the
+ * caller was built with the library's limits.
  */
 #ifndef ACAL_BLOB_H
 #define ACAL_BLOB_H
@@ -15,34 +18,9 @@
 #include "acal/status.h"
 #include "acal/camera.h"
 
-#ifndef ACAL_MAX_FRAME_WIDTH
-#define ACAL_MAX_FRAME_WIDTH 2048
-#endif
-#ifndef ACAL_MAX_FRAME_HEIGHT
-#define ACAL_MAX_FRAME_HEIGHT 2048
-#endif
-/* Runs of dark pixels (one row each) in one frame or region of interest. */
-#ifndef ACAL_MAX_RUNS
-#define ACAL_MAX_RUNS 8192
-#endif
-/* Sub-pixel edge points per blob used by the ellipse fit. */
-#ifndef ACAL_MAX_EDGE
-#define ACAL_MAX_EDGE 1024
-#endif
-/* Tracked points. */
-#ifndef ACAL_MAX_TRACKS
-#define ACAL_MAX_TRACKS ACAL_MAX_POINTS
-#endif
-/* Tracks that propose shifts in acal_tracker_relocate() (bounds its cost). */
-#ifndef ACAL_RELOCATE_TRACKS
-#define ACAL_RELOCATE_TRACKS 16
-#endif
 #define ACAL_BLOB_TILE 8
 #define ACAL_BLOB_TILES_X ((ACAL_MAX_FRAME_WIDTH + ACAL_BLOB_TILE - 1) / ACAL_BLOB_TILE)
 #define ACAL_BLOB_TILES_Y ((ACAL_MAX_FRAME_HEIGHT + ACAL_BLOB_TILE - 1) / ACAL_BLOB_TILE)
-#if ACAL_MAX_FRAME_WIDTH > 65535 || ACAL_MAX_FRAME_HEIGHT > 65535
-#error "ACAL_MAX_FRAME_WIDTH and ACAL_MAX_FRAME_HEIGHT must be at most 65535"
-#endif
 
 /* An 8-bit grayscale frame (or a view into one): pixel (x, y) is
  * px[y * stride + x].  Image coordinates of results are those of the view
@@ -94,6 +72,7 @@ typedef struct acal_detect_stats {
 typedef struct acal_run { uint16_t y, x0, x1, pad; int32_t parent; } acal_run;
 
 typedef struct acal_detect_work {
+  uint32_t abi;             /* ACAL_ABI of the caller (acal_detect_work_init), checked; first, at the same offset for any limits */
   uint32_t isum[(ACAL_BLOB_TILES_X + 1) * (ACAL_BLOB_TILES_Y + 1)];
   uint64_t isq[(ACAL_BLOB_TILES_X + 1) * (ACAL_BLOB_TILES_Y + 1)];
   uint8_t thr[ACAL_BLOB_TILES_X * ACAL_BLOB_TILES_Y];
@@ -103,10 +82,17 @@ typedef struct acal_detect_work {
 } acal_detect_work;
 
 void acal_detect_options_default(acal_detect_options *o);
+/* Make w usable by acal_detect() and acal_tracker_update(): call as
+ * acal_detect_work_init(w, ACAL_ABI), once (the work holds no state between
+ * calls).  ACAL_ERR_ABI_MISMATCH, and w untouched, if the caller was built with
+ * other limits or scalar type than the library (its struct has another size);
+ * ACAL_ERR_ARGUMENT for NULL. */
+acal_status acal_detect_work_init(acal_detect_work *w, uint32_t abi);
 
 /* Find dark blobs in f.  Writes at most max_blobs to blobs, in raster order
  * of their top rows, and their count to *n; stats (optional) says what was
- * dropped.  Returns ACAL_OK; ACAL_ERR_FRAME for a NULL, empty or mis-strided
+ * dropped.  Returns ACAL_OK; ACAL_ERR_ABI_MISMATCH if w was not initialised
+ * by acal_detect_work_init(); ACAL_ERR_FRAME for a NULL, empty or mis-strided
  * frame; ACAL_ERR_LIMIT if it exceeds ACAL_MAX_FRAME_*; ACAL_ERR_NO_CONTRAST
  * for a frame without min_contrast between its darkest and lightest pixel
  * (black, saturated, lens cap); ACAL_ERR_BLOB_LIMIT if the run table or blobs
@@ -139,13 +125,18 @@ typedef struct acal_track {
 } acal_track;
 
 typedef struct acal_tracker {
+  uint32_t abi;             /* ACAL_ABI of the caller (acal_tracker_init), checked; first */
   acal_detect_options opt;
   acal_real gate_px;        /* a candidate must lie this close to the prediction (default 10) */
   int num_tracks;
   acal_track track[ACAL_MAX_TRACKS];
 } acal_tracker;
 
-acal_status acal_tracker_init(acal_tracker *t, const acal_detect_options *o);
+/* No tracks, the options o (NULL: the defaults).  Call as
+ * acal_tracker_init(t, o, ACAL_ABI); ACAL_ERR_ABI_MISMATCH, and t untouched,
+ * if the caller was built with other limits than the library.  The other
+ * tracker calls return ACAL_ERR_ABI_MISMATCH for a tracker not initialised. */
+acal_status acal_tracker_init(acal_tracker *t, const acal_detect_options *o, uint32_t abi);
 /* Start a track at blob b; its id (0, 1, ...) is written to *id. */
 acal_status acal_tracker_add(acal_tracker *t, const acal_blob *b, int *id);
 /* Re-detect every track in f.  pred (optional, num_tracks x 2) gives each

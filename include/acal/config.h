@@ -3,7 +3,8 @@
  * Every buffer of the library lives in caller-owned structs whose sizes follow
  * from these limits.  Override them with -D on the compiler command line; the
  * library and every program that includes its headers must be built with the
- * same values (acal_problem_init() checks it, see ACAL_ABI).
+ * same values (the init functions of those structs check it, see ACAL_ABI; the
+ * pkg-config files carry the installed library's values).
  */
 #ifndef ACAL_CONFIG_H
 #define ACAL_CONFIG_H
@@ -40,18 +41,60 @@ typedef double acal_real;
 /* Camera and hand-eye parameters: u0 v0 fx fy k1 p1 p2, rotation (3), t_cg (3). */
 #define ACAL_NUM_GLOBAL 13
 
+/* Blob detection and tracking (acal/blob.h): the largest frame, the runs of
+ * dark pixels in one frame or region of interest, the sub-pixel edge points
+ * per blob used by the ellipse fit, the tracked points, and the tracks that
+ * propose shifts in acal_tracker_relocate() (bounds its cost). */
+#ifndef ACAL_MAX_FRAME_WIDTH
+#define ACAL_MAX_FRAME_WIDTH 2048
+#endif
+#ifndef ACAL_MAX_FRAME_HEIGHT
+#define ACAL_MAX_FRAME_HEIGHT 2048
+#endif
+#ifndef ACAL_MAX_RUNS
+#define ACAL_MAX_RUNS 8192
+#endif
+#ifndef ACAL_MAX_EDGE
+#define ACAL_MAX_EDGE 1024
+#endif
+#ifndef ACAL_MAX_TRACKS
+#define ACAL_MAX_TRACKS ACAL_MAX_POINTS
+#endif
+#ifndef ACAL_RELOCATE_TRACKS
+#define ACAL_RELOCATE_TRACKS 16
+#endif
+
 #if ACAL_MAX_POINTS < 1 || ACAL_MAX_POINTS > 65535
 #error "ACAL_MAX_POINTS must be in 1..65535"
 #endif
 #if ACAL_MAX_STATIONS < 2 || ACAL_MAX_STATIONS > 65535
 #error "ACAL_MAX_STATIONS must be in 2..65535"
 #endif
+#if ACAL_MAX_FRAME_WIDTH < 1 || ACAL_MAX_FRAME_WIDTH > 65535 || ACAL_MAX_FRAME_HEIGHT < 1 || ACAL_MAX_FRAME_HEIGHT > 65535
+#error "ACAL_MAX_FRAME_WIDTH and ACAL_MAX_FRAME_HEIGHT must be in 1..65535"
+#endif
+#if ACAL_MAX_RUNS < 1 || ACAL_MAX_RUNS > 16777216 || ACAL_MAX_EDGE < 8 || ACAL_MAX_EDGE > 16777216
+#error "ACAL_MAX_RUNS must be in 1..2^24 and ACAL_MAX_EDGE in 8..2^24"
+#endif
+#if ACAL_MAX_TRACKS < 1 || ACAL_MAX_TRACKS > 65535 || ACAL_RELOCATE_TRACKS < 1 || ACAL_RELOCATE_TRACKS > 65535
+#error "ACAL_MAX_TRACKS and ACAL_RELOCATE_TRACKS must be in 1..65535"
+#endif
 
-/* Fingerprint of the limits a translation unit was compiled with; the library
- * compares the caller's value with its own so that mismatched -D flags give an
- * error instead of a silent struct-layout disagreement. */
+/* Fingerprint of the scalar type and every limit above, as a translation
+ * unit was compiled with them.  The library compares the caller's value with
+ * its own where it takes a caller-owned struct (acal_problem_init(),
+ * acal_active_start(), acal_detect_work_init(), acal_tracker_init()), so that
+ * mismatched -D flags give ACAL_ERR_ABI_MISMATCH instead of a silent
+ * struct-layout disagreement.  Each value enters one round of 32-bit FNV-1a
+ * (xor, then multiply by an odd prime); every round is a bijection of the
+ * running hash, so a change of any single value always changes the result. */
+#define ACAL_ABI_MIX(h, x) ((((uint32_t)(h)) ^ (uint32_t)(x)) * 16777619u)
+#define ACAL_ABI_OF(real_size, points, stations, obs, frame_w, frame_h, runs, edge, tracks, relocate) \
+  ACAL_ABI_MIX(ACAL_ABI_MIX(ACAL_ABI_MIX(ACAL_ABI_MIX(ACAL_ABI_MIX(ACAL_ABI_MIX(ACAL_ABI_MIX( \
+  ACAL_ABI_MIX(ACAL_ABI_MIX(ACAL_ABI_MIX(2166136261u, real_size), points), stations), obs), \
+  frame_w), frame_h), runs), edge), tracks), relocate)
 #define ACAL_ABI \
-  ((uint32_t)ACAL_MAX_POINTS ^ ((uint32_t)ACAL_MAX_STATIONS << 16) ^ \
-   ((uint32_t)sizeof(acal_real) << 28) ^ (uint32_t)ACAL_MAX_OBS * 2654435761u)
+  ACAL_ABI_OF(sizeof(acal_real), ACAL_MAX_POINTS, ACAL_MAX_STATIONS, ACAL_MAX_OBS, ACAL_MAX_FRAME_WIDTH, \
+              ACAL_MAX_FRAME_HEIGHT, ACAL_MAX_RUNS, ACAL_MAX_EDGE, ACAL_MAX_TRACKS, ACAL_RELOCATE_TRACKS)
 
 #endif

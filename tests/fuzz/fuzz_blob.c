@@ -23,11 +23,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   o.window_px = 8 + data[3] % 64;
   acal_blob b[8];
   int nb = 0;
+  if (acal_detect_work_init(&WORK, ACAL_ABI)) abort();
   acal_status st = acal_detect(&f, &o, &WORK, b, 8, &nb, NULL);
   if (st < 0 || st >= ACAL_STATUS_COUNT || nb < 0 || nb > 8) abort();
   for (int k = 0; k < nb; k++)
     if (!(b[k].u >= f.origin_x && b[k].u <= f.origin_x + w && b[k].v >= f.origin_y && b[k].v <= f.origin_y + h)) abort();
-  acal_tracker_init(&TR, &o);
+  if (acal_tracker_init(&TR, &o, ACAL_ABI)) abort();
   for (int k = 0; k < nb; k++) acal_tracker_add(&TR, &b[k], NULL);
   if (nb) {
     st = acal_tracker_update(&TR, &f, NULL, &WORK);
