@@ -1,6 +1,7 @@
 # activecal: GNU make.  `make` builds the double library and tools into
 # build/, `make REAL=float` into build-float/.  `make test` builds and runs
-# the whole suite in both precisions, under ASan and UBSan.
+# the whole suite in both precisions, under ASan and UBSan (the unit tests
+# under both GCC's and clang's).
 
 REAL ?= double
 ifeq ($(REAL),float)
