@@ -1,6 +1,7 @@
 # activecal: GNU make.  `make` builds the double library and tools into
 # build/, `make REAL=float` into build-float/.  `make test` builds and runs
-# the whole suite in both precisions, under ASan and UBSan.
+# the whole suite in both precisions, under ASan and UBSan (the unit tests
+# under both GCC's and clang's).
 
 REAL ?= double
 ifeq ($(REAL),float)
@@ -113,7 +114,26 @@ $(B)/san/test/test_eigen: tests/test_eigen.cpp tests/check.c tests/check.h $(TOO
 	$(CXX) -std=c++17 -O1 -g $(SAN) $(WARN) -Wno-deprecated-copy -Iinclude -Itools -Itests -isystem $(EIGEN_INC) $(REALDEF) $(HOST_LIMITS) \
 	  $< $(B)/san/test/check.o $(SAN_TOOL_LIB) $(B)/san/libactivecal.a -lm -o $@
 
-TEST_BINS := $(UNIT_TESTS:%=$(B)/san/test/%) $(C_TOOLS:%=$(B)/san/bin/%) $(B)/test/test_noalloc
+# The unit tests once more under clang's sanitizers: its UBSan also checks
+# float-to-int conversions (float-cast-overflow), which GCC's -fsanitize=undefined leaves out.
+CLANG ?= clang
+CLANG_SAN := $(SAN) -fsanitize=float-cast-overflow
+CLANG_SAN_OBJ := $(LIB_SRC:lib/%.c=$(B)/san-clang/obj/%.o)
+$(B)/san-clang/obj/%.o: lib/%.c $(HDR)
+	@mkdir -p $(dir $@)
+	$(CLANG) -O1 -g $(CLANG_SAN) $(LIB_CFLAGS) -c $< -o $@
+$(B)/san-clang/libactivecal.a: $(CLANG_SAN_OBJ)
+	rm -f $@ && ar rcs $@ $^
+$(B)/san-clang/obj/tools/%.o: tools/%.c $(TOOL_HDR) $(HDR)
+	@mkdir -p $(dir $@)
+	$(CLANG) -O1 -g $(CLANG_SAN) $(TOOL_CFLAGS) -c $< -o $@
+$(B)/san-clang/libacaltools.a: $(TOOL_HELPERS:%=$(B)/san-clang/obj/tools/%.o)
+	rm -f $@ && ar rcs $@ $^
+$(B)/san-clang/test/%: tests/%.c tests/check.c tests/check.h $(TOOL_HDR) $(B)/san-clang/libacaltools.a $(B)/san-clang/libactivecal.a
+	@mkdir -p $(dir $@)
+	$(CLANG) -O1 -g $(CLANG_SAN) $(TOOL_CFLAGS) -Itests $< tests/check.c $(B)/san-clang/libacaltools.a $(B)/san-clang/libactivecal.a -lm -o $@
+
+TEST_BINS := $(UNIT_TESTS:%=$(B)/san/test/%) $(UNIT_TESTS:%=$(B)/san-clang/test/%) $(C_TOOLS:%=$(B)/san/bin/%) $(B)/test/test_noalloc
 ifeq ($(REAL),double)
   TEST_BINS += $(B)/san/test/test_eigen
 endif
@@ -139,7 +159,6 @@ test: deps
 	sh tests/run.sh
 
 # ---- fuzzing (libFuzzer; clang) ----
-CLANG ?= clang
 FUZZ_LIMITS := -DACAL_MAX_POINTS=16 -DACAL_MAX_STATIONS=64
 FUZZ_SECONDS ?= 300
 fuzz-build: $(FUZZ_TARGETS:%=$(B)/fuzz/fuzz_%)
@@ -219,10 +238,16 @@ $(B)/pic/%.o: lib/%.c $(HDR)
 $(B)/lib$(LIBNAME).so.$(SOVER_FULL): $(PIC_OBJ)
 	$(CC) -shared -Wl,-soname,lib$(LIBNAME).so.$(SOVERSION) $^ -lm -o $@
 shared: $(B)/lib$(LIBNAME).so.$(SOVER_FULL)
-$(B)/$(LIBNAME).pc: Makefile
+# Cflags: the scalar type and every limit of acal/config.h (each #ifndef there)
+# with the value the library was built with, defaults included, so that a
+# program built with them passes the ACAL_ABI checks.
+$(B)/$(LIBNAME).pc: Makefile include/acal/config.h
 	@mkdir -p $(dir $@)
-	printf 'prefix=%s\nlibdir=$${prefix}/lib\nincludedir=$${prefix}/include\n\nName: %s\nDescription: Active self-calibration of robot hand cameras and hand-eye transforms (%s)\nVersion: %s\nLibs: -L$${libdir} -l%s -lm\nCflags: -I$${includedir} %s\n' \
-	  '$(PREFIX)' '$(LIBNAME)' '$(REAL)' '$(SOVER_FULL)' '$(LIBNAME)' '$(strip $(REALDEF) $(HOST_LIMITS))' > $@
+	lims=$$(for n in $$(sed -n 's/^#ifndef \(ACAL_[A-Z_]*\)$$/\1/p' include/acal/config.h | grep -vx ACAL_CONFIG_H); do \
+	  v=$$(printf '#include "acal/config.h"\n%s\n' $$n | $(CC) -E -P $(LIB_CFLAGS) -x c - | tail -n 1) && \
+	  printf ' -D%s=%s' $$n $$(($$v)) || exit 1; done) && \
+	printf 'prefix=%s\nlibdir=$${prefix}/lib\nincludedir=$${prefix}/include\n\nName: %s\nDescription: Active self-calibration of robot hand cameras and hand-eye transforms (%s)\nVersion: %s\nLibs: -L$${libdir} -l%s -lm\nCflags: -I$${includedir}%s%s\n' \
+	  '$(PREFIX)' '$(LIBNAME)' '$(REAL)' '$(SOVER_FULL)' '$(LIBNAME)' '$(if $(REALDEF), $(REALDEF))' "$$lims" > $@
 install-one: lib tools shared $(B)/$(LIBNAME).pc
 	install -d $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/include/acal $(DESTDIR)$(PREFIX)/bin
 	install -m 644 $(B)/libactivecal.a $(DESTDIR)$(PREFIX)/lib/lib$(LIBNAME).a

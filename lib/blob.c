@@ -16,6 +16,13 @@ void acal_detect_options_default(acal_detect_options *o) {
   o->centre = ACAL_CENTRE_WEIGHTED;
 }
 
+acal_status acal_detect_work_init(acal_detect_work *w, uint32_t abi) {
+  if (!w) return ACAL_ERR_ARGUMENT;
+  if (abi != ACAL_ABI) return ACAL_ERR_ABI_MISMATCH;
+  w->abi = abi;
+  return ACAL_OK;
+}
+
 static int frame_ok(const acal_frame *f) { return f && f->px && f->width >= 1 && f->height >= 1 && f->stride >= f->width; }
 
 static int32_t find_root(acal_run *r, int32_t i) {
@@ -245,6 +252,7 @@ acal_status acal_detect(const acal_frame *f, const acal_detect_options *o, acal_
   if (n) *n = 0;
   if (stats) *stats = st;
   if (!o || !w || !n || (max_blobs > 0 && !blobs) || max_blobs < 0) return ACAL_ERR_ARGUMENT;
+  if (w->abi != ACAL_ABI) return ACAL_ERR_ABI_MISMATCH;
   if (!frame_ok(f)) return ACAL_ERR_FRAME;
   if (f->width > ACAL_MAX_FRAME_WIDTH || f->height > ACAL_MAX_FRAME_HEIGHT) return ACAL_ERR_LIMIT;
   if (!(o->min_contrast > 0) || !(o->k_sigma >= 0) || o->window_px < 1 || !(o->min_area >= 1) ||
@@ -312,9 +320,11 @@ acal_status acal_blob_perspective_offset(const acal_blob *b, const acal_camera *
   return ACAL_OK;
 }
 
-acal_status acal_tracker_init(acal_tracker *t, const acal_detect_options *o) {
+acal_status acal_tracker_init(acal_tracker *t, const acal_detect_options *o, uint32_t abi) {
   if (!t) return ACAL_ERR_ARGUMENT;
+  if (abi != ACAL_ABI) return ACAL_ERR_ABI_MISMATCH; /* before the memset: the caller's struct may be smaller */
   memset(t, 0, sizeof *t);
+  t->abi = abi;
   if (o) t->opt = *o;
   else acal_detect_options_default(&t->opt);
   t->gate_px = 10;
@@ -323,6 +333,7 @@ acal_status acal_tracker_init(acal_tracker *t, const acal_detect_options *o) {
 
 acal_status acal_tracker_add(acal_tracker *t, const acal_blob *b, int *id) {
   if (!t || !b) return ACAL_ERR_ARGUMENT;
+  if (t->abi != ACAL_ABI) return ACAL_ERR_ABI_MISMATCH;
   if (t->num_tracks >= ACAL_MAX_TRACKS) return ACAL_ERR_LIMIT;
   acal_track *k = &t->track[t->num_tracks];
   memset(k, 0, sizeof *k);
@@ -334,7 +345,9 @@ acal_status acal_tracker_add(acal_tracker *t, const acal_blob *b, int *id) {
 }
 
 acal_status acal_tracker_update(acal_tracker *t, const acal_frame *f, const acal_real (*pred)[2], acal_detect_work *w) {
-  if (!t || !w || !(t->gate_px > 0)) return ACAL_ERR_ARGUMENT;
+  if (!t || !w) return ACAL_ERR_ARGUMENT;
+  if (t->abi != ACAL_ABI || w->abi != ACAL_ABI) return ACAL_ERR_ABI_MISMATCH;
+  if (!(t->gate_px > 0) || !acal_isfinite(t->gate_px)) return ACAL_ERR_ARGUMENT;
   if (!frame_ok(f)) return ACAL_ERR_FRAME;
   for (int id = 0; id < t->num_tracks; id++) {
     acal_track *k = &t->track[id];
@@ -342,13 +355,17 @@ acal_status acal_tracker_update(acal_tracker *t, const acal_frame *f, const acal
     if (pred && acal_isfinite(pred[id][0]) && acal_isfinite(pred[id][1])) { pu = pred[id][0]; pv = pred[id][1]; }
     acal_real half = t->gate_px + R_C(1.5) * k->blob.a + 4;
     acal_real fx0 = pu - half - (acal_real)f->origin_x, fy0 = pv - half - (acal_real)f->origin_y;
-    int x0 = fx0 < 0 ? 0 : (int)fx0, y0 = fy0 < 0 ? 0 : (int)fy0;
     acal_real fx1 = fx0 + 2 * half, fy1 = fy0 + 2 * half;
-    int x1 = fx1 >= (acal_real)f->width ? f->width - 1 : (int)fx1, y1 = fy1 >= (acal_real)f->height ? f->height - 1 : (int)fy1;
+    /* a region that misses the frame (NaN included) is not converted: a
+     * finite prediction may lie beyond any int */
+    int inside = fx1 >= 0 && fy1 >= 0 && fx0 < (acal_real)f->width && fy0 < (acal_real)f->height;
+    int x0 = !inside || fx0 < 0 ? 0 : (int)fx0, y0 = !inside || fy0 < 0 ? 0 : (int)fy0;
+    int x1 = !inside || fx1 >= (acal_real)f->width ? f->width - 1 : (int)fx1;
+    int y1 = !inside || fy1 >= (acal_real)f->height ? f->height - 1 : (int)fy1;
     acal_track_state state = ACAL_TRACK_LOST;
     acal_blob best;
     memset(&best, 0, sizeof best);
-    if (acal_isfinite(pu) && acal_isfinite(pv) && fx1 >= 0 && fy1 >= 0 && x0 < f->width && y0 < f->height && x1 > x0 && y1 > y0) {
+    if (inside && x1 > x0 && y1 > y0) {
       acal_frame roi = {f->px + (size_t)y0 * (size_t)f->stride + (size_t)x0, x1 - x0 + 1, y1 - y0 + 1, f->stride,
                         f->origin_x + x0, f->origin_y + y0};
       acal_blob cand[4];
@@ -397,7 +414,9 @@ static int relocate_count(const acal_tracker *t, const acal_blob *b, int nb, con
 }
 
 acal_status acal_tracker_relocate(acal_tracker *t, const acal_blob *blobs, int nb, const acal_real (*ref)[2]) {
-  if (!t || !ref || nb < 0 || (nb > 0 && !blobs) || !(t->gate_px > 0)) return ACAL_ERR_ARGUMENT;
+  if (!t || !ref || nb < 0 || (nb > 0 && !blobs)) return ACAL_ERR_ARGUMENT;
+  if (t->abi != ACAL_ABI) return ACAL_ERR_ABI_MISMATCH;
+  if (!(t->gate_px > 0)) return ACAL_ERR_ARGUMENT;
   int best = 0, rival = 0; /* rival: a shift more than a gate from the best explains as many */
   acal_real su = 0, sv = 0;
   /* the shifts that (track, blob) pairs propose, from at most

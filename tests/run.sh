@@ -1,5 +1,6 @@
 #!/bin/sh
-# Run every test program of both precisions; each prints PASS/FAIL lines.
+# Run every test program of both precisions (the unit tests under GCC's and
+# clang's sanitizers); each prints PASS/FAIL lines.
 # A program that crashes or exits non-zero without a FAIL line counts as a
 # failure of its own.  Ends with "N passed, N failed".
 # `run.sh check` runs only the unit tests of both precisions (make check).
@@ -29,8 +30,12 @@ run() { # name command...
 }
 for b in build build-float; do
   for t in $(list UNIT_TESTS); do
-    if [ -f "tests/$t.sh" ]; then run "$b/${t#test_}" sh "tests/$t.sh" "$b/san/test/$t"
-    else run "$b/$t" "$b/san/test/$t"; fi
+    for s in san san-clang; do # GCC's sanitizers, then clang's (float-to-int checks too)
+      [ "$s" = san-clang ] && [ "${1:-}" = check ] && continue
+      n=$b; [ "$s" = san-clang ] && n=$b/clang
+      if [ -f "tests/$t.sh" ]; then run "$n/${t#test_}" sh "tests/$t.sh" "$b/$s/test/$t"
+      else run "$n/$t" "$b/$s/test/$t"; fi
+    done
   done
   [ "${1:-}" = check ] || run "$b/cli" sh tests/test_cli.sh "$b/san/bin"
   run "$b/noalloc" "$b/test/test_noalloc"

@@ -194,7 +194,7 @@ static void test_tracking(void) {
   sim_rng_seed(&rng, 3);
   acal_frame f = {IMG, W, H, W, 0, 0};
   static acal_tracker tr;
-  acal_tracker_init(&tr, NULL);
+  acal_tracker_init(&tr, NULL, ACAL_ABI);
   render_frame(&rc, &SCENE, &ID, W, H, IMG, &rng, 0);
   acal_blob b[4];
   int n = 0;
@@ -244,12 +244,53 @@ static void test_tracking(void) {
   CHECK(tr.track[1].state == ACAL_TRACK_LOST, "a track with nothing near is lost: state %d", tr.track[1].state);
 }
 
+/* Predictions and tracks far outside the frame, finite but beyond any int
+ * (a point near the camera plane projects there): the track is lost, and no
+ * region of interest is converted from them (clang's float-cast-overflow
+ * sanitizer checks the conversions).  A gate that is not finite is refused. */
+static void test_huge_predictions(void) {
+  scene_init();
+  render_config rc;
+  render_config_default(&rc);
+  SCENE.num_points = 2;
+  SCENE.X[0][0] = -20; SCENE.X[0][1] = 0; SCENE.X[0][2] = 180;
+  SCENE.X[1][0] = 20; SCENE.X[1][1] = 5; SCENE.X[1][2] = 180;
+  sim_rng rng;
+  sim_rng_seed(&rng, 4);
+  render_frame(&rc, &SCENE, &ID, W, H, IMG, &rng, 0);
+  acal_frame f = {IMG, W, H, W, 0, 0};
+  static acal_tracker tr;
+  acal_tracker_init(&tr, NULL, ACAL_ABI);
+  acal_blob b[4];
+  int n = 0;
+  CHECK(acal_detect(&f, &tr.opt, &WORK, b, 4, &n, NULL) == ACAL_OK && n == 2, "two discs");
+  for (int k = 0; k < n; k++) acal_tracker_add(&tr, &b[k], NULL);
+  static const double far[] = {2147483648.0, 4294967296.0, -4294967296.0, 1e30, -1e30};
+  for (int k = 0; k < 5; k++)
+    for (int axis = 0; axis < 2; axis++) {
+      acal_real pred[2][2] = {{b[0].u, b[0].v}, {b[1].u, b[1].v}};
+      pred[0][axis] = (acal_real)far[k];
+      CHECK(acal_tracker_update(&tr, &f, (const acal_real(*)[2])pred, &WORK) == ACAL_OK, "update");
+      CHECK(tr.track[0].state == ACAL_TRACK_LOST && tr.track[1].state == ACAL_TRACK_OK,
+            "prediction %g on axis %d: states %d %d", far[k], axis, tr.track[0].state, tr.track[1].state);
+    }
+  /* the constant-velocity prediction of a track started far away */
+  acal_blob away = b[1];
+  away.u = (acal_real)1e30;
+  int id = -1;
+  CHECK(acal_tracker_add(&tr, &away, &id) == ACAL_OK && id == 2, "add");
+  CHECK(acal_tracker_update(&tr, &f, NULL, &WORK) == ACAL_OK && tr.track[2].state == ACAL_TRACK_LOST &&
+        tr.track[0].state == ACAL_TRACK_OK, "track from far away: state %d", tr.track[2].state);
+  tr.gate_px = (acal_real)INFINITY;
+  CHECK(acal_tracker_update(&tr, &f, NULL, &WORK) == ACAL_ERR_ARGUMENT, "infinite gate refused");
+}
+
 /* acal_tracker_relocate() on blob lists: a constellation moved far, with a
  * spurious blob and a little change of shape, is found under the right ids;
  * twin constellations and a blob two tracks claim are not guessed. */
 static void test_relocation(void) {
   static acal_tracker tr;
-  acal_tracker_init(&tr, NULL);
+  acal_tracker_init(&tr, NULL, ACAL_ABI);
   tr.gate_px = 15;
   static const acal_real ref[5][2] = {{100, 100}, {160, 110}, {130, 180}, {220, 150}, {90, 240}};
   acal_blob b[12];
@@ -285,7 +326,7 @@ static void test_relocation(void) {
   /* two tracks whose gates hold the same single blob: neither takes it */
   static const acal_real close_ref[2][2] = {{300, 300}, {312, 300}};
   static acal_tracker t2;
-  acal_tracker_init(&t2, NULL);
+  acal_tracker_init(&t2, NULL, ACAL_ABI);
   t2.gate_px = 15;
   for (int i = 0; i < 2; i++) { b[0].u = close_ref[i][0]; b[0].v = close_ref[i][1]; acal_tracker_add(&t2, &b[0], NULL); }
   b[0].u = 306; b[0].v = 300;
@@ -293,6 +334,53 @@ static void test_relocation(void) {
         t2.track[1].state == ACAL_TRACK_AMBIGUOUS, "one blob, two claims: states %d %d", t2.track[0].state, t2.track[1].state);
   CHECK(acal_tracker_relocate(&tr, b, 0, ref) == ACAL_OK && tr.track[0].state == ACAL_TRACK_LOST, "no blobs: lost");
   CHECK(acal_tracker_relocate(&tr, NULL, 3, ref) == ACAL_ERR_ARGUMENT, "blobs NULL refused");
+}
+
+/* The blob structs are sized by limits that callers set with -D: the
+ * fingerprint covers every limit (any single change changes it, the
+ * 640 x 480 build of docs/tracking.md included), and work or a tracker that
+ * was not initialised with the library's ACAL_ABI is refused, untouched.
+ * tests/test_install.sh links a program built with another frame limit. */
+static void test_abi(void) {
+  const uint32_t lim[10] = {(uint32_t)sizeof(acal_real), ACAL_MAX_POINTS, ACAL_MAX_STATIONS, ACAL_MAX_OBS,
+                            ACAL_MAX_FRAME_WIDTH, ACAL_MAX_FRAME_HEIGHT, ACAL_MAX_RUNS, ACAL_MAX_EDGE,
+                            ACAL_MAX_TRACKS, ACAL_RELOCATE_TRACKS};
+#define ABI_OF(l) ACAL_ABI_OF(l[0], l[1], l[2], l[3], l[4], l[5], l[6], l[7], l[8], l[9])
+  CHECK(ABI_OF(lim) == ACAL_ABI, "ACAL_ABI is the fingerprint of this build's limits");
+  for (int k = 0; k < 10; k++)
+    for (int c = 0; c < 4; c++) {
+      uint32_t l[10];
+      memcpy(l, lim, sizeof l);
+      l[k] = c == 0 ? l[k] + 1 : c == 1 ? l[k] * 2 : c == 2 ? l[k] / 2 : l[k] - 1;
+      if (l[k] != lim[k]) CHECK(ABI_OF(l) != ACAL_ABI, "limit %d changed from %u to %u: same fingerprint", k, lim[k], l[k]);
+    }
+  uint32_t vga[10];
+  memcpy(vga, lim, sizeof vga);
+  vga[4] = 640; vga[5] = 480; vga[6] = 2048; /* docs/tracking.md's 640 x 480 build */
+  CHECK(ABI_OF(vga) != ACAL_ABI, "640 x 480 build has the default's fingerprint");
+  vga[0] = (uint32_t)(sizeof(acal_real) == 4 ? 8 : 4);
+  memcpy(vga + 1, lim + 1, sizeof(uint32_t) * 9);
+  CHECK(ABI_OF(vga) != ACAL_ABI, "the other precision has this one's fingerprint");
+#undef ABI_OF
+  static acal_detect_work w; /* zero: not initialised */
+  static acal_tracker t;
+  acal_detect_options o;
+  acal_detect_options_default(&o);
+  acal_frame f = {IMG, W, H, W, 0, 0};
+  acal_blob b[2];
+  int n = 0;
+  acal_real ref[1][2] = {{0, 0}};
+  CHECK(acal_detect(&f, &o, &w, b, 2, &n, NULL) == ACAL_ERR_ABI_MISMATCH, "work not initialised");
+  CHECK(acal_detect_work_init(&w, ACAL_ABI ^ 1u) == ACAL_ERR_ABI_MISMATCH && w.abi == 0, "work: other ABI refused");
+  CHECK(acal_detect_work_init(NULL, ACAL_ABI) == ACAL_ERR_ARGUMENT, "work NULL");
+  CHECK(acal_tracker_add(&t, &b[0], NULL) == ACAL_ERR_ABI_MISMATCH, "tracker not initialised: add");
+  CHECK(acal_tracker_relocate(&t, b, 0, (const acal_real(*)[2])ref) == ACAL_ERR_ABI_MISMATCH, "tracker not initialised: relocate");
+  t.gate_px = 10;
+  CHECK(acal_tracker_update(&t, &f, NULL, &WORK) == ACAL_ERR_ABI_MISMATCH, "tracker not initialised: update");
+  CHECK(acal_tracker_init(&t, NULL, ACAL_ABI ^ 1u) == ACAL_ERR_ABI_MISMATCH && t.abi == 0 && t.gate_px == 10, "tracker: other ABI refused, untouched");
+  CHECK(acal_tracker_init(&t, NULL, ACAL_ABI) == ACAL_OK && acal_tracker_update(&t, &f, NULL, &w) == ACAL_ERR_ABI_MISMATCH,
+        "update with work not initialised");
+  CHECK(acal_detect_work_init(&w, ACAL_ABI) == ACAL_OK && acal_tracker_update(&t, &f, NULL, &w) == ACAL_OK, "initialised");
 }
 
 int main(int argc, char **argv) {
@@ -303,6 +391,9 @@ int main(int argc, char **argv) {
     {"random_frames", test_random_frames},
     {"tracking", test_tracking},
     {"relocation", test_relocation},
+    {"huge_predictions", test_huge_predictions},
+    {"abi", test_abi},
   };
-  return run_tests(ACAL_REAL_IS_FLOAT ? "blob-float" : "blob-double", t, 6, argc, argv);
+  if (acal_detect_work_init(&WORK, ACAL_ABI)) { printf("FAIL blob: acal_detect_work_init\n"); return 1; }
+  return run_tests(ACAL_REAL_IS_FLOAT ? "blob-float" : "blob-double", t, 8, argc, argv);
 }
