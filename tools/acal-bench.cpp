@@ -9,11 +9,13 @@
 #include <Eigen/Dense>
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
-#include <chrono>
+#include <algorithm>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <vector>
 extern "C" {
@@ -38,8 +40,12 @@ static const char *usage =
     "  --points L      comma-separated point counts (default 2,20,200,1000)\n"
     "  --no-dense-lm   skip the dense Eigen LM (slow at N = 1000)\n";
 
+// CPU time of the process, not wall time: on a shared machine the other
+// processes' load then does not count (every solver runs on this thread).
 static double now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  timespec t;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
 struct Row { std::string solver; int N, M; double sec; int it; double cost; };
@@ -80,21 +86,123 @@ struct Params {
   }
 };
 
-static double ceres_solve(ceres::LinearSolverType type, const Params &start, int N, double min_seconds, int *iters,
-                          double *cost) {
-  Params p = start;
-  ceres::Problem::Options po;
-  ceres::Problem problem(po);
+// The analytic variant: one SizedCostFunction per observation with the
+// Jacobians of acal_residual_consts(), the station frames (7) made once per
+// evaluation point for all residuals (Ceres' EvaluationCallback, the
+// documented way to share work between residual blocks), and two parameter
+// blocks: the 3-D point (eliminated by the Schur solvers) and the 11 globals
+// u0 v0 fx fy k1, w (angle-axis of R_cg, as in the autodiff variant), t_cg.
+enum { G_CAM = 0, G_W = 5, G_T = 8, G_SIZE = 11 };
+
+// d R(w) / d w as a body increment: R(w + dw) = R(w) exp([Jr dw]x).
+static void right_jacobian(const double w[3], double Jr[9]) {
+  double th2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2], a, b;
+  if (th2 < 1e-8) { a = 0.5 - th2 / 24; b = 1.0 / 6 - th2 / 120; }
+  else { double th = std::sqrt(th2); a = (1 - std::cos(th)) / th2; b = (th - std::sin(th)) / (th2 * th); }
+  double K[9] = {0, -w[2], w[1], w[2], 0, -w[0], -w[1], w[0], 0}, K2[9];
+  acal_mat3_mul(K, K, K2);
+  for (int k = 0; k < 9; k++) Jr[k] = (k % 4 == 0 ? 1.0 : 0.0) - a * K[k] + b * K2[k];
+}
+
+struct Frames : ceres::EvaluationCallback {
+  const double *g = nullptr;  // the global block
+  acal_camera cam{};
+  acal_camera_consts q{};
+  double Jr[9];
+  std::vector<acal_station_frame> f;
+  void PrepareForEvaluation(bool, bool new_point) override { if (new_point) make(); }
+  void make() {
+    cam.u0 = g[0]; cam.v0 = g[1]; cam.fx = g[2]; cam.fy = g[3]; cam.k1 = g[4]; cam.p1 = cam.p2 = 0;
+    acal_camera_consts_make(&cam, &q);
+    double R[9];
+    acal_rot_from_axis_angle(g + G_W, R);
+    right_jacobian(g + G_W, Jr);
+    f.resize(P.num_stations);
+    for (int j = 0; j < P.num_stations; j++) acal_station_frame_make(R, g + G_T, P.stations[j].R_g0j, P.stations[j].t_g0j, &f[j]);
+  }
+};
+
+struct AnalyticResidual : ceres::SizedCostFunction<2, G_SIZE, 3> {
+  const Frames *F;
+  int station;
+  double u, v;
+  AnalyticResidual(const Frames *F_, int s, double u_, double v_) : F(F_), station(s), u(u_), v(v_) {}
+  bool Evaluate(double const *const *x, double *r, double **J) const override {
+    double Jg[2 * ACAL_NUM_GLOBAL];
+    bool jg = J && J[0], jx = J && J[1];
+    if (acal_residual_consts(&F->cam, &F->q, &F->f[station], x[1], u, v, r, jg ? Jg : nullptr, jx ? J[1] : nullptr))
+      return false;
+    if (!jg) return true;
+    for (int rr = 0; rr < 2; rr++) {
+      const double *a = Jg + ACAL_NUM_GLOBAL * rr;
+      double *o = J[0] + G_SIZE * rr;
+      for (int k = 0; k < 5; k++) o[G_CAM + k] = a[ACAL_P_U0 + k];
+      for (int c = 0; c < 3; c++) {
+        o[G_W + c] = a[ACAL_P_W1] * F->Jr[c] + a[ACAL_P_W2] * F->Jr[3 + c] + a[ACAL_P_W3] * F->Jr[6 + c];
+        o[G_T + c] = a[ACAL_P_T1 + c];
+      }
+    }
+    return true;
+  }
+};
+
+static std::vector<double> globals_of(const Params &p) {
+  std::vector<double> g(G_SIZE);
+  for (int k = 0; k < 5; k++) g[G_CAM + k] = p.cam[k];
+  for (int k = 0; k < 3; k++) { g[G_W + k] = p.aa[k]; g[G_T + k] = p.t[k]; }
+  return g;
+}
+
+// Max over all observations and Jacobian entries of |analytic - autodiff|
+// relative to the largest entry of its row (and the same for the residuals),
+// at the parameters p.
+static double jacobian_check(const Params &p, double *res_diff) {
+  Params q = p;
+  std::vector<double> g = globals_of(q);
+  Frames F;
+  F.g = g.data();
+  F.make();
+  double worst = 0, rworst = 0;
   for (int k = 0; k < P.num_obs; k++) {
     const acal_obs &o = P.obs[k];
-    Residual *f = new Residual;
-    f->u = o.u; f->v = o.v;
-    for (int a = 0; a < 9; a++) f->Rg[a] = P.stations[o.station].R_g0j[a];
-    for (int a = 0; a < 3; a++) f->tg[a] = P.stations[o.station].t_g0j[a];
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Residual, 2, 7, 3, 3, 3>(f), nullptr, p.cam, p.aa, p.t,
-                             &p.X[3 * o.point]);
+    Residual *fr = new Residual;
+    fr->u = o.u; fr->v = o.v;
+    for (int a = 0; a < 9; a++) fr->Rg[a] = P.stations[o.station].R_g0j[a];
+    for (int a = 0; a < 3; a++) fr->tg[a] = P.stations[o.station].t_g0j[a];
+    ceres::AutoDiffCostFunction<Residual, 2, 7, 3, 3, 3> ad(fr);
+    double *X = &q.X[3 * o.point];
+    const double *pa[4] = {q.cam, q.aa, q.t, X};
+    double ra[2], Jc[14], Jw[6], Jt[6], JX[6], *ja[4] = {Jc, Jw, Jt, JX};
+    ad.Evaluate(pa, ra, ja);
+    AnalyticResidual an(&F, o.station, o.u, o.v);
+    const double *pn[2] = {g.data(), X};
+    double rn[2], Jg[2 * G_SIZE], Jx[6], *jn[2] = {Jg, Jx};
+    if (!an.Evaluate(pn, rn, jn)) return INFINITY;
+    for (int rr = 0; rr < 2; rr++) {
+      double aref[G_SIZE + 3], nref[G_SIZE + 3], big = 0;
+      for (int c = 0; c < 5; c++) aref[G_CAM + c] = Jc[7 * rr + c];
+      for (int c = 0; c < 3; c++) {
+        aref[G_W + c] = Jw[3 * rr + c]; aref[G_T + c] = Jt[3 * rr + c]; aref[G_SIZE + c] = JX[3 * rr + c];
+        nref[G_SIZE + c] = Jx[3 * rr + c];
+      }
+      for (int c = 0; c < G_SIZE; c++) nref[c] = Jg[G_SIZE * rr + c];
+      for (int c = 0; c < G_SIZE + 3; c++) big = std::fmax(big, std::fabs(aref[c]));
+      for (int c = 0; c < G_SIZE + 3; c++) worst = std::fmax(worst, std::fabs(nref[c] - aref[c]) / big);
+      rworst = std::fmax(rworst, std::fabs(rn[rr] - ra[rr]) / (1 + std::fabs(ra[rr])));
+    }
   }
-  problem.SetManifold(p.cam, new ceres::SubsetManifold(7, {5, 6}));  // radial model: p1 = p2 = 0
+  *res_diff = rworst;
+  return worst;
+}
+
+// Where the time of the Ceres solves went, per solve (Ceres' Summary).
+struct CeresTimes { double pre, resid, jac, lin, total; int nres, njac; };
+
+// One options set for every Ceres variant: our stopping rule, our initial
+// damping, one thread, the points eliminated first (given, so that Ceres need
+// not find the ordering itself).
+static ceres::Solver::Options ceres_options(ceres::LinearSolverType type, int N, const std::vector<double *> &points,
+                                            double *const *globals, int num_globals) {
   ceres::Solver::Options so;
   so.linear_solver_type = type;
   so.num_threads = 1;
@@ -105,26 +213,104 @@ static double ceres_solve(ceres::LinearSolverType type, const Params &start, int
   so.function_tolerance = 1e-4 / redundancy;
   so.gradient_tolerance = 1e-12;
   so.parameter_tolerance = 1e-12;
+  so.initial_trust_region_radius = 1 / 1e-6;  // Ceres' mu = 1 / radius: acal's initial lambda
+  // Jacobi scaling costs a pass over the Jacobian per iteration (6% of the
+  // instructions of a solve at N = 20) and does not change the damped step;
+  // the costs reached are the same without it. (LAPACK for the dense and
+  // EIGEN_SPARSE for the sparse factorisation were no faster.)
+  so.jacobi_scaling = false;
+  if (type == ceres::DENSE_SCHUR || type == ceres::SPARSE_SCHUR) {
+    auto ord = std::make_shared<ceres::ParameterBlockOrdering>();
+    for (double *x : points) ord->AddElementToGroup(x, 0);
+    for (int k = 0; k < num_globals; k++) ord->AddElementToGroup(globals[k], 1);
+    so.linear_solver_ordering = ord;
+  }
+  return so;
+}
+
+template <class Reset>
+static double ceres_time(const ceres::Solver::Options &so, ceres::Problem &problem, Reset reset, double min_seconds,
+                         int *iters, double *cost, CeresTimes *ct) {
   ceres::Solver::Summary sum;
   int reps = 0;
   double total = 0;
+  CeresTimes t{};
   do {
-    std::memcpy(p.cam, start.cam, sizeof p.cam);
-    std::memcpy(p.aa, start.aa, sizeof p.aa);
-    std::memcpy(p.t, start.t, sizeof p.t);
-    p.X = start.X;  // same storage size: the blocks' addresses stay valid
+    reset();
     double t0 = now();
     ceres::Solve(so, &problem, &sum);
     total += now() - t0;
     reps++;
+    t.pre += sum.preprocessor_time_in_seconds;
+    t.resid += sum.residual_evaluation_time_in_seconds;
+    t.jac += sum.jacobian_evaluation_time_in_seconds;
+    t.lin += sum.linear_solver_time_in_seconds;
+    t.total += sum.total_time_in_seconds;
   } while (reps < 2 || total < min_seconds);
+  if (ct) {
+    *ct = {t.pre / reps, t.resid / reps, t.jac / reps, t.lin / reps, t.total / reps, sum.num_residual_evaluations,
+           sum.num_jacobian_evaluations};
+  }
   *iters = (int)sum.iterations.size() - 1;
   *cost = 2 * sum.final_cost;  // Ceres minimises half the sum of squares
   return total / reps;
 }
 
+// Automatic differentiation of Residual: two angle-axis rotations per residual.
+static double ceres_solve(ceres::LinearSolverType type, const Params &start, int N, double min_seconds, int *iters,
+                          double *cost, CeresTimes *ct) {
+  Params p = start;
+  ceres::Problem problem;
+  std::vector<double *> points;
+  for (int i = 0; i < N; i++) points.push_back(&p.X[3 * i]);
+  for (int k = 0; k < P.num_obs; k++) {
+    const acal_obs &o = P.obs[k];
+    Residual *f = new Residual;
+    f->u = o.u; f->v = o.v;
+    for (int a = 0; a < 9; a++) f->Rg[a] = P.stations[o.station].R_g0j[a];
+    for (int a = 0; a < 3; a++) f->tg[a] = P.stations[o.station].t_g0j[a];
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Residual, 2, 7, 3, 3, 3>(f), nullptr, p.cam, p.aa, p.t,
+                             points[o.point]);
+  }
+  problem.SetManifold(p.cam, new ceres::SubsetManifold(7, {5, 6}));  // radial model: p1 = p2 = 0
+  double *globals[3] = {p.cam, p.aa, p.t};
+  ceres::Solver::Options so = ceres_options(type, N, points, globals, 3);
+  auto reset = [&] {
+    std::memcpy(p.cam, start.cam, sizeof p.cam);
+    std::memcpy(p.aa, start.aa, sizeof p.aa);
+    std::memcpy(p.t, start.t, sizeof p.t);
+    p.X = start.X;  // same storage size: the blocks' addresses stay valid
+  };
+  return ceres_time(so, problem, reset, min_seconds, iters, cost, ct);
+}
+
+static double ceres_analytic(ceres::LinearSolverType type, const Params &start, int N, double min_seconds, int *iters,
+                             double *cost, CeresTimes *ct) {
+  const std::vector<double> g0 = globals_of(start);
+  std::vector<double> g = g0, X = start.X;
+  Frames F;
+  F.g = g.data();
+  ceres::Problem::Options po;
+  po.evaluation_callback = &F;
+  ceres::Problem problem(po);
+  std::vector<double *> points;
+  for (int i = 0; i < N; i++) points.push_back(&X[3 * i]);
+  for (int k = 0; k < P.num_obs; k++) {
+    const acal_obs &o = P.obs[k];
+    problem.AddResidualBlock(new AnalyticResidual(&F, o.station, o.u, o.v), nullptr, g.data(), points[o.point]);
+  }
+  double *globals[1] = {g.data()};
+  ceres::Solver::Options so = ceres_options(type, N, points, globals, 1);
+  auto reset = [&] {  // in place: the blocks' addresses stay valid
+    std::copy(g0.begin(), g0.end(), g.begin());
+    std::copy(start.X.begin(), start.X.end(), X.begin());
+  };
+  return ceres_time(so, problem, reset, min_seconds, iters, cost, ct);
+}
+
 // Dense Levenberg-Marquardt on the same accumulated normal equations, solved
-// as one dense matrix by Eigen's LDLT; same damping and stopping rule.
+// as one dense matrix by Eigen's LDLT; same damping (acal_refine's Nielsen
+// update) and stopping rule.
 static double dense_lm(const acal_result &start, int N, const acal_options &o, double min_seconds, int *iters, double *cost) {
   acal_workspace_set_model(&WS, o.model);
   const int m = WS.m, n = m + 3 * N;
@@ -169,9 +355,10 @@ static double dense_lm(const acal_result &start, int N, const acal_options &o, d
       bool converged = pred <= 1e-4 * c / redundancy;
       acal_real cn;
       if (acal_normal_equations(&P, &trial, &WS, &cn) == ACAL_OK && cn < c) {
+        double rho = (c - cn) / (2 * pred > 0 ? 2 * pred : 1), f = 1 - std::pow(2 * rho - 1, 3);
+        lambda *= f > 1.0 / 3 ? f : 1.0 / 3;
         RES = trial;
         c = cn;
-        lambda *= 1.0 / 3;
         nu = 2;
         if (converged) break;
       } else {
@@ -210,7 +397,8 @@ int main(int argc, char **argv) {
   std::printf("(1) one iteration\n%5s %4s %7s %11s %11s %11s %11s %9s\n", "N", "M", "obs", "accum [ms]", "reduce [ms]",
               "iter/N [us]", "dense [ms]", "dense/red");
   struct Case { int N, M; acal_result start; };
-  std::vector<std::string> table2;
+  std::vector<std::string> table2, times, checks, speed;
+  bool failed = false;
   for (int N : Ns) {
     if (N < 1 || N > ACAL_MAX_POINTS) { std::fprintf(stderr, "acal-bench: N=%d beyond ACAL_MAX_POINTS\n", N); return 2; }
     sim_config c;
@@ -268,6 +456,14 @@ int main(int argc, char **argv) {
       std::snprintf(line, sizeof line, "%5d %4d %-22s %12.4f %6d %16.8g %9.1f", N, M, name, sec * 1e3, iters, fc, sec / t_ac);
       table2.push_back(line);
     };
+    auto add_times = [&](const char *name, const CeresTimes &t) {
+      double other = t.total - t.pre - t.resid - t.jac - t.lin;
+      std::snprintf(line, sizeof line, "%5d %-27s %5d %5d %7.0f%% %7.0f%% %7.0f%% %7.0f%% %7.0f%%", N, name, t.nres, t.njac,
+                    100 * t.pre / t.total, 100 * t.resid / t.total, 100 * t.jac / t.total, 100 * t.lin / t.total,
+                    100 * other / t.total);
+      times.push_back(line);
+    };
+    size_t first = rows.size();
     add("activecal-double", t_ac, RES.summary.iterations, RES.summary.final_cost);
     std::vector<unsigned char> hp(P.num_stations);
     std::vector<double> Rt(12 * P.num_stations), uv(2 * P.num_obs);
@@ -279,19 +475,58 @@ int main(int argc, char **argv) {
       for (int k = 0; k < 12; k++) Rt[12 * j + k] = hp[j] ? (k < 9 ? R[k] : t[k - 9]) : 0;
     }
     for (int k = 0; k < P.num_obs; k++) { os[k] = P.obs[k].station; op[k] = P.obs[k].point; uv[2 * k] = P.obs[k].u; uv[2 * k + 1] = P.obs[k].v; }
-    bench_session bs = {P.width, P.height, P.num_stations, P.num_obs, hp.data(), Rt.data(), os.data(), op.data(), uv.data()};
+    // the float library starts from the double start, rounded
+    std::vector<double> st(19 + 3 * N);
+    for (int k = 0; k < 7; k++) st[k] = (&START.camera.u0)[k];
+    for (int k = 0; k < 9; k++) st[7 + k] = START.R_cg[k];
+    for (int k = 0; k < 3; k++) st[16 + k] = START.t_cg[k];
+    for (int i = 0; i < N; i++) for (int k = 0; k < 3; k++) st[19 + 3 * i + k] = START.X[i][k];
+    bench_session bs = {P.width, P.height, P.num_stations, P.num_obs, hp.data(), Rt.data(), os.data(), op.data(), uv.data(),
+                        st.data()};
     bench_figures ff;
     if (bench_float_refine(&bs, ACAL_MODEL_RADIAL, min_s, 3, &ff) == 0) add("activecal-float", ff.seconds, ff.iterations, ff.final_cost);
     else std::printf("activecal-float: failed\n");
     Params ps;
     ps.from(START, N);
-    double sec = ceres_solve(ceres::DENSE_SCHUR, ps, N, min_s, &it, &cost);
+    double rdiff = 0, jdiff = jacobian_check(ps, &rdiff);
+    std::snprintf(line, sizeof line, "%5d analytic against autodiff at the start: Jacobians %.1e, residuals %.1e", N, jdiff, rdiff);
+    checks.push_back(line);
+    if (!(jdiff < 1e-9 && rdiff < 1e-9)) failed = true;
+    CeresTimes ct;
+    double sec = ceres_solve(ceres::DENSE_SCHUR, ps, N, min_s, &it, &cost, &ct);
     add("ceres-dense-schur", sec, it, cost);
-    sec = ceres_solve(ceres::SPARSE_SCHUR, ps, N, min_s, &it, &cost);
+    add_times("ceres-dense-schur", ct);
+    sec = ceres_solve(ceres::SPARSE_SCHUR, ps, N, min_s, &it, &cost, nullptr);
     add("ceres-sparse-schur", sec, it, cost);
+    sec = ceres_analytic(ceres::DENSE_SCHUR, ps, N, min_s, &it, &cost, &ct);
+    add("ceres-analytic-dense-schur", sec, it, cost);
+    add_times("ceres-analytic-dense-schur", ct);
+    double best = sec;
+    sec = ceres_analytic(ceres::SPARSE_SCHUR, ps, N, min_s, &it, &cost, &ct);
+    add("ceres-analytic-sparse-schur", sec, it, cost);
+    best = std::fmin(best, sec);
+    if (3 * N + 11 <= 50) {  // the normal equations as one dense matrix: for small n the fastest
+      sec = ceres_analytic(ceres::DENSE_NORMAL_CHOLESKY, ps, N, min_s, &it, &cost, &ct);
+      add("ceres-analytic-dense-cholesky", sec, it, cost);
+      best = std::fmin(best, sec);
+    }
+    std::snprintf(line, sizeof line, "%5d fastest Ceres analytic / activecal-double: %.1f", N, best / t_ac);
+    speed.push_back(line);
     if (dense_lm_on) {
       sec = dense_lm(START, N, o, min_s, &it, &cost);
       add("eigen-dense-lm", sec, it, cost);
+    }
+    // every solver at the minimum activecal found: within 1e-3 sigma^2 (a
+    // step of 0.03 sigma), or 1e-5 relative for the float build, whose cost
+    // carries its rounding (about 1e-6 relative, see algorithm.md)
+    double s2 = RES.summary.final_cost / (2.0 * P.num_obs - (11 + 3 * N));
+    for (size_t k = first; k < rows.size(); k++) {
+      double d = std::fabs(rows[k].cost - RES.summary.final_cost);
+      bool ok = rows[k].solver == "activecal-float" ? d <= 1e-5 * RES.summary.final_cost : d <= 1e-3 * s2;
+      if (!ok) failed = true;
+      std::snprintf(line, sizeof line, "%5d %-29s cost - activecal-double = %10.3g = %8.2g sigma^2%s", N, rows[k].solver.c_str(),
+                    rows[k].cost - RES.summary.final_cost, d / s2, ok ? "" : "  FAILED");
+      checks.push_back(line);
     }
   }
   std::printf("calib-free figures: accum = normal equations (15) of one iteration; reduce = their solution by\n"
@@ -301,6 +536,15 @@ int main(int argc, char **argv) {
   for (auto &l : table2) std::printf("%s\n", l.c_str());
   std::printf("ratio = time / activecal-double time for the same N; final costs are sums of squared\n"
               "residuals (px^2) and agree when the solvers reach the same minimum\n");
+  for (auto &l : speed) std::printf("%s\n", l.c_str());
+  std::printf("\n(3) where Ceres' time goes, from its Summary (wall-clock shares of its total): evaluations of\n"
+              "the residuals alone (res) and with the Jacobian (jac), preprocessing (prep), linear solver (lin),\n"
+              "the rest of the minimizer (other)\n");
+  std::printf("%5s %-27s %5s %5s %8s %8s %8s %8s %8s\n", "N", "solver", "#res", "#jac", "prep", "res", "jac", "lin", "other");
+  for (auto &l : times) std::printf("%s\n", l.c_str());
+  std::printf("\n(4) checks: analytic Jacobians (max |analytic - autodiff| over every entry, relative to the\n"
+              "largest entry of its row) and the final costs (sigma^2 = activecal's cost / (n - m))\n");
+  for (auto &l : checks) std::printf("%s\n", l.c_str());
   if (json) {
     FILE *f = std::fopen(json, "w");
     if (!f) { std::perror(json); return 2; }
@@ -311,5 +555,6 @@ int main(int argc, char **argv) {
     std::fputs("\n]\n", f);
     if (std::fclose(f)) { std::perror(json); return 2; }
   }
+  if (failed) { std::fprintf(stderr, "acal-bench: a check failed (see (4))\n"); return 1; }
   return 0;
 }

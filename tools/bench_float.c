@@ -13,7 +13,7 @@ static acal_result RES, START;
 
 static double now(void) {
   struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
   return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
@@ -33,6 +33,13 @@ int bench_float_refine(const bench_session *s, int model, double min_seconds, in
   acal_options_default(&o);
   o.model = (acal_model)model;
   if (acal_initial_estimate(&P, &o, &WS, &START)) return -1;
+  const double *x = s->start;
+  acal_real *cam = &START.camera.u0;
+  for (int k = 0; k < 7; k++) cam[k] = (acal_real)x[k];
+  for (int k = 0; k < 9; k++) START.R_cg[k] = (acal_real)x[7 + k];
+  for (int k = 0; k < 3; k++) START.t_cg[k] = (acal_real)x[16 + k];
+  for (int i = 0; i < P.num_points; i++)
+    for (int k = 0; k < 3; k++) START.X[i][k] = (acal_real)x[19 + 3 * i + k];
   int reps = 0;
   double t0 = now(), t1;
   do {
