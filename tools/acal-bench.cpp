@@ -3,9 +3,14 @@
 //     the reduction (22)-(23), beside a dense Eigen LDLT solve of the same
 //     equations; N = 2, 20, 200, 1000 points on about 150 stations.
 //  2. Whole refinements from the same closed-form start with the same stopping
-//     rule: activecal double and float, Ceres Solver (DENSE_SCHUR, SPARSE_SCHUR)
-//     and a dense Eigen Levenberg-Marquardt; time, iterations, final cost and
-//     the ratio of each to activecal double.
+//     rule: activecal double and float, Ceres Solver with automatic and with
+//     analytic derivatives (DENSE_SCHUR, SPARSE_SCHUR, and DENSE_NORMAL_CHOLESKY
+//     for the smallest problem) and a dense Eigen Levenberg-Marquardt; time,
+//     iterations, final cost and the ratio of each to activecal double.
+//  3. Ceres' own account of its time (Summary).
+//  4. Checks: the analytic Jacobians against the automatic ones, and every
+//     solver's final cost against activecal's.
+// Times are CPU time of the process: the machine is shared.
 #include <Eigen/Dense>
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
@@ -29,16 +34,21 @@ static acal_workspace WS;
 static acal_result RES, START, TRUTH;
 
 static const char *usage =
-    "usage: acal-bench [--json FILE] [--points N,N,...] [--seconds S] [--no-dense-lm]\n"
+    "usage: acal-bench [--json FILE] [--points N,N,...] [--seconds S] [--no-dense-lm] [--no-autodiff]\n"
     "Benchmark on the simulated cell (large motion set, about 150 stations, M1 data,\n"
     "radial model, 0.5 px): (1) one iteration, the reduction against a dense Eigen\n"
     "LDLT of the same normal equations; (2) whole refinements from the same start:\n"
-    "activecal double and float, Ceres DENSE_SCHUR and SPARSE_SCHUR, dense Eigen LM.\n"
-    "Every timing repeats for at least S seconds (default 0.3).\n"
+    "activecal double and float, Ceres DENSE_SCHUR and SPARSE_SCHUR with automatic\n"
+    "and with analytic derivatives (and DENSE_NORMAL_CHOLESKY at N = 2), dense Eigen\n"
+    "LM; (3) Ceres' own time shares; (4) checks of Jacobians and final costs.\n"
+    "Every timing (CPU time) repeats for at least S seconds (default 0.3).\n"
     "  --json FILE     write all figures as a JSON list (solver, N, M,\n"
     "                  seconds_per_solve, iterations, final_cost)\n"
     "  --points L      comma-separated point counts (default 2,20,200,1000)\n"
-    "  --no-dense-lm   skip the dense Eigen LM (slow at N = 1000)\n";
+    "  --no-dense-lm   skip the dense Eigen LM (slow at N = 1000)\n"
+    "  --no-autodiff   skip Ceres with automatic differentiation (for profiling)\n"
+    "Exit 1 if the analytic Jacobians differ from the automatic ones by more than\n"
+    "1e-9 (relative) or a solver's final cost from activecal's by more than 1e-3 sigma^2.\n";
 
 // CPU time of the process, not wall time: on a shared machine the other
 // processes' load then does not count (every solver runs on this thread).
@@ -379,13 +389,14 @@ int main(int argc, char **argv) {
   const char *json = nullptr;
   std::vector<int> Ns = {2, 20, 200, 1000};
   double min_s = 0.3;
-  bool dense_lm_on = true;
+  bool dense_lm_on = true, autodiff_on = true;
   for (int k = 1; k < argc; k++) {
     std::string a = argv[k];
     if (a == "-h" || a == "--help") { std::fputs(usage, stdout); return 0; }
     else if (a == "--json" && k + 1 < argc) json = argv[++k];
     else if (a == "--seconds" && k + 1 < argc) min_s = std::atof(argv[++k]);
     else if (a == "--no-dense-lm") dense_lm_on = false;
+    else if (a == "--no-autodiff") autodiff_on = false;
     else if (a == "--points" && k + 1 < argc) {
       Ns.clear();
       for (char *s = std::strtok(argv[++k], ","); s; s = std::strtok(nullptr, ",")) Ns.push_back(std::atoi(s));
@@ -464,7 +475,8 @@ int main(int argc, char **argv) {
       times.push_back(line);
     };
     size_t first = rows.size();
-    add("activecal-double", t_ac, RES.summary.iterations, RES.summary.final_cost);
+    const double ac_cost = RES.summary.final_cost;  // RES is reused below
+    add("activecal-double", t_ac, RES.summary.iterations, ac_cost);
     std::vector<unsigned char> hp(P.num_stations);
     std::vector<double> Rt(12 * P.num_stations), uv(2 * P.num_obs);
     std::vector<int> os(P.num_obs), op(P.num_obs);
@@ -493,11 +505,14 @@ int main(int argc, char **argv) {
     checks.push_back(line);
     if (!(jdiff < 1e-9 && rdiff < 1e-9)) failed = true;
     CeresTimes ct;
-    double sec = ceres_solve(ceres::DENSE_SCHUR, ps, N, min_s, &it, &cost, &ct);
-    add("ceres-dense-schur", sec, it, cost);
-    add_times("ceres-dense-schur", ct);
-    sec = ceres_solve(ceres::SPARSE_SCHUR, ps, N, min_s, &it, &cost, nullptr);
-    add("ceres-sparse-schur", sec, it, cost);
+    double sec;
+    if (autodiff_on) {
+      sec = ceres_solve(ceres::DENSE_SCHUR, ps, N, min_s, &it, &cost, &ct);
+      add("ceres-dense-schur", sec, it, cost);
+      add_times("ceres-dense-schur", ct);
+      sec = ceres_solve(ceres::SPARSE_SCHUR, ps, N, min_s, &it, &cost, nullptr);
+      add("ceres-sparse-schur", sec, it, cost);
+    }
     sec = ceres_analytic(ceres::DENSE_SCHUR, ps, N, min_s, &it, &cost, &ct);
     add("ceres-analytic-dense-schur", sec, it, cost);
     add_times("ceres-analytic-dense-schur", ct);
@@ -519,13 +534,13 @@ int main(int argc, char **argv) {
     // every solver at the minimum activecal found: within 1e-3 sigma^2 (a
     // step of 0.03 sigma), or 1e-5 relative for the float build, whose cost
     // carries its rounding (about 1e-6 relative, see algorithm.md)
-    double s2 = RES.summary.final_cost / (2.0 * P.num_obs - (11 + 3 * N));
+    double s2 = ac_cost / (2.0 * P.num_obs - (11 + 3 * N));
     for (size_t k = first; k < rows.size(); k++) {
-      double d = std::fabs(rows[k].cost - RES.summary.final_cost);
-      bool ok = rows[k].solver == "activecal-float" ? d <= 1e-5 * RES.summary.final_cost : d <= 1e-3 * s2;
+      double d = std::fabs(rows[k].cost - ac_cost);
+      bool ok = rows[k].solver == "activecal-float" ? d <= 1e-5 * ac_cost : d <= 1e-3 * s2;
       if (!ok) failed = true;
       std::snprintf(line, sizeof line, "%5d %-29s cost - activecal-double = %10.3g = %8.2g sigma^2%s", N, rows[k].solver.c_str(),
-                    rows[k].cost - RES.summary.final_cost, d / s2, ok ? "" : "  FAILED");
+                    rows[k].cost - ac_cost, d / s2, ok ? "" : "  FAILED");
       checks.push_back(line);
     }
   }
