@@ -10,7 +10,8 @@
 //  3. Ceres' own account of its time (Summary).
 //  4. Checks: the analytic Jacobians against the automatic ones, and every
 //     solver's final cost against activecal's.
-// Times are CPU time of the process: the machine is shared.
+// Times are CPU time of the process, the fastest of repeated runs: the
+// machine is shared.
 #include <Eigen/Dense>
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
@@ -41,7 +42,8 @@ static const char *usage =
     "activecal double and float, Ceres DENSE_SCHUR and SPARSE_SCHUR with automatic\n"
     "and with analytic derivatives (and DENSE_NORMAL_CHOLESKY at N = 2), dense Eigen\n"
     "LM; (3) Ceres' own time shares; (4) checks of Jacobians and final costs.\n"
-    "Every timing (CPU time) repeats for at least S seconds (default 0.3).\n"
+    "Every timing repeats for at least S seconds (default 0.3) and gives the fastest\n"
+    "run (CPU time).\n"
     "  --json FILE     write all figures as a JSON list (solver, N, M,\n"
     "                  seconds_per_solve, iterations, final_cost)\n"
     "  --points L      comma-separated point counts (default 2,20,200,1000)\n"
@@ -56,6 +58,23 @@ static double now() {
   timespec t;
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
   return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+// The fastest of repeated runs of run() (setup() untimed before each), at
+// least min_reps of them and for at least min_seconds, at most max_reps: the
+// run least disturbed by the machine's other load.
+template <class Setup, class Run>
+static double fastest(Setup setup, Run run, double min_seconds, int min_reps, int max_reps = 1 << 30) {
+  double best = INFINITY, t0 = now();
+  int reps = 0;
+  do {
+    setup();
+    double a = now();
+    run();
+    best = std::fmin(best, now() - a);
+    reps++;
+  } while (reps < min_reps || (now() - t0 < min_seconds && reps < max_reps));
+  return best;
 }
 
 struct Row { std::string solver; int N, M; double sec; int it; double cost; };
@@ -114,6 +133,9 @@ static void right_jacobian(const double w[3], double Jr[9]) {
   for (int k = 0; k < 9; k++) Jr[k] = (k % 4 == 0 ? 1.0 : 0.0) - a * K[k] + b * K2[k];
 }
 
+// What all residuals of one evaluation point share: the camera constants, the
+// rotation's right Jacobian and the frame (7) of every station. Ceres writes
+// the point into the parameter blocks (g) before it calls PrepareForEvaluation.
 struct Frames : ceres::EvaluationCallback {
   const double *g = nullptr;  // the global block
   acal_camera cam{};
@@ -137,6 +159,7 @@ struct AnalyticResidual : ceres::SizedCostFunction<2, G_SIZE, 3> {
   int station;
   double u, v;
   AnalyticResidual(const Frames *F_, int s, double u_, double v_) : F(F_), station(s), u(u_), v(v_) {}
+  // x[0], the globals, enters through F, made from the same values
   bool Evaluate(double const *const *x, double *r, double **J) const override {
     double Jg[2 * ACAL_NUM_GLOBAL];
     bool jg = J && J[0], jx = J && J[1];
@@ -164,8 +187,8 @@ static std::vector<double> globals_of(const Params &p) {
 }
 
 // Max over all observations and Jacobian entries of |analytic - autodiff|
-// relative to the largest entry of its row (and the same for the residuals),
-// at the parameters p.
+// relative to the largest entry of its row, at the parameters p; *res_diff:
+// max |analytic - autodiff| / (1 + |autodiff|) of the residuals.
 static double jacobian_check(const Params &p, double *res_diff) {
   Params q = p;
   std::vector<double> g = globals_of(q);
@@ -205,7 +228,7 @@ static double jacobian_check(const Params &p, double *res_diff) {
   return worst;
 }
 
-// Where the time of the Ceres solves went, per solve (Ceres' Summary).
+// Where the time of a Ceres solve went (Ceres' Summary).
 struct CeresTimes { double pre, resid, jac, lin, total; int nres, njac; };
 
 // One options set for every Ceres variant: our stopping rule, our initial
@@ -242,28 +265,14 @@ template <class Reset>
 static double ceres_time(const ceres::Solver::Options &so, ceres::Problem &problem, Reset reset, double min_seconds,
                          int *iters, double *cost, CeresTimes *ct) {
   ceres::Solver::Summary sum;
-  int reps = 0;
-  double total = 0;
-  CeresTimes t{};
-  do {
-    reset();
-    double t0 = now();
-    ceres::Solve(so, &problem, &sum);
-    total += now() - t0;
-    reps++;
-    t.pre += sum.preprocessor_time_in_seconds;
-    t.resid += sum.residual_evaluation_time_in_seconds;
-    t.jac += sum.jacobian_evaluation_time_in_seconds;
-    t.lin += sum.linear_solver_time_in_seconds;
-    t.total += sum.total_time_in_seconds;
-  } while (reps < 2 || total < min_seconds);
-  if (ct) {
-    *ct = {t.pre / reps, t.resid / reps, t.jac / reps, t.lin / reps, t.total / reps, sum.num_residual_evaluations,
+  double best = fastest(reset, [&] { ceres::Solve(so, &problem, &sum); }, min_seconds, 3);
+  if (ct)  // the last solve's Summary
+    *ct = {sum.preprocessor_time_in_seconds, sum.residual_evaluation_time_in_seconds, sum.jacobian_evaluation_time_in_seconds,
+           sum.linear_solver_time_in_seconds, sum.total_time_in_seconds, sum.num_residual_evaluations,
            sum.num_jacobian_evaluations};
-  }
   *iters = (int)sum.iterations.size() - 1;
   *cost = 2 * sum.final_cost;  // Ceres minimises half the sum of squares
-  return total / reps;
+  return best;
 }
 
 // Automatic differentiation of Residual: two angle-axis rotations per residual.
@@ -326,11 +335,9 @@ static double dense_lm(const acal_result &start, int N, const acal_options &o, d
   const int m = WS.m, n = m + 3 * N;
   Eigen::MatrixXd A(n, n);
   Eigen::VectorXd g(n), x;
-  int reps = 0, it = 0;
-  double total = 0, c = 0;
-  do {
-    RES = start;
-    double t0 = now();
+  int it = 0;
+  double c = 0;
+  auto run = [&] {
     acal_real cr;
     acal_normal_equations(&P, &RES, &WS, &cr);
     c = cr;
@@ -377,12 +384,11 @@ static double dense_lm(const acal_result &start, int N, const acal_options &o, d
         lambda *= nu; nu *= 2;
       }
     }
-    total += now() - t0;
-    reps++;
-  } while (total < min_seconds && reps < 50);
+  };
+  double best = fastest([&] { RES = start; }, run, min_seconds, 1, 50);
   *iters = it;
   *cost = c;
-  return total / reps;
+  return best;
 }
 
 int main(int argc, char **argv) {
@@ -426,18 +432,13 @@ int main(int argc, char **argv) {
     // (1) per iteration, at the start
     acal_workspace_set_model(&WS, o.model);
     acal_real c0;
-    int reps = 0;
-    double t0 = now(), t1;
-    do { acal_normal_equations(&P, &START, &WS, &c0); reps++; t1 = now(); } while (reps < 3 || t1 - t0 < min_s / 3);
-    double accum = (t1 - t0) / reps;
-    reps = 0; t0 = now();
-    do { acal_reduce_solve(&P, &WS, (acal_real)1e-6); reps++; t1 = now(); } while (reps < 3 || t1 - t0 < min_s / 3);
-    double reduce = (t1 - t0) / reps;
+    auto none = [] {};
+    double accum = fastest(none, [&] { acal_normal_equations(&P, &START, &WS, &c0); }, min_s / 3, 3);
+    double reduce = fastest(none, [&] { acal_reduce_solve(&P, &WS, (acal_real)1e-6); }, min_s / 3, 3);
     const int m = WS.m, n = m + 3 * N;
     Eigen::MatrixXd Nd(n, n);
     Eigen::VectorXd g(n), x;
-    reps = 0; t0 = now();
-    do {
+    auto dense_solve = [&] {
       Nd.setZero();
       for (int a = 0; a < m; a++) { g(a) = WS.e0[a]; for (int b = 0; b < m; b++) Nd(a, b) = WS.B0[a * m + b]; }
       for (int i = 0; i < N; i++)
@@ -448,9 +449,8 @@ int main(int argc, char **argv) {
         }
       Nd.diagonal() *= 1 + 1e-6;
       x = Nd.ldlt().solve(g);
-      reps++; t1 = now();
-    } while (reps < 1 || (t1 - t0 < min_s / 3 && reps < 3));
-    double dense = (t1 - t0) / reps;
+    };
+    double dense = fastest(none, dense_solve, min_s / 3, 1, 3);
     std::printf("%5d %4d %7d %11.4f %11.4f %11.3f %11.3f %9.1f\n", N, M, (int)P.num_obs, accum * 1e3, reduce * 1e3,
                 (accum + reduce) / N * 1e6, dense * 1e3, dense / reduce);
     rows.push_back({"activecal-reduction-double", N, M, reduce, 1, c0});
@@ -458,9 +458,7 @@ int main(int argc, char **argv) {
     // (2) whole refinements from the same start
     int it;
     double cost;
-    reps = 0; t0 = now();
-    do { RES = START; acal_refine(&P, &o, &WS, &RES); reps++; t1 = now(); } while (reps < 3 || t1 - t0 < min_s);
-    double t_ac = (t1 - t0) / reps;
+    double t_ac = fastest([] { RES = START; }, [&] { acal_refine(&P, &o, &WS, &RES); }, min_s, 3);
     char line[256];
     auto add = [&](const char *name, double sec, int iters, double fc) {
       rows.push_back({name, N, M, sec, iters, fc});
@@ -501,9 +499,11 @@ int main(int argc, char **argv) {
     Params ps;
     ps.from(START, N);
     double rdiff = 0, jdiff = jacobian_check(ps, &rdiff);
-    std::snprintf(line, sizeof line, "%5d analytic against autodiff at the start: Jacobians %.1e, residuals %.1e", N, jdiff, rdiff);
+    bool jok = jdiff < 1e-9 && rdiff < 1e-9;
+    std::snprintf(line, sizeof line, "%5d analytic against autodiff at the start: Jacobians %.1e, residuals %.1e%s", N, jdiff,
+                  rdiff, jok ? "" : "  FAILED");
     checks.push_back(line);
-    if (!(jdiff < 1e-9 && rdiff < 1e-9)) failed = true;
+    if (!jok) failed = true;
     CeresTimes ct;
     double sec;
     if (autodiff_on) {

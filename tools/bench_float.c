@@ -40,15 +40,18 @@ int bench_float_refine(const bench_session *s, int model, double min_seconds, in
   for (int k = 0; k < 3; k++) START.t_cg[k] = (acal_real)x[16 + k];
   for (int i = 0; i < P.num_points; i++)
     for (int k = 0; k < 3; k++) START.X[i][k] = (acal_real)x[19 + 3 * i + k];
+  /* the fastest run, as acal-bench times the others */
   int reps = 0;
-  double t0 = now(), t1;
+  double t0 = now(), best = 1e300;
   do {
     RES = START;
+    double a = now();
     if (acal_refine(&P, &o, &WS, &RES)) return -1;
+    double d = now() - a;
+    if (d < best) best = d;
     reps++;
-    t1 = now();
-  } while (reps < min_reps || t1 - t0 < min_seconds);
-  out->seconds = (t1 - t0) / reps;
+  } while (reps < min_reps || now() - t0 < min_seconds);
+  out->seconds = best;
   out->iterations = RES.summary.iterations;
   out->final_cost = (double)RES.summary.final_cost;
   return 0;
