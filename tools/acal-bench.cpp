@@ -228,7 +228,7 @@ static double jacobian_check(const Params &p, double *res_diff) {
   return worst;
 }
 
-// Where the time of a Ceres solve went (Ceres' Summary).
+// Where the time of the Ceres solves went (Ceres' Summary, summed).
 struct CeresTimes { double pre, resid, jac, lin, total; int nres, njac; };
 
 // One options set for every Ceres variant: our stopping rule, our initial
@@ -265,11 +265,19 @@ template <class Reset>
 static double ceres_time(const ceres::Solver::Options &so, ceres::Problem &problem, Reset reset, double min_seconds,
                          int *iters, double *cost, CeresTimes *ct) {
   ceres::Solver::Summary sum;
-  double best = fastest(reset, [&] { ceres::Solve(so, &problem, &sum); }, min_seconds, 3);
-  if (ct)  // the last solve's Summary
-    *ct = {sum.preprocessor_time_in_seconds, sum.residual_evaluation_time_in_seconds, sum.jacobian_evaluation_time_in_seconds,
-           sum.linear_solver_time_in_seconds, sum.total_time_in_seconds, sum.num_residual_evaluations,
-           sum.num_jacobian_evaluations};
+  CeresTimes t{};  // sums over the solves: one solve's wall-clock shares are noisy
+  auto run = [&] {
+    ceres::Solve(so, &problem, &sum);
+    t.pre += sum.preprocessor_time_in_seconds;
+    t.resid += sum.residual_evaluation_time_in_seconds;
+    t.jac += sum.jacobian_evaluation_time_in_seconds;
+    t.lin += sum.linear_solver_time_in_seconds;
+    t.total += sum.total_time_in_seconds;
+  };
+  double best = fastest(reset, run, min_seconds, 3);
+  t.nres = sum.num_residual_evaluations;
+  t.njac = sum.num_jacobian_evaluations;
+  if (ct) *ct = t;  // only shares are printed
   *iters = (int)sum.iterations.size() - 1;
   *cost = 2 * sum.final_cost;  // Ceres minimises half the sum of squares
   return best;
