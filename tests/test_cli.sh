@@ -62,6 +62,8 @@ if [ -x "$bin/acal-mc" ]; then
   t mc-runs 0 "$bin/acal-mc" --runs 3 --motions large
   has mc-reports-sigmas "$tmp/out" "GM/MC"
   t mc-bad-arg 2 "$bin/acal-mc" --runs 0
+else
+  echo "FAIL cli/mc: $bin/acal-mc missing or not executable (make test-build builds it)"
 fi
 "$bin/acal-sim" --points 10 --motions large --outliers 0.05 --seed 5 -o "$tmp/out.acal"
 t robust-calibrate 0 "$bin/acal-calibrate" "$tmp/out.acal" --loss cauchy --reject-outliers -o "$tmp/rob.json"
