@@ -194,7 +194,8 @@ static void test_misuse_and_faults(void) {
   cfg.plan = 0;
   acal_real R0[9], t0[3];
   sim_base_pose(R0, t0);
-  CHECK(acal_active_compute(&A) == ACAL_ERR_STATE || A.state != ACAL_ACTIVE_COMPUTE, "compute out of turn");
+  memset(&A, 0, sizeof A); /* IDLE, whatever the tests before left */
+  CHECK(acal_active_compute(&A) == ACAL_ERR_STATE && A.state == ACAL_ACTIVE_IDLE, "compute out of turn");
   CHECK(acal_active_start(&A, &cfg, R0, t0, c.width, c.height, ACAL_ABI ^ 1) == ACAL_ERR_ABI_MISMATCH, "abi");
   CHECK(acal_active_start(&A, &cfg, R0, t0, c.width, c.height, ACAL_ABI) == ACAL_OK, "start");
   uint16_t p[2] = {0, 1};
@@ -207,6 +208,7 @@ static void test_misuse_and_faults(void) {
   CHECK(drive(&A, &c, &rng, 5) == 0, "drive");
   CHECK(A.state == ACAL_ACTIVE_DONE, "with lost stations: %s (%s)", acal_active_state_name(A.state), acal_strerror(A.status));
   CHECK(A.skipped > 0, "stations skipped");
+  CHECK(acal_active_compute(&A) == ACAL_ERR_STATE && A.state == ACAL_ACTIVE_DONE, "compute when done");
   /* abort */
   CHECK(acal_active_start(&A, &cfg, R0, t0, c.width, c.height, ACAL_ABI) == ACAL_OK, "restart");
   acal_active_abort(&A);

@@ -110,8 +110,67 @@ static void test_random_frames(void) {
       delivered += done;
     }
   }
-  printf("    200000 random frames: %d messages passed the CRC (expected about 0)\n", delivered);
-  CHECK(delivered < 3, "%d random messages passed the CRC", delivered);
+  /* most are refused by the identifier, length or sequence checks before the
+   * CRC: test_crc_rejects_random_payload is the CRC's own test */
+  printf("    200000 random frames: %d messages delivered (expected about 0)\n", delivered);
+  CHECK(delivered < 3, "%d random messages delivered", delivered);
+}
+
+/* Well-framed messages (identifier, length, index, counter all valid) with a
+ * random payload and CRC: only the CRC can refuse them, and it must refuse
+ * all but about 1 in 65536.  Every 10th message is left intact: those must
+ * be delivered, so the framing is shown to pass. */
+static void test_crc_rejects_random_payload(void) {
+  enum { MESSAGES = 3000 };
+  static const acal_can_msg kind[3] = {ACAL_CAN_MOTION, ACAL_CAN_POSE, ACAL_CAN_RESULT};
+  sim_rng rng;
+  sim_rng_seed(&rng, 11);
+  acal_can_ids_default(&IDS);
+  for (int m = 0; m < 3; m++) {
+    acal_can_rx rx;
+    acal_can_rx_init(&rx, &IDS, kind[m]);
+    int frames = kind[m] == ACAL_CAN_RESULT ? ACAL_CAN_RESULT_FRAMES : ACAL_CAN_POSE_FRAMES;
+    int corrupted = 0, crc_refused = 0, corrupted_delivered = 0, intact = 0, intact_delivered = 0, other = 0;
+    for (int it = 0; it < MESSAGES; it++) {
+      acal_can_frame f[ACAL_CAN_MAX_FRAMES];
+      uint8_t counter = (uint8_t)it;
+      if (kind[m] == ACAL_CAN_RESULT) {
+        acal_can_result r;
+        memset(&r, 0, sizeof r);
+        r.valid = 1; r.model = 1; r.stations = 40; r.rms_px = 0.25f;
+        acal_can_encode_result(&IDS, counter, &r, f);
+      } else {
+        acal_can_pose p = {(uint16_t)it, {600, -20, 450}, {1, 0, 0, 0}};
+        acal_can_encode_pose(&IDS, kind[m], counter, &p, f);
+      }
+      int keep = it % 10 == 0;
+      if (!keep)
+        for (int k = 0; k < frames; k++)
+          for (int b = 2; b < 8; b++) f[k].data[b] = (uint8_t)(256 * sim_uniform(&rng));
+      int done = 0;
+      acal_status st = ACAL_OK;
+      for (int k = 0; k < frames; k++) {
+        st = acal_can_rx_feed(&rx, &f[k], &done);
+        if (k + 1 < frames && st != ACAL_OK) other++;
+      }
+      if (keep) { intact++; intact_delivered += done && st == ACAL_OK; continue; }
+      corrupted++;
+      if (st == ACAL_ERR_CAN_CRC && !done) crc_refused++;
+      else if (st == ACAL_OK && done) corrupted_delivered++;
+      else other++;
+    }
+    printf("    %s: %d well-framed messages with random payload and CRC: %d refused by the CRC, %d delivered; %d of %d intact "
+           "delivered\n", m == 0 ? "motion" : m == 1 ? "pose" : "result", corrupted, crc_refused, corrupted_delivered, intact_delivered,
+           intact);
+    CHECK(other == 0 && rx.stats.out_of_order == 0 && rx.stats.duplicate == 0 && rx.stats.bad_length == 0,
+          "kind %d: %d refusals before the CRC (out of order %u, duplicate %u)", m, other, (unsigned)rx.stats.out_of_order,
+          (unsigned)rx.stats.duplicate);
+    CHECK(intact_delivered == intact, "kind %d: %d of %d intact messages delivered", m, intact_delivered, intact);
+    CHECK(crc_refused + corrupted_delivered == corrupted && (int)rx.stats.bad_crc == crc_refused, "kind %d: %d CRC refusals, %u counted, of %d",
+          m, crc_refused, (unsigned)rx.stats.bad_crc, corrupted);
+    /* chance acceptances: about corrupted / 65536 = 0.04 */
+    CHECK(corrupted_delivered <= 2, "kind %d: %d random messages passed the CRC", m, corrupted_delivered);
+  }
 }
 
 int main(int argc, char **argv) {
@@ -119,6 +178,7 @@ int main(int argc, char **argv) {
     {"round_trips", test_round_trips},
     {"rejections", test_rejections},
     {"random_frames", test_random_frames},
+    {"crc_rejects_random_payload", test_crc_rejects_random_payload},
   };
-  return run_tests(ACAL_REAL_IS_FLOAT ? "can-float" : "can-double", t, 3, argc, argv);
+  return run_tests(ACAL_REAL_IS_FLOAT ? "can-float" : "can-double", t, (int)(sizeof t / sizeof t[0]), argc, argv);
 }

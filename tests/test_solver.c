@@ -218,9 +218,8 @@ static void test_lemma1_violations(void) {
   }
   for (int k = 0; k < P.num_obs; k++) acal_problem_add_obs(&Q, P.obs[k].station, P.obs[k].point, P.obs[k].u, P.obs[k].v);
   acal_problem_finish(&Q);
-  acal_status st = calibrate_q();
-  CHECK(st != ACAL_OK || RES.summary.sigma0_px > 5, "inverted poses accepted: %s, sigma0 %g", acal_strerror(st), (double)RES.summary.sigma0_px);
-  printf("    inverted pose convention -> %s\n", acal_strerror(st));
+  /* the start's perspective matrix comes out a reflection (lib/start.c) */
+  expect_status(calibrate_q(), ACAL_ERR_MIRRORED, "inverted pose convention");
 
   /* unfinished problem, bad options */
   acal_problem_init(&Q, ACAL_ABI);
