@@ -12,6 +12,10 @@ extern int check_failures_in_test;
 #define CHECK_NEAR(a, b, tol, what) CHECK(fabs((double)(a) - (double)(b)) <= (tol), \
   "%s: %.12g vs %.12g (tol %.3g)", what, (double)(a), (double)(b), (double)(tol))
 
+/* A tolerance by precision: d in the double build, f in the float build
+ * (needs acal/config.h's ACAL_REAL_IS_FLOAT where it is used). */
+#define TOL(d, f) (ACAL_REAL_IS_FLOAT ? (f) : (d))
+
 typedef void (*test_fn)(void);
 typedef struct { const char *name; test_fn fn; } test_case;
 int run_tests(const char *suite, const test_case *t, int n, int argc, char **argv);

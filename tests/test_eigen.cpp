@@ -74,16 +74,16 @@ static void test_step_matches_ldlt() {
       for (int i = 0; i < P.num_points; i++)
         for (int c = 0; c < 3; c++) red(WS.m + 3 * i + c) = WS.dX[i][c];
       Vec D = N.diagonal().cwiseSqrt();
-      double rel = (D.asDiagonal() * (red - step)).norm() / (D.asDiagonal() * step).norm();
-      CHECK(rel <= 1e-10, "model %d lambda %g: step relative difference %.3g", model, lambda, rel);
+      double rel = (D.asDiagonal() * (red - step)).norm() / (D.asDiagonal() * step).norm();  // achieved 1.8e-13
+      CHECK(rel <= 1e-11, "model %d lambda %g: step relative difference %.3g", model, lambda, rel);
       std::printf("    model %d lambda %g: reduction vs dense LDLT step, relative difference %.2e (m=%d, N=%d)\n",
                   model, lambda, rel, WS.m, (int)P.num_points);
       // the accumulated blocks are the dense ones
-      double eB0 = 0;
+      double eB0 = 0;  // achieved 2.3e-15
       for (int a = 0; a < WS.m; a++)
         for (int b = 0; b < WS.m; b++)
           eB0 = std::fmax(eB0, std::fabs(WS.B0[a * WS.m + b] - N(a, b) / (a == b ? 1 + lambda : 1)) / std::sqrt(N(a, a) * N(b, b)));
-      CHECK(eB0 <= 1e-12, "B0 differs from J^T J: %.3g", eB0);
+      CHECK(eB0 <= 1e-13, "B0 differs from J^T J: %.3g", eB0);
     }
   }
 }
@@ -100,10 +100,11 @@ static void test_covariance_matches_dense_inverse() {
   Mat Ns = d.asDiagonal() * N * d.asDiagonal();
   Mat Ninv = d.asDiagonal() * Ns.ldlt().solve(Mat::Identity(N.rows(), N.cols())) * d.asDiagonal();
   double s2 = r.squaredNorm() / (double)(r.size() - N.rows());
-  CHECK(std::fabs(std::sqrt(s2) - RES.summary.sigma0_px) <= 1e-9 * std::sqrt(s2), "sigma0 %.12g vs %.12g", std::sqrt(s2), (double)RES.summary.sigma0_px);
+  // achieved 0
+  CHECK(std::fabs(std::sqrt(s2) - RES.summary.sigma0_px) <= 1e-13 * std::sqrt(s2), "sigma0 %.12g vs %.12g", std::sqrt(s2), (double)RES.summary.sigma0_px);
   Mat C = s2 * Ninv;
   const int m = WS.m;
-  double worst = 0;
+  double worst = 0;  // achieved 1.7e-12
   auto rel = [&](double a, int i, int j) {  // relative to the correlation scale
     return std::fabs(a - C(i, j)) / std::sqrt(C(i, i) * C(j, j));
   };
@@ -120,7 +121,7 @@ static void test_covariance_matches_dense_inverse() {
   CHECK(acal_covariance_point_global(&WS, &RES, 4, G) == ACAL_OK, "eq. (28)");
   for (int a = 0; a < 3; a++)
     for (int b = 0; b < m; b++) worst = std::fmax(worst, rel(G[a * ACAL_NUM_GLOBAL + WS.active[b]], m + 12 + a, b));
-  CHECK(worst <= 1e-8, "covariance blocks differ from the dense inverse by %.3g (correlation units)", worst);
+  CHECK(worst <= 1e-10, "covariance blocks differ from the dense inverse by %.3g (correlation units)", worst);
   std::printf("    covariance blocks (24)-(28) vs dense inverse: worst difference %.2e in correlation units\n", worst);
 }
 

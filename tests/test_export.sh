@@ -1,8 +1,9 @@
 #!/bin/sh
 # acal-export: OpenCV itself (python3-opencv) undistorts with the exported
-# coefficients to activecal's compensation over the whole image: within 0.05 px
-# on radial (M1) data; on the real KUKA calibration (1928x1208, tangential
-# terms) the five OpenCV coefficients reach only about 0.23 px at the corner,
+# coefficients to activecal's compensation over the whole image: within 2e-3 px
+# on radial (M1) data (achieved 4.5e-5 px double, 7.9e-5 px float); on the
+# real KUKA calibration (1928x1208, tangential terms) the five OpenCV
+# coefficients reach only about 0.23 px at the corner,
 # so that case is held to 0.3 px, and OpenCV's 12-coefficient model
 # (--thin-prism) to 0.1 px.  ROS and OpenCV files parse.
 bin=${1:-build/bin}
@@ -31,7 +32,7 @@ PY
 }
 "$bin/acal-sim" --motions large --distortion M1 --points 20 --seed 4 -o "$tmp/m1.acal"
 "$bin/acal-calibrate" "$tmp/m1.acal" --model radial -o "$tmp/m1.json" >/dev/null 2>&1
-check m1 "$tmp/m1.json" 0.05
+check m1 "$tmp/m1.json" 0.002
 if [ -f "$data/rwhe-kuka1/session.acal" ]; then
   "$bin/acal-calibrate" "$data/rwhe-kuka1/session.acal" -o "$tmp/kuka.json" >/dev/null 2>&1
   check kuka "$tmp/kuka.json" 0.3

@@ -6,12 +6,6 @@
 #include "check.h"
 #include "sim.h"
 
-#if ACAL_REAL_IS_FLOAT
-#define REL 2e-4
-#else
-#define REL 1e-7
-#endif
-
 static acal_problem P;
 static acal_workspace WS;
 static acal_result RES, TRUTH;
@@ -26,15 +20,17 @@ static void test_f_quantile_tables(void) {
     double q = acal_f_quantile((acal_real)t[k].p, (acal_real)t[k].d1, (acal_real)t[k].d2);
     CHECK(fabs(q - t[k].q) <= t[k].tol * t[k].q + 1e-3, "F_%.2f(%g, %g) = %.5f, table %.4f", t[k].p, t[k].d1, t[k].d2, q, t[k].q);
   }
-  /* exact closed forms: F(2, d2) has cdf 1 - (1 + 2x/d2)^(-d2/2) */
+  /* exact closed forms: F(2, d2) has cdf 1 - (1 + 2x/d2)^(-d2/2); achieved
+   * relative 9.8e-14 double, 4.8e-5 float */
   for (int d2 = 1; d2 < 400; d2 += 37) {
     double p = 0.9, x = (pow(1 - p, -2.0 / d2) - 1) * d2 / 2;
     double q = acal_f_quantile((acal_real)p, 2, (acal_real)d2);
-    CHECK(fabs(q - x) <= REL * 10 * x, "F_0.9(2, %d) = %.10g, closed form %.10g", d2, q, x);
+    CHECK(fabs(q - x) <= TOL(5e-12, 2e-3) * x, "F_0.9(2, %d) = %.10g, closed form %.10g", d2, q, x);
   }
-  /* betai symmetry I_x(a,b) = 1 - I_{1-x}(b,a), and I_x(1,1) = x */
-  CHECK_NEAR(acal_betai(1, 1, (acal_real)0.3), 0.3, REL * 10, "I_x(1,1)");
-  CHECK_NEAR(acal_betai((acal_real)2.5, 4, (acal_real)0.2) + acal_betai(4, (acal_real)2.5, (acal_real)0.8), 1, REL * 10, "symmetry");
+  /* betai symmetry I_x(a,b) = 1 - I_{1-x}(b,a), and I_x(1,1) = x; achieved
+   * 5.6e-17 double, 1.7e-7 float */
+  CHECK_NEAR(acal_betai(1, 1, (acal_real)0.3), 0.3, TOL(5e-15, 5e-6), "I_x(1,1)");
+  CHECK_NEAR(acal_betai((acal_real)2.5, 4, (acal_real)0.2) + acal_betai(4, (acal_real)2.5, (acal_real)0.8), 1, TOL(5e-15, 5e-6), "symmetry");
   CHECK(isnan((double)acal_f_quantile(0, 2, 3)) && isnan((double)acal_f_quantile((acal_real)0.5, -1, 3)), "invalid arguments give NaN");
 }
 
@@ -49,12 +45,12 @@ static void test_f_quantile_scipy(void) {
   if (!f) return;
   double p, d1, d2, q;
   int n = 0;
-  double worst = 0;
+  double worst = 0; /* achieved: 1.9e-11 double, 9.4e-3 float */
   while (fscanf(f, "%lf %lf %lf %lf", &p, &d1, &d2, &q) == 4) {
     double ours = acal_f_quantile((acal_real)p, (acal_real)d1, (acal_real)d2);
     double rel = fabs(ours - q) / q;
     if (rel > worst) worst = rel;
-    CHECK(rel <= REL * 100, "F_%g(%g, %g): %.10g, scipy %.10g", p, d1, d2, ours, q);
+    CHECK(rel <= TOL(1e-9, 2e-2), "F_%g(%g, %g): %.10g, scipy %.10g", p, d1, d2, ours, q);
     n++;
   }
   fclose(f);
@@ -151,7 +147,8 @@ static void test_station_clustered(void) {
         of.model = ACAL_MODEL_FULL;
         CHECK(acal_calibrate(&P, &of, &WS, &RES) == ACAL_OK, "full model");
         double w1 = wald_ref(&RES, 0, 3), w2 = wald_ref(&RES, 1, 2);
-        CHECK(fabs((double)id.F1 - w1) <= 1e-3 * w1 + 1e-6 && fabs((double)id.F2 - w2) <= 1e-3 * w2 + 1e-6,
+        /* achieved: relative 3.7e-16 double, 1.1e-7 float */
+        CHECK(fabs((double)id.F1 - w1) <= TOL(2e-14, 5e-6) * w1 && fabs((double)id.F2 - w2) <= TOL(2e-14, 5e-6) * w2,
               "W1 %.6g (ref %.6g), W2 %.6g (ref %.6g)", (double)id.F1, w1, (double)id.F2, w2);
         CHECK(fabs((double)id.F1_crit - (double)acal_f_quantile((acal_real)0.99, 3, (acal_real)id.dof)) < 1e-9, "critical value");
       }

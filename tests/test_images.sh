@@ -2,8 +2,10 @@
 # End to end through camera frames: render, track, write the session,
 # calibrate (acal-sim --images | acal-calibrate), over several seeds, against
 # the same cell observed by exact centres with 0.1 px noise.  The calibration
-# errors from the frames must stay within 1.2x of those (rms over seeds of every
-# each camera, hand-eye and point parameter, relative to the truth).
+# errors from the frames must stay within 0.5x of those (rms over seeds of
+# each camera, hand-eye and point parameter, relative to the truth): the worst
+# ratio achieved is 0.18 over 4 seeds (0.15 over 8), double and float alike,
+# so a detector 3x less accurate fails.
 bin=${1:-build/bin}
 seeds=${IMAGE_SEEDS:-4}
 lens=${IMAGE_LENS:-M2}
@@ -43,5 +45,5 @@ for k in sorted(ratios): print("    %-5s rms error frames %.4g, exact+0.1px %.4g
 worst = max(ratios, key=ratios.get)
 mean = sum(ratios.values()) / len(ratios)
 print("    mean ratio %.2f, worst %s %.2f over %d seeds" % (mean, worst, ratios[worst], n))
-print(("PASS" if ratios[worst] <= 1.2 else "FAIL") + " images/end-to-end-within-1.2x: worst ratio %.2f (%s)" % (ratios[worst], worst))
+print(("PASS" if ratios[worst] <= 0.5 else "FAIL") + " images/end-to-end-within-0.5x: worst ratio %.2f (%s)" % (ratios[worst], worst))
 PY

@@ -4,50 +4,47 @@
 #include "acal/acal.h"
 #include "check.h"
 
-#if ACAL_REAL_IS_FLOAT
-#define TOL(d, f) (f)
-#else
-#define TOL(d, f) (d)
-#endif
 #define PI 3.14159265358979323846
 
+/* The rotation checks below achieve at most 2.2e-16 (double) and 6.0e-8
+ * (float): their tolerances are 1e-14 and 1e-6. */
 static void test_rpy_convention(void) {
   /* R = Rz(g) Ry(b) Rx(a): rotate ex by Rx then Ry then Rz */
   acal_real rpy[3] = {0, 0, (acal_real)(PI / 2)}, R[9], x[3] = {1, 0, 0}, y[3];
   acal_rot_from_rpy(rpy, R);
   acal_mat3_vec(R, x, y);
-  CHECK_NEAR(y[1], 1, TOL(1e-12, 1e-6), "Rz(90) ex = ey");
+  CHECK_NEAR(y[1], 1, TOL(1e-14, 1e-6), "Rz(90) ex = ey");
   acal_real r2[3] = {(acal_real)0.3, (acal_real)-0.7, (acal_real)2.1}, R2[9], back[3];
   acal_rot_from_rpy(r2, R2);
   acal_rot_to_rpy(R2, back);
-  for (int k = 0; k < 3; k++) CHECK_NEAR(back[k], r2[k], TOL(1e-12, 1e-5), "rpy round trip");
+  for (int k = 0; k < 3; k++) CHECK_NEAR(back[k], r2[k], TOL(1e-14, 1e-6), "rpy round trip");
   /* explicit product */
   acal_real Rx[9] = {1, 0, 0, 0, (acal_real)cos(0.3), (acal_real)-sin(0.3), 0, (acal_real)sin(0.3), (acal_real)cos(0.3)};
   acal_real Ry[9] = {(acal_real)cos(-0.7), 0, (acal_real)sin(-0.7), 0, 1, 0, (acal_real)-sin(-0.7), 0, (acal_real)cos(-0.7)};
   acal_real Rz[9] = {(acal_real)cos(2.1), (acal_real)-sin(2.1), 0, (acal_real)sin(2.1), (acal_real)cos(2.1), 0, 0, 0, 1}, P[9];
   acal_mat3_mul(Ry, Rx, P);
   acal_mat3_mul(Rz, P, P);
-  for (int k = 0; k < 9; k++) CHECK_NEAR(P[k], R2[k], TOL(1e-12, 1e-6), "Rz Ry Rx");
+  for (int k = 0; k < 9; k++) CHECK_NEAR(P[k], R2[k], TOL(1e-14, 1e-6), "Rz Ry Rx");
 }
 
 static void test_quaternion_axis_angle(void) {
   acal_real q[4] = {(acal_real)0.5, (acal_real)0.5, (acal_real)-0.5, (acal_real)0.5}, R[9], q2[4], w[3], R2[9];
   acal_rot_from_quat(q, R);
   acal_rot_to_quat(R, q2);
-  for (int k = 0; k < 4; k++) CHECK_NEAR(q2[k], q[k], TOL(1e-12, 1e-6), "quat round trip");
+  for (int k = 0; k < 4; k++) CHECK_NEAR(q2[k], q[k], TOL(1e-14, 1e-6), "quat round trip");
   acal_rot_to_axis_angle(R, w);
-  CHECK_NEAR(acal_vec3_norm(w), 2 * PI / 3, TOL(1e-12, 1e-5), "angle 120 deg");
+  CHECK_NEAR(acal_vec3_norm(w), 2 * PI / 3, TOL(1e-14, 1e-6), "angle 120 deg");
   acal_rot_from_axis_angle(w, R2);
-  for (int k = 0; k < 9; k++) CHECK_NEAR(R2[k], R[k], TOL(1e-12, 1e-6), "exp(log R)");
+  for (int k = 0; k < 9; k++) CHECK_NEAR(R2[k], R[k], TOL(1e-14, 1e-6), "exp(log R)");
   /* near pi */
   acal_real wp[3] = {0, (acal_real)(PI - 1e-4), 0}, Rp[9], wb[3];
   acal_rot_from_axis_angle(wp, Rp);
   acal_rot_to_axis_angle(Rp, wb);
-  CHECK_NEAR(fabs((double)wb[1]), PI - 1e-4, TOL(1e-9, 1e-3), "log near pi");
+  CHECK_NEAR(fabs((double)wb[1]), PI - 1e-4, TOL(1e-12, 2e-6), "log near pi"); /* achieved 0 double, 4.8e-8 float */
   /* Hamilton: q = (cos t/2, sin t/2 ez) rotates ex towards ey */
   acal_real qz[4] = {(acal_real)cos(PI / 8), 0, 0, (acal_real)sin(PI / 8)}, Rz[9];
   acal_rot_from_quat(qz, Rz);
-  CHECK_NEAR(Rz[3], sin(PI / 4), TOL(1e-12, 1e-6), "Hamilton convention");
+  CHECK_NEAR(Rz[3], sin(PI / 4), TOL(1e-14, 1e-6), "Hamilton convention");
 }
 
 static void test_motion_from_poses(void) {
@@ -59,7 +56,7 @@ static void test_motion_from_poses(void) {
   acal_real d[3] = {10, -20, 5}, tj[3] = {t0[0] + d[0], t0[1] + d[1], t0[2] + d[2]}, Rg[9], tg[3], e[3];
   acal_motion_from_poses(R0, t0, R0, tj, Rg, tg);
   acal_mat3_tvec(R0, d, e);
-  for (int k = 0; k < 3; k++) CHECK_NEAR(tg[k], -e[k], TOL(1e-10, 1e-3), "t_g0j = -R^T d");
+  for (int k = 0; k < 3; k++) CHECK_NEAR(tg[k], -e[k], TOL(1e-12, 2e-5), "t_g0j = -R^T d"); /* |t| ~ 20 mm; achieved 0 in both */
   CHECK_NEAR(acal_rot_angle(Rg), 0, TOL(1e-12, 1e-5), "R_g0j = I");
 }
 
@@ -74,8 +71,9 @@ static void test_distort_inverts_compensate(void) {
     acal_real ub = (acal_real)(-300 + 25 * k), vb = (acal_real)(220 - 18 * k), u, v, cu, cv;
     CHECK(acal_distort(&c, ub, vb, &u, &v) == 0, "distort converges at %g %g", (double)ub, (double)vb);
     acal_compensate(&c, u, v, &cu, &cv, 0);
-    CHECK_NEAR(cu, ub, TOL(1e-9, 2e-3), "compensate(distort(u))");
-    CHECK_NEAR(cv, vb, TOL(1e-9, 2e-3), "compensate(distort(v))");
+    /* achieved: 5.7e-14 px double, 3.1e-5 px float */
+    CHECK_NEAR(cu, ub, TOL(1e-12, 2e-3), "compensate(distort(u))");
+    CHECK_NEAR(cv, vb, TOL(1e-12, 2e-3), "compensate(distort(v))");
   }
 }
 
@@ -116,7 +114,10 @@ static void test_jacobian_fd(void) {
       double h = hs[p] * (ACAL_REAL_IS_FLOAT ? 300 : 1);
       double fd = ((double)rp[rr] - (double)rm[rr]) / (2 * h);
       double an = Jg[rr * ACAL_NUM_GLOBAL + p];
-      double tol = TOL(1e-6, 2e-2) * (fabs(an) + fabs(fd)) + TOL(1e-9, 1e-4) / h; /* rounding floor */
+      /* relative part and rounding floor; achieved in double: relative 5.9e-11 where
+       * the first dominates, |fd - an| h <= 1e-14 where the floor does (float: 1/21
+       * of its tolerance at worst) */
+      double tol = TOL(1e-9, 2e-2) * (fabs(an) + fabs(fd)) + TOL(1e-13, 1e-4) / h;
       CHECK(fabs(fd - an) <= tol, "d r%d / d p%d: analytic %.10g fd %.10g", rr, p, an, fd);
     }
   }
@@ -128,7 +129,8 @@ static void test_jacobian_fd(void) {
     acal_residual(&c, &f, Xm, u, v, rm, 0, 0);
     for (int rr = 0; rr < 2; rr++) {
       double fd = ((double)rp[rr] - (double)rm[rr]) / (2 * h), an = Jx[3 * rr + k];
-      CHECK(fabs(fd - an) <= TOL(1e-6, 2e-2) * (fabs(an) + 1e-3), "d r%d / d X%d: %.10g vs %.10g", rr, k, an, fd);
+      /* achieved: 1/200 (double), 1/10 (float) of TOL(1e-6, 2e-2) */
+      CHECK(fabs(fd - an) <= TOL(1e-7, 2e-2) * (fabs(an) + 1e-3), "d r%d / d X%d: %.10g vs %.10g", rr, k, an, fd);
     }
   }
 }

@@ -63,8 +63,9 @@ static void test_limits_and_file(void) {
   while (st == ACAL_OK && fgets(line, sizeof line, f)) st = acal_plan_line(&BACK, line, strlen(line));
   fclose(f);
   CHECK(st == ACAL_OK && BACK.num_stations == PLAN.num_stations, "read back: %s", acal_strerror(st));
+  /* the file has 6 decimals: achieved 5.0e-7 mm double, 1.2e-4 mm float */
   for (int j = 0; j < PLAN.num_stations && j < BACK.num_stations; j++)
-    for (int k = 0; k < 3; k++) CHECK(fabs((double)(BACK.st[j].t_bg[k] - PLAN.st[j].t_bg[k])) < 1e-3, "station %d position", j);
+    for (int k = 0; k < 3; k++) CHECK(fabs((double)(BACK.st[j].t_bg[k] - PLAN.st[j].t_bg[k])) < TOL(1e-5, 1e-3), "station %d position", j);
   /* executing it: the points stay in view */
   sim_config c;
   sim_config_default(&c);

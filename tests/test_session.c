@@ -28,14 +28,15 @@ static void test_good(void) {
                         "x-vendor anything at all\nobs 0 0 10.5 20.25\nobs 1 0 11 21\nobs 1 3 1e2 2E+1\n");
   CHECK(st == ACAL_OK, "%s", acal_strerror(st));
   CHECK(P.num_obs == 3 && P.num_points == 4 && P.num_stations == 2, "counts %d %d %d", (int)P.num_obs, (int)P.num_points, (int)P.num_stations);
-  CHECK_NEAR(P.obs[2].u, 100, 1e-9, "1e2");
-  CHECK_NEAR(P.obs[2].v, 20, 1e-9, "2E+1");
+  /* the values below come out exact in both builds (achieved 0) */
+  CHECK_NEAR(P.obs[2].u, 100, 1e-12, "1e2");
+  CHECK_NEAR(P.obs[2].v, 20, 1e-12, "2E+1");
   acal_real Rb[9], tb[3];
   CHECK(acal_problem_pose(&P, 1, Rb, tb) == ACAL_OK, "pose back");
-  CHECK_NEAR(tb[0], 15, 1e-9, "1.5e1 (T_bg recovered after finish)");
-  CHECK_NEAR(Rb[7], 1, 1e-6, "R_bg recovered");
+  CHECK_NEAR(tb[0], 15, 1e-12, "1.5e1 (T_bg recovered after finish)");
+  CHECK_NEAR(Rb[7], 1, TOL(1e-12, 1e-6), "R_bg recovered");
   /* H_g01 for R_1 = Rx(90): t = R1^T (t0 - t1) */
-  CHECK_NEAR(P.stations[1].t_g0j[0], -14, 1e-6, "t_g01 x");
+  CHECK_NEAR(P.stations[1].t_g0j[0], -14, TOL(1e-12, 1e-6), "t_g01 x");
 }
 
 static void expect(const char *text, acal_status want, int line, const char *what) {
@@ -83,7 +84,7 @@ static void test_small_quaternion_error_renormalised(void) {
   CHECK(st == ACAL_OK, "%s", acal_strerror(st));
   acal_real R[9], t[3];
   acal_problem_pose(&P, 1, R, t);
-  CHECK_NEAR(R[0], 1, 1e-6, "renormalised");
+  CHECK_NEAR(R[0], 1, TOL(1e-12, 1e-6), "renormalised"); /* achieved 0 in both */
 }
 
 static void test_keeps_good_data(void) {
@@ -102,9 +103,10 @@ static void test_add_after_finish(void) {
   CHECK(acal_problem_add_pose(&P, 1, t, q) == ACAL_OK, "pose 1");
   CHECK(acal_problem_add_obs(&P, 1, 0, 2, 2) == ACAL_OK, "obs 1");
   CHECK(acal_problem_finish(&P) == ACAL_OK, "finish again");
-  CHECK_NEAR(P.stations[1].t_g0j[0], -10, 1e-9, "H_g01 from the kept T_bg0");
-  CHECK_NEAR(P.stations[0].t_g0j[0], 0, 1e-9, "station 0 stays identity");
-  CHECK(acal_problem_finish(&P) == ACAL_OK && fabs((double)P.stations[1].t_g0j[0] + 10) < 1e-9, "finish is idempotent");
+  /* exact in both builds (achieved 0) */
+  CHECK_NEAR(P.stations[1].t_g0j[0], -10, 1e-12, "H_g01 from the kept T_bg0");
+  CHECK_NEAR(P.stations[0].t_g0j[0], 0, 1e-12, "station 0 stays identity");
+  CHECK(acal_problem_finish(&P) == ACAL_OK && fabs((double)P.stations[1].t_g0j[0] + 10) < 1e-12, "finish is idempotent");
 }
 
 static void test_abi_and_limits(void) {
@@ -127,7 +129,9 @@ static void test_parse_real(void) {
     acal_real v = -99;
     int rc = acal_parse_real(cases[k].s, strlen(cases[k].s), &v);
     CHECK((rc == 0) == cases[k].ok, "'%s' accepted=%d", cases[k].s, rc == 0);
-    if (cases[k].ok && rc == 0) CHECK(fabs((double)v - cases[k].v) <= 1e-6 * fabs(cases[k].v) + 1e-30, "'%s' -> %.17g", cases[k].s, (double)v);
+    /* achieved: relative 1.4e-16 double, 7.5e-8 float */
+    if (cases[k].ok && rc == 0)
+      CHECK(fabs((double)v - cases[k].v) <= TOL(1e-14, 1e-6) * fabs(cases[k].v) + 1e-30, "'%s' -> %.17g", cases[k].s, (double)v);
   }
 }
 

@@ -6,11 +6,6 @@
 #include "common.h"
 #include "sim.h"
 
-#if ACAL_REAL_IS_FLOAT
-#define TOL(d, f) (f)
-#else
-#define TOL(d, f) (d)
-#endif
 #define R2D (180.0 / 3.14159265358979323846)
 
 static acal_problem P, Q;
@@ -58,11 +53,12 @@ static void test_noise_free_exact(void) {
     acal_status st = acal_initial_estimate(&P, &o, &WS, &RES);
     CHECK(st == ACAL_OK, "start: %s", acal_strerror(st));
     double es = max_rel_err(&RES, &TRUTH);
-    CHECK(es <= TOL(1e-6, 2e-3), "N=%d closed-form start relative error %.3g", npts[a], es);
+    /* achieved (start and refined, N = 2 and 20): 7.1e-15 double, 2.0e-6 float */
+    CHECK(es <= TOL(2e-13, 5e-5), "N=%d closed-form start relative error %.3g", npts[a], es);
     st = acal_refine(&P, &o, &WS, &RES);
     CHECK(st == ACAL_OK, "refine: %s", acal_strerror(st));
     double er = max_rel_err(&RES, &TRUTH);
-    CHECK(er <= TOL(1e-9, 2e-4), "N=%d refined relative error %.3g (stop: %s after %d)", npts[a], er,
+    CHECK(er <= TOL(2e-13, 5e-5), "N=%d refined relative error %.3g (stop: %s after %d)", npts[a], er,
           acal_stop_name(RES.summary.stop), RES.summary.iterations);
     printf("    N=%d noise-free: start %.2e, refined %.2e relative, %d iterations (%s)\n", npts[a], es, er,
            RES.summary.iterations, acal_stop_name(RES.summary.stop));
@@ -84,7 +80,8 @@ static void test_noise_free_exact(void) {
     double x = fabs((double)d[k] - (double)dt[k]) / fabs((double)dt[k]);
     if (x > er) er = x;
   }
-  CHECK(er <= TOL(1e-9, 1e-2), "M2 noise-free refined relative error %.3g", er);
+  /* achieved: 2.5e-12 double, 7.2e-5 float */
+  CHECK(er <= TOL(1e-10, 2e-3), "M2 noise-free refined relative error %.3g", er);
   printf("    N=20 M2 noise-free: refined %.2e relative (distortion included), %d iterations (%s)\n", er,
          RES.summary.iterations, acal_stop_name(RES.summary.stop));
 }
@@ -307,8 +304,9 @@ static void test_cross_covariance(void) {
   CHECK(acal_covariance_points(&WS, &RES, 1, 1, A) == ACAL_OK, "diag");
   for (int k = 0; k < 9; k++) CHECK_NEAR(A[k], RES.cov_X[1][k], 1e-12, "diagonal block is cov_X");
   CHECK(acal_covariance_points(&WS, &RES, 1, 3, A) == ACAL_OK && acal_covariance_points(&WS, &RES, 3, 1, B) == ACAL_OK, "cross");
+  /* achieved: within 1.9e-15 (double), 3.1e-7 (float) x (|A| + 1e-6) */
   for (int a = 0; a < 3; a++)
-    for (int b = 0; b < 3; b++) CHECK_NEAR(A[3 * a + b], B[3 * b + a], TOL(1e-12, 1e-5) * (fabs((double)A[3 * a + b]) + 1e-6), "Cov(i,k) = Cov(k,i)^T");
+    for (int b = 0; b < 3; b++) CHECK_NEAR(A[3 * a + b], B[3 * b + a], TOL(1e-13, 1e-5) * (fabs((double)A[3 * a + b]) + 1e-6), "Cov(i,k) = Cov(k,i)^T");
   CHECK(acal_covariance_point_global(&WS, &RES, 2, G) == ACAL_OK, "point-global");
   CHECK(G[ACAL_P_FX] != 0 && G[ACAL_P_K1] != 0, "point-global filled");
   CHECK(acal_covariance_points(&WS, &RES, 1, 99, A) == ACAL_ERR_ARGUMENT, "index checked");
