@@ -6,11 +6,6 @@
 #include "check.h"
 #include "sim.h"
 
-#if ACAL_REAL_IS_FLOAT
-#define TOL(d, f) (f)
-#else
-#define TOL(d, f) (d)
-#endif
 
 static acal_problem P, Q;
 static acal_workspace W;
