@@ -51,6 +51,13 @@ for b in build build-float; do
   for t in $(list FUZZ_TARGETS); do run "fuzz-smoke $b $t" sh tests/fuzz/run.sh "$b/fuzz/fuzz_$t" "$t" "${FUZZ_SMOKE_SECONDS:-10}"; done
 done
 run "valgrind" sh tests/test_valgrind.sh build/bin
+# the benchmark's own checks (Ceres' analytic Jacobians against autodiff, every
+# solver at activecal's cost); asserts no speed
+if out=$(build/bin/acal-bench --points 2,20 --seconds 0 --no-dense-lm 2>&1); then
+  echo "PASS bench/checks: $(printf '%s\n' "$out" | grep -c 'cost - activecal-double') solver costs agree, Jacobians checked"; pass=$((pass + 1))
+else
+  printf '%s\n' "$out" | tail -5; echo "FAIL bench/checks: acal-bench exited non-zero"; fail=$((fail + 1))
+fi
 run "paper-reduced" sh tests/test_paper.sh
 run "install" sh tests/test_install.sh
 run "deb" sh tests/test_deb.sh

@@ -105,6 +105,7 @@ static void test_status_numbers(void) {
     P(ACAL_ERR_STALE_STATION, 26), P(ACAL_ERR_FRAME, 27), P(ACAL_ERR_NO_CONTRAST, 28),
     P(ACAL_ERR_BLOB_LIMIT, 29), P(ACAL_ERR_CAN_FRAME, 30), P(ACAL_ERR_CAN_SEQUENCE, 31),
     P(ACAL_ERR_CAN_DUPLICATE, 32), P(ACAL_ERR_CAN_CRC, 33), P(ACAL_ERR_TIMEOUT, 34), P(ACAL_ERR_DEVICE, 35),
+    P(ACAL_ERR_OUT_OF_VIEW, 36), P(ACAL_ERR_PLAN_GRID, 37), P(ACAL_ERR_PLAN_STEP, 38),
   };
 #undef P
   const int n = (int)(sizeof pinned / sizeof pinned[0]);
