@@ -36,7 +36,7 @@ C_TOOLS := acal-sim acal-calibrate acal-mc acal-compare acal-plan acal-active ac
 TOOL_COMMON := tools/common.c tools/sim.c tools/plan_io.c tools/tsai.c tools/render.c
 TOOL_HDR := tools/common.h tools/sim.h tools/plan_io.h tools/tsai.h tools/render.h
 HDR := $(wildcard include/acal/*.h) $(wildcard lib/*.h)
-UNIT_TESTS := test_model test_session test_solver test_reliability test_identify test_plan test_active test_blob test_can
+UNIT_TESTS := test_model test_session test_solver test_start test_reliability test_identify test_plan test_active test_blob test_can
 
 .PHONY: deb vmtest all lib tools test test-build demo bench deps clean fuzz fuzz-smoke fuzz-build lint valgrind cross firmware-test paper install install-one uninstall shared
 all: lib tools

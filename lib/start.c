@@ -1,5 +1,11 @@
 /* Closed-form start (Sec. II): no initial guess from a person.
  *
+ * The reference of the start is the station whose group of pure translations
+ * (stations that differ from it by translation only) is the largest, station
+ * 0's on a tie (interfaces.md, "Any reference station"); the result is
+ * mapped into station 0's frame at the end.  Below, "station 0" means that
+ * reference.
+ *
  * 1. Pure translations from station 0 image every point i as the "virtual
  *    points" v_j = t_g0j seen by one camera:  p_ij ~ M v_j + K X_i0 with
  *    M = K R_cg^T.  One homogeneous fit of M and all fourth columns together
@@ -16,6 +22,7 @@
 #include "acal_math.h"
 #include "linalg.h"
 #include "reliability.h"
+#include "start.h"
 #include <string.h>
 
 void acal_options_default(acal_options *o) {
@@ -43,31 +50,75 @@ void acal_options_default(acal_options *o) {
   o->skip_refinement = 0;
 }
 
-/* Stations: 1 = pure translation with observations, 2 = compound with
- * observations, 0 = unused. Station 0 is a translation by definition. */
-static void classify(const acal_problem *p, const acal_options *o, acal_workspace *ws,
-                     acal_summary *s) {
+/* The motion from station r to station j, H_grj = inv(T_bg_j) T_bg_r =
+ * H_g0j inv(H_g0r); exactly H_g0j for r = 0. */
+void acal_start_motion(const acal_problem *p, int r, int j, acal_real R[9], acal_real t[3]) {
+  const acal_station *sj = &p->stations[j];
+  if (r == 0) {
+    memcpy(R, sj->R_g0j, 9 * sizeof R[0]);
+    memcpy(t, sj->t_g0j, 3 * sizeof t[0]);
+    return;
+  }
+  const acal_station *sr = &p->stations[r];
+  acal_real Rt[3];
+  acal_mat3_mult(sj->R_g0j, sr->R_g0j, R);
+  acal_mat3_vec(R, sr->t_g0j, Rt);
+  for (int k = 0; k < 3; k++) t[k] = sj->t_g0j[k] - Rt[k];
+}
+
+/* Rotation angle between the orientations of stations r and j: from the
+ * chord |R_j - R_r|_F = 2 sqrt(2) sin(angle / 2), accurate for the small
+ * angles that matter here (in float too); exactly the old test for r = 0. */
+static acal_real rotation_between(const acal_problem *p, int r, int j) {
+  if (r == 0) return acal_rot_angle(p->stations[j].R_g0j);
+  acal_real s = 0;
+  for (int k = 0; k < 9; k++) {
+    acal_real d = p->stations[j].R_g0j[k] - p->stations[r].R_g0j[k];
+    s += d * d;
+  }
+  acal_real x = R_SQRT(s) / (2 * R_SQRT(R_C(2)));
+  return 2 * R_ASIN(x < 1 ? x : R_C(1));
+}
+
+/* Stations: 1 = pure translation (of the reference) with observations, 2 =
+ * compound with observations, 0 = unused.  The reference is the station
+ * with the most stations that are pure translations of it, station 0 on a
+ * tie; it is a translation by definition.  Returns the reference. */
+static int classify(const acal_problem *p, const acal_options *o, acal_workspace *ws,
+                    acal_summary *s) {
   acal_real thr = o->translation_max_deg * ACAL_PI / 180;
   memset(ws->is_translation, 0, sizeof ws->is_translation);
   for (int k = 0; k < p->num_obs; k++) ws->is_translation[p->obs[k].station] = 3;
+  int ref = 0, best = -1;
+  for (int r = 0; r < p->num_stations; r++) {
+    if (ws->is_translation[r] != 3 && r != 0) continue;
+    int n = 0;
+    for (int j = 0; j < p->num_stations; j++)
+      if (ws->is_translation[j] == 3 && j != r && rotation_between(p, r, j) <= thr) n++;
+    if (n > best) { best = n; ref = r; }
+  }
   s->translations = s->compounds = 0;
   for (int j = 0; j < p->num_stations; j++) {
     if (ws->is_translation[j] != 3) continue;
-    int tr = (j == 0) || acal_rot_angle(p->stations[j].R_g0j) <= thr;
+    int tr = (j == ref) || rotation_between(p, ref, j) <= thr;
     ws->is_translation[j] = tr ? 1 : 2;
-    if (j > 0) { if (tr) s->translations++; else s->compounds++; }
+    if (j != ref) { if (tr) s->translations++; else s->compounds++; }
   }
+  s->reference_station = ref;
+  return ref;
 }
 
 /* Do the virtual points span 3-D?  Ratio of smallest to largest singular
  * value of the centred set. */
-static acal_real virtual_point_spread(const acal_problem *p, const acal_workspace *ws, acal_real c[3],
+static acal_real virtual_point_spread(const acal_problem *p, const acal_workspace *ws, int ref, acal_real c[3],
                                       acal_real *mean_dist) {
+  acal_real R[9], t[3];
   int n = 0;
   c[0] = c[1] = c[2] = 0;
   for (int j = 0; j < p->num_stations; j++)
     if (ws->is_translation[j] == 1) {
-      for (int k = 0; k < 3; k++) c[k] += p->stations[j].t_g0j[k];
+      acal_start_motion(p, ref, j, R, t);
+      for (int k = 0; k < 3; k++) c[k] += t[k];
       n++;
     }
   for (int k = 0; k < 3; k++) c[k] /= (acal_real)n;
@@ -76,7 +127,8 @@ static acal_real virtual_point_spread(const acal_problem *p, const acal_workspac
   for (int j = 0; j < p->num_stations; j++)
     if (ws->is_translation[j] == 1) {
       acal_real d[3];
-      for (int k = 0; k < 3; k++) d[k] = p->stations[j].t_g0j[k] - c[k];
+      acal_start_motion(p, ref, j, R, t);
+      for (int k = 0; k < 3; k++) d[k] = t[k] - c[k];
       for (int a = 0; a < 3; a++)
         for (int b = 0; b < 3; b++) C[3 * a + b] += d[a] * d[b];
       md += acal_vec3_norm(d);
@@ -99,7 +151,8 @@ acal_status acal_initial_estimate(const acal_problem *p, const acal_options *o,
   res->model = o->model;
   const int N = p->num_points;
   res->num_points = N;
-  classify(p, o, ws, &res->summary);
+  const int ref = classify(p, o, ws, &res->summary);
+  acal_real Rm[9], tm[3]; /* motions from the reference */
 
   /* observation counts per point: at translations (pt.nobs) and in all */
   int32_t total[ACAL_MAX_POINTS];
@@ -114,7 +167,7 @@ acal_status acal_initial_estimate(const acal_problem *p, const acal_options *o,
   /* --- Lemma 1 (a), as the start really needs it --- */
   if (res->summary.translations < 3) return ACAL_ERR_FEW_TRANSLATIONS;
   acal_real vc[3], vscale;
-  acal_real spread = virtual_point_spread(p, ws, vc, &vscale);
+  acal_real spread = virtual_point_spread(p, ws, ref, vc, &vscale);
   if (!(vscale > R_C(1e-3))) return ACAL_ERR_FEW_TRANSLATIONS; /* the robot did not move */
   if (spread < o->coplanar_ratio) return ACAL_ERR_TRANSLATIONS_COPLANAR;
   vscale = R_SQRT(R_C(3)) / vscale;
@@ -148,7 +201,8 @@ acal_status acal_initial_estimate(const acal_problem *p, const acal_options *o,
     const acal_obs *ob = &p->obs[k];
     acal_point_block *b = &ws->pt[ob->point];
     if (ws->is_translation[ob->station] != 1 || b->nobs < 2) continue;
-    const acal_real *t = p->stations[ob->station].t_g0j;
+    acal_start_motion(p, ref, ob->station, Rm, tm);
+    const acal_real *t = tm;
     acal_real v[3] = {(t[0] - vc[0]) * vscale, (t[1] - vc[1]) * vscale, (t[2] - vc[2]) * vscale};
     acal_real un = (ob->u - cu) * iscale, vn = (ob->v - cv) * iscale;
     /* rows: un (M3.v + m3) - (M1.v + m1) = 0 and vn (M3.v + m3) - (M2.v + m2) = 0 */
@@ -257,8 +311,8 @@ acal_status acal_initial_estimate(const acal_problem *p, const acal_options *o,
   for (int k = 0; k < p->num_obs; k++) {
     const acal_obs *ob = &p->obs[k];
     if (ws->is_translation[ob->station] != 2 || ws->pt[ob->point].nobs < 2) continue;
-    acal_station_frame_update(res->R_cg, zero, p->stations[ob->station].R_g0j, p->stations[ob->station].t_g0j, ob->station,
-                              &last, &f);
+    if (ob->station != last) acal_start_motion(p, ref, ob->station, Rm, tm);
+    acal_station_frame_update(res->R_cg, zero, Rm, tm, ob->station, &last, &f);
     /* X_cj = W X + b(t=0) + C t */
     acal_real a[3];
     acal_mat3_vec(f.W, res->X[ob->point], a);
@@ -285,39 +339,66 @@ acal_status acal_initial_estimate(const acal_problem *p, const acal_options *o,
     acal_mat3_vec(Ni, bt, res->t_cg);
   }
 
-  /* --- the other points: linear triangulation over all their stations --- */
-  for (int i = 0; i < N; i++) {
-    if (ws->pt[i].nobs >= 2) continue;
-    acal_real Np[9] = {0}, bp[3] = {0}, Ni[9];
-    for (int k = 0; k < p->num_obs; k++) {
-      const acal_obs *ob = &p->obs[k];
-      if (ob->point != i) continue;
-      acal_station_frame_make(res->R_cg, res->t_cg, p->stations[ob->station].R_g0j,
-                              p->stations[ob->station].t_g0j, &f);
-      acal_real xn[2] = {(ob->u - cam->u0) / cam->fx, (ob->v - cam->v0) / cam->fy};
-      for (int r = 0; r < 2; r++) {
-        acal_real row[3], rhs = f.b[r] - xn[r] * f.b[2];
-        for (int x = 0; x < 3; x++) row[x] = xn[r] * f.W[6 + x] - f.W[3 * r + x];
-        for (int x = 0; x < 3; x++) {
-          for (int y = 0; y < 3; y++) Np[3 * x + y] += row[x] * row[y];
-          bp[x] += row[x] * rhs;
-        }
-      }
+  /* the located points from the reference's camera frame into station 0's */
+  if (ref != 0) {
+    acal_start_motion(p, ref, 0, Rm, tm);
+    acal_station_frame_make(res->R_cg, res->t_cg, Rm, tm, &f);
+    for (int i = 0; i < N; i++) {
+      if (ws->pt[i].nobs < 2) continue;
+      acal_real Y[3];
+      acal_mat3_vec(f.W, res->X[i], Y);
+      for (int k = 0; k < 3; k++) res->X[i][k] = Y[k] + f.b[k];
     }
-    if (acal_sym3_inverse(Np, Ni)) return ACAL_ERR_POINT_SEEN_RARELY;
-    acal_mat3_vec(Ni, bp, res->X[i]);
   }
 
-  /* every observed point must be in front of the camera */
-  last = -1;
+  /* --- the other points: linear triangulation over all their stations --- */
+  for (int i = 0; i < N; i++)
+    if (ws->pt[i].nobs < 2 && acal_start_triangulate(p, res, i)) return ACAL_ERR_POINT_SEEN_RARELY;
+  acal_status st = acal_start_check_front(p, res);
+  if (st) return st;
+  acal_rot_to_rpy(res->R_cg, res->rpy);
+  res->summary.start_used = ACAL_START_CLOSED_FORM;
+  return ACAL_OK;
+}
+
+/* Linear triangulation of point i in <c0> over all its stations, with the
+ * camera and hand-eye in res (distortion ignored). */
+int acal_start_triangulate(const acal_problem *p, acal_result *res, int i) {
+  const acal_camera *cam = &res->camera;
+  acal_real Np[9] = {0}, bp[3] = {0}, Ni[9];
+  acal_station_frame f;
+  int last = -1;
+  for (int k = 0; k < p->num_obs; k++) {
+    const acal_obs *ob = &p->obs[k];
+    if (ob->point != i) continue;
+    acal_station_frame_update(res->R_cg, res->t_cg, p->stations[ob->station].R_g0j, p->stations[ob->station].t_g0j,
+                              ob->station, &last, &f);
+    acal_real xn[2] = {(ob->u - cam->u0) / cam->fx, (ob->v - cam->v0) / cam->fy};
+    for (int r = 0; r < 2; r++) {
+      acal_real row[3], rhs = f.b[r] - xn[r] * f.b[2];
+      for (int x = 0; x < 3; x++) row[x] = xn[r] * f.W[6 + x] - f.W[3 * r + x];
+      for (int x = 0; x < 3; x++) {
+        for (int y = 0; y < 3; y++) Np[3 * x + y] += row[x] * row[y];
+        bp[x] += row[x] * rhs;
+      }
+    }
+  }
+  if (acal_sym3_inverse(Np, Ni)) return -1;
+  acal_mat3_vec(Ni, bp, res->X[i]);
+  return 0;
+}
+
+/* Every observed point must be in front of the camera. */
+acal_status acal_start_check_front(const acal_problem *p, const acal_result *res) {
+  acal_station_frame f;
+  int last = -1;
   for (int k = 0; k < p->num_obs; k++) {
     const acal_obs *ob = &p->obs[k];
     acal_station_frame_update(res->R_cg, res->t_cg, p->stations[ob->station].R_g0j, p->stations[ob->station].t_g0j, ob->station,
                               &last, &f);
     acal_real ub, vb;
-    if (acal_project(cam, &f, res->X[ob->point], &ub, &vb)) return ACAL_ERR_POINT_BEHIND;
+    if (acal_project(&res->camera, &f, res->X[ob->point], &ub, &vb)) return ACAL_ERR_POINT_BEHIND;
   }
-  acal_rot_to_rpy(res->R_cg, res->rpy);
   return ACAL_OK;
 }
 

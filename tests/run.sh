@@ -23,7 +23,7 @@ run() { # name command...
   pass=$((pass + p)); fail=$((fail + f))
 }
 for b in build build-float; do
-  for t in test_model test_session test_solver test_reliability test_plan test_active test_blob test_can; do
+  for t in test_model test_session test_solver test_start test_reliability test_plan test_active test_blob test_can; do
     run "$b/$t" "$b/san/test/$t"
   done
   run "$b/identify" sh tests/test_identify.sh "$b/san/test/test_identify"

@@ -20,6 +20,14 @@ typedef enum acal_loss {
   ACAL_LOSS_CAUCHY = 2  /* (c sigma)^2 log(1 + |r|^2 / (c sigma)^2) */
 } acal_loss;
 
+/* How the calibration starts (acal_options.start, acal_summary.start_used). */
+typedef enum acal_start_kind {
+  ACAL_START_AUTO = 0,        /* closed form if Lemma 1 a) holds, else from rotated stations */
+  ACAL_START_CLOSED_FORM = 1, /* Sec. II: pure translations of one station */
+  ACAL_START_ROTATED = 2,     /* acal_start_rotated(): any motions, 8+ common points */
+  ACAL_START_GUESS = 3        /* the caller's intrinsics and hand-eye (options.guess_*) */
+} acal_start_kind;
+
 typedef struct acal_options {
   acal_model model;               /* distortion model to estimate; default ACAL_MODEL_FULL */
   /* Station classification: a station whose rotation from station 0 is below
@@ -105,6 +113,11 @@ typedef struct acal_summary {
    * sigma_effect_px above max_sigma_px */
   uint32_t weak;
   int rejected;               /* observations rejected as outliers */
+  /* The start: the station whose frame it worked in (the closed-form
+   * start's reference, the largest group of pure translations; or the
+   * rotated start's reference), and the start used. */
+  int reference_station;
+  int start_used;             /* acal_start_kind: closed form, rotated or guess */
 } acal_summary;
 
 typedef struct acal_result {

@@ -1,0 +1,15 @@
+/* Private: pieces shared by the closed-form start (start.c) and the start
+ * from rotated stations (start_rotated.c). */
+#ifndef ACAL_START_H
+#define ACAL_START_H
+#include "acal/calibrate.h"
+
+/* The robot motion from station r to station j, H_grj = inv(T_bg_j) T_bg_r. */
+void acal_start_motion(const acal_problem *p, int r, int j, acal_real R[9], acal_real t[3]);
+/* Linear triangulation of point i in <c0> from all its observations with the
+ * camera and hand-eye in res (distortion ignored): 0, or -1 if undetermined. */
+int acal_start_triangulate(const acal_problem *p, acal_result *res, int i);
+/* ACAL_ERR_POINT_BEHIND if an observed point is behind the camera at res. */
+acal_status acal_start_check_front(const acal_problem *p, const acal_result *res);
+
+#endif
