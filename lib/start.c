@@ -48,6 +48,11 @@ void acal_options_default(acal_options *o) {
   o->max_sigma_px = 2;
   o->station_robust_sigma = 0;
   o->skip_refinement = 0;
+  o->start = ACAL_START_AUTO;
+  o->focal_hint_px = 0;
+  memset(&o->guess_camera, 0, sizeof o->guess_camera);
+  acal_mat3_identity(o->guess_R_cg);
+  o->guess_t_cg[0] = o->guess_t_cg[1] = o->guess_t_cg[2] = 0;
 }
 
 /* The motion from station r to station j, H_grj = inv(T_bg_j) T_bg_r =
@@ -373,7 +378,9 @@ int acal_start_triangulate(const acal_problem *p, acal_result *res, int i) {
     if (ob->point != i) continue;
     acal_station_frame_update(res->R_cg, res->t_cg, p->stations[ob->station].R_g0j, p->stations[ob->station].t_g0j,
                               ob->station, &last, &f);
-    acal_real xn[2] = {(ob->u - cam->u0) / cam->fx, (ob->v - cam->v0) / cam->fy};
+    acal_real ub, vb;
+    acal_compensate(cam, ob->u, ob->v, &ub, &vb, NULL); /* eqs. (9)-(10); ub = u - u0 without distortion */
+    acal_real xn[2] = {ub / cam->fx, vb / cam->fy};
     for (int r = 0; r < 2; r++) {
       acal_real row[3], rhs = f.b[r] - xn[r] * f.b[2];
       for (int x = 0; x < 3; x++) row[x] = xn[r] * f.W[6 + x] - f.W[3 * r + x];
@@ -408,7 +415,23 @@ acal_status acal_calibrate(const acal_problem *p, const acal_options *o,
   if (p->abi != ACAL_ABI) return ACAL_ERR_ABI_MISMATCH;
   if ((unsigned)o->loss > (unsigned)ACAL_LOSS_CAUCHY || !(o->loss_width >= 0) || !(o->w_critical > 0))
     return ACAL_ERR_ARGUMENT;
-  acal_status st = acal_initial_estimate(p, o, ws, res);
+  if ((unsigned)o->start > (unsigned)ACAL_START_GUESS) return ACAL_ERR_ARGUMENT;
+  acal_status st;
+  if (o->start == ACAL_START_GUESS) st = acal_start_guess(p, o, ws, res);
+  else if (o->start == ACAL_START_ROTATED) st = acal_start_rotated(p, o, ws, res);
+  else {
+    st = acal_initial_estimate(p, o, ws, res);
+    if (o->start == ACAL_START_AUTO && (st == ACAL_ERR_FEW_TRANSLATIONS || st == ACAL_ERR_TRANSLATIONS_COPLANAR ||
+                                        st == ACAL_ERR_PERSPECTIVE_ILL_CONDITIONED)) {
+      /* Lemma 1 a) fails for every group: the start from rotated stations,
+       * unless it does not apply either (then the closed form's reason) */
+      int tr = res->summary.translations, co = res->summary.compounds;
+      acal_status sr = acal_start_rotated(p, o, ws, res);
+      res->summary.translations = tr;
+      res->summary.compounds = co;
+      if (sr != ACAL_ERR_START_FEW_COMMON_POINTS) st = sr;
+    }
+  }
   if (st == ACAL_OK && !o->skip_refinement) {
     if (o->loss != ACAL_LOSS_NONE) {
       /* M-estimate: robust sigma from the residuals, refine, twice (the

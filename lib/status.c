@@ -16,8 +16,8 @@ const char *acal_strerror(acal_status s) {
     case ACAL_ERR_NO_POSE: return "a station with observations (or station 0) has no pose";
     case ACAL_ERR_NO_IMAGE: return "image size missing or invalid";
     case ACAL_ERR_EMPTY: return "no observations";
-    case ACAL_ERR_FEW_TRANSLATIONS: return "too few pure translations from station 0 (or too few points seen at them) for the perspective matrix";
-    case ACAL_ERR_TRANSLATIONS_COPLANAR: return "the pure translations from station 0 are coplanar: virtual points do not span 3-D";
+    case ACAL_ERR_FEW_TRANSLATIONS: return "too few pure translations from station 0 or any other station (or too few points seen at them) for the perspective matrix";
+    case ACAL_ERR_TRANSLATIONS_COPLANAR: return "the pure translations from station 0 (or the reference station) are coplanar: virtual points do not span 3-D";
     case ACAL_ERR_PERSPECTIVE_ILL_CONDITIONED: return "perspective matrix of the virtual points is not determined (ill-conditioned)";
     case ACAL_ERR_MIRRORED: return "perspective matrix is a reflection: check the pose convention (T_bg, base <- gripper)";
     case ACAL_ERR_NO_COMPOUND_MOTION: return "no compound motion (station with rotation) sees a located point: t_cg undetermined";
@@ -39,6 +39,11 @@ const char *acal_strerror(acal_status s) {
     case ACAL_ERR_CAN_CRC: return "CAN segmented message: CRC mismatch (message dropped)";
     case ACAL_ERR_TIMEOUT: return "timed out waiting for the robot or the camera";
     case ACAL_ERR_DEVICE: return "device error: a CAN, camera or GPIO device failed or vanished";
+    case ACAL_ERR_START_FEW_COMMON_POINTS: return "no two stations see 8 or more points together: too few for the start from rotated stations";
+    case ACAL_ERR_START_ROTATIONS_SMALL: return "start from rotated stations: the rotations are too small to tell the focal length (rotate by 10 deg or more)";
+    case ACAL_ERR_START_AXES_PARALLEL: return "start from rotated stations: all rotation axes are (nearly) parallel (rotate about a second axis)";
+    case ACAL_ERR_START_FOCAL_AMBIGUOUS: return "start from rotated stations: the rotation angles fit two focal lengths alike (larger rotations, or give a focal-length hint)";
+    case ACAL_ERR_START_INCONSISTENT: return "start from rotated stations: the correspondences fit no camera motions consistent with the robot's (wrong point ids or pose convention?)";
     case ACAL_STATUS_COUNT: break;
   }
   return "unknown status";

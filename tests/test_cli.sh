@@ -52,11 +52,27 @@ awk '($1 != "pose" && $1 != "obs") || $2 <= 2' "$tmp/s2.acal" > "$tmp/one.acal"
 t calibrate-fails-named 1 "$bin/acal-calibrate" "$tmp/one.acal"
 has failure-reason "$tmp/err" "calibration failed: too few pure translations"
 if [ -f "$data/ic-10x10/session.acal" ]; then
-  t ic-coplanar-refused 1 "$bin/acal-calibrate" "$data/ic-10x10/session.acal"
-  has ic-coplanar-reason "$tmp/err" "coplanar"
+  # the closed-form start refuses its coplanar translations; the start from
+  # rotated stations takes over
+  t ic-10x10-rotated-start 0 "$bin/acal-calibrate" "$data/ic-10x10/session.acal" --model radial
+  has ic-10x10-start-named "$tmp/out" "start from rotated stations: reference station"
 else
-  echo "FAIL cli/ic-coplanar-refused: shared data not found at $data"
+  echo "FAIL cli/ic-10x10-rotated-start: shared data not found at $data"
 fi
+# every station rotated: the start from rotated stations, a guess, the figures of a failure
+"$bin/acal-sim" --motions rotated --points 12 --distortion M1 --seed 2 -o "$tmp/rot.acal" --truth "$tmp/rot.json"
+t rotated-start 0 "$bin/acal-calibrate" "$tmp/rot.acal" --model radial
+has rotated-start-named "$tmp/out" "start from rotated stations"
+t rotated-focal-hint 0 "$bin/acal-calibrate" "$tmp/rot.acal" --model radial --focal 450
+t rotated-focal-bad 2 "$bin/acal-calibrate" "$tmp/rot.acal" --focal -3
+t init-guess 0 "$bin/acal-calibrate" "$tmp/rot.acal" --model radial --init "$tmp/rot.json"
+has init-guess-named "$tmp/out" "start: guess"
+t init-missing 2 "$bin/acal-calibrate" "$tmp/rot.acal" --init "$tmp/missing.json"
+"$bin/acal-sim" --motions rotated --points 6 --seed 2 -o "$tmp/rot6.acal"
+t rotated-few-points 1 "$bin/acal-calibrate" "$tmp/rot6.acal"
+has rotated-few-points-counts "$tmp/err" "the most two stations share: 6"
+t rotated-few-points-forced 1 "$bin/acal-calibrate" "$tmp/rot6.acal" --rotated-start
+has rotated-few-points-add "$tmp/err" "add stations that see 8 or more"
 if [ -x "$bin/acal-mc" ]; then
   t mc-help 0 "$bin/acal-mc" --help
   t mc-runs 0 "$bin/acal-mc" --runs 3 --motions large

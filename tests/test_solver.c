@@ -408,7 +408,10 @@ static void test_real_ic_coplanar(void) {
   if (load_real("ic-10x10/session.acal")) return;
   acal_options o;
   acal_options_default(&o);
-  expect_status(acal_calibrate(&P, &o, &WS, &RES), ACAL_ERR_TRANSLATIONS_COPLANAR, "ic-10x10");
+  expect_status(acal_initial_estimate(&P, &o, &WS, &RES), ACAL_ERR_TRANSLATIONS_COPLANAR, "ic-10x10, closed-form start");
+  /* the start from rotated stations takes over (tests/test_start.c) */
+  expect_status(acal_calibrate(&P, &o, &WS, &RES), ACAL_OK, "ic-10x10");
+  CHECK(RES.summary.start_used == ACAL_START_ROTATED, "start used %d", RES.summary.start_used);
 }
 
 int main(int argc, char **argv) {

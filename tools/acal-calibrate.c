@@ -17,7 +17,14 @@ static const char *usage =
   "  --json               print the result JSON (interfaces.md) instead of text\n"
   "  -o, --out FILE       also write the result JSON to FILE\n"
   "  --truth FILE         result JSON of the true values, printed beside them\n"
-  "  --start-only         closed-form start without refinement\n"
+  "  --start-only         the start without refinement\n"
+  "  --init RESULT.json   start from a guess: the camera and hand_eye of a\n"
+  "                       result JSON (nominal intrinsics, CAD hand-eye), the\n"
+  "                       points triangulated from it\n"
+  "  --focal PX           focal-length hint for the start from rotated\n"
+  "                       stations (searched within PX/2 .. 2 PX)\n"
+  "  --rotated-start      the start from rotated stations even where the\n"
+  "                       closed-form start applies\n"
   "  --station-sigma      sigmas clustered by station (robot pose errors shared\n"
   "                       by all points of a station) instead of Gauss-Markov;\n"
   "                       with --model auto, the matching Wald test instead of\n"
@@ -37,7 +44,36 @@ static const char *usage =
 
 static acal_problem problem;
 static acal_workspace ws;
-static acal_result res, truth;
+static acal_result res, truth, guess;
+
+/* The start's figures, and on a failure of the start from rotated stations
+ * the motion that would help. */
+static void print_start(FILE *f, const acal_result *r, acal_status st) {
+  const acal_summary *s = &r->summary;
+  static const char *kind[4] = {"none", "closed form", "rotated stations", "guess"};
+  int failed_rotated = st >= ACAL_ERR_START_FEW_COMMON_POINTS && st <= ACAL_ERR_START_INCONSISTENT;
+  if (st == ACAL_OK && s->start_used != ACAL_START_ROTATED) {
+    fprintf(f, "  start: %s, reference station %d\n", kind[s->start_used & 3], s->reference_station);
+    return;
+  }
+  if (st != ACAL_OK && !failed_rotated && s->start_pairs == 0 && s->start_common_points == 0) return;
+  fprintf(f, "  start from rotated stations: reference station %d; %d stations share 8 or more points with it"
+          " (the most two stations share: %d)\n", s->reference_station, s->start_pairs, s->start_common_points);
+  fprintf(f, "    largest rotation %.1f deg, rotation axes spread %.1f deg; focal length %.1f px (rival %.1f px),"
+          " median angle misfit %.2f deg; %d stations agree with the hand-eye rotation\n",
+          (double)s->start_rotation_deg, (double)s->start_axis_spread_deg, (double)s->start_focal_px,
+          (double)s->start_focal_rival_px, (double)s->start_angle_error_deg, s->start_agreeing);
+  const char *add = NULL;
+  switch (st) {
+    case ACAL_ERR_START_FEW_COMMON_POINTS: add = "stations that see 8 or more of the points together, or 5 pure translations of one station in 3-D"; break;
+    case ACAL_ERR_START_ROTATIONS_SMALL: add = "rotations of 10 to 30 deg (the largest is above)"; break;
+    case ACAL_ERR_START_AXES_PARALLEL: add = "rotations about a second axis, 30 deg or more away from the first"; break;
+    case ACAL_ERR_START_FOCAL_AMBIGUOUS: add = "larger rotations about several axes, or give --focal"; break;
+    case ACAL_ERR_START_INCONSISTENT: add = "nothing: check the point numbering across stations and the pose convention (T_bg, base <- flange)"; break;
+    default: break;
+  }
+  if (add) fprintf(f, "    add %s\n", add);
+}
 
 #define R2D (180.0 / 3.14159265358979323846)
 
@@ -60,6 +96,21 @@ int main(int argc, char **argv) {
 #define NEED() do { if (!v) { fprintf(stderr, "%s: %s needs a value (see --help)\n", prog, a); return 2; } k++; } while (0)
     if (!strcmp(a, "--json")) json = 1;
     else if (!strcmp(a, "--start-only")) o.skip_refinement = 1;
+    else if (!strcmp(a, "--init")) {
+      NEED();
+      if (tool_read_result_json(v, &guess)) return 2;
+      o.start = ACAL_START_GUESS;
+      o.guess_camera = guess.camera;
+      memcpy(o.guess_R_cg, guess.R_cg, sizeof o.guess_R_cg);
+      memcpy(o.guess_t_cg, guess.t_cg, sizeof o.guess_t_cg);
+      if (!(guess.camera.fx > 0) || !(guess.camera.fy > 0)) {
+        fprintf(stderr, "%s: --init %s: the camera needs fx, fy > 0\n", prog, v); return 2;
+      }
+    } else if (!strcmp(a, "--focal")) {
+      NEED();
+      o.focal_hint_px = (acal_real)tool_arg_double(prog, a, v);
+      if (!(o.focal_hint_px > 0)) { fprintf(stderr, "%s: --focal must be > 0 px\n", prog); return 2; }
+    } else if (!strcmp(a, "--rotated-start")) o.start = ACAL_START_ROTATED;
     else if (!strcmp(a, "--station-sigma")) o.station_robust_sigma = 1;
     else if (!strcmp(a, "-o") || !strcmp(a, "--out")) { NEED(); out = v; }
     else if (!strcmp(a, "--truth")) { NEED(); truth_path = v; }
@@ -102,6 +153,7 @@ int main(int argc, char **argv) {
                             : acal_calibrate(&problem, &o, &ws, &res);
   if (st) {
     fprintf(stderr, "%s: %s: calibration failed: %s\n", prog, session, acal_strerror(st));
+    print_start(stderr, &res, st);
     if (st == ACAL_ERR_ILL_CONDITIONED) tool_print_weak(stderr, &res);
     return 1;
   }
@@ -118,6 +170,7 @@ int main(int argc, char **argv) {
          acal_model_name(res.model));
   printf("  stations: %d translations + %d compound + station 0; %d observations of %d points\n",
          s->translations, s->compounds, problem.num_obs, (int)problem.num_points);
+  print_start(stdout, &res, ACAL_OK);
   printf("  refinement: %d iterations (%s), rms %.4f px, sigma0 %.4f px, n = %d, m = %d\n",
          s->iterations, acal_stop_name(s->stop), (double)s->rms_px, (double)s->sigma0_px, s->equations, s->unknowns);
   printf("  condition of the reduced system %.3g; %d observations rejected as outliers\n", (double)s->condition, s->rejected);

@@ -17,7 +17,9 @@ static const char *usage =
   "  --points N            tracked points (default 2: 16 mm apart, 180 mm away)\n"
   "  --motions SET         minimal (Lemma 1: 5 translations + 2 compound),\n"
   "                        initial (along/about the gripper axes, default),\n"
-  "                        large (about 143 stations)\n"
+  "                        large (about 143 stations), rotated (25 stations on\n"
+  "                        a sphere cap around the points, every one rotated)\n"
+  "  --cap-deg DEG         rotated: the cap's half-angle (default 15)\n"
   "  --distortion M        M0|none (default), M1|radial, M2|full\n"
   "  --noise PX            image noise sigma per coordinate (default 0.5)\n"
   "  --robot-noise-t MM    robot translation noise along Y_g (default 0.05)\n"
@@ -96,7 +98,7 @@ int main(int argc, char **argv) {
   if (outliers > 0) sim_inject_outliers(&problem, outliers, 10, 50, c.seed, NULL);
   char comment[256];
   snprintf(comment, sizeof comment, "acal-sim --points %d --motions %s --distortion M%d --noise %g --seed %llu%s",
-           c.points, c.motions == SIM_MINIMAL ? "minimal" : c.motions == SIM_INITIAL ? "initial" : "large",
+           c.points, c.motions == SIM_MINIMAL ? "minimal" : c.motions == SIM_INITIAL ? "initial" : c.motions == SIM_ROTATED ? "rotated" : "large",
            (int)c.model, c.noise_px, (unsigned long long)c.seed, images ? " --images (tracked centres)" : "");
   FILE *f = out ? fopen(out, "w") : stdout;
   if (!f) { perror(out); return 2; }

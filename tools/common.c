@@ -399,17 +399,18 @@ double tool_arg_double(const char *prog, const char *opt, const char *s) {
 }
 
 int tool_sim_option(const char *prog, int argc, char **argv, int *k, sim_config *c) {
-  static const char *names[] = {"--points", "--motions", "--distortion", "--noise", "--robot-noise-t", "--robot-noise-r", "--seed"};
+  static const char *names[] = {"--points", "--motions", "--distortion", "--noise", "--robot-noise-t", "--robot-noise-r", "--seed",
+                                "--cap-deg"};
   const char *a = argv[*k];
   int which = -1;
-  for (int n = 0; n < 7; n++) if (!strcmp(a, names[n])) which = n;
+  for (int n = 0; n < 8; n++) if (!strcmp(a, names[n])) which = n;
   if (which < 0) return 0;
   if (*k + 1 >= argc) { fprintf(stderr, "%s: %s needs a value (see --help)\n", prog, a); exit(2); }
   const char *v = argv[++*k];
   switch (which) {
     case 0: c->points = (int)tool_arg_long(prog, a, v, 1, ACAL_MAX_POINTS); break;
     case 1:
-      if (sim_parse_motions(v, &c->motions)) { fprintf(stderr, "%s: --motions expects minimal, initial or large\n", prog); exit(2); }
+      if (sim_parse_motions(v, &c->motions)) { fprintf(stderr, "%s: --motions expects minimal, initial, large or rotated\n", prog); exit(2); }
       break;
     case 2:
       if (sim_parse_lens(v, &c->model)) { fprintf(stderr, "%s: --distortion expects M0, M1 or M2\n", prog); exit(2); }
@@ -417,7 +418,11 @@ int tool_sim_option(const char *prog, int argc, char **argv, int *k, sim_config 
     case 3: c->noise_px = tool_arg_double(prog, a, v); break;
     case 4: c->robot_t_mm = tool_arg_double(prog, a, v); break;
     case 5: c->robot_r_deg = tool_arg_double(prog, a, v); break;
-    default: c->seed = (uint64_t)tool_arg_long(prog, a, v, 0, 0x7fffffffL); break;
+    case 6: c->seed = (uint64_t)tool_arg_long(prog, a, v, 0, 0x7fffffffL); break;
+    default:
+      c->cap_deg = tool_arg_double(prog, a, v);
+      if (!(c->cap_deg > 0 && c->cap_deg <= 60)) { fprintf(stderr, "%s: --cap-deg must be in (0, 60]\n", prog); exit(2); }
+      break;
   }
   return 1;
 }

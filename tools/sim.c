@@ -37,6 +37,7 @@ int sim_parse_motions(const char *w, sim_motions *out) {
   if (!strcmp(w, "minimal")) *out = SIM_MINIMAL;
   else if (!strcmp(w, "initial")) *out = SIM_INITIAL;
   else if (!strcmp(w, "large")) *out = SIM_LARGE;
+  else if (!strcmp(w, "rotated")) *out = SIM_ROTATED;
   else return -1;
   return 0;
 }
@@ -61,6 +62,7 @@ void sim_config_default(sim_config *c) {
   c->width = 640;
   c->height = 480;
   c->rot_scale = c->depth_scale = c->spread_scale = 1;
+  c->cap_deg = 15;
   c->plan = NULL;
 }
 
@@ -144,6 +146,39 @@ static int make_motions(sim_motions set, motion *m, int max, double rs, double d
   return n;
 }
 
+/* SIM_ROTATED: the camera on a sphere cap around the points' centre
+ * (0, 0, 180) in <c0>, looking at it, at 180 mm +- 20% (one radius would
+ * make every motion a rotation about the centre, which leaves the scale of
+ * the scene, and t_cg along it, undetermined); the gripper motion
+ * M = H_cg T_c0cj H_cg^-1 in the station-0 gripper frame. */
+static int make_rotated(motion *m, int max, double cap, const acal_result *truth) {
+  enum { NS = 25 };
+  int n = 0;
+  for (int k = 0; k < NS && n < max; k++, n++) {
+    double th = k ? cap * (0.5 + 0.5 * k / (NS - 1.0)) * DEG : 0, ph = k * 137.50776 * DEG;
+    double ps = k ? 0.8 * cap * sin(k * 2.39996 + 1) * DEG : 0;
+    acal_real tilt[3] = {(acal_real)(-sin(ph) * th), (acal_real)(cos(ph) * th), 0}; /* e_z x d, |.| = th */
+    acal_real roll[3] = {0, 0, (acal_real)ps}, Rt[9], Rr[9], Rc[9], T[9], Rm[9];
+    acal_rot_from_axis_angle(tilt, Rt);
+    acal_rot_from_axis_angle(roll, Rr);
+    acal_mat3_mul(Rt, Rr, Rc);
+    acal_real rho = (acal_real)(k ? 180 * (1 + 0.2 * sin(k * 1.7)) : 180);
+    acal_real C[3] = {-rho * Rt[2], -rho * Rt[5], 180 - rho * Rt[8]}; /* P - rho d, d = Rt e_z */
+    acal_mat3_mul(truth->R_cg, Rc, T);
+    acal_mat3_mult(T, truth->R_cg, Rm);
+    acal_real a[3], b[3];
+    acal_mat3_vec(Rm, truth->t_cg, a);
+    acal_mat3_vec(truth->R_cg, C, b);
+    acal_real w[3];
+    acal_rot_to_axis_angle(Rm, w);
+    for (int q = 0; q < 3; q++) {
+      m[n].w[q] = (double)w[q];
+      m[n].d[q] = (double)(b[q] - a[q] + truth->t_cg[q]);
+    }
+  }
+  return n;
+}
+
 static void mat_from_w(const double w[3], acal_real R[9]) {
   acal_real wr[3] = {(acal_real)w[0], (acal_real)w[1], (acal_real)w[2]};
   acal_rot_from_axis_angle(wr, R);
@@ -221,6 +256,7 @@ int sim_generate(const sim_config *c, acal_problem *p, acal_result *truth, char 
   /* |t_cg| = 68 mm */
   truth->t_cg[0] = 40; truth->t_cg[1] = 20; truth->t_cg[2] = (acal_real)sqrt(68.0 * 68 - 40 * 40 - 20 * 20);
   truth->num_points = c->points;
+  if (!c->plan && c->motions == SIM_ROTATED) nm = make_rotated(mv, MAXM, c->cap_deg, truth);
   for (int i = 0; i < c->points; i++) {
     if (c->points <= 2) { /* the paper's two points, 16 mm apart */
       truth->X[i][0] = (acal_real)(i == 0 ? -8 : 8);

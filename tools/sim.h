@@ -6,7 +6,10 @@
 #include <stdio.h>
 #include "acal/acal.h"
 
-typedef enum { SIM_MINIMAL = 0, SIM_INITIAL = 1, SIM_LARGE = 2 } sim_motions;
+/* SIM_ROTATED: 25 stations on a sphere cap around the points' centre, the
+ * camera looking at it, tilted by half to all of cap_deg and rolled by up to
+ * 0.8 cap_deg: every station rotated, no two sharing an orientation. */
+typedef enum { SIM_MINIMAL = 0, SIM_INITIAL = 1, SIM_LARGE = 2, SIM_ROTATED = 3 } sim_motions;
 
 typedef struct sim_config {
   int points;            /* N, default 2 (16 mm apart, 180 mm away) */
@@ -21,6 +24,7 @@ typedef struct sim_config {
    * rotation angles, of the translations along the gripper z axis, and of
    * the point spread around the optical axis. */
   double rot_scale, depth_scale, spread_scale;
+  double cap_deg;        /* SIM_ROTATED: the cap's half-angle, default 15 */
   /* If set, the stations are the plan's (acal-plan) instead of the motion set. */
   const acal_plan *plan;
   /* If set, the camera's observations at each station come from this
@@ -43,7 +47,7 @@ void sim_config_default(sim_config *c);
 /* Fill p (finished) with the simulated session and truth with the true
  * parameters. Returns 0, or -1 with a message in err. */
 int sim_generate(const sim_config *c, acal_problem *p, acal_result *truth, char *err, size_t errlen);
-/* Option words: "minimal" | "initial" | "large"; "M0"|"none", "M1"|"radial",
+/* Option words: "minimal" | "initial" | "large" | "rotated"; "M0"|"none", "M1"|"radial",
  * "M2"|"full".  0, or -1 for another word. */
 int sim_parse_motions(const char *word, sim_motions *out);
 int sim_parse_lens(const char *word, acal_model *out);

@@ -76,6 +76,14 @@ typedef struct acal_options {
   /* 1: sigmas from acal_covariance_station_robust() instead of the
    * Gauss-Markov theorem; default 0. */
   int station_robust_sigma;
+  /* The start (acal_start_kind): AUTO (default) takes the closed-form start
+   * when Lemma 1 a) holds for some group of pure translations, else the
+   * start from rotated stations; GUESS refines from guess_camera and
+   * guess_R_cg / guess_t_cg with the points triangulated from them. */
+  int start;
+  acal_real focal_hint_px;        /* > 0: the rotated start searches f around it; default 0 */
+  acal_camera guess_camera;
+  acal_real guess_R_cg[9], guess_t_cg[3];
 } acal_options;
 
 typedef enum acal_stop {
@@ -118,6 +126,16 @@ typedef struct acal_summary {
    * rotated start's reference), and the start used. */
   int reference_station;
   int start_used;             /* acal_start_kind: closed form, rotated or guess */
+  /* The rotated start's figures, kept on its failures too (the numbers for
+   * the message): stations sharing at least 8 points with its reference,
+   * the most points one of them shares, the stations whose camera rotation
+   * agrees with the hand-eye rotation found, the largest robot rotation from
+   * the reference and the spread of the rotation axes (deg; the second
+   * principal axis of the unit axes), the focal length found and its best
+   * rival minimum (px), the median |angle(R_c) - angle(R_g)| there (deg). */
+  int start_pairs, start_common_points, start_agreeing;
+  acal_real start_rotation_deg, start_axis_spread_deg;
+  acal_real start_focal_px, start_focal_rival_px, start_angle_error_deg;
 } acal_summary;
 
 typedef struct acal_result {
@@ -145,6 +163,34 @@ typedef struct acal_point_block {
   int32_t nobs;
 } acal_point_block;
 
+/* Stations the rotated start uses at most (the ones that share 8 or more
+ * points with its reference and rotate the most). */
+#ifndef ACAL_MAX_START_STATIONS
+#define ACAL_MAX_START_STATIONS 32
+#endif
+#define ACAL_START_SAMPLES 8
+
+/* One station of the rotated start: its image-to-image model against the
+ * reference, a few inlier correspondences for the cheirality tests, and the
+ * camera motions (candidates) at the focal length found. */
+typedef struct acal_start_station {
+  acal_real model[9];                       /* pixel homography ref -> station, or fundamental matrix */
+  acal_real sample[ACAL_START_SAMPLES][4];  /* u_ref v_ref u v of inliers */
+  acal_real cand_R[4][9], cand_t[4][3];     /* X_cj = R X_cref + t (t up to scale) */
+  acal_real robot_w[3];                     /* rotation vector of the robot motion ref -> station */
+  int32_t station, planar, ncand, nsample, chosen;
+} acal_start_station;
+
+typedef struct acal_start_work {
+  uint64_t rng;                             /* RANSAC's generator (splitmix64), seeded per call */
+  int32_t num;                              /* stations in st[] */
+  acal_start_station st[ACAL_MAX_START_STATIONS];
+  acal_real corr[ACAL_MAX_POINTS][4];       /* the pair being fitted: u_ref v_ref u v by point */
+  uint8_t has[ACAL_MAX_POINTS];             /* bit 0: seen at the reference, bit 1: at the station */
+  uint8_t inlier[ACAL_MAX_POINTS];
+  uint16_t ids[ACAL_MAX_POINTS];            /* points seen at both */
+} acal_start_work;
+
 typedef struct acal_workspace {
   acal_point_block pt[ACAL_MAX_POINTS];
   acal_real B0[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL], e0[ACAL_NUM_GLOBAL];
@@ -161,6 +207,7 @@ typedef struct acal_workspace {
   acal_real loss_sigma, loss_width;
   int32_t num_rejected;
   uint8_t rejected[(ACAL_MAX_OBS + 7) / 8];         /* bit k: observation k left out as an outlier */
+  acal_start_work start;                            /* the rotated start's scratch */
 } acal_workspace;
 
 /* 1 if observation k (index into acal_problem.obs) was rejected as an outlier. */
@@ -177,6 +224,21 @@ acal_status acal_calibrate(const acal_problem *p, const acal_options *o,
 /* Closed-form start only (Sec. II): fills res with zero distortion. */
 acal_status acal_initial_estimate(const acal_problem *p, const acal_options *o,
                                   acal_workspace *ws, acal_result *res);
+
+/* Start from rotated stations (no pure translations needed): focal length
+ * from the robot's and the camera's rotation angles, camera rotations from
+ * homographies (planar scenes) or fundamental matrices, the hand-eye
+ * rotation by consensus over station pairs, t_cg and the points linear.
+ * Needs 8 or more points seen together at pairs of stations; each way it
+ * fails has its own status, with the figures in res->summary.start_*.
+ * Fills res with zero distortion (like acal_initial_estimate()). */
+acal_status acal_start_rotated(const acal_problem *p, const acal_options *o,
+                               acal_workspace *ws, acal_result *res);
+
+/* Start from the guess in o (guess_camera, guess_R_cg, guess_t_cg): the
+ * points triangulated from it. */
+acal_status acal_start_guess(const acal_problem *p, const acal_options *o,
+                             acal_workspace *ws, acal_result *res);
 
 /* Refine res in place (res must hold a start). */
 acal_status acal_refine(const acal_problem *p, const acal_options *o,

@@ -45,6 +45,12 @@ typedef enum acal_status {
   ACAL_ERR_CAN_CRC,           /* segmented message with a bad CRC */
   ACAL_ERR_TIMEOUT,           /* the robot or the camera did not answer in time */
   ACAL_ERR_DEVICE,            /* a device failed or vanished (port layer) */
+  /* Start from rotated stations (acal_start_rotated; figures in summary.start_*). */
+  ACAL_ERR_START_FEW_COMMON_POINTS = 36, /* no two stations see 8 points together */
+  ACAL_ERR_START_ROTATIONS_SMALL = 37,   /* rotations too small to tell the focal length */
+  ACAL_ERR_START_AXES_PARALLEL = 38,     /* all rotation axes (nearly) parallel */
+  ACAL_ERR_START_FOCAL_AMBIGUOUS = 39,   /* rotation angles fit two focal lengths alike */
+  ACAL_ERR_START_INCONSISTENT = 40,      /* correspondences fit no camera motion consistent with the robot's */
   ACAL_STATUS_COUNT
 } acal_status;
 

@@ -1,0 +1,738 @@
+/* Start from rotated stations: for recordings without pure translations
+ * (the idea of Andreff, Horaud, Espiau, "Robot hand-eye calibration using
+ * structure-from-motion", IJRR 2001; the design is the project's).
+ *
+ * 1. Reference: the station that shares 8 or more points with the most
+ *    stations; the start uses up to ACAL_MAX_START_STATIONS of those, the
+ *    most rotated first.
+ * 2. Per station, one image-to-image model against the reference, fitted
+ *    by RANSAC in pixels (so it does not depend on the focal length): a
+ *    homography when it explains the correspondences (planar scenes: every
+ *    board), else the fundamental matrix (8-point).
+ * 3. Focal length f (principal point at the image centre): for a trial f,
+ *    the model gives the camera's motion candidates (homography
+ *    decomposition, Ma, Soatto, Kosecka, Sastry 2004, Thm. 5.19; or the
+ *    essential matrix K^T F K), filtered by cheirality.  Rotation angles are
+ *    invariant under the hand-eye conjugation, so angle(R_c) = angle(R_g) at
+ *    the right f: the median over stations of the smallest difference is
+ *    minimised on a log grid (0.3 to 3 image widths, 60 values) and three
+ *    shrinking grids of 21 around the best.
+ * 4. Hand-eye rotation by consensus: the rotation vectors of two stations
+ *    fix R_cg (axis(R_g) = R_cg axis(R_c), Horn's quaternion fit); station
+ *    pairs and their candidates are tried, the stations with a candidate
+ *    within 3 deg of R_cg^T R_g R_cg counted, the best refitted on them.
+ * 5. t_cg linear from (R_g - I) t_cg - s_j R_cg t_c = -t_g with one scale
+ *    per station (eliminated), then the points by linear triangulation and
+ *    a few alternations of t_cg and the points (the same algebraic error).
+ * The refinement with distortion follows in acal_calibrate().
+ */
+#include "acal/calibrate.h"
+#include "acal/geometry.h"
+#include "acal_math.h"
+#include "linalg.h"
+#include "start.h"
+#include <string.h>
+
+#define DEG (ACAL_PI / 180)
+enum { MIN_COMMON = 8, COARSE = 60, FINE = 21 };
+
+/* splitmix64, the workspace's state */
+static uint64_t rng_next(acal_start_work *w) {
+  uint64_t z = (w->rng += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+static int rng_below(acal_start_work *w, int n) { return (int)(rng_next(w) % (uint64_t)n); }
+
+static int seen(const acal_problem *p, int j, int i) {
+  size_t bit = (size_t)j * ACAL_MAX_POINTS + (size_t)i;
+  return (p->seen[bit / 8] >> (bit % 8)) & 1;
+}
+
+static int common_points(const acal_problem *p, int a, int b) {
+  int n = 0;
+  for (int i = 0; i < p->num_points; i++) n += seen(p, a, i) & seen(p, b, i);
+  return n;
+}
+
+/* 3x3 SVD A = U diag(s) V^T, s descending, from the eigenvectors of A^T A;
+ * U and V proper rotations (the sign of the smallest singular value absorbs
+ * a reflection: s[2] may come out negative). */
+static void svd3(const acal_real A[9], acal_real U[9], acal_real s[3], acal_real V[9]) {
+  acal_real M[9], w[3], E[9];
+  acal_mat3_tmul(A, A, M);
+  acal_sym_eig(3, M, w, E);
+  for (int c = 0; c < 3; c++)
+    for (int r = 0; r < 3; r++) V[3 * r + c] = E[3 * r + (2 - c)];
+  acal_real v2[3] = {V[2], V[5], V[8]}, c01[3];
+  acal_real v0[3] = {V[0], V[3], V[6]}, v1[3] = {V[1], V[4], V[7]};
+  acal_vec3_cross(v0, v1, c01);
+  if (acal_vec3_dot(c01, v2) < 0) { V[2] = -V[2]; V[5] = -V[5]; V[8] = -V[8]; }
+  acal_real u[3][3];
+  for (int c = 0; c < 2; c++) {
+    acal_real v[3] = {V[c], V[3 + c], V[6 + c]};
+    acal_mat3_vec(A, v, u[c]);
+    s[c] = acal_vec3_norm(u[c]);
+    for (int k = 0; k < 3; k++) u[c][k] = s[c] > 0 ? u[c][k] / s[c] : (k == c);
+  }
+  acal_vec3_cross(u[0], u[1], u[2]);
+  acal_real n2 = acal_vec3_norm(u[2]);
+  for (int k = 0; k < 3; k++) u[2][k] = n2 > 0 ? u[2][k] / n2 : (k == 2);
+  acal_real v[3] = {V[2], V[5], V[8]}, Av[3];
+  acal_mat3_vec(A, v, Av);
+  s[2] = acal_vec3_dot(u[2], Av);
+  for (int c = 0; c < 3; c++)
+    for (int r = 0; r < 3; r++) U[3 * r + c] = u[c][r];
+}
+
+/* Hartley normalisation of the pair's points: x' = (x - c) * sc */
+typedef struct { acal_real c[4], sc[2]; } norm2;
+
+static void normalise(const acal_start_work *w, const uint16_t *ids, int n, norm2 *T) {
+  for (int k = 0; k < 4; k++) T->c[k] = 0;
+  for (int a = 0; a < n; a++)
+    for (int k = 0; k < 4; k++) T->c[k] += w->corr[ids[a]][k];
+  for (int k = 0; k < 4; k++) T->c[k] /= (acal_real)n;
+  for (int s = 0; s < 2; s++) {
+    acal_real d = 0;
+    for (int a = 0; a < n; a++) {
+      const acal_real *x = w->corr[ids[a]];
+      acal_real dx = x[2 * s] - T->c[2 * s], dy = x[2 * s + 1] - T->c[2 * s + 1];
+      d += R_SQRT(dx * dx + dy * dy);
+    }
+    d /= (acal_real)n;
+    T->sc[s] = d > 0 ? R_SQRT(R_C(2)) / d : R_C(1);
+  }
+}
+
+/* The model (homography or fundamental matrix, in pixels) through the
+ * points ids[0..n): the null vector of the normalised DLT.  0 or -1. */
+static int fit_model(const acal_start_work *w, const uint16_t *ids, int n, int planar, acal_real Mdl[9]) {
+  norm2 T;
+  normalise(w, ids, n, &T);
+  acal_real N[81], ev[9], V[81];
+  memset(N, 0, sizeof N);
+  for (int a = 0; a < n; a++) {
+    const acal_real *q = w->corr[ids[a]];
+    acal_real x = (q[0] - T.c[0]) * T.sc[0], y = (q[1] - T.c[1]) * T.sc[0];
+    acal_real u = (q[2] - T.c[2]) * T.sc[1], v = (q[3] - T.c[3]) * T.sc[1];
+    acal_real r[2][9];
+    int rows = 1;
+    if (planar) {
+      acal_real h1[9] = {x, y, 1, 0, 0, 0, -u * x, -u * y, -u}, h2[9] = {0, 0, 0, x, y, 1, -v * x, -v * y, -v};
+      memcpy(r[0], h1, sizeof h1);
+      memcpy(r[1], h2, sizeof h2);
+      rows = 2;
+    } else {
+      acal_real f1[9] = {u * x, u * y, u, v * x, v * y, v, x, y, 1};
+      memcpy(r[0], f1, sizeof f1);
+    }
+    for (int k = 0; k < rows; k++)
+      for (int i = 0; i < 9; i++)
+        for (int j = 0; j < 9; j++) N[9 * i + j] += r[k][i] * r[k][j];
+  }
+  acal_sym_eig(9, N, ev, V);
+  acal_real Mn[9];
+  for (int k = 0; k < 9; k++) Mn[k] = V[9 * k];
+  if (!planar) { /* rank 2 */
+    acal_real U[9], s[3], Vv[9], D[9];
+    svd3(Mn, U, s, Vv);
+    for (int r = 0; r < 3; r++)
+      for (int c = 0; c < 3; c++) D[3 * r + c] = U[3 * r + c] * (c < 2 ? s[c] : 0);
+    acal_mat3_mult(D, Vv, Mn);
+  }
+  /* undo: x_n = T1 x, u_n = T2 u; H = T2^-1 Hn T1, F = T2^T Fn T1 */
+  acal_real T1[9] = {T.sc[0], 0, -T.sc[0] * T.c[0], 0, T.sc[0], -T.sc[0] * T.c[1], 0, 0, 1};
+  acal_real T2[9] = {T.sc[1], 0, -T.sc[1] * T.c[2], 0, T.sc[1], -T.sc[1] * T.c[3], 0, 0, 1};
+  acal_real T2i[9] = {1 / T.sc[1], 0, T.c[2], 0, 1 / T.sc[1], T.c[3], 0, 0, 1};
+  acal_real X[9];
+  acal_mat3_mul(Mn, T1, X);
+  if (planar) acal_mat3_mul(T2i, X, Mdl);
+  else acal_mat3_tmul(T2, X, Mdl);
+  acal_real nrm = 0;
+  for (int k = 0; k < 9; k++) nrm += Mdl[k] * Mdl[k];
+  nrm = R_SQRT(nrm);
+  if (!(nrm > 0) || !acal_isfinite(nrm)) return -1;
+  for (int k = 0; k < 9; k++) Mdl[k] /= nrm;
+  return 0;
+}
+
+/* Error of one correspondence under the model, px: transfer error of the
+ * homography, Sampson distance of the fundamental matrix. */
+static acal_real model_error(const acal_real Mdl[9], int planar, const acal_real q[4]) {
+  acal_real x[3] = {q[0], q[1], 1}, y[3];
+  acal_mat3_vec(Mdl, x, y);
+  if (planar) {
+    if (!(R_FABS(y[2]) > 0)) return R_HUGE;
+    acal_real du = y[0] / y[2] - q[2], dv = y[1] / y[2] - q[3];
+    return R_SQRT(du * du + dv * dv);
+  }
+  acal_real u[3] = {q[2], q[3], 1}, z[3];
+  acal_mat3_tvec(Mdl, u, z);
+  acal_real e = acal_vec3_dot(u, y), d = y[0] * y[0] + y[1] * y[1] + z[0] * z[0] + z[1] * z[1];
+  return d > 0 ? R_FABS(e) / R_SQRT(d) : R_HUGE;
+}
+
+static int count_inliers(acal_start_work *w, int n, const acal_real Mdl[9], int planar, acal_real thr) {
+  int c = 0;
+  for (int a = 0; a < n; a++) {
+    int in = model_error(Mdl, planar, w->corr[w->ids[a]]) <= thr;
+    w->inlier[a] = (uint8_t)in;
+    c += in;
+  }
+  return c;
+}
+
+/* RANSAC with a refit on the inliers; returns the inlier count (inlier[]
+ * set), or -1. */
+static int ransac(acal_start_work *w, int n, int planar, acal_real thr, acal_real Mdl[9]) {
+  const int s = planar ? 4 : 8;
+  if (n < s) return -1;
+  int best = -1, need = 200, it;
+  acal_real Mb[9], Mt[9];
+  uint16_t smp[8];
+  for (it = 0; it < need && it < 500; it++) {
+    if (n == s) for (int a = 0; a < s; a++) smp[a] = w->ids[a];
+    else
+      for (int a = 0; a < s; a++) {
+        int dup;
+        do {
+          smp[a] = w->ids[rng_below(w, n)];
+          dup = 0;
+          for (int b = 0; b < a; b++) dup |= smp[b] == smp[a];
+        } while (dup);
+      }
+    if (fit_model(w, smp, s, planar, Mt)) continue;
+    int c = count_inliers(w, n, Mt, planar, thr);
+    if (c > best) {
+      best = c;
+      memcpy(Mb, Mt, sizeof Mb);
+      /* iterations for 99.9% confidence of an all-inlier sample */
+      acal_real r = (acal_real)c / (acal_real)n, rs = 1;
+      for (int a = 0; a < s; a++) rs *= r;
+      if (rs > R_C(0.999)) need = it + 1;
+      else if (rs > 0) {
+        acal_real k = R_LOG(R_C(0.001)) / R_LOG(1 - rs);
+        if (k < (acal_real)need) need = (int)k + 1;
+      }
+      if (need < 20) need = 20;
+    }
+    if (n == s) break;
+  }
+  if (best < s) return -1;
+  /* refit on the inliers, twice */
+  for (int round = 0; round < 2; round++) {
+    count_inliers(w, n, Mb, planar, thr);
+    uint16_t *in = w->ids; /* compact the inliers to the front, keep the rest after */
+    int k = 0;
+    for (int a = 0; a < n; a++)
+      if (w->inlier[a]) { uint16_t t = in[k]; in[k] = in[a]; in[a] = t; k++; }
+    if (k < s || fit_model(w, in, k, planar, Mt)) break;
+    int c = count_inliers(w, n, Mt, planar, thr);
+    if (c < best) break;
+    best = c;
+    memcpy(Mb, Mt, sizeof Mb);
+  }
+  memcpy(Mdl, Mb, sizeof Mb);
+  return count_inliers(w, n, Mdl, planar, thr);
+}
+
+/* Depths of a correspondence (normalised rays x1, x2) under X2 = R X1 + t:
+ * 1 if in front of both cameras. */
+static int in_front(const acal_real R[9], const acal_real t[3], const acal_real x1[3], const acal_real x2[3]) {
+  acal_real a[3];
+  acal_mat3_vec(R, x1, a); /* l1 a - l2 x2 = -t */
+  acal_real aa = acal_vec3_dot(a, a), ab = -acal_vec3_dot(a, x2), bb = acal_vec3_dot(x2, x2);
+  acal_real ra = -acal_vec3_dot(a, t), rb = acal_vec3_dot(x2, t);
+  acal_real det = aa * bb - ab * ab;
+  if (!(det > 0)) return 0;
+  acal_real l1 = (ra * bb - ab * rb) / det, l2 = (aa * rb - ab * ra) / det;
+  return l1 > 0 && l2 > 0;
+}
+
+typedef struct { acal_real f, cx, cy; } intr;
+
+static void ray(const intr *k, acal_real u, acal_real v, acal_real x[3]) {
+  x[0] = (u - k->cx) / k->f; x[1] = (v - k->cy) / k->f; x[2] = 1;
+}
+
+/* The camera-motion candidates of station s at the trial intrinsics,
+ * filtered by cheirality on its samples; into s->cand_*, s->ncand. */
+static void candidates(const intr *k, acal_start_station *s) {
+  acal_real Kf[9] = {k->f, 0, k->cx, 0, k->f, k->cy, 0, 0, 1};
+  acal_real Ki[9] = {1 / k->f, 0, -k->cx / k->f, 0, 1 / k->f, -k->cy / k->f, 0, 0, 1};
+  acal_real X[9], Hn[9], R[4][9], t[4][3];
+  int nc = 0;
+  acal_mat3_mul(s->model, Kf, X);
+  if (s->planar) {
+    acal_mat3_mul(Ki, X, Hn);
+    acal_real U[9], sv[3], V[9];
+    svd3(Hn, U, sv, V);
+    if (!(sv[1] > 0)) { s->ncand = 0; return; }
+    for (int a = 0; a < 9; a++) Hn[a] /= sv[1];
+    acal_real pos = 0; /* x2^T H x1 > 0: positive depths */
+    for (int a = 0; a < s->nsample; a++) {
+      acal_real x1[3], x2[3], y[3];
+      ray(k, s->sample[a][0], s->sample[a][1], x1);
+      ray(k, s->sample[a][2], s->sample[a][3], x2);
+      acal_mat3_vec(Hn, x1, y);
+      pos += acal_vec3_dot(x2, y);
+    }
+    if (pos < 0) for (int a = 0; a < 9; a++) Hn[a] = -Hn[a];
+    acal_real s1 = sv[0] / sv[1], s3 = R_FABS(sv[2]) / sv[1];
+    acal_real d13 = s1 * s1 - s3 * s3;
+    if (!(d13 > R_C(1e-7))) { /* no translation: H is the rotation */
+      memcpy(R[0], Hn, sizeof R[0]);
+      if (acal_rot_orthonormalize(R[0]) == 0) { t[0][0] = t[0][1] = t[0][2] = 0; nc = 1; }
+    } else {
+      acal_real a1 = R_SQRT(1 - s3 * s3 > 0 ? 1 - s3 * s3 : 0), a3 = R_SQRT(s1 * s1 - 1 > 0 ? s1 * s1 - 1 : 0);
+      acal_real v1[3] = {V[0], V[3], V[6]}, v2[3] = {V[1], V[4], V[7]}, v3[3] = {V[2], V[5], V[8]};
+      acal_real Hv2[3];
+      acal_mat3_vec(Hn, v2, Hv2);
+      for (int sol = 0; sol < 2; sol++) {
+        acal_real u[3], Nn[3], Hu[3], c[3], Uc[9], Wc[9], Rs[9];
+        acal_real sg = sol ? -1 : 1;
+        for (int q = 0; q < 3; q++) u[q] = (a1 * v1[q] + sg * a3 * v3[q]) / R_SQRT(d13);
+        acal_vec3_cross(v2, u, Nn);
+        acal_mat3_vec(Hn, u, Hu);
+        acal_vec3_cross(Hv2, Hu, c);
+        for (int q = 0; q < 3; q++) {
+          Uc[3 * q] = v2[q]; Uc[3 * q + 1] = u[q]; Uc[3 * q + 2] = Nn[q];
+          Wc[3 * q] = Hv2[q]; Wc[3 * q + 1] = Hu[q]; Wc[3 * q + 2] = c[q];
+        }
+        acal_mat3_mult(Wc, Uc, Rs);
+        if (acal_rot_orthonormalize(Rs)) continue;
+        acal_real D[9], T[3];
+        for (int q = 0; q < 9; q++) D[q] = Hn[q] - Rs[q];
+        acal_mat3_vec(D, Nn, T);
+        for (int sgn = 0; sgn < 2; sgn++) {
+          memcpy(R[nc], Rs, sizeof Rs);
+          for (int q = 0; q < 3; q++) t[nc][q] = sgn ? -T[q] : T[q];
+          nc++;
+        }
+      }
+    }
+  } else {
+    acal_real E[9], U[9], sv[3], V[9];
+    acal_mat3_tmul(Kf, X, E);
+    svd3(E, U, sv, V);
+    acal_real Wm[9] = {0, -1, 0, 1, 0, 0, 0, 0, 1}, UW[9];
+    for (int sol = 0; sol < 2; sol++) {
+      acal_real Wx[9];
+      if (sol) acal_mat3_mult(U, Wm, UW); /* U W^T */
+      else acal_mat3_mul(U, Wm, UW);
+      acal_mat3_mult(UW, V, Wx);
+      for (int sgn = 0; sgn < 2; sgn++) {
+        memcpy(R[nc], Wx, sizeof Wx);
+        for (int q = 0; q < 3; q++) t[nc][q] = sgn ? -U[3 * q + 2] : U[3 * q + 2];
+        nc++;
+      }
+    }
+  }
+  /* cheirality: keep the candidates with the most samples in front */
+  int cnt[4], best = 0;
+  for (int c = 0; c < nc; c++) {
+    cnt[c] = 0;
+    if (acal_vec3_norm(t[c]) < R_C(1e-6)) { cnt[c] = s->nsample; continue; }
+    for (int a = 0; a < s->nsample; a++) {
+      acal_real x1[3], x2[3];
+      ray(k, s->sample[a][0], s->sample[a][1], x1);
+      ray(k, s->sample[a][2], s->sample[a][3], x2);
+      cnt[c] += in_front(R[c], t[c], x1, x2);
+    }
+    if (cnt[c] > best) best = cnt[c];
+  }
+  s->ncand = 0;
+  for (int c = 0; c < nc; c++) {
+    if (cnt[c] != best || 2 * best < s->nsample) continue;
+    memcpy(s->cand_R[s->ncand], R[c], sizeof R[c]);
+    memcpy(s->cand_t[s->ncand], t[c], sizeof t[c]);
+    s->ncand++;
+  }
+}
+
+static acal_real median(acal_real *v, int n) {
+  for (int a = 1; a < n; a++) { /* insertion sort, n <= ACAL_MAX_START_STATIONS */
+    acal_real x = v[a];
+    int b = a - 1;
+    while (b >= 0 && v[b] > x) { v[b + 1] = v[b]; b--; }
+    v[b + 1] = x;
+  }
+  return n % 2 ? v[n / 2] : R_C(0.5) * (v[n / 2 - 1] + v[n / 2]);
+}
+
+/* The focal-length criterion: median over stations of the smallest
+ * |angle(R_c) - angle(R_g)| over the candidates (rad). */
+static acal_real criterion(acal_start_work *w, const intr *k) {
+  acal_real e[ACAL_MAX_START_STATIONS];
+  int n = 0;
+  for (int a = 0; a < w->num; a++) {
+    acal_start_station *s = &w->st[a];
+    candidates(k, s);
+    acal_real ag = acal_vec3_norm(s->robot_w), best = R_HUGE;
+    for (int c = 0; c < s->ncand; c++) {
+      acal_real d = R_FABS(acal_rot_angle(s->cand_R[c]) - ag);
+      if (d < best) best = d;
+    }
+    e[n++] = best < R_HUGE ? best : ACAL_PI;
+  }
+  return n ? median(e, n) : R_HUGE;
+}
+
+/* Horn's closed-form rotation R with b_k ~ R a_k (least squares). */
+static int horn(const acal_real (*a)[3], const acal_real (*b)[3], int n, acal_real R[9]) {
+  acal_real S[9] = {0};
+  for (int k = 0; k < n; k++)
+    for (int x = 0; x < 3; x++)
+      for (int y = 0; y < 3; y++) S[3 * x + y] += a[k][x] * b[k][y];
+  const acal_real xx = S[0], xy = S[1], xz = S[2], yx = S[3], yy = S[4], yz = S[5], zx = S[6], zy = S[7], zz = S[8];
+  acal_real Nm[16] = {xx + yy + zz, yz - zy, zx - xz, xy - yx,
+                      yz - zy, xx - yy - zz, xy + yx, zx + xz,
+                      zx - xz, xy + yx, -xx + yy - zz, yz + zy,
+                      xy - yx, zx + xz, yz + zy, -xx - yy + zz};
+  acal_real ev[4], V[16];
+  acal_sym_eig(4, Nm, ev, V);
+  acal_real q[4] = {V[3], V[7], V[11], V[15]};
+  acal_real nq = R_SQRT(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  if (!(nq > 0)) return -1;
+  for (int k = 0; k < 4; k++) q[k] /= nq;
+  acal_rot_from_quat(q, R);
+  return 0;
+}
+
+/* Angle between R_cg^T R_g R_cg and the candidate R_c. */
+static acal_real hand_eye_misfit(const acal_real Rcg[9], const acal_real Rg[9], const acal_real Rc[9]) {
+  acal_real T[9], D[9];
+  acal_mat3_tmul(Rcg, Rg, T);
+  acal_mat3_mul(T, Rcg, T);
+  acal_mat3_mult(T, Rc, D);
+  return acal_rot_angle(D);
+}
+
+/* Stations with a candidate within thr of R_cg's prediction; sets chosen. */
+static int agreement(acal_start_work *w, const acal_real Rcg[9], acal_real thr, acal_real *sum) {
+  int n = 0;
+  *sum = 0;
+  for (int a = 0; a < w->num; a++) {
+    acal_start_station *s = &w->st[a];
+    acal_real Rg[9], best = R_HUGE;
+    acal_rot_from_axis_angle(s->robot_w, Rg);
+    s->chosen = -1;
+    for (int c = 0; c < s->ncand; c++) {
+      acal_real d = hand_eye_misfit(Rcg, Rg, s->cand_R[c]);
+      if (d < best) { best = d; s->chosen = c; }
+    }
+    if (best <= thr) { n++; *sum += best; } else s->chosen = -1;
+  }
+  return n;
+}
+
+/* Fit R_cg to the chosen candidates of the agreeing stations. */
+static int refit_rotation(acal_start_work *w, acal_real Rcg[9]) {
+  acal_real a[ACAL_MAX_START_STATIONS][3], b[ACAL_MAX_START_STATIONS][3];
+  int n = 0;
+  for (int k = 0; k < w->num; k++) {
+    const acal_start_station *s = &w->st[k];
+    if (s->chosen < 0) continue;
+    acal_rot_to_axis_angle(s->cand_R[s->chosen], a[n]);
+    memcpy(b[n], s->robot_w, sizeof b[n]);
+    n++;
+  }
+  return n >= 2 ? horn((const acal_real(*)[3])a, (const acal_real(*)[3])b, n, Rcg) : -1;
+}
+
+/* t_cg with the points fixed (all observations): X_cj = W X + b0 + C t is
+ * linear in t, as in Lemma 1 b).  0 or -1. */
+static int solve_t(const acal_problem *p, acal_result *res) {
+  acal_real Nt[9] = {0}, bt[3] = {0}, zero[3] = {0, 0, 0}, Ni[9];
+  const acal_camera *cam = &res->camera;
+  acal_station_frame f;
+  int last = -1;
+  for (int k = 0; k < p->num_obs; k++) {
+    const acal_obs *ob = &p->obs[k];
+    acal_station_frame_update(res->R_cg, zero, p->stations[ob->station].R_g0j, p->stations[ob->station].t_g0j,
+                              ob->station, &last, &f);
+    acal_real a[3];
+    acal_mat3_vec(f.W, res->X[ob->point], a);
+    for (int x = 0; x < 3; x++) a[x] += f.b[x];
+    acal_real xn[2] = {(ob->u - cam->u0) / cam->fx, (ob->v - cam->v0) / cam->fy};
+    for (int r = 0; r < 2; r++) {
+      acal_real row[3], rhs = a[r] - xn[r] * a[2];
+      for (int x = 0; x < 3; x++) row[x] = xn[r] * f.C[6 + x] - f.C[3 * r + x];
+      for (int x = 0; x < 3; x++) {
+        for (int y = 0; y < 3; y++) Nt[3 * x + y] += row[x] * row[y];
+        bt[x] += row[x] * rhs;
+      }
+    }
+  }
+  if (acal_sym3_inverse(Nt, Ni)) return -1;
+  acal_mat3_vec(Ni, bt, res->t_cg);
+  return 0;
+}
+
+static void gather_pair(const acal_problem *p, acal_start_work *w, int ref, int j, int *n) {
+  for (int i = 0; i < p->num_points; i++) w->has[i] = 0;
+  for (int k = 0; k < p->num_obs; k++) {
+    const acal_obs *o = &p->obs[k];
+    if (o->station != ref && o->station != j) continue;
+    int side = o->station == ref ? 0 : 1;
+    w->corr[o->point][2 * side] = o->u;
+    w->corr[o->point][2 * side + 1] = o->v;
+    w->has[o->point] |= (uint8_t)(1 << side);
+  }
+  *n = 0;
+  for (int i = 0; i < p->num_points; i++)
+    if (w->has[i] == 3) w->ids[(*n)++] = (uint16_t)i;
+}
+
+acal_status acal_start_rotated(const acal_problem *p, const acal_options *o, acal_workspace *ws, acal_result *res) {
+  if (!p || !o || !ws || !res || !p->finished || !acal_model_name(o->model)) return ACAL_ERR_ARGUMENT;
+  acal_summary *sm = &res->summary;
+  memset(sm, 0, sizeof *sm);
+  res->has_covariance = 0;
+  acal_workspace_reset(ws);
+  res->model = o->model;
+  res->num_points = p->num_points;
+  acal_start_work *w = &ws->start;
+  w->rng = 0x5eed5eed12345ull ^ (uint64_t)p->num_obs;
+  const int N = p->num_points, S = p->num_stations;
+  {
+    int32_t total[ACAL_MAX_POINTS];
+    for (int i = 0; i < N; i++) total[i] = 0;
+    for (int k = 0; k < p->num_obs; k++) total[p->obs[k].point]++;
+    for (int i = 0; i < N; i++) if (total[i] < 2) return ACAL_ERR_POINT_SEEN_RARELY;
+  }
+
+  /* 1. the reference: most stations sharing MIN_COMMON points with it */
+  int ref = -1, best = 0, most = 0;
+  for (int r = 0; r < S; r++) {
+    if (!p->stations[r].has_pose) continue;
+    int n = 0;
+    for (int j = 0; j < S; j++) {
+      if (j == r || !p->stations[j].has_pose) continue;
+      int c = common_points(p, r, j);
+      if (c > most) most = c;
+      if (c >= MIN_COMMON) n++;
+    }
+    if (n > best) { best = n; ref = r; }
+  }
+  sm->start_common_points = most;
+  sm->start_pairs = best;
+  if (ref < 0) return ACAL_ERR_START_FEW_COMMON_POINTS;
+  sm->reference_station = ref;
+
+  /* the most rotated stations that share enough points with it */
+  w->num = 0;
+  acal_real maxrot = 0;
+  for (int j = 0; j < S; j++) {
+    if (j == ref || !p->stations[j].has_pose || common_points(p, ref, j) < MIN_COMMON) continue;
+    acal_real R[9], t[3], wv[3];
+    acal_start_motion(p, ref, j, R, t);
+    acal_rot_to_axis_angle(R, wv);
+    acal_real ang = acal_vec3_norm(wv);
+    if (ang > maxrot) maxrot = ang;
+    if (ang < 2 * DEG) continue; /* no rotation information */
+    int pos = w->num < ACAL_MAX_START_STATIONS ? w->num : ACAL_MAX_START_STATIONS - 1;
+    if (w->num == ACAL_MAX_START_STATIONS && acal_vec3_norm(w->st[pos].robot_w) >= ang) continue;
+    while (pos > 0 && acal_vec3_norm(w->st[pos - 1].robot_w) < ang) { w->st[pos] = w->st[pos - 1]; pos--; }
+    memset(&w->st[pos], 0, sizeof w->st[pos]);
+    w->st[pos].station = j;
+    memcpy(w->st[pos].robot_w, wv, sizeof wv);
+    if (w->num < ACAL_MAX_START_STATIONS) w->num++;
+  }
+  sm->start_rotation_deg = maxrot / DEG;
+  if (w->num < 2 || maxrot < 5 * DEG) return ACAL_ERR_START_ROTATIONS_SMALL;
+  { /* spread of the axes: second principal value of sum a a^T */
+    acal_real C[9] = {0}, ev[3], V[9];
+    for (int a = 0; a < w->num; a++) {
+      acal_real ax[3], n = acal_vec3_norm(w->st[a].robot_w);
+      for (int k = 0; k < 3; k++) ax[k] = w->st[a].robot_w[k] / n;
+      for (int x = 0; x < 3; x++)
+        for (int y = 0; y < 3; y++) C[3 * x + y] += ax[x] * ax[y];
+    }
+    acal_sym_eig(3, C, ev, V);
+    acal_real sp = ev[1] / (ev[2] > 0 ? ev[2] : 1);
+    sm->start_axis_spread_deg = R_ASIN(R_SQRT(sp > 0 ? (sp < 1 ? sp : 1) : 0)) / DEG;
+    if (sm->start_axis_spread_deg < 3) return ACAL_ERR_START_AXES_PARALLEL;
+  }
+
+  /* 2. the image-to-image models */
+  const acal_real thr = 3; /* px */
+  int kept = 0;
+  for (int a = 0; a < w->num; a++) {
+    acal_start_station *s = &w->st[a];
+    int n;
+    gather_pair(p, w, ref, s->station, &n);
+    int in = ransac(w, n, 1, thr, s->model);
+    s->planar = in >= 0 && (acal_real)in >= R_C(0.9) * (acal_real)n;
+    if (!s->planar) in = ransac(w, n, 0, thr, s->model);
+    s->nsample = 0;
+    if (in < MIN_COMMON || 2 * in < n) continue; /* inconsistent pair: dropped */
+    /* samples for the cheirality tests: spread over the inliers */
+    for (int b = 0, taken = 0; b < n && s->nsample < ACAL_START_SAMPLES; b++) {
+      if (!w->inlier[b]) continue;
+      if (taken++ * ACAL_START_SAMPLES < s->nsample * in) continue;
+      memcpy(s->sample[s->nsample++], w->corr[w->ids[b]], sizeof s->sample[0]);
+    }
+    w->st[kept++] = *s;
+  }
+  w->num = kept;
+  if (kept < 2) return ACAL_ERR_START_INCONSISTENT;
+
+  /* 3. the focal length */
+  intr K = {0, (acal_real)(p->width - 1) / 2, (acal_real)(p->height - 1) / 2};
+  acal_real lo = R_C(0.3) * (acal_real)p->width, hi = 3 * (acal_real)p->width;
+  if (o->focal_hint_px > 0) { lo = o->focal_hint_px / 2; hi = o->focal_hint_px * 2; }
+  acal_real crit[COARSE], fb = lo, cb = R_HUGE;
+  acal_real step = R_LOG(hi / lo) / (COARSE - 1);
+  for (int g = 0; g < COARSE; g++) {
+    K.f = lo * R_EXP(step * (acal_real)g);
+    crit[g] = criterion(w, &K);
+    if (crit[g] < cb) { cb = crit[g]; fb = K.f; }
+  }
+  /* the best rival: the smallest value outside a factor 1.5 around the best */
+  acal_real rival = R_HUGE, frival = 0;
+  for (int g = 0; g < COARSE; g++) {
+    acal_real fg = lo * R_EXP(step * (acal_real)g);
+    if (fg > fb / R_C(1.5) && fg < fb * R_C(1.5)) continue;
+    int minimum = (g == 0 || crit[g] <= crit[g - 1]) && (g == COARSE - 1 || crit[g] <= crit[g + 1]);
+    if (minimum && crit[g] < rival) { rival = crit[g]; frival = fg; }
+  }
+  acal_real span = step;
+  for (int round = 0; round < 3; round++) {
+    acal_real c0 = fb;
+    for (int g = 0; g < FINE; g++) {
+      K.f = c0 * R_EXP(span * (acal_real)(g - FINE / 2) / (FINE / 2));
+      acal_real c = criterion(w, &K);
+      if (c < cb) { cb = c; fb = K.f; }
+    }
+    span /= 8;
+  }
+  sm->start_focal_px = fb;
+  sm->start_focal_rival_px = frival;
+  sm->start_angle_error_deg = cb / DEG;
+  if (rival < R_HUGE && rival <= R_C(1.5) * cb + R_C(0.1) * DEG) return ACAL_ERR_START_FOCAL_AMBIGUOUS;
+  if (!(cb < 5 * DEG)) return ACAL_ERR_START_INCONSISTENT;
+  K.f = fb;
+  for (int a = 0; a < w->num; a++) candidates(&K, &w->st[a]);
+
+  /* 4. the hand-eye rotation by consensus over station pairs */
+  const acal_real athr = 3 * DEG;
+  acal_real Rbest[9], bsum = 0;
+  int bn = -1;
+  int npairs = w->num * (w->num - 1) / 2, tries = npairs < 100 ? npairs : 100;
+  for (int t = 0; t < tries; t++) {
+    int a, b;
+    if (npairs <= 100) { /* every pair: a < b by index t */
+      a = 0;
+      int r = t;
+      while (r >= w->num - 1 - a) { r -= w->num - 1 - a; a++; }
+      b = a + 1 + r;
+    } else {
+      a = rng_below(w, w->num);
+      do b = rng_below(w, w->num); while (b == a);
+    }
+    const acal_start_station *sa = &w->st[a], *sb = &w->st[b];
+    acal_real cr[3];
+    acal_vec3_cross(sa->robot_w, sb->robot_w, cr);
+    if (acal_vec3_norm(cr) < R_SIN(10 * DEG) * acal_vec3_norm(sa->robot_w) * acal_vec3_norm(sb->robot_w)) continue;
+    for (int ca = 0; ca < sa->ncand; ca++)
+      for (int cbi = 0; cbi < sb->ncand; cbi++) {
+        acal_real va[2][3], vb[2][3], Rh[9], sum;
+        acal_rot_to_axis_angle(sa->cand_R[ca], va[0]);
+        acal_rot_to_axis_angle(sb->cand_R[cbi], va[1]);
+        memcpy(vb[0], sa->robot_w, sizeof vb[0]);
+        memcpy(vb[1], sb->robot_w, sizeof vb[1]);
+        if (horn((const acal_real(*)[3])va, (const acal_real(*)[3])vb, 2, Rh)) continue;
+        int n = agreement(w, Rh, athr, &sum);
+        if (n > bn || (n == bn && sum < bsum)) { bn = n; bsum = sum; memcpy(Rbest, Rh, sizeof Rh); }
+      }
+  }
+  if (bn < 2) { sm->start_agreeing = bn > 0 ? bn : 0; return ACAL_ERR_START_INCONSISTENT; }
+  for (int round = 0; round < 3; round++) {
+    acal_real sum, Rn[9];
+    bn = agreement(w, Rbest, athr, &sum);
+    if (refit_rotation(w, Rn)) break;
+    memcpy(Rbest, Rn, sizeof Rn);
+  }
+  bn = agreement(w, Rbest, athr, &bsum);
+  sm->start_agreeing = bn;
+  if (bn < 2 || 5 * bn < 2 * w->num) return ACAL_ERR_START_INCONSISTENT;
+  memcpy(res->R_cg, Rbest, sizeof Rbest);
+
+  /* 5. t_cg and the scales: (R_g - I) t - s R_cg t_c = -t_g, s eliminated */
+  acal_real Nt[9] = {0}, bt[3] = {0};
+  for (int a = 0; a < w->num; a++) {
+    const acal_start_station *s = &w->st[a];
+    if (s->chosen < 0) continue;
+    acal_real Rg[9], tg[3], c[3], P3[9], A3[9], PA[9];
+    acal_start_motion(p, ref, s->station, Rg, tg);
+    acal_mat3_vec(res->R_cg, s->cand_t[s->chosen], c);
+    acal_real cn = acal_vec3_dot(c, c);
+    for (int x = 0; x < 3; x++)
+      for (int y = 0; y < 3; y++) {
+        P3[3 * x + y] = (x == y) - (cn > 0 ? c[x] * c[y] / cn : 0);
+        A3[3 * x + y] = Rg[3 * x + y] - (x == y);
+      }
+    acal_mat3_mul(P3, A3, PA); /* P A; P symmetric idempotent: A^T P A = (PA)^T (PA) */
+    acal_real Py[3], y[3] = {-tg[0], -tg[1], -tg[2]};
+    acal_mat3_vec(P3, y, Py);
+    for (int x = 0; x < 3; x++) {
+      for (int z = 0; z < 3; z++) Nt[3 * x + z] += PA[x] * PA[z] + PA[3 + x] * PA[3 + z] + PA[6 + x] * PA[6 + z];
+      bt[x] += PA[x] * Py[0] + PA[3 + x] * Py[1] + PA[6 + x] * Py[2];
+    }
+  }
+  {
+    acal_real Ni[9];
+    if (acal_sym3_inverse(Nt, Ni)) return ACAL_ERR_START_AXES_PARALLEL;
+    acal_mat3_vec(Ni, bt, res->t_cg);
+  }
+
+  /* the camera, the points, and t_cg again with the points */
+  acal_camera *cam = &res->camera;
+  cam->fx = cam->fy = fb;
+  cam->u0 = K.cx;
+  cam->v0 = K.cy;
+  cam->k1 = cam->p1 = cam->p2 = 0;
+  for (int round = 0; round < 10; round++) {
+    for (int i = 0; i < N; i++)
+      if (acal_start_triangulate(p, res, i)) return ACAL_ERR_POINT_SEEN_RARELY;
+    acal_real t0[3];
+    memcpy(t0, res->t_cg, sizeof t0);
+    if (solve_t(p, res)) break;
+    acal_real d[3] = {res->t_cg[0] - t0[0], res->t_cg[1] - t0[1], res->t_cg[2] - t0[2]};
+    if (acal_vec3_norm(d) <= R_C(1e-4) * (acal_vec3_norm(t0) + 1)) break;
+  }
+  for (int i = 0; i < N; i++)
+    if (acal_start_triangulate(p, res, i)) return ACAL_ERR_POINT_SEEN_RARELY;
+  acal_status st = acal_start_check_front(p, res);
+  if (st) return st;
+  acal_rot_to_rpy(res->R_cg, res->rpy);
+  sm->start_used = ACAL_START_ROTATED;
+  return ACAL_OK;
+}
+
+acal_status acal_start_guess(const acal_problem *p, const acal_options *o, acal_workspace *ws, acal_result *res) {
+  if (!p || !o || !ws || !res || !p->finished || !acal_model_name(o->model)) return ACAL_ERR_ARGUMENT;
+  const acal_camera *g = &o->guess_camera;
+  if (!(g->fx > 0) || !(g->fy > 0) || !acal_isfinite(g->u0) || !acal_isfinite(g->v0)) return ACAL_ERR_ARGUMENT;
+  acal_real R[9];
+  memcpy(R, o->guess_R_cg, sizeof R);
+  if (acal_rot_orthonormalize(R)) return ACAL_ERR_ARGUMENT;
+  memset(&res->summary, 0, sizeof res->summary);
+  res->has_covariance = 0;
+  acal_workspace_reset(ws);
+  res->model = o->model;
+  res->num_points = p->num_points;
+  res->camera = *g;
+  memcpy(res->R_cg, R, sizeof R);
+  memcpy(res->t_cg, o->guess_t_cg, sizeof res->t_cg);
+  for (int i = 0; i < p->num_points; i++)
+    if (acal_start_triangulate(p, res, i)) return ACAL_ERR_POINT_SEEN_RARELY;
+  acal_status st = acal_start_check_front(p, res);
+  if (st) return st;
+  acal_rot_to_rpy(res->R_cg, res->rpy);
+  res->summary.start_used = ACAL_START_GUESS;
+  return ACAL_OK;
+}
