@@ -612,8 +612,10 @@ acal_status acal_start_rotated(const acal_problem *p, const acal_options *o, aca
   sm->start_focal_px = fb;
   sm->start_focal_rival_px = frival;
   sm->start_angle_error_deg = cb / DEG;
-  if (rival < R_HUGE && rival <= R_C(1.5) * cb + R_C(0.1) * DEG) return ACAL_ERR_START_FOCAL_AMBIGUOUS;
+  /* no focal length fits the angles: the correspondences are wrong (a flat
+   * curve of a bad fit is no ambiguity) */
   if (!(cb < 5 * DEG)) return ACAL_ERR_START_INCONSISTENT;
+  if (rival < R_HUGE && rival <= R_C(1.5) * cb + R_C(0.1) * DEG) return ACAL_ERR_START_FOCAL_AMBIGUOUS;
   K.f = fb;
   for (int a = 0; a < w->num; a++) candidates(&K, &w->st[a]);
 

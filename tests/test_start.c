@@ -109,9 +109,280 @@ static void test_any_reference_group(void) {
          B.summary.reference_station, B.summary.translations, B.summary.iterations, e);
 }
 
+static void gen(sim_config *c, acal_problem *p, acal_result *truth) {
+  char err[200];
+  int rc = sim_generate(c, p, truth, err, sizeof err);
+  CHECK(rc == 0, "sim: %s", err);
+}
+
+static acal_result TRUTH;
+
+/* Every station rotated (acal-sim --motions rotated), 20 points, M1, 0.5 px
+ * and robot noise: the start from rotated stations, and the refinement
+ * reaches the optimum that a refinement started from the truth reaches. */
+static void test_rotated_sim(void) {
+  int ok = 0, same = 0, seeds = 6;
+  double worst = 0;
+  for (int s = 0; s < seeds; s++) {
+    sim_config c;
+    sim_config_default(&c);
+    c.motions = SIM_ROTATED; c.points = 20; c.model = ACAL_MODEL_RADIAL; c.seed = 100 + (uint64_t)s;
+    gen(&c, &P, &TRUTH);
+    acal_options o;
+    tight(&o);
+    o.model = ACAL_MODEL_RADIAL;
+    acal_status st = acal_calibrate(&P, &o, &WS, &A);
+    if (st != ACAL_OK) { CHECK(0, "seed %d: %s", (int)c.seed, acal_strerror(st)); continue; }
+    ok += A.summary.start_used == ACAL_START_ROTATED;
+    B = TRUTH;
+    B.model = ACAL_MODEL_RADIAL;
+    st = acal_refine(&P, &o, &WS, &B);
+    CHECK(st == ACAL_OK, "from the truth: %s", acal_strerror(st));
+    double d = fabs((double)A.summary.final_cost - (double)B.summary.final_cost) / (double)B.summary.final_cost;
+    if (d > worst) worst = d;
+    /* float: the refinement stops at its cost resolution, 2 sqrt(n cost) eps size (0.08 px^2 here) */
+    same += d <= TOL(1e-6, 1e-3);
+    if (d > TOL(1e-6, 1e-3))
+      printf("    seed %d: cost %.8g (%d iterations, %s) against %.8g from the truth (%d, %s)\n", (int)c.seed,
+             (double)A.summary.final_cost, A.summary.iterations, acal_stop_name(A.summary.stop), (double)B.summary.final_cost,
+             B.summary.iterations, acal_stop_name(B.summary.stop));
+  }
+  CHECK(ok == seeds, "%d of %d started from rotated stations", ok, seeds);
+  CHECK(same == seeds, "%d of %d reached the optimum of the refinement from the truth (worst %.3g relative)", same, seeds, worst);
+  printf("    rotated stations, %d seeds: %d started, %d at the truth's optimum (cost within %.2g relative)\n", seeds, ok, same, worst);
+}
+
+static int keep_z_rotation(const acal_station *s) {
+  acal_real w[3];
+  acal_rot_to_axis_angle(s->R_g0j, w);
+  return fabs((double)w[0]) < 1e-9 && fabs((double)w[1]) < 1e-9;
+}
+
+/* Each way the start from rotated stations fails, with its figures. */
+static void test_rotated_failures(void) {
+  sim_config c;
+  sim_config_default(&c);
+  c.motions = SIM_ROTATED; c.points = 6; c.seed = 3;
+  gen(&c, &P, &TRUTH);
+  acal_options o;
+  acal_options_default(&o);
+  acal_status st = acal_start_rotated(&P, &o, &WS, &A);
+  CHECK(st == ACAL_ERR_START_FEW_COMMON_POINTS, "6 points: %s", acal_strerror(st));
+  CHECK(A.summary.start_common_points == 6, "common points %d", A.summary.start_common_points);
+  st = acal_calibrate(&P, &o, &WS, &A); /* the closed form's reason, with the figures */
+  CHECK(st == ACAL_ERR_FEW_TRANSLATIONS, "6 points, calibrate: %s", acal_strerror(st));
+  CHECK(A.summary.start_common_points == 6, "common points %d after calibrate", A.summary.start_common_points);
+
+  c.points = 20; c.cap_deg = 1;
+  gen(&c, &P, &TRUTH);
+  st = acal_calibrate(&P, &o, &WS, &A);
+  CHECK(st == ACAL_ERR_START_ROTATIONS_SMALL, "cap 1 deg: %s", acal_strerror(st));
+  CHECK(A.summary.start_rotation_deg > 0.5 && A.summary.start_rotation_deg < 5, "largest rotation %.2f deg",
+        (double)A.summary.start_rotation_deg);
+  double small = A.summary.start_rotation_deg;
+
+  /* rotations about the gripper z axis only */
+  c.motions = SIM_INITIAL; c.cap_deg = 15;
+  gen(&c, &P, &TRUTH);
+  int perm[ACAL_MAX_STATIONS];
+  for (int j = 0; j < P.num_stations; j++) perm[j] = (j == 0 || keep_z_rotation(&P.stations[j])) ? j : -1;
+  permute(&P, &Q, perm);
+  st = acal_start_rotated(&Q, &o, &WS, &A);
+  CHECK(st == ACAL_ERR_START_AXES_PARALLEL, "z rotations only: %s", acal_strerror(st));
+  CHECK(A.summary.start_axis_spread_deg < 3, "axis spread %.2f deg", (double)A.summary.start_axis_spread_deg);
+  double spread = A.summary.start_axis_spread_deg;
+
+  /* point ids shuffled at every station: no consistent camera motion */
+  c.motions = SIM_ROTATED;
+  gen(&c, &P, &TRUTH);
+  sim_rng rng;
+  sim_rng_seed(&rng, 9);
+  for (int k = 0; k < P.num_obs; k++) { /* swap the pixels of random pairs of a station's observations */
+    int m = k + (int)(sim_uniform(&rng) * 6);
+    if (m < P.num_obs && P.obs[m].station == P.obs[k].station && P.obs[k].station != 0) {
+      acal_real u = P.obs[k].u, v = P.obs[k].v;
+      P.obs[k].u = P.obs[m].u; P.obs[k].v = P.obs[m].v;
+      P.obs[m].u = u; P.obs[m].v = v;
+    }
+  }
+  st = acal_start_rotated(&P, &o, &WS, &A);
+  CHECK(st == ACAL_ERR_START_INCONSISTENT, "shuffled ids: %s", acal_strerror(st));
+  printf("    6 points: common %d; cap 1 deg: largest rotation %.2f deg; z only: spread %.2f deg; shuffled: %d agree\n",
+         6, small, spread, A.summary.start_agreeing);
+}
+
+/* The station-clustered z-score of each global: (a - b) / sigma_b. */
+static double worst_z(const acal_result *a, const acal_result *b, const char **which) {
+  static const char *names[13] = {"u0", "v0", "fx", "fy", "k1", "p1", "p2", "alpha", "beta", "gamma", "t_x", "t_y", "t_z"};
+  double z = 0;
+  for (int k = 0; k < 13; k++) {
+    double d, s;
+    if (k < 7) { d = (&a->camera.u0)[k] - (&b->camera.u0)[k]; s = b->sigma_camera[k]; }
+    else if (k < 10) { d = a->rpy[k - 7] - b->rpy[k - 7]; s = b->sigma_rpy[k - 7]; }
+    else { d = a->t_cg[k - 10] - b->t_cg[k - 10]; s = b->sigma_t[k - 10]; }
+    if (s > 0 && fabs(d) / s > z) { z = fabs(d) / s; *which = names[k]; }
+  }
+  return z;
+}
+
+static const int kuka_group[13] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 24, 25};
+
+/* rwhe-kuka1 with its pure translations removed (station 0 kept of the
+ * group): the start from rotated stations, and the result agrees with the
+ * full calibration within its station-clustered sigmas. */
+static void test_real_kuka_rotated(void) {
+  if (load_real("rwhe-kuka1/session.acal", &P)) return;
+  acal_options o;
+  tight(&o);
+  o.station_robust_sigma = 1;
+  acal_status st = acal_calibrate(&P, &o, &WS, &A);
+  CHECK(st == ACAL_OK, "full: %s", acal_strerror(st));
+  int perm[ACAL_MAX_STATIONS];
+  for (int j = 0; j < P.num_stations; j++) perm[j] = j;
+  for (int k = 1; k < 13; k++) perm[kuka_group[k]] = -1;
+  permute(&P, &Q, perm);
+  st = acal_calibrate(&Q, &o, &WS, &B);
+  CHECK(st == ACAL_OK, "without the translations: %s", acal_strerror(st));
+  if (st) return;
+  CHECK(B.summary.start_used == ACAL_START_ROTATED, "start used %d", B.summary.start_used);
+  const char *w = "";
+  double z = worst_z(&A, &B, &w);
+  CHECK(z <= 3, "full against the rotated-only calibration: %s off by %.2f station-clustered sigmas", w, z);
+  printf("    kuka without translations: %d stations, f start %.1f px, fx %.2f +- %.2f (full %.2f); worst %s at %.2f sigma\n",
+         B.summary.translations + B.summary.compounds + 1, (double)B.summary.start_focal_px, (double)B.camera.fx,
+         (double)B.sigma_camera[ACAL_P_FX], (double)A.camera.fx, w, z);
+}
+
+/* Any order of the stations gives the same result, mapped into one frame. */
+static void test_real_kuka_permutations(void) {
+  static acal_problem R0;
+  if (load_real("rwhe-kuka1/session.acal", &R0)) return;
+  acal_options o;
+  tight(&o);
+  for (int set = 0; set < 2; set++) {
+    int drop[ACAL_MAX_STATIONS] = {0};
+    if (set) for (int k = 1; k < 13; k++) drop[kuka_group[k]] = 1;
+    int perm[ACAL_MAX_STATIONS], n = 0;
+    for (int j = 0; j < R0.num_stations; j++) perm[j] = drop[j] ? -1 : n++;
+    permute(&R0, &P, perm); /* the set, numbered 0..n-1 */
+    acal_status st = acal_calibrate(&P, &o, &WS, &A);
+    CHECK(st == ACAL_OK, "set %d: %s", set, acal_strerror(st));
+    if (st) return;
+    for (int order = 0; order < 2; order++) {
+      sim_rng rng;
+      sim_rng_seed(&rng, 77 + (uint64_t)order);
+      for (int j = 0; j < n; j++) perm[j] = order ? j : n - 1 - j;
+      if (order)
+        for (int j = n - 1; j > 0; j--) {
+          int k = (int)(sim_uniform(&rng) * (j + 1)), t = perm[j];
+          perm[j] = perm[k]; perm[k] = t;
+        }
+      permute(&P, &Q, perm);
+      st = acal_calibrate(&Q, &o, &WS, &B);
+      CHECK(st == ACAL_OK, "set %d order %d: %s", set, order, acal_strerror(st));
+      if (st) continue;
+      int first = 0;
+      for (int j = 0; j < n; j++) if (perm[j] == 0) first = j;
+      double e = compare_in_frame(&P, &A, &B, first);
+      CHECK(e <= TOL(1e-6, 1e-3), "set %d order %d: %.3g relative", set, order, e);
+      printf("    kuka %s, %s: start %s, %.2e relative to the original order\n", set ? "without translations" : "full",
+             order ? "shuffled" : "reversed", B.summary.start_used == ACAL_START_ROTATED ? "rotated" : "closed form", e);
+    }
+  }
+}
+
+/* ic-charuco (a static camera) as its eye-in-hand dual: poses inverted, the
+ * "hand-eye" is then camera -> base.  The reconstructed neighbouring ChArUco
+ * corners (4 x 6 inner corners, ids row by row) are 36.195 mm apart. */
+static void test_real_charuco(void) {
+  const char *d = getenv("ACAL_DATA");
+  char path[512], line[256];
+  snprintf(path, sizeof path, "%s/ic-charuco/session.acal", d ? d : "../shared/data");
+  FILE *f = fopen(path, "r");
+  CHECK(f != NULL, "real data missing: %s", path);
+  if (!f) return;
+  acal_problem_init(&P, ACAL_ABI);
+  int bad = 0;
+  while (fgets(line, sizeof line, f)) {
+    int j;
+    double t[3], q[4];
+    if (!strncmp(line, "mount", 5)) continue; /* the reader does not know it */
+    if (sscanf(line, "pose %d %lf %lf %lf %lf %lf %lf %lf", &j, &t[0], &t[1], &t[2], &q[0], &q[1], &q[2], &q[3]) == 8) {
+      acal_real qr[4] = {(acal_real)q[0], (acal_real)q[1], (acal_real)q[2], (acal_real)q[3]}, R[9], Ri[9], ti[3];
+      acal_real tr[3] = {(acal_real)t[0], (acal_real)t[1], (acal_real)t[2]};
+      acal_rot_from_quat(qr, R);
+      for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 3; b++) Ri[3 * a + b] = R[3 * b + a];
+      acal_mat3_vec(Ri, tr, ti);
+      for (int k = 0; k < 3; k++) ti[k] = -ti[k];
+      bad += acal_problem_add_pose_matrix(&P, j, Ri, ti) != ACAL_OK;
+      continue;
+    }
+    bad += acal_session_line(&P, line, strlen(line)) != ACAL_OK;
+  }
+  fclose(f);
+  CHECK(bad == 0 && acal_problem_finish(&P) == ACAL_OK, "%d bad lines", bad);
+  acal_options o;
+  acal_options_default(&o);
+  acal_status st = acal_calibrate(&P, &o, &WS, &A);
+  CHECK(st == ACAL_OK, "ic-charuco: %s", acal_strerror(st));
+  if (st) return;
+  CHECK(A.summary.start_used == ACAL_START_ROTATED, "start used %d", A.summary.start_used);
+  double sum = 0, mx = 0;
+  int n = 0;
+  for (int i = 0; i < 24; i++)
+    for (int k = 0; k < 2; k++) {
+      int m = k ? i + 4 : i + 1;
+      if ((k == 0 && i % 4 == 3) || m >= 24) continue;
+      acal_real dv[3] = {A.X[i][0] - A.X[m][0], A.X[i][1] - A.X[m][1], A.X[i][2] - A.X[m][2]};
+      double dist = acal_vec3_norm(dv);
+      sum += dist; n++;
+      if (fabs(dist - 36.195) > mx) mx = fabs(dist - 36.195);
+    }
+  double mean = sum / n;
+  CHECK(fabs(mean - 36.195) <= 0.01 * 36.195, "mean neighbour distance %.3f mm", mean);
+  CHECK(mx <= 0.03 * 36.195, "largest neighbour-distance error %.3f mm", mx);
+  printf("    ic-charuco (eye-in-hand dual): fx %.1f px, %d neighbours %.3f mm apart on average (largest error %.3f mm), "
+         "camera -> base t (%.1f, %.1f, %.1f) mm\n", (double)A.camera.fx, n, mean, mx, (double)A.t_cg[0], (double)A.t_cg[1],
+         (double)A.t_cg[2]);
+}
+
+/* The guess start: nominal values 3% off and a hand-eye 5 deg off. */
+static void test_guess_start(void) {
+  sim_config c;
+  sim_config_default(&c);
+  c.motions = SIM_ROTATED; c.points = 12; c.model = ACAL_MODEL_RADIAL; c.seed = 5;
+  gen(&c, &P, &TRUTH);
+  acal_options o;
+  tight(&o);
+  o.model = ACAL_MODEL_RADIAL;
+  acal_status st = acal_calibrate(&P, &o, &WS, &A);
+  CHECK(st == ACAL_OK, "auto: %s", acal_strerror(st));
+  o.start = ACAL_START_GUESS;
+  o.guess_camera = TRUTH.camera;
+  o.guess_camera.fx *= (acal_real)1.03; o.guess_camera.fy *= (acal_real)0.97; o.guess_camera.k1 = 0;
+  acal_real w[3] = {(acal_real)0.05, (acal_real)-0.06, (acal_real)0.03}, E[9];
+  acal_rot_from_axis_angle(w, E);
+  acal_mat3_mul(TRUTH.R_cg, E, o.guess_R_cg);
+  for (int k = 0; k < 3; k++) o.guess_t_cg[k] = TRUTH.t_cg[k] + 10;
+  st = acal_calibrate(&P, &o, &WS, &B);
+  CHECK(st == ACAL_OK, "guess: %s", acal_strerror(st));
+  CHECK(B.summary.start_used == ACAL_START_GUESS, "start used %d", B.summary.start_used);
+  double d = fabs((double)A.summary.final_cost - (double)B.summary.final_cost) / (double)A.summary.final_cost;
+  CHECK(d <= TOL(1e-6, 1e-4), "guess and rotated start: costs %.3g relative apart", d);
+  o.guess_camera.fx = 0;
+  CHECK(acal_calibrate(&P, &o, &WS, &B) == ACAL_ERR_ARGUMENT, "a guess without a focal length is refused");
+}
+
 int main(int argc, char **argv) {
   static const test_case t[] = {
     {"any_reference_group", test_any_reference_group},
+    {"rotated_sim", test_rotated_sim},
+    {"rotated_failures", test_rotated_failures},
+    {"real_kuka_rotated", test_real_kuka_rotated},
+    {"real_kuka_permutations", test_real_kuka_permutations},
+    {"real_charuco", test_real_charuco},
+    {"guess_start", test_guess_start},
   };
   return run_tests(ACAL_REAL_IS_FLOAT ? "start-float" : "start-double", t, (int)(sizeof t / sizeof t[0]), argc, argv);
 }
