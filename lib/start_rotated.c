@@ -486,6 +486,126 @@ static void gather_pair(const acal_problem *p, acal_start_work *w, int ref, int 
     if (w->has[i] == 3) w->ids[(*n)++] = (uint16_t)i;
 }
 
+/* Steps 4 and 5 at the focal length K->f: R_cg, t_cg, the points. */
+static acal_status finish(const acal_problem *p, acal_start_work *w, const intr *K, int ref, acal_result *res,
+                          acal_summary *sm) {
+  const int N = p->num_points;
+  for (int a = 0; a < w->num; a++) candidates(K, &w->st[a]);
+
+  /* 4. the hand-eye rotation by consensus over station pairs */
+  const acal_real athr = 3 * DEG;
+  acal_real Rbest[9], bsum = 0;
+  int bn = -1;
+  int npairs = w->num * (w->num - 1) / 2, tries = npairs < 100 ? npairs : 100;
+  for (int t = 0; t < tries; t++) {
+    int a, b;
+    if (npairs <= 100) { /* every pair: a < b by index t */
+      a = 0;
+      int r = t;
+      while (r >= w->num - 1 - a) { r -= w->num - 1 - a; a++; }
+      b = a + 1 + r;
+    } else {
+      a = rng_below(w, w->num);
+      do b = rng_below(w, w->num); while (b == a);
+    }
+    const acal_start_station *sa = &w->st[a], *sb = &w->st[b];
+    acal_real cr[3];
+    acal_vec3_cross(sa->robot_w, sb->robot_w, cr);
+    if (acal_vec3_norm(cr) < R_SIN(10 * DEG) * acal_vec3_norm(sa->robot_w) * acal_vec3_norm(sb->robot_w)) continue;
+    for (int ca = 0; ca < sa->ncand; ca++)
+      for (int cbi = 0; cbi < sb->ncand; cbi++) {
+        acal_real va[2][3], vb[2][3], Rh[9], sum;
+        acal_rot_to_axis_angle(sa->cand_R[ca], va[0]);
+        acal_rot_to_axis_angle(sb->cand_R[cbi], va[1]);
+        memcpy(vb[0], sa->robot_w, sizeof vb[0]);
+        memcpy(vb[1], sb->robot_w, sizeof vb[1]);
+        if (horn((const acal_real(*)[3])va, (const acal_real(*)[3])vb, 2, Rh)) continue;
+        int n = agreement(w, Rh, athr, &sum);
+        if (n > bn || (n == bn && sum < bsum)) { bn = n; bsum = sum; memcpy(Rbest, Rh, sizeof Rh); }
+      }
+  }
+  if (bn < 2) { sm->start_agreeing = bn > 0 ? bn : 0; return ACAL_ERR_START_INCONSISTENT; }
+  for (int round = 0; round < 3; round++) {
+    acal_real sum, Rn[9];
+    bn = agreement(w, Rbest, athr, &sum);
+    if (refit_rotation(w, Rn)) break;
+    memcpy(Rbest, Rn, sizeof Rn);
+  }
+  bn = agreement(w, Rbest, athr, &bsum);
+  sm->start_agreeing = bn;
+  if (bn < 2 || 5 * bn < 2 * w->num) return ACAL_ERR_START_INCONSISTENT;
+  memcpy(res->R_cg, Rbest, sizeof Rbest);
+
+  /* 5. t_cg and the scales: (R_g - I) t - s R_cg t_c = -t_g, s eliminated */
+  acal_real Nt[9] = {0}, bt[3] = {0};
+  for (int a = 0; a < w->num; a++) {
+    const acal_start_station *s = &w->st[a];
+    if (s->chosen < 0) continue;
+    acal_real Rg[9], tg[3], c[3], P3[9], A3[9], PA[9];
+    acal_start_motion(p, ref, s->station, Rg, tg);
+    acal_mat3_vec(res->R_cg, s->cand_t[s->chosen], c);
+    acal_real cn = acal_vec3_dot(c, c);
+    for (int x = 0; x < 3; x++)
+      for (int y = 0; y < 3; y++) {
+        P3[3 * x + y] = (x == y) - (cn > 0 ? c[x] * c[y] / cn : 0);
+        A3[3 * x + y] = Rg[3 * x + y] - (x == y);
+      }
+    acal_mat3_mul(P3, A3, PA); /* P A; P symmetric idempotent: A^T P A = (PA)^T (PA) */
+    acal_real Py[3], y[3] = {-tg[0], -tg[1], -tg[2]};
+    acal_mat3_vec(P3, y, Py);
+    for (int x = 0; x < 3; x++) {
+      for (int z = 0; z < 3; z++) Nt[3 * x + z] += PA[x] * PA[z] + PA[3 + x] * PA[3 + z] + PA[6 + x] * PA[6 + z];
+      bt[x] += PA[x] * Py[0] + PA[3 + x] * Py[1] + PA[6 + x] * Py[2];
+    }
+  }
+  {
+    acal_real Ni[9];
+    if (acal_sym3_inverse(Nt, Ni)) return ACAL_ERR_START_AXES_PARALLEL;
+    acal_mat3_vec(Ni, bt, res->t_cg);
+  }
+
+  /* the camera, the points, and t_cg again with the points */
+  acal_camera *cam = &res->camera;
+  cam->fx = cam->fy = K->f;
+  cam->u0 = K->cx;
+  cam->v0 = K->cy;
+  cam->k1 = cam->p1 = cam->p2 = 0;
+  for (int round = 0; round < 10; round++) {
+    for (int i = 0; i < N; i++)
+      if (acal_start_triangulate(p, res, i)) return ACAL_ERR_POINT_SEEN_RARELY;
+    acal_real t0[3];
+    memcpy(t0, res->t_cg, sizeof t0);
+    if (solve_t(p, res)) break;
+    acal_real d[3] = {res->t_cg[0] - t0[0], res->t_cg[1] - t0[1], res->t_cg[2] - t0[2]};
+    if (acal_vec3_norm(d) <= R_C(1e-4) * (acal_vec3_norm(t0) + 1)) break;
+  }
+  for (int i = 0; i < N; i++)
+    if (acal_start_triangulate(p, res, i)) return ACAL_ERR_POINT_SEEN_RARELY;
+  acal_status st = acal_start_check_front(p, res);
+  if (st) return st;
+  acal_rot_to_rpy(res->R_cg, res->rpy);
+  return ACAL_OK;
+}
+
+/* Mean squared image residual of a start (no distortion), px^2; huge if a
+ * point is behind a camera. */
+static acal_real start_cost(const acal_problem *p, const acal_result *res) {
+  acal_station_frame f;
+  int last = -1;
+  acal_real c = 0;
+  for (int k = 0; k < p->num_obs; k++) {
+    const acal_obs *ob = &p->obs[k];
+    acal_station_frame_update(res->R_cg, res->t_cg, p->stations[ob->station].R_g0j, p->stations[ob->station].t_g0j,
+                              ob->station, &last, &f);
+    acal_real ub, vb;
+    if (acal_project(&res->camera, &f, res->X[ob->point], &ub, &vb)) return R_HUGE;
+    ub -= ob->u - res->camera.u0;
+    vb -= ob->v - res->camera.v0;
+    c += ub * ub + vb * vb;
+  }
+  return c / (acal_real)(p->num_obs > 0 ? p->num_obs : 1);
+}
+
 acal_status acal_start_rotated(const acal_problem *p, const acal_options *o, acal_workspace *ws, acal_result *res) {
   if (!p || !o || !ws || !res || !p->finished || !acal_model_name(o->model)) return ACAL_ERR_ARGUMENT;
   acal_summary *sm = &res->summary;
@@ -615,102 +735,29 @@ acal_status acal_start_rotated(const acal_problem *p, const acal_options *o, aca
   /* no focal length fits the angles: the correspondences are wrong (a flat
    * curve of a bad fit is no ambiguity) */
   if (!(cb < 5 * DEG)) return ACAL_ERR_START_INCONSISTENT;
-  if (rival < R_HUGE && rival <= R_C(1.5) * cb + R_C(0.1) * DEG) return ACAL_ERR_START_FOCAL_AMBIGUOUS;
+  /* a rival minimum nearly as good: finish the start from both, keep the
+   * one whose images fit better; ambiguous if they fit alike */
   K.f = fb;
-  for (int a = 0; a < w->num; a++) candidates(&K, &w->st[a]);
-
-  /* 4. the hand-eye rotation by consensus over station pairs */
-  const acal_real athr = 3 * DEG;
-  acal_real Rbest[9], bsum = 0;
-  int bn = -1;
-  int npairs = w->num * (w->num - 1) / 2, tries = npairs < 100 ? npairs : 100;
-  for (int t = 0; t < tries; t++) {
-    int a, b;
-    if (npairs <= 100) { /* every pair: a < b by index t */
-      a = 0;
-      int r = t;
-      while (r >= w->num - 1 - a) { r -= w->num - 1 - a; a++; }
-      b = a + 1 + r;
+  acal_status st = finish(p, w, &K, ref, res, sm);
+  if (rival < R_HUGE && rival <= R_C(1.5) * cb + R_C(0.1) * DEG) {
+    acal_real c1 = st == ACAL_OK ? start_cost(p, res) : R_HUGE;
+    acal_summary keep = *sm;
+    K.f = frival; /* into res too: the first is made again if it wins (no second result to hold) */
+    acal_status st2 = finish(p, w, &K, ref, res, sm);
+    acal_real c2 = st2 == ACAL_OK ? start_cost(p, res) : R_HUGE;
+    if (!(c2 < R_HUGE) && !(c1 < R_HUGE)) return st;
+    if (c1 < R_HUGE && c2 < R_HUGE && c1 <= R_C(1.02) * c2 && c2 <= R_C(1.02) * c1) return ACAL_ERR_START_FOCAL_AMBIGUOUS;
+    if (c2 < c1) {
+      sm->start_focal_px = frival;
+      sm->start_focal_rival_px = fb;
+      st = st2;
     } else {
-      a = rng_below(w, w->num);
-      do b = rng_below(w, w->num); while (b == a);
-    }
-    const acal_start_station *sa = &w->st[a], *sb = &w->st[b];
-    acal_real cr[3];
-    acal_vec3_cross(sa->robot_w, sb->robot_w, cr);
-    if (acal_vec3_norm(cr) < R_SIN(10 * DEG) * acal_vec3_norm(sa->robot_w) * acal_vec3_norm(sb->robot_w)) continue;
-    for (int ca = 0; ca < sa->ncand; ca++)
-      for (int cbi = 0; cbi < sb->ncand; cbi++) {
-        acal_real va[2][3], vb[2][3], Rh[9], sum;
-        acal_rot_to_axis_angle(sa->cand_R[ca], va[0]);
-        acal_rot_to_axis_angle(sb->cand_R[cbi], va[1]);
-        memcpy(vb[0], sa->robot_w, sizeof vb[0]);
-        memcpy(vb[1], sb->robot_w, sizeof vb[1]);
-        if (horn((const acal_real(*)[3])va, (const acal_real(*)[3])vb, 2, Rh)) continue;
-        int n = agreement(w, Rh, athr, &sum);
-        if (n > bn || (n == bn && sum < bsum)) { bn = n; bsum = sum; memcpy(Rbest, Rh, sizeof Rh); }
-      }
-  }
-  if (bn < 2) { sm->start_agreeing = bn > 0 ? bn : 0; return ACAL_ERR_START_INCONSISTENT; }
-  for (int round = 0; round < 3; round++) {
-    acal_real sum, Rn[9];
-    bn = agreement(w, Rbest, athr, &sum);
-    if (refit_rotation(w, Rn)) break;
-    memcpy(Rbest, Rn, sizeof Rn);
-  }
-  bn = agreement(w, Rbest, athr, &bsum);
-  sm->start_agreeing = bn;
-  if (bn < 2 || 5 * bn < 2 * w->num) return ACAL_ERR_START_INCONSISTENT;
-  memcpy(res->R_cg, Rbest, sizeof Rbest);
-
-  /* 5. t_cg and the scales: (R_g - I) t - s R_cg t_c = -t_g, s eliminated */
-  acal_real Nt[9] = {0}, bt[3] = {0};
-  for (int a = 0; a < w->num; a++) {
-    const acal_start_station *s = &w->st[a];
-    if (s->chosen < 0) continue;
-    acal_real Rg[9], tg[3], c[3], P3[9], A3[9], PA[9];
-    acal_start_motion(p, ref, s->station, Rg, tg);
-    acal_mat3_vec(res->R_cg, s->cand_t[s->chosen], c);
-    acal_real cn = acal_vec3_dot(c, c);
-    for (int x = 0; x < 3; x++)
-      for (int y = 0; y < 3; y++) {
-        P3[3 * x + y] = (x == y) - (cn > 0 ? c[x] * c[y] / cn : 0);
-        A3[3 * x + y] = Rg[3 * x + y] - (x == y);
-      }
-    acal_mat3_mul(P3, A3, PA); /* P A; P symmetric idempotent: A^T P A = (PA)^T (PA) */
-    acal_real Py[3], y[3] = {-tg[0], -tg[1], -tg[2]};
-    acal_mat3_vec(P3, y, Py);
-    for (int x = 0; x < 3; x++) {
-      for (int z = 0; z < 3; z++) Nt[3 * x + z] += PA[x] * PA[z] + PA[3 + x] * PA[3 + z] + PA[6 + x] * PA[6 + z];
-      bt[x] += PA[x] * Py[0] + PA[3 + x] * Py[1] + PA[6 + x] * Py[2];
+      *sm = keep;
+      K.f = fb;
+      st = finish(p, w, &K, ref, res, sm);
     }
   }
-  {
-    acal_real Ni[9];
-    if (acal_sym3_inverse(Nt, Ni)) return ACAL_ERR_START_AXES_PARALLEL;
-    acal_mat3_vec(Ni, bt, res->t_cg);
-  }
-
-  /* the camera, the points, and t_cg again with the points */
-  acal_camera *cam = &res->camera;
-  cam->fx = cam->fy = fb;
-  cam->u0 = K.cx;
-  cam->v0 = K.cy;
-  cam->k1 = cam->p1 = cam->p2 = 0;
-  for (int round = 0; round < 10; round++) {
-    for (int i = 0; i < N; i++)
-      if (acal_start_triangulate(p, res, i)) return ACAL_ERR_POINT_SEEN_RARELY;
-    acal_real t0[3];
-    memcpy(t0, res->t_cg, sizeof t0);
-    if (solve_t(p, res)) break;
-    acal_real d[3] = {res->t_cg[0] - t0[0], res->t_cg[1] - t0[1], res->t_cg[2] - t0[2]};
-    if (acal_vec3_norm(d) <= R_C(1e-4) * (acal_vec3_norm(t0) + 1)) break;
-  }
-  for (int i = 0; i < N; i++)
-    if (acal_start_triangulate(p, res, i)) return ACAL_ERR_POINT_SEEN_RARELY;
-  acal_status st = acal_start_check_front(p, res);
   if (st) return st;
-  acal_rot_to_rpy(res->R_cg, res->rpy);
   sm->start_used = ACAL_START_ROTATED;
   return ACAL_OK;
 }

@@ -37,6 +37,12 @@ static const char *usage =
   "                       end-effector frame) of 172 test points seen exactly\n"
   "                       from 4 test stations, with activecal's and the modified\n"
   "                       Tsai method's calibration of the same data (Sec. IV-B)\n"
+  "  --start              instead: the start of each run (--motions rotated: the\n"
+  "                       start from rotated stations) against a refinement\n"
+  "                       started from the truth: runs that reach the same\n"
+  "                       optimum (costs within 1e-6 relative, float 1e-3), and\n"
+  "                       the rms errors against the Gauss-Markov and the\n"
+  "                       station-clustered sigmas; --cap-deg sets the rotations\n"
   "  --tsv                machine-readable output (for make paper)\n"
   "  --station-sigma      station-clustered sigmas instead of Gauss-Markov (with\n"
   "                       --identify: the station-clustered Wald test; with\n"
@@ -60,6 +66,7 @@ int main(int argc, char **argv) {
   acal_options_default(&o);
   o.model = ACAL_MODEL_NONE;
   long runs = 100;
+  int mode_start = 0;
   int mode_identify = 0, mode_planned = 0, mode_fig5 = 0, tsv = 0, active = 0, levels = 0, gm_sigma = 0;
   double alpha = 0.01;
   for (int k = 1; k < argc; k++) {
@@ -78,6 +85,7 @@ int main(int argc, char **argv) {
     else if (!strcmp(a, "--active")) active = 1;
     else if (!strcmp(a, "--levels")) { NEED(); levels = (int)tool_arg_long(prog, a, v, 1, 5); }
     else if (!strcmp(a, "--planned")) mode_planned = 1;
+    else if (!strcmp(a, "--start")) mode_start = 1;
     else if (!strcmp(a, "--fig5")) mode_fig5 = 1;
     else if (!strcmp(a, "--tsv")) tsv = 1;
     else if (!strcmp(a, "--station-sigma")) o.station_robust_sigma = 1;
@@ -92,6 +100,59 @@ int main(int argc, char **argv) {
   long ok = 0, failed = 0, it_max = 0;
   uint64_t seed0 = c.seed;
   char err[256];
+  if (mode_start) { /* the start's basin: the optimum a refinement from the truth reaches */
+    static acal_result from_truth;
+    long conv = 0, started = 0, fail = 0, status_count[ACAL_STATUS_COUNT] = {0};
+    double worst = 0, e1[NP] = {0}, e2[NP] = {0}, gm[NP] = {0}, cl[NP] = {0};
+    const double tol = ACAL_REAL_IS_FLOAT ? 1e-3 : 1e-6;
+    for (long r = 0; r < runs; r++) {
+      c.seed = seed0 + (uint64_t)r;
+      if (sim_generate(&c, &problem, &truth, err, sizeof err)) { fprintf(stderr, "%s: %s\n", prog, err); return 2; }
+      acal_status st = acal_calibrate(&problem, &o, &ws, &res);
+      if (st) { fail++; status_count[st]++; continue; }
+      started += res.summary.start_used == ACAL_START_ROTATED;
+      double e[NP], g[NP];
+      const acal_real *ec = &res.camera.u0, *tc = &truth.camera.u0;
+      for (int k = 0; k < 7; k++) { e[k] = (double)ec[k] - (double)tc[k]; g[k] = res.sigma_camera[k]; }
+      for (int k = 0; k < 3; k++) {
+        e[7 + k] = (res.rpy[k] - truth.rpy[k]) * R2D; g[7 + k] = res.sigma_rpy[k] * R2D;
+        e[10 + k] = res.t_cg[k] - truth.t_cg[k]; g[10 + k] = res.sigma_t[k];
+      }
+      if (acal_covariance_station_robust(&problem, &ws, &res)) { fail++; continue; }
+      for (int k = 0; k < NP; k++) {
+        double gc = k < 7 ? res.sigma_camera[k] : k < 10 ? res.sigma_rpy[k - 7] * R2D : res.sigma_t[k - 10];
+        e1[k] += e[k]; e2[k] += e[k] * e[k]; gm[k] += g[k] * g[k]; cl[k] += gc * gc;
+      }
+      from_truth = truth;
+      from_truth.model = o.model;
+      if (acal_refine(&problem, &o, &ws, &from_truth)) { fail++; continue; }
+      double d = fabs((double)res.summary.final_cost - (double)from_truth.summary.final_cost) / (double)from_truth.summary.final_cost;
+      if (d <= tol) conv++;
+      else if (d > worst) worst = d;
+    }
+    long ok_runs = runs - fail;
+    if (tsv) {
+      printf("start\t%d\t%g\t%g\t%ld\t%ld\t%ld\t%.4f\n", c.points, c.cap_deg, c.noise_px, runs, conv, fail, (double)conv / (double)runs);
+      return 0;
+    }
+    printf("acal-mc --start (%s build): %ld runs, %d points, motions %s (cap %g deg), data M%d, model %s, noise %g px, robot %g mm / %g deg\n",
+           ACAL_REAL_IS_FLOAT ? "float" : "double", runs, c.points,
+           c.motions == SIM_ROTATED ? "rotated" : c.motions == SIM_MINIMAL ? "minimal" : c.motions == SIM_INITIAL ? "initial" : "large",
+           c.cap_deg, (int)c.model, acal_model_name(o.model), c.noise_px, c.robot_t_mm, c.robot_r_deg);
+    printf("converged to the truth's optimum %ld of %ld (%.1f%%; %ld from rotated stations); failed %ld; worst other cost %.3g relative\n",
+           conv, runs, 100.0 * (double)conv / (double)runs, started, fail, worst);
+    for (int s = 1; s < ACAL_STATUS_COUNT; s++)
+      if (status_count[s]) printf("  %ld failed: %s\n", status_count[s], acal_strerror((acal_status)s));
+    if (!ok_runs) return 0;
+    printf("%-6s %12s %12s %12s %12s %8s %8s  %s\n", "param", "mean err", "rms err", "GM sigma", "clustered", "err/GM", "err/cl", "unit");
+    uint32_t mask = acal_model_mask(o.model);
+    for (int k = 0; k < NP; k++) {
+      if (!(mask & (1u << k)) && k < 7) continue;
+      double re = sqrt(e2[k] / ok_runs), g = sqrt(gm[k] / ok_runs), q = sqrt(cl[k] / ok_runs); /* rms sigmas */
+      printf("%-6s %12.4g %12.4g %12.4g %12.4g %8.2f %8.2f  %s\n", name[k], e1[k] / ok_runs, re, g, q, g > 0 ? re / g : 0, q > 0 ? re / q : 0, unit[k]);
+    }
+    return 0;
+  }
   if (mode_identify) { /* Fig. 4: rate of correct identification */
     long chosen[3] = {0, 0, 0}, fail = 0;
     for (long r = 0; r < runs; r++) {
