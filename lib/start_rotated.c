@@ -488,12 +488,14 @@ static void gather_pair(const acal_problem *p, acal_start_work *w, int ref, int 
 
 /* Steps 4 and 5 at the focal length K->f: R_cg, t_cg, the points. */
 static acal_status finish(const acal_problem *p, acal_start_work *w, const intr *K, int ref, acal_result *res,
-                          acal_summary *sm) {
+                          acal_summary *sm, acal_real misfit) {
   const int N = p->num_points;
   for (int a = 0; a < w->num; a++) candidates(K, &w->st[a]);
 
   /* 4. the hand-eye rotation by consensus over station pairs */
-  const acal_real athr = 3 * DEG;
+  /* 3 deg, or more where the camera rotations are noisier (the median angle
+   * misfit at f says how noisy) */
+  const acal_real athr = misfit * 2 > 3 * DEG ? misfit * 2 : 3 * DEG;
   acal_real Rbest[9], bsum = 0;
   int bn = -1;
   int npairs = w->num * (w->num - 1) / 2, tries = npairs < 100 ? npairs : 100;
@@ -738,12 +740,12 @@ acal_status acal_start_rotated(const acal_problem *p, const acal_options *o, aca
   /* a rival minimum nearly as good: finish the start from both, keep the
    * one whose images fit better; ambiguous if they fit alike */
   K.f = fb;
-  acal_status st = finish(p, w, &K, ref, res, sm);
+  acal_status st = finish(p, w, &K, ref, res, sm, cb);
   if (rival < R_HUGE && rival <= R_C(1.5) * cb + R_C(0.1) * DEG) {
     acal_real c1 = st == ACAL_OK ? start_cost(p, res) : R_HUGE;
     acal_summary keep = *sm;
     K.f = frival; /* into res too: the first is made again if it wins (no second result to hold) */
-    acal_status st2 = finish(p, w, &K, ref, res, sm);
+    acal_status st2 = finish(p, w, &K, ref, res, sm, cb);
     acal_real c2 = st2 == ACAL_OK ? start_cost(p, res) : R_HUGE;
     if (!(c2 < R_HUGE) && !(c1 < R_HUGE)) return st;
     if (c1 < R_HUGE && c2 < R_HUGE && c1 <= R_C(1.02) * c2 && c2 <= R_C(1.02) * c1) return ACAL_ERR_START_FOCAL_AMBIGUOUS;
@@ -754,7 +756,7 @@ acal_status acal_start_rotated(const acal_problem *p, const acal_options *o, aca
     } else {
       *sm = keep;
       K.f = fb;
-      st = finish(p, w, &K, ref, res, sm);
+      st = finish(p, w, &K, ref, res, sm, cb);
     }
   }
   if (st) return st;
