@@ -20,6 +20,14 @@ typedef enum acal_loss {
   ACAL_LOSS_CAUCHY = 2  /* (c sigma)^2 log(1 + |r|^2 / (c sigma)^2) */
 } acal_loss;
 
+/* How the calibration starts (acal_options.start, acal_summary.start_used). */
+typedef enum acal_start_kind {
+  ACAL_START_AUTO = 0,        /* closed form if Lemma 1 a) holds, else from rotated stations */
+  ACAL_START_CLOSED_FORM = 1, /* Sec. II: pure translations of one station */
+  ACAL_START_ROTATED = 2,     /* acal_start_rotated(): any motions, 8+ common points */
+  ACAL_START_GUESS = 3        /* the caller's intrinsics and hand-eye (options.guess_*) */
+} acal_start_kind;
+
 typedef struct acal_options {
   acal_model model;               /* distortion model to estimate; default ACAL_MODEL_FULL */
   /* Station classification: a station whose rotation from station 0 is below
@@ -68,6 +76,14 @@ typedef struct acal_options {
   /* 1: sigmas from acal_covariance_station_robust() instead of the
    * Gauss-Markov theorem; default 0. */
   int station_robust_sigma;
+  /* The start (acal_start_kind): AUTO (default) takes the closed-form start
+   * when Lemma 1 a) holds for some group of pure translations, else the
+   * start from rotated stations; GUESS refines from guess_camera and
+   * guess_R_cg / guess_t_cg with the points triangulated from them. */
+  int start;
+  acal_real focal_hint_px;        /* > 0: the rotated start searches f around it; default 0 */
+  acal_camera guess_camera;
+  acal_real guess_R_cg[9], guess_t_cg[3];
 } acal_options;
 
 typedef enum acal_stop {
@@ -105,6 +121,21 @@ typedef struct acal_summary {
    * sigma_effect_px above max_sigma_px */
   uint32_t weak;
   int rejected;               /* observations rejected as outliers */
+  /* The start: the station whose frame it worked in (the closed-form
+   * start's reference, the largest group of pure translations; or the
+   * rotated start's reference), and the start used. */
+  int reference_station;
+  int start_used;             /* acal_start_kind: closed form, rotated or guess */
+  /* The rotated start's figures, kept on its failures too (the numbers for
+   * the message): stations sharing at least 8 points with its reference,
+   * the most points one of them shares, the stations whose camera rotation
+   * agrees with the hand-eye rotation found, the largest robot rotation from
+   * the reference and the spread of the rotation axes (deg; the second
+   * principal axis of the unit axes), the focal length found and its best
+   * rival minimum (px), the median |angle(R_c) - angle(R_g)| there (deg). */
+  int start_pairs, start_common_points, start_agreeing;
+  acal_real start_rotation_deg, start_axis_spread_deg;
+  acal_real start_focal_px, start_focal_rival_px, start_angle_error_deg;
 } acal_summary;
 
 typedef struct acal_result {
@@ -138,6 +169,33 @@ typedef uint16_t acal_obs_index;
 #else
 typedef uint32_t acal_obs_index;
 #endif
+/* Stations the rotated start uses at most (the ones that share 8 or more
+ * points with its reference and rotate the most). */
+#ifndef ACAL_MAX_START_STATIONS
+#define ACAL_MAX_START_STATIONS 32
+#endif
+#define ACAL_START_SAMPLES 8
+
+/* One station of the rotated start: its image-to-image model against the
+ * reference, a few inlier correspondences for the cheirality tests, and the
+ * camera motions (candidates) at the focal length found. */
+typedef struct acal_start_station {
+  acal_real model[9];                       /* pixel homography ref -> station, or fundamental matrix */
+  acal_real sample[ACAL_START_SAMPLES][4];  /* u_ref v_ref u v of inliers */
+  acal_real cand_R[4][9], cand_t[4][3];     /* X_cj = R X_cref + t (t up to scale) */
+  acal_real robot_w[3];                     /* rotation vector of the robot motion ref -> station */
+  int32_t station, planar, ncand, nsample, chosen;
+} acal_start_station;
+
+typedef struct acal_start_work {
+  uint64_t rng;                             /* RANSAC's generator (splitmix64), seeded per call */
+  int32_t num;                              /* stations in st[] */
+  acal_start_station st[ACAL_MAX_START_STATIONS];
+  acal_real corr[ACAL_MAX_POINTS][4];       /* the pair being fitted: u_ref v_ref u v by point */
+  uint8_t has[ACAL_MAX_POINTS];             /* bit 0: seen at the reference, bit 1: at the station */
+  uint8_t inlier[ACAL_MAX_POINTS];
+  uint16_t ids[ACAL_MAX_POINTS];            /* points seen at both */
+} acal_start_work;
 
 typedef struct acal_workspace {
   acal_point_block pt[ACAL_MAX_POINTS];
@@ -161,6 +219,7 @@ typedef struct acal_workspace {
   acal_obs_index obs_order[ACAL_MAX_OBS];
   acal_obs_index station_start[ACAL_MAX_STATIONS + 1];
   int32_t num_clusters;
+  acal_start_work start;                            /* the rotated start's scratch */
 } acal_workspace;
 
 /* 1 if observation k (index into acal_problem.obs) was rejected as an outlier. */
@@ -177,6 +236,21 @@ acal_status acal_calibrate(const acal_problem *p, const acal_options *o,
 /* Closed-form start only (Sec. II): fills res with zero distortion. */
 acal_status acal_initial_estimate(const acal_problem *p, const acal_options *o,
                                   acal_workspace *ws, acal_result *res);
+
+/* Start from rotated stations (no pure translations needed): focal length
+ * from the robot's and the camera's rotation angles, camera rotations from
+ * homographies (planar scenes) or fundamental matrices, the hand-eye
+ * rotation by consensus over station pairs, t_cg and the points linear.
+ * Needs 8 or more points seen together at pairs of stations; each way it
+ * fails has its own status, with the figures in res->summary.start_*.
+ * Fills res with zero distortion (like acal_initial_estimate()). */
+acal_status acal_start_rotated(const acal_problem *p, const acal_options *o,
+                               acal_workspace *ws, acal_result *res);
+
+/* Start from the guess in o (guess_camera, guess_R_cg, guess_t_cg): the
+ * points triangulated from it. */
+acal_status acal_start_guess(const acal_problem *p, const acal_options *o,
+                             acal_workspace *ws, acal_result *res);
 
 /* Refine res in place (res must hold a start). */
 acal_status acal_refine(const acal_problem *p, const acal_options *o,

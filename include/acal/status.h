@@ -54,6 +54,12 @@ typedef enum acal_status {
   ACAL_ERR_OUT_OF_VIEW = 36,  /* predicted image position far outside the image */
   ACAL_ERR_PLAN_GRID = 37,    /* plan grid of 1, or more translations per level than a plan holds */
   ACAL_ERR_PLAN_STEP = 38,    /* plan rotation steps too small for their range */
+  /* Start from rotated stations (acal_start_rotated; figures in summary.start_*). */
+  ACAL_ERR_START_FEW_COMMON_POINTS = 39, /* no two stations see 8 points together */
+  ACAL_ERR_START_ROTATIONS_SMALL = 40,   /* rotations too small to tell the focal length */
+  ACAL_ERR_START_AXES_PARALLEL = 41,     /* all rotation axes (nearly) parallel */
+  ACAL_ERR_START_FOCAL_AMBIGUOUS = 42,   /* rotation angles fit two focal lengths alike */
+  ACAL_ERR_START_INCONSISTENT = 43,      /* correspondences fit no camera motion consistent with the robot's */
   ACAL_STATUS_COUNT           /* one past the last number; not a status */
 } acal_status;
 
