@@ -8,12 +8,7 @@
 #include "common.h"
 #include "sim.h"
 
-#if ACAL_REAL_IS_FLOAT
-#define TOL(d, f) (f)
-#else
-#define TOL(d, f) (d)
-#endif
-#define R2D (180.0 / 3.14159265358979323846)
+#define R2D ACAL_RAD2DEG
 
 static acal_problem P, Q;
 static acal_workspace WS;

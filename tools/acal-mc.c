@@ -109,15 +109,13 @@ int main(int argc, char **argv) {
       if (st) { fail++; status_count[st]++; continue; }
       started += res.summary.start_used == ACAL_START_ROTATED;
       double e[NP], g[NP];
-      const acal_real *ec = &res.camera.u0, *tc = &truth.camera.u0;
-      for (int k = 0; k < 7; k++) { e[k] = (double)ec[k] - (double)tc[k]; g[k] = res.sigma_camera[k]; }
-      for (int k = 0; k < 3; k++) {
-        e[7 + k] = (res.rpy[k] - truth.rpy[k]) * R2D; g[7 + k] = res.sigma_rpy[k] * R2D;
-        e[10 + k] = res.t_cg[k] - truth.t_cg[k]; g[10 + k] = res.sigma_t[k];
+      for (int k = 0; k < NP; k++) {
+        e[k] = ((double)acal_param_value(&res, k) - (double)acal_param_value(&truth, k)) * acal_params[k].scale;
+        g[k] = acal_param_sigma(&res, k) * acal_params[k].scale;
       }
       if (acal_covariance_station_robust(&problem, &ws, &res)) { fail++; continue; }
       for (int k = 0; k < NP; k++) {
-        double gc = k < 7 ? res.sigma_camera[k] : k < 10 ? res.sigma_rpy[k - 7] * R2D : res.sigma_t[k - 10];
+        double gc = acal_param_sigma(&res, k) * acal_params[k].scale;
         e1[k] += e[k]; e2[k] += e[k] * e[k]; gm[k] += g[k] * g[k]; cl[k] += gc * gc;
       }
       from_truth = truth;
@@ -144,9 +142,10 @@ int main(int argc, char **argv) {
     printf("%-6s %12s %12s %12s %12s %8s %8s  %s\n", "param", "mean err", "rms err", "GM sigma", "clustered", "err/GM", "err/cl", "unit");
     uint32_t mask = acal_model_mask(o.model);
     for (int k = 0; k < NP; k++) {
-      if (!(mask & (1u << k)) && k < 7) continue;
+      if (!(mask & (1u << k))) continue;
       double re = sqrt(e2[k] / ok_runs), g = sqrt(gm[k] / ok_runs), q = sqrt(cl[k] / ok_runs); /* rms sigmas */
-      printf("%-6s %12.4g %12.4g %12.4g %12.4g %8.2f %8.2f  %s\n", name[k], e1[k] / ok_runs, re, g, q, g > 0 ? re / g : 0, q > 0 ? re / q : 0, unit[k]);
+      printf("%-6s %12.4g %12.4g %12.4g %12.4g %8.2f %8.2f  %s\n", acal_params[k].symbol, e1[k] / ok_runs, re, g, q,
+             g > 0 ? re / g : 0, q > 0 ? re / q : 0, acal_params[k].unit);
     }
     return 0;
   }

@@ -155,8 +155,8 @@ static int make_rotated(motion *m, int max, double cap, const acal_result *truth
   enum { NS = 25 };
   int n = 0;
   for (int k = 0; k < NS && n < max; k++, n++) {
-    double th = k ? cap * (0.5 + 0.5 * k / (NS - 1.0)) * DEG : 0, ph = k * 137.50776 * DEG;
-    double ps = k ? 0.8 * cap * sin(k * 2.39996 + 1) * DEG : 0;
+    double th = k ? cap * (0.5 + 0.5 * k / (NS - 1.0)) * ACAL_DEG2RAD : 0, ph = k * 137.50776 * ACAL_DEG2RAD;
+    double ps = k ? 0.8 * cap * sin(k * 2.39996 + 1) * ACAL_DEG2RAD : 0;
     acal_real tilt[3] = {(acal_real)(-sin(ph) * th), (acal_real)(cos(ph) * th), 0}; /* e_z x d, |.| = th */
     acal_real roll[3] = {0, 0, (acal_real)ps}, Rt[9], Rr[9], Rc[9], T[9], Rm[9];
     acal_rot_from_axis_angle(tilt, Rt);
