@@ -5,6 +5,8 @@
 #include "acal/acal.h"
 #include "check.h"
 #include "sim.h"
+#include "common.h"
+#include <stdlib.h>
 
 
 static acal_problem P, Q;
@@ -152,11 +154,52 @@ static void test_user_frame_sigma(void) {
   CHECK(zr > 0.75 && zr < 1.3, "z-score rms %.3f outside 0.75..1.3", zr);
 }
 
+/* ic-charuco (a real static camera, every station rotated) as recorded, with
+ * its mount line: the data set's README gives fx 1352 px and OpenCV's
+ * target-based camera -> base t = (-18.4, 1263.7, 290.0) mm; the ChArUco
+ * corners (4 x 6, ids row by row) are 36.195 mm apart on the flange. */
+static void test_real_eye_to_hand(void) {
+  const char *d = getenv("ACAL_DATA");
+  char path[512];
+  snprintf(path, sizeof path, "%s/ic-charuco/session.acal", d ? d : "../shared/data");
+  if (tool_load_session(path, &P) != 0) { CHECK(0, "real data missing or unreadable: %s (set ACAL_DATA)", path); return; }
+  CHECK(P.mount == ACAL_MOUNT_EYE_TO_HAND, "session says eye-to-hand");
+  acal_options o;
+  acal_options_default(&o);
+  acal_status st = acal_calibrate(&P, &o, &W, &R1);
+  CHECK(st == ACAL_OK, "ic-charuco: %s", acal_strerror(st));
+  if (st) return;
+  const double ref[3] = {-18.4, 1263.7, 290.0};
+  double dt = 0;
+  for (int k = 0; k < 3; k++) dt = fmax(dt, fabs((double)R1.t_cg[k] - ref[k]));
+  CHECK(fabs((double)R1.camera.fx - 1352.03) <= 0.01 * 1352.03, "fx %.1f px", (double)R1.camera.fx);
+  CHECK(dt <= 5, "camera -> base %.1f mm from OpenCV's", dt);
+  double sum = 0, mx = 0;
+  int n = 0;
+  for (int i = 0; i < 24; i++)
+    for (int k = 0; k < 2; k++) {
+      int m = k ? i + 4 : i + 1;
+      if ((k == 0 && i % 4 == 3) || m >= 24) continue;
+      acal_real a[3], b[3];
+      acal_point_user_frame(&P, &W, &R1, i, a, NULL);
+      acal_point_user_frame(&P, &W, &R1, m, b, NULL);
+      acal_real dv[3] = {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+      double dist = acal_vec3_norm(dv);
+      sum += dist; n++;
+      mx = fmax(mx, fabs(dist - 36.195));
+    }
+  CHECK(fabs(sum / n - 36.195) <= 0.01 * 36.195, "mean neighbour distance %.3f mm", sum / n);
+  printf("    ic-charuco eye-to-hand: fx %.1f px, camera -> base t (%.2f, %.2f, %.2f) mm (%.2f mm from OpenCV's), "
+         "%d flange-frame neighbours %.3f mm apart (largest error %.3f)\n", (double)R1.camera.fx, (double)R1.t_cg[0],
+         (double)R1.t_cg[1], (double)R1.t_cg[2], dt, n, sum / n, mx);
+}
+
 int main(int argc, char **argv) {
   static const test_case t[] = {
       {"mount_line", test_mount_line},
       {"dual_equivalence", test_dual_equivalence},
       {"user_frame_sigma", test_user_frame_sigma},
+      {"real_eye_to_hand", test_real_eye_to_hand},
   };
-  return run_tests(ACAL_REAL_IS_FLOAT ? "mount-float" : "mount-double", t, 3, argc, argv);
+  return run_tests(ACAL_REAL_IS_FLOAT ? "mount-float" : "mount-double", t, (int)(sizeof t / sizeof t[0]), argc, argv);
 }
