@@ -308,41 +308,10 @@ acal_status acal_initial_estimate(const acal_problem *p, const acal_options *o,
   }
 
   /* --- Lemma 1 (b): t_cg, linear in the compound motions --- */
-  acal_real Nt[9] = {0}, bt[3] = {0};
-  int compound_eqs = 0;
+  int tq = acal_start_solve_t(p, ws, ref, o->min_eig_ratio, res);
+  if (tq == 0) return ACAL_ERR_NO_COMPOUND_MOTION;
+  if (tq < 0) return ACAL_ERR_ROTATION_AXES;
   acal_station_frame f;
-  acal_real zero[3] = {0, 0, 0};
-  int last = -1;
-  for (int k = 0; k < p->num_obs; k++) {
-    const acal_obs *ob = &p->obs[k];
-    if (ws->is_translation[ob->station] != 2 || ws->pt[ob->point].nobs < 2) continue;
-    if (ob->station != last) acal_start_motion(p, ref, ob->station, Rm, tm);
-    acal_station_frame_update(res->R_cg, zero, Rm, tm, ob->station, &last, &f);
-    /* X_cj = W X + b(t=0) + C t */
-    acal_real a[3];
-    acal_mat3_vec(f.W, res->X[ob->point], a);
-    for (int x = 0; x < 3; x++) a[x] += f.b[x];
-    acal_real xn[2] = {(ob->u - cam->u0) / cam->fx, (ob->v - cam->v0) / cam->fy};
-    for (int r = 0; r < 2; r++) {
-      acal_real row[3], rhs = a[r] - xn[r] * a[2];
-      for (int x = 0; x < 3; x++) row[x] = xn[r] * f.C[6 + x] - f.C[3 * r + x];
-      for (int x = 0; x < 3; x++) {
-        for (int y = 0; y < 3; y++) Nt[3 * x + y] += row[x] * row[y];
-        bt[x] += row[x] * rhs;
-      }
-      compound_eqs++;
-    }
-  }
-  if (compound_eqs == 0) return ACAL_ERR_NO_COMPOUND_MOTION;
-  {
-    acal_real Nc[9], ev[3], EV[9];
-    memcpy(Nc, Nt, sizeof Nc);
-    acal_sym_eig(3, Nc, ev, EV);
-    if (!(ev[2] > 0) || ev[0] < o->min_eig_ratio * ev[2]) return ACAL_ERR_ROTATION_AXES;
-    acal_real Ni[9];
-    if (acal_sym3_inverse(Nt, Ni)) return ACAL_ERR_ROTATION_AXES;
-    acal_mat3_vec(Ni, bt, res->t_cg);
-  }
 
   /* the located points from the reference's camera frame into station 0's */
   if (ref != 0) {
@@ -359,11 +328,45 @@ acal_status acal_initial_estimate(const acal_problem *p, const acal_options *o,
   /* --- the other points: linear triangulation over all their stations --- */
   for (int i = 0; i < N; i++)
     if (ws->pt[i].nobs < 2 && acal_start_triangulate(p, res, i)) return ACAL_ERR_POINT_SEEN_RARELY;
-  acal_status st = acal_start_check_front(p, res);
+  acal_status st = acal_start_check_front(p, res, NULL);
   if (st) return st;
   acal_rot_to_rpy(res->R_cg, res->rpy);
   res->summary.start_used = ACAL_START_CLOSED_FORM;
   return ACAL_OK;
+}
+
+int acal_start_solve_t(const acal_problem *p, const acal_workspace *ws, int ref, acal_real min_ratio, acal_result *res) {
+  acal_real Nt[9] = {0}, bt[3] = {0}, zero[3] = {0, 0, 0}, Rm[9], tm[3];
+  const acal_camera *cam = &res->camera;
+  int eqs = 0, last = -1;
+  acal_station_frame f;
+  for (int k = 0; k < p->num_obs; k++) {
+    const acal_obs *ob = &p->obs[k];
+    if (ws && (ws->is_translation[ob->station] != 2 || ws->pt[ob->point].nobs < 2)) continue;
+    if (ob->station != last) acal_start_motion(p, ref, ob->station, Rm, tm);
+    acal_station_frame_update(res->R_cg, zero, Rm, tm, ob->station, &last, &f);
+    /* X_cj = W X + b(t=0) + C t */
+    acal_real a[3];
+    acal_mat3_vec(f.W, res->X[ob->point], a);
+    for (int x = 0; x < 3; x++) a[x] += f.b[x];
+    acal_real xn[2] = {(ob->u - cam->u0) / cam->fx, (ob->v - cam->v0) / cam->fy};
+    for (int r = 0; r < 2; r++) {
+      acal_real row[3], rhs = a[r] - xn[r] * a[2];
+      for (int x = 0; x < 3; x++) row[x] = xn[r] * f.C[6 + x] - f.C[3 * r + x];
+      for (int x = 0; x < 3; x++) {
+        for (int y = 0; y < 3; y++) Nt[3 * x + y] += row[x] * row[y];
+        bt[x] += row[x] * rhs;
+      }
+      eqs++;
+    }
+  }
+  if (eqs == 0) return 0;
+  acal_real Nc[9], ev[3], EV[9], Ni[9];
+  memcpy(Nc, Nt, sizeof Nc);
+  acal_sym_eig(3, Nc, ev, EV);
+  if (!(ev[2] > 0) || ev[0] < min_ratio * ev[2] || acal_sym3_inverse(Nt, Ni)) return -1;
+  acal_mat3_vec(Ni, bt, res->t_cg);
+  return eqs;
 }
 
 /* Linear triangulation of point i in <c0> over all its stations, with the
@@ -395,17 +398,23 @@ int acal_start_triangulate(const acal_problem *p, acal_result *res, int i) {
   return 0;
 }
 
-/* Every observed point must be in front of the camera. */
-acal_status acal_start_check_front(const acal_problem *p, const acal_result *res) {
+/* Every observed point must be in front of the camera; with cost, the mean
+ * squared image residual too (px^2, distortion ignored). */
+acal_status acal_start_check_front(const acal_problem *p, const acal_result *res, acal_real *cost) {
   acal_station_frame f;
   int last = -1;
+  acal_real c = 0;
   for (int k = 0; k < p->num_obs; k++) {
     const acal_obs *ob = &p->obs[k];
     acal_station_frame_update(res->R_cg, res->t_cg, p->stations[ob->station].R_g0j, p->stations[ob->station].t_g0j, ob->station,
                               &last, &f);
     acal_real ub, vb;
     if (acal_project(&res->camera, &f, res->X[ob->point], &ub, &vb)) return ACAL_ERR_POINT_BEHIND;
+    ub -= ob->u - res->camera.u0;
+    vb -= ob->v - res->camera.v0;
+    c += ub * ub + vb * vb;
   }
+  if (cost) *cost = c / (acal_real)(p->num_obs > 0 ? p->num_obs : 1);
   return ACAL_OK;
 }
 

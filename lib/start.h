@@ -6,10 +6,18 @@
 
 /* The robot motion from station r to station j, H_grj = inv(T_bg_j) T_bg_r. */
 void acal_start_motion(const acal_problem *p, int r, int j, acal_real R[9], acal_real t[3]);
+/* t_cg linear with the points and R_cg fixed (Lemma 1 b): X_cj = W X +
+ * b(t=0) + C t, from the observations of the compound stations
+ * (ws->is_translation 2) of located points (ws->pt nobs >= 2) if ws is
+ * given, else of all; motions from station ref, points in its camera frame.
+ * Returns the number of equations (0: none), or -1 if the normal matrix's
+ * smallest/largest eigenvalue ratio is below min_ratio. */
+int acal_start_solve_t(const acal_problem *p, const acal_workspace *ws, int ref, acal_real min_ratio, acal_result *res);
 /* Linear triangulation of point i in <c0> from all its observations with the
  * camera and hand-eye in res (distortion ignored): 0, or -1 if undetermined. */
 int acal_start_triangulate(const acal_problem *p, acal_result *res, int i);
-/* ACAL_ERR_POINT_BEHIND if an observed point is behind the camera at res. */
-acal_status acal_start_check_front(const acal_problem *p, const acal_result *res);
+/* ACAL_ERR_POINT_BEHIND if an observed point is behind the camera at res;
+ * cost (optional): the mean squared image residual, px^2. */
+acal_status acal_start_check_front(const acal_problem *p, const acal_result *res, acal_real *cost);
 
 #endif

@@ -3,8 +3,8 @@
  * structure-from-motion", IJRR 2001; the design is the project's).
  *
  * 1. Reference: the station that shares 8 or more points with the most
- *    stations; the start uses up to ACAL_MAX_START_STATIONS of those, the
- *    most rotated first.
+ *    stations; the start uses up to ACAL_MAX_START_STATIONS of those that
+ *    are rotated against it by 2 deg or more.
  * 2. Per station, one image-to-image model against the reference, fitted
  *    by RANSAC in pixels (so it does not depend on the focal length): a
  *    homography when it explains the correspondences (planar scenes: every
@@ -18,7 +18,7 @@
  *    minimised on a log grid (0.3 to 3 image widths, 60 values) and three
  *    shrinking grids of 21 around the best.
  * 4. Hand-eye rotation by consensus: the rotation vectors of two stations
- *    fix R_cg (axis(R_g) = R_cg axis(R_c), Horn's quaternion fit); station
+ *    fix R_cg (axis(R_g) = R_cg axis(R_c), Kabsch); station
  *    pairs and their candidates are tried, the stations with a candidate
  *    within 3 deg of R_cg^T R_g R_cg counted, the best refitted on them.
  * 5. t_cg linear from (R_g - I) t_cg - s_j R_cg t_c = -t_g with one scale
@@ -36,14 +36,13 @@
 #define DEG (ACAL_PI / 180)
 enum { MIN_COMMON = 8, COARSE = 60, FINE = 21 };
 
-/* splitmix64, the workspace's state */
-static uint64_t rng_next(acal_start_work *w) {
-  uint64_t z = (w->rng += 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
+/* xorshift32, the workspace's state (cheap on a 32-bit MCU) */
+static int rng_below(acal_start_work *w, int n) {
+  uint32_t x = w->rng;
+  x ^= x << 13; x ^= x >> 17; x ^= x << 5;
+  w->rng = x;
+  return (int)(x % (uint32_t)n);
 }
-static int rng_below(acal_start_work *w, int n) { return (int)(rng_next(w) % (uint64_t)n); }
 
 static int seen(const acal_problem *p, int j, int i) {
   size_t bit = (size_t)j * ACAL_MAX_POINTS + (size_t)i;
@@ -106,6 +105,16 @@ static void normalise(const acal_start_work *w, const uint16_t *ids, int n, norm
   }
 }
 
+/* Hartley's normalising transform x' = sc (x - c) as a 3x3 matrix, or its
+ * inverse. */
+static void norm_matrix(const acal_real *c, acal_real sc, int inverse, acal_real T[9]) {
+  acal_mat3_identity(T);
+  for (int k = 0; k < 2; k++) {
+    T[4 * k] = inverse ? 1 / sc : sc;
+    T[3 * k + 2] = inverse ? c[k] : -sc * c[k];
+  }
+}
+
 /* The model (homography or fundamental matrix, in pixels) through the
  * points ids[0..n): the null vector of the normalised DLT.  0 or -1. */
 static int fit_model(const acal_start_work *w, const uint16_t *ids, int n, int planar, acal_real Mdl[9]) {
@@ -117,42 +126,33 @@ static int fit_model(const acal_start_work *w, const uint16_t *ids, int n, int p
     const acal_real *q = w->corr[ids[a]];
     acal_real x = (q[0] - T.c[0]) * T.sc[0], y = (q[1] - T.c[1]) * T.sc[0];
     acal_real u = (q[2] - T.c[2]) * T.sc[1], v = (q[3] - T.c[3]) * T.sc[1];
-    acal_real r[2][9];
-    int rows = 1;
-    if (planar) {
-      acal_real h1[9] = {x, y, 1, 0, 0, 0, -u * x, -u * y, -u}, h2[9] = {0, 0, 0, x, y, 1, -v * x, -v * y, -v};
-      memcpy(r[0], h1, sizeof h1);
-      memcpy(r[1], h2, sizeof h2);
-      rows = 2;
-    } else {
-      acal_real f1[9] = {u * x, u * y, u, v * x, v * y, v, x, y, 1};
-      memcpy(r[0], f1, sizeof f1);
-    }
-    for (int k = 0; k < rows; k++)
+    for (int k = 0; k < (planar ? 2 : 1); k++) {
+      /* homography: (x, y, 1) (x) e_k - u_k (0, 0, 1) (x) (x, y, 1); F: (u, v, 1) (x) (x, y, 1) */
+      acal_real r[9], uk = k ? v : u, p3[3] = {x, y, 1}, q3[3] = {u, v, 1};
+      for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+          r[3 * i + j] = planar ? ((i == k) - (i == 2) * uk) * p3[j] : q3[i] * p3[j];
       for (int i = 0; i < 9; i++)
-        for (int j = 0; j < 9; j++) N[9 * i + j] += r[k][i] * r[k][j];
+        for (int j = 0; j < 9; j++) N[9 * i + j] += r[i] * r[j];
+    }
   }
   acal_sym_eig(9, N, ev, V);
   acal_real Mn[9];
   for (int k = 0; k < 9; k++) Mn[k] = V[9 * k];
   if (!planar) { /* rank 2 */
-    acal_real U[9], s[3], Vv[9], D[9];
+    acal_real U[9], s[3], Vv[9];
     svd3(Mn, U, s, Vv);
-    for (int r = 0; r < 3; r++)
-      for (int c = 0; c < 3; c++) D[3 * r + c] = U[3 * r + c] * (c < 2 ? s[c] : 0);
-    acal_mat3_mult(D, Vv, Mn);
+    for (int r = 0; r < 9; r++) U[r] *= (r % 3 < 2) ? s[r % 3] : 0;
+    acal_mat3_mult(U, Vv, Mn);
   }
   /* undo: x_n = T1 x, u_n = T2 u; H = T2^-1 Hn T1, F = T2^T Fn T1 */
-  acal_real T1[9] = {T.sc[0], 0, -T.sc[0] * T.c[0], 0, T.sc[0], -T.sc[0] * T.c[1], 0, 0, 1};
-  acal_real T2[9] = {T.sc[1], 0, -T.sc[1] * T.c[2], 0, T.sc[1], -T.sc[1] * T.c[3], 0, 0, 1};
-  acal_real T2i[9] = {1 / T.sc[1], 0, T.c[2], 0, 1 / T.sc[1], T.c[3], 0, 0, 1};
-  acal_real X[9];
+  acal_real T1[9], T2[9], X[9];
+  norm_matrix(T.c, T.sc[0], 0, T1);
+  norm_matrix(T.c + 2, T.sc[1], planar, T2);
   acal_mat3_mul(Mn, T1, X);
-  if (planar) acal_mat3_mul(T2i, X, Mdl);
+  if (planar) acal_mat3_mul(T2, X, Mdl);
   else acal_mat3_tmul(T2, X, Mdl);
-  acal_real nrm = 0;
-  for (int k = 0; k < 9; k++) nrm += Mdl[k] * Mdl[k];
-  nrm = R_SQRT(nrm);
+  acal_real nrm = R_SQRT(acal_vec3_dot(Mdl, Mdl) + acal_vec3_dot(Mdl + 3, Mdl + 3) + acal_vec3_dot(Mdl + 6, Mdl + 6));
   if (!(nrm > 0) || !acal_isfinite(nrm)) return -1;
   for (int k = 0; k < 9; k++) Mdl[k] /= nrm;
   return 0;
@@ -189,10 +189,10 @@ static int count_inliers(acal_start_work *w, int n, const acal_real Mdl[9], int 
 static int ransac(acal_start_work *w, int n, int planar, acal_real thr, acal_real Mdl[9]) {
   const int s = planar ? 4 : 8;
   if (n < s) return -1;
-  int best = -1, need = 200, it;
+  int best = -1, it;
   acal_real Mb[9], Mt[9];
   uint16_t smp[8];
-  for (it = 0; it < need && it < 500; it++) {
+  for (it = 0; it < 200; it++) {
     if (n == s) for (int a = 0; a < s; a++) smp[a] = w->ids[a];
     else
       for (int a = 0; a < s; a++) {
@@ -208,16 +208,10 @@ static int ransac(acal_start_work *w, int n, int planar, acal_real thr, acal_rea
     if (c > best) {
       best = c;
       memcpy(Mb, Mt, sizeof Mb);
-      /* iterations for 99.9% confidence of an all-inlier sample */
-      acal_real r = (acal_real)c / (acal_real)n, rs = 1;
-      for (int a = 0; a < s; a++) rs *= r;
-      if (rs > R_C(0.999)) need = it + 1;
-      else if (rs > 0) {
-        acal_real k = R_LOG(R_C(0.001)) / R_LOG(1 - rs);
-        if (k < (acal_real)need) need = (int)k + 1;
-      }
-      if (need < 20) need = 20;
     }
+    /* enough once 95% agree; else 200 samples (99.9% sure of an all-inlier
+     * sample down to 50% inliers for the homography, 64% for F) */
+    if (it >= 19 && 20 * best >= 19 * n) break;
     if (n == s) break;
   }
   if (best < s) return -1;
@@ -262,8 +256,12 @@ static void ray(const intr *k, acal_real u, acal_real v, acal_real x[3]) {
 static void candidates(const intr *k, acal_start_station *s) {
   acal_real Kf[9] = {k->f, 0, k->cx, 0, k->f, k->cy, 0, 0, 1};
   acal_real Ki[9] = {1 / k->f, 0, -k->cx / k->f, 0, 1 / k->f, -k->cy / k->f, 0, 0, 1};
-  acal_real X[9], Hn[9], R[4][9], t[4][3];
+  acal_real X[9], Hn[9], R[4][9], t[4][3], x1[ACAL_START_SAMPLES][3], x2[ACAL_START_SAMPLES][3];
   int nc = 0;
+  for (int a = 0; a < s->nsample; a++) {
+    ray(k, s->sample[a][0], s->sample[a][1], x1[a]);
+    ray(k, s->sample[a][2], s->sample[a][3], x2[a]);
+  }
   acal_mat3_mul(s->model, Kf, X);
   if (s->planar) {
     acal_mat3_mul(Ki, X, Hn);
@@ -273,19 +271,14 @@ static void candidates(const intr *k, acal_start_station *s) {
     for (int a = 0; a < 9; a++) Hn[a] /= sv[1];
     acal_real pos = 0; /* x2^T H x1 > 0: positive depths */
     for (int a = 0; a < s->nsample; a++) {
-      acal_real x1[3], x2[3], y[3];
-      ray(k, s->sample[a][0], s->sample[a][1], x1);
-      ray(k, s->sample[a][2], s->sample[a][3], x2);
-      acal_mat3_vec(Hn, x1, y);
-      pos += acal_vec3_dot(x2, y);
+      acal_real y[3];
+      acal_mat3_vec(Hn, x1[a], y);
+      pos += acal_vec3_dot(x2[a], y);
     }
     if (pos < 0) for (int a = 0; a < 9; a++) Hn[a] = -Hn[a];
     acal_real s1 = sv[0] / sv[1], s3 = R_FABS(sv[2]) / sv[1];
     acal_real d13 = s1 * s1 - s3 * s3;
-    if (!(d13 > R_C(1e-7))) { /* no translation: H is the rotation */
-      memcpy(R[0], Hn, sizeof R[0]);
-      if (acal_rot_orthonormalize(R[0]) == 0) { t[0][0] = t[0][1] = t[0][2] = 0; nc = 1; }
-    } else {
+    if (d13 > R_C(1e-7)) { /* else no translation (the camera turned about its centre): no candidates */
       acal_real a1 = R_SQRT(1 - s3 * s3 > 0 ? 1 - s3 * s3 : 0), a3 = R_SQRT(s1 * s1 - 1 > 0 ? s1 * s1 - 1 : 0);
       acal_real v1[3] = {V[0], V[3], V[6]}, v2[3] = {V[1], V[4], V[7]}, v3[3] = {V[2], V[5], V[8]};
       acal_real Hv2[3];
@@ -335,12 +328,7 @@ static void candidates(const intr *k, acal_start_station *s) {
   for (int c = 0; c < nc; c++) {
     cnt[c] = 0;
     if (acal_vec3_norm(t[c]) < R_C(1e-6)) { cnt[c] = s->nsample; continue; }
-    for (int a = 0; a < s->nsample; a++) {
-      acal_real x1[3], x2[3];
-      ray(k, s->sample[a][0], s->sample[a][1], x1);
-      ray(k, s->sample[a][2], s->sample[a][3], x2);
-      cnt[c] += in_front(R[c], t[c], x1, x2);
-    }
+    for (int a = 0; a < s->nsample; a++) cnt[c] += in_front(R[c], t[c], x1[a], x2[a]);
     if (cnt[c] > best) best = cnt[c];
   }
   s->ncand = 0;
@@ -380,24 +368,16 @@ static acal_real criterion(acal_start_work *w, const intr *k) {
   return n ? median(e, n) : R_HUGE;
 }
 
-/* Horn's closed-form rotation R with b_k ~ R a_k (least squares). */
-static int horn(const acal_real (*a)[3], const acal_real (*b)[3], int n, acal_real R[9]) {
-  acal_real S[9] = {0};
+/* The rotation R with b_k ~ R a_k (least squares, Kabsch): R = U V^T from
+ * the SVD of sum b_k a_k^T (svd3's U and V are proper rotations). */
+static int kabsch(const acal_real (*a)[3], const acal_real (*b)[3], int n, acal_real R[9]) {
+  acal_real S[9] = {0}, U[9], s[3], V[9];
   for (int k = 0; k < n; k++)
     for (int x = 0; x < 3; x++)
-      for (int y = 0; y < 3; y++) S[3 * x + y] += a[k][x] * b[k][y];
-  const acal_real xx = S[0], xy = S[1], xz = S[2], yx = S[3], yy = S[4], yz = S[5], zx = S[6], zy = S[7], zz = S[8];
-  acal_real Nm[16] = {xx + yy + zz, yz - zy, zx - xz, xy - yx,
-                      yz - zy, xx - yy - zz, xy + yx, zx + xz,
-                      zx - xz, xy + yx, -xx + yy - zz, yz + zy,
-                      xy - yx, zx + xz, yz + zy, -xx - yy + zz};
-  acal_real ev[4], V[16];
-  acal_sym_eig(4, Nm, ev, V);
-  acal_real q[4] = {V[3], V[7], V[11], V[15]};
-  acal_real nq = R_SQRT(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-  if (!(nq > 0)) return -1;
-  for (int k = 0; k < 4; k++) q[k] /= nq;
-  acal_rot_from_quat(q, R);
+      for (int y = 0; y < 3; y++) S[3 * x + y] += b[k][x] * a[k][y];
+  svd3(S, U, s, V);
+  if (!(s[1] > 0)) return -1;
+  acal_mat3_mult(U, V, R);
   return 0;
 }
 
@@ -439,36 +419,7 @@ static int refit_rotation(acal_start_work *w, acal_real Rcg[9]) {
     memcpy(b[n], s->robot_w, sizeof b[n]);
     n++;
   }
-  return n >= 2 ? horn((const acal_real(*)[3])a, (const acal_real(*)[3])b, n, Rcg) : -1;
-}
-
-/* t_cg with the points fixed (all observations): X_cj = W X + b0 + C t is
- * linear in t, as in Lemma 1 b).  0 or -1. */
-static int solve_t(const acal_problem *p, acal_result *res) {
-  acal_real Nt[9] = {0}, bt[3] = {0}, zero[3] = {0, 0, 0}, Ni[9];
-  const acal_camera *cam = &res->camera;
-  acal_station_frame f;
-  int last = -1;
-  for (int k = 0; k < p->num_obs; k++) {
-    const acal_obs *ob = &p->obs[k];
-    acal_station_frame_update(res->R_cg, zero, p->stations[ob->station].R_g0j, p->stations[ob->station].t_g0j,
-                              ob->station, &last, &f);
-    acal_real a[3];
-    acal_mat3_vec(f.W, res->X[ob->point], a);
-    for (int x = 0; x < 3; x++) a[x] += f.b[x];
-    acal_real xn[2] = {(ob->u - cam->u0) / cam->fx, (ob->v - cam->v0) / cam->fy};
-    for (int r = 0; r < 2; r++) {
-      acal_real row[3], rhs = a[r] - xn[r] * a[2];
-      for (int x = 0; x < 3; x++) row[x] = xn[r] * f.C[6 + x] - f.C[3 * r + x];
-      for (int x = 0; x < 3; x++) {
-        for (int y = 0; y < 3; y++) Nt[3 * x + y] += row[x] * row[y];
-        bt[x] += row[x] * rhs;
-      }
-    }
-  }
-  if (acal_sym3_inverse(Nt, Ni)) return -1;
-  acal_mat3_vec(Ni, bt, res->t_cg);
-  return 0;
+  return n >= 2 ? kabsch((const acal_real(*)[3])a, (const acal_real(*)[3])b, n, Rcg) : -1;
 }
 
 static void gather_pair(const acal_problem *p, acal_start_work *w, int ref, int j, int *n) {
@@ -498,18 +449,10 @@ static acal_status finish(const acal_problem *p, acal_start_work *w, const intr 
   const acal_real athr = misfit * 2 > 3 * DEG ? misfit * 2 : 3 * DEG;
   acal_real Rbest[9], bsum = 0;
   int bn = -1;
-  int npairs = w->num * (w->num - 1) / 2, tries = npairs < 100 ? npairs : 100;
+  int tries = 4 * w->num * (w->num - 1) < 150 ? 4 * w->num * (w->num - 1) : 150; /* random pairs */
   for (int t = 0; t < tries; t++) {
-    int a, b;
-    if (npairs <= 100) { /* every pair: a < b by index t */
-      a = 0;
-      int r = t;
-      while (r >= w->num - 1 - a) { r -= w->num - 1 - a; a++; }
-      b = a + 1 + r;
-    } else {
-      a = rng_below(w, w->num);
-      do b = rng_below(w, w->num); while (b == a);
-    }
+    int a = rng_below(w, w->num), b = rng_below(w, w->num);
+    if (a == b) continue;
     const acal_start_station *sa = &w->st[a], *sb = &w->st[b];
     acal_real cr[3];
     acal_vec3_cross(sa->robot_w, sb->robot_w, cr);
@@ -521,7 +464,7 @@ static acal_status finish(const acal_problem *p, acal_start_work *w, const intr 
         acal_rot_to_axis_angle(sb->cand_R[cbi], va[1]);
         memcpy(vb[0], sa->robot_w, sizeof vb[0]);
         memcpy(vb[1], sb->robot_w, sizeof vb[1]);
-        if (horn((const acal_real(*)[3])va, (const acal_real(*)[3])vb, 2, Rh)) continue;
+        if (kabsch((const acal_real(*)[3])va, (const acal_real(*)[3])vb, 2, Rh)) continue;
         int n = agreement(w, Rh, athr, &sum);
         if (n > bn || (n == bn && sum < bsum)) { bn = n; bsum = sum; memcpy(Rbest, Rh, sizeof Rh); }
       }
@@ -577,35 +520,16 @@ static acal_status finish(const acal_problem *p, acal_start_work *w, const intr 
       if (acal_start_triangulate(p, res, i)) return ACAL_ERR_POINT_SEEN_RARELY;
     acal_real t0[3];
     memcpy(t0, res->t_cg, sizeof t0);
-    if (solve_t(p, res)) break;
+    if (acal_start_solve_t(p, NULL, 0, 0, res) <= 0) break;
     acal_real d[3] = {res->t_cg[0] - t0[0], res->t_cg[1] - t0[1], res->t_cg[2] - t0[2]};
     if (acal_vec3_norm(d) <= R_C(1e-4) * (acal_vec3_norm(t0) + 1)) break;
   }
   for (int i = 0; i < N; i++)
     if (acal_start_triangulate(p, res, i)) return ACAL_ERR_POINT_SEEN_RARELY;
-  acal_status st = acal_start_check_front(p, res);
+  acal_status st = acal_start_check_front(p, res, NULL);
   if (st) return st;
   acal_rot_to_rpy(res->R_cg, res->rpy);
   return ACAL_OK;
-}
-
-/* Mean squared image residual of a start (no distortion), px^2; huge if a
- * point is behind a camera. */
-static acal_real start_cost(const acal_problem *p, const acal_result *res) {
-  acal_station_frame f;
-  int last = -1;
-  acal_real c = 0;
-  for (int k = 0; k < p->num_obs; k++) {
-    const acal_obs *ob = &p->obs[k];
-    acal_station_frame_update(res->R_cg, res->t_cg, p->stations[ob->station].R_g0j, p->stations[ob->station].t_g0j,
-                              ob->station, &last, &f);
-    acal_real ub, vb;
-    if (acal_project(&res->camera, &f, res->X[ob->point], &ub, &vb)) return R_HUGE;
-    ub -= ob->u - res->camera.u0;
-    vb -= ob->v - res->camera.v0;
-    c += ub * ub + vb * vb;
-  }
-  return c / (acal_real)(p->num_obs > 0 ? p->num_obs : 1);
 }
 
 acal_status acal_start_rotated(const acal_problem *p, const acal_options *o, acal_workspace *ws, acal_result *res) {
@@ -617,7 +541,7 @@ acal_status acal_start_rotated(const acal_problem *p, const acal_options *o, aca
   res->model = o->model;
   res->num_points = p->num_points;
   acal_start_work *w = &ws->start;
-  w->rng = 0x5eed5eed12345ull ^ (uint64_t)p->num_obs;
+  w->rng = 0x5eed1234u ^ (uint32_t)p->num_obs;
   const int N = p->num_points, S = p->num_stations;
   {
     int32_t total[ACAL_MAX_POINTS];
@@ -644,7 +568,7 @@ acal_status acal_start_rotated(const acal_problem *p, const acal_options *o, aca
   if (ref < 0) return ACAL_ERR_START_FEW_COMMON_POINTS;
   sm->reference_station = ref;
 
-  /* the most rotated stations that share enough points with it */
+  /* the (first ACAL_MAX_START_STATIONS) rotated stations that share enough points with it */
   w->num = 0;
   acal_real maxrot = 0;
   for (int j = 0; j < S; j++) {
@@ -654,28 +578,23 @@ acal_status acal_start_rotated(const acal_problem *p, const acal_options *o, aca
     acal_rot_to_axis_angle(R, wv);
     acal_real ang = acal_vec3_norm(wv);
     if (ang > maxrot) maxrot = ang;
-    if (ang < 2 * DEG) continue; /* no rotation information */
-    int pos = w->num < ACAL_MAX_START_STATIONS ? w->num : ACAL_MAX_START_STATIONS - 1;
-    if (w->num == ACAL_MAX_START_STATIONS && acal_vec3_norm(w->st[pos].robot_w) >= ang) continue;
-    while (pos > 0 && acal_vec3_norm(w->st[pos - 1].robot_w) < ang) { w->st[pos] = w->st[pos - 1]; pos--; }
-    memset(&w->st[pos], 0, sizeof w->st[pos]);
-    w->st[pos].station = j;
-    memcpy(w->st[pos].robot_w, wv, sizeof wv);
-    if (w->num < ACAL_MAX_START_STATIONS) w->num++;
+    if (ang < 2 * DEG || w->num == ACAL_MAX_START_STATIONS) continue; /* no rotation information, or full */
+    acal_start_station *s = &w->st[w->num++];
+    memset(s, 0, sizeof *s);
+    s->station = j;
+    memcpy(s->robot_w, wv, sizeof wv);
   }
   sm->start_rotation_deg = maxrot / DEG;
   if (w->num < 2 || maxrot < 5 * DEG) return ACAL_ERR_START_ROTATIONS_SMALL;
-  { /* spread of the axes: second principal value of sum a a^T */
-    acal_real C[9] = {0}, ev[3], V[9];
-    for (int a = 0; a < w->num; a++) {
-      acal_real ax[3], n = acal_vec3_norm(w->st[a].robot_w);
-      for (int k = 0; k < 3; k++) ax[k] = w->st[a].robot_w[k] / n;
-      for (int x = 0; x < 3; x++)
-        for (int y = 0; y < 3; y++) C[3 * x + y] += ax[x] * ax[y];
+  { /* spread of the axes: the largest angle from the first station's (either sign) */
+    acal_real sp = 0, *a0 = w->st[0].robot_w;
+    for (int a = 1; a < w->num; a++) {
+      acal_real cr[3], *aj = w->st[a].robot_w;
+      acal_vec3_cross(a0, aj, cr);
+      acal_real x = acal_vec3_norm(cr) / (acal_vec3_norm(a0) * acal_vec3_norm(aj));
+      if (x > sp) sp = x;
     }
-    acal_sym_eig(3, C, ev, V);
-    acal_real sp = ev[1] / (ev[2] > 0 ? ev[2] : 1);
-    sm->start_axis_spread_deg = R_ASIN(R_SQRT(sp > 0 ? (sp < 1 ? sp : 1) : 0)) / DEG;
+    sm->start_axis_spread_deg = R_ASIN(sp < 1 ? sp : 1) / DEG;
     if (sm->start_axis_spread_deg < 3) return ACAL_ERR_START_AXES_PARALLEL;
   }
 
@@ -742,11 +661,12 @@ acal_status acal_start_rotated(const acal_problem *p, const acal_options *o, aca
   K.f = fb;
   acal_status st = finish(p, w, &K, ref, res, sm, cb);
   if (rival < R_HUGE && rival <= R_C(1.5) * cb + R_C(0.1) * DEG) {
-    acal_real c1 = st == ACAL_OK ? start_cost(p, res) : R_HUGE;
+    acal_real c1 = R_HUGE, c2 = R_HUGE;
+    if (st == ACAL_OK) acal_start_check_front(p, res, &c1);
     acal_summary keep = *sm;
     K.f = frival; /* into res too: the first is made again if it wins (no second result to hold) */
     acal_status st2 = finish(p, w, &K, ref, res, sm, cb);
-    acal_real c2 = st2 == ACAL_OK ? start_cost(p, res) : R_HUGE;
+    if (st2 == ACAL_OK) acal_start_check_front(p, res, &c2);
     if (!(c2 < R_HUGE) && !(c1 < R_HUGE)) return st;
     if (c1 < R_HUGE && c2 < R_HUGE && c1 <= R_C(1.02) * c2 && c2 <= R_C(1.02) * c1) return ACAL_ERR_START_FOCAL_AMBIGUOUS;
     if (c2 < c1) {
@@ -781,7 +701,7 @@ acal_status acal_start_guess(const acal_problem *p, const acal_options *o, acal_
   memcpy(res->t_cg, o->guess_t_cg, sizeof res->t_cg);
   for (int i = 0; i < p->num_points; i++)
     if (acal_start_triangulate(p, res, i)) return ACAL_ERR_POINT_SEEN_RARELY;
-  acal_status st = acal_start_check_front(p, res);
+  acal_status st = acal_start_check_front(p, res, NULL);
   if (st) return st;
   acal_rot_to_rpy(res->R_cg, res->rpy);
   res->summary.start_used = ACAL_START_GUESS;

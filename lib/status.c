@@ -39,11 +39,11 @@ const char *acal_strerror(acal_status s) {
     case ACAL_ERR_CAN_CRC: return "CAN segmented message: CRC mismatch (message dropped)";
     case ACAL_ERR_TIMEOUT: return "timed out waiting for the robot or the camera";
     case ACAL_ERR_DEVICE: return "device error: a CAN, camera or GPIO device failed or vanished";
-    case ACAL_ERR_START_FEW_COMMON_POINTS: return "no two stations see 8 or more points together: too few for the start from rotated stations";
-    case ACAL_ERR_START_ROTATIONS_SMALL: return "start from rotated stations: the rotations are too small to tell the focal length (rotate by 10 deg or more)";
-    case ACAL_ERR_START_AXES_PARALLEL: return "start from rotated stations: all rotation axes are (nearly) parallel (rotate about a second axis)";
-    case ACAL_ERR_START_FOCAL_AMBIGUOUS: return "start from rotated stations: the rotation angles fit two focal lengths alike (larger rotations, or give a focal-length hint)";
-    case ACAL_ERR_START_INCONSISTENT: return "start from rotated stations: the correspondences fit no camera motions consistent with the robot's (wrong point ids or pose convention?)";
+    case ACAL_ERR_START_FEW_COMMON_POINTS: return "no two stations see 8 points together";
+    case ACAL_ERR_START_ROTATIONS_SMALL: return "rotations too small to tell the focal length";
+    case ACAL_ERR_START_AXES_PARALLEL: return "rotation axes all (nearly) parallel";
+    case ACAL_ERR_START_FOCAL_AMBIGUOUS: return "rotation angles fit two focal lengths alike";
+    case ACAL_ERR_START_INCONSISTENT: return "point tracks fit no camera motion consistent with the robot's";
     case ACAL_STATUS_COUNT: break;
   }
   return "unknown status";

@@ -163,8 +163,8 @@ typedef struct acal_point_block {
   int32_t nobs;
 } acal_point_block;
 
-/* Stations the rotated start uses at most (the ones that share 8 or more
- * points with its reference and rotate the most). */
+/* Stations the rotated start uses at most (the first that share 8 or more
+ * points with its reference and are rotated against it). */
 #ifndef ACAL_MAX_START_STATIONS
 #define ACAL_MAX_START_STATIONS 32
 #endif
@@ -182,7 +182,7 @@ typedef struct acal_start_station {
 } acal_start_station;
 
 typedef struct acal_start_work {
-  uint64_t rng;                             /* RANSAC's generator (splitmix64), seeded per call */
+  uint32_t rng;                             /* RANSAC's generator (xorshift32), seeded per call */
   int32_t num;                              /* stations in st[] */
   acal_start_station st[ACAL_MAX_START_STATIONS];
   acal_real corr[ACAL_MAX_POINTS][4];       /* the pair being fitted: u_ref v_ref u v by point */
