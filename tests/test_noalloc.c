@@ -57,6 +57,19 @@ static void test_calibration_allocates_nothing(void) {
     CHECK(st == ACAL_OK, "variant %d: %s", variant, acal_strerror(st));
     CHECK(calls == 0, "variant %d: %ld allocator calls during a calibration", variant, (long)calls);
   }
+  /* the start from rotated stations */
+  c.motions = SIM_ROTATED; c.model = ACAL_MODEL_RADIAL;
+  CHECK(sim_generate(&c, &P, &TRUTH, err, sizeof err) == 0, "sim rotated");
+  {
+    acal_options o;
+    acal_options_default(&o);
+    calls = 0;
+    watching = 1;
+    acal_status st = acal_calibrate(&P, &o, &WS, &RES);
+    watching = 0;
+    CHECK(st == ACAL_OK && RES.summary.start_used == ACAL_START_ROTATED, "rotated: %s", acal_strerror(st));
+    CHECK(calls == 0, "rotated start: %ld allocator calls during a calibration", (long)calls);
+  }
   /* the session reader too */
   static const char text[] = "acal-session 1\nimage 640 480\npose 0 1 2 3 1 0 0 0\nobs 0 0 1.5 2.5\n";
   calls = 0;
