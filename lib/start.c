@@ -439,7 +439,7 @@ acal_status acal_calibrate(const acal_problem *p, const acal_options *o,
       acal_status sr = acal_start_rotated(p, o, ws, res);
       res->summary.translations = tr;
       res->summary.compounds = co;
-      if (sr != ACAL_ERR_START_FEW_COMMON_POINTS) st = sr;
+      if (sr != ACAL_ERR_START_FEW_COMMON_POINTS && sr != ACAL_ERR_NOT_BUILT) st = sr;
     }
   }
   if (st == ACAL_OK && !o->skip_refinement) {

@@ -37,6 +37,7 @@
 enum { MIN_COMMON = 8, COARSE = 60, FINE = 21 };
 
 /* xorshift32, the workspace's state (cheap on a 32-bit MCU) */
+#if ACAL_ROTATED_START
 static int rng_below(acal_start_work *w, int n) {
   uint32_t x = w->rng;
   x ^= x << 13; x ^= x >> 17; x ^= x << 5;
@@ -683,6 +684,13 @@ acal_status acal_start_rotated(const acal_problem *p, const acal_options *o, aca
   sm->start_used = ACAL_START_ROTATED;
   return ACAL_OK;
 }
+
+#else
+acal_status acal_start_rotated(const acal_problem *p, const acal_options *o, acal_workspace *ws, acal_result *res) {
+  if (!p || !o || !ws || !res) return ACAL_ERR_ARGUMENT;
+  return ACAL_ERR_NOT_BUILT;
+}
+#endif
 
 acal_status acal_start_guess(const acal_problem *p, const acal_options *o, acal_workspace *ws, acal_result *res) {
   if (!p || !o || !ws || !res || !p->finished || !acal_model_name(o->model)) return ACAL_ERR_ARGUMENT;

@@ -342,24 +342,25 @@ static void test_relocation(void) {
  * was not initialised with the library's ACAL_ABI is refused, untouched.
  * tests/test_install.sh links a program built with another frame limit. */
 static void test_abi(void) {
-  const uint32_t lim[10] = {(uint32_t)sizeof(acal_real), ACAL_MAX_POINTS, ACAL_MAX_STATIONS, ACAL_MAX_OBS,
+  enum { NL = 12 };
+  const uint32_t lim[NL] = {(uint32_t)sizeof(acal_real), ACAL_MAX_POINTS, ACAL_MAX_STATIONS, ACAL_MAX_OBS,
                             ACAL_MAX_FRAME_WIDTH, ACAL_MAX_FRAME_HEIGHT, ACAL_MAX_RUNS, ACAL_MAX_EDGE,
-                            ACAL_MAX_TRACKS, ACAL_RELOCATE_TRACKS};
-#define ABI_OF(l) ACAL_ABI_OF(l[0], l[1], l[2], l[3], l[4], l[5], l[6], l[7], l[8], l[9])
+                            ACAL_MAX_TRACKS, ACAL_RELOCATE_TRACKS, ACAL_MAX_START_STATIONS, ACAL_ROTATED_START};
+#define ABI_OF(l) ACAL_ABI_OF(l[0], l[1], l[2], l[3], l[4], l[5], l[6], l[7], l[8], l[9], l[10], l[11])
   CHECK(ABI_OF(lim) == ACAL_ABI, "ACAL_ABI is the fingerprint of this build's limits");
-  for (int k = 0; k < 10; k++)
+  for (int k = 0; k < NL; k++)
     for (int c = 0; c < 4; c++) {
-      uint32_t l[10];
+      uint32_t l[NL];
       memcpy(l, lim, sizeof l);
       l[k] = c == 0 ? l[k] + 1 : c == 1 ? l[k] * 2 : c == 2 ? l[k] / 2 : l[k] - 1;
       if (l[k] != lim[k]) CHECK(ABI_OF(l) != ACAL_ABI, "limit %d changed from %u to %u: same fingerprint", k, lim[k], l[k]);
     }
-  uint32_t vga[10];
+  uint32_t vga[NL];
   memcpy(vga, lim, sizeof vga);
   vga[4] = 640; vga[5] = 480; vga[6] = 2048; /* docs/tracking.md's 640 x 480 build */
   CHECK(ABI_OF(vga) != ACAL_ABI, "640 x 480 build has the default's fingerprint");
   vga[0] = (uint32_t)(sizeof(acal_real) == 4 ? 8 : 4);
-  memcpy(vga + 1, lim + 1, sizeof(uint32_t) * 9);
+  memcpy(vga + 1, lim + 1, sizeof(uint32_t) * (NL - 1));
   CHECK(ABI_OF(vga) != ACAL_ABI, "the other precision has this one's fingerprint");
 #undef ABI_OF
   static acal_detect_work w; /* zero: not initialised */

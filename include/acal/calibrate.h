@@ -171,9 +171,6 @@ typedef uint32_t acal_obs_index;
 #endif
 /* Stations the rotated start uses at most (the first that share 8 or more
  * points with its reference and are rotated against it). */
-#ifndef ACAL_MAX_START_STATIONS
-#define ACAL_MAX_START_STATIONS 32
-#endif
 #define ACAL_START_SAMPLES 8
 
 /* One station of the rotated start: its image-to-image model against the
@@ -219,7 +216,9 @@ typedef struct acal_workspace {
   acal_obs_index obs_order[ACAL_MAX_OBS];
   acal_obs_index station_start[ACAL_MAX_STATIONS + 1];
   int32_t num_clusters;
+#if ACAL_ROTATED_START
   acal_start_work start;                            /* the rotated start's scratch */
+#endif
 } acal_workspace;
 
 /* 1 if observation k (index into acal_problem.obs) was rejected as an outlier. */

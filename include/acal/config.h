@@ -61,6 +61,23 @@ typedef double acal_real;
 #define ACAL_RELOCATE_TRACKS 16
 #endif
 
+/* The start from rotated stations (lib/start_rotated.c): 1 builds it, 0
+ * leaves it out (8 KiB of flash and its workspace; a firmware running the
+ * active procedure makes pure translations and needs only the closed-form
+ * start).  ACAL_MAX_START_STATIONS bounds the stations it uses. */
+#ifndef ACAL_ROTATED_START
+#define ACAL_ROTATED_START 1
+#endif
+#ifndef ACAL_MAX_START_STATIONS
+#define ACAL_MAX_START_STATIONS 32
+#endif
+
+#if ACAL_ROTATED_START != 0 && ACAL_ROTATED_START != 1
+#error "ACAL_ROTATED_START must be 0 or 1"
+#endif
+#if ACAL_MAX_START_STATIONS < 2 || ACAL_MAX_START_STATIONS > 65535
+#error "ACAL_MAX_START_STATIONS must be in 2..65535"
+#endif
 #if ACAL_MAX_POINTS < 1 || ACAL_MAX_POINTS > 65535
 #error "ACAL_MAX_POINTS must be in 1..65535"
 #endif
@@ -86,12 +103,14 @@ typedef double acal_real;
  * (xor, then multiply by an odd prime); every round is a bijection of the
  * running hash, so a change of any single value always changes the result. */
 #define ACAL_ABI_MIX(h, x) ((((uint32_t)(h)) ^ (uint32_t)(x)) * 16777619u)
-#define ACAL_ABI_OF(real_size, points, stations, obs, frame_w, frame_h, runs, edge, tracks, relocate) \
-  ACAL_ABI_MIX(ACAL_ABI_MIX(ACAL_ABI_MIX(ACAL_ABI_MIX(ACAL_ABI_MIX(ACAL_ABI_MIX(ACAL_ABI_MIX( \
-  ACAL_ABI_MIX(ACAL_ABI_MIX(ACAL_ABI_MIX(2166136261u, real_size), points), stations), obs), \
-  frame_w), frame_h), runs), edge), tracks), relocate)
+#define ACAL_ABI_OF(real_size, points, stations, obs, frame_w, frame_h, runs, edge, tracks, relocate, start_st, \
+                    rotated)                                                                                     \
+  ACAL_ABI_MIX(ACAL_ABI_MIX(ACAL_ABI_MIX(ACAL_ABI_MIX(ACAL_ABI_MIX(ACAL_ABI_MIX(ACAL_ABI_MIX(ACAL_ABI_MIX( \
+  ACAL_ABI_MIX(ACAL_ABI_MIX(ACAL_ABI_MIX(ACAL_ABI_MIX(2166136261u, real_size), points), stations), obs), \
+  frame_w), frame_h), runs), edge), tracks), relocate), start_st), rotated)
 #define ACAL_ABI \
   ACAL_ABI_OF(sizeof(acal_real), ACAL_MAX_POINTS, ACAL_MAX_STATIONS, ACAL_MAX_OBS, ACAL_MAX_FRAME_WIDTH, \
-              ACAL_MAX_FRAME_HEIGHT, ACAL_MAX_RUNS, ACAL_MAX_EDGE, ACAL_MAX_TRACKS, ACAL_RELOCATE_TRACKS)
+              ACAL_MAX_FRAME_HEIGHT, ACAL_MAX_RUNS, ACAL_MAX_EDGE, ACAL_MAX_TRACKS, ACAL_RELOCATE_TRACKS, \
+              ACAL_MAX_START_STATIONS, ACAL_ROTATED_START)
 
 #endif

@@ -15,22 +15,25 @@ status=0
 report=$out/report.txt
 mkdir -p "$out"
 : > "$report"
-for cfg in m4f-float-Os m4f-float-O2 m7-double-Os m7-double-O2; do
+for cfg in m4f-float-Os m4f-float-O2 m7-double-Os m7-double-O2 m4f-float-Os-closed; do
   case $cfg in m4f*) arch=$M4F;; *) arch=$M7;; esac
-  opt=-${cfg##*-}
+  # -closed: the firmware that runs the active procedure, which makes its own
+  # pure translations and so is built without the start from rotated stations
+  lim=$LIMITS
+  case $cfg in *-closed) lim="$LIMITS -DACAL_ROTATED_START=0"; opt=-Os;; *) opt=-${cfg##*-};; esac
   d=$out/$cfg
   rm -rf "$d"; mkdir -p "$d"
   for f in lib/*.c; do
     "$CC" $arch $opt -std=c11 -Wall -Wextra -Werror -ffunction-sections -fdata-sections -fstack-usage \
-      -Iinclude $LIMITS -c "$f" -o "$d/$(basename "$f" .c).o"
+      -Iinclude $lim -c "$f" -o "$d/$(basename "$f" .c).o"
   done
   arm-none-eabi-ar rcs "$d/libactivecal.a" "$d"/*.o
   # static RAM a calibration needs: the three caller-owned structs
   printf '#include "acal/acal.h"\nacal_problem p; acal_workspace w; acal_result r;\n' > "$d/ram.c"
-  "$CC" $arch $opt -std=c11 -Iinclude $LIMITS -fno-common -c "$d/ram.c" -o "$d/ram.obj"
+  "$CC" $arch $opt -std=c11 -Iinclude $lim -fno-common -c "$d/ram.c" -o "$d/ram.obj"
   ram=$(arm-none-eabi-size "$d/ram.obj" | awk 'NR == 2 {print $2 + $3}')
   {
-    echo "== $cfg ($CC $opt, ACAL_MAX_POINTS=16 ACAL_MAX_STATIONS=256 ACAL_MAX_OBS=2048)"
+    echo "== $cfg ($CC $opt,$(echo "$lim" | sed "s/-D/ /g"))"
     arm-none-eabi-size "$d"/*.o | awk 'NR == 1 {printf "%-16s %8s %8s %8s\n", "object", "text", "data", "bss"; next}
       {n = $6; sub(".*/", "", n); printf "%-16s %8d %8d %8d\n", n, $1, $2, $3; t += $1; dd += $2; b += $3}
       END {printf "%-16s %8d %8d %8d   (flash %d bytes = %.1f KiB)\n", "total", t, dd, b, t + dd, (t + dd) / 1024}'
@@ -44,12 +47,13 @@ for cfg in m4f-float-Os m4f-float-O2 m7-double-Os m7-double-O2; do
   extra=$(printf '%s\n' "$ext" | grep -vE '^(sqrtf?|fabsf?|sinf?|cosf?|sincosf?|atan2f?|asinf?|acosf?|powf?|logf?|expf?|mem(set|cpy|move|cmp)|strlen|__aeabi_.*|__stack_chk_fail)$' | grep -v '^$' || true)
   echo "external symbols: $(echo $ext)" >> "$report"
   if [ -n "$extra" ]; then echo "FAIL $cfg: the library needs $(echo $extra)" >> "$report"; status=1; fi
-  if [ "$cfg" = m4f-float-Os ]; then
-    flash=$(arm-none-eabi-size "$d"/*.o | awk 'NR > 1 {t += $1 + $2} END {print t}')
+  flash=$(arm-none-eabi-size "$d"/*.o | awk 'NR > 1 {t += $1 + $2} END {print t}')
+  if [ "$cfg" = m4f-float-Os-closed ]; then
     if [ "$flash" -gt 49152 ]; then echo "FAIL budget: flash $flash > 49152" >> "$report"; status=1; fi
     if [ "$ram" -gt 65536 ]; then echo "FAIL budget: static RAM $ram > 65536" >> "$report"; status=1; fi
-    echo "budget (M4F float -Os): flash $flash <= 49152, static RAM $ram <= 65536" >> "$report"
+    echo "budget (M4F float -Os, the procedure's firmware without the rotated start): flash $flash <= 49152, static RAM $ram <= 65536; the whole library: flash $full_flash, static RAM $full_ram" >> "$report"
   fi
+  [ "$cfg" = m4f-float-Os ] && full_flash=$flash full_ram=$ram
   echo >> "$report"
 done
 cat "$report"
