@@ -27,14 +27,14 @@ EIGEN_INC ?= /usr/include/eigen3
 LIB_SRC := $(wildcard lib/*.c)
 LIB_OBJ := $(LIB_SRC:lib/%.c=$(B)/obj/%.o)
 SAN_OBJ := $(LIB_SRC:lib/%.c=$(B)/san/obj/%.o)
-TOOLS := acal-sim acal-calibrate acal-mc acal-compare acal-plan acal-active acal-export acal-report acal-render acal-track acal-bench-track acal-canmsg
+TOOLS := acal-sim acal-calibrate acal-mc acal-compare acal-plan acal-active acal-export acal-report acal-render acal-track acal-bench-track acal-canmsg acal-poses
 ifeq ($(REAL),double)
   TOOLS += acal-bench
 endif
 DAEMONS := acald acal-robotsim
-C_TOOLS := acal-sim acal-calibrate acal-mc acal-compare acal-plan acal-active acal-export acal-report acal-render acal-track acal-canmsg
-TOOL_COMMON := tools/common.c tools/sim.c tools/plan_io.c tools/tsai.c tools/render.c
-TOOL_HDR := tools/common.h tools/sim.h tools/plan_io.h tools/tsai.h tools/render.h
+C_TOOLS := acal-sim acal-calibrate acal-mc acal-compare acal-plan acal-active acal-export acal-report acal-render acal-track acal-canmsg acal-poses
+TOOL_COMMON := tools/common.c tools/sim.c tools/plan_io.c tools/tsai.c tools/render.c tools/poses.c
+TOOL_HDR := tools/common.h tools/sim.h tools/plan_io.h tools/tsai.h tools/render.h tools/poses.h
 HDR := $(wildcard include/acal/*.h) $(wildcard lib/*.h)
 UNIT_TESTS := test_model test_session test_solver test_reliability test_identify test_plan test_active test_blob test_can
 
