@@ -29,7 +29,7 @@ LIB_OBJ := $(LIB_SRC:lib/%.c=$(B)/obj/%.o)
 SAN_OBJ := $(LIB_SRC:lib/%.c=$(B)/san/obj/%.o)
 TOOLS := acal-sim acal-calibrate acal-mc acal-compare acal-plan acal-active acal-export acal-report acal-render acal-track acal-bench-track acal-canmsg acal-poses
 ifeq ($(REAL),double)
-  TOOLS += acal-bench
+  TOOLS += acal-bench acal-collect
 endif
 DAEMONS := acald acal-robotsim
 C_TOOLS := acal-sim acal-calibrate acal-mc acal-compare acal-plan acal-active acal-export acal-report acal-render acal-track acal-canmsg acal-poses
@@ -66,6 +66,16 @@ $(B)/bin/acal-bench: tools/acal-bench.cpp tools/bench_float.h $(TOOL_COMMON) $(T
 	$(CC) $(CFLAGS) $(TOOL_CFLAGS) -c tools/sim.c -o $(B)/obj/tools-sim.o
 	$(CXX) -std=c++17 -O2 -g -Wall -Wextra -Iinclude -Itools -isystem $(EIGEN_INC) $(REALDEF) $(HOST_LIMITS) -DNDEBUG \
 	  $< $(B)/obj/tools-sim.o $(B)/obj/bench-float.o $(B)/libactivecal.a -lceres -lglog -lm -o $@
+# acal-collect: images and pose files to sessions; OpenCV 4 (with aruco) and
+# the AprilTag library, host only.
+OPENCV_LIBS := -lopencv_aruco -lopencv_calib3d -lopencv_features2d -lopencv_flann -lopencv_imgcodecs -lopencv_imgproc -lopencv_core
+$(B)/bin/acal-collect: tools/acal-collect.cpp tools/poses.c tools/poses.h $(B)/libactivecal.a
+	@mkdir -p $(dir $@)
+	@test -f /usr/include/opencv4/opencv2/aruco.hpp || { echo "$@ needs OpenCV 4 with aruco: libopencv-dev, libopencv-contrib-dev (make deps)"; exit 1; }
+	@test -f /usr/include/apriltag/apriltag.h || { echo "$@ needs the AprilTag library: libapriltag-dev (make deps)"; exit 1; }
+	$(CC) $(CFLAGS) $(TOOL_CFLAGS) -c tools/poses.c -o $(B)/obj/tools-poses.o
+	$(CXX) -std=c++17 $(CFLAGS) $(WARN) -Iinclude -Itools -isystem /usr/include/opencv4 $(REALDEF) $(HOST_LIMITS) \
+	  $< $(B)/obj/tools-poses.o $(B)/libactivecal.a $(OPENCV_LIBS) -lapriltag -lm -o $@
 # ---- the Linux port layer and the programs that use it (libgpiod 1.6) ----
 PORT_SRC := $(wildcard port/linux/*.c)
 PORT_HDR := port/linux/acal_linux.h

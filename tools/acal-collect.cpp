@@ -1,0 +1,643 @@
+// acal-collect: a real recording (images + the robot's pose file) as a
+// session: features found in every image, labelled the same way at every
+// station, joined with the poses.  Images are decoded and the boards detected
+// by OpenCV (imgcodecs, calib3d, aruco) and AprilTags by the AprilTag
+// library; the dots of circle grids and of "dots" by activecal's own blob
+// detector (lib/blob.c), as on the robot.
+#include <opencv2/aruco.hpp>
+#include <opencv2/aruco/charuco.hpp>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+#include <string>
+#include <vector>
+extern "C" {
+#include <apriltag/apriltag.h>
+#include <apriltag/tag16h5.h>
+#include <apriltag/tag25h9.h>
+#include <apriltag/tag36h11.h>
+#include <apriltag/tagCircle21h7.h>
+#include <apriltag/tagStandard41h12.h>
+#include "acal/acal.h"
+#include "poses.h"
+}
+
+static const char *usage =
+  "usage: acal-collect --features SPEC --poses FILE --pose-format F --units m|mm\n"
+  "                    [--mount eye-in-hand|eye-to-hand] [-o SESSION] IMAGE...\n"
+  "Find features in every image, label them the same way at every station and\n"
+  "write a session (interfaces.md): line k of the pose file is the robot's\n"
+  "T_bg (base <- flange) when the k-th image was taken.  With --pose-format\n"
+  "ic-yaml, cal_data.yaml pairs poses and images, and the images may be omitted.\n"
+  "\n"
+  "  --features SPEC   what to find:\n"
+  "    chessboard:COLSxROWS    inner corners; id r*COLS + c; the square at ids\n"
+  "                            0, 1, COLS, COLS+1 is black; a board that looks the\n"
+  "                            same turned by 180 (or 90) degrees is labelled by the\n"
+  "                            robot's rotations (camera and flange turn by the same\n"
+  "                            angles), and a station where that cannot tell is dropped\n"
+  "    charuco:COLSxROWS:DICT  squares (e.g. charuco:5x7:DICT_6X6_250); id = ChArUco\n"
+  "                            corner id (r*(COLS-1) + c)\n"
+  "    apriltag:FAMILY         tags anywhere in the cell (tag36h11, tag25h9, tag16h5,\n"
+  "                            tagCircle21h7, tagStandard41h12): corners k = 0..3 and\n"
+  "                            the centre k = 4 of tag t are point 5*t + k\n"
+  "    circlegrid:COLSxROWS    ROS-Industrial modified circle grid: the big dot is\n"
+  "                            id (ROWS-1)*COLS (bottom left, ids read like a book)\n"
+  "    dots                    unlabelled dark dots: numbered in the first image,\n"
+  "                            followed by tracking (consecutive images must be close);\n"
+  "                            an ambiguous correspondence drops the dot or the station\n"
+  "  --poses FILE      the robot's pose file (ic-yaml: cal_data.yaml or its folder)\n"
+  "  --pose-format F   " POSE_FORMATS_HELP " (see acal-poses --help)\n"
+  "  --units m|mm      unit of the pose file's positions (no default)\n"
+  "  --mount M         eye-in-hand (default: camera on the flange) or eye-to-hand\n"
+  "                    (camera fixed, features on the flange)\n"
+  "  --gate PX         dots: largest image motion between consecutive images\n"
+  "                    (default: 0.4 x the closest spacing of the dots)\n"
+  "  -o SESSION        the session file (default: standard output)\n"
+  "  -h, --help        this text\n"
+  "Images: PNG, JPEG, BMP, TIFF, PGM; 8 or 16 bit; colour is read as grey.\n"
+  "Per image, what was found and dropped is printed to standard error.\n"
+  "Exit status: 0 session written, 1 no usable station (nothing found),\n"
+  "2 bad input (unreadable image, size or count mismatch, bad pose file) or\n"
+  "bad arguments.\n";
+
+static const char *prog = "acal-collect";
+
+struct Pt { int id; double u, v; };
+
+enum Kind { CHESSBOARD, CHARUCO, APRILTAG, CIRCLEGRID, DOTS };
+struct Spec { Kind kind; int cols = 0, rows = 0; std::string name; };
+
+static int parse_size(const std::string &s, int *c, int *r) {
+  char x;
+  int n = 0;
+  return sscanf(s.c_str(), "%d%c%d%n", c, &x, r, &n) == 3 && (x == 'x' || x == 'X') && n == (int)s.size() && *c >= 2 &&
+         *r >= 2 && *c <= 200 && *r <= 200 ? 0 : -1;
+}
+
+static int parse_spec(const std::string &s, Spec *sp) {
+  size_t a = s.find(':');
+  std::string kind = s.substr(0, a), rest = a == std::string::npos ? "" : s.substr(a + 1);
+  if (kind == "dots" && rest.empty()) { sp->kind = DOTS; return 0; }
+  if (kind == "apriltag" && !rest.empty()) { sp->kind = APRILTAG; sp->name = rest; return 0; }
+  if (kind == "chessboard" || kind == "circlegrid") {
+    sp->kind = kind == "chessboard" ? CHESSBOARD : CIRCLEGRID;
+    return parse_size(rest, &sp->cols, &sp->rows);
+  }
+  if (kind == "charuco") {
+    size_t b = rest.find(':');
+    if (b == std::string::npos) return -1;
+    sp->kind = CHARUCO;
+    sp->name = rest.substr(b + 1);
+    return parse_size(rest.substr(0, b), &sp->cols, &sp->rows);
+  }
+  return -1;
+}
+
+// ---- activecal's blob detector: the one place that sets it up ----
+static acal_detect_work blob_work;
+static acal_blob blob_buf[8192];
+static int find_blobs(const cv::Mat &g, acal_centre_method centre, std::vector<acal_blob> &out, std::string &why) {
+  acal_detect_options o;
+  acal_detect_options_default(&o);
+  o.centre = centre;
+  acal_frame f = {g.data, g.cols, g.rows, (int)g.step, 0, 0};
+  int n = 0;
+  acal_detect_stats st;
+  acal_status s = acal_detect(&f, &o, &blob_work, blob_buf, (int)(sizeof blob_buf / sizeof blob_buf[0]), &n, &st);
+  if (s && s != ACAL_ERR_BLOB_LIMIT) { why = acal_strerror(s); return -1; }
+  out.assign(blob_buf, blob_buf + n);
+  return 0;
+}
+
+// ---- circle grid (ROS-Industrial modified circle grid) ----
+static int find_circlegrid(const Spec &sp, const cv::Mat &g, std::vector<Pt> &pts, std::string &why) {
+  std::vector<acal_blob> b;
+  // the ellipse centre: a grid's dots are large enough for the edge fit, and
+  // it does not depend on the illumination across the dot
+  if (find_blobs(g, ACAL_CENTRE_ELLIPSE, b, why)) return -1;
+  std::vector<cv::Point2f> c;
+  for (auto &x : b) c.emplace_back((float)x.u, (float)x.v);
+  std::vector<cv::Point2f> grid;
+  if (c.size() < (size_t)(sp.cols * sp.rows)) {
+    why = std::to_string(c.size()) + " dots found, the grid has " + std::to_string(sp.cols * sp.rows);
+    return -1;
+  }
+  // Specks and print (small blobs) can spoil the grid search: retry without
+  // the blobs much smaller than the median.
+  std::vector<double> area;
+  for (auto &x : b) area.push_back(x.area);
+  std::nth_element(area.begin(), area.begin() + area.size() / 2, area.end());
+  double med = area[area.size() / 2];
+  bool ok = false;
+  for (double keep : {0.0, 0.3, 0.5}) {
+    std::vector<cv::Point2f> cand;
+    for (auto &x : b) if (x.area >= keep * med) cand.emplace_back((float)x.u, (float)x.v);
+    if (cand.size() < (size_t)(sp.cols * sp.rows)) break;
+    ok = cv::findCirclesGrid(cv::Mat(cand), cv::Size(sp.cols, sp.rows), grid, cv::CALIB_CB_SYMMETRIC_GRID, nullptr) &&
+         grid.size() == (size_t)(sp.cols * sp.rows);
+    if (ok) break;
+  }
+  if (!ok) {
+    why = std::to_string(c.size()) + " dots found, but no " + std::to_string(sp.cols) + "x" + std::to_string(sp.rows) + " grid among them (a dot lost at the image border, or dots merged?)";
+    return -1;
+  }
+  // Back from OpenCV's float copies to the blobs (double centres, areas).
+  std::vector<int> bi(grid.size());
+  for (size_t k = 0; k < grid.size(); k++) {
+    double best = 1e30;
+    for (size_t m = 0; m < b.size(); m++) {
+      double d = std::hypot(b[m].u - grid[k].x, b[m].v - grid[k].y);
+      if (d < best) { best = d; bi[k] = (int)m; }
+    }
+  }
+  // OpenCV's order is row-major in its own (r, c); find the symmetry of the
+  // grid that puts the big dot at the bottom left (r = ROWS-1, c = 0) with a
+  // right-handed (unmirrored: the camera sees the printed side) order.
+  int C = sp.cols, R = sp.rows;
+  auto at = [&](int r, int cc) -> const acal_blob & { return b[bi[r * C + cc]]; };
+  int corners[4][2] = {{0, 0}, {0, C - 1}, {R - 1, 0}, {R - 1, C - 1}};
+  int big = 0;
+  double areas[4];
+  for (int k = 0; k < 4; k++) areas[k] = at(corners[k][0], corners[k][1]).area;
+  for (int k = 1; k < 4; k++) if (areas[k] > areas[big]) big = k;
+  double second = 0;
+  for (int k = 0; k < 4; k++) if (k != big) second = std::max(second, areas[k]);
+  if (areas[big] < 1.4 * second) {
+    char m[160];
+    snprintf(m, sizeof m, "no big origin dot at a grid corner (largest corner dot %.0f px, next %.0f px)", areas[big], second);
+    why = m;
+    return -1;
+  }
+  // Candidate maps (r', c') -> OpenCV (r, c): the 8 symmetries (4 if not square).
+  struct Map { int rr, rc, cr, cc, r0, c0; };
+  std::vector<Map> maps;
+  for (int t = 0; t < 8; t++) {
+    bool swap = t & 4;
+    if (swap && R != C) continue;
+    int sr = (t & 1) ? -1 : 1, sc = (t & 2) ? -1 : 1;
+    Map m;
+    if (!swap) m = {sr, 0, 0, sc, sr < 0 ? R - 1 : 0, sc < 0 ? C - 1 : 0};
+    else m = {0, sc, sr, 0, sc < 0 ? R - 1 : 0, sr < 0 ? C - 1 : 0};
+    maps.push_back(m);
+  }
+  for (const Map &m : maps) {
+    auto src = [&](int r, int cc, int *orr, int *occ) { *orr = m.r0 + m.rr * r + m.rc * cc; *occ = m.c0 + m.cr * r + m.cc * cc; };
+    int br, bc;
+    src(R - 1, 0, &br, &bc);
+    if (br != corners[big][0] || bc != corners[big][1]) continue;
+    int r0, c0, r1, c1, r2, c2;
+    src(0, 0, &r0, &c0); src(0, 1, &r1, &c1); src(1, 0, &r2, &c2);
+    const acal_blob &p0 = at(r0, c0), &pc = at(r1, c1), &pr = at(r2, c2);
+    double cross = (pc.u - p0.u) * (pr.v - p0.v) - (pc.v - p0.v) * (pr.u - p0.u);
+    if (cross <= 0) continue; // mirrored
+    pts.clear();
+    for (int r = 0; r < R; r++)
+      for (int cc = 0; cc < C; cc++) {
+        int a, d;
+        src(r, cc, &a, &d);
+        pts.push_back({r * C + cc, (double)at(a, d).u, (double)at(a, d).v});
+      }
+    return 0;
+  }
+  why = "the grid's labelling could not be made right-handed with the big dot at the bottom left";
+  return -1;
+}
+
+// ---- ChArUco (OpenCV 4.6 aruco contrib) ----
+static int dict_by_name(const std::string &n) {
+  static const std::map<std::string, int> d = {
+    {"DICT_4X4_50", cv::aruco::DICT_4X4_50}, {"DICT_4X4_100", cv::aruco::DICT_4X4_100},
+    {"DICT_4X4_250", cv::aruco::DICT_4X4_250}, {"DICT_4X4_1000", cv::aruco::DICT_4X4_1000},
+    {"DICT_5X5_50", cv::aruco::DICT_5X5_50}, {"DICT_5X5_100", cv::aruco::DICT_5X5_100},
+    {"DICT_5X5_250", cv::aruco::DICT_5X5_250}, {"DICT_5X5_1000", cv::aruco::DICT_5X5_1000},
+    {"DICT_6X6_50", cv::aruco::DICT_6X6_50}, {"DICT_6X6_100", cv::aruco::DICT_6X6_100},
+    {"DICT_6X6_250", cv::aruco::DICT_6X6_250}, {"DICT_6X6_1000", cv::aruco::DICT_6X6_1000},
+    {"DICT_7X7_50", cv::aruco::DICT_7X7_50}, {"DICT_7X7_100", cv::aruco::DICT_7X7_100},
+    {"DICT_7X7_250", cv::aruco::DICT_7X7_250}, {"DICT_7X7_1000", cv::aruco::DICT_7X7_1000},
+    {"DICT_ARUCO_ORIGINAL", cv::aruco::DICT_ARUCO_ORIGINAL}};
+  auto it = d.find(n);
+  return it == d.end() ? -1 : it->second;
+}
+
+struct Charuco {
+  cv::Ptr<cv::aruco::Dictionary> dict;
+  cv::Ptr<cv::aruco::CharucoBoard> board;
+  cv::Ptr<cv::aruco::DetectorParameters> par;
+};
+
+static int find_charuco(const Spec &sp, const Charuco &ch, const cv::Mat &g, std::vector<Pt> &pts, std::string &why) {
+  std::vector<std::vector<cv::Point2f>> mc, rej;
+  std::vector<int> mid;
+  cv::aruco::detectMarkers(g, ch.dict, mc, mid, ch.par, rej);
+  if (mid.empty()) { why = "no " + sp.name + " marker found"; return -1; }
+  // the board's layout finds the markers the first pass missed
+  cv::aruco::refineDetectedMarkers(g, ch.board, mc, mid, rej);
+  std::vector<cv::Point2f> cc;
+  std::vector<int> cid;
+  cv::aruco::interpolateCornersCharuco(mc, mid, g, ch.board, cc, cid);
+  if (cid.empty()) { why = std::to_string(mid.size()) + " markers found, but no ChArUco corner between them"; return -1; }
+  // OpenCV 4.6's interpolated corners lie 0.5 px right of and below the
+  // saddle points (measured on a drawn board; cornerSubPix itself is exact):
+  // refine them again, with a window of a quarter of the markers' side.
+  double side = 0;
+  for (auto &m : mc) side += cv::norm(m[0] - m[1]) / (double)mc.size();
+  int w = std::max(2, std::min(10, (int)(side / 4)));
+  cv::cornerSubPix(g, cc, cv::Size(w, w), cv::Size(-1, -1), cv::TermCriteria(cv::TermCriteria::EPS | cv::TermCriteria::COUNT, 100, 1e-4));
+  for (size_t k = 0; k < cid.size(); k++) pts.push_back({cid[k], cc[k].x, cc[k].y});
+  return 0;
+}
+
+// ---- chessboard ----
+// The corners in OpenCV's order, made right-handed in the image.
+static int find_chessboard(const Spec &sp, const cv::Mat &g, std::vector<cv::Point2f> &c, std::string &why) {
+  cv::Size ps(sp.cols, sp.rows);
+  bool ok = cv::findChessboardCornersSB(g, ps, c, cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_EXHAUSTIVE | cv::CALIB_CB_ACCURACY);
+  if (!ok) {
+    // the classic detector with sub-pixel refinement, where the sector-based one fails
+    ok = cv::findChessboardCorners(g, ps, c, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE);
+    if (ok) {
+      double sp_min = 1e30;
+      for (int r = 0; r < sp.rows; r++)
+        for (int k = 0; k + 1 < sp.cols; k++) sp_min = std::min(sp_min, (double)cv::norm(c[r * sp.cols + k] - c[r * sp.cols + k + 1]));
+      int w = std::max(2, std::min(9, (int)(sp_min / 2) - 1));
+      cv::cornerSubPix(g, c, cv::Size(w, w), cv::Size(-1, -1),
+                       cv::TermCriteria(cv::TermCriteria::EPS | cv::TermCriteria::COUNT, 100, 1e-4));
+    }
+  }
+  if (!ok) { why = "no " + std::to_string(sp.cols) + "x" + std::to_string(sp.rows) + " chessboard (inner corners) found"; return -1; }
+  return 0;
+}
+
+// Labellings of a corner grid: (r, c) -> index into OpenCV's corners.
+static int grid_src(int t, int R, int C, int r, int c) {
+  // t: 0 identity, 1 turned 180, 2/3 turned +-90 (square grids only)
+  switch (t) {
+  case 0: return r * C + c;
+  case 1: return (R - 1 - r) * C + (C - 1 - c);
+  case 2: return c * C + (C - 1 - r);
+  default: return (R - 1 - c) * C + r;
+  }
+}
+
+// ---- AprilTag (the AprilTag library) ----
+struct Family { const char *name; apriltag_family_t *(*create)(); void (*destroy)(apriltag_family_t *); };
+static const Family families[] = {
+  {"tag36h11", tag36h11_create, tag36h11_destroy}, {"tag25h9", tag25h9_create, tag25h9_destroy},
+  {"tag16h5", tag16h5_create, tag16h5_destroy}, {"tagCircle21h7", tagCircle21h7_create, tagCircle21h7_destroy},
+  {"tagStandard41h12", tagStandard41h12_create, tagStandard41h12_destroy}};
+
+static int find_apriltags(apriltag_detector_t *td, const cv::Mat &g, std::vector<Pt> &pts, std::string &why, int *ntags) {
+  image_u8_t im = {g.cols, g.rows, (int32_t)g.step, g.data};
+  zarray_t *det = apriltag_detector_detect(td, &im);
+  *ntags = zarray_size(det);
+  for (int k = 0; k < zarray_size(det); k++) {
+    apriltag_detection_t *d;
+    zarray_get(det, k, &d);
+    // The library's pixel centres are at +0.5 (pixel x covers [x, x+1]);
+    // interfaces.md puts them at integers.
+    for (int m = 0; m < 4; m++) pts.push_back({5 * d->id + m, d->p[m][0] - 0.5, d->p[m][1] - 0.5});
+    pts.push_back({5 * d->id + 4, d->c[0] - 0.5, d->c[1] - 0.5});
+  }
+  apriltag_detections_destroy(det);
+  if (pts.empty()) { why = "no tag found"; return -1; }
+  return 0;
+}
+
+// ---- images ----
+static int load_grey(const std::string &path, cv::Mat &g, std::string &why) {
+  cv::Mat m;
+  try {
+    m = cv::imread(path, cv::IMREAD_GRAYSCALE | cv::IMREAD_ANYDEPTH);
+  } catch (const cv::Exception &e) { why = e.what(); return -1; }
+  if (m.empty()) {
+    FILE *f = fopen(path.c_str(), "rb");
+    why = f ? "not an image OpenCV can read (PNG, JPEG, BMP, TIFF, PGM)" : std::string(strerror(errno));
+    if (f) fclose(f);
+    return -1;
+  }
+  if (m.depth() == CV_8U) { g = m; return 0; }
+  double lo, hi;
+  cv::minMaxLoc(m, &lo, &hi);
+  // 16 bit (often 10-12 significant bits): scale the used range to 8 bit
+  m.convertTo(g, CV_8U, hi > 0 ? 255.0 / hi : 1.0);
+  return 0;
+}
+
+// ---- the chessboard's ambiguous turns, by the robot's rotations ----
+static double rot_angle(const cv::Matx33d &R) {
+  double c = (cv::trace(R) - 1) / 2;
+  return std::acos(std::max(-1.0, std::min(1.0, c)));
+}
+
+struct Station { int image; std::vector<Pt> pts; std::vector<cv::Point2f> raw; std::vector<int> cand; };
+
+// For each station, pick among its candidate labellings the one whose camera
+// rotation from the first station has the flange's rotation angle (hand-eye:
+// A X = X B keeps the angle).  Camera poses by a planar calibration of the
+// raw detections (each view has its own board pose, so the raw labels need
+// not agree).  Returns the number of stations dropped.
+static int resolve_turns(const Spec &sp, std::vector<Station> &st, const std::vector<tool_pose> &poses, cv::Size sz, bool verbose) {
+  int R = sp.rows, C = sp.cols, dropped = 0;
+  std::vector<std::vector<cv::Point3f>> obj;
+  std::vector<std::vector<cv::Point2f>> img;
+  std::vector<cv::Point3f> board;
+  for (int r = 0; r < R; r++)
+    for (int c = 0; c < C; c++) board.emplace_back((float)c, (float)r, 0.f);
+  for (auto &s : st) { obj.push_back(board); img.push_back(s.raw); }
+  if (st.size() < 3) {
+    for (auto &s : st) s.cand.resize(1);
+    fprintf(stderr, "%s: warning: the board looks the same turned by 180 degrees and only %zu stations found it: "
+            "the labelling cannot be checked by the robot's rotations; the first candidate is kept\n", prog, st.size());
+    return 0;
+  }
+  cv::Mat K, D;
+  std::vector<cv::Mat> rv, tv;
+  cv::calibrateCamera(obj, img, sz, K, D, rv, tv);
+  std::vector<cv::Matx33d> Rc(st.size());
+  for (size_t k = 0; k < st.size(); k++) { cv::Mat Rm; cv::Rodrigues(rv[k], Rm); Rc[k] = cv::Matx33d(Rm); }
+  // Board frame of labelling t relative to the raw one: a turn about its normal.
+  auto turn = [&](int t) {
+    double a = t == 0 ? 0 : t == 1 ? CV_PI : t == 2 ? CV_PI / 2 : -CV_PI / 2;
+    return cv::Matx33d(std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a), 0, 0, 0, 1);
+  };
+  // Reference: station 0 with its first candidate; its own ambiguity is
+  // settled by the others agreeing (a wrong reference turns them all).
+  cv::Matx33d R0 = Rc[0] * turn(st[0].cand[0]);
+  const tool_pose &g0 = poses[st[0].image];
+  for (size_t k = 1; k < st.size(); k++) {
+    const tool_pose &gk = poses[st[k].image];
+    cv::Matx33d G0(g0.R), Gk(gk.R);
+    double flange = rot_angle(Gk.t() * G0);
+    double best = 1e9, next = 1e9;
+    int bt = -1;
+    for (int t : st[k].cand) {
+      double e = std::fabs(rot_angle((Rc[k] * turn(t)) * R0.t()) - flange);
+      if (e < best) { next = best; best = e; bt = t; }
+      else if (e < next) next = e;
+    }
+    if (st[k].cand.size() > 1 && !(best < 0.1 && next > 3 * best + 0.05)) {
+      fprintf(stderr, "%s: image %d: dropped: the board's turn is ambiguous (rotation angle mismatch %.2f vs %.2f deg "
+              "for the two labellings)\n", prog, st[k].image, best * 180 / CV_PI, next * 180 / CV_PI);
+      st[k].cand.clear();
+      dropped++;
+      continue;
+    }
+    if (verbose && st[k].cand.size() > 1)
+      fprintf(stderr, "%s: image %d: turn %d by the robot's rotation (angle mismatch %.3f deg, other %.1f deg)\n", prog,
+              st[k].image, bt, best * 180 / CV_PI, next * 180 / CV_PI);
+    st[k].cand.assign(1, bt);
+  }
+  st[0].cand.resize(1);
+  return dropped;
+}
+
+int main(int argc, char **argv) {
+  const char *spec_s = nullptr, *pose_path = nullptr, *fmt_s = nullptr, *units = nullptr, *out_path = nullptr;
+  bool eye_to_hand = false;
+  double gate = 0;
+  std::vector<std::string> images;
+  for (int k = 1; k < argc; k++) {
+    const char *a = argv[k], *v = k + 1 < argc ? argv[k + 1] : nullptr;
+    if (!strcmp(a, "-h") || !strcmp(a, "--help")) { fputs(usage, stdout); return 0; }
+    if (a[0] == '-' && a[1]) {
+      if (!v) { fprintf(stderr, "%s: %s needs a value or is unknown (see --help)\n", prog, a); return 2; }
+      k++;
+      if (!strcmp(a, "--features")) spec_s = v;
+      else if (!strcmp(a, "--poses")) pose_path = v;
+      else if (!strcmp(a, "--pose-format")) fmt_s = v;
+      else if (!strcmp(a, "--units")) units = v;
+      else if (!strcmp(a, "-o") || !strcmp(a, "--out")) out_path = v;
+      else if (!strcmp(a, "--gate")) {
+        char *e;
+        gate = strtod(v, &e);
+        if (*e || !(gate > 0 && gate < 1e4)) { fprintf(stderr, "%s: --gate expects a positive number of pixels, not '%s'\n", prog, v); return 2; }
+      } else if (!strcmp(a, "--mount")) {
+        if (!strcmp(v, "eye-to-hand")) eye_to_hand = true;
+        else if (strcmp(v, "eye-in-hand")) { fprintf(stderr, "%s: --mount expects eye-in-hand or eye-to-hand, not '%s'\n", prog, v); return 2; }
+      } else { fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a); return 2; }
+    } else images.push_back(a);
+  }
+  Spec sp;
+  if (!spec_s) { fprintf(stderr, "%s: --features is required (see --help)\n", prog); return 2; }
+  if (parse_spec(spec_s, &sp)) {
+    fprintf(stderr, "%s: --features '%s': expected chessboard:COLSxROWS, charuco:COLSxROWS:DICT, apriltag:FAMILY, "
+            "circlegrid:COLSxROWS or dots (COLS, ROWS 2..200)\n", prog, spec_s);
+    return 2;
+  }
+  pose_format fmt;
+  double mm;
+  if (!pose_path || !fmt_s) { fprintf(stderr, "%s: --poses FILE and --pose-format F are required (see --help)\n", prog); return 2; }
+  if (pose_format_parse(fmt_s, &fmt)) { fprintf(stderr, "%s: --pose-format expects %s, not '%s'\n", prog, POSE_FORMATS_HELP, fmt_s); return 2; }
+  if (!units) { fprintf(stderr, "%s: --units m or --units mm is required: the pose file does not say which\n", prog); return 2; }
+  if (pose_units_parse(units, &mm)) { fprintf(stderr, "%s: --units expects m or mm, not '%s'\n", prog, units); return 2; }
+
+  // detectors
+  Charuco ch;
+  apriltag_detector_t *td = nullptr;
+  apriltag_family_t *fam = nullptr;
+  const Family *family = nullptr;
+  if (sp.kind == CHARUCO) {
+    int d = dict_by_name(sp.name);
+    if (d < 0) { fprintf(stderr, "%s: unknown ArUco dictionary '%s' (e.g. DICT_6X6_250, DICT_4X4_50, DICT_ARUCO_ORIGINAL)\n", prog, sp.name.c_str()); return 2; }
+    ch.dict = cv::aruco::getPredefinedDictionary(d);
+    if ((sp.cols * sp.rows + 1) / 2 > ch.dict->bytesList.rows) {
+      fprintf(stderr, "%s: a %dx%d ChArUco board needs %d markers, %s has %d\n", prog, sp.cols, sp.rows, (sp.cols * sp.rows) / 2,
+              sp.name.c_str(), ch.dict->bytesList.rows);
+      return 2;
+    }
+    // square and marker sizes do not matter for the image corners
+    ch.board = cv::aruco::CharucoBoard::create(sp.cols, sp.rows, 1.0f, 0.5f, ch.dict);
+    ch.par = cv::aruco::DetectorParameters::create();
+  } else if (sp.kind == APRILTAG) {
+    for (const Family &f : families) if (sp.name == f.name) family = &f;
+    if (!family) {
+      fprintf(stderr, "%s: unknown AprilTag family '%s' (tag36h11, tag25h9, tag16h5, tagCircle21h7, tagStandard41h12)\n", prog, sp.name.c_str());
+      return 2;
+    }
+    fam = family->create();
+    td = apriltag_detector_create();
+    apriltag_detector_add_family(td, fam);
+    td->quad_decimate = 1; // full resolution: corner accuracy over speed
+    td->nthreads = 1;
+  }
+
+  tool_pose *pp = nullptr;
+  int np = pose_read(pose_path, fmt, mm, &pp);
+  if (np < 0) return 2;
+  std::vector<tool_pose> poses(pp, pp + np);
+  if (images.empty()) {
+    for (int k = 0; k < np; k++) {
+      if (!pp[k].image) {
+        fprintf(stderr, "%s: no images given%s\n", prog, fmt == POSE_IC_YAML ? " and cal_data.yaml names none" : " (see --help)");
+        return 2;
+      }
+      images.push_back(pp[k].image);
+    }
+  }
+  if ((int)images.size() != np) {
+    fprintf(stderr, "%s: %zu images but %d poses in %s: line k of the pose file must belong to the k-th image\n", prog,
+            images.size(), np, pose_path);
+    return 2;
+  }
+  pose_check_units(stderr, prog, pp, np, units);
+
+  // detect
+  std::vector<Station> st;
+  cv::Size size(0, 0);
+  int bad = 0;
+  std::vector<cv::Point2f> prev; // dots: the tracks' last positions
+  std::vector<int> prev_ok;
+  for (size_t k = 0; k < images.size(); k++) {
+    cv::Mat g;
+    std::string why;
+    const char *name = images[k].c_str();
+    if (load_grey(images[k], g, why)) { fprintf(stderr, "%s: %s: unreadable: %s\n", prog, name, why.c_str()); bad = 1; continue; }
+    if (size.width == 0) size = g.size();
+    else if (g.size() != size) {
+      fprintf(stderr, "%s: %s: %dx%d, but the first image is %dx%d: one camera, one image size\n", prog, name, g.cols, g.rows,
+              size.width, size.height);
+      bad = 1;
+      continue;
+    }
+    Station s;
+    s.image = (int)k;
+    int rc = -1;
+    std::string found;
+    if (sp.kind == CIRCLEGRID) {
+      rc = find_circlegrid(sp, g, s.pts, why);
+      if (!rc) found = "circle grid, " + std::to_string(s.pts.size()) + " dots";
+    } else if (sp.kind == CHARUCO) {
+      rc = find_charuco(sp, ch, g, s.pts, why);
+      if (!rc) found = std::to_string(s.pts.size()) + " of " + std::to_string((sp.cols - 1) * (sp.rows - 1)) + " ChArUco corners";
+    } else if (sp.kind == CHESSBOARD) {
+      rc = find_chessboard(sp, g, s.raw, why);
+      if (!rc) {
+        // right-handed (the camera sees the printed side): mirror OpenCV's order if needed
+        int C = sp.cols;
+        cv::Point2f a = s.raw[1] - s.raw[0], b = s.raw[C] - s.raw[0];
+        if (a.x * b.y - a.y * b.x < 0)
+          for (int r = 0; r < sp.rows; r++) std::reverse(s.raw.begin() + r * C, s.raw.begin() + (r + 1) * C);
+        // candidate turns that keep the grid, then the square colours
+        for (int t = 0; t < (sp.cols == sp.rows ? 4 : 2); t++) {
+          auto P = [&](int r, int c) { return s.raw[grid_src(t, sp.rows, sp.cols, r, c)]; };
+          cv::Point2f q0 = (P(0, 0) + P(0, 1) + P(1, 0) + P(1, 1)) * 0.25f, q1 = (P(0, 1) + P(0, 2) + P(1, 1) + P(1, 2)) * 0.25f;
+          int x0 = cvRound(q0.x), y0 = cvRound(q0.y), x1 = cvRound(q1.x), y1 = cvRound(q1.y);
+          bool inside = x0 >= 0 && y0 >= 0 && x1 >= 0 && y1 >= 0 && x0 < g.cols && x1 < g.cols && y0 < g.rows && y1 < g.rows;
+          if (!inside || g.at<uint8_t>(y0, x0) < g.at<uint8_t>(y1, x1)) s.cand.push_back(t);
+        }
+        if (s.cand.empty()) { rc = -1; why = "the square colours fit no labelling (not a chessboard of this size?)"; }
+        else found = "chessboard, " + std::to_string(s.raw.size()) + " corners";
+      }
+    } else if (sp.kind == APRILTAG) {
+      int nt = 0;
+      rc = find_apriltags(td, g, s.pts, why, &nt);
+      if (!rc) found = std::to_string(nt) + " " + sp.name + " tags";
+    } else { // dots
+      std::vector<acal_blob> b;
+      if (find_blobs(g, ACAL_CENTRE_WEIGHTED, b, why)) rc = -1;
+      else if (b.empty()) { rc = -1; why = "no dots found"; }
+      else if (prev.empty()) {
+        for (size_t m = 0; m < b.size(); m++) s.pts.push_back({(int)m, (double)b[m].u, (double)b[m].v});
+        prev.clear();
+        for (auto &x : b) prev.emplace_back((float)x.u, (float)x.v);
+        prev_ok.assign(b.size(), 1);
+        rc = 0;
+        found = std::to_string(b.size()) + " dots, numbered 0.." + std::to_string(b.size() - 1);
+      } else {
+        // closest spacing of the tracked dots sets the default gate
+        double gp = gate;
+        if (gp <= 0) {
+          double dmin = 1e30;
+          for (size_t a = 0; a < prev.size(); a++)
+            for (size_t c = a + 1; c < prev.size(); c++) dmin = std::min(dmin, (double)cv::norm(prev[a] - prev[c]));
+          gp = 0.4 * dmin;
+        }
+        int lost = 0, amb = 0, ok = 0;
+        for (size_t i = 0; i < prev.size(); i++) {
+          int best = -1, count = 0;
+          double bd = 1e30;
+          for (size_t m = 0; m < b.size(); m++) {
+            double d = std::hypot(b[m].u - prev[i].x, b[m].v - prev[i].y);
+            if (d < gp) { count++; if (d < bd) { bd = d; best = (int)m; } }
+          }
+          // a blob claimed by two tracks is ambiguous for both
+          if (count == 1) {
+            for (size_t j = 0; j < prev.size() && count == 1; j++)
+              if (j != i && std::hypot(b[best].u - prev[j].x, b[best].v - prev[j].y) < gp) count = 2;
+          }
+          if (count == 0) lost++;
+          else if (count > 1) amb++;
+          else { s.pts.push_back({(int)i, (double)b[best].u, (double)b[best].v}); ok++; }
+        }
+        if (ok == 0) {
+          rc = -1;
+          char m[200];
+          snprintf(m, sizeof m, "%zu dots, none within the gate %.1f px of a track (%d lost, %d ambiguous): the images are too far "
+                   "apart to follow the dots (take images in between)", b.size(), gp, lost, amb);
+          why = m;
+        } else {
+          rc = 0;
+          for (auto &p : s.pts) prev[p.id] = cv::Point2f((float)p.u, (float)p.v);
+          char m[200];
+          snprintf(m, sizeof m, "%zu dots, %d followed; dropped: %d lost, %d ambiguous (gate %.1f px)", b.size(), ok, lost, amb, gp);
+          found = m;
+        }
+      }
+    }
+    if (rc) { fprintf(stderr, "%s: %s: dropped: %s\n", prog, name, why.c_str()); continue; }
+    fprintf(stderr, "%s: %s: %s\n", prog, name, found.c_str());
+    st.push_back(s);
+  }
+  if (bad) return 2;
+  if (sp.kind == CHESSBOARD && !st.empty()) {
+    bool ambiguous = false;
+    for (auto &s : st) ambiguous |= s.cand.size() > 1;
+    if (ambiguous) resolve_turns(sp, st, poses, size, false);
+    for (auto &s : st)
+      if (!s.cand.empty())
+        for (int r = 0; r < sp.rows; r++)
+          for (int c = 0; c < sp.cols; c++) {
+            const cv::Point2f &p = s.raw[grid_src(s.cand[0], sp.rows, sp.cols, r, c)];
+            s.pts.push_back({r * sp.cols + c, p.x, p.y});
+          }
+  }
+  std::vector<Station> used;
+  int max_id = 0;
+  for (auto &s : st)
+    if (!s.pts.empty()) {
+      used.push_back(s);
+      for (auto &p : s.pts) max_id = std::max(max_id, p.id);
+    }
+  if (used.empty()) {
+    fprintf(stderr, "%s: the features (%s) were found in none of the %zu images: no usable station\n", prog, spec_s, images.size());
+    return 1;
+  }
+  if (max_id >= ACAL_MAX_POINTS)
+    fprintf(stderr, "%s: warning: point id %d is beyond this build's ACAL_MAX_POINTS (%d): the session will not load "
+            "(fewer or lower-numbered tags, or a build with larger limits)\n", prog, max_id, ACAL_MAX_POINTS);
+  FILE *f = out_path ? fopen(out_path, "w") : stdout;
+  if (!f) { fprintf(stderr, "%s: %s: %s\n", prog, out_path, strerror(errno)); return 2; }
+  fprintf(f, "acal-session 1\n# acal-collect --features %s, poses %s (%s, %s)\n", spec_s, pose_path, fmt_s, units);
+  for (size_t j = 0; j < used.size(); j++) fprintf(f, "# station %zu: %s\n", j, images[used[j].image].c_str());
+  fprintf(f, "image %d %d\n", size.width, size.height);
+  if (eye_to_hand) fprintf(f, "mount eye-to-hand\n");
+  for (size_t j = 0; j < used.size(); j++) pose_write_line(f, (int)j, &poses[used[j].image]);
+  for (size_t j = 0; j < used.size(); j++) {
+    auto pts = used[j].pts;
+    std::sort(pts.begin(), pts.end(), [](const Pt &a, const Pt &b) { return a.id < b.id; });
+    for (auto &p : pts) fprintf(f, "obs %zu %d %.4f %.4f\n", j, p.id, p.u, p.v);
+  }
+  if (out_path && fclose(f)) { fprintf(stderr, "%s: %s: %s\n", prog, out_path, strerror(errno)); return 2; }
+  fprintf(stderr, "%s: %zu of %zu images used as stations\n", prog, used.size(), images.size());
+  if (td) { apriltag_detector_destroy(td); family->destroy(fam); }
+  pose_free(pp, np);
+  return 0;
+}
