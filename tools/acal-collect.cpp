@@ -368,34 +368,48 @@ static int resolve_turns(const Spec &sp, std::vector<Station> &st, const std::ve
     double a = t == 0 ? 0 : t == 1 ? CV_PI : t == 2 ? CV_PI / 2 : -CV_PI / 2;
     return cv::Matx33d(std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a), 0, 0, 0, 1);
   };
-  // Reference: station 0 with its first candidate; its own ambiguity is
-  // settled by the others agreeing (a wrong reference turns them all).
-  cv::Matx33d R0 = Rc[0] * turn(st[0].cand[0]);
-  const tool_pose &g0 = poses[st[0].image];
-  for (size_t k = 1; k < st.size(); k++) {
-    const tool_pose &gk = poses[st[k].image];
-    cv::Matx33d G0(g0.R), Gk(gk.R);
-    double flange = rot_angle(Gk.t() * G0);
-    double best = 1e9, next = 1e9;
-    int bt = -1;
-    for (int t : st[k].cand) {
-      double e = std::fabs(rot_angle((Rc[k] * turn(t)) * R0.t()) - flange);
-      if (e < best) { next = best; best = e; bt = t; }
-      else if (e < next) next = e;
+  // Station 0 keeps its first candidate (its own turn is a choice of the
+  // board's origin); every other station's turn must give each decided
+  // station's camera rotation the flange's angle.  Clear cases first: a
+  // station decided joins the references of the others.
+  std::vector<int> done(st.size(), 0);
+  st[0].cand.resize(1);
+  done[0] = 1;
+  for (bool progress = true; progress;) {
+    progress = false;
+    for (size_t k = 1; k < st.size(); k++) {
+      if (done[k]) continue;
+      double best = 1e9, next = 1e9;
+      int bt = -1;
+      for (int t : st[k].cand) {
+        double e = 0;
+        int ne = 0;
+        for (size_t m = 0; m < st.size(); m++) {
+          if (!done[m] || m == k) continue;
+          cv::Matx33d Gm(poses[st[m].image].R), Gk(poses[st[k].image].R);
+          double flange = rot_angle(Gk.t() * Gm);
+          e += std::fabs(rot_angle((Rc[k] * turn(t)) * (Rc[m] * turn(st[m].cand[0])).t()) - flange);
+          ne++;
+        }
+        e /= ne;
+        if (e < best) { next = best; best = e; bt = t; }
+        else if (e < next) next = e;
+      }
+      if (st[k].cand.size() > 1 && !(best < 0.1 && next > 3 * best + 0.05)) continue;
+      if (verbose) fprintf(stderr, "%s: image %d: turn %d by the robot's rotations (mismatch %.3f deg, other %.1f deg)\n", prog,
+                           st[k].image, bt, best * 180 / CV_PI, next * 180 / CV_PI);
+      st[k].cand.assign(1, bt);
+      done[k] = 1;
+      progress = true;
     }
-    if (st[k].cand.size() > 1 && !(best < 0.1 && next > 3 * best + 0.05)) {
-      fprintf(stderr, "%s: image %d: dropped: the board's turn is ambiguous (rotation angle mismatch %.2f vs %.2f deg "
-              "for the two labellings)\n", prog, st[k].image, best * 180 / CV_PI, next * 180 / CV_PI);
+  }
+  for (size_t k = 1; k < st.size(); k++)
+    if (!done[k]) {
+      fprintf(stderr, "%s: image %d: dropped: the board looks the same turned, and the robot's rotations do not tell "
+              "which way (camera and flange rotation angles agree for more than one labelling)\n", prog, st[k].image);
       st[k].cand.clear();
       dropped++;
-      continue;
     }
-    if (verbose && st[k].cand.size() > 1)
-      fprintf(stderr, "%s: image %d: turn %d by the robot's rotation (angle mismatch %.3f deg, other %.1f deg)\n", prog,
-              st[k].image, bt, best * 180 / CV_PI, next * 180 / CV_PI);
-    st[k].cand.assign(1, bt);
-  }
-  st[0].cand.resize(1);
   return dropped;
 }
 
@@ -494,7 +508,6 @@ int main(int argc, char **argv) {
   cv::Size size(0, 0);
   int bad = 0;
   std::vector<cv::Point2f> prev; // dots: the tracks' last positions
-  std::vector<int> prev_ok;
   for (size_t k = 0; k < images.size(); k++) {
     cv::Mat g;
     std::string why;
@@ -542,13 +555,16 @@ int main(int argc, char **argv) {
       if (!rc) found = std::to_string(nt) + " " + sp.name + " tags";
     } else { // dots
       std::vector<acal_blob> b;
+      rc = 0;
       if (find_blobs(g, ACAL_CENTRE_WEIGHTED, b, why)) rc = -1;
       else if (b.empty()) { rc = -1; why = "no dots found"; }
-      else if (prev.empty()) {
+      else if (prev.empty() && b.size() > ACAL_MAX_TRACKS) {
+        rc = -1;
+        why = std::to_string(b.size()) + " dots, more than this build follows (ACAL_MAX_TRACKS " + std::to_string(ACAL_MAX_TRACKS) + ")";
+      } else if (prev.empty()) {
         for (size_t m = 0; m < b.size(); m++) s.pts.push_back({(int)m, (double)b[m].u, (double)b[m].v});
         prev.clear();
         for (auto &x : b) prev.emplace_back((float)x.u, (float)x.v);
-        prev_ok.assign(b.size(), 1);
         rc = 0;
         found = std::to_string(b.size()) + " dots, numbered 0.." + std::to_string(b.size() - 1);
       } else {
@@ -560,31 +576,47 @@ int main(int argc, char **argv) {
             for (size_t c = a + 1; c < prev.size(); c++) dmin = std::min(dmin, (double)cv::norm(prev[a] - prev[c]));
           gp = 0.4 * dmin;
         }
+        // the library's relocation: the one image shift that carries the most
+        // dots onto exactly one blob each; a rival shift makes all ambiguous
+        static acal_tracker trk;
+        acal_tracker_init(&trk, nullptr);
+        trk.gate_px = (acal_real)gp;
+        std::vector<acal_real> ref(2 * prev.size());
+        for (size_t i = 0; i < prev.size(); i++) {
+          acal_tracker_add(&trk, &b[0], nullptr);
+          ref[2 * i] = prev[i].x; ref[2 * i + 1] = prev[i].y;
+        }
+        acal_tracker_relocate(&trk, b.data(), (int)b.size(), (const acal_real(*)[2])ref.data());
         int lost = 0, amb = 0, ok = 0;
         for (size_t i = 0; i < prev.size(); i++) {
-          int best = -1, count = 0;
-          double bd = 1e30;
-          for (size_t m = 0; m < b.size(); m++) {
-            double d = std::hypot(b[m].u - prev[i].x, b[m].v - prev[i].y);
-            if (d < gp) { count++; if (d < bd) { bd = d; best = (int)m; } }
-          }
-          // a blob claimed by two tracks is ambiguous for both
-          if (count == 1) {
-            for (size_t j = 0; j < prev.size() && count == 1; j++)
-              if (j != i && std::hypot(b[best].u - prev[j].x, b[best].v - prev[j].y) < gp) count = 2;
-          }
-          if (count == 0) lost++;
-          else if (count > 1) amb++;
-          else { s.pts.push_back({(int)i, (double)b[best].u, (double)b[best].v}); ok++; }
+          const acal_track &t = trk.track[i];
+          if (t.state == ACAL_TRACK_LOST) lost++;
+          else if (t.state == ACAL_TRACK_AMBIGUOUS) amb++;
+          else { s.pts.push_back({(int)i, (double)t.blob.u, (double)t.blob.v}); ok++; }
         }
-        if (ok == 0) {
+        // Close images carry (nearly) every dot still in view onto its blob;
+        // a part of them carried onto blobs is chance, not correspondence.
+        int inview = 0;
+        if (ok) {
+          std::vector<double> du, dv;
+          for (auto &p : s.pts) { du.push_back(p.u - prev[p.id].x); dv.push_back(p.v - prev[p.id].y); }
+          std::nth_element(du.begin(), du.begin() + du.size() / 2, du.end());
+          std::nth_element(dv.begin(), dv.begin() + dv.size() / 2, dv.end());
+          for (auto &q : prev) {
+            double u = q.x + du[du.size() / 2], v = q.y + dv[dv.size() / 2];
+            inview += u >= 3 && v >= 3 && u <= g.cols - 4 && v <= g.rows - 4;
+          }
+        }
+        if (ok == 0 || ok < 0.8 * inview) {
+          s.pts.clear();
           rc = -1;
-          char m[200];
-          snprintf(m, sizeof m, "%zu dots, none within the gate %.1f px of a track (%d lost, %d ambiguous): the images are too far "
-                   "apart to follow the dots (take images in between)", b.size(), gp, lost, amb);
+          char m[300];
+          snprintf(m, sizeof m, "%zu dots, only %d of the %d still in view followed within %.1f px (%d lost, %d ambiguous): "
+                   "too far from the previous image to tell which dot is which, not guessed (take images in between, "
+                   "or use a labelled target)", b.size(), ok, ok ? inview : (int)prev.size(), gp, lost, amb);
           why = m;
-        } else {
-          rc = 0;
+        }
+        if (rc == 0) {
           for (auto &p : s.pts) prev[p.id] = cv::Point2f((float)p.u, (float)p.v);
           char m[200];
           snprintf(m, sizeof m, "%zu dots, %d followed; dropped: %d lost, %d ambiguous (gate %.1f px)", b.size(), ok, lost, amb, gp);
