@@ -44,6 +44,7 @@ run "export" sh tests/test_export.sh build/bin
 run "report" sh tests/test_report.sh build/bin
 run "images" sh tests/test_images.sh build/bin
 run "poses" sh tests/test_poses.sh build/bin
+run "collect" sh tests/test_collect.sh build/bin
 run "realframes" sh tests/test_realframes.sh build/bin
 if out=$(sh port/mps2/cross.sh build-cross 2>&1); then
   echo "PASS cross/build-and-budget: $(printf '%s\n' "$out" | grep '^budget')"; pass=$((pass + 1))

@@ -29,15 +29,23 @@ static const char *usage =
   "  --reject-outliers    data snooping (Baarda's w-test), reject and re-solve;\n"
   "                       the rejected observations are listed in the JSON\n"
   "  --w-critical W       w-test critical value (default 3.29)\n"
+  "  --min-views N        drop (with a warning naming it) every point seen at fewer\n"
+  "                       than N stations (default 2) or from no baseline\n"
+  "  --max-sigma0 PX      fail (exit 1) if sigma0 exceeds PX (default 5): a fit that\n"
+  "                       poor means wrong poses or correspondences, not noise\n"
   "  --max-condition C    fail (exit 1) if the scaled reduced system's condition\n"
   "                       number exceeds C; weak parameters are always warned about\n"
   "  -h, --help           this text\n"
+  "A fit that hits the iteration limit, or gives an implausible focal length or\n"
+  "principal point, fails too, with the likely causes named (pose convention,\n"
+  "quaternion order, units, correspondences).\n"
   "Exit status: 0 calibrated, 1 calibration failed (reason on stderr),\n"
   "2 bad input (file:line: reason) or bad arguments.\n";
 
 static acal_problem problem;
 static acal_workspace ws;
 static acal_result res, truth;
+static int orig_id[ACAL_MAX_POINTS];
 
 #define R2D (180.0 / 3.14159265358979323846)
 
@@ -49,8 +57,8 @@ static void row(const char *name, double v, double s, int has_truth, double t, c
 
 int main(int argc, char **argv) {
   const char *prog = "acal-calibrate", *session = NULL, *out = NULL, *truth_path = NULL;
-  int json = 0, identify = 1;
-  double alpha = 0.01;
+  int json = 0, identify = 1, min_views = 2;
+  double alpha = 0.01, max_sigma0 = 5;
   acal_options o;
   acal_options_default(&o);
   for (int k = 1; k < argc; k++) {
@@ -67,6 +75,8 @@ int main(int argc, char **argv) {
     else if (!strcmp(a, "--translation-deg")) { NEED(); o.translation_max_deg = (acal_real)tool_arg_double(prog, a, v); }
     else if (!strcmp(a, "--reject-outliers")) o.reject_outliers = 1;
     else if (!strcmp(a, "--w-critical")) { NEED(); o.w_critical = (acal_real)tool_arg_double(prog, a, v); }
+    else if (!strcmp(a, "--min-views")) { NEED(); min_views = (int)tool_arg_long(prog, a, v, 1, ACAL_MAX_STATIONS); }
+    else if (!strcmp(a, "--max-sigma0")) { NEED(); max_sigma0 = tool_arg_double(prog, a, v); }
     else if (!strcmp(a, "--max-condition")) { NEED(); o.max_condition = (acal_real)tool_arg_double(prog, a, v); }
     else if (!strcmp(a, "--loss")) {
       NEED();
@@ -92,6 +102,9 @@ int main(int argc, char **argv) {
   }
   if (!session) { fprintf(stderr, "%s: no session file given\n%s", prog, usage); return 2; }
   if (tool_load_session(session, &problem)) return 2;
+  int n_session_points = problem.num_points;
+  int dropped = tool_drop_rare_points(stderr, prog, &problem, min_views, orig_id);
+  if (dropped < 0) return 1;
   int has_truth = 0;
   if (truth_path) {
     if (tool_read_result_json(truth_path, &truth)) return 2;
@@ -103,7 +116,22 @@ int main(int argc, char **argv) {
   if (st) {
     fprintf(stderr, "%s: %s: calibration failed: %s\n", prog, session, acal_strerror(st));
     if (st == ACAL_ERR_ILL_CONDITIONED) tool_print_weak(stderr, &res);
+    tool_explain_failure(stderr, &problem, &o, st);
     return 1;
+  }
+  if (!o.skip_refinement && tool_check_fit(stderr, prog, session, &problem, &res, max_sigma0)) return 1;
+  if (dropped > 0) { /* back to the session's point ids; the dropped points are null */
+    for (int i = n_session_points - 1, k = res.num_points - 1; i >= 0; i--) {
+      int keep = k >= 0 && orig_id[k] == i;
+      for (int m = 0; m < 3; m++) {
+        res.X[i][m] = keep ? res.X[k][m] : (acal_real)NAN;
+        res.sigma_X[i][m] = keep ? res.sigma_X[k][m] : (acal_real)NAN;
+      }
+      k -= keep;
+    }
+    res.num_points = n_session_points;
+    for (int k = 0; k < problem.num_obs; k++) problem.obs[k].point = (uint16_t)orig_id[problem.obs[k].point];
+    problem.num_points = n_session_points;
   }
   tool_print_weak(stderr, &res);
   if (out) {

@@ -259,10 +259,10 @@ static int find_charuco(const Spec &sp, const Charuco &ch, const cv::Mat &g, std
 // The corners in OpenCV's order, made right-handed in the image.
 static int find_chessboard(const Spec &sp, const cv::Mat &g, std::vector<cv::Point2f> &c, std::string &why) {
   cv::Size ps(sp.cols, sp.rows);
-  bool ok = cv::findChessboardCornersSB(g, ps, c, cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_EXHAUSTIVE | cv::CALIB_CB_ACCURACY);
+  bool ok = cv::findChessboardCornersSB(g, ps, c, cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_ACCURACY);
   if (!ok) {
     // the classic detector with sub-pixel refinement, where the sector-based one fails
-    ok = cv::findChessboardCorners(g, ps, c, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE);
+    ok = cv::findChessboardCorners(g, ps, c, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_FAST_CHECK);
     if (ok) {
       double sp_min = 1e30;
       for (int r = 0; r < sp.rows; r++)

@@ -30,6 +30,7 @@ int tool_load_session(const char *path, acal_problem *p) {
   if (!p->header_seen) { fprintf(stderr, "%s:1: %s\n", path, acal_strerror(ACAL_ERR_HEADER)); return -1; }
   st = acal_problem_finish(p);
   if (st) { fprintf(stderr, "%s:%d: %s\n", path, (int)p->line_no, acal_strerror(st)); return -1; }
+  tool_check_session_units(stderr, path, p);
   return 0;
 }
 
@@ -63,7 +64,8 @@ void tool_write_result_json(FILE *f, const acal_result *r, const acal_problem *p
   for (int k = 0; k < 3; k++) { if (k) fprintf(f, ", "); jnum(f, rad2deg(r->rpy[k])); }
   fprintf(f, "]},\n  \"points\": [");
   for (int i = 0; i < r->num_points; i++)
-    fprintf(f, "%s[%.6f, %.6f, %.6f]", i ? ", " : "", (double)r->X[i][0], (double)r->X[i][1], (double)r->X[i][2]);
+    if (isfinite((double)r->X[i][0])) fprintf(f, "%s[%.6f, %.6f, %.6f]", i ? ", " : "", (double)r->X[i][0], (double)r->X[i][1], (double)r->X[i][2]);
+    else fprintf(f, "%snull", i ? ", " : ""); /* a point dropped by the tool (--min-views) */
   fprintf(f, "]");
   if (with_sigma && r->has_covariance) {
     static const char *names[7] = {"u0", "v0", "fx", "fy", "k1", "p1", "p2"};
@@ -75,7 +77,8 @@ void tool_write_result_json(FILE *f, const acal_result *r, const acal_problem *p
     for (int k = 0; k < 3; k++) { if (k) fprintf(f, ", "); jnum(f, r->sigma_t[k]); }
     fprintf(f, "], \"points\": [");
     for (int i = 0; i < r->num_points; i++)
-      fprintf(f, "%s[%.6g, %.6g, %.6g]", i ? ", " : "", (double)r->sigma_X[i][0], (double)r->sigma_X[i][1], (double)r->sigma_X[i][2]);
+      if (isfinite((double)r->sigma_X[i][0])) fprintf(f, "%s[%.6g, %.6g, %.6g]", i ? ", " : "", (double)r->sigma_X[i][0], (double)r->sigma_X[i][1], (double)r->sigma_X[i][2]);
+      else fprintf(f, "%snull", i ? ", " : "");
     fprintf(f, "]},\n  \"sigma0_px\": "); jnum(f, r->summary.sigma0_px);
     fprintf(f, ",\n  \"rms_px\": "); jnum(f, r->summary.rms_px);
     fprintf(f, ",\n  \"iterations\": %d", r->summary.iterations);
@@ -420,4 +423,197 @@ int tool_sim_option(const char *prog, int argc, char **argv, int *k, sim_config 
     default: c->seed = (uint64_t)tool_arg_long(prog, a, v, 0, 0x7fffffffL); break;
   }
   return 1;
+}
+
+/* ---- the mistakes users make, in words ---- */
+
+/* Flange positions t of T_bg (mm) of the stations with a pose. */
+static int station_positions(const acal_problem *p, double (*t)[3], int *idx) {
+  int n = 0;
+  for (int j = 0; j < p->num_stations; j++) {
+    acal_real R[9], tt[3];
+    if (!p->stations[j].has_pose || acal_problem_pose(p, j, R, tt)) continue;
+    for (int k = 0; k < 3; k++) t[n][k] = (double)tt[k];
+    if (idx) idx[n] = j;
+    n++;
+  }
+  return n;
+}
+
+int tool_check_session_units(FILE *f, const char *path, const acal_problem *p) {
+  static double t[ACAL_MAX_STATIONS][3];
+  int n = station_positions(p, t, NULL);
+  double span = 0;
+  for (int a = 0; a < n; a++)
+    for (int b = a + 1; b < n; b++) {
+      double d = sqrt(pow(t[a][0] - t[b][0], 2) + pow(t[a][1] - t[b][1], 2) + pow(t[a][2] - t[b][2], 2));
+      if (d > span) span = d;
+    }
+  if (n < 2 || span >= 5) return 0;
+  fprintf(f, "%s: warning: the robot moves only %.3g mm over all %d stations: were the poses given in metres where "
+          "the session wants millimetres? (acal-poses/acal-collect --units m converts)\n", path, span, n);
+  return 1;
+}
+
+int tool_check_fit(FILE *f, const char *prog, const char *session, const acal_problem *p, const acal_result *r,
+                   double max_sigma0) {
+  const acal_summary *s = &r->summary;
+  const acal_camera *c = &r->camera;
+  double w = (double)p->width, h = (double)p->height, ratio = (double)(c->fx / c->fy);
+  char why[512] = "";
+  size_t n = 0;
+#define WHY(...) (n += (size_t)snprintf(why + n, n < sizeof why ? sizeof why - n : 0, __VA_ARGS__))
+  if (s->stop == ACAL_STOP_MAX_ITERATIONS) WHY("%sthe refinement hit its iteration limit (%d)", n ? "; " : "", s->iterations);
+  if (!(s->sigma0_px <= max_sigma0))
+    WHY("%ssigma0 %.3g px is more than %.3g px, many times what detected features allow", n ? "; " : "", (double)s->sigma0_px, max_sigma0);
+  if (!(c->fx > 0.1 * w && c->fx < 20 * w && c->fy > 0.1 * w && c->fy < 20 * w && ratio > 0.5 && ratio < 2))
+    WHY("%sthe focal length fx %.4g px, fy %.4g px is implausible for a %gx%g image", n ? "; " : "", (double)c->fx, (double)c->fy, w, h);
+  else if (!(c->u0 >= 0 && c->u0 <= w && c->v0 >= 0 && c->v0 <= h))
+    WHY("%sthe principal point (%.4g, %.4g) px lies outside the image", n ? "; " : "", (double)c->u0, (double)c->v0);
+  if (n) {
+    fprintf(f, "%s: %s: calibration failed: %s.  Likely causes: the pose convention (T_bg base <- flange expected; "
+            "inverted poses?), the quaternion order (qw qx qy qz in sessions; ROS writes qx qy qz qw: acal-poses "
+            "--pose-format xyz-qxyzw), or wrong correspondences (ids that differ between stations)\n", prog, session, why);
+    return 1;
+  }
+  /* points a few mm from the camera: the robot's motions were too small by 1000 */
+  static double z[ACAL_MAX_POINTS];
+  int m = 0;
+  for (int i = 0; i < r->num_points; i++)
+    if (isfinite((double)r->X[i][2])) z[m++] = fabs((double)r->X[i][2]);
+  for (int a = 1; a < m; a++)
+    for (int b = a; b > 0 && z[b - 1] > z[b]; b--) { double t = z[b]; z[b] = z[b - 1]; z[b - 1] = t; }
+  if (m && z[m / 2] < 20) {
+    fprintf(f, "%s: %s: calibration failed: the points come out %.3g mm from the camera (median depth): poses in "
+            "metres read as millimetres? (acal-poses/acal-collect --units m)\n", prog, session, z[m / 2]);
+    return 1;
+  }
+#undef WHY
+  return 0;
+}
+
+/* Pure translations of station 0 (rotation below the option's angle) that
+ * have observations, their translation vectors t_g0j into t. */
+static int pure_translations(const acal_problem *p, const acal_options *o, double (*t)[3]) {
+  static uint8_t seen[ACAL_MAX_STATIONS];
+  memset(seen, 0, sizeof seen);
+  for (int k = 0; k < p->num_obs; k++) seen[p->obs[k].station] = 1;
+  int n = 0;
+  for (int j = 1; j < p->num_stations; j++) {
+    const acal_station *s = &p->stations[j];
+    if (!s->has_pose || !seen[j] || acal_rot_angle(s->R_g0j) * 180 / 3.14159265358979323846 >= o->translation_max_deg) continue;
+    for (int k = 0; k < 3; k++) t[n][k] = (double)s->t_g0j[k];
+    n++;
+  }
+  return n;
+}
+
+void tool_explain_failure(FILE *f, const acal_problem *p, const acal_options *o, acal_status st) {
+  static double t[ACAL_MAX_STATIONS][3];
+  int nt = pure_translations(p, o, t), used = 0;
+  for (int j = 0; j < p->num_stations; j++) used += p->stations[j].has_pose;
+  switch (st) {
+  case ACAL_ERR_FEW_TRANSLATIONS:
+    fprintf(f, "  found %d pure translation%s of station 0 (flange rotation below %g deg), the closed-form start needs at "
+            "least 5, no more than 3 of them in one plane: add %d station%s that move the flange without turning it from "
+            "station 0's orientation, in different directions (sideways, up and down, towards the points)\n",
+            nt, nt == 1 ? "" : "s", (double)o->translation_max_deg, 5 - nt, 5 - nt == 1 ? "" : "s");
+    break;
+  case ACAL_ERR_TRANSLATIONS_COPLANAR: {
+    /* the plane's normal: the cross product of the two least parallel vectors */
+    double best = 0, nrm[3] = {0, 0, 0};
+    for (int a = 0; a < nt; a++)
+      for (int b = a + 1; b < nt; b++) {
+        double c[3] = {t[a][1] * t[b][2] - t[a][2] * t[b][1], t[a][2] * t[b][0] - t[a][0] * t[b][2], t[a][0] * t[b][1] - t[a][1] * t[b][0]};
+        double l = sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+        if (l > best) { best = l; for (int k = 0; k < 3; k++) nrm[k] = c[k] / l; }
+      }
+    /* in the base frame: T_bg0 rotates gripper-0 directions */
+    acal_real n0[3] = {(acal_real)nrm[0], (acal_real)nrm[1], (acal_real)nrm[2]}, nb[3];
+    acal_mat3_vec(p->R_bg0, n0, nb);
+    fprintf(f, "  the %d pure translations of station 0 all lie in one plane (the flange kept its height?): the closed-form "
+            "start needs translations that span 3-D; add at least 2 pure translations out of that plane, along base "
+            "direction (%.2f, %.2f, %.2f) (its normal), e.g. towards and away from the points\n", nt,
+            (double)nb[0], (double)nb[1], (double)nb[2]);
+    break;
+  }
+  case ACAL_ERR_NO_COMPOUND_MOTION:
+    fprintf(f, "  found no station with a rotation that sees the points (%d stations, %d of them pure translations): add "
+            "at least 2 stations that turn the flange by 20-60 deg about two different axes, the points still in view\n",
+            used, nt);
+    break;
+  case ACAL_ERR_ROTATION_AXES:
+    fprintf(f, "  the rotations are all about (nearly) one axis, or about the axis along the camera's offset t_cg: add "
+            "rotations of 20-60 deg about a second axis, at right angles to the first\n");
+    break;
+  case ACAL_ERR_PERSPECTIVE_ILL_CONDITIONED:
+    fprintf(f, "  the %d pure translations do not determine the camera: make them larger and in 3 non-coplanar "
+            "directions, with the points spread over the image\n", nt);
+    break;
+  case ACAL_ERR_MIRRORED: case ACAL_ERR_POINT_BEHIND: case ACAL_ERR_DIVERGED: case ACAL_ERR_SINGULAR:
+    fprintf(f, "  likely causes: the pose convention (T_bg base <- flange expected; inverted poses?), the quaternion order "
+            "(qw qx qy qz in sessions; ROS writes qx qy qz qw), metres read as millimetres, or wrong correspondences\n");
+    break;
+  case ACAL_ERR_POINT_SEEN_RARELY:
+    fprintf(f, "  a point is seen from too narrow a baseline to be located: raise --min-views, or add stations that see "
+            "the points from positions further apart\n");
+    break;
+  default: break;
+  }
+}
+
+int tool_drop_rare_points(FILE *f, const char *prog, acal_problem *p, int min_views, int *orig) {
+  static acal_problem q;
+  static int views[ACAL_MAX_POINTS], newid[ACAL_MAX_POINTS], narrow[ACAL_MAX_POINTS], first[ACAL_MAX_POINTS];
+  static double turn[ACAL_MAX_POINTS];
+  static double lo[ACAL_MAX_POINTS][3], hi[ACAL_MAX_POINTS][3];
+  static double t[ACAL_MAX_STATIONS][3];
+  static int idx[ACAL_MAX_STATIONS], slot[ACAL_MAX_STATIONS];
+  int ns = station_positions(p, t, idx);
+  for (int k = 0; k < ns; k++) slot[idx[k]] = k;
+  memset(views, 0, sizeof views);
+  for (int i = 0; i < p->num_points; i++)
+    for (int k = 0; k < 3; k++) { lo[i][k] = 1e300; hi[i][k] = -1e300; }
+  for (int k = 0; k < p->num_obs; k++) {
+    int i = p->obs[k].point, s = slot[p->obs[k].station];
+    if (!views[i]) { first[i] = p->obs[k].station; turn[i] = 0; }
+    acal_real D[9];
+    acal_mat3_tmul(p->stations[first[i]].R_g0j, p->stations[p->obs[k].station].R_g0j, D);
+    if ((double)acal_rot_angle(D) > turn[i]) turn[i] = (double)acal_rot_angle(D);
+    views[i]++;
+    for (int m = 0; m < 3; m++) { if (t[s][m] < lo[i][m]) lo[i][m] = t[s][m]; if (t[s][m] > hi[i][m]) hi[i][m] = t[s][m]; }
+  }
+  int kept = 0, dropped = 0;
+  for (int i = 0; i < p->num_points; i++) {
+    /* no baseline: the stations that see the point lie within 1 mm and
+     * 0.5 deg of each other (a turn moves the camera on its offset) */
+    double span = views[i] ? sqrt(pow(hi[i][0] - lo[i][0], 2) + pow(hi[i][1] - lo[i][1], 2) + pow(hi[i][2] - lo[i][2], 2)) : 0;
+    narrow[i] = views[i] >= min_views && span < 1 && turn[i] < 0.5 * 3.14159265358979323846 / 180;
+    if (views[i] >= min_views && !narrow[i]) { orig[kept] = i; newid[i] = kept++; continue; }
+    newid[i] = -1;
+    dropped++;
+    if (!views[i]) continue; /* an id that is not in the session at all */
+    if (narrow[i])
+      fprintf(f, "%s: warning: point %d dropped: its %d stations lie within %.2g mm of each other, too narrow a baseline "
+              "to locate it\n", prog, i, views[i], span);
+    else
+      fprintf(f, "%s: warning: point %d dropped: seen at %d station%s, --min-views is %d\n", prog, i, views[i],
+              views[i] == 1 ? "" : "s", min_views);
+  }
+  if (!dropped) return 0;
+  acal_problem_init(&q, ACAL_ABI);
+  acal_problem_set_image(&q, p->width, p->height);
+  for (int k = 0; k < ns; k++) {
+    acal_real R[9], tt[3];
+    acal_problem_pose(p, idx[k], R, tt);
+    acal_problem_add_pose_matrix(&q, idx[k], R, tt);
+  }
+  for (int k = 0; k < p->num_obs; k++) {
+    const acal_obs *o = &p->obs[k];
+    if (newid[o->point] >= 0) acal_problem_add_obs(&q, o->station, newid[o->point], o->u, o->v);
+  }
+  acal_status st = acal_problem_finish(&q);
+  if (st) { fprintf(f, "%s: after dropping %d points: %s\n", prog, dropped, acal_strerror(st)); return -1; }
+  *p = q;
+  return dropped;
 }

@@ -45,3 +45,22 @@ double tool_arg_double(const char *prog, const char *opt, const char *s);
 int tool_sim_option(const char *prog, int argc, char **argv, int *k, sim_config *c);
 
 #endif
+
+/* ---- the mistakes users make, in words (every tool that reads a session) ---- */
+/* Warn on f when the robot moves less than 5 mm over all stations (metres
+ * given as millimetres); 1 if it warned. tool_load_session calls it. */
+int tool_check_session_units(FILE *f, const char *path, const acal_problem *p);
+/* After a successful fit: 1 (and why, with the likely causes, on f) if it is
+ * implausible: the iteration limit hit, sigma0 above max_sigma0 px, a focal
+ * length or principal point that no lens gives this image, points a few mm
+ * from the camera; else 0. */
+int tool_check_fit(FILE *f, const char *prog, const char *session, const acal_problem *p, const acal_result *r,
+                   double max_sigma0);
+/* After a failed calibration: how many stations of the kind were found, how
+ * many are needed, what motion to add (one indented line on f). */
+void tool_explain_failure(FILE *f, const acal_problem *p, const acal_options *o, acal_status st);
+/* Drop the points seen at fewer than min_views stations or from stations
+ * within 1 mm and 0.5 deg of each other, each named in a warning on f, and renumber the
+ * rest 0, 1, ...: orig[new id] = session id.  Returns the number dropped
+ * (p unchanged if 0), or -1 if what remains is not a problem. */
+int tool_drop_rare_points(FILE *f, const char *prog, acal_problem *p, int min_views, int *orig);

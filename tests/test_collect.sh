@@ -1,0 +1,138 @@
+#!/bin/sh
+# Real recordings in: acal-collect on the shared data's images and poses
+# (ic-10x10 circle grid, ic-charuco) against their sessions, on rendered
+# chessboard / AprilTag / dot recordings against the truth; its bad inputs;
+# and acal-calibrate's words for the mistakes users make (units, quaternion
+# order, a point seen once, too few translations).
+bin=${1:-build/bin}
+data=${ACAL_DATA:-../shared/data}
+here=$(cd "$(dirname "$0")" && pwd)
+py=/usr/bin/python3
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+ok() { echo "PASS collect/$1${2:+: $2}"; }
+no() { echo "FAIL collect/$1: $2"; }
+# expect NAME STATUS PATTERN command...: exit status and a stderr line
+expect() {
+  name=$1 want=$2 pat=$3; shift 3
+  "$@" >"$tmp/out" 2>"$tmp/err"; rc=$?
+  if [ "$rc" = "$want" ] && grep -q -- "$pat" "$tmp/err"; then ok "$name"
+  else no "$name" "exit $rc (want $want), '$pat' $(grep -q -- "$pat" "$tmp/err" && echo found || echo missing): $(head -c 400 "$tmp/err")"; fi
+}
+[ -x "$bin/acal-collect" ] || { no build "$bin/acal-collect not built (make; needs libopencv-contrib-dev, libapriltag-dev)"; exit 0; }
+$py -c 'import numpy, scipy, cv2' 2>/dev/null || { no prerequisite "$py with numpy, scipy, cv2 not found (make deps)"; exit 0; }
+
+# ---- ic-10x10: the circle grid, by activecal's blob detector ----
+ic=$data/ic-10x10
+if [ -f "$ic/cal_data.yaml" ]; then
+  expect ic-10x10-collect 0 "14 of 15 images used" "$bin/acal-collect" --features circlegrid:10x10 --poses "$ic/cal_data.yaml" \
+    --pose-format ic-yaml --units m -o "$tmp/ic.acal"
+  grep -q "images/2.png: dropped: " "$tmp/err" && ok ic-10x10-dropped-named "$(grep 2.png "$tmp/err")" || no ic-10x10-dropped-named "no reason for image 2"
+  r=$($py "$here/compare_sessions.py" "$ic/session.acal" "$tmp/ic.acal" 0.1)
+  # same ids everywhere (no extra ids, every found id within 0.25 px), and the
+  # share of centres within 0.1 px of OpenCV's SimpleBlobDetector's
+  if $py - "$r" <<'PY'
+import re, sys
+m = re.search(r"same id found (\d+) \(([\d.]+)%\); of those within 0.1 px: (\d+) \(([\d.]+)%\); largest distance ([\d.]+) px; ids the reference does not have: (\d+)", sys.argv[1])
+found, pfound, close, pclose, worst, extra = m.groups()
+sys.exit(0 if int(found) >= 1400 and float(pclose) >= 98.5 and float(worst) <= 0.25 and int(extra) == 0 else 1)
+PY
+  then ok ic-10x10-observations "$r"; else no ic-10x10-observations "$r"; fi
+  expect ic-10x10-coplanar-refused 1 "coplanar" "$bin/acal-calibrate" "$tmp/ic.acal"
+  grep -q "add at least 2 pure translations out of that plane" "$tmp/err" && ok ic-10x10-motion-named || no ic-10x10-motion-named "$(cat "$tmp/err")"
+else
+  no ic-10x10 "shared data not found at $ic"
+fi
+
+# ---- ic-charuco: eye-to-hand ChArUco ----
+ch=$data/ic-charuco
+if [ -f "$ch/cal_data.yaml" ]; then
+  expect ic-charuco-collect 0 "16 of 16 images used" "$bin/acal-collect" --features charuco:5x7:DICT_6X6_250 --mount eye-to-hand \
+    --poses "$ch" --pose-format ic-yaml --units m -o "$tmp/ch.acal"
+  grep -q "^mount eye-to-hand" "$tmp/ch.acal" && ok ic-charuco-mount-line || no ic-charuco-mount-line "no 'mount eye-to-hand' line"
+  r=$($py "$here/compare_sessions.py" "$ch/session.acal" "$tmp/ch.acal" 0.2)
+  if $py - "$r" <<'PY'
+import re, sys
+m = re.search(r"same id found (\d+) \(([\d.]+)%\); of those within 0.2 px: (\d+) \(([\d.]+)%\)", sys.argv[1])
+sys.exit(0 if float(m.group(2)) >= 95 and float(m.group(4)) >= 99 else 1)
+PY
+  then ok ic-charuco-corners "$r"; else no ic-charuco-corners "$r"; fi
+else
+  no ic-charuco "shared data not found at $ch"
+fi
+
+# ---- rendered recordings against the truth ----
+scene() { # name kind spec scene-options... (collect's --features is spec)
+  name=$1 kind=$2 spec=$3; shift 3
+  $py "$here/collect_scene.py" "$tmp/$name" "$kind" "$@" || { no "$name" "collect_scene.py failed"; return 1; }
+  "$bin/acal-collect" --features "$spec" --poses "$tmp/$name/poses.txt" --pose-format matrix --units m \
+    -o "$tmp/$name.acal" "$tmp/$name"/*.png 2>"$tmp/$name.err" || { no "$name" "acal-collect exit $?: $(head -c 300 "$tmp/$name.err")"; return 1; }
+}
+truth() { # name options...
+  name=$1; shift
+  if r=$($py "$here/collect_truth.py" "$tmp/$name/truth.txt" "$tmp/$name.acal" "$@"); then ok "$name" "$r"; else no "$name" "$r"; fi
+}
+scene chessboard-9x6 chessboard:9x6 chessboard:9x6 --stations 8 --spin 360 --seed 5 && truth chessboard-9x6
+# 8x6 looks the same turned by 180 degrees, 6x6 by 90: labelled by the robot's rotations
+scene chessboard-8x6-symmetric chessboard:8x6 chessboard:8x6 --stations 8 --spin 360 --seed 3 && truth chessboard-8x6-symmetric --board 8x6
+scene chessboard-6x6-square chessboard:6x6 chessboard:6x6 --stations 8 --spin 360 --seed 6 && truth chessboard-6x6-square --board 6x6
+scene apriltag apriltag apriltag:tag36h11 --stations 6 --spin 360 && truth apriltag
+scene dots-close dots dots --stations 8 --step 6 && truth dots-close --ids-from-first
+# far-apart images of unlabelled dots: refused, not guessed
+scene dots-far dots dots --stations 5 --seed 1
+if grep -q "too far from the previous image to tell which dot is which, not guessed" "$tmp/dots-far.err" &&
+   r=$($py "$here/collect_truth.py" "$tmp/dots-far/truth.txt" "$tmp/dots-far.acal" --ids-from-first --min-found 0); then
+  ok dots-far-refused "$r"
+else no dots-far-refused "$(head -c 300 "$tmp/dots-far.err") $r"; fi
+
+# ---- bad input: its own message each; exit 2, or a skipped station ----
+cb=$tmp/chessboard-9x6
+c() { "$bin/acal-collect" --features chessboard:9x6 --pose-format matrix --units m "$@"; }
+echo "not an image" > "$tmp/broken.png"
+expect bad-unreadable-image 2 "broken.png: unreadable: not an image" c --poses "$cb/poses.txt" "$cb"/0[0-6].png "$tmp/broken.png"
+$py -c "import cv2; cv2.imwrite('$tmp/small.png', cv2.resize(cv2.imread('$cb/07.png', 0), (640, 480)))"
+expect bad-image-size 2 "small.png: 640x480, but the first image is 800x600" c --poses "$cb/poses.txt" "$cb"/0[0-6].png "$tmp/small.png"
+expect bad-pose-count 2 "7 images but 8 poses" c --poses "$cb/poses.txt" "$cb"/0[0-6].png
+sed '3s/^[^ ]*/nan/' "$cb/poses.txt" > "$tmp/nan.txt"
+expect bad-pose-nan 2 "nan.txt:3: field 1 'nan' is not a finite number" c --poses "$tmp/nan.txt" "$cb"/0*.png
+awk 'NR == 2 {print "0.1 0.2 0.3 1.0 0 0 0"; next} {print "0.1 0.2 0.3 1 0 0 0"}' "$cb/poses.txt" > "$tmp/q.txt"
+sed -i '4s/.*/0.1 0.2 0.3 0.9 0.1 0 0.3/' "$tmp/q.txt"
+expect bad-pose-quaternion 2 "q.txt:4: quaternion (qw qx qy qz) has norm" \
+  "$bin/acal-collect" --features chessboard:9x6 --poses "$tmp/q.txt" --pose-format xyz-qwxyz --units m "$cb"/0*.png
+expect bad-no-units 2 "units m or --units mm is required" "$bin/acal-collect" --features chessboard:9x6 --poses "$cb/poses.txt" --pose-format matrix "$cb"/0*.png
+expect bad-features 2 "expected chessboard:COLSxROWS" c --features board:9 --poses "$cb/poses.txt" "$cb"/0*.png
+expect board-in-no-image 1 "were found in none of the 8 images" "$bin/acal-collect" --features chessboard:9x6 \
+  --poses "$tmp/dots-close/poses.txt" --pose-format matrix --units m "$tmp/dots-close"/0*.png
+cp "$cb"/0*.png "$tmp/"
+$py -c "import numpy as np, cv2; cv2.imwrite('$tmp/05.png', np.full((600, 800), 200, np.uint8))"
+expect board-missing-skipped 0 "05.png: dropped: no 9x6 chessboard" c --poses "$cb/poses.txt" -o "$tmp/skip.acal" "$tmp"/0*.png
+if grep -q "7 of 8 images used" "$tmp/err" && ! grep -q "05.png" "$tmp/skip.acal" && grep -q "^# station 5: .*06.png" "$tmp/skip.acal"
+then ok board-missing-station-left-out; else no board-missing-station-left-out "$(cat "$tmp/err")"; fi
+# 16-bit and colour images are read as grey
+$py -c "
+import cv2, numpy as np
+g = cv2.imread('$cb/00.png', 0)
+cv2.imwrite('$tmp/c16.tif', g.astype(np.uint16) * 64)
+cv2.imwrite('$tmp/colour.jpg', cv2.merge([g, g, g]), [cv2.IMWRITE_JPEG_QUALITY, 98])
+cv2.imwrite('$tmp/grey.bmp', g)"
+head -3 "$cb/poses.txt" > "$tmp/p3.txt"
+expect formats-16bit-colour 0 "3 of 3 images used" c --poses "$tmp/p3.txt" "$tmp/c16.tif" "$tmp/colour.jpg" "$tmp/grey.bmp"
+
+# ---- the mistakes users make, in acal-calibrate's words ----
+rw=$data/rwhe-kuka1/session-30pts.acal
+if [ -f "$rw" ]; then
+  awk '$1 == "pose" {print $1, $2, $3, $4, $5, $7, $8, $9, $6; next} {print}' "$rw" > "$tmp/xyzw.acal"
+  expect mistake-quaternion-order 1 "Likely causes: the pose convention.*quaternion order" "$bin/acal-calibrate" "$tmp/xyzw.acal"
+  awk '$1 == "pose" {printf "%s %s %.9f %.9f %.9f %s %s %s %s\n", $1, $2, $3 / 1000, $4 / 1000, $5 / 1000, $6, $7, $8, $9; next} {print}' "$rw" > "$tmp/metres.acal"
+  expect mistake-metres-warned 1 "moves only 1.41 mm over all 30 stations: were the poses given in metres" "$bin/acal-calibrate" "$tmp/metres.acal"
+  grep -q "poses in metres read as millimetres" "$tmp/err" && ok mistake-metres-fails || no mistake-metres-fails "$(cat "$tmp/err")"
+  awk '$1 == "obs" && $3 == 7 && $2 > 0 {next} {print}' "$rw" > "$tmp/once.acal"
+  expect mistake-point-seen-once 0 "point 7 dropped: seen at 1 station, --min-views is 2" "$bin/acal-calibrate" "$tmp/once.acal" -o "$tmp/once.json"
+  $py -c "import json; p = json.load(open('$tmp/once.json'))['points']; assert len(p) == 30 and p[7] is None and p[6] and p[8]" &&
+    ok mistake-point-seen-once-json "point 7 null, the others calibrated" || no mistake-point-seen-once-json "points of $tmp/once.json"
+  awk '($1 != "pose" && $1 != "obs") || $2 <= 2' "$rw" > "$tmp/few.acal"
+  expect mistake-few-translations 1 "found 2 pure translations of station 0.*needs at least 5.*add 3 stations that move the flange without turning" \
+    "$bin/acal-calibrate" "$tmp/few.acal"
+else
+  no mistakes "shared data not found at $rw"
+fi
