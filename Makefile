@@ -83,6 +83,7 @@ $(B)/bin/acald $(B)/bin/acal-robotsim: $(B)/bin/%: tools/%.c $(PORT_SRC) $(PORT_
 	@mkdir -p $(dir $@)
 	@test -f /usr/include/gpiod.h || { echo "$@ needs libgpiod: /usr/include/gpiod.h not found (Debian: libgpiod-dev; make deps)"; exit 1; }
 	$(CC) $(CFLAGS) $(TOOL_CFLAGS) -D_DEFAULT_SOURCE -Iport/linux $< $(PORT_SRC) $(TOOL_COMMON) $(B)/libactivecal.a -lgpiod -lm -o $@
+ACAL_DATA ?= $(CURDIR)/../shared/data
 REPORT_PY := -DACAL_REPORT_PY='"$(CURDIR)/tools/report.py"'
 $(B)/bin/%: tools/%.c $(TOOL_COMMON) $(TOOL_HDR) $(B)/libactivecal.a
 	@mkdir -p $(dir $@)
@@ -188,6 +189,8 @@ bench: deps
 	$(MAKE) REAL=double tools
 	build/bin/acal-bench --json build/bench.json
 	build/bin/acal-bench-track
+	build/bin/acal-collect --speed --features charuco:5x7:DICT_6X6_250 --mount eye-to-hand --poses $(ACAL_DATA)/ic-charuco \
+	  --pose-format ic-yaml --units m -o /dev/null 2>&1 | grep images/s
 
 # ---- install: static and shared library of both precisions, headers,
 # pkg-config files (activecal, activecal-float), the tools ----

@@ -27,7 +27,7 @@ ic=$data/ic-10x10
 if [ -f "$ic/cal_data.yaml" ]; then
   expect ic-10x10-collect 0 "14 of 15 images used" "$bin/acal-collect" --features circlegrid:10x10 --poses "$ic/cal_data.yaml" \
     --pose-format ic-yaml --units m -o "$tmp/ic.acal"
-  grep -q "images/2.png: dropped: " "$tmp/err" && ok ic-10x10-dropped-named "$(grep 2.png "$tmp/err")" || no ic-10x10-dropped-named "no reason for image 2"
+  grep -q "images/2.png: dropped: " "$tmp/err" && ok ic-10x10-dropped-named "$(grep /2.png "$tmp/err")" || no ic-10x10-dropped-named "no reason for image 2"
   r=$($py "$here/compare_sessions.py" "$ic/session.acal" "$tmp/ic.acal" 0.1)
   # same ids everywhere (no extra ids, every found id within 0.25 px), and the
   # share of centres within 0.1 px of OpenCV's SimpleBlobDetector's

@@ -10,6 +10,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <algorithm>
+#include <chrono>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -61,6 +62,7 @@ static const char *usage =
   "  --gate PX         dots: largest image motion between consecutive images\n"
   "                    (default: 0.4 x the closest spacing of the dots)\n"
   "  -o SESSION        the session file (default: standard output)\n"
+  "  --speed           also print the images per second (decoding and detection)\n"
   "  -h, --help        this text\n"
   "Images: PNG, JPEG, BMP, TIFF, PGM; 8 or 16 bit; colour is read as grey.\n"
   "Per image, what was found and dropped is printed to standard error.\n"
@@ -415,12 +417,13 @@ static int resolve_turns(const Spec &sp, std::vector<Station> &st, const std::ve
 
 int main(int argc, char **argv) {
   const char *spec_s = nullptr, *pose_path = nullptr, *fmt_s = nullptr, *units = nullptr, *out_path = nullptr;
-  bool eye_to_hand = false;
+  bool eye_to_hand = false, speed = false;
   double gate = 0;
   std::vector<std::string> images;
   for (int k = 1; k < argc; k++) {
     const char *a = argv[k], *v = k + 1 < argc ? argv[k + 1] : nullptr;
     if (!strcmp(a, "-h") || !strcmp(a, "--help")) { fputs(usage, stdout); return 0; }
+    if (!strcmp(a, "--speed")) { speed = true; continue; }
     if (a[0] == '-' && a[1]) {
       if (!v) { fprintf(stderr, "%s: %s needs a value or is unknown (see --help)\n", prog, a); return 2; }
       k++;
@@ -504,6 +507,7 @@ int main(int argc, char **argv) {
   pose_check_units(stderr, prog, pp, np, units);
 
   // detect
+  auto t0 = std::chrono::steady_clock::now();
   std::vector<Station> st;
   cv::Size size(0, 0);
   int bad = 0;
@@ -629,6 +633,11 @@ int main(int argc, char **argv) {
     st.push_back(s);
   }
   if (bad) return 2;
+  if (speed) {
+    double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    fprintf(stderr, "%s: %zu images (%dx%d) in %.2f s: %.2f images/s (decoding and detection, %s)\n", prog, images.size(),
+            size.width, size.height, sec, (double)images.size() / sec, spec_s);
+  }
   if (sp.kind == CHESSBOARD && !st.empty()) {
     bool ambiguous = false;
     for (auto &s : st) ambiguous |= s.cand.size() > 1;
