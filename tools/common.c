@@ -531,6 +531,7 @@ void tool_explain_failure(FILE *f, const acal_problem *p, const acal_options *o,
     /* in the base frame: T_bg0 rotates gripper-0 directions */
     acal_real n0[3] = {(acal_real)nrm[0], (acal_real)nrm[1], (acal_real)nrm[2]}, nb[3];
     acal_mat3_vec(p->R_bg0, n0, nb);
+    for (int k = 0; k < 3; k++) if (fabs((double)nb[k]) < 0.005) nb[k] = 0; /* no "-0.00" */
     fprintf(f, "  the %d pure translations of station 0 all lie in one plane (the flange kept its height?): the closed-form "
             "start needs translations that span 3-D; add at least 2 pure translations out of that plane, along base "
             "direction (%.2f, %.2f, %.2f) (its normal), e.g. towards and away from the points\n", nt,
