@@ -85,9 +85,14 @@ $(B)/bin/acald $(B)/bin/acal-robotsim: $(B)/bin/%: tools/%.c $(PORT_SRC) $(PORT_
 	$(CC) $(CFLAGS) $(TOOL_CFLAGS) -D_DEFAULT_SOURCE -Iport/linux $< $(PORT_SRC) $(TOOL_COMMON) $(B)/libactivecal.a -lgpiod -lm -o $@
 ACAL_DATA ?= $(CURDIR)/../shared/data
 REPORT_PY := -DACAL_REPORT_PY='"$(CURDIR)/tools/report.py"'
+# acal-render draws AprilTags from the AprilTag library's family tables
+ifneq ($(wildcard /usr/include/apriltag/apriltag.h),)
+$(B)/bin/acal-render $(B)/san/bin/acal-render: TOOL_EXTRA = -DACAL_RENDER_APRILTAG
+$(B)/bin/acal-render $(B)/san/bin/acal-render: TOOL_LIBS = -lapriltag
+endif
 $(B)/bin/%: tools/%.c $(TOOL_COMMON) $(TOOL_HDR) $(B)/libactivecal.a
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS) $(TOOL_CFLAGS) $(REPORT_PY) $< $(TOOL_COMMON) $(B)/libactivecal.a -lm -o $@
+	$(CC) $(CFLAGS) $(TOOL_CFLAGS) $(TOOL_EXTRA) $(REPORT_PY) $< $(TOOL_COMMON) $(B)/libactivecal.a $(TOOL_LIBS) -lm -o $@
 
 # ---- sanitized test build ----
 $(B)/san/obj/%.o: lib/%.c $(HDR)
@@ -97,7 +102,7 @@ $(B)/san/libactivecal.a: $(SAN_OBJ)
 	rm -f $@ && ar rcs $@ $^
 $(B)/san/bin/%: tools/%.c $(TOOL_COMMON) $(TOOL_HDR) $(B)/san/libactivecal.a
 	@mkdir -p $(dir $@)
-	$(CC) -O1 -g $(SAN) $(TOOL_CFLAGS) $(REPORT_PY) $< $(TOOL_COMMON) $(B)/san/libactivecal.a -lm -o $@
+	$(CC) -O1 -g $(SAN) $(TOOL_CFLAGS) $(TOOL_EXTRA) $(REPORT_PY) $< $(TOOL_COMMON) $(B)/san/libactivecal.a $(TOOL_LIBS) -lm -o $@
 $(B)/san/test/%: tests/%.c tests/check.c tests/check.h $(TOOL_COMMON) $(TOOL_HDR) $(B)/san/libactivecal.a
 	@mkdir -p $(dir $@)
 	$(CC) -O1 -g $(SAN) $(TOOL_CFLAGS) -Itests $< tests/check.c $(TOOL_COMMON) $(B)/san/libactivecal.a -lm -o $@

@@ -85,6 +85,27 @@ if grep -q "too far from the previous image to tell which dot is which, not gues
   ok dots-far-refused "$r"
 else no dots-far-refused "$(head -c 300 "$tmp/dots-far.err") $r"; fi
 
+# AprilTags scattered in the simulated cell (acal-render --apriltag), through the
+# frames and acal-collect, calibrate as accurately as exact projections with
+# 0.1 px noise (the ratio of the errors against the truth at most 1.2)
+fail=0
+mkdir -p "$tmp/tags"
+for s in $(seq 1 "${TAG_SEEDS:-3}"); do
+  mkdir -p "$tmp/tags$s"
+  "$bin/acal-render" --out-dir "$tmp/tags$s" --apriltag tag36h11 --seed "$s" --distortion M2 --robot-noise-t 0 --robot-noise-r 0 \
+    --truth "$tmp/tags/truth-$s.json" --session "$tmp/tags-exact-$s.acal" --poses "$tmp/tags-poses-$s.txt" 2>"$tmp/err" ||
+    { no apriltag-render "$(cat "$tmp/err")"; fail=1; break; }
+  "$bin/acal-collect" --features apriltag:tag36h11 --poses "$tmp/tags-poses-$s.txt" --pose-format xyz-qwxyz --units mm \
+    -o "$tmp/tags-frames-$s.acal" "$tmp/tags$s"/station_*.pgm 2>"$tmp/err" || { no apriltag-collect "$(tail -3 "$tmp/err")"; fail=1; break; }
+  for kind in frames exact; do
+    "$bin/acal-calibrate" --model full "$tmp/tags-$kind-$s.acal" -o "$tmp/tags/$kind-$s.json" >/dev/null 2>"$tmp/err" ||
+      { no apriltag-calibrate "seed $s $kind: $(cat "$tmp/err")"; fail=1; }
+  done
+done
+if [ $fail = 0 ]; then
+  if r=$($py "$here/tag_ratio.py" "$tmp/tags" "${TAG_SEEDS:-3}" 1.2); then ok apriltag-cell-within-1.2x "$r"; else no apriltag-cell-within-1.2x "$r"; fi
+fi
+
 # ---- bad input: its own message each; exit 2, or a skipped station ----
 cb=$tmp/chessboard-9x6
 c() { "$bin/acal-collect" --features chessboard:9x6 --pose-format matrix --units m "$@"; }

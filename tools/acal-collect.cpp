@@ -296,13 +296,19 @@ static const Family families[] = {
   {"tag16h5", tag16h5_create, tag16h5_destroy}, {"tagCircle21h7", tagCircle21h7_create, tagCircle21h7_destroy},
   {"tagStandard41h12", tagStandard41h12_create, tagStandard41h12_destroy}};
 
-static int find_apriltags(apriltag_detector_t *td, const cv::Mat &g, std::vector<Pt> &pts, std::string &why, int *ntags) {
+static int find_apriltags(apriltag_detector_t *td, const cv::Mat &g, std::vector<Pt> &pts, std::string &why, int *ntags, int *cut) {
   image_u8_t im = {g.cols, g.rows, (int32_t)g.step, g.data};
   zarray_t *det = apriltag_detector_detect(td, &im);
-  *ntags = zarray_size(det);
+  *ntags = *cut = 0;
   for (int k = 0; k < zarray_size(det); k++) {
     apriltag_detection_t *d;
     zarray_get(det, k, &d);
+    // a tag cut by the image border is still decoded, its corners extrapolated
+    bool inside = true;
+    for (int m = 0; m < 4; m++)
+      inside &= d->p[m][0] >= 3 && d->p[m][1] >= 3 && d->p[m][0] <= g.cols - 3 && d->p[m][1] <= g.rows - 3;
+    if (!inside) { (*cut)++; continue; }
+    (*ntags)++;
     // The library's pixel centres are at +0.5 (pixel x covers [x, x+1]);
     // interfaces.md puts them at integers.
     for (int m = 0; m < 4; m++) pts.push_back({5 * d->id + m, d->p[m][0] - 0.5, d->p[m][1] - 0.5});
@@ -554,9 +560,10 @@ int main(int argc, char **argv) {
         else found = "chessboard, " + std::to_string(s.raw.size()) + " corners";
       }
     } else if (sp.kind == APRILTAG) {
-      int nt = 0;
-      rc = find_apriltags(td, g, s.pts, why, &nt);
-      if (!rc) found = std::to_string(nt) + " " + sp.name + " tags";
+      int nt = 0, cut = 0;
+      rc = find_apriltags(td, g, s.pts, why, &nt, &cut);
+      if (!rc) found = std::to_string(nt) + " " + sp.name + " tags" + (cut ? "; dropped " + std::to_string(cut) + " cut by the image border" : "");
+      else if (cut) why += " (" + std::to_string(cut) + " cut by the image border)";
     } else { // dots
       std::vector<acal_blob> b;
       rc = 0;

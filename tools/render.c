@@ -16,6 +16,8 @@ void render_config_default(render_config *rc) {
   rc->fg_dn = 40;
   rc->supersample = 6;
   rc->normal_c0[0] = 0; rc->normal_c0[1] = 0; rc->normal_c0[2] = -1;
+  rc->tags = NULL;
+  rc->num_tags = 0;
 }
 
 int render_true_centre(const acal_result *truth, const acal_station_frame *f, int i, acal_real *u, acal_real *v) {
@@ -77,6 +79,45 @@ static void disc_coverage(const render_config *rc, const acal_result *truth, con
           in += e2 <= R2;
         }
       cov[y * pw + x] = (float)in / (float)(S * S);
+    }
+}
+
+/* Darkness of tag t's cells over the patch: supersampled rays through the
+ * lens onto the tag's plane (as disc_coverage). */
+static void tag_coverage(const render_config *rc, const acal_camera *cam, const acal_station_frame *f, const render_tag *g,
+                         int x0, int y0, int pw, int ph) {
+  double C[3], e1[3], e2[3], n[3];
+  for (int a = 0; a < 3; a++) {
+    C[a] = (double)f->b[a];
+    e1[a] = e2[a] = 0;
+    for (int b = 0; b < 3; b++) {
+      C[a] += (double)f->W[3 * a + b] * g->C[b];
+      e1[a] += (double)f->W[3 * a + b] * g->e1[b];
+      e2[a] += (double)f->W[3 * a + b] * g->e2[b];
+    }
+  }
+  n[0] = e1[1] * e2[2] - e1[2] * e2[1]; n[1] = e1[2] * e2[0] - e1[0] * e2[2]; n[2] = e1[0] * e2[1] - e1[1] * e2[0];
+  double nc = n[0] * C[0] + n[1] * C[1] + n[2] * C[2], half = g->width / 2.0;
+  int S = rc->supersample < 1 ? 1 : rc->supersample;
+  for (int y = 0; y < ph; y++)
+    for (int x = 0; x < pw; x++) {
+      int dark = 0;
+      for (int sy = 0; sy < S; sy++)
+        for (int sx = 0; sx < S; sx++) {
+          acal_real u = (acal_real)(x0 + x - 0.5 + (sx + 0.5) / S), v = (acal_real)(y0 + y - 0.5 + (sy + 0.5) / S), ub, vb;
+          acal_compensate(cam, u, v, &ub, &vb, NULL);
+          double d[3] = {(double)ub / (double)cam->fx, (double)vb / (double)cam->fy, 1};
+          double nd = n[0] * d[0] + n[1] * d[1] + n[2] * d[2];
+          if (fabs(nd) < 1e-12) continue;
+          double t = nc / nd, q[3];
+          if (t <= 0) continue;
+          for (int k = 0; k < 3; k++) q[k] = t * d[k] - C[k];
+          double px = (q[0] * e1[0] + q[1] * e1[1] + q[2] * e1[2]) / g->cell_mm + half;
+          double py = (q[0] * e2[0] + q[1] * e2[1] + q[2] * e2[2]) / g->cell_mm + half;
+          if (px < 0 || py < 0 || px >= g->width || py >= g->width) continue;
+          dark += !g->bits[(int)py * g->width + (int)px];
+        }
+      cov[y * pw + x] = (float)dark / (float)(S * S);
     }
 }
 
@@ -150,7 +191,31 @@ void render_frame(const render_config *rc, const acal_result *truth, const acal_
     for (int Y = reg[r][1]; Y <= reg[r][3]; Y++)
       memcpy(radiance + Y * w + reg[r][0], surface + Y * w + reg[r][0], sizeof(float) * (size_t)(reg[r][2] - reg[r][0] + 1));
   float dark = (float)(1 - rc->fg_dn / rc->bg_dn);
-  for (int i = 0; i < truth->num_points; i++) {
+  for (int t = 0; t < rc->num_tags; t++) { /* the tags' boxes from their outer corners */
+    const render_tag *g = &rc->tags[t];
+    double umin = 1e30, umax = -1e30, vmin = 1e30, vmax = -1e30, hw = g->width / 2.0 * g->cell_mm;
+    int ok = 1;
+    for (int k = 0; k < 4 && ok; k++) {
+      double a = (k & 1) ? hw : -hw, b = (k & 2) ? hw : -hw;
+      acal_real P[3], Q[3], u, v;
+      for (int m = 0; m < 3; m++) P[m] = (acal_real)(g->C[m] + a * g->e1[m] + b * g->e2[m]);
+      acal_mat3_vec(f->W, P, Q);
+      for (int m = 0; m < 3; m++) Q[m] += f->b[m];
+      if (Q[2] <= 0 || acal_distort(&truth->camera, truth->camera.fx * Q[0] / Q[2], truth->camera.fy * Q[1] / Q[2], &u, &v)) ok = 0;
+      else { umin = fmin(umin, u); umax = fmax(umax, u); vmin = fmin(vmin, v); vmax = fmax(vmax, v); }
+    }
+    int x0 = (int)floor(umin) - pad, x1 = (int)ceil(umax) + pad, y0 = (int)floor(vmin) - pad, y1 = (int)ceil(vmax) + pad;
+    if (!ok || x1 < 0 || y1 < 0 || x0 >= w || y0 >= h || x1 - x0 + 1 > PATCH || y1 - y0 + 1 > PATCH) continue;
+    int pw = x1 - x0 + 1, ph = y1 - y0 + 1;
+    tag_coverage(rc, &truth->camera, f, g, x0, y0, pw, ph);
+    blur_patch(cov, pw, ph, rc->blur_px);
+    for (int y = 0; y < ph; y++)
+      for (int x = 0; x < pw; x++) {
+        int X = x0 + x, Y = y0 + y;
+        if (X >= 0 && Y >= 0 && X < w && Y < h) radiance[Y * w + X] *= 1 - dark * cov[y * pw + x];
+      }
+  }
+  for (int i = 0; i < truth->num_points && rc->num_tags == 0; i++) {
     if (!bok[i]) continue;
     int x0 = bx[i][0], y0 = bx[i][1], pw = bx[i][2] - x0 + 1, ph = bx[i][3] - y0 + 1;
     disc_coverage(rc, truth, f, i, x0, y0, pw, ph);

@@ -8,6 +8,16 @@
 #include "acal/acal.h"
 #include "sim.h"
 
+/* A square fiducial (an AprilTag) on a plane in <c0>: cell (i, j) of the
+ * width x width bitmap (row i down, column j right, 0 black) covers print
+ * coordinates x in [(j - width/2) cell_mm, ...), y likewise with i, around the
+ * centre C, x along e1 and y along e2 (e1 x e2 points into the print). */
+typedef struct render_tag {
+  double C[3], e1[3], e2[3], cell_mm;
+  int width;
+  uint8_t bits[16 * 16];
+} render_tag;
+
 typedef struct render_config {
   double radius_mm;    /* disc radius (default 3: about 8 px at the cell's 180 mm) */
   double blur_px;      /* Gaussian blur sigma (default 1) */
@@ -16,6 +26,8 @@ typedef struct render_config {
   double bg_dn, fg_dn; /* surface and disc grey levels (default 200, 40) */
   int supersample;     /* coverage samples per pixel side (default 6) */
   double normal_c0[3]; /* disc normal in <c0> (default 0 0 -1: facing the station-0 camera) */
+  const render_tag *tags; /* if num_tags > 0: these are drawn instead of the discs */
+  int num_tags;
 } render_config;
 
 void render_config_default(render_config *rc);
