@@ -20,6 +20,13 @@ vg calibrate-robust "$bin/acal-calibrate" "$tmp/s.acal" --loss cauchy --reject-o
 printf 'acal-session 1\nimage 640 480\npose 0 0 0 0 1 0 0 0\nobs 0 0 1 x\n' > "$tmp/bad.acal"
 vg calibrate-bad-input "$bin/acal-calibrate" "$tmp/bad.acal"
 vg mc "$bin/acal-mc" --runs 3
+printf 'p[0.1, 0.2, 0.3, 0, 0, 1.5]\n1 2 nan 0 0 0\n0.4, 0.2, 0.3, 0.1, 0, 0\n' > "$tmp/ur.txt"
+vg poses-bad-input "$bin/acal-poses" --pose-format ur --units m "$tmp/ur.txt"
+if [ -f "$data/ic-10x10/cal_data.yaml" ]; then
+  vg poses-ic-yaml "$bin/acal-poses" --pose-format ic-yaml --units m "$data/ic-10x10"
+  awk '$1 != "obs" || $3 != 7 || $2 == 0' "$data/rwhe-kuka1/session-30pts.acal" > "$tmp/once.acal"
+  vg calibrate-min-views "$bin/acal-calibrate" "$tmp/once.acal" --json
+fi
 if [ -f "$data/rwhe-kuka1/session-30pts.acal" ]; then
   vg calibrate-kuka30 "$bin/acal-calibrate" "$data/rwhe-kuka1/session-30pts.acal"
 else
