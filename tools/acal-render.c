@@ -53,7 +53,7 @@ static int render_station(void *ctx, const acal_result *truth, const acal_statio
   sim_rng rng;
   sim_rng_seed(&rng, r->seed * 7919u + (uint64_t)station);
   render_frame(&r->rc, truth, f, r->w, r->h, img, &rng, 0);
-  if (r->num_tags) { /* the tags' points, exactly projected plus noise */
+  if (r->family) { /* the tags' points, exactly projected plus noise */
     int n = 0;
     for (int i = 0; i < 5 * r->num_tags; i++) {
       acal_real uu, vv, ub, vb;
