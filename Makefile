@@ -32,7 +32,7 @@ SAN_OBJ := $(LIB_SRC:lib/%.c=$(B)/san/obj/%.o)
 include tests/lists.mk
 TOOLS := $(C_TOOLS) $(BENCH_TOOLS)
 ifeq ($(REAL),double)
-  TOOLS += acal-bench
+  TOOLS += acal-bench acal-collect
 endif
 TOOL_COMMON := $(TOOL_HELPERS:%=tools/%.c)
 TOOL_HDR := $(TOOL_HELPERS:%=tools/%.h)
@@ -68,6 +68,16 @@ $(B)/bin/acal-bench: tools/acal-bench.cpp tools/bench_float.h $(TOOL_COMMON) $(T
 	$(CC) $(CFLAGS) $(TOOL_CFLAGS) -c tools/sim.c -o $(B)/obj/tools-sim.o
 	$(CXX) -std=c++17 -O2 -g -Wall -Wextra -Iinclude -Itools -isystem $(EIGEN_INC) $(REALDEF) $(HOST_LIMITS) -DNDEBUG \
 	  $< $(B)/obj/tools-sim.o $(B)/obj/bench-float.o $(B)/libactivecal.a -lceres -lglog -lm -o $@
+# acal-collect: images and pose files to sessions; OpenCV 4 (with aruco) and
+# the AprilTag library, host only.
+OPENCV_LIBS := -lopencv_aruco -lopencv_calib3d -lopencv_features2d -lopencv_flann -lopencv_imgcodecs -lopencv_imgproc -lopencv_core
+$(B)/bin/acal-collect: tools/acal-collect.cpp tools/poses.c tools/poses.h $(B)/libactivecal.a
+	@mkdir -p $(dir $@)
+	@test -f /usr/include/opencv4/opencv2/aruco.hpp || { echo "$@ needs OpenCV 4 with aruco: libopencv-dev, libopencv-contrib-dev (make deps)"; exit 1; }
+	@test -f /usr/include/apriltag/apriltag.h || { echo "$@ needs the AprilTag library: libapriltag-dev (make deps)"; exit 1; }
+	$(CC) $(CFLAGS) $(TOOL_CFLAGS) -c tools/poses.c -o $(B)/obj/tools-poses.o
+	$(CXX) -std=c++17 $(CFLAGS) $(WARN) -Iinclude -Itools -isystem /usr/include/opencv4 $(REALDEF) $(HOST_LIMITS) \
+	  $< $(B)/obj/tools-poses.o $(B)/libactivecal.a $(OPENCV_LIBS) -lapriltag -lm -o $@
 # ---- the Linux port layer and the programs that use it (libgpiod 1.6) ----
 PORT_SRC := $(wildcard port/linux/*.c)
 PORT_HDR := port/linux/acal_linux.h
@@ -75,10 +85,16 @@ $(DAEMONS:%=$(B)/bin/%): $(B)/bin/%: tools/%.c $(PORT_SRC) $(PORT_HDR) $(TOOL_HD
 	@mkdir -p $(dir $@)
 	@test -f /usr/include/gpiod.h || { echo "$@ needs libgpiod: /usr/include/gpiod.h not found (Debian: libgpiod-dev; make deps)"; exit 1; }
 	$(CC) $(CFLAGS) $(TOOL_CFLAGS) -D_DEFAULT_SOURCE -Iport/linux $< $(PORT_SRC) $(TOOL_LIB) $(B)/libactivecal.a -lgpiod -lm -o $@
+ACAL_DATA ?= $(CURDIR)/../shared/data
 REPORT_PY := -DACAL_REPORT_PY='"$(CURDIR)/tools/report.py"'
+# acal-render draws AprilTags from the AprilTag library's family tables
+ifneq ($(wildcard /usr/include/apriltag/apriltag.h),)
+$(B)/bin/acal-render $(B)/san/bin/acal-render: TOOL_EXTRA = -DACAL_RENDER_APRILTAG
+$(B)/bin/acal-render $(B)/san/bin/acal-render: TOOL_LIBS = -lapriltag
+endif
 $(B)/bin/%: tools/%.c $(TOOL_HDR) $(TOOL_LIB) $(B)/libactivecal.a
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS) $(TOOL_CFLAGS) $(REPORT_PY) $< $(TOOL_LIB) $(B)/libactivecal.a -lm -o $@
+	$(CC) $(CFLAGS) $(TOOL_CFLAGS) $(TOOL_EXTRA) $(REPORT_PY) $< $(TOOL_LIB) $(B)/libactivecal.a $(TOOL_LIBS) -lm -o $@
 # ---- the tools' helpers, compiled once into an archive (and a sanitized one) ----
 $(B)/obj/tools/%.o: tools/%.c $(TOOL_HDR) $(HDR)
 	@mkdir -p $(dir $@)
@@ -99,7 +115,7 @@ $(B)/san/libactivecal.a: $(SAN_OBJ)
 	rm -f $@ && ar rcs $@ $^
 $(B)/san/bin/%: tools/%.c $(TOOL_HDR) $(SAN_TOOL_LIB) $(B)/san/libactivecal.a
 	@mkdir -p $(dir $@)
-	$(CC) -O1 -g $(SAN) $(TOOL_CFLAGS) $(REPORT_PY) $< $(SAN_TOOL_LIB) $(B)/san/libactivecal.a -lm -o $@
+	$(CC) -O1 -g $(SAN) $(TOOL_CFLAGS) $(TOOL_EXTRA) $(REPORT_PY) $< $(SAN_TOOL_LIB) $(B)/san/libactivecal.a $(TOOL_LIBS) -lm -o $@
 $(B)/san/test/%: tests/%.c tests/check.c tests/check.h $(TOOL_HDR) $(SAN_TOOL_LIB) $(B)/san/libactivecal.a
 	@mkdir -p $(dir $@)
 	$(CC) -O1 -g $(SAN) $(TOOL_CFLAGS) -Itests $< tests/check.c $(SAN_TOOL_LIB) $(B)/san/libactivecal.a -lm -o $@
@@ -219,6 +235,8 @@ bench: deps
 	$(MAKE) REAL=double tools
 	build/bin/acal-bench --json build/bench.json
 	build/bin/acal-bench-track
+	build/bin/acal-collect --speed --features charuco:5x7:DICT_6X6_250 --mount eye-to-hand --poses $(ACAL_DATA)/ic-charuco \
+	  --pose-format ic-yaml --units m -o /dev/null 2>&1 | grep images/s
 
 # ---- install: static and shared library of both precisions, headers,
 # pkg-config files (activecal, activecal-float), the tools ----

@@ -35,6 +35,15 @@ vg calibrate-robust 0 "$bin/acal-calibrate" "$tmp/s.acal" --loss cauchy --reject
 printf 'acal-session 1\nimage 640 480\npose 0 0 0 0 1 0 0 0\nobs 0 0 1 x\n' > "$tmp/bad.acal"
 vg calibrate-bad-input 2 "$bin/acal-calibrate" "$tmp/bad.acal"
 vg mc 0 "$bin/acal-mc" --runs 3
+printf 'p[0.1, 0.2, 0.3, 0, 0, 1.5]\n1 2 nan 0 0 0\n0.4, 0.2, 0.3, 0.1, 0, 0\n' > "$tmp/ur.txt"
+vg poses-bad-input 2 "$bin/acal-poses" --pose-format ur --units m "$tmp/ur.txt"
+if [ -f "$data/ic-10x10/cal_data.yaml" ]; then
+  vg poses-ic-yaml 0 "$bin/acal-poses" --pose-format ic-yaml --units m "$data/ic-10x10"
+  awk '$1 != "obs" || $3 != 7 || $2 == 0' "$data/rwhe-kuka1/session-30pts.acal" > "$tmp/once.acal"
+  vg calibrate-min-views 0 "$bin/acal-calibrate" "$tmp/once.acal" --json
+else
+  echo "FAIL valgrind/real-data: $data/ic-10x10/cal_data.yaml not found (set ACAL_DATA)"
+fi
 if [ -f "$data/rwhe-kuka1/session-30pts.acal" ]; then
   vg calibrate-kuka30 0 "$bin/acal-calibrate" "$data/rwhe-kuka1/session-30pts.acal"
 else
