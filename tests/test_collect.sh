@@ -38,8 +38,13 @@ found, pfound, close, pclose, worst, extra = m.groups()
 sys.exit(0 if int(found) >= 1400 and float(pclose) >= 98.5 and float(worst) <= 0.25 and int(extra) == 0 else 1)
 PY
   then ok ic-10x10-observations "$r"; else no ic-10x10-observations "$r"; fi
-  expect ic-10x10-coplanar-refused 1 "coplanar" "$bin/acal-calibrate" "$tmp/ic.acal"
+  # a flat board: the closed-form start refuses its coplanar translations by
+  # name; the start from rotated stations calibrates it
+  expect ic-10x10-coplanar-refused 1 "coplanar" "$bin/acal-calibrate" --closed-form-start "$tmp/ic.acal"
   grep -q "add at least 2 pure translations out of that plane" "$tmp/err" && ok ic-10x10-motion-named || no ic-10x10-motion-named "$(cat "$tmp/err")"
+  if "$bin/acal-calibrate" "$tmp/ic.acal" >"$tmp/out" 2>"$tmp/err" && grep -q "start from rotated stations" "$tmp/out"; then
+    ok ic-10x10-calibrates-rotated "$(grep -m1 ' fx ' "$tmp/out")"
+  else no ic-10x10-calibrates-rotated "$(head -c 400 "$tmp/err")"; fi
 else
   no ic-10x10 "shared data not found at $ic"
 fi

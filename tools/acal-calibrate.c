@@ -25,6 +25,8 @@ static const char *usage =
   "                       stations (searched within PX/2 .. 2 PX)\n"
   "  --rotated-start      the start from rotated stations even where the\n"
   "                       closed-form start applies\n"
+  "  --closed-form-start  only the closed-form start (pure translations of one\n"
+  "                       station, Lemma 1), never the one from rotated stations\n"
   "  --station-sigma      sigmas clustered by station (robot pose errors shared\n"
   "                       by all points of a station) instead of Gauss-Markov;\n"
   "                       with --model auto, the matching Wald test instead of\n"
@@ -117,6 +119,7 @@ int main(int argc, char **argv) {
       o.focal_hint_px = (acal_real)tool_arg_double(prog, a, v);
       if (!(o.focal_hint_px > 0)) { fprintf(stderr, "%s: --focal must be > 0 px\n", prog); return 2; }
     } else if (!strcmp(a, "--rotated-start")) o.start = ACAL_START_ROTATED;
+    else if (!strcmp(a, "--closed-form-start")) o.start = ACAL_START_CLOSED_FORM;
     else if (!strcmp(a, "--station-sigma")) o.station_robust_sigma = 1;
     else if (!strcmp(a, "-o") || !strcmp(a, "--out")) { NEED(); out = v; }
     else if (!strcmp(a, "--truth")) { NEED(); truth_path = v; }
@@ -167,6 +170,14 @@ int main(int argc, char **argv) {
     print_start(stderr, &res, st);
     if (st == ACAL_ERR_ILL_CONDITIONED) tool_print_weak(stderr, &res);
     tool_explain_failure(stderr, &problem, &o, st);
+    if (o.start == ACAL_START_AUTO && st >= ACAL_ERR_START_FEW_COMMON_POINTS && st <= ACAL_ERR_START_INCONSISTENT) {
+      /* the rotated start was the fallback: say why the closed form did not apply too */
+      acal_status sc = acal_initial_estimate(&problem, &o, &ws, &res);
+      if (sc != ACAL_OK) {
+        fprintf(stderr, "  the closed-form start does not apply either: %s\n", acal_strerror(sc));
+        tool_explain_failure(stderr, &problem, &o, sc);
+      }
+    }
     return 1;
   }
   if (!o.skip_refinement && tool_check_fit(stderr, prog, session, &problem, &res, max_sigma0)) return 1;

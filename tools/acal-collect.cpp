@@ -113,6 +113,7 @@ static int find_blobs(const cv::Mat &g, acal_centre_method centre, std::vector<a
   acal_frame f = {g.data, g.cols, g.rows, (int)g.step, 0, 0};
   int n = 0;
   acal_detect_stats st;
+  if (blob_work.abi != ACAL_ABI) acal_detect_work_init(&blob_work, ACAL_ABI);
   acal_status s = acal_detect(&f, &o, &blob_work, blob_buf, (int)(sizeof blob_buf / sizeof blob_buf[0]), &n, &st);
   if (s && s != ACAL_ERR_BLOB_LIMIT) { why = acal_strerror(s); return -1; }
   out.assign(blob_buf, blob_buf + n);
@@ -590,7 +591,7 @@ int main(int argc, char **argv) {
         // the library's relocation: the one image shift that carries the most
         // dots onto exactly one blob each; a rival shift makes all ambiguous
         static acal_tracker trk;
-        acal_tracker_init(&trk, nullptr);
+        acal_tracker_init(&trk, nullptr, ACAL_ABI);
         trk.gate_px = (acal_real)gp;
         std::vector<acal_real> ref(2 * prev.size());
         for (size_t i = 0; i < prev.size(); i++) {
