@@ -6,14 +6,6 @@
 #include "reliability.h"
 #include <string.h>
 
-void acal_workspace_reset(acal_workspace *ws) {
-  ws->loss = ACAL_LOSS_NONE;
-  ws->loss_sigma = 1;
-  ws->loss_width = 1;
-  ws->num_rejected = 0;
-  memset(ws->rejected, 0, sizeof ws->rejected);
-}
-
 /* Robust per-coordinate sigma of the residuals (Huber's "proposal 2" fixed
  * point): s^2 = sum min(|r|^2, (c s)^2) / (n E[min(chi2_2, c^2)]), c = 2.5;
  * for a 2-D Gaussian residual E[min(chi2_2, c^2)] = 2 (1 - exp(-c^2/2)). */

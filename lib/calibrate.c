@@ -1,0 +1,104 @@
+/* The whole calibration (acal_calibrate()): the start (closed form, Sec. II;
+ * from rotated stations; or a guess), the refinement with an optional robust
+ * loss and outlier rejection, the covariances and the report of weak
+ * parameters; and the defaults of its options. */
+#include "acal/calibrate.h"
+#include "acal/geometry.h"
+#include "acal_math.h"
+#include "reliability.h"
+#include <string.h>
+
+void acal_options_default(acal_options *o) {
+  o->model = ACAL_MODEL_FULL;
+  o->translation_max_deg = R_C(0.05);
+  o->coplanar_ratio = R_C(0.02);
+#if ACAL_REAL_IS_FLOAT
+  o->min_eig_ratio = R_C(1e-4);
+  o->gradient_tolerance = R_C(1e-5);
+#else
+  o->min_eig_ratio = R_C(1e-6);
+  o->gradient_tolerance = R_C(1e-10);
+#endif
+  o->step_sigma_tolerance = R_C(0.01);
+  o->max_iterations = 50;
+  o->initial_lambda = R_C(1e-6);
+  o->max_inflation = R_C(1e4);
+  o->max_condition = 0;
+  o->loss = ACAL_LOSS_NONE;
+  o->loss_width = 0;
+  o->reject_outliers = 0;
+  o->w_critical = R_C(3.29);
+  o->max_sigma_px = 2;
+  o->station_robust_sigma = 0;
+  o->skip_refinement = 0;
+  o->start = ACAL_START_AUTO;
+  o->focal_hint_px = 0;
+  memset(&o->guess_camera, 0, sizeof o->guess_camera);
+  acal_mat3_identity(o->guess_R_cg);
+  o->guess_t_cg[0] = o->guess_t_cg[1] = o->guess_t_cg[2] = 0;
+}
+
+void acal_workspace_reset(acal_workspace *ws) {
+  ws->loss = ACAL_LOSS_NONE;
+  ws->loss_sigma = 1;
+  ws->loss_width = 1;
+  ws->num_rejected = 0;
+  memset(ws->rejected, 0, sizeof ws->rejected);
+}
+
+acal_status acal_calibrate(const acal_problem *p, const acal_options *o,
+                           acal_workspace *ws, acal_result *res) {
+  if (!p || !o || !ws || !res) return ACAL_ERR_ARGUMENT;
+  if (p->abi != ACAL_ABI) return ACAL_ERR_ABI_MISMATCH;
+  if ((unsigned)o->loss > (unsigned)ACAL_LOSS_CAUCHY || !(o->loss_width >= 0) || !(o->w_critical > 0))
+    return ACAL_ERR_ARGUMENT;
+  if ((unsigned)o->start > (unsigned)ACAL_START_GUESS) return ACAL_ERR_ARGUMENT;
+  acal_status st;
+  if (o->start == ACAL_START_GUESS) st = acal_start_guess(p, o, ws, res);
+  else if (o->start == ACAL_START_ROTATED) st = acal_start_rotated(p, o, ws, res);
+  else {
+    st = acal_initial_estimate(p, o, ws, res);
+    if (o->start == ACAL_START_AUTO && (st == ACAL_ERR_FEW_TRANSLATIONS || st == ACAL_ERR_TRANSLATIONS_COPLANAR ||
+                                        st == ACAL_ERR_PERSPECTIVE_ILL_CONDITIONED)) {
+      /* Lemma 1 a) fails for every group: the start from rotated stations,
+       * unless it does not apply either (then the closed form's reason) */
+      int tr = res->summary.translations, co = res->summary.compounds;
+      acal_status sr = acal_start_rotated(p, o, ws, res);
+      res->summary.translations = tr;
+      res->summary.compounds = co;
+      if (sr != ACAL_ERR_START_FEW_COMMON_POINTS && sr != ACAL_ERR_NOT_BUILT) st = sr;
+    }
+  }
+  if (st == ACAL_OK && !o->skip_refinement) {
+    if (o->loss != ACAL_LOSS_NONE) {
+      /* M-estimate: robust sigma from the residuals, refine, twice (the
+       * start's residuals overstate sigma) */
+      ws->loss = o->loss;
+      ws->loss_width = o->loss_width > 0 ? o->loss_width : (o->loss == ACAL_LOSS_HUBER ? R_C(1.345) : R_C(2.385));
+      for (int round = 0; round < 2 && st == ACAL_OK; round++) {
+        ws->loss_sigma = acal_robust_sigma(p, ws, res);
+        st = acal_refine(p, o, ws, res);
+      }
+    }
+    if (st == ACAL_OK && o->reject_outliers) {
+      /* data snooping on least-squares solutions until nothing is significant */
+      ws->loss = ACAL_LOSS_NONE;
+      for (int round = 0; round < 50 && st == ACAL_OK; round++) {
+        st = acal_refine(p, o, ws, res);
+        if (st == ACAL_OK) st = acal_covariance(p, ws, res);
+        if (st == ACAL_OK && acal_snoop(p, ws, res, o->w_critical) == 0) break;
+      }
+    } else if (st == ACAL_OK && o->loss == ACAL_LOSS_NONE) {
+      st = acal_refine(p, o, ws, res);
+    }
+  }
+  if (st == ACAL_OK) st = acal_covariance(p, ws, res);
+  if (st == ACAL_OK && o->station_robust_sigma) st = acal_covariance_station_robust(p, ws, res);
+  res->summary.rejected = ws->num_rejected;
+  if (st == ACAL_OK) {
+    acal_assess(p, o, res);
+    if (o->max_condition > 0 && !(res->summary.condition <= o->max_condition)) st = ACAL_ERR_ILL_CONDITIONED;
+  }
+  res->summary.status = st;
+  return st;
+}
