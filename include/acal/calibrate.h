@@ -163,11 +163,6 @@ typedef struct acal_point_block {
   int32_t nobs;
 } acal_point_block;
 
-/* Stations the rotated start uses at most (the first that share 8 or more
- * points with its reference and are rotated against it). */
-#ifndef ACAL_MAX_START_STATIONS
-#define ACAL_MAX_START_STATIONS 32
-#endif
 #define ACAL_START_SAMPLES 8
 
 /* One station of the rotated start: its image-to-image model against the

@@ -37,6 +37,12 @@ typedef double acal_real;
 #define ACAL_MAX_OBS (ACAL_MAX_POINTS * ACAL_MAX_STATIONS)
 #endif
 
+/* Stations the start from rotated stations uses at most (the first that
+ * share 8 or more points with its reference and are rotated against it). */
+#ifndef ACAL_MAX_START_STATIONS
+#define ACAL_MAX_START_STATIONS 32
+#endif
+
 /* Camera and hand-eye parameters: u0 v0 fx fy k1 p1 p2, rotation (3), t_cg (3). */
 #define ACAL_NUM_GLOBAL 13
 
@@ -46,12 +52,16 @@ typedef double acal_real;
 #if ACAL_MAX_STATIONS < 2 || ACAL_MAX_STATIONS > 65535
 #error "ACAL_MAX_STATIONS must be in 2..65535"
 #endif
+#if ACAL_MAX_START_STATIONS < 2 || ACAL_MAX_START_STATIONS > 255
+#error "ACAL_MAX_START_STATIONS must be in 2..255"
+#endif
 
 /* Fingerprint of the limits a translation unit was compiled with; the library
  * compares the caller's value with its own so that mismatched -D flags give an
  * error instead of a silent struct-layout disagreement. */
 #define ACAL_ABI \
   ((uint32_t)ACAL_MAX_POINTS ^ ((uint32_t)ACAL_MAX_STATIONS << 16) ^ \
-   ((uint32_t)sizeof(acal_real) << 28) ^ (uint32_t)ACAL_MAX_OBS * 2654435761u)
+   ((uint32_t)sizeof(acal_real) << 28) ^ (uint32_t)ACAL_MAX_OBS * 2654435761u ^ \
+   (uint32_t)ACAL_MAX_START_STATIONS * 40503u)
 
 #endif
