@@ -472,7 +472,7 @@ static acal_status finish(const acal_problem *p, acal_start_work *w, const intr 
   if (bn < 2) { sm->start_agreeing = bn > 0 ? bn : 0; return ACAL_ERR_START_INCONSISTENT; }
   for (int round = 0; round < 3; round++) {
     acal_real sum, Rn[9];
-    bn = agreement(w, Rbest, athr, &sum);
+    agreement(w, Rbest, athr, &sum); /* sets each station's chosen candidate */
     if (refit_rotation(w, Rn)) break;
     memcpy(Rbest, Rn, sizeof Rn);
   }
@@ -644,7 +644,8 @@ acal_status acal_start_rotated(const acal_problem *p, const acal_options *o, aca
   for (int round = 0; round < 3; round++) {
     acal_real c0 = fb;
     for (int g = 0; g < FINE; g++) {
-      K.f = c0 * R_EXP(span * (acal_real)(g - FINE / 2) / (FINE / 2));
+      const int half = FINE / 2; /* FINE is odd: the grid is centred on the best */
+      K.f = c0 * R_EXP(span * (acal_real)(g - half) / (acal_real)half);
       acal_real c = criterion(w, &K);
       if (c < cb) { cb = c; fb = K.f; }
     }
