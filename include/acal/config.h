@@ -75,8 +75,8 @@ typedef double acal_real;
 #if ACAL_ROTATED_START != 0 && ACAL_ROTATED_START != 1
 #error "ACAL_ROTATED_START must be 0 or 1"
 #endif
-#if ACAL_MAX_START_STATIONS < 2 || ACAL_MAX_START_STATIONS > 65535
-#error "ACAL_MAX_START_STATIONS must be in 2..65535"
+#if ACAL_MAX_START_STATIONS < 2 || ACAL_MAX_START_STATIONS > 255
+#error "ACAL_MAX_START_STATIONS must be in 2..255"
 #endif
 #if ACAL_MAX_POINTS < 1 || ACAL_MAX_POINTS > 65535
 #error "ACAL_MAX_POINTS must be in 1..65535"
