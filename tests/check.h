@@ -19,4 +19,13 @@ extern int check_failures_in_test;
 typedef void (*test_fn)(void);
 typedef struct { const char *name; test_fn fn; } test_case;
 int run_tests(const char *suite, const test_case *t, int n, int argc, char **argv);
+
+#include "acal/acal.h"
+/* Load a session of the shared real data ($ACAL_DATA/rel) into p; a missing
+ * or unreadable file fails the test.  0 or -1. */
+int check_load_real(const char *rel, acal_problem *p);
+/* Distances between the row and column neighbours of n points on a grid of
+ * cols columns (ids row by row): their mean, and in *worst the largest
+ * difference from spacing, in *pairs their count. */
+double check_grid_spacing(const acal_real (*X)[3], int n, int cols, double spacing, double *worst, int *pairs);
 #endif

@@ -5,8 +5,6 @@
 #include "acal/acal.h"
 #include "check.h"
 #include "sim.h"
-#include "common.h"
-#include <stdlib.h>
 
 
 static acal_problem P, Q;
@@ -159,10 +157,7 @@ static void test_user_frame_sigma(void) {
  * target-based camera -> base t = (-18.4, 1263.7, 290.0) mm; the ChArUco
  * corners (4 x 6, ids row by row) are 36.195 mm apart on the flange. */
 static void test_real_eye_to_hand(void) {
-  const char *d = getenv("ACAL_DATA");
-  char path[512];
-  snprintf(path, sizeof path, "%s/ic-charuco/session.acal", d ? d : "../shared/data");
-  if (tool_load_session(path, &P) != 0) { CHECK(0, "real data missing or unreadable: %s (set ACAL_DATA)", path); return; }
+  if (check_load_real("ic-charuco/session.acal", &P)) return;
   CHECK(P.mount == ACAL_MOUNT_EYE_TO_HAND, "session says eye-to-hand");
   acal_options o;
   acal_options_default(&o);
@@ -174,24 +169,15 @@ static void test_real_eye_to_hand(void) {
   for (int k = 0; k < 3; k++) dt = fmax(dt, fabs((double)R1.t_cg[k] - ref[k]));
   CHECK(fabs((double)R1.camera.fx - 1352.03) <= 0.01 * 1352.03, "fx %.1f px", (double)R1.camera.fx);
   CHECK(dt <= 5, "camera -> base %.1f mm from OpenCV's", dt);
-  double sum = 0, mx = 0;
-  int n = 0;
-  for (int i = 0; i < 24; i++)
-    for (int k = 0; k < 2; k++) {
-      int m = k ? i + 4 : i + 1;
-      if ((k == 0 && i % 4 == 3) || m >= 24) continue;
-      acal_real a[3], b[3];
-      acal_point_user_frame(&P, &W, &R1, i, a, NULL);
-      acal_point_user_frame(&P, &W, &R1, m, b, NULL);
-      acal_real dv[3] = {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
-      double dist = acal_vec3_norm(dv);
-      sum += dist; n++;
-      mx = fmax(mx, fabs(dist - 36.195));
-    }
-  CHECK(fabs(sum / n - 36.195) <= 0.01 * 36.195, "mean neighbour distance %.3f mm", sum / n);
+  static acal_real Xg[24][3];
+  for (int i = 0; i < 24; i++) acal_point_user_frame(&P, &W, &R1, i, Xg[i], NULL);
+  double mx;
+  int n;
+  double mean = check_grid_spacing((const acal_real(*)[3])Xg, 24, 4, 36.195, &mx, &n);
+  CHECK(fabs(mean - 36.195) <= 0.01 * 36.195, "mean neighbour distance %.3f mm", mean);
   printf("    ic-charuco eye-to-hand: fx %.1f px, camera -> base t (%.2f, %.2f, %.2f) mm (%.2f mm from OpenCV's), "
          "%d flange-frame neighbours %.3f mm apart (largest error %.3f)\n", (double)R1.camera.fx, (double)R1.t_cg[0],
-         (double)R1.t_cg[1], (double)R1.t_cg[2], dt, n, sum / n, mx);
+         (double)R1.t_cg[1], (double)R1.t_cg[2], dt, n, mean, mx);
 }
 
 int main(int argc, char **argv) {

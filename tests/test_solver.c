@@ -383,22 +383,8 @@ static void test_cross_covariance(void) {
   }
 }
 
-/* Load a session of the shared real data into P; a missing file fails the test. */
-static int load_real(const char *rel) {
-  const char *d = getenv("ACAL_DATA");
-  char path[512];
-  snprintf(path, sizeof path, "%s/%s", d ? d : "../shared/data", rel);
-  FILE *f = fopen(path, "r");
-  CHECK(f != NULL, "real data missing: %s (set ACAL_DATA to the shared data folder)", path);
-  if (!f) return -1;
-  fclose(f);
-  int rc = tool_load_session(path, &P);
-  CHECK(rc == 0, "load %s", path);
-  return rc;
-}
-
 static void test_real_kuka(void) {
-  if (load_real("rwhe-kuka1/session.acal")) return;
+  if (check_load_real("rwhe-kuka1/session.acal", &P)) return;
   acal_options o;
   acal_options_default(&o);
   acal_status st = acal_calibrate(&P, &o, &WS, &RES);
@@ -441,7 +427,7 @@ static void test_real_kuka(void) {
  * station-clustered Wald test does not, and its principal point agrees with
  * the board's radial fit (u0 958.9, v0 610.3). */
 static void test_real_kuka_identification(void) {
-  if (load_real("rwhe-kuka1/session.acal")) return;
+  if (check_load_real("rwhe-kuka1/session.acal", &P)) return;
   acal_model chosen[2];
   for (int robust = 0; robust < 2; robust++) {
     acal_options o;
@@ -466,7 +452,7 @@ static void test_real_kuka_identification(void) {
 }
 
 static void test_real_ic_coplanar(void) {
-  if (load_real("ic-10x10/session.acal")) return;
+  if (check_load_real("ic-10x10/session.acal", &P)) return;
   acal_options o;
   acal_options_default(&o);
   expect_status(acal_initial_estimate(&P, &o, &WS, &RES), ACAL_ERR_TRANSLATIONS_COPLANAR, "ic-10x10, closed-form start");

@@ -14,19 +14,6 @@ static acal_problem P, Q;
 static acal_workspace WS;
 static acal_result A, B;
 
-static int load_real(const char *rel, acal_problem *p) {
-  const char *d = getenv("ACAL_DATA");
-  char path[512];
-  snprintf(path, sizeof path, "%s/%s", d ? d : "../shared/data", rel);
-  FILE *f = fopen(path, "r");
-  CHECK(f != NULL, "real data missing: %s (set ACAL_DATA to the shared data folder)", path);
-  if (!f) return -1;
-  fclose(f);
-  int rc = tool_load_session(path, p);
-  CHECK(rc == 0, "load %s", path);
-  return rc;
-}
-
 /* Q = P with station j renumbered perm[j] (perm[j] < 0: dropped). */
 static void permute(const acal_problem *p, acal_problem *q, const int *perm) {
   acal_problem_init(q, ACAL_ABI);
@@ -82,7 +69,7 @@ static void tight(acal_options *o) {
  * takes the 13 pure translations of each other as its reference group, and
  * the result, mapped into the original frame, is the original's. */
 static void test_any_reference_group(void) {
-  if (load_real("rwhe-kuka1/session.acal", &P)) return;
+  if (check_load_real("rwhe-kuka1/session.acal", &P)) return;
   acal_options o;
   tight(&o);
   acal_status st = acal_calibrate(&P, &o, &WS, &A);
@@ -226,7 +213,7 @@ static const int kuka_group[13] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 24, 25};
  * group): the start from rotated stations, and the result agrees with the
  * full calibration within its station-clustered sigmas. */
 static void test_real_kuka_rotated(void) {
-  if (load_real("rwhe-kuka1/session.acal", &P)) return;
+  if (check_load_real("rwhe-kuka1/session.acal", &P)) return;
   acal_options o;
   tight(&o);
   o.station_robust_sigma = 1;
@@ -251,7 +238,7 @@ static void test_real_kuka_rotated(void) {
 /* Any order of the stations gives the same result, mapped into one frame. */
 static void test_real_kuka_permutations(void) {
   static acal_problem R0;
-  if (load_real("rwhe-kuka1/session.acal", &R0)) return;
+  if (check_load_real("rwhe-kuka1/session.acal", &R0)) return;
   acal_options o;
   tight(&o);
   for (int set = 0; set < 2; set++) {
@@ -323,18 +310,9 @@ static void test_real_charuco(void) {
   CHECK(st == ACAL_OK, "ic-charuco: %s", acal_strerror(st));
   if (st) return;
   CHECK(A.summary.start_used == ACAL_START_ROTATED, "start used %d", A.summary.start_used);
-  double sum = 0, mx = 0;
-  int n = 0;
-  for (int i = 0; i < 24; i++)
-    for (int k = 0; k < 2; k++) {
-      int m = k ? i + 4 : i + 1;
-      if ((k == 0 && i % 4 == 3) || m >= 24) continue;
-      acal_real dv[3] = {A.X[i][0] - A.X[m][0], A.X[i][1] - A.X[m][1], A.X[i][2] - A.X[m][2]};
-      double dist = acal_vec3_norm(dv);
-      sum += dist; n++;
-      if (fabs(dist - 36.195) > mx) mx = fabs(dist - 36.195);
-    }
-  double mean = sum / n;
+  double mx;
+  int n;
+  double mean = check_grid_spacing((const acal_real(*)[3])A.X, 24, 4, 36.195, &mx, &n);
   CHECK(fabs(mean - 36.195) <= 0.01 * 36.195, "mean neighbour distance %.3f mm", mean);
   CHECK(mx <= 0.03 * 36.195, "largest neighbour-distance error %.3f mm", mx);
   printf("    ic-charuco (eye-in-hand dual): fx %.1f px, %d neighbours %.3f mm apart on average (largest error %.3f mm), "
