@@ -49,5 +49,16 @@ if [ -f "$data/rwhe-kuka1/session.acal" ]; then
   echo "$ $bin/acal-calibrate $data/rwhe-kuka1/session.acal --station-sigma"
   "$bin/acal-calibrate" "$data/rwhe-kuka1/session.acal" --station-sigma 2>/dev/null | grep -E '^  (model identification|fx|u0|t_x|t_y|t_z) '
 fi
+if [ -f "$data/ic-charuco/session.acal" ]; then
+  echo
+  echo "== 6. Real data: a static camera (eye-to-hand), a ChArUco board on the flange, every"
+  echo "   station rotated (no pure translations: the start from rotated stations)"
+  echo "$ $bin/acal-calibrate $data/ic-charuco/session.acal --station-sigma -o $out/charuco.json"
+  "$bin/acal-calibrate" "$data/ic-charuco/session.acal" --station-sigma -o "$out/charuco.json" 2>/dev/null |
+    grep -E '^  (start from|model identification|fx|fy|t_x|t_y|t_z|alpha|beta|gamma) |^camera -> base|^points'
+  echo "   (target-based OpenCV reference: fx 1359.7 (the data set's own 1352.0), camera -> base"
+  echo "    t = (-18.4, 1263.7, 290.0) mm, rpy (-67.83, 6.11, 179.77) deg; the board's corners are"
+  echo "    36.195 mm apart, which activecal was not told)"
+fi
 echo
 echo "Result files are in $out/ (result JSON as in docs/formats.md)."
