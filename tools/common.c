@@ -478,10 +478,10 @@ double tool_arg_double(const char *prog, const char *opt, const char *s) {
 
 int tool_sim_option(const char *prog, int argc, char **argv, int *k, sim_config *c) {
   static const char *names[] = {"--points", "--motions", "--distortion", "--noise", "--robot-noise-t", "--robot-noise-r", "--seed",
-                                "--cap-deg"};
+                                "--cap-deg", "--mount"};
   const char *a = argv[*k];
   int which = -1;
-  for (int n = 0; n < 8; n++) if (!strcmp(a, names[n])) which = n;
+  for (int n = 0; n < 9; n++) if (!strcmp(a, names[n])) which = n;
   if (which < 0) return 0;
   if (*k + 1 >= argc) { fprintf(stderr, "%s: %s needs a value (see --help)\n", prog, a); exit(2); }
   const char *v = argv[++*k];
@@ -497,6 +497,11 @@ int tool_sim_option(const char *prog, int argc, char **argv, int *k, sim_config 
     case 4: c->robot_t_mm = tool_arg_double(prog, a, v); break;
     case 5: c->robot_r_deg = tool_arg_double(prog, a, v); break;
     case 6: c->seed = (uint64_t)tool_arg_long(prog, a, v, 0, 0x7fffffffL); break;
+    case 8:
+      if (!strcmp(v, "eye-in-hand")) c->mount = ACAL_MOUNT_EYE_IN_HAND;
+      else if (!strcmp(v, "eye-to-hand")) c->mount = ACAL_MOUNT_EYE_TO_HAND;
+      else { fprintf(stderr, "%s: --mount expects eye-in-hand or eye-to-hand\n", prog); exit(2); }
+      break;
     default:
       c->cap_deg = tool_arg_double(prog, a, v);
       if (!(c->cap_deg > 0 && c->cap_deg <= 60)) { fprintf(stderr, "%s: --cap-deg must be in (0, 60]\n", prog); exit(2); }

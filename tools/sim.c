@@ -192,6 +192,58 @@ void sim_base_pose(acal_real R[9], acal_real t[3]) {
   memcpy(t, t0, sizeof t0);
 }
 
+/* The static-camera cell (sim_config.mount eye-to-hand): the points' box
+ * centre at station 0, 110 mm in front of the flange, and the camera 700 mm
+ * from it on a stand, looking up at it about 16 deg. */
+static const acal_real P_e2h[3] = {600, 0, 340};
+
+static void e2h_camera(acal_real R_cb[9], acal_real t_cb[3]) {
+  const double u[3] = {0.8, -0.3, -0.25}, up[3] = {0, 0, 1};
+  double n = sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]), z[3], x[3], y[3];
+  for (int k = 0; k < 3; k++) { z[k] = -u[k] / n; t_cb[k] = (acal_real)(P_e2h[k] + 700 * u[k] / n); }
+  /* x = z x up: the image's v axis points down in the cell */
+  x[0] = z[1] * up[2] - z[2] * up[1]; x[1] = z[2] * up[0] - z[0] * up[2]; x[2] = z[0] * up[1] - z[1] * up[0];
+  n = sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+  for (int k = 0; k < 3; k++) x[k] /= n;
+  y[0] = z[1] * x[2] - z[2] * x[1]; y[1] = z[2] * x[0] - z[0] * x[2]; y[2] = z[0] * x[1] - z[1] * x[0];
+  for (int r = 0; r < 3; r++) {
+    R_cb[3 * r] = (acal_real)x[r]; R_cb[3 * r + 1] = (acal_real)y[r]; R_cb[3 * r + 2] = (acal_real)z[r];
+  }
+}
+
+/* Static-camera motions, given in the camera's axes: a rotation of the
+ * gripper about the points' centre, then a translation (mm). */
+static int make_e2h(sim_motions set, motion *m, int max, double cap) {
+  int n = add_motion(m, 0, max, 0, 0, 0, 0, 0, 0);
+  if (set == SIM_ROTATED) { /* every station rotated: tilts, rolls, depths all different */
+    for (int k = 1; k < 25; k++) {
+      double th = cap * (0.5 + 0.5 * k / 24.0) * ACAL_DEG2RAD, ph = k * 137.50776 * ACAL_DEG2RAD;
+      double ps = 0.8 * cap * sin(k * 2.39996 + 1) * ACAL_DEG2RAD;
+      n = add_motion(m, n, max, -sin(ph) * th, cos(ph) * th, ps, 40 * sin(k * 0.9), 30 * cos(k * 1.3), 150 * sin(k * 1.7));
+    }
+    return n;
+  }
+  /* the paper's kind (SIM_INITIAL, and the others): translations along and
+   * rotations about the camera's axes through the points */
+  for (int a = 1; a <= 4; a++)
+    for (int s = -1; s <= 1; s += 2) {
+      double d = 30.0 * a * s, r = 5.0 * a * s * ACAL_DEG2RAD; /* the points over most of the image */
+      n = add_motion(m, n, max, 0, 0, 0, 1.1 * d, 0, 0);
+      n = add_motion(m, n, max, 0, 0, 0, 0, 0.8 * d, 0);
+      n = add_motion(m, n, max, 0, 0, 0, 0, 0, 1.2 * d);
+      n = add_motion(m, n, max, r, 0, 0, 0, 0, 0);
+      n = add_motion(m, n, max, 0, r, 0, 0, 0, 0);
+      n = add_motion(m, n, max, 0, 0, 1.5 * r, 0, 0, 0);
+    }
+  return n;
+}
+
+static void pose_inverse(const acal_real R[9], const acal_real t[3], acal_real Ri[9], acal_real ti[3]) {
+  for (int k = 0; k < 9; k++) Ri[k] = R[3 * (k % 3) + k / 3];
+  acal_mat3_vec(Ri, t, ti);
+  for (int k = 0; k < 3; k++) ti[k] = -ti[k];
+}
+
 int sim_observe(const sim_config *c, const acal_result *truth, sim_rng *rng, const acal_real Rj[9], const acal_real tj[3],
                 int station, int *point, acal_real *u, acal_real *v) {
   /* the robot really goes to T_bg_j * noise (along / about Y_g); the caller records the nominal pose */
@@ -207,7 +259,14 @@ int sim_observe(const sim_config *c, const acal_result *truth, sim_rng *rng, con
     for (int k = 0; k < 3; k++) tt[k] += dt[k];
   }
   acal_station_frame f;
-  acal_station_frame_at(truth->R_cg, truth->t_cg, R0, t0, Rt, tt, &f);
+  if (c->mount == ACAL_MOUNT_EYE_TO_HAND) { /* the dual cell: poses inv(T_bg) (acal_mount) */
+    acal_real Ri0[9], ti0[3], Rij[9], tij[3];
+    pose_inverse(R0, t0, Ri0, ti0);
+    pose_inverse(Rt, tt, Rij, tij);
+    acal_station_frame_at(truth->R_cg, truth->t_cg, Ri0, ti0, Rij, tij, &f);
+  } else {
+    acal_station_frame_at(truth->R_cg, truth->t_cg, R0, t0, Rt, tt, &f);
+  }
   if (c->observe) return c->observe(c->observe_ctx, truth, &f, station, point, u, v);
   int n = 0;
   for (int i = 0; i < truth->num_points; i++) {
@@ -225,7 +284,10 @@ int sim_observe(const sim_config *c, const acal_result *truth, sim_rng *rng, con
 int sim_generate(const sim_config *c, acal_problem *p, acal_result *truth, char *err, size_t errlen) {
   enum { MAXM = 256 };
   static motion mv[MAXM];
-  int nm = c->plan ? c->plan->num_stations : make_motions(c->motions, mv, MAXM, c->rot_scale, c->depth_scale);
+  const int e2h = c->mount == ACAL_MOUNT_EYE_TO_HAND;
+  int nm = c->plan ? c->plan->num_stations
+           : e2h ? make_e2h(c->motions, mv, MAXM, c->cap_deg)
+                 : make_motions(c->motions, mv, MAXM, c->rot_scale, c->depth_scale);
   if (c->points < 1 || c->points > ACAL_MAX_POINTS) {
     snprintf(err, errlen, "--points must be 1..%d (ACAL_MAX_POINTS)", ACAL_MAX_POINTS);
     return -1;
@@ -238,7 +300,7 @@ int sim_generate(const sim_config *c, acal_problem *p, acal_result *truth, char 
   sim_rng_seed(&rng, c->seed);
   memset(truth, 0, sizeof *truth);
   acal_camera *cam = &truth->camera;
-  cam->fx = 500; cam->fy = 503; cam->u0 = c->width / 2.0 - 3.5; cam->v0 = c->height / 2.0 + 2.25;
+  cam->fx = e2h ? 1200 : 500; cam->fy = e2h ? 1206 : 503; cam->u0 = c->width / 2.0 - 3.5; cam->v0 = c->height / 2.0 + 2.25;
   /* distortion magnitudes of Sec. IV-A-3 at the image corner: M1 radial 6.6 px;
    * M2 radial 12.0 px and tangential 2.3 px */
   double rx = c->width / 2.0, ry = c->height / 2.0, rc = sqrt(rx * rx + ry * ry);
@@ -252,13 +314,20 @@ int sim_generate(const sim_config *c, acal_problem *p, acal_result *truth, char 
   truth->model = c->model;
   acal_real rpy[3] = {(acal_real)(6 * ACAL_DEG2RAD), (acal_real)(-4 * ACAL_DEG2RAD), (acal_real)(92 * ACAL_DEG2RAD)};
   acal_rot_from_rpy(rpy, truth->R_cg);
-  acal_rot_to_rpy(truth->R_cg, truth->rpy);
   /* |t_cg| = 68 mm */
   truth->t_cg[0] = 40; truth->t_cg[1] = 20; truth->t_cg[2] = (acal_real)sqrt(68.0 * 68 - 40 * 40 - 20 * 20);
   truth->num_points = c->points;
-  if (!c->plan && c->motions == SIM_ROTATED) nm = make_rotated(mv, MAXM, c->cap_deg, truth);
+  if (e2h) e2h_camera(truth->R_cg, truth->t_cg);
+  acal_rot_to_rpy(truth->R_cg, truth->rpy);
+  if (!c->plan && !e2h && c->motions == SIM_ROTATED) nm = make_rotated(mv, MAXM, c->cap_deg, truth);
   for (int i = 0; i < c->points; i++) {
-    if (c->points <= 2) { /* the paper's two points, 16 mm apart */
+    if (e2h) { /* in the flange frame, then in <c0>: X_c0 = T_bc^-1 T_bg0 X_g */
+      acal_real Xg[3] = {(acal_real)(-35 + 70 * sim_uniform(&rng)), (acal_real)(-25 + 50 * sim_uniform(&rng)),
+                         (acal_real)(95 + 30 * sim_uniform(&rng))}, Xb[3], dX[3];
+      acal_mat3_vec(R0, Xg, Xb);
+      for (int k = 0; k < 3; k++) dX[k] = Xb[k] + t0[k] - truth->t_cg[k];
+      acal_mat3_tvec(truth->R_cg, dX, truth->X[i]);
+    } else if (c->points <= 2) { /* the paper's two points, 16 mm apart */
       truth->X[i][0] = (acal_real)(i == 0 ? -8 : 8);
       truth->X[i][1] = 2;
       truth->X[i][2] = 180;
@@ -270,6 +339,7 @@ int sim_generate(const sim_config *c, acal_problem *p, acal_result *truth, char 
   }
   acal_status st = acal_problem_init(p, ACAL_ABI);
   if (!st) st = acal_problem_set_image(p, c->width, c->height);
+  if (!st && e2h) st = acal_problem_set_mount(p, ACAL_MOUNT_EYE_TO_HAND);
   if (st) { snprintf(err, errlen, "%s", acal_strerror(st)); return -1; }
   if (c->plan) { /* a plan made for this cell starts where the cell does */
     const acal_plan_station *s0 = &c->plan->st[0];
@@ -286,6 +356,16 @@ int sim_generate(const sim_config *c, acal_problem *p, acal_result *truth, char 
     if (c->plan) {
       memcpy(Rj, c->plan->st[j].R_bg, sizeof Rj);
       memcpy(tj, c->plan->st[j].t_bg, sizeof tj);
+    } else if (e2h) { /* T_bg_j: the motion about the points' centre, in the camera's axes */
+      acal_real wc[3] = {(acal_real)mv[j].w[0], (acal_real)mv[j].w[1], (acal_real)mv[j].w[2]}, wb[3], Rm[9];
+      acal_real dc[3] = {(acal_real)mv[j].d[0], (acal_real)mv[j].d[1], (acal_real)mv[j].d[2]}, db[3], a[3], q[3];
+      acal_mat3_vec(truth->R_cg, wc, wb);
+      acal_mat3_vec(truth->R_cg, dc, db);
+      acal_rot_from_axis_angle(wb, Rm);
+      acal_mat3_mul(Rm, R0, Rj);
+      for (int k = 0; k < 3; k++) a[k] = t0[k] - P_e2h[k];
+      acal_mat3_vec(Rm, a, q);
+      for (int k = 0; k < 3; k++) tj[k] = q[k] + P_e2h[k] + db[k];
     } else { /* nominal pose T_bg_j = T_bg_0 * (Rm, d), the motion in station-0 gripper frame */
       acal_real Rm[9], d[3] = {(acal_real)mv[j].d[0], (acal_real)mv[j].d[1], (acal_real)mv[j].d[2]};
       mat_from_w(mv[j].w, Rm);
@@ -313,6 +393,7 @@ int sim_write_session(FILE *f, const acal_problem *p, const char *comment) {
   fprintf(f, "acal-session 1\n");
   if (comment) fprintf(f, "# %s\n", comment);
   fprintf(f, "image %d %d\n", (int)p->width, (int)p->height);
+  if (p->mount == ACAL_MOUNT_EYE_TO_HAND) fprintf(f, "mount eye-to-hand\n");
   for (int j = 0; j < p->num_stations; j++) {
     const acal_station *s = &p->stations[j];
     if (!s->has_pose) continue;
@@ -379,6 +460,7 @@ int sim_reorder_obs(const acal_problem *p, acal_problem *q, sim_order order, uin
   qsort(key, (size_t)p->num_obs, sizeof *key, cmp_u64);
   acal_status st = acal_problem_init(q, ACAL_ABI);
   if (!st && p->width > 0) st = acal_problem_set_image(q, p->width, p->height);
+  if (!st) st = acal_problem_set_mount(q, p->mount);
   for (int j = 0; !st && j < p->num_stations; j++) {
     if (!p->stations[j].has_pose) continue;
     acal_real R[9], t[3];

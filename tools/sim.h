@@ -27,6 +27,10 @@ typedef struct sim_config {
   double cap_deg;        /* SIM_ROTATED: the cap's half-angle, default 15 */
   /* If set, the stations are the plan's (acal-plan) instead of the motion set. */
   const acal_plan *plan;
+  /* ACAL_MOUNT_EYE_TO_HAND: the static-camera cell (f 1200 px, 700 mm from
+   * the points, which sit in a 70 x 50 x 30 mm box 110 mm in front of the
+   * flange); the motion sets are then sim.c's static-camera ones. */
+  int mount;
   /* If set, the camera's observations at each station come from this
    * observer (e.g. rendered frames and the tracker) instead of the exact
    * projections plus noise: given the true camera frame of the station, it
