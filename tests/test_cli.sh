@@ -188,3 +188,25 @@ PY
 else
   echo "FAIL cli/mount-dual-session: /usr/bin/python3 with numpy and scipy needed (Debian: python3-scipy)"
 fi
+# The simulated static-camera cell: the session says its mount, the truth is
+# in the user's frames, and the calibration finds camera -> base and the
+# points on the flange within 4 of its sigmas.
+t e2h-sim 0 "$bin/acal-sim" --mount eye-to-hand --points 12 --distortion M1 --noise 0.3 --seed 2 -o "$tmp/e2h.acal" --truth "$tmp/e2h-truth.json"
+has e2h-sim-mount "$tmp/e2h.acal" "^mount eye-to-hand"
+t e2h-sim-bad-mount 2 "$bin/acal-sim" --mount on-the-wall
+has e2h-sim-bad-mount-says "$tmp/err" "eye-to-hand"
+t e2h-calibrate 0 "$bin/acal-calibrate" "$tmp/e2h.acal" --model radial -o "$tmp/e2h.json"
+if /usr/bin/python3 - "$tmp/e2h-truth.json" "$tmp/e2h.json" > "$tmp/e2hcmp" 2>&1 <<'PY'
+import json, sys
+tr, r = (json.load(open(p)) for p in sys.argv[1:3])
+assert tr['mount'] == 'eye-to-hand' and tr['points_frame'] == 'gripper' and 'camera_base' in tr, 'truth in the user frames'
+# the cell: camera 0.5-1 m from the points, which sit some 110 mm in front of the flange
+d = sum(x * x for x in tr['points_camera'][0]) ** 0.5
+assert 500 < d < 1000, 'camera %.0f mm from the points' % d
+assert all(80 < p[2] < 140 and abs(p[0]) <= 35 and abs(p[1]) <= 25 for p in tr['points']), 'points box'
+z = [abs(a - b) / s for a, b, s in zip(r['camera_base']['t'], tr['camera_base']['t'], r['sigma']['t'])]
+z += [abs(a - b) / s for p, q, sp in zip(r['points'], tr['points'], r['sigma']['points']) for a, b, s in zip(p, q, sp)]
+assert max(z) < 4, 'largest error %.2f sigma' % max(z)
+print('camera %.2f m away; errors within %.2f sigma' % (d / 1000, max(z)))
+PY
+then echo "PASS cli/e2h-truth: $(cat "$tmp/e2hcmp")"; else echo "FAIL cli/e2h-truth: $(tail -2 "$tmp/e2hcmp")"; fi

@@ -18,6 +18,7 @@ static const char *usage =
   "  --points N           points (default 2)\n"
   "  --motions SET        minimal | initial (default) | large\n"
   "  --distortion M       simulated lens: M0 (default), M1, M2\n"
+  "  --mount M            eye-in-hand (default) | eye-to-hand (acal-sim --help)\n"
   "  --model M            estimated model: none (default), radial, full\n"
   "  --noise PX           image noise (default 0.5)\n"
   "  --robot-noise-t MM   (default 0.05)    --robot-noise-r DEG  (default 0.03)\n"

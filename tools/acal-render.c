@@ -22,7 +22,7 @@ static const char *usage =
   "\n"
   "  --out-dir DIR         where the frames go (must exist)\n"
   "  --truth FILE          write the true parameters as result JSON\n"
-  "  --points N, --motions SET, --distortion M, --seed N,\n"
+  "  --points N, --motions SET, --distortion M, --seed N, --mount M,\n"
   "  --robot-noise-t MM, --robot-noise-r DEG   the cell, as for acal-sim\n"
   "  --image WxH           image size (default 640x480)\n"
   "  --apriltag FAMILY     draw AprilTags (tag36h11, tag25h9, tag16h5) instead of\n"
