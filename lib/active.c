@@ -16,6 +16,8 @@ void acal_active_config_default(acal_active_config *c) {
   c->step_mm = 15;
   c->step_deg = 3;
   c->steps = 4;
+  c->mount = ACAL_MOUNT_EYE_IN_HAND;
+  c->pivot_mm = 110;
 }
 
 const char *acal_active_state_name(acal_active_state s) {
@@ -47,6 +49,11 @@ static void initial_pose(const acal_active *a, int j, acal_real R[9], acal_real 
   if (m < 6) d[axis] = s * (acal_real)k * a->cfg.step_mm;
   else w[axis] = s * (acal_real)k * a->cfg.step_deg * ACAL_PI / 180 * (axis == 2 ? R_C(1.5) : R_C(1));
   acal_rot_from_axis_angle(w, Rm);
+  if (a->cfg.mount == ACAL_MOUNT_EYE_TO_HAND && m >= 6) { /* about the pivot p: d = p - Rm p */
+    acal_real pv[3] = {0, 0, a->cfg.pivot_mm}, q[3];
+    acal_mat3_vec(Rm, pv, q);
+    for (int c = 0; c < 3; c++) d[c] = pv[c] - q[c];
+  }
   acal_mat3_mul(a->R_bg0, Rm, R);
   acal_mat3_vec(a->R_bg0, d, t);
   for (int c = 0; c < 3; c++) t[c] += a->t_bg0[c];
@@ -65,6 +72,7 @@ static void set_target(acal_active *a) {
 static acal_status begin_phase(acal_active *a, int phase, int stations, int32_t w, int32_t h) {
   acal_status st = acal_problem_init(&a->problem, ACAL_ABI);
   if (!st) st = acal_problem_set_image(&a->problem, w, h);
+  if (!st) st = acal_problem_set_mount(&a->problem, a->cfg.mount);
   if (st) return st;
   if (stations > ACAL_MAX_STATIONS) return ACAL_ERR_LIMIT;
   a->phase = phase;
@@ -87,6 +95,7 @@ acal_status acal_active_start(acal_active *a, const acal_active_config *c, const
   if (!a || !c || !R_bg || !t_bg) return ACAL_ERR_ARGUMENT;
   if (abi != ACAL_ABI) return ACAL_ERR_ABI_MISMATCH;
   if (c->steps < 1 || c->depth_levels < 0 || c->depth_levels > 5 || !(c->step_mm > 0) || !(c->step_deg > 0) || !(c->alpha > 0) || !(c->alpha < 1)) return ACAL_ERR_ARGUMENT;
+  if ((c->mount != ACAL_MOUNT_EYE_IN_HAND && c->mount != ACAL_MOUNT_EYE_TO_HAND) || !acal_isfinite(c->pivot_mm)) return ACAL_ERR_ARGUMENT;
   a->cfg = *c;
   a->status = ACAL_OK;
   memcpy(a->R_bg0, R_bg, sizeof a->R_bg0);
@@ -193,7 +202,16 @@ acal_status acal_active_predict(const acal_active *a, int32_t point, acal_real *
     const acal_camera *c = &a->initial.camera;
     acal_real ub, vb;
     acal_station_frame f;
-    acal_station_frame_at(a->initial.R_cg, a->initial.t_cg, a->R_bg0, a->t_bg0, a->target_R, a->target_t, &f);
+    if (a->cfg.mount == ACAL_MOUNT_EYE_TO_HAND) { /* the dual poses inv(T_bg) (acal_mount) */
+      acal_real R0[9], t0[3], Rj[9], tj[3];
+      for (int k = 0; k < 9; k++) { R0[k] = a->R_bg0[3 * (k % 3) + k / 3]; Rj[k] = a->target_R[3 * (k % 3) + k / 3]; }
+      acal_mat3_vec(R0, a->t_bg0, t0);
+      acal_mat3_vec(Rj, a->target_t, tj);
+      for (int k = 0; k < 3; k++) { t0[k] = -t0[k]; tj[k] = -tj[k]; }
+      acal_station_frame_at(a->initial.R_cg, a->initial.t_cg, R0, t0, Rj, tj, &f);
+    } else {
+      acal_station_frame_at(a->initial.R_cg, a->initial.t_cg, a->R_bg0, a->t_bg0, a->target_R, a->target_t, &f);
+    }
     if (acal_project(c, &f, a->initial.X[point], &ub, &vb)) return ACAL_ERR_POINT_BEHIND;
     if (!near_image(&a->problem, c->u0 + ub, c->v0 + vb)) return ACAL_ERR_OUT_OF_VIEW;
     if (acal_distort(c, ub, vb, &pu, &pv)) return ACAL_ERR_POINT_BEHIND;

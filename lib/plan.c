@@ -1,6 +1,9 @@
 /* Motion planning (Sec. III-B, IV-A-5); the algorithm is in docs/planning.md.
  * All geometry is in the robot base frame; the initial calibration gives the
- * camera at station 0 (T_bc0 = T_bg0 H_cg) and the points. */
+ * camera at station 0 (T_bc0 = T_bg0 H_cg) and the points.  Eye-to-hand is
+ * planned in the dual problem's frames (poses inv(T_bg), acal_mount), where
+ * "the camera moves around the points" is the gripper moving the points in
+ * front of the fixed camera; only the box limit needs the real flange. */
 #include "acal/plan.h"
 #include "acal/geometry.h"
 #include "acal_math.h"
@@ -39,6 +42,8 @@ typedef struct {
   acal_real Rbc0[9], tbc0[3];  /* camera at station 0 in the base frame */
   acal_real Cb[3];             /* the points' centroid, base frame */
   acal_plan *plan;
+  acal_real R0[9], t0[3];      /* station 0's pose: T_bg0, or inv(T_bg0) for eye-to-hand */
+  int to_hand;
 } planner;
 
 static void point_base(const planner *pl, int i, acal_real Pb[3]) {
@@ -71,8 +76,16 @@ static acal_status add_camera(planner *pl, const acal_real Rbc[9], const acal_re
   acal_mat3_vec(Rbg, pl->r->t_cg, tbg);
   for (int k = 0; k < 3; k++) tbg[k] = tbc[k] - tbg[k];
   int ok = in_view(pl, Rbc, tbc);
+  /* the rotation from station 0 has the same angle in the dual frames */
+  acal_mat3_tmul(pl->R0, Rbg, d);
+  if (pl->to_hand) { /* the real flange pose T_bg = inv(T') */
+    acal_real Ri[9], ti[3];
+    for (int k = 0; k < 9; k++) Ri[k] = Rbg[3 * (k % 3) + k / 3];
+    acal_mat3_vec(Ri, tbg, ti);
+    for (int k = 0; k < 3; k++) tbg[k] = -ti[k];
+    memcpy(Rbg, Ri, sizeof Ri);
+  }
   for (int k = 0; k < 3; k++) ok = ok && tbg[k] >= pl->lim->box_min[k] && tbg[k] <= pl->lim->box_max[k];
-  acal_mat3_tmul(pl->p->R_bg0, Rbg, d);
   ok = ok && acal_rot_angle(d) <= pl->lim->max_tilt_deg * DEG + R_C(1e-6);
   if (!ok) { plan->skipped++; return ACAL_OK; }
   if (plan->num_stations >= ACAL_MAX_STATIONS) return ACAL_ERR_LIMIT;
@@ -115,10 +128,17 @@ acal_status acal_plan_motions(const acal_problem *p, const acal_result *r, const
   if (!(nalp_r <= (acal_real)ACAL_MAX_STATIONS) || !(ngam_r * (nalp_r + 1) <= (acal_real)ACAL_MAX_STATIONS))
     return ACAL_ERR_PLAN_STEP;
   const int ngam = (int)(ngam_r + R_C(1e-6)), nalp = (int)(nalp_r - R_C(1e-6)) + 1;
-  planner pl = {p, r, lim, {0}, {0}, {0}, plan};
-  acal_mat3_mul(p->R_bg0, r->R_cg, pl.Rbc0);
-  acal_mat3_vec(p->R_bg0, r->t_cg, pl.tbc0);
-  for (int k = 0; k < 3; k++) pl.tbc0[k] += p->t_bg0[k];
+  planner pl = {p, r, lim, {0}, {0}, {0}, plan, {0}, {0}, p->mount == ACAL_MOUNT_EYE_TO_HAND};
+  memcpy(pl.R0, p->R_bg0, sizeof pl.R0);
+  memcpy(pl.t0, p->t_bg0, sizeof pl.t0);
+  if (pl.to_hand) {
+    for (int k = 0; k < 9; k++) pl.R0[k] = p->R_bg0[3 * (k % 3) + k / 3];
+    acal_mat3_vec(pl.R0, p->t_bg0, pl.t0);
+    for (int k = 0; k < 3; k++) pl.t0[k] = -pl.t0[k];
+  }
+  acal_mat3_mul(pl.R0, r->R_cg, pl.Rbc0);
+  acal_mat3_vec(pl.R0, r->t_cg, pl.tbc0);
+  for (int k = 0; k < 3; k++) pl.tbc0[k] += pl.t0[k];
   acal_real Xc[3] = {0, 0, 0}; /* centroid in <c0> */
   for (int i = 0; i < N; i++) for (int k = 0; k < 3; k++) Xc[k] += r->X[i][k] / (acal_real)N;
   acal_mat3_vec(pl.Rbc0, Xc, pl.Cb);

@@ -20,6 +20,8 @@ static const char *usage =
   "  --robot-noise-t MM  robot translation noise along Y_g (default 0.05)\n"
   "  --robot-noise-r DEG robot rotation noise about Y_g (default 0.03)\n"
   "  --seed N            (default 1)\n"
+  "  --mount M           eye-in-hand (default) | eye-to-hand: acal-sim's static-camera\n"
+  "                      cell; the initial rotations turn the gripper about the points\n"
   "  --no-plan           stop after the initial calibration\n"
   "  --step-mm MM        initial translation step (default 15)\n"
   "  --step-deg DEG      initial rotation step (default 3)\n"
@@ -34,6 +36,8 @@ static acal_active act;
 static acal_problem scratch;
 static acal_result truth;
 
+static int mount;
+
 static void show(const char *what, const acal_result *r, int stations) {
   const acal_camera *c = &r->camera;
   acal_real D[9];
@@ -43,8 +47,13 @@ static void show(const char *what, const acal_result *r, int stations) {
   printf("%-8s %3d stations, model %-17s fx %8.3f +- %-6.3f (err %+7.3f)  u0 %8.3f +- %-6.3f (err %+7.3f)\n", what, stations,
          acal_model_name(r->model), (double)c->fx, (double)r->sigma_camera[ACAL_P_FX], (double)(c->fx - truth.camera.fx),
          (double)c->u0, (double)r->sigma_camera[ACAL_P_U0], (double)(c->u0 - truth.camera.u0));
-  printf("%-8s hand-eye error %.4f deg, %.4f mm; sigma t_cg %.3f %.3f %.3f mm\n", "", acal_rot_angle(D) * ACAL_RAD2DEG,
-         sqrt(dt), (double)r->sigma_t[0], (double)r->sigma_t[1], (double)r->sigma_t[2]);
+  if (mount == ACAL_MOUNT_EYE_TO_HAND)
+    printf("%-8s camera -> base error %.4f deg, %.4f mm; sigma t %.3f %.3f %.3f mm, rpy %.4f %.4f %.4f deg\n", "",
+           acal_rot_angle(D) * ACAL_RAD2DEG, sqrt(dt), (double)r->sigma_t[0], (double)r->sigma_t[1], (double)r->sigma_t[2],
+           (double)r->sigma_rpy[0] * ACAL_RAD2DEG, (double)r->sigma_rpy[1] * ACAL_RAD2DEG, (double)r->sigma_rpy[2] * ACAL_RAD2DEG);
+  else
+    printf("%-8s hand-eye error %.4f deg, %.4f mm; sigma t_cg %.3f %.3f %.3f mm\n", "", acal_rot_angle(D) * ACAL_RAD2DEG,
+           sqrt(dt), (double)r->sigma_t[0], (double)r->sigma_t[1], (double)r->sigma_t[2]);
 }
 
 int main(int argc, char **argv) {
@@ -66,6 +75,7 @@ int main(int argc, char **argv) {
     else if (!strcmp(a, "-o") || !strcmp(a, "--out")) { NEED(); out = v; }
     else { fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a); return 2; }
   }
+  cfg.mount = mount = c.mount;
   char err[200];
   if (sim_generate(&c, &scratch, &truth, err, sizeof err)) { fprintf(stderr, "%s: %s\n", prog, err); return 2; }
   int initial_stations = 0;

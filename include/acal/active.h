@@ -43,6 +43,12 @@ typedef struct acal_active_config {
    * (z rotations 1.5x); defaults 15 mm, 3 deg, 4 (49 stations) */
   acal_real step_mm, step_deg;
   int steps;
+  /* acal_mount (default eye-in-hand).  Eye-to-hand: the initial rotations
+   * turn the gripper about the point pivot_mm along its z axis (where the
+   * points are, default 110), so that they stay in the fixed camera's view;
+   * the plan and the results are in the user's frames (acal_mount). */
+  int32_t mount;
+  acal_real pivot_mm;
 } acal_active_config;
 
 typedef struct acal_active {
