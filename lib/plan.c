@@ -33,6 +33,14 @@ void acal_plan_limits_default(acal_plan_limits *lim, const acal_problem *p, cons
   lim->gamma_max_deg = 15;
   lim->gamma_step_deg = 5;
   lim->alpha_step_deg = 45;
+  if (p->mount == ACAL_MOUNT_EYE_TO_HAND) {
+    /* a fixed camera far from small points: turning the gripper about them
+     * is cheap and is what fixes camera -> base (docs/planning.md) */
+    lim->max_tilt_deg = 40;
+    lim->gamma_max_deg = 40;
+    lim->gamma_step_deg = 10;
+    lim->min_points_per_level = 150;
+  }
 }
 
 typedef struct {
