@@ -65,6 +65,52 @@ static void test_full_procedure(void) {
   CHECK(acal_rot_angle(D) * 57.3 < 0.5, "hand-eye rotation error %.3f deg", acal_rot_angle(D) * 57.3);
 }
 
+/* The static-camera cell: the whole procedure completes, the initial
+ * rotations keep the points in view, the plan moves the gripper in front of
+ * the fixed camera within the box, and the final camera -> base reaches the
+ * targets of docs/planning.md. */
+static void test_eye_to_hand(void) {
+  sim_config c;
+  sim_config_default(&c);
+  c.mount = ACAL_MOUNT_EYE_TO_HAND;
+  c.points = 12;
+  c.model = ACAL_MODEL_RADIAL;
+  c.noise_px = 0.3;
+  c.seed = 1;
+  make_truth(&c);
+  sim_rng rng;
+  sim_rng_seed(&rng, 1);
+  acal_active_config cfg;
+  acal_active_config_default(&cfg);
+  cfg.mount = ACAL_MOUNT_EYE_TO_HAND;
+  acal_real R0[9], t0[3];
+  sim_base_pose(R0, t0);
+  CHECK(acal_active_start(&A, &cfg, R0, t0, c.width, c.height, ACAL_ABI) == ACAL_OK, "start");
+  CHECK(drive(&A, &c, &rng, 0) == 0, "drive");
+  CHECK(A.state == ACAL_ACTIVE_DONE, "state %s: %s", acal_active_state_name(A.state), acal_strerror(A.status));
+  CHECK(A.problem.mount == ACAL_MOUNT_EYE_TO_HAND, "the planned data are eye-to-hand");
+  int seen = 0;
+  for (int k = 0; k < A.problem.num_obs; k++) seen += A.problem.obs[k].station > 0;
+  CHECK(seen >= 12 * (A.plan.num_stations - 1) * 9 / 10, "%d of %d planned observations in view", seen, 12 * (A.plan.num_stations - 1));
+  acal_plan_limits lim;
+  acal_plan_limits_default(&lim, &A.problem, &A.initial);
+  for (int j = 0; j < A.plan.num_stations; j++)
+    for (int k = 0; k < 3; k++)
+      CHECK(A.plan.st[j].t_bg[k] >= lim.box_min[k] && A.plan.st[j].t_bg[k] <= lim.box_max[k], "station %d outside the box", j);
+  acal_real D[9], dt = 0;
+  acal_mat3_tmul(TRUTH.R_cg, A.result.R_cg, D);
+  for (int k = 0; k < 3; k++) dt += (A.result.t_cg[k] - TRUTH.t_cg[k]) * (A.result.t_cg[k] - TRUTH.t_cg[k]);
+  double smax = 0, rmax = 0;
+  for (int k = 0; k < 3; k++) {
+    if (A.result.sigma_t[k] > smax) smax = (double)A.result.sigma_t[k];
+    if (A.result.sigma_rpy[k] * 57.29578 > rmax) rmax = (double)A.result.sigma_rpy[k] * 57.29578;
+  }
+  printf("    eye-to-hand: %d + %d stations; camera -> base error %.3f deg %.3f mm, largest sigma %.3f mm %.4f deg\n",
+         1 + 12 * cfg.steps, (int)A.plan.num_stations, acal_rot_angle(D) * 57.29578, sqrt((double)dt), smax, rmax);
+  CHECK(smax <= 0.3 && rmax <= 0.05, "final sigmas %.3f mm %.4f deg above 0.3 mm 0.05 deg", smax, rmax);
+  CHECK(acal_rot_angle(D) * 57.29578 < 4 * rmax && sqrt((double)dt) < 4 * 1.8 * smax, "camera -> base far from the truth");
+}
+
 static int max_level(const acal_plan *plan) {
   int m = -1;
   for (int j = 0; j < plan->num_stations; j++) if (plan->st[j].level > m) m = plan->st[j].level;
@@ -291,6 +337,7 @@ int main(int argc, char **argv) {
     {"one_frame_per_station", test_one_frame_per_station},
     {"prediction_near_camera_plane", test_prediction_near_camera_plane},
     {"misuse_and_faults", test_misuse_and_faults},
+    {"eye_to_hand", test_eye_to_hand},
   };
-  return run_tests(ACAL_REAL_IS_FLOAT ? "active-float" : "active-double", t, 5, argc, argv);
+  return run_tests(ACAL_REAL_IS_FLOAT ? "active-float" : "active-double", t, 6, argc, argv);
 }
