@@ -85,6 +85,9 @@ static void test_eye_to_hand(void) {
   cfg.mount = ACAL_MOUNT_EYE_TO_HAND;
   acal_real R0[9], t0[3];
   sim_base_pose(R0, t0);
+  cfg.mount = 2;
+  CHECK(acal_active_start(&A, &cfg, R0, t0, c.width, c.height, ACAL_ABI) == ACAL_ERR_ARGUMENT, "mount 2 refused");
+  cfg.mount = ACAL_MOUNT_EYE_TO_HAND;
   CHECK(acal_active_start(&A, &cfg, R0, t0, c.width, c.height, ACAL_ABI) == ACAL_OK, "start");
   CHECK(drive(&A, &c, &rng, 0) == 0, "drive");
   CHECK(A.state == ACAL_ACTIVE_DONE, "state %s: %s", acal_active_state_name(A.state), acal_strerror(A.status));

@@ -210,3 +210,6 @@ assert max(z) < 4, 'largest error %.2f sigma' % max(z)
 print('camera %.2f m away; errors within %.2f sigma' % (d / 1000, max(z)))
 PY
 then echo "PASS cli/e2h-truth: $(cat "$tmp/e2hcmp")"; else echo "FAIL cli/e2h-truth: $(tail -2 "$tmp/e2hcmp")"; fi
+t e2h-active 0 "$bin/acal-active" --mount eye-to-hand --points 12 --distortion M1 --noise 0.3 -o "$tmp/e2ha.json"
+has e2h-active-text "$tmp/out" "camera -> base error"
+has e2h-active-json "$tmp/e2ha.json" '"camera_base"'
