@@ -204,10 +204,8 @@ acal_status acal_active_predict(const acal_active *a, int32_t point, acal_real *
     acal_station_frame f;
     if (a->cfg.mount == ACAL_MOUNT_EYE_TO_HAND) { /* the dual poses inv(T_bg) (acal_mount) */
       acal_real R0[9], t0[3], Rj[9], tj[3];
-      for (int k = 0; k < 9; k++) { R0[k] = a->R_bg0[3 * (k % 3) + k / 3]; Rj[k] = a->target_R[3 * (k % 3) + k / 3]; }
-      acal_mat3_vec(R0, a->t_bg0, t0);
-      acal_mat3_vec(Rj, a->target_t, tj);
-      for (int k = 0; k < 3; k++) { t0[k] = -t0[k]; tj[k] = -tj[k]; }
+      acal_pose_invert(a->R_bg0, a->t_bg0, R0, t0);
+      acal_pose_invert(a->target_R, a->target_t, Rj, tj);
       acal_station_frame_at(a->initial.R_cg, a->initial.t_cg, R0, t0, Rj, tj, &f);
     } else {
       acal_station_frame_at(a->initial.R_cg, a->initial.t_cg, a->R_bg0, a->t_bg0, a->target_R, a->target_t, &f);

@@ -187,6 +187,12 @@ int acal_rpy_from_body_rate(const acal_real rpy[3], acal_real Einv[9]) {
   return 0;
 }
 
+void acal_pose_invert(const acal_real R[9], const acal_real t[3], acal_real Ri[9], acal_real ti[3]) {
+  for (int k = 0; k < 9; k++) Ri[k] = R[3 * (k % 3) + k / 3];
+  acal_mat3_vec(Ri, t, ti);
+  for (int k = 0; k < 3; k++) ti[k] = -ti[k];
+}
+
 void acal_motion_from_poses(const acal_real R0[9], const acal_real t0[3],
                             const acal_real Rj[9], const acal_real tj[3],
                             acal_real Rg[9], acal_real tg[3]) {

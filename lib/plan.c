@@ -88,10 +88,9 @@ static acal_status add_camera(planner *pl, const acal_real Rbc[9], const acal_re
   acal_mat3_tmul(pl->R0, Rbg, d);
   if (pl->to_hand) { /* the real flange pose T_bg = inv(T') */
     acal_real Ri[9], ti[3];
-    for (int k = 0; k < 9; k++) Ri[k] = Rbg[3 * (k % 3) + k / 3];
-    acal_mat3_vec(Ri, tbg, ti);
-    for (int k = 0; k < 3; k++) tbg[k] = -ti[k];
+    acal_pose_invert(Rbg, tbg, Ri, ti);
     memcpy(Rbg, Ri, sizeof Ri);
+    memcpy(tbg, ti, sizeof ti);
   }
   for (int k = 0; k < 3; k++) ok = ok && tbg[k] >= pl->lim->box_min[k] && tbg[k] <= pl->lim->box_max[k];
   ok = ok && acal_rot_angle(d) <= pl->lim->max_tilt_deg * DEG + R_C(1e-6);
@@ -139,11 +138,7 @@ acal_status acal_plan_motions(const acal_problem *p, const acal_result *r, const
   planner pl = {p, r, lim, {0}, {0}, {0}, plan, {0}, {0}, p->mount == ACAL_MOUNT_EYE_TO_HAND};
   memcpy(pl.R0, p->R_bg0, sizeof pl.R0);
   memcpy(pl.t0, p->t_bg0, sizeof pl.t0);
-  if (pl.to_hand) {
-    for (int k = 0; k < 9; k++) pl.R0[k] = p->R_bg0[3 * (k % 3) + k / 3];
-    acal_mat3_vec(pl.R0, p->t_bg0, pl.t0);
-    for (int k = 0; k < 3; k++) pl.t0[k] = -pl.t0[k];
-  }
+  if (pl.to_hand) acal_pose_invert(p->R_bg0, p->t_bg0, pl.R0, pl.t0);
   acal_mat3_mul(pl.R0, r->R_cg, pl.Rbc0);
   acal_mat3_vec(pl.R0, r->t_cg, pl.tbc0);
   for (int k = 0; k < 3; k++) pl.tbc0[k] += pl.t0[k];

@@ -238,12 +238,6 @@ static int make_e2h(sim_motions set, motion *m, int max, double cap) {
   return n;
 }
 
-static void pose_inverse(const acal_real R[9], const acal_real t[3], acal_real Ri[9], acal_real ti[3]) {
-  for (int k = 0; k < 9; k++) Ri[k] = R[3 * (k % 3) + k / 3];
-  acal_mat3_vec(Ri, t, ti);
-  for (int k = 0; k < 3; k++) ti[k] = -ti[k];
-}
-
 int sim_observe(const sim_config *c, const acal_result *truth, sim_rng *rng, const acal_real Rj[9], const acal_real tj[3],
                 int station, int *point, acal_real *u, acal_real *v) {
   /* the robot really goes to T_bg_j * noise (along / about Y_g); the caller records the nominal pose */
@@ -261,8 +255,8 @@ int sim_observe(const sim_config *c, const acal_result *truth, sim_rng *rng, con
   acal_station_frame f;
   if (c->mount == ACAL_MOUNT_EYE_TO_HAND) { /* the dual cell: poses inv(T_bg) (acal_mount) */
     acal_real Ri0[9], ti0[3], Rij[9], tij[3];
-    pose_inverse(R0, t0, Ri0, ti0);
-    pose_inverse(Rt, tt, Rij, tij);
+    acal_pose_invert(R0, t0, Ri0, ti0);
+    acal_pose_invert(Rt, tt, Rij, tij);
     acal_station_frame_at(truth->R_cg, truth->t_cg, Ri0, ti0, Rij, tij, &f);
   } else {
     acal_station_frame_at(truth->R_cg, truth->t_cg, R0, t0, Rt, tt, &f);

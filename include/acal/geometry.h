@@ -39,6 +39,10 @@ int acal_rot_orthonormalize(acal_real M[9]);
  * or -1 at gimbal lock (|cos beta| tiny). */
 int acal_rpy_from_body_rate(const acal_real rpy[3], acal_real Einv[9]);
 
+/* inv(R, t) = (R^T, -R^T t): the eye-to-hand dual poses (acal_mount). Ri, ti
+ * must not alias R, t. */
+void acal_pose_invert(const acal_real R[9], const acal_real t[3], acal_real Ri[9], acal_real ti[3]);
+
 /* The paper's robot motion H_g0j = inv(T_bg_j) T_bg_0 (docs/conventions.md). */
 void acal_motion_from_poses(const acal_real R0[9], const acal_real t0[3],
                             const acal_real Rj[9], const acal_real tj[3],
