@@ -320,8 +320,9 @@ int main(int argc, char **argv) {
   }
   printf("acal-mc (%s build): %ld runs, %d points, motions %s, data M%d, model %s, noise %g px, robot %g mm / %g deg\n",
          ACAL_REAL_IS_FLOAT ? "float" : "double", runs, c.points,
-         c.motions == SIM_MINIMAL ? "minimal" : c.motions == SIM_INITIAL ? "initial" : "large", (int)c.model,
-         acal_model_name(o.model), c.noise_px, c.robot_t_mm, c.robot_r_deg);
+         c.motions == SIM_MINIMAL ? "minimal" : c.motions == SIM_INITIAL ? "initial" : c.motions == SIM_ROTATED ? "rotated" : "large",
+         (int)c.model, acal_model_name(o.model), c.noise_px, c.robot_t_mm, c.robot_r_deg);
+  if (c.mount == ACAL_MOUNT_EYE_TO_HAND) printf("static-camera cell (eye-to-hand): the hand-eye rows are camera -> base\n");
   printf("calibrated %ld, failed %ld; iterations mean %.2f, max %ld\n", ok, failed, ok ? it_sum / ok : 0.0, it_max);
   if (!ok) return 0;
   printf("%-6s %12s %12s %12s %12s %7s  %s\n", "param", "mean err", "rms err", "MC sigma", "GM sigma", "GM/MC", "unit");
