@@ -8,8 +8,30 @@ const char *acal_model_name(acal_model model) {
     case ACAL_MODEL_NONE: return "none";
     case ACAL_MODEL_RADIAL: return "radial";
     case ACAL_MODEL_FULL: return "radial+tangential";
+    case ACAL_MODEL_CV_K1: return "opencv-k1";
+    case ACAL_MODEL_CV_K2: return "opencv-k1k2";
+    case ACAL_MODEL_CV_P: return "opencv-k1k2p1p2";
+    case ACAL_MODEL_CV_K3: return "opencv";
   }
   return 0;
+}
+
+acal_lens acal_model_lens(acal_model model) {
+  return model >= ACAL_MODEL_CV_K1 && model <= ACAL_MODEL_CV_K3 ? ACAL_LENS_OPENCV : ACAL_LENS_PAPER;
+}
+
+void acal_opencv_distort(const acal_camera *c, acal_real xn, acal_real yn,
+                         acal_real *xd, acal_real *yd, acal_real D[4]) {
+  acal_real r2 = xn * xn + yn * yn;
+  acal_real a = 1 + r2 * (c->k1 + r2 * (c->k2 + r2 * c->k3));
+  *xd = xn * a + 2 * c->p1 * xn * yn + c->p2 * (r2 + 2 * xn * xn);
+  *yd = yn * a + c->p1 * (r2 + 2 * yn * yn) + 2 * c->p2 * xn * yn;
+  if (!D) return;
+  acal_real da = 2 * (c->k1 + r2 * (2 * c->k2 + 3 * r2 * c->k3)); /* d a / d xn = da xn */
+  D[0] = a + da * xn * xn + 2 * c->p1 * yn + 6 * c->p2 * xn;
+  D[1] = da * xn * yn + 2 * c->p1 * xn + 2 * c->p2 * yn;
+  D[2] = da * xn * yn + 2 * c->p1 * xn + 2 * c->p2 * yn;
+  D[3] = a + da * yn * yn + 6 * c->p1 * yn + 2 * c->p2 * xn;
 }
 
 void acal_camera_consts_make(const acal_camera *c, acal_camera_consts *q) {
@@ -42,6 +64,7 @@ static void compensate(const acal_camera *c, const acal_camera_consts *q, acal_r
   acal_real *Jv = J + ACAL_NUM_CAMERA;
   J[ACAL_P_U0] = -ux; J[ACAL_P_V0] = -uy; J[ACAL_P_FX] = uk * q->kfx; J[ACAL_P_FY] = uk * q->kfy;
   J[ACAL_P_K1] = x * r2; J[ACAL_P_P1] = 3 * x * x + y * y * q->ik2; J[ACAL_P_P2] = 2 * x * y;
+  J[ACAL_P_K2] = J[ACAL_P_K3] = Jv[ACAL_P_K2] = Jv[ACAL_P_K3] = 0;
   Jv[ACAL_P_U0] = -vx; Jv[ACAL_P_V0] = -vy; Jv[ACAL_P_FX] = vk * q->kfx; Jv[ACAL_P_FY] = vk * q->kfy;
   Jv[ACAL_P_K1] = y * r2; Jv[ACAL_P_P1] = 2 * x * y; Jv[ACAL_P_P2] = k2 * x * x + 3 * y * y;
 }
@@ -107,6 +130,18 @@ int acal_project(const acal_camera *cam, const acal_station_frame *f,
   return 0;
 }
 
+int acal_project_pixel(const acal_camera *cam, const acal_station_frame *f,
+                       const acal_real X[3], acal_real *u, acal_real *v) {
+  acal_real ub, vb;
+  if (acal_project(cam, f, X, &ub, &vb)) return -1;
+  if (cam->lens != ACAL_LENS_OPENCV) return acal_distort(cam, ub, vb, u, v);
+  acal_real xd, yd;
+  acal_opencv_distort(cam, ub / cam->fx, vb / cam->fy, &xd, &yd, 0);
+  *u = cam->fx * xd + cam->u0;
+  *v = cam->fy * yd + cam->v0;
+  return 0;
+}
+
 int acal_residual(const acal_camera *cam, const acal_station_frame *f,
                   const acal_real X[3], acal_real u, acal_real v, acal_real r[2],
                   acal_real Jg[2 * ACAL_NUM_GLOBAL], acal_real Jx[6]) {
@@ -124,14 +159,39 @@ int acal_residual_consts(const acal_camera *cam, const acal_camera_consts *q, co
   if (!(Y[2] > 0)) return -1;
   acal_real iz = 1 / Y[2];
   acal_real xn = Y[0] * iz, yn = Y[1] * iz;
-  acal_real ub, vb, Jc[2 * ACAL_NUM_CAMERA];
-  compensate(cam, q, u, v, &ub, &vb, Jg ? Jc : 0);
-  r[0] = ub - cam->fx * xn;
-  r[1] = vb - cam->fy * yn;
-  if (!Jg && !Jx) return 0;
-  /* d r / d Y (projection part enters with a minus sign) */
-  acal_real P[6] = {-cam->fx * iz, 0, cam->fx * xn * iz,
-                    0, -cam->fy * iz, cam->fy * yn * iz};
+  acal_real Jc[2 * ACAL_NUM_CAMERA], P[6];
+  if (cam->lens == ACAL_LENS_OPENCV) {
+    acal_real xd, yd, D[4];
+    acal_opencv_distort(cam, xn, yn, &xd, &yd, D);
+    r[0] = cam->fx * xd + cam->u0 - u;
+    r[1] = cam->fy * yd + cam->v0 - v;
+    if (!Jg && !Jx) return 0;
+    /* d r / d Y = diag(fx, fy) D d(xn, yn)/dY */
+    for (int rr = 0; rr < 2; rr++) {
+      acal_real fr = rr ? cam->fy : cam->fx, a = fr * D[2 * rr] * iz, b = fr * D[2 * rr + 1] * iz;
+      P[3 * rr] = a; P[3 * rr + 1] = b; P[3 * rr + 2] = -(a * xn + b * yn);
+    }
+    if (Jg) {
+      acal_real r2 = xn * xn + yn * yn, r4 = r2 * r2, *Jv = Jc + ACAL_NUM_CAMERA;
+      acal_real fx = cam->fx, fy = cam->fy;
+      Jc[ACAL_P_U0] = 1; Jc[ACAL_P_V0] = 0; Jc[ACAL_P_FX] = xd; Jc[ACAL_P_FY] = 0;
+      Jc[ACAL_P_K1] = fx * xn * r2; Jc[ACAL_P_K2] = fx * xn * r4; Jc[ACAL_P_K3] = fx * xn * r4 * r2;
+      Jc[ACAL_P_P1] = fx * 2 * xn * yn; Jc[ACAL_P_P2] = fx * (r2 + 2 * xn * xn);
+      Jv[ACAL_P_U0] = 0; Jv[ACAL_P_V0] = 1; Jv[ACAL_P_FX] = 0; Jv[ACAL_P_FY] = yd;
+      Jv[ACAL_P_K1] = fy * yn * r2; Jv[ACAL_P_K2] = fy * yn * r4; Jv[ACAL_P_K3] = fy * yn * r4 * r2;
+      Jv[ACAL_P_P1] = fy * (r2 + 2 * yn * yn); Jv[ACAL_P_P2] = fy * 2 * xn * yn;
+    }
+  } else {
+    acal_real ub, vb;
+    compensate(cam, q, u, v, &ub, &vb, Jg ? Jc : 0);
+    r[0] = ub - cam->fx * xn;
+    r[1] = vb - cam->fy * yn;
+    if (!Jg && !Jx) return 0;
+    /* d r / d Y (projection part enters with a minus sign) */
+    P[0] = -cam->fx * iz; P[1] = 0; P[2] = cam->fx * xn * iz;
+    P[3] = 0; P[4] = -cam->fy * iz; P[5] = cam->fy * yn * iz;
+    if (Jg) { Jc[ACAL_P_FX] -= xn; Jc[ACAL_NUM_CAMERA + ACAL_P_FY] -= yn; }
+  }
   if (Jx) { /* dY/dX = W */
     for (int rr = 0; rr < 2; rr++)
       for (int c = 0; c < 3; c++)
@@ -140,8 +200,6 @@ int acal_residual_consts(const acal_camera *cam, const acal_camera_consts *q, co
   if (Jg) {
     const int n = ACAL_NUM_GLOBAL;
     for (int c = 0; c < ACAL_NUM_CAMERA; c++) { Jg[c] = Jc[c]; Jg[n + c] = Jc[ACAL_NUM_CAMERA + c]; }
-    Jg[ACAL_P_FX] -= xn;
-    Jg[n + ACAL_P_FY] -= yn;
     /* dY/dw = [Y]x - W [X]x for R_cg exp([w]x) at w = 0, so with the
      * projection row a: a [Y]x - (a W) [X]x = a x Y - Jx_row x X */
     for (int rr = 0; rr < 2; rr++) {

@@ -118,6 +118,11 @@ void acal_assess(const acal_problem *p, const acal_options *o, acal_result *res)
                                     [ACAL_P_P1] = 2 * rc * rc, [ACAL_P_P2] = 2 * rc * rc,
                                     [ACAL_P_W1] = f, [ACAL_P_W2] = f, [ACAL_P_W3] = f,
                                     [ACAL_P_T1] = f / zbar, [ACAL_P_T2] = f / zbar, [ACAL_P_T3] = f / zbar};
+  if (res->camera.lens == ACAL_LENS_OPENCV) { /* dimensionless, at the normalized corner radius rn */
+    acal_real rn = rc / f, rn2 = rn * rn;
+    per[ACAL_P_K1] = f * rn * rn2; per[ACAL_P_K2] = per[ACAL_P_K1] * rn2; per[ACAL_P_K3] = per[ACAL_P_K2] * rn2;
+    per[ACAL_P_P1] = per[ACAL_P_P2] = 2 * f * rn2;
+  }
   s->weak = 0;
   for (int k = 0; k < ACAL_NUM_GLOBAL; k++) {
     acal_real var = res->cov_global[k * ACAL_NUM_GLOBAL + k];

@@ -1,5 +1,6 @@
 /* Geometry and camera model: conventions, round trips, analytic Jacobians
  * against central finite differences. */
+#include <stddef.h>
 #include <string.h>
 #include "acal/acal.h"
 #include "check.h"
@@ -61,7 +62,7 @@ static void test_motion_from_poses(void) {
 }
 
 static acal_camera test_camera(void) {
-  acal_camera c = {(acal_real)318.2, (acal_real)241.7, 500, 507, (acal_real)1.7e-7, (acal_real)3.1e-6, (acal_real)-2.2e-6};
+  acal_camera c = {(acal_real)318.2, (acal_real)241.7, 500, 507, (acal_real)1.7e-7, (acal_real)3.1e-6, (acal_real)-2.2e-6, 0, 0, ACAL_LENS_PAPER};
   return c;
 }
 
@@ -79,8 +80,8 @@ static void test_distort_inverts_compensate(void) {
 
 /* Finite differences are checked in double only at tight tolerance; the
  * float build checks the same code at a looser one. */
-static void test_jacobian_fd(void) {
-  acal_camera c = test_camera();
+static void jacobian_fd(const acal_camera *cam, const double hs[ACAL_NUM_GLOBAL]) {
+  acal_camera c = *cam;
   acal_real rpy[3] = {(acal_real)0.1, (acal_real)-0.07, (acal_real)1.6}, Rcg[9], tcg[3] = {40, 20, 51};
   acal_rot_from_rpy(rpy, Rcg);
   acal_real w[3] = {(acal_real)0.05, (acal_real)0.1, (acal_real)-0.08}, Rg[9], tg[3] = {12, -7, 9};
@@ -90,7 +91,6 @@ static void test_jacobian_fd(void) {
   acal_station_frame_make(Rcg, tcg, Rg, tg, &f);
   acal_real r[2], Jg[2 * ACAL_NUM_GLOBAL], Jx[6];
   CHECK(acal_residual(&c, &f, X, u, v, r, Jg, Jx) == 0, "residual");
-  const double hs[ACAL_NUM_GLOBAL] = {1e-3, 1e-3, 1e-3, 1e-3, 1e-10, 1e-8, 1e-8, 1e-6, 1e-6, 1e-6, 1e-4, 1e-4, 1e-4};
   for (int p = 0; p < ACAL_NUM_GLOBAL; p++) {
     acal_real rp[2], rm[2];
     for (int sgn = -1; sgn <= 1; sgn += 2) {
@@ -98,14 +98,14 @@ static void test_jacobian_fd(void) {
       acal_real R2[9], t2[3] = {tcg[0], tcg[1], tcg[2]};
       memcpy(R2, Rcg, sizeof R2);
       acal_real h = (acal_real)(sgn * hs[p] * (ACAL_REAL_IS_FLOAT ? 300 : 1));
-      acal_real *cp[7] = {&cc.u0, &cc.v0, &cc.fx, &cc.fy, &cc.k1, &cc.p1, &cc.p2};
-      if (p < 7) *cp[p] += h;
-      else if (p < 10) {
+      acal_real *cp[ACAL_NUM_CAMERA] = {&cc.u0, &cc.v0, &cc.fx, &cc.fy, &cc.k1, &cc.p1, &cc.p2, &cc.k2, &cc.k3};
+      if (p < ACAL_NUM_CAMERA) *cp[p] += h;
+      else if (p < ACAL_P_T1) {
         acal_real dw[3] = {0, 0, 0}, E[9];
-        dw[p - 7] = h;
+        dw[p - ACAL_P_W1] = h;
         acal_rot_from_axis_angle(dw, E);
         acal_mat3_mul(Rcg, E, R2);
-      } else t2[p - 10] += h;
+      } else t2[p - ACAL_P_T1] += h;
       acal_station_frame f2;
       acal_station_frame_make(R2, t2, Rg, tg, &f2);
       acal_residual(&cc, &f2, X, u, v, sgn < 0 ? rm : rp, 0, 0);
@@ -135,10 +135,60 @@ static void test_jacobian_fd(void) {
   }
 }
 
+static void test_jacobian_fd(void) {
+  acal_camera c = test_camera();
+  const double hs[ACAL_NUM_GLOBAL] = {1e-3, 1e-3, 1e-3, 1e-3, 1e-10, 1e-8, 1e-8, 1e-6, 1e-6, 1e-6, 1e-6, 1e-6, 1e-4, 1e-4, 1e-4};
+  jacobian_fd(&c, hs);
+}
+
+/* OpenCV's lens: projected minus measured, every coefficient non-zero. */
+static acal_camera test_camera_opencv(void) {
+  acal_camera c = test_camera();
+  c.lens = ACAL_LENS_OPENCV;
+  c.k1 = (acal_real)-0.21; c.k2 = (acal_real)0.13; c.p1 = (acal_real)1.3e-3; c.p2 = (acal_real)-7e-4; c.k3 = (acal_real)-0.05;
+  return c;
+}
+
+static void test_jacobian_fd_opencv(void) {
+  acal_camera c = test_camera_opencv();
+  const double hs[ACAL_NUM_GLOBAL] = {1e-3, 1e-3, 1e-3, 1e-3, 1e-6, 1e-6, 1e-6, 1e-6, 1e-6, 1e-6, 1e-6, 1e-6, 1e-4, 1e-4, 1e-4};
+  jacobian_fd(&c, hs);
+}
+
+/* The OpenCV residual is the pixel of acal_project_pixel() minus (u, v);
+ * OpenCV's distortion of the origin is the origin, and the paper's pixel
+ * projection compensates back to the ideal image. */
+static void test_project_pixel(void) {
+  acal_real R[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, t[3] = {0, 0, 0}, X[3] = {-30, 21, 190}, u, v, r[2];
+  acal_station_frame f;
+  acal_station_frame_make(R, t, R, t, &f);
+  acal_camera c = test_camera_opencv();
+  CHECK(acal_project_pixel(&c, &f, X, &u, &v) == 0, "opencv pixel");
+  CHECK(acal_residual(&c, &f, X, u, v, r, 0, 0) == 0, "opencv residual");
+  CHECK(fabs((double)r[0]) + fabs((double)r[1]) <= TOL(1e-10, 1e-3), "residual at the projected pixel %g %g", (double)r[0], (double)r[1]);
+  acal_real xd, yd;
+  acal_opencv_distort(&c, 0, 0, &xd, &yd, 0);
+  CHECK(xd == 0 && yd == 0, "origin fixed");
+  acal_camera pc = test_camera();
+  CHECK(acal_project_pixel(&pc, &f, X, &u, &v) == 0, "paper pixel");
+  CHECK(acal_residual(&pc, &f, X, u, v, r, 0, 0) == 0, "paper residual");
+  CHECK(fabs((double)r[0]) + fabs((double)r[1]) <= TOL(1e-9, 2e-3), "paper residual at its pixel %g %g", (double)r[0], (double)r[1]);
+}
+
 static void test_model_masks(void) {
-  CHECK(acal_model_mask(ACAL_MODEL_NONE) == 0x1F8Fu, "none mask %x", acal_model_mask(ACAL_MODEL_NONE));
-  CHECK(acal_model_mask(ACAL_MODEL_FULL) == 0x1FFFu, "full mask");
+  CHECK(acal_model_mask(ACAL_MODEL_NONE) == 0x7E0Fu, "none mask %x", acal_model_mask(ACAL_MODEL_NONE));
+  CHECK(acal_model_mask(ACAL_MODEL_FULL) == 0x7E7Fu, "full mask");
+  CHECK(acal_model_mask(ACAL_MODEL_CV_K1) == 0x7E1Fu, "opencv k1 mask");
+  CHECK(acal_model_mask(ACAL_MODEL_CV_K2) == 0x7E9Fu, "opencv k1 k2 mask");
+  CHECK(acal_model_mask(ACAL_MODEL_CV_P) == 0x7EFFu, "opencv k1 k2 p1 p2 mask");
+  CHECK(acal_model_mask(ACAL_MODEL_CV_K3) == 0x7FFFu, "opencv 5-coefficient mask");
+  for (int m = 0; m <= ACAL_MODEL_LAST; m++) /* nested within each lens */
+    for (int n = 0; n < m; n++)
+      if (acal_model_lens((acal_model)n) == acal_model_lens((acal_model)m) || n == ACAL_MODEL_NONE)
+        CHECK((acal_model_mask((acal_model)n) & ~acal_model_mask((acal_model)m)) == 0, "model %d within %d", n, m);
+  CHECK(acal_model_lens(ACAL_MODEL_CV_K1) == ACAL_LENS_OPENCV && acal_model_lens(ACAL_MODEL_FULL) == ACAL_LENS_PAPER, "lens of a model");
   CHECK(!strcmp(acal_model_name(ACAL_MODEL_FULL), "radial+tangential"), "name");
+  CHECK(!strcmp(acal_model_name(ACAL_MODEL_CV_K3), "opencv"), "opencv name");
   CHECK(acal_model_name((acal_model)7) == NULL, "invalid model");
   for (int s = 0; s < ACAL_STATUS_COUNT; s++) CHECK(strlen(acal_strerror((acal_status)s)) > 5, "text for %d", s);
 }
@@ -148,10 +198,11 @@ static void test_model_masks(void) {
 static void test_param_table(void) {
   static acal_result r;
   unsigned slots = 0, fields = 0;
-  CHECK(sizeof(acal_camera) == ACAL_NUM_CAMERA * sizeof(acal_real), "acal_camera has %d fields", ACAL_NUM_CAMERA);
+  CHECK(offsetof(acal_camera, lens) == ACAL_NUM_CAMERA * sizeof(acal_real), "acal_camera has %d real fields", ACAL_NUM_CAMERA);
   for (int k = 0; k < ACAL_NUM_GLOBAL; k++) {
     const acal_param_info *q = &acal_params[k];
-    CHECK(q->slot < ACAL_CAN_RESULT_VALUES && !(slots & (1u << q->slot)), "global %d: slot %d", k, q->slot);
+    /* k2 and k3 (OpenCV's lens only) have no CAN slot, the slots after it */
+    CHECK((q->slot < ACAL_CAN_RESULT_VALUES) == (k != ACAL_P_K2 && k != ACAL_P_K3) && !(slots & (1u << q->slot)), "global %d: slot %d", k, q->slot);
     slots |= 1u << q->slot;
     CHECK(acal_param_at_slot(q->slot) == k, "global %d found at its slot", k);
     CHECK(q->name && q->symbol && q->unit && q->json && q->can && strlen(q->hint) > 10, "global %d: names", k);
@@ -164,7 +215,10 @@ static void test_param_table(void) {
       fields |= 1u << (off / sizeof(acal_real));
     }
   }
-  CHECK(acal_param_at_slot(ACAL_CAN_RESULT_VALUES) == -1, "no global beyond the slots");
+  CHECK(acal_param_at_slot(ACAL_NUM_GLOBAL) == -1 && acal_param_at_slot(-1) == -1, "no global beyond the slots");
+  CHECK(acal_param_of_lens(ACAL_P_K2, ACAL_LENS_PAPER) == 0 && acal_param_of_lens(ACAL_P_K2, ACAL_LENS_OPENCV), "k2: OpenCV's");
+  CHECK(acal_param_of_lens(ACAL_P_P1, ACAL_LENS_PAPER) && acal_param_of_lens(ACAL_P_T3, ACAL_LENS_OPENCV), "shared globals");
+  CHECK(acal_param_is_lens(ACAL_P_K3) && !acal_param_is_lens(ACAL_P_FX) && !strcmp(acal_param_unit(ACAL_P_K1, ACAL_LENS_OPENCV), "1"), "lens units");
   r.camera.fx = 1000; r.camera.k1 = (acal_real)1e-7; r.rpy[1] = (acal_real)0.5; r.t_cg[2] = 42;
   r.sigma_camera[ACAL_P_FY] = 2; r.sigma_rpy[2] = 3; r.sigma_t[0] = 4;
   CHECK(acal_param_value(&r, ACAL_P_FX) == 1000 && acal_param_value(&r, ACAL_P_K1) == r.camera.k1, "camera values");
@@ -177,6 +231,12 @@ static void test_param_table(void) {
   CHECK(r.camera.p1 == 0 && r.camera.p2 == 0 && r.camera.k1 != 0 && r.camera.fx == 1000, "radial keeps k1, drops p1 p2");
   acal_camera_restrict(&r.camera, ACAL_MODEL_NONE);
   CHECK(r.camera.k1 == 0 && r.camera.v0 == 7, "none drops k1");
+  r.camera.k1 = (acal_real)1e-7;
+  acal_camera_restrict(&r.camera, ACAL_MODEL_CV_K2);
+  CHECK(r.camera.lens == ACAL_LENS_OPENCV && r.camera.k1 == 0 && r.camera.v0 == 7, "to OpenCV's lens: the paper's k1 dropped");
+  r.camera.k2 = r.camera.k3 = r.camera.p1 = 1;
+  acal_camera_restrict(&r.camera, ACAL_MODEL_CV_K2);
+  CHECK(r.camera.k2 == 1 && r.camera.k3 == 0 && r.camera.p1 == 0, "opencv k1 k2 keeps k2");
 }
 
 int main(int argc, char **argv) {
@@ -186,6 +246,8 @@ int main(int argc, char **argv) {
     {"motion_from_poses", test_motion_from_poses},
     {"distort_inverts_compensate", test_distort_inverts_compensate},
     {"jacobian_fd", test_jacobian_fd},
+    {"jacobian_fd_opencv", test_jacobian_fd_opencv},
+    {"project_pixel", test_project_pixel},
     {"model_masks", test_model_masks},
     {"param_table", test_param_table},
   };

@@ -13,6 +13,10 @@ static const char *usage =
   "\n"
   "  --model M            auto (default): identify the distortion model by the\n"
   "                       F-test of Sec. III-A; or none | radial | full\n"
+  "  --lens L             paper (default): the compensation of eqs. (9)-(10),\n"
+  "                       models radial and full; or opencv: OpenCV's lens\n"
+  "                       (k1 k2 p1 p2 k3, distorting ideal points), models\n"
+  "                       k1 | k1k2 | k1k2p1p2 | full (all five; also auto)\n"
   "  --alpha A            significance of the F-test (default 0.01)\n"
   "  --json               print the result JSON (docs/formats.md) instead of text\n"
   "  -o, --out FILE       also write the result JSON to FILE\n"
@@ -93,7 +97,8 @@ static void row(const char *name, double v, double s, int has_truth, double t, c
 
 int main(int argc, char **argv) {
   const char *prog = "acal-calibrate", *session = NULL, *out = NULL, *truth_path = NULL;
-  int json = 0, identify = 1, min_views = 2;
+  int json = 0, identify = 1, min_views = 2, model_given = 0;
+  acal_lens lens = ACAL_LENS_PAPER;
   double alpha = 0.01, max_sigma0 = 5;
   acal_options o;
   acal_options_default(&o);
@@ -143,7 +148,16 @@ int main(int argc, char **argv) {
       else if (!strcmp(v, "none")) o.model = ACAL_MODEL_NONE;
       else if (!strcmp(v, "radial")) o.model = ACAL_MODEL_RADIAL;
       else if (!strcmp(v, "full") || !strcmp(v, "radial+tangential")) o.model = ACAL_MODEL_FULL;
-      else { fprintf(stderr, "%s: --model expects auto, none, radial or full\n", prog); return 2; }
+      else if (!strcmp(v, "k1")) o.model = ACAL_MODEL_CV_K1;
+      else if (!strcmp(v, "k1k2")) o.model = ACAL_MODEL_CV_K2;
+      else if (!strcmp(v, "k1k2p1p2")) o.model = ACAL_MODEL_CV_P;
+      else { fprintf(stderr, "%s: --model expects auto, none, radial, full, k1, k1k2 or k1k2p1p2\n", prog); return 2; }
+      model_given = 1;
+    } else if (!strcmp(a, "--lens")) {
+      NEED();
+      if (!strcmp(v, "paper")) lens = ACAL_LENS_PAPER;
+      else if (!strcmp(v, "opencv")) lens = ACAL_LENS_OPENCV;
+      else { fprintf(stderr, "%s: --lens expects paper or opencv\n", prog); return 2; }
     } else if (!strcmp(a, "--alpha")) {
       NEED();
       alpha = tool_arg_double(prog, a, v);
@@ -153,6 +167,16 @@ int main(int argc, char **argv) {
     else { fprintf(stderr, "%s: one session file only (see --help)\n", prog); return 2; }
   }
   if (!session) { fprintf(stderr, "%s: no session file given\n%s", prog, usage); return 2; }
+  /* the lens and --model: radial and full are the paper's models; k1, k1k2,
+   * k1k2p1p2 OpenCV's; full under --lens opencv is its 5 coefficients */
+  if (model_given && lens == ACAL_LENS_PAPER && acal_model_lens(o.model) == ACAL_LENS_OPENCV) {
+    fprintf(stderr, "%s: --model %s needs --lens opencv\n", prog, acal_model_name(o.model)); return 2;
+  }
+  if (lens == ACAL_LENS_OPENCV) {
+    if (o.model == ACAL_MODEL_RADIAL) { fprintf(stderr, "%s: --lens opencv: --model expects auto, none, k1, k1k2, k1k2p1p2 or full\n", prog); return 2; }
+    if (o.model == ACAL_MODEL_FULL) o.model = ACAL_MODEL_CV_K3;
+    if (identify) { o.model = ACAL_MODEL_CV_K3; identify = 0; } /* identification: the paper's models only */
+  }
   if (tool_load_session(session, &problem)) return 2;
   int n_session_points = problem.num_points;
   int dropped = tool_drop_rare_points(stderr, prog, &problem, min_views, orig_id);
@@ -219,15 +243,19 @@ int main(int argc, char **argv) {
            (double)id.cost[1], (double)id.cost[2]);
   }
   printf("camera\n");
-  for (int sl = 0; sl < ACAL_NUM_GLOBAL; sl++) { /* in slot order: camera first */
-    int k = acal_param_at_slot(sl);
-    const acal_param_info *q = &acal_params[k];
-    if (q->kind != ACAL_PARAM_CAMERA && sl > 0 && acal_params[acal_param_at_slot(sl - 1)].kind == ACAL_PARAM_CAMERA)
-      printf(problem.mount == ACAL_MOUNT_EYE_TO_HAND ? "camera -> base (eye-to-hand: X_b = R X_c + t)\n"
-                                                     : "hand-eye (X_g = R_cg X_c + t_cg)\n");
-    row(q->symbol, acal_param_value(&res, k) * q->scale, acal_param_sigma(&res, k) * q->scale, has_truth,
-        acal_param_value(&truth, k) * q->scale, q->unit);
-  }
+  const acal_lens rlens = (acal_lens)res.camera.lens;
+  for (int pass = 0; pass < 2; pass++) /* in slot order, the lens's parameters: camera first */
+    for (int sl = 0, first = 1; sl < ACAL_NUM_GLOBAL; sl++) {
+      int k = acal_param_at_slot(sl);
+      const acal_param_info *q = &acal_params[k];
+      if ((q->kind == ACAL_PARAM_CAMERA) != (pass == 0) || !acal_param_of_lens(k, rlens)) continue;
+      if (pass == 1 && first)
+        printf(problem.mount == ACAL_MOUNT_EYE_TO_HAND ? "camera -> base (eye-to-hand: X_b = R X_c + t)\n"
+                                                       : "hand-eye (X_g = R_cg X_c + t_cg)\n");
+      first = 0;
+      row(q->symbol, acal_param_value(&res, k) * q->scale, acal_param_sigma(&res, k) * q->scale, has_truth,
+          acal_param_value(&truth, k) * q->scale, acal_param_unit(k, rlens));
+    }
   if (has_truth) {
     acal_real D[9];
     acal_mat3_tmul(truth.R_cg, res.R_cg, D);

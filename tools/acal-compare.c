@@ -47,8 +47,9 @@ int main(int argc, char **argv) {
   tool_result_file ia, ib;
   if (tool_read_result_file(a, &ref, &ia) || tool_read_result_file(b, &res, &ib)) return 2;
   if (!ref.has_covariance) { fprintf(stderr, "acal-compare: %s has no sigma object\n", a); return 2; }
+  const acal_lens lens = (acal_lens)ref.camera.lens; /* the parameters of its lens */
   for (int k = 0; k < ACAL_NUM_GLOBAL; k++)
-    if (!(ia.sigma_have & (1u << k))) { fprintf(stderr, "acal-compare: %s: the sigma object has no %s\n", a, acal_params[k].symbol); return 2; }
+    if (acal_param_of_lens(k, lens) && !(ia.sigma_have & (1u << k))) { fprintf(stderr, "acal-compare: %s: the sigma object has no %s\n", a, acal_params[k].symbol); return 2; }
   if (!ia.sigma_points) { fprintf(stderr, "acal-compare: %s: the sigma object has no sigma for every point\n", a); return 2; }
   if (ref.num_points != res.num_points) { fprintf(stderr, "acal-compare: %d vs %d points\n", ref.num_points, res.num_points); return 1; }
   double worst = 0;
@@ -56,6 +57,7 @@ int main(int argc, char **argv) {
   printf("%-8s %16s %16s %12s %10s\n", "param", "reference", "result", "difference", "sigmas");
   for (int k = 0; k < ACAL_NUM_GLOBAL; k++) {
     const acal_param_info *q = &acal_params[k];
+    if (!acal_param_of_lens(k, lens)) continue;
     if (q->kind == ACAL_PARAM_ROTATION) {
       if (q->index) continue;
       /* one row for the rotation: the angle between the two, against the
@@ -95,11 +97,12 @@ int main(int argc, char **argv) {
   for (int k = 0; k < ACAL_NUM_GLOBAL; k++) {
     const acal_param_info *q = &acal_params[k];
     double sa = acal_param_sigma(&ref, k) * q->scale, sb = acal_param_sigma(&res, k) * q->scale, r;
+    if (!acal_param_of_lens(k, lens)) continue;
     if (!(ib.sigma_have & (1u << k))) { printf("%-8s %16.6g %16s %12s  (not in the result)\n", q->symbol, sa, "-", "-"); continue; }
     if (!ratio_ok(sa, sb, band, &r)) bad++;
     compared++;
     if (sa > 0 || sb > 0) { rlo = fmin(rlo, r); rhi = fmax(rhi, r); }
-    printf("%-8s %16.6g %16.6g %12.6g  %s\n", q->symbol, sa, sb, r, q->unit);
+    printf("%-8s %16.6g %16.6g %12.6g  %s\n", q->symbol, sa, sb, r, acal_param_unit(k, lens));
   }
   if (ib.sigma_points) {
     double plo = 1, phi = 1;

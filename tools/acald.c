@@ -224,6 +224,7 @@ static void publish(void) {
   c.sigma0_px = (float)r->summary.sigma0_px;
   for (int k = 0; k < ACAL_NUM_GLOBAL; k++) { /* in the reported unit, at its slot */
     const acal_param_info *q = &acal_params[k];
+    if (q->slot >= ACAL_CAN_RESULT_VALUES) continue; /* k2, k3 (OpenCV's lens): no CAN slot */
     c.value[q->slot] = (float)(acal_param_value(r, k) * q->scale);
     c.sigma[q->slot] = (float)(acal_param_sigma(r, k) * q->scale);
   }

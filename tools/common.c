@@ -51,16 +51,33 @@ static void jparams(FILE *f, const acal_result *r, int kind, int sigma) {
   fprintf(f, "]");
 }
 
+/* The "camera" object's (or the "sigma" object's) camera parameters, values or
+ * sigmas: the paper's lens's; with OpenCV's lens, u0 v0 fx fy and a "lens"
+ * object of OpenCV's coefficients, in OpenCV's order. */
+static const int opencv_order[5] = {ACAL_P_K1, ACAL_P_K2, ACAL_P_P1, ACAL_P_P2, ACAL_P_K3};
+static void jcamera(FILE *f, const acal_result *r, int sigma) {
+  const int cv = r->camera.lens == ACAL_LENS_OPENCV;
+  for (int s = 0, n = 0; s < ACAL_NUM_GLOBAL; s++) { /* values in slot order, sigmas in index order */
+    int k = sigma ? s : acal_param_at_slot(s);
+    if (k < 0 || acal_params[k].kind != ACAL_PARAM_CAMERA || !acal_param_of_lens(k, (acal_lens)r->camera.lens)) continue;
+    if (cv && acal_param_is_lens(k)) continue;
+    fprintf(f, "%s\"%s\": ", n++ ? ", " : "", acal_params[k].json);
+    jnum(f, sigma ? r->sigma_camera[k] : acal_param_value(r, k));
+  }
+  if (!cv) return;
+  fprintf(f, ", \"lens\": {%s", sigma ? "" : "\"model\": \"opencv\", ");
+  for (int i = 0; i < 5; i++) {
+    fprintf(f, "%s\"%s\": ", i ? ", " : "", acal_params[opencv_order[i]].json);
+    jnum(f, sigma ? r->sigma_camera[opencv_order[i]] : acal_param_value(r, opencv_order[i]));
+  }
+  fprintf(f, "}");
+}
+
 void tool_write_result_json(FILE *f, const acal_result *r, const acal_problem *p, const acal_workspace *ws,
                             const acal_identification *id, int with_sigma) {
   fprintf(f, "{\n  \"model\": \"%s\",\n", acal_model_name(r->model));
   fprintf(f, "  \"camera\": {");
-  for (int s = 0, n = 0; s < ACAL_NUM_GLOBAL; s++) { /* in slot order */
-    int k = acal_param_at_slot(s);
-    if (k < 0 || acal_params[k].kind != ACAL_PARAM_CAMERA) continue;
-    fprintf(f, "%s\"%s\": ", n++ ? ", " : "", acal_params[k].json);
-    jnum(f, acal_param_value(r, k));
-  }
+  jcamera(f, r, 0);
   const int to_hand = p && p->mount == ACAL_MOUNT_EYE_TO_HAND;
   if (p) fprintf(f, "},\n  \"mount\": \"%s\"", to_hand ? "eye-to-hand" : "eye-in-hand");
   /* eye-to-hand: the solver's hand-eye transform is camera -> base (acal_mount) */
@@ -97,7 +114,7 @@ void tool_write_result_json(FILE *f, const acal_result *r, const acal_problem *p
   }
   if (with_sigma && r->has_covariance) {
     fprintf(f, ",\n  \"sigma\": {");
-    for (int k = 0; k < ACAL_NUM_CAMERA; k++) { fprintf(f, "%s\"%s\": ", k ? ", " : "", acal_params[k].json); jnum(f, r->sigma_camera[k]); }
+    jcamera(f, r, 1);
     fprintf(f, ", ");
     jparams(f, r, ACAL_PARAM_ROTATION, 1);
     fprintf(f, ", ");
@@ -323,7 +340,8 @@ int tool_read_result_json_ex(const char *path, acal_result *r, int *w, int *h) {
  * unit).  0, or -1 if absent. */
 static int jparam(const jv *o, int k, acal_real *out) {
   const acal_param_info *p = &acal_params[k];
-  if (p->kind == ACAL_PARAM_CAMERA) return jnumber(jget(o, p->json), out);
+  const jv *lens = jget(o, "lens"); /* OpenCV's lens: its coefficients there */
+  if (p->kind == ACAL_PARAM_CAMERA) return jnumber(jget(lens && acal_param_is_lens(k) ? lens : o, p->json), out);
   const jv *a = jget(o, p->json);
   if (!a || a->type != 'a' || a->count != 3 || jnumber(a->items[p->index], out)) return -1;
   if (p->scale != 1) *out = (acal_real)(*out / p->scale);
@@ -400,9 +418,15 @@ int tool_read_result_file(const char *path, acal_result *r, tool_result_file *in
         r->has_covariance = 1;
       }
       r->model = ACAL_MODEL_FULL;
-      if (model && model->type == 's') {
-        if (!strcmp(model->str, "none")) r->model = ACAL_MODEL_NONE;
-        else if (!strcmp(model->str, "radial")) r->model = ACAL_MODEL_RADIAL;
+      if (model && model->type == 's')
+        for (int m = 0; m <= ACAL_MODEL_LAST; m++)
+          if (!strcmp(model->str, acal_model_name((acal_model)m))) r->model = (acal_model)m;
+      const jv *lens = jget(cam, "lens");
+      if (lens) { /* OpenCV's lens: its model names it */
+        const jv *lm = jget(lens, "model");
+        if (!lm || lm->type != 's' || strcmp(lm->str, "opencv")) { rc = -1; what = "camera.lens: model must be \"opencv\""; }
+        r->camera.lens = ACAL_LENS_OPENCV;
+        if (acal_model_lens(r->model) != ACAL_LENS_OPENCV) r->model = ACAL_MODEL_CV_K3;
       }
       acal_rot_to_rpy(r->R_cg, r->rpy);
       if (read_image(root, &info->width, &info->height)) info->width = info->height = 0;

@@ -8,6 +8,17 @@
  *
  * The residual lives in the compensated image, so the solver never iterates
  * an undistortion; acal_distort() inverts the map for simulators.
+ *
+ * OpenCV's lens (ACAL_LENS_OPENCV, the acal_model ACAL_MODEL_CV_*) instead
+ * distorts the ideal normalized image (xn, yn) = (Xc/Zc, Yc/Zc):
+ *
+ *   r^2 = xn^2 + yn^2, a = 1 + k1 r^2 + k2 r^4 + k3 r^6
+ *   xd = xn a + 2 p1 xn yn + p2 (r^2 + 2 xn^2)
+ *   yd = yn a + p1 (r^2 + 2 yn^2) + 2 p2 xn yn
+ *   u = fx xd + u0,  v = fy yd + v0
+ *
+ * and its residual is projected minus measured, in pixels.  k1 p1 p2 then
+ * are OpenCV's dimensionless coefficients, not the paper's.
  */
 #ifndef ACAL_CAMERA_H
 #define ACAL_CAMERA_H
@@ -19,14 +30,33 @@ typedef struct acal_camera {
   acal_real fx, fy;  /* effective focal lengths, px */
   acal_real k1;      /* radial, px^-2 */
   acal_real p1, p2;  /* tangential, px^-1 */
+  /* OpenCV's lens only: the r^4 and r^6 radial terms (dimensionless) */
+  acal_real k2, k3;
+  int lens;          /* acal_lens: ACAL_LENS_PAPER (0) or ACAL_LENS_OPENCV */
 } acal_camera;
+
+/* The lens model of acal_camera.lens. */
+typedef enum acal_lens {
+  ACAL_LENS_PAPER = 0,  /* eqs. (9)-(10): compensates measured pixels */
+  ACAL_LENS_OPENCV = 1  /* OpenCV's k1 k2 p1 p2 k3: distorts ideal points */
+} acal_lens;
 
 /* Distortion models as parameter masks. */
 typedef enum acal_model {
   ACAL_MODEL_NONE = 0,   /* k1 = p1 = p2 = 0 */
   ACAL_MODEL_RADIAL = 1, /* k1 */
-  ACAL_MODEL_FULL = 2    /* k1 p1 p2 ("radial+tangential") */
+  ACAL_MODEL_FULL = 2,   /* k1 p1 p2 ("radial+tangential") */
+  /* OpenCV's lens, nested: */
+  ACAL_MODEL_CV_K1 = 3,  /* k1 */
+  ACAL_MODEL_CV_K2 = 4,  /* k1 k2 */
+  ACAL_MODEL_CV_P = 5,   /* k1 k2 p1 p2 */
+  ACAL_MODEL_CV_K3 = 6   /* k1 k2 p1 p2 k3 (OpenCV's default 5 coefficients) */
 } acal_model;
+#define ACAL_MODEL_LAST ACAL_MODEL_CV_K3
+
+/* The lens of a model: ACAL_LENS_OPENCV for ACAL_MODEL_CV_*, else
+ * ACAL_LENS_PAPER (ACAL_MODEL_NONE is both). */
+acal_lens acal_model_lens(acal_model model);
 
 /* Index of each global parameter in Jacobians, covariances and masks; what
  * each one is (name, unit, JSON key, CAN slot, models) is in acal_params[]
@@ -35,7 +65,7 @@ typedef enum acal_model {
  * (R_cg exp([w]x)), which has no gimbal lock; sigmas are reported in
  * roll-pitch-yaw. */
 enum {
-  ACAL_P_U0, ACAL_P_V0, ACAL_P_FX, ACAL_P_FY, ACAL_P_K1, ACAL_P_P1, ACAL_P_P2,
+  ACAL_P_U0, ACAL_P_V0, ACAL_P_FX, ACAL_P_FY, ACAL_P_K1, ACAL_P_P1, ACAL_P_P2, ACAL_P_K2, ACAL_P_K3,
   ACAL_NUM_CAMERA, /* camera and lens parameters: ACAL_P_U0 .. ACAL_NUM_CAMERA - 1 */
   ACAL_P_W1 = ACAL_NUM_CAMERA, ACAL_P_W2, ACAL_P_W3, ACAL_P_T1, ACAL_P_T2, ACAL_P_T3,
   ACAL_NUM_GLOBAL  /* camera, lens and hand-eye parameters */
@@ -43,12 +73,13 @@ enum {
 
 /* Bit mask over ACAL_P_* of the parameters a model estimates. */
 uint32_t acal_model_mask(acal_model model);
-/* "none", "radial", "radial+tangential"; NULL for an invalid model. */
+/* "none", "radial", "radial+tangential", "opencv-k1", "opencv-k1k2",
+ * "opencv-k1k2p1p2", "opencv"; NULL for an invalid model. */
 const char *acal_model_name(acal_model model);
 
-/* Compensate a measured pixel, eqs. (9)-(10).  J (2 x ACAL_NUM_CAMERA,
- * row-major, optional) receives d(ubar, vbar)/d(u0, v0, fx, fy, k1, p1, p2),
- * columns ACAL_P_*. */
+/* Compensate a measured pixel, eqs. (9)-(10) (the paper's lens; k2, k3 and
+ * lens are ignored).  J (2 x ACAL_NUM_CAMERA, row-major, optional) receives
+ * d(ubar, vbar)/d(u0, v0, fx, fy, k1, p1, p2), columns ACAL_P_* (K2, K3 zero). */
 void acal_compensate(const acal_camera *cam, acal_real u, acal_real v,
                      acal_real *ubar, acal_real *vbar, acal_real J[2 * ACAL_NUM_CAMERA]);
 
@@ -90,7 +121,19 @@ static inline void acal_station_frame_update(const acal_real Rcg[9], const acal_
 int acal_project(const acal_camera *cam, const acal_station_frame *f,
                  const acal_real X[3], acal_real *ubar, acal_real *vbar);
 
-/* Residual r = (ubar - fx Xc/Zc, vbar - fy Yc/Zc) of one observation and,
+/* The pixel at which the camera, with its lens (cam->lens), sees X_c0 at a
+ * station: returns 0, or -1 if Zc <= 0 or the paper's distortion does not
+ * invert (acal_distort). */
+int acal_project_pixel(const acal_camera *cam, const acal_station_frame *f,
+                       const acal_real X[3], acal_real *u, acal_real *v);
+
+/* OpenCV's distortion of an ideal normalized point (xn, yn) to (xd, yd);
+ * D (2x2 row-major, optional) receives d(xd, yd)/d(xn, yn). */
+void acal_opencv_distort(const acal_camera *cam, acal_real xn, acal_real yn,
+                         acal_real *xd, acal_real *yd, acal_real D[4]);
+
+/* Residual r = (ubar - fx Xc/Zc, vbar - fy Yc/Zc) of one observation (the
+ * paper's lens; with OpenCV's, r = projected - (u, v)) and,
  * optionally, its Jacobians: Jg (2 x ACAL_NUM_GLOBAL, row-major, columns
  * ACAL_P_*) and Jx (2x3, d r / d X_c0).  Returns -1 if Zc <= 0. */
 int acal_residual(const acal_camera *cam, const acal_station_frame *f,

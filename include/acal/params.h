@@ -36,8 +36,9 @@ typedef struct acal_param_info {
    * or the hand-eye array that holds entry index ("rpy_deg", "t") */
   const char *json;
   const char *can;    /* CAN result / DBC signal ("Fx"; its sigma is "SigmaFx") */
-  /* Index into acal_can_result.value[] and sigma[]; also the order in which
-   * the result JSON's "camera" object and the report tables list them. */
+  /* Index into acal_can_result.value[] and sigma[] (k2 and k3 have none:
+   * slot >= ACAL_CAN_RESULT_VALUES); also the order in which the result
+   * JSON's "camera" object and the report tables list them. */
   uint8_t slot;
   uint8_t kind;       /* acal_param_kind */
   /* camera kind: byte offset of the field in acal_camera; rotation and
@@ -57,8 +58,18 @@ acal_real acal_param_value(const acal_result *r, int k);
 acal_real acal_param_sigma(const acal_result *r, int k);
 /* The field of camera parameter k (k < ACAL_NUM_CAMERA) in c. */
 acal_real *acal_camera_param(acal_camera *c, int k);
-/* Set the camera parameters that model does not estimate to zero. */
+/* Set the camera parameters that model does not estimate to zero; a model
+ * of the other lens (ACAL_MODEL_NONE fits both) also sets c->lens and
+ * zeroes the previous lens's coefficients. */
 void acal_camera_restrict(acal_camera *c, acal_model model);
+/* 1 if global k belongs to lens's parameter set (the paper's: u0..p2 and the
+ * hand-eye; OpenCV's: also k2, k3): what reports list for that lens. */
+int acal_param_of_lens(int k, acal_lens lens);
+/* 1 if global k is a lens coefficient (k1, p1, p2, k2, k3). */
+int acal_param_is_lens(int k);
+/* The reported unit of global k under lens: OpenCV's coefficients are
+ * dimensionless ("1"), else acal_params[k].unit. */
+const char *acal_param_unit(int k, acal_lens lens);
 /* The global whose slot is s (acal_param_info.slot), or -1. */
 int acal_param_at_slot(int s);
 
