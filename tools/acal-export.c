@@ -16,7 +16,8 @@ static const char *usage =
   "activecal's model compensates MEASURED pixels (eqs. 9-10); OpenCV's distorts\n"
   "IDEAL ones.  The OpenCV coefficients are a least-squares fit of OpenCV's model to\n"
   "activecal's over a 41 x 41 grid of the whole image; the largest difference\n"
-  "in pixels is reported (stderr and the file's comments).\n"
+  "in pixels is reported (stderr and the file's comments).  A result of OpenCV's\n"
+  "lens (acal-calibrate --lens opencv) is exported exactly, without a fit.\n"
   "  --rational    OpenCV's rational model (k1 k2 p1 p2 k3 k4 k5 k6; ROS\n"
   "                rational_polynomial)\n"
   "  --thin-prism  the rational model plus thin prism s1..s4 (12 coefficients,\n"
@@ -25,6 +26,8 @@ static const char *usage =
   "  --image WxH   image size (default: the \"image\" of the result, else 640x480)\n"
   "  --grid FILE   also write activecal's compensation on the 41 x 41 grid:\n"
   "                lines \"u v x y\" (measured pixel, ideal normalised point)\n"
+  "  --project FILE also write activecal's pixel of each result point at\n"
+  "                station 0: lines \"X Y Z u v\" (point in <c0>, mm; pixel)\n"
   "Exit status: 0 written, 2 bad input or arguments.\n";
 
 static acal_result r;
@@ -140,7 +143,7 @@ static double fit_opencv_rational(const acal_camera *c, int w, int h, double d[1
 }
 
 int main(int argc, char **argv) {
-  const char *prog = "acal-export", *in = NULL, *fmt = NULL, *out = NULL, *grid = NULL;
+  const char *prog = "acal-export", *in = NULL, *fmt = NULL, *out = NULL, *grid = NULL, *project = NULL;
   int w = 0, h = 0, rational = 0;
   for (int k = 1; k < argc; k++) {
     const char *a = argv[k], *v = (k + 1 < argc) ? argv[k + 1] : NULL;
@@ -150,6 +153,7 @@ int main(int argc, char **argv) {
     else if (!strcmp(a, "--thin-prism")) rational = 2;
     else if ((!strcmp(a, "-o") || !strcmp(a, "--out")) && v) { out = v; k++; }
     else if (!strcmp(a, "--grid") && v) { grid = v; k++; }
+    else if (!strcmp(a, "--project") && v) { project = v; k++; }
     else if (!strcmp(a, "--image") && v) {
       tool_arg_size(prog, a, v, 16, 65535, 65535, &w, &h);
       k++;
@@ -166,9 +170,14 @@ int main(int argc, char **argv) {
   if (!w) { w = iw > 0 ? iw : 640; h = ih > 0 ? ih : 480; }
   const acal_camera *c = &r.camera;
   double d[12];
-  double worst = fit_opencv(c, w, h, d);
+  /* OpenCV's lens (acal-calibrate --lens opencv): its own coefficients, exact */
+  const int exact = c->lens == ACAL_LENS_OPENCV;
+  double worst = exact ? 0 : fit_opencv(c, w, h, d);
   int nd = rational == 2 ? 12 : rational ? 8 : 5;
-  if (worst >= 0 && rational) worst = fit_opencv_rational(c, w, h, d, nd);
+  if (exact) {
+    memset(d, 0, sizeof d);
+    d[0] = (double)c->k1; d[1] = (double)c->k2; d[2] = (double)c->p1; d[3] = (double)c->p2; d[4] = (double)c->k3;
+  } else if (worst >= 0 && rational) worst = fit_opencv_rational(c, w, h, d, nd);
   if (worst < 0) { fprintf(stderr, "%s: the distortion fit failed\n", prog); return 2; }
   char dl[400] = "";
   for (int k = 0; k < nd; k++) snprintf(dl + strlen(dl), sizeof dl - strlen(dl), "%s%.10g", k ? ", " : "", d[k]);
@@ -182,8 +191,11 @@ int main(int argc, char **argv) {
   if (!strcmp(fmt, "opencv")) {
     fprintf(f, "%%YAML:1.0\n---\n");
     fprintf(f, "# activecal result %s, model %s. Pixels: origin at the centre of the top-left pixel.\n", in, acal_model_name(r.model));
+    if (exact) fprintf(f, "# distortion_coefficients (%s) are activecal's own, estimated in OpenCV's model: exact.\n# %s\n", dnames, conv);
+    else {
     fprintf(f, "# distortion_coefficients (%s) are OpenCV's model fitted to activecal's over the whole\n", dnames);
     fprintf(f, "# %dx%d image; largest difference %.4f px.\n# %s\n", w, h, worst, conv);
+    }
     fprintf(f, "image_width: %d\nimage_height: %d\n", w, h);
     fprintf(f, "camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ %.10g, 0., %.10g, 0., %.10g, %.10g, 0., 0., 1. ]\n",
             (double)c->fx, (double)c->u0, (double)c->fy, (double)c->v0);
@@ -226,6 +238,19 @@ int main(int argc, char **argv) {
       }
     if (fclose(g)) { perror(grid); return 2; }
   }
+  if (project) { /* activecal's pixel of each point at station 0, for checks against OpenCV */
+    FILE *g = fopen(project, "w");
+    if (!g) { perror(project); return 2; }
+    acal_real I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, z[3] = {0, 0, 0}, u, v;
+    acal_station_frame s0;
+    acal_station_frame_make(I, z, I, z, &s0);
+    for (int i = 0; i < r.num_points; i++)
+      if (isfinite((double)r.X[i][0]) && !acal_project_pixel(c, &s0, r.X[i], &u, &v))
+        fprintf(g, "%.17g %.17g %.17g %.17g %.17g\n", (double)r.X[i][0], (double)r.X[i][1], (double)r.X[i][2], (double)u, (double)v);
+    if (fclose(g)) { perror(project); return 2; }
+  }
+  if (exact) fprintf(stderr, "%s: OpenCV's lens: the coefficients are the result's own\n", prog);
+  else
   fprintf(stderr, "%s: OpenCV distortion fitted over %dx%d, largest difference %.4f px\n", prog, w, h, worst);
   return 0;
 }
