@@ -56,3 +56,17 @@ print("%d points, largest %.3g px" % (len(g), err.max()), "ok" if len(g) > 400 a
 PY
 )
 case "$out" in *ok) echo "PASS lens/export-exact: cv2.projectPoints against activecal: $out";; *) echo "FAIL lens/export-exact: $out (tolerance $tol px)";; esac
+
+# acal-sim's OpenCV lens, noise-free: --lens opencv recovers its coefficients
+case "$bin" in *float*) ctol=2e-3 ;; *) ctol=1e-7 ;; esac
+if ! "$bin/acal-sim" --points 20 --motions large --lens opencv --noise 0 --robot-noise-t 0 --robot-noise-r 0 --seed 3 \
+     --truth "$tmp/simt.json" -o "$tmp/sim.acal" 2>"$tmp/err"; then echo "FAIL lens/sim: $(cat "$tmp/err")"; exit 1; fi
+if ! "$bin/acal-calibrate" "$tmp/sim.acal" --lens opencv -o "$tmp/simr.json" >/dev/null 2>"$tmp/err"; then echo "FAIL lens/sim-calibrate: $(tail -3 "$tmp/err")"; exit 1; fi
+out=$("$py" - "$tmp/simt.json" "$tmp/simr.json" "$ctol" <<'PY'
+import json, sys
+t = json.load(open(sys.argv[1]))["camera"]["lens"]; r = json.load(open(sys.argv[2]))["camera"]["lens"]
+e = max(abs(r[k] - t[k]) for k in ("k1", "k2", "p1", "p2", "k3"))
+print("largest coefficient error %.3g" % e, "ok" if t["k2"] != 0 and e <= float(sys.argv[3]) else "too large")
+PY
+)
+case "$out" in *ok) echo "PASS lens/sim-recovered: $out";; *) echo "FAIL lens/sim-recovered: $out (tolerance $ctol)";; esac

@@ -21,6 +21,11 @@ static const char *usage =
   "                        a sphere cap around the points, every one rotated)\n"
   "  --cap-deg DEG         rotated: the cap's half-angle (default 15)\n"
   "  --distortion M        M0|none (default), M1|radial, M2|full\n"
+  "  --lens L              paper (default: --distortion's lens) or opencv:\n"
+  "                        OpenCV's lens, k1 k2 p1 p2 k3 of --opencv-coeffs\n"
+  "  --opencv-coeffs K1,K2,P1,P2,K3  OpenCV's coefficients (implies --lens\n"
+  "                        opencv; default -0.11505,0.163432,0.000311,0.000261,\n"
+  "                        -0.05768, calibrateCamera on the KUKA camera)\n"
   "  --noise PX            image noise sigma per coordinate (default 0.5)\n"
   "  --robot-noise-t MM    robot translation noise along Y_g (default 0.05)\n"
   "  --robot-noise-r DEG   robot rotation noise about Y_g (default 0.03)\n"
@@ -100,6 +105,9 @@ int main(int argc, char **argv) {
   snprintf(comment, sizeof comment, "acal-sim --points %d --motions %s --distortion M%d --noise %g --seed %llu%s",
            c.points, c.motions == SIM_MINIMAL ? "minimal" : c.motions == SIM_INITIAL ? "initial" : c.motions == SIM_ROTATED ? "rotated" : "large",
            (int)c.model, c.noise_px, (unsigned long long)c.seed, images ? " --images (tracked centres)" : "");
+  if (c.lens == ACAL_LENS_OPENCV) /* the lens actually simulated */
+    snprintf(comment + strlen(comment), sizeof comment - strlen(comment), " --opencv-coeffs %g,%g,%g,%g,%g", c.opencv[0],
+             c.opencv[1], c.opencv[2], c.opencv[3], c.opencv[4]);
   FILE *f = out ? fopen(out, "w") : stdout;
   if (!f) { perror(out); return 2; }
   if (sim_write_session(f, &problem, comment) || (out && fclose(f))) { fprintf(stderr, "%s: write error\n", prog); return 2; }

@@ -502,10 +502,10 @@ double tool_arg_double(const char *prog, const char *opt, const char *s) {
 
 int tool_sim_option(const char *prog, int argc, char **argv, int *k, sim_config *c) {
   static const char *names[] = {"--points", "--motions", "--distortion", "--noise", "--robot-noise-t", "--robot-noise-r", "--seed",
-                                "--cap-deg"};
+                                "--cap-deg", "--lens", "--opencv-coeffs"};
   const char *a = argv[*k];
   int which = -1;
-  for (int n = 0; n < 8; n++) if (!strcmp(a, names[n])) which = n;
+  for (int n = 0; n < 10; n++) if (!strcmp(a, names[n])) which = n;
   if (which < 0) return 0;
   if (*k + 1 >= argc) { fprintf(stderr, "%s: %s needs a value (see --help)\n", prog, a); exit(2); }
   const char *v = argv[++*k];
@@ -517,6 +517,25 @@ int tool_sim_option(const char *prog, int argc, char **argv, int *k, sim_config 
     case 2:
       if (sim_parse_lens(v, &c->model)) { fprintf(stderr, "%s: --distortion expects M0, M1 or M2\n", prog); exit(2); }
       break;
+    case 8:
+      if (!strcmp(v, "paper")) c->lens = ACAL_LENS_PAPER;
+      else if (!strcmp(v, "opencv")) c->lens = ACAL_LENS_OPENCV;
+      else { fprintf(stderr, "%s: --lens expects paper or opencv\n", prog); exit(2); }
+      break;
+    case 9: { /* k1,k2,p1,p2,k3 */
+      const char *q = v;
+      for (int i = 0; i < 5; i++) {
+        char *end;
+        errno = 0;
+        c->opencv[i] = strtod(q, &end);
+        if (errno || end == q || !isfinite(c->opencv[i]) || *end != (i < 4 ? ',' : 0)) {
+          fprintf(stderr, "%s: --opencv-coeffs expects K1,K2,P1,P2,K3, got '%s'\n", prog, v); exit(2);
+        }
+        q = end + 1;
+      }
+      c->lens = ACAL_LENS_OPENCV;
+      break;
+    }
     case 3: c->noise_px = tool_arg_double(prog, a, v); break;
     case 4: c->robot_t_mm = tool_arg_double(prog, a, v); break;
     case 5: c->robot_r_deg = tool_arg_double(prog, a, v); break;

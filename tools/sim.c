@@ -65,6 +65,9 @@ void sim_config_default(sim_config *c) {
   c->rot_scale = c->depth_scale = c->spread_scale = 1;
   c->cap_deg = 15;
   c->plan = NULL;
+  c->lens = ACAL_LENS_PAPER;
+  /* cv2.calibrateCamera on rwhe-kuka1 (its README) */
+  c->opencv[0] = -0.115050; c->opencv[1] = 0.163432; c->opencv[2] = 0.000311; c->opencv[3] = 0.000261; c->opencv[4] = -0.057680;
 }
 
 int sim_inject_outliers(acal_problem *p, double fraction, double min_px, double max_px, uint64_t seed,
@@ -211,9 +214,8 @@ int sim_observe(const sim_config *c, const acal_result *truth, sim_rng *rng, con
   if (c->observe) return c->observe(c->observe_ctx, truth, &f, station, point, u, v);
   int n = 0;
   for (int i = 0; i < truth->num_points; i++) {
-    acal_real ub, vb, uu, vv;
-    if (acal_project(&truth->camera, &f, truth->X[i], &ub, &vb)) continue;
-    if (acal_distort(&truth->camera, ub, vb, &uu, &vv)) continue;
+    acal_real uu, vv;
+    if (acal_project_pixel(&truth->camera, &f, truth->X[i], &uu, &vv)) continue;
     uu += (acal_real)(c->noise_px * sim_gauss(rng));
     vv += (acal_real)(c->noise_px * sim_gauss(rng));
     if (uu < 0 || vv < 0 || uu > c->width - 1 || vv > c->height - 1) continue; /* out of view */
@@ -250,6 +252,12 @@ int sim_generate(const sim_config *c, acal_problem *p, acal_result *truth, char 
     cam->p2 = (acal_real)(-2.3 / tx * 0.6);
   }
   truth->model = c->model;
+  if (c->lens == ACAL_LENS_OPENCV) {
+    cam->lens = ACAL_LENS_OPENCV;
+    cam->k1 = (acal_real)c->opencv[0]; cam->k2 = (acal_real)c->opencv[1]; cam->p1 = (acal_real)c->opencv[2];
+    cam->p2 = (acal_real)c->opencv[3]; cam->k3 = (acal_real)c->opencv[4];
+    truth->model = ACAL_MODEL_CV_K3;
+  }
   acal_real rpy[3] = {(acal_real)(6 * ACAL_DEG2RAD), (acal_real)(-4 * ACAL_DEG2RAD), (acal_real)(92 * ACAL_DEG2RAD)};
   acal_rot_from_rpy(rpy, truth->R_cg);
   acal_rot_to_rpy(truth->R_cg, truth->rpy);

@@ -15,6 +15,11 @@ typedef struct sim_config {
   int points;            /* N, default 2 (16 mm apart, 180 mm away) */
   sim_motions motions;   /* motion set, default SIM_INITIAL */
   acal_model model;      /* distortion of the simulated lens: M0 none, M1 radial, M2 full */
+  /* ACAL_LENS_OPENCV: instead OpenCV's lens with these k1 k2 p1 p2 k3
+   * (default those of calibrateCamera on the KUKA camera; the model is then
+   * ACAL_MODEL_CV_K3) */
+  int lens;
+  double opencv[5];
   double noise_px;       /* image noise sigma per coordinate, default 0.5 */
   double robot_t_mm;     /* translation noise along Y_g, default 0.05 */
   double robot_r_deg;    /* rotation noise about Y_g, default 0.03 */
