@@ -1,5 +1,6 @@
 /* Model identification by the F-test, Sec. III-A, eqs. (16)-(19). */
 #include "acal/identify.h"
+#include "acal/params.h"
 #include "acal_math.h"
 #include "linalg.h"
 
@@ -94,9 +95,105 @@ static int wald(const acal_result *r, int first, int q, acal_real *W) {
   return acal_isfinite(*W) ? 0 : -1;
 }
 
+/* Wald statistic of the lens coefficients in mask (bits ACAL_P_*) of r, as
+ * wald() for any number of them.  -1 if their covariance is singular. */
+static int wald_mask(const acal_result *r, uint32_t mask, acal_real *W) {
+  int idx[ACAL_NUM_CAMERA], q = 0;
+  for (int k = 0; k < ACAL_NUM_CAMERA; k++)
+    if (mask & (1u << k)) idx[q++] = k;
+  if (!q) return -1;
+  acal_real s[ACAL_NUM_CAMERA], z[ACAL_NUM_CAMERA], zb[ACAL_NUM_CAMERA], x[ACAL_NUM_CAMERA];
+  acal_real C[ACAL_NUM_CAMERA * ACAL_NUM_CAMERA];
+  for (int a = 0; a < q; a++) {
+    s[a] = R_SQRT(r->cov_global[idx[a] * ACAL_NUM_GLOBAL + idx[a]]);
+    if (!(s[a] > 0) || !acal_isfinite(s[a])) return -1;
+    z[a] = zb[a] = acal_param_value(r, idx[a]) / s[a];
+  }
+  for (int a = 0; a < q; a++)
+    for (int d = 0; d < q; d++) C[q * a + d] = r->cov_global[idx[a] * ACAL_NUM_GLOBAL + idx[d]] / (s[a] * s[d]);
+  if (acal_spd_solve(q, C, zb, x)) return -1;
+  acal_real w = 0;
+  for (int a = 0; a < q; a++) w += z[a] * x[a];
+  *W = w / (acal_real)q;
+  return acal_isfinite(*W) ? 0 : -1;
+}
+
+static int popcount32(uint32_t m) {
+  int n = 0;
+  for (; m; m &= m - 1) n++;
+  return n;
+}
+
+/* OpenCV's lens: the nested chain, each model against the largest that
+ * calibrated (the full one when it does, run last so that res holds it). */
+static acal_status identify_opencv(const acal_problem *p, const acal_options *o, acal_real alpha,
+                                   acal_workspace *ws, acal_result *res, acal_identification *id) {
+  static const acal_model chain[ACAL_IDENTIFY_MAX_MODELS] = {ACAL_MODEL_NONE, ACAL_MODEL_CV_K1, ACAL_MODEL_CV_K2,
+                                                            ACAL_MODEL_CV_P, ACAL_MODEL_CV_K3};
+  const int nm = ACAL_IDENTIFY_MAX_MODELS;
+  acal_options oo = *o;
+  int dof[ACAL_IDENTIFY_MAX_MODELS], top = -1;
+  id->num_models = nm;
+  for (int k = 0; k < nm; k++) {
+    id->models[k] = chain[k];
+    oo.model = chain[k];
+    id->run_status[k] = acal_calibrate(p, &oo, ws, res);
+    id->cost[k] = id->run_status[k] == ACAL_OK ? res->summary.final_cost : 0;
+    dof[k] = res->summary.equations - res->summary.unknowns;
+    if (id->run_status[k] == ACAL_OK) top = k;
+  }
+  if (top < 0) return id->run_status[nm - 1];
+  int chosen = top, G = ws->num_clusters, tested = 0;
+  const uint32_t mtop = acal_model_mask(chain[top]);
+  if (o->station_robust_sigma && top == nm - 1 && G > 2) {
+    /* res holds the full model's run with its station-clustered covariance */
+    id->station_robust = 1;
+    id->dof = G - 1;
+    tested = 1;
+    for (int m = 0; m < top && tested; m++) {
+      uint32_t left = mtop & ~acal_model_mask(chain[m]);
+      if (wald_mask(res, left, &id->F[m])) { tested = 0; break; }
+      id->F_crit[m] = acal_f_quantile(1 - alpha, (acal_real)popcount32(left), (acal_real)id->dof);
+    }
+    if (!tested) { id->station_robust = 0; for (int m = 0; m < nm - 1; m++) id->F[m] = id->F_crit[m] = 0; }
+  }
+  if (!tested && top > 0) {
+    id->dof = dof[top];
+    acal_real s2 = id->cost[top] / (acal_real)id->dof;
+    for (int m = 0; m < top; m++) {
+      if (id->run_status[m] != ACAL_OK) continue;
+      int q = popcount32(mtop & ~acal_model_mask(chain[m]));
+      id->F[m] = (id->cost[m] - id->cost[top]) / (acal_real)q / s2; /* eqs. (16)-(17), generalised */
+      id->F_crit[m] = acal_f_quantile(1 - alpha, (acal_real)q, (acal_real)id->dof);
+    }
+    tested = 1;
+  }
+  /* the smallest model not rejected against the largest */
+  for (int m = 0; m < top; m++)
+    if ((id->run_status[m] == ACAL_OK || id->station_robust) && id->F_crit[m] > 0 && id->F[m] <= id->F_crit[m]) { chosen = m; break; }
+  id->F1 = id->F[0]; id->F1_crit = id->F_crit[0];
+  id->chosen = chain[chosen];
+  if (chosen == top && top == nm - 1) return ACAL_OK; /* the last run: res holds it */
+  oo.model = chain[chosen];
+  return acal_calibrate(p, &oo, ws, res);
+}
+
 acal_status acal_identify(const acal_problem *p, const acal_options *o, acal_real alpha,
                           acal_workspace *ws, acal_result *res, acal_identification *id) {
   if (!p || !o || !ws || !res || !id || !(alpha > 0) || !(alpha < 1)) return ACAL_ERR_ARGUMENT;
+  for (int k = 0; k < ACAL_IDENTIFY_MAX_MODELS; k++) {
+    id->cost[k] = 0; id->run_status[k] = ACAL_OK; id->models[k] = ACAL_MODEL_NONE;
+    if (k < ACAL_IDENTIFY_MAX_MODELS - 1) id->F[k] = id->F_crit[k] = 0;
+  }
+  id->num_models = 3;
+  for (int k = 0; k < 3; k++) id->models[k] = (acal_model)k;
+  if (acal_model_lens(o->model) == ACAL_LENS_OPENCV) {
+    id->alpha = alpha;
+    id->F1 = id->F2 = id->F1_crit = id->F2_crit = 0;
+    id->dof = 0;
+    id->station_robust = 0;
+    return identify_opencv(p, o, alpha, ws, res, id);
+  }
   acal_options oo = *o;
   id->alpha = alpha;
   id->F1 = id->F2 = id->F1_crit = id->F2_crit = 0;

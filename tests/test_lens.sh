@@ -20,7 +20,7 @@ if [ $rc = 2 ] && grep -q "needs --lens opencv" "$tmp/err"; then echo "PASS lens
 "$bin/acal-calibrate" "$s" --lens fisheye >/dev/null 2>"$tmp/err"; rc=$?
 if [ $rc = 2 ] && grep -q -- "--lens expects paper or opencv" "$tmp/err"; then echo "PASS lens/bad-lens"; else echo "FAIL lens/bad-lens: exit $rc: $(cat "$tmp/err")"; fi
 
-if ! "$bin/acal-calibrate" "$s" --lens opencv -o "$tmp/cv.json" >"$tmp/out" 2>"$tmp/err"; then
+if ! "$bin/acal-calibrate" "$s" --lens opencv --model full -o "$tmp/cv.json" >"$tmp/out" 2>"$tmp/err"; then
   echo "FAIL lens/calibrate: $(tail -3 "$tmp/err")"; exit 1
 fi
 if grep -q "model opencv" "$tmp/out" && grep -q "^  k3 .* 1$" "$tmp/out"; then echo "PASS lens/calibrate-table"; else echo "FAIL lens/calibrate-table: $(head -20 "$tmp/out")"; fi
@@ -70,3 +70,20 @@ print("largest coefficient error %.3g" % e, "ok" if t["k2"] != 0 and e <= float(
 PY
 )
 case "$out" in *ok) echo "PASS lens/sim-recovered: $out";; *) echo "FAIL lens/sim-recovered: $out (tolerance $ctol)";; esac
+
+# identification over OpenCV's nested models (--model auto with --lens opencv):
+# simulated lenses of each model, 0.1 px image noise and no robot error (where
+# the F-test holds), 20 points, three seeds each; at least 14 of 15 right
+# (achieved 15 in both builds)
+right=0; wrong=""
+for case in "none 0,0,0,0,0" "opencv-k1 -0.1,0,0,0,0" "opencv-k1k2 -0.1,0.15,0,0,0" \
+            "opencv-k1k2p1p2 -0.1,0.15,0.002,-0.002,0" "opencv -0.2,0.2,0.002,-0.002,-0.3"; do
+  want=${case% *}; coeffs=${case#* }
+  for seed in 1 2 3; do
+    "$bin/acal-sim" --points 20 --motions large --opencv-coeffs "$coeffs" --noise 0.1 --robot-noise-t 0 --robot-noise-r 0 \
+      --seed "$seed" -o "$tmp/id.acal" 2>/dev/null
+    got=$("$bin/acal-calibrate" "$tmp/id.acal" --lens opencv --json 2>/dev/null | "$py" -c 'import json, sys; print(json.load(sys.stdin)["identification"]["chosen"])' 2>/dev/null)
+    if [ "$got" = "$want" ]; then right=$((right + 1)); else wrong="$wrong $want(seed $seed)->${got:-failed}"; fi
+  done
+done
+if [ "$right" -ge 14 ]; then echo "PASS lens/identify: $right of 15 identified${wrong:+; wrong:$wrong}"; else echo "FAIL lens/identify: $right of 15 identified; wrong:$wrong"; fi

@@ -175,7 +175,7 @@ int main(int argc, char **argv) {
   if (lens == ACAL_LENS_OPENCV) {
     if (o.model == ACAL_MODEL_RADIAL) { fprintf(stderr, "%s: --lens opencv: --model expects auto, none, k1, k1k2, k1k2p1p2 or full\n", prog); return 2; }
     if (o.model == ACAL_MODEL_FULL) o.model = ACAL_MODEL_CV_K3;
-    if (identify) { o.model = ACAL_MODEL_CV_K3; identify = 0; } /* identification: the paper's models only */
+    if (identify) o.model = ACAL_MODEL_CV_K3; /* identification over OpenCV's nested models */
   }
   if (tool_load_session(session, &problem)) return 2;
   int n_session_points = problem.num_points;
@@ -235,7 +235,16 @@ int main(int argc, char **argv) {
   printf("  refinement: %d iterations (%s), rms %.4f px, sigma0 %.4f px, n = %d, m = %d\n",
          s->iterations, acal_stop_name(s->stop), (double)s->rms_px, (double)s->sigma0_px, s->equations, s->unknowns);
   printf("  condition of the reduced system %.3g; %d observations rejected as outliers\n", (double)s->condition, s->rejected);
-  if (identify) {
+  if (identify && id.num_models > 3) { /* OpenCV's nested models, each against the largest */
+    printf("  model identification (%s, alpha %g, %s = %d), each model against the largest:\n",
+           id.station_robust ? "station-clustered Wald test" : "F-test", alpha, id.station_robust ? "stations - 1" : "n - m", id.dof);
+    for (int m = 0; m < id.num_models; m++) {
+      printf("    %-16s sum of squares %.4f px^2", acal_model_name(id.models[m]), (double)id.cost[m]);
+      if (m < id.num_models - 1 && id.F_crit[m] > 0) printf(", F %.3f (critical %.3f)", (double)id.F[m], (double)id.F_crit[m]);
+      printf("%s\n", id.run_status[m] ? " (failed)" : "");
+    }
+    printf("    -> %s\n", acal_model_name(id.chosen));
+  } else if (identify) {
     printf("  model identification (%s, alpha %g): F1 %.3f (critical %.3f), F2 %.3f (critical %.3f), %s = %d -> %s\n",
            id.station_robust ? "station-clustered Wald test" : "F-test", alpha, (double)id.F1, (double)id.F1_crit,
            (double)id.F2, (double)id.F2_crit, id.station_robust ? "stations - 1" : "n - m", id.dof, acal_model_name(id.chosen));

@@ -164,7 +164,18 @@ void tool_write_result_json(FILE *f, const acal_result *r, const acal_problem *p
       fprintf(f, "]");
     }
   }
-  if (id) {
+  if (id && id->num_models > 3) { /* OpenCV's nested models, each against the largest */
+    fprintf(f, ",\n  \"identification\": {\"alpha\": "); jnum(f, id->alpha);
+    fprintf(f, ", \"test\": \"%s\", \"dof\": %d, \"chosen\": \"%s\", \"models\": [", id->station_robust ? "station-clustered Wald" : "F",
+            id->dof, acal_model_name(id->chosen));
+    for (int m = 0; m < id->num_models; m++) {
+      fprintf(f, "%s{\"model\": \"%s\", \"sum_of_squares\": ", m ? ", " : "", acal_model_name(id->models[m]));
+      jnum(f, id->cost[m]);
+      if (m < id->num_models - 1) { fprintf(f, ", \"F\": "); jnum(f, id->F[m]); fprintf(f, ", \"F_crit\": "); jnum(f, id->F_crit[m]); }
+      fprintf(f, "}");
+    }
+    fprintf(f, "]}");
+  } else if (id) {
     fprintf(f, ",\n  \"identification\": {\"F1\": "); jnum(f, id->F1);
     fprintf(f, ", \"F2\": "); jnum(f, id->F2);
     fprintf(f, ", \"F1_crit\": "); jnum(f, id->F1_crit);
