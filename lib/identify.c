@@ -166,7 +166,6 @@ static acal_status identify_opencv(const acal_problem *p, const acal_options *o,
       id->F[m] = (id->cost[m] - id->cost[top]) / (acal_real)q / s2; /* eqs. (16)-(17), generalised */
       id->F_crit[m] = acal_f_quantile(1 - alpha, (acal_real)q, (acal_real)id->dof);
     }
-    tested = 1;
   }
   /* the smallest model not rejected against the largest */
   for (int m = 0; m < top; m++)

@@ -69,8 +69,11 @@ md = [f"# Calibration report\n", f"Session `{session}`, result `{result}`.\n",
       f"{res.get('iterations', '?')} iterations, {res.get('stations', '?')} stations, {res.get('observations', '?')} observations, "
       f"{sum(rej)} rejected as outliers.\n",
       "| parameter | value | sigma |", "| --- | ---: | ---: |"]
-for n in ("fx", "fy", "u0", "v0", "k1", "p1", "p2"):
+lens, slens = res["camera"].get("lens"), sig.get("lens", {})  # OpenCV's lens: its coefficients there
+for n in ("fx", "fy", "u0", "v0"):
     md.append(f"| {n} | {res['camera'][n]:.6g} | {sig.get(n, 0):.3g} |")
+for n in (("k1", "k2", "p1", "p2", "k3") if lens else ("k1", "p1", "p2")):
+    md.append(f"| {n} | {(lens or res['camera'])[n]:.6g} | {(slens if lens else sig).get(n, 0):.3g} |")
 for n, a, s in zip(("alpha", "beta", "gamma"), rpy, srpy): md.append(f"| {n} (deg) | {a:.5f} | {s:.3g} |")
 for n, a, s in zip(("t_x", "t_y", "t_z"), t, st): md.append(f"| {n} (mm) | {a:.4f} | {s:.3g} |")
 md.append("")
