@@ -51,16 +51,33 @@ static void jparams(FILE *f, const acal_result *r, int kind, int sigma) {
   fprintf(f, "]");
 }
 
+/* The "camera" object's (or the "sigma" object's) camera parameters, values or
+ * sigmas: the paper's lens's; with OpenCV's lens, u0 v0 fx fy and a "lens"
+ * object of OpenCV's coefficients, in OpenCV's order. */
+static const int opencv_order[5] = {ACAL_P_K1, ACAL_P_K2, ACAL_P_P1, ACAL_P_P2, ACAL_P_K3};
+static void jcamera(FILE *f, const acal_result *r, int sigma) {
+  const int cv = r->camera.lens == ACAL_LENS_OPENCV;
+  for (int s = 0, n = 0; s < ACAL_NUM_GLOBAL; s++) { /* values in slot order, sigmas in index order */
+    int k = sigma ? s : acal_param_at_slot(s);
+    if (k < 0 || acal_params[k].kind != ACAL_PARAM_CAMERA || !acal_param_of_lens(k, (acal_lens)r->camera.lens)) continue;
+    if (cv && acal_param_is_lens(k)) continue;
+    fprintf(f, "%s\"%s\": ", n++ ? ", " : "", acal_params[k].json);
+    jnum(f, sigma ? r->sigma_camera[k] : acal_param_value(r, k));
+  }
+  if (!cv) return;
+  fprintf(f, ", \"lens\": {%s", sigma ? "" : "\"model\": \"opencv\", ");
+  for (int i = 0; i < 5; i++) {
+    fprintf(f, "%s\"%s\": ", i ? ", " : "", acal_params[opencv_order[i]].json);
+    jnum(f, sigma ? r->sigma_camera[opencv_order[i]] : acal_param_value(r, opencv_order[i]));
+  }
+  fprintf(f, "}");
+}
+
 void tool_write_result_json(FILE *f, const acal_result *r, const acal_problem *p, const acal_workspace *ws,
                             const acal_identification *id, int with_sigma) {
   fprintf(f, "{\n  \"model\": \"%s\",\n", acal_model_name(r->model));
   fprintf(f, "  \"camera\": {");
-  for (int s = 0, n = 0; s < ACAL_NUM_GLOBAL; s++) { /* in slot order */
-    int k = acal_param_at_slot(s);
-    if (k < 0 || acal_params[k].kind != ACAL_PARAM_CAMERA) continue;
-    fprintf(f, "%s\"%s\": ", n++ ? ", " : "", acal_params[k].json);
-    jnum(f, acal_param_value(r, k));
-  }
+  jcamera(f, r, 0);
   const int to_hand = p && p->mount == ACAL_MOUNT_EYE_TO_HAND;
   if (p) fprintf(f, "},\n  \"mount\": \"%s\"", to_hand ? "eye-to-hand" : "eye-in-hand");
   /* eye-to-hand: the solver's hand-eye transform is camera -> base (acal_mount) */
@@ -97,7 +114,7 @@ void tool_write_result_json(FILE *f, const acal_result *r, const acal_problem *p
   }
   if (with_sigma && r->has_covariance) {
     fprintf(f, ",\n  \"sigma\": {");
-    for (int k = 0; k < ACAL_NUM_CAMERA; k++) { fprintf(f, "%s\"%s\": ", k ? ", " : "", acal_params[k].json); jnum(f, r->sigma_camera[k]); }
+    jcamera(f, r, 1);
     fprintf(f, ", ");
     jparams(f, r, ACAL_PARAM_ROTATION, 1);
     fprintf(f, ", ");
@@ -147,7 +164,18 @@ void tool_write_result_json(FILE *f, const acal_result *r, const acal_problem *p
       fprintf(f, "]");
     }
   }
-  if (id) {
+  if (id && id->num_models > 3) { /* OpenCV's nested models, each against the largest */
+    fprintf(f, ",\n  \"identification\": {\"alpha\": "); jnum(f, id->alpha);
+    fprintf(f, ", \"test\": \"%s\", \"dof\": %d, \"chosen\": \"%s\", \"models\": [", id->station_robust ? "station-clustered Wald" : "F",
+            id->dof, acal_model_name(id->chosen));
+    for (int m = 0; m < id->num_models; m++) {
+      fprintf(f, "%s{\"model\": \"%s\", \"sum_of_squares\": ", m ? ", " : "", acal_model_name(id->models[m]));
+      jnum(f, id->cost[m]);
+      if (m < id->num_models - 1) { fprintf(f, ", \"F\": "); jnum(f, id->F[m]); fprintf(f, ", \"F_crit\": "); jnum(f, id->F_crit[m]); }
+      fprintf(f, "}");
+    }
+    fprintf(f, "]}");
+  } else if (id) {
     fprintf(f, ",\n  \"identification\": {\"F1\": "); jnum(f, id->F1);
     fprintf(f, ", \"F2\": "); jnum(f, id->F2);
     fprintf(f, ", \"F1_crit\": "); jnum(f, id->F1_crit);
@@ -323,7 +351,8 @@ int tool_read_result_json_ex(const char *path, acal_result *r, int *w, int *h) {
  * unit).  0, or -1 if absent. */
 static int jparam(const jv *o, int k, acal_real *out) {
   const acal_param_info *p = &acal_params[k];
-  if (p->kind == ACAL_PARAM_CAMERA) return jnumber(jget(o, p->json), out);
+  const jv *lens = jget(o, "lens"); /* OpenCV's lens: its coefficients there */
+  if (p->kind == ACAL_PARAM_CAMERA) return jnumber(jget(lens && acal_param_is_lens(k) ? lens : o, p->json), out);
   const jv *a = jget(o, p->json);
   if (!a || a->type != 'a' || a->count != 3 || jnumber(a->items[p->index], out)) return -1;
   if (p->scale != 1) *out = (acal_real)(*out / p->scale);
@@ -400,9 +429,15 @@ int tool_read_result_file(const char *path, acal_result *r, tool_result_file *in
         r->has_covariance = 1;
       }
       r->model = ACAL_MODEL_FULL;
-      if (model && model->type == 's') {
-        if (!strcmp(model->str, "none")) r->model = ACAL_MODEL_NONE;
-        else if (!strcmp(model->str, "radial")) r->model = ACAL_MODEL_RADIAL;
+      if (model && model->type == 's')
+        for (int m = 0; m <= ACAL_MODEL_LAST; m++)
+          if (!strcmp(model->str, acal_model_name((acal_model)m))) r->model = (acal_model)m;
+      const jv *lens = jget(cam, "lens");
+      if (lens) { /* OpenCV's lens: its model names it */
+        const jv *lm = jget(lens, "model");
+        if (!lm || lm->type != 's' || strcmp(lm->str, "opencv")) { rc = -1; what = "camera.lens: model must be \"opencv\""; }
+        r->camera.lens = ACAL_LENS_OPENCV;
+        if (acal_model_lens(r->model) != ACAL_LENS_OPENCV) r->model = ACAL_MODEL_CV_K3;
       }
       acal_rot_to_rpy(r->R_cg, r->rpy);
       if (read_image(root, &info->width, &info->height)) info->width = info->height = 0;
@@ -478,10 +513,10 @@ double tool_arg_double(const char *prog, const char *opt, const char *s) {
 
 int tool_sim_option(const char *prog, int argc, char **argv, int *k, sim_config *c) {
   static const char *names[] = {"--points", "--motions", "--distortion", "--noise", "--robot-noise-t", "--robot-noise-r", "--seed",
-                                "--cap-deg", "--mount"};
+                                "--cap-deg", "--mount", "--lens", "--opencv-coeffs"};
   const char *a = argv[*k];
   int which = -1;
-  for (int n = 0; n < 9; n++) if (!strcmp(a, names[n])) which = n;
+  for (int n = 0; n < (int)(sizeof names / sizeof names[0]); n++) if (!strcmp(a, names[n])) which = n;
   if (which < 0) return 0;
   if (*k + 1 >= argc) { fprintf(stderr, "%s: %s needs a value (see --help)\n", prog, a); exit(2); }
   const char *v = argv[++*k];
@@ -493,6 +528,25 @@ int tool_sim_option(const char *prog, int argc, char **argv, int *k, sim_config 
     case 2:
       if (sim_parse_lens(v, &c->model)) { fprintf(stderr, "%s: --distortion expects M0, M1 or M2\n", prog); exit(2); }
       break;
+    case 9:
+      if (!strcmp(v, "paper")) c->lens = ACAL_LENS_PAPER;
+      else if (!strcmp(v, "opencv")) c->lens = ACAL_LENS_OPENCV;
+      else { fprintf(stderr, "%s: --lens expects paper or opencv\n", prog); exit(2); }
+      break;
+    case 10: { /* k1,k2,p1,p2,k3 */
+      const char *q = v;
+      for (int i = 0; i < 5; i++) {
+        char *end;
+        errno = 0;
+        c->opencv[i] = strtod(q, &end);
+        if (errno || end == q || !isfinite(c->opencv[i]) || *end != (i < 4 ? ',' : 0)) {
+          fprintf(stderr, "%s: --opencv-coeffs expects K1,K2,P1,P2,K3, got '%s'\n", prog, v); exit(2);
+        }
+        q = end + 1;
+      }
+      c->lens = ACAL_LENS_OPENCV;
+      break;
+    }
     case 3: c->noise_px = tool_arg_double(prog, a, v); break;
     case 4: c->robot_t_mm = tool_arg_double(prog, a, v); break;
     case 5: c->robot_r_deg = tool_arg_double(prog, a, v); break;
