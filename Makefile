@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # activecal: GNU make.  `make` builds the double library and tools into
 # build/, `make REAL=float` into build-float/.  `make test` builds and runs
 # the whole suite in both precisions, under ASan and UBSan (the unit tests

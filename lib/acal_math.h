@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Private: the libm names for the configured scalar type. */
 #ifndef ACAL_MATH_H
 #define ACAL_MATH_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The active self-calibration procedure as a state machine (Sec. III). */
 #include "acal/active.h"
 #include "acal/geometry.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Blob detection and tracking (paper Sec. IV-C), caller-owned memory only. */
 #include <string.h>
 #include "acal/blob.h"

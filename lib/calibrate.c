@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The whole calibration (acal_calibrate()): the start (closed form, Sec. II;
  * from rotated stations; or a guess), the refinement with an optional robust
  * loss and outlier rejection, the covariances and the report of weak

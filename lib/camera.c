@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Camera model: eqs. (7)-(10) of the paper, corrected as in the design notes. */
 #include "acal/camera.h"
 #include "acal/geometry.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The activecal CAN protocol: pure encoders and decoders. */
 #include <string.h>
 #include "acal/can.h"

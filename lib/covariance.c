@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Covariances (Appendix): Gauss-Markov, eqs. (21), (24)-(28), from the
  * blocks of the normal equations (15) that the refinement accumulates, and
  * the station-clustered ("sandwich") covariance for robot pose errors that

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Rotations and rigid transforms; conventions of docs/conventions.md. */
 #include "acal/geometry.h"
 #include "acal_math.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Model identification by the F-test, Sec. III-A, eqs. (16)-(19). */
 #include "acal/identify.h"
 #include "acal/params.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Small dense kernels: Jacobi eigen-solver, scaled Cholesky, 3x3 inverse. */
 #include "linalg.h"
 #include "acal_math.h"

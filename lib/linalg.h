@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Private dense kernels for the small blocks (n <= ACAL_NUM_GLOBAL). */
 #ifndef ACAL_LINALG_H
 #define ACAL_LINALG_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Results in the user's frames for both camera mounts (include/acal/mount.h). */
 #include "acal/mount.h"
 #include "acal/geometry.h"

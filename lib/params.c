@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The table of the global parameters (acal/params.h). */
 #include <stddef.h>
 #include "acal/can.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Motion planning (Sec. III-B, IV-A-5); the algorithm is in docs/planning.md.
  * All geometry is in the robot base frame; the initial calibration gives the
  * camera at station 0 (T_bc0 = T_bg0 H_cg) and the points.  Eye-to-hand is

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Calibration data and the session-file reader (docs/formats.md). */
 #include "acal/problem.h"
 #include "acal/geometry.h"

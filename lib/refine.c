@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Refinement (Sec. II); the covariances from its blocks are in covariance.c.
  *
  * The normal equations have the bordered block-diagonal form (15):

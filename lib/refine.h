@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Private: the refinement's pieces that the covariances (covariance.c) reuse. */
 #ifndef ACAL_REFINE_H
 #define ACAL_REFINE_H

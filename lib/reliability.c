@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Reliability: robust scale, data snooping (Baarda's w-test) and the report
  * of weak parameters, all on the Gauss-Markov blocks the solver already has. */
 #include "acal/calibrate.h"

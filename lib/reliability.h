@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Private: reliability helpers used by acal_calibrate(). */
 #ifndef ACAL_RELIABILITY_H
 #define ACAL_RELIABILITY_H

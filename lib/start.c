@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Closed-form start (Sec. II): no initial guess from a person.
  *
  * The reference of the start is the station whose group of pure translations

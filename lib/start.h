@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Private: pieces shared by the closed-form start (start.c) and the start
  * from rotated stations (start_rotated.c). */
 #ifndef ACAL_START_H

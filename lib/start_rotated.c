@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Start from rotated stations: for recordings without pure translations
  * (the idea of Andreff, Horaud, Espiau, "Robot hand-eye calibration using
  * structure-from-motion", IJRR 2001; the design is the project's).

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Shared pieces of the line-oriented text formats. */
 #include "text.h"
 #include "acal/problem.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Private: the line-oriented text formats' shared pieces (session, plan). */
 #ifndef ACAL_TEXT_H
 #define ACAL_TEXT_H

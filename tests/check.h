@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Minimal test harness: each CHECK prints on failure; each test prints one
  * PASS/FAIL line; main prints "N passed, N failed". */
 #ifndef ACAL_TESTS_CHECK_H

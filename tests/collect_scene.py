@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """A recording of a simulated eye-in-hand cell for acal-collect's tests: a
 planar target on the table (a chessboard, AprilTags or dots), a camera on the
 flange looking down, the robot's flange poses (metres, row-major 4x4 matrices)

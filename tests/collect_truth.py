@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Compare a session written by acal-collect with the true image positions
 of collect_scene.py (truth.txt: 'image id u v'; stations named NN.png by the
 session's '# station j: .../NN.png' comments).  With --board COLSxROWS the

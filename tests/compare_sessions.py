@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Compare the observations of two sessions whose stations are images: the
 stations are matched by the image names of their '# station j: NAME' comment
 lines.  Prints the share of the reference's observations found with the same

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # Install what the build and tests need on a Debian machine, if missing.
 need=""
 command -v cc >/dev/null 2>&1 || need="$need build-essential"

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The lists of programs, in one place: the Makefile includes this file and the
 # test scripts read it (tests/run.sh, tests/vm/run.sh).  Keep it to one
 # "NAME = word word ..." line a list, so that sed can read it too.

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # Run every test program of both precisions (the unit tests under GCC's and
 # clang's sanitizers); each prints PASS/FAIL lines.
 # A program that crashes or exits non-zero without a FAIL line counts as a

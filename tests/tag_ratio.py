@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Calibration errors from rendered AprilTag frames against those from exact
 projections with 0.1 px noise, over seeds (as tests/test_images.sh does for
 discs): rms over seeds of every camera, hand-eye and point parameter relative

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The active procedure as a state machine, driven by the simulated cell. */
 #include <string.h>
 #include "acal/acal.h"

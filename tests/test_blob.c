@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Blob detection and tracking: sub-pixel accuracy on rendered discs (the
  * perspective bias measured and corrected), every bad-input status, random
  * frames, and tracks that stay, get lost or become ambiguous. */

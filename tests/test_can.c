@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The CAN protocol: round trips, and the strict decoder's every rejection. */
 #include <string.h>
 #include "acal/acal.h"

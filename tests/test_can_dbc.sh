@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # Interoperability: frames written by our encoder (acal-canmsg sample) decode
 # to the same values with cantools reading tools/activecal.dbc, and frames
 # cantools encodes from the DBC decode with ours.  cantools comes from PyPI

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # The tools' contracts: --help, exit statuses 0/1/2, file:line messages.
 bin=$1
 data=${ACAL_DATA:-../shared/data}

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # Real recordings in: acal-collect on the shared data's images and poses
 # (ic-10x10 circle grid, ic-charuco) against their sessions, on rendered
 # chessboard / AprilTag / dot recordings against the truth; its bad inputs;

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # make deb: the package builds, carries what make install does, and dpkg
 # installs it cleanly into an empty root; the README example builds against it.
 tmp=$(mktemp -d)

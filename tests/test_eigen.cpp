@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 // Eigen cross-check of the reduction solver: the same normal equations
 // assembled densely from per-observation Jacobians and solved with LDLT give
 // the same step, and the dense inverse gives the same covariance blocks

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # acal-export: OpenCV itself (python3-opencv) undistorts with the exported
 # coefficients to activecal's compensation over the whole image: within 2e-3 px
 # on radial (M1) data (achieved 4.5e-5 px double, 7.9e-5 px float); on the

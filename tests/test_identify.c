@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Model identification: the F quantile against independent values, and the
  * rate of correct identification on simulated data. */
 #include <stdlib.h>

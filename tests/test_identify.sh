@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # F quantiles from scipy (Debian python3-scipy), then the identification test.
 bin=$1
 py=/usr/bin/python3

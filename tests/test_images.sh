@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # End to end through camera frames: render, track, write the session,
 # calibrate (acal-sim --images | acal-calibrate), over several seeds, against
 # the same cell observed by exact centres with 0.1 px noise.  The calibration

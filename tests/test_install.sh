@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # make install into a temporary DESTDIR, a program built against it with
 # pkg-config (both precisions, static and shared), the ABI check of its Cflags
 # (and of other frame limits), then make uninstall.

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # OpenCV's lens (--lens opencv): the real KUKA session calibrates in OpenCV's
 # model (k1 k2 p1 p2 k3); its result JSON carries camera.lens and sigma.lens
 # and reads back (acal-compare of the file with itself); acal-export's OpenCV

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Geometry and camera model: conventions, round trips, analytic Jacobians
  * against central finite differences. */
 #include <stddef.h>

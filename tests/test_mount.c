@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The camera mount: the session's mount line, eye-to-hand as the dual problem
  * with inverted poses, and the points in the frame they are fixed in, with
  * covariances that agree with the Monte-Carlo spread. */

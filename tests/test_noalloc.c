@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* A calibration allocates nothing on the host either: a counting allocator
  * shim (interposing malloc and friends, forwarding to glibc) watches whole
  * calibrations, robust ones included.  Built without sanitizers, which bring

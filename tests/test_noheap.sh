@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # The core references no heap, stdio or exit: the symbols its archive needs
 # from outside itself may only be libm and the C string functions.
 status=0

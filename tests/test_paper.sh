@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # make paper, reduced (20 runs per entry): the report and its plots are made.
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Motion planning: the plan keeps its limits, round-trips through the plan
  * file, and (reduced Table II) reduces the sigmas of the intrinsics and the
  * points at least 2x with about the same number of stations. */

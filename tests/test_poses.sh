@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # acal-poses: every pose format round-trips to 1e-9 (written here by each
 # format's own formula from known T_bg); every bad input is rejected with its
 # line and reason, exit 2; the units warning.

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # The README's C example compiles against the host library and calibrates.
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT

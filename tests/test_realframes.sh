@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # The detector on real camera frames: the 15 wrist-camera images of
 # ../shared/data/ic-10x10 (circle grid, 640x480), converted to PGM, through
 # acal-track; each of the 1500 dot centres OpenCV found (session.acal) must

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Outliers (robust loss, data snooping) and ill-conditioning reports. */
 #include <stdlib.h>
 #include <string.h>

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # acal-report renders a simulated session's report: the page and every plot,
 # not empty.
 bin=${1:-build/bin}

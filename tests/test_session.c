@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Session reader: every malformed-input case returns its named error with
  * the line number, and keeps what was accepted before it. */
 #include <string.h>

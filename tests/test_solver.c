@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Closed-form start, refinement and covariances on simulated and real data. */
 #include <stdlib.h>
 #include <string.h>

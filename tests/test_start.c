@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The start for any motions: the closed-form start from any group of pure
  * translations, the start from rotated stations, the start from a guess; on
  * simulated cells and the real data sets. */

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # The tools under valgrind memcheck on a few sessions: no invalid access, no
 # uninitialised use, no leak, and the exit status the tool's contract gives.
 # A tool killed by a signal (abort, segfault) or exiting otherwise fails.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* acal-active: the whole active self-calibration (initial motions, initial
  * calibration, identification, planned motions, final calibration) driven
  * through the library's state machine against the simulated cell. */

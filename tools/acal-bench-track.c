@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* acal-bench-track: speed of blob detection, ROI tracking and relocation on
  * rendered 640x480 frames, against a plain pass over the same pixels in the
  * same process (the memory-read floor). */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 // acal-bench: speed of the reduction solver, in one run.
 //  1. Per iteration: accumulating the normal equations (15) and solving them by
 //     the reduction (22)-(23), beside a dense Eigen LDLT solve of the same

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* acal-calibrate: self-calibrate camera, distortion and hand-eye transform
  * from a session file. */
 #include <math.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* acal-canmsg: the activecal CAN protocol from the command line. */
 #include <ctype.h>
 #include <stdlib.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 // acal-collect: a real recording (images + the robot's pose file) as a
 // session: features found in every image, labelled the same way at every
 // station, joined with the poses.  Images are decoded and the boards detected

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* acal-compare: do two calibration results agree, in units of the
  * reference's own sigmas, and do their sigmas agree? */
 #include <math.h>

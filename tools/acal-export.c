@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* acal-export: a calibration result in the forms other software reads. */
 #include <math.h>
 #include <stdlib.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* acal-mc: Monte-Carlo runs of the simulated cell: estimation errors against
  * the truth, and the Gauss-Markov sigmas against the Monte-Carlo spread. */
 #include <math.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* acal-plan: plan the second motion sequence from an initial calibration. */
 #include <stdlib.h>
 #include <string.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* acal-poses: a robot's pose file (vendor format) as session pose lines. */
 #include <stdlib.h>
 #include <string.h>

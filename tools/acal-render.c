@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* acal-render: the simulated cell's camera frames as PGM files. */
 #include <stdlib.h>
 #include <string.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* acal-report: a calibration report to look at: residual vectors over the
  * image, per-station rms, image coverage, parameters with sigma bars, the
  * model test (F or station-clustered Wald), tied together in report.md

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* acal-robotsim: a robot on the CAN bus for acald.  It answers motion
  * requests with pose reports of where it settled, with measurement noise and
  * latency, and injects the faults of a real bus on request. */

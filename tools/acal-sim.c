@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* acal-sim: the paper's simulated robot cell (Sec. IV-A) as a session file
  * and its ground truth as result JSON. */
 #include <stdlib.h>

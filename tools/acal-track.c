@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* acal-track: blobs in PGM frames, detected or tracked. */
 #include <stdlib.h>
 #include <string.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* acald: the CAN-triggered calibration daemon.  A start command on the bus
  * runs the library's active procedure (acal_active_*): motion requests to
  * the robot, its measured pose reports, capture and tracking, calibration,

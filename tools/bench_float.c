@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The float build's calibration behind one plain function, so that
  * acal-bench can run the double and the float library in one process: this
  * file, the float library and its sim are compiled with ACAL_REAL_FLOAT=1 and

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Plain-C boundary between acal-bench (double) and the float build. */
 #ifndef ACAL_TOOLS_BENCH_FLOAT_H
 #define ACAL_TOOLS_BENCH_FLOAT_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Host-side helpers shared by the tools. */
 #include "common.h"
 #include <ctype.h>

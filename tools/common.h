@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Host-side helpers shared by the tools: session files, result JSON. */
 #ifndef ACAL_TOOLS_COMMON_H
 #define ACAL_TOOLS_COMMON_H

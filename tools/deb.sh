@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # make deb: a Debian binary package of the install (PREFIX=/usr): both
 # libraries, headers, pkg-config files, the tools and acald with its systemd
 # unit.  Depends are the packages that own the shared libraries the binaries

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # make demo: simulate the paper's robot cell, self-calibrate, show the
 # estimates beside the truth; then the real KUKA data if it is present.
 set -e

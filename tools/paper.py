@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Write the reproduction report (results.md and PNG plots) from acal-mc's TSV rows."""
 import sys
 import matplotlib

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # make paper: reproduce Sec. IV of the paper with the simulated cell and write
 # docs/results.md with PNG plots (tools/paper.py, matplotlib).
 # usage: tools/paper.sh [RUNS] [OUTDIR]   (defaults 1000, docs)

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 #include "plan_io.h"
 #include <errno.h>
 #include <stdlib.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Plan files for the tools (format in docs/planning.md). */
 #ifndef ACAL_TOOLS_PLAN_IO_H
 #define ACAL_TOOLS_PLAN_IO_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Robot pose files (interfaces.md, "Robot pose formats"). */
 #include "poses.h"
 #include <ctype.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Robot pose files in the vendors' formats (interfaces.md, "Robot pose
  * formats"), read strictly into T_bg (base <- flange, mm).  Shared by
  * acal-poses and acal-collect.  Double precision whatever acal_real is: the

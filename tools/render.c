@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Renderer of the simulated scene and the tracked simulated camera. */
 #include <errno.h>
 #include <math.h>

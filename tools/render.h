@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The simulated scene as camera frames: dark discs on a light surface,
  * projected with perspective and lens distortion, blurred, vignetted and
  * noisy; and the simulated cell observed through those frames and the

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """acal-report's plots and page: residuals.tsv and the result JSON in DIR -> PNGs and report.md."""
 import json, sys
 import matplotlib

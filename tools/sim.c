@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The paper's simulated cell, Sec. IV-A: f about 500 px, camera 68 mm from the
  * flange with a non-trivial rotation, points about 180 mm in front, robot
  * noise along/about Y_g applied to the true motion, image noise, and the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The paper's simulated robot cell (Sec. IV-A), shared by acal-sim, the
  * tests and the benchmarks. */
 #ifndef ACAL_TOOLS_SIM_H

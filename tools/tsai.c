@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The modified Tsai method (Sec. IV-B), for comparisons only. */
 #include "tsai.h"
 #include "common.h"

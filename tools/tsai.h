@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The modified Tsai method of Sec. IV-B, the paper's comparison: Tsai's
  * radial alignment constraint on one point's virtual points (the pure
  * translations), joint refinement of image centre, focal lengths, k1 and pose,

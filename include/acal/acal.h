@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* activecal: active self-calibration of a robot hand camera and its hand-eye
  * transform (Wei, Arbter, Hirzinger 1998).  Umbrella header. */
 #ifndef ACAL_ACAL_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The complete active self-calibration as one state machine: initial
  * motions, initial calibration, model identification, planned motions, final
  * calibration.  It never blocks and does no I/O: a host tool or the CAN

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Feature extraction and tracking (paper Sec. IV-C): dark blobs on a light
  * background, found by a threshold adapted to local statistics, labelled as
  * run-length connected components, checked by an ellipse fit to their

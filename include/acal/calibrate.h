@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Self-calibration: closed-form start (Sec. II), Gauss-Newton/Levenberg-
  * Marquardt refinement on the bordered block-diagonal normal equations (15)
  * solved by the reduction (22)-(23), and Gauss-Markov covariances (24)-(28).

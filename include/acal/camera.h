@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Camera model: measurement equations (8) with the distortion compensation
  * (9)-(10) of measured pixels, as corrected in the design notes.
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The activecal CAN protocol (docs/can-protocol.md, tools/activecal.dbc):
  * classic CAN, 8-byte frames, 11-bit identifiers id = base + 16 * message +
  * node.  Encoders and decoders are pure functions (no OS calls), for the

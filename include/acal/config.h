@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* activecal compile-time configuration: scalar type and capacity limits.
  *
  * Every buffer of the library lives in caller-owned structs whose sizes follow

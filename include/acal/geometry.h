@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Rotations and rigid transforms (docs/conventions.md).
  *
  * Matrices are acal_real[9], row-major; vectors acal_real[3]; angles in radians.

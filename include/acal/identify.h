@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Model identification (Sec. III-A): which distortion model the data
  * support, by the F-tests (16)-(19) as corrected in the design notes.
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The camera mount in the user's frames (docs/formats.md, "mount").
  *
  * The solver works in the paper's frames: points in <c0>, the hand-eye

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The global parameters: one table, acal_params[k], describes each of the
  * ACAL_NUM_GLOBAL camera, lens and hand-eye unknowns.  Entry k is column k of
  * the Jacobian Jg (acal_residual), row and column k of cov_global, bit k of

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Motion planning (Sec. III-B and IV-A-5): from an initial calibration, the
  * stations of a second motion sequence that reduces the variances.  The
  * algorithm is documented in docs/planning.md. */

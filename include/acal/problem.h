@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Calibration data: robot poses and image observations, and the session-file
  * reader (docs/formats.md, "acal-session 1").  The reader takes one line at a
  * time and does no I/O, so firmware can feed it from any transport. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* activecal status codes: every way a call can end has a name. */
 #ifndef ACAL_STATUS_H
 #define ACAL_STATUS_H

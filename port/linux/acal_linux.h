@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* activecal's Linux port layer: SocketCAN, V4L2 capture and GPIO lines
  * (libgpiod 1.6).  The only place of the project that makes OS calls.
  * Functions return 0 on success and a negative errno on failure; err (if not

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* GPIO lines through libgpiod 1.6: trigger/strobe and status outputs, a
  * start-button input with edge events. */
 #include <errno.h>

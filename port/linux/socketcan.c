@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* SocketCAN transport: raw socket, filters for our identifiers, error frames. */
 #include <errno.h>
 #include <net/if.h>

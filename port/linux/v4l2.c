@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* V4L2 capture: capability check, format negotiation, mmap streaming. */
 #include <errno.h>
 #include <fcntl.h>

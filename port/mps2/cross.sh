@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # make cross: the core built for Cortex-M4F (float) and Cortex-M7 (double) at
 # -Os and -O2, with the firmware budget's limits; size and stack report; fails
 # if the library needs more than libm and the C string functions, or if the

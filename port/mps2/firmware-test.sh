@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # make firmware-test: the calibration on an emulated Cortex-M.  A simulated
 # session is compiled into a bare-metal image (the same library objects that
 # link into firmware), run under qemu-system-arm on MPS2 boards with

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* MPS2 (AN386 Cortex-M4F, AN500 Cortex-M7) under qemu: code memory at 0x0,
  * data memory at 0x20000000, 4 MiB each.  The emulator's ELF loader places
  * every section at its address, so .data needs no copy from flash. */

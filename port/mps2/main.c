@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Firmware test image: the library as it links into gripper firmware, run
  * on an emulated Cortex-M.  A session compiled in is parsed and calibrated;
  * the result goes out as JSON over semihosting, with the instruction count

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Bare-metal start for the MPS2 test images: vector table, FPU on, .bss
  * cleared, semihosting stdio, main, exit status to the emulator. */
 #include <stdint.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* libFuzzer target: blob detection, tracking and relocation on arbitrary frames.  The
  * first 4 bytes give width, stride padding and height; the rest are the
  * pixels (missing ones are taken as 0).  Blobs must lie inside the view. */

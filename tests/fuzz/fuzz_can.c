@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* libFuzzer target: the CAN decoders on arbitrary frame sequences (9 bytes
  * per frame: id offset and length, then 8 data bytes). */
 #include <stdint.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* libFuzzer target: the plan-file reader on arbitrary bytes. */
 #include <stdint.h>
 #include <stdlib.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* libFuzzer target: the session reader on arbitrary bytes, then (when the
  * session is complete and small) the whole calibration.  Invariants: no
  * crash or sanitizer report, a valid status, finite results on success. */

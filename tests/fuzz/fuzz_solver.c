@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* libFuzzer target: the solver on random but finite sessions.  The input
  * perturbs a valid simulated cell (drops, moves and corrupts observations,
  * disturbs poses, may write them in point order) and picks the options

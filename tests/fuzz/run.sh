@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # Run one libFuzzer target for a bounded time on its committed seed corpus
 # and regression inputs.  Prints a PASS/FAIL line (the test runner's format).
 # usage: tests/fuzz/run.sh BINARY NAME SECONDS

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # Fetch and build what the driver tests need into DIR (default build/vm):
 # the Debian kernel and its modules (unpacked, not installed), busybox, a
 # gpio-sim module built out of tree (no Debian kernel ships gpio-sim), and

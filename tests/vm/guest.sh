@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # Runs as the test guest's /init: load the drivers, run the port-layer and
 # daemon tests against them, print PASS/FAIL lines, end qemu.
 export PATH=/bin

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* The port layer against real kernel drivers (run inside the test guest):
  *   port_test can IFACE            SocketCAN on vcan
  *   port_test v4l2 DEVICE          V4L2 capture from vivid (GREY, YUYV)

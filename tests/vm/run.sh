@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # make vmtest: the port layer and acald against real kernel drivers.  Boots a
 # Debian kernel (unpacked, not installed) under qemu with an initramfs of
 # busybox, the drivers' modules (vcan, vivid, gpio-sim built out of tree) and

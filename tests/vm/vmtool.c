@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* Helpers for the test guest, where busybox cannot do these: create a vcan
  * interface over rtnetlink, and end qemu with a status (isa-debug-exit). */
 #define _GNU_SOURCE
