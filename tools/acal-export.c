@@ -1,22 +1,37 @@
 /* acal-export: a calibration result in the forms other software reads. */
+#include <ctype.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include "common.h"
 
 static const char *usage =
-  "usage: acal-export RESULT.json --format opencv|ros|json [--image WxH] [-o FILE]\n"
-  "Write a calibration result for other software:\n"
-  "  opencv  OpenCV FileStorage YAML: camera_matrix, distortion_coefficients\n"
-  "          (k1 k2 p1 p2 k3), image size, and the hand-eye transform\n"
-  "  ros     a ROS camera_info YAML (plumb_bob) and, in comments, the hand-eye\n"
-  "          transform as a static transform (metres, quaternion)\n"
-  "  json    the hand-eye transform as a 4x4 matrix, quaternion + translation\n"
-  "          (mm and m), and the OpenCV camera\n"
+  "usage: acal-export RESULT.json --format FORMAT [--image WxH] [-o FILE]\n"
+  "Write a calibration result for other software.  FORMAT:\n"
+  "  opencv       OpenCV FileStorage YAML: camera_matrix, distortion_coefficients\n"
+  "               (k1 k2 p1 p2 k3), image size, the transform in cv::calibrateHandEye's\n"
+  "               convention for the mount (eye-in-hand: R_cam2gripper, t_cam2gripper;\n"
+  "               eye-to-hand: R_cam2base, t_cam2base; t in mm), *_sigma nodes and\n"
+  "               the transform's 6x6 covariance\n"
+  "  ros          a ROS camera_info YAML (plumb_bob), sigmas and the transform in comments\n"
+  "  ros-handeye  the transform as an easy_handeye-style YAML: frame names, translation\n"
+  "               (m), quaternion (x y z w), sigmas and a 6x6 covariance\n"
+  "  tf           a tf2 static_transform_publisher line (ROS 2; ROS 1 and launch\n"
+  "               snippets as comments)\n"
+  "  urdf         a URDF fixed joint (origin xyz in m, rpy in rad)\n"
+  "  json         the transform as a 4x4 matrix, quaternion + translation (mm and m),\n"
+  "               its sigmas, and the OpenCV camera\n"
+  "The ROS transform is parent -> camera: eye-in-hand EE_FRAME -> CAMERA_FRAME,\n"
+  "eye-to-hand BASE_FRAME -> CAMERA_FRAME (the result's mount decides).  activecal's\n"
+  "camera frame is the optical frame: z forward, x right, y down in the image.\n"
+  "  --base-frame NAME    robot base frame (default base_link)\n"
+  "  --ee-frame NAME      flange / end-effector frame (default tool0)\n"
+  "  --camera-frame NAME  camera optical frame (default camera_optical_frame)\n"
   "activecal's model compensates MEASURED pixels (eqs. 9-10); OpenCV's distorts\n"
   "IDEAL ones.  The OpenCV coefficients are a least-squares fit of OpenCV's model to\n"
   "activecal's over a 41 x 41 grid of the whole image; the largest difference\n"
-  "in pixels is reported (stderr and the file's comments).\n"
+  "in pixels is reported (stderr and the file's comments).  The fitted coefficients\n"
+  "have no sigma; the sigmas of activecal's own k1 p1 p2 are in the comments.\n"
   "  --rational    OpenCV's rational model (k1 k2 p1 p2 k3 k4 k5 k6; ROS\n"
   "                rational_polynomial)\n"
   "  --thin-prism  the rational model plus thin prism s1..s4 (12 coefficients,\n"
@@ -139,8 +154,218 @@ static double fit_opencv_rational(const acal_camera *c, int w, int h, double d[1
   return worst;
 }
 
+/* What every format writes, gathered once. */
+typedef struct export_ctx {
+  const char *in;               /* the result file's name */
+  const acal_result *r;
+  tool_result_file info;
+  int w, h, nd, rational;
+  double d[12], worst;          /* fitted OpenCV coefficients, largest fit difference (px) */
+  char dl[400];                 /* d[0..nd-1] as "a, b, ..." */
+  const char *dnames;
+  int to_hand;                  /* eye-to-hand: the transform is camera -> base */
+  const char *parent, *child;   /* ROS frames of the transform */
+  const char *base, *ee, *cam;
+  double q[4];                  /* quaternion of R_cg, (w, x, y, z), w >= 0 */
+  double t_m[3];                /* t_cg in metres */
+  int has_sigma, has_cov;
+  double cov[36];               /* 6x6: t (mm), w (rad, R = R0 exp([w]x), camera axes) */
+} export_ctx;
+
+static double sig_t(const export_ctx *x, int a) { return (double)x->r->sigma_t[a]; }
+
+/* The 6x6 in ROS's convention (PoseWithCovariance): x y z (m), then the rotation
+ * about the parent's fixed axes, w_parent = R w_camera. */
+static void ros_covariance(const export_ctx *x, double out[36]) {
+  double T[36] = {0};
+  for (int a = 0; a < 3; a++) T[7 * a] = 1e-3;
+  for (int a = 0; a < 3; a++)
+    for (int b = 0; b < 3; b++) T[6 * (3 + a) + 3 + b] = (double)x->r->R_cg[3 * a + b];
+  double M[36];
+  for (int a = 0; a < 6; a++)
+    for (int b = 0; b < 6; b++) {
+      double s = 0;
+      for (int k = 0; k < 6; k++) s += T[6 * a + k] * x->cov[6 * k + b];
+      M[6 * a + b] = s;
+    }
+  for (int a = 0; a < 6; a++)
+    for (int b = 0; b < 6; b++) {
+      double s = 0;
+      for (int k = 0; k < 6; k++) s += M[6 * a + k] * T[6 * b + k];
+      out[6 * a + b] = s;
+    }
+}
+
+static const char *transform_words(const export_ctx *x) {
+  return x->to_hand ? "camera -> base: X_base = R X_camera + t" : "camera -> gripper (flange): X_gripper = R X_camera + t";
+}
+
+static void opencv_matrix(FILE *f, const char *name, int rows, int cols, const double *v) {
+  fprintf(f, "%s: !!opencv-matrix\n   rows: %d\n   cols: %d\n   dt: d\n   data: [ ", name, rows, cols);
+  for (int k = 0; k < rows * cols; k++) fprintf(f, "%s%.12g", k ? ", " : "", v[k]);
+  fprintf(f, " ]\n");
+}
+
+/* The paper's lens sigmas and sigma0 as comment lines (prefix "# "). */
+static void comment_sigmas(FILE *f, const export_ctx *x, const char *pre) {
+  const acal_result *r = x->r;
+  if (!x->has_sigma) { fprintf(f, "%sno sigmas: the result file has none (acal-calibrate writes them)\n", pre); return; }
+  fprintf(f, "%ssigmas (1 sigma): fx %.4g fy %.4g cx %.4g cy %.4g px; activecal's lens k1 %.4g p1 %.4g p2 %.4g\n", pre,
+          (double)r->sigma_camera[ACAL_P_FX], (double)r->sigma_camera[ACAL_P_FY], (double)r->sigma_camera[ACAL_P_U0],
+          (double)r->sigma_camera[ACAL_P_V0], (double)r->sigma_camera[ACAL_P_K1], (double)r->sigma_camera[ACAL_P_P1],
+          (double)r->sigma_camera[ACAL_P_P2]);
+  fprintf(f, "%stransform t %.4g %.4g %.4g mm, roll pitch yaw %.4g %.4g %.4g deg\n", pre, sig_t(x, 0), sig_t(x, 1), sig_t(x, 2),
+          (double)r->sigma_rpy[0] * ACAL_RAD2DEG, (double)r->sigma_rpy[1] * ACAL_RAD2DEG, (double)r->sigma_rpy[2] * ACAL_RAD2DEG);
+}
+
+/* OpenCV FileStorage: the names of cv::calibrateHandEye's outputs for the mount. */
+static void write_opencv(FILE *f, const export_ctx *x) {
+  const acal_result *r = x->r;
+  const acal_camera *c = &r->camera;
+  const char *to = x->to_hand ? "base" : "gripper";
+  char name[64];
+  fprintf(f, "%%YAML:1.0\n---\n");
+  fprintf(f, "# activecal result %s, model %s, mount %s. Pixels: origin at the centre of the top-left pixel.\n", x->in,
+          acal_model_name(r->model), x->to_hand ? "eye-to-hand" : "eye-in-hand");
+  fprintf(f, "# distortion_coefficients (%s) are OpenCV's model fitted to activecal's over the whole\n", x->dnames);
+  fprintf(f, "# %dx%d image; largest difference %.4f px; they have no sigma.\n", x->w, x->h, x->worst);
+  fprintf(f, "# R_cam2%s, t_cam2%s (mm), T_cam2%s: %s, as cv::calibrateHandEye returns for this mount.\n", to, to, to,
+          transform_words(x));
+  fprintf(f, "# Camera frame: the optical frame (z forward, x right, y down).  *_sigma: 1 sigma; T_cam2%s_covariance:\n", to);
+  fprintf(f, "# t_x t_y t_z (mm), then the rotation w (rad) about the camera's axes, R = R0 exp([w]x).\n");
+  comment_sigmas(f, x, "# ");
+  fprintf(f, "image_width: %d\nimage_height: %d\n", x->w, x->h);
+  double K[9] = {c->fx, 0, c->u0, 0, c->fy, c->v0, 0, 0, 1};
+  opencv_matrix(f, "camera_matrix", 3, 3, K);
+  opencv_matrix(f, "distortion_coefficients", 1, x->nd, x->d);
+  double R[9], t[3], T[16] = {0};
+  for (int a = 0; a < 9; a++) R[a] = (double)r->R_cg[a];
+  for (int a = 0; a < 3; a++) {
+    t[a] = (double)r->t_cg[a];
+    for (int b = 0; b < 3; b++) T[4 * a + b] = R[3 * a + b];
+    T[4 * a + 3] = t[a];
+  }
+  T[15] = 1;
+  snprintf(name, sizeof name, "R_cam2%s", to); opencv_matrix(f, name, 3, 3, R);
+  snprintf(name, sizeof name, "t_cam2%s", to); opencv_matrix(f, name, 3, 1, t);
+  snprintf(name, sizeof name, "T_cam2%s", to); opencv_matrix(f, name, 4, 4, T);
+  if (!x->to_hand) opencv_matrix(f, "hand_eye_matrix", 4, 4, T); /* the earlier name, kept */
+  if (x->has_sigma) {
+    double Ks[9] = {r->sigma_camera[ACAL_P_FX], 0, r->sigma_camera[ACAL_P_U0], 0, r->sigma_camera[ACAL_P_FY], r->sigma_camera[ACAL_P_V0], 0, 0, 0};
+    double ts[3] = {sig_t(x, 0), sig_t(x, 1), sig_t(x, 2)}, rs[3];
+    for (int a = 0; a < 3; a++) rs[a] = (double)r->sigma_rpy[a];
+    opencv_matrix(f, "camera_matrix_sigma", 3, 3, Ks);
+    snprintf(name, sizeof name, "t_cam2%s_sigma", to); opencv_matrix(f, name, 3, 1, ts);
+    snprintf(name, sizeof name, "rpy_cam2%s_sigma", to); opencv_matrix(f, name, 3, 1, rs);
+    fprintf(f, "# rpy: R = Rz(yaw) Ry(pitch) Rx(roll), rad\n");
+  }
+  if (x->has_cov) { snprintf(name, sizeof name, "T_cam2%s_covariance", to); opencv_matrix(f, name, 6, 6, x->cov); }
+}
+
+/* ROS camera_info (camera_calibration_parsers' YAML). */
+static void write_ros_camera_info(FILE *f, const export_ctx *x) {
+  const acal_camera *c = &x->r->camera;
+  const char *model = x->rational ? "rational_polynomial" : "plumb_bob";
+  fprintf(f, "# activecal result %s (ROS camera_info, %s); distortion fitted over the image, largest\n", x->in, model);
+  fprintf(f, "# difference %.4f px.  Camera frame %s: the optical frame (z forward, x right, y down).\n", x->worst, x->cam);
+  fprintf(f, "# static transform %s -> %s (%s), metres: x y z qx qy qz qw =\n#   %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n",
+          x->parent, x->child, transform_words(x), x->t_m[0], x->t_m[1], x->t_m[2], x->q[1], x->q[2], x->q[3], x->q[0]);
+  fprintf(f, "#   (acal-export --format ros-handeye, tf or urdf write it for ROS tools)\n");
+  comment_sigmas(f, x, "# ");
+  fprintf(f, "image_width: %d\nimage_height: %d\ncamera_name: activecal\n", x->w, x->h);
+  fprintf(f, "camera_matrix:\n  rows: 3\n  cols: 3\n  data: [%.10g, 0, %.10g, 0, %.10g, %.10g, 0, 0, 1]\n", (double)c->fx, (double)c->u0, (double)c->fy, (double)c->v0);
+  fprintf(f, "distortion_model: %s\ndistortion_coefficients:\n  rows: 1\n  cols: %d\n  data: [%s]\n", model, x->nd, x->dl);
+  fprintf(f, "rectification_matrix:\n  rows: 3\n  cols: 3\n  data: [1, 0, 0, 0, 1, 0, 0, 0, 1]\n");
+  fprintf(f, "projection_matrix:\n  rows: 3\n  cols: 4\n  data: [%.10g, 0, %.10g, 0, 0, %.10g, %.10g, 0, 0, 0, 1, 0]\n", (double)c->fx, (double)c->u0, (double)c->fy, (double)c->v0);
+}
+
+/* easy_handeye's calibration YAML: eye_on_hand, the frames, transformation
+ * parent (robot_base_frame or robot_effector_frame) -> tracking_base_frame. */
+static void write_ros_handeye(FILE *f, const export_ctx *x) {
+  const acal_result *r = x->r;
+  fprintf(f, "# activecal result %s: static transform %s -> %s (%s).\n", x->in, x->parent, x->child, transform_words(x));
+  fprintf(f, "# translation in metres, quaternion (x, y, z, w), Hamilton; %s is the optical frame\n", x->cam);
+  fprintf(f, "# (z forward, x right, y down).  covariance: row-major 6x6 of x y z (m) and the rotation\n");
+  fprintf(f, "# about %s's fixed x y z axes (rad), as geometry_msgs/PoseWithCovariance.\n", x->parent);
+  fprintf(f, "eye_on_hand: %s\n", x->to_hand ? "false" : "true");
+  fprintf(f, "robot_base_frame: %s\nrobot_effector_frame: %s\ntracking_base_frame: %s\n", x->base, x->ee, x->cam);
+  fprintf(f, "parent_frame: %s\nchild_frame: %s\n", x->parent, x->child);
+  fprintf(f, "transformation:\n  x: %.9f\n  y: %.9f\n  z: %.9f\n  qx: %.12f\n  qy: %.12f\n  qz: %.12f\n  qw: %.12f\n",
+          x->t_m[0], x->t_m[1], x->t_m[2], x->q[1], x->q[2], x->q[3], x->q[0]);
+  if (x->has_sigma)
+    fprintf(f, "sigma:  # 1 sigma; roll pitch yaw of R = Rz(yaw) Ry(pitch) Rx(roll), rad\n  x: %.6g\n  y: %.6g\n  z: %.6g\n"
+            "  roll: %.6g\n  pitch: %.6g\n  yaw: %.6g\n", sig_t(x, 0) / 1000, sig_t(x, 1) / 1000, sig_t(x, 2) / 1000,
+            (double)r->sigma_rpy[0], (double)r->sigma_rpy[1], (double)r->sigma_rpy[2]);
+  if (x->has_cov) {
+    double C[36];
+    ros_covariance(x, C);
+    fprintf(f, "covariance: [");
+    for (int k = 0; k < 36; k++) fprintf(f, "%s%.6g", k ? ", " : "", C[k]);
+    fprintf(f, "]\n");
+  } else {
+    fprintf(f, "# no covariance: the result file has no transform_covariance\n");
+  }
+}
+
+/* tf2: a static_transform_publisher command (ROS 2 flags), ROS 1 and launch forms as comments. */
+static void write_tf(FILE *f, const export_ctx *x) {
+  char v[200];
+  snprintf(v, sizeof v, "%.9f %.9f %.9f %.12f %.12f %.12f %.12f", x->t_m[0], x->t_m[1], x->t_m[2], x->q[1], x->q[2], x->q[3], x->q[0]);
+  fprintf(f, "# activecal result %s: static transform %s -> %s (%s), metres, quaternion x y z w.\n", x->in, x->parent, x->child,
+          transform_words(x));
+  fprintf(f, "# %s is the optical frame (z forward, x right, y down).\n", x->cam);
+  comment_sigmas(f, x, "# ");
+  fprintf(f, "ros2 run tf2_ros static_transform_publisher --x %.9f --y %.9f --z %.9f --qx %.12f --qy %.12f --qz %.12f --qw %.12f"
+          " --frame-id %s --child-frame-id %s\n", x->t_m[0], x->t_m[1], x->t_m[2], x->q[1], x->q[2], x->q[3], x->q[0], x->parent, x->child);
+  fprintf(f, "# ROS 1: rosrun tf2_ros static_transform_publisher %s %s %s\n", v, x->parent, x->child);
+  fprintf(f, "# ROS 1 launch: <node pkg=\"tf2_ros\" type=\"static_transform_publisher\" name=\"activecal_camera_tf\" args=\"%s %s %s\"/>\n",
+          v, x->parent, x->child);
+  fprintf(f, "# ROS 2 launch: <node pkg=\"tf2_ros\" exec=\"static_transform_publisher\" name=\"activecal_camera_tf\" args=\"%s %s %s\"/>\n",
+          v, x->parent, x->child);
+}
+
+/* URDF fixed joint: origin xyz (m), rpy (rad) with R = Rz(y) Ry(p) Rx(r), which is acal_result.rpy. */
+static void write_urdf(FILE *f, const export_ctx *x) {
+  const acal_result *r = x->r;
+  fprintf(f, "<!-- activecal result %s: %s -> %s (%s); %s is the optical frame (z forward, x right, y down).\n", x->in,
+          x->parent, x->child, transform_words(x), x->cam);
+  comment_sigmas(f, x, "     ");
+  fprintf(f, "-->\n<joint name=\"%s_joint\" type=\"fixed\">\n  <parent link=\"%s\"/>\n  <child link=\"%s\"/>\n", x->child, x->parent, x->child);
+  fprintf(f, "  <origin xyz=\"%.9f %.9f %.9f\" rpy=\"%.12f %.12f %.12f\"/>\n</joint>\n", x->t_m[0], x->t_m[1], x->t_m[2],
+          (double)r->rpy[0], (double)r->rpy[1], (double)r->rpy[2]);
+}
+
+static void write_json(FILE *f, const export_ctx *x) {
+  const acal_result *r = x->r;
+  const acal_camera *c = &r->camera;
+  fprintf(f, "{\n  \"comment\": \"%s, t in mm; quaternion (w, x, y, z), Hamilton; camera = optical frame (z forward, x right, y down)\",\n",
+          transform_words(x));
+  fprintf(f, "  \"mount\": \"%s\", \"parent_frame\": \"%s\", \"child_frame\": \"%s\",\n", x->to_hand ? "eye-to-hand" : "eye-in-hand",
+          x->parent, x->child);
+  fprintf(f, "  \"%s\": {\"matrix_mm\": [", x->to_hand ? "camera_base" : "hand_eye");
+  for (int a = 0; a < 3; a++) fprintf(f, "[%.12g, %.12g, %.12g, %.10g], ", (double)r->R_cg[3 * a], (double)r->R_cg[3 * a + 1], (double)r->R_cg[3 * a + 2], (double)r->t_cg[a]);
+  fprintf(f, "[0, 0, 0, 1]],\n    \"quaternion_wxyz\": [%.12g, %.12g, %.12g, %.12g],\n", x->q[0], x->q[1], x->q[2], x->q[3]);
+  fprintf(f, "    \"translation_mm\": [%.10g, %.10g, %.10g], \"translation_m\": [%.10g, %.10g, %.10g]", (double)r->t_cg[0],
+          (double)r->t_cg[1], (double)r->t_cg[2], x->t_m[0], x->t_m[1], x->t_m[2]);
+  if (x->has_sigma)
+    fprintf(f, ",\n    \"sigma\": {\"translation_mm\": [%.6g, %.6g, %.6g], \"rpy_deg\": [%.6g, %.6g, %.6g]}", sig_t(x, 0), sig_t(x, 1),
+            sig_t(x, 2), (double)r->sigma_rpy[0] * ACAL_RAD2DEG, (double)r->sigma_rpy[1] * ACAL_RAD2DEG, (double)r->sigma_rpy[2] * ACAL_RAD2DEG);
+  fprintf(f, "},\n  \"opencv\": {\"camera_matrix\": [[%.10g, 0, %.10g], [0, %.10g, %.10g], [0, 0, 1]], \"dist_coeffs\": [%s],\n",
+          (double)c->fx, (double)c->u0, (double)c->fy, (double)c->v0, x->dl);
+  fprintf(f, "             \"image\": [%d, %d], \"fit_max_error_px\": %.6g}\n}\n", x->w, x->h, x->worst);
+}
+
+/* A ROS frame name: letters, digits, '_' and '/', as tf2 accepts. */
+static int frame_ok(const char *s) {
+  if (!*s) return 0;
+  for (; *s; s++)
+    if (!(isalnum((unsigned char)*s) || *s == '_' || *s == '/')) return 0;
+  return 1;
+}
+
 int main(int argc, char **argv) {
   const char *prog = "acal-export", *in = NULL, *fmt = NULL, *out = NULL, *grid = NULL;
+  const char *base = "base_link", *ee = "tool0", *cam = "camera_optical_frame";
   int w = 0, h = 0, rational = 0;
   for (int k = 1; k < argc; k++) {
     const char *a = argv[k], *v = (k + 1 < argc) ? argv[k + 1] : NULL;
@@ -150,6 +375,9 @@ int main(int argc, char **argv) {
     else if (!strcmp(a, "--thin-prism")) rational = 2;
     else if ((!strcmp(a, "-o") || !strcmp(a, "--out")) && v) { out = v; k++; }
     else if (!strcmp(a, "--grid") && v) { grid = v; k++; }
+    else if (!strcmp(a, "--base-frame") && v) { base = v; k++; }
+    else if (!strcmp(a, "--ee-frame") && v) { ee = v; k++; }
+    else if (!strcmp(a, "--camera-frame") && v) { cam = v; k++; }
     else if (!strcmp(a, "--image") && v) {
       tool_arg_size(prog, a, v, 16, 65535, 65535, &w, &h);
       k++;
@@ -158,61 +386,45 @@ int main(int argc, char **argv) {
     else { fprintf(stderr, "%s: one result file only\n", prog); return 2; }
   }
   if (!in || !fmt) { fputs(usage, stderr); return 2; }
-  if (strcmp(fmt, "opencv") && strcmp(fmt, "ros") && strcmp(fmt, "json")) {
-    fprintf(stderr, "%s: --format expects opencv, ros or json\n", prog); return 2;
-  }
-  int iw, ih;
-  if (tool_read_result_json_image(in, &r, &iw, &ih)) return 2;
-  if (!w) { w = iw > 0 ? iw : 640; h = ih > 0 ? ih : 480; }
+  static const struct { const char *name; void (*write)(FILE *, const export_ctx *); } formats[] = {
+      {"opencv", write_opencv}, {"ros", write_ros_camera_info}, {"ros-handeye", write_ros_handeye},
+      {"tf", write_tf},         {"urdf", write_urdf},           {"json", write_json}};
+  int fi = -1;
+  for (int k = 0; k < (int)(sizeof formats / sizeof formats[0]); k++)
+    if (!strcmp(fmt, formats[k].name)) fi = k;
+  if (fi < 0) { fprintf(stderr, "%s: --format expects opencv, ros, ros-handeye, tf, urdf or json\n", prog); return 2; }
+  const char *fnames[3] = {base, ee, cam}, *fopts[3] = {"--base-frame", "--ee-frame", "--camera-frame"};
+  for (int k = 0; k < 3; k++)
+    if (!frame_ok(fnames[k])) {
+      fprintf(stderr, "%s: %s '%s': a frame name is letters, digits, '_' and '/'\n", prog, fopts[k], fnames[k]);
+      return 2;
+    }
+  static export_ctx x;
+  x.in = in; x.r = &r; x.base = base; x.ee = ee; x.cam = cam; x.rational = rational;
+  if (tool_read_result_file(in, &r, &x.info)) return 2;
+  if (!w) { w = x.info.width > 0 ? x.info.width : 640; h = x.info.height > 0 ? x.info.height : 480; }
+  x.w = w; x.h = h;
   const acal_camera *c = &r.camera;
-  double d[12];
-  double worst = fit_opencv(c, w, h, d);
-  int nd = rational == 2 ? 12 : rational ? 8 : 5;
-  if (worst >= 0 && rational) worst = fit_opencv_rational(c, w, h, d, nd);
-  if (worst < 0) { fprintf(stderr, "%s: the distortion fit failed\n", prog); return 2; }
-  char dl[400] = "";
-  for (int k = 0; k < nd; k++) snprintf(dl + strlen(dl), sizeof dl - strlen(dl), "%s%.10g", k ? ", " : "", d[k]);
-  const char *dnames = rational == 2 ? "k1 k2 p1 p2 k3 k4 k5 k6 s1 s2 s3 s4" : rational ? "k1 k2 p1 p2 k3 k4 k5 k6" : "k1 k2 p1 p2 k3";
+  x.worst = fit_opencv(c, w, h, x.d);
+  x.nd = rational == 2 ? 12 : rational ? 8 : 5;
+  if (x.worst >= 0 && rational) x.worst = fit_opencv_rational(c, w, h, x.d, x.nd);
+  if (x.worst < 0) { fprintf(stderr, "%s: the distortion fit failed\n", prog); return 2; }
+  for (int k = 0; k < x.nd; k++) snprintf(x.dl + strlen(x.dl), sizeof x.dl - strlen(x.dl), "%s%.10g", k ? ", " : "", x.d[k]);
+  x.dnames = rational == 2 ? "k1 k2 p1 p2 k3 k4 k5 k6 s1 s2 s3 s4" : rational ? "k1 k2 p1 p2 k3 k4 k5 k6" : "k1 k2 p1 p2 k3";
+  x.to_hand = x.info.mount == ACAL_MOUNT_EYE_TO_HAND;
+  x.parent = x.to_hand ? base : ee;
+  x.child = cam;
   acal_real q[4];
   acal_rot_to_quat(r.R_cg, q);
+  for (int k = 0; k < 4; k++) x.q[k] = (double)q[k];
+  for (int k = 0; k < 3; k++) x.t_m[k] = (double)r.t_cg[k] / 1000;
+  x.has_sigma = (x.info.sigma_have & (1u << ACAL_P_FX)) != 0;
+  x.has_cov = x.info.transform_cov;
+  for (int a = 0; a < 6 && x.has_cov; a++)
+    for (int b = 0; b < 6; b++) x.cov[6 * a + b] = (double)r.cov_global[tool_transform_param(a) * ACAL_NUM_GLOBAL + tool_transform_param(b)];
   FILE *f = out ? fopen(out, "w") : stdout;
   if (!f) { perror(out); return 2; }
-  const char *conv =
-      "hand-eye: X_gripper = R X_camera + t (camera -> gripper/flange), t in mm; quaternion (w, x, y, z), Hamilton";
-  if (!strcmp(fmt, "opencv")) {
-    fprintf(f, "%%YAML:1.0\n---\n");
-    fprintf(f, "# activecal result %s, model %s. Pixels: origin at the centre of the top-left pixel.\n", in, acal_model_name(r.model));
-    fprintf(f, "# distortion_coefficients (%s) are OpenCV's model fitted to activecal's over the whole\n", dnames);
-    fprintf(f, "# %dx%d image; largest difference %.4f px.\n# %s\n", w, h, worst, conv);
-    fprintf(f, "image_width: %d\nimage_height: %d\n", w, h);
-    fprintf(f, "camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ %.10g, 0., %.10g, 0., %.10g, %.10g, 0., 0., 1. ]\n",
-            (double)c->fx, (double)c->u0, (double)c->fy, (double)c->v0);
-    fprintf(f, "distortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: %d\n   dt: d\n   data: [ %s ]\n", nd, dl);
-    fprintf(f, "hand_eye_matrix: !!opencv-matrix\n   rows: 4\n   cols: 4\n   dt: d\n   data: [ ");
-    for (int a = 0; a < 3; a++) fprintf(f, "%.12g, %.12g, %.12g, %.10g, ", (double)r.R_cg[3 * a], (double)r.R_cg[3 * a + 1], (double)r.R_cg[3 * a + 2], (double)r.t_cg[a]);
-    fprintf(f, "0., 0., 0., 1. ]\n");
-  } else if (!strcmp(fmt, "ros")) {
-    fprintf(f, "# activecal result %s (ROS camera_info, %s); distortion fitted over the image, largest\n", in,
-            rational ? "rational_polynomial" : "plumb_bob");
-    fprintf(f, "# difference %.4f px.  %s\n", worst, conv);
-    fprintf(f, "# static transform gripper -> camera (metres): x y z qx qy qz qw =\n#   %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n",
-            (double)r.t_cg[0] / 1000, (double)r.t_cg[1] / 1000, (double)r.t_cg[2] / 1000, (double)q[1], (double)q[2], (double)q[3], (double)q[0]);
-    fprintf(f, "image_width: %d\nimage_height: %d\ncamera_name: activecal\n", w, h);
-    fprintf(f, "camera_matrix:\n  rows: 3\n  cols: 3\n  data: [%.10g, 0, %.10g, 0, %.10g, %.10g, 0, 0, 1]\n", (double)c->fx, (double)c->u0, (double)c->fy, (double)c->v0);
-    fprintf(f, "distortion_model: %s\ndistortion_coefficients:\n  rows: 1\n  cols: %d\n  data: [%s]\n",
-            rational ? "rational_polynomial" : "plumb_bob", nd, dl);
-    fprintf(f, "rectification_matrix:\n  rows: 3\n  cols: 3\n  data: [1, 0, 0, 0, 1, 0, 0, 0, 1]\n");
-    fprintf(f, "projection_matrix:\n  rows: 3\n  cols: 4\n  data: [%.10g, 0, %.10g, 0, 0, %.10g, %.10g, 0, 0, 0, 1, 0]\n", (double)c->fx, (double)c->u0, (double)c->fy, (double)c->v0);
-  } else {
-    fprintf(f, "{\n  \"comment\": \"%s\",\n  \"hand_eye\": {\"matrix_mm\": [", conv);
-    for (int a = 0; a < 3; a++) fprintf(f, "[%.12g, %.12g, %.12g, %.10g], ", (double)r.R_cg[3 * a], (double)r.R_cg[3 * a + 1], (double)r.R_cg[3 * a + 2], (double)r.t_cg[a]);
-    fprintf(f, "[0, 0, 0, 1]],\n    \"quaternion_wxyz\": [%.12g, %.12g, %.12g, %.12g],\n", (double)q[0], (double)q[1], (double)q[2], (double)q[3]);
-    fprintf(f, "    \"translation_mm\": [%.10g, %.10g, %.10g], \"translation_m\": [%.10g, %.10g, %.10g]},\n",
-            (double)r.t_cg[0], (double)r.t_cg[1], (double)r.t_cg[2], (double)r.t_cg[0] / 1000, (double)r.t_cg[1] / 1000, (double)r.t_cg[2] / 1000);
-    fprintf(f, "  \"opencv\": {\"camera_matrix\": [[%.10g, 0, %.10g], [0, %.10g, %.10g], [0, 0, 1]], \"dist_coeffs\": [%s],\n",
-            (double)c->fx, (double)c->u0, (double)c->fy, (double)c->v0, dl);
-    fprintf(f, "             \"image\": [%d, %d], \"fit_max_error_px\": %.6g}\n}\n", w, h, worst);
-  }
+  formats[fi].write(f, &x);
   if (out && fclose(f)) { perror(out); return 2; }
   if (grid) {
     FILE *g = fopen(grid, "w");
@@ -226,6 +438,6 @@ int main(int argc, char **argv) {
       }
     if (fclose(g)) { perror(grid); return 2; }
   }
-  fprintf(stderr, "%s: OpenCV distortion fitted over %dx%d, largest difference %.4f px\n", prog, w, h, worst);
+  fprintf(stderr, "%s: OpenCV distortion fitted over %dx%d, largest difference %.4f px\n", prog, w, h, x.worst);
   return 0;
 }

@@ -34,6 +34,8 @@ int tool_load_session(const char *path, acal_problem *p) {
   return 0;
 }
 
+int tool_transform_param(int a) { return a < 3 ? ACAL_P_T1 + a : ACAL_P_W1 + a - 3; }
+
 static void jnum(FILE *f, double x) {
   if (isfinite(x)) fprintf(f, "%.10g", x);
   else fprintf(f, "null");
@@ -119,7 +121,19 @@ void tool_write_result_json(FILE *f, const acal_result *r, const acal_problem *p
       }
       fprintf(f, "]");
     }
-    fprintf(f, "},\n  \"sigma0_px\": "); jnum(f, r->summary.sigma0_px);
+    fprintf(f, "},\n  \"transform_covariance\": [");
+    /* 6x6 of the transform (hand_eye or camera_base): t (mm), then the small
+     * rotation w (rad) with R = R0 exp([w]x), i.e. about the camera's axes */
+    for (int a = 0; a < 6; a++) {
+      fprintf(f, "%s[", a ? ", " : "");
+      for (int b = 0; b < 6; b++) {
+        if (b) fprintf(f, ", ");
+        jnum(f, r->cov_global[tool_transform_param(a) * ACAL_NUM_GLOBAL + tool_transform_param(b)]);
+      }
+      fprintf(f, "]");
+    }
+    fprintf(f, "]");
+    fprintf(f, ",\n  \"sigma0_px\": "); jnum(f, r->summary.sigma0_px);
     fprintf(f, ",\n  \"rms_px\": "); jnum(f, r->summary.rms_px);
     fprintf(f, ",\n  \"iterations\": %d", r->summary.iterations);
     fprintf(f, ",\n  \"stop\": \"%s\"", acal_stop_name(r->summary.stop));
@@ -398,6 +412,17 @@ int tool_read_result_file(const char *path, acal_result *r, tool_result_file *in
           }
         }
         r->has_covariance = 1;
+      }
+      const jv *tc = jget(root, "transform_covariance");
+      if (tc && tc->type == 'a' && tc->count == 6) { /* optional: 6x6, t (mm) then w (rad) */
+        info->transform_cov = 1;
+        for (int a = 0; a < 6 && info->transform_cov; a++) {
+          const jv *row = tc->items[a];
+          if (row->type != 'a' || row->count != 6) { info->transform_cov = 0; break; }
+          for (int b = 0; b < 6; b++)
+            if (jnumber(row->items[b], &r->cov_global[tool_transform_param(a) * ACAL_NUM_GLOBAL + tool_transform_param(b)]))
+              info->transform_cov = 0;
+        }
       }
       r->model = ACAL_MODEL_FULL;
       if (model && model->type == 's') {

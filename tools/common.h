@@ -30,7 +30,11 @@ typedef struct tool_result_file {
   uint32_t sigma_have; /* bit k: the "sigma" object has global k (acal_params[k]) */
   int sigma_points;    /* 1: it has a sigma for every point ("points") */
   int mount;           /* acal_mount of "mount" (eye-in-hand if absent) */
+  int transform_cov;   /* 1: "transform_covariance" read into r->cov_global */
 } tool_result_file;
+/* Row a (0..5) of the result's "transform_covariance": the global of t_x t_y
+ * t_z w_x w_y w_z (ACAL_P_*). */
+int tool_transform_param(int a);
 int tool_read_result_file(const char *path, acal_result *r, tool_result_file *info);
 
 /* Parse an int/double option value, exiting with status 2 and a usage hint
