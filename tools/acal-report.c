@@ -10,9 +10,12 @@
 
 static const char *usage =
   "usage: acal-report SESSION RESULT.json -o DIR\n"
-  "Write DIR/report.md with PNG plots: residual vectors over the image,\n"
-  "per-station rms, image coverage, parameters with their sigma bars and the\n"
-  "model test's outcome (F or station-clustered Wald).  The residuals are\n"
+  "Write DIR/report.md with PNG plots: residual vectors over the image (above\n"
+  "2000 observations the mean vector per image cell instead), the binned\n"
+  "residual field, a residual histogram against sigma0, per-station rms, image\n"
+  "coverage, parameters with their sigma bars and the model test's outcome\n"
+  "(F or station-clustered Wald), in the mount's frames (eye-to-hand: camera ->\n"
+  "base).  The residuals are\n"
   "recomputed from the session and the result (DIR/residuals.tsv); the plots\n"
   "need /usr/bin/python3 with matplotlib\n"
   "(Debian python3-matplotlib).\n"
