@@ -63,6 +63,7 @@ run "install" sh tests/test_install.sh
 run "deb" sh tests/test_deb.sh
 run "export" sh tests/test_export.sh build/bin
 run "report" sh tests/test_report.sh build/bin
+run "frames" sh tests/test_frames.sh
 run "images" sh tests/test_images.sh build/bin
 run "poses" sh tests/test_poses.sh build/bin
 run "collect" sh tests/test_collect.sh build/bin
