@@ -39,15 +39,16 @@ static int ours(const acal_can_ids *ids, const acal_can_frame *f, acal_can_msg m
 void acal_can_encode_command(const acal_can_ids *ids, const acal_can_command *c, acal_can_frame *f) {
   frame_init(f, acal_can_id(ids, ACAL_CAN_COMMAND));
   f->data[0] = c->command;
-  f->data[1] = (uint8_t)((c->plan ? 1 : 0) | (c->model & 3) << 1);
+  f->data[1] = (uint8_t)((c->plan ? 1 : 0) | (c->model & 3) << 1 | (c->mount ? 1 : 0) << 3);
 }
 
 acal_status acal_can_decode_command(const acal_can_ids *ids, const acal_can_frame *f, acal_can_command *c) {
   if (!ours(ids, f, ACAL_CAN_COMMAND)) return ACAL_ERR_CAN_FRAME;
-  if (f->data[0] < ACAL_CAN_CMD_START || f->data[0] > ACAL_CAN_CMD_STATUS || (f->data[1] & 0xf8)) return ACAL_ERR_ARGUMENT;
+  if (f->data[0] < ACAL_CAN_CMD_START || f->data[0] > ACAL_CAN_CMD_STATUS || (f->data[1] & 0xf0)) return ACAL_ERR_ARGUMENT;
   c->command = f->data[0];
   c->plan = f->data[1] & 1;
   c->model = (f->data[1] >> 1) & 3;
+  c->mount = (f->data[1] >> 3) & 1; /* bit 3 was reserved (0): older frames are eye-in-hand */
   return ACAL_OK;
 }
 
@@ -118,6 +119,7 @@ void acal_can_encode_result(const acal_can_ids *ids, uint8_t counter, const acal
   f[0].data[2] = r->valid;
   f[0].data[3] = r->model;
   f[0].data[4] = r->iterations;
+  f[0].data[5] = r->mount ? 1 : 0; /* was unused (0): older results read as eye-in-hand */
   put16(f[0].data + 6, r->stations);
   putf(f[1].data + 2, r->rms_px);
   putf(f[2].data + 2, r->sigma0_px);
@@ -175,10 +177,10 @@ acal_status acal_can_rx_pose(const acal_can_rx *rx, acal_can_pose *p) {
 acal_status acal_can_rx_result(const acal_can_rx *rx, acal_can_result *r) {
   if (rx->msg != ACAL_CAN_RESULT) return ACAL_ERR_ARGUMENT;
   const uint8_t *b = rx->buf;
-  r->valid = b[2]; r->model = b[3]; r->iterations = b[4];
+  r->valid = b[2]; r->model = b[3]; r->iterations = b[4]; r->mount = b[5] & 1;
   r->stations = get16(b + 6);
   r->rms_px = getf(b + 8 + 2);
   r->sigma0_px = getf(b + 16 + 2);
   for (int k = 0; k < ACAL_CAN_RESULT_VALUES; k++) { r->value[k] = getf(b + 8 * (3 + k) + 2); r->sigma[k] = getf(b + 8 * (3 + ACAL_CAN_RESULT_VALUES + k) + 2); }
-  return r->valid > 1 || r->model > 2 ? ACAL_ERR_NUMBER : ACAL_OK;
+  return r->valid > 1 || r->model > 2 || (b[5] & 0xfe) ? ACAL_ERR_NUMBER : ACAL_OK;
 }

@@ -9,7 +9,7 @@ static acal_can_ids IDS;
 static void test_round_trips(void) {
   acal_can_ids_default(&IDS);
   acal_can_frame f[ACAL_CAN_MAX_FRAMES];
-  acal_can_command c = {ACAL_CAN_CMD_START, 3, 0}, c2;
+  acal_can_command c = {ACAL_CAN_CMD_START, 3, 0, 0}, c2;
   acal_can_encode_command(&IDS, &c, f);
   CHECK(f[0].id == 0x401 && f[0].len == 8, "command id %x", (unsigned)f[0].id);
   CHECK(acal_can_decode_command(&IDS, f, &c2) == ACAL_OK && c2.command == 1 && c2.model == 3 && c2.plan == 0, "command");
@@ -81,7 +81,7 @@ static void test_rejections(void) {
   acal_can_pose q;
   CHECK(done && acal_can_rx_pose(&rx, &q) == ACAL_ERR_NUMBER, "NaN pose is refused");
   /* single-frame messages */
-  acal_can_command c = {9, 0, 0};
+  acal_can_command c = {9, 0, 0, 0};
   acal_can_encode_command(&IDS, &c, &g);
   CHECK(acal_can_decode_command(&IDS, &g, &c) == ACAL_ERR_ARGUMENT, "unknown command");
   g.len = 2;
@@ -212,8 +212,59 @@ static void test_crc_rejects_random_payload(void) {
   }
 }
 
+/* The mount bit of the start command (byte 1 bit 3) and of the result (frame
+ * 0 byte 5 bit 0): both mounts round-trip, frames written before the bit
+ * existed (0 there) decode exactly as before, as eye-in-hand, and the bits
+ * still reserved are refused. */
+static void test_mount(void) {
+  acal_can_ids_default(&IDS);
+  acal_can_frame f[ACAL_CAN_MAX_FRAMES];
+  for (int m = 0; m < 2; m++) {
+    acal_can_command c = {ACAL_CAN_CMD_START, 2, 1, (uint8_t)m}, c2;
+    acal_can_encode_command(&IDS, &c, f);
+    CHECK(f[0].data[1] == (uint8_t)(1 | 2 << 1 | m << 3), "command byte 1 %02x for mount %d", f[0].data[1], m);
+    memset(&c2, 0xff, sizeof c2);
+    CHECK(acal_can_decode_command(&IDS, f, &c2) == ACAL_OK && c2.mount == m && c2.model == 2 && c2.plan == 1, "command mount %d", m);
+  }
+  /* the start frame the protocol document gives, 401#0101000000000000: eye-in-hand */
+  acal_can_frame old = {0x401, 8, {1, 1, 0, 0, 0, 0, 0, 0}};
+  acal_can_command c;
+  CHECK(acal_can_decode_command(&IDS, &old, &c) == ACAL_OK && c.command == 1 && c.plan == 1 && c.model == 0 && c.mount == 0,
+        "an older start frame is eye-in-hand");
+  old.data[1] = 0x10;
+  CHECK(acal_can_decode_command(&IDS, &old, &c) == ACAL_ERR_ARGUMENT, "command byte 1 bit 4 is still reserved");
+  acal_can_result r, r2;
+  acal_can_rx rx;
+  int done = 0;
+  for (int m = 0; m < 2; m++) {
+    memset(&r, 0, sizeof r);
+    r.valid = 1; r.model = 2; r.stations = 40; r.mount = (uint8_t)m;
+    for (int k = 0; k < ACAL_CAN_RESULT_VALUES; k++) r.value[k] = (float)k - 6;
+    acal_can_encode_result(&IDS, 3, &r, f);
+    CHECK(f[0].data[5] == m, "result frame 0 byte 5 is %d for mount %d", f[0].data[5], m);
+    acal_can_rx_init(&rx, &IDS, ACAL_CAN_RESULT);
+    for (int k = 0; k < ACAL_CAN_RESULT_FRAMES; k++) acal_can_rx_feed(&rx, &f[k], &done);
+    memset(&r2, 0xff, sizeof r2);
+    CHECK(done && acal_can_rx_result(&rx, &r2) == ACAL_OK && r2.mount == m && !memcmp(r.value, r2.value, sizeof r.value),
+          "result mount %d", m);
+  }
+  /* byte 5 beyond bit 0 is reserved: a result with it set (and a good CRC) is refused */
+  memset(&r, 0, sizeof r);
+  r.valid = 1;
+  acal_can_encode_result(&IDS, 4, &r, f);
+  f[0].data[5] = 2;
+  uint16_t crc = 0xffff;
+  for (int k = 0; k < ACAL_CAN_RESULT_FRAMES; k++) crc = acal_can_crc16(f[k].data, k + 1 < ACAL_CAN_RESULT_FRAMES ? 8 : 6, crc);
+  f[ACAL_CAN_RESULT_FRAMES - 1].data[6] = (uint8_t)crc;
+  f[ACAL_CAN_RESULT_FRAMES - 1].data[7] = (uint8_t)(crc >> 8);
+  acal_can_rx_init(&rx, &IDS, ACAL_CAN_RESULT);
+  for (int k = 0; k < ACAL_CAN_RESULT_FRAMES; k++) acal_can_rx_feed(&rx, &f[k], &done);
+  CHECK(done && acal_can_rx_result(&rx, &r2) == ACAL_ERR_NUMBER, "result byte 5 bit 1 is reserved");
+}
+
 int main(int argc, char **argv) {
   static const test_case t[] = {
+    {"mount", test_mount},
     {"round_trips", test_round_trips},
     {"rejections", test_rejections},
     {"random_frames", test_random_frames},

@@ -8,7 +8,8 @@ static const char *usage =
   "usage: acal-canmsg [--base ID] [--node N] COMMAND ...\n"
   "Encode and decode activecal CAN messages (docs/can-protocol.md).\n"
   "\n"
-  "  start [--model auto|none|radial|full] [--no-plan]   a start command\n"
+  "  start [--model auto|none|radial|full] [--no-plan] [--mount eye-in-hand|eye-to-hand]\n"
+  "                                                       a start command\n"
   "  abort | status                                       abort, status request\n"
   "      each prints the frame as cansend takes it: ID#HEXDATA\n"
   "  decode [FILE]        read frames (cansend 'ID#HEX', candump '-L' or default\n"
@@ -82,13 +83,18 @@ int main(int argc, char **argv) {
   const char *cmd = argv[k++];
   acal_can_frame f[ACAL_CAN_MAX_FRAMES];
   if (!strcmp(cmd, "start") || !strcmp(cmd, "abort") || !strcmp(cmd, "status")) {
-    acal_can_command c = {!strcmp(cmd, "start") ? ACAL_CAN_CMD_START : !strcmp(cmd, "abort") ? ACAL_CAN_CMD_ABORT : ACAL_CAN_CMD_STATUS, 0, 1};
+    acal_can_command c = {!strcmp(cmd, "start") ? ACAL_CAN_CMD_START : !strcmp(cmd, "abort") ? ACAL_CAN_CMD_ABORT : ACAL_CAN_CMD_STATUS, 0, 1, 0};
     for (; k < argc; k++) {
       if (!strcmp(argv[k], "--no-plan")) c.plan = 0;
       else if (!strcmp(argv[k], "--model") && k + 1 < argc) {
         const char *m = argv[++k];
         c.model = !strcmp(m, "auto") ? 0 : !strcmp(m, "none") ? 1 : !strcmp(m, "radial") ? 2 : !strcmp(m, "full") ? 3 : 9;
         if (c.model == 9) { fprintf(stderr, "%s: --model expects auto, none, radial or full\n", prog); return 2; }
+      } else if (!strcmp(argv[k], "--mount") && k + 1 < argc) {
+        const char *m = argv[++k];
+        if (!strcmp(m, "eye-in-hand")) c.mount = ACAL_MOUNT_EYE_IN_HAND;
+        else if (!strcmp(m, "eye-to-hand")) c.mount = ACAL_MOUNT_EYE_TO_HAND;
+        else { fprintf(stderr, "%s: --mount expects eye-in-hand or eye-to-hand\n", prog); return 2; }
       } else { fprintf(stderr, "%s: unknown argument '%s'\n", prog, argv[k]); return 2; }
     }
     acal_can_encode_command(&ids, &c, f);
@@ -96,9 +102,9 @@ int main(int argc, char **argv) {
     return 0;
   }
   if (!strcmp(cmd, "sample")) {
-    acal_can_command c = {ACAL_CAN_CMD_START, 2, 1};
+    acal_can_command c = {ACAL_CAN_CMD_START, 2, 1, ACAL_MOUNT_EYE_TO_HAND};
     acal_can_encode_command(&ids, &c, f);
-    printf("# {\"message\": \"ACAL_COMMAND\", \"Command\": 1, \"Plan\": 1, \"Model\": 2}\n");
+    printf("# {\"message\": \"ACAL_COMMAND\", \"Command\": 1, \"Plan\": 1, \"Model\": 2, \"Mount\": 1}\n");
     print_frames(f, 1);
     acal_can_status s = {ACAL_CAN_MOVING, 17, 12, 49, 23, 1, 3};
     acal_can_encode_status(&ids, &s, f);
@@ -112,8 +118,8 @@ int main(int argc, char **argv) {
     acal_can_encode_pose(&ids, ACAL_CAN_POSE, 7, &p, f);
     printf("# {\"message\": \"ACAL_POSE\", \"Station\": 42, \"Counter\": 7, \"Tx\": 612.5, \"Ty\": -33.25, \"Tz\": 451.125, \"Qw\": 0, \"Qx\": 1, \"Qy\": 0, \"Qz\": 0}\n");
     print_frames(f, ACAL_CAN_POSE_FRAMES);
-    acal_can_result r = {1, 2, 6, 98, 0.25f, 0.5f, {0}, {0}};
-    printf("# {\"message\": \"ACAL_RESULT\", \"Counter\": 9, \"Valid\": 1, \"Model\": 2, \"Iterations\": 6, \"StationsUsed\": 98, \"RmsPx\": 0.25, \"Sigma0Px\": 0.5");
+    acal_can_result r = {1, 2, 6, 98, 0.25f, 0.5f, {0}, {0}, ACAL_MOUNT_EYE_TO_HAND};
+    printf("# {\"message\": \"ACAL_RESULT\", \"Counter\": 9, \"Valid\": 1, \"Model\": 2, \"Iterations\": 6, \"StationsUsed\": 98, \"Mount\": 1, \"RmsPx\": 0.25, \"Sigma0Px\": 0.5");
     for (int i = 0; i < ACAL_CAN_RESULT_VALUES; i++) {
       r.value[i] = (float)(100 + i) / 8; r.sigma[i] = (float)(1 + i) / 64;
       const char *dbc = acal_params[acal_param_at_slot(i)].can;
@@ -143,7 +149,8 @@ int main(int argc, char **argv) {
       acal_status st = ACAL_OK;
       if (m == ACAL_CAN_COMMAND) {
         acal_can_command c;
-        if (!(st = acal_can_decode_command(&ids, &fr, &c))) printf("command %s model %d plan %d\n", c.command == 1 ? "start" : c.command == 2 ? "abort" : "status", c.model, c.plan);
+        if (!(st = acal_can_decode_command(&ids, &fr, &c))) printf("command %s model %d plan %d mount %s\n", c.command == 1 ? "start" : c.command == 2 ? "abort" : "status", c.model, c.plan,
+                                                                        c.mount ? "eye-to-hand" : "eye-in-hand");
       } else if (m == ACAL_CAN_STATUS) {
         acal_can_status s;
         if (!(st = acal_can_decode_status(&ids, &fr, &s)))
@@ -164,8 +171,9 @@ int main(int argc, char **argv) {
         } else if (done) {
           acal_can_result res;
           if (!(st = acal_can_rx_result(r, &res))) {
-            printf("result valid %d model %d iterations %d stations %d rms %.4f sigma0 %.4f", res.valid, res.model, res.iterations, res.stations,
-                   (double)res.rms_px, (double)res.sigma0_px);
+            printf("result valid %d model %d iterations %d stations %d mount %s rms %.4f sigma0 %.4f", res.valid, res.model, res.iterations,
+                   res.stations, res.mount ? "eye-to-hand" : "eye-in-hand", (double)res.rms_px, (double)res.sigma0_px);
+            if (res.mount) printf(" (camera -> base)");
             for (int i = 0; i < ACAL_CAN_RESULT_VALUES; i++) printf(" %s %.7g+-%.3g", slot_name(i), (double)res.value[i], (double)res.sigma[i]);
             printf("\n");
           }

@@ -54,6 +54,12 @@ static const char *usage =
   "  --gm-sigma            Gauss-Markov sigmas and the paper's F-test instead of\n"
   "                        the station-clustered sigmas and Wald test (default;\n"
   "                        docs/algorithm.md)\n"
+  "  --mount M             eye-in-hand (default) or eye-to-hand for a start by the\n"
+  "                        button; a CAN start command says its mount (byte 1\n"
+  "                        bit 3).  The result carries camera -> base for\n"
+  "                        eye-to-hand.  This build's active procedure plans\n"
+  "                        eye-in-hand motions only: an eye-to-hand start is\n"
+  "                        refused with ACAL_ERR_NOT_BUILT\n"
   "  --timeout-ms MS       wait for each pose report (default 5000)\n"
   "  --retries N           motion requests re-sent per station before failing\n"
   "                        (default 5)\n"
@@ -74,6 +80,7 @@ static const char *usage =
 typedef struct options {
   const char *can, *result, *camera;
   int width, height, steps, levels, gm_sigma, timeout_ms, retries, heartbeat_ms, once, verbose;
+  int mount;               /* acal_mount of a start by the button (CAN commands carry their own) */
   const char *gpio[4]; /* trigger busy ok start */
   int correct;          /* perspective correction of the final data */
   acal_real normal_c0[3];
@@ -222,6 +229,7 @@ static void publish(void) {
   c.stations = (uint16_t)act.problem.num_stations;
   c.rms_px = (float)r->summary.rms_px;
   c.sigma0_px = (float)r->summary.sigma0_px;
+  c.mount = (uint8_t)(act.problem.mount == ACAL_MOUNT_EYE_TO_HAND); /* the transform below is camera -> base then */
   for (int k = 0; k < ACAL_NUM_GLOBAL; k++) { /* in the reported unit, at its slot */
     const acal_param_info *q = &acal_params[k];
     c.value[q->slot] = (float)(acal_param_value(r, k) * q->scale);
@@ -235,9 +243,9 @@ static void publish(void) {
   if (wrote) { finish(ACAL_CAN_FAILED, ACAL_ERR_DEVICE); return; }
   gpio_set(G_OK, 1);
   finish(ACAL_CAN_DONE, ACAL_OK);
-  fprintf(stderr, "acald: calibrated (%s, %d stations, rms %.3f px): fx %.2f fy %.2f u0 %.2f v0 %.2f t_cg %.2f %.2f %.2f mm -> %s\n",
+  fprintf(stderr, "acald: calibrated (%s, %d stations, rms %.3f px): fx %.2f fy %.2f u0 %.2f v0 %.2f %s %.2f %.2f %.2f mm -> %s\n",
           acal_model_name(r->model), act.problem.num_stations, (double)r->summary.rms_px, (double)r->camera.fx, (double)r->camera.fy,
-          (double)r->camera.u0, (double)r->camera.v0, (double)r->t_cg[0], (double)r->t_cg[1], (double)r->t_cg[2], opt.result);
+          (double)r->camera.u0, (double)r->camera.v0, c.mount ? "camera -> base t" : "t_cg", (double)r->t_cg[0], (double)r->t_cg[1], (double)r->t_cg[2], opt.result);
 }
 
 /* The points at the station the robot reported: the simulated camera renders
@@ -380,6 +388,15 @@ static void begin(const acal_can_command *c) {
     send_status();
     return;
   }
+  if (c->mount != ACAL_MOUNT_EYE_IN_HAND) {
+    /* the active procedure's initial and planned motions are those of a camera
+     * on the flange; a static camera needs its own (gripper moved in the
+     * camera's view), which this build's lib/active.c does not plan */
+    LOG("start eye-to-hand: refused, this build's active procedure plans eye-in-hand motions only");
+    D.error = ACAL_ERR_NOT_BUILT;
+    send_status();
+    return;
+  }
   acal_active_config_default(&D.cfg);
   D.cfg.identify = c->model == 0;
   D.cfg.options.model = c->model == 1 ? ACAL_MODEL_NONE : c->model == 2 ? ACAL_MODEL_RADIAL : ACAL_MODEL_FULL;
@@ -397,7 +414,7 @@ static void begin(const acal_can_command *c) {
     simcam.step_px = 6;
   }
   gpio_set(G_BUSY, 1);
-  LOG("start: model %d plan %d", c->model, c->plan);
+  LOG("start: model %d plan %d mount %s", c->model, c->plan, c->mount ? "eye-to-hand" : "eye-in-hand");
   D.state = ACAL_CAN_MOVING;
   request_motion(0, NULL, NULL); /* where is the robot? that is station 0 */
   send_status();
@@ -484,6 +501,11 @@ int main(int argc, char **argv) {
       opt.normal_c0[0] = (acal_real)x; opt.normal_c0[1] = (acal_real)y; opt.normal_c0[2] = (acal_real)z;
     }
     else if (!strcmp(a, "--camera")) opt.camera = v;
+    else if (!strcmp(a, "--mount")) {
+      if (!strcmp(v, "eye-in-hand")) opt.mount = ACAL_MOUNT_EYE_IN_HAND;
+      else if (!strcmp(v, "eye-to-hand")) opt.mount = ACAL_MOUNT_EYE_TO_HAND;
+      else { fprintf(stderr, "%s: --mount expects eye-in-hand or eye-to-hand\n", prog); return 2; }
+    }
     else if (!strcmp(a, "--steps")) opt.steps = (int)tool_arg_long(prog, a, v, 1, 8);
     else if (!strcmp(a, "--levels")) opt.levels = (int)tool_arg_long(prog, a, v, 1, 5);
     else if (!strcmp(a, "--timeout-ms")) opt.timeout_ms = (int)tool_arg_long(prog, a, v, 10, 3600000);
@@ -550,7 +572,7 @@ int main(int argc, char **argv) {
     if (np == 2 && pr > 0 && (p[1].revents & POLLIN)) {
       int rising = 0;
       if (acal_gpio_wait_edge(&gpio[G_START], 0, &rising) == 1 && rising) {
-        acal_can_command c = {ACAL_CAN_CMD_START, 0, 1};
+        acal_can_command c = {ACAL_CAN_CMD_START, 0, 1, (uint8_t)opt.mount};
         LOG("start button");
         begin(&c);
       }

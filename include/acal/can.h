@@ -54,6 +54,7 @@ typedef struct acal_can_command {
   uint8_t command;  /* acal_can_command_code */
   uint8_t model;    /* 0 auto (F-test), 1 none, 2 radial, 3 radial+tangential */
   uint8_t plan;     /* 1: planned second sequence (default), 0: initial motions only */
+  uint8_t mount;    /* acal_mount: 0 eye-in-hand (what frames without the bit mean), 1 eye-to-hand */
 } acal_can_command;
 
 typedef struct acal_can_status {
@@ -75,7 +76,9 @@ typedef struct acal_can_pose {
 
 /* Parameter order of values and sigmas: fx fy u0 v0 k1 p1 p2 roll pitch yaw
  * (deg) tx ty tz (mm), i.e. acal_params[k] goes to slot acal_params[k].slot
- * in the unit acal_params[k].unit (acal/params.h). */
+ * in the unit acal_params[k].unit (acal/params.h).  The transform is the
+ * result's: camera -> gripper for eye-in-hand, camera -> base for eye-to-hand
+ * (mount). */
 typedef struct acal_can_result {
   uint8_t valid;    /* 1: a calibration that passed; 0: none (the values are 0) */
   uint8_t model;    /* acal_model */
@@ -83,6 +86,7 @@ typedef struct acal_can_result {
   uint16_t stations;
   float rms_px, sigma0_px;
   float value[ACAL_CAN_RESULT_VALUES], sigma[ACAL_CAN_RESULT_VALUES];
+  uint8_t mount;    /* acal_mount of the transform (frame 0 byte 5 bit 0; 0 in older frames) */
 } acal_can_result;
 
 /* Counters of what the segmented-message decoder rejected. */
@@ -112,7 +116,7 @@ void acal_can_encode_command(const acal_can_ids *ids, const acal_can_command *c,
 void acal_can_encode_status(const acal_can_ids *ids, const acal_can_status *s, acal_can_frame *f);
 void acal_can_encode_heartbeat(const acal_can_ids *ids, const acal_can_heartbeat *h, acal_can_frame *f);
 /* ACAL_ERR_CAN_FRAME for another identifier or a length other than 8,
- * ACAL_ERR_ARGUMENT for an unknown command or model. */
+ * ACAL_ERR_ARGUMENT for an unknown command or a reserved bit set. */
 acal_status acal_can_decode_command(const acal_can_ids *ids, const acal_can_frame *f, acal_can_command *c);
 acal_status acal_can_decode_status(const acal_can_ids *ids, const acal_can_frame *f, acal_can_status *s);
 acal_status acal_can_decode_heartbeat(const acal_can_ids *ids, const acal_can_frame *f, acal_can_heartbeat *h);
