@@ -48,7 +48,7 @@ const char *acal_strerror(acal_status s) {
     case ACAL_ERR_START_AXES_PARALLEL: return "rotation axes all (nearly) parallel";
     case ACAL_ERR_START_FOCAL_AMBIGUOUS: return "rotation angles fit two focal lengths alike";
     case ACAL_ERR_START_INCONSISTENT: return "point tracks fit no camera motion consistent with the robot's";
-    case ACAL_ERR_NOT_BUILT: return "not in this build (the library was compiled with ACAL_ROTATED_START=0)";
+    case ACAL_ERR_NOT_BUILT: return "not in this build (left out at compile time, e.g. ACAL_ROTATED_START=0, or not supported by this program)";
     case ACAL_STATUS_COUNT: break;
   }
   return "unknown status";

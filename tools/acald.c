@@ -58,9 +58,9 @@ static const char *usage =
   "  --mount M             eye-in-hand (default) or eye-to-hand for a start by the\n"
   "                        button; a CAN start command says its mount (byte 1\n"
   "                        bit 3).  The result carries camera -> base for\n"
-  "                        eye-to-hand.  This build's active procedure plans\n"
-  "                        eye-in-hand motions only: an eye-to-hand start is\n"
-  "                        refused with ACAL_ERR_NOT_BUILT\n"
+  "                        eye-to-hand.  This acald runs the eye-in-hand\n"
+  "                        procedure only: an eye-to-hand start is refused\n"
+  "                        with ACAL_ERR_NOT_BUILT\n"
   "  --timeout-ms MS       wait for each pose report (default 5000)\n"
   "  --retries N           motion requests re-sent per station before failing\n"
   "                        (default 5)\n"
@@ -391,10 +391,10 @@ static void begin(const acal_can_command *c) {
     return;
   }
   if (c->mount != ACAL_MOUNT_EYE_IN_HAND) {
-    /* the active procedure's initial and planned motions are those of a camera
-     * on the flange; a static camera needs its own (gripper moved in the
-     * camera's view), which this build's lib/active.c does not plan */
-    LOG("start eye-to-hand: refused, this build's active procedure plans eye-in-hand motions only");
+    /* lib/active.c plans a static camera's motions (acal-active --mount
+     * eye-to-hand), but acald's simulated camera renders only the camera on
+     * the flange and no end-to-end run of this mount is tested yet */
+    LOG("start eye-to-hand: refused, this acald runs the eye-in-hand procedure only");
     D.error = ACAL_ERR_NOT_BUILT;
     send_status();
     return;
