@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # tools/frames.py draws the README's picture of both mounts' frames: it runs,
 # writes a PNG of the expected size, and the README shows the committed copy.
 py=/usr/bin/python3

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The frames of both camera mounts, and which way each transform goes:
 docs/img/frames.png (README, "Camera mounts").  usage: frames.py OUT.png"""
 import sys
