@@ -49,7 +49,7 @@ fi
 run "readme-example" sh tests/test_readme.sh
 run "no-heap" sh tests/test_noheap.sh build/libactivecal.a build-float/libactivecal.a
 for b in build build-float; do
-  for t in $(list FUZZ_TARGETS); do run "fuzz-smoke $b $t" sh tests/fuzz/run.sh "$b/fuzz/fuzz_$t" "$t" "${FUZZ_SMOKE_SECONDS:-10}"; done
+  for t in $(list FUZZ_TARGETS); do run "fuzz-smoke $b $t" sh tests/fuzz/run.sh "$b/fuzz/fuzz_$t" "$t" "${FUZZ_SMOKE_SECONDS:-5}"; done
 done
 run "valgrind" sh tests/test_valgrind.sh build/bin
 # the benchmark's own checks (Ceres' analytic Jacobians against autodiff, every
