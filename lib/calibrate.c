@@ -59,10 +59,13 @@ acal_status acal_calibrate(const acal_problem *p, const acal_options *o,
   else if (o->start == ACAL_START_ROTATED) st = acal_start_rotated(p, o, ws, res);
   else {
     st = acal_initial_estimate(p, o, ws, res);
-    if (o->start == ACAL_START_AUTO && (st == ACAL_ERR_FEW_TRANSLATIONS || st == ACAL_ERR_TRANSLATIONS_COPLANAR ||
-                                        st == ACAL_ERR_PERSPECTIVE_ILL_CONDITIONED)) {
+    if (o->start == ACAL_START_AUTO && (st == ACAL_ERR_FEW_TRANSLATIONS || st == ACAL_ERR_PERSPECTIVE_ILL_CONDITIONED)) {
       /* Lemma 1 a) fails for every group: the start from rotated stations,
-       * unless it does not apply either (then the closed form's reason) */
+       * unless it does not apply either (then the closed form's reason).
+       * Coplanar translations are not a case for it: the recording meant a
+       * translation group and the motion to add is known (on ic-10x10 the
+       * rotated start lands 5% off the target-based fx); options.start =
+       * ACAL_START_ROTATED still asks for it. */
       int tr = res->summary.translations, co = res->summary.compounds;
       acal_status sr = acal_start_rotated(p, o, ws, res);
       res->summary.translations = tr;

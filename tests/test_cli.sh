@@ -66,9 +66,11 @@ awk '($1 != "pose" && $1 != "obs") || $2 <= 2' "$tmp/s2.acal" > "$tmp/one.acal"
 t calibrate-fails-named 1 "$bin/acal-calibrate" "$tmp/one.acal"
 has failure-reason "$tmp/err" "calibration failed: too few pure translations"
 if [ -f "$data/ic-10x10/session.acal" ]; then
-  # the closed-form start refuses its coplanar translations; the start from
-  # rotated stations takes over
-  t ic-10x10-rotated-start 0 "$bin/acal-calibrate" "$data/ic-10x10/session.acal" --model radial
+  # coplanar translations are refused by name; asked for, the start from
+  # rotated stations calibrates it
+  t ic-10x10-coplanar-refused 1 "$bin/acal-calibrate" "$data/ic-10x10/session.acal"
+  has ic-10x10-coplanar-named "$tmp/err" "coplanar"
+  t ic-10x10-rotated-start 0 "$bin/acal-calibrate" "$data/ic-10x10/session.acal" --model radial --rotated-start
   has ic-10x10-start-named "$tmp/out" "start from rotated stations: reference station"
 else
   echo "FAIL cli/ic-10x10-rotated-start: shared data not found at $data"

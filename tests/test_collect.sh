@@ -41,9 +41,9 @@ PY
   then ok ic-10x10-observations "$r"; else no ic-10x10-observations "$r"; fi
   # a flat board: the closed-form start refuses its coplanar translations by
   # name; the start from rotated stations calibrates it
-  expect ic-10x10-coplanar-refused 1 "coplanar" "$bin/acal-calibrate" --closed-form-start "$tmp/ic.acal"
+  expect ic-10x10-coplanar-refused 1 "coplanar" "$bin/acal-calibrate" "$tmp/ic.acal"
   grep -q "add at least 2 pure translations out of that plane" "$tmp/err" && ok ic-10x10-motion-named || no ic-10x10-motion-named "$(cat "$tmp/err")"
-  if "$bin/acal-calibrate" "$tmp/ic.acal" >"$tmp/out" 2>"$tmp/err" && grep -q "start from rotated stations" "$tmp/out"; then
+  if "$bin/acal-calibrate" --rotated-start "$tmp/ic.acal" >"$tmp/out" 2>"$tmp/err" && grep -q "start from rotated stations" "$tmp/out"; then
     ok ic-10x10-calibrates-rotated "$(grep -m1 ' fx ' "$tmp/out")"
   else no ic-10x10-calibrates-rotated "$(head -c 400 "$tmp/err")"; fi
 else

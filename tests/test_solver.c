@@ -457,8 +457,11 @@ static void test_real_ic_coplanar(void) {
   acal_options o;
   acal_options_default(&o);
   expect_status(acal_initial_estimate(&P, &o, &WS, &RES), ACAL_ERR_TRANSLATIONS_COPLANAR, "ic-10x10, closed-form start");
-  /* the start from rotated stations takes over (tests/test_start.c) */
-  expect_status(acal_calibrate(&P, &o, &WS, &RES), ACAL_OK, "ic-10x10");
+  /* refused by name, not handed to the start from rotated stations; asked
+   * for explicitly, that start calibrates it */
+  expect_status(acal_calibrate(&P, &o, &WS, &RES), ACAL_ERR_TRANSLATIONS_COPLANAR, "ic-10x10");
+  o.start = ACAL_START_ROTATED;
+  expect_status(acal_calibrate(&P, &o, &WS, &RES), ACAL_OK, "ic-10x10, --rotated-start");
   CHECK(RES.summary.start_used == ACAL_START_ROTATED, "start used %d", RES.summary.start_used);
 }
 
