@@ -72,13 +72,12 @@ $(B)/bin/acal-bench: tools/acal-bench.cpp tools/bench_float.h $(TOOL_COMMON) $(T
 # acal-collect: images and pose files to sessions; OpenCV 4 (with aruco) and
 # the AprilTag library, host only.
 OPENCV_LIBS := -lopencv_aruco -lopencv_calib3d -lopencv_features2d -lopencv_flann -lopencv_imgcodecs -lopencv_imgproc -lopencv_core
-$(B)/bin/acal-collect: tools/acal-collect.cpp tools/poses.c tools/poses.h $(B)/libactivecal.a
+$(B)/bin/acal-collect: tools/acal-collect.cpp tools/poses.h $(TOOL_LIB) $(B)/libactivecal.a
 	@mkdir -p $(dir $@)
 	@test -f /usr/include/opencv4/opencv2/aruco.hpp || { echo "$@ needs OpenCV 4 with aruco: libopencv-dev, libopencv-contrib-dev (make deps)"; exit 1; }
 	@test -f /usr/include/apriltag/apriltag.h || { echo "$@ needs the AprilTag library: libapriltag-dev (make deps)"; exit 1; }
-	$(CC) $(CFLAGS) $(TOOL_CFLAGS) -c tools/poses.c -o $(B)/obj/tools-poses.o
 	$(CXX) -std=c++17 $(CFLAGS) $(WARN) -Iinclude -Itools -isystem /usr/include/opencv4 $(REALDEF) $(HOST_LIMITS) \
-	  $< $(B)/obj/tools-poses.o $(B)/libactivecal.a $(OPENCV_LIBS) -lapriltag -lm -o $@
+	  $< $(TOOL_LIB) $(B)/libactivecal.a $(OPENCV_LIBS) -lapriltag -lm -o $@
 # ---- the Linux port layer and the programs that use it (libgpiod 1.6) ----
 PORT_SRC := $(wildcard port/linux/*.c)
 PORT_HDR := port/linux/acal_linux.h
