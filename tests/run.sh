@@ -19,8 +19,10 @@ for v in UNIT_TESTS FUZZ_TARGETS; do
 done
 run() { # name command...
   name=$1; shift
+  t0=$(date +%s)
   out=$("$@" 2>&1); rc=$?
   printf '%s\n' "$out"
+  echo "time $name: $(($(date +%s) - t0)) s" # to see where CI's minutes go
   p=$(printf '%s\n' "$out" | grep -c '^PASS ')
   f=$(printf '%s\n' "$out" | grep -c '^FAIL ')
   if [ "$rc" != 0 ] && [ "$f" = 0 ]; then
