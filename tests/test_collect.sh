@@ -91,6 +91,41 @@ if grep -q "too far from the previous image to tell which dot is which, not gues
   ok dots-far-refused "$r"
 else no dots-far-refused "$(head -c 300 "$tmp/dots-far.err") $r"; fi
 
+# unlabelled dots in the simulated cell (acal-render), ids from an earlier
+# calibration (--init: points_base projected with each image's pose): the
+# simulated truth's ids; discs whose images merge, a wide gate and another
+# cell's calibration are refused by name
+di=$tmp/dots-init
+mkdir -p "$di/frames"
+if "$bin/acal-render" --out-dir "$di/frames" --seed 1 --points 30 --distortion M2 --session "$di/exact.acal" --poses "$di/poses.txt" \
+     2>"$tmp/err" && "$bin/acal-calibrate" "$di/exact.acal" -o "$di/init.json" >/dev/null 2>>"$tmp/err"; then
+  dc() { "$bin/acal-collect" --features dots --poses "$di/poses.txt" --pose-format xyz-qwxyz --units mm "$@"; }
+  expect dots-init-collect 0 "49 of 49 images used" dc --init "$di/init.json" -o "$di/frames.acal" "$di"/frames/station_*.pgm
+  grep -q "point [0-9]* not matched: its one dot within the .* px gate (.* px) is also within the gate of point [0-9]*'s prediction (.* px): two predictions share one dot" "$tmp/err" &&
+    ok dots-init-shared-dot-named "$(grep -m1 'share one dot' "$tmp/err")" || no dots-init-shared-dot-named "no message for the merged discs"
+  # every dot found has its true id (min-found: discs whose images overlap are not blobs)
+  if r=$($py "$here/collect_truth.py" "$di/frames/centres.txt" "$di/frames.acal" --min-found 0.6); then ok dots-init-ids "$r"
+  else no dots-init-ids "$r"; fi
+  mkdir -p "$di/other"
+  "$bin/acal-render" --out-dir "$di/other" --seed 2 --points 30 --distortion M2 --session "$di/other.acal" >/dev/null 2>&1
+  "$bin/acal-calibrate" "$di/other.acal" -o "$di/other.json" >/dev/null 2>&1
+  expect dots-init-wrong-refused 1 "the prediction of --init does not fit this image" dc --init "$di/other.json" -o "$di/w.acal" "$di"/frames/station_*.pgm
+  expect dots-init-wide-gate-refused 1 "station_000.pgm: point 0 not matched: [0-9] dots within the 60.0 px gate of its prediction (at [0-9.]*, [0-9.]*" \
+    dc --init "$di/init.json" --gate 60 -o "$di/w.acal" "$di"/frames/station_*.pgm
+  grep -q "dots closer together than the 60.0 px gate" "$tmp/err" && ok dots-init-wide-gate-station || no dots-init-wide-gate-station "$(tail -2 "$tmp/err")"
+  expect dots-track-wide-gate 2 "station_000.pgm: --gate 30.0 px is more than half the .* px between dots [0-9]* and [0-9]*" \
+    dc --gate 30 -o "$di/w.acal" "$di"/frames/station_*.pgm
+  echo '{"camera": {"fx": 500,' > "$tmp/broken.json"
+  expect dots-init-malformed 2 "init .*broken.json: not a usable calibration result" dc --init "$tmp/broken.json" "$di"/frames/station_*.pgm
+  $py -c "import json; r = json.load(open('$di/init.json')); del r['points_base']; json.dump(r, open('$tmp/nobase.json', 'w'))"
+  expect dots-init-no-points-base 2 'no "points_base"' dc --init "$tmp/nobase.json" "$di"/frames/station_*.pgm
+  expect dots-init-mount-mismatch 2 "is an eye-in-hand result, but --mount is eye-to-hand" dc --init "$di/init.json" --mount eye-to-hand "$di"/frames/station_*.pgm
+  expect init-needs-dots 2 "init is for --features dots" "$bin/acal-collect" --features chessboard:9x6 --init "$di/init.json" \
+    --poses "$di/poses.txt" --pose-format xyz-qwxyz --units mm "$di"/frames/station_*.pgm
+else
+  no dots-init "acal-render or acal-calibrate failed: $(head -c 300 "$tmp/err")"
+fi
+
 # AprilTags scattered in the simulated cell (acal-render --apriltag), through the
 # frames and acal-collect, calibrate as accurately as exact projections with
 # 0.1 px noise (the ratio of the errors against the truth at most 1.2)

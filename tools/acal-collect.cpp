@@ -11,6 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cerrno>
 #include <cmath>
@@ -28,6 +29,7 @@ extern "C" {
 #include <apriltag/tagCircle21h7.h>
 #include <apriltag/tagStandard41h12.h>
 #include "acal/acal.h"
+#include "common.h"
 #include "poses.h"
 }
 
@@ -60,8 +62,12 @@ static const char *usage =
   "  --units m|mm      unit of the pose file's positions (no default)\n"
   "  --mount M         eye-in-hand (default: camera on the flange) or eye-to-hand\n"
   "                    (camera fixed, features on the flange)\n"
-  "  --gate PX         dots: largest image motion between consecutive images\n"
-  "                    (default: 0.4 x the closest spacing of the dots)\n"
+  "  --init RESULT     dots: an earlier calibration of this cell (acal-calibrate -o:\n"
+  "                    camera, hand-eye, points_base); its points are projected with\n"
+  "                    each image's pose and each takes the one dot near it\n"
+  "  --gate PX         dots: how far a dot may lie from its prediction (default:\n"
+  "                    0.4 x the closest spacing of the dots; with --init, of the\n"
+  "                    usual spacing of the predictions, so a closer pair is refused)\n"
   "  -o SESSION        the session file (default: standard output)\n"
   "  --speed           also print the images per second (decoding and detection)\n"
   "  -h, --help        this text\n"
@@ -423,10 +429,268 @@ static int resolve_turns(const Spec &sp, std::vector<Station> &st, const std::ve
   return dropped;
 }
 
+// ---- dots: unlabelled, their ids from a prediction ----
+// Each image's dots are matched to predicted positions by the library's
+// relocation (acal_tracker_relocate, as acald finds its points again at a
+// station): the one image shift that carries the most predictions onto
+// exactly one blob each, a blob to one prediction only.  The predictions are
+// the previous image's dots (tracking: consecutive images close) or, with
+// --init, an earlier calibration's points projected with the station's pose.
+struct Dots {
+  double gate = 0;                        // --gate; 0: from the spacing
+  const char *init = nullptr;             // --init RESULT.json
+  bool to_hand = false;
+  std::vector<std::array<acal_real, 3>> X; // --init: points seen from a reference station at the identity pose
+  std::vector<cv::Point2d> prev;          // tracking: the tracks' last positions
+};
+static acal_result dots_init; // --init: camera and hand-eye
+
+// --init: the result's points in the frame they are fixed in, carried into
+// the camera frame of a reference station at the identity pose (the inverse
+// of acal_point_user_frame), so that any recording's poses place them.
+static int dots_read_init(Dots &d, bool to_hand) {
+  tool_result_file info;
+  if (tool_read_result_file(d.init, &dots_init, &info)) return -1;
+  if ((info.mount == ACAL_MOUNT_EYE_TO_HAND) != to_hand) {
+    fprintf(stderr, "%s: --init %s is an %s result, but --mount is %s\n", prog, d.init,
+            to_hand ? "eye-in-hand" : "eye-to-hand", to_hand ? "eye-to-hand" : "eye-in-hand");
+    return -1;
+  }
+  static acal_real Xu[ACAL_MAX_POINTS][3];
+  int n = 0, rc = tool_read_result_user_points(d.init, Xu, ACAL_MAX_POINTS, &n);
+  if (rc > 0)
+    fprintf(stderr, "%s: --init %s: no %s: the points in the frame they are fixed in are needed to place them at "
+            "another recording's stations (a result of acal-calibrate -o has them)\n", prog, d.init,
+            to_hand ? "\"points\" with \"points_frame\": \"gripper\"" : "\"points_base\"");
+  if (rc) return -1;
+  if (n < 1 || n > ACAL_MAX_TRACKS) {
+    fprintf(stderr, "%s: --init %s: %d points; this build follows 1..%d (ACAL_MAX_TRACKS)\n", prog, d.init, n, ACAL_MAX_TRACKS);
+    return -1;
+  }
+  const acal_real *R = dots_init.R_cg, *t = dots_init.t_cg;
+  for (int i = 0; i < n; i++) {
+    std::array<acal_real, 3> x;
+    for (int a = 0; a < 3; a++) // X_c = R^T (X_u - t)
+      x[a] = R[a] * (Xu[i][0] - t[0]) + R[3 + a] * (Xu[i][1] - t[1]) + R[6 + a] * (Xu[i][2] - t[2]);
+    d.X.push_back(x);
+  }
+  return 0;
+}
+
+// --init: where each point should be in the image of station pose P (NaN:
+// behind the camera or far outside the image).
+static std::vector<cv::Point2d> dots_predict(const Dots &d, const tool_pose &P, cv::Size sz, double margin) {
+  acal_real I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, z[3] = {0, 0, 0}, R[9], t[3];
+  for (int k = 0; k < 9; k++) R[k] = (acal_real)P.R[k];
+  for (int k = 0; k < 3; k++) t[k] = (acal_real)P.t[k];
+  if (d.to_hand) { // the dual poses inv(T_bg) (acal_mount)
+    acal_real Ri[9], ti[3];
+    acal_pose_invert(R, t, Ri, ti);
+    memcpy(R, Ri, sizeof R);
+    memcpy(t, ti, sizeof t);
+  }
+  acal_station_frame f;
+  acal_station_frame_at(dots_init.R_cg, dots_init.t_cg, I, z, R, t, &f);
+  std::vector<cv::Point2d> p;
+  for (auto &x : d.X) {
+    acal_real u, v;
+    if (!std::isfinite((double)x[0]) || acal_project_pixel(&dots_init.camera, &f, x.data(), &u, &v) ||
+        !(u >= -margin && v >= -margin && u <= sz.width - 1 + margin && v <= sz.height - 1 + margin))
+      p.emplace_back(NAN, NAN);
+    else p.emplace_back((double)u, (double)v);
+  }
+  return p;
+}
+
+// The closest spacing of the finite points (and which two), and the median
+// distance to the nearest neighbour.
+static double spacing(const std::vector<cv::Point2d> &p, int *a, int *b, double *median_nn) {
+  double dmin = 1e30;
+  std::vector<double> nn;
+  for (size_t i = 0; i < p.size(); i++) {
+    if (!std::isfinite(p[i].x)) continue;
+    double best = 1e30;
+    for (size_t j = 0; j < p.size(); j++) {
+      if (j == i || !std::isfinite(p[j].x)) continue;
+      double dd = cv::norm(p[i] - p[j]);
+      best = std::min(best, dd);
+      if (dd < dmin) { dmin = dd; *a = (int)i; *b = (int)j; }
+    }
+    if (best < 1e30) nn.push_back(best);
+  }
+  if (median_nn) {
+    std::sort(nn.begin(), nn.end());
+    *median_nn = nn.empty() ? 1e30 : nn[nn.size() / 2];
+  }
+  return dmin;
+}
+
+struct DotMatch { int ok = 0, lost = 0, amb = 0, inview = 0; double rms = 0; bool rival = false; };
+
+// Match blobs b to the predictions ref (NaN: not sought); matched dots go to
+// pts with the prediction's index as id.  Every refused match is printed,
+// naming the image, the point and the distances, up to a few an image.
+static DotMatch match_dots(const char *name, const std::vector<acal_blob> &b, const std::vector<cv::Point2d> &ref, double gate,
+                           cv::Size sz, std::vector<Pt> &pts) {
+  static acal_tracker trk;
+  acal_tracker_init(&trk, nullptr, ACAL_ABI);
+  trk.gate_px = (acal_real)gate;
+  std::vector<acal_real> r(2 * ref.size());
+  for (size_t i = 0; i < ref.size(); i++) {
+    acal_tracker_add(&trk, &b[0], nullptr);
+    r[2 * i] = (acal_real)ref[i].x;
+    r[2 * i + 1] = (acal_real)ref[i].y;
+  }
+  acal_tracker_relocate(&trk, b.data(), (int)b.size(), (const acal_real(*)[2])r.data());
+  DotMatch m;
+  double su = 0, sv = 0;
+  int sought = 0;
+  for (size_t i = 0; i < ref.size(); i++) {
+    if (!std::isfinite(ref[i].x)) continue;
+    sought++;
+    const acal_track &t = trk.track[i];
+    if (t.state == ACAL_TRACK_LOST) m.lost++;
+    else if (t.state == ACAL_TRACK_AMBIGUOUS) m.amb++;
+    else {
+      pts.push_back({(int)i, (double)t.blob.u, (double)t.blob.v});
+      su += t.blob.u - ref[i].x;
+      sv += t.blob.v - ref[i].y;
+      m.ok++;
+    }
+  }
+  if (m.ok) { su /= m.ok; sv /= m.ok; }
+  for (auto &p : pts) m.rms += std::pow(p.u - ref[p.id].x - su, 2) + std::pow(p.v - ref[p.id].y - sv, 2);
+  m.rms = m.ok ? std::sqrt(m.rms / m.ok) : 0;
+  for (auto &q : ref) {
+    double u = q.x + su, v = q.y + sv;
+    m.inview += std::isfinite(u) && u >= 3 && v >= 3 && u <= sz.width - 4 && v <= sz.height - 4;
+  }
+  if (m.amb && !m.ok && m.amb == sought) { m.rival = true; return m; } // a second shift explains as many
+  // why each ambiguous point was refused: its dots within the gate (at the shift found)
+  auto within = [&](size_t i) {
+    std::vector<std::pair<double, int>> w;
+    for (size_t k = 0; k < b.size(); k++) {
+      double dd = std::hypot(b[k].u - ref[i].x - su, b[k].v - ref[i].y - sv);
+      if (dd <= gate) w.push_back({dd, (int)k});
+    }
+    std::sort(w.begin(), w.end());
+    return w;
+  };
+  int told = 0;
+  const int most = 6;
+  for (size_t i = 0; i < ref.size(); i++) {
+    if (!std::isfinite(ref[i].x) || trk.track[i].state != ACAL_TRACK_AMBIGUOUS) continue;
+    if (told++ >= most) continue;
+    auto w = within(i);
+    char msg[400];
+    if (w.size() >= 2) {
+      std::string at;
+      for (size_t k = 0; k < w.size() && k < 4; k++) at += (k ? ", " : "") + cv::format("%.1f", w[k].first);
+      snprintf(msg, sizeof msg, "%zu dots within the %.1f px gate of its prediction (at %s px)", w.size(), gate, at.c_str());
+    } else if (w.size() == 1) {
+      int other = -1;
+      double od = 0;
+      for (size_t j = 0; j < ref.size() && other < 0; j++)
+        if (j != i && std::isfinite(ref[j].x))
+          for (auto &x : within(j)) if (x.second == w[0].second) { other = (int)j; od = x.first; }
+      if (other >= 0)
+        snprintf(msg, sizeof msg, "its one dot within the %.1f px gate (%.1f px) is also within the gate of point %d's "
+                 "prediction (%.1f px): two predictions share one dot", gate, w[0].first, other, od);
+      else snprintf(msg, sizeof msg, "its dot within the %.1f px gate (%.1f px) was taken by another point", gate, w[0].first);
+    } else snprintf(msg, sizeof msg, "no single dot within the %.1f px gate", gate);
+    fprintf(stderr, "%s: %s: point %zu not matched: %s; not guessed\n", prog, name, i, msg);
+  }
+  if (told > most) fprintf(stderr, "%s: %s: and %d more ambiguous points not matched\n", prog, name, told - most);
+  return m;
+}
+
+// One image of dots: 0 (s.pts filled, found says what), -1 dropped (why),
+// 2 bad input (printed).
+static int find_dots(Dots &d, const char *name, const cv::Mat &g, const tool_pose &pose, Station &s, std::string &found,
+                     std::string &why) {
+  std::vector<acal_blob> b;
+  if (find_blobs(g, ACAL_CENTRE_WEIGHTED, b, why)) return -1;
+  if (b.empty()) { why = "no dots found"; return -1; }
+  cv::Size sz = g.size();
+  std::vector<cv::Point2d> ref;
+  double gate = d.gate;
+  char m[400];
+  int a = -1, c = -1;
+  if (d.init) {
+    ref = dots_predict(d, pose, sz, d.gate > 0 ? d.gate : 20);
+    double med;
+    spacing(ref, &a, &c, &med);
+    int n = 0;
+    for (auto &q : ref) n += std::isfinite(q.x);
+    if (!n) { why = "no point of --init is predicted in this image"; return -1; }
+    // below half the usual spacing: a pair closer than that is refused by name
+    if (gate <= 0) gate = med < 1e30 ? 0.4 * med : 10;
+  } else if (d.prev.empty()) {
+    if (b.size() > ACAL_MAX_TRACKS) {
+      why = std::to_string(b.size()) + " dots, more than this build follows (ACAL_MAX_TRACKS " + std::to_string(ACAL_MAX_TRACKS) + ")";
+      return -1;
+    }
+    for (size_t k = 0; k < b.size(); k++) {
+      s.pts.push_back({(int)k, (double)b[k].u, (double)b[k].v});
+      d.prev.emplace_back((double)b[k].u, (double)b[k].v);
+    }
+    double dmin = spacing(d.prev, &a, &c, nullptr);
+    if (d.gate > 0.5 * dmin) {
+      fprintf(stderr, "%s: %s: --gate %.1f px is more than half the %.1f px between dots %d and %d: both would fall "
+              "within one gate (give --gate below %.1f, or leave it out)\n", prog, name, d.gate, dmin, a, c, 0.5 * dmin);
+      return 2;
+    }
+    found = std::to_string(b.size()) + " dots, numbered 0.." + std::to_string(b.size() - 1);
+    return 0;
+  } else {
+    ref = d.prev;
+    if (gate <= 0) gate = 0.4 * spacing(d.prev, &a, &c, nullptr);
+  }
+  DotMatch r = match_dots(name, b, ref, gate, sz, s.pts);
+  // Close images, or a right prediction, carry (nearly) every dot in view
+  // onto its blob (but for dots lost in a merge: the blobs found bound it);
+  // a part of them carried onto blobs is chance.  So is a prediction whose
+  // matches scatter over the gate (about 0.7 gate rms for chance) rather
+  // than lying on it, after the common shift.
+  int expect = std::min(r.inview, (int)b.size());
+  bool scattered = d.init && r.rms > 0.3 * gate;
+  if (r.ok == 0 || r.ok < 0.8 * expect || scattered) {
+    s.pts.clear();
+    int sought = (int)std::count_if(ref.begin(), ref.end(), [](const cv::Point2d &q) { return std::isfinite(q.x); });
+    if (r.rival)
+      snprintf(m, sizeof m, "%zu dots fit two different shifts of the %d predicted positions equally well (gate %.1f px): "
+               "%s, not guessed", b.size(), sought, gate, d.init ? "the prediction of --init does not fit this image, or the "
+               "dots repeat a pattern" : "the dots repeat a pattern, or the image is far from the previous one");
+    else if (scattered)
+      snprintf(m, sizeof m, "%zu dots, %d of the %d points predicted in view matched within %.1f px, but %.1f px rms "
+               "from their predictions (more than 0.3 gate): the prediction of --init does not fit this image, not guessed "
+               "(a result of another cell or camera, or a pose file that does not belong to these images?)",
+               b.size(), r.ok, sought, gate, r.rms);
+    else if (r.amb > r.lost && r.amb > r.ok)
+      snprintf(m, sizeof m, "%zu dots, only %d of the %d %s matched, %d ambiguous: dots closer together than the %.1f px "
+               "gate, not guessed (%s)", b.size(), r.ok, sought, d.init ? "points predicted in view" : "dots", r.amb, gate,
+               d.gate > 0 ? "a smaller --gate?" : "a repeating pattern, or a prediction far off?");
+    else
+      snprintf(m, sizeof m, "%zu dots, only %d of the %d %s matched within %.1f px (%d lost, %d ambiguous): %s, not guessed (%s)",
+               b.size(), r.ok, r.ok ? expect : sought, d.init ? "points predicted in view" : "still in view", gate, r.lost, r.amb,
+               d.init ? "the prediction of --init does not fit this image" : "too far from the previous image to tell which dot is which",
+               d.init ? "a result of another cell or camera, or a pose file that does not belong to these images?"
+                      : "take images in between, give --init with an earlier calibration, or use a labelled target");
+    why = m;
+    return -1;
+  }
+  if (!d.init)
+    for (auto &p : s.pts) d.prev[p.id] = cv::Point2d(p.u, p.v);
+  snprintf(m, sizeof m, "%zu dots, %d %s; dropped: %d lost, %d ambiguous (gate %.1f px, %.2f px rms from the prediction)",
+           b.size(), r.ok, d.init ? "matched to --init's points" : "followed", r.lost, r.amb, gate, r.rms);
+  found = m;
+  return 0;
+}
+
 int main(int argc, char **argv) {
   const char *spec_s = nullptr, *pose_path = nullptr, *fmt_s = nullptr, *units = nullptr, *out_path = nullptr;
   bool eye_to_hand = false, speed = false;
-  double gate = 0;
+  Dots dots;
   std::vector<std::string> images;
   for (int k = 1; k < argc; k++) {
     const char *a = argv[k], *v = k + 1 < argc ? argv[k + 1] : nullptr;
@@ -440,10 +704,11 @@ int main(int argc, char **argv) {
       else if (!strcmp(a, "--pose-format")) fmt_s = v;
       else if (!strcmp(a, "--units")) units = v;
       else if (!strcmp(a, "-o") || !strcmp(a, "--out")) out_path = v;
+      else if (!strcmp(a, "--init")) dots.init = v;
       else if (!strcmp(a, "--gate")) {
         char *e;
-        gate = strtod(v, &e);
-        if (*e || !(gate > 0 && gate < 1e4)) { fprintf(stderr, "%s: --gate expects a positive number of pixels, not '%s'\n", prog, v); return 2; }
+        dots.gate = strtod(v, &e);
+        if (*e || !(dots.gate > 0 && dots.gate < 1e4)) { fprintf(stderr, "%s: --gate expects a positive number of pixels, not '%s'\n", prog, v); return 2; }
       } else if (!strcmp(a, "--mount")) {
         if (!strcmp(v, "eye-to-hand")) eye_to_hand = true;
         else if (strcmp(v, "eye-in-hand")) { fprintf(stderr, "%s: --mount expects eye-in-hand or eye-to-hand, not '%s'\n", prog, v); return 2; }
@@ -455,6 +720,15 @@ int main(int argc, char **argv) {
   if (parse_spec(spec_s, &sp)) {
     fprintf(stderr, "%s: --features '%s': expected chessboard:COLSxROWS, charuco:COLSxROWS:DICT, apriltag:FAMILY, "
             "circlegrid:COLSxROWS or dots (COLS, ROWS 2..200)\n", prog, spec_s);
+    return 2;
+  }
+  if ((dots.init || dots.gate > 0) && sp.kind != DOTS) {
+    fprintf(stderr, "%s: %s is for --features dots (the other features carry their own ids)\n", prog, dots.init ? "--init" : "--gate");
+    return 2;
+  }
+  dots.to_hand = eye_to_hand;
+  if (dots.init && dots_read_init(dots, eye_to_hand)) {
+    fprintf(stderr, "%s: --init %s: not a usable calibration result (docs/formats.md)\n", prog, dots.init);
     return 2;
   }
   pose_format fmt;
@@ -519,7 +793,6 @@ int main(int argc, char **argv) {
   std::vector<Station> st;
   cv::Size size(0, 0);
   int bad = 0;
-  std::vector<cv::Point2f> prev; // dots: the tracks' last positions
   for (size_t k = 0; k < images.size(); k++) {
     cv::Mat g;
     std::string why;
@@ -567,75 +840,8 @@ int main(int argc, char **argv) {
       if (!rc) found = std::to_string(nt) + " " + sp.name + " tags" + (cut ? "; dropped " + std::to_string(cut) + " cut by the image border" : "");
       else if (cut) why += " (" + std::to_string(cut) + " cut by the image border)";
     } else { // dots
-      std::vector<acal_blob> b;
-      rc = 0;
-      if (find_blobs(g, ACAL_CENTRE_WEIGHTED, b, why)) rc = -1;
-      else if (b.empty()) { rc = -1; why = "no dots found"; }
-      else if (prev.empty() && b.size() > ACAL_MAX_TRACKS) {
-        rc = -1;
-        why = std::to_string(b.size()) + " dots, more than this build follows (ACAL_MAX_TRACKS " + std::to_string(ACAL_MAX_TRACKS) + ")";
-      } else if (prev.empty()) {
-        for (size_t m = 0; m < b.size(); m++) s.pts.push_back({(int)m, (double)b[m].u, (double)b[m].v});
-        prev.clear();
-        for (auto &x : b) prev.emplace_back((float)x.u, (float)x.v);
-        rc = 0;
-        found = std::to_string(b.size()) + " dots, numbered 0.." + std::to_string(b.size() - 1);
-      } else {
-        // closest spacing of the tracked dots sets the default gate
-        double gp = gate;
-        if (gp <= 0) {
-          double dmin = 1e30;
-          for (size_t a = 0; a < prev.size(); a++)
-            for (size_t c = a + 1; c < prev.size(); c++) dmin = std::min(dmin, (double)cv::norm(prev[a] - prev[c]));
-          gp = 0.4 * dmin;
-        }
-        // the library's relocation: the one image shift that carries the most
-        // dots onto exactly one blob each; a rival shift makes all ambiguous
-        static acal_tracker trk;
-        acal_tracker_init(&trk, nullptr, ACAL_ABI);
-        trk.gate_px = (acal_real)gp;
-        std::vector<acal_real> ref(2 * prev.size());
-        for (size_t i = 0; i < prev.size(); i++) {
-          acal_tracker_add(&trk, &b[0], nullptr);
-          ref[2 * i] = prev[i].x; ref[2 * i + 1] = prev[i].y;
-        }
-        acal_tracker_relocate(&trk, b.data(), (int)b.size(), (const acal_real(*)[2])ref.data());
-        int lost = 0, amb = 0, ok = 0;
-        for (size_t i = 0; i < prev.size(); i++) {
-          const acal_track &t = trk.track[i];
-          if (t.state == ACAL_TRACK_LOST) lost++;
-          else if (t.state == ACAL_TRACK_AMBIGUOUS) amb++;
-          else { s.pts.push_back({(int)i, (double)t.blob.u, (double)t.blob.v}); ok++; }
-        }
-        // Close images carry (nearly) every dot still in view onto its blob;
-        // a part of them carried onto blobs is chance, not correspondence.
-        int inview = 0;
-        if (ok) {
-          std::vector<double> du, dv;
-          for (auto &p : s.pts) { du.push_back(p.u - prev[p.id].x); dv.push_back(p.v - prev[p.id].y); }
-          std::nth_element(du.begin(), du.begin() + du.size() / 2, du.end());
-          std::nth_element(dv.begin(), dv.begin() + dv.size() / 2, dv.end());
-          for (auto &q : prev) {
-            double u = q.x + du[du.size() / 2], v = q.y + dv[dv.size() / 2];
-            inview += u >= 3 && v >= 3 && u <= g.cols - 4 && v <= g.rows - 4;
-          }
-        }
-        if (ok == 0 || ok < 0.8 * inview) {
-          s.pts.clear();
-          rc = -1;
-          char m[300];
-          snprintf(m, sizeof m, "%zu dots, only %d of the %d still in view followed within %.1f px (%d lost, %d ambiguous): "
-                   "too far from the previous image to tell which dot is which, not guessed (take images in between, "
-                   "or use a labelled target)", b.size(), ok, ok ? inview : (int)prev.size(), gp, lost, amb);
-          why = m;
-        }
-        if (rc == 0) {
-          for (auto &p : s.pts) prev[p.id] = cv::Point2f((float)p.u, (float)p.v);
-          char m[200];
-          snprintf(m, sizeof m, "%zu dots, %d followed; dropped: %d lost, %d ambiguous (gate %.1f px)", b.size(), ok, lost, amb, gp);
-          found = m;
-        }
-      }
+      rc = find_dots(dots, name, g, poses[k], s, found, why);
+      if (rc == 2) return 2;
     }
     if (rc) { fprintf(stderr, "%s: %s: dropped: %s\n", prog, name, why.c_str()); continue; }
     fprintf(stderr, "%s: %s: %s\n", prog, name, found.c_str());
@@ -666,6 +872,10 @@ int main(int argc, char **argv) {
       used.push_back(s);
       for (auto &p : s.pts) max_id = std::max(max_id, p.id);
     }
+  if (used.empty() && sp.kind == DOTS) {
+    fprintf(stderr, "%s: dots were matched in none of the %zu images: no usable station\n", prog, images.size());
+    return 1;
+  }
   if (used.empty()) {
     fprintf(stderr, "%s: the features (%s) were found in none of the %zu images: no usable station\n", prog, spec_s, images.size());
     return 1;

@@ -475,6 +475,46 @@ int tool_read_result_file(const char *path, acal_result *r, tool_result_file *in
   return rc;
 }
 
+int tool_read_result_user_points(const char *path, acal_real (*X)[3], int max, int *n) {
+  *n = 0;
+  FILE *f = fopen(path, "rb");
+  if (!f) { fprintf(stderr, "%s: %s\n", path, strerror(errno)); return -1; }
+  fseek(f, 0, SEEK_END);
+  long sz = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  if (sz < 0 || sz > (64L << 20)) { fprintf(stderr, "%s: unreadable or too large\n", path); fclose(f); return -1; }
+  char *buf = malloc((size_t)sz + 1);
+  if (!buf) { fclose(f); return -1; }
+  size_t got = fread(buf, 1, (size_t)sz, f);
+  fclose(f);
+  buf[got] = 0;
+  jp p = {buf, NULL};
+  jv *root = jvalue(&p, 0);
+  const char *what = p.err ? p.err : "not a JSON object";
+  int rc = -1;
+  if (root && root->type == 'o') {
+    const jv *fr = jget(root, "points_frame");
+    const jv *pts = fr && fr->type == 's' && !strcmp(fr->str, "gripper") ? jget(root, "points") : jget(root, "points_base");
+    rc = pts ? 0 : 1;
+    if (pts && (pts->type != 'a' || pts->count > max)) {
+      rc = -1;
+      what = pts->type != 'a' ? "points_base: not an array" : "more points than this build's ACAL_MAX_POINTS";
+    }
+    for (int i = 0; !rc && i < pts->count; i++) {
+      const jv *x = pts->items[i];
+      if (x->type == 'z') { X[i][0] = X[i][1] = X[i][2] = (acal_real)NAN; continue; }
+      if (x->type != 'a' || x->count != 3) { rc = -1; what = "points_base: a point is not [X, Y, Z] or null"; break; }
+      for (int k = 0; k < 3 && !rc; k++)
+        if (jnumber(x->items[k], &X[i][k]) || !isfinite((double)X[i][k])) { rc = -1; what = "points_base: a coordinate is not a finite number"; }
+    }
+    if (!rc) *n = pts->count;
+  }
+  if (rc < 0) fprintf(stderr, "%s: %s\n", path, what);
+  jfree(root);
+  free(buf);
+  return rc;
+}
+
 long tool_arg_long(const char *prog, const char *opt, const char *s, long lo, long hi) {
   char *end;
   errno = 0;

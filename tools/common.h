@@ -37,6 +37,12 @@ typedef struct tool_result_file {
  * t_z w_x w_y w_z (ACAL_P_*). */
 int tool_transform_param(int a);
 int tool_read_result_file(const char *path, acal_result *r, tool_result_file *info);
+/* The result's points in the frame they are fixed in, whatever its station 0:
+ * "points_base" (eye-in-hand) or, eye-to-hand, "points" with "points_frame":
+ * "gripper" (docs/formats.md).  X gets max entries at most, NaN for a null
+ * (a point the calibration dropped); *n their count.  0; 1 if the file has
+ * none (a result written without its session); -1 with a message on stderr. */
+int tool_read_result_user_points(const char *path, acal_real (*X)[3], int max, int *n);
 
 /* Parse an int/double option value, exiting with status 2 and a usage hint
  * on garbage. */
