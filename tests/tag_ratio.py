@@ -2,10 +2,10 @@
 """Calibration errors from rendered AprilTag frames against those from exact
 projections with 0.1 px noise, over seeds (as tests/test_images.sh does for
 discs): rms over seeds of every camera, hand-eye and point parameter relative
-to the truth; prints the ratios, exits 1 if the worst of the camera and
-hand-eye parameters, or the mean over all parameters, exceeds LIMIT (the
-worst single point coordinate, printed too, is the ratio of two rms over a
-few seeds each, too noisy to hold to LIMIT with the seeds a test can afford).
+to the truth; prints the ratios, exits 1 if any of them (every camera and
+hand-eye parameter, every point coordinate) or their mean exceeds LIMIT.
+Points the results do not have (ids never observed, e.g. the tags' centres)
+are left out.
 usage: tag_ratio.py DIR SEEDS LIMIT (DIR/{truth,frames,exact}-S.json)"""
 import json, math, sys
 d, n, limit = sys.argv[1], int(sys.argv[2]), float(sys.argv[3])
@@ -22,7 +22,7 @@ for kind in err:
         t = flat(json.load(open("%s/truth-%d.json" % (d, s))))
         r = flat(json.load(open("%s/%s-%d.json" % (d, kind, s))))
         for k in t:
-            if not math.isnan(r[k]): err[kind].setdefault(k, []).append(r[k] - t[k])
+            if k in r and not math.isnan(r[k]) and not math.isnan(t[k]): err[kind].setdefault(k, []).append(r[k] - t[k])
 rms = {kind: {k: math.sqrt(sum(e * e for e in v) / len(v)) for k, v in err[kind].items()} for kind in err}
 ratios = {k: rms["frames"][k] / rms["exact"][k] for k in rms["exact"] if rms["exact"][k] > 0 and k in rms["frames"]}
 worst = max(ratios, key=ratios.get)
@@ -31,4 +31,4 @@ gworst = max(globals_, key=ratios.get)
 mean = sum(ratios.values()) / len(ratios)
 print("over %d seeds: camera and hand-eye worst %.2f (%s), mean over all parameters %.2f, worst point coordinate %.2f (%s); %s"
       % (n, ratios[gworst], gworst, mean, ratios[worst], worst, ", ".join("%s %.2f" % (k, ratios[k]) for k in globals_)))
-sys.exit(0 if ratios[gworst] <= limit and mean <= limit else 1)
+sys.exit(0 if ratios[worst] <= limit and mean <= limit else 1)

@@ -68,10 +68,11 @@ else
 fi
 
 # ---- rendered recordings against the truth ----
+copts= # more acal-collect options for scene
 scene() { # name kind spec scene-options... (collect's --features is spec)
   name=$1 kind=$2 spec=$3; shift 3
   $py "$here/collect_scene.py" "$tmp/$name" "$kind" "$@" || { no "$name" "collect_scene.py failed"; return 1; }
-  "$bin/acal-collect" --features "$spec" --poses "$tmp/$name/poses.txt" --pose-format matrix --units m \
+  "$bin/acal-collect" --features "$spec" $copts --poses "$tmp/$name/poses.txt" --pose-format matrix --units m \
     -o "$tmp/$name.acal" "$tmp/$name"/*.png 2>"$tmp/$name.err" || { no "$name" "acal-collect exit $?: $(head -c 300 "$tmp/$name.err")"; return 1; }
 }
 truth() { # name options...
@@ -82,7 +83,13 @@ scene chessboard-9x6 chessboard:9x6 chessboard:9x6 --stations 8 --spin 360 --see
 # 8x6 looks the same turned by 180 degrees, 6x6 by 90: labelled by the robot's rotations
 scene chessboard-8x6-symmetric chessboard:8x6 chessboard:8x6 --stations 8 --spin 360 --seed 3 && truth chessboard-8x6-symmetric --board 8x6
 scene chessboard-6x6-square chessboard:6x6 chessboard:6x6 --stations 8 --spin 360 --seed 6 && truth chessboard-6x6-square --board 6x6
+copts=--tag-centres
 scene apriltag apriltag apriltag:tag36h11 --stations 6 --spin 360 && truth apriltag
+copts=
+# without --tag-centres: the corners alone (k = 0..3)
+scene apriltag-corners apriltag apriltag:tag36h11 --stations 6 --spin 360 && truth apriltag-corners --min-found 0.8 &&
+  if awk '$1 == "obs" && $3 % 5 == 4 {bad = 1} END {exit bad}' "$tmp/apriltag-corners.acal"; then ok apriltag-no-centres
+  else no apriltag-no-centres "a centre (id 5t+4) without --tag-centres"; fi
 scene dots-close dots dots --stations 8 --step 6 && truth dots-close --ids-from-first
 # far-apart images of unlabelled dots: refused, not guessed
 scene dots-far dots dots --stations 5 --seed 1
@@ -128,14 +135,17 @@ fi
 
 # AprilTags scattered in the simulated cell (acal-render --apriltag), through the
 # frames and acal-collect, calibrate as accurately as exact projections with
-# 0.1 px noise (the ratio of the errors against the truth at most 1.2)
+# 0.1 px noise (the ratio of the errors against the truth at most 1.2 for every
+# camera, hand-eye and point coordinate); the corners only, in both (the
+# centres, by the corners' homography, are no points of their own)
 fail=0
 mkdir -p "$tmp/tags"
 for s in $(seq 1 "${TAG_SEEDS:-3}"); do
   mkdir -p "$tmp/tags$s"
   "$bin/acal-render" --out-dir "$tmp/tags$s" --apriltag tag36h11 --seed "$s" --distortion M2 --robot-noise-t 0 --robot-noise-r 0 \
-    --truth "$tmp/tags/truth-$s.json" --session "$tmp/tags-exact-$s.acal" --poses "$tmp/tags-poses-$s.txt" 2>"$tmp/err" ||
+    --truth "$tmp/tags/truth-$s.json" --session "$tmp/tags-all-$s.acal" --poses "$tmp/tags-poses-$s.txt" 2>"$tmp/err" ||
     { no apriltag-render "$(cat "$tmp/err")"; fail=1; break; }
+  awk '$1 == "obs" && $3 % 5 == 4 {next} {print}' "$tmp/tags-all-$s.acal" > "$tmp/tags-exact-$s.acal"
   "$bin/acal-collect" --features apriltag:tag36h11 --poses "$tmp/tags-poses-$s.txt" --pose-format xyz-qwxyz --units mm \
     -o "$tmp/tags-frames-$s.acal" "$tmp/tags$s"/station_*.pgm 2>"$tmp/err" || { no apriltag-collect "$(tail -3 "$tmp/err")"; fail=1; break; }
   for kind in frames exact; do

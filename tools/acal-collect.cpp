@@ -50,8 +50,9 @@ static const char *usage =
   "    charuco:COLSxROWS:DICT  squares (e.g. charuco:5x7:DICT_6X6_250); id = ChArUco\n"
   "                            corner id (r*(COLS-1) + c)\n"
   "    apriltag:FAMILY         tags anywhere in the cell (tag36h11, tag25h9, tag16h5,\n"
-  "                            tagCircle21h7, tagStandard41h12): corners k = 0..3 and\n"
-  "                            the centre k = 4 of tag t are point 5*t + k\n"
+  "                            tagCircle21h7, tagStandard41h12): corner k = 0..3 of\n"
+  "                            tag t is point 5*t + k (with --tag-centres, its centre\n"
+  "                            is k = 4)\n"
   "    circlegrid:COLSxROWS    ROS-Industrial modified circle grid: the big dot is\n"
   "                            id (ROWS-1)*COLS (bottom left, ids read like a book)\n"
   "    dots                    unlabelled dark dots: numbered in the first image,\n"
@@ -65,6 +66,9 @@ static const char *usage =
   "  --init RESULT     dots: an earlier calibration of this cell (acal-calibrate -o:\n"
   "                    camera, hand-eye, points_base); its points are projected with\n"
   "                    each image's pose and each takes the one dot near it\n"
+  "  --tag-centres     apriltag: also the tags' centres (the image of the centre by\n"
+  "                    the homography of the same four corners: no information of\n"
+  "                    its own, and errors that repeat the corners')\n"
   "  --gate PX         dots: how far a dot may lie from its prediction (default:\n"
   "                    0.4 x the closest spacing of the dots; with --init, of the\n"
   "                    usual spacing of the predictions, so a closer pair is refused)\n"
@@ -304,7 +308,8 @@ static const Family families[] = {
   {"tag16h5", tag16h5_create, tag16h5_destroy}, {"tagCircle21h7", tagCircle21h7_create, tagCircle21h7_destroy},
   {"tagStandard41h12", tagStandard41h12_create, tagStandard41h12_destroy}};
 
-static int find_apriltags(apriltag_detector_t *td, const cv::Mat &g, std::vector<Pt> &pts, std::string &why, int *ntags, int *cut) {
+static int find_apriltags(apriltag_detector_t *td, const cv::Mat &g, bool centres, std::vector<Pt> &pts, std::string &why, int *ntags,
+                          int *cut) {
   image_u8_t im = {g.cols, g.rows, (int32_t)g.step, g.data};
   zarray_t *det = apriltag_detector_detect(td, &im);
   *ntags = *cut = 0;
@@ -320,7 +325,12 @@ static int find_apriltags(apriltag_detector_t *td, const cv::Mat &g, std::vector
     // The library's pixel centres are at +0.5 (pixel x covers [x, x+1]);
     // interfaces.md puts them at integers.
     for (int m = 0; m < 4; m++) pts.push_back({5 * d->id + m, d->p[m][0] - 0.5, d->p[m][1] - 0.5});
-    pts.push_back({5 * d->id + 4, d->c[0] - 0.5, d->c[1] - 0.5});
+    // The centre is the homography's image of the tag centre, fitted to the
+    // same four corners: as a fifth point the calibration would take its
+    // error, which repeats the corners', as independent (rendered cells:
+    // the points' errors 1.47x those of exact projections with it, 1.0x
+    // without), so only on request.
+    if (centres) pts.push_back({5 * d->id + 4, d->c[0] - 0.5, d->c[1] - 0.5});
   }
   apriltag_detections_destroy(det);
   if (pts.empty()) { why = "no tag found"; return -1; }
@@ -689,13 +699,14 @@ static int find_dots(Dots &d, const char *name, const cv::Mat &g, const tool_pos
 
 int main(int argc, char **argv) {
   const char *spec_s = nullptr, *pose_path = nullptr, *fmt_s = nullptr, *units = nullptr, *out_path = nullptr;
-  bool eye_to_hand = false, speed = false;
+  bool eye_to_hand = false, speed = false, tag_centres = false;
   Dots dots;
   std::vector<std::string> images;
   for (int k = 1; k < argc; k++) {
     const char *a = argv[k], *v = k + 1 < argc ? argv[k + 1] : nullptr;
     if (!strcmp(a, "-h") || !strcmp(a, "--help")) { fputs(usage, stdout); return 0; }
     if (!strcmp(a, "--speed")) { speed = true; continue; }
+    if (!strcmp(a, "--tag-centres")) { tag_centres = true; continue; }
     if (a[0] == '-' && a[1]) {
       if (!v) { fprintf(stderr, "%s: %s needs a value or is unknown (see --help)\n", prog, a); return 2; }
       k++;
@@ -722,6 +733,7 @@ int main(int argc, char **argv) {
             "circlegrid:COLSxROWS or dots (COLS, ROWS 2..200)\n", prog, spec_s);
     return 2;
   }
+  if (tag_centres && sp.kind != APRILTAG) { fprintf(stderr, "%s: --tag-centres is for --features apriltag:FAMILY\n", prog); return 2; }
   if ((dots.init || dots.gate > 0) && sp.kind != DOTS) {
     fprintf(stderr, "%s: %s is for --features dots (the other features carry their own ids)\n", prog, dots.init ? "--init" : "--gate");
     return 2;
@@ -836,7 +848,7 @@ int main(int argc, char **argv) {
       }
     } else if (sp.kind == APRILTAG) {
       int nt = 0, cut = 0;
-      rc = find_apriltags(td, g, s.pts, why, &nt, &cut);
+      rc = find_apriltags(td, g, tag_centres, s.pts, why, &nt, &cut);
       if (!rc) found = std::to_string(nt) + " " + sp.name + " tags" + (cut ? "; dropped " + std::to_string(cut) + " cut by the image border" : "");
       else if (cut) why += " (" + std::to_string(cut) + " cut by the image border)";
     } else { // dots
