@@ -802,6 +802,7 @@ int main(int argc, char **argv) {
 
   // detect
   auto t0 = std::chrono::steady_clock::now();
+  double decode_s = 0;
   std::vector<Station> st;
   cv::Size size(0, 0);
   int bad = 0;
@@ -809,7 +810,10 @@ int main(int argc, char **argv) {
     cv::Mat g;
     std::string why;
     const char *name = images[k].c_str();
-    if (load_grey(images[k], g, why)) { fprintf(stderr, "%s: %s: unreadable: %s\n", prog, name, why.c_str()); bad = 1; continue; }
+    auto d0 = std::chrono::steady_clock::now();
+    int unreadable = load_grey(images[k], g, why);
+    decode_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - d0).count();
+    if (unreadable) { fprintf(stderr, "%s: %s: unreadable: %s\n", prog, name, why.c_str()); bad = 1; continue; }
     if (size.width == 0) size = g.size();
     else if (g.size() != size) {
       fprintf(stderr, "%s: %s: %dx%d, but the first image is %dx%d: one camera, one image size\n", prog, name, g.cols, g.rows,
@@ -862,8 +866,10 @@ int main(int argc, char **argv) {
   if (bad) return 2;
   if (speed) {
     double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    fprintf(stderr, "%s: %zu images (%dx%d) in %.2f s: %.2f images/s (decoding and detection, %s)\n", prog, images.size(),
-            size.width, size.height, sec, (double)images.size() / sec, spec_s);
+    // the decoding as the baseline of the same run: a ratio, not a time, compares machines
+    fprintf(stderr, "%s: %zu images (%dx%d) in %.2f s: %.2f images/s (decoding and detection, %s); decoding alone "
+            "%.2f images/s: detection takes %.1fx the decoding\n", prog, images.size(), size.width, size.height, sec,
+            (double)images.size() / sec, spec_s, (double)images.size() / decode_s, (sec - decode_s) / decode_s);
   }
   if (sp.kind == CHESSBOARD && !st.empty()) {
     bool ambiguous = false;
