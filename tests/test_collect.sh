@@ -30,15 +30,22 @@ if [ -f "$ic/cal_data.yaml" ]; then
     --pose-format ic-yaml --units m -o "$tmp/ic.acal"
   grep -q "images/2.png: dropped: " "$tmp/err" && ok ic-10x10-dropped-named "$(grep /2.png "$tmp/err")" || no ic-10x10-dropped-named "no reason for image 2"
   r=$($py "$here/compare_sessions.py" "$ic/session.acal" "$tmp/ic.acal" 0.1)
-  # same ids everywhere (no extra ids, every found id within 0.25 px), and the
-  # share of centres within 0.1 px of OpenCV's SimpleBlobDetector's
+  # same ids everywhere (no extra ids, every found id within 0.3 px of the
+  # reference's: OpenCV's SimpleBlobDetector's centres, another estimator, not
+  # the truth), and most centres within 0.1 px of it
   if $py - "$r" <<'PY'
 import re, sys
 m = re.search(r"same id found (\d+) \(([\d.]+)%\); of those within 0.1 px: (\d+) \(([\d.]+)%\); largest distance ([\d.]+) px; ids the reference does not have: (\d+)", sys.argv[1])
 found, pfound, close, pclose, worst, extra = m.groups()
-sys.exit(0 if int(found) >= 1400 and float(pclose) >= 98.5 and float(worst) <= 0.25 and int(extra) == 0 else 1)
+sys.exit(0 if int(found) >= 1400 and float(pclose) >= 96 and float(worst) <= 0.3 and int(extra) == 0 else 1)
 PY
   then ok ic-10x10-observations "$r"; else no ic-10x10-observations "$r"; fi
+  # and they fit the known grid better than the reference's: the rms of a
+  # target-based calibration on them below 0.97 times that on the reference's
+  # (0.946 with the centres refined over 9 grey levels, 1.008 with the
+  # detector's one-level ellipse centres)
+  if r=$($py "$here/grid_fit.py" "$ic/session.acal" "$tmp/ic.acal" 10x10 25.4 0.97); then ok ic-10x10-centres-fit-grid "$r"
+  else no ic-10x10-centres-fit-grid "$r"; fi
   # a flat board: the closed-form start refuses its coplanar translations by
   # name; the start from rotated stations calibrates it
   expect ic-10x10-coplanar-refused 1 "coplanar" "$bin/acal-calibrate" "$tmp/ic.acal"

@@ -54,7 +54,8 @@ static const char *usage =
   "                            tag t is point 5*t + k (with --tag-centres, its centre\n"
   "                            is k = 4)\n"
   "    circlegrid:COLSxROWS    ROS-Industrial modified circle grid: the big dot is\n"
-  "                            id (ROWS-1)*COLS (bottom left, ids read like a book)\n"
+  "                            id (ROWS-1)*COLS (bottom left, ids read like a book);\n"
+  "                            centres: ellipses fitted to the edge at 9 grey levels\n"
   "    dots                    unlabelled dark dots: numbered in the first image,\n"
   "                            followed by tracking (consecutive images must be close);\n"
   "                            an ambiguous correspondence drops the dot or the station\n"
@@ -129,6 +130,87 @@ static int find_blobs(const cv::Mat &g, acal_centre_method centre, std::vector<a
   if (s && s != ACAL_ERR_BLOB_LIMIT) { why = acal_strerror(s); return -1; }
   out.assign(blob_buf, blob_buf + n);
   return 0;
+}
+
+// ---- circle grid: the dots' centres, refined on the host ----
+// The centre of the ellipse through the dot's edge at several grey levels
+// between the dot and its background, averaged: on the small, foreshortened
+// dots of a steep view one level's edge has few crossings and follows the
+// shading, and the levels average both out (ic-10x10: the rms of a target-
+// based calibration on these centres 0.165 px, 0.176 px on the detector's
+// one-level ellipse centres, 0.174 px on OpenCV's SimpleBlobDetector's).
+static bool conic_centre(const std::vector<cv::Point2d> &p, cv::Point2d &c) {
+  cv::Point2d m(0, 0);
+  for (auto &q : p) m += q;
+  m *= 1.0 / (double)p.size();
+  double s = 0;
+  for (auto &q : p) s += (q - m).dot(q - m);
+  s = std::sqrt(s / (double)p.size());
+  if (!(s > 0)) return false;
+  // A x^2 + B x y + C y^2 + D x + E y = 1, normalised coordinates
+  cv::Matx<double, 5, 5> N = cv::Matx<double, 5, 5>::zeros();
+  cv::Matx<double, 5, 1> r = cv::Matx<double, 5, 1>::zeros();
+  for (auto &q : p) {
+    double x = (q.x - m.x) / s, y = (q.y - m.y) / s;
+    cv::Matx<double, 5, 1> a(x * x, x * y, y * y, x, y);
+    N += a * a.t();
+    r += a;
+  }
+  cv::Matx<double, 5, 1> k;
+  if (!cv::solve(N, r, k, cv::DECOMP_CHOLESKY)) return false;
+  double det = 4 * k(0) * k(2) - k(1) * k(1);
+  if (!(det > 0)) return false;
+  c.x = m.x + s * (k(1) * k(4) - 2 * k(2) * k(3)) / det;
+  c.y = m.y + s * (k(1) * k(3) - 2 * k(0) * k(4)) / det;
+  return true;
+}
+
+// nlev levels from lo to hi of the contrast; false (centre kept) where the
+// window leaves the image or too few crossings fit.
+static bool refine_dot(const cv::Mat &g, cv::Point2d c0, double rad, int nlev, double lo, double hi, cv::Point2d &out) {
+  int x0 = (int)std::floor(c0.x - rad), y0 = (int)std::floor(c0.y - rad), x1 = (int)std::ceil(c0.x + rad),
+      y1 = (int)std::ceil(c0.y + rad);
+  if (x0 < 0 || y0 < 0 || x1 >= g.cols || y1 >= g.rows || rad < 2) return false;
+  std::vector<double> ring, all;
+  for (int y = y0; y <= y1; y++)
+    for (int x = x0; x <= x1; x++) {
+      double p = g.at<uint8_t>(y, x), d = std::hypot(x - c0.x, y - c0.y);
+      all.push_back(p);
+      if (d > rad - 1.5) ring.push_back(p);
+    }
+  std::nth_element(ring.begin(), ring.begin() + ring.size() / 2, ring.end());
+  double bg = ring[ring.size() / 2];
+  std::sort(all.begin(), all.end());
+  size_t nd = std::max<size_t>(3, all.size() / 16);
+  double fg = 0;
+  for (size_t k = 0; k < nd; k++) fg += all[k] / (double)nd;
+  double C = bg - fg;
+  if (!(C > 0)) return false;
+  cv::Point2d sum(0, 0);
+  int used = 0;
+  std::vector<cv::Point2d> e;
+  for (int l = 0; l < nlev; l++) {
+    double t = fg + C * (nlev == 1 ? 0.5 : lo + (hi - lo) * l / (nlev - 1));
+    e.clear();
+    for (int y = y0; y <= y1; y++)
+      for (int x = x0; x <= x1; x++) {
+        double a = g.at<uint8_t>(y, x);
+        for (int dir = 0; dir < 2; dir++) {
+          int xb = x + (dir == 0), yb = y + (dir == 1);
+          if (xb > x1 || yb > y1) continue;
+          double b = g.at<uint8_t>(yb, xb);
+          if ((a < t) == (b < t) || a == b) continue;
+          double f = (a - t) / (a - b);
+          cv::Point2d q(x + f * (xb - x), y + f * (yb - y));
+          if (std::hypot(q.x - c0.x, q.y - c0.y) < rad - 0.5) e.push_back(q);
+        }
+      }
+    cv::Point2d c;
+    if (e.size() >= 8 && conic_centre(e, c)) { sum += c; used++; }
+  }
+  if (!used) return false;
+  out = sum * (1.0 / used);
+  return true;
 }
 
 // ---- circle grid (ROS-Industrial modified circle grid) ----
@@ -219,6 +301,19 @@ static int find_circlegrid(const Spec &sp, const cv::Mat &g, std::vector<Pt> &pt
         src(r, cc, &a, &d);
         pts.push_back({r * C + cc, (double)at(a, d).u, (double)at(a, d).v});
       }
+    // the centres refined (refine_dot): the window holds the dot's edge (the
+    // big one's too) and stops short of the neighbours' (about 0.75 spacing away)
+    std::vector<Pt> q = pts;
+    for (size_t k = 0; k < q.size(); k++) {
+      double nn = 1e30;
+      for (size_t m = 0; m < pts.size(); m++) if (m != k) nn = std::min(nn, std::hypot(pts[m].u - pts[k].u, pts[m].v - pts[k].v));
+      int a, d;
+      src(q[k].id / C, q[k].id % C, &a, &d);
+      double rad = std::min(0.7 * nn, std::max(0.5 * nn, (double)at(a, d).a + 2));
+      cv::Point2d c;
+      if (refine_dot(g, cv::Point2d(q[k].u, q[k].v), rad, 9, 0.1, 0.9, c)) { q[k].u = c.x; q[k].v = c.y; }
+    }
+    pts = q;
     return 0;
   }
   why = "the grid's labelling could not be made right-handed with the big dot at the bottom left";
