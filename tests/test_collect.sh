@@ -120,6 +120,15 @@ if "$bin/acal-render" --out-dir "$di/frames" --seed 1 --points 30 --distortion M
   # every dot found has its true id (min-found: discs whose images overlap are not blobs)
   if r=$($py "$here/collect_truth.py" "$di/frames/centres.txt" "$di/frames.acal" --min-found 0.6); then ok dots-init-ids "$r"
   else no dots-init-ids "$r"; fi
+  # eye-to-hand: dots on the flange, the camera fixed; discs whose images
+  # merge into one blob that passes as a disc are refused by name
+  mkdir -p "$di/e2h"
+  "$bin/acal-render" --out-dir "$di/e2h" --mount eye-to-hand --seed 4 --points 30 --session "$di/e2h.acal" --poses "$di/e2h.txt" >/dev/null 2>&1
+  "$bin/acal-calibrate" "$di/e2h.acal" -o "$di/e2h.json" >/dev/null 2>&1
+  expect dots-init-eye-to-hand 0 "merged into one blob" "$bin/acal-collect" --features dots --mount eye-to-hand --init "$di/e2h.json" \
+    --poses "$di/e2h.txt" --pose-format xyz-qwxyz --units mm -o "$di/e2h-frames.acal" "$di"/e2h/station_*.pgm
+  if r=$($py "$here/collect_truth.py" "$di/e2h/centres.txt" "$di/e2h-frames.acal" --min-found 0.15); then ok dots-init-eye-to-hand-ids "$r"
+  else no dots-init-eye-to-hand-ids "$r"; fi
   mkdir -p "$di/other"
   "$bin/acal-render" --out-dir "$di/other" --seed 2 --points 30 --distortion M2 --session "$di/other.acal" >/dev/null 2>&1
   "$bin/acal-calibrate" "$di/other.acal" -o "$di/other.json" >/dev/null 2>&1

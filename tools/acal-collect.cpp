@@ -655,21 +655,36 @@ static DotMatch match_dots(const char *name, const std::vector<acal_blob> &b, co
   acal_tracker_relocate(&trk, b.data(), (int)b.size(), (const acal_real(*)[2])r.data());
   DotMatch m;
   double su = 0, sv = 0;
-  int sought = 0;
+  int sought = 0, nok = 0;
+  for (size_t i = 0; i < ref.size(); i++)
+    if (std::isfinite(ref[i].x) && trk.track[i].state == ACAL_TRACK_OK) {
+      su += trk.track[i].blob.u - ref[i].x;
+      sv += trk.track[i].blob.v - ref[i].y;
+      nok++;
+    }
+  if (nok) { su /= nok; sv /= nok; }
+  // Two discs closer than their size merge into one blob that can pass as a
+  // disc: a dot that another prediction falls on (within its semi-major axis
+  // plus the gate) may hold both points, and is no one's.
+  std::vector<int> merged(ref.size(), -1);
+  for (size_t i = 0; i < ref.size(); i++) {
+    const acal_track &t = trk.track[i];
+    if (!std::isfinite(ref[i].x) || t.state != ACAL_TRACK_OK) continue;
+    for (size_t j = 0; j < ref.size() && merged[i] < 0; j++)
+      if (j != i && std::isfinite(ref[j].x) && std::hypot(ref[j].x + su - t.blob.u, ref[j].y + sv - t.blob.v) < t.blob.a + gate)
+        merged[i] = (int)j;
+  }
   for (size_t i = 0; i < ref.size(); i++) {
     if (!std::isfinite(ref[i].x)) continue;
     sought++;
     const acal_track &t = trk.track[i];
     if (t.state == ACAL_TRACK_LOST) m.lost++;
-    else if (t.state == ACAL_TRACK_AMBIGUOUS) m.amb++;
+    else if (t.state == ACAL_TRACK_AMBIGUOUS || merged[i] >= 0) m.amb++;
     else {
       pts.push_back({(int)i, (double)t.blob.u, (double)t.blob.v});
-      su += t.blob.u - ref[i].x;
-      sv += t.blob.v - ref[i].y;
       m.ok++;
     }
   }
-  if (m.ok) { su /= m.ok; sv /= m.ok; }
   for (auto &p : pts) m.rms += std::pow(p.u - ref[p.id].x - su, 2) + std::pow(p.v - ref[p.id].y - sv, 2);
   m.rms = m.ok ? std::sqrt(m.rms / m.ok) : 0;
   for (auto &q : ref) {
@@ -690,11 +705,17 @@ static DotMatch match_dots(const char *name, const std::vector<acal_blob> &b, co
   int told = 0;
   const int most = 6;
   for (size_t i = 0; i < ref.size(); i++) {
-    if (!std::isfinite(ref[i].x) || trk.track[i].state != ACAL_TRACK_AMBIGUOUS) continue;
+    if (!std::isfinite(ref[i].x) || (trk.track[i].state != ACAL_TRACK_AMBIGUOUS && merged[i] < 0)) continue;
     if (told++ >= most) continue;
     auto w = within(i);
     char msg[400];
-    if (w.size() >= 2) {
+    if (merged[i] >= 0) {
+      const acal_blob &bl = trk.track[i].blob;
+      int j = merged[i];
+      snprintf(msg, sizeof msg, "its dot (%.1f px away, semi-axes %.1f x %.1f px) also covers point %d's prediction "
+               "(%.1f px from the dot's centre): two discs merged into one blob", std::hypot(bl.u - ref[i].x - su, bl.v - ref[i].y - sv),
+               (double)bl.a, (double)bl.b, j, std::hypot(ref[j].x + su - bl.u, ref[j].y + sv - bl.v));
+    } else if (w.size() >= 2) {
       std::string at;
       for (size_t k = 0; k < w.size() && k < 4; k++) at += (k ? ", " : "") + cv::format("%.1f", w[k].first);
       snprintf(msg, sizeof msg, "%zu dots within the %.1f px gate of its prediction (at %s px)", w.size(), gate, at.c_str());
