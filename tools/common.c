@@ -374,19 +374,27 @@ static int jparam(const jv *o, int k, acal_real *out) {
   return 0;
 }
 
-int tool_read_result_file(const char *path, acal_result *r, tool_result_file *info) {
-  memset(info, 0, sizeof *info);
+/* The whole of a (result) file, NUL-terminated, malloc'ed; NULL with a
+ * message on stderr. */
+static char *read_text_file(const char *path) {
   FILE *f = fopen(path, "rb");
-  if (!f) { fprintf(stderr, "%s: %s\n", path, strerror(errno)); return -1; }
+  if (!f) { fprintf(stderr, "%s: %s\n", path, strerror(errno)); return NULL; }
   fseek(f, 0, SEEK_END);
   long n = ftell(f);
   fseek(f, 0, SEEK_SET);
-  if (n < 0 || n > (64L << 20)) { fprintf(stderr, "%s: unreadable or too large\n", path); fclose(f); return -1; }
+  if (n < 0 || n > (64L << 20)) { fprintf(stderr, "%s: unreadable or too large\n", path); fclose(f); return NULL; }
   char *buf = malloc((size_t)n + 1);
-  if (!buf) { fclose(f); return -1; }
+  if (!buf) { fclose(f); return NULL; }
   size_t got = fread(buf, 1, (size_t)n, f);
   fclose(f);
   buf[got] = 0;
+  return buf;
+}
+
+int tool_read_result_file(const char *path, acal_result *r, tool_result_file *info) {
+  memset(info, 0, sizeof *info);
+  char *buf = read_text_file(path);
+  if (!buf) return -1;
   jp p = {buf, NULL};
   jv *root = jvalue(&p, 0);
   int rc = -1;
@@ -477,17 +485,8 @@ int tool_read_result_file(const char *path, acal_result *r, tool_result_file *in
 
 int tool_read_result_user_points(const char *path, acal_real (*X)[3], int max, int *n) {
   *n = 0;
-  FILE *f = fopen(path, "rb");
-  if (!f) { fprintf(stderr, "%s: %s\n", path, strerror(errno)); return -1; }
-  fseek(f, 0, SEEK_END);
-  long sz = ftell(f);
-  fseek(f, 0, SEEK_SET);
-  if (sz < 0 || sz > (64L << 20)) { fprintf(stderr, "%s: unreadable or too large\n", path); fclose(f); return -1; }
-  char *buf = malloc((size_t)sz + 1);
-  if (!buf) { fclose(f); return -1; }
-  size_t got = fread(buf, 1, (size_t)sz, f);
-  fclose(f);
-  buf[got] = 0;
+  char *buf = read_text_file(path);
+  if (!buf) return -1;
   jp p = {buf, NULL};
   jv *root = jvalue(&p, 0);
   const char *what = p.err ? p.err : "not a JSON object";
