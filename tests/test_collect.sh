@@ -30,15 +30,22 @@ if [ -f "$ic/cal_data.yaml" ]; then
     --pose-format ic-yaml --units m -o "$tmp/ic.acal"
   grep -q "images/2.png: dropped: " "$tmp/err" && ok ic-10x10-dropped-named "$(grep /2.png "$tmp/err")" || no ic-10x10-dropped-named "no reason for image 2"
   r=$($py "$here/compare_sessions.py" "$ic/session.acal" "$tmp/ic.acal" 0.1)
-  # same ids everywhere (no extra ids, every found id within 0.25 px), and the
-  # share of centres within 0.1 px of OpenCV's SimpleBlobDetector's
+  # same ids everywhere (no extra ids, every found id within 0.3 px of the
+  # reference's: OpenCV's SimpleBlobDetector's centres, another estimator, not
+  # the truth), and most centres within 0.1 px of it
   if $py - "$r" <<'PY'
 import re, sys
 m = re.search(r"same id found (\d+) \(([\d.]+)%\); of those within 0.1 px: (\d+) \(([\d.]+)%\); largest distance ([\d.]+) px; ids the reference does not have: (\d+)", sys.argv[1])
 found, pfound, close, pclose, worst, extra = m.groups()
-sys.exit(0 if int(found) >= 1400 and float(pclose) >= 98.5 and float(worst) <= 0.25 and int(extra) == 0 else 1)
+sys.exit(0 if int(found) >= 1400 and float(pclose) >= 96 and float(worst) <= 0.3 and int(extra) == 0 else 1)
 PY
   then ok ic-10x10-observations "$r"; else no ic-10x10-observations "$r"; fi
+  # and they fit the known grid better than the reference's: the rms of a
+  # target-based calibration on them below 0.97 times that on the reference's
+  # (0.946 with the centres refined over 9 grey levels, 1.008 with the
+  # detector's one-level ellipse centres)
+  if r=$($py "$here/grid_fit.py" "$ic/session.acal" "$tmp/ic.acal" 10x10 25.4 0.97); then ok ic-10x10-centres-fit-grid "$r"
+  else no ic-10x10-centres-fit-grid "$r"; fi
   # a flat board: the closed-form start refuses its coplanar translations by
   # name; the start from rotated stations calibrates it
   expect ic-10x10-coplanar-refused 1 "coplanar" "$bin/acal-calibrate" "$tmp/ic.acal"
@@ -68,10 +75,11 @@ else
 fi
 
 # ---- rendered recordings against the truth ----
+copts= # more acal-collect options for scene
 scene() { # name kind spec scene-options... (collect's --features is spec)
   name=$1 kind=$2 spec=$3; shift 3
   $py "$here/collect_scene.py" "$tmp/$name" "$kind" "$@" || { no "$name" "collect_scene.py failed"; return 1; }
-  "$bin/acal-collect" --features "$spec" --poses "$tmp/$name/poses.txt" --pose-format matrix --units m \
+  "$bin/acal-collect" --features "$spec" $copts --poses "$tmp/$name/poses.txt" --pose-format matrix --units m \
     -o "$tmp/$name.acal" "$tmp/$name"/*.png 2>"$tmp/$name.err" || { no "$name" "acal-collect exit $?: $(head -c 300 "$tmp/$name.err")"; return 1; }
 }
 truth() { # name options...
@@ -82,7 +90,13 @@ scene chessboard-9x6 chessboard:9x6 chessboard:9x6 --stations 8 --spin 360 --see
 # 8x6 looks the same turned by 180 degrees, 6x6 by 90: labelled by the robot's rotations
 scene chessboard-8x6-symmetric chessboard:8x6 chessboard:8x6 --stations 8 --spin 360 --seed 3 && truth chessboard-8x6-symmetric --board 8x6
 scene chessboard-6x6-square chessboard:6x6 chessboard:6x6 --stations 8 --spin 360 --seed 6 && truth chessboard-6x6-square --board 6x6
+copts=--tag-centres
 scene apriltag apriltag apriltag:tag36h11 --stations 6 --spin 360 && truth apriltag
+copts=
+# without --tag-centres: the corners alone (k = 0..3)
+scene apriltag-corners apriltag apriltag:tag36h11 --stations 6 --spin 360 && truth apriltag-corners --min-found 0.8 &&
+  if awk '$1 == "obs" && $3 % 5 == 4 {bad = 1} END {exit bad}' "$tmp/apriltag-corners.acal"; then ok apriltag-no-centres
+  else no apriltag-no-centres "a centre (id 5t+4) without --tag-centres"; fi
 scene dots-close dots dots --stations 8 --step 6 && truth dots-close --ids-from-first
 # far-apart images of unlabelled dots: refused, not guessed
 scene dots-far dots dots --stations 5 --seed 1
@@ -91,16 +105,63 @@ if grep -q "too far from the previous image to tell which dot is which, not gues
   ok dots-far-refused "$r"
 else no dots-far-refused "$(head -c 300 "$tmp/dots-far.err") $r"; fi
 
+# unlabelled dots in the simulated cell (acal-render), ids from an earlier
+# calibration (--init: points_base projected with each image's pose): the
+# simulated truth's ids; discs whose images merge, a wide gate and another
+# cell's calibration are refused by name
+di=$tmp/dots-init
+mkdir -p "$di/frames"
+if "$bin/acal-render" --out-dir "$di/frames" --seed 1 --points 30 --distortion M2 --session "$di/exact.acal" --poses "$di/poses.txt" \
+     2>"$tmp/err" && "$bin/acal-calibrate" "$di/exact.acal" -o "$di/init.json" >/dev/null 2>>"$tmp/err"; then
+  dc() { "$bin/acal-collect" --features dots --poses "$di/poses.txt" --pose-format xyz-qwxyz --units mm "$@"; }
+  expect dots-init-collect 0 "49 of 49 images used" dc --init "$di/init.json" -o "$di/frames.acal" "$di"/frames/station_*.pgm
+  grep -q "point [0-9]* not matched: its one dot within the .* px gate (.* px) is also within the gate of point [0-9]*'s prediction (.* px): two predictions share one dot" "$tmp/err" &&
+    ok dots-init-shared-dot-named "$(grep -m1 'share one dot' "$tmp/err")" || no dots-init-shared-dot-named "no message for the merged discs"
+  # every dot found has its true id (min-found: discs whose images overlap are not blobs)
+  if r=$($py "$here/collect_truth.py" "$di/frames/centres.txt" "$di/frames.acal" --min-found 0.6); then ok dots-init-ids "$r"
+  else no dots-init-ids "$r"; fi
+  # eye-to-hand: dots on the flange, the camera fixed; discs whose images
+  # merge into one blob that passes as a disc are refused by name
+  mkdir -p "$di/e2h"
+  "$bin/acal-render" --out-dir "$di/e2h" --mount eye-to-hand --seed 4 --points 30 --session "$di/e2h.acal" --poses "$di/e2h.txt" >/dev/null 2>&1
+  "$bin/acal-calibrate" "$di/e2h.acal" -o "$di/e2h.json" >/dev/null 2>&1
+  expect dots-init-eye-to-hand 0 "merged into one blob" "$bin/acal-collect" --features dots --mount eye-to-hand --init "$di/e2h.json" \
+    --poses "$di/e2h.txt" --pose-format xyz-qwxyz --units mm -o "$di/e2h-frames.acal" "$di"/e2h/station_*.pgm
+  if r=$($py "$here/collect_truth.py" "$di/e2h/centres.txt" "$di/e2h-frames.acal" --min-found 0.15); then ok dots-init-eye-to-hand-ids "$r"
+  else no dots-init-eye-to-hand-ids "$r"; fi
+  mkdir -p "$di/other"
+  "$bin/acal-render" --out-dir "$di/other" --seed 2 --points 30 --distortion M2 --session "$di/other.acal" >/dev/null 2>&1
+  "$bin/acal-calibrate" "$di/other.acal" -o "$di/other.json" >/dev/null 2>&1
+  expect dots-init-wrong-refused 1 "the prediction of --init does not fit this image" dc --init "$di/other.json" -o "$di/w.acal" "$di"/frames/station_*.pgm
+  expect dots-init-wide-gate-refused 1 "station_000.pgm: point 0 not matched: [0-9] dots within the 60.0 px gate of its prediction (at [0-9.]*, [0-9.]*" \
+    dc --init "$di/init.json" --gate 60 -o "$di/w.acal" "$di"/frames/station_*.pgm
+  grep -q "dots closer together than the 60.0 px gate" "$tmp/err" && ok dots-init-wide-gate-station || no dots-init-wide-gate-station "$(tail -2 "$tmp/err")"
+  expect dots-track-wide-gate 2 "station_000.pgm: --gate 30.0 px is more than half the .* px between dots [0-9]* and [0-9]*" \
+    dc --gate 30 -o "$di/w.acal" "$di"/frames/station_*.pgm
+  echo '{"camera": {"fx": 500,' > "$tmp/broken.json"
+  expect dots-init-malformed 2 "init .*broken.json: not a usable calibration result" dc --init "$tmp/broken.json" "$di"/frames/station_*.pgm
+  $py -c "import json; r = json.load(open('$di/init.json')); del r['points_base']; json.dump(r, open('$tmp/nobase.json', 'w'))"
+  expect dots-init-no-points-base 2 'no "points_base"' dc --init "$tmp/nobase.json" "$di"/frames/station_*.pgm
+  expect dots-init-mount-mismatch 2 "is an eye-in-hand result, but --mount is eye-to-hand" dc --init "$di/init.json" --mount eye-to-hand "$di"/frames/station_*.pgm
+  expect init-needs-dots 2 "init is for --features dots" "$bin/acal-collect" --features chessboard:9x6 --init "$di/init.json" \
+    --poses "$di/poses.txt" --pose-format xyz-qwxyz --units mm "$di"/frames/station_*.pgm
+else
+  no dots-init "acal-render or acal-calibrate failed: $(head -c 300 "$tmp/err")"
+fi
+
 # AprilTags scattered in the simulated cell (acal-render --apriltag), through the
 # frames and acal-collect, calibrate as accurately as exact projections with
-# 0.1 px noise (the ratio of the errors against the truth at most 1.2)
+# 0.1 px noise (the ratio of the errors against the truth at most 1.2 for every
+# camera, hand-eye and point coordinate); the corners only, in both (the
+# centres, by the corners' homography, are no points of their own)
 fail=0
 mkdir -p "$tmp/tags"
 for s in $(seq 1 "${TAG_SEEDS:-3}"); do
   mkdir -p "$tmp/tags$s"
   "$bin/acal-render" --out-dir "$tmp/tags$s" --apriltag tag36h11 --seed "$s" --distortion M2 --robot-noise-t 0 --robot-noise-r 0 \
-    --truth "$tmp/tags/truth-$s.json" --session "$tmp/tags-exact-$s.acal" --poses "$tmp/tags-poses-$s.txt" 2>"$tmp/err" ||
+    --truth "$tmp/tags/truth-$s.json" --session "$tmp/tags-all-$s.acal" --poses "$tmp/tags-poses-$s.txt" 2>"$tmp/err" ||
     { no apriltag-render "$(cat "$tmp/err")"; fail=1; break; }
+  awk '$1 == "obs" && $3 % 5 == 4 {next} {print}' "$tmp/tags-all-$s.acal" > "$tmp/tags-exact-$s.acal"
   "$bin/acal-collect" --features apriltag:tag36h11 --poses "$tmp/tags-poses-$s.txt" --pose-format xyz-qwxyz --units mm \
     -o "$tmp/tags-frames-$s.acal" "$tmp/tags$s"/station_*.pgm 2>"$tmp/err" || { no apriltag-collect "$(tail -3 "$tmp/err")"; fail=1; break; }
   for kind in frames exact; do
