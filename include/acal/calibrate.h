@@ -214,11 +214,21 @@ typedef struct acal_workspace {
   /* acal_covariance_station_robust(): the observations it used grouped by
    * station (station s: obs_order[station_start[s] .. station_start[s + 1])),
    * and their number of stations, the clusters (the Wald test's G) */
-  acal_obs_index obs_order[ACAL_MAX_OBS];
-  acal_obs_index station_start[ACAL_MAX_STATIONS + 1];
   int32_t num_clusters;
 #if ACAL_ROTATED_START
-  acal_start_work start;                            /* the rotated start's scratch */
+  /* The index by station lives only within acal_covariance_station_robust()
+   * and the rotated start's scratch only within acal_start_rotated(): they
+   * share their memory (4.5 KiB less RAM in the firmware build). */
+  union {
+    struct {
+      acal_obs_index obs_order[ACAL_MAX_OBS];
+      acal_obs_index station_start[ACAL_MAX_STATIONS + 1];
+    };
+    acal_start_work start;                          /* the rotated start's scratch */
+  };
+#else
+  acal_obs_index obs_order[ACAL_MAX_OBS];
+  acal_obs_index station_start[ACAL_MAX_STATIONS + 1];
 #endif
 } acal_workspace;
 
