@@ -8,14 +8,14 @@
 /* log Gamma(x), x > 0: Lanczos (g = 7, n = 9), about 15 digits; own code so
  * that no libm global (signgam) is touched. */
 static acal_real log_gamma(acal_real x) {
-  static const double c[9] = {0.99999999999980993, 676.5203681218851, -1259.1392167224028,
-                              771.32342877765313, -176.61502916214059, 12.507343278686905,
-                              -0.13857109526572012, 9.9843695780195716e-6, 1.5056327351493116e-7};
+  static const acal_real c[9] = {R_C(0.99999999999980993), R_C(676.5203681218851), R_C(-1259.1392167224028),
+                                 R_C(771.32342877765313), R_C(-176.61502916214059), R_C(12.507343278686905),
+                                 R_C(-0.13857109526572012), R_C(9.9843695780195716e-6), R_C(1.5056327351493116e-7)};
   if (x < R_C(0.5)) /* reflection */
     return R_LOG(ACAL_PI / R_FABS(R_SIN(ACAL_PI * x))) - log_gamma(1 - x);
   x -= 1;
-  acal_real s = (acal_real)c[0], t = x + R_C(7.5);
-  for (int k = 1; k < 9; k++) s += (acal_real)c[k] / (x + (acal_real)k);
+  acal_real s = c[0], t = x + R_C(7.5);
+  for (int k = 1; k < 9; k++) s += c[k] / (x + (acal_real)k);
   return R_C(0.91893853320467274) + (x + R_C(0.5)) * R_LOG(t) - t + R_LOG(s);
 }
 
