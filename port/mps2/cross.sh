@@ -12,6 +12,9 @@ LIMITS="-DACAL_MAX_POINTS=16 -DACAL_MAX_STATIONS=256 -DACAL_MAX_OBS=2048"
 command -v "$CC" >/dev/null || { echo "cross: $CC not found (Debian: gcc-arm-none-eabi libnewlib-arm-none-eabi; make deps-cross)" >&2; exit 1; }
 M4F="-mcpu=cortex-m4 -mfpu=fpv4-sp-d16 -mfloat-abi=hard -mthumb -DACAL_REAL_FLOAT=1 -Wdouble-promotion"
 M7="-mcpu=cortex-m7 -mfpu=fpv5-d16 -mfloat-abi=hard -mthumb"
+# The library never reads errno: without it sqrt is the FPU's instruction
+# alone (the same correctly rounded result) instead of a call with a branch.
+FW="-fno-math-errno"
 status=0
 report=$out/report.txt
 mkdir -p "$out"
@@ -25,7 +28,7 @@ for cfg in m4f-float-Os m4f-float-O2 m7-double-Os m7-double-O2 m4f-float-Os-clos
   d=$out/$cfg
   rm -rf "$d"; mkdir -p "$d"
   for f in lib/*.c; do
-    "$CC" $arch $opt -std=c11 -Wall -Wextra -Werror -ffunction-sections -fdata-sections -fstack-usage \
+    "$CC" $arch $opt $FW -std=c11 -Wall -Wextra -Werror -ffunction-sections -fdata-sections -fstack-usage \
       -Iinclude $lim -c "$f" -o "$d/$(basename "$f" .c).o"
   done
   arm-none-eabi-ar rcs "$d/libactivecal.a" "$d"/*.o
@@ -33,11 +36,17 @@ for cfg in m4f-float-Os m4f-float-O2 m7-double-Os m7-double-O2 m4f-float-Os-clos
   printf '#include "acal/acal.h"\nacal_problem p; acal_workspace w; acal_result r;\n' > "$d/ram.c"
   "$CC" $arch $opt -std=c11 -Iinclude $lim -fno-common -c "$d/ram.c" -o "$d/ram.obj"
   ram=$(arm-none-eabi-size "$d/ram.obj" | awk 'NR == 2 {print $2 + $3}')
+  # the whole archive linked with what it needs of libm, libc (string
+  # functions) and libgcc: what a firmware using every function pays
+  "$CC" $arch -nostartfiles --specs=nano.specs -Wl,-e,0 -Wl,--whole-archive "$d/libactivecal.a" -Wl,--no-whole-archive \
+    -lm -Wl,-Map,"$d/whole.map" -o "$d/whole.elf"
+  linked=$(arm-none-eabi-size "$d/whole.elf" | awk 'NR == 2 {print $1 + $2}')
   {
     echo "== $cfg ($CC $opt,$(echo "$lim" | sed "s/-D/ /g"))"
     arm-none-eabi-size "$d"/*.o | awk 'NR == 1 {printf "%-16s %8s %8s %8s\n", "object", "text", "data", "bss"; next}
       {n = $6; sub(".*/", "", n); printf "%-16s %8d %8d %8d\n", n, $1, $2, $3; t += $1; dd += $2; b += $3}
       END {printf "%-16s %8d %8d %8d   (flash %d bytes = %.1f KiB)\n", "total", t, dd, b, t + dd, (t + dd) / 1024}'
+    echo "linked with libm, libc's string functions and libgcc: $linked bytes ($(echo "$linked" | awk '{printf "%.1f", $1/1024}') KiB)"
     echo "static RAM for acal_problem + acal_workspace + acal_result: $ram bytes ($(echo "$ram" | awk '{printf "%.1f", $1/1024}') KiB)"
     echo "largest stack frames (-fstack-usage):"
     cat "$d"/*.su | sort -t'	' -k2 -n -r | head -5 | awk -F'\t' '{n = $1; sub(".*/", "", n); printf "  %6d  %s\n", $2, n}'
@@ -49,12 +58,20 @@ for cfg in m4f-float-Os m4f-float-O2 m7-double-Os m7-double-O2 m4f-float-Os-clos
   echo "external symbols: $(echo $ext)" >> "$report"
   if [ -n "$extra" ]; then echo "FAIL $cfg: the library needs $(echo $extra)" >> "$report"; status=1; fi
   flash=$(arm-none-eabi-size "$d"/*.o | awk 'NR > 1 {t += $1 + $2} END {print t}')
-  if [ "$cfg" = m4f-float-Os-closed ]; then
-    if [ "$flash" -gt 49152 ]; then echo "FAIL budget: flash $flash > 49152" >> "$report"; status=1; fi
-    if [ "$ram" -gt 65536 ]; then echo "FAIL budget: static RAM $ram > 65536" >> "$report"; status=1; fi
-    echo "budget (M4F float -Os, the procedure's firmware without the rotated start): flash $flash <= 49152, static RAM $ram <= 65536; the whole library: flash $full_flash, static RAM $full_ram" >> "$report"
-  fi
-  [ "$cfg" = m4f-float-Os ] && full_flash=$flash full_ram=$ram
+  # the budget: M4F float -Os, flash 48 KiB, static RAM 64 KiB
+  case $cfg in
+    m4f-float-Os-closed)
+      if [ "$flash" -gt 49152 ]; then echo "FAIL budget $cfg: flash $flash > 49152" >> "$report"; status=1; fi
+      if [ "$ram" -gt 65536 ]; then echo "FAIL budget $cfg: static RAM $ram > 65536" >> "$report"; status=1; fi
+      echo "budget $cfg (the procedure's firmware without the rotated start): flash $flash <= 49152 ($((49152 - flash)) to spare), static RAM $ram <= 65536 ($((65536 - ram)) to spare)" >> "$report";;
+    m4f-float-Os)
+      # the whole library: RAM is checked; its flash is over the budget (see
+      # docs/firmware.md) and reported with the excess until it fits
+      if [ "$ram" -gt 65536 ]; then echo "FAIL budget $cfg: static RAM $ram > 65536" >> "$report"; status=1; fi
+      if [ "$flash" -gt 49152 ]; then fl="flash $flash > 49152, OVER the budget by $((flash - 49152))"
+      else fl="flash $flash <= 49152 ($((49152 - flash)) to spare)"; fi
+      echo "budget $cfg (the whole library): $fl; static RAM $ram <= 65536 ($((65536 - ram)) to spare)" >> "$report";;
+  esac
   echo >> "$report"
 done
 cat "$report"
