@@ -71,9 +71,10 @@ run "poses" sh tests/test_poses.sh build/bin
 run "collect" sh tests/test_collect.sh build/bin
 run "realframes" sh tests/test_realframes.sh build/bin
 if out=$(sh port/mps2/cross.sh build-cross 2>&1); then
-  echo "PASS cross/build-and-budget: $(printf '%s\n' "$out" | grep '^budget')"; pass=$((pass + 1))
+  echo "PASS cross/build-and-budget: $(printf '%s\n' "$out" | grep '^budget' | paste -sd ';' -)"; pass=$((pass + 1))
 else
-  printf '%s\n' "$out" | tail -20; echo "FAIL cross/build-and-budget"; fail=$((fail + 1))
+  printf '%s\n' "$out" | tail -20
+  echo "FAIL cross/build-and-budget: $(printf '%s\n' "$out" | grep '^FAIL' | sed 's/^FAIL //' | paste -sd ';' -)"; fail=$((fail + 1))
 fi
 run "firmware" sh port/mps2/firmware-test.sh build-cross
 run "lint" sh tests/test_lint.sh

@@ -16,6 +16,8 @@ M7="-mcpu=cortex-m7 -mfpu=fpv5-d16 -mfloat-abi=hard -mthumb"
 # alone (the same correctly rounded result) instead of a call with a branch.
 FW="-fno-math-errno"
 status=0
+# "what N <= LIMIT (M to spare)" or "what N > LIMIT, OVER the budget by M"
+against() { if [ "$2" -gt "$3" ]; then echo "$1 $2 > $3, OVER the budget by $(($2 - $3))"; else echo "$1 $2 <= $3 ($(($3 - $2)) to spare)"; fi; }
 report=$out/report.txt
 mkdir -p "$out"
 : > "$report"
@@ -63,14 +65,12 @@ for cfg in m4f-float-Os m4f-float-O2 m7-double-Os m7-double-O2 m4f-float-Os-clos
     m4f-float-Os-closed)
       if [ "$flash" -gt 49152 ]; then echo "FAIL budget $cfg: flash $flash > 49152" >> "$report"; status=1; fi
       if [ "$ram" -gt 65536 ]; then echo "FAIL budget $cfg: static RAM $ram > 65536" >> "$report"; status=1; fi
-      echo "budget $cfg (the procedure's firmware without the rotated start): flash $flash <= 49152 ($((49152 - flash)) to spare), static RAM $ram <= 65536 ($((65536 - ram)) to spare)" >> "$report";;
+      echo "budget $cfg (the procedure's firmware without the rotated start): $(against flash "$flash" 49152); $(against "static RAM" "$ram" 65536)" >> "$report";;
     m4f-float-Os)
       # the whole library: RAM is checked; its flash is over the budget (see
       # docs/firmware.md) and reported with the excess until it fits
       if [ "$ram" -gt 65536 ]; then echo "FAIL budget $cfg: static RAM $ram > 65536" >> "$report"; status=1; fi
-      if [ "$flash" -gt 49152 ]; then fl="flash $flash > 49152, OVER the budget by $((flash - 49152))"
-      else fl="flash $flash <= 49152 ($((49152 - flash)) to spare)"; fi
-      echo "budget $cfg (the whole library): $fl; static RAM $ram <= 65536 ($((65536 - ram)) to spare)" >> "$report";;
+      echo "budget $cfg (the whole library): $(against flash "$flash" 49152); $(against "static RAM" "$ram" 65536)" >> "$report";;
   esac
   echo >> "$report"
 done
