@@ -49,3 +49,14 @@ acal_status acal_point_user_frame(const acal_problem *p, const acal_workspace *w
     }
   return ACAL_OK;
 }
+
+void acal_station_frame_mount(int32_t mount, const acal_real Rcg[9], const acal_real tcg[3], const acal_real R_bg0[9],
+                              const acal_real t_bg0[3], const acal_real R_bg[9], const acal_real t_bg[3],
+                              acal_station_frame *f) {
+  if (mount != ACAL_MOUNT_EYE_TO_HAND) { acal_station_frame_at(Rcg, tcg, R_bg0, t_bg0, R_bg, t_bg, f); return; }
+  /* the dual poses inv(T_bg) (acal_mount) */
+  acal_real R0[9], t0[3], Rj[9], tj[3];
+  acal_pose_invert(R_bg0, t_bg0, R0, t0);
+  acal_pose_invert(R_bg, t_bg, Rj, tj);
+  acal_station_frame_at(Rcg, tcg, R0, t0, Rj, tj, f);
+}

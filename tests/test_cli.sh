@@ -216,3 +216,24 @@ then echo "PASS cli/e2h-truth: $(cat "$tmp/e2hcmp")"; else echo "FAIL cli/e2h-tr
 t e2h-active 0 "$bin/acal-active" --mount eye-to-hand --points 12 --distortion M1 --noise 0.3 -o "$tmp/e2ha.json"
 has e2h-active-text "$tmp/out" "camera -> base error"
 has e2h-active-json "$tmp/e2ha.json" '"camera_base"'
+# acald's simulated static camera without the bus: rendered frames tracked
+# along the robot's path (acal-active --images, what acald --camera sim
+# runs), 5 points, 2 initial steps and 1 plan level as in make vmtest; camera
+# -> base against the truth within 5 sigma (floors 0.15 mm, 0.01 deg)
+t e2h-active-images 0 "$bin/acal-active" --mount eye-to-hand --points 5 --images --steps 2 --levels 1 -o "$tmp/e2hi.json"
+has e2h-active-images-tracked "$tmp/err" "frames rendered and tracked"
+t e2h-images-truth-sim 0 "$bin/acal-sim" --mount eye-to-hand --points 5 --truth "$tmp/e2hi-truth.json" -o /dev/null
+if /usr/bin/python3 - "$tmp/e2hi-truth.json" "$tmp/e2hi.json" > "$tmp/e2hicmp" 2>&1 <<'PY'
+import json, sys
+tr, r = (json.load(open(p)) for p in sys.argv[1:3])
+assert r['mount'] == 'eye-to-hand' and r['points_frame'] == 'gripper', 'mount keys'
+cb, ct, s = r['camera_base'], tr['camera_base'], r['sigma']
+e = [abs(a - b) for a, b in zip(cb['t'], ct['t'])]
+assert all(x <= max(5 * y, 0.15) and 0 < y <= 1 for x, y in zip(e, s['t'])), 't errors %s mm, sigmas %s' % (e, s['t'])
+d = [abs((a - b + 180) % 360 - 180) for a, b in zip(cb['rpy_deg'], ct['rpy_deg'])]
+assert all(x <= max(5 * y, 0.01) and 0 < y <= 0.1 for x, y in zip(d, s['rpy_deg'])), 'rpy errors %s deg, sigmas %s' % (d, s['rpy_deg'])
+assert r['rms_px'] < 0.5, 'rms %.3f px' % r['rms_px']
+print('camera -> base t errors %s mm (sigma %s), rpy %s deg (sigma %s)' % tuple(
+    ' '.join('%.3f' % v for v in x) for x in (e, s['t'], d, s['rpy_deg'])))
+PY
+then echo "PASS cli/e2h-active-images-truth: $(cat "$tmp/e2hicmp")"; else echo "FAIL cli/e2h-active-images-truth: $(tail -2 "$tmp/e2hicmp")"; fi

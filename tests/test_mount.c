@@ -181,12 +181,47 @@ static void test_real_eye_to_hand(void) {
          (double)R1.t_cg[1], (double)R1.t_cg[2], dt, n, mean, mx);
 }
 
+/* The view of a camera fixed in the cell of points fixed on the flange,
+ * computed directly (X_c = R_cb^T (R_bg X_g + t_bg - t_cb)), against the
+ * station frame acal_station_frame_mount() makes from the flange poses: what
+ * the simulated static-camera cells render (acal-sim, acal-robotsim, acald). */
+static void test_station_frame_mount(void) {
+  sim_config c;
+  sim_config_default(&c);
+  c.points = 6;
+  c.mount = ACAL_MOUNT_EYE_TO_HAND;
+  char err[200];
+  CHECK(sim_generate(&c, &P, &T, err, sizeof err) == 0, "sim: %s", err);
+  acal_real R0[9], t0[3];
+  sim_base_pose(R0, t0);
+  for (int j = 0; j < P.num_stations; j += 5) {
+    acal_real R[9], t[3];
+    if (acal_problem_pose(&P, j, R, t)) { CHECK(0, "pose %d", j); return; }
+    acal_station_frame f, g;
+    acal_station_frame_mount(ACAL_MOUNT_EYE_TO_HAND, T.R_cg, T.t_cg, R0, t0, R, t, &f);
+    for (int i = 0; i < c.points; i++) {
+      acal_real Xg[3], Xb[3], d[3], want[3], got[3];
+      CHECK(acal_point_user_frame(&P, NULL, &T, i, Xg, NULL) == ACAL_OK, "point %d in the flange frame", i);
+      acal_mat3_vec(R, Xg, Xb);
+      for (int k = 0; k < 3; k++) d[k] = Xb[k] + t[k] - T.t_cg[k];
+      acal_mat3_tvec(T.R_cg, d, want);
+      acal_mat3_vec(f.W, T.X[i], got);
+      for (int k = 0; k < 3; k++) CHECK(fabs((double)(got[k] + f.b[k] - want[k])) <= TOL(1e-9, 2e-3), "station %d point %d axis %d: %g, want %g", j, i, k, (double)(got[k] + f.b[k]), (double)want[k]);
+    }
+    /* eye-in-hand: acal_station_frame_at itself */
+    acal_station_frame_mount(ACAL_MOUNT_EYE_IN_HAND, T.R_cg, T.t_cg, R0, t0, R, t, &f);
+    acal_station_frame_at(T.R_cg, T.t_cg, R0, t0, R, t, &g);
+    CHECK(!memcmp(&f, &g, sizeof f), "eye-in-hand station %d: acal_station_frame_at's frame", j);
+  }
+}
+
 int main(int argc, char **argv) {
   static const test_case t[] = {
       {"mount_line", test_mount_line},
       {"dual_equivalence", test_dual_equivalence},
       {"user_frame_sigma", test_user_frame_sigma},
       {"real_eye_to_hand", test_real_eye_to_hand},
+      {"station_frame_mount", test_station_frame_mount},
   };
   return run_tests(ACAL_REAL_IS_FLOAT ? "mount-float" : "mount-double", t, (int)(sizeof t / sizeof t[0]), argc, argv);
 }

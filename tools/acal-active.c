@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "common.h"
+#include "render.h"
 #include "sim.h"
 
 static const char *usage =
@@ -23,9 +24,15 @@ static const char *usage =
   "  --seed N            (default 1)\n"
   "  --mount M           eye-in-hand (default) | eye-to-hand: acal-sim's static-camera\n"
   "                      cell; the initial rotations turn the gripper about the points\n"
+  "  --images            the camera's observations from rendered frames tracked\n"
+  "                      along the robot's path (acald's simulated camera: discs\n"
+  "                      of acal-render's look, the tracker), not the exact\n"
+  "                      projections plus --noise\n"
+  RENDER_OPTIONS_HELP
   "  --no-plan           stop after the initial calibration\n"
   "  --step-mm MM        initial translation step (default 15)\n"
   "  --step-deg DEG      initial rotation step (default 3)\n"
+  "  --steps K           initial steps along/about each axis (default 4: 49 stations)\n"
   "  --levels L          depth levels of the plan, 1..5 (default 5)\n"
   "  --gm-sigma          Gauss-Markov sigmas and the paper's F-test instead of\n"
   "                      the station-clustered sigmas and Wald test (default)\n"
@@ -38,6 +45,9 @@ static acal_problem scratch;
 static acal_result truth;
 
 static int mount;
+static sim_camera camera;
+static int images;
+static render_config rc;
 
 static void show(const char *what, const acal_result *r, int stations) {
   const acal_camera *c = &r->camera;
@@ -63,15 +73,19 @@ int main(int argc, char **argv) {
   sim_config_default(&c);
   acal_active_config cfg;
   acal_active_config_default(&cfg);
+  render_config_default(&rc);
   for (int k = 1; k < argc; k++) {
     const char *a = argv[k], *v = (k + 1 < argc) ? argv[k + 1] : NULL;
     if (!strcmp(a, "-h") || !strcmp(a, "--help")) { fputs(usage, stdout); return 0; }
 #define NEED() do { if (!v) { fprintf(stderr, "%s: %s needs a value (see --help)\n", prog, a); return 2; } k++; } while (0)
     if (strcmp(a, "--motions") && tool_sim_option(prog, argc, argv, &k, &c)) continue;
+    if (render_option(prog, argc, argv, &k, &rc)) continue;
     if (!strcmp(a, "--no-plan")) cfg.plan = 0;
+    else if (!strcmp(a, "--images")) images = 1;
     else if (!strcmp(a, "--gm-sigma")) cfg.options.station_robust_sigma = 0;
     else if (!strcmp(a, "--step-mm")) { NEED(); cfg.step_mm = (acal_real)tool_arg_double(prog, a, v); }
     else if (!strcmp(a, "--step-deg")) { NEED(); cfg.step_deg = (acal_real)tool_arg_double(prog, a, v); }
+    else if (!strcmp(a, "--steps")) { NEED(); cfg.steps = (int)tool_arg_long(prog, a, v, 1, 8); }
     else if (!strcmp(a, "--levels")) { NEED(); cfg.depth_levels = (int)tool_arg_long(prog, a, v, 1, 5); }
     else if (!strcmp(a, "-o") || !strcmp(a, "--out")) { NEED(); out = v; }
     else { fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a); return 2; }
@@ -79,8 +93,24 @@ int main(int argc, char **argv) {
   cfg.mount = mount = c.mount;
   char err[200];
   if (sim_generate(&c, &scratch, &truth, err, sizeof err)) { fprintf(stderr, "%s: %s\n", prog, err); return 2; }
+  if (images) {
+    if (c.width > ACAL_MAX_FRAME_WIDTH || c.height > ACAL_MAX_FRAME_HEIGHT) {
+      fprintf(stderr, "%s: --images: frames above %dx%d\n", prog, ACAL_MAX_FRAME_WIDTH, ACAL_MAX_FRAME_HEIGHT); return 2;
+    }
+    sim_camera_init(&camera, c.width, c.height, c.seed);
+    camera.step_px = 6; /* as acald's */
+    camera.rc = rc;
+    camera.about_points = camera.predict = c.mount == ACAL_MOUNT_EYE_TO_HAND;
+    c.observe = sim_camera_observe; /* after sim_generate: the camera starts at the procedure's station 0 */
+    c.observe_ctx = &camera;
+  }
   int initial_stations = 0;
-  if (sim_run_active(&c, &truth, &act, &cfg, &initial_stations, err, sizeof err)) { fprintf(stderr, "%s: %s\n", prog, err); return 1; }
+  if (sim_run_active(&c, &truth, &act, &cfg, &initial_stations, err, sizeof err)) {
+    fprintf(stderr, "%s: %s%s%s\n", prog, err, camera.err[0] ? ": " : "", camera.err); return 1;
+  }
+  if (images)
+    fprintf(stderr, "%s: %d frames rendered and tracked; track lost %d, ambiguous %d times at stations\n", prog, camera.frames,
+            camera.lost, camera.ambiguous);
   printf("acal-active (%s build): %d points, lens M%d, %.2f px noise; truth fx %.3f u0 %.3f\n",
          ACAL_REAL_IS_FLOAT ? "float" : "double", c.points, (int)c.model, c.noise_px, (double)truth.camera.fx, (double)truth.camera.u0);
   show("initial", &act.initial, initial_stations);

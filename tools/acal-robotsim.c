@@ -42,21 +42,25 @@ static const char *usage =
   "                        device, about 10 frames a second, for acald --camera\n"
   "  --image WxH           its frame size (default 640x480)\n"
   "  --points N, --distortion M   its cell (as acal-sim; default 2, M0)\n"
+  "  --mount M             eye-in-hand (default): the camera on the flange;\n"
+  "                        eye-to-hand: acal-sim's static-camera cell, the\n"
+  "                        camera fixed 700 mm from the points on the flange\n"
+  "                        (for acald started with the eye-to-hand mount)\n"
   "  -v, --verbose         log each request\n"
   "  -h, --help            this text\n"
   "Exit status: 0; 1 see above; 2 bad arguments or no CAN interface.\n";
 
 static long long now_ms(void) { return (long long)(tool_seconds() * 1000); }
 
-/* The camera on the flange (--camera-out): the cell rendered where the robot
- * really is, the frame re-rendered only when it moves. */
+/* The camera (--camera-out): on the flange, or fixed in the cell watching the
+ * points on the flange (--mount eye-to-hand); the cell rendered where the
+ * robot really is, the frame re-rendered only when it moves. */
 static struct {
   acal_v4l2 out;
   acal_result truth;
   render_config rc;
   sim_rng rng;
-  acal_real R0[9], t0[3];
-  int on;
+  int mount, on;
   long long next_ms;
 } cam;
 static acal_problem cam_scratch;
@@ -73,14 +77,14 @@ static int camera_open(const char *dev, sim_config *cell, int w, int h, char *er
   if (acal_v4l2_output_open(&cam.out, dev, w, h, err, errlen)) return -1;
   render_config_default(&cam.rc);
   sim_rng_seed(&cam.rng, cell->seed * 1000003u);
-  sim_base_pose(cam.R0, cam.t0);
+  cam.mount = cell->mount;
   cam.on = 1;
   return 0;
 }
 
 static void camera_render(const acal_real R[9], const acal_real t[3]) {
   acal_station_frame f;
-  acal_station_frame_at(cam.truth.R_cg, cam.truth.t_cg, cam.R0, cam.t0, R, t, &f);
+  sim_station_frame(cam.mount, &cam.truth, R, t, &f);
   render_frame(&cam.rc, &cam.truth, &f, cam.out.width, cam.out.height, cam_frame, &cam.rng, 0);
 }
 
@@ -111,7 +115,7 @@ int main(int argc, char **argv) {
     if (!strcmp(a, "-h") || !strcmp(a, "--help")) { fputs(usage, stdout); return 0; }
     if (!strcmp(a, "--exit-after-result")) { exit_after_result = 1; continue; }
     if (!strcmp(a, "-v") || !strcmp(a, "--verbose")) { verbose = 1; continue; }
-    if ((!strcmp(a, "--points") || !strcmp(a, "--distortion")) && tool_sim_option(prog, argc, argv, &k, &cell)) continue;
+    if ((!strcmp(a, "--points") || !strcmp(a, "--distortion") || !strcmp(a, "--mount")) && tool_sim_option(prog, argc, argv, &k, &cell)) continue;
     if (!v) { fprintf(stderr, "%s: unknown option or missing value '%s' (see --help)\n", prog, a); return 2; }
     k++;
     if (!strcmp(a, "--can")) ifname = v;

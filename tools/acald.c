@@ -57,10 +57,12 @@ static const char *usage =
   "                        docs/algorithm.md)\n"
   "  --mount M             eye-in-hand (default) or eye-to-hand for a start by the\n"
   "                        button; a CAN start command says its mount (byte 1\n"
-  "                        bit 3).  The result carries camera -> base for\n"
-  "                        eye-to-hand.  This acald runs the eye-in-hand\n"
-  "                        procedure only: an eye-to-hand start is refused\n"
-  "                        with ACAL_ERR_NOT_BUILT\n"
+  "                        bit 3).  Eye-to-hand: a camera fixed in the cell\n"
+  "                        watches points on the gripper; the initial rotations\n"
+  "                        turn the gripper about the points, the result (CAN\n"
+  "                        and file) carries camera -> base and the points in\n"
+  "                        the gripper frame; the simulated camera is then\n"
+  "                        acal-sim's static-camera cell\n"
   "  --timeout-ms MS       wait for each pose report (default 5000)\n"
   "  --retries N           motion requests re-sent per station before failing\n"
   "                        (default 5)\n"
@@ -91,7 +93,7 @@ typedef struct options {
 static options opt;
 static acal_active act;
 static acal_problem scratch;   /* sim_generate's session: only the truth is used */
-static acal_result truth;
+static acal_result truth[2];   /* the simulated cell of each mount (acal_mount) */
 static sim_camera simcam;
 static acal_tracker tracker;
 static acal_detect_work work;
@@ -264,9 +266,10 @@ static int capture(uint16_t *pt, acal_real *u, acal_real *v, acal_blob *blob, ac
     acal_real R0[9], t0[3];
     sim_base_pose(R0, t0);
     int at_start = act.phase == ACAL_PHASE_INITIAL && act.station == 0;
+    const acal_result *cell = &truth[act.problem.mount == ACAL_MOUNT_EYE_TO_HAND];
     acal_station_frame f;
-    acal_station_frame_at(truth.R_cg, truth.t_cg, R0, t0, at_start ? R0 : act.target_R, at_start ? t0 : act.target_t, &f);
-    n = sim_camera_observe(&simcam, &truth, &f, D.capture_index++, ip, u, v);
+    sim_station_frame(act.problem.mount, cell, at_start ? R0 : act.target_R, at_start ? t0 : act.target_t, &f);
+    n = sim_camera_observe(&simcam, cell, &f, D.capture_index++, ip, u, v);
     if (n < 0) { fprintf(stderr, "acald: camera: %s\n", simcam.err); *why = ACAL_ERR_DEVICE; return -1; }
     for (int k = 0; k < n; k++) blob[k] = simcam.tr.track[ip[k]].blob;
   } else {
@@ -285,8 +288,14 @@ static int capture(uint16_t *pt, acal_real *u, acal_real *v, acal_blob *blob, ac
     int nb = 0;
     if (D.capture_index++ == 0) {
       if (acal_detect_work_init(&work, ACAL_ABI) || acal_tracker_init(&tracker, NULL, ACAL_ABI)) { *why = ACAL_ERR_ABI_MISMATCH; return -1; }
-      tracker.gate_px = 15; /* below half the closest spacing of the points in the image */
       acal_detect(&fr, &tracker.opt, &work, blobs, ACAL_MAX_TRACKS, &nb, NULL);
+      /* the gate below half the closest spacing of the points in the image:
+       * 15 px, less where they are close (a static camera far from them) */
+      double dmin = 1e9;
+      for (int a = 0; a < nb; a++)
+        for (int b = a + 1; b < nb; b++) dmin = fmin(dmin, hypot((double)(blobs[a].u - blobs[b].u), (double)(blobs[a].v - blobs[b].v)));
+      tracker.gate_px = (acal_real)fmax(3, fmin(15, 0.45 * dmin));
+      LOG("station 0: %d points, closest %.1f px apart: gate %.1f px", nb, dmin, (double)tracker.gate_px);
       for (int k = 0; k < nb; k++) acal_tracker_add(&tracker, &blobs[k], NULL);
     } else {
       /* one frame a station: the points may have jumped far since the last;
@@ -327,7 +336,7 @@ static void correct_perspective(void) {
     if (!b) continue;
     if (o->station != last) { /* observations come station by station */
       if (acal_problem_pose(p, o->station, R, t)) continue;
-      acal_station_frame_at(act.initial.R_cg, act.initial.t_cg, act.R_bg0, act.t_bg0, R, t, &f);
+      acal_station_frame_mount(p->mount, act.initial.R_cg, act.initial.t_cg, act.R_bg0, act.t_bg0, R, t, &f);
       last = o->station;
     }
     acal_mat3_vec(f.W, opt.normal_c0, n);
@@ -390,16 +399,8 @@ static void begin(const acal_can_command *c) {
     send_status();
     return;
   }
-  if (c->mount != ACAL_MOUNT_EYE_IN_HAND) {
-    /* lib/active.c plans a static camera's motions (acal-active --mount
-     * eye-to-hand), but acald's simulated camera renders only the camera on
-     * the flange and no end-to-end run of this mount is tested yet */
-    LOG("start eye-to-hand: refused, this acald runs the eye-in-hand procedure only");
-    D.error = ACAL_ERR_NOT_BUILT;
-    send_status();
-    return;
-  }
   acal_active_config_default(&D.cfg);
+  D.cfg.mount = c->mount ? ACAL_MOUNT_EYE_TO_HAND : ACAL_MOUNT_EYE_IN_HAND;
   D.cfg.identify = c->model == 0;
   D.cfg.options.model = c->model == 1 ? ACAL_MODEL_NONE : c->model == 2 ? ACAL_MODEL_RADIAL : ACAL_MODEL_FULL;
   D.cfg.plan = c->plan;
@@ -414,6 +415,9 @@ static void begin(const acal_can_command *c) {
   if (!strcmp(opt.camera, "sim")) {
     sim_camera_init(&simcam, opt.width, opt.height, opt.cell.seed);
     simcam.step_px = 6;
+    /* the static cell's points are close in the image and its planned
+     * motions take them out of it and back */
+    simcam.about_points = simcam.predict = D.cfg.mount == ACAL_MOUNT_EYE_TO_HAND;
   }
   gpio_set(G_BUSY, 1);
   LOG("start: model %d plan %d mount %s", c->model, c->plan, c->mount ? "eye-to-hand" : "eye-in-hand");
@@ -488,7 +492,7 @@ int main(int argc, char **argv) {
     if (!strcmp(a, "--no-perspective-correction")) { opt.correct = 0; continue; }
     if (!strcmp(a, "--gm-sigma")) { opt.gm_sigma = 1; continue; }
     if (!strcmp(a, "-v") || !strcmp(a, "--verbose")) { opt.verbose = 1; continue; }
-    if (tool_sim_option(prog, argc, argv, &k, &opt.cell)) continue;
+    if (strcmp(a, "--mount") && tool_sim_option(prog, argc, argv, &k, &opt.cell)) continue; /* the cell of each mount is made */
     if (!v) { fprintf(stderr, "%s: unknown option or missing value '%s' (see --help)\n", prog, a); return 2; }
     k++;
     if (!strcmp(a, "--can")) opt.can = v;
@@ -524,7 +528,12 @@ int main(int argc, char **argv) {
   char err[512];
   if (!strcmp(opt.camera, "sim")) {
     opt.cell.width = opt.width; opt.cell.height = opt.height;
-    if (sim_generate(&opt.cell, &scratch, &truth, err, sizeof err)) { fprintf(stderr, "%s: simulated cell: %s\n", prog, err); return 2; }
+    for (int m = 0; m < 2; m++) { /* a start command may ask for either mount */
+      opt.cell.mount = m ? ACAL_MOUNT_EYE_TO_HAND : ACAL_MOUNT_EYE_IN_HAND;
+      if (sim_generate(&opt.cell, &scratch, &truth[m], err, sizeof err)) {
+        fprintf(stderr, "%s: simulated %s cell: %s\n", prog, m ? "eye-to-hand" : "eye-in-hand", err); return 2;
+      }
+    }
   } else {
     int r = acal_v4l2_open(&cam, opt.camera, opt.width, opt.height, 0, 25, err, sizeof err);
     if (r) { fprintf(stderr, "%s: %s\n", prog, err); return 2; }

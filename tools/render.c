@@ -296,15 +296,21 @@ void sim_camera_init(sim_camera *cam, int width, int height, uint64_t seed) {
 }
 
 /* Camera frame a fraction s of the way from a to b (rotation by the
- * axis-angle of the relative rotation, translation linearly). */
-static void frame_between(const acal_station_frame *a, const acal_station_frame *b, double s, acal_station_frame *o) {
-  acal_real D[9], wv[3], Ds[9];
+ * axis-angle of the relative rotation; translation linearly, of the camera's
+ * origin in <c0>, or, with pivot, of the pivot's image: the motion of a
+ * gripper turning the points about pivot before a fixed camera, whose points
+ * would otherwise swing far out between nearby stations). */
+static void frame_between(const acal_station_frame *a, const acal_station_frame *b, double s, const acal_real *pivot,
+                          acal_station_frame *o) {
+  acal_real D[9], wv[3], Ds[9], pa[3] = {0, 0, 0}, pb[3] = {0, 0, 0}, po[3] = {0, 0, 0};
   acal_mat3_mult(b->W, a->W, D); /* b = D a */
   acal_rot_to_axis_angle(D, wv);
   for (int k = 0; k < 3; k++) wv[k] *= (acal_real)s;
   acal_rot_from_axis_angle(wv, Ds);
   acal_mat3_mul(Ds, a->W, o->W);
-  for (int k = 0; k < 3; k++) o->b[k] = (acal_real)((1 - s) * (double)a->b[k] + s * (double)b->b[k]);
+  if (pivot) { acal_mat3_vec(a->W, pivot, pa); acal_mat3_vec(b->W, pivot, pb); acal_mat3_vec(o->W, pivot, po); }
+  for (int k = 0; k < 3; k++)
+    o->b[k] = (acal_real)((1 - s) * (double)(a->b[k] + pa[k]) + s * (double)(b->b[k] + pb[k]) - (double)po[k]);
 }
 
 int sim_camera_observe(void *ctx, const acal_result *truth, const acal_station_frame *f, int station,
@@ -350,14 +356,20 @@ int sim_camera_observe(void *ctx, const acal_result *truth, const acal_station_f
     /* the robot stood still at the last station: no velocity to carry over */
     for (int i = 0; i < cam->tr.num_tracks; i++) cam->tr.track[i].du = cam->tr.track[i].dv = 0;
     int steps = (int)ceil(dmax / cam->step_px);
+    acal_real pivot[3] = {0, 0, 0}; /* the points' centroid */
+    for (int i = 0; i < truth->num_points; i++)
+      for (int k = 0; k < 3; k++) pivot[k] += truth->X[i][k] / (acal_real)truth->num_points;
     if (steps < 1) steps = 1;
     for (int k = 1; k <= steps; k++) {
       acal_station_frame g;
       if (k == steps) g = *f;
-      else frame_between(&cam->prev, f, (double)k / steps, &g);
+      else frame_between(&cam->prev, f, (double)k / steps, cam->about_points ? pivot : NULL, &g);
       render_frame(&cam->rc, truth, &g, cam->width, cam->height, frame, &rng, k == steps ? 0 : 48);
       cam->frames++;
-      acal_status s = acal_tracker_update(&cam->tr, &fr, NULL, &work);
+      static acal_real pred[ACAL_MAX_POINTS][2];
+      for (int i = 0; cam->predict && i < cam->tr.num_tracks; i++) /* tracks are in truth's order */
+        if (render_true_centre(truth, &g, i, &pred[i][0], &pred[i][1])) pred[i][0] = pred[i][1] = (acal_real)NAN;
+      acal_status s = acal_tracker_update(&cam->tr, &fr, cam->predict ? (const acal_real(*)[2])pred : NULL, &work);
       if (s) { snprintf(cam->err, sizeof cam->err, "station %d: tracking: %s", station, acal_strerror(s)); return -1; }
     }
   }

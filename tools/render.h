@@ -57,6 +57,13 @@ typedef struct sim_camera {
   const char *dir;           /* if set, each station's frame is written as DIR/station_NNN.pgm */
   int width, height;
   double step_px;            /* largest image motion between streamed frames (default 4) */
+  int about_points;          /* between stations the points turn about their centroid
+                                (a gripper before a fixed camera: eye-to-hand cells);
+                                0: the camera turns about its centre */
+  int predict;               /* the tracker looks where the points truly are (a cell
+                                whose controller predicts them, as acald does from its
+                                calibration), not where they were: for points close in
+                                the image that leave it and come back (eye-to-hand) */
   int correct_perspective;   /* add acal_blob_perspective_offset() with the discs' true
                                 normals (a real cell would use its calibration's) */
   int frames, lost, ambiguous; /* statistics */

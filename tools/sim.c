@@ -196,6 +196,10 @@ void sim_base_pose(acal_real R[9], acal_real t[3]) {
   memcpy(t, t0, sizeof t0);
 }
 
+void sim_station_frame(int mount, const acal_result *truth, const acal_real R_bg[9], const acal_real t_bg[3], acal_station_frame *f) {
+  acal_station_frame_mount(mount, truth->R_cg, truth->t_cg, R0, t0, R_bg, t_bg, f);
+}
+
 /* The static-camera cell (sim_config.mount eye-to-hand): the points' box
  * centre at station 0, 110 mm in front of the flange, and the camera 700 mm
  * from it on a stand, looking up at it about 16 deg. */
@@ -257,14 +261,7 @@ int sim_observe(const sim_config *c, const acal_result *truth, sim_rng *rng, con
     for (int k = 0; k < 3; k++) tt[k] += dt[k];
   }
   acal_station_frame f;
-  if (c->mount == ACAL_MOUNT_EYE_TO_HAND) { /* the dual cell: poses inv(T_bg) (acal_mount) */
-    acal_real Ri0[9], ti0[3], Rij[9], tij[3];
-    acal_pose_invert(R0, t0, Ri0, ti0);
-    acal_pose_invert(Rt, tt, Rij, tij);
-    acal_station_frame_at(truth->R_cg, truth->t_cg, Ri0, ti0, Rij, tij, &f);
-  } else {
-    acal_station_frame_at(truth->R_cg, truth->t_cg, R0, t0, Rt, tt, &f);
-  }
+  sim_station_frame(c->mount, truth, Rt, tt, &f);
   if (c->observe) return c->observe(c->observe_ctx, truth, &f, station, point, u, v);
   int n = 0;
   for (int i = 0; i < truth->num_points; i++) {

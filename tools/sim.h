@@ -63,6 +63,10 @@ int sim_parse_motions(const char *word, sim_motions *out);
 int sim_parse_lens(const char *word, acal_model *out);
 /* The station-0 flange pose of the simulated cell. */
 void sim_base_pose(acal_real R[9], acal_real t[3]);
+/* The camera frame of the cell of truth (and mount) with the flange at
+ * (R_bg, t_bg): what the camera on the flange, or the camera fixed in the
+ * cell watching the points on the flange, sees there (acal_station_frame_mount). */
+void sim_station_frame(int mount, const acal_result *truth, const acal_real R_bg[9], const acal_real t_bg[3], acal_station_frame *f);
 /* The robot moves to the nominal flange pose (Rj, tj) with c's robot noise
  * (none at station 0, the reference) and the camera sees truth's points with c's image noise
  * and truth's lens: the observations in view, returned as their count (at most

@@ -20,4 +20,14 @@
 acal_status acal_point_user_frame(const acal_problem *p, const acal_workspace *ws, const acal_result *res,
                                   int i, acal_real X[3], acal_real cov[9]);
 
+/* The station frame (acal_station_frame_at) in which the camera sees the
+ * points with the flange at (R_bg, t_bg), station 0 at (R_bg0, t_bg0), for
+ * the mount: eye-in-hand as acal_station_frame_at; eye-to-hand with the dual
+ * poses inv(T_bg0), inv(T_bg), (Rcg, tcg) then being camera -> base.  For
+ * whatever renders or predicts a view from flange poses (a simulated cell, a
+ * tracker's predictions) without caring which mount it is. */
+void acal_station_frame_mount(int32_t mount, const acal_real Rcg[9], const acal_real tcg[3], const acal_real R_bg0[9],
+                              const acal_real t_bg0[3], const acal_real R_bg[9], const acal_real t_bg[3],
+                              acal_station_frame *f);
+
 #endif
