@@ -356,10 +356,10 @@ int sim_camera_observe(void *ctx, const acal_result *truth, const acal_station_f
     /* the robot stood still at the last station: no velocity to carry over */
     for (int i = 0; i < cam->tr.num_tracks; i++) cam->tr.track[i].du = cam->tr.track[i].dv = 0;
     int steps = (int)ceil(dmax / cam->step_px);
+    if (steps < 1) steps = 1;
     acal_real pivot[3] = {0, 0, 0}; /* the points' centroid */
     for (int i = 0; i < truth->num_points; i++)
       for (int k = 0; k < 3; k++) pivot[k] += truth->X[i][k] / (acal_real)truth->num_points;
-    if (steps < 1) steps = 1;
     for (int k = 1; k <= steps; k++) {
       acal_station_frame g;
       if (k == steps) g = *f;
