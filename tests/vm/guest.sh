@@ -79,22 +79,6 @@ acal-canmsg decode /tmp/candump.log > /tmp/decoded.txt 2>/tmp/decode.err
 grep -q '^result valid 1' /tmp/decoded.txt && echo "PASS vm/candump-shows-result ($n frames logged)" || echo "FAIL vm/candump-shows-result: $(tail -2 /tmp/decode.err)"
 grep '^result' /tmp/decoded.txt | sed 's/^/    /'
 
-# eye-to-hand: the start command's mount bit (byte 1 bit 3); acald renders and
-# tracks acal-sim's static-camera cell (the camera fixed 700 mm from 5 points on
-# the gripper); the result on the bus says the mount and carries camera -> base.
-# 2 initial steps and 1 plan level (about 66 stations): enough to pin camera ->
-# base down to a fraction of a mm, little TCG time
-candump -L vcan0 > /tmp/candump-e2h.log 2>&1 &
-cdp=$!
-run_e2e eye-to-hand 0 "--noise-t 0.05 --noise-r 0.03" "--points 5 --levels 1 --result /tmp/e2h.json" 401#0109000000000000
-kill $cdp 2>/dev/null
-if [ -f /tmp/e2h.json ]; then echo "E2H-RESULT-JSON-BEGIN"; cat /tmp/e2h.json; echo "E2H-RESULT-JSON-END"; fi
-acal-canmsg decode /tmp/candump-e2h.log > /tmp/decoded-e2h.txt 2>/tmp/decode.err
-grep -q '^command start .* mount eye-to-hand' /tmp/decoded-e2h.txt && grep -q '^result valid 1 .* mount eye-to-hand (camera -> base)' /tmp/decoded-e2h.txt &&
-  echo "PASS vm/e2h-can-result-mount: the start and the result on the bus say eye-to-hand" ||
-  echo "FAIL vm/e2h-can-result-mount: $(grep '^\(command\|result\)' /tmp/decoded-e2h.txt | head -3) $(tail -1 /tmp/decode.err)"
-echo "E2H-CAN-BEGIN"; grep '^result' /tmp/decoded-e2h.txt; echo "E2H-CAN-END"
-
 # a camera device instead of the rendered one: acal-robotsim renders the cell
 # where it is into a v4l2loopback device, acald captures one frame a station
 # from it (the default 5 plan levels: 246 stations; one frame a station is fast)
@@ -103,11 +87,22 @@ insmod /modules/v4l2loopback.ko video_nr=20 card_label=acal-camera exclusive_cap
 if [ -e /dev/video20 ]; then
   run_e2e v4l2-camera 0 "--noise-t 0.05 --noise-r 0.03 --camera-out /dev/video20" "--levels 5 --camera /dev/video20 --result /tmp/camera.json" 401#0101000000000000
   if [ -f /tmp/camera.json ]; then echo "CAMERA-RESULT-JSON-BEGIN"; cat /tmp/camera.json; echo "CAMERA-RESULT-JSON-END"; fi
-  # the static-camera cell rendered by acal-robotsim (its camera fixed in the
-  # cell) and captured by acald, one frame a station
+  # eye-to-hand: the start command's mount bit (byte 1 bit 3); acal-robotsim
+  # renders acal-sim's static-camera cell (the camera fixed 700 mm from 5 points
+  # on the gripper) where the robot is, acald captures one frame a station; the
+  # result on the bus says the mount and carries camera -> base.  2 initial steps
+  # and 2 plan levels (about 110 stations, a minute or two under TCG)
+  candump -L vcan0 > /tmp/candump-e2h.log 2>&1 &
+  cdp=$!
   run_e2e eye-to-hand-v4l2-camera 0 "--noise-t 0.05 --noise-r 0.03 --mount eye-to-hand --points 5 --camera-out /dev/video20" \
-    "--levels 1 --camera /dev/video20 --result /tmp/e2h-camera.json" 401#0109000000000000
-  if [ -f /tmp/e2h-camera.json ]; then echo "E2H-CAMERA-RESULT-JSON-BEGIN"; cat /tmp/e2h-camera.json; echo "E2H-CAMERA-RESULT-JSON-END"; fi
+    "--levels 2 --camera /dev/video20 --result /tmp/e2h.json" 401#0109000000000000
+  kill $cdp 2>/dev/null
+  if [ -f /tmp/e2h.json ]; then echo "E2H-RESULT-JSON-BEGIN"; cat /tmp/e2h.json; echo "E2H-RESULT-JSON-END"; fi
+  acal-canmsg decode /tmp/candump-e2h.log > /tmp/decoded-e2h.txt 2>/tmp/decode.err
+  grep -q '^command start .* mount eye-to-hand' /tmp/decoded-e2h.txt && grep -q '^result valid 1 .* mount eye-to-hand .*(camera -> base)' /tmp/decoded-e2h.txt &&
+    echo "PASS vm/e2h-can-start-and-result-say-eye-to-hand" ||
+    echo "FAIL vm/e2h-can-start-and-result-say-eye-to-hand: $(grep '^\(command\|result\)' /tmp/decoded-e2h.txt | head -3 | cut -c1-200) $(tail -1 /tmp/decode.err)"
+  echo "E2H-CAN-BEGIN"; grep '^result' /tmp/decoded-e2h.txt; echo "E2H-CAN-END"
   port_test v4l2-output /dev/video20
 else
   echo "FAIL vm/v4l2loopback-device: no /dev/video20"

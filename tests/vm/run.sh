@@ -87,24 +87,21 @@ if not r.get("rms_px", 99) < 0.5: bad.append("rms %s px" % r.get("rms_px"))
 print(("FAIL" if bad else "PASS") + " vm/%s-result-matches-truth: intrinsics within max(5 sigma, 0.2 px) with sigma <= 1 px, t_cg within max(5 sigma, 0.15 mm) with sigma <= 0.5 mm%s" % (sys.argv[3], (": " + ", ".join(bad)) if bad else ""))
 PY
 done
-# eye-to-hand: camera -> base against the static-camera cell's truth, for the
-# cell acald renders (e2e-eye-to-hand) and for acal-robotsim's frames through
-# v4l2loopback (e2e-eye-to-hand-v4l2-camera); and the result on the bus (its
-# mount bit checked in the guest) carrying the file's camera -> base.
-# Tolerances as above, in this cell's units: the camera is 700 mm away with
-# f 1200 px, so the floors are 0.3 px on the intrinsics, 0.15 mm and 0.01 deg
-# on camera -> base; the sigmas must stay below 3 px, 1 mm and 0.1 deg
+# eye-to-hand (e2e-eye-to-hand-v4l2-camera): camera -> base against the
+# static-camera cell's truth, and the result on the bus (its mount bit checked
+# in the guest) carrying the file's camera -> base.  Tolerances as above, in
+# this cell's units: the camera is 700 mm away with f 1200 px, so the floors are
+# 0.3 px on the intrinsics, 0.15 mm and 0.01 deg on camera -> base; the sigmas
+# must stay below 3 px, 1 mm and 0.1 deg
 sed -n "/^E2H-CAN-BEGIN/,/^E2H-CAN-END/p" "$log.txt" | sed '1d;$d' > "$out/e2h-can.txt"
+sed -n "/^E2H-RESULT-JSON-BEGIN/,/^E2H-RESULT-JSON-END/p" "$log.txt" | sed '1d;$d' > "$out/e2h.json"
 build/bin/acal-sim --mount eye-to-hand --points 5 --truth "$out/e2h-truth.json" -o /dev/null || { echo "FAIL vm/e2h-truth"; exit 1; }
-for run in e2e-eye-to-hand:E2H-RESULT e2e-eye-to-hand-v4l2-camera:E2H-CAMERA-RESULT; do
-name=${run%%:*} tag=${run#*:}
-sed -n "/^$tag-JSON-BEGIN/,/^$tag-JSON-END/p" "$log.txt" | sed '1d;$d' > "$out/$name.json"
-python3 - "$out/$name.json" "$out/e2h-truth.json" "$name" "$out/e2h-can.txt" <<'PY'
+python3 - "$out/e2h.json" "$out/e2h-truth.json" e2e-eye-to-hand-v4l2-camera "$out/e2h-can.txt" <<'PY'
 import json, re, sys
 name = sys.argv[3]
 try:
     r = json.load(open(sys.argv[1])); t = json.load(open(sys.argv[2]))
-    can = open(sys.argv[4]).read().split("\n")[0] if name == "e2e-eye-to-hand" else None
+    can = open(sys.argv[4]).read().split("\n")[0]
     cb, cbt, s = r["camera_base"], t["camera_base"], r["sigma"]
 except Exception as e:
     print("FAIL vm/%s-result-matches-truth: %s" % (name, e)); sys.exit(1)
@@ -124,11 +121,9 @@ for i, n in enumerate(("roll", "pitch", "yaw")):
     if e > max(5 * sg, 0.01) or not 0 < sg <= 0.1: bad.append(n)
 if not r.get("rms_px", 99) < 0.5: bad.append("rms %s px" % r.get("rms_px"))
 print(("FAIL" if bad else "PASS") + " vm/%s-result-matches-truth: intrinsics within max(5 sigma, 0.3 px) with sigma <= 3 px, camera -> base within max(5 sigma, 0.15 mm / 0.01 deg) with sigma <= 1 mm / 0.1 deg%s" % (name, (": " + ", ".join(bad)) if bad else ""))
-if can is None: sys.exit(0)
 # the bus carries the file's camera -> base (float32)
 v = dict((m.group(1), float(m.group(2))) for m in re.finditer(r" (\w+) ([-+0-9.eE]+)\+-", can))
 d = [abs(v.get(k, 1e9) - cb["t"][i]) for i, k in enumerate(("tx", "ty", "tz"))]
 print(("PASS" if max(d) <= 0.01 else "FAIL") + " vm/e2e-eye-to-hand-can-result-is-camera-base: CAN tx ty tz %s, the file's camera_base t %s" %
       (" ".join("%.3f" % v.get(k, float("nan")) for k in ("tx", "ty", "tz")), " ".join("%.3f" % x for x in cb["t"])))
 PY
-done
