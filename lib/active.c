@@ -170,8 +170,9 @@ acal_status acal_active_compute(acal_active *a) {
     return ACAL_OK;
   }
   /* the planned data show the lens better than the initial ones: identify
-   * again (the initial choice only shaped the plan) */
-  o.model = a->initial.model;
+   * again (the initial choice only shaped the plan); "none" belongs to both
+   * lenses, so then the configured model names the lens */
+  if (a->initial.model != ACAL_MODEL_NONE) o.model = a->initial.model;
   st = a->cfg.identify ? acal_identify(&a->problem, &o, a->cfg.alpha, &a->ws, &a->result, &a->id)
                        : acal_calibrate(&a->problem, &o, &a->ws, &a->result);
   if (st) return fail(a, st);
@@ -213,7 +214,7 @@ acal_status acal_active_predict(const acal_active *a, int32_t point, acal_real *
     }
     if (acal_project(c, &f, a->initial.X[point], &ub, &vb)) return ACAL_ERR_POINT_BEHIND;
     if (!near_image(&a->problem, c->u0 + ub, c->v0 + vb)) return ACAL_ERR_OUT_OF_VIEW;
-    if (acal_distort(c, ub, vb, &pu, &pv)) return ACAL_ERR_POINT_BEHIND;
+    if (acal_project_pixel(c, &f, a->initial.X[point], &pu, &pv)) return ACAL_ERR_POINT_BEHIND; /* with its lens */
   } else {
     /* initial phase: the two previous steps of this station's axis motion */
     int32_t j = a->station;

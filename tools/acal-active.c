@@ -17,6 +17,9 @@ static const char *usage =
   "\n"
   "  --points N          points (default 2)\n"
   "  --distortion M      M0 (default), M1, M2\n"
+  "  --lens L, --opencv-coeffs K1,K2,P1,P2,K3  OpenCV's lens instead (acal-sim\n"
+  "                      --help): the procedure then estimates OpenCV's lens and\n"
+  "                      identifies among its nested models\n"
   "  --noise PX          image noise (default 0.5)\n"
   "  --robot-noise-t MM  robot translation noise along Y_g (default 0.05)\n"
   "  --robot-noise-r DEG robot rotation noise about Y_g (default 0.03)\n"
@@ -77,15 +80,27 @@ int main(int argc, char **argv) {
     else { fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a); return 2; }
   }
   cfg.mount = mount = c.mount;
+  if (c.lens == ACAL_LENS_OPENCV) cfg.options.model = ACAL_MODEL_CV_K3; /* the lens identified */
   char err[200];
   if (sim_generate(&c, &scratch, &truth, err, sizeof err)) { fprintf(stderr, "%s: %s\n", prog, err); return 2; }
   int initial_stations = 0;
   if (sim_run_active(&c, &truth, &act, &cfg, &initial_stations, err, sizeof err)) { fprintf(stderr, "%s: %s\n", prog, err); return 1; }
-  printf("acal-active (%s build): %d points, lens M%d, %.2f px noise; truth fx %.3f u0 %.3f\n",
-         ACAL_REAL_IS_FLOAT ? "float" : "double", c.points, (int)c.model, c.noise_px, (double)truth.camera.fx, (double)truth.camera.u0);
+  if (c.lens == ACAL_LENS_OPENCV)
+    printf("acal-active (%s build): %d points, OpenCV lens %g,%g,%g,%g,%g (%s), %.2f px noise; truth fx %.3f u0 %.3f\n",
+           ACAL_REAL_IS_FLOAT ? "float" : "double", c.points, c.opencv[0], c.opencv[1], c.opencv[2], c.opencv[3], c.opencv[4],
+           acal_model_name(truth.model), c.noise_px, (double)truth.camera.fx, (double)truth.camera.u0);
+  else
+    printf("acal-active (%s build): %d points, lens M%d, %.2f px noise; truth fx %.3f u0 %.3f\n",
+           ACAL_REAL_IS_FLOAT ? "float" : "double", c.points, (int)c.model, c.noise_px, (double)truth.camera.fx, (double)truth.camera.u0);
   show("initial", &act.initial, initial_stations);
   if (cfg.plan) show("final", &act.result, act.num_stations - act.skipped);
-  if (cfg.identify)
+  if (cfg.identify && act.id.num_models > 3) { /* OpenCV's nested models, each against the largest */
+    printf("model identification of the final data (%s):", act.id.station_robust ? "station-clustered Wald test" : "F-test");
+    for (int m = 0; m + 1 < act.id.num_models; m++)
+      printf(" %s %.2f (crit %.2f)%s", acal_model_name(act.id.models[m]), (double)act.id.F[m], (double)act.id.F_crit[m],
+             m + 2 < act.id.num_models ? "," : "");
+    printf(" -> %s\n", acal_model_name(act.id.chosen));
+  } else if (cfg.identify)
     printf("model identification of the final data (%s): F1 %.2f (crit %.2f), F2 %.2f (crit %.2f) -> %s\n",
            act.id.station_robust ? "station-clustered Wald test" : "F-test", (double)act.id.F1, (double)act.id.F1_crit,
            (double)act.id.F2, (double)act.id.F2_crit, acal_model_name(act.id.chosen));

@@ -19,6 +19,11 @@ static const char *usage =
   "  --points N           points (default 2)\n"
   "  --motions SET        minimal | initial (default) | large\n"
   "  --distortion M       simulated lens: M0 (default), M1, M2\n"
+  "  --lens L, --opencv-coeffs K1,K2,P1,P2,K3  OpenCV's lens instead (acal-sim\n"
+  "                       --help); with --identify the models tested are then\n"
+  "                       OpenCV's nested ones (none, opencv-k1, opencv-k1k2,\n"
+  "                       opencv-k1k2p1p2, opencv), the correct one the smallest\n"
+  "                       that holds every nonzero coefficient"
   "  --mount M            eye-in-hand (default) | eye-to-hand (acal-sim --help)\n"
   "  --model M            estimated model: none (default), radial, full\n"
   "  --noise PX           image noise (default 0.5)\n"
@@ -152,7 +157,9 @@ int main(int argc, char **argv) {
     return 0;
   }
   if (mode_identify) { /* Fig. 4: rate of correct identification */
-    long chosen[3] = {0, 0, 0}, fail = 0;
+    long chosen[ACAL_MODEL_LAST + 1] = {0}, fail = 0;
+    const int cv = c.lens == ACAL_LENS_OPENCV;
+    if (cv) o.model = ACAL_MODEL_CV_K3; /* the lens whose nested models are tested */
     for (long r = 0; r < runs; r++) {
       c.seed = seed0 + (uint64_t)r;
       if (sim_generate(&c, &problem, &truth, err, sizeof err)) { fprintf(stderr, "%s: %s\n", prog, err); return 2; }
@@ -164,10 +171,27 @@ int main(int argc, char **argv) {
         cfg.alpha = (acal_real)alpha;
         cfg.depth_levels = levels;
         if (gm_sigma) cfg.options.station_robust_sigma = 0;
+        if (cv) cfg.options.model = ACAL_MODEL_CV_K3;
         if (sim_run_active(&c, &truth, &act, &cfg, NULL, err, sizeof err)) { fail++; continue; }
         id = act.id;
       } else if (acal_identify(&problem, &o, (acal_real)alpha, &ws, &res, &id)) { fail++; continue; }
       chosen[id.chosen]++;
+    }
+    if (cv) { /* OpenCV's nested models: the counts in their order */
+      static const acal_model chain[5] = {ACAL_MODEL_NONE, ACAL_MODEL_CV_K1, ACAL_MODEL_CV_K2, ACAL_MODEL_CV_P, ACAL_MODEL_CV_K3};
+      double rate = (double)chosen[truth.model] / (double)runs;
+      if (tsv) {
+        printf("%s-opencv\t%s\t%g", active ? "identify-active" : "identify", acal_model_name(truth.model), c.noise_px);
+        for (int m = 0; m < 5; m++) printf("\t%ld", chosen[chain[m]]);
+        printf("\t%ld\t%.4f\n", fail, rate);
+      } else {
+        printf("acal-mc --identify%s (%s build): OpenCV lens %g,%g,%g,%g,%g (truth %s), %g px, %ld runs:",
+               active ? " --active" : "", ACAL_REAL_IS_FLOAT ? "float" : "double", c.opencv[0], c.opencv[1], c.opencv[2],
+               c.opencv[3], c.opencv[4], acal_model_name(truth.model), c.noise_px, runs);
+        for (int m = 0; m < 5; m++) printf(" %s %ld,", acal_model_name(chain[m]), chosen[chain[m]]);
+        printf(" failed %ld; correct %.1f%%\n", fail, 100 * rate);
+      }
+      return 0;
     }
     double rate = (double)chosen[c.model] / (double)runs;
     if (tsv) printf("%s\t%d\t%g\t%ld\t%ld\t%ld\t%ld\t%.4f\n", active ? "identify-active" : "identify", (int)c.model, c.noise_px, chosen[0], chosen[1], chosen[2], fail, rate);

@@ -313,7 +313,12 @@ int sim_generate(const sim_config *c, acal_problem *p, acal_result *truth, char 
     cam->lens = ACAL_LENS_OPENCV;
     cam->k1 = (acal_real)c->opencv[0]; cam->k2 = (acal_real)c->opencv[1]; cam->p1 = (acal_real)c->opencv[2];
     cam->p2 = (acal_real)c->opencv[3]; cam->k3 = (acal_real)c->opencv[4];
-    truth->model = ACAL_MODEL_CV_K3;
+    /* the smallest of the nested models that holds every coefficient set:
+     * what model identification should find */
+    truth->model = c->opencv[4] != 0 ? ACAL_MODEL_CV_K3
+                   : c->opencv[2] != 0 || c->opencv[3] != 0 ? ACAL_MODEL_CV_P
+                   : c->opencv[1] != 0 ? ACAL_MODEL_CV_K2
+                   : c->opencv[0] != 0 ? ACAL_MODEL_CV_K1 : ACAL_MODEL_NONE;
   }
   acal_real rpy[3] = {(acal_real)(6 * ACAL_DEG2RAD), (acal_real)(-4 * ACAL_DEG2RAD), (acal_real)(92 * ACAL_DEG2RAD)};
   acal_rot_from_rpy(rpy, truth->R_cg);

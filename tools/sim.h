@@ -17,8 +17,9 @@ typedef struct sim_config {
   sim_motions motions;   /* motion set, default SIM_INITIAL */
   acal_model model;      /* distortion of the simulated lens: M0 none, M1 radial, M2 full */
   /* ACAL_LENS_OPENCV: instead OpenCV's lens with these k1 k2 p1 p2 k3
-   * (default those of calibrateCamera on the KUKA camera; the model is then
-   * ACAL_MODEL_CV_K3) */
+   * (default those of calibrateCamera on the KUKA camera); truth's model is
+   * then the smallest nested ACAL_MODEL_CV_* holding every nonzero one
+   * (ACAL_MODEL_NONE if all are 0) */
   int lens;
   double opencv[5];
   double noise_px;       /* image noise sigma per coordinate, default 0.5 */

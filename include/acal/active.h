@@ -29,7 +29,9 @@ typedef enum acal_active_state {
 enum { ACAL_PHASE_INITIAL = 0, ACAL_PHASE_PLANNED = 1 };
 
 typedef struct acal_active_config {
-  acal_options options;   /* for both calibrations; options.model is used when identify = 0;
+  acal_options options;   /* for both calibrations; options.model is used when identify = 0,
+                             with identify its lens (acal_model_lens) picks the models
+                             tested: the paper's, or OpenCV's nested ones (ACAL_MODEL_CV_*);
                              default: acal_options_default() with station_robust_sigma = 1
                              (the robot's pose errors are shared by a station's points) */
   int identify;           /* F-test in both calibrations; default 1 (the final one decides) */
