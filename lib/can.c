@@ -2,6 +2,7 @@
 /* The activecal CAN protocol: pure encoders and decoders. */
 #include <string.h>
 #include "acal/can.h"
+#include "acal/camera.h"
 
 void acal_can_ids_default(acal_can_ids *ids) { ids->base = 0x400; ids->node = 1; }
 
@@ -40,16 +41,17 @@ static int ours(const acal_can_ids *ids, const acal_can_frame *f, acal_can_msg m
 void acal_can_encode_command(const acal_can_ids *ids, const acal_can_command *c, acal_can_frame *f) {
   frame_init(f, acal_can_id(ids, ACAL_CAN_COMMAND));
   f->data[0] = c->command;
-  f->data[1] = (uint8_t)((c->plan ? 1 : 0) | (c->model & 3) << 1 | (c->mount ? 1 : 0) << 3);
+  f->data[1] = (uint8_t)((c->plan ? 1 : 0) | (c->model & 3) << 1 | (c->mount ? 1 : 0) << 3 | (c->lens ? 1 : 0) << 4);
 }
 
 acal_status acal_can_decode_command(const acal_can_ids *ids, const acal_can_frame *f, acal_can_command *c) {
   if (!ours(ids, f, ACAL_CAN_COMMAND)) return ACAL_ERR_CAN_FRAME;
-  if (f->data[0] < ACAL_CAN_CMD_START || f->data[0] > ACAL_CAN_CMD_STATUS || (f->data[1] & 0xf0)) return ACAL_ERR_ARGUMENT;
+  if (f->data[0] < ACAL_CAN_CMD_START || f->data[0] > ACAL_CAN_CMD_STATUS || (f->data[1] & 0xe0)) return ACAL_ERR_ARGUMENT;
   c->command = f->data[0];
   c->plan = f->data[1] & 1;
   c->model = (f->data[1] >> 1) & 3;
   c->mount = (f->data[1] >> 3) & 1; /* bit 3 was reserved (0): older frames are eye-in-hand */
+  c->lens = (f->data[1] >> 4) & 1;  /* bit 4 too: older frames are the paper's lens */
   return ACAL_OK;
 }
 
@@ -115,8 +117,14 @@ void acal_can_encode_pose(const acal_can_ids *ids, acal_can_msg m, uint8_t count
   seal(f, ACAL_CAN_POSE_FRAMES, acal_can_id(ids, m), counter);
 }
 
+int acal_can_result_frames(uint8_t model) {
+  return model <= ACAL_MODEL_LAST && acal_model_lens((acal_model)model) == ACAL_LENS_OPENCV ? ACAL_CAN_RESULT_FRAMES_OPENCV
+                                                                                            : ACAL_CAN_RESULT_FRAMES;
+}
+
 void acal_can_encode_result(const acal_can_ids *ids, uint8_t counter, const acal_can_result *r, acal_can_frame *f) {
-  memset(f, 0, sizeof *f * ACAL_CAN_RESULT_FRAMES);
+  const int n = acal_can_result_frames(r->model);
+  memset(f, 0, sizeof *f * (size_t)n);
   f[0].data[2] = r->valid;
   f[0].data[3] = r->model;
   f[0].data[4] = r->iterations;
@@ -125,10 +133,19 @@ void acal_can_encode_result(const acal_can_ids *ids, uint8_t counter, const acal
   putf(f[1].data + 2, r->rms_px);
   putf(f[2].data + 2, r->sigma0_px);
   for (int k = 0; k < ACAL_CAN_RESULT_VALUES; k++) { putf(f[3 + k].data + 2, r->value[k]); putf(f[3 + ACAL_CAN_RESULT_VALUES + k].data + 2, r->sigma[k]); }
-  seal(f, ACAL_CAN_RESULT_FRAMES, acal_can_id(ids, ACAL_CAN_RESULT), counter);
+  if (n == ACAL_CAN_RESULT_FRAMES_OPENCV) /* k2 k3, then their sigmas, after the paper's frames */
+    for (int k = 0; k < ACAL_CAN_RESULT_LENS_VALUES; k++) {
+      putf(f[ACAL_CAN_RESULT_FRAMES + k].data + 2, r->value[ACAL_CAN_RESULT_VALUES + k]);
+      putf(f[ACAL_CAN_RESULT_FRAMES + ACAL_CAN_RESULT_LENS_VALUES + k].data + 2, r->sigma[ACAL_CAN_RESULT_VALUES + k]);
+    }
+  seal(f, n, acal_can_id(ids, ACAL_CAN_RESULT), counter);
 }
 
-static int frames_of(uint8_t m) { return m == ACAL_CAN_RESULT ? ACAL_CAN_RESULT_FRAMES : ACAL_CAN_POSE_FRAMES; }
+/* Frames of the message being assembled: a result's model (frame 0 byte 3,
+ * in buf once frame 0 is in) says which lens, and so how many. */
+static int frames_of(const acal_can_rx *rx) {
+  return rx->msg == ACAL_CAN_RESULT ? acal_can_result_frames(rx->buf[3]) : ACAL_CAN_POSE_FRAMES;
+}
 
 void acal_can_rx_init(acal_can_rx *rx, const acal_can_ids *ids, acal_can_msg m) {
   memset(rx, 0, sizeof *rx);
@@ -140,19 +157,20 @@ acal_status acal_can_rx_feed(acal_can_rx *rx, const acal_can_frame *f, int *comp
   *complete = 0;
   if (!f || f->id != acal_can_id(&rx->ids, (acal_can_msg)rx->msg) || !f->id) return ACAL_ERR_CAN_FRAME;
   if (f->len != 8) { rx->stats.bad_length++; return ACAL_ERR_CAN_FRAME; }
-  int n = frames_of(rx->msg), idx = f->data[0];
+  int idx = f->data[0];
   if (rx->have_last && idx == rx->last_index && f->data[1] == rx->last_counter) { rx->stats.duplicate++; return ACAL_ERR_CAN_DUPLICATE; }
   rx->have_last = 1; rx->last_index = (uint8_t)idx; rx->last_counter = f->data[1];
   if (idx == 0) {
     if (rx->next) rx->stats.out_of_order++; /* the unfinished message is dropped */
     rx->next = 0;
     rx->counter = f->data[1];
-  } else if (idx != rx->next || f->data[1] != rx->counter || idx >= n) {
+  } else if (idx != rx->next || f->data[1] != rx->counter || idx >= frames_of(rx)) {
     rx->next = 0;
     rx->stats.out_of_order++;
     return ACAL_ERR_CAN_SEQUENCE;
   }
   memcpy(rx->buf + 8 * idx, f->data, 8);
+  const int n = frames_of(rx);
   rx->next = idx + 1;
   if (rx->next < n) return ACAL_OK;
   rx->next = 0;
@@ -183,5 +201,10 @@ acal_status acal_can_rx_result(const acal_can_rx *rx, acal_can_result *r) {
   r->rms_px = getf(b + 8 + 2);
   r->sigma0_px = getf(b + 16 + 2);
   for (int k = 0; k < ACAL_CAN_RESULT_VALUES; k++) { r->value[k] = getf(b + 8 * (3 + k) + 2); r->sigma[k] = getf(b + 8 * (3 + ACAL_CAN_RESULT_VALUES + k) + 2); }
-  return r->valid > 1 || r->model > 2 || (b[5] & 0xfe) ? ACAL_ERR_NUMBER : ACAL_OK;
+  const int cv = acal_can_result_frames(r->model) == ACAL_CAN_RESULT_FRAMES_OPENCV;
+  for (int k = 0; k < ACAL_CAN_RESULT_LENS_VALUES; k++) { /* k2 k3: OpenCV's lens only */
+    r->value[ACAL_CAN_RESULT_VALUES + k] = cv ? getf(b + 8 * (ACAL_CAN_RESULT_FRAMES + k) + 2) : 0;
+    r->sigma[ACAL_CAN_RESULT_VALUES + k] = cv ? getf(b + 8 * (ACAL_CAN_RESULT_FRAMES + ACAL_CAN_RESULT_LENS_VALUES + k) + 2) : 0;
+  }
+  return r->valid > 1 || r->model > ACAL_MODEL_LAST || (b[5] & 0xfe) ? ACAL_ERR_NUMBER : ACAL_OK;
 }

@@ -28,7 +28,7 @@ const acal_param_info acal_params[ACAL_NUM_GLOBAL] = {
   [ACAL_P_K1] = {"k1", "k1", "px^-2", 1, "k1", "K1", 4, CAM(k1), RADIAL, hint_lens}, /* eq. (9) */
   [ACAL_P_P1] = {"p1", "p1", "px^-1", 1, "p1", "P1", 5, CAM(p1), FULL, hint_lens},   /* eq. (10) */
   [ACAL_P_P2] = {"p2", "p2", "px^-1", 1, "p2", "P2", 6, CAM(p2), FULL, hint_lens},
-  /* OpenCV's lens only; no CAN slot (slot >= ACAL_CAN_RESULT_VALUES) */
+  /* OpenCV's lens only; CAN slots beyond the paper's (sent for OpenCV's lens only) */
   [ACAL_P_K2] = {"k2", "k2", "1", 1, "k2", "K2", 13, CAM(k2), CV_K2, hint_lens},
   [ACAL_P_K3] = {"k3", "k3", "1", 1, "k3", "K3", 14, CAM(k3), CV_K3, hint_lens},
   [ACAL_P_W1] = {"rot_x", "alpha", "deg", ACAL_RAD2DEG, "rpy_deg", "Roll", 7, ACAL_PARAM_ROTATION, 0, ALL, hint_rot},
@@ -41,7 +41,8 @@ const acal_param_info acal_params[ACAL_NUM_GLOBAL] = {
 
 /* The solver's layout rests on these. */
 _Static_assert(ACAL_NUM_GLOBAL <= 32, "globals are bits of a uint32_t mask");
-_Static_assert((int)ACAL_NUM_GLOBAL - 2 <= (int)ACAL_CAN_RESULT_VALUES, "every global but k2, k3 has a CAN result slot");
+_Static_assert((int)ACAL_NUM_GLOBAL - 2 <= (int)ACAL_CAN_RESULT_VALUES, "every global but k2, k3 has a paper-lens CAN result slot");
+_Static_assert((int)ACAL_NUM_GLOBAL <= (int)ACAL_CAN_RESULT_SLOTS, "every global has a CAN result slot");
 _Static_assert(ACAL_MODEL_LAST < 8, "models are bits of a uint8_t");
 
 #define PAPER_MODELS (ACAL_MODEL_BIT(ACAL_MODEL_NONE) | ACAL_MODEL_BIT(ACAL_MODEL_RADIAL) | ACAL_MODEL_BIT(ACAL_MODEL_FULL))

@@ -10,7 +10,7 @@ static acal_can_ids IDS;
 static void test_round_trips(void) {
   acal_can_ids_default(&IDS);
   acal_can_frame f[ACAL_CAN_MAX_FRAMES];
-  acal_can_command c = {ACAL_CAN_CMD_START, 3, 0, 0}, c2;
+  acal_can_command c = {ACAL_CAN_CMD_START, 3, 0, 0, 0}, c2;
   acal_can_encode_command(&IDS, &c, f);
   CHECK(f[0].id == 0x401 && f[0].len == 8, "command id %x", (unsigned)f[0].id);
   CHECK(acal_can_decode_command(&IDS, f, &c2) == ACAL_OK && c2.command == 1 && c2.model == 3 && c2.plan == 0, "command");
@@ -82,7 +82,7 @@ static void test_rejections(void) {
   acal_can_pose q;
   CHECK(done && acal_can_rx_pose(&rx, &q) == ACAL_ERR_NUMBER, "NaN pose is refused");
   /* single-frame messages */
-  acal_can_command c = {9, 0, 0, 0};
+  acal_can_command c = {9, 0, 0, 0, 0};
   acal_can_encode_command(&IDS, &c, &g);
   CHECK(acal_can_decode_command(&IDS, &g, &c) == ACAL_ERR_ARGUMENT, "unknown command");
   g.len = 2;
@@ -156,7 +156,8 @@ static void test_random_frames(void) {
   CHECK(delivered < 3, "%d random messages delivered", delivered);
 }
 
-/* Well-framed messages (identifier, length, index, counter all valid) with a
+/* Well-framed messages (identifier, length, index, counter, and a result's
+ * model byte, which gives its length, all valid; results of both lenses) with a
  * random payload and CRC: only the CRC can refuse them, and it must refuse
  * all but about 1 in 65536.  Every 10th message is left intact: those must
  * be delivered, so the framing is shown to pass. */
@@ -169,16 +170,17 @@ static void test_crc_rejects_random_payload(void) {
   for (int m = 0; m < 3; m++) {
     acal_can_rx rx;
     acal_can_rx_init(&rx, &IDS, kind[m]);
-    int frames = kind[m] == ACAL_CAN_RESULT ? ACAL_CAN_RESULT_FRAMES : ACAL_CAN_POSE_FRAMES;
     int corrupted = 0, crc_refused = 0, corrupted_delivered = 0, intact = 0, intact_delivered = 0, other = 0;
     for (int it = 0; it < MESSAGES; it++) {
       acal_can_frame f[ACAL_CAN_MAX_FRAMES];
       uint8_t counter = (uint8_t)it;
-      if (kind[m] == ACAL_CAN_RESULT) {
+      int frames = ACAL_CAN_POSE_FRAMES;
+      if (kind[m] == ACAL_CAN_RESULT) { /* both lenses: 29 and 33 frames */
         acal_can_result r;
         memset(&r, 0, sizeof r);
-        r.valid = 1; r.model = 1; r.stations = 40; r.rms_px = 0.25f;
+        r.valid = 1; r.model = it % 3 ? ACAL_MODEL_RADIAL : ACAL_MODEL_CV_K3; r.stations = 40; r.rms_px = 0.25f;
         acal_can_encode_result(&IDS, counter, &r, f);
+        frames = acal_can_result_frames(r.model);
       } else {
         acal_can_pose p = {(uint16_t)it, {600, -20, 450}, {1, 0, 0, 0}};
         acal_can_encode_pose(&IDS, kind[m], counter, &p, f);
@@ -187,6 +189,8 @@ static void test_crc_rejects_random_payload(void) {
       if (!keep)
         for (int k = 0; k < frames; k++)
           for (int b = 2; b < 8; b++) f[k].data[b] = (uint8_t)(256 * sim_uniform(&rng));
+      if (!keep && kind[m] == ACAL_CAN_RESULT) f[0].data[3] = (uint8_t)(frames == ACAL_CAN_RESULT_FRAMES ? ACAL_MODEL_RADIAL : ACAL_MODEL_CV_K3);
+      /* (a result's model byte says its length, so it is framing like index and counter) */
       int done = 0;
       acal_status st = ACAL_OK;
       for (int k = 0; k < frames; k++) {
@@ -221,7 +225,7 @@ static void test_mount(void) {
   acal_can_ids_default(&IDS);
   acal_can_frame f[ACAL_CAN_MAX_FRAMES];
   for (int m = 0; m < 2; m++) {
-    acal_can_command c = {ACAL_CAN_CMD_START, 2, 1, (uint8_t)m}, c2;
+    acal_can_command c = {ACAL_CAN_CMD_START, 2, 1, (uint8_t)m, 0}, c2;
     acal_can_encode_command(&IDS, &c, f);
     CHECK(f[0].data[1] == (uint8_t)(1 | 2 << 1 | m << 3), "command byte 1 %02x for mount %d", f[0].data[1], m);
     memset(&c2, 0xff, sizeof c2);
@@ -232,8 +236,9 @@ static void test_mount(void) {
   acal_can_command c;
   CHECK(acal_can_decode_command(&IDS, &old, &c) == ACAL_OK && c.command == 1 && c.plan == 1 && c.model == 0 && c.mount == 0,
         "an older start frame is eye-in-hand");
-  old.data[1] = 0x10;
-  CHECK(acal_can_decode_command(&IDS, &old, &c) == ACAL_ERR_ARGUMENT, "command byte 1 bit 4 is still reserved");
+  CHECK(c.lens == ACAL_LENS_PAPER, "an older start frame is the paper's lens");
+  old.data[1] = 0x20;
+  CHECK(acal_can_decode_command(&IDS, &old, &c) == ACAL_ERR_ARGUMENT, "command byte 1 bit 5 is still reserved");
   acal_can_result r, r2;
   acal_can_rx rx;
   int done = 0;
@@ -263,9 +268,74 @@ static void test_mount(void) {
   CHECK(done && acal_can_rx_result(&rx, &r2) == ACAL_ERR_NUMBER, "result byte 5 bit 1 is reserved");
 }
 
+/* OpenCV's lens: the start command's lens bit (byte 1 bit 4), and a result
+ * of an OpenCV model carries k2 k3 and their sigmas in frames 29-32 (33
+ * frames, the CRC in the last), while a paper-lens result stays the 29
+ * frames it was, byte for byte, and decodes k2 k3 as 0. */
+static void test_opencv_lens(void) {
+  acal_can_ids_default(&IDS);
+  acal_can_frame f[ACAL_CAN_MAX_FRAMES], g[ACAL_CAN_MAX_FRAMES];
+  acal_can_command c = {ACAL_CAN_CMD_START, 0, 1, 0, ACAL_LENS_OPENCV}, c2;
+  acal_can_encode_command(&IDS, &c, f);
+  CHECK(f[0].data[1] == 0x11, "command byte 1 %02x for the OpenCV lens", f[0].data[1]);
+  memset(&c2, 0xff, sizeof c2);
+  CHECK(acal_can_decode_command(&IDS, f, &c2) == ACAL_OK && c2.lens == ACAL_LENS_OPENCV && c2.model == 0 && c2.plan == 1 && c2.mount == 0,
+        "command lens round trip");
+  CHECK(acal_can_result_frames(ACAL_MODEL_FULL) == 29 && acal_can_result_frames(ACAL_MODEL_NONE) == 29 &&
+        acal_can_result_frames(ACAL_MODEL_CV_K1) == 33 && acal_can_result_frames(ACAL_MODEL_CV_K3) == 33 && acal_can_result_frames(200) == 29,
+        "result frames by model");
+  for (int m = 0; m <= ACAL_MODEL_LAST; m++) {
+    acal_can_result r, r2;
+    memset(&r, 0, sizeof r);
+    r.valid = 1; r.model = (uint8_t)m; r.stations = 270;
+    for (int k = 0; k < ACAL_CAN_RESULT_SLOTS; k++) { r.value[k] = (float)k * 0.75f - 3; r.sigma[k] = (float)(k + 1) / 7; }
+    const int n = acal_can_result_frames(r.model), cv = m >= ACAL_MODEL_CV_K1;
+    acal_can_encode_result(&IDS, 5, &r, f);
+    CHECK(n == (cv ? 33 : 29) && f[n - 1].data[0] == n - 1, "model %d: %d frames", m, n);
+    if (cv) {
+      float k2, k3, s3;
+      memcpy(&k2, f[29].data + 2, 4); memcpy(&k3, f[30].data + 2, 4); memcpy(&s3, f[32].data + 2, 4);
+      CHECK(k2 == r.value[13] && k3 == r.value[14] && s3 == r.sigma[14], "model %d: k2 k3 in frames 29, 30, sigma k3 in 32", m);
+    }
+    acal_can_rx rx;
+    acal_can_rx_init(&rx, &IDS, ACAL_CAN_RESULT);
+    int done = 0, early = 0;
+    for (int k = 0; k < n; k++) {
+      CHECK(acal_can_rx_feed(&rx, &f[k], &done) == ACAL_OK, "model %d frame %d", m, k);
+      early |= done && k + 1 < n;
+    }
+    memset(&r2, 0xff, sizeof r2);
+    CHECK(done && !early && acal_can_rx_result(&rx, &r2) == ACAL_OK && r2.model == m, "model %d result decodes", m);
+    int same = 1;
+    for (int k = 0; k < ACAL_CAN_RESULT_SLOTS; k++) {
+      float want = cv || k < ACAL_CAN_RESULT_VALUES ? r.value[k] : 0, wants = cv || k < ACAL_CAN_RESULT_VALUES ? r.sigma[k] : 0;
+      same &= r2.value[k] == want && r2.sigma[k] == wants;
+    }
+    CHECK(same, "model %d: every slot round-trips (k2 k3 0 for the paper's lens)", m);
+    if (!cv) { /* the paper lens's frames do not depend on slots 13, 14 */
+      r.value[13] = r.value[14] = r.sigma[13] = r.sigma[14] = 0;
+      acal_can_encode_result(&IDS, 5, &r, g);
+      CHECK(!memcmp(f, g, sizeof f[0] * 29), "model %d: the 29 frames as before", m);
+    }
+  }
+  /* a paper-lens model byte on an OpenCV-length message: frame 29 is beyond it */
+  acal_can_result r;
+  memset(&r, 0, sizeof r);
+  r.valid = 1; r.model = ACAL_MODEL_CV_P;
+  acal_can_encode_result(&IDS, 6, &r, f);
+  f[0].data[3] = ACAL_MODEL_FULL;
+  acal_can_rx rx;
+  acal_can_rx_init(&rx, &IDS, ACAL_CAN_RESULT);
+  int done = 0;
+  acal_status st = ACAL_OK;
+  for (int k = 0; k < 30 && !st; k++) st = acal_can_rx_feed(&rx, &f[k], &done);
+  CHECK(st == ACAL_ERR_CAN_CRC || st == ACAL_ERR_CAN_SEQUENCE, "a 33-frame message whose model says 29 is refused (%d)", (int)st);
+}
+
 int main(int argc, char **argv) {
   static const test_case t[] = {
     {"mount", test_mount},
+    {"opencv_lens", test_opencv_lens},
     {"round_trips", test_round_trips},
     {"rejections", test_rejections},
     {"random_frames", test_random_frames},

@@ -202,8 +202,9 @@ static void test_param_table(void) {
   CHECK(offsetof(acal_camera, lens) == ACAL_NUM_CAMERA * sizeof(acal_real), "acal_camera has %d real fields", ACAL_NUM_CAMERA);
   for (int k = 0; k < ACAL_NUM_GLOBAL; k++) {
     const acal_param_info *q = &acal_params[k];
-    /* k2 and k3 (OpenCV's lens only) have no CAN slot, the slots after it */
-    CHECK((q->slot < ACAL_CAN_RESULT_VALUES) == (k != ACAL_P_K2 && k != ACAL_P_K3) && !(slots & (1u << q->slot)), "global %d: slot %d", k, q->slot);
+    /* k2 and k3 (OpenCV's lens only) have the slots after the paper lens's */
+    CHECK((q->slot < ACAL_CAN_RESULT_VALUES) == (k != ACAL_P_K2 && k != ACAL_P_K3) && q->slot < ACAL_CAN_RESULT_SLOTS &&
+          !(slots & (1u << q->slot)), "global %d: slot %d", k, q->slot);
     slots |= 1u << q->slot;
     CHECK(acal_param_at_slot(q->slot) == k, "global %d found at its slot", k);
     CHECK(q->name && q->symbol && q->unit && q->json && q->can && strlen(q->hint) > 10, "global %d: names", k);

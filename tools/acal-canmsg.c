@@ -10,7 +10,9 @@ static const char *usage =
   "Encode and decode activecal CAN messages (docs/can-protocol.md).\n"
   "\n"
   "  start [--model auto|none|radial|full] [--no-plan] [--mount eye-in-hand|eye-to-hand]\n"
-  "                                                       a start command\n"
+  "        [--lens paper|opencv]                           a start command; with\n"
+  "                       --lens opencv, radial is opencv-k1k2 and full opencv\n"
+  "                       (k1 k2 p1 p2 k3), auto identifies among OpenCV's models\n"
   "  abort | status                                       abort, status request\n"
   "      each prints the frame as cansend takes it: ID#HEXDATA\n"
   "  decode [FILE]        read frames (cansend 'ID#HEX', candump '-L' or default\n"
@@ -84,7 +86,7 @@ int main(int argc, char **argv) {
   const char *cmd = argv[k++];
   acal_can_frame f[ACAL_CAN_MAX_FRAMES];
   if (!strcmp(cmd, "start") || !strcmp(cmd, "abort") || !strcmp(cmd, "status")) {
-    acal_can_command c = {!strcmp(cmd, "start") ? ACAL_CAN_CMD_START : !strcmp(cmd, "abort") ? ACAL_CAN_CMD_ABORT : ACAL_CAN_CMD_STATUS, 0, 1, 0};
+    acal_can_command c = {!strcmp(cmd, "start") ? ACAL_CAN_CMD_START : !strcmp(cmd, "abort") ? ACAL_CAN_CMD_ABORT : ACAL_CAN_CMD_STATUS, 0, 1, 0, 0};
     for (; k < argc; k++) {
       if (!strcmp(argv[k], "--no-plan")) c.plan = 0;
       else if (!strcmp(argv[k], "--model") && k + 1 < argc) {
@@ -96,6 +98,11 @@ int main(int argc, char **argv) {
         if (!strcmp(m, "eye-in-hand")) c.mount = ACAL_MOUNT_EYE_IN_HAND;
         else if (!strcmp(m, "eye-to-hand")) c.mount = ACAL_MOUNT_EYE_TO_HAND;
         else { fprintf(stderr, "%s: --mount expects eye-in-hand or eye-to-hand\n", prog); return 2; }
+      } else if (!strcmp(argv[k], "--lens") && k + 1 < argc) {
+        const char *m = argv[++k];
+        if (!strcmp(m, "paper")) c.lens = ACAL_LENS_PAPER;
+        else if (!strcmp(m, "opencv")) c.lens = ACAL_LENS_OPENCV;
+        else { fprintf(stderr, "%s: --lens expects paper or opencv\n", prog); return 2; }
       } else { fprintf(stderr, "%s: unknown argument '%s'\n", prog, argv[k]); return 2; }
     }
     acal_can_encode_command(&ids, &c, f);
@@ -103,9 +110,13 @@ int main(int argc, char **argv) {
     return 0;
   }
   if (!strcmp(cmd, "sample")) {
-    acal_can_command c = {ACAL_CAN_CMD_START, 2, 1, ACAL_MOUNT_EYE_TO_HAND};
+    acal_can_command c = {ACAL_CAN_CMD_START, 2, 1, ACAL_MOUNT_EYE_TO_HAND, 0};
     acal_can_encode_command(&ids, &c, f);
-    printf("# {\"message\": \"ACAL_COMMAND\", \"Command\": 1, \"Plan\": 1, \"Model\": 2, \"Mount\": 1}\n");
+    printf("# {\"message\": \"ACAL_COMMAND\", \"Command\": 1, \"Plan\": 1, \"Model\": 2, \"Mount\": 1, \"Lens\": 0}\n");
+    print_frames(f, 1);
+    c.lens = ACAL_LENS_OPENCV; c.model = 3; c.mount = ACAL_MOUNT_EYE_IN_HAND;
+    acal_can_encode_command(&ids, &c, f);
+    printf("# {\"message\": \"ACAL_COMMAND\", \"Command\": 1, \"Plan\": 1, \"Model\": 3, \"Mount\": 0, \"Lens\": 1}\n");
     print_frames(f, 1);
     acal_can_status s = {ACAL_CAN_MOVING, 17, 12, 49, 23, 1, 3};
     acal_can_encode_status(&ids, &s, f);
@@ -129,6 +140,17 @@ int main(int argc, char **argv) {
     printf("}\n");
     acal_can_encode_result(&ids, 9, &r, f);
     print_frames(f, ACAL_CAN_RESULT_FRAMES);
+    /* OpenCV's lens: k2 k3 and their sigmas in four more frames, the CRC in the last */
+    r.model = ACAL_MODEL_CV_K3; r.mount = ACAL_MOUNT_EYE_IN_HAND;
+    printf("# {\"message\": \"ACAL_RESULT\", \"Counter\": 10, \"Valid\": 1, \"Model\": 6, \"Iterations\": 6, \"StationsUsed\": 98, \"Mount\": 0, \"RmsPx\": 0.25, \"Sigma0Px\": 0.5");
+    for (int i = 0; i < ACAL_CAN_RESULT_SLOTS; i++) {
+      r.value[i] = (float)(100 + i) / 8 * (i >= ACAL_CAN_RESULT_VALUES ? -0.001f : 1); r.sigma[i] = (float)(1 + i) / 64;
+      const char *dbc = acal_params[acal_param_at_slot(i)].can;
+      printf(", \"%s\": %.9g, \"Sigma%s\": %.9g", dbc, (double)r.value[i], dbc, (double)r.sigma[i]);
+    }
+    printf("}\n");
+    acal_can_encode_result(&ids, 10, &r, f);
+    print_frames(f, acal_can_result_frames(r.model));
     return 0;
   }
   if (!strcmp(cmd, "decode")) {
@@ -150,8 +172,9 @@ int main(int argc, char **argv) {
       acal_status st = ACAL_OK;
       if (m == ACAL_CAN_COMMAND) {
         acal_can_command c;
-        if (!(st = acal_can_decode_command(&ids, &fr, &c))) printf("command %s model %d plan %d mount %s\n", c.command == 1 ? "start" : c.command == 2 ? "abort" : "status", c.model, c.plan,
-                                                                        c.mount ? "eye-to-hand" : "eye-in-hand");
+        if (!(st = acal_can_decode_command(&ids, &fr, &c)))
+          printf("command %s model %d plan %d mount %s lens %s\n", c.command == 1 ? "start" : c.command == 2 ? "abort" : "status", c.model, c.plan,
+                 c.mount ? "eye-to-hand" : "eye-in-hand", c.lens ? "opencv" : "paper");
       } else if (m == ACAL_CAN_STATUS) {
         acal_can_status s;
         if (!(st = acal_can_decode_status(&ids, &fr, &s)))
@@ -175,7 +198,8 @@ int main(int argc, char **argv) {
             printf("result valid %d model %d iterations %d stations %d mount %s rms %.4f sigma0 %.4f", res.valid, res.model, res.iterations,
                    res.stations, res.mount ? "eye-to-hand" : "eye-in-hand", (double)res.rms_px, (double)res.sigma0_px);
             if (res.mount) printf(" (camera -> base)");
-            for (int i = 0; i < ACAL_CAN_RESULT_VALUES; i++) printf(" %s %.7g+-%.3g", slot_name(i), (double)res.value[i], (double)res.sigma[i]);
+            int slots = acal_can_result_frames(res.model) == ACAL_CAN_RESULT_FRAMES_OPENCV ? ACAL_CAN_RESULT_SLOTS : ACAL_CAN_RESULT_VALUES;
+            for (int i = 0; i < slots; i++) printf(" %s %.7g+-%.3g", slot_name(i), (double)res.value[i], (double)res.sigma[i]);
             printf("\n");
           }
         }

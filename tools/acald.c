@@ -61,6 +61,10 @@ static const char *usage =
   "                        eye-to-hand.  This acald runs the eye-in-hand\n"
   "                        procedure only: an eye-to-hand start is refused\n"
   "                        with ACAL_ERR_NOT_BUILT\n"
+  "  --lens L              paper (default) or opencv: the lens a start by the button\n"
+  "                        estimates (and --camera sim's lens, acal-sim --help); a\n"
+  "                        CAN start command says its lens (byte 1 bit 4), and the\n"
+  "                        result of OpenCV's lens carries k2 k3 (33 frames)\n"
   "  --timeout-ms MS       wait for each pose report (default 5000)\n"
   "  --retries N           motion requests re-sent per station before failing\n"
   "                        (default 5)\n"
@@ -231,17 +235,16 @@ static void publish(void) {
   c.rms_px = (float)r->summary.rms_px;
   c.sigma0_px = (float)r->summary.sigma0_px;
   c.mount = (uint8_t)(act.problem.mount == ACAL_MOUNT_EYE_TO_HAND); /* the transform below is camera -> base then */
-  for (int k = 0; k < ACAL_NUM_GLOBAL; k++) { /* in the reported unit, at its slot */
+  for (int k = 0; k < ACAL_NUM_GLOBAL; k++) { /* in the reported unit, at its slot (k2, k3: sent for OpenCV's lens only) */
     const acal_param_info *q = &acal_params[k];
-    if (q->slot >= ACAL_CAN_RESULT_VALUES) continue; /* k2, k3 (OpenCV's lens): no CAN slot */
     c.value[q->slot] = (float)(acal_param_value(r, k) * q->scale);
     c.sigma[q->slot] = (float)(acal_param_sigma(r, k) * q->scale);
   }
   int wrote = write_result_atomically(opt.result);
-  acal_can_frame f[ACAL_CAN_RESULT_FRAMES];
+  acal_can_frame f[ACAL_CAN_MAX_FRAMES];
   if (wrote) c.valid = 0; /* published, but flagged: it did not reach the disk */
   acal_can_encode_result(&D.ids, D.result_counter++, &c, f);
-  send_frames(f, ACAL_CAN_RESULT_FRAMES);
+  send_frames(f, acal_can_result_frames(c.model));
   if (wrote) { finish(ACAL_CAN_FAILED, ACAL_ERR_DEVICE); return; }
   gpio_set(G_OK, 1);
   finish(ACAL_CAN_DONE, ACAL_OK);
@@ -401,7 +404,10 @@ static void begin(const acal_can_command *c) {
   }
   acal_active_config_default(&D.cfg);
   D.cfg.identify = c->model == 0;
-  D.cfg.options.model = c->model == 1 ? ACAL_MODEL_NONE : c->model == 2 ? ACAL_MODEL_RADIAL : ACAL_MODEL_FULL;
+  if (c->lens) /* OpenCV's lens: auto identifies among its nested models (the model names the lens) */
+    D.cfg.options.model = c->model == 1 ? ACAL_MODEL_NONE : c->model == 2 ? ACAL_MODEL_CV_K2 : ACAL_MODEL_CV_K3;
+  else
+    D.cfg.options.model = c->model == 1 ? ACAL_MODEL_NONE : c->model == 2 ? ACAL_MODEL_RADIAL : ACAL_MODEL_FULL;
   D.cfg.plan = c->plan;
   D.cfg.steps = opt.steps;
   D.cfg.depth_levels = opt.levels;
@@ -416,7 +422,7 @@ static void begin(const acal_can_command *c) {
     simcam.step_px = 6;
   }
   gpio_set(G_BUSY, 1);
-  LOG("start: model %d plan %d mount %s", c->model, c->plan, c->mount ? "eye-to-hand" : "eye-in-hand");
+  LOG("start: model %d plan %d mount %s lens %s", c->model, c->plan, c->mount ? "eye-to-hand" : "eye-in-hand", c->lens ? "opencv" : "paper");
   D.state = ACAL_CAN_MOVING;
   request_motion(0, NULL, NULL); /* where is the robot? that is station 0 */
   send_status();
@@ -574,7 +580,7 @@ int main(int argc, char **argv) {
     if (np == 2 && pr > 0 && (p[1].revents & POLLIN)) {
       int rising = 0;
       if (acal_gpio_wait_edge(&gpio[G_START], 0, &rising) == 1 && rising) {
-        acal_can_command c = {ACAL_CAN_CMD_START, 0, 1, (uint8_t)opt.mount};
+        acal_can_command c = {ACAL_CAN_CMD_START, 0, 1, (uint8_t)opt.mount, (uint8_t)opt.cell.lens};
         LOG("start button");
         begin(&c);
       }

@@ -36,12 +36,18 @@ typedef enum acal_can_msg {
 typedef struct acal_can_ids { uint16_t base; uint8_t node; } acal_can_ids; /* default 0x400, 1 */
 
 /* The result message carries ACAL_CAN_RESULT_VALUES values and as many
- * sigmas, one frame each, after three header frames. */
+ * sigmas, one frame each, after three header frames.  A result of OpenCV's
+ * lens (model ACAL_MODEL_CV_*) appends ACAL_CAN_RESULT_LENS_VALUES more
+ * values (k2, k3: slots 13, 14) and their sigmas; the paper's lens's frames
+ * are as they always were. */
 enum {
   ACAL_CAN_POSE_FRAMES = 7,
   ACAL_CAN_RESULT_VALUES = 13,
-  ACAL_CAN_RESULT_FRAMES = 3 + 2 * ACAL_CAN_RESULT_VALUES,
-  ACAL_CAN_MAX_FRAMES = ACAL_CAN_RESULT_FRAMES
+  ACAL_CAN_RESULT_FRAMES = 3 + 2 * ACAL_CAN_RESULT_VALUES,   /* 29: the paper's lens */
+  ACAL_CAN_RESULT_LENS_VALUES = 2,
+  ACAL_CAN_RESULT_SLOTS = ACAL_CAN_RESULT_VALUES + ACAL_CAN_RESULT_LENS_VALUES,
+  ACAL_CAN_RESULT_FRAMES_OPENCV = ACAL_CAN_RESULT_FRAMES + 2 * ACAL_CAN_RESULT_LENS_VALUES, /* 33 */
+  ACAL_CAN_MAX_FRAMES = ACAL_CAN_RESULT_FRAMES_OPENCV
 };
 
 typedef enum acal_can_command_code { ACAL_CAN_CMD_START = 1, ACAL_CAN_CMD_ABORT = 2, ACAL_CAN_CMD_STATUS = 3 } acal_can_command_code;
@@ -53,9 +59,12 @@ typedef enum acal_can_state {
 
 typedef struct acal_can_command {
   uint8_t command;  /* acal_can_command_code */
-  uint8_t model;    /* 0 auto (F-test), 1 none, 2 radial, 3 radial+tangential */
+  uint8_t model;    /* 0 auto (identified), 1 none, 2 radial, 3 radial+tangential;
+                       with lens 1: 0 auto (OpenCV's nested models), 1 none,
+                       2 opencv-k1k2, 3 opencv (k1 k2 p1 p2 k3) */
   uint8_t plan;     /* 1: planned second sequence (default), 0: initial motions only */
   uint8_t mount;    /* acal_mount: 0 eye-in-hand (what frames without the bit mean), 1 eye-to-hand */
+  uint8_t lens;     /* acal_lens: 0 the paper's (what frames without the bit mean), 1 OpenCV's */
 } acal_can_command;
 
 typedef struct acal_can_status {
@@ -76,17 +85,19 @@ typedef struct acal_can_pose {
 } acal_can_pose;
 
 /* Parameter order of values and sigmas: fx fy u0 v0 k1 p1 p2 roll pitch yaw
- * (deg) tx ty tz (mm), i.e. acal_params[k] goes to slot acal_params[k].slot
- * in the unit acal_params[k].unit (acal/params.h).  The transform is the
- * result's: camera -> gripper for eye-in-hand, camera -> base for eye-to-hand
- * (mount). */
+ * (deg) tx ty tz (mm), then, for OpenCV's lens only, k2 k3; i.e. acal_params[k]
+ * goes to slot acal_params[k].slot in the unit acal_param_unit(k, lens)
+ * (acal/params.h).  The transform is the result's: camera -> gripper for
+ * eye-in-hand, camera -> base for eye-to-hand (mount). */
 typedef struct acal_can_result {
   uint8_t valid;    /* 1: a calibration that passed; 0: none (the values are 0) */
   uint8_t model;    /* acal_model */
   uint8_t iterations;
   uint16_t stations;
   float rms_px, sigma0_px;
-  float value[ACAL_CAN_RESULT_VALUES], sigma[ACAL_CAN_RESULT_VALUES];
+  /* slots 13, 14 (k2, k3) are sent only when model is OpenCV's; a paper-lens
+   * result decodes them as 0 */
+  float value[ACAL_CAN_RESULT_SLOTS], sigma[ACAL_CAN_RESULT_SLOTS];
   uint8_t mount;    /* acal_mount of the transform (frame 0 byte 5 bit 0; 0 in older frames) */
 } acal_can_result;
 
@@ -124,7 +135,10 @@ acal_status acal_can_decode_heartbeat(const acal_can_ids *ids, const acal_can_fr
 
 /* m is ACAL_CAN_MOTION or ACAL_CAN_POSE; writes ACAL_CAN_POSE_FRAMES frames. */
 void acal_can_encode_pose(const acal_can_ids *ids, acal_can_msg m, uint8_t counter, const acal_can_pose *p, acal_can_frame *f);
-/* Writes ACAL_CAN_RESULT_FRAMES frames. */
+/* Frames of a result of acal_model model: ACAL_CAN_RESULT_FRAMES_OPENCV for
+ * OpenCV's lens (ACAL_MODEL_CV_*), else ACAL_CAN_RESULT_FRAMES. */
+int acal_can_result_frames(uint8_t model);
+/* Writes acal_can_result_frames(r->model) frames. */
 void acal_can_encode_result(const acal_can_ids *ids, uint8_t counter, const acal_can_result *r, acal_can_frame *f);
 
 void acal_can_rx_init(acal_can_rx *rx, const acal_can_ids *ids, acal_can_msg m);

@@ -37,8 +37,8 @@ typedef struct acal_param_info {
    * or the hand-eye array that holds entry index ("rpy_deg", "t") */
   const char *json;
   const char *can;    /* CAN result / DBC signal ("Fx"; its sigma is "SigmaFx") */
-  /* Index into acal_can_result.value[] and sigma[] (k2 and k3 have none:
-   * slot >= ACAL_CAN_RESULT_VALUES); also the order in which the result
+  /* Index into acal_can_result.value[] and sigma[] (k2 and k3: 13, 14,
+   * beyond ACAL_CAN_RESULT_VALUES, sent for OpenCV's lens only); also the order in which the result
    * JSON's "camera" object and the report tables list them. */
   uint8_t slot;
   uint8_t kind;       /* acal_param_kind */
