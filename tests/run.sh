@@ -62,7 +62,7 @@ fi
 run "paper-reduced" sh tests/test_paper.sh
 run "install" sh tests/test_install.sh
 run "deb" sh tests/test_deb.sh
-run "export" sh tests/test_export.sh build/bin
+for b in build build-float; do run "$b/export" sh tests/test_export.sh "$b/bin"; done
 for b in build build-float; do run "$b/lens" sh tests/test_lens.sh "$b/bin"; done
 run "report" sh tests/test_report.sh build/bin
 run "frames" sh tests/test_frames.sh

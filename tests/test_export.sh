@@ -6,7 +6,10 @@
 # real KUKA calibration (1928x1208, tangential terms) the five OpenCV
 # coefficients reach only about 0.23 px at the corner,
 # so that case is held to 0.3 px, and OpenCV's 12-coefficient model
-# (--thin-prism) to 0.1 px.  ROS and OpenCV files parse.  For both mounts
+# (--thin-prism) to 0.1 px (achieved 0.085 px in both builds: the fit keeps
+# the rational denominator near 1; unpenalised it found, from the float
+# build's calibration, an equivalent fit with a near-pole beyond the corner
+# that undistorted to 0.124 px).  ROS and OpenCV files parse.  For both mounts
 # (simulated eye-in-hand, the real eye-to-hand ic-charuco) every transform
 # export (OpenCV FileStorage, easy_handeye YAML through python3-yaml, the tf2
 # line, the URDF joint through an XML parser, JSON) equals the result JSON's

@@ -101,7 +101,13 @@ static double fit_opencv(const acal_camera *c, int w, int h, double d[12]) {
 /* The rational model is not linear in k4 k5 k6 (np = 8; 12 adds the thin
  * prism s1..s4): Gauss-Newton (numeric
  * Jacobian, light damping) on the pixel differences over the grid, from the
- * five-coefficient fit.  Returns the largest difference, px. */
+ * five-coefficient fit.  The ratio's numerator and denominator may share a
+ * factor, which the pixels do not see: unpenalised, the fit drifts along it
+ * to a denominator that nearly vanishes just beyond the image corners (on
+ * the KUKA camera k4 k5 k6 near -1, -6, -1.4), where OpenCV's undistortion
+ * then magnifies the fit's 0.08 px to 0.12 px, and which of those equivalent
+ * fits is found depends on the last digits of the input.  RIDGE px^2 per unit
+ * of k4 k5 k6 keeps the denominator near 1.  Returns the largest difference, px. */
 static double fit_opencv_rational(const acal_camera *c, int w, int h, double d[12], int np) {
   enum { G = 41 };
   static double xs[G * G], ys[G * G], xt[G * G], yt[G * G];
@@ -116,8 +122,10 @@ static double fit_opencv_rational(const acal_camera *c, int w, int h, double d[1
       n++;
     }
   double lambda = 1e-6;
+  const double RIDGE = 1;
   for (int it = 0; it < 50; it++) {
     double A[144] = {0}, g[12] = {0}, cost = 0;
+    for (int a = 5; a < 8 && a < np; a++) { cost += RIDGE * d[a] * d[a]; g[a] -= RIDGE * d[a]; A[(np + 1) * a] += RIDGE; }
     for (int k = 0; k < n; k++) {
       double xd, yd, J[2][12];
       cv_distort(d, xs[k], ys[k], &xd, &yd);
@@ -140,6 +148,7 @@ static double fit_opencv_rational(const acal_camera *c, int w, int h, double d[1
     double trial[12], tc = 0;
     memcpy(trial, d, sizeof trial);
     for (int a = 0; a < np; a++) trial[a] = d[a] + g[a];
+    for (int a = 5; a < 8 && a < np; a++) tc += RIDGE * trial[a] * trial[a];
     for (int k = 0; k < n; k++) {
       double xd, yd;
       cv_distort(trial, xs[k], ys[k], &xd, &yd);
