@@ -13,6 +13,10 @@ fig4 = [r for r in rows if r[0] == "identify"]
 fig4a = [r for r in rows if r[0] == "identify-active"]
 fig4l = [r for r in rows if r[0].startswith("identify-active-L")]
 fig4g = [r for r in rows if r[0] == "identify-active-gm"]
+fig4cv = [r for r in rows if r[0] == "identify-active-opencv"]
+fig4cv_diag = {r[0]: r for r in rows if r[0] in ("identify-active-opencv-norobot", "identify-active-opencv-gm") and r}
+fig4cv_nr = [r for r in rows if r[0] == "identify-active-opencv-norobot"]
+fig4cv_k3 = [r for r in rows if r[0].startswith("identify-active-opencv-k3=")]
 t2 = [r for r in rows if r[0] == "planned"]
 f5 = sorted(([float(x) for x in r[1:6]] for r in rows if r[0] == "fig5"), key=lambda v: v[0])
 
@@ -152,6 +156,85 @@ if fig4a:
             md.append(f"| {r[0][len('identify-active-L'):]} | {n:g} px | {100 * n / 2.3:.0f}% | {r[4]} | {r[5]} | "
                       f"{100 * float(r[7]):.1f}% |")
         md.append("")
+
+# Fig. 4 for OpenCV's lens
+if fig4cv:
+    # the simulated lenses (tools/paper.sh): each adds one term to the one before.  Pixel
+    # displacements over the 640 x 480 image of the cell (fx 500, fy 503), rms: of the whole
+    # lens, of the term it adds, and of the part of that term which the smaller model
+    # (with u0 v0 fx fy) cannot mimic, by least squares over the image
+    cvlens = {"none": ("0", 0.0, None, None),
+              "opencv-k1": ("k1 -0.0252", 1.93, 1.93, 0.76),
+              "opencv-k1k2": ("k1 -0.0252, k2 -0.0387", 3.14, 1.24, 0.18),
+              "opencv-k1k2p1p2": ("+ p1 0.00198, p2 -0.00148", 3.25, 0.68, 0.44),
+              "opencv": ("+ k3 -0.0594", 4.08, 0.89, 0.043)}
+    chain = ["none", "opencv-k1", "opencv-k1k2", "opencv-k1k2p1p2", "opencv"]
+    md.append("### OpenCV's lens through the active procedure\n")
+    md.append("Command: `acal-mc --runs N --opencv-coeffs K1,K2,P1,P2,K3 --noise S --identify --active`: the "
+              "procedure estimates OpenCV's lens (`options.model` an `ACAL_MODEL_CV_*`) and identifies among its "
+              "nested models (none, opencv-k1, opencv-k1k2, opencv-k1k2p1p2, opencv), each tested against the "
+              "largest by the station-clustered Wald test; correct is the smallest model that holds every "
+              "nonzero coefficient. The lenses are levels of the nested chain, each adding one term, sized as "
+              "the paper's: a radial term of 6.6 px at the image corner (M1's), the tangential pair of 2.3 px "
+              "(M2's, in M2's p1 : p2 proportion). Distortion is the rms pixel displacement over the image: of "
+              "the whole lens, of the term the lens adds to the one before (what the test must see, as M2's "
+              "tangential 2.3 px in the paper's rule), and of the part of that term which the smaller model "
+              "(with u0 v0 fx fy) cannot mimic. The noise ratio is to the added term.\n")
+    md.append("| lens | coefficients | rms: lens | added term | not mimicked | noise | noise / added | runs | "
+              + " | ".join(chain) + " | correct |")
+    md.append("| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: |" + " ---: |" * len(chain) + " ---: |")
+    worst = None
+    for r in fig4cv:
+        lens, n = r[1], float(r[2])
+        coef, whole, added, free = cvlens.get(lens, ("?", 0, None, None))
+        rel = f"{100 * n / added:.0f}%" if added else "-"
+        rate = float(r[9])
+        md.append(f"| {lens} | {coef} | {whole:.2f} px | " + (f"{added:.2f} px | {free:.3g} px" if added else "- | -")
+                  + f" | {n:g} px | {rel} | {sum(int(x) for x in r[3:9])} | " + " | ".join(r[3:8]) + f" | {100 * rate:.1f}% |")
+        if added and n <= 0.2 * added + 1e-9 and (worst is None or rate < worst[0]):
+            worst = (rate, lens, n)
+    md.append("")
+    if worst:
+        md.append(f"Target (at least 97% correct where the noise is within 20% of the distortion, the added "
+                  f"term's): the lowest rate in that range is {100 * worst[0]:.1f}% ({worst[1]} at {worst[2]:g} px), "
+                  f"so the target is {'met' if worst[0] >= 0.97 else 'missed there'}.\n")
+    whole = [(float(r[9]), r[1], float(r[2])) for r in fig4cv
+             if cvlens.get(r[1], (0, 0))[1] and float(r[2]) <= 0.2 * cvlens[r[1]][1] + 1e-9 and float(r[9]) < 0.97]
+    m0 = [float(r[9]) for r in fig4cv if r[1] == "none"]
+    pm0 = [float(r[7]) for r in fig4a if r[1] == "0"]
+    md.append("Measured against the whole lens's rms instead, the range would reach further"
+              + (", and in it these fall short: " + ", ".join(f"{l} {100 * v:.1f}% at {n:g} px" for v, l, n in whole)
+                 if whole else ", with no other rate below 97%")
+              + " (a term is found by what it adds, not by what the lens does in all). "
+              + (f"With no distortion, 'none' is chosen in {100 * min(m0):.1f}-{100 * max(m0):.1f}%"
+                 + (f" (the paper's lens: {100 * min(pm0):.1f}-{100 * max(pm0):.1f}%, above)" if pm0 else "")
+                 + ": the false alarms spread over four models, each tested at alpha = 0.01, "
+                 "and the station-clustered Wald test of five coefficients is a little liberal. " if m0 else "")
+              + "\n")
+    nr = {float(r[2]): float(r[9]) for r in fig4cv_nr}
+    gm = fig4cv_diag.get("identify-active-opencv-gm")
+    k3 = sorted((abs(float(r[0].split("=")[1])), float(r[9])) for r in fig4cv_k3)
+    at = {(r[1], float(r[2])): float(r[9]) for r in fig4cv}
+    md.append("k1, k2 and the tangential pair meet it; k3 does not, for two reasons. First, its term is "
+              "nearly a combination of the others: of its 0.89 px rms over the image only 0.043 px (0.026 px "
+              "inside the plan's 20 px margin) cannot be mimicked by k1 k2 and fx fy, against 0.18 px for k2 "
+              "and 0.76 px for k1 (k3's variance inflation is about 500, `tool_print_weak`'s warning). Second, "
+              "the robot's pose error (0.05 mm, 0.03 deg: about 0.3 px at the points, the same for every point "
+              "of a station) then outweighs the image noise: the rate is "
+              + " and ".join(f"{100 * v:.1f}% at {n:g} px" for (l, n), v in sorted(at.items()) if l == "opencv")
+              + " with it, and without it "
+              + " and ".join(f"{100 * v:.1f}% at {n:g} px" for n, v in sorted(nr.items())) + ". "
+              + (f"The paper's F-test does no better ({100 * float(gm[9]):.1f}% at {float(gm[2]):g} px). " if gm else "")
+              + ("A larger k3 is found: " + ", ".join(f"k3 {-a:g} (x{a / 0.0594:.0f}) {100 * v:.1f}%" for a, v in k3)
+                 + " at 0.18 px with the robot error. " if k3 else "")
+              + "So on this cell, with its robot, the procedure identifies k3 in 97% of the runs only when it "
+              "is two to three times this one (13-20 px at the corner); where it does not, opencv-k1k2p1p2 is "
+              "chosen and k1 k2 take over the effect of k3 (all but 5% of it, by the above). Also measured at "
+              "0.18 px: 8 points instead of 2 do not help (31% in 100 runs: the robot error moves them "
+              "alike), and a plan (200 runs) "
+              "of 3 depth levels instead of 5 lowers the rate to 22%, so the planner's depth levels are what "
+              "brings it to the corners where k3 shows; more stations near the corners, or a robot measured "
+              "to better than 0.05 mm / 0.03 deg, are what would raise it.\n")
 
 # Table II
 md.append("## Table II: sigmas of the initial against the planned calibration\n")

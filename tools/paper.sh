@@ -38,6 +38,26 @@ for l in 3 4; do
     "$bin/acal-mc" --runs "$runs" --distortion M2 --noise "$n" --identify --active --levels "$l" --tsv | sed "s/^identify-active/identify-active-L$l/" >> "$work/results.tsv"
   done
 done
+echo "paper: Fig. 4 for OpenCV's lens through the active procedure ($runs runs per point)" >&2
+# the lenses of docs/results.md: each adds one term to the one before (radial
+# terms 6.6 px at the image corner as M1's, the tangential 2.3 px as M2's)
+cv1=-0.0252,0,0,0,0 cv2=-0.0252,-0.0387,0,0,0 cv3=-0.0252,-0.0387,0.00198,-0.00148,0 cv4=-0.0252,-0.0387,0.00198,-0.00148,-0.0594
+for ln in "0,0,0,0,0 0.1" "0,0,0,0,0 0.5" "$cv1 0.1" "$cv1 0.39" "$cv1 1" "$cv2 0.1" "$cv2 0.25" "$cv2 0.5" \
+          "$cv3 0.05" "$cv3 0.135" "$cv3 0.25" "$cv4 0.05" "$cv4 0.18"; do
+  set -- $ln
+  "$bin/acal-mc" --runs "$runs" --opencv-coeffs "$1" --noise "$2" --identify --active --tsv >> "$work/results.tsv"
+done
+# why the k3 lens falls short: without robot noise, with the F-test
+for n in 0.05 0.18; do
+  "$bin/acal-mc" --runs "$runs" --opencv-coeffs "$cv4" --noise $n --robot-noise-t 0 --robot-noise-r 0 --identify --active --tsv |
+    sed 's/^identify-active-opencv/identify-active-opencv-norobot/' >> "$work/results.tsv"
+done
+"$bin/acal-mc" --runs "$runs" --opencv-coeffs "$cv4" --noise 0.18 --identify --active --gm-sigma --tsv |
+  sed 's/^identify-active-opencv/identify-active-opencv-gm/' >> "$work/results.tsv"
+for k3 in -0.119 -0.178; do # k3 twice and three times as large
+  "$bin/acal-mc" --runs "$runs" --opencv-coeffs -0.0252,-0.0387,0.00198,-0.00148,$k3 --noise 0.18 --identify --active --tsv |
+    sed "s/^identify-active-opencv/identify-active-opencv-k3=$k3/" >> "$work/results.tsv"
+done
 echo "paper: Fig. 5 ($runs runs per point)" >&2
 for n in 0.1 0.25 0.5 0.75 1.0 1.25; do
   "$bin/acal-mc" --runs "$runs" --motions large --distortion M1 --noise "$n" --fig5 --tsv >> "$work/results.tsv"
