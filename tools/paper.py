@@ -157,17 +157,68 @@ if fig4a:
                       f"{100 * float(r[7]):.1f}% |")
         md.append("")
 
-# Fig. 4 for OpenCV's lens
+# Fig. 4 for OpenCV's lens: the simulated lenses of tools/paper.sh, each adding one term
+cv_levels = [  # name, coefficients as printed, (k1, k2, p1, p2, k3), the term added, the smaller model's
+    ("opencv-k1", "k1 -0.0252", (-0.0252, 0, 0, 0, 0), "k1", []),
+    ("opencv-k1k2", "k1 -0.0252, k2 -0.0387", (-0.0252, -0.0387, 0, 0, 0), "k2", ["k1"]),
+    ("opencv-k1k2p1p2", "+ p1 0.00198, p2 -0.00148", (-0.0252, -0.0387, 0.00198, -0.00148, 0), "p", ["k1", "k2"]),
+    ("opencv", "+ k3 -0.0594", (-0.0252, -0.0387, 0.00198, -0.00148, -0.0594), "k3", ["k1", "k2", "p"]),
+]
+
+
+def cv_displacement(coef, term, lower, margin=0):
+    """Pixel displacements over the simulated cell's image (tools/sim.c: 640 x 480, fx 500, fy 503,
+    u0 316.5, v0 242.25), on a 4 px grid, `margin` px inside the border: rms of the whole lens, of
+    the term it adds, and of that term's part which u0 v0 fx fy and the smaller model's terms cannot
+    mimic (least squares over the grid)."""
+    fx, fy, u0, v0 = 500.0, 503.0, 316.5, 242.25
+    k1, k2, p1, p2, k3 = coef
+    whole, tt, m = 0.0, 0.0, 0
+    basis = ["u0", "v0", "fx", "fy"] + lower
+    n = len(basis)
+    A = [[0.0] * n for _ in range(n)]
+    b = [0.0] * n
+    for i in range(margin, 640 - margin, 4):
+        for j in range(margin, 480 - margin, 4):
+            x, y = (i + 0.5 - u0) / fx, (j + 0.5 - v0) / fy
+            r2 = x * x + y * y
+            f = {"u0": (1, 0), "v0": (0, 1), "fx": (x * fx, 0), "fy": (0, y * fy),
+                 "k1": (k1 * fx * x * r2, k1 * fy * y * r2), "k2": (k2 * fx * x * r2 ** 2, k2 * fy * y * r2 ** 2),
+                 "k3": (k3 * fx * x * r2 ** 3, k3 * fy * y * r2 ** 3),
+                 "p": (fx * (2 * p1 * x * y + p2 * (r2 + 2 * x * x)), fy * (p1 * (r2 + 2 * y * y) + 2 * p2 * x * y))}
+            w = [sum(f[k][c] for k in ("k1", "k2", "k3", "p")) for c in (0, 1)]
+            whole += w[0] ** 2 + w[1] ** 2
+            t = f[term]
+            tt += t[0] ** 2 + t[1] ** 2
+            for a in range(n):
+                b[a] += f[basis[a]][0] * t[0] + f[basis[a]][1] * t[1]
+                for c in range(n):
+                    A[a][c] += f[basis[a]][0] * f[basis[c]][0] + f[basis[a]][1] * f[basis[c]][1]
+            m += 1
+    # the residual's sum of squares is tt - b' A^-1 b (Gauss-Jordan on the small normal equations)
+    M = [A[r][:] + [b[r]] for r in range(n)]
+    for c in range(n):
+        piv = max(range(c, n), key=lambda r: abs(M[r][c]))
+        M[c], M[piv] = M[piv], M[c]
+        for r in range(n):
+            if r != c:
+                q = M[r][c] / M[c][c]
+                M[r] = [M[r][k] - q * M[c][k] for k in range(n + 1)]
+    sol = [M[r][n] / M[r][r] for r in range(n)]
+    free = max(0.0, tt - sum(sol[r] * b[r] for r in range(n)))
+    return (whole / m) ** 0.5, (tt / m) ** 0.5, (free / m) ** 0.5
+
+
 if fig4cv:
     # the simulated lenses (tools/paper.sh): each adds one term to the one before.  Pixel
     # displacements over the 640 x 480 image of the cell (fx 500, fy 503), rms: of the whole
     # lens, of the term it adds, and of the part of that term which the smaller model
     # (with u0 v0 fx fy) cannot mimic, by least squares over the image
-    cvlens = {"none": ("0", 0.0, None, None),
-              "opencv-k1": ("k1 -0.0252", 1.93, 1.93, 0.76),
-              "opencv-k1k2": ("k1 -0.0252, k2 -0.0387", 3.14, 1.24, 0.18),
-              "opencv-k1k2p1p2": ("+ p1 0.00198, p2 -0.00148", 3.25, 0.68, 0.44),
-              "opencv": ("+ k3 -0.0594", 4.08, 0.89, 0.043)}
+    cvlens = {"none": ("0", 0.0, None, None)}
+    for name, text, coef, term, lower in cv_levels:
+        whole, added, free = cv_displacement(coef, term, lower)
+        cvlens[name] = (text, whole, added, free)
+    _, margin_added, margin_free = cv_displacement(cv_levels[-1][2], "k3", cv_levels[-1][4], margin=20)
     chain = ["none", "opencv-k1", "opencv-k1k2", "opencv-k1k2p1p2", "opencv"]
     md.append("### OpenCV's lens through the active procedure\n")
     md.append("Command: `acal-mc --runs N --opencv-coeffs K1,K2,P1,P2,K3 --noise S --identify --active`: the "
@@ -216,9 +267,11 @@ if fig4cv:
     k3 = sorted((abs(float(r[0].split("=")[1])), float(r[9])) for r in fig4cv_k3)
     at = {(r[1], float(r[2])): float(r[9]) for r in fig4cv}
     md.append("k1, k2 and the tangential pair meet it; k3 does not, for two reasons. First, its term is "
-              "nearly a combination of the others: of its 0.89 px rms over the image only 0.043 px (0.026 px "
-              "inside the plan's 20 px margin) cannot be mimicked by k1 k2 and fx fy, against 0.18 px for k2 "
-              "and 0.76 px for k1 (k3's variance inflation is about 500, `tool_print_weak`'s warning). Second, "
+              f"nearly a combination of the others: of its {cvlens['opencv'][2]:.2f} px rms over the image only "
+              f"{cvlens['opencv'][3]:.2g} px ({margin_free:.2g} px inside the plan's 20 px margin) cannot be "
+              f"mimicked by k1 k2 and fx fy, against {cvlens['opencv-k1k2'][3]:.2g} px for k2 and "
+              f"{cvlens['opencv-k1'][3]:.2g} px for k1 (k3's variance inflation is about 500, "
+              "`tool_print_weak`'s warning). Second, "
               "the robot's pose error (0.05 mm, 0.03 deg: about 0.3 px at the points, the same for every point "
               "of a station) then outweighs the image noise: the rate is "
               + " and ".join(f"{100 * v:.1f}% at {n:g} px" for (l, n), v in sorted(at.items()) if l == "opencv")
