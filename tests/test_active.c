@@ -66,6 +66,70 @@ static void test_full_procedure(void) {
   CHECK(acal_rot_angle(D) * 57.3 < 0.5, "hand-eye rotation error %.3f deg", acal_rot_angle(D) * 57.3);
 }
 
+/* OpenCV's lens through the procedure (options.model names the lens): with
+ * no distortion the initial calibration chooses "none", which both lenses
+ * share, and the final identification must still test OpenCV's nested
+ * models; with k1 k2 the procedure finds opencv-k1k2, and the planned
+ * phase's predictions go through OpenCV's lens (the paper's inversion would
+ * miss the corners by the distortion, up to 12 px). */
+static void test_opencv_lens(void) {
+  static const double lens[2][5] = {{0, 0, 0, 0, 0}, {-0.0252, -0.0387, 0, 0, 0}};
+  static const acal_model want[2] = {ACAL_MODEL_NONE, ACAL_MODEL_CV_K2};
+  for (int L = 0; L < 2; L++) {
+    sim_config c;
+    sim_config_default(&c);
+    c.lens = ACAL_LENS_OPENCV;
+    for (int k = 0; k < 5; k++) c.opencv[k] = lens[L][k];
+    c.seed = 5;
+    make_truth(&c);
+    CHECK(TRUTH.model == want[L], "lens %d: truth %s", L, acal_model_name(TRUTH.model));
+    sim_rng rng;
+    sim_rng_seed(&rng, 5);
+    acal_active_config cfg;
+    acal_active_config_default(&cfg);
+    cfg.options.model = ACAL_MODEL_CV_K3;
+    acal_real R0[9], t0[3];
+    sim_base_pose(R0, t0);
+    CHECK(acal_active_start(&A, &cfg, R0, t0, c.width, c.height, ACAL_ABI) == ACAL_OK, "start");
+    uint16_t pts[ACAL_MAX_POINTS];
+    int pi[ACAL_MAX_POINTS], steps = 0, predicted = 0, planned = 0;
+    acal_real u[ACAL_MAX_POINTS], v[ACAL_MAX_POINTS];
+    double worst = 0;
+    while ((A.state == ACAL_ACTIVE_MOVE || A.state == ACAL_ACTIVE_COMPUTE) && ++steps < 10000) {
+      if (A.state == ACAL_ACTIVE_COMPUTE) { acal_active_compute(&A); continue; }
+      int n = sim_observe(&c, &TRUTH, &rng, A.target_R, A.target_t, (A.station == 0 && A.phase == ACAL_PHASE_INITIAL) ? 0 : 1, pi, u, v);
+      for (int k = 0; k < n; k++) {
+        pts[k] = (uint16_t)pi[k];
+        acal_real pu, pv;
+        planned += A.phase == ACAL_PHASE_PLANNED;
+        if (A.phase == ACAL_PHASE_PLANNED && acal_active_predict(&A, pi[k], &pu, &pv) == ACAL_OK) {
+          double e = hypot((double)(pu - u[k]), (double)(pv - v[k]));
+          if (e > worst) worst = e;
+          predicted++;
+        }
+      }
+      CHECK(acal_active_report(&A, A.station, A.target_R, A.target_t, n, pts, u, v) == ACAL_OK, "report");
+    }
+    CHECK(A.state == ACAL_ACTIVE_DONE, "lens %d: state %s: %s", L, acal_active_state_name(A.state), acal_strerror(A.status));
+    printf("    OpenCV lens %d: initial %s, final %s over %d models; %d of %d planned images predicted, within %.2f px\n", L,
+           acal_model_name(A.initial.model), acal_model_name(A.id.chosen), A.id.num_models, predicted, planned, worst);
+    CHECK(A.id.num_models == 5, "lens %d: the final identification tested OpenCV's models (%d)", L, A.id.num_models);
+    CHECK(A.id.chosen == want[L] && A.result.model == want[L], "lens %d: identified %s", L, acal_model_name(A.id.chosen));
+    if (L == 0) CHECK(A.initial.model == ACAL_MODEL_NONE, "the initial calibration chose none (what the case is about)");
+    else {
+      CHECK(A.result.camera.lens == ACAL_LENS_OPENCV, "OpenCV's lens estimated");
+      for (int k = 0; k < 2; k++) {
+        int i = k ? ACAL_P_K2 : ACAL_P_K1;
+        double e = (double)acal_param_value(&A.result, i) - lens[L][k];
+        CHECK(fabs(e) < 5 * (double)A.result.sigma_camera[i], "%s error %.4g, sigma %.3g", acal_params[i].symbol, e, (double)A.result.sigma_camera[i]);
+      }
+    }
+    /* every image predicted, to the initial calibration's error (a few px; OpenCV's
+     * k1 read as the paper's px^-2 would not invert at all) */
+    CHECK(planned > 100 && predicted == planned && worst < 6, "lens %d: %d of %d predicted, worst %.2f px", L, predicted, planned, worst);
+  }
+}
+
 /* The static-camera cell: the whole procedure completes, the initial
  * rotations keep the points in view, the plan moves the gripper in front of
  * the fixed camera within the box, and the final camera -> base reaches the
@@ -337,11 +401,12 @@ static void test_misuse_and_faults(void) {
 int main(int argc, char **argv) {
   static const test_case t[] = {
     {"full_procedure", test_full_procedure},
+    {"opencv_lens", test_opencv_lens},
     {"plan_levels", test_plan_levels},
     {"one_frame_per_station", test_one_frame_per_station},
     {"prediction_near_camera_plane", test_prediction_near_camera_plane},
     {"misuse_and_faults", test_misuse_and_faults},
     {"eye_to_hand", test_eye_to_hand},
   };
-  return run_tests(ACAL_REAL_IS_FLOAT ? "active-float" : "active-double", t, 6, argc, argv);
+  return run_tests(ACAL_REAL_IS_FLOAT ? "active-float" : "active-double", t, (int)(sizeof t / sizeof t[0]), argc, argv);
 }
