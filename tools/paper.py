@@ -285,9 +285,10 @@ if fig4cv:
               "chosen and k1 k2 take over the effect of k3 (all but 5% of it, by the above). Also measured at "
               "0.18 px: 8 points instead of 2 do not help (31% in 100 runs: the robot error moves them "
               "alike), and a plan (200 runs) "
-              "of 3 depth levels instead of 5 lowers the rate to 22%, so the planner's depth levels are what "
-              "brings it to the corners where k3 shows; more stations near the corners, or a robot measured "
-              "to better than 0.05 mm / 0.03 deg, are what would raise it.\n")
+              "of 3 depth levels instead of 5 lowers the rate to 22%, and one that keeps the points 4 px inside the "
+              "image instead of 20 px (`acal_plan_limits.margin_px`) raises it to 63%: k3 shows at the corners, "
+              "and what would raise it further is more stations there, or a robot measured to better than "
+              "0.05 mm / 0.03 deg.\n")
 
 # Table II
 md.append("## Table II: sigmas of the initial against the planned calibration\n")
