@@ -10,7 +10,7 @@ if ! sh tools/paper.sh 20 "$tmp" > "$tmp/log" 2>&1; then echo "FAIL paper/reduce
 for f in results.md img/fig4-identification.png img/table2-planning.png img/fig5-reconstruction.png; do
   if [ -s "$tmp/$f" ]; then echo "PASS paper/reduced-$f"; else echo "FAIL paper/reduced-$f: missing or empty"; fi
 done
-for s in "Table I" "Fig. 4" "Table II" "Fig. 5" "Command:"; do
+for s in "Table I" "Fig. 4" "OpenCV's lens through the active procedure" "Table II" "Fig. 5" "Command:"; do
   if grep -q "$s" "$tmp/results.md"; then echo "PASS paper/reduced-has-$(echo "$s" | tr ' ' _)"; else echo "FAIL paper/reduced: no '$s' in results.md"; fi
 done
 # activecal beats the modified Tsai method at 0.5 px (30 runs)
@@ -27,4 +27,13 @@ for bdn in "build M1 1.3" "build M2 0.46" "build-float M2 0.46" "build M0 0.05";
   line=$($1/bin/acal-mc --runs 100 --distortion $2 --noise $3 --identify --active --tsv)
   if echo "$line" | awk '{exit !($8 >= 0.93)}'; then echo "PASS paper/identify-active-$1-$2-$3px: $line" | tr '\t' ' ';
   else echo "FAIL paper/identify-active-$1-$2-$3px (want >= 93% of 100): $line" | tr '\t' ' '; fi
+done
+# OpenCV's lens through the active procedure, noise 20% of the term the lens
+# adds (docs/results.md): k1 k2 at 0.25 px (98.5% of 1000 runs), the
+# tangential pair at 0.135 px (98.0% of 200); k3 is not identified there (31%)
+for bcn in "build -0.0252,-0.0387,0,0,0 0.25" "build -0.0252,-0.0387,0.00198,-0.00148,0 0.135" "build-float -0.0252,-0.0387,0.00198,-0.00148,0 0.135"; do
+  set -- $bcn
+  line=$($1/bin/acal-mc --runs 100 --opencv-coeffs $2 --noise $3 --identify --active --tsv)
+  if echo "$line" | awk '{exit !($10 >= 0.93)}'; then echo "PASS paper/identify-active-opencv-$1-$3px: $line" | tr '\t' ' ';
+  else echo "FAIL paper/identify-active-opencv-$1-$3px (want >= 93% of 100): $line" | tr '\t' ' '; fi
 done
