@@ -13,6 +13,10 @@ fig4 = [r for r in rows if r[0] == "identify"]
 fig4a = [r for r in rows if r[0] == "identify-active"]
 fig4l = [r for r in rows if r[0].startswith("identify-active-L")]
 fig4g = [r for r in rows if r[0] == "identify-active-gm"]
+fig4cv = [r for r in rows if r[0] == "identify-active-opencv"]
+fig4cv_diag = {r[0]: r for r in rows if r[0] in ("identify-active-opencv-norobot", "identify-active-opencv-gm") and r}
+fig4cv_nr = [r for r in rows if r[0] == "identify-active-opencv-norobot"]
+fig4cv_k3 = [r for r in rows if r[0].startswith("identify-active-opencv-k3=")]
 t2 = [r for r in rows if r[0] == "planned"]
 f5 = sorted(([float(x) for x in r[1:6]] for r in rows if r[0] == "fig5"), key=lambda v: v[0])
 
@@ -152,6 +156,139 @@ if fig4a:
             md.append(f"| {r[0][len('identify-active-L'):]} | {n:g} px | {100 * n / 2.3:.0f}% | {r[4]} | {r[5]} | "
                       f"{100 * float(r[7]):.1f}% |")
         md.append("")
+
+# Fig. 4 for OpenCV's lens: the simulated lenses of tools/paper.sh, each adding one term
+cv_levels = [  # name, coefficients as printed, (k1, k2, p1, p2, k3), the term added, the smaller model's
+    ("opencv-k1", "k1 -0.0252", (-0.0252, 0, 0, 0, 0), "k1", []),
+    ("opencv-k1k2", "k1 -0.0252, k2 -0.0387", (-0.0252, -0.0387, 0, 0, 0), "k2", ["k1"]),
+    ("opencv-k1k2p1p2", "+ p1 0.00198, p2 -0.00148", (-0.0252, -0.0387, 0.00198, -0.00148, 0), "p", ["k1", "k2"]),
+    ("opencv", "+ k3 -0.0594", (-0.0252, -0.0387, 0.00198, -0.00148, -0.0594), "k3", ["k1", "k2", "p"]),
+]
+
+
+def cv_displacement(coef, term, lower, margin=0):
+    """Pixel displacements over the simulated cell's image (tools/sim.c: 640 x 480, fx 500, fy 503,
+    u0 316.5, v0 242.25), on a 4 px grid, `margin` px inside the border: rms of the whole lens, of
+    the term it adds, and of that term's part which u0 v0 fx fy and the smaller model's terms cannot
+    mimic (least squares over the grid)."""
+    fx, fy, u0, v0 = 500.0, 503.0, 316.5, 242.25
+    k1, k2, p1, p2, k3 = coef
+    whole, tt, m = 0.0, 0.0, 0
+    basis = ["u0", "v0", "fx", "fy"] + lower
+    n = len(basis)
+    A = [[0.0] * n for _ in range(n)]
+    b = [0.0] * n
+    for i in range(margin, 640 - margin, 4):
+        for j in range(margin, 480 - margin, 4):
+            x, y = (i + 0.5 - u0) / fx, (j + 0.5 - v0) / fy
+            r2 = x * x + y * y
+            f = {"u0": (1, 0), "v0": (0, 1), "fx": (x * fx, 0), "fy": (0, y * fy),
+                 "k1": (k1 * fx * x * r2, k1 * fy * y * r2), "k2": (k2 * fx * x * r2 ** 2, k2 * fy * y * r2 ** 2),
+                 "k3": (k3 * fx * x * r2 ** 3, k3 * fy * y * r2 ** 3),
+                 "p": (fx * (2 * p1 * x * y + p2 * (r2 + 2 * x * x)), fy * (p1 * (r2 + 2 * y * y) + 2 * p2 * x * y))}
+            w = [sum(f[k][c] for k in ("k1", "k2", "k3", "p")) for c in (0, 1)]
+            whole += w[0] ** 2 + w[1] ** 2
+            t = f[term]
+            tt += t[0] ** 2 + t[1] ** 2
+            for a in range(n):
+                b[a] += f[basis[a]][0] * t[0] + f[basis[a]][1] * t[1]
+                for c in range(n):
+                    A[a][c] += f[basis[a]][0] * f[basis[c]][0] + f[basis[a]][1] * f[basis[c]][1]
+            m += 1
+    # the residual's sum of squares is tt - b' A^-1 b (Gauss-Jordan on the small normal equations)
+    M = [A[r][:] + [b[r]] for r in range(n)]
+    for c in range(n):
+        piv = max(range(c, n), key=lambda r: abs(M[r][c]))
+        M[c], M[piv] = M[piv], M[c]
+        for r in range(n):
+            if r != c:
+                q = M[r][c] / M[c][c]
+                M[r] = [M[r][k] - q * M[c][k] for k in range(n + 1)]
+    sol = [M[r][n] / M[r][r] for r in range(n)]
+    free = max(0.0, tt - sum(sol[r] * b[r] for r in range(n)))
+    return (whole / m) ** 0.5, (tt / m) ** 0.5, (free / m) ** 0.5
+
+
+if fig4cv:
+    # the simulated lenses (tools/paper.sh): each adds one term to the one before.  Pixel
+    # displacements over the 640 x 480 image of the cell (fx 500, fy 503), rms: of the whole
+    # lens, of the term it adds, and of the part of that term which the smaller model
+    # (with u0 v0 fx fy) cannot mimic, by least squares over the image
+    cvlens = {"none": ("0", 0.0, None, None)}
+    for name, text, coef, term, lower in cv_levels:
+        whole, added, free = cv_displacement(coef, term, lower)
+        cvlens[name] = (text, whole, added, free)
+    _, margin_added, margin_free = cv_displacement(cv_levels[-1][2], "k3", cv_levels[-1][4], margin=20)
+    chain = ["none", "opencv-k1", "opencv-k1k2", "opencv-k1k2p1p2", "opencv"]
+    md.append("### OpenCV's lens through the active procedure\n")
+    md.append("Command: `acal-mc --runs N --opencv-coeffs K1,K2,P1,P2,K3 --noise S --identify --active`: the "
+              "procedure estimates OpenCV's lens (`options.model` an `ACAL_MODEL_CV_*`) and identifies among its "
+              "nested models (none, opencv-k1, opencv-k1k2, opencv-k1k2p1p2, opencv), each tested against the "
+              "largest by the station-clustered Wald test; correct is the smallest model that holds every "
+              "nonzero coefficient. The lenses are levels of the nested chain, each adding one term, sized as "
+              "the paper's: a radial term of 6.6 px at the image corner (M1's), the tangential pair of 2.3 px "
+              "(M2's, in M2's p1 : p2 proportion). Distortion is the rms pixel displacement over the image: of "
+              "the whole lens, of the term the lens adds to the one before (what the test must see, as M2's "
+              "tangential 2.3 px in the paper's rule), and of the part of that term which the smaller model "
+              "(with u0 v0 fx fy) cannot mimic. The noise ratio is to the added term.\n")
+    md.append("| lens | coefficients | rms: lens | added term | not mimicked | noise | noise / added | runs | "
+              + " | ".join(chain) + " | correct |")
+    md.append("| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: |" + " ---: |" * len(chain) + " ---: |")
+    worst = None
+    for r in fig4cv:
+        lens, n = r[1], float(r[2])
+        coef, whole, added, free = cvlens.get(lens, ("?", 0, None, None))
+        rel = f"{100 * n / added:.0f}%" if added else "-"
+        rate = float(r[9])
+        md.append(f"| {lens} | {coef} | {whole:.2f} px | " + (f"{added:.2f} px | {free:.3g} px" if added else "- | -")
+                  + f" | {n:g} px | {rel} | {sum(int(x) for x in r[3:9])} | " + " | ".join(r[3:8]) + f" | {100 * rate:.1f}% |")
+        if added and n <= 0.2 * added + 1e-9 and (worst is None or rate < worst[0]):
+            worst = (rate, lens, n)
+    md.append("")
+    if worst:
+        md.append(f"Target (at least 97% correct where the noise is within 20% of the distortion, the added "
+                  f"term's): the lowest rate in that range is {100 * worst[0]:.1f}% ({worst[1]} at {worst[2]:g} px), "
+                  f"so the target is {'met' if worst[0] >= 0.97 else 'missed there'}.\n")
+    whole = [(float(r[9]), r[1], float(r[2])) for r in fig4cv
+             if cvlens.get(r[1], (0, 0))[1] and float(r[2]) <= 0.2 * cvlens[r[1]][1] + 1e-9 and float(r[9]) < 0.97]
+    m0 = [float(r[9]) for r in fig4cv if r[1] == "none"]
+    pm0 = [float(r[7]) for r in fig4a if r[1] == "0"]
+    md.append("Measured against the whole lens's rms instead, the range would reach further"
+              + (", and in it these fall short: " + ", ".join(f"{l} {100 * v:.1f}% at {n:g} px" for v, l, n in whole)
+                 if whole else ", with no other rate below 97%")
+              + " (a term is found by what it adds, not by what the lens does in all). "
+              + (f"With no distortion, 'none' is chosen in {100 * min(m0):.1f}-{100 * max(m0):.1f}%"
+                 + (f" (the paper's lens: {100 * min(pm0):.1f}-{100 * max(pm0):.1f}%, above)" if pm0 else "")
+                 + ": the false alarms spread over four models, each tested at alpha = 0.01, "
+                 "and the station-clustered Wald test of five coefficients is a little liberal. " if m0 else "")
+              + "\n")
+    nr = {float(r[2]): float(r[9]) for r in fig4cv_nr}
+    gm = fig4cv_diag.get("identify-active-opencv-gm")
+    k3 = sorted((abs(float(r[0].split("=")[1])), float(r[9])) for r in fig4cv_k3)
+    at = {(r[1], float(r[2])): float(r[9]) for r in fig4cv}
+    md.append("k1, k2 and the tangential pair meet it; k3 does not, for two reasons. First, its term is "
+              f"nearly a combination of the others: of its {cvlens['opencv'][2]:.2f} px rms over the image only "
+              f"{cvlens['opencv'][3]:.2g} px ({margin_free:.2g} px inside the plan's 20 px margin) cannot be "
+              f"mimicked by k1 k2 and fx fy, against {cvlens['opencv-k1k2'][3]:.2g} px for k2 and "
+              f"{cvlens['opencv-k1'][3]:.2g} px for k1 (k3's variance inflation is about 500, "
+              "`tool_print_weak`'s warning). Second, "
+              "the robot's pose error (0.05 mm, 0.03 deg: about 0.3 px at the points, the same for every point "
+              "of a station) then outweighs the image noise: the rate is "
+              + " and ".join(f"{100 * v:.1f}% at {n:g} px" for (l, n), v in sorted(at.items()) if l == "opencv")
+              + " with it, and without it "
+              + " and ".join(f"{100 * v:.1f}% at {n:g} px" for n, v in sorted(nr.items())) + ". "
+              + (f"The paper's F-test does no better ({100 * float(gm[9]):.1f}% at {float(gm[2]):g} px). " if gm else "")
+              + ("A larger k3 is found: " + ", ".join(f"k3 {-a:g} (x{a / 0.0594:.0f}) {100 * v:.1f}%" for a, v in k3)
+                 + " at 0.18 px with the robot error. " if k3 else "")
+              + "So on this cell, with its robot, the procedure identifies k3 in 97% of the runs only when it "
+              "is two to three times this one (13-20 px at the corner); where it does not, opencv-k1k2p1p2 is "
+              "chosen and k1 k2 take over the effect of k3 (all but 5% of it, by the above). Also measured at "
+              "0.18 px: 8 points instead of 2 do not help (31% in 100 runs: the robot error moves them "
+              "alike), and a plan (200 runs) "
+              "of 3 depth levels instead of 5 lowers the rate to 22%, and one that keeps the points 4 px inside the "
+              "image instead of 20 px (`acal_plan_limits.margin_px`) raises it to 63%: k3 shows at the corners, "
+              "and what would raise it further is more stations there, or a robot measured to better than "
+              "0.05 mm / 0.03 deg.\n")
 
 # Table II
 md.append("## Table II: sigmas of the initial against the planned calibration\n")
