@@ -34,6 +34,7 @@ void acal_options_default(acal_options *o) {
   o->skip_refinement = 0;
   o->start = ACAL_START_AUTO;
   o->focal_hint_px = 0;
+  o->residual = ACAL_RESIDUAL_IMAGE;
   memset(&o->guess_camera, 0, sizeof o->guess_camera);
   acal_mat3_identity(o->guess_R_cg);
   o->guess_t_cg[0] = o->guess_t_cg[1] = o->guess_t_cg[2] = 0;
@@ -54,6 +55,7 @@ acal_status acal_calibrate(const acal_problem *p, const acal_options *o,
   if ((unsigned)o->loss > (unsigned)ACAL_LOSS_CAUCHY || !(o->loss_width >= 0) || !(o->w_critical > 0))
     return ACAL_ERR_ARGUMENT;
   if ((unsigned)o->start > (unsigned)ACAL_START_GUESS) return ACAL_ERR_ARGUMENT;
+  if ((unsigned)o->residual > (unsigned)ACAL_RESIDUAL_LAST) return ACAL_ERR_ARGUMENT;
   acal_status st;
   if (o->start == ACAL_START_GUESS) st = acal_start_guess(p, o, ws, res);
   else if (o->start == ACAL_START_ROTATED) st = acal_start_rotated(p, o, ws, res);
@@ -73,6 +75,7 @@ acal_status acal_calibrate(const acal_problem *p, const acal_options *o,
       if (sr != ACAL_ERR_START_FEW_COMMON_POINTS && sr != ACAL_ERR_NOT_BUILT) st = sr;
     }
   }
+  res->camera.residual = o->residual; /* the starts' own refinements are starts only */
   if (st == ACAL_OK && !o->skip_refinement) {
     if (o->loss != ACAL_LOSS_NONE) {
       /* M-estimate: robust sigma from the residuals, refine, twice (the

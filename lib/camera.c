@@ -77,14 +77,13 @@ void acal_compensate(const acal_camera *c, acal_real u, acal_real v,
   compensate(c, &q, u, v, ubar, vbar, J);
 }
 
-int acal_distort(const acal_camera *c, acal_real ubar, acal_real vbar,
-                 acal_real *u, acal_real *v) {
-  /* Newton on (u, v); the Jacobian in (u, v) is the x, y block of (9)-(10). */
-  acal_real uu = c->u0 + ubar, vv = c->v0 + vbar;
+/* Newton on (u, v) from (uu, vv); the Jacobian in (u, v) is the x, y block of (9)-(10). */
+static int distort_from(const acal_camera *c, const acal_camera_consts *q, acal_real ubar, acal_real vbar,
+                        acal_real uu, acal_real vv, acal_real *u, acal_real *v) {
   acal_real tol = R_C(1e3) * ACAL_EPS * (1 + R_FABS(ubar) + R_FABS(vbar));
   for (int it = 0; it < 50; it++) {
     acal_real cu, cv, J[2 * ACAL_NUM_CAMERA];
-    acal_compensate(c, uu, vv, &cu, &cv, J);
+    compensate(c, q, uu, vv, &cu, &cv, J);
     acal_real fu = cu - ubar, fv = cv - vbar;
     /* d/du = -d/du0 */
     acal_real a = -J[ACAL_P_U0], b = -J[ACAL_P_V0], cc = -J[ACAL_NUM_CAMERA + ACAL_P_U0], d = -J[ACAL_NUM_CAMERA + ACAL_P_V0];
@@ -96,6 +95,13 @@ int acal_distort(const acal_camera *c, acal_real ubar, acal_real vbar,
     if (R_FABS(du) + R_FABS(dv) <= tol) { *u = uu; *v = vv; return 0; }
   }
   return -1;
+}
+
+int acal_distort(const acal_camera *c, acal_real ubar, acal_real vbar,
+                 acal_real *u, acal_real *v) {
+  acal_camera_consts q;
+  acal_camera_consts_make(c, &q);
+  return distort_from(c, &q, ubar, vbar, c->u0 + ubar, c->v0 + vbar, u, v);
 }
 
 /* eq. (7), corrected: t_c0j = R_cg^T (R_g0j - I) t_cg + R_cg^T t_g0j */
@@ -143,6 +149,15 @@ int acal_project_pixel(const acal_camera *cam, const acal_station_frame *f,
   return 0;
 }
 
+/* M = A M for the 2 x n row-major M */
+static void premul2(const acal_real A[4], acal_real *M, int n) {
+  for (int c = 0; c < n; c++) {
+    acal_real m0 = M[c], m1 = M[n + c];
+    M[c] = A[0] * m0 + A[1] * m1;
+    M[n + c] = A[2] * m0 + A[3] * m1;
+  }
+}
+
 int acal_residual(const acal_camera *cam, const acal_station_frame *f,
                   const acal_real X[3], acal_real u, acal_real v, acal_real r[2],
                   acal_real Jg[2 * ACAL_NUM_GLOBAL], acal_real Jx[6]) {
@@ -160,7 +175,7 @@ int acal_residual_consts(const acal_camera *cam, const acal_camera_consts *q, co
   if (!(Y[2] > 0)) return -1;
   acal_real iz = 1 / Y[2];
   acal_real xn = Y[0] * iz, yn = Y[1] * iz;
-  acal_real Jc[2 * ACAL_NUM_CAMERA], P[6];
+  acal_real Jc[2 * ACAL_NUM_CAMERA], P[6], Ai[4] = {1, 0, 0, 1};
   if (cam->lens == ACAL_LENS_OPENCV) {
     acal_real xd, yd, D[4];
     acal_opencv_distort(cam, xn, yn, &xd, &yd, D);
@@ -183,15 +198,40 @@ int acal_residual_consts(const acal_camera *cam, const acal_camera_consts *q, co
       Jv[ACAL_P_P1] = fy * (r2 + 2 * yn * yn); Jv[ACAL_P_P2] = fy * 2 * xn * yn;
     }
   } else {
-    acal_real ub, vb;
-    compensate(cam, q, u, v, &ub, &vb, Jg ? Jc : 0);
-    r[0] = ub - cam->fx * xn;
-    r[1] = vb - cam->fy * yn;
-    if (!Jg && !Jx) return 0;
+    /* IMAGE: the measured-pixel residual m_hat - m with m_hat = distort(project(X)).
+     * Since compensate(m_hat) = project(X) (eqs. (9)-(10)), the implicit function
+     * theorem gives d m_hat / d theta = -D^-1 d(compensate - project)/d theta at
+     * m_hat, D = d compensate / d(u, v) = -(the u0 v0 columns): the compensated
+     * Jacobian at m_hat premultiplied by A^-1, A = those columns.  Newton starts
+     * at the measured pixel, within the noise of m_hat. */
+    const int img = cam->residual == ACAL_RESIDUAL_IMAGE;
+    acal_real ub, vb, eu = u, ev = v;
+    if (img) {
+      acal_real pu = cam->fx * xn, pv = cam->fy * yn;
+      if (distort_from(cam, q, pu, pv, u, v, &eu, &ev) && distort_from(cam, q, pu, pv, cam->u0 + pu, cam->v0 + pv, &eu, &ev))
+        return -1;
+      r[0] = eu - u;
+      r[1] = ev - v;
+      if (!Jg && !Jx) return 0;
+      compensate(cam, q, eu, ev, &ub, &vb, Jc);
+      acal_real a = Jc[ACAL_P_U0], b = Jc[ACAL_P_V0], c = Jc[ACAL_NUM_CAMERA + ACAL_P_U0], d = Jc[ACAL_NUM_CAMERA + ACAL_P_V0];
+      acal_real det = a * d - b * c;
+      if (!(R_FABS(det) > ACAL_EPS)) return -1;
+      Ai[0] = d / det; Ai[1] = -b / det; Ai[2] = -c / det; Ai[3] = a / det;
+    } else {
+      compensate(cam, q, u, v, &ub, &vb, Jg ? Jc : 0);
+      r[0] = ub - cam->fx * xn;
+      r[1] = vb - cam->fy * yn;
+      if (!Jg && !Jx) return 0;
+    }
     /* d r / d Y (projection part enters with a minus sign) */
     P[0] = -cam->fx * iz; P[1] = 0; P[2] = cam->fx * xn * iz;
     P[3] = 0; P[4] = -cam->fy * iz; P[5] = cam->fy * yn * iz;
     if (Jg) { Jc[ACAL_P_FX] -= xn; Jc[ACAL_NUM_CAMERA + ACAL_P_FY] -= yn; }
+    if (img) {
+      premul2(Ai, P, 3);
+      if (Jg) premul2(Ai, Jc, ACAL_NUM_CAMERA);
+    }
   }
   if (Jx) { /* dY/dX = W */
     for (int rr = 0; rr < 2; rr++)

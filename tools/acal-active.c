@@ -29,6 +29,7 @@ static const char *usage =
   "  --levels L          depth levels of the plan, 1..5 (default 5)\n"
   "  --gm-sigma          Gauss-Markov sigmas and the paper's F-test instead of\n"
   "                      the station-clustered sigmas and Wald test (default)\n"
+  TOOL_RESIDUAL_HELP
   "  -o, --out FILE      write the final result JSON\n"
   "  -h, --help          this text\n"
   "Exit status: 0 calibrated, 1 the procedure failed (reason on stderr), 2 bad arguments.\n";
@@ -68,6 +69,7 @@ int main(int argc, char **argv) {
     if (!strcmp(a, "-h") || !strcmp(a, "--help")) { fputs(usage, stdout); return 0; }
 #define NEED() do { if (!v) { fprintf(stderr, "%s: %s needs a value (see --help)\n", prog, a); return 2; } k++; } while (0)
     if (strcmp(a, "--motions") && tool_sim_option(prog, argc, argv, &k, &c)) continue;
+    if (tool_residual_option(prog, argc, argv, &k, &cfg.options.residual)) continue;
     if (!strcmp(a, "--no-plan")) cfg.plan = 0;
     else if (!strcmp(a, "--gm-sigma")) cfg.options.station_robust_sigma = 0;
     else if (!strcmp(a, "--step-mm")) { NEED(); cfg.step_mm = (acal_real)tool_arg_double(prog, a, v); }

@@ -18,6 +18,7 @@ static const char *usage =
   "                       models radial and full; or opencv: OpenCV's lens\n"
   "                       (k1 k2 p1 p2 k3, distorting ideal points), models\n"
   "                       k1 | k1k2 | k1k2p1p2 | full (all five; also auto)\n"
+  TOOL_RESIDUAL_HELP
   "  --alpha A            significance of the F-test (default 0.01)\n"
   "  --json               print the result JSON (docs/formats.md) instead of text\n"
   "  -o, --out FILE       also write the result JSON to FILE\n"
@@ -108,6 +109,7 @@ int main(int argc, char **argv) {
     const char *v = (k + 1 < argc) ? argv[k + 1] : NULL;
     if (!strcmp(a, "-h") || !strcmp(a, "--help")) { fputs(usage, stdout); return 0; }
 #define NEED() do { if (!v) { fprintf(stderr, "%s: %s needs a value (see --help)\n", prog, a); return 2; } k++; } while (0)
+    if (tool_residual_option(prog, argc, argv, &k, &o.residual)) continue;
     if (!strcmp(a, "--json")) json = 1;
     else if (!strcmp(a, "--start-only")) o.skip_refinement = 1;
     else if (!strcmp(a, "--init")) {

@@ -50,6 +50,7 @@ static const char *usage =
   "                       --identify: the station-clustered Wald test; with\n"
   "                       --active it is the default, --gm-sigma turns it off)\n"
   "  --gm-sigma           with --active: Gauss-Markov sigmas and the F-test\n"
+  TOOL_RESIDUAL_HELP
   "  -h, --help           this text\n"
   "Exit status: 0 done (failed runs are counted and reported), 2 bad arguments.\n";
 
@@ -74,7 +75,7 @@ int main(int argc, char **argv) {
     const char *a = argv[k], *v = (k + 1 < argc) ? argv[k + 1] : NULL;
     if (!strcmp(a, "-h") || !strcmp(a, "--help")) { fputs(usage, stdout); return 0; }
 #define NEED() do { if (!v) { fprintf(stderr, "%s: %s needs a value (see --help)\n", prog, a); return 2; } k++; } while (0)
-    if (tool_sim_option(prog, argc, argv, &k, &c)) continue;
+    if (tool_sim_option(prog, argc, argv, &k, &c) || tool_residual_option(prog, argc, argv, &k, &o.residual)) continue;
     if (!strcmp(a, "--runs")) { NEED(); runs = tool_arg_long(prog, a, v, 1, 10000000); }
     else if (!strcmp(a, "--model")) {
       NEED();
@@ -122,6 +123,7 @@ int main(int argc, char **argv) {
       }
       from_truth = truth;
       from_truth.model = o.model;
+      from_truth.camera.residual = o.residual;
       if (acal_refine(&problem, &o, &ws, &from_truth)) { fail++; continue; }
       double d = fabs((double)res.summary.final_cost - (double)from_truth.summary.final_cost) / (double)from_truth.summary.final_cost;
       if (d <= tol) conv++;
@@ -132,8 +134,8 @@ int main(int argc, char **argv) {
       printf("start\t%d\t%g\t%g\t%ld\t%ld\t%ld\t%.4f\n", c.points, c.cap_deg, c.noise_px, runs, conv, fail, (double)conv / (double)runs);
       return 0;
     }
-    printf("acal-mc --start (%s build): %ld runs, %d points, motions %s (cap %g deg), data M%d, model %s, noise %g px, robot %g mm / %g deg\n",
-           ACAL_REAL_IS_FLOAT ? "float" : "double", runs, c.points,
+    printf("acal-mc --start (%s build, %s residual): %ld runs, %d points, motions %s (cap %g deg), data M%d, model %s, noise %g px, robot %g mm / %g deg\n",
+           ACAL_REAL_IS_FLOAT ? "float" : "double", o.residual == ACAL_RESIDUAL_IMAGE ? "image" : "compensated", runs, c.points,
            c.motions == SIM_ROTATED ? "rotated" : c.motions == SIM_MINIMAL ? "minimal" : c.motions == SIM_INITIAL ? "initial" : "large",
            c.cap_deg, (int)c.model, acal_model_name(o.model), c.noise_px, c.robot_t_mm, c.robot_r_deg);
     printf("converged to the truth's optimum %ld of %ld (%.1f%%; %ld from rotated stations); failed %ld; worst other cost %.3g relative\n",
@@ -164,6 +166,7 @@ int main(int argc, char **argv) {
         cfg.alpha = (acal_real)alpha;
         cfg.depth_levels = levels;
         if (gm_sigma) cfg.options.station_robust_sigma = 0;
+        cfg.options.residual = o.residual;
         if (sim_run_active(&c, &truth, &act, &cfg, NULL, err, sizeof err)) { fail++; continue; }
         id = act.id;
       } else if (acal_identify(&problem, &o, (acal_real)alpha, &ws, &res, &id)) { fail++; continue; }

@@ -537,6 +537,16 @@ double tool_arg_double(const char *prog, const char *opt, const char *s) {
   return v;
 }
 
+int tool_residual_option(const char *prog, int argc, char **argv, int *k, int *residual) {
+  if (strcmp(argv[*k], "--residual")) return 0;
+  if (*k + 1 >= argc) { fprintf(stderr, "%s: --residual needs a value (see --help)\n", prog); exit(2); }
+  const char *v = argv[++*k];
+  if (!strcmp(v, "image")) *residual = ACAL_RESIDUAL_IMAGE;
+  else if (!strcmp(v, "compensated")) *residual = ACAL_RESIDUAL_COMPENSATED;
+  else { fprintf(stderr, "%s: --residual expects image or compensated, not '%s'\n", prog, v); exit(2); }
+  return 1;
+}
+
 int tool_sim_option(const char *prog, int argc, char **argv, int *k, sim_config *c) {
   static const char *names[] = {"--points", "--motions", "--distortion", "--noise", "--robot-noise-t", "--robot-noise-r", "--seed",
                                 "--cap-deg", "--mount", "--lens", "--opencv-coeffs"};

@@ -56,6 +56,12 @@ double tool_arg_double(const char *prog, const char *opt, const char *s);
  * is one, parse its value into c, advance *k past it and return 1; else 0.
  * A missing or bad value exits with status 2 and a message. */
 int tool_sim_option(const char *prog, int argc, char **argv, int *k, sim_config *c);
+/* --residual image|compensated (acal_options.residual): 1 if argv[*k] was
+ * it (value consumed), 0 if not; a bad value exits 2 with a message. */
+int tool_residual_option(const char *prog, int argc, char **argv, int *k, int *residual);
+#define TOOL_RESIDUAL_HELP \
+  "  --residual R         image (default): residuals in measured pixels |\n" \
+  "                       compensated: in the paper's compensated image, eqs. (9)-(10)\n"
 
 #endif
 

@@ -11,7 +11,7 @@ typedef struct { int n; double w[MAXV][3], u[MAXV], v[MAXV]; } vpoints;
 
 /* residuals of the virtual-point camera: q = (u0 v0 fx fy k1 wx wy wz Tx Ty Tz), R = exp(w) R0 */
 static void residuals(const vpoints *vp, const double q[11], const acal_real R0[9], double *res) {
-  acal_camera c = {(acal_real)q[0], (acal_real)q[1], (acal_real)q[2], (acal_real)q[3], (acal_real)q[4], 0, 0, 0, 0, ACAL_LENS_PAPER};
+  acal_camera c = {(acal_real)q[0], (acal_real)q[1], (acal_real)q[2], (acal_real)q[3], (acal_real)q[4], 0, 0, 0, 0, ACAL_LENS_PAPER, ACAL_RESIDUAL_COMPENSATED};
   acal_real w[3] = {(acal_real)q[5], (acal_real)q[6], (acal_real)q[7]}, E[9], R[9];
   acal_rot_from_axis_angle(w, E);
   acal_mat3_mul(E, R0, R);

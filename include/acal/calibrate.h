@@ -83,6 +83,11 @@ typedef struct acal_options {
    * guess_R_cg / guess_t_cg with the points triangulated from them. */
   int start;
   acal_real focal_hint_px;        /* > 0: the rotated start searches f around it; default 0 */
+  /* acal_residual_space of the refinement and the covariances (the paper's
+   * lens; set in result.camera.residual): ACAL_RESIDUAL_IMAGE (default) in
+   * measured pixels, ACAL_RESIDUAL_COMPENSATED in the paper's compensated
+   * image, eqs. (9)-(10). */
+  int residual;
   acal_camera guess_camera;
   acal_real guess_R_cg[9], guess_t_cg[3];
 } acal_options;

@@ -34,7 +34,23 @@ typedef struct acal_camera {
   /* OpenCV's lens only: the r^4 and r^6 radial terms (dimensionless) */
   acal_real k2, k3;
   int lens;          /* acal_lens: ACAL_LENS_PAPER (0) or ACAL_LENS_OPENCV */
+  int residual;      /* acal_residual_space of the paper's lens: where residuals are formed */
 } acal_camera;
+
+/* Where the residual of the paper's lens is formed (acal_camera.residual;
+ * OpenCV's lens always forms it in the measured image).
+ *   IMAGE: r = distort(project(X)) - (u, v), in measured pixels: the
+ *     maximum-likelihood residual for pixel noise.
+ *   COMPENSATED: r = compensate(u, v) - project(X), eqs. (9)-(10), as in
+ *     the paper: no distortion is iterated, but the noise enters scaled by
+ *     d compensate / d(u, v), which depends on k1 p1 p2 u0 v0 fy/fx, and the
+ *     estimator can shrink the cost by choosing them (a bias of order
+ *     sigma^2, docs/algorithm.md). */
+typedef enum acal_residual_space {
+  ACAL_RESIDUAL_COMPENSATED = 0,
+  ACAL_RESIDUAL_IMAGE = 1
+} acal_residual_space;
+#define ACAL_RESIDUAL_LAST ACAL_RESIDUAL_IMAGE
 
 /* The lens model of acal_camera.lens. */
 typedef enum acal_lens {
