@@ -63,7 +63,8 @@ static void test_motion_from_poses(void) {
 }
 
 static acal_camera test_camera(void) {
-  acal_camera c = {(acal_real)318.2, (acal_real)241.7, 500, 507, (acal_real)1.7e-7, (acal_real)3.1e-6, (acal_real)-2.2e-6, 0, 0, ACAL_LENS_PAPER};
+  acal_camera c = {(acal_real)318.2, (acal_real)241.7, 500, 507, (acal_real)1.7e-7, (acal_real)3.1e-6, (acal_real)-2.2e-6, 0, 0, ACAL_LENS_PAPER,
+                   ACAL_RESIDUAL_COMPENSATED};
   return c;
 }
 
@@ -142,6 +143,16 @@ static void test_jacobian_fd(void) {
   jacobian_fd(&c, hs);
 }
 
+/* The measured-pixel residual: the implicit-function Jacobian (the compensated
+ * one at distort(project(X)), premultiplied by the inverse of the u0 v0 block)
+ * against finite differences of the Newton-iterated residual. */
+static void test_jacobian_fd_image(void) {
+  acal_camera c = test_camera();
+  c.residual = ACAL_RESIDUAL_IMAGE;
+  const double hs[ACAL_NUM_GLOBAL] = {1e-3, 1e-3, 1e-3, 1e-3, 1e-10, 1e-8, 1e-8, 1e-6, 1e-6, 1e-6, 1e-6, 1e-6, 1e-4, 1e-4, 1e-4};
+  jacobian_fd(&c, hs);
+}
+
 /* OpenCV's lens: projected minus measured, every coefficient non-zero. */
 static acal_camera test_camera_opencv(void) {
   acal_camera c = test_camera();
@@ -174,6 +185,14 @@ static void test_project_pixel(void) {
   CHECK(acal_project_pixel(&pc, &f, X, &u, &v) == 0, "paper pixel");
   CHECK(acal_residual(&pc, &f, X, u, v, r, 0, 0) == 0, "paper residual");
   CHECK(fabs((double)r[0]) + fabs((double)r[1]) <= TOL(1e-9, 2e-3), "paper residual at its pixel %g %g", (double)r[0], (double)r[1]);
+  /* the measured-pixel residual m_hat - m is the pixel offset itself: 0 at
+   * the pixel, (1.5, -0.7) for a measurement 1.5 px left of and 0.7 px below it */
+  pc.residual = ACAL_RESIDUAL_IMAGE;
+  CHECK(acal_residual(&pc, &f, X, u, v, r, 0, 0) == 0, "image residual");
+  CHECK(fabs((double)r[0]) + fabs((double)r[1]) <= TOL(1e-9, 2e-3), "image residual at its pixel %g %g", (double)r[0], (double)r[1]);
+  CHECK(acal_residual(&pc, &f, X, u - (acal_real)1.5, v + (acal_real)0.7, r, 0, 0) == 0, "image residual off the pixel");
+  CHECK(fabs((double)r[0] - 1.5) + fabs((double)r[1] + 0.7) <= TOL(1e-9, 2e-3), "image residual = pixel offset: %g %g", (double)r[0],
+        (double)r[1]);
 }
 
 static void test_model_masks(void) {
@@ -247,6 +266,7 @@ int main(int argc, char **argv) {
     {"motion_from_poses", test_motion_from_poses},
     {"distort_inverts_compensate", test_distort_inverts_compensate},
     {"jacobian_fd", test_jacobian_fd},
+    {"jacobian_fd_image", test_jacobian_fd_image},
     {"jacobian_fd_opencv", test_jacobian_fd_opencv},
     {"project_pixel", test_project_pixel},
     {"model_masks", test_model_masks},

@@ -42,7 +42,9 @@ static const char *usage =
     "LDLT of the same normal equations; (2) whole refinements from the same start:\n"
     "activecal double and float, Ceres DENSE_SCHUR and SPARSE_SCHUR with automatic\n"
     "and with analytic derivatives (and DENSE_NORMAL_CHOLESKY at N = 2), dense Eigen\n"
-    "LM; (3) Ceres' own time shares; (4) checks of Jacobians and final costs.\n"
+    "LM, all with the paper's compensated residual; activecal with the measured-pixel\n"
+    "residual (its default) beside them, its time as a ratio; (3) Ceres' own time\n"
+    "shares; (4) checks of Jacobians and final costs.\n"
     "Every timing repeats for at least S seconds (default 0.3) and gives the fastest\n"
     "run (CPU time).\n"
     "  --json FILE     write all figures as a JSON list (solver, N, M,\n"
@@ -146,6 +148,7 @@ struct Frames : ceres::EvaluationCallback {
   void PrepareForEvaluation(bool, bool new_point) override { if (new_point) make(); }
   void make() {
     cam.u0 = g[0]; cam.v0 = g[1]; cam.fx = g[2]; cam.fy = g[3]; cam.k1 = g[4]; cam.p1 = cam.p2 = 0;
+    cam.residual = ACAL_RESIDUAL_COMPENSATED;  // as Residual
     acal_camera_consts_make(&cam, &q);
     double R[9];
     acal_rot_from_axis_angle(g + G_W, R);
@@ -438,6 +441,10 @@ int main(int argc, char **argv) {
     int M = 0;
     for (int j = 0; j < P.num_stations; j++) M += P.stations[j].has_pose;
     if (acal_initial_estimate(&P, &o, &WS, &START)) { std::fprintf(stderr, "acal-bench: start failed\n"); return 1; }
+    // every row compared with Ceres solves the paper's compensated residual, the
+    // one Residual and Frames implement; activecal's default residual (measured
+    // pixels) is timed beside it as activecal-double-image
+    START.camera.residual = ACAL_RESIDUAL_COMPENSATED;
     // (1) per iteration, at the start
     acal_workspace_set_model(&WS, o.model);
     acal_real c0;
@@ -501,7 +508,7 @@ int main(int argc, char **argv) {
     for (int k = 0; k < 3; k++) st[16 + k] = START.t_cg[k];
     for (int i = 0; i < N; i++) for (int k = 0; k < 3; k++) st[19 + 3 * i + k] = START.X[i][k];
     bench_session bs = {P.width, P.height, P.num_stations, P.num_obs, hp.data(), Rt.data(), os.data(), op.data(), uv.data(),
-                        st.data()};
+                        st.data(), ACAL_RESIDUAL_COMPENSATED};
     bench_figures ff;
     if (bench_float_refine(&bs, ACAL_MODEL_RADIAL, min_s, 3, &ff) == 0) add("activecal-float", ff.seconds, ff.iterations, ff.final_cost);
     else std::printf("activecal-float: failed\n");
@@ -544,13 +551,25 @@ int main(int argc, char **argv) {
     // step of 0.03 sigma), or 1e-5 relative for the float build, whose cost
     // carries its rounding (about 1e-6 relative, see algorithm.md)
     double s2 = ac_cost / (2.0 * P.num_obs - (11 + 3 * N));
-    for (size_t k = first; k < rows.size(); k++) {
+    size_t last = rows.size();
+    for (size_t k = first; k < last; k++) {
       double d = std::fabs(rows[k].cost - ac_cost);
       bool ok = rows[k].solver == "activecal-float" ? d <= 1e-5 * ac_cost : d <= 1e-3 * s2;
       if (!ok) failed = true;
       std::snprintf(line, sizeof line, "%5d %-29s cost - activecal-double = %10.3g = %8.2g sigma^2%s", N, rows[k].solver.c_str(),
                     rows[k].cost - ac_cost, d / s2, ok ? "" : "  FAILED");
       checks.push_back(line);
+    }
+    // the measured-pixel residual (the library's default): its own cost, not
+    // comparable with the compensated rows'; the time as a ratio
+    {
+      static acal_result start_image;
+      start_image = START;
+      start_image.camera.residual = ACAL_RESIDUAL_IMAGE;
+      double t_im = fastest([] { RES = start_image; }, [&] { acal_refine(&P, &o, &WS, &RES); }, min_s, 3);
+      add("activecal-double-image", t_im, RES.summary.iterations, RES.summary.final_cost);
+      bs.residual = ACAL_RESIDUAL_IMAGE;
+      if (bench_float_refine(&bs, ACAL_MODEL_RADIAL, min_s, 3, &ff) == 0) add("activecal-float-image", ff.seconds, ff.iterations, ff.final_cost);
     }
   }
   std::printf("calib-free figures: accum = normal equations (15) of one iteration; reduce = their solution by\n"

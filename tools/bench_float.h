@@ -12,6 +12,7 @@ typedef struct bench_session {
   const int *obs_station, *obs_point;
   const double *uv;               /* 2 per observation */
   const double *start;            /* u0 v0 fx fy k1 p1 p2, R_cg (9), t_cg (3), X (3 per point) */
+  int residual;                   /* acal_residual_space */
 } bench_session;
 typedef struct bench_figures { double seconds; int iterations; double final_cost; } bench_figures;
 /* Time the refinement in float from s->start (the closed-form start made in

@@ -7,8 +7,10 @@
  *   vbar = y (1 + k1 r^2) + 2 p1 x y + p2 (k^2 x^2 + 3 y^2)
  *   ubar = fx Xc/Zc,  vbar = fy Yc/Zc                                (8)
  *
- * The residual lives in the compensated image, so the solver never iterates
- * an undistortion; acal_distort() inverts the map for simulators.
+ * The paper forms the residual in the compensated image, so its solver never
+ * iterates a distortion; acal_distort() inverts the map.  By default
+ * (acal_camera.residual) the residual is formed in the measured image
+ * instead, with acal_distort(), see acal_residual_space.
  *
  * OpenCV's lens (ACAL_LENS_OPENCV, the acal_model ACAL_MODEL_CV_*) instead
  * distorts the ideal normalized image (xn, yn) = (Xc/Zc, Yc/Zc):
@@ -47,10 +49,10 @@ typedef struct acal_camera {
  *     estimator can shrink the cost by choosing them (a bias of order
  *     sigma^2, docs/algorithm.md). */
 typedef enum acal_residual_space {
-  ACAL_RESIDUAL_COMPENSATED = 0,
-  ACAL_RESIDUAL_IMAGE = 1
+  ACAL_RESIDUAL_IMAGE = 0,      /* the default (a zeroed camera) */
+  ACAL_RESIDUAL_COMPENSATED = 1 /* the paper's */
 } acal_residual_space;
-#define ACAL_RESIDUAL_LAST ACAL_RESIDUAL_IMAGE
+#define ACAL_RESIDUAL_LAST ACAL_RESIDUAL_COMPENSATED
 
 /* The lens model of acal_camera.lens. */
 typedef enum acal_lens {
@@ -149,8 +151,10 @@ int acal_project_pixel(const acal_camera *cam, const acal_station_frame *f,
 void acal_opencv_distort(const acal_camera *cam, acal_real xn, acal_real yn,
                          acal_real *xd, acal_real *yd, acal_real D[4]);
 
-/* Residual r = (ubar - fx Xc/Zc, vbar - fy Yc/Zc) of one observation (the
- * paper's lens; with OpenCV's, r = projected - (u, v)) and,
+/* Residual of one observation: with the paper's lens r = distort(fx Xc/Zc,
+ * fy Yc/Zc) - (u, v) (cam->residual ACAL_RESIDUAL_IMAGE; -1 also if the
+ * distortion does not invert) or r = (ubar - fx Xc/Zc, vbar - fy Yc/Zc)
+ * (ACAL_RESIDUAL_COMPENSATED); with OpenCV's, r = projected - (u, v); and,
  * optionally, its Jacobians: Jg (2 x ACAL_NUM_GLOBAL, row-major, columns
  * ACAL_P_*) and Jx (2x3, d r / d X_c0).  Returns -1 if Zc <= 0. */
 int acal_residual(const acal_camera *cam, const acal_station_frame *f,
