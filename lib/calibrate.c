@@ -76,6 +76,24 @@ acal_status acal_calibrate(const acal_problem *p, const acal_options *o,
     }
   }
   res->camera.residual = o->residual; /* the starts' own refinements are starts only */
+  int pre_iterations = 0;
+  if (st == ACAL_OK && !o->skip_refinement && o->residual == ACAL_RESIDUAL_IMAGE) {
+    /* the compensated residual first: from a start far off (the rotated
+     * start's focal length can be), it converges where the measured-pixel
+     * one, with its Newton-inverted distortion, may wander off; the image
+     * refinement then moves by O(sigma^2) in an iteration or two */
+    acal_options oc = *o;
+    oc.residual = ACAL_RESIDUAL_COMPENSATED;
+    if (o->loss != ACAL_LOSS_NONE) {
+      ws->loss = o->loss;
+      ws->loss_width = o->loss_width > 0 ? o->loss_width : (o->loss == ACAL_LOSS_HUBER ? R_C(1.345) : R_C(2.385));
+      res->camera.residual = ACAL_RESIDUAL_COMPENSATED;
+      ws->loss_sigma = acal_robust_sigma(p, ws, res);
+    }
+    st = acal_refine(p, &oc, ws, res);
+    res->camera.residual = o->residual;
+    pre_iterations = res->summary.iterations;
+  }
   if (st == ACAL_OK && !o->skip_refinement) {
     if (o->loss != ACAL_LOSS_NONE) {
       /* M-estimate: robust sigma from the residuals, refine, twice (the
@@ -99,6 +117,7 @@ acal_status acal_calibrate(const acal_problem *p, const acal_options *o,
       st = acal_refine(p, o, ws, res);
     }
   }
+  res->summary.iterations += pre_iterations;
   if (st == ACAL_OK) st = acal_covariance(p, ws, res);
   if (st == ACAL_OK && o->station_robust_sigma) st = acal_covariance_station_robust(p, ws, res);
   res->summary.rejected = ws->num_rejected;

@@ -214,10 +214,12 @@ acal_status acal_refine(const acal_problem *p, const acal_options *o,
                         acal_workspace *ws, acal_result *res) {
   if (!p || !o || !ws || !res) return ACAL_ERR_ARGUMENT;
   if (!p->finished) return ACAL_ERR_ARGUMENT;
-  if (!acal_model_name(o->model) || o->max_iterations < 0) return ACAL_ERR_ARGUMENT;
+  if (!acal_model_name(o->model) || o->max_iterations < 0 || (unsigned)o->residual > (unsigned)ACAL_RESIDUAL_LAST)
+    return ACAL_ERR_ARGUMENT;
   acal_summary *s = &res->summary;
   acal_workspace_set_model(ws, o->model);
   res->model = o->model;
+  res->camera.residual = o->residual;
   acal_camera_restrict(&res->camera, o->model);
   acal_status st = acal_refine_check_sizes(p, ws, s);
   if (st) return st;

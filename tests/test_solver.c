@@ -257,6 +257,60 @@ static void test_covariance_honest(void) {
   }
 }
 
+/* The compensated residual of eqs. (9)-(10) carries each pixel's noise scaled
+ * by d compensate / d(u, v), which k1 changes: least squares can lower the
+ * cost by choosing k1 to shrink the noise, a bias of order sigma^2 that shows
+ * where k1 and the depth are weakly determined (every station rotated,
+ * docs/algorithm.md).  The measured-pixel residual (the default) is the
+ * maximum-likelihood one.  Refinements from the truth (the bias is the
+ * estimator's, not the start's) at 1 px without robot noise; the t statistic
+ * of the mean error over the seeds.  Over seeds 1-100 (acal-mc --start
+ * --motions rotated --noise 1, no robot noise) the compensated
+ * residual's k1 mean error is -0.9 of its rms (t_z -0.9), the image one's 0.06
+ * (t_z 0.04). */
+static void test_residual_bias(void) {
+  enum { RUNS = 10 };
+  double tk1[2] = {0, 0}, ttz[2] = {0, 0};
+  static const char *name[2] = {"image", "compensated"};
+  for (int space = 0; space < 2; space++) {
+    double s[2] = {0, 0}, s2[2] = {0, 0};
+    int n = 0;
+    for (int r = 0; r < RUNS; r++) {
+      sim_config c;
+      sim_config_default(&c);
+      c.motions = SIM_ROTATED; c.points = 20; c.model = ACAL_MODEL_RADIAL; c.noise_px = 1;
+      c.robot_t_mm = 0; c.robot_r_deg = 0;
+      c.seed = 1 + (uint64_t)r;
+      gen(&c);
+      acal_options o;
+      acal_options_default(&o);
+      o.model = ACAL_MODEL_RADIAL;
+      o.residual = space == 0 ? ACAL_RESIDUAL_IMAGE : ACAL_RESIDUAL_COMPENSATED;
+      RES = TRUTH;
+      acal_status st = acal_refine(&P, &o, &WS, &RES);
+      CHECK(st == ACAL_OK, "%s residual, seed %d: %s", name[space], r + 1, acal_strerror(st));
+      if (st) continue;
+      CHECK(RES.camera.residual == (int)o.residual, "refine keeps the option's residual");
+      double e[2] = {(RES.camera.k1 - TRUTH.camera.k1) * 1e8, RES.t_cg[2] - TRUTH.t_cg[2]};
+      for (int k = 0; k < 2; k++) { s[k] += e[k]; s2[k] += e[k] * e[k]; }
+      n++;
+    }
+    if (n < 3) return;
+    double t[2];
+    for (int k = 0; k < 2; k++) {
+      double m = s[k] / n, sd = sqrt((s2[k] - n * m * m) / (n - 1));
+      t[k] = m / (sd / sqrt((double)n));
+    }
+    tk1[space] = t[0]; ttz[space] = t[1];
+    printf("    %s residual: mean error k1 %+.3g px^-2 (t %.2f), t_z %+.3g mm (t %.2f), %d seeds\n", name[space], s[0] / n * 1e-8, t[0],
+           s[1] / n, t[1], n);
+  }
+  /* no bias: |t| below 3 (two-sided 1.5% for 9 degrees of freedom) */
+  CHECK(fabs(tk1[0]) < 3 && fabs(ttz[0]) < 3, "image residual: k1 t %.2f, t_z t %.2f", tk1[0], ttz[0]);
+  /* the check fails on the compensated residual: k1 and t_z low */
+  CHECK(tk1[1] < -3 && ttz[1] < -3, "compensated residual unbiased? k1 t %.2f, t_z t %.2f", tk1[1], ttz[1]);
+}
+
 /* With the robot's pose noise (shared by every point at a station) and many
  * points, the Gauss-Markov sigmas are too small; the station-clustered ones
  * match the Monte-Carlo spread. */
@@ -474,6 +528,7 @@ int main(int argc, char **argv) {
     {"covariance_station_robust", test_covariance_station_robust},
     {"covariance_station_robust_order", test_covariance_station_robust_order},
     {"cross_covariance", test_cross_covariance},
+    {"residual_bias", test_residual_bias},
     {"real_kuka", test_real_kuka},
     {"real_kuka_identification", test_real_kuka_identification},
     {"real_ic_coplanar", test_real_ic_coplanar},

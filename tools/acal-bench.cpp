@@ -444,6 +444,7 @@ int main(int argc, char **argv) {
     // every row compared with Ceres solves the paper's compensated residual, the
     // one Residual and Frames implement; activecal's default residual (measured
     // pixels) is timed beside it as activecal-double-image
+    o.residual = ACAL_RESIDUAL_COMPENSATED;
     START.camera.residual = ACAL_RESIDUAL_COMPENSATED;
     // (1) per iteration, at the start
     acal_workspace_set_model(&WS, o.model);
@@ -563,10 +564,9 @@ int main(int argc, char **argv) {
     // the measured-pixel residual (the library's default): its own cost, not
     // comparable with the compensated rows'; the time as a ratio
     {
-      static acal_result start_image;
-      start_image = START;
-      start_image.camera.residual = ACAL_RESIDUAL_IMAGE;
-      double t_im = fastest([] { RES = start_image; }, [&] { acal_refine(&P, &o, &WS, &RES); }, min_s, 3);
+      acal_options oi = o;
+      oi.residual = ACAL_RESIDUAL_IMAGE;
+      double t_im = fastest([] { RES = START; }, [&] { acal_refine(&P, &oi, &WS, &RES); }, min_s, 3);
       add("activecal-double-image", t_im, RES.summary.iterations, RES.summary.final_cost);
       bs.residual = ACAL_RESIDUAL_IMAGE;
       if (bench_float_refine(&bs, ACAL_MODEL_RADIAL, min_s, 3, &ff) == 0) add("activecal-float-image", ff.seconds, ff.iterations, ff.final_cost);

@@ -123,7 +123,6 @@ int main(int argc, char **argv) {
       }
       from_truth = truth;
       from_truth.model = o.model;
-      from_truth.camera.residual = o.residual;
       if (acal_refine(&problem, &o, &ws, &from_truth)) { fail++; continue; }
       double d = fabs((double)res.summary.final_cost - (double)from_truth.summary.final_cost) / (double)from_truth.summary.final_cost;
       if (d <= tol) conv++;

@@ -33,11 +33,11 @@ int bench_float_refine(const bench_session *s, int model, double min_seconds, in
   acal_options o;
   acal_options_default(&o);
   o.model = (acal_model)model;
+  o.residual = s->residual;
   if (acal_initial_estimate(&P, &o, &WS, &START)) return -1;
   const double *x = s->start;
   acal_real *cam = &START.camera.u0;
   for (int k = 0; k < 7; k++) cam[k] = (acal_real)x[k];
-  START.camera.residual = s->residual;
   for (int k = 0; k < 9; k++) START.R_cg[k] = (acal_real)x[7 + k];
   for (int k = 0; k < 3; k++) START.t_cg[k] = (acal_real)x[16 + k];
   for (int i = 0; i < P.num_points; i++)

@@ -257,7 +257,8 @@ acal_status acal_start_rotated(const acal_problem *p, const acal_options *o,
 acal_status acal_start_guess(const acal_problem *p, const acal_options *o,
                              acal_workspace *ws, acal_result *res);
 
-/* Refine res in place (res must hold a start). */
+/* Refine res in place (res must hold a start), with o's model and residual
+ * (res->camera.residual = o->residual). */
 acal_status acal_refine(const acal_problem *p, const acal_options *o,
                         acal_workspace *ws, acal_result *res);
 
