@@ -77,7 +77,11 @@ void acal_compensate(const acal_camera *c, acal_real u, acal_real v,
   compensate(c, &q, u, v, ubar, vbar, J);
 }
 
-/* Newton on (u, v) from (uu, vv); the Jacobian in (u, v) is the x, y block of (9)-(10). */
+/* Newton on (u, v) from (uu, vv); the Jacobian in (u, v) is the x, y block of (9)-(10).
+ * Only a root where that Jacobian is like the identity at the image centre
+ * (det > 0 and trace > 0: no eigenvalue crossed zero) is a pixel: beyond the
+ * fold of a barrel k1 the compensation turns back and has roots that no lens
+ * images. */
 static int distort_from(const acal_camera *c, const acal_camera_consts *q, acal_real ubar, acal_real vbar,
                         acal_real uu, acal_real vv, acal_real *u, acal_real *v) {
   acal_real tol = R_C(1e3) * ACAL_EPS * (1 + R_FABS(ubar) + R_FABS(vbar));
@@ -92,7 +96,11 @@ static int distort_from(const acal_camera *c, const acal_camera_consts *q, acal_
     acal_real du = (d * fu - b * fv) / det, dv = (a * fv - cc * fu) / det;
     uu -= du; vv -= dv;
     if (!acal_isfinite(uu) || !acal_isfinite(vv)) return -1;
-    if (R_FABS(du) + R_FABS(dv) <= tol) { *u = uu; *v = vv; return 0; }
+    if (R_FABS(du) + R_FABS(dv) <= tol) {
+      if (!(det > 0) || !(a + d > 0)) return -1;
+      *u = uu; *v = vv;
+      return 0;
+    }
   }
   return -1;
 }

@@ -102,6 +102,12 @@ t robust-calibrate 0 "$bin/acal-calibrate" "$tmp/out.acal" --loss cauchy --rejec
 has robust-reports-rejections "$tmp/out" "observations rejected as outliers"
 has robust-json-rejected "$tmp/rob.json" '"rejected": \[\['
 t bad-loss 2 "$bin/acal-calibrate" "$tmp/out.acal" --loss quadratic
+t bad-residual 2 "$bin/acal-calibrate" "$tmp/out.acal" --residual pixels
+has bad-residual-names-both "$tmp/err" "image or compensated"
+t residual-compensated 0 "$bin/acal-calibrate" "$tmp/s.acal" --model radial --residual compensated -o "$tmp/rc.json"
+has residual-compensated-json "$tmp/rc.json" '"residual": "compensated"'
+t residual-image 0 "$bin/acal-calibrate" "$tmp/s.acal" --model radial -o "$tmp/ri.json"
+if grep -q '"residual"' "$tmp/ri.json"; then echo "FAIL cli/residual-image-default: a residual key in the default's JSON"; else echo "PASS cli/residual-image-default"; fi
 "$bin/acal-sim" --points 2 --motions initial --seed 5 -o "$tmp/weak.acal"
 t weak-warns 0 "$bin/acal-calibrate" "$tmp/weak.acal"
 has weak-warning-names-parameter "$tmp/err" "warning: fx is weakly determined"

@@ -153,6 +153,23 @@ static void test_jacobian_fd_image(void) {
   jacobian_fd(&c, hs);
 }
 
+/* A barrel k1 bounds the compensated image: ubar = x (1 + k1 x^2) peaks at
+ * 2 / (3 sqrt(3 |k1|)) = 385 px for k1 = -1e-6, so an ideal point at 500 px has
+ * no measured pixel; the residual in measured pixels says so (-1, as behind the
+ * camera), the compensated one exists.  Newton from the measured pixel finds
+ * a root beyond the fold (u = -859, where 1 + k1 r^2 < 0), which must not count. */
+static void test_image_residual_no_inverse(void) {
+  acal_real R[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, t[3] = {0, 0, 0}, X[3] = {180, 0, 180}, r[2];
+  acal_station_frame f;
+  acal_station_frame_make(R, t, R, t, &f);
+  acal_camera c = test_camera();
+  c.k1 = (acal_real)-1e-6; c.p1 = c.p2 = 0;
+  c.residual = ACAL_RESIDUAL_IMAGE;
+  CHECK(acal_residual(&c, &f, X, 600, 240, r, 0, 0) == -1, "no measured pixel: -1");
+  c.residual = ACAL_RESIDUAL_COMPENSATED;
+  CHECK(acal_residual(&c, &f, X, 600, 240, r, 0, 0) == 0, "the compensated residual exists");
+}
+
 /* OpenCV's lens: projected minus measured, every coefficient non-zero. */
 static acal_camera test_camera_opencv(void) {
   acal_camera c = test_camera();
@@ -267,6 +284,7 @@ int main(int argc, char **argv) {
     {"distort_inverts_compensate", test_distort_inverts_compensate},
     {"jacobian_fd", test_jacobian_fd},
     {"jacobian_fd_image", test_jacobian_fd_image},
+    {"image_residual_no_inverse", test_image_residual_no_inverse},
     {"jacobian_fd_opencv", test_jacobian_fd_opencv},
     {"project_pixel", test_project_pixel},
     {"model_masks", test_model_masks},

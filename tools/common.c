@@ -79,6 +79,8 @@ static void jcamera(FILE *f, const acal_result *r, int sigma) {
 void tool_write_result_json(FILE *f, const acal_result *r, const acal_problem *p, const acal_workspace *ws,
                             const acal_identification *id, int with_sigma) {
   fprintf(f, "{\n  \"model\": \"%s\",\n", acal_model_name(r->model));
+  /* the paper's residual only: the default (measured pixels) writes no key */
+  if (r->camera.lens != ACAL_LENS_OPENCV && r->camera.residual == ACAL_RESIDUAL_COMPENSATED) fprintf(f, "  \"residual\": \"compensated\",\n");
   fprintf(f, "  \"camera\": {");
   jcamera(f, r, 0);
   const int to_hand = p && p->mount == ACAL_MOUNT_EYE_TO_HAND;
@@ -458,6 +460,9 @@ int tool_read_result_file(const char *path, acal_result *r, tool_result_file *in
       if (model && model->type == 's')
         for (int m = 0; m <= ACAL_MODEL_LAST; m++)
           if (!strcmp(model->str, acal_model_name((acal_model)m))) r->model = (acal_model)m;
+      const jv *resid = jget(root, "residual");
+      if (resid && resid->type == 's' && !strcmp(resid->str, "compensated")) r->camera.residual = ACAL_RESIDUAL_COMPENSATED;
+      else if (resid && (resid->type != 's' || strcmp(resid->str, "image"))) { rc = -1; what = "residual must be \"image\" or \"compensated\""; }
       const jv *lens = jget(cam, "lens");
       if (lens) { /* OpenCV's lens: its model names it */
         const jv *lm = jget(lens, "model");
