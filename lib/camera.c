@@ -206,12 +206,15 @@ int acal_residual_consts(const acal_camera *cam, const acal_camera_consts *q, co
       Jv[ACAL_P_P1] = fy * (r2 + 2 * yn * yn); Jv[ACAL_P_P2] = fy * 2 * xn * yn;
     }
   } else {
-    /* IMAGE: the measured-pixel residual m_hat - m with m_hat = distort(project(X)).
-     * Since compensate(m_hat) = project(X) (eqs. (9)-(10)), the implicit function
-     * theorem gives d m_hat / d theta = -D^-1 d(compensate - project)/d theta at
-     * m_hat, D = d compensate / d(u, v) = -(the u0 v0 columns): the compensated
-     * Jacobian at m_hat premultiplied by A^-1, A = those columns.  Newton starts
-     * at the measured pixel, within the noise of m_hat. */
+    /* The paper's lens.  COMPENSATED: eqs. (8)-(10) at the measured pixel m; its
+     * noise enters scaled by D = d compensate / d(u, v), which depends on k1 p1
+     * p2 u0 v0 fy/fx, so least squares can shrink the noise through them (a
+     * bias of order sigma^2).  IMAGE: the maximum-likelihood residual for pixel
+     * noise, m_hat - m with m_hat = distort(project(X)).  Since compensate(m_hat)
+     * = project(X), the implicit function theorem gives d m_hat / d theta =
+     * -D^-1 d(compensate - project)/d theta at m_hat, where -D is the u0 v0
+     * columns A: the compensated Jacobian at m_hat premultiplied by A^-1.
+     * Newton starts at m, within the noise of m_hat. */
     const int img = cam->residual == ACAL_RESIDUAL_IMAGE;
     acal_real ub, vb, eu = u, ev = v;
     if (img) {
