@@ -77,7 +77,8 @@ acal_status acal_calibrate(const acal_problem *p, const acal_options *o,
   }
   res->camera.residual = o->residual; /* the starts' own refinements are starts only */
   int pre_iterations = 0;
-  if (st == ACAL_OK && !o->skip_refinement && o->residual == ACAL_RESIDUAL_IMAGE) {
+  if (st == ACAL_OK && !o->skip_refinement && o->residual == ACAL_RESIDUAL_IMAGE && o->model != ACAL_MODEL_NONE &&
+      acal_model_lens(o->model) == ACAL_LENS_PAPER) { /* where the two residuals differ */
     /* the compensated residual first: from a start far off (the rotated
      * start's focal length can be), it converges where the measured-pixel
      * one, with its Newton-inverted distortion, may wander off; the image

@@ -214,12 +214,14 @@ int acal_residual_consts(const acal_camera *cam, const acal_camera_consts *q, co
      * = project(X), the implicit function theorem gives d m_hat / d theta =
      * -D^-1 d(compensate - project)/d theta at m_hat, where -D is the u0 v0
      * columns A: the compensated Jacobian at m_hat premultiplied by A^-1.
-     * Newton starts at m, within the noise of m_hat. */
+     * Newton starts at m, within the noise of m_hat (without distortion m_hat
+     * is the ideal pixel). */
     const int img = cam->residual == ACAL_RESIDUAL_IMAGE;
     acal_real ub, vb, eu = u, ev = v;
     if (img) {
       acal_real pu = cam->fx * xn, pv = cam->fy * yn;
-      if (distort_from(cam, q, pu, pv, u, v, &eu, &ev) && distort_from(cam, q, pu, pv, cam->u0 + pu, cam->v0 + pv, &eu, &ev))
+      if (cam->k1 == 0 && cam->p1 == 0 && cam->p2 == 0) { eu = cam->u0 + pu; ev = cam->v0 + pv; }
+      else if (distort_from(cam, q, pu, pv, u, v, &eu, &ev) && distort_from(cam, q, pu, pv, cam->u0 + pu, cam->v0 + pv, &eu, &ev))
         return -1;
       r[0] = eu - u;
       r[1] = ev - v;
