@@ -106,7 +106,7 @@ const char *acal_stop_name(acal_stop s);
 typedef struct acal_summary {
   acal_status status;
   acal_stop stop;
-  int iterations;             /* linear solves of the refinement */
+  int iterations;             /* linear solves of the refinement (with options.residual IMAGE and a distortion model, the compensated refinement before it included) */
   int translations;           /* stations classified as pure translations (station 0 excluded) */
   int compounds;              /* stations with rotation */
   int equations;              /* n: 2 per observation used */
