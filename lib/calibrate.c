@@ -34,6 +34,7 @@ void acal_options_default(acal_options *o) {
   o->skip_refinement = 0;
   o->start = ACAL_START_AUTO;
   o->focal_hint_px = 0;
+  o->residual = ACAL_RESIDUAL_IMAGE;
   memset(&o->guess_camera, 0, sizeof o->guess_camera);
   acal_mat3_identity(o->guess_R_cg);
   o->guess_t_cg[0] = o->guess_t_cg[1] = o->guess_t_cg[2] = 0;
@@ -54,6 +55,7 @@ acal_status acal_calibrate(const acal_problem *p, const acal_options *o,
   if ((unsigned)o->loss > (unsigned)ACAL_LOSS_CAUCHY || !(o->loss_width >= 0) || !(o->w_critical > 0))
     return ACAL_ERR_ARGUMENT;
   if ((unsigned)o->start > (unsigned)ACAL_START_GUESS) return ACAL_ERR_ARGUMENT;
+  if ((unsigned)o->residual > (unsigned)ACAL_RESIDUAL_LAST) return ACAL_ERR_ARGUMENT;
   acal_status st;
   if (o->start == ACAL_START_GUESS) st = acal_start_guess(p, o, ws, res);
   else if (o->start == ACAL_START_ROTATED) st = acal_start_rotated(p, o, ws, res);
@@ -72,6 +74,26 @@ acal_status acal_calibrate(const acal_problem *p, const acal_options *o,
       res->summary.compounds = co;
       if (sr != ACAL_ERR_START_FEW_COMMON_POINTS && sr != ACAL_ERR_NOT_BUILT) st = sr;
     }
+  }
+  res->camera.residual = o->residual; /* the starts' own refinements are starts only */
+  int pre_iterations = 0;
+  if (st == ACAL_OK && !o->skip_refinement && o->residual == ACAL_RESIDUAL_IMAGE && o->model != ACAL_MODEL_NONE &&
+      acal_model_lens(o->model) == ACAL_LENS_PAPER) { /* where the two residuals differ */
+    /* the compensated residual first: from a start far off (the rotated
+     * start's focal length can be), it converges where the measured-pixel
+     * one, with its Newton-inverted distortion, may wander off; the image
+     * refinement then moves by O(sigma^2) in an iteration or two */
+    acal_options oc = *o;
+    oc.residual = ACAL_RESIDUAL_COMPENSATED;
+    if (o->loss != ACAL_LOSS_NONE) {
+      ws->loss = o->loss;
+      ws->loss_width = o->loss_width > 0 ? o->loss_width : (o->loss == ACAL_LOSS_HUBER ? R_C(1.345) : R_C(2.385));
+      res->camera.residual = ACAL_RESIDUAL_COMPENSATED;
+      ws->loss_sigma = acal_robust_sigma(p, ws, res);
+    }
+    st = acal_refine(p, &oc, ws, res);
+    res->camera.residual = o->residual;
+    pre_iterations = res->summary.iterations;
   }
   if (st == ACAL_OK && !o->skip_refinement) {
     if (o->loss != ACAL_LOSS_NONE) {
@@ -96,6 +118,7 @@ acal_status acal_calibrate(const acal_problem *p, const acal_options *o,
       st = acal_refine(p, o, ws, res);
     }
   }
+  res->summary.iterations += pre_iterations;
   if (st == ACAL_OK) st = acal_covariance(p, ws, res);
   if (st == ACAL_OK && o->station_robust_sigma) st = acal_covariance_station_robust(p, ws, res);
   res->summary.rejected = ws->num_rejected;

@@ -33,6 +33,7 @@ int bench_float_refine(const bench_session *s, int model, double min_seconds, in
   acal_options o;
   acal_options_default(&o);
   o.model = (acal_model)model;
+  o.residual = s->residual;
   if (acal_initial_estimate(&P, &o, &WS, &START)) return -1;
   const double *x = s->start;
   acal_real *cam = &START.camera.u0;

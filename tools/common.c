@@ -79,6 +79,8 @@ static void jcamera(FILE *f, const acal_result *r, int sigma) {
 void tool_write_result_json(FILE *f, const acal_result *r, const acal_problem *p, const acal_workspace *ws,
                             const acal_identification *id, int with_sigma) {
   fprintf(f, "{\n  \"model\": \"%s\",\n", acal_model_name(r->model));
+  /* the paper's residual only: the default (measured pixels) writes no key */
+  if (r->camera.lens != ACAL_LENS_OPENCV && r->camera.residual == ACAL_RESIDUAL_COMPENSATED) fprintf(f, "  \"residual\": \"compensated\",\n");
   fprintf(f, "  \"camera\": {");
   jcamera(f, r, 0);
   const int to_hand = p && p->mount == ACAL_MOUNT_EYE_TO_HAND;
@@ -466,6 +468,9 @@ int tool_read_result_file(const char *path, acal_result *r, tool_result_file *in
       if (model && model->type == 's')
         for (int m = 0; m <= ACAL_MODEL_LAST; m++)
           if (!strcmp(model->str, acal_model_name((acal_model)m))) r->model = (acal_model)m;
+      const jv *resid = jget(root, "residual");
+      if (resid && resid->type == 's' && !strcmp(resid->str, "compensated")) r->camera.residual = ACAL_RESIDUAL_COMPENSATED;
+      else if (resid && (resid->type != 's' || strcmp(resid->str, "image"))) { rc = -1; what = "residual must be \"image\" or \"compensated\""; }
       const jv *lens = jget(cam, "lens");
       if (lens) { /* OpenCV's lens: its model names it */
         const jv *lm = jget(lens, "model");
@@ -574,6 +579,16 @@ double tool_arg_double(const char *prog, const char *opt, const char *s) {
     exit(2);
   }
   return v;
+}
+
+int tool_residual_option(const char *prog, int argc, char **argv, int *k, int *residual) {
+  if (strcmp(argv[*k], "--residual")) return 0;
+  if (*k + 1 >= argc) { fprintf(stderr, "%s: --residual needs a value (see --help)\n", prog); exit(2); }
+  const char *v = argv[++*k];
+  if (!strcmp(v, "image")) *residual = ACAL_RESIDUAL_IMAGE;
+  else if (!strcmp(v, "compensated")) *residual = ACAL_RESIDUAL_COMPENSATED;
+  else { fprintf(stderr, "%s: --residual expects image or compensated, not '%s'\n", prog, v); exit(2); }
+  return 1;
 }
 
 int tool_sim_option(const char *prog, int argc, char **argv, int *k, sim_config *c) {

@@ -83,6 +83,11 @@ typedef struct acal_options {
    * guess_R_cg / guess_t_cg with the points triangulated from them. */
   int start;
   acal_real focal_hint_px;        /* > 0: the rotated start searches f around it; default 0 */
+  /* acal_residual_space of the refinement and the covariances (the paper's
+   * lens; set in result.camera.residual): ACAL_RESIDUAL_IMAGE (default) in
+   * measured pixels, ACAL_RESIDUAL_COMPENSATED in the paper's compensated
+   * image, eqs. (9)-(10). */
+  int residual;
   acal_camera guess_camera;
   acal_real guess_R_cg[9], guess_t_cg[3];
 } acal_options;
@@ -101,7 +106,7 @@ const char *acal_stop_name(acal_stop s);
 typedef struct acal_summary {
   acal_status status;
   acal_stop stop;
-  int iterations;             /* linear solves of the refinement */
+  int iterations;             /* linear solves of the refinement (with options.residual IMAGE and a distortion model, the compensated refinement before it included) */
   int translations;           /* stations classified as pure translations (station 0 excluded) */
   int compounds;              /* stations with rotation */
   int equations;              /* n: 2 per observation used */
@@ -262,7 +267,8 @@ acal_status acal_start_rotated(const acal_problem *p, const acal_options *o,
 acal_status acal_start_guess(const acal_problem *p, const acal_options *o,
                              acal_workspace *ws, acal_result *res);
 
-/* Refine res in place (res must hold a start). */
+/* Refine res in place (res must hold a start), with o's model and residual
+ * (res->camera.residual = o->residual). */
 acal_status acal_refine(const acal_problem *p, const acal_options *o,
                         acal_workspace *ws, acal_result *res);
 
