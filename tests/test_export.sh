@@ -44,14 +44,11 @@ check m1 "$tmp/m1.json" 0.002
 if [ -f "$data/rwhe-kuka1/session.acal" ]; then
   "$bin/acal-calibrate" "$data/rwhe-kuka1/session.acal" -o "$tmp/kuka.json" >/dev/null 2>&1
   check kuka "$tmp/kuka.json" 0.3
-  # The 12-coefficient fit matches activecal's lens to 0.082 px forward (ideal ->
-  # pixel) for both residuals' KUKA calibrations, but OpenCV's inverse
-  # (undistortPointsIter) lands 0.36 px off at the corner (0, 1207) for the
-  # default (measured-pixel) calibration's lens and 0.084 px for the compensated
-  # one's: held to 0.1 px on the latter, to 0.4 px on the default.
+  # the thin-prism fit holds for the default (measured-pixel) calibration and
+  # the paper's compensated one alike
   "$bin/acal-calibrate" "$data/rwhe-kuka1/session.acal" --residual compensated -o "$tmp/kuka-c.json" >/dev/null 2>&1
-  check kuka-thin-prism "$tmp/kuka-c.json" 0.1 --thin-prism
-  check kuka-thin-prism-default "$tmp/kuka.json" 0.4 --thin-prism
+  check kuka-thin-prism "$tmp/kuka.json" 0.1 --thin-prism
+  check kuka-thin-prism-compensated "$tmp/kuka-c.json" 0.1 --thin-prism
 else echo "FAIL export/kuka: shared data not found at $data"; fi
 "$bin/acal-export" "$tmp/m1.json" --format ros -o "$tmp/ros.yaml" 2>/dev/null
 if "$py" -c "import yaml,sys; d=yaml.safe_load(open('$tmp/ros.yaml')); assert d['distortion_model']=='plumb_bob' and len(d['camera_matrix']['data'])==9 and len(d['projection_matrix']['data'])==12" 2>/dev/null; then
