@@ -439,10 +439,46 @@ static void gather_pair(const acal_problem *p, acal_start_work *w, int ref, int 
     if (w->has[i] == 3) w->ids[(*n)++] = (uint16_t)i;
 }
 
-/* Steps 4 and 5 at the focal length K->f: R_cg, t_cg, the points. */
+/* What the focal search minimises: the angle criterion (a NULL context), or
+ * the affine route's image residual. */
+typedef struct {
+  const acal_problem *p;
+  int ref;
+  const acal_real *Rcg;
+  acal_result *res;
+} affine_ctx;
+
+static acal_status affine_finish(const acal_problem *p, acal_start_work *w, const intr *K, int ref, const acal_real Rcg[9],
+                                 acal_result *res, acal_real *cost);
+
+static acal_real focal_value(const affine_ctx *a, acal_start_work *w, const intr *K) {
+  if (!a) return criterion(w, K);
+  acal_real c = R_HUGE;
+  return affine_finish(a->p, w, K, a->ref, a->Rcg, a->res, &c) == ACAL_OK ? c : R_HUGE;
+}
+
+/* Three shrinking grids of FINE values around the best (fb, cb) of a log
+ * grid of the given step. */
+static void shrink_search(const affine_ctx *a, acal_start_work *w, intr *K, acal_real step, acal_real *fb, acal_real *cb) {
+  acal_real span = step;
+  for (int round = 0; round < 3; round++) {
+    acal_real c0 = *fb;
+    for (int g = 0; g < FINE; g++) {
+      const int half = FINE / 2; /* FINE is odd: the grid is centred on the best */
+      K->f = c0 * R_EXP(span * (acal_real)(g - half) / (acal_real)half);
+      acal_real c = focal_value(a, w, K);
+      if (c < *cb) { *cb = c; *fb = K->f; }
+    }
+    span /= 8;
+  }
+}
+
+static acal_status finish_t(const acal_problem *p, acal_start_work *w, const intr *K, int ref, acal_result *res,
+                            acal_real *cost);
+
+/* Steps 4 to 6 at the focal length K->f: R_cg, t_cg, the points. */
 static acal_status finish(const acal_problem *p, acal_start_work *w, const intr *K, int ref, acal_result *res,
                           acal_summary *sm, acal_real misfit) {
-  const int N = p->num_points;
   for (int a = 0; a < w->num; a++) candidates(K, &w->st[a]);
 
   /* 4. the hand-eye rotation by consensus over station pairs */
@@ -482,7 +518,14 @@ static acal_status finish(const acal_problem *p, acal_start_work *w, const intr 
   sm->start_agreeing = bn;
   if (bn < 2 || 5 * bn < 2 * w->num) return ACAL_ERR_START_INCONSISTENT;
   memcpy(res->R_cg, Rbest, sizeof Rbest);
+  return finish_t(p, w, K, ref, res, NULL);
+}
 
+/* Steps 5 and 6 with res->R_cg and the stations' chosen candidates at K->f;
+ * cost (optional): the mean squared image residual, px^2. */
+static acal_status finish_t(const acal_problem *p, acal_start_work *w, const intr *K, int ref, acal_result *res,
+                            acal_real *cost) {
+  const int N = p->num_points;
   /* 5. t_cg and the scales: (R_g - I) t - s R_cg t_c = -t_g, s eliminated */
   acal_real Nt[9] = {0}, bt[3] = {0};
   for (int a = 0; a < w->num; a++) {
@@ -528,11 +571,225 @@ static acal_status finish(const acal_problem *p, acal_start_work *w, const intr 
   }
   for (int i = 0; i < N; i++)
     if (acal_start_triangulate(p, res, i)) return ACAL_ERR_POINT_SEEN_RARELY;
-  acal_status st = acal_start_check_front(p, res, NULL);
+  acal_status st = acal_start_check_front(p, res, cost);
   if (st) return st;
   acal_rot_to_rpy(res->R_cg, res->rpy);
   return ACAL_OK;
 }
+
+/* The affine route, for views with little perspective (a static camera
+ * 0.5-1 m from a small object): there the two-view models hardly see
+ * perspective, their rotations drown in the image noise (the bas-relief
+ * ambiguity of two views), but all stations together determine them: the
+ * affine factorization (Tomasi, Kanade, IJCV 1992) of the points seen at
+ * every station, with the metric constraints of scaled orthography (rows of
+ * each camera orthogonal and of equal length).  Sets st[].affine_R, the
+ * camera's rotation reference -> station; 0, or -1 where it does not apply. */
+static int affine_rotations(const acal_problem *p, acal_start_work *w, int ref, const intr *K) {
+  enum { NF = ACAL_START_FACT_POINTS };
+  int n = 0;
+  for (int i = 0; i < p->num_points; i++) {
+    int all = n < NF && seen(p, ref, i);
+    for (int a = 0; all && a < w->num; a++) all = seen(p, w->st[a].station, i);
+    w->has[i] = (uint8_t)(all ? n + 1 : 0); /* position + 1 among the factorized points */
+    if (all) w->fact_ids[n++] = (uint16_t)i;
+  }
+  if (n < MIN_COMMON) return -1;
+  acal_real *G = w->fact, *V = w->fact_v, ev[NF], M0[6], N6[36], l[36], e6[6];
+  for (int k = 0; k < n * n; k++) G[k] = 0;
+  for (int pass = 0; pass < 2; pass++) {
+    acal_real s3[3];
+    if (pass) { /* the rank-3 factor: M_j = W_j V3 diag(ev)^(-1/4) */
+      acal_sym_eig(n, G, ev, V);
+      if (!(ev[n - 3] > 0)) return -1;
+      for (int c = 0; c < 3; c++) s3[c] = 1 / R_SQRT(R_SQRT(ev[n - 1 - c]));
+      memset(N6, 0, sizeof N6);
+    }
+    for (int a = -1; a < w->num; a++) {
+      const int j = a < 0 ? ref : w->st[a].station;
+      acal_real xy[2][NF], m = 0;
+      for (int k = 0; k < p->num_obs; k++) {
+        const acal_obs *o = &p->obs[k];
+        if (o->station != j || !w->has[o->point]) continue;
+        xy[0][w->has[o->point] - 1] = o->u - K->cx;
+        xy[1][w->has[o->point] - 1] = o->v - K->cy;
+      }
+      for (int r = 0; r < 2; r++) { /* centred: the translation of the view drops out */
+        m = 0;
+        for (int b = 0; b < n; b++) m += xy[r][b];
+        for (int b = 0; b < n; b++) xy[r][b] -= m / (acal_real)n;
+      }
+      if (!pass) {
+        for (int b = 0; b < n; b++)
+          for (int c = 0; c < n; c++) G[n * b + c] += xy[0][b] * xy[0][c] + xy[1][b] * xy[1][c];
+        continue;
+      }
+      acal_real *Mj = a < 0 ? M0 : w->st[a].affine_R, nm = 0;
+      for (int r = 0; r < 2; r++)
+        for (int c = 0; c < 3; c++) {
+          acal_real x = 0;
+          for (int b = 0; b < n; b++) x += xy[r][b] * V[n * b + (n - 1 - c)];
+          Mj[3 * r + c] = x * s3[c];
+          nm += Mj[3 * r + c] * Mj[3 * r + c];
+        }
+      if (!(nm > 0)) return -1;
+      for (int k = 0; k < 6; k++) Mj[k] /= R_SQRT(nm);
+      /* a^T L a - b^T L b = 0 and a^T L b = 0 for the rows a, b: linear in
+       * the six entries of the symmetric L = Q Q^T */
+      const acal_real *x = Mj, *y = Mj + 3;
+      acal_real q[2][6];
+      for (int r = 0; r < 2; r++) {
+        const acal_real *u = r ? x : x, *v = r ? y : x;
+        q[r][0] = u[0] * v[0]; q[r][1] = u[0] * v[1] + u[1] * v[0]; q[r][2] = u[0] * v[2] + u[2] * v[0];
+        q[r][3] = u[1] * v[1]; q[r][4] = u[1] * v[2] + u[2] * v[1]; q[r][5] = u[2] * v[2];
+      }
+      acal_real bb[6] = {y[0] * y[0], 2 * y[0] * y[1], 2 * y[0] * y[2], y[1] * y[1], 2 * y[1] * y[2], y[2] * y[2]};
+      for (int k = 0; k < 6; k++) q[0][k] -= bb[k];
+      for (int r = 0; r < 2; r++)
+        for (int b = 0; b < 6; b++)
+          for (int c = 0; c < 6; c++) N6[6 * b + c] += q[r][b] * q[r][c];
+    }
+  }
+  acal_sym_eig(6, N6, e6, l);
+  acal_real L[9] = {l[0], l[6], l[12], l[6], l[18], l[24], l[12], l[24], l[30]}, d[3], E[9], Q[9];
+  if (L[0] + L[4] + L[8] < 0)
+    for (int k = 0; k < 9; k++) L[k] = -L[k];
+  acal_sym_eig(3, L, d, E);
+  if (!(d[0] > 0)) return -1; /* no metric camera fits: not near scaled orthography */
+  for (int r = 0; r < 3; r++)
+    for (int c = 0; c < 3; c++) Q[3 * r + c] = E[3 * r + c] * R_SQRT(d[c]);
+  /* the rotation of each view: rows Q^T a, Q^T b orthonormalised, and their cross product */
+  acal_real Rref[9];
+  for (int a = -1; a < w->num; a++) {
+    acal_real *Mj = a < 0 ? M0 : w->st[a].affine_R, Rj[9];
+    acal_mat3_tvec(Q, Mj, Rj);
+    acal_mat3_tvec(Q, Mj + 3, Rj + 3);
+    acal_real n1 = acal_vec3_norm(Rj);
+    if (!(n1 > 0)) return -1;
+    for (int k = 0; k < 3; k++) Rj[k] /= n1;
+    acal_real dt = acal_vec3_dot(Rj, Rj + 3);
+    for (int k = 0; k < 3; k++) Rj[3 + k] -= dt * Rj[k];
+    acal_real n2 = acal_vec3_norm(Rj + 3);
+    if (!(n2 > 0)) return -1;
+    for (int k = 0; k < 3; k++) Rj[3 + k] /= n2;
+    acal_vec3_cross(Rj, Rj + 3, Rj + 6);
+    if (a < 0) memcpy(Rref, Rj, sizeof Rref);
+    else acal_mat3_mult(Rj, Rref, w->st[a].affine_R); /* X_cj = R_j R_ref^T X_cref */
+  }
+  return 0;
+}
+
+/* The factorization's mirror image D R D (D = diag(1, 1, -1)), which gives
+ * the same images under scaled orthography.  Its rotation vectors are the
+ * true ones turned by 180 deg about the optical axis, so the robot's
+ * rotations cannot tell the two apart: both are finished, the images decide. */
+static void affine_mirror(acal_start_work *w) {
+  for (int k = 0; k < w->num; k++) {
+    acal_real *R = w->st[k].affine_R;
+    R[2] = -R[2]; R[5] = -R[5]; R[6] = -R[6]; R[7] = -R[7];
+  }
+}
+
+/* R_cg from the affine rotations (Kabsch on the rotation vectors); returns
+ * the rms misfit (rad), or R_HUGE. */
+static acal_real affine_hand_eye(acal_start_work *w, acal_real Rcg[9]) {
+  acal_real a[ACAL_MAX_START_STATIONS][3], e2 = 0;
+  for (int k = 0; k < w->num; k++) acal_rot_to_axis_angle(w->st[k].affine_R, a[k]);
+  acal_real bw[ACAL_MAX_START_STATIONS][3];
+  for (int k = 0; k < w->num; k++) memcpy(bw[k], w->st[k].robot_w, sizeof bw[k]);
+  if (kabsch((const acal_real(*)[3])a, (const acal_real(*)[3])bw, w->num, Rcg)) return R_HUGE;
+  for (int k = 0; k < w->num; k++) {
+    acal_real Rg[9];
+    acal_rot_from_axis_angle(bw[k], Rg);
+    acal_real d = hand_eye_misfit(Rcg, Rg, w->st[k].affine_R);
+    e2 += d * d;
+  }
+  return R_SQRT(e2 / (acal_real)w->num);
+}
+
+/* The affine route at K->f: each station's translation direction with its
+ * rotation fixed (t . (R x1 x x2) = 0 on the samples, least squares; the sign
+ * by cheirality), then steps 5 and 6; cost: the mean squared image residual. */
+static acal_status affine_finish(const acal_problem *p, acal_start_work *w, const intr *K, int ref, const acal_real Rcg[9],
+                                 acal_result *res, acal_real *cost) {
+  for (int a = 0; a < w->num; a++) {
+    acal_start_station *s = &w->st[a];
+    acal_real x1[ACAL_START_SAMPLES][3], x2[ACAL_START_SAMPLES][3], N3[9] = {0}, ev[3], E[9];
+    for (int k = 0; k < s->nsample; k++) {
+      acal_real y[3], r[3];
+      ray(K, s->sample[k][0], s->sample[k][1], x1[k]);
+      ray(K, s->sample[k][2], s->sample[k][3], x2[k]);
+      acal_mat3_vec(s->affine_R, x1[k], y);
+      acal_vec3_cross(y, x2[k], r);
+      for (int x = 0; x < 3; x++)
+        for (int z = 0; z < 3; z++) N3[3 * x + z] += r[x] * r[z];
+    }
+    acal_sym_eig(3, N3, ev, E);
+    acal_real t[3] = {E[0], E[3], E[6]};
+    int front = 0;
+    for (int k = 0; k < s->nsample; k++) front += in_front(s->affine_R, t, x1[k], x2[k]);
+    if (2 * front < s->nsample)
+      for (int x = 0; x < 3; x++) t[x] = -t[x];
+    memcpy(s->cand_R[0], s->affine_R, sizeof s->affine_R);
+    memcpy(s->cand_t[0], t, sizeof t);
+    s->ncand = 1;
+    s->chosen = 0;
+  }
+  memcpy(res->R_cg, Rcg, sizeof res->R_cg);
+  return finish_t(p, w, K, ref, res, cost);
+}
+/* Step 3 and the rest from the two-view models: the focal length by the
+ * angle criterion on [lo, hi] (K: the principal point), then steps 4-6. */
+static acal_status two_view_start(const acal_problem *p, acal_start_work *w, intr K, acal_real lo, acal_real hi, int ref,
+                                  acal_result *res, acal_summary *sm) {
+  acal_real crit[COARSE], fb = lo, cb = R_HUGE;
+  acal_real step = R_LOG(hi / lo) / (COARSE - 1);
+  for (int g = 0; g < COARSE; g++) {
+    K.f = lo * R_EXP(step * (acal_real)g);
+    crit[g] = criterion(w, &K);
+    if (crit[g] < cb) { cb = crit[g]; fb = K.f; }
+  }
+  /* the best rival: the smallest value outside a factor 1.5 around the best */
+  acal_real rival = R_HUGE, frival = 0;
+  for (int g = 0; g < COARSE; g++) {
+    acal_real fg = lo * R_EXP(step * (acal_real)g);
+    if (fg > fb / R_C(1.5) && fg < fb * R_C(1.5)) continue;
+    int minimum = (g == 0 || crit[g] <= crit[g - 1]) && (g == COARSE - 1 || crit[g] <= crit[g + 1]);
+    if (minimum && crit[g] < rival) { rival = crit[g]; frival = fg; }
+  }
+  shrink_search(NULL, w, &K, step, &fb, &cb);
+  sm->start_focal_px = fb;
+  sm->start_focal_rival_px = frival;
+  sm->start_angle_error_deg = cb / DEG;
+  /* no focal length fits the angles: the correspondences are wrong (a flat
+   * curve of a bad fit is no ambiguity) */
+  if (!(cb < 5 * DEG)) return ACAL_ERR_START_INCONSISTENT;
+  /* a rival minimum nearly as good: finish the start from both, keep the
+   * one whose images fit better; ambiguous if they fit alike */
+  K.f = fb;
+  acal_status st = finish(p, w, &K, ref, res, sm, cb);
+  if (rival < R_HUGE && rival <= R_C(1.5) * cb + R_C(0.1) * DEG) {
+    acal_real c1 = R_HUGE, c2 = R_HUGE;
+    if (st == ACAL_OK) acal_start_check_front(p, res, &c1);
+    acal_summary keep = *sm;
+    K.f = frival; /* into res too: the first is made again if it wins (no second result to hold) */
+    acal_status st2 = finish(p, w, &K, ref, res, sm, cb);
+    if (st2 == ACAL_OK) acal_start_check_front(p, res, &c2);
+    if (!(c2 < R_HUGE) && !(c1 < R_HUGE)) return st;
+    if (c1 < R_HUGE && c2 < R_HUGE && c1 <= R_C(1.02) * c2 && c2 <= R_C(1.02) * c1) return ACAL_ERR_START_FOCAL_AMBIGUOUS;
+    if (c2 < c1) {
+      sm->start_focal_px = frival;
+      sm->start_focal_rival_px = fb;
+      st = st2;
+    } else {
+      *sm = keep;
+      K.f = fb;
+      st = finish(p, w, &K, ref, res, sm, cb);
+    }
+  }
+  return st;
+}
+
 
 acal_status acal_start_rotated(const acal_problem *p, const acal_options *o, acal_workspace *ws, acal_result *res) {
   if (!p || !o || !ws || !res || !p->finished || !acal_model_name(o->model)) return ACAL_ERR_ARGUMENT;
@@ -623,63 +880,40 @@ acal_status acal_start_rotated(const acal_problem *p, const acal_options *o, aca
   w->num = kept;
   if (kept < 2) return ACAL_ERR_START_INCONSISTENT;
 
-  /* 3. the focal length */
+  /* 3. the focal length: the two-view route and, where every station sees 8
+   * points in common, the affine one; the start whose images fit better */
   intr K = {0, (acal_real)(p->width - 1) / 2, (acal_real)(p->height - 1) / 2};
   acal_real lo = R_C(0.3) * (acal_real)p->width, hi = 3 * (acal_real)p->width;
   if (o->focal_hint_px > 0) { lo = o->focal_hint_px / 2; hi = o->focal_hint_px * 2; }
-  acal_real crit[COARSE], fb = lo, cb = R_HUGE;
-  acal_real step = R_LOG(hi / lo) / (COARSE - 1);
-  for (int g = 0; g < COARSE; g++) {
-    K.f = lo * R_EXP(step * (acal_real)g);
-    crit[g] = criterion(w, &K);
-    if (crit[g] < cb) { cb = crit[g]; fb = K.f; }
-  }
-  /* the best rival: the smallest value outside a factor 1.5 around the best */
-  acal_real rival = R_HUGE, frival = 0;
-  for (int g = 0; g < COARSE; g++) {
-    acal_real fg = lo * R_EXP(step * (acal_real)g);
-    if (fg > fb / R_C(1.5) && fg < fb * R_C(1.5)) continue;
-    int minimum = (g == 0 || crit[g] <= crit[g - 1]) && (g == COARSE - 1 || crit[g] <= crit[g + 1]);
-    if (minimum && crit[g] < rival) { rival = crit[g]; frival = fg; }
-  }
-  acal_real span = step;
-  for (int round = 0; round < 3; round++) {
-    acal_real c0 = fb;
-    for (int g = 0; g < FINE; g++) {
-      const int half = FINE / 2; /* FINE is odd: the grid is centred on the best */
-      K.f = c0 * R_EXP(span * (acal_real)(g - half) / (acal_real)half);
-      acal_real c = criterion(w, &K);
-      if (c < cb) { cb = c; fb = K.f; }
+  acal_real Raff[9], faff = 0, caff = R_HUGE, maff = R_HUGE;
+  int mbest = 0;
+  if (!affine_rotations(p, w, ref, &K))
+    for (int m = 0; m < 2; m++) {
+      acal_real Rm[9], fm = 0, cm = R_HUGE, mm;
+      if (m) affine_mirror(w);
+      if (!((mm = affine_hand_eye(w, Rm)) < R_HUGE)) continue;
+      affine_ctx a = {p, ref, Rm, res};
+      const acal_real step = R_LOG(hi / lo) / (COARSE - 1);
+      for (int g = 0; g < COARSE; g++) {
+        K.f = lo * R_EXP(step * (acal_real)g);
+        acal_real c = focal_value(&a, w, &K);
+        if (c < cm) { cm = c; fm = K.f; }
+      }
+      if (cm < R_HUGE) shrink_search(&a, w, &K, step, &fm, &cm);
+      if (cm < caff) { caff = cm; faff = fm; maff = mm; mbest = m; memcpy(Raff, Rm, sizeof Rm); }
     }
-    span /= 8;
-  }
-  sm->start_focal_px = fb;
-  sm->start_focal_rival_px = frival;
-  sm->start_angle_error_deg = cb / DEG;
-  /* no focal length fits the angles: the correspondences are wrong (a flat
-   * curve of a bad fit is no ambiguity) */
-  if (!(cb < 5 * DEG)) return ACAL_ERR_START_INCONSISTENT;
-  /* a rival minimum nearly as good: finish the start from both, keep the
-   * one whose images fit better; ambiguous if they fit alike */
-  K.f = fb;
-  acal_status st = finish(p, w, &K, ref, res, sm, cb);
-  if (rival < R_HUGE && rival <= R_C(1.5) * cb + R_C(0.1) * DEG) {
-    acal_real c1 = R_HUGE, c2 = R_HUGE;
-    if (st == ACAL_OK) acal_start_check_front(p, res, &c1);
-    acal_summary keep = *sm;
-    K.f = frival; /* into res too: the first is made again if it wins (no second result to hold) */
-    acal_status st2 = finish(p, w, &K, ref, res, sm, cb);
-    if (st2 == ACAL_OK) acal_start_check_front(p, res, &c2);
-    if (!(c2 < R_HUGE) && !(c1 < R_HUGE)) return st;
-    if (c1 < R_HUGE && c2 < R_HUGE && c1 <= R_C(1.02) * c2 && c2 <= R_C(1.02) * c1) return ACAL_ERR_START_FOCAL_AMBIGUOUS;
-    if (c2 < c1) {
-      sm->start_focal_px = frival;
-      sm->start_focal_rival_px = fb;
-      st = st2;
-    } else {
-      *sm = keep;
-      K.f = fb;
-      st = finish(p, w, &K, ref, res, sm, cb);
+  if (caff < R_HUGE && !mbest) affine_mirror(w); /* back to the one that fits */
+  acal_status st = two_view_start(p, w, K, lo, hi, ref, res, sm);
+  acal_real ctwo = R_HUGE;
+  if (st == ACAL_OK) acal_start_check_front(p, res, &ctwo);
+  if (caff < ctwo) { /* made again: res holds one start at a time */
+    K.f = faff;
+    if (affine_finish(p, w, &K, ref, Raff, res, NULL) == ACAL_OK) {
+      sm->start_focal_rival_px = st == ACAL_OK ? sm->start_focal_px : 0;
+      sm->start_focal_px = faff;
+      sm->start_angle_error_deg = maff / DEG;
+      sm->start_agreeing = w->num;
+      st = ACAL_OK;
     }
   }
   if (st) return st;

@@ -173,6 +173,9 @@ typedef uint32_t acal_obs_index;
 /* Stations the rotated start uses at most (the first that share 8 or more
  * points with its reference and are rotated against it). */
 #define ACAL_START_SAMPLES 8
+/* Points the rotated start's affine factorization uses at most (those seen
+ * at the reference and at every station it uses). */
+#define ACAL_START_FACT_POINTS 16
 
 /* One station of the rotated start: its image-to-image model against the
  * reference, a few inlier correspondences for the cheirality tests, and the
@@ -182,6 +185,7 @@ typedef struct acal_start_station {
   acal_real sample[ACAL_START_SAMPLES][4];  /* u_ref v_ref u v of inliers */
   acal_real cand_R[4][9], cand_t[4][3];     /* X_cj = R X_cref + t (t up to scale) */
   acal_real robot_w[3];                     /* rotation vector of the robot motion ref -> station */
+  acal_real affine_R[9];                    /* the camera's rotation ref -> station by the affine factorization */
   int32_t station, planar, ncand, nsample, chosen;
 } acal_start_station;
 
@@ -193,6 +197,9 @@ typedef struct acal_start_work {
   uint8_t has[ACAL_MAX_POINTS];             /* bit 0: seen at the reference, bit 1: at the station */
   uint8_t inlier[ACAL_MAX_POINTS];
   uint16_t ids[ACAL_MAX_POINTS];            /* points seen at both */
+  /* the affine factorization's point-by-point matrix and its eigenvectors */
+  acal_real fact[ACAL_START_FACT_POINTS * ACAL_START_FACT_POINTS], fact_v[ACAL_START_FACT_POINTS * ACAL_START_FACT_POINTS];
+  uint16_t fact_ids[ACAL_START_FACT_POINTS];
 } acal_start_work;
 
 typedef struct acal_workspace {
