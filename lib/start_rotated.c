@@ -584,8 +584,10 @@ static acal_status finish_t(const acal_problem *p, acal_start_work *w, const int
  * affine factorization (Tomasi, Kanade, IJCV 1992) of the points seen at
  * every station, with the metric constraints of scaled orthography (rows of
  * each camera orthogonal and of equal length).  Sets st[].affine_R, the
- * camera's rotation reference -> station; 0, or -1 where it does not apply. */
-static int affine_rotations(const acal_problem *p, acal_start_work *w, int ref, const intr *K) {
+ * camera's rotation reference -> station; 0, or -1 where it does not apply.
+ * With est, each image point is first scaled by its depth over the mean
+ * depth of the view under est. */
+static int affine_rotations(const acal_problem *p, acal_start_work *w, int ref, const intr *K, const acal_result *est) {
   enum { NF = ACAL_START_FACT_POINTS };
   int n = 0;
   for (int i = 0; i < p->num_points; i++) {
@@ -607,13 +609,20 @@ static int affine_rotations(const acal_problem *p, acal_start_work *w, int ref, 
     }
     for (int a = -1; a < w->num; a++) {
       const int j = a < 0 ? ref : w->st[a].station;
-      acal_real xy[2][NF], m = 0;
+      acal_real xy[2][NF], z[NF], m = 0;
+      acal_station_frame f;
+      if (est) acal_station_frame_make(est->R_cg, est->t_cg, p->stations[j].R_g0j, p->stations[j].t_g0j, &f);
       for (int k = 0; k < p->num_obs; k++) {
         const acal_obs *o = &p->obs[k];
         if (o->station != j || !w->has[o->point]) continue;
-        xy[0][w->has[o->point] - 1] = o->u - K->cx;
-        xy[1][w->has[o->point] - 1] = o->v - K->cy;
+        const int b = w->has[o->point] - 1;
+        xy[0][b] = o->u - K->cx;
+        xy[1][b] = o->v - K->cy;
+        z[b] = est ? acal_vec3_dot(f.W + 6, est->X[o->point]) + f.b[2] : 1;
+        if (!(z[b] > 0)) return -1;
+        m += z[b];
       }
+      for (int b = 0; b < n; b++) { xy[0][b] *= z[b] * (acal_real)n / m; xy[1][b] *= z[b] * (acal_real)n / m; }
       for (int r = 0; r < 2; r++) { /* centred: the translation of the view drops out */
         m = 0;
         for (int b = 0; b < n; b++) m += xy[r][b];
@@ -886,8 +895,19 @@ acal_status acal_start_rotated(const acal_problem *p, const acal_options *o, aca
   acal_real lo = R_C(0.3) * (acal_real)p->width, hi = 3 * (acal_real)p->width;
   if (o->focal_hint_px > 0) { lo = o->focal_hint_px / 2; hi = o->focal_hint_px * 2; }
   acal_real Raff[9], faff = 0, caff = R_HUGE, maff = R_HUGE;
-  int mbest = 0;
-  if (!affine_rotations(p, w, ref, &K))
+  /* the factorization, then again with the perspective taken out by the
+   * depths of the start so far (x z / mean z is scaled orthographic:
+   * Christy, Horaud, PAMI 1996) while the rotations fit the robot's better;
+   * of the two mirror images the one whose images fit better */
+  for (int it = 0; it < 4; it++) {
+    if (it) {
+      for (int a = 0; a < w->num; a++) memcpy(w->st[a].affine_R, w->st[a].affine_best, sizeof w->st[a].affine_R);
+      K.f = faff;
+      if (affine_finish(p, w, &K, ref, Raff, res, NULL)) break;
+    }
+    if (affine_rotations(p, w, ref, &K, it ? res : NULL)) break;
+    acal_real Ri[9], fi = 0, ci = R_HUGE, mi = R_HUGE;
+    int mirror = 0;
     for (int m = 0; m < 2; m++) {
       acal_real Rm[9], fm = 0, cm = R_HUGE, mm;
       if (m) affine_mirror(w);
@@ -900,9 +920,15 @@ acal_status acal_start_rotated(const acal_problem *p, const acal_options *o, aca
         if (c < cm) { cm = c; fm = K.f; }
       }
       if (cm < R_HUGE) shrink_search(&a, w, &K, step, &fm, &cm);
-      if (cm < caff) { caff = cm; faff = fm; maff = mm; mbest = m; memcpy(Raff, Rm, sizeof Rm); }
+      if (cm < ci) { ci = cm; fi = fm; mi = mm; mirror = m; memcpy(Ri, Rm, sizeof Rm); }
     }
-  if (caff < R_HUGE && !mbest) affine_mirror(w); /* back to the one that fits */
+    if (!(ci < R_HUGE) || (it && !(mi < R_C(0.95) * maff))) break;
+    if (!mirror) affine_mirror(w);
+    caff = ci; faff = fi; maff = mi;
+    memcpy(Raff, Ri, sizeof Ri);
+    for (int b = 0; b < w->num; b++) memcpy(w->st[b].affine_best, w->st[b].affine_R, sizeof w->st[b].affine_R);
+  }
+  for (int a = 0; caff < R_HUGE && a < w->num; a++) memcpy(w->st[a].affine_R, w->st[a].affine_best, sizeof w->st[a].affine_R);
   acal_status st = two_view_start(p, w, K, lo, hi, ref, res, sm);
   acal_real ctwo = R_HUGE;
   if (st == ACAL_OK) acal_start_check_front(p, res, &ctwo);

@@ -185,7 +185,7 @@ typedef struct acal_start_station {
   acal_real sample[ACAL_START_SAMPLES][4];  /* u_ref v_ref u v of inliers */
   acal_real cand_R[4][9], cand_t[4][3];     /* X_cj = R X_cref + t (t up to scale) */
   acal_real robot_w[3];                     /* rotation vector of the robot motion ref -> station */
-  acal_real affine_R[9];                    /* the camera's rotation ref -> station by the affine factorization */
+  acal_real affine_R[9], affine_best[9];    /* the camera's rotation ref -> station by the affine factorization; the best */
   int32_t station, planar, ncand, nsample, chosen;
 } acal_start_station;
 
