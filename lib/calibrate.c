@@ -94,6 +94,21 @@ acal_status acal_calibrate(const acal_problem *p, const acal_options *o,
       }
     } else if (st == ACAL_OK && o->loss == ACAL_LOSS_NONE) {
       st = acal_refine(p, o, ws, res);
+#if ACAL_REAL_IS_FLOAT
+      /* float: the refinement can stop on a short damped step whose predicted
+       * decrease is below the cost resolution, short of the optimum (up to a
+       * sigma of v0 on the rotated cell, 2e-3 of the cost); once more from
+       * there with the initial damping, which takes the Gauss-Newton step */
+      if (st == ACAL_OK && res->summary.stop == ACAL_STOP_SMALL_STEP && res->summary.iterations < o->max_iterations) {
+        acal_options again = *o;
+        acal_real c0 = res->summary.initial_cost;
+        int it = res->summary.iterations;
+        again.max_iterations = o->max_iterations - it;
+        st = acal_refine(p, &again, ws, res);
+        res->summary.initial_cost = c0;
+        res->summary.iterations += it;
+      }
+#endif
     }
   }
   if (st == ACAL_OK) st = acal_covariance(p, ws, res);

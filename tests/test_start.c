@@ -135,6 +135,45 @@ static void test_rotated_sim(void) {
   printf("    rotated stations, %d seeds: %d started, %d at the truth's optimum (cost within %.2g relative)\n", seeds, ok, same, worst);
 }
 
+/* The static-camera cell (eye-to-hand) with every station rotated, 12
+ * points, M1, 0.3 px and robot noise: the points cover a small part of the
+ * view, where the two-view route fails (seeds 1-3 did before the affine
+ * route); the start reaches the optimum of the refinement from the truth. */
+static void test_rotated_e2h(void) {
+  static const int seed[] = {1, 2, 3, 24, 46};
+  const int seeds = (int)(sizeof seed / sizeof seed[0]);
+  int ok = 0, same = 0;
+  double worst = 0, fmax = 0;
+  for (int s = 0; s < seeds; s++) {
+    sim_config c;
+    sim_config_default(&c);
+    c.mount = ACAL_MOUNT_EYE_TO_HAND; c.motions = SIM_ROTATED; c.points = 12; c.noise_px = 0.3;
+    c.model = ACAL_MODEL_RADIAL; c.seed = (uint64_t)seed[s];
+    gen(&c, &P, &TRUTH);
+    acal_options o;
+    acal_options_default(&o);
+    o.model = ACAL_MODEL_RADIAL;
+    acal_status st = acal_calibrate(&P, &o, &WS, &A);
+    if (st != ACAL_OK) { CHECK(0, "seed %d: %s", seed[s], acal_strerror(st)); continue; }
+    ok += A.summary.start_used == ACAL_START_ROTATED;
+    /* the start's focal length (the affine route's) within 15% of the truth's 1200 px */
+    double fe = fabs((double)A.summary.start_focal_px / (double)TRUTH.camera.fx - 1);
+    if (fe > fmax) fmax = fe;
+    B = TRUTH;
+    B.model = ACAL_MODEL_RADIAL;
+    st = acal_refine(&P, &o, &WS, &B);
+    CHECK(st == ACAL_OK, "from the truth: %s", acal_strerror(st));
+    double d = fabs((double)A.summary.final_cost - (double)B.summary.final_cost) / (double)B.summary.final_cost;
+    if (d > worst) worst = d;
+    same += d <= TOL(1e-6, 1e-4);
+  }
+  CHECK(ok == seeds, "%d of %d started from rotated stations", ok, seeds);
+  CHECK(same == seeds, "%d of %d reached the optimum of the refinement from the truth (worst %.3g relative)", same, seeds, worst);
+  CHECK(fmax <= 0.15, "the start's focal length %.1f%% off", 100 * fmax);
+  printf("    static camera, rotated stations, %d seeds: %d started, %d at the truth's optimum (cost within %.2g relative); "
+         "start focal length within %.1f%%\n", seeds, ok, same, worst, 100 * fmax);
+}
+
 static int keep_z_rotation(const acal_station *s) {
   acal_real w[3];
   acal_rot_to_axis_angle(s->R_g0j, w);
@@ -352,6 +391,7 @@ int main(int argc, char **argv) {
   static const test_case t[] = {
     {"any_reference_group", test_any_reference_group},
     {"rotated_sim", test_rotated_sim},
+    {"rotated_e2h", test_rotated_e2h},
     {"rotated_failures", test_rotated_failures},
     {"real_kuka_rotated", test_real_kuka_rotated},
     {"real_kuka_permutations", test_real_kuka_permutations},
