@@ -100,6 +100,15 @@ static void gen(sim_config *c, acal_problem *p, acal_result *truth) {
 
 static acal_result TRUTH;
 
+/* The same optimum: costs within 1e-6 relative, or within the refinement's
+ * cost resolution 2 sqrt(n cost) eps size (lib/refine.c), which is larger in
+ * float: 3e-4 to 6e-4 relative on the simulated cells (as acal-mc --start). */
+static double same_optimum_tol(const acal_problem *p, const acal_result *from_truth) {
+  double n = from_truth->summary.equations, c = (double)from_truth->summary.final_cost;
+  double r = 2 * sqrt(n * c) * (double)ACAL_EPS * (double)(p->width > p->height ? p->width : p->height) / c;
+  return r > 1e-6 ? r : 1e-6;
+}
+
 /* Every station rotated (acal-sim --motions rotated), 20 points, M1, 0.5 px
  * and robot noise: the start from rotated stations, and the refinement
  * reaches the optimum that a refinement started from the truth reaches. */
@@ -123,9 +132,8 @@ static void test_rotated_sim(void) {
     CHECK(st == ACAL_OK, "from the truth: %s", acal_strerror(st));
     double d = fabs((double)A.summary.final_cost - (double)B.summary.final_cost) / (double)B.summary.final_cost;
     if (d > worst) worst = d;
-    /* float: the refinement stops at its cost resolution, 2 sqrt(n cost) eps size (0.08 px^2 here) */
-    same += d <= TOL(1e-6, 1e-3);
-    if (d > TOL(1e-6, 1e-3))
+    same += d <= same_optimum_tol(&P, &B);
+    if (d > same_optimum_tol(&P, &B))
       printf("    seed %d: cost %.8g (%d iterations, %s) against %.8g from the truth (%d, %s)\n", (int)c.seed,
              (double)A.summary.final_cost, A.summary.iterations, acal_stop_name(A.summary.stop), (double)B.summary.final_cost,
              B.summary.iterations, acal_stop_name(B.summary.stop));
@@ -165,7 +173,7 @@ static void test_rotated_e2h(void) {
     CHECK(st == ACAL_OK, "from the truth: %s", acal_strerror(st));
     double d = fabs((double)A.summary.final_cost - (double)B.summary.final_cost) / (double)B.summary.final_cost;
     if (d > worst) worst = d;
-    same += d <= TOL(1e-6, 1e-4);
+    same += d <= same_optimum_tol(&P, &B);
   }
   CHECK(ok == seeds, "%d of %d started from rotated stations", ok, seeds);
   CHECK(same == seeds, "%d of %d reached the optimum of the refinement from the truth (worst %.3g relative)", same, seeds, worst);

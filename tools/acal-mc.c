@@ -42,7 +42,8 @@ static const char *usage =
   "  --start              instead: the start of each run (--motions rotated: the\n"
   "                       start from rotated stations) against a refinement\n"
   "                       started from the truth: runs that reach the same\n"
-  "                       optimum (costs within 1e-6 relative, float 1e-3), and\n"
+  "                       optimum (costs within 1e-6 relative, or the float\n"
+  "                       refinement's cost resolution 2 sqrt(n cost) eps size), and\n"
   "                       the rms errors against the Gauss-Markov and the\n"
   "                       station-clustered sigmas; --cap-deg sets the rotations\n"
   "  --tsv                machine-readable output (for make paper)\n"
@@ -102,8 +103,7 @@ int main(int argc, char **argv) {
   if (mode_start) { /* the start's basin: the optimum a refinement from the truth reaches */
     static acal_result from_truth;
     long conv = 0, started = 0, fail = 0, status_count[ACAL_STATUS_COUNT] = {0};
-    double worst = 0, e1[NP] = {0}, e2[NP] = {0}, gm[NP] = {0}, cl[NP] = {0};
-    const double tol = ACAL_REAL_IS_FLOAT ? 1e-3 : 1e-6;
+    double worst = 0, agree = 0, tol_max = 0, e1[NP] = {0}, e2[NP] = {0}, gm[NP] = {0}, cl[NP] = {0};
     for (long r = 0; r < runs; r++) {
       c.seed = seed0 + (uint64_t)r;
       if (sim_generate(&c, &problem, &truth, err, sizeof err)) { fprintf(stderr, "%s: %s\n", prog, err); return 2; }
@@ -124,7 +124,13 @@ int main(int argc, char **argv) {
       from_truth.model = o.model;
       if (acal_refine(&problem, &o, &ws, &from_truth)) { fail++; continue; }
       double d = fabs((double)res.summary.final_cost - (double)from_truth.summary.final_cost) / (double)from_truth.summary.final_cost;
-      if (d <= tol) conv++;
+      /* the same optimum: costs within 1e-6 relative, or within the
+       * refinement's cost resolution 2 sqrt(n cost) eps size (lib/refine.c;
+       * it matters in float only: 3e-4 to 6e-4 relative on the simulated cells) */
+      double n = (double)from_truth.summary.equations, ft = (double)from_truth.summary.final_cost;
+      double tol = fmax(1e-6, 2 * sqrt(n * ft) * (double)ACAL_EPS * (double)(c.width > c.height ? c.width : c.height) / ft);
+      if (tol > tol_max) tol_max = tol;
+      if (d <= tol) { conv++; if (d > agree) agree = d; }
       else if (d > worst) worst = d;
     }
     long ok_runs = runs - fail;
@@ -138,6 +144,7 @@ int main(int argc, char **argv) {
            c.cap_deg, (int)c.model, acal_model_name(o.model), c.noise_px, c.robot_t_mm, c.robot_r_deg);
     printf("converged to the truth's optimum %ld of %ld (%.1f%%; %ld from rotated stations); failed %ld; worst other cost %.3g relative\n",
            conv, runs, 100.0 * (double)conv / (double)runs, started, fail, worst);
+    printf("the converged runs' costs within %.3g relative of the truth's optimum (tolerance up to %.3g)\n", agree, tol_max);
     for (int s = 1; s < ACAL_STATUS_COUNT; s++)
       if (status_count[s]) printf("  %ld failed: %s\n", status_count[s], acal_strerror((acal_status)s));
     if (!ok_runs) return 0;
