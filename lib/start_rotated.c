@@ -25,6 +25,13 @@
  * 5. t_cg linear from (R_g - I) t_cg - s_j R_cg t_c = -t_g with one scale
  *    per station (eliminated), then the points by linear triangulation and
  *    a few alternations of t_cg and the points (the same algebraic error).
+ * Beside steps 3-4, an affine route for views with little perspective (a
+ * static camera far from a small object, where the two-view rotations drown
+ * in the noise): the rotations of all stations at once by the affine
+ * factorization of the points they all see (Tomasi, Kanade 1992), made
+ * metric under scaled orthography and corrected for perspective by the
+ * depths (Christy, Horaud 1996); R_cg by Kabsch, f by the image residual of
+ * steps 5-6.  The start whose images fit better is kept.
  * The refinement with distortion follows in acal_calibrate().
  */
 #include "acal/calibrate.h"
