@@ -754,6 +754,80 @@ static acal_status affine_finish(const acal_problem *p, acal_start_work *w, cons
   memcpy(res->R_cg, Rcg, sizeof res->R_cg);
   return finish_t(p, w, K, ref, res, cost);
 }
+/* The affine route's start from the rotations in st[].affine_R (one mirror
+ * image): R_cg, and f minimising the image residual, on the coarse grid over
+ * [lo, hi] and three shrinking ones, or (coarse 0) on the shrinking ones only
+ * from f0 (the first spanning +-30%).  Returns the residual, or R_HUGE. */
+static acal_real affine_eval(const acal_problem *p, acal_start_work *w, intr *K, acal_real lo, acal_real hi, int coarse,
+                             acal_real f0, int ref, acal_result *res, acal_real Rm[9], acal_real *fm, acal_real *mm) {
+  acal_real cm = R_HUGE;
+  if (!((*mm = affine_hand_eye(w, Rm)) < R_HUGE)) return R_HUGE;
+  affine_ctx a = {p, ref, Rm, res};
+  const acal_real step = R_LOG(hi / lo) / (COARSE - 1);
+  if (coarse)
+    for (int g = 0; g < COARSE; g++) {
+      K->f = lo * R_EXP(step * (acal_real)g);
+      acal_real c = focal_value(&a, w, K);
+      if (c < cm) { cm = c; *fm = K->f; }
+    }
+  else {
+    K->f = *fm = f0;
+    cm = focal_value(&a, w, K);
+  }
+  if (cm < R_HUGE) shrink_search(&a, w, K, coarse ? step : 8 * step, fm, &cm);
+  return cm;
+}
+
+/* The affine route (step 7 of docs/algorithm.md): the factorization, both
+ * mirror images followed; then again with the perspective taken out by the
+ * depths of the start so far (x z / mean z is scaled orthographic: Christy,
+ * Horaud, PAMI 1996), in the mirror image nearer the rotations so far, while
+ * the rotations fit the robot's better.  Returns the best start's image
+ * residual (R_HUGE where the route does not apply), its R_cg, f and rms
+ * rotation misfit; st[].affine_R hold its rotations. */
+static acal_real affine_start(const acal_problem *p, acal_start_work *w, intr K, acal_real lo, acal_real hi, int ref,
+                              acal_result *res, acal_real Raff[9], acal_real *faff, acal_real *maff) {
+  acal_real caff = R_HUGE;
+  for (int it = 0; it < 4; it++) {
+    if (it) {
+      for (int a = 0; a < w->num; a++) memcpy(w->st[a].affine_R, w->st[a].affine_best, sizeof w->st[a].affine_R);
+      K.f = *faff;
+      if (affine_finish(p, w, &K, ref, Raff, res, NULL)) break;
+    }
+    if (affine_rotations(p, w, ref, &K, it ? res : NULL)) break;
+    acal_real Ri[9], fi = 0, ci = R_HUGE, mi = R_HUGE;
+    int mirror = 0;
+    if (!it) {
+      for (int m = 0; m < 2; m++) {
+        acal_real Rm[9], fm = 0, mm;
+        if (m) affine_mirror(w);
+        acal_real cm = affine_eval(p, w, &K, lo, hi, 1, 0, ref, res, Rm, &fm, &mm);
+        if (cm < ci) { ci = cm; fi = fm; mi = mm; mirror = m; memcpy(Ri, Rm, sizeof Rm); }
+      }
+      if (!mirror) affine_mirror(w);
+    } else {
+      acal_real d[2] = {0, 0};
+      for (int a = 0; a < w->num; a++) {
+        acal_real R[9], D[9];
+        memcpy(R, w->st[a].affine_R, sizeof R);
+        for (int m = 0; m < 2; m++) {
+          if (m) { R[2] = -R[2]; R[5] = -R[5]; R[6] = -R[6]; R[7] = -R[7]; }
+          acal_mat3_tmul(R, w->st[a].affine_best, D);
+          d[m] += acal_rot_angle(D);
+        }
+      }
+      if (d[1] < d[0]) affine_mirror(w);
+      ci = affine_eval(p, w, &K, lo, hi, 0, *faff, ref, res, Ri, &fi, &mi);
+    }
+    if (!(ci < R_HUGE) || (it && !(mi < R_C(0.95) * *maff))) break;
+    caff = ci; *faff = fi; *maff = mi;
+    memcpy(Raff, Ri, sizeof Ri);
+    for (int b = 0; b < w->num; b++) memcpy(w->st[b].affine_best, w->st[b].affine_R, sizeof w->st[b].affine_R);
+  }
+  for (int a = 0; caff < R_HUGE && a < w->num; a++) memcpy(w->st[a].affine_R, w->st[a].affine_best, sizeof w->st[a].affine_R);
+  return caff;
+}
+
 /* Step 3 and the rest from the two-view models: the focal length by the
  * angle criterion on [lo, hi] (K: the principal point), then steps 4-6. */
 static acal_status two_view_start(const acal_problem *p, acal_start_work *w, intr K, acal_real lo, acal_real hi, int ref,
@@ -901,52 +975,28 @@ acal_status acal_start_rotated(const acal_problem *p, const acal_options *o, aca
   intr K = {0, (acal_real)(p->width - 1) / 2, (acal_real)(p->height - 1) / 2};
   acal_real lo = R_C(0.3) * (acal_real)p->width, hi = 3 * (acal_real)p->width;
   if (o->focal_hint_px > 0) { lo = o->focal_hint_px / 2; hi = o->focal_hint_px * 2; }
-  acal_real Raff[9], faff = 0, caff = R_HUGE, maff = R_HUGE;
-  /* the factorization, then again with the perspective taken out by the
-   * depths of the start so far (x z / mean z is scaled orthographic:
-   * Christy, Horaud, PAMI 1996) while the rotations fit the robot's better;
-   * of the two mirror images the one whose images fit better */
-  for (int it = 0; it < 4; it++) {
-    if (it) {
-      for (int a = 0; a < w->num; a++) memcpy(w->st[a].affine_R, w->st[a].affine_best, sizeof w->st[a].affine_R);
-      K.f = faff;
-      if (affine_finish(p, w, &K, ref, Raff, res, NULL)) break;
-    }
-    if (affine_rotations(p, w, ref, &K, it ? res : NULL)) break;
-    acal_real Ri[9], fi = 0, ci = R_HUGE, mi = R_HUGE;
-    int mirror = 0;
-    for (int m = 0; m < 2; m++) {
-      acal_real Rm[9], fm = 0, cm = R_HUGE, mm;
-      if (m) affine_mirror(w);
-      if (!((mm = affine_hand_eye(w, Rm)) < R_HUGE)) continue;
-      affine_ctx a = {p, ref, Rm, res};
-      const acal_real step = R_LOG(hi / lo) / (COARSE - 1);
-      for (int g = 0; g < COARSE; g++) {
-        K.f = lo * R_EXP(step * (acal_real)g);
-        acal_real c = focal_value(&a, w, &K);
-        if (c < cm) { cm = c; fm = K.f; }
-      }
-      if (cm < R_HUGE) shrink_search(&a, w, &K, step, &fm, &cm);
-      if (cm < ci) { ci = cm; fi = fm; mi = mm; mirror = m; memcpy(Ri, Rm, sizeof Rm); }
-    }
-    if (!(ci < R_HUGE) || (it && !(mi < R_C(0.95) * maff))) break;
-    if (!mirror) affine_mirror(w);
-    caff = ci; faff = fi; maff = mi;
-    memcpy(Raff, Ri, sizeof Ri);
-    for (int b = 0; b < w->num; b++) memcpy(w->st[b].affine_best, w->st[b].affine_R, sizeof w->st[b].affine_R);
-  }
-  for (int a = 0; caff < R_HUGE && a < w->num; a++) memcpy(w->st[a].affine_R, w->st[a].affine_best, sizeof w->st[a].affine_R);
+  /* the affine route where the two-view one failed or its angles fit
+   * loosely (median misfit 2 deg or more: 0.5-2.2 deg on the eye-in-hand
+   * rotated cell at 0.5 px, 2.5-4.5 deg in the static-camera cell's few
+   * successes); the start whose images fit better */
+  const uint32_t rng0 = w->rng;
   acal_status st = two_view_start(p, w, K, lo, hi, ref, res, sm);
-  acal_real ctwo = R_HUGE;
-  if (st == ACAL_OK) acal_start_check_front(p, res, &ctwo);
-  if (caff < ctwo) { /* made again: res holds one start at a time */
+  if (st != ACAL_OK || !(sm->start_angle_error_deg < 2)) {
+    acal_real ctwo = R_HUGE, Raff[9], faff = 0, maff = R_HUGE;
+    if (st == ACAL_OK) acal_start_check_front(p, res, &ctwo);
+    const acal_summary keep = *sm;
+    acal_real caff = affine_start(p, w, K, lo, hi, ref, res, Raff, &faff, &maff);
     K.f = faff;
-    if (affine_finish(p, w, &K, ref, Raff, res, NULL) == ACAL_OK) {
+    if (caff < ctwo && affine_finish(p, w, &K, ref, Raff, res, NULL) == ACAL_OK) { /* made again: res holds one start at a time */
       sm->start_focal_rival_px = st == ACAL_OK ? sm->start_focal_px : 0;
       sm->start_focal_px = faff;
       sm->start_angle_error_deg = maff / DEG;
       sm->start_agreeing = w->num;
       st = ACAL_OK;
+    } else { /* the two-view start again, with the same random numbers */
+      *sm = keep;
+      w->rng = rng0;
+      if (st == ACAL_OK) st = two_view_start(p, w, K, lo, hi, ref, res, sm);
     }
   }
   if (st) return st;
