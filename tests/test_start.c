@@ -111,14 +111,17 @@ static double same_optimum_tol(const acal_problem *p, const acal_result *from_tr
 
 /* Every station rotated (acal-sim --motions rotated), 20 points, M1, 0.5 px
  * and robot noise: the start from rotated stations, and the refinement
- * reaches the optimum that a refinement started from the truth reaches. */
+ * reaches the optimum that a refinement started from the truth reaches
+ * (seeds 25 and 36: the float refinement used to stop 1.8e-3 above it). */
 static void test_rotated_sim(void) {
-  int ok = 0, same = 0, seeds = 6;
+  static const int seed[] = {100, 101, 102, 103, 104, 105, 25, 36};
+  const int seeds = (int)(sizeof seed / sizeof seed[0]);
+  int ok = 0, same = 0;
   double worst = 0;
   for (int s = 0; s < seeds; s++) {
     sim_config c;
     sim_config_default(&c);
-    c.motions = SIM_ROTATED; c.points = 20; c.model = ACAL_MODEL_RADIAL; c.seed = 100 + (uint64_t)s;
+    c.motions = SIM_ROTATED; c.points = 20; c.model = ACAL_MODEL_RADIAL; c.seed = (uint64_t)seed[s];
     gen(&c, &P, &TRUTH);
     acal_options o;
     tight(&o);
