@@ -604,7 +604,7 @@ static int affine_rotations(const acal_problem *p, acal_start_work *w, int ref, 
     if (all) w->fact_ids[n++] = (uint16_t)i;
   }
   if (n < MIN_COMMON) return -1;
-  acal_real *G = w->fact, *V = w->fact_v, ev[NF], M0[6], N6[36], l[36], e6[6];
+  acal_real *G = w->fact, *V = w->fact_v, ev[NF], M0[6] = {0}, N6[36], l[36], e6[6];
   for (int k = 0; k < n * n; k++) G[k] = 0;
   for (int pass = 0; pass < 2; pass++) {
     acal_real s3[3];
@@ -616,7 +616,7 @@ static int affine_rotations(const acal_problem *p, acal_start_work *w, int ref, 
     }
     for (int a = -1; a < w->num; a++) {
       const int j = a < 0 ? ref : w->st[a].station;
-      acal_real xy[2][NF], z[NF], m = 0;
+      acal_real xy[2][NF] = {{0}}, z[NF] = {0}, m = 0;
       acal_station_frame f;
       if (est) acal_station_frame_make(est->R_cg, est->t_cg, p->stations[j].R_g0j, p->stations[j].t_g0j, &f);
       for (int k = 0; k < p->num_obs; k++) {
@@ -655,7 +655,7 @@ static int affine_rotations(const acal_problem *p, acal_start_work *w, int ref, 
       const acal_real *x = Mj, *y = Mj + 3;
       acal_real q[2][6];
       for (int r = 0; r < 2; r++) {
-        const acal_real *u = r ? x : x, *v = r ? y : x;
+        const acal_real *u = x, *v = r ? y : x; /* a^T L a, then a^T L b */
         q[r][0] = u[0] * v[0]; q[r][1] = u[0] * v[1] + u[1] * v[0]; q[r][2] = u[0] * v[2] + u[2] * v[0];
         q[r][3] = u[1] * v[1]; q[r][4] = u[1] * v[2] + u[2] * v[1]; q[r][5] = u[2] * v[2];
       }
@@ -699,11 +699,10 @@ static int affine_rotations(const acal_problem *p, acal_start_work *w, int ref, 
  * the same images under scaled orthography.  Its rotation vectors are the
  * true ones turned by 180 deg about the optical axis, so the robot's
  * rotations cannot tell the two apart: both are finished, the images decide. */
+static void mirror_rot(acal_real R[9]) { R[2] = -R[2]; R[5] = -R[5]; R[6] = -R[6]; R[7] = -R[7]; }
+
 static void affine_mirror(acal_start_work *w) {
-  for (int k = 0; k < w->num; k++) {
-    acal_real *R = w->st[k].affine_R;
-    R[2] = -R[2]; R[5] = -R[5]; R[6] = -R[6]; R[7] = -R[7];
-  }
+  for (int k = 0; k < w->num; k++) mirror_rot(w->st[k].affine_R);
 }
 
 /* R_cg from the affine rotations (Kabsch on the rotation vectors); returns
@@ -811,7 +810,7 @@ static acal_real affine_start(const acal_problem *p, acal_start_work *w, intr K,
         acal_real R[9], D[9];
         memcpy(R, w->st[a].affine_R, sizeof R);
         for (int m = 0; m < 2; m++) {
-          if (m) { R[2] = -R[2]; R[5] = -R[5]; R[6] = -R[6]; R[7] = -R[7]; }
+          if (m) mirror_rot(R);
           acal_mat3_tmul(R, w->st[a].affine_best, D);
           d[m] += acal_rot_angle(D);
         }
