@@ -180,7 +180,7 @@ typedef uint32_t acal_obs_index;
 #define ACAL_START_SAMPLES 8
 /* Points the rotated start's affine factorization uses at most (those seen
  * at the reference and at every station it uses). */
-#define ACAL_START_FACT_POINTS 16
+#define ACAL_START_FACT_POINTS 12
 
 /* One station of the rotated start: its image-to-image model against the
  * reference, a few inlier correspondences for the cheirality tests, and the
