@@ -16,7 +16,10 @@ void acal_active_config_default(acal_active_config *c) {
   memset(&c->limits, 0, sizeof c->limits);
   c->step_mm = 15;
   c->step_deg = 3;
-  c->steps = 4;
+  c->steps = 0;
+  c->planner = ACAL_PLANNER_OPTIMAL;
+  acal_info_options_default(&c->info);
+  acal_robot_time_default(&c->robot);
   c->mount = ACAL_MOUNT_EYE_IN_HAND;
   c->pivot_mm = 110;
 }
@@ -61,6 +64,10 @@ static void initial_pose(const acal_active *a, int j, acal_real R[9], acal_real 
 }
 
 static void set_target(acal_active *a) {
+  acal_real R[9], t[3]; /* where the robot comes from: the previous target, or station 0 at the start */
+  int first = a->phase == ACAL_PHASE_INITIAL && a->station == 0;
+  memcpy(R, first ? a->R_bg0 : a->target_R, sizeof R);
+  memcpy(t, first ? a->t_bg0 : a->target_t, sizeof t);
   if (a->phase == ACAL_PHASE_INITIAL) {
     if (a->station == 0) { memcpy(a->target_R, a->R_bg0, sizeof a->target_R); memcpy(a->target_t, a->t_bg0, sizeof a->target_t); }
     else initial_pose(a, a->station, a->target_R, a->target_t);
@@ -68,6 +75,7 @@ static void set_target(acal_active *a) {
     memcpy(a->target_R, a->plan.st[a->station].R_bg, sizeof a->target_R);
     memcpy(a->target_t, a->plan.st[a->station].t_bg, sizeof a->target_t);
   }
+  a->robot_seconds += acal_robot_seconds(&a->cfg.robot, R, t, a->target_R, a->target_t);
 }
 
 static acal_status begin_phase(acal_active *a, int phase, int stations, int32_t w, int32_t h) {
@@ -95,13 +103,20 @@ acal_status acal_active_start(acal_active *a, const acal_active_config *c, const
                               const acal_real t_bg[3], int32_t width, int32_t height, uint32_t abi) {
   if (!a || !c || !R_bg || !t_bg) return ACAL_ERR_ARGUMENT;
   if (abi != ACAL_ABI) return ACAL_ERR_ABI_MISMATCH;
-  if (c->steps < 1 || c->depth_levels < 0 || c->depth_levels > 5 || !(c->step_mm > 0) || !(c->step_deg > 0) || !(c->alpha > 0) || !(c->alpha < 1)) return ACAL_ERR_ARGUMENT;
+  if (c->steps < 0 || (c->planner != ACAL_PLANNER_OPTIMAL && c->planner != ACAL_PLANNER_GRID) ||
+      !(c->robot.speed_mm_s > 0) || !(c->robot.speed_deg_s > 0) || !(c->robot.settle_s >= 0) || !(c->robot.capture_s >= 0) ||
+      !acal_isfinite(c->robot.speed_mm_s + c->robot.speed_deg_s + c->robot.settle_s + c->robot.capture_s) || c->depth_levels < 0 || c->depth_levels > 5 || !(c->step_mm > 0) || !(c->step_deg > 0) || !(c->alpha > 0) || !(c->alpha < 1)) return ACAL_ERR_ARGUMENT;
   if ((c->mount != ACAL_MOUNT_EYE_IN_HAND && c->mount != ACAL_MOUNT_EYE_TO_HAND) || !acal_isfinite(c->pivot_mm)) return ACAL_ERR_ARGUMENT;
   a->cfg = *c;
+  /* the optimal planner keeps the initial stations, so it needs only a start (docs/planning.md) */
+  if (!a->cfg.steps) a->cfg.steps = c->planner == ACAL_PLANNER_GRID ? 4 : 1;
   a->status = ACAL_OK;
+  a->robot_seconds = 0;
+  a->initial_stations = a->planned_stations = 0;
+  a->station_offset = 0;
   memcpy(a->R_bg0, R_bg, sizeof a->R_bg0);
   memcpy(a->t_bg0, t_bg, sizeof a->t_bg0);
-  acal_status st = begin_phase(a, ACAL_PHASE_INITIAL, 1 + AXIS_MOTIONS * c->steps, width, height);
+  acal_status st = begin_phase(a, ACAL_PHASE_INITIAL, 1 + AXIS_MOTIONS * a->cfg.steps, width, height);
   if (st) { a->state = ACAL_ACTIVE_IDLE; return st; }
   return ACAL_OK;
 }
@@ -123,12 +138,15 @@ acal_status acal_active_report(acal_active *a, int32_t station, const acal_real 
     if (!acal_isfinite(u[k]) || !acal_isfinite(v[k])) return ACAL_ERR_NUMBER;
   }
   if (a->problem.num_obs + n > ACAL_MAX_OBS) return ACAL_ERR_LIMIT;
-  acal_status st = acal_problem_add_pose_matrix(&a->problem, station, R_bg, t_bg);
+  const int32_t j = station + a->station_offset; /* the problem's station */
+  acal_status st = acal_problem_add_pose_matrix(&a->problem, j, R_bg, t_bg);
   if (st) return st;
   for (int k = 0; k < n; k++) {
-    st = acal_problem_add_obs(&a->problem, station, point[k], u[k], v[k]);
+    st = acal_problem_add_obs(&a->problem, j, point[k], u[k], v[k]);
     if (st && st != ACAL_ERR_DUPLICATE) return st; /* a point twice in one frame: keep the first */
   }
+  if (a->phase == ACAL_PHASE_INITIAL) a->initial_stations++;
+  else a->planned_stations++;
   advance(a);
   return ACAL_OK;
 }
@@ -140,6 +158,30 @@ acal_status acal_active_skip(acal_active *a, int32_t station) {
   if (station == 0) return fail(a, ACAL_ERR_NO_POSE); /* no reference station, no calibration */
   a->skipped++;
   advance(a);
+  return ACAL_OK;
+}
+
+/* The optimal planner: choose the stations from the initial data and
+ * calibration, and go on adding them to the same problem (the final
+ * calibration uses both sequences; plan station 0, the reference, is not
+ * revisited). */
+static acal_status plan_information(acal_active *a, const acal_plan_limits *lim) {
+  acal_info_options o = a->cfg.info;
+  int32_t room = ACAL_MAX_STATIONS - a->problem.num_stations;
+  int32_t n = a->initial.num_points > 0 ? a->initial.num_points : 1, room_obs = (ACAL_MAX_OBS - a->problem.num_obs) / n;
+  if (o.max_stations > room) o.max_stations = room;
+  if (o.max_stations > room_obs) o.max_stations = room_obs;
+  acal_status st = acal_plan_information(&a->problem, &a->initial, lim, &o, &a->ws, &a->info, &a->plan);
+  if (st) return fail(a, st);
+  if (acal_plan_order(&a->plan, &a->cfg.robot, a->target_R, a->target_t) < 0) return fail(a, ACAL_ERR_ARGUMENT);
+  a->phase = ACAL_PHASE_PLANNED;
+  a->station_offset = a->problem.num_stations - 1;
+  a->station = 1;
+  a->num_stations = a->plan.num_stations;
+  a->skipped = 0;
+  if (a->station >= a->num_stations) { a->state = ACAL_ACTIVE_COMPUTE; return ACAL_OK; }
+  a->state = ACAL_ACTIVE_MOVE;
+  set_target(a);
   return ACAL_OK;
 }
 
@@ -160,9 +202,11 @@ acal_status acal_active_compute(acal_active *a) {
     }
     acal_plan_limits lim = a->cfg.limits;
     if (a->cfg.default_limits) {
-      acal_plan_limits_default(&lim, &a->problem, &a->initial);
+      if (a->cfg.planner == ACAL_PLANNER_OPTIMAL) acal_plan_limits_info_default(&lim, &a->problem, &a->initial);
+      else acal_plan_limits_default(&lim, &a->problem, &a->initial);
       if (a->cfg.depth_levels) lim.depth_levels = a->cfg.depth_levels;
     }
+    if (a->cfg.planner == ACAL_PLANNER_OPTIMAL) return plan_information(a, &lim);
     st = acal_plan_motions(&a->problem, &a->initial, &lim, &a->plan);
     if (st) return fail(a, st);
     st = begin_phase(a, ACAL_PHASE_PLANNED, a->plan.num_stations, a->problem.width, a->problem.height);

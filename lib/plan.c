@@ -8,6 +8,7 @@
 #include "acal/plan.h"
 #include "acal/geometry.h"
 #include "acal_math.h"
+#include "plan_candidates.h"
 #include "text.h"
 #include <string.h>
 
@@ -50,7 +51,9 @@ typedef struct {
   const acal_plan_limits *lim;
   acal_real Rbc0[9], tbc0[3];  /* camera at station 0 in the base frame */
   acal_real Cb[3];             /* the points' centroid, base frame */
-  acal_plan *plan;
+  acal_plan_visit visit;       /* called with each candidate the limits allow */
+  void *ctx;
+  int32_t *skipped;            /* candidates the limits drop */
   acal_real R0[9], t0[3];      /* station 0's pose: T_bg0, or inv(T_bg0) for eye-to-hand */
   int to_hand;
 } planner;
@@ -77,9 +80,9 @@ static int in_view(const planner *pl, const acal_real Rbc[9], const acal_real tb
   return 1;
 }
 
-/* Add the station whose camera is at (Rbc, tbc), if the limits allow it. */
+/* Offer the station whose camera is at (Rbc, tbc), if the limits allow it. */
 static acal_status add_camera(planner *pl, const acal_real Rbc[9], const acal_real tbc[3], int kind, int level) {
-  acal_plan *plan = pl->plan;
+  acal_plan_station s;
   acal_real Rbg[9], tbg[3], d[9];
   acal_mat3_mult(Rbc, pl->r->R_cg, Rbg); /* T_bg = T_bc inv(H_cg) */
   acal_mat3_vec(Rbg, pl->r->t_cg, tbg);
@@ -95,14 +98,12 @@ static acal_status add_camera(planner *pl, const acal_real Rbc[9], const acal_re
   }
   for (int k = 0; k < 3; k++) ok = ok && tbg[k] >= pl->lim->box_min[k] && tbg[k] <= pl->lim->box_max[k];
   ok = ok && acal_rot_angle(d) <= pl->lim->max_tilt_deg * DEG + R_C(1e-6);
-  if (!ok) { plan->skipped++; return ACAL_OK; }
-  if (plan->num_stations >= ACAL_MAX_STATIONS) return ACAL_ERR_LIMIT;
-  acal_plan_station *s = &plan->st[plan->num_stations++];
-  memcpy(s->R_bg, Rbg, sizeof s->R_bg);
-  memcpy(s->t_bg, tbg, sizeof s->t_bg);
-  s->kind = (uint8_t)kind;
-  s->level = (uint8_t)level;
-  return ACAL_OK;
+  if (!ok) { (*pl->skipped)++; return ACAL_OK; }
+  memcpy(s.R_bg, Rbg, sizeof s.R_bg);
+  memcpy(s.t_bg, tbg, sizeof s.t_bg);
+  s.kind = (uint8_t)kind;
+  s.level = (uint8_t)level;
+  return pl->visit(pl->ctx, &s);
 }
 
 /* The camera turned from station 0's orientation by angle about axis (camera
@@ -118,9 +119,10 @@ static acal_status add_rotated(planner *pl, const acal_real axis[3], acal_real a
   return add_camera(pl, Rbc, tbc, ACAL_PLAN_ROTATION, level);
 }
 
-acal_status acal_plan_motions(const acal_problem *p, const acal_result *r, const acal_plan_limits *lim,
-                              acal_plan *plan) {
-  if (!p || !r || !lim || !plan || !p->finished || r->num_points < 1) return ACAL_ERR_ARGUMENT;
+/* The limits' grid size g and tilt and azimuth counts, or why they are refused. */
+static acal_status plan_sizes(const acal_problem *p, const acal_result *r, const acal_plan_limits *lim, int *gp,
+                              int *ngamp, int *nalpp) {
+  if (!p || !r || !lim || !p->finished || r->num_points < 1) return ACAL_ERR_ARGUMENT;
   if (lim->depth_levels < 1 || lim->depth_levels > 5 || !(lim->min_depth > 0) || !(lim->max_depth >= lim->min_depth) ||
       !(lim->gamma_step_deg > 0) || !(lim->alpha_step_deg > 0) || !(lim->gamma_max_deg >= 0) || lim->grid < 0 ||
       !(lim->margin_px >= 0) || lim->min_points_per_level < 1)
@@ -135,8 +137,20 @@ acal_status acal_plan_motions(const acal_problem *p, const acal_result *r, const
   acal_real ngam_r = lim->gamma_max_deg / lim->gamma_step_deg, nalp_r = 360 / lim->alpha_step_deg;
   if (!(nalp_r <= (acal_real)ACAL_MAX_STATIONS) || !(ngam_r * (nalp_r + 1) <= (acal_real)ACAL_MAX_STATIONS))
     return ACAL_ERR_PLAN_STEP;
-  const int ngam = (int)(ngam_r + R_C(1e-6)), nalp = (int)(nalp_r - R_C(1e-6)) + 1;
-  planner pl = {p, r, lim, {0}, {0}, {0}, plan, {0}, {0}, p->mount == ACAL_MOUNT_EYE_TO_HAND};
+  *gp = g;
+  *ngamp = (int)(ngam_r + R_C(1e-6));
+  *nalpp = (int)(nalp_r - R_C(1e-6)) + 1;
+  return ACAL_OK;
+}
+
+acal_status acal_plan_candidates(const acal_problem *p, const acal_result *r, const acal_plan_limits *lim,
+                                 acal_plan_visit visit, void *ctx, int32_t *skipped) {
+  int g, ngam, nalp;
+  if (!visit || !skipped) return ACAL_ERR_ARGUMENT;
+  acal_status st0 = plan_sizes(p, r, lim, &g, &ngam, &nalp);
+  if (st0) return st0;
+  const int N = r->num_points;
+  planner pl = {p, r, lim, {0}, {0}, {0}, visit, ctx, skipped, {0}, {0}, p->mount == ACAL_MOUNT_EYE_TO_HAND};
   memcpy(pl.R0, p->R_bg0, sizeof pl.R0);
   memcpy(pl.t0, p->t_bg0, sizeof pl.t0);
   if (pl.to_hand) acal_pose_invert(p->R_bg0, p->t_bg0, pl.R0, pl.t0);
@@ -147,16 +161,7 @@ acal_status acal_plan_motions(const acal_problem *p, const acal_result *r, const
   for (int i = 0; i < N; i++) for (int k = 0; k < 3; k++) Xc[k] += r->X[i][k] / (acal_real)N;
   acal_mat3_vec(pl.Rbc0, Xc, pl.Cb);
   for (int k = 0; k < 3; k++) pl.Cb[k] += pl.tbc0[k];
-  plan->width = p->width;
-  plan->height = p->height;
-  plan->num_stations = 0;
-  plan->skipped = 0;
-  /* station 0 stays the reference */
-  acal_plan_station *s0 = &plan->st[plan->num_stations++];
-  memcpy(s0->R_bg, p->R_bg0, sizeof s0->R_bg);
-  memcpy(s0->t_bg, p->t_bg0, sizeof s0->t_bg);
-  s0->kind = ACAL_PLAN_REFERENCE;
-  s0->level = 0;
+  *skipped = 0;
   const acal_camera *c = &r->camera;
   /* one pixel inside the margin, so that the grid's outer stations pass in_view() */
   acal_real m = lim->margin_px + 1, w = (acal_real)p->width - 1, h = (acal_real)p->height - 1;
@@ -189,7 +194,7 @@ acal_status acal_plan_motions(const acal_problem *p, const acal_result *r, const
           if (st) return st;
         }
     } else {
-      plan->skipped += g * g;
+      *skipped += g * g;
     }
     /* rotations: on the sphere of radius d around the centroid, looking at it;
      * tilt gamma about the axis at azimuth alpha in the image plane */
@@ -210,6 +215,39 @@ acal_status acal_plan_motions(const acal_problem *p, const acal_result *r, const
     }
   }
   return ACAL_OK;
+}
+
+void acal_plan_begin(const acal_problem *p, acal_plan *plan) {
+  plan->width = p->width;
+  plan->height = p->height;
+  plan->num_stations = 0;
+  plan->skipped = 0;
+  /* station 0 stays the reference */
+  acal_plan_station *s0 = &plan->st[plan->num_stations++];
+  memcpy(s0->R_bg, p->R_bg0, sizeof s0->R_bg);
+  memcpy(s0->t_bg, p->t_bg0, sizeof s0->t_bg);
+  s0->kind = ACAL_PLAN_REFERENCE;
+  s0->level = 0;
+}
+
+static acal_status append(void *ctx, const acal_plan_station *s) {
+  acal_plan *plan = ctx;
+  if (plan->num_stations >= ACAL_MAX_STATIONS) return ACAL_ERR_LIMIT;
+  plan->st[plan->num_stations++] = *s;
+  return ACAL_OK;
+}
+
+acal_status acal_plan_motions(const acal_problem *p, const acal_result *r, const acal_plan_limits *lim,
+                              acal_plan *plan) {
+  int g, ngam, nalp;
+  if (!plan) return ACAL_ERR_ARGUMENT;
+  acal_status st = plan_sizes(p, r, lim, &g, &ngam, &nalp); /* a refused plan is left as it was */
+  if (st) return st;
+  int32_t skipped = 0;
+  acal_plan_begin(p, plan);
+  st = acal_plan_candidates(p, r, lim, append, plan, &skipped);
+  plan->skipped = skipped;
+  return st;
 }
 
 /* ---- plan file ---- */

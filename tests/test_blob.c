@@ -343,11 +343,12 @@ static void test_relocation(void) {
  * was not initialised with the library's ACAL_ABI is refused, untouched.
  * tests/test_install.sh links a program built with another frame limit. */
 static void test_abi(void) {
-  enum { NL = 12 };
+  enum { NL = 13 };
   const uint32_t lim[NL] = {(uint32_t)sizeof(acal_real), ACAL_MAX_POINTS, ACAL_MAX_STATIONS, ACAL_MAX_OBS,
                             ACAL_MAX_FRAME_WIDTH, ACAL_MAX_FRAME_HEIGHT, ACAL_MAX_RUNS, ACAL_MAX_EDGE,
-                            ACAL_MAX_TRACKS, ACAL_RELOCATE_TRACKS, ACAL_MAX_START_STATIONS, ACAL_ROTATED_START};
-#define ABI_OF(l) ACAL_ABI_OF(l[0], l[1], l[2], l[3], l[4], l[5], l[6], l[7], l[8], l[9], l[10], l[11])
+                            ACAL_MAX_TRACKS, ACAL_RELOCATE_TRACKS, ACAL_MAX_START_STATIONS, ACAL_ROTATED_START,
+                            ACAL_MAX_CANDIDATES};
+#define ABI_OF(l) ACAL_ABI_MIX(ACAL_ABI_OF(l[0], l[1], l[2], l[3], l[4], l[5], l[6], l[7], l[8], l[9], l[10], l[11]), l[12])
   CHECK(ABI_OF(lim) == ACAL_ABI, "ACAL_ABI is the fingerprint of this build's limits");
   for (int k = 0; k < NL; k++)
     for (int c = 0; c < 4; c++) {

@@ -27,6 +27,21 @@ static const char *usage =
   "  --step-mm MM        initial translation step (default 15)\n"
   "  --step-deg DEG      initial rotation step (default 3)\n"
   "  --levels L          depth levels of the plan, 1..5 (default 5)\n"
+  "  --planner P         optimal (default): each next station the one whose predicted\n"
+  "                      observations shrink the globals' covariance most; the final\n"
+  "                      calibration uses the initial and the planned stations |\n"
+  "                      grid: the grid of depth levels, tilts and rolls (221 stations)\n"
+  "  --steps K           initial motions +-1..K steps an axis, 1 + 12 K stations\n"
+  "                      (default 1 for optimal, 4 for grid)\n"
+  "  --max-stations N    optimal: plan at most N stations (default 60)\n"
+  "  --target-sigma L    optimal: stop once every sigma of L (NAME=VALUE,..., e.g.\n"
+  "                      fx=0.5,t_z=0.2; px, deg, mm) is predicted at or below it\n"
+  "  --weights L         optimal: weights of the criterion sum w (sigma / sigma now)^2,\n"
+  "                      NAME=VALUE,... (default 1 for every parameter)\n"
+  "  --speed-mm-s V      robot time model: translation speed (default 100)\n"
+  "  --speed-deg-s V     rotation speed (default 30)\n"
+  "  --settle-s S        settle time after each move (default 1)\n"
+  "  --capture-s S       capture time at each station (default 0.5)\n"
   "  --gm-sigma          Gauss-Markov sigmas and the paper's F-test instead of\n"
   "                      the station-clustered sigmas and Wald test (default)\n"
   "  -o, --out FILE      write the final result JSON\n"
@@ -73,6 +88,30 @@ int main(int argc, char **argv) {
     else if (!strcmp(a, "--step-mm")) { NEED(); cfg.step_mm = (acal_real)tool_arg_double(prog, a, v); }
     else if (!strcmp(a, "--step-deg")) { NEED(); cfg.step_deg = (acal_real)tool_arg_double(prog, a, v); }
     else if (!strcmp(a, "--levels")) { NEED(); cfg.depth_levels = (int)tool_arg_long(prog, a, v, 1, 5); }
+    else if (!strcmp(a, "--planner")) {
+      NEED();
+      if (!strcmp(v, "optimal")) cfg.planner = ACAL_PLANNER_OPTIMAL;
+      else if (!strcmp(v, "grid")) cfg.planner = ACAL_PLANNER_GRID;
+      else { fprintf(stderr, "%s: --planner: '%s' is not optimal or grid\n", prog, v); return 2; }
+    }
+    else if (!strcmp(a, "--steps")) { NEED(); cfg.steps = (int)tool_arg_long(prog, a, v, 1, 8); }
+    else if (!strcmp(a, "--max-stations")) { NEED(); cfg.info.max_stations = (int)tool_arg_long(prog, a, v, 0, ACAL_MAX_STATIONS - 1); }
+    else if (!strcmp(a, "--target-sigma")) { NEED(); if (tool_parse_param_list(prog, a, v, cfg.info.target_sigma)) return 2; }
+    else if (!strcmp(a, "--weights")) {
+      NEED();
+      for (int q = 0; q < ACAL_NUM_GLOBAL; q++) cfg.info.weight[q] = 0;
+      if (tool_parse_param_list(prog, a, v, cfg.info.weight)) return 2;
+      for (int q = 0; q < ACAL_NUM_GLOBAL; q++) cfg.info.weight[q] *= (acal_real)acal_params[q].scale; /* a weight, not a value */
+    }
+    else if (!strcmp(a, "--speed-mm-s") || !strcmp(a, "--speed-deg-s") || !strcmp(a, "--settle-s") || !strcmp(a, "--capture-s")) {
+      NEED();
+      double x = tool_arg_double(prog, a, v);
+      int rate = a[2] == 's' && a[3] == 'p';
+      if (!(rate ? x > 0 : x >= 0)) { fprintf(stderr, "%s: %s must be %s\n", prog, a, rate ? "> 0" : ">= 0"); return 2; }
+      acal_real *dst = !strcmp(a, "--speed-mm-s") ? &cfg.robot.speed_mm_s : !strcmp(a, "--speed-deg-s") ? &cfg.robot.speed_deg_s
+                       : !strcmp(a, "--settle-s") ? &cfg.robot.settle_s : &cfg.robot.capture_s;
+      *dst = (acal_real)x;
+    }
     else if (!strcmp(a, "-o") || !strcmp(a, "--out")) { NEED(); out = v; }
     else { fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a); return 2; }
   }
@@ -84,7 +123,14 @@ int main(int argc, char **argv) {
   printf("acal-active (%s build): %d points, lens M%d, %.2f px noise; truth fx %.3f u0 %.3f\n",
          ACAL_REAL_IS_FLOAT ? "float" : "double", c.points, (int)c.model, c.noise_px, (double)truth.camera.fx, (double)truth.camera.u0);
   show("initial", &act.initial, initial_stations);
-  if (cfg.plan) show("final", &act.result, act.num_stations - act.skipped);
+  if (cfg.plan) {
+    int total = act.initial_stations + act.planned_stations;
+    show("final", &act.result, cfg.planner == ACAL_PLANNER_OPTIMAL ? total : act.planned_stations);
+  }
+  printf("procedure: %s planner, %d initial + %d planned stations, robot time %.0f s (%.2f s a station; %g mm/s, %g deg/s, settle %g s, capture %g s)\n",
+         cfg.planner == ACAL_PLANNER_OPTIMAL ? "optimal" : "grid", (int)act.initial_stations, (int)act.planned_stations,
+         (double)act.robot_seconds, (double)act.robot_seconds / (act.initial_stations + act.planned_stations > 0 ? act.initial_stations + act.planned_stations : 1),
+         (double)cfg.robot.speed_mm_s, (double)cfg.robot.speed_deg_s, (double)cfg.robot.settle_s, (double)cfg.robot.capture_s);
   if (cfg.identify)
     printf("model identification of the final data (%s): F1 %.2f (crit %.2f), F2 %.2f (crit %.2f) -> %s\n",
            act.id.station_robust ? "station-clustered Wald test" : "F-test", (double)act.id.F1, (double)act.id.F1_crit,
@@ -93,7 +139,9 @@ int main(int argc, char **argv) {
   if (out) {
     FILE *f = fopen(out, "w");
     if (!f) { perror(out); return 2; }
-    tool_write_result_json(f, &act.result, &act.problem, &act.ws, cfg.identify ? &act.id : NULL, 1);
+    tool_procedure proc = {cfg.planner == ACAL_PLANNER_OPTIMAL ? "optimal" : "grid", (int)act.initial_stations,
+                           (int)act.planned_stations, (double)act.robot_seconds};
+    tool_write_result_json_procedure(f, &act.result, &act.problem, &act.ws, cfg.identify ? &act.id : NULL, 1, &proc);
     if (fclose(f)) { perror(out); return 2; }
   }
   return 0;

@@ -78,6 +78,11 @@ static void jcamera(FILE *f, const acal_result *r, int sigma) {
 
 void tool_write_result_json(FILE *f, const acal_result *r, const acal_problem *p, const acal_workspace *ws,
                             const acal_identification *id, int with_sigma) {
+  tool_write_result_json_procedure(f, r, p, ws, id, with_sigma, NULL);
+}
+
+void tool_write_result_json_procedure(FILE *f, const acal_result *r, const acal_problem *p, const acal_workspace *ws,
+                                      const acal_identification *id, int with_sigma, const tool_procedure *proc) {
   fprintf(f, "{\n  \"model\": \"%s\",\n", acal_model_name(r->model));
   fprintf(f, "  \"camera\": {");
   jcamera(f, r, 0);
@@ -209,7 +214,32 @@ void tool_write_result_json(FILE *f, const acal_result *r, const acal_problem *p
     fprintf(f, ",\n  \"stations\": %d,\n  \"observations\": %d,\n  \"image\": [%d, %d]", used, (int)p->num_obs,
             (int)p->width, (int)p->height);
   }
+  if (proc) {
+    fprintf(f, ",\n  \"procedure\": {\"planner\": \"%s\", \"initial_stations\": %d, \"planned_stations\": %d, \"robot_seconds\": ",
+            proc->planner, proc->initial_stations, proc->planned_stations);
+    jnum(f, proc->robot_seconds);
+    fprintf(f, "}");
+  }
   fprintf(f, "\n}\n");
+}
+
+int tool_parse_param_list(const char *prog, const char *opt, const char *s, acal_real out[ACAL_NUM_GLOBAL]) {
+  char buf[512];
+  if (strlen(s) >= sizeof buf) { fprintf(stderr, "%s: %s: value too long\n", prog, opt); return -1; }
+  strcpy(buf, s);
+  for (char *save = NULL, *item = strtok_r(buf, ",", &save); item; item = strtok_r(NULL, ",", &save)) {
+    char *eq = strchr(item, '=');
+    if (!eq) { fprintf(stderr, "%s: %s: '%s' is not NAME=VALUE\n", prog, opt, item); return -1; }
+    *eq = 0;
+    int k = 0;
+    while (k < ACAL_NUM_GLOBAL && strcmp(acal_params[k].name, item)) k++;
+    if (k == ACAL_NUM_GLOBAL) { fprintf(stderr, "%s: %s: unknown parameter '%s' (fx, u0, k1, rot_x, t_z, ...)\n", prog, opt, item); return -1; }
+    char *end;
+    double v = strtod(eq + 1, &end);
+    if (end == eq + 1 || *end || !(v >= 0) || !isfinite(v)) { fprintf(stderr, "%s: %s: '%s' is not a number >= 0\n", prog, opt, eq + 1); return -1; }
+    out[k] = (acal_real)(v / acal_params[k].scale);
+  }
+  return 0;
 }
 
 void tool_print_weak(FILE *f, const acal_result *r) {

@@ -16,6 +16,19 @@ int tool_load_session(const char *path, acal_problem *p);
  * object. */
 void tool_write_result_json(FILE *f, const acal_result *r, const acal_problem *p, const acal_workspace *ws,
                             const acal_identification *id, int with_sigma);
+/* The active procedure's figures for the result JSON's "procedure" object. */
+typedef struct tool_procedure {
+  const char *planner;         /* "optimal" or "grid" */
+  int initial_stations, planned_stations;
+  double robot_seconds;
+} tool_procedure;
+/* tool_write_result_json() with a "procedure" object (proc may be NULL). */
+void tool_write_result_json_procedure(FILE *f, const acal_result *r, const acal_problem *p, const acal_workspace *ws,
+                                      const acal_identification *id, int with_sigma, const tool_procedure *proc);
+/* "NAME=VALUE,..." over the globals' short names (acal_params[].name), the
+ * values in the reported units (deg for rotations) into out[] in the
+ * library's; the others untouched.  0, or -1 with a message on stderr. */
+int tool_parse_param_list(const char *prog, const char *opt, const char *s, acal_real out[ACAL_NUM_GLOBAL]);
 /* Print one warning line per weak parameter to f (nothing if none). */
 void tool_print_weak(FILE *f, const acal_result *r);
 

@@ -28,6 +28,14 @@ typedef enum acal_active_state {
 
 enum { ACAL_PHASE_INITIAL = 0, ACAL_PHASE_PLANNED = 1 };
 
+/* The planner of the second sequence (docs/planning.md). */
+typedef enum acal_planner {
+  ACAL_PLANNER_OPTIMAL = 0, /* acal_plan_information(): next best station by information; the
+                               final calibration uses the initial and the planned stations */
+  ACAL_PLANNER_GRID = 1     /* acal_plan_motions(): the grid of depth levels, tilts and rolls;
+                               the final calibration uses the planned stations */
+} acal_planner;
+
 typedef struct acal_active_config {
   acal_options options;   /* for both calibrations; options.model is used when identify = 0;
                              default: acal_options_default() with station_robust_sigma = 1
@@ -41,9 +49,14 @@ typedef struct acal_active_config {
   acal_plan_limits limits;/* used when default_limits = 0 */
   /* initial motions from station 0: translations along the gripper axes of
    * +-k step_mm and rotations about them of +-k step_deg, k = 1..steps
-   * (z rotations 1.5x); defaults 15 mm, 3 deg, 4 (49 stations) */
+   * (z rotations 1.5x); defaults 15 mm, 3 deg; steps 0 (default): the
+   * planner's, 1 (13 stations) for the optimal planner, 4 (49) for the grid */
   acal_real step_mm, step_deg;
   int steps;
+  int32_t planner;        /* acal_planner; default ACAL_PLANNER_OPTIMAL */
+  acal_info_options info; /* the optimal planner's budget, criterion and targets;
+                             its max_stations counts the planned stations */
+  acal_robot_time robot;  /* for a->robot_seconds and the order of the planned stations */
   /* acal_mount (default eye-in-hand).  Eye-to-hand: the initial rotations
    * turn the gripper about the point pivot_mm along its z axis (where the
    * points are, default 110), so that they stay in the fixed camera's view;
@@ -68,6 +81,11 @@ typedef struct acal_active {
   acal_result result;            /* the final calibration (DONE) */
   acal_identification id;       /* of the last calibration run */
   acal_plan plan;
+  acal_info_work info;           /* the optimal planner's state and its predicted sigmas */
+  int32_t station_offset;        /* problem station of plan station k: k + station_offset */
+  int32_t initial_stations;      /* reported (not skipped) stations of the initial phase */
+  int32_t planned_stations;      /* and of the planned phase */
+  acal_real robot_seconds;       /* robot time of the targets so far (cfg.robot's model) */
 } acal_active;
 
 void acal_active_config_default(acal_active_config *c);

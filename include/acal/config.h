@@ -73,6 +73,15 @@ typedef double acal_real;
 #define ACAL_MAX_START_STATIONS 32
 #endif
 
+/* Candidate stations the information planner (acal_plan_information) may
+ * choose from: one bit each in acal_info_work. */
+#ifndef ACAL_MAX_CANDIDATES
+#define ACAL_MAX_CANDIDATES 1024
+#endif
+#if ACAL_MAX_CANDIDATES < 1 || ACAL_MAX_CANDIDATES > 1048576
+#error "ACAL_MAX_CANDIDATES must be in 1..2^20"
+#endif
+
 #if ACAL_ROTATED_START != 0 && ACAL_ROTATED_START != 1
 #error "ACAL_ROTATED_START must be 0 or 1"
 #endif
@@ -110,8 +119,8 @@ typedef double acal_real;
   ACAL_ABI_MIX(ACAL_ABI_MIX(ACAL_ABI_MIX(ACAL_ABI_MIX(2166136261u, real_size), points), stations), obs), \
   frame_w), frame_h), runs), edge), tracks), relocate), start_st), rotated)
 #define ACAL_ABI \
-  ACAL_ABI_OF(sizeof(acal_real), ACAL_MAX_POINTS, ACAL_MAX_STATIONS, ACAL_MAX_OBS, ACAL_MAX_FRAME_WIDTH, \
+  ACAL_ABI_MIX(ACAL_ABI_OF(sizeof(acal_real), ACAL_MAX_POINTS, ACAL_MAX_STATIONS, ACAL_MAX_OBS, ACAL_MAX_FRAME_WIDTH, \
               ACAL_MAX_FRAME_HEIGHT, ACAL_MAX_RUNS, ACAL_MAX_EDGE, ACAL_MAX_TRACKS, ACAL_RELOCATE_TRACKS, \
-              ACAL_MAX_START_STATIONS, ACAL_ROTATED_START)
+              ACAL_MAX_START_STATIONS, ACAL_ROTATED_START), ACAL_MAX_CANDIDATES)
 
 #endif

@@ -1,0 +1,331 @@
+/* SPDX-License-Identifier: Apache-2.0 */
+/* Next-best-station planning (docs/planning.md): choose stations one at a
+ * time by the information their predicted observations add to the globals,
+ * with the points eliminated as in the reduction (22)-(23); and the robot's
+ * time along a plan.
+ *
+ * Information update.  Before a station, point i has the blocks A_i, B_i of
+ * (15) and the globals the reduced matrix S = B0 - sum_i B_i^T A_i^-1 B_i.
+ * The station adds, for each point it sees, two rows [Jx_i Jg_i] (unit
+ * weight: S is in units of sigma0^-2).  Given the globals g, point i is
+ * known to A_i^-1 about x_i = x_i* - T_i g (T_i = A_i^-1 B_i), so its new
+ * rows say y = (Jg_i - Jx_i T_i) g + Jx_i e + noise, e ~ N(0, A_i^-1), and
+ * S grows by the exact rank-2 term
+ *   W_i^T (I_2 + Jx_i A_i^-1 Jx_i^T)^-1 W_i,  W_i = Jg_i - Jx_i T_i,
+ * which is the Schur complement of the enlarged (A_i + Jx^T Jx, B_i + Jx^T Jg)
+ * by the matrix inversion lemma.  The points are independent given g, so
+ * the station's terms add over its points. */
+#include "acal/plan.h"
+#include "acal/geometry.h"
+#include "acal/params.h"
+#include "acal_math.h"
+#include "linalg.h"
+#include "plan_candidates.h"
+#include "refine.h"
+#include <string.h>
+
+void acal_plan_limits_info_default(acal_plan_limits *lim, const acal_problem *p, const acal_result *current) {
+  acal_plan_limits_default(lim, p, current);
+  /* the pool's extremes (image corners, large tilts) carry most of the
+   * information: a finer grid reaches closer to the corners' margin */
+  lim->grid = 7;
+  lim->gamma_max_deg = lim->max_tilt_deg;
+  lim->gamma_step_deg = 5;
+}
+
+void acal_info_options_default(acal_info_options *o) {
+  o->max_stations = 60;
+  o->model = -1;
+  for (int k = 0; k < ACAL_NUM_GLOBAL; k++) { o->weight[k] = 1; o->target_sigma[k] = 0; }
+}
+
+/* diag of A^-1 for SPD A (n x n, n <= ACAL_NUM_GLOBAL) by Cholesky; -1 if not PD. */
+static int spd_inverse_diag(int n, const acal_real *A, acal_real *diag) {
+  acal_real L[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL], col[ACAL_NUM_GLOBAL];
+  for (int i = 0; i < n; i++)
+    for (int j = 0; j <= i; j++) {
+      acal_real s = A[i * n + j];
+      for (int k = 0; k < j; k++) s -= L[i * n + k] * L[j * n + k];
+      if (i == j) {
+        if (!(s > 0)) return -1;
+        L[i * n + i] = R_SQRT(s);
+      } else {
+        L[i * n + j] = s / L[j * n + j];
+      }
+    }
+  /* A^-1 = L^-T L^-1: diag_k = sum_i (L^-1)_ik^2, column k of L^-1 by forward substitution */
+  for (int k = 0; k < n; k++) {
+    acal_real d = 0;
+    for (int i = k; i < n; i++) {
+      acal_real s = i == k ? 1 : 0;
+      for (int j = k; j < i; j++) s -= L[i * n + j] * col[j];
+      col[i] = s / L[i * n + i];
+      d += col[i] * col[i];
+    }
+    diag[k] = d;
+  }
+  return 0;
+}
+
+/* The station frame of a flange pose, in the problem's frames (eye-to-hand:
+ * the dual poses inv(T_bg), acal_mount). */
+static void frame_of(const acal_problem *p, const acal_result *r, const acal_plan_station *s, acal_station_frame *f) {
+  if (p->mount == ACAL_MOUNT_EYE_TO_HAND) {
+    acal_real R0[9], t0[3], Rj[9], tj[3];
+    acal_pose_invert(p->R_bg0, p->t_bg0, R0, t0);
+    acal_pose_invert(s->R_bg, s->t_bg, Rj, tj);
+    acal_station_frame_at(r->R_cg, r->t_cg, R0, t0, Rj, tj, f);
+  } else {
+    acal_station_frame_at(r->R_cg, r->t_cg, p->R_bg0, p->t_bg0, s->R_bg, s->t_bg, f);
+  }
+}
+
+typedef struct {
+  const acal_problem *p;
+  const acal_result *r;
+  const acal_info_options *o;
+  acal_workspace *ws;
+  acal_info_work *w;
+  int32_t index;               /* of the candidate being visited */
+  int32_t best;                /* -1: none yet */
+  acal_real best_J, best_diag[ACAL_NUM_GLOBAL];
+  acal_plan_station best_s;
+} info_ctx;
+
+/* The scaled rank-2 terms of station s: dS (m x m) += sum_i W_i^T M_i^-1 W_i.
+ * With update set, the blocks A_i, B_i, B0 (unscaled) also take the station's
+ * rows, for acal_refine_reduce() to recompute S from them.  -1 if a point
+ * would not project. */
+static int station_info(const info_ctx *c, const acal_plan_station *s, acal_real *dS, int update) {
+  const int m = c->w->m, N = c->p->num_points;
+  const acal_result *r = c->r;
+  acal_workspace *ws = c->ws;
+  acal_station_frame f;
+  frame_of(c->p, r, s, &f);
+  for (int a = 0; a < m * m; a++) dS[a] = 0;
+  for (int i = 0; i < N; i++) {
+    acal_point_block *b = &ws->pt[i];
+    if (!b->nobs) continue; /* not determined now: no information through it */
+    acal_real u, v, res[2], Jg[2 * ACAL_NUM_GLOBAL], Jx[6], Ja[2 * ACAL_NUM_GLOBAL], Wm[2 * ACAL_NUM_GLOBAL];
+    if (acal_project_pixel(&r->camera, &f, r->X[i], &u, &v)) return -1;
+    if (acal_residual(&r->camera, &f, r->X[i], u, v, res, Jg, Jx)) return -1;
+    const acal_real *T = c->w->T[i];
+    for (int a = 0; a < m; a++) {
+      int k = c->w->active[a];
+      Ja[a] = Jg[k];
+      Ja[m + a] = Jg[ACAL_NUM_GLOBAL + k];
+      for (int q = 0; q < 2; q++) /* W = (Jg - Jx T) diag(scale) */
+        Wm[q * m + a] = (Ja[q * m + a] - Jx[3 * q] * T[a] - Jx[3 * q + 1] * T[m + a] - Jx[3 * q + 2] * T[2 * m + a]) *
+                        c->w->scale[a];
+    }
+    acal_real JA[6], M[4]; /* M = I + Jx A^-1 Jx^T */
+    for (int q = 0; q < 2; q++)
+      for (int d = 0; d < 3; d++)
+        JA[3 * q + d] = Jx[3 * q] * b->Ainv[d] + Jx[3 * q + 1] * b->Ainv[3 + d] + Jx[3 * q + 2] * b->Ainv[6 + d];
+    for (int q = 0; q < 2; q++)
+      for (int e = 0; e < 2; e++)
+        M[2 * q + e] = (q == e) + JA[3 * q] * Jx[3 * e] + JA[3 * q + 1] * Jx[3 * e + 1] + JA[3 * q + 2] * Jx[3 * e + 2];
+    acal_real det = M[0] * M[3] - M[1] * M[2];
+    if (!(det > 0)) return -1;
+    acal_real Mi[4] = {M[3] / det, -M[1] / det, -M[2] / det, M[0] / det};
+    acal_real MW[2 * ACAL_NUM_GLOBAL];
+    for (int a = 0; a < m; a++) {
+      MW[a] = Mi[0] * Wm[a] + Mi[1] * Wm[m + a];
+      MW[m + a] = Mi[2] * Wm[a] + Mi[3] * Wm[m + a];
+    }
+    for (int a = 0; a < m; a++)
+      for (int d = a; d < m; d++) dS[a * m + d] += Wm[a] * MW[d] + Wm[m + a] * MW[m + d];
+    if (update) {
+      for (int a = 0; a < 3; a++) {
+        for (int d = 0; d < 3; d++) b->A[3 * a + d] += Jx[a] * Jx[d] + Jx[3 + a] * Jx[3 + d];
+        for (int d = 0; d < m; d++) b->B[a * m + d] += Jx[a] * Ja[d] + Jx[3 + a] * Ja[m + d];
+      }
+      for (int a = 0; a < m; a++)
+        for (int d = 0; d < m; d++) ws->B0[a * m + d] += Ja[a] * Ja[d] + Ja[m + a] * Ja[m + d];
+      b->nobs++;
+    }
+  }
+  for (int a = 0; a < m; a++)
+    for (int d = 0; d < a; d++) dS[a * m + d] = dS[d * m + a];
+  return 0;
+}
+
+static int is_used(const acal_info_work *w, int32_t k) { return (w->used[k >> 3] >> (k & 7)) & 1; }
+
+/* The criterion of the information S (scaled) and the diagonal of S^-1. */
+static int criterion(const info_ctx *c, const acal_real *S, acal_real *J, acal_real *diag) {
+  const int m = c->w->m;
+  if (spd_inverse_diag(m, S, diag)) return -1;
+  acal_real s = 0;
+  for (int a = 0; a < m; a++) s += c->o->weight[c->w->active[a]] * diag[a];
+  *J = s;
+  return 0;
+}
+
+static acal_status score(void *ctx, const acal_plan_station *s) {
+  info_ctx *c = ctx;
+  int32_t k = c->index++;
+  if (k >= ACAL_MAX_CANDIDATES) return ACAL_ERR_LIMIT;
+  if (is_used(c->w, k)) return ACAL_OK;
+  const int m = c->w->m;
+  acal_real S[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL], J, diag[ACAL_NUM_GLOBAL];
+  if (station_info(c, s, S, 0)) return ACAL_OK;
+  for (int a = 0; a < m * m; a++) S[a] += c->w->S[a];
+  if (criterion(c, S, &J, diag)) return ACAL_OK;
+  if (c->best < 0 || J < c->best_J) {
+    c->best = k;
+    c->best_J = J;
+    memcpy(c->best_diag, diag, sizeof diag);
+    c->best_s = *s;
+  }
+  return ACAL_OK;
+}
+
+/* T_i = A_i^-1 B_i of every point, after A_i^-1 is current */
+static void update_T(const acal_problem *p, acal_workspace *ws, acal_info_work *w) {
+  for (int i = 0; i < p->num_points; i++)
+    if (ws->pt[i].nobs) acal_refine_ainv_b(ws, i, w->T[i]);
+}
+
+static void predicted_sigmas(const info_ctx *c, const acal_real *diag) {
+  acal_info_work *w = c->w;
+  for (int k = 0; k < ACAL_NUM_GLOBAL; k++) w->sigma[k] = 0;
+  for (int a = 0; a < w->m; a++) w->sigma[w->active[a]] = w->sigma0 * w->scale[a] * R_SQRT(diag[a]);
+}
+
+static int targets_met(const acal_info_options *o, const acal_info_work *w) {
+  int any = 0;
+  for (int a = 0; a < w->m; a++) {
+    acal_real t = o->target_sigma[w->active[a]];
+    if (t > 0) {
+      any = 1;
+      if (w->sigma[w->active[a]] > t) return 0;
+    }
+  }
+  return any;
+}
+
+acal_status acal_plan_information(const acal_problem *p, const acal_result *cur, const acal_plan_limits *lim,
+                                  const acal_info_options *o, acal_workspace *ws, acal_info_work *w,
+                                  acal_plan *plan) {
+  if (!p || !cur || !lim || !o || !ws || !w || !plan || !p->finished || o->max_stations < 0) return ACAL_ERR_ARGUMENT;
+  for (int k = 0; k < ACAL_NUM_GLOBAL; k++)
+    if (!(o->weight[k] >= 0) || !(o->target_sigma[k] >= 0) || !acal_isfinite(o->weight[k]) || !acal_isfinite(o->target_sigma[k]))
+      return ACAL_ERR_ARGUMENT;
+  acal_model model = o->model >= 0 ? (acal_model)o->model
+                                   : acal_model_lens(cur->model) == ACAL_LENS_OPENCV ? ACAL_MODEL_CV_K3 : ACAL_MODEL_FULL;
+  if (!acal_model_name(model) || acal_model_lens(model) != (acal_lens)cur->camera.lens) return ACAL_ERR_ARGUMENT;
+  /* the blocks of (15) at the current calibration, for the model planned for */
+  acal_workspace_set_model(ws, model);
+  acal_real cost, rhs[ACAL_NUM_GLOBAL], diag[ACAL_NUM_GLOBAL];
+  acal_status st = acal_normal_equations(p, cur, ws, &cost);
+  if (!st) st = acal_refine_reduce(p, ws, 0, rhs);
+  if (st) return st;
+  const int m = ws->m;
+  memset(w->used, 0, sizeof w->used);
+  w->m = m;
+  for (int a = 0; a < m; a++) w->active[a] = ws->active[a];
+  w->picks = w->candidates = 0;
+  w->stop = ACAL_INFO_STOP_BUDGET;
+  w->sigma0 = cur->summary.sigma0_px > 0 ? cur->summary.sigma0_px : 1;
+  /* scale: every global in units of its current sigma (over sigma0), which
+   * makes the criterion scale-free and the Cholesky well conditioned */
+  if (spd_inverse_diag(m, ws->S, diag)) return ACAL_ERR_SINGULAR;
+  for (int a = 0; a < m; a++) w->scale[a] = R_SQRT(diag[a]);
+  for (int a = 0; a < m; a++)
+    for (int d = 0; d < m; d++) w->S[a * m + d] = ws->S[a * m + d] * w->scale[a] * w->scale[d];
+  update_T(p, ws, w);
+  info_ctx c = {p, cur, o, ws, w, 0, -1, 0, {0}, {{0}, {0}, 0, 0}};
+  if (criterion(&c, w->S, &w->criterion, diag)) return ACAL_ERR_SINGULAR;
+  predicted_sigmas(&c, diag);
+  acal_plan_begin(p, plan);
+  int32_t skipped = 0, budget = o->max_stations < ACAL_MAX_STATIONS - 1 ? o->max_stations : ACAL_MAX_STATIONS - 1;
+  if (targets_met(o, w)) { w->stop = ACAL_INFO_STOP_TARGET; return ACAL_OK; }
+  while (w->picks < budget) {
+    c.index = 0;
+    c.best = -1;
+    st = acal_plan_candidates(p, cur, lim, score, &c, &skipped);
+    if (st) return st;
+    w->candidates = c.index;
+    plan->skipped = skipped;
+    if (c.best < 0 || !(c.best_J < w->criterion * (1 - 16 * ACAL_EPS))) { w->stop = ACAL_INFO_STOP_NO_GAIN; break; }
+    /* take it: the same rank-2 terms into S, its rows into the blocks */
+    acal_real dS[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL];
+    if (station_info(&c, &c.best_s, dS, 1)) return ACAL_ERR_SINGULAR; /* scored above, so cannot happen */
+    for (int a = 0; a < m * m; a++) w->S[a] += dS[a];
+    for (int i = 0; i < p->num_points; i++)
+      if (ws->pt[i].nobs && acal_sym3_inverse(ws->pt[i].A, ws->pt[i].Ainv)) return ACAL_ERR_SINGULAR;
+    update_T(p, ws, w);
+    w->used[c.best >> 3] = (uint8_t)(w->used[c.best >> 3] | (1u << (c.best & 7)));
+    plan->st[plan->num_stations++] = c.best_s;
+    w->picks++;
+    w->criterion = c.best_J;
+    predicted_sigmas(&c, c.best_diag);
+    if (targets_met(o, w)) { w->stop = ACAL_INFO_STOP_TARGET; break; }
+  }
+  return ACAL_OK;
+}
+
+/* ---- robot time ---- */
+
+void acal_robot_time_default(acal_robot_time *m) {
+  m->speed_mm_s = 100;
+  m->speed_deg_s = 30;
+  m->settle_s = 1;
+  m->capture_s = R_C(0.5);
+}
+
+acal_real acal_robot_seconds(const acal_robot_time *m, const acal_real Ra[9], const acal_real ta[3],
+                             const acal_real Rb[9], const acal_real tb[3]) {
+  acal_real D[9], d2 = 0;
+  for (int k = 0; k < 3; k++) d2 += (tb[k] - ta[k]) * (tb[k] - ta[k]);
+  acal_mat3_tmul(Ra, Rb, D);
+  acal_real tt = R_SQRT(d2) / m->speed_mm_s, tr = acal_rot_angle(D) * (180 / ACAL_PI) / m->speed_deg_s;
+  return (tt > tr ? tt : tr) + m->settle_s + m->capture_s;
+}
+
+static acal_real leg(const acal_robot_time *m, const acal_plan_station *a, const acal_plan_station *b) {
+  return acal_robot_seconds(m, a->R_bg, a->t_bg, b->R_bg, b->t_bg);
+}
+
+acal_real acal_plan_order(acal_plan *plan, const acal_robot_time *m, const acal_real R[9], const acal_real t[3]) {
+  if (!plan || !m || !R || !t || !(m->speed_mm_s > 0) || !(m->speed_deg_s > 0) || !(m->settle_s >= 0) ||
+      !(m->capture_s >= 0) || plan->num_stations < 1 || plan->num_stations > ACAL_MAX_STATIONS)
+    return -1;
+  acal_plan_station here;
+  memcpy(here.R_bg, R, sizeof here.R_bg);
+  memcpy(here.t_bg, t, sizeof here.t_bg);
+  const int n = plan->num_stations;
+  acal_plan_station *s = plan->st;
+  /* nearest neighbour from (R, t) over stations 1 .. n-1 (0 stays the reference) */
+  const acal_plan_station *prev = &here;
+  for (int i = 1; i < n; i++) {
+    int best = i;
+    acal_real bt = leg(m, prev, &s[i]);
+    for (int j = i + 1; j < n; j++) {
+      acal_real tj = leg(m, prev, &s[j]);
+      if (tj < bt) { bt = tj; best = j; }
+    }
+    acal_plan_station x = s[i]; s[i] = s[best]; s[best] = x;
+    prev = &s[i];
+  }
+  /* 2-opt on the open path here, s[1], ..., s[n-1]: reverse s[i..k] when
+   * the legs (i-1, i) and (k, k+1) cost more than (i-1, k) and (i, k+1) */
+  for (int pass = 0, improved = 1; improved && pass < 50; pass++) {
+    improved = 0;
+    for (int i = 1; i < n - 1; i++)
+      for (int k = i + 1; k < n; k++) {
+        const acal_plan_station *a = i == 1 ? &here : &s[i - 1];
+        acal_real before = leg(m, a, &s[i]), after = leg(m, a, &s[k]);
+        if (k + 1 < n) { before += leg(m, &s[k], &s[k + 1]); after += leg(m, &s[i], &s[k + 1]); }
+        if (after < before - R_C(1e-6)) {
+          for (int x = i, y = k; x < y; x++, y--) { acal_plan_station q = s[x]; s[x] = s[y]; s[y] = q; }
+          improved = 1;
+        }
+      }
+  }
+  acal_real total = 0;
+  prev = &here;
+  for (int i = 1; i < n; i++) { total += leg(m, prev, &s[i]); prev = &s[i]; }
+  return total;
+}
