@@ -2,6 +2,7 @@
 /* Motion planning: the plan keeps its limits, round-trips through the plan
  * file, and (reduced Table II) reduces the sigmas of the intrinsics and the
  * points at least 2x with about the same number of stations. */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include "acal/acal.h"
@@ -185,12 +186,158 @@ static void test_planning_reduces_sigmas(void) {
   }
 }
 
+/* ---- next-best-station planning ---- */
+static acal_problem P2;
+static acal_workspace WS2;
+static acal_info_work IW;
+
+/* Gauss-Jordan inverse of the m x m matrix A (double), for a reference */
+static int invert(int m, const acal_real *A, double *Ai) {
+  double M[ACAL_NUM_GLOBAL][2 * ACAL_NUM_GLOBAL];
+  for (int r = 0; r < m; r++)
+    for (int c = 0; c < 2 * m; c++) M[r][c] = c < m ? (double)A[r * m + c] : (c - m == r);
+  for (int c = 0; c < m; c++) {
+    int piv = c;
+    for (int r = c + 1; r < m; r++) if (fabs(M[r][c]) > fabs(M[piv][c])) piv = r;
+    if (M[piv][c] == 0) return -1;
+    for (int k = 0; k < 2 * m; k++) { double x = M[c][k]; M[c][k] = M[piv][k]; M[piv][k] = x; }
+    double d = M[c][c];
+    for (int k = 0; k < 2 * m; k++) M[c][k] /= d;
+    for (int r = 0; r < m; r++)
+      if (r != c) { double f = M[r][c]; for (int k = 0; k < 2 * m; k++) M[r][k] -= f * M[c][k]; }
+  }
+  for (int r = 0; r < m; r++) for (int c = 0; c < m; c++) Ai[r * m + c] = M[r][m + c];
+  return 0;
+}
+
+/* The greedy planner's information after its picks (rank-2 updates per
+ * point) equals the reduced matrix (23) made from scratch from the data with
+ * the chosen stations' predicted observations added: predicted sigmas and
+ * criterion. */
+static void test_information_update(void) {
+  CHECK(initial_calibration(21) == 0, "initial calibration");
+  acal_plan_limits lim;
+  acal_plan_limits_info_default(&lim, &P, &INIT);
+  acal_info_options o;
+  acal_info_options_default(&o);
+  o.max_stations = 6;
+  CHECK(acal_plan_information(&P, &INIT, &lim, &o, &WS, &IW, &PLAN) == ACAL_OK, "plan");
+  CHECK(PLAN.num_stations == 7 && IW.picks == 6 && IW.stop == ACAL_INFO_STOP_BUDGET, "%d stations, %d picks, stop %d",
+        (int)PLAN.num_stations, (int)IW.picks, (int)IW.stop);
+  CHECK(IW.criterion < 13 && IW.criterion > 0, "criterion %g below the start's 13 (sum of the weights)", (double)IW.criterion);
+  /* from scratch: the same data plus the chosen stations seen exactly as predicted */
+  P2 = P;
+  const int base = P.num_stations;
+  for (int j = 1; j < PLAN.num_stations; j++) {
+    CHECK(acal_problem_add_pose_matrix(&P2, base + j - 1, PLAN.st[j].R_bg, PLAN.st[j].t_bg) == ACAL_OK, "pose");
+    acal_station_frame f;
+    acal_station_frame_at(INIT.R_cg, INIT.t_cg, P.R_bg0, P.t_bg0, PLAN.st[j].R_bg, PLAN.st[j].t_bg, &f);
+    for (int i = 0; i < INIT.num_points; i++) {
+      acal_real u, v;
+      CHECK(acal_project_pixel(&INIT.camera, &f, INIT.X[i], &u, &v) == 0, "projects");
+      CHECK(acal_problem_add_obs(&P2, base + j - 1, i, u, v) == ACAL_OK, "obs");
+    }
+  }
+  CHECK(acal_problem_finish(&P2) == ACAL_OK, "finish");
+  acal_workspace_reset(&WS2);
+  acal_workspace_set_model(&WS2, ACAL_MODEL_FULL);
+  acal_real cost;
+  CHECK(acal_normal_equations(&P2, &INIT, &WS2, &cost) == ACAL_OK, "normal equations");
+  CHECK(acal_reduce_solve(&P2, &WS2, 0) == ACAL_OK, "reduce");
+  const int m = WS2.m;
+  double Si[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL], worst = 0, crit = 0;
+  CHECK(m == IW.m && invert(m, WS2.S, Si) == 0, "invert");
+  for (int a = 0; a < m; a++) {
+    int k = WS2.active[a];
+    double sig = (double)IW.sigma0 * sqrt(Si[a * m + a]);
+    double rel = fabs((double)IW.sigma[k] - sig) / sig;
+    if (rel > worst) worst = rel;
+    crit += Si[a * m + a] / ((double)IW.scale[a] * (double)IW.scale[a]);
+  }
+  double tol = ACAL_REAL_IS_FLOAT ? 1e-3 : 1e-7;
+  printf("    6 picks from %d candidates: criterion %.4f (from scratch %.4f), worst sigma difference %.2g relative\n",
+         (int)IW.candidates, (double)IW.criterion, crit, worst);
+  CHECK(worst <= tol, "predicted sigmas differ from the from-scratch ones by %.3g relative (tolerance %.g)", worst, tol);
+  CHECK(fabs(crit - (double)IW.criterion) <= tol * crit, "criterion %.6g vs from scratch %.6g", (double)IW.criterion, crit);
+  /* a target that the first pick meets stops there */
+  acal_info_options_default(&o);
+  o.max_stations = 0;
+  CHECK(acal_plan_information(&P, &INIT, &lim, &o, &WS, &IW, &PLAN) == ACAL_OK && IW.picks == 0 && PLAN.num_stations == 1,
+        "no budget, no stations");
+  o.max_stations = 60;
+  o.target_sigma[ACAL_P_FX] = IW.sigma[ACAL_P_FX] * (acal_real)0.99;
+  CHECK(acal_plan_information(&P, &INIT, &lim, &o, &WS, &IW, &PLAN) == ACAL_OK, "plan to a target");
+  CHECK(IW.stop == ACAL_INFO_STOP_TARGET && IW.sigma[ACAL_P_FX] <= o.target_sigma[ACAL_P_FX] && IW.picks >= 1 && IW.picks <= 3,
+        "target: stop %d after %d picks, sigma fx %g", (int)IW.stop, (int)IW.picks, (double)IW.sigma[ACAL_P_FX]);
+}
+
+/* The picks keep the cell's limits (box, tilt, every point in the image
+ * with the margin), are all different, and the robot-time order is a
+ * permutation that is no slower than the order chosen. */
+static void test_information_limits_and_order(void) {
+  CHECK(initial_calibration(22) == 0, "initial calibration");
+  acal_plan_limits lim;
+  acal_plan_limits_info_default(&lim, &P, &INIT);
+  lim.max_tilt_deg = 12;
+  lim.gamma_max_deg = 12;
+  lim.gamma_step_deg = 4;
+  for (int k = 0; k < 3; k++) { lim.box_min[k] = P.t_bg0[k] - 100; lim.box_max[k] = P.t_bg0[k] + 100; }
+  acal_info_options o;
+  acal_info_options_default(&o);
+  o.max_stations = 40;
+  CHECK(acal_plan_information(&P, &INIT, &lim, &o, &WS, &IW, &PLAN) == ACAL_OK, "plan");
+  CHECK(PLAN.num_stations == 41, "%d stations", (int)PLAN.num_stations);
+  CHECK(PLAN.st[0].kind == ACAL_PLAN_REFERENCE, "station 0 is the reference");
+  for (int j = 1; j < PLAN.num_stations; j++) {
+    const acal_plan_station *s = &PLAN.st[j];
+    for (int k = 0; k < 3; k++) CHECK(s->t_bg[k] >= lim.box_min[k] - 1e-6 && s->t_bg[k] <= lim.box_max[k] + 1e-6, "station %d outside the box", j);
+    acal_real D[9];
+    acal_mat3_tmul(P.R_bg0, s->R_bg, D);
+    CHECK(acal_rot_angle(D) * ACAL_RAD2DEG <= lim.max_tilt_deg + 1e-3, "station %d tilt %.2f deg", j, acal_rot_angle(D) * ACAL_RAD2DEG);
+    acal_station_frame f;
+    acal_station_frame_at(INIT.R_cg, INIT.t_cg, P.R_bg0, P.t_bg0, s->R_bg, s->t_bg, &f);
+    for (int i = 0; i < INIT.num_points; i++) {
+      acal_real u, v;
+      CHECK(acal_project(&INIT.camera, &f, INIT.X[i], &u, &v) == 0, "in front");
+      u += INIT.camera.u0; v += INIT.camera.v0;
+      CHECK(u >= lim.margin_px - 1e-3 && v >= lim.margin_px - 1e-3 && u <= P.width - 1 - lim.margin_px + 1e-3 &&
+            v <= P.height - 1 - lim.margin_px + 1e-3, "station %d point %d at (%.1f, %.1f) outside the margin", j, i, u, v);
+    }
+    for (int q = 1; q < j; q++)
+      CHECK(memcmp(PLAN.st[q].t_bg, s->t_bg, sizeof s->t_bg) || memcmp(PLAN.st[q].R_bg, s->R_bg, sizeof s->R_bg), "stations %d and %d are the same", q, j);
+  }
+  acal_robot_time rt;
+  acal_robot_time_default(&rt);
+  acal_real before = 0;
+  for (int j = 1; j < PLAN.num_stations; j++)
+    before += acal_robot_seconds(&rt, j == 1 ? P.R_bg0 : PLAN.st[j - 1].R_bg, j == 1 ? P.t_bg0 : PLAN.st[j - 1].t_bg, PLAN.st[j].R_bg, PLAN.st[j].t_bg);
+  BACK = PLAN;
+  acal_real after = acal_plan_order(&PLAN, &rt, P.R_bg0, P.t_bg0);
+  printf("    40 picks: robot time %.1f s in the order chosen, %.1f s ordered\n", (double)before, (double)after);
+  CHECK(after > 0 && after <= before + 1e-3, "ordered %.2f s, chosen order %.2f s", (double)after, (double)before);
+  CHECK(after >= 40 * (rt.settle_s + rt.capture_s), "at least settle and capture at each station");
+  for (int j = 1; j < BACK.num_stations; j++) { /* a permutation */
+    int found = 0;
+    for (int q = 1; q < PLAN.num_stations; q++) found += !memcmp(&PLAN.st[q], &BACK.st[j], sizeof BACK.st[j]);
+    CHECK(found == 1, "station %d appears %d times after ordering", j, found);
+  }
+  CHECK(!memcmp(&PLAN.st[0], &BACK.st[0], sizeof BACK.st[0]), "the reference stays station 0");
+  acal_robot_time bad = rt;
+  bad.speed_mm_s = 0;
+  CHECK(acal_plan_order(&PLAN, &bad, P.R_bg0, P.t_bg0) < 0, "a zero speed is refused");
+  acal_info_options_default(&o);
+  o.weight[ACAL_P_FX] = -1;
+  CHECK(acal_plan_information(&P, &INIT, &lim, &o, &WS, &IW, &PLAN) == ACAL_ERR_ARGUMENT, "a negative weight is refused");
+}
+
 int main(int argc, char **argv) {
   static const test_case t[] = {
     {"limits_and_file", test_limits_and_file},
     {"plan_file_errors", test_plan_file_errors},
     {"bad_limits", test_bad_limits},
     {"planning_reduces_sigmas", test_planning_reduces_sigmas},
+    {"information_update", test_information_update},
+    {"information_limits_and_order", test_information_limits_and_order},
   };
-  return run_tests(ACAL_REAL_IS_FLOAT ? "plan-float" : "plan-double", t, 4, argc, argv);
+  return run_tests(ACAL_REAL_IS_FLOAT ? "plan-float" : "plan-double", t, 6, argc, argv);
 }

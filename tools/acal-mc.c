@@ -29,8 +29,17 @@ static const char *usage =
   "  --active             with --identify: run the whole active procedure\n"
   "                       (acal-active: initial motions, plan, identification on\n"
   "                       the final data); --motions is then not used\n"
+  "  --active             alone: the whole active procedure in each run; mean\n"
+  "                       stations and robot time, the final sigmas (rms of the\n"
+  "                       reported ones) and the rms errors of the intrinsics\n"
+  "                       and the hand-eye transform\n"
   "  --levels L           with --active: depth levels of the plan, 1..5\n"
   "                       (default 5)\n"
+  "  --planner P          with --active: optimal (default) | grid (acal-active)\n"
+  "  --steps K            with --active: initial steps an axis (acal-active)\n"
+  "  --max-stations N     with --active: the optimal planner's budget (default 60)\n"
+  "  --target-sigma L     with --active: the optimal planner's targets (acal-active)\n"
+  "  --weights L          with --active: the optimal planner's criterion weights\n"
   "  --planned            instead: the initial calibration of each run (its motion\n"
   "                       set), a plan of about the same size (acal_plan_motions:\n"
   "                       3 levels of 3x3 translations, one 15 deg tilt at 4\n"
@@ -69,6 +78,8 @@ int main(int argc, char **argv) {
   long runs = 100;
   int mode_start = 0;
   int mode_identify = 0, mode_planned = 0, mode_fig5 = 0, tsv = 0, active = 0, levels = 0, gm_sigma = 0;
+  acal_active_config acfg; /* --active's options beyond levels, alpha and gm_sigma */
+  acal_active_config_default(&acfg);
   double alpha = 0.01;
   for (int k = 1; k < argc; k++) {
     const char *a = argv[k], *v = (k + 1 < argc) ? argv[k + 1] : NULL;
@@ -85,6 +96,21 @@ int main(int argc, char **argv) {
     } else if (!strcmp(a, "--identify")) mode_identify = 1;
     else if (!strcmp(a, "--active")) active = 1;
     else if (!strcmp(a, "--levels")) { NEED(); levels = (int)tool_arg_long(prog, a, v, 1, 5); }
+    else if (!strcmp(a, "--planner")) {
+      NEED();
+      if (!strcmp(v, "optimal")) acfg.planner = ACAL_PLANNER_OPTIMAL;
+      else if (!strcmp(v, "grid")) acfg.planner = ACAL_PLANNER_GRID;
+      else { fprintf(stderr, "%s: --planner: '%s' is not optimal or grid\n", prog, v); return 2; }
+    }
+    else if (!strcmp(a, "--steps")) { NEED(); acfg.steps = (int)tool_arg_long(prog, a, v, 1, 8); }
+    else if (!strcmp(a, "--max-stations")) { NEED(); acfg.info.max_stations = (int)tool_arg_long(prog, a, v, 0, ACAL_MAX_STATIONS - 1); }
+    else if (!strcmp(a, "--target-sigma")) { NEED(); if (tool_parse_param_list(prog, a, v, acfg.info.target_sigma)) return 2; }
+    else if (!strcmp(a, "--weights")) {
+      NEED();
+      for (int q = 0; q < ACAL_NUM_GLOBAL; q++) acfg.info.weight[q] = 0;
+      if (tool_parse_param_list(prog, a, v, acfg.info.weight)) return 2;
+      for (int q = 0; q < ACAL_NUM_GLOBAL; q++) acfg.info.weight[q] *= (acal_real)acal_params[q].scale; /* a weight, not a value */
+    }
     else if (!strcmp(a, "--planned")) mode_planned = 1;
     else if (!strcmp(a, "--start")) mode_start = 1;
     else if (!strcmp(a, "--fig5")) mode_fig5 = 1;
@@ -151,21 +177,62 @@ int main(int argc, char **argv) {
     }
     return 0;
   }
+  if (active && !mode_identify) { /* the whole procedure's final sigmas, errors and stations */
+    static acal_active act;
+    double e2[NP] = {0}, sg2[NP] = {0}, st_sum = 0, in_sum = 0, sec_sum = 0;
+    long fail = 0, n_ok = 0;
+    for (long r = 0; r < runs; r++) {
+      c.seed = seed0 + (uint64_t)r;
+      if (sim_generate(&c, &problem, &truth, err, sizeof err)) { fprintf(stderr, "%s: %s\n", prog, err); return 2; }
+      acal_active_config cfg = acfg;
+      cfg.alpha = (acal_real)alpha;
+      cfg.depth_levels = levels;
+      if (gm_sigma) cfg.options.station_robust_sigma = 0;
+      if (sim_run_active(&c, &truth, &act, &cfg, NULL, err, sizeof err)) { fail++; continue; }
+      n_ok++;
+      st_sum += act.initial_stations + act.planned_stations;
+      in_sum += act.initial_stations;
+      sec_sum += (double)act.robot_seconds;
+      for (int k = 0; k < NP; k++) {
+        double e = ((double)acal_param_value(&act.result, k) - (double)acal_param_value(&truth, k)) * acal_params[k].scale;
+        double g = (double)acal_param_sigma(&act.result, k) * acal_params[k].scale;
+        e2[k] += e * e; sg2[k] += g * g;
+      }
+    }
+    const char *pl = acfg.planner == ACAL_PLANNER_GRID ? "grid" : "optimal";
+    double d = n_ok ? (double)n_ok : 1;
+    if (tsv) {
+      printf("active\t%s\t%d\t%g\t%ld\t%ld\t%.2f\t%.2f\t%.1f", pl, (int)c.model, c.noise_px, runs, fail, st_sum / d, in_sum / d, sec_sum / d);
+      for (int k = 0; k < NP; k++) printf("\t%s\t%.5g\t%.5g", acal_params[k].symbol, sqrt(sg2[k] / d), sqrt(e2[k] / d));
+      printf("\n");
+      return 0;
+    }
+    printf("acal-mc --active (%s build, %s planner): M%d data, %d points, %g px, %ld runs, failed %ld; mean stations %.1f (%.1f initial + %.1f planned), robot time %.0f s\n",
+           ACAL_REAL_IS_FLOAT ? "float" : "double", pl, (int)c.model, c.points, c.noise_px, runs, fail, st_sum / d, in_sum / d,
+           (st_sum - in_sum) / d, sec_sum / d);
+    printf("%-6s %12s %12s  %s\n", "param", "rms sigma", "rms err", "unit");
+    for (int k = 0; k < NP; k++) {
+      if (!(acal_params[k].models & (ACAL_MODEL_BIT(ACAL_MODEL_FULL)))) continue;
+      printf("%-6s %12.4g %12.4g  %s\n", acal_params[k].symbol, sqrt(sg2[k] / d), sqrt(e2[k] / d), acal_params[k].unit);
+    }
+    return 0;
+  }
   if (mode_identify) { /* Fig. 4: rate of correct identification */
     long chosen[3] = {0, 0, 0}, fail = 0;
+    double st_sum = 0;
     for (long r = 0; r < runs; r++) {
       c.seed = seed0 + (uint64_t)r;
       if (sim_generate(&c, &problem, &truth, err, sizeof err)) { fprintf(stderr, "%s: %s\n", prog, err); return 2; }
       acal_identification id;
       if (active) { /* the whole procedure: identification on its final (planned) data */
         static acal_active act;
-        acal_active_config cfg;
-        acal_active_config_default(&cfg);
+        acal_active_config cfg = acfg;
         cfg.alpha = (acal_real)alpha;
         cfg.depth_levels = levels;
         if (gm_sigma) cfg.options.station_robust_sigma = 0;
         if (sim_run_active(&c, &truth, &act, &cfg, NULL, err, sizeof err)) { fail++; continue; }
         id = act.id;
+        st_sum += act.initial_stations + act.planned_stations;
       } else if (acal_identify(&problem, &o, (acal_real)alpha, &ws, &res, &id)) { fail++; continue; }
       chosen[id.chosen]++;
     }
@@ -173,6 +240,8 @@ int main(int argc, char **argv) {
     if (tsv) printf("%s\t%d\t%g\t%ld\t%ld\t%ld\t%ld\t%.4f\n", active ? "identify-active" : "identify", (int)c.model, c.noise_px, chosen[0], chosen[1], chosen[2], fail, rate);
     else printf("acal-mc --identify%s: M%d data, %g px, %ld runs: none %ld, radial %ld, radial+tangential %ld, failed %ld; correct %.1f%%\n",
                 active ? " --active" : "", (int)c.model, c.noise_px, runs, chosen[0], chosen[1], chosen[2], fail, 100 * rate);
+    if (active && !tsv && runs > fail)
+      printf("  %s planner: mean stations %.1f\n", acfg.planner == ACAL_PLANNER_GRID ? "grid" : "optimal", st_sum / (double)(runs - fail));
     return 0;
   }
   if (mode_fig5) { /* Fig. 5: 3-D reconstruction, activecal against the modified Tsai method */
