@@ -14,8 +14,8 @@ void acal_active_config_default(acal_active_config *c) {
   c->default_limits = 1;
   c->depth_levels = 0;
   memset(&c->limits, 0, sizeof c->limits);
-  c->step_mm = 15;
-  c->step_deg = 3;
+  c->step_mm = 0;
+  c->step_deg = 0;
   c->steps = 0;
   c->planner = ACAL_PLANNER_OPTIMAL;
   acal_info_options_default(&c->info);
@@ -105,11 +105,14 @@ acal_status acal_active_start(acal_active *a, const acal_active_config *c, const
   if (abi != ACAL_ABI) return ACAL_ERR_ABI_MISMATCH;
   if (c->steps < 0 || (c->planner != ACAL_PLANNER_OPTIMAL && c->planner != ACAL_PLANNER_GRID) ||
       !(c->robot.speed_mm_s > 0) || !(c->robot.speed_deg_s > 0) || !(c->robot.settle_s >= 0) || !(c->robot.capture_s >= 0) ||
-      !acal_isfinite(c->robot.speed_mm_s + c->robot.speed_deg_s + c->robot.settle_s + c->robot.capture_s) || c->depth_levels < 0 || c->depth_levels > 5 || !(c->step_mm > 0) || !(c->step_deg > 0) || !(c->alpha > 0) || !(c->alpha < 1)) return ACAL_ERR_ARGUMENT;
+      !acal_isfinite(c->robot.speed_mm_s + c->robot.speed_deg_s + c->robot.settle_s + c->robot.capture_s) || c->depth_levels < 0 || c->depth_levels > 5 || !(c->step_mm >= 0) || !(c->step_deg >= 0) || !(c->alpha > 0) || !(c->alpha < 1)) return ACAL_ERR_ARGUMENT;
   if ((c->mount != ACAL_MOUNT_EYE_IN_HAND && c->mount != ACAL_MOUNT_EYE_TO_HAND) || !acal_isfinite(c->pivot_mm)) return ACAL_ERR_ARGUMENT;
   a->cfg = *c;
   /* the optimal planner keeps the initial stations, so it needs only a start (docs/planning.md) */
   if (!a->cfg.steps) a->cfg.steps = c->planner == ACAL_PLANNER_GRID ? 4 : 1;
+  /* the initial set reaches +-60 mm and +-12 deg (18 about z) in its steps */
+  if (a->cfg.step_mm == 0) a->cfg.step_mm = 60 / (acal_real)a->cfg.steps;
+  if (a->cfg.step_deg == 0) a->cfg.step_deg = 12 / (acal_real)a->cfg.steps;
   a->status = ACAL_OK;
   a->robot_seconds = 0;
   a->initial_stations = a->planned_stations = 0;

@@ -34,9 +34,12 @@ void acal_plan_limits_info_default(acal_plan_limits *lim, const acal_problem *p,
 }
 
 void acal_info_options_default(acal_info_options *o) {
-  o->max_stations = 60;
+  o->max_stations = 77; /* 90 with the optimal planner's 13 initial stations */
   o->model = -1;
   for (int k = 0; k < ACAL_NUM_GLOBAL; k++) { o->weight[k] = 1; o->target_sigma[k] = 0; }
+  /* the tangential terms decide the identification of M2-like lenses
+   * (docs/planning.md: 96% instead of 90% at 0.46 px in 50 runs) */
+  o->weight[ACAL_P_P1] = o->weight[ACAL_P_P2] = 5;
 }
 
 /* diag of A^-1 for SPD A (n x n, n <= ACAL_NUM_GLOBAL) by Cholesky; -1 if not PD. */

@@ -56,7 +56,7 @@ static void test_full_procedure(void) {
   CHECK(A.id.chosen == ACAL_MODEL_RADIAL, "identified %s", acal_model_name(A.id.chosen));
   CHECK(A.result.model == A.id.chosen, "final model");
   printf("    initial: %d stations, sigma fx %.3f u0 %.3f; planned: %d stations, sigma fx %.3f u0 %.3f; fx error %.3f px\n",
-         1 + 12 * cfg.steps, (double)A.initial.sigma_camera[ACAL_P_FX], (double)A.initial.sigma_camera[ACAL_P_U0],
+         1 + 12 * A.cfg.steps, (double)A.initial.sigma_camera[ACAL_P_FX], (double)A.initial.sigma_camera[ACAL_P_U0],
          (int)A.plan.num_stations, (double)A.result.sigma_camera[ACAL_P_FX], (double)A.result.sigma_camera[ACAL_P_U0],
          (double)(A.result.camera.fx - TRUTH.camera.fx));
   CHECK(A.result.sigma_camera[ACAL_P_FX] * 2 < A.initial.sigma_camera[ACAL_P_FX], "planning improved fx");
@@ -110,7 +110,7 @@ static void test_eye_to_hand(void) {
     if (A.result.sigma_rpy[k] * 57.29578 > rmax) rmax = (double)A.result.sigma_rpy[k] * 57.29578;
   }
   printf("    eye-to-hand: %d + %d stations; camera -> base error %.3f deg %.3f mm, largest sigma %.3f mm %.4f deg\n",
-         1 + 12 * cfg.steps, (int)A.plan.num_stations, acal_rot_angle(D) * 57.29578, sqrt((double)dt), smax, rmax);
+         1 + 12 * A.cfg.steps, (int)A.plan.num_stations, acal_rot_angle(D) * 57.29578, sqrt((double)dt), smax, rmax);
   CHECK(smax <= 0.3 && rmax <= 0.05, "final sigmas %.3f mm %.4f deg above 0.3 mm 0.05 deg", smax, rmax);
   CHECK(acal_rot_angle(D) * 57.29578 < 4 * rmax && sqrt((double)dt) < 4 * 1.8 * smax, "camera -> base far from the truth");
 }
@@ -121,7 +121,50 @@ static int max_level(const acal_plan *plan) {
   return m;
 }
 
-/* cfg.depth_levels sets the plan's levels; the default is the limits' 5 */
+/* The optimal planner (the default): the final calibration has the initial
+ * and the planned stations, the budget is kept, the robot time counts every
+ * station's settle and capture; the grid planner plans 221 stations after 49. */
+static void test_optimal_procedure(void) {
+  sim_config c;
+  sim_config_default(&c);
+  c.seed = 9;
+  c.model = 1;
+  make_truth(&c);
+  acal_active_config cfg;
+  acal_active_config_default(&cfg);
+  CHECK(cfg.planner == ACAL_PLANNER_OPTIMAL, "optimal by default");
+  cfg.info.max_stations = 30;
+  acal_real R0[9], t0[3];
+  sim_base_pose(R0, t0);
+  sim_rng rng;
+  sim_rng_seed(&rng, 9);
+  CHECK(acal_active_start(&A, &cfg, R0, t0, c.width, c.height, ACAL_ABI) == ACAL_OK, "start");
+  CHECK(drive(&A, &c, &rng, 0) == 0 && A.state == ACAL_ACTIVE_DONE, "optimal: %s", acal_strerror(A.status));
+  int used = 0;
+  for (int j = 0; j < A.problem.num_stations; j++) used += A.problem.stations[j].has_pose;
+  printf("    optimal: %d initial + %d planned stations, final calibration on %d, robot %.1f s; sigma fx %.3f u0 %.3f\n",
+         (int)A.initial_stations, (int)A.planned_stations, used, (double)A.robot_seconds,
+         (double)A.result.sigma_camera[ACAL_P_FX], (double)A.result.sigma_camera[ACAL_P_U0]);
+  CHECK(A.initial_stations == 1 + 12 * A.cfg.steps && A.planned_stations == 30 && A.plan.num_stations == 31,
+        "%d initial, %d planned", (int)A.initial_stations, (int)A.planned_stations);
+  CHECK(used == A.initial_stations + A.planned_stations, "the final calibration uses both sequences: %d stations", used);
+  CHECK(A.robot_seconds >= (A.initial_stations + A.planned_stations) * (cfg.robot.settle_s + cfg.robot.capture_s),
+        "robot time %.1f s", (double)A.robot_seconds);
+  CHECK(A.result.sigma_camera[ACAL_P_FX] * 5 < A.initial.sigma_camera[ACAL_P_FX], "planning improved fx");
+  acal_active_config bad = cfg;
+  bad.planner = 2;
+  CHECK(acal_active_start(&A, &bad, R0, t0, c.width, c.height, ACAL_ABI) == ACAL_ERR_ARGUMENT, "planner 2 refused");
+  bad = cfg;
+  bad.robot.speed_deg_s = 0;
+  CHECK(acal_active_start(&A, &bad, R0, t0, c.width, c.height, ACAL_ABI) == ACAL_ERR_ARGUMENT, "zero rotation speed refused");
+  cfg.planner = ACAL_PLANNER_GRID;
+  sim_rng_seed(&rng, 9);
+  CHECK(acal_active_start(&A, &cfg, R0, t0, c.width, c.height, ACAL_ABI) == ACAL_OK, "start grid");
+  CHECK(drive(&A, &c, &rng, 0) == 0 && A.state == ACAL_ACTIVE_DONE, "grid: %s", acal_strerror(A.status));
+  CHECK(A.initial_stations == 49 && A.planned_stations == 221, "grid: %d + %d stations", (int)A.initial_stations, (int)A.planned_stations);
+}
+
+/* cfg.depth_levels sets the grid plan's levels; the default is the limits' 5 */
 static void test_plan_levels(void) {
   sim_config c;
   sim_config_default(&c);
@@ -129,6 +172,7 @@ static void test_plan_levels(void) {
   make_truth(&c);
   acal_active_config cfg;
   acal_active_config_default(&cfg);
+  cfg.planner = ACAL_PLANNER_GRID;
   acal_real R0[9], t0[3];
   sim_base_pose(R0, t0);
   int stations[2] = {0, 0};
@@ -338,10 +382,11 @@ int main(int argc, char **argv) {
   static const test_case t[] = {
     {"full_procedure", test_full_procedure},
     {"plan_levels", test_plan_levels},
+    {"optimal_procedure", test_optimal_procedure},
     {"one_frame_per_station", test_one_frame_per_station},
     {"prediction_near_camera_plane", test_prediction_near_camera_plane},
     {"misuse_and_faults", test_misuse_and_faults},
     {"eye_to_hand", test_eye_to_hand},
   };
-  return run_tests(ACAL_REAL_IS_FLOAT ? "active-float" : "active-double", t, 6, argc, argv);
+  return run_tests(ACAL_REAL_IS_FLOAT ? "active-float" : "active-double", t, 7, argc, argv);
 }

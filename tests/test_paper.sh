@@ -17,14 +17,14 @@ done
 line=$(build/bin/acal-mc --runs 30 --motions large --distortion M1 --noise 0.5 --fig5 --tsv)
 if echo "$line" | awk '{exit !($3 < $5 && $4 < $6)}'; then echo "PASS paper/fig5-activecal-beats-tsai-at-0.5px: $line" | tr '\t' ' ';
 else echo "FAIL paper/fig5-activecal-beats-tsai-at-0.5px: $line" | tr '\t' ' '; fi
-# identification after the active procedure, where the noise is 20% of the
+# identification after the active procedure (the grid planner), where the noise is 20% of the
 # distortion (M1 6.6 px radial, M2 2.3 px tangential), 100 runs; 1000 runs give
 # 98.0% (M1) and 98.5% (M2), so 93% fails only for a real loss of power (the
 # 3-level plan of before gives 85% for M2).  M0 at 0.05 px: robot noise
 # dominates, where the F-test gives 85% and the station-clustered test 97%.
 for bdn in "build M1 1.3" "build M2 0.46" "build-float M2 0.46" "build M0 0.05"; do
   set -- $bdn
-  line=$($1/bin/acal-mc --runs 100 --distortion $2 --noise $3 --identify --active --tsv)
+  line=$($1/bin/acal-mc --runs 100 --distortion $2 --noise $3 --identify --active --planner grid --tsv)
   if echo "$line" | awk '{exit !($8 >= 0.93)}'; then echo "PASS paper/identify-active-$1-$2-$3px: $line" | tr '\t' ' ';
   else echo "FAIL paper/identify-active-$1-$2-$3px (want >= 93% of 100): $line" | tr '\t' ' '; fi
 done

@@ -25,17 +25,17 @@ echo "paper: Fig. 4 through the active procedure ($runs runs per point)" >&2
 set -- "M0 0.05" "M0 0.1" "M0 0.5" "M0 1.0" "M1 0.1" "M1 0.25" "M1 0.5" "M1 1.0" "M1 1.3" "M2 0.1" "M2 0.25" "M2 0.35" "M2 0.46"
 for dn in "$@"; do
   set -- $dn
-  "$bin/acal-mc" --runs "$runs" --distortion "$1" --noise "$2" --identify --active --tsv >> "$work/results.tsv"
+  "$bin/acal-mc" --runs "$runs" --distortion "$1" --noise "$2" --identify --active --planner grid --tsv >> "$work/results.tsv"
 done
 echo "paper: the same with the paper's F-test ($runs runs per point)" >&2
 for dn in "M0 0.05" "M0 0.1" "M0 0.5" "M1 0.1" "M1 0.25" "M1 1.3" "M2 0.35" "M2 0.46"; do
   set -- $dn
-  "$bin/acal-mc" --runs "$runs" --distortion "$1" --noise "$2" --identify --active --gm-sigma --tsv | sed 's/^identify-active/identify-active-gm/' >> "$work/results.tsv"
+  "$bin/acal-mc" --runs "$runs" --distortion "$1" --noise "$2" --identify --active --planner grid --gm-sigma --tsv | sed 's/^identify-active/identify-active-gm/' >> "$work/results.tsv"
 done
 echo "paper: the same with fewer plan levels ($runs runs per point)" >&2
 for l in 3 4; do
   for n in 0.4 0.46; do
-    "$bin/acal-mc" --runs "$runs" --distortion M2 --noise "$n" --identify --active --levels "$l" --tsv | sed "s/^identify-active/identify-active-L$l/" >> "$work/results.tsv"
+    "$bin/acal-mc" --runs "$runs" --distortion M2 --noise "$n" --identify --active --planner grid --levels "$l" --tsv | sed "s/^identify-active/identify-active-L$l/" >> "$work/results.tsv"
   done
 done
 echo "paper: Fig. 5 ($runs runs per point)" >&2

@@ -58,14 +58,15 @@ acal_status acal_plan_motions(const acal_problem *p, const acal_result *initial,
 void acal_plan_limits_info_default(acal_plan_limits *lim, const acal_problem *p, const acal_result *current);
 
 typedef struct acal_info_options {
-  int32_t max_stations;       /* stations to plan at most (station 0 not counted); default 60 */
+  int32_t max_stations;       /* stations to plan at most (station 0 not counted); default 77 */
   /* acal_model whose globals the information is of; -1 (default): the
    * fullest model of the current lens (ACAL_MODEL_FULL for the paper's),
    * so that the plan also informs the model identification */
   int32_t model;
   /* The A-criterion sum_k weight[k] (sigma_k / sigma_now_k)^2 over the
    * globals, each sigma relative to the current calibration's (scale-free
-   * units); default 1 for every global of model.  0 leaves a global out. */
+   * units); default 1, and 5 for p1 and p2 (the identification of the
+   * tangential terms needs them).  0 leaves a global out. */
   acal_real weight[ACAL_NUM_GLOBAL];
   /* > 0: stop once every such predicted Gauss-Markov sigma is at most this,
    * in the library's units (px, rad, mm; ACAL_P_* order); default 0 (none) */
