@@ -110,9 +110,12 @@ acal_status acal_active_start(acal_active *a, const acal_active_config *c, const
   a->cfg = *c;
   /* the optimal planner keeps the initial stations, so it needs only a start (docs/planning.md) */
   if (!a->cfg.steps) a->cfg.steps = c->planner == ACAL_PLANNER_GRID ? 4 : 1;
-  /* the initial set reaches +-60 mm and +-12 deg (18 about z) in its steps */
-  if (a->cfg.step_mm == 0) a->cfg.step_mm = 60 / (acal_real)a->cfg.steps;
-  if (a->cfg.step_deg == 0) a->cfg.step_deg = 12 / (acal_real)a->cfg.steps;
+  /* the initial set reaches +-60 mm and +-12 deg (18 about z) in its steps
+   * for the grid planner, +-30 mm and +-6 deg for the optimal one: a tracker
+   * follows the points over such a first step (tests/test_active.c) */
+  acal_real reach = c->planner == ACAL_PLANNER_GRID ? 2 : 1;
+  if (a->cfg.step_mm == 0) a->cfg.step_mm = 30 * reach / (acal_real)a->cfg.steps;
+  if (a->cfg.step_deg == 0) a->cfg.step_deg = 6 * reach / (acal_real)a->cfg.steps;
   a->status = ACAL_OK;
   a->robot_seconds = 0;
   a->initial_stations = a->planned_stations = 0;

@@ -35,6 +35,7 @@ void acal_plan_limits_default(acal_plan_limits *lim, const acal_problem *p, cons
   lim->gamma_max_deg = 15;
   lim->gamma_step_deg = 5;
   lim->alpha_step_deg = 45;
+  lim->tilt_corners = 0;
   if (p->mount == ACAL_MOUNT_EYE_TO_HAND) {
     /* a fixed camera far from small points: turning the gripper about them
      * is cheap and is what fixes camera -> base (docs/planning.md) */
@@ -107,9 +108,11 @@ static acal_status add_camera(planner *pl, const acal_real Rbc[9], const acal_re
 }
 
 /* The camera turned from station 0's orientation by angle about axis (camera
- * coordinates), at distance d from the centroid and looking at it. */
-static acal_status add_rotated(planner *pl, const acal_real axis[3], acal_real angle, acal_real d, int level) {
-  acal_real ab[3], Rr[9], Rbc[9], tbc[3], zd[3] = {0, 0, d};
+ * coordinates), with the centroid at (x, y, d) in its frame ((0, 0, d):
+ * looking at it). */
+static acal_status add_rotated_at(planner *pl, const acal_real axis[3], acal_real angle, acal_real x, acal_real y,
+                                  acal_real d, int level) {
+  acal_real ab[3], Rr[9], Rbc[9], tbc[3], zd[3] = {x, y, d};
   acal_mat3_vec(pl->Rbc0, axis, ab);
   for (int k = 0; k < 3; k++) ab[k] *= angle;
   acal_rot_from_axis_angle(ab, Rr);
@@ -117,6 +120,10 @@ static acal_status add_rotated(planner *pl, const acal_real axis[3], acal_real a
   acal_mat3_vec(Rbc, zd, tbc);
   for (int k = 0; k < 3; k++) tbc[k] = pl->Cb[k] - tbc[k];
   return add_camera(pl, Rbc, tbc, ACAL_PLAN_ROTATION, level);
+}
+
+static acal_status add_rotated(planner *pl, const acal_real axis[3], acal_real angle, acal_real d, int level) {
+  return add_rotated_at(pl, axis, angle, 0, 0, d, level);
 }
 
 /* The limits' grid size g and tilt and azimuth counts, or why they are refused. */
@@ -204,6 +211,12 @@ acal_status acal_plan_candidates(const acal_problem *p, const acal_result *r, co
         acal_real axis[3] = {R_COS(alp), R_SIN(alp), 0};
         acal_status st = add_rotated(&pl, axis, gam, d, l);
         if (st) return st;
+        if (!lim->tilt_corners) continue;
+        if (!(xlo <= xhi && ylo <= yhi)) { *skipped += 4; continue; }
+        for (int q = 0; q < 4; q++) { /* the corners of the translations' range */
+          st = add_rotated_at(&pl, axis, gam, (q & 1) ? xhi : xlo, (q & 2) ? yhi : ylo, d, l);
+          if (st) return st;
+        }
       }
     /* rolls about the line of sight through the centroid: the rotations
      * above all have axes in the image plane, and a roll is what makes the

@@ -30,7 +30,8 @@ void acal_plan_limits_info_default(acal_plan_limits *lim, const acal_problem *p,
    * information: a finer grid reaches closer to the corners' margin */
   lim->grid = 7;
   lim->gamma_max_deg = lim->max_tilt_deg;
-  lim->gamma_step_deg = 5;
+  lim->gamma_step_deg = lim->max_tilt_deg / 2;
+  lim->tilt_corners = 1;
 }
 
 void acal_info_options_default(acal_info_options *o) {

@@ -51,8 +51,8 @@ typedef struct acal_active_config {
    * +-k step_mm and rotations about them of +-k step_deg, k = 1..steps
    * (z rotations 1.5x).  steps 0 (default): the planner's, 1 (13 stations)
    * for the optimal planner, 4 (49) for the grid; step_mm, step_deg 0
-   * (default): 60 / steps mm and 12 / steps deg, so that the set reaches
-   * +-60 mm and +-12 deg (15 mm and 3 deg steps for the grid's 4) */
+   * (default): the set reaches +-30 mm and +-6 deg for the optimal planner,
+   * +-60 mm and +-12 deg for the grid (15 mm and 3 deg steps of its 4) */
   acal_real step_mm, step_deg;
   int steps;
   int32_t planner;        /* acal_planner; default ACAL_PLANNER_OPTIMAL */

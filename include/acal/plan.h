@@ -18,6 +18,10 @@ typedef struct acal_plan_limits {
   int min_points_per_level;         /* default 25 (Sec. IV-A-5) */
   acal_real gamma_max_deg, gamma_step_deg; /* rotation tilt about the centroid: 15, 5 */
   acal_real alpha_step_deg;         /* azimuth step: 45 */
+  /* 1: every tilt also with the centroid at the four corners of the
+   * translations' range (points across the image while the camera is
+   * rotated); default 0, the information planner's default 1 */
+  int32_t tilt_corners;
 } acal_plan_limits;
 
 enum { ACAL_PLAN_REFERENCE = 0, ACAL_PLAN_TRANSLATION = 1, ACAL_PLAN_ROTATION = 2 };
