@@ -36,6 +36,7 @@ void acal_plan_limits_default(acal_plan_limits *lim, const acal_problem *p, cons
   lim->gamma_step_deg = 5;
   lim->alpha_step_deg = 45;
   lim->tilt_corners = 0;
+  lim->min_separation_px = 0;
   if (p->mount == ACAL_MOUNT_EYE_TO_HAND) {
     /* a fixed camera far from small points: turning the gripper about them
      * is cheap and is what fixes camera -> base (docs/planning.md) */
@@ -64,19 +65,33 @@ static void point_base(const planner *pl, int i, acal_real Pb[3]) {
   for (int k = 0; k < 3; k++) Pb[k] += pl->tbc0[k];
 }
 
+/* The ideal image of point i for a camera at (R, t); 0 if behind it. */
+static int image_of(const planner *pl, int i, const acal_real Rbc[9], const acal_real tbc[3], acal_real *u, acal_real *v) {
+  const acal_camera *c = &pl->r->camera;
+  acal_real Pb[3], d[3], q[3];
+  point_base(pl, i, Pb);
+  for (int k = 0; k < 3; k++) d[k] = Pb[k] - tbc[k];
+  acal_mat3_tvec(Rbc, d, q);
+  if (!(q[2] > 0)) return 0;
+  *u = c->u0 + c->fx * q[0] / q[2];
+  *v = c->v0 + c->fy * q[1] / q[2];
+  return 1;
+}
+
 /* Are all points in front of and inside the image (with the margin) for a
  * camera at (R, t)?  Ideal projection: the distortion is small at the margin. */
 static int in_view(const planner *pl, const acal_real Rbc[9], const acal_real tbc[3]) {
-  const acal_camera *c = &pl->r->camera;
   acal_real m = pl->lim->margin_px, w = (acal_real)pl->p->width - 1, h = (acal_real)pl->p->height - 1;
+  const acal_real sep2 = pl->lim->min_separation_px * pl->lim->min_separation_px;
   for (int i = 0; i < pl->r->num_points; i++) {
-    acal_real Pb[3], d[3], q[3];
-    point_base(pl, i, Pb);
-    for (int k = 0; k < 3; k++) d[k] = Pb[k] - tbc[k];
-    acal_mat3_tvec(Rbc, d, q);
-    if (!(q[2] > 0)) return 0;
-    acal_real u = c->u0 + c->fx * q[0] / q[2], v = c->v0 + c->fy * q[1] / q[2];
+    acal_real u, v;
+    if (!image_of(pl, i, Rbc, tbc, &u, &v)) return 0;
     if (u < m || v < m || u > w - m || v > h - m) return 0;
+    for (int k = 0; k < i && sep2 > 0; k++) {
+      acal_real uk, vk;
+      image_of(pl, k, Rbc, tbc, &uk, &vk);
+      if ((u - uk) * (u - uk) + (v - vk) * (v - vk) < sep2) return 0;
+    }
   }
   return 1;
 }

@@ -32,6 +32,20 @@ void acal_plan_limits_info_default(acal_plan_limits *lim, const acal_problem *p,
   lim->gamma_max_deg = lim->max_tilt_deg;
   lim->gamma_step_deg = lim->max_tilt_deg / 2;
   lim->tilt_corners = 1;
+  /* tilted views at the corners can bring two points' images together:
+   * keep them 30 px apart, or half their closest spacing at station 0
+   * where the constellation is small in the image */
+  acal_real sep = 60;
+  const acal_camera *c = &current->camera;
+  for (int i = 0; i < current->num_points; i++)
+    for (int k = 0; k < i; k++) {
+      const acal_real *a = current->X[i], *b = current->X[k];
+      if (!(a[2] > 0) || !(b[2] > 0)) continue;
+      acal_real du = c->fx * (a[0] / a[2] - b[0] / b[2]), dv = c->fy * (a[1] / a[2] - b[1] / b[2]);
+      acal_real d = R_SQRT(du * du + dv * dv);
+      if (d < sep) sep = d;
+    }
+  lim->min_separation_px = sep / 2;
 }
 
 void acal_info_options_default(acal_info_options *o) {

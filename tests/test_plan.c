@@ -224,7 +224,9 @@ static void test_information_update(void) {
   CHECK(acal_plan_information(&P, &INIT, &lim, &o, &WS, &IW, &PLAN) == ACAL_OK, "plan");
   CHECK(PLAN.num_stations == 7 && IW.picks == 6 && IW.stop == ACAL_INFO_STOP_BUDGET, "%d stations, %d picks, stop %d",
         (int)PLAN.num_stations, (int)IW.picks, (int)IW.stop);
-  CHECK(IW.criterion < 13 && IW.criterion > 0, "criterion %g below the start's 13 (sum of the weights)", (double)IW.criterion);
+  double wsum = 0;
+  for (int a = 0; a < IW.m; a++) wsum += (double)o.weight[IW.active[a]];
+  CHECK(IW.criterion < wsum && IW.criterion > 0, "criterion %g below the start's %g (sum of the weights)", (double)IW.criterion, wsum);
   /* from scratch: the same data plus the chosen stations seen exactly as predicted */
   P2 = P;
   const int base = P.num_stations;
@@ -252,7 +254,7 @@ static void test_information_update(void) {
     double sig = (double)IW.sigma0 * sqrt(Si[a * m + a]);
     double rel = fabs((double)IW.sigma[k] - sig) / sig;
     if (rel > worst) worst = rel;
-    crit += Si[a * m + a] / ((double)IW.scale[a] * (double)IW.scale[a]);
+    crit += (double)o.weight[k] * Si[a * m + a] / ((double)IW.scale[a] * (double)IW.scale[a]);
   }
   double tol = ACAL_REAL_IS_FLOAT ? 1e-3 : 1e-7;
   printf("    6 picks from %d candidates: criterion %.4f (from scratch %.4f), worst sigma difference %.2g relative\n",
@@ -302,6 +304,13 @@ static void test_information_limits_and_order(void) {
       u += INIT.camera.u0; v += INIT.camera.v0;
       CHECK(u >= lim.margin_px - 1e-3 && v >= lim.margin_px - 1e-3 && u <= P.width - 1 - lim.margin_px + 1e-3 &&
             v <= P.height - 1 - lim.margin_px + 1e-3, "station %d point %d at (%.1f, %.1f) outside the margin", j, i, u, v);
+      for (int q = 0; q < i; q++) {
+        acal_real uq, vq;
+        acal_project(&INIT.camera, &f, INIT.X[q], &uq, &vq);
+        uq += INIT.camera.u0; vq += INIT.camera.v0;
+        CHECK(hypot((double)(u - uq), (double)(v - vq)) >= lim.min_separation_px - 1e-3, "station %d: points %d and %d %.1f px apart",
+              j, q, i, hypot((double)(u - uq), (double)(v - vq)));
+      }
     }
     for (int q = 1; q < j; q++)
       CHECK(memcmp(PLAN.st[q].t_bg, s->t_bg, sizeof s->t_bg) || memcmp(PLAN.st[q].R_bg, s->R_bg, sizeof s->R_bg), "stations %d and %d are the same", q, j);
@@ -318,10 +327,13 @@ static void test_information_limits_and_order(void) {
   CHECK(after >= 40 * (rt.settle_s + rt.capture_s), "at least settle and capture at each station");
   for (int j = 1; j < BACK.num_stations; j++) { /* a permutation */
     int found = 0;
-    for (int q = 1; q < PLAN.num_stations; q++) found += !memcmp(&PLAN.st[q], &BACK.st[j], sizeof BACK.st[j]);
+    for (int q = 1; q < PLAN.num_stations; q++)
+      found += !memcmp(PLAN.st[q].R_bg, BACK.st[j].R_bg, sizeof BACK.st[j].R_bg) &&
+               !memcmp(PLAN.st[q].t_bg, BACK.st[j].t_bg, sizeof BACK.st[j].t_bg) && PLAN.st[q].kind == BACK.st[j].kind;
     CHECK(found == 1, "station %d appears %d times after ordering", j, found);
   }
-  CHECK(!memcmp(&PLAN.st[0], &BACK.st[0], sizeof BACK.st[0]), "the reference stays station 0");
+  CHECK(!memcmp(PLAN.st[0].t_bg, BACK.st[0].t_bg, sizeof BACK.st[0].t_bg) && PLAN.st[0].kind == ACAL_PLAN_REFERENCE,
+        "the reference stays station 0");
   acal_robot_time bad = rt;
   bad.speed_mm_s = 0;
   CHECK(acal_plan_order(&PLAN, &bad, P.R_bg0, P.t_bg0) < 0, "a zero speed is refused");

@@ -22,6 +22,11 @@ typedef struct acal_plan_limits {
    * translations' range (points across the image while the camera is
    * rotated); default 0, the information planner's default 1 */
   int32_t tilt_corners;
+  /* every two points at least this far apart in the image (ideal
+   * projection), so that a tracker sees separate blobs; default 0 (no
+   * test), the information planner's default 30, or half the closest
+   * spacing at station 0 if less */
+  acal_real min_separation_px;
 } acal_plan_limits;
 
 enum { ACAL_PLAN_REFERENCE = 0, ACAL_PLAN_TRANSLATION = 1, ACAL_PLAN_ROTATION = 2 };
