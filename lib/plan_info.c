@@ -104,6 +104,7 @@ typedef struct {
   const acal_info_options *o;
   acal_workspace *ws;
   acal_info_work *w;
+  acal_camera_consts cq;       /* of cur's camera, for the residuals */
   int32_t index;               /* of the candidate being visited */
   int32_t best;                /* -1: none yet */
   acal_real best_J, best_diag[ACAL_NUM_GLOBAL];
@@ -126,7 +127,7 @@ static int station_info(const info_ctx *c, const acal_plan_station *s, acal_real
     if (!b->nobs) continue; /* not determined now: no information through it */
     acal_real u, v, res[2], Jg[2 * ACAL_NUM_GLOBAL], Jx[6], Ja[2 * ACAL_NUM_GLOBAL], Wm[2 * ACAL_NUM_GLOBAL];
     if (acal_project_pixel(&r->camera, &f, r->X[i], &u, &v)) return -1;
-    if (acal_residual(&r->camera, &f, r->X[i], u, v, res, Jg, Jx)) return -1;
+    if (acal_residual_consts(&r->camera, &c->cq, &f, r->X[i], u, v, res, Jg, Jx)) return -1;
     const acal_real *T = c->w->T[i];
     for (int a = 0; a < m; a++) {
       int k = c->w->active[a];
@@ -253,7 +254,10 @@ acal_status acal_plan_information(const acal_problem *p, const acal_result *cur,
   for (int a = 0; a < m; a++)
     for (int d = 0; d < m; d++) w->S[a * m + d] = ws->S[a * m + d] * w->scale[a] * w->scale[d];
   update_T(p, ws, w);
-  info_ctx c = {p, cur, o, ws, w, 0, -1, 0, {0}, {{0}, {0}, 0, 0}};
+  info_ctx c;
+  memset(&c, 0, sizeof c);
+  c.p = p; c.r = cur; c.o = o; c.ws = ws; c.w = w; c.best = -1;
+  acal_camera_consts_make(&cur->camera, &c.cq);
   if (criterion(&c, w->S, &w->criterion, diag)) return ACAL_ERR_SINGULAR;
   predicted_sigmas(&c, diag);
   acal_plan_begin(p, plan);

@@ -60,7 +60,13 @@ for cfg in m4f-float-O2 m7-double-O2; do
   stk=$(grep -o '"stack_bytes": [0-9]*' "$fw/$cfg.json" | grep -o '[0-9]*$')
   ram=$(grep -o '"static_bytes": [0-9]*' "$fw/$cfg.json" | grep -o '[0-9]*$')
   echo "     $cfg: one calibration = $ins instructions (about $(echo "$ins" | awk '{printf "%.0f", $1 / 400e3}') ms at 400 MHz, one instruction a cycle); stack high-water $stk bytes; static RAM $ram bytes"
+  pin=$(grep -o '"plan_station_instructions": [0-9]*' "$fw/$cfg.json" | grep -o '[0-9]*$')
+  pca=$(grep -o '"plan_candidates": [0-9]*' "$fw/$cfg.json" | grep -o '[0-9]*$')
   case $cfg in m4f*)
+    # docs/planning.md: planning a station within 50 ms at 400 MHz, one instruction a cycle
+    if grep -q '"plan_status": "success"' "$fw/$cfg.json" && [ -n "$pin" ] && [ "$pin" -le 20000000 ]; then
+      echo "PASS firmware/plan-station-cost: one next-best station from $pca candidates, 8 points = $pin instructions <= 20 000 000 (50 ms at 400 MHz)"
+    else echo "FAIL firmware/plan-station-cost: '$pin' instructions ($(grep -o '"plan_status": "[^"]*"' "$fw/$cfg.json")), want <= 20 000 000"; status=1; fi
     if [ "$stk" -gt 4096 ]; then echo "FAIL firmware/stack-budget: $stk > 4096 bytes"; status=1;
     else echo "PASS firmware/stack-budget: $stk <= 4096 bytes (M4F float)"; fi;;
   esac

@@ -64,6 +64,20 @@ int main(void) {
   o.model = SESSION_MODEL;
   if (st == ACAL_OK) st = acal_calibrate(&problem, &o, &workspace, &result);
   uint64_t t2 = ticks();
+  /* one next-best station from this calibration (acal_plan_information):
+   * its setup (the normal equations at the calibration) and one greedy step */
+  static acal_plan plan;
+  static acal_info_work info;
+  acal_status pst = ACAL_ERR_STATE;
+  if (st == ACAL_OK) {
+    acal_plan_limits lim;
+    acal_info_options io;
+    acal_plan_limits_info_default(&lim, &problem, &result);
+    acal_info_options_default(&io);
+    io.max_stations = 1;
+    pst = acal_plan_information(&problem, &result, &lim, &io, &workspace, &info, &plan);
+  }
+  uint64_t t3 = ticks();
   SYST_CSR = 0;
   uint32_t *p = &_stack_bottom;
   while (p < painted_top && *p == PAINT) p++;
@@ -98,7 +112,10 @@ int main(void) {
   printf("  \"firmware\": {\"parse_instructions\": %lu, \"calibrate_instructions\": %lu, \"stack_bytes\": %u,\n",
          (unsigned long)((t1 - t0) * 40), (unsigned long)((t2 - t1) * 40), stack_used);
   printf("    \"check_loop_instructions\": 2000000, \"check_loop_ticks\": %lu,\n", (unsigned long)loop_ticks);
+  printf("    \"plan_station_instructions\": %lu, \"plan_candidates\": %d, \"plan_status\": \"%s\",\n",
+         (unsigned long)((t3 - t2) * 40), (int)info.candidates, acal_strerror(pst));
   printf("    \"static_bytes\": %u, \"real\": \"%s\"}\n}\n",
-         (unsigned)(sizeof problem + sizeof workspace + sizeof result), ACAL_REAL_IS_FLOAT ? "float" : "double");
+         (unsigned)(sizeof problem + sizeof workspace + sizeof result + sizeof plan + sizeof info),
+         ACAL_REAL_IS_FLOAT ? "float" : "double");
   return 0;
 }
