@@ -131,6 +131,19 @@ t active-runs 0 "$bin/acal-active" --distortion M1 --seed 3 -o "$tmp/active.json
 has active-final "$tmp/out" "^final"
 has active-identified "$tmp/out" "-> radial"
 has active-json "$tmp/active.json" '"identification"'
+has active-procedure "$tmp/active.json" '"procedure": {"planner": "optimal", "initial_stations": 13, "planned_stations": 77'
+has active-robot-time "$tmp/out" "^procedure: optimal planner, 13 initial + 77 planned stations, robot time"
+t active-grid 0 "$bin/acal-active" --planner grid --distortion M1 --seed 3 -o "$tmp/active-grid.json"
+has active-grid-procedure "$tmp/active-grid.json" '"procedure": {"planner": "grid", "initial_stations": 49, "planned_stations": 221'
+t active-budget 0 "$bin/acal-active" --distortion M1 --seed 3 --max-stations 20 --speed-mm-s 50 --settle-s 2
+has active-budget-stations "$tmp/out" "13 initial + 20 planned stations"
+t active-target 0 "$bin/acal-active" --distortion M1 --seed 3 --target-sigma fx=2,u0=2
+has active-target-stops "$tmp/out" "^procedure: optimal planner, 13 initial + [0-9] planned"
+t active-bad-planner 2 "$bin/acal-active" --planner best
+has active-bad-planner-msg "$tmp/err" "not optimal or grid"
+t active-bad-target 2 "$bin/acal-active" --target-sigma focal=1
+has active-bad-target-msg "$tmp/err" "unknown parameter 'focal'"
+t active-bad-speed 2 "$bin/acal-active" --speed-deg-s 0
 # frames: render, track, bad frames
 t render-help 0 "$bin/acal-render" --help
 t render-needs-dir 2 "$bin/acal-render"
