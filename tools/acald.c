@@ -201,7 +201,9 @@ static int write_result_atomically(const char *path) {
   snprintf(tmp, sizeof tmp, "%s.tmp.%d", path, (int)getpid());
   FILE *f = fopen(tmp, "w");
   if (!f) { fprintf(stderr, "acald: %s: %s\n", tmp, strerror(errno)); return -1; }
-  tool_write_result_json(f, &act.result, &act.problem, &act.ws, &act.id, 1);
+  tool_procedure proc = {act.cfg.planner == ACAL_PLANNER_GRID ? "grid" : "optimal", (int)act.initial_stations,
+                         (int)act.planned_stations, (double)act.robot_seconds};
+  tool_write_result_json_procedure(f, &act.result, &act.problem, &act.ws, &act.id, 1, &proc);
   int bad = fflush(f) != 0 || ferror(f);
   bad |= fsync(fileno(f)) != 0;
   bad |= fclose(f) != 0;
@@ -245,6 +247,8 @@ static void publish(void) {
   if (wrote) { finish(ACAL_CAN_FAILED, ACAL_ERR_DEVICE); return; }
   gpio_set(G_OK, 1);
   finish(ACAL_CAN_DONE, ACAL_OK);
+  fprintf(stderr, "acald: robot time %.0f s (%d initial + %d planned stations)\n", (double)act.robot_seconds,
+          (int)act.initial_stations, (int)act.planned_stations);
   fprintf(stderr, "acald: calibrated (%s, %d stations, rms %.3f px): fx %.2f fy %.2f u0 %.2f v0 %.2f %s %.2f %.2f %.2f mm -> %s\n",
           acal_model_name(r->model), act.problem.num_stations, (double)r->summary.rms_px, (double)r->camera.fx, (double)r->camera.fy,
           (double)r->camera.u0, (double)r->camera.v0, c.mount ? "camera -> base t" : "t_cg", (double)r->t_cg[0], (double)r->t_cg[1], (double)r->t_cg[2], opt.result);
