@@ -57,12 +57,18 @@ void acal_info_options_default(acal_info_options *o) {
   o->weight[ACAL_P_P1] = o->weight[ACAL_P_P2] = 5;
 }
 
-/* diag of A^-1 for SPD A (n x n, n <= ACAL_NUM_GLOBAL) by Cholesky; -1 if not PD. */
+/* diag of A^-1 for SPD A (n x n, n <= ACAL_NUM_GLOBAL) by Cholesky of A
+ * scaled to unit diagonal (the globals' units differ by orders of magnitude,
+ * which single precision does not survive); -1 if not PD. */
 static int spd_inverse_diag(int n, const acal_real *A, acal_real *diag) {
-  acal_real L[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL], col[ACAL_NUM_GLOBAL];
+  acal_real L[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL], col[ACAL_NUM_GLOBAL], sc[ACAL_NUM_GLOBAL];
+  for (int i = 0; i < n; i++) {
+    if (!(A[i * n + i] > 0)) return -1;
+    sc[i] = 1 / R_SQRT(A[i * n + i]);
+  }
   for (int i = 0; i < n; i++)
     for (int j = 0; j <= i; j++) {
-      acal_real s = A[i * n + j];
+      acal_real s = A[i * n + j] * sc[i] * sc[j];
       for (int k = 0; k < j; k++) s -= L[i * n + k] * L[j * n + k];
       if (i == j) {
         if (!(s > 0)) return -1;
@@ -80,7 +86,7 @@ static int spd_inverse_diag(int n, const acal_real *A, acal_real *diag) {
       col[i] = s / L[i * n + i];
       d += col[i] * col[i];
     }
-    diag[k] = d;
+    diag[k] = d * sc[k] * sc[k];
   }
   return 0;
 }
@@ -234,11 +240,18 @@ acal_status acal_plan_information(const acal_problem *p, const acal_result *cur,
   acal_model model = o->model >= 0 ? (acal_model)o->model
                                    : acal_model_lens(cur->model) == ACAL_LENS_OPENCV ? ACAL_MODEL_CV_K3 : ACAL_MODEL_FULL;
   if (!acal_model_name(model) || acal_model_lens(model) != (acal_lens)cur->camera.lens) return ACAL_ERR_ARGUMENT;
-  /* the blocks of (15) at the current calibration, for the model planned for */
-  acal_workspace_set_model(ws, model);
+  /* the blocks of (15) at the current calibration, for the model planned
+   * for; if the data so far do not determine it (the fullest model from a
+   * short initial set, in single precision), for the current calibration's */
   acal_real cost, rhs[ACAL_NUM_GLOBAL], diag[ACAL_NUM_GLOBAL];
-  acal_status st = acal_normal_equations(p, cur, ws, &cost);
-  if (!st) st = acal_refine_reduce(p, ws, 0, rhs);
+  acal_status st = ACAL_OK;
+  for (int attempt = 0; attempt < 2; attempt++) {
+    acal_workspace_set_model(ws, attempt ? cur->model : model);
+    st = acal_normal_equations(p, cur, ws, &cost);
+    if (!st) st = acal_refine_reduce(p, ws, 0, rhs);
+    if (!st && spd_inverse_diag(ws->m, ws->S, diag)) st = ACAL_ERR_SINGULAR;
+    if (st != ACAL_ERR_SINGULAR || (acal_model)cur->model == model) break;
+  }
   if (st) return st;
   const int m = ws->m;
   memset(w->used, 0, sizeof w->used);
@@ -249,7 +262,6 @@ acal_status acal_plan_information(const acal_problem *p, const acal_result *cur,
   w->sigma0 = cur->summary.sigma0_px > 0 ? cur->summary.sigma0_px : 1;
   /* scale: every global in units of its current sigma (over sigma0), which
    * makes the criterion scale-free and the Cholesky well conditioned */
-  if (spd_inverse_diag(m, ws->S, diag)) return ACAL_ERR_SINGULAR;
   for (int a = 0; a < m; a++) w->scale[a] = R_SQRT(diag[a]);
   for (int a = 0; a < m; a++)
     for (int d = 0; d < m; d++) w->S[a * m + d] = ws->S[a * m + d] * w->scale[a] * w->scale[d];

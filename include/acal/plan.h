@@ -70,7 +70,8 @@ typedef struct acal_info_options {
   int32_t max_stations;       /* stations to plan at most (station 0 not counted); default 77 */
   /* acal_model whose globals the information is of; -1 (default): the
    * fullest model of the current lens (ACAL_MODEL_FULL for the paper's),
-   * so that the plan also informs the model identification */
+   * so that the plan also informs the model identification; if the data so
+   * far do not determine that model, the current calibration's */
   int32_t model;
   /* The A-criterion sum_k weight[k] (sigma_k / sigma_now_k)^2 over the
    * globals, each sigma relative to the current calibration's (scale-free
