@@ -89,7 +89,7 @@ static int in_view(const planner *pl, const acal_real Rbc[9], const acal_real tb
     if (u < m || v < m || u > w - m || v > h - m) return 0;
     for (int k = 0; k < i && sep2 > 0; k++) {
       acal_real uk, vk;
-      image_of(pl, k, Rbc, tbc, &uk, &vk);
+      if (!image_of(pl, k, Rbc, tbc, &uk, &vk)) return 0; /* in front: checked at k's turn */
       if ((u - uk) * (u - uk) + (v - vk) * (v - vk) < sep2) return 0;
     }
   }
