@@ -117,7 +117,8 @@ typedef struct {
   acal_plan_station best_s;
 } info_ctx;
 
-/* The scaled rank-2 terms of station s: dS (m x m) += sum_i W_i^T M_i^-1 W_i.
+/* The scaled rank-2 terms of station s: dS (m x m, in an array of
+ * ACAL_NUM_GLOBAL^2) = sum_i W_i^T M_i^-1 W_i.
  * With update set, the blocks A_i, B_i, B0 (unscaled) also take the station's
  * rows, for acal_refine_reduce() to recompute S from them.  -1 if a point
  * would not project. */
@@ -127,7 +128,7 @@ static int station_info(const info_ctx *c, const acal_plan_station *s, acal_real
   acal_workspace *ws = c->ws;
   acal_station_frame f;
   frame_of(c->p, r, s, &f);
-  for (int a = 0; a < m * m; a++) dS[a] = 0;
+  for (int a = 0; a < ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL; a++) dS[a] = 0; /* callers pass the full size */
   for (int i = 0; i < N; i++) {
     acal_point_block *b = &ws->pt[i];
     if (!b->nobs) continue; /* not determined now: no information through it */
