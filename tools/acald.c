@@ -54,6 +54,9 @@ static const char *usage =
   "                        (default 4: 49 stations)\n"
   "  --levels L            depth levels of the planned motions, 1..5 (default 5;\n"
   "                        each level is about 44 stations)\n"
+  "  --planner P           grid (default here: the planner the VM test runs\n"
+  "                        through the bus) or optimal (next best station by\n"
+  "                        information, acal-active's default; docs/planning.md)\n"
   "  --gm-sigma            Gauss-Markov sigmas and the paper's F-test instead of\n"
   "                        the station-clustered sigmas and Wald test (default;\n"
   "                        docs/algorithm.md)\n"
@@ -88,7 +91,7 @@ static const char *usage =
 
 typedef struct options {
   const char *can, *result, *camera;
-  int width, height, steps, levels, gm_sigma, timeout_ms, retries, heartbeat_ms, once, verbose;
+  int width, height, steps, levels, optimal, gm_sigma, timeout_ms, retries, heartbeat_ms, once, verbose;
   int mount;               /* acal_mount of a start by the button (CAN commands carry their own) */
   const char *gpio[4]; /* trigger busy ok start */
   int correct;          /* perspective correction of the final data */
@@ -209,7 +212,9 @@ static int write_result_atomically(const char *path) {
   snprintf(tmp, sizeof tmp, "%s.tmp.%d", path, (int)getpid());
   FILE *f = fopen(tmp, "w");
   if (!f) { fprintf(stderr, "acald: %s: %s\n", tmp, strerror(errno)); return -1; }
-  tool_write_result_json(f, &act.result, &act.problem, &act.ws, &act.id, 1);
+  tool_procedure proc = {act.cfg.planner == ACAL_PLANNER_GRID ? "grid" : "optimal", (int)act.initial_stations,
+                         (int)act.planned_stations, (double)act.robot_seconds};
+  tool_write_result_json_procedure(f, &act.result, &act.problem, &act.ws, &act.id, 1, &proc);
   int bad = fflush(f) != 0 || ferror(f);
   bad |= fsync(fileno(f)) != 0;
   bad |= fclose(f) != 0;
@@ -252,6 +257,8 @@ static void publish(void) {
   if (wrote) { finish(ACAL_CAN_FAILED, ACAL_ERR_DEVICE); return; }
   gpio_set(G_OK, 1);
   finish(ACAL_CAN_DONE, ACAL_OK);
+  fprintf(stderr, "acald: robot time %.0f s (%d initial + %d planned stations)\n", (double)act.robot_seconds,
+          (int)act.initial_stations, (int)act.planned_stations);
   fprintf(stderr, "acald: calibrated (%s, %d stations, rms %.3f px): fx %.2f fy %.2f u0 %.2f v0 %.2f %s %.2f %.2f %.2f mm -> %s\n",
           acal_model_name(r->model), act.problem.num_stations, (double)r->summary.rms_px, (double)r->camera.fx, (double)r->camera.fy,
           (double)r->camera.u0, (double)r->camera.v0, c.mount ? "camera -> base t" : "t_cg", (double)r->t_cg[0], (double)r->t_cg[1], (double)r->t_cg[2], opt.result);
@@ -414,6 +421,7 @@ static void begin(const acal_can_command *c) {
   D.cfg.plan = c->plan;
   D.cfg.steps = opt.steps;
   D.cfg.depth_levels = opt.levels;
+  D.cfg.planner = opt.optimal ? ACAL_PLANNER_OPTIMAL : ACAL_PLANNER_GRID;
   if (opt.gm_sigma) D.cfg.options.station_robust_sigma = 0;
   memset(&act, 0, sizeof act);
   D.started = 0;
@@ -522,6 +530,11 @@ int main(int argc, char **argv) {
     }
     else if (!strcmp(a, "--steps")) opt.steps = (int)tool_arg_long(prog, a, v, 1, 8);
     else if (!strcmp(a, "--levels")) opt.levels = (int)tool_arg_long(prog, a, v, 1, 5);
+    else if (!strcmp(a, "--planner")) {
+      if (!strcmp(v, "optimal")) opt.optimal = 1;
+      else if (!strcmp(v, "grid")) opt.optimal = 0;
+      else { fprintf(stderr, "%s: --planner must be optimal or grid, not '%s'\n", prog, v); return 2; }
+    }
     else if (!strcmp(a, "--timeout-ms")) opt.timeout_ms = (int)tool_arg_long(prog, a, v, 10, 3600000);
     else if (!strcmp(a, "--retries")) opt.retries = (int)tool_arg_long(prog, a, v, 0, 100);
     else if (!strcmp(a, "--heartbeat-ms")) opt.heartbeat_ms = (int)tool_arg_long(prog, a, v, 0, 3600000);

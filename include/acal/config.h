@@ -73,6 +73,27 @@ typedef double acal_real;
 #define ACAL_MAX_START_STATIONS 32
 #endif
 
+/* The next-best-station planner (acal_plan_information, lib/plan_info.c): 1
+ * builds it, 0 leaves its code out (4 KiB of flash at -Os; the active
+ * procedure then plans with the grid planner, acal_plan_motions()).  The
+ * structs keep their layout either way, so it is not part of ACAL_ABI; a call
+ * into a library built without it returns ACAL_ERR_NOT_BUILT. */
+#ifndef ACAL_PLAN_INFO
+#define ACAL_PLAN_INFO 1
+#endif
+#if ACAL_PLAN_INFO != 0 && ACAL_PLAN_INFO != 1
+#error "ACAL_PLAN_INFO must be 0 or 1"
+#endif
+
+/* Candidate stations the information planner (acal_plan_information) may
+ * choose from: one bit each in acal_info_work. */
+#ifndef ACAL_MAX_CANDIDATES
+#define ACAL_MAX_CANDIDATES 1024
+#endif
+#if ACAL_MAX_CANDIDATES < 1 || ACAL_MAX_CANDIDATES > 1048576
+#error "ACAL_MAX_CANDIDATES must be in 1..2^20"
+#endif
+
 #if ACAL_ROTATED_START != 0 && ACAL_ROTATED_START != 1
 #error "ACAL_ROTATED_START must be 0 or 1"
 #endif
@@ -110,8 +131,8 @@ typedef double acal_real;
   ACAL_ABI_MIX(ACAL_ABI_MIX(ACAL_ABI_MIX(ACAL_ABI_MIX(2166136261u, real_size), points), stations), obs), \
   frame_w), frame_h), runs), edge), tracks), relocate), start_st), rotated)
 #define ACAL_ABI \
-  ACAL_ABI_OF(sizeof(acal_real), ACAL_MAX_POINTS, ACAL_MAX_STATIONS, ACAL_MAX_OBS, ACAL_MAX_FRAME_WIDTH, \
+  ACAL_ABI_MIX(ACAL_ABI_OF(sizeof(acal_real), ACAL_MAX_POINTS, ACAL_MAX_STATIONS, ACAL_MAX_OBS, ACAL_MAX_FRAME_WIDTH, \
               ACAL_MAX_FRAME_HEIGHT, ACAL_MAX_RUNS, ACAL_MAX_EDGE, ACAL_MAX_TRACKS, ACAL_RELOCATE_TRACKS, \
-              ACAL_MAX_START_STATIONS, ACAL_ROTATED_START)
+              ACAL_MAX_START_STATIONS, ACAL_ROTATED_START), ACAL_MAX_CANDIDATES)
 
 #endif

@@ -26,7 +26,7 @@ for cfg in m4f-float-Os m4f-float-O2 m7-double-Os m7-double-O2 m4f-float-Os-clos
   # -closed: the firmware that runs the active procedure, which makes its own
   # pure translations and so is built without the start from rotated stations
   lim=$LIMITS
-  case $cfg in *-closed) lim="$LIMITS -DACAL_ROTATED_START=0"; opt=-Os;; *) opt=-${cfg##*-};; esac
+  case $cfg in *-closed) lim="$LIMITS -DACAL_ROTATED_START=0 -DACAL_PLAN_INFO=0"; opt=-Os;; *) opt=-${cfg##*-};; esac
   d=$out/$cfg
   rm -rf "$d"; mkdir -p "$d"
   for f in lib/*.c; do
@@ -65,7 +65,7 @@ for cfg in m4f-float-Os m4f-float-O2 m7-double-Os m7-double-O2 m4f-float-Os-clos
     m4f-float-Os-closed)
       if [ "$flash" -gt 49152 ]; then echo "FAIL budget $cfg: flash $flash > 49152" >> "$report"; status=1; fi
       if [ "$ram" -gt 65536 ]; then echo "FAIL budget $cfg: static RAM $ram > 65536" >> "$report"; status=1; fi
-      echo "budget $cfg (the procedure's firmware without the rotated start): $(against flash "$flash" 49152); $(against "static RAM" "$ram" 65536)" >> "$report";;
+      echo "budget $cfg (the procedure's firmware without the rotated start and the next-best-station planner: it plans by the grid): $(against flash "$flash" 49152); $(against "static RAM" "$ram" 65536)" >> "$report";;
     m4f-float-Os)
       # the whole library: RAM is checked; its flash is over the budget (see
       # docs/firmware.md) and reported with the excess until it fits

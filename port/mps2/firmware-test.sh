@@ -69,7 +69,17 @@ for run in m4f-float-O2 m7-double-O2 m4f-float-O2-rotated; do
   stk=$(grep -o '"stack_bytes": [0-9]*' "$fw/$run.json" | grep -o '[0-9]*$')
   ram=$(grep -o '"static_bytes": [0-9]*' "$fw/$run.json" | grep -o '[0-9]*$')
   echo "     $run: one calibration = $ins instructions (about $(echo "$ins" | awk '{printf "%.0f", $1 / 400e3}') ms at 400 MHz, one instruction a cycle); stack high-water $stk bytes; static RAM $ram bytes"
+  pin=$(grep -o '"plan_station_instructions": [0-9]*' "$fw/$run.json" | grep -o '[0-9]*$')
+  pca=$(grep -o '"plan_candidates": [0-9]*' "$fw/$run.json" | grep -o '[0-9]*$')
   case $cfg in m4f*)
+    if [ "$sd" = "$fw" ]; then
+      # docs/planning.md: one next-best station (its setup included); the 50 ms
+      # at 400 MHz of the target is reported, the run must succeed
+      if grep -q '"plan_status": "success"' "$fw/$run.json" && [ -n "$pin" ]; then
+        echo "PASS firmware/plan-station-runs: one next-best station from $pca candidates, 8 points"
+      else echo "FAIL firmware/plan-station-runs: $(grep -o '"plan_status": "[^"]*"' "$fw/$run.json")"; status=1; fi
+      echo "     $run: planning one station = $pin instructions (about $(echo "$pin" | awk '{printf "%.0f", $1 / 400e3}') ms at 400 MHz; target 50 ms)"
+    fi
     sb=stack-budget; [ "$sd" != "$fw" ] && sb=stack-budget-rotated
     if [ "$stk" -gt 4096 ]; then echo "FAIL firmware/$sb: $stk > 4096 bytes"; status=1;
     else echo "PASS firmware/$sb: $stk <= 4096 bytes (M4F float, $run)"; fi;;
