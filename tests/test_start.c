@@ -100,12 +100,14 @@ static void gen(sim_config *c, acal_problem *p, acal_result *truth) {
 
 static acal_result TRUTH;
 
-/* The same optimum: costs within 1e-6 relative, or within the refinement's
- * cost resolution 2 sqrt(n cost) eps size (lib/refine.c), which is larger in
- * float: 3e-4 to 6e-4 relative on the simulated cells (as acal-mc --start). */
+/* The same optimum: costs within 1e-6 relative, or within twice the
+ * refinement's cost resolution 2 sqrt(n cost) eps size (lib/refine.c): each
+ * of the two refinements compared may stop up to one resolution from the
+ * optimum; it matters in float only, 3e-4 to 6e-4 relative a resolution on
+ * the simulated cells (as acal-mc --start). */
 static double same_optimum_tol(const acal_problem *p, const acal_result *from_truth) {
   double n = from_truth->summary.equations, c = (double)from_truth->summary.final_cost;
-  double r = 2 * sqrt(n * c) * (double)ACAL_EPS * (double)(p->width > p->height ? p->width : p->height) / c;
+  double r = 4 * sqrt(n * c) * (double)ACAL_EPS * (double)(p->width > p->height ? p->width : p->height) / c;
   return r > 1e-6 ? r : 1e-6;
 }
 

@@ -159,11 +159,12 @@ int main(int argc, char **argv) {
       from_truth.model = o.model;
       if (acal_refine(&problem, &o, &ws, &from_truth)) { fail++; continue; }
       double d = fabs((double)res.summary.final_cost - (double)from_truth.summary.final_cost) / (double)from_truth.summary.final_cost;
-      /* the same optimum: costs within 1e-6 relative, or within the
-       * refinement's cost resolution 2 sqrt(n cost) eps size (lib/refine.c;
-       * it matters in float only: 3e-4 to 6e-4 relative on the simulated cells) */
+      /* the same optimum: costs within 1e-6 relative, or within twice the
+       * refinement's cost resolution 2 sqrt(n cost) eps size (lib/refine.c):
+       * either refinement may stop one resolution from the optimum; it matters
+       * in float only: 3e-4 to 6e-4 relative a resolution on the simulated cells) */
       double n = (double)from_truth.summary.equations, ft = (double)from_truth.summary.final_cost;
-      double tol = fmax(1e-6, 2 * sqrt(n * ft) * (double)ACAL_EPS * (double)(c.width > c.height ? c.width : c.height) / ft);
+      double tol = fmax(1e-6, 4 * sqrt(n * ft) * (double)ACAL_EPS * (double)(c.width > c.height ? c.width : c.height) / ft);
       if (tol > tol_max) tol_max = tol;
       if (d <= tol) { conv++; if (d > agree) agree = d; }
       else if (d > worst) worst = d;
