@@ -151,95 +151,276 @@ static int order_by_station(const acal_problem *p, acal_workspace *ws) {
   return clusters;
 }
 
-/* Station-clustered ("sandwich") covariance: the robot's pose error at a
- * station moves every point seen there the same way, which the Gauss-Markov
- * theorem's independent-noise assumption misses.  One cluster per station,
- * found by station index (sessions need not be grouped by station).  With the
- * per-station scores g_s = sum J^T psi(r) over the station's observations,
- * Cov = G/(G-1) sum_s (N^-1 g_s)(N^-1 g_s)^T.  Under a robust loss the score
- * is IRLS-weighted, psi(r) = w(r) r, and N is the same weighted normal matrix
- * (acal_covariance()'s) times the loss's relative curvature kappa (below);
- * with w = 1 it is least squares.  The solves N^-1 g_s are the reduction
- * (22)-(23): h_s = D (g0_s - sum_i T_i^T g_si) for the globals, A_i^-1 g_si -
- * T_i h_s for point i (T_i = A_i^-1 B_i), so Cov(X_i) = T_i C0 T_i^T + sum_s
- * [a a^T - a b^T - b a^T] with a = A_i^-1 g_si, b = T_i h_s, C0 = sum_s h_s
- * h_s^T: points not seen at a station get its T_i h_s term too. */
-acal_status acal_covariance_station_robust(const acal_problem *p, acal_workspace *ws, acal_result *res) {
-  if (!p || !ws || !res || !res->has_covariance) return ACAL_ERR_ARGUMENT;
+/* Station s's kept observation k, IRLS-weighted as accumulate() weights it:
+ * r = sqrt(w) r, J0 = sqrt(w) dr/dglobals (2 x m, active globals),
+ * Jx = sqrt(w) dr/dX (2 x 3), and E = J0 - Jx T_i (2 x m), the rows reduced
+ * by the point's block (T_i = A_i^-1 B_i, given). */
+static acal_status station_obs(const acal_problem *p, const acal_workspace *ws, const acal_result *res,
+                               int s, int k, const acal_real *T, acal_station_frame *f, int *last,
+                               acal_real r[2], acal_real J0[2 * ACAL_NUM_GLOBAL], acal_real Jx[6],
+                               acal_real E[2 * ACAL_NUM_GLOBAL], acal_real *w) {
+  const int m = ws->m;
+  const acal_obs *o = &p->obs[k];
+  acal_real Jg[2 * ACAL_NUM_GLOBAL];
+  acal_station_frame_update(res->R_cg, res->t_cg, p->stations[s].R_g0j, p->stations[s].t_g0j, s, last, f);
+  if (acal_residual(&res->camera, f, res->X[o->point], o->u, o->v, r, Jg, Jx)) return ACAL_ERR_POINT_BEHIND;
+  acal_refine_obs_loss(ws, r, w);
+  const acal_real sw = R_SQRT(*w);
+  r[0] *= sw; r[1] *= sw;
+  for (int a = 0; a < 6; a++) Jx[a] *= sw;
+  for (int e = 0; e < 2; e++)
+    for (int a = 0; a < m; a++) {
+      J0[e * m + a] = Jg[e * ACAL_NUM_GLOBAL + ws->active[a]] * sw;
+      E[e * m + a] = J0[e * m + a] - Jx[3 * e] * T[a] - Jx[3 * e + 1] * T[m + a] - Jx[3 * e + 2] * T[2 * m + a];
+    }
+  return ACAL_OK;
+}
+
+/* One point's observations at station s, obs_order[q0 .. q1): the 3x3
+ * inverse Mi = (A_i - sum Jx^T Jx)^-1 of the point's normal block without
+ * the station, and u = sum Jx^T (r + E y).  With UE = sum Jx^T E (3 x m),
+ * adds E^T E + UE^T Mi UE to K and E^T r + UE^T Mi U^T r to z when K is
+ * given.  -1 if the block without the station is singular (the point is
+ * determined by this station alone). */
+static int point_at_station(const acal_problem *p, const acal_workspace *ws, const acal_result *res,
+                            int s, int q0, int q1, const acal_real *y, acal_station_frame *f, int *last,
+                            acal_real Mi[9], acal_real u[3], acal_real *K, acal_real *z, acal_status *st) {
+  const int m = ws->m, i = p->obs[ws->obs_order[q0]].point;
+  acal_real T[3 * ACAL_NUM_GLOBAL], UE[3 * ACAL_NUM_GLOBAL], Ur[3] = {0, 0, 0}, Am[9];
+  acal_refine_ainv_b(ws, i, T);
+  for (int a = 0; a < 9; a++) Am[a] = ws->pt[i].A[a];
+  for (int a = 0; a < 3 * m; a++) UE[a] = 0;
+  for (int c = 0; c < 3; c++) u[c] = 0;
+  for (int q = q0; q < q1; q++) {
+    acal_real r[2], J0[2 * ACAL_NUM_GLOBAL], Jx[6], E[2 * ACAL_NUM_GLOBAL], w;
+    *st = station_obs(p, ws, res, s, ws->obs_order[q], T, f, last, r, J0, Jx, E, &w);
+    if (*st) return -1;
+    acal_real ry[2] = {r[0], r[1]};
+    for (int e = 0; e < 2; e++)
+      for (int a = 0; a < m; a++) ry[e] += E[e * m + a] * y[a];
+    for (int c = 0; c < 3; c++) {
+      for (int d = 0; d < 3; d++) Am[3 * c + d] -= Jx[c] * Jx[d] + Jx[3 + c] * Jx[3 + d];
+      for (int a = 0; a < m; a++) UE[c * m + a] += Jx[c] * E[a] + Jx[3 + c] * E[m + a];
+      Ur[c] += Jx[c] * r[0] + Jx[3 + c] * r[1];
+      u[c] += Jx[c] * ry[0] + Jx[3 + c] * ry[1];
+    }
+    if (K)
+      for (int a = 0; a < m; a++) {
+        z[a] += E[a] * r[0] + E[m + a] * r[1];
+        for (int d = 0; d < m; d++) K[a * m + d] += E[a] * E[d] + E[m + a] * E[m + d];
+      }
+  }
+  if (acal_sym3_inverse(Am, Mi)) return -1;
+  if (K) {
+    acal_real MU[3 * ACAL_NUM_GLOBAL], Mr[3]; /* Mi UE, Mi Ur */
+    acal_mat3_vec(Mi, Ur, Mr);
+    for (int c = 0; c < 3; c++)
+      for (int a = 0; a < m; a++) MU[c * m + a] = Mi[3 * c] * UE[a] + Mi[3 * c + 1] * UE[m + a] + Mi[3 * c + 2] * UE[2 * m + a];
+    for (int a = 0; a < m; a++) {
+      for (int c = 0; c < 3; c++) z[a] += UE[c * m + a] * Mr[c];
+      for (int d = 0; d < m; d++)
+        for (int c = 0; c < 3; c++) K[a * m + d] += UE[c * m + a] * MU[c * m + d];
+    }
+  }
+  return 0;
+}
+
+/* Station s's scores (its observations obs_order[lo .. hi), by point),
+ * solved through the reduction: h1 = D v1 from the residuals r, h3 = D v3
+ * from the leave-out residuals r* = (I - H_ss)^-1 r (with y = 0 where that is
+ * not possible, then h3 = h1), v = E^T r; the points' scores Jx^T r and
+ * Jx^T r* are added to ws->dX and ws->Xtrial.  Returns 1 if corrected. */
+static int station_scores(const acal_problem *p, acal_workspace *ws, const acal_result *res, int s, int lo, int hi,
+                          acal_station_frame *f, int *last, acal_real *sum_w, acal_real *sum_h,
+                          acal_real h1[ACAL_NUM_GLOBAL], acal_real h3[ACAL_NUM_GLOBAL], acal_status *st) {
+  const int m = ws->m;
+  const acal_obs_index *ord = ws->obs_order;
+  acal_real K[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL], z[ACAL_NUM_GLOBAL], y[ACAL_NUM_GLOBAL], Mi[9], u[3];
+  int ok = 1;
+  *st = ACAL_OK;
+  for (int a = 0; a < m; a++) { z[a] = y[a] = 0; for (int d = 0; d < m; d++) K[a * m + d] = 0; }
+  for (int q0 = lo, q1; q0 < hi && ok; q0 = q1) {
+    for (q1 = q0 + 1; q1 < hi && p->obs[ord[q1]].point == p->obs[ord[q0]].point; q1++) {}
+    if (point_at_station(p, ws, res, s, q0, q1, y, f, last, Mi, u, K, z, st)) { if (*st) return 0; ok = 0; }
+  }
+  if (ok) { /* y = (S - K)^-1 z: S - K is the reduced matrix without the station */
+    for (int a = 0; a < m * m; a++) K[a] = ws->S[a] - K[a];
+    acal_real b[ACAL_NUM_GLOBAL];
+    for (int a = 0; a < m; a++) b[a] = z[a];
+    if (acal_spd_solve(m, K, b, y)) { ok = 0; for (int a = 0; a < m; a++) y[a] = 0; }
+  }
+  acal_real v1[ACAL_NUM_GLOBAL], v3[ACAL_NUM_GLOBAL], T[3 * ACAL_NUM_GLOBAL];
+  for (int a = 0; a < m; a++) v1[a] = v3[a] = 0;
+  for (int q0 = lo, q1; q0 < hi; q0 = q1) {
+    const int i = p->obs[ord[q0]].point;
+    for (q1 = q0 + 1; q1 < hi && p->obs[ord[q1]].point == i; q1++) {}
+    acal_real c[3] = {0, 0, 0};
+    if (ok) { /* c = Mi Jx^T (r + E y): the point's share of Q^-1 */
+      if (point_at_station(p, ws, res, s, q0, q1, y, f, last, Mi, u, NULL, NULL, st)) { if (!*st) *st = ACAL_ERR_SINGULAR; return 0; }
+      acal_mat3_vec(Mi, u, c);
+    }
+    acal_refine_ainv_b(ws, i, T);
+    for (int q = q0; q < q1; q++) {
+      acal_real r[2], rs[2], J0[2 * ACAL_NUM_GLOBAL], Jx[6], E[2 * ACAL_NUM_GLOBAL], w;
+      *st = station_obs(p, ws, res, s, ord[q], T, f, last, r, J0, Jx, E, &w);
+      if (*st) return 0;
+      *sum_w += w;
+      *sum_h += acal_refine_obs_curvature(ws, w);
+      for (int e = 0; e < 2; e++) { /* r* = Q^-1 (r + E y) = r + E y + Jx c */
+        rs[e] = r[e];
+        for (int a = 0; a < m; a++) rs[e] += E[e * m + a] * y[a];
+        for (int a = 0; a < 3; a++) rs[e] += Jx[3 * e + a] * c[a];
+      }
+      for (int a = 0; a < m; a++) {
+        v1[a] += E[a] * r[0] + E[m + a] * r[1];
+        v3[a] += E[a] * rs[0] + E[m + a] * rs[1];
+      }
+      for (int a = 0; a < 3; a++) {
+        ws->dX[i][a] += Jx[a] * r[0] + Jx[3 + a] * r[1];
+        ws->Xtrial[i][a] += Jx[a] * rs[0] + Jx[3 + a] * rs[1];
+      }
+    }
+  }
+  for (int a = 0; a < m; a++) {
+    h1[a] = h3[a] = 0;
+    for (int d = 0; d < m; d++) { h1[a] += ws->D[a * m + d] * v1[d]; h3[a] += ws->D[a * m + d] * v3[d]; }
+  }
+  return ok;
+}
+
+/* The station-clustered terms into C0 (m x m) and res->cov_X (without the
+ * globals' share), sym(x1 x3^T) = (x1 x3^T + x3 x1^T) / 2 by station, or
+ * x3 x3^T with cr3 set; returns the kappa of the bread in *kappa. */
+static acal_status cluster_terms(const acal_problem *p, acal_workspace *ws, acal_result *res, int cr3,
+                                 acal_real *C0, acal_real *kappa) {
   const int m = ws->m, N = p->num_points;
-  if (order_by_station(p, ws) < 2) return ACAL_ERR_NO_REDUNDANCY;
-  acal_real C0[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL];
-  memset(C0, 0, sizeof C0);
-  for (int i = 0; i < N; i++) memset(res->cov_X[i], 0, sizeof res->cov_X[i]);
-  for (int i = 0; i < N; i++) ws->dX[i][0] = ws->dX[i][1] = ws->dX[i][2] = 0; /* per-point scores g_si */
+  for (int a = 0; a < m * m; a++) C0[a] = 0;
+  for (int i = 0; i < N; i++) {
+    memset(res->cov_X[i], 0, sizeof res->cov_X[i]);
+    for (int c = 0; c < 3; c++) ws->dX[i][c] = ws->Xtrial[i][c] = 0; /* per-point scores, plain and leave-out */
+  }
+  ws->num_uncorrected = 0;
   acal_station_frame f;
   int last = -1;
   acal_real sum_w = 0, sum_h = 0;
   for (int s = 0; s < p->num_stations; s++) {
     const int lo = ws->station_start[s], hi = ws->station_start[s + 1];
     if (lo == hi) continue;
-    acal_real v[ACAL_NUM_GLOBAL], h[ACAL_NUM_GLOBAL], T[3 * ACAL_NUM_GLOBAL];
-    for (int a = 0; a < m; a++) v[a] = 0;
-    for (int q = lo; q < hi; q++) { /* v = g0_s - sum_i T_i^T g_si */
-      const acal_obs *o = &p->obs[ws->obs_order[q]];
-      acal_station_frame_update(res->R_cg, res->t_cg, p->stations[s].R_g0j, p->stations[s].t_g0j, s, &last, &f);
-      acal_real r[2], Jg[2 * ACAL_NUM_GLOBAL], Jx[6], w, gx[3];
-      if (acal_residual(&res->camera, &f, res->X[o->point], o->u, o->v, r, Jg, Jx)) return ACAL_ERR_POINT_BEHIND;
-      acal_refine_obs_loss(ws, r, &w); /* the score J^T w r: accumulate()'s sqrt(w) on both J and r */
-      sum_w += w;
-      sum_h += acal_refine_obs_curvature(ws, w);
-      r[0] *= w; r[1] *= w;
-      for (int a = 0; a < m; a++) v[a] += Jg[ws->active[a]] * r[0] + Jg[ACAL_NUM_GLOBAL + ws->active[a]] * r[1];
-      for (int c = 0; c < 3; c++) {
-        gx[c] = Jx[c] * r[0] + Jx[3 + c] * r[1];
-        ws->dX[o->point][c] += gx[c];
-      }
-      acal_refine_ainv_b(ws, o->point, T);
-      for (int a = 0; a < m; a++) v[a] -= T[a] * gx[0] + T[m + a] * gx[1] + T[2 * m + a] * gx[2];
+    acal_real h1[ACAL_NUM_GLOBAL], h3[ACAL_NUM_GLOBAL], T[3 * ACAL_NUM_GLOBAL];
+    acal_status st;
+    if (!station_scores(p, ws, res, s, lo, hi, &f, &last, &sum_w, &sum_h, h1, h3, &st)) {
+      if (st) return st;
+      ws->num_uncorrected++;
     }
-    for (int a = 0; a < m; a++) {
-      h[a] = 0;
-      for (int d = 0; d < m; d++) h[a] += ws->D[a * m + d] * v[d];
-    }
+    if (cr3) for (int a = 0; a < m; a++) h1[a] = h3[a];
     for (int a = 0; a < m; a++)
-      for (int d = 0; d < m; d++) C0[a * m + d] += h[a] * h[d];
-    for (int q = lo; q < hi; q++) { /* the a a^T - a b^T - b a^T of the points seen here */
+      for (int d = 0; d < m; d++) C0[a * m + d] += (h1[a] * h3[d] + h3[a] * h1[d]) / 2;
+    for (int q = lo; q < hi; q++) { /* sym(a1 a3^T - a1 b3^T - b1 a3^T) of the points seen here */
       const int i = p->obs[ws->obs_order[q]].point;
-      acal_real *gi = ws->dX[i];
-      if (gi[0] == 0 && gi[1] == 0 && gi[2] == 0) continue; /* done (or a zero score: no term) */
+      acal_real *g1 = ws->dX[i], *g3 = ws->Xtrial[i];
+      if (g1[0] == 0 && g1[1] == 0 && g1[2] == 0 && g3[0] == 0 && g3[1] == 0 && g3[2] == 0) continue; /* done */
+      if (cr3) for (int c = 0; c < 3; c++) g1[c] = g3[c];
       acal_refine_ainv_b(ws, i, T);
-      acal_real av[3], bv[3];
-      acal_mat3_vec(ws->pt[i].Ainv, gi, av);
+      acal_real a1[3], a3[3], b1[3], b3[3];
+      acal_mat3_vec(ws->pt[i].Ainv, g1, a1);
+      acal_mat3_vec(ws->pt[i].Ainv, g3, a3);
       for (int r = 0; r < 3; r++) {
-        bv[r] = 0;
-        for (int d = 0; d < m; d++) bv[r] += T[r * m + d] * h[d];
+        b1[r] = b3[r] = 0;
+        for (int d = 0; d < m; d++) { b1[r] += T[r * m + d] * h1[d]; b3[r] += T[r * m + d] * h3[d]; }
       }
       for (int r = 0; r < 3; r++)
-        for (int c = 0; c < 3; c++) res->cov_X[i][3 * r + c] += av[r] * av[c] - av[r] * bv[c] - bv[r] * av[c];
-      gi[0] = gi[1] = gi[2] = 0;
+        for (int c = 0; c < 3; c++)
+          res->cov_X[i][3 * r + c] += (a1[r] * a3[c] + a3[r] * a1[c] - a1[r] * b3[c] - b3[r] * a1[c]
+                                       - b1[r] * a3[c] - a3[r] * b1[c]) / 2;
+      for (int c = 0; c < 3; c++) g1[c] = g3[c] = 0;
+    }
+  }
+  *kappa = sum_h / sum_w;
+  return ACAL_OK;
+}
+
+/* Station-clustered ("sandwich") covariance: the robot's pose error at a
+ * station moves every point seen there the same way, which the Gauss-Markov
+ * theorem's independent-noise assumption misses.  One cluster per station,
+ * found by station index (sessions need not be grouped by station).
+ *
+ * With the stations' scores g_s = J_s^T r_s (J, r weighted by sqrt(w) of the
+ * IRLS weight w under a robust loss; w = 1 for least squares), the plain
+ * sandwich N^-1 sum_s g_s g_s^T N^-1 is biased low when the stations are few
+ * against the unknowns: the fit pulls each station's residuals towards its
+ * own observations, E[r_s r_s^T] = sigma^2 (I - H_ss) with H_ss = J_s N^-1
+ * J_s^T the station's block of the hat matrix (Bell and McCaffrey 2002).  The
+ * leave-station-out residuals r*_s = (I - H_ss)^-1 r_s undo that (the
+ * jackknife's, MacKinnon and White 1985, CR3), but squared they overshoot by
+ * the same factor; the cross product g_s g*_s^T with g*_s = J_s^T r*_s has
+ * E = sigma^2 J_s^T J_s exactly under independent noise, as CR2 (Bell and
+ * McCaffrey's (I - H_ss)^-1/2 on both sides) has, without its matrix square
+ * root.  So Cov = kappa^-2 N^-1 sum_s sym(g_s g*_s^T) N^-1, and, if that is
+ * not positive on its diagonal (a few stations dominating), the CR3
+ * (G-1)/G kappa^-2 N^-1 sum_s g*_s g*_s^T N^-1, which always is.
+ *
+ * r*_s without the 2n x 2n matrix: H_ss = P + E D E^T with E = J0 - Jx T_i
+ * the rows reduced by their point (T_i = A_i^-1 B_i), D eq. (24), and P
+ * block diagonal by point, Jx A_i^-1 Jx^T.  Woodbury twice: (I - P)^-1 = I +
+ * Jx (A_i - Jx^T Jx)^-1 Jx^T by point (the point's block without the
+ * station), and r* = Q^-1 (r + E y) with Q = I - P, y = (S - E^T Q^-1 E)^-1
+ * E^T Q^-1 r, S - E^T Q^-1 E the reduced matrix (23) without the station.  A
+ * station with a point determined by it alone (its block without the
+ * station singular) keeps r* = r; ws->num_uncorrected counts them.  Cost:
+ * three passes over the observations and an m x m Cholesky by station.
+ *
+ * N^-1 is acal_covariance()'s weighted normal matrix times kappa = sum psi' /
+ * sum w, the loss's curvature relative to its IRLS weight (Huber, Robust
+ * Statistics, 1981, ch. 7; for Cauchy on Gaussian residuals 0.81).  The
+ * solves N^-1 g_s are the reduction (22)-(23): h_s = D (g0_s - sum_i T_i^T
+ * g_si) for the globals, A_i^-1 g_si - T_i h_s for point i, so Cov(X_i) =
+ * T_i C0 T_i^T + sum_s sym[a a*^T - a b*^T - b a*^T] with a = A_i^-1 g_si, b
+ * = T_i h_s, C0 = sum_s sym(h_s h*_s^T): points not seen at a station get its
+ * T_i h_s term too. */
+acal_status acal_covariance_station_robust(const acal_problem *p, acal_workspace *ws, acal_result *res) {
+  if (!p || !ws || !res || !res->has_covariance) return ACAL_ERR_ARGUMENT;
+  const int m = ws->m, N = p->num_points;
+  if (order_by_station(p, ws) < 2) return ACAL_ERR_NO_REDUNDANCY;
+  for (int s = 0; s < p->num_stations; s++) { /* each station's observations by point (insertion: usually in order) */
+    acal_obs_index *ord = ws->obs_order;
+    const int lo = ws->station_start[s], hi = ws->station_start[s + 1];
+    for (int q = lo + 1; q < hi; q++) {
+      const acal_obs_index k = ord[q];
+      int e = q;
+      for (; e > lo && p->obs[ord[e - 1]].point > p->obs[k].point; e--) ord[e] = ord[e - 1];
+      ord[e] = k;
     }
   }
   const int G = ws->num_clusters;
-  /* the bread: the weighted normal matrix N times sum psi' / sum w, the
-   * loss's curvature relative to its IRLS weight (Huber, Robust Statistics,
-   * 1981, ch. 7), which for Cauchy on Gaussian residuals is 0.81 */
-  acal_real kappa = sum_h / sum_w;
-  acal_real corr = (acal_real)G / (acal_real)(G - 1) / (kappa * kappa);
-  for (int k = 0; k < ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL; k++) res->cov_global[k] = 0;
-  for (int a = 0; a < m; a++)
-    for (int d = 0; d < m; d++) res->cov_global[ws->active[a] * ACAL_NUM_GLOBAL + ws->active[d]] = corr * C0[a * m + d];
-  global_sigmas(res);
-  for (int i = 0; i < N; i++) { /* + T_i C0 T_i^T, the globals' share of every station */
-    acal_real T[3 * ACAL_NUM_GLOBAL];
-    acal_refine_ainv_b(ws, i, T);
-    for (int r = 0; r < 3; r++)
-      for (int c = 0; c < 3; c++) {
-        acal_real x = 0;
-        for (int a = 0; a < m; a++)
-          for (int d = 0; d < m; d++) x += T[r * m + a] * C0[a * m + d] * T[c * m + d];
-        res->cov_X[i][3 * r + c] = corr * (res->cov_X[i][3 * r + c] + x);
-      }
-    for (int k = 0; k < 3; k++) res->sigma_X[i][k] = R_SQRT(res->cov_X[i][4 * k]);
+  acal_real C0[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL];
+  for (int cr3 = 0; cr3 < 2; cr3++) {
+    acal_real kappa;
+    acal_status st = cluster_terms(p, ws, res, cr3, C0, &kappa);
+    if (st) return st;
+    acal_real corr = (cr3 ? (acal_real)(G - 1) / (acal_real)G : 1) / (kappa * kappa);
+    int positive = 1;
+    for (int k = 0; k < ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL; k++) res->cov_global[k] = 0;
+    for (int a = 0; a < m; a++) {
+      positive &= C0[a * m + a] > 0;
+      for (int d = 0; d < m; d++) res->cov_global[ws->active[a] * ACAL_NUM_GLOBAL + ws->active[d]] = corr * C0[a * m + d];
+    }
+    for (int i = 0; i < N; i++) { /* + T_i C0 T_i^T, the globals' share of every station */
+      acal_real T[3 * ACAL_NUM_GLOBAL];
+      acal_refine_ainv_b(ws, i, T);
+      for (int r = 0; r < 3; r++)
+        for (int c = 0; c < 3; c++) {
+          acal_real x = 0;
+          for (int a = 0; a < m; a++)
+            for (int d = 0; d < m; d++) x += T[r * m + a] * C0[a * m + d] * T[c * m + d];
+          res->cov_X[i][3 * r + c] = corr * (res->cov_X[i][3 * r + c] + x);
+        }
+      for (int k = 0; k < 3; k++) positive &= res->cov_X[i][4 * k] > 0;
+    }
+    ws->cluster_cr3 = cr3;
+    if (positive) break;
   }
+  global_sigmas(res);
+  for (int i = 0; i < N; i++)
+    for (int k = 0; k < 3; k++) res->sigma_X[i][k] = R_SQRT(res->cov_X[i][4 * k]);
   return ACAL_OK;
 }

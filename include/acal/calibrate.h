@@ -218,8 +218,11 @@ typedef struct acal_workspace {
   uint8_t rejected[(ACAL_MAX_OBS + 7) / 8];         /* bit k: observation k left out as an outlier */
   /* acal_covariance_station_robust(): the observations it used grouped by
    * station (station s: obs_order[station_start[s] .. station_start[s + 1])),
-   * and their number of stations, the clusters (the Wald test's G) */
-  int32_t num_clusters;
+   * and their number of stations, the clusters (the Wald test's G); the
+   * stations whose leave-out residuals were not possible (a point seen there
+   * is determined by that station alone: plain residuals used), and 1 if the
+   * covariance fell back to CR3 (see lib/covariance.c) */
+  int32_t num_clusters, num_uncorrected, cluster_cr3;
 #if ACAL_ROTATED_START
   /* The index by station lives only within acal_covariance_station_robust()
    * and the rotated start's scratch only within acal_start_rotated(): they
