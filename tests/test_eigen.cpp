@@ -128,9 +128,11 @@ static void test_covariance_matches_dense_inverse() {
 }
 
 // The station-clustered sandwich under Cauchy with 5% outliers, the
-// observations shuffled: the same as the dense M-estimator sandwich
-// G/(G-1)/kappa^2 N^-1 (sum_s g_s g_s^T) N^-1 with N = J^T W J, g_s the sum of
-// J^T w r over station s and kappa = sum psi' / sum w.
+// observations shuffled: the same as the dense leverage-corrected M-estimator
+// sandwich 1/kappa^2 N^-1 (sum_s sym(g_s g*_s^T)) N^-1 with N = J~^T J~, J~ and
+// r~ the rows and residuals times sqrt(w), g_s = J~_s^T r~_s, g*_s = J~_s^T
+// (I - H_ss)^-1 r~_s, H_ss = J~_s N^-1 J~_s^T the station's block of the hat
+// matrix formed densely, and kappa = sum psi' / sum w.
 static acal_problem Q;
 
 static void test_station_clustered_matches_dense() {
@@ -148,27 +150,46 @@ static void test_station_clustered_matches_dense() {
   dense_system(WS, J, r);
   const int m = WS.m, cols = (int)J.cols();
   const double c2 = std::pow((double)WS.loss_width * (double)WS.loss_sigma, 2);
-  std::vector<Vec> g(P.num_stations, Vec::Zero(cols));
   Mat N = Mat::Zero(cols, cols);
   double sum_w = 0, sum_h = 0;
   for (int k = 0; k < P.num_obs; k++) {
-    Mat Jk = J.middleRows(2 * k, 2);
-    Vec rk = r.segment(2 * k, 2);
-    double w = 1 / (1 + rk.squaredNorm() / c2);
-    N += w * Jk.transpose() * Jk;
-    g[P.obs[k].station] += w * Jk.transpose() * rk;
+    double w = 1 / (1 + r.segment(2 * k, 2).squaredNorm() / c2);
+    J.middleRows(2 * k, 2) *= std::sqrt(w);
+    r.segment(2 * k, 2) *= std::sqrt(w);
+    N += J.middleRows(2 * k, 2).transpose() * J.middleRows(2 * k, 2);
     sum_w += w;
     sum_h += w * w;  // tr(psi')/2 of Cauchy
   }
-  Mat M = Mat::Zero(cols, cols);
-  int G = 0;
-  for (int s = 0; s < P.num_stations; s++)
-    if (g[s].squaredNorm() > 0) { M += g[s] * g[s].transpose(); G++; }
   Vec d = N.diagonal().cwiseSqrt().cwiseInverse();
   Mat Ns = d.asDiagonal() * N * d.asDiagonal();
   Mat Ninv = d.asDiagonal() * Ns.ldlt().solve(Mat::Identity(cols, cols)) * d.asDiagonal();
+  Mat M = Mat::Zero(cols, cols), M0 = Mat::Zero(cols, cols);
+  int G = 0;
+  double lev = 0;
+  for (int s = 0; s < P.num_stations; s++) {
+    std::vector<int> rows;
+    for (int k = 0; k < P.num_obs; k++)
+      if (P.obs[k].station == s) { rows.push_back(2 * k); rows.push_back(2 * k + 1); }
+    if (rows.empty()) continue;
+    G++;
+    const int n = (int)rows.size();
+    Mat Js(n, cols); Vec rs(n);
+    for (int a = 0; a < n; a++) { Js.row(a) = J.row(rows[a]); rs(a) = r(rows[a]); }
+    Mat H = Js * Ninv * Js.transpose();
+    lev = std::fmax(lev, H.diagonal().maxCoeff());
+    Vec g1 = Js.transpose() * rs;
+    Vec g3 = Js.transpose() * (Mat::Identity(n, n) - H).partialPivLu().solve(rs);
+    M += (g1 * g3.transpose() + g3 * g1.transpose()) / 2;
+    M0 += g1 * g1.transpose();
+  }
   double kappa = sum_h / sum_w;
-  Mat C = (double)G / (G - 1) / (kappa * kappa) * Ninv * M * Ninv;
+  Mat C = 1 / (kappa * kappa) * Ninv * M * Ninv;
+  Mat C0 = (double)G / (G - 1) / (kappa * kappa) * Ninv * M0 * Ninv;  // the plain sandwich
+  CHECK(WS.cluster_cr3 == 0 && WS.num_uncorrected == 0, "CR3 fallback %d, %d stations uncorrected", (int)WS.cluster_cr3,
+        (int)WS.num_uncorrected);
+  double plain = 0;
+  for (int a = 0; a < cols; a++) plain = std::fmax(plain, std::fabs(C(a, a) / C0(a, a) - 1));
+  CHECK(plain > 1e-3, "the leverage correction changes no variance by more than %.2g: not tested", plain);
   CHECK(WS.num_clusters == G, "clusters %d, dense %d", (int)WS.num_clusters, G);
   double worst = 0;
   auto rel = [&](double a, int i, int j) { return std::fabs(a - C(i, j)) / std::sqrt(C(i, i) * C(j, j)); };
@@ -184,7 +205,8 @@ static void test_station_clustered_matches_dense() {
   CHECK(missing > 0, "every point seen at every station: the unseen stations' terms are not tested");
   CHECK(worst <= 1e-10, "station-clustered covariance differs from the dense sandwich by %.3g (correlation units)", worst);
   std::printf("    station-clustered covariance, Cauchy, 5%% outliers, shuffled, %d of %d points not seen at every station: "
-              "worst difference from the dense sandwich %.2e in correlation units\n", missing, (int)P.num_points, worst);
+              "worst difference from the dense sandwich %.2e in correlation units (largest leverage %.2f, largest change of a variance "
+              "by the correction %.2f)\n", missing, (int)P.num_points, worst, lev, plain);
 }
 
 int main(int argc, char **argv) {

@@ -361,6 +361,49 @@ static void test_covariance_station_robust(void) {
   CHECK(mean > 0.95 && mean < 1.05 && lo > 0.7 && hi < 1.4, "points: station-clustered / MC %.3f (%.2f .. %.2f)", mean, lo, hi);
 }
 
+/* The static-camera cell (12 points, M1 lens, 0.3 px, robot noise) has 49
+ * stations against 47 unknowns: each station's residuals are pulled towards
+ * its own observations (high leverage), and the plain clustered sandwich gave
+ * u0, beta and gamma sigmas 0.6 of their rms errors (rms error / mean sigma
+ * 1.58-1.66 over these runs).  With the leverage correction the ratio is
+ * within [0.8, 1.25].  (The z-score rms is larger, about 1.3 times the ratio:
+ * the clustered sigma itself varies from run to run, by 0.4 of its mean.) */
+static void test_covariance_station_robust_few_stations(void) {
+  enum { RUNS = 200 };
+  static const int par[3] = {ACAL_P_U0, ACAL_P_W2, ACAL_P_W3};
+  static const char *name[3] = {"u0", "beta", "gamma"};
+  double z2[3] = {0}, e2[3] = {0}, sg[3] = {0};
+  int n = 0;
+  for (int s = 0; s < RUNS; s++) {
+    sim_config c;
+    sim_config_default(&c);
+    c.mount = ACAL_MOUNT_EYE_TO_HAND;
+    c.points = 12;
+    c.model = ACAL_MODEL_RADIAL;
+    c.noise_px = 0.3;
+    c.seed = 1 + (uint64_t)s;
+    gen(&c);
+    acal_options o;
+    acal_options_default(&o);
+    o.model = ACAL_MODEL_RADIAL;
+    o.station_robust_sigma = 1;
+    if (acal_calibrate(&P, &o, &WS, &RES) != ACAL_OK) continue;
+    for (int k = 0; k < 3; k++) {
+      double e = (double)acal_param_value(&RES, par[k]) - (double)acal_param_value(&TRUTH, par[k]);
+      double sigma = (double)acal_param_sigma(&RES, par[k]);
+      z2[k] += e * e / (sigma * sigma); e2[k] += e * e; sg[k] += sigma;
+    }
+    n++;
+  }
+  CHECK(n == RUNS, "%d of %d calibrated", n, RUNS);
+  for (int k = 0; k < 3; k++) {
+    double ratio = sqrt(e2[k] / n) / (sg[k] / n);
+    printf("    static-camera cell, 12 points, 49 stations, %d runs: %-5s rms error / mean station-clustered sigma %.2f "
+           "(z-score rms %.2f)\n", n, name[k], ratio, sqrt(z2[k] / n));
+    CHECK(ratio >= 0.8 && ratio <= 1.25, "%s: rms error / mean station-clustered sigma %.2f", name[k], ratio);
+  }
+}
+
 /* Sessions need not be grouped by station: the station-clustered sigmas of
  * the same observations in another order (by point, shuffled) are those of
  * the station-grouped order. */
@@ -527,6 +570,7 @@ int main(int argc, char **argv) {
     {"covariance_honest", test_covariance_honest},
     {"covariance_station_robust", test_covariance_station_robust},
     {"covariance_station_robust_order", test_covariance_station_robust_order},
+    {"covariance_station_robust_few_stations", test_covariance_station_robust_few_stations},
     {"cross_covariance", test_cross_covariance},
     {"residual_bias", test_residual_bias},
     {"real_kuka", test_real_kuka},

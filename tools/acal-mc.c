@@ -12,7 +12,8 @@ static const char *usage =
   "usage: acal-mc [options]\n"
   "Run the simulated cell (acal-sim's model) RUNS times with different seeds,\n"
   "calibrate each, and print per parameter: mean error, rms error, the\n"
-  "Monte-Carlo sigma and the mean Gauss-Markov sigma; plus the hand-eye\n"
+  "Monte-Carlo sigma and the mean Gauss-Markov sigma (GM; with\n"
+  "--station-sigma the station-clustered one, CL); plus the hand-eye\n"
   "rotation and translation errors.\n"
   "\n"
   "  --runs N             runs (default 100)\n"
@@ -352,7 +353,9 @@ int main(int argc, char **argv) {
   if (c.mount == ACAL_MOUNT_EYE_TO_HAND) printf("static-camera cell (eye-to-hand): the hand-eye rows are camera -> base\n");
   printf("calibrated %ld, failed %ld; iterations mean %.2f, max %ld\n", ok, failed, ok ? it_sum / ok : 0.0, it_max);
   if (!ok) return 0;
-  printf("%-6s %12s %12s %12s %12s %7s  %s\n", "param", "mean err", "rms err", "MC sigma", "GM sigma", "GM/MC", "unit");
+  const int cl = o.station_robust_sigma; /* the sigma column's kind */
+  printf("%-6s %12s %12s %12s %12s %7s  %s\n", "param", "mean err", "rms err", "MC sigma", cl ? "CL sigma" : "GM sigma",
+         cl ? "CL/MC" : "GM/MC", "unit");
   uint32_t mask = acal_model_mask(o.model);
   for (int k = 0; k < NP; k++) {
     if (!(mask & (1u << k))) continue;
