@@ -30,6 +30,17 @@ static void global_sigmas(acal_result *res) {
   }
 }
 
+/* out (3x3) = Ti C Tk^T for the 3 x m blocks T = A^-1 B and C (m x m) */
+static void tct(int m, const acal_real *Ti, const acal_real *C, const acal_real *Tk, acal_real out[9]) {
+  for (int r = 0; r < 3; r++)
+    for (int c = 0; c < 3; c++) {
+      acal_real v = 0;
+      for (int a = 0; a < m; a++)
+        for (int d = 0; d < m; d++) v += Ti[r * m + a] * C[a * m + d] * Tk[c * m + d];
+      out[3 * r + c] = v;
+    }
+}
+
 acal_status acal_covariance(const acal_problem *p, acal_workspace *ws, acal_result *res) {
   if (!p || !ws || !res || !p->finished) return ACAL_ERR_ARGUMENT;
   acal_workspace_set_model(ws, res->model);
@@ -64,22 +75,10 @@ acal_status acal_covariance(const acal_problem *p, acal_workspace *ws, acal_resu
       res->cov_global[ws->active[a] * ACAL_NUM_GLOBAL + ws->active[d]] = s2 * ws->D[a * m + d];
   global_sigmas(res);
   for (int i = 0; i < N; i++) { /* eq. (26): A^-1 + A^-1 B D B^T A^-1 */
-    const acal_point_block *b = &ws->pt[i];
-    acal_real G[3 * ACAL_NUM_GLOBAL]; /* A^-1 B_i D */
     acal_real T3[3 * ACAL_NUM_GLOBAL];
     acal_refine_ainv_b(ws, i, T3);
-    for (int r = 0; r < 3; r++)
-      for (int d = 0; d < m; d++) {
-        acal_real v = 0;
-        for (int e = 0; e < m; e++) v += T3[r * m + e] * ws->D[e * m + d];
-        G[r * m + d] = v;
-      }
-    for (int r = 0; r < 3; r++)
-      for (int c = 0; c < 3; c++) {
-        acal_real v = b->Ainv[3 * r + c];
-        for (int d = 0; d < m; d++) v += G[r * m + d] * T3[c * m + d];
-        res->cov_X[i][3 * r + c] = s2 * v;
-      }
+    tct(m, T3, ws->D, T3, res->cov_X[i]);
+    for (int k = 0; k < 9; k++) res->cov_X[i][k] = s2 * (res->cov_X[i][k] + ws->pt[i].Ainv[k]);
     for (int k = 0; k < 3; k++) res->sigma_X[i][k] = R_SQRT(res->cov_X[i][4 * k]);
   }
   res->has_covariance = 1;
@@ -96,13 +95,8 @@ acal_status acal_covariance_points(const acal_workspace *ws, const acal_result *
   acal_refine_ainv_b(ws, i, Ti);
   acal_refine_ainv_b(ws, k, Tk);
   acal_real s2 = res->summary.sigma0_px * res->summary.sigma0_px;
-  for (int r = 0; r < 3; r++) /* eq. (27) */
-    for (int c = 0; c < 3; c++) {
-      acal_real v = 0;
-      for (int a = 0; a < m; a++)
-        for (int d = 0; d < m; d++) v += Ti[r * m + a] * ws->D[a * m + d] * Tk[c * m + d];
-      cov[3 * r + c] = s2 * v;
-    }
+  tct(m, Ti, ws->D, Tk, cov); /* eq. (27) */
+  for (int a = 0; a < 9; a++) cov[a] *= s2;
   return ACAL_OK;
 }
 
@@ -151,141 +145,135 @@ static int order_by_station(const acal_problem *p, acal_workspace *ws) {
   return clusters;
 }
 
+/* C (na x nc, row stride ldc) += f X^T Y for X (rows x na, stride ldx) and
+ * Y (rows x nc, stride ldy): the products of the leverage correction. */
+static void acc_tn(acal_real *C, int ldc, int na, int nc, int rows, const acal_real *X, int ldx,
+                   const acal_real *Y, int ldy, acal_real f) {
+  for (int a = 0; a < na; a++)
+    for (int d = 0; d < nc; d++) {
+      acal_real v = 0;
+      for (int e = 0; e < rows; e++) v += X[e * ldx + a] * Y[e * ldy + d];
+      C[a * ldc + d] += f * v;
+    }
+}
+
 /* Station s's kept observation k, IRLS-weighted as accumulate() weights it:
- * r = sqrt(w) r, J0 = sqrt(w) dr/dglobals (2 x m, active globals),
- * Jx = sqrt(w) dr/dX (2 x 3), and E = J0 - Jx T_i (2 x m), the rows reduced
- * by the point's block (T_i = A_i^-1 B_i, given). */
+ * Jx = sqrt(w) dr/dX (2 x 3), and Er = [E r] (2 x m+1): E = sqrt(w)
+ * dr/dglobals - Jx T_i (the active globals' rows reduced by the point's
+ * block, T_i = A_i^-1 B_i, given), r = sqrt(w) r. */
 static acal_status station_obs(const acal_problem *p, const acal_workspace *ws, const acal_result *res,
                                int s, int k, const acal_real *T, acal_station_frame *f, int *last,
-                               acal_real r[2], acal_real J0[2 * ACAL_NUM_GLOBAL], acal_real Jx[6],
-                               acal_real E[2 * ACAL_NUM_GLOBAL], acal_real *w) {
+                               acal_real *Er, acal_real Jx[6], acal_real *w) {
   const int m = ws->m;
   const acal_obs *o = &p->obs[k];
-  acal_real Jg[2 * ACAL_NUM_GLOBAL];
+  acal_real Jg[2 * ACAL_NUM_GLOBAL], r[2];
   acal_station_frame_update(res->R_cg, res->t_cg, p->stations[s].R_g0j, p->stations[s].t_g0j, s, last, f);
   if (acal_residual(&res->camera, f, res->X[o->point], o->u, o->v, r, Jg, Jx)) return ACAL_ERR_POINT_BEHIND;
   acal_refine_obs_loss(ws, r, w);
   const acal_real sw = R_SQRT(*w);
-  r[0] *= sw; r[1] *= sw;
   for (int a = 0; a < 6; a++) Jx[a] *= sw;
-  for (int e = 0; e < 2; e++)
-    for (int a = 0; a < m; a++) {
-      J0[e * m + a] = Jg[e * ACAL_NUM_GLOBAL + ws->active[a]] * sw;
-      E[e * m + a] = J0[e * m + a] - Jx[3 * e] * T[a] - Jx[3 * e + 1] * T[m + a] - Jx[3 * e + 2] * T[2 * m + a];
-    }
+  for (int e = 0; e < 2; e++) {
+    for (int a = 0; a < m; a++) Er[e * (m + 1) + a] = Jg[e * ACAL_NUM_GLOBAL + ws->active[a]] * sw;
+    Er[e * (m + 1) + m] = r[e] * sw;
+  }
+  for (int e = 0; e < 2; e++) /* E -= Jx T */
+    for (int a = 0; a < m; a++) Er[e * (m + 1) + a] -= Jx[3 * e] * T[a] + Jx[3 * e + 1] * T[m + a] + Jx[3 * e + 2] * T[2 * m + a];
   return ACAL_OK;
 }
 
-/* One point's observations at station s, obs_order[q0 .. q1): the 3x3
- * inverse Mi = (A_i - sum Jx^T Jx)^-1 of the point's normal block without
- * the station, and u = sum Jx^T (r + E y).  With UE = sum Jx^T E (3 x m),
- * adds E^T E + UE^T Mi UE to K and E^T r + UE^T Mi U^T r to z when K is
- * given.  -1 if the block without the station is singular (the point is
- * determined by this station alone). */
-static int point_at_station(const acal_problem *p, const acal_workspace *ws, const acal_result *res,
-                            int s, int q0, int q1, const acal_real *y, acal_station_frame *f, int *last,
-                            acal_real Mi[9], acal_real u[3], acal_real *K, acal_real *z, acal_status *st) {
-  const int m = ws->m, i = p->obs[ws->obs_order[q0]].point;
-  acal_real T[3 * ACAL_NUM_GLOBAL], UE[3 * ACAL_NUM_GLOBAL], Ur[3] = {0, 0, 0}, Am[9];
+/* One point's observations at station s, obs_order[q0 .. q1), and Mi =
+ * (A_i - UU)^-1, UU = sum Jx^T Jx, the inverse of the point's normal block
+ * without the station.  The first pass (K given): adds E^T r to v1, E^T E +
+ * UE^T Mi UE to K (E^T Q^-1 E; UE = sum Jx^T E, 3 x m), UE^T Mi Ur to zc (Ur =
+ * sum Jx^T r; with v1 that is E^T Q^-1 r), and w and the loss's curvature to
+ * sums[0], sums[1]; returns -1 if the block without the station is singular
+ * (the point is determined by this station alone).  The second pass: the
+ * point's scores, Jx^T r = Ur into ws->dX and Jx^T r* = (I + UU Mi)(Ur + UE y)
+ * into ws->Xtrial (r* = Q^-1 (r + E y); Mi = 0 if not corrected). */
+static int point_at_station(const acal_problem *p, acal_workspace *ws, const acal_result *res, int s, int q0, int q1,
+                            const acal_real *y, int corrected, acal_station_frame *f, int *last, acal_real *K,
+                            acal_real *zc, acal_real *v1, acal_real *sums, acal_status *st) {
+  const int m = ws->m, m1 = m + 1, i = p->obs[ws->obs_order[q0]].point;
+  /* UEr = [UE Ur] (3 x m+1), UU; MU = Mi [UE Ur] */
+  acal_real T[3 * ACAL_NUM_GLOBAL], UEr[3 * ACAL_NUM_GLOBAL + 3], MU[3 * ACAL_NUM_GLOBAL + 3], UU[9], Am[9], Mi[9];
   acal_refine_ainv_b(ws, i, T);
-  for (int a = 0; a < 9; a++) Am[a] = ws->pt[i].A[a];
-  for (int a = 0; a < 3 * m; a++) UE[a] = 0;
-  for (int c = 0; c < 3; c++) u[c] = 0;
+  memset(UEr, 0, sizeof UEr);
+  memset(UU, 0, sizeof UU);
+  memset(Mi, 0, sizeof Mi);
   for (int q = q0; q < q1; q++) {
-    acal_real r[2], J0[2 * ACAL_NUM_GLOBAL], Jx[6], E[2 * ACAL_NUM_GLOBAL], w;
-    *st = station_obs(p, ws, res, s, ws->obs_order[q], T, f, last, r, J0, Jx, E, &w);
+    acal_real Er[2 * ACAL_NUM_GLOBAL + 2], Jx[6], w; /* [E r] (2 x m+1) */
+    *st = station_obs(p, ws, res, s, ws->obs_order[q], T, f, last, Er, Jx, &w);
     if (*st) return -1;
-    acal_real ry[2] = {r[0], r[1]};
-    for (int e = 0; e < 2; e++)
-      for (int a = 0; a < m; a++) ry[e] += E[e * m + a] * y[a];
-    for (int c = 0; c < 3; c++) {
-      for (int d = 0; d < 3; d++) Am[3 * c + d] -= Jx[c] * Jx[d] + Jx[3 + c] * Jx[3 + d];
-      for (int a = 0; a < m; a++) UE[c * m + a] += Jx[c] * E[a] + Jx[3 + c] * E[m + a];
-      Ur[c] += Jx[c] * r[0] + Jx[3 + c] * r[1];
-      u[c] += Jx[c] * ry[0] + Jx[3 + c] * ry[1];
-    }
-    if (K)
-      for (int a = 0; a < m; a++) {
-        z[a] += E[a] * r[0] + E[m + a] * r[1];
-        for (int d = 0; d < m; d++) K[a * m + d] += E[a] * E[d] + E[m + a] * E[m + d];
-      }
-  }
-  if (acal_sym3_inverse(Am, Mi)) return -1;
-  if (K) {
-    acal_real MU[3 * ACAL_NUM_GLOBAL], Mr[3]; /* Mi UE, Mi Ur */
-    acal_mat3_vec(Mi, Ur, Mr);
-    for (int c = 0; c < 3; c++)
-      for (int a = 0; a < m; a++) MU[c * m + a] = Mi[3 * c] * UE[a] + Mi[3 * c + 1] * UE[m + a] + Mi[3 * c + 2] * UE[2 * m + a];
-    for (int a = 0; a < m; a++) {
-      for (int c = 0; c < 3; c++) z[a] += UE[c * m + a] * Mr[c];
-      for (int d = 0; d < m; d++)
-        for (int c = 0; c < 3; c++) K[a * m + d] += UE[c * m + a] * MU[c * m + d];
+    acc_tn(UEr, m1, 3, m1, 2, Jx, 3, Er, m1, 1);
+    acc_tn(UU, 3, 3, 3, 2, Jx, 3, Jx, 3, 1);
+    if (K) {
+      acc_tn(K, m, m, m, 2, Er, m1, Er, m1, 1);
+      acc_tn(v1, 1, m, 1, 2, Er, m1, Er + m, m1, 1);
+      sums[0] += w;
+      sums[1] += acal_refine_obs_curvature(ws, w);
     }
   }
+  for (int a = 0; a < 9; a++) Am[a] = ws->pt[i].A[a] - UU[a];
+  if (corrected && acal_sym3_inverse(Am, Mi)) return -1;
+  memset(MU, 0, sizeof MU);
+  acc_tn(MU, m1, 3, m1, 3, Mi, 3, UEr, m1, 1);
+  if (K) { /* K += UE^T Mi UE, zc += UE^T Mi Ur */
+    acc_tn(K, m, m, m, 3, UEr, m1, MU, m1, 1);
+    acc_tn(zc, 1, m, 1, 3, UEr, m1, MU + m, m1, 1);
+    return 0;
+  }
+  /* u = Ur + UE y and c = Mi u = MU [y; 1] */
+  acal_real c[3];
+  for (int e = 0; e < 3; e++) {
+    acal_real u = UEr[e * m1 + m];
+    ws->dX[i][e] += u;
+    c[e] = MU[e * m1 + m];
+    for (int a = 0; a < m; a++) { u += UEr[e * m1 + a] * y[a]; c[e] += MU[e * m1 + a] * y[a]; }
+    ws->Xtrial[i][e] += u;
+  }
+  acc_tn(ws->Xtrial[i], 1, 3, 1, 3, UU, 3, c, 1, 1);
   return 0;
 }
 
 /* Station s's scores (its observations obs_order[lo .. hi), by point),
- * solved through the reduction: h1 = D v1 from the residuals r, h3 = D v3
- * from the leave-out residuals r* = (I - H_ss)^-1 r (with y = 0 where that is
- * not possible, then h3 = h1), v = E^T r; the points' scores Jx^T r and
- * Jx^T r* are added to ws->dX and ws->Xtrial.  Returns 1 if corrected. */
+ * solved through the reduction: h1 = D E^T r from the residuals, h3 from the
+ * leave-out residuals r* = (I - H_ss)^-1 r, which is y itself (D E^T r* = D
+ * (z + K y) = D S y with S - K the matrix y solves with); h3 = h1 where the
+ * correction is not possible.  The points' scores Jx^T r and Jx^T r* go to
+ * ws->dX and ws->Xtrial.  Returns 1 if corrected. */
 static int station_scores(const acal_problem *p, acal_workspace *ws, const acal_result *res, int s, int lo, int hi,
-                          acal_station_frame *f, int *last, acal_real *sum_w, acal_real *sum_h,
+                          acal_station_frame *f, int *last, acal_real *sums,
                           acal_real h1[ACAL_NUM_GLOBAL], acal_real h3[ACAL_NUM_GLOBAL], acal_status *st) {
   const int m = ws->m;
   const acal_obs_index *ord = ws->obs_order;
-  acal_real K[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL], z[ACAL_NUM_GLOBAL], y[ACAL_NUM_GLOBAL], Mi[9], u[3];
+  acal_real *K = ws->B0, v1[ACAL_NUM_GLOBAL], zc[ACAL_NUM_GLOBAL]; /* B0 is free once the normal equations are reduced */
   int ok = 1;
   *st = ACAL_OK;
-  for (int a = 0; a < m; a++) { z[a] = y[a] = 0; for (int d = 0; d < m; d++) K[a * m + d] = 0; }
-  for (int q0 = lo, q1; q0 < hi && ok; q0 = q1) {
-    for (q1 = q0 + 1; q1 < hi && p->obs[ord[q1]].point == p->obs[ord[q0]].point; q1++) {}
-    if (point_at_station(p, ws, res, s, q0, q1, y, f, last, Mi, u, K, z, st)) { if (*st) return 0; ok = 0; }
-  }
-  if (ok) { /* y = (S - K)^-1 z: S - K is the reduced matrix without the station */
+  for (int a = 0; a < m; a++) { zc[a] = v1[a] = h3[a] = 0; for (int d = 0; d < m; d++) K[a * m + d] = 0; }
+  for (int pass = 0; pass < 2; pass++) {
+    for (int q0 = lo, q1; q0 < hi; q0 = q1) {
+      for (q1 = q0 + 1; q1 < hi && p->obs[ord[q1]].point == p->obs[ord[q0]].point; q1++) {}
+      if (point_at_station(p, ws, res, s, q0, q1, h3, ok, f, last, pass ? NULL : K, zc, v1, sums, st)) {
+        if (*st || pass) return 0;
+        ok = 0;
+      }
+    }
+    if (pass) break;
+    for (int a = 0; a < m; a++) { h1[a] = 0; zc[a] += v1[a]; } /* z = E^T Q^-1 r */
+    acc_tn(h1, 1, m, 1, m, ws->D, m, v1, 1, 1);
+    /* y = (S - K)^-1 z: S - K is the reduced matrix without the station */
     for (int a = 0; a < m * m; a++) K[a] = ws->S[a] - K[a];
-    acal_real b[ACAL_NUM_GLOBAL];
-    for (int a = 0; a < m; a++) b[a] = z[a];
-    if (acal_spd_solve(m, K, b, y)) { ok = 0; for (int a = 0; a < m; a++) y[a] = 0; }
+    if (ok && acal_spd_solve(m, K, zc, h3)) ok = 0;
+    if (!ok) for (int a = 0; a < m; a++) h3[a] = 0; /* y = 0: r* = r */
   }
-  acal_real v1[ACAL_NUM_GLOBAL], v3[ACAL_NUM_GLOBAL], T[3 * ACAL_NUM_GLOBAL];
-  for (int a = 0; a < m; a++) v1[a] = v3[a] = 0;
-  for (int q0 = lo, q1; q0 < hi; q0 = q1) {
-    const int i = p->obs[ord[q0]].point;
-    for (q1 = q0 + 1; q1 < hi && p->obs[ord[q1]].point == i; q1++) {}
-    acal_real c[3] = {0, 0, 0};
-    if (ok) { /* c = Mi Jx^T (r + E y): the point's share of Q^-1 */
-      if (point_at_station(p, ws, res, s, q0, q1, y, f, last, Mi, u, NULL, NULL, st)) { if (!*st) *st = ACAL_ERR_SINGULAR; return 0; }
-      acal_mat3_vec(Mi, u, c);
-    }
-    acal_refine_ainv_b(ws, i, T);
-    for (int q = q0; q < q1; q++) {
-      acal_real r[2], rs[2], J0[2 * ACAL_NUM_GLOBAL], Jx[6], E[2 * ACAL_NUM_GLOBAL], w;
-      *st = station_obs(p, ws, res, s, ord[q], T, f, last, r, J0, Jx, E, &w);
-      if (*st) return 0;
-      *sum_w += w;
-      *sum_h += acal_refine_obs_curvature(ws, w);
-      for (int e = 0; e < 2; e++) { /* r* = Q^-1 (r + E y) = r + E y + Jx c */
-        rs[e] = r[e];
-        for (int a = 0; a < m; a++) rs[e] += E[e * m + a] * y[a];
-        for (int a = 0; a < 3; a++) rs[e] += Jx[3 * e + a] * c[a];
-      }
-      for (int a = 0; a < m; a++) {
-        v1[a] += E[a] * r[0] + E[m + a] * r[1];
-        v3[a] += E[a] * rs[0] + E[m + a] * rs[1];
-      }
-      for (int a = 0; a < 3; a++) {
-        ws->dX[i][a] += Jx[a] * r[0] + Jx[3 + a] * r[1];
-        ws->Xtrial[i][a] += Jx[a] * rs[0] + Jx[3 + a] * rs[1];
-      }
-    }
-  }
-  for (int a = 0; a < m; a++) {
-    h1[a] = h3[a] = 0;
-    for (int d = 0; d < m; d++) { h1[a] += ws->D[a * m + d] * v1[d]; h3[a] += ws->D[a * m + d] * v3[d]; }
-  }
+  if (!ok) for (int a = 0; a < m; a++) h3[a] = h1[a];
   return ok;
+}
+
+/* C (n x n) += f (x y^T + y x^T) / 2 */
+static void sym_add(acal_real *C, int n, const acal_real *x, const acal_real *y, acal_real f) {
+  for (int a = 0; a < n; a++)
+    for (int d = 0; d < n; d++) C[a * n + d] += f * (x[a] * y[d] + y[a] * x[d]) / 2;
 }
 
 /* The station-clustered terms into C0 (m x m) and res->cov_X (without the
@@ -294,7 +282,7 @@ static int station_scores(const acal_problem *p, acal_workspace *ws, const acal_
 static acal_status cluster_terms(const acal_problem *p, acal_workspace *ws, acal_result *res, int cr3,
                                  acal_real *C0, acal_real *kappa) {
   const int m = ws->m, N = p->num_points;
-  for (int a = 0; a < m * m; a++) C0[a] = 0;
+  for (int a = 0; a < ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL; a++) C0[a] = 0;
   for (int i = 0; i < N; i++) {
     memset(res->cov_X[i], 0, sizeof res->cov_X[i]);
     for (int c = 0; c < 3; c++) ws->dX[i][c] = ws->Xtrial[i][c] = 0; /* per-point scores, plain and leave-out */
@@ -302,19 +290,18 @@ static acal_status cluster_terms(const acal_problem *p, acal_workspace *ws, acal
   ws->num_uncorrected = 0;
   acal_station_frame f;
   int last = -1;
-  acal_real sum_w = 0, sum_h = 0;
+  acal_real sums[2] = {0, 0}; /* sum w, sum psi' */
   for (int s = 0; s < p->num_stations; s++) {
     const int lo = ws->station_start[s], hi = ws->station_start[s + 1];
     if (lo == hi) continue;
     acal_real h1[ACAL_NUM_GLOBAL], h3[ACAL_NUM_GLOBAL], T[3 * ACAL_NUM_GLOBAL];
     acal_status st;
-    if (!station_scores(p, ws, res, s, lo, hi, &f, &last, &sum_w, &sum_h, h1, h3, &st)) {
+    if (!station_scores(p, ws, res, s, lo, hi, &f, &last, sums, h1, h3, &st)) {
       if (st) return st;
       ws->num_uncorrected++;
     }
     if (cr3) for (int a = 0; a < m; a++) h1[a] = h3[a];
-    for (int a = 0; a < m; a++)
-      for (int d = 0; d < m; d++) C0[a * m + d] += (h1[a] * h3[d] + h3[a] * h1[d]) / 2;
+    sym_add(C0, m, h1, h3, 1);
     for (int q = lo; q < hi; q++) { /* sym(a1 a3^T - a1 b3^T - b1 a3^T) of the points seen here */
       const int i = p->obs[ws->obs_order[q]].point;
       acal_real *g1 = ws->dX[i], *g3 = ws->Xtrial[i];
@@ -327,15 +314,14 @@ static acal_status cluster_terms(const acal_problem *p, acal_workspace *ws, acal
       for (int r = 0; r < 3; r++) {
         b1[r] = b3[r] = 0;
         for (int d = 0; d < m; d++) { b1[r] += T[r * m + d] * h1[d]; b3[r] += T[r * m + d] * h3[d]; }
+        b3[r] = a3[r] - b3[r];
       }
-      for (int r = 0; r < 3; r++)
-        for (int c = 0; c < 3; c++)
-          res->cov_X[i][3 * r + c] += (a1[r] * a3[c] + a3[r] * a1[c] - a1[r] * b3[c] - b3[r] * a1[c]
-                                       - b1[r] * a3[c] - a3[r] * b1[c]) / 2;
+      sym_add(res->cov_X[i], 3, a1, b3, 1); /* sym(a1 (a3 - b3)^T) - sym(b1 a3^T) */
+      sym_add(res->cov_X[i], 3, b1, a3, -1);
       for (int c = 0; c < 3; c++) g1[c] = g3[c] = 0;
     }
   }
-  *kappa = sum_h / sum_w;
+  *kappa = sums[1] / sums[0];
   return ACAL_OK;
 }
 
@@ -392,33 +378,32 @@ acal_status acal_covariance_station_robust(const acal_problem *p, acal_workspace
     }
   }
   const int G = ws->num_clusters;
-  acal_real C0[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL];
+  acal_real *C0 = res->cov_global, corr = 1; /* m x m while summed, then spread to the ACAL_P_* layout */
   for (int cr3 = 0; cr3 < 2; cr3++) {
     acal_real kappa;
     acal_status st = cluster_terms(p, ws, res, cr3, C0, &kappa);
     if (st) return st;
-    acal_real corr = (cr3 ? (acal_real)(G - 1) / (acal_real)G : 1) / (kappa * kappa);
+    corr = (cr3 ? (acal_real)(G - 1) / (acal_real)G : 1) / (kappa * kappa);
     int positive = 1;
-    for (int k = 0; k < ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL; k++) res->cov_global[k] = 0;
-    for (int a = 0; a < m; a++) {
-      positive &= C0[a * m + a] > 0;
-      for (int d = 0; d < m; d++) res->cov_global[ws->active[a] * ACAL_NUM_GLOBAL + ws->active[d]] = corr * C0[a * m + d];
-    }
+    for (int a = 0; a < m; a++) positive &= C0[a * m + a] > 0;
     for (int i = 0; i < N; i++) { /* + T_i C0 T_i^T, the globals' share of every station */
-      acal_real T[3 * ACAL_NUM_GLOBAL];
+      acal_real T[3 * ACAL_NUM_GLOBAL], x[9];
       acal_refine_ainv_b(ws, i, T);
-      for (int r = 0; r < 3; r++)
-        for (int c = 0; c < 3; c++) {
-          acal_real x = 0;
-          for (int a = 0; a < m; a++)
-            for (int d = 0; d < m; d++) x += T[r * m + a] * C0[a * m + d] * T[c * m + d];
-          res->cov_X[i][3 * r + c] = corr * (res->cov_X[i][3 * r + c] + x);
-        }
+      tct(m, T, C0, T, x);
+      for (int k = 0; k < 9; k++) res->cov_X[i][k] = corr * (res->cov_X[i][k] + x[k]);
       for (int k = 0; k < 3; k++) positive &= res->cov_X[i][4 * k] > 0;
     }
     ws->cluster_cr3 = cr3;
     if (positive) break;
   }
+  /* spread in place, last first: the active indices ascend, so an entry's
+   * place is at or after its compact index and after every earlier one's */
+  for (int a = m - 1; a >= 0; a--)
+    for (int d = m - 1; d >= 0; d--) {
+      acal_real v = corr * C0[a * m + d];
+      C0[a * m + d] = 0;
+      C0[ws->active[a] * ACAL_NUM_GLOBAL + ws->active[d]] = v;
+    }
   global_sigmas(res);
   for (int i = 0; i < N; i++)
     for (int k = 0; k < 3; k++) res->sigma_X[i][k] = R_SQRT(res->cov_X[i][4 * k]);
