@@ -404,6 +404,52 @@ static void test_covariance_station_robust_few_stations(void) {
   }
 }
 
+/* A point seen at only two stations is determined by either of them alone:
+ * leaving one out makes its block singular, so those two stations keep their
+ * plain residuals (counted), and every sigma stays finite and positive. */
+static acal_problem Q2;
+
+static void test_covariance_station_robust_point_at_two_stations(void) {
+  sim_config c;
+  sim_config_default(&c);
+  c.motions = SIM_LARGE;
+  c.points = 10;
+  c.seed = 3;
+  gen(&c);
+  acal_status st = acal_problem_init(&Q2, ACAL_ABI);
+  if (!st) st = acal_problem_set_image(&Q2, P.width, P.height);
+  for (int j = 0; !st && j < P.num_stations; j++) {
+    acal_real R[9], t[3];
+    st = acal_problem_pose(&P, j, R, t);
+    if (!st) st = acal_problem_add_pose_matrix(&Q2, j, R, t);
+  }
+  int seen0 = 0;
+  for (int k = 0; !st && k < P.num_obs; k++) {
+    const acal_obs *o = &P.obs[k];
+    if (o->point == 0 && seen0++ >= 2) continue; /* point 0: its first two stations only */
+    st = acal_problem_add_obs(&Q2, o->station, o->point, o->u, o->v);
+  }
+  if (!st) st = acal_problem_finish(&Q2);
+  CHECK(st == ACAL_OK && seen0 > 2, "problem: %s, point 0 at %d stations", acal_strerror(st), seen0);
+  acal_options o;
+  acal_options_default(&o);
+  o.station_robust_sigma = 1;
+  st = acal_calibrate(&Q2, &o, &WS, &RES);
+  CHECK(st == ACAL_OK, "calibrate: %s", acal_strerror(st));
+  CHECK(WS.num_uncorrected == 2, "%d stations uncorrected, expected point 0's two", (int)WS.num_uncorrected);
+  int bad = 0;
+  for (int k = 0; k < ACAL_NUM_GLOBAL; k++) {
+    double sg = (double)acal_param_sigma(&RES, k);
+    bad += !(isfinite(sg) && sg >= 0);
+  }
+  for (int i = 0; i < RES.num_points; i++)
+    for (int k = 0; k < 3; k++) bad += !(RES.sigma_X[i][k] > 0 && RES.sigma_X[i][k] < 1e3);
+  CHECK(bad == 0, "%d sigmas not finite and positive", bad);
+  printf("    point 0 at 2 of %d stations: %d stations uncorrected, sigma X_0 %.3g %.3g %.3g mm, CR3 fallback %d\n",
+         (int)WS.num_clusters, (int)WS.num_uncorrected, (double)RES.sigma_X[0][0], (double)RES.sigma_X[0][1],
+         (double)RES.sigma_X[0][2], (int)WS.cluster_cr3);
+}
+
 /* Sessions need not be grouped by station: the station-clustered sigmas of
  * the same observations in another order (by point, shuffled) are those of
  * the station-grouped order. */
@@ -571,6 +617,7 @@ int main(int argc, char **argv) {
     {"covariance_station_robust", test_covariance_station_robust},
     {"covariance_station_robust_order", test_covariance_station_robust_order},
     {"covariance_station_robust_few_stations", test_covariance_station_robust_few_stations},
+    {"covariance_station_robust_point_at_two_stations", test_covariance_station_robust_point_at_two_stations},
     {"cross_covariance", test_cross_covariance},
     {"residual_bias", test_residual_bias},
     {"real_kuka", test_real_kuka},
