@@ -352,8 +352,9 @@ static acal_status cluster_terms(const acal_problem *p, acal_workspace *ws, acal
  * station), and r* = Q^-1 (r + E y) with Q = I - P, y = (S - E^T Q^-1 E)^-1
  * E^T Q^-1 r, S - E^T Q^-1 E the reduced matrix (23) without the station.  A
  * station with a point determined by it alone (its block without the
- * station singular) keeps r* = r; ws->num_uncorrected counts them.  Cost:
- * three passes over the observations and an m x m Cholesky by station.
+ * station singular) keeps r* = r; ws->num_uncorrected counts them.  D E^T
+ * r*, the globals' share, is y itself.  Cost: two passes over a station's
+ * observations (the second for the points' Jx^T r*) and an m x m Cholesky.
  *
  * N^-1 is acal_covariance()'s weighted normal matrix times kappa = sum psi' /
  * sum w, the loss's curvature relative to its IRLS weight (Huber, Robust

@@ -290,8 +290,11 @@ const char *acal_param_motion_hint(int k);
  * by every point at a station, matter.  One cluster per station, in any
  * order of the observations; sets ws->num_clusters.  Under the robust loss
  * in ws (loss != NONE) it is the M-estimator's sandwich: IRLS-weighted
- * scores and normal matrix.  The cross-covariances (27)-(28) stay
- * Gauss-Markov. */
+ * scores and normal matrix.  Corrected for each station's leverage (the
+ * cross product of plain and leave-station-out scores, lib/covariance.c),
+ * which matters when the stations are few against the unknowns; sets
+ * ws->num_uncorrected and ws->cluster_cr3; overwrites ws->B0.  The
+ * cross-covariances (27)-(28) stay Gauss-Markov. */
 acal_status acal_covariance_station_robust(const acal_problem *p, acal_workspace *ws, acal_result *res);
 
 /* Cross-covariances on request, valid after acal_covariance() with the same ws:
