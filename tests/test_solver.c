@@ -361,6 +361,95 @@ static void test_covariance_station_robust(void) {
   CHECK(mean > 0.95 && mean < 1.05 && lo > 0.7 && hi < 1.4, "points: station-clustered / MC %.3f (%.2f .. %.2f)", mean, lo, hi);
 }
 
+/* The static-camera cell (12 points, M1 lens, 0.3 px, robot noise) has 49
+ * stations against 47 unknowns: each station's residuals are pulled towards
+ * its own observations (high leverage), and the plain clustered sandwich gave
+ * u0, beta and gamma sigmas 0.6 of their rms errors (rms error / mean sigma
+ * 1.58-1.66 over these runs).  With the leverage correction the ratio is
+ * within [0.8, 1.25].  (The z-score rms is larger, about 1.3 times the ratio:
+ * the clustered sigma itself varies from run to run, by 0.4 of its mean.) */
+static void test_covariance_station_robust_few_stations(void) {
+  enum { RUNS = 200 };
+  static const int par[3] = {ACAL_P_U0, ACAL_P_W2, ACAL_P_W3};
+  static const char *name[3] = {"u0", "beta", "gamma"};
+  double z2[3] = {0}, e2[3] = {0}, sg[3] = {0};
+  int n = 0;
+  for (int s = 0; s < RUNS; s++) {
+    sim_config c;
+    sim_config_default(&c);
+    c.mount = ACAL_MOUNT_EYE_TO_HAND;
+    c.points = 12;
+    c.model = ACAL_MODEL_RADIAL;
+    c.noise_px = 0.3;
+    c.seed = 1 + (uint64_t)s;
+    gen(&c);
+    acal_options o;
+    acal_options_default(&o);
+    o.model = ACAL_MODEL_RADIAL;
+    o.station_robust_sigma = 1;
+    if (acal_calibrate(&P, &o, &WS, &RES) != ACAL_OK) continue;
+    for (int k = 0; k < 3; k++) {
+      double e = (double)acal_param_value(&RES, par[k]) - (double)acal_param_value(&TRUTH, par[k]);
+      double sigma = (double)acal_param_sigma(&RES, par[k]);
+      z2[k] += e * e / (sigma * sigma); e2[k] += e * e; sg[k] += sigma;
+    }
+    n++;
+  }
+  CHECK(n == RUNS, "%d of %d calibrated", n, RUNS);
+  for (int k = 0; k < 3; k++) {
+    double ratio = sqrt(e2[k] / n) / (sg[k] / n);
+    printf("    static-camera cell, 12 points, 49 stations, %d runs: %-5s rms error / mean station-clustered sigma %.2f "
+           "(z-score rms %.2f)\n", n, name[k], ratio, sqrt(z2[k] / n));
+    CHECK(ratio >= 0.8 && ratio <= 1.25, "%s: rms error / mean station-clustered sigma %.2f", name[k], ratio);
+  }
+}
+
+/* A point seen at only two stations is determined by either of them alone:
+ * leaving one out makes its block singular, so those two stations keep their
+ * plain residuals (counted), and every sigma stays finite and positive. */
+static acal_problem Q2;
+
+static void test_covariance_station_robust_point_at_two_stations(void) {
+  sim_config c;
+  sim_config_default(&c);
+  c.motions = SIM_LARGE;
+  c.points = 10;
+  c.seed = 3;
+  gen(&c);
+  acal_status st = acal_problem_init(&Q2, ACAL_ABI);
+  if (!st) st = acal_problem_set_image(&Q2, P.width, P.height);
+  for (int j = 0; !st && j < P.num_stations; j++) {
+    acal_real R[9], t[3];
+    st = acal_problem_pose(&P, j, R, t);
+    if (!st) st = acal_problem_add_pose_matrix(&Q2, j, R, t);
+  }
+  int seen0 = 0;
+  for (int k = 0; !st && k < P.num_obs; k++) {
+    const acal_obs *o = &P.obs[k];
+    if (o->point == 0 && seen0++ >= 2) continue; /* point 0: its first two stations only */
+    st = acal_problem_add_obs(&Q2, o->station, o->point, o->u, o->v);
+  }
+  if (!st) st = acal_problem_finish(&Q2);
+  CHECK(st == ACAL_OK && seen0 > 2, "problem: %s, point 0 at %d stations", acal_strerror(st), seen0);
+  acal_options o;
+  acal_options_default(&o);
+  o.station_robust_sigma = 1;
+  st = acal_calibrate(&Q2, &o, &WS, &RES);
+  CHECK(st == ACAL_OK, "calibrate: %s", acal_strerror(st));
+  CHECK(WS.num_uncorrected == 2, "%d stations uncorrected, expected point 0's two", (int)WS.num_uncorrected);
+  int bad = 0;
+  for (int k = 0; k < ACAL_NUM_GLOBAL; k++) {
+    double sg = (double)acal_param_sigma(&RES, k);
+    bad += !(isfinite(sg) && sg >= 0);
+  }
+  for (int i = 0; i < RES.num_points; i++)
+    for (int k = 0; k < 3; k++) bad += !(RES.sigma_X[i][k] > 0 && RES.sigma_X[i][k] < 1e3);
+  CHECK(bad == 0, "%d sigmas not finite and positive", bad);
+  printf("    point 0 at 2 of %d stations: %d stations uncorrected, sigma X_0 %.3g %.3g %.3g mm, CR3 fallback %d\n",
+         (int)WS.num_clusters, (int)WS.num_uncorrected, (double)RES.sigma_X[0][0], (double)RES.sigma_X[0][1],
+         (double)RES.sigma_X[0][2], (int)WS.cluster_cr3);
+}
+
 /* Sessions need not be grouped by station: the station-clustered sigmas of
  * the same observations in another order (by point, shuffled) are those of
  * the station-grouped order. */
@@ -527,6 +616,8 @@ int main(int argc, char **argv) {
     {"covariance_honest", test_covariance_honest},
     {"covariance_station_robust", test_covariance_station_robust},
     {"covariance_station_robust_order", test_covariance_station_robust_order},
+    {"covariance_station_robust_few_stations", test_covariance_station_robust_few_stations},
+    {"covariance_station_robust_point_at_two_stations", test_covariance_station_robust_point_at_two_stations},
     {"cross_covariance", test_cross_covariance},
     {"residual_bias", test_residual_bias},
     {"real_kuka", test_real_kuka},

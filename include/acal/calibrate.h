@@ -209,7 +209,7 @@ typedef struct acal_start_work {
 
 typedef struct acal_workspace {
   acal_point_block pt[ACAL_MAX_POINTS];
-  acal_real B0[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL], e0[ACAL_NUM_GLOBAL];
+  acal_real B0[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL], e0[ACAL_NUM_GLOBAL]; /* B0: acal_covariance_station_robust()'s scratch afterwards */
   acal_real S[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL];   /* reduced matrix of (23) */
   acal_real D[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL];   /* eq. (24) */
   acal_real dx0[ACAL_NUM_GLOBAL];                   /* step of the globals, ACAL_P_* order */
@@ -225,8 +225,11 @@ typedef struct acal_workspace {
   uint8_t rejected[(ACAL_MAX_OBS + 7) / 8];         /* bit k: observation k left out as an outlier */
   /* acal_covariance_station_robust(): the observations it used grouped by
    * station (station s: obs_order[station_start[s] .. station_start[s + 1])),
-   * and their number of stations, the clusters (the Wald test's G) */
-  int32_t num_clusters;
+   * and their number of stations, the clusters (the Wald test's G); the
+   * stations whose leave-out residuals were not possible (a point seen there
+   * is determined by that station alone: plain residuals used), and 1 if the
+   * covariance fell back to CR3 (see lib/covariance.c) */
+  int32_t num_clusters, num_uncorrected, cluster_cr3;
 #if ACAL_ROTATED_START
   /* The index by station lives only within acal_covariance_station_robust()
    * and the rotated start's scratch only within acal_start_rotated(): they
@@ -294,8 +297,11 @@ const char *acal_param_motion_hint(int k);
  * by every point at a station, matter.  One cluster per station, in any
  * order of the observations; sets ws->num_clusters.  Under the robust loss
  * in ws (loss != NONE) it is the M-estimator's sandwich: IRLS-weighted
- * scores and normal matrix.  The cross-covariances (27)-(28) stay
- * Gauss-Markov. */
+ * scores and normal matrix.  Corrected for each station's leverage (the
+ * cross product of plain and leave-station-out scores, lib/covariance.c),
+ * which matters when the stations are few against the unknowns; sets
+ * ws->num_uncorrected and ws->cluster_cr3; overwrites ws->B0.  The
+ * cross-covariances (27)-(28) stay Gauss-Markov. */
 acal_status acal_covariance_station_robust(const acal_problem *p, acal_workspace *ws, acal_result *res);
 
 /* Cross-covariances on request, valid after acal_covariance() with the same ws:
