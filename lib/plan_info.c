@@ -246,8 +246,10 @@ acal_status acal_plan_information(const acal_problem *p, const acal_result *cur,
   for (int k = 0; k < ACAL_NUM_GLOBAL; k++)
     if (!(o->weight[k] >= 0) || !(o->target_sigma[k] >= 0) || !acal_isfinite(o->weight[k]) || !acal_isfinite(o->target_sigma[k]))
       return ACAL_ERR_ARGUMENT;
+  /* the fullest model of the camera's lens (not of cur->model: "none" is
+   * both lenses' smallest model) */
   acal_model model = o->model >= 0 ? (acal_model)o->model
-                                   : acal_model_lens(cur->model) == ACAL_LENS_OPENCV ? ACAL_MODEL_CV_K3 : ACAL_MODEL_FULL;
+                                   : (acal_lens)cur->camera.lens == ACAL_LENS_OPENCV ? ACAL_MODEL_CV_K3 : ACAL_MODEL_FULL;
   if (!acal_model_name(model) || acal_model_lens(model) != (acal_lens)cur->camera.lens) return ACAL_ERR_ARGUMENT;
   /* the blocks of (15) at the current calibration, for the model planned
    * for; if the data so far do not determine it (the fullest model from a

@@ -88,6 +88,10 @@ static void test_opencv_lens(void) {
     acal_active_config cfg;
     acal_active_config_default(&cfg);
     cfg.options.model = ACAL_MODEL_CV_K3;
+    /* the grid planner's 49 initial stations: from the optimal planner's 13
+     * the initial model of an OpenCV lens is often wrong and the predictions
+     * of the planned images 30-70 px off (docs/planning.md) */
+    cfg.planner = ACAL_PLANNER_GRID;
     acal_real R0[9], t0[3];
     sim_base_pose(R0, t0);
     CHECK(acal_active_start(&A, &cfg, R0, t0, c.width, c.height, ACAL_ABI) == ACAL_OK, "start");
