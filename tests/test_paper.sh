@@ -33,7 +33,7 @@ done
 # tangential pair at 0.135 px (98.0% of 200); k3 is not identified there (31%)
 for bcn in "build -0.0252,-0.0387,0,0,0 0.25" "build -0.0252,-0.0387,0.00198,-0.00148,0 0.135" "build-float -0.0252,-0.0387,0.00198,-0.00148,0 0.135"; do
   set -- $bcn
-  line=$($1/bin/acal-mc --runs 100 --opencv-coeffs $2 --noise $3 --identify --active --tsv)
+  line=$($1/bin/acal-mc --runs 100 --opencv-coeffs $2 --noise $3 --identify --active --planner grid --tsv)
   if echo "$line" | awk '{exit !($10 >= 0.93)}'; then echo "PASS paper/identify-active-opencv-$1-$3px: $line" | tr '\t' ' ';
   else echo "FAIL paper/identify-active-opencv-$1-$3px (want >= 93% of 100): $line" | tr '\t' ' '; fi
 done

@@ -45,17 +45,17 @@ cv1=-0.0252,0,0,0,0 cv2=-0.0252,-0.0387,0,0,0 cv3=-0.0252,-0.0387,0.00198,-0.001
 for ln in "0,0,0,0,0 0.1" "0,0,0,0,0 0.5" "$cv1 0.1" "$cv1 0.39" "$cv1 1" "$cv2 0.1" "$cv2 0.25" "$cv2 0.5" \
           "$cv3 0.05" "$cv3 0.135" "$cv3 0.25" "$cv4 0.05" "$cv4 0.18"; do
   set -- $ln
-  "$bin/acal-mc" --runs "$runs" --opencv-coeffs "$1" --noise "$2" --identify --active --tsv >> "$work/results.tsv"
+  "$bin/acal-mc" --runs "$runs" --opencv-coeffs "$1" --noise "$2" --identify --active --planner grid --tsv >> "$work/results.tsv"
 done
 # why the k3 lens falls short: without robot noise, with the F-test
 for n in 0.05 0.18; do
-  "$bin/acal-mc" --runs "$runs" --opencv-coeffs "$cv4" --noise $n --robot-noise-t 0 --robot-noise-r 0 --identify --active --tsv |
+  "$bin/acal-mc" --runs "$runs" --opencv-coeffs "$cv4" --noise $n --robot-noise-t 0 --robot-noise-r 0 --identify --active --planner grid --tsv |
     sed 's/^identify-active-opencv/identify-active-opencv-norobot/' >> "$work/results.tsv"
 done
-"$bin/acal-mc" --runs "$runs" --opencv-coeffs "$cv4" --noise 0.18 --identify --active --gm-sigma --tsv |
+"$bin/acal-mc" --runs "$runs" --opencv-coeffs "$cv4" --noise 0.18 --identify --active --planner grid --gm-sigma --tsv |
   sed 's/^identify-active-opencv/identify-active-opencv-gm/' >> "$work/results.tsv"
 for k3 in -0.119 -0.178; do # k3 twice and three times as large
-  "$bin/acal-mc" --runs "$runs" --opencv-coeffs -0.0252,-0.0387,0.00198,-0.00148,$k3 --noise 0.18 --identify --active --tsv |
+  "$bin/acal-mc" --runs "$runs" --opencv-coeffs -0.0252,-0.0387,0.00198,-0.00148,$k3 --noise 0.18 --identify --active --planner grid --tsv |
     sed "s/^identify-active-opencv/identify-active-opencv-k3=$k3/" >> "$work/results.tsv"
 done
 echo "paper: Fig. 5 ($runs runs per point)" >&2
