@@ -2,6 +2,7 @@
 /* The active self-calibration procedure as a state machine (Sec. III). */
 #include "acal/active.h"
 #include "acal/geometry.h"
+#include "acal/mount.h"
 #include "acal_math.h"
 #include <string.h>
 
@@ -261,14 +262,8 @@ acal_status acal_active_predict(const acal_active *a, int32_t point, acal_real *
     const acal_camera *c = &a->initial.camera;
     acal_real ub, vb;
     acal_station_frame f;
-    if (a->cfg.mount == ACAL_MOUNT_EYE_TO_HAND) { /* the dual poses inv(T_bg) (acal_mount) */
-      acal_real R0[9], t0[3], Rj[9], tj[3];
-      acal_pose_invert(a->R_bg0, a->t_bg0, R0, t0);
-      acal_pose_invert(a->target_R, a->target_t, Rj, tj);
-      acal_station_frame_at(a->initial.R_cg, a->initial.t_cg, R0, t0, Rj, tj, &f);
-    } else {
-      acal_station_frame_at(a->initial.R_cg, a->initial.t_cg, a->R_bg0, a->t_bg0, a->target_R, a->target_t, &f);
-    }
+    acal_station_frame_mount(a->cfg.mount, a->initial.R_cg, a->initial.t_cg, a->R_bg0, a->t_bg0, a->target_R,
+                             a->target_t, &f);
     if (acal_project(c, &f, a->initial.X[point], &ub, &vb)) return ACAL_ERR_POINT_BEHIND;
     if (!near_image(&a->problem, c->u0 + ub, c->v0 + vb)) return ACAL_ERR_OUT_OF_VIEW;
     if (acal_project_pixel(c, &f, a->initial.X[point], &pu, &pv)) return ACAL_ERR_POINT_BEHIND; /* with its lens */

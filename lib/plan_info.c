@@ -17,6 +17,7 @@
  * the station's terms add over its points. */
 #include "acal/plan.h"
 #include "acal/geometry.h"
+#include "acal/mount.h"
 #include "acal/params.h"
 #include "acal_math.h"
 #include "linalg.h"
@@ -99,17 +100,9 @@ static int spd_inverse_diag(int n, const acal_real *A, acal_real *diag) {
   return 0;
 }
 
-/* The station frame of a flange pose, in the problem's frames (eye-to-hand:
- * the dual poses inv(T_bg), acal_mount). */
+/* The station frame of a flange pose, in the problem's frames. */
 static void frame_of(const acal_problem *p, const acal_result *r, const acal_plan_station *s, acal_station_frame *f) {
-  if (p->mount == ACAL_MOUNT_EYE_TO_HAND) {
-    acal_real R0[9], t0[3], Rj[9], tj[3];
-    acal_pose_invert(p->R_bg0, p->t_bg0, R0, t0);
-    acal_pose_invert(s->R_bg, s->t_bg, Rj, tj);
-    acal_station_frame_at(r->R_cg, r->t_cg, R0, t0, Rj, tj, f);
-  } else {
-    acal_station_frame_at(r->R_cg, r->t_cg, p->R_bg0, p->t_bg0, s->R_bg, s->t_bg, f);
-  }
+  acal_station_frame_mount(p->mount, r->R_cg, r->t_cg, p->R_bg0, p->t_bg0, s->R_bg, s->t_bg, f);
 }
 
 typedef struct {
