@@ -111,6 +111,19 @@ static double same_optimum_tol(const acal_problem *p, const acal_result *from_tr
   return r > 1e-6 ? r : 1e-6;
 }
 
+/* Calibrate P into A, refine from the truth into B with the same options,
+ * and give the relative difference of their costs. */
+static acal_status start_and_truth(const acal_options *o, double *d) {
+  acal_status st = acal_calibrate(&P, o, &WS, &A);
+  if (st != ACAL_OK) return st;
+  B = TRUTH;
+  B.model = o->model;
+  st = acal_refine(&P, o, &WS, &B);
+  CHECK(st == ACAL_OK, "from the truth: %s", acal_strerror(st));
+  *d = fabs((double)A.summary.final_cost - (double)B.summary.final_cost) / (double)B.summary.final_cost;
+  return ACAL_OK;
+}
+
 /* Every station rotated (acal-sim --motions rotated), 20 points, M1, 0.5 px
  * and robot noise: the start from rotated stations, and the refinement
  * reaches the optimum that a refinement started from the truth reaches
@@ -128,14 +141,10 @@ static void test_rotated_sim(void) {
     acal_options o;
     tight(&o);
     o.model = ACAL_MODEL_RADIAL;
-    acal_status st = acal_calibrate(&P, &o, &WS, &A);
+    double d;
+    acal_status st = start_and_truth(&o, &d);
     if (st != ACAL_OK) { CHECK(0, "seed %d: %s", (int)c.seed, acal_strerror(st)); continue; }
     ok += A.summary.start_used == ACAL_START_ROTATED;
-    B = TRUTH;
-    B.model = ACAL_MODEL_RADIAL;
-    st = acal_refine(&P, &o, &WS, &B);
-    CHECK(st == ACAL_OK, "from the truth: %s", acal_strerror(st));
-    double d = fabs((double)A.summary.final_cost - (double)B.summary.final_cost) / (double)B.summary.final_cost;
     if (d > worst) worst = d;
     same += d <= same_optimum_tol(&P, &B);
     if (d > same_optimum_tol(&P, &B))
@@ -166,17 +175,13 @@ static void test_rotated_e2h(void) {
     acal_options o;
     acal_options_default(&o);
     o.model = ACAL_MODEL_RADIAL;
-    acal_status st = acal_calibrate(&P, &o, &WS, &A);
+    double d;
+    acal_status st = start_and_truth(&o, &d);
     if (st != ACAL_OK) { CHECK(0, "seed %d: %s", seed[s], acal_strerror(st)); continue; }
     ok += A.summary.start_used == ACAL_START_ROTATED;
     /* the start's focal length (the affine route's) within 15% of the truth's 1200 px */
     double fe = fabs((double)A.summary.start_focal_px / (double)TRUTH.camera.fx - 1);
     if (fe > fmax) fmax = fe;
-    B = TRUTH;
-    B.model = ACAL_MODEL_RADIAL;
-    st = acal_refine(&P, &o, &WS, &B);
-    CHECK(st == ACAL_OK, "from the truth: %s", acal_strerror(st));
-    double d = fabs((double)A.summary.final_cost - (double)B.summary.final_cost) / (double)B.summary.final_cost;
     if (d > worst) worst = d;
     same += d <= same_optimum_tol(&P, &B);
   }
