@@ -140,11 +140,7 @@ static void test_opencv_lens(void) {
  * targets of docs/planning.md. */
 static void test_eye_to_hand(void) {
   sim_config c;
-  sim_config_default(&c);
-  c.mount = ACAL_MOUNT_EYE_TO_HAND;
-  c.points = 12;
-  c.model = ACAL_MODEL_RADIAL;
-  c.noise_px = 0.3;
+  sim_config_static_camera(&c);
   c.seed = 1;
   make_truth(&c);
   sim_rng rng;

@@ -376,11 +376,7 @@ static void test_covariance_station_robust_few_stations(void) {
   int n = 0;
   for (int s = 0; s < RUNS; s++) {
     sim_config c;
-    sim_config_default(&c);
-    c.mount = ACAL_MOUNT_EYE_TO_HAND;
-    c.points = 12;
-    c.model = ACAL_MODEL_RADIAL;
-    c.noise_px = 0.3;
+    sim_config_static_camera(&c);
     c.seed = 1 + (uint64_t)s;
     gen(&c);
     acal_options o;

@@ -168,9 +168,8 @@ static void test_rotated_e2h(void) {
   double worst = 0, fmax = 0;
   for (int s = 0; s < seeds; s++) {
     sim_config c;
-    sim_config_default(&c);
-    c.mount = ACAL_MOUNT_EYE_TO_HAND; c.motions = SIM_ROTATED; c.points = 12; c.noise_px = 0.3;
-    c.model = ACAL_MODEL_RADIAL; c.seed = (uint64_t)seed[s];
+    sim_config_static_camera(&c);
+    c.motions = SIM_ROTATED; c.seed = (uint64_t)seed[s];
     gen(&c, &P, &TRUTH);
     acal_options o;
     acal_options_default(&o);

@@ -71,6 +71,14 @@ void sim_config_default(sim_config *c) {
   c->opencv[0] = -0.115050; c->opencv[1] = 0.163432; c->opencv[2] = 0.000311; c->opencv[3] = 0.000261; c->opencv[4] = -0.057680;
 }
 
+void sim_config_static_camera(sim_config *c) {
+  sim_config_default(c);
+  c->mount = ACAL_MOUNT_EYE_TO_HAND;
+  c->points = 12;
+  c->model = ACAL_MODEL_RADIAL;
+  c->noise_px = 0.3;
+}
+
 int sim_inject_outliers(acal_problem *p, double fraction, double min_px, double max_px, uint64_t seed,
                         unsigned char *flags) {
   sim_rng rng;

@@ -55,6 +55,9 @@ double sim_uniform(sim_rng *r);   /* [0, 1) */
 double sim_gauss(sim_rng *r);     /* N(0, 1) */
 
 void sim_config_default(sim_config *c);
+/* The static-camera cell of the eye-to-hand targets (docs/planning.md): the
+ * default's camera fixed in the cell, 12 points, an M1 (radial) lens, 0.3 px. */
+void sim_config_static_camera(sim_config *c);
 /* Fill p (finished) with the simulated session and truth with the true
  * parameters. Returns 0, or -1 with a message in err. */
 int sim_generate(const sim_config *c, acal_problem *p, acal_result *truth, char *err, size_t errlen);
