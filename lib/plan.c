@@ -265,13 +265,20 @@ static acal_status append(void *ctx, const acal_plan_station *s) {
   return ACAL_OK;
 }
 
+static acal_status count(void *ctx, const acal_plan_station *s) {
+  (void)s;
+  ++*(int32_t *)ctx;
+  return ACAL_OK;
+}
+
 acal_status acal_plan_motions(const acal_problem *p, const acal_result *r, const acal_plan_limits *lim,
                               acal_plan *plan) {
-  int g, ngam, nalp;
   if (!plan) return ACAL_ERR_ARGUMENT;
-  acal_status st = plan_sizes(p, r, lim, &g, &ngam, &nalp); /* a refused plan is left as it was */
+  /* counted first, so that a refused plan is left as it was */
+  int32_t n = 1, skipped = 0; /* station 0, the reference */
+  acal_status st = acal_plan_candidates(p, r, lim, count, &n, &skipped);
   if (st) return st;
-  int32_t skipped = 0;
+  if (n > ACAL_MAX_STATIONS) return ACAL_ERR_PLAN_SIZE;
   acal_plan_begin(p, plan);
   st = acal_plan_candidates(p, r, lim, append, plan, &skipped);
   plan->skipped = skipped;

@@ -49,6 +49,7 @@ const char *acal_strerror(acal_status s) {
     case ACAL_ERR_START_FOCAL_AMBIGUOUS: return "rotation angles fit two focal lengths alike";
     case ACAL_ERR_START_INCONSISTENT: return "point tracks fit no camera motion consistent with the robot's";
     case ACAL_ERR_NOT_BUILT: return "not in this build (left out at compile time, e.g. ACAL_ROTATED_START=0 or ACAL_PLAN_INFO=0, or not supported by this program)";
+    case ACAL_ERR_PLAN_SIZE: return "grid plan has more stations than ACAL_MAX_STATIONS (fewer depth levels, a coarser grid or larger rotation steps)";
     case ACAL_STATUS_COUNT: break;
   }
   return "unknown status";

@@ -147,6 +147,9 @@ t active-target 0 "$bin/acal-active" --distortion M1 --seed 3 --target-sigma fx=
 has active-target-stops "$tmp/out" "^procedure: optimal planner, 13 initial + [0-9] planned"
 t active-bad-planner 2 "$bin/acal-active" --planner best
 has active-bad-planner-msg "$tmp/err" "not optimal or grid"
+# the static cell's grid of 5 levels is larger than a problem holds: named, with the way out
+t active-grid-too-large 1 "$bin/acal-active" --mount eye-to-hand --points 5 --planner grid
+has active-grid-too-large-msg "$tmp/err" "grid plan has more stations than ACAL_MAX_STATIONS (fewer depth levels"
 t active-bad-target 2 "$bin/acal-active" --target-sigma focal=1
 has active-bad-target-msg "$tmp/err" "unknown parameter 'focal'"
 t active-bad-speed 2 "$bin/acal-active" --speed-deg-s 0

@@ -137,6 +137,18 @@ static void test_bad_limits(void) {
       CHECK(nt > 0, "case %d: no translation planned", (int)k);
     }
   }
+  /* 15 x 15 translations fit a level, but not five of them: the plan is
+   * refused by name and the last good one is kept */
+  lim = def;
+  CHECK(acal_plan_motions(&P, &INIT, &lim, &PLAN) == ACAL_OK, "default plan");
+  int32_t before = PLAN.num_stations;
+  acal_real t_last = PLAN.st[before - 1].t_bg[0];
+  lim.grid = 15;
+  lim.depth_levels = 5;
+  acal_status st = acal_plan_motions(&P, &INIT, &lim, &PLAN);
+  CHECK(st == ACAL_ERR_PLAN_SIZE, "5 levels of 15 x 15: '%s', want '%s'", acal_strerror(st), acal_strerror(ACAL_ERR_PLAN_SIZE));
+  CHECK(PLAN.num_stations == before && PLAN.st[before - 1].t_bg[0] == t_last,
+        "the refused plan changed the last one (%d stations, were %d)", (int)PLAN.num_stations, (int)before);
 }
 
 /* Reduced Table II: the initial set (49 stations) against a plan of about

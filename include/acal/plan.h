@@ -49,8 +49,8 @@ typedef struct acal_plan {
  * station-0 flange position, depths 0.75x .. 1.25x the points' depth. */
 void acal_plan_limits_default(acal_plan_limits *lim, const acal_problem *p, const acal_result *initial);
 
-/* Plan from an initial calibration of p.  ACAL_ERR_LIMIT if the plan would
- * exceed ACAL_MAX_STATIONS; ACAL_ERR_PLAN_GRID for a grid of 1 or one of
+/* Plan from an initial calibration of p.  ACAL_ERR_PLAN_SIZE if the plan would
+ * exceed ACAL_MAX_STATIONS (the plan is then left as it was); ACAL_ERR_PLAN_GRID for a grid of 1 or one of
  * more than ACAL_MAX_STATIONS translations per level (given or needed for
  * min_points_per_level); ACAL_ERR_PLAN_STEP for rotation steps that make more
  * than ACAL_MAX_STATIONS rotations per level (360 / alpha_step_deg, or

@@ -62,6 +62,7 @@ typedef enum acal_status {
   ACAL_ERR_START_FOCAL_AMBIGUOUS = 42,   /* rotation angles fit two focal lengths alike */
   ACAL_ERR_START_INCONSISTENT = 43,      /* correspondences fit no camera motion consistent with the robot's */
   ACAL_ERR_NOT_BUILT = 44,    /* left out of this build (ACAL_ROTATED_START=0) or not supported by the program */
+  ACAL_ERR_PLAN_SIZE = 45,    /* the grid plan has more stations than ACAL_MAX_STATIONS */
   ACAL_STATUS_COUNT           /* one past the last number; not a status */
 } acal_status;
 
