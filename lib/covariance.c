@@ -385,8 +385,12 @@ acal_status acal_covariance_station_robust(const acal_problem *p, acal_workspace
     acal_status st = cluster_terms(p, ws, res, cr3, C0, &kappa);
     if (st) return st;
     corr = (cr3 ? (acal_real)(G - 1) / (acal_real)G : 1) / (kappa * kappa);
-    int positive = 1;
-    for (int a = 0; a < m; a++) positive &= C0[a * m + a] > 0;
+    /* The leverage-corrected cross product is unbiased but need not be
+     * positive definite (with few stations for the unknowns: rwhe-kuka1's 18
+     * rotated stations); CR3 is by construction.  B0 is free here. */
+    acal_real b[ACAL_NUM_GLOBAL] = {0}, x[ACAL_NUM_GLOBAL];
+    memcpy(ws->B0, C0, sizeof(acal_real) * (size_t)(m * m));
+    int positive = acal_spd_solve(m, ws->B0, b, x) == 0;
     for (int i = 0; i < N; i++) { /* + T_i C0 T_i^T, the globals' share of every station */
       acal_real T[3 * ACAL_NUM_GLOBAL], x[9];
       acal_refine_ainv_b(ws, i, T);

@@ -2,6 +2,7 @@
 /* The start for any motions: the closed-form start from any group of pure
  * translations, the start from rotated stations, the start from a guess; on
  * simulated cells and the real data sets. */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include "acal/acal.h"
@@ -264,6 +265,48 @@ static double worst_z(const acal_result *a, const acal_result *b, const char **w
   return z;
 }
 
+/* The joint distance of a from b in b's covariance of the globals,
+ * d^T C^-1 d over the *n globals b estimates (the rotation as b's body
+ * increment, log(R_b^T R_a)).  The worst single z of 13 alone is a weak
+ * test: under correct sigmas it exceeds 2.34 in about one case in five. */
+static double joint_chi2(const acal_result *a, const acal_result *b, int *n) {
+  double d[ACAL_NUM_GLOBAL], C[ACAL_NUM_GLOBAL][ACAL_NUM_GLOBAL + 1];
+  int idx[ACAL_NUM_GLOBAL];
+  acal_real Rd[9], w[3];
+  acal_mat3_tmul(b->R_cg, a->R_cg, Rd);
+  acal_rot_to_axis_angle(Rd, w);
+  int m = 0;
+  for (int k = 0; k < ACAL_NUM_GLOBAL; k++) {
+    if (!(b->cov_global[k * ACAL_NUM_GLOBAL + k] > 0)) continue;
+    idx[m] = k;
+    d[m] = k < ACAL_NUM_CAMERA ? (&a->camera.u0)[k] - (&b->camera.u0)[k]
+           : k < ACAL_P_T1     ? w[k - ACAL_P_W1]
+                               : a->t_cg[k - ACAL_P_T1] - b->t_cg[k - ACAL_P_T1];
+    m++;
+  }
+  for (int i = 0; i < m; i++) { /* in units of the sigmas: the scales span 1e-16 to 1e3 */
+    double si = sqrt(b->cov_global[idx[i] * ACAL_NUM_GLOBAL + idx[i]]);
+    for (int j = 0; j < m; j++)
+      C[i][j] = b->cov_global[idx[i] * ACAL_NUM_GLOBAL + idx[j]] / (si * sqrt(b->cov_global[idx[j] * ACAL_NUM_GLOBAL + idx[j]]));
+    d[i] /= si;
+    C[i][m] = d[i];
+  }
+  for (int i = 0; i < m; i++) /* C x = d by elimination (C is positive definite) */
+    for (int r = i + 1; r < m; r++) {
+      double f = C[r][i] / C[i][i];
+      for (int c = i; c <= m; c++) C[r][c] -= f * C[i][c];
+    }
+  double x[ACAL_NUM_GLOBAL], chi2 = 0;
+  for (int i = m - 1; i >= 0; i--) {
+    double v = C[i][m];
+    for (int c = i + 1; c < m; c++) v -= C[i][c] * x[c];
+    x[i] = v / C[i][i];
+    chi2 += d[i] * x[i];
+  }
+  *n = m;
+  return chi2;
+}
+
 static const int kuka_group[13] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 24, 25};
 
 /* rwhe-kuka1 with its pure translations removed (station 0 kept of the
@@ -287,9 +330,20 @@ static void test_real_kuka_rotated(void) {
   const char *w = "";
   double z = worst_z(&A, &B, &w);
   CHECK(z <= 3, "full against the rotated-only calibration: %s off by %.2f station-clustered sigmas", w, z);
-  printf("    kuka without translations: %d stations, f start %.1f px, fx %.2f +- %.2f (full %.2f); worst %s at %.2f sigma\n",
+  /* Jointly: with a covariance estimated from G station clusters the
+   * quadratic form is Hotelling's T^2, (G-1) n / (G-n) F(n, G-n), not
+   * chi-square (whose 99% quantile, 27.7 for 13 globals, it exceeds) */
+  int n = 0, G = WS.num_clusters;
+  double t2 = joint_chi2(&A, &B, &n);
+  CHECK(n >= 11 && G > n, "%d globals, %d stations in the joint test", n, G);
+  if (G <= n) return;
+  CHECK(t2 > 0, "the station-clustered covariance is not positive definite: T^2 %.1f", t2);
+  double q95 = (double)(G - 1) * n / (G - n) * (double)acal_f_quantile((acal_real)0.95, (acal_real)n, (acal_real)(G - n));
+  CHECK(t2 <= q95, "full against the rotated-only calibration: T^2 %.1f above Hotelling's 95%% quantile %.1f (%d globals, %d stations)", t2, q95, n, G);
+  printf("    kuka without translations: %d stations, f start %.1f px, fx %.2f +- %.2f (full %.2f); worst %s at %.2f sigma;"
+         " jointly T^2 %.1f, Hotelling's 95%% quantile %.1f (%d globals, %d stations; station-clustered sigmas from %s)\n",
          B.summary.translations + B.summary.compounds + 1, (double)B.summary.start_focal_px, (double)B.camera.fx,
-         (double)B.sigma_camera[ACAL_P_FX], (double)A.camera.fx, w, z);
+         (double)B.sigma_camera[ACAL_P_FX], (double)A.camera.fx, w, z, t2, q95, n, G, WS.cluster_cr3 ? "CR3" : "the leverage correction");
 }
 
 /* Any order of the stations gives the same result, mapped into one frame. */
