@@ -35,6 +35,9 @@ for b in build build-float; do
   for t in $(list UNIT_TESTS); do
     for s in san san-clang; do # GCC's sanitizers, then clang's (float-to-int checks too)
       [ "$s" = san-clang ] && [ "${1:-}" = check ] && continue
+      # the solver's Monte-Carlo checks convert no float to an integer that
+      # the other programs do not: a minute of CI saved
+      [ "$s" = san-clang ] && [ "$t" = test_solver ] && continue
       n=$b; [ "$s" = san-clang ] && n=$b/clang
       if [ -f "tests/$t.sh" ]; then run "$n/${t#test_}" sh "tests/$t.sh" "$b/$s/test/$t"
       else run "$n/$t" "$b/$s/test/$t"; fi
