@@ -66,36 +66,55 @@ void acal_info_options_default(acal_info_options *o) {
 }
 
 #if ACAL_PLAN_INFO
-/* diag of A^-1 for SPD A (n x n, n <= ACAL_NUM_GLOBAL) by Cholesky of A
- * scaled to unit diagonal (the globals' units differ by orders of magnitude,
- * which single precision does not survive); -1 if not PD. */
-static int spd_inverse_diag(int n, const acal_real *A, acal_real *diag) {
-  acal_real L[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL], col[ACAL_NUM_GLOBAL], sc[ACAL_NUM_GLOBAL];
+/* diag of A^-1 for SPD A (n x n, n <= ACAL_NUM_GLOBAL; only its lower
+ * triangle is read) by Cholesky of A scaled to unit diagonal (the globals'
+ * units differ by orders of magnitude, which single precision does not
+ * survive); with inv, the whole A^-1 as well.  -1 if not PD.  Run for every
+ * candidate: the reciprocals of L's diagonal replace the divisions. */
+static int spd_inverse_diag(int n, const acal_real *A, acal_real *diag, acal_real *inv) {
+  acal_real L[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL], col[ACAL_NUM_GLOBAL], sc[ACAL_NUM_GLOBAL], rl[ACAL_NUM_GLOBAL];
   for (int i = 0; i < n; i++) {
     if (!(A[i * n + i] > 0)) return -1;
     sc[i] = 1 / R_SQRT(A[i * n + i]);
   }
-  for (int i = 0; i < n; i++)
+  for (int i = 0; i < n; i++) {
+    acal_real *Li = L + i * n;
+    const acal_real *Ai = A + i * n;
     for (int j = 0; j <= i; j++) {
-      acal_real s = A[i * n + j] * sc[i] * sc[j];
-      for (int k = 0; k < j; k++) s -= L[i * n + k] * L[j * n + k];
+      const acal_real *Lj = L + j * n;
+      acal_real s = Ai[j] * sc[i] * sc[j];
+      for (int k = 0; k < j; k++) s -= Li[k] * Lj[k];
       if (i == j) {
         if (!(s > 0)) return -1;
-        L[i * n + i] = R_SQRT(s);
+        Li[i] = R_SQRT(s);
+        rl[i] = 1 / Li[i];
       } else {
-        L[i * n + j] = s / L[j * n + j];
+        Li[j] = s * rl[j];
       }
     }
-  /* A^-1 = L^-T L^-1: diag_k = sum_i (L^-1)_ik^2, column k of L^-1 by forward substitution */
+  }
+  /* A^-1 = L^-T L^-1: diag_k = sum_i (L^-1)_ik^2, column k of L^-1 by
+   * forward substitution (kept in inv's column k for the whole inverse) */
   for (int k = 0; k < n; k++) {
     acal_real d = 0;
     for (int i = k; i < n; i++) {
+      const acal_real *Li = L + i * n;
       acal_real s = i == k ? 1 : 0;
-      for (int j = k; j < i; j++) s -= L[i * n + j] * col[j];
-      col[i] = s / L[i * n + i];
+      for (int j = k; j < i; j++) s -= Li[j] * col[j];
+      col[i] = s * rl[i];
       d += col[i] * col[i];
+      if (inv) inv[i * n + k] = col[i];
     }
     diag[k] = d * sc[k] * sc[k];
+  }
+  if (inv) { /* (A^-1)_ab = sc_a sc_b sum_{i >= max(a, b)} (L^-1)_ia (L^-1)_ib, into L, then back */
+    for (int a = 0; a < n; a++)
+      for (int b = 0; b <= a; b++) {
+        acal_real s = 0;
+        for (int i = a; i < n; i++) s += inv[i * n + a] * inv[i * n + b];
+        L[a * n + b] = L[b * n + a] = s * sc[a] * sc[b];
+      }
+    memcpy(inv, L, (size_t)(n * n) * sizeof *inv);
   }
   return 0;
 }
@@ -116,53 +135,80 @@ typedef struct {
   int32_t best;                /* -1: none yet */
   acal_real best_J, best_diag[ACAL_NUM_GLOBAL];
   acal_plan_station best_s;
+  acal_real J_now;             /* the criterion at w->S, where w->G is */
 } info_ctx;
 
+/* dS (lower triangle) += sum_r z_r z_r^T over four rows z_r of length m:
+ * two points' terms at a time, their rows held in registers */
+static void add_rows4(int m, acal_real (*z)[ACAL_NUM_GLOBAL], acal_real *dS) {
+  for (int a = 0; a < m; a++) {
+    const acal_real z0 = z[0][a], z1 = z[1][a], z2 = z[2][a], z3 = z[3][a];
+    acal_real *row = dS + a * m;
+    for (int d = 0; d <= a; d++) row[d] += z0 * z[0][d] + z1 * z[1][d] + z2 * z[2][d] + z3 * z[3][d];
+  }
+}
+
 /* The scaled rank-2 terms of station s: dS (m x m, in an array of
- * ACAL_NUM_GLOBAL^2) = sum_i W_i^T M_i^-1 W_i.
- * With update set, the blocks A_i, B_i, B0 (unscaled) also take the station's
- * rows, for acal_refine_reduce() to recompute S from them.  -1 if a point
- * would not project. */
+ * ACAL_NUM_GLOBAL^2; its lower triangle) = sum_i W_i^T M_i^-1 W_i, as
+ * sum_i Z_i^T Z_i with Z_i = L_i^-1 W_i, M_i = L_i L_i^T (2 x 2 Cholesky).
+ * With update set, the blocks A_i, B_i, B0 (unscaled) also take the
+ * station's rows, for acal_refine_reduce() to recompute S from them.  -1 if
+ * a point would not project. */
 static int station_info(const info_ctx *c, const acal_plan_station *s, acal_real *dS, int update) {
   const int m = c->w->m, N = c->p->num_points;
   const acal_result *r = c->r;
+  const acal_camera *cam = &r->camera;
   acal_workspace *ws = c->ws;
   acal_station_frame f;
   frame_of(c->p, r, s, &f);
   for (int a = 0; a < ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL; a++) dS[a] = 0; /* callers pass the full size */
+  acal_real Z[4][ACAL_NUM_GLOBAL];
+  int rows = 0;
   for (int i = 0; i < N; i++) {
     acal_point_block *b = &ws->pt[i];
     if (!b->nobs) continue; /* not determined now: no information through it */
-    acal_real u, v, res[2], Jg[2 * ACAL_NUM_GLOBAL], Jx[6], Ja[2 * ACAL_NUM_GLOBAL], Wm[2 * ACAL_NUM_GLOBAL];
-    if (acal_project_pixel(&r->camera, &f, r->X[i], &u, &v)) return -1;
-    if (acal_residual_consts(&r->camera, &c->cq, &f, r->X[i], u, v, res, Jg, Jx)) return -1;
-    const acal_real *T = c->w->T[i];
-    for (int a = 0; a < m; a++) {
-      int k = c->w->active[a];
-      Ja[a] = Jg[k];
-      Ja[m + a] = Jg[ACAL_NUM_GLOBAL + k];
-      for (int q = 0; q < 2; q++) /* W = (Jg - Jx T) diag(scale) */
-        Wm[q * m + a] = (Ja[q * m + a] - Jx[3 * q] * T[a] - Jx[3 * q + 1] * T[m + a] - Jx[3 * q + 2] * T[2 * m + a]) *
-                        c->w->scale[a];
+    acal_real u, v, res[2], Jg[2 * ACAL_NUM_GLOBAL], Jx[6];
+    /* the Jacobians are those at the predicted pixel; the image-space
+     * residual (and OpenCV's) finds that pixel itself, from the ideal one,
+     * so only the compensated residual needs it projected first */
+    if (cam->lens != ACAL_LENS_OPENCV && cam->residual != ACAL_RESIDUAL_IMAGE) {
+      if (acal_project_pixel(cam, &f, r->X[i], &u, &v)) return -1;
+    } else {
+      if (acal_project(cam, &f, r->X[i], &u, &v)) return -1;
+      u += cam->u0;
+      v += cam->v0;
     }
-    acal_real JA[6], M[4]; /* M = I + Jx A^-1 Jx^T */
+    if (acal_residual_consts(cam, &c->cq, &f, r->X[i], u, v, res, Jg, Jx)) return -1;
+    acal_real JA[6], M[3]; /* M = I + Jx A^-1 Jx^T (M[2] the 1,0 entry) */
     for (int q = 0; q < 2; q++)
       for (int d = 0; d < 3; d++)
         JA[3 * q + d] = Jx[3 * q] * b->Ainv[d] + Jx[3 * q + 1] * b->Ainv[3 + d] + Jx[3 * q + 2] * b->Ainv[6 + d];
-    for (int q = 0; q < 2; q++)
-      for (int e = 0; e < 2; e++)
-        M[2 * q + e] = (q == e) + JA[3 * q] * Jx[3 * e] + JA[3 * q + 1] * Jx[3 * e + 1] + JA[3 * q + 2] * Jx[3 * e + 2];
-    acal_real det = M[0] * M[3] - M[1] * M[2];
-    if (!(det > 0)) return -1;
-    acal_real Mi[4] = {M[3] / det, -M[1] / det, -M[2] / det, M[0] / det};
-    acal_real MW[2 * ACAL_NUM_GLOBAL];
+    M[0] = 1 + JA[0] * Jx[0] + JA[1] * Jx[1] + JA[2] * Jx[2];
+    M[1] = 1 + JA[3] * Jx[3] + JA[4] * Jx[4] + JA[5] * Jx[5];
+    M[2] = JA[3] * Jx[0] + JA[4] * Jx[1] + JA[5] * Jx[2];
+    if (!(M[0] > 0)) return -1;
+    acal_real l11 = R_SQRT(M[0]), l21 = M[2] / l11, e = M[1] - l21 * l21;
+    if (!(e > 0)) return -1;
+    acal_real r11 = 1 / l11, r22 = 1 / R_SQRT(e), l21r = l21 * r11;
+    const acal_real *T = c->w->T[i];
+    acal_real *z0 = Z[rows], *z1 = Z[rows + 1];
     for (int a = 0; a < m; a++) {
-      MW[a] = Mi[0] * Wm[a] + Mi[1] * Wm[m + a];
-      MW[m + a] = Mi[2] * Wm[a] + Mi[3] * Wm[m + a];
+      int k = c->w->active[a];
+      /* W = (Jg - Jx T) diag(scale), Z = L^-1 W */
+      acal_real w0 = Jg[k] - Jx[0] * T[a] - Jx[1] * T[m + a] - Jx[2] * T[2 * m + a];
+      acal_real w1 = Jg[ACAL_NUM_GLOBAL + k] - Jx[3] * T[a] - Jx[4] * T[m + a] - Jx[5] * T[2 * m + a];
+      acal_real sa = c->w->scale[a];
+      z0[a] = w0 * (sa * r11);
+      z1[a] = (w1 - l21r * w0) * (sa * r22);
     }
-    for (int a = 0; a < m; a++)
-      for (int d = a; d < m; d++) dS[a * m + d] += Wm[a] * MW[d] + Wm[m + a] * MW[m + d];
+    rows += 2;
+    if (rows == 4) { add_rows4(m, Z, dS); rows = 0; }
     if (update) {
+      acal_real Ja[2 * ACAL_NUM_GLOBAL];
+      for (int a = 0; a < m; a++) {
+        Ja[a] = Jg[c->w->active[a]];
+        Ja[m + a] = Jg[ACAL_NUM_GLOBAL + c->w->active[a]];
+      }
       for (int a = 0; a < 3; a++) {
         for (int d = 0; d < 3; d++) b->A[3 * a + d] += Jx[a] * Jx[d] + Jx[3 + a] * Jx[3 + d];
         for (int d = 0; d < m; d++) b->B[a * m + d] += Jx[a] * Ja[d] + Jx[3 + a] * Ja[m + d];
@@ -172,20 +218,41 @@ static int station_info(const info_ctx *c, const acal_plan_station *s, acal_real
       b->nobs++;
     }
   }
-  for (int a = 0; a < m; a++)
-    for (int d = 0; d < a; d++) dS[a * m + d] = dS[d * m + a];
+  if (rows) { /* an odd point last: two zero rows */
+    for (int a = 0; a < m; a++) Z[2][a] = Z[3][a] = 0;
+    add_rows4(m, Z, dS);
+  }
   return 0;
 }
 
 static int is_used(const acal_info_work *w, int32_t k) { return (w->used[k >> 3] >> (k & 7)) & 1; }
 
-/* The criterion of the information S (scaled) and the diagonal of S^-1. */
-static int criterion(const info_ctx *c, const acal_real *S, acal_real *J, acal_real *diag) {
+/* The criterion of the information S (scaled; its lower triangle) and the
+ * diagonal of S^-1; with inv, S^-1 too. */
+static int criterion(const info_ctx *c, const acal_real *S, acal_real *J, acal_real *diag, acal_real *inv) {
   const int m = c->w->m;
-  if (spd_inverse_diag(m, S, diag)) return -1;
+  if (spd_inverse_diag(m, S, diag, inv)) return -1;
   acal_real s = 0;
   for (int a = 0; a < m; a++) s += c->o->weight[c->w->active[a]] * diag[a];
   *J = s;
+  return 0;
+}
+
+/* The criterion's gradient at S: G = S^-1 diag(w) S^-1, so that
+ * J(S + dS) >= J(S) - tr(G dS) for every dS >= 0 (J is convex in S, and
+ * this is its tangent plane).  A candidate whose bound is no lower than the
+ * best criterion so far cannot win and needs no Cholesky factor. */
+static int gradient(info_ctx *c, acal_real *J, acal_real *diag) {
+  const int m = c->w->m;
+  acal_real P[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL];
+  if (criterion(c, c->w->S, J, diag, P)) return -1;
+  c->J_now = *J;
+  for (int a = 0; a < m; a++)
+    for (int b = 0; b <= a; b++) {
+      acal_real s = 0;
+      for (int k = 0; k < m; k++) s += P[a * m + k] * c->o->weight[c->w->active[k]] * P[k * m + b];
+      c->w->G[a * m + b] = c->w->G[b * m + a] = s;
+    }
   return 0;
 }
 
@@ -197,8 +264,20 @@ static acal_status score(void *ctx, const acal_plan_station *s) {
   const int m = c->w->m;
   acal_real S[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL], J, diag[ACAL_NUM_GLOBAL];
   if (station_info(c, s, S, 0)) return ACAL_OK;
-  for (int a = 0; a < m * m; a++) S[a] += c->w->S[a];
-  if (criterion(c, S, &J, diag)) return ACAL_OK;
+  if (c->best >= 0) { /* the tangent bound (gradient()), lower triangle of the symmetric dS */
+    const acal_real *G = c->w->G;
+    acal_real t = 0;
+    for (int a = 0; a < m; a++) {
+      acal_real ta = 0;
+      for (int d = 0; d < a; d++) ta += G[a * m + d] * S[a * m + d];
+      t += 2 * ta + G[a * m + a] * S[a * m + a];
+    }
+    /* a margin for the rounding of both sides: only near-ties are scored */
+    if (c->J_now - t > c->best_J + R_SQRT(ACAL_EPS) * c->J_now) { c->w->bounded++; return ACAL_OK; }
+  }
+  for (int a = 0; a < m; a++)
+    for (int d = 0; d <= a; d++) S[a * m + d] += c->w->S[a * m + d];
+  if (criterion(c, S, &J, diag, 0)) return ACAL_OK;
   if (c->best < 0 || J < c->best_J) {
     c->best = k;
     c->best_J = J;
@@ -253,7 +332,7 @@ acal_status acal_plan_information(const acal_problem *p, const acal_result *cur,
     acal_workspace_set_model(ws, attempt ? cur->model : model);
     st = acal_normal_equations(p, cur, ws, &cost);
     if (!st) st = acal_refine_reduce(p, ws, 0, rhs);
-    if (!st && spd_inverse_diag(ws->m, ws->S, diag)) st = ACAL_ERR_SINGULAR;
+    if (!st && spd_inverse_diag(ws->m, ws->S, diag, 0)) st = ACAL_ERR_SINGULAR;
     if (st != ACAL_ERR_SINGULAR || (acal_model)cur->model == model) break;
   }
   if (st) return st;
@@ -261,7 +340,7 @@ acal_status acal_plan_information(const acal_problem *p, const acal_result *cur,
   memset(w->used, 0, sizeof w->used);
   w->m = m;
   for (int a = 0; a < m; a++) w->active[a] = ws->active[a];
-  w->picks = w->candidates = 0;
+  w->picks = w->candidates = w->bounded = 0;
   w->stop = ACAL_INFO_STOP_BUDGET;
   w->sigma0 = cur->summary.sigma0_px > 0 ? cur->summary.sigma0_px : 1;
   /* scale: every global in units of its current sigma (over sigma0), which
@@ -274,7 +353,7 @@ acal_status acal_plan_information(const acal_problem *p, const acal_result *cur,
   memset(&c, 0, sizeof c);
   c.p = p; c.r = cur; c.o = o; c.ws = ws; c.w = w; c.best = -1;
   acal_camera_consts_make(&cur->camera, &c.cq);
-  if (criterion(&c, w->S, &w->criterion, diag)) return ACAL_ERR_SINGULAR;
+  if (gradient(&c, &w->criterion, diag)) return ACAL_ERR_SINGULAR;
   predicted_sigmas(&c, diag);
   acal_plan_begin(p, plan);
   int32_t skipped = 0, budget = o->max_stations < ACAL_MAX_STATIONS - 1 ? o->max_stations : ACAL_MAX_STATIONS - 1;
@@ -290,7 +369,8 @@ acal_status acal_plan_information(const acal_problem *p, const acal_result *cur,
     /* take it: the same rank-2 terms into S, its rows into the blocks */
     acal_real dS[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL];
     if (station_info(&c, &c.best_s, dS, 1)) return ACAL_ERR_SINGULAR; /* scored above, so cannot happen */
-    for (int a = 0; a < m * m; a++) w->S[a] += dS[a];
+    for (int a = 0; a < m; a++)
+      for (int d = 0; d <= a; d++) w->S[a * m + d] = w->S[d * m + a] = w->S[a * m + d] + dS[a * m + d];
     for (int i = 0; i < p->num_points; i++)
       if (ws->pt[i].nobs && acal_sym3_inverse(ws->pt[i].A, ws->pt[i].Ainv)) return ACAL_ERR_SINGULAR;
     update_T(p, ws, w);
@@ -300,6 +380,8 @@ acal_status acal_plan_information(const acal_problem *p, const acal_result *cur,
     w->criterion = c.best_J;
     predicted_sigmas(&c, c.best_diag);
     if (targets_met(o, w)) { w->stop = ACAL_INFO_STOP_TARGET; break; }
+    acal_real J;
+    if (gradient(&c, &J, diag)) return ACAL_ERR_SINGULAR; /* PD: scored above */
   }
   return ACAL_OK;
 }

@@ -95,6 +95,8 @@ typedef struct acal_info_work {
   acal_real T[ACAL_MAX_POINTS][3 * ACAL_NUM_GLOBAL]; /* A_i^-1 B_i */
   acal_real criterion;                          /* after the picks; the current calibration's is sum weight */
   acal_real sigma[ACAL_NUM_GLOBAL];             /* predicted sigmas after the picks (ACAL_P_*; 0 inactive) */
+  acal_real G[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL]; /* S^-1 diag(weight) S^-1: the criterion's bound */
+  int32_t bounded;                              /* candidates the bound skipped, over all picks */
 } acal_info_work;
 
 typedef enum acal_info_stop {
