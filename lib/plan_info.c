@@ -69,9 +69,9 @@ void acal_info_options_default(acal_info_options *o) {
 /* diag of A^-1 for SPD A (n x n, n <= ACAL_NUM_GLOBAL; only its lower
  * triangle is read) by Cholesky of A scaled to unit diagonal (the globals'
  * units differ by orders of magnitude, which single precision does not
- * survive); with inv, the whole A^-1 as well.  -1 if not PD.  Run for every
- * candidate: the reciprocals of L's diagonal replace the divisions. */
-static int spd_inverse_diag(int n, const acal_real *A, acal_real *diag, acal_real *inv) {
+ * survive); -1 if not PD.  Run for every candidate scored: the reciprocals
+ * of L's diagonal replace the divisions. */
+static int spd_inverse_diag(int n, const acal_real *A, acal_real *diag) {
   acal_real L[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL], col[ACAL_NUM_GLOBAL], sc[ACAL_NUM_GLOBAL], rl[ACAL_NUM_GLOBAL];
   for (int i = 0; i < n; i++) {
     if (!(A[i * n + i] > 0)) return -1;
@@ -79,10 +79,9 @@ static int spd_inverse_diag(int n, const acal_real *A, acal_real *diag, acal_rea
   }
   for (int i = 0; i < n; i++) {
     acal_real *Li = L + i * n;
-    const acal_real *Ai = A + i * n;
     for (int j = 0; j <= i; j++) {
       const acal_real *Lj = L + j * n;
-      acal_real s = Ai[j] * sc[i] * sc[j];
+      acal_real s = A[i * n + j] * sc[i] * sc[j];
       for (int k = 0; k < j; k++) s -= Li[k] * Lj[k];
       if (i == j) {
         if (!(s > 0)) return -1;
@@ -93,8 +92,7 @@ static int spd_inverse_diag(int n, const acal_real *A, acal_real *diag, acal_rea
       }
     }
   }
-  /* A^-1 = L^-T L^-1: diag_k = sum_i (L^-1)_ik^2, column k of L^-1 by
-   * forward substitution (kept in inv's column k for the whole inverse) */
+  /* A^-1 = L^-T L^-1: diag_k = sum_i (L^-1)_ik^2, column k of L^-1 by forward substitution */
   for (int k = 0; k < n; k++) {
     acal_real d = 0;
     for (int i = k; i < n; i++) {
@@ -103,18 +101,8 @@ static int spd_inverse_diag(int n, const acal_real *A, acal_real *diag, acal_rea
       for (int j = k; j < i; j++) s -= Li[j] * col[j];
       col[i] = s * rl[i];
       d += col[i] * col[i];
-      if (inv) inv[i * n + k] = col[i];
     }
     diag[k] = d * sc[k] * sc[k];
-  }
-  if (inv) { /* (A^-1)_ab = sc_a sc_b sum_{i >= max(a, b)} (L^-1)_ia (L^-1)_ib, into L, then back */
-    for (int a = 0; a < n; a++)
-      for (int b = 0; b <= a; b++) {
-        acal_real s = 0;
-        for (int i = a; i < n; i++) s += inv[i * n + a] * inv[i * n + b];
-        L[a * n + b] = L[b * n + a] = s * sc[a] * sc[b];
-      }
-    memcpy(inv, L, (size_t)(n * n) * sizeof *inv);
   }
   return 0;
 }
@@ -136,6 +124,7 @@ typedef struct {
   acal_real best_J, best_diag[ACAL_NUM_GLOBAL];
   acal_plan_station best_s;
   acal_real J_now;             /* the criterion at w->S, where w->G is */
+  int bound;                   /* w->G is there: skip by the bound */
 } info_ctx;
 
 /* dS (lower triangle) += sum_r z_r z_r^T over four rows z_r of length m:
@@ -228,32 +217,34 @@ static int station_info(const info_ctx *c, const acal_plan_station *s, acal_real
 static int is_used(const acal_info_work *w, int32_t k) { return (w->used[k >> 3] >> (k & 7)) & 1; }
 
 /* The criterion of the information S (scaled; its lower triangle) and the
- * diagonal of S^-1; with inv, S^-1 too. */
-static int criterion(const info_ctx *c, const acal_real *S, acal_real *J, acal_real *diag, acal_real *inv) {
+ * diagonal of S^-1. */
+static int criterion(const info_ctx *c, const acal_real *S, acal_real *J, acal_real *diag) {
   const int m = c->w->m;
-  if (spd_inverse_diag(m, S, diag, inv)) return -1;
+  if (spd_inverse_diag(m, S, diag)) return -1;
   acal_real s = 0;
   for (int a = 0; a < m; a++) s += c->o->weight[c->w->active[a]] * diag[a];
   *J = s;
   return 0;
 }
 
-/* The criterion's gradient at S: G = S^-1 diag(w) S^-1, so that
- * J(S + dS) >= J(S) - tr(G dS) for every dS >= 0 (J is convex in S, and
- * this is its tangent plane).  A candidate whose bound is no lower than the
- * best criterion so far cannot win and needs no Cholesky factor. */
-static int gradient(info_ctx *c, acal_real *J, acal_real *diag) {
-  const int m = c->w->m;
-  acal_real P[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL];
-  if (criterion(c, c->w->S, J, diag, P)) return -1;
-  c->J_now = *J;
-  for (int a = 0; a < m; a++)
-    for (int b = 0; b <= a; b++) {
+/* The criterion's gradient at w->S, where it is J_now: G = S^-1 diag(w)
+ * S^-1, so that J(S + dS) >= J(S) - tr(G dS) for every dS >= 0 (J is convex
+ * in S, and this is its tangent plane).  A candidate whose bound is no lower
+ * than the best criterion so far cannot win and needs no Cholesky factor.
+ * Without S^-1 no candidate is skipped. */
+static void gradient(info_ctx *c, acal_real J_now) {
+  acal_info_work *w = c->w;
+  const int m = w->m;
+  acal_real Q[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL];
+  c->J_now = J_now;
+  c->bound = !acal_spd_inverse(m, w->S, w->G, Q);
+  for (int a = 0; a < m; a++) /* Q = G, then into w->G in place of S^-1 */
+    for (int b = 0; b < m; b++) {
       acal_real s = 0;
-      for (int k = 0; k < m; k++) s += P[a * m + k] * c->o->weight[c->w->active[k]] * P[k * m + b];
-      c->w->G[a * m + b] = c->w->G[b * m + a] = s;
+      for (int k = 0; k < m; k++) s += w->G[a * m + k] * c->o->weight[w->active[k]] * w->G[k * m + b];
+      Q[a * m + b] = s;
     }
-  return 0;
+  memcpy(w->G, Q, sizeof Q);
 }
 
 static acal_status score(void *ctx, const acal_plan_station *s) {
@@ -264,7 +255,7 @@ static acal_status score(void *ctx, const acal_plan_station *s) {
   const int m = c->w->m;
   acal_real S[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL], J, diag[ACAL_NUM_GLOBAL];
   if (station_info(c, s, S, 0)) return ACAL_OK;
-  if (c->best >= 0) { /* the tangent bound (gradient()), lower triangle of the symmetric dS */
+  if (c->bound && c->best >= 0) { /* the tangent bound (gradient()), lower triangle of the symmetric dS */
     const acal_real *G = c->w->G;
     acal_real t = 0;
     for (int a = 0; a < m; a++) {
@@ -277,7 +268,7 @@ static acal_status score(void *ctx, const acal_plan_station *s) {
   }
   for (int a = 0; a < m; a++)
     for (int d = 0; d <= a; d++) S[a * m + d] += c->w->S[a * m + d];
-  if (criterion(c, S, &J, diag, 0)) return ACAL_OK;
+  if (criterion(c, S, &J, diag)) return ACAL_OK;
   if (c->best < 0 || J < c->best_J) {
     c->best = k;
     c->best_J = J;
@@ -332,7 +323,7 @@ acal_status acal_plan_information(const acal_problem *p, const acal_result *cur,
     acal_workspace_set_model(ws, attempt ? cur->model : model);
     st = acal_normal_equations(p, cur, ws, &cost);
     if (!st) st = acal_refine_reduce(p, ws, 0, rhs);
-    if (!st && spd_inverse_diag(ws->m, ws->S, diag, 0)) st = ACAL_ERR_SINGULAR;
+    if (!st && spd_inverse_diag(ws->m, ws->S, diag)) st = ACAL_ERR_SINGULAR;
     if (st != ACAL_ERR_SINGULAR || (acal_model)cur->model == model) break;
   }
   if (st) return st;
@@ -353,8 +344,9 @@ acal_status acal_plan_information(const acal_problem *p, const acal_result *cur,
   memset(&c, 0, sizeof c);
   c.p = p; c.r = cur; c.o = o; c.ws = ws; c.w = w; c.best = -1;
   acal_camera_consts_make(&cur->camera, &c.cq);
-  if (gradient(&c, &w->criterion, diag)) return ACAL_ERR_SINGULAR;
+  if (criterion(&c, w->S, &w->criterion, diag)) return ACAL_ERR_SINGULAR;
   predicted_sigmas(&c, diag);
+  gradient(&c, w->criterion);
   acal_plan_begin(p, plan);
   int32_t skipped = 0, budget = o->max_stations < ACAL_MAX_STATIONS - 1 ? o->max_stations : ACAL_MAX_STATIONS - 1;
   if (targets_met(o, w)) { w->stop = ACAL_INFO_STOP_TARGET; return ACAL_OK; }
@@ -380,8 +372,7 @@ acal_status acal_plan_information(const acal_problem *p, const acal_result *cur,
     w->criterion = c.best_J;
     predicted_sigmas(&c, c.best_diag);
     if (targets_met(o, w)) { w->stop = ACAL_INFO_STOP_TARGET; break; }
-    acal_real J;
-    if (gradient(&c, &J, diag)) return ACAL_ERR_SINGULAR; /* PD: scored above */
+    gradient(&c, c.best_J);
   }
   return ACAL_OK;
 }
