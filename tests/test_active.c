@@ -209,13 +209,26 @@ static void test_optimal_procedure(void) {
   printf("    optimal: %d initial + %d planned stations, final calibration on %d, robot %.1f s; sigma fx %.3f u0 %.3f\n",
          (int)A.initial_stations, (int)A.planned_stations, used, (double)A.robot_seconds,
          (double)A.result.sigma_camera[ACAL_P_FX], (double)A.result.sigma_camera[ACAL_P_U0]);
-  CHECK(A.initial_stations == 1 + 12 * A.cfg.steps && A.planned_stations == 30 && A.plan.num_stations == 31,
-        "%d initial, %d planned", (int)A.initial_stations, (int)A.planned_stations);
+  /* re-planned once after replan_after (20) stations: the second plan has the other 10 */
+  CHECK(A.initial_stations == 1 + 12 * A.cfg.steps && A.planned_stations == 30 && A.plans == 2 &&
+            A.plan.num_stations == 1 + 30 - cfg.replan_after,
+        "%d initial, %d planned in %d plans", (int)A.initial_stations, (int)A.planned_stations, (int)A.plans);
   CHECK(used == A.initial_stations + A.planned_stations, "the final calibration uses both sequences: %d stations", used);
   CHECK(A.robot_seconds >= (A.initial_stations + A.planned_stations) * (cfg.robot.settle_s + cfg.robot.capture_s),
         "robot time %.1f s", (double)A.robot_seconds);
   CHECK(A.result.sigma_camera[ACAL_P_FX] * 5 < A.initial.sigma_camera[ACAL_P_FX], "planning improved fx");
+  /* one plan of the whole budget from the initial calibration */
+  acal_active_config one = cfg;
+  one.replan_after = 0;
+  sim_rng_seed(&rng, 9);
+  CHECK(acal_active_start(&A, &one, R0, t0, c.width, c.height, ACAL_ABI) == ACAL_OK, "start, no re-plan");
+  CHECK(drive(&A, &c, &rng, 0) == 0 && A.state == ACAL_ACTIVE_DONE, "no re-plan: %s", acal_strerror(A.status));
+  CHECK(A.planned_stations == 30 && A.plans == 1 && A.plan.num_stations == 31, "no re-plan: %d planned in %d plans",
+        (int)A.planned_stations, (int)A.plans);
   acal_active_config bad = cfg;
+  bad.replan_after = -1;
+  CHECK(acal_active_start(&A, &bad, R0, t0, c.width, c.height, ACAL_ABI) == ACAL_ERR_ARGUMENT, "replan_after -1 refused");
+  bad = cfg;
   bad.planner = 2;
   CHECK(acal_active_start(&A, &bad, R0, t0, c.width, c.height, ACAL_ABI) == ACAL_ERR_ARGUMENT, "planner 2 refused");
   bad = cfg;

@@ -60,6 +60,10 @@ typedef struct acal_active_config {
   int32_t planner;        /* acal_planner; default ACAL_PLANNER_OPTIMAL */
   acal_info_options info; /* the optimal planner's budget, criterion and targets;
                              its max_stations counts the planned stations */
+  int32_t replan_after;   /* optimal planner: after this many planned stations,
+                             calibrate on all the data so far and plan the rest of
+                             the budget from that calibration (once); 0: one plan
+                             from the initial calibration; default 20 */
   acal_robot_time robot;  /* for a->robot_seconds and the order of the planned stations */
   /* acal_mount (default eye-in-hand).  Eye-to-hand: the initial rotations
    * turn the gripper about the point pivot_mm along its z axis (where the
@@ -82,13 +86,15 @@ typedef struct acal_active {
   acal_problem problem;
   acal_workspace ws;
   acal_result initial;           /* the initial calibration */
-  acal_result result;            /* the final calibration (DONE) */
+  acal_result result;            /* the final calibration (DONE); after a re-plan
+                                    (cfg.replan_after) until then the one planned from */
   acal_identification id;       /* of the last calibration run */
   acal_plan plan;
   acal_info_work info;           /* the optimal planner's state and its predicted sigmas */
   int32_t station_offset;        /* problem station of plan station k: k + station_offset */
   int32_t initial_stations;      /* reported (not skipped) stations of the initial phase */
   int32_t planned_stations;      /* and of the planned phase */
+  int32_t plans;                 /* optimal planner: plans made (2 after a re-plan) */
   acal_real robot_seconds;       /* robot time of the targets so far (cfg.robot's model) */
 } acal_active;
 
