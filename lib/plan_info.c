@@ -34,9 +34,9 @@ void acal_plan_limits_info_default(acal_plan_limits *lim, const acal_problem *p,
   lim->gamma_max_deg = lim->max_tilt_deg;
   lim->gamma_step_deg = lim->max_tilt_deg / 2;
   lim->tilt_corners = 1;
-  /* 0.525x to 1.5x the points' mean depth instead of 0.75x to 1.25x: the
-   * near and far views decide the principal point (docs/planning.md: u0's
-   * sigma 1.18x the grid's with the narrower range, 1.06x with this) */
+  /* 0.6x to 1.5x the points' mean depth instead of 0.75x to 1.25x: the
+   * near and far views decide the principal point (docs/planning.md); nearer
+   * than 0.6x a tracker with one frame a station loses points */
   lim->min_depth *= R_C(0.8);
   lim->max_depth *= R_C(1.2);
   /* tilted views at the corners can bring two points' images together:
