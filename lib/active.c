@@ -183,6 +183,12 @@ static acal_status plan_information(acal_active *a, const acal_result *cur, int3
   if (a->cfg.default_limits) {
     acal_plan_limits_info_default(&lim, &a->problem, cur);
     if (a->cfg.depth_levels) lim.depth_levels = a->cfg.depth_levels;
+    if (lim.depth_levels == 1) { /* one level is at the nearest depth: the grid's, where the points fit */
+      acal_plan_limits g;
+      acal_plan_limits_default(&g, &a->problem, cur);
+      lim.min_depth = g.min_depth;
+      lim.max_depth = g.max_depth;
+    }
   }
   acal_info_options o = a->cfg.info;
   o.max_stations = budget;
