@@ -34,11 +34,15 @@ void acal_plan_limits_info_default(acal_plan_limits *lim, const acal_problem *p,
   lim->gamma_max_deg = lim->max_tilt_deg;
   lim->gamma_step_deg = lim->max_tilt_deg / 2;
   lim->tilt_corners = 1;
-  /* 0.6x to 1.5x the points' mean depth instead of 0.75x to 1.25x: the
-   * near and far views decide the principal point (docs/planning.md); nearer
-   * than 0.6x a tracker with one frame a station loses points */
-  lim->min_depth *= R_C(0.8);
-  lim->max_depth *= R_C(1.2);
+  /* eye-in-hand: 0.6x to 1.5x the points' mean depth instead of 0.75x to
+   * 1.25x, since the near and far views decide the principal point
+   * (docs/planning.md); nearer than 0.6x a tracker with one frame a station
+   * loses points.  Eye-to-hand keeps the grid's range: there the wider one
+   * gave larger sigmas of the camera's pose */
+  if (p->mount != ACAL_MOUNT_EYE_TO_HAND) {
+    lim->min_depth *= R_C(0.8);
+    lim->max_depth *= R_C(1.2);
+  }
   /* tilted views at the corners can bring two points' images together:
    * keep them 30 px apart, or half their closest spacing at station 0
    * where the constellation is small in the image */

@@ -159,7 +159,7 @@ static void test_eye_to_hand(void) {
   CHECK(A.problem.mount == ACAL_MOUNT_EYE_TO_HAND, "the planned data are eye-to-hand");
   int seen = 0;
   for (int k = 0; k < A.problem.num_obs; k++) seen += A.problem.obs[k].station > 0;
-  CHECK(seen >= 12 * (A.plan.num_stations - 1) * 9 / 10, "%d of %d planned observations in view", seen, 12 * (A.plan.num_stations - 1));
+  CHECK(seen >= 12 * A.planned_stations * 9 / 10, "%d of %d planned observations in view", seen, 12 * (int)A.planned_stations);
   acal_plan_limits lim;
   acal_plan_limits_default(&lim, &A.problem, &A.initial);
   for (int j = 0; j < A.plan.num_stations; j++)
@@ -174,7 +174,7 @@ static void test_eye_to_hand(void) {
     if (A.result.sigma_rpy[k] * 57.29578 > rmax) rmax = (double)A.result.sigma_rpy[k] * 57.29578;
   }
   printf("    eye-to-hand: %d + %d stations; camera -> base error %.3f deg %.3f mm, largest sigma %.3f mm %.4f deg\n",
-         1 + 12 * A.cfg.steps, (int)A.plan.num_stations, acal_rot_angle(D) * 57.29578, sqrt((double)dt), smax, rmax);
+         1 + 12 * A.cfg.steps, (int)A.planned_stations, acal_rot_angle(D) * 57.29578, sqrt((double)dt), smax, rmax);
   CHECK(smax <= 0.3 && rmax <= 0.05, "final sigmas %.3f mm %.4f deg above 0.3 mm 0.05 deg", smax, rmax);
   CHECK(acal_rot_angle(D) * 57.29578 < 4 * rmax && sqrt((double)dt) < 4 * 1.8 * smax, "camera -> base far from the truth");
 }
