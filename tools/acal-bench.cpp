@@ -44,7 +44,8 @@ static const char *usage =
     "and with analytic derivatives (and DENSE_NORMAL_CHOLESKY at N = 2), dense Eigen\n"
     "LM, all with the paper's compensated residual; activecal with the measured-pixel\n"
     "residual (its default) beside them, its time as a ratio; (3) Ceres' own time\n"
-    "shares; (4) checks of Jacobians and final costs.\n"
+    "shares; (4) checks of Jacobians and final costs; (5) the next-best-station\n"
+    "planner (N <= 20): its setup and 1 or 10 stations, as a ratio to the refinement.\n"
     "Every timing repeats for at least S seconds (default 0.3) and gives the fastest\n"
     "run (CPU time).\n"
     "  --json FILE     write all figures as a JSON list (solver, N, M,\n"
@@ -426,7 +427,7 @@ int main(int argc, char **argv) {
   std::printf("(1) one iteration\n%5s %4s %7s %11s %11s %11s %11s %9s\n", "N", "M", "obs", "accum [ms]", "reduce [ms]",
               "iter/N [us]", "dense [ms]", "dense/red");
   struct Case { int N, M; acal_result start; };
-  std::vector<std::string> table2, times, checks, speed;
+  std::vector<std::string> table2, times, checks, speed, planning;
   bool failed = false;
   for (int N : Ns) {
     if (N < 1 || N > ACAL_MAX_POINTS) { std::fprintf(stderr, "acal-bench: N=%d beyond ACAL_MAX_POINTS\n", N); return 2; }
@@ -492,6 +493,28 @@ int main(int argc, char **argv) {
     size_t first = rows.size();
     const double ac_cost = RES.summary.final_cost;  // RES is reused below
     add("activecal-double", t_ac, RES.summary.iterations, ac_cost);
+    // (5) the next-best-station planner at this calibration (docs/planning.md):
+    // its setup with one station, and ten stations, against the refinement
+    if (N <= 20) {
+      static acal_workspace pws;
+      static acal_info_work iw;
+      static acal_plan plan;
+      acal_result cur = RES;
+      cur.camera.residual = ACAL_RESIDUAL_IMAGE;  // the procedure's residual
+      acal_plan_limits lim;
+      acal_plan_limits_info_default(&lim, &P, &cur);
+      acal_info_options io;
+      acal_info_options_default(&io);
+      for (int k : {1, 10}) {
+        io.max_stations = k;
+        acal_status pst = ACAL_OK;
+        double t = fastest(none, [&] { pst = acal_plan_information(&P, &cur, &lim, &io, &pws, &iw, &plan); }, min_s / 3, 3);
+        if (pst) { std::fprintf(stderr, "acal-bench: planning failed: %s\n", acal_strerror(pst)); failed = true; }
+        std::snprintf(line, sizeof line, "%5d %4d %9d %7d %9d %12.3f %9.2f", N, M, k, (int)iw.candidates, (int)iw.bounded,
+                      t * 1e3, t / t_ac);
+        planning.push_back(line);
+      }
+    }
     std::vector<unsigned char> hp(P.num_stations);
     std::vector<double> Rt(12 * P.num_stations), uv(2 * P.num_obs);
     std::vector<int> os(P.num_obs), op(P.num_obs);
@@ -588,6 +611,11 @@ int main(int argc, char **argv) {
   std::printf("\n(4) checks: analytic Jacobians (max |analytic - autodiff| over every entry, relative to the\n"
               "largest entry of its row) and the final costs (sigma^2 = activecal's cost / (n - m))\n");
   for (auto &l : checks) std::printf("%s\n", l.c_str());
+  std::printf("\n(5) next-best-station planning (acal_plan_information, double) at the refined calibration: its\n"
+              "setup (the normal equations of the fullest model) and `picks` stations; candidates in the pool,\n"
+              "skipped = scored by the bound only (over all picks); ratio = time / activecal-double refinement\n");
+  std::printf("%5s %4s %9s %7s %9s %12s %9s\n", "N", "M", "picks", "pool", "skipped", "time [ms]", "ratio");
+  for (auto &l : planning) std::printf("%s\n", l.c_str());
   if (json) {
     FILE *f = std::fopen(json, "w");
     if (!f) { std::perror(json); return 2; }
