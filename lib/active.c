@@ -171,7 +171,9 @@ acal_status acal_active_skip(acal_active *a, int32_t station) {
 
 /* The calibration the current plan was made from: the initial one, or
  * after a re-plan the one of all the data before it (in a->result). */
-static const acal_result *plan_basis(const acal_active *a) { return a->plans > 1 ? &a->result : &a->initial; }
+static const acal_result *plan_basis(const acal_active *a) {
+  return ACAL_PLAN_INFO && a->plans > 1 ? &a->result : &a->initial;
+}
 
 /* The optimal planner: choose at most `budget` stations from the data so far
  * and the calibration `cur`, and go on adding them to the same problem (the
@@ -252,6 +254,7 @@ acal_status acal_active_compute(acal_active *a) {
    * again (the initial choice only shaped the plan); "none" belongs to both
    * lenses, so then the configured model names the lens */
   if (a->initial.model != ACAL_MODEL_NONE) o.model = a->initial.model;
+#if ACAL_PLAN_INFO
   /* re-plan once: the first plan's stations, cut at replan_after, already
    * calibrate far better than the initial set (13 stations: fx 3%, the
    * hand-eye rotation degrees off), and the rest planned from that
@@ -263,6 +266,7 @@ acal_status acal_active_compute(acal_active *a) {
     if (st) return fail(a, st);
     return plan_information(a, &a->result, a->cfg.info.max_stations - planned);
   }
+#endif
   st = a->cfg.identify ? acal_identify(&a->problem, &o, a->cfg.alpha, &a->ws, &a->result, &a->id)
                        : acal_calibrate(&a->problem, &o, &a->ws, &a->result);
   if (st) return fail(a, st);
