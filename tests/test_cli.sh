@@ -94,6 +94,9 @@ if [ -x "$bin/acal-mc" ]; then
   t mc-runs 0 "$bin/acal-mc" --runs 3 --motions large
   has mc-reports-sigmas "$tmp/out" "GM/MC"
   t mc-bad-arg 2 "$bin/acal-mc" --runs 0
+  # the procedure runs the simulated cell's mount (it ran eye-in-hand on a static camera's data, every run failing unseen)
+  t mc-active-eye-to-hand 0 "$bin/acal-mc" --active --mount eye-to-hand --points 12 --runs 2
+  has mc-active-eye-to-hand-ran "$tmp/out" "2 runs, failed 0; mean stations 90.0"
 else
   echo "FAIL cli/mc: $bin/acal-mc missing or not executable (make test-build builds it)"
 fi

@@ -134,6 +134,8 @@ int main(int argc, char **argv) {
     else if (!strcmp(a, "--alpha")) { NEED(); alpha = tool_arg_double(prog, a, v); }
     else { fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a); return 2; }
   }
+  acfg.mount = c.mount; /* the procedure runs the simulated cell's mount and lens */
+  if (c.lens == ACAL_LENS_OPENCV) acfg.options.model = ACAL_MODEL_CV_K3;
   double s1[NP] = {0}, s2[NP] = {0}, sg[NP] = {0};
   double rot2 = 0, rotmax = 0, tr2 = 0, trmax = 0, it_sum = 0;
   long ok = 0, failed = 0, it_max = 0;
@@ -209,7 +211,10 @@ int main(int argc, char **argv) {
       cfg.alpha = (acal_real)alpha;
       cfg.depth_levels = levels;
       if (gm_sigma) cfg.options.station_robust_sigma = 0;
-      if (sim_run_active(&c, &truth, &act, &cfg, NULL, err, sizeof err)) { fail++; continue; }
+      if (sim_run_active(&c, &truth, &act, &cfg, NULL, err, sizeof err)) {
+        if (!fail++) fprintf(stderr, "%s: run %ld (seed %llu) failed: %s\n", prog, r, (unsigned long long)c.seed, err);
+        continue;
+      }
       n_ok++;
       st_sum += act.initial_stations + act.planned_stations;
       in_sum += act.initial_stations;
@@ -255,7 +260,10 @@ int main(int argc, char **argv) {
         if (gm_sigma) cfg.options.station_robust_sigma = 0;
         if (cv) cfg.options.model = ACAL_MODEL_CV_K3;
         cfg.options.residual = o.residual;
-        if (sim_run_active(&c, &truth, &act, &cfg, NULL, err, sizeof err)) { fail++; continue; }
+        if (sim_run_active(&c, &truth, &act, &cfg, NULL, err, sizeof err)) {
+          if (!fail++) fprintf(stderr, "%s: run %ld (seed %llu) failed: %s\n", prog, r, (unsigned long long)c.seed, err);
+          continue;
+        }
         id = act.id;
         st_sum += act.initial_stations + act.planned_stations;
       } else if (acal_identify(&problem, &o, (acal_real)alpha, &ws, &res, &id)) { fail++; continue; }
