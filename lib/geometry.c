@@ -2,6 +2,7 @@
 /* Rotations and rigid transforms; conventions of docs/conventions.md. */
 #include "acal/geometry.h"
 #include "acal_math.h"
+#include "linalg.h"
 
 void acal_mat3_identity(acal_real R[9]) {
   for (int k = 0; k < 9; k++) R[k] = (k % 4 == 0) ? R_C(1) : R_C(0);
@@ -158,13 +159,11 @@ int acal_rot_orthonormalize(acal_real M[9]) {
   for (int it = 0; it < 30; it++) {
     acal_real d = acal_mat3_det(M);
     if (!(d > 0)) return -1;
-    acal_real C[9]; /* X^-T = cofactor(X) / det */
-    C[0] = M[4] * M[8] - M[5] * M[7]; C[1] = M[5] * M[6] - M[3] * M[8]; C[2] = M[3] * M[7] - M[4] * M[6];
-    C[3] = M[2] * M[7] - M[1] * M[8]; C[4] = M[0] * M[8] - M[2] * M[6]; C[5] = M[1] * M[6] - M[0] * M[7];
-    C[6] = M[1] * M[5] - M[2] * M[4]; C[7] = M[2] * M[3] - M[0] * M[5]; C[8] = M[0] * M[4] - M[1] * M[3];
+    acal_real C[9]; /* X^-T = adj(X)^T / det */
+    acal_mat3_adjugate(M, C);
     acal_real change = 0;
     for (int k = 0; k < 9; k++) {
-      acal_real n = R_C(0.5) * (M[k] + C[k] / d);
+      acal_real n = R_C(0.5) * (M[k] + C[3 * (k % 3) + k / 3] / d);
       change += R_FABS(n - M[k]);
       M[k] = n;
     }
@@ -182,9 +181,8 @@ int acal_rpy_from_body_rate(const acal_real rpy[3], acal_real Einv[9]) {
                     0, ca, sa * cb,
                     0, -sa, ca * cb};
   acal_real d = acal_mat3_det(E); /* = cb */
-  Einv[0] = (E[4] * E[8] - E[5] * E[7]) / d; Einv[1] = (E[2] * E[7] - E[1] * E[8]) / d; Einv[2] = (E[1] * E[5] - E[2] * E[4]) / d;
-  Einv[3] = (E[5] * E[6] - E[3] * E[8]) / d; Einv[4] = (E[0] * E[8] - E[2] * E[6]) / d; Einv[5] = (E[2] * E[3] - E[0] * E[5]) / d;
-  Einv[6] = (E[3] * E[7] - E[4] * E[6]) / d; Einv[7] = (E[1] * E[6] - E[0] * E[7]) / d; Einv[8] = (E[0] * E[4] - E[1] * E[3]) / d;
+  acal_mat3_adjugate(E, Einv);
+  for (int k = 0; k < 9; k++) Einv[k] /= d;
   return 0;
 }
 

@@ -3,6 +3,15 @@
 #include "linalg.h"
 #include "acal_math.h"
 
+/* The plane rotation (x, y) <- (c x - s y, s x + c y) of n pairs stride apart. */
+static void rotate(acal_real *x, acal_real *y, int stride, int n, acal_real c, acal_real s) {
+  for (int k = 0; k < n * stride; k += stride) {
+    acal_real a = x[k], b = y[k];
+    x[k] = c * a - s * b;
+    y[k] = s * a + c * b;
+  }
+}
+
 void acal_sym_eig(int n, acal_real *A, acal_real *w, acal_real *V) {
   for (int i = 0; i < n; i++)
     for (int j = 0; j < n; j++) V[i * n + j] = (i == j) ? R_C(1) : R_C(0);
@@ -20,21 +29,9 @@ void acal_sym_eig(int n, acal_real *A, acal_real *w, acal_real *V) {
         acal_real theta = (A[q * n + q] - A[p * n + p]) / (2 * apq);
         acal_real t = (theta >= 0 ? 1 : -1) / (R_FABS(theta) + R_SQRT(theta * theta + 1));
         acal_real c = 1 / R_SQRT(t * t + 1), s = t * c;
-        for (int k = 0; k < n; k++) { /* columns p, q */
-          acal_real akp = A[k * n + p], akq = A[k * n + q];
-          A[k * n + p] = c * akp - s * akq;
-          A[k * n + q] = s * akp + c * akq;
-        }
-        for (int k = 0; k < n; k++) { /* rows p, q */
-          acal_real apk = A[p * n + k], aqk = A[q * n + k];
-          A[p * n + k] = c * apk - s * aqk;
-          A[q * n + k] = s * apk + c * aqk;
-        }
-        for (int k = 0; k < n; k++) {
-          acal_real vkp = V[k * n + p], vkq = V[k * n + q];
-          V[k * n + p] = c * vkp - s * vkq;
-          V[k * n + q] = s * vkp + c * vkq;
-        }
+        rotate(A + p, A + q, n, n, c, s);     /* columns p, q */
+        rotate(A + p * n, A + q * n, 1, n, c, s); /* rows p, q */
+        rotate(V + p, V + q, n, n, c, s);
       }
   }
   for (int i = 0; i < n; i++) w[i] = A[i * n + i];
@@ -113,6 +110,12 @@ int acal_spd_inverse(int n, const acal_real *A, acal_real *Ainv, acal_real *work
   return 0;
 }
 
+void acal_mat3_adjugate(const acal_real M[9], acal_real adj[9]) {
+  adj[0] = M[4] * M[8] - M[5] * M[7]; adj[1] = M[2] * M[7] - M[1] * M[8]; adj[2] = M[1] * M[5] - M[2] * M[4];
+  adj[3] = M[5] * M[6] - M[3] * M[8]; adj[4] = M[0] * M[8] - M[2] * M[6]; adj[5] = M[2] * M[3] - M[0] * M[5];
+  adj[6] = M[3] * M[7] - M[4] * M[6]; adj[7] = M[1] * M[6] - M[0] * M[7]; adj[8] = M[0] * M[4] - M[1] * M[3];
+}
+
 int acal_sym3_inverse(const acal_real A[9], acal_real Ainv[9]) {
   /* Scale to unit diagonal so the singularity test is relative. */
   acal_real s[3];
@@ -123,14 +126,10 @@ int acal_sym3_inverse(const acal_real A[9], acal_real Ainv[9]) {
   acal_real M[9];
   for (int i = 0; i < 3; i++)
     for (int j = 0; j < 3; j++) M[3 * i + j] = A[3 * i + j] * s[i] * s[j];
-  acal_real c00 = M[4] * M[8] - M[5] * M[7];
-  acal_real c01 = M[5] * M[6] - M[3] * M[8];
-  acal_real c02 = M[3] * M[7] - M[4] * M[6];
-  acal_real det = M[0] * c00 + M[1] * c01 + M[2] * c02;
+  acal_real I[9];
+  acal_mat3_adjugate(M, I);
+  acal_real det = M[0] * I[0] + M[1] * I[3] + M[2] * I[6];
   if (!(det > R_C(1e3) * ACAL_EPS)) return -1;
-  acal_real I[9] = {c00, M[2] * M[7] - M[1] * M[8], M[1] * M[5] - M[2] * M[4],
-                    c01, M[0] * M[8] - M[2] * M[6], M[2] * M[3] - M[0] * M[5],
-                    c02, M[1] * M[6] - M[0] * M[7], M[0] * M[4] - M[1] * M[3]};
   for (int i = 0; i < 3; i++)
     for (int j = 0; j < 3; j++) Ainv[3 * i + j] = I[3 * i + j] / det * s[i] * s[j];
   return 0;

@@ -17,6 +17,10 @@ int acal_spd_solve(int n, acal_real *A, acal_real *b, acal_real *x);
  * Returns 0 or -1. */
 int acal_spd_inverse(int n, const acal_real *A, acal_real *Ainv, acal_real *work);
 
+/* adj(M), M^-1 det(M): one place for the cofactors that the 3x3 inverses and
+ * the polar iteration use. */
+void acal_mat3_adjugate(const acal_real M[9], acal_real adj[9]);
+
 /* Inverse of a symmetric 3x3 matrix; -1 if (relatively) singular. */
 int acal_sym3_inverse(const acal_real A[9], acal_real Ainv[9]);
 
