@@ -137,33 +137,26 @@ static int fit_conic(const acal_real (*p)[2], int n, acal_real c[5], acal_real *
 
 static inline int pix(const acal_frame *f, int x, int y) { return f->px[(size_t)y * (size_t)f->stride + (size_t)x]; }
 
-/* Sub-pixel crossings of the mid level along rows (where the edge is more
- * vertical than horizontal) and along columns (otherwise). */
-static int edge_points(const acal_frame *f, int x0, int y0, int x1, int y1, acal_real mid, acal_real cu, acal_real cv,
-                       acal_real s, acal_real (*e)[2]) {
-  int n = 0;
-  for (int y = y0; y <= y1; y++)
-    for (int x = x0; x < x1; x++) {
-      acal_real a = (acal_real)pix(f, x, y), b = (acal_real)pix(f, x + 1, y);
+/* Sub-pixel crossings of the mid level along rows (t = 0: where the edge is
+ * more vertical than horizontal) or along columns (t = 1: otherwise), from
+ * along-index i0 .. i1 and across-index j0 .. j1, appended to e[n..]; a tie of
+ * the two gradients goes to the rows.  Returns the new count. */
+static int edge_scan(const acal_frame *f, int t, int i0, int i1, int j0, int j1, acal_real mid, const acal_real c[2],
+                     acal_real s, acal_real (*e)[2], int n) {
+  const size_t sa = t ? (size_t)f->stride : 1, sc = t ? 1 : (size_t)f->stride;
+  const int lim = t ? f->width : f->height;
+  for (int j = j0; j <= j1; j++)
+    for (int i = i0; i < i1; i++) {
+      const uint8_t *q = f->px + (size_t)j * sc + (size_t)i * sa;
+      acal_real a = (acal_real)q[0], b = (acal_real)q[sa];
       if ((a < mid) == (b < mid) || a == b) continue;
-      int xn = (mid - a) / (b - a) < R_C(0.5) ? x : x + 1;
-      int ya = y > 0 ? y - 1 : y, yb = y + 1 < f->height ? y + 1 : y;
-      acal_real gy = R_FABS((acal_real)(pix(f, xn, yb) - pix(f, xn, ya))) / (acal_real)(yb - ya);
-      if (R_FABS(b - a) < gy || n == ACAL_MAX_EDGE) continue;
-      e[n][0] = ((acal_real)x + (a - mid) / (a - b) - cu) * s;
-      e[n][1] = ((acal_real)y - cv) * s;
-      n++;
-    }
-  for (int x = x0; x <= x1; x++)
-    for (int y = y0; y < y1; y++) {
-      acal_real a = (acal_real)pix(f, x, y), b = (acal_real)pix(f, x, y + 1);
-      if ((a < mid) == (b < mid) || a == b) continue;
-      int yn = (mid - a) / (b - a) < R_C(0.5) ? y : y + 1;
-      int xa = x > 0 ? x - 1 : x, xb = x + 1 < f->width ? x + 1 : x;
-      acal_real gx = R_FABS((acal_real)(pix(f, xb, yn) - pix(f, xa, yn))) / (acal_real)(xb - xa);
-      if (R_FABS(b - a) <= gx || n == ACAL_MAX_EDGE) continue;
-      e[n][0] = ((acal_real)x - cu) * s;
-      e[n][1] = ((acal_real)y + (a - mid) / (a - b) - cv) * s;
+      int in = (mid - a) / (b - a) < R_C(0.5) ? i : i + 1;
+      int ja = j > 0 ? j - 1 : j, jb = j + 1 < lim ? j + 1 : j;
+      const uint8_t *col = f->px + (size_t)in * sa; /* the gradient across, at the nearer pixel */
+      acal_real g = R_FABS((acal_real)(col[(size_t)jb * sc] - col[(size_t)ja * sc])) / (acal_real)(jb - ja), d = R_FABS(b - a);
+      if ((t ? d <= g : d < g) || n == ACAL_MAX_EDGE) continue;
+      e[n][t] = ((acal_real)i + (a - mid) / (a - b) - c[t]) * s;
+      e[n][1 - t] = ((acal_real)j - c[1 - t]) * s;
       n++;
     }
   return n;
@@ -211,7 +204,9 @@ static verdict measure(const acal_frame *f, const acal_detect_options *o, acal_d
     }
   if (n < o->min_area || n > o->max_area) return DROP_AREA;
   acal_real cu = (acal_real)x0 + sx / n, cv = (acal_real)y0 + sy / n, s = R_SQRT(ACAL_PI / n);
-  int ne = edge_points(f, x0, y0, x1, y1, mid, cu, cv, s, w->edge);
+  const acal_real cc[2] = {cu, cv};
+  int ne = edge_scan(f, 0, x0, x1, y0, y1, mid, cc, s, w->edge, 0);
+  ne = edge_scan(f, 1, y0, y1, x0, x1, mid, cc, s, w->edge, ne);
   acal_real c[5], rms;
   if (ne < 8 || fit_conic((const acal_real(*)[2])w->edge, ne, c, &rms)) return DROP_FIT;
   acal_real A = c[0], B = c[1], Cc = c[2], det = 4 * A * Cc - B * B;
