@@ -4,6 +4,7 @@
 #include "acal/geometry.h"
 #include "acal/mount.h"
 #include "acal_math.h"
+#include "linalg.h"
 #include <string.h>
 
 void acal_active_config_default(acal_active_config *c) {
@@ -57,11 +58,10 @@ static void initial_pose(const acal_active *a, int j, acal_real R[9], acal_real 
   if (a->cfg.mount == ACAL_MOUNT_EYE_TO_HAND && m >= 6) { /* about the pivot p: d = p - Rm p */
     acal_real pv[3] = {0, 0, a->cfg.pivot_mm}, q[3];
     acal_mat3_vec(Rm, pv, q);
-    for (int c = 0; c < 3; c++) d[c] = pv[c] - q[c];
+    acal_vec3_sub(pv, q, d);
   }
   acal_mat3_mul(a->R_bg0, Rm, R);
-  acal_mat3_vec(a->R_bg0, d, t);
-  for (int c = 0; c < 3; c++) t[c] += a->t_bg0[c];
+  acal_mat3_vec_add(a->R_bg0, d, a->t_bg0, t);
 }
 
 static void set_target(acal_active *a) {

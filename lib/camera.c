@@ -3,6 +3,7 @@
 #include "acal/camera.h"
 #include "acal/geometry.h"
 #include "acal_math.h"
+#include "linalg.h"
 
 const char *acal_model_name(acal_model model) {
   switch (model) {
@@ -129,16 +130,14 @@ void acal_station_frame_make(const acal_real Rcg[9], const acal_real tcg[3],
   acal_mat3_tmul(Rcg, T, f->W);
   for (int k = 0; k < 9; k++) RgI[k] = Rg[k] - ((k % 4 == 0) ? R_C(1) : R_C(0));
   acal_mat3_tmul(Rcg, RgI, f->C);
-  acal_mat3_vec(RgI, tcg, s);
-  for (int k = 0; k < 3; k++) s[k] += tg[k];
+  acal_mat3_vec_add(RgI, tcg, tg, s);
   acal_mat3_tvec(Rcg, s, f->b);
 }
 
 int acal_project(const acal_camera *cam, const acal_station_frame *f,
                  const acal_real X[3], acal_real *ubar, acal_real *vbar) {
   acal_real Y[3];
-  acal_mat3_vec(f->W, X, Y);
-  for (int k = 0; k < 3; k++) Y[k] += f->b[k];
+  acal_mat3_vec_add(f->W, X, f->b, Y);
   if (!(Y[2] > 0)) return -1;
   *ubar = cam->fx * Y[0] / Y[2];
   *vbar = cam->fy * Y[1] / Y[2];
@@ -178,8 +177,7 @@ int acal_residual_consts(const acal_camera *cam, const acal_camera_consts *q, co
                          const acal_real X[3], acal_real u, acal_real v, acal_real r[2],
                          acal_real Jg[2 * ACAL_NUM_GLOBAL], acal_real Jx[6]) {
   acal_real Y[3];
-  acal_mat3_vec(f->W, X, Y);
-  for (int k = 0; k < 3; k++) Y[k] += f->b[k];
+  acal_mat3_vec_add(f->W, X, f->b, Y);
   if (!(Y[2] > 0)) return -1;
   acal_real iz = 1 / Y[2];
   acal_real xn = Y[0] * iz, yn = Y[1] * iz;

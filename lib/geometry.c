@@ -46,6 +46,19 @@ void acal_mat3_tvec(const acal_real A[9], const acal_real x[3], acal_real y[3]) 
   y[0] = a; y[1] = b; y[2] = c;
 }
 
+void acal_vec3_add(const acal_real a[3], const acal_real b[3], acal_real c[3]) {
+  for (int k = 0; k < 3; k++) c[k] = a[k] + b[k];
+}
+
+void acal_vec3_sub(const acal_real a[3], const acal_real b[3], acal_real c[3]) {
+  for (int k = 0; k < 3; k++) c[k] = a[k] - b[k];
+}
+
+void acal_mat3_vec_add(const acal_real A[9], const acal_real x[3], const acal_real b[3], acal_real y[3]) {
+  acal_mat3_vec(A, x, y);
+  acal_vec3_add(y, b, y);
+}
+
 void acal_vec3_cross(const acal_real a[3], const acal_real b[3], acal_real c[3]) {
   acal_real x = a[1] * b[2] - a[2] * b[1];
   acal_real y = a[2] * b[0] - a[0] * b[2];
@@ -196,7 +209,8 @@ void acal_motion_from_poses(const acal_real R0[9], const acal_real t0[3],
                             const acal_real Rj[9], const acal_real tj[3],
                             acal_real Rg[9], acal_real tg[3]) {
   /* inv(Tj) T0 = (Rj^T R0, Rj^T (t0 - tj)) */
-  acal_real d[3] = {t0[0] - tj[0], t0[1] - tj[1], t0[2] - tj[2]};
+  acal_real d[3];
+  acal_vec3_sub(t0, tj, d);
   acal_mat3_tmul(Rj, R0, Rg);
   acal_mat3_tvec(Rj, d, tg);
 }

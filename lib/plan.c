@@ -8,6 +8,7 @@
 #include "acal/plan.h"
 #include "acal/geometry.h"
 #include "acal_math.h"
+#include "linalg.h"
 #include "plan_candidates.h"
 #include "text.h"
 #include <string.h>
@@ -61,8 +62,7 @@ typedef struct {
 } planner;
 
 static void point_base(const planner *pl, int i, acal_real Pb[3]) {
-  acal_mat3_vec(pl->Rbc0, pl->r->X[i], Pb);
-  for (int k = 0; k < 3; k++) Pb[k] += pl->tbc0[k];
+  acal_mat3_vec_add(pl->Rbc0, pl->r->X[i], pl->tbc0, Pb);
 }
 
 /* The ideal image of point i for a camera at (R, t); 0 if behind it. */
@@ -70,7 +70,7 @@ static int image_of(const planner *pl, int i, const acal_real Rbc[9], const acal
   const acal_camera *c = &pl->r->camera;
   acal_real Pb[3], d[3], q[3];
   point_base(pl, i, Pb);
-  for (int k = 0; k < 3; k++) d[k] = Pb[k] - tbc[k];
+  acal_vec3_sub(Pb, tbc, d);
   acal_mat3_tvec(Rbc, d, q);
   if (!(q[2] > 0)) return 0;
   *u = c->u0 + c->fx * q[0] / q[2];
@@ -102,7 +102,7 @@ static acal_status add_camera(planner *pl, const acal_real Rbc[9], const acal_re
   acal_real Rbg[9], tbg[3], d[9];
   acal_mat3_mult(Rbc, pl->r->R_cg, Rbg); /* T_bg = T_bc inv(H_cg) */
   acal_mat3_vec(Rbg, pl->r->t_cg, tbg);
-  for (int k = 0; k < 3; k++) tbg[k] = tbc[k] - tbg[k];
+  acal_vec3_sub(tbc, tbg, tbg);
   int ok = in_view(pl, Rbc, tbc);
   /* the rotation from station 0 has the same angle in the dual frames */
   acal_mat3_tmul(pl->R0, Rbg, d);
@@ -133,7 +133,7 @@ static acal_status add_rotated_at(planner *pl, const acal_real axis[3], acal_rea
   acal_rot_from_axis_angle(ab, Rr);
   acal_mat3_mul(Rr, pl->Rbc0, Rbc);
   acal_mat3_vec(Rbc, zd, tbc);
-  for (int k = 0; k < 3; k++) tbc[k] = pl->Cb[k] - tbc[k];
+  acal_vec3_sub(pl->Cb, tbc, tbc);
   return add_camera(pl, Rbc, tbc, ACAL_PLAN_ROTATION, level);
 }
 
@@ -177,12 +177,10 @@ acal_status acal_plan_candidates(const acal_problem *p, const acal_result *r, co
   memcpy(pl.t0, p->t_bg0, sizeof pl.t0);
   if (pl.to_hand) acal_pose_invert(p->R_bg0, p->t_bg0, pl.R0, pl.t0);
   acal_mat3_mul(pl.R0, r->R_cg, pl.Rbc0);
-  acal_mat3_vec(pl.R0, r->t_cg, pl.tbc0);
-  for (int k = 0; k < 3; k++) pl.tbc0[k] += pl.t0[k];
+  acal_mat3_vec_add(pl.R0, r->t_cg, pl.t0, pl.tbc0);
   acal_real Xc[3] = {0, 0, 0}; /* centroid in <c0> */
   for (int i = 0; i < N; i++) for (int k = 0; k < 3; k++) Xc[k] += r->X[i][k] / (acal_real)N;
-  acal_mat3_vec(pl.Rbc0, Xc, pl.Cb);
-  for (int k = 0; k < 3; k++) pl.Cb[k] += pl.tbc0[k];
+  acal_mat3_vec_add(pl.Rbc0, Xc, pl.tbc0, pl.Cb);
   *skipped = 0;
   const acal_camera *c = &r->camera;
   /* one pixel inside the margin, so that the grid's outer stations pass in_view() */
@@ -211,7 +209,7 @@ acal_status acal_plan_candidates(const acal_problem *p, const acal_result *r, co
           acal_real y = ylo + (yhi - ylo) * (acal_real)a / (acal_real)(g - 1);
           acal_real cc[3] = {x, y, d}, tbc[3];
           acal_mat3_vec(pl.Rbc0, cc, tbc);
-          for (int k = 0; k < 3; k++) tbc[k] = pl.Cb[k] - tbc[k];
+          acal_vec3_sub(pl.Cb, tbc, tbc);
           acal_status st = add_camera(&pl, pl.Rbc0, tbc, ACAL_PLAN_TRANSLATION, l);
           if (st) return st;
         }

@@ -3,6 +3,7 @@
 #include "acal/problem.h"
 #include "acal/geometry.h"
 #include "acal_math.h"
+#include "linalg.h"
 #include "text.h"
 #include <string.h>
 
@@ -116,7 +117,7 @@ acal_status acal_problem_finish(acal_problem *p) {
       acal_real u[3];
       acal_mat3_mult(s->R_g0j, p->R_bg0, R);
       acal_mat3_vec(R, p->t_bg0, u);
-      for (int k = 0; k < 3; k++) t[k] = s->t_g0j[k] - u[k];
+      acal_vec3_sub(s->t_g0j, u, t);
     } else {
       acal_motion_from_poses(p->R_bg0, p->t_bg0, s->R_g0j, s->t_g0j, R, t);
     }
@@ -141,14 +142,14 @@ acal_status acal_problem_pose(const acal_problem *p, int32_t j, acal_real R[9], 
   if (p->mount == ACAL_MOUNT_EYE_TO_HAND) { /* T_bg_j = H' T_bg_0 */
     acal_mat3_mul(s->R_g0j, p->R_bg0, R);
     acal_mat3_vec(s->R_g0j, p->t_bg0, u);
-    for (int k = 0; k < 3; k++) t[k] = u[k] + s->t_g0j[k];
+    acal_vec3_add(u, s->t_g0j, t);
     return ACAL_OK;
   }
   /* T_bg_j = T_bg_0 inv(H_g0j) = (R0 H^T, t0 - R0 H^T t_H) */
   acal_mat3_mult(p->R_bg0, s->R_g0j, Q);
   acal_mat3_vec(Q, s->t_g0j, u);
   for (int k = 0; k < 9; k++) R[k] = Q[k];
-  for (int k = 0; k < 3; k++) t[k] = p->t_bg0[k] - u[k];
+  acal_vec3_sub(p->t_bg0, u, t);
   return ACAL_OK;
 }
 

@@ -41,7 +41,7 @@ void acal_start_motion(const acal_problem *p, int r, int j, acal_real R[9], acal
   acal_real Rt[3];
   acal_mat3_mult(sj->R_g0j, sr->R_g0j, R);
   acal_mat3_vec(R, sr->t_g0j, Rt);
-  for (int k = 0; k < 3; k++) t[k] = sj->t_g0j[k] - Rt[k];
+  acal_vec3_sub(sj->t_g0j, Rt, t);
 }
 
 /* Rotation angle between the orientations of stations r and j: from the
@@ -96,7 +96,7 @@ static acal_real virtual_point_spread(const acal_problem *p, const acal_workspac
   for (int j = 0; j < p->num_stations; j++)
     if (ws->is_translation[j] == 1) {
       acal_start_motion(p, ref, j, R, t);
-      for (int k = 0; k < 3; k++) c[k] += t[k];
+      acal_vec3_add(c, t, c);
       n++;
     }
   for (int k = 0; k < 3; k++) c[k] /= (acal_real)n;
@@ -106,7 +106,7 @@ static acal_real virtual_point_spread(const acal_problem *p, const acal_workspac
     if (ws->is_translation[j] == 1) {
       acal_real d[3];
       acal_start_motion(p, ref, j, R, t);
-      for (int k = 0; k < 3; k++) d[k] = t[k] - c[k];
+      acal_vec3_sub(t, c, d);
       for (int a = 0; a < 3; a++)
         for (int b = 0; b < 3; b++) C[3 * a + b] += d[a] * d[b];
       md += acal_vec3_norm(d);
@@ -292,9 +292,7 @@ acal_status acal_initial_estimate(const acal_problem *p, const acal_options *o,
     acal_station_frame_make(res->R_cg, res->t_cg, Rm, tm, &f);
     for (int i = 0; i < N; i++) {
       if (ws->pt[i].nobs < 2) continue;
-      acal_real Y[3];
-      acal_mat3_vec(f.W, res->X[i], Y);
-      for (int k = 0; k < 3; k++) res->X[i][k] = Y[k] + f.b[k];
+      acal_mat3_vec_add(f.W, res->X[i], f.b, res->X[i]);
     }
   }
 
@@ -320,8 +318,7 @@ int acal_start_solve_t(const acal_problem *p, const acal_workspace *ws, int ref,
     acal_station_frame_update(res->R_cg, zero, Rm, tm, ob->station, &last, &f);
     /* X_cj = W X + b(t=0) + C t */
     acal_real a[3];
-    acal_mat3_vec(f.W, res->X[ob->point], a);
-    for (int x = 0; x < 3; x++) a[x] += f.b[x];
+    acal_mat3_vec_add(f.W, res->X[ob->point], f.b, a);
     acal_real xn[2] = {(ob->u - cam->u0) / cam->fx, (ob->v - cam->v0) / cam->fy};
     for (int r = 0; r < 2; r++) {
       acal_real row[3], rhs = a[r] - xn[r] * a[2];
