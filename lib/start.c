@@ -306,6 +306,20 @@ acal_status acal_initial_estimate(const acal_problem *p, const acal_options *o,
   return ACAL_OK;
 }
 
+/* The two equations x_n (M y + a)_z = (M y + a)_xy of an observation at
+ * normalised image position xn, linear in the unknown 3-vector y, added to
+ * the normal equations N y = b. */
+static void add_rows(const acal_real xn[2], const acal_real M[9], const acal_real a[3], acal_real N[9], acal_real b[3]) {
+  for (int r = 0; r < 2; r++) {
+    acal_real row[3], rhs = a[r] - xn[r] * a[2];
+    for (int x = 0; x < 3; x++) row[x] = xn[r] * M[6 + x] - M[3 * r + x];
+    for (int x = 0; x < 3; x++) {
+      for (int y = 0; y < 3; y++) N[3 * x + y] += row[x] * row[y];
+      b[x] += row[x] * rhs;
+    }
+  }
+}
+
 int acal_start_solve_t(const acal_problem *p, const acal_workspace *ws, int ref, acal_real min_ratio, acal_result *res) {
   acal_real Nt[9] = {0}, bt[3] = {0}, zero[3] = {0, 0, 0}, Rm[9], tm[3];
   const acal_camera *cam = &res->camera;
@@ -320,15 +334,8 @@ int acal_start_solve_t(const acal_problem *p, const acal_workspace *ws, int ref,
     acal_real a[3];
     acal_mat3_vec_add(f.W, res->X[ob->point], f.b, a);
     acal_real xn[2] = {(ob->u - cam->u0) / cam->fx, (ob->v - cam->v0) / cam->fy};
-    for (int r = 0; r < 2; r++) {
-      acal_real row[3], rhs = a[r] - xn[r] * a[2];
-      for (int x = 0; x < 3; x++) row[x] = xn[r] * f.C[6 + x] - f.C[3 * r + x];
-      for (int x = 0; x < 3; x++) {
-        for (int y = 0; y < 3; y++) Nt[3 * x + y] += row[x] * row[y];
-        bt[x] += row[x] * rhs;
-      }
-      eqs++;
-    }
+    add_rows(xn, f.C, a, Nt, bt);
+    eqs += 2;
   }
   if (eqs == 0) return 0;
   acal_real Nc[9], ev[3], EV[9], Ni[9];
@@ -354,14 +361,7 @@ int acal_start_triangulate(const acal_problem *p, acal_result *res, int i) {
     acal_real ub, vb;
     acal_compensate(cam, ob->u, ob->v, &ub, &vb, NULL); /* eqs. (9)-(10); ub = u - u0 without distortion */
     acal_real xn[2] = {ub / cam->fx, vb / cam->fy};
-    for (int r = 0; r < 2; r++) {
-      acal_real row[3], rhs = f.b[r] - xn[r] * f.b[2];
-      for (int x = 0; x < 3; x++) row[x] = xn[r] * f.W[6 + x] - f.W[3 * r + x];
-      for (int x = 0; x < 3; x++) {
-        for (int y = 0; y < 3; y++) Np[3 * x + y] += row[x] * row[y];
-        bp[x] += row[x] * rhs;
-      }
-    }
+    add_rows(xn, f.W, f.b, Np, bp);
   }
   if (acal_sym3_inverse(Np, Ni)) return -1;
   acal_mat3_vec(Ni, bp, res->X[i]);
