@@ -4,6 +4,7 @@
 #include "acal/geometry.h"
 #include "acal_math.h"
 #include "linalg.h"
+#include <string.h>
 
 const char *acal_model_name(acal_model model) {
   switch (model) {
@@ -244,30 +245,22 @@ int acal_residual_consts(const acal_camera *cam, const acal_camera_consts *q, co
       if (Jg) premul2(Ai, Jc, ACAL_NUM_CAMERA);
     }
   }
-  if (Jx) { /* dY/dX = W */
-    for (int rr = 0; rr < 2; rr++)
-      for (int c = 0; c < 3; c++)
-        Jx[3 * rr + c] = P[3 * rr] * f->W[c] + P[3 * rr + 1] * f->W[3 + c] + P[3 * rr + 2] * f->W[6 + c];
-  }
+  acal_real PW[6]; /* d r / d X: the rows of P times dY/dX = W */
+  acal_mat3_tvec(f->W, P, PW);
+  acal_mat3_tvec(f->W, P + 3, PW + 3);
+  if (Jx) memcpy(Jx, PW, sizeof PW);
   if (Jg) {
     const int n = ACAL_NUM_GLOBAL;
     for (int c = 0; c < ACAL_NUM_CAMERA; c++) { Jg[c] = Jc[c]; Jg[n + c] = Jc[ACAL_NUM_CAMERA + c]; }
     /* dY/dw = [Y]x - W [X]x for R_cg exp([w]x) at w = 0, so with the
-     * projection row a: a [Y]x - (a W) [X]x = a x Y - Jx_row x X */
+     * projection row a: a [Y]x - (a W) [X]x = a x Y - PW_row x X */
     for (int rr = 0; rr < 2; rr++) {
       const acal_real *a = P + 3 * rr;
-      acal_real *jx = Jx ? Jx + 3 * rr : 0, aw[3];
-      if (!jx) {
-        for (int c = 0; c < 3; c++) aw[c] = a[0] * f->W[c] + a[1] * f->W[3 + c] + a[2] * f->W[6 + c];
-        jx = aw;
-      }
       acal_real u1[3], u2[3];
       acal_vec3_cross(a, Y, u1);
-      acal_vec3_cross(jx, X, u2);
-      for (int c = 0; c < 3; c++) {
-        Jg[n * rr + ACAL_P_W1 + c] = u1[c] - u2[c];
-        Jg[n * rr + ACAL_P_T1 + c] = a[0] * f->C[c] + a[1] * f->C[3 + c] + a[2] * f->C[6 + c];
-      }
+      acal_vec3_cross(PW + 3 * rr, X, u2);
+      acal_vec3_sub(u1, u2, Jg + n * rr + ACAL_P_W1);
+      acal_mat3_tvec(f->C, a, Jg + n * rr + ACAL_P_T1); /* dY/dt = C */
     }
   }
   return 0;

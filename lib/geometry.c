@@ -54,6 +54,10 @@ void acal_vec3_sub(const acal_real a[3], const acal_real b[3], acal_real c[3]) {
   for (int k = 0; k < 3; k++) c[k] = a[k] - b[k];
 }
 
+void acal_vec3_div(const acal_real a[3], acal_real s, acal_real c[3]) {
+  for (int k = 0; k < 3; k++) c[k] = a[k] / s;
+}
+
 void acal_mat3_vec_add(const acal_real A[9], const acal_real x[3], const acal_real b[3], acal_real y[3]) {
   acal_mat3_vec(A, x, y);
   acal_vec3_add(y, b, y);

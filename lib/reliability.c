@@ -4,6 +4,7 @@
 #include "acal/calibrate.h"
 #include "acal/geometry.h"
 #include "acal_math.h"
+#include "refine.h"
 #include "reliability.h"
 #include <string.h>
 
@@ -49,16 +50,14 @@ static acal_real wtest(const acal_problem *p, const acal_workspace *ws, const ac
   acal_real r[2], Jg[2 * ACAL_NUM_GLOBAL], Jx[6];
   if (acal_residual(&res->camera, f, res->X[o->point], o->u, o->v, r, Jg, Jx)) return -1;
   const acal_point_block *b = &ws->pt[o->point];
-  acal_real wmax = 0;
+  acal_real wmax = 0, T[3 * ACAL_NUM_GLOBAL];
+  acal_refine_ainv_b(ws, o->point, T);
   for (int row = 0; row < 2; row++) {
     const acal_real *ax = Jx + 3 * row;
     acal_real v[ACAL_NUM_GLOBAL], Aa[3];
     for (int d = 0; d < m; d++) {
       acal_real u = 0;
-      for (int c = 0; c < 3; c++) { /* (A^-1 B)^T a_x, column d */
-        acal_real t = b->Ainv[3 * c] * b->B[d] + b->Ainv[3 * c + 1] * b->B[m + d] + b->Ainv[3 * c + 2] * b->B[2 * m + d];
-        u += t * ax[c];
-      }
+      for (int c = 0; c < 3; c++) u += T[c * m + d] * ax[c]; /* (A^-1 B)^T a_x, column d */
       v[d] = Jg[row * ACAL_NUM_GLOBAL + ws->active[d]] - u;
     }
     acal_mat3_vec(b->Ainv, ax, Aa);

@@ -99,7 +99,7 @@ static acal_real virtual_point_spread(const acal_problem *p, const acal_workspac
       acal_vec3_add(c, t, c);
       n++;
     }
-  for (int k = 0; k < 3; k++) c[k] /= (acal_real)n;
+  acal_vec3_div(c, (acal_real)n, c);
   acal_real C[9] = {0}, w[3], V[9];
   acal_real md = 0;
   for (int j = 0; j < p->num_stations; j++)
@@ -249,7 +249,7 @@ acal_status acal_initial_estimate(const acal_problem *p, const acal_options *o,
   if (positive < 0) lam = -lam;
   for (int k = 0; k < 9; k++) M[k] /= lam;
   for (int i = 0; i < N; i++)
-    if (ws->pt[i].nobs >= 2) for (int k = 0; k < 3; k++) res->X[i][k] /= lam;
+    if (ws->pt[i].nobs >= 2) acal_vec3_div(res->X[i], lam, res->X[i]);
 
   /* RQ by Gram-Schmidt from the last row: M = K Q, Q = R_cg^T */
   acal_real Q[9], q[3];
@@ -258,12 +258,12 @@ acal_status acal_initial_estimate(const acal_problem *p, const acal_options *o,
   cam->v0 = acal_vec3_dot(M + 3, Q + 6);
   for (int k = 0; k < 3; k++) q[k] = M[3 + k] - cam->v0 * Q[6 + k];
   cam->fy = acal_vec3_norm(q);
-  for (int k = 0; k < 3; k++) Q[3 + k] = q[k] / cam->fy;
+  acal_vec3_div(q, cam->fy, Q + 3);
   cam->u0 = acal_vec3_dot(M, Q + 6);
   acal_real skew = acal_vec3_dot(M, Q + 3);
   for (int k = 0; k < 3; k++) q[k] = M[k] - skew * Q[3 + k] - cam->u0 * Q[6 + k];
   cam->fx = acal_vec3_norm(q);
-  for (int k = 0; k < 3; k++) Q[k] = q[k] / cam->fx;
+  acal_vec3_div(q, cam->fx, Q);
   acal_camera_restrict(cam, ACAL_MODEL_NONE);
   if (!(cam->fx > 0) || !(cam->fy > 0) || !acal_isfinite(cam->u0) || !acal_isfinite(cam->v0))
     return ACAL_ERR_PERSPECTIVE_ILL_CONDITIONED;
