@@ -27,6 +27,11 @@ void acal_workspace_set_model(acal_workspace *ws, acal_model model) {
     if (mask & (1u << k)) ws->active[ws->m++] = k;
 }
 
+void acal_problem_frame(const acal_problem *p, const acal_real R[9], const acal_real t[3], int j, int *last,
+                        acal_station_frame *f) {
+  acal_station_frame_update(R, t, p->stations[j].R_g0j, p->stations[j].t_g0j, j, last, f);
+}
+
 /* Loss of one 2-D residual and its IRLS weight (the factor on J^T J). */
 acal_real acal_refine_obs_loss(const acal_workspace *ws, const acal_real r[2], acal_real *weight) {
   acal_real r2 = r[0] * r[0] + r[1] * r[1];
@@ -72,7 +77,7 @@ static acal_status accumulate(const acal_problem *p, acal_workspace *ws, const a
   acal_real c = 0;
   for (int k = 0; k < p->num_obs; k++) {
     const acal_obs *o = &p->obs[k];
-    acal_station_frame_update(R, t, p->stations[o->station].R_g0j, p->stations[o->station].t_g0j, o->station, &last, &f);
+    acal_problem_frame(p, R, t, o->station, &last, &f);
     acal_real r[2], Jg[2 * ACAL_NUM_GLOBAL], Jx[6], Ja[2 * ACAL_NUM_GLOBAL], w;
     if (acal_obs_rejected(ws, k)) continue;
     if (acal_residual_consts(cam, &cq, &f, X[o->point], o->u, o->v, r, Jg, Jx))
@@ -258,8 +263,9 @@ acal_status acal_refine(const acal_problem *p, const acal_options *o,
     for (int a = 0; a < m; a++) pred += ws->dx0[ws->active[a]] * ws->e0[a];
     for (int i = 0; i < N; i++)
       for (int k = 0; k < 3; k++) pred += ws->dX[i][k] * ws->pt[i].e[k];
-    acal_real s2 = cost / (acal_real)(s->equations - s->unknowns);
-    if (pred <= o->step_sigma_tolerance * o->step_sigma_tolerance * s2 && lambda < R_C(1e-2)) {
+    /* a decrease below step_sigma_tolerance sigma: converged */
+    const acal_real small = o->step_sigma_tolerance * o->step_sigma_tolerance * (cost / (acal_real)(s->equations - s->unknowns));
+    if (pred <= small && lambda < R_C(1e-2)) {
       /* a Gauss-Newton step below 0.01 sigma: the quadratic model is exact at
        * that scale, so take it without a pass over the observations to verify
        * it (acal_covariance() evaluates the final point anyway) */
@@ -283,7 +289,7 @@ acal_status acal_refine(const acal_problem *p, const acal_options *o,
      * matters in the float build only), so such a step counts as converged
      * and is taken unless it measurably increases the cost. */
     acal_real resolution = 2 * R_SQRT((acal_real)s->equations * cost) * ACAL_EPS * size;
-    int converged = pred <= o->step_sigma_tolerance * o->step_sigma_tolerance * s2 || pred <= resolution;
+    int converged = pred <= small || pred <= resolution;
     if (ok && (new_cost < cost || (converged && new_cost <= cost + resolution))) {
       acal_real rho = (cost - new_cost) / (2 * pred > 0 ? 2 * pred : 1);
       acal_real f = 1 - (2 * rho - 1) * (2 * rho - 1) * (2 * rho - 1);
@@ -295,7 +301,7 @@ acal_status acal_refine(const acal_problem *p, const acal_options *o,
       memcpy(res->X, ws->Xtrial, (size_t)N * sizeof res->X[0]);
       /* the same test on the decrease the step achieved: no need to solve
        * once more to learn that the next step is small too */
-      if (cost - new_cost <= o->step_sigma_tolerance * o->step_sigma_tolerance * s2) converged = 1;
+      if (cost - new_cost <= small) converged = 1;
       cost = new_cost;
       if (converged) { s->stop = ACAL_STOP_SMALL_STEP; break; }
     } else {

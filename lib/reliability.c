@@ -23,8 +23,7 @@ acal_real acal_robust_sigma(const acal_problem *p, const acal_workspace *ws, con
     for (int k = 0; k < p->num_obs; k++) {
       const acal_obs *o = &p->obs[k];
       if (acal_obs_rejected(ws, k)) continue;
-      acal_station_frame_update(res->R_cg, res->t_cg, p->stations[o->station].R_g0j, p->stations[o->station].t_g0j, o->station,
-                                &last, &f);
+      acal_problem_frame(p, res->R_cg, res->t_cg, o->station, &last, &f);
       acal_real r[2];
       if (acal_residual(&res->camera, &f, res->X[o->point], o->u, o->v, r, 0, 0)) continue;
       acal_real r2 = r[0] * r[0] + r[1] * r[1];
@@ -85,8 +84,7 @@ int acal_snoop(const acal_problem *p, acal_workspace *ws, const acal_result *res
     for (int k = 0; k < p->num_obs; k++) {
       const acal_obs *o = &p->obs[k];
       if (acal_obs_rejected(ws, k)) continue;
-      acal_station_frame_update(res->R_cg, res->t_cg, p->stations[o->station].R_g0j, p->stations[o->station].t_g0j, o->station,
-                                &last, &f);
+      acal_problem_frame(p, res->R_cg, res->t_cg, o->station, &last, &f);
       acal_real w = wtest(p, ws, res, &f, k, sigma0);
       if (pass == 0) { if (w > wmax) wmax = w; continue; }
       /* Reject what is significant and near the largest: a gross error also

@@ -23,6 +23,7 @@
 #include "acal/params.h"
 #include "acal_math.h"
 #include "linalg.h"
+#include "refine.h"
 #include "reliability.h"
 #include "start.h"
 #include <string.h>
@@ -356,8 +357,7 @@ int acal_start_triangulate(const acal_problem *p, acal_result *res, int i) {
   for (int k = 0; k < p->num_obs; k++) {
     const acal_obs *ob = &p->obs[k];
     if (ob->point != i) continue;
-    acal_station_frame_update(res->R_cg, res->t_cg, p->stations[ob->station].R_g0j, p->stations[ob->station].t_g0j,
-                              ob->station, &last, &f);
+    acal_problem_frame(p, res->R_cg, res->t_cg, ob->station, &last, &f);
     acal_real ub, vb;
     acal_compensate(cam, ob->u, ob->v, &ub, &vb, NULL); /* eqs. (9)-(10); ub = u - u0 without distortion */
     acal_real xn[2] = {ub / cam->fx, vb / cam->fy};
@@ -376,8 +376,7 @@ acal_status acal_start_check_front(const acal_problem *p, const acal_result *res
   acal_real c = 0;
   for (int k = 0; k < p->num_obs; k++) {
     const acal_obs *ob = &p->obs[k];
-    acal_station_frame_update(res->R_cg, res->t_cg, p->stations[ob->station].R_g0j, p->stations[ob->station].t_g0j, ob->station,
-                              &last, &f);
+    acal_problem_frame(p, res->R_cg, res->t_cg, ob->station, &last, &f);
     acal_real ub, vb;
     if (acal_project(&res->camera, &f, res->X[ob->point], &ub, &vb)) return ACAL_ERR_POINT_BEHIND;
     ub -= ob->u - res->camera.u0;

@@ -1,55 +1,70 @@
 /* SPDX-License-Identifier: Apache-2.0 */
 /* Status texts. */
+#include <string.h>
 #include "acal/status.h"
 
+/* Every status and its text, in the order of their values (checked below).
+ * The texts are one string, each ended by its NUL, which the lookup counts:
+ * a table of a pointer a status would cost 4 bytes of flash each. */
+#define TEXTS(X) \
+  X(ACAL_OK, "success") \
+  X(ACAL_ERR_ARGUMENT, "invalid argument (NULL pointer, unfinished problem or option out of range)") \
+  X(ACAL_ERR_ABI_MISMATCH, "caller was built with other ACAL_MAX_* limits or scalar type than the library") \
+  X(ACAL_ERR_LIMIT, "input exceeds a compile-time limit (ACAL_MAX_POINTS, _STATIONS, _OBS or _FRAME_*)") \
+  X(ACAL_ERR_SYNTAX, "malformed line (wrong number of fields)") \
+  X(ACAL_ERR_HEADER, "missing or unsupported header (expected \"acal-session 1\" first)") \
+  X(ACAL_ERR_NUMBER, "non-numeric or non-finite number") \
+  X(ACAL_ERR_QUATERNION, "rotation is not unit (|q| - 1 > 1e-3) or not a rotation") \
+  X(ACAL_ERR_DUPLICATE, "duplicate pose, observation or image line") \
+  X(ACAL_ERR_UNKNOWN_LINE, "unknown line kind (vendor lines must start with x-)") \
+  X(ACAL_ERR_NO_POSE, "a station with observations (or station 0) has no pose") \
+  X(ACAL_ERR_NO_IMAGE, "image size missing or invalid") \
+  X(ACAL_ERR_EMPTY, "no observations") \
+  X(ACAL_ERR_FEW_TRANSLATIONS, "too few pure translations from any station (or too few points seen at them) for the perspective matrix") \
+  X(ACAL_ERR_TRANSLATIONS_COPLANAR, "the reference station's pure translations are coplanar: virtual points do not span 3-D") \
+  X(ACAL_ERR_PERSPECTIVE_ILL_CONDITIONED, "perspective matrix of the virtual points is not determined (ill-conditioned)") \
+  X(ACAL_ERR_MIRRORED, "perspective matrix is a reflection: check the pose convention (T_bg, base <- gripper)") \
+  X(ACAL_ERR_NO_COMPOUND_MOTION, "no compound motion (station with rotation) sees a located point: t_cg undetermined") \
+  X(ACAL_ERR_ROTATION_AXES, "rotation axes of the compound motions are parallel or along t_cg: t_cg undetermined") \
+  X(ACAL_ERR_POINT_SEEN_RARELY, "a point is seen too rarely (or from too narrow a baseline) to be located") \
+  X(ACAL_ERR_POINT_BEHIND, "a point lies behind the camera at a station where it is observed") \
+  X(ACAL_ERR_SINGULAR, "normal equations singular: some parameters are not determined by the motions") \
+  X(ACAL_ERR_DIVERGED, "refinement produced non-finite values") \
+  X(ACAL_ERR_NO_REDUNDANCY, "no redundancy: equations do not exceed unknowns") \
+  X(ACAL_ERR_ILL_CONDITIONED, "motions leave some parameters nearly undetermined (condition above max_condition; see summary.weak)") \
+  X(ACAL_ERR_STATE, "call not valid in the active procedure's current state") \
+  X(ACAL_ERR_STALE_STATION, "report for a station other than the one requested (stale or out of order)") \
+  X(ACAL_ERR_FRAME, "invalid frame (NULL pixels, zero size, or stride below width)") \
+  X(ACAL_ERR_NO_CONTRAST, "frame has no contrast: black, saturated or covered (below min_contrast)") \
+  X(ACAL_ERR_BLOB_LIMIT, "more dark runs or blobs than the tables hold (ACAL_MAX_RUNS or the caller's array); results are partial") \
+  X(ACAL_ERR_CAN_FRAME, "CAN frame not ours or of wrong length (this protocol uses 8-byte frames)") \
+  X(ACAL_ERR_CAN_SEQUENCE, "CAN segmented message: frame out of order or from another message (dropped)") \
+  X(ACAL_ERR_CAN_DUPLICATE, "CAN segmented message: frame received twice (ignored)") \
+  X(ACAL_ERR_CAN_CRC, "CAN segmented message: CRC mismatch (dropped)") \
+  X(ACAL_ERR_TIMEOUT, "timed out waiting for the robot or the camera") \
+  X(ACAL_ERR_DEVICE, "device error: a CAN, camera or GPIO device failed or vanished") \
+  X(ACAL_ERR_OUT_OF_VIEW, "predicted image position more than an image size outside the image (a point near the camera plane)") \
+  X(ACAL_ERR_PLAN_GRID, "plan grid must be 0 (automatic) or 2 and more, with at most ACAL_MAX_STATIONS translations per level") \
+  X(ACAL_ERR_PLAN_STEP, "plan rotation steps too small for their range (more rotations per level than ACAL_MAX_STATIONS)") \
+  X(ACAL_ERR_START_FEW_COMMON_POINTS, "no two stations see 8 points together") \
+  X(ACAL_ERR_START_ROTATIONS_SMALL, "rotations too small to tell the focal length") \
+  X(ACAL_ERR_START_AXES_PARALLEL, "rotation axes all (nearly) parallel") \
+  X(ACAL_ERR_START_FOCAL_AMBIGUOUS, "rotation angles fit two focal lengths alike") \
+  X(ACAL_ERR_START_INCONSISTENT, "point tracks fit no camera motion consistent with the robot's") \
+  X(ACAL_ERR_NOT_BUILT, "not in this build (left out at compile time: ACAL_ROTATED_START=0, ACAL_PLAN_INFO=0) or not supported by this program")
+
+#define TEXT(code, text) text "\0"
+static const char texts[] = TEXTS(TEXT);
+
+#define POSITION(code, text) position_##code,
+enum { TEXTS(POSITION) position_count };
+#define IN_ORDER(code, text) _Static_assert((int)code == (int)position_##code, #code " is not in the order of the values");
+TEXTS(IN_ORDER)
+_Static_assert((int)position_count == (int)ACAL_STATUS_COUNT, "every status has a text");
+
 const char *acal_strerror(acal_status s) {
-  switch (s) {
-    case ACAL_OK: return "success";
-    case ACAL_ERR_ARGUMENT: return "invalid argument (NULL pointer, unfinished problem or option out of range)";
-    case ACAL_ERR_ABI_MISMATCH: return "caller was built with other ACAL_MAX_* limits or scalar type than the library";
-    case ACAL_ERR_LIMIT: return "input exceeds a compile-time limit (ACAL_MAX_POINTS, ACAL_MAX_STATIONS, ACAL_MAX_OBS or ACAL_MAX_FRAME_*)";
-    case ACAL_ERR_SYNTAX: return "malformed line (wrong number of fields)";
-    case ACAL_ERR_HEADER: return "missing or unsupported header (expected \"acal-session 1\" first)";
-    case ACAL_ERR_NUMBER: return "non-numeric or non-finite number";
-    case ACAL_ERR_QUATERNION: return "rotation is not unit (|q| - 1 > 1e-3) or not a rotation";
-    case ACAL_ERR_DUPLICATE: return "duplicate pose, observation or image line";
-    case ACAL_ERR_UNKNOWN_LINE: return "unknown line kind (vendor lines must start with x-)";
-    case ACAL_ERR_NO_POSE: return "a station with observations (or station 0) has no pose";
-    case ACAL_ERR_NO_IMAGE: return "image size missing or invalid";
-    case ACAL_ERR_EMPTY: return "no observations";
-    case ACAL_ERR_FEW_TRANSLATIONS: return "too few pure translations from station 0 or any other station (or too few points seen at them) for the perspective matrix";
-    case ACAL_ERR_TRANSLATIONS_COPLANAR: return "the pure translations from station 0 (or the reference station) are coplanar: virtual points do not span 3-D";
-    case ACAL_ERR_PERSPECTIVE_ILL_CONDITIONED: return "perspective matrix of the virtual points is not determined (ill-conditioned)";
-    case ACAL_ERR_MIRRORED: return "perspective matrix is a reflection: check the pose convention (T_bg, base <- gripper)";
-    case ACAL_ERR_NO_COMPOUND_MOTION: return "no compound motion (station with rotation) sees a located point: t_cg undetermined";
-    case ACAL_ERR_ROTATION_AXES: return "rotation axes of the compound motions are parallel or along t_cg: t_cg undetermined";
-    case ACAL_ERR_POINT_SEEN_RARELY: return "a point is seen too rarely (or from too narrow a baseline) to be located";
-    case ACAL_ERR_POINT_BEHIND: return "a point lies behind the camera at a station where it is observed";
-    case ACAL_ERR_SINGULAR: return "normal equations singular: some parameters are not determined by the motions";
-    case ACAL_ERR_DIVERGED: return "refinement produced non-finite values";
-    case ACAL_ERR_NO_REDUNDANCY: return "no redundancy: equations do not exceed unknowns";
-    case ACAL_ERR_ILL_CONDITIONED: return "motions leave some parameters nearly undetermined (condition above max_condition; see summary.weak)";
-    case ACAL_ERR_STATE: return "call not valid in the active procedure's current state";
-    case ACAL_ERR_STALE_STATION: return "report for a station other than the one requested (stale or out of order)";
-    case ACAL_ERR_FRAME: return "invalid frame (NULL pixels, zero size, or stride below width)";
-    case ACAL_ERR_NO_CONTRAST: return "frame has no contrast: black, saturated or covered (below min_contrast)";
-    case ACAL_ERR_BLOB_LIMIT: return "more dark runs or blobs than the tables hold (ACAL_MAX_RUNS or the caller's array); results are partial";
-    case ACAL_ERR_CAN_FRAME: return "CAN frame not ours or of wrong length (this protocol uses 8-byte frames)";
-    case ACAL_ERR_CAN_SEQUENCE: return "CAN segmented message: frame out of order or from another message (message dropped)";
-    case ACAL_ERR_CAN_DUPLICATE: return "CAN segmented message: frame received twice (ignored)";
-    case ACAL_ERR_CAN_CRC: return "CAN segmented message: CRC mismatch (message dropped)";
-    case ACAL_ERR_TIMEOUT: return "timed out waiting for the robot or the camera";
-    case ACAL_ERR_DEVICE: return "device error: a CAN, camera or GPIO device failed or vanished";
-    case ACAL_ERR_OUT_OF_VIEW: return "predicted image position more than an image size outside the image (a point near the camera plane)";
-    case ACAL_ERR_PLAN_GRID: return "plan grid must be 0 (automatic) or 2 and more, with at most ACAL_MAX_STATIONS translations per level";
-    case ACAL_ERR_PLAN_STEP: return "plan rotation steps too small for their range (more rotations per level than ACAL_MAX_STATIONS)";
-    case ACAL_ERR_START_FEW_COMMON_POINTS: return "no two stations see 8 points together";
-    case ACAL_ERR_START_ROTATIONS_SMALL: return "rotations too small to tell the focal length";
-    case ACAL_ERR_START_AXES_PARALLEL: return "rotation axes all (nearly) parallel";
-    case ACAL_ERR_START_FOCAL_AMBIGUOUS: return "rotation angles fit two focal lengths alike";
-    case ACAL_ERR_START_INCONSISTENT: return "point tracks fit no camera motion consistent with the robot's";
-    case ACAL_ERR_NOT_BUILT: return "not in this build (left out at compile time, e.g. ACAL_ROTATED_START=0 or ACAL_PLAN_INFO=0, or not supported by this program)";
-    case ACAL_STATUS_COUNT: break;
-  }
-  return "unknown status";
+  if ((unsigned)s >= (unsigned)ACAL_STATUS_COUNT) return "unknown status";
+  const char *t = texts;
+  for (int k = 0; k < (int)s; k++) t += strlen(t) + 1;
+  return t;
 }
