@@ -67,14 +67,13 @@ static void initial_pose(const acal_active *a, int j, acal_real R[9], acal_real 
 static void set_target(acal_active *a) {
   acal_real R[9], t[3]; /* where the robot comes from: the previous target, or station 0 at the start */
   int first = a->phase == ACAL_PHASE_INITIAL && a->station == 0;
-  memcpy(R, first ? a->R_bg0 : a->target_R, sizeof R);
-  memcpy(t, first ? a->t_bg0 : a->target_t, sizeof t);
+  if (first) acal_pose_copy(a->R_bg0, a->t_bg0, R, t);
+  else acal_pose_copy(a->target_R, a->target_t, R, t);
   if (a->phase == ACAL_PHASE_INITIAL) {
-    if (a->station == 0) { memcpy(a->target_R, a->R_bg0, sizeof a->target_R); memcpy(a->target_t, a->t_bg0, sizeof a->target_t); }
+    if (a->station == 0) acal_pose_copy(a->R_bg0, a->t_bg0, a->target_R, a->target_t);
     else initial_pose(a, a->station, a->target_R, a->target_t);
   } else {
-    memcpy(a->target_R, a->plan.st[a->station].R_bg, sizeof a->target_R);
-    memcpy(a->target_t, a->plan.st[a->station].t_bg, sizeof a->target_t);
+    acal_pose_copy(a->plan.st[a->station].R_bg, a->plan.st[a->station].t_bg, a->target_R, a->target_t);
   }
   a->robot_seconds += acal_robot_seconds(&a->cfg.robot, R, t, a->target_R, a->target_t);
 }
@@ -121,8 +120,7 @@ acal_status acal_active_start(acal_active *a, const acal_active_config *c, const
   a->robot_seconds = 0;
   a->initial_stations = a->planned_stations = 0;
   a->station_offset = 0;
-  memcpy(a->R_bg0, R_bg, sizeof a->R_bg0);
-  memcpy(a->t_bg0, t_bg, sizeof a->t_bg0);
+  acal_pose_copy(R_bg, t_bg, a->R_bg0, a->t_bg0);
   acal_status st = begin_phase(a, ACAL_PHASE_INITIAL, 1 + AXIS_MOTIONS * a->cfg.steps, width, height);
   if (st) { a->state = ACAL_ACTIVE_IDLE; return st; }
   return ACAL_OK;

@@ -3,6 +3,7 @@
 #include "acal/geometry.h"
 #include "acal_math.h"
 #include "linalg.h"
+#include <string.h>
 
 void acal_mat3_identity(acal_real R[9]) {
   for (int k = 0; k < 9; k++) R[k] = (k % 4 == 0) ? R_C(1) : R_C(0);
@@ -207,6 +208,11 @@ void acal_pose_invert(const acal_real R[9], const acal_real t[3], acal_real Ri[9
   for (int k = 0; k < 9; k++) Ri[k] = R[3 * (k % 3) + k / 3];
   acal_mat3_vec(Ri, t, ti);
   for (int k = 0; k < 3; k++) ti[k] = -ti[k];
+}
+
+void acal_pose_copy(const acal_real R[9], const acal_real t[3], acal_real Rc[9], acal_real tc[3]) {
+  memcpy(Rc, R, 9 * sizeof R[0]);
+  memcpy(tc, t, 3 * sizeof t[0]);
 }
 
 void acal_motion_from_poses(const acal_real R0[9], const acal_real t0[3],

@@ -109,14 +109,12 @@ static acal_status add_camera(planner *pl, const acal_real Rbc[9], const acal_re
   if (pl->to_hand) { /* the real flange pose T_bg = inv(T') */
     acal_real Ri[9], ti[3];
     acal_pose_invert(Rbg, tbg, Ri, ti);
-    memcpy(Rbg, Ri, sizeof Ri);
-    memcpy(tbg, ti, sizeof ti);
+    acal_pose_copy(Ri, ti, Rbg, tbg);
   }
   for (int k = 0; k < 3; k++) ok = ok && tbg[k] >= pl->lim->box_min[k] && tbg[k] <= pl->lim->box_max[k];
   ok = ok && acal_rot_angle(d) <= pl->lim->max_tilt_deg * DEG + R_C(1e-6);
   if (!ok) { (*pl->skipped)++; return ACAL_OK; }
-  memcpy(s.R_bg, Rbg, sizeof s.R_bg);
-  memcpy(s.t_bg, tbg, sizeof s.t_bg);
+  acal_pose_copy(Rbg, tbg, s.R_bg, s.t_bg);
   s.kind = (uint8_t)kind;
   s.level = (uint8_t)level;
   return pl->visit(pl->ctx, &s);
@@ -173,8 +171,7 @@ acal_status acal_plan_candidates(const acal_problem *p, const acal_result *r, co
   if (st0) return st0;
   const int N = r->num_points;
   planner pl = {p, r, lim, {0}, {0}, {0}, visit, ctx, skipped, {0}, {0}, p->mount == ACAL_MOUNT_EYE_TO_HAND};
-  memcpy(pl.R0, p->R_bg0, sizeof pl.R0);
-  memcpy(pl.t0, p->t_bg0, sizeof pl.t0);
+  acal_pose_copy(p->R_bg0, p->t_bg0, pl.R0, pl.t0);
   if (pl.to_hand) acal_pose_invert(p->R_bg0, p->t_bg0, pl.R0, pl.t0);
   acal_mat3_mul(pl.R0, r->R_cg, pl.Rbc0);
   acal_mat3_vec_add(pl.R0, r->t_cg, pl.t0, pl.tbc0);
@@ -250,8 +247,7 @@ void acal_plan_begin(const acal_problem *p, acal_plan *plan) {
   plan->skipped = 0;
   /* station 0 stays the reference */
   acal_plan_station *s0 = &plan->st[plan->num_stations++];
-  memcpy(s0->R_bg, p->R_bg0, sizeof s0->R_bg);
-  memcpy(s0->t_bg, p->t_bg0, sizeof s0->t_bg);
+  acal_pose_copy(p->R_bg0, p->t_bg0, s0->R_bg, s0->t_bg);
   s0->kind = ACAL_PLAN_REFERENCE;
   s0->level = 0;
 }

@@ -58,9 +58,8 @@ acal_status acal_problem_add_pose_matrix(acal_problem *p, int32_t j, const acal_
   if (acal_mat3_det(R) < 0) return ACAL_ERR_QUATERNION;
   acal_station *s = &p->stations[j];
   if (s->has_pose) return ACAL_ERR_DUPLICATE;
-  for (int k = 0; k < 9; k++) s->R_g0j[k] = R[k];
+  acal_pose_copy(R, t, s->R_g0j, s->t_g0j);
   if (acal_rot_orthonormalize(s->R_g0j) != 0) return ACAL_ERR_QUATERNION;
-  for (int k = 0; k < 3; k++) s->t_g0j[k] = t[k];
   s->has_pose = 1;
   s->is_motion = 0;
   if (j + 1 > p->num_stations) p->num_stations = j + 1;
@@ -105,8 +104,7 @@ acal_status acal_problem_finish(acal_problem *p) {
   acal_station *s0 = &p->stations[0];
   if (!s0->has_pose) return ACAL_ERR_NO_POSE;
   if (!s0->is_motion) {
-    for (int k = 0; k < 9; k++) p->R_bg0[k] = s0->R_g0j[k];
-    for (int k = 0; k < 3; k++) p->t_bg0[k] = s0->t_g0j[k];
+    acal_pose_copy(s0->R_g0j, s0->t_g0j, p->R_bg0, p->t_bg0);
   }
   for (int j = 0; j < p->num_stations; j++) {
     acal_station *s = &p->stations[j];
@@ -121,8 +119,7 @@ acal_status acal_problem_finish(acal_problem *p) {
     } else {
       acal_motion_from_poses(p->R_bg0, p->t_bg0, s->R_g0j, s->t_g0j, R, t);
     }
-    for (int k = 0; k < 9; k++) s->R_g0j[k] = R[k];
-    for (int k = 0; k < 3; k++) s->t_g0j[k] = t[k];
+    acal_pose_copy(R, t, s->R_g0j, s->t_g0j);
     s->is_motion = 1;
   }
   p->finished = 1;
@@ -134,11 +131,10 @@ acal_status acal_problem_pose(const acal_problem *p, int32_t j, acal_real R[9], 
   const acal_station *s = &p->stations[j];
   if (!s->has_pose) return ACAL_ERR_NO_POSE;
   if (!s->is_motion) {
-    for (int k = 0; k < 9; k++) R[k] = s->R_g0j[k];
-    for (int k = 0; k < 3; k++) t[k] = s->t_g0j[k];
+    acal_pose_copy(s->R_g0j, s->t_g0j, R, t);
     return ACAL_OK;
   }
-  acal_real Q[9], u[3];
+  acal_real u[3];
   if (p->mount == ACAL_MOUNT_EYE_TO_HAND) { /* T_bg_j = H' T_bg_0 */
     acal_mat3_mul(s->R_g0j, p->R_bg0, R);
     acal_mat3_vec(s->R_g0j, p->t_bg0, u);
@@ -146,9 +142,8 @@ acal_status acal_problem_pose(const acal_problem *p, int32_t j, acal_real R[9], 
     return ACAL_OK;
   }
   /* T_bg_j = T_bg_0 inv(H_g0j) = (R0 H^T, t0 - R0 H^T t_H) */
-  acal_mat3_mult(p->R_bg0, s->R_g0j, Q);
-  acal_mat3_vec(Q, s->t_g0j, u);
-  for (int k = 0; k < 9; k++) R[k] = Q[k];
+  acal_mat3_mult(p->R_bg0, s->R_g0j, R);
+  acal_mat3_vec(R, s->t_g0j, u);
   acal_vec3_sub(p->t_bg0, u, t);
   return ACAL_OK;
 }

@@ -276,8 +276,7 @@ acal_status acal_refine(const acal_problem *p, const acal_options *o,
     }
     acal_camera cam = res->camera;
     acal_real R[9], t[3];
-    memcpy(R, res->R_cg, sizeof R);
-    memcpy(t, res->t_cg, sizeof t);
+    acal_pose_copy(res->R_cg, res->t_cg, R, t);
     memcpy(ws->Xtrial, res->X, (size_t)N * sizeof ws->Xtrial[0]);
     apply_step(ws->dx0, (const acal_real(*)[3])ws->dX, N, 1, &cam, R, t, ws->Xtrial);
     /* the trial's normal equations, which also give its cost: an accepted step
@@ -296,8 +295,7 @@ acal_status acal_refine(const acal_problem *p, const acal_options *o,
       lambda *= (f > R_C(1) / 3) ? f : R_C(1) / 3;
       nu = 2;
       res->camera = cam;
-      memcpy(res->R_cg, R, sizeof R);
-      memcpy(res->t_cg, t, sizeof t);
+      acal_pose_copy(R, t, res->R_cg, res->t_cg);
       memcpy(res->X, ws->Xtrial, (size_t)N * sizeof res->X[0]);
       /* the same test on the decrease the step achieved: no need to solve
        * once more to learn that the next step is small too */

@@ -34,8 +34,7 @@
 void acal_start_motion(const acal_problem *p, int r, int j, acal_real R[9], acal_real t[3]) {
   const acal_station *sj = &p->stations[j];
   if (r == 0) {
-    memcpy(R, sj->R_g0j, 9 * sizeof R[0]);
-    memcpy(t, sj->t_g0j, 3 * sizeof t[0]);
+    acal_pose_copy(sj->R_g0j, sj->t_g0j, R, t);
     return;
   }
   const acal_station *sr = &p->stations[r];
