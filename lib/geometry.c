@@ -9,43 +9,34 @@ void acal_mat3_identity(acal_real R[9]) {
   for (int k = 0; k < 9; k++) R[k] = (k % 4 == 0) ? R_C(1) : R_C(0);
 }
 
-void acal_mat3_mul(const acal_real A[9], const acal_real B[9], acal_real C[9]) {
+/* C = A' B' with A' = A or A^T (a_t) and B' = B or B^T (b_t); C may alias
+ * A or B.  The three products below share this loop. */
+static void mat3_product(const acal_real A[9], int a_t, const acal_real B[9], int b_t, acal_real C[9]) {
+  const int ar = a_t ? 1 : 3, ak = a_t ? 3 : 1, bk = b_t ? 1 : 3, bc = b_t ? 3 : 1;
   acal_real T[9];
   for (int r = 0; r < 3; r++)
     for (int c = 0; c < 3; c++)
-      T[3 * r + c] = A[3 * r] * B[c] + A[3 * r + 1] * B[3 + c] + A[3 * r + 2] * B[6 + c];
-  for (int k = 0; k < 9; k++) C[k] = T[k];
+      T[3 * r + c] = A[r * ar] * B[c * bc] + A[r * ar + ak] * B[bk + c * bc] + A[r * ar + 2 * ak] * B[2 * bk + c * bc];
+  memcpy(C, T, sizeof T);
 }
 
-void acal_mat3_tmul(const acal_real A[9], const acal_real B[9], acal_real C[9]) {
-  acal_real T[9];
-  for (int r = 0; r < 3; r++)
-    for (int c = 0; c < 3; c++)
-      T[3 * r + c] = A[r] * B[c] + A[3 + r] * B[3 + c] + A[6 + r] * B[6 + c];
-  for (int k = 0; k < 9; k++) C[k] = T[k];
+void acal_mat3_mul(const acal_real A[9], const acal_real B[9], acal_real C[9]) { mat3_product(A, 0, B, 0, C); }
+
+void acal_mat3_tmul(const acal_real A[9], const acal_real B[9], acal_real C[9]) { mat3_product(A, 1, B, 0, C); }
+
+void acal_mat3_mult(const acal_real A[9], const acal_real B[9], acal_real C[9]) { mat3_product(A, 0, B, 1, C); }
+
+/* y = A x (t = 0) or A^T x (t = 1); y may alias x */
+static void mat3_apply(const acal_real A[9], int t, const acal_real x[3], acal_real y[3]) {
+  const int ar = t ? 1 : 3, ak = t ? 3 : 1;
+  acal_real v[3];
+  for (int r = 0; r < 3; r++) v[r] = A[r * ar] * x[0] + A[r * ar + ak] * x[1] + A[r * ar + 2 * ak] * x[2];
+  memcpy(y, v, sizeof v);
 }
 
-void acal_mat3_mult(const acal_real A[9], const acal_real B[9], acal_real C[9]) {
-  acal_real T[9];
-  for (int r = 0; r < 3; r++)
-    for (int c = 0; c < 3; c++)
-      T[3 * r + c] = A[3 * r] * B[3 * c] + A[3 * r + 1] * B[3 * c + 1] + A[3 * r + 2] * B[3 * c + 2];
-  for (int k = 0; k < 9; k++) C[k] = T[k];
-}
+void acal_mat3_vec(const acal_real A[9], const acal_real x[3], acal_real y[3]) { mat3_apply(A, 0, x, y); }
 
-void acal_mat3_vec(const acal_real A[9], const acal_real x[3], acal_real y[3]) {
-  acal_real a = A[0] * x[0] + A[1] * x[1] + A[2] * x[2];
-  acal_real b = A[3] * x[0] + A[4] * x[1] + A[5] * x[2];
-  acal_real c = A[6] * x[0] + A[7] * x[1] + A[8] * x[2];
-  y[0] = a; y[1] = b; y[2] = c;
-}
-
-void acal_mat3_tvec(const acal_real A[9], const acal_real x[3], acal_real y[3]) {
-  acal_real a = A[0] * x[0] + A[3] * x[1] + A[6] * x[2];
-  acal_real b = A[1] * x[0] + A[4] * x[1] + A[7] * x[2];
-  acal_real c = A[2] * x[0] + A[5] * x[1] + A[8] * x[2];
-  y[0] = a; y[1] = b; y[2] = c;
-}
+void acal_mat3_tvec(const acal_real A[9], const acal_real x[3], acal_real y[3]) { mat3_apply(A, 1, x, y); }
 
 void acal_vec3_add(const acal_real a[3], const acal_real b[3], acal_real c[3]) {
   for (int k = 0; k < 3; k++) c[k] = a[k] + b[k];
