@@ -197,6 +197,13 @@ static acal_status plan_information(acal_active *a, const acal_plan_limits *lim)
 }
 #endif
 
+/* The calibration of this phase's data: with the model identification, or
+ * of the configured model. */
+static acal_status solve(acal_active *a, acal_options *o, acal_result *r) {
+  return a->cfg.identify ? acal_identify(&a->problem, o, a->cfg.alpha, &a->ws, r, &a->id)
+                         : acal_calibrate(&a->problem, o, &a->ws, r);
+}
+
 acal_status acal_active_compute(acal_active *a) {
   if (!a) return ACAL_ERR_ARGUMENT;
   if (a->state != ACAL_ACTIVE_COMPUTE) return ACAL_ERR_STATE;
@@ -204,8 +211,7 @@ acal_status acal_active_compute(acal_active *a) {
   if (st) return fail(a, st);
   acal_options o = a->cfg.options;
   if (a->phase == ACAL_PHASE_INITIAL) {
-    st = a->cfg.identify ? acal_identify(&a->problem, &o, a->cfg.alpha, &a->ws, &a->initial, &a->id)
-                         : acal_calibrate(&a->problem, &o, &a->ws, &a->initial);
+    st = solve(a, &o, &a->initial);
     if (st) return fail(a, st);
     if (!a->cfg.plan) {
       a->result = a->initial;
@@ -229,8 +235,7 @@ acal_status acal_active_compute(acal_active *a) {
    * again (the initial choice only shaped the plan); "none" belongs to both
    * lenses, so then the configured model names the lens */
   if (a->initial.model != ACAL_MODEL_NONE) o.model = a->initial.model;
-  st = a->cfg.identify ? acal_identify(&a->problem, &o, a->cfg.alpha, &a->ws, &a->result, &a->id)
-                       : acal_calibrate(&a->problem, &o, &a->ws, &a->result);
+  st = solve(a, &o, &a->result);
   if (st) return fail(a, st);
   a->state = ACAL_ACTIVE_DONE;
   return ACAL_OK;

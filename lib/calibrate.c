@@ -48,6 +48,13 @@ void acal_workspace_reset(acal_workspace *ws) {
   memset(ws->rejected, 0, sizeof ws->rejected);
 }
 
+/* The robust loss of the options, its width in sigmas by default 1.345
+ * (Huber) or 2.385 (Cauchy): 95% efficiency at the normal distribution. */
+static void set_loss(acal_workspace *ws, const acal_options *o) {
+  ws->loss = o->loss;
+  ws->loss_width = o->loss_width > 0 ? o->loss_width : (o->loss == ACAL_LOSS_HUBER ? R_C(1.345) : R_C(2.385));
+}
+
 acal_status acal_calibrate(const acal_problem *p, const acal_options *o,
                            acal_workspace *ws, acal_result *res) {
   if (!p || !o || !ws || !res) return ACAL_ERR_ARGUMENT;
@@ -86,8 +93,7 @@ acal_status acal_calibrate(const acal_problem *p, const acal_options *o,
     acal_options oc = *o;
     oc.residual = ACAL_RESIDUAL_COMPENSATED;
     if (o->loss != ACAL_LOSS_NONE) {
-      ws->loss = o->loss;
-      ws->loss_width = o->loss_width > 0 ? o->loss_width : (o->loss == ACAL_LOSS_HUBER ? R_C(1.345) : R_C(2.385));
+      set_loss(ws, o);
       res->camera.residual = ACAL_RESIDUAL_COMPENSATED;
       ws->loss_sigma = acal_robust_sigma(p, ws, res);
     }
@@ -99,8 +105,7 @@ acal_status acal_calibrate(const acal_problem *p, const acal_options *o,
     if (o->loss != ACAL_LOSS_NONE) {
       /* M-estimate: robust sigma from the residuals, refine, twice (the
        * start's residuals overstate sigma) */
-      ws->loss = o->loss;
-      ws->loss_width = o->loss_width > 0 ? o->loss_width : (o->loss == ACAL_LOSS_HUBER ? R_C(1.345) : R_C(2.385));
+      set_loss(ws, o);
       for (int round = 0; round < 2 && st == ACAL_OK; round++) {
         ws->loss_sigma = acal_robust_sigma(p, ws, res);
         st = acal_refine(p, o, ws, res);

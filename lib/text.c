@@ -44,19 +44,18 @@ int acal_parse_real(const char *s, size_t len, acal_real *out) {
   int neg = 0;
   if (k < len && (s[k] == '+' || s[k] == '-')) neg = (s[k++] == '-');
   uint64_t mant = 0;
-  int digits = 0, exp10 = 0, any = 0;
-  while (k < len && s[k] >= '0' && s[k] <= '9') {
-    any = 1;
-    if (digits < 19) { mant = mant * 10 + (uint64_t)(s[k] - '0'); if (mant) digits++; }
-    else exp10++;
-    k++;
-  }
-  if (k < len && s[k] == '.') {
-    k++;
-    while (k < len && s[k] >= '0' && s[k] <= '9') {
+  int digits = 0, exp10 = 0, any = 0, frac = 0;
+  /* digits, then at most one '.' and the fraction's digits: 19 significant
+   * digits are kept, an integer digit beyond them scales by 10 */
+  for (; k < len; k++) {
+    if (s[k] >= '0' && s[k] <= '9') {
       any = 1;
-      if (digits < 19) { mant = mant * 10 + (uint64_t)(s[k] - '0'); if (mant) digits++; exp10--; }
-      k++;
+      if (digits < 19) { mant = mant * 10 + (uint64_t)(s[k] - '0'); if (mant) digits++; exp10 -= frac; }
+      else exp10 += !frac;
+    } else if (s[k] == '.' && !frac) {
+      frac = 1;
+    } else {
+      break;
     }
   }
   if (!any) return -1;
