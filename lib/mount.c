@@ -2,18 +2,23 @@
 /* Results in the user's frames for both camera mounts (include/acal/mount.h). */
 #include "acal/mount.h"
 #include "acal/geometry.h"
+#include "linalg.h"
 
 acal_status acal_point_user_frame(const acal_problem *p, const acal_workspace *ws, const acal_result *res,
                                   int i, acal_real X[3], acal_real cov[9]) {
   if (!p || !res || !X || i < 0 || i >= res->num_points || !p->finished) return ACAL_ERR_ARGUMENT;
   const int to_hand = p->mount == ACAL_MOUNT_EYE_TO_HAND;
   /* X_u = M (R Xc + t) + m: M = R_bg0 (in hand) or R_bg0^T (to hand) */
-  acal_real M[9], MR[9], y[3], z[3];
-  for (int k = 0; k < 9; k++) M[k] = to_hand ? p->R_bg0[3 * (k % 3) + k / 3] : p->R_bg0[k];
-  acal_mat3_vec(res->R_cg, res->X[i], y);
-  for (int k = 0; k < 3; k++) y[k] += res->t_cg[k] - (to_hand ? p->t_bg0[k] : 0);
-  acal_mat3_vec(M, y, z);
-  for (int k = 0; k < 3; k++) X[k] = z[k] + (to_hand ? 0 : p->t_bg0[k]);
+  acal_real M[9], MR[9], y[3], d[3];
+  const acal_real zero[3] = {0, 0, 0};
+  if (to_hand) {
+    for (int k = 0; k < 9; k++) M[k] = p->R_bg0[3 * (k % 3) + k / 3];
+    acal_vec3_sub(res->t_cg, p->t_bg0, d);
+  } else {
+    acal_pose_copy(p->R_bg0, res->t_cg, M, d);
+  }
+  acal_mat3_vec_add(res->R_cg, res->X[i], d, y);
+  acal_mat3_vec_add(M, y, to_hand ? zero : p->t_bg0, X);
   if (!cov) return ACAL_OK;
   if (!ws || !res->has_covariance) return ACAL_ERR_ARGUMENT;
   /* Jacobian of X_u in [X (3), w (3), t (3)]; w is the body increment of R,
