@@ -46,6 +46,10 @@ void acal_vec3_sub(const acal_real a[3], const acal_real b[3], acal_real c[3]) {
   for (int k = 0; k < 3; k++) c[k] = a[k] - b[k];
 }
 
+void acal_vec3_axpy(const acal_real a[3], acal_real s, const acal_real b[3], acal_real c[3]) {
+  for (int k = 0; k < 3; k++) c[k] = a[k] + s * b[k];
+}
+
 void acal_vec3_div(const acal_real a[3], acal_real s, acal_real c[3]) {
   for (int k = 0; k < 3; k++) c[k] = a[k] / s;
 }

@@ -17,9 +17,11 @@ int acal_spd_solve(int n, acal_real *A, acal_real *b, acal_real *x);
  * Returns 0 or -1. */
 int acal_spd_inverse(int n, const acal_real *A, acal_real *Ainv, acal_real *work);
 
-/* 3-vectors: c = a + b, c = a - b, c = a / s, y = A x + b (outputs may alias
- * inputs); one call instead of a loop that the compiler unrolls at every use. */
+/* 3-vectors: c = a + b, c = a - b, c = a / s, c = a + s b, y = A x + b
+ * (outputs may alias inputs); one call instead of a loop that the compiler
+ * unrolls at every use. */
 void acal_vec3_add(const acal_real a[3], const acal_real b[3], acal_real c[3]);
+void acal_vec3_axpy(const acal_real a[3], acal_real s, const acal_real b[3], acal_real c[3]);
 void acal_vec3_sub(const acal_real a[3], const acal_real b[3], acal_real c[3]);
 void acal_vec3_div(const acal_real a[3], acal_real s, acal_real c[3]);
 void acal_mat3_vec_add(const acal_real A[9], const acal_real x[3], const acal_real b[3], acal_real y[3]);

@@ -193,7 +193,7 @@ static void apply_step(const acal_real *dx0, const acal_real (*dX)[3], int N, ac
   acal_mat3_mul(R, E, R);
   acal_rot_orthonormalize(R);
   for (int i = 0; i < N; i++)
-    for (int k = 0; k < 3; k++) X[i][k] += scale * dX[i][k];
+    acal_vec3_axpy(X[i], scale, dX[i], X[i]);
 }
 
 acal_status acal_refine_check_sizes(const acal_problem *p, const acal_workspace *ws, acal_summary *s) {

@@ -256,12 +256,13 @@ acal_status acal_initial_estimate(const acal_problem *p, const acal_options *o,
   acal_camera *cam = &res->camera;
   for (int k = 0; k < 3; k++) Q[6 + k] = M[6 + k];
   cam->v0 = acal_vec3_dot(M + 3, Q + 6);
-  for (int k = 0; k < 3; k++) q[k] = M[3 + k] - cam->v0 * Q[6 + k];
+  acal_vec3_axpy(M + 3, -cam->v0, Q + 6, q); /* a + (-s) b is a - s b exactly */
   cam->fy = acal_vec3_norm(q);
   acal_vec3_div(q, cam->fy, Q + 3);
   cam->u0 = acal_vec3_dot(M, Q + 6);
   acal_real skew = acal_vec3_dot(M, Q + 3);
-  for (int k = 0; k < 3; k++) q[k] = M[k] - skew * Q[3 + k] - cam->u0 * Q[6 + k];
+  acal_vec3_axpy(M, -skew, Q + 3, q);
+  acal_vec3_axpy(q, -cam->u0, Q + 6, q);
   cam->fx = acal_vec3_norm(q);
   acal_vec3_div(q, cam->fx, Q);
   acal_camera_restrict(cam, ACAL_MODEL_NONE);
