@@ -121,13 +121,14 @@ void acal_assess(const acal_problem *p, const acal_options *o, acal_result *res)
     per[ACAL_P_K1] = f * rn * rn2; per[ACAL_P_K2] = per[ACAL_P_K1] * rn2; per[ACAL_P_K3] = per[ACAL_P_K2] * rn2;
     per[ACAL_P_P1] = per[ACAL_P_P2] = 2 * f * rn2;
   }
-  s->weak = 0;
+  uint32_t weak = 0; /* a local: s->weak |= in the loop made -Os compile the loop twice (160 B) */
   for (int k = 0; k < ACAL_NUM_GLOBAL; k++) {
     acal_real var = res->cov_global[k * ACAL_NUM_GLOBAL + k];
     s->sigma_effect_px[k] = 0;
     if (var <= 0) continue; /* excluded by the model */
     acal_real effect = R_SQRT(var) * per[k];
     s->sigma_effect_px[k] = effect;
-    if (s->inflation[k] > o->max_inflation || !(effect <= o->max_sigma_px)) s->weak |= 1u << k;
+    if (s->inflation[k] > o->max_inflation || !(effect <= o->max_sigma_px)) weak |= 1u << k;
   }
+  s->weak = weak;
 }

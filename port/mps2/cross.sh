@@ -3,8 +3,10 @@
 # make cross: the core built for Cortex-M4F (float) and Cortex-M7 (double) at
 # -Os and -O2, with the firmware budget's limits; size and stack report; fails
 # if the library needs more than libm and the C string functions, or if the
-# M4F build exceeds the budget (flash 48 KiB, static RAM 64 KiB, stack 4 KiB;
-# the stack is measured on the emulator by make firmware-test).
+# procedure's firmware (M4F -Os without the start from rotated stations and
+# the next-best-station planner) exceeds the budget (flash 48 KiB, static RAM
+# 64 KiB, stack 4 KiB; the stack is measured on the emulator by make
+# firmware-test).
 set -e
 CC=${ARM_CC:-arm-none-eabi-gcc}
 out=${1:-build-cross}
@@ -21,12 +23,18 @@ against() { if [ "$2" -gt "$3" ]; then echo "$1 $2 > $3, OVER the budget by $(($
 report=$out/report.txt
 mkdir -p "$out"
 : > "$report"
-for cfg in m4f-float-Os m4f-float-O2 m7-double-Os m7-double-O2 m4f-float-Os-closed; do
+for cfg in m4f-float-Os m4f-float-O2 m7-double-Os m7-double-O2 m4f-float-Os-closed m4f-float-Os-planner; do
   case $cfg in m4f*) arch=$M4F;; *) arch=$M7;; esac
   # -closed: the firmware that runs the active procedure, which makes its own
-  # pure translations and so is built without the start from rotated stations
+  # pure translations and so is built without the start from rotated
+  # stations, and plans by the grid; -planner: the same with the
+  # next-best-station planner
   lim=$LIMITS
-  case $cfg in *-closed) lim="$LIMITS -DACAL_ROTATED_START=0 -DACAL_PLAN_INFO=0"; opt=-Os;; *) opt=-${cfg##*-};; esac
+  case $cfg in
+    *-closed) lim="$LIMITS -DACAL_ROTATED_START=0 -DACAL_PLAN_INFO=0"; opt=-Os;;
+    *-planner) lim="$LIMITS -DACAL_ROTATED_START=0"; opt=-Os;;
+    *) opt=-${cfg##*-};;
+  esac
   d=$out/$cfg
   rm -rf "$d"; mkdir -p "$d"
   for f in lib/*.c; do
@@ -63,12 +71,15 @@ for cfg in m4f-float-Os m4f-float-O2 m7-double-Os m7-double-O2 m4f-float-Os-clos
   # the budget: M4F float -Os, flash 48 KiB, static RAM 64 KiB
   case $cfg in
     m4f-float-Os-closed)
-      # its flash is 1.2 KiB over the 48 KiB budget since the leverage-corrected
-      # station-clustered covariance (docs/firmware.md): reported with the
-      # excess, and a failure above 50 KiB so that it grows no further unseen
-      if [ "$flash" -gt 51200 ]; then echo "FAIL budget $cfg: flash $flash > 51200 (the 48 KiB budget plus the known excess)" >> "$report"; status=1; fi
+      # the procedure's firmware: held to the budget
+      if [ "$flash" -gt 49152 ]; then echo "FAIL budget $cfg: flash $flash > 49152" >> "$report"; status=1; fi
       if [ "$ram" -gt 65536 ]; then echo "FAIL budget $cfg: static RAM $ram > 65536" >> "$report"; status=1; fi
       echo "budget $cfg (the procedure's firmware without the rotated start and the next-best-station planner: it plans by the grid): $(against flash "$flash" 49152); $(against "static RAM" "$ram" 65536)" >> "$report";;
+    m4f-float-Os-planner)
+      # with the next-best-station planner: RAM is checked; its flash is
+      # reported with the excess until it fits (docs/firmware.md)
+      if [ "$ram" -gt 65536 ]; then echo "FAIL budget $cfg: static RAM $ram > 65536" >> "$report"; status=1; fi
+      echo "budget $cfg (the procedure's firmware with the next-best-station planner, without the rotated start): $(against flash "$flash" 49152); $(against "static RAM" "$ram" 65536)" >> "$report";;
     m4f-float-Os)
       # the whole library: RAM is checked; its flash is over the budget (see
       # docs/firmware.md) and reported with the excess until it fits
