@@ -205,6 +205,8 @@ void acal_pose_invert(const acal_real R[9], const acal_real t[3], acal_real Ri[9
   for (int k = 0; k < 3; k++) ti[k] = -ti[k];
 }
 
+void acal_mat3_copy(const acal_real A[9], acal_real C[9]) { memcpy(C, A, 9 * sizeof A[0]); }
+
 void acal_pose_copy(const acal_real R[9], const acal_real t[3], acal_real Rc[9], acal_real tc[3]) {
   memcpy(Rc, R, 9 * sizeof R[0]);
   memcpy(tc, t, 3 * sizeof t[0]);

@@ -26,7 +26,9 @@ void acal_vec3_sub(const acal_real a[3], const acal_real b[3], acal_real c[3]);
 void acal_vec3_div(const acal_real a[3], acal_real s, acal_real c[3]);
 void acal_mat3_vec_add(const acal_real A[9], const acal_real x[3], const acal_real b[3], acal_real y[3]);
 
-/* (Rc, tc) = (R, t): a pose copied by one call, not two inlined copies. */
+/* C = A, (Rc, tc) = (R, t): a matrix or a pose copied by one call, not by
+ * inlined copies. */
+void acal_mat3_copy(const acal_real A[9], acal_real C[9]);
 void acal_pose_copy(const acal_real R[9], const acal_real t[3], acal_real Rc[9], acal_real tc[3]);
 
 /* adj(M), M^-1 det(M): one place for the cofactors that the 3x3 inverses and

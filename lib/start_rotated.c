@@ -64,6 +64,11 @@ static int common_points(const acal_problem *p, int a, int b) {
   return n;
 }
 
+/* u / n of norm n, or axis e_axis where u is 0 */
+static void unit_or_axis(acal_real u[3], acal_real n, int axis) {
+  for (int k = 0; k < 3; k++) u[k] = n > 0 ? u[k] / n : (acal_real)(k == axis);
+}
+
 /* 3x3 SVD A = U diag(s) V^T, s descending, from the eigenvectors of A^T A;
  * U and V proper rotations (the sign of the smallest singular value absorbs
  * a reflection: s[2] may come out negative). */
@@ -82,11 +87,11 @@ static void svd3(const acal_real A[9], acal_real U[9], acal_real s[3], acal_real
     acal_real v[3] = {V[c], V[3 + c], V[6 + c]};
     acal_mat3_vec(A, v, u[c]);
     s[c] = acal_vec3_norm(u[c]);
-    for (int k = 0; k < 3; k++) u[c][k] = s[c] > 0 ? u[c][k] / s[c] : (k == c);
+    unit_or_axis(u[c], s[c], c);
   }
   acal_vec3_cross(u[0], u[1], u[2]);
   acal_real n2 = acal_vec3_norm(u[2]);
-  for (int k = 0; k < 3; k++) u[2][k] = n2 > 0 ? u[2][k] / n2 : (k == 2);
+  unit_or_axis(u[2], n2, 2);
   acal_real v[3] = {V[2], V[5], V[8]}, Av[3];
   acal_mat3_vec(A, v, Av);
   s[2] = acal_vec3_dot(u[2], Av);
@@ -216,7 +221,7 @@ static int ransac(acal_start_work *w, int n, int planar, acal_real thr, acal_rea
     int c = count_inliers(w, n, Mt, planar, thr);
     if (c > best) {
       best = c;
-      memcpy(Mb, Mt, sizeof Mb);
+      acal_mat3_copy(Mt, Mb);
     }
     /* enough once 95% agree; else 200 samples (99.9% sure of an all-inlier
      * sample down to 50% inliers for the homography, 64% for F) */
@@ -235,9 +240,9 @@ static int ransac(acal_start_work *w, int n, int planar, acal_real thr, acal_rea
     int c = count_inliers(w, n, Mt, planar, thr);
     if (c < best) break;
     best = c;
-    memcpy(Mb, Mt, sizeof Mb);
+    acal_mat3_copy(Mt, Mb);
   }
-  memcpy(Mdl, Mb, sizeof Mb);
+  acal_mat3_copy(Mb, Mdl);
   return count_inliers(w, n, Mdl, planar, thr);
 }
 
@@ -309,7 +314,7 @@ static void candidates(const intr *k, acal_start_station *s) {
         for (int q = 0; q < 9; q++) D[q] = Hn[q] - Rs[q];
         acal_mat3_vec(D, Nn, T);
         for (int sgn = 0; sgn < 2; sgn++) {
-          memcpy(R[nc], Rs, sizeof Rs);
+          acal_mat3_copy(Rs, R[nc]);
           for (int q = 0; q < 3; q++) t[nc][q] = sgn ? -T[q] : T[q];
           nc++;
         }
@@ -326,7 +331,7 @@ static void candidates(const intr *k, acal_start_station *s) {
       else acal_mat3_mul(U, Wm, UW);
       acal_mat3_mult(UW, V, Wx);
       for (int sgn = 0; sgn < 2; sgn++) {
-        memcpy(R[nc], Wx, sizeof Wx);
+        acal_mat3_copy(Wx, R[nc]);
         for (int q = 0; q < 3; q++) t[nc][q] = sgn ? -U[3 * q + 2] : U[3 * q + 2];
         nc++;
       }
@@ -343,8 +348,7 @@ static void candidates(const intr *k, acal_start_station *s) {
   s->ncand = 0;
   for (int c = 0; c < nc; c++) {
     if (cnt[c] != best || 2 * best < s->nsample) continue;
-    memcpy(s->cand_R[s->ncand], R[c], sizeof R[c]);
-    memcpy(s->cand_t[s->ncand], t[c], sizeof t[c]);
+    acal_pose_copy(R[c], t[c], s->cand_R[s->ncand], s->cand_t[s->ncand]);
     s->ncand++;
   }
 }
@@ -511,7 +515,7 @@ static acal_status finish(const acal_problem *p, acal_start_work *w, const intr 
         memcpy(vb[1], sb->robot_w, sizeof vb[1]);
         if (kabsch((const acal_real(*)[3])va, (const acal_real(*)[3])vb, 2, Rh)) continue;
         int n = agreement(w, Rh, athr, &sum);
-        if (n > bn || (n == bn && sum < bsum)) { bn = n; bsum = sum; memcpy(Rbest, Rh, sizeof Rh); }
+        if (n > bn || (n == bn && sum < bsum)) { bn = n; bsum = sum; acal_mat3_copy(Rh, Rbest); }
       }
   }
   if (bn < 2) { sm->start_agreeing = bn > 0 ? bn : 0; return ACAL_ERR_START_INCONSISTENT; }
@@ -519,12 +523,12 @@ static acal_status finish(const acal_problem *p, acal_start_work *w, const intr 
     acal_real sum, Rn[9];
     agreement(w, Rbest, athr, &sum); /* sets each station's chosen candidate */
     if (refit_rotation(w, Rn)) break;
-    memcpy(Rbest, Rn, sizeof Rn);
+    acal_mat3_copy(Rn, Rbest);
   }
   bn = agreement(w, Rbest, athr, &bsum);
   sm->start_agreeing = bn;
   if (bn < 2 || 5 * bn < 2 * w->num) return ACAL_ERR_START_INCONSISTENT;
-  memcpy(res->R_cg, Rbest, sizeof Rbest);
+  acal_mat3_copy(Rbest, res->R_cg);
   return finish_t(p, w, K, ref, res, NULL);
 }
 
@@ -682,14 +686,14 @@ static int affine_rotations(const acal_problem *p, acal_start_work *w, int ref, 
     acal_mat3_tvec(Q, Mj + 3, Rj + 3);
     acal_real n1 = acal_vec3_norm(Rj);
     if (!(n1 > 0)) return -1;
-    for (int k = 0; k < 3; k++) Rj[k] /= n1;
+    acal_vec3_div(Rj, n1, Rj);
     acal_real dt = acal_vec3_dot(Rj, Rj + 3);
-    for (int k = 0; k < 3; k++) Rj[3 + k] -= dt * Rj[k];
+    acal_vec3_axpy(Rj + 3, -dt, Rj, Rj + 3);
     acal_real n2 = acal_vec3_norm(Rj + 3);
     if (!(n2 > 0)) return -1;
-    for (int k = 0; k < 3; k++) Rj[3 + k] /= n2;
+    acal_vec3_div(Rj + 3, n2, Rj + 3);
     acal_vec3_cross(Rj, Rj + 3, Rj + 6);
-    if (a < 0) memcpy(Rref, Rj, sizeof Rref);
+    if (a < 0) acal_mat3_copy(Rj, Rref);
     else acal_mat3_mult(Rj, Rref, w->st[a].affine_R); /* X_cj = R_j R_ref^T X_cref */
   }
   return 0;
@@ -699,7 +703,10 @@ static int affine_rotations(const acal_problem *p, acal_start_work *w, int ref, 
  * the same images under scaled orthography.  Its rotation vectors are the
  * true ones turned by 180 deg about the optical axis, so the robot's
  * rotations cannot tell the two apart: both are finished, the images decide. */
-static void mirror_rot(acal_real R[9]) { R[2] = -R[2]; R[5] = -R[5]; R[6] = -R[6]; R[7] = -R[7]; }
+static void mirror_rot(acal_real R[9]) {
+  static const uint8_t k[4] = {2, 5, 6, 7};
+  for (int i = 0; i < 4; i++) R[k[i]] = -R[k[i]];
+}
 
 static void affine_mirror(acal_start_work *w) {
   for (int k = 0; k < w->num; k++) mirror_rot(w->st[k].affine_R);
@@ -745,12 +752,11 @@ static acal_status affine_finish(const acal_problem *p, acal_start_work *w, cons
     for (int k = 0; k < s->nsample; k++) front += in_front(s->affine_R, t, x1[k], x2[k]);
     if (2 * front < s->nsample)
       for (int x = 0; x < 3; x++) t[x] = -t[x];
-    memcpy(s->cand_R[0], s->affine_R, sizeof s->affine_R);
-    memcpy(s->cand_t[0], t, sizeof t);
+    acal_pose_copy(s->affine_R, t, s->cand_R[0], s->cand_t[0]);
     s->ncand = 1;
     s->chosen = 0;
   }
-  memcpy(res->R_cg, Rcg, sizeof res->R_cg);
+  acal_mat3_copy(Rcg, res->R_cg);
   return finish_t(p, w, K, ref, res, cost);
 }
 /* The affine route's start from the rotations in st[].affine_R (one mirror
@@ -789,7 +795,7 @@ static acal_real affine_start(const acal_problem *p, acal_start_work *w, intr K,
   acal_real caff = R_HUGE;
   for (int it = 0; it < 4; it++) {
     if (it) {
-      for (int a = 0; a < w->num; a++) memcpy(w->st[a].affine_R, w->st[a].affine_best, sizeof w->st[a].affine_R);
+      for (int a = 0; a < w->num; a++) acal_mat3_copy(w->st[a].affine_best, w->st[a].affine_R);
       K.f = *faff;
       if (affine_finish(p, w, &K, ref, Raff, res, NULL)) break;
     }
@@ -801,14 +807,14 @@ static acal_real affine_start(const acal_problem *p, acal_start_work *w, intr K,
         acal_real Rm[9], fm = 0, mm;
         if (m) affine_mirror(w);
         acal_real cm = affine_eval(p, w, &K, lo, hi, 1, 0, ref, res, Rm, &fm, &mm);
-        if (cm < ci) { ci = cm; fi = fm; mi = mm; mirror = m; memcpy(Ri, Rm, sizeof Rm); }
+        if (cm < ci) { ci = cm; fi = fm; mi = mm; mirror = m; acal_mat3_copy(Rm, Ri); }
       }
       if (!mirror) affine_mirror(w);
     } else {
       acal_real d[2] = {0, 0};
       for (int a = 0; a < w->num; a++) {
         acal_real R[9], D[9];
-        memcpy(R, w->st[a].affine_R, sizeof R);
+        acal_mat3_copy(w->st[a].affine_R, R);
         for (int m = 0; m < 2; m++) {
           if (m) mirror_rot(R);
           acal_mat3_tmul(R, w->st[a].affine_best, D);
@@ -820,10 +826,10 @@ static acal_real affine_start(const acal_problem *p, acal_start_work *w, intr K,
     }
     if (!(ci < R_HUGE) || (it && !(mi < R_C(0.95) * *maff))) break;
     caff = ci; *faff = fi; *maff = mi;
-    memcpy(Raff, Ri, sizeof Ri);
-    for (int b = 0; b < w->num; b++) memcpy(w->st[b].affine_best, w->st[b].affine_R, sizeof w->st[b].affine_R);
+    acal_mat3_copy(Ri, Raff);
+    for (int b = 0; b < w->num; b++) acal_mat3_copy(w->st[b].affine_R, w->st[b].affine_best);
   }
-  for (int a = 0; caff < R_HUGE && a < w->num; a++) memcpy(w->st[a].affine_R, w->st[a].affine_best, sizeof w->st[a].affine_R);
+  for (int a = 0; caff < R_HUGE && a < w->num; a++) acal_mat3_copy(w->st[a].affine_best, w->st[a].affine_R);
   return caff;
 }
 
