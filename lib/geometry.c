@@ -26,17 +26,22 @@ void acal_mat3_tmul(const acal_real A[9], const acal_real B[9], acal_real C[9]) 
 
 void acal_mat3_mult(const acal_real A[9], const acal_real B[9], acal_real C[9]) { mat3_product(A, 0, B, 1, C); }
 
-/* y = A x (t = 0) or A^T x (t = 1); y may alias x */
-static void mat3_apply(const acal_real A[9], int t, const acal_real x[3], acal_real y[3]) {
-  const int ar = t ? 1 : 3, ak = t ? 3 : 1;
-  acal_real v[3];
-  for (int r = 0; r < 3; r++) v[r] = A[r * ar] * x[0] + A[r * ar + ak] * x[1] + A[r * ar + 2 * ak] * x[2];
-  memcpy(y, v, sizeof v);
+/* The matrix-vector products written out, not by a strided loop like the
+ * products above: they are the inner loop of the residuals and the planner
+ * (a loop costs the planner 4% more instructions for 88 B less flash). */
+void acal_mat3_vec(const acal_real A[9], const acal_real x[3], acal_real y[3]) {
+  acal_real a = A[0] * x[0] + A[1] * x[1] + A[2] * x[2];
+  acal_real b = A[3] * x[0] + A[4] * x[1] + A[5] * x[2];
+  acal_real c = A[6] * x[0] + A[7] * x[1] + A[8] * x[2];
+  y[0] = a; y[1] = b; y[2] = c;
 }
 
-void acal_mat3_vec(const acal_real A[9], const acal_real x[3], acal_real y[3]) { mat3_apply(A, 0, x, y); }
-
-void acal_mat3_tvec(const acal_real A[9], const acal_real x[3], acal_real y[3]) { mat3_apply(A, 1, x, y); }
+void acal_mat3_tvec(const acal_real A[9], const acal_real x[3], acal_real y[3]) {
+  acal_real a = A[0] * x[0] + A[3] * x[1] + A[6] * x[2];
+  acal_real b = A[1] * x[0] + A[4] * x[1] + A[7] * x[2];
+  acal_real c = A[2] * x[0] + A[5] * x[1] + A[8] * x[2];
+  y[0] = a; y[1] = b; y[2] = c;
+}
 
 void acal_vec3_add(const acal_real a[3], const acal_real b[3], acal_real c[3]) {
   for (int k = 0; k < 3; k++) c[k] = a[k] + b[k];
