@@ -318,11 +318,9 @@ acal_status acal_plan_line(acal_plan *plan, const char *line, size_t len) {
     if (j != plan->num_stations) return ACAL_ERR_DUPLICATE; /* stations in order 0, 1, 2, ... */
     if (j >= ACAL_MAX_STATIONS) return ACAL_ERR_LIMIT;
     if ((j == 0) != (kind == ACAL_PLAN_REFERENCE)) return ACAL_ERR_SYNTAX;
-    acal_real nq = R_SQRT(v[3] * v[3] + v[4] * v[4] + v[5] * v[5] + v[6] * v[6]);
-    if (!(R_FABS(nq - 1) <= R_C(1e-3))) return ACAL_ERR_QUATERNION;
-    acal_real q[4] = {v[3] / nq, v[4] / nq, v[5] / nq, v[6] / nq};
-    acal_plan_station *s = &plan->st[plan->num_stations++];
-    acal_rot_from_quat(q, s->R_bg);
+    acal_plan_station *s = &plan->st[plan->num_stations];
+    if (acal_quat_rotation(v + 3, s->R_bg)) return ACAL_ERR_QUATERNION;
+    plan->num_stations++;
     for (int k = 0; k < 3; k++) s->t_bg[k] = v[k];
     s->kind = (uint8_t)kind;
     s->level = (uint8_t)level;

@@ -70,12 +70,18 @@ acal_status acal_problem_add_pose_matrix(acal_problem *p, int32_t j, const acal_
 acal_status acal_problem_add_pose(acal_problem *p, int32_t j, const acal_real t[3], const acal_real q[4]) {
   if (!p || !t || !q) return ACAL_ERR_ARGUMENT;
   if (!finite3(q, 4)) return ACAL_ERR_NUMBER;
-  acal_real n = R_SQRT(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-  /* docs/formats.md: renormalise small deviations, reject large ones */
-  if (!(R_FABS(n - 1) <= R_C(1e-3))) return ACAL_ERR_QUATERNION;
-  acal_real qn[4] = {q[0] / n, q[1] / n, q[2] / n, q[3] / n}, R[9];
-  acal_rot_from_quat(qn, R);
+  acal_real R[9];
+  if (acal_quat_rotation(q, R)) return ACAL_ERR_QUATERNION;
   return acal_problem_add_pose_matrix(p, j, R, t);
+}
+
+int acal_quat_rotation(const acal_real q[4], acal_real R[9]) {
+  acal_real n = R_SQRT(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  /* renormalise small deviations, reject large ones */
+  if (!(R_FABS(n - 1) <= R_C(1e-3))) return -1;
+  acal_real qn[4] = {q[0] / n, q[1] / n, q[2] / n, q[3] / n};
+  acal_rot_from_quat(qn, R);
+  return 0;
 }
 
 acal_status acal_problem_add_obs(acal_problem *p, int32_t j, int32_t i, acal_real u, acal_real v) {

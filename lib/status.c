@@ -58,7 +58,7 @@ static const char texts[] = TEXTS(TEXT);
 
 #define POSITION(code, text) position_##code,
 enum { TEXTS(POSITION) position_count };
-#define IN_ORDER(code, text) _Static_assert((int)code == (int)position_##code, #code " is not in the order of the values");
+#define IN_ORDER(code, text) _Static_assert((int)(code) == (int)position_##code, #code " is not in the order of the values");
 TEXTS(IN_ORDER)
 _Static_assert((int)position_count == (int)ACAL_STATUS_COUNT, "every status has a text");
 
