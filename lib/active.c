@@ -4,6 +4,7 @@
 #include "acal/geometry.h"
 #include "acal/mount.h"
 #include "acal_math.h"
+#include "linalg.h"
 #include <string.h>
 
 void acal_active_config_default(acal_active_config *c) {
@@ -58,24 +59,22 @@ static void initial_pose(const acal_active *a, int j, acal_real R[9], acal_real 
   if (a->cfg.mount == ACAL_MOUNT_EYE_TO_HAND && m >= 6) { /* about the pivot p: d = p - Rm p */
     acal_real pv[3] = {0, 0, a->cfg.pivot_mm}, q[3];
     acal_mat3_vec(Rm, pv, q);
-    for (int c = 0; c < 3; c++) d[c] = pv[c] - q[c];
+    acal_vec3_sub(pv, q, d);
   }
   acal_mat3_mul(a->R_bg0, Rm, R);
-  acal_mat3_vec(a->R_bg0, d, t);
-  for (int c = 0; c < 3; c++) t[c] += a->t_bg0[c];
+  acal_mat3_vec_add(a->R_bg0, d, a->t_bg0, t);
 }
 
 static void set_target(acal_active *a) {
   acal_real R[9], t[3]; /* where the robot comes from: the previous target, or station 0 at the start */
   int first = a->phase == ACAL_PHASE_INITIAL && a->station == 0;
-  memcpy(R, first ? a->R_bg0 : a->target_R, sizeof R);
-  memcpy(t, first ? a->t_bg0 : a->target_t, sizeof t);
+  if (first) acal_pose_copy(a->R_bg0, a->t_bg0, R, t);
+  else acal_pose_copy(a->target_R, a->target_t, R, t);
   if (a->phase == ACAL_PHASE_INITIAL) {
-    if (a->station == 0) { memcpy(a->target_R, a->R_bg0, sizeof a->target_R); memcpy(a->target_t, a->t_bg0, sizeof a->target_t); }
+    if (a->station == 0) acal_pose_copy(a->R_bg0, a->t_bg0, a->target_R, a->target_t);
     else initial_pose(a, a->station, a->target_R, a->target_t);
   } else {
-    memcpy(a->target_R, a->plan.st[a->station].R_bg, sizeof a->target_R);
-    memcpy(a->target_t, a->plan.st[a->station].t_bg, sizeof a->target_t);
+    acal_pose_copy(a->plan.st[a->station].R_bg, a->plan.st[a->station].t_bg, a->target_R, a->target_t);
   }
   a->robot_seconds += acal_robot_seconds(&a->cfg.robot, R, t, a->target_R, a->target_t);
 }
@@ -122,8 +121,7 @@ acal_status acal_active_start(acal_active *a, const acal_active_config *c, const
   a->robot_seconds = 0;
   a->initial_stations = a->planned_stations = a->plans = 0;
   a->station_offset = 0;
-  memcpy(a->R_bg0, R_bg, sizeof a->R_bg0);
-  memcpy(a->t_bg0, t_bg, sizeof a->t_bg0);
+  acal_pose_copy(R_bg, t_bg, a->R_bg0, a->t_bg0);
   acal_status st = begin_phase(a, ACAL_PHASE_INITIAL, 1 + AXIS_MOTIONS * a->cfg.steps, width, height);
   if (st) { a->state = ACAL_ACTIVE_IDLE; return st; }
   return ACAL_OK;
@@ -219,6 +217,13 @@ static acal_status plan_information(acal_active *a, const acal_result *cur, int3
 }
 #endif
 
+/* The calibration of this phase's data: with the model identification, or
+ * of the configured model. */
+static acal_status solve(acal_active *a, acal_options *o, acal_result *r) {
+  return a->cfg.identify ? acal_identify(&a->problem, o, a->cfg.alpha, &a->ws, r, &a->id)
+                         : acal_calibrate(&a->problem, o, &a->ws, r);
+}
+
 acal_status acal_active_compute(acal_active *a) {
   if (!a) return ACAL_ERR_ARGUMENT;
   if (a->state != ACAL_ACTIVE_COMPUTE) return ACAL_ERR_STATE;
@@ -226,8 +231,7 @@ acal_status acal_active_compute(acal_active *a) {
   if (st) return fail(a, st);
   acal_options o = a->cfg.options;
   if (a->phase == ACAL_PHASE_INITIAL) {
-    st = a->cfg.identify ? acal_identify(&a->problem, &o, a->cfg.alpha, &a->ws, &a->initial, &a->id)
-                         : acal_calibrate(&a->problem, &o, &a->ws, &a->initial);
+    st = solve(a, &o, &a->initial);
     if (st) return fail(a, st);
     if (!a->cfg.plan) {
       a->result = a->initial;
@@ -267,8 +271,7 @@ acal_status acal_active_compute(acal_active *a) {
     return plan_information(a, &a->result, a->cfg.info.max_stations - planned);
   }
 #endif
-  st = a->cfg.identify ? acal_identify(&a->problem, &o, a->cfg.alpha, &a->ws, &a->result, &a->id)
-                       : acal_calibrate(&a->problem, &o, &a->ws, &a->result);
+  st = solve(a, &o, &a->result);
   if (st) return fail(a, st);
   a->state = ACAL_ACTIVE_DONE;
   return ACAL_OK;

@@ -2,35 +2,33 @@
 /* Rotations and rigid transforms; conventions of docs/conventions.md. */
 #include "acal/geometry.h"
 #include "acal_math.h"
+#include "linalg.h"
+#include <string.h>
 
 void acal_mat3_identity(acal_real R[9]) {
   for (int k = 0; k < 9; k++) R[k] = (k % 4 == 0) ? R_C(1) : R_C(0);
 }
 
-void acal_mat3_mul(const acal_real A[9], const acal_real B[9], acal_real C[9]) {
+/* C = A' B' with A' = A or A^T (a_t) and B' = B or B^T (b_t); C may alias
+ * A or B.  The three products below share this loop. */
+static void mat3_product(const acal_real A[9], int a_t, const acal_real B[9], int b_t, acal_real C[9]) {
+  const int ar = a_t ? 1 : 3, ak = a_t ? 3 : 1, bk = b_t ? 1 : 3, bc = b_t ? 3 : 1;
   acal_real T[9];
   for (int r = 0; r < 3; r++)
     for (int c = 0; c < 3; c++)
-      T[3 * r + c] = A[3 * r] * B[c] + A[3 * r + 1] * B[3 + c] + A[3 * r + 2] * B[6 + c];
-  for (int k = 0; k < 9; k++) C[k] = T[k];
+      T[3 * r + c] = A[r * ar] * B[c * bc] + A[r * ar + ak] * B[bk + c * bc] + A[r * ar + 2 * ak] * B[2 * bk + c * bc];
+  memcpy(C, T, sizeof T);
 }
 
-void acal_mat3_tmul(const acal_real A[9], const acal_real B[9], acal_real C[9]) {
-  acal_real T[9];
-  for (int r = 0; r < 3; r++)
-    for (int c = 0; c < 3; c++)
-      T[3 * r + c] = A[r] * B[c] + A[3 + r] * B[3 + c] + A[6 + r] * B[6 + c];
-  for (int k = 0; k < 9; k++) C[k] = T[k];
-}
+void acal_mat3_mul(const acal_real A[9], const acal_real B[9], acal_real C[9]) { mat3_product(A, 0, B, 0, C); }
 
-void acal_mat3_mult(const acal_real A[9], const acal_real B[9], acal_real C[9]) {
-  acal_real T[9];
-  for (int r = 0; r < 3; r++)
-    for (int c = 0; c < 3; c++)
-      T[3 * r + c] = A[3 * r] * B[3 * c] + A[3 * r + 1] * B[3 * c + 1] + A[3 * r + 2] * B[3 * c + 2];
-  for (int k = 0; k < 9; k++) C[k] = T[k];
-}
+void acal_mat3_tmul(const acal_real A[9], const acal_real B[9], acal_real C[9]) { mat3_product(A, 1, B, 0, C); }
 
+void acal_mat3_mult(const acal_real A[9], const acal_real B[9], acal_real C[9]) { mat3_product(A, 0, B, 1, C); }
+
+/* The matrix-vector products written out, not by a strided loop like the
+ * products above: they are the inner loop of the residuals and the planner
+ * (a loop costs the planner 4% more instructions for 88 B less flash). */
 void acal_mat3_vec(const acal_real A[9], const acal_real x[3], acal_real y[3]) {
   acal_real a = A[0] * x[0] + A[1] * x[1] + A[2] * x[2];
   acal_real b = A[3] * x[0] + A[4] * x[1] + A[5] * x[2];
@@ -43,6 +41,27 @@ void acal_mat3_tvec(const acal_real A[9], const acal_real x[3], acal_real y[3]) 
   acal_real b = A[1] * x[0] + A[4] * x[1] + A[7] * x[2];
   acal_real c = A[2] * x[0] + A[5] * x[1] + A[8] * x[2];
   y[0] = a; y[1] = b; y[2] = c;
+}
+
+void acal_vec3_add(const acal_real a[3], const acal_real b[3], acal_real c[3]) {
+  for (int k = 0; k < 3; k++) c[k] = a[k] + b[k];
+}
+
+void acal_vec3_sub(const acal_real a[3], const acal_real b[3], acal_real c[3]) {
+  for (int k = 0; k < 3; k++) c[k] = a[k] - b[k];
+}
+
+void acal_vec3_axpy(const acal_real a[3], acal_real s, const acal_real b[3], acal_real c[3]) {
+  for (int k = 0; k < 3; k++) c[k] = a[k] + s * b[k];
+}
+
+void acal_vec3_div(const acal_real a[3], acal_real s, acal_real c[3]) {
+  for (int k = 0; k < 3; k++) c[k] = a[k] / s;
+}
+
+void acal_mat3_vec_add(const acal_real A[9], const acal_real x[3], const acal_real b[3], acal_real y[3]) {
+  acal_mat3_vec(A, x, y);
+  acal_vec3_add(y, b, y);
 }
 
 void acal_vec3_cross(const acal_real a[3], const acal_real b[3], acal_real c[3]) {
@@ -158,13 +177,11 @@ int acal_rot_orthonormalize(acal_real M[9]) {
   for (int it = 0; it < 30; it++) {
     acal_real d = acal_mat3_det(M);
     if (!(d > 0)) return -1;
-    acal_real C[9]; /* X^-T = cofactor(X) / det */
-    C[0] = M[4] * M[8] - M[5] * M[7]; C[1] = M[5] * M[6] - M[3] * M[8]; C[2] = M[3] * M[7] - M[4] * M[6];
-    C[3] = M[2] * M[7] - M[1] * M[8]; C[4] = M[0] * M[8] - M[2] * M[6]; C[5] = M[1] * M[6] - M[0] * M[7];
-    C[6] = M[1] * M[5] - M[2] * M[4]; C[7] = M[2] * M[3] - M[0] * M[5]; C[8] = M[0] * M[4] - M[1] * M[3];
+    acal_real C[9]; /* X^-T = adj(X)^T / det */
+    acal_mat3_adjugate(M, C);
     acal_real change = 0;
     for (int k = 0; k < 9; k++) {
-      acal_real n = R_C(0.5) * (M[k] + C[k] / d);
+      acal_real n = R_C(0.5) * (M[k] + C[3 * (k % 3) + k / 3] / d);
       change += R_FABS(n - M[k]);
       M[k] = n;
     }
@@ -182,9 +199,8 @@ int acal_rpy_from_body_rate(const acal_real rpy[3], acal_real Einv[9]) {
                     0, ca, sa * cb,
                     0, -sa, ca * cb};
   acal_real d = acal_mat3_det(E); /* = cb */
-  Einv[0] = (E[4] * E[8] - E[5] * E[7]) / d; Einv[1] = (E[2] * E[7] - E[1] * E[8]) / d; Einv[2] = (E[1] * E[5] - E[2] * E[4]) / d;
-  Einv[3] = (E[5] * E[6] - E[3] * E[8]) / d; Einv[4] = (E[0] * E[8] - E[2] * E[6]) / d; Einv[5] = (E[2] * E[3] - E[0] * E[5]) / d;
-  Einv[6] = (E[3] * E[7] - E[4] * E[6]) / d; Einv[7] = (E[1] * E[6] - E[0] * E[7]) / d; Einv[8] = (E[0] * E[4] - E[1] * E[3]) / d;
+  acal_mat3_adjugate(E, Einv);
+  for (int k = 0; k < 9; k++) Einv[k] /= d;
   return 0;
 }
 
@@ -194,11 +210,19 @@ void acal_pose_invert(const acal_real R[9], const acal_real t[3], acal_real Ri[9
   for (int k = 0; k < 3; k++) ti[k] = -ti[k];
 }
 
+void acal_mat3_copy(const acal_real A[9], acal_real C[9]) { memcpy(C, A, 9 * sizeof A[0]); }
+
+void acal_pose_copy(const acal_real R[9], const acal_real t[3], acal_real Rc[9], acal_real tc[3]) {
+  memcpy(Rc, R, 9 * sizeof R[0]);
+  memcpy(tc, t, 3 * sizeof t[0]);
+}
+
 void acal_motion_from_poses(const acal_real R0[9], const acal_real t0[3],
                             const acal_real Rj[9], const acal_real tj[3],
                             acal_real Rg[9], acal_real tg[3]) {
   /* inv(Tj) T0 = (Rj^T R0, Rj^T (t0 - tj)) */
-  acal_real d[3] = {t0[0] - tj[0], t0[1] - tj[1], t0[2] - tj[2]};
+  acal_real d[3];
+  acal_vec3_sub(t0, tj, d);
   acal_mat3_tmul(Rj, R0, Rg);
   acal_mat3_tvec(Rj, d, tg);
 }

@@ -8,6 +8,7 @@
 #include "acal/plan.h"
 #include "acal/geometry.h"
 #include "acal_math.h"
+#include "linalg.h"
 #include "plan_candidates.h"
 #include "text.h"
 #include <string.h>
@@ -61,8 +62,7 @@ typedef struct {
 } planner;
 
 static void point_base(const planner *pl, int i, acal_real Pb[3]) {
-  acal_mat3_vec(pl->Rbc0, pl->r->X[i], Pb);
-  for (int k = 0; k < 3; k++) Pb[k] += pl->tbc0[k];
+  acal_mat3_vec_add(pl->Rbc0, pl->r->X[i], pl->tbc0, Pb);
 }
 
 /* The ideal image of point i for a camera at (R, t); 0 if behind it. */
@@ -70,7 +70,7 @@ static int image_of(const planner *pl, int i, const acal_real Rbc[9], const acal
   const acal_camera *c = &pl->r->camera;
   acal_real Pb[3], d[3], q[3];
   point_base(pl, i, Pb);
-  for (int k = 0; k < 3; k++) d[k] = Pb[k] - tbc[k];
+  acal_vec3_sub(Pb, tbc, d);
   acal_mat3_tvec(Rbc, d, q);
   if (!(q[2] > 0)) return 0;
   *u = c->u0 + c->fx * q[0] / q[2];
@@ -102,21 +102,19 @@ static acal_status add_camera(planner *pl, const acal_real Rbc[9], const acal_re
   acal_real Rbg[9], tbg[3], d[9];
   acal_mat3_mult(Rbc, pl->r->R_cg, Rbg); /* T_bg = T_bc inv(H_cg) */
   acal_mat3_vec(Rbg, pl->r->t_cg, tbg);
-  for (int k = 0; k < 3; k++) tbg[k] = tbc[k] - tbg[k];
+  acal_vec3_sub(tbc, tbg, tbg);
   int ok = in_view(pl, Rbc, tbc);
   /* the rotation from station 0 has the same angle in the dual frames */
   acal_mat3_tmul(pl->R0, Rbg, d);
   if (pl->to_hand) { /* the real flange pose T_bg = inv(T') */
     acal_real Ri[9], ti[3];
     acal_pose_invert(Rbg, tbg, Ri, ti);
-    memcpy(Rbg, Ri, sizeof Ri);
-    memcpy(tbg, ti, sizeof ti);
+    acal_pose_copy(Ri, ti, Rbg, tbg);
   }
   for (int k = 0; k < 3; k++) ok = ok && tbg[k] >= pl->lim->box_min[k] && tbg[k] <= pl->lim->box_max[k];
   ok = ok && acal_rot_angle(d) <= pl->lim->max_tilt_deg * DEG + R_C(1e-6);
   if (!ok) { (*pl->skipped)++; return ACAL_OK; }
-  memcpy(s.R_bg, Rbg, sizeof s.R_bg);
-  memcpy(s.t_bg, tbg, sizeof s.t_bg);
+  acal_pose_copy(Rbg, tbg, s.R_bg, s.t_bg);
   s.kind = (uint8_t)kind;
   s.level = (uint8_t)level;
   return pl->visit(pl->ctx, &s);
@@ -133,7 +131,7 @@ static acal_status add_rotated_at(planner *pl, const acal_real axis[3], acal_rea
   acal_rot_from_axis_angle(ab, Rr);
   acal_mat3_mul(Rr, pl->Rbc0, Rbc);
   acal_mat3_vec(Rbc, zd, tbc);
-  for (int k = 0; k < 3; k++) tbc[k] = pl->Cb[k] - tbc[k];
+  acal_vec3_sub(pl->Cb, tbc, tbc);
   return add_camera(pl, Rbc, tbc, ACAL_PLAN_ROTATION, level);
 }
 
@@ -173,16 +171,13 @@ acal_status acal_plan_candidates(const acal_problem *p, const acal_result *r, co
   if (st0) return st0;
   const int N = r->num_points;
   planner pl = {p, r, lim, {0}, {0}, {0}, visit, ctx, skipped, {0}, {0}, p->mount == ACAL_MOUNT_EYE_TO_HAND};
-  memcpy(pl.R0, p->R_bg0, sizeof pl.R0);
-  memcpy(pl.t0, p->t_bg0, sizeof pl.t0);
+  acal_pose_copy(p->R_bg0, p->t_bg0, pl.R0, pl.t0);
   if (pl.to_hand) acal_pose_invert(p->R_bg0, p->t_bg0, pl.R0, pl.t0);
   acal_mat3_mul(pl.R0, r->R_cg, pl.Rbc0);
-  acal_mat3_vec(pl.R0, r->t_cg, pl.tbc0);
-  for (int k = 0; k < 3; k++) pl.tbc0[k] += pl.t0[k];
+  acal_mat3_vec_add(pl.R0, r->t_cg, pl.t0, pl.tbc0);
   acal_real Xc[3] = {0, 0, 0}; /* centroid in <c0> */
   for (int i = 0; i < N; i++) for (int k = 0; k < 3; k++) Xc[k] += r->X[i][k] / (acal_real)N;
-  acal_mat3_vec(pl.Rbc0, Xc, pl.Cb);
-  for (int k = 0; k < 3; k++) pl.Cb[k] += pl.tbc0[k];
+  acal_mat3_vec_add(pl.Rbc0, Xc, pl.tbc0, pl.Cb);
   *skipped = 0;
   const acal_camera *c = &r->camera;
   /* one pixel inside the margin, so that the grid's outer stations pass in_view() */
@@ -211,7 +206,7 @@ acal_status acal_plan_candidates(const acal_problem *p, const acal_result *r, co
           acal_real y = ylo + (yhi - ylo) * (acal_real)a / (acal_real)(g - 1);
           acal_real cc[3] = {x, y, d}, tbc[3];
           acal_mat3_vec(pl.Rbc0, cc, tbc);
-          for (int k = 0; k < 3; k++) tbc[k] = pl.Cb[k] - tbc[k];
+          acal_vec3_sub(pl.Cb, tbc, tbc);
           acal_status st = add_camera(&pl, pl.Rbc0, tbc, ACAL_PLAN_TRANSLATION, l);
           if (st) return st;
         }
@@ -252,8 +247,7 @@ void acal_plan_begin(const acal_problem *p, acal_plan *plan) {
   plan->skipped = 0;
   /* station 0 stays the reference */
   acal_plan_station *s0 = &plan->st[plan->num_stations++];
-  memcpy(s0->R_bg, p->R_bg0, sizeof s0->R_bg);
-  memcpy(s0->t_bg, p->t_bg0, sizeof s0->t_bg);
+  acal_pose_copy(p->R_bg0, p->t_bg0, s0->R_bg, s0->t_bg);
   s0->kind = ACAL_PLAN_REFERENCE;
   s0->level = 0;
 }
@@ -331,11 +325,9 @@ acal_status acal_plan_line(acal_plan *plan, const char *line, size_t len) {
     if (j != plan->num_stations) return ACAL_ERR_DUPLICATE; /* stations in order 0, 1, 2, ... */
     if (j >= ACAL_MAX_STATIONS) return ACAL_ERR_LIMIT;
     if ((j == 0) != (kind == ACAL_PLAN_REFERENCE)) return ACAL_ERR_SYNTAX;
-    acal_real nq = R_SQRT(v[3] * v[3] + v[4] * v[4] + v[5] * v[5] + v[6] * v[6]);
-    if (!(R_FABS(nq - 1) <= R_C(1e-3))) return ACAL_ERR_QUATERNION;
-    acal_real q[4] = {v[3] / nq, v[4] / nq, v[5] / nq, v[6] / nq};
-    acal_plan_station *s = &plan->st[plan->num_stations++];
-    acal_rot_from_quat(q, s->R_bg);
+    acal_plan_station *s = &plan->st[plan->num_stations];
+    if (acal_quat_rotation(v + 3, s->R_bg)) return ACAL_ERR_QUATERNION;
+    plan->num_stations++;
     for (int k = 0; k < 3; k++) s->t_bg[k] = v[k];
     s->kind = (uint8_t)kind;
     s->level = (uint8_t)level;

@@ -4,6 +4,7 @@
 #include "acal/calibrate.h"
 #include "acal/geometry.h"
 #include "acal_math.h"
+#include "refine.h"
 #include "reliability.h"
 #include <string.h>
 
@@ -22,8 +23,7 @@ acal_real acal_robust_sigma(const acal_problem *p, const acal_workspace *ws, con
     for (int k = 0; k < p->num_obs; k++) {
       const acal_obs *o = &p->obs[k];
       if (acal_obs_rejected(ws, k)) continue;
-      acal_station_frame_update(res->R_cg, res->t_cg, p->stations[o->station].R_g0j, p->stations[o->station].t_g0j, o->station,
-                                &last, &f);
+      acal_problem_frame(p, res->R_cg, res->t_cg, o->station, &last, &f);
       acal_real r[2];
       if (acal_residual(&res->camera, &f, res->X[o->point], o->u, o->v, r, 0, 0)) continue;
       acal_real r2 = r[0] * r[0] + r[1] * r[1];
@@ -49,16 +49,14 @@ static acal_real wtest(const acal_problem *p, const acal_workspace *ws, const ac
   acal_real r[2], Jg[2 * ACAL_NUM_GLOBAL], Jx[6];
   if (acal_residual(&res->camera, f, res->X[o->point], o->u, o->v, r, Jg, Jx)) return -1;
   const acal_point_block *b = &ws->pt[o->point];
-  acal_real wmax = 0;
+  acal_real wmax = 0, T[3 * ACAL_NUM_GLOBAL];
+  acal_refine_ainv_b(ws, o->point, T);
   for (int row = 0; row < 2; row++) {
     const acal_real *ax = Jx + 3 * row;
     acal_real v[ACAL_NUM_GLOBAL], Aa[3];
     for (int d = 0; d < m; d++) {
       acal_real u = 0;
-      for (int c = 0; c < 3; c++) { /* (A^-1 B)^T a_x, column d */
-        acal_real t = b->Ainv[3 * c] * b->B[d] + b->Ainv[3 * c + 1] * b->B[m + d] + b->Ainv[3 * c + 2] * b->B[2 * m + d];
-        u += t * ax[c];
-      }
+      for (int c = 0; c < 3; c++) u += T[c * m + d] * ax[c]; /* (A^-1 B)^T a_x, column d */
       v[d] = Jg[row * ACAL_NUM_GLOBAL + ws->active[d]] - u;
     }
     acal_mat3_vec(b->Ainv, ax, Aa);
@@ -86,8 +84,7 @@ int acal_snoop(const acal_problem *p, acal_workspace *ws, const acal_result *res
     for (int k = 0; k < p->num_obs; k++) {
       const acal_obs *o = &p->obs[k];
       if (acal_obs_rejected(ws, k)) continue;
-      acal_station_frame_update(res->R_cg, res->t_cg, p->stations[o->station].R_g0j, p->stations[o->station].t_g0j, o->station,
-                                &last, &f);
+      acal_problem_frame(p, res->R_cg, res->t_cg, o->station, &last, &f);
       acal_real w = wtest(p, ws, res, &f, k, sigma0);
       if (pass == 0) { if (w > wmax) wmax = w; continue; }
       /* Reject what is significant and near the largest: a gross error also
@@ -124,13 +121,14 @@ void acal_assess(const acal_problem *p, const acal_options *o, acal_result *res)
     per[ACAL_P_K1] = f * rn * rn2; per[ACAL_P_K2] = per[ACAL_P_K1] * rn2; per[ACAL_P_K3] = per[ACAL_P_K2] * rn2;
     per[ACAL_P_P1] = per[ACAL_P_P2] = 2 * f * rn2;
   }
-  s->weak = 0;
+  uint32_t weak = 0; /* a local: s->weak |= in the loop made -Os compile the loop twice (160 B) */
   for (int k = 0; k < ACAL_NUM_GLOBAL; k++) {
     acal_real var = res->cov_global[k * ACAL_NUM_GLOBAL + k];
     s->sigma_effect_px[k] = 0;
     if (var <= 0) continue; /* excluded by the model */
     acal_real effect = R_SQRT(var) * per[k];
     s->sigma_effect_px[k] = effect;
-    if (s->inflation[k] > o->max_inflation || !(effect <= o->max_sigma_px)) s->weak |= 1u << k;
+    if (s->inflation[k] > o->max_inflation || !(effect <= o->max_sigma_px)) weak |= 1u << k;
   }
+  s->weak = weak;
 }

@@ -23,6 +23,7 @@
 #include "acal/params.h"
 #include "acal_math.h"
 #include "linalg.h"
+#include "refine.h"
 #include "reliability.h"
 #include "start.h"
 #include <string.h>
@@ -33,15 +34,14 @@
 void acal_start_motion(const acal_problem *p, int r, int j, acal_real R[9], acal_real t[3]) {
   const acal_station *sj = &p->stations[j];
   if (r == 0) {
-    memcpy(R, sj->R_g0j, 9 * sizeof R[0]);
-    memcpy(t, sj->t_g0j, 3 * sizeof t[0]);
+    acal_pose_copy(sj->R_g0j, sj->t_g0j, R, t);
     return;
   }
   const acal_station *sr = &p->stations[r];
   acal_real Rt[3];
   acal_mat3_mult(sj->R_g0j, sr->R_g0j, R);
   acal_mat3_vec(R, sr->t_g0j, Rt);
-  for (int k = 0; k < 3; k++) t[k] = sj->t_g0j[k] - Rt[k];
+  acal_vec3_sub(sj->t_g0j, Rt, t);
 }
 
 /* Rotation angle between the orientations of stations r and j: from the
@@ -96,17 +96,17 @@ static acal_real virtual_point_spread(const acal_problem *p, const acal_workspac
   for (int j = 0; j < p->num_stations; j++)
     if (ws->is_translation[j] == 1) {
       acal_start_motion(p, ref, j, R, t);
-      for (int k = 0; k < 3; k++) c[k] += t[k];
+      acal_vec3_add(c, t, c);
       n++;
     }
-  for (int k = 0; k < 3; k++) c[k] /= (acal_real)n;
+  acal_vec3_div(c, (acal_real)n, c);
   acal_real C[9] = {0}, w[3], V[9];
   acal_real md = 0;
   for (int j = 0; j < p->num_stations; j++)
     if (ws->is_translation[j] == 1) {
       acal_real d[3];
       acal_start_motion(p, ref, j, R, t);
-      for (int k = 0; k < 3; k++) d[k] = t[k] - c[k];
+      acal_vec3_sub(t, c, d);
       for (int a = 0; a < 3; a++)
         for (int b = 0; b < 3; b++) C[3 * a + b] += d[a] * d[b];
       md += acal_vec3_norm(d);
@@ -249,21 +249,22 @@ acal_status acal_initial_estimate(const acal_problem *p, const acal_options *o,
   if (positive < 0) lam = -lam;
   for (int k = 0; k < 9; k++) M[k] /= lam;
   for (int i = 0; i < N; i++)
-    if (ws->pt[i].nobs >= 2) for (int k = 0; k < 3; k++) res->X[i][k] /= lam;
+    if (ws->pt[i].nobs >= 2) acal_vec3_div(res->X[i], lam, res->X[i]);
 
   /* RQ by Gram-Schmidt from the last row: M = K Q, Q = R_cg^T */
   acal_real Q[9], q[3];
   acal_camera *cam = &res->camera;
   for (int k = 0; k < 3; k++) Q[6 + k] = M[6 + k];
   cam->v0 = acal_vec3_dot(M + 3, Q + 6);
-  for (int k = 0; k < 3; k++) q[k] = M[3 + k] - cam->v0 * Q[6 + k];
+  acal_vec3_axpy(M + 3, -cam->v0, Q + 6, q); /* a + (-s) b is a - s b exactly */
   cam->fy = acal_vec3_norm(q);
-  for (int k = 0; k < 3; k++) Q[3 + k] = q[k] / cam->fy;
+  acal_vec3_div(q, cam->fy, Q + 3);
   cam->u0 = acal_vec3_dot(M, Q + 6);
   acal_real skew = acal_vec3_dot(M, Q + 3);
-  for (int k = 0; k < 3; k++) q[k] = M[k] - skew * Q[3 + k] - cam->u0 * Q[6 + k];
+  acal_vec3_axpy(M, -skew, Q + 3, q);
+  acal_vec3_axpy(q, -cam->u0, Q + 6, q);
   cam->fx = acal_vec3_norm(q);
-  for (int k = 0; k < 3; k++) Q[k] = q[k] / cam->fx;
+  acal_vec3_div(q, cam->fx, Q);
   acal_camera_restrict(cam, ACAL_MODEL_NONE);
   if (!(cam->fx > 0) || !(cam->fy > 0) || !acal_isfinite(cam->u0) || !acal_isfinite(cam->v0))
     return ACAL_ERR_PERSPECTIVE_ILL_CONDITIONED;
@@ -292,9 +293,7 @@ acal_status acal_initial_estimate(const acal_problem *p, const acal_options *o,
     acal_station_frame_make(res->R_cg, res->t_cg, Rm, tm, &f);
     for (int i = 0; i < N; i++) {
       if (ws->pt[i].nobs < 2) continue;
-      acal_real Y[3];
-      acal_mat3_vec(f.W, res->X[i], Y);
-      for (int k = 0; k < 3; k++) res->X[i][k] = Y[k] + f.b[k];
+      acal_mat3_vec_add(f.W, res->X[i], f.b, res->X[i]);
     }
   }
 
@@ -306,6 +305,20 @@ acal_status acal_initial_estimate(const acal_problem *p, const acal_options *o,
   acal_rot_to_rpy(res->R_cg, res->rpy);
   res->summary.start_used = ACAL_START_CLOSED_FORM;
   return ACAL_OK;
+}
+
+/* The two equations x_n (M y + a)_z = (M y + a)_xy of an observation at
+ * normalised image position xn, linear in the unknown 3-vector y, added to
+ * the normal equations N y = b. */
+static void add_rows(const acal_real xn[2], const acal_real M[9], const acal_real a[3], acal_real N[9], acal_real b[3]) {
+  for (int r = 0; r < 2; r++) {
+    acal_real row[3], rhs = a[r] - xn[r] * a[2];
+    for (int x = 0; x < 3; x++) row[x] = xn[r] * M[6 + x] - M[3 * r + x];
+    for (int x = 0; x < 3; x++) {
+      for (int y = 0; y < 3; y++) N[3 * x + y] += row[x] * row[y];
+      b[x] += row[x] * rhs;
+    }
+  }
 }
 
 int acal_start_solve_t(const acal_problem *p, const acal_workspace *ws, int ref, acal_real min_ratio, acal_result *res) {
@@ -320,18 +333,10 @@ int acal_start_solve_t(const acal_problem *p, const acal_workspace *ws, int ref,
     acal_station_frame_update(res->R_cg, zero, Rm, tm, ob->station, &last, &f);
     /* X_cj = W X + b(t=0) + C t */
     acal_real a[3];
-    acal_mat3_vec(f.W, res->X[ob->point], a);
-    for (int x = 0; x < 3; x++) a[x] += f.b[x];
+    acal_mat3_vec_add(f.W, res->X[ob->point], f.b, a);
     acal_real xn[2] = {(ob->u - cam->u0) / cam->fx, (ob->v - cam->v0) / cam->fy};
-    for (int r = 0; r < 2; r++) {
-      acal_real row[3], rhs = a[r] - xn[r] * a[2];
-      for (int x = 0; x < 3; x++) row[x] = xn[r] * f.C[6 + x] - f.C[3 * r + x];
-      for (int x = 0; x < 3; x++) {
-        for (int y = 0; y < 3; y++) Nt[3 * x + y] += row[x] * row[y];
-        bt[x] += row[x] * rhs;
-      }
-      eqs++;
-    }
+    add_rows(xn, f.C, a, Nt, bt);
+    eqs += 2;
   }
   if (eqs == 0) return 0;
   acal_real Nc[9], ev[3], EV[9], Ni[9];
@@ -352,19 +357,11 @@ int acal_start_triangulate(const acal_problem *p, acal_result *res, int i) {
   for (int k = 0; k < p->num_obs; k++) {
     const acal_obs *ob = &p->obs[k];
     if (ob->point != i) continue;
-    acal_station_frame_update(res->R_cg, res->t_cg, p->stations[ob->station].R_g0j, p->stations[ob->station].t_g0j,
-                              ob->station, &last, &f);
+    acal_problem_frame(p, res->R_cg, res->t_cg, ob->station, &last, &f);
     acal_real ub, vb;
     acal_compensate(cam, ob->u, ob->v, &ub, &vb, NULL); /* eqs. (9)-(10); ub = u - u0 without distortion */
     acal_real xn[2] = {ub / cam->fx, vb / cam->fy};
-    for (int r = 0; r < 2; r++) {
-      acal_real row[3], rhs = f.b[r] - xn[r] * f.b[2];
-      for (int x = 0; x < 3; x++) row[x] = xn[r] * f.W[6 + x] - f.W[3 * r + x];
-      for (int x = 0; x < 3; x++) {
-        for (int y = 0; y < 3; y++) Np[3 * x + y] += row[x] * row[y];
-        bp[x] += row[x] * rhs;
-      }
-    }
+    add_rows(xn, f.W, f.b, Np, bp);
   }
   if (acal_sym3_inverse(Np, Ni)) return -1;
   acal_mat3_vec(Ni, bp, res->X[i]);
@@ -379,8 +376,7 @@ acal_status acal_start_check_front(const acal_problem *p, const acal_result *res
   acal_real c = 0;
   for (int k = 0; k < p->num_obs; k++) {
     const acal_obs *ob = &p->obs[k];
-    acal_station_frame_update(res->R_cg, res->t_cg, p->stations[ob->station].R_g0j, p->stations[ob->station].t_g0j, ob->station,
-                              &last, &f);
+    acal_problem_frame(p, res->R_cg, res->t_cg, ob->station, &last, &f);
     acal_real ub, vb;
     if (acal_project(&res->camera, &f, res->X[ob->point], &ub, &vb)) return ACAL_ERR_POINT_BEHIND;
     ub -= ob->u - res->camera.u0;
