@@ -135,7 +135,8 @@ acal_status acal_calibrate(const acal_problem *p, const acal_options *o,
   }
   res->summary.iterations += pre_iterations;
   if (st == ACAL_OK) st = acal_covariance(p, ws, res);
-  if (st == ACAL_OK && o->station_robust_sigma) st = acal_covariance_station_robust(p, ws, res);
+  if (st == ACAL_OK && o->station_robust_sigma)
+    st = (o->station_robust_sigma == ACAL_SIGMA_ROBOT_NOISE ? acal_covariance_robot_noise : acal_covariance_station_robust)(p, ws, res);
   res->summary.rejected = ws->num_rejected;
   if (st == ACAL_OK) {
     acal_assess(p, o, res);

@@ -5,6 +5,7 @@
  * every point of a station shares. */
 #include "acal/calibrate.h"
 #include "acal/geometry.h"
+#include "acal/mount.h"
 #include "acal/params.h"
 #include "acal_math.h"
 #include "linalg.h"
@@ -69,6 +70,7 @@ acal_status acal_covariance(const acal_problem *p, acal_workspace *ws, acal_resu
   s->final_cost = cost;
   s->rms_px = R_SQRT(cost / (acal_real)s->equations);
   s->sigma0_px = R_SQRT(s2);
+  s->robot_sigma_px = s->robot_sigma_mm = s->robot_sigma_deg = 0;
   for (int k = 0; k < ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL; k++) res->cov_global[k] = 0;
   for (int a = 0; a < m; a++) /* eq. (25) */
     for (int d = 0; d < m; d++)
@@ -121,8 +123,8 @@ acal_status acal_covariance_point_global(const acal_workspace *ws, const acal_re
 
 /* The observations outlier rejection kept, in the order of their stations
  * (a counting sort into ws->obs_order; station s owns
- * obs_order[station_start[s] .. station_start[s + 1])), whatever the order
- * they were added in.  Sets and returns ws->num_clusters, the number of
+ * obs_order[station_start[s] .. station_start[s + 1])), by point within a
+ * station, whatever the order they were added in.  Sets and returns ws->num_clusters, the number of
  * stations with an observation. */
 static int order_by_station(const acal_problem *p, acal_workspace *ws) {
   const int S = p->num_stations;
@@ -141,6 +143,16 @@ static int order_by_station(const acal_problem *p, acal_workspace *ws) {
     if (!acal_obs_rejected(ws, k)) ws->obs_order[start[p->obs[k].station]++] = (acal_obs_index)k;
   for (int s = S; s > 0; s--) start[s] = start[s - 1];
   start[0] = 0;
+  for (int s = 0; s < S; s++) { /* each station's observations by point (insertion: usually in order) */
+    acal_obs_index *ord = ws->obs_order;
+    const int lo = start[s], hi = start[s + 1];
+    for (int q = lo + 1; q < hi; q++) {
+      const acal_obs_index k = ord[q];
+      int e = q;
+      for (; e > lo && p->obs[ord[e - 1]].point > p->obs[k].point; e--) ord[e] = ord[e - 1];
+      ord[e] = k;
+    }
+  }
   ws->num_clusters = clusters;
   return clusters;
 }
@@ -160,10 +172,15 @@ static void acc_tn(acal_real *C, int ldc, int na, int nc, int rows, const acal_r
 /* Station s's kept observation k, IRLS-weighted as accumulate() weights it:
  * Jx = sqrt(w) dr/dX (2 x 3), and Er = [E r] (2 x m+1): E = sqrt(w)
  * dr/dglobals - Jx T_i (the active globals' rows reduced by the point's
- * block, T_i = A_i^-1 B_i, given), r = sqrt(w) r. */
+ * block, T_i = A_i^-1 B_i, given), r = sqrt(w) r.  G (2 x 6, if given):
+ * sqrt(w) dr / d(t, w) of the flange pose error exp(t, w) at the station
+ * (acal_sim's T_bg exp(t, w), in the flange's axes, w about its origin): the
+ * point moves by Q (t + w x L) in the hand-eye's gripper frame, L the point
+ * in the flange frame; eye-in-hand Q = -I (inv(T_bg) moves), eye-to-hand the
+ * dual's gripper frame is the base, Q = R_bg.  Its sign does not matter. */
 static acal_status station_obs(const acal_problem *p, const acal_workspace *ws, const acal_result *res,
                                int s, int k, const acal_real *T, acal_station_frame *f, int *last,
-                               acal_real *Er, acal_real Jx[6], acal_real *w) {
+                               acal_real *Er, acal_real Jx[6], acal_real *w, acal_real *G) {
   const int m = ws->m;
   const acal_obs *o = &p->obs[k];
   acal_real Jg[2 * ACAL_NUM_GLOBAL], r[2];
@@ -172,6 +189,27 @@ static acal_status station_obs(const acal_problem *p, const acal_workspace *ws, 
   acal_refine_obs_loss(ws, r, w);
   const acal_real sw = R_SQRT(*w);
   for (int a = 0; a < 6; a++) Jx[a] *= sw;
+  if (G) {
+    const acal_station *S = &p->stations[s];
+    acal_real Y[3], L[3], Q[9], v[3], a[3];
+    acal_mat3_vec(f->W, res->X[o->point], Y);
+    for (int e = 0; e < 3; e++) Y[e] += f->b[e];
+    acal_mat3_vec(res->R_cg, Y, L); /* the point in the gripper frame */
+    acal_mat3_identity(Q);
+    for (int e = 0; e < 3; e++) L[e] += res->t_cg[e];
+    if (p->mount == ACAL_MOUNT_EYE_TO_HAND) { /* T_bg = H' T_bg0 */
+      acal_mat3_mul(S->R_g0j, p->R_bg0, Q);
+      acal_mat3_vec(S->R_g0j, p->t_bg0, v);
+      for (int e = 0; e < 3; e++) v[e] = L[e] - v[e] - S->t_g0j[e];
+      acal_mat3_tvec(Q, v, L);
+    }
+    for (int e = 0; e < 2; e++) { /* row e: Jx W^T R_cg^T Q [I, -[L]x] (dr/dY = Jx W^T) */
+      acal_mat3_vec(f->W, Jx + 3 * e, v);
+      acal_mat3_vec(res->R_cg, v, a);
+      acal_mat3_tvec(Q, a, G + 6 * e);
+      acal_vec3_cross(L, G + 6 * e, G + 6 * e + 3);
+    }
+  }
   for (int e = 0; e < 2; e++) {
     for (int a = 0; a < m; a++) Er[e * (m + 1) + a] = Jg[e * ACAL_NUM_GLOBAL + ws->active[a]] * sw;
     Er[e * (m + 1) + m] = r[e] * sw;
@@ -189,20 +227,25 @@ static acal_status station_obs(const acal_problem *p, const acal_workspace *ws, 
  * sums[0], sums[1]; returns -1 if the block without the station is singular
  * (the point is determined by this station alone).  The second pass: the
  * point's scores, Jx^T r = Ur into ws->dX and Jx^T r* = (I + UU Mi)(Ur + UE y)
- * into ws->Xtrial (r* = Q^-1 (r + E y); Mi = 0 if not corrected). */
+ * into ws->Xtrial (r* = Q^-1 (r + E y); Mi = 0 if not corrected).  With mom
+ * (the robot-noise moments, acal_covariance_robot_noise()): the first pass
+ * adds G^T G, G^T r and the residuals' count to mom[0..35], mom[36..41],
+ * mom[49], the second G^T r* (r* = r + E y + Jx Mi u) and r^T r* to
+ * mom[42..47], mom[48]. */
 static int point_at_station(const acal_problem *p, acal_workspace *ws, const acal_result *res, int s, int q0, int q1,
                             const acal_real *y, int corrected, acal_station_frame *f, int *last, acal_real *K,
-                            acal_real *zc, acal_real *v1, acal_real *sums, acal_status *st) {
+                            acal_real *zc, acal_real *v1, acal_real *sums, acal_real *mom, acal_status *st) {
   const int m = ws->m, m1 = m + 1, i = p->obs[ws->obs_order[q0]].point;
-  /* UEr = [UE Ur] (3 x m+1), UU; MU = Mi [UE Ur] */
-  acal_real T[3 * ACAL_NUM_GLOBAL], UEr[3 * ACAL_NUM_GLOBAL + 3], MU[3 * ACAL_NUM_GLOBAL + 3], UU[9], Am[9], Mi[9];
+  /* UEr = [UE Ur] (3 x m+1), UU; MU = Mi [UE Ur]; JG = sum Jx^T G (3 x 6) */
+  acal_real T[3 * ACAL_NUM_GLOBAL], UEr[3 * ACAL_NUM_GLOBAL + 3], MU[3 * ACAL_NUM_GLOBAL + 3], UU[9], Am[9], Mi[9], JG[18];
   acal_refine_ainv_b(ws, i, T);
   memset(UEr, 0, sizeof UEr);
   memset(UU, 0, sizeof UU);
   memset(Mi, 0, sizeof Mi);
+  memset(JG, 0, sizeof JG);
   for (int q = q0; q < q1; q++) {
-    acal_real Er[2 * ACAL_NUM_GLOBAL + 2], Jx[6], w; /* [E r] (2 x m+1) */
-    *st = station_obs(p, ws, res, s, ws->obs_order[q], T, f, last, Er, Jx, &w);
+    acal_real Er[2 * ACAL_NUM_GLOBAL + 2], Jx[6], w, G[12], e[2]; /* [E r] (2 x m+1) */
+    *st = station_obs(p, ws, res, s, ws->obs_order[q], T, f, last, Er, Jx, &w, mom ? G : NULL);
     if (*st) return -1;
     acc_tn(UEr, m1, 3, m1, 2, Jx, 3, Er, m1, 1);
     acc_tn(UU, 3, 3, 3, 2, Jx, 3, Jx, 3, 1);
@@ -211,6 +254,19 @@ static int point_at_station(const acal_problem *p, acal_workspace *ws, const aca
       acc_tn(v1, 1, m, 1, 2, Er, m1, Er + m, m1, 1);
       sums[0] += w;
       sums[1] += acal_refine_obs_curvature(ws, w);
+      if (mom) {
+        acc_tn(mom, 6, 6, 6, 2, G, 6, G, 6, 1);
+        acc_tn(mom + 36, 1, 6, 1, 2, G, 6, Er + m, m1, 1);
+        mom[49] += 2;
+      }
+    } else if (mom) { /* e = r + E y */
+      for (int c = 0; c < 2; c++) {
+        e[c] = Er[c * m1 + m];
+        for (int a = 0; a < m; a++) e[c] += Er[c * m1 + a] * y[a];
+      }
+      acc_tn(mom + 42, 1, 6, 1, 2, G, 6, e, 1, 1);
+      acc_tn(mom + 48, 1, 1, 1, 2, Er + m, m1, e, 1, 1);
+      acc_tn(JG, 6, 3, 6, 2, Jx, 3, G, 6, 1);
     }
   }
   for (int a = 0; a < 9; a++) Am[a] = ws->pt[i].A[a] - UU[a];
@@ -232,6 +288,10 @@ static int point_at_station(const acal_problem *p, acal_workspace *ws, const aca
     ws->Xtrial[i][e] += u;
   }
   acc_tn(ws->Xtrial[i], 1, 3, 1, 3, UU, 3, c, 1, 1);
+  if (mom) { /* + (Jx^T G)^T c, r^T Jx c = Ur^T c */
+    acc_tn(mom + 42, 1, 6, 1, 3, JG, 6, c, 1, 1);
+    for (int e = 0; e < 3; e++) mom[48] += UEr[e * m1 + m] * c[e];
+  }
   return 0;
 }
 
@@ -242,7 +302,7 @@ static int point_at_station(const acal_problem *p, acal_workspace *ws, const aca
  * correction is not possible.  The points' scores Jx^T r and Jx^T r* go to
  * ws->dX and ws->Xtrial.  Returns 1 if corrected. */
 static int station_scores(const acal_problem *p, acal_workspace *ws, const acal_result *res, int s, int lo, int hi,
-                          acal_station_frame *f, int *last, acal_real *sums,
+                          acal_station_frame *f, int *last, acal_real *sums, acal_real *mom,
                           acal_real h1[ACAL_NUM_GLOBAL], acal_real h3[ACAL_NUM_GLOBAL], acal_status *st) {
   const int m = ws->m;
   const acal_obs_index *ord = ws->obs_order;
@@ -253,7 +313,7 @@ static int station_scores(const acal_problem *p, acal_workspace *ws, const acal_
   for (int pass = 0; pass < 2; pass++) {
     for (int q0 = lo, q1; q0 < hi; q0 = q1) {
       for (q1 = q0 + 1; q1 < hi && p->obs[ord[q1]].point == p->obs[ord[q0]].point; q1++) {}
-      if (point_at_station(p, ws, res, s, q0, q1, h3, ok, f, last, pass ? NULL : K, zc, v1, sums, st)) {
+      if (point_at_station(p, ws, res, s, q0, q1, h3, ok, f, last, pass ? NULL : K, zc, v1, sums, mom, st)) {
         if (*st || pass) return 0;
         ok = 0;
       }
@@ -296,7 +356,7 @@ static acal_status cluster_terms(const acal_problem *p, acal_workspace *ws, acal
     if (lo == hi) continue;
     acal_real h1[ACAL_NUM_GLOBAL], h3[ACAL_NUM_GLOBAL], T[3 * ACAL_NUM_GLOBAL];
     acal_status st;
-    if (!station_scores(p, ws, res, s, lo, hi, &f, &last, sums, h1, h3, &st)) {
+    if (!station_scores(p, ws, res, s, lo, hi, &f, &last, sums, NULL, h1, h3, &st)) {
       if (st) return st;
       ws->num_uncorrected++;
     }
@@ -323,6 +383,24 @@ static acal_status cluster_terms(const acal_problem *p, acal_workspace *ws, acal
   }
   *kappa = sums[1] / sums[0];
   return ACAL_OK;
+}
+
+/* res->cov_global, m x m while summed, times corr, spread to the ACAL_P_*
+ * layout, and the sigmas */
+static void spread(const acal_workspace *ws, acal_result *res, int N, acal_real corr) {
+  const int m = ws->m;
+  acal_real *C0 = res->cov_global;
+  /* in place, last first: the active indices ascend, so an entry's place is
+   * at or after its compact index and after every earlier one's */
+  for (int a = m - 1; a >= 0; a--)
+    for (int d = m - 1; d >= 0; d--) {
+      acal_real v = corr * C0[a * m + d];
+      C0[a * m + d] = 0;
+      C0[ws->active[a] * ACAL_NUM_GLOBAL + ws->active[d]] = v;
+    }
+  global_sigmas(res);
+  for (int i = 0; i < N; i++)
+    for (int k = 0; k < 3; k++) res->sigma_X[i][k] = R_SQRT(res->cov_X[i][4 * k]);
 }
 
 /* Station-clustered ("sandwich") covariance: the robot's pose error at a
@@ -368,16 +446,6 @@ acal_status acal_covariance_station_robust(const acal_problem *p, acal_workspace
   if (!p || !ws || !res || !res->has_covariance) return ACAL_ERR_ARGUMENT;
   const int m = ws->m, N = p->num_points;
   if (order_by_station(p, ws) < 2) return ACAL_ERR_NO_REDUNDANCY;
-  for (int s = 0; s < p->num_stations; s++) { /* each station's observations by point (insertion: usually in order) */
-    acal_obs_index *ord = ws->obs_order;
-    const int lo = ws->station_start[s], hi = ws->station_start[s + 1];
-    for (int q = lo + 1; q < hi; q++) {
-      const acal_obs_index k = ord[q];
-      int e = q;
-      for (; e > lo && p->obs[ord[e - 1]].point > p->obs[k].point; e--) ord[e] = ord[e - 1];
-      ord[e] = k;
-    }
-  }
   const int G = ws->num_clusters;
   acal_real *C0 = res->cov_global, corr = 1; /* m x m while summed, then spread to the ACAL_P_* layout */
   for (int cr3 = 0; cr3 < 2; cr3++) {
@@ -397,16 +465,134 @@ acal_status acal_covariance_station_robust(const acal_problem *p, acal_workspace
     ws->cluster_cr3 = cr3;
     if (positive) break;
   }
-  /* spread in place, last first: the active indices ascend, so an entry's
-   * place is at or after its compact index and after every earlier one's */
-  for (int a = m - 1; a >= 0; a--)
-    for (int d = m - 1; d >= 0; d--) {
-      acal_real v = corr * C0[a * m + d];
-      C0[a * m + d] = 0;
-      C0[ws->active[a] * ACAL_NUM_GLOBAL + ws->active[d]] = v;
+  spread(ws, res, N, corr);
+  return ACAL_OK;
+}
+
+/* The robot-noise model's variance components: the image's, the flange's
+ * translation per axis and its rotation per axis (ROBOT_GROUP maps G's
+ * columns t_x t_y t_z w_x w_y w_z onto them after the image's). */
+enum { ROBOT_NC = 3 };
+static const unsigned char ROBOT_GROUP[7] = {0, 1, 1, 1, 2, 2, 2};
+
+/* Station s's share of the robot-noise term with the flange components c
+ * (per column of G): the globals' solves h_k = D E^T g_k (g_k column k of
+ * G) into C0 (m x m) as sum c_k h_k h_k^T, then, by point seen there, a_k =
+ * A_i^-1 Jx^T g_k and b_k = T_i h_k into cov_X[i] as sum c_k (a a^T - a
+ * b^T - b a^T) (the b b^T terms are T_i C0 T_i^T, added at the end). */
+static acal_status robot_station(const acal_problem *p, acal_workspace *ws, acal_result *res, int lo, int hi,
+                                 const acal_real c[6], acal_station_frame *f, int *last) {
+  const int m = ws->m, m1 = m + 1, s = p->obs[ws->obs_order[lo]].station;
+  acal_real q[6 * ACAL_NUM_GLOBAL], h[6 * ACAL_NUM_GLOBAL];
+  memset(q, 0, sizeof q);
+  for (int pass = 0; pass < 2; pass++) {
+    for (int q0 = lo, q1; q0 < hi; q0 = q1) {
+      const int i = p->obs[ws->obs_order[q0]].point;
+      acal_real T[3 * ACAL_NUM_GLOBAL], U[18], Er[2 * ACAL_NUM_GLOBAL + 2], Jx[6], G[12], w, a[3], b[3];
+      acal_refine_ainv_b(ws, i, T);
+      memset(U, 0, sizeof U);
+      for (q1 = q0; q1 < hi && p->obs[ws->obs_order[q1]].point == i; q1++) {
+        acal_status st = station_obs(p, ws, res, s, ws->obs_order[q1], T, f, last, Er, Jx, &w, G);
+        if (st) return st;
+        if (pass) acc_tn(U, 3, 6, 3, 2, G, 6, Jx, 3, 1); /* G^T Jx */
+        else acc_tn(q, m, 6, m, 2, G, 6, Er, m1, 1);     /* G^T E */
+      }
+      for (int k = 0; pass && k < 6; k++) {
+        acal_mat3_vec(ws->pt[i].Ainv, U + 3 * k, a);
+        for (int r = 0; r < 3; r++) {
+          b[r] = 0;
+          for (int d = 0; d < m; d++) b[r] += T[r * m + d] * h[k * m + d];
+        }
+        sym_add(res->cov_X[i], 3, a, a, c[k]);
+        sym_add(res->cov_X[i], 3, a, b, -2 * c[k]);
+      }
     }
-  global_sigmas(res);
+    if (pass) break;
+    memset(h, 0, sizeof h);
+    for (int k = 0; k < 6; k++) {
+      acc_tn(h + k * m, 1, m, 1, m, ws->D, m, q + k * m, 1, 1);
+      sym_add(res->cov_global, m, h + k * m, h + k * m, c[k]);
+    }
+  }
+  return ACAL_OK;
+}
+
+/* Covariance with the robot's pose noise modelled (docs/algorithm.md, "The
+ * robot's pose noise"): V_s = s_px I + G_s C G_s^T for station s's weighted
+ * residuals, G_s = d r_s / d(flange pose error) (station_obs()), C =
+ * diag(s_t I3, s_r I3) in the flange's axes; Cov = kappa^-2 N^-1 (sum_s
+ * J_s^T V_s J_s) N^-1 = kappa^-2 (s_px N^-1 + N^-1 sum_s B_s C B_s^T N^-1),
+ * B_s = J_s^T G_s.  The components by moments unbiased under leverage:
+ * E[sym(r*_s r_s^T)] = V_s with the leave-station-out residuals r*_s of the
+ * station-clustered covariance (exactly under independent noise), so the
+ * fit min sum_s ||sym(r*_s r_s^T) - V_s||_F^2 over (s_px, s_t, s_r) >= 0 is
+ * linear in them: the Frobenius products of I and g_k g_k^T (g_k column k
+ * of G_s) with each other and with sym(r* r^T) are n_s, |g_k|^2, (g_k^T
+ * g_l)^2, r*^T r, (g_k^T r*)(g_k^T r).  Non-negative least squares by
+ * trying the supports (s_px always in). */
+acal_status acal_covariance_robot_noise(const acal_problem *p, acal_workspace *ws, acal_result *res) {
+  if (!p || !ws || !res || !res->has_covariance) return ACAL_ERR_ARGUMENT;
+  const int m = ws->m, N = p->num_points;
+  if (order_by_station(p, ws) < 2) return ACAL_ERR_NO_REDUNDANCY;
+  acal_real M[ROBOT_NC * ROBOT_NC] = {0}, v[ROBOT_NC] = {0}, sums[2] = {0, 0}, x[ROBOT_NC] = {0}, best = 0;
+  acal_station_frame f;
+  int last = -1;
+  ws->num_uncorrected = 0;
+  for (int s = 0; s < p->num_stations; s++) {
+    const int lo = ws->station_start[s], hi = ws->station_start[s + 1];
+    acal_real mom[50] = {0}, h1[ACAL_NUM_GLOBAL], h3[ACAL_NUM_GLOBAL];
+    acal_status st;
+    if (lo == hi) continue;
+    if (!station_scores(p, ws, res, s, lo, hi, &f, &last, sums, mom, h1, h3, &st)) {
+      if (st) return st;
+      ws->num_uncorrected++;
+    }
+    M[0] += mom[49];
+    v[0] += mom[48];
+    for (int k = 0; k < 6; k++) {
+      const int g = ROBOT_GROUP[k + 1];
+      M[g] += mom[7 * k];
+      M[g * ROBOT_NC] += mom[7 * k];
+      v[g] += mom[36 + k] * mom[42 + k];
+      for (int l = 0; l < 6; l++) M[g * ROBOT_NC + ROBOT_GROUP[l + 1]] += mom[6 * k + l] * mom[6 * k + l];
+    }
+  }
+  for (int mask = 1; mask < 1 << ROBOT_NC; mask += 2) { /* the support with the least cost -v^T x */
+    acal_real A[ROBOT_NC * ROBOT_NC], b[ROBOT_NC], y[ROBOT_NC], cost = 0;
+    int n = 0, id[ROBOT_NC], ok = 1;
+    for (int a = 0; a < ROBOT_NC; a++) if (mask >> a & 1) id[n++] = a;
+    for (int a = 0; a < n; a++) {
+      b[a] = v[id[a]];
+      for (int d = 0; d < n; d++) A[a * n + d] = M[id[a] * ROBOT_NC + id[d]];
+    }
+    if (acal_spd_solve(n, A, b, y)) continue;
+    for (int a = 0; a < n; a++) { ok &= y[a] >= 0 && (a || y[a] > 0); cost -= v[id[a]] * y[a]; }
+    if (!ok || (x[0] > 0 && cost >= best)) continue;
+    best = cost;
+    for (int a = 0; a < ROBOT_NC; a++) x[a] = 0;
+    for (int a = 0; a < n; a++) x[id[a]] = y[a];
+  }
+  if (!(x[0] > 0)) return ACAL_ERR_NO_REDUNDANCY;
+  acal_real c[6], *C0 = res->cov_global;
+  for (int k = 0; k < 6; k++) c[k] = x[ROBOT_GROUP[k + 1]];
+  for (int a = 0; a < m * m; a++) C0[a] = x[0] * ws->D[a]; /* s_px N^-1 */
   for (int i = 0; i < N; i++)
-    for (int k = 0; k < 3; k++) res->sigma_X[i][k] = R_SQRT(res->cov_X[i][4 * k]);
+    for (int k = 0; k < 9; k++) res->cov_X[i][k] = x[0] * ws->pt[i].Ainv[k];
+  for (int s = 0; s < p->num_stations; s++) {
+    const int lo = ws->station_start[s], hi = ws->station_start[s + 1];
+    acal_status st = lo < hi ? robot_station(p, ws, res, lo, hi, c, &f, &last) : ACAL_OK;
+    if (st) return st;
+  }
+  const acal_real kappa = sums[1] / sums[0];
+  for (int i = 0; i < N; i++) { /* + T_i C0 T_i^T */
+    acal_real T[3 * ACAL_NUM_GLOBAL], y[9];
+    acal_refine_ainv_b(ws, i, T);
+    tct(m, T, C0, T, y);
+    for (int k = 0; k < 9; k++) res->cov_X[i][k] = (res->cov_X[i][k] + y[k]) / (kappa * kappa);
+  }
+  spread(ws, res, N, 1 / (kappa * kappa));
+  res->summary.robot_sigma_px = R_SQRT(x[0]);
+  res->summary.robot_sigma_mm = R_SQRT(x[1]);
+  res->summary.robot_sigma_deg = R_SQRT(x[2]) * ACAL_RAD2DEG;
   return ACAL_OK;
 }

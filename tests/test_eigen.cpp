@@ -2,7 +2,7 @@
 // Eigen cross-check of the reduction solver: the same normal equations
 // assembled densely from per-observation Jacobians and solved with LDLT give
 // the same step, and the dense inverse gives the same covariance blocks
-// (Gauss-Markov and station-clustered).
+// (Gauss-Markov, station-clustered and with the robot's pose noise).
 #include <Eigen/Dense>
 #include <cmath>
 #include <cstdio>
@@ -209,11 +209,124 @@ static void test_station_clustered_matches_dense() {
               "by the correction %.2f)\n", missing, (int)P.num_points, worst, lev, plain);
 }
 
+// The robot-noise covariance on the static-camera cell (eye-to-hand, the
+// flange's pose errors act through the dual poses) against the dense model:
+// G_s by central differences of the residuals in the flange pose error
+// T_bg exp(t, w) (acal_station_frame_mount on the perturbed pose, as acal-sim
+// applies its robot noise), the moments over sym(r*_s r_s^T) with r*_s =
+// (I - H_ss)^-1 r_s, and N^-1 (sum_s J_s^T V_s J_s) N^-1.
+static void test_robot_noise_matches_dense() {
+  sim_config c;
+  sim_config_static_camera(&c);
+  c.robot_t_mm = 0.2;  // well above the image noise's share, so every component is positive
+  c.robot_r_deg = 0.1;
+  char err[200];
+  CHECK(sim_generate(&c, &P, &TRUTH, err, sizeof err) == 0, "sim: %s", err);
+  CHECK(sim_reorder_obs(&P, &Q, SIM_ORDER_SHUFFLED, 7, err, sizeof err) == 0, "reorder: %s", err);
+  P = Q;
+  acal_options o;
+  acal_options_default(&o);
+  o.model = ACAL_MODEL_RADIAL;
+  o.station_robust_sigma = ACAL_SIGMA_ROBOT_NOISE;
+  CHECK(acal_calibrate(&P, &o, &WS, &RES) == ACAL_OK, "calibrate");
+  Mat J; Vec r;
+  dense_system(WS, J, r);
+  const int cols = (int)J.cols(), m = WS.m;
+  Mat N = J.transpose() * J;
+  Vec d = N.diagonal().cwiseSqrt().cwiseInverse();
+  Mat Ninv = d.asDiagonal() * (d.asDiagonal() * N * d.asDiagonal()).ldlt().solve(Mat::Identity(cols, cols)) * d.asDiagonal();
+  Eigen::Matrix3d Mm = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d v = Eigen::Vector3d::Zero();
+  std::vector<Mat> Bt, Bw;  // J_s^T G_s, translation and rotation columns
+  for (int s = 0; s < P.num_stations; s++) {
+    std::vector<int> obs;
+    for (int k = 0; k < P.num_obs; k++)
+      if (P.obs[k].station == s) obs.push_back(k);
+    if (obs.empty()) continue;
+    const int n = 2 * (int)obs.size();
+    Mat Js(n, cols), G(n, 6);
+    Vec rs(n);
+    acal_real R[9], t[3];
+    acal_problem_pose(&P, s, R, t);
+    for (int e = 0; e < 6; e++) {
+      const double h = e < 3 ? 1e-4 : 1e-6;
+      Vec rp[2];
+      for (int sg = 0; sg < 2; sg++) {  // T_bg exp(+-h e_e): R Rn, t + R dn
+        double x[6] = {0, 0, 0, 0, 0, 0};
+        x[e] = sg ? -h : h;
+        Eigen::Matrix3d Rn = Eigen::AngleAxisd(std::sqrt(x[3] * x[3] + x[4] * x[4] + x[5] * x[5]),
+                                               e < 3 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d(x[3], x[4], x[5]).normalized())
+                                 .toRotationMatrix();
+        acal_real Rp[9], tp[3];
+        for (int a = 0; a < 3; a++) {
+          tp[a] = t[a];
+          for (int b = 0; b < 3; b++) {
+            double z = 0;
+            for (int q = 0; q < 3; q++) z += (double)R[3 * a + q] * Rn(q, b);
+            Rp[3 * a + b] = (acal_real)z;
+            tp[a] += (acal_real)((double)R[3 * a + b] * x[b]);
+          }
+        }
+        acal_station_frame f;
+        acal_station_frame_mount(P.mount, RES.R_cg, RES.t_cg, P.R_bg0, P.t_bg0, Rp, tp, &f);
+        rp[sg] = Vec(n);
+        for (int q = 0; q < (int)obs.size(); q++) {
+          acal_real rr[2];
+          acal_residual(&RES.camera, &f, RES.X[P.obs[obs[q]].point], P.obs[obs[q]].u, P.obs[obs[q]].v, rr, nullptr, nullptr);
+          rp[sg](2 * q) = rr[0];
+          rp[sg](2 * q + 1) = rr[1];
+        }
+      }
+      G.col(e) = (rp[0] - rp[1]) / (2 * h);
+    }
+    for (int q = 0; q < (int)obs.size(); q++)
+      for (int a = 0; a < 2; a++) { Js.row(2 * q + a) = J.row(2 * obs[q] + a); rs(2 * q + a) = r(2 * obs[q] + a); }
+    Mat H = Js * Ninv * Js.transpose();
+    Vec rl = (Mat::Identity(n, n) - H).partialPivLu().solve(rs);
+    Mat Sy = (rl * rs.transpose() + rs * rl.transpose()) / 2;
+    Mat Bk[3] = {Mat::Identity(n, n), G.leftCols(3) * G.leftCols(3).transpose(), G.rightCols(3) * G.rightCols(3).transpose()};
+    for (int a = 0; a < 3; a++) {
+      v(a) += (Sy.array() * Bk[a].array()).sum();
+      for (int b = 0; b < 3; b++) Mm(a, b) += (Bk[a].array() * Bk[b].array()).sum();
+    }
+    Bt.push_back(Js.transpose() * G.leftCols(3));
+    Bw.push_back(Js.transpose() * G.rightCols(3));
+  }
+  Eigen::Vector3d x = Mm.ldlt().solve(v);
+  CHECK(x.minCoeff() > 0, "a variance component is not positive (%g %g %g): the constrained fit is not tested here",
+        x(0), x(1), x(2));
+  double dpx = std::fabs(std::sqrt(x(0)) / (double)RES.summary.robot_sigma_px - 1);
+  double dmm = std::fabs(std::sqrt(x(1)) / (double)RES.summary.robot_sigma_mm - 1);
+  double ddeg = std::fabs(std::sqrt(x(2)) * 180 / M_PI / (double)RES.summary.robot_sigma_deg - 1);
+  CHECK(dpx < 1e-7 && dmm < 1e-7 && ddeg < 1e-7, "components %.6g px %.6g mm %.6g deg, dense %.6g %.6g %.6g",
+        (double)RES.summary.robot_sigma_px, (double)RES.summary.robot_sigma_mm, (double)RES.summary.robot_sigma_deg,
+        std::sqrt(x(0)), std::sqrt(x(1)), std::sqrt(x(2)) * 180 / M_PI);
+  Mat Mid = Mat::Zero(cols, cols);
+  for (size_t s = 0; s < Bt.size(); s++) Mid += x(1) * Bt[s] * Bt[s].transpose() + x(2) * Bw[s] * Bw[s].transpose();
+  Mat C = x(0) * Ninv + Ninv * Mid * Ninv;
+  double worst = 0, robot = 0;
+  auto rel = [&](double a, int i, int j) { return std::fabs(a - C(i, j)) / std::sqrt(C(i, i) * C(j, j)); };
+  for (int a = 0; a < m; a++) {
+    robot = std::fmax(robot, C(a, a) / (x(0) * Ninv(a, a)));
+    for (int b = 0; b < m; b++) worst = std::fmax(worst, rel(RES.cov_global[WS.active[a] * ACAL_NUM_GLOBAL + WS.active[b]], a, b));
+  }
+  for (int i = 0; i < P.num_points; i++)
+    for (int a = 0; a < 3; a++)
+      for (int b = 0; b < 3; b++) worst = std::fmax(worst, rel(RES.cov_X[i][3 * a + b], m + 3 * i + a, m + 3 * i + b));
+  CHECK(robot > 1.5, "the robot term raises no global's variance above 1.5 times the image noise's (%.2f): not tested", robot);
+  CHECK(worst <= 1e-7, "robot-noise covariance differs from the dense model by %.3g (correlation units)", worst);
+  std::printf("    robot-noise covariance, static camera, shuffled: components %.4f px, %.4f mm, %.4f deg (dense %.2e, %.2e, %.2e "
+              "relative); worst difference from the dense model %.2e in correlation units (robot term up to %.1fx a variance)\n",
+              (double)RES.summary.robot_sigma_px, (double)RES.summary.robot_sigma_mm, (double)RES.summary.robot_sigma_deg, dpx, dmm,
+              ddeg, worst, robot);
+}
+
 int main(int argc, char **argv) {
   static const test_case t[] = {
     {"step_matches_ldlt", test_step_matches_ldlt},
     {"covariance_matches_dense_inverse", test_covariance_matches_dense_inverse},
     {"station_clustered_matches_dense", test_station_clustered_matches_dense},
+    {"robot_noise_matches_dense", test_robot_noise_matches_dense},
   };
   return run_tests("eigen-double", t, (int)(sizeof t / sizeof t[0]), argc, argv);
 }

@@ -29,6 +29,7 @@ static const char *usage =
   "  --model M            estimated model: none (default), radial, full\n"
   "  --noise PX           image noise (default 0.5)\n"
   "  --robot-noise-t MM   (default 0.05)    --robot-noise-r DEG  (default 0.03)\n"
+  "  --robot-noise-axes A y (default) | all (acal-sim --help)\n"
   "  --seed N             first seed (default 1)\n"
   "  --identify           instead: identify the model of each run (F-test,\n"
   "                       --alpha, default 0.01) and count the choices\n"
@@ -60,13 +61,18 @@ static const char *usage =
   "                       started from the truth: runs that reach the same\n"
   "                       optimum (costs within 1e-6 relative, or the float\n"
   "                       refinement's cost resolution 2 sqrt(n cost) eps size), and\n"
-  "                       the rms errors against the Gauss-Markov and the\n"
-  "                       station-clustered sigmas; --cap-deg sets the rotations\n"
+  "                       the rms errors against the Gauss-Markov, the\n"
+  "                       station-clustered and the robot-noise sigmas, and\n"
+  "                       their z-score rms; --cap-deg sets the rotations\n"
   "  --tsv                machine-readable output (for make paper)\n"
   "  --station-sigma      station-clustered sigmas instead of Gauss-Markov (with\n"
   "                       --identify: the station-clustered Wald test; with\n"
   "                       --active it is the default, --gm-sigma turns it off)\n"
   "  --gm-sigma           with --active: Gauss-Markov sigmas and the F-test\n"
+  "  --robot-sigma        sigmas with the robot's pose noise modelled\n"
+  "                       (acal_covariance_robot_noise, RN), and the mean robot\n"
+  "                       noise estimated; with --start a third column\n"
+  "The z-score rms (z rms) is the rms over runs of error / that run's sigma.\n"
   TOOL_RESIDUAL_HELP
   "  -h, --help           this text\n"
   "Exit status: 0 done (failed runs are counted and reported), 2 bad arguments.\n";
@@ -126,12 +132,13 @@ int main(int argc, char **argv) {
     else if (!strcmp(a, "--start")) mode_start = 1;
     else if (!strcmp(a, "--fig5")) mode_fig5 = 1;
     else if (!strcmp(a, "--tsv")) tsv = 1;
-    else if (!strcmp(a, "--station-sigma")) o.station_robust_sigma = 1;
+    else if (!strcmp(a, "--station-sigma")) o.station_robust_sigma = ACAL_SIGMA_STATION_CLUSTERED;
+    else if (!strcmp(a, "--robot-sigma")) o.station_robust_sigma = ACAL_SIGMA_ROBOT_NOISE;
     else if (!strcmp(a, "--gm-sigma")) gm_sigma = 1;
     else if (!strcmp(a, "--alpha")) { NEED(); alpha = tool_arg_double(prog, a, v); }
     else { fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a); return 2; }
   }
-  double s1[NP] = {0}, s2[NP] = {0}, sg[NP] = {0};
+  double s1[NP] = {0}, s2[NP] = {0}, sg[NP] = {0}, z2[NP] = {0}, rn[3] = {0};
   double rot2 = 0, rotmax = 0, tr2 = 0, trmax = 0, it_sum = 0;
   long ok = 0, failed = 0, it_max = 0;
   uint64_t seed0 = c.seed;
@@ -139,7 +146,8 @@ int main(int argc, char **argv) {
   if (mode_start) { /* the start's basin: the optimum a refinement from the truth reaches */
     static acal_result from_truth;
     long conv = 0, started = 0, fail = 0, status_count[ACAL_STATUS_COUNT] = {0};
-    double worst = 0, agree = 0, tol_max = 0, e1[NP] = {0}, e2[NP] = {0}, gm[NP] = {0}, cl[NP] = {0};
+    double worst = 0, agree = 0, tol_max = 0, e1[NP] = {0}, e2[NP] = {0}, gm[NP] = {0}, cl[NP] = {0}, rn[NP] = {0};
+    double z2[3][NP] = {{0}}, noise[3] = {0}; /* z-scores squared: GM, CL, RN; the robot noise estimated */
     for (long r = 0; r < runs; r++) {
       c.seed = seed0 + (uint64_t)r;
       if (sim_generate(&c, &problem, &truth, err, sizeof err)) { fprintf(stderr, "%s: %s\n", prog, err); return 2; }
@@ -151,10 +159,15 @@ int main(int argc, char **argv) {
         e[k] = ((double)acal_param_value(&res, k) - (double)acal_param_value(&truth, k)) * acal_params[k].scale;
         g[k] = acal_param_sigma(&res, k) * acal_params[k].scale;
       }
+      double gc[NP];
       if (acal_covariance_station_robust(&problem, &ws, &res)) { fail++; continue; }
+      for (int k = 0; k < NP; k++) gc[k] = acal_param_sigma(&res, k) * acal_params[k].scale;
+      if (acal_covariance_robot_noise(&problem, &ws, &res)) { fail++; continue; }
+      noise[0] += res.summary.robot_sigma_px; noise[1] += res.summary.robot_sigma_mm; noise[2] += res.summary.robot_sigma_deg;
       for (int k = 0; k < NP; k++) {
-        double gc = acal_param_sigma(&res, k) * acal_params[k].scale;
-        e1[k] += e[k]; e2[k] += e[k] * e[k]; gm[k] += g[k] * g[k]; cl[k] += gc * gc;
+        double gr = acal_param_sigma(&res, k) * acal_params[k].scale, s3[3] = {g[k], gc[k], gr};
+        e1[k] += e[k]; e2[k] += e[k] * e[k]; gm[k] += g[k] * g[k]; cl[k] += gc[k] * gc[k]; rn[k] += gr * gr;
+        for (int q = 0; q < 3; q++) z2[q][k] += s3[q] > 0 ? e[k] * e[k] / (s3[q] * s3[q]) : 0;
       }
       from_truth = truth;
       from_truth.model = o.model;
@@ -185,13 +198,17 @@ int main(int argc, char **argv) {
     for (int s = 1; s < ACAL_STATUS_COUNT; s++)
       if (status_count[s]) printf("  %ld failed: %s\n", status_count[s], acal_strerror((acal_status)s));
     if (!ok_runs) return 0;
-    printf("%-6s %12s %12s %12s %12s %8s %8s  %s\n", "param", "mean err", "rms err", "GM sigma", "clustered", "err/GM", "err/cl", "unit");
+    printf("robot noise estimated (acal_covariance_robot_noise, mean): image %.4f px, flange %.4f mm, %.4f deg per axis\n",
+           noise[0] / ok_runs, noise[1] / ok_runs, noise[2] / ok_runs);
+    printf("%-6s %11s %11s %11s %11s %11s %6s %6s %6s %5s %5s %5s  %s\n", "param", "mean err", "rms err", "GM sigma", "clustered",
+           "robot", "err/GM", "err/cl", "err/RN", "zGM", "zCL", "zRN", "unit");
     uint32_t mask = acal_model_mask(o.model);
     for (int k = 0; k < NP; k++) {
       if (!(mask & (1u << k))) continue;
-      double re = sqrt(e2[k] / ok_runs), g = sqrt(gm[k] / ok_runs), q = sqrt(cl[k] / ok_runs); /* rms sigmas */
-      printf("%-6s %12.4g %12.4g %12.4g %12.4g %8.2f %8.2f  %s\n", acal_params[k].symbol, e1[k] / ok_runs, re, g, q,
-             g > 0 ? re / g : 0, q > 0 ? re / q : 0, acal_params[k].unit);
+      double re = sqrt(e2[k] / ok_runs), g = sqrt(gm[k] / ok_runs), q = sqrt(cl[k] / ok_runs), x = sqrt(rn[k] / ok_runs); /* rms sigmas */
+      printf("%-6s %11.4g %11.4g %11.4g %11.4g %11.4g %6.2f %6.2f %6.2f %5.2f %5.2f %5.2f  %s\n", acal_params[k].symbol,
+             e1[k] / ok_runs, re, g, q, x, g > 0 ? re / g : 0, q > 0 ? re / q : 0, x > 0 ? re / x : 0, sqrt(z2[0][k] / ok_runs),
+             sqrt(z2[1][k] / ok_runs), sqrt(z2[2][k] / ok_runs), acal_params[k].unit);
     }
     return 0;
   }
@@ -406,7 +423,8 @@ int main(int argc, char **argv) {
       e[k] = ((double)acal_param_value(&res, k) - (double)acal_param_value(&truth, k)) * acal_params[k].scale;
       g[k] = acal_param_sigma(&res, k) * acal_params[k].scale;
     }
-    for (int k = 0; k < NP; k++) { s1[k] += e[k]; s2[k] += e[k] * e[k]; sg[k] += g[k]; }
+    for (int k = 0; k < NP; k++) { s1[k] += e[k]; s2[k] += e[k] * e[k]; sg[k] += g[k]; z2[k] += g[k] > 0 ? e[k] * e[k] / (g[k] * g[k]) : 0; }
+    rn[0] += res.summary.robot_sigma_px; rn[1] += res.summary.robot_sigma_mm; rn[2] += res.summary.robot_sigma_deg;
     acal_real D[9];
     acal_mat3_tmul(truth.R_cg, res.R_cg, D);
     double re = acal_rot_angle(D) * ACAL_RAD2DEG;
@@ -434,14 +452,19 @@ int main(int argc, char **argv) {
   printf("calibrated %ld, failed %ld; iterations mean %.2f, max %ld\n", ok, failed, ok ? it_sum / ok : 0.0, it_max);
   if (!ok) return 0;
   const int cl = o.station_robust_sigma; /* the sigma column's kind */
-  printf("%-6s %12s %12s %12s %12s %7s  %s\n", "param", "mean err", "rms err", "MC sigma", cl ? "CL sigma" : "GM sigma",
-         cl ? "CL/MC" : "GM/MC", "unit");
+  const char *kind = cl == ACAL_SIGMA_ROBOT_NOISE ? "RN" : cl ? "CL" : "GM";
+  char h1[16], h2[16];
+  snprintf(h1, sizeof h1, "%s sigma", kind);
+  snprintf(h2, sizeof h2, "%s/MC", kind);
+  if (cl == ACAL_SIGMA_ROBOT_NOISE)
+    printf("robot noise estimated (mean): image %.4f px, flange %.4f mm, %.4f deg per axis\n", rn[0] / ok, rn[1] / ok, rn[2] / ok);
+  printf("%-6s %12s %12s %12s %12s %7s %6s  %s\n", "param", "mean err", "rms err", "MC sigma", h1, h2, "z rms", "unit");
   uint32_t mask = acal_model_mask(o.model);
   for (int k = 0; k < NP; k++) {
     if (!(mask & (1u << k))) continue;
     double mean = s1[k] / ok, rms = sqrt(s2[k] / ok), mc = sqrt(fmax(0, s2[k] / ok - mean * mean)), gm = sg[k] / ok;
-    printf("%-6s %12.4g %12.4g %12.4g %12.4g %7.2f  %s\n", acal_params[k].symbol, mean, rms, mc, gm, mc > 0 ? gm / mc : 0,
-           acal_params[k].unit);
+    printf("%-6s %12.4g %12.4g %12.4g %12.4g %7.2f %6.2f  %s\n", acal_params[k].symbol, mean, rms, mc, gm, mc > 0 ? gm / mc : 0,
+           sqrt(z2[k] / ok), acal_params[k].unit);
   }
   printf("hand-eye rotation error: rms %.4f deg, max %.4f deg\n", sqrt(rot2 / ok), rotmax);
   printf("hand-eye translation error |dt|: rms %.4f mm, max %.4f mm\n", sqrt(tr2 / ok), trmax);

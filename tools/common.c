@@ -623,7 +623,7 @@ int tool_residual_option(const char *prog, int argc, char **argv, int *k, int *r
 
 int tool_sim_option(const char *prog, int argc, char **argv, int *k, sim_config *c) {
   static const char *names[] = {"--points", "--motions", "--distortion", "--noise", "--robot-noise-t", "--robot-noise-r", "--seed",
-                                "--cap-deg", "--mount", "--lens", "--opencv-coeffs"};
+                                "--cap-deg", "--mount", "--lens", "--opencv-coeffs", "--robot-noise-axes"};
   const char *a = argv[*k];
   int which = -1;
   for (int n = 0; n < (int)(sizeof names / sizeof names[0]); n++) if (!strcmp(a, names[n])) which = n;
@@ -661,6 +661,11 @@ int tool_sim_option(const char *prog, int argc, char **argv, int *k, sim_config 
     case 4: c->robot_t_mm = tool_arg_double(prog, a, v); break;
     case 5: c->robot_r_deg = tool_arg_double(prog, a, v); break;
     case 6: c->seed = (uint64_t)tool_arg_long(prog, a, v, 0, 0x7fffffffL); break;
+    case 11:
+      if (!strcmp(v, "y")) c->robot_all_axes = 0;
+      else if (!strcmp(v, "all")) c->robot_all_axes = 1;
+      else { fprintf(stderr, "%s: --robot-noise-axes expects y or all\n", prog); exit(2); }
+      break;
     case 8:
       if (!strcmp(v, "eye-in-hand")) c->mount = ACAL_MOUNT_EYE_IN_HAND;
       else if (!strcmp(v, "eye-to-hand")) c->mount = ACAL_MOUNT_EYE_TO_HAND;

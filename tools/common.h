@@ -71,7 +71,8 @@ double tool_seconds(void);
 double tool_arg_double(const char *prog, const char *opt, const char *s);
 
 /* The simulated cell's options shared by the tools: --points, --motions,
- * --distortion, --noise, --robot-noise-t, --robot-noise-r, --seed.  If argv[*k]
+ * --distortion, --noise, --robot-noise-t, --robot-noise-r, --robot-noise-axes,
+ * --seed, --cap-deg, --mount, --lens, --opencv-coeffs.  If argv[*k]
  * is one, parse its value into c, advance *k past it and return 1; else 0.
  * A missing or bad value exits with status 2 and a message. */
 int tool_sim_option(const char *prog, int argc, char **argv, int *k, sim_config *c);

@@ -263,6 +263,10 @@ int sim_observe(const sim_config *c, const acal_result *truth, sim_rng *rng, con
   if (station != 0) {
     double wn[3] = {0, c->robot_r_deg * ACAL_DEG2RAD * sim_gauss(rng), 0};
     acal_real Rn[9], dn[3] = {0, (acal_real)(c->robot_t_mm * sim_gauss(rng)), 0}, dt[3];
+    for (int k = 0; c->robot_all_axes && k < 3; k += 2) {
+      wn[k] = c->robot_r_deg * ACAL_DEG2RAD * sim_gauss(rng);
+      dn[k] = (acal_real)(c->robot_t_mm * sim_gauss(rng));
+    }
     mat_from_w(wn, Rn);
     acal_mat3_mul(Rj, Rn, Rt);
     acal_mat3_vec(Rj, dn, dt);

@@ -25,6 +25,9 @@ typedef struct sim_config {
   double noise_px;       /* image noise sigma per coordinate, default 0.5 */
   double robot_t_mm;     /* translation noise along Y_g, default 0.05 */
   double robot_r_deg;    /* rotation noise about Y_g, default 0.03 */
+  /* 1: the robot noise on every axis of the flange frame (the sigmas above
+   * each, independent), not only along / about Y_g; default 0 */
+  int robot_all_axes;
   uint64_t seed;
   int width, height;     /* image, default 640 x 480 */
   /* Degenerate cells for reliability tests (defaults 1): scale of all

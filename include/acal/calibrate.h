@@ -29,6 +29,13 @@ typedef enum acal_start_kind {
   ACAL_START_GUESS = 3        /* the caller's intrinsics and hand-eye (options.guess_*) */
 } acal_start_kind;
 
+/* Which covariance gives the sigmas (acal_options.station_robust_sigma). */
+typedef enum acal_sigma_kind {
+  ACAL_SIGMA_GAUSS_MARKOV = 0,       /* acal_covariance(): independent image noise */
+  ACAL_SIGMA_STATION_CLUSTERED = 1,  /* acal_covariance_station_robust() */
+  ACAL_SIGMA_ROBOT_NOISE = 2         /* acal_covariance_robot_noise() */
+} acal_sigma_kind;
+
 typedef struct acal_options {
   acal_model model;               /* distortion model to estimate; default ACAL_MODEL_FULL */
   /* Station classification: a station whose rotation from station 0 is below
@@ -74,8 +81,11 @@ typedef struct acal_options {
   /* A global is weak when a 1-sigma change of it moves the image at the
    * corner by more than this many pixels; default 2. */
   acal_real max_sigma_px;
-  /* 1: sigmas from acal_covariance_station_robust() instead of the
-   * Gauss-Markov theorem; default 0. */
+  /* The sigmas (acal_sigma_kind): ACAL_SIGMA_GAUSS_MARKOV (0, default)
+   * acal_covariance()'s, ACAL_SIGMA_STATION_CLUSTERED (1)
+   * acal_covariance_station_robust()'s, ACAL_SIGMA_ROBOT_NOISE (2)
+   * acal_covariance_robot_noise()'s.  Any nonzero value also makes
+   * acal_identify() use the Wald test (with that covariance). */
   int station_robust_sigma;
   /* The start (acal_start_kind): AUTO (default) takes the closed-form start
    * when Lemma 1 a) holds for some group of pure translations, else the
@@ -142,6 +152,10 @@ typedef struct acal_summary {
   int start_pairs, start_common_points, start_agreeing;
   acal_real start_rotation_deg, start_axis_spread_deg;
   acal_real start_focal_px, start_focal_rival_px, start_angle_error_deg;
+  /* acal_covariance_robot_noise()'s variance components as sigmas: the
+   * image noise (px), the flange's translation (mm) and rotation (deg) per
+   * axis; 0 from the other covariances. */
+  acal_real robot_sigma_px, robot_sigma_mm, robot_sigma_deg;
 } acal_summary;
 
 typedef struct acal_result {
@@ -303,6 +317,20 @@ const char *acal_param_motion_hint(int k);
  * ws->num_uncorrected and ws->cluster_cr3; overwrites ws->B0.  The
  * cross-covariances (27)-(28) stay Gauss-Markov. */
 acal_status acal_covariance_station_robust(const acal_problem *p, acal_workspace *ws, acal_result *res);
+
+/* Covariance with the robot's pose noise modelled: each station's residuals
+ * have the covariance sigma_px^2 I + G_s diag(sigma_t^2 I3, sigma_r^2 I3)
+ * G_s^T, G_s their Jacobian in the flange's pose error there (translation,
+ * rotation about the flange's origin), the three variance components
+ * estimated from the leave-station-out residuals of all stations
+ * (lib/covariance.c; into summary.robot_sigma_*), and the sandwich of the
+ * fit under it replaces cov_global, cov_X and the sigmas of acal_covariance()
+ * (call it first).  Fewer components than stations to estimate, so the
+ * sigmas vary less from data set to data set than the station-clustered
+ * ones.  IRLS-weighted under a robust loss as acal_covariance_station_robust();
+ * sets ws->num_clusters and ws->num_uncorrected; overwrites ws->B0.  The
+ * cross-covariances (27)-(28) stay Gauss-Markov. */
+acal_status acal_covariance_robot_noise(const acal_problem *p, acal_workspace *ws, acal_result *res);
 
 /* Cross-covariances on request, valid after acal_covariance() with the same ws:
  * eq. (27) between points i and k (3x3), eq. (28) between point i and the
