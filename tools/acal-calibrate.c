@@ -37,6 +37,12 @@ static const char *usage =
   "                       by all points of a station) instead of Gauss-Markov;\n"
   "                       with --model auto, the matching Wald test instead of\n"
   "                       the F-test\n"
+  "  --robot-sigma        sigmas with the robot's pose noise modelled (image\n"
+  "                       noise plus the flange's translation and rotation\n"
+  "                       noise, estimated from all stations) instead of\n"
+  "                       Gauss-Markov; the estimates are printed and in the\n"
+  "                       JSON's robot_noise; with --model auto the Wald test\n"
+  "                       with this covariance\n"
   "  --max-iterations N   refinement limit (default 50)\n"
   "  --translation-deg D  rotation below which a station is a pure translation\n"
   "                       (default 0.05)\n"
@@ -128,7 +134,8 @@ int main(int argc, char **argv) {
       if (!(o.focal_hint_px > 0)) { fprintf(stderr, "%s: --focal must be > 0 px\n", prog); return 2; }
     } else if (!strcmp(a, "--rotated-start")) o.start = ACAL_START_ROTATED;
     else if (!strcmp(a, "--closed-form-start")) o.start = ACAL_START_CLOSED_FORM;
-    else if (!strcmp(a, "--station-sigma")) o.station_robust_sigma = 1;
+    else if (!strcmp(a, "--station-sigma")) o.station_robust_sigma = ACAL_SIGMA_STATION_CLUSTERED;
+    else if (!strcmp(a, "--robot-sigma")) o.station_robust_sigma = ACAL_SIGMA_ROBOT_NOISE;
     else if (!strcmp(a, "-o") || !strcmp(a, "--out")) { NEED(); out = v; }
     else if (!strcmp(a, "--truth")) { NEED(); truth_path = v; }
     else if (!strcmp(a, "--max-iterations")) { NEED(); o.max_iterations = (int)tool_arg_long(prog, a, v, 0, 100000); }
@@ -238,9 +245,12 @@ int main(int argc, char **argv) {
   printf("  refinement: %d iterations (%s), rms %.4f px, sigma0 %.4f px, n = %d, m = %d\n",
          s->iterations, acal_stop_name(s->stop), (double)s->rms_px, (double)s->sigma0_px, s->equations, s->unknowns);
   printf("  condition of the reduced system %.3g; %d observations rejected as outliers\n", (double)s->condition, s->rejected);
+  if (s->robot_sigma_px > 0)
+    printf("  robot noise estimated: image %.4f px, flange %.4f mm and %.4f deg per axis\n", (double)s->robot_sigma_px,
+           (double)s->robot_sigma_mm, (double)s->robot_sigma_deg);
   if (identify && id.num_models > 3) { /* OpenCV's nested models, each against the largest */
     printf("  model identification (%s, alpha %g, %s = %d), each model against the largest:\n",
-           id.station_robust ? "station-clustered Wald test" : "F-test", alpha, id.station_robust ? "stations - 1" : "n - m", id.dof);
+           !id.station_robust ? "F-test" : o.station_robust_sigma == ACAL_SIGMA_ROBOT_NOISE ? "robot-noise Wald test" : "station-clustered Wald test", alpha, id.station_robust ? "stations - 1" : "n - m", id.dof);
     for (int m = 0; m < id.num_models; m++) {
       printf("    %-16s sum of squares %.4f px^2", acal_model_name(id.models[m]), (double)id.cost[m]);
       if (m < id.num_models - 1 && id.F_crit[m] > 0) printf(", F %.3f (critical %.3f)", (double)id.F[m], (double)id.F_crit[m]);
@@ -249,7 +259,7 @@ int main(int argc, char **argv) {
     printf("    -> %s\n", acal_model_name(id.chosen));
   } else if (identify) {
     printf("  model identification (%s, alpha %g): F1 %.3f (critical %.3f), F2 %.3f (critical %.3f), %s = %d -> %s\n",
-           id.station_robust ? "station-clustered Wald test" : "F-test", alpha, (double)id.F1, (double)id.F1_crit,
+           !id.station_robust ? "F-test" : o.station_robust_sigma == ACAL_SIGMA_ROBOT_NOISE ? "robot-noise Wald test" : "station-clustered Wald test", alpha, (double)id.F1, (double)id.F1_crit,
            (double)id.F2, (double)id.F2_crit, id.station_robust ? "stations - 1" : "n - m", id.dof, acal_model_name(id.chosen));
     printf("    sum of squares: none %.4f, radial %.4f, radial+tangential %.4f px^2\n", (double)id.cost[0],
            (double)id.cost[1], (double)id.cost[2]);

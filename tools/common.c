@@ -159,6 +159,12 @@ void tool_write_result_json_procedure(FILE *f, const acal_result *r, const acal_
     }
     fprintf(f, "]");
     fprintf(f, ",\n  \"sigma0_px\": "); jnum(f, r->summary.sigma0_px);
+    if (r->summary.robot_sigma_px > 0) { /* the sigmas are acal_covariance_robot_noise()'s */
+      fprintf(f, ",\n  \"robot_noise\": {\"sigma_px\": "); jnum(f, r->summary.robot_sigma_px);
+      fprintf(f, ", \"sigma_t_mm\": "); jnum(f, r->summary.robot_sigma_mm);
+      fprintf(f, ", \"sigma_r_deg\": "); jnum(f, r->summary.robot_sigma_deg);
+      fprintf(f, "}");
+    }
     fprintf(f, ",\n  \"rms_px\": "); jnum(f, r->summary.rms_px);
     fprintf(f, ",\n  \"iterations\": %d", r->summary.iterations);
     fprintf(f, ",\n  \"stop\": \"%s\"", acal_stop_name(r->summary.stop));
