@@ -189,7 +189,7 @@ static acal_status station_obs(const acal_problem *p, const acal_workspace *ws, 
   acal_refine_obs_loss(ws, r, w);
   const acal_real sw = R_SQRT(*w);
   for (int a = 0; a < 6; a++) Jx[a] *= sw;
-  if (G) {
+  if (ACAL_ROBOT_NOISE && G) {
     const acal_station *S = &p->stations[s];
     acal_real Y[3], L[3], Q[9], v[3], a[3];
     acal_mat3_vec(f->W, res->X[o->point], Y);
@@ -245,7 +245,7 @@ static int point_at_station(const acal_problem *p, acal_workspace *ws, const aca
   memset(JG, 0, sizeof JG);
   for (int q = q0; q < q1; q++) {
     acal_real Er[2 * ACAL_NUM_GLOBAL + 2], Jx[6], w, G[12], e[2]; /* [E r] (2 x m+1) */
-    *st = station_obs(p, ws, res, s, ws->obs_order[q], T, f, last, Er, Jx, &w, mom ? G : NULL);
+    *st = station_obs(p, ws, res, s, ws->obs_order[q], T, f, last, Er, Jx, &w, ACAL_ROBOT_NOISE && mom ? G : NULL);
     if (*st) return -1;
     acc_tn(UEr, m1, 3, m1, 2, Jx, 3, Er, m1, 1);
     acc_tn(UU, 3, 3, 3, 2, Jx, 3, Jx, 3, 1);
@@ -254,12 +254,12 @@ static int point_at_station(const acal_problem *p, acal_workspace *ws, const aca
       acc_tn(v1, 1, m, 1, 2, Er, m1, Er + m, m1, 1);
       sums[0] += w;
       sums[1] += acal_refine_obs_curvature(ws, w);
-      if (mom) {
+      if (ACAL_ROBOT_NOISE && mom) {
         acc_tn(mom, 6, 6, 6, 2, G, 6, G, 6, 1);
         acc_tn(mom + 36, 1, 6, 1, 2, G, 6, Er + m, m1, 1);
         mom[49] += 2;
       }
-    } else if (mom) { /* e = r + E y */
+    } else if (ACAL_ROBOT_NOISE && mom) { /* e = r + E y */
       for (int c = 0; c < 2; c++) {
         e[c] = Er[c * m1 + m];
         for (int a = 0; a < m; a++) e[c] += Er[c * m1 + a] * y[a];
@@ -288,7 +288,7 @@ static int point_at_station(const acal_problem *p, acal_workspace *ws, const aca
     ws->Xtrial[i][e] += u;
   }
   acc_tn(ws->Xtrial[i], 1, 3, 1, 3, UU, 3, c, 1, 1);
-  if (mom) { /* + (Jx^T G)^T c, r^T Jx c = Ur^T c */
+  if (ACAL_ROBOT_NOISE && mom) { /* + (Jx^T G)^T c, r^T Jx c = Ur^T c */
     acc_tn(mom + 42, 1, 6, 1, 3, JG, 6, c, 1, 1);
     for (int e = 0; e < 3; e++) mom[48] += UEr[e * m1 + m] * c[e];
   }
@@ -385,6 +385,20 @@ static acal_status cluster_terms(const acal_problem *p, acal_workspace *ws, acal
   return ACAL_OK;
 }
 
+/* cov_X[i] = corr (cov_X[i] + T_i C0 T_i^T), C0 = res->cov_global (m x m):
+ * the globals' share of every station; 1 if every variance is positive */
+static int globals_share(const acal_workspace *ws, acal_result *res, int N, acal_real corr) {
+  int positive = 1;
+  for (int i = 0; i < N; i++) {
+    acal_real T[3 * ACAL_NUM_GLOBAL], x[9];
+    acal_refine_ainv_b(ws, i, T);
+    tct(ws->m, T, res->cov_global, T, x);
+    for (int k = 0; k < 9; k++) res->cov_X[i][k] = corr * (res->cov_X[i][k] + x[k]);
+    for (int k = 0; k < 3; k++) positive &= res->cov_X[i][4 * k] > 0;
+  }
+  return positive;
+}
+
 /* res->cov_global, m x m while summed, times corr, spread to the ACAL_P_*
  * layout, and the sigmas */
 static void spread(const acal_workspace *ws, acal_result *res, int N, acal_real corr) {
@@ -455,13 +469,7 @@ acal_status acal_covariance_station_robust(const acal_problem *p, acal_workspace
     corr = (cr3 ? (acal_real)(G - 1) / (acal_real)G : 1) / (kappa * kappa);
     int positive = 1;
     for (int a = 0; a < m; a++) positive &= C0[a * m + a] > 0;
-    for (int i = 0; i < N; i++) { /* + T_i C0 T_i^T, the globals' share of every station */
-      acal_real T[3 * ACAL_NUM_GLOBAL], x[9];
-      acal_refine_ainv_b(ws, i, T);
-      tct(m, T, C0, T, x);
-      for (int k = 0; k < 9; k++) res->cov_X[i][k] = corr * (res->cov_X[i][k] + x[k]);
-      for (int k = 0; k < 3; k++) positive &= res->cov_X[i][4 * k] > 0;
-    }
+    positive &= globals_share(ws, res, N, corr);
     ws->cluster_cr3 = cr3;
     if (positive) break;
   }
@@ -531,6 +539,7 @@ static acal_status robot_station(const acal_problem *p, acal_workspace *ws, acal
  * g_l)^2, r*^T r, (g_k^T r*)(g_k^T r).  Non-negative least squares by
  * trying the supports (s_px always in). */
 acal_status acal_covariance_robot_noise(const acal_problem *p, acal_workspace *ws, acal_result *res) {
+  if (!ACAL_ROBOT_NOISE) return ACAL_ERR_NOT_BUILT;
   if (!p || !ws || !res || !res->has_covariance) return ACAL_ERR_ARGUMENT;
   const int m = ws->m, N = p->num_points;
   if (order_by_station(p, ws) < 2) return ACAL_ERR_NO_REDUNDANCY;
@@ -584,15 +593,10 @@ acal_status acal_covariance_robot_noise(const acal_problem *p, acal_workspace *w
     if (st) return st;
   }
   const acal_real kappa = sums[1] / sums[0];
-  for (int i = 0; i < N; i++) { /* + T_i C0 T_i^T */
-    acal_real T[3 * ACAL_NUM_GLOBAL], y[9];
-    acal_refine_ainv_b(ws, i, T);
-    tct(m, T, C0, T, y);
-    for (int k = 0; k < 9; k++) res->cov_X[i][k] = (res->cov_X[i][k] + y[k]) / (kappa * kappa);
-  }
+  globals_share(ws, res, N, 1 / (kappa * kappa));
   spread(ws, res, N, 1 / (kappa * kappa));
   res->summary.robot_sigma_px = R_SQRT(x[0]);
   res->summary.robot_sigma_mm = R_SQRT(x[1]);
-  res->summary.robot_sigma_deg = R_SQRT(x[2]) * ACAL_RAD2DEG;
+  res->summary.robot_sigma_deg = R_SQRT(x[2]) * (acal_real)ACAL_RAD2DEG;
   return ACAL_OK;
 }

@@ -400,6 +400,81 @@ static void test_covariance_station_robust_few_stations(void) {
   }
 }
 
+/* The robot-noise covariance on the same cell (acal-sim's robot noise along
+ * / about Y_g): over 40 runs the z-score rms (rms of error / that run's
+ * sigma) of u0, beta and gamma is within [0.8, 1.25], where the Gauss-Markov
+ * one is 1.30-1.34 and the station-clustered one 1.37-1.43 over 200 runs
+ * (docs/planning.md). */
+static void test_covariance_robot_noise_z_scores(void) {
+  enum { RUNS = 40 };
+  static const int par[3] = {ACAL_P_U0, ACAL_P_W2, ACAL_P_W3};
+  static const char *name[3] = {"u0", "beta", "gamma"};
+  double z2[2][3] = {{0}};
+  int n = 0;
+  for (int s = 0; s < RUNS; s++) {
+    sim_config c;
+    sim_config_static_camera(&c);
+    c.seed = 1 + (uint64_t)s;
+    gen(&c);
+    acal_options o;
+    acal_options_default(&o);
+    o.model = ACAL_MODEL_RADIAL;
+    if (acal_calibrate(&P, &o, &WS, &RES) != ACAL_OK) continue;
+    for (int pass = 0; pass < 2; pass++) {
+      if (pass && acal_covariance_robot_noise(&P, &WS, &RES) != ACAL_OK) break;
+      for (int k = 0; k < 3; k++) {
+        double e = (double)acal_param_value(&RES, par[k]) - (double)acal_param_value(&TRUTH, par[k]);
+        double sigma = (double)acal_param_sigma(&RES, par[k]);
+        z2[pass][k] += e * e / (sigma * sigma);
+      }
+      n += pass;
+    }
+  }
+  CHECK(n == RUNS, "%d of %d calibrated with robot-noise sigmas", n, RUNS);
+  for (int k = 0; k < 3; k++) {
+    double z = sqrt(z2[1][k] / n);
+    printf("    static-camera cell, %d runs: %-5s z-score rms %.2f with the robot-noise sigma (Gauss-Markov %.2f)\n", n, name[k], z,
+           sqrt(z2[0][k] / n));
+    CHECK(z >= 0.8 && z <= 1.25, "%s: z-score rms %.2f with the robot-noise sigma", name[k], z);
+  }
+}
+
+/* With the robot noise on every axis of the flange (the model's isotropic
+ * noise; acal-sim --robot-noise-axes all), 0.1 mm and 0.05 deg, the
+ * estimated components over 20 runs: the means within 10% (image), 25%
+ * (flange translation and rotation) of the simulated sigmas. */
+static void test_covariance_robot_noise_recovers(void) {
+  enum { RUNS = 20 };
+  double sum[3] = {0}, sum2[3] = {0};
+  int n = 0;
+  sim_config c;
+  for (int s = 0; s < RUNS; s++) {
+    sim_config_static_camera(&c);
+    c.robot_all_axes = 1;
+    c.robot_t_mm = 0.1;
+    c.robot_r_deg = 0.05;
+    c.seed = 100 + (uint64_t)s;
+    gen(&c);
+    acal_options o;
+    acal_options_default(&o);
+    o.model = ACAL_MODEL_RADIAL;
+    o.station_robust_sigma = ACAL_SIGMA_ROBOT_NOISE;
+    if (acal_calibrate(&P, &o, &WS, &RES) != ACAL_OK) continue;
+    const double x[3] = {(double)RES.summary.robot_sigma_px, (double)RES.summary.robot_sigma_mm, (double)RES.summary.robot_sigma_deg};
+    for (int k = 0; k < 3; k++) { sum[k] += x[k]; sum2[k] += x[k] * x[k]; }
+    n++;
+  }
+  CHECK(n == RUNS, "%d of %d calibrated", n, RUNS);
+  const double truth[3] = {c.noise_px, c.robot_t_mm, c.robot_r_deg}, tol[3] = {0.1, 0.25, 0.25};
+  static const char *what[3] = {"image px", "flange mm", "flange deg"};
+  for (int k = 0; k < 3; k++) {
+    double mean = sum[k] / n, sd = sqrt(fmax(0, sum2[k] / n - mean * mean));
+    printf("    robot noise on every axis, %d runs: %-10s estimated %.4f (run-to-run sd %.4f), simulated %.4f\n", n, what[k], mean,
+           sd, truth[k]);
+    CHECK(fabs(mean / truth[k] - 1) <= tol[k], "%s: estimated %.4f, simulated %.4f", what[k], mean, truth[k]);
+  }
+}
+
 /* A point seen at only two stations is determined by either of them alone:
  * leaving one out makes its block singular, so those two stations keep their
  * plain residuals (counted), and every sigma stays finite and positive. */
@@ -614,6 +689,8 @@ int main(int argc, char **argv) {
     {"covariance_station_robust_order", test_covariance_station_robust_order},
     {"covariance_station_robust_few_stations", test_covariance_station_robust_few_stations},
     {"covariance_station_robust_point_at_two_stations", test_covariance_station_robust_point_at_two_stations},
+    {"covariance_robot_noise_z_scores", test_covariance_robot_noise_z_scores},
+    {"covariance_robot_noise_recovers", test_covariance_robot_noise_recovers},
     {"cross_covariance", test_cross_covariance},
     {"residual_bias", test_residual_bias},
     {"real_kuka", test_real_kuka},

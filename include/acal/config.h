@@ -85,6 +85,18 @@ typedef double acal_real;
 #error "ACAL_PLAN_INFO must be 0 or 1"
 #endif
 
+/* The covariance with the robot's pose noise modelled
+ * (acal_covariance_robot_noise, lib/covariance.c): 1 builds it, 0 leaves its
+ * code out (2.6 KiB of flash at -Os; the station-clustered covariance stays).
+ * Not part of ACAL_ABI either; a call into a library built without it returns
+ * ACAL_ERR_NOT_BUILT. */
+#ifndef ACAL_ROBOT_NOISE
+#define ACAL_ROBOT_NOISE 1
+#endif
+#if ACAL_ROBOT_NOISE != 0 && ACAL_ROBOT_NOISE != 1
+#error "ACAL_ROBOT_NOISE must be 0 or 1"
+#endif
+
 /* Candidate stations the information planner (acal_plan_information) may
  * choose from: one bit each in acal_info_work. */
 #ifndef ACAL_MAX_CANDIDATES

@@ -25,8 +25,10 @@ for cfg in m4f-float-Os m4f-float-O2 m7-double-Os m7-double-O2 m4f-float-Os-clos
   case $cfg in m4f*) arch=$M4F;; *) arch=$M7;; esac
   # -closed: the firmware that runs the active procedure, which makes its own
   # pure translations and so is built without the start from rotated stations
+  # (and without the planner of the next-best station and the robot-noise
+  # covariance: it plans by the grid and reports station-clustered sigmas)
   lim=$LIMITS
-  case $cfg in *-closed) lim="$LIMITS -DACAL_ROTATED_START=0 -DACAL_PLAN_INFO=0"; opt=-Os;; *) opt=-${cfg##*-};; esac
+  case $cfg in *-closed) lim="$LIMITS -DACAL_ROTATED_START=0 -DACAL_PLAN_INFO=0 -DACAL_ROBOT_NOISE=0"; opt=-Os;; *) opt=-${cfg##*-};; esac
   d=$out/$cfg
   rm -rf "$d"; mkdir -p "$d"
   for f in lib/*.c; do

@@ -87,7 +87,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   o.loss = (acal_loss)(byte() % 3);
   unsigned flags = byte();
   o.reject_outliers = flags & 1;
-  o.station_robust_sigma = (flags >> 1) & 1;
+  o.station_robust_sigma = (flags >> 1) & 1 ? 1 + ((flags >> 3) & 1) : 0; /* clustered or robot-noise sigmas */
   point_major = (flags >> 2) & 1;
   o.max_iterations = 20;
   if (mode & 1) from_bytes(); else copy_from_base();
