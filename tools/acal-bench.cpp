@@ -44,7 +44,8 @@ static const char *usage =
     "and with analytic derivatives (and DENSE_NORMAL_CHOLESKY at N = 2), dense Eigen\n"
     "LM, all with the paper's compensated residual; activecal with the measured-pixel\n"
     "residual (its default) beside them, its time as a ratio; (3) Ceres' own time\n"
-    "shares; (4) checks of Jacobians and final costs.\n"
+    "shares; (4) checks of Jacobians and final costs; (5) the covariances at the\n"
+    "optimum: Gauss-Markov, station-clustered, robot noise, as ratios.\n"
     "Every timing repeats for at least S seconds (default 0.3) and gives the fastest\n"
     "run (CPU time).\n"
     "  --json FILE     write all figures as a JSON list (solver, N, M,\n"
@@ -426,7 +427,7 @@ int main(int argc, char **argv) {
   std::printf("(1) one iteration\n%5s %4s %7s %11s %11s %11s %11s %9s\n", "N", "M", "obs", "accum [ms]", "reduce [ms]",
               "iter/N [us]", "dense [ms]", "dense/red");
   struct Case { int N, M; acal_result start; };
-  std::vector<std::string> table2, times, checks, speed;
+  std::vector<std::string> table2, times, checks, speed, covs;
   bool failed = false;
   for (int N : Ns) {
     if (N < 1 || N > ACAL_MAX_POINTS) { std::fprintf(stderr, "acal-bench: N=%d beyond ACAL_MAX_POINTS\n", N); return 2; }
@@ -492,6 +493,18 @@ int main(int argc, char **argv) {
     size_t first = rows.size();
     const double ac_cost = RES.summary.final_cost;  // RES is reused below
     add("activecal-double", t_ac, RES.summary.iterations, ac_cost);
+    {  // (5) the covariances at the optimum RES, each repeated on the same normal equations
+      double t_gm = fastest(none, [&] { acal_covariance(&P, &WS, &RES); }, min_s / 3, 3);
+      double t_cl = fastest(none, [&] { acal_covariance_station_robust(&P, &WS, &RES); }, min_s / 3, 3);
+      double t_rn = fastest(none, [&] { acal_covariance_robot_noise(&P, &WS, &RES); }, min_s / 3, 3);
+      rows.push_back({"covariance-gauss-markov-double", N, M, t_gm, 0, ac_cost});
+      rows.push_back({"covariance-station-clustered-double", N, M, t_cl, 0, ac_cost});
+      rows.push_back({"covariance-robot-noise-double", N, M, t_rn, 0, ac_cost});
+      std::snprintf(line, sizeof line, "%5d %4d %7d %12.4f %12.4f %12.4f %9.2f %9.2f", N, M, (int)P.num_obs, t_gm * 1e3, t_cl * 1e3,
+                    t_rn * 1e3, t_cl / t_gm, t_rn / t_cl);
+      covs.push_back(line);
+      acal_covariance(&P, &WS, &RES);  // RES as refined, with its Gauss-Markov covariance
+    }
     std::vector<unsigned char> hp(P.num_stations);
     std::vector<double> Rt(12 * P.num_stations), uv(2 * P.num_obs);
     std::vector<int> os(P.num_obs), op(P.num_obs);
@@ -588,6 +601,10 @@ int main(int argc, char **argv) {
   std::printf("\n(4) checks: analytic Jacobians (max |analytic - autodiff| over every entry, relative to the\n"
               "largest entry of its row) and the final costs (sigma^2 = activecal's cost / (n - m))\n");
   for (auto &l : checks) std::printf("%s\n", l.c_str());
+  std::printf("\n(5) covariances at the optimum (activecal double): Gauss-Markov (GM), station-clustered\n"
+              "with the leverage correction (CL) and with the robot's pose noise modelled (RN), their ratios\n");
+  std::printf("%5s %4s %7s %12s %12s %12s %9s %9s\n", "N", "M", "obs", "GM [ms]", "CL [ms]", "RN [ms]", "CL/GM", "RN/CL");
+  for (auto &l : covs) std::printf("%s\n", l.c_str());
   if (json) {
     FILE *f = std::fopen(json, "w");
     if (!f) { std::perror(json); return 2; }
