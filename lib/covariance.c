@@ -537,13 +537,13 @@ static acal_status robot_station(const acal_problem *p, acal_workspace *ws, acal
  * linear in them: the Frobenius products of I and g_k g_k^T (g_k column k
  * of G_s) with each other and with sym(r* r^T) are n_s, |g_k|^2, (g_k^T
  * g_l)^2, r*^T r, (g_k^T r*)(g_k^T r).  Non-negative least squares by
- * trying the supports (s_px always in). */
+ * trying the supports (s_px always in; s_px >= 0 always fits, r^T r* >= 0). */
 acal_status acal_covariance_robot_noise(const acal_problem *p, acal_workspace *ws, acal_result *res) {
   if (!ACAL_ROBOT_NOISE) return ACAL_ERR_NOT_BUILT;
   if (!p || !ws || !res || !res->has_covariance) return ACAL_ERR_ARGUMENT;
   const int m = ws->m, N = p->num_points;
   if (order_by_station(p, ws) < 2) return ACAL_ERR_NO_REDUNDANCY;
-  acal_real M[ROBOT_NC * ROBOT_NC] = {0}, v[ROBOT_NC] = {0}, sums[2] = {0, 0}, x[ROBOT_NC] = {0}, best = 0;
+  acal_real M[ROBOT_NC * ROBOT_NC] = {0}, v[ROBOT_NC] = {0}, sums[2] = {0, 0}, x[ROBOT_NC] = {0}, best = R_HUGE;
   acal_station_frame f;
   int last = -1;
   ws->num_uncorrected = 0;
@@ -575,13 +575,12 @@ acal_status acal_covariance_robot_noise(const acal_problem *p, acal_workspace *w
       for (int d = 0; d < n; d++) A[a * n + d] = M[id[a] * ROBOT_NC + id[d]];
     }
     if (acal_spd_solve(n, A, b, y)) continue;
-    for (int a = 0; a < n; a++) { ok &= y[a] >= 0 && (a || y[a] > 0); cost -= v[id[a]] * y[a]; }
-    if (!ok || (x[0] > 0 && cost >= best)) continue;
+    for (int a = 0; a < n; a++) { ok &= y[a] >= 0; cost -= v[id[a]] * y[a]; }
+    if (!ok || cost >= best) continue;
     best = cost;
     for (int a = 0; a < ROBOT_NC; a++) x[a] = 0;
     for (int a = 0; a < n; a++) x[id[a]] = y[a];
   }
-  if (!(x[0] > 0)) return ACAL_ERR_NO_REDUNDANCY;
   acal_real c[6], *C0 = res->cov_global;
   for (int k = 0; k < 6; k++) c[k] = x[ROBOT_GROUP[k + 1]];
   for (int a = 0; a < m * m; a++) C0[a] = x[0] * ws->D[a]; /* s_px N^-1 */

@@ -72,7 +72,8 @@ static const char *usage =
   "  --robot-sigma        sigmas with the robot's pose noise modelled\n"
   "                       (acal_covariance_robot_noise, RN), and the mean robot\n"
   "                       noise estimated; with --start a third column\n"
-  "The z-score rms (z rms) is the rms over runs of error / that run's sigma.\n"
+  "The z-score rms (z rms) is the rms over runs of error / that run's sigma;\n"
+  "sd/sg the sigma's own spread over the runs relative to its mean.\n"
   TOOL_RESIDUAL_HELP
   "  -h, --help           this text\n"
   "Exit status: 0 done (failed runs are counted and reported), 2 bad arguments.\n";
@@ -138,7 +139,7 @@ int main(int argc, char **argv) {
     else if (!strcmp(a, "--alpha")) { NEED(); alpha = tool_arg_double(prog, a, v); }
     else { fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a); return 2; }
   }
-  double s1[NP] = {0}, s2[NP] = {0}, sg[NP] = {0}, z2[NP] = {0}, rn[3] = {0};
+  double s1[NP] = {0}, s2[NP] = {0}, sg[NP] = {0}, sg2[NP] = {0}, z2[NP] = {0}, rn[3] = {0};
   double rot2 = 0, rotmax = 0, tr2 = 0, trmax = 0, it_sum = 0;
   long ok = 0, failed = 0, it_max = 0;
   uint64_t seed0 = c.seed;
@@ -423,7 +424,7 @@ int main(int argc, char **argv) {
       e[k] = ((double)acal_param_value(&res, k) - (double)acal_param_value(&truth, k)) * acal_params[k].scale;
       g[k] = acal_param_sigma(&res, k) * acal_params[k].scale;
     }
-    for (int k = 0; k < NP; k++) { s1[k] += e[k]; s2[k] += e[k] * e[k]; sg[k] += g[k]; z2[k] += g[k] > 0 ? e[k] * e[k] / (g[k] * g[k]) : 0; }
+    for (int k = 0; k < NP; k++) { s1[k] += e[k]; s2[k] += e[k] * e[k]; sg[k] += g[k]; sg2[k] += g[k] * g[k]; z2[k] += g[k] > 0 ? e[k] * e[k] / (g[k] * g[k]) : 0; }
     rn[0] += res.summary.robot_sigma_px; rn[1] += res.summary.robot_sigma_mm; rn[2] += res.summary.robot_sigma_deg;
     acal_real D[9];
     acal_mat3_tmul(truth.R_cg, res.R_cg, D);
@@ -458,13 +459,13 @@ int main(int argc, char **argv) {
   snprintf(h2, sizeof h2, "%s/MC", kind);
   if (cl == ACAL_SIGMA_ROBOT_NOISE)
     printf("robot noise estimated (mean): image %.4f px, flange %.4f mm, %.4f deg per axis\n", rn[0] / ok, rn[1] / ok, rn[2] / ok);
-  printf("%-6s %12s %12s %12s %12s %7s %6s  %s\n", "param", "mean err", "rms err", "MC sigma", h1, h2, "z rms", "unit");
+  printf("%-6s %12s %12s %12s %12s %7s %6s %6s  %s\n", "param", "mean err", "rms err", "MC sigma", h1, h2, "z rms", "sd/sg", "unit");
   uint32_t mask = acal_model_mask(o.model);
   for (int k = 0; k < NP; k++) {
     if (!(mask & (1u << k))) continue;
     double mean = s1[k] / ok, rms = sqrt(s2[k] / ok), mc = sqrt(fmax(0, s2[k] / ok - mean * mean)), gm = sg[k] / ok;
-    printf("%-6s %12.4g %12.4g %12.4g %12.4g %7.2f %6.2f  %s\n", acal_params[k].symbol, mean, rms, mc, gm, mc > 0 ? gm / mc : 0,
-           sqrt(z2[k] / ok), acal_params[k].unit);
+    printf("%-6s %12.4g %12.4g %12.4g %12.4g %7.2f %6.2f %6.2f  %s\n", acal_params[k].symbol, mean, rms, mc, gm, mc > 0 ? gm / mc : 0,
+           sqrt(z2[k] / ok), gm > 0 ? sqrt(fmax(0, sg2[k] / ok - gm * gm)) / gm : 0, acal_params[k].unit);
   }
   printf("hand-eye rotation error: rms %.4f deg, max %.4f deg\n", sqrt(rot2 / ok), rotmax);
   printf("hand-eye translation error |dt|: rms %.4f mm, max %.4f mm\n", sqrt(tr2 / ok), trmax);

@@ -329,7 +329,9 @@ acal_status acal_covariance_station_robust(const acal_problem *p, acal_workspace
  * sigmas vary less from data set to data set than the station-clustered
  * ones.  IRLS-weighted under a robust loss as acal_covariance_station_robust();
  * sets ws->num_clusters and ws->num_uncorrected; overwrites ws->B0.  The
- * cross-covariances (27)-(28) stay Gauss-Markov. */
+ * cross-covariances (27)-(28) stay Gauss-Markov.  ACAL_ERR_NO_REDUNDANCY
+ * with fewer than 2 stations; ACAL_ERR_NOT_BUILT if built with
+ * ACAL_ROBOT_NOISE=0. */
 acal_status acal_covariance_robot_noise(const acal_problem *p, acal_workspace *ws, acal_result *res);
 
 /* Cross-covariances on request, valid after acal_covariance() with the same ws:
