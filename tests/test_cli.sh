@@ -31,6 +31,12 @@ done
 t calibrate-json 0 "$bin/acal-calibrate" "$tmp/s.acal" --json
 has calibrate-json-stdout "$tmp/out" '"points"'
 t truth-roundtrip 0 "$bin/acal-calibrate" "$tmp/s.acal" --truth "$tmp/r.json"
+# the robot-noise sigmas: their estimates printed and in the JSON, only with the flag
+t calibrate-robot-sigma 0 "$bin/acal-calibrate" "$tmp/s.acal" --model none --robot-sigma -o "$tmp/rn.json"
+has calibrate-robot-sigma-prints "$tmp/out" "robot noise estimated"
+has calibrate-robot-sigma-json "$tmp/rn.json" '"robot_noise": {"sigma_px"'
+if grep -q '"robot_noise"' "$tmp/r.json"; then echo "FAIL cli/gm-no-robot-noise: robot_noise in a Gauss-Markov result"; else echo "PASS cli/gm-no-robot-noise"; fi
+t sim-bad-robot-axes 2 "$bin/acal-sim" --robot-noise-axes z
 # acal-compare: values, points (in their sigmas) and the sigmas themselves
 t compare-help 0 "$bin/acal-compare" --help
 t compare-self 0 "$bin/acal-compare" "$tmp/r.json" "$tmp/r.json"
