@@ -568,7 +568,7 @@ acal_status acal_covariance_robot_noise(const acal_problem *p, acal_workspace *w
   }
   for (int mask = 1; mask < 1 << ROBOT_NC; mask += 2) { /* the support with the least cost -v^T x */
     acal_real A[ROBOT_NC * ROBOT_NC], b[ROBOT_NC], y[ROBOT_NC], cost = 0;
-    int n = 0, id[ROBOT_NC], ok = 1;
+    int n = 0, id[ROBOT_NC] = {0}, ok = 1;
     for (int a = 0; a < ROBOT_NC; a++) if (mask >> a & 1) id[n++] = a;
     for (int a = 0; a < n; a++) {
       b[a] = v[id[a]];
