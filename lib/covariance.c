@@ -491,8 +491,8 @@ static const unsigned char ROBOT_GROUP[7] = {0, 1, 1, 1, 2, 2, 2};
 static acal_status robot_station(const acal_problem *p, acal_workspace *ws, acal_result *res, int lo, int hi,
                                  const acal_real c[6], acal_station_frame *f, int *last) {
   const int m = ws->m, m1 = m + 1, s = p->obs[ws->obs_order[lo]].station;
-  acal_real q[6 * ACAL_NUM_GLOBAL], h[6 * ACAL_NUM_GLOBAL];
-  memset(q, 0, sizeof q);
+  acal_real *q = ws->B0, h[ACAL_NUM_GLOBAL]; /* q: E^T g_k, then h_k in place (6 x m, in B0: less stack) */
+  memset(q, 0, 6 * (size_t)m * sizeof *q);
   for (int pass = 0; pass < 2; pass++) {
     for (int q0 = lo, q1; q0 < hi; q0 = q1) {
       const int i = p->obs[ws->obs_order[q0]].point;
@@ -509,17 +509,18 @@ static acal_status robot_station(const acal_problem *p, acal_workspace *ws, acal
         acal_mat3_vec(ws->pt[i].Ainv, U + 3 * k, a);
         for (int r = 0; r < 3; r++) {
           b[r] = 0;
-          for (int d = 0; d < m; d++) b[r] += T[r * m + d] * h[k * m + d];
+          for (int d = 0; d < m; d++) b[r] += T[r * m + d] * q[k * m + d];
         }
         sym_add(res->cov_X[i], 3, a, a, c[k]);
         sym_add(res->cov_X[i], 3, a, b, -2 * c[k]);
       }
     }
     if (pass) break;
-    memset(h, 0, sizeof h);
     for (int k = 0; k < 6; k++) {
-      acc_tn(h + k * m, 1, m, 1, m, ws->D, m, q + k * m, 1, 1);
-      sym_add(res->cov_global, m, h + k * m, h + k * m, c[k]);
+      memset(h, 0, sizeof h);
+      acc_tn(h, 1, m, 1, m, ws->D, m, q + k * m, 1, 1);
+      memcpy(q + k * m, h, (size_t)m * sizeof *h);
+      sym_add(res->cov_global, m, h, h, c[k]);
     }
   }
   return ACAL_OK;

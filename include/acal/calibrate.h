@@ -223,7 +223,7 @@ typedef struct acal_start_work {
 
 typedef struct acal_workspace {
   acal_point_block pt[ACAL_MAX_POINTS];
-  acal_real B0[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL], e0[ACAL_NUM_GLOBAL]; /* B0: acal_covariance_station_robust()'s scratch afterwards */
+  acal_real B0[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL], e0[ACAL_NUM_GLOBAL]; /* B0: the station-clustered and robot-noise covariances' scratch afterwards */
   acal_real S[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL];   /* reduced matrix of (23) */
   acal_real D[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL];   /* eq. (24) */
   acal_real dx0[ACAL_NUM_GLOBAL];                   /* step of the globals, ACAL_P_* order */

@@ -87,7 +87,7 @@ typedef double acal_real;
 
 /* The covariance with the robot's pose noise modelled
  * (acal_covariance_robot_noise, lib/covariance.c): 1 builds it, 0 leaves its
- * code out (2.6 KiB of flash at -Os; the station-clustered covariance stays).
+ * code out (2.4 KiB of flash at -Os; the station-clustered covariance stays).
  * Not part of ACAL_ABI either; a call into a library built without it returns
  * ACAL_ERR_NOT_BUILT. */
 #ifndef ACAL_ROBOT_NOISE
