@@ -536,7 +536,7 @@ static acal_status robot_station(const acal_problem *p, acal_workspace *ws, acal
  * station-clustered covariance (exactly under independent noise), so the
  * fit min sum_s ||sym(r*_s r_s^T) - V_s||_F^2 over (s_px, s_t, s_r) >= 0 is
  * linear in them: the Frobenius products of I and g_k g_k^T (g_k column k
- * of G_s) with each other and with sym(r* r^T) are n_s, |g_k|^2, (g_k^T
+ * of G_s) with each other and with sym(r* r^T) are 2 n_s (the residuals), |g_k|^2, (g_k^T
  * g_l)^2, r*^T r, (g_k^T r*)(g_k^T r).  Non-negative least squares by
  * trying the supports (s_px always in; s_px >= 0 always fits, r^T r* >= 0). */
 acal_status acal_covariance_robot_noise(const acal_problem *p, acal_workspace *ws, acal_result *res) {
