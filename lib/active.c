@@ -20,6 +20,7 @@ void acal_active_config_default(acal_active_config *c) {
   c->steps = 0;
   c->planner = ACAL_PLAN_INFO ? ACAL_PLANNER_OPTIMAL : ACAL_PLANNER_GRID;
   acal_info_options_default(&c->info);
+  c->replan_after = 20;
   acal_robot_time_default(&c->robot);
   c->mount = ACAL_MOUNT_EYE_IN_HAND;
   c->pivot_mm = 110;
@@ -106,7 +107,7 @@ acal_status acal_active_start(acal_active *a, const acal_active_config *c, const
   if (abi != ACAL_ABI) return ACAL_ERR_ABI_MISMATCH;
   if (c->steps < 0 || (c->planner != ACAL_PLANNER_OPTIMAL && c->planner != ACAL_PLANNER_GRID) ||
       !(c->robot.speed_mm_s > 0) || !(c->robot.speed_deg_s > 0) || !(c->robot.settle_s >= 0) || !(c->robot.capture_s >= 0) ||
-      !acal_isfinite(c->robot.speed_mm_s + c->robot.speed_deg_s + c->robot.settle_s + c->robot.capture_s) || c->depth_levels < 0 || c->depth_levels > 5 || !(c->step_mm >= 0) || !(c->step_deg >= 0) || !(c->alpha > 0) || !(c->alpha < 1)) return ACAL_ERR_ARGUMENT;
+      !acal_isfinite(c->robot.speed_mm_s + c->robot.speed_deg_s + c->robot.settle_s + c->robot.capture_s) || c->depth_levels < 0 || c->depth_levels > 5 || !(c->step_mm >= 0) || !(c->step_deg >= 0) || !(c->alpha > 0) || !(c->alpha < 1) || c->replan_after < 0) return ACAL_ERR_ARGUMENT;
   if ((c->mount != ACAL_MOUNT_EYE_IN_HAND && c->mount != ACAL_MOUNT_EYE_TO_HAND) || !acal_isfinite(c->pivot_mm)) return ACAL_ERR_ARGUMENT;
   a->cfg = *c;
   /* the optimal planner keeps the initial stations, so it needs only a start (docs/planning.md) */
@@ -120,6 +121,7 @@ acal_status acal_active_start(acal_active *a, const acal_active_config *c, const
   a->status = ACAL_OK;
   a->robot_seconds = 0;
   a->initial_stations = a->planned_stations = 0;
+  a->replanned = 0;
   a->station_offset = 0;
   memcpy(a->R_bg0, R_bg, sizeof a->R_bg0);
   memcpy(a->t_bg0, t_bg, sizeof a->t_bg0);
@@ -168,33 +170,34 @@ acal_status acal_active_skip(acal_active *a, int32_t station) {
   return ACAL_OK;
 }
 
-/* The optimal planner: choose the stations from the initial data and
- * calibration, and go on adding them to the same problem (the final
- * calibration uses both sequences; plan station 0, the reference, is not
- * revisited). */
+/* The optimal planner: choose `budget` stations from the data so far and
+ * their calibration cur, and go on adding them to the same problem (the
+ * final calibration uses every sequence; plan station 0, the reference, is
+ * not revisited). */
 #if ACAL_PLAN_INFO
-static acal_status plan_information(acal_active *a, const acal_plan_limits *lim) {
+static acal_status plan_information(acal_active *a, const acal_plan_limits *lim, const acal_result *cur, int32_t budget) {
   acal_info_options o = a->cfg.info;
+  o.max_stations = budget;
   int32_t room = ACAL_MAX_STATIONS - a->problem.num_stations;
   int32_t n = a->initial.num_points > 0 ? a->initial.num_points : 1, room_obs = (ACAL_MAX_OBS - a->problem.num_obs) / n;
   if (o.max_stations > room) o.max_stations = room;
   if (o.max_stations > room_obs) o.max_stations = room_obs;
-  acal_status st = acal_plan_information(&a->problem, &a->initial, lim, &o, &a->ws, &a->info, &a->plan);
+  acal_status st = acal_plan_information(&a->problem, cur, lim, &o, &a->ws, &a->info, &a->plan);
   if (st) return fail(a, st);
   if (acal_plan_order(&a->plan, &a->cfg.robot, a->target_R, a->target_t) < 0) return fail(a, ACAL_ERR_ARGUMENT);
   a->phase = ACAL_PHASE_PLANNED;
   a->station_offset = a->problem.num_stations - 1;
   a->station = 1;
   a->num_stations = a->plan.num_stations;
-  a->skipped = 0;
+  if (!a->replanned) a->skipped = 0; /* the phase's: both plans' */
   if (a->station >= a->num_stations) { a->state = ACAL_ACTIVE_COMPUTE; return ACAL_OK; }
   a->state = ACAL_ACTIVE_MOVE;
   set_target(a);
   return ACAL_OK;
 }
 #else
-static acal_status plan_information(acal_active *a, const acal_plan_limits *lim) {
-  (void)lim;
+static acal_status plan_information(acal_active *a, const acal_plan_limits *lim, const acal_result *cur, int32_t budget) {
+  (void)lim; (void)cur; (void)budget;
   return fail(a, ACAL_ERR_NOT_BUILT);
 }
 #endif
@@ -205,22 +208,35 @@ acal_status acal_active_compute(acal_active *a) {
   acal_status st = acal_problem_finish(&a->problem);
   if (st) return fail(a, st);
   acal_options o = a->cfg.options;
-  if (a->phase == ACAL_PHASE_INITIAL) {
-    st = a->cfg.identify ? acal_identify(&a->problem, &o, a->cfg.alpha, &a->ws, &a->initial, &a->id)
-                         : acal_calibrate(&a->problem, &o, &a->ws, &a->initial);
+  /* the second plan (cfg.replan_after): after the first plan's stations,
+   * from a calibration on every station so far */
+  const int32_t budget = a->cfg.info.max_stations, first = a->cfg.replan_after;
+  int32_t left = 0;
+  if (a->phase == ACAL_PHASE_PLANNED && a->cfg.planner == ACAL_PLANNER_OPTIMAL && first > 0 && first < budget &&
+      !a->replanned && a->plan.num_stations > 1)
+    left = budget - (a->plan.num_stations - 1);
+  const int replan = left > 0;
+  if (a->phase == ACAL_PHASE_INITIAL || replan) {
+    acal_result *cur = replan ? &a->result : &a->initial;
+    st = a->cfg.identify ? acal_identify(&a->problem, &o, a->cfg.alpha, &a->ws, cur, &a->id)
+                         : acal_calibrate(&a->problem, &o, &a->ws, cur);
     if (st) return fail(a, st);
-    if (!a->cfg.plan) {
+    if (!replan && !a->cfg.plan) {
       a->result = a->initial;
       a->state = ACAL_ACTIVE_DONE;
       return ACAL_OK;
     }
     acal_plan_limits lim = a->cfg.limits;
     if (a->cfg.default_limits) {
-      if (a->cfg.planner == ACAL_PLANNER_OPTIMAL) acal_plan_limits_info_default(&lim, &a->problem, &a->initial);
+      if (a->cfg.planner == ACAL_PLANNER_OPTIMAL) acal_plan_limits_info_default(&lim, &a->problem, cur);
       else acal_plan_limits_default(&lim, &a->problem, &a->initial);
       if (a->cfg.depth_levels) lim.depth_levels = a->cfg.depth_levels;
     }
-    if (a->cfg.planner == ACAL_PLANNER_OPTIMAL) return plan_information(a, &lim);
+    if (replan) {
+      a->replanned = 1;
+      return plan_information(a, &lim, cur, left);
+    }
+    if (a->cfg.planner == ACAL_PLANNER_OPTIMAL) return plan_information(a, &lim, cur, first > 0 && first < budget ? first : budget);
     st = acal_plan_motions(&a->problem, &a->initial, &lim, &a->plan);
     if (st) return fail(a, st);
     st = begin_phase(a, ACAL_PHASE_PLANNED, a->plan.num_stations, a->problem.width, a->problem.height);
@@ -258,15 +274,16 @@ acal_status acal_active_predict(const acal_active *a, int32_t point, acal_real *
   if (a->state != ACAL_ACTIVE_MOVE) return ACAL_ERR_STATE;
   acal_real pu, pv;
   if (a->phase == ACAL_PHASE_PLANNED) {
-    if (point >= a->initial.num_points) return ACAL_ERR_EMPTY;
-    const acal_camera *c = &a->initial.camera;
+    const acal_result *r = a->replanned ? &a->result : &a->initial; /* the plan's calibration */
+    if (point >= r->num_points) return ACAL_ERR_EMPTY;
+    const acal_camera *c = &r->camera;
     acal_real ub, vb;
     acal_station_frame f;
-    acal_station_frame_mount(a->cfg.mount, a->initial.R_cg, a->initial.t_cg, a->R_bg0, a->t_bg0, a->target_R,
+    acal_station_frame_mount(a->cfg.mount, r->R_cg, r->t_cg, a->R_bg0, a->t_bg0, a->target_R,
                              a->target_t, &f);
-    if (acal_project(c, &f, a->initial.X[point], &ub, &vb)) return ACAL_ERR_POINT_BEHIND;
+    if (acal_project(c, &f, r->X[point], &ub, &vb)) return ACAL_ERR_POINT_BEHIND;
     if (!near_image(&a->problem, c->u0 + ub, c->v0 + vb)) return ACAL_ERR_OUT_OF_VIEW;
-    if (acal_project_pixel(c, &f, a->initial.X[point], &pu, &pv)) return ACAL_ERR_POINT_BEHIND; /* with its lens */
+    if (acal_project_pixel(c, &f, r->X[point], &pu, &pv)) return ACAL_ERR_POINT_BEHIND; /* with its lens */
   } else {
     /* initial phase: the two previous steps of this station's axis motion */
     int32_t j = a->station;

@@ -57,7 +57,7 @@ static void test_full_procedure(void) {
   CHECK(A.result.model == A.id.chosen, "final model");
   printf("    initial: %d stations, sigma fx %.3f u0 %.3f; planned: %d stations, sigma fx %.3f u0 %.3f; fx error %.3f px\n",
          1 + 12 * A.cfg.steps, (double)A.initial.sigma_camera[ACAL_P_FX], (double)A.initial.sigma_camera[ACAL_P_U0],
-         (int)A.plan.num_stations, (double)A.result.sigma_camera[ACAL_P_FX], (double)A.result.sigma_camera[ACAL_P_U0],
+         (int)A.planned_stations, (double)A.result.sigma_camera[ACAL_P_FX], (double)A.result.sigma_camera[ACAL_P_U0],
          (double)(A.result.camera.fx - TRUTH.camera.fx));
   CHECK(A.result.sigma_camera[ACAL_P_FX] * 2 < A.initial.sigma_camera[ACAL_P_FX], "planning improved fx");
   CHECK(fabs((double)(A.result.camera.fx - TRUTH.camera.fx)) < 5 * A.result.sigma_camera[ACAL_P_FX] + 0.5, "fx near the truth");
@@ -158,8 +158,8 @@ static void test_eye_to_hand(void) {
   CHECK(A.state == ACAL_ACTIVE_DONE, "state %s: %s", acal_active_state_name(A.state), acal_strerror(A.status));
   CHECK(A.problem.mount == ACAL_MOUNT_EYE_TO_HAND, "the planned data are eye-to-hand");
   int seen = 0;
-  for (int k = 0; k < A.problem.num_obs; k++) seen += A.problem.obs[k].station > 0;
-  CHECK(seen >= 12 * (A.plan.num_stations - 1) * 9 / 10, "%d of %d planned observations in view", seen, 12 * (A.plan.num_stations - 1));
+  for (int k = 0; k < A.problem.num_obs; k++) seen += A.problem.obs[k].station >= 1 + 12 * A.cfg.steps; /* the planned ones */
+  CHECK(seen >= 12 * A.planned_stations * 9 / 10, "%d of %d planned observations in view", seen, 12 * (int)A.planned_stations);
   acal_plan_limits lim;
   acal_plan_limits_default(&lim, &A.problem, &A.initial);
   for (int j = 0; j < A.plan.num_stations; j++)
@@ -174,7 +174,7 @@ static void test_eye_to_hand(void) {
     if (A.result.sigma_rpy[k] * 57.29578 > rmax) rmax = (double)A.result.sigma_rpy[k] * 57.29578;
   }
   printf("    eye-to-hand: %d + %d stations; camera -> base error %.3f deg %.3f mm, largest sigma %.3f mm %.4f deg\n",
-         1 + 12 * A.cfg.steps, (int)A.plan.num_stations, acal_rot_angle(D) * 57.29578, sqrt((double)dt), smax, rmax);
+         1 + 12 * A.cfg.steps, (int)A.planned_stations, acal_rot_angle(D) * 57.29578, sqrt((double)dt), smax, rmax);
   CHECK(smax <= 0.3 && rmax <= 0.05, "final sigmas %.3f mm %.4f deg above 0.3 mm 0.05 deg", smax, rmax);
   CHECK(acal_rot_angle(D) * 57.29578 < 4 * rmax && sqrt((double)dt) < 4 * 1.8 * smax, "camera -> base far from the truth");
 }
@@ -209,13 +209,25 @@ static void test_optimal_procedure(void) {
   printf("    optimal: %d initial + %d planned stations, final calibration on %d, robot %.1f s; sigma fx %.3f u0 %.3f\n",
          (int)A.initial_stations, (int)A.planned_stations, used, (double)A.robot_seconds,
          (double)A.result.sigma_camera[ACAL_P_FX], (double)A.result.sigma_camera[ACAL_P_U0]);
-  CHECK(A.initial_stations == 1 + 12 * A.cfg.steps && A.planned_stations == 30 && A.plan.num_stations == 31,
-        "%d initial, %d planned", (int)A.initial_stations, (int)A.planned_stations);
+  /* two plans (cfg.replan_after 20): the second plan holds the rest of the budget */
+  CHECK(A.initial_stations == 1 + 12 * A.cfg.steps && A.planned_stations == 30 && A.replanned &&
+        A.plan.num_stations == 1 + 30 - cfg.replan_after,
+        "%d initial, %d planned, the last plan %d", (int)A.initial_stations, (int)A.planned_stations, (int)A.plan.num_stations);
   CHECK(used == A.initial_stations + A.planned_stations, "the final calibration uses both sequences: %d stations", used);
   CHECK(A.robot_seconds >= (A.initial_stations + A.planned_stations) * (cfg.robot.settle_s + cfg.robot.capture_s),
         "robot time %.1f s", (double)A.robot_seconds);
   CHECK(A.result.sigma_camera[ACAL_P_FX] * 5 < A.initial.sigma_camera[ACAL_P_FX], "planning improved fx");
+  acal_active_config one = cfg; /* one plan */
+  one.replan_after = 0;
+  sim_rng_seed(&rng, 9);
+  CHECK(acal_active_start(&A, &one, R0, t0, c.width, c.height, ACAL_ABI) == ACAL_OK, "start one plan");
+  CHECK(drive(&A, &c, &rng, 0) == 0 && A.state == ACAL_ACTIVE_DONE, "one plan: %s", acal_strerror(A.status));
+  CHECK(A.planned_stations == 30 && !A.replanned && A.plan.num_stations == 31, "one plan: %d planned, plan %d",
+        (int)A.planned_stations, (int)A.plan.num_stations);
   acal_active_config bad = cfg;
+  bad.replan_after = -1;
+  CHECK(acal_active_start(&A, &bad, R0, t0, c.width, c.height, ACAL_ABI) == ACAL_ERR_ARGUMENT, "replan_after -1 refused");
+  bad = cfg;
   bad.planner = 2;
   CHECK(acal_active_start(&A, &bad, R0, t0, c.width, c.height, ACAL_ABI) == ACAL_ERR_ARGUMENT, "planner 2 refused");
   bad = cfg;
@@ -226,6 +238,39 @@ static void test_optimal_procedure(void) {
   CHECK(acal_active_start(&A, &cfg, R0, t0, c.width, c.height, ACAL_ABI) == ACAL_OK, "start grid");
   CHECK(drive(&A, &c, &rng, 0) == 0 && A.state == ACAL_ACTIVE_DONE, "grid: %s", acal_strerror(A.status));
   CHECK(A.initial_stations == 49 && A.planned_stations == 221, "grid: %d + %d stations", (int)A.initial_stations, (int)A.planned_stations);
+}
+
+/* M1 (6.6 px radial) at 1.3 px, the noise 20% of the distortion, and seeds
+ * where the 13 initial stations' test calls the lens distorted, with a k1
+ * ten times the truth: a plan from that calibration puts the points outside
+ * the image at a third to half of its stations, and k1 was then not told
+ * from the noise (identified "none").  The second plan comes from a
+ * calibration on 33 stations: its stations see their points, and the lens
+ * is identified (docs/planning.md). */
+static void test_replan_identifies_radial(void) {
+  static const int seeds[] = {9, 48, 100, 113, 138};
+  for (int q = 0; q < (int)(sizeof seeds / sizeof seeds[0]); q++) {
+    sim_config c;
+    sim_config_default(&c);
+    c.model = ACAL_MODEL_RADIAL;
+    c.noise_px = 1.3;
+    c.seed = (uint64_t)seeds[q];
+    make_truth(&c);
+    acal_active_config cfg;
+    acal_active_config_default(&cfg);
+    char err[200];
+    CHECK(sim_run_active(&c, &TRUTH, &A, &cfg, NULL, err, sizeof err) == 0, "seed %d: %s", seeds[q], err);
+    int seen = 0, second = 0;
+    for (int k = 0; k < A.problem.num_obs; k++) seen += A.problem.obs[k].station > A.station_offset;
+    second = 2 * (A.plan.num_stations - 1);
+    printf("    seed %d: initial %s (k1 %.3g, truth %.3g), final %s; second plan: %d of %d images\n", seeds[q],
+           acal_model_name(A.initial.model), (double)A.initial.camera.k1, (double)TRUTH.camera.k1,
+           acal_model_name(A.id.chosen), seen, second);
+    CHECK(A.initial.model != ACAL_MODEL_NONE, "seed %d: the initial test chose none (the case is about a distorted start)", seeds[q]);
+    CHECK(A.replanned && A.planned_stations == cfg.info.max_stations, "seed %d: %d planned", seeds[q], (int)A.planned_stations);
+    CHECK(seen >= second * 3 / 4, "seed %d: the second plan's stations saw %d of %d images", seeds[q], seen, second);
+    CHECK(A.id.chosen == ACAL_MODEL_RADIAL, "seed %d: identified %s", seeds[q], acal_model_name(A.id.chosen));
+  }
 }
 
 /* cfg.depth_levels sets the grid plan's levels; the default is the limits' 5 */
@@ -448,6 +493,7 @@ int main(int argc, char **argv) {
     {"opencv_lens", test_opencv_lens},
     {"plan_levels", test_plan_levels},
     {"optimal_procedure", test_optimal_procedure},
+    {"replan_identifies_radial", test_replan_identifies_radial},
     {"one_frame_per_station", test_one_frame_per_station},
     {"prediction_near_camera_plane", test_prediction_near_camera_plane},
     {"misuse_and_faults", test_misuse_and_faults},

@@ -45,6 +45,7 @@ static const char *usage =
   "  --steps K            with --active: initial steps an axis (acal-active)\n"
   "  --step-mm MM, --step-deg DEG  with --active: their sizes (acal-active)\n"
   "  --max-stations N     with --active: the optimal planner's budget (default 77)\n"
+  "  --replan-after N     with --active: its first plan's stations (acal-active)\n"
   "  --target-sigma L     with --active: the optimal planner's targets (acal-active)\n"
   "  --weights L          with --active: the optimal planner's criterion weights\n"
   "  --planned            instead: the initial calibration of each run (its motion\n"
@@ -115,6 +116,7 @@ int main(int argc, char **argv) {
     else if (!strcmp(a, "--step-mm")) { NEED(); acfg.step_mm = (acal_real)tool_arg_double(prog, a, v); }
     else if (!strcmp(a, "--step-deg")) { NEED(); acfg.step_deg = (acal_real)tool_arg_double(prog, a, v); }
     else if (!strcmp(a, "--max-stations")) { NEED(); acfg.info.max_stations = (int)tool_arg_long(prog, a, v, 0, ACAL_MAX_STATIONS - 1); }
+    else if (!strcmp(a, "--replan-after")) { NEED(); acfg.replan_after = (int)tool_arg_long(prog, a, v, 0, ACAL_MAX_STATIONS - 1); }
     else if (!strcmp(a, "--target-sigma")) { NEED(); if (tool_parse_param_list(prog, a, v, acfg.info.target_sigma)) return 2; }
     else if (!strcmp(a, "--weights")) {
       NEED();
@@ -205,6 +207,7 @@ int main(int argc, char **argv) {
       acal_active_config cfg = acfg;
       cfg.alpha = (acal_real)alpha;
       cfg.depth_levels = levels;
+      cfg.mount = c.mount; /* the cell's */
       if (gm_sigma) cfg.options.station_robust_sigma = 0;
       if (sim_run_active(&c, &truth, &act, &cfg, NULL, err, sizeof err)) { fail++; continue; }
       n_ok++;
@@ -249,6 +252,7 @@ int main(int argc, char **argv) {
         acal_active_config cfg = acfg;
         cfg.alpha = (acal_real)alpha;
         cfg.depth_levels = levels;
+        cfg.mount = c.mount; /* the cell's */
         if (gm_sigma) cfg.options.station_robust_sigma = 0;
         if (cv) cfg.options.model = ACAL_MODEL_CV_K3;
         cfg.options.residual = o.residual;

@@ -60,6 +60,13 @@ typedef struct acal_active_config {
   int32_t planner;        /* acal_planner; default ACAL_PLANNER_OPTIMAL */
   acal_info_options info; /* the optimal planner's budget, criterion and targets;
                              its max_stations counts the planned stations */
+  /* the optimal planner: plan this many stations from the initial
+   * calibration, then calibrate (and identify) on every station so far and
+   * plan the rest of info.max_stations from that; 0: one plan.  Default 20:
+   * from 13 stations the predictions are off by tens of pixels at the image
+   * corners, where the plan puts the points, and so is the lens when the
+   * initial test calls distortion (docs/planning.md) */
+  int32_t replan_after;
   acal_robot_time robot;  /* for a->robot_seconds and the order of the planned stations */
   /* acal_mount (default eye-in-hand).  Eye-to-hand: the initial rotations
    * turn the gripper about the point pivot_mm along its z axis (where the
@@ -82,13 +89,15 @@ typedef struct acal_active {
   acal_problem problem;
   acal_workspace ws;
   acal_result initial;           /* the initial calibration */
-  acal_result result;            /* the final calibration (DONE) */
+  acal_result result;            /* the final calibration (DONE); before, with
+                                    cfg.replan_after, the re-plan's */
   acal_identification id;       /* of the last calibration run */
   acal_plan plan;
   acal_info_work info;           /* the optimal planner's state and its predicted sigmas */
   int32_t station_offset;        /* problem station of plan station k: k + station_offset */
   int32_t initial_stations;      /* reported (not skipped) stations of the initial phase */
   int32_t planned_stations;      /* and of the planned phase */
+  int32_t replanned;             /* 1 once the second plan (cfg.replan_after) is made */
   acal_real robot_seconds;       /* robot time of the targets so far (cfg.robot's model) */
 } acal_active;
 
@@ -105,7 +114,8 @@ acal_status acal_active_report(acal_active *a, int32_t station, const acal_real 
 acal_status acal_active_skip(acal_active *a, int32_t station);
 /* Where point `point` should appear at the target of state MOVE, for a
  * tracker (acal_tracker_update's pred, or acal_tracker_relocate's ref).
- * Planned phase: projected with the initial calibration.  Initial phase: the
+ * Planned phase: projected with the calibration the plan came from (the initial one, or
+ * the re-plan's in a->result).  Initial phase: the
  * motions go out along each axis in steps, so the point is extrapolated
  * linearly from its images at the two previous steps of the same axis
  * (station 0 counting as step 0); at the first step it is the station-0
