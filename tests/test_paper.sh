@@ -28,6 +28,14 @@ for bdn in "build M1 1.3" "build M2 0.46" "build-float M2 0.46" "build M0 0.05";
   if echo "$line" | awk '{exit !($8 >= 0.93)}'; then echo "PASS paper/identify-active-$1-$2-$3px: $line" | tr '\t' ' ';
   else echo "FAIL paper/identify-active-$1-$2-$3px (want >= 93% of 100): $line" | tr '\t' ' '; fi
 done
+# the same with the optimal planner (the default, 13 + 77 stations in two plans:
+# docs/planning.md): M1 at 1.3 px, 99% of these 100 runs in both builds (98.2%
+# of 400), 93% with one plan from the initial calibration (--replan-after 0)
+for b in build build-float; do
+  line=$($b/bin/acal-mc --runs 100 --distortion M1 --noise 1.3 --identify --active --tsv)
+  if echo "$line" | awk '{exit !($8 >= 0.96)}'; then echo "PASS paper/identify-active-optimal-$b-M1-1.3px: $line" | tr '\t' ' ';
+  else echo "FAIL paper/identify-active-optimal-$b-M1-1.3px (want >= 96% of 100): $line" | tr '\t' ' '; fi
+done
 # OpenCV's lens through the active procedure, noise 20% of the term the lens
 # adds (docs/results.md): k1 k2 at 0.25 px (98.5% of 1000 runs), the
 # tangential pair at 0.135 px (98.0% of 200); k3 is not identified there (31%)
