@@ -143,6 +143,9 @@ t active-grid 0 "$bin/acal-active" --planner grid --distortion M1 --seed 3 -o "$
 has active-grid-procedure "$tmp/active-grid.json" '"procedure": {"planner": "grid", "initial_stations": 49, "planned_stations": 221'
 t active-budget 0 "$bin/acal-active" --distortion M1 --seed 3 --max-stations 20 --speed-mm-s 50 --settle-s 2
 has active-budget-stations "$tmp/out" "13 initial + 20 planned stations"
+t active-one-plan 0 "$bin/acal-active" --distortion M1 --seed 3 --max-stations 20 --replan-after 0
+has active-one-plan-stations "$tmp/out" "13 initial + 20 planned stations"
+t active-bad-replan 2 "$bin/acal-active" --replan-after -1
 t active-target 0 "$bin/acal-active" --distortion M1 --seed 3 --target-sigma fx=2,u0=2
 has active-target-stops "$tmp/out" "^procedure: optimal planner, 13 initial + [0-9] planned"
 t active-bad-planner 2 "$bin/acal-active" --planner best
