@@ -21,6 +21,7 @@ void acal_active_config_default(acal_active_config *c) {
   c->planner = ACAL_PLAN_INFO ? ACAL_PLANNER_OPTIMAL : ACAL_PLANNER_GRID;
   acal_info_options_default(&c->info);
   c->replan_after = 20;
+  c->margin_px = 0;
   acal_robot_time_default(&c->robot);
   c->mount = ACAL_MOUNT_EYE_IN_HAND;
   c->pivot_mm = 110;
@@ -107,7 +108,7 @@ acal_status acal_active_start(acal_active *a, const acal_active_config *c, const
   if (abi != ACAL_ABI) return ACAL_ERR_ABI_MISMATCH;
   if (c->steps < 0 || (c->planner != ACAL_PLANNER_OPTIMAL && c->planner != ACAL_PLANNER_GRID) ||
       !(c->robot.speed_mm_s > 0) || !(c->robot.speed_deg_s > 0) || !(c->robot.settle_s >= 0) || !(c->robot.capture_s >= 0) ||
-      !acal_isfinite(c->robot.speed_mm_s + c->robot.speed_deg_s + c->robot.settle_s + c->robot.capture_s) || c->depth_levels < 0 || c->depth_levels > 5 || !(c->step_mm >= 0) || !(c->step_deg >= 0) || !(c->alpha > 0) || !(c->alpha < 1) || c->replan_after < 0) return ACAL_ERR_ARGUMENT;
+      !acal_isfinite(c->robot.speed_mm_s + c->robot.speed_deg_s + c->robot.settle_s + c->robot.capture_s) || c->depth_levels < 0 || c->depth_levels > 5 || !(c->step_mm >= 0) || !(c->step_deg >= 0) || !(c->alpha > 0) || !(c->alpha < 1) || c->replan_after < 0 || !(c->margin_px >= 0) || !acal_isfinite(c->margin_px)) return ACAL_ERR_ARGUMENT;
   if ((c->mount != ACAL_MOUNT_EYE_IN_HAND && c->mount != ACAL_MOUNT_EYE_TO_HAND) || !acal_isfinite(c->pivot_mm)) return ACAL_ERR_ARGUMENT;
   a->cfg = *c;
   /* the optimal planner keeps the initial stations, so it needs only a start (docs/planning.md) */
@@ -231,6 +232,7 @@ acal_status acal_active_compute(acal_active *a) {
       if (a->cfg.planner == ACAL_PLANNER_OPTIMAL) acal_plan_limits_info_default(&lim, &a->problem, cur);
       else acal_plan_limits_default(&lim, &a->problem, &a->initial);
       if (a->cfg.depth_levels) lim.depth_levels = a->cfg.depth_levels;
+      if (a->cfg.margin_px > 0) lim.margin_px = a->cfg.margin_px;
     }
     if (replan) {
       a->replanned = 1;

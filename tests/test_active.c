@@ -228,6 +228,9 @@ static void test_optimal_procedure(void) {
   bad.replan_after = -1;
   CHECK(acal_active_start(&A, &bad, R0, t0, c.width, c.height, ACAL_ABI) == ACAL_ERR_ARGUMENT, "replan_after -1 refused");
   bad = cfg;
+  bad.margin_px = -1;
+  CHECK(acal_active_start(&A, &bad, R0, t0, c.width, c.height, ACAL_ABI) == ACAL_ERR_ARGUMENT, "margin_px -1 refused");
+  bad = cfg;
   bad.planner = 2;
   CHECK(acal_active_start(&A, &bad, R0, t0, c.width, c.height, ACAL_ABI) == ACAL_ERR_ARGUMENT, "planner 2 refused");
   bad = cfg;

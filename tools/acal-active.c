@@ -46,6 +46,8 @@ static const char *usage =
   "  --replan-after N    optimal: plan N of them from the initial calibration, then\n"
   "                      the rest from a calibration on every station so far\n"
   "                      (default 20; 0: one plan)\n"
+  "  --margin-px PX      the plan keeps every point PX inside the image (default 0:\n"
+  "                      the limits' 20 px)\n"
   "  --target-sigma L    optimal: stop once every sigma of L (NAME=VALUE,..., e.g.\n"
   "                      fx=0.5,t_z=0.2; px, deg, mm) is predicted at or below it\n"
   "  --weights L         optimal: weights of the criterion sum w (sigma / sigma now)^2,\n"
@@ -118,6 +120,7 @@ int main(int argc, char **argv) {
     else if (!strcmp(a, "--steps")) { NEED(); cfg.steps = (int)tool_arg_long(prog, a, v, 1, 8); }
     else if (!strcmp(a, "--max-stations")) { NEED(); cfg.info.max_stations = (int)tool_arg_long(prog, a, v, 0, ACAL_MAX_STATIONS - 1); }
     else if (!strcmp(a, "--replan-after")) { NEED(); cfg.replan_after = (int)tool_arg_long(prog, a, v, 0, ACAL_MAX_STATIONS - 1); }
+    else if (!strcmp(a, "--margin-px")) { NEED(); cfg.margin_px = (acal_real)tool_arg_double(prog, a, v); if (!(cfg.margin_px >= 0)) { fprintf(stderr, "%s: --margin-px must be >= 0\n", prog); return 2; } }
     else if (!strcmp(a, "--target-sigma")) { NEED(); if (tool_parse_param_list(prog, a, v, cfg.info.target_sigma)) return 2; }
     else if (!strcmp(a, "--weights")) {
       NEED();

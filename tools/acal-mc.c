@@ -46,6 +46,8 @@ static const char *usage =
   "  --step-mm MM, --step-deg DEG  with --active: their sizes (acal-active)\n"
   "  --max-stations N     with --active: the optimal planner's budget (default 77)\n"
   "  --replan-after N     with --active: its first plan's stations (acal-active)\n"
+  "  --margin-px PX       with --active: the plan keeps the points PX inside the image\n"
+  "                       (default 0: the limits' 20)\n"
   "  --target-sigma L     with --active: the optimal planner's targets (acal-active)\n"
   "  --weights L          with --active: the optimal planner's criterion weights\n"
   "  --planned            instead: the initial calibration of each run (its motion\n"
@@ -117,6 +119,7 @@ int main(int argc, char **argv) {
     else if (!strcmp(a, "--step-deg")) { NEED(); acfg.step_deg = (acal_real)tool_arg_double(prog, a, v); }
     else if (!strcmp(a, "--max-stations")) { NEED(); acfg.info.max_stations = (int)tool_arg_long(prog, a, v, 0, ACAL_MAX_STATIONS - 1); }
     else if (!strcmp(a, "--replan-after")) { NEED(); acfg.replan_after = (int)tool_arg_long(prog, a, v, 0, ACAL_MAX_STATIONS - 1); }
+    else if (!strcmp(a, "--margin-px")) { NEED(); acfg.margin_px = (acal_real)tool_arg_double(prog, a, v); if (!(acfg.margin_px >= 0)) { fprintf(stderr, "%s: --margin-px must be >= 0\n", prog); return 2; } }
     else if (!strcmp(a, "--target-sigma")) { NEED(); if (tool_parse_param_list(prog, a, v, acfg.info.target_sigma)) return 2; }
     else if (!strcmp(a, "--weights")) {
       NEED();

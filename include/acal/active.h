@@ -67,6 +67,10 @@ typedef struct acal_active_config {
    * corners, where the plan puts the points, and so is the lens when the
    * initial test calls distortion (docs/planning.md) */
   int32_t replan_after;
+  /* with default_limits: the plan keeps every point this far inside the
+   * image (acal_plan_limits.margin_px); 0 (default): the limits' 20 px.
+   * k3 of OpenCV's lens shows at the image corners (docs/results.md) */
+  acal_real margin_px;
   acal_robot_time robot;  /* for a->robot_seconds and the order of the planned stations */
   /* acal_mount (default eye-in-hand).  Eye-to-hand: the initial rotations
    * turn the gripper about the point pivot_mm along its z axis (where the
