@@ -213,7 +213,7 @@ acal_status acal_active_compute(acal_active *a) {
    * from a calibration on every station so far */
   const int32_t budget = a->cfg.info.max_stations, first = a->cfg.replan_after;
   int32_t left = 0;
-  if (a->phase == ACAL_PHASE_PLANNED && a->cfg.planner == ACAL_PLANNER_OPTIMAL && first > 0 && first < budget &&
+  if (ACAL_PLAN_INFO && a->phase == ACAL_PHASE_PLANNED && a->cfg.planner == ACAL_PLANNER_OPTIMAL && first > 0 && first < budget &&
       !a->replanned && a->plan.num_stations > 1)
     left = budget - (a->plan.num_stations - 1);
   const int replan = left > 0;
