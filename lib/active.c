@@ -22,6 +22,7 @@ void acal_active_config_default(acal_active_config *c) {
   c->planner = ACAL_PLAN_INFO ? ACAL_PLANNER_OPTIMAL : ACAL_PLANNER_GRID;
   acal_info_options_default(&c->info);
   c->replan_after = 20;
+  c->margin_px = 0;
   acal_robot_time_default(&c->robot);
   c->mount = ACAL_MOUNT_EYE_IN_HAND;
   c->pivot_mm = 110;
@@ -106,7 +107,7 @@ acal_status acal_active_start(acal_active *a, const acal_active_config *c, const
   if (abi != ACAL_ABI) return ACAL_ERR_ABI_MISMATCH;
   if (c->steps < 0 || (c->planner != ACAL_PLANNER_OPTIMAL && c->planner != ACAL_PLANNER_GRID) ||
       !(c->robot.speed_mm_s > 0) || !(c->robot.speed_deg_s > 0) || !(c->robot.settle_s >= 0) || !(c->robot.capture_s >= 0) ||
-      !acal_isfinite(c->robot.speed_mm_s + c->robot.speed_deg_s + c->robot.settle_s + c->robot.capture_s) || c->depth_levels < 0 || c->depth_levels > 5 || c->replan_after < 0 || !(c->step_mm >= 0) || !(c->step_deg >= 0) || !(c->alpha > 0) || !(c->alpha < 1)) return ACAL_ERR_ARGUMENT;
+      !acal_isfinite(c->robot.speed_mm_s + c->robot.speed_deg_s + c->robot.settle_s + c->robot.capture_s) || c->depth_levels < 0 || c->depth_levels > 5 || c->replan_after < 0 || !(c->margin_px >= 0) || !acal_isfinite(c->margin_px) || !(c->step_mm >= 0) || !(c->step_deg >= 0) || !(c->alpha > 0) || !(c->alpha < 1)) return ACAL_ERR_ARGUMENT;
   if ((c->mount != ACAL_MOUNT_EYE_IN_HAND && c->mount != ACAL_MOUNT_EYE_TO_HAND) || !acal_isfinite(c->pivot_mm)) return ACAL_ERR_ARGUMENT;
   a->cfg = *c;
   /* the optimal planner keeps the initial stations, so it needs only a start (docs/planning.md) */
@@ -189,6 +190,7 @@ static acal_status plan_information(acal_active *a, const acal_result *cur, int3
       lim.min_depth = g.min_depth;
       lim.max_depth = g.max_depth;
     }
+    if (a->cfg.margin_px > 0) lim.margin_px = a->cfg.margin_px;
   }
   acal_info_options o = a->cfg.info;
   o.max_stations = budget;
@@ -247,6 +249,7 @@ acal_status acal_active_compute(acal_active *a) {
     if (a->cfg.default_limits) {
       acal_plan_limits_default(&lim, &a->problem, &a->initial);
       if (a->cfg.depth_levels) lim.depth_levels = a->cfg.depth_levels;
+      if (a->cfg.margin_px > 0) lim.margin_px = a->cfg.margin_px;
     }
     st = acal_plan_motions(&a->problem, &a->initial, &lim, &a->plan);
     if (st) return fail(a, st);

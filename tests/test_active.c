@@ -229,6 +229,9 @@ static void test_optimal_procedure(void) {
   bad.replan_after = -1;
   CHECK(acal_active_start(&A, &bad, R0, t0, c.width, c.height, ACAL_ABI) == ACAL_ERR_ARGUMENT, "replan_after -1 refused");
   bad = cfg;
+  bad.margin_px = -1;
+  CHECK(acal_active_start(&A, &bad, R0, t0, c.width, c.height, ACAL_ABI) == ACAL_ERR_ARGUMENT, "margin_px -1 refused");
+  bad = cfg;
   bad.planner = 2;
   CHECK(acal_active_start(&A, &bad, R0, t0, c.width, c.height, ACAL_ABI) == ACAL_ERR_ARGUMENT, "planner 2 refused");
   bad = cfg;
@@ -455,12 +458,52 @@ static void test_misuse_and_faults(void) {
   printf("    robot that never moved -> %s\n", acal_strerror(A.status));
 }
 
+/* M1 (6.6 px radial) at 1.3 px, the noise 20% of the distortion, and seeds
+ * where the 13 initial stations' test called the lens distorted, with a k1
+ * ten times the truth: a plan from that calibration puts the points outside
+ * the image at a third to half of its stations, and k1 was then not told
+ * from the noise (identified "none").  The second plan comes from a
+ * calibration on 33 stations: its stations see their points, and the lens
+ * is identified (docs/planning.md). */
+static void test_replan_identifies_radial(void) {
+  static const int seeds[] = {9, 48, 100, 113, 138};
+  int distorted = 0;
+  for (int q = 0; q < (int)(sizeof seeds / sizeof seeds[0]); q++) {
+    sim_config c;
+    sim_config_default(&c);
+    c.model = ACAL_MODEL_RADIAL;
+    c.noise_px = 1.3;
+    c.seed = (uint64_t)seeds[q];
+    make_truth(&c);
+    acal_active_config cfg;
+    acal_active_config_default(&cfg);
+    char err[200];
+    CHECK(sim_run_active(&c, &TRUTH, &A, &cfg, NULL, err, sizeof err) == 0, "seed %d: %s", seeds[q], err);
+    int seen = 0, second = 0;
+    for (int k = 0; k < A.problem.num_obs; k++) seen += A.problem.obs[k].station > A.station_offset;
+    second = 2 * (A.plan.num_stations - 1);
+    printf("    seed %d: initial %s (k1 %.3g, truth %.3g), final %s; second plan: %d of %d images\n", seeds[q],
+           acal_model_name(A.initial.model), (double)A.initial.camera.k1, (double)TRUTH.camera.k1,
+           acal_model_name(A.id.chosen), seen, second);
+    distorted += A.initial.model != ACAL_MODEL_NONE;
+    CHECK(A.plans == 2 && A.planned_stations == cfg.info.max_stations, "seed %d: %d planned", seeds[q], (int)A.planned_stations);
+    CHECK(seen >= second * 3 / 4, "seed %d: the second plan's stations saw %d of %d images", seeds[q], seen, second);
+    CHECK(A.id.chosen == ACAL_MODEL_RADIAL, "seed %d: identified %s", seeds[q], acal_model_name(A.id.chosen));
+  }
+  /* what the case is about: since the station-clustered covariance falls
+   * back to CR3 where its leverage-corrected form is not positive definite
+   * (13 stations for 13 unknowns), three of the five initial tests call
+   * "none"; seeds 48 and 138 still start from a wrongly distorted lens */
+  CHECK(distorted >= (ACAL_REAL_IS_FLOAT ? 1 : 2), "%d of 5 initial calibrations called the lens distorted", distorted);
+}
+
 int main(int argc, char **argv) {
   static const test_case t[] = {
     {"full_procedure", test_full_procedure},
     {"opencv_lens", test_opencv_lens},
     {"plan_levels", test_plan_levels},
     {"optimal_procedure", test_optimal_procedure},
+    {"replan_identifies_radial", test_replan_identifies_radial},
     {"one_frame_per_station", test_one_frame_per_station},
     {"prediction_near_camera_plane", test_prediction_near_camera_plane},
     {"misuse_and_faults", test_misuse_and_faults},
