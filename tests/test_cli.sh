@@ -155,6 +155,8 @@ has active-budget-stations "$tmp/out" "13 initial + 20 planned stations"
 t active-one-plan 0 "$bin/acal-active" --distortion M1 --seed 3 --max-stations 20 --replan-after 0
 has active-one-plan-stations "$tmp/out" "13 initial + 20 planned stations"
 t active-bad-replan 2 "$bin/acal-active" --replan-after -1
+t active-robot-sigma 0 "$bin/acal-active" --mount eye-to-hand --points 12 --robot-sigma -o "$tmp/active-rn.json"
+has active-robot-sigma-json "$tmp/active-rn.json" '"robot_noise"'
 t active-bad-margin 2 "$bin/acal-active" --margin-px -1
 has active-bad-margin-msg "$tmp/err" "margin-px must be >= 0"
 t active-target 0 "$bin/acal-active" --distortion M1 --seed 3 --target-sigma fx=2,u0=2

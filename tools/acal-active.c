@@ -57,6 +57,8 @@ static const char *usage =
   "  --capture-s S       capture time at each station (default 0.5)\n"
   "  --gm-sigma          Gauss-Markov sigmas and the paper's F-test instead of\n"
   "                      the station-clustered sigmas and Wald test (default)\n"
+  "  --robot-sigma       sigmas (and the Wald test) with the robot's flange pose\n"
+  "                      noise modelled (acal_covariance_robot_noise())\n"
   TOOL_RESIDUAL_HELP
   "  -o, --out FILE      write the final result JSON\n"
   "  -h, --help          this text\n"
@@ -106,6 +108,7 @@ int main(int argc, char **argv) {
     if (!strcmp(a, "--no-plan")) cfg.plan = 0;
     else if (!strcmp(a, "--images")) images = 1;
     else if (!strcmp(a, "--gm-sigma")) cfg.options.station_robust_sigma = 0;
+    else if (!strcmp(a, "--robot-sigma")) cfg.options.station_robust_sigma = ACAL_SIGMA_ROBOT_NOISE;
     else if (!strcmp(a, "--step-mm")) { NEED(); cfg.step_mm = (acal_real)tool_arg_double(prog, a, v); }
     else if (!strcmp(a, "--step-deg")) { NEED(); cfg.step_deg = (acal_real)tool_arg_double(prog, a, v); }
     else if (!strcmp(a, "--steps")) { NEED(); cfg.steps = (int)tool_arg_long(prog, a, v, 1, 8); }

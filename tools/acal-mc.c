@@ -140,7 +140,7 @@ int main(int argc, char **argv) {
     else if (!strcmp(a, "--fig5")) mode_fig5 = 1;
     else if (!strcmp(a, "--tsv")) tsv = 1;
     else if (!strcmp(a, "--station-sigma")) o.station_robust_sigma = ACAL_SIGMA_STATION_CLUSTERED;
-    else if (!strcmp(a, "--robot-sigma")) o.station_robust_sigma = ACAL_SIGMA_ROBOT_NOISE;
+    else if (!strcmp(a, "--robot-sigma")) o.station_robust_sigma = acfg.options.station_robust_sigma = ACAL_SIGMA_ROBOT_NOISE;
     else if (!strcmp(a, "--gm-sigma")) gm_sigma = 1;
     else if (!strcmp(a, "--alpha")) { NEED(); alpha = tool_arg_double(prog, a, v); }
     else { fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a); return 2; }
