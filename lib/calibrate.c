@@ -140,8 +140,10 @@ acal_status acal_calibrate(const acal_problem *p, const acal_options *o,
   }
   res->summary.iterations += pre_iterations;
   if (st == ACAL_OK) st = acal_covariance(p, ws, res);
-  if (st == ACAL_OK && o->station_robust_sigma)
-    st = (o->station_robust_sigma == ACAL_SIGMA_ROBOT_NOISE ? acal_covariance_robot_noise : acal_covariance_station_robust)(p, ws, res);
+  /* direct calls: a call through the chosen function's address made GCC
+   * reference _GLOBAL_OFFSET_TABLE_ (tests/test_noheap.sh) */
+  if (st == ACAL_OK && o->station_robust_sigma == ACAL_SIGMA_ROBOT_NOISE) st = acal_covariance_robot_noise(p, ws, res);
+  else if (st == ACAL_OK && o->station_robust_sigma) st = acal_covariance_station_robust(p, ws, res);
   res->summary.rejected = ws->num_rejected;
   if (st == ACAL_OK) {
     acal_assess(p, o, res);
