@@ -82,6 +82,7 @@ void acal_info_options_default(acal_info_options *o) {
  * of L's diagonal replace the divisions. */
 static int spd_inverse_diag(int n, const acal_real *A, acal_real *diag) {
   acal_real L[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL], col[ACAL_NUM_GLOBAL], sc[ACAL_NUM_GLOBAL], rl[ACAL_NUM_GLOBAL];
+  if (n < 1 || n > ACAL_NUM_GLOBAL) return -1;
   for (int i = 0; i < n; i++) {
     if (!(A[i * n + i] > 0)) return -1;
     sc[i] = 1 / R_SQRT(A[i * n + i]);
