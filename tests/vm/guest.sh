@@ -44,10 +44,13 @@ chip=$(cat $g/bank0/chip_name 2>/dev/null); dev=$(cat $g/dev_name 2>/dev/null)
 A="--can vcan0 --steps 2 --levels 3 --once"
 run_e2e() { # name expected-status robotsim-options -- acald-options; start command
   name=$1 want=$2 robot=$3 daemon=$4 start=$5 extra=$6
+  # removed first: the background job truncates it only when it runs, and the
+  # wait below must not find the previous run's 'first frame written'
+  rm -f /tmp/robot.log
   acal-robotsim --can vcan0 --exit-idle-ms 60000 $robot > /tmp/robot.log 2>&1 &
   rp=$!
   case "$robot" in *--camera-out*) # the camera device has a format only after the first frame
-    n=0; while ! grep -q 'first frame written' /tmp/robot.log && [ $n -lt 60 ]; do sleep 1; n=$((n + 1)); done;;
+    n=0; while ! grep -q 'first frame written' /tmp/robot.log 2>/dev/null && [ $n -lt 60 ]; do sleep 1; n=$((n + 1)); done;;
   esac
   acald $A $daemon > /tmp/acald.log 2>&1 &
   dp=$!
