@@ -361,6 +361,23 @@ static void test_covariance_station_robust(void) {
   CHECK(mean > 0.95 && mean < 1.05 && lo > 0.7 && hi < 1.4, "points: station-clustered / MC %.3f (%.2f .. %.2f)", mean, lo, hi);
 }
 
+/* The static-camera cell of seed `seed` (12 points, 49 stations) calibrated
+ * with the radial model and the sigmas of `sigma_kind`, into RES; u0, beta
+ * and gamma are the globals its sigma tests look at. */
+static const int STATIC_PAR[3] = {ACAL_P_U0, ACAL_P_W2, ACAL_P_W3};
+static const char *STATIC_NAME[3] = {"u0", "beta", "gamma"};
+static acal_status calibrate_static_cell(int seed, int sigma_kind) {
+  sim_config c;
+  sim_config_static_camera(&c);
+  c.seed = (uint64_t)seed;
+  gen(&c);
+  acal_options o;
+  acal_options_default(&o);
+  o.model = ACAL_MODEL_RADIAL;
+  o.station_robust_sigma = sigma_kind;
+  return acal_calibrate(&P, &o, &WS, &RES);
+}
+
 /* The static-camera cell (12 points, M1 lens, 0.3 px, robot noise) has 49
  * stations against 47 unknowns: each station's residuals are pulled towards
  * its own observations (high leverage), and the plain clustered sandwich gave
@@ -370,20 +387,12 @@ static void test_covariance_station_robust(void) {
  * the clustered sigma itself varies from run to run, by 0.4 of its mean.) */
 static void test_covariance_station_robust_few_stations(void) {
   enum { RUNS = 200 };
-  static const int par[3] = {ACAL_P_U0, ACAL_P_W2, ACAL_P_W3};
-  static const char *name[3] = {"u0", "beta", "gamma"};
+  const int *par = STATIC_PAR;
+  const char *const *name = STATIC_NAME;
   double z2[3] = {0}, e2[3] = {0}, sg[3] = {0};
   int n = 0;
   for (int s = 0; s < RUNS; s++) {
-    sim_config c;
-    sim_config_static_camera(&c);
-    c.seed = 1 + (uint64_t)s;
-    gen(&c);
-    acal_options o;
-    acal_options_default(&o);
-    o.model = ACAL_MODEL_RADIAL;
-    o.station_robust_sigma = 1;
-    if (acal_calibrate(&P, &o, &WS, &RES) != ACAL_OK) continue;
+    if (calibrate_static_cell(1 + s, ACAL_SIGMA_STATION_CLUSTERED) != ACAL_OK) continue;
     for (int k = 0; k < 3; k++) {
       double e = (double)acal_param_value(&RES, par[k]) - (double)acal_param_value(&TRUTH, par[k]);
       double sigma = (double)acal_param_sigma(&RES, par[k]);
@@ -407,19 +416,12 @@ static void test_covariance_station_robust_few_stations(void) {
  * (docs/planning.md). */
 static void test_covariance_robot_noise_z_scores(void) {
   enum { RUNS = 40 };
-  static const int par[3] = {ACAL_P_U0, ACAL_P_W2, ACAL_P_W3};
-  static const char *name[3] = {"u0", "beta", "gamma"};
+  const int *par = STATIC_PAR;
+  const char *const *name = STATIC_NAME;
   double z2[2][3] = {{0}};
   int n = 0;
   for (int s = 0; s < RUNS; s++) {
-    sim_config c;
-    sim_config_static_camera(&c);
-    c.seed = 1 + (uint64_t)s;
-    gen(&c);
-    acal_options o;
-    acal_options_default(&o);
-    o.model = ACAL_MODEL_RADIAL;
-    if (acal_calibrate(&P, &o, &WS, &RES) != ACAL_OK) continue;
+    if (calibrate_static_cell(1 + s, ACAL_SIGMA_GAUSS_MARKOV) != ACAL_OK) continue;
     for (int pass = 0; pass < 2; pass++) {
       if (pass && acal_covariance_robot_noise(&P, &WS, &RES) != ACAL_OK) break;
       for (int k = 0; k < 3; k++) {
