@@ -157,6 +157,9 @@ endif
 # Build the test binaries of one precision (used by `make test`).
 test-build: $(TEST_BINS) lib tools
 
+# the test builds use every core (JOBS=-j1 for one); for CI's minutes
+JOBS ?= -j$(shell nproc 2>/dev/null || echo 1)
+
 # The edit-compile-test loop: unit tests of both precisions, sanitized; no
 # apt, no VM, no fuzzing or shell suites.
 CHECK_BINS = $(UNIT_TESTS:%=$(B)/san/test/%) $(B)/test/test_noalloc
@@ -165,13 +168,13 @@ ifeq ($(REAL),double)
 endif
 check-build: $(CHECK_BINS)
 check:
-	$(MAKE) REAL=double check-build
-	$(MAKE) REAL=float check-build
+	$(MAKE) $(JOBS) REAL=double check-build
+	$(MAKE) $(JOBS) REAL=float check-build
 	sh tests/run.sh check
 
 test: deps
-	$(MAKE) REAL=double test-build fuzz-build
-	$(MAKE) REAL=float test-build fuzz-build
+	$(MAKE) $(JOBS) REAL=double test-build fuzz-build
+	$(MAKE) $(JOBS) REAL=float test-build fuzz-build
 	sh tests/run.sh
 
 # ---- fuzzing (libFuzzer; clang) ----

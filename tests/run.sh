@@ -10,8 +10,8 @@ cd "$top" || exit 1
 export ACAL_DATA="${ACAL_DATA:-$top/../shared/data}"
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-log=$(mktemp)
-trap 'rm -f "$log"' EXIT
+log=$(mktemp) vmlog=$(mktemp) vmpid=
+trap 'rm -f "$log" "$vmlog"; [ -n "$vmpid" ] && kill -- "-$vmpid" 2>/dev/null' EXIT
 pass=0 fail=0
 list() { sed -n "s/^$1 *= *//p" tests/lists.mk; } # a list of tests/lists.mk
 for v in UNIT_TESTS FUZZ_TARGETS; do
@@ -21,8 +21,12 @@ run() { # name command...
   name=$1; shift
   t0=$(date +%s)
   out=$("$@" 2>&1); rc=$?
+  tally "$name" "$t0"
+}
+tally() { # name start-time; counts $out and $rc
+  name=$1
   printf '%s\n' "$out"
-  echo "time $name: $(($(date +%s) - t0)) s" # to see where CI's minutes go
+  echo "time $name: $(($(date +%s) - $2)) s" # to see where CI's minutes go
   p=$(printf '%s\n' "$out" | grep -c '^PASS ')
   f=$(printf '%s\n' "$out" | grep -c '^FAIL ')
   if [ "$rc" != 0 ] && [ "$f" = 0 ]; then
@@ -31,6 +35,14 @@ run() { # name command...
   fi
   pass=$((pass + p)); fail=$((fail + f))
 }
+# The VM (one core under TCG, about 7 minutes) runs beside the other tests,
+# which yield the CPU to it: the guest's timeouts are set for a whole core.
+if [ "${1:-}" != check ]; then
+  vm0=$(date +%s)
+  setsid sh tests/vm/run.sh > "$vmlog" 2>&1 & # its own group, for the trap's kill
+  vmpid=$!
+  renice -n 10 -p $$ > /dev/null || echo "note: renice failed; the VM shares the CPU evenly"
+fi
 for b in build build-float; do
   for t in $(list UNIT_TESTS); do
     for s in san san-clang; do # GCC's sanitizers, then clang's (float-to-int checks too)
@@ -84,6 +96,8 @@ fi
 run "firmware" sh port/mps2/firmware-test.sh build-cross
 run "lint" sh tests/test_lint.sh
 run "can-dbc" sh tests/test_can_dbc.sh build/bin
-run "vmtest" sh tests/vm/run.sh
+wait "$vmpid"; rc=$? vmpid=
+out=$(cat "$vmlog")
+tally "vmtest" "$vm0"
 echo "$pass passed, $fail failed"
 [ "$fail" = 0 ]
