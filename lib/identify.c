@@ -147,8 +147,8 @@ static acal_status identify_opencv(const acal_problem *p, const acal_options *o,
   int chosen = top, G = ws->num_clusters, tested = 0;
   const uint32_t mtop = acal_model_mask(chain[top]);
   if (o->station_robust_sigma && top == nm - 1 && G > 2) {
-    /* res holds the full model's run with its station-clustered covariance */
-    id->station_robust = 1;
+    /* res holds the full model's run with its station-robust covariance */
+    id->station_robust = o->station_robust_sigma;
     id->dof = G - 1;
     tested = 1;
     for (int m = 0; m < top && tested; m++) {
@@ -216,8 +216,8 @@ acal_status acal_identify(const acal_problem *p, const acal_options *o, acal_rea
   int G = ws->num_clusters;
   if (o->station_robust_sigma && ok_full && G > 2 && !wald(res, 0, 3, &W1) && !wald(res, 1, 2, &W2)) {
     /* robot errors shared by a station's points: the F-test's independent
-     * noise does not hold, the station-clustered covariance does */
-    id->station_robust = 1;
+     * noise does not hold, the station-robust covariance does */
+    id->station_robust = o->station_robust_sigma;
     id->dof = G - 1;
     id->F1 = W1;
     id->F2 = W2;

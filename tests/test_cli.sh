@@ -157,6 +157,14 @@ has active-one-plan-stations "$tmp/out" "13 initial + 20 planned stations"
 t active-bad-replan 2 "$bin/acal-active" --replan-after -1
 t active-robot-sigma 0 "$bin/acal-active" --mount eye-to-hand --points 12 --robot-sigma -o "$tmp/active-rn.json"
 has active-robot-sigma-json "$tmp/active-rn.json" '"robot_noise"'
+has active-robot-sigma-names-test "$tmp/out" "final data (robot-noise Wald test)"
+has active-robot-sigma-json-test "$tmp/active-rn.json" '"test": "robot-noise Wald"'
+# the k3 preset: the whole station budget, the robot-noise Wald test of OpenCV's nested models
+t active-identify-k3 0 "$bin/acal-active" --opencv-coeffs -0.0252,-0.0387,0.00198,-0.00148,-0.0594 --noise 0.18 --seed 3 --identify-k3
+has active-identify-k3-stations "$tmp/out" "13 initial + 243 planned stations"
+has active-identify-k3-test "$tmp/out" "final data (robot-noise Wald test): .* -> opencv$"
+t active-identify-k3-overridden 0 "$bin/acal-active" --opencv-coeffs -0.0252,-0.0387,0.00198,-0.00148,-0.0594 --noise 0.18 --seed 3 --identify-k3 --max-stations 30
+has active-identify-k3-overridden-stations "$tmp/out" "13 initial + 30 planned stations"
 t active-bad-margin 2 "$bin/acal-active" --margin-px -1
 has active-bad-margin-msg "$tmp/err" "margin-px must be >= 0"
 t active-target 0 "$bin/acal-active" --distortion M1 --seed 3 --target-sigma fx=2,u0=2

@@ -33,24 +33,8 @@ static const char *usage =
   "                      projections plus --noise\n"
   RENDER_OPTIONS_HELP
   "  --no-plan           stop after the initial calibration\n"
-  "  --step-mm MM        initial translation step (default 30 / steps; grid 60 / steps)\n"
-  "  --step-deg DEG      initial rotation step (default 6 / steps; grid 12 / steps)\n"
   "  --levels L          depth levels of the plan, 1..5 (default 5)\n"
-  "  --planner P         optimal (default): each next station the one whose predicted\n"
-  "                      observations shrink the globals' covariance most; the final\n"
-  "                      calibration uses the initial and the planned stations |\n"
-  "                      grid: the grid of depth levels, tilts and rolls (221 stations)\n"
-  "  --steps K           initial motions +-1..K steps an axis, 1 + 12 K stations\n"
-  "                      (default 1 for optimal, 4 for grid)\n"
-  "  --max-stations N    optimal: plan at most N stations (default 77: 90 in all)\n"
-  "  --replan-after N    optimal: after N planned stations calibrate again and plan\n"
-  "                      the rest from that calibration (default 20; 0: one plan)\n"
-  "  --margin-px PX      the plan keeps every point PX inside the image (default 0:\n"
-  "                      the limits' 20 px)\n"
-  "  --target-sigma L    optimal: stop once every sigma of L (NAME=VALUE,..., e.g.\n"
-  "                      fx=0.5,t_z=0.2; px, deg, mm) is predicted at or below it\n"
-  "  --weights L         optimal: weights of the criterion sum w (sigma / sigma now)^2,\n"
-  "                      NAME=VALUE,... (default 1, p1 and p2 5; the others 0)\n"
+  TOOL_ACTIVE_HELP
   "  --speed-mm-s V      robot time model: translation speed (default 100)\n"
   "  --speed-deg-s V     rotation speed (default 30)\n"
   "  --settle-s S        settle time after each move (default 1)\n"
@@ -105,31 +89,12 @@ int main(int argc, char **argv) {
     if (strcmp(a, "--motions") && tool_sim_option(prog, argc, argv, &k, &c)) continue;
     if (render_option(prog, argc, argv, &k, &rc)) continue;
     if (tool_residual_option(prog, argc, argv, &k, &cfg.options.residual)) continue;
+    if (tool_active_option(prog, argc, argv, &k, &cfg)) continue;
     if (!strcmp(a, "--no-plan")) cfg.plan = 0;
     else if (!strcmp(a, "--images")) images = 1;
     else if (!strcmp(a, "--gm-sigma")) cfg.options.station_robust_sigma = 0;
     else if (!strcmp(a, "--robot-sigma")) cfg.options.station_robust_sigma = ACAL_SIGMA_ROBOT_NOISE;
-    else if (!strcmp(a, "--step-mm")) { NEED(); cfg.step_mm = (acal_real)tool_arg_double(prog, a, v); }
-    else if (!strcmp(a, "--step-deg")) { NEED(); cfg.step_deg = (acal_real)tool_arg_double(prog, a, v); }
-    else if (!strcmp(a, "--steps")) { NEED(); cfg.steps = (int)tool_arg_long(prog, a, v, 1, 8); }
     else if (!strcmp(a, "--levels")) { NEED(); cfg.depth_levels = (int)tool_arg_long(prog, a, v, 1, 5); }
-    else if (!strcmp(a, "--planner")) {
-      NEED();
-      if (!strcmp(v, "optimal")) cfg.planner = ACAL_PLANNER_OPTIMAL;
-      else if (!strcmp(v, "grid")) cfg.planner = ACAL_PLANNER_GRID;
-      else { fprintf(stderr, "%s: --planner: '%s' is not optimal or grid\n", prog, v); return 2; }
-    }
-    else if (!strcmp(a, "--steps")) { NEED(); cfg.steps = (int)tool_arg_long(prog, a, v, 1, 8); }
-    else if (!strcmp(a, "--max-stations")) { NEED(); cfg.info.max_stations = (int)tool_arg_long(prog, a, v, 0, ACAL_MAX_STATIONS - 1); }
-    else if (!strcmp(a, "--replan-after")) { NEED(); cfg.replan_after = (int)tool_arg_long(prog, a, v, 0, ACAL_MAX_STATIONS - 1); }
-    else if (!strcmp(a, "--margin-px")) { NEED(); cfg.margin_px = (acal_real)tool_arg_double(prog, a, v); if (!(cfg.margin_px >= 0)) { fprintf(stderr, "%s: --margin-px must be >= 0\n", prog); return 2; } }
-    else if (!strcmp(a, "--target-sigma")) { NEED(); if (tool_parse_param_list(prog, a, v, cfg.info.target_sigma)) return 2; }
-    else if (!strcmp(a, "--weights")) {
-      NEED();
-      for (int q = 0; q < ACAL_NUM_GLOBAL; q++) cfg.info.weight[q] = 0;
-      if (tool_parse_param_list(prog, a, v, cfg.info.weight)) return 2;
-      for (int q = 0; q < ACAL_NUM_GLOBAL; q++) cfg.info.weight[q] *= (acal_real)acal_params[q].scale; /* a weight, not a value */
-    }
     else if (!strcmp(a, "--speed-mm-s") || !strcmp(a, "--speed-deg-s") || !strcmp(a, "--settle-s") || !strcmp(a, "--capture-s")) {
       NEED();
       double x = tool_arg_double(prog, a, v);
@@ -181,14 +146,14 @@ int main(int argc, char **argv) {
          (double)act.robot_seconds, (double)act.robot_seconds / (act.initial_stations + act.planned_stations > 0 ? act.initial_stations + act.planned_stations : 1),
          (double)cfg.robot.speed_mm_s, (double)cfg.robot.speed_deg_s, (double)cfg.robot.settle_s, (double)cfg.robot.capture_s);
   if (cfg.identify && act.id.num_models > 3) { /* OpenCV's nested models, each against the largest */
-    printf("model identification of the final data (%s):", act.id.station_robust ? "station-clustered Wald test" : "F-test");
+    printf("model identification of the final data (%s):", tool_test_name(act.id.station_robust, 1));
     for (int m = 0; m + 1 < act.id.num_models; m++)
       printf(" %s %.2f (crit %.2f)%s", acal_model_name(act.id.models[m]), (double)act.id.F[m], (double)act.id.F_crit[m],
              m + 2 < act.id.num_models ? "," : "");
     printf(" -> %s\n", acal_model_name(act.id.chosen));
   } else if (cfg.identify)
     printf("model identification of the final data (%s): F1 %.2f (crit %.2f), F2 %.2f (crit %.2f) -> %s\n",
-           act.id.station_robust ? "station-clustered Wald test" : "F-test", (double)act.id.F1, (double)act.id.F1_crit,
+           tool_test_name(act.id.station_robust, 1), (double)act.id.F1, (double)act.id.F1_crit,
            (double)act.id.F2, (double)act.id.F2_crit, acal_model_name(act.id.chosen));
   tool_print_weak(stderr, &act.result);
   if (out) {

@@ -250,7 +250,7 @@ int main(int argc, char **argv) {
            (double)s->robot_sigma_mm, (double)s->robot_sigma_deg);
   if (identify && id.num_models > 3) { /* OpenCV's nested models, each against the largest */
     printf("  model identification (%s, alpha %g, %s = %d), each model against the largest:\n",
-           !id.station_robust ? "F-test" : o.station_robust_sigma == ACAL_SIGMA_ROBOT_NOISE ? "robot-noise Wald test" : "station-clustered Wald test", alpha, id.station_robust ? "stations - 1" : "n - m", id.dof);
+           tool_test_name(id.station_robust, 1), alpha, id.station_robust ? "stations - 1" : "n - m", id.dof);
     for (int m = 0; m < id.num_models; m++) {
       printf("    %-16s sum of squares %.4f px^2", acal_model_name(id.models[m]), (double)id.cost[m]);
       if (m < id.num_models - 1 && id.F_crit[m] > 0) printf(", F %.3f (critical %.3f)", (double)id.F[m], (double)id.F_crit[m]);
@@ -259,7 +259,7 @@ int main(int argc, char **argv) {
     printf("    -> %s\n", acal_model_name(id.chosen));
   } else if (identify) {
     printf("  model identification (%s, alpha %g): F1 %.3f (critical %.3f), F2 %.3f (critical %.3f), %s = %d -> %s\n",
-           !id.station_robust ? "F-test" : o.station_robust_sigma == ACAL_SIGMA_ROBOT_NOISE ? "robot-noise Wald test" : "station-clustered Wald test", alpha, (double)id.F1, (double)id.F1_crit,
+           tool_test_name(id.station_robust, 1), alpha, (double)id.F1, (double)id.F1_crit,
            (double)id.F2, (double)id.F2_crit, id.station_robust ? "stations - 1" : "n - m", id.dof, acal_model_name(id.chosen));
     printf("    sum of squares: none %.4f, radial %.4f, radial+tangential %.4f px^2\n", (double)id.cost[0],
            (double)id.cost[1], (double)id.cost[2]);

@@ -42,16 +42,8 @@ static const char *usage =
   "                       and the hand-eye transform\n"
   "  --levels L           with --active: depth levels of the plan, 1..5\n"
   "                       (default 5)\n"
-  "  --planner P          with --active: optimal (default) | grid (acal-active)\n"
-  "  --steps K            with --active: initial steps an axis (acal-active)\n"
-  "  --step-mm MM, --step-deg DEG  with --active: their sizes (acal-active)\n"
-  "  --max-stations N     with --active: the optimal planner's budget (default 77)\n"
-  "  --replan-after N     with --active: the optimal planner re-plans after N (default\n"
-  "                       20; 0: one plan; acal-active)\n"
-  "  --margin-px PX       with --active: the plan keeps the points PX inside the image\n"
-  "                       (default 0: the limits' 20)\n"
-  "  --target-sigma L     with --active: the optimal planner's targets (acal-active)\n"
-  "  --weights L          with --active: the optimal planner's criterion weights\n"
+  "  with --active, the procedure's options (acal-active):\n"
+  TOOL_ACTIVE_HELP
   "  --planned            instead: the initial calibration of each run (its motion\n"
   "                       set), a plan of about the same size (acal_plan_motions:\n"
   "                       3 levels of 3x3 translations, one 15 deg tilt at 4\n"
@@ -106,6 +98,10 @@ int main(int argc, char **argv) {
     if (!strcmp(a, "-h") || !strcmp(a, "--help")) { fputs(usage, stdout); return 0; }
 #define NEED() do { if (!v) { fprintf(stderr, "%s: %s needs a value (see --help)\n", prog, a); return 2; } k++; } while (0)
     if (tool_sim_option(prog, argc, argv, &k, &c) || tool_residual_option(prog, argc, argv, &k, &o.residual)) continue;
+    if (tool_active_option(prog, argc, argv, &k, &acfg)) {
+      if (acfg.options.station_robust_sigma == ACAL_SIGMA_ROBOT_NOISE) o.station_robust_sigma = ACAL_SIGMA_ROBOT_NOISE; /* --identify-k3 */
+      continue;
+    }
     if (!strcmp(a, "--runs")) { NEED(); runs = tool_arg_long(prog, a, v, 1, 10000000); }
     else if (!strcmp(a, "--model")) {
       NEED();
@@ -116,25 +112,6 @@ int main(int argc, char **argv) {
     } else if (!strcmp(a, "--identify")) mode_identify = 1;
     else if (!strcmp(a, "--active")) active = 1;
     else if (!strcmp(a, "--levels")) { NEED(); levels = (int)tool_arg_long(prog, a, v, 1, 5); }
-    else if (!strcmp(a, "--planner")) {
-      NEED();
-      if (!strcmp(v, "optimal")) acfg.planner = ACAL_PLANNER_OPTIMAL;
-      else if (!strcmp(v, "grid")) acfg.planner = ACAL_PLANNER_GRID;
-      else { fprintf(stderr, "%s: --planner: '%s' is not optimal or grid\n", prog, v); return 2; }
-    }
-    else if (!strcmp(a, "--steps")) { NEED(); acfg.steps = (int)tool_arg_long(prog, a, v, 1, 8); }
-    else if (!strcmp(a, "--step-mm")) { NEED(); acfg.step_mm = (acal_real)tool_arg_double(prog, a, v); }
-    else if (!strcmp(a, "--step-deg")) { NEED(); acfg.step_deg = (acal_real)tool_arg_double(prog, a, v); }
-    else if (!strcmp(a, "--max-stations")) { NEED(); acfg.info.max_stations = (int)tool_arg_long(prog, a, v, 0, ACAL_MAX_STATIONS - 1); }
-    else if (!strcmp(a, "--replan-after")) { NEED(); acfg.replan_after = (int)tool_arg_long(prog, a, v, 0, ACAL_MAX_STATIONS - 1); }
-    else if (!strcmp(a, "--margin-px")) { NEED(); acfg.margin_px = (acal_real)tool_arg_double(prog, a, v); if (!(acfg.margin_px >= 0)) { fprintf(stderr, "%s: --margin-px must be >= 0\n", prog); return 2; } }
-    else if (!strcmp(a, "--target-sigma")) { NEED(); if (tool_parse_param_list(prog, a, v, acfg.info.target_sigma)) return 2; }
-    else if (!strcmp(a, "--weights")) {
-      NEED();
-      for (int q = 0; q < ACAL_NUM_GLOBAL; q++) acfg.info.weight[q] = 0;
-      if (tool_parse_param_list(prog, a, v, acfg.info.weight)) return 2;
-      for (int q = 0; q < ACAL_NUM_GLOBAL; q++) acfg.info.weight[q] *= (acal_real)acal_params[q].scale; /* a weight, not a value */
-    }
     else if (!strcmp(a, "--planned")) mode_planned = 1;
     else if (!strcmp(a, "--start")) mode_start = 1;
     else if (!strcmp(a, "--fig5")) mode_fig5 = 1;
@@ -232,6 +209,7 @@ int main(int argc, char **argv) {
       cfg.alpha = (acal_real)alpha;
       cfg.depth_levels = levels;
       if (gm_sigma) cfg.options.station_robust_sigma = 0;
+      cfg.options.residual = o.residual;
       if (sim_run_active(&c, &truth, &act, &cfg, NULL, err, sizeof err)) {
         if (!fail++) fprintf(stderr, "%s: run %ld (seed %llu) failed: %s\n", prog, r, (unsigned long long)c.seed, err);
         continue;

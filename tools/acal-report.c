@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: Apache-2.0 */
 /* acal-report: a calibration report to look at: residual vectors over the
  * image, per-station rms, image coverage, parameters with sigma bars, the
- * model test (F or station-clustered Wald), tied together in report.md
+ * model test (F, station-clustered or robot-noise Wald), tied together in report.md
  * (plots by matplotlib). */
 #include <errno.h>
 #include <stdlib.h>
@@ -15,7 +15,7 @@ static const char *usage =
   "2000 observations the mean vector per image cell instead), the binned\n"
   "residual field, a residual histogram against sigma0, per-station rms, image\n"
   "coverage, parameters with their sigma bars and the model test's outcome\n"
-  "(F or station-clustered Wald), in the mount's frames (eye-to-hand: camera ->\n"
+  "(F or Wald), in the mount's frames (eye-to-hand: camera ->\n"
   "base).  The residuals are\n"
   "recomputed from the session and the result (DIR/residuals.tsv); the plots\n"
   "need /usr/bin/python3 with matplotlib\n"

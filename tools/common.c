@@ -194,7 +194,7 @@ void tool_write_result_json_procedure(FILE *f, const acal_result *r, const acal_
   }
   if (id && id->num_models > 3) { /* OpenCV's nested models, each against the largest */
     fprintf(f, ",\n  \"identification\": {\"alpha\": "); jnum(f, id->alpha);
-    fprintf(f, ", \"test\": \"%s\", \"dof\": %d, \"chosen\": \"%s\", \"models\": [", id->station_robust ? "station-clustered Wald" : "F",
+    fprintf(f, ", \"test\": \"%s\", \"dof\": %d, \"chosen\": \"%s\", \"models\": [", tool_test_name(id->station_robust, 0),
             id->dof, acal_model_name(id->chosen));
     for (int m = 0; m < id->num_models; m++) {
       fprintf(f, "%s{\"model\": \"%s\", \"sum_of_squares\": ", m ? ", " : "", acal_model_name(id->models[m]));
@@ -209,7 +209,7 @@ void tool_write_result_json_procedure(FILE *f, const acal_result *r, const acal_
     fprintf(f, ", \"F1_crit\": "); jnum(f, id->F1_crit);
     fprintf(f, ", \"F2_crit\": "); jnum(f, id->F2_crit);
     fprintf(f, ", \"alpha\": "); jnum(f, id->alpha);
-    fprintf(f, ", \"test\": \"%s\"", id->station_robust ? "station-clustered Wald" : "F");
+    fprintf(f, ", \"test\": \"%s\"", tool_test_name(id->station_robust, 0));
     fprintf(f, ", \"dof\": %d, \"chosen\": \"%s\", \"sum_of_squares\": {\"none\": ", id->dof, acal_model_name(id->chosen));
     jnum(f, id->cost[0]);
     fprintf(f, ", \"radial\": "); jnum(f, id->cost[1]);
@@ -615,6 +615,55 @@ double tool_arg_double(const char *prog, const char *opt, const char *s) {
     exit(2);
   }
   return v;
+}
+
+const char *tool_test_name(int station_robust, int label) {
+  static const char *const name[2][3] = {{"F", "station-clustered Wald", "robot-noise Wald"},
+                                         {"F-test", "station-clustered Wald test", "robot-noise Wald test"}};
+  return name[label != 0][station_robust == ACAL_SIGMA_ROBOT_NOISE ? 2 : station_robust != 0];
+}
+
+int tool_active_option(const char *prog, int argc, char **argv, int *k, acal_active_config *c) {
+  static const char *names[] = {"--planner", "--steps", "--step-mm", "--step-deg", "--max-stations", "--replan-after",
+                                "--margin-px", "--target-sigma", "--weights", "--identify-k3"};
+  const char *a = argv[*k];
+  int which = -1;
+  for (int n = 0; n < (int)(sizeof names / sizeof names[0]); n++) if (!strcmp(a, names[n])) which = n;
+  if (which < 0) return 0;
+  if (which == 9) {
+    /* k3's term outside what k1 k2 mimic is 0.04 px rms and largest at the
+     * corners; the robot's pose error outweighs it unless the plan goes there
+     * and long (docs/results.md) */
+    for (int q = 0; q < ACAL_NUM_GLOBAL; q++) c->info.weight[q] = !strcmp(acal_params[q].name, "k3") ? 1 : 0;
+    c->margin_px = 4;
+    c->info.max_stations = ACAL_MAX_STATIONS - 1; /* the procedure keeps to the room left */
+    c->options.station_robust_sigma = ACAL_SIGMA_ROBOT_NOISE;
+    return 1;
+  }
+  if (*k + 1 >= argc) { fprintf(stderr, "%s: %s needs a value (see --help)\n", prog, a); exit(2); }
+  const char *v = argv[++*k];
+  switch (which) {
+    case 0:
+      if (!strcmp(v, "optimal")) c->planner = ACAL_PLANNER_OPTIMAL;
+      else if (!strcmp(v, "grid")) c->planner = ACAL_PLANNER_GRID;
+      else { fprintf(stderr, "%s: --planner: '%s' is not optimal or grid\n", prog, v); exit(2); }
+      break;
+    case 1: c->steps = (int)tool_arg_long(prog, a, v, 1, 8); break;
+    case 2: c->step_mm = (acal_real)tool_arg_double(prog, a, v); break;
+    case 3: c->step_deg = (acal_real)tool_arg_double(prog, a, v); break;
+    case 4: c->info.max_stations = (int32_t)tool_arg_long(prog, a, v, 0, ACAL_MAX_STATIONS - 1); break;
+    case 5: c->replan_after = (int32_t)tool_arg_long(prog, a, v, 0, ACAL_MAX_STATIONS - 1); break;
+    case 6:
+      c->margin_px = (acal_real)tool_arg_double(prog, a, v);
+      if (!(c->margin_px >= 0)) { fprintf(stderr, "%s: --margin-px must be >= 0\n", prog); exit(2); }
+      break;
+    case 7: if (tool_parse_param_list(prog, a, v, c->info.target_sigma)) exit(2); break;
+    default: /* --weights */
+      for (int q = 0; q < ACAL_NUM_GLOBAL; q++) c->info.weight[q] = 0;
+      if (tool_parse_param_list(prog, a, v, c->info.weight)) exit(2);
+      for (int q = 0; q < ACAL_NUM_GLOBAL; q++) c->info.weight[q] *= (acal_real)acal_params[q].scale; /* a weight, not a value */
+  }
+  return 1;
 }
 
 int tool_residual_option(const char *prog, int argc, char **argv, int *k, int *residual) {

@@ -31,6 +31,10 @@ void tool_write_result_json_procedure(FILE *f, const acal_result *r, const acal_
 int tool_parse_param_list(const char *prog, const char *opt, const char *s, acal_real out[ACAL_NUM_GLOBAL]);
 /* Print one warning line per weak parameter to f (nothing if none). */
 void tool_print_weak(FILE *f, const acal_result *r);
+/* The model test of an identification (acal_identification.station_robust):
+ * "F", "station-clustered Wald" or "robot-noise Wald" (the result JSON's
+ * "test"); with label, "F-test" or "... Wald test" for the tools' lines. */
+const char *tool_test_name(int station_robust, int label);
 
 /* Read the parts of a result JSON that the tools compare (model, camera,
  * hand_eye, points).  Returns 0, or -1 with a message on stderr. */
@@ -79,6 +83,35 @@ int tool_sim_option(const char *prog, int argc, char **argv, int *k, sim_config 
 /* --residual image|compensated (acal_options.residual): 1 if argv[*k] was
  * it (value consumed), 0 if not; a bad value exits 2 with a message. */
 int tool_residual_option(const char *prog, int argc, char **argv, int *k, int *residual);
+/* The active procedure's options (acal-active, acal-mc --active): --planner,
+ * --steps, --step-mm, --step-deg, --max-stations, --replan-after,
+ * --margin-px, --target-sigma, --weights and the preset --identify-k3, into
+ * c; as tool_sim_option (1 if argv[*k] was one, a bad value exits 2). */
+int tool_active_option(const char *prog, int argc, char **argv, int *k, acal_active_config *c);
+#define TOOL_ACTIVE_HELP \
+  "  --planner P          optimal (default): each next station the one whose predicted\n" \
+  "                       observations shrink the globals' covariance most; the final\n" \
+  "                       calibration uses the initial and the planned stations |\n" \
+  "                       grid: the grid of depth levels, tilts and rolls (221 stations)\n" \
+  "  --steps K            initial motions +-1..K steps an axis, 1 + 12 K stations\n" \
+  "                       (default 1 for optimal, 4 for grid)\n" \
+  "  --step-mm MM         initial translation step (default 30 / steps; grid 60 / steps)\n" \
+  "  --step-deg DEG       initial rotation step (default 6 / steps; grid 12 / steps)\n" \
+  "  --max-stations N     optimal: plan at most N stations (default 77: 90 in all)\n" \
+  "  --replan-after N     optimal: after N planned stations calibrate again and plan\n" \
+  "                       the rest from that calibration (default 20; 0: one plan)\n" \
+  "  --margin-px PX       the plan keeps every point PX inside the image (default 0:\n" \
+  "                       the limits' 20 px)\n" \
+  "  --target-sigma L     optimal: stop once every sigma of L (NAME=VALUE,..., e.g.\n" \
+  "                       fx=0.5,t_z=0.2; px, deg, mm) is predicted at or below it\n" \
+  "  --weights L          optimal: weights of the criterion sum w (sigma / sigma now)^2,\n" \
+  "                       NAME=VALUE,... (default 1, p1 and p2 5; the others 0)\n" \
+  "  --identify-k3        with OpenCV's lens: plan to tell whether it needs k3, which\n" \
+  "                       k1 and k2 mimic but for a few hundredths of a pixel at the\n" \
+  "                       image corners: --weights k3=1 --margin-px 4, the whole\n" \
+  "                       station budget (256 in all) and --robot-sigma; about 2.5x\n" \
+  "                       the default's robot time (docs/results.md).  Options after\n" \
+  "                       it override its parts\n"
 #define TOOL_RESIDUAL_HELP \
   "  --residual R         image (default): residuals in measured pixels |\n" \
   "                       compensated: in the paper's compensated image, eqs. (9)-(10)\n"

@@ -17,6 +17,7 @@ fig4cv = [r for r in rows if r[0] == "identify-active-opencv"]
 fig4cv_diag = {r[0]: r for r in rows if r[0] in ("identify-active-opencv-norobot", "identify-active-opencv-gm") and r}
 fig4cv_nr = [r for r in rows if r[0] == "identify-active-opencv-norobot"]
 fig4cv_k3 = [r for r in rows if r[0].startswith("identify-active-opencv-k3=")]
+fig4cv_k3plan = [r for r in rows if r[0] == "identify-active-opencv-k3plan"]
 t2 = [r for r in rows if r[0] == "planned"]
 f5 = sorted(([float(x) for x in r[1:6]] for r in rows if r[0] == "fig5"), key=lambda v: v[0])
 
@@ -289,6 +290,22 @@ if fig4cv:
               "image instead of 20 px (`acal_plan_limits.margin_px`) raises it to 63%: k3 shows at the corners, "
               "and what would raise it further is more stations there, or a robot measured to better than "
               "0.05 mm / 0.03 deg.\n")
+    if fig4cv_k3plan:
+        kp = {(r[1], float(r[2])): float(r[9]) for r in fig4cv_k3plan}
+        on_k3 = sorted((n, v) for (l, n), v in kp.items() if l == "opencv")
+        off_k3 = sorted((n, v) for (l, n), v in kp.items() if l != "opencv")
+        md.append("**Planned for k3** (`acal-mc --identify-k3`, `acal-active --identify-k3`; the optimal planner's "
+                  "criterion on k3 alone, the points 4 px inside the image instead of 20, the whole station budget: "
+                  "13 initial and 243 planned stations, about 490 s of robot time against the default's 198 s; "
+                  "the robot-noise sigmas and Wald test): k3 is identified in "
+                  + " and ".join(f"{100 * v:.1f}% at {n:g} px" for n, v in on_k3)
+                  + (", and on the lens without k3 " + " and ".join(f"{100 * v:.1f}% are right at {n:g} px" for n, v in off_k3)
+                     if off_k3 else "")
+                  + f" ({runs} runs each). The levers, in order: where the points go (k3 shows at the corners), "
+                  "then how many stations, then a Wald test whose covariance models the robot's error rather than "
+                  "estimating it from the stations. The default planner keeps 20 px and 90 stations, which suit "
+                  "the other coefficients and leave k3 unidentified (12% at 0.18 px); features 4 px from the "
+                  "image edge must still be found whole, which suits corners better than blobs.\n")
 
 # Table II
 md.append("## Table II: sigmas of the initial against the planned calibration\n")

@@ -58,6 +58,14 @@ for k3 in -0.119 -0.178; do # k3 twice and three times as large
   "$bin/acal-mc" --runs "$runs" --opencv-coeffs -0.0252,-0.0387,0.00198,-0.00148,$k3 --noise 0.18 --identify --active --planner grid --tsv |
     sed "s/^identify-active-opencv/identify-active-opencv-k3=$k3/" >> "$work/results.tsv"
 done
+# the procedure planned for k3 (acal-mc --identify-k3: the criterion on k3,
+# points 4 px inside the image, 256 stations, robot-noise sigmas), on the k3
+# lens and on the lens without k3 (a false k3 would show there)
+for ln in "$cv4 0.18" "$cv4 0.05" "$cv3 0.135"; do
+  set -- $ln
+  "$bin/acal-mc" --runs "$runs" --opencv-coeffs "$1" --noise "$2" --identify --active --identify-k3 --tsv |
+    sed 's/^identify-active-opencv/identify-active-opencv-k3plan/' >> "$work/results.tsv"
+done
 echo "paper: Fig. 5 ($runs runs per point)" >&2
 for n in 0.1 0.25 0.5 0.75 1.0 1.25; do
   "$bin/acal-mc" --runs "$runs" --motions large --distortion M1 --noise "$n" --fig5 --tsv >> "$work/results.tsv"

@@ -107,7 +107,7 @@ ax[2].set_xticks(range(3)); ax[2].set_xticklabels([f"{n}\n{a:.2f}" for n, a in z
 plt.tight_layout(); plt.savefig(f"{d}/parameters.png", dpi=100); plt.close()
 
 idf = res.get("identification")
-test = "station-clustered Wald test" if idf and idf.get("test") == "station-clustered Wald" else "F-test"
+test = idf["test"] + " test" if idf and idf.get("test", "F") != "F" else "F-test"  # "station-clustered Wald", "robot-noise Wald"
 if idf:
     plt.figure(figsize=(5, 3))
     plt.bar([0, 1], [idf["F1"], idf["F2"]], color="tab:blue", label="statistic")

@@ -46,7 +46,9 @@ typedef struct acal_identification {
   acal_model models[ACAL_IDENTIFY_MAX_MODELS];
   acal_real F[ACAL_IDENTIFY_MAX_MODELS - 1], F_crit[ACAL_IDENTIFY_MAX_MODELS - 1];
   int dof;                     /* n - m of the full model (station_robust: stations - 1) */
-  int station_robust;          /* 1: F1, F2 are the station-clustered Wald statistics */
+  int station_robust;          /* 0: the F-test; else the acal_sigma_kind whose Wald
+                                  statistics F1, F2 (F) are: ACAL_SIGMA_STATION_CLUSTERED
+                                  or ACAL_SIGMA_ROBOT_NOISE */
   acal_model chosen;
 } acal_identification;
 
