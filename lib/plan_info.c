@@ -79,8 +79,10 @@ void acal_info_options_default(acal_info_options *o) {
  * triangle is read) by Cholesky of A scaled to unit diagonal (the globals'
  * units differ by orders of magnitude, which single precision does not
  * survive); -1 if not PD.  Run for every candidate scored: the reciprocals
- * of L's diagonal replace the divisions. */
-static int spd_inverse_diag(int n, const acal_real *A, acal_real *diag) {
+ * of L's diagonal replace the divisions.  With inv, also all of A^-1: no
+ * threshold on L's diagonal as acal_spd_inverse()'s, which single precision
+ * trips once the plan leaves globals correlated to 1 - 1e-4 (k2 and k3) */
+static int spd_inverse_diag(int n, const acal_real *A, acal_real *diag, acal_real *inv) {
   acal_real L[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL], col[ACAL_NUM_GLOBAL], sc[ACAL_NUM_GLOBAL], rl[ACAL_NUM_GLOBAL];
   if (n < 1 || n > ACAL_NUM_GLOBAL) return -1;
   for (int i = 0; i < n; i++) {
@@ -111,8 +113,21 @@ static int spd_inverse_diag(int n, const acal_real *A, acal_real *diag) {
       for (int j = k; j < i; j++) s -= Li[j] * col[j];
       col[i] = s * rl[i];
       d += col[i] * col[i];
+      if (inv) inv[i * n + k] = col[i]; /* L^-1, lower, in inv's lower triangle until below */
     }
     diag[k] = d * sc[k] * sc[k];
+  }
+  if (inv) { /* A^-1 = sc L^-T L^-1 sc, the upper triangle first (L^-1 is still in the lower) */
+    for (int a = 0; a < n; a++)
+      for (int b = n - 1; b > a; b--) {
+        acal_real t = 0;
+        for (int i = b; i < n; i++) t += inv[i * n + a] * inv[i * n + b];
+        inv[a * n + b] = t * sc[a] * sc[b];
+      }
+    for (int a = 0; a < n; a++) {
+      inv[a * n + a] = diag[a];
+      for (int b = 0; b < a; b++) inv[a * n + b] = inv[b * n + a];
+    }
   }
   return 0;
 }
@@ -135,6 +150,9 @@ typedef struct {
   acal_plan_station best_s;
   acal_real J_now;             /* the criterion at w->S, where w->G is */
   int bound;                   /* w->G is there: skip by the bound */
+  int32_t best_lin;            /* the largest tangent gain tr(G dS); -1: none */
+  acal_real best_lin_t;
+  acal_plan_station best_lin_s;
 } info_ctx;
 
 /* dS (lower triangle) += sum_r z_r z_r^T over four rows z_r of length m:
@@ -196,7 +214,7 @@ static int station_info(const info_ctx *c, const acal_plan_station *s, acal_real
       /* W = (Jg - Jx T) diag(scale), Z = L^-1 W */
       acal_real w0 = Jg[k] - Jx[0] * T[a] - Jx[1] * T[m + a] - Jx[2] * T[2 * m + a];
       acal_real w1 = Jg[ACAL_NUM_GLOBAL + k] - Jx[3] * T[a] - Jx[4] * T[m + a] - Jx[5] * T[2 * m + a];
-      acal_real sa = c->w->scale[a];
+      acal_real sa = c->w->scale[a] * c->w->unit[a];
       z0[a] = w0 * (sa * r11);
       z1[a] = (w1 - l21r * w0) * (sa * r22);
     }
@@ -214,6 +232,17 @@ static int station_info(const info_ctx *c, const acal_plan_station *s, acal_real
       }
       for (int a = 0; a < m; a++)
         for (int d = 0; d < m; d++) ws->B0[a * m + d] += Ja[a] * Ja[d] + Ja[m + a] * Ja[m + d];
+      /* A^-1 by the same lemma, (A + Jx^T Jx)^-1 = A^-1 - (L^-1 JA)^T (L^-1 JA):
+       * inverting the grown A instead fails in single precision once the
+       * plan's rows make it ill-conditioned (a point's depth along rays the
+       * plan adds little to), though A only grew */
+      acal_real g0[3], g1[3];
+      for (int d = 0; d < 3; d++) {
+        g0[d] = JA[d] * r11;
+        g1[d] = (JA[3 + d] - l21 * g0[d]) * r22;
+      }
+      for (int a = 0; a < 3; a++)
+        for (int d = 0; d < 3; d++) b->Ainv[3 * a + d] -= g0[a] * g0[d] + g1[a] * g1[d];
       b->nobs++;
     }
   }
@@ -230,9 +259,9 @@ static int is_used(const acal_info_work *w, int32_t k) { return (w->used[k >> 3]
  * diagonal of S^-1. */
 static int criterion(const info_ctx *c, const acal_real *S, acal_real *J, acal_real *diag) {
   const int m = c->w->m;
-  if (spd_inverse_diag(m, S, diag)) return -1;
+  if (spd_inverse_diag(m, S, diag, NULL)) return -1;
   acal_real s = 0;
-  for (int a = 0; a < m; a++) s += c->o->weight[c->w->active[a]] * diag[a];
+  for (int a = 0; a < m; a++) s += c->o->weight[c->w->active[a]] * c->w->unit[a] * c->w->unit[a] * diag[a];
   *J = s;
   return 0;
 }
@@ -247,11 +276,11 @@ static void gradient(info_ctx *c, acal_real J_now) {
   const int m = w->m;
   acal_real Q[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL];
   c->J_now = J_now;
-  c->bound = !acal_spd_inverse(m, w->S, w->G, Q);
+  c->bound = !spd_inverse_diag(m, w->S, Q, w->G);
   for (int a = 0; a < m; a++) /* Q = G, then into w->G in place of S^-1 */
     for (int b = 0; b < m; b++) {
       acal_real s = 0;
-      for (int k = 0; k < m; k++) s += w->G[a * m + k] * c->o->weight[w->active[k]] * w->G[k * m + b];
+      for (int k = 0; k < m; k++) s += w->G[a * m + k] * c->o->weight[w->active[k]] * w->unit[k] * w->unit[k] * w->G[k * m + b];
       Q[a * m + b] = s;
     }
   memcpy(w->G, Q, sizeof Q);
@@ -265,7 +294,7 @@ static acal_status score(void *ctx, const acal_plan_station *s) {
   const int m = c->w->m;
   acal_real S[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL], J, diag[ACAL_NUM_GLOBAL];
   if (station_info(c, s, S, 0)) return ACAL_OK;
-  if (c->bound && c->best >= 0) { /* the tangent bound (gradient()), lower triangle of the symmetric dS */
+  if (c->bound) { /* the tangent bound (gradient()), lower triangle of the symmetric dS */
     const acal_real *G = c->w->G;
     acal_real t = 0;
     for (int a = 0; a < m; a++) {
@@ -273,8 +302,9 @@ static acal_status score(void *ctx, const acal_plan_station *s) {
       for (int d = 0; d < a; d++) ta += G[a * m + d] * S[a * m + d];
       t += 2 * ta + G[a * m + a] * S[a * m + a];
     }
+    if (t > c->best_lin_t) { c->best_lin = k; c->best_lin_t = t; c->best_lin_s = *s; }
     /* a margin for the rounding of both sides: only near-ties are scored */
-    if (c->J_now - t > c->best_J + R_SQRT(ACAL_EPS) * c->J_now) { c->w->bounded++; return ACAL_OK; }
+    if (c->best >= 0 && c->J_now - t > c->best_J + R_SQRT(ACAL_EPS) * c->J_now) { c->w->bounded++; return ACAL_OK; }
   }
   for (int a = 0; a < m; a++)
     for (int d = 0; d <= a; d++) S[a * m + d] += c->w->S[a * m + d];
@@ -297,7 +327,7 @@ static void update_T(const acal_problem *p, acal_workspace *ws, acal_info_work *
 static void predicted_sigmas(const info_ctx *c, const acal_real *diag) {
   acal_info_work *w = c->w;
   for (int k = 0; k < ACAL_NUM_GLOBAL; k++) w->sigma[k] = 0;
-  for (int a = 0; a < w->m; a++) w->sigma[w->active[a]] = w->sigma0 * w->scale[a] * R_SQRT(diag[a]);
+  for (int a = 0; a < w->m; a++) w->sigma[w->active[a]] = w->sigma0 * w->scale[a] * w->unit[a] * R_SQRT(diag[a]);
 }
 
 static int targets_met(const acal_info_options *o, const acal_info_work *w) {
@@ -333,7 +363,7 @@ acal_status acal_plan_information(const acal_problem *p, const acal_result *cur,
     acal_workspace_set_model(ws, attempt ? cur->model : model);
     st = acal_normal_equations(p, cur, ws, &cost);
     if (!st) st = acal_refine_reduce(p, ws, 0, rhs);
-    if (!st && spd_inverse_diag(ws->m, ws->S, diag)) st = ACAL_ERR_SINGULAR;
+    if (!st && spd_inverse_diag(ws->m, ws->S, diag, NULL)) st = ACAL_ERR_SINGULAR;
     if (st != ACAL_ERR_SINGULAR || (acal_model)cur->model == model) break;
   }
   if (st) return st;
@@ -346,7 +376,7 @@ acal_status acal_plan_information(const acal_problem *p, const acal_result *cur,
   w->sigma0 = cur->summary.sigma0_px > 0 ? cur->summary.sigma0_px : 1;
   /* scale: every global in units of its current sigma (over sigma0), which
    * makes the criterion scale-free and the Cholesky well conditioned */
-  for (int a = 0; a < m; a++) w->scale[a] = R_SQRT(diag[a]);
+  for (int a = 0; a < m; a++) w->scale[a] = R_SQRT(diag[a]), w->unit[a] = 1;
   for (int a = 0; a < m; a++)
     for (int d = 0; d < m; d++) w->S[a * m + d] = ws->S[a * m + d] * w->scale[a] * w->scale[d];
   update_T(p, ws, w);
@@ -362,26 +392,42 @@ acal_status acal_plan_information(const acal_problem *p, const acal_result *cur,
   if (targets_met(o, w)) { w->stop = ACAL_INFO_STOP_TARGET; return ACAL_OK; }
   while (w->picks < budget) {
     c.index = 0;
-    c.best = -1;
+    c.best = c.best_lin = -1;
+    c.best_lin_t = 0;
     st = acal_plan_candidates(p, cur, lim, score, &c, &skipped);
     if (st) return st;
     w->candidates = c.index;
     plan->skipped = skipped;
-    if (c.best < 0 || !(c.best_J < w->criterion * (1 - 16 * ACAL_EPS))) { w->stop = ACAL_INFO_STOP_NO_GAIN; break; }
+    int lin = c.best < 0 || !(c.best_J < w->criterion * (1 - 16 * ACAL_EPS));
+    if (lin) {
+      /* no J resolved lower: in single precision the criterion of a sigma
+       * shrunk 1e5-fold (k3's) is resolved to a percent, below the gain of
+       * a station; the tangent gain, a sum of non-negative terms, still
+       * ranks the candidates */
+      if (c.best_lin < 0 || !(c.best_lin_t > 16 * ACAL_EPS * w->criterion)) { w->stop = ACAL_INFO_STOP_NO_GAIN; break; }
+      c.best = c.best_lin;
+      c.best_s = c.best_lin_s;
+    }
     /* take it: the same rank-2 terms into S, its rows into the blocks */
     acal_real dS[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL];
     if (station_info(&c, &c.best_s, dS, 1)) return ACAL_ERR_SINGULAR; /* scored above, so cannot happen */
     for (int a = 0; a < m; a++)
       for (int d = 0; d <= a; d++) w->S[a * m + d] = w->S[d * m + a] = w->S[a * m + d] + dS[a * m + d];
-    for (int i = 0; i < p->num_points; i++)
-      if (ws->pt[i].nobs && acal_sym3_inverse(ws->pt[i].A, ws->pt[i].Ainv)) return ACAL_ERR_SINGULAR;
     update_T(p, ws, w);
+    if (lin && criterion(&c, w->S, &c.best_J, c.best_diag)) return ACAL_ERR_SINGULAR;
     w->used[c.best >> 3] = (uint8_t)(w->used[c.best >> 3] | (1u << (c.best & 7)));
     plan->st[plan->num_stations++] = c.best_s;
     w->picks++;
     w->criterion = c.best_J;
     predicted_sigmas(&c, c.best_diag);
     if (targets_met(o, w)) { w->stop = ACAL_INFO_STOP_TARGET; break; }
+    /* S in units of the predicted sigmas: a sigma that the plan shrinks
+     * 400-fold (k3's from a short initial set) would otherwise leave S so
+     * ill-conditioned that single precision cannot tell the gains apart */
+    acal_real f[ACAL_NUM_GLOBAL];
+    for (int a = 0; a < m; a++) f[a] = R_SQRT(c.best_diag[a]), w->unit[a] *= f[a];
+    for (int a = 0; a < m; a++)
+      for (int d = 0; d < m; d++) w->S[a * m + d] *= f[a] * f[d];
     gradient(&c, c.best_J);
   }
   return ACAL_OK;

@@ -163,6 +163,11 @@ has active-robot-sigma-json-test "$tmp/active-rn.json" '"test": "robot-noise Wal
 t active-identify-k3 0 "$bin/acal-active" --opencv-coeffs -0.0252,-0.0387,0.00198,-0.00148,-0.0594 --noise 0.18 --seed 3 --identify-k3
 has active-identify-k3-stations "$tmp/out" "13 initial + 243 planned stations"
 has active-identify-k3-test "$tmp/out" "final data (robot-noise Wald test): .* -> opencv$"
+# in single precision this seed's k3 plan failed on a point's 3x3 block (its
+# inverse from the grown block), then stopped at 14 stations (the criterion
+# unresolved, the tangent bound's S^-1 refused)
+t active-identify-k3-seed-1499 0 "$bin/acal-active" --opencv-coeffs -0.0252,-0.0387,0.00198,-0.00148,-0.0594 --noise 0.18 --seed 1499 --identify-k3
+has active-identify-k3-seed-1499-stations "$tmp/out" "13 initial + 243 planned stations"
 t active-identify-k3-overridden 0 "$bin/acal-active" --opencv-coeffs -0.0252,-0.0387,0.00198,-0.00148,-0.0594 --noise 0.18 --seed 3 --identify-k3 --max-stations 30
 has active-identify-k3-overridden-stations "$tmp/out" "13 initial + 30 planned stations"
 t active-bad-margin 2 "$bin/acal-active" --margin-px -1

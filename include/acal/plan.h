@@ -91,7 +91,9 @@ typedef struct acal_info_work {
   int32_t stop;                                 /* acal_info_stop */
   acal_real sigma0;                             /* image noise of the predictions (px): the current calibration's */
   acal_real scale[ACAL_NUM_GLOBAL];             /* current sigma / sigma0 of each active global */
-  acal_real S[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL]; /* reduced normal matrix (23) in units of scale */
+  acal_real unit[ACAL_NUM_GLOBAL];              /* S's units in those of scale: the predicted sigmas at
+                                                   the last pick, so that S^-1's diagonal stays near 1 */
+  acal_real S[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL]; /* reduced normal matrix (23) in units of scale * unit */
   acal_real T[ACAL_MAX_POINTS][3 * ACAL_NUM_GLOBAL]; /* A_i^-1 B_i */
   acal_real criterion;                          /* after the picks; the current calibration's is sum weight */
   acal_real sigma[ACAL_NUM_GLOBAL];             /* predicted sigmas after the picks (ACAL_P_*; 0 inactive) */
