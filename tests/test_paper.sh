@@ -36,6 +36,15 @@ for b in build build-float; do
   if echo "$line" | awk '{exit !($8 >= 0.96)}'; then echo "PASS paper/identify-active-optimal-$b-M1-1.3px: $line" | tr '\t' ' ';
   else echo "FAIL paper/identify-active-optimal-$b-M1-1.3px (want >= 96% of 100): $line" | tr '\t' ' '; fi
 done
+# k3 with the procedure planned for it (--identify-k3: 256 stations, 4 px
+# margin, the criterion on k3, the robot-noise Wald test) at 0.18 px, 20% of
+# its term: 98.1% of 1000 runs (double), 97.7% of 600 (float); these 100: 99%
+# and 97%, so 95% fails only for a real loss of power (the default plan: 12%)
+for b in build build-float; do
+  line=$($b/bin/acal-mc --runs 100 --opencv-coeffs -0.0252,-0.0387,0.00198,-0.00148,-0.0594 --noise 0.18 --identify --active --identify-k3 --tsv)
+  if echo "$line" | awk '{exit !($10 >= 0.95)}'; then echo "PASS paper/identify-k3-planned-$b-0.18px: $line" | tr '\t' ' ';
+  else echo "FAIL paper/identify-k3-planned-$b-0.18px (want >= 95% of 100): $line" | tr '\t' ' '; fi
+done
 # OpenCV's lens through the active procedure, noise 20% of the term the lens
 # adds (docs/results.md): k1 k2 at 0.25 px (98.5% of 1000 runs), the
 # tangential pair at 0.135 px (98.0% of 200); k3 is not identified there (31%)

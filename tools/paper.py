@@ -249,7 +249,8 @@ if fig4cv:
     if worst:
         md.append(f"Target (at least 97% correct where the noise is within 20% of the distortion, the added "
                   f"term's): the lowest rate in that range is {100 * worst[0]:.1f}% ({worst[1]} at {worst[2]:g} px), "
-                  f"so the target is {'met' if worst[0] >= 0.97 else 'missed there'}.\n")
+                  f"so with the grid planner the target is {'met' if worst[0] >= 0.97 else 'missed there'}"
+                  + (" (k3's rate with the procedure planned for it follows below)" if fig4cv_k3plan else "") + ".\n")
     whole = [(float(r[9]), r[1], float(r[2])) for r in fig4cv
              if cvlens.get(r[1], (0, 0))[1] and float(r[2]) <= 0.2 * cvlens[r[1]][1] + 1e-9 and float(r[9]) < 0.97]
     m0 = [float(r[9]) for r in fig4cv if r[1] == "none"]
