@@ -28,6 +28,16 @@ void acal_active_config_default(acal_active_config *c) {
   c->pivot_mm = 110;
 }
 
+void acal_active_config_plan_k3(acal_active_config *c) {
+  c->identify = 1;
+  c->options.model = ACAL_MODEL_CV_K3; /* the lens identified among OpenCV's nested models */
+  c->options.station_robust_sigma = ACAL_SIGMA_ROBOT_NOISE; /* its sigma varies less than the clustered one: power */
+  c->planner = ACAL_PLANNER_OPTIMAL;
+  for (int k = 0; k < ACAL_NUM_GLOBAL; k++) c->info.weight[k] = k == ACAL_P_K3;
+  c->info.max_stations = ACAL_MAX_STATIONS - 1; /* the procedure keeps to the room left */
+  c->margin_px = 4;
+}
+
 const char *acal_active_state_name(acal_active_state s) {
   switch (s) {
     case ACAL_ACTIVE_IDLE: return "idle";

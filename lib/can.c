@@ -41,17 +41,21 @@ static int ours(const acal_can_ids *ids, const acal_can_frame *f, acal_can_msg m
 void acal_can_encode_command(const acal_can_ids *ids, const acal_can_command *c, acal_can_frame *f) {
   frame_init(f, acal_can_id(ids, ACAL_CAN_COMMAND));
   f->data[0] = c->command;
-  f->data[1] = (uint8_t)((c->plan ? 1 : 0) | (c->model & 3) << 1 | (c->mount ? 1 : 0) << 3 | (c->lens ? 1 : 0) << 4);
+  f->data[1] = (uint8_t)((c->plan ? 1 : 0) | (c->model & 3) << 1 | (c->mount ? 1 : 0) << 3 | (c->lens ? 1 : 0) << 4 |
+                         (c->plan_k3 ? 1 : 0) << 5);
 }
 
 acal_status acal_can_decode_command(const acal_can_ids *ids, const acal_can_frame *f, acal_can_command *c) {
   if (!ours(ids, f, ACAL_CAN_COMMAND)) return ACAL_ERR_CAN_FRAME;
-  if (f->data[0] < ACAL_CAN_CMD_START || f->data[0] > ACAL_CAN_CMD_STATUS || (f->data[1] & 0xe0)) return ACAL_ERR_ARGUMENT;
+  if (f->data[0] < ACAL_CAN_CMD_START || f->data[0] > ACAL_CAN_CMD_STATUS || (f->data[1] & 0xc0)) return ACAL_ERR_ARGUMENT;
+  /* the k3 plan identifies OpenCV's lens over a planned sequence */
+  if ((f->data[1] & 0x20) && (f->data[1] & 0x17) != 0x11) return ACAL_ERR_ARGUMENT;
   c->command = f->data[0];
   c->plan = f->data[1] & 1;
   c->model = (f->data[1] >> 1) & 3;
   c->mount = (f->data[1] >> 3) & 1; /* bit 3 was reserved (0): older frames are eye-in-hand */
   c->lens = (f->data[1] >> 4) & 1;  /* bit 4 too: older frames are the paper's lens */
+  c->plan_k3 = (f->data[1] >> 5) & 1; /* and bit 5: no k3 plan */
   return ACAL_OK;
 }
 

@@ -10,7 +10,7 @@ static acal_can_ids IDS;
 static void test_round_trips(void) {
   acal_can_ids_default(&IDS);
   acal_can_frame f[ACAL_CAN_MAX_FRAMES];
-  acal_can_command c = {ACAL_CAN_CMD_START, 3, 0, 0, 0}, c2;
+  acal_can_command c = {ACAL_CAN_CMD_START, 3, 0, 0, 0, 0}, c2;
   acal_can_encode_command(&IDS, &c, f);
   CHECK(f[0].id == 0x401 && f[0].len == 8, "command id %x", (unsigned)f[0].id);
   CHECK(acal_can_decode_command(&IDS, f, &c2) == ACAL_OK && c2.command == 1 && c2.model == 3 && c2.plan == 0, "command");
@@ -82,7 +82,7 @@ static void test_rejections(void) {
   acal_can_pose q;
   CHECK(done && acal_can_rx_pose(&rx, &q) == ACAL_ERR_NUMBER, "NaN pose is refused");
   /* single-frame messages */
-  acal_can_command c = {9, 0, 0, 0, 0};
+  acal_can_command c = {9, 0, 0, 0, 0, 0};
   acal_can_encode_command(&IDS, &c, &g);
   CHECK(acal_can_decode_command(&IDS, &g, &c) == ACAL_ERR_ARGUMENT, "unknown command");
   g.len = 2;
@@ -225,7 +225,7 @@ static void test_mount(void) {
   acal_can_ids_default(&IDS);
   acal_can_frame f[ACAL_CAN_MAX_FRAMES];
   for (int m = 0; m < 2; m++) {
-    acal_can_command c = {ACAL_CAN_CMD_START, 2, 1, (uint8_t)m, 0}, c2;
+    acal_can_command c = {ACAL_CAN_CMD_START, 2, 1, (uint8_t)m, 0, 0}, c2;
     acal_can_encode_command(&IDS, &c, f);
     CHECK(f[0].data[1] == (uint8_t)(1 | 2 << 1 | m << 3), "command byte 1 %02x for mount %d", f[0].data[1], m);
     memset(&c2, 0xff, sizeof c2);
@@ -275,12 +275,27 @@ static void test_mount(void) {
 static void test_opencv_lens(void) {
   acal_can_ids_default(&IDS);
   acal_can_frame f[ACAL_CAN_MAX_FRAMES], g[ACAL_CAN_MAX_FRAMES];
-  acal_can_command c = {ACAL_CAN_CMD_START, 0, 1, 0, ACAL_LENS_OPENCV}, c2;
+  acal_can_command c = {ACAL_CAN_CMD_START, 0, 1, 0, ACAL_LENS_OPENCV, 0}, c2;
   acal_can_encode_command(&IDS, &c, f);
   CHECK(f[0].data[1] == 0x11, "command byte 1 %02x for the OpenCV lens", f[0].data[1]);
   memset(&c2, 0xff, sizeof c2);
-  CHECK(acal_can_decode_command(&IDS, f, &c2) == ACAL_OK && c2.lens == ACAL_LENS_OPENCV && c2.model == 0 && c2.plan == 1 && c2.mount == 0,
-        "command lens round trip");
+  CHECK(acal_can_decode_command(&IDS, f, &c2) == ACAL_OK && c2.lens == ACAL_LENS_OPENCV && c2.model == 0 && c2.plan == 1 && c2.mount == 0 &&
+        c2.plan_k3 == 0, "command lens round trip");
+  /* the k3 plan (byte 1 bit 5): with OpenCV's lens, auto and the plan only */
+  c.plan_k3 = 1;
+  acal_can_encode_command(&IDS, &c, f);
+  memset(&c2, 0, sizeof c2);
+  CHECK(f[0].data[1] == 0x31 && acal_can_decode_command(&IDS, f, &c2) == ACAL_OK && c2.plan_k3 == 1 && c2.lens == ACAL_LENS_OPENCV,
+        "k3 plan round trip: byte 1 %02x", f[0].data[1]);
+  f[0].data[1] = 0x39; /* eye-to-hand too */
+  CHECK(acal_can_decode_command(&IDS, f, &c2) == ACAL_OK && c2.plan_k3 == 1 && c2.mount == 1, "k3 plan eye-to-hand");
+  static const uint8_t refused[] = {0x21, 0x31 & ~1, 0x33, 0x35, 0x37, 0x71, 0xb1};
+  for (unsigned k = 0; k < sizeof refused; k++) {
+    f[0].data[1] = refused[k];
+    CHECK(acal_can_decode_command(&IDS, f, &c2) == ACAL_ERR_ARGUMENT, "byte 1 %02x (k3 plan without OpenCV's lens, auto or the plan; a reserved bit) refused",
+          refused[k]);
+  }
+  c.plan_k3 = 0;
   CHECK(acal_can_result_frames(ACAL_MODEL_FULL) == 29 && acal_can_result_frames(ACAL_MODEL_NONE) == 29 &&
         acal_can_result_frames(ACAL_MODEL_CV_K1) == 33 && acal_can_result_frames(ACAL_MODEL_CV_K3) == 33 && acal_can_result_frames(200) == 29,
         "result frames by model");

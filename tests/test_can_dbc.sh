@@ -25,6 +25,7 @@ t canmsg-help 0 "$bin/acal-canmsg" --help
 t canmsg-bad-model 2 "$bin/acal-canmsg" start --model fancy
 t canmsg-bad-mount 2 "$bin/acal-canmsg" start --mount ceiling
 t canmsg-bad-lens 2 "$bin/acal-canmsg" start --lens fisheye
+t canmsg-plan-k3-needs-opencv 2 "$bin/acal-canmsg" start --plan-k3
 printf '401#01\n' | "$bin/acal-canmsg" decode >/dev/null 2>"${TMPDIR:-/tmp}/acal-err.$$"
 if [ $? = 1 ] && grep -q 'wrong length' "${TMPDIR:-/tmp}/acal-err.$$"; then echo "PASS can-cli/decode-short-frame-rejected"; else echo "FAIL can-cli/decode-short-frame-rejected"; fi
 [ "$("$bin/acal-canmsg" start)" = "401#0101000000000000" ] && echo "PASS can-cli/start-frame" || echo "FAIL can-cli/start-frame: $("$bin/acal-canmsg" start)"
@@ -32,6 +33,8 @@ if [ $? = 1 ] && grep -q 'wrong length' "${TMPDIR:-/tmp}/acal-err.$$"; then echo
   echo "FAIL can-cli/start-frame-eye-to-hand: $("$bin/acal-canmsg" start --mount eye-to-hand)"
 [ "$("$bin/acal-canmsg" start --lens opencv)" = "401#0111000000000000" ] && echo "PASS can-cli/start-frame-opencv-lens: byte 1 bit 4" ||
   echo "FAIL can-cli/start-frame-opencv-lens: $("$bin/acal-canmsg" start --lens opencv)"
+[ "$("$bin/acal-canmsg" start --lens opencv --plan-k3)" = "401#0131000000000000" ] && echo "PASS can-cli/start-frame-plan-k3: byte 1 bit 5" ||
+  echo "FAIL can-cli/start-frame-plan-k3: $("$bin/acal-canmsg" start --lens opencv --plan-k3)"
 rm -f "${TMPDIR:-/tmp}/acal-err.$$"
 "$bin/acal-canmsg" sample > "${TMPDIR:-/tmp}/acal-sample.$$" || { echo "FAIL can-dbc/sample"; exit 1; }
 "$venv/bin/python" - tools/activecal.dbc "${TMPDIR:-/tmp}/acal-sample.$$" "$bin/acal-canmsg" <<'PY'
@@ -56,9 +59,10 @@ for want, frames in groups:
     ok &= not bad
 # the other way: a start command and a pose report encoded by cantools from the DBC
 cmd = db.get_message_by_name("ACAL_COMMAND")
-frames = ["%03X#%s" % (cmd.frame_id, cmd.encode({"Command": 1, "Plan": 0, "Model": 3, "Mount": 0, "Lens": 0}).hex()),
-          "%03X#%s" % (cmd.frame_id, cmd.encode({"Command": 1, "Plan": 1, "Model": 0, "Mount": 1, "Lens": 0}).hex()),
-          "%03X#%s" % (cmd.frame_id, cmd.encode({"Command": 1, "Plan": 1, "Model": 0, "Mount": 0, "Lens": 1}).hex())]
+frames = ["%03X#%s" % (cmd.frame_id, cmd.encode({"Command": 1, "Plan": 0, "Model": 3, "Mount": 0, "Lens": 0, "PlanK3": 0}).hex()),
+          "%03X#%s" % (cmd.frame_id, cmd.encode({"Command": 1, "Plan": 1, "Model": 0, "Mount": 1, "Lens": 0, "PlanK3": 0}).hex()),
+          "%03X#%s" % (cmd.frame_id, cmd.encode({"Command": 1, "Plan": 1, "Model": 0, "Mount": 0, "Lens": 1, "PlanK3": 0}).hex()),
+          "%03X#%s" % (cmd.frame_id, cmd.encode({"Command": 1, "Plan": 1, "Model": 0, "Mount": 0, "Lens": 1, "PlanK3": 1}).hex())]
 pose = db.get_message_by_name("ACAL_POSE")
 vals = {"Tx": 600.0, "Ty": 1.5, "Tz": 450.25, "Qw": 0.0, "Qx": 1.0, "Qy": 0.0, "Qz": 0.0, "Station": 3}
 raw = []
@@ -77,7 +81,7 @@ raw[6][6], raw[6][7] = c & 0xff, c >> 8
 frames += ["%03X#%s" % (pose.frame_id, bytes(r).hex()) for r in raw]
 out = subprocess.run([sys.argv[3], "decode"], input="\n".join(frames) + "\n", capture_output=True, text=True)
 exp = ["command start model 3 plan 0 mount eye-in-hand lens paper", "command start model 0 plan 1 mount eye-to-hand lens paper",
-       "command start model 0 plan 1 mount eye-in-hand lens opencv", "pose station 3 t 600.0000 1.5000 450.2500 q 0.0000000 1.0000000 0.0000000 0.0000000"]
+       "command start model 0 plan 1 mount eye-in-hand lens opencv", "command start model 0 plan 1 mount eye-in-hand lens opencv plan-k3", "pose station 3 t 600.0000 1.5000 450.2500 q 0.0000000 1.0000000 0.0000000 0.0000000"]
 got = out.stdout.strip().split("\n")
 print("%s can-dbc/cantools-to-ours: %s" % ("PASS" if got == exp and out.returncode == 0 else "FAIL", got if got != exp else "commands of both mounts and lenses and a pose decode"))
 ok &= got == exp

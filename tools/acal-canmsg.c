@@ -10,9 +10,11 @@ static const char *usage =
   "Encode and decode activecal CAN messages (docs/can-protocol.md).\n"
   "\n"
   "  start [--model auto|none|radial|full] [--no-plan] [--mount eye-in-hand|eye-to-hand]\n"
-  "        [--lens paper|opencv]                           a start command; with\n"
+  "        [--lens paper|opencv] [--plan-k3]               a start command; with\n"
   "                       --lens opencv, radial is opencv-k1k2 and full opencv\n"
-  "                       (k1 k2 p1 p2 k3), auto identifies among OpenCV's models\n"
+  "                       (k1 k2 p1 p2 k3), auto identifies among OpenCV's models;\n"
+  "                       --plan-k3 (with --lens opencv, auto) plans to tell\n"
+  "                       whether the lens needs k3 (256 stations, docs/results.md)\n"
   "  abort | status                                       abort, status request\n"
   "      each prints the frame as cansend takes it: ID#HEXDATA\n"
   "  decode [FILE]        read frames (cansend 'ID#HEX', candump '-L' or default\n"
@@ -86,7 +88,7 @@ int main(int argc, char **argv) {
   const char *cmd = argv[k++];
   acal_can_frame f[ACAL_CAN_MAX_FRAMES];
   if (!strcmp(cmd, "start") || !strcmp(cmd, "abort") || !strcmp(cmd, "status")) {
-    acal_can_command c = {!strcmp(cmd, "start") ? ACAL_CAN_CMD_START : !strcmp(cmd, "abort") ? ACAL_CAN_CMD_ABORT : ACAL_CAN_CMD_STATUS, 0, 1, 0, 0};
+    acal_can_command c = {!strcmp(cmd, "start") ? ACAL_CAN_CMD_START : !strcmp(cmd, "abort") ? ACAL_CAN_CMD_ABORT : ACAL_CAN_CMD_STATUS, 0, 1, 0, 0, 0};
     for (; k < argc; k++) {
       if (!strcmp(argv[k], "--no-plan")) c.plan = 0;
       else if (!strcmp(argv[k], "--model") && k + 1 < argc) {
@@ -103,20 +105,28 @@ int main(int argc, char **argv) {
         if (!strcmp(m, "paper")) c.lens = ACAL_LENS_PAPER;
         else if (!strcmp(m, "opencv")) c.lens = ACAL_LENS_OPENCV;
         else { fprintf(stderr, "%s: --lens expects paper or opencv\n", prog); return 2; }
-      } else { fprintf(stderr, "%s: unknown argument '%s'\n", prog, argv[k]); return 2; }
+      } else if (!strcmp(argv[k], "--plan-k3")) c.plan_k3 = 1;
+      else { fprintf(stderr, "%s: unknown argument '%s'\n", prog, argv[k]); return 2; }
+    }
+    if (c.plan_k3 && (c.lens != ACAL_LENS_OPENCV || c.model || !c.plan)) {
+      fprintf(stderr, "%s: --plan-k3 needs --lens opencv, --model auto and the plan\n", prog); return 2;
     }
     acal_can_encode_command(&ids, &c, f);
     print_frames(f, 1);
     return 0;
   }
   if (!strcmp(cmd, "sample")) {
-    acal_can_command c = {ACAL_CAN_CMD_START, 2, 1, ACAL_MOUNT_EYE_TO_HAND, 0};
+    acal_can_command c = {ACAL_CAN_CMD_START, 2, 1, ACAL_MOUNT_EYE_TO_HAND, 0, 0};
     acal_can_encode_command(&ids, &c, f);
-    printf("# {\"message\": \"ACAL_COMMAND\", \"Command\": 1, \"Plan\": 1, \"Model\": 2, \"Mount\": 1, \"Lens\": 0}\n");
+    printf("# {\"message\": \"ACAL_COMMAND\", \"Command\": 1, \"Plan\": 1, \"Model\": 2, \"Mount\": 1, \"Lens\": 0, \"PlanK3\": 0}\n");
     print_frames(f, 1);
     c.lens = ACAL_LENS_OPENCV; c.model = 3; c.mount = ACAL_MOUNT_EYE_IN_HAND;
     acal_can_encode_command(&ids, &c, f);
-    printf("# {\"message\": \"ACAL_COMMAND\", \"Command\": 1, \"Plan\": 1, \"Model\": 3, \"Mount\": 0, \"Lens\": 1}\n");
+    printf("# {\"message\": \"ACAL_COMMAND\", \"Command\": 1, \"Plan\": 1, \"Model\": 3, \"Mount\": 0, \"Lens\": 1, \"PlanK3\": 0}\n");
+    print_frames(f, 1);
+    c.model = 0; c.plan_k3 = 1;
+    acal_can_encode_command(&ids, &c, f);
+    printf("# {\"message\": \"ACAL_COMMAND\", \"Command\": 1, \"Plan\": 1, \"Model\": 0, \"Mount\": 0, \"Lens\": 1, \"PlanK3\": 1}\n");
     print_frames(f, 1);
     acal_can_status s = {ACAL_CAN_MOVING, 17, 12, 49, 23, 1, 3};
     acal_can_encode_status(&ids, &s, f);
@@ -173,8 +183,8 @@ int main(int argc, char **argv) {
       if (m == ACAL_CAN_COMMAND) {
         acal_can_command c;
         if (!(st = acal_can_decode_command(&ids, &fr, &c)))
-          printf("command %s model %d plan %d mount %s lens %s\n", c.command == 1 ? "start" : c.command == 2 ? "abort" : "status", c.model, c.plan,
-                 c.mount ? "eye-to-hand" : "eye-in-hand", c.lens ? "opencv" : "paper");
+          printf("command %s model %d plan %d mount %s lens %s%s\n", c.command == 1 ? "start" : c.command == 2 ? "abort" : "status", c.model, c.plan,
+                 c.mount ? "eye-to-hand" : "eye-in-hand", c.lens ? "opencv" : "paper", c.plan_k3 ? " plan-k3" : "");
       } else if (m == ACAL_CAN_STATUS) {
         acal_can_status s;
         if (!(st = acal_can_decode_status(&ids, &fr, &s)))

@@ -423,6 +423,7 @@ static void begin(const acal_can_command *c) {
   D.cfg.depth_levels = opt.levels;
   D.cfg.planner = opt.optimal ? ACAL_PLANNER_OPTIMAL : ACAL_PLANNER_GRID;
   if (opt.gm_sigma) D.cfg.options.station_robust_sigma = 0;
+  if (c->plan_k3) acal_active_config_plan_k3(&D.cfg); /* the decoder admits it with OpenCV's lens, auto, planned */
   memset(&act, 0, sizeof act);
   D.started = 0;
   D.error = ACAL_OK;
@@ -436,7 +437,8 @@ static void begin(const acal_can_command *c) {
     simcam.about_points = simcam.predict = D.cfg.mount == ACAL_MOUNT_EYE_TO_HAND;
   }
   gpio_set(G_BUSY, 1);
-  LOG("start: model %d plan %d mount %s lens %s", c->model, c->plan, c->mount ? "eye-to-hand" : "eye-in-hand", c->lens ? "opencv" : "paper");
+  LOG("start: model %d plan %d mount %s lens %s%s", c->model, c->plan, c->mount ? "eye-to-hand" : "eye-in-hand", c->lens ? "opencv" : "paper",
+      c->plan_k3 ? ", the k3 plan" : "");
   D.state = ACAL_CAN_MOVING;
   request_motion(0, NULL, NULL); /* where is the robot? that is station 0 */
   send_status();
@@ -604,7 +606,7 @@ int main(int argc, char **argv) {
     if (np == 2 && pr > 0 && (p[1].revents & POLLIN)) {
       int rising = 0;
       if (acal_gpio_wait_edge(&gpio[G_START], 0, &rising) == 1 && rising) {
-        acal_can_command c = {ACAL_CAN_CMD_START, 0, 1, (uint8_t)opt.mount, (uint8_t)opt.cell.lens};
+        acal_can_command c = {ACAL_CAN_CMD_START, 0, 1, (uint8_t)opt.mount, (uint8_t)opt.cell.lens, 0};
         LOG("start button");
         begin(&c);
       }

@@ -631,13 +631,7 @@ int tool_active_option(const char *prog, int argc, char **argv, int *k, acal_act
   for (int n = 0; n < (int)(sizeof names / sizeof names[0]); n++) if (!strcmp(a, names[n])) which = n;
   if (which < 0) return 0;
   if (which == 9) {
-    /* k3's term outside what k1 k2 mimic is 0.04 px rms and largest at the
-     * corners; the robot's pose error outweighs it unless the plan goes there
-     * and long (docs/results.md) */
-    for (int q = 0; q < ACAL_NUM_GLOBAL; q++) c->info.weight[q] = !strcmp(acal_params[q].name, "k3") ? 1 : 0;
-    c->margin_px = 4;
-    c->info.max_stations = ACAL_MAX_STATIONS - 1; /* the procedure keeps to the room left */
-    c->options.station_robust_sigma = ACAL_SIGMA_ROBOT_NOISE;
+    acal_active_config_plan_k3(c);
     return 1;
   }
   if (*k + 1 >= argc) { fprintf(stderr, "%s: %s needs a value (see --help)\n", prog, a); exit(2); }

@@ -103,6 +103,14 @@ typedef struct acal_active {
 } acal_active;
 
 void acal_active_config_default(acal_active_config *c);
+/* The plan to tell whether OpenCV's lens needs k3 (docs/results.md): k1 and
+ * k2 mimic all but a few hundredths of a pixel of its term, and that only at
+ * the image corners, under the robot's pose error.  Sets on c OpenCV's lens
+ * identified, the optimal planner with its criterion on k3 alone, every
+ * point 4 px inside the image, the whole station budget (ACAL_MAX_STATIONS)
+ * and the robot-noise sigmas and Wald test; the rest of c stays.  Builds
+ * without ACAL_PLAN_INFO or ACAL_ROBOT_NOISE fail it with ACAL_ERR_NOT_BUILT. */
+void acal_active_config_plan_k3(acal_active_config *c);
 /* Start at the robot's current flange pose, which becomes station 0. */
 acal_status acal_active_start(acal_active *a, const acal_active_config *c, const acal_real R_bg[9],
                               const acal_real t_bg[3], int32_t width, int32_t height, uint32_t abi);

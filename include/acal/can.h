@@ -65,6 +65,8 @@ typedef struct acal_can_command {
   uint8_t plan;     /* 1: planned second sequence (default), 0: initial motions only */
   uint8_t mount;    /* acal_mount: 0 eye-in-hand (what frames without the bit mean), 1 eye-to-hand */
   uint8_t lens;     /* acal_lens: 0 the paper's (what frames without the bit mean), 1 OpenCV's */
+  uint8_t plan_k3;  /* 1: the plan to identify OpenCV's k3 (acal_active_config_plan_k3()); only
+                       with lens 1, model 0 (auto) and plan 1; 0 in older frames */
 } acal_can_command;
 
 typedef struct acal_can_status {

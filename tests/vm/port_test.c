@@ -40,7 +40,7 @@ static int can_tests(const char *ifname) {
   r = acal_socketcan_open(&b, ifname, &ids, err, sizeof err);
   T("can/open-second", r == 0, "%s", err);
   acal_can_frame f, g;
-  acal_can_command c = {ACAL_CAN_CMD_START, 2, 1, 0, 0};
+  acal_can_command c = {ACAL_CAN_CMD_START, 2, 1, 0, 0, 0};
   acal_can_encode_command(&ids, &c, &f);
   r = acal_socketcan_send(&a, &f);
   int got = acal_socketcan_recv(&b, &g, 1000);
