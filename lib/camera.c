@@ -145,16 +145,20 @@ int acal_project(const acal_camera *cam, const acal_station_frame *f,
   return 0;
 }
 
+int acal_lens_pixel(const acal_camera *cam, acal_real ubar, acal_real vbar, acal_real *u, acal_real *v) {
+  if (cam->lens != ACAL_LENS_OPENCV) return acal_distort(cam, ubar, vbar, u, v);
+  acal_real xd, yd;
+  acal_opencv_distort(cam, ubar / cam->fx, vbar / cam->fy, &xd, &yd, 0);
+  *u = cam->fx * xd + cam->u0;
+  *v = cam->fy * yd + cam->v0;
+  return 0;
+}
+
 int acal_project_pixel(const acal_camera *cam, const acal_station_frame *f,
                        const acal_real X[3], acal_real *u, acal_real *v) {
   acal_real ub, vb;
   if (acal_project(cam, f, X, &ub, &vb)) return -1;
-  if (cam->lens != ACAL_LENS_OPENCV) return acal_distort(cam, ub, vb, u, v);
-  acal_real xd, yd;
-  acal_opencv_distort(cam, ub / cam->fx, vb / cam->fy, &xd, &yd, 0);
-  *u = cam->fx * xd + cam->u0;
-  *v = cam->fy * yd + cam->v0;
-  return 0;
+  return acal_lens_pixel(cam, ub, vb, u, v);
 }
 
 /* M = A M for the 2 x n row-major M */

@@ -19,6 +19,7 @@ t acald-needs-can 2 "$bin/acald"
 t acald-no-such-interface 2 "$bin/acald" --can nosuchcan0
 t acald-bad-gpio 2 "$bin/acald" --can nosuchcan0 --gpio-busy nocolon
 t acald-no-such-camera 2 "$bin/acald" --can nosuchcan0 --camera /dev/nosuchvideo
+t acald-bad-margin 2 "$bin/acald" --can nosuchcan0 --margin-px -1
 t robotsim-help 0 "$bin/acal-robotsim" --help
 t robotsim-needs-can 2 "$bin/acal-robotsim"
 t canmsg-help 0 "$bin/acal-canmsg" --help

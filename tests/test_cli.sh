@@ -271,6 +271,10 @@ has e2h-active-json "$tmp/e2ha.json" '"camera_base"'
 # along the robot's path (acal-active --images, what acald --camera sim
 # runs), 5 points, 2 initial steps and 1 plan level as in make vmtest; camera
 # -> base against the truth within 5 sigma (floors 0.15 mm, 0.01 deg)
+# OpenCV's lens rendered: the discs were drawn where the paper's lens with
+# OpenCV's coefficients would put them, and station 0 found no point
+t active-images-opencv-lens 0 "$bin/acal-active" --images --opencv-coeffs -0.0252,-0.0387,0.00198,-0.00148,-0.0594 --seed 3 --no-plan
+has active-images-opencv-lens-tracked "$tmp/err" "frames rendered and tracked; track lost 0"
 t e2h-active-images 0 "$bin/acal-active" --mount eye-to-hand --points 5 --images --steps 2 --levels 1 -o "$tmp/e2hi.json"
 has e2h-active-images-tracked "$tmp/err" "frames rendered and tracked"
 t e2h-images-truth-sim 0 "$bin/acal-sim" --mount eye-to-hand --points 5 --truth "$tmp/e2hi-truth.json" -o /dev/null

@@ -57,8 +57,8 @@ static int render_station(void *ctx, const acal_result *truth, const acal_statio
   if (r->family) { /* the tags' points, exactly projected plus noise */
     int n = 0;
     for (int i = 0; i < 5 * r->num_tags; i++) {
-      acal_real uu, vv, ub, vb;
-      if (acal_project(&truth->camera, f, r->X[i], &ub, &vb) || acal_distort(&truth->camera, ub, vb, &uu, &vv) ||
+      acal_real uu, vv;
+      if (acal_project_pixel(&truth->camera, f, r->X[i], &uu, &vv) ||
           uu < 0 || vv < 0 || uu > r->w - 1 || vv > r->h - 1) continue;
       fprintf(r->centres, "%d %d %.6f %.6f\n", station, i, (double)uu, (double)vv);
       point[n] = i;

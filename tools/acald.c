@@ -57,6 +57,13 @@ static const char *usage =
   "  --planner P           grid (default here: the planner the VM test runs\n"
   "                        through the bus) or optimal (next best station by\n"
   "                        information, acal-active's default; docs/planning.md)\n"
+  "  --margin-px PX        the plan keeps every point PX inside the image (default:\n"
+  "                        the limits' 20 px; 14 px for the start command's k3 plan,\n"
+  "                        which goes to the corners: the detector drops a disc\n"
+  "                        within its radius + 2 px of the edge, and the simulated\n"
+  "                        camera's discs are 8 px; features found to the edge, such\n"
+  "                        as corners, take 4 px and identify k3 more often,\n"
+  "                        docs/results.md)\n"
   "  --gm-sigma            Gauss-Markov sigmas and the paper's F-test instead of\n"
   "                        the station-clustered sigmas and Wald test (default;\n"
   "                        docs/algorithm.md)\n"
@@ -93,6 +100,7 @@ typedef struct options {
   const char *can, *result, *camera;
   int width, height, steps, levels, optimal, gm_sigma, timeout_ms, retries, heartbeat_ms, once, verbose;
   int mount;               /* acal_mount of a start by the button (CAN commands carry their own) */
+  double margin_px;        /* --margin-px; < 0: the procedure's (the k3 plan's 14) */
   const char *gpio[4]; /* trigger busy ok start */
   int correct;          /* perspective correction of the final data */
   acal_real normal_c0[3];
@@ -423,7 +431,11 @@ static void begin(const acal_can_command *c) {
   D.cfg.depth_levels = opt.levels;
   D.cfg.planner = opt.optimal ? ACAL_PLANNER_OPTIMAL : ACAL_PLANNER_GRID;
   if (opt.gm_sigma) D.cfg.options.station_robust_sigma = 0;
-  if (c->plan_k3) acal_active_config_plan_k3(&D.cfg); /* the decoder admits it with OpenCV's lens, auto, planned */
+  if (c->plan_k3) { /* the decoder admits it with OpenCV's lens, auto, planned */
+    acal_active_config_plan_k3(&D.cfg);
+    D.cfg.margin_px = 14; /* its 4 px would cut the blobs at the corners it plans for */
+  }
+  if (opt.margin_px >= 0) D.cfg.margin_px = (acal_real)opt.margin_px;
   memset(&act, 0, sizeof act);
   D.started = 0;
   D.error = ACAL_OK;
@@ -499,6 +511,7 @@ int main(int argc, char **argv) {
   opt.width = 640; opt.height = 480; opt.steps = 4;
   opt.timeout_ms = 5000; opt.retries = 5; opt.heartbeat_ms = 1000;
   opt.correct = 1;
+  opt.margin_px = -1;
   opt.normal_c0[2] = -1;
   sim_config_default(&opt.cell);
   memset(&D, 0, sizeof D);
@@ -536,6 +549,10 @@ int main(int argc, char **argv) {
       if (!strcmp(v, "optimal")) opt.optimal = 1;
       else if (!strcmp(v, "grid")) opt.optimal = 0;
       else { fprintf(stderr, "%s: --planner must be optimal or grid, not '%s'\n", prog, v); return 2; }
+    }
+    else if (!strcmp(a, "--margin-px")) {
+      opt.margin_px = tool_arg_double(prog, a, v);
+      if (!(opt.margin_px >= 0)) { fprintf(stderr, "%s: --margin-px must be >= 0\n", prog); return 2; }
     }
     else if (!strcmp(a, "--timeout-ms")) opt.timeout_ms = (int)tool_arg_long(prog, a, v, 10, 3600000);
     else if (!strcmp(a, "--retries")) opt.retries = (int)tool_arg_long(prog, a, v, 0, 100);

@@ -110,8 +110,10 @@ int tool_active_option(const char *prog, int argc, char **argv, int *k, acal_act
   "                       k1 and k2 mimic but for a few hundredths of a pixel at the\n" \
   "                       image corners: --weights k3=1 --margin-px 4, the whole\n" \
   "                       station budget (256 in all) and --robot-sigma; about 2.5x\n" \
-  "                       the default's robot time (docs/results.md).  Options after\n" \
-  "                       it override its parts\n"
+  "                       the default's robot time (docs/results.md).  4 px suits\n" \
+  "                       features found to the edge (corners); blobs are dropped\n" \
+  "                       within their radius + 2 px of it (--images: add\n" \
+  "                       --margin-px 14).  Options after it override its parts\n"
 #define TOOL_RESIDUAL_HELP \
   "  --residual R         image (default): residuals in measured pixels |\n" \
   "                       compensated: in the paper's compensated image, eqs. (9)-(10)\n"

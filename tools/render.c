@@ -22,9 +22,7 @@ void render_config_default(render_config *rc) {
 }
 
 int render_true_centre(const acal_result *truth, const acal_station_frame *f, int i, acal_real *u, acal_real *v) {
-  acal_real ub, vb;
-  if (acal_project(&truth->camera, f, truth->X[i], &ub, &vb)) return -1;
-  return acal_distort(&truth->camera, ub, vb, u, v);
+  return acal_project_pixel(&truth->camera, f, truth->X[i], u, v); /* with its lens, the paper's or OpenCV's */
 }
 
 enum { PATCH = 512, MAXPIX = ACAL_MAX_FRAME_WIDTH * ACAL_MAX_FRAME_HEIGHT };
@@ -53,6 +51,28 @@ static void blur_patch(float *p, int w, int h, double sigma) {
     }
 }
 
+/* The compensated pixel (ub, vb; from the principal point) of the ray that
+ * images at pixel (u, v): the paper's lens compensates measured pixels, eqs.
+ * (9)-(10); OpenCV's distorts ideal ones, so its inverse is Newton's on
+ * acal_opencv_distort() from the distorted point (a few steps inside the
+ * image).  acal_compensate() alone read OpenCV's coefficients as the paper's,
+ * and the discs were drawn nowhere near the points. */
+static void pixel_ray(const acal_camera *cam, acal_real u, acal_real v, acal_real *ub, acal_real *vb) {
+  if (cam->lens != ACAL_LENS_OPENCV) { acal_compensate(cam, u, v, ub, vb, NULL); return; }
+  const double xd = (double)((u - cam->u0) / cam->fx), yd = (double)((v - cam->v0) / cam->fy);
+  double x = xd, y = yd;
+  for (int it = 0; it < 30; it++) {
+    acal_real px, py, D[4];
+    acal_opencv_distort(cam, (acal_real)x, (acal_real)y, &px, &py, D);
+    double ex = (double)px - xd, ey = (double)py - yd, det = (double)D[0] * D[3] - (double)D[1] * D[2];
+    if (!(det > 0)) break; /* past the lens's fold: keep the last point */
+    double dx = ((double)D[3] * ex - (double)D[1] * ey) / det, dy = ((double)D[0] * ey - (double)D[2] * ex) / det;
+    x -= dx; y -= dy;
+    if (fabs(dx) + fabs(dy) < 1e-12) break;
+  }
+  *ub = (acal_real)(x * (double)cam->fx); *vb = (acal_real)(y * (double)cam->fy);
+}
+
 /* Fraction of each pixel of the box covered by disc i: the sample's ray,
  * after compensating the lens, meets the disc's plane inside its radius. */
 static void disc_coverage(const render_config *rc, const acal_result *truth, const acal_station_frame *f, int i,
@@ -70,7 +90,7 @@ static void disc_coverage(const render_config *rc, const acal_result *truth, con
       for (int sy = 0; sy < S; sy++)
         for (int sx = 0; sx < S; sx++) {
           acal_real u = (acal_real)(x0 + x - 0.5 + (sx + 0.5) / S), v = (acal_real)(y0 + y - 0.5 + (sy + 0.5) / S), ub, vb;
-          acal_compensate(cam, u, v, &ub, &vb, NULL);
+          pixel_ray(cam, u, v, &ub, &vb);
           double d[3] = {(double)ub / (double)cam->fx, (double)vb / (double)cam->fy, 1};
           double nd = (double)n[0] * d[0] + (double)n[1] * d[1] + (double)n[2] * d[2];
           if (fabs(nd) < 1e-12) continue;
@@ -106,7 +126,7 @@ static void tag_coverage(const render_config *rc, const acal_camera *cam, const 
       for (int sy = 0; sy < S; sy++)
         for (int sx = 0; sx < S; sx++) {
           acal_real u = (acal_real)(x0 + x - 0.5 + (sx + 0.5) / S), v = (acal_real)(y0 + y - 0.5 + (sy + 0.5) / S), ub, vb;
-          acal_compensate(cam, u, v, &ub, &vb, NULL);
+          pixel_ray(cam, u, v, &ub, &vb);
           double d[3] = {(double)ub / (double)cam->fx, (double)vb / (double)cam->fy, 1};
           double nd = n[0] * d[0] + n[1] * d[1] + n[2] * d[2];
           if (fabs(nd) < 1e-12) continue;
@@ -162,7 +182,7 @@ void render_frame(const render_config *rc, const acal_result *truth, const acal_
         P[m] = C[m] + (acal_real)(rc->radius_mm * (cos(a) * (double)(e1[m] / l1) + sin(a) * (double)(e2[m] / l2)));
       if (P[2] <= 0) { ok = 0; break; }
       ub = truth->camera.fx * P[0] / P[2]; vb = truth->camera.fy * P[1] / P[2];
-      if (acal_distort(&truth->camera, ub, vb, &u, &v)) { ok = 0; break; }
+      if (acal_lens_pixel(&truth->camera, ub, vb, &u, &v)) { ok = 0; break; }
       if (u < umin) umin = u;
       if (u > umax) umax = u;
       if (v < vmin) vmin = v;
@@ -202,7 +222,7 @@ void render_frame(const render_config *rc, const acal_result *truth, const acal_
       for (int m = 0; m < 3; m++) P[m] = (acal_real)(g->C[m] + a * g->e1[m] + b * g->e2[m]);
       acal_mat3_vec(f->W, P, Q);
       for (int m = 0; m < 3; m++) Q[m] += f->b[m];
-      if (Q[2] <= 0 || acal_distort(&truth->camera, truth->camera.fx * Q[0] / Q[2], truth->camera.fy * Q[1] / Q[2], &u, &v)) ok = 0;
+      if (Q[2] <= 0 || acal_lens_pixel(&truth->camera, truth->camera.fx * Q[0] / Q[2], truth->camera.fy * Q[1] / Q[2], &u, &v)) ok = 0;
       else { umin = fmin(umin, u); umax = fmax(umax, u); vmin = fmin(vmin, v); vmax = fmax(vmax, v); }
     }
     int x0 = (int)floor(umin) - pad, x1 = (int)ceil(umax) + pad, y0 = (int)floor(vmin) - pad, y1 = (int)ceil(vmax) + pad;

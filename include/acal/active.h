@@ -108,7 +108,9 @@ void acal_active_config_default(acal_active_config *c);
  * the image corners, under the robot's pose error.  Sets on c OpenCV's lens
  * identified, the optimal planner with its criterion on k3 alone, every
  * point 4 px inside the image, the whole station budget (ACAL_MAX_STATIONS)
- * and the robot-noise sigmas and Wald test; the rest of c stays.  Builds
+ * and the robot-noise sigmas and Wald test; the rest of c stays.  4 px
+ * suits features found to the image edge (corners); blobs need their radius
+ * and the detector's 2 px (set margin_px after this).  Builds
  * without ACAL_PLAN_INFO or ACAL_ROBOT_NOISE fail it with ACAL_ERR_NOT_BUILT. */
 void acal_active_config_plan_k3(acal_active_config *c);
 /* Start at the robot's current flange pose, which becomes station 0. */

@@ -140,6 +140,12 @@ static inline void acal_station_frame_update(const acal_real Rcg[9], const acal_
 int acal_project(const acal_camera *cam, const acal_station_frame *f,
                  const acal_real X[3], acal_real *ubar, acal_real *vbar);
 
+/* The pixel at which the camera's lens (cam->lens) images the ideal
+ * (compensated) point (ubar, vbar), from the principal point: the paper's
+ * lens by acal_distort(), OpenCV's by acal_opencv_distort().  0, or -1 if
+ * the paper's distortion does not invert. */
+int acal_lens_pixel(const acal_camera *cam, acal_real ubar, acal_real vbar, acal_real *u, acal_real *v);
+
 /* The pixel at which the camera, with its lens (cam->lens), sees X_c0 at a
  * station: returns 0, or -1 if Zc <= 0 or the paper's distortion does not
  * invert (acal_distort). */
