@@ -150,9 +150,6 @@ typedef struct {
   acal_plan_station best_s;
   acal_real J_now;             /* the criterion at w->S, where w->G is */
   int bound;                   /* w->G is there: skip by the bound */
-  int32_t best_lin;            /* the largest tangent gain tr(G dS); -1: none */
-  acal_real best_lin_t;
-  acal_plan_station best_lin_s;
 } info_ctx;
 
 /* dS (lower triangle) += sum_r z_r z_r^T over four rows z_r of length m:
@@ -302,7 +299,6 @@ static acal_status score(void *ctx, const acal_plan_station *s) {
       for (int d = 0; d < a; d++) ta += G[a * m + d] * S[a * m + d];
       t += 2 * ta + G[a * m + a] * S[a * m + a];
     }
-    if (t > c->best_lin_t) { c->best_lin = k; c->best_lin_t = t; c->best_lin_s = *s; }
     /* a margin for the rounding of both sides: only near-ties are scored */
     if (c->best >= 0 && c->J_now - t > c->best_J + R_SQRT(ACAL_EPS) * c->J_now) { c->w->bounded++; return ACAL_OK; }
   }
@@ -392,29 +388,18 @@ acal_status acal_plan_information(const acal_problem *p, const acal_result *cur,
   if (targets_met(o, w)) { w->stop = ACAL_INFO_STOP_TARGET; return ACAL_OK; }
   while (w->picks < budget) {
     c.index = 0;
-    c.best = c.best_lin = -1;
-    c.best_lin_t = 0;
+    c.best = -1;
     st = acal_plan_candidates(p, cur, lim, score, &c, &skipped);
     if (st) return st;
     w->candidates = c.index;
     plan->skipped = skipped;
-    int lin = c.best < 0 || !(c.best_J < w->criterion * (1 - 16 * ACAL_EPS));
-    if (lin) {
-      /* no J resolved lower: in single precision the criterion of a sigma
-       * shrunk 1e5-fold (k3's) is resolved to a percent, below the gain of
-       * a station; the tangent gain, a sum of non-negative terms, still
-       * ranks the candidates */
-      if (c.best_lin < 0 || !(c.best_lin_t > 16 * ACAL_EPS * w->criterion)) { w->stop = ACAL_INFO_STOP_NO_GAIN; break; }
-      c.best = c.best_lin;
-      c.best_s = c.best_lin_s;
-    }
+    if (c.best < 0 || !(c.best_J < w->criterion * (1 - 16 * ACAL_EPS))) { w->stop = ACAL_INFO_STOP_NO_GAIN; break; }
     /* take it: the same rank-2 terms into S, its rows into the blocks */
     acal_real dS[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL];
     if (station_info(&c, &c.best_s, dS, 1)) return ACAL_ERR_SINGULAR; /* scored above, so cannot happen */
     for (int a = 0; a < m; a++)
       for (int d = 0; d <= a; d++) w->S[a * m + d] = w->S[d * m + a] = w->S[a * m + d] + dS[a * m + d];
     update_T(p, ws, w);
-    if (lin && criterion(&c, w->S, &c.best_J, c.best_diag)) return ACAL_ERR_SINGULAR;
     w->used[c.best >> 3] = (uint8_t)(w->used[c.best >> 3] | (1u << (c.best & 7)));
     plan->st[plan->num_stations++] = c.best_s;
     w->picks++;

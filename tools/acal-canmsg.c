@@ -108,10 +108,11 @@ int main(int argc, char **argv) {
       } else if (!strcmp(argv[k], "--plan-k3")) c.plan_k3 = 1;
       else { fprintf(stderr, "%s: unknown argument '%s'\n", prog, argv[k]); return 2; }
     }
-    if (c.plan_k3 && (c.lens != ACAL_LENS_OPENCV || c.model || !c.plan)) {
+    acal_can_encode_command(&ids, &c, f);
+    acal_can_command check; /* the decoder's rules: the only one the options can break is the k3 plan's */
+    if (acal_can_decode_command(&ids, f, &check)) {
       fprintf(stderr, "%s: --plan-k3 needs --lens opencv, --model auto and the plan\n", prog); return 2;
     }
-    acal_can_encode_command(&ids, &c, f);
     print_frames(f, 1);
     return 0;
   }

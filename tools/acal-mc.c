@@ -98,10 +98,7 @@ int main(int argc, char **argv) {
     if (!strcmp(a, "-h") || !strcmp(a, "--help")) { fputs(usage, stdout); return 0; }
 #define NEED() do { if (!v) { fprintf(stderr, "%s: %s needs a value (see --help)\n", prog, a); return 2; } k++; } while (0)
     if (tool_sim_option(prog, argc, argv, &k, &c) || tool_residual_option(prog, argc, argv, &k, &o.residual)) continue;
-    if (tool_active_option(prog, argc, argv, &k, &acfg)) {
-      if (acfg.options.station_robust_sigma == ACAL_SIGMA_ROBOT_NOISE) o.station_robust_sigma = ACAL_SIGMA_ROBOT_NOISE; /* --identify-k3 */
-      continue;
-    }
+    if (tool_active_option(prog, argc, argv, &k, &acfg)) continue;
     if (!strcmp(a, "--runs")) { NEED(); runs = tool_arg_long(prog, a, v, 1, 10000000); }
     else if (!strcmp(a, "--model")) {
       NEED();
