@@ -100,6 +100,31 @@ acal_status acal_problem_add_obs(acal_problem *p, int32_t j, int32_t i, acal_rea
   return ACAL_OK;
 }
 
+acal_status acal_problem_renumber_points(acal_problem *p, const int32_t *new_id) {
+  if (!p || (!new_id && p->num_points > 0)) return ACAL_ERR_ARGUMENT;
+  int32_t next = 0; /* checked before anything changes: on error the problem is as it was */
+  for (int32_t i = 0; i < p->num_points; i++) {
+    if (new_id[i] < 0) continue;
+    if (new_id[i] < next) return ACAL_ERR_ARGUMENT;
+    next = new_id[i] + 1;
+  }
+  memset(p->seen, 0, sizeof p->seen);
+  int32_t n = 0;
+  p->num_points = 0;
+  for (int32_t k = 0; k < p->num_obs; k++) {
+    acal_obs o = p->obs[k];
+    if (new_id[o.point] < 0) continue;
+    o.point = (uint16_t)new_id[o.point];
+    size_t bit = (size_t)o.station * ACAL_MAX_POINTS + o.point;
+    p->seen[bit / 8] |= (uint8_t)(1u << (bit % 8));
+    if (o.point + 1 > p->num_points) p->num_points = o.point + 1;
+    p->obs[n++] = o;
+  }
+  p->num_obs = n;
+  p->finished = 0;
+  return ACAL_OK;
+}
+
 acal_status acal_problem_finish(acal_problem *p) {
   if (!p) return ACAL_ERR_ARGUMENT;
   if (p->abi != ACAL_ABI) return ACAL_ERR_ABI_MISMATCH;

@@ -250,6 +250,22 @@ has e2h-sim-mount "$tmp/e2h.acal" "^mount eye-to-hand"
 t e2h-sim-bad-mount 2 "$bin/acal-sim" --mount on-the-wall
 has e2h-sim-bad-mount-says "$tmp/err" "eye-to-hand"
 t e2h-calibrate 0 "$bin/acal-calibrate" "$tmp/e2h.acal" --model radial -o "$tmp/e2h.json"
+# a stray observation (a point seen once, dropped) keeps the session's mount:
+# the same calibration as without it
+{ cat "$tmp/e2h.acal"; echo "obs 5 50 300 200"; } > "$tmp/e2h-stray.acal"
+t e2h-dropped-point-keeps-mount 0 "$bin/acal-calibrate" "$tmp/e2h-stray.acal" --model radial -o "$tmp/e2h-stray.json"
+has e2h-dropped-point-named "$tmp/err" "point 50 dropped: seen at 1 station"
+if [ "$(sed -n '/"camera_base"/,/}/p' "$tmp/e2h.json")" = "$(sed -n '/"camera_base"/,/}/p' "$tmp/e2h-stray.json")" ] && grep -q '"camera_base"' "$tmp/e2h-stray.json"; then
+  echo "PASS cli/e2h-dropped-point-same-result"
+else echo "FAIL cli/e2h-dropped-point-same-result: camera_base differs from the session without the stray observation"; fi
+if [ -f "$data/ic-charuco/session.acal" ]; then
+  # point 23 kept only at station 0: dropped, and the real static camera still calibrates
+  grep -v '^obs [1-9][0-9]* 23 ' "$data/ic-charuco/session.acal" > "$tmp/charuco-23.acal"
+  t ic-charuco-dropped-point 0 "$bin/acal-calibrate" "$tmp/charuco-23.acal"
+  has ic-charuco-dropped-point-fx "$tmp/out" "fx              1350.59"
+else
+  echo "FAIL cli/ic-charuco-dropped-point: shared data not found at $data"
+fi
 if /usr/bin/python3 - "$tmp/e2h-truth.json" "$tmp/e2h.json" > "$tmp/e2hcmp" 2>&1 <<'PY'
 import json, sys
 tr, r = (json.load(open(p)) for p in sys.argv[1:3])

@@ -867,8 +867,8 @@ void tool_explain_failure(FILE *f, const acal_problem *p, const acal_options *o,
 }
 
 int tool_drop_rare_points(FILE *f, const char *prog, acal_problem *p, int min_views, int *orig) {
-  static acal_problem q;
-  static int views[ACAL_MAX_POINTS], newid[ACAL_MAX_POINTS], narrow[ACAL_MAX_POINTS], first[ACAL_MAX_POINTS];
+  static int32_t newid[ACAL_MAX_POINTS];
+  static int views[ACAL_MAX_POINTS], narrow[ACAL_MAX_POINTS], first[ACAL_MAX_POINTS];
   static double turn[ACAL_MAX_POINTS];
   static double lo[ACAL_MAX_POINTS][3], hi[ACAL_MAX_POINTS][3];
   static double t[ACAL_MAX_STATIONS][3];
@@ -905,19 +905,8 @@ int tool_drop_rare_points(FILE *f, const char *prog, acal_problem *p, int min_vi
               views[i] == 1 ? "" : "s", min_views);
   }
   if (!dropped) return 0;
-  acal_problem_init(&q, ACAL_ABI);
-  acal_problem_set_image(&q, p->width, p->height);
-  for (int k = 0; k < ns; k++) {
-    acal_real R[9], tt[3];
-    acal_problem_pose(p, idx[k], R, tt);
-    acal_problem_add_pose_matrix(&q, idx[k], R, tt);
-  }
-  for (int k = 0; k < p->num_obs; k++) {
-    const acal_obs *o = &p->obs[k];
-    if (newid[o->point] >= 0) acal_problem_add_obs(&q, o->station, newid[o->point], o->u, o->v);
-  }
-  acal_status st = acal_problem_finish(&q);
+  acal_status st = acal_problem_renumber_points(p, newid);
+  if (!st) st = acal_problem_finish(p);
   if (st) { fprintf(f, "%s: after dropping %d points: %s\n", prog, dropped, acal_strerror(st)); return -1; }
-  *p = q;
   return dropped;
 }

@@ -475,21 +475,13 @@ int sim_reorder_obs(const acal_problem *p, acal_problem *q, sim_order order, uin
     key[k] = hi << 32 | (uint64_t)k;
   }
   qsort(key, (size_t)p->num_obs, sizeof *key, cmp_u64);
-  acal_status st = acal_problem_init(q, ACAL_ABI);
-  if (!st && p->width > 0) st = acal_problem_set_image(q, p->width, p->height);
-  if (!st) st = acal_problem_set_mount(q, p->mount);
-  for (int j = 0; !st && j < p->num_stations; j++) {
-    if (!p->stations[j].has_pose) continue;
-    acal_real R[9], t[3];
-    st = acal_problem_pose(p, j, R, t);
-    if (!st) st = acal_problem_add_pose_matrix(q, j, R, t);
-  }
-  for (int k = 0; !st && k < p->num_obs; k++) {
-    const acal_obs *o = &p->obs[key[k] & 0xffffffffu];
-    st = acal_problem_add_obs(q, o->station, o->point, o->u, o->v);
-  }
+  /* a copy keeps everything the session said (mount, image, poses); only
+   * the observations' order changes */
+  *q = *p;
+  for (int k = 0; k < p->num_obs; k++) q->obs[k] = p->obs[key[k] & 0xffffffffu];
   free(key);
-  if (!st) st = acal_problem_finish(q);
+  q->finished = 0;
+  acal_status st = acal_problem_finish(q);
   if (st) { snprintf(err, errlen, "%s", acal_strerror(st)); return -1; }
   return 0;
 }
