@@ -7,6 +7,7 @@
 #include "acal/geometry.h"
 #include "acal_math.h"
 #include "reliability.h"
+#include "start.h"
 #include <string.h>
 
 void acal_options_default(acal_options *o) {
@@ -55,6 +56,15 @@ static void set_loss(acal_workspace *ws, const acal_options *o) {
   ws->loss_width = o->loss_width > 0 ? o->loss_width : (o->loss == ACAL_LOSS_HUBER ? R_C(1.345) : R_C(2.385));
 }
 
+/* The closed-form start's failures that say its conditions (Lemma 1, a
+ * compound motion with usable rotation axes) do not hold for the recording,
+ * as opposed to data that fit no camera (a mirrored perspective matrix, a
+ * point behind the camera), which no other start would mend. */
+static int closed_form_inapplicable(acal_status st) {
+  return st == ACAL_ERR_FEW_TRANSLATIONS || st == ACAL_ERR_PERSPECTIVE_ILL_CONDITIONED ||
+         st == ACAL_ERR_TRANSLATIONS_COPLANAR || st == ACAL_ERR_NO_COMPOUND_MOTION || st == ACAL_ERR_ROTATION_AXES;
+}
+
 acal_status acal_calibrate(const acal_problem *p, const acal_options *o,
                            acal_workspace *ws, acal_result *res) {
   if (!p || !o || !ws || !res) return ACAL_ERR_ARGUMENT;
@@ -68,20 +78,16 @@ acal_status acal_calibrate(const acal_problem *p, const acal_options *o,
   else if (o->start == ACAL_START_ROTATED) st = acal_start_rotated(p, o, ws, res);
   else {
     st = acal_initial_estimate(p, o, ws, res);
-    if (o->start == ACAL_START_AUTO && (st == ACAL_ERR_FEW_TRANSLATIONS || st == ACAL_ERR_PERSPECTIVE_ILL_CONDITIONED)) {
-      /* Lemma 1 a) fails for every group: the start from rotated stations,
-       * unless it does not apply either (then the closed form's reason).
-       * Coplanar translations are not a case for it: the recording meant a
-       * translation group and the motion to add is known (on ic-10x10 the
-       * rotated start lands 5% off the target-based fx); options.start =
-       * ACAL_START_ROTATED still asks for it. */
-      int tr = res->summary.translations, co = res->summary.compounds;
+    if (o->start == ACAL_START_AUTO && closed_form_inapplicable(st)) {
+      /* the closed form's conditions fail for every group of translations:
+       * the start from rotated stations, unless it does not apply either
+       * (then the closed form's reason, which names the motion to add) */
       acal_status sr = acal_start_rotated(p, o, ws, res);
-      res->summary.translations = tr;
-      res->summary.compounds = co;
       if (sr != ACAL_ERR_START_FEW_COMMON_POINTS && sr != ACAL_ERR_NOT_BUILT) st = sr;
     }
   }
+  /* the recording's stations as the closed form sees them, whichever start ran */
+  if (o->start != ACAL_START_CLOSED_FORM) acal_start_count_stations(p, o, ws, &res->summary);
   res->camera.residual = o->residual; /* the starts' own refinements are starts only */
   int pre_iterations = 0;
   if (st == ACAL_OK && !o->skip_refinement && o->residual == ACAL_RESIDUAL_IMAGE && o->model != ACAL_MODEL_NONE &&

@@ -28,6 +28,10 @@ has calibrate-prints-truth "$tmp/out" "rotation error"
 for key in '"model"' '"camera"' '"sigma"' '"sigma0_px"' '"rms_px"' '"iterations"' '"stations"' '"observations"' '"rpy_deg"'; do
   has "result-json-$key" "$tmp/r.json" "$key"
 done
+# rms per point (2-D) beside rms per coordinate, in the JSON and the output
+if /usr/bin/python3 -c 'import json,sys; r=json.load(open(sys.argv[1])); assert abs(r["rms_px_2d"] - r["rms_px"] * 2 ** 0.5) < 1e-6 * r["rms_px"] and r["rms_px"] > 0' "$tmp/r.json" 2>"$tmp/rms2d"; then
+  echo "PASS cli/result-json-rms-2d"; else echo "FAIL cli/result-json-rms-2d: $(tail -1 "$tmp/rms2d")"; fi
+has calibrate-prints-rms-2d "$tmp/out" "px per coordinate (.* px per point, 2-D)"
 t calibrate-json 0 "$bin/acal-calibrate" "$tmp/s.acal" --json
 has calibrate-json-stdout "$tmp/out" '"points"'
 t truth-roundtrip 0 "$bin/acal-calibrate" "$tmp/s.acal" --truth "$tmp/r.json"
@@ -72,14 +76,37 @@ awk '($1 != "pose" && $1 != "obs") || $2 <= 2' "$tmp/s2.acal" > "$tmp/one.acal"
 t calibrate-fails-named 1 "$bin/acal-calibrate" "$tmp/one.acal"
 has failure-reason "$tmp/err" "calibration failed: too few pure translations"
 if [ -f "$data/ic-10x10/session.acal" ]; then
-  # coplanar translations are refused by name; asked for, the start from
-  # rotated stations calibrates it
-  t ic-10x10-coplanar-refused 1 "$bin/acal-calibrate" "$data/ic-10x10/session.acal"
-  has ic-10x10-coplanar-named "$tmp/err" "coplanar"
-  t ic-10x10-rotated-start 0 "$bin/acal-calibrate" "$data/ic-10x10/session.acal" --model radial --rotated-start
+  # coplanar translations: the closed form does not apply, the start from
+  # rotated stations takes over by itself and reaches the target-free optimum
+  t ic-10x10-calibrates 0 "$bin/acal-calibrate" "$data/ic-10x10/session.acal" -o "$tmp/ic.json"
   has ic-10x10-start-named "$tmp/out" "start from rotated stations: reference station"
+  has ic-10x10-fx "$tmp/out" "fx              524.7"
+  has ic-10x10-stations-counted "$tmp/out" "stations: 4 translations + 10 compound"
+  t ic-10x10-rotated-start 0 "$bin/acal-calibrate" "$data/ic-10x10/session.acal" --model radial --rotated-start
+  has ic-10x10-rotated-start-counts "$tmp/out" "stations: 4 translations + 10 compound"
+  # the advice follows from the data: the flat translations named as such,
+  # and a parameter the motions determine (low inflation) is noise-limited
+  t ic-10x10-robot-sigma 0 "$bin/acal-calibrate" "$data/ic-10x10/session.acal" --robot-sigma
+  has ic-10x10-robot-sigma-fx "$tmp/out" "fx              524.7.*+- 5.88"
+  has ic-10x10-advice-out-of-plane "$tmp/err" "warning: rot_x .* add pure translations out of the plane of the 4 present"
+  has ic-10x10-noise-limited "$tmp/err" "note: t_x: .*variance inflation 4), the noise limits it"
+  if grep -q "warning: t_x" "$tmp/err"; then echo "FAIL cli/ic-10x10-no-motion-advice-at-low-inflation: $(grep 'warning: t_x' "$tmp/err")"
+  else echo "PASS cli/ic-10x10-no-motion-advice-at-low-inflation"; fi
 else
   echo "FAIL cli/ic-10x10-rotated-start: shared data not found at $data"
+fi
+if [ -f "$data/rwhe-kuka1/session.acal" ]; then
+  # 12 pure translations spanning 3-D: the advice names what they lack (size),
+  # not what they have; rot_z (inflation 1.1) is noise-limited; the sigmas'
+  # test changes the lens model, and the output says so
+  t kuka-robot-sigma 0 "$bin/acal-calibrate" "$data/rwhe-kuka1/session.acal" --robot-sigma
+  has kuka-advice-larger-translations "$tmp/err" "warning: rot_x .* add larger pure translations, or more of them (the 12 present spread"
+  has kuka-rot-z-noise-limited "$tmp/err" "note: rot_z: "
+  if grep -q "three non-coplanar" "$tmp/err"; then echo "FAIL cli/kuka-no-non-coplanar-advice: $(grep -m1 'non-coplanar' "$tmp/err")"
+  else echo "PASS cli/kuka-no-non-coplanar-advice"; fi
+  has kuka-test-changed "$tmp/out" "the F-test of the Gauss-Markov sigmas chooses radial+tangential: --robot-sigma changed the test"
+else
+  echo "FAIL cli/kuka-robot-sigma: shared data not found at $data"
 fi
 # every station rotated: the start from rotated stations, a guess, the figures of a failure
 "$bin/acal-sim" --motions rotated --points 12 --distortion M1 --seed 2 -o "$tmp/rot.acal" --truth "$tmp/rot.json"
@@ -120,7 +147,7 @@ if grep -q '"residual"' "$tmp/ri.json"; then echo "FAIL cli/residual-image-defau
 "$bin/acal-sim" --points 2 --motions initial --seed 5 -o "$tmp/weak.acal"
 t weak-warns 0 "$bin/acal-calibrate" "$tmp/weak.acal"
 has weak-warning-names-parameter "$tmp/err" "warning: fx is weakly determined"
-has weak-warning-names-motion "$tmp/err" "translations along the optical axis"
+has weak-warning-names-motion "$tmp/err" "warning: fx is weakly .* add more stations at the extremes of depth ([0-9]*-[0-9]* mm here)"
 t ill-conditioned-error 1 "$bin/acal-calibrate" "$tmp/weak.acal" --max-condition 10
 has ill-conditioned-reason "$tmp/err" "nearly undetermined"
 # planning and the active procedure
@@ -255,7 +282,7 @@ t e2h-calibrate 0 "$bin/acal-calibrate" "$tmp/e2h.acal" --model radial -o "$tmp/
 { cat "$tmp/e2h.acal"; echo "obs 5 50 300 200"; } > "$tmp/e2h-stray.acal"
 t e2h-dropped-point-keeps-mount 0 "$bin/acal-calibrate" "$tmp/e2h-stray.acal" --model radial -o "$tmp/e2h-stray.json"
 has e2h-dropped-point-named "$tmp/err" "point 50 dropped: seen at 1 station"
-if [ "$(sed -n '/"camera_base"/,/}/p' "$tmp/e2h.json")" = "$(sed -n '/"camera_base"/,/}/p' "$tmp/e2h-stray.json")" ] && grep -q '"camera_base"' "$tmp/e2h-stray.json"; then
+if [ "$(grep '"camera_base"' "$tmp/e2h.json")" = "$(grep '"camera_base"' "$tmp/e2h-stray.json")" ] && grep -q '"camera_base"' "$tmp/e2h-stray.json"; then
   echo "PASS cli/e2h-dropped-point-same-result"
 else echo "FAIL cli/e2h-dropped-point-same-result: camera_base differs from the session without the stray observation"; fi
 if [ -f "$data/ic-charuco/session.acal" ]; then

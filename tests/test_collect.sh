@@ -46,13 +46,13 @@ PY
   # detector's one-level ellipse centres)
   if r=$($py "$here/grid_fit.py" "$ic/session.acal" "$tmp/ic.acal" 10x10 25.4 0.97); then ok ic-10x10-centres-fit-grid "$r"
   else no ic-10x10-centres-fit-grid "$r"; fi
-  # a flat board: the closed-form start refuses its coplanar translations by
-  # name; the start from rotated stations calibrates it
-  expect ic-10x10-coplanar-refused 1 "coplanar" "$bin/acal-calibrate" "$tmp/ic.acal"
-  grep -q "add at least 2 pure translations out of that plane" "$tmp/err" && ok ic-10x10-motion-named || no ic-10x10-motion-named "$(cat "$tmp/err")"
-  if "$bin/acal-calibrate" --rotated-start "$tmp/ic.acal" >"$tmp/out" 2>"$tmp/err" && grep -q "start from rotated stations" "$tmp/out"; then
+  # a flat board: the closed-form start does not apply (coplanar
+  # translations), the start from rotated stations calibrates it by itself
+  if "$bin/acal-calibrate" "$tmp/ic.acal" >"$tmp/out" 2>"$tmp/err" && grep -q "start from rotated stations" "$tmp/out"; then
     ok ic-10x10-calibrates-rotated "$(grep -m1 ' fx ' "$tmp/out")"
   else no ic-10x10-calibrates-rotated "$(head -c 400 "$tmp/err")"; fi
+  "$bin/acal-calibrate" "$tmp/ic.acal" --closed-form-start >"$tmp/out" 2>"$tmp/err"
+  [ $? = 1 ] && grep -q "add at least 2 pure translations out of that plane" "$tmp/err" && ok ic-10x10-closed-form-motion-named || no ic-10x10-closed-form-motion-named "$(cat "$tmp/err")"
 else
   no ic-10x10 "shared data not found at $ic"
 fi

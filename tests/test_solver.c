@@ -673,11 +673,18 @@ static void test_real_ic_coplanar(void) {
   acal_options o;
   acal_options_default(&o);
   expect_status(acal_initial_estimate(&P, &o, &WS, &RES), ACAL_ERR_TRANSLATIONS_COPLANAR, "ic-10x10, closed-form start");
-  /* refused by name, not handed to the start from rotated stations; asked
-   * for explicitly, that start calibrates it */
-  expect_status(acal_calibrate(&P, &o, &WS, &RES), ACAL_ERR_TRANSLATIONS_COPLANAR, "ic-10x10");
-  o.start = ACAL_START_ROTATED;
-  expect_status(acal_calibrate(&P, &o, &WS, &RES), ACAL_OK, "ic-10x10, --rotated-start");
+  /* the closed form does not apply: the start from rotated stations takes
+   * over by itself and reaches the target-free optimum (fx 524.7 px); only
+   * the closed form, asked for, refuses by name */
+  o.start = ACAL_START_CLOSED_FORM;
+  expect_status(acal_calibrate(&P, &o, &WS, &RES), ACAL_ERR_TRANSLATIONS_COPLANAR, "ic-10x10, closed form only");
+  o.start = ACAL_START_AUTO;
+  o.model = ACAL_MODEL_FULL;
+  expect_status(acal_calibrate(&P, &o, &WS, &RES), ACAL_OK, "ic-10x10, automatic start");
+  CHECK(RES.summary.translations == 4 && RES.summary.compounds == 10, "stations %d translations + %d compound",
+        RES.summary.translations, RES.summary.compounds);
+  /* achieved 524.744 (double), the same to 0.01 px in float */
+  CHECK(fabs((double)RES.camera.fx - 524.744) < 0.05, "fx %.3f", (double)RES.camera.fx);
   CHECK(RES.summary.start_used == ACAL_START_ROTATED, "start used %d", RES.summary.start_used);
 }
 

@@ -155,7 +155,7 @@ int main(int argc, char **argv) {
     printf("model identification of the final data (%s): F1 %.2f (crit %.2f), F2 %.2f (crit %.2f) -> %s\n",
            tool_test_name(act.id.station_robust, 1), (double)act.id.F1, (double)act.id.F1_crit,
            (double)act.id.F2, (double)act.id.F2_crit, acal_model_name(act.id.chosen));
-  tool_print_weak(stderr, &act.result);
+  tool_print_weak(stderr, &act.problem, &act.result);
   if (out) {
     FILE *f = fopen(out, "w");
     if (!f) { perror(out); return 2; }

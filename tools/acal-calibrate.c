@@ -103,6 +103,11 @@ static void row(const char *name, double v, double s, int has_truth, double t, c
   printf(" %s\n", unit);
 }
 
+static void print_test_changed(int gm_chosen, int sigma_kind) {
+  printf("    the F-test of the Gauss-Markov sigmas chooses %s: %s changed the test, and with it the model\n",
+         acal_model_name(gm_chosen), sigma_kind == ACAL_SIGMA_ROBOT_NOISE ? "--robot-sigma" : "--station-sigma");
+}
+
 int main(int argc, char **argv) {
   const char *prog = "acal-calibrate", *session = NULL, *out = NULL, *truth_path = NULL;
   int json = 0, identify = 1, min_views = 2, model_given = 0;
@@ -197,12 +202,21 @@ int main(int argc, char **argv) {
     has_truth = 1;
   }
   acal_identification id;
+  /* the sigmas choose the test (robot-noise or station-clustered Wald instead
+   * of the F-test), and with it, maybe, the model: run the F-test first (the
+   * main run then owns ws and res) to say so */
+  int gm_chosen = -1;
+  if (identify && o.station_robust_sigma) {
+    acal_options og = o;
+    og.station_robust_sigma = ACAL_SIGMA_GAUSS_MARKOV;
+    if (acal_identify(&problem, &og, (acal_real)alpha, &ws, &res, &id) == ACAL_OK) gm_chosen = id.chosen;
+  }
   acal_status st = identify ? acal_identify(&problem, &o, (acal_real)alpha, &ws, &res, &id)
                             : acal_calibrate(&problem, &o, &ws, &res);
   if (st) {
     fprintf(stderr, "%s: %s: calibration failed: %s\n", prog, session, acal_strerror(st));
     print_start(stderr, &res, st);
-    if (st == ACAL_ERR_ILL_CONDITIONED) tool_print_weak(stderr, &res);
+    if (st == ACAL_ERR_ILL_CONDITIONED) tool_print_weak(stderr, &problem, &res);
     tool_explain_failure(stderr, &problem, &o, st);
     if (o.start == ACAL_START_AUTO && st >= ACAL_ERR_START_FEW_COMMON_POINTS && st <= ACAL_ERR_START_INCONSISTENT) {
       /* the rotated start was the fallback: say why the closed form did not apply too */
@@ -228,7 +242,7 @@ int main(int argc, char **argv) {
     for (int k = 0; k < problem.num_obs; k++) problem.obs[k].point = (uint16_t)orig_id[problem.obs[k].point];
     problem.num_points = n_session_points;
   }
-  tool_print_weak(stderr, &res);
+  tool_print_weak(stderr, &problem, &res);
   if (out) {
     FILE *f = fopen(out, "w");
     if (!f) { perror(out); return 2; }
@@ -242,8 +256,8 @@ int main(int argc, char **argv) {
   printf("  stations: %d translations + %d compound + station 0; %d observations of %d points\n",
          s->translations, s->compounds, problem.num_obs, (int)problem.num_points);
   print_start(stdout, &res, ACAL_OK);
-  printf("  refinement: %d iterations (%s), rms %.4f px, sigma0 %.4f px, n = %d, m = %d\n",
-         s->iterations, acal_stop_name(s->stop), (double)s->rms_px, (double)s->sigma0_px, s->equations, s->unknowns);
+  printf("  refinement: %d iterations (%s), rms %.4f px per coordinate (%.4f px per point, 2-D), sigma0 %.4f px, n = %d, m = %d\n",
+         s->iterations, acal_stop_name(s->stop), (double)s->rms_px, tool_rms_2d(&res), (double)s->sigma0_px, s->equations, s->unknowns);
   printf("  condition of the reduced system %.3g; %d observations rejected as outliers\n", (double)s->condition, s->rejected);
   if (s->robot_sigma_px > 0)
     printf("  robot noise estimated: image %.4f px, flange %.4f mm and %.4f deg per axis\n", (double)s->robot_sigma_px,
@@ -257,12 +271,14 @@ int main(int argc, char **argv) {
       printf("%s\n", id.run_status[m] ? " (failed)" : "");
     }
     printf("    -> %s\n", acal_model_name(id.chosen));
+    if (gm_chosen >= 0 && gm_chosen != (int)id.chosen) print_test_changed(gm_chosen, o.station_robust_sigma);
   } else if (identify) {
     printf("  model identification (%s, alpha %g): F1 %.3f (critical %.3f), F2 %.3f (critical %.3f), %s = %d -> %s\n",
            tool_test_name(id.station_robust, 1), alpha, (double)id.F1, (double)id.F1_crit,
            (double)id.F2, (double)id.F2_crit, id.station_robust ? "stations - 1" : "n - m", id.dof, acal_model_name(id.chosen));
     printf("    sum of squares: none %.4f, radial %.4f, radial+tangential %.4f px^2\n", (double)id.cost[0],
            (double)id.cost[1], (double)id.cost[2]);
+    if (gm_chosen >= 0 && gm_chosen != (int)id.chosen) print_test_changed(gm_chosen, o.station_robust_sigma);
   }
   printf("camera\n");
   const acal_lens rlens = (acal_lens)res.camera.lens;

@@ -35,6 +35,8 @@ int tool_load_session(const char *path, acal_problem *p) {
   return 0;
 }
 
+double tool_rms_2d(const acal_result *r) { return (double)r->summary.rms_px * sqrt(2.0); }
+
 int tool_transform_param(int a) { return a < 3 ? ACAL_P_T1 + a : ACAL_P_W1 + a - 3; }
 
 static void jnum(FILE *f, double x) {
@@ -166,6 +168,7 @@ void tool_write_result_json_procedure(FILE *f, const acal_result *r, const acal_
       fprintf(f, "}");
     }
     fprintf(f, ",\n  \"rms_px\": "); jnum(f, r->summary.rms_px);
+    fprintf(f, ",\n  \"rms_px_2d\": "); jnum(f, tool_rms_2d(r));
     fprintf(f, ",\n  \"iterations\": %d", r->summary.iterations);
     fprintf(f, ",\n  \"stop\": \"%s\"", acal_stop_name(r->summary.stop));
     fprintf(f, ",\n  \"condition\": "); jnum(f, r->summary.condition);
@@ -177,7 +180,9 @@ void tool_write_result_json_procedure(FILE *f, const acal_result *r, const acal_
         jnum(f, r->summary.sigma_effect_px[k]);
         fprintf(f, ", \"inflation\": ");
         jnum(f, r->summary.inflation[k]);
-        fprintf(f, ", \"add\": \"%s\"}", acal_param_motion_hint(k));
+        char advice[256];
+        int noise = tool_motion_advice(p, r, k, advice, sizeof advice);
+        fprintf(f, ", \"add\": \"%s\"%s}", advice, noise ? ", \"noise_limited\": true" : "");
         first = 0;
       }
     fprintf(f, "]");
@@ -250,12 +255,189 @@ int tool_parse_param_list(const char *prog, const char *opt, const char *s, acal
   return 0;
 }
 
-void tool_print_weak(FILE *f, const acal_result *r) {
-  for (int k = 0; k < ACAL_NUM_GLOBAL; k++)
-    if (r->summary.weak & (1u << k))
+#define TOOL_PI 3.14159265358979323846
+
+/* Eigenvalues of a symmetric 3x3 matrix, ascending (the trigonometric closed form). */
+static void sym3_eigenvalues(const double A[9], double w[3]) {
+  double p1 = A[1] * A[1] + A[2] * A[2] + A[5] * A[5], q = (A[0] + A[4] + A[8]) / 3;
+  double p2 = pow(A[0] - q, 2) + pow(A[4] - q, 2) + pow(A[8] - q, 2) + 2 * p1, pp = sqrt(p2 / 6);
+  if (pp == 0) { w[0] = w[1] = w[2] = q; return; }
+  double B[9];
+  for (int k = 0; k < 9; k++) B[k] = (A[k] - (k % 4 == 0 ? q : 0)) / pp;
+  double r = (B[0] * (B[4] * B[8] - B[5] * B[7]) - B[1] * (B[3] * B[8] - B[5] * B[6]) + B[2] * (B[3] * B[7] - B[4] * B[6])) / 2;
+  double phi = r <= -1 ? TOOL_PI / 3 : r >= 1 ? 0 : acos(r) / 3;
+  w[2] = q + 2 * pp * cos(phi);
+  w[0] = q + 2 * pp * cos(phi + 2 * TOOL_PI / 3);
+  w[1] = 3 * q - w[0] - w[2];
+}
+
+/* What the recording has of each kind of motion, for advice that names what
+ * it lacks: the pure translations of the largest group (their count and the
+ * standard deviations of the flange offsets along their principal axes), the
+ * largest rotation from that group's station and the spread of the rotation
+ * axes, the share of an 8 x 8 grid of image cells with observations and of
+ * the outer ring of cells, and the points' depths. */
+typedef struct recording_figures {
+  int translations;
+  double span_mm[3];          /* ascending */
+  double max_rotation_deg, axis_spread_deg;
+  double coverage, edge_coverage;
+  double depth_min, depth_max; /* mm; 0 if unknown */
+} recording_figures;
+
+static void recording_figures_of(const acal_problem *p, const acal_result *r, recording_figures *g) {
+  memset(g, 0, sizeof *g);
+  const double thr = 0.05 * TOOL_PI / 180; /* acal_options.translation_max_deg's default */
+  int ref = 0, best = -1, ns = p->num_stations;
+  for (int a = 0; a < ns; a++) {
+    if (!p->stations[a].has_pose) continue;
+    int n = 0;
+    for (int b = 0; b < ns; b++) {
+      if (b == a || !p->stations[b].has_pose) continue;
+      acal_real D[9];
+      acal_mat3_tmul(p->stations[a].R_g0j, p->stations[b].R_g0j, D);
+      if ((double)acal_rot_angle(D) <= thr) n++;
+    }
+    if (n > best) { best = n; ref = a; }
+  }
+  double mean[3] = {0, 0, 0}, C[9] = {0};
+  int n = 0;
+  double axes[ACAL_MAX_STATIONS][3];
+  int na = 0;
+  for (int b = 0; b < ns; b++) {
+    if (!p->stations[b].has_pose) continue;
+    acal_real D[9], w[3];
+    acal_mat3_tmul(p->stations[ref].R_g0j, p->stations[b].R_g0j, D);
+    double ang = (double)acal_rot_angle(D);
+    if (ang <= thr) {
+      n++;
+      for (int k = 0; k < 3; k++) mean[k] += (double)p->stations[b].t_g0j[k];
+      continue;
+    }
+    if (ang * 180 / TOOL_PI > g->max_rotation_deg) g->max_rotation_deg = ang * 180 / TOOL_PI;
+    if (ang < 5 * TOOL_PI / 180) continue; /* too small for a meaningful axis */
+    acal_rot_to_axis_angle(D, w);
+    double nw = (double)acal_vec3_norm(w);
+    for (int k = 0; k < 3; k++) axes[na][k] = (double)w[k] / nw;
+    na++;
+  }
+  g->translations = n - 1;
+  for (int k = 0; k < 3; k++) mean[k] /= n > 0 ? n : 1;
+  for (int b = 0; b < ns; b++) {
+    if (!p->stations[b].has_pose) continue;
+    acal_real D[9];
+    acal_mat3_tmul(p->stations[ref].R_g0j, p->stations[b].R_g0j, D);
+    if ((double)acal_rot_angle(D) > thr) continue;
+    double d[3];
+    for (int k = 0; k < 3; k++) d[k] = (double)p->stations[b].t_g0j[k] - mean[k];
+    for (int a = 0; a < 3; a++) for (int c = 0; c < 3; c++) C[3 * a + c] += d[a] * d[c] / n;
+  }
+  double ev[3];
+  sym3_eigenvalues(C, ev);
+  for (int k = 0; k < 3; k++) g->span_mm[k] = ev[k] > 0 ? sqrt(ev[k]) : 0;
+  for (int a = 0; a < na; a++) /* axes as lines: the largest angle between two */
+    for (int b = a + 1; b < na; b++) {
+      double c = fabs(axes[a][0] * axes[b][0] + axes[a][1] * axes[b][1] + axes[a][2] * axes[b][2]);
+      double ang = acos(c > 1 ? 1 : c) * 180 / TOOL_PI;
+      if (ang > g->axis_spread_deg) g->axis_spread_deg = ang;
+    }
+  unsigned char cell[64] = {0};
+  int last = -1;
+  acal_station_frame f;
+  g->depth_min = HUGE_VAL;
+  for (int k = 0; k < p->num_obs; k++) {
+    const acal_obs *o = &p->obs[k];
+    int cu = (int)(8 * (double)o->u / p->width), cv = (int)(8 * (double)o->v / p->height);
+    if (cu >= 0 && cu < 8 && cv >= 0 && cv < 8) cell[8 * cv + cu] = 1;
+    if (!r || o->point >= r->num_points) continue;
+    const acal_station *st = &p->stations[o->station];
+    acal_station_frame_update(r->R_cg, r->t_cg, st->R_g0j, st->t_g0j, o->station, &last, &f);
+    acal_real Xc[3];
+    acal_mat3_vec(f.W, r->X[o->point], Xc);
+    double z = (double)(Xc[2] + f.b[2]);
+    if (isfinite(z) && z > 0) { if (z < g->depth_min) g->depth_min = z; if (z > g->depth_max) g->depth_max = z; }
+  }
+  if (!(g->depth_max > 0)) g->depth_min = g->depth_max = 0;
+  int all = 0, edge = 0;
+  for (int c = 0; c < 64; c++) {
+    all += cell[c];
+    if (c / 8 == 0 || c / 8 == 7 || c % 8 == 0 || c % 8 == 7) edge += cell[c];
+  }
+  g->coverage = all / 64.0;
+  g->edge_coverage = edge / 28.0;
+}
+
+/* The motion that would constrain global k, from what the recording lacks;
+ * 1 if it lacks one, 0 if it has every kind (then more stations help). */
+static int motion_advice(const recording_figures *g, int k, char *buf, size_t len) {
+  const acal_param_info *pi = &acal_params[k];
+  if (k == ACAL_P_U0 || k == ACAL_P_V0) {
+    if (g->coverage < 0.6)
+      return snprintf(buf, len, "translations that move the points over the whole image, edges included (they cover %.0f%% of it)",
+                      100 * g->coverage), 1;
+    snprintf(buf, len, "more stations, at other depths and rotations (the points already cover %.0f%% of the image)", 100 * g->coverage);
+  } else if (k == ACAL_P_FX || k == ACAL_P_FY) {
+    if (!(g->depth_max > 0)) return snprintf(buf, len, "%s", pi->hint), 1;
+    if (g->depth_max < 1.25 * g->depth_min)
+      return snprintf(buf, len, "translations along the optical axis (several object depths; the depths here span %.0f-%.0f mm)",
+                      g->depth_min, g->depth_max), 1;
+    snprintf(buf, len, "more stations at the extremes of depth (%.0f-%.0f mm here) and rotations about the optical axis",
+             g->depth_min, g->depth_max);
+  } else if (pi->kind == ACAL_PARAM_CAMERA) { /* the lens */
+    if (g->edge_coverage < 0.75)
+      return snprintf(buf, len, "stations that bring the points near the image edges and corners (they reach %.0f%% of the border cells)",
+                      100 * g->edge_coverage), 1;
+    snprintf(buf, len, "more stations with points at the image border (it is %.0f%% covered)", 100 * g->edge_coverage);
+  } else if (pi->kind == ACAL_PARAM_ROTATION) {
+    if (g->translations < 3)
+      return snprintf(buf, len, "at least 3 pure translations in three non-coplanar directions (the recording has %d)", g->translations), 1;
+    if (g->span_mm[0] < 0.1 * g->span_mm[2])
+      return snprintf(buf, len, "pure translations out of the plane of the %d present (their spread: %.1f x %.1f x %.1f mm)",
+                      g->translations, g->span_mm[2], g->span_mm[1], g->span_mm[0]), 1;
+    if (g->span_mm[2] < 20)
+      return snprintf(buf, len, "larger pure translations (the %d present spread %.1f x %.1f x %.1f mm)", g->translations,
+                      g->span_mm[2], g->span_mm[1], g->span_mm[0]), 1;
+    snprintf(buf, len, "larger pure translations, or more of them (the %d present spread %.1f x %.1f x %.1f mm)", g->translations,
+             g->span_mm[2], g->span_mm[1], g->span_mm[0]);
+  } else {
+    if (g->max_rotation_deg < 20)
+      return snprintf(buf, len, "larger rotations, 20-60 deg, about at least two different axes (the largest here is %.1f deg)",
+                      g->max_rotation_deg), 1;
+    if (g->axis_spread_deg < 30)
+      return snprintf(buf, len, "rotations about a second axis, at right angles to the first (the axes here lie within %.0f deg)",
+                      g->axis_spread_deg), 1;
+    snprintf(buf, len, "more rotated stations (rotations here reach %.0f deg, about axes up to %.0f deg apart)", g->max_rotation_deg,
+             g->axis_spread_deg);
+  }
+  return 0;
+}
+
+/* Variance inflation at or below which a weak global that lacks no motion is
+ * the noise's doing, not the motions' (correlation raises its sigma by at
+ * most sqrt 10). */
+#define TOOL_NOISE_LIMITED_INFLATION 10
+
+int tool_motion_advice(const acal_problem *p, const acal_result *r, int k, char *buf, size_t len) {
+  if (!p) { snprintf(buf, len, "%s", acal_param_motion_hint(k)); return 0; }
+  recording_figures g;
+  recording_figures_of(p, r, &g);
+  int lacks = motion_advice(&g, k, buf, len);
+  return !lacks && (double)r->summary.inflation[k] <= TOOL_NOISE_LIMITED_INFLATION;
+}
+
+void tool_print_weak(FILE *f, const acal_problem *p, const acal_result *r) {
+  char advice[256];
+  for (int k = 0; k < ACAL_NUM_GLOBAL; k++) {
+    if (!(r->summary.weak & (1u << k))) continue;
+    if (tool_motion_advice(p, r, k, advice, sizeof advice))
+      fprintf(f, "note: %s: 1 sigma moves the image corner by %.2f px; the motions determine it (variance inflation %.3g), "
+              "the noise limits it: more stations of the same kind, or less noise\n", acal_param_name(k),
+              (double)r->summary.sigma_effect_px[k], (double)r->summary.inflation[k]);
+    else
       fprintf(f, "warning: %s is weakly determined by these motions: 1 sigma moves the image corner by %.2f px"
               " (variance inflation %.3g); add %s\n", acal_param_name(k), (double)r->summary.sigma_effect_px[k],
-              (double)r->summary.inflation[k], acal_param_motion_hint(k));
+              (double)r->summary.inflation[k], advice);
+  }
 }
 
 /* ---- a small JSON reader: enough for result files ---- */

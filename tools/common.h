@@ -29,8 +29,16 @@ void tool_write_result_json_procedure(FILE *f, const acal_result *r, const acal_
  * values in the reported units (deg for rotations) into out[] in the
  * library's; the others untouched.  0, or -1 with a message on stderr. */
 int tool_parse_param_list(const char *prog, const char *opt, const char *s, acal_real out[ACAL_NUM_GLOBAL]);
-/* Print one warning line per weak parameter to f (nothing if none). */
-void tool_print_weak(FILE *f, const acal_result *r);
+/* Print one line per weak parameter to f (nothing if none): a warning with
+ * the motion that would constrain it, from what the recording p lacks, or a
+ * note where it lacks none and correlation hardly inflates the sigma (the
+ * noise limits it; tool_motion_advice()). */
+void tool_print_weak(FILE *f, const acal_problem *p, const acal_result *r);
+/* The motion that would constrain global k (acal_param_motion_hint()'s kind
+ * of advice), from what the recording p lacks; without p the static hint.
+ * Returns 1 if the parameter is noise-limited: the recording lacks no motion
+ * for it and its variance inflation is 10 or less. */
+int tool_motion_advice(const acal_problem *p, const acal_result *r, int k, char *buf, size_t len);
 /* The model test of an identification (acal_identification.station_robust):
  * "F", "station-clustered Wald" or "robot-noise Wald" (the result JSON's
  * "test"); with label, "F-test" or "... Wald test" for the tools' lines. */
@@ -137,4 +145,7 @@ void tool_explain_failure(FILE *f, const acal_problem *p, const acal_options *o,
  * within 1 mm and 0.5 deg of each other, each named in a warning on f, and renumber the
  * rest 0, 1, ...: orig[new id] = session id.  Returns the number dropped
  * (p unchanged if 0), or -1 if what remains is not a problem. */
+/* The fit's rms residual per point (2-D, px), as OpenCV reports it:
+ * summary.rms_px is per image coordinate. */
+double tool_rms_2d(const acal_result *r);
 int tool_drop_rare_points(FILE *f, const char *prog, acal_problem *p, int min_views, int *orig);

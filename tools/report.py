@@ -116,7 +116,8 @@ if idf:
     plt.title(f"{test}, alpha {idf['alpha']}: {idf['chosen']}"); plt.tight_layout(); plt.savefig(f"{d}/ftest.png", dpi=100); plt.close()
 
 md = [f"# Calibration report\n", f"Session `{session}`, result `{result}`.\n",
-      f"Model **{res['model']}**; rms {res.get('rms_px', 0):.3f} px, sigma0 {res.get('sigma0_px', 0):.3f} px, "
+      f"Model **{res['model']}**; rms {res.get('rms_px', 0):.3f} px per coordinate "
+      f"({res.get('rms_px_2d', res.get('rms_px', 0) * 2 ** 0.5):.3f} px per point, 2-D), sigma0 {res.get('sigma0_px', 0):.3f} px, "
       f"{res.get('iterations', '?')} iterations, {res.get('stations', '?')} stations, {res.get('observations', '?')} observations, "
       f"{sum(rej)} rejected as outliers.\n",
       ("Mount **eye-to-hand**: a camera fixed in the cell. The transform is camera -> base "
