@@ -6,62 +6,86 @@
 #include <string.h>
 #include "common.h"
 
-static const char *usage =
+static const char synopsis[] =
   "usage: acal-calibrate SESSION [options]\n"
   "Closed-form start and Gauss-Newton refinement of the camera's intrinsics,\n"
   "lens distortion, hand-eye transform and point coordinates, with a sigma\n"
   "for each (Gauss-Markov).\n"
-  "\n"
-  "  --model M            auto (default): identify the distortion model by the\n"
-  "                       F-test of Sec. III-A; or none | radial | full\n"
-  "  --lens L             paper (default): the compensation of eqs. (9)-(10),\n"
-  "                       models radial and full; or opencv: OpenCV's lens\n"
-  "                       (k1 k2 p1 p2 k3, distorting ideal points), models\n"
-  "                       k1 | k1k2 | k1k2p1p2 | full (all five; also auto)\n"
-  TOOL_RESIDUAL_HELP
-  "  --alpha A            significance of the F-test (default 0.01)\n"
-  "  --json               print the result JSON (docs/formats.md) instead of text\n"
-  "  -o, --out FILE       also write the result JSON to FILE\n"
-  "  --truth FILE         result JSON of the true values, printed beside them\n"
-  "  --start-only         the start without refinement\n"
-  "  --init RESULT.json   start from a guess: the camera and hand_eye of a\n"
-  "                       result JSON (nominal intrinsics, CAD hand-eye), the\n"
-  "                       points triangulated from it\n"
-  "  --focal PX           focal-length hint for the start from rotated\n"
-  "                       stations (searched within PX/2 .. 2 PX)\n"
-  "  --rotated-start      the start from rotated stations even where the\n"
-  "                       closed-form start applies\n"
-  "  --closed-form-start  only the closed-form start (pure translations of one\n"
-  "                       station, Lemma 1), never the one from rotated stations\n"
-  "  --station-sigma      sigmas clustered by station (robot pose errors shared\n"
-  "                       by all points of a station) instead of Gauss-Markov;\n"
-  "                       with --model auto, the matching Wald test instead of\n"
-  "                       the F-test\n"
-  "  --robot-sigma        sigmas with the robot's pose noise modelled (image\n"
-  "                       noise plus the flange's translation and rotation\n"
-  "                       noise, estimated from all stations) instead of\n"
-  "                       Gauss-Markov; the estimates are printed and in the\n"
-  "                       JSON's robot_noise; with --model auto the Wald test\n"
-  "                       with this covariance\n"
-  "  --max-iterations N   refinement limit (default 50)\n"
-  "  --translation-deg D  rotation below which a station is a pure translation\n"
-  "                       (default 0.05)\n"
-  "  --loss L             none (default) | huber | cauchy: robust loss by IRLS\n"
-  "  --reject-outliers    data snooping (Baarda's w-test), reject and re-solve;\n"
-  "                       the rejected observations are listed in the JSON\n"
-  "  --w-critical W       w-test critical value (default 3.29)\n"
-  "  --min-views N        drop (with a warning naming it) every point seen at fewer\n"
-  "                       than N stations (default 2) or from no baseline\n"
-  "  --max-sigma0 PX      fail (exit 1) if sigma0 exceeds PX (default 5): a fit that\n"
-  "                       poor means wrong poses or correspondences, not noise\n"
-  "  --max-condition C    fail (exit 1) if the scaled reduced system's condition\n"
-  "                       number exceeds C; weak parameters are always warned about\n"
-  "  -h, --help           this text\n"
+  ;
+enum {
+  OPT_MODEL = 1,
+  OPT_LENS,
+  OPT_ALPHA,
+  OPT_JSON,
+  OPT_OUT,
+  OPT_TRUTH,
+  OPT_START_ONLY,
+  OPT_INIT,
+  OPT_FOCAL,
+  OPT_ROTATED_START,
+  OPT_CLOSED_FORM_START,
+  OPT_STATION_SIGMA,
+  OPT_ROBOT_SIGMA,
+  OPT_MAX_ITERATIONS,
+  OPT_TRANSLATION_DEG,
+  OPT_LOSS,
+  OPT_REJECT_OUTLIERS,
+  OPT_W_CRITICAL,
+  OPT_MIN_VIEWS,
+  OPT_MAX_SIGMA0,
+  OPT_MAX_CONDITION,
+};
+static const tool_opt options[] = {
+  {"model", "M", OPT_MODEL,
+   "auto (default): identify the distortion model by the\nF-test of Sec. III-A; or none | radial | full"},
+  {"lens", "L", OPT_LENS,
+   "paper (default): the compensation of eqs. (9)-(10),\nmodels radial and full; or opencv: OpenCV's lens\n(k1 k2 p1 p2 k3, distorting ideal points), models\nk1 | k1k2 | k1k2p1p2 | full (all five; also auto)"},
+  {"alpha", "A", OPT_ALPHA,
+   "significance of the F-test (default 0.01)"},
+  {"json", NULL, OPT_JSON,
+   "print the result JSON (docs/formats.md) instead of text"},
+  {"o|out", "FILE", OPT_OUT,
+   "also write the result JSON to FILE"},
+  {"truth", "FILE", OPT_TRUTH,
+   "result JSON of the true values, printed beside them"},
+  {"start-only", NULL, OPT_START_ONLY,
+   "the start without refinement"},
+  {"init", "RESULT.json", OPT_INIT,
+   "start from a guess: the camera and hand_eye of a\nresult JSON (nominal intrinsics, CAD hand-eye), the\npoints triangulated from it"},
+  {"focal", "PX", OPT_FOCAL,
+   "focal-length hint for the start from rotated\nstations (searched within PX/2 .. 2 PX)"},
+  {"rotated-start", NULL, OPT_ROTATED_START,
+   "the start from rotated stations even where the\nclosed-form start applies"},
+  {"closed-form-start", NULL, OPT_CLOSED_FORM_START,
+   "only the closed-form start (pure translations of one\nstation, Lemma 1), never the one from rotated stations"},
+  {"station-sigma", NULL, OPT_STATION_SIGMA,
+   "sigmas clustered by station (robot pose errors shared\nby all points of a station) instead of Gauss-Markov;\nwith --model auto, the matching Wald test instead of\nthe F-test"},
+  {"robot-sigma", NULL, OPT_ROBOT_SIGMA,
+   "sigmas with the robot's pose noise modelled (image\nnoise plus the flange's translation and rotation\nnoise, estimated from all stations) instead of\nGauss-Markov; the estimates are printed and in the\nJSON's robot_noise; with --model auto the Wald test\nwith this covariance"},
+  {"max-iterations", "N", OPT_MAX_ITERATIONS,
+   "refinement limit (default 50)"},
+  {"translation-deg", "D", OPT_TRANSLATION_DEG,
+   "rotation below which a station is a pure translation\n(default 0.05)"},
+  {"loss", "L", OPT_LOSS,
+   "none (default) | huber | cauchy: robust loss by IRLS"},
+  {"reject-outliers", NULL, OPT_REJECT_OUTLIERS,
+   "data snooping (Baarda's w-test), reject and re-solve;\nthe rejected observations are listed in the JSON"},
+  {"w-critical", "W", OPT_W_CRITICAL,
+   "w-test critical value (default 3.29)"},
+  {"min-views", "N", OPT_MIN_VIEWS,
+   "drop (with a warning naming it) every point seen at fewer\nthan N stations (default 2) or from no baseline"},
+  {"max-sigma0", "PX", OPT_MAX_SIGMA0,
+   "fail (exit 1) if sigma0 exceeds PX (default 5): a fit that\npoor means wrong poses or correspondences, not noise"},
+  {"max-condition", "C", OPT_MAX_CONDITION,
+   "fail (exit 1) if the scaled reduced system's condition\nnumber exceeds C; weak parameters are always warned about"},
+  TOOL_OPT_END};
+static const char epilog[] =
   "A fit that hits the iteration limit, or gives an implausible focal length or\n"
   "principal point, fails too, with the likely causes named (pose convention,\n"
   "quaternion order, units, correspondences).\n"
   "Exit status: 0 calibrated, 1 calibration failed (reason on stderr),\n"
-  "2 bad input (file:line: reason) or bad arguments.\n";
+  "2 bad input (file:line: reason) or bad arguments.\n"
+  ;
 
 static acal_problem problem;
 static acal_workspace ws;
@@ -115,16 +139,19 @@ int main(int argc, char **argv) {
   double alpha = 0.01, max_sigma0 = 5;
   acal_options o;
   acal_options_default(&o);
-  for (int k = 1; k < argc; k++) {
-    const char *a = argv[k];
-    const char *v = (k + 1 < argc) ? argv[k + 1] : NULL;
-    if (!strcmp(a, "-h") || !strcmp(a, "--help")) { fputs(usage, stdout); return 0; }
-#define NEED() do { if (!v) { fprintf(stderr, "%s: %s needs a value (see --help)\n", prog, a); return 2; } k++; } while (0)
-    if (tool_residual_option(prog, argc, argv, &k, &o.residual)) continue;
-    if (!strcmp(a, "--json")) json = 1;
-    else if (!strcmp(a, "--start-only")) o.skip_refinement = 1;
-    else if (!strcmp(a, "--init")) {
-      NEED();
+  tool_args args = {prog, synopsis, {options, tool_residual_opts}, epilog, argc, argv, 1, NULL, NULL, 0};
+  for (int id; (id = tool_next_arg(&args)) != TOOL_ARGS_END;) {
+    const char *a = args.given, *v = args.value;
+    switch (id) {
+    case TOOL_ARGS_HELP: return 0;
+    case TOOL_ARGS_ERROR: return 2;
+    case TOOL_ARGS_POSITIONAL:
+      if (session) { fprintf(stderr, "%s: one session file only (see --help)\n", prog); return 2; }
+      session = v;
+      break;
+    case OPT_JSON: json = 1; break;
+    case OPT_START_ONLY: o.skip_refinement = 1; break;
+    case OPT_INIT:
       if (tool_read_result_json(v, &guess)) return 2;
       o.start = ACAL_START_GUESS;
       o.guess_camera = guess.camera;
@@ -133,31 +160,31 @@ int main(int argc, char **argv) {
       if (!(guess.camera.fx > 0) || !(guess.camera.fy > 0)) {
         fprintf(stderr, "%s: --init %s: the camera needs fx, fy > 0\n", prog, v); return 2;
       }
-    } else if (!strcmp(a, "--focal")) {
-      NEED();
+      break;
+    case OPT_FOCAL:
       o.focal_hint_px = (acal_real)tool_arg_double(prog, a, v);
       if (!(o.focal_hint_px > 0)) { fprintf(stderr, "%s: --focal must be > 0 px\n", prog); return 2; }
-    } else if (!strcmp(a, "--rotated-start")) o.start = ACAL_START_ROTATED;
-    else if (!strcmp(a, "--closed-form-start")) o.start = ACAL_START_CLOSED_FORM;
-    else if (!strcmp(a, "--station-sigma")) o.station_robust_sigma = ACAL_SIGMA_STATION_CLUSTERED;
-    else if (!strcmp(a, "--robot-sigma")) o.station_robust_sigma = ACAL_SIGMA_ROBOT_NOISE;
-    else if (!strcmp(a, "-o") || !strcmp(a, "--out")) { NEED(); out = v; }
-    else if (!strcmp(a, "--truth")) { NEED(); truth_path = v; }
-    else if (!strcmp(a, "--max-iterations")) { NEED(); o.max_iterations = (int)tool_arg_long(prog, a, v, 0, 100000); }
-    else if (!strcmp(a, "--translation-deg")) { NEED(); o.translation_max_deg = (acal_real)tool_arg_double(prog, a, v); }
-    else if (!strcmp(a, "--reject-outliers")) o.reject_outliers = 1;
-    else if (!strcmp(a, "--w-critical")) { NEED(); o.w_critical = (acal_real)tool_arg_double(prog, a, v); }
-    else if (!strcmp(a, "--min-views")) { NEED(); min_views = (int)tool_arg_long(prog, a, v, 1, ACAL_MAX_STATIONS); }
-    else if (!strcmp(a, "--max-sigma0")) { NEED(); max_sigma0 = tool_arg_double(prog, a, v); }
-    else if (!strcmp(a, "--max-condition")) { NEED(); o.max_condition = (acal_real)tool_arg_double(prog, a, v); }
-    else if (!strcmp(a, "--loss")) {
-      NEED();
+      break;
+    case OPT_ROTATED_START: o.start = ACAL_START_ROTATED; break;
+    case OPT_CLOSED_FORM_START: o.start = ACAL_START_CLOSED_FORM; break;
+    case OPT_STATION_SIGMA: o.station_robust_sigma = ACAL_SIGMA_STATION_CLUSTERED; break;
+    case OPT_ROBOT_SIGMA: o.station_robust_sigma = ACAL_SIGMA_ROBOT_NOISE; break;
+    case OPT_OUT: out = v; break;
+    case OPT_TRUTH: truth_path = v; break;
+    case OPT_MAX_ITERATIONS: o.max_iterations = (int)tool_arg_long(prog, a, v, 0, 100000); break;
+    case OPT_TRANSLATION_DEG: o.translation_max_deg = (acal_real)tool_arg_double(prog, a, v); break;
+    case OPT_REJECT_OUTLIERS: o.reject_outliers = 1; break;
+    case OPT_W_CRITICAL: o.w_critical = (acal_real)tool_arg_double(prog, a, v); break;
+    case OPT_MIN_VIEWS: min_views = (int)tool_arg_long(prog, a, v, 1, ACAL_MAX_STATIONS); break;
+    case OPT_MAX_SIGMA0: max_sigma0 = tool_arg_double(prog, a, v); break;
+    case OPT_MAX_CONDITION: o.max_condition = (acal_real)tool_arg_double(prog, a, v); break;
+    case OPT_LOSS:
       if (!strcmp(v, "none")) o.loss = ACAL_LOSS_NONE;
       else if (!strcmp(v, "huber")) o.loss = ACAL_LOSS_HUBER;
       else if (!strcmp(v, "cauchy")) o.loss = ACAL_LOSS_CAUCHY;
       else { fprintf(stderr, "%s: --loss expects none, huber or cauchy\n", prog); return 2; }
-    } else if (!strcmp(a, "--model")) {
-      NEED();
+      break;
+    case OPT_MODEL:
       identify = 0;
       if (!strcmp(v, "auto")) identify = 1;
       else if (!strcmp(v, "none")) o.model = ACAL_MODEL_NONE;
@@ -168,20 +195,20 @@ int main(int argc, char **argv) {
       else if (!strcmp(v, "k1k2p1p2")) o.model = ACAL_MODEL_CV_P;
       else { fprintf(stderr, "%s: --model expects auto, none, radial, full, k1, k1k2 or k1k2p1p2\n", prog); return 2; }
       model_given = 1;
-    } else if (!strcmp(a, "--lens")) {
-      NEED();
+      break;
+    case OPT_LENS:
       if (!strcmp(v, "paper")) lens = ACAL_LENS_PAPER;
       else if (!strcmp(v, "opencv")) lens = ACAL_LENS_OPENCV;
       else { fprintf(stderr, "%s: --lens expects paper or opencv\n", prog); return 2; }
-    } else if (!strcmp(a, "--alpha")) {
-      NEED();
+      break;
+    case OPT_ALPHA:
       alpha = tool_arg_double(prog, a, v);
       if (!(alpha > 0 && alpha < 1)) { fprintf(stderr, "%s: --alpha must be in (0, 1)\n", prog); return 2; }
-    } else if (a[0] == '-' && a[1]) { fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a); return 2; }
-    else if (!session) session = a;
-    else { fprintf(stderr, "%s: one session file only (see --help)\n", prog); return 2; }
+      break;
+    default: tool_residual_apply(prog, id, v, &o.residual);
+    }
   }
-  if (!session) { fprintf(stderr, "%s: no session file given\n%s", prog, usage); return 2; }
+  if (!session) { fprintf(stderr, "%s: no session file given\n", prog); tool_print_help(stderr, &args); return 2; }
   /* the lens and --model: radial and full are the paper's models; k1, k1k2,
    * k1k2p1p2 OpenCV's; full under --lens opencv is its 5 coefficients */
   if (model_given && lens == ACAL_LENS_PAPER && acal_model_lens(o.model) == ACAL_LENS_OPENCV) {

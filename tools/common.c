@@ -805,76 +805,145 @@ const char *tool_test_name(int station_robust, int label) {
   return name[label != 0][station_robust == ACAL_SIGMA_ROBOT_NOISE ? 2 : station_robust != 0];
 }
 
-int tool_active_option(const char *prog, int argc, char **argv, int *k, acal_active_config *c) {
-  static const char *names[] = {"--planner", "--steps", "--step-mm", "--step-deg", "--max-stations", "--replan-after",
-                                "--margin-px", "--target-sigma", "--weights", "--identify-k3"};
-  const char *a = argv[*k];
-  int which = -1;
-  for (int n = 0; n < (int)(sizeof names / sizeof names[0]); n++) if (!strcmp(a, names[n])) which = n;
-  if (which < 0) return 0;
-  if (which == 9) {
-    acal_active_config_plan_k3(c);
-    return 1;
-  }
-  if (*k + 1 >= argc) { fprintf(stderr, "%s: %s needs a value (see --help)\n", prog, a); exit(2); }
-  const char *v = argv[++*k];
-  switch (which) {
-    case 0:
+const tool_opt tool_active_opts[] = {
+  {"planner", "P", TOOL_OPT_PLANNER,
+   "optimal (default): each next station the one whose predicted\nobservations shrink the globals' covariance most; the final\n"
+   "calibration uses the initial and the planned stations |\ngrid: the grid of depth levels, tilts and rolls (221 stations)"},
+  {"steps", "K", TOOL_OPT_STEPS, "initial motions +-1..K steps an axis, 1 + 12 K stations\n(default 1 for optimal, 4 for grid)"},
+  {"step-mm", "MM", TOOL_OPT_STEP_MM, "initial translation step (default 30 / steps; grid 60 / steps)"},
+  {"step-deg", "DEG", TOOL_OPT_STEP_DEG, "initial rotation step (default 6 / steps; grid 12 / steps)"},
+  {"max-stations", "N", TOOL_OPT_MAX_STATIONS, "optimal: plan at most N stations (default 77: 90 in all)"},
+  {"replan-after", "N", TOOL_OPT_REPLAN_AFTER,
+   "optimal: after N planned stations calibrate again and plan\nthe rest from that calibration (default 20; 0: one plan)"},
+  {"margin-px", "PX", TOOL_OPT_MARGIN_PX, "the plan keeps every point PX inside the image (default 0:\nthe limits' 20 px)"},
+  {"target-sigma", "L", TOOL_OPT_TARGET_SIGMA,
+   "optimal: stop once every sigma of L (NAME=VALUE,..., e.g.\nfx=0.5,t_z=0.2; px, deg, mm) is predicted at or below it"},
+  {"weights", "L", TOOL_OPT_WEIGHTS,
+   "optimal: weights of the criterion sum w (sigma / sigma now)^2,\nNAME=VALUE,... (default 1, p1 and p2 5; the others 0)"},
+  {"identify-k3", NULL, TOOL_OPT_IDENTIFY_K3,
+   "with OpenCV's lens: plan to tell whether it needs k3, which\nk1 and k2 mimic but for a few hundredths of a pixel at the\n"
+   "image corners: --weights k3=1 --margin-px 4, the whole\nstation budget (256 in all) and --robot-sigma; about 2.5x\n"
+   "the default's robot time (docs/results.md).  4 px suits\nfeatures found to the edge (corners); blobs are dropped\n"
+   "within their radius + 2 px of it (--images: add\n--margin-px 14).  Options after it override its parts"},
+  TOOL_OPT_END};
+
+/* The table entry of option id, for the names in messages. */
+static const char *opt_given(const tool_opt *t, int id) {
+  for (; t->name; t++) if (t->id == id) return t->name;
+  return "?";
+}
+
+int tool_active_apply(const char *prog, int id, const char *v, acal_active_config *c) {
+  char a[40];
+  snprintf(a, sizeof a, "--%s", opt_given(tool_active_opts, id));
+  switch (id) {
+    case TOOL_OPT_IDENTIFY_K3: acal_active_config_plan_k3(c); break;
+    case TOOL_OPT_PLANNER:
       if (!strcmp(v, "optimal")) c->planner = ACAL_PLANNER_OPTIMAL;
       else if (!strcmp(v, "grid")) c->planner = ACAL_PLANNER_GRID;
       else { fprintf(stderr, "%s: --planner: '%s' is not optimal or grid\n", prog, v); exit(2); }
       break;
-    case 1: c->steps = (int)tool_arg_long(prog, a, v, 1, 8); break;
-    case 2: c->step_mm = (acal_real)tool_arg_double(prog, a, v); break;
-    case 3: c->step_deg = (acal_real)tool_arg_double(prog, a, v); break;
-    case 4: c->info.max_stations = (int32_t)tool_arg_long(prog, a, v, 0, ACAL_MAX_STATIONS - 1); break;
-    case 5: c->replan_after = (int32_t)tool_arg_long(prog, a, v, 0, ACAL_MAX_STATIONS - 1); break;
-    case 6:
+    case TOOL_OPT_STEPS: c->steps = (int)tool_arg_long(prog, a, v, 1, 8); break;
+    case TOOL_OPT_STEP_MM: c->step_mm = (acal_real)tool_arg_double(prog, a, v); break;
+    case TOOL_OPT_STEP_DEG: c->step_deg = (acal_real)tool_arg_double(prog, a, v); break;
+    case TOOL_OPT_MAX_STATIONS: c->info.max_stations = (int32_t)tool_arg_long(prog, a, v, 0, ACAL_MAX_STATIONS - 1); break;
+    case TOOL_OPT_REPLAN_AFTER: c->replan_after = (int32_t)tool_arg_long(prog, a, v, 0, ACAL_MAX_STATIONS - 1); break;
+    case TOOL_OPT_MARGIN_PX:
       c->margin_px = (acal_real)tool_arg_double(prog, a, v);
       if (!(c->margin_px >= 0)) { fprintf(stderr, "%s: --margin-px must be >= 0\n", prog); exit(2); }
       break;
-    case 7: if (tool_parse_param_list(prog, a, v, c->info.target_sigma)) exit(2); break;
-    default: /* --weights */
+    case TOOL_OPT_TARGET_SIGMA: if (tool_parse_param_list(prog, a, v, c->info.target_sigma)) exit(2); break;
+    case TOOL_OPT_WEIGHTS:
       for (int q = 0; q < ACAL_NUM_GLOBAL; q++) c->info.weight[q] = 0;
       if (tool_parse_param_list(prog, a, v, c->info.weight)) exit(2);
       for (int q = 0; q < ACAL_NUM_GLOBAL; q++) c->info.weight[q] *= (acal_real)acal_params[q].scale; /* a weight, not a value */
+      break;
+    default: return 0;
   }
   return 1;
 }
 
-int tool_residual_option(const char *prog, int argc, char **argv, int *k, int *residual) {
-  if (strcmp(argv[*k], "--residual")) return 0;
-  if (*k + 1 >= argc) { fprintf(stderr, "%s: --residual needs a value (see --help)\n", prog); exit(2); }
-  const char *v = argv[++*k];
+/* The old argv-walking form of a group: argv[*k] looked up in the group's
+ * table, its value consumed, applied. */
+static int group_option(const char *prog, int argc, char **argv, int *k, const tool_opt *table, int *id, const char **v) {
+  const char *a = argv[*k];
+  if (a[0] != '-' || a[1] != '-') return 0;
+  for (const tool_opt *t = table; t->name; t++)
+    if (!strcmp(a + 2, t->name)) {
+      *id = t->id;
+      *v = NULL;
+      if (t->arg) {
+        if (*k + 1 >= argc) { fprintf(stderr, "%s: %s needs a value (see --help)\n", prog, a); exit(2); }
+        *v = argv[++*k];
+      }
+      return 1;
+    }
+  return 0;
+}
+
+int tool_active_option(const char *prog, int argc, char **argv, int *k, acal_active_config *c) {
+  int id;
+  const char *v;
+  return group_option(prog, argc, argv, k, tool_active_opts, &id, &v) && tool_active_apply(prog, id, v, c);
+}
+
+const tool_opt tool_residual_opts[] = {
+  {"residual", "R", TOOL_OPT_RESIDUAL,
+   "image (default): residuals in measured pixels |\ncompensated: in the paper's compensated image, eqs. (9)-(10)"},
+  TOOL_OPT_END};
+
+int tool_residual_apply(const char *prog, int id, const char *v, int *residual) {
+  if (id != TOOL_OPT_RESIDUAL) return 0;
   if (!strcmp(v, "image")) *residual = ACAL_RESIDUAL_IMAGE;
   else if (!strcmp(v, "compensated")) *residual = ACAL_RESIDUAL_COMPENSATED;
   else { fprintf(stderr, "%s: --residual expects image or compensated, not '%s'\n", prog, v); exit(2); }
   return 1;
 }
 
-int tool_sim_option(const char *prog, int argc, char **argv, int *k, sim_config *c) {
-  static const char *names[] = {"--points", "--motions", "--distortion", "--noise", "--robot-noise-t", "--robot-noise-r", "--seed",
-                                "--cap-deg", "--mount", "--lens", "--opencv-coeffs", "--robot-noise-axes"};
-  const char *a = argv[*k];
-  int which = -1;
-  for (int n = 0; n < (int)(sizeof names / sizeof names[0]); n++) if (!strcmp(a, names[n])) which = n;
-  if (which < 0) return 0;
-  if (*k + 1 >= argc) { fprintf(stderr, "%s: %s needs a value (see --help)\n", prog, a); exit(2); }
-  const char *v = argv[++*k];
-  switch (which) {
-    case 0: c->points = (int)tool_arg_long(prog, a, v, 1, ACAL_MAX_POINTS); break;
-    case 1:
+int tool_residual_option(const char *prog, int argc, char **argv, int *k, int *residual) {
+  int id;
+  const char *v;
+  return group_option(prog, argc, argv, k, tool_residual_opts, &id, &v) && tool_residual_apply(prog, id, v, residual);
+}
+
+const tool_opt tool_sim_opts[] = {
+  {"points", "N", TOOL_OPT_POINTS, "tracked points (default 2: 16 mm apart, 180 mm away)"},
+  {"motions", "SET", TOOL_OPT_MOTIONS,
+   "minimal (Lemma 1: 5 translations + 2 compound),\n initial (along/about the gripper axes, default),\n"
+   " large (about 143 stations), rotated (25 stations on\n a sphere cap around the points, every one rotated)"},
+  {"cap-deg", "DEG", TOOL_OPT_CAP_DEG, "rotated: the cap's half-angle (default 15)"},
+  {"distortion", "M", TOOL_OPT_DISTORTION, "M0|none (default), M1|radial, M2|full"},
+  {"mount", "M", TOOL_OPT_MOUNT,
+   "eye-in-hand (default) | eye-to-hand: the static-camera\n cell (f 1200 px, 700 mm from the points on the flange);\n"
+   " --motions initial|rotated are then that cell's"},
+  {"lens", "L", TOOL_OPT_LENS, "paper (default: --distortion's lens) or opencv:\n OpenCV's lens, k1 k2 p1 p2 k3 of --opencv-coeffs"},
+  {"opencv-coeffs", "K1,K2,P1,P2,K3", TOOL_OPT_OPENCV_COEFFS,
+   "OpenCV's coefficients (implies --lens\n opencv; default -0.11505,0.163432,0.000311,0.000261,\n -0.05768, calibrateCamera on the KUKA camera)"},
+  {"noise", "PX", TOOL_OPT_NOISE, "image noise sigma per coordinate (default 0.5)"},
+  {"robot-noise-t", "MM", TOOL_OPT_ROBOT_NOISE_T, "robot translation noise along Y_g (default 0.05)"},
+  {"robot-noise-r", "DEG", TOOL_OPT_ROBOT_NOISE_R, "robot rotation noise about Y_g (default 0.03)"},
+  {"robot-noise-axes", "A", TOOL_OPT_ROBOT_NOISE_AXES,
+   "y (default): the robot noise along / about Y_g only;\n all: on every axis of the flange frame, each with\n the sigmas above"},
+  {"seed", "N", TOOL_OPT_SEED, "random seed (default 1)"},
+  TOOL_OPT_END};
+
+int tool_sim_apply(const char *prog, int id, const char *v, sim_config *c) {
+  char a[40];
+  snprintf(a, sizeof a, "--%s", opt_given(tool_sim_opts, id));
+  switch (id) {
+    case TOOL_OPT_POINTS: c->points = (int)tool_arg_long(prog, a, v, 1, ACAL_MAX_POINTS); break;
+    case TOOL_OPT_MOTIONS:
       if (sim_parse_motions(v, &c->motions)) { fprintf(stderr, "%s: --motions expects minimal, initial, large or rotated\n", prog); exit(2); }
       break;
-    case 2:
+    case TOOL_OPT_DISTORTION:
       if (sim_parse_lens(v, &c->model)) { fprintf(stderr, "%s: --distortion expects M0, M1 or M2\n", prog); exit(2); }
       break;
-    case 9:
+    case TOOL_OPT_LENS:
       if (!strcmp(v, "paper")) c->lens = ACAL_LENS_PAPER;
       else if (!strcmp(v, "opencv")) c->lens = ACAL_LENS_OPENCV;
       else { fprintf(stderr, "%s: --lens expects paper or opencv\n", prog); exit(2); }
       break;
-    case 10: { /* k1,k2,p1,p2,k3 */
+    case TOOL_OPT_OPENCV_COEFFS: { /* k1,k2,p1,p2,k3 */
       const char *q = v;
       for (int i = 0; i < 5; i++) {
         char *end;
@@ -888,26 +957,33 @@ int tool_sim_option(const char *prog, int argc, char **argv, int *k, sim_config 
       c->lens = ACAL_LENS_OPENCV;
       break;
     }
-    case 3: c->noise_px = tool_arg_double(prog, a, v); break;
-    case 4: c->robot_t_mm = tool_arg_double(prog, a, v); break;
-    case 5: c->robot_r_deg = tool_arg_double(prog, a, v); break;
-    case 6: c->seed = (uint64_t)tool_arg_long(prog, a, v, 0, 0x7fffffffL); break;
-    case 11:
+    case TOOL_OPT_NOISE: c->noise_px = tool_arg_double(prog, a, v); break;
+    case TOOL_OPT_ROBOT_NOISE_T: c->robot_t_mm = tool_arg_double(prog, a, v); break;
+    case TOOL_OPT_ROBOT_NOISE_R: c->robot_r_deg = tool_arg_double(prog, a, v); break;
+    case TOOL_OPT_SEED: c->seed = (uint64_t)tool_arg_long(prog, a, v, 0, 0x7fffffffL); break;
+    case TOOL_OPT_ROBOT_NOISE_AXES:
       if (!strcmp(v, "y")) c->robot_all_axes = 0;
       else if (!strcmp(v, "all")) c->robot_all_axes = 1;
       else { fprintf(stderr, "%s: --robot-noise-axes expects y or all\n", prog); exit(2); }
       break;
-    case 8:
+    case TOOL_OPT_MOUNT:
       if (!strcmp(v, "eye-in-hand")) c->mount = ACAL_MOUNT_EYE_IN_HAND;
       else if (!strcmp(v, "eye-to-hand")) c->mount = ACAL_MOUNT_EYE_TO_HAND;
       else { fprintf(stderr, "%s: --mount expects eye-in-hand or eye-to-hand\n", prog); exit(2); }
       break;
-    default:
+    case TOOL_OPT_CAP_DEG:
       c->cap_deg = tool_arg_double(prog, a, v);
       if (!(c->cap_deg > 0 && c->cap_deg <= 60)) { fprintf(stderr, "%s: --cap-deg must be in (0, 60]\n", prog); exit(2); }
       break;
+    default: return 0;
   }
   return 1;
+}
+
+int tool_sim_option(const char *prog, int argc, char **argv, int *k, sim_config *c) {
+  int id;
+  const char *v;
+  return group_option(prog, argc, argv, k, tool_sim_opts, &id, &v) && tool_sim_apply(prog, id, v, c);
 }
 
 /* ---- the mistakes users make, in words ---- */

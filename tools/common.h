@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include "acal/acal.h"
 #include "sim.h"
+#include "options.h"
 
 /* Read a session file into p (finished).  On failure prints
  * "path:line: reason" to stderr and returns -1. */
@@ -88,6 +89,23 @@ double tool_arg_double(const char *prog, const char *opt, const char *s);
  * is one, parse its value into c, advance *k past it and return 1; else 0.
  * A missing or bad value exits with status 2 and a message. */
 int tool_sim_option(const char *prog, int argc, char **argv, int *k, sim_config *c);
+/* The shared groups as option tables (options.h): a tool lists the group's
+ * table among its own (or, for a subset, copies the entries it takes, with
+ * the group's ids) and hands each id it does not know to the group's apply,
+ * which returns 1 if the id was the group's (a bad value exits 2 with a
+ * message), else 0. */
+enum {
+  TOOL_OPT_RESIDUAL = TOOL_OPT_GROUP_BASE,
+  TOOL_OPT_PLANNER = TOOL_OPT_GROUP_BASE + 100, TOOL_OPT_STEPS, TOOL_OPT_STEP_MM, TOOL_OPT_STEP_DEG, TOOL_OPT_MAX_STATIONS,
+  TOOL_OPT_REPLAN_AFTER, TOOL_OPT_MARGIN_PX, TOOL_OPT_TARGET_SIGMA, TOOL_OPT_WEIGHTS, TOOL_OPT_IDENTIFY_K3,
+  TOOL_OPT_POINTS = TOOL_OPT_GROUP_BASE + 200, TOOL_OPT_MOTIONS, TOOL_OPT_CAP_DEG, TOOL_OPT_DISTORTION, TOOL_OPT_MOUNT,
+  TOOL_OPT_LENS, TOOL_OPT_OPENCV_COEFFS, TOOL_OPT_NOISE, TOOL_OPT_ROBOT_NOISE_T, TOOL_OPT_ROBOT_NOISE_R,
+  TOOL_OPT_ROBOT_NOISE_AXES, TOOL_OPT_SEED
+};
+extern const tool_opt tool_residual_opts[], tool_active_opts[], tool_sim_opts[];
+int tool_residual_apply(const char *prog, int id, const char *v, int *residual);
+int tool_active_apply(const char *prog, int id, const char *v, acal_active_config *c);
+int tool_sim_apply(const char *prog, int id, const char *v, sim_config *c);
 /* --residual image|compensated (acal_options.residual): 1 if argv[*k] was
  * it (value consumed), 0 if not; a bad value exits 2 with a message. */
 int tool_residual_option(const char *prog, int argc, char **argv, int *k, int *residual);
