@@ -297,7 +297,7 @@ int main(int argc, char **argv) {
       if (has_truth && i < truth.num_points) acal_point_user_frame(&problem, NULL, &truth, i, Xt, NULL);
     }
     printf("  %3d  %10.4f %10.4f %10.4f  +- %.4f %.4f %.4f", i, X[0], X[1], X[2], S[0], S[1], S[2]);
-    if (has_truth && i < truth.num_points) printf("  err %+.4f %+.4f %+.4f", X[0] - Xt[0], X[1] - Xt[1], X[2] - Xt[2]);
+    if (has_truth && i < truth.num_points && isfinite((double)Xt[0])) printf("  err %+.4f %+.4f %+.4f", X[0] - Xt[0], X[1] - Xt[1], X[2] - Xt[2]);
     printf("\n");
   }
   return 0;

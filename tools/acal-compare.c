@@ -16,7 +16,8 @@ static const char *usage =
   "within a factor Q of the reference's, 1/Q <= result/reference <= Q (default\n"
   "1.1).  The reference needs a complete \"sigma\" object, points included\n"
   "(acal-calibrate writes one); sigmas the result leaves out are listed as not\n"
-  "compared.\n"
+  "compared.  A point null in both (dropped by the calibrations) is not compared;\n"
+  "null in one only is a difference.\n"
   "Exit status: 0 agree, 1 differ, 2 bad input.\n";
 
 static acal_result ref, res;
@@ -80,16 +81,24 @@ int main(int argc, char **argv) {
     printf("%-8s %16.9g %16.9g %12.4g %10.4f\n", q->name, va, vb, d, n);
   }
   double pmax = 0, pworst = 0;
-  int pi = 0;
-  for (int i = 0; i < ref.num_points; i++)
+  int pi = 0, dropped = 0; /* null points: dropped by both calibrations, or by one (a difference) */
+  for (int i = 0; i < ref.num_points; i++) {
+    const int na = !isfinite((double)ref.X[i][0]), nb = !isfinite((double)res.X[i][0]);
+    if (na || nb) {
+      dropped += na && nb;
+      if (na != nb) { bad++; printf("point %d: dropped in the %s only\n", i, na ? "reference" : "result"); }
+      continue;
+    }
     for (int k = 0; k < 3; k++) {
       double d = fabs((double)res.X[i][k] - (double)ref.X[i][k]), s = ref.sigma_X[i][k];
       double n = s > 0 ? d / s : (d > 0 ? INFINITY : 0);
       pmax = fmax(pmax, d);
       if (n > pworst) { pworst = n; pi = i; }
     }
+  }
   if (pworst > worst) worst = pworst;
   printf("points: largest coordinate difference %.4g mm; largest in sigmas %.4f (point %d)\n", pmax, pworst, pi);
+  if (dropped) printf("points: %d dropped in both (null), not compared\n", dropped);
 
   /* the sigmas themselves, result / reference */
   double rlo = 1, rhi = 1;
@@ -107,13 +116,14 @@ int main(int argc, char **argv) {
   }
   if (ib.sigma_points) {
     double plo = 1, phi = 1;
+    int n = 0;
     for (int i = 0; i < ref.num_points; i++)
-      for (int k = 0; k < 3; k++) {
+      for (int k = 0; k < 3 && isfinite((double)ref.X[i][0]) && isfinite((double)res.X[i][0]); k++, n++) {
         double r;
         if (!ratio_ok(ref.sigma_X[i][k], res.sigma_X[i][k], band, &r)) bad++;
         plo = fmin(plo, r); phi = fmax(phi, r);
       }
-    compared += 3 * ref.num_points;
+    compared += n;
     rlo = fmin(rlo, plo); rhi = fmax(rhi, phi);
     printf("points: sigma ratios %.6g .. %.6g\n", plo, phi);
   } else {

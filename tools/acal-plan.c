@@ -1,5 +1,6 @@
 /* SPDX-License-Identifier: Apache-2.0 */
 /* acal-plan: plan the second motion sequence from an initial calibration. */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include "common.h"
@@ -63,6 +64,13 @@ int main(int argc, char **argv) {
     fprintf(stderr, "%s: %s has %d points, the session %d\n", prog, result, initial.num_points, (int)problem.num_points);
     return 2;
   }
+  /* the planner needs only where the points are: a point the calibration
+   * dropped (null) is left out */
+  int kept = 0;
+  for (int i = 0; i < initial.num_points; i++)
+    if (isfinite((double)initial.X[i][0])) memmove(initial.X[kept++], initial.X[i], sizeof initial.X[i]);
+  if (!kept) { fprintf(stderr, "%s: %s: every point is null (dropped)\n", prog, result); return 2; }
+  initial.num_points = kept;
   acal_plan_limits lim;
   acal_plan_limits_default(&lim, &problem, &initial);
   double v[6];

@@ -4,6 +4,7 @@
  * model test (F, station-clustered or robot-noise Wald), tied together in report.md
  * (plots by matplotlib). */
 #include <errno.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -53,6 +54,7 @@ int main(int argc, char **argv) {
     const acal_obs *o = &problem.obs[k];
     acal_station_frame_make(res.R_cg, res.t_cg, problem.stations[o->station].R_g0j, problem.stations[o->station].t_g0j, &fr);
     acal_real r[2];
+    if (!isfinite((double)res.X[o->point][0])) continue; /* a point the calibration dropped (null) */
     if (acal_residual(&res.camera, &fr, res.X[o->point], o->u, o->v, r, 0, 0)) continue;
     /* r = compensated - predicted; the vector to draw points from the measurement to the prediction */
     fprintf(f, "%d %d %.4f %.4f %.5f %.5f %d\n", o->station, o->point, (double)o->u, (double)o->v, -(double)r[0], -(double)r[1], 0);

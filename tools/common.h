@@ -53,7 +53,12 @@ typedef struct tool_result_file {
 /* Row a (0..5) of the result's "transform_covariance": the global of t_x t_y
  * t_z w_x w_y w_z (ACAL_P_*). */
 int tool_transform_param(int a);
+/* Every value is checked (docs/formats.md); a "points" entry null (a point the
+ * calibration dropped) gives NaN coordinates and sigmas.  0, or -1 with
+ * "path:line: key: reason" on stderr. */
 int tool_read_result_file(const char *path, acal_result *r, tool_result_file *info);
+/* The same on the text[0, len) of a file called name, messages on err. */
+int tool_parse_result(const char *name, const char *text, size_t len, acal_result *r, tool_result_file *info, FILE *err);
 /* The result's points in the frame they are fixed in, whatever its station 0:
  * "points_base" (eye-in-hand) or, eye-to-hand, "points" with "points_frame":
  * "gripper" (docs/formats.md).  X gets max entries at most, NaN for a null
