@@ -292,3 +292,57 @@ print('camera -> base t errors %s mm (sigma %s), rpy %s deg (sigma %s)' % tuple(
     ' '.join('%.3f' % v for v in x) for x in (e, s['t'], d, s['rpy_deg'])))
 PY
 then echo "PASS cli/e2h-active-images-truth: $(cat "$tmp/e2hicmp")"; else echo "FAIL cli/e2h-active-images-truth: $(tail -2 "$tmp/e2hicmp")"; fi
+# The result JSON read back: every result a tool writes by every tool that
+# takes one (acal-export in each format, acal-compare, acal-calibrate --init,
+# acal-plan with the session it came from).  A point seen once is dropped
+# (--min-views 2) and written null.
+"$bin/acal-sim" --points 8 --seed 3 -o "$tmp/rt.acal" --truth "$tmp/rt-truth.json" >/dev/null 2>&1
+cp "$tmp/rt.acal" "$tmp/rt-drop.acal" && echo "obs 5 8 300 200" >> "$tmp/rt-drop.acal"
+t rt-calibrate-dropped 0 "$bin/acal-calibrate" "$tmp/rt-drop.acal" -o "$tmp/rt-drop.json"
+has rt-dropped-null "$tmp/rt-drop.json" '"points": \[\[.*, null\],'
+t rt-calibrate 0 "$bin/acal-calibrate" "$tmp/rt.acal" -o "$tmp/rt.json"
+t rt-calibrate-robot-sigma 0 "$bin/acal-calibrate" "$tmp/rt.acal" --robot-sigma -o "$tmp/rt-rn.json"
+t rt-calibrate-opencv 0 "$bin/acal-calibrate" "$tmp/rt.acal" --lens opencv -o "$tmp/rt-cv.json"
+t rt-e2h-sim 0 "$bin/acal-sim" --mount eye-to-hand --points 8 --seed 3 -o "$tmp/rt-e2h.acal" --truth "$tmp/rt-e2h-truth.json"
+t rt-e2h-calibrate 0 "$bin/acal-calibrate" "$tmp/rt-e2h.acal" -o "$tmp/rt-e2h.json"
+for r in rt-drop:rt-drop rt:rt rt-rn:rt rt-cv:rt rt-truth:rt rt-e2h:rt-e2h rt-e2h-truth:rt-e2h active: e2ha:; do
+  j=${r%%:*} s=${r#*:}
+  for f in opencv ros ros-handeye tf urdf json; do t "rt-export-$j-$f" 0 "$bin/acal-export" "$tmp/$j.json" --format $f -o "$tmp/rt.out"; done
+  case $j in *truth) t "rt-compare-$j-refused" 2 "$bin/acal-compare" "$tmp/$j.json" "$tmp/$j.json";; # no sigmas
+    *) t "rt-compare-$j" 0 "$bin/acal-compare" "$tmp/$j.json" "$tmp/$j.json";; esac
+  [ -n "$s" ] || continue
+  t "rt-init-$j" 0 "$bin/acal-calibrate" "$tmp/$s.acal" --init "$tmp/$j.json"
+  t "rt-plan-$j" 0 "$bin/acal-plan" "$tmp/$s.acal" "$tmp/$j.json" --levels 1 -o "$tmp/rt.plan"
+done
+"$bin/acal-compare" "$tmp/rt-drop.json" "$tmp/rt-drop.json" > "$tmp/out" 2>&1
+has rt-compare-dropped-named "$tmp/out" "^points: 1 dropped in both (null), not compared"
+sed 's/, null\]/, [1, 2, 3]]/' "$tmp/rt-drop.json" > "$tmp/rt-drop-kept.json"
+t rt-compare-dropped-vs-kept 1 "$bin/acal-compare" "$tmp/rt-drop.json" "$tmp/rt-drop-kept.json"
+has rt-compare-dropped-vs-kept-named "$tmp/out" "^point 8: dropped in the reference only"
+# The reader refuses what no tool writes, naming the key (exit 2): strtod's
+# nan and hex, a non-rotation, a negative focal length, an image size beyond
+# int (undefined behaviour in the cast), a repeated key, text after the object.
+bad() { # name sed-expression message [file]
+  sed "$2" "$tmp/${4:-rt}.json" > "$tmp/bad.json"
+  t "json-$1-export" 2 "$bin/acal-export" "$tmp/bad.json" --format opencv -o "$tmp/rt.out"
+  has "json-$1-says" "$tmp/err" "^$tmp/bad.json:[0-9]*: $3"
+  t "json-$1-init" 2 "$bin/acal-calibrate" "$tmp/rt.acal" --init "$tmp/bad.json"
+  has "json-$1-init-says" "$tmp/err" "$3"
+}
+bad fx-nan '0,/"fx": [-0-9.e]*/s//"fx": nan/' 'camera.fx: not a finite number'
+bad fx-inf '0,/"fx": [-0-9.e]*/s//"fx": -inf/' 'camera.fx: not a finite number'
+bad fx-hex '0,/"fx": [-0-9.e]*/s//"fx": 0x1p9/' 'camera.fx: not a finite number'
+bad fx-huge '0,/"fx": [-0-9.e]*/s//"fx": 1e999/' 'camera.fx: not a finite number'
+bad fx-negative '0,/"fx": [-0-9.e]*/s//"fx": -499/' 'camera.fx: a focal length must be > 0 px'
+bad t-nan '/"hand_eye"/s/"t": \[[^,]*,/"t": [nan,/' 'hand_eye.t\[0\]: not a finite number'
+bad R-not-rotation '/"hand_eye"/s/"R": \[\[[^]]*\]/"R": [[5, 7, 9]/' 'hand_eye.R: not a rotation (|R R^T - I| = '
+bad R-reflection '/"hand_eye"/s/"R": \[\[[^]]*\], \[[^]]*\], \[[^]]*\]\]/"R": [[1, 0, 0], [0, 1, 0], [0, 0, -1]]/' 'hand_eye.R: not a rotation (determinant -1'
+bad R-e2h '/"camera_base"/s/"R": \[\[[^]]*\]/"R": [[5, 7, 9]/' 'camera_base.R: not a rotation' rt-e2h
+bad image-huge 's/"image": \[[0-9]*,/"image": [1e30,/' 'image: not \[width, height\], integers 1..65535'
+bad image-fraction 's/"image": \[[0-9]*,/"image": [640.5,/' 'image: not \[width, height\]'
+bad sigma-negative '/"sigma": {/s/"fx": /"fx": -/' 'sigma.fx: not a number >= 0 or null'
+bad point-short '/"points": \[\[/s/\[\[[^,]*,/[[/' 'points\[0\]: not 3 numbers or null'
+bad repeated-key '0,/"fx": /s//"fx": 500, "fx": /' 'camera.fx: repeated key'
+bad trailing-text '$s/$/ {}/' 'text after the top-level object'
+bad model-unknown 's/"model": "[^"]*"/"model": "fancy"/' 'model: not a model name'
+bad mount-unknown 's/"mount": "[^"]*"/"mount": "eye-on-hand"/' 'mount: must be'
