@@ -185,6 +185,11 @@ $(B)/fuzz/fuzz_%: tests/fuzz/fuzz_%.c $(LIB_SRC) $(HDR) tools/sim.c tools/sim.h
 	@mkdir -p $(dir $@)
 	$(CLANG) -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -std=c11 $(WARN) \
 	  -Iinclude -Itools $(REALDEF) $(FUZZ_LIMITS) $< $(LIB_SRC) tools/sim.c -lm -o $@
+# the result-JSON reader is a tool helper: linked with the helpers
+$(B)/fuzz/fuzz_result: tests/fuzz/fuzz_result.c $(LIB_SRC) $(HDR) $(TOOL_COMMON) $(TOOL_HDR)
+	@mkdir -p $(dir $@)
+	$(CLANG) -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -std=c11 $(WARN) -D_POSIX_C_SOURCE=200809L \
+	  -Iinclude -Itools $(REALDEF) $(FUZZ_LIMITS) $< $(LIB_SRC) $(TOOL_COMMON) -lm -o $@
 # make fuzz [FUZZ_SECONDS=N]: each target, both precisions, N seconds each
 fuzz: deps
 	$(MAKE) REAL=double fuzz-build
