@@ -346,3 +346,10 @@ bad repeated-key '0,/"fx": /s//"fx": 500, "fx": /' 'camera.fx: repeated key'
 bad trailing-text '$s/$/ {}/' 'text after the top-level object'
 bad model-unknown 's/"model": "[^"]*"/"model": "fancy"/' 'model: not a model name'
 bad mount-unknown 's/"mount": "[^"]*"/"mount": "eye-on-hand"/' 'mount: must be'
+head -c 17000000 /dev/zero | tr '\0' ' ' > "$tmp/big.json"
+t json-too-large 2 "$bin/acal-export" "$tmp/big.json" --format tf
+has json-too-large-says "$tmp/err" "big.json: larger than 16 MiB"
+rm -f "$tmp/big.json"
+: > "$tmp/empty.json"
+t json-empty 2 "$bin/acal-export" "$tmp/empty.json" --format tf
+has json-empty-says "$tmp/err" "empty.json:1: not a JSON object"
