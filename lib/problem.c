@@ -54,12 +54,12 @@ acal_status acal_problem_add_pose_matrix(acal_problem *p, int32_t j, const acal_
   acal_real RtR[9];
   acal_mat3_tmul(R, R, RtR);
   for (int k = 0; k < 9; k++)
-    if (R_FABS(RtR[k] - ((k % 4 == 0) ? R_C(1) : R_C(0))) > R_C(1e-3)) return ACAL_ERR_QUATERNION;
-  if (acal_mat3_det(R) < 0) return ACAL_ERR_QUATERNION;
+    if (R_FABS(RtR[k] - ((k % 4 == 0) ? R_C(1) : R_C(0))) > R_C(1e-3)) return ACAL_ERR_ROTATION_MATRIX;
+  if (acal_mat3_det(R) < 0) return ACAL_ERR_ROTATION_MATRIX;
   acal_station *s = &p->stations[j];
   if (s->has_pose) return ACAL_ERR_DUPLICATE;
   acal_pose_copy(R, t, s->R_g0j, s->t_g0j);
-  if (acal_rot_orthonormalize(s->R_g0j) != 0) return ACAL_ERR_QUATERNION;
+  if (acal_rot_orthonormalize(s->R_g0j) != 0) return ACAL_ERR_ROTATION_MATRIX;
   s->has_pose = 1;
   s->is_motion = 0;
   if (j + 1 > p->num_stations) p->num_stations = j + 1;

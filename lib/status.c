@@ -14,7 +14,7 @@
   X(ACAL_ERR_SYNTAX, "malformed line (wrong number of fields)") \
   X(ACAL_ERR_HEADER, "missing or unsupported header (expected \"acal-session 1\" first)") \
   X(ACAL_ERR_NUMBER, "non-numeric or non-finite number") \
-  X(ACAL_ERR_QUATERNION, "rotation is not unit (|q| - 1 > 1e-3) or not a rotation") \
+  X(ACAL_ERR_QUATERNION, "quaternion is not unit (||q| - 1| > 1e-3) or zero") \
   X(ACAL_ERR_DUPLICATE, "duplicate pose, observation or image line") \
   X(ACAL_ERR_UNKNOWN_LINE, "unknown line kind (vendor lines must start with x-)") \
   X(ACAL_ERR_NO_POSE, "a station with observations (or station 0) has no pose") \
@@ -52,7 +52,8 @@
   X(ACAL_ERR_START_FOCAL_AMBIGUOUS, "rotation angles fit two focal lengths alike") \
   X(ACAL_ERR_START_INCONSISTENT, "point tracks fit no camera motion consistent with the robot's") \
   X(ACAL_ERR_NOT_BUILT, "not in this build (left out at compile time: ACAL_ROTATED_START=0, ACAL_PLAN_INFO=0) or not supported by this program") \
-  X(ACAL_ERR_PLAN_SIZE, "grid plan has more stations than ACAL_MAX_STATIONS (fewer depth levels, a coarser grid or larger rotation steps)")
+  X(ACAL_ERR_PLAN_SIZE, "grid plan has more stations than ACAL_MAX_STATIONS (fewer depth levels, a coarser grid or larger rotation steps)") \
+  X(ACAL_ERR_ROTATION_MATRIX, "rotation matrix is not a rotation (|R^T R - I| entry > 1e-3, or determinant < 0: a reflection)")
 
 #define TEXT(code, text) text "\0"
 static const char texts[] = TEXTS(TEXT);

@@ -120,6 +120,21 @@ static void test_abi_and_limits(void) {
   CHECK(acal_problem_add_obs(&P, 0, 0, (acal_real)NAN, 1) == ACAL_ERR_NUMBER, "NaN obs");
 }
 
+/* A matrix that is no rotation is named so, not as a quaternion; the station
+ * stays free for a good pose. */
+static void test_pose_matrix(void) {
+  acal_problem_init(&P, ACAL_ABI);
+  const acal_real t[3] = {0, 0, 0};
+  const acal_real scaled[9] = {1.01, 0, 0, 0, 1, 0, 0, 0, 1}, mirrored[9] = {1, 0, 0, 0, 1, 0, 0, 0, -1};
+  const acal_real sheared[9] = {1, 0.01, 0, 0, 1, 0, 0, 0, 1}, turned[9] = {0, -1, 0, 1, 0, 0, 0, 0, 1};
+  CHECK(acal_problem_add_pose_matrix(&P, 0, scaled, t) == ACAL_ERR_ROTATION_MATRIX, "scaled matrix");
+  CHECK(acal_problem_add_pose_matrix(&P, 0, sheared, t) == ACAL_ERR_ROTATION_MATRIX, "sheared matrix");
+  CHECK(acal_problem_add_pose_matrix(&P, 0, mirrored, t) == ACAL_ERR_ROTATION_MATRIX, "reflection");
+  CHECK(strstr(acal_strerror(ACAL_ERR_ROTATION_MATRIX), "matrix") != NULL, "text names the matrix: %s", acal_strerror(ACAL_ERR_ROTATION_MATRIX));
+  CHECK(strstr(acal_strerror(ACAL_ERR_QUATERNION), "quaternion") != NULL, "text names the quaternion: %s", acal_strerror(ACAL_ERR_QUATERNION));
+  CHECK(acal_problem_add_pose_matrix(&P, 0, turned, t) == ACAL_OK && P.stations[0].has_pose, "a rotation is taken after the refusals");
+}
+
 static void test_parse_real(void) {
   static const struct { const char *s; double v; int ok; } cases[] = {
     {"0", 0, 1}, {"-0.5", -0.5, 1}, {"+3", 3, 1}, {".25", 0.25, 1}, {"5.", 5, 1},
@@ -144,6 +159,7 @@ int main(int argc, char **argv) {
     {"keeps_good_data", test_keeps_good_data},
     {"add_after_finish", test_add_after_finish},
     {"abi_and_limits", test_abi_and_limits},
+    {"pose_matrix", test_pose_matrix},
     {"parse_real", test_parse_real},
   };
   return run_tests(ACAL_REAL_IS_FLOAT ? "session-float" : "session-double", t, (int)(sizeof t / sizeof t[0]), argc, argv);

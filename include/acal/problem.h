@@ -61,7 +61,8 @@ acal_status acal_problem_set_image(acal_problem *p, int32_t width, int32_t heigh
 acal_status acal_problem_set_mount(acal_problem *p, int32_t mount);
 /* Measured pose of station j: t (mm), q = (w, x, y, z) unit quaternion. */
 acal_status acal_problem_add_pose(acal_problem *p, int32_t j, const acal_real t[3], const acal_real q[4]);
-/* The same with a rotation matrix (must be orthonormal to 1e-3). */
+/* The same with a rotation matrix: ACAL_ERR_ROTATION_MATRIX unless it is
+ * orthonormal to 1e-3 with determinant +1. */
 acal_status acal_problem_add_pose_matrix(acal_problem *p, int32_t j, const acal_real R[9], const acal_real t[3]);
 acal_status acal_problem_add_obs(acal_problem *p, int32_t j, int32_t i, acal_real u, acal_real v);
 /* Check consistency and compute the relative motions H_g0j.  More data may

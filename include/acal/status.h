@@ -18,7 +18,7 @@ typedef enum acal_status {
   ACAL_ERR_SYNTAX = 4,        /* session line malformed */
   ACAL_ERR_HEADER = 5,        /* missing or bad "acal-session 1" header */
   ACAL_ERR_NUMBER = 6,        /* non-numeric or non-finite number */
-  ACAL_ERR_QUATERNION = 7,    /* quaternion norm off by more than 1e-3 */
+  ACAL_ERR_QUATERNION = 7,    /* quaternion norm off by more than 1e-3, or zero */
   ACAL_ERR_DUPLICATE = 8,     /* second pose for a station, or second obs */
   ACAL_ERR_UNKNOWN_LINE = 9,  /* unknown line kind (not x-...) */
   ACAL_ERR_NO_POSE = 10,      /* station has observations but no pose */
@@ -63,6 +63,7 @@ typedef enum acal_status {
   ACAL_ERR_START_INCONSISTENT = 43,      /* correspondences fit no camera motion consistent with the robot's */
   ACAL_ERR_NOT_BUILT = 44,    /* left out of this build (ACAL_ROTATED_START=0) or not supported by the program */
   ACAL_ERR_PLAN_SIZE = 45,    /* the grid plan has more stations than ACAL_MAX_STATIONS */
+  ACAL_ERR_ROTATION_MATRIX = 46, /* pose matrix not orthonormal to 1e-3, or a reflection */
   ACAL_STATUS_COUNT           /* one past the last number; not a status */
 } acal_status;
 
