@@ -24,7 +24,7 @@ static void global_sigmas(acal_result *res) {
     for (int d = 0; d < 3; d++) Cw[3 * a + d] = C[(ACAL_P_W1 + a) * ACAL_NUM_GLOBAL + ACAL_P_W1 + d];
   if (acal_rpy_from_body_rate(res->rpy, Einv) == 0) {
     acal_mat3_mul(Einv, Cw, T);
-    acal_mat3_mult(T, Einv, Crpy);
+    acal_mat3_mul_bt(T, Einv, Crpy);
     for (int k = 0; k < 3; k++) res->sigma_rpy[k] = R_SQRT(Crpy[4 * k]);
   } else {
     for (int k = 0; k < 3; k++) res->sigma_rpy[k] = R_HUGE; /* gimbal lock */

@@ -24,7 +24,7 @@ void acal_mat3_mul(const acal_real A[9], const acal_real B[9], acal_real C[9]) {
 
 void acal_mat3_tmul(const acal_real A[9], const acal_real B[9], acal_real C[9]) { mat3_product(A, 1, B, 0, C); }
 
-void acal_mat3_mult(const acal_real A[9], const acal_real B[9], acal_real C[9]) { mat3_product(A, 0, B, 1, C); }
+void acal_mat3_mul_bt(const acal_real A[9], const acal_real B[9], acal_real C[9]) { mat3_product(A, 0, B, 1, C); }
 
 /* The matrix-vector products written out, not by a strided loop like the
  * products above: they are the inner loop of the residuals and the planner

@@ -100,7 +100,7 @@ static int in_view(const planner *pl, const acal_real Rbc[9], const acal_real tb
 static acal_status add_camera(planner *pl, const acal_real Rbc[9], const acal_real tbc[3], int kind, int level) {
   acal_plan_station s;
   acal_real Rbg[9], tbg[3], d[9];
-  acal_mat3_mult(Rbc, pl->r->R_cg, Rbg); /* T_bg = T_bc inv(H_cg) */
+  acal_mat3_mul_bt(Rbc, pl->r->R_cg, Rbg); /* T_bg = T_bc inv(H_cg) */
   acal_mat3_vec(Rbg, pl->r->t_cg, tbg);
   acal_vec3_sub(tbc, tbg, tbg);
   int ok = in_view(pl, Rbc, tbc);

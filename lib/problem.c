@@ -119,7 +119,7 @@ acal_status acal_problem_finish(acal_problem *p) {
     if (p->mount == ACAL_MOUNT_EYE_TO_HAND) {
       /* dual motion inv(T'_j) T'_0 with T' = inv(T_bg): T_bg_j inv(T_bg_0) */
       acal_real u[3];
-      acal_mat3_mult(s->R_g0j, p->R_bg0, R);
+      acal_mat3_mul_bt(s->R_g0j, p->R_bg0, R);
       acal_mat3_vec(R, p->t_bg0, u);
       acal_vec3_sub(s->t_g0j, u, t);
     } else {
@@ -148,7 +148,7 @@ acal_status acal_problem_pose(const acal_problem *p, int32_t j, acal_real R[9], 
     return ACAL_OK;
   }
   /* T_bg_j = T_bg_0 inv(H_g0j) = (R0 H^T, t0 - R0 H^T t_H) */
-  acal_mat3_mult(p->R_bg0, s->R_g0j, R);
+  acal_mat3_mul_bt(p->R_bg0, s->R_g0j, R);
   acal_mat3_vec(R, s->t_g0j, u);
   acal_vec3_sub(p->t_bg0, u, t);
   return ACAL_OK;

@@ -39,7 +39,7 @@ void acal_start_motion(const acal_problem *p, int r, int j, acal_real R[9], acal
   }
   const acal_station *sr = &p->stations[r];
   acal_real Rt[3];
-  acal_mat3_mult(sj->R_g0j, sr->R_g0j, R);
+  acal_mat3_mul_bt(sj->R_g0j, sr->R_g0j, R);
   acal_mat3_vec(R, sr->t_g0j, Rt);
   acal_vec3_sub(sj->t_g0j, Rt, t);
 }

@@ -157,7 +157,7 @@ static int fit_model(const acal_start_work *w, const uint16_t *ids, int n, int p
     acal_real U[9], s[3], Vv[9];
     svd3(Mn, U, s, Vv);
     for (int r = 0; r < 9; r++) U[r] *= (r % 3 < 2) ? s[r % 3] : 0;
-    acal_mat3_mult(U, Vv, Mn);
+    acal_mat3_mul_bt(U, Vv, Mn);
   }
   /* undo: x_n = T1 x, u_n = T2 u; H = T2^-1 Hn T1, F = T2^T Fn T1 */
   acal_real T1[9], T2[9], X[9];
@@ -308,7 +308,7 @@ static void candidates(const intr *k, acal_start_station *s) {
           Uc[3 * q] = v2[q]; Uc[3 * q + 1] = u[q]; Uc[3 * q + 2] = Nn[q];
           Wc[3 * q] = Hv2[q]; Wc[3 * q + 1] = Hu[q]; Wc[3 * q + 2] = c[q];
         }
-        acal_mat3_mult(Wc, Uc, Rs);
+        acal_mat3_mul_bt(Wc, Uc, Rs);
         if (acal_rot_orthonormalize(Rs)) continue;
         acal_real D[9], T[3];
         for (int q = 0; q < 9; q++) D[q] = Hn[q] - Rs[q];
@@ -327,9 +327,9 @@ static void candidates(const intr *k, acal_start_station *s) {
     acal_real Wm[9] = {0, -1, 0, 1, 0, 0, 0, 0, 1}, UW[9];
     for (int sol = 0; sol < 2; sol++) {
       acal_real Wx[9];
-      if (sol) acal_mat3_mult(U, Wm, UW); /* U W^T */
+      if (sol) acal_mat3_mul_bt(U, Wm, UW); /* U W^T */
       else acal_mat3_mul(U, Wm, UW);
-      acal_mat3_mult(UW, V, Wx);
+      acal_mat3_mul_bt(UW, V, Wx);
       for (int sgn = 0; sgn < 2; sgn++) {
         acal_mat3_copy(Wx, R[nc]);
         for (int q = 0; q < 3; q++) t[nc][q] = sgn ? -U[3 * q + 2] : U[3 * q + 2];
@@ -390,7 +390,7 @@ static int kabsch(const acal_real (*a)[3], const acal_real (*b)[3], int n, acal_
       for (int y = 0; y < 3; y++) S[3 * x + y] += b[k][x] * a[k][y];
   svd3(S, U, s, V);
   if (!(s[1] > 0)) return -1;
-  acal_mat3_mult(U, V, R);
+  acal_mat3_mul_bt(U, V, R);
   return 0;
 }
 
@@ -399,7 +399,7 @@ static acal_real hand_eye_misfit(const acal_real Rcg[9], const acal_real Rg[9], 
   acal_real T[9], D[9];
   acal_mat3_tmul(Rcg, Rg, T);
   acal_mat3_mul(T, Rcg, T);
-  acal_mat3_mult(T, Rc, D);
+  acal_mat3_mul_bt(T, Rc, D);
   return acal_rot_angle(D);
 }
 
@@ -694,7 +694,7 @@ static int affine_rotations(const acal_problem *p, acal_start_work *w, int ref, 
     acal_vec3_div(Rj + 3, n2, Rj + 3);
     acal_vec3_cross(Rj, Rj + 3, Rj + 6);
     if (a < 0) acal_mat3_copy(Rj, Rref);
-    else acal_mat3_mult(Rj, Rref, w->st[a].affine_R); /* X_cj = R_j R_ref^T X_cref */
+    else acal_mat3_mul_bt(Rj, Rref, w->st[a].affine_R); /* X_cj = R_j R_ref^T X_cref */
   }
   return 0;
 }

@@ -29,6 +29,28 @@ static void test_rpy_convention(void) {
   for (int k = 0; k < 9; k++) CHECK_NEAR(P[k], R2[k], TOL(1e-14, 1e-6), "Rz Ry Rx");
 }
 
+/* The three products differ only in where the transpose goes. */
+static void test_mat3_products(void) {
+  const acal_real A[9] = {1, 2, 3, 4, 5, 6, 7, 8, 10}, B[9] = {2, -1, 0, 3, 1, -2, 0, 4, 1};
+  acal_real At[9], Bt[9], want[9], C[9];
+  for (int r = 0; r < 3; r++)
+    for (int c = 0; c < 3; c++) At[3 * c + r] = A[3 * r + c], Bt[3 * c + r] = B[3 * r + c];
+  for (int r = 0; r < 3; r++)
+    for (int c = 0; c < 3; c++) want[3 * r + c] = A[3 * r] * B[c] + A[3 * r + 1] * B[3 + c] + A[3 * r + 2] * B[6 + c];
+  acal_mat3_mul(A, B, C);
+  for (int k = 0; k < 9; k++) CHECK(C[k] == want[k], "mul: A B entry %d %g, want %g", k, (double)C[k], (double)want[k]);
+  acal_mat3_tmul(At, B, C);
+  for (int k = 0; k < 9; k++) CHECK(C[k] == want[k], "tmul: (A^T)^T B entry %d %g, want %g", k, (double)C[k], (double)want[k]);
+  acal_mat3_mul_bt(A, Bt, C);
+  for (int k = 0; k < 9; k++) CHECK(C[k] == want[k], "mul_bt: A (B^T)^T entry %d %g, want %g", k, (double)C[k], (double)want[k]);
+  acal_mat3_mult(A, Bt, C); /* the deprecated name still compiles and means the same */
+  for (int k = 0; k < 9; k++) CHECK(C[k] == want[k], "mult: entry %d %g, want %g", k, (double)C[k], (double)want[k]);
+  acal_real D[9];
+  memcpy(D, A, sizeof D);
+  acal_mat3_mul_bt(D, Bt, D); /* the result may alias an operand */
+  for (int k = 0; k < 9; k++) CHECK(D[k] == want[k], "aliased mul_bt: entry %d", k);
+}
+
 static void test_quaternion_axis_angle(void) {
   acal_real q[4] = {(acal_real)0.5, (acal_real)0.5, (acal_real)-0.5, (acal_real)0.5}, R[9], q2[4], w[3], R2[9];
   acal_rot_from_quat(q, R);
@@ -280,6 +302,7 @@ static void test_param_table(void) {
 int main(int argc, char **argv) {
   static const test_case t[] = {
     {"rpy_convention", test_rpy_convention},
+    {"mat3_products", test_mat3_products},
     {"quaternion_axis_angle", test_quaternion_axis_angle},
     {"motion_from_poses", test_motion_from_poses},
     {"distort_inverts_compensate", test_distort_inverts_compensate},

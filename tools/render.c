@@ -323,7 +323,7 @@ void sim_camera_init(sim_camera *cam, int width, int height, uint64_t seed) {
 static void frame_between(const acal_station_frame *a, const acal_station_frame *b, double s, const acal_real *pivot,
                           acal_station_frame *o) {
   acal_real D[9], wv[3], Ds[9], pa[3] = {0, 0, 0}, pb[3] = {0, 0, 0}, po[3] = {0, 0, 0};
-  acal_mat3_mult(b->W, a->W, D); /* b = D a */
+  acal_mat3_mul_bt(b->W, a->W, D); /* b = D a */
   acal_rot_to_axis_angle(D, wv);
   for (int k = 0; k < 3; k++) wv[k] *= (acal_real)s;
   acal_rot_from_axis_angle(wv, Ds);

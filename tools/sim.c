@@ -177,7 +177,7 @@ static int make_rotated(motion *m, int max, double cap, const acal_result *truth
     acal_real rho = (acal_real)(k ? 180 * (1 + 0.35 * sin(k * 1.7)) : 180);
     acal_real C[3] = {-rho * Rt[2], -rho * Rt[5], 180 - rho * Rt[8]}; /* P - rho d, d = Rt e_z */
     acal_mat3_mul(truth->R_cg, Rc, T);
-    acal_mat3_mult(T, truth->R_cg, Rm);
+    acal_mat3_mul_bt(T, truth->R_cg, Rm);
     acal_real a[3], b[3];
     acal_mat3_vec(Rm, truth->t_cg, a);
     acal_mat3_vec(truth->R_cg, C, b);

@@ -10,15 +10,18 @@
 #include "acal/config.h"
 
 void acal_mat3_identity(acal_real R[9]);
+/* The products name where the transpose goes: mul A B, tmul A^T B, mul_bt A B^T. */
 void acal_mat3_mul(const acal_real A[9], const acal_real B[9], acal_real C[9]);  /* C = A B */
 void acal_mat3_tmul(const acal_real A[9], const acal_real B[9], acal_real C[9]); /* C = A^T B */
-void acal_mat3_mult(const acal_real A[9], const acal_real B[9], acal_real C[9]); /* C = A B^T */
+void acal_mat3_mul_bt(const acal_real A[9], const acal_real B[9], acal_real C[9]); /* C = A B^T */
 void acal_mat3_vec(const acal_real A[9], const acal_real x[3], acal_real y[3]);  /* y = A x */
 void acal_mat3_tvec(const acal_real A[9], const acal_real x[3], acal_real y[3]); /* y = A^T x */
 void acal_vec3_cross(const acal_real a[3], const acal_real b[3], acal_real c[3]);
 acal_real acal_vec3_dot(const acal_real a[3], const acal_real b[3]);
 acal_real acal_vec3_norm(const acal_real a[3]);
 acal_real acal_mat3_det(const acal_real A[9]);
+/* Deprecated: the old name of acal_mat3_mul_bt, one letter from acal_mat3_mul. */
+#define acal_mat3_mult acal_mat3_mul_bt
 
 /* R = Rz(gamma) Ry(beta) Rx(alpha), rpy = (alpha, beta, gamma). */
 void acal_rot_from_rpy(const acal_real rpy[3], acal_real R[9]);
