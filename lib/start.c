@@ -58,28 +58,28 @@ static acal_real rotation_between(const acal_problem *p, int r, int j) {
   return 2 * R_ASIN(x < 1 ? x : R_C(1));
 }
 
-/* Stations: 1 = pure translation (of the reference) with observations, 2 =
- * compound with observations, 0 = unused.  The reference is the station
- * with the most stations that are pure translations of it, station 0 on a
- * tie; it is a translation by definition.  Returns the reference. */
+/* Sorts the stations with observations into pure translations of the
+ * reference and compound motions (ws->station_kind).  The reference is the
+ * station with the most stations that are pure translations of it, station 0
+ * on a tie; it is a translation by definition.  Returns the reference. */
 static int classify(const acal_problem *p, const acal_options *o, acal_workspace *ws,
                     acal_summary *s) {
   acal_real thr = o->translation_max_deg * ACAL_PI / 180;
-  memset(ws->is_translation, 0, sizeof ws->is_translation);
-  for (int k = 0; k < p->num_obs; k++) ws->is_translation[p->obs[k].station] = 3;
+  memset(ws->station_kind, ACAL_STATION_UNUSED, sizeof ws->station_kind);
+  for (int k = 0; k < p->num_obs; k++) ws->station_kind[p->obs[k].station] = ACAL_STATION_OBSERVED;
   int ref = 0, best = -1;
   for (int r = 0; r < p->num_stations; r++) {
-    if (ws->is_translation[r] != 3 && r != 0) continue;
+    if (ws->station_kind[r] != ACAL_STATION_OBSERVED && r != 0) continue;
     int n = 0;
     for (int j = 0; j < p->num_stations; j++)
-      if (ws->is_translation[j] == 3 && j != r && rotation_between(p, r, j) <= thr) n++;
+      if (ws->station_kind[j] == ACAL_STATION_OBSERVED && j != r && rotation_between(p, r, j) <= thr) n++;
     if (n > best) { best = n; ref = r; }
   }
   s->translations = s->compounds = 0;
   for (int j = 0; j < p->num_stations; j++) {
-    if (ws->is_translation[j] != 3) continue;
+    if (ws->station_kind[j] != ACAL_STATION_OBSERVED) continue;
     int tr = (j == ref) || rotation_between(p, ref, j) <= thr;
-    ws->is_translation[j] = tr ? 1 : 2;
+    ws->station_kind[j] = tr ? ACAL_STATION_TRANSLATION : ACAL_STATION_COMPOUND;
     if (j != ref) { if (tr) s->translations++; else s->compounds++; }
   }
   s->reference_station = ref;
@@ -94,7 +94,7 @@ static acal_real virtual_point_spread(const acal_problem *p, const acal_workspac
   int n = 0;
   c[0] = c[1] = c[2] = 0;
   for (int j = 0; j < p->num_stations; j++)
-    if (ws->is_translation[j] == 1) {
+    if (ws->station_kind[j] == ACAL_STATION_TRANSLATION) {
       acal_start_motion(p, ref, j, R, t);
       acal_vec3_add(c, t, c);
       n++;
@@ -103,7 +103,7 @@ static acal_real virtual_point_spread(const acal_problem *p, const acal_workspac
   acal_real C[9] = {0}, w[3], V[9];
   acal_real md = 0;
   for (int j = 0; j < p->num_stations; j++)
-    if (ws->is_translation[j] == 1) {
+    if (ws->station_kind[j] == ACAL_STATION_TRANSLATION) {
       acal_real d[3];
       acal_start_motion(p, ref, j, R, t);
       acal_vec3_sub(t, c, d);
@@ -138,7 +138,7 @@ acal_status acal_initial_estimate(const acal_problem *p, const acal_options *o,
   for (int k = 0; k < p->num_obs; k++) {
     const acal_obs *ob = &p->obs[k];
     total[ob->point]++;
-    if (ws->is_translation[ob->station] == 1) ws->pt[ob->point].nobs++;
+    if (ws->station_kind[ob->station] == ACAL_STATION_TRANSLATION) ws->pt[ob->point].nobs++;
   }
   for (int i = 0; i < N; i++) if (total[i] < 2) return ACAL_ERR_POINT_SEEN_RARELY;
 
@@ -153,7 +153,7 @@ acal_status acal_initial_estimate(const acal_problem *p, const acal_options *o,
   acal_real cu = 0, cv = 0;
   for (int k = 0; k < p->num_obs; k++) {
     const acal_obs *ob = &p->obs[k];
-    if (ws->is_translation[ob->station] == 1 && ws->pt[ob->point].nobs >= 2) {
+    if (ws->station_kind[ob->station] == ACAL_STATION_TRANSLATION && ws->pt[ob->point].nobs >= 2) {
       cu += ob->u; cv += ob->v; eqs += 2; used++;
     }
   }
@@ -164,7 +164,7 @@ acal_status acal_initial_estimate(const acal_problem *p, const acal_options *o,
   acal_real md = 0;
   for (int k = 0; k < p->num_obs; k++) {
     const acal_obs *ob = &p->obs[k];
-    if (ws->is_translation[ob->station] == 1 && ws->pt[ob->point].nobs >= 2)
+    if (ws->station_kind[ob->station] == ACAL_STATION_TRANSLATION && ws->pt[ob->point].nobs >= 2)
       md += R_SQRT((ob->u - cu) * (ob->u - cu) + (ob->v - cv) * (ob->v - cv));
   }
   md /= (acal_real)used;
@@ -178,7 +178,7 @@ acal_status acal_initial_estimate(const acal_problem *p, const acal_options *o,
   for (int k = 0; k < p->num_obs; k++) {
     const acal_obs *ob = &p->obs[k];
     acal_point_block *b = &ws->pt[ob->point];
-    if (ws->is_translation[ob->station] != 1 || b->nobs < 2) continue;
+    if (ws->station_kind[ob->station] != ACAL_STATION_TRANSLATION || b->nobs < 2) continue;
     acal_start_motion(p, ref, ob->station, Rm, tm);
     const acal_real *t = tm;
     acal_real v[3] = {(t[0] - vc[0]) * vscale, (t[1] - vc[1]) * vscale, (t[2] - vc[2]) * vscale};
@@ -328,7 +328,7 @@ int acal_start_solve_t(const acal_problem *p, const acal_workspace *ws, int ref,
   acal_station_frame f;
   for (int k = 0; k < p->num_obs; k++) {
     const acal_obs *ob = &p->obs[k];
-    if (ws && (ws->is_translation[ob->station] != 2 || ws->pt[ob->point].nobs < 2)) continue;
+    if (ws && (ws->station_kind[ob->station] != ACAL_STATION_COMPOUND || ws->pt[ob->point].nobs < 2)) continue;
     if (ob->station != last) acal_start_motion(p, ref, ob->station, Rm, tm);
     acal_station_frame_update(res->R_cg, zero, Rm, tm, ob->station, &last, &f);
     /* X_cj = W X + b(t=0) + C t */

@@ -5,11 +5,19 @@
 #define ACAL_START_H
 #include "acal/calibrate.h"
 
+/* How the closed-form start classifies a station (acal_workspace.station_kind). */
+enum acal_station_kind {
+  ACAL_STATION_UNUSED = 0,      /* no observations */
+  ACAL_STATION_TRANSLATION = 1, /* a pure translation of the reference (the reference too) */
+  ACAL_STATION_COMPOUND = 2,    /* rotated against the reference */
+  ACAL_STATION_OBSERVED = 3     /* has observations, not classified yet */
+};
+
 /* The robot motion from station r to station j, H_grj = inv(T_bg_j) T_bg_r. */
 void acal_start_motion(const acal_problem *p, int r, int j, acal_real R[9], acal_real t[3]);
 /* t_cg linear with the points and R_cg fixed (Lemma 1 b): X_cj = W X +
  * b(t=0) + C t, from the observations of the compound stations
- * (ws->is_translation 2) of located points (ws->pt nobs >= 2) if ws is
+ * (ACAL_STATION_COMPOUND) of located points (ws->pt nobs >= 2) if ws is
  * given, else of all; motions from station ref, points in its camera frame.
  * Returns the number of equations (0: none), or -1 if the normal matrix's
  * smallest/largest eigenvalue ratio is below min_ratio. */

@@ -231,7 +231,7 @@ typedef struct acal_workspace {
   acal_real Xtrial[ACAL_MAX_POINTS][3];
   int32_t active[ACAL_NUM_GLOBAL];                  /* active global indices */
   int32_t m;                                        /* their count */
-  uint8_t is_translation[ACAL_MAX_STATIONS];
+  uint8_t station_kind[ACAL_MAX_STATIONS];         /* the closed-form start's classification (lib/start.h) */
   /* robust loss in force for acal_normal_equations(): kind and sigma (px) */
   int32_t loss;
   acal_real loss_sigma, loss_width;
