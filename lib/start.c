@@ -3,9 +3,9 @@
  *
  * The reference of the start is the station whose group of pure translations
  * (stations that differ from it by translation only) is the largest, station
- * 0's on a tie (interfaces.md, "Any reference station"); the result is
- * mapped into station 0's frame at the end.  Below, "station 0" means that
- * reference.
+ * 0's on a tie; the result is mapped into station 0's frame at the end, the
+ * frame the results are reported in (docs/formats.md, "Session file").
+ * Below, "station 0" means that reference.
  *
  * 1. Pure translations from station 0 image every point i as the "virtual
  *    points" v_j = t_g0j seen by one camera:  p_ij ~ M v_j + K X_i0 with

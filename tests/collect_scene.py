@@ -4,7 +4,7 @@ planar target on the table (a chessboard, AprilTags or dots), a camera on the
 flange looking down, the robot's flange poses (metres, row-major 4x4 matrices)
 and the true image of every feature.  Rendered by warping the target's
 texture into a 3x supersampled image, box-filtered to the pixel grid, blurred
-and noisy; pixel centres at integer coordinates (interfaces.md).
+and noisy; pixel centres at integer coordinates (docs/formats.md, obs).
 
 usage: collect_scene.py OUTDIR KIND [options]
   KIND: chessboard:COLSxROWS | apriltag | dots

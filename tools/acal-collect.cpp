@@ -37,7 +37,7 @@ static const char *usage =
   "usage: acal-collect --features SPEC --poses FILE --pose-format F --units m|mm\n"
   "                    [--mount eye-in-hand|eye-to-hand] [-o SESSION] IMAGE...\n"
   "Find features in every image, label them the same way at every station and\n"
-  "write a session (interfaces.md): line k of the pose file is the robot's\n"
+  "write a session (docs/formats.md): line k of the pose file is the robot's\n"
   "T_bg (base <- flange) when the k-th image was taken.  With --pose-format\n"
   "ic-yaml, cal_data.yaml pairs poses and images, and the images may be omitted.\n"
   "\n"
@@ -424,7 +424,7 @@ static int find_apriltags(apriltag_detector_t *td, const cv::Mat &g, bool centre
     if (!inside) { (*cut)++; continue; }
     (*ntags)++;
     // The library's pixel centres are at +0.5 (pixel x covers [x, x+1]);
-    // interfaces.md puts them at integers.
+    // docs/formats.md puts them at integers.
     for (int m = 0; m < 4; m++) pts.push_back({5 * d->id + m, d->p[m][0] - 0.5, d->p[m][1] - 0.5});
     // The centre is the homography's image of the tag centre, fitted to the
     // same four corners: as a fifth point the calibration would take its

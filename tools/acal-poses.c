@@ -8,7 +8,7 @@ static const char *usage =
   "usage: acal-poses --pose-format F --units m|mm FILE\n"
   "Read the robot's flange poses T_bg (base <- flange), one per line in image\n"
   "order, and print them as session lines 'pose j tx ty tz qw qx qy qz' (mm,\n"
-  "unit quaternion, qw >= 0; ../shared/design/interfaces.md).\n"
+  "unit quaternion, qw >= 0; docs/formats.md).\n"
   "\n"
   "  --pose-format F   " POSE_FORMATS_HELP ":\n"
   "                    matrix     16 numbers, row-major 4x4 (or its top 12)\n"

@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: Apache-2.0 */
-/* Robot pose files (interfaces.md, "Robot pose formats"). */
+/* Robot pose files (docs/formats.md, "Robot pose files"). */
 #include "poses.h"
 #include <ctype.h>
 #include <errno.h>

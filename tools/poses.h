@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: Apache-2.0 */
-/* Robot pose files in the vendors' formats (interfaces.md, "Robot pose
- * formats"), read strictly into T_bg (base <- flange, mm).  Shared by
+/* Robot pose files in the vendors' formats (docs/formats.md, "Robot pose
+ * files"), read strictly into T_bg (base <- flange, mm).  Shared by
  * acal-poses and acal-collect.  Double precision whatever acal_real is: the
  * poses are written to sessions as text. */
 #ifndef ACAL_TOOLS_POSES_H
@@ -36,7 +36,7 @@ void pose_free(tool_pose *p, int n);
  * return 1; else 0. */
 int pose_check_units(FILE *f, const char *prog, const tool_pose *p, int n, const char *units);
 
-/* Write "pose j tx ty tz qw qx qy qz" (interfaces.md session line). */
+/* Write "pose j tx ty tz qw qx qy qz" (docs/formats.md session line). */
 void pose_write_line(FILE *f, int j, const tool_pose *p);
 
 #endif
