@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
 """The frames of both camera mounts, and which way each transform goes:
-docs/img/frames.png (README, "Camera mounts").  usage: frames.py OUT.png"""
+docs/img/frames.png (README; docs/tools.md, "Camera mounts").  usage: frames.py OUT.png"""
 import sys
 import numpy as np
 import matplotlib
