@@ -54,12 +54,12 @@ acal_status acal_problem_add_pose_matrix(acal_problem *p, int32_t j, const acal_
   acal_real RtR[9];
   acal_mat3_tmul(R, R, RtR);
   for (int k = 0; k < 9; k++)
-    if (R_FABS(RtR[k] - ((k % 4 == 0) ? R_C(1) : R_C(0))) > R_C(1e-3)) return ACAL_ERR_QUATERNION;
-  if (acal_mat3_det(R) < 0) return ACAL_ERR_QUATERNION;
+    if (R_FABS(RtR[k] - ((k % 4 == 0) ? R_C(1) : R_C(0))) > R_C(1e-3)) return ACAL_ERR_ROTATION_MATRIX;
+  if (acal_mat3_det(R) < 0) return ACAL_ERR_ROTATION_MATRIX;
   acal_station *s = &p->stations[j];
   if (s->has_pose) return ACAL_ERR_DUPLICATE;
   acal_pose_copy(R, t, s->R_g0j, s->t_g0j);
-  if (acal_rot_orthonormalize(s->R_g0j) != 0) return ACAL_ERR_QUATERNION;
+  if (acal_rot_orthonormalize(s->R_g0j) != 0) return ACAL_ERR_ROTATION_MATRIX;
   s->has_pose = 1;
   s->is_motion = 0;
   if (j + 1 > p->num_stations) p->num_stations = j + 1;
@@ -144,7 +144,7 @@ acal_status acal_problem_finish(acal_problem *p) {
     if (p->mount == ACAL_MOUNT_EYE_TO_HAND) {
       /* dual motion inv(T'_j) T'_0 with T' = inv(T_bg): T_bg_j inv(T_bg_0) */
       acal_real u[3];
-      acal_mat3_mult(s->R_g0j, p->R_bg0, R);
+      acal_mat3_mul_bt(s->R_g0j, p->R_bg0, R);
       acal_mat3_vec(R, p->t_bg0, u);
       acal_vec3_sub(s->t_g0j, u, t);
     } else {
@@ -173,7 +173,7 @@ acal_status acal_problem_pose(const acal_problem *p, int32_t j, acal_real R[9], 
     return ACAL_OK;
   }
   /* T_bg_j = T_bg_0 inv(H_g0j) = (R0 H^T, t0 - R0 H^T t_H) */
-  acal_mat3_mult(p->R_bg0, s->R_g0j, R);
+  acal_mat3_mul_bt(p->R_bg0, s->R_g0j, R);
   acal_mat3_vec(R, s->t_g0j, u);
   acal_vec3_sub(p->t_bg0, u, t);
   return ACAL_OK;
