@@ -4,7 +4,6 @@
 #include "acal/geometry.h"
 #include "acal/mount.h"
 #include "acal_math.h"
-#include "linalg.h"
 #include <string.h>
 
 void acal_active_config_default(acal_active_config *c) {

@@ -3,7 +3,7 @@
  * from rotated stations; or a guess), the refinement with an optional robust
  * loss and outlier rejection, the covariances and the report of weak
  * parameters; and the defaults of its options. */
-#include "acal/calibrate.h"
+#include "acal/stages.h"
 #include "acal/geometry.h"
 #include "acal_math.h"
 #include "reliability.h"
@@ -40,12 +40,16 @@ void acal_options_default(acal_options *o) {
   o->guess_t_cg[0] = o->guess_t_cg[1] = o->guess_t_cg[2] = 0;
 }
 
-void acal_workspace_reset(acal_workspace *ws) {
-  ws->loss = ACAL_LOSS_NONE;
-  ws->loss_sigma = 1;
-  ws->loss_width = 1;
-  ws->num_rejected = 0;
-  memset(ws->rejected, 0, sizeof ws->rejected);
+const char *acal_stop_name(acal_stop s) {
+  switch (s) {
+    case ACAL_STOP_NONE: return "none";
+    case ACAL_STOP_SMALL_STEP: return "small step";
+    case ACAL_STOP_GRADIENT: return "small gradient";
+    case ACAL_STOP_ZERO_COST: return "zero residual";
+    case ACAL_STOP_NO_PROGRESS: return "no progress";
+    case ACAL_STOP_MAX_ITERATIONS: return "maximum iterations";
+  }
+  return "?";
 }
 
 /* The robust loss of the options, its width in sigmas by default 1.345

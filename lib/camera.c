@@ -3,7 +3,6 @@
 #include "acal/camera.h"
 #include "acal/geometry.h"
 #include "acal_math.h"
-#include "linalg.h"
 #include <string.h>
 
 const char *acal_model_name(acal_model model) {

@@ -3,7 +3,7 @@
  * blocks of the normal equations (15) that the refinement accumulates, and
  * the station-clustered ("sandwich") covariance for robot pose errors that
  * every point of a station shares. */
-#include "acal/calibrate.h"
+#include "acal/stages.h"
 #include "acal/geometry.h"
 #include "acal/mount.h"
 #include "acal/params.h"

@@ -2,7 +2,7 @@
 /* Results in the user's frames for both camera mounts (include/acal/mount.h). */
 #include "acal/mount.h"
 #include "acal/geometry.h"
-#include "linalg.h"
+#include "acal/stages.h"
 
 acal_status acal_point_user_frame(const acal_problem *p, const acal_workspace *ws, const acal_result *res,
                                   int i, acal_real X[3], acal_real cov[9]) {

@@ -8,7 +8,6 @@
 #include "acal/plan.h"
 #include "acal/geometry.h"
 #include "acal_math.h"
-#include "linalg.h"
 #include "plan_candidates.h"
 #include "text.h"
 #include <string.h>

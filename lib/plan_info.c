@@ -19,6 +19,7 @@
 #include "acal/geometry.h"
 #include "acal/mount.h"
 #include "acal/params.h"
+#include "acal/stages.h"
 #include "acal_math.h"
 #include "linalg.h"
 #include "plan_candidates.h"

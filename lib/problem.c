@@ -3,7 +3,6 @@
 #include "acal/problem.h"
 #include "acal/geometry.h"
 #include "acal_math.h"
-#include "linalg.h"
 #include "text.h"
 #include <string.h>
 

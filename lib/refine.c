@@ -12,25 +12,14 @@
  * Damping is Levenberg-Marquardt with Nielsen's update [Madsen, Nielsen,
  * Tingleff, "Methods for non-linear least squares problems", 2004].
  */
-#include "acal/calibrate.h"
+#include "acal/stages.h"
 #include "acal/geometry.h"
 #include "acal/params.h"
 #include "acal_math.h"
 #include "linalg.h"
 #include "refine.h"
+#include "workspace.h"
 #include <string.h>
-
-void acal_workspace_set_model(acal_workspace *ws, acal_model model) {
-  uint32_t mask = acal_model_mask(model);
-  ws->m = 0;
-  for (int k = 0; k < ACAL_NUM_GLOBAL; k++)
-    if (mask & (1u << k)) ws->active[ws->m++] = k;
-}
-
-void acal_problem_frame(const acal_problem *p, const acal_real R[9], const acal_real t[3], int j, int *last,
-                        acal_station_frame *f) {
-  acal_station_frame_update(R, t, p->stations[j].R_g0j, p->stations[j].t_g0j, j, last, f);
-}
 
 /* Loss of one 2-D residual and its IRLS weight (the factor on J^T J). */
 acal_real acal_refine_obs_loss(const acal_workspace *ws, const acal_real r[2], acal_real *weight) {
@@ -201,18 +190,6 @@ acal_status acal_refine_check_sizes(const acal_problem *p, const acal_workspace 
   s->unknowns = ws->m + 3 * p->num_points;
   if (s->equations <= s->unknowns) return ACAL_ERR_NO_REDUNDANCY;
   return ACAL_OK;
-}
-
-const char *acal_stop_name(acal_stop s) {
-  switch (s) {
-    case ACAL_STOP_NONE: return "none";
-    case ACAL_STOP_SMALL_STEP: return "small step";
-    case ACAL_STOP_GRADIENT: return "small gradient";
-    case ACAL_STOP_ZERO_COST: return "zero residual";
-    case ACAL_STOP_NO_PROGRESS: return "no progress";
-    case ACAL_STOP_MAX_ITERATIONS: return "maximum iterations";
-  }
-  return "?";
 }
 
 acal_status acal_refine(const acal_problem *p, const acal_options *o,

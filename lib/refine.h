@@ -4,10 +4,6 @@
 #define ACAL_REFINE_H
 #include "acal/calibrate.h"
 
-/* f = the frame of station j of p with the hand-eye (R, t), made only when j
- * is not *last (observations come grouped by station); *last = j. */
-void acal_problem_frame(const acal_problem *p, const acal_real R[9], const acal_real t[3], int j, int *last,
-                        acal_station_frame *f);
 /* Loss of one observation's residual r (px) under ws's robust loss, and its
  * IRLS weight; the loss's curvature relative to that weight. */
 acal_real acal_refine_obs_loss(const acal_workspace *ws, const acal_real r[2], acal_real *weight);

@@ -6,6 +6,7 @@
 #include "acal_math.h"
 #include "refine.h"
 #include "reliability.h"
+#include "workspace.h"
 #include <string.h>
 
 /* Robust per-coordinate sigma of the residuals (Huber's "proposal 2" fixed

@@ -18,14 +18,13 @@
  * Distortion starts at zero.  Every failure of the conditions this needs has
  * its own status instead of a wrong answer.
  */
-#include "acal/calibrate.h"
+#include "acal/stages.h"
 #include "acal/geometry.h"
 #include "acal/params.h"
 #include "acal_math.h"
 #include "linalg.h"
-#include "refine.h"
-#include "reliability.h"
 #include "start.h"
+#include "workspace.h"
 #include <string.h>
 
 

@@ -34,7 +34,7 @@
  * steps 5-6.  The start whose images fit better is kept.
  * The refinement with distortion follows in acal_calibrate().
  */
-#include "acal/calibrate.h"
+#include "acal/stages.h"
 #include "acal/geometry.h"
 #include "acal_math.h"
 #include "linalg.h"

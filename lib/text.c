@@ -1,7 +1,6 @@
 /* SPDX-License-Identifier: Apache-2.0 */
 /* Shared pieces of the line-oriented text formats. */
 #include "text.h"
-#include "acal/problem.h"
 #include "acal_math.h"
 #include <string.h>
 
@@ -37,7 +36,7 @@ int acal_text_index(const char *s, size_t len, int32_t *out) {
   return 0;
 }
 
-/* acal_parse_real() of acal/problem.h: the number format of every text format. */
+/* acal_parse_real(): the number format of every text format. */
 int acal_parse_real(const char *s, size_t len, acal_real *out) {
   /* Decimal only (no hex, inf or nan): strtod would pull malloc into newlib. */
   size_t k = 0;

@@ -57,6 +57,7 @@ for b in build build-float; do
   done
   [ "${1:-}" = check ] || run "$b/cli" sh tests/test_cli.sh "$b/san/bin"
   run "$b/noalloc" "$b/test/test_noalloc"
+  run "$b/layering" sh tests/test_layering.sh "$b/obj" # no circle among lib/'s files
 done
 run "build/test_eigen" build/san/test/test_eigen
 if [ "${1:-}" = check ]; then

@@ -1,17 +1,16 @@
 /* SPDX-License-Identifier: Apache-2.0 */
-/* Self-calibration: closed-form start (Sec. II), Gauss-Newton/Levenberg-
- * Marquardt refinement on the bordered block-diagonal normal equations (15)
- * solved by the reduction (22)-(23), and Gauss-Markov covariances (24)-(28).
- *
- * Storage: the caller owns acal_workspace and acal_result; their sizes are
- * compile-time constants (sizeof) set by ACAL_MAX_POINTS and nothing is
- * allocated.  A call never writes outside them.
+/* Self-calibration, acal_calibrate(): the closed-form start (Sec. II),
+ * Gauss-Newton/Levenberg-Marquardt refinement on the bordered block-diagonal
+ * normal equations (15) solved by the reduction (22)-(23), and Gauss-Markov
+ * covariances (24)-(28); its options, result and summary.  The stages it runs
+ * are in acal/stages.h, the caller-owned storage in acal/workspace.h.
  */
 #ifndef ACAL_CALIBRATE_H
 #define ACAL_CALIBRATE_H
 
 #include "acal/camera.h"
 #include "acal/problem.h"
+#include "acal/workspace.h"
 
 /* Robust loss on the 2-D residual r of one observation, applied by
  * iteratively reweighted least squares inside the same reduction. */
@@ -176,182 +175,10 @@ typedef struct acal_result {
   acal_summary summary;
 } acal_result;
 
-/* Per-point blocks of (15): A_i (3x3), B_i (3 x m, paper's layout) and e_i. */
-typedef struct acal_point_block {
-  acal_real A[9], B[3 * ACAL_NUM_GLOBAL], e[3];
-  acal_real Ainv[9];
-  int32_t nobs;
-} acal_point_block;
-
-/* An index into acal_problem.obs (or a count of observations). */
-#if ACAL_MAX_OBS <= 65535
-typedef uint16_t acal_obs_index;
-#else
-typedef uint32_t acal_obs_index;
-#endif
-/* Stations the rotated start uses at most (the first that share 8 or more
- * points with its reference and are rotated against it). */
-#define ACAL_START_SAMPLES 8
-/* Points the rotated start's affine factorization uses at most (those seen
- * at the reference and at every station it uses). */
-#define ACAL_START_FACT_POINTS 12
-
-/* One station of the rotated start: its image-to-image model against the
- * reference, a few inlier correspondences for the cheirality tests, and the
- * camera motions (candidates) at the focal length found. */
-typedef struct acal_start_station {
-  acal_real model[9];                       /* pixel homography ref -> station, or fundamental matrix */
-  acal_real sample[ACAL_START_SAMPLES][4];  /* u_ref v_ref u v of inliers */
-  acal_real cand_R[4][9], cand_t[4][3];     /* X_cj = R X_cref + t (t up to scale) */
-  acal_real robot_w[3];                     /* rotation vector of the robot motion ref -> station */
-  acal_real affine_R[9], affine_best[9];    /* the camera's rotation ref -> station by the affine factorization; the best */
-  int32_t station, planar, ncand, nsample, chosen;
-} acal_start_station;
-
-typedef struct acal_start_work {
-  uint32_t rng;                             /* RANSAC's generator (xorshift32), seeded per call */
-  int32_t num;                              /* stations in st[] */
-  acal_start_station st[ACAL_MAX_START_STATIONS];
-  acal_real corr[ACAL_MAX_POINTS][4];       /* the pair being fitted: u_ref v_ref u v by point */
-  uint8_t has[ACAL_MAX_POINTS];             /* bit 0: seen at the reference, bit 1: at the station */
-  uint8_t inlier[ACAL_MAX_POINTS];
-  uint16_t ids[ACAL_MAX_POINTS];            /* points seen at both */
-  /* the affine factorization's point-by-point matrix and its eigenvectors */
-  acal_real fact[ACAL_START_FACT_POINTS * ACAL_START_FACT_POINTS], fact_v[ACAL_START_FACT_POINTS * ACAL_START_FACT_POINTS];
-  uint16_t fact_ids[ACAL_START_FACT_POINTS];
-} acal_start_work;
-
-typedef struct acal_workspace {
-  acal_point_block pt[ACAL_MAX_POINTS];
-  acal_real B0[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL], e0[ACAL_NUM_GLOBAL]; /* B0: the station-clustered and robot-noise covariances' scratch afterwards */
-  acal_real S[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL];   /* reduced matrix of (23) */
-  acal_real D[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL];   /* eq. (24) */
-  acal_real dx0[ACAL_NUM_GLOBAL];                   /* step of the globals, ACAL_P_* order */
-  acal_real dX[ACAL_MAX_POINTS][3];                 /* step of the points, eq. (22) */
-  acal_real Xtrial[ACAL_MAX_POINTS][3];
-  int32_t active[ACAL_NUM_GLOBAL];                  /* active global indices */
-  int32_t m;                                        /* their count */
-  uint8_t is_translation[ACAL_MAX_STATIONS];
-  /* robust loss in force for acal_normal_equations(): kind and sigma (px) */
-  int32_t loss;
-  acal_real loss_sigma, loss_width;
-  int32_t num_rejected;
-  uint8_t rejected[(ACAL_MAX_OBS + 7) / 8];         /* bit k: observation k left out as an outlier */
-  /* acal_covariance_station_robust(): the observations it used grouped by
-   * station (station s: obs_order[station_start[s] .. station_start[s + 1])),
-   * and their number of stations, the clusters (the Wald test's G); the
-   * stations whose leave-out residuals were not possible (a point seen there
-   * is determined by that station alone: plain residuals used), and 1 if the
-   * covariance fell back to CR3 (see lib/covariance.c) */
-  int32_t num_clusters, num_uncorrected, cluster_cr3;
-#if ACAL_ROTATED_START
-  /* The index by station lives only within acal_covariance_station_robust()
-   * and the rotated start's scratch only within acal_start_rotated(): they
-   * share their memory (4.5 KiB less RAM in the firmware build). */
-  union {
-    struct {
-      acal_obs_index obs_order[ACAL_MAX_OBS];
-      acal_obs_index station_start[ACAL_MAX_STATIONS + 1];
-    };
-    acal_start_work start;                          /* the rotated start's scratch */
-  };
-#else
-  acal_obs_index obs_order[ACAL_MAX_OBS];
-  acal_obs_index station_start[ACAL_MAX_STATIONS + 1];
-#endif
-} acal_workspace;
-
-/* 1 if observation k (index into acal_problem.obs) was rejected as an outlier. */
-static inline int acal_obs_rejected(const acal_workspace *ws, int k) {
-  return (ws->rejected[k >> 3] >> (k & 7)) & 1;
-}
-
 void acal_options_default(acal_options *o);
 
 /* The whole calibration: start, refinement, covariance. */
 acal_status acal_calibrate(const acal_problem *p, const acal_options *o,
                            acal_workspace *ws, acal_result *res);
-
-/* Closed-form start only (Sec. II): fills res with zero distortion. */
-acal_status acal_initial_estimate(const acal_problem *p, const acal_options *o,
-                                  acal_workspace *ws, acal_result *res);
-
-/* Start from rotated stations (no pure translations needed): focal length
- * from the robot's and the camera's rotation angles, camera rotations from
- * homographies (planar scenes) or fundamental matrices, the hand-eye
- * rotation by consensus over station pairs, t_cg and the points linear.
- * Needs 8 or more points seen together at pairs of stations; each way it
- * fails has its own status, with the figures in res->summary.start_*.
- * Fills res with zero distortion (like acal_initial_estimate()). */
-acal_status acal_start_rotated(const acal_problem *p, const acal_options *o,
-                               acal_workspace *ws, acal_result *res);
-
-/* Start from the guess in o (guess_camera, guess_R_cg, guess_t_cg): the
- * points triangulated from it. */
-acal_status acal_start_guess(const acal_problem *p, const acal_options *o,
-                             acal_workspace *ws, acal_result *res);
-
-/* Refine res in place (res must hold a start), with o's model and residual
- * (res->camera.residual = o->residual). */
-acal_status acal_refine(const acal_problem *p, const acal_options *o,
-                        acal_workspace *ws, acal_result *res);
-
-/* Gauss-Markov covariances at res, eqs. (21), (24)-(26). */
-acal_status acal_covariance(const acal_problem *p, acal_workspace *ws, acal_result *res);
-
-/* Short name of global parameter k ("fx", "t_z", "rot_x", ...) and the kind
- * of motion that constrains it; for reports of weak parameters.  The rest of
- * what is known of each global is in acal_params[] (acal/params.h). */
-const char *acal_param_name(int k);
-const char *acal_param_motion_hint(int k);
-
-/* Station-clustered covariance (a "sandwich" with one cluster per station):
- * replaces cov_global, cov_X and the sigmas computed by acal_covariance() (call
- * it first) with estimates that also hold when the robot's pose errors, shared
- * by every point at a station, matter.  One cluster per station, in any
- * order of the observations; sets ws->num_clusters.  Under the robust loss
- * in ws (loss != NONE) it is the M-estimator's sandwich: IRLS-weighted
- * scores and normal matrix.  Corrected for each station's leverage (the
- * cross product of plain and leave-station-out scores, lib/covariance.c),
- * which matters when the stations are few against the unknowns; sets
- * ws->num_uncorrected and ws->cluster_cr3; overwrites ws->B0.  The
- * cross-covariances (27)-(28) stay Gauss-Markov. */
-acal_status acal_covariance_station_robust(const acal_problem *p, acal_workspace *ws, acal_result *res);
-
-/* Covariance with the robot's pose noise modelled: each station's residuals
- * have the covariance sigma_px^2 I + G_s diag(sigma_t^2 I3, sigma_r^2 I3)
- * G_s^T, G_s their Jacobian in the flange's pose error there (translation,
- * rotation about the flange's origin), the three variance components
- * estimated from the leave-station-out residuals of all stations
- * (lib/covariance.c; into summary.robot_sigma_*), and the sandwich of the
- * fit under it replaces cov_global, cov_X and the sigmas of acal_covariance()
- * (call it first).  Fewer components than stations to estimate, so the
- * sigmas vary less from data set to data set than the station-clustered
- * ones.  IRLS-weighted under a robust loss as acal_covariance_station_robust();
- * sets ws->num_clusters and ws->num_uncorrected; overwrites ws->B0.  The
- * cross-covariances (27)-(28) stay Gauss-Markov.  ACAL_ERR_NO_REDUNDANCY
- * with fewer than 2 stations; ACAL_ERR_NOT_BUILT if built with
- * ACAL_ROBOT_NOISE=0. */
-acal_status acal_covariance_robot_noise(const acal_problem *p, acal_workspace *ws, acal_result *res);
-
-/* Cross-covariances on request, valid after acal_covariance() with the same ws:
- * eq. (27) between points i and k (3x3), eq. (28) between point i and the
- * globals (3 x ACAL_NUM_GLOBAL, ACAL_P_* columns). */
-acal_status acal_covariance_points(const acal_workspace *ws, const acal_result *res,
-                                   int i, int k, acal_real cov[9]);
-acal_status acal_covariance_point_global(const acal_workspace *ws, const acal_result *res,
-                                         int i, acal_real cov[3 * ACAL_NUM_GLOBAL]);
-
-/* Low level, exposed for tests and benchmarks: accumulate the normal
- * equations (15) at res (blocks into ws) and return the cost; then solve
- * them by the reduction (22)-(23) with damping lambda (relative to the
- * diagonal), writing ws->dx0 and ws->dX.  ws->active/m must be set
- * (acal_workspace_set_model). */
-void acal_workspace_set_model(acal_workspace *ws, acal_model model);
-/* No loss, no rejections; acal_initial_estimate() calls it. */
-void acal_workspace_reset(acal_workspace *ws);
-acal_status acal_normal_equations(const acal_problem *p, const acal_result *res,
-                                  acal_workspace *ws, acal_real *cost);
-acal_status acal_reduce_solve(const acal_problem *p, acal_workspace *ws, acal_real lambda);
 
 #endif

@@ -20,6 +20,20 @@ acal_real acal_vec3_dot(const acal_real a[3], const acal_real b[3]);
 acal_real acal_vec3_norm(const acal_real a[3]);
 acal_real acal_mat3_det(const acal_real A[9]);
 
+/* 3-vectors: c = a + b, c = a - b, c = a / s, c = a + s b, y = A x + b
+ * (outputs may alias inputs); one call instead of a loop that the compiler
+ * unrolls at every use. */
+void acal_vec3_add(const acal_real a[3], const acal_real b[3], acal_real c[3]);
+void acal_vec3_axpy(const acal_real a[3], acal_real s, const acal_real b[3], acal_real c[3]);
+void acal_vec3_sub(const acal_real a[3], const acal_real b[3], acal_real c[3]);
+void acal_vec3_div(const acal_real a[3], acal_real s, acal_real c[3]);
+void acal_mat3_vec_add(const acal_real A[9], const acal_real x[3], const acal_real b[3], acal_real y[3]);
+
+/* C = A, (Rc, tc) = (R, t): a matrix or a pose copied by one call, not by
+ * inlined copies. */
+void acal_mat3_copy(const acal_real A[9], acal_real C[9]);
+void acal_pose_copy(const acal_real R[9], const acal_real t[3], acal_real Rc[9], acal_real tc[3]);
+
 /* R = Rz(gamma) Ry(beta) Rx(alpha), rpy = (alpha, beta, gamma). */
 void acal_rot_from_rpy(const acal_real rpy[3], acal_real R[9]);
 /* Inverse of acal_rot_from_rpy, beta in [-pi/2, pi/2]. */

@@ -74,4 +74,10 @@ const char *acal_param_unit(int k, acal_lens lens);
 /* The global whose slot is s (acal_param_info.slot), or -1. */
 int acal_param_at_slot(int s);
 
+/* Short name of global parameter k ("fx", "t_z", "rot_x", ...) and the kind
+ * of motion that constrains it; for reports of weak parameters.  The rest of
+ * what is known of each global is in acal_params[]. */
+const char *acal_param_name(int k);
+const char *acal_param_motion_hint(int k);
+
 #endif

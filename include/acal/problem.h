@@ -75,8 +75,4 @@ acal_status acal_problem_pose(const acal_problem *p, int32_t j, acal_real R[9], 
  * problem keeps everything accepted before it. */
 acal_status acal_session_line(acal_problem *p, const char *line, size_t len);
 
-/* Number parser shared by the text formats: the whole token [s, s+len) must
- * be a finite decimal number. Returns 0 or -1. */
-int acal_parse_real(const char *s, size_t len, acal_real *out);
-
 #endif

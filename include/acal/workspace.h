@@ -1,0 +1,110 @@
+/* SPDX-License-Identifier: Apache-2.0 */
+/* The calibration's storage: acal_workspace, the scratch of acal_calibrate()
+ * and of its stages (acal/stages.h), and the blocks in it.
+ *
+ * Storage: the caller owns acal_workspace and acal_result; their sizes are
+ * compile-time constants (sizeof) set by ACAL_MAX_POINTS and nothing is
+ * allocated.  A call never writes outside them.
+ */
+#ifndef ACAL_WORKSPACE_H
+#define ACAL_WORKSPACE_H
+
+#include "acal/camera.h"
+
+/* Per-point blocks of (15): A_i (3x3), B_i (3 x m, paper's layout) and e_i. */
+typedef struct acal_point_block {
+  acal_real A[9], B[3 * ACAL_NUM_GLOBAL], e[3];
+  acal_real Ainv[9];
+  int32_t nobs;
+} acal_point_block;
+
+/* An index into acal_problem.obs (or a count of observations). */
+#if ACAL_MAX_OBS <= 65535
+typedef uint16_t acal_obs_index;
+#else
+typedef uint32_t acal_obs_index;
+#endif
+/* Stations the rotated start uses at most (the first that share 8 or more
+ * points with its reference and are rotated against it). */
+#define ACAL_START_SAMPLES 8
+/* Points the rotated start's affine factorization uses at most (those seen
+ * at the reference and at every station it uses). */
+#define ACAL_START_FACT_POINTS 12
+
+/* One station of the rotated start: its image-to-image model against the
+ * reference, a few inlier correspondences for the cheirality tests, and the
+ * camera motions (candidates) at the focal length found. */
+typedef struct acal_start_station {
+  acal_real model[9];                       /* pixel homography ref -> station, or fundamental matrix */
+  acal_real sample[ACAL_START_SAMPLES][4];  /* u_ref v_ref u v of inliers */
+  acal_real cand_R[4][9], cand_t[4][3];     /* X_cj = R X_cref + t (t up to scale) */
+  acal_real robot_w[3];                     /* rotation vector of the robot motion ref -> station */
+  acal_real affine_R[9], affine_best[9];    /* the camera's rotation ref -> station by the affine factorization; the best */
+  int32_t station, planar, ncand, nsample, chosen;
+} acal_start_station;
+
+typedef struct acal_start_work {
+  uint32_t rng;                             /* RANSAC's generator (xorshift32), seeded per call */
+  int32_t num;                              /* stations in st[] */
+  acal_start_station st[ACAL_MAX_START_STATIONS];
+  acal_real corr[ACAL_MAX_POINTS][4];       /* the pair being fitted: u_ref v_ref u v by point */
+  uint8_t has[ACAL_MAX_POINTS];             /* bit 0: seen at the reference, bit 1: at the station */
+  uint8_t inlier[ACAL_MAX_POINTS];
+  uint16_t ids[ACAL_MAX_POINTS];            /* points seen at both */
+  /* the affine factorization's point-by-point matrix and its eigenvectors */
+  acal_real fact[ACAL_START_FACT_POINTS * ACAL_START_FACT_POINTS], fact_v[ACAL_START_FACT_POINTS * ACAL_START_FACT_POINTS];
+  uint16_t fact_ids[ACAL_START_FACT_POINTS];
+} acal_start_work;
+
+typedef struct acal_workspace {
+  acal_point_block pt[ACAL_MAX_POINTS];
+  acal_real B0[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL], e0[ACAL_NUM_GLOBAL]; /* B0: the station-clustered and robot-noise covariances' scratch afterwards */
+  acal_real S[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL];   /* reduced matrix of (23) */
+  acal_real D[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL];   /* eq. (24) */
+  acal_real dx0[ACAL_NUM_GLOBAL];                   /* step of the globals, ACAL_P_* order */
+  acal_real dX[ACAL_MAX_POINTS][3];                 /* step of the points, eq. (22) */
+  acal_real Xtrial[ACAL_MAX_POINTS][3];
+  int32_t active[ACAL_NUM_GLOBAL];                  /* active global indices */
+  int32_t m;                                        /* their count */
+  uint8_t is_translation[ACAL_MAX_STATIONS];
+  /* robust loss in force for acal_normal_equations(): kind and sigma (px) */
+  int32_t loss;
+  acal_real loss_sigma, loss_width;
+  int32_t num_rejected;
+  uint8_t rejected[(ACAL_MAX_OBS + 7) / 8];         /* bit k: observation k left out as an outlier */
+  /* acal_covariance_station_robust(): the observations it used grouped by
+   * station (station s: obs_order[station_start[s] .. station_start[s + 1])),
+   * and their number of stations, the clusters (the Wald test's G); the
+   * stations whose leave-out residuals were not possible (a point seen there
+   * is determined by that station alone: plain residuals used), and 1 if the
+   * covariance fell back to CR3 (see lib/covariance.c) */
+  int32_t num_clusters, num_uncorrected, cluster_cr3;
+#if ACAL_ROTATED_START
+  /* The index by station lives only within acal_covariance_station_robust()
+   * and the rotated start's scratch only within acal_start_rotated(): they
+   * share their memory (4.5 KiB less RAM in the firmware build). */
+  union {
+    struct {
+      acal_obs_index obs_order[ACAL_MAX_OBS];
+      acal_obs_index station_start[ACAL_MAX_STATIONS + 1];
+    };
+    acal_start_work start;                          /* the rotated start's scratch */
+  };
+#else
+  acal_obs_index obs_order[ACAL_MAX_OBS];
+  acal_obs_index station_start[ACAL_MAX_STATIONS + 1];
+#endif
+} acal_workspace;
+
+/* 1 if observation k (index into acal_problem.obs) was rejected as an outlier. */
+static inline int acal_obs_rejected(const acal_workspace *ws, int k) {
+  return (ws->rejected[k >> 3] >> (k & 7)) & 1;
+}
+
+/* The active globals of model into ws->active/m, which the normal
+ * equations (acal_normal_equations() of acal/stages.h) need set. */
+void acal_workspace_set_model(acal_workspace *ws, acal_model model);
+/* No loss, no rejections; acal_initial_estimate() calls it. */
+void acal_workspace_reset(acal_workspace *ws);
+
+#endif
