@@ -9,7 +9,7 @@ prefix=/usr/local
 if ! command -v pkg-config >/dev/null 2>&1; then echo "FAIL install/pkg-config: pkg-config not installed (make deps)"; exit 1; fi
 if ! make -s install DESTDIR="$tmp/root" PREFIX=$prefix > "$tmp/log" 2>&1; then echo "FAIL install/make-install: $(tail -5 "$tmp/log")"; exit 1; fi
 echo "PASS install/make-install"
-for f in lib/libactivecal.a lib/libactivecal-float.a lib/libactivecal.so.0 lib/libactivecal-float.so lib/pkgconfig/activecal.pc lib/pkgconfig/activecal-float.pc include/acal/acal.h include/acal/can.h bin/acal-calibrate bin/acald bin/acal-robotsim share/activecal/activecal.dbc lib/systemd/system/acald.service; do
+for f in lib/libactivecal.a lib/libactivecal-float.a lib/libactivecal.so.0 lib/libactivecal-float.so lib/pkgconfig/activecal.pc lib/pkgconfig/activecal-float.pc include/acal/acal.h include/acal/can.h include/acal/stages.h include/acal/workspace.h bin/acal-calibrate bin/acald bin/acal-robotsim share/activecal/activecal.dbc lib/systemd/system/acald.service; do
   if [ -e "$tmp/root$prefix/$f" ]; then echo "PASS install/has-$f"; else echo "FAIL install/has-$f"; fi
 done
 if grep -q "^ExecStart=$prefix/bin/acald " "$tmp/root$prefix/lib/systemd/system/acald.service"; then echo "PASS install/systemd-unit-points-at-acald"; else echo "FAIL install/systemd-unit-points-at-acald"; fi
