@@ -5,6 +5,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include "acal/config.h"
+#include "acal/text.h" /* acal_parse_real() */
 
 #define ACAL_TEXT_MAX_FIELDS 12
 /* R of a pose's quaternion q (w x y z), renormalised: 0, or -1 if its norm
@@ -16,7 +17,4 @@ int acal_text_split(const char *line, size_t len, const char *f[], size_t flen[]
 int acal_text_is(const char *f, size_t n, const char *word);
 /* A non-negative decimal integer of at most 9 digits; 0 or -1. */
 int acal_text_index(const char *s, size_t len, int32_t *out);
-/* Number parser shared by the text formats: the whole token [s, s+len) must
- * be a finite decimal number. Returns 0 or -1. */
-int acal_parse_real(const char *s, size_t len, acal_real *out);
 #endif

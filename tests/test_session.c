@@ -4,7 +4,6 @@
 #include <string.h>
 #include "acal/acal.h"
 #include "check.h"
-#include "../lib/text.h" /* acal_parse_real(), private to the library */
 
 static acal_problem P;
 

@@ -18,4 +18,5 @@
 #include "acal/active.h"
 #include "acal/blob.h"
 #include "acal/can.h"
+#include "acal/text.h"
 #endif
