@@ -96,12 +96,60 @@ bad matrix-row matrix "bad.txt:1: bottom row" '1 0 0 0 0 1 0 0 0 0 1 0 0 0 1 1\n
 bad every-line xyz-qwxyz "bad.txt:3: 3 fields" '1 2 3 1 0 0 0\n1 2 3 2 0 0 0\n1 2 3\n'
 grep -q "bad.txt:2: quaternion" "$tmp/err" && echo "PASS poses/bad-every-line-reported" || echo "FAIL poses/bad-every-line-reported: $(cat "$tmp/err")"
 bad empty matrix "no poses in the file" '# nothing\n'
+# labelled lines are read by label, each once: never by position
+bad label-twice kuka "bad.txt:1: label 'X' given twice" 'X 1 X 2 X 3 X 4 X 5 X 6\n'
+bad label-unknown kuka "bad.txt:1: 'W' is not a label of kuka" 'X 1, Y 2, Z 3, W 0, B 0, C 0\n'
+bad label-other-format fanuc "bad.txt:1: 'A' is not a label of fanuc" 'X 1, Y 2, Z 3, A 0, B 0, C 0\n'
+bad label-missing xyz-qwxyz "bad.txt:1: no 'qz' (xyz-qwxyz needs" 'x 1 y 2 z 3 qw 1 qx 0 qy 0\n'
+bad label-no-value ur "bad.txt:1: the last label has no value" 'x 1 y 2 z 3 rx 0 ry 0 rz\n'
+bad label-value-unlabelled abb "bad.txt:1: value '2' has no label" 'x 1 2 y 3 z 4 q1 1 q2 0 q3 0 q4 0\n'
+# a conversion that overflows: refused, not NaN
+bad rotvec-overflow ur "bad.txt:1: rotation vector 1e+200 0 0: its norm is not finite" '0 0 0 1e200 0 0\n'
+printf '1e306 0 0 0 0 0\n' > "$tmp/bad.txt"
+"$bin/acal-poses" --pose-format ur --units m "$tmp/bad.txt" > "$tmp/out" 2> "$tmp/err"; rc=$?
+[ "$rc" = 2 ] && grep -q "bad.txt:1: x 1e+306 (1000 mm a unit) is not a finite length in mm" "$tmp/err" \
+  && echo "PASS poses/bad-metres-overflow" || echo "FAIL poses/bad-metres-overflow: exit $rc: $(head -c 300 "$tmp/err")"
+good() { # name format expected-pose-line file-content
+  printf "$4" > "$tmp/good.txt"
+  "$bin/acal-poses" --pose-format "$2" --units mm "$tmp/good.txt" > "$tmp/out" 2> "$tmp/err"; rc=$?
+  if [ "$rc" = 0 ] && [ "$(grep '^pose' "$tmp/out")" = "$3" ]; then echo "PASS poses/label-$1"
+  else echo "FAIL poses/label-$1: exit $rc, want '$3': $(cat "$tmp/out") $(head -c 300 "$tmp/err")"; fi
+}
+c=0.707106781186547 s=0.707106781186548
+good qx-180 xyz-qwxyz "pose 0 10.0000000000 20.0000000000 30.0000000000 0.000000000000000 1.000000000000000 0.000000000000000 0.000000000000000" \
+  'x 10 y 20 z 30 qx 1 qy 0 qz 0 qw 0\n'
+good kuka-c-first kuka "pose 0 1.0000000000 2.0000000000 3.0000000000 $c $s 0.000000000000000 0.000000000000000" 'X 1, Y 2, Z 3, C 90, B 0, A 0\n'
+good kuka-angles-first kuka "pose 0 1.0000000000 2.0000000000 3.0000000000 $s 0.000000000000000 0.000000000000000 $c" 'A 90 B 0 C 0 X 1 Y 2 Z 3\n'
+good fanuc-colons fanuc "pose 0 1.0000000000 2.0000000000 3.0000000000 $c $s 0.000000000000000 0.000000000000000" 'R: 0, P: 0, W: 90, Z: 3, Y: 2, X: 1\n'
+good ur-prefix ur "pose 0 1.0000000000 2.0000000000 3.0000000000 1.000000000000000 0.000000000000000 0.000000000000000 0.000000000000000" 'p[1, 2, 3, 0, 0, 0]\n'
+good qxyzw-shuffled xyz-qxyzw "pose 0 1.0000000000 2.0000000000 3.0000000000 0.000000000000000 0.000000000000000 0.000000000000000 1.000000000000000" \
+  'qw 0 qz 1 qy 0 qx 0 z 3 y 2 x 1\n'
+# lines are bounded (a device named as a file does not exhaust the memory)
+{ printf '1 2 3 0 0 0 '; head -c 70000 /dev/zero | tr '\0' ' '; printf '\n'; } > "$tmp/long.txt"
+"$bin/acal-poses" --pose-format ur --units mm "$tmp/long.txt" > "$tmp/out" 2> "$tmp/err"; rc=$?
+[ "$rc" = 2 ] && grep -q "long.txt:1: line longer than 65536 bytes" "$tmp/err" \
+  && echo "PASS poses/bad-long-line" || echo "FAIL poses/bad-long-line: exit $rc: $(head -c 300 "$tmp/err")"
 mkdir -p "$tmp/icbad/poses"
 printf 'data:\n  - pose: poses/0.yaml\n    image: a.png\n  - image: b.png\n' > "$tmp/icbad/cal_data.yaml"
 printf 'x: 1\ny: 2\nz: 3\nqx: 0\nqy: 0\nqz: 0\nqw: 2\n' > "$tmp/icbad/poses/0.yaml"
 "$bin/acal-poses" --pose-format ic-yaml --units m "$tmp/icbad" > "$tmp/out" 2> "$tmp/err"; rc=$?
 if [ "$rc" = 2 ] && grep -q "0.yaml: quaternion (qx qy qz qw) has norm 2" "$tmp/err" && grep -q "cal_data.yaml:4: data entry without 'pose:'" "$tmp/err"
 then echo "PASS poses/bad-ic-yaml"; else echo "FAIL poses/bad-ic-yaml: exit $rc: $(head -c 400 "$tmp/err")"; fi
+icbad() { # name expected-message cal_data.yaml-content [pose-file-content]
+  printf "$3" > "$tmp/icbad/cal_data.yaml"
+  [ -z "${4:-}" ] || printf "$4" > "$tmp/icbad/poses/0.yaml"
+  "$bin/acal-poses" --pose-format ic-yaml --units m "$tmp/icbad" > "$tmp/out" 2> "$tmp/err"; rc=$?
+  if [ "$rc" = 2 ] && grep -q -- "$2" "$tmp/err"; then echo "PASS poses/bad-ic-yaml-$1"
+  else echo "FAIL poses/bad-ic-yaml-$1: exit $rc, want 2 and '$2': $(head -c 400 "$tmp/err")"; fi
+}
+icbad dev-zero "/dev/zero:1: line longer than 65536 bytes" 'data:\n  - pose: /dev/zero\n'
+grep -q "cal_data.yaml:2: bad pose file '/dev/zero'" "$tmp/err" && echo "PASS poses/bad-ic-yaml-dev-zero-entry" || echo "FAIL poses/bad-ic-yaml-dev-zero-entry: $(head -c 400 "$tmp/err")"
+icbad unknown-key "0.yaml:4: unknown key 'rx'" 'data:\n  - pose: poses/0.yaml\n' 'x: 1\ny: 2\nz: 3\nrx: 0\nqx: 0\nqy: 0\nqz: 0\nqw: 1\n'
+icbad overflow "0.yaml: x 1e+306 (1000 mm a unit) is not a finite length in mm" 'data:\n  - pose: poses/0.yaml\n' 'x: 1e306\ny: 2\nz: 3\nqx: 0\nqy: 0\nqz: 0\nqw: 1\n'
+{ printf 'data:\n  - pose: '; head -c 70000 /dev/zero | tr '\0' 'a'; printf '\n'; } > "$tmp/long.yaml"
+"$bin/acal-poses" --pose-format ic-yaml --units m "$tmp/long.yaml" > "$tmp/out" 2> "$tmp/err"; rc=$?
+[ "$rc" = 2 ] && grep -q "long.yaml:2: line longer than 65536 bytes" "$tmp/err" \
+  && echo "PASS poses/bad-ic-yaml-long-line" || echo "FAIL poses/bad-ic-yaml-long-line: exit $rc: $(head -c 300 "$tmp/err")"
 # --units has no default; the units warning
 "$bin/acal-poses" --pose-format ur "$tmp/ur.txt" > /dev/null 2> "$tmp/err"; rc=$?
 [ "$rc" = 2 ] && grep -q "units m or --units mm is required" "$tmp/err" && echo "PASS poses/units-required" || echo "FAIL poses/units-required: exit $rc"

@@ -171,9 +171,12 @@ int main(int argc, char **argv) {
     acal_can_rx_init(&rx[0], &ids, ACAL_CAN_MOTION);
     acal_can_rx_init(&rx[1], &ids, ACAL_CAN_POSE);
     acal_can_rx_init(&rx[2], &ids, ACAL_CAN_RESULT);
-    char line[512];
+    const char *name = k < argc ? argv[k] : "stdin";
+    char *line = NULL;
+    size_t cap = 0;
     int lineno = 0, bad = 0;
-    while (fgets(line, sizeof line, in)) {
+    long n;
+    while ((n = tool_read_line(in, &line, &cap, name, lineno + 1)) >= 0) {
       lineno++;
       if (line[0] == '#' || line[0] == '\n') continue;
       acal_can_frame fr;
@@ -217,6 +220,8 @@ int main(int argc, char **argv) {
       }
       if (st) { fprintf(stderr, "%s: line %d: %s\n", prog, lineno, acal_strerror(st)); bad = 1; }
     }
+    free(line);
+    if (n == -2) bad = 1;
     if (in != stdin) fclose(in);
     return bad;
   }

@@ -8,6 +8,23 @@
 #include <stdlib.h>
 #include <string.h>
 
+long tool_read_line(FILE *f, char **line, size_t *cap, const char *path, long ln) {
+  if (*cap < TOOL_LINE_MAX + 2) { /* the longest line, its '\n' and the NUL */
+    char *b = realloc(*line, TOOL_LINE_MAX + 2);
+    if (!b) { fprintf(stderr, "%s:%ld: out of memory\n", path, ln); return -2; }
+    *line = b; *cap = TOOL_LINE_MAX + 2;
+  }
+  long n = 0;
+  int c;
+  while ((c = getc(f)) != EOF) {
+    if (n == TOOL_LINE_MAX && c != '\n') { fprintf(stderr, "%s:%ld: line longer than %d bytes\n", path, ln, TOOL_LINE_MAX); return -2; }
+    (*line)[n++] = (char)c;
+    if (c == '\n') break;
+  }
+  (*line)[n] = 0;
+  return n ? n : -1;
+}
+
 int tool_load_session(const char *path, acal_problem *p) {
   FILE *f = fopen(path, "r");
   if (!f) { fprintf(stderr, "%s: %s\n", path, strerror(errno)); return -1; }
@@ -15,8 +32,8 @@ int tool_load_session(const char *path, acal_problem *p) {
   if (st) { fprintf(stderr, "%s: %s\n", path, acal_strerror(st)); fclose(f); return -1; }
   char *line = NULL;
   size_t cap = 0;
-  ssize_t n;
-  while ((n = getline(&line, &cap, f)) >= 0) {
+  long n;
+  while ((n = tool_read_line(f, &line, &cap, path, (long)p->line_no + 1)) >= 0) {
     st = acal_session_line(p, line, (size_t)n);
     if (st) {
       fprintf(stderr, "%s:%d: %s\n", path, (int)p->line_no, acal_strerror(st));
@@ -27,6 +44,7 @@ int tool_load_session(const char *path, acal_problem *p) {
   free(line);
   int rd_err = ferror(f);
   fclose(f);
+  if (n == -2) return -1;
   if (rd_err) { fprintf(stderr, "%s: read error\n", path); return -1; }
   if (!p->header_seen) { fprintf(stderr, "%s:1: %s\n", path, acal_strerror(ACAL_ERR_HEADER)); return -1; }
   st = acal_problem_finish(p);

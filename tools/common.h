@@ -6,6 +6,15 @@
 #include "acal/acal.h"
 #include "sim.h"
 
+/* The longest line the tools read from a text file (session, plan, pose
+ * file): the tools write lines of at most a few hundred bytes. */
+#define TOOL_LINE_MAX 65536
+/* One line of f (path for the message; its number ln) into *line (malloc'ed
+ * once, *cap its size; free it after), NUL-terminated with its '\n': its
+ * length; -1 at the end of the file (or a read error: ferror); -2 after
+ * printing "path:ln: line longer than TOOL_LINE_MAX bytes" to stderr. */
+long tool_read_line(FILE *f, char **line, size_t *cap, const char *path, long ln);
+
 /* Read a session file into p (finished).  On failure prints
  * "path:line: reason" to stderr and returns -1. */
 int tool_load_session(const char *path, acal_problem *p);

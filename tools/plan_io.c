@@ -1,5 +1,6 @@
 /* SPDX-License-Identifier: Apache-2.0 */
 #include "plan_io.h"
+#include "common.h"
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
@@ -10,12 +11,13 @@ int tool_load_plan(const char *path, acal_plan *plan) {
   acal_plan_init(plan);
   char *line = NULL;
   size_t cap = 0;
-  ssize_t n;
+  long n;
   int rc = 0;
-  while ((n = getline(&line, &cap, f)) >= 0) {
+  while ((n = tool_read_line(f, &line, &cap, path, (long)plan->line_no + 1)) >= 0) {
     acal_status st = acal_plan_line(plan, line, (size_t)n);
     if (st) { fprintf(stderr, "%s:%d: %s\n", path, (int)plan->line_no, acal_strerror(st)); rc = -1; break; }
   }
+  if (n == -2) rc = -1;
   free(line);
   fclose(f);
   if (!rc && (!plan->header_seen || plan->num_stations == 0)) {

@@ -29,6 +29,8 @@ int pose_units_parse(const char *name, double *mm_per_unit);
  * Returns the number of poses (*out malloc'ed, free with pose_free), or -1
  * after printing "path:line: reason" for every rejected line to stderr. */
 int pose_read(const char *path, pose_format f, double mm_per_unit, tool_pose **out);
+/* The same from an open file named path (not ic-yaml, whose poses are files). */
+int pose_read_stream(FILE *f, const char *path, pose_format fmt, double mm_per_unit, tool_pose **out);
 void pose_free(tool_pose *p, int n);
 
 /* The units check: if the flange moves less than 5 mm (or more than 50 m)
