@@ -181,10 +181,11 @@ test: deps
 FUZZ_LIMITS := -DACAL_MAX_POINTS=16 -DACAL_MAX_STATIONS=64
 FUZZ_SECONDS ?= 300
 fuzz-build: $(FUZZ_TARGETS:%=$(B)/fuzz/fuzz_%)
-$(B)/fuzz/fuzz_%: tests/fuzz/fuzz_%.c $(LIB_SRC) $(HDR) tools/sim.c tools/sim.h
+# every target links the tool helpers (libacaltools.a's sources), which need POSIX
+$(B)/fuzz/fuzz_%: tests/fuzz/fuzz_%.c $(wildcard tests/fuzz/*.h) $(LIB_SRC) $(HDR) $(TOOL_COMMON) $(TOOL_HDR)
 	@mkdir -p $(dir $@)
-	$(CLANG) -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -std=c11 $(WARN) \
-	  -Iinclude -Itools $(REALDEF) $(FUZZ_LIMITS) $< $(LIB_SRC) tools/sim.c -lm -o $@
+	$(CLANG) -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -std=c11 $(WARN) -D_POSIX_C_SOURCE=200809L \
+	  -Iinclude -Itools $(REALDEF) $(FUZZ_LIMITS) $< $(LIB_SRC) $(TOOL_COMMON) -lm -o $@
 # make fuzz [FUZZ_SECONDS=N]: each target, both precisions, N seconds each
 fuzz: deps
 	$(MAKE) REAL=double fuzz-build

@@ -16,4 +16,4 @@ TOOL_HELPERS = common sim plan_io tsai render poses
 # Unit test programs tests/NAME.c (sanitized); one with a tests/NAME.sh runs through it.
 UNIT_TESTS = test_model test_session test_mount test_solver test_start test_reliability test_identify test_plan test_active test_blob test_can
 # libFuzzer targets tests/fuzz/fuzz_NAME.c.
-FUZZ_TARGETS = session solver plan blob can
+FUZZ_TARGETS = session solver plan blob can poses icyaml
