@@ -44,6 +44,10 @@ int sim_parse_motions(const char *w, sim_motions *out) {
   return 0;
 }
 
+const char *sim_motions_name(sim_motions m) {
+  return m == SIM_MINIMAL ? "minimal" : m == SIM_INITIAL ? "initial" : m == SIM_ROTATED ? "rotated" : "large";
+}
+
 int sim_parse_lens(const char *w, acal_model *out) {
   if (!strcmp(w, "M0") || !strcmp(w, "none")) *out = ACAL_MODEL_NONE;
   else if (!strcmp(w, "M1") || !strcmp(w, "radial")) *out = ACAL_MODEL_RADIAL;

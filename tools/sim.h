@@ -67,6 +67,8 @@ int sim_generate(const sim_config *c, acal_problem *p, acal_result *truth, char 
 /* Option words: "minimal" | "initial" | "large" | "rotated"; "M0"|"none", "M1"|"radial",
  * "M2"|"full".  0, or -1 for another word. */
 int sim_parse_motions(const char *word, sim_motions *out);
+/* The option word of a motion set ("minimal" ...). */
+const char *sim_motions_name(sim_motions m);
 int sim_parse_lens(const char *word, acal_model *out);
 /* The station-0 flange pose of the simulated cell. */
 void sim_base_pose(acal_real R[9], acal_real t[3]);
