@@ -27,6 +27,9 @@ t canmsg-bad-model 2 "$bin/acal-canmsg" start --model fancy
 t canmsg-bad-mount 2 "$bin/acal-canmsg" start --mount ceiling
 t canmsg-bad-lens 2 "$bin/acal-canmsg" start --lens fisheye
 t canmsg-plan-k3-needs-opencv 2 "$bin/acal-canmsg" start --plan-k3
+t canmsg-sample-extra-argument 2 "$bin/acal-canmsg" sample extra
+t canmsg-decode-extra-argument 2 "$bin/acal-canmsg" decode /dev/null extra
+t canmsg-sample-no-fields 2 "$bin/acal-canmsg" sample --model full
 printf '401#01\n' | "$bin/acal-canmsg" decode >/dev/null 2>"${TMPDIR:-/tmp}/acal-err.$$"
 if [ $? = 1 ] && grep -q 'wrong length' "${TMPDIR:-/tmp}/acal-err.$$"; then echo "PASS can-cli/decode-short-frame-rejected"; else echo "FAIL can-cli/decode-short-frame-rejected"; fi
 [ "$("$bin/acal-canmsg" start)" = "401#0101000000000000" ] && echo "PASS can-cli/start-frame" || echo "FAIL can-cli/start-frame: $("$bin/acal-canmsg" start)"
@@ -34,6 +37,8 @@ if [ $? = 1 ] && grep -q 'wrong length' "${TMPDIR:-/tmp}/acal-err.$$"; then echo
   echo "FAIL can-cli/start-frame-eye-to-hand: $("$bin/acal-canmsg" start --mount eye-to-hand)"
 [ "$("$bin/acal-canmsg" start --lens opencv)" = "401#0111000000000000" ] && echo "PASS can-cli/start-frame-opencv-lens: byte 1 bit 4" ||
   echo "FAIL can-cli/start-frame-opencv-lens: $("$bin/acal-canmsg" start --lens opencv)"
+[ "$("$bin/acal-canmsg" status --node 2)" = "402#0301000000000000" ] && echo "PASS can-cli/node-after-command" ||
+  echo "FAIL can-cli/node-after-command: $("$bin/acal-canmsg" status --node 2 2>&1)"
 [ "$("$bin/acal-canmsg" start --lens opencv --plan-k3)" = "401#0131000000000000" ] && echo "PASS can-cli/start-frame-plan-k3: byte 1 bit 5" ||
   echo "FAIL can-cli/start-frame-plan-k3: $("$bin/acal-canmsg" start --lens opencv --plan-k3)"
 rm -f "${TMPDIR:-/tmp}/acal-err.$$"

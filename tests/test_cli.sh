@@ -124,6 +124,7 @@ t rotated-few-points-forced 1 "$bin/acal-calibrate" "$tmp/rot6.acal" --rotated-s
 has rotated-few-points-add "$tmp/err" "add stations that see 8 or more"
 if [ -x "$bin/acal-mc" ]; then
   t mc-help 0 "$bin/acal-mc" --help
+  has mc-help-mount-own-line "$tmp/out" "^  --mount M "
   t mc-runs 0 "$bin/acal-mc" --runs 3 --motions large
   has mc-reports-sigmas "$tmp/out" "GM/MC"
   t mc-bad-arg 2 "$bin/acal-mc" --runs 0

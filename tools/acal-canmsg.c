@@ -5,16 +5,12 @@
 #include <string.h>
 #include "common.h"
 
-static const char *usage =
+static const char synopsis[] =
   "usage: acal-canmsg [--base ID] [--node N] COMMAND ...\n"
   "Encode and decode activecal CAN messages (docs/can-protocol.md).\n"
   "\n"
   "  start [--model auto|none|radial|full] [--no-plan] [--mount eye-in-hand|eye-to-hand]\n"
-  "        [--lens paper|opencv] [--plan-k3]               a start command; with\n"
-  "                       --lens opencv, radial is opencv-k1k2 and full opencv\n"
-  "                       (k1 k2 p1 p2 k3), auto identifies among OpenCV's models;\n"
-  "                       --plan-k3 (with --lens opencv, auto) plans to tell\n"
-  "                       whether the lens needs k3 (256 stations, docs/results.md)\n"
+  "        [--lens paper|opencv] [--plan-k3]               a start command\n"
   "  abort | status                                       abort, status request\n"
   "      each prints the frame as cansend takes it: ID#HEXDATA\n"
   "  decode [FILE]        read frames (cansend 'ID#HEX', candump '-L' or default\n"
@@ -23,9 +19,26 @@ static const char *usage =
   "                       rejected frames are reported with the reason\n"
   "  sample               frames of every message with fixed example values, and\n"
   "                       the values as JSON on lines starting with '#'\n"
-  "  --base ID            identifier base (default 0x400); --node N (default 1)\n"
-  "  -h, --help           this text\n"
-  "Exit status: 0 done, 1 a frame was rejected (decode), 2 bad arguments.\n";
+  ;
+enum { OPT_BASE = 1, OPT_NODE, OPT_MODEL, OPT_NO_PLAN, OPT_MOUNT, OPT_LENS, OPT_PLAN_K3 };
+static const tool_opt options[] = {
+  {"base", "ID", OPT_BASE, "identifier base (default 0x400)"},
+  {"node", "N", OPT_NODE, "(default 1)"},
+  TOOL_OPT_END};
+/* The command's fields: start's (abort and status take them too). */
+static const tool_opt command_options[] = {
+  {"model", "M", OPT_MODEL,
+   "start: auto (default) | none | radial | full; with\n--lens opencv, radial is opencv-k1k2 and full opencv\n"
+   "(k1 k2 p1 p2 k3), auto identifies among OpenCV's models"},
+  {"no-plan", NULL, OPT_NO_PLAN, "start: the initial motions only, no planned sequence"},
+  {"mount", "M", OPT_MOUNT, "start: eye-in-hand (default) | eye-to-hand"},
+  {"lens", "L", OPT_LENS, "start: paper (default) | opencv"},
+  {"plan-k3", NULL, OPT_PLAN_K3,
+   "start (with --lens opencv, auto): plans to tell whether\nthe lens needs k3 (256 stations, docs/results.md)"},
+  TOOL_OPT_END};
+static const char epilog[] =
+  "Exit status: 0 done, 1 a frame was rejected (decode), 2 bad arguments.\n"
+  ;
 
 static void print_frames(const acal_can_frame *f, int n) {
   for (int k = 0; k < n; k++) {
@@ -77,37 +90,54 @@ int main(int argc, char **argv) {
   const char *prog = "acal-canmsg";
   acal_can_ids ids;
   acal_can_ids_default(&ids);
-  int k = 1;
-  for (; k < argc; k++) {
-    if (!strcmp(argv[k], "-h") || !strcmp(argv[k], "--help")) { fputs(usage, stdout); return 0; }
-    if (!strcmp(argv[k], "--base") && k + 1 < argc) ids.base = (uint16_t)tool_arg_long(prog, "--base", argv[++k], 0, 0x7a0);
-    else if (!strcmp(argv[k], "--node") && k + 1 < argc) ids.node = (uint8_t)tool_arg_long(prog, "--node", argv[++k], 0, 15);
-    else break;
-  }
-  if (k >= argc) { fprintf(stderr, "%s: no command (see --help)\n", prog); return 2; }
-  const char *cmd = argv[k++];
-  acal_can_frame f[ACAL_CAN_MAX_FRAMES];
-  if (!strcmp(cmd, "start") || !strcmp(cmd, "abort") || !strcmp(cmd, "status")) {
-    acal_can_command c = {!strcmp(cmd, "start") ? ACAL_CAN_CMD_START : !strcmp(cmd, "abort") ? ACAL_CAN_CMD_ABORT : ACAL_CAN_CMD_STATUS, 0, 1, 0, 0, 0};
-    for (; k < argc; k++) {
-      if (!strcmp(argv[k], "--no-plan")) c.plan = 0;
-      else if (!strcmp(argv[k], "--model") && k + 1 < argc) {
-        const char *m = argv[++k];
-        c.model = !strcmp(m, "auto") ? 0 : !strcmp(m, "none") ? 1 : !strcmp(m, "radial") ? 2 : !strcmp(m, "full") ? 3 : 9;
-        if (c.model == 9) { fprintf(stderr, "%s: --model expects auto, none, radial or full\n", prog); return 2; }
-      } else if (!strcmp(argv[k], "--mount") && k + 1 < argc) {
-        const char *m = argv[++k];
-        if (!strcmp(m, "eye-in-hand")) c.mount = ACAL_MOUNT_EYE_IN_HAND;
-        else if (!strcmp(m, "eye-to-hand")) c.mount = ACAL_MOUNT_EYE_TO_HAND;
-        else { fprintf(stderr, "%s: --mount expects eye-in-hand or eye-to-hand\n", prog); return 2; }
-      } else if (!strcmp(argv[k], "--lens") && k + 1 < argc) {
-        const char *m = argv[++k];
-        if (!strcmp(m, "paper")) c.lens = ACAL_LENS_PAPER;
-        else if (!strcmp(m, "opencv")) c.lens = ACAL_LENS_OPENCV;
-        else { fprintf(stderr, "%s: --lens expects paper or opencv\n", prog); return 2; }
-      } else if (!strcmp(argv[k], "--plan-k3")) c.plan_k3 = 1;
-      else { fprintf(stderr, "%s: unknown argument '%s'\n", prog, argv[k]); return 2; }
+  acal_can_command c = {0, 0, 1, 0, 0, 0}; /* start's, abort's, status's fields */
+  const char *cmd = NULL, *file = NULL, *field_given = NULL; /* a field's option, refused by decode and sample */
+  tool_args args = {prog, synopsis, {options, command_options}, epilog, argc, argv, 1, NULL, NULL, 0};
+  for (int id; (id = tool_next_arg(&args)) != TOOL_ARGS_END;) {
+    const char *a = args.given, *v = args.value;
+    if (id >= OPT_MODEL) field_given = a; /* the fields' ids follow the others */
+    switch (id) {
+    case TOOL_ARGS_HELP: return 0;
+    case TOOL_ARGS_ERROR: return 2;
+    case TOOL_ARGS_POSITIONAL:
+      if (!cmd) {
+        cmd = v;
+        static const char *const commands[] = {"start", "abort", "status", "decode", "sample"};
+        int known = 0;
+        for (int q = 0; q < 5; q++) known |= !strcmp(cmd, commands[q]);
+        if (!known) { fprintf(stderr, "%s: unknown command '%s' (see --help)\n", prog, cmd); return 2; }
+      } else if (!strcmp(cmd, "decode") && !file) file = v;
+      else { fprintf(stderr, "%s: unexpected argument '%s' (see --help)\n", prog, v); return 2; }
+      break;
+    case OPT_BASE: ids.base = (uint16_t)tool_arg_long(prog, a, v, 0, 0x7a0); break;
+    case OPT_NODE: ids.node = (uint8_t)tool_arg_long(prog, a, v, 0, 15); break;
+    case OPT_NO_PLAN: c.plan = 0; break;
+    case OPT_MODEL:
+      c.model = !strcmp(v, "auto") ? 0 : !strcmp(v, "none") ? 1 : !strcmp(v, "radial") ? 2 : !strcmp(v, "full") ? 3 : 9;
+      if (c.model == 9) { fprintf(stderr, "%s: --model expects auto, none, radial or full\n", prog); return 2; }
+      break;
+    case OPT_MOUNT:
+      if (!strcmp(v, "eye-in-hand")) c.mount = ACAL_MOUNT_EYE_IN_HAND;
+      else if (!strcmp(v, "eye-to-hand")) c.mount = ACAL_MOUNT_EYE_TO_HAND;
+      else { fprintf(stderr, "%s: --mount expects eye-in-hand or eye-to-hand\n", prog); return 2; }
+      break;
+    case OPT_LENS:
+      if (!strcmp(v, "paper")) c.lens = ACAL_LENS_PAPER;
+      else if (!strcmp(v, "opencv")) c.lens = ACAL_LENS_OPENCV;
+      else { fprintf(stderr, "%s: --lens expects paper or opencv\n", prog); return 2; }
+      break;
+    case OPT_PLAN_K3: c.plan_k3 = 1; break;
     }
+  }
+  if (!cmd) { fprintf(stderr, "%s: no command (see --help)\n", prog); return 2; }
+  acal_can_frame f[ACAL_CAN_MAX_FRAMES];
+  const int command = !strcmp(cmd, "start") ? ACAL_CAN_CMD_START : !strcmp(cmd, "abort") ? ACAL_CAN_CMD_ABORT
+                    : !strcmp(cmd, "status") ? ACAL_CAN_CMD_STATUS : 0;
+  if (!command && field_given) {
+    fprintf(stderr, "%s: %s is for start, abort and status, not %s (see --help)\n", prog, field_given, cmd); return 2;
+  }
+  if (command) {
+    c.command = (uint8_t)command;
     acal_can_encode_command(&ids, &c, f);
     acal_can_command check; /* the decoder's rules: the only one the options can break is the k3 plan's */
     if (acal_can_decode_command(&ids, f, &check)) {
@@ -117,7 +147,7 @@ int main(int argc, char **argv) {
     return 0;
   }
   if (!strcmp(cmd, "sample")) {
-    acal_can_command c = {ACAL_CAN_CMD_START, 2, 1, ACAL_MOUNT_EYE_TO_HAND, 0, 0};
+    c = (acal_can_command){ACAL_CAN_CMD_START, 2, 1, ACAL_MOUNT_EYE_TO_HAND, 0, 0};
     acal_can_encode_command(&ids, &c, f);
     printf("# {\"message\": \"ACAL_COMMAND\", \"Command\": 1, \"Plan\": 1, \"Model\": 2, \"Mount\": 1, \"Lens\": 0, \"PlanK3\": 0}\n");
     print_frames(f, 1);
@@ -164,62 +194,59 @@ int main(int argc, char **argv) {
     print_frames(f, acal_can_result_frames(r.model));
     return 0;
   }
-  if (!strcmp(cmd, "decode")) {
-    FILE *in = k < argc ? fopen(argv[k], "r") : stdin;
-    if (!in) { perror(argv[k]); return 2; }
-    acal_can_rx rx[3];
-    acal_can_rx_init(&rx[0], &ids, ACAL_CAN_MOTION);
-    acal_can_rx_init(&rx[1], &ids, ACAL_CAN_POSE);
-    acal_can_rx_init(&rx[2], &ids, ACAL_CAN_RESULT);
-    char line[512];
-    int lineno = 0, bad = 0;
-    while (fgets(line, sizeof line, in)) {
-      lineno++;
-      if (line[0] == '#' || line[0] == '\n') continue;
-      acal_can_frame fr;
-      acal_can_msg m;
-      if (parse_line(line, &fr)) { fprintf(stderr, "%s: line %d: not a CAN frame\n", prog, lineno); bad = 1; continue; }
-      if (acal_can_classify(&ids, fr.id, &m)) continue; /* another node's traffic */
-      acal_status st = ACAL_OK;
-      if (m == ACAL_CAN_COMMAND) {
-        acal_can_command c;
-        if (!(st = acal_can_decode_command(&ids, &fr, &c)))
-          printf("command %s model %d plan %d mount %s lens %s%s\n", c.command == 1 ? "start" : c.command == 2 ? "abort" : "status", c.model, c.plan,
-                 c.mount ? "eye-to-hand" : "eye-in-hand", c.lens ? "opencv" : "paper", c.plan_k3 ? " plan-k3" : "");
-      } else if (m == ACAL_CAN_STATUS) {
-        acal_can_status s;
-        if (!(st = acal_can_decode_status(&ids, &fr, &s)))
-          printf("status state %d phase %d station %d/%d progress %d%% error %d (%s) rejected %d\n", s.state, s.phase, s.station, s.stations,
-                 s.progress, s.error, acal_strerror((acal_status)s.error), s.rejected);
-      } else if (m == ACAL_CAN_HEARTBEAT) {
-        acal_can_heartbeat h;
-        if (!(st = acal_can_decode_heartbeat(&ids, &fr, &h))) printf("heartbeat state %d counter %d uptime %u ms\n", h.state, h.counter, (unsigned)h.uptime_ms);
-      } else {
-        acal_can_rx *r = &rx[m == ACAL_CAN_MOTION ? 0 : m == ACAL_CAN_POSE ? 1 : 2];
-        int done = 0;
-        st = acal_can_rx_feed(r, &fr, &done);
-        if (done && m != ACAL_CAN_RESULT) {
-          acal_can_pose p;
-          if (!(st = acal_can_rx_pose(r, &p)))
-            printf("%s station %d t %.4f %.4f %.4f q %.7f %.7f %.7f %.7f\n", m == ACAL_CAN_MOTION ? "motion" : "pose", p.station, (double)p.t[0],
-                   (double)p.t[1], (double)p.t[2], (double)p.q[0], (double)p.q[1], (double)p.q[2], (double)p.q[3]);
-        } else if (done) {
-          acal_can_result res;
-          if (!(st = acal_can_rx_result(r, &res))) {
-            printf("result valid %d model %d iterations %d stations %d mount %s rms %.4f sigma0 %.4f", res.valid, res.model, res.iterations,
-                   res.stations, res.mount ? "eye-to-hand" : "eye-in-hand", (double)res.rms_px, (double)res.sigma0_px);
-            if (res.mount) printf(" (camera -> base)");
-            int slots = acal_can_result_frames(res.model) == ACAL_CAN_RESULT_FRAMES_OPENCV ? ACAL_CAN_RESULT_SLOTS : ACAL_CAN_RESULT_VALUES;
-            for (int i = 0; i < slots; i++) printf(" %s %.7g+-%.3g", slot_name(i), (double)res.value[i], (double)res.sigma[i]);
-            printf("\n");
-          }
+  /* decode */
+  FILE *in = file ? fopen(file, "r") : stdin;
+  if (!in) { perror(file); return 2; }
+  acal_can_rx rx[3];
+  acal_can_rx_init(&rx[0], &ids, ACAL_CAN_MOTION);
+  acal_can_rx_init(&rx[1], &ids, ACAL_CAN_POSE);
+  acal_can_rx_init(&rx[2], &ids, ACAL_CAN_RESULT);
+  char line[512];
+  int lineno = 0, bad = 0;
+  while (fgets(line, sizeof line, in)) {
+    lineno++;
+    if (line[0] == '#' || line[0] == '\n') continue;
+    acal_can_frame fr;
+    acal_can_msg m;
+    if (parse_line(line, &fr)) { fprintf(stderr, "%s: line %d: not a CAN frame\n", prog, lineno); bad = 1; continue; }
+    if (acal_can_classify(&ids, fr.id, &m)) continue; /* another node's traffic */
+    acal_status st = ACAL_OK;
+    if (m == ACAL_CAN_COMMAND) {
+      acal_can_command c;
+      if (!(st = acal_can_decode_command(&ids, &fr, &c)))
+        printf("command %s model %d plan %d mount %s lens %s%s\n", c.command == 1 ? "start" : c.command == 2 ? "abort" : "status", c.model, c.plan,
+               c.mount ? "eye-to-hand" : "eye-in-hand", c.lens ? "opencv" : "paper", c.plan_k3 ? " plan-k3" : "");
+    } else if (m == ACAL_CAN_STATUS) {
+      acal_can_status s;
+      if (!(st = acal_can_decode_status(&ids, &fr, &s)))
+        printf("status state %d phase %d station %d/%d progress %d%% error %d (%s) rejected %d\n", s.state, s.phase, s.station, s.stations,
+               s.progress, s.error, acal_strerror((acal_status)s.error), s.rejected);
+    } else if (m == ACAL_CAN_HEARTBEAT) {
+      acal_can_heartbeat h;
+      if (!(st = acal_can_decode_heartbeat(&ids, &fr, &h))) printf("heartbeat state %d counter %d uptime %u ms\n", h.state, h.counter, (unsigned)h.uptime_ms);
+    } else {
+      acal_can_rx *r = &rx[m == ACAL_CAN_MOTION ? 0 : m == ACAL_CAN_POSE ? 1 : 2];
+      int done = 0;
+      st = acal_can_rx_feed(r, &fr, &done);
+      if (done && m != ACAL_CAN_RESULT) {
+        acal_can_pose p;
+        if (!(st = acal_can_rx_pose(r, &p)))
+          printf("%s station %d t %.4f %.4f %.4f q %.7f %.7f %.7f %.7f\n", m == ACAL_CAN_MOTION ? "motion" : "pose", p.station, (double)p.t[0],
+                 (double)p.t[1], (double)p.t[2], (double)p.q[0], (double)p.q[1], (double)p.q[2], (double)p.q[3]);
+      } else if (done) {
+        acal_can_result res;
+        if (!(st = acal_can_rx_result(r, &res))) {
+          printf("result valid %d model %d iterations %d stations %d mount %s rms %.4f sigma0 %.4f", res.valid, res.model, res.iterations,
+                 res.stations, res.mount ? "eye-to-hand" : "eye-in-hand", (double)res.rms_px, (double)res.sigma0_px);
+          if (res.mount) printf(" (camera -> base)");
+          int slots = acal_can_result_frames(res.model) == ACAL_CAN_RESULT_FRAMES_OPENCV ? ACAL_CAN_RESULT_SLOTS : ACAL_CAN_RESULT_VALUES;
+          for (int i = 0; i < slots; i++) printf(" %s %.7g+-%.3g", slot_name(i), (double)res.value[i], (double)res.sigma[i]);
+          printf("\n");
         }
       }
-      if (st) { fprintf(stderr, "%s: line %d: %s\n", prog, lineno, acal_strerror(st)); bad = 1; }
     }
-    if (in != stdin) fclose(in);
-    return bad;
+    if (st) { fprintf(stderr, "%s: line %d: %s\n", prog, lineno, acal_strerror(st)); bad = 1; }
   }
-  fprintf(stderr, "%s: unknown command '%s' (see --help)\n", prog, cmd);
-  return 2;
+  if (in != stdin) fclose(in);
+  return bad;
 }
