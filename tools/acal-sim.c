@@ -8,49 +8,26 @@
 #include "plan_io.h"
 #include "render.h"
 
-static const char *usage =
+static const char synopsis[] =
   "usage: acal-sim [options]\n"
   "Simulate a camera on a robot gripper tracking points of unknown position\n"
   "(Wei, Arbter, Hirzinger 1998, Sec. IV-A) and write an acal-session file.\n"
-  "\n"
-  "  -o, --out FILE        session file (default: standard output)\n"
-  "  --truth FILE          write the true parameters as result JSON\n"
-  "  --points N            tracked points (default 2: 16 mm apart, 180 mm away)\n"
-  "  --motions SET         minimal (Lemma 1: 5 translations + 2 compound),\n"
-  "                        initial (along/about the gripper axes, default),\n"
-  "                        large (about 143 stations), rotated (25 stations on\n"
-  "                        a sphere cap around the points, every one rotated)\n"
-  "  --cap-deg DEG         rotated: the cap's half-angle (default 15)\n"
-  "  --distortion M        M0|none (default), M1|radial, M2|full\n"
-  "  --mount M             eye-in-hand (default) | eye-to-hand: the static-camera\n"
-  "                        cell (f 1200 px, 700 mm from the points on the flange);\n"
-  "                        --motions initial|rotated are then that cell's\n"
-  "  --lens L              paper (default: --distortion's lens) or opencv:\n"
-  "                        OpenCV's lens, k1 k2 p1 p2 k3 of --opencv-coeffs\n"
-  "  --opencv-coeffs K1,K2,P1,P2,K3  OpenCV's coefficients (implies --lens\n"
-  "                        opencv; default -0.11505,0.163432,0.000311,0.000261,\n"
-  "                        -0.05768, calibrateCamera on the KUKA camera)\n"
-  "  --noise PX            image noise sigma per coordinate (default 0.5)\n"
-  "  --robot-noise-t MM    robot translation noise along Y_g (default 0.05)\n"
-  "  --robot-noise-r DEG   robot rotation noise about Y_g (default 0.03)\n"
-  "  --robot-noise-axes A  y (default): the robot noise along / about Y_g only;\n"
-  "                        all: on every axis of the flange frame, each with\n"
-  "                        the sigmas above\n"
-  "  --image WxH           image size (default 640x480)\n"
-  "  --seed N              random seed (default 1)\n"
-  "  --plan FILE           execute a plan (acal-plan) instead of a motion set\n"
-  "  --outliers F          replace a fraction F of the observations by gross\n"
-  "                        errors of 10..50 px (wrong correspondences)\n"
-  "  --images DIR          observe through camera frames: render each station\n"
-  "                        (and frames along the motion between stations) with\n"
-  "                        acal-render's renderer, track the discs, and record\n"
-  "                        the tracked centres instead of noisy projections;\n"
-  "                        the station frames go to DIR/station_NNN.pgm\n"
-  "  --perspective-correction  with --images: correct each centre by the\n"
-  "                        perspective offset of its disc (true normals)\n"
-  RENDER_OPTIONS_HELP
-  "  -h, --help            this text\n"
-  "Exit status: 0 written, 2 bad arguments or output error.\n";
+  ;
+enum { OPT_OUT = 1, OPT_TRUTH, OPT_IMAGE, OPT_PLAN, OPT_OUTLIERS, OPT_IMAGES, OPT_PERSPECTIVE_CORRECTION };
+static const tool_opt options[] = {
+  {"o|out", "FILE", OPT_OUT, "session file (default: standard output)"},
+  {"truth", "FILE", OPT_TRUTH, "write the true parameters as result JSON"},
+  {"image", "WxH", OPT_IMAGE, "image size (default 640x480)"},
+  {"plan", "FILE", OPT_PLAN, "execute a plan (acal-plan) instead of a motion set"},
+  {"outliers", "F", OPT_OUTLIERS, "replace a fraction F of the observations by gross\nerrors of 10..50 px (wrong correspondences)"},
+  {"images", "DIR", OPT_IMAGES,
+   "observe through camera frames: render each station\n(and frames along the motion between stations) with\n"
+   "acal-render's renderer, track the discs, and record\nthe tracked centres instead of noisy projections;\n"
+   "the station frames go to DIR/station_NNN.pgm"},
+  {"perspective-correction", NULL, OPT_PERSPECTIVE_CORRECTION,
+   "with --images: correct each centre by the\nperspective offset of its disc (true normals)"},
+  TOOL_OPT_END};
+static const char epilog[] = "Exit status: 0 written, 2 bad arguments or output error.\n";
 
 static acal_problem problem;
 static acal_plan plan;
@@ -65,25 +42,25 @@ int main(int argc, char **argv) {
   sim_config_default(&c);
   render_config rc;
   render_config_default(&rc);
-  for (int k = 1; k < argc; k++) {
-    const char *a = argv[k];
-    const char *v = (k + 1 < argc) ? argv[k + 1] : NULL;
-    if (!strcmp(a, "-h") || !strcmp(a, "--help")) { fputs(usage, stdout); return 0; }
-#define NEED() do { if (!v) { fprintf(stderr, "%s: %s needs a value (see --help)\n", prog, a); return 2; } k++; } while (0)
-    if (tool_sim_option(prog, argc, argv, &k, &c) || render_option(prog, argc, argv, &k, &rc)) continue;
-    if (!strcmp(a, "-o") || !strcmp(a, "--out")) { NEED(); out = v; }
-    else if (!strcmp(a, "--truth")) { NEED(); truth_path = v; }
-    else if (!strcmp(a, "--images")) { NEED(); images = v; }
-    else if (!strcmp(a, "--perspective-correction")) camera.correct_perspective = 1;
-    else if (!strcmp(a, "--plan")) {
-      NEED();
+  tool_args args = {prog, synopsis, {options, tool_sim_opts, render_opts}, epilog, argc, argv, 1, NULL, NULL, 0};
+  for (int id; (id = tool_next_arg(&args)) != TOOL_ARGS_END;) {
+    const char *a = args.given, *v = args.value;
+    switch (id) {
+    case TOOL_ARGS_HELP: return 0;
+    case TOOL_ARGS_ERROR: return 2;
+    case TOOL_ARGS_POSITIONAL: fprintf(stderr, "%s: unexpected argument '%s' (see --help)\n", prog, v); return 2;
+    case OPT_OUT: out = v; break;
+    case OPT_TRUTH: truth_path = v; break;
+    case OPT_IMAGES: images = v; break;
+    case OPT_PERSPECTIVE_CORRECTION: camera.correct_perspective = 1; break;
+    case OPT_PLAN:
       if (tool_load_plan(v, &plan)) return 2;
       c.plan = &plan;
-    } else if (!strcmp(a, "--outliers")) { NEED(); outliers = tool_arg_double(prog, a, v); }
-    else if (!strcmp(a, "--image")) {
-      NEED();
-      tool_arg_size(prog, a, v, 16, 65535, 65535, &c.width, &c.height);
-    } else { fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a); return 2; }
+      break;
+    case OPT_OUTLIERS: outliers = tool_arg_double(prog, a, v); break;
+    case OPT_IMAGE: tool_arg_size(prog, a, v, 16, 65535, 65535, &c.width, &c.height); break;
+    default: if (!tool_sim_apply(prog, id, v, &c)) render_apply(prog, id, v, &rc);
+    }
   }
   if (c.noise_px < 0 || c.robot_t_mm < 0 || c.robot_r_deg < 0 || outliers < 0 || outliers > 1) {
     fprintf(stderr, "%s: noise levels must be >= 0\n", prog); return 2;

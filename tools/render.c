@@ -416,18 +416,35 @@ int sim_camera_observe(void *ctx, const acal_result *truth, const acal_station_f
   return n;
 }
 
-int render_option(const char *prog, int argc, char **argv, int *k, render_config *rc) {
-  static const char *names[] = {"--disc-radius", "--blur", "--sensor-noise", "--vignetting"};
-  int which = -1;
-  for (int n = 0; n < 4; n++) if (!strcmp(argv[*k], names[n])) which = n;
-  if (which < 0) return 0;
-  if (*k + 1 >= argc) { fprintf(stderr, "%s: %s needs a value (see --help)\n", prog, argv[*k]); exit(2); }
-  const char *a = argv[*k];
-  double v = tool_arg_double(prog, a, argv[++*k]);
-  if (v < 0 || (which == 0 && v <= 0) || (which == 3 && v > 1)) { fprintf(stderr, "%s: %s out of range\n", prog, a); exit(2); }
-  if (which == 0) rc->radius_mm = v;
-  else if (which == 1) rc->blur_px = v;
-  else if (which == 2) rc->noise_dn = v;
-  else rc->vignetting = v;
+const tool_opt render_opts[] = {
+  {"disc-radius", "MM", RENDER_OPT_DISC_RADIUS, "disc radius (default 3: about 8 px at 180 mm)"},
+  {"blur", "PX", RENDER_OPT_BLUR, "Gaussian blur sigma (default 1)"},
+  {"sensor-noise", "DN", RENDER_OPT_SENSOR_NOISE, "grey-level noise sigma (default 2)"},
+  {"vignetting", "F", RENDER_OPT_VIGNETTING, "illumination loss at the corner, 0..1 (default 0.3)"},
+  TOOL_OPT_END};
+
+int render_apply(const char *prog, int id, const char *v, render_config *rc) {
+  const tool_opt *o = render_opts;
+  while (o->name && o->id != id) o++;
+  if (!o->name) return 0;
+  char a[40];
+  snprintf(a, sizeof a, "--%s", o->name);
+  double x = tool_arg_double(prog, a, v);
+  if (x < 0 || (id == RENDER_OPT_DISC_RADIUS && x <= 0) || (id == RENDER_OPT_VIGNETTING && x > 1)) {
+    fprintf(stderr, "%s: %s out of range\n", prog, a); exit(2);
+  }
+  if (id == RENDER_OPT_DISC_RADIUS) rc->radius_mm = x;
+  else if (id == RENDER_OPT_BLUR) rc->blur_px = x;
+  else if (id == RENDER_OPT_SENSOR_NOISE) rc->noise_dn = x;
+  else rc->vignetting = x;
   return 1;
+}
+
+int render_option(const char *prog, int argc, char **argv, int *k, render_config *rc) {
+  const char *a = argv[*k];
+  const tool_opt *o = render_opts;
+  while (o->name && (strncmp(a, "--", 2) || strcmp(a + 2, o->name))) o++;
+  if (!o->name) return 0;
+  if (*k + 1 >= argc) { fprintf(stderr, "%s: %s needs a value (see --help)\n", prog, a); exit(2); }
+  return render_apply(prog, o->id, argv[++*k], rc);
 }

@@ -8,6 +8,7 @@
 #include <stdint.h>
 #include "acal/acal.h"
 #include "sim.h"
+#include "options.h"
 
 /* A square fiducial (an AprilTag) on a plane in <c0>: cell (i, j) of the
  * width x width bitmap (row i down, column j right, 0 black) covers print
@@ -81,8 +82,14 @@ int sim_camera_observe(void *ctx, const acal_result *truth, const acal_station_f
 
 
 /* Renderer options shared by the tools: --disc-radius MM, --blur PX,
- * --sensor-noise DN, --vignetting F.  Returns 1 if argv[*k] was one (its
- * value consumed), 0 if not; exits with status 2 on a bad value. */
+ * --sensor-noise DN, --vignetting F, as an option table (options.h);
+ * render_apply() returns 1 if id was one of them (a bad value exits 2 with a
+ * message), else 0. */
+enum { RENDER_OPT_DISC_RADIUS = TOOL_OPT_GROUP_BASE + 300, RENDER_OPT_BLUR, RENDER_OPT_SENSOR_NOISE, RENDER_OPT_VIGNETTING };
+extern const tool_opt render_opts[];
+int render_apply(const char *prog, int id, const char *v, render_config *rc);
+/* The old argv-walking form: 1 if argv[*k] was one (its value consumed), 0
+ * if not; exits with status 2 on a bad value. */
 int render_option(const char *prog, int argc, char **argv, int *k, render_config *rc);
 #define RENDER_OPTIONS_HELP \
   "  --disc-radius MM      disc radius (default 3: about 8 px at 180 mm)\n" \
