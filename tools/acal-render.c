@@ -13,31 +13,44 @@
 #include <apriltag/tag16h5.h>
 #endif
 
-static const char *usage =
+static const char synopsis[] =
   "usage: acal-render --out-dir DIR [options]\n"
   "Render the simulated cell (acal-sim's scene) as the camera sees it at each\n"
   "station: dark discs on a light surface, projected with perspective and lens\n"
   "distortion (so they appear as ellipses), blurred, vignetted and noisy.\n"
   "Writes DIR/station_NNN.pgm (8-bit binary PGM) and DIR/centres.txt, the\n"
   "true image of each disc's centre: lines 'station point u v'.\n"
-  "\n"
-  "  --out-dir DIR         where the frames go (must exist)\n"
-  "  --truth FILE          write the true parameters as result JSON\n"
-  "  --points N, --motions SET, --distortion M, --seed N, --mount M,\n"
-  "  --robot-noise-t MM, --robot-noise-r DEG   the cell, as for acal-sim\n"
-  "  --image WxH           image size (default 640x480)\n"
-  "  --apriltag FAMILY     draw AprilTags (tag36h11, tag25h9, tag16h5) instead of\n"
-  "                        discs: --tags N of them (default 6) on a jittered grid,\n"
-  "                        tilted and turned at random, black square --tag-mm S\n"
-  "                        (default 14); tag t's corners (the AprilTag library's\n"
-  "                        order) and centre are points 5t+k, k = 0..4\n"
-  "  --session FILE        write the cell's session: exact projections of the\n"
-  "                        points plus --noise (default 0.1 px here)\n"
-  "  --poses FILE          write the stations' flange poses, one 'x y z qw qx qy qz'\n"
-  "                        line (mm) per frame (acal-collect --pose-format xyz-qwxyz)\n"
-  RENDER_OPTIONS_HELP
-  "  -h, --help            this text\n"
-  "Exit status: 0 written, 2 bad arguments or output error.\n";
+  ;
+enum { OPT_OUT_DIR = 1, OPT_TRUTH, OPT_IMAGE, OPT_APRILTAG, OPT_TAGS, OPT_TAG_MM, OPT_SESSION, OPT_POSES };
+#define AS_FOR_SIM "the cell, as for acal-sim"
+static const tool_opt options[] = {
+  {"out-dir", "DIR", OPT_OUT_DIR, "where the frames go (must exist)"},
+  {"truth", "FILE", OPT_TRUTH, "write the true parameters as result JSON"},
+  /* the simulated cell's options (tool_sim_opts) but --noise, which is the session's here */
+  {"points", "N", TOOL_OPT_POINTS, AS_FOR_SIM},
+  {"motions", "SET", TOOL_OPT_MOTIONS, AS_FOR_SIM},
+  {"cap-deg", "DEG", TOOL_OPT_CAP_DEG, AS_FOR_SIM},
+  {"distortion", "M", TOOL_OPT_DISTORTION, AS_FOR_SIM},
+  {"mount", "M", TOOL_OPT_MOUNT, AS_FOR_SIM},
+  {"lens", "L", TOOL_OPT_LENS, AS_FOR_SIM},
+  {"opencv-coeffs", "K1,K2,P1,P2,K3", TOOL_OPT_OPENCV_COEFFS, AS_FOR_SIM},
+  {"robot-noise-t", "MM", TOOL_OPT_ROBOT_NOISE_T, AS_FOR_SIM},
+  {"robot-noise-r", "DEG", TOOL_OPT_ROBOT_NOISE_R, AS_FOR_SIM},
+  {"robot-noise-axes", "A", TOOL_OPT_ROBOT_NOISE_AXES, AS_FOR_SIM},
+  {"seed", "N", TOOL_OPT_SEED, AS_FOR_SIM},
+  {"image", "WxH", OPT_IMAGE, "image size (default 640x480)"},
+  {"apriltag", "FAMILY", OPT_APRILTAG,
+   "draw AprilTags (tag36h11, tag25h9, tag16h5) instead of\ndiscs: --tags N of them (default 6) on a jittered grid,\n"
+   "tilted and turned at random, black square --tag-mm S\n(default 14); tag t's corners (the AprilTag library's\n"
+   "order) and centre are points 5t+k, k = 0..4"},
+  {"tags", "N", OPT_TAGS, "with --apriltag: the number of tags (default 6)"},
+  {"tag-mm", "S", OPT_TAG_MM, "with --apriltag: the tags' black square, mm (default 14)"},
+  {"session", "FILE", OPT_SESSION, "write the cell's session: exact projections of the\npoints plus --noise (default 0.1 px here)"},
+  {"noise", "PX", TOOL_OPT_NOISE, "--session's image noise sigma per coordinate (default 0.1)"},
+  {"poses", "FILE", OPT_POSES,
+   "write the stations' flange poses, one 'x y z qw qx qy qz'\nline (mm) per frame (acal-collect --pose-format xyz-qwxyz)"},
+  TOOL_OPT_END};
+static const char epilog[] = "Exit status: 0 written, 2 bad arguments or output error.\n";
 
 typedef struct {
   render_config rc; const char *dir; FILE *centres; int w, h; uint64_t seed; char err[4200];
@@ -156,23 +169,24 @@ int main(int argc, char **argv) {
   int noise_given = 0;
   r.num_tags = 6;
   r.tag_mm = 14;
-  for (int k = 1; k < argc; k++) {
-    const char *a = argv[k], *v = k + 1 < argc ? argv[k + 1] : NULL;
-    if (!strcmp(a, "-h") || !strcmp(a, "--help")) { fputs(usage, stdout); return 0; }
-    if (!strcmp(a, "--noise")) noise_given = 1;
-    if (tool_sim_option(prog, argc, argv, &k, &c) || render_option(prog, argc, argv, &k, &r.rc)) continue;
-    if (!v) { fprintf(stderr, "%s: unknown option or missing value '%s' (see --help)\n", prog, a); return 2; }
-    if (!strcmp(a, "--out-dir")) r.dir = argv[++k];
-    else if (!strcmp(a, "--truth")) truth_path = argv[++k];
-    else if (!strcmp(a, "--session")) session_path = argv[++k];
-    else if (!strcmp(a, "--poses")) poses_path = argv[++k];
-    else if (!strcmp(a, "--apriltag")) r.family = argv[++k];
-    else if (!strcmp(a, "--tags")) { k++; r.num_tags = (int)tool_arg_long(prog, a, v, 1, ACAL_MAX_POINTS / 5); }
-    else if (!strcmp(a, "--tag-mm")) { k++; r.tag_mm = tool_arg_double(prog, a, v); }
-    else if (!strcmp(a, "--image")) {
-      k++;
-      tool_arg_size(prog, a, v, 16, ACAL_MAX_FRAME_WIDTH, ACAL_MAX_FRAME_HEIGHT, &c.width, &c.height);
-    } else { fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a); return 2; }
+  tool_args args = {prog, synopsis, {options, render_opts}, epilog, argc, argv, 1, NULL, NULL, 0};
+  for (int id; (id = tool_next_arg(&args)) != TOOL_ARGS_END;) {
+    const char *a = args.given, *v = args.value;
+    switch (id) {
+    case TOOL_ARGS_HELP: return 0;
+    case TOOL_ARGS_ERROR: return 2;
+    case TOOL_ARGS_POSITIONAL: fprintf(stderr, "%s: unexpected argument '%s' (see --help)\n", prog, v); return 2;
+    case OPT_OUT_DIR: r.dir = v; break;
+    case OPT_TRUTH: truth_path = v; break;
+    case OPT_SESSION: session_path = v; break;
+    case OPT_POSES: poses_path = v; break;
+    case OPT_APRILTAG: r.family = v; break;
+    case OPT_TAGS: r.num_tags = (int)tool_arg_long(prog, a, v, 1, ACAL_MAX_POINTS / 5); break;
+    case OPT_TAG_MM: r.tag_mm = tool_arg_double(prog, a, v); break;
+    case OPT_IMAGE: tool_arg_size(prog, a, v, 16, ACAL_MAX_FRAME_WIDTH, ACAL_MAX_FRAME_HEIGHT, &c.width, &c.height); break;
+    case TOOL_OPT_NOISE: noise_given = 1; tool_sim_apply(prog, id, v, &c); break;
+    default: if (!tool_sim_apply(prog, id, v, &c)) render_apply(prog, id, v, &r.rc);
+    }
   }
   if (!r.dir) { fprintf(stderr, "%s: --out-dir DIR is required (see --help)\n", prog); return 2; }
   char path[4096];
