@@ -5,25 +5,28 @@
 #include "common.h"
 #include "render.h"
 
-static const char *usage =
+static const char synopsis[] =
   "usage: acal-track [options] FRAME.pgm ...\n"
   "Find dark blobs (dots, discs) in 8-bit PGM frames and print one line per\n"
   "blob: 'frame id u v area' (frame: the file's index from 0; u v: sub-pixel\n"
   "centre, pixel origin at the centre of the top-left pixel; area in px).\n"
-  "\n"
-  "  --track               number the blobs of the first frame 0, 1, ... and\n"
-  "                        track them through the others by regions of interest\n"
-  "                        (lost and ambiguous tracks are left out, reported on\n"
-  "                        standard error)\n"
-  "  --gate PX             tracking: largest motion between frames (default 10)\n"
-  "  --centre M            weighted (default), binary or ellipse\n"
-  "  --window PX           local-statistics window (default 64; at least twice\n"
-  "                        the blob diameter)\n"
-  "  --min-contrast DN     (default 20)\n"
-  "  --min-area PX, --max-area PX   (default 12, 20000)\n"
-  "  --max-fit-rms PX      ellipse edge residual test (default 0.3)\n"
-  "  -v, --verbose         also print the ellipse and the rejection counts\n"
-  "  -h, --help            this text\n"
+  ;
+enum { OPT_TRACK = 1, OPT_GATE, OPT_CENTRE, OPT_WINDOW, OPT_MIN_CONTRAST, OPT_MIN_AREA, OPT_MAX_AREA, OPT_MAX_FIT_RMS, OPT_VERBOSE };
+static const tool_opt options[] = {
+  {"track", NULL, OPT_TRACK,
+   "number the blobs of the first frame 0, 1, ... and\ntrack them through the others by regions of interest\n"
+   "(lost and ambiguous tracks are left out, reported on\nstandard error)"},
+  {"gate", "PX", OPT_GATE, "tracking: largest motion between frames (default 10)"},
+  {"centre", "M", OPT_CENTRE, "weighted (default), binary or ellipse"},
+  {"window", "PX", OPT_WINDOW, "local-statistics window (default 64; at least twice\nthe blob diameter)"},
+  {"min-contrast", "DN", OPT_MIN_CONTRAST, "(default 20)"},
+  {"min-area", "PX", OPT_MIN_AREA, "(default 12)"},
+  {"max-area", "PX", OPT_MAX_AREA, "(default 20000)"},
+  {"max-fit-rms", "PX", OPT_MAX_FIT_RMS, "ellipse edge residual test (default 0.3)"},
+  {"v|verbose", NULL, OPT_VERBOSE, "also print the ellipse and the rejection counts"},
+  TOOL_OPT_END};
+static const char epilog[] =
+  "The options end at the first frame: every argument after it is a frame.\n"
   "Exit status: 0 done, 1 a frame had no usable contrast or overflowed the\n"
   "tables (others were still processed), 2 bad arguments or unreadable file.\n";
 
@@ -38,26 +41,28 @@ int main(int argc, char **argv) {
   acal_detect_options_default(&o);
   int track = 0, verbose = 0, first = 0, status = 0;
   double gate = 10;
-  for (int k = 1; k < argc; k++) {
-    const char *a = argv[k], *v = k + 1 < argc ? argv[k + 1] : NULL;
-    if (!strcmp(a, "-h") || !strcmp(a, "--help")) { fputs(usage, stdout); return 0; }
-    if (!strcmp(a, "--track")) { track = 1; continue; }
-    if (!strcmp(a, "-v") || !strcmp(a, "--verbose")) { verbose = 1; continue; }
-    if (a[0] != '-') { first = k; break; }
-    if (!v) { fprintf(stderr, "%s: unknown option or missing value '%s' (see --help)\n", prog, a); return 2; }
-    k++;
-    if (!strcmp(a, "--gate")) gate = tool_arg_double(prog, a, v);
-    else if (!strcmp(a, "--window")) o.window_px = (int)tool_arg_long(prog, a, v, 8, 4096);
-    else if (!strcmp(a, "--min-contrast")) o.min_contrast = (acal_real)tool_arg_double(prog, a, v);
-    else if (!strcmp(a, "--min-area")) o.min_area = (acal_real)tool_arg_double(prog, a, v);
-    else if (!strcmp(a, "--max-area")) o.max_area = (acal_real)tool_arg_double(prog, a, v);
-    else if (!strcmp(a, "--max-fit-rms")) o.max_fit_rms = (acal_real)tool_arg_double(prog, a, v);
-    else if (!strcmp(a, "--centre")) {
+  tool_args args = {prog, synopsis, {options}, epilog, argc, argv, 1, NULL, NULL, 0};
+  for (int id; !first && (id = tool_next_arg(&args)) != TOOL_ARGS_END;) {
+    const char *a = args.given, *v = args.value;
+    switch (id) {
+    case TOOL_ARGS_HELP: return 0;
+    case TOOL_ARGS_ERROR: return 2;
+    case TOOL_ARGS_POSITIONAL: first = args.k - 1; break; /* the frames, to the end */
+    case OPT_TRACK: track = 1; break;
+    case OPT_VERBOSE: verbose = 1; break;
+    case OPT_GATE: gate = tool_arg_double(prog, a, v); break;
+    case OPT_WINDOW: o.window_px = (int)tool_arg_long(prog, a, v, 8, 4096); break;
+    case OPT_MIN_CONTRAST: o.min_contrast = (acal_real)tool_arg_double(prog, a, v); break;
+    case OPT_MIN_AREA: o.min_area = (acal_real)tool_arg_double(prog, a, v); break;
+    case OPT_MAX_AREA: o.max_area = (acal_real)tool_arg_double(prog, a, v); break;
+    case OPT_MAX_FIT_RMS: o.max_fit_rms = (acal_real)tool_arg_double(prog, a, v); break;
+    case OPT_CENTRE:
       if (!strcmp(v, "weighted")) o.centre = ACAL_CENTRE_WEIGHTED;
       else if (!strcmp(v, "binary")) o.centre = ACAL_CENTRE_BINARY;
       else if (!strcmp(v, "ellipse")) o.centre = ACAL_CENTRE_ELLIPSE;
       else { fprintf(stderr, "%s: --centre expects weighted, binary or ellipse\n", prog); return 2; }
-    } else { fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a); return 2; }
+      break;
+    }
   }
   if (!first) { fprintf(stderr, "%s: no frames given (see --help)\n", prog); return 2; }
   acal_status ist = acal_detect_work_init(&work, ACAL_ABI);
