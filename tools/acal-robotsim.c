@@ -15,40 +15,45 @@
 #include "render.h"
 #include "sim.h"
 
-static const char *usage =
+static const char synopsis[] =
   "usage: acal-robotsim --can IFACE [options]\n"
   "A simulated robot for acald: starts at the simulated cell's station-0 flange\n"
   "pose; each motion request (docs/can-protocol.md) moves it to the target and,\n"
   "after the latency, it reports the pose it measured.  A request with a zero\n"
   "quaternion is answered with the current pose.\n"
-  "\n"
-  "  --can IFACE           SocketCAN interface; required\n"
-  "  --base ID, --node N   identifiers of the acald node to serve (0x400, 1)\n"
-  "  --latency-ms MS       settle time before the report (default 20)\n"
-  "  --noise-t MM          measurement noise of the reported translation (default 0)\n"
-  "  --noise-r DEG         measurement noise of the reported rotation (default 0)\n"
-  "  --drop P              drop each reply frame with probability P\n"
-  "  --duplicate P         send each reply frame twice with probability P\n"
-  "  --reorder P           swap adjacent reply frames with probability P\n"
-  "  --stale P             first send a report for the previous station, with P\n"
-  "  --silent-after N      answer N requests, then stay silent (0: never answer)\n"
-  "  --exit-after-result   exit 0 when acald publishes a result, 1 when it reports\n"
-  "                        failed or aborted\n"
-  "  --exit-idle-ms MS     exit 1 after MS without traffic from acald (default 0: never)\n"
-  "  --seed N              random seed for noise and faults (default 1)\n"
-  "  --camera-out DEV      also be the camera: write the simulated cell (acald's\n"
-  "                        default scene, acal-render's look) as seen from where\n"
-  "                        the robot is to a V4L2 output such as a v4l2loopback\n"
-  "                        device, about 10 frames a second, for acald --camera\n"
-  "  --image WxH           its frame size (default 640x480)\n"
-  "  --points N, --distortion M   its cell (as acal-sim; default 2, M0)\n"
-  "  --mount M             eye-in-hand (default): the camera on the flange;\n"
-  "                        eye-to-hand: acal-sim's static-camera cell, the\n"
-  "                        camera fixed 700 mm from the points on the flange\n"
-  "                        (for acald started with the eye-to-hand mount)\n"
-  "  -v, --verbose         log each request\n"
-  "  -h, --help            this text\n"
-  "Exit status: 0; 1 see above; 2 bad arguments or no CAN interface.\n";
+  ;
+enum {
+  OPT_CAN = 1, OPT_BASE, OPT_NODE, OPT_LATENCY_MS, OPT_NOISE_T, OPT_NOISE_R, OPT_DROP, OPT_DUPLICATE, OPT_REORDER, OPT_STALE,
+  OPT_SILENT_AFTER, OPT_EXIT_AFTER_RESULT, OPT_EXIT_IDLE_MS, OPT_SEED, OPT_CAMERA_OUT, OPT_IMAGE, OPT_VERBOSE
+};
+static const tool_opt options[] = {
+  {"can", "IFACE", OPT_CAN, "SocketCAN interface; required"},
+  {"base", "ID", OPT_BASE, "identifier base of the acald node to serve (0x400)"},
+  {"node", "N", OPT_NODE, "node number of the acald node to serve (1)"},
+  {"latency-ms", "MS", OPT_LATENCY_MS, "settle time before the report (default 20)"},
+  {"noise-t", "MM", OPT_NOISE_T, "measurement noise of the reported translation (default 0)"},
+  {"noise-r", "DEG", OPT_NOISE_R, "measurement noise of the reported rotation (default 0)"},
+  {"drop", "P", OPT_DROP, "drop each reply frame with probability P"},
+  {"duplicate", "P", OPT_DUPLICATE, "send each reply frame twice with probability P"},
+  {"reorder", "P", OPT_REORDER, "swap adjacent reply frames with probability P"},
+  {"stale", "P", OPT_STALE, "first send a report for the previous station, with P"},
+  {"silent-after", "N", OPT_SILENT_AFTER, "answer N requests, then stay silent (0: never answer)"},
+  {"exit-after-result", NULL, OPT_EXIT_AFTER_RESULT, "exit 0 when acald publishes a result, 1 when it reports\nfailed or aborted"},
+  {"exit-idle-ms", "MS", OPT_EXIT_IDLE_MS, "exit 1 after MS without traffic from acald (default 0: never)"},
+  {"seed", "N", OPT_SEED, "random seed for noise and faults (default 1)"},
+  {"camera-out", "DEV", OPT_CAMERA_OUT,
+   "also be the camera: write the simulated cell (acald's\ndefault scene, acal-render's look) as seen from where\n"
+   "the robot is to a V4L2 output such as a v4l2loopback\ndevice, about 10 frames a second, for acald --camera"},
+  {"image", "WxH", OPT_IMAGE, "its frame size (default 640x480)"},
+  /* of the simulated cell's options (tool_sim_opts) only these */
+  {"points", "N", TOOL_OPT_POINTS, "its cell's points (as acal-sim; default 2)"},
+  {"distortion", "M", TOOL_OPT_DISTORTION, "its cell's lens (as acal-sim; default M0)"},
+  {"mount", "M", TOOL_OPT_MOUNT,
+   "eye-in-hand (default): the camera on the flange;\neye-to-hand: acal-sim's static-camera cell, the\n"
+   "camera fixed 700 mm from the points on the flange\n(for acald started with the eye-to-hand mount)"},
+  {"v|verbose", NULL, OPT_VERBOSE, "log each request"},
+  TOOL_OPT_END};
+static const char epilog[] = "Exit status: 0; 1 see above; 2 bad arguments or no CAN interface.\n";
 
 static long long now_ms(void) { return (long long)(tool_seconds() * 1000); }
 
@@ -110,30 +115,32 @@ int main(int argc, char **argv) {
   const char *camera_out = NULL;
   sim_config cell;
   sim_config_default(&cell);
-  for (int k = 1; k < argc; k++) {
-    const char *a = argv[k], *v = k + 1 < argc ? argv[k + 1] : NULL;
-    if (!strcmp(a, "-h") || !strcmp(a, "--help")) { fputs(usage, stdout); return 0; }
-    if (!strcmp(a, "--exit-after-result")) { exit_after_result = 1; continue; }
-    if (!strcmp(a, "-v") || !strcmp(a, "--verbose")) { verbose = 1; continue; }
-    if ((!strcmp(a, "--points") || !strcmp(a, "--distortion") || !strcmp(a, "--mount")) && tool_sim_option(prog, argc, argv, &k, &cell)) continue;
-    if (!v) { fprintf(stderr, "%s: unknown option or missing value '%s' (see --help)\n", prog, a); return 2; }
-    k++;
-    if (!strcmp(a, "--can")) ifname = v;
-    else if (!strcmp(a, "--base")) ids.base = (uint16_t)tool_arg_long(prog, a, v, 0, 0x7a0);
-    else if (!strcmp(a, "--node")) ids.node = (uint8_t)tool_arg_long(prog, a, v, 0, 15);
-    else if (!strcmp(a, "--latency-ms")) latency = tool_arg_double(prog, a, v);
-    else if (!strcmp(a, "--noise-t")) nt = tool_arg_double(prog, a, v);
-    else if (!strcmp(a, "--noise-r")) nr = tool_arg_double(prog, a, v);
-    else if (!strcmp(a, "--drop")) pdrop = tool_arg_double(prog, a, v);
-    else if (!strcmp(a, "--duplicate")) pdup = tool_arg_double(prog, a, v);
-    else if (!strcmp(a, "--reorder")) preorder = tool_arg_double(prog, a, v);
-    else if (!strcmp(a, "--stale")) pstale = tool_arg_double(prog, a, v);
-    else if (!strcmp(a, "--silent-after")) silent_after = tool_arg_long(prog, a, v, 0, 1000000);
-    else if (!strcmp(a, "--exit-idle-ms")) exit_idle = tool_arg_long(prog, a, v, 0, 100000000);
-    else if (!strcmp(a, "--seed")) seed = (uint64_t)tool_arg_long(prog, a, v, 0, 0x7fffffff);
-    else if (!strcmp(a, "--camera-out")) camera_out = v;
-    else if (!strcmp(a, "--image")) tool_arg_size(prog, a, v, 64, ACAL_MAX_FRAME_WIDTH, ACAL_MAX_FRAME_HEIGHT, &width, &height);
-    else { fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a); return 2; }
+  tool_args args = {prog, synopsis, {options}, epilog, argc, argv, 1, NULL, NULL, 0};
+  for (int id; (id = tool_next_arg(&args)) != TOOL_ARGS_END;) {
+    const char *a = args.given, *v = args.value;
+    switch (id) {
+    case TOOL_ARGS_HELP: return 0;
+    case TOOL_ARGS_ERROR: return 2;
+    case TOOL_ARGS_POSITIONAL: fprintf(stderr, "%s: unexpected argument '%s' (see --help)\n", prog, v); return 2;
+    case OPT_EXIT_AFTER_RESULT: exit_after_result = 1; break;
+    case OPT_VERBOSE: verbose = 1; break;
+    case OPT_CAN: ifname = v; break;
+    case OPT_BASE: ids.base = (uint16_t)tool_arg_long(prog, a, v, 0, 0x7a0); break;
+    case OPT_NODE: ids.node = (uint8_t)tool_arg_long(prog, a, v, 0, 15); break;
+    case OPT_LATENCY_MS: latency = tool_arg_double(prog, a, v); break;
+    case OPT_NOISE_T: nt = tool_arg_double(prog, a, v); break;
+    case OPT_NOISE_R: nr = tool_arg_double(prog, a, v); break;
+    case OPT_DROP: pdrop = tool_arg_double(prog, a, v); break;
+    case OPT_DUPLICATE: pdup = tool_arg_double(prog, a, v); break;
+    case OPT_REORDER: preorder = tool_arg_double(prog, a, v); break;
+    case OPT_STALE: pstale = tool_arg_double(prog, a, v); break;
+    case OPT_SILENT_AFTER: silent_after = tool_arg_long(prog, a, v, 0, 1000000); break;
+    case OPT_EXIT_IDLE_MS: exit_idle = tool_arg_long(prog, a, v, 0, 100000000); break;
+    case OPT_SEED: seed = (uint64_t)tool_arg_long(prog, a, v, 0, 0x7fffffff); break;
+    case OPT_CAMERA_OUT: camera_out = v; break;
+    case OPT_IMAGE: tool_arg_size(prog, a, v, 64, ACAL_MAX_FRAME_WIDTH, ACAL_MAX_FRAME_HEIGHT, &width, &height); break;
+    default: tool_sim_apply(prog, id, v, &cell);
+    }
   }
   if (!ifname) { fprintf(stderr, "%s: --can IFACE is required (see --help)\n", prog); return 2; }
   sim_rng rng;
