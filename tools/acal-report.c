@@ -9,7 +9,7 @@
 #include <sys/stat.h>
 #include "common.h"
 
-static const char *usage =
+static const char synopsis[] =
   "usage: acal-report SESSION RESULT.json -o DIR\n"
   "Write DIR/report.md with PNG plots: residual vectors over the image (above\n"
   "2000 observations the mean vector per image cell instead), the binned\n"
@@ -20,7 +20,12 @@ static const char *usage =
   "recomputed from the session and the result (DIR/residuals.tsv); the plots\n"
   "need /usr/bin/python3 with matplotlib\n"
   "(Debian python3-matplotlib).\n"
-  "Exit status: 0 written, 1 plotting failed, 2 bad input or arguments.\n";
+  ;
+enum { OPT_OUT = 1 };
+static const tool_opt options[] = {
+  {"o|out", "DIR", OPT_OUT, "the report's directory (made if missing); required"},
+  TOOL_OPT_END};
+static const char epilog[] = "Exit status: 0 written, 1 plotting failed, 2 bad input or arguments.\n";
 
 static acal_problem problem;
 static acal_result res;
@@ -31,15 +36,24 @@ static acal_result res;
 
 int main(int argc, char **argv) {
   const char *prog = "acal-report", *session = NULL, *result = NULL, *dir = NULL;
-  for (int k = 1; k < argc; k++) {
-    const char *a = argv[k];
-    if (!strcmp(a, "-h") || !strcmp(a, "--help")) { fputs(usage, stdout); return 0; }
-    if ((!strcmp(a, "-o") || !strcmp(a, "--out")) && k + 1 < argc) { dir = argv[++k]; continue; }
-    if (a[0] == '-') { fprintf(stderr, "%s: unknown option '%s'\n%s", prog, a, usage); return 2; }
-    if (!session) session = a; else if (!result) result = a;
-    else { fprintf(stderr, "%s: too many files\n", prog); return 2; }
+  tool_args args = {prog, synopsis, {options}, epilog, argc, argv, 1, NULL, NULL, 0};
+  for (int id; (id = tool_next_arg(&args)) != TOOL_ARGS_END;) {
+    switch (id) {
+    case TOOL_ARGS_HELP: return 0;
+    case TOOL_ARGS_ERROR: return 2;
+    case TOOL_ARGS_POSITIONAL:
+      if (!session) session = args.value;
+      else if (!result) result = args.value;
+      else { fprintf(stderr, "%s: too many files\n", prog); return 2; }
+      break;
+    case OPT_OUT: dir = args.value; break;
+    }
   }
-  if (!session || !result || !dir) { fputs(usage, stderr); return 2; }
+  if (!session || !result || !dir) {
+    fprintf(stderr, "%s: %s needed\n", prog, !session ? "a session file" : !result ? "a result JSON" : "-o DIR");
+    tool_print_help(stderr, &args);
+    return 2;
+  }
   if (tool_load_session(session, &problem) || tool_read_result_json(result, &res)) return 2;
   if (res.num_points != problem.num_points) { fprintf(stderr, "%s: %s has %d points, the session %d\n", prog, result, res.num_points, (int)problem.num_points); return 2; }
   if (mkdir(dir, 0777) && errno != EEXIST) { perror(dir); return 2; }
