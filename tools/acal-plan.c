@@ -5,26 +5,26 @@
 #include "common.h"
 #include "plan_io.h"
 
-static const char *usage =
+static const char synopsis[] =
   "usage: acal-plan SESSION RESULT.json [options]\n"
   "From a session and its initial calibration (result JSON), plan stations\n"
   "that spread the points over the whole image at several depths and rotate\n"
   "the camera about the points (Sec. III-B; docs/planning.md), and write them\n"
   "as a plan file of flange poses; acal-sim --plan executes one.\n"
-  "\n"
-  "  -o, --out FILE        plan file (default: standard output)\n"
-  "  --levels L            depth levels, 1..5 (default 5)\n"
-  "  --depth MIN,MAX       object distance range, mm (default 0.75x..1.25x the points')\n"
-  "  --grid G              G x G translations per level (default: the least giving\n"
-  "                        25 image points per level)\n"
-  "  --box X0,Y0,Z0,X1,Y1,Z1  flange position box, base frame, mm\n"
-  "                        (default +-200 mm around station 0)\n"
-  "  --max-tilt DEG        largest flange rotation from station 0 (default 20)\n"
-  "  --gamma MAX,STEP      camera tilt about the points (default 15,5)\n"
-  "  --alpha-step DEG      azimuth step (default 45)\n"
-  "  --margin PX           points stay this far inside the image (default 20)\n"
-  "  -h, --help            this text\n"
-  "Exit status: 0 planned, 1 no plan possible, 2 bad input or arguments.\n";
+  ;
+enum { OPT_OUT = 1, OPT_LEVELS, OPT_DEPTH, OPT_GRID, OPT_BOX, OPT_MAX_TILT, OPT_GAMMA, OPT_ALPHA_STEP, OPT_MARGIN };
+static const tool_opt options[] = {
+  {"o|out", "FILE", OPT_OUT, "plan file (default: standard output)"},
+  {"levels", "L", OPT_LEVELS, "depth levels, 1..5 (default 5)"},
+  {"depth", "MIN,MAX", OPT_DEPTH, "object distance range, mm (default 0.75x..1.25x the points')"},
+  {"grid", "G", OPT_GRID, "G x G translations per level (default: the least giving\n25 image points per level)"},
+  {"box", "X0,Y0,Z0,X1,Y1,Z1", OPT_BOX, "flange position box, base frame, mm\n(default +-200 mm around station 0)"},
+  {"max-tilt", "DEG", OPT_MAX_TILT, "largest flange rotation from station 0 (default 20)"},
+  {"gamma", "MAX,STEP", OPT_GAMMA, "camera tilt about the points (default 15,5)"},
+  {"alpha-step", "DEG", OPT_ALPHA_STEP, "azimuth step (default 45)"},
+  {"margin", "PX", OPT_MARGIN, "points stay this far inside the image (default 20)"},
+  TOOL_OPT_END};
+static const char epilog[] = "Exit status: 0 planned, 1 no plan possible, 2 bad input or arguments.\n";
 
 static acal_problem problem;
 static acal_result initial;
@@ -42,22 +42,27 @@ static int list(const char *s, double *v, int n) {
 
 int main(int argc, char **argv) {
   const char *prog = "acal-plan", *session = NULL, *result = NULL, *out = NULL;
-  const char *opt_levels = NULL, *opt_depth = NULL, *opt_grid = NULL, *opt_box = NULL, *opt_tilt = NULL,
-             *opt_gamma = NULL, *opt_alpha = NULL, *opt_margin = NULL;
-  for (int k = 1; k < argc; k++) {
-    const char *a = argv[k], *v = (k + 1 < argc) ? argv[k + 1] : NULL;
-    if (!strcmp(a, "-h") || !strcmp(a, "--help")) { fputs(usage, stdout); return 0; }
-#define OPT(name, var) else if (!strcmp(a, name)) { if (!v) { fprintf(stderr, "%s: %s needs a value\n", prog, a); return 2; } var = v; k++; }
-    if (0) {}
-    OPT("-o", out) OPT("--out", out) OPT("--levels", opt_levels) OPT("--depth", opt_depth) OPT("--grid", opt_grid)
-    OPT("--box", opt_box) OPT("--max-tilt", opt_tilt) OPT("--gamma", opt_gamma) OPT("--alpha-step", opt_alpha)
-    OPT("--margin", opt_margin)
-    else if (a[0] == '-' && a[1]) { fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a); return 2; }
-    else if (!session) session = a;
-    else if (!result) result = a;
-    else { fprintf(stderr, "%s: too many files (see --help)\n", prog); return 2; }
+  /* the limits' defaults come from the session: the values are applied once it is read */
+  const char *opt[OPT_MARGIN + 1] = {NULL};
+  tool_args args = {prog, synopsis, {options}, epilog, argc, argv, 1, NULL, NULL, 0};
+  for (int id; (id = tool_next_arg(&args)) != TOOL_ARGS_END;) {
+    switch (id) {
+    case TOOL_ARGS_HELP: return 0;
+    case TOOL_ARGS_ERROR: return 2;
+    case TOOL_ARGS_POSITIONAL:
+      if (!session) session = args.value;
+      else if (!result) result = args.value;
+      else { fprintf(stderr, "%s: too many files (see --help)\n", prog); return 2; }
+      break;
+    case OPT_OUT: out = args.value; break;
+    default: opt[id] = args.value;
+    }
   }
-  if (!session || !result) { fputs(usage, stderr); return 2; }
+  if (!session || !result) {
+    fprintf(stderr, "%s: %s needed\n", prog, !session ? "a session file" : "a result JSON");
+    tool_print_help(stderr, &args);
+    return 2;
+  }
   if (tool_load_session(session, &problem) || tool_read_result_json(result, &initial)) return 2;
   if (initial.num_points != problem.num_points) {
     fprintf(stderr, "%s: %s has %d points, the session %d\n", prog, result, initial.num_points, (int)problem.num_points);
@@ -66,21 +71,21 @@ int main(int argc, char **argv) {
   acal_plan_limits lim;
   acal_plan_limits_default(&lim, &problem, &initial);
   double v[6];
-  if (opt_levels) lim.depth_levels = (int)tool_arg_long(prog, "--levels", opt_levels, 1, 5);
-  if (opt_grid) lim.grid = (int)tool_arg_long(prog, "--grid", opt_grid, 2, 15);
-  if (opt_tilt) lim.max_tilt_deg = (acal_real)tool_arg_double(prog, "--max-tilt", opt_tilt);
-  if (opt_alpha) lim.alpha_step_deg = (acal_real)tool_arg_double(prog, "--alpha-step", opt_alpha);
-  if (opt_margin) lim.margin_px = (acal_real)tool_arg_double(prog, "--margin", opt_margin);
-  if (opt_depth) {
-    if (list(opt_depth, v, 2)) { fprintf(stderr, "%s: --depth expects MIN,MAX\n", prog); return 2; }
+  if (opt[OPT_LEVELS]) lim.depth_levels = (int)tool_arg_long(prog, "--levels", opt[OPT_LEVELS], 1, 5);
+  if (opt[OPT_GRID]) lim.grid = (int)tool_arg_long(prog, "--grid", opt[OPT_GRID], 2, 15);
+  if (opt[OPT_MAX_TILT]) lim.max_tilt_deg = (acal_real)tool_arg_double(prog, "--max-tilt", opt[OPT_MAX_TILT]);
+  if (opt[OPT_ALPHA_STEP]) lim.alpha_step_deg = (acal_real)tool_arg_double(prog, "--alpha-step", opt[OPT_ALPHA_STEP]);
+  if (opt[OPT_MARGIN]) lim.margin_px = (acal_real)tool_arg_double(prog, "--margin", opt[OPT_MARGIN]);
+  if (opt[OPT_DEPTH]) {
+    if (list(opt[OPT_DEPTH], v, 2)) { fprintf(stderr, "%s: --depth expects MIN,MAX\n", prog); return 2; }
     lim.min_depth = (acal_real)v[0]; lim.max_depth = (acal_real)v[1];
   }
-  if (opt_gamma) {
-    if (list(opt_gamma, v, 2)) { fprintf(stderr, "%s: --gamma expects MAX,STEP\n", prog); return 2; }
+  if (opt[OPT_GAMMA]) {
+    if (list(opt[OPT_GAMMA], v, 2)) { fprintf(stderr, "%s: --gamma expects MAX,STEP\n", prog); return 2; }
     lim.gamma_max_deg = (acal_real)v[0]; lim.gamma_step_deg = (acal_real)v[1];
   }
-  if (opt_box) {
-    if (list(opt_box, v, 6)) { fprintf(stderr, "%s: --box expects X0,Y0,Z0,X1,Y1,Z1\n", prog); return 2; }
+  if (opt[OPT_BOX]) {
+    if (list(opt[OPT_BOX], v, 6)) { fprintf(stderr, "%s: --box expects X0,Y0,Z0,X1,Y1,Z1\n", prog); return 2; }
     for (int k = 0; k < 3; k++) { lim.box_min[k] = (acal_real)v[k]; lim.box_max[k] = (acal_real)v[3 + k]; }
   }
   acal_status st = acal_plan_motions(&problem, &initial, &lim, &plan);
