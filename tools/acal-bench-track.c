@@ -7,12 +7,17 @@
 #include "common.h"
 #include "render.h"
 
-static const char *usage =
+static const char synopsis[] =
   "usage: acal-bench-track [--seconds S] [--image WxH]\n"
   "Time full-frame detection, region-of-interest tracking and relocation\n"
   "(acal_tracker_relocate) of 4 discs on rendered frames; print ms per frame,\n"
   "MB/s and the ratio to a plain pass that sums every pixel of the frame (same\n"
   "process, same frames).\n";
+enum { OPT_SECONDS = 1, OPT_IMAGE };
+static const tool_opt options[] = {
+  {"seconds", "S", OPT_SECONDS, "time each part for at least S seconds (default 0.5)"},
+  {"image", "WxH", OPT_IMAGE, "the frames' size (default 640x480)"},
+  TOOL_OPT_END};
 
 static uint8_t img[ACAL_MAX_FRAME_WIDTH * ACAL_MAX_FRAME_HEIGHT];
 static acal_detect_work work;
@@ -23,12 +28,15 @@ static volatile uint64_t sink;
 int main(int argc, char **argv) {
   double min_s = 0.5;
   int w = 640, h = 480;
-  for (int k = 1; k < argc; k++) {
-    if (!strcmp(argv[k], "-h") || !strcmp(argv[k], "--help")) { fputs(usage, stdout); return 0; }
-    if (!strcmp(argv[k], "--seconds") && k + 1 < argc) min_s = tool_arg_double("acal-bench-track", "--seconds", argv[++k]);
-    else if (!strcmp(argv[k], "--image") && k + 1 < argc) {
-      tool_arg_size("acal-bench-track", "--image", argv[++k], 64, ACAL_MAX_FRAME_WIDTH, ACAL_MAX_FRAME_HEIGHT, &w, &h);
-    } else { fprintf(stderr, "acal-bench-track: bad argument '%s'\n%s", argv[k], usage); return 2; }
+  tool_args args = {"acal-bench-track", synopsis, {options}, NULL, argc, argv, 1, NULL, NULL, 0};
+  for (int id; (id = tool_next_arg(&args)) != TOOL_ARGS_END;) {
+    switch (id) {
+    case TOOL_ARGS_HELP: return 0;
+    case OPT_SECONDS: min_s = tool_arg_double("acal-bench-track", args.given, args.value); break;
+    case OPT_IMAGE: tool_arg_size("acal-bench-track", args.given, args.value, 64, ACAL_MAX_FRAME_WIDTH, ACAL_MAX_FRAME_HEIGHT, &w, &h); break;
+    case TOOL_ARGS_POSITIONAL: fprintf(stderr, "acal-bench-track: unexpected argument '%s' (see --help)\n", args.value); return 2;
+    default: return 2; /* TOOL_ARGS_ERROR, said */
+    }
   }
   scene.camera.fx = 500; scene.camera.fy = 503; scene.camera.u0 = w / 2.0 - 3.5; scene.camera.v0 = h / 2.0 + 2.25;
   scene.num_points = 4;

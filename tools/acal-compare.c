@@ -6,7 +6,7 @@
 #include <string.h>
 #include "common.h"
 
-static const char *usage =
+static const char synopsis[] =
   "usage: acal-compare REFERENCE.json RESULT.json [--sigmas S] [--sigma-ratio Q]\n"
   "Compare a result with a reference result (both in the result JSON format):\n"
   "camera parameters, hand-eye rotation and translation, points, and the\n"
@@ -17,8 +17,13 @@ static const char *usage =
   "1.1).  The reference needs a complete \"sigma\" object, points included\n"
   "(acal-calibrate writes one); sigmas the result leaves out are listed as not\n"
   "compared.  A point null in both (dropped by the calibrations) is not compared;\n"
-  "null in one only is a difference.\n"
-  "Exit status: 0 agree, 1 differ, 2 bad input.\n";
+  "null in one only is a difference.\n";
+enum { OPT_SIGMAS = 1, OPT_SIGMA_RATIO };
+static const tool_opt options[] = {
+  {"sigmas", "S", OPT_SIGMAS, "values agree within S of the reference's sigmas (default 0.05)"},
+  {"sigma-ratio", "Q", OPT_SIGMA_RATIO, "sigmas agree within a factor Q, Q >= 1 (default 1.1)"},
+  TOOL_OPT_END};
+static const char epilog[] = "Exit status: 0 agree, 1 differ, 2 bad input.\n";
 
 static acal_result ref, res;
 
@@ -33,19 +38,22 @@ static int ratio_ok(double ref_s, double res_s, double band, double *ratio) {
 int main(int argc, char **argv) {
   const char *a = NULL, *b = NULL;
   double tol = 0.05, band = 1.1;
-  for (int k = 1; k < argc; k++) {
-    if (!strcmp(argv[k], "-h") || !strcmp(argv[k], "--help")) { fputs(usage, stdout); return 0; }
-    if (!strcmp(argv[k], "--sigmas") && k + 1 < argc) { tol = tool_arg_double("acal-compare", "--sigmas", argv[++k]); continue; }
-    if (!strcmp(argv[k], "--sigma-ratio") && k + 1 < argc) {
-      band = tool_arg_double("acal-compare", "--sigma-ratio", argv[++k]);
+  tool_args args = {"acal-compare", synopsis, {options}, epilog, argc, argv, 1, NULL, NULL, 0};
+  for (int id; (id = tool_next_arg(&args)) != TOOL_ARGS_END;) {
+    switch (id) {
+    case TOOL_ARGS_HELP: return 0;
+    case TOOL_ARGS_ERROR: return 2;
+    case OPT_SIGMAS: tol = tool_arg_double("acal-compare", args.given, args.value); break;
+    case OPT_SIGMA_RATIO:
+      band = tool_arg_double("acal-compare", args.given, args.value);
       if (!(band >= 1)) { fprintf(stderr, "acal-compare: --sigma-ratio must be at least 1, got %g\n", band); return 2; }
-      continue;
+      break;
+    default: /* TOOL_ARGS_POSITIONAL */
+      if (!a) a = args.value; else if (!b) b = args.value;
+      else { fprintf(stderr, "acal-compare: two files only\n"); return 2; }
     }
-    if (argv[k][0] == '-') { fprintf(stderr, "acal-compare: unknown option '%s'\n%s", argv[k], usage); return 2; }
-    if (!a) a = argv[k]; else if (!b) b = argv[k];
-    else { fprintf(stderr, "acal-compare: two files only\n"); return 2; }
   }
-  if (!a || !b) { fputs(usage, stderr); return 2; }
+  if (!a || !b) { fprintf(stderr, "acal-compare: two result files needed\n"); tool_print_help(stderr, &args); return 2; }
   tool_result_file ia, ib;
   if (tool_read_result_file(a, &ref, &ia) || tool_read_result_file(b, &res, &ib)) return 2;
   if (!ref.has_covariance) { fprintf(stderr, "acal-compare: %s has no sigma object\n", a); return 2; }
