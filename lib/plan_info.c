@@ -364,6 +364,10 @@ acal_status acal_plan_information(const acal_problem *p, const acal_result *cur,
   }
   if (st) return st;
   const int m = ws->m;
+  /* with no weight on the model's globals every station gains nothing */
+  int weighted = 0;
+  for (int a = 0; a < m; a++) weighted |= o->weight[ws->active[a]] > 0;
+  if (!weighted) return ACAL_ERR_PLAN_WEIGHTS;
   memset(w->used, 0, sizeof w->used);
   w->m = m;
   for (int a = 0; a < m; a++) w->active[a] = ws->active[a];

@@ -23,10 +23,27 @@ acal_status acal_problem_init(acal_problem *p, uint32_t abi) {
   return ACAL_OK;
 }
 
+int acal_problem_pixel_inside(const acal_problem *p, acal_real u, acal_real v) {
+  /* the pixels cover [-0.5, width - 0.5] (origin at the centre of the top-left
+   * one); half a pixel more for a blob cut by the edge, whose centre a
+   * detector may report a little outside */
+  return u >= R_C(-1) && u <= (acal_real)p->width && v >= R_C(-1) && v <= (acal_real)p->height;
+}
+
+/* The first observation outside the image, or -1 (none, or no size yet). */
+static int32_t obs_outside(const acal_problem *p) {
+  if (p->width <= 0 || p->height <= 0) return -1;
+  for (int32_t k = 0; k < p->num_obs; k++)
+    if (!acal_problem_pixel_inside(p, p->obs[k].u, p->obs[k].v)) return k;
+  return -1;
+}
+
 acal_status acal_problem_set_image(acal_problem *p, int32_t w, int32_t h) {
   if (!p) return ACAL_ERR_ARGUMENT;
   if (w <= 0 || h <= 0 || w > 65535 || h > 65535) return ACAL_ERR_NO_IMAGE;
+  int32_t w0 = p->width, h0 = p->height;
   p->width = w; p->height = h;
+  if (obs_outside(p) >= 0) { p->width = w0; p->height = h0; return ACAL_ERR_OBS_OUTSIDE; }
   p->finished = 0;
   return ACAL_OK;
 }
@@ -88,6 +105,7 @@ acal_status acal_problem_add_obs(acal_problem *p, int32_t j, int32_t i, acal_rea
   if (!p) return ACAL_ERR_ARGUMENT;
   if (j < 0 || j >= ACAL_MAX_STATIONS || i < 0 || i >= ACAL_MAX_POINTS) return ACAL_ERR_LIMIT;
   if (!acal_isfinite(u) || !acal_isfinite(v)) return ACAL_ERR_NUMBER;
+  if (p->width > 0 && p->height > 0 && !acal_problem_pixel_inside(p, u, v)) return ACAL_ERR_OBS_OUTSIDE;
   size_t bit = (size_t)j * ACAL_MAX_POINTS + (size_t)i;
   if (p->seen[bit / 8] & (1u << (bit % 8))) return ACAL_ERR_DUPLICATE;
   if (p->num_obs >= ACAL_MAX_OBS) return ACAL_ERR_LIMIT;
@@ -105,6 +123,7 @@ acal_status acal_problem_finish(acal_problem *p) {
   if (p->abi != ACAL_ABI) return ACAL_ERR_ABI_MISMATCH;
   if (p->width <= 0 || p->height <= 0) return ACAL_ERR_NO_IMAGE;
   if (p->num_obs == 0) return ACAL_ERR_EMPTY;
+  if (obs_outside(p) >= 0) return ACAL_ERR_OBS_OUTSIDE; /* p->width set by hand */
   for (int k = 0; k < p->num_obs; k++)
     if (!p->stations[p->obs[k].station].has_pose) return ACAL_ERR_NO_POSE;
   acal_station *s0 = &p->stations[0];

@@ -237,6 +237,9 @@ static void test_optimal_procedure(void) {
   bad = cfg;
   bad.robot.speed_deg_s = 0;
   CHECK(acal_active_start(&A, &bad, R0, t0, c.width, c.height, ACAL_ABI) == ACAL_ERR_ARGUMENT, "zero rotation speed refused");
+  bad = cfg;
+  for (int k = 0; k < ACAL_NUM_GLOBAL; k++) bad.info.weight[k] = 0;
+  CHECK(acal_active_start(&A, &bad, R0, t0, c.width, c.height, ACAL_ABI) == ACAL_ERR_PLAN_WEIGHTS, "all-zero weights refused");
   cfg.planner = ACAL_PLANNER_GRID;
   sim_rng_seed(&rng, 9);
   CHECK(acal_active_start(&A, &cfg, R0, t0, c.width, c.height, ACAL_ABI) == ACAL_OK, "start grid");

@@ -63,6 +63,14 @@ has bad-input-names-line "$tmp/err" "bad.acal:4: non-numeric"
 printf 'acal-session 1\nimage 640 480\npose 0 0 0 0 1 0 0 0\nobs 0 0 12 13\nobs 7 0 1 1\n' > "$tmp/nopose.acal"
 t calibrate-obs-without-pose 2 "$bin/acal-calibrate" "$tmp/nopose.acal"
 has obs-without-pose-reason "$tmp/err" "has no pose"
+# a pixel outside the image is bad input, named, not "behind the camera" (or an outlier) later
+sed '/^obs 0 0 /s/^obs 0 0 [^ ]*/obs 0 0 1500/' "$tmp/s.acal" > "$tmp/outside.acal"
+n=$(grep -n '^obs 0 0 ' "$tmp/outside.acal" | cut -d: -f1)
+t calibrate-obs-outside 2 "$bin/acal-calibrate" "$tmp/outside.acal" --reject-outliers
+has obs-outside-names-line "$tmp/err" "outside.acal:$n: observation outside the image .* in the 640x480 image"
+{ grep -v '^image' "$tmp/outside.acal"; echo 'image 640 480'; } > "$tmp/outside-last.acal"
+t calibrate-obs-outside-image-last 2 "$bin/acal-calibrate" "$tmp/outside-last.acal"
+has obs-outside-image-last-names-obs "$tmp/err" ":$(wc -l < "$tmp/outside-last.acal"): observation outside the image .*: obs 0 0 at 1500 "
 printf 'garbage\n' > "$tmp/garbage.acal"
 t calibrate-garbage 2 "$bin/acal-calibrate" "$tmp/garbage.acal"
 : > "$tmp/empty.acal"
@@ -143,6 +151,8 @@ t sim-foreign-plan 2 "$bin/acal-sim" --plan "$tmp/other.plan"
 has sim-foreign-plan-reason "$tmp/err" "not this cell's station 0"
 t active-help 0 "$bin/acal-active" --help
 t active-runs 0 "$bin/acal-active" --distortion M1 --seed 3 -o "$tmp/active.json"
+t active-zero-weights 2 "$bin/acal-active" --weights fx=0 --seed 3
+has active-zero-weights-named "$tmp/err" "every weight is 0"
 has active-final "$tmp/out" "^final"
 has active-identified "$tmp/out" "-> radial"
 has active-json "$tmp/active.json" '"identification"'

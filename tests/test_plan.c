@@ -352,6 +352,14 @@ static void test_information_limits_and_order(void) {
   acal_info_options_default(&o);
   o.weight[ACAL_P_FX] = -1;
   CHECK(acal_plan_information(&P, &INIT, &lim, &o, &WS, &IW, &PLAN) == ACAL_ERR_ARGUMENT, "a negative weight is refused");
+  /* no weight on the planned model's globals: 0 stations planned "successfully" before */
+  for (int k = 0; k < ACAL_NUM_GLOBAL; k++) o.weight[k] = 0;
+  acal_status st = acal_plan_information(&P, &INIT, &lim, &o, &WS, &IW, &PLAN);
+  CHECK(st == ACAL_ERR_PLAN_WEIGHTS, "all weights 0: '%s'", acal_strerror(st));
+  o.model = ACAL_MODEL_FULL; /* the paper's lens has no k3 */
+  o.weight[ACAL_P_K3] = 1;
+  st = acal_plan_information(&P, &INIT, &lim, &o, &WS, &IW, &PLAN);
+  CHECK(st == ACAL_ERR_PLAN_WEIGHTS, "weight only on a global the model lacks: '%s'", acal_strerror(st));
 }
 
 int main(int argc, char **argv) {

@@ -74,6 +74,19 @@ static void test_errors(void) {
   expect("acal-session 1\npose 0 1 2 3 1 0 0 0\nobs 0 0 1 1\n", ACAL_ERR_NO_IMAGE, 0, "no image line");
   expect(GOOD_HEAD, ACAL_ERR_EMPTY, 0, "no observations");
   expect(GOOD_HEAD "obs 0 0 1 1 1 1 1 1 1 1 1 1 1\n", ACAL_ERR_SYNTAX, 4, "many fields");
+  /* a pixel outside the image (the pixels span -0.5..width-0.5, half a pixel more allowed) */
+  expect(GOOD_HEAD "obs 0 0 1500 20\n", ACAL_ERR_OBS_OUTSIDE, 4, "u beyond the width");
+  expect(GOOD_HEAD "obs 0 0 10 480.01\n", ACAL_ERR_OBS_OUTSIDE, 4, "v beyond the height");
+  expect(GOOD_HEAD "obs 0 0 -1.01 20\n", ACAL_ERR_OBS_OUTSIDE, 4, "u below -1");
+  expect(GOOD_HEAD "obs 0 0 -1 -0.3\nobs 0 1 640 480\n", ACAL_OK, 5, "edges and half a pixel beyond them");
+  /* the image line may come last: checked there, and the size is not taken */
+  expect("acal-session 1\npose 0 1 2 3 1 0 0 0\nobs 0 0 10 20\nobs 0 1 700 20\nimage 640 480\n", ACAL_ERR_OBS_OUTSIDE, 5, "image line after an obs outside it");
+  CHECK(P.width == 0, "size of the refused image line not kept (%d)", (int)P.width);
+  expect("acal-session 1\npose 0 1 2 3 1 0 0 0\nobs 0 0 10 20\nimage 640 480\n", ACAL_OK, 4, "image line after obs inside it");
+  /* set by hand past the API: finish checks too */
+  CHECK(feed(GOOD_HEAD "obs 0 0 600 20\n") == ACAL_OK, "inside");
+  P.width = 320;
+  CHECK(acal_problem_finish(&P) == ACAL_ERR_OBS_OUTSIDE, "finish checks the observations against the size");
   /* a NUL byte inside a line */
   acal_problem_init(&P, ACAL_ABI);
   acal_session_line(&P, "acal-session 1", 14);

@@ -19,7 +19,18 @@ int tool_load_session(const char *path, acal_problem *p) {
   while ((n = getline(&line, &cap, f)) >= 0) {
     st = acal_session_line(p, line, (size_t)n);
     if (st) {
-      fprintf(stderr, "%s:%d: %s\n", path, (int)p->line_no, acal_strerror(st));
+      fprintf(stderr, "%s:%d: %s", path, (int)p->line_no, acal_strerror(st));
+      if (st == ACAL_ERR_OBS_OUTSIDE) { /* at an image line after the obs lines: name the obs */
+        int w, h;
+        if (sscanf(line, " image %d %d", &w, &h) == 2) p->width = w, p->height = h;
+        for (int k = 0; k < p->num_obs; k++)
+          if (!acal_problem_pixel_inside(p, p->obs[k].u, p->obs[k].v)) {
+            fprintf(stderr, ": obs %d %d at %g %g", p->obs[k].station, p->obs[k].point, (double)p->obs[k].u, (double)p->obs[k].v);
+            break;
+          }
+        fprintf(stderr, " in the %dx%d image", (int)p->width, (int)p->height);
+      }
+      fprintf(stderr, "\n");
       free(line); fclose(f);
       return -1;
     }
@@ -655,7 +666,10 @@ int tool_active_option(const char *prog, int argc, char **argv, int *k, acal_act
     default: /* --weights */
       for (int q = 0; q < ACAL_NUM_GLOBAL; q++) c->info.weight[q] = 0;
       if (tool_parse_param_list(prog, a, v, c->info.weight)) exit(2);
+      int weighted = 0;
       for (int q = 0; q < ACAL_NUM_GLOBAL; q++) c->info.weight[q] *= (acal_real)acal_params[q].scale; /* a weight, not a value */
+      for (int q = 0; q < ACAL_NUM_GLOBAL; q++) weighted |= c->info.weight[q] > 0;
+      if (!weighted) { fprintf(stderr, "%s: --weights '%s': every weight is 0, so no station would be planned\n", prog, v); exit(2); }
   }
   return 1;
 }

@@ -105,7 +105,8 @@ int tool_active_option(const char *prog, int argc, char **argv, int *k, acal_act
   "  --target-sigma L     optimal: stop once every sigma of L (NAME=VALUE,..., e.g.\n" \
   "                       fx=0.5,t_z=0.2; px, deg, mm) is predicted at or below it\n" \
   "  --weights L          optimal: weights of the criterion sum w (sigma / sigma now)^2,\n" \
-  "                       NAME=VALUE,... (default 1, p1 and p2 5; the others 0)\n" \
+  "                       NAME=VALUE,... (default 1, p1 and p2 5; the others 0;\n" \
+  "                       not all 0)\n" \
   "  --identify-k3        with OpenCV's lens: plan to tell whether it needs k3, which\n" \
   "                       k1 and k2 mimic but for a few hundredths of a pixel at the\n" \
   "                       image corners: --weights k3=1 --margin-px 4, the whole\n" \

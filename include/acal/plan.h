@@ -76,7 +76,8 @@ typedef struct acal_info_options {
   /* The A-criterion sum_k weight[k] (sigma_k / sigma_now_k)^2 over the
    * globals, each sigma relative to the current calibration's (scale-free
    * units); default 1, and 5 for p1 and p2 (the identification of the
-   * tangential terms needs them).  0 leaves a global out. */
+   * tangential terms needs them).  0 leaves a global out; all 0 on the
+   * model's globals is ACAL_ERR_PLAN_WEIGHTS. */
   acal_real weight[ACAL_NUM_GLOBAL];
   /* > 0: stop once every such predicted Gauss-Markov sigma is at most this,
    * in the library's units (px, rad, mm; ACAL_P_* order); default 0 (none) */

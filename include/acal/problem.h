@@ -55,7 +55,12 @@ typedef struct acal_problem {
 
 /* Empty problem. Call as acal_problem_init(p, ACAL_ABI). */
 acal_status acal_problem_init(acal_problem *p, uint32_t abi);
+/* The image size.  ACAL_ERR_OBS_OUTSIDE (and the size unchanged) if an
+ * observation already added lies outside it. */
 acal_status acal_problem_set_image(acal_problem *p, int32_t width, int32_t height);
+/* Whether pixel (u, v) lies in the image: -1 <= u <= width, -1 <= v <= height,
+ * the pixels' area [-0.5, width - 0.5] and half a pixel more (docs/formats.md). */
+int acal_problem_pixel_inside(const acal_problem *p, acal_real u, acal_real v);
 /* The camera mount (acal_mount).  Must be set before acal_problem_finish()
  * first converts the poses: afterwards a different mount is ACAL_ERR_STATE. */
 acal_status acal_problem_set_mount(acal_problem *p, int32_t mount);
@@ -63,6 +68,7 @@ acal_status acal_problem_set_mount(acal_problem *p, int32_t mount);
 acal_status acal_problem_add_pose(acal_problem *p, int32_t j, const acal_real t[3], const acal_real q[4]);
 /* The same with a rotation matrix (must be orthonormal to 1e-3). */
 acal_status acal_problem_add_pose_matrix(acal_problem *p, int32_t j, const acal_real R[9], const acal_real t[3]);
+/* ACAL_ERR_OBS_OUTSIDE for a pixel outside the image once its size is known. */
 acal_status acal_problem_add_obs(acal_problem *p, int32_t j, int32_t i, acal_real u, acal_real v);
 /* Check consistency and compute the relative motions H_g0j.  More data may
  * be added afterwards (call it again). */

@@ -63,6 +63,8 @@ typedef enum acal_status {
   ACAL_ERR_START_INCONSISTENT = 43,      /* correspondences fit no camera motion consistent with the robot's */
   ACAL_ERR_NOT_BUILT = 44,    /* left out of this build (ACAL_ROTATED_START=0) or not supported by the program */
   ACAL_ERR_PLAN_SIZE = 45,    /* the grid plan has more stations than ACAL_MAX_STATIONS */
+  ACAL_ERR_OBS_OUTSIDE = 46,  /* an observation's pixel lies outside the image */
+  ACAL_ERR_PLAN_WEIGHTS = 47, /* the optimal planner's weights are all zero (on the planned model's globals) */
   ACAL_STATUS_COUNT           /* one past the last number; not a status */
 } acal_status;
 
