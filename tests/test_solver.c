@@ -477,6 +477,51 @@ static void test_covariance_robot_noise_recovers(void) {
   }
 }
 
+/* A documented limitation (docs/algorithm.md, "robot noise dominates"): when
+ * the flange's noise dominates the image's, the moment estimator splits it
+ * wrongly among the three components: translation noise alone comes out at
+ * 0.49 of the truth (acal-mc --runs 100: 0.49-0.56 over other seeds),
+ * rotation noise alone makes 5.3x the image noise (4.9-6.7).  The bands are the doc's; a better estimator moves
+ * the figures towards 1 and out of them. */
+static void test_covariance_robot_noise_dominated_bias(void) {
+  enum { RUNS = 100 };
+  static const struct { double t_mm, r_deg; int k; double lo, hi; const char *what; } cases[] = {
+    {0.2, 0, 1, 0.35, 0.75, "flange translation 0.2 mm (0.1 px): flange mm"},
+    {0, 0.2, 0, 3.0, 8.0, "flange rotation 0.2 deg (0.1 px): image px"},
+  };
+  for (int q = 0; q < 2; q++) {
+    double sum[3] = {0};
+    int n = 0;
+    sim_config c;
+    for (int s = 0; s < RUNS; s++) {
+      sim_config_default(&c);
+      c.points = 10;
+      c.noise_px = 0.1;
+      c.robot_all_axes = 1;
+      c.robot_t_mm = cases[q].t_mm;
+      c.robot_r_deg = cases[q].r_deg;
+      c.seed = 1 + (uint64_t)s; /* acal-mc --runs 100 --seed 1 */
+      gen(&c);
+      acal_options o;
+      acal_options_default(&o);
+      o.model = ACAL_MODEL_NONE;
+      o.station_robust_sigma = ACAL_SIGMA_ROBOT_NOISE;
+      if (acal_calibrate(&P, &o, &WS, &RES) != ACAL_OK) continue;
+      sum[0] += (double)RES.summary.robot_sigma_px;
+      sum[1] += (double)RES.summary.robot_sigma_mm;
+      sum[2] += (double)RES.summary.robot_sigma_deg;
+      n++;
+    }
+    CHECK(n == RUNS, "%d of %d calibrated", n, RUNS);
+    const double truth[3] = {c.noise_px, c.robot_t_mm, c.robot_r_deg};
+    const double ratio = sum[cases[q].k] / n / truth[cases[q].k];
+    printf("    %d runs, %s estimated %.3f of the truth (documented band %.2f-%.2f); means %.4f px, %.4f mm, %.4f deg\n", n,
+           cases[q].what, ratio, cases[q].lo, cases[q].hi, sum[0] / n, sum[1] / n, sum[2] / n);
+    CHECK(ratio >= cases[q].lo && ratio <= cases[q].hi, "%s: %.3f of the truth, outside the documented %.2f-%.2f", cases[q].what,
+          ratio, cases[q].lo, cases[q].hi);
+  }
+}
+
 /* A point seen at only two stations is determined by either of them alone:
  * leaving one out makes its block singular, so those two stations keep their
  * plain residuals (counted), and every sigma stays finite and positive. */
@@ -693,6 +738,7 @@ int main(int argc, char **argv) {
     {"covariance_station_robust_point_at_two_stations", test_covariance_station_robust_point_at_two_stations},
     {"covariance_robot_noise_z_scores", test_covariance_robot_noise_z_scores},
     {"covariance_robot_noise_recovers", test_covariance_robot_noise_recovers},
+    {"covariance_robot_noise_dominated_bias", test_covariance_robot_noise_dominated_bias},
     {"cross_covariance", test_cross_covariance},
     {"residual_bias", test_residual_bias},
     {"real_kuka", test_real_kuka},
