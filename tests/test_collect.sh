@@ -196,6 +196,22 @@ $py -c "import numpy as np, cv2; cv2.imwrite('$tmp/05.png', np.full((600, 800), 
 expect board-missing-skipped 0 "05.png: dropped: no 9x6 chessboard" c --poses "$cb/poses.txt" -o "$tmp/skip.acal" "$tmp"/0*.png
 if grep -q "7 of 8 images used" "$tmp/err" && ! grep -q "05.png" "$tmp/skip.acal" && grep -q "^# station 5: .*06.png" "$tmp/skip.acal"
 then ok board-missing-station-left-out; else no board-missing-station-left-out "$(cat "$tmp/err")"; fi
+# more images with features than a session holds: refused before writing, the limit and
+# its -D flag named (a tiny board: ACAL_MAX_STATIONS + 1 of them take about 4 s)
+$py -c "
+import numpy as np, cv2
+im = np.full((120, 160), 255, np.uint8)
+for r in range(5):
+  for c in range(6):
+    if (r + c) % 2 == 0: im[15 + 16 * r:31 + 16 * r, 20 + 16 * c:36 + 16 * c] = 0
+cv2.imwrite('$tmp/tiny.png', im)"
+nmax=$("$bin/acal-collect" --help | sed -n 's/^This build.s limits: ACAL_MAX_STATIONS=\([0-9]*\),.*/\1/p')
+n=$((nmax + 1))
+for k in $(seq $n); do echo "1 0 0 0.$k 0 1 0 0 0 0 1 0.5 0 0 0 1"; done > "$tmp/tiny.txt"
+expect too-many-stations 2 "$n images with features, more stations than this build's ACAL_MAX_STATIONS ($nmax).*-DACAL_MAX_STATIONS=$n" \
+  "$bin/acal-collect" --features chessboard:5x4 --pose-format matrix --units m --poses "$tmp/tiny.txt" -o "$tmp/tiny.acal" \
+  $(for k in $(seq $n); do echo "$tmp/tiny.png"; done)
+[ -e "$tmp/tiny.acal" ] && no too-many-stations-not-written "$tmp/tiny.acal written" || ok too-many-stations-not-written
 # 16-bit and colour images are read as grey
 $py -c "
 import cv2, numpy as np

@@ -85,7 +85,8 @@ static const char *usage =
   "Images: PNG, JPEG, BMP, TIFF, PGM; 8 or 16 bit; colour is read as grey.\n"
   "Per image, what was found and dropped is printed to standard error.\n"
   "Exit status: 0 session written, 1 no usable station (nothing found),\n"
-  "2 bad input (unreadable image, size or count mismatch, bad pose file) or\n"
+  "2 bad input (unreadable image, size or count mismatch, bad pose file, more\n"
+  "stations, points or observations than the build's ACAL_MAX_* limits) or\n"
   "bad arguments.\n";
 
 static const char *prog = "acal-collect";
@@ -826,7 +827,12 @@ int main(int argc, char **argv) {
   std::vector<std::string> images;
   for (int k = 1; k < argc; k++) {
     const char *a = argv[k], *v = k + 1 < argc ? argv[k + 1] : nullptr;
-    if (!strcmp(a, "-h") || !strcmp(a, "--help")) { fputs(usage, stdout); return 0; }
+    if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
+      fputs(usage, stdout);
+      printf("This build's limits: ACAL_MAX_STATIONS=%d, ACAL_MAX_POINTS=%d, ACAL_MAX_OBS=%ld.\n", ACAL_MAX_STATIONS, ACAL_MAX_POINTS,
+             (long)ACAL_MAX_OBS);
+      return 0;
+    }
     if (!strcmp(a, "--speed")) { speed = true; continue; }
     if (!strcmp(a, "--tag-centres")) { tag_centres = true; continue; }
     if (a[0] == '-' && a[1]) {
@@ -1020,9 +1026,24 @@ int main(int argc, char **argv) {
     fprintf(stderr, "%s: the features (%s) were found in none of the %zu images: no usable station\n", prog, spec_s, images.size());
     return 1;
   }
-  if (max_id >= ACAL_MAX_POINTS)
-    fprintf(stderr, "%s: warning: point id %d is beyond this build's ACAL_MAX_POINTS (%d): the session will not load "
-            "(fewer or lower-numbered tags, or a build with larger limits)\n", prog, max_id, ACAL_MAX_POINTS);
+  // a session beyond the build's limits would not load: say so before writing it
+  size_t num_obs = 0;
+  for (auto &s : used) num_obs += s.pts.size();
+  if (used.size() > ACAL_MAX_STATIONS) {
+    fprintf(stderr, "%s: %zu images with features, more stations than this build's ACAL_MAX_STATIONS (%d): fewer images, "
+            "or rebuild with -DACAL_MAX_STATIONS=%zu\n", prog, used.size(), ACAL_MAX_STATIONS, used.size());
+    return 2;
+  }
+  if (max_id >= ACAL_MAX_POINTS) {
+    fprintf(stderr, "%s: point id %d is beyond this build's ACAL_MAX_POINTS (%d): fewer or lower-numbered tags, "
+            "or rebuild with -DACAL_MAX_POINTS=%d\n", prog, max_id, ACAL_MAX_POINTS, max_id + 1);
+    return 2;
+  }
+  if (num_obs > (size_t)ACAL_MAX_OBS) {
+    fprintf(stderr, "%s: %zu observations, more than this build's ACAL_MAX_OBS (%ld): fewer images, or rebuild with "
+            "-DACAL_MAX_OBS=%zu\n", prog, num_obs, (long)ACAL_MAX_OBS, num_obs);
+    return 2;
+  }
   FILE *f = out_path ? fopen(out_path, "w") : stdout;
   if (!f) { fprintf(stderr, "%s: %s: %s\n", prog, out_path, strerror(errno)); return 2; }
   fprintf(f, "acal-session 1\n# acal-collect --features %s, poses %s (%s, %s)\n", spec_s, pose_path, fmt_s, units);
