@@ -617,6 +617,69 @@ static void test_covariance_station_robust_order(void) {
   printf("    largest relative difference of a sigma from the grouped order: %.2g\n", worst);
 }
 
+/* The same session with its stations renumbered (station 0, the reference of
+ * the reported frame, kept) and its obs lines shuffled, solved with the
+ * default tolerances (not tight ones): the results agree within the stopping
+ * rule's fraction of a sigma.  Achieved: values 3.1e-13 sigma double, 3.6e-4
+ * float; sigmas 5.7e-14 and 4.5e-5 relative (both stop at the same
+ * iteration, so only the summation order differs). */
+static void test_station_permutation_default_tolerances(void) {
+  sim_config c;
+  sim_config_default(&c);
+  c.motions = SIM_LARGE;
+  c.points = 20;
+  c.model = ACAL_MODEL_RADIAL;
+  c.seed = 11;
+  gen(&c);
+  acal_options o;
+  acal_options_default(&o);
+  o.model = ACAL_MODEL_RADIAL;
+  acal_status st = acal_calibrate(&P, &o, &WS, &REF);
+  CHECK(st == ACAL_OK, "reference: %s", acal_strerror(st));
+  static int perm[ACAL_MAX_STATIONS], order[ACAL_MAX_OBS];
+  sim_rng rng;
+  sim_rng_seed(&rng, 29);
+  for (int j = 0; j < P.num_stations; j++) perm[j] = j;
+  for (int j = P.num_stations - 1; j > 1; j--) { /* Fisher-Yates over 1..n-1 */
+    int k = 1 + (int)(sim_uniform(&rng) * j), x = perm[j];
+    perm[j] = perm[k]; perm[k] = x;
+  }
+  for (int k = 0; k < P.num_obs; k++) order[k] = k;
+  for (int k = P.num_obs - 1; k > 0; k--) {
+    int q = (int)(sim_uniform(&rng) * (k + 1)), x = order[k];
+    order[k] = order[q]; order[q] = x;
+  }
+  st = acal_problem_init(&Q, ACAL_ABI);
+  if (!st) st = acal_problem_set_image(&Q, P.width, P.height);
+  for (int j = P.num_stations - 1; !st && j >= 0; j--) {
+    acal_real R[9], t[3];
+    st = acal_problem_pose(&P, j, R, t);
+    if (!st) st = acal_problem_add_pose_matrix(&Q, perm[j], R, t);
+  }
+  for (int k = 0; !st && k < P.num_obs; k++) {
+    const acal_obs *b = &P.obs[order[k]];
+    st = acal_problem_add_obs(&Q, perm[b->station], b->point, b->u, b->v);
+  }
+  if (!st) st = acal_problem_finish(&Q);
+  CHECK(st == ACAL_OK, "permuted problem: %s", acal_strerror(st));
+  st = acal_calibrate(&Q, &o, &WS, &RES);
+  CHECK(st == ACAL_OK, "permuted: %s", acal_strerror(st));
+  if (st) return;
+  double worst = 0, worst_sigma = 0;
+  for (int k = 0; k < ACAL_NUM_GLOBAL; k++) {
+    double sg = (double)acal_param_sigma(&REF, k);
+    if (!(sg > 0)) continue;
+    worst = fmax(worst, fabs((double)acal_param_value(&RES, k) - (double)acal_param_value(&REF, k)) / sg);
+    worst_sigma = fmax(worst_sigma, fabs((double)acal_param_sigma(&RES, k) / sg - 1));
+  }
+  for (int i = 0; i < REF.num_points; i++)
+    for (int k = 0; k < 3; k++) worst = fmax(worst, fabs((double)RES.X[i][k] - (double)REF.X[i][k]) / (double)REF.sigma_X[i][k]);
+  printf("    %d stations renumbered, %d obs shuffled, default tolerances: values agree to %.2g sigma, sigmas to %.2g "
+         "(relative)\n", (int)P.num_stations - 1, (int)P.num_obs, worst, worst_sigma);
+  CHECK(worst <= TOL(1e-12, 1e-3), "values differ by %.3g sigma", worst);
+  CHECK(worst_sigma <= TOL(2e-13, 1.5e-4), "sigmas differ by %.3g (relative)", worst_sigma);
+}
+
 static void test_cross_covariance(void) {
   sim_config c;
   sim_config_default(&c);
@@ -734,6 +797,7 @@ int main(int argc, char **argv) {
     {"covariance_honest", test_covariance_honest},
     {"covariance_station_robust", test_covariance_station_robust},
     {"covariance_station_robust_order", test_covariance_station_robust_order},
+    {"station_permutation_default_tolerances", test_station_permutation_default_tolerances},
     {"covariance_station_robust_few_stations", test_covariance_station_robust_few_stations},
     {"covariance_station_robust_point_at_two_stations", test_covariance_station_robust_point_at_two_stations},
     {"covariance_robot_noise_z_scores", test_covariance_robot_noise_z_scores},
