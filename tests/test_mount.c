@@ -168,7 +168,10 @@ static void test_real_eye_to_hand(void) {
   const double ref[3] = {-18.4, 1263.7, 290.0};
   double dt = 0;
   for (int k = 0; k < 3; k++) dt = fmax(dt, fabs((double)R1.t_cg[k] - ref[k]));
-  CHECK(fabs((double)R1.camera.fx - 1352.03) <= 0.01 * 1352.03, "fx %.1f px", (double)R1.camera.fx);
+  /* achieved (both builds): fx 1.46 px from OpenCV's, t 2.28 mm, spacing 0.147
+   * mm off with a largest error of 0.567 mm: about 3x that (t and the mean
+   * spacing keep their tighter 5 mm and 1%) */
+  CHECK(fabs((double)R1.camera.fx - 1352.03) <= 4.5, "fx %.2f px, %.2f from OpenCV's", (double)R1.camera.fx, fabs((double)R1.camera.fx - 1352.03));
   CHECK(dt <= 5, "camera -> base %.1f mm from OpenCV's", dt);
   static acal_real Xg[24][3];
   for (int i = 0; i < 24; i++) acal_point_user_frame(&P, &W, &R1, i, Xg[i], NULL);
@@ -176,8 +179,9 @@ static void test_real_eye_to_hand(void) {
   int n;
   double mean = check_grid_spacing((const acal_real(*)[3])Xg, 24, 4, 36.195, &mx, &n);
   CHECK(fabs(mean - 36.195) <= 0.01 * 36.195, "mean neighbour distance %.3f mm", mean);
-  printf("    ic-charuco eye-to-hand: fx %.1f px, camera -> base t (%.2f, %.2f, %.2f) mm (%.2f mm from OpenCV's), "
-         "%d flange-frame neighbours %.3f mm apart (largest error %.3f)\n", (double)R1.camera.fx, (double)R1.t_cg[0],
+  CHECK(mx <= 1.7, "largest neighbour distance error %.3f mm", mx);
+  printf("    ic-charuco eye-to-hand: fx %.2f px (%.2f from OpenCV's), camera -> base t (%.2f, %.2f, %.2f) mm (%.2f mm from OpenCV's), "
+         "%d flange-frame neighbours %.3f mm apart (largest error %.3f)\n", (double)R1.camera.fx, fabs((double)R1.camera.fx - 1352.03), (double)R1.t_cg[0],
          (double)R1.t_cg[1], (double)R1.t_cg[2], dt, n, mean, mx);
 }
 
