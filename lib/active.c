@@ -158,6 +158,7 @@ acal_status acal_active_report(acal_active *a, int32_t station, const acal_real 
   for (int k = 0; k < n; k++) {
     if (point[k] >= ACAL_MAX_POINTS) return ACAL_ERR_LIMIT;
     if (!acal_isfinite(u[k]) || !acal_isfinite(v[k])) return ACAL_ERR_NUMBER;
+    if (!acal_problem_pixel_inside(&a->problem, u[k], v[k])) return ACAL_ERR_OBS_OUTSIDE;
   }
   if (a->problem.num_obs + n > ACAL_MAX_OBS) return ACAL_ERR_LIMIT;
   const int32_t j = station + a->station_offset; /* the problem's station */

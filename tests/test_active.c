@@ -432,6 +432,10 @@ static void test_misuse_and_faults(void) {
   CHECK(acal_active_report(&A, 3, R0, t0, 0, p, u, v) == ACAL_ERR_STALE_STATION, "stale station");
   CHECK(acal_active_report(&A, 0, R0, t0, 2, p, u, v) == ACAL_ERR_NUMBER, "NaN observation");
   CHECK(A.state == ACAL_ACTIVE_MOVE && A.station == 0 && A.problem.num_obs == 0, "a bad report changes nothing");
+  v[1] = (acal_real)(c.height + 5);
+  CHECK(acal_active_report(&A, 0, R0, t0, 2, p, u, v) == ACAL_ERR_OBS_OUTSIDE, "observation outside the image");
+  CHECK(A.state == ACAL_ACTIVE_MOVE && A.station == 0 && A.problem.num_obs == 0 && !A.problem.stations[0].has_pose,
+        "a report with a pixel outside the image changes nothing");
   CHECK(acal_active_compute(&A) == ACAL_ERR_STATE, "compute while moving");
   /* lost stations: every 5th skipped, still calibrates */
   CHECK(drive(&A, &c, &rng, 5) == 0, "drive");
