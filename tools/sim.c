@@ -90,8 +90,12 @@ int sim_inject_outliers(acal_problem *p, double fraction, double min_px, double 
     if (!out) continue;
     double a = 2 * 3.14159265358979323846 * sim_uniform(&rng);
     double mag = min_px + (max_px - min_px) * sim_uniform(&rng);
-    p->obs[k].u += (acal_real)(mag * cos(a));
-    p->obs[k].v += (acal_real)(mag * sin(a));
+    acal_real du = (acal_real)(mag * cos(a)), dv = (acal_real)(mag * sin(a)), u = p->obs[k].u, v = p->obs[k].v;
+    /* a gross error still inside the image (a session must hold no pixel outside it): mirrored at the edge */
+    if (!acal_problem_pixel_inside(p, u + du, v)) du = -du;
+    if (!acal_problem_pixel_inside(p, u, v + dv)) dv = -dv;
+    p->obs[k].u = u + du;
+    p->obs[k].v = v + dv;
     n++;
   }
   return n;

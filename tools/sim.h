@@ -81,7 +81,8 @@ void sim_station_frame(int mount, const acal_result *truth, const acal_real R_bg
 int sim_observe(const sim_config *c, const acal_result *truth, sim_rng *rng, const acal_real Rj[9], const acal_real tj[3],
                 int station, int *point, acal_real *u, acal_real *v);
 /* Replace a fraction of the observations by gross errors of min..max px in a
- * random direction; flags (may be NULL, p->num_obs entries) marks them.
+ * random direction (mirrored where it would leave the image); flags (may be
+ * NULL, p->num_obs entries) marks them.
  * Returns the number injected. */
 int sim_inject_outliers(acal_problem *p, double fraction, double min_px, double max_px, uint64_t seed,
                         unsigned char *flags);
