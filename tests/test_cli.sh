@@ -151,13 +151,13 @@ t sim-foreign-plan 2 "$bin/acal-sim" --plan "$tmp/other.plan"
 has sim-foreign-plan-reason "$tmp/err" "not this cell's station 0"
 t active-help 0 "$bin/acal-active" --help
 t active-runs 0 "$bin/acal-active" --distortion M1 --seed 3 -o "$tmp/active.json"
-t active-zero-weights 2 "$bin/acal-active" --weights fx=0 --seed 3
-has active-zero-weights-named "$tmp/err" "every weight is 0"
 has active-final "$tmp/out" "^final"
 has active-identified "$tmp/out" "-> radial"
 has active-json "$tmp/active.json" '"identification"'
 has active-procedure "$tmp/active.json" '"procedure": {"planner": "optimal", "initial_stations": 13, "planned_stations": 77'
 has active-robot-time "$tmp/out" "^procedure: optimal planner, 13 initial + 77 planned stations, robot time"
+t active-zero-weights 2 "$bin/acal-active" --weights fx=0 --seed 3
+has active-zero-weights-named "$tmp/err" "every weight is 0"
 t active-grid 0 "$bin/acal-active" --planner grid --distortion M1 --seed 3 -o "$tmp/active-grid.json"
 has active-grid-procedure "$tmp/active-grid.json" '"procedure": {"planner": "grid", "initial_stations": 49, "planned_stations": 221'
 t active-budget 0 "$bin/acal-active" --distortion M1 --seed 3 --max-stations 20 --speed-mm-s 50 --settle-s 2
