@@ -67,6 +67,14 @@ has bad-input-names-line "$tmp/err" "bad.acal:4: non-numeric"
 printf 'acal-session 1\nimage 640 480\npose 0 0 0 0 1 0 0 0\nobs 0 0 12 13\nobs 7 0 1 1\n' > "$tmp/nopose.acal"
 t calibrate-obs-without-pose 2 "$bin/acal-calibrate" "$tmp/nopose.acal"
 has obs-without-pose-reason "$tmp/err" "has no pose"
+# a pixel outside the image is bad input, named, not "behind the camera" (or an outlier) later
+sed '/^obs 0 0 /s/^obs 0 0 [^ ]*/obs 0 0 1500/' "$tmp/s.acal" > "$tmp/outside.acal"
+n=$(grep -n '^obs 0 0 ' "$tmp/outside.acal" | cut -d: -f1)
+t calibrate-obs-outside 2 "$bin/acal-calibrate" "$tmp/outside.acal" --reject-outliers
+has obs-outside-names-line "$tmp/err" "outside.acal:$n: observation outside the image .* in the 640x480 image"
+{ grep -v '^image' "$tmp/outside.acal"; echo 'image 640 480'; } > "$tmp/outside-last.acal"
+t calibrate-obs-outside-image-last 2 "$bin/acal-calibrate" "$tmp/outside-last.acal"
+has obs-outside-image-last-names-obs "$tmp/err" ":$(wc -l < "$tmp/outside-last.acal"): observation outside the image .*: obs 0 0 at 1500 "
 printf 'garbage\n' > "$tmp/garbage.acal"
 t calibrate-garbage 2 "$bin/acal-calibrate" "$tmp/garbage.acal"
 : > "$tmp/empty.acal"
@@ -183,6 +191,8 @@ has active-identified "$tmp/out" "-> radial"
 has active-json "$tmp/active.json" '"identification"'
 has active-procedure "$tmp/active.json" '"procedure": {"planner": "optimal", "initial_stations": 13, "planned_stations": 77'
 has active-robot-time "$tmp/out" "^procedure: optimal planner, 13 initial + 77 planned stations, robot time"
+t active-zero-weights 2 "$bin/acal-active" --weights fx=0 --seed 3
+has active-zero-weights-named "$tmp/err" "every weight is 0"
 t active-grid 0 "$bin/acal-active" --planner grid --distortion M1 --seed 3 -o "$tmp/active-grid.json"
 has active-grid-procedure "$tmp/active-grid.json" '"procedure": {"planner": "grid", "initial_stations": 49, "planned_stations": 221'
 t active-budget 0 "$bin/acal-active" --distortion M1 --seed 3 --max-stations 20 --speed-mm-s 50 --settle-s 2

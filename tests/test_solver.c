@@ -477,6 +477,51 @@ static void test_covariance_robot_noise_recovers(void) {
   }
 }
 
+/* A documented limitation (docs/algorithm.md, "robot noise dominates"): when
+ * the flange's noise dominates the image's, the moment estimator splits it
+ * wrongly among the three components: translation noise alone comes out at
+ * 0.49 of the truth (acal-mc --runs 100: 0.49-0.56 over other seeds),
+ * rotation noise alone makes 5.3x the image noise (4.9-6.7).  The bands are the doc's; a better estimator moves
+ * the figures towards 1 and out of them. */
+static void test_covariance_robot_noise_dominated_bias(void) {
+  enum { RUNS = 100 };
+  static const struct { double t_mm, r_deg; int k; double lo, hi; const char *what; } cases[] = {
+    {0.2, 0, 1, 0.35, 0.75, "flange translation 0.2 mm (0.1 px): flange mm"},
+    {0, 0.2, 0, 3.0, 8.0, "flange rotation 0.2 deg (0.1 px): image px"},
+  };
+  for (int q = 0; q < 2; q++) {
+    double sum[3] = {0};
+    int n = 0;
+    sim_config c;
+    for (int s = 0; s < RUNS; s++) {
+      sim_config_default(&c);
+      c.points = 10;
+      c.noise_px = 0.1;
+      c.robot_all_axes = 1;
+      c.robot_t_mm = cases[q].t_mm;
+      c.robot_r_deg = cases[q].r_deg;
+      c.seed = 1 + (uint64_t)s; /* acal-mc --runs 100 --seed 1 */
+      gen(&c);
+      acal_options o;
+      acal_options_default(&o);
+      o.model = ACAL_MODEL_NONE;
+      o.station_robust_sigma = ACAL_SIGMA_ROBOT_NOISE;
+      if (acal_calibrate(&P, &o, &WS, &RES) != ACAL_OK) continue;
+      sum[0] += (double)RES.summary.robot_sigma_px;
+      sum[1] += (double)RES.summary.robot_sigma_mm;
+      sum[2] += (double)RES.summary.robot_sigma_deg;
+      n++;
+    }
+    CHECK(n == RUNS, "%d of %d calibrated", n, RUNS);
+    const double truth[3] = {c.noise_px, c.robot_t_mm, c.robot_r_deg};
+    const double ratio = sum[cases[q].k] / n / truth[cases[q].k];
+    printf("    %d runs, %s estimated %.3f of the truth (documented band %.2f-%.2f); means %.4f px, %.4f mm, %.4f deg\n", n,
+           cases[q].what, ratio, cases[q].lo, cases[q].hi, sum[0] / n, sum[1] / n, sum[2] / n);
+    CHECK(ratio >= cases[q].lo && ratio <= cases[q].hi, "%s: %.3f of the truth, outside the documented %.2f-%.2f", cases[q].what,
+          ratio, cases[q].lo, cases[q].hi);
+  }
+}
+
 /* A point seen at only two stations is determined by either of them alone:
  * leaving one out makes its block singular, so those two stations keep their
  * plain residuals (counted), and every sigma stays finite and positive. */
@@ -570,6 +615,69 @@ static void test_covariance_station_robust_order(void) {
     CHECK(d <= TOL(1e-9, 1e-3), "%s: sigmas differ from the station-grouped order by %.3g (relative)", name[order], d);
   }
   printf("    largest relative difference of a sigma from the grouped order: %.2g\n", worst);
+}
+
+/* The same session with its stations renumbered (station 0, the reference of
+ * the reported frame, kept) and its obs lines shuffled, solved with the
+ * default tolerances (not tight ones): the results agree within the stopping
+ * rule's fraction of a sigma.  Achieved: values 3.1e-13 sigma double, 3.6e-4
+ * float; sigmas 5.7e-14 and 4.5e-5 relative (both stop at the same
+ * iteration, so only the summation order differs). */
+static void test_station_permutation_default_tolerances(void) {
+  sim_config c;
+  sim_config_default(&c);
+  c.motions = SIM_LARGE;
+  c.points = 20;
+  c.model = ACAL_MODEL_RADIAL;
+  c.seed = 11;
+  gen(&c);
+  acal_options o;
+  acal_options_default(&o);
+  o.model = ACAL_MODEL_RADIAL;
+  acal_status st = acal_calibrate(&P, &o, &WS, &REF);
+  CHECK(st == ACAL_OK, "reference: %s", acal_strerror(st));
+  static int perm[ACAL_MAX_STATIONS], order[ACAL_MAX_OBS];
+  sim_rng rng;
+  sim_rng_seed(&rng, 29);
+  for (int j = 0; j < P.num_stations; j++) perm[j] = j;
+  for (int j = P.num_stations - 1; j > 1; j--) { /* Fisher-Yates over 1..n-1 */
+    int k = 1 + (int)(sim_uniform(&rng) * j), x = perm[j];
+    perm[j] = perm[k]; perm[k] = x;
+  }
+  for (int k = 0; k < P.num_obs; k++) order[k] = k;
+  for (int k = P.num_obs - 1; k > 0; k--) {
+    int q = (int)(sim_uniform(&rng) * (k + 1)), x = order[k];
+    order[k] = order[q]; order[q] = x;
+  }
+  st = acal_problem_init(&Q, ACAL_ABI);
+  if (!st) st = acal_problem_set_image(&Q, P.width, P.height);
+  for (int j = P.num_stations - 1; !st && j >= 0; j--) {
+    acal_real R[9], t[3];
+    st = acal_problem_pose(&P, j, R, t);
+    if (!st) st = acal_problem_add_pose_matrix(&Q, perm[j], R, t);
+  }
+  for (int k = 0; !st && k < P.num_obs; k++) {
+    const acal_obs *b = &P.obs[order[k]];
+    st = acal_problem_add_obs(&Q, perm[b->station], b->point, b->u, b->v);
+  }
+  if (!st) st = acal_problem_finish(&Q);
+  CHECK(st == ACAL_OK, "permuted problem: %s", acal_strerror(st));
+  st = acal_calibrate(&Q, &o, &WS, &RES);
+  CHECK(st == ACAL_OK, "permuted: %s", acal_strerror(st));
+  if (st) return;
+  double worst = 0, worst_sigma = 0;
+  for (int k = 0; k < ACAL_NUM_GLOBAL; k++) {
+    double sg = (double)acal_param_sigma(&REF, k);
+    if (!(sg > 0)) continue;
+    worst = fmax(worst, fabs((double)acal_param_value(&RES, k) - (double)acal_param_value(&REF, k)) / sg);
+    worst_sigma = fmax(worst_sigma, fabs((double)acal_param_sigma(&RES, k) / sg - 1));
+  }
+  for (int i = 0; i < REF.num_points; i++)
+    for (int k = 0; k < 3; k++) worst = fmax(worst, fabs((double)RES.X[i][k] - (double)REF.X[i][k]) / (double)REF.sigma_X[i][k]);
+  printf("    %d stations renumbered, %d obs shuffled, default tolerances: values agree to %.2g sigma, sigmas to %.2g "
+         "(relative)\n", (int)P.num_stations - 1, (int)P.num_obs, worst, worst_sigma);
+  CHECK(worst <= TOL(1e-12, 1e-3), "values differ by %.3g sigma", worst);
+  CHECK(worst_sigma <= TOL(2e-13, 1.5e-4), "sigmas differ by %.3g (relative)", worst_sigma);
 }
 
 static void test_cross_covariance(void) {
@@ -696,10 +804,12 @@ int main(int argc, char **argv) {
     {"covariance_honest", test_covariance_honest},
     {"covariance_station_robust", test_covariance_station_robust},
     {"covariance_station_robust_order", test_covariance_station_robust_order},
+    {"station_permutation_default_tolerances", test_station_permutation_default_tolerances},
     {"covariance_station_robust_few_stations", test_covariance_station_robust_few_stations},
     {"covariance_station_robust_point_at_two_stations", test_covariance_station_robust_point_at_two_stations},
     {"covariance_robot_noise_z_scores", test_covariance_robot_noise_z_scores},
     {"covariance_robot_noise_recovers", test_covariance_robot_noise_recovers},
+    {"covariance_robot_noise_dominated_bias", test_covariance_robot_noise_dominated_bias},
     {"cross_covariance", test_cross_covariance},
     {"residual_bias", test_residual_bias},
     {"real_kuka", test_real_kuka},
