@@ -6,23 +6,6 @@
 #include "linalg.h"
 #include <string.h>
 
-const char *acal_model_name(acal_model model) {
-  switch (model) {
-    case ACAL_MODEL_NONE: return "none";
-    case ACAL_MODEL_RADIAL: return "radial";
-    case ACAL_MODEL_FULL: return "radial+tangential";
-    case ACAL_MODEL_CV_K1: return "opencv-k1";
-    case ACAL_MODEL_CV_K2: return "opencv-k1k2";
-    case ACAL_MODEL_CV_P: return "opencv-k1k2p1p2";
-    case ACAL_MODEL_CV_K3: return "opencv";
-  }
-  return 0;
-}
-
-acal_lens acal_model_lens(acal_model model) {
-  return model >= ACAL_MODEL_CV_K1 && model <= ACAL_MODEL_CV_K3 ? ACAL_LENS_OPENCV : ACAL_LENS_PAPER;
-}
-
 void acal_opencv_distort(const acal_camera *c, acal_real xn, acal_real yn,
                          acal_real *xd, acal_real *yd, acal_real D[4]) {
   acal_real r2 = xn * xn + yn * yn;
@@ -142,15 +125,6 @@ int acal_project(const acal_camera *cam, const acal_station_frame *f,
   if (!(Y[2] > 0)) return -1;
   *ubar = cam->fx * Y[0] / Y[2];
   *vbar = cam->fy * Y[1] / Y[2];
-  return 0;
-}
-
-int acal_lens_pixel(const acal_camera *cam, acal_real ubar, acal_real vbar, acal_real *u, acal_real *v) {
-  if (cam->lens != ACAL_LENS_OPENCV) return acal_distort(cam, ubar, vbar, u, v);
-  acal_real xd, yd;
-  acal_opencv_distort(cam, ubar / cam->fx, vbar / cam->fy, &xd, &yd, 0);
-  *u = cam->fx * xd + cam->u0;
-  *v = cam->fy * yd + cam->v0;
   return 0;
 }
 

@@ -3,6 +3,8 @@
 #include <string.h>
 #include "acal/can.h"
 #include "acal/camera.h"
+#include "acal/active.h"
+#include "acal/params.h"
 
 void acal_can_ids_default(acal_can_ids *ids) { ids->base = 0x400; ids->node = 1; }
 
@@ -38,24 +40,61 @@ static int ours(const acal_can_ids *ids, const acal_can_frame *f, acal_can_msg m
   return f && f->len == 8 && f->id == acal_can_id(ids, m) && f->id != 0;
 }
 
+static uint8_t start_bits(const acal_can_command *c) {
+  return (uint8_t)((c->plan ? ACAL_CAN_START_PLAN : 0) | ((c->model << ACAL_CAN_START_MODEL_SHIFT) & ACAL_CAN_START_MODEL_MASK) |
+                   (c->mount ? ACAL_CAN_START_MOUNT : 0) | (c->lens ? ACAL_CAN_START_LENS : 0) | (c->plan_k3 ? ACAL_CAN_START_PLAN_K3 : 0));
+}
+
+/* the k3 plan identifies OpenCV's lens over a planned sequence */
+static int start_bits_ok(unsigned b) {
+  return !(b & ACAL_CAN_START_RESERVED) &&
+         (!(b & ACAL_CAN_START_PLAN_K3) ||
+          (b & (ACAL_CAN_START_PLAN | ACAL_CAN_START_MODEL_MASK | ACAL_CAN_START_LENS)) == (ACAL_CAN_START_PLAN | ACAL_CAN_START_LENS));
+}
+
 void acal_can_encode_command(const acal_can_ids *ids, const acal_can_command *c, acal_can_frame *f) {
   frame_init(f, acal_can_id(ids, ACAL_CAN_COMMAND));
   f->data[0] = c->command;
-  f->data[1] = (uint8_t)((c->plan ? 1 : 0) | (c->model & 3) << 1 | (c->mount ? 1 : 0) << 3 | (c->lens ? 1 : 0) << 4 |
-                         (c->plan_k3 ? 1 : 0) << 5);
+  f->data[1] = start_bits(c);
 }
 
 acal_status acal_can_decode_command(const acal_can_ids *ids, const acal_can_frame *f, acal_can_command *c) {
   if (!ours(ids, f, ACAL_CAN_COMMAND)) return ACAL_ERR_CAN_FRAME;
-  if (f->data[0] < ACAL_CAN_CMD_START || f->data[0] > ACAL_CAN_CMD_STATUS || (f->data[1] & 0xc0)) return ACAL_ERR_ARGUMENT;
-  /* the k3 plan identifies OpenCV's lens over a planned sequence */
-  if ((f->data[1] & 0x20) && (f->data[1] & 0x17) != 0x11) return ACAL_ERR_ARGUMENT;
+  if (f->data[0] < ACAL_CAN_CMD_START || f->data[0] > ACAL_CAN_CMD_STATUS || !start_bits_ok(f->data[1])) return ACAL_ERR_ARGUMENT;
+  unsigned b = f->data[1];
   c->command = f->data[0];
-  c->plan = f->data[1] & 1;
-  c->model = (f->data[1] >> 1) & 3;
-  c->mount = (f->data[1] >> 3) & 1; /* bit 3 was reserved (0): older frames are eye-in-hand */
-  c->lens = (f->data[1] >> 4) & 1;  /* bit 4 too: older frames are the paper's lens */
-  c->plan_k3 = (f->data[1] >> 5) & 1; /* and bit 5: no k3 plan */
+  c->plan = (b & ACAL_CAN_START_PLAN) != 0;
+  c->model = (uint8_t)((b & ACAL_CAN_START_MODEL_MASK) >> ACAL_CAN_START_MODEL_SHIFT);
+  c->mount = (b & ACAL_CAN_START_MOUNT) != 0; /* bit 3 was reserved (0): older frames are eye-in-hand */
+  c->lens = (b & ACAL_CAN_START_LENS) != 0;   /* bit 4 too: older frames are the paper's lens */
+  c->plan_k3 = (b & ACAL_CAN_START_PLAN_K3) != 0; /* and bit 5: no k3 plan */
+  return ACAL_OK;
+}
+
+int acal_can_model(uint8_t code, acal_lens lens, acal_model *out) {
+  if (code < 1 || code > 3 || (unsigned)lens > ACAL_LENS_LAST) return -1;
+  *out = acal_lenses[lens].can_models[code - 1];
+  return 0;
+}
+
+int acal_can_model_code(acal_model model, acal_lens lens) {
+  for (uint8_t code = 1; code <= 3; code++) {
+    acal_model m;
+    if (!acal_can_model(code, lens, &m) && m == model) return code;
+  }
+  return -1;
+}
+
+acal_status acal_can_command_config(const acal_can_command *c, acal_active_config *cfg) {
+  if (!c || !cfg || c->command != ACAL_CAN_CMD_START || c->model > 3 || c->plan > 1 || c->mount > ACAL_MOUNT_LAST ||
+      c->lens > ACAL_LENS_LAST || c->plan_k3 > 1 || !start_bits_ok(start_bits(c)))
+    return ACAL_ERR_ARGUMENT;
+  cfg->mount = c->mount;
+  cfg->identify = c->model == 0;
+  /* identified: the lens's largest model names the lens and its nested models */
+  if (acal_can_model(c->model, (acal_lens)c->lens, &cfg->options.model)) cfg->options.model = acal_lens_full_model((acal_lens)c->lens);
+  cfg->plan = c->plan;
+  if (c->plan_k3) acal_active_config_plan_k3(cfg);
   return ACAL_OK;
 }
 
@@ -122,8 +161,11 @@ void acal_can_encode_pose(const acal_can_ids *ids, acal_can_msg m, uint8_t count
 }
 
 int acal_can_result_frames(uint8_t model) {
-  return model <= ACAL_MODEL_LAST && acal_model_lens((acal_model)model) == ACAL_LENS_OPENCV ? ACAL_CAN_RESULT_FRAMES_OPENCV
-                                                                                            : ACAL_CAN_RESULT_FRAMES;
+  if (model > ACAL_MODEL_LAST) return ACAL_CAN_RESULT_FRAMES;
+  for (int k = 0; k < ACAL_NUM_GLOBAL; k++) /* the slots beyond the paper's, if the model's lens has them */
+    if (acal_params[k].slot >= ACAL_CAN_RESULT_VALUES && acal_param_of_lens(k, acal_model_lens((acal_model)model)))
+      return ACAL_CAN_RESULT_FRAMES_OPENCV;
+  return ACAL_CAN_RESULT_FRAMES;
 }
 
 void acal_can_encode_result(const acal_can_ids *ids, uint8_t counter, const acal_can_result *r, acal_can_frame *f) {

@@ -125,13 +125,15 @@ static int popcount32(uint32_t m) {
   return n;
 }
 
-/* OpenCV's lens: the nested chain, each model against the largest that
- * calibrated (the full one when it does, run last so that res holds it). */
-static acal_status identify_opencv(const acal_problem *p, const acal_options *o, acal_real alpha,
+_Static_assert(ACAL_LENS_MAX_MODELS <= ACAL_IDENTIFY_MAX_MODELS, "every model of a lens has its place");
+
+/* A lens other than the paper's: its nested chain (acal_lenses[]), each model
+ * against the largest that calibrated (the full one when it does, run last
+ * so that res holds it). */
+static acal_status identify_nested(const acal_problem *p, const acal_options *o, acal_real alpha,
                                    acal_workspace *ws, acal_result *res, acal_identification *id) {
-  static const acal_model chain[ACAL_IDENTIFY_MAX_MODELS] = {ACAL_MODEL_NONE, ACAL_MODEL_CV_K1, ACAL_MODEL_CV_K2,
-                                                            ACAL_MODEL_CV_P, ACAL_MODEL_CV_K3};
-  const int nm = ACAL_IDENTIFY_MAX_MODELS;
+  const acal_model *chain = acal_lenses[acal_model_lens(o->model)].models;
+  const int nm = acal_lenses[acal_model_lens(o->model)].num_models;
   acal_options oo = *o;
   int dof[ACAL_IDENTIFY_MAX_MODELS], top = -1;
   id->num_models = nm;
@@ -187,12 +189,12 @@ acal_status acal_identify(const acal_problem *p, const acal_options *o, acal_rea
   }
   id->num_models = 3;
   for (int k = 0; k < 3; k++) id->models[k] = (acal_model)k;
-  if (acal_model_lens(o->model) == ACAL_LENS_OPENCV) {
+  if (acal_model_lens(o->model) != ACAL_LENS_PAPER) { /* the paper's own two F-tests below */
     id->alpha = alpha;
     id->F1 = id->F2 = id->F1_crit = id->F2_crit = 0;
     id->dof = 0;
     id->station_robust = 0;
-    return identify_opencv(p, o, alpha, ws, res, id);
+    return identify_nested(p, o, alpha, ws, res, id);
   }
   acal_options oo = *o;
   id->alpha = alpha;

@@ -45,11 +45,11 @@ _Static_assert((int)ACAL_NUM_GLOBAL - 2 <= (int)ACAL_CAN_RESULT_VALUES, "every g
 _Static_assert((int)ACAL_NUM_GLOBAL <= (int)ACAL_CAN_RESULT_SLOTS, "every global has a CAN result slot");
 _Static_assert(ACAL_MODEL_LAST < 8, "models are bits of a uint8_t");
 
-#define PAPER_MODELS (ACAL_MODEL_BIT(ACAL_MODEL_NONE) | ACAL_MODEL_BIT(ACAL_MODEL_RADIAL) | ACAL_MODEL_BIT(ACAL_MODEL_FULL))
-
 int acal_param_of_lens(int k, acal_lens lens) {
-  if (k < 0 || k >= ACAL_NUM_GLOBAL) return 0;
-  return (acal_params[k].models & (lens == ACAL_LENS_OPENCV ? CV_K1 : PAPER_MODELS)) != 0;
+  if (k < 0 || k >= ACAL_NUM_GLOBAL || (unsigned)lens > ACAL_LENS_LAST) return 0;
+  unsigned models = 0;
+  for (int m = 0; m < acal_lenses[lens].num_models; m++) models |= ACAL_MODEL_BIT(acal_lenses[lens].models[m]);
+  return (acal_params[k].models & models) != 0;
 }
 
 int acal_param_is_lens(int k) {
@@ -58,7 +58,8 @@ int acal_param_is_lens(int k) {
 
 const char *acal_param_unit(int k, acal_lens lens) {
   if (k < 0 || k >= ACAL_NUM_GLOBAL) return "?";
-  return lens == ACAL_LENS_OPENCV && acal_param_is_lens(k) ? "1" : acal_params[k].unit;
+  return (unsigned)lens <= ACAL_LENS_LAST && acal_lenses[lens].lens_unit && acal_param_is_lens(k) ? acal_lenses[lens].lens_unit
+                                                                                                 : acal_params[k].unit;
 }
 
 acal_real *acal_camera_param(acal_camera *c, int k) {

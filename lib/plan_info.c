@@ -347,8 +347,7 @@ acal_status acal_plan_information(const acal_problem *p, const acal_result *cur,
       return ACAL_ERR_ARGUMENT;
   /* the fullest model of the camera's lens (not of cur->model: "none" is
    * both lenses' smallest model) */
-  acal_model model = o->model >= 0 ? (acal_model)o->model
-                                   : (acal_lens)cur->camera.lens == ACAL_LENS_OPENCV ? ACAL_MODEL_CV_K3 : ACAL_MODEL_FULL;
+  acal_model model = o->model >= 0 ? (acal_model)o->model : acal_lens_full_model((acal_lens)cur->camera.lens);
   if (!acal_model_name(model) || acal_model_lens(model) != (acal_lens)cur->camera.lens) return ACAL_ERR_ARGUMENT;
   /* the blocks of (15) at the current calibration, for the model planned
    * for; if the data so far do not determine it (the fullest model from a

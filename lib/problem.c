@@ -223,8 +223,8 @@ acal_status acal_session_line(acal_problem *p, const char *line, size_t len) {
   }
   if (acal_text_is(f[0], fl[0], "mount")) {
     if (n != 2) return ACAL_ERR_SYNTAX;
-    int32_t m = acal_text_is(f[1], fl[1], "eye-in-hand") ? ACAL_MOUNT_EYE_IN_HAND
-                : acal_text_is(f[1], fl[1], "eye-to-hand") ? ACAL_MOUNT_EYE_TO_HAND : -1;
+    int32_t m = ACAL_MOUNT_LAST;
+    while (m >= 0 && !acal_text_is(f[1], fl[1], acal_mount_name(m))) m--;
     if (m < 0) return ACAL_ERR_SYNTAX;
     if (p->mount_seen) return ACAL_ERR_DUPLICATE;
     p->mount_seen = 1;

@@ -347,8 +347,60 @@ static void test_opencv_lens(void) {
   CHECK(st == ACAL_ERR_CAN_CRC || st == ACAL_ERR_CAN_SEQUENCE, "a 33-frame message whose model says 29 is refused (%d)", (int)st);
 }
 
+/* The start command's bits -> the procedure: each bit alone, every model code
+ * of each lens, and what the decoder refuses refused here too. */
+static void test_command_config(void) {
+  acal_active_config def, cfg;
+  acal_active_config_default(&def);
+  acal_can_ids_default(&IDS);
+  acal_can_command c = {ACAL_CAN_CMD_START, 0, 0, 0, 0, 0};
+  cfg = def;
+  CHECK(!acal_can_command_config(&c, &cfg), "bare start");
+  CHECK(cfg.identify == 1 && cfg.options.model == ACAL_MODEL_FULL && cfg.plan == 0 && cfg.mount == ACAL_MOUNT_EYE_IN_HAND, "bare start");
+  CHECK(cfg.planner == def.planner && cfg.margin_px == def.margin_px, "the rest stays");
+  c.plan = 1; cfg = def;
+  CHECK(!acal_can_command_config(&c, &cfg) && cfg.plan == 1, "plan");
+  c.mount = 1; cfg = def;
+  CHECK(!acal_can_command_config(&c, &cfg) && cfg.mount == ACAL_MOUNT_EYE_TO_HAND, "mount");
+  c.mount = 0;
+  static const acal_model want[2][4] = {{ACAL_MODEL_FULL, ACAL_MODEL_NONE, ACAL_MODEL_RADIAL, ACAL_MODEL_FULL},
+                                        {ACAL_MODEL_CV_K3, ACAL_MODEL_NONE, ACAL_MODEL_CV_K2, ACAL_MODEL_CV_K3}};
+  for (int lens = 0; lens < 2; lens++)
+    for (int code = 0; code < 4; code++) {
+      c.lens = (uint8_t)lens; c.model = (uint8_t)code; cfg = def;
+      CHECK(!acal_can_command_config(&c, &cfg), "lens %d code %d", lens, code);
+      CHECK(cfg.options.model == want[lens][code] && cfg.identify == (code == 0), "lens %d code %d: model %d", lens, code, cfg.options.model);
+      /* and what the frame carries is what the config is made from */
+      acal_can_frame f;
+      acal_can_command back;
+      acal_can_encode_command(&IDS, &c, &f);
+      CHECK(!acal_can_decode_command(&IDS, &f, &back) && back.model == code && back.lens == lens, "lens %d code %d", lens, code);
+    }
+  c.lens = 1; c.model = 0; c.plan_k3 = 1; cfg = def;
+  CHECK(!acal_can_command_config(&c, &cfg), "k3 plan");
+  CHECK(cfg.identify && cfg.options.model == ACAL_MODEL_CV_K3 && cfg.planner == ACAL_PLANNER_OPTIMAL &&
+        cfg.options.station_robust_sigma == ACAL_SIGMA_ROBOT_NOISE && cfg.info.weight[ACAL_P_K3] == 1 && cfg.info.weight[ACAL_P_K1] == 0,
+        "k3 plan");
+  /* refused: the k3 plan without OpenCV's lens, auto or the plan; not a start; fields out of range */
+  static const acal_can_command bad[] = {
+    {ACAL_CAN_CMD_START, 0, 1, 0, 0, 1}, {ACAL_CAN_CMD_START, 2, 1, 0, 1, 1}, {ACAL_CAN_CMD_START, 0, 0, 0, 1, 1},
+    {ACAL_CAN_CMD_ABORT, 0, 1, 0, 0, 0}, {ACAL_CAN_CMD_STATUS, 0, 1, 0, 0, 0}, {ACAL_CAN_CMD_START, 4, 1, 0, 0, 0},
+    {ACAL_CAN_CMD_START, 0, 2, 0, 0, 0}, {ACAL_CAN_CMD_START, 0, 1, 2, 0, 0}, {ACAL_CAN_CMD_START, 0, 1, 0, 2, 0},
+    {ACAL_CAN_CMD_START, 0, 1, 0, 1, 2},
+  };
+  for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+    cfg = def;
+    CHECK(acal_can_command_config(&bad[k], &cfg) == ACAL_ERR_ARGUMENT && !memcmp(&cfg, &def, sizeof cfg), "bad command %d refused", (int)k);
+  }
+  CHECK(acal_can_command_config(NULL, &cfg) == ACAL_ERR_ARGUMENT && acal_can_command_config(&c, NULL) == ACAL_ERR_ARGUMENT, "NULL");
+  /* the named bits are the documented ones */
+  CHECK(ACAL_CAN_START_PLAN == 1 && ACAL_CAN_START_MODEL_MASK == 6 && ACAL_CAN_START_MOUNT == 8 && ACAL_CAN_START_LENS == 16 &&
+        ACAL_CAN_START_PLAN_K3 == 32 && ACAL_CAN_START_RESERVED == 0xc0, "bits");
+}
+
 int main(int argc, char **argv) {
   static const test_case t[] = {
+    {"command_config", test_command_config},
     {"mount", test_mount},
     {"opencv_lens", test_opencv_lens},
     {"round_trips", test_round_trips},

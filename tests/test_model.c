@@ -277,8 +277,88 @@ static void test_param_table(void) {
   CHECK(r.camera.k2 == 1 && r.camera.k3 == 0 && r.camera.p1 == 0, "opencv k1 k2 keeps k2");
 }
 
+/* Every name the library prints reads back as the same choice, the aliases
+ * too, and other words are refused. */
+static void test_names_round_trip(void) {
+  for (int l = 0; l <= ACAL_LENS_LAST; l++) {
+    const acal_lens_info *li = &acal_lenses[l];
+    acal_lens back = (acal_lens)-1;
+    CHECK(acal_lens_name((acal_lens)l) && !acal_lens_parse(acal_lens_name((acal_lens)l), &back) && back == (acal_lens)l, "lens %d", l);
+    CHECK(li->num_models >= 2 && li->num_models <= ACAL_LENS_MAX_MODELS && li->models[0] == ACAL_MODEL_NONE && li->pixel, "lens %d", l);
+    CHECK(acal_lens_full_model((acal_lens)l) == li->models[li->num_models - 1], "lens %d: full", l);
+    acal_model m = (acal_model)-1;
+    CHECK(!acal_model_parse("full", (acal_lens)l, &m) && m == acal_lens_full_model((acal_lens)l), "lens %d: full", l);
+    uint32_t prev = 0;
+    for (int k = 0; k < li->num_models; k++) {
+      const acal_model mk = li->models[k];
+      CHECK(k == 0 || acal_model_lens(mk) == (acal_lens)l, "lens %d model %d", l, mk);
+      CHECK((acal_model_mask(mk) & prev) == prev && (k == 0 || acal_model_mask(mk) != prev), "lens %d: model %d nests", l, mk);
+      prev = acal_model_mask(mk);
+      m = (acal_model)-1;
+      CHECK(!acal_model_parse(acal_model_name(mk), (acal_lens)l, &m) && m == mk, "lens %d: %s", l, acal_model_name(mk));
+      if (acal_model_alias(mk)) {
+        m = (acal_model)-1;
+        CHECK(!acal_model_parse(acal_model_alias(mk), (acal_lens)l, &m) && m == mk, "lens %d: %s", l, acal_model_alias(mk));
+      }
+    }
+    for (int code = 1; code <= 3; code++) {
+      CHECK(!acal_can_model((uint8_t)code, (acal_lens)l, &m) && acal_can_model_code(m, (acal_lens)l) == code, "lens %d: CAN code %d", l, code);
+      CHECK(acal_model_lens(m) == (acal_lens)l || m == ACAL_MODEL_NONE, "lens %d: CAN code %d", l, code);
+    }
+    CHECK(acal_can_model(0, (acal_lens)l, &m) && acal_can_model(4, (acal_lens)l, &m), "lens %d: CAN codes 0, 4", l);
+  }
+  /* every model is some lens's, by its printed name only under that lens */
+  for (int k = 0; k <= ACAL_MODEL_LAST; k++) {
+    acal_model m = (acal_model)-1;
+    const acal_lens l = acal_model_lens((acal_model)k);
+    CHECK(acal_model_name((acal_model)k) && !acal_model_parse(acal_model_name((acal_model)k), l, &m) && m == (acal_model)k, "model %d", k);
+    if (k != ACAL_MODEL_NONE)
+      for (int o = 0; o <= ACAL_LENS_LAST; o++)
+        CHECK(o == (int)l || acal_model_parse(acal_model_name((acal_model)k), (acal_lens)o, &m), "model %d under lens %d", k, o);
+  }
+  /* the CAN codes and the names are the contract (docs/can-protocol.md, docs/formats.md) */
+  static const char *const printed[] = {"none", "radial", "radial+tangential", "opencv-k1", "opencv-k1k2", "opencv-k1k2p1p2", "opencv"};
+  for (int k = 0; k <= ACAL_MODEL_LAST; k++) CHECK(!strcmp(acal_model_name((acal_model)k), printed[k]), "model %d", k);
+  acal_model m;
+  CHECK(!acal_can_model(2, ACAL_LENS_PAPER, &m) && m == ACAL_MODEL_RADIAL, "paper code 2");
+  CHECK(!acal_can_model(2, ACAL_LENS_OPENCV, &m) && m == ACAL_MODEL_CV_K2, "opencv code 2");
+  CHECK(!acal_can_model(3, ACAL_LENS_OPENCV, &m) && m == ACAL_MODEL_CV_K3, "opencv code 3");
+  CHECK(acal_can_model_code(ACAL_MODEL_CV_K1, ACAL_LENS_OPENCV) == -1 && acal_can_model_code(ACAL_MODEL_RADIAL, ACAL_LENS_OPENCV) == -1,
+        "no code");
+  CHECK(!acal_model_parse("k1", ACAL_LENS_OPENCV, &m) && m == ACAL_MODEL_CV_K1, "k1");
+  CHECK(!acal_model_parse("full", ACAL_LENS_PAPER, &m) && m == ACAL_MODEL_FULL, "full: paper");
+  CHECK(!acal_model_parse("full", ACAL_LENS_OPENCV, &m) && m == ACAL_MODEL_CV_K3, "full: opencv");
+  static const char *const bad[] = {"", "Radial", "radial ", "k1", "auto", "opencv_k1", "fisheye", "paper"};
+  for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) CHECK(acal_model_parse(bad[k], ACAL_LENS_PAPER, &m), "'%s' refused", bad[k]);
+  CHECK(acal_model_parse("radial", ACAL_LENS_OPENCV, &m) && acal_model_parse(0, ACAL_LENS_PAPER, &m) &&
+        acal_model_parse("none", (acal_lens)(ACAL_LENS_LAST + 1), &m), "refused");
+  CHECK(!acal_model_name((acal_model)(ACAL_MODEL_LAST + 1)) && !acal_lens_name((acal_lens)(ACAL_LENS_LAST + 1)), "invalid");
+  acal_lens l;
+  CHECK(acal_lens_parse("OpenCV", &l) && acal_lens_parse("", &l) && acal_lens_parse(0, &l), "lens refused");
+  for (int32_t k = 0; k <= ACAL_MOUNT_LAST; k++) {
+    int32_t back = -1;
+    CHECK(acal_mount_name(k) && !acal_mount_parse(acal_mount_name(k), &back) && back == k, "mount %d", (int)k);
+  }
+  int32_t mt;
+  CHECK(!strcmp(acal_mount_name(ACAL_MOUNT_EYE_TO_HAND), "eye-to-hand") && acal_mount_parse("eye-to-base", &mt) && !acal_mount_name(2),
+        "mount");
+  for (int k = 0; k <= ACAL_SIGMA_LAST; k++) {
+    int back = -1;
+    CHECK(acal_sigma_kind_name(k) && !acal_sigma_kind_parse(acal_sigma_kind_name(k), &back) && back == k, "sigma kind %d", k);
+    for (int label = 0; label < 2; label++) {
+      back = -1;
+      CHECK(!acal_sigma_kind_parse(acal_sigma_kind_test(k, label), &back) && back == k, "sigma kind %d test", k);
+    }
+  }
+  int sk;
+  CHECK(!strcmp(acal_sigma_kind_test(ACAL_SIGMA_ROBOT_NOISE, 0), "robot-noise Wald") &&
+        !strcmp(acal_sigma_kind_test(ACAL_SIGMA_GAUSS_MARKOV, 1), "F-test") && acal_sigma_kind_parse("Wald", &sk) &&
+        !acal_sigma_kind_name(3), "sigma kinds");
+}
+
 int main(int argc, char **argv) {
   static const test_case t[] = {
+    {"names_round_trip", test_names_round_trip},
     {"rpy_convention", test_rpy_convention},
     {"quaternion_axis_angle", test_quaternion_axis_angle},
     {"motion_from_poses", test_motion_from_poses},

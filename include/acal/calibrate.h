@@ -35,6 +35,16 @@ typedef enum acal_sigma_kind {
   ACAL_SIGMA_STATION_CLUSTERED = 1,  /* acal_covariance_station_robust() */
   ACAL_SIGMA_ROBOT_NOISE = 2         /* acal_covariance_robot_noise() */
 } acal_sigma_kind;
+#define ACAL_SIGMA_LAST ACAL_SIGMA_ROBOT_NOISE
+/* "gauss-markov", "station-clustered", "robot-noise"; NULL for an invalid kind. */
+const char *acal_sigma_kind_name(int kind);
+/* The model test of the kind's sigmas (acal_identification.station_robust):
+ * "F", "station-clustered Wald", "robot-noise Wald" (the result JSON's
+ * "test"); with label, "F-test", "station-clustered Wald test", ... */
+const char *acal_sigma_kind_test(int kind, int label);
+/* 0 and the kind named name (acal_sigma_kind_name() or either of
+ * acal_sigma_kind_test()'s), or -1. */
+int acal_sigma_kind_parse(const char *name, int *out);
 
 typedef struct acal_options {
   acal_model model;               /* distortion model to estimate; default ACAL_MODEL_FULL */

@@ -73,9 +73,36 @@ typedef enum acal_model {
 } acal_model;
 #define ACAL_MODEL_LAST ACAL_MODEL_CV_K3
 
+#define ACAL_LENS_LAST ACAL_LENS_OPENCV
+#define ACAL_LENS_MAX_MODELS 5
+
+/* What a lens family is (acal_lenses[lens], lib/lens.c): a new family is a
+ * new acal_lens, its models and one entry here. */
+typedef struct acal_lens_info {
+  const char *name;            /* acal_lens_name(): "paper", "opencv" */
+  int num_models;
+  /* nested, ACAL_MODEL_NONE first and the largest last: the order the
+   * identification calibrates them in */
+  acal_model models[ACAL_LENS_MAX_MODELS];
+  /* the CAN start command's model codes 1-3 (0 is auto, docs/can-protocol.md) */
+  acal_model can_models[3];
+  /* acal_lens_pixel(): the pixel imaging the ideal point (ubar, vbar), from
+   * the principal point; 0, or -1 if the distortion does not invert */
+  int (*pixel)(const acal_camera *cam, acal_real ubar, acal_real vbar, acal_real *u, acal_real *v);
+  const char *lens_unit;       /* of its lens coefficients; NULL: each one's (acal_params[].unit) */
+} acal_lens_info;
+extern const acal_lens_info acal_lenses[ACAL_LENS_LAST + 1];
+
 /* The lens of a model: ACAL_LENS_OPENCV for ACAL_MODEL_CV_*, else
  * ACAL_LENS_PAPER (ACAL_MODEL_NONE is both). */
 acal_lens acal_model_lens(acal_model model);
+/* "paper", "opencv"; NULL for an invalid lens. */
+const char *acal_lens_name(acal_lens lens);
+/* The lens named name (acal_lens_name()): 0, or -1. */
+int acal_lens_parse(const char *name, acal_lens *out);
+/* The lens's largest model (what "full" means for it): ACAL_MODEL_FULL,
+ * ACAL_MODEL_CV_K3. */
+acal_model acal_lens_full_model(acal_lens lens);
 
 /* Index of each global parameter in Jacobians, covariances and masks; what
  * each one is (name, unit, JSON key, CAN slot, models) is in acal_params[]
@@ -95,6 +122,14 @@ uint32_t acal_model_mask(acal_model model);
 /* "none", "radial", "radial+tangential", "opencv-k1", "opencv-k1k2",
  * "opencv-k1k2p1p2", "opencv"; NULL for an invalid model. */
 const char *acal_model_name(acal_model model);
+/* The short name users type, or NULL: "full" (radial+tangential), "k1",
+ * "k1k2", "k1k2p1p2" (OpenCV's). */
+const char *acal_model_alias(acal_model model);
+/* The model of lens named name: its acal_model_name(), its alias, or "full"
+ * (the lens's largest model; "none" belongs to every lens).  0, or -1 for a
+ * name that is not one of the lens's models (acal_model_lens() of another
+ * lens's model tells which lens a name needs). */
+int acal_model_parse(const char *name, acal_lens lens, acal_model *out);
 
 /* Compensate a measured pixel, eqs. (9)-(10) (the paper's lens; k2, k3 and
  * lens are ignored).  J (2 x ACAL_NUM_CAMERA, row-major, optional) receives

@@ -16,6 +16,7 @@
 #define ACAL_CAN_H
 #include "acal/config.h"
 #include "acal/status.h"
+#include "acal/camera.h"
 
 typedef struct acal_can_frame {
   uint32_t id;      /* 11-bit identifier */
@@ -59,15 +60,39 @@ typedef enum acal_can_state {
 
 typedef struct acal_can_command {
   uint8_t command;  /* acal_can_command_code */
-  uint8_t model;    /* 0 auto (identified), 1 none, 2 radial, 3 radial+tangential;
-                       with lens 1: 0 auto (OpenCV's nested models), 1 none,
-                       2 opencv-k1k2, 3 opencv (k1 k2 p1 p2 k3) */
+  uint8_t model;    /* 0 auto (the lens's nested models identified), else
+                       acal_can_model(): 1 none, 2 radial, 3 radial+tangential;
+                       with lens 1: 1 none, 2 opencv-k1k2, 3 opencv (k1 k2 p1 p2 k3) */
   uint8_t plan;     /* 1: planned second sequence (default), 0: initial motions only */
   uint8_t mount;    /* acal_mount: 0 eye-in-hand (what frames without the bit mean), 1 eye-to-hand */
   uint8_t lens;     /* acal_lens: 0 the paper's (what frames without the bit mean), 1 OpenCV's */
   uint8_t plan_k3;  /* 1: the plan to identify OpenCV's k3 (acal_active_config_plan_k3()); only
                        with lens 1, model 0 (auto) and plan 1; 0 in older frames */
 } acal_can_command;
+
+/* The start command's byte 1 (docs/can-protocol.md); the other bits are
+ * reserved (0). */
+#define ACAL_CAN_START_PLAN 0x01u        /* the planned second sequence */
+#define ACAL_CAN_START_MODEL_MASK 0x06u  /* the model code: 0 auto, 1-3 acal_lens_info.can_models */
+#define ACAL_CAN_START_MODEL_SHIFT 1
+#define ACAL_CAN_START_MOUNT 0x08u       /* eye-to-hand */
+#define ACAL_CAN_START_LENS 0x10u        /* OpenCV's lens */
+#define ACAL_CAN_START_PLAN_K3 0x20u     /* the k3 plan: only with LENS, model 0 and PLAN */
+#define ACAL_CAN_START_RESERVED 0xc0u
+
+/* The model of a start command's model code (1-3) for the lens: 0 and *out,
+ * or -1 for code 0 (auto: identified), another code or lens. */
+int acal_can_model(uint8_t code, acal_lens lens, acal_model *out);
+/* The start command's model code of model with the lens (1-3), or -1 for a
+ * model the command cannot ask for. */
+int acal_can_model_code(acal_model model, acal_lens lens);
+struct acal_active_config;
+/* The active procedure a start command asks for: c's mount, lens (its
+ * nested models identified for model 0, else the model of the code), plan
+ * and k3 plan (acal_active_config_plan_k3()) over what cfg holds (e.g.
+ * acal_active_config_default()).  ACAL_ERR_ARGUMENT for a command that
+ * is not a start, or fields the decoder would refuse. */
+acal_status acal_can_command_config(const acal_can_command *c, struct acal_active_config *cfg);
 
 typedef struct acal_can_status {
   uint8_t state;    /* acal_can_state */

@@ -34,6 +34,12 @@ typedef enum acal_mount {
   ACAL_MOUNT_EYE_IN_HAND = 0,      /* the paper: camera on the flange, points in the cell */
   ACAL_MOUNT_EYE_TO_HAND = 1       /* camera fixed in the cell, points on the flange */
 } acal_mount;
+#define ACAL_MOUNT_LAST ACAL_MOUNT_EYE_TO_HAND
+/* "eye-in-hand", "eye-to-hand" (the session's and the result's words);
+ * NULL for an invalid mount. */
+const char *acal_mount_name(int32_t mount);
+/* 0 and the mount named name, or -1. */
+int acal_mount_parse(const char *name, int32_t *out);
 
 typedef struct acal_problem {
   uint32_t abi;                    /* ACAL_ABI of the caller, checked */

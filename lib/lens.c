@@ -1,0 +1,107 @@
+/* SPDX-License-Identifier: Apache-2.0 */
+/* The names of the choices (lens, model, mount, sigma kind) and the table of
+ * the lens families (acal/camera.h): every tool, file and CAN message names
+ * them through here, so a name the library prints is read back as it. */
+#include <string.h>
+#include "acal/calibrate.h"
+#include "acal/camera.h"
+#include "acal/problem.h"
+
+static int opencv_pixel(const acal_camera *cam, acal_real ubar, acal_real vbar, acal_real *u, acal_real *v) {
+  acal_real xd, yd;
+  acal_opencv_distort(cam, ubar / cam->fx, vbar / cam->fy, &xd, &yd, 0);
+  *u = cam->fx * xd + cam->u0;
+  *v = cam->fy * yd + cam->v0;
+  return 0;
+}
+
+const acal_lens_info acal_lenses[ACAL_LENS_LAST + 1] = {
+  /* name, models (identification order), CAN codes 1-3, pixel, unit of the coefficients */
+  [ACAL_LENS_PAPER] = {"paper", 3, {ACAL_MODEL_NONE, ACAL_MODEL_RADIAL, ACAL_MODEL_FULL},
+                       {ACAL_MODEL_NONE, ACAL_MODEL_RADIAL, ACAL_MODEL_FULL}, acal_distort, 0},
+  [ACAL_LENS_OPENCV] = {"opencv", 5, {ACAL_MODEL_NONE, ACAL_MODEL_CV_K1, ACAL_MODEL_CV_K2, ACAL_MODEL_CV_P, ACAL_MODEL_CV_K3},
+                        {ACAL_MODEL_NONE, ACAL_MODEL_CV_K2, ACAL_MODEL_CV_K3}, opencv_pixel, "1"},
+};
+
+/* what the library prints, and the short name users type */
+static const char *const model_names[ACAL_MODEL_LAST + 1][2] = {
+  [ACAL_MODEL_NONE] = {"none", 0},
+  [ACAL_MODEL_RADIAL] = {"radial", 0},
+  [ACAL_MODEL_FULL] = {"radial+tangential", "full"},
+  [ACAL_MODEL_CV_K1] = {"opencv-k1", "k1"},
+  [ACAL_MODEL_CV_K2] = {"opencv-k1k2", "k1k2"},
+  [ACAL_MODEL_CV_P] = {"opencv-k1k2p1p2", "k1k2p1p2"},
+  [ACAL_MODEL_CV_K3] = {"opencv", 0},
+};
+
+static const char *const mount_names[ACAL_MOUNT_LAST + 1] = {"eye-in-hand", "eye-to-hand"};
+static const char *const sigma_names[ACAL_SIGMA_LAST + 1][3] = {
+  /* name, the JSON's test, the tools' label */
+  [ACAL_SIGMA_GAUSS_MARKOV] = {"gauss-markov", "F", "F-test"},
+  [ACAL_SIGMA_STATION_CLUSTERED] = {"station-clustered", "station-clustered Wald", "station-clustered Wald test"},
+  [ACAL_SIGMA_ROBOT_NOISE] = {"robot-noise", "robot-noise Wald", "robot-noise Wald test"},
+};
+
+static int same(const char *a, const char *b) { return a && b && !strcmp(a, b); }
+
+const char *acal_model_name(acal_model model) {
+  return (unsigned)model <= ACAL_MODEL_LAST ? model_names[model][0] : 0;
+}
+
+const char *acal_model_alias(acal_model model) {
+  return (unsigned)model <= ACAL_MODEL_LAST ? model_names[model][1] : 0;
+}
+
+acal_lens acal_model_lens(acal_model model) {
+  for (int l = 1; l <= ACAL_LENS_LAST; l++) /* ACAL_MODEL_NONE (and invalid models): the paper's */
+    for (int k = 1; k < acal_lenses[l].num_models; k++)
+      if (acal_lenses[l].models[k] == model) return (acal_lens)l;
+  return ACAL_LENS_PAPER;
+}
+
+int acal_model_parse(const char *name, acal_lens lens, acal_model *out) {
+  if (!name || (unsigned)lens > ACAL_LENS_LAST) return -1;
+  const acal_lens_info *l = &acal_lenses[lens];
+  if (same(name, "full")) { *out = l->models[l->num_models - 1]; return 0; }
+  for (int k = 0; k < l->num_models; k++)
+    if (same(name, model_names[l->models[k]][0]) || same(name, model_names[l->models[k]][1])) { *out = l->models[k]; return 0; }
+  return -1;
+}
+
+const char *acal_lens_name(acal_lens lens) { return (unsigned)lens <= ACAL_LENS_LAST ? acal_lenses[lens].name : 0; }
+
+int acal_lens_parse(const char *name, acal_lens *out) {
+  for (int l = 0; l <= ACAL_LENS_LAST; l++)
+    if (same(name, acal_lenses[l].name)) { *out = (acal_lens)l; return 0; }
+  return -1;
+}
+
+acal_model acal_lens_full_model(acal_lens lens) {
+  const acal_lens_info *l = &acal_lenses[(unsigned)lens <= ACAL_LENS_LAST ? lens : ACAL_LENS_PAPER];
+  return l->models[l->num_models - 1];
+}
+
+int acal_lens_pixel(const acal_camera *cam, acal_real ubar, acal_real vbar, acal_real *u, acal_real *v) {
+  return acal_lenses[(unsigned)cam->lens <= ACAL_LENS_LAST ? cam->lens : ACAL_LENS_PAPER].pixel(cam, ubar, vbar, u, v);
+}
+
+const char *acal_mount_name(int32_t mount) { return mount >= 0 && mount <= ACAL_MOUNT_LAST ? mount_names[mount] : 0; }
+
+int acal_mount_parse(const char *name, int32_t *out) {
+  for (int32_t m = 0; m <= ACAL_MOUNT_LAST; m++)
+    if (same(name, mount_names[m])) { *out = m; return 0; }
+  return -1;
+}
+
+const char *acal_sigma_kind_name(int kind) { return kind >= 0 && kind <= ACAL_SIGMA_LAST ? sigma_names[kind][0] : 0; }
+
+const char *acal_sigma_kind_test(int kind, int label) {
+  return kind >= 0 && kind <= ACAL_SIGMA_LAST ? sigma_names[kind][1 + (label != 0)] : 0;
+}
+
+int acal_sigma_kind_parse(const char *name, int *out) {
+  for (int k = 0; k <= ACAL_SIGMA_LAST; k++)
+    for (int i = 0; i < 3; i++)
+      if (same(name, sigma_names[k][i])) { *out = k; return 0; }
+  return -1;
+}
