@@ -335,3 +335,28 @@ print('camera -> base t errors %s mm (sigma %s), rpy %s deg (sigma %s)' % tuple(
     ' '.join('%.3f' % v for v in x) for x in (e, s['t'], d, s['rpy_deg'])))
 PY
 then echo "PASS cli/e2h-active-images-truth: $(cat "$tmp/e2hicmp")"; else echo "FAIL cli/e2h-active-images-truth: $(tail -2 "$tmp/e2hicmp")"; fi
+# One name per choice (lib/lens.c): a name the library prints is accepted
+# back, the aliases too, and a bad word is answered with the table's names
+t names-sim-opencv 0 "$bin/acal-sim" --points 9 --motions large --seed 5 --opencv-coeffs -0.1,0.05,0.001,0.001,0 -o "$tmp/cvn.acal"
+t names-calibrate-printed-model 0 "$bin/acal-calibrate" "$tmp/cvn.acal" --lens opencv --model opencv-k1 -o "$tmp/cvn.json"
+has names-calibrate-printed-model-json "$tmp/cvn.json" '"model": "opencv-k1"'
+t names-calibrate-result-read-back 0 "$bin/acal-calibrate" "$tmp/cvn.acal" --lens opencv --model k1 --truth "$tmp/cvn.json"
+t names-calibrate-other-lens 2 "$bin/acal-calibrate" "$tmp/cvn.acal" --model opencv-k1
+has names-calibrate-other-lens-says "$tmp/err" "needs --lens opencv"
+t names-calibrate-bad-model 2 "$bin/acal-calibrate" "$tmp/cvn.acal" --lens opencv --model radial
+has names-calibrate-bad-model-says "$tmp/err" "needs --lens paper"
+t names-calibrate-unknown-model 2 "$bin/acal-calibrate" "$tmp/cvn.acal" --lens opencv --model fancy
+has names-calibrate-unknown-model-lists "$tmp/err" "expects auto, none, opencv-k1, opencv-k1k2, opencv-k1k2p1p2, opencv, k1, k1k2, k1k2p1p2 or full (--lens opencv), not 'fancy'"
+t names-calibrate-bad-lens 2 "$bin/acal-calibrate" "$tmp/cvn.acal" --lens fisheye
+has names-calibrate-bad-lens-lists "$tmp/err" "--lens expects paper or opencv, not 'fisheye'"
+for m in none radial radial+tangential full; do t "names-mc-model-$m" 0 "$bin/acal-mc" --runs 1 --points 4 --model "$m"; done
+for m in none opencv-k1 k1 opencv-k1k2 k1k2 opencv-k1k2p1p2 k1k2p1p2 opencv full; do
+  t "names-mc-opencv-model-$m" 0 "$bin/acal-mc" --runs 1 --points 4 --lens opencv --model "$m"
+done
+t names-mc-bad-model 2 "$bin/acal-mc" --model opencv-k1
+has names-mc-bad-model-says "$tmp/err" "--model opencv-k1 needs --lens opencv"
+t names-sim-bad-mount 2 "$bin/acal-sim" --mount eye-on-hand
+has names-sim-bad-mount-lists "$tmp/err" "--mount expects eye-in-hand or eye-to-hand, not 'eye-on-hand'"
+t names-sim-distortion-printed 0 "$bin/acal-sim" --points 3 --distortion radial+tangential -o /dev/null
+t names-sim-bad-distortion 2 "$bin/acal-sim" --distortion M3
+has names-sim-bad-distortion-lists "$tmp/err" "--distortion expects M0, M1, M2, none, radial, radial+tangential or full"

@@ -108,7 +108,7 @@ int main(int argc, char **argv) {
     else { fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a); return 2; }
   }
   cfg.mount = mount = c.mount;
-  if (c.lens == ACAL_LENS_OPENCV) cfg.options.model = ACAL_MODEL_CV_K3; /* the lens identified */
+  cfg.options.model = acal_lens_full_model((acal_lens)c.lens); /* the lens identified: its nested models */
   char err[200];
   if (sim_generate(&c, &scratch, &truth, err, sizeof err)) { fprintf(stderr, "%s: %s\n", prog, err); return 2; }
   if (images) {

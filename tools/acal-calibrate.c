@@ -37,9 +37,9 @@ enum {
 };
 static const tool_opt options[] = {
   {"model", "M", OPT_MODEL,
-   "auto (default): identify the distortion model by the\nF-test of Sec. III-A; or none | radial | full"},
+   "auto (default): identify the distortion model by the\nF-test of Sec. III-A; or none | radial |\nradial+tangential (full)"},
   {"lens", "L", OPT_LENS,
-   "paper (default): the compensation of eqs. (9)-(10),\nmodels radial and full; or opencv: OpenCV's lens\n(k1 k2 p1 p2 k3, distorting ideal points), models\nk1 | k1k2 | k1k2p1p2 | full (all five; also auto)"},
+   "paper (default): the compensation of eqs. (9)-(10),\nmodels radial and full; or opencv: OpenCV's lens\n(k1 k2 p1 p2 k3, distorting ideal points), models\nk1 | k1k2 | k1k2p1p2 | full (all five; also auto;\nor the names the results print: opencv-k1 ... opencv)"},
   {"alpha", "A", OPT_ALPHA,
    "significance of the F-test (default 0.01)"},
   {"json", NULL, OPT_JSON,
@@ -134,7 +134,8 @@ static void print_test_changed(int gm_chosen, int sigma_kind) {
 
 int main(int argc, char **argv) {
   const char *prog = "acal-calibrate", *session = NULL, *out = NULL, *truth_path = NULL;
-  int json = 0, identify = 1, min_views = 2, model_given = 0;
+  int json = 0, identify = 1, min_views = 2;
+  const char *model_arg = NULL; /* parsed once the lens is known */
   acal_lens lens = ACAL_LENS_PAPER;
   double alpha = 0.01, max_sigma0 = 5;
   acal_options o;
@@ -185,22 +186,9 @@ int main(int argc, char **argv) {
       else { fprintf(stderr, "%s: --loss expects none, huber or cauchy\n", prog); return 2; }
       break;
     case OPT_MODEL:
-      identify = 0;
-      if (!strcmp(v, "auto")) identify = 1;
-      else if (!strcmp(v, "none")) o.model = ACAL_MODEL_NONE;
-      else if (!strcmp(v, "radial")) o.model = ACAL_MODEL_RADIAL;
-      else if (!strcmp(v, "full") || !strcmp(v, "radial+tangential")) o.model = ACAL_MODEL_FULL;
-      else if (!strcmp(v, "k1")) o.model = ACAL_MODEL_CV_K1;
-      else if (!strcmp(v, "k1k2")) o.model = ACAL_MODEL_CV_K2;
-      else if (!strcmp(v, "k1k2p1p2")) o.model = ACAL_MODEL_CV_P;
-      else { fprintf(stderr, "%s: --model expects auto, none, radial, full, k1, k1k2 or k1k2p1p2\n", prog); return 2; }
-      model_given = 1;
+      model_arg = v;
       break;
-    case OPT_LENS:
-      if (!strcmp(v, "paper")) lens = ACAL_LENS_PAPER;
-      else if (!strcmp(v, "opencv")) lens = ACAL_LENS_OPENCV;
-      else { fprintf(stderr, "%s: --lens expects paper or opencv\n", prog); return 2; }
-      break;
+    case OPT_LENS: lens = tool_arg_lens(prog, a, v); break;
     case OPT_ALPHA:
       alpha = tool_arg_double(prog, a, v);
       if (!(alpha > 0 && alpha < 1)) { fprintf(stderr, "%s: --alpha must be in (0, 1)\n", prog); return 2; }
@@ -209,16 +197,10 @@ int main(int argc, char **argv) {
     }
   }
   if (!session) { fprintf(stderr, "%s: no session file given\n", prog); tool_print_help(stderr, &args); return 2; }
-  /* the lens and --model: radial and full are the paper's models; k1, k1k2,
-   * k1k2p1p2 OpenCV's; full under --lens opencv is its 5 coefficients */
-  if (model_given && lens == ACAL_LENS_PAPER && acal_model_lens(o.model) == ACAL_LENS_OPENCV) {
-    fprintf(stderr, "%s: --model %s needs --lens opencv\n", prog, acal_model_name(o.model)); return 2;
-  }
-  if (lens == ACAL_LENS_OPENCV) {
-    if (o.model == ACAL_MODEL_RADIAL) { fprintf(stderr, "%s: --lens opencv: --model expects auto, none, k1, k1k2, k1k2p1p2 or full\n", prog); return 2; }
-    if (o.model == ACAL_MODEL_FULL) o.model = ACAL_MODEL_CV_K3;
-    if (identify) o.model = ACAL_MODEL_CV_K3; /* identification over OpenCV's nested models */
-  }
+  /* --model is one of the lens's models (full: its largest); auto
+   * identifies among them, from the largest */
+  if (model_arg && strcmp(model_arg, "auto")) { identify = 0; o.model = tool_arg_model(prog, "--model", model_arg, lens, "auto"); }
+  if (identify) o.model = acal_lens_full_model(lens);
   if (tool_load_session(session, &problem)) return 2;
   int n_session_points = problem.num_points;
   int dropped = tool_drop_rare_points(stderr, prog, &problem, min_views, orig_id);

@@ -11,8 +11,9 @@ static const char *usage =
   "\n"
   "  start [--model auto|none|radial|full] [--no-plan] [--mount eye-in-hand|eye-to-hand]\n"
   "        [--lens paper|opencv] [--plan-k3]               a start command; with\n"
-  "                       --lens opencv, radial is opencv-k1k2 and full opencv\n"
-  "                       (k1 k2 p1 p2 k3), auto identifies among OpenCV's models;\n"
+  "                       --lens opencv the models are none, k1k2 (opencv-k1k2)\n"
+  "                       and full (opencv: k1 k2 p1 p2 k3), auto identifies\n"
+  "                       among OpenCV's models (the codes: docs/can-protocol.md);\n"
   "                       --plan-k3 (with --lens opencv, auto) plans to tell\n"
   "                       whether the lens needs k3 (256 stations, docs/results.md)\n"
   "  abort | status                                       abort, status request\n"
@@ -89,30 +90,36 @@ int main(int argc, char **argv) {
   acal_can_frame f[ACAL_CAN_MAX_FRAMES];
   if (!strcmp(cmd, "start") || !strcmp(cmd, "abort") || !strcmp(cmd, "status")) {
     acal_can_command c = {!strcmp(cmd, "start") ? ACAL_CAN_CMD_START : !strcmp(cmd, "abort") ? ACAL_CAN_CMD_ABORT : ACAL_CAN_CMD_STATUS, 0, 1, 0, 0, 0};
+    const char *model_arg = NULL; /* parsed once the lens is known */
     for (; k < argc; k++) {
       if (!strcmp(argv[k], "--no-plan")) c.plan = 0;
       else if (!strcmp(argv[k], "--model") && k + 1 < argc) {
-        const char *m = argv[++k];
-        c.model = !strcmp(m, "auto") ? 0 : !strcmp(m, "none") ? 1 : !strcmp(m, "radial") ? 2 : !strcmp(m, "full") ? 3 : 9;
-        if (c.model == 9) { fprintf(stderr, "%s: --model expects auto, none, radial or full\n", prog); return 2; }
-      } else if (!strcmp(argv[k], "--mount") && k + 1 < argc) {
-        const char *m = argv[++k];
-        if (!strcmp(m, "eye-in-hand")) c.mount = ACAL_MOUNT_EYE_IN_HAND;
-        else if (!strcmp(m, "eye-to-hand")) c.mount = ACAL_MOUNT_EYE_TO_HAND;
-        else { fprintf(stderr, "%s: --mount expects eye-in-hand or eye-to-hand\n", prog); return 2; }
-      } else if (!strcmp(argv[k], "--lens") && k + 1 < argc) {
-        const char *m = argv[++k];
-        if (!strcmp(m, "paper")) c.lens = ACAL_LENS_PAPER;
-        else if (!strcmp(m, "opencv")) c.lens = ACAL_LENS_OPENCV;
-        else { fprintf(stderr, "%s: --lens expects paper or opencv\n", prog); return 2; }
-      } else if (!strcmp(argv[k], "--plan-k3")) c.plan_k3 = 1;
+        model_arg = argv[++k];
+      } else if (!strcmp(argv[k], "--mount") && k + 1 < argc) c.mount = (uint8_t)tool_arg_mount(prog, "--mount", argv[++k]);
+      else if (!strcmp(argv[k], "--lens") && k + 1 < argc) c.lens = (uint8_t)tool_arg_lens(prog, "--lens", argv[++k]);
+      else if (!strcmp(argv[k], "--plan-k3")) c.plan_k3 = 1;
       else { fprintf(stderr, "%s: unknown argument '%s'\n", prog, argv[k]); return 2; }
     }
-    acal_can_encode_command(&ids, &c, f);
-    acal_can_command check; /* the decoder's rules: the only one the options can break is the k3 plan's */
-    if (acal_can_decode_command(&ids, f, &check)) {
+    if (model_arg && strcmp(model_arg, "auto")) { /* the lens's models that have a code */
+      const int code = acal_can_model_code(tool_arg_model(prog, "--model", model_arg, (acal_lens)c.lens, "auto"), (acal_lens)c.lens);
+      if (code < 0) {
+        fprintf(stderr, "%s: --model %s has no start command code; with --lens %s: auto", prog, model_arg, acal_lens_name((acal_lens)c.lens));
+        for (uint8_t q = 1; q <= 3; q++) {
+          acal_model m;
+          acal_can_model(q, (acal_lens)c.lens, &m);
+          fprintf(stderr, "%s%s", q == 3 ? " or " : ", ", acal_model_name(m));
+        }
+        fprintf(stderr, "\n");
+        return 2;
+      }
+      c.model = (uint8_t)code;
+    }
+    acal_active_config cfg; /* the daemon's rules: the only one the options can break is the k3 plan's */
+    acal_active_config_default(&cfg);
+    if (c.command == ACAL_CAN_CMD_START && acal_can_command_config(&c, &cfg)) {
       fprintf(stderr, "%s: --plan-k3 needs --lens opencv, --model auto and the plan\n", prog); return 2;
     }
+    acal_can_encode_command(&ids, &c, f);
     print_frames(f, 1);
     return 0;
   }
@@ -185,7 +192,7 @@ int main(int argc, char **argv) {
         acal_can_command c;
         if (!(st = acal_can_decode_command(&ids, &fr, &c)))
           printf("command %s model %d plan %d mount %s lens %s%s\n", c.command == 1 ? "start" : c.command == 2 ? "abort" : "status", c.model, c.plan,
-                 c.mount ? "eye-to-hand" : "eye-in-hand", c.lens ? "opencv" : "paper", c.plan_k3 ? " plan-k3" : "");
+                 acal_mount_name(c.mount), acal_lens_name((acal_lens)c.lens), c.plan_k3 ? " plan-k3" : "");
       } else if (m == ACAL_CAN_STATUS) {
         acal_can_status s;
         if (!(st = acal_can_decode_status(&ids, &fr, &s)))
@@ -207,7 +214,7 @@ int main(int argc, char **argv) {
           acal_can_result res;
           if (!(st = acal_can_rx_result(r, &res))) {
             printf("result valid %d model %d iterations %d stations %d mount %s rms %.4f sigma0 %.4f", res.valid, res.model, res.iterations,
-                   res.stations, res.mount ? "eye-to-hand" : "eye-in-hand", (double)res.rms_px, (double)res.sigma0_px);
+                   res.stations, acal_mount_name(res.mount), (double)res.rms_px, (double)res.sigma0_px);
             if (res.mount) printf(" (camera -> base)");
             int slots = acal_can_result_frames(res.model) == ACAL_CAN_RESULT_FRAMES_OPENCV ? ACAL_CAN_RESULT_SLOTS : ACAL_CAN_RESULT_VALUES;
             for (int i = 0; i < slots; i++) printf(" %s %.7g+-%.3g", slot_name(i), (double)res.value[i], (double)res.sigma[i]);

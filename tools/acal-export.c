@@ -240,7 +240,7 @@ static void write_opencv(FILE *f, const export_ctx *x) {
   char name[64];
   fprintf(f, "%%YAML:1.0\n---\n");
   fprintf(f, "# activecal result %s, model %s, mount %s. Pixels: origin at the centre of the top-left pixel.\n", x->in,
-          acal_model_name(r->model), x->to_hand ? "eye-to-hand" : "eye-in-hand");
+          acal_model_name(r->model), acal_mount_name(x->to_hand));
   if (x->exact) fprintf(f, "# distortion_coefficients (%s) are activecal's own, estimated in OpenCV's model: exact.\n", x->dnames);
   else {
     fprintf(f, "# distortion_coefficients (%s) are OpenCV's model fitted to activecal's over the whole\n", x->dnames);
@@ -359,7 +359,7 @@ static void write_json(FILE *f, const export_ctx *x) {
   const acal_camera *c = &r->camera;
   fprintf(f, "{\n  \"comment\": \"%s, t in mm; quaternion (w, x, y, z), Hamilton; camera = optical frame (z forward, x right, y down)\",\n",
           transform_words(x));
-  fprintf(f, "  \"mount\": \"%s\", \"parent_frame\": \"%s\", \"child_frame\": \"%s\",\n", x->to_hand ? "eye-to-hand" : "eye-in-hand",
+  fprintf(f, "  \"mount\": \"%s\", \"parent_frame\": \"%s\", \"child_frame\": \"%s\",\n", acal_mount_name(x->to_hand),
           x->parent, x->child);
   fprintf(f, "  \"%s\": {\"matrix_mm\": [", x->to_hand ? "camera_base" : "hand_eye");
   for (int a = 0; a < 3; a++) fprintf(f, "[%.12g, %.12g, %.12g, %.10g], ", (double)r->R_cg[3 * a], (double)r->R_cg[3 * a + 1], (double)r->R_cg[3 * a + 2], (double)r->t_cg[a]);

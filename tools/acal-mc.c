@@ -27,6 +27,8 @@ static const char *usage =
   "                       that holds every nonzero coefficient"
   "  --mount M            eye-in-hand (default) | eye-to-hand (acal-sim --help)\n"
   "  --model M            estimated model: none (default), radial, full\n"
+  "                       (radial+tangential); with --lens opencv k1, k1k2,\n"
+  "                       k1k2p1p2, full or the names results print\n"
   "  --noise PX           image noise (default 0.5)\n"
   "  --robot-noise-t MM   (default 0.05)    --robot-noise-r DEG  (default 0.03)\n"
   "  --robot-noise-axes A y (default) | all (acal-sim --help)\n"
@@ -93,6 +95,7 @@ int main(int argc, char **argv) {
   acal_active_config acfg; /* --active's options beyond levels, alpha and gm_sigma */
   acal_active_config_default(&acfg);
   double alpha = 0.01;
+  const char *model_arg = NULL;
   for (int k = 1; k < argc; k++) {
     const char *a = argv[k], *v = (k + 1 < argc) ? argv[k + 1] : NULL;
     if (!strcmp(a, "-h") || !strcmp(a, "--help")) { fputs(usage, stdout); return 0; }
@@ -100,13 +103,8 @@ int main(int argc, char **argv) {
     if (tool_sim_option(prog, argc, argv, &k, &c) || tool_residual_option(prog, argc, argv, &k, &o.residual)) continue;
     if (tool_active_option(prog, argc, argv, &k, &acfg)) continue;
     if (!strcmp(a, "--runs")) { NEED(); runs = tool_arg_long(prog, a, v, 1, 10000000); }
-    else if (!strcmp(a, "--model")) {
-      NEED();
-      if (!strcmp(v, "none")) o.model = ACAL_MODEL_NONE;
-      else if (!strcmp(v, "radial")) o.model = ACAL_MODEL_RADIAL;
-      else if (!strcmp(v, "full")) o.model = ACAL_MODEL_FULL;
-      else { fprintf(stderr, "%s: --model expects none, radial or full\n", prog); return 2; }
-    } else if (!strcmp(a, "--identify")) mode_identify = 1;
+    else if (!strcmp(a, "--model")) { NEED(); model_arg = v; }
+    else if (!strcmp(a, "--identify")) mode_identify = 1;
     else if (!strcmp(a, "--active")) active = 1;
     else if (!strcmp(a, "--levels")) { NEED(); levels = (int)tool_arg_long(prog, a, v, 1, 5); }
     else if (!strcmp(a, "--planned")) mode_planned = 1;
@@ -119,8 +117,9 @@ int main(int argc, char **argv) {
     else if (!strcmp(a, "--alpha")) { NEED(); alpha = tool_arg_double(prog, a, v); }
     else { fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a); return 2; }
   }
+  if (model_arg) o.model = tool_arg_model(prog, "--model", model_arg, (acal_lens)c.lens, NULL); /* a model of the cell's lens */
   acfg.mount = c.mount; /* the procedure runs the simulated cell's mount and lens */
-  if (c.lens == ACAL_LENS_OPENCV) acfg.options.model = ACAL_MODEL_CV_K3;
+  acfg.options.model = acal_lens_full_model((acal_lens)c.lens); /* the lens identified: its nested models */
   double s1[NP] = {0}, s2[NP] = {0}, sg[NP] = {0}, sg2[NP] = {0}, z2[NP] = {0}, rn[3] = {0};
   double rot2 = 0, rotmax = 0, tr2 = 0, trmax = 0, it_sum = 0;
   long ok = 0, failed = 0, it_max = 0;
@@ -242,7 +241,7 @@ int main(int argc, char **argv) {
   if (mode_identify) { /* Fig. 4: rate of correct identification */
     long chosen[ACAL_MODEL_LAST + 1] = {0}, fail = 0;
     const int cv = c.lens == ACAL_LENS_OPENCV;
-    if (cv) o.model = ACAL_MODEL_CV_K3; /* the lens whose nested models are tested */
+    if (cv) o.model = acal_lens_full_model((acal_lens)c.lens); /* the lens whose nested models are tested */
     double st_sum = 0;
     for (long r = 0; r < runs; r++) {
       c.seed = seed0 + (uint64_t)r;

@@ -420,21 +420,18 @@ static void begin(const acal_can_command *c) {
     return;
   }
   acal_active_config_default(&D.cfg);
-  D.cfg.mount = c->mount ? ACAL_MOUNT_EYE_TO_HAND : ACAL_MOUNT_EYE_IN_HAND;
-  D.cfg.identify = c->model == 0;
-  if (c->lens) /* OpenCV's lens: auto identifies among its nested models (the model names the lens) */
-    D.cfg.options.model = c->model == 1 ? ACAL_MODEL_NONE : c->model == 2 ? ACAL_MODEL_CV_K2 : ACAL_MODEL_CV_K3;
-  else
-    D.cfg.options.model = c->model == 1 ? ACAL_MODEL_NONE : c->model == 2 ? ACAL_MODEL_RADIAL : ACAL_MODEL_FULL;
-  D.cfg.plan = c->plan;
   D.cfg.steps = opt.steps;
   D.cfg.depth_levels = opt.levels;
   D.cfg.planner = opt.optimal ? ACAL_PLANNER_OPTIMAL : ACAL_PLANNER_GRID;
   if (opt.gm_sigma) D.cfg.options.station_robust_sigma = 0;
-  if (c->plan_k3) { /* the decoder admits it with OpenCV's lens, auto, planned */
-    acal_active_config_plan_k3(&D.cfg);
-    D.cfg.margin_px = 14; /* its 4 px would cut the blobs at the corners it plans for */
+  acal_status cst = acal_can_command_config(c, &D.cfg); /* the k3 plan's choices over the daemon's */
+  if (cst) { /* the decoder admits only what it takes */
+    LOG("start: %s", acal_strerror(cst));
+    D.error = cst;
+    send_status();
+    return;
   }
+  if (c->plan_k3) D.cfg.margin_px = 14; /* its 4 px would cut the blobs at the corners it plans for */
   if (opt.margin_px >= 0) D.cfg.margin_px = (acal_real)opt.margin_px;
   memset(&act, 0, sizeof act);
   D.started = 0;
@@ -449,7 +446,7 @@ static void begin(const acal_can_command *c) {
     simcam.about_points = simcam.predict = D.cfg.mount == ACAL_MOUNT_EYE_TO_HAND;
   }
   gpio_set(G_BUSY, 1);
-  LOG("start: model %d plan %d mount %s lens %s%s", c->model, c->plan, c->mount ? "eye-to-hand" : "eye-in-hand", c->lens ? "opencv" : "paper",
+  LOG("start: model %d plan %d mount %s lens %s%s", c->model, c->plan, acal_mount_name(c->mount), acal_lens_name((acal_lens)c->lens),
       c->plan_k3 ? ", the k3 plan" : "");
   D.state = ACAL_CAN_MOVING;
   request_motion(0, NULL, NULL); /* where is the robot? that is station 0 */
@@ -539,9 +536,7 @@ int main(int argc, char **argv) {
     }
     else if (!strcmp(a, "--camera")) opt.camera = v;
     else if (!strcmp(a, "--mount")) {
-      if (!strcmp(v, "eye-in-hand")) opt.mount = ACAL_MOUNT_EYE_IN_HAND;
-      else if (!strcmp(v, "eye-to-hand")) opt.mount = ACAL_MOUNT_EYE_TO_HAND;
-      else { fprintf(stderr, "%s: --mount expects eye-in-hand or eye-to-hand\n", prog); return 2; }
+      opt.mount = tool_arg_mount(prog, a, v);
     }
     else if (!strcmp(a, "--steps")) opt.steps = (int)tool_arg_long(prog, a, v, 1, 8);
     else if (!strcmp(a, "--levels")) opt.levels = (int)tool_arg_long(prog, a, v, 1, 5);
@@ -571,7 +566,7 @@ int main(int argc, char **argv) {
     for (int m = 0; m < 2; m++) { /* a start command may ask for either mount */
       opt.cell.mount = m ? ACAL_MOUNT_EYE_TO_HAND : ACAL_MOUNT_EYE_IN_HAND;
       if (sim_generate(&opt.cell, &scratch, &truth[m], err, sizeof err)) {
-        fprintf(stderr, "%s: simulated %s cell: %s\n", prog, m ? "eye-to-hand" : "eye-in-hand", err); return 2;
+        fprintf(stderr, "%s: simulated %s cell: %s\n", prog, acal_mount_name(m), err); return 2;
       }
     }
   } else {

@@ -70,7 +70,7 @@ static void jcamera(FILE *f, const acal_result *r, int sigma) {
     jnum(f, sigma ? r->sigma_camera[k] : acal_param_value(r, k));
   }
   if (!cv) return;
-  fprintf(f, ", \"lens\": {%s", sigma ? "" : "\"model\": \"opencv\", ");
+  fprintf(f, ", \"lens\": {%s%s%s", sigma ? "" : "\"model\": \"", sigma ? "" : acal_lens_name((acal_lens)r->camera.lens), sigma ? "" : "\", ");
   for (int i = 0; i < 5; i++) {
     fprintf(f, "%s\"%s\": ", i ? ", " : "", acal_params[opencv_order[i]].json);
     jnum(f, sigma ? r->sigma_camera[opencv_order[i]] : acal_param_value(r, opencv_order[i]));
@@ -91,7 +91,7 @@ void tool_write_result_json_procedure(FILE *f, const acal_result *r, const acal_
   fprintf(f, "  \"camera\": {");
   jcamera(f, r, 0);
   const int to_hand = p && p->mount == ACAL_MOUNT_EYE_TO_HAND;
-  if (p) fprintf(f, "},\n  \"mount\": \"%s\"", to_hand ? "eye-to-hand" : "eye-in-hand");
+  if (p) fprintf(f, "},\n  \"mount\": \"%s\"", acal_mount_name(p->mount));
   /* eye-to-hand: the solver's hand-eye transform is camera -> base (acal_mount) */
   fprintf(f, "%s\n  \"%s\": {\"R\": [", p ? "," : "},", to_hand ? "camera_base" : "hand_eye");
   for (int a = 0; a < 3; a++) {
@@ -623,8 +623,9 @@ int tool_read_result_file(const char *path, acal_result *r, tool_result_file *in
   if (root) {
     /* eye-to-hand: camera -> base is the solver's hand-eye, points_camera its <c0> points */
     const jv *mount = jget(root, "mount");
-    info->mount = mount && mount->type == 's' && !strcmp(mount->str, "eye-to-hand") ? ACAL_MOUNT_EYE_TO_HAND
-                                                                                    : ACAL_MOUNT_EYE_IN_HAND;
+    int32_t mount_read = ACAL_MOUNT_EYE_IN_HAND;
+    if (mount && mount->type == 's') acal_mount_parse(mount->str, &mount_read);
+    info->mount = mount_read;
     const int to_hand = info->mount == ACAL_MOUNT_EYE_TO_HAND;
     const jv *cam = jget(root, "camera"), *he = jget(root, to_hand ? "camera_base" : "hand_eye");
     const jv *pts = jget(root, "points_camera");
@@ -683,18 +684,20 @@ int tool_read_result_file(const char *path, acal_result *r, tool_result_file *in
         }
       }
       r->model = ACAL_MODEL_FULL;
-      if (model && model->type == 's')
-        for (int m = 0; m <= ACAL_MODEL_LAST; m++)
-          if (!strcmp(model->str, acal_model_name((acal_model)m))) r->model = (acal_model)m;
+      if (model && model->type == 's') /* a name the library prints, of whichever lens */
+        for (int l = 0; l <= ACAL_LENS_LAST && acal_model_parse(model->str, (acal_lens)l, &r->model); l++) continue;
       const jv *resid = jget(root, "residual");
       if (resid && resid->type == 's' && !strcmp(resid->str, "compensated")) r->camera.residual = ACAL_RESIDUAL_COMPENSATED;
       else if (resid && (resid->type != 's' || strcmp(resid->str, "image"))) { rc = -1; what = "residual must be \"image\" or \"compensated\""; }
       const jv *lens = jget(cam, "lens");
-      if (lens) { /* OpenCV's lens: its model names it */
+      if (lens) { /* a lens other than the paper's: its model names it */
         const jv *lm = jget(lens, "model");
-        if (!lm || lm->type != 's' || strcmp(lm->str, "opencv")) { rc = -1; what = "camera.lens: model must be \"opencv\""; }
-        r->camera.lens = ACAL_LENS_OPENCV;
-        if (acal_model_lens(r->model) != ACAL_LENS_OPENCV) r->model = ACAL_MODEL_CV_K3;
+        acal_lens ln = ACAL_LENS_PAPER;
+        if (!lm || lm->type != 's' || acal_lens_parse(lm->str, &ln) || ln == ACAL_LENS_PAPER) {
+          rc = -1; what = "camera.lens: model must be \"opencv\""; ln = ACAL_LENS_OPENCV;
+        }
+        r->camera.lens = ln;
+        if (acal_model_lens(r->model) != ln) r->model = acal_lens_full_model(ln);
       }
       acal_rot_to_rpy(r->R_cg, r->rpy);
       if (read_image(root, &info->width, &info->height)) info->width = info->height = 0;
@@ -799,10 +802,57 @@ double tool_arg_double(const char *prog, const char *opt, const char *s) {
   return v;
 }
 
+/* "a, b or c" of n names into buf */
+static const char *name_list(char *buf, size_t size, const char *const *names, int n) {
+  size_t len = 0;
+  buf[0] = 0;
+  for (int k = 0; k < n; k++)
+    len += (size_t)snprintf(buf + (len < size ? len : size - 1), len < size ? size - len : 1, "%s%s", k == 0 ? "" : k == n - 1 ? " or " : ", ", names[k]);
+  return buf;
+}
+
+acal_model tool_arg_model(const char *prog, const char *opt, const char *s, acal_lens lens, const char *extra) {
+  acal_model m;
+  if (!acal_model_parse(s, lens, &m)) return m;
+  for (int l = 0; l <= ACAL_LENS_LAST; l++)
+    if (l != (int)lens && !acal_model_parse(s, (acal_lens)l, &m)) {
+      fprintf(stderr, "%s: %s %s needs --lens %s\n", prog, opt, s, acal_lens_name((acal_lens)l));
+      exit(2);
+    }
+  const char *names[2 * ACAL_LENS_MAX_MODELS + 2];
+  int n = 0;
+  if (extra) names[n++] = extra;
+  const acal_lens_info *li = &acal_lenses[lens];
+  for (int k = 0; k < li->num_models; k++) names[n++] = acal_model_name(li->models[k]);
+  for (int k = 0; k < li->num_models; k++) if (acal_model_alias(li->models[k])) names[n++] = acal_model_alias(li->models[k]);
+  if (!acal_model_alias(acal_lens_full_model(lens))) names[n++] = "full";
+  char buf[256];
+  fprintf(stderr, "%s: %s expects %s (--lens %s), not '%s'\n", prog, opt, name_list(buf, sizeof buf, names, n), acal_lens_name(lens), s);
+  exit(2);
+}
+
+acal_lens tool_arg_lens(const char *prog, const char *opt, const char *s) {
+  acal_lens l;
+  if (!acal_lens_parse(s, &l)) return l;
+  const char *names[ACAL_LENS_LAST + 1];
+  for (int k = 0; k <= ACAL_LENS_LAST; k++) names[k] = acal_lens_name((acal_lens)k);
+  char buf[128];
+  fprintf(stderr, "%s: %s expects %s, not '%s'\n", prog, opt, name_list(buf, sizeof buf, names, ACAL_LENS_LAST + 1), s);
+  exit(2);
+}
+
+int32_t tool_arg_mount(const char *prog, const char *opt, const char *s) {
+  int32_t m;
+  if (!acal_mount_parse(s, &m)) return m;
+  const char *names[ACAL_MOUNT_LAST + 1];
+  for (int k = 0; k <= ACAL_MOUNT_LAST; k++) names[k] = acal_mount_name(k);
+  char buf[128];
+  fprintf(stderr, "%s: %s expects %s, not '%s'\n", prog, opt, name_list(buf, sizeof buf, names, ACAL_MOUNT_LAST + 1), s);
+  exit(2);
+}
+
 const char *tool_test_name(int station_robust, int label) {
-  static const char *const name[2][3] = {{"F", "station-clustered Wald", "robot-noise Wald"},
-                                         {"F-test", "station-clustered Wald test", "robot-noise Wald test"}};
-  return name[label != 0][station_robust == ACAL_SIGMA_ROBOT_NOISE ? 2 : station_robust != 0];
+  return acal_sigma_kind_test(station_robust == ACAL_SIGMA_ROBOT_NOISE ? ACAL_SIGMA_ROBOT_NOISE : station_robust != 0, label);
 }
 
 const tool_opt tool_active_opts[] = {
@@ -936,13 +986,9 @@ int tool_sim_apply(const char *prog, int id, const char *v, sim_config *c) {
       if (sim_parse_motions(v, &c->motions)) { fprintf(stderr, "%s: --motions expects minimal, initial, large or rotated\n", prog); exit(2); }
       break;
     case TOOL_OPT_DISTORTION:
-      if (sim_parse_lens(v, &c->model)) { fprintf(stderr, "%s: --distortion expects M0, M1 or M2\n", prog); exit(2); }
+      if (sim_parse_lens(v, &c->model)) c->model = tool_arg_model(prog, a, v, ACAL_LENS_PAPER, "M0, M1, M2");
       break;
-    case TOOL_OPT_LENS:
-      if (!strcmp(v, "paper")) c->lens = ACAL_LENS_PAPER;
-      else if (!strcmp(v, "opencv")) c->lens = ACAL_LENS_OPENCV;
-      else { fprintf(stderr, "%s: --lens expects paper or opencv\n", prog); exit(2); }
-      break;
+    case TOOL_OPT_LENS: c->lens = tool_arg_lens(prog, a, v); break;
     case TOOL_OPT_OPENCV_COEFFS: { /* k1,k2,p1,p2,k3 */
       const char *q = v;
       for (int i = 0; i < 5; i++) {
@@ -967,9 +1013,7 @@ int tool_sim_apply(const char *prog, int id, const char *v, sim_config *c) {
       else { fprintf(stderr, "%s: --robot-noise-axes expects y or all\n", prog); exit(2); }
       break;
     case TOOL_OPT_MOUNT:
-      if (!strcmp(v, "eye-in-hand")) c->mount = ACAL_MOUNT_EYE_IN_HAND;
-      else if (!strcmp(v, "eye-to-hand")) c->mount = ACAL_MOUNT_EYE_TO_HAND;
-      else { fprintf(stderr, "%s: --mount expects eye-in-hand or eye-to-hand\n", prog); exit(2); }
+      c->mount = tool_arg_mount(prog, a, v);
       break;
     case TOOL_OPT_CAP_DEG:
       c->cap_deg = tool_arg_double(prog, a, v);

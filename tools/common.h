@@ -82,6 +82,13 @@ int tool_solve(int n, double *A, double *b);
 /* Monotonic clock, seconds. */
 double tool_seconds(void);
 double tool_arg_double(const char *prog, const char *opt, const char *s);
+/* The library's names as option values (lib/lens.c), exiting with status 2
+ * and a message listing the accepted names on another word.  A model is the
+ * lens's (acal_model_parse); extra (NULL: none) is a word the caller takes
+ * itself, listed first; another lens's model says which --lens it needs. */
+acal_model tool_arg_model(const char *prog, const char *opt, const char *s, acal_lens lens, const char *extra);
+acal_lens tool_arg_lens(const char *prog, const char *opt, const char *s);
+int32_t tool_arg_mount(const char *prog, const char *opt, const char *s);
 
 /* The simulated cell's options shared by the tools: --points, --motions,
  * --distortion, --noise, --robot-noise-t, --robot-noise-r, --robot-noise-axes,

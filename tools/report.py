@@ -7,6 +7,12 @@ import matplotlib.pyplot as plt
 
 d, session, result = sys.argv[1], sys.argv[2], sys.argv[3]
 res = json.load(open(result))
+# the names the library prints (lib/lens.c: acal_model_name, acal_mount_name, acal_sigma_kind_test)
+MODELS = ("none", "radial", "radial+tangential", "opencv-k1", "opencv-k1k2", "opencv-k1k2p1p2", "opencv")
+MOUNTS, TESTS = ("eye-in-hand", "eye-to-hand"), ("F", "station-clustered Wald", "robot-noise Wald")
+def bad(what): print(f"{result}: {what}", file=sys.stderr); sys.exit(2)
+for key, known in (("model", MODELS), ("mount", MOUNTS)):
+    if key in res and res[key] not in known: bad(f"{key} '{res[key]}' is none of {', '.join(known)}")
 rows = [l.split() for l in open(f"{d}/residuals.tsv") if l.strip() and not l.startswith("#")]
 j = [int(r[0]) for r in rows]; u = [float(r[2]) for r in rows]; v = [float(r[3]) for r in rows]
 eu = [float(r[4]) for r in rows]; ev = [float(r[5]) for r in rows]
@@ -107,7 +113,8 @@ ax[2].set_xticks(range(3)); ax[2].set_xticklabels([f"{n}\n{a:.2f}" for n, a in z
 plt.tight_layout(); plt.savefig(f"{d}/parameters.png", dpi=100); plt.close()
 
 idf = res.get("identification")
-test = idf["test"] + " test" if idf and idf.get("test", "F") != "F" else "F-test"  # "station-clustered Wald", "robot-noise Wald"
+if idf and idf.get("test", "F") not in TESTS: bad(f"identification.test '{idf['test']}' is none of {', '.join(TESTS)}")
+test = idf["test"] + " test" if idf and idf.get("test", "F") != "F" else "F-test"
 if idf:
     plt.figure(figsize=(5, 3))
     plt.bar([0, 1], [idf["F1"], idf["F2"]], color="tab:blue", label="statistic")

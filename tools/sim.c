@@ -45,11 +45,9 @@ int sim_parse_motions(const char *w, sim_motions *out) {
 }
 
 int sim_parse_lens(const char *w, acal_model *out) {
-  if (!strcmp(w, "M0") || !strcmp(w, "none")) *out = ACAL_MODEL_NONE;
-  else if (!strcmp(w, "M1") || !strcmp(w, "radial")) *out = ACAL_MODEL_RADIAL;
-  else if (!strcmp(w, "M2") || !strcmp(w, "full")) *out = ACAL_MODEL_FULL;
-  else return -1;
-  return 0;
+  const acal_lens_info *paper = &acal_lenses[ACAL_LENS_PAPER]; /* Mk: its k-th model */
+  if (w[0] == 'M' && w[1] >= '0' && w[1] < '0' + paper->num_models && !w[2]) { *out = paper->models[w[1] - '0']; return 0; }
+  return acal_model_parse(w, ACAL_LENS_PAPER, out);
 }
 
 void sim_config_default(sim_config *c) {

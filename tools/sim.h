@@ -65,7 +65,7 @@ void sim_config_static_camera(sim_config *c);
  * parameters. Returns 0, or -1 with a message in err. */
 int sim_generate(const sim_config *c, acal_problem *p, acal_result *truth, char *err, size_t errlen);
 /* Option words: "minimal" | "initial" | "large" | "rotated"; "M0"|"none", "M1"|"radial",
- * "M2"|"full".  0, or -1 for another word. */
+ * "M2"|"radial+tangential"|"full" (the paper's models, acal_model_parse()).  0, or -1 for another word. */
 int sim_parse_motions(const char *word, sim_motions *out);
 int sim_parse_lens(const char *word, acal_model *out);
 /* The station-0 flange pose of the simulated cell. */
