@@ -4,7 +4,6 @@
 #include "acal/can.h"
 #include "acal/camera.h"
 #include "acal/active.h"
-#include "acal/params.h"
 
 void acal_can_ids_default(acal_can_ids *ids) { ids->base = 0x400; ids->node = 1; }
 
@@ -77,17 +76,10 @@ int acal_can_model(uint8_t code, acal_lens lens, acal_model *out) {
   return 0;
 }
 
-int acal_can_model_code(acal_model model, acal_lens lens) {
-  for (uint8_t code = 1; code <= 3; code++) {
-    acal_model m;
-    if (!acal_can_model(code, lens, &m) && m == model) return code;
-  }
-  return -1;
-}
-
 acal_status acal_can_command_config(const acal_can_command *c, acal_active_config *cfg) {
-  if (!c || !cfg || c->command != ACAL_CAN_CMD_START || c->model > 3 || c->plan > 1 || c->mount > ACAL_MOUNT_LAST ||
-      c->lens > ACAL_LENS_LAST || c->plan_k3 > 1 || !start_bits_ok(start_bits(c)))
+  /* what a decoded command holds: one bit each, model 0-3, the decoder's rule */
+  if (!c || !cfg || c->command != ACAL_CAN_CMD_START || c->model > 3 || (c->plan | c->mount | c->lens | c->plan_k3) > 1 ||
+      !start_bits_ok(start_bits(c)))
     return ACAL_ERR_ARGUMENT;
   cfg->mount = c->mount;
   cfg->identify = c->model == 0;
@@ -161,11 +153,7 @@ void acal_can_encode_pose(const acal_can_ids *ids, acal_can_msg m, uint8_t count
 }
 
 int acal_can_result_frames(uint8_t model) {
-  if (model > ACAL_MODEL_LAST) return ACAL_CAN_RESULT_FRAMES;
-  for (int k = 0; k < ACAL_NUM_GLOBAL; k++) /* the slots beyond the paper's, if the model's lens has them */
-    if (acal_params[k].slot >= ACAL_CAN_RESULT_VALUES && acal_param_of_lens(k, acal_model_lens((acal_model)model)))
-      return ACAL_CAN_RESULT_FRAMES_OPENCV;
-  return ACAL_CAN_RESULT_FRAMES;
+  return acal_lenses[acal_model_lens((acal_model)model)].can_result_frames; /* invalid models: the paper's */
 }
 
 void acal_can_encode_result(const acal_can_ids *ids, uint8_t counter, const acal_can_result *r, acal_can_frame *f) {

@@ -132,8 +132,9 @@ _Static_assert(ACAL_LENS_MAX_MODELS <= ACAL_IDENTIFY_MAX_MODELS, "every model of
  * so that res holds it). */
 static acal_status identify_nested(const acal_problem *p, const acal_options *o, acal_real alpha,
                                    acal_workspace *ws, acal_result *res, acal_identification *id) {
-  const acal_model *chain = acal_lenses[acal_model_lens(o->model)].models;
-  const int nm = acal_lenses[acal_model_lens(o->model)].num_models;
+  const acal_lens_info *lens = &acal_lenses[acal_model_lens(o->model)];
+  const acal_model *chain = lens->models;
+  const int nm = lens->num_models;
   acal_options oo = *o;
   int dof[ACAL_IDENTIFY_MAX_MODELS], top = -1;
   id->num_models = nm;

@@ -2,8 +2,8 @@
 /* The names of the choices (lens, model, mount, sigma kind) and the table of
  * the lens families (acal/camera.h): every tool, file and CAN message names
  * them through here, so a name the library prints is read back as it. */
-#include <string.h>
 #include "acal/calibrate.h"
+#include "acal/can.h"
 #include "acal/camera.h"
 #include "acal/problem.h"
 
@@ -16,11 +16,11 @@ static int opencv_pixel(const acal_camera *cam, acal_real ubar, acal_real vbar, 
 }
 
 const acal_lens_info acal_lenses[ACAL_LENS_LAST + 1] = {
-  /* name, models (identification order), CAN codes 1-3, pixel, unit of the coefficients */
+  /* name, models (identification order), CAN codes 1-3, pixel, unit of the coefficients, CAN result frames */
   [ACAL_LENS_PAPER] = {"paper", 3, {ACAL_MODEL_NONE, ACAL_MODEL_RADIAL, ACAL_MODEL_FULL},
-                       {ACAL_MODEL_NONE, ACAL_MODEL_RADIAL, ACAL_MODEL_FULL}, acal_distort, 0},
+                       {ACAL_MODEL_NONE, ACAL_MODEL_RADIAL, ACAL_MODEL_FULL}, acal_distort, 0, ACAL_CAN_RESULT_FRAMES},
   [ACAL_LENS_OPENCV] = {"opencv", 5, {ACAL_MODEL_NONE, ACAL_MODEL_CV_K1, ACAL_MODEL_CV_K2, ACAL_MODEL_CV_P, ACAL_MODEL_CV_K3},
-                        {ACAL_MODEL_NONE, ACAL_MODEL_CV_K2, ACAL_MODEL_CV_K3}, opencv_pixel, "1"},
+                        {ACAL_MODEL_NONE, ACAL_MODEL_CV_K2, ACAL_MODEL_CV_K3}, opencv_pixel, "1", ACAL_CAN_RESULT_FRAMES_OPENCV},
 };
 
 /* what the library prints, and the short name users type */
@@ -35,14 +35,25 @@ static const char *const model_names[ACAL_MODEL_LAST + 1][2] = {
 };
 
 static const char *const mount_names[ACAL_MOUNT_LAST + 1] = {"eye-in-hand", "eye-to-hand"};
-static const char *const sigma_names[ACAL_SIGMA_LAST + 1][3] = {
-  /* name, the JSON's test, the tools' label */
-  [ACAL_SIGMA_GAUSS_MARKOV] = {"gauss-markov", "F", "F-test"},
-  [ACAL_SIGMA_STATION_CLUSTERED] = {"station-clustered", "station-clustered Wald", "station-clustered Wald test"},
-  [ACAL_SIGMA_ROBOT_NOISE] = {"robot-noise", "robot-noise Wald", "robot-noise Wald test"},
+static const char *const sigma_names[2 * (ACAL_SIGMA_LAST + 1)] = { /* each kind's name, then the JSON's test */
+  [2 * ACAL_SIGMA_GAUSS_MARKOV] = "gauss-markov", "F",
+  [2 * ACAL_SIGMA_STATION_CLUSTERED] = "station-clustered", "station-clustered Wald",
+  [2 * ACAL_SIGMA_ROBOT_NOISE] = "robot-noise", "robot-noise Wald",
 };
 
-static int same(const char *a, const char *b) { return a && b && !strcmp(a, b); }
+/* strcmp() == 0 without libc's strcmp (the firmware links only the memory functions) */
+static int same(const char *a, const char *b) {
+  if (!a || !b) return 0;
+  while (*a && *a == *b) a++, b++;
+  return *a == *b;
+}
+
+/* the index of name among n names, or -1 */
+static int name_index(const char *name, const char *const *names, int n) {
+  for (int k = 0; k < n; k++)
+    if (same(name, names[k])) return k;
+  return -1;
+}
 
 const char *acal_model_name(acal_model model) {
   return (unsigned)model <= ACAL_MODEL_LAST ? model_names[model][0] : 0;
@@ -88,20 +99,17 @@ int acal_lens_pixel(const acal_camera *cam, acal_real ubar, acal_real vbar, acal
 const char *acal_mount_name(int32_t mount) { return mount >= 0 && mount <= ACAL_MOUNT_LAST ? mount_names[mount] : 0; }
 
 int acal_mount_parse(const char *name, int32_t *out) {
-  for (int32_t m = 0; m <= ACAL_MOUNT_LAST; m++)
-    if (same(name, mount_names[m])) { *out = m; return 0; }
-  return -1;
+  const int m = name_index(name, mount_names, ACAL_MOUNT_LAST + 1);
+  if (m >= 0) *out = m;
+  return m < 0 ? -1 : 0;
 }
 
-const char *acal_sigma_kind_name(int kind) { return kind >= 0 && kind <= ACAL_SIGMA_LAST ? sigma_names[kind][0] : 0; }
+const char *acal_sigma_kind_name(int kind) { return kind >= 0 && kind <= ACAL_SIGMA_LAST ? sigma_names[2 * kind] : 0; }
 
-const char *acal_sigma_kind_test(int kind, int label) {
-  return kind >= 0 && kind <= ACAL_SIGMA_LAST ? sigma_names[kind][1 + (label != 0)] : 0;
-}
+const char *acal_sigma_kind_test(int kind) { return kind >= 0 && kind <= ACAL_SIGMA_LAST ? sigma_names[2 * kind + 1] : 0; }
 
 int acal_sigma_kind_parse(const char *name, int *out) {
-  for (int k = 0; k <= ACAL_SIGMA_LAST; k++)
-    for (int i = 0; i < 3; i++)
-      if (same(name, sigma_names[k][i])) { *out = k; return 0; }
-  return -1;
+  const int k = name_index(name, sigma_names, 2 * (ACAL_SIGMA_LAST + 1)); /* a kind's name or its test's */
+  if (k >= 0) *out = k / 2;
+  return k < 0 ? -1 : 0;
 }

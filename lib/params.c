@@ -46,10 +46,8 @@ _Static_assert((int)ACAL_NUM_GLOBAL <= (int)ACAL_CAN_RESULT_SLOTS, "every global
 _Static_assert(ACAL_MODEL_LAST < 8, "models are bits of a uint8_t");
 
 int acal_param_of_lens(int k, acal_lens lens) {
-  if (k < 0 || k >= ACAL_NUM_GLOBAL || (unsigned)lens > ACAL_LENS_LAST) return 0;
-  unsigned models = 0;
-  for (int m = 0; m < acal_lenses[lens].num_models; m++) models |= ACAL_MODEL_BIT(acal_lenses[lens].models[m]);
-  return (acal_params[k].models & models) != 0;
+  if (k < 0 || k >= ACAL_NUM_GLOBAL) return 0;
+  return (acal_params[k].models & ACAL_MODEL_BIT(acal_lens_full_model(lens))) != 0; /* nested: the largest holds them all */
 }
 
 int acal_param_is_lens(int k) {

@@ -301,8 +301,10 @@ static void test_names_round_trip(void) {
         CHECK(!acal_model_parse(acal_model_alias(mk), (acal_lens)l, &m) && m == mk, "lens %d: %s", l, acal_model_alias(mk));
       }
     }
+    CHECK(acal_can_result_frames(li->models[li->num_models - 1]) == li->can_result_frames, "lens %d: result frames", l);
     for (int code = 1; code <= 3; code++) {
-      CHECK(!acal_can_model((uint8_t)code, (acal_lens)l, &m) && acal_can_model_code(m, (acal_lens)l) == code, "lens %d: CAN code %d", l, code);
+      CHECK(!acal_can_model((uint8_t)code, (acal_lens)l, &m) && m == li->can_models[code - 1], "lens %d: CAN code %d", l, code);
+      for (int other = 1; other < code; other++) CHECK(li->can_models[other - 1] != m, "lens %d: CAN codes %d, %d differ", l, other, code);
       CHECK(acal_model_lens(m) == (acal_lens)l || m == ACAL_MODEL_NONE, "lens %d: CAN code %d", l, code);
     }
     CHECK(acal_can_model(0, (acal_lens)l, &m) && acal_can_model(4, (acal_lens)l, &m), "lens %d: CAN codes 0, 4", l);
@@ -323,8 +325,6 @@ static void test_names_round_trip(void) {
   CHECK(!acal_can_model(2, ACAL_LENS_PAPER, &m) && m == ACAL_MODEL_RADIAL, "paper code 2");
   CHECK(!acal_can_model(2, ACAL_LENS_OPENCV, &m) && m == ACAL_MODEL_CV_K2, "opencv code 2");
   CHECK(!acal_can_model(3, ACAL_LENS_OPENCV, &m) && m == ACAL_MODEL_CV_K3, "opencv code 3");
-  CHECK(acal_can_model_code(ACAL_MODEL_CV_K1, ACAL_LENS_OPENCV) == -1 && acal_can_model_code(ACAL_MODEL_RADIAL, ACAL_LENS_OPENCV) == -1,
-        "no code");
   CHECK(!acal_model_parse("k1", ACAL_LENS_OPENCV, &m) && m == ACAL_MODEL_CV_K1, "k1");
   CHECK(!acal_model_parse("full", ACAL_LENS_PAPER, &m) && m == ACAL_MODEL_FULL, "full: paper");
   CHECK(!acal_model_parse("full", ACAL_LENS_OPENCV, &m) && m == ACAL_MODEL_CV_K3, "full: opencv");
@@ -345,14 +345,12 @@ static void test_names_round_trip(void) {
   for (int k = 0; k <= ACAL_SIGMA_LAST; k++) {
     int back = -1;
     CHECK(acal_sigma_kind_name(k) && !acal_sigma_kind_parse(acal_sigma_kind_name(k), &back) && back == k, "sigma kind %d", k);
-    for (int label = 0; label < 2; label++) {
-      back = -1;
-      CHECK(!acal_sigma_kind_parse(acal_sigma_kind_test(k, label), &back) && back == k, "sigma kind %d test", k);
-    }
+    back = -1;
+    CHECK(!acal_sigma_kind_parse(acal_sigma_kind_test(k), &back) && back == k, "sigma kind %d test", k);
   }
   int sk;
-  CHECK(!strcmp(acal_sigma_kind_test(ACAL_SIGMA_ROBOT_NOISE, 0), "robot-noise Wald") &&
-        !strcmp(acal_sigma_kind_test(ACAL_SIGMA_GAUSS_MARKOV, 1), "F-test") && acal_sigma_kind_parse("Wald", &sk) &&
+  CHECK(!strcmp(acal_sigma_kind_test(ACAL_SIGMA_ROBOT_NOISE), "robot-noise Wald") &&
+        !strcmp(acal_sigma_kind_test(ACAL_SIGMA_GAUSS_MARKOV), "F") && acal_sigma_kind_parse("Wald", &sk) &&
         !acal_sigma_kind_name(3), "sigma kinds");
 }
 

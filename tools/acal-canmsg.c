@@ -101,11 +101,13 @@ int main(int argc, char **argv) {
       else { fprintf(stderr, "%s: unknown argument '%s'\n", prog, argv[k]); return 2; }
     }
     if (model_arg && strcmp(model_arg, "auto")) { /* the lens's models that have a code */
-      const int code = acal_can_model_code(tool_arg_model(prog, "--model", model_arg, (acal_lens)c.lens, "auto"), (acal_lens)c.lens);
-      if (code < 0) {
+      const acal_model want = tool_arg_model(prog, "--model", model_arg, (acal_lens)c.lens, "auto");
+      acal_model m;
+      int code = 3;
+      while (code > 0 && (acal_can_model((uint8_t)code, (acal_lens)c.lens, &m) || m != want)) code--;
+      if (!code) {
         fprintf(stderr, "%s: --model %s has no start command code; with --lens %s: auto", prog, model_arg, acal_lens_name((acal_lens)c.lens));
         for (uint8_t q = 1; q <= 3; q++) {
-          acal_model m;
           acal_can_model(q, (acal_lens)c.lens, &m);
           fprintf(stderr, "%s%s", q == 3 ? " or " : ", ", acal_model_name(m));
         }

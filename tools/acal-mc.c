@@ -253,7 +253,7 @@ int main(int argc, char **argv) {
         cfg.alpha = (acal_real)alpha;
         cfg.depth_levels = levels;
         if (gm_sigma) cfg.options.station_robust_sigma = 0;
-        if (cv) cfg.options.model = ACAL_MODEL_CV_K3;
+        if (cv) cfg.options.model = o.model;
         cfg.options.residual = o.residual;
         if (sim_run_active(&c, &truth, &act, &cfg, NULL, err, sizeof err)) {
           if (!fail++) fprintf(stderr, "%s: run %ld (seed %llu) failed: %s\n", prog, r, (unsigned long long)c.seed, err);
@@ -265,17 +265,18 @@ int main(int argc, char **argv) {
       chosen[id.chosen]++;
     }
     if (cv) { /* OpenCV's nested models: the counts in their order */
-      static const acal_model chain[5] = {ACAL_MODEL_NONE, ACAL_MODEL_CV_K1, ACAL_MODEL_CV_K2, ACAL_MODEL_CV_P, ACAL_MODEL_CV_K3};
+      const acal_model *chain = acal_lenses[c.lens].models;
+      const int nm = acal_lenses[c.lens].num_models;
       double rate = (double)chosen[truth.model] / (double)runs;
       if (tsv) {
         printf("%s-opencv\t%s\t%g", active ? "identify-active" : "identify", acal_model_name(truth.model), c.noise_px);
-        for (int m = 0; m < 5; m++) printf("\t%ld", chosen[chain[m]]);
+        for (int m = 0; m < nm; m++) printf("\t%ld", chosen[chain[m]]);
         printf("\t%ld\t%.4f\n", fail, rate);
       } else {
         printf("acal-mc --identify%s (%s build): OpenCV lens %g,%g,%g,%g,%g (truth %s), %g px, %ld runs:",
                active ? " --active" : "", ACAL_REAL_IS_FLOAT ? "float" : "double", c.opencv[0], c.opencv[1], c.opencv[2],
                c.opencv[3], c.opencv[4], acal_model_name(truth.model), c.noise_px, runs);
-        for (int m = 0; m < 5; m++) printf(" %s %ld,", acal_model_name(chain[m]), chosen[chain[m]]);
+        for (int m = 0; m < nm; m++) printf(" %s %ld,", acal_model_name(chain[m]), chosen[chain[m]]);
         printf(" failed %ld; correct %.1f%%\n", fail, 100 * rate);
       }
       return 0;

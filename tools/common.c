@@ -852,7 +852,11 @@ int32_t tool_arg_mount(const char *prog, const char *opt, const char *s) {
 }
 
 const char *tool_test_name(int station_robust, int label) {
-  return acal_sigma_kind_test(station_robust == ACAL_SIGMA_ROBOT_NOISE ? ACAL_SIGMA_ROBOT_NOISE : station_robust != 0, label);
+  static char buf[ACAL_SIGMA_LAST + 1][40];
+  const int kind = station_robust == ACAL_SIGMA_ROBOT_NOISE ? ACAL_SIGMA_ROBOT_NOISE : station_robust != 0;
+  if (!label) return acal_sigma_kind_test(kind);
+  snprintf(buf[kind], sizeof buf[kind], "%s%s", acal_sigma_kind_test(kind), kind ? " test" : "-test"); /* "F-test", "... Wald test" */
+  return buf[kind];
 }
 
 const tool_opt tool_active_opts[] = {

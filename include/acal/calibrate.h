@@ -40,10 +40,10 @@ typedef enum acal_sigma_kind {
 const char *acal_sigma_kind_name(int kind);
 /* The model test of the kind's sigmas (acal_identification.station_robust):
  * "F", "station-clustered Wald", "robot-noise Wald" (the result JSON's
- * "test"); with label, "F-test", "station-clustered Wald test", ... */
-const char *acal_sigma_kind_test(int kind, int label);
-/* 0 and the kind named name (acal_sigma_kind_name() or either of
- * acal_sigma_kind_test()'s), or -1. */
+ * "test"). */
+const char *acal_sigma_kind_test(int kind);
+/* 0 and the kind named name (acal_sigma_kind_name() or
+ * acal_sigma_kind_test()), or -1. */
 int acal_sigma_kind_parse(const char *name, int *out);
 
 typedef struct acal_options {

@@ -90,6 +90,7 @@ typedef struct acal_lens_info {
    * the principal point; 0, or -1 if the distortion does not invert */
   int (*pixel)(const acal_camera *cam, acal_real ubar, acal_real vbar, acal_real *u, acal_real *v);
   const char *lens_unit;       /* of its lens coefficients; NULL: each one's (acal_params[].unit) */
+  uint8_t can_result_frames;   /* of its CAN result (acal_can_result_frames()) */
 } acal_lens_info;
 extern const acal_lens_info acal_lenses[ACAL_LENS_LAST + 1];
 

@@ -81,11 +81,9 @@ typedef struct acal_can_command {
 #define ACAL_CAN_START_RESERVED 0xc0u
 
 /* The model of a start command's model code (1-3) for the lens: 0 and *out,
- * or -1 for code 0 (auto: identified), another code or lens. */
+ * or -1 for code 0 (auto: identified), another code or lens.  (The lens is
+ * one bit of the command, the mount another.) */
 int acal_can_model(uint8_t code, acal_lens lens, acal_model *out);
-/* The start command's model code of model with the lens (1-3), or -1 for a
- * model the command cannot ask for. */
-int acal_can_model_code(acal_model model, acal_lens lens);
 struct acal_active_config;
 /* The active procedure a start command asks for: c's mount, lens (its
  * nested models identified for model 0, else the model of the code), plan
