@@ -28,8 +28,8 @@ static const tool_opt options[] = {
 /* The command's fields: start's (abort and status take them too). */
 static const tool_opt command_options[] = {
   {"model", "M", OPT_MODEL,
-   "start: auto (default) | none | radial | full; with\n--lens opencv, radial is opencv-k1k2 and full opencv\n"
-   "(k1 k2 p1 p2 k3), auto identifies among OpenCV's models"},
+   "start: auto (default) | none | radial | full; with\n--lens opencv the models are none, k1k2 (opencv-k1k2)\n"
+   "and full (opencv: k1 k2 p1 p2 k3), auto identifies\namong OpenCV's models (the codes: docs/can-protocol.md)"},
   {"no-plan", NULL, OPT_NO_PLAN, "start: the initial motions only, no planned sequence"},
   {"mount", "M", OPT_MOUNT, "start: eye-in-hand (default) | eye-to-hand"},
   {"lens", "L", OPT_LENS, "start: paper (default) | opencv"},
@@ -91,7 +91,7 @@ int main(int argc, char **argv) {
   acal_can_ids ids;
   acal_can_ids_default(&ids);
   acal_can_command c = {0, 0, 1, 0, 0, 0}; /* start's, abort's, status's fields */
-  const char *cmd = NULL, *file = NULL, *field_given = NULL; /* a field's option, refused by decode and sample */
+  const char *cmd = NULL, *file = NULL, *field_given = NULL, *model_arg = NULL; /* a field's option, refused by decode and sample */
   tool_args args = {prog, synopsis, {options, command_options}, epilog, argc, argv, 1, NULL, NULL, 0};
   for (int id; (id = tool_next_arg(&args)) != TOOL_ARGS_END;) {
     const char *a = args.given, *v = args.value;
@@ -112,20 +112,9 @@ int main(int argc, char **argv) {
     case OPT_BASE: ids.base = (uint16_t)tool_arg_long(prog, a, v, 0, 0x7a0); break;
     case OPT_NODE: ids.node = (uint8_t)tool_arg_long(prog, a, v, 0, 15); break;
     case OPT_NO_PLAN: c.plan = 0; break;
-    case OPT_MODEL:
-      c.model = !strcmp(v, "auto") ? 0 : !strcmp(v, "none") ? 1 : !strcmp(v, "radial") ? 2 : !strcmp(v, "full") ? 3 : 9;
-      if (c.model == 9) { fprintf(stderr, "%s: --model expects auto, none, radial or full\n", prog); return 2; }
-      break;
-    case OPT_MOUNT:
-      if (!strcmp(v, "eye-in-hand")) c.mount = ACAL_MOUNT_EYE_IN_HAND;
-      else if (!strcmp(v, "eye-to-hand")) c.mount = ACAL_MOUNT_EYE_TO_HAND;
-      else { fprintf(stderr, "%s: --mount expects eye-in-hand or eye-to-hand\n", prog); return 2; }
-      break;
-    case OPT_LENS:
-      if (!strcmp(v, "paper")) c.lens = ACAL_LENS_PAPER;
-      else if (!strcmp(v, "opencv")) c.lens = ACAL_LENS_OPENCV;
-      else { fprintf(stderr, "%s: --lens expects paper or opencv\n", prog); return 2; }
-      break;
+    case OPT_MODEL: model_arg = v; break; /* parsed once the lens is known */
+    case OPT_MOUNT: c.mount = (uint8_t)tool_arg_mount(prog, a, v); break;
+    case OPT_LENS: c.lens = (uint8_t)tool_arg_lens(prog, a, v); break;
     case OPT_PLAN_K3: c.plan_k3 = 1; break;
     }
   }
@@ -138,11 +127,28 @@ int main(int argc, char **argv) {
   }
   if (command) {
     c.command = (uint8_t)command;
-    acal_can_encode_command(&ids, &c, f);
-    acal_can_command check; /* the decoder's rules: the only one the options can break is the k3 plan's */
-    if (acal_can_decode_command(&ids, f, &check)) {
+    if (model_arg && strcmp(model_arg, "auto")) { /* the lens's models that have a code */
+      const acal_model want = tool_arg_model(prog, "--model", model_arg, (acal_lens)c.lens, "auto");
+      acal_model m;
+      int code = 3;
+      while (code > 0 && (acal_can_model((uint8_t)code, (acal_lens)c.lens, &m) || m != want)) code--;
+      if (!code) {
+        fprintf(stderr, "%s: --model %s has no start command code; with --lens %s: auto", prog, model_arg, acal_lens_name((acal_lens)c.lens));
+        for (uint8_t q = 1; q <= 3; q++) {
+          acal_can_model(q, (acal_lens)c.lens, &m);
+          fprintf(stderr, "%s%s", q == 3 ? " or " : ", ", acal_model_name(m));
+        }
+        fprintf(stderr, "\n");
+        return 2;
+      }
+      c.model = (uint8_t)code;
+    }
+    acal_active_config cfg; /* the daemon's rules: the only one the options can break is the k3 plan's */
+    acal_active_config_default(&cfg);
+    if (c.command == ACAL_CAN_CMD_START && acal_can_command_config(&c, &cfg)) {
       fprintf(stderr, "%s: --plan-k3 needs --lens opencv, --model auto and the plan\n", prog); return 2;
     }
+    acal_can_encode_command(&ids, &c, f);
     print_frames(f, 1);
     return 0;
   }
@@ -218,7 +224,7 @@ int main(int argc, char **argv) {
       acal_can_command c;
       if (!(st = acal_can_decode_command(&ids, &fr, &c)))
         printf("command %s model %d plan %d mount %s lens %s%s\n", c.command == 1 ? "start" : c.command == 2 ? "abort" : "status", c.model, c.plan,
-               c.mount ? "eye-to-hand" : "eye-in-hand", c.lens ? "opencv" : "paper", c.plan_k3 ? " plan-k3" : "");
+               acal_mount_name(c.mount), acal_lens_name((acal_lens)c.lens), c.plan_k3 ? " plan-k3" : "");
     } else if (m == ACAL_CAN_STATUS) {
       acal_can_status s;
       if (!(st = acal_can_decode_status(&ids, &fr, &s)))
@@ -240,7 +246,7 @@ int main(int argc, char **argv) {
         acal_can_result res;
         if (!(st = acal_can_rx_result(r, &res))) {
           printf("result valid %d model %d iterations %d stations %d mount %s rms %.4f sigma0 %.4f", res.valid, res.model, res.iterations,
-                 res.stations, res.mount ? "eye-to-hand" : "eye-in-hand", (double)res.rms_px, (double)res.sigma0_px);
+                 res.stations, acal_mount_name(res.mount), (double)res.rms_px, (double)res.sigma0_px);
           if (res.mount) printf(" (camera -> base)");
           int slots = acal_can_result_frames(res.model) == ACAL_CAN_RESULT_FRAMES_OPENCV ? ACAL_CAN_RESULT_SLOTS : ACAL_CAN_RESULT_VALUES;
           for (int i = 0; i < slots; i++) printf(" %s %.7g+-%.3g", slot_name(i), (double)res.value[i], (double)res.sigma[i]);

@@ -43,7 +43,7 @@ static const tool_opt options[] = {
    "that holds every nonzero coefficient"},
   {"opencv-coeffs", "K1,K2,P1,P2,K3", TOOL_OPT_OPENCV_COEFFS, "OpenCV's lens with these coefficients (as --lens opencv)"},
   {"mount", "M", TOOL_OPT_MOUNT, "eye-in-hand (default) | eye-to-hand (acal-sim --help)"},
-  {"model", "M", OPT_MODEL, "estimated model: none (default), radial, full"},
+  {"model", "M", OPT_MODEL, "estimated model: none (default), radial, full\n(radial+tangential); with --lens opencv k1, k1k2,\nk1k2p1p2, full or the names results print"},
   {"noise", "PX", TOOL_OPT_NOISE, "image noise (default 0.5)"},
   {"robot-noise-t", "MM", TOOL_OPT_ROBOT_NOISE_T, "(default 0.05)"},
   {"robot-noise-r", "DEG", TOOL_OPT_ROBOT_NOISE_R, "(default 0.03)"},
@@ -249,7 +249,7 @@ static int mc_identify(const mc_setup *s, double alpha, const acal_active_config
   const int active = procedure != NULL;
   long chosen[ACAL_MODEL_LAST + 1] = {0}, fail = 0;
   const int cv = c.lens == ACAL_LENS_OPENCV;
-  if (cv) o.model = ACAL_MODEL_CV_K3; /* the lens whose nested models are tested */
+  if (cv) o.model = acal_lens_full_model((acal_lens)c.lens); /* the lens whose nested models are tested */
   double st_sum = 0;
   for (long r = 0; r < runs; r++) {
     if (generate_run(s, &c, r)) return 2;
@@ -263,17 +263,18 @@ static int mc_identify(const mc_setup *s, double alpha, const acal_active_config
     chosen[id.chosen]++;
   }
   if (cv) { /* OpenCV's nested models: the counts in their order */
-    static const acal_model chain[5] = {ACAL_MODEL_NONE, ACAL_MODEL_CV_K1, ACAL_MODEL_CV_K2, ACAL_MODEL_CV_P, ACAL_MODEL_CV_K3};
+    const acal_model *chain = acal_lenses[c.lens].models;
+    const int nm = acal_lenses[c.lens].num_models;
     double rate = (double)chosen[truth.model] / (double)runs;
     if (s->tsv) {
       printf("%s-opencv\t%s\t%g", active ? "identify-active" : "identify", acal_model_name(truth.model), c.noise_px);
-      for (int m = 0; m < 5; m++) printf("\t%ld", chosen[chain[m]]);
+      for (int m = 0; m < nm; m++) printf("\t%ld", chosen[chain[m]]);
       printf("\t%ld\t%.4f\n", fail, rate);
     } else {
       printf("acal-mc --identify%s (%s build): OpenCV lens %g,%g,%g,%g,%g (truth %s), %g px, %ld runs:",
              active ? " --active" : "", ACAL_REAL_IS_FLOAT ? "float" : "double", c.opencv[0], c.opencv[1], c.opencv[2],
              c.opencv[3], c.opencv[4], acal_model_name(truth.model), c.noise_px, runs);
-      for (int m = 0; m < 5; m++) printf(" %s %ld,", acal_model_name(chain[m]), chosen[chain[m]]);
+      for (int m = 0; m < nm; m++) printf(" %s %ld,", acal_model_name(chain[m]), chosen[chain[m]]);
       printf(" failed %ld; correct %.1f%%\n", fail, 100 * rate);
     }
     return 0;
@@ -487,6 +488,7 @@ int main(int argc, char **argv) {
   acal_active_config_default(&procedure);
   double alpha = 0.01;
   tool_args args = {prog, synopsis, {options, tool_residual_opts, tool_active_opts}, epilog, argc, argv, 1, NULL, NULL, 0};
+  const char *model_arg = NULL;
   for (int id; (id = tool_next_arg(&args)) != TOOL_ARGS_END;) {
     const char *a = args.given, *v = args.value;
     switch (id) {
@@ -494,12 +496,7 @@ int main(int argc, char **argv) {
     case TOOL_ARGS_ERROR: return 2;
     case TOOL_ARGS_POSITIONAL: fprintf(stderr, "%s: unexpected argument '%s' (see --help)\n", prog, v); return 2;
     case OPT_RUNS: s.runs = tool_arg_long(prog, a, v, 1, 10000000); break;
-    case OPT_MODEL:
-      if (!strcmp(v, "none")) s.opt.model = ACAL_MODEL_NONE;
-      else if (!strcmp(v, "radial")) s.opt.model = ACAL_MODEL_RADIAL;
-      else if (!strcmp(v, "full")) s.opt.model = ACAL_MODEL_FULL;
-      else { fprintf(stderr, "%s: --model expects none, radial or full\n", prog); return 2; }
-      break;
+    case OPT_MODEL: model_arg = v; break;
     case OPT_IDENTIFY: mode_identify = 1; break;
     case OPT_ACTIVE: active = 1; break;
     case OPT_LEVELS: levels = (int)tool_arg_long(prog, a, v, 1, 5); break;
@@ -518,7 +515,8 @@ int main(int argc, char **argv) {
   }
   /* the procedure runs the simulated cell's mount and lens, the estimation's residual */
   procedure.mount = s.cell.mount;
-  if (s.cell.lens == ACAL_LENS_OPENCV) procedure.options.model = ACAL_MODEL_CV_K3;
+  if (model_arg) s.opt.model = tool_arg_model(prog, "--model", model_arg, (acal_lens)s.cell.lens, NULL); /* a model of the cell's lens */
+  procedure.options.model = acal_lens_full_model((acal_lens)s.cell.lens); /* the lens identified: its nested models */
   procedure.alpha = (acal_real)alpha;
   procedure.depth_levels = levels;
   if (gm_sigma) procedure.options.station_robust_sigma = 0;
