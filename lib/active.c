@@ -118,11 +118,13 @@ acal_status acal_active_start(acal_active *a, const acal_active_config *c, const
       !(c->robot.speed_mm_s > 0) || !(c->robot.speed_deg_s > 0) || !(c->robot.settle_s >= 0) || !(c->robot.capture_s >= 0) ||
       !acal_isfinite(c->robot.speed_mm_s + c->robot.speed_deg_s + c->robot.settle_s + c->robot.capture_s) || c->depth_levels < 0 || c->depth_levels > 5 || c->replan_after < 0 || !(c->margin_px >= 0) || !acal_isfinite(c->margin_px) || !(c->step_mm >= 0) || !(c->step_deg >= 0) || !(c->alpha > 0) || !(c->alpha < 1)) return ACAL_ERR_ARGUMENT;
   if ((c->mount != ACAL_MOUNT_EYE_IN_HAND && c->mount != ACAL_MOUNT_EYE_TO_HAND) || !acal_isfinite(c->pivot_mm)) return ACAL_ERR_ARGUMENT;
+#if ACAL_PLAN_INFO /* without the planner, the optimal one is not built (acal_active_plan) */
   if (c->planner == ACAL_PLANNER_OPTIMAL) {
     int weighted = 0;
     for (int k = 0; k < ACAL_NUM_GLOBAL; k++) weighted |= c->info.weight[k] > 0;
     if (!weighted) return ACAL_ERR_PLAN_WEIGHTS;
   }
+#endif
   a->cfg = *c;
   /* the optimal planner keeps the initial stations, so it needs only a start (docs/planning.md) */
   if (!a->cfg.steps) a->cfg.steps = c->planner == ACAL_PLANNER_GRID ? 4 : 1;

@@ -64,10 +64,12 @@ static void set_loss(acal_workspace *ws, const acal_options *o) {
  * compound motion with usable rotation axes) do not hold for the recording,
  * as opposed to data that fit no camera (a mirrored perspective matrix, a
  * point behind the camera), which no other start would mend. */
-static int closed_form_inapplicable(acal_status st) {
-  return st == ACAL_ERR_FEW_TRANSLATIONS || st == ACAL_ERR_PERSPECTIVE_ILL_CONDITIONED ||
-         st == ACAL_ERR_TRANSLATIONS_COPLANAR || st == ACAL_ERR_NO_COMPOUND_MOTION || st == ACAL_ERR_ROTATION_AXES;
+#if ACAL_ROTATED_START
+static int closed_form_inapplicable(acal_status st) { /* the codes 13..18 but MIRRORED */
+  return (unsigned)(st - ACAL_ERR_FEW_TRANSLATIONS) <= (unsigned)(ACAL_ERR_ROTATION_AXES - ACAL_ERR_FEW_TRANSLATIONS) &&
+         st != ACAL_ERR_MIRRORED;
 }
+#endif
 
 acal_status acal_calibrate(const acal_problem *p, const acal_options *o,
                            acal_workspace *ws, acal_result *res) {
@@ -82,16 +84,20 @@ acal_status acal_calibrate(const acal_problem *p, const acal_options *o,
   else if (o->start == ACAL_START_ROTATED) st = acal_start_rotated(p, o, ws, res);
   else {
     st = acal_initial_estimate(p, o, ws, res);
+#if ACAL_ROTATED_START /* else no other start to fall back to: the closed form's reason */
     if (o->start == ACAL_START_AUTO && closed_form_inapplicable(st)) {
       /* the closed form's conditions fail for every group of translations:
        * the start from rotated stations, unless it does not apply either
        * (then the closed form's reason, which names the motion to add) */
       acal_status sr = acal_start_rotated(p, o, ws, res);
-      if (sr != ACAL_ERR_START_FEW_COMMON_POINTS && sr != ACAL_ERR_NOT_BUILT) st = sr;
+      if (sr != ACAL_ERR_START_FEW_COMMON_POINTS) st = sr;
     }
+#endif
   }
+#if ACAL_ROTATED_START /* without it the closed form has counted them, but for a guess */
   /* the recording's stations as the closed form sees them, whichever start ran */
   if (o->start != ACAL_START_CLOSED_FORM) acal_start_count_stations(p, o, ws, &res->summary);
+#endif
   res->camera.residual = o->residual; /* the starts' own refinements are starts only */
   int pre_iterations = 0;
   if (st == ACAL_OK && !o->skip_refinement && o->residual == ACAL_RESIDUAL_IMAGE && o->model != ACAL_MODEL_NONE &&

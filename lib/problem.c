@@ -29,7 +29,9 @@ int acal_problem_pixel_inside(const acal_problem *p, acal_real u, acal_real v) {
   return u >= R_C(-1) && u <= (acal_real)p->width && v >= R_C(-1) && v <= (acal_real)p->height;
 }
 
-/* The first observation outside the image, or -1 (none, or no size yet). */
+/* The first observation outside the image, or -1 (none, or no size yet):
+ * the image size given after observations (acal_problem_add_obs() checks
+ * those given after it; the size is set through acal_problem_set_image()). */
 static int32_t obs_outside(const acal_problem *p) {
   if (p->width <= 0 || p->height <= 0) return -1;
   for (int32_t k = 0; k < p->num_obs; k++)
@@ -117,37 +119,11 @@ acal_status acal_problem_add_obs(acal_problem *p, int32_t j, int32_t i, acal_rea
   return ACAL_OK;
 }
 
-acal_status acal_problem_renumber_points(acal_problem *p, const int32_t *new_id) {
-  if (!p || (!new_id && p->num_points > 0)) return ACAL_ERR_ARGUMENT;
-  int32_t next = 0; /* checked before anything changes: on error the problem is as it was */
-  for (int32_t i = 0; i < p->num_points; i++) {
-    if (new_id[i] < 0) continue;
-    if (new_id[i] < next) return ACAL_ERR_ARGUMENT;
-    next = new_id[i] + 1;
-  }
-  memset(p->seen, 0, sizeof p->seen);
-  int32_t n = 0;
-  p->num_points = 0;
-  for (int32_t k = 0; k < p->num_obs; k++) {
-    acal_obs o = p->obs[k];
-    if (new_id[o.point] < 0) continue;
-    o.point = (uint16_t)new_id[o.point];
-    size_t bit = (size_t)o.station * ACAL_MAX_POINTS + o.point;
-    p->seen[bit / 8] |= (uint8_t)(1u << (bit % 8));
-    if (o.point + 1 > p->num_points) p->num_points = o.point + 1;
-    p->obs[n++] = o;
-  }
-  p->num_obs = n;
-  p->finished = 0;
-  return ACAL_OK;
-}
-
 acal_status acal_problem_finish(acal_problem *p) {
   if (!p) return ACAL_ERR_ARGUMENT;
   if (p->abi != ACAL_ABI) return ACAL_ERR_ABI_MISMATCH;
   if (p->width <= 0 || p->height <= 0) return ACAL_ERR_NO_IMAGE;
   if (p->num_obs == 0) return ACAL_ERR_EMPTY;
-  if (obs_outside(p) >= 0) return ACAL_ERR_OBS_OUTSIDE; /* p->width set by hand */
   for (int k = 0; k < p->num_obs; k++)
     if (!p->stations[p->obs[k].station].has_pose) return ACAL_ERR_NO_POSE;
   acal_station *s0 = &p->stations[0];

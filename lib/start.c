@@ -85,12 +85,14 @@ static int classify(const acal_problem *p, const acal_options *o, acal_workspace
   return ref;
 }
 
+#if ACAL_ROTATED_START
 void acal_start_count_stations(const acal_problem *p, const acal_options *o, acal_workspace *ws, acal_summary *s) {
   acal_summary c;
   classify(p, o, ws, &c);
   s->translations = c.translations;
   s->compounds = c.compounds;
 }
+#endif
 
 /* Do the virtual points span 3-D?  Ratio of smallest to largest singular
  * value of the centred set. */

@@ -53,9 +53,9 @@
   X(ACAL_ERR_START_INCONSISTENT, "point tracks fit no camera motion consistent with the robot's") \
   X(ACAL_ERR_NOT_BUILT, "not in this build (left out at compile time: ACAL_ROTATED_START=0, ACAL_PLAN_INFO=0) or not supported by this program") \
   X(ACAL_ERR_PLAN_SIZE, "grid plan has more stations than ACAL_MAX_STATIONS (fewer depth levels, a coarser grid or larger rotation steps)") \
-  X(ACAL_ERR_ROTATION_MATRIX, "rotation matrix is not a rotation (|R^T R - I| entry > 1e-3, or determinant < 0: a reflection)") \
-  X(ACAL_ERR_OBS_OUTSIDE, "observation outside the image (u beyond -1..width or v beyond -1..height)") \
-  X(ACAL_ERR_PLAN_WEIGHTS, "optimal planner's weights are all zero on the planned model's globals: no station can gain")
+  X(ACAL_ERR_ROTATION_MATRIX, "pose matrix not a rotation (not orthonormal, or mirrored)") \
+  X(ACAL_ERR_OBS_OUTSIDE, "observation outside the image") \
+  X(ACAL_ERR_PLAN_WEIGHTS, "planner weights all zero")
 
 #define TEXT(code, text) text "\0"
 static const char texts[] = TEXTS(TEXT);

@@ -71,10 +71,10 @@ has obs-without-pose-reason "$tmp/err" "has no pose"
 sed '/^obs 0 0 /s/^obs 0 0 [^ ]*/obs 0 0 1500/' "$tmp/s.acal" > "$tmp/outside.acal"
 n=$(grep -n '^obs 0 0 ' "$tmp/outside.acal" | cut -d: -f1)
 t calibrate-obs-outside 2 "$bin/acal-calibrate" "$tmp/outside.acal" --reject-outliers
-has obs-outside-names-line "$tmp/err" "outside.acal:$n: observation outside the image .* in the 640x480 image"
+has obs-outside-names-line "$tmp/err" "outside.acal:$n: observation outside the image.* in the 640x480 image"
 { grep -v '^image' "$tmp/outside.acal"; echo 'image 640 480'; } > "$tmp/outside-last.acal"
 t calibrate-obs-outside-image-last 2 "$bin/acal-calibrate" "$tmp/outside-last.acal"
-has obs-outside-image-last-names-obs "$tmp/err" ":$(wc -l < "$tmp/outside-last.acal"): observation outside the image .*: obs 0 0 at 1500 "
+has obs-outside-image-last-names-obs "$tmp/err" ":$(wc -l < "$tmp/outside-last.acal"): observation outside the image.*: obs 0 0 at 1500 "
 printf 'garbage\n' > "$tmp/garbage.acal"
 t calibrate-garbage 2 "$bin/acal-calibrate" "$tmp/garbage.acal"
 : > "$tmp/empty.acal"

@@ -83,10 +83,6 @@ static void test_errors(void) {
   expect("acal-session 1\npose 0 1 2 3 1 0 0 0\nobs 0 0 10 20\nobs 0 1 700 20\nimage 640 480\n", ACAL_ERR_OBS_OUTSIDE, 5, "image line after an obs outside it");
   CHECK(P.width == 0, "size of the refused image line not kept (%d)", (int)P.width);
   expect("acal-session 1\npose 0 1 2 3 1 0 0 0\nobs 0 0 10 20\nimage 640 480\n", ACAL_OK, 4, "image line after obs inside it");
-  /* set by hand past the API: finish checks too */
-  CHECK(feed(GOOD_HEAD "obs 0 0 600 20\n") == ACAL_OK, "inside");
-  P.width = 320;
-  CHECK(acal_problem_finish(&P) == ACAL_ERR_OBS_OUTSIDE, "finish checks the observations against the size");
   /* a NUL byte inside a line */
   acal_problem_init(&P, ACAL_ABI);
   acal_session_line(&P, "acal-session 1", 14);
@@ -164,24 +160,6 @@ static void test_parse_real(void) {
   }
 }
 
-static void test_renumber_points_keeps_session(void) {
-  /* a tool that drops a rarely seen point must not lose what the session said */
-  CHECK(feed("acal-session 1\nimage 640 480\nmount eye-to-hand\npose 0 0 0 0 1 0 0 0\npose 1 10 0 0 1 0 0 0\n"
-             "obs 0 0 1 1\nobs 0 1 2 2\nobs 1 1 3 3\nobs 0 2 4 4\nobs 1 2 5 5\n") == ACAL_OK, "feed");
-  acal_real R1[9], t1[3], R2[9], t2[3];
-  acal_problem_pose(&P, 1, R1, t1);
-  const int32_t bad[3] = {1, 0, -1}, map[3] = {-1, 0, 1};
-  CHECK(acal_problem_renumber_points(&P, bad) == ACAL_ERR_ARGUMENT && P.num_obs == 5, "reordering map refused, problem unchanged");
-  CHECK(acal_problem_renumber_points(&P, map) == ACAL_OK, "renumber");
-  CHECK(P.mount == ACAL_MOUNT_EYE_TO_HAND && P.width == 640 && P.height == 480, "mount and image kept");
-  CHECK(P.num_obs == 4 && P.num_points == 2 && P.obs[0].point == 0 && P.obs[0].u == 2 && P.obs[3].point == 1, "point 0 dropped, 1 and 2 renumbered");
-  CHECK(acal_problem_finish(&P) == ACAL_OK, "finish");
-  acal_problem_pose(&P, 1, R2, t2);
-  CHECK(t2[0] == t1[0] && R2[0] == R1[0], "poses kept");
-  CHECK(acal_problem_add_obs(&P, 1, 0, 9, 9) == ACAL_ERR_DUPLICATE && acal_problem_add_obs(&P, 1, 2, 9, 9) == ACAL_OK,
-        "duplicate map follows the new ids");
-}
-
 int main(int argc, char **argv) {
   static const test_case t[] = {
     {"good", test_good},
@@ -189,7 +167,6 @@ int main(int argc, char **argv) {
     {"small_quaternion_error_renormalised", test_small_quaternion_error_renormalised},
     {"keeps_good_data", test_keeps_good_data},
     {"add_after_finish", test_add_after_finish},
-    {"renumber_points_keeps_session", test_renumber_points_keeps_session},
     {"abi_and_limits", test_abi_and_limits},
     {"pose_matrix", test_pose_matrix},
     {"parse_real", test_parse_real},

@@ -1446,8 +1446,19 @@ int tool_drop_rare_points(FILE *f, const char *prog, acal_problem *p, int min_vi
               views[i] == 1 ? "" : "s", min_views);
   }
   if (!dropped) return 0;
-  acal_status st = acal_problem_renumber_points(p, newid);
-  if (!st) st = acal_problem_finish(p);
+  /* a copy keeps everything the session said (mount, image size, poses);
+   * only the observations are added again, the kept points renumbered */
+  static acal_problem q;
+  q = *p;
+  q.num_obs = q.num_points = 0;
+  memset(q.seen, 0, sizeof q.seen);
+  acal_status st = ACAL_OK;
+  for (int k = 0; k < p->num_obs && !st; k++) {
+    const acal_obs *o = &p->obs[k];
+    if (newid[o->point] >= 0) st = acal_problem_add_obs(&q, o->station, newid[o->point], o->u, o->v);
+  }
+  if (!st) st = acal_problem_finish(&q);
+  if (!st) *p = q;
   if (st) { fprintf(f, "%s: after dropping %d points: %s\n", prog, dropped, acal_strerror(st)); return -1; }
   return dropped;
 }

@@ -80,12 +80,6 @@ acal_status acal_problem_add_obs(acal_problem *p, int32_t j, int32_t i, acal_rea
 /* Check consistency and compute the relative motions H_g0j.  More data may
  * be added afterwards (call it again). */
 acal_status acal_problem_finish(acal_problem *p);
-/* Renumber the points in place: point i becomes new_id[i] (i < p->num_points),
- * or is dropped with its observations where new_id[i] < 0.  The kept points
- * keep their order (new ids increasing), so no two can collide; everything
- * else the problem holds (mount, image size, poses, the session reader's
- * state) is kept.  Call acal_problem_finish() again afterwards. */
-acal_status acal_problem_renumber_points(acal_problem *p, const int32_t *new_id);
 /* The measured pose T_bg of station j (before or after finishing). */
 acal_status acal_problem_pose(const acal_problem *p, int32_t j, acal_real R[9], acal_real t[3]);
 
