@@ -189,6 +189,14 @@ expect bad-pose-quaternion 2 "q.txt:4: quaternion (qw qx qy qz) has norm" \
   "$bin/acal-collect" --features chessboard:9x6 --poses "$tmp/q.txt" --pose-format xyz-qwxyz --units m "$cb"/0*.png
 expect bad-no-units 2 "units m or --units mm is required" "$bin/acal-collect" --features chessboard:9x6 --poses "$cb/poses.txt" --pose-format matrix "$cb"/0*.png
 expect bad-features 2 "expected chessboard:COLSxROWS" c --features board:9 --poses "$cb/poses.txt" "$cb"/0*.png
+expect bad-features-listed 2 "expected chessboard:COLSxROWS, charuco:COLSxROWS:DICT, apriltag:FAMILY, circlegrid:COLSxROWS or dots (COLS" \
+  c --features dots:9 --poses "$cb/poses.txt" "$cb"/0*.png
+expect bad-option 2 "unknown option '--bogus'" c --bogus --poses "$cb/poses.txt" "$cb"/0*.png
+expect bad-option-value 2 "poses needs a value" c --poses
+expect bad-mount 2 "mount expects eye-in-hand or eye-to-hand, not 'hand'" c --mount hand --poses "$cb/poses.txt" "$cb"/0*.png
+expect bad-tag-centres 2 "tag-centres is for --features apriltag" c --tag-centres --poses "$cb/poses.txt" "$cb"/0*.png
+expect bad-gate 2 "gate expects a positive number of pixels, not '-1'" c --features dots --gate -1 --poses "$cb/poses.txt" "$cb"/0*.png
+"$bin/acal-collect" --help | grep -q "^  --gate PX " && ok help-from-table || no help-from-table "no '--gate PX' line in --help"
 expect board-in-no-image 1 "were found in none of the 8 images" "$bin/acal-collect" --features chessboard:9x6 \
   --poses "$tmp/dots-close/poses.txt" --pose-format matrix --units m "$tmp/dots-close"/0*.png
 cp "$cb"/0*.png "$tmp/"

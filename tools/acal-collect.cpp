@@ -33,55 +33,57 @@ extern "C" {
 #include "poses.h"
 }
 
-static const char *usage =
+static const char synopsis[] =
   "usage: acal-collect --features SPEC --poses FILE --pose-format F --units m|mm\n"
   "                    [--mount eye-in-hand|eye-to-hand] [-o SESSION] IMAGE...\n"
   "Find features in every image, label them the same way at every station and\n"
   "write a session (docs/formats.md): line k of the pose file is the robot's\n"
   "T_bg (base <- flange) when the k-th image was taken.  With --pose-format\n"
-  "ic-yaml, cal_data.yaml pairs poses and images, and the images may be omitted.\n"
-  "\n"
-  "  --features SPEC   what to find:\n"
-  "    chessboard:COLSxROWS    inner corners; id r*COLS + c; the square at ids\n"
-  "                            0, 1, COLS, COLS+1 is black; a board that looks the\n"
-  "                            same turned by 180 (or 90) degrees is labelled by the\n"
-  "                            robot's rotations (camera and flange turn by the same\n"
-  "                            angles), and a station where that cannot tell is dropped\n"
-  "    charuco:COLSxROWS:DICT  squares (e.g. charuco:5x7:DICT_6X6_250); id = ChArUco\n"
-  "                            corner id (r*(COLS-1) + c)\n"
-  "    apriltag:FAMILY         tags anywhere in the cell (tag36h11, tag25h9, tag16h5,\n"
-  "                            tagCircle21h7, tagStandard41h12): corner k = 0..3 of\n"
-  "                            tag t is point 5*t + k (with --tag-centres, its centre\n"
-  "                            is k = 4)\n"
-  "    circlegrid:COLSxROWS    ROS-Industrial modified circle grid: the big dot is\n"
-  "                            id (ROWS-1)*COLS (bottom left, ids read like a book);\n"
-  "                            centres: ellipses fitted to the edge at 9 grey levels\n"
-  "    dots                    unlabelled dark dots (activecal's blob detector): with\n"
-  "                            --init, the ids of an earlier calibration's points,\n"
-  "                            projected at each station; without, numbered in the\n"
-  "                            first image and followed from image to image\n"
-  "                            (consecutive images must be close).  A dot with two\n"
-  "                            candidates in the gate, or one claimed by two points,\n"
-  "                            is dropped by name; an image where most are not\n"
-  "                            matched is dropped\n"
-  "  --poses FILE      the robot's pose file (ic-yaml: cal_data.yaml or its folder)\n"
-  "  --pose-format F   " POSE_FORMATS_HELP " (see acal-poses --help)\n"
-  "  --units m|mm      unit of the pose file's positions (no default)\n"
-  "  --mount M         eye-in-hand (default: camera on the flange) or eye-to-hand\n"
-  "                    (camera fixed, features on the flange)\n"
-  "  --init RESULT     dots: an earlier calibration of this cell (acal-calibrate -o:\n"
-  "                    camera, hand-eye, points_base); its points are projected with\n"
-  "                    each image's pose and each takes the one dot near it\n"
-  "  --tag-centres     apriltag: also the tags' centres (the image of the centre by\n"
-  "                    the homography of the same four corners: no information of\n"
-  "                    its own, and errors that repeat the corners')\n"
-  "  --gate PX         dots: how far a dot may lie from its prediction (default:\n"
-  "                    0.4 x the closest spacing of the dots; with --init, of the\n"
-  "                    usual spacing of the predictions, so a closer pair is refused)\n"
-  "  -o SESSION        the session file (default: standard output)\n"
-  "  --speed           also print the images per second (decoding and detection,\n"
-  "                    and the decoding alone as the baseline)\n"
-  "  -h, --help        this text\n"
+  "ic-yaml, cal_data.yaml pairs poses and images, and the images may be omitted.\n";
+enum { OPT_FEATURES = 1, OPT_POSES, OPT_POSE_FORMAT, OPT_UNITS, OPT_MOUNT, OPT_INIT, OPT_TAG_CENTRES, OPT_GATE, OPT_OUT, OPT_SPEED };
+static const tool_opt options[] = {
+  {"features", "SPEC", OPT_FEATURES, "what to find (SPEC below)"},
+  {"poses", "FILE", OPT_POSES, "the robot's pose file (ic-yaml: cal_data.yaml or its folder)"},
+  {"pose-format", "F", OPT_POSE_FORMAT, POSE_FORMATS_HELP "\n(see acal-poses --help)"},
+  {"units", "m|mm", OPT_UNITS, "unit of the pose file's positions (no default)"},
+  {"mount", "M", OPT_MOUNT, "eye-in-hand (default: camera on the flange) or eye-to-hand\n(camera fixed, features on the flange)"},
+  {"init", "RESULT", OPT_INIT,
+   "dots: an earlier calibration of this cell (acal-calibrate -o:\ncamera, hand-eye, points_base); its points are projected with\n"
+   "each image's pose and each takes the one dot near it"},
+  {"tag-centres", NULL, OPT_TAG_CENTRES,
+   "apriltag: also the tags' centres (the image of the centre by\nthe homography of the same four corners: no information of\n"
+   "its own, and errors that repeat the corners')"},
+  {"gate", "PX", OPT_GATE,
+   "dots: how far a dot may lie from its prediction (default:\n0.4 x the closest spacing of the dots; with --init, of the\n"
+   "usual spacing of the predictions, so a closer pair is refused)"},
+  {"o|out", "SESSION", OPT_OUT, "the session file (default: standard output)"},
+  {"speed", NULL, OPT_SPEED,
+   "also print the images per second (decoding and detection,\nand the decoding alone as the baseline)"},
+  TOOL_OPT_END};
+static const char epilog[] =
+  "SPEC, what to find:\n"
+  "  chessboard:COLSxROWS    inner corners; id r*COLS + c; the square at ids\n"
+  "                          0, 1, COLS, COLS+1 is black; a board that looks the\n"
+  "                          same turned by 180 (or 90) degrees is labelled by the\n"
+  "                          robot's rotations (camera and flange turn by the same\n"
+  "                          angles), and a station where that cannot tell is dropped\n"
+  "  charuco:COLSxROWS:DICT  squares (e.g. charuco:5x7:DICT_6X6_250); id = ChArUco\n"
+  "                          corner id (r*(COLS-1) + c)\n"
+  "  apriltag:FAMILY         tags anywhere in the cell (tag36h11, tag25h9, tag16h5,\n"
+  "                          tagCircle21h7, tagStandard41h12): corner k = 0..3 of\n"
+  "                          tag t is point 5*t + k (with --tag-centres, its centre\n"
+  "                          is k = 4)\n"
+  "  circlegrid:COLSxROWS    ROS-Industrial modified circle grid: the big dot is\n"
+  "                          id (ROWS-1)*COLS (bottom left, ids read like a book);\n"
+  "                          centres: ellipses fitted to the edge at 9 grey levels\n"
+  "  dots                    unlabelled dark dots (activecal's blob detector): with\n"
+  "                          --init, the ids of an earlier calibration's points,\n"
+  "                          projected at each station; without, numbered in the\n"
+  "                          first image and followed from image to image\n"
+  "                          (consecutive images must be close).  A dot with two\n"
+  "                          candidates in the gate, or one claimed by two points,\n"
+  "                          is dropped by name; an image where most are not\n"
+  "                          matched is dropped\n"
   "Images: PNG, JPEG, BMP, TIFF, PGM; 8 or 16 bit; colour is read as grey.\n"
   "Per image, what was found and dropped is printed to standard error.\n"
   "Exit status: 0 session written, 1 no usable station (nothing found),\n"
@@ -93,33 +95,14 @@ static const char *prog = "acal-collect";
 
 struct Pt { int id; double u, v; };
 
-enum Kind { CHESSBOARD, CHARUCO, APRILTAG, CIRCLEGRID, DOTS };
-struct Spec { Kind kind; int cols = 0, rows = 0; std::string name; };
+// --features NAME:SPEC's geometry and name (what a detector's spec parser fills)
+struct Spec { int cols = 0, rows = 0; std::string name; };
 
 static int parse_size(const std::string &s, int *c, int *r) {
   char x;
   int n = 0;
   return sscanf(s.c_str(), "%d%c%d%n", c, &x, r, &n) == 3 && (x == 'x' || x == 'X') && n == (int)s.size() && *c >= 2 &&
          *r >= 2 && *c <= 200 && *r <= 200 ? 0 : -1;
-}
-
-static int parse_spec(const std::string &s, Spec *sp) {
-  size_t a = s.find(':');
-  std::string kind = s.substr(0, a), rest = a == std::string::npos ? "" : s.substr(a + 1);
-  if (kind == "dots" && rest.empty()) { sp->kind = DOTS; return 0; }
-  if (kind == "apriltag" && !rest.empty()) { sp->kind = APRILTAG; sp->name = rest; return 0; }
-  if (kind == "chessboard" || kind == "circlegrid") {
-    sp->kind = kind == "chessboard" ? CHESSBOARD : CIRCLEGRID;
-    return parse_size(rest, &sp->cols, &sp->rows);
-  }
-  if (kind == "charuco") {
-    size_t b = rest.find(':');
-    if (b == std::string::npos) return -1;
-    sp->kind = CHARUCO;
-    sp->name = rest.substr(b + 1);
-    return parse_size(rest.substr(0, b), &sp->cols, &sp->rows);
-  }
-  return -1;
 }
 
 // ---- activecal's blob detector: the one place that sets it up ----
@@ -820,93 +803,220 @@ static int find_dots(Dots &d, const char *name, const cv::Mat &g, const tool_pos
   return 0;
 }
 
+// ---- the detectors: one table entry each ----
+// What the detectors work with: the spec, the options that concern them and
+// the chosen one's state.
+struct Features {
+  Spec sp;
+  bool tag_centres = false;
+  Dots dots;
+  Charuco ch;
+  apriltag_detector_t *td = nullptr;
+  apriltag_family_t *fam = nullptr;
+  const Family *family = nullptr;
+};
+
+static int parse_grid(const std::string &rest, Spec &sp) { return parse_size(rest, &sp.cols, &sp.rows); }
+static int parse_charuco(const std::string &rest, Spec &sp) {
+  size_t b = rest.find(':');
+  if (b == std::string::npos) return -1;
+  sp.name = rest.substr(b + 1);
+  return parse_size(rest.substr(0, b), &sp.cols, &sp.rows);
+}
+static int parse_family(const std::string &rest, Spec &sp) {
+  sp.name = rest;
+  return rest.empty() ? -1 : 0;
+}
+static int parse_nothing(const std::string &rest, Spec &) { return rest.empty() ? 0 : -1; }
+
+static int setup_charuco(Features &f) {
+  const Spec &sp = f.sp;
+  Charuco &ch = f.ch;
+  int d = dict_by_name(sp.name);
+  if (d < 0) { fprintf(stderr, "%s: unknown ArUco dictionary '%s' (e.g. DICT_6X6_250, DICT_4X4_50, DICT_ARUCO_ORIGINAL)\n", prog, sp.name.c_str()); return 2; }
+  ch.dict = cv::aruco::getPredefinedDictionary(d);
+  if ((sp.cols * sp.rows + 1) / 2 > ch.dict->bytesList.rows) {
+    fprintf(stderr, "%s: a %dx%d ChArUco board needs %d markers, %s has %d\n", prog, sp.cols, sp.rows, (sp.cols * sp.rows) / 2,
+            sp.name.c_str(), ch.dict->bytesList.rows);
+    return 2;
+  }
+  // square and marker sizes do not matter for the image corners
+  ch.board = cv::aruco::CharucoBoard::create(sp.cols, sp.rows, 1.0f, 0.5f, ch.dict);
+  ch.par = cv::aruco::DetectorParameters::create();
+  return 0;
+}
+static int setup_apriltag(Features &f) {
+  for (const Family &fa : families) if (f.sp.name == fa.name) f.family = &fa;
+  if (!f.family) {
+    fprintf(stderr, "%s: unknown AprilTag family '%s' (tag36h11, tag25h9, tag16h5, tagCircle21h7, tagStandard41h12)\n", prog, f.sp.name.c_str());
+    return 2;
+  }
+  f.fam = f.family->create();
+  f.td = apriltag_detector_create();
+  apriltag_detector_add_family(f.td, f.fam);
+  f.td->quad_decimate = 1; // full resolution: corner accuracy over speed
+  f.td->nthreads = 1;
+  return 0;
+}
+static void teardown_apriltag(Features &f) {
+  apriltag_detector_destroy(f.td);
+  f.family->destroy(f.fam);
+}
+static int setup_dots(Features &f) {
+  if (f.dots.init && dots_read_init(f.dots, f.dots.to_hand)) {
+    fprintf(stderr, "%s: --init %s: not a usable calibration result (docs/formats.md)\n", prog, f.dots.init);
+    return 2;
+  }
+  return 0;
+}
+
+// One image: 0 (s filled, found says what), -1 dropped (why), 2 bad input (printed).
+static int image_circlegrid(Features &f, const char *, const cv::Mat &g, const tool_pose &, Station &s, std::string &found,
+                            std::string &why) {
+  if (find_circlegrid(f.sp, g, s.pts, why)) return -1;
+  found = "circle grid, " + std::to_string(s.pts.size()) + " dots";
+  return 0;
+}
+static int image_charuco(Features &f, const char *, const cv::Mat &g, const tool_pose &, Station &s, std::string &found,
+                         std::string &why) {
+  if (find_charuco(f.sp, f.ch, g, s.pts, why)) return -1;
+  found = std::to_string(s.pts.size()) + " of " + std::to_string((f.sp.cols - 1) * (f.sp.rows - 1)) + " ChArUco corners";
+  return 0;
+}
+// The raw corners and their candidate labellings; the labels once all images
+// are in (finish_chessboard).
+static int image_chessboard(Features &f, const char *, const cv::Mat &g, const tool_pose &, Station &s, std::string &found,
+                            std::string &why) {
+  const Spec &sp = f.sp;
+  if (find_chessboard(sp, g, s.raw, why)) return -1;
+  // right-handed (the camera sees the printed side): mirror OpenCV's order if needed
+  int C = sp.cols;
+  cv::Point2f a = s.raw[1] - s.raw[0], b = s.raw[C] - s.raw[0];
+  if (a.x * b.y - a.y * b.x < 0)
+    for (int r = 0; r < sp.rows; r++) std::reverse(s.raw.begin() + r * C, s.raw.begin() + (r + 1) * C);
+  // candidate turns that keep the grid, then the square colours
+  for (int t = 0; t < (sp.cols == sp.rows ? 4 : 2); t++) {
+    auto P = [&](int r, int c) { return s.raw[grid_src(t, sp.rows, sp.cols, r, c)]; };
+    cv::Point2f q0 = (P(0, 0) + P(0, 1) + P(1, 0) + P(1, 1)) * 0.25f, q1 = (P(0, 1) + P(0, 2) + P(1, 1) + P(1, 2)) * 0.25f;
+    int x0 = cvRound(q0.x), y0 = cvRound(q0.y), x1 = cvRound(q1.x), y1 = cvRound(q1.y);
+    bool inside = x0 >= 0 && y0 >= 0 && x1 >= 0 && y1 >= 0 && x0 < g.cols && x1 < g.cols && y0 < g.rows && y1 < g.rows;
+    if (!inside || g.at<uint8_t>(y0, x0) < g.at<uint8_t>(y1, x1)) s.cand.push_back(t);
+  }
+  if (s.cand.empty()) { why = "the square colours fit no labelling (not a chessboard of this size?)"; return -1; }
+  found = "chessboard, " + std::to_string(s.raw.size()) + " corners";
+  return 0;
+}
+static void finish_chessboard(Features &f, std::vector<Station> &st, const std::vector<tool_pose> &poses, cv::Size size) {
+  const Spec &sp = f.sp;
+  if (st.empty()) return;
+  bool ambiguous = false;
+  for (auto &s : st) ambiguous |= s.cand.size() > 1;
+  if (ambiguous) resolve_turns(sp, st, poses, size, false);
+  for (auto &s : st)
+    if (!s.cand.empty())
+      for (int r = 0; r < sp.rows; r++)
+        for (int c = 0; c < sp.cols; c++) {
+          const cv::Point2f &p = s.raw[grid_src(s.cand[0], sp.rows, sp.cols, r, c)];
+          s.pts.push_back({r * sp.cols + c, p.x, p.y});
+        }
+}
+static int image_apriltag(Features &f, const char *, const cv::Mat &g, const tool_pose &, Station &s, std::string &found,
+                          std::string &why) {
+  int nt = 0, cut = 0;
+  if (find_apriltags(f.td, g, f.tag_centres, s.pts, why, &nt, &cut)) {
+    if (cut) why += " (" + std::to_string(cut) + " cut by the image border)";
+    return -1;
+  }
+  found = std::to_string(nt) + " " + f.sp.name + " tags" + (cut ? "; dropped " + std::to_string(cut) + " cut by the image border" : "");
+  return 0;
+}
+static int image_dots(Features &f, const char *name, const cv::Mat &g, const tool_pose &pose, Station &s, std::string &found,
+                      std::string &why) {
+  return find_dots(f.dots, name, g, pose, s, found, why);
+}
+
+struct Detector {
+  const char *name, *form;                           // "chessboard", and "chessboard:COLSxROWS" for messages
+  int (*parse)(const std::string &rest, Spec &sp);    // the SPEC after "NAME:" ("" if none): 0, or -1
+  int (*setup)(Features &f);                         // 0, or 2 with a message; may be null
+  int (*image)(Features &f, const char *name, const cv::Mat &g, const tool_pose &pose, Station &s, std::string &found,
+               std::string &why);                    // as image_circlegrid
+  void (*finish)(Features &f, std::vector<Station> &st, const std::vector<tool_pose> &poses, cv::Size size); // may be null
+  void (*teardown)(Features &f);                     // may be null
+  const char *none_found;                            // "... in none of the N images" (null: "the features (SPEC) were found")
+};
+static const Detector detectors[] = {
+  {"chessboard", "chessboard:COLSxROWS", parse_grid, nullptr, image_chessboard, finish_chessboard, nullptr, nullptr},
+  {"charuco", "charuco:COLSxROWS:DICT", parse_charuco, setup_charuco, image_charuco, nullptr, nullptr, nullptr},
+  {"apriltag", "apriltag:FAMILY", parse_family, setup_apriltag, image_apriltag, nullptr, teardown_apriltag, nullptr},
+  {"circlegrid", "circlegrid:COLSxROWS", parse_grid, nullptr, image_circlegrid, nullptr, nullptr, nullptr},
+  {"dots", "dots", parse_nothing, setup_dots, image_dots, nullptr, nullptr, "dots were matched"},
+};
+static const size_t num_detectors = sizeof detectors / sizeof detectors[0];
+
+// --features NAME[:SPEC]: its detector (sp filled), or null.
+static const Detector *parse_features(const std::string &s, Spec &sp) {
+  size_t a = s.find(':');
+  std::string name = s.substr(0, a), rest = a == std::string::npos ? "" : s.substr(a + 1);
+  for (const Detector &d : detectors)
+    if (name == d.name) return d.parse(rest, sp) ? nullptr : &d;
+  return nullptr;
+}
+
 int main(int argc, char **argv) {
   const char *spec_s = nullptr, *pose_path = nullptr, *fmt_s = nullptr, *units = nullptr, *out_path = nullptr;
-  bool eye_to_hand = false, speed = false, tag_centres = false;
-  Dots dots;
+  bool eye_to_hand = false, speed = false;
+  Features feat;
   std::vector<std::string> images;
-  for (int k = 1; k < argc; k++) {
-    const char *a = argv[k], *v = k + 1 < argc ? argv[k + 1] : nullptr;
-    if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
-      fputs(usage, stdout);
+  tool_args args = {prog, synopsis, {options}, epilog, argc, argv, 1, NULL, NULL, 0};
+  for (int id; (id = tool_next_arg(&args)) != TOOL_ARGS_END;) {
+    const char *v = args.value;
+    switch (id) {
+    case TOOL_ARGS_HELP:
       printf("This build's limits: ACAL_MAX_STATIONS=%d, ACAL_MAX_POINTS=%d, ACAL_MAX_OBS=%ld.\n", ACAL_MAX_STATIONS, ACAL_MAX_POINTS,
              (long)ACAL_MAX_OBS);
       return 0;
+    case TOOL_ARGS_ERROR: return 2;
+    case TOOL_ARGS_POSITIONAL: images.push_back(v); break;
+    case OPT_FEATURES: spec_s = v; break;
+    case OPT_POSES: pose_path = v; break;
+    case OPT_POSE_FORMAT: fmt_s = v; break;
+    case OPT_UNITS: units = v; break;
+    case OPT_MOUNT: eye_to_hand = tool_arg_mount(prog, args.given, v) == ACAL_MOUNT_EYE_TO_HAND; break;
+    case OPT_INIT: feat.dots.init = v; break;
+    case OPT_TAG_CENTRES: feat.tag_centres = true; break;
+    case OPT_GATE: {
+      char *e;
+      feat.dots.gate = strtod(v, &e);
+      if (*e || !(feat.dots.gate > 0 && feat.dots.gate < 1e4)) { fprintf(stderr, "%s: --gate expects a positive number of pixels, not '%s'\n", prog, v); return 2; }
+      break;
     }
-    if (!strcmp(a, "--speed")) { speed = true; continue; }
-    if (!strcmp(a, "--tag-centres")) { tag_centres = true; continue; }
-    if (a[0] == '-' && a[1]) {
-      if (!v) { fprintf(stderr, "%s: %s needs a value or is unknown (see --help)\n", prog, a); return 2; }
-      k++;
-      if (!strcmp(a, "--features")) spec_s = v;
-      else if (!strcmp(a, "--poses")) pose_path = v;
-      else if (!strcmp(a, "--pose-format")) fmt_s = v;
-      else if (!strcmp(a, "--units")) units = v;
-      else if (!strcmp(a, "-o") || !strcmp(a, "--out")) out_path = v;
-      else if (!strcmp(a, "--init")) dots.init = v;
-      else if (!strcmp(a, "--gate")) {
-        char *e;
-        dots.gate = strtod(v, &e);
-        if (*e || !(dots.gate > 0 && dots.gate < 1e4)) { fprintf(stderr, "%s: --gate expects a positive number of pixels, not '%s'\n", prog, v); return 2; }
-      } else if (!strcmp(a, "--mount")) {
-        if (!strcmp(v, "eye-to-hand")) eye_to_hand = true;
-        else if (strcmp(v, "eye-in-hand")) { fprintf(stderr, "%s: --mount expects eye-in-hand or eye-to-hand, not '%s'\n", prog, v); return 2; }
-      } else { fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a); return 2; }
-    } else images.push_back(a);
+    case OPT_OUT: out_path = v; break;
+    case OPT_SPEED: speed = true; break;
+    }
   }
-  Spec sp;
   if (!spec_s) { fprintf(stderr, "%s: --features is required (see --help)\n", prog); return 2; }
-  if (parse_spec(spec_s, &sp)) {
-    fprintf(stderr, "%s: --features '%s': expected chessboard:COLSxROWS, charuco:COLSxROWS:DICT, apriltag:FAMILY, "
-            "circlegrid:COLSxROWS or dots (COLS, ROWS 2..200)\n", prog, spec_s);
+  const Detector *det = parse_features(spec_s, feat.sp);
+  if (!det) {
+    std::string forms;
+    for (size_t k = 0; k < num_detectors; k++)
+      forms += (k ? k + 1 < num_detectors ? ", " : " or " : "") + std::string(detectors[k].form);
+    fprintf(stderr, "%s: --features '%s': expected %s (COLS, ROWS 2..200)\n", prog, spec_s, forms.c_str());
     return 2;
   }
-  if (tag_centres && sp.kind != APRILTAG) { fprintf(stderr, "%s: --tag-centres is for --features apriltag:FAMILY\n", prog); return 2; }
-  if ((dots.init || dots.gate > 0) && sp.kind != DOTS) {
-    fprintf(stderr, "%s: %s is for --features dots (the other features carry their own ids)\n", prog, dots.init ? "--init" : "--gate");
+  if (feat.tag_centres && det->image != image_apriltag) { fprintf(stderr, "%s: --tag-centres is for --features apriltag:FAMILY\n", prog); return 2; }
+  if ((feat.dots.init || feat.dots.gate > 0) && det->image != image_dots) {
+    fprintf(stderr, "%s: %s is for --features dots (the other features carry their own ids)\n", prog, feat.dots.init ? "--init" : "--gate");
     return 2;
   }
-  dots.to_hand = eye_to_hand;
-  if (dots.init && dots_read_init(dots, eye_to_hand)) {
-    fprintf(stderr, "%s: --init %s: not a usable calibration result (docs/formats.md)\n", prog, dots.init);
-    return 2;
-  }
+  feat.dots.to_hand = eye_to_hand;
   pose_format fmt;
   double mm;
   if (!pose_path || !fmt_s) { fprintf(stderr, "%s: --poses FILE and --pose-format F are required (see --help)\n", prog); return 2; }
   if (pose_format_parse(fmt_s, &fmt)) { fprintf(stderr, "%s: --pose-format expects %s, not '%s'\n", prog, POSE_FORMATS_HELP, fmt_s); return 2; }
   if (!units) { fprintf(stderr, "%s: --units m or --units mm is required: the pose file does not say which\n", prog); return 2; }
   if (pose_units_parse(units, &mm)) { fprintf(stderr, "%s: --units expects m or mm, not '%s'\n", prog, units); return 2; }
-
-  // detectors
-  Charuco ch;
-  apriltag_detector_t *td = nullptr;
-  apriltag_family_t *fam = nullptr;
-  const Family *family = nullptr;
-  if (sp.kind == CHARUCO) {
-    int d = dict_by_name(sp.name);
-    if (d < 0) { fprintf(stderr, "%s: unknown ArUco dictionary '%s' (e.g. DICT_6X6_250, DICT_4X4_50, DICT_ARUCO_ORIGINAL)\n", prog, sp.name.c_str()); return 2; }
-    ch.dict = cv::aruco::getPredefinedDictionary(d);
-    if ((sp.cols * sp.rows + 1) / 2 > ch.dict->bytesList.rows) {
-      fprintf(stderr, "%s: a %dx%d ChArUco board needs %d markers, %s has %d\n", prog, sp.cols, sp.rows, (sp.cols * sp.rows) / 2,
-              sp.name.c_str(), ch.dict->bytesList.rows);
-      return 2;
-    }
-    // square and marker sizes do not matter for the image corners
-    ch.board = cv::aruco::CharucoBoard::create(sp.cols, sp.rows, 1.0f, 0.5f, ch.dict);
-    ch.par = cv::aruco::DetectorParameters::create();
-  } else if (sp.kind == APRILTAG) {
-    for (const Family &f : families) if (sp.name == f.name) family = &f;
-    if (!family) {
-      fprintf(stderr, "%s: unknown AprilTag family '%s' (tag36h11, tag25h9, tag16h5, tagCircle21h7, tagStandard41h12)\n", prog, sp.name.c_str());
-      return 2;
-    }
-    fam = family->create();
-    td = apriltag_detector_create();
-    apriltag_detector_add_family(td, fam);
-    td->quad_decimate = 1; // full resolution: corner accuracy over speed
-    td->nthreads = 1;
-  }
+  if (det->setup && det->setup(feat)) return 2;
 
   tool_pose *pp = nullptr;
   int np = pose_read(pose_path, fmt, mm, &pp);
@@ -951,42 +1061,9 @@ int main(int argc, char **argv) {
     }
     Station s;
     s.image = (int)k;
-    int rc = -1;
     std::string found;
-    if (sp.kind == CIRCLEGRID) {
-      rc = find_circlegrid(sp, g, s.pts, why);
-      if (!rc) found = "circle grid, " + std::to_string(s.pts.size()) + " dots";
-    } else if (sp.kind == CHARUCO) {
-      rc = find_charuco(sp, ch, g, s.pts, why);
-      if (!rc) found = std::to_string(s.pts.size()) + " of " + std::to_string((sp.cols - 1) * (sp.rows - 1)) + " ChArUco corners";
-    } else if (sp.kind == CHESSBOARD) {
-      rc = find_chessboard(sp, g, s.raw, why);
-      if (!rc) {
-        // right-handed (the camera sees the printed side): mirror OpenCV's order if needed
-        int C = sp.cols;
-        cv::Point2f a = s.raw[1] - s.raw[0], b = s.raw[C] - s.raw[0];
-        if (a.x * b.y - a.y * b.x < 0)
-          for (int r = 0; r < sp.rows; r++) std::reverse(s.raw.begin() + r * C, s.raw.begin() + (r + 1) * C);
-        // candidate turns that keep the grid, then the square colours
-        for (int t = 0; t < (sp.cols == sp.rows ? 4 : 2); t++) {
-          auto P = [&](int r, int c) { return s.raw[grid_src(t, sp.rows, sp.cols, r, c)]; };
-          cv::Point2f q0 = (P(0, 0) + P(0, 1) + P(1, 0) + P(1, 1)) * 0.25f, q1 = (P(0, 1) + P(0, 2) + P(1, 1) + P(1, 2)) * 0.25f;
-          int x0 = cvRound(q0.x), y0 = cvRound(q0.y), x1 = cvRound(q1.x), y1 = cvRound(q1.y);
-          bool inside = x0 >= 0 && y0 >= 0 && x1 >= 0 && y1 >= 0 && x0 < g.cols && x1 < g.cols && y0 < g.rows && y1 < g.rows;
-          if (!inside || g.at<uint8_t>(y0, x0) < g.at<uint8_t>(y1, x1)) s.cand.push_back(t);
-        }
-        if (s.cand.empty()) { rc = -1; why = "the square colours fit no labelling (not a chessboard of this size?)"; }
-        else found = "chessboard, " + std::to_string(s.raw.size()) + " corners";
-      }
-    } else if (sp.kind == APRILTAG) {
-      int nt = 0, cut = 0;
-      rc = find_apriltags(td, g, tag_centres, s.pts, why, &nt, &cut);
-      if (!rc) found = std::to_string(nt) + " " + sp.name + " tags" + (cut ? "; dropped " + std::to_string(cut) + " cut by the image border" : "");
-      else if (cut) why += " (" + std::to_string(cut) + " cut by the image border)";
-    } else { // dots
-      rc = find_dots(dots, name, g, poses[k], s, found, why);
-      if (rc == 2) return 2;
-    }
+    int rc = det->image(feat, name, g, poses[k], s, found, why);
+    if (rc == 2) return 2;
     if (rc) { fprintf(stderr, "%s: %s: dropped: %s\n", prog, name, why.c_str()); continue; }
     fprintf(stderr, "%s: %s: %s\n", prog, name, found.c_str());
     st.push_back(s);
@@ -999,18 +1076,7 @@ int main(int argc, char **argv) {
             "%.2f images/s: detection takes %.1fx the decoding\n", prog, images.size(), size.width, size.height, sec,
             (double)images.size() / sec, spec_s, (double)images.size() / decode_s, (sec - decode_s) / decode_s);
   }
-  if (sp.kind == CHESSBOARD && !st.empty()) {
-    bool ambiguous = false;
-    for (auto &s : st) ambiguous |= s.cand.size() > 1;
-    if (ambiguous) resolve_turns(sp, st, poses, size, false);
-    for (auto &s : st)
-      if (!s.cand.empty())
-        for (int r = 0; r < sp.rows; r++)
-          for (int c = 0; c < sp.cols; c++) {
-            const cv::Point2f &p = s.raw[grid_src(s.cand[0], sp.rows, sp.cols, r, c)];
-            s.pts.push_back({r * sp.cols + c, p.x, p.y});
-          }
-  }
+  if (det->finish) det->finish(feat, st, poses, size);
   std::vector<Station> used;
   int max_id = 0;
   for (auto &s : st)
@@ -1018,12 +1084,9 @@ int main(int argc, char **argv) {
       used.push_back(s);
       for (auto &p : s.pts) max_id = std::max(max_id, p.id);
     }
-  if (used.empty() && sp.kind == DOTS) {
-    fprintf(stderr, "%s: dots were matched in none of the %zu images: no usable station\n", prog, images.size());
-    return 1;
-  }
   if (used.empty()) {
-    fprintf(stderr, "%s: the features (%s) were found in none of the %zu images: no usable station\n", prog, spec_s, images.size());
+    std::string what = det->none_found ? det->none_found : std::string("the features (") + spec_s + ") were found";
+    fprintf(stderr, "%s: %s in none of the %zu images: no usable station\n", prog, what.c_str(), images.size());
     return 1;
   }
   // a session beyond the build's limits would not load: say so before writing it
@@ -1058,7 +1121,7 @@ int main(int argc, char **argv) {
   }
   if (out_path && fclose(f)) { fprintf(stderr, "%s: %s: %s\n", prog, out_path, strerror(errno)); return 2; }
   fprintf(stderr, "%s: %zu of %zu images used as stations\n", prog, used.size(), images.size());
-  if (td) { apriltag_detector_destroy(td); family->destroy(fam); }
+  if (det->teardown) det->teardown(feat);
   pose_free(pp, np);
   return 0;
 }
