@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: Apache-2.0 */
-/* Private: pieces shared by the closed-form start (start.c) and the start
- * from rotated stations (start_rotated.c). */
+/* Private: pieces shared by the closed-form start (start.c), the start from
+ * rotated stations (start_rotated.c, start_handeye.c) and the start from a
+ * guess (start_guess.c). */
 #ifndef ACAL_START_H
 #define ACAL_START_H
 #include "acal/calibrate.h"
