@@ -62,8 +62,9 @@ typedef double acal_real;
 #define ACAL_RELOCATE_TRACKS 16
 #endif
 
-/* The start from rotated stations (lib/start_rotated.c): 1 builds it, 0
- * leaves it out (8 KiB of flash and its workspace; a firmware running the
+/* The start from rotated stations (lib/start_rotated.c and the parts it
+ * drives: start_twoview.c, start_affine.c, start_handeye.c): 1 builds it, 0
+ * leaves it out (12 KiB of flash on the M4F and its workspace; a firmware running the
  * active procedure makes pure translations and needs only the closed-form
  * start).  ACAL_MAX_START_STATIONS bounds the stations it uses. */
 #ifndef ACAL_ROTATED_START
