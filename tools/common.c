@@ -658,7 +658,14 @@ static jv *jvalue(jp *p) {
     p->s = b;
     return jerr(p, isdigit((unsigned char)*b) || strchr("+-.nNiI", *b) ? "not a finite number" : "not a JSON value");
   }
-  if ((v = jnew(p, 'n'))) v->num = x;
+  /* the value correctly rounded (acal_parse_real's float arithmetic may be an
+   * ulp off, and a file must read back as written); the token is plain
+   * decimal by now, so strtod reads exactly it */
+  char tok[64];
+  if ((v = jnew(p, 'n'))) {
+    if (n < sizeof tok) { memcpy(tok, b, n); tok[n] = 0; v->num = strtod(tok, NULL); }
+    else v->num = (double)x;
+  }
   return v;
 }
 
