@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: Apache-2.0 */
 /* Camera model: eqs. (7)-(10) of the paper, corrected as in the design notes. */
 #include "acal/camera.h"
+#include "acal/can.h" /* the CAN result's frame counts of each lens */
 #include "acal/geometry.h"
 #include "acal_math.h"
 #include <string.h>
@@ -115,6 +116,28 @@ void acal_station_frame_make(const acal_real Rcg[9], const acal_real tcg[3],
   acal_mat3_tmul(Rcg, RgI, f->C);
   acal_mat3_vec_add(RgI, tcg, tg, s);
   acal_mat3_tvec(Rcg, s, f->b);
+}
+
+/* The lens families (acal/camera.h), beside their pixel functions: a new
+ * family is an entry here and its functions (its names in lens.c). */
+static int opencv_pixel(const acal_camera *cam, acal_real ubar, acal_real vbar, acal_real *u, acal_real *v) {
+  acal_real xd, yd;
+  acal_opencv_distort(cam, ubar / cam->fx, vbar / cam->fy, &xd, &yd, 0);
+  *u = cam->fx * xd + cam->u0;
+  *v = cam->fy * yd + cam->v0;
+  return 0;
+}
+
+const acal_lens_info acal_lenses[ACAL_LENS_LAST + 1] = {
+  /* name, models (identification order), CAN codes 1-3, pixel, unit of the coefficients, CAN result frames */
+  [ACAL_LENS_PAPER] = {"paper", 3, {ACAL_MODEL_NONE, ACAL_MODEL_RADIAL, ACAL_MODEL_FULL},
+                       {ACAL_MODEL_NONE, ACAL_MODEL_RADIAL, ACAL_MODEL_FULL}, acal_distort, 0, ACAL_CAN_RESULT_FRAMES},
+  [ACAL_LENS_OPENCV] = {"opencv", 5, {ACAL_MODEL_NONE, ACAL_MODEL_CV_K1, ACAL_MODEL_CV_K2, ACAL_MODEL_CV_P, ACAL_MODEL_CV_K3},
+                        {ACAL_MODEL_NONE, ACAL_MODEL_CV_K2, ACAL_MODEL_CV_K3}, opencv_pixel, "1", ACAL_CAN_RESULT_FRAMES_OPENCV},
+};
+
+int acal_lens_pixel(const acal_camera *cam, acal_real ubar, acal_real vbar, acal_real *u, acal_real *v) {
+  return acal_lenses[(unsigned)cam->lens <= ACAL_LENS_LAST ? cam->lens : ACAL_LENS_PAPER].pixel(cam, ubar, vbar, u, v);
 }
 
 int acal_project(const acal_camera *cam, const acal_station_frame *f,

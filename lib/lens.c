@@ -1,27 +1,12 @@
 /* SPDX-License-Identifier: Apache-2.0 */
-/* The names of the choices (lens, model, mount, sigma kind) and the table of
- * the lens families (acal/camera.h): every tool, file and CAN message names
- * them through here, so a name the library prints is read back as it. */
+/* The names of the choices (lens, model, mount, sigma kind), with the table
+ * of the lens families (acal_lenses[], camera.c): every tool, file and CAN
+ * message names them through here, so a name the library prints is read
+ * back as it. */
 #include "acal/calibrate.h"
 #include "acal/can.h"
 #include "acal/camera.h"
 #include "acal/problem.h"
-
-static int opencv_pixel(const acal_camera *cam, acal_real ubar, acal_real vbar, acal_real *u, acal_real *v) {
-  acal_real xd, yd;
-  acal_opencv_distort(cam, ubar / cam->fx, vbar / cam->fy, &xd, &yd, 0);
-  *u = cam->fx * xd + cam->u0;
-  *v = cam->fy * yd + cam->v0;
-  return 0;
-}
-
-const acal_lens_info acal_lenses[ACAL_LENS_LAST + 1] = {
-  /* name, models (identification order), CAN codes 1-3, pixel, unit of the coefficients, CAN result frames */
-  [ACAL_LENS_PAPER] = {"paper", 3, {ACAL_MODEL_NONE, ACAL_MODEL_RADIAL, ACAL_MODEL_FULL},
-                       {ACAL_MODEL_NONE, ACAL_MODEL_RADIAL, ACAL_MODEL_FULL}, acal_distort, 0, ACAL_CAN_RESULT_FRAMES},
-  [ACAL_LENS_OPENCV] = {"opencv", 5, {ACAL_MODEL_NONE, ACAL_MODEL_CV_K1, ACAL_MODEL_CV_K2, ACAL_MODEL_CV_P, ACAL_MODEL_CV_K3},
-                        {ACAL_MODEL_NONE, ACAL_MODEL_CV_K2, ACAL_MODEL_CV_K3}, opencv_pixel, "1", ACAL_CAN_RESULT_FRAMES_OPENCV},
-};
 
 /* what the library prints, and the short name users type */
 static const char *const model_names[ACAL_MODEL_LAST + 1][2] = {
@@ -92,9 +77,6 @@ acal_model acal_lens_full_model(acal_lens lens) {
   return l->models[l->num_models - 1];
 }
 
-int acal_lens_pixel(const acal_camera *cam, acal_real ubar, acal_real vbar, acal_real *u, acal_real *v) {
-  return acal_lenses[(unsigned)cam->lens <= ACAL_LENS_LAST ? cam->lens : ACAL_LENS_PAPER].pixel(cam, ubar, vbar, u, v);
-}
 
 const char *acal_mount_name(int32_t mount) { return mount >= 0 && mount <= ACAL_MOUNT_LAST ? mount_names[mount] : 0; }
 

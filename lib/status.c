@@ -51,7 +51,7 @@
   X(ACAL_ERR_START_AXES_PARALLEL, "rotation axes all (nearly) parallel") \
   X(ACAL_ERR_START_FOCAL_AMBIGUOUS, "rotation angles fit two focal lengths alike") \
   X(ACAL_ERR_START_INCONSISTENT, "point tracks fit no camera motion consistent with the robot's") \
-  X(ACAL_ERR_NOT_BUILT, "not in this build (left out at compile time: ACAL_ROTATED_START=0, ACAL_PLAN_INFO=0) or not supported by this program") \
+  X(ACAL_ERR_NOT_BUILT, "left out of this build (ACAL_ROTATED_START, ACAL_PLAN_INFO or ACAL_ROBOT_NOISE 0) or not supported by this program") \
   X(ACAL_ERR_PLAN_SIZE, "grid plan has more stations than ACAL_MAX_STATIONS (fewer depth levels, a coarser grid or larger rotation steps)") \
   X(ACAL_ERR_ROTATION_MATRIX, "pose matrix not a rotation (not orthonormal, or mirrored)") \
   X(ACAL_ERR_OBS_OUTSIDE, "observation outside the image") \
