@@ -4,49 +4,52 @@
  * through the library's state machine against the simulated cell. */
 #include <math.h>
 #include <stdlib.h>
-#include <string.h>
 #include "common.h"
 #include "render.h"
 #include "sim.h"
 
-static const char *usage =
+static const char synopsis[] =
   "usage: acal-active [options]\n"
   "Run the complete active procedure (acal_active_*) against the simulated cell\n"
   "of acal-sim: the state machine asks for flange poses, the simulated robot\n"
   "moves there (with its noise) and the simulated camera reports the points.\n"
   "Prints the initial and the final calibration beside the truth.\n"
-  "\n"
-  "  --points N          points (default 2)\n"
-  "  --distortion M      M0 (default), M1, M2\n"
-  "  --lens L, --opencv-coeffs K1,K2,P1,P2,K3  OpenCV's lens instead (acal-sim\n"
-  "                      --help): the procedure then estimates OpenCV's lens and\n"
-  "                      identifies among its nested models\n"
-  "  --noise PX          image noise (default 0.5)\n"
-  "  --robot-noise-t MM  robot translation noise along Y_g (default 0.05)\n"
-  "  --robot-noise-r DEG robot rotation noise about Y_g (default 0.03)\n"
-  "  --seed N            (default 1)\n"
-  "  --mount M           eye-in-hand (default) | eye-to-hand: acal-sim's static-camera\n"
-  "                      cell; the initial rotations turn the gripper about the points\n"
-  "  --images            the camera's observations from rendered frames tracked\n"
-  "                      along the robot's path (acald's simulated camera: discs\n"
-  "                      of acal-render's look, the tracker), not the exact\n"
-  "                      projections plus --noise\n"
-  RENDER_OPTIONS_HELP
-  "  --no-plan           stop after the initial calibration\n"
-  "  --levels L          depth levels of the plan, 1..5 (default 5)\n"
-  TOOL_ACTIVE_HELP
-  "  --speed-mm-s V      robot time model: translation speed (default 100)\n"
-  "  --speed-deg-s V     rotation speed (default 30)\n"
-  "  --settle-s S        settle time after each move (default 1)\n"
-  "  --capture-s S       capture time at each station (default 0.5)\n"
-  "  --gm-sigma          Gauss-Markov sigmas and the paper's F-test instead of\n"
-  "                      the station-clustered sigmas and Wald test (default)\n"
-  "  --robot-sigma       sigmas (and the Wald test) with the robot's flange pose\n"
-  "                      noise modelled (acal_covariance_robot_noise())\n"
-  TOOL_RESIDUAL_HELP
-  "  -o, --out FILE      write the final result JSON\n"
-  "  -h, --help          this text\n"
-  "Exit status: 0 calibrated, 1 the procedure failed (reason on stderr), 2 bad arguments.\n";
+  ;
+enum { OPT_IMAGES = 1, OPT_NO_PLAN, OPT_LEVELS, OPT_SPEED_MM_S, OPT_SPEED_DEG_S, OPT_SETTLE_S, OPT_CAPTURE_S, OPT_GM_SIGMA,
+       OPT_ROBOT_SIGMA, OPT_OUT };
+/* acal-sim's cell but its motions: the procedure chooses them. */
+static const tool_opt options[] = {
+  {"points", "N", TOOL_OPT_POINTS, "points (default 2)"},
+  {"distortion", "M", TOOL_OPT_DISTORTION, "M0 (default), M1, M2"},
+  {"lens", "L", TOOL_OPT_LENS,
+   "with --opencv-coeffs K1,K2,P1,P2,K3: OpenCV's lens\ninstead (acal-sim --help): the procedure then\n"
+   "estimates OpenCV's lens and identifies among its\nnested models"},
+  {"opencv-coeffs", "K1,K2,P1,P2,K3", TOOL_OPT_OPENCV_COEFFS, "OpenCV's coefficients (implies --lens opencv;\nacal-sim --help)"},
+  {"noise", "PX", TOOL_OPT_NOISE, "image noise (default 0.5)"},
+  {"robot-noise-t", "MM", TOOL_OPT_ROBOT_NOISE_T, "robot translation noise along Y_g (default 0.05)"},
+  {"robot-noise-r", "DEG", TOOL_OPT_ROBOT_NOISE_R, "robot rotation noise about Y_g (default 0.03)"},
+  {"robot-noise-axes", "A", TOOL_OPT_ROBOT_NOISE_AXES,
+   "y (default): the robot noise along / about Y_g only;\nall: on every axis of the flange frame, each with\nthe sigmas above"},
+  {"seed", "N", TOOL_OPT_SEED, "(default 1)"},
+  {"mount", "M", TOOL_OPT_MOUNT,
+   "eye-in-hand (default) | eye-to-hand: acal-sim's static-camera\ncell; the initial rotations turn the gripper about the points"},
+  {"cap-deg", "DEG", TOOL_OPT_CAP_DEG, "acal-sim's, accepted; no effect here (no --motions rotated)"},
+  {"images", NULL, OPT_IMAGES,
+   "the camera's observations from rendered frames tracked\nalong the robot's path (acald's simulated camera: discs\n"
+   "of acal-render's look, the tracker), not the exact\nprojections plus --noise"},
+  {"no-plan", NULL, OPT_NO_PLAN, "stop after the initial calibration"},
+  {"levels", "L", OPT_LEVELS, "depth levels of the plan, 1..5 (default 5)"},
+  {"speed-mm-s", "V", OPT_SPEED_MM_S, "robot time model: translation speed (default 100)"},
+  {"speed-deg-s", "V", OPT_SPEED_DEG_S, "rotation speed (default 30)"},
+  {"settle-s", "S", OPT_SETTLE_S, "settle time after each move (default 1)"},
+  {"capture-s", "S", OPT_CAPTURE_S, "capture time at each station (default 0.5)"},
+  {"gm-sigma", NULL, OPT_GM_SIGMA,
+   "Gauss-Markov sigmas and the paper's F-test instead of\nthe station-clustered sigmas and Wald test (default)"},
+  {"robot-sigma", NULL, OPT_ROBOT_SIGMA,
+   "sigmas (and the Wald test) with the robot's flange pose\nnoise modelled (acal_covariance_robot_noise())"},
+  {"o|out", "FILE", OPT_OUT, "write the final result JSON"},
+  TOOL_OPT_END};
+static const char epilog[] = "Exit status: 0 calibrated, 1 the procedure failed (reason on stderr), 2 bad arguments.\n";
 
 static acal_active act;
 static acal_problem scratch;
@@ -82,30 +85,33 @@ int main(int argc, char **argv) {
   acal_active_config cfg;
   acal_active_config_default(&cfg);
   render_config_default(&rc);
-  for (int k = 1; k < argc; k++) {
-    const char *a = argv[k], *v = (k + 1 < argc) ? argv[k + 1] : NULL;
-    if (!strcmp(a, "-h") || !strcmp(a, "--help")) { fputs(usage, stdout); return 0; }
-#define NEED() do { if (!v) { fprintf(stderr, "%s: %s needs a value (see --help)\n", prog, a); return 2; } k++; } while (0)
-    if (strcmp(a, "--motions") && tool_sim_option(prog, argc, argv, &k, &c)) continue;
-    if (render_option(prog, argc, argv, &k, &rc)) continue;
-    if (tool_residual_option(prog, argc, argv, &k, &cfg.options.residual)) continue;
-    if (tool_active_option(prog, argc, argv, &k, &cfg)) continue;
-    if (!strcmp(a, "--no-plan")) cfg.plan = 0;
-    else if (!strcmp(a, "--images")) images = 1;
-    else if (!strcmp(a, "--gm-sigma")) cfg.options.station_robust_sigma = 0;
-    else if (!strcmp(a, "--robot-sigma")) cfg.options.station_robust_sigma = ACAL_SIGMA_ROBOT_NOISE;
-    else if (!strcmp(a, "--levels")) { NEED(); cfg.depth_levels = (int)tool_arg_long(prog, a, v, 1, 5); }
-    else if (!strcmp(a, "--speed-mm-s") || !strcmp(a, "--speed-deg-s") || !strcmp(a, "--settle-s") || !strcmp(a, "--capture-s")) {
-      NEED();
+  tool_args args = {prog, synopsis, {options, render_opts, tool_active_opts, tool_residual_opts}, epilog, argc, argv, 1, NULL, NULL, 0};
+  for (int id; (id = tool_next_arg(&args)) != TOOL_ARGS_END;) {
+    const char *v = args.value;
+    switch (id) {
+    case TOOL_ARGS_HELP: return 0;
+    case TOOL_ARGS_ERROR: return 2;
+    case TOOL_ARGS_POSITIONAL: fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, v); return 2;
+    case OPT_NO_PLAN: cfg.plan = 0; break;
+    case OPT_IMAGES: images = 1; break;
+    case OPT_GM_SIGMA: cfg.options.station_robust_sigma = 0; break;
+    case OPT_ROBOT_SIGMA: cfg.options.station_robust_sigma = ACAL_SIGMA_ROBOT_NOISE; break;
+    case OPT_LEVELS: cfg.depth_levels = (int)tool_arg_long(prog, "--levels", v, 1, 5); break;
+    case OPT_SPEED_MM_S: case OPT_SPEED_DEG_S: case OPT_SETTLE_S: case OPT_CAPTURE_S: {
+      const char *a = id == OPT_SPEED_MM_S ? "--speed-mm-s" : id == OPT_SPEED_DEG_S ? "--speed-deg-s"
+                      : id == OPT_SETTLE_S ? "--settle-s" : "--capture-s";
       double x = tool_arg_double(prog, a, v);
-      int rate = a[2] == 's' && a[3] == 'p';
+      int rate = id == OPT_SPEED_MM_S || id == OPT_SPEED_DEG_S;
       if (!(rate ? x > 0 : x >= 0)) { fprintf(stderr, "%s: %s must be %s\n", prog, a, rate ? "> 0" : ">= 0"); return 2; }
-      acal_real *dst = !strcmp(a, "--speed-mm-s") ? &cfg.robot.speed_mm_s : !strcmp(a, "--speed-deg-s") ? &cfg.robot.speed_deg_s
-                       : !strcmp(a, "--settle-s") ? &cfg.robot.settle_s : &cfg.robot.capture_s;
-      *dst = (acal_real)x;
+      *(id == OPT_SPEED_MM_S ? &cfg.robot.speed_mm_s : id == OPT_SPEED_DEG_S ? &cfg.robot.speed_deg_s
+        : id == OPT_SETTLE_S ? &cfg.robot.settle_s : &cfg.robot.capture_s) = (acal_real)x;
+      break;
     }
-    else if (!strcmp(a, "-o") || !strcmp(a, "--out")) { NEED(); out = v; }
-    else { fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a); return 2; }
+    case OPT_OUT: out = v; break;
+    default:
+      if (!tool_sim_apply(prog, id, v, &c) && !render_apply(prog, id, v, &rc) && !tool_active_apply(prog, id, v, &cfg))
+        tool_residual_apply(prog, id, v, &cfg.options.residual);
+    }
   }
   cfg.mount = mount = c.mount;
   cfg.options.model = acal_lens_full_model((acal_lens)c.lens); /* the lens identified: its nested models */
