@@ -6,7 +6,7 @@
 #include <string.h>
 #include "common.h"
 
-static const char *usage =
+static const char synopsis[] =
   "usage: acal-export RESULT.json --format FORMAT [--image WxH] [-o FILE]\n"
   "Write a calibration result for other software.  FORMAT:\n"
   "  opencv       OpenCV FileStorage YAML: camera_matrix, distortion_coefficients\n"
@@ -25,25 +25,32 @@ static const char *usage =
   "The ROS transform is parent -> camera: eye-in-hand EE_FRAME -> CAMERA_FRAME,\n"
   "eye-to-hand BASE_FRAME -> CAMERA_FRAME (the result's mount decides).  activecal's\n"
   "camera frame is the optical frame: z forward, x right, y down in the image.\n"
-  "  --base-frame NAME    robot base frame (default base_link)\n"
-  "  --ee-frame NAME      flange / end-effector frame (default tool0)\n"
-  "  --camera-frame NAME  camera optical frame (default camera_optical_frame)\n"
+  ;
+enum { OPT_FORMAT = 1, OPT_OUT, OPT_BASE_FRAME, OPT_EE_FRAME, OPT_CAMERA_FRAME, OPT_RATIONAL, OPT_THIN_PRISM, OPT_IMAGE,
+       OPT_GRID, OPT_PROJECT };
+static const tool_opt options[] = {
+  {"format", "FORMAT", OPT_FORMAT, "the form written (above; required)"},
+  {"o|out", "FILE", OPT_OUT, "the output (default: standard output)"},
+  {"base-frame", "NAME", OPT_BASE_FRAME, "robot base frame (default base_link)"},
+  {"ee-frame", "NAME", OPT_EE_FRAME, "flange / end-effector frame (default tool0)"},
+  {"camera-frame", "NAME", OPT_CAMERA_FRAME, "camera optical frame (default camera_optical_frame)"},
+  {"rational", NULL, OPT_RATIONAL, "OpenCV's rational model (k1 k2 p1 p2 k3 k4 k5 k6; ROS\nrational_polynomial)"},
+  {"thin-prism", NULL, OPT_THIN_PRISM,
+   "the rational model plus thin prism s1..s4 (12 coefficients,\ncv::calibrateCamera's CALIB_THIN_PRISM_MODEL): the closest\n"
+   "fit where tangential distortion is strong"},
+  {"image", "WxH", OPT_IMAGE, "image size (default: the \"image\" of the result, else 640x480)"},
+  {"grid", "FILE", OPT_GRID,
+   "also write activecal's compensation on the 41 x 41 grid:\nlines \"u v x y\" (measured pixel, ideal normalised point)"},
+  {"project", "FILE", OPT_PROJECT,
+   "also write activecal's pixel of each result point at\nstation 0: lines \"X Y Z u v\" (point in <c0>, mm; pixel)"},
+  TOOL_OPT_END};
+static const char epilog[] =
   "activecal's model compensates MEASURED pixels (eqs. 9-10); OpenCV's distorts\n"
   "IDEAL ones.  The OpenCV coefficients are a least-squares fit of OpenCV's model to\n"
   "activecal's over a 41 x 41 grid of the whole image; the largest difference\n"
   "in pixels is reported (stderr and the file's comments); the fitted coefficients\n"
   "have no sigma (those of activecal's own k1 p1 p2 are in the comments).  A result\n"
   "of OpenCV's lens (acal-calibrate --lens opencv) is exported exactly, without a fit.\n"
-  "  --rational    OpenCV's rational model (k1 k2 p1 p2 k3 k4 k5 k6; ROS\n"
-  "                rational_polynomial)\n"
-  "  --thin-prism  the rational model plus thin prism s1..s4 (12 coefficients,\n"
-  "                cv::calibrateCamera's CALIB_THIN_PRISM_MODEL): the closest\n"
-  "                fit where tangential distortion is strong\n"
-  "  --image WxH   image size (default: the \"image\" of the result, else 640x480)\n"
-  "  --grid FILE   also write activecal's compensation on the 41 x 41 grid:\n"
-  "                lines \"u v x y\" (measured pixel, ideal normalised point)\n"
-  "  --project FILE also write activecal's pixel of each result point at\n"
-  "                station 0: lines \"X Y Z u v\" (point in <c0>, mm; pixel)\n"
   "Exit status: 0 written, 2 bad input or arguments.\n";
 
 static acal_result r;
@@ -386,26 +393,33 @@ int main(int argc, char **argv) {
   const char *prog = "acal-export", *in = NULL, *fmt = NULL, *out = NULL, *grid = NULL, *project = NULL;
   const char *base = "base_link", *ee = "tool0", *cam = "camera_optical_frame";
   int w = 0, h = 0, rational = 0;
-  for (int k = 1; k < argc; k++) {
-    const char *a = argv[k], *v = (k + 1 < argc) ? argv[k + 1] : NULL;
-    if (!strcmp(a, "-h") || !strcmp(a, "--help")) { fputs(usage, stdout); return 0; }
-    if (!strcmp(a, "--format") && v) { fmt = v; k++; }
-    else if (!strcmp(a, "--rational")) rational = 1;
-    else if (!strcmp(a, "--thin-prism")) rational = 2;
-    else if ((!strcmp(a, "-o") || !strcmp(a, "--out")) && v) { out = v; k++; }
-    else if (!strcmp(a, "--grid") && v) { grid = v; k++; }
-    else if (!strcmp(a, "--project") && v) { project = v; k++; }
-    else if (!strcmp(a, "--base-frame") && v) { base = v; k++; }
-    else if (!strcmp(a, "--ee-frame") && v) { ee = v; k++; }
-    else if (!strcmp(a, "--camera-frame") && v) { cam = v; k++; }
-    else if (!strcmp(a, "--image") && v) {
-      tool_arg_size(prog, a, v, 16, 65535, 65535, &w, &h);
-      k++;
-    } else if (a[0] == '-') { fprintf(stderr, "%s: unknown or incomplete option '%s' (see --help)\n", prog, a); return 2; }
-    else if (!in) in = a;
-    else { fprintf(stderr, "%s: one result file only\n", prog); return 2; }
+  tool_args args = {prog, synopsis, {options}, epilog, argc, argv, 1, NULL, NULL, 0};
+  for (int id; (id = tool_next_arg(&args)) != TOOL_ARGS_END;) {
+    const char *v = args.value;
+    switch (id) {
+    case TOOL_ARGS_HELP: return 0;
+    case TOOL_ARGS_ERROR: return 2;
+    case TOOL_ARGS_POSITIONAL:
+      if (in) { fprintf(stderr, "%s: one result file only\n", prog); return 2; }
+      in = v;
+      break;
+    case OPT_FORMAT: fmt = v; break;
+    case OPT_RATIONAL: rational = 1; break;
+    case OPT_THIN_PRISM: rational = 2; break;
+    case OPT_OUT: out = v; break;
+    case OPT_GRID: grid = v; break;
+    case OPT_PROJECT: project = v; break;
+    case OPT_BASE_FRAME: base = v; break;
+    case OPT_EE_FRAME: ee = v; break;
+    case OPT_CAMERA_FRAME: cam = v; break;
+    case OPT_IMAGE: tool_arg_size(prog, "--image", v, 16, 65535, 65535, &w, &h); break;
+    }
   }
-  if (!in || !fmt) { fputs(usage, stderr); return 2; }
+  if (!in || !fmt) {
+    fprintf(stderr, "%s: %s\n", prog, !in ? "no result file given" : "--format FORMAT needed");
+    tool_print_help(stderr, &args);
+    return 2;
+  }
   static const struct { const char *name; void (*write)(FILE *, const export_ctx *); } formats[] = {
       {"opencv", write_opencv}, {"ros", write_ros_camera_info}, {"ros-handeye", write_ros_handeye},
       {"tf", write_tf},         {"urdf", write_urdf},           {"json", write_json}};
