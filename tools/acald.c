@@ -20,7 +20,7 @@
 #include "render.h"
 #include "sim.h"
 
-static const char *usage =
+static const char synopsis[] =
   "usage: acald --can IFACE [options]\n"
   "Calibration daemon: waits for a start command on CAN (or the start button),\n"
   "drives the robot through the active self-calibration by motion requests,\n"
@@ -28,70 +28,74 @@ static const char *usage =
   "calibrates, identifies the lens model, runs the planned motions, calibrates\n"
   "again and publishes the result on CAN and in the result file.  Protocol:\n"
   "docs/can-protocol.md, tools/activecal.dbc.\n"
-  "\n"
-  "  --can IFACE           SocketCAN interface (e.g. can0, vcan0); required\n"
-  "  --base ID             identifier base (default 0x400)\n"
-  "  --node N              node id 0..15 (default 1)\n"
-  "  --result FILE         result JSON, replaced atomically only by a successful\n"
-  "                        calibration (default acal-result.json)\n"
-  "  --camera SRC          sim (default): the simulated cell rendered where the\n"
-  "                        robot was sent (its report carries its measurement\n"
-  "                        error) and tracked (acal-render's scene); or a V4L2\n"
-  "                        device such as /dev/video0\n"
-  "  --image WxH           frame size (default 640x480; V4L2 may negotiate another;\n"
-  "                        a camera mode beyond this build's ACAL_MAX_FRAME_WIDTH x\n"
-  "                        ACAL_MAX_FRAME_HEIGHT is refused at the start)\n"
-  "  --points N, --distortion M, --seed N   the simulated cell (as acal-sim;\n"
-  "                        eye-to-hand, a few such as --points 5: the static\n"
-  "                        camera sees them close together)\n"
-  "  --disc-normal X,Y,Z   the targets' plane normal in the station-0 camera frame\n"
-  "                        (default 0,0,-1: facing the camera at the start); the\n"
-  "                        final calibration corrects each centre by its disc's\n"
-  "                        perspective offset (docs/tracking.md) computed with the\n"
-  "                        initial calibration\n"
-  "  --no-perspective-correction   keep the raw centres\n"
-  "  --steps K             initial motions: K steps along/about each gripper axis\n"
-  "                        (default 4: 49 stations)\n"
-  "  --levels L            depth levels of the planned motions, 1..5 (default 5;\n"
-  "                        each level is about 44 stations)\n"
-  "  --planner P           grid (default here: the planner the VM test runs\n"
-  "                        through the bus) or optimal (next best station by\n"
-  "                        information, acal-active's default; docs/planning.md)\n"
-  "  --margin-px PX        the plan keeps every point PX inside the image (default:\n"
-  "                        the limits' 20 px; 14 px for the start command's k3 plan,\n"
-  "                        which goes to the corners: the detector drops a disc\n"
-  "                        within its radius + 2 px of the edge, and the simulated\n"
-  "                        camera's discs are 8 px; features found to the edge, such\n"
-  "                        as corners, take 4 px and identify k3 more often,\n"
-  "                        docs/results.md)\n"
-  "  --gm-sigma            Gauss-Markov sigmas and the paper's F-test instead of\n"
-  "                        the station-clustered sigmas and Wald test (default;\n"
-  "                        docs/algorithm.md)\n"
-  "  --mount M             eye-in-hand (default) or eye-to-hand for a start by the\n"
-  "                        button; a CAN start command says its mount (byte 1\n"
-  "                        bit 3).  Eye-to-hand: a camera fixed in the cell\n"
-  "                        watches points on the gripper; the initial rotations\n"
-  "                        turn the gripper about the points, the result (CAN\n"
-  "                        and file) carries camera -> base and the points in\n"
-  "                        the gripper frame; the simulated camera is then\n"
-  "                        acal-sim's static-camera cell\n"
-  "  --lens L              paper (default) or opencv: the lens a start by the button\n"
-  "                        estimates (and --camera sim's lens, acal-sim --help); a\n"
-  "                        CAN start command says its lens (byte 1 bit 4), and the\n"
-  "                        result of OpenCV's lens carries k2 k3 (33 frames)\n"
-  "  --timeout-ms MS       wait for each pose report (default 5000)\n"
-  "  --retries N           motion requests re-sent per station before failing\n"
-  "                        (default 5)\n"
-  "  --heartbeat-ms MS     heartbeat period (default 1000; 0 off)\n"
-  "  --gpio-trigger C:L    camera trigger/strobe output, pulsed per capture\n"
-  "  --gpio-busy C:L       status output: 1 while a calibration runs\n"
-  "  --gpio-ok C:L         status output: 1 after a successful calibration,\n"
-  "                        0 after a failed or aborted one\n"
-  "  --gpio-start C:L      start-button input (rising edge = start command)\n"
-  "  --once                exit after one calibration: status 0 done, 1 failed,\n"
-  "                        3 aborted\n"
-  "  -v, --verbose         log each step on standard error\n"
-  "  -h, --help            this text\n"
+  ;
+enum { OPT_CAN = 1, OPT_BASE, OPT_NODE, OPT_RESULT, OPT_CAMERA, OPT_IMAGE, OPT_DISC_NORMAL, OPT_NO_PERSPECTIVE_CORRECTION,
+       OPT_STEPS, OPT_LEVELS, OPT_PLANNER, OPT_MARGIN_PX, OPT_GM_SIGMA, OPT_MOUNT, OPT_TIMEOUT_MS, OPT_RETRIES,
+       OPT_HEARTBEAT_MS, OPT_GPIO_TRIGGER, OPT_GPIO_BUSY, OPT_GPIO_OK, OPT_GPIO_START, OPT_ONCE, OPT_VERBOSE };
+/* The simulated cell's options are the sim group's (ids TOOL_OPT_*) but
+ * --mount, which is the button's: the cell of each mount is made. */
+static const tool_opt acald_opts[] = {
+  {"can", "IFACE", OPT_CAN, "SocketCAN interface (e.g. can0, vcan0); required"},
+  {"base", "ID", OPT_BASE, "identifier base (default 0x400)"},
+  {"node", "N", OPT_NODE, "node id 0..15 (default 1)"},
+  {"result", "FILE", OPT_RESULT,
+   "result JSON, replaced atomically only by a successful\ncalibration (default acal-result.json)"},
+  {"camera", "SRC", OPT_CAMERA,
+   "sim (default): the simulated cell rendered where the\nrobot was sent (its report carries its measurement\n"
+   "error) and tracked (acal-render's scene); or a V4L2\ndevice such as /dev/video0"},
+  {"image", "WxH", OPT_IMAGE,
+   "frame size (default 640x480; V4L2 may negotiate another;\na camera mode beyond this build's ACAL_MAX_FRAME_WIDTH x\n"
+   "ACAL_MAX_FRAME_HEIGHT is refused at the start)"},
+  {"points", "N", TOOL_OPT_POINTS,
+   "the simulated cell's points (as acal-sim; eye-to-hand,\na few such as --points 5: the static camera sees\n"
+   "them close together)"},
+  {"distortion", "M", TOOL_OPT_DISTORTION, "the simulated cell's lens (as acal-sim)"},
+  {"seed", "N", TOOL_OPT_SEED, "the simulated cell's seed (as acal-sim)"},
+  {"opencv-coeffs", "K1,K2,P1,P2,K3", TOOL_OPT_OPENCV_COEFFS, "the simulated cell's OpenCV lens (as acal-sim)"},
+  {"motions", "SET", TOOL_OPT_MOTIONS, "as acal-sim's, accepted; no effect here"},
+  {"cap-deg", "DEG", TOOL_OPT_CAP_DEG, "as acal-sim's, accepted; no effect here"},
+  {"noise", "PX", TOOL_OPT_NOISE, "as acal-sim's, accepted; no effect here (the frames\nare rendered and tracked)"},
+  {"robot-noise-t", "MM", TOOL_OPT_ROBOT_NOISE_T, "as acal-sim's, accepted; no effect here"},
+  {"robot-noise-r", "DEG", TOOL_OPT_ROBOT_NOISE_R, "as acal-sim's, accepted; no effect here"},
+  {"robot-noise-axes", "A", TOOL_OPT_ROBOT_NOISE_AXES, "as acal-sim's, accepted; no effect here"},
+  {"disc-normal", "X,Y,Z", OPT_DISC_NORMAL,
+   "the targets' plane normal in the station-0 camera frame\n(default 0,0,-1: facing the camera at the start); the\n"
+   "final calibration corrects each centre by its disc's\nperspective offset (docs/tracking.md) computed with the\n"
+   "initial calibration"},
+  {"no-perspective-correction", NULL, OPT_NO_PERSPECTIVE_CORRECTION, "keep the raw centres"},
+  {"steps", "K", OPT_STEPS, "initial motions: K steps along/about each gripper axis\n(default 4: 49 stations)"},
+  {"levels", "L", OPT_LEVELS,
+   "depth levels of the planned motions, 1..5 (default 5;\neach level is about 44 stations)"},
+  {"planner", "P", OPT_PLANNER,
+   "grid (default here: the planner the VM test runs\nthrough the bus) or optimal (next best station by\n"
+   "information, acal-active's default; docs/planning.md)"},
+  {"margin-px", "PX", OPT_MARGIN_PX,
+   "the plan keeps every point PX inside the image (default:\nthe limits' 20 px; 14 px for the start command's k3 plan,\n"
+   "which goes to the corners: the detector drops a disc\nwithin its radius + 2 px of the edge, and the simulated\n"
+   "camera's discs are 8 px; features found to the edge, such\nas corners, take 4 px and identify k3 more often,\n"
+   "docs/results.md)"},
+  {"gm-sigma", NULL, OPT_GM_SIGMA,
+   "Gauss-Markov sigmas and the paper's F-test instead of\nthe station-clustered sigmas and Wald test (default;\n"
+   "docs/algorithm.md)"},
+  {"mount", "M", OPT_MOUNT,
+   "eye-in-hand (default) or eye-to-hand for a start by the\nbutton; a CAN start command says its mount (byte 1\n"
+   "bit 3).  Eye-to-hand: a camera fixed in the cell\nwatches points on the gripper; the initial rotations\n"
+   "turn the gripper about the points, the result (CAN\nand file) carries camera -> base and the points in\n"
+   "the gripper frame; the simulated camera is then\nacal-sim's static-camera cell"},
+  {"lens", "L", TOOL_OPT_LENS,
+   "paper (default) or opencv: the lens a start by the button\nestimates (and --camera sim's lens, acal-sim --help); a\n"
+   "CAN start command says its lens (byte 1 bit 4), and the\nresult of OpenCV's lens carries k2 k3 (33 frames)"},
+  {"timeout-ms", "MS", OPT_TIMEOUT_MS, "wait for each pose report (default 5000)"},
+  {"retries", "N", OPT_RETRIES, "motion requests re-sent per station before failing\n(default 5)"},
+  {"heartbeat-ms", "MS", OPT_HEARTBEAT_MS, "heartbeat period (default 1000; 0 off)"},
+  {"gpio-trigger", "C:L", OPT_GPIO_TRIGGER, "camera trigger/strobe output, pulsed per capture"},
+  {"gpio-busy", "C:L", OPT_GPIO_BUSY, "status output: 1 while a calibration runs"},
+  {"gpio-ok", "C:L", OPT_GPIO_OK, "status output: 1 after a successful calibration,\n0 after a failed or aborted one"},
+  {"gpio-start", "C:L", OPT_GPIO_START, "start-button input (rising edge = start command)"},
+  {"once", NULL, OPT_ONCE, "exit after one calibration: status 0 done, 1 failed,\n3 aborted"},
+  {"v|verbose", NULL, OPT_VERBOSE, "log each step on standard error"},
+  TOOL_OPT_END};
+static const char epilog[] =
   "C:L is a GPIO chip (name, path or label) and line offset, e.g. gpiochip0:3.\n"
   "Exit status: 0; 1 calibration failed (--once) or the CAN interface went away;\n"
   "2 bad arguments or a device that cannot be opened; 3 aborted (--once).\n";
@@ -513,51 +517,54 @@ int main(int argc, char **argv) {
   sim_config_default(&opt.cell);
   memset(&D, 0, sizeof D);
   acal_can_ids_default(&D.ids);
-  for (int k = 1; k < argc; k++) {
-    const char *a = argv[k], *v = k + 1 < argc ? argv[k + 1] : NULL;
-    if (!strcmp(a, "-h") || !strcmp(a, "--help")) { fputs(usage, stdout); return 0; }
-    if (!strcmp(a, "--once")) { opt.once = 1; continue; }
-    if (!strcmp(a, "--no-perspective-correction")) { opt.correct = 0; continue; }
-    if (!strcmp(a, "--gm-sigma")) { opt.gm_sigma = 1; continue; }
-    if (!strcmp(a, "-v") || !strcmp(a, "--verbose")) { opt.verbose = 1; continue; }
-    if (strcmp(a, "--mount") && tool_sim_option(prog, argc, argv, &k, &opt.cell)) continue; /* the cell of each mount is made */
-    if (!v) { fprintf(stderr, "%s: unknown option or missing value '%s' (see --help)\n", prog, a); return 2; }
-    k++;
-    if (!strcmp(a, "--can")) opt.can = v;
-    else if (!strcmp(a, "--base")) D.ids.base = (uint16_t)tool_arg_long(prog, a, v, 0, 0x7a0);
-    else if (!strcmp(a, "--node")) D.ids.node = (uint8_t)tool_arg_long(prog, a, v, 0, 15);
-    else if (!strcmp(a, "--result")) opt.result = v;
-    else if (!strcmp(a, "--disc-normal")) {
+  tool_args args = {prog, synopsis, {acald_opts}, epilog, argc, argv, 1, NULL, NULL, 0};
+  for (int id; (id = tool_next_arg(&args)) != TOOL_ARGS_END;) {
+    const char *v = args.value;
+    switch (id) {
+    case TOOL_ARGS_HELP: return 0;
+    case TOOL_ARGS_ERROR: return 2;
+    case TOOL_ARGS_POSITIONAL: fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, v); return 2;
+    case OPT_ONCE: opt.once = 1; break;
+    case OPT_NO_PERSPECTIVE_CORRECTION: opt.correct = 0; break;
+    case OPT_GM_SIGMA: opt.gm_sigma = 1; break;
+    case OPT_VERBOSE: opt.verbose = 1; break;
+    case OPT_CAN: opt.can = v; break;
+    case OPT_BASE: D.ids.base = (uint16_t)tool_arg_long(prog, "--base", v, 0, 0x7a0); break;
+    case OPT_NODE: D.ids.node = (uint8_t)tool_arg_long(prog, "--node", v, 0, 15); break;
+    case OPT_RESULT: opt.result = v; break;
+    case OPT_DISC_NORMAL: {
       double x, y, z;
       if (sscanf(v, "%lf,%lf,%lf", &x, &y, &z) != 3 || !(x * x + y * y + z * z > 1e-12)) {
         fprintf(stderr, "%s: --disc-normal expects X,Y,Z, not all zero\n", prog); return 2;
       }
       opt.normal_c0[0] = (acal_real)x; opt.normal_c0[1] = (acal_real)y; opt.normal_c0[2] = (acal_real)z;
+      break;
     }
-    else if (!strcmp(a, "--camera")) opt.camera = v;
-    else if (!strcmp(a, "--mount")) {
-      opt.mount = tool_arg_mount(prog, a, v);
-    }
-    else if (!strcmp(a, "--steps")) opt.steps = (int)tool_arg_long(prog, a, v, 1, 8);
-    else if (!strcmp(a, "--levels")) opt.levels = (int)tool_arg_long(prog, a, v, 1, 5);
-    else if (!strcmp(a, "--planner")) {
+    case OPT_CAMERA: opt.camera = v; break;
+    case OPT_MOUNT: opt.mount = tool_arg_mount(prog, "--mount", v); break;
+    case OPT_STEPS: opt.steps = (int)tool_arg_long(prog, "--steps", v, 1, 8); break;
+    case OPT_LEVELS: opt.levels = (int)tool_arg_long(prog, "--levels", v, 1, 5); break;
+    case OPT_PLANNER:
       if (!strcmp(v, "optimal")) opt.optimal = 1;
       else if (!strcmp(v, "grid")) opt.optimal = 0;
       else { fprintf(stderr, "%s: --planner must be optimal or grid, not '%s'\n", prog, v); return 2; }
-    }
-    else if (!strcmp(a, "--margin-px")) {
-      opt.margin_px = tool_arg_double(prog, a, v);
+      break;
+    case OPT_MARGIN_PX:
+      opt.margin_px = tool_arg_double(prog, "--margin-px", v);
       if (!(opt.margin_px >= 0)) { fprintf(stderr, "%s: --margin-px must be >= 0\n", prog); return 2; }
+      break;
+    case OPT_TIMEOUT_MS: opt.timeout_ms = (int)tool_arg_long(prog, "--timeout-ms", v, 10, 3600000); break;
+    case OPT_RETRIES: opt.retries = (int)tool_arg_long(prog, "--retries", v, 0, 100); break;
+    case OPT_HEARTBEAT_MS: opt.heartbeat_ms = (int)tool_arg_long(prog, "--heartbeat-ms", v, 0, 3600000); break;
+    case OPT_GPIO_TRIGGER: opt.gpio[G_TRIGGER] = v; break;
+    case OPT_GPIO_BUSY: opt.gpio[G_BUSY] = v; break;
+    case OPT_GPIO_OK: opt.gpio[G_OK] = v; break;
+    case OPT_GPIO_START: opt.gpio[G_START] = v; break;
+    case OPT_IMAGE:
+      tool_arg_size(prog, "--image", v, 64, ACAL_MAX_FRAME_WIDTH, ACAL_MAX_FRAME_HEIGHT, &opt.width, &opt.height);
+      break;
+    default: tool_sim_apply(prog, id, v, &opt.cell);
     }
-    else if (!strcmp(a, "--timeout-ms")) opt.timeout_ms = (int)tool_arg_long(prog, a, v, 10, 3600000);
-    else if (!strcmp(a, "--retries")) opt.retries = (int)tool_arg_long(prog, a, v, 0, 100);
-    else if (!strcmp(a, "--heartbeat-ms")) opt.heartbeat_ms = (int)tool_arg_long(prog, a, v, 0, 3600000);
-    else if (!strcmp(a, "--gpio-trigger")) opt.gpio[G_TRIGGER] = v;
-    else if (!strcmp(a, "--gpio-busy")) opt.gpio[G_BUSY] = v;
-    else if (!strcmp(a, "--gpio-ok")) opt.gpio[G_OK] = v;
-    else if (!strcmp(a, "--gpio-start")) opt.gpio[G_START] = v;
-    else if (!strcmp(a, "--image")) tool_arg_size(prog, a, v, 64, ACAL_MAX_FRAME_WIDTH, ACAL_MAX_FRAME_HEIGHT, &opt.width, &opt.height);
-    else { fprintf(stderr, "%s: unknown option '%s' (see --help)\n", prog, a); return 2; }
   }
   if (!opt.can) { fprintf(stderr, "%s: --can IFACE is required (see --help)\n", prog); return 2; }
   char err[512];
