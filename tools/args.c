@@ -166,30 +166,6 @@ int tool_active_apply(const char *prog, int id, const char *v, acal_active_confi
   return 1;
 }
 
-/* The old argv-walking form of a group: argv[*k] looked up in the group's
- * table, its value consumed, applied. */
-static int group_option(const char *prog, int argc, char **argv, int *k, const tool_opt *table, int *id, const char **v) {
-  const char *a = argv[*k];
-  if (a[0] != '-' || a[1] != '-') return 0;
-  for (const tool_opt *t = table; t->name; t++)
-    if (!strcmp(a + 2, t->name)) {
-      *id = t->id;
-      *v = NULL;
-      if (t->arg) {
-        if (*k + 1 >= argc) { fprintf(stderr, "%s: %s needs a value (see --help)\n", prog, a); exit(2); }
-        *v = argv[++*k];
-      }
-      return 1;
-    }
-  return 0;
-}
-
-int tool_active_option(const char *prog, int argc, char **argv, int *k, acal_active_config *c) {
-  int id;
-  const char *v;
-  return group_option(prog, argc, argv, k, tool_active_opts, &id, &v) && tool_active_apply(prog, id, v, c);
-}
-
 const tool_opt tool_residual_opts[] = {
   {"residual", "R", TOOL_OPT_RESIDUAL,
    "image (default): residuals in measured pixels |\ncompensated: in the paper's compensated image, eqs. (9)-(10)"},
@@ -201,12 +177,6 @@ int tool_residual_apply(const char *prog, int id, const char *v, int *residual) 
   else if (!strcmp(v, "compensated")) *residual = ACAL_RESIDUAL_COMPENSATED;
   else { fprintf(stderr, "%s: --residual expects image or compensated, not '%s'\n", prog, v); exit(2); }
   return 1;
-}
-
-int tool_residual_option(const char *prog, int argc, char **argv, int *k, int *residual) {
-  int id;
-  const char *v;
-  return group_option(prog, argc, argv, k, tool_residual_opts, &id, &v) && tool_residual_apply(prog, id, v, residual);
 }
 
 const tool_opt tool_sim_opts[] = {
@@ -277,8 +247,3 @@ int tool_sim_apply(const char *prog, int id, const char *v, sim_config *c) {
   return 1;
 }
 
-int tool_sim_option(const char *prog, int argc, char **argv, int *k, sim_config *c) {
-  int id;
-  const char *v;
-  return group_option(prog, argc, argv, k, tool_sim_opts, &id, &v) && tool_sim_apply(prog, id, v, c);
-}

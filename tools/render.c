@@ -440,11 +440,3 @@ int render_apply(const char *prog, int id, const char *v, render_config *rc) {
   return 1;
 }
 
-int render_option(const char *prog, int argc, char **argv, int *k, render_config *rc) {
-  const char *a = argv[*k];
-  const tool_opt *o = render_opts;
-  while (o->name && (strncmp(a, "--", 2) || strcmp(a + 2, o->name))) o++;
-  if (!o->name) return 0;
-  if (*k + 1 >= argc) { fprintf(stderr, "%s: %s needs a value (see --help)\n", prog, a); exit(2); }
-  return render_apply(prog, o->id, argv[++*k], rc);
-}

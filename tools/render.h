@@ -79,8 +79,6 @@ void sim_camera_init(sim_camera *cam, int width, int height, uint64_t seed);
 int sim_camera_observe(void *ctx, const acal_result *truth, const acal_station_frame *f, int station,
                        int *point, acal_real *u, acal_real *v);
 
-
-
 /* Renderer options shared by the tools: --disc-radius MM, --blur PX,
  * --sensor-noise DN, --vignetting F, as an option table (options.h);
  * render_apply() returns 1 if id was one of them (a bad value exits 2 with a
@@ -88,12 +86,4 @@ int sim_camera_observe(void *ctx, const acal_result *truth, const acal_station_f
 enum { RENDER_OPT_DISC_RADIUS = TOOL_OPT_GROUP_BASE + 300, RENDER_OPT_BLUR, RENDER_OPT_SENSOR_NOISE, RENDER_OPT_VIGNETTING };
 extern const tool_opt render_opts[];
 int render_apply(const char *prog, int id, const char *v, render_config *rc);
-/* The old argv-walking form: 1 if argv[*k] was one (its value consumed), 0
- * if not; exits with status 2 on a bad value. */
-int render_option(const char *prog, int argc, char **argv, int *k, render_config *rc);
-#define RENDER_OPTIONS_HELP \
-  "  --disc-radius MM      disc radius (default 3: about 8 px at 180 mm)\n" \
-  "  --blur PX             Gaussian blur sigma (default 1)\n" \
-  "  --sensor-noise DN     grey-level noise sigma (default 2)\n" \
-  "  --vignetting F        illumination loss at the corner, 0..1 (default 0.3)\n"
 #endif
