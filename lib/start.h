@@ -17,7 +17,7 @@ enum acal_station_kind {
 /* The robot motion from station r to station j, H_grj = inv(T_bg_j) T_bg_r. */
 void acal_start_motion(const acal_problem *p, int r, int j, acal_real R[9], acal_real t[3]);
 /* s->translations and s->compounds as the closed-form start counts them
- * (about its reference station), whichever start ran; uses ws->is_translation. */
+ * (about its reference station), whichever start ran; uses ws->station_kind. */
 void acal_start_count_stations(const acal_problem *p, const acal_options *o, acal_workspace *ws, acal_summary *s);
 /* t_cg linear with the points and R_cg fixed (Lemma 1 b): X_cj = W X +
  * b(t=0) + C t, from the observations of the compound stations
