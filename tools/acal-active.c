@@ -33,7 +33,6 @@ static const tool_opt options[] = {
   {"seed", "N", TOOL_OPT_SEED, "(default 1)"},
   {"mount", "M", TOOL_OPT_MOUNT,
    "eye-in-hand (default) | eye-to-hand: acal-sim's static-camera\ncell; the initial rotations turn the gripper about the points"},
-  {"cap-deg", "DEG", TOOL_OPT_CAP_DEG, "acal-sim's, accepted; no effect here (no --motions rotated)"},
   {"images", NULL, OPT_IMAGES,
    "the camera's observations from rendered frames tracked\nalong the robot's path (acald's simulated camera: discs\n"
    "of acal-render's look, the tracker), not the exact\nprojections plus --noise"},

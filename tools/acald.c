@@ -52,12 +52,6 @@ static const tool_opt acald_opts[] = {
   {"distortion", "M", TOOL_OPT_DISTORTION, "the simulated cell's lens (as acal-sim)"},
   {"seed", "N", TOOL_OPT_SEED, "the simulated cell's seed (as acal-sim)"},
   {"opencv-coeffs", "K1,K2,P1,P2,K3", TOOL_OPT_OPENCV_COEFFS, "the simulated cell's OpenCV lens (as acal-sim)"},
-  {"motions", "SET", TOOL_OPT_MOTIONS, "as acal-sim's, accepted; no effect here"},
-  {"cap-deg", "DEG", TOOL_OPT_CAP_DEG, "as acal-sim's, accepted; no effect here"},
-  {"noise", "PX", TOOL_OPT_NOISE, "as acal-sim's, accepted; no effect here (the frames\nare rendered and tracked)"},
-  {"robot-noise-t", "MM", TOOL_OPT_ROBOT_NOISE_T, "as acal-sim's, accepted; no effect here"},
-  {"robot-noise-r", "DEG", TOOL_OPT_ROBOT_NOISE_R, "as acal-sim's, accepted; no effect here"},
-  {"robot-noise-axes", "A", TOOL_OPT_ROBOT_NOISE_AXES, "as acal-sim's, accepted; no effect here"},
   {"disc-normal", "X,Y,Z", OPT_DISC_NORMAL,
    "the targets' plane normal in the station-0 camera frame\n(default 0,0,-1: facing the camera at the start); the\n"
    "final calibration corrects each centre by its disc's\nperspective offset (docs/tracking.md) computed with the\n"

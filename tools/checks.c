@@ -168,26 +168,32 @@ static int motion_advice(const recording_figures *g, int k, char *buf, size_t le
  * most sqrt 10). */
 #define TOOL_NOISE_LIMITED_INFLATION 10
 
-int tool_motion_advice(const acal_problem *p, const acal_result *r, int k, char *buf, size_t len) {
-  if (!p) { snprintf(buf, len, "%s", acal_param_motion_hint(k)); return 0; }
+uint32_t tool_motion_advice(const acal_problem *p, const acal_result *r, char advice[ACAL_NUM_GLOBAL][TOOL_ADVICE_MAX]) {
   recording_figures g;
-  recording_figures_of(p, r, &g);
-  int lacks = motion_advice(&g, k, buf, len);
-  return !lacks && (double)r->summary.inflation[k] <= TOOL_NOISE_LIMITED_INFLATION;
+  if (p) recording_figures_of(p, r, &g); /* once for every weak global */
+  uint32_t noisy = 0;
+  for (int k = 0; k < ACAL_NUM_GLOBAL; k++) {
+    if (!(r->summary.weak & (1u << k))) { advice[k][0] = 0; continue; }
+    if (!p) { snprintf(advice[k], TOOL_ADVICE_MAX, "%s", acal_param_motion_hint(k)); continue; }
+    int lacks = motion_advice(&g, k, advice[k], TOOL_ADVICE_MAX);
+    if (!lacks && (double)r->summary.inflation[k] <= TOOL_NOISE_LIMITED_INFLATION) noisy |= 1u << k;
+  }
+  return noisy;
 }
 
 void tool_print_weak(FILE *f, const acal_problem *p, const acal_result *r) {
-  char advice[256];
+  char advice[ACAL_NUM_GLOBAL][TOOL_ADVICE_MAX];
+  const uint32_t noisy = tool_motion_advice(p, r, advice);
   for (int k = 0; k < ACAL_NUM_GLOBAL; k++) {
     if (!(r->summary.weak & (1u << k))) continue;
-    if (tool_motion_advice(p, r, k, advice, sizeof advice))
+    if (noisy & (1u << k))
       fprintf(f, "note: %s: 1 sigma moves the image corner by %.2f px; the motions determine it (variance inflation %.3g), "
               "the noise limits it: more stations of the same kind, or less noise\n", acal_param_name(k),
               (double)r->summary.sigma_effect_px[k], (double)r->summary.inflation[k]);
     else
       fprintf(f, "warning: %s is weakly determined by these motions: 1 sigma moves the image corner by %.2f px"
               " (variance inflation %.3g); add %s\n", acal_param_name(k), (double)r->summary.sigma_effect_px[k],
-              (double)r->summary.inflation[k], advice);
+              (double)r->summary.inflation[k], advice[k]);
   }
 }
 /* ---- the mistakes users make, in words ---- */

@@ -10,11 +10,13 @@
  * note where it lacks none and correlation hardly inflates the sigma (the
  * noise limits it; tool_motion_advice()). */
 void tool_print_weak(FILE *f, const acal_problem *p, const acal_result *r);
-/* The motion that would constrain global k (acal_param_motion_hint()'s kind
- * of advice), from what the recording p lacks; without p the static hint.
- * Returns 1 if the parameter is noise-limited: the recording lacks no motion
- * for it and its variance inflation is 10 or less. */
-int tool_motion_advice(const acal_problem *p, const acal_result *r, int k, char *buf, size_t len);
+/* For each weak global k of r, the motion that would constrain it
+ * (acal_param_motion_hint()'s kind of advice) in advice[k], from what the
+ * recording p lacks (without p the static hint); "" for the others.
+ * Returns the bits of the noise-limited ones: the recording lacks no motion
+ * for them and their variance inflation is 10 or less. */
+#define TOOL_ADVICE_MAX 256
+uint32_t tool_motion_advice(const acal_problem *p, const acal_result *r, char advice[ACAL_NUM_GLOBAL][TOOL_ADVICE_MAX]);
 
 /* Warn on f when the robot moves less than 5 mm over all stations (metres
  * given as millimetres); 1 if it warned. tool_load_session calls it. */

@@ -139,15 +139,15 @@ void tool_write_result_json_procedure(FILE *f, const acal_result *r, const acal_
     fprintf(f, ",\n  \"condition\": "); jnum(f, r->summary.condition);
     fprintf(f, ",\n  \"warnings\": [");
     int first = 1;
+    char advice[ACAL_NUM_GLOBAL][TOOL_ADVICE_MAX];
+    const uint32_t noisy = tool_motion_advice(p, r, advice);
     for (int k = 0; k < ACAL_NUM_GLOBAL; k++)
       if (r->summary.weak & (1u << k)) {
         fprintf(f, "%s{\"parameter\": \"%s\", \"sigma_effect_px\": ", first ? "" : ", ", acal_param_name(k));
         jnum(f, r->summary.sigma_effect_px[k]);
         fprintf(f, ", \"inflation\": ");
         jnum(f, r->summary.inflation[k]);
-        char advice[256];
-        int noise = tool_motion_advice(p, r, k, advice, sizeof advice);
-        fprintf(f, ", \"add\": \"%s\"%s}", advice, noise ? ", \"noise_limited\": true" : "");
+        fprintf(f, ", \"add\": \"%s\"%s}", advice[k], noisy & (1u << k) ? ", \"noise_limited\": true" : "");
         first = 0;
       }
     fprintf(f, "]");
