@@ -8,6 +8,7 @@
 #include "acal_math.h"
 #include "reliability.h"
 #include "start.h"
+#include "target.h"
 #include <string.h>
 
 void acal_options_default(acal_options *o) {
@@ -39,6 +40,7 @@ void acal_options_default(acal_options *o) {
   memset(&o->guess_camera, 0, sizeof o->guess_camera);
   acal_mat3_identity(o->guess_R_cg);
   o->guess_t_cg[0] = o->guess_t_cg[1] = o->guess_t_cg[2] = 0;
+  o->target_scale_free = 0;
 }
 
 const char *acal_stop_name(acal_stop s) {
@@ -80,6 +82,7 @@ acal_status acal_calibrate(const acal_problem *p, const acal_options *o,
   if ((unsigned)o->start > (unsigned)ACAL_START_GUESS) return ACAL_ERR_ARGUMENT;
   if ((unsigned)o->residual > (unsigned)ACAL_RESIDUAL_LAST) return ACAL_ERR_ARGUMENT;
   acal_status st;
+  res->num_targets = 0; /* the starts work with free points */
   if (o->start == ACAL_START_GUESS) st = acal_start_guess(p, o, ws, res);
   else if (o->start == ACAL_START_ROTATED) st = acal_start_rotated(p, o, ws, res);
   else {
@@ -97,6 +100,11 @@ acal_status acal_calibrate(const acal_problem *p, const acal_options *o,
 #if ACAL_ROTATED_START /* without it the closed form has counted them, but for a guess */
   /* the recording's stations as the closed form sees them, whichever start ran */
   if (o->start != ACAL_START_CLOSED_FORM) acal_start_count_stations(p, o, ws, &res->summary);
+#endif
+#if ACAL_MAX_TARGETS
+  /* the targets' poses fitted to the start's points; from here on their
+   * points move with them */
+  if (st == ACAL_OK && p->num_targets > 0) st = acal_target_fit(p, res, o->target_scale_free);
 #endif
   res->camera.residual = o->residual; /* the starts' own refinements are starts only */
   int pre_iterations = 0;

@@ -10,6 +10,7 @@
 #include "acal_math.h"
 #include "linalg.h"
 #include "refine.h"
+#include "target.h"
 #include <string.h>
 
 /* sigma_camera, sigma_t and sigma_rpy from cov_global */
@@ -46,7 +47,7 @@ acal_status acal_covariance(const acal_problem *p, acal_workspace *ws, acal_resu
   if (!p || !ws || !res || !p->finished) return ACAL_ERR_ARGUMENT;
   acal_workspace_set_model(ws, res->model);
   acal_summary *s = &res->summary;
-  acal_status st = acal_refine_check_sizes(p, ws, s);
+  acal_status st = acal_refine_check_sizes(p, ws, res);
   if (st) return st;
   const int m = ws->m, N = p->num_points;
   acal_real cost, rhs[ACAL_NUM_GLOBAL];
@@ -83,6 +84,9 @@ acal_status acal_covariance(const acal_problem *p, acal_workspace *ws, acal_resu
     for (int k = 0; k < 9; k++) res->cov_X[i][k] = s2 * (res->cov_X[i][k] + ws->pt[i].Ainv[k]);
     for (int k = 0; k < 3; k++) res->sigma_X[i][k] = R_SQRT(res->cov_X[i][4 * k]);
   }
+#if ACAL_MAX_TARGETS
+  acal_target_covariance(ws, res, s2);
+#endif
   res->has_covariance = 1;
   return ACAL_OK;
 }
@@ -98,6 +102,13 @@ acal_status acal_covariance_points(const acal_workspace *ws, const acal_result *
   acal_refine_ainv_b(ws, k, Tk);
   acal_real s2 = res->summary.sigma0_px * res->summary.sigma0_px;
   tct(m, Ti, ws->D, Tk, cov); /* eq. (27) */
+#if ACAL_MAX_TARGETS
+  if (ws->pt[i].target >= 0 && ws->pt[i].target == ws->pt[k].target) { /* and what they share through their target */
+    acal_real c[9];
+    acal_target_point_cross(ws, i, k, c);
+    for (int a = 0; a < 9; a++) cov[a] += c[a];
+  }
+#endif
   for (int a = 0; a < 9; a++) cov[a] *= s2;
   return ACAL_OK;
 }
@@ -119,6 +130,14 @@ acal_status acal_covariance_point_global(const acal_workspace *ws, const acal_re
       cov[r * ACAL_NUM_GLOBAL + ws->active[d]] = -s2 * v;
     }
   return ACAL_OK;
+}
+
+/* 1 if a target moves points in the solve: the station-clustered and the
+ * robot-noise covariances treat the points' blocks as independent, which a
+ * target's points are not. */
+static int solve_has_targets(const acal_workspace *ws, int N) {
+  for (int i = 0; i < N; i++) if (ws->pt[i].target >= 0) return 1;
+  return 0;
 }
 
 /* The observations outlier rejection kept, in the order of their stations
@@ -459,6 +478,7 @@ static void spread(const acal_workspace *ws, acal_result *res, int N, acal_real 
 acal_status acal_covariance_station_robust(const acal_problem *p, acal_workspace *ws, acal_result *res) {
   if (!p || !ws || !res || !res->has_covariance) return ACAL_ERR_ARGUMENT;
   const int m = ws->m, N = p->num_points;
+  if (solve_has_targets(ws, N)) return ACAL_ERR_NOT_BUILT;
   if (order_by_station(p, ws) < 2) return ACAL_ERR_NO_REDUNDANCY;
   const int G = ws->num_clusters;
   acal_real *C0 = res->cov_global, corr = 1; /* m x m while summed, then spread to the ACAL_P_* layout */
@@ -547,6 +567,7 @@ acal_status acal_covariance_robot_noise(const acal_problem *p, acal_workspace *w
   if (!ACAL_ROBOT_NOISE) return ACAL_ERR_NOT_BUILT;
   if (!p || !ws || !res || !res->has_covariance) return ACAL_ERR_ARGUMENT;
   const int m = ws->m, N = p->num_points;
+  if (solve_has_targets(ws, N)) return ACAL_ERR_NOT_BUILT;
   if (order_by_station(p, ws) < 2) return ACAL_ERR_NO_REDUNDANCY;
   acal_real M[ROBOT_NC * ROBOT_NC] = {0}, v[ROBOT_NC] = {0}, sums[2] = {0, 0}, x[ROBOT_NC] = {0}, best = R_HUGE;
   acal_station_frame f;

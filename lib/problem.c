@@ -19,6 +19,9 @@ acal_status acal_problem_init(acal_problem *p, uint32_t abi) {
   p->mount_seen = 0;
   for (int j = 0; j < ACAL_MAX_STATIONS; j++) p->stations[j].has_pose = p->stations[j].is_motion = 0;
   memset(p->seen, 0, sizeof p->seen);
+  p->num_targets = 0;
+  memset(p->targets, 0, sizeof p->targets);
+  memset(p->point_target, 0, sizeof p->point_target);
   return ACAL_OK;
 }
 
@@ -115,6 +118,37 @@ acal_status acal_problem_add_obs(acal_problem *p, int32_t j, int32_t i, acal_rea
   o->u = u; o->v = v; o->station = (uint16_t)j; o->point = (uint16_t)i;
   if (j + 1 > p->num_stations) p->num_stations = j + 1;
   if (i + 1 > p->num_points) p->num_points = i + 1;
+  p->finished = 0;
+  return ACAL_OK;
+}
+
+static int name_char(char c) {
+  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '.' || c == '-';
+}
+
+acal_status acal_problem_add_target(acal_problem *p, int32_t k, const char *name, size_t len) {
+  if (!p || !name) return ACAL_ERR_ARGUMENT;
+  if (k < 0 || k >= ACAL_MAX_TARGETS) return ACAL_ERR_LIMIT;
+  if (len == 0 || len >= ACAL_TARGET_NAME_MAX) return ACAL_ERR_SYNTAX;
+  for (size_t c = 0; c < len; c++) if (!name_char(name[c])) return ACAL_ERR_SYNTAX;
+  acal_target *t = &p->targets[k];
+  if (t->declared) return ACAL_ERR_DUPLICATE;
+  memcpy(t->name, name, len);
+  t->name[len] = 0;
+  t->declared = 1;
+  if (k + 1 > p->num_targets) p->num_targets = k + 1;
+  p->finished = 0;
+  return ACAL_OK;
+}
+
+acal_status acal_problem_add_target_point(acal_problem *p, int32_t k, int32_t i, const acal_real x[3]) {
+  if (!p || !x) return ACAL_ERR_ARGUMENT;
+  if (k < 0 || k >= ACAL_MAX_TARGETS || i < 0 || i >= ACAL_MAX_POINTS) return ACAL_ERR_LIMIT;
+  if (!finite3(x, 3)) return ACAL_ERR_NUMBER;
+  if (!p->targets[k].declared) return ACAL_ERR_TARGET_UNDECLARED;
+  if (p->point_target[i]) return ACAL_ERR_DUPLICATE;
+  p->point_target[i] = (uint8_t)(k + 1);
+  for (int a = 0; a < 3; a++) p->tpoint[i][a] = x[a];
   p->finished = 0;
   return ACAL_OK;
 }
@@ -223,6 +257,21 @@ acal_status acal_session_line(acal_problem *p, const char *line, size_t len) {
     if (p->mount_seen) return ACAL_ERR_DUPLICATE;
     p->mount_seen = 1;
     return acal_problem_set_mount(p, m);
+  }
+  if (acal_text_is(f[0], fl[0], "target")) {
+    int32_t k;
+    if (n != 3) return ACAL_ERR_SYNTAX;
+    if (acal_text_index(f[1], fl[1], &k)) return ACAL_ERR_NUMBER;
+    return acal_problem_add_target(p, k, f[2], fl[2]);
+  }
+  if (acal_text_is(f[0], fl[0], "tpoint")) {
+    int32_t k, i;
+    acal_real x[3];
+    if (n != 6) return ACAL_ERR_SYNTAX;
+    if (acal_text_index(f[1], fl[1], &k) || acal_text_index(f[2], fl[2], &i)) return ACAL_ERR_NUMBER;
+    for (int a = 0; a < 3; a++)
+      if (acal_parse_real(f[3 + a], fl[3 + a], &x[a])) return ACAL_ERR_NUMBER;
+    return acal_problem_add_target_point(p, k, i, x);
   }
   if (fl[0] >= 2 && f[0][0] == 'x' && f[0][1] == '-') return ACAL_OK; /* vendor extension */
   return ACAL_ERR_UNKNOWN_LINE;

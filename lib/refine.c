@@ -18,6 +18,7 @@
 #include "acal_math.h"
 #include "linalg.h"
 #include "refine.h"
+#include "target.h"
 #include "workspace.h"
 #include <string.h>
 
@@ -47,8 +48,9 @@ acal_real acal_refine_obs_curvature(const acal_workspace *ws, acal_real w) {
 }
 
 /* The blocks of (15) and the objective at (cam, R, t, X). */
-static acal_status accumulate(const acal_problem *p, acal_workspace *ws, const acal_camera *cam,
-                              const acal_real R[9], const acal_real t[3], const acal_real (*X)[3], acal_real *cost) {
+static acal_status accumulate(const acal_problem *p, acal_workspace *ws, const acal_result *res, const acal_camera *cam,
+                              const acal_real R[9], const acal_real t[3], const acal_target_pose *tp,
+                              const acal_real (*X)[3], acal_real *cost) {
   const int m = ws->m, N = p->num_points;
   acal_camera_consts cq;
   acal_camera_consts_make(cam, &cq);
@@ -60,6 +62,7 @@ static acal_status accumulate(const acal_problem *p, acal_workspace *ws, const a
     memset(b->B, 0, sizeof b->B);
     memset(b->e, 0, sizeof b->e);
     b->nobs = 0;
+    b->target = -1;
   }
   acal_station_frame f;
   int last = -1;
@@ -99,6 +102,11 @@ static acal_status accumulate(const acal_problem *p, acal_workspace *ws, const a
     acal_real *A = ws->pt[i].A;
     A[3] = A[1]; A[6] = A[2]; A[7] = A[5];
   }
+#if ACAL_MAX_TARGETS
+  acal_target_blocks(p, ws, res, tp, X);
+#else
+  (void)res; (void)tp;
+#endif
   if (!acal_isfinite(c)) return ACAL_ERR_DIVERGED;
   *cost = c;
   return ACAL_OK;
@@ -106,13 +114,16 @@ static acal_status accumulate(const acal_problem *p, acal_workspace *ws, const a
 
 acal_status acal_normal_equations(const acal_problem *p, const acal_result *res,
                                   acal_workspace *ws, acal_real *cost) {
-  return accumulate(p, ws, &res->camera, res->R_cg, res->t_cg, (const acal_real(*)[3])res->X, cost);
+  return accumulate(p, ws, res, &res->camera, res->R_cg, res->t_cg, res->target, (const acal_real(*)[3])res->X, cost);
 }
 
 /* A_i^-1 B_i (3 x m) */
 void acal_refine_ainv_b(const acal_workspace *ws, int i, acal_real *T) {
   const int m = ws->m;
   const acal_point_block *b = &ws->pt[i];
+#if ACAL_MAX_TARGETS
+  if (b->target >= 0) { acal_target_ainv_b(ws, i, T); return; }
+#endif
   for (int r = 0; r < 3; r++)
     for (int d = 0; d < m; d++)
       T[r * m + d] = b->Ainv[3 * r] * b->B[d] + b->Ainv[3 * r + 1] * b->B[m + d] + b->Ainv[3 * r + 2] * b->B[2 * m + d];
@@ -127,6 +138,7 @@ acal_status acal_refine_reduce(const acal_problem *p, acal_workspace *ws, acal_r
   for (int a = 0; a < m; a++) { ws->S[a * m + a] *= 1 + lambda; rhs[a] = ws->e0[a]; }
   for (int i = 0; i < N; i++) {
     acal_point_block *b = &ws->pt[i];
+    if (b->target >= 0) continue; /* eliminated with its target */
     acal_real A[9];
     for (int k = 0; k < 9; k++) A[k] = b->A[k];
     for (int k = 0; k < 3; k++) A[4 * k] *= 1 + lambda;
@@ -140,6 +152,9 @@ acal_status acal_refine_reduce(const acal_problem *p, acal_workspace *ws, acal_r
       rhs[a] -= T[a] * b->e[0] + T[m + a] * b->e[1] + T[2 * m + a] * b->e[2];
     }
   }
+#if ACAL_MAX_TARGETS
+  if (acal_target_reduce(ws, N, lambda, ws->S, rhs)) return ACAL_ERR_SINGULAR;
+#endif
   for (int a = 0; a < m; a++)
     for (int d = 0; d < a; d++) ws->S[a * m + d] = ws->S[d * m + a];
   return ACAL_OK;
@@ -156,6 +171,7 @@ acal_status acal_reduce_solve(const acal_problem *p, acal_workspace *ws, acal_re
   for (int a = 0; a < m; a++) ws->dx0[ws->active[a]] = dx[a];
   for (int i = 0; i < N; i++) { /* eq. (22): dx_i = A_i^-1 (e_i - B_i dx_0) */
     const acal_point_block *b = &ws->pt[i];
+    if (b->target >= 0) continue;
     acal_real r[3];
     for (int k = 0; k < 3; k++) {
       acal_real s = b->e[k];
@@ -164,12 +180,18 @@ acal_status acal_reduce_solve(const acal_problem *p, acal_workspace *ws, acal_re
     }
     acal_mat3_vec(b->Ainv, r, ws->dX[i]);
   }
+#if ACAL_MAX_TARGETS
+  acal_target_back(ws, N, dx);
+#endif
   return ACAL_OK;
 }
 
 /* x (+) dx: additive except the rotation, R_cg exp([dw]x). */
-static void apply_step(const acal_real *dx0, const acal_real (*dX)[3], int N, acal_real scale,
-                       acal_camera *cam, acal_real R[9], acal_real t[3], acal_real (*X)[3]) {
+static void apply_step(const acal_problem *p, const acal_workspace *ws, const acal_result *res, acal_real scale,
+                       acal_camera *cam, acal_real R[9], acal_real t[3], acal_target_pose *tp, acal_real (*X)[3]) {
+  const acal_real *dx0 = ws->dx0;
+  const acal_real (*dX)[3] = (const acal_real(*)[3])ws->dX;
+  const int N = p->num_points;
   acal_real w[3] = {0, 0, 0}, E[9];
   for (int k = 0; k < ACAL_NUM_GLOBAL; k++) {
     const acal_param_info *p = &acal_params[k];
@@ -183,11 +205,24 @@ static void apply_step(const acal_real *dx0, const acal_real (*dX)[3], int N, ac
   acal_rot_orthonormalize(R);
   for (int i = 0; i < N; i++)
     acal_vec3_axpy(X[i], scale, dX[i], X[i]);
+#if ACAL_MAX_TARGETS
+  acal_target_apply(p, ws, res, scale, tp, X); /* on the targets' exact model, not the linearized step */
+#else
+  (void)res; (void)tp;
+#endif
 }
 
-acal_status acal_refine_check_sizes(const acal_problem *p, const acal_workspace *ws, acal_summary *s) {
+acal_status acal_refine_check_sizes(const acal_problem *p, acal_workspace *ws, acal_result *res) {
+  acal_summary *s = &res->summary;
   s->equations = 2 * (p->num_obs - ws->num_rejected);
   s->unknowns = ws->m + 3 * p->num_points;
+#if ACAL_MAX_TARGETS
+  ws->target_scale_free = res->target_scale_free;
+  int extra;
+  acal_status st = acal_target_check(p, ws, res, &extra);
+  if (st) return st;
+  s->unknowns += extra;
+#endif
   if (s->equations <= s->unknowns) return ACAL_ERR_NO_REDUNDANCY;
   return ACAL_OK;
 }
@@ -203,7 +238,7 @@ acal_status acal_refine(const acal_problem *p, const acal_options *o,
   res->model = o->model;
   res->camera.residual = o->residual;
   acal_camera_restrict(&res->camera, o->model);
-  acal_status st = acal_refine_check_sizes(p, ws, s);
+  acal_status st = acal_refine_check_sizes(p, ws, res);
   if (st) return st;
   const int N = p->num_points, m = ws->m;
   acal_real cost;
@@ -223,10 +258,17 @@ acal_status acal_refine(const acal_problem *p, const acal_options *o,
       if (g > gmax) gmax = g;
     }
     for (int i = 0; i < N; i++)
-      for (int k = 0; k < 3; k++) {
+      for (int k = 0; k < 3 && ws->pt[i].target < 0; k++) {
         acal_real g = R_FABS(ws->pt[i].e[k]) / R_SQRT(ws->pt[i].A[4 * k] + ACAL_EPS);
         if (g > gmax) gmax = g;
       }
+#if ACAL_MAX_TARGETS
+    for (int k = 0; k < ACAL_MAX_TARGETS; k++)
+      for (int a = 0; a < ws->tg[k].n; a++) {
+        acal_real g = R_FABS(ws->tg[k].e[a]) / R_SQRT(ws->tg[k].A[a * ACAL_TARGET_UNKNOWNS + a] + ACAL_EPS);
+        if (g > gmax) gmax = g;
+      }
+#endif
     if (gmax <= o->gradient_tolerance * R_SQRT(cost)) { s->stop = ACAL_STOP_GRADIENT; break; }
     s->iterations++;
     st = acal_reduce_solve(p, ws, lambda);
@@ -246,7 +288,7 @@ acal_status acal_refine(const acal_problem *p, const acal_options *o,
       /* a Gauss-Newton step below 0.01 sigma: the quadratic model is exact at
        * that scale, so take it without a pass over the observations to verify
        * it (acal_covariance() evaluates the final point anyway) */
-      apply_step(ws->dx0, (const acal_real(*)[3])ws->dX, N, 1, &res->camera, res->R_cg, res->t_cg, res->X);
+      apply_step(p, ws, res, 1, &res->camera, res->R_cg, res->t_cg, res->target, res->X);
       cost -= pred;
       s->stop = ACAL_STOP_SMALL_STEP;
       break;
@@ -254,12 +296,14 @@ acal_status acal_refine(const acal_problem *p, const acal_options *o,
     acal_camera cam = res->camera;
     acal_real R[9], t[3];
     acal_pose_copy(res->R_cg, res->t_cg, R, t);
+    acal_target_pose tp[ACAL_TARGET_SLOTS];
+    memcpy(tp, res->target, sizeof tp);
     memcpy(ws->Xtrial, res->X, (size_t)N * sizeof ws->Xtrial[0]);
-    apply_step(ws->dx0, (const acal_real(*)[3])ws->dX, N, 1, &cam, R, t, ws->Xtrial);
+    apply_step(p, ws, res, 1, &cam, R, t, tp, ws->Xtrial);
     /* the trial's normal equations, which also give its cost: an accepted step
      * (the usual case) then needs no second pass over the observations */
     acal_real new_cost;
-    int ok = accumulate(p, ws, &cam, R, t, (const acal_real(*)[3])ws->Xtrial, &new_cost) == ACAL_OK;
+    int ok = accumulate(p, ws, res, &cam, R, t, tp, (const acal_real(*)[3])ws->Xtrial, &new_cost) == ACAL_OK;
     /* Rounding noise of an evaluated cost: each residual carries an error of
      * about eps * image size.  Below it a cost comparison says nothing (it
      * matters in the float build only), so such a step counts as converged
@@ -274,6 +318,7 @@ acal_status acal_refine(const acal_problem *p, const acal_options *o,
       res->camera = cam;
       acal_pose_copy(R, t, res->R_cg, res->t_cg);
       memcpy(res->X, ws->Xtrial, (size_t)N * sizeof res->X[0]);
+      memcpy(res->target, tp, sizeof tp);
       /* the same test on the decrease the step achieved: no need to solve
        * once more to learn that the next step is small too */
       if (cost - new_cost <= small) converged = 1;

@@ -12,6 +12,7 @@ acal_real acal_refine_obs_curvature(const acal_workspace *ws, acal_real w);
 void acal_refine_ainv_b(const acal_workspace *ws, int i, acal_real *T);
 /* The reduction (22)-(23) with damping lambda on right-hand side rhs. */
 acal_status acal_refine_reduce(const acal_problem *p, acal_workspace *ws, acal_real lambda, acal_real *rhs);
-/* The problem fits the workspace and has redundancy; fills s's counts. */
-acal_status acal_refine_check_sizes(const acal_problem *p, const acal_workspace *ws, acal_summary *s);
+/* The problem fits the workspace and has redundancy (and its targets fix
+ * their poses); fills res's summary counts and the targets' unknowns. */
+acal_status acal_refine_check_sizes(const acal_problem *p, acal_workspace *ws, acal_result *res);
 #endif

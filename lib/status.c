@@ -55,7 +55,9 @@
   X(ACAL_ERR_PLAN_SIZE, "grid plan has more stations than ACAL_MAX_STATIONS (fewer depth levels, a coarser grid or larger rotation steps)") \
   X(ACAL_ERR_ROTATION_MATRIX, "pose matrix not a rotation (not orthonormal, or mirrored)") \
   X(ACAL_ERR_OBS_OUTSIDE, "observation outside the image") \
-  X(ACAL_ERR_PLAN_WEIGHTS, "planner weights all zero")
+  X(ACAL_ERR_PLAN_WEIGHTS, "planner weights all zero") \
+  X(ACAL_ERR_TARGET_UNDECLARED, "tpoint of a target not declared (its target line must come first)") \
+  X(ACAL_ERR_TARGET_DEGENERATE, "target's observed points do not fix its pose (fewer than 3, or on a line)")
 
 #define TEXT(code, text) text "\0"
 static const char texts[] = TEXTS(TEXT);

@@ -111,6 +111,7 @@ static void test_status_numbers(void) {
     P(ACAL_ERR_START_FOCAL_AMBIGUOUS, 42), P(ACAL_ERR_START_INCONSISTENT, 43), P(ACAL_ERR_NOT_BUILT, 44), P(ACAL_ERR_PLAN_SIZE, 45),
     P(ACAL_ERR_ROTATION_MATRIX, 46),
     P(ACAL_ERR_OBS_OUTSIDE, 47), P(ACAL_ERR_PLAN_WEIGHTS, 48),
+    P(ACAL_ERR_TARGET_UNDECLARED, 49), P(ACAL_ERR_TARGET_DEGENERATE, 50),
   };
 #undef P
   const int n = (int)(sizeof pinned / sizeof pinned[0]);

@@ -109,6 +109,9 @@ typedef struct acal_options {
   int residual;
   acal_camera guess_camera;
   acal_real guess_R_cg[9], guess_t_cg[3];
+  /* 1: each target's scale is estimated too (a print scaled by the copier);
+   * default 0, the target's coordinates as given */
+  int target_scale_free;
 } acal_options;
 
 typedef enum acal_stop {
@@ -167,6 +170,12 @@ typedef struct acal_summary {
   acal_real robot_sigma_px, robot_sigma_mm, robot_sigma_deg;
 } acal_summary;
 
+/* A target's pose in <c0>: X_c0 = scale R x + t for its point at x. */
+typedef struct acal_target_pose {
+  acal_real R[9], t[3], scale;
+  int32_t used;                        /* 1: some of its points were observed and it was estimated */
+} acal_target_pose;
+
 typedef struct acal_result {
   acal_model model;
   acal_camera camera;
@@ -181,6 +190,15 @@ typedef struct acal_result {
   acal_real sigma_X[ACAL_MAX_POINTS][3];
   acal_real cov_global[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL]; /* ACAL_P_* order, w = body increment */
   acal_real cov_X[ACAL_MAX_POINTS][9];
+  /* The targets (acal_problem.targets): pose, its sigmas and covariance in
+   * the order of their unknowns (rotation increment w, rad, as exp([w]x) R;
+   * translation, mm; scale), and whether the scale was estimated.  Their
+   * points' X are the target's model. */
+  int32_t num_targets;
+  int32_t target_scale_free;
+  acal_target_pose target[ACAL_TARGET_SLOTS];
+  acal_real sigma_target[ACAL_TARGET_SLOTS][7];
+  acal_real cov_target[ACAL_TARGET_SLOTS][49];
   int has_covariance;
   acal_summary summary;
 } acal_result;

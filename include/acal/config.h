@@ -34,6 +34,15 @@ typedef double acal_real;
 #define ACAL_MAX_STATIONS 256
 #endif
 
+/* Rigid targets of known geometry (a calibration board): 6 unknowns each,
+ * 7 with a free scale (docs/formats.md, "target").  0 leaves the targets'
+ * code out. */
+#ifndef ACAL_MAX_TARGETS
+#define ACAL_MAX_TARGETS 4
+#endif
+/* Arrays by target, at least one element to be valid C. */
+#define ACAL_TARGET_SLOTS (ACAL_MAX_TARGETS > 0 ? ACAL_MAX_TARGETS : 1)
+
 /* Observations (one point seen at one station). */
 #ifndef ACAL_MAX_OBS
 #define ACAL_MAX_OBS (ACAL_MAX_POINTS * ACAL_MAX_STATIONS)
@@ -125,6 +134,9 @@ typedef double acal_real;
 #if ACAL_MAX_RUNS < 1 || ACAL_MAX_RUNS > 16777216 || ACAL_MAX_EDGE < 8 || ACAL_MAX_EDGE > 16777216
 #error "ACAL_MAX_RUNS must be in 1..2^24 and ACAL_MAX_EDGE in 8..2^24"
 #endif
+#if ACAL_MAX_TARGETS < 0 || ACAL_MAX_TARGETS > 255
+#error "ACAL_MAX_TARGETS must be in 0..255"
+#endif
 #if ACAL_MAX_TRACKS < 1 || ACAL_MAX_TRACKS > 65535 || ACAL_RELOCATE_TRACKS < 1 || ACAL_RELOCATE_TRACKS > 65535
 #error "ACAL_MAX_TRACKS and ACAL_RELOCATE_TRACKS must be in 1..65535"
 #endif
@@ -144,8 +156,8 @@ typedef double acal_real;
   ACAL_ABI_MIX(ACAL_ABI_MIX(ACAL_ABI_MIX(ACAL_ABI_MIX(2166136261u, real_size), points), stations), obs), \
   frame_w), frame_h), runs), edge), tracks), relocate), start_st), rotated)
 #define ACAL_ABI \
-  ACAL_ABI_MIX(ACAL_ABI_OF(sizeof(acal_real), ACAL_MAX_POINTS, ACAL_MAX_STATIONS, ACAL_MAX_OBS, ACAL_MAX_FRAME_WIDTH, \
+  ACAL_ABI_MIX(ACAL_ABI_MIX(ACAL_ABI_OF(sizeof(acal_real), ACAL_MAX_POINTS, ACAL_MAX_STATIONS, ACAL_MAX_OBS, ACAL_MAX_FRAME_WIDTH, \
               ACAL_MAX_FRAME_HEIGHT, ACAL_MAX_RUNS, ACAL_MAX_EDGE, ACAL_MAX_TRACKS, ACAL_RELOCATE_TRACKS, \
-              ACAL_MAX_START_STATIONS, ACAL_ROTATED_START), ACAL_MAX_CANDIDATES)
+              ACAL_MAX_START_STATIONS, ACAL_ROTATED_START), ACAL_MAX_CANDIDATES), ACAL_MAX_TARGETS)
 
 #endif

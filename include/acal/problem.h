@@ -41,6 +41,15 @@ const char *acal_mount_name(int32_t mount);
 /* 0 and the mount named name, or -1. */
 int acal_mount_parse(const char *name, int32_t *out);
 
+/* A rigid target of known geometry (a calibration board; docs/formats.md,
+ * "target"): its points' coordinates in its own frame are known, its pose
+ * (and optionally its scale) is estimated. */
+#define ACAL_TARGET_NAME_MAX 32          /* bytes with the NUL */
+typedef struct acal_target {
+  char name[ACAL_TARGET_NAME_MAX];
+  int32_t declared;
+} acal_target;
+
 typedef struct acal_problem {
   uint32_t abi;                    /* ACAL_ABI of the caller, checked */
   int32_t mount;                   /* acal_mount; default eye-in-hand */
@@ -55,6 +64,10 @@ typedef struct acal_problem {
   int32_t mount_seen;              /* a mount line was read */
   acal_real R_bg0[9], t_bg0[3];    /* T_bg of station 0, kept by acal_problem_finish() */
   acal_station stations[ACAL_MAX_STATIONS];
+  int32_t num_targets;             /* highest declared target index + 1 */
+  acal_target targets[ACAL_TARGET_SLOTS];
+  uint8_t point_target[ACAL_MAX_POINTS]; /* 0: a free point; k + 1: on target k */
+  acal_real tpoint[ACAL_MAX_POINTS][3];  /* its coordinates in the target's frame, mm */
   acal_obs obs[ACAL_MAX_OBS];
   uint8_t seen[(ACAL_MAX_STATIONS * ACAL_MAX_POINTS + 7) / 8]; /* duplicate-obs bitmap */
 } acal_problem;
@@ -82,6 +95,16 @@ acal_status acal_problem_add_obs(acal_problem *p, int32_t j, int32_t i, acal_rea
 acal_status acal_problem_finish(acal_problem *p);
 /* The measured pose T_bg of station j (before or after finishing). */
 acal_status acal_problem_pose(const acal_problem *p, int32_t j, acal_real R[9], acal_real t[3]);
+
+/* Declare target k (0 <= k < ACAL_MAX_TARGETS) named name (1..31 bytes of
+ * [A-Za-z0-9_.-]; ACAL_ERR_SYNTAX otherwise); ACAL_ERR_DUPLICATE if declared. */
+acal_status acal_problem_add_target(acal_problem *p, int32_t k, const char *name, size_t len);
+/* Point i lies at x (mm) in target k's frame: ACAL_ERR_TARGET_UNDECLARED
+ * before the target is declared, ACAL_ERR_DUPLICATE if i is on a target
+ * already.  Observations of i may come before or after. */
+acal_status acal_problem_add_target_point(acal_problem *p, int32_t k, int32_t i, const acal_real x[3]);
+/* The target of point i, or -1 for a free point. */
+static inline int acal_point_target(const acal_problem *p, int i) { return (int)p->point_target[i] - 1; }
 
 /* Feed one line of a session file (without or with its newline; len bytes, no
  * NUL needed).  On error p->line_no is the offending line's number and the

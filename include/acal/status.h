@@ -66,6 +66,8 @@ typedef enum acal_status {
   ACAL_ERR_ROTATION_MATRIX = 46, /* pose matrix not orthonormal to 1e-3, or a reflection */
   ACAL_ERR_OBS_OUTSIDE = 47,  /* an observation's pixel lies outside the image */
   ACAL_ERR_PLAN_WEIGHTS = 48, /* the optimal planner's weights are all zero (on the planned model's globals) */
+  ACAL_ERR_TARGET_UNDECLARED = 49, /* a tpoint line before its target's target line */
+  ACAL_ERR_TARGET_DEGENERATE = 50, /* a target's observed points do not fix its pose (fewer than 3, or on a line) */
   ACAL_STATUS_COUNT           /* one past the last number; not a status */
 } acal_status;
 

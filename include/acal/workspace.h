@@ -14,9 +14,26 @@
 /* Per-point blocks of (15): A_i (3x3), B_i (3 x m, paper's layout) and e_i. */
 typedef struct acal_point_block {
   acal_real A[9], B[3 * ACAL_NUM_GLOBAL], e[3];
-  acal_real Ainv[9];
+  acal_real Ainv[9];               /* a target's point: D_i A_T^-1 D_i^T, its share of the target's */
   int32_t nobs;
+  int32_t target;                  /* the target it moves with in the solve, or -1 (a free point) */
+  acal_real rel[3];                /* on a target: X_i - t_T = scale R x_i, for D_i */
 } acal_point_block;
+
+/* A target's unknowns: the increment w (3, rad) of its rotation, exp([w]x) R,
+ * its translation (3, mm) and, with a free scale, its scale (1). */
+#define ACAL_TARGET_UNKNOWNS 7
+/* Per-target blocks of the generalized (15): the points' blocks of its points
+ * carried over by the Jacobian D_i = dX_i / d(target) (lib/target.c), and
+ * what the reduction leaves: A_T^-1 and A_T^-1 B_T. */
+typedef struct acal_target_block {
+  acal_real A[ACAL_TARGET_UNKNOWNS * ACAL_TARGET_UNKNOWNS], B[ACAL_TARGET_UNKNOWNS * ACAL_NUM_GLOBAL];
+  acal_real e[ACAL_TARGET_UNKNOWNS];
+  acal_real Ainv[ACAL_TARGET_UNKNOWNS * ACAL_TARGET_UNKNOWNS], AinvB[ACAL_TARGET_UNKNOWNS * ACAL_NUM_GLOBAL];
+  acal_real dx[ACAL_TARGET_UNKNOWNS];  /* step, eq. (22) for the target */
+  acal_real inv_scale;
+  int32_t n;                            /* unknowns: 0 (no point observed), 6, or 7 with a free scale */
+} acal_target_block;
 
 /* An index into acal_problem.obs (or a count of observations). */
 #if ACAL_MAX_OBS <= 65535
@@ -64,6 +81,10 @@ typedef struct acal_workspace {
   acal_real dx0[ACAL_NUM_GLOBAL];                   /* step of the globals, ACAL_P_* order */
   acal_real dX[ACAL_MAX_POINTS][3];                 /* step of the points, eq. (22) */
   acal_real Xtrial[ACAL_MAX_POINTS][3];
+#if ACAL_MAX_TARGETS
+  acal_target_block tg[ACAL_MAX_TARGETS];
+  int32_t target_scale_free;                        /* 1: the targets' unknowns include their scale */
+#endif
   int32_t active[ACAL_NUM_GLOBAL];                  /* active global indices */
   int32_t m;                                        /* their count */
   uint8_t station_kind[ACAL_MAX_STATIONS];         /* the closed-form start's classification (lib/start.h) */

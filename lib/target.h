@@ -1,0 +1,51 @@
+/* SPDX-License-Identifier: Apache-2.0 */
+/* Private: targets of known geometry in the refinement (lib/target.c).
+ *
+ * A target's point i is X_i = s R x_i + t (x_i known, in the target's frame;
+ * X_i in <c0>).  Its observations' normal equations are those of a free
+ * point carried over by D_i = dX_i / d(w, t, s) = [-[X_i - t]x | I | R x_i]
+ * (w the increment exp([w]x) R): with the point blocks A_i, B_i, e_i of (15)
+ * accumulated as usual, the target's are A_T = sum D_i^T A_i D_i,
+ * B_T = sum D_i^T B_i, e_T = sum D_i^T e_i, and the reduction (22)-(23)
+ * eliminates the target's 6x6 (7x7) block as it does a point's 3x3 one. */
+#ifndef ACAL_TARGET_INTERNAL_H
+#define ACAL_TARGET_INTERNAL_H
+#include "acal/calibrate.h"
+
+#if ACAL_MAX_TARGETS
+/* The targets of res that the solve uses (res->num_targets 0: none, every
+ * point free): each target's unknowns into ws->tg[k].n, and the unknowns
+ * the targets add to the free points' 3 each, minus the 3 each of their
+ * points.  ACAL_ERR_TARGET_DEGENERATE if a used target's observed points are
+ * fewer than 3 or on a line. */
+acal_status acal_target_check(const acal_problem *p, acal_workspace *ws, const acal_result *res, int *unknowns);
+/* X_i of every point on a used target from its pose. */
+void acal_target_model_points(const acal_problem *p, const acal_result *res, const acal_target_pose *tp, acal_real (*X)[3]);
+/* After the points' blocks are accumulated at points X on poses tp: the
+ * points' targets and the targets' blocks. */
+void acal_target_blocks(const acal_problem *p, acal_workspace *ws, const acal_result *res,
+                        const acal_target_pose *tp, const acal_real (*X)[3]);
+/* The targets' part of (23): S (m x m, upper triangle) -= B_T^T A_T^-1 B_T,
+ * rhs -= (A_T^-1 B_T)^T e_T, A_T damped by (1 + lambda).  -1 if a block is
+ * singular. */
+int acal_target_reduce(acal_workspace *ws, int N, acal_real lambda, acal_real *S, acal_real *rhs);
+/* Eq. (22) for the targets: their steps from the globals' dx (active
+ * order), and the linearized steps D_i dx_T of their points into ws->dX. */
+void acal_target_back(acal_workspace *ws, int N, const acal_real *dx);
+/* The targets' steps times scale applied to tp, and their points' X. */
+void acal_target_apply(const acal_problem *p, const acal_workspace *ws, const acal_result *res, acal_real scale,
+                       acal_target_pose *tp, acal_real (*X)[3]);
+/* The start of each target with 3 or more observed points: its pose (and
+ * with scale_free its scale) fitted to the start's free points in res->X
+ * (Umeyama's least squares), then its points' X from the pose.  Sets
+ * res->num_targets. */
+acal_status acal_target_fit(const acal_problem *p, acal_result *res, int scale_free);
+/* T = D_i A_T^-1 B_T (3 x m) of a target's point i. */
+void acal_target_ainv_b(const acal_workspace *ws, int i, acal_real *T);
+/* The covariances of the targets at the end of acal_covariance(): s2 times
+ * A_T^-1 + (A_T^-1 B_T) D (A_T^-1 B_T)^T. */
+void acal_target_covariance(acal_workspace *ws, acal_result *res, acal_real s2);
+/* D_i A_T^-1 D_k^T for points i and k of one target. */
+void acal_target_point_cross(const acal_workspace *ws, int i, int k, acal_real out[9]);
+#endif
+#endif
