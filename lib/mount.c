@@ -4,21 +4,26 @@
 #include "acal/geometry.h"
 #include "acal/stages.h"
 
+/* X_u = M (R_cg X_c0 + d) + m: the user frame from <c0> */
+static void user_map(const acal_problem *p, const acal_result *res, acal_real M[9], acal_real d[3], acal_real m[3]) {
+  if (p->mount == ACAL_MOUNT_EYE_TO_HAND) {
+    for (int k = 0; k < 9; k++) M[k] = p->R_bg0[3 * (k % 3) + k / 3];
+    acal_vec3_sub(res->t_cg, p->t_bg0, d);
+    m[0] = m[1] = m[2] = 0;
+  } else {
+    acal_pose_copy(p->R_bg0, res->t_cg, M, d);
+    for (int k = 0; k < 3; k++) m[k] = p->t_bg0[k];
+  }
+}
+
 acal_status acal_point_user_frame(const acal_problem *p, const acal_workspace *ws, const acal_result *res,
                                   int i, acal_real X[3], acal_real cov[9]) {
   if (!p || !res || !X || i < 0 || i >= res->num_points || !p->finished) return ACAL_ERR_ARGUMENT;
-  const int to_hand = p->mount == ACAL_MOUNT_EYE_TO_HAND;
   /* X_u = M (R Xc + t) + m: M = R_bg0 (in hand) or R_bg0^T (to hand) */
-  acal_real M[9], MR[9], y[3], d[3];
-  const acal_real zero[3] = {0, 0, 0};
-  if (to_hand) {
-    for (int k = 0; k < 9; k++) M[k] = p->R_bg0[3 * (k % 3) + k / 3];
-    acal_vec3_sub(res->t_cg, p->t_bg0, d);
-  } else {
-    acal_pose_copy(p->R_bg0, res->t_cg, M, d);
-  }
+  acal_real M[9], MR[9], y[3], d[3], mu[3];
+  user_map(p, res, M, d, mu);
   acal_mat3_vec_add(res->R_cg, res->X[i], d, y);
-  acal_mat3_vec_add(M, y, to_hand ? zero : p->t_bg0, X);
+  acal_mat3_vec_add(M, y, mu, X);
   if (!cov) return ACAL_OK;
   if (!ws || !res->has_covariance) return ACAL_ERR_ARGUMENT;
   /* Jacobian of X_u in [X (3), w (3), t (3)]; w is the body increment of R,
@@ -54,6 +59,62 @@ acal_status acal_point_user_frame(const acal_problem *p, const acal_workspace *w
     }
   return ACAL_OK;
 }
+
+#if ACAL_MAX_TARGETS
+acal_status acal_target_user_frame(const acal_problem *p, const acal_workspace *ws, const acal_result *res,
+                                   int k, acal_real R[9], acal_real t[3], acal_real cov[36]) {
+  if (!p || !res || !R || !t || !p->finished || k < 0 || k >= res->num_targets || k >= ACAL_MAX_TARGETS ||
+      !res->target[k].used)
+    return ACAL_ERR_ARGUMENT;
+  const acal_target_pose *tp = &res->target[k];
+  acal_real M[9], MR[9], d[3], mu[3], y[3];
+  user_map(p, res, M, d, mu);
+  acal_mat3_mul(M, res->R_cg, MR);
+  acal_mat3_mul(MR, tp->R, R);
+  acal_mat3_vec_add(res->R_cg, tp->t, d, y);
+  acal_mat3_vec_add(M, y, mu, t);
+  if (!cov) return ACAL_OK;
+  if (!ws || !res->has_covariance || ws->tg[k].n == 0) return ACAL_ERR_ARGUMENT;
+  /* Jacobian of [t_u, e] in [w_cg, t_cg, w_T, t_T]: R_cg exp(w) = exp([R_cg w]x) R_cg, so
+   * e = M R_cg (w + w_T) and t_u moves by M R_cg (dt_T - [t_T]x w) + M dt_cg */
+  acal_real J[6][12] = {{0}}, Tx[9], MRT[9];
+  const acal_real *c = tp->t;
+  Tx[0] = 0; Tx[1] = -c[2]; Tx[2] = c[1]; Tx[3] = c[2]; Tx[4] = 0; Tx[5] = -c[0]; Tx[6] = -c[1]; Tx[7] = c[0]; Tx[8] = 0;
+  acal_mat3_mul(MR, Tx, MRT);
+  for (int r = 0; r < 3; r++)
+    for (int q = 0; q < 3; q++) {
+      J[r][q] = -MRT[3 * r + q];
+      J[r][3 + q] = M[3 * r + q];
+      J[r][9 + q] = MR[3 * r + q];
+      J[3 + r][q] = MR[3 * r + q];
+      J[3 + r][6 + q] = MR[3 * r + q];
+    }
+  /* covariance of [w_cg, t_cg, w_T, t_T]: the globals', the target's, and
+   * their cross-covariance -A_T^-1 B_T C_globals (as eq. 28 for a point) */
+  const int g[6] = {ACAL_P_W1, ACAL_P_W2, ACAL_P_W3, ACAL_P_T1, ACAL_P_T2, ACAL_P_T3};
+  const acal_target_block *tb = &ws->tg[k];
+  acal_real S[12][12];
+  for (int a = 0; a < 6; a++)
+    for (int b = 0; b < 6; b++) {
+      S[a][b] = res->cov_global[g[a] * ACAL_NUM_GLOBAL + g[b]];
+      S[6 + a][6 + b] = res->cov_target[k][a * ACAL_TARGET_UNKNOWNS + b];
+    }
+  for (int a = 0; a < 6; a++)
+    for (int b = 0; b < 6; b++) {
+      acal_real v = 0;
+      for (int e = 0; e < ws->m; e++) v += tb->AinvB[a * ACAL_NUM_GLOBAL + e] * res->cov_global[ws->active[e] * ACAL_NUM_GLOBAL + g[b]];
+      S[6 + a][b] = S[b][6 + a] = -v;
+    }
+  for (int r = 0; r < 6; r++)
+    for (int q = 0; q < 6; q++) {
+      acal_real v = 0;
+      for (int a = 0; a < 12; a++)
+        for (int b = 0; b < 12; b++) v += J[r][a] * S[a][b] * J[q][b];
+      cov[6 * r + q] = v;
+    }
+  return ACAL_OK;
+}
+#endif
 
 void acal_station_frame_mount(int32_t mount, const acal_real Rcg[9], const acal_real tcg[3], const acal_real R_bg0[9],
                               const acal_real t_bg0[3], const acal_real R_bg[9], const acal_real t_bg[3],

@@ -34,6 +34,7 @@ enum {
   OPT_MIN_VIEWS,
   OPT_MAX_SIGMA0,
   OPT_MAX_CONDITION,
+  OPT_TARGET_SCALE,
 };
 static const tool_opt options[] = {
   {"model", "M", OPT_MODEL,
@@ -78,6 +79,8 @@ static const tool_opt options[] = {
    "fail (exit 1) if sigma0 exceeds PX (default 5): a fit that\npoor means wrong poses or correspondences, not noise"},
   {"max-condition", "C", OPT_MAX_CONDITION,
    "fail (exit 1) if the scaled reduced system's condition\nnumber exceeds C; weak parameters are always warned about"},
+  {"target-scale", "S", OPT_TARGET_SCALE,
+   "the session's targets (target/tpoint lines): fixed (default,\ntheir coordinates as given) or free (each target's scale\nestimated too: a print scaled by the copier)"},
   TOOL_OPT_END};
 static const char epilog[] =
   "A fit that hits the iteration limit, or gives an implausible focal length or\n"
@@ -189,6 +192,11 @@ int main(int argc, char **argv) {
       model_arg = v;
       break;
     case OPT_LENS: lens = tool_arg_lens(prog, a, v); break;
+    case OPT_TARGET_SCALE:
+      if (!strcmp(v, "free")) o.target_scale_free = 1;
+      else if (!strcmp(v, "fixed")) o.target_scale_free = 0;
+      else { fprintf(stderr, "%s: --target-scale expects fixed or free, got '%s'\n", prog, v); return 2; }
+      break;
     case OPT_ALPHA:
       alpha = tool_arg_double(prog, a, v);
       if (!(alpha > 0 && alpha < 1)) { fprintf(stderr, "%s: --alpha must be in (0, 1)\n", prog); return 2; }
@@ -309,6 +317,24 @@ int main(int argc, char **argv) {
     printf("  rotation error %.5f deg, translation error %.4f mm\n", acal_rot_angle(D) * ACAL_RAD2DEG,
            sqrt(pow(res.t_cg[0] - truth.t_cg[0], 2) + pow(res.t_cg[1] - truth.t_cg[1], 2) + pow(res.t_cg[2] - truth.t_cg[2], 2)));
   }
+#if ACAL_MAX_TARGETS
+  for (int k = 0; k < res.num_targets && k < ACAL_MAX_TARGETS; k++) {
+    acal_real R[9], t[3], C[36], rpy[3];
+    if (acal_target_user_frame(&problem, &ws, &res, k, R, t, C) != ACAL_OK) continue;
+    acal_rot_to_rpy(R, rpy);
+    int n = 0;
+    for (int i = 0; i < res.num_points; i++) n += acal_point_target(&problem, i) == k;
+    printf("target %d '%s' (%d points) in the %s frame (X = scale R x + t)\n", k, problem.targets[k].name, n,
+           problem.mount == ACAL_MOUNT_EYE_TO_HAND ? "flange" : "base");
+    printf("  t      %10.4f %10.4f %10.4f  +- %.4f %.4f %.4f mm\n", t[0], t[1], t[2], sqrt(fmax(C[0], 0)),
+           sqrt(fmax(C[7], 0)), sqrt(fmax(C[14], 0)));
+    printf("  rpy    %10.4f %10.4f %10.4f  +- %.4f %.4f %.4f deg (sigmas about the frame's axes)\n",
+           rpy[0] * ACAL_RAD2DEG, rpy[1] * ACAL_RAD2DEG, rpy[2] * ACAL_RAD2DEG, sqrt(fmax(C[21], 0)) * ACAL_RAD2DEG,
+           sqrt(fmax(C[28], 0)) * ACAL_RAD2DEG, sqrt(fmax(C[35], 0)) * ACAL_RAD2DEG);
+    if (res.target_scale_free)
+      printf("  scale  %10.6f  +- %.6f (estimated)\n", (double)res.target[k].scale, (double)res.sigma_target[k][6]);
+  }
+#endif
   int show = res.num_points < 8 ? res.num_points : 8;
   /* eye-to-hand: in the flange frame the points are fixed in (acal_point_user_frame) */
   const int to_hand = problem.mount == ACAL_MOUNT_EYE_TO_HAND;

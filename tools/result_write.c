@@ -11,6 +11,43 @@ static void jnum(FILE *f, double x) {
 
 /* The hand-eye globals of one kind, values or sigmas, as their JSON array
  * ("t": [...]) in the reported unit (acal_params[].scale). */
+#if ACAL_MAX_TARGETS
+/* The targets in the frame they are fixed in (acal_target_user_frame()):
+ * pose, scale and, with the covariance, their sigmas. */
+static void jtargets(FILE *f, const acal_problem *p, const acal_workspace *ws, const acal_result *r, int to_hand,
+                     int with_sigma) {
+  fprintf(f, ",\n  \"targets\": [");
+  int first = 1;
+  for (int k = 0; k < r->num_targets && k < ACAL_MAX_TARGETS; k++) {
+    acal_real R[9], t[3], C[36];
+    if (!r->target[k].used || acal_target_user_frame(p, NULL, r, k, R, t, NULL) != ACAL_OK) continue;
+    int n = 0;
+    for (int i = 0; i < p->num_points; i++) n += acal_point_target(p, i) == k;
+    fprintf(f, "%s\n    {\"id\": %d, \"name\": \"%s\", \"frame\": \"%s\", \"points\": %d, \"R\": [", first ? "" : ",", k,
+            p->targets[k].name, to_hand ? "gripper" : "base", n);
+    for (int a = 0; a < 3; a++) {
+      fprintf(f, "%s[", a ? ", " : "");
+      for (int b = 0; b < 3; b++) { if (b) fprintf(f, ", "); jnum(f, R[3 * a + b]); }
+      fprintf(f, "]");
+    }
+    fprintf(f, "], \"t\": [%.6f, %.6f, %.6f], \"scale\": ", (double)t[0], (double)t[1], (double)t[2]);
+    jnum(f, r->target[k].scale);
+    fprintf(f, ", \"scale_estimated\": %s", r->target_scale_free ? "true" : "false");
+    if (with_sigma && r->has_covariance && ws && acal_target_user_frame(p, ws, r, k, R, t, C) == ACAL_OK) {
+      fprintf(f, ", \"sigma\": {\"t\": [%.6g, %.6g, %.6g], \"rotation_deg\": [%.6g, %.6g, %.6g]",
+              sqrt(fmax((double)C[0], 0)), sqrt(fmax((double)C[7], 0)), sqrt(fmax((double)C[14], 0)),
+              sqrt(fmax((double)C[21], 0)) * ACAL_RAD2DEG, sqrt(fmax((double)C[28], 0)) * ACAL_RAD2DEG,
+              sqrt(fmax((double)C[35], 0)) * ACAL_RAD2DEG);
+      if (r->target_scale_free) { fprintf(f, ", \"scale\": "); jnum(f, r->sigma_target[k][6]); }
+      fprintf(f, "}");
+    }
+    fprintf(f, "}");
+    first = 0;
+  }
+  fprintf(f, "]");
+}
+#endif
+
 static void jparams(FILE *f, const acal_result *r, int kind, int sigma) {
   for (int k = 0, n = 0; k < ACAL_NUM_GLOBAL; k++) {
     if (acal_params[k].kind != kind) continue;
@@ -89,6 +126,9 @@ void tool_write_result_json_procedure(FILE *f, const acal_result *r, const acal_
     fprintf(f, "]");
     if (to_hand) fprintf(f, ",\n  \"points_frame\": \"gripper\"");
   }
+#if ACAL_MAX_TARGETS
+  if (user && r->num_targets > 0) jtargets(f, p, ws, r, to_hand, with_sigma);
+#endif
   if (with_sigma && r->has_covariance) {
     fprintf(f, ",\n  \"sigma\": {");
     jcamera(f, r, 1);

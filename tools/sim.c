@@ -426,6 +426,12 @@ int sim_write_session(FILE *f, const acal_problem *p, const char *comment) {
     fprintf(f, "pose %d %.9g %.9g %.9g %.12f %.12f %.12f %.12f\n", j, (double)t[0],
             (double)t[1], (double)t[2], (double)q[0], (double)q[1], (double)q[2], (double)q[3]);
   }
+  for (int k = 0; k < p->num_targets; k++)
+    if (p->targets[k].declared) fprintf(f, "target %d %s\n", k, p->targets[k].name);
+  for (int i = 0; i < ACAL_MAX_POINTS; i++)
+    if (acal_point_target(p, i) >= 0)
+      fprintf(f, "tpoint %d %d %.9g %.9g %.9g\n", acal_point_target(p, i), i, (double)p->tpoint[i][0],
+              (double)p->tpoint[i][1], (double)p->tpoint[i][2]);
   for (int k = 0; k < p->num_obs; k++) {
     const acal_obs *o = &p->obs[k];
     fprintf(f, "obs %d %d %.6f %.6f\n", o->station, o->point, (double)o->u, (double)o->v);

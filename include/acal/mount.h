@@ -20,6 +20,16 @@
 acal_status acal_point_user_frame(const acal_problem *p, const acal_workspace *ws, const acal_result *res,
                                   int i, acal_real X[3], acal_real cov[9]);
 
+/* Target k's pose in the frame it is fixed in (the base for eye-in-hand,
+ * the flange for eye-to-hand, as acal_point_user_frame() gives its points):
+ * X_u = scale R x + t for its point at x.  With cov (may be NULL) the 6x6
+ * covariance of [t (mm), e (rad)], e the rotation's increment exp([e]x) R
+ * about that frame's axes, from the target's, the hand-eye's and their
+ * cross-covariance (needs acal_covariance() with the same ws and res).
+ * ACAL_ERR_ARGUMENT for a target the solve did not estimate. */
+acal_status acal_target_user_frame(const acal_problem *p, const acal_workspace *ws, const acal_result *res,
+                                   int k, acal_real R[9], acal_real t[3], acal_real cov[36]);
+
 /* The station frame (acal_station_frame_at) in which the camera sees the
  * points with the flange at (R_bg, t_bg), station 0 at (R_bg0, t_bg0), for
  * the mount: eye-in-hand as acal_station_frame_at; eye-to-hand with the dual
