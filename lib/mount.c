@@ -3,6 +3,7 @@
 #include "acal/mount.h"
 #include "acal/geometry.h"
 #include "acal/stages.h"
+#include "target.h"
 
 /* X_u = M (R_cg X_c0 + d) + m: the user frame from <c0> */
 static void user_map(const acal_problem *p, const acal_result *res, acal_real M[9], acal_real d[3], acal_real m[3]) {
@@ -99,12 +100,16 @@ acal_status acal_target_user_frame(const acal_problem *p, const acal_workspace *
       S[a][b] = res->cov_global[g[a] * ACAL_NUM_GLOBAL + g[b]];
       S[6 + a][6 + b] = res->cov_target[k][a * ACAL_TARGET_UNKNOWNS + b];
     }
+  acal_real X[6 * 6];
   for (int a = 0; a < 6; a++)
     for (int b = 0; b < 6; b++) {
       acal_real v = 0;
       for (int e = 0; e < ws->m; e++) v += tb->AinvB[a * ACAL_NUM_GLOBAL + e] * res->cov_global[ws->active[e] * ACAL_NUM_GLOBAL + g[b]];
-      S[6 + a][b] = S[b][6 + a] = -v;
+      X[6 * a + b] = -v;
     }
+  acal_target_origin_rows(ws, k, X, 6, 6); /* in the unknowns of cov_target */
+  for (int a = 0; a < 6; a++)
+    for (int b = 0; b < 6; b++) S[6 + a][b] = S[b][6 + a] = X[6 * a + b];
   for (int r = 0; r < 6; r++)
     for (int q = 0; q < 6; q++) {
       acal_real v = 0;

@@ -12,8 +12,11 @@
 #if ACAL_MAX_TARGETS
 enum { NT = ACAL_TARGET_UNKNOWNS };
 
-/* D_i (3 x n, row stride NT) of a point at rel = X_i - t, on a target of scale 1/inv_scale */
-static void point_jacobian(const acal_real rel[3], acal_real inv_scale, int n, acal_real D[3 * NT]) {
+/* D_i (3 x n, row stride NT) of a point at rel = X_i - pivot: rotation
+ * about the pivot, translation, and the scale about the target's origin
+ * (dX_i / ds = R x_i = (X_i - t) / s) */
+static void point_jacobian(const acal_real rel[3], const acal_target_block *g, acal_real D[3 * NT]) {
+  const int n = g->n;
   memset(D, 0, 3 * NT * sizeof D[0]);
   /* -[rel]x: d(exp([w]x) v)/dw = -[v]x */
   D[0 * NT + 1] = rel[2];  D[0 * NT + 2] = -rel[1];
@@ -21,7 +24,20 @@ static void point_jacobian(const acal_real rel[3], acal_real inv_scale, int n, a
   D[2 * NT + 0] = rel[1];  D[2 * NT + 1] = -rel[0];
   for (int r = 0; r < 3; r++) D[r * NT + 3 + r] = 1;
   if (n == NT)
-    for (int r = 0; r < 3; r++) D[r * NT + 6] = rel[r] * inv_scale;
+    for (int r = 0; r < 3; r++) D[r * NT + 6] = (rel[r] + g->pivot[r] - g->origin[r]) * g->inv_scale;
+}
+
+/* Rows 3..5 (translation at the pivot) of an n-row block with cols columns
+ * turned into the translation of the origin: dt_o = dt + w x (t - pivot). */
+void acal_target_origin_rows(const acal_workspace *ws, int k, acal_real *M, int cols, int stride) {
+  const acal_target_block *g = &ws->tg[k];
+  acal_real d[3];
+  acal_vec3_sub(g->origin, g->pivot, d);
+  for (int c = 0; c < cols; c++) {
+    acal_real w[3] = {M[c], M[stride + c], M[2 * stride + c]}, x[3];
+    acal_vec3_cross(w, d, x);
+    for (int r = 0; r < 3; r++) M[(3 + r) * stride + c] += x[r];
+  }
 }
 
 /* the solve's target of point i, or -1 */
@@ -79,13 +95,24 @@ void acal_target_model_points(const acal_problem *p, const acal_result *res, con
 void acal_target_blocks(const acal_problem *p, acal_workspace *ws, const acal_result *res,
                         const acal_target_pose *tp, const acal_real (*X)[3]) {
   const int m = ws->m;
+  int count[ACAL_TARGET_SLOTS] = {0};
   for (int k = 0; k < ACAL_MAX_TARGETS; k++) {
     acal_target_block *g = &ws->tg[k];
     memset(g->A, 0, sizeof g->A);
     memset(g->B, 0, sizeof g->B);
     memset(g->e, 0, sizeof g->e);
+    memset(g->pivot, 0, sizeof g->pivot);
     g->inv_scale = (k < res->num_targets && tp[k].scale != 0) ? 1 / tp[k].scale : 1;
+    for (int a = 0; a < 3; a++) g->origin[a] = k < res->num_targets ? tp[k].t[a] : 0;
   }
+  for (int i = 0; i < p->num_points; i++) {
+    int k = solve_target(p, res, i);
+    if (k < 0) continue;
+    acal_vec3_add(ws->tg[k].pivot, X[i], ws->tg[k].pivot);
+    count[k]++;
+  }
+  for (int k = 0; k < ACAL_MAX_TARGETS; k++)
+    if (count[k]) acal_vec3_div(ws->tg[k].pivot, (acal_real)count[k], ws->tg[k].pivot);
   for (int i = 0; i < p->num_points; i++) {
     acal_point_block *b = &ws->pt[i];
     int k = solve_target(p, res, i);
@@ -93,9 +120,9 @@ void acal_target_blocks(const acal_problem *p, acal_workspace *ws, const acal_re
     if (b->target < 0) continue;
     acal_target_block *g = &ws->tg[k];
     const int n = g->n;
-    acal_vec3_sub(X[i], tp[k].t, b->rel);
+    acal_vec3_sub(X[i], g->pivot, b->rel);
     acal_real D[3 * NT], AD[3 * NT];
-    point_jacobian(b->rel, g->inv_scale, n, D);
+    point_jacobian(b->rel, g, D);
     for (int r = 0; r < 3; r++) /* A_i D_i */
       for (int c = 0; c < n; c++)
         AD[r * NT + c] = b->A[3 * r] * D[c] + b->A[3 * r + 1] * D[NT + c] + b->A[3 * r + 2] * D[2 * NT + c];
@@ -149,8 +176,8 @@ void acal_target_point_cross(const acal_workspace *ws, int i, int k, acal_real o
   const acal_target_block *g = &ws->tg[ws->pt[i].target];
   const int n = g->n;
   acal_real Di[3 * NT], Dk[3 * NT];
-  point_jacobian(ws->pt[i].rel, g->inv_scale, n, Di);
-  point_jacobian(ws->pt[k].rel, g->inv_scale, n, Dk);
+  point_jacobian(ws->pt[i].rel, g, Di);
+  point_jacobian(ws->pt[k].rel, g, Dk);
   for (int r = 0; r < 3; r++)
     for (int c = 0; c < 3; c++) {
       acal_real v = 0;
@@ -181,7 +208,7 @@ void acal_target_back(acal_workspace *ws, int N, const acal_real *dx) {
     if (b->target < 0) continue;
     const acal_target_block *g = &ws->tg[b->target];
     acal_real D[3 * NT];
-    point_jacobian(b->rel, g->inv_scale, g->n, D);
+    point_jacobian(b->rel, g, D);
     for (int r = 0; r < 3; r++) {
       acal_real v = 0;
       for (int a = 0; a < g->n; a++) v += D[r * NT + a] * g->dx[a];
@@ -199,7 +226,10 @@ void acal_target_apply(const acal_problem *p, const acal_workspace *ws, const ac
     acal_rot_from_axis_angle(w, E);
     acal_mat3_mul(E, tp[k].R, tp[k].R);
     acal_rot_orthonormalize(tp[k].R);
-    for (int a = 0; a < 3; a++) tp[k].t[a] += scale * g->dx[3 + a];
+    acal_real d[3], y[3]; /* t <- exp([w]x) (t - pivot) + pivot + dt */
+    acal_vec3_sub(tp[k].t, g->pivot, d);
+    acal_mat3_vec(E, d, y);
+    for (int a = 0; a < 3; a++) tp[k].t[a] = y[a] + g->pivot[a] + scale * g->dx[3 + a];
     if (g->n == NT) tp[k].scale += scale * g->dx[6];
   }
   acal_target_model_points(p, res, tp, X);
@@ -209,7 +239,7 @@ void acal_target_ainv_b(const acal_workspace *ws, int i, acal_real *T) {
   const int m = ws->m;
   const acal_target_block *g = &ws->tg[ws->pt[i].target];
   acal_real D[3 * NT];
-  point_jacobian(ws->pt[i].rel, g->inv_scale, g->n, D);
+  point_jacobian(ws->pt[i].rel, g, D);
   for (int r = 0; r < 3; r++)
     for (int d = 0; d < m; d++) {
       acal_real v = 0;
@@ -233,6 +263,15 @@ void acal_target_covariance(acal_workspace *ws, acal_result *res, acal_real s2) 
           for (int e = 0; e < m; e++) v += g->AinvB[a * ACAL_NUM_GLOBAL + d] * ws->D[d * m + e] * g->AinvB[c * ACAL_NUM_GLOBAL + e];
         res->cov_target[k][a * NT + c] = s2 * v;
       }
+    /* J C J^T with J the pivot's translation turned into the origin's: rows, then columns (C symmetric) */
+    if (g->n) {
+      acal_real *C = res->cov_target[k], T[NT * NT];
+      acal_target_origin_rows(ws, k, C, g->n, NT);
+      for (int a = 0; a < NT; a++)
+        for (int c = 0; c < NT; c++) T[c * NT + a] = C[a * NT + c];
+      acal_target_origin_rows(ws, k, T, g->n, NT);
+      memcpy(C, T, sizeof T);
+    }
     for (int a = 0; a < g->n; a++) res->sigma_target[k][a] = R_SQRT(res->cov_target[k][a * NT + a]);
   }
 }

@@ -3,8 +3,8 @@
  *
  * A target's point i is X_i = s R x_i + t (x_i known, in the target's frame;
  * X_i in <c0>).  Its observations' normal equations are those of a free
- * point carried over by D_i = dX_i / d(w, t, s) = [-[X_i - t]x | I | R x_i]
- * (w the increment exp([w]x) R): with the point blocks A_i, B_i, e_i of (15)
+ * point carried over by D_i = dX_i / d(w, t, s) = [-[X_i - c]x | I | R x_i]
+ * (w the increment exp([w]x) R about the pivot c, the points' centroid): with the point blocks A_i, B_i, e_i of (15)
  * accumulated as usual, the target's are A_T = sum D_i^T A_i D_i,
  * B_T = sum D_i^T B_i, e_T = sum D_i^T e_i, and the reduction (22)-(23)
  * eliminates the target's 6x6 (7x7) block as it does a point's 3x3 one. */
@@ -45,6 +45,10 @@ void acal_target_ainv_b(const acal_workspace *ws, int i, acal_real *T);
 /* The covariances of the targets at the end of acal_covariance(): s2 times
  * A_T^-1 + (A_T^-1 B_T) D (A_T^-1 B_T)^T. */
 void acal_target_covariance(acal_workspace *ws, acal_result *res, acal_real s2);
+/* Rows 3..5 of an n-row block (row stride stride, cols columns) in the
+ * solve's unknowns (translation at the pivot) turned into those of the
+ * target's origin, the unknowns acal_result.cov_target is in. */
+void acal_target_origin_rows(const acal_workspace *ws, int k, acal_real *M, int cols, int stride);
 /* D_i A_T^-1 D_k^T for points i and k of one target. */
 void acal_target_point_cross(const acal_workspace *ws, int i, int k, acal_real out[9]);
 #endif

@@ -17,7 +17,7 @@ typedef struct acal_point_block {
   acal_real Ainv[9];               /* a target's point: D_i A_T^-1 D_i^T, its share of the target's */
   int32_t nobs;
   int32_t target;                  /* the target it moves with in the solve, or -1 (a free point) */
-  acal_real rel[3];                /* on a target: X_i - t_T = scale R x_i, for D_i */
+  acal_real rel[3];                /* on a target: X_i - its pivot, for D_i */
 } acal_point_block;
 
 /* A target's unknowns: the increment w (3, rad) of its rotation, exp([w]x) R,
@@ -32,6 +32,10 @@ typedef struct acal_target_block {
   acal_real Ainv[ACAL_TARGET_UNKNOWNS * ACAL_TARGET_UNKNOWNS], AinvB[ACAL_TARGET_UNKNOWNS * ACAL_NUM_GLOBAL];
   acal_real dx[ACAL_TARGET_UNKNOWNS];  /* step, eq. (22) for the target */
   acal_real inv_scale;
+  /* the rotation increment turns about the pivot, the target's points'
+   * centroid (well conditioned whatever the target's frame), not about its
+   * origin: exp([w]x) (X - pivot) + pivot + dt */
+  acal_real pivot[3], origin[3];
   int32_t n;                            /* unknowns: 0 (no point observed), 6, or 7 with a free scale */
 } acal_target_block;
 

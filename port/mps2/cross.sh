@@ -32,8 +32,8 @@ for cfg in m4f-float-Os m4f-float-O2 m7-double-Os m7-double-O2 m4f-float-Os-clos
   # planner
   lim=$LIMITS
   case $cfg in
-    *-closed) lim="$LIMITS -DACAL_ROTATED_START=0 -DACAL_PLAN_INFO=0 -DACAL_ROBOT_NOISE=0"; opt=-Os;;
-    *-planner) lim="$LIMITS -DACAL_ROTATED_START=0 -DACAL_ROBOT_NOISE=0"; opt=-Os;;
+    *-closed) lim="$LIMITS -DACAL_ROTATED_START=0 -DACAL_PLAN_INFO=0 -DACAL_ROBOT_NOISE=0 -DACAL_MAX_TARGETS=0"; opt=-Os;;
+    *-planner) lim="$LIMITS -DACAL_ROTATED_START=0 -DACAL_ROBOT_NOISE=0 -DACAL_MAX_TARGETS=0"; opt=-Os;;
     *) opt=-${cfg##*-};;
   esac
   d=$out/$cfg
