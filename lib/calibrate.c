@@ -40,7 +40,9 @@ void acal_options_default(acal_options *o) {
   memset(&o->guess_camera, 0, sizeof o->guess_camera);
   acal_mat3_identity(o->guess_R_cg);
   o->guess_t_cg[0] = o->guess_t_cg[1] = o->guess_t_cg[2] = 0;
+#if ACAL_MAX_TARGETS
   o->target_scale_free = 0;
+#endif
 }
 
 const char *acal_stop_name(acal_stop s) {
@@ -82,7 +84,9 @@ acal_status acal_calibrate(const acal_problem *p, const acal_options *o,
   if ((unsigned)o->start > (unsigned)ACAL_START_GUESS) return ACAL_ERR_ARGUMENT;
   if ((unsigned)o->residual > (unsigned)ACAL_RESIDUAL_LAST) return ACAL_ERR_ARGUMENT;
   acal_status st;
+#if ACAL_MAX_TARGETS
   res->num_targets = 0; /* the starts work with free points */
+#endif
   if (o->start == ACAL_START_GUESS) st = acal_start_guess(p, o, ws, res);
   else if (o->start == ACAL_START_ROTATED) st = acal_start_rotated(p, o, ws, res);
   else {

@@ -132,14 +132,6 @@ acal_status acal_covariance_point_global(const acal_workspace *ws, const acal_re
   return ACAL_OK;
 }
 
-/* 1 if a target moves points in the solve: the station-clustered and the
- * robot-noise covariances treat the points' blocks as independent, which a
- * target's points are not. */
-static int solve_has_targets(const acal_workspace *ws, int N) {
-  for (int i = 0; i < N; i++) if (ws->pt[i].target >= 0) return 1;
-  return 0;
-}
-
 /* The observations outlier rejection kept, in the order of their stations
  * (a counting sort into ws->obs_order; station s owns
  * obs_order[station_start[s] .. station_start[s + 1])), by point within a
@@ -289,7 +281,9 @@ static int point_at_station(const acal_problem *p, acal_workspace *ws, const aca
     }
   }
   for (int a = 0; a < 9; a++) Am[a] = ws->pt[i].A[a] - UU[a];
-  if (corrected && acal_sym3_inverse(Am, Mi)) return -1;
+  /* a target's point: its block without the station is the target's, which
+   * the other points share; left uncorrected (the plain residuals) */
+  if (corrected && (ACAL_ON_TARGET(&ws->pt[i]) || acal_sym3_inverse(Am, Mi))) return -1;
   memset(MU, 0, sizeof MU);
   acc_tn(MU, m1, 3, m1, 3, Mi, 3, UEr, m1, 1);
   if (K) { /* K += UE^T Mi UE, zc += UE^T Mi Ur */
@@ -478,7 +472,6 @@ static void spread(const acal_workspace *ws, acal_result *res, int N, acal_real 
 acal_status acal_covariance_station_robust(const acal_problem *p, acal_workspace *ws, acal_result *res) {
   if (!p || !ws || !res || !res->has_covariance) return ACAL_ERR_ARGUMENT;
   const int m = ws->m, N = p->num_points;
-  if (solve_has_targets(ws, N)) return ACAL_ERR_NOT_BUILT;
   if (order_by_station(p, ws) < 2) return ACAL_ERR_NO_REDUNDANCY;
   const int G = ws->num_clusters;
   acal_real *C0 = res->cov_global, corr = 1; /* m x m while summed, then spread to the ACAL_P_* layout */
@@ -567,7 +560,6 @@ acal_status acal_covariance_robot_noise(const acal_problem *p, acal_workspace *w
   if (!ACAL_ROBOT_NOISE) return ACAL_ERR_NOT_BUILT;
   if (!p || !ws || !res || !res->has_covariance) return ACAL_ERR_ARGUMENT;
   const int m = ws->m, N = p->num_points;
-  if (solve_has_targets(ws, N)) return ACAL_ERR_NOT_BUILT;
   if (order_by_station(p, ws) < 2) return ACAL_ERR_NO_REDUNDANCY;
   acal_real M[ROBOT_NC * ROBOT_NC] = {0}, v[ROBOT_NC] = {0}, sums[2] = {0, 0}, x[ROBOT_NC] = {0}, best = R_HUGE;
   acal_station_frame f;

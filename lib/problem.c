@@ -19,9 +19,11 @@ acal_status acal_problem_init(acal_problem *p, uint32_t abi) {
   p->mount_seen = 0;
   for (int j = 0; j < ACAL_MAX_STATIONS; j++) p->stations[j].has_pose = p->stations[j].is_motion = 0;
   memset(p->seen, 0, sizeof p->seen);
+#if ACAL_MAX_TARGETS
   p->num_targets = 0;
   memset(p->targets, 0, sizeof p->targets);
   memset(p->point_target, 0, sizeof p->point_target);
+#endif
   return ACAL_OK;
 }
 
@@ -122,6 +124,7 @@ acal_status acal_problem_add_obs(acal_problem *p, int32_t j, int32_t i, acal_rea
   return ACAL_OK;
 }
 
+#if ACAL_MAX_TARGETS
 static int name_char(char c) {
   return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '.' || c == '-';
 }
@@ -152,6 +155,16 @@ acal_status acal_problem_add_target_point(acal_problem *p, int32_t k, int32_t i,
   p->finished = 0;
   return ACAL_OK;
 }
+#else
+acal_status acal_problem_add_target(acal_problem *p, int32_t k, const char *name, size_t len) {
+  (void)p; (void)k; (void)name; (void)len;
+  return ACAL_ERR_NOT_BUILT;
+}
+acal_status acal_problem_add_target_point(acal_problem *p, int32_t k, int32_t i, const acal_real x[3]) {
+  (void)p; (void)k; (void)i; (void)x;
+  return ACAL_ERR_NOT_BUILT;
+}
+#endif
 
 acal_status acal_problem_finish(acal_problem *p) {
   if (!p) return ACAL_ERR_ARGUMENT;
@@ -258,6 +271,7 @@ acal_status acal_session_line(acal_problem *p, const char *line, size_t len) {
     p->mount_seen = 1;
     return acal_problem_set_mount(p, m);
   }
+#if ACAL_MAX_TARGETS /* else an unknown line kind */
   if (acal_text_is(f[0], fl[0], "target")) {
     int32_t k;
     if (n != 3) return ACAL_ERR_SYNTAX;
@@ -273,6 +287,7 @@ acal_status acal_session_line(acal_problem *p, const char *line, size_t len) {
       if (acal_parse_real(f[3 + a], fl[3 + a], &x[a])) return ACAL_ERR_NUMBER;
     return acal_problem_add_target_point(p, k, i, x);
   }
+#endif
   if (fl[0] >= 2 && f[0][0] == 'x' && f[0][1] == '-') return ACAL_OK; /* vendor extension */
   return ACAL_ERR_UNKNOWN_LINE;
 }

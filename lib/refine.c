@@ -22,6 +22,12 @@
 #include "workspace.h"
 #include <string.h>
 
+#if ACAL_MAX_TARGETS
+#define RES_TARGETS(res) ((res)->target)
+#else
+#define RES_TARGETS(res) ((acal_target_pose *)0)
+#endif
+
 /* Loss of one 2-D residual and its IRLS weight (the factor on J^T J). */
 acal_real acal_refine_obs_loss(const acal_workspace *ws, const acal_real r[2], acal_real *weight) {
   acal_real r2 = r[0] * r[0] + r[1] * r[1];
@@ -62,7 +68,9 @@ static acal_status accumulate(const acal_problem *p, acal_workspace *ws, const a
     memset(b->B, 0, sizeof b->B);
     memset(b->e, 0, sizeof b->e);
     b->nobs = 0;
+#if ACAL_MAX_TARGETS
     b->target = -1;
+#endif
   }
   acal_station_frame f;
   int last = -1;
@@ -114,7 +122,7 @@ static acal_status accumulate(const acal_problem *p, acal_workspace *ws, const a
 
 acal_status acal_normal_equations(const acal_problem *p, const acal_result *res,
                                   acal_workspace *ws, acal_real *cost) {
-  return accumulate(p, ws, res, &res->camera, res->R_cg, res->t_cg, res->target, (const acal_real(*)[3])res->X, cost);
+  return accumulate(p, ws, res, &res->camera, res->R_cg, res->t_cg, RES_TARGETS(res), (const acal_real(*)[3])res->X, cost);
 }
 
 /* A_i^-1 B_i (3 x m) */
@@ -122,7 +130,7 @@ void acal_refine_ainv_b(const acal_workspace *ws, int i, acal_real *T) {
   const int m = ws->m;
   const acal_point_block *b = &ws->pt[i];
 #if ACAL_MAX_TARGETS
-  if (b->target >= 0) { acal_target_ainv_b(ws, i, T); return; }
+  if (ACAL_ON_TARGET(b)) { acal_target_ainv_b(ws, i, T); return; }
 #endif
   for (int r = 0; r < 3; r++)
     for (int d = 0; d < m; d++)
@@ -138,7 +146,7 @@ acal_status acal_refine_reduce(const acal_problem *p, acal_workspace *ws, acal_r
   for (int a = 0; a < m; a++) { ws->S[a * m + a] *= 1 + lambda; rhs[a] = ws->e0[a]; }
   for (int i = 0; i < N; i++) {
     acal_point_block *b = &ws->pt[i];
-    if (b->target >= 0) continue; /* eliminated with its target */
+    if (ACAL_ON_TARGET(b)) continue; /* eliminated with its target */
     acal_real A[9];
     for (int k = 0; k < 9; k++) A[k] = b->A[k];
     for (int k = 0; k < 3; k++) A[4 * k] *= 1 + lambda;
@@ -171,7 +179,7 @@ acal_status acal_reduce_solve(const acal_problem *p, acal_workspace *ws, acal_re
   for (int a = 0; a < m; a++) ws->dx0[ws->active[a]] = dx[a];
   for (int i = 0; i < N; i++) { /* eq. (22): dx_i = A_i^-1 (e_i - B_i dx_0) */
     const acal_point_block *b = &ws->pt[i];
-    if (b->target >= 0) continue;
+    if (ACAL_ON_TARGET(b)) continue;
     acal_real r[3];
     for (int k = 0; k < 3; k++) {
       acal_real s = b->e[k];
@@ -258,7 +266,7 @@ acal_status acal_refine(const acal_problem *p, const acal_options *o,
       if (g > gmax) gmax = g;
     }
     for (int i = 0; i < N; i++)
-      for (int k = 0; k < 3 && ws->pt[i].target < 0; k++) {
+      for (int k = 0; k < 3 && !ACAL_ON_TARGET(&ws->pt[i]); k++) {
         acal_real g = R_FABS(ws->pt[i].e[k]) / R_SQRT(ws->pt[i].A[4 * k] + ACAL_EPS);
         if (g > gmax) gmax = g;
       }
@@ -288,7 +296,7 @@ acal_status acal_refine(const acal_problem *p, const acal_options *o,
       /* a Gauss-Newton step below 0.01 sigma: the quadratic model is exact at
        * that scale, so take it without a pass over the observations to verify
        * it (acal_covariance() evaluates the final point anyway) */
-      apply_step(p, ws, res, 1, &res->camera, res->R_cg, res->t_cg, res->target, res->X);
+      apply_step(p, ws, res, 1, &res->camera, res->R_cg, res->t_cg, RES_TARGETS(res), res->X);
       cost -= pred;
       s->stop = ACAL_STOP_SMALL_STEP;
       break;
@@ -297,7 +305,9 @@ acal_status acal_refine(const acal_problem *p, const acal_options *o,
     acal_real R[9], t[3];
     acal_pose_copy(res->R_cg, res->t_cg, R, t);
     acal_target_pose tp[ACAL_TARGET_SLOTS];
+#if ACAL_MAX_TARGETS
     memcpy(tp, res->target, sizeof tp);
+#endif
     memcpy(ws->Xtrial, res->X, (size_t)N * sizeof ws->Xtrial[0]);
     apply_step(p, ws, res, 1, &cam, R, t, tp, ws->Xtrial);
     /* the trial's normal equations, which also give its cost: an accepted step
@@ -318,7 +328,9 @@ acal_status acal_refine(const acal_problem *p, const acal_options *o,
       res->camera = cam;
       acal_pose_copy(R, t, res->R_cg, res->t_cg);
       memcpy(res->X, ws->Xtrial, (size_t)N * sizeof res->X[0]);
+#if ACAL_MAX_TARGETS
       memcpy(res->target, tp, sizeof tp);
+#endif
       /* the same test on the decrease the step achieved: no need to solve
        * once more to learn that the next step is small too */
       if (cost - new_cost <= small) converged = 1;

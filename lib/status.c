@@ -1,11 +1,19 @@
 /* SPDX-License-Identifier: Apache-2.0 */
 /* Status texts. */
 #include <string.h>
+#include "acal/config.h"
 #include "acal/status.h"
 
 /* Every status and its text, in the order of their values (checked below).
  * The texts are one string, each ended by its NUL, which the lookup counts:
  * a table of a pointer a status would cost 4 bytes of flash each. */
+/* a build without targets cannot return their codes: no flash for their texts */
+#if ACAL_MAX_TARGETS
+#define TARGET_TEXT(text) text
+#else
+#define TARGET_TEXT(text) "-"
+#endif
+
 #define TEXTS(X) \
   X(ACAL_OK, "success") \
   X(ACAL_ERR_ARGUMENT, "invalid argument (NULL pointer, unfinished problem or option out of range)") \
@@ -56,8 +64,8 @@
   X(ACAL_ERR_ROTATION_MATRIX, "pose matrix not a rotation (not orthonormal, or mirrored)") \
   X(ACAL_ERR_OBS_OUTSIDE, "observation outside the image") \
   X(ACAL_ERR_PLAN_WEIGHTS, "planner weights all zero") \
-  X(ACAL_ERR_TARGET_UNDECLARED, "tpoint of a target not declared (its target line must come first)") \
-  X(ACAL_ERR_TARGET_DEGENERATE, "target's observed points do not fix its pose (fewer than 3, or on a line)")
+  X(ACAL_ERR_TARGET_UNDECLARED, TARGET_TEXT("tpoint of a target not declared (its target line must come first)")) \
+  X(ACAL_ERR_TARGET_DEGENERATE, TARGET_TEXT("target's observed points do not fix its pose (fewer than 3, or on a line)"))
 
 #define TEXT(code, text) text "\0"
 static const char texts[] = TEXTS(TEXT);

@@ -142,7 +142,7 @@ int acal_target_reduce(acal_workspace *ws, int N, acal_real lambda, acal_real *S
     acal_target_block *g = &ws->tg[k];
     const int n = g->n;
     if (!n) continue;
-    acal_real A[NT * NT], Ai[NT * NT], work[NT * NT];
+    acal_real A[NT * NT] = {0}, Ai[NT * NT], work[NT * NT];
     for (int a = 0; a < n; a++)
       for (int c = 0; c < n; c++) A[a * n + c] = g->A[a * NT + c] * (a == c ? 1 + lambda : 1);
     if (acal_spd_inverse(n, A, Ai, work)) return -1;

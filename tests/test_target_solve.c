@@ -134,11 +134,6 @@ static void test_degenerate(void) {
   acal_problem_finish(&P);
   acal_status st = acal_calibrate(&P, &o, &WS, &RES);
   CHECK(st == ACAL_ERR_TARGET_DEGENERATE, "5 points on a line: %s", acal_strerror(st));
-  /* the robot-noise and station-clustered covariances do not model a target yet: refused by name */
-  gen_target(&c, 0, 20, 1);
-  o.station_robust_sigma = ACAL_SIGMA_STATION_CLUSTERED;
-  st = acal_calibrate(&P, &o, &WS, &RES);
-  CHECK(st == ACAL_ERR_NOT_BUILT, "station-clustered sigmas with a target: %s", acal_strerror(st));
 }
 
 /* Monte-Carlo: the Gauss-Markov sigmas with the target match the spread,
@@ -248,12 +243,56 @@ static void test_real_ic_grid_scale(void) {
   }
 }
 
+/* Robot pose noise dominating: the station-clustered and the robot-noise
+ * sigmas with a target against the Monte-Carlo spread (the Gauss-Markov
+ * ones are far too small there). */
+static void test_covariance_robot(void) {
+  enum { RUNS = ACAL_REAL_IS_FLOAT ? 60 : 100, K = 4, KINDS = 3 };
+  double sum[K] = {0}, sum2[K] = {0}, sig[KINDS][K] = {{0}};
+  int n = 0;
+  for (int s = 0; s < RUNS; s++) {
+    sim_config c;
+    sim_config_default(&c);
+    c.motions = SIM_LARGE; c.points = 20; c.noise_px = 0.1;
+    c.robot_t_mm = 0.1; c.robot_r_deg = 0.05; c.robot_all_axes = 1;
+    c.seed = 9000 + (uint64_t)s;
+    gen_target(&c, 0, 20, 1);
+    int ok = 1;
+    for (int kind = KINDS - 1; kind >= 0 && ok; kind--) {
+      acal_options o;
+      acal_options_default(&o);
+      o.model = ACAL_MODEL_RADIAL;
+      o.station_robust_sigma = kind;
+      ok = acal_calibrate(&P, &o, &WS, &RES) == ACAL_OK;
+      double g[K] = {RES.sigma_camera[ACAL_P_FX], RES.sigma_camera[ACAL_P_U0], RES.sigma_t[0], RES.sigma_t[2]};
+      for (int k = 0; k < K; k++) sig[kind][k] += g[k];
+    }
+    if (!ok) continue;
+    double e[K] = {RES.camera.fx - TRUTH.camera.fx, RES.camera.u0 - TRUTH.camera.u0, RES.t_cg[0] - TRUTH.t_cg[0],
+                   RES.t_cg[2] - TRUTH.t_cg[2]};
+    for (int k = 0; k < K; k++) { sum[k] += e[k]; sum2[k] += e[k] * e[k]; }
+    n++;
+  }
+  CHECK(n == RUNS, "%d of %d runs calibrated", n, RUNS);
+  static const char *name[K] = {"fx", "u0", "t_x", "t_z"};
+  for (int k = 0; k < K; k++) {
+    double mc = sqrt(sum2[k] / n - pow(sum[k] / n, 2));
+    printf("    %-4s Monte-Carlo %.4g; sigma / spread: Gauss-Markov %.2f, station-clustered %.2f, robot-noise %.2f\n", name[k], mc,
+           sig[0][k] / n / mc, sig[1][k] / n / mc, sig[2][k] / n / mc);
+    CHECK(sig[0][k] / n / mc < 0.7, "%s: Gauss-Markov %.2f of the spread: the robot noise should dominate", name[k], sig[0][k] / n / mc);
+    for (int kind = 1; kind < KINDS; kind++)
+      CHECK(sig[kind][k] / n / mc > 0.75 && sig[kind][k] / n / mc < 1.33, "%s: kind %d sigma %.2f of the spread", name[k], kind,
+            sig[kind][k] / n / mc);
+  }
+}
+
 int main(int argc, char **argv) {
   static const test_case t[] = {
     {"session_lines", test_session_lines},
     {"exact", test_exact},
     {"degenerate", test_degenerate},
     {"covariance_honest", test_covariance_honest},
+    {"covariance_robot", test_covariance_robot},
     {"real_kuka_board", test_real_kuka_board},
     {"real_ic_grid_scale", test_real_ic_grid_scale},
   };

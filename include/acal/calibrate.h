@@ -110,7 +110,7 @@ typedef struct acal_options {
   acal_camera guess_camera;
   acal_real guess_R_cg[9], guess_t_cg[3];
   /* 1: each target's scale is estimated too (a print scaled by the copier);
-   * default 0, the target's coordinates as given */
+   * default 0, the target's coordinates as given (builds with targets) */
   int target_scale_free;
 } acal_options;
 
@@ -194,11 +194,13 @@ typedef struct acal_result {
    * the order of their unknowns (rotation increment w, rad, as exp([w]x) R;
    * translation, mm; scale), and whether the scale was estimated.  Their
    * points' X are the target's model. */
+#if ACAL_MAX_TARGETS
   int32_t num_targets;
   int32_t target_scale_free;
-  acal_target_pose target[ACAL_TARGET_SLOTS];
-  acal_real sigma_target[ACAL_TARGET_SLOTS][7];
-  acal_real cov_target[ACAL_TARGET_SLOTS][49];
+  acal_target_pose target[ACAL_MAX_TARGETS];
+  acal_real sigma_target[ACAL_MAX_TARGETS][7];
+  acal_real cov_target[ACAL_MAX_TARGETS][49];
+#endif
   int has_covariance;
   acal_summary summary;
 } acal_result;

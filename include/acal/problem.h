@@ -64,10 +64,12 @@ typedef struct acal_problem {
   int32_t mount_seen;              /* a mount line was read */
   acal_real R_bg0[9], t_bg0[3];    /* T_bg of station 0, kept by acal_problem_finish() */
   acal_station stations[ACAL_MAX_STATIONS];
+#if ACAL_MAX_TARGETS
   int32_t num_targets;             /* highest declared target index + 1 */
-  acal_target targets[ACAL_TARGET_SLOTS];
+  acal_target targets[ACAL_MAX_TARGETS];
   uint8_t point_target[ACAL_MAX_POINTS]; /* 0: a free point; k + 1: on target k */
   acal_real tpoint[ACAL_MAX_POINTS][3];  /* its coordinates in the target's frame, mm */
+#endif
   acal_obs obs[ACAL_MAX_OBS];
   uint8_t seen[(ACAL_MAX_STATIONS * ACAL_MAX_POINTS + 7) / 8]; /* duplicate-obs bitmap */
 } acal_problem;
@@ -104,7 +106,11 @@ acal_status acal_problem_add_target(acal_problem *p, int32_t k, const char *name
  * already.  Observations of i may come before or after. */
 acal_status acal_problem_add_target_point(acal_problem *p, int32_t k, int32_t i, const acal_real x[3]);
 /* The target of point i, or -1 for a free point. */
+#if ACAL_MAX_TARGETS
 static inline int acal_point_target(const acal_problem *p, int i) { return (int)p->point_target[i] - 1; }
+#else
+static inline int acal_point_target(const acal_problem *p, int i) { (void)p; (void)i; return -1; }
+#endif
 
 /* Feed one line of a session file (without or with its newline; len bytes, no
  * NUL needed).  On error p->line_no is the offending line's number and the

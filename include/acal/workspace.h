@@ -16,8 +16,10 @@ typedef struct acal_point_block {
   acal_real A[9], B[3 * ACAL_NUM_GLOBAL], e[3];
   acal_real Ainv[9];               /* a target's point: D_i A_T^-1 D_i^T, its share of the target's */
   int32_t nobs;
+#if ACAL_MAX_TARGETS
   int32_t target;                  /* the target it moves with in the solve, or -1 (a free point) */
   acal_real rel[3];                /* on a target: X_i - its pivot, for D_i */
+#endif
 } acal_point_block;
 
 /* A target's unknowns: the increment w (3, rad) of its rotation, exp([w]x) R,
@@ -120,6 +122,14 @@ typedef struct acal_workspace {
   acal_obs_index station_start[ACAL_MAX_STATIONS + 1];
 #endif
 } acal_workspace;
+
+/* 1 if point block b moves with a target in the solve (lib/target.c); 0
+ * at compile time in a build without targets. */
+#if ACAL_MAX_TARGETS
+#define ACAL_ON_TARGET(b) ((b)->target >= 0)
+#else
+#define ACAL_ON_TARGET(b) 0
+#endif
 
 /* 1 if observation k (index into acal_problem.obs) was rejected as an outlier. */
 static inline int acal_obs_rejected(const acal_workspace *ws, int k) {

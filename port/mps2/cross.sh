@@ -23,17 +23,21 @@ against() { if [ "$2" -gt "$3" ]; then echo "$1 $2 > $3, OVER the budget by $(($
 report=$out/report.txt
 mkdir -p "$out"
 : > "$report"
-for cfg in m4f-float-Os m4f-float-O2 m7-double-Os m7-double-O2 m4f-float-Os-closed m4f-float-Os-planner; do
+for cfg in m4f-float-Os m4f-float-O2 m7-double-Os m7-double-O2 m4f-float-Os-closed m4f-float-Os-planner m4f-float-Os-targets; do
   case $cfg in m4f*) arch=$M4F;; *) arch=$M7;; esac
   # -closed: the firmware that runs the active procedure, which makes its own
   # pure translations and so is built without the start from rotated
   # stations, plans by the grid and reports station-clustered sigmas (no
   # robot-noise covariance); -planner: the same with the next-best-station
   # planner
-  lim=$LIMITS
+  # targets (a board) cost RAM and flash the firmware's budget does not
+  # have: left out but in the -targets configuration, which reports them
+  lim="$LIMITS -DACAL_MAX_TARGETS=0"
   case $cfg in
-    *-closed) lim="$LIMITS -DACAL_ROTATED_START=0 -DACAL_PLAN_INFO=0 -DACAL_ROBOT_NOISE=0 -DACAL_MAX_TARGETS=0"; opt=-Os;;
-    *-planner) lim="$LIMITS -DACAL_ROTATED_START=0 -DACAL_ROBOT_NOISE=0 -DACAL_MAX_TARGETS=0"; opt=-Os;;
+    *-closed) lim="$lim -DACAL_ROTATED_START=0 -DACAL_PLAN_INFO=0 -DACAL_ROBOT_NOISE=0"; opt=-Os;;
+    *-planner) lim="$lim -DACAL_ROTATED_START=0 -DACAL_ROBOT_NOISE=0"; opt=-Os;;
+    # the whole library with one target (a board): what targets cost, reported
+    *-targets) lim="$LIMITS -DACAL_MAX_TARGETS=1"; opt=-Os;;
     *) opt=-${cfg##*-};;
   esac
   d=$out/$cfg

@@ -32,7 +32,7 @@ for sd in "$fw" "$fw/rotated"; do
     echo ";"
   } > "$sd/session_data.h"
 done
-LIMITS="-DACAL_MAX_POINTS=16 -DACAL_MAX_STATIONS=256 -DACAL_MAX_OBS=2048"
+LIMITS="-DACAL_MAX_POINTS=16 -DACAL_MAX_STATIONS=256 -DACAL_MAX_OBS=2048 -DACAL_MAX_TARGETS=0"
 status=0
 for run in m4f-float-O2 m7-double-O2 m4f-float-O2-rotated; do
   cfg=${run%-rotated}; sd=$fw
