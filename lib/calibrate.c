@@ -79,22 +79,43 @@ acal_status acal_calibrate(const acal_problem *p, const acal_options *o,
   if (p->abi != ACAL_ABI) return ACAL_ERR_ABI_MISMATCH;
   if ((unsigned)o->loss > (unsigned)ACAL_LOSS_CAUCHY || !(o->loss_width >= 0) || !(o->w_critical > 0))
     return ACAL_ERR_ARGUMENT;
-  if ((unsigned)o->start > (unsigned)ACAL_START_GUESS) return ACAL_ERR_ARGUMENT;
+  if ((unsigned)o->start > (unsigned)ACAL_START_LAST) return ACAL_ERR_ARGUMENT;
   if ((unsigned)o->residual > (unsigned)ACAL_RESIDUAL_LAST) return ACAL_ERR_ARGUMENT;
   acal_status st;
-  res->num_targets = 0; /* the starts work with free points */
-  if (o->start == ACAL_START_GUESS) st = acal_start_guess(p, o, ws, res);
-  else if (o->start == ACAL_START_ROTATED) st = acal_start_rotated(p, o, ws, res);
-  else {
-    st = acal_initial_estimate(p, o, ws, res);
+#if ACAL_MAX_TARGETS
+  /* a target seen at 3 stations: its own start first (any motions), the
+   * free-point starts if it fails */
+  int views = 0;
+  const int target_first = o->start == ACAL_START_AUTO && acal_start_target_choice(p, &views) >= 0 && views >= 3;
+  acal_status st_target = ACAL_OK;
+  acal_summary target_summary;
+  memset(&target_summary, 0, sizeof target_summary);
+  if (o->start == ACAL_START_TARGET || target_first) {
+    st_target = acal_start_target(p, o, ws, res);
+    target_summary = res->summary;
+  }
+  if (o->start == ACAL_START_TARGET || (target_first && st_target == ACAL_OK)) st = st_target;
+  else
+#endif
+  {
+    res->num_targets = 0; /* the free-point starts work with free points */
+    if (o->start == ACAL_START_GUESS) st = acal_start_guess(p, o, ws, res);
+    else if (o->start == ACAL_START_ROTATED) st = acal_start_rotated(p, o, ws, res);
+    else {
+      st = acal_initial_estimate(p, o, ws, res);
 #if ACAL_ROTATED_START /* else no other start to fall back to: the closed form's reason */
-    if (o->start == ACAL_START_AUTO && closed_form_inapplicable(st)) {
-      /* the closed form's conditions fail for every group of translations:
-       * the start from rotated stations, unless it does not apply either
-       * (then the closed form's reason, which names the motion to add) */
-      acal_status sr = acal_start_rotated(p, o, ws, res);
-      if (sr != ACAL_ERR_START_FEW_COMMON_POINTS) st = sr;
+      if (o->start == ACAL_START_AUTO && closed_form_inapplicable(st)) {
+        /* the closed form's conditions fail for every group of translations:
+         * the start from rotated stations, unless it does not apply either
+         * (then the closed form's reason, which names the motion to add) */
+        acal_status sr = acal_start_rotated(p, o, ws, res);
+        if (sr != ACAL_ERR_START_FEW_COMMON_POINTS) st = sr;
+      }
+#endif
     }
+#if ACAL_MAX_TARGETS
+    /* the free-point starts failed too: the target start's reason */
+    if (st != ACAL_OK && target_first) { st = st_target; res->summary = target_summary; }
 #endif
   }
 #if ACAL_ROTATED_START /* without it the closed form has counted them, but for a guess */
@@ -104,7 +125,8 @@ acal_status acal_calibrate(const acal_problem *p, const acal_options *o,
 #if ACAL_MAX_TARGETS
   /* the targets' poses fitted to the start's points; from here on their
    * points move with them */
-  if (st == ACAL_OK && p->num_targets > 0) st = acal_target_fit(p, res, o->target_scale_free);
+  if (st == ACAL_OK && p->num_targets > 0 && res->summary.start_used != ACAL_START_TARGET)
+    st = acal_target_fit(p, res, o->target_scale_free);
 #endif
   res->camera.residual = o->residual; /* the starts' own refinements are starts only */
   int pre_iterations = 0;

@@ -33,4 +33,10 @@ int acal_start_triangulate(const acal_problem *p, acal_result *res, int i);
  * cost (optional): the mean squared image residual, px^2. */
 acal_status acal_start_check_front(const acal_problem *p, const acal_result *res, acal_real *cost);
 
+#if ACAL_MAX_TARGETS
+/* The target the target start uses: the one seen at the most stations by 4
+ * or more of its points (their number in *views), or -1. */
+int acal_start_target_choice(const acal_problem *p, int *views);
+#endif
+
 #endif

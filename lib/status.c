@@ -57,7 +57,9 @@
   X(ACAL_ERR_OBS_OUTSIDE, "observation outside the image") \
   X(ACAL_ERR_PLAN_WEIGHTS, "planner weights all zero") \
   X(ACAL_ERR_TARGET_UNDECLARED, "tpoint of a target not declared (its target line must come first)") \
-  X(ACAL_ERR_TARGET_DEGENERATE, "target's observed points do not fix its pose (fewer than 3, or on a line)")
+  X(ACAL_ERR_TARGET_DEGENERATE, "target's observed points do not fix its pose (fewer than 3, or on a line)") \
+  X(ACAL_ERR_TARGET_VIEWS, "target's views do not fix the intrinsics (fewer than 2 stations see 4 of its points, or the views are alike)") \
+  X(ACAL_ERR_TARGET_NOT_PLANAR, "the target start needs a planar target (its points are not in one plane)")
 
 #define TEXT(code, text) text "\0"
 static const char texts[] = TEXTS(TEXT);

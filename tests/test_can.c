@@ -112,6 +112,7 @@ static void test_status_numbers(void) {
     P(ACAL_ERR_ROTATION_MATRIX, 46),
     P(ACAL_ERR_OBS_OUTSIDE, 47), P(ACAL_ERR_PLAN_WEIGHTS, 48),
     P(ACAL_ERR_TARGET_UNDECLARED, 49), P(ACAL_ERR_TARGET_DEGENERATE, 50),
+    P(ACAL_ERR_TARGET_VIEWS, 51), P(ACAL_ERR_TARGET_NOT_PLANAR, 52),
   };
 #undef P
   const int n = (int)(sizeof pinned / sizeof pinned[0]);

@@ -24,6 +24,7 @@ enum {
   OPT_FOCAL,
   OPT_ROTATED_START,
   OPT_CLOSED_FORM_START,
+  OPT_TARGET_START,
   OPT_STATION_SIGMA,
   OPT_ROBOT_SIGMA,
   OPT_MAX_ITERATIONS,
@@ -58,6 +59,8 @@ static const tool_opt options[] = {
    "the start from rotated stations even where the\nclosed-form start applies"},
   {"closed-form-start", NULL, OPT_CLOSED_FORM_START,
    "only the closed-form start (pure translations of one\nstation, Lemma 1), never the one from rotated stations"},
+  {"target-start", NULL, OPT_TARGET_START,
+   "only the start from a planar target (its homographies,\nZhang's intrinsics, AX = XB; any motions), which the\ndefault takes first where a target is seen at 3 stations\nby 4 points each"},
   {"station-sigma", NULL, OPT_STATION_SIGMA,
    "sigmas clustered by station (robot pose errors shared\nby all points of a station) instead of Gauss-Markov;\nwith --model auto, the matching Wald test instead of\nthe F-test"},
   {"robot-sigma", NULL, OPT_ROBOT_SIGMA,
@@ -96,10 +99,10 @@ static int orig_id[ACAL_MAX_POINTS];
  * the motion that would help. */
 static void print_start(FILE *f, const acal_result *r, acal_status st) {
   const acal_summary *s = &r->summary;
-  static const char *kind[4] = {"none", "closed form", "rotated stations", "guess"};
+  static const char *kind[ACAL_START_LAST + 1] = {"none", "closed form", "rotated stations", "guess", "target"};
   int failed_rotated = st >= ACAL_ERR_START_FEW_COMMON_POINTS && st <= ACAL_ERR_START_INCONSISTENT;
   if (st == ACAL_OK && s->start_used != ACAL_START_ROTATED) {
-    fprintf(f, "  start: %s, reference station %d\n", kind[s->start_used & 3], s->reference_station);
+    fprintf(f, "  start: %s, reference station %d\n", kind[(unsigned)s->start_used <= ACAL_START_LAST ? s->start_used : 0], s->reference_station);
     return;
   }
   if (st != ACAL_OK && !failed_rotated && s->start_pairs == 0 && s->start_common_points == 0) return;
@@ -168,6 +171,7 @@ int main(int argc, char **argv) {
       break;
     case OPT_ROTATED_START: o.start = ACAL_START_ROTATED; break;
     case OPT_CLOSED_FORM_START: o.start = ACAL_START_CLOSED_FORM; break;
+    case OPT_TARGET_START: o.start = ACAL_START_TARGET; break;
     case OPT_STATION_SIGMA: o.station_robust_sigma = ACAL_SIGMA_STATION_CLUSTERED; break;
     case OPT_ROBOT_SIGMA: o.station_robust_sigma = ACAL_SIGMA_ROBOT_NOISE; break;
     case OPT_OUT: out = v; break;

@@ -25,8 +25,10 @@ typedef enum acal_start_kind {
   ACAL_START_AUTO = 0,        /* closed form if Lemma 1 a) holds, else from rotated stations */
   ACAL_START_CLOSED_FORM = 1, /* Sec. II: pure translations of one station */
   ACAL_START_ROTATED = 2,     /* acal_start_rotated(): any motions, 8+ common points */
-  ACAL_START_GUESS = 3        /* the caller's intrinsics and hand-eye (options.guess_*) */
+  ACAL_START_GUESS = 3,       /* the caller's intrinsics and hand-eye (options.guess_*) */
+  ACAL_START_TARGET = 4       /* acal_start_target(): a planar target's homographies, any motions */
 } acal_start_kind;
+#define ACAL_START_LAST ACAL_START_TARGET
 
 /* Which covariance gives the sigmas (acal_options.station_robust_sigma). */
 typedef enum acal_sigma_kind {
@@ -99,7 +101,9 @@ typedef struct acal_options {
   /* The start (acal_start_kind): AUTO (default) takes the closed-form start
    * when Lemma 1 a) holds for some group of pure translations, else the
    * start from rotated stations; GUESS refines from guess_camera and
-   * guess_R_cg / guess_t_cg with the points triangulated from them. */
+   * guess_R_cg / guess_t_cg with the points triangulated from them.  With a
+   * target seen at 3 or more stations by 4 or more points each, AUTO takes
+   * the target start (TARGET) first and the others if it fails. */
   int start;
   acal_real focal_hint_px;        /* > 0: the rotated start searches f around it; default 0 */
   /* acal_residual_space of the refinement and the covariances (the paper's

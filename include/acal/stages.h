@@ -26,6 +26,20 @@ acal_status acal_initial_estimate(const acal_problem *p, const acal_options *o,
 acal_status acal_start_rotated(const acal_problem *p, const acal_options *o,
                                acal_workspace *ws, acal_result *res);
 
+/* Start from a planar target (acal_problem.targets; built with
+ * ACAL_MAX_TARGETS > 0): per station that sees 4 or more of its points the
+ * homography target -> image, the intrinsics in closed form from them
+ * (Zhang 2000, zero skew), each station's camera <- target pose, the
+ * hand-eye transform by AX = XB over the station pairs (rotation by
+ * quaternion least squares, then translation and, with
+ * o->target_scale_free, the target's scale linear), the targets' poses, the
+ * free points triangulated, and a short refinement without distortion.
+ * Needs no pure translations.  Sets res->num_targets; summary.start_pairs
+ * is the stations used, start_focal_px Zhang's fx, start_angle_error_deg
+ * the rms misfit of the hand-eye rotation over the pairs. */
+acal_status acal_start_target(const acal_problem *p, const acal_options *o,
+                              acal_workspace *ws, acal_result *res);
+
 /* Start from the guess in o (guess_camera, guess_R_cg, guess_t_cg): the
  * points triangulated from it. */
 acal_status acal_start_guess(const acal_problem *p, const acal_options *o,

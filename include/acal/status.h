@@ -68,6 +68,9 @@ typedef enum acal_status {
   ACAL_ERR_PLAN_WEIGHTS = 48, /* the optimal planner's weights are all zero (on the planned model's globals) */
   ACAL_ERR_TARGET_UNDECLARED = 49, /* a tpoint line before its target's target line */
   ACAL_ERR_TARGET_DEGENERATE = 50, /* a target's observed points do not fix its pose (fewer than 3, or on a line) */
+  /* The target start (acal_start_target). */
+  ACAL_ERR_TARGET_VIEWS = 51, /* a target's views do not fix the intrinsics (too few with 4 points, or alike) */
+  ACAL_ERR_TARGET_NOT_PLANAR = 52, /* the target start needs a planar target */
   ACAL_STATUS_COUNT           /* one past the last number; not a status */
 } acal_status;
 

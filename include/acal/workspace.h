@@ -73,6 +73,15 @@ typedef struct acal_start_work {
   uint16_t fact_ids[ACAL_START_FACT_POINTS];
 } acal_start_work;
 
+#if ACAL_MAX_TARGETS
+/* The target start's scratch (lib/start_target.c): each station's camera <-
+ * target pose from its homography, X_cj = R x + t (t in the target's units). */
+typedef struct acal_target_start_work {
+  acal_real R[ACAL_MAX_STATIONS][9], t[ACAL_MAX_STATIONS][3];
+  uint16_t npt[ACAL_MAX_STATIONS];          /* the target's points seen there; 0: no pose */
+} acal_target_start_work;
+#endif
+
 typedef struct acal_workspace {
   acal_point_block pt[ACAL_MAX_POINTS];
   acal_real B0[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL], e0[ACAL_NUM_GLOBAL]; /* B0: the station-clustered and robot-noise covariances' scratch afterwards */
@@ -100,16 +109,22 @@ typedef struct acal_workspace {
    * is determined by that station alone: plain residuals used), and 1 if the
    * covariance fell back to CR3 (see lib/covariance.c) */
   int32_t num_clusters, num_uncorrected, cluster_cr3;
-#if ACAL_ROTATED_START
+#if ACAL_ROTATED_START || ACAL_MAX_TARGETS
   /* The index by station lives only within acal_covariance_station_robust()
-   * and the rotated start's scratch only within acal_start_rotated(): they
-   * share their memory (4.5 KiB less RAM in the firmware build). */
+   * and the starts' scratch only within acal_start_rotated() and
+   * acal_start_target(): they share their memory (4.5 KiB less RAM in the
+   * firmware build). */
   union {
     struct {
       acal_obs_index obs_order[ACAL_MAX_OBS];
       acal_obs_index station_start[ACAL_MAX_STATIONS + 1];
     };
+#if ACAL_ROTATED_START
     acal_start_work start;                          /* the rotated start's scratch */
+#endif
+#if ACAL_MAX_TARGETS
+    acal_target_start_work tstart;                  /* the target start's scratch */
+#endif
   };
 #else
   acal_obs_index obs_order[ACAL_MAX_OBS];
