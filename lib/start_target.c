@@ -315,8 +315,11 @@ static acal_status hand_eye(const acal_problem *p, const acal_options *o, const 
     }
   *misfit = rotated ? R_SQRT(e2 / (acal_real)rotated) : 0;
   if (rotated == 0) return ACAL_ERR_NO_COMPOUND_MOTION;
-  acal_real Nc[16], ev[4], EV[16], z[4];
-  memcpy(Nc, Nz, sizeof Nc);
+  acal_real Nc[16], ev[4], EV[16], z[4], dg[4];
+  /* conditioning with unit diagonal: the scale's column is in mm, t_cg's in 1 */
+  for (int x = 0; x < nz; x++) dg[x] = Nz[nz * x + x] > 0 ? 1 / R_SQRT(Nz[nz * x + x]) : 0;
+  for (int x = 0; x < nz; x++)
+    for (int y = 0; y < nz; y++) Nc[nz * x + y] = Nz[nz * x + y] * dg[x] * dg[y];
   acal_sym_eig(nz, Nc, ev, EV);
   if (!(ev[nz - 1] > 0) || ev[0] < o->min_eig_ratio * ev[nz - 1] || acal_spd_solve(nz, Nz, bz, z))
     return ACAL_ERR_ROTATION_AXES;
