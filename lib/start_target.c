@@ -381,8 +381,9 @@ acal_status acal_start_target(const acal_problem *p, const acal_options *o, acal
   acal_target_start_work *w = &ws->tstart;
   count_views(p, k, w->npt);
   acal_camera *cam = &res->camera;
-  /* a gap of 1e-5 in the eigenvalues: noise-free alike views stay below it */
-  if (zhang(p, k, &pl, w->npt, views, cam, o->min_eig_ratio > R_C(1e-5) ? o->min_eig_ratio : R_C(1e-5)))
+  /* a gap of 1e-5 in the eigenvalues, in float too (100 times its rounding
+   * there): alike views stay below it, two orientations clear it */
+  if (zhang(p, k, &pl, w->npt, views, cam, R_C(1e-5)))
     return ACAL_ERR_TARGET_VIEWS;
   const acal_real fzhang = cam->fx;
 
