@@ -88,12 +88,7 @@ acal_status acal_calibrate(const acal_problem *p, const acal_options *o,
   int views = 0;
   const int target_first = o->start == ACAL_START_AUTO && acal_start_target_choice(p, &views) >= 0 && views >= 3;
   acal_status st_target = ACAL_OK;
-  acal_summary target_summary;
-  memset(&target_summary, 0, sizeof target_summary);
-  if (o->start == ACAL_START_TARGET || target_first) {
-    st_target = acal_start_target(p, o, ws, res);
-    target_summary = res->summary;
-  }
+  if (o->start == ACAL_START_TARGET || target_first) st_target = acal_start_target(p, o, ws, res);
   if (o->start == ACAL_START_TARGET || (target_first && st_target == ACAL_OK)) st = st_target;
   else
 #endif
@@ -114,8 +109,9 @@ acal_status acal_calibrate(const acal_problem *p, const acal_options *o,
 #endif
     }
 #if ACAL_MAX_TARGETS
-    /* the free-point starts failed too: the target start's reason */
-    if (st != ACAL_OK && target_first) { st = st_target; res->summary = target_summary; }
+    /* the free-point starts failed too: the target start's reason and
+     * figures (made again: no second summary on the firmware's stack) */
+    if (st != ACAL_OK && target_first) st = acal_start_target(p, o, ws, res);
 #endif
   }
 #if ACAL_ROTATED_START /* without it the closed form has counted them, but for a guess */

@@ -411,13 +411,12 @@ acal_status acal_start_target(const acal_problem *p, const acal_options *o, acal
   pose_in_c0(p, res, ref, w->R[ref], w->t[ref], s, &res->target[k]);
   for (int t = 0; t < p->num_targets; t++) {
     if (t == k || o->target_scale_free) continue; /* another print's scale: the fit's */
-    uint16_t n[ACAL_MAX_STATIONS];
     plane_frame pt;
     acal_real R[9], tt[3];
-    count_views(p, t, n);
+    count_views(p, t, w->npt); /* the views' poses are used up */
     target_plane(p, t, &pt);
-    const int j = best_view(p, n);
-    if (pt.planar && n[j] >= 4 && p->stations[j].has_pose && !view_pose(p, t, j, &pt, cam, R, tt))
+    const int j = best_view(p, w->npt);
+    if (pt.planar && w->npt[j] >= 4 && p->stations[j].has_pose && !view_pose(p, t, j, &pt, cam, R, tt))
       pose_in_c0(p, res, j, R, tt, 1, &res->target[t]);
   }
   acal_target_model_points(p, res, res->target, res->X);
