@@ -308,6 +308,15 @@ if [ -f "$data/ic-charuco/session.acal" ]; then
   grep -v '^obs [1-9][0-9]* 23 ' "$data/ic-charuco/session.acal" > "$tmp/charuco-23.acal"
   t ic-charuco-dropped-point 0 "$bin/acal-calibrate" "$tmp/charuco-23.acal"
   has ic-charuco-dropped-point-fx "$tmp/out" "fx              1350.59"
+  # its ChArUco board as a target (corner id r*4 + c, 36.195 mm squares): the target start
+  awk 'NR==1{print; print "target 0 charuco"; for(i=0;i<24;i++) printf "tpoint 0 %d %g %g 0\n", i, (i%4)*36.195, int(i/4)*36.195; next}{print}' \
+    "$data/ic-charuco/session.acal" > "$tmp/charuco-target.acal"
+  t ic-charuco-target-start 0 "$bin/acal-calibrate" "$tmp/charuco-target.acal"
+  has ic-charuco-target-start-named "$tmp/out" "start: target, reference station 0"
+  has ic-charuco-target-start-fx "$tmp/out" "fx              1346.93"
+  t ic-charuco-target-start-forced 0 "$bin/acal-calibrate" "$tmp/charuco-target.acal" --target-start
+  t ic-charuco-target-start-no-target 1 "$bin/acal-calibrate" "$data/ic-charuco/session.acal" --target-start
+  has ic-charuco-target-start-no-target-named "$tmp/err" "target's views do not fix the intrinsics"
 else
   echo "FAIL cli/ic-charuco-dropped-point: shared data not found at $data"
 fi
