@@ -34,6 +34,7 @@ enum {
   OPT_MIN_VIEWS,
   OPT_MAX_SIGMA0,
   OPT_MAX_CONDITION,
+  OPT_CROSS_VALIDATE,
 };
 static const tool_opt options[] = {
   {"model", "M", OPT_MODEL,
@@ -78,6 +79,8 @@ static const tool_opt options[] = {
    "fail (exit 1) if sigma0 exceeds PX (default 5): a fit that\npoor means wrong poses or correspondences, not noise"},
   {"max-condition", "C", OPT_MAX_CONDITION,
    "fail (exit 1) if the scaled reduced system's condition\nnumber exceeds C; weak parameters are always warned about"},
+  {"cross-validate", "K", OPT_CROSS_VALIDATE,
+   "also calibrate K times (2 <= K <= stations), each time\nwithout one fold of the stations (station j is in\nfold j mod K), with the options given, and predict the\nheld-out stations' pixels from their robot poses: rms\nand 95th percentile of the 2-D error in px and in mm\nat the point's depth, per station and overall (the\nJSON's cross_validation); a fold that fails is\nreported, the exit status stays the main calibration's"},
   TOOL_OPT_END};
 static const char epilog[] =
   "A fit that hits the iteration limit, or gives an implausible focal length or\n"
@@ -91,6 +94,70 @@ static acal_problem problem;
 static acal_workspace ws;
 static acal_result res, truth, guess;
 static int orig_id[ACAL_MAX_POINTS];
+static acal_problem session_problem, train;
+static acal_workspace ws_fold;
+static acal_result res_fold;
+static tool_xval xval;
+
+/* What f (a memory stream) holds: the text after "calibration failed: " or
+ * after the program's name, up to the first ".  " or newline, into why. */
+static void stream_reason(FILE *f, char **buf, const char *prog, char *why, size_t n) {
+  fclose(f);
+  const char *s = *buf ? *buf : "", *c = strstr(s, "calibration failed: ");
+  if (c) s = c + strlen("calibration failed: ");
+  else if (!strncmp(s, prog, strlen(prog)) && s[strlen(prog)] == ':') s += strlen(prog) + 2;
+  size_t len = strcspn(s, "\n");
+  const char *stop = strstr(s, ".  ");
+  if (stop && (size_t)(stop - s) < len) len = (size_t)(stop - s);
+  snprintf(why, n, "%.*s", (int)len, s);
+  free(*buf);
+  *buf = NULL;
+}
+
+/* K-fold cross-validation of the calibration of p with the options given:
+ * each fold's stations predicted by a calibration on the others, the points
+ * its training sees too rarely dropped for that fold (and counted). */
+static void cross_validate(const char *prog, const acal_problem *p, int folds, const acal_options *o, int identify,
+                           double alpha, int min_views, double max_sigma0, tool_xval *x) {
+  static uint8_t keep[ACAL_MAX_STATIONS], known[ACAL_MAX_POINTS];
+  static int station_of[ACAL_MAX_STATIONS], orig[ACAL_MAX_POINTS];
+  static acal_real Xu[ACAL_MAX_POINTS][3];
+  tool_xval_init(x, folds);
+  for (int k = 0; k < folds; k++) {
+    int held = 0;
+    for (int j = 0; j < p->num_stations; j++) {
+      keep[j] = tool_xval_fold(j, folds) != k;
+      held += !keep[j] && p->stations[j].has_pose;
+    }
+    if (!held) continue;
+    char why[TOOL_XVAL_REASON], *buf = NULL;
+    size_t len;
+    acal_status st = tool_problem_stations(p, keep, &train, station_of);
+    if (st) { tool_xval_fail(x, k, acal_strerror(st)); continue; }
+    FILE *m = open_memstream(&buf, &len); /* the fold's warnings: counted, not printed */
+    if (!m) { tool_xval_fail(x, k, "out of memory"); continue; }
+    int dropped = tool_drop_rare_points(m, prog, &train, min_views, orig);
+    if (dropped < 0) { stream_reason(m, &buf, prog, why, sizeof why); tool_xval_fail(x, k, why); continue; }
+    x->dropped[k] = dropped;
+    if (!dropped)
+      for (int i = 0; i < train.num_points; i++) orig[i] = i;
+    acal_identification id;
+    st = identify ? acal_identify(&train, o, (acal_real)alpha, &ws_fold, &res_fold, &id) : acal_calibrate(&train, o, &ws_fold, &res_fold);
+    if (st || (!o->skip_refinement && tool_check_fit(m, prog, "", &train, &res_fold, max_sigma0))) {
+      stream_reason(m, &buf, prog, why, sizeof why);
+      tool_xval_fail(x, k, st ? acal_strerror(st) : why);
+      continue;
+    }
+    fclose(m);
+    free(buf);
+    memset(known, 0, sizeof known);
+    for (int i = 0; i < res_fold.num_points; i++)
+      if (acal_point_user_frame(&train, NULL, &res_fold, i, Xu[orig[i]], NULL) == ACAL_OK) known[orig[i]] = 1;
+    for (int j = 0; j < p->num_stations; j++)
+      if (!keep[j]) tool_xval_add_station(x, p, j, k, &res_fold.camera, res_fold.R_cg, res_fold.t_cg, Xu, known);
+  }
+  tool_xval_finish(x);
+}
 
 /* The start's figures, and on a failure of the start from rotated stations
  * the motion that would help. */
@@ -134,7 +201,7 @@ static void print_test_changed(int gm_chosen, int sigma_kind) {
 
 int main(int argc, char **argv) {
   const char *prog = "acal-calibrate", *session = NULL, *out = NULL, *truth_path = NULL;
-  int json = 0, identify = 1, min_views = 2;
+  int json = 0, identify = 1, min_views = 2, folds = 0;
   const char *model_arg = NULL; /* parsed once the lens is known */
   acal_lens lens = ACAL_LENS_PAPER;
   double alpha = 0.01, max_sigma0 = 5;
@@ -179,6 +246,7 @@ int main(int argc, char **argv) {
     case OPT_MIN_VIEWS: min_views = (int)tool_arg_long(prog, a, v, 1, ACAL_MAX_STATIONS); break;
     case OPT_MAX_SIGMA0: max_sigma0 = tool_arg_double(prog, a, v); break;
     case OPT_MAX_CONDITION: o.max_condition = (acal_real)tool_arg_double(prog, a, v); break;
+    case OPT_CROSS_VALIDATE: folds = (int)tool_arg_long(prog, a, v, 2, ACAL_MAX_STATIONS); break;
     case OPT_LOSS:
       if (!strcmp(v, "none")) o.loss = ACAL_LOSS_NONE;
       else if (!strcmp(v, "huber")) o.loss = ACAL_LOSS_HUBER;
@@ -202,6 +270,15 @@ int main(int argc, char **argv) {
   if (model_arg && strcmp(model_arg, "auto")) { identify = 0; o.model = tool_arg_model(prog, "--model", model_arg, lens, "auto"); }
   if (identify) o.model = acal_lens_full_model(lens);
   if (tool_load_session(session, &problem)) return 2;
+  if (folds) {
+    int used = 0;
+    for (int j = 0; j < problem.num_stations; j++) used += problem.stations[j].has_pose;
+    if (folds > used) {
+      fprintf(stderr, "%s: --cross-validate %d: more folds than the %d stations of %s\n", prog, folds, used, session);
+      return 2;
+    }
+    session_problem = problem;
+  }
   int n_session_points = problem.num_points;
   int dropped = tool_drop_rare_points(stderr, prog, &problem, min_views, orig_id);
   if (dropped < 0) return 1;
@@ -238,6 +315,8 @@ int main(int argc, char **argv) {
     return 1;
   }
   if (!o.skip_refinement && tool_check_fit(stderr, prog, session, &problem, &res, max_sigma0)) return 1;
+  if (folds) cross_validate(prog, &session_problem, folds, &o, identify, alpha, min_views, max_sigma0, &xval);
+  const tool_xval *xv = folds ? &xval : NULL;
   if (dropped > 0) { /* back to the session's point ids; the dropped points are null */
     for (int i = n_session_points - 1, k = res.num_points - 1; i >= 0; i--) {
       int keep = k >= 0 && orig_id[k] == i;
@@ -255,10 +334,10 @@ int main(int argc, char **argv) {
   if (out) {
     FILE *f = fopen(out, "w");
     if (!f) { perror(out); return 2; }
-    tool_write_result_json(f, &res, &problem, &ws, identify ? &id : NULL, 1);
+    tool_write_result_json_xval(f, &res, &problem, &ws, identify ? &id : NULL, 1, NULL, xv);
     if (fclose(f)) { perror(out); return 2; }
   }
-  if (json) { tool_write_result_json(stdout, &res, &problem, &ws, identify ? &id : NULL, 1); return 0; }
+  if (json) { tool_write_result_json_xval(stdout, &res, &problem, &ws, identify ? &id : NULL, 1, NULL, xv); return 0; }
   const acal_summary *s = &res.summary;
   printf("activecal (%s build): %s, model %s\n", ACAL_REAL_IS_FLOAT ? "float" : "double", session,
          acal_model_name(res.model));
@@ -325,5 +404,6 @@ int main(int argc, char **argv) {
     if (has_truth && i < truth.num_points && isfinite((double)Xt[0])) printf("  err %+.4f %+.4f %+.4f", X[0] - Xt[0], X[1] - Xt[1], X[2] - Xt[2]);
     printf("\n");
   }
+  if (xv) tool_xval_print(stdout, xv);
   return 0;
 }

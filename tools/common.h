@@ -11,6 +11,7 @@
 #include "checks.h"
 #include "result_read.h"
 #include "result_write.h"
+#include "xval.h"
 
 /* The longest line the tools read from a text file (session, plan, pose
  * file): the tools write lines of at most a few hundred bytes. */

@@ -50,6 +50,12 @@ void tool_write_result_json(FILE *f, const acal_result *r, const acal_problem *p
 
 void tool_write_result_json_procedure(FILE *f, const acal_result *r, const acal_problem *p, const acal_workspace *ws,
                                       const acal_identification *id, int with_sigma, const tool_procedure *proc) {
+  tool_write_result_json_xval(f, r, p, ws, id, with_sigma, proc, NULL);
+}
+
+void tool_write_result_json_xval(FILE *f, const acal_result *r, const acal_problem *p, const acal_workspace *ws,
+                                 const acal_identification *id, int with_sigma, const tool_procedure *proc,
+                                 const tool_xval *xval) {
   fprintf(f, "{\n  \"model\": \"%s\",\n", acal_model_name(r->model));
   /* the paper's residual only: the default (measured pixels) writes no key */
   if (r->camera.lens != ACAL_LENS_OPENCV && r->camera.residual == ACAL_RESIDUAL_COMPENSATED) fprintf(f, "  \"residual\": \"compensated\",\n");
@@ -197,6 +203,10 @@ void tool_write_result_json_procedure(FILE *f, const acal_result *r, const acal_
             proc->planner, proc->initial_stations, proc->planned_stations);
     jnum(f, proc->robot_seconds);
     fprintf(f, "}");
+  }
+  if (xval) {
+    fprintf(f, ",\n  \"cross_validation\": ");
+    tool_xval_json(f, xval);
   }
   fprintf(f, "\n}\n");
 }
