@@ -366,7 +366,10 @@ t rt-calibrate-robot-sigma 0 "$bin/acal-calibrate" "$tmp/rt.acal" --robot-sigma 
 t rt-calibrate-opencv 0 "$bin/acal-calibrate" "$tmp/rt.acal" --lens opencv -o "$tmp/rt-cv.json"
 t rt-e2h-sim 0 "$bin/acal-sim" --mount eye-to-hand --points 8 --seed 3 -o "$tmp/rt-e2h.acal" --truth "$tmp/rt-e2h-truth.json"
 t rt-e2h-calibrate 0 "$bin/acal-calibrate" "$tmp/rt-e2h.acal" -o "$tmp/rt-e2h.json"
-for r in rt-drop:rt-drop rt:rt rt-rn:rt rt-cv:rt rt-truth:rt rt-e2h:rt-e2h rt-e2h-truth:rt-e2h active: e2ha:; do
+t rt-calibrate-xval 0 "$bin/acal-calibrate" "$tmp/rt.acal" --cross-validate 3 -o "$tmp/rt-xv.json"
+t rt-e2h-calibrate-xval 0 "$bin/acal-calibrate" "$tmp/rt-e2h.acal" --cross-validate 3 -o "$tmp/rt-e2h-xv.json"
+has rt-xval-written "$tmp/rt-xv.json" '"cross_validation": {"folds": 3,'
+for r in rt-drop:rt-drop rt:rt rt-rn:rt rt-cv:rt rt-truth:rt rt-e2h:rt-e2h rt-e2h-truth:rt-e2h rt-xv:rt rt-e2h-xv:rt-e2h active: e2ha:; do
   j=${r%%:*} s=${r#*:}
   for f in opencv ros ros-handeye tf urdf json; do t "rt-export-$j-$f" 0 "$bin/acal-export" "$tmp/$j.json" --format $f -o "$tmp/rt.out"; done
   case $j in *truth) t "rt-compare-$j-refused" 2 "$bin/acal-compare" "$tmp/$j.json" "$tmp/$j.json";; # no sigmas
@@ -407,6 +410,10 @@ bad repeated-key '0,/"fx": /s//"fx": 500, "fx": /' 'camera.fx: repeated key'
 bad trailing-text '$s/$/ {}/' 'text after the top-level object'
 bad model-unknown 's/"model": "[^"]*"/"model": "fancy"/' 'model: not a model name'
 bad mount-unknown 's/"mount": "[^"]*"/"mount": "eye-on-hand"/' 'mount: must be'
+bad xval-unknown-key 's/"unpredicted_obs": /"spare": 1, "unpredicted_obs": /' 'cross_validation: unknown key "spare"' rt-xv
+bad xval-fold-range 's/"fold": 0,/"fold": 3,/' 'cross_validation.per_station\[0\].fold: not an integer in 0..2' rt-xv
+bad xval-negative-rms 's/"p95_mm": /"p95_mm": -/' 'cross_validation.p95_mm: not a number >= 0 or null' rt-xv
+bad xval-folds-missing 's/"folds": 3, //' 'cross_validation.folds: missing' rt-xv
 head -c 17000000 /dev/zero | tr '\0' ' ' > "$tmp/big.json"
 t json-too-large 2 "$bin/acal-export" "$tmp/big.json" --format tf
 has json-too-large-says "$tmp/err" "big.json: larger than 16 MiB"
@@ -439,3 +446,54 @@ has names-sim-bad-mount-lists "$tmp/err" "--mount expects eye-in-hand or eye-to-
 t names-sim-distortion-printed 0 "$bin/acal-sim" --points 3 --distortion radial+tangential -o /dev/null
 t names-sim-bad-distortion 2 "$bin/acal-sim" --distortion M3
 has names-sim-bad-distortion-lists "$tmp/err" "--distortion expects M0, M1, M2, none, radial, radial+tangential or full"
+# Cross-validation (--cross-validate K): station j in fold j mod K, each
+# fold's pixels predicted from a calibration on the others.  With image
+# noise sigma alone (no robot noise) a held-out 2-D error is the measurement's
+# noise (E|e|^2 = 2 sigma^2) plus the prediction's; by the average leverage of
+# a least-squares fit, m/n, on (K-1)/K of the data, the expected rms is
+# sqrt(2) sigma sqrt(1 + m/n K/(K-1)), and over N errors the rms has a
+# relative sd of 1/(2 sqrt N): the band is 4 of those.  The fit's rms
+# (sqrt(2) sigma sqrt(1 - m/n)) lies below.
+"$bin/acal-sim" --motions large --points 8 --noise 0.5 --robot-noise-t 0 --robot-noise-r 0 --seed 1 -o "$tmp/xv.acal" >/dev/null 2>&1
+t xval-sim 0 "$bin/acal-calibrate" "$tmp/xv.acal" --cross-validate 5 -o "$tmp/xv.json"
+has xval-sim-block "$tmp/out" "^cross-validation, 5 folds (station j in fold j mod 5)"
+has xval-sim-station-line "$tmp/out" "^  *4  *4  *[0-9]"
+if /usr/bin/python3 - "$tmp/xv.json" "$tmp/out" <<'PY' >"$tmp/xvband" 2>&1
+import json, re, sys
+r = json.load(open(sys.argv[1])); x = r["cross_validation"]
+n, m = map(int, re.search(r"n = (\d+), m = (\d+)", open(sys.argv[2]).read()).groups())
+K, N, sigma = 5, x["obs"], 0.5
+want = 2 ** 0.5 * sigma * (1 + m / n * K / (K - 1)) ** 0.5
+band = 4 * want / (2 * N ** 0.5)
+print(f"held-out rms {x['rms_px']:.4f} px, expected {want:.4f} +- {band:.4f}, fit {r['rms_px_2d']:.4f}")
+assert x["folds"] == K and not x["failed_folds"] and N == r["observations"] and len(x["per_station"]) > 100
+assert x["rms_px"] >= r["rms_px_2d"] and abs(x["rms_px"] - want) <= band
+assert sum(s["obs"] for s in x["per_station"]) == N and all(s["fold"] == s["station"] % K for s in x["per_station"])
+PY
+then echo "PASS cli/xval-sim-band: $(cat "$tmp/xvband")"; else echo "FAIL cli/xval-sim-band: $(tail -2 "$tmp/xvband")"; fi
+for k in 0 1 x 500; do
+  t "xval-bad-k-$k" 2 "$bin/acal-calibrate" "$tmp/xv.acal" --cross-validate $k
+  has "xval-bad-k-$k-names" "$tmp/err" "--cross-validate"
+done
+"$bin/acal-sim" --motions minimal --points 8 --seed 1 -o "$tmp/xvmin.acal" >/dev/null 2>&1
+t xval-more-folds-than-stations 2 "$bin/acal-calibrate" "$tmp/xvmin.acal" --cross-validate 9
+has xval-more-folds-than-stations-says "$tmp/err" "--cross-validate 9: more folds than the 8 stations"
+# the minimal set has the 5 translations the closed-form start needs: no fold
+# without some of them starts, and the main calibration's status stays 0
+t xval-failed-folds 0 "$bin/acal-calibrate" "$tmp/xvmin.acal" --closed-form-start --cross-validate 2 -o "$tmp/xvmin.json"
+has xval-failed-fold-named "$tmp/out" "^  fold 1 failed: too few pure translations"
+has xval-failed-fold-json "$tmp/xvmin.json" '"failed_folds": \[{"fold": 0, "error": "too few pure translations'
+t xval-failed-folds-read-back 0 "$bin/acal-export" "$tmp/xvmin.json" --format tf -o "$tmp/rt.out"
+# the real sets, eye-in-hand and eye-to-hand: a line per station; KUKA's
+# held-out rms as measured (docs/results.md: 2.79 px)
+for d in rwhe-kuka1 ic-10x10 ic-charuco; do
+  if [ -f "$data/$d/session.acal" ]; then
+    t "xval-$d" 0 "$bin/acal-calibrate" "$data/$d/session.acal" --cross-validate 5 -o "$tmp/xv-$d.json"
+    has "xval-$d-station-lines" "$tmp/out" "^  *14  *4  *[0-9][0-9]*  *[0-9.]*  *[0-9.]*"
+    has "xval-$d-overall" "$tmp/out" "^  all  *[0-9]"
+  else
+    echo "FAIL cli/xval-$d: shared data not found at $data"
+  fi
+done
+if [ -f "$tmp/xv-rwhe-kuka1.json" ] && /usr/bin/python3 -c 'import json,sys; x=json.load(open(sys.argv[1]))["cross_validation"]; assert 2.7 < x["rms_px"] < 2.9 and x["unpredicted_obs"] == 0, x["rms_px"]' "$tmp/xv-rwhe-kuka1.json" 2>"$tmp/xvk"; then
+  echo "PASS cli/xval-kuka-figure"; else echo "FAIL cli/xval-kuka-figure: $(tail -1 "$tmp/xvk")"; fi

@@ -27,3 +27,9 @@ real() {
 }
 real rwhe-kuka1 "observations: the residuals are shown as the mean vector per image cell" "binned residual field and histogram for 14280 observations"
 real ic-charuco "Mount \*\*eye-to-hand\*\*: a camera fixed in the cell. The transform is camera -> base" "eye-to-hand page in camera -> base"
+# the cross-validation's section: its overall line and a row per station
+if [ -f "$data/ic-charuco/session.acal" ] && "$bin/acal-calibrate" "$data/ic-charuco/session.acal" --cross-validate 5 -o "$tmp/xv.json" >/dev/null 2>&1 &&
+   "$bin/acal-report" "$data/ic-charuco/session.acal" "$tmp/xv.json" -o "$tmp/xv" >"$tmp/log" 2>&1 &&
+   grep -q "^5 folds (station j in fold j mod 5).* Held out, over 290 observations: rms [0-9.]* px" "$tmp/xv/report.md" &&
+   grep -q "^| 14 | 4 | [0-9]* | " "$tmp/xv/report.md"; then echo "PASS report/cross-validation"
+else echo "FAIL report/cross-validation: no section, or no row of station 14 ($(tail -2 "$tmp/log"))"; fi

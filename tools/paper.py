@@ -365,5 +365,12 @@ if f5:
               "its method 0.36 / 5.0 mm. Target: activecal better than the modified Tsai method in rms and max at "
               "every noise level. Where the table says no, robot noise, which both methods suffer alike, "
               "dominates at low image noise.\n")
-open(f"{out}/results.md", "w").write("\n".join(md) + "\n")
+# the sections measured on the real sets by hand ("## Real data: ..." to the
+# end, their commands given there) are not acal-mc's: kept as they are
+try:
+    old = open(f"{out}/results.md").read()
+    kept = old[old.index("\n## Real data: "):] if "\n## Real data: " in old else ""
+except OSError:
+    kept = ""
+open(f"{out}/results.md", "w").write("\n".join(md) + "\n" + kept.lstrip("\n").join(["\n", ""]) if kept else "\n".join(md) + "\n")
 print(f"paper: wrote {out}/results.md and {out}/img/*.png")

@@ -152,5 +152,19 @@ md += ["", (f"{len(good)} observations: the residuals are shown as the mean vect
        f"(95th percentile of the lengths {p95:.3g} px).", "", "![histogram](histogram.png)", "", "![per-station rms](stations.png)", "", "![coverage](coverage.png)", "", "![parameters](parameters.png)", ""]
 if idf:
     md += [f"{test}: F1 {idf['F1']:.3g} (critical {idf['F1_crit']:.3g}), F2 {idf['F2']:.3g} (critical {idf['F2_crit']:.3g}) -> {idf['chosen']}", "", f"![{test}](ftest.png)", ""]
+xv = res.get("cross_validation")  # acal-calibrate --cross-validate K
+if xv:
+    fig = lambda v, f=".3f": "-" if v is None else format(v, f)
+    md += ["## Cross-validation", "", f"{xv['folds']} folds (station j in fold j mod {xv['folds']}): each fold's stations "
+           "predicted from their robot poses by a calibration on the other folds. Held out, over "
+           f"{xv['obs']} observations: rms {fig(xv['rms_px'])} px (95th percentile {fig(xv['p95_px'])} px) 2-D, "
+           f"{fig(xv['rms_mm'])} mm (95th percentile {fig(xv['p95_mm'])} mm) at the points' depth; the fit's own rms is "
+           f"{res.get('rms_px_2d', 0):.3f} px.", "", "| station | fold | obs | rms px | p95 px | rms mm |",
+           "| ---: | ---: | ---: | ---: | ---: | ---: |"]
+    md += [f"| {s['station']} | {s['fold']} | {s['obs']} | {s['rms_px']:.3f} | {s['p95_px']:.3f} | {s['rms_mm']:.3f} |" for s in xv["per_station"]]
+    md += [""] + [f"- fold {f['fold']} failed: {f['error']}" for f in xv["failed_folds"]]
+    if xv["unpredicted_obs"]:
+        md.append(f"- not predicted: {xv['unpredicted_obs']} observations of points {', '.join(map(str, xv['unpredicted_points']))} (not in their fold's training)")
+    md.append("")
 open(f"{d}/report.md", "w").write("\n".join(md) + "\n")
 print(f"acal-report: wrote {d}/report.md and its plots")

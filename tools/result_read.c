@@ -274,6 +274,96 @@ static int jvec(const jctx *c, const jv *parent, const jv *a, const char *path, 
   return 0;
 }
 
+/* A required integer in lo..hi. */
+static int jint(const jctx *c, const jv *parent, const jv *v, const char *path, long lo, long hi, int *out) {
+  acal_real x;
+  if (!v) return jbad(c, parent, path, "missing");
+  if (jnumber(v, &x) || x != floor(x) || x < lo || x > hi) return jbad(c, v, path, "not an integer in %ld..%ld", lo, hi);
+  *out = (int)x;
+  return 0;
+}
+
+/* An object's keys are among names (NULL-terminated). */
+static int jkeys(const jctx *c, const jv *o, const char *path, const char *const *names) {
+  for (int k = 0; k < o->count; k++) {
+    int m = 0;
+    while (names[m] && strcmp(names[m], o->keys[k])) m++;
+    if (!names[m]) return jbad(c, o->items[k], path, "unknown key \"%s\"", o->keys[k]);
+  }
+  return 0;
+}
+
+/* "cross_validation" (docs/formats.md): every key known, every value checked. */
+static int read_xval(const jctx *c, const jv *x, tool_result_file *info) {
+  static const char *const keys[] = {"folds", "obs", "rms_px", "p95_px", "rms_mm", "p95_mm", "per_station", "failed_folds",
+                                     "dropped_points", "unpredicted_obs", "unpredicted_points", NULL};
+  static const char *const station_keys[] = {"station", "fold", "obs", "rms_px", "p95_px", "rms_mm", NULL};
+  static const char *const failed_keys[] = {"fold", "error", NULL};
+  static const char *const figures[] = {"rms_px", "p95_px", "rms_mm", "p95_mm"};
+  char path[96];
+  int folds, n;
+  acal_real fig = 0;
+  if (x->type != 'o') return jbad(c, x, "cross_validation", "not an object");
+  if (jkeys(c, x, "cross_validation", keys) ||
+      jint(c, x, jget(x, "folds"), "cross_validation.folds", 2, ACAL_MAX_STATIONS, &folds) ||
+      jint(c, x, jget(x, "obs"), "cross_validation.obs", 0, ACAL_MAX_OBS, &n) ||
+      jint(c, x, jget(x, "unpredicted_obs"), "cross_validation.unpredicted_obs", 0, ACAL_MAX_OBS, &n)) return -1;
+  for (int k = 0; k < 4; k++) { /* null: no fold predicted anything */
+    snprintf(path, sizeof path, "cross_validation.%s", figures[k]);
+    const jv *v = jget(x, figures[k]);
+    if (!v) return jbad(c, x, path, "missing");
+    if (jsigma(c, v, path, &fig) < 0) return -1;
+    if (k == 0) info->xval_rms_px = v->type == 'z' ? NAN : (double)fig;
+  }
+  const jv *ps = jget(x, "per_station");
+  if (!ps || ps->type != 'a') return jbad(c, ps ? ps : x, "cross_validation.per_station", ps ? "not an array" : "missing");
+  for (int k = 0; k < ps->count; k++) {
+    const jv *e = ps->items[k];
+    snprintf(path, sizeof path, "cross_validation.per_station[%d]", k);
+    if (e->type != 'o') return jbad(c, e, path, "not an object");
+    if (jkeys(c, e, path, station_keys)) return -1;
+    snprintf(path, sizeof path, "cross_validation.per_station[%d].station", k);
+    if (jint(c, e, jget(e, "station"), path, 0, ACAL_MAX_STATIONS - 1, &n)) return -1;
+    snprintf(path, sizeof path, "cross_validation.per_station[%d].fold", k);
+    if (jint(c, e, jget(e, "fold"), path, 0, folds - 1, &n)) return -1;
+    snprintf(path, sizeof path, "cross_validation.per_station[%d].obs", k);
+    if (jint(c, e, jget(e, "obs"), path, 1, ACAL_MAX_OBS, &n)) return -1;
+    for (int f = 0; f < 3; f++) {
+      snprintf(path, sizeof path, "cross_validation.per_station[%d].%s", k, figures[f]);
+      const jv *v = jget(e, figures[f]);
+      if (!v) return jbad(c, e, path, "missing");
+      if (jsigma(c, v, path, &fig) != 1) return jbad(c, v, path, "not a number >= 0");
+    }
+  }
+  const jv *ff = jget(x, "failed_folds");
+  if (!ff || ff->type != 'a') return jbad(c, ff ? ff : x, "cross_validation.failed_folds", ff ? "not an array" : "missing");
+  for (int k = 0; k < ff->count; k++) {
+    const jv *e = ff->items[k], *why = jget(e, "error");
+    snprintf(path, sizeof path, "cross_validation.failed_folds[%d]", k);
+    if (e->type != 'o') return jbad(c, e, path, "not an object");
+    if (jkeys(c, e, path, failed_keys)) return -1;
+    snprintf(path, sizeof path, "cross_validation.failed_folds[%d].fold", k);
+    if (jint(c, e, jget(e, "fold"), path, 0, folds - 1, &n)) return -1;
+    snprintf(path, sizeof path, "cross_validation.failed_folds[%d].error", k);
+    if (!why || why->type != 's') return jbad(c, why ? why : e, path, why ? "not a string" : "missing");
+  }
+  const jv *dp = jget(x, "dropped_points");
+  if (!dp || dp->type != 'a' || dp->count != folds)
+    return jbad(c, dp ? dp : x, "cross_validation.dropped_points", dp ? "not an array of a count per fold" : "missing");
+  for (int k = 0; k < dp->count; k++) {
+    snprintf(path, sizeof path, "cross_validation.dropped_points[%d]", k);
+    if (jint(c, dp, dp->items[k], path, 0, ACAL_MAX_POINTS, &n)) return -1;
+  }
+  const jv *up = jget(x, "unpredicted_points");
+  if (!up || up->type != 'a') return jbad(c, up ? up : x, "cross_validation.unpredicted_points", up ? "not an array" : "missing");
+  for (int k = 0; k < up->count; k++) {
+    snprintf(path, sizeof path, "cross_validation.unpredicted_points[%d]", k);
+    if (jint(c, up, up->items[k], path, 0, ACAL_MAX_POINTS - 1, &n)) return -1;
+  }
+  info->xval_folds = folds;
+  return 0;
+}
+
 int tool_read_result_json_image(const char *path, acal_result *r, int *w, int *h) {
   *w = *h = 0;
   return tool_read_result_json_ex(path, r, w, h);
@@ -461,6 +551,8 @@ static int read_result(const jctx *c, const jv *root, acal_result *r, tool_resul
     info->width = (int)wh[0];
     info->height = (int)wh[1];
   }
+  const jv *xv = jget(root, "cross_validation");
+  if (xv && read_xval(c, xv, info)) return -1;
   return 0;
 }
 

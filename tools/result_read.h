@@ -18,6 +18,8 @@ typedef struct tool_result_file {
   int sigma_points;    /* 1: it has a sigma for every point ("points") */
   int mount;           /* acal_mount of "mount" (eye-in-hand if absent) */
   int transform_cov;   /* 1: "transform_covariance" read into r->cov_global */
+  int xval_folds;      /* "cross_validation": its folds (0 if absent) and overall rms (px, 2-D; NaN: none) */
+  double xval_rms_px;
 } tool_result_file;
 /* Row a (0..5) of the result's "transform_covariance": the global of t_x t_y
  * t_z w_x w_y w_z (ACAL_P_*). */
