@@ -372,5 +372,7 @@ try:
     kept = old[old.index("\n## Real data: "):] if "\n## Real data: " in old else ""
 except OSError:
     kept = ""
-open(f"{out}/results.md", "w").write("\n".join(md) + "\n" + kept.lstrip("\n").join(["\n", ""]) if kept else "\n".join(md) + "\n")
+text = "\n".join(md) + "\n"
+if kept: text += "\n" + kept.lstrip("\n")
+open(f"{out}/results.md", "w").write(text)
 print(f"paper: wrote {out}/results.md and {out}/img/*.png")
