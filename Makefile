@@ -33,7 +33,7 @@ SAN_OBJ := $(LIB_SRC:lib/%.c=$(B)/san/obj/%.o)
 include tests/lists.mk
 TOOLS := $(C_TOOLS) $(BENCH_TOOLS)
 ifeq ($(REAL),double)
-  TOOLS += acal-bench acal-collect
+  TOOLS += acal-bench acal-collect acal-opencv
 endif
 TOOL_COMMON := $(TOOL_HELPERS:%=tools/%.c)
 TOOL_HDR := $(TOOL_HELPERS:%=tools/%.h)
@@ -78,6 +78,12 @@ $(B)/bin/acal-collect: tools/acal-collect.cpp tools/poses.h $(TOOL_LIB) $(B)/lib
 	@test -f /usr/include/apriltag/apriltag.h || { echo "$@ needs the AprilTag library: libapriltag-dev (make deps)"; exit 1; }
 	$(CXX) -std=c++17 $(CFLAGS) $(WARN) -Iinclude -Itools -isystem /usr/include/opencv4 $(REALDEF) $(HOST_LIMITS) \
 	  $< $(TOOL_LIB) $(B)/libactivecal.a $(OPENCV_LIBS) -lapriltag -lm -o $@
+# acal-opencv: OpenCV's target-based calibration in activecal's protocol
+$(B)/bin/acal-opencv: tools/acal-opencv.cpp $(TOOL_HDR) $(TOOL_LIB) $(B)/libactivecal.a
+	@mkdir -p $(dir $@)
+	@test -f /usr/include/opencv4/opencv2/calib3d.hpp || { echo "$@ needs OpenCV 4: libopencv-dev (make deps)"; exit 1; }
+	$(CXX) -std=c++17 $(CFLAGS) $(WARN) -Iinclude -Itools -isystem /usr/include/opencv4 $(REALDEF) $(HOST_LIMITS) \
+	  $< $(TOOL_LIB) $(B)/libactivecal.a -lopencv_calib3d -lopencv_core -lm -o $@
 # ---- the Linux port layer and the programs that use it (libgpiod 1.6) ----
 PORT_SRC := $(wildcard port/linux/*.c)
 PORT_HDR := port/linux/acal_linux.h

@@ -7,10 +7,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-int tool_predict_pixel(const acal_camera *cam, int32_t mount, const acal_real R_cg[9], const acal_real t_cg[3],
-                       const acal_real Xu[3], const acal_real R_bg[9], const acal_real t_bg[3], acal_real *u, acal_real *v,
-                       acal_real *depth) {
-  acal_real a[3], b[3], Xc[3];
+void tool_point_camera(int32_t mount, const acal_real R_cg[9], const acal_real t_cg[3], const acal_real Xu[3],
+                       const acal_real R_bg[9], const acal_real t_bg[3], acal_real Xc[3]) {
+  acal_real a[3], b[3];
   if (mount == ACAL_MOUNT_EYE_TO_HAND) { /* X_b = R_bg X_g + t_bg, X_c = R_cb^T (X_b - t_cb) */
     acal_mat3_vec_add(R_bg, Xu, t_bg, a);
     acal_vec3_sub(a, t_cg, b);
@@ -20,6 +19,13 @@ int tool_predict_pixel(const acal_camera *cam, int32_t mount, const acal_real R_
     acal_vec3_sub(b, t_cg, b);
   }
   acal_mat3_tvec(R_cg, b, Xc);
+}
+
+int tool_predict_pixel(const acal_camera *cam, int32_t mount, const acal_real R_cg[9], const acal_real t_cg[3],
+                       const acal_real Xu[3], const acal_real R_bg[9], const acal_real t_bg[3], acal_real *u, acal_real *v,
+                       acal_real *depth) {
+  acal_real Xc[3];
+  tool_point_camera(mount, R_cg, t_cg, Xu, R_bg, t_bg, Xc);
   *depth = Xc[2];
   /* the camera frame itself is the station frame: W = I, b = 0 */
   static const acal_station_frame here = {{1, 0, 0, 0, 1, 0, 0, 0, 1}, {0, 0, 0}, {0}};

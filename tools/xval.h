@@ -11,10 +11,14 @@
  * fold spreads over the recording. */
 static inline int tool_xval_fold(int j, int folds) { return j % folds; }
 
-/* The pixel at which the camera sees point Xu (mm, in the frame it is fixed
- * in: the base for eye-in-hand, the flange for eye-to-hand) with the flange at
- * (R_bg, t_bg): R_cg, t_cg is the hand-eye transform (camera -> gripper) or,
- * eye-to-hand, camera -> base; the lens's projection (acal_project_pixel).
+/* Point Xu (mm, in the frame it is fixed in: the base for eye-in-hand, the
+ * flange for eye-to-hand) in the camera frame with the flange at (R_bg, t_bg):
+ * R_cg, t_cg is the hand-eye transform (camera -> gripper) or, eye-to-hand,
+ * camera -> base.  At station 0's pose, the point in <c0>. */
+void tool_point_camera(int32_t mount, const acal_real R_cg[9], const acal_real t_cg[3], const acal_real Xu[3],
+                       const acal_real R_bg[9], const acal_real t_bg[3], acal_real Xc[3]);
+/* The pixel at which the camera sees point Xu there (tool_point_camera), by
+ * the lens's projection (acal_project_pixel).
  * *depth: the point's z in the camera frame.  0, or -1 if the point is behind
  * the camera or the distortion does not invert. */
 int tool_predict_pixel(const acal_camera *cam, int32_t mount, const acal_real R_cg[9], const acal_real t_cg[3],
