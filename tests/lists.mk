@@ -5,7 +5,7 @@
 
 # Host tools in C, built in both precisions; tests/test_cli.sh runs the
 # sanitized build of each.
-C_TOOLS = acal-sim acal-calibrate acal-mc acal-compare acal-plan acal-active acal-export acal-report acal-render acal-track acal-canmsg acal-poses
+C_TOOLS = acal-sim acal-calibrate acal-mc acal-compare acal-plan acal-active acal-export acal-report acal-render acal-track acal-canmsg acal-poses acal-validate
 # Benchmarks in C, built in both precisions, not sanitized (acal-bench, C++ with
 # Ceres, is added in the double build).
 BENCH_TOOLS = acal-bench-track

@@ -497,3 +497,35 @@ for d in rwhe-kuka1 ic-10x10 ic-charuco; do
 done
 if [ -f "$tmp/xv-rwhe-kuka1.json" ] && /usr/bin/python3 -c 'import json,sys; x=json.load(open(sys.argv[1]))["cross_validation"]; assert 2.7 < x["rms_px"] < 2.9 and x["unpredicted_obs"] == 0, x["rms_px"]' "$tmp/xv-rwhe-kuka1.json" 2>"$tmp/xvk"; then
   echo "PASS cli/xval-kuka-figure"; else echo "FAIL cli/xval-kuka-figure: $(tail -1 "$tmp/xvk")"; fi
+# acal-validate: a result's prediction of a recording from its robot poses.
+# On the recording it was calibrated on it reproduces the fit's residuals (the
+# predictor is the one of the residuals); on a new recording of the same cell
+# (the other half of the stations, image noise 0.5 px alone) the 2-D rms is
+# sqrt(2) 0.5 = 0.707 px and a little more (the band of xval-sim-band).
+t validate-help 0 "$bin/acal-validate" --help
+has validate-help-text "$tmp/out" "usage: acal-validate RESULT.json SESSION"
+for r in rt:rt rt-e2h:rt-e2h; do
+  j=${r%%:*} s=${r#*:}
+  t "validate-$j-in-sample" 0 "$bin/acal-validate" "$tmp/$j.json" "$tmp/$s.acal"
+  if /usr/bin/python3 -c 'import json,re,sys; r=json.load(open(sys.argv[1])); a=float(re.search(r"^  all +\d+ +([0-9.]+)", open(sys.argv[2]).read(), re.M).group(1)); print(a, r["rms_px_2d"]); assert abs(a - r["rms_px_2d"]) < 1e-3 + 1e-3 * a' "$tmp/$j.json" "$tmp/out" >"$tmp/vin" 2>&1
+  then echo "PASS cli/validate-$j-is-the-fit: $(cat "$tmp/vin")"; else echo "FAIL cli/validate-$j-is-the-fit: $(tail -1 "$tmp/vin")"; fi
+done
+for h in 0 1; do awk '($1=="pose"||$1=="obs"){if($2%2!=h)next;$2=int($2/2)}{print}' h=$h "$tmp/xv.acal" > "$tmp/xv-h$h.acal"; done
+t validate-half-calibrates 0 "$bin/acal-calibrate" "$tmp/xv-h0.acal" -o "$tmp/xv-h0.json"
+t validate-new-recording 0 "$bin/acal-validate" "$tmp/xv-h0.json" "$tmp/xv-h1.acal"
+has validate-station-lines "$tmp/out" "^  *3  *-  *[0-9]"
+if /usr/bin/python3 -c 'import re,sys; a=float(re.search(r"^  all +\d+ +([0-9.]+)", open(sys.argv[1]).read(), re.M).group(1)); print(a); assert 0.69 < a < 0.76' "$tmp/out" >"$tmp/vnew" 2>&1
+then echo "PASS cli/validate-new-recording-rms: $(cat "$tmp/vnew") px"; else echo "FAIL cli/validate-new-recording-rms: $(tail -1 "$tmp/vnew")"; fi
+t validate-check-passes 0 "$bin/acal-validate" "$tmp/xv-h0.json" "$tmp/xv-h1.acal" --max-rms-px 1
+t validate-check-fails 1 "$bin/acal-validate" "$tmp/xv-h0.json" "$tmp/xv-h1.acal" --max-rms-px 0.5
+has validate-check-fails-says "$tmp/err" "rms 0.7[0-9]* px is above --max-rms-px 0.5"
+t validate-bad-max 2 "$bin/acal-validate" "$tmp/xv-h0.json" "$tmp/xv-h1.acal" --max-rms-px x
+has validate-bad-max-names "$tmp/err" "max-rms-px"
+t validate-dropped-point 0 "$bin/acal-validate" "$tmp/rt-drop.json" "$tmp/rt-drop.acal"
+has validate-dropped-point-named "$tmp/out" "not predicted: 1 observations of points 8 (not in the result)"
+t validate-mount-mismatch 2 "$bin/acal-validate" "$tmp/rt.json" "$tmp/rt-e2h.acal"
+has validate-mount-mismatch-says "$tmp/err" "rt.json is eye-in-hand, .*rt-e2h.acal eye-to-hand"
+sed '/"points_base"/d' "$tmp/rt-truth.json" > "$tmp/nobase.json"
+t validate-no-user-points 2 "$bin/acal-validate" "$tmp/nobase.json" "$tmp/rt.acal"
+has validate-no-user-points-says "$tmp/err" "has no points in the frame they are fixed in"
+t validate-no-session 2 "$bin/acal-validate" "$tmp/rt.json"

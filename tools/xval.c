@@ -134,7 +134,9 @@ void tool_xval_print(FILE *f, const tool_xval *x) {
   fprintf(f, "  station  fold    obs   rms px   p95 px   rms mm   p95 mm\n");
   for (int k = 0; k < x->num_stations; k++) {
     const tool_xval_station *s = &x->station[k];
-    fprintf(f, "  %7d  %4d  %5d  %7.3f  %7.3f  %7.3f  %7.3f\n", s->station, s->fold, s->obs, s->rms_px, s->p95_px,
+    char fold[16] = "-"; /* a new recording has none */
+    if (s->fold >= 0) snprintf(fold, sizeof fold, "%d", s->fold);
+    fprintf(f, "  %7d  %4s  %5d  %7.3f  %7.3f  %7.3f  %7.3f\n", s->station, fold, s->obs, s->rms_px, s->p95_px,
             s->rms_mm, s->p95_mm);
   }
   fprintf(f, "  all            %5d  %7.3f  %7.3f  %7.3f  %7.3f  (2-D error; mm at the point's depth)\n", x->obs, x->rms_px,
