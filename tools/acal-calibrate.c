@@ -271,12 +271,7 @@ int main(int argc, char **argv) {
   if (identify) o.model = acal_lens_full_model(lens);
   if (tool_load_session(session, &problem)) return 2;
   if (folds) {
-    int used = 0;
-    for (int j = 0; j < problem.num_stations; j++) used += problem.stations[j].has_pose;
-    if (folds > used) {
-      fprintf(stderr, "%s: --cross-validate %d: more folds than the %d stations of %s\n", prog, folds, used, session);
-      return 2;
-    }
+    if (tool_xval_check_folds(prog, session, &problem, folds)) return 2;
     session_problem = problem;
   }
   int n_session_points = problem.num_points;

@@ -165,17 +165,13 @@ int main(int argc, char **argv) {
   }
   if (!session) { fprintf(stderr, "%s: no session file given\n", prog); tool_print_help(stderr, &args); return 2; }
   if (tool_load_session(session, &problem)) return 2;
-  int used = 0, on_target = 0;
-  for (int j = 0; j < problem.num_stations; j++) used += problem.stations[j].has_pose;
+  int on_target = 0;
   for (int i = 0; i < problem.num_points; i++) on_target += acal_point_target(&problem, i) == 0;
   if (!on_target) {
     fprintf(stderr, "%s: %s: no point on target 0 (target and tpoint lines, docs/formats.md)\n", prog, session);
     return 2;
   }
-  if (folds > used) {
-    fprintf(stderr, "%s: --cross-validate %d: more folds than the %d stations of %s\n", prog, folds, used, session);
-    return 2;
-  }
+  if (folds && tool_xval_check_folds(prog, session, &problem, folds)) return 2;
   std::string why = calibrate(problem, method, fix_k3, whole);
   if (!why.empty()) { fprintf(stderr, "%s: %s: calibration failed: %s\n", prog, session, why.c_str()); return 1; }
   if (folds) {

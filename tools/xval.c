@@ -57,6 +57,14 @@ acal_status tool_problem_stations(const acal_problem *p, const uint8_t *keep, ac
   return st ? st : acal_problem_finish(q);
 }
 
+int tool_xval_check_folds(const char *prog, const char *path, const acal_problem *p, int folds) {
+  int used = 0;
+  for (int j = 0; j < p->num_stations; j++) used += p->stations[j].has_pose;
+  if (folds <= used) return 0;
+  fprintf(stderr, "%s: --cross-validate %d: more folds than the %d stations of %s\n", prog, folds, used, path);
+  return -1;
+}
+
 void tool_xval_init(tool_xval *x, int folds) {
   x->folds = folds;
   x->obs = x->num_stations = x->num_failed = x->unpredicted_obs = 0;

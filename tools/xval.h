@@ -10,6 +10,10 @@
 /* The fold of station j in a K-fold cross-validation: j mod K, so that every
  * fold spreads over the recording. */
 static inline int tool_xval_fold(int j, int folds) { return j % folds; }
+/* 0 if the session p (read from path) has at least folds stations, else -1
+ * and "prog: --cross-validate K: more folds than the N stations of path" on
+ * stderr. */
+int tool_xval_check_folds(const char *prog, const char *path, const acal_problem *p, int folds);
 
 /* Point Xu (mm, in the frame it is fixed in: the base for eye-in-hand, the
  * flange for eye-to-hand) in the camera frame with the flange at (R_bg, t_bg):
