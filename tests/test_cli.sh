@@ -529,3 +529,18 @@ sed '/"points_base"/d' "$tmp/rt-truth.json" > "$tmp/nobase.json"
 t validate-no-user-points 2 "$bin/acal-validate" "$tmp/nobase.json" "$tmp/rt.acal"
 has validate-no-user-points-says "$tmp/err" "has no points in the frame they are fixed in"
 t validate-no-session 2 "$bin/acal-validate" "$tmp/rt.json"
+# A point dropped (--min-views) before a target's points renumbers them: they
+# keep their target coordinates (KUKA's board on ids 1..476, a free point 0
+# seen once): the fit is the one without the free point.
+if [ -f "$data/rwhe-kuka1/session.acal" ]; then
+  awk '{print} END{print "target 0 board"; for(r=0;r<17;r++)for(c=0;c<28;c++) print "tpoint 0", r*28+c, c*20, r*20, 0}' "$data/rwhe-kuka1/session.acal" > "$tmp/kt.acal"
+  awk '$1=="obs"{$3=$3+1} {print} END{print "obs 0 0 500 500"; print "target 0 board"; for(r=0;r<17;r++)for(c=0;c<28;c++) print "tpoint 0", r*28+c+1, c*20, r*20, 0}' "$data/rwhe-kuka1/session.acal" > "$tmp/kt-shift.acal"
+  t target-renumbered-calibrates 0 "$bin/acal-calibrate" "$tmp/kt-shift.acal" --model full
+  grep "refinement" "$tmp/out" | sed 's/.*rms/rms/' > "$tmp/kt-shift.rms"
+  t target-calibrates 0 "$bin/acal-calibrate" "$tmp/kt.acal" --model full
+  grep "refinement" "$tmp/out" | sed 's/.*rms/rms/' > "$tmp/kt.rms"
+  if [ -s "$tmp/kt.rms" ] && cmp -s "$tmp/kt.rms" "$tmp/kt-shift.rms"; then echo "PASS cli/target-renumbered-same-fit: $(cat "$tmp/kt.rms")"
+  else echo "FAIL cli/target-renumbered-same-fit: $(cat "$tmp/kt-shift.rms") against $(cat "$tmp/kt.rms")"; fi
+else
+  echo "FAIL cli/target-renumbered: shared data not found at $data"
+fi

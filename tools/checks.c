@@ -379,6 +379,12 @@ int tool_drop_rare_points(FILE *f, const char *prog, acal_problem *p, int min_vi
   q = *p;
   q.num_obs = q.num_points = 0;
   memset(q.seen, 0, sizeof q.seen);
+  memset(q.point_target, 0, sizeof q.point_target); /* a target's points keep their place on it */
+  for (int i = 0; i < p->num_points; i++)
+    if (newid[i] >= 0) {
+      q.point_target[newid[i]] = p->point_target[i];
+      memcpy(q.tpoint[newid[i]], p->tpoint[i], sizeof q.tpoint[0]);
+    }
   acal_status st = ACAL_OK;
   for (int k = 0; k < p->num_obs && !st; k++) {
     const acal_obs *o = &p->obs[k];
