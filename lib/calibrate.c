@@ -42,6 +42,7 @@ void acal_options_default(acal_options *o) {
   o->guess_t_cg[0] = o->guess_t_cg[1] = o->guess_t_cg[2] = 0;
 #if ACAL_MAX_TARGETS
   o->target_scale_free = 0;
+  o->decoupled = 0;
 #endif
 }
 
@@ -89,6 +90,16 @@ acal_status acal_calibrate(const acal_problem *p, const acal_options *o,
    * free-point starts if it fails */
   int views = 0;
   const int target_first = o->start == ACAL_START_AUTO && acal_start_target_choice(p, &views) >= 0 && views >= 3;
+  if (o->decoupled) { /* the target's views give the estimate itself, no refinement */
+    st = acal_start_target(p, o, ws, res);
+    /* the points' and targets' sigmas Gauss-Markov, the globals' by the
+     * jackknife over the stations, whichever sigma the options ask for */
+    if (st == ACAL_OK) st = acal_covariance(p, ws, res);
+    if (st == ACAL_OK) st = acal_start_target_jackknife(p, o, ws, res);
+    if (st == ACAL_OK) acal_assess(p, o, res);
+    res->summary.status = st;
+    return st;
+  }
   acal_status st_target = ACAL_OK;
   if (o->start == ACAL_START_TARGET || target_first) st_target = acal_start_target(p, o, ws, res);
   if (o->start == ACAL_START_TARGET || (target_first && st_target == ACAL_OK)) st = st_target;

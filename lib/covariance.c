@@ -14,7 +14,7 @@
 #include <string.h>
 
 /* sigma_camera, sigma_t and sigma_rpy from cov_global */
-static void global_sigmas(acal_result *res) {
+void acal_covariance_global_sigmas(acal_result *res) {
   const acal_real *C = res->cov_global;
   for (int k = 0; k < ACAL_NUM_CAMERA; k++) res->sigma_camera[k] = R_SQRT(C[k * ACAL_NUM_GLOBAL + k]);
   for (int k = 0; k < 3; k++) res->sigma_t[k] = R_SQRT(C[(ACAL_P_T1 + k) * (ACAL_NUM_GLOBAL + 1)]);
@@ -76,7 +76,7 @@ acal_status acal_covariance(const acal_problem *p, acal_workspace *ws, acal_resu
   for (int a = 0; a < m; a++) /* eq. (25) */
     for (int d = 0; d < m; d++)
       res->cov_global[ws->active[a] * ACAL_NUM_GLOBAL + ws->active[d]] = s2 * ws->D[a * m + d];
-  global_sigmas(res);
+  acal_covariance_global_sigmas(res);
   for (int i = 0; i < N; i++) { /* eq. (26): A^-1 + A^-1 B D B^T A^-1 */
     acal_real T3[3 * ACAL_NUM_GLOBAL];
     acal_refine_ainv_b(ws, i, T3);
@@ -425,7 +425,7 @@ static void spread(const acal_workspace *ws, acal_result *res, int N, acal_real 
       C0[a * m + d] = 0;
       C0[ws->active[a] * ACAL_NUM_GLOBAL + ws->active[d]] = v;
     }
-  global_sigmas(res);
+  acal_covariance_global_sigmas(res);
   for (int i = 0; i < N; i++)
     for (int k = 0; k < 3; k++) res->sigma_X[i][k] = R_SQRT(res->cov_X[i][4 * k]);
 }

@@ -15,4 +15,6 @@ acal_status acal_refine_reduce(const acal_problem *p, acal_workspace *ws, acal_r
 /* The problem fits the workspace and has redundancy (and its targets fix
  * their poses); fills res's summary counts and the targets' unknowns. */
 acal_status acal_refine_check_sizes(const acal_problem *p, acal_workspace *ws, acal_result *res);
+/* sigma_camera, sigma_t and sigma_rpy from res->cov_global. */
+void acal_covariance_global_sigmas(acal_result *res);
 #endif

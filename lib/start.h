@@ -37,6 +37,11 @@ acal_status acal_start_check_front(const acal_problem *p, const acal_result *res
 /* The target the target start uses: the one seen at the most stations by 4
  * or more of its points (their number in *views), or -1. */
 int acal_start_target_choice(const acal_problem *p, int *views);
+/* After acal_start_target() with options.decoupled and acal_covariance():
+ * the globals' covariance by the jackknife over the stations (the views'
+ * scratch of the start must be intact). */
+acal_status acal_start_target_jackknife(const acal_problem *p, const acal_options *o, acal_workspace *ws,
+                                        acal_result *res);
 #endif
 
 #endif

@@ -27,8 +27,10 @@
  */
 #include "acal/stages.h"
 #include "acal/geometry.h"
+#include "acal/params.h"
 #include "acal_math.h"
 #include "linalg.h"
+#include "refine.h"
 #include "start.h"
 #include "target.h"
 #include "workspace.h"
@@ -273,7 +275,7 @@ static acal_status hand_eye(const acal_problem *p, const acal_options *o, const 
       if (ang >= rmin) {
         acal_rot_to_axis_angle(RA, va);
         rotated++;
-      } else if (ang <= tmax && acal_vec3_norm(tB) > 0 && acal_vec3_norm(tA) > 0) {
+      } else if (!o->decoupled && ang <= tmax && acal_vec3_norm(tB) > 0 && acal_vec3_norm(tA) > 0) {
         /* a pure translation: its direction, weighted as 1 rad of rotation */
         acal_vec3_div(tA, acal_vec3_norm(tA), va);
         acal_vec3_div(tB, acal_vec3_norm(tB), vb);
@@ -344,6 +346,242 @@ static void pose_in_c0(const acal_problem *p, const acal_result *res, int j, con
   tp->used = 1;
 }
 
+/* The views' cost and, with blocks, the camera's reduced normal equations
+ * S dc = rhs (mc x mc, the views' 6x6 blocks eliminated) and each view's
+ * A_j^-1 e_j, A_j^-1 B_j into w.  A view's increment turns about its target
+ * points' centroid cj: X_c <- exp([w]x) (X_c - cj) + cj + v. */
+static int views_normal(const acal_problem *p, int k, const acal_camera *cam, const int *act, int mc,
+                        acal_target_start_work *w, const acal_real xbar[3], acal_real lambda, acal_real *S,
+                        acal_real *rhs, acal_real *cost) {
+  acal_real c = 0;
+  if (S) { memset(S, 0, sizeof(acal_real) * (size_t)(mc * mc)); memset(rhs, 0, sizeof(acal_real) * (size_t)mc); }
+  for (int j = 0; j < p->num_stations; j++) {
+    if (w->npt[j] < 4) continue;
+    acal_station_frame f;
+    acal_pose_copy(w->R[j], w->t[j], f.W, f.b);
+    memset(f.C, 0, sizeof f.C);
+    acal_real cj[3], A[36] = {0}, B[6 * ACAL_NUM_CAMERA] = {0}, e[6] = {0};
+    acal_mat3_vec_add(w->R[j], xbar, w->t[j], cj);
+    for (int q = 0; q < p->num_obs; q++) {
+      const acal_obs *o = &p->obs[q];
+      if (o->station != j || acal_point_target(p, o->point) != k) continue;
+      acal_real r[2], Jg[2 * ACAL_NUM_GLOBAL], Jx[6], Xc[3], d[3];
+      if (acal_residual(cam, &f, p->tpoint[o->point], o->u, o->v, r, Jg, Jx)) return -1;
+      c += r[0] * r[0] + r[1] * r[1];
+      if (!S) continue;
+      acal_mat3_vec_add(w->R[j], p->tpoint[o->point], w->t[j], Xc);
+      acal_vec3_sub(Xc, cj, d);
+      acal_real Jv[2][6];
+      for (int row = 0; row < 2; row++) { /* dr/dX_c = Jx W^T, times [-[d]x | I] */
+        acal_real g[3];
+        acal_mat3_vec(w->R[j], Jx + 3 * row, g);
+        acal_vec3_cross(d, g, Jv[row]); /* g^T (-[d]x) = (d x g)^T */
+        for (int a = 0; a < 3; a++) Jv[row][3 + a] = g[a];
+      }
+      for (int a = 0; a < 6; a++) {
+        for (int b = 0; b < 6; b++) A[6 * a + b] += Jv[0][a] * Jv[0][b] + Jv[1][a] * Jv[1][b];
+        for (int b = 0; b < mc; b++) B[mc * a + b] += Jv[0][a] * Jg[act[b]] + Jv[1][a] * Jg[ACAL_NUM_GLOBAL + act[b]];
+        e[a] -= Jv[0][a] * r[0] + Jv[1][a] * r[1];
+      }
+      for (int a = 0; a < mc; a++) {
+        for (int b = 0; b < mc; b++)
+          S[mc * a + b] += Jg[act[a]] * Jg[act[b]] + Jg[ACAL_NUM_GLOBAL + act[a]] * Jg[ACAL_NUM_GLOBAL + act[b]];
+        rhs[a] -= Jg[act[a]] * r[0] + Jg[ACAL_NUM_GLOBAL + act[a]] * r[1];
+      }
+    }
+    if (!S) continue;
+    acal_real Ai[36], work[36];
+    for (int a = 0; a < 6; a++) A[7 * a] *= 1 + lambda;
+    if (acal_spd_inverse(6, A, Ai, work)) return -1;
+    for (int a = 0; a < 6; a++) {
+      w->ae[j][a] = 0;
+      for (int b = 0; b < 6; b++) w->ae[j][a] += Ai[6 * a + b] * e[b];
+      for (int d = 0; d < mc; d++) {
+        acal_real v = 0;
+        for (int b = 0; b < 6; b++) v += Ai[6 * a + b] * B[mc * b + d];
+        w->aB[j][mc * a + d] = v;
+      }
+    }
+    for (int a = 0; a < mc; a++) { /* S -= B^T A^-1 B, rhs -= B^T A^-1 e */
+      for (int d = 0; d < mc; d++)
+        for (int b = 0; b < 6; b++) S[mc * a + d] -= B[mc * b + a] * w->aB[j][mc * b + d];
+      for (int b = 0; b < 6; b++) rhs[a] -= B[mc * b + a] * w->ae[j][b];
+    }
+  }
+  *cost = c;
+  return 0;
+}
+
+/* The decoupled estimate's first step: the camera and lens of model o and
+ * the views' poses refined on the target's views alone (Levenberg-Marquardt
+ * over the camera, each view's 6x6 block eliminated as a point's 3x3 is in
+ * (22)-(23)). */
+static acal_status views_refine(const acal_problem *p, int k, acal_model model, acal_workspace *ws,
+                                acal_target_start_work *w, acal_camera *cam) {
+  acal_workspace_set_model(ws, model);
+  int act[ACAL_NUM_CAMERA], mc = 0;
+  for (int a = 0; a < ws->m; a++)
+    if (ws->active[a] < ACAL_NUM_CAMERA) act[mc++] = ws->active[a];
+  acal_real xbar[3] = {0, 0, 0};
+  int n = 0;
+  for (int i = 0; i < p->num_points; i++)
+    if (acal_point_target(p, i) == k) { acal_vec3_add(xbar, p->tpoint[i], xbar); n++; }
+  acal_vec3_div(xbar, (acal_real)n, xbar);
+  acal_real S[ACAL_NUM_CAMERA * ACAL_NUM_CAMERA], rhs[ACAL_NUM_CAMERA], dc[ACAL_NUM_CAMERA], cost, lambda = R_C(1e-4);
+  if (views_normal(p, k, cam, act, mc, w, xbar, 0, NULL, NULL, &cost)) return ACAL_ERR_POINT_BEHIND;
+  for (int it = 0; it < 50; it++) {
+    if (views_normal(p, k, cam, act, mc, w, xbar, lambda, S, rhs, &cost)) return ACAL_ERR_POINT_BEHIND;
+    for (int a = 0; a < mc; a++) S[(mc + 1) * a] *= 1 + lambda;
+    if (acal_spd_solve(mc, S, rhs, dc)) return ACAL_ERR_SINGULAR;
+    /* the trial: camera and views moved */
+    acal_camera trial = *cam;
+    for (int a = 0; a < mc; a++) *acal_camera_param(&trial, act[a]) += dc[a];
+    acal_target_start_work *t = w; /* the views are moved in place and moved back if the step fails */
+    acal_real dv[6], newc;
+    for (int j = 0; j < p->num_stations; j++) {
+      if (t->npt[j] < 4) continue;
+      for (int a = 0; a < 6; a++) {
+        dv[a] = t->ae[j][a];
+        for (int d = 0; d < mc; d++) dv[a] -= t->aB[j][mc * a + d] * dc[d];
+      }
+      acal_real cj[3], E[9], y[3], z[3];
+      acal_mat3_vec_add(t->R[j], xbar, t->t[j], cj);
+      acal_rot_from_axis_angle(dv, E);
+      acal_mat3_mul(E, t->R[j], t->R[j]);
+      acal_rot_orthonormalize(t->R[j]);
+      acal_vec3_sub(t->t[j], cj, y);
+      acal_mat3_vec(E, y, z);
+      for (int a = 0; a < 3; a++) t->t[j][a] = z[a] + cj[a] + dv[3 + a];
+      /* stash the step to undo it: ae[j] holds it now */
+      for (int a = 0; a < 6; a++) t->ae[j][a] = dv[a];
+    }
+    if (!views_normal(p, k, &trial, act, mc, w, xbar, 0, NULL, NULL, &newc) && newc < cost) {
+      *cam = trial;
+      lambda = lambda > R_C(1e-9) ? lambda / 3 : lambda;
+      if (cost - newc < R_C(1e-10) * cost + ACAL_EPS) break;
+      continue;
+    }
+    for (int j = 0; j < p->num_stations; j++) { /* undo: the inverse of each view's step */
+      if (t->npt[j] < 4) continue;
+      acal_real cj[3], E[9], y[3], z[3], wneg[3] = {-t->ae[j][0], -t->ae[j][1], -t->ae[j][2]};
+      for (int a = 0; a < 3; a++) t->t[j][a] -= t->ae[j][3 + a];
+      acal_mat3_vec_add(t->R[j], xbar, t->t[j], cj); /* the moved centroid: the pivot the step turned about */
+      acal_rot_from_axis_angle(wneg, E);
+      acal_mat3_mul(E, t->R[j], t->R[j]);
+      acal_rot_orthonormalize(t->R[j]);
+      acal_vec3_sub(t->t[j], cj, y);
+      acal_mat3_vec(E, y, z);
+      for (int a = 0; a < 3; a++) t->t[j][a] = z[a] + cj[a];
+    }
+    lambda *= 10;
+    if (lambda > R_C(1e8)) break;
+  }
+  return ACAL_OK;
+}
+
+/* The targets' poses in <c0> averaged over every view (the rotations'
+ * chordal mean, the translations' mean), for the decoupled estimate. */
+static void pose_averaged(const acal_problem *p, const acal_result *res, const acal_target_start_work *w, acal_real s,
+                          acal_target_pose *tp) {
+  acal_real M[9] = {0}, t[3] = {0, 0, 0};
+  int n = 0;
+  for (int j = 0; j < p->num_stations; j++) {
+    if (w->npt[j] < 4) continue;
+    acal_target_pose q;
+    pose_in_c0(p, res, j, w->R[j], w->t[j], s, &q);
+    for (int a = 0; a < 9; a++) M[a] += q.R[a];
+    acal_vec3_add(t, q.t, t);
+    n++;
+  }
+  acal_rot_orthonormalize(M);
+  acal_pose_copy(M, t, tp->R, tp->t);
+  acal_vec3_div(tp->t, (acal_real)n, tp->t);
+  tp->scale = s;
+  tp->used = 1;
+}
+
+/* The decoupled estimate's last step: the targets' poses (and a free
+ * scale) refined through the robot chain with the camera and the hand-eye
+ * held (Gauss-Newton on the targets' blocks alone): where the board is,
+ * seen through the measured poses, which is what predicts new stations. */
+static acal_status target_through_chain(const acal_problem *p, const acal_options *o, acal_workspace *ws, acal_result *res) {
+  acal_real zero[ACAL_NUM_GLOBAL] = {0}, rhs[ACAL_NUM_GLOBAL], cost;
+  int extra;
+  acal_workspace_set_model(ws, o->model);
+  res->camera.residual = ACAL_RESIDUAL_IMAGE;
+  ws->target_scale_free = res->target_scale_free;
+  acal_status st = acal_target_check(p, ws, res, &extra);
+  for (int it = 0; it < 10 && st == ACAL_OK; it++) {
+    st = acal_normal_equations(p, res, ws, &cost);
+    if (st) break;
+    if (acal_target_reduce(ws, p->num_points, 0, ws->S, rhs)) return ACAL_ERR_TARGET_DEGENERATE;
+    acal_target_back(ws, p->num_points, zero);
+    acal_target_apply(p, ws, res, 1, res->target, res->X);
+  }
+  return st;
+}
+
+/* The decoupled estimate's covariance of the globals: the jackknife over
+ * the stations (each view left out in turn, the camera and the hand-eye
+ * estimated again): (n - 1) / n sum (x_j - mean)(x_j - mean)^T, the
+ * rotation as R_cg's body increment log(R_cg^T R_cg,j).  Like the
+ * station-clustered covariance it takes whatever the stations share (the
+ * robot's pose error) from the data.  Into res->cov_global. */
+static acal_status decoupled_jackknife(const acal_problem *p, const acal_options *o, acal_workspace *ws,
+                                       acal_target_start_work *w, int k, acal_result *res) {
+  const acal_camera cam0 = res->camera;
+  acal_real R0[9], t0[3], s, misfit;
+  acal_pose_copy(res->R_cg, res->t_cg, R0, t0);
+  const int S = p->num_stations;
+  memcpy(w->R0, w->R, sizeof(w->R[0]) * (size_t)S);
+  memcpy(w->t0, w->t, sizeof(w->t[0]) * (size_t)S);
+  int n = 0;
+  acal_status st = ACAL_OK;
+  for (int j = 0; j < S && st == ACAL_OK; j++) {
+    if (w->npt[j] < 4) continue;
+    const uint16_t keep = w->npt[j];
+    w->npt[j] = 0;
+    acal_camera cam = cam0;
+    st = views_refine(p, k, o->model, ws, w, &cam);
+    if (st == ACAL_OK) st = hand_eye(p, o, w, res, &s, &misfit);
+    w->npt[j] = keep;
+    memcpy(w->R, w->R0, sizeof(w->R[0]) * (size_t)S);
+    memcpy(w->t, w->t0, sizeof(w->t[0]) * (size_t)S);
+    if (st) break;
+    acal_real *x = w->sample[n++], D[9], v[3];
+    for (int a = 0; a < ACAL_NUM_CAMERA; a++) x[a] = *acal_camera_param(&cam, a);
+    acal_mat3_tmul(R0, res->R_cg, D);
+    acal_rot_to_axis_angle(D, v);
+    for (int a = 0; a < 3; a++) { x[ACAL_P_W1 + a] = v[a]; x[ACAL_P_T1 + a] = res->t_cg[a]; }
+  }
+  res->camera = cam0;
+  acal_pose_copy(R0, t0, res->R_cg, res->t_cg);
+  if (st) return st;
+  if (n < 3) return ACAL_ERR_NO_REDUNDANCY;
+  acal_real mean[ACAL_NUM_GLOBAL] = {0};
+  for (int q = 0; q < n; q++)
+    for (int a = 0; a < ACAL_NUM_GLOBAL; a++) mean[a] += w->sample[q][a] / (acal_real)n;
+  acal_workspace_set_model(ws, o->model);
+  for (int a = 0; a < ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL; a++) res->cov_global[a] = 0;
+  for (int a = 0; a < ws->m; a++)
+    for (int b = 0; b < ws->m; b++) {
+      const int ga = ws->active[a], gb = ws->active[b];
+      acal_real c = 0;
+      for (int q = 0; q < n; q++) c += (w->sample[q][ga] - mean[ga]) * (w->sample[q][gb] - mean[gb]);
+      res->cov_global[ga * ACAL_NUM_GLOBAL + gb] = c * (acal_real)(n - 1) / (acal_real)n;
+    }
+  acal_covariance_global_sigmas(res);
+  return ACAL_OK;
+}
+
+acal_status acal_start_target_jackknife(const acal_problem *p, const acal_options *o, acal_workspace *ws,
+                                        acal_result *res) {
+  int views;
+  const int k = acal_start_target_choice(p, &views);
+  if (k < 0) return ACAL_ERR_TARGET_VIEWS;
+  return decoupled_jackknife(p, o, ws, &ws->tstart, k, res);
+}
+
 /* The station that sees most of target k, station 0 if it sees 4 of them. */
 static int best_view(const acal_problem *p, const uint16_t *n) {
   int jb = 0;
@@ -391,9 +629,18 @@ acal_status acal_start_target(const acal_problem *p, const acal_options *o, acal
   for (int j = 0; j < p->num_stations; j++)
     if (w->npt[j] >= 4 && (!p->stations[j].has_pose || view_pose(p, k, j, &pl, cam, w->R[j], w->t[j]))) w->npt[j] = 0;
 
+  /* the decoupled estimate: the camera from the views alone first */
+  acal_status st;
+  if (o->decoupled) {
+    acal_camera_restrict(cam, o->model);
+    cam->residual = ACAL_RESIDUAL_IMAGE;
+    st = views_refine(p, k, o->model, ws, w, cam);
+    if (st) return st;
+  }
+
   /* 5. the hand-eye transform */
   acal_real s = 1, misfit = 0;
-  acal_status st = hand_eye(p, o, w, res, &s, &misfit);
+  st = hand_eye(p, o, w, res, &s, &misfit);
   sm->start_angle_error_deg = misfit / DEG;
   if (st) return st;
 
@@ -408,7 +655,8 @@ acal_status acal_start_target(const acal_problem *p, const acal_options *o, acal
   if (st) return st;
   const int ref = best_view(p, w->npt);
   sm->reference_station = ref;
-  pose_in_c0(p, res, ref, w->R[ref], w->t[ref], s, &res->target[k]);
+  if (o->decoupled) pose_averaged(p, res, w, s, &res->target[k]);
+  else pose_in_c0(p, res, ref, w->R[ref], w->t[ref], s, &res->target[k]);
   for (int t = 0; t < p->num_targets; t++) {
     if (t == k || o->target_scale_free) continue; /* another print's scale: the fit's */
     plane_frame pt;
@@ -421,6 +669,17 @@ acal_status acal_start_target(const acal_problem *p, const acal_options *o, acal
   }
   acal_target_model_points(p, res, res->target, res->X);
 
+  if (o->decoupled) { /* the estimate itself: no refinement through the robot chain */
+    st = target_through_chain(p, o, ws, res);
+    if (st) return st;
+    res->model = o->model;
+    acal_rot_to_rpy(res->R_cg, res->rpy);
+    sm->start_used = ACAL_START_TARGET;
+    sm->start_pairs = views;
+    sm->start_focal_px = fzhang;
+    sm->start_angle_error_deg = misfit / DEG;
+    return acal_start_check_front(p, res, NULL);
+  }
   /* a short refinement without distortion: the start's own */
   acal_options oc = *o;
   oc.model = ACAL_MODEL_NONE;

@@ -189,6 +189,30 @@ static void test_sim_eye_to_hand(void) {
   run_cell("eye-to-hand, 20 stations", &c);
 }
 
+/* The decoupled estimate (acal_options.decoupled): exact data give the
+ * truth, both mounts; with 0.2 px of noise the truth within 4 sigma. */
+static void test_decoupled(void) {
+  for (int mount = 0; mount < 2; mount++)
+    for (int noisy = 0; noisy < 2; noisy++) {
+      sim_cell c = {mount, 16, 10, 30, 0, 0, -1, 0, 0, noisy ? 0.2 : 0, 21 + (unsigned)mount};
+      simulate(&c);
+      acal_options o;
+      acal_options_default(&o);
+      o.decoupled = 1;
+      o.model = ACAL_MODEL_RADIAL;
+      acal_status st = acal_calibrate(&P, &o, &WS, &R);
+      CHECK(st == ACAL_OK, "mount %d noise %d: %s", mount, noisy, acal_strerror(st));
+      if (st) continue;
+      if (noisy) { check_calibrated(mount ? "decoupled, eye-to-hand" : "decoupled, eye-in-hand"); continue; }
+      acal_real d[3];
+      acal_vec3_sub(R.t_cg, T.t_cg, d);
+      CHECK(fabs((double)R.camera.fx - (double)T.camera.fx) < TOL(1e-6, 0.05) && acal_vec3_norm(d) < TOL(1e-6, 0.05) &&
+                rot_err_deg(R.R_cg, T.R_cg) < TOL(1e-7, 1e-3),
+            "mount %d exact: fx %.9g (true %g), t_cg off %.3g mm, R_cg %.3g deg", mount, (double)R.camera.fx,
+            (double)T.camera.fx, (double)acal_vec3_norm(d), rot_err_deg(R.R_cg, T.R_cg));
+    }
+}
+
 /* A station that sees 3 points of the board has no homography: the start
  * skips it, the refinement uses its observations. */
 static void test_few_points_skipped(void) {
@@ -319,6 +343,7 @@ static void test_real_charuco(void) {
 
 int main(int argc, char **argv) {
   static const test_case t[] = {
+    {"decoupled", test_decoupled},
     {"sim_eye_in_hand", test_sim_eye_in_hand},
     {"sim_eye_to_hand", test_sim_eye_to_hand},
     {"few_points_skipped", test_few_points_skipped},

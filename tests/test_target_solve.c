@@ -286,6 +286,43 @@ static void test_covariance_robot(void) {
   }
 }
 
+/* The decoupled estimate on rwhe-kuka1's board, OpenCV's lens (all five
+ * coefficients): calibrating the even and the odd stations apart, the
+ * hand-eye transforms agree as OpenCV's two steps' do (calibrateCamera,
+ * calibrateHandEye PARK on the same halves: 1.23 mm, 0.070 deg); the joint
+ * estimate's differ by 13 mm, 0.35 deg.  Achieved: 1.23 mm, 0.070 deg. */
+static void test_real_kuka_decoupled_halves(void) {
+  static acal_problem H[2];
+  acal_result R[2];
+  for (int h = 0; h < 2; h++) {
+    if (check_load_real("rwhe-kuka1/session.acal", &P)) return;
+    acal_problem *q = &H[h];
+    CHECK(acal_problem_init(q, ACAL_ABI) == ACAL_OK && acal_problem_set_image(q, P.width, P.height) == ACAL_OK, "init");
+    for (int j = h; j < P.num_stations; j += 2) {
+      acal_real Rb[9], tb[3];
+      acal_problem_pose(&P, j, Rb, tb);
+      CHECK(acal_problem_add_pose_matrix(q, j / 2, Rb, tb) == ACAL_OK, "pose");
+    }
+    for (int k = 0; k < P.num_obs; k++)
+      if (P.obs[k].station % 2 == h) acal_problem_add_obs(q, P.obs[k].station / 2, P.obs[k].point, P.obs[k].u, P.obs[k].v);
+    add_grid(q, "chessboard", 17, 28, 20, 0);
+    acal_options o;
+    acal_options_default(&o);
+    o.model = ACAL_MODEL_CV_K3;
+    o.decoupled = 1;
+    acal_status st = acal_calibrate(q, &o, &WS, &R[h]);
+    CHECK(st == ACAL_OK, "half %d: %s", h, acal_strerror(st));
+    if (st) return;
+  }
+  acal_real D[9], d[3];
+  acal_mat3_tmul(R[0].R_cg, R[1].R_cg, D);
+  acal_vec3_sub(R[0].t_cg, R[1].t_cg, d);
+  double dt = acal_vec3_norm(d), dr = acal_rot_angle(D) * ACAL_RAD2DEG;
+  printf("    kuka halves, decoupled: |dt| %.3f mm, %.4f deg; fx %.2f / %.2f\n", dt, dr, (double)R[0].camera.fx,
+         (double)R[1].camera.fx);
+  CHECK(dt < 1.25 * 1.23 && dr < 1.25 * 0.070, "halves differ by %.3f mm, %.4f deg", dt, dr);
+}
+
 int main(int argc, char **argv) {
   static const test_case t[] = {
     {"session_lines", test_session_lines},
@@ -295,6 +332,7 @@ int main(int argc, char **argv) {
     {"covariance_robot", test_covariance_robot},
     {"real_kuka_board", test_real_kuka_board},
     {"real_ic_grid_scale", test_real_ic_grid_scale},
+    {"real_kuka_decoupled_halves", test_real_kuka_decoupled_halves},
   };
   return run_tests(ACAL_REAL_IS_FLOAT ? "target-float" : "target-double", t, (int)(sizeof t / sizeof t[0]), argc, argv);
 }

@@ -36,6 +36,7 @@ enum {
   OPT_MAX_SIGMA0,
   OPT_MAX_CONDITION,
   OPT_TARGET_SCALE,
+  OPT_DECOUPLED,
   OPT_CROSS_VALIDATE,
 };
 static const tool_opt options[] = {
@@ -85,6 +86,8 @@ static const tool_opt options[] = {
    "fail (exit 1) if the scaled reduced system's condition\nnumber exceeds C; weak parameters are always warned about"},
   {"target-scale", "S", OPT_TARGET_SCALE,
    "the session's targets (target/tpoint lines): fixed (default,\ntheir coordinates as given) or free (each target's scale\nestimated too: a print scaled by the copier)"},
+  {"decoupled", NULL, OPT_DECOUPLED,
+   "with a planar target: the decoupled estimate instead of the\njoint one: camera and lens from the target's views alone,\nthe hand-eye by AX = XB from the views and the robot's\nmotions, the target's pose averaged over the stations\n(docs/algorithm.md, Targets)"},
   {"cross-validate", "K", OPT_CROSS_VALIDATE,
    "also calibrate K times (2 <= K <= stations), each time\nwithout one fold of the stations (station j is in\nfold j mod K), with the options given, and predict the\nheld-out stations' pixels from their robot poses: rms\nand 95th percentile of the 2-D error in px and in mm\nat the point's depth, per station and overall (the\nJSON's cross_validation); a fold that fails is\nreported, the exit status stays the main calibration's"},
   TOOL_OPT_END};
@@ -264,6 +267,7 @@ int main(int argc, char **argv) {
       model_arg = v;
       break;
     case OPT_LENS: lens = tool_arg_lens(prog, a, v); break;
+    case OPT_DECOUPLED: o.decoupled = 1; break;
     case OPT_TARGET_SCALE:
       if (!strcmp(v, "free")) o.target_scale_free = 1;
       else if (!strcmp(v, "fixed")) o.target_scale_free = 0;

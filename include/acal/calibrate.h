@@ -116,6 +116,15 @@ typedef struct acal_options {
   /* 1: each target's scale is estimated too (a print scaled by the copier);
    * default 0, the target's coordinates as given (builds with targets) */
   int target_scale_free;
+  /* 1, with a planar target (builds with targets): the decoupled estimate
+   * of a target-based calibration instead of the joint one: the camera and
+   * lens from the target's views alone (each station's view pose free, the
+   * robot not used: a camera calibration), the hand-eye transform from the
+   * views and the robot's motions by AX = XB (rotation, then translation),
+   * the targets' poses averaged over the stations; no refinement through
+   * the robot chain.  The covariances are evaluated at that estimate.
+   * Default 0: the joint refinement. */
+  int decoupled;
 } acal_options;
 
 typedef enum acal_stop {
