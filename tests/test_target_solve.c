@@ -323,6 +323,34 @@ static void test_real_kuka_decoupled_halves(void) {
   CHECK(dt < 1.25 * 1.23 && dr < 1.25 * 0.070, "halves differ by %.3f mm, %.4f deg", dt, dr);
 }
 
+/* The decoupled estimate with OpenCV's lens is OpenCV's two steps: on
+ * ic-10x10 calibrateCamera's fx 542.4 px (its README), on ic-charuco
+ * (eye-to-hand) fx 1359.7 and PARK's camera -> base (-18.4, 1263.7, 290.0)
+ * mm.  Achieved 542.396, and 1359.66 with (-18.36, 1263.74, 289.97). */
+static void test_real_decoupled_opencv(void) {
+  acal_options o;
+  acal_options_default(&o);
+  o.model = ACAL_MODEL_CV_K3;
+  o.decoupled = 1;
+  if (check_load_real("ic-10x10/session.acal", &P)) return;
+  add_grid(&P, "circles", 10, 10, 25.4, 1);
+  acal_status st = acal_calibrate(&P, &o, &WS, &RES);
+  CHECK(st == ACAL_OK && fabs((double)RES.camera.fx - 542.4) < 0.05, "ic-10x10: %s, fx %.3f", acal_strerror(st),
+        (double)RES.camera.fx);
+  if (check_load_real("ic-charuco/session.acal", &P)) return;
+  CHECK(acal_problem_add_target(&P, 0, "charuco", 7) == ACAL_OK, "target");
+  for (int i = 0; i < 24; i++) {
+    acal_real x[3] = {(acal_real)((i % 4 + 1) * 36.195), (acal_real)((i / 4 + 1) * 36.195), 0};
+    acal_problem_add_target_point(&P, 0, i, x);
+  }
+  CHECK(acal_problem_finish(&P) == ACAL_OK, "finish");
+  st = acal_calibrate(&P, &o, &WS, &RES);
+  CHECK(st == ACAL_OK && fabs((double)RES.camera.fx - 1359.7) < 0.1 && fabs((double)RES.t_cg[0] + 18.4) < 0.1 &&
+            fabs((double)RES.t_cg[1] - 1263.7) < 0.1 && fabs((double)RES.t_cg[2] - 290.0) < 0.1,
+        "ic-charuco: %s, fx %.3f, camera -> base (%.2f %.2f %.2f)", acal_strerror(st), (double)RES.camera.fx,
+        (double)RES.t_cg[0], (double)RES.t_cg[1], (double)RES.t_cg[2]);
+}
+
 int main(int argc, char **argv) {
   static const test_case t[] = {
     {"session_lines", test_session_lines},
@@ -333,6 +361,7 @@ int main(int argc, char **argv) {
     {"real_kuka_board", test_real_kuka_board},
     {"real_ic_grid_scale", test_real_ic_grid_scale},
     {"real_kuka_decoupled_halves", test_real_kuka_decoupled_halves},
+    {"real_decoupled_opencv", test_real_decoupled_opencv},
   };
   return run_tests(ACAL_REAL_IS_FLOAT ? "target-float" : "target-double", t, (int)(sizeof t / sizeof t[0]), argc, argv);
 }
