@@ -111,7 +111,7 @@ acal_status acal_calibrate(const acal_problem *p, const acal_options *o,
 #endif
     if (o->start == ACAL_START_GUESS) st = acal_start_guess(p, o, ws, res);
     else if (o->start == ACAL_START_ROTATED) st = acal_start_rotated(p, o, ws, res);
-    else if (o->start == ACAL_START_TARGET) st = acal_start_target(p, o, ws, res); /* ACAL_MAX_TARGETS 0: not built */
+    else if (o->start == ACAL_START_TARGET) st = ACAL_ERR_NOT_BUILT; /* here only without targets */
     else {
       st = acal_initial_estimate(p, o, ws, res);
 #if ACAL_ROTATED_START /* else no other start to fall back to: the closed form's reason */

@@ -701,7 +701,7 @@ acal_status acal_start_target(const acal_problem *p, const acal_options *o, acal
 
 #else
 acal_status acal_start_target(const acal_problem *p, const acal_options *o, acal_workspace *ws, acal_result *res) {
-  if (!p || !o || !ws || !res) return ACAL_ERR_ARGUMENT;
+  (void)p; (void)o; (void)ws; (void)res;
   return ACAL_ERR_NOT_BUILT;
 }
 #endif

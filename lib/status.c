@@ -11,7 +11,7 @@
 #if ACAL_MAX_TARGETS
 #define TARGET_TEXT(text) text
 #else
-#define TARGET_TEXT(text) "-"
+#define TARGET_TEXT(text) ""
 #endif
 
 #define TEXTS(X) \

@@ -243,6 +243,43 @@ static void test_real_ic_grid_scale(void) {
   }
 }
 
+/* The Gauss-Markov sigmas with a target on the other cells: eye-to-hand
+ * with the paper's full lens (M2), eye-in-hand with OpenCV's (k1 k2 p1
+ * p2): sigma / Monte-Carlo spread within 0.8-1.25, i.e. the estimate is
+ * efficient against the bound the sigmas are. */
+static void test_covariance_cells(void) {
+  enum { RUNS = ACAL_REAL_IS_FLOAT ? 50 : 100, K = 4 };
+  for (int cell = 0; cell < 2; cell++) {
+    double sum[K] = {0}, sum2[K] = {0}, sig[K] = {0};
+    int n = 0;
+    for (int s = 0; s < RUNS; s++) {
+      sim_config c;
+      sim_config_default(&c);
+      c.motions = SIM_LARGE; c.points = 20; c.robot_t_mm = 0; c.robot_r_deg = 0;
+      c.seed = 11000 + 1000 * (uint64_t)cell + (uint64_t)s;
+      acal_options o;
+      acal_options_default(&o);
+      if (cell == 0) { c.mount = ACAL_MOUNT_EYE_TO_HAND; c.model = ACAL_MODEL_FULL; o.model = ACAL_MODEL_FULL; }
+      else { c.lens = ACAL_LENS_OPENCV; c.opencv[4] = 0; o.model = ACAL_MODEL_CV_P; }
+      gen_target(&c, 0, 20, 1);
+      if (acal_calibrate(&P, &o, &WS, &RES) != ACAL_OK) continue;
+      double e[K] = {RES.camera.fx - TRUTH.camera.fx, RES.camera.u0 - TRUTH.camera.u0, RES.t_cg[0] - TRUTH.t_cg[0],
+                     RES.t_cg[2] - TRUTH.t_cg[2]};
+      double g[K] = {RES.sigma_camera[ACAL_P_FX], RES.sigma_camera[ACAL_P_U0], RES.sigma_t[0], RES.sigma_t[2]};
+      for (int k = 0; k < K; k++) { sum[k] += e[k]; sum2[k] += e[k] * e[k]; sig[k] += g[k]; }
+      n++;
+    }
+    CHECK(n == RUNS, "cell %d: %d of %d runs calibrated", cell, n, RUNS);
+    static const char *name[K] = {"fx", "u0", "t_x", "t_z"};
+    for (int k = 0; k < K; k++) {
+      double mc = sqrt(sum2[k] / n - pow(sum[k] / n, 2)), gm = sig[k] / n;
+      printf("    %s %-4s Monte-Carlo %.4g, Gauss-Markov %.4g (ratio %.2f)\n", cell ? "opencv lens, eye-in-hand" : "M2, eye-to-hand",
+             name[k], mc, gm, gm / mc);
+      CHECK(gm / mc > 0.8 && gm / mc < 1.25, "cell %d %s: GM %.4g vs MC %.4g", cell, name[k], gm, mc);
+    }
+  }
+}
+
 /* Robot pose noise dominating: the station-clustered and the robot-noise
  * sigmas with a target against the Monte-Carlo spread (the Gauss-Markov
  * ones are far too small there). */
@@ -358,6 +395,7 @@ int main(int argc, char **argv) {
     {"degenerate", test_degenerate},
     {"covariance_honest", test_covariance_honest},
     {"covariance_robot", test_covariance_robot},
+    {"covariance_cells", test_covariance_cells},
     {"real_kuka_board", test_real_kuka_board},
     {"real_ic_grid_scale", test_real_ic_grid_scale},
     {"real_kuka_decoupled_halves", test_real_kuka_decoupled_halves},
