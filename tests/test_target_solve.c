@@ -248,7 +248,7 @@ static void test_real_ic_grid_scale(void) {
  * p2): sigma / Monte-Carlo spread within 0.8-1.25, i.e. the estimate is
  * efficient against the bound the sigmas are. */
 static void test_covariance_cells(void) {
-  enum { RUNS = ACAL_REAL_IS_FLOAT ? 50 : 100, K = 4 };
+  enum { RUNS = 100, K = 4 };
   for (int cell = 0; cell < 2; cell++) {
     double sum[K] = {0}, sum2[K] = {0}, sig[K] = {0};
     int n = 0;
