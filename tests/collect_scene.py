@@ -11,7 +11,10 @@ usage: collect_scene.py OUTDIR KIND [options]
   --stations N   (default 12)   --spin DEG   spread of the turns about the
   optical axis (default 60)      --step MM    largest flange move between
   consecutive stations (default: random poses)   --seed N
-Writes OUTDIR/NN.png, OUTDIR/poses.txt, OUTDIR/truth.txt ('image id u v')."""
+  --image WxH    (default 800x600; the focal length scales with W, the view
+  stays the same)   --square MM   chessboard square (default 20)
+  --format png|bmp   (default png)
+Writes OUTDIR/NN.png (or .bmp), OUTDIR/poses.txt, OUTDIR/truth.txt ('image id u v')."""
 import argparse, os
 import numpy as np
 import cv2
@@ -21,9 +24,12 @@ ap = argparse.ArgumentParser()
 ap.add_argument("out"); ap.add_argument("kind")
 ap.add_argument("--stations", type=int, default=12); ap.add_argument("--spin", type=float, default=60)
 ap.add_argument("--step", type=float, default=0); ap.add_argument("--seed", type=int, default=1)
+ap.add_argument("--image", default="800x600"); ap.add_argument("--square", type=float, default=20)
+ap.add_argument("--format", default="png", choices=["png", "bmp"])
 a = ap.parse_args()
 rng = np.random.default_rng(a.seed)
-W, H, f = 800, 600, 900.0
+W, H = (int(x) for x in a.image.split("x"))
+f = 900.0 * W / 800
 K = np.array([[f, 0, (W - 1) / 2], [0, f, (H - 1) / 2], [0, 0, 1]])
 ppm = 6.0  # texture pixels per mm
 
@@ -31,7 +37,7 @@ ppm = 6.0  # texture pixels per mm
 feats = {}
 if a.kind.startswith("chessboard:"):
     C, R = (int(x) for x in a.kind.split(":")[1].split("x"))
-    s = 20.0
+    s = a.square
     size = ((C + 3) * s, (R + 3) * s)  # one square of white margin around the squares
     tex = np.full((int(size[1] * ppm), int(size[0] * ppm)), 230, np.uint8)
     for r in range(R + 1):
@@ -96,7 +102,7 @@ for j in range(a.stations):
     fine = cv2.warpPerspective(tex, A @ Hp @ T2P, (3 * W, 3 * H), flags=cv2.INTER_LINEAR, borderValue=200)
     img = cv2.resize(fine.astype(np.float32), (W, H), interpolation=cv2.INTER_AREA)
     img = cv2.GaussianBlur(img, (0, 0), 0.7) + rng.normal(0, 1.5, (H, W))
-    cv2.imwrite(os.path.join(a.out, "%02d.png" % j), np.clip(np.round(img), 0, 255).astype(np.uint8))
+    cv2.imwrite(os.path.join(a.out, "%02d.%s" % (j, a.format)), np.clip(np.round(img), 0, 255).astype(np.uint8))
     for i, (x, y) in feats.items():
         p = Hp @ np.array([x, y, 1])
         u, v = p[0] / p[2], p[1] / p[2]
