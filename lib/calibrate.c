@@ -8,6 +8,7 @@
 #include "acal_math.h"
 #include "reliability.h"
 #include "start.h"
+#include "target.h"
 #include <string.h>
 
 void acal_options_default(acal_options *o) {
@@ -39,6 +40,9 @@ void acal_options_default(acal_options *o) {
   memset(&o->guess_camera, 0, sizeof o->guess_camera);
   acal_mat3_identity(o->guess_R_cg);
   o->guess_t_cg[0] = o->guess_t_cg[1] = o->guess_t_cg[2] = 0;
+#if ACAL_MAX_TARGETS
+  o->target_scale_free = 0;
+#endif
 }
 
 const char *acal_stop_name(acal_stop s) {
@@ -77,26 +81,53 @@ acal_status acal_calibrate(const acal_problem *p, const acal_options *o,
   if (p->abi != ACAL_ABI) return ACAL_ERR_ABI_MISMATCH;
   if ((unsigned)o->loss > (unsigned)ACAL_LOSS_CAUCHY || !(o->loss_width >= 0) || !(o->w_critical > 0))
     return ACAL_ERR_ARGUMENT;
-  if ((unsigned)o->start > (unsigned)ACAL_START_GUESS) return ACAL_ERR_ARGUMENT;
+  if ((unsigned)o->start > (unsigned)ACAL_START_LAST) return ACAL_ERR_ARGUMENT;
   if ((unsigned)o->residual > (unsigned)ACAL_RESIDUAL_LAST) return ACAL_ERR_ARGUMENT;
   acal_status st;
-  if (o->start == ACAL_START_GUESS) st = acal_start_guess(p, o, ws, res);
-  else if (o->start == ACAL_START_ROTATED) st = acal_start_rotated(p, o, ws, res);
-  else {
-    st = acal_initial_estimate(p, o, ws, res);
+#if ACAL_MAX_TARGETS
+  /* a target seen at 3 stations: its own start first (any motions), the
+   * free-point starts if it fails */
+  int views = 0;
+  const int target_first = o->start == ACAL_START_AUTO && acal_start_target_choice(p, &views) >= 0 && views >= 3;
+  acal_status st_target = ACAL_OK;
+  if (o->start == ACAL_START_TARGET || target_first) st_target = acal_start_target(p, o, ws, res);
+  if (o->start == ACAL_START_TARGET || (target_first && st_target == ACAL_OK)) st = st_target;
+  else
+#endif
+  {
+#if ACAL_MAX_TARGETS
+    res->num_targets = 0; /* the free-point starts work with free points */
+#endif
+    if (o->start == ACAL_START_GUESS) st = acal_start_guess(p, o, ws, res);
+    else if (o->start == ACAL_START_ROTATED) st = acal_start_rotated(p, o, ws, res);
+    else if (o->start == ACAL_START_TARGET) st = acal_start_target(p, o, ws, res); /* ACAL_MAX_TARGETS 0: not built */
+    else {
+      st = acal_initial_estimate(p, o, ws, res);
 #if ACAL_ROTATED_START /* else no other start to fall back to: the closed form's reason */
-    if (o->start == ACAL_START_AUTO && closed_form_inapplicable(st)) {
-      /* the closed form's conditions fail for every group of translations:
-       * the start from rotated stations, unless it does not apply either
-       * (then the closed form's reason, which names the motion to add) */
-      acal_status sr = acal_start_rotated(p, o, ws, res);
-      if (sr != ACAL_ERR_START_FEW_COMMON_POINTS) st = sr;
+      if (o->start == ACAL_START_AUTO && closed_form_inapplicable(st)) {
+        /* the closed form's conditions fail for every group of translations:
+         * the start from rotated stations, unless it does not apply either
+         * (then the closed form's reason, which names the motion to add) */
+        acal_status sr = acal_start_rotated(p, o, ws, res);
+        if (sr != ACAL_ERR_START_FEW_COMMON_POINTS) st = sr;
+      }
+#endif
     }
+#if ACAL_MAX_TARGETS
+    /* the free-point starts failed too: the target start's reason and
+     * figures (made again: no second summary on the firmware's stack) */
+    if (st != ACAL_OK && target_first) st = acal_start_target(p, o, ws, res);
 #endif
   }
 #if ACAL_ROTATED_START /* without it the closed form has counted them, but for a guess */
   /* the recording's stations as the closed form sees them, whichever start ran */
   if (o->start != ACAL_START_CLOSED_FORM) acal_start_count_stations(p, o, ws, &res->summary);
+#endif
+#if ACAL_MAX_TARGETS
+  /* the targets' poses fitted to the start's points; from here on their
+   * points move with them */
+  if (st == ACAL_OK && p->num_targets > 0 && res->summary.start_used != ACAL_START_TARGET)
+    st = acal_target_fit(p, res, o->target_scale_free);
 #endif
   res->camera.residual = o->residual; /* the starts' own refinements are starts only */
   int pre_iterations = 0;

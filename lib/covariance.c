@@ -10,6 +10,7 @@
 #include "acal_math.h"
 #include "linalg.h"
 #include "refine.h"
+#include "target.h"
 #include <string.h>
 
 /* sigma_camera, sigma_t and sigma_rpy from cov_global */
@@ -46,7 +47,7 @@ acal_status acal_covariance(const acal_problem *p, acal_workspace *ws, acal_resu
   if (!p || !ws || !res || !p->finished) return ACAL_ERR_ARGUMENT;
   acal_workspace_set_model(ws, res->model);
   acal_summary *s = &res->summary;
-  acal_status st = acal_refine_check_sizes(p, ws, s);
+  acal_status st = acal_refine_check_sizes(p, ws, res);
   if (st) return st;
   const int m = ws->m, N = p->num_points;
   acal_real cost, rhs[ACAL_NUM_GLOBAL];
@@ -83,6 +84,9 @@ acal_status acal_covariance(const acal_problem *p, acal_workspace *ws, acal_resu
     for (int k = 0; k < 9; k++) res->cov_X[i][k] = s2 * (res->cov_X[i][k] + ws->pt[i].Ainv[k]);
     for (int k = 0; k < 3; k++) res->sigma_X[i][k] = R_SQRT(res->cov_X[i][4 * k]);
   }
+#if ACAL_MAX_TARGETS
+  acal_target_covariance(ws, res, s2);
+#endif
   res->has_covariance = 1;
   return ACAL_OK;
 }
@@ -98,6 +102,13 @@ acal_status acal_covariance_points(const acal_workspace *ws, const acal_result *
   acal_refine_ainv_b(ws, k, Tk);
   acal_real s2 = res->summary.sigma0_px * res->summary.sigma0_px;
   tct(m, Ti, ws->D, Tk, cov); /* eq. (27) */
+#if ACAL_MAX_TARGETS
+  if (ws->pt[i].target >= 0 && ws->pt[i].target == ws->pt[k].target) { /* and what they share through their target */
+    acal_real c[9];
+    acal_target_point_cross(ws, i, k, c);
+    for (int a = 0; a < 9; a++) cov[a] += c[a];
+  }
+#endif
   for (int a = 0; a < 9; a++) cov[a] *= s2;
   return ACAL_OK;
 }
@@ -270,7 +281,9 @@ static int point_at_station(const acal_problem *p, acal_workspace *ws, const aca
     }
   }
   for (int a = 0; a < 9; a++) Am[a] = ws->pt[i].A[a] - UU[a];
-  if (corrected && acal_sym3_inverse(Am, Mi)) return -1;
+  /* a target's point: its block without the station is the target's, which
+   * the other points share; left uncorrected (the plain residuals) */
+  if (corrected && (ACAL_ON_TARGET(&ws->pt[i]) || acal_sym3_inverse(Am, Mi))) return -1;
   memset(MU, 0, sizeof MU);
   acc_tn(MU, m1, 3, m1, 3, Mi, 3, UEr, m1, 1);
   if (K) { /* K += UE^T Mi UE, zc += UE^T Mi Ur */

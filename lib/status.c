@@ -1,11 +1,19 @@
 /* SPDX-License-Identifier: Apache-2.0 */
 /* Status texts. */
 #include <string.h>
+#include "acal/config.h"
 #include "acal/status.h"
 
 /* Every status and its text, in the order of their values (checked below).
  * The texts are one string, each ended by its NUL, which the lookup counts:
  * a table of a pointer a status would cost 4 bytes of flash each. */
+/* a build without targets cannot return their codes: no flash for their texts */
+#if ACAL_MAX_TARGETS
+#define TARGET_TEXT(text) text
+#else
+#define TARGET_TEXT(text) "-"
+#endif
+
 #define TEXTS(X) \
   X(ACAL_OK, "success") \
   X(ACAL_ERR_ARGUMENT, "invalid argument (NULL pointer, unfinished problem or option out of range)") \
@@ -55,7 +63,11 @@
   X(ACAL_ERR_PLAN_SIZE, "grid plan has more stations than ACAL_MAX_STATIONS (fewer depth levels, a coarser grid or larger rotation steps)") \
   X(ACAL_ERR_ROTATION_MATRIX, "pose matrix not a rotation (not orthonormal, or mirrored)") \
   X(ACAL_ERR_OBS_OUTSIDE, "observation outside the image") \
-  X(ACAL_ERR_PLAN_WEIGHTS, "planner weights all zero")
+  X(ACAL_ERR_PLAN_WEIGHTS, "planner weights all zero") \
+  X(ACAL_ERR_TARGET_UNDECLARED, TARGET_TEXT("tpoint of a target not declared (its target line must come first)")) \
+  X(ACAL_ERR_TARGET_DEGENERATE, TARGET_TEXT("target's observed points do not fix its pose (fewer than 3, or on a line)")) \
+  X(ACAL_ERR_TARGET_VIEWS, TARGET_TEXT("target's views do not fix the intrinsics (fewer than 2 stations see 4 of its points, or the views are alike)")) \
+  X(ACAL_ERR_TARGET_NOT_PLANAR, TARGET_TEXT("the target start needs a planar target (its points are not in one plane)"))
 
 #define TEXT(code, text) text "\0"
 static const char texts[] = TEXTS(TEXT);

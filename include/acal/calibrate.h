@@ -25,8 +25,10 @@ typedef enum acal_start_kind {
   ACAL_START_AUTO = 0,        /* closed form if Lemma 1 a) holds, else from rotated stations */
   ACAL_START_CLOSED_FORM = 1, /* Sec. II: pure translations of one station */
   ACAL_START_ROTATED = 2,     /* acal_start_rotated(): any motions, 8+ common points */
-  ACAL_START_GUESS = 3        /* the caller's intrinsics and hand-eye (options.guess_*) */
+  ACAL_START_GUESS = 3,       /* the caller's intrinsics and hand-eye (options.guess_*) */
+  ACAL_START_TARGET = 4       /* acal_start_target(): a planar target's homographies, any motions */
 } acal_start_kind;
+#define ACAL_START_LAST ACAL_START_TARGET
 
 /* Which covariance gives the sigmas (acal_options.station_robust_sigma). */
 typedef enum acal_sigma_kind {
@@ -99,7 +101,9 @@ typedef struct acal_options {
   /* The start (acal_start_kind): AUTO (default) takes the closed-form start
    * when Lemma 1 a) holds for some group of pure translations, else the
    * start from rotated stations; GUESS refines from guess_camera and
-   * guess_R_cg / guess_t_cg with the points triangulated from them. */
+   * guess_R_cg / guess_t_cg with the points triangulated from them.  With a
+   * target seen at 3 or more stations by 4 or more points each, AUTO takes
+   * the target start (TARGET) first and the others if it fails. */
   int start;
   acal_real focal_hint_px;        /* > 0: the rotated start searches f around it; default 0 */
   /* acal_residual_space of the refinement and the covariances (the paper's
@@ -109,6 +113,9 @@ typedef struct acal_options {
   int residual;
   acal_camera guess_camera;
   acal_real guess_R_cg[9], guess_t_cg[3];
+  /* 1: each target's scale is estimated too (a print scaled by the copier);
+   * default 0, the target's coordinates as given (builds with targets) */
+  int target_scale_free;
 } acal_options;
 
 typedef enum acal_stop {
@@ -167,6 +174,12 @@ typedef struct acal_summary {
   acal_real robot_sigma_px, robot_sigma_mm, robot_sigma_deg;
 } acal_summary;
 
+/* A target's pose in <c0>: X_c0 = scale R x + t for its point at x. */
+typedef struct acal_target_pose {
+  acal_real R[9], t[3], scale;
+  int32_t used;                        /* 1: some of its points were observed and it was estimated */
+} acal_target_pose;
+
 typedef struct acal_result {
   acal_model model;
   acal_camera camera;
@@ -181,6 +194,17 @@ typedef struct acal_result {
   acal_real sigma_X[ACAL_MAX_POINTS][3];
   acal_real cov_global[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL]; /* ACAL_P_* order, w = body increment */
   acal_real cov_X[ACAL_MAX_POINTS][9];
+  /* The targets (acal_problem.targets): pose, its sigmas and covariance in
+   * the order of their unknowns (rotation increment w, rad, as exp([w]x) R;
+   * translation, mm; scale), and whether the scale was estimated.  Their
+   * points' X are the target's model. */
+#if ACAL_MAX_TARGETS
+  int32_t num_targets;
+  int32_t target_scale_free;
+  acal_target_pose target[ACAL_MAX_TARGETS];
+  acal_real sigma_target[ACAL_MAX_TARGETS][7];
+  acal_real cov_target[ACAL_MAX_TARGETS][49];
+#endif
   int has_covariance;
   acal_summary summary;
 } acal_result;

@@ -14,9 +14,32 @@
 /* Per-point blocks of (15): A_i (3x3), B_i (3 x m, paper's layout) and e_i. */
 typedef struct acal_point_block {
   acal_real A[9], B[3 * ACAL_NUM_GLOBAL], e[3];
-  acal_real Ainv[9];
+  acal_real Ainv[9];               /* a target's point: D_i A_T^-1 D_i^T, its share of the target's */
   int32_t nobs;
+#if ACAL_MAX_TARGETS
+  int32_t target;                  /* the target it moves with in the solve, or -1 (a free point) */
+  acal_real rel[3];                /* on a target: X_i - its pivot, for D_i */
+#endif
 } acal_point_block;
+
+/* A target's unknowns: the increment w (3, rad) of its rotation, exp([w]x) R,
+ * its translation (3, mm) and, with a free scale, its scale (1). */
+#define ACAL_TARGET_UNKNOWNS 7
+/* Per-target blocks of the generalized (15): the points' blocks of its points
+ * carried over by the Jacobian D_i = dX_i / d(target) (lib/target.c), and
+ * what the reduction leaves: A_T^-1 and A_T^-1 B_T. */
+typedef struct acal_target_block {
+  acal_real A[ACAL_TARGET_UNKNOWNS * ACAL_TARGET_UNKNOWNS], B[ACAL_TARGET_UNKNOWNS * ACAL_NUM_GLOBAL];
+  acal_real e[ACAL_TARGET_UNKNOWNS];
+  acal_real Ainv[ACAL_TARGET_UNKNOWNS * ACAL_TARGET_UNKNOWNS], AinvB[ACAL_TARGET_UNKNOWNS * ACAL_NUM_GLOBAL];
+  acal_real dx[ACAL_TARGET_UNKNOWNS];  /* step, eq. (22) for the target */
+  acal_real inv_scale;
+  /* the rotation increment turns about the pivot, the target's points'
+   * centroid (well conditioned whatever the target's frame), not about its
+   * origin: exp([w]x) (X - pivot) + pivot + dt */
+  acal_real pivot[3], origin[3];
+  int32_t n;                            /* unknowns: 0 (no point observed), 6, or 7 with a free scale */
+} acal_target_block;
 
 /* An index into acal_problem.obs (or a count of observations). */
 #if ACAL_MAX_OBS <= 65535
@@ -56,6 +79,15 @@ typedef struct acal_start_work {
   uint16_t fact_ids[ACAL_START_FACT_POINTS];
 } acal_start_work;
 
+#if ACAL_MAX_TARGETS
+/* The target start's scratch (lib/start_target.c): each station's camera <-
+ * target pose from its homography, X_cj = R x + t (t in the target's units). */
+typedef struct acal_target_start_work {
+  acal_real R[ACAL_MAX_STATIONS][9], t[ACAL_MAX_STATIONS][3];
+  uint16_t npt[ACAL_MAX_STATIONS];          /* the target's points seen there; 0: no pose */
+} acal_target_start_work;
+#endif
+
 typedef struct acal_workspace {
   acal_point_block pt[ACAL_MAX_POINTS];
   acal_real B0[ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL], e0[ACAL_NUM_GLOBAL]; /* B0: the station-clustered and robot-noise covariances' scratch afterwards */
@@ -64,6 +96,10 @@ typedef struct acal_workspace {
   acal_real dx0[ACAL_NUM_GLOBAL];                   /* step of the globals, ACAL_P_* order */
   acal_real dX[ACAL_MAX_POINTS][3];                 /* step of the points, eq. (22) */
   acal_real Xtrial[ACAL_MAX_POINTS][3];
+#if ACAL_MAX_TARGETS
+  acal_target_block tg[ACAL_MAX_TARGETS];
+  int32_t target_scale_free;                        /* 1: the targets' unknowns include their scale */
+#endif
   int32_t active[ACAL_NUM_GLOBAL];                  /* active global indices */
   int32_t m;                                        /* their count */
   uint8_t station_kind[ACAL_MAX_STATIONS];         /* the closed-form start's classification (lib/start.h) */
@@ -79,22 +115,36 @@ typedef struct acal_workspace {
    * is determined by that station alone: plain residuals used), and 1 if the
    * covariance fell back to CR3 (see lib/covariance.c) */
   int32_t num_clusters, num_uncorrected, cluster_cr3;
-#if ACAL_ROTATED_START
+#if ACAL_ROTATED_START || ACAL_MAX_TARGETS
   /* The index by station lives only within acal_covariance_station_robust()
-   * and the rotated start's scratch only within acal_start_rotated(): they
-   * share their memory (4.5 KiB less RAM in the firmware build). */
+   * and the starts' scratch only within acal_start_rotated() and
+   * acal_start_target(): they share their memory (4.5 KiB less RAM in the
+   * firmware build). */
   union {
     struct {
       acal_obs_index obs_order[ACAL_MAX_OBS];
       acal_obs_index station_start[ACAL_MAX_STATIONS + 1];
     };
+#if ACAL_ROTATED_START
     acal_start_work start;                          /* the rotated start's scratch */
+#endif
+#if ACAL_MAX_TARGETS
+    acal_target_start_work tstart;                  /* the target start's scratch */
+#endif
   };
 #else
   acal_obs_index obs_order[ACAL_MAX_OBS];
   acal_obs_index station_start[ACAL_MAX_STATIONS + 1];
 #endif
 } acal_workspace;
+
+/* 1 if point block b moves with a target in the solve (lib/target.c); 0
+ * at compile time in a build without targets. */
+#if ACAL_MAX_TARGETS
+#define ACAL_ON_TARGET(b) ((b)->target >= 0)
+#else
+#define ACAL_ON_TARGET(b) 0
+#endif
 
 /* 1 if observation k (index into acal_problem.obs) was rejected as an outlier. */
 static inline int acal_obs_rejected(const acal_workspace *ws, int k) {
