@@ -12,6 +12,7 @@
 #include <opencv2/imgproc.hpp>
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cerrno>
 #include <cmath>
@@ -19,7 +20,10 @@
 #include <cstdlib>
 #include <cstring>
 #include <map>
+#include <memory>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 extern "C" {
 #include <apriltag/apriltag.h>
@@ -40,7 +44,8 @@ static const char synopsis[] =
   "write a session (docs/formats.md): line k of the pose file is the robot's\n"
   "T_bg (base <- flange) when the k-th image was taken.  With --pose-format\n"
   "ic-yaml, cal_data.yaml pairs poses and images, and the images may be omitted.\n";
-enum { OPT_FEATURES = 1, OPT_POSES, OPT_POSE_FORMAT, OPT_UNITS, OPT_MOUNT, OPT_INIT, OPT_TAG_CENTRES, OPT_GATE, OPT_OUT, OPT_SPEED };
+enum { OPT_FEATURES = 1, OPT_POSES, OPT_POSE_FORMAT, OPT_UNITS, OPT_MOUNT, OPT_INIT, OPT_TAG_CENTRES, OPT_GATE, OPT_SQUARE, OPT_SPACING,
+       OPT_OUT, OPT_THREADS, OPT_SPEED };
 static const tool_opt options[] = {
   {"features", "SPEC", OPT_FEATURES, "what to find (SPEC below)"},
   {"poses", "FILE", OPT_POSES, "the robot's pose file (ic-yaml: cal_data.yaml or its folder)"},
@@ -56,7 +61,13 @@ static const tool_opt options[] = {
   {"gate", "PX", OPT_GATE,
    "dots: how far a dot may lie from its prediction (default:\n0.4 x the closest spacing of the dots; with --init, of the\n"
    "usual spacing of the predictions, so a closer pair is refused)"},
+  {"square-mm", "S", OPT_SQUARE,
+   "chessboard, charuco: the square's side; the session then holds\nthe board as target 0 (point r*ROW + c at (c*S, r*S, 0) mm,\n"
+   "ROW = COLS for a chessboard, COLS-1 for ChArUco) and its\npoints are no free points"},
+  {"spacing-mm", "S", OPT_SPACING, "circlegrid: the dots' spacing; the grid as target 0 (point\nr*COLS + c at (c*S, r*S, 0) mm)"},
   {"o|out", "SESSION", OPT_OUT, "the session file (default: standard output)"},
+  {"threads", "N", OPT_THREADS,
+   "images detected at once (default: the processors online; dots:\n1, each image follows the previous); the output is the same"},
   {"speed", NULL, OPT_SPEED,
    "also print the images per second (decoding and detection,\nand the decoding alone as the baseline)"},
   TOOL_OPT_END};
@@ -105,10 +116,25 @@ static int parse_size(const std::string &s, int *c, int *r) {
          *r >= 2 && *c <= 200 && *r <= 200 ? 0 : -1;
 }
 
+// What one thread's detections work in: the blob detector's workspace and
+// an AprilTag detector with its own family (adding a family to a detector
+// writes the family's decode table).
+struct Worker {
+  acal_detect_work blob_work;
+  acal_blob blob_buf[8192];
+  apriltag_detector_t *td = nullptr;
+  apriltag_family_t *fam = nullptr;
+  void (*fam_destroy)(apriltag_family_t *) = nullptr;
+  ~Worker() {
+    if (td) apriltag_detector_destroy(td);
+    if (fam) fam_destroy(fam);
+  }
+};
+
 // ---- activecal's blob detector: the one place that sets it up ----
-static acal_detect_work blob_work;
-static acal_blob blob_buf[8192];
-static int find_blobs(const cv::Mat &g, acal_centre_method centre, std::vector<acal_blob> &out, std::string &why) {
+static int find_blobs(Worker &w, const cv::Mat &g, acal_centre_method centre, std::vector<acal_blob> &out, std::string &why) {
+  acal_detect_work &blob_work = w.blob_work;
+  acal_blob *blob_buf = w.blob_buf;
   acal_detect_options o;
   acal_detect_options_default(&o);
   o.centre = centre;
@@ -116,7 +142,7 @@ static int find_blobs(const cv::Mat &g, acal_centre_method centre, std::vector<a
   int n = 0;
   acal_detect_stats st;
   if (blob_work.abi != ACAL_ABI) acal_detect_work_init(&blob_work, ACAL_ABI);
-  acal_status s = acal_detect(&f, &o, &blob_work, blob_buf, (int)(sizeof blob_buf / sizeof blob_buf[0]), &n, &st);
+  acal_status s = acal_detect(&f, &o, &blob_work, blob_buf, (int)(sizeof w.blob_buf / sizeof w.blob_buf[0]), &n, &st);
   if (s && s != ACAL_ERR_BLOB_LIMIT) { why = acal_strerror(s); return -1; }
   out.assign(blob_buf, blob_buf + n);
   return 0;
@@ -204,11 +230,11 @@ static bool refine_dot(const cv::Mat &g, cv::Point2d c0, double rad, int nlev, d
 }
 
 // ---- circle grid (ROS-Industrial modified circle grid) ----
-static int find_circlegrid(const Spec &sp, const cv::Mat &g, std::vector<Pt> &pts, std::string &why) {
+static int find_circlegrid(Worker &w, const Spec &sp, const cv::Mat &g, std::vector<Pt> &pts, std::string &why) {
   std::vector<acal_blob> b;
   // the ellipse centre: a grid's dots are large enough for the edge fit, and
   // it does not depend on the illumination across the dot
-  if (find_blobs(g, ACAL_CENTRE_ELLIPSE, b, why)) return -1;
+  if (find_blobs(w, g, ACAL_CENTRE_ELLIPSE, b, why)) return -1;
   std::vector<cv::Point2f> c;
   for (auto &x : b) c.emplace_back((float)x.u, (float)x.v);
   std::vector<cv::Point2f> grid;
@@ -355,22 +381,33 @@ static int find_charuco(const Spec &sp, const Charuco &ch, const cv::Mat &g, std
 }
 
 // ---- chessboard ----
-// The corners in OpenCV's order, made right-handed in the image.
+// cornerSubPix with a window of half the smallest corner spacing, at most 19x19 px
+static void refine_corners(const Spec &sp, const cv::Mat &g, std::vector<cv::Point2f> &c) {
+  double sp_min = 1e30;
+  for (int r = 0; r < sp.rows; r++)
+    for (int k = 0; k + 1 < sp.cols; k++) sp_min = std::min(sp_min, (double)cv::norm(c[r * sp.cols + k] - c[r * sp.cols + k + 1]));
+  int w = std::max(2, std::min(9, (int)(sp_min / 2) - 1));
+  cv::cornerSubPix(g, c, cv::Size(w, w), cv::Size(-1, -1), cv::TermCriteria(cv::TermCriteria::EPS | cv::TermCriteria::COUNT, 100, 1e-4));
+}
+// The corners in OpenCV's order.  First the classic detector with a global
+// threshold on the image halved (above 1280 px wide), the corners refined by
+// cornerSubPix at full resolution: 14 ms an image on a 1920x1200 24x17 board,
+// and 0.025 px rms from the truth, where the sector-based detector with its
+// accuracy flag takes 1.3 s and is 0.068 px off.  Where that fails (uneven
+// light, small squares) the sector-based detector.  Not the classic one with
+// the adaptive threshold: on a board cut by the image border it ran for
+// minutes and failed.
 static int find_chessboard(const Spec &sp, const cv::Mat &g, std::vector<cv::Point2f> &c, std::string &why) {
   cv::Size ps(sp.cols, sp.rows);
-  bool ok = cv::findChessboardCornersSB(g, ps, c, cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_ACCURACY);
-  if (!ok) {
-    // the classic detector with sub-pixel refinement, where the sector-based one fails
-    ok = cv::findChessboardCorners(g, ps, c, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_FAST_CHECK);
-    if (ok) {
-      double sp_min = 1e30;
-      for (int r = 0; r < sp.rows; r++)
-        for (int k = 0; k + 1 < sp.cols; k++) sp_min = std::min(sp_min, (double)cv::norm(c[r * sp.cols + k] - c[r * sp.cols + k + 1]));
-      int w = std::max(2, std::min(9, (int)(sp_min / 2) - 1));
-      cv::cornerSubPix(g, c, cv::Size(w, w), cv::Size(-1, -1),
-                       cv::TermCriteria(cv::TermCriteria::EPS | cv::TermCriteria::COUNT, 100, 1e-4));
-    }
-  }
+  bool half = g.cols >= 1280;
+  cv::Mat small;
+  if (half) cv::resize(g, small, cv::Size(g.cols / 2, g.rows / 2), 0, 0, cv::INTER_AREA);
+  bool ok = cv::findChessboardCorners(half ? small : g, ps, c, cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_FAST_CHECK);
+  if (ok) {
+    if (half) // pixel centres at integers: pixel x of the half image covers 2x, 2x + 1
+      for (auto &p : c) p = p * 2.f + cv::Point2f(0.5f, 0.5f);
+    refine_corners(sp, g, c);
+  } else ok = cv::findChessboardCornersSB(g, ps, c, cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_ACCURACY);
   if (!ok) { why = "no " + std::to_string(sp.cols) + "x" + std::to_string(sp.rows) + " chessboard (inner corners) found"; return -1; }
   return 0;
 }
@@ -722,10 +759,10 @@ static DotMatch match_dots(const char *name, const std::vector<acal_blob> &b, co
 
 // One image of dots: 0 (s.pts filled, found says what), -1 dropped (why),
 // 2 bad input (printed).
-static int find_dots(Dots &d, const char *name, const cv::Mat &g, const tool_pose &pose, Station &s, std::string &found,
+static int find_dots(Worker &w, Dots &d, const char *name, const cv::Mat &g, const tool_pose &pose, Station &s, std::string &found,
                      std::string &why) {
   std::vector<acal_blob> b;
-  if (find_blobs(g, ACAL_CENTRE_WEIGHTED, b, why)) return -1;
+  if (find_blobs(w, g, ACAL_CENTRE_WEIGHTED, b, why)) return -1;
   if (b.empty()) { why = "no dots found"; return -1; }
   cv::Size sz = g.size();
   std::vector<cv::Point2d> ref;
@@ -811,8 +848,6 @@ struct Features {
   bool tag_centres = false;
   Dots dots;
   Charuco ch;
-  apriltag_detector_t *td = nullptr;
-  apriltag_family_t *fam = nullptr;
   const Family *family = nullptr;
 };
 
@@ -851,16 +886,7 @@ static int setup_apriltag(Features &f) {
     fprintf(stderr, "%s: unknown AprilTag family '%s' (tag36h11, tag25h9, tag16h5, tagCircle21h7, tagStandard41h12)\n", prog, f.sp.name.c_str());
     return 2;
   }
-  f.fam = f.family->create();
-  f.td = apriltag_detector_create();
-  apriltag_detector_add_family(f.td, f.fam);
-  f.td->quad_decimate = 1; // full resolution: corner accuracy over speed
-  f.td->nthreads = 1;
   return 0;
-}
-static void teardown_apriltag(Features &f) {
-  apriltag_detector_destroy(f.td);
-  f.family->destroy(f.fam);
 }
 static int setup_dots(Features &f) {
   if (f.dots.init && dots_read_init(f.dots, f.dots.to_hand)) {
@@ -871,13 +897,13 @@ static int setup_dots(Features &f) {
 }
 
 // One image: 0 (s filled, found says what), -1 dropped (why), 2 bad input (printed).
-static int image_circlegrid(Features &f, const char *, const cv::Mat &g, const tool_pose &, Station &s, std::string &found,
+static int image_circlegrid(Features &f, Worker &w, const char *, const cv::Mat &g, const tool_pose &, Station &s, std::string &found,
                             std::string &why) {
-  if (find_circlegrid(f.sp, g, s.pts, why)) return -1;
+  if (find_circlegrid(w, f.sp, g, s.pts, why)) return -1;
   found = "circle grid, " + std::to_string(s.pts.size()) + " dots";
   return 0;
 }
-static int image_charuco(Features &f, const char *, const cv::Mat &g, const tool_pose &, Station &s, std::string &found,
+static int image_charuco(Features &f, Worker &, const char *, const cv::Mat &g, const tool_pose &, Station &s, std::string &found,
                          std::string &why) {
   if (find_charuco(f.sp, f.ch, g, s.pts, why)) return -1;
   found = std::to_string(s.pts.size()) + " of " + std::to_string((f.sp.cols - 1) * (f.sp.rows - 1)) + " ChArUco corners";
@@ -885,7 +911,7 @@ static int image_charuco(Features &f, const char *, const cv::Mat &g, const tool
 }
 // The raw corners and their candidate labellings; the labels once all images
 // are in (finish_chessboard).
-static int image_chessboard(Features &f, const char *, const cv::Mat &g, const tool_pose &, Station &s, std::string &found,
+static int image_chessboard(Features &f, Worker &, const char *, const cv::Mat &g, const tool_pose &, Station &s, std::string &found,
                             std::string &why) {
   const Spec &sp = f.sp;
   if (find_chessboard(sp, g, s.raw, why)) return -1;
@@ -920,37 +946,51 @@ static void finish_chessboard(Features &f, std::vector<Station> &st, const std::
           s.pts.push_back({r * sp.cols + c, p.x, p.y});
         }
 }
-static int image_apriltag(Features &f, const char *, const cv::Mat &g, const tool_pose &, Station &s, std::string &found,
+static int image_apriltag(Features &f, Worker &w, const char *, const cv::Mat &g, const tool_pose &, Station &s, std::string &found,
                           std::string &why) {
   int nt = 0, cut = 0;
-  if (find_apriltags(f.td, g, f.tag_centres, s.pts, why, &nt, &cut)) {
+  if (!w.td) {
+    w.fam = f.family->create();
+    w.fam_destroy = f.family->destroy;
+    w.td = apriltag_detector_create();
+    apriltag_detector_add_family(w.td, w.fam);
+    w.td->quad_decimate = 1; // full resolution: corner accuracy over speed
+    w.td->nthreads = 1;
+  }
+  if (find_apriltags(w.td, g, f.tag_centres, s.pts, why, &nt, &cut)) {
     if (cut) why += " (" + std::to_string(cut) + " cut by the image border)";
     return -1;
   }
   found = std::to_string(nt) + " " + f.sp.name + " tags" + (cut ? "; dropped " + std::to_string(cut) + " cut by the image border" : "");
   return 0;
 }
-static int image_dots(Features &f, const char *name, const cv::Mat &g, const tool_pose &pose, Station &s, std::string &found,
+static int image_dots(Features &f, Worker &w, const char *name, const cv::Mat &g, const tool_pose &pose, Station &s, std::string &found,
                       std::string &why) {
-  return find_dots(f.dots, name, g, pose, s, found, why);
+  return find_dots(w, f.dots, name, g, pose, s, found, why);
 }
 
 struct Detector {
   const char *name, *form;                           // "chessboard", and "chessboard:COLSxROWS" for messages
   int (*parse)(const std::string &rest, Spec &sp);    // the SPEC after "NAME:" ("" if none): 0, or -1
   int (*setup)(Features &f);                         // 0, or 2 with a message; may be null
-  int (*image)(Features &f, const char *name, const cv::Mat &g, const tool_pose &pose, Station &s, std::string &found,
-               std::string &why);                    // as image_circlegrid
+  int (*image)(Features &f, Worker &w, const char *name, const cv::Mat &g, const tool_pose &pose, Station &s, std::string &found,
+               std::string &why);                    // as image_circlegrid; any thread, its own w
   void (*finish)(Features &f, std::vector<Station> &st, const std::vector<tool_pose> &poses, cv::Size size); // may be null
-  void (*teardown)(Features &f);                     // may be null
   const char *none_found;                            // "... in none of the N images" (null: "the features (SPEC) were found")
+  bool in_order;                                     // each image needs the previous one's result: one thread
+  // the board as a target (null: no known layout): its name, the option that
+  // gives its pitch, and the ids in a row (point r*row + c is at (c, r, 0) pitches)
+  const char *target, *pitch_opt;
+  int (*row)(const Spec &sp);
 };
+static int grid_row(const Spec &sp) { return sp.cols; }
+static int charuco_row(const Spec &sp) { return sp.cols - 1; }
 static const Detector detectors[] = {
-  {"chessboard", "chessboard:COLSxROWS", parse_grid, nullptr, image_chessboard, finish_chessboard, nullptr, nullptr},
-  {"charuco", "charuco:COLSxROWS:DICT", parse_charuco, setup_charuco, image_charuco, nullptr, nullptr, nullptr},
-  {"apriltag", "apriltag:FAMILY", parse_family, setup_apriltag, image_apriltag, nullptr, teardown_apriltag, nullptr},
-  {"circlegrid", "circlegrid:COLSxROWS", parse_grid, nullptr, image_circlegrid, nullptr, nullptr, nullptr},
-  {"dots", "dots", parse_nothing, setup_dots, image_dots, nullptr, nullptr, "dots were matched"},
+  {"chessboard", "chessboard:COLSxROWS", parse_grid, nullptr, image_chessboard, finish_chessboard, nullptr, false, "chessboard", "square-mm", grid_row},
+  {"charuco", "charuco:COLSxROWS:DICT", parse_charuco, setup_charuco, image_charuco, nullptr, nullptr, false, "charuco", "square-mm", charuco_row},
+  {"apriltag", "apriltag:FAMILY", parse_family, setup_apriltag, image_apriltag, nullptr, nullptr, false, nullptr, nullptr, nullptr},
+  {"circlegrid", "circlegrid:COLSxROWS", parse_grid, nullptr, image_circlegrid, nullptr, nullptr, false, "circles", "spacing-mm", grid_row},
+  {"dots", "dots", parse_nothing, setup_dots, image_dots, nullptr, "dots were matched", true, nullptr, nullptr, nullptr},
 };
 static const size_t num_detectors = sizeof detectors / sizeof detectors[0];
 
@@ -966,6 +1006,9 @@ static const Detector *parse_features(const std::string &s, Spec &sp) {
 int main(int argc, char **argv) {
   const char *spec_s = nullptr, *pose_path = nullptr, *fmt_s = nullptr, *units = nullptr, *out_path = nullptr;
   bool eye_to_hand = false, speed = false;
+  double pitch = 0; // --square-mm or --spacing-mm
+  const char *pitch_given = nullptr;
+  int threads = 0;
   Features feat;
   std::vector<std::string> images;
   tool_args args = {prog, synopsis, {options}, epilog, argc, argv, 1, NULL, NULL, 0};
@@ -991,7 +1034,14 @@ int main(int argc, char **argv) {
       if (*e || !(feat.dots.gate > 0 && feat.dots.gate < 1e4)) { fprintf(stderr, "%s: --gate expects a positive number of pixels, not '%s'\n", prog, v); return 2; }
       break;
     }
+    case OPT_SQUARE:
+    case OPT_SPACING:
+      pitch = tool_arg_double(prog, args.given, v);
+      pitch_given = id == OPT_SQUARE ? "square-mm" : "spacing-mm";
+      if (!(pitch > 0 && pitch < 1e6)) { fprintf(stderr, "%s: --%s expects a positive number of millimetres, not '%s'\n", prog, pitch_given, v); return 2; }
+      break;
     case OPT_OUT: out_path = v; break;
+    case OPT_THREADS: threads = (int)tool_arg_long(prog, args.given, v, 1, 64); break;
     case OPT_SPEED: speed = true; break;
     }
   }
@@ -1007,6 +1057,13 @@ int main(int argc, char **argv) {
   if (feat.tag_centres && det->image != image_apriltag) { fprintf(stderr, "%s: --tag-centres is for --features apriltag:FAMILY\n", prog); return 2; }
   if ((feat.dots.init || feat.dots.gate > 0) && det->image != image_dots) {
     fprintf(stderr, "%s: %s is for --features dots (the other features carry their own ids)\n", prog, feat.dots.init ? "--init" : "--gate");
+    return 2;
+  }
+  if (pitch_given && (!det->pitch_opt || strcmp(det->pitch_opt, pitch_given))) {
+    std::string for_whom;
+    for (const Detector &d : detectors)
+      if (d.pitch_opt && !strcmp(d.pitch_opt, pitch_given)) for_whom += (for_whom.empty() ? "" : ", ") + std::string(d.form);
+    fprintf(stderr, "%s: --%s is for --features %s\n", prog, pitch_given, for_whom.c_str());
     return 2;
   }
   feat.dots.to_hand = eye_to_hand;
@@ -1038,43 +1095,84 @@ int main(int argc, char **argv) {
   }
   pose_check_units(stderr, prog, pp, np, units);
 
-  // detect
-  auto t0 = std::chrono::steady_clock::now();
-  double decode_s = 0;
+  // detect: workers take the images in turn; the results are reported and
+  // kept in image order, as one thread would
+  if (det->in_order) threads = 1;
+  else if (threads == 0) threads = (int)std::max(1u, std::thread::hardware_concurrency());
+  threads = std::max(1, std::min(threads, (int)images.size()));
+  if (threads > 1) cv::setNumThreads(1); // the images are the parallel work
+  struct Image { bool done = false; int rc = 0, unreadable = 0; std::string found, why; cv::Size size; Station s; };
+  std::vector<Image> res(images.size());
   std::vector<Station> st;
   cv::Size size(0, 0);
-  int bad = 0;
-  for (size_t k = 0; k < images.size(); k++) {
-    cv::Mat g;
-    std::string why;
-    const char *name = images[k].c_str();
-    auto d0 = std::chrono::steady_clock::now();
-    int unreadable = load_grey(images[k], g, why);
-    decode_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - d0).count();
-    if (unreadable) { fprintf(stderr, "%s: %s: unreadable: %s\n", prog, name, why.c_str()); bad = 1; continue; }
-    if (size.width == 0) size = g.size();
-    else if (g.size() != size) {
-      fprintf(stderr, "%s: %s: %dx%d, but the first image is %dx%d: one camera, one image size\n", prog, name, g.cols, g.rows,
-              size.width, size.height);
-      bad = 1;
-      continue;
+  int bad = 0, stop = 0;
+  size_t next_image = 0, next_report = 0;
+  double decode_s = 0, detect_s = 0;
+  std::mutex mu;
+  // under mu: the finished images up to the first unfinished one
+  auto report = [&]() {
+    for (; next_report < res.size() && res[next_report].done && !stop; next_report++) {
+      Image &r = res[next_report];
+      const char *name = images[next_report].c_str();
+      if (r.unreadable) { fprintf(stderr, "%s: %s: unreadable: %s\n", prog, name, r.why.c_str()); bad = 1; continue; }
+      if (size.width == 0) size = r.size;
+      else if (r.size != size) {
+        fprintf(stderr, "%s: %s: %dx%d, but the first image is %dx%d: one camera, one image size\n", prog, name, r.size.width,
+                r.size.height, size.width, size.height);
+        bad = 1;
+        continue;
+      }
+      if (r.rc == 2) { stop = 1; break; }
+      if (r.rc) fprintf(stderr, "%s: %s: dropped: %s\n", prog, name, r.why.c_str());
+      else {
+        fprintf(stderr, "%s: %s: %s\n", prog, name, r.found.c_str());
+        st.push_back(std::move(r.s));
+      }
+      r = Image(); // the station is kept in st; free the rest
+      r.done = true;
     }
-    Station s;
-    s.image = (int)k;
-    std::string found;
-    int rc = det->image(feat, name, g, poses[k], s, found, why);
-    if (rc == 2) return 2;
-    if (rc) { fprintf(stderr, "%s: %s: dropped: %s\n", prog, name, why.c_str()); continue; }
-    fprintf(stderr, "%s: %s: %s\n", prog, name, found.c_str());
-    st.push_back(s);
-  }
+  };
+  auto work = [&]() {
+    std::unique_ptr<Worker> w(new Worker());
+    for (;;) {
+      size_t k;
+      {
+        std::lock_guard<std::mutex> l(mu);
+        if (stop || next_image == images.size()) return;
+        k = next_image++;
+      }
+      Image r;
+      cv::Mat g;
+      auto d0 = std::chrono::steady_clock::now();
+      r.unreadable = load_grey(images[k], g, r.why);
+      auto d1 = std::chrono::steady_clock::now();
+      if (!r.unreadable) {
+        r.size = g.size();
+        r.s.image = (int)k;
+        r.rc = det->image(feat, *w, images[k].c_str(), g, poses[k], r.s, r.found, r.why);
+      }
+      auto d2 = std::chrono::steady_clock::now();
+      std::lock_guard<std::mutex> l(mu);
+      decode_s += std::chrono::duration<double>(d1 - d0).count();
+      detect_s += std::chrono::duration<double>(d2 - d1).count();
+      r.done = true;
+      res[k] = std::move(r);
+      report();
+    }
+  };
+  auto t0 = std::chrono::steady_clock::now();
+  std::vector<std::thread> pool;
+  for (int k = 1; k < threads; k++) pool.emplace_back(work);
+  work();
+  for (auto &t : pool) t.join();
+  if (stop) return 2;
   if (bad) return 2;
   if (speed) {
     double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     // the decoding as the baseline of the same run: a ratio, not a time, compares machines
-    fprintf(stderr, "%s: %zu images (%dx%d) in %.2f s: %.2f images/s (decoding and detection, %s); decoding alone "
-            "%.2f images/s: detection takes %.1fx the decoding\n", prog, images.size(), size.width, size.height, sec,
-            (double)images.size() / sec, spec_s, (double)images.size() / decode_s, (sec - decode_s) / decode_s);
+    fprintf(stderr, "%s: %zu images (%dx%d) in %.2f s, %d thread%s: %.2f images/s (decoding and detection, %s); decoding alone "
+            "%.2f images/s a thread: detection takes %.1fx the decoding\n", prog, images.size(), size.width, size.height, sec,
+            threads, threads > 1 ? "s" : "", (double)images.size() / sec, spec_s, (double)images.size() / decode_s, detect_s / decode_s);
   }
   if (det->finish) det->finish(feat, st, poses, size);
   std::vector<Station> used;
@@ -1113,6 +1211,14 @@ int main(int argc, char **argv) {
   for (size_t j = 0; j < used.size(); j++) fprintf(f, "# station %zu: %s\n", j, images[used[j].image].c_str());
   fprintf(f, "image %d %d\n", size.width, size.height);
   if (eye_to_hand) fprintf(f, "mount eye-to-hand\n");
+  if (pitch_given) { // the board: each point id of the session at its place on it
+    std::vector<bool> seen(max_id + 1);
+    for (auto &s : used) for (auto &p : s.pts) seen[p.id] = true;
+    int row = det->row(feat.sp);
+    fprintf(f, "target 0 %s\n", det->target);
+    for (int i = 0; i <= max_id; i++)
+      if (seen[i]) fprintf(f, "tpoint 0 %d %.9g %.9g 0\n", i, i % row * pitch, i / row * pitch);
+  }
   for (size_t j = 0; j < used.size(); j++) pose_write_line(f, (int)j, &poses[used[j].image]);
   for (size_t j = 0; j < used.size(); j++) {
     auto pts = used[j].pts;
@@ -1121,7 +1227,6 @@ int main(int argc, char **argv) {
   }
   if (out_path && fclose(f)) { fprintf(stderr, "%s: %s: %s\n", prog, out_path, strerror(errno)); return 2; }
   fprintf(stderr, "%s: %zu of %zu images used as stations\n", prog, used.size(), images.size());
-  if (det->teardown) det->teardown(feat);
   pose_free(pp, np);
   return 0;
 }
