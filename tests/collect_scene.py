@@ -14,7 +14,8 @@ usage: collect_scene.py OUTDIR KIND [options]
   --image WxH    (default 800x600; the focal length scales with W, the view
   stays the same)   --square MM   chessboard square (default 20)
   --format png|bmp   (default png)
-Writes OUTDIR/NN.png (or .bmp), OUTDIR/poses.txt, OUTDIR/truth.txt ('image id u v')."""
+Writes OUTDIR/NN.png (or .bmp), OUTDIR/poses.txt, OUTDIR/truth.txt ('image id u v')
+and OUTDIR/board.txt ('id x y', mm on the target's plane)."""
 import argparse, os
 import numpy as np
 import cv2
@@ -113,3 +114,4 @@ with open(os.path.join(a.out, "poses.txt"), "w") as fh:
         M = T.copy(); M[:3, 3] /= 1000
         fh.write(" ".join("%.15g" % x for x in M.ravel()) + "\n")
 open(os.path.join(a.out, "truth.txt"), "w").writelines(truth)
+open(os.path.join(a.out, "board.txt"), "w").writelines("%d %.6f %.6f\n" % (i, x, y) for i, (x, y) in sorted(feats.items()))

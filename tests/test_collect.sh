@@ -80,7 +80,7 @@ scene() { # name kind spec scene-options... (collect's --features is spec)
   name=$1 kind=$2 spec=$3; shift 3
   $py "$here/collect_scene.py" "$tmp/$name" "$kind" "$@" || { no "$name" "collect_scene.py failed"; return 1; }
   "$bin/acal-collect" --features "$spec" $copts --poses "$tmp/$name/poses.txt" --pose-format matrix --units m \
-    -o "$tmp/$name.acal" "$tmp/$name"/*.png 2>"$tmp/$name.err" || { no "$name" "acal-collect exit $?: $(head -c 300 "$tmp/$name.err")"; return 1; }
+    -o "$tmp/$name.acal" "$tmp/$name"/[0-9][0-9].* 2>"$tmp/$name.err" || { no "$name" "acal-collect exit $?: $(head -c 300 "$tmp/$name.err")"; return 1; }
 }
 truth() { # name options...
   name=$1; shift
@@ -90,6 +90,72 @@ scene chessboard-9x6 chessboard:9x6 chessboard:9x6 --stations 8 --spin 360 --see
 # 8x6 looks the same turned by 180 degrees, 6x6 by 90: labelled by the robot's rotations
 scene chessboard-8x6-symmetric chessboard:8x6 chessboard:8x6 --stations 8 --spin 360 --seed 3 && truth chessboard-8x6-symmetric --board 8x6
 scene chessboard-6x6-square chessboard:6x6 chessboard:6x6 --stations 8 --spin 360 --seed 6 && truth chessboard-6x6-square --board 6x6
+# the size of real recordings (1920x1200 BMP, a 24x17 board): the classic
+# corners of the halved image refined at full resolution, 0.025 px rms from
+# the truth (the sector-based detector's were 0.068 px off)
+scene chessboard-24x17-1920 chessboard:24x17 chessboard:24x17 --image 1920x1200 --square 7 --format bmp --stations 4 --spin 90 --seed 5 &&
+  truth chessboard-24x17-1920 --max-rms 0.04
+# images detected by several threads: the same session and messages as by one
+cb=$tmp/chessboard-9x6
+for t in 1 3; do
+  "$bin/acal-collect" --threads $t --features chessboard:9x6 --poses "$cb/poses.txt" --pose-format matrix --units m -o "$tmp/threads-$t.acal" \
+    "$cb"/0*.png 2>"$tmp/threads-$t.err"
+done
+cmp -s "$tmp/threads-1.acal" "$tmp/threads-3.acal" && cmp -s "$tmp/threads-1.err" "$tmp/threads-3.err" && cmp -s "$tmp/threads-1.acal" "$tmp/chessboard-9x6.acal" &&
+  ok threads-same-output || no threads-same-output "--threads 1 and 3 differ: $(diff "$tmp/threads-1.err" "$tmp/threads-3.err" | head -c 300)"
+
+# ---- the board as a target: --square-mm, --spacing-mm ----
+# tpoint_check SESSION BOARD.txt: every point id of the obs lines has one
+# tpoint, at the renderer's board position less that of point 0
+tpoint_check() {
+  $py - "$@" <<'PY'
+import sys
+obs, tp, tg = set(), {}, []
+for l in open(sys.argv[1]):
+    f = l.split()
+    if f and f[0] == "obs": obs.add(int(f[2]))
+    if f and f[0] == "tpoint": tp[int(f[2])] = tuple(map(float, f[3:6]))
+    if f and f[0] == "target": tg.append(f[1:])
+board = {int(l.split()[0]): tuple(map(float, l.split()[1:])) for l in open(sys.argv[2])}
+x0, y0 = board[0]
+bad = [i for i in obs if i not in tp or max(abs(tp[i][0] - (board[i][0] - x0)), abs(tp[i][1] - (board[i][1] - y0)), abs(tp[i][2])) > 1e-6]
+print("target lines %s, %d tpoints for %d observed ids, %d off the board; tpoint 53: %s" % (tg, len(tp), len(obs), len(bad), tp.get(53)))
+sys.exit(0 if tg == [["0", "chessboard"]] and len(tp) == len(obs) and not bad else 1)
+PY
+}
+c9() { "$bin/acal-collect" --features chessboard:9x6 --poses "$cb/poses.txt" --pose-format matrix --units m "$@" "$cb"/0*.png; }
+if c9 --square-mm 20 -o "$tmp/target.acal" 2>"$tmp/err"; then
+  if r=$(tpoint_check "$tmp/target.acal" "$cb/board.txt"); then ok target-chessboard-tpoints "$r"; else no target-chessboard-tpoints "$r"; fi
+  # the rest of the session is today's, and without the option nothing is added
+  grep -v '^target \|^tpoint ' "$tmp/target.acal" | cmp -s - "$tmp/chessboard-9x6.acal" && ! grep -q '^target \|^tpoint ' "$tmp/chessboard-9x6.acal" &&
+    ok target-only-with-option || no target-only-with-option "the sessions with and without --square-mm differ elsewhere"
+  if "$bin/acal-calibrate" "$tmp/target.acal" >"$tmp/out" 2>"$tmp/err" && grep -q "target 0 'chessboard' (54 points)" "$tmp/out"; then
+    ok target-chessboard-calibrates "$(grep -m1 'rms' "$tmp/out")"
+  else no target-chessboard-calibrates "$(head -c 400 "$tmp/err")"; fi
+else no target-chessboard "acal-collect --square-mm 20 failed: $(head -c 300 "$tmp/err")"; fi
+if [ -f "$ch/cal_data.yaml" ]; then
+  "$bin/acal-collect" --features charuco:5x7:DICT_6X6_250 --mount eye-to-hand --poses "$ch" --pose-format ic-yaml --units m --square-mm 36.195 \
+    -o "$tmp/ch-target.acal" 2>"$tmp/err"
+  # corner 23 of the 4 x 6 inner corners: row 5, column 3
+  if grep -q "^target 0 charuco$" "$tmp/ch-target.acal" && grep -q "^tpoint 0 23 108.585 180.975 0$" "$tmp/ch-target.acal" &&
+     "$bin/acal-calibrate" "$tmp/ch-target.acal" >"$tmp/out" 2>"$tmp/err" && grep -q "target 0 'charuco'" "$tmp/out"; then
+    ok target-charuco "$(grep -m1 'rms' "$tmp/out")"
+  else no target-charuco "$(grep -m2 '^t' "$tmp/ch-target.acal") $(head -c 300 "$tmp/err")"; fi
+fi
+if [ -f "$ic/cal_data.yaml" ]; then
+  "$bin/acal-collect" --features circlegrid:10x10 --poses "$ic/cal_data.yaml" --pose-format ic-yaml --units m --spacing-mm 25.4 \
+    -o "$tmp/ic-target.acal" 2>"$tmp/err"
+  # the big dot, id 90, at the bottom left: row 9, column 0
+  if grep -q "^target 0 circles$" "$tmp/ic-target.acal" && grep -q "^tpoint 0 90 0 228.6 0$" "$tmp/ic-target.acal" &&
+     grep -q "^tpoint 0 9 228.6 0 0$" "$tmp/ic-target.acal" &&
+     "$bin/acal-calibrate" "$tmp/ic-target.acal" >"$tmp/out" 2>"$tmp/err" && grep -q "target 0 'circles'" "$tmp/out"; then
+    ok target-circles "$(grep -m1 'rms' "$tmp/out")"
+  else no target-circles "$(grep -m2 '^t' "$tmp/ic-target.acal") $(head -c 300 "$tmp/err")"; fi
+fi
+for v in 0 -3; do expect "target-bad-square-$v" 2 "square-mm expects a positive number of millimetres, not '$v'" c9 --square-mm $v; done
+expect target-bad-square-nan 2 "square-mm expects a number, got 'nan'" c9 --square-mm nan
+expect target-spacing-not-chessboard 2 "spacing-mm is for --features circlegrid:COLSxROWS" c9 --spacing-mm 20
+expect target-square-not-dots 2 "square-mm is for --features chessboard:COLSxROWS, charuco:COLSxROWS:DICT" c9 --features dots --square-mm 20
 copts=--tag-centres
 scene apriltag apriltag apriltag:tag36h11 --stations 6 --spin 360 && truth apriltag
 copts=
@@ -174,7 +240,6 @@ if [ $fail = 0 ]; then
 fi
 
 # ---- bad input: its own message each; exit 2, or a skipped station ----
-cb=$tmp/chessboard-9x6
 c() { "$bin/acal-collect" --features chessboard:9x6 --pose-format matrix --units m "$@"; }
 echo "not an image" > "$tmp/broken.png"
 expect bad-unreadable-image 2 "broken.png: unreadable: not an image" c --poses "$cb/poses.txt" "$cb"/0[0-6].png "$tmp/broken.png"
