@@ -317,9 +317,43 @@ if [ -f "$data/ic-charuco/session.acal" ]; then
   t ic-charuco-target-start-forced 0 "$bin/acal-calibrate" "$tmp/charuco-target.acal" --target-start
   t ic-charuco-target-start-no-target 1 "$bin/acal-calibrate" "$data/ic-charuco/session.acal" --target-start
   has ic-charuco-target-start-no-target-named "$tmp/err" "target's views do not fix the intrinsics"
+  # the decoupled estimate with OpenCV's lens: OpenCV's calibrateCamera + calibrateHandEye PARK (its
+  # README: camera -> base (-18.4, 1263.7, 290.0) mm, fx 1359.7)
+  t ic-charuco-decoupled 0 "$bin/acal-calibrate" "$tmp/charuco-target.acal" --decoupled --lens opencv --model opencv -o "$tmp/dec.json"
+  if /usr/bin/python3 - "$tmp/dec.json" > "$tmp/deccmp" 2>&1 <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+t = r['camera_base']['t']
+assert abs(r['camera']['fx'] - 1359.7) < 0.1 and all(abs(a - b) < 0.1 for a, b in zip(t, (-18.4, 1263.7, 290.0))), (r['camera']['fx'], t)
+assert all(s > 0 for s in r['sigma']['t']), r['sigma']['t']
+g = r['targets'][0]
+assert g['name'] == 'charuco' and g['frame'] == 'gripper' and g['points'] == 24 and len(g['sigma']['t']) == 3, g
+PY
+  then echo "PASS cli/ic-charuco-decoupled-is-park"; else echo "FAIL cli/ic-charuco-decoupled-is-park: $(cat "$tmp/deccmp")"; fi
+  t ic-charuco-target-scale-bad 2 "$bin/acal-calibrate" "$tmp/charuco-target.acal" --target-scale loose
+  has ic-charuco-target-scale-bad-named "$tmp/err" "target-scale expects fixed or free"
 else
   echo "FAIL cli/ic-charuco-dropped-point: shared data not found at $data"
 fi
+# a simulated target (acal-sim --target): its lines written, the calibration near the truth, the
+# target's pose in the JSON; a non-planar target refused by the decoupled estimate by name
+t sim-target 0 "$bin/acal-sim" --points 12 --motions large --target --seed 4 -o "$tmp/simt.acal" --truth "$tmp/simt-truth.json"
+has sim-target-lines "$tmp/simt.acal" "^tpoint 0 11 "
+t sim-target-calibrates 0 "$bin/acal-calibrate" "$tmp/simt.acal" --robot-sigma --truth "$tmp/simt-truth.json" -o "$tmp/simt.json"
+has sim-target-pose "$tmp/out" "^target 0 'sim' (12 points) in the base frame"
+if /usr/bin/python3 - "$tmp/simt.json" "$tmp/simt-truth.json" > "$tmp/simtcmp" 2>&1 <<'PY'
+import json, sys
+r, tr = (json.load(open(p)) for p in sys.argv[1:3])
+for k in ('fx', 'fy', 'u0', 'v0'):
+    assert abs(r['camera'][k] - tr['camera'][k]) < 4 * r['sigma'][k], k
+for a, b, s in zip(r['hand_eye']['t'], tr['hand_eye']['t'], r['sigma']['t']):
+    assert abs(a - b) < 4 * s, (a, b, s)
+g, h = r['targets'][0], tr['targets'][0]  # its own sigma part is Gauss-Markov (docs/algorithm.md, Targets)
+assert g['name'] == 'sim' and all(abs(a - b) < 2 for a, b in zip(g['t'], h['t'])), (g['t'], h['t'])
+PY
+then echo "PASS cli/sim-target-near-truth"; else echo "FAIL cli/sim-target-near-truth: $(cat "$tmp/simtcmp")"; fi
+t sim-target-decoupled-not-planar 1 "$bin/acal-calibrate" "$tmp/simt.acal" --decoupled
+has sim-target-decoupled-not-planar-named "$tmp/err" "planar target"
 if /usr/bin/python3 - "$tmp/e2h-truth.json" "$tmp/e2h.json" > "$tmp/e2hcmp" 2>&1 <<'PY'
 import json, sys
 tr, r = (json.load(open(p)) for p in sys.argv[1:3])

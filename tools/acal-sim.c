@@ -13,7 +13,7 @@ static const char synopsis[] =
   "Simulate a camera on a robot gripper tracking points of unknown position\n"
   "(Wei, Arbter, Hirzinger 1998, Sec. IV-A) and write an acal-session file.\n"
   ;
-enum { OPT_OUT = 1, OPT_TRUTH, OPT_IMAGE, OPT_PLAN, OPT_OUTLIERS, OPT_IMAGES, OPT_PERSPECTIVE_CORRECTION };
+enum { OPT_OUT = 1, OPT_TRUTH, OPT_IMAGE, OPT_PLAN, OPT_OUTLIERS, OPT_IMAGES, OPT_PERSPECTIVE_CORRECTION, OPT_TARGET };
 static const tool_opt options[] = {
   {"o|out", "FILE", OPT_OUT, "session file (default: standard output)"},
   {"truth", "FILE", OPT_TRUTH, "write the true parameters as result JSON"},
@@ -26,6 +26,8 @@ static const tool_opt options[] = {
    "the station frames go to DIR/station_NNN.pgm"},
   {"perspective-correction", NULL, OPT_PERSPECTIVE_CORRECTION,
    "with --images: correct each centre by the\nperspective offset of its disc (true normals)"},
+  {"target", NULL, OPT_TARGET,
+   "the points are a rigid target of known geometry: write\n'target 0 sim' and each point's true coordinates (in\n<c0>) as tpoint lines, and the target (pose identity\nin <c0>) in the truth"},
   TOOL_OPT_END};
 static const char epilog[] = "Exit status: 0 written, 2 bad arguments or output error.\n";
 
@@ -38,6 +40,7 @@ int main(int argc, char **argv) {
   const char *prog = "acal-sim", *out = NULL, *truth_path = NULL;
   double outliers = 0;
   const char *images = NULL;
+  int as_target = 0;
   sim_config c;
   sim_config_default(&c);
   render_config rc;
@@ -58,6 +61,7 @@ int main(int argc, char **argv) {
       c.plan = &plan;
       break;
     case OPT_OUTLIERS: outliers = tool_arg_double(prog, a, v); break;
+    case OPT_TARGET: as_target = 1; break;
     case OPT_IMAGE: tool_arg_size(prog, a, v, 16, 65535, 65535, &c.width, &c.height); break;
     default: if (!tool_sim_apply(prog, id, v, &c)) render_apply(prog, id, v, &rc);
     }
@@ -85,10 +89,21 @@ int main(int argc, char **argv) {
     fprintf(stderr, "%s: %d frames rendered and tracked; %d observations; track lost %d, ambiguous %d times at stations\n",
             prog, camera.frames, problem.num_obs, camera.lost, camera.ambiguous);
   if (outliers > 0) sim_inject_outliers(&problem, outliers, 10, 50, c.seed, NULL);
+  if (as_target) { /* the points' true coordinates in <c0>: the target's pose is the identity there */
+    acal_status st = acal_problem_add_target(&problem, 0, "sim", 3);
+    for (int i = 0; i < truth.num_points && st == ACAL_OK; i++) st = acal_problem_add_target_point(&problem, 0, i, truth.X[i]);
+    if (st == ACAL_OK) st = acal_problem_finish(&problem);
+    if (st) { fprintf(stderr, "%s: --target: %s\n", prog, acal_strerror(st)); return 2; }
+    truth.num_targets = 1;
+    acal_mat3_identity(truth.target[0].R);
+    truth.target[0].t[0] = truth.target[0].t[1] = truth.target[0].t[2] = 0;
+    truth.target[0].scale = 1;
+    truth.target[0].used = 1;
+  }
   char comment[256];
-  snprintf(comment, sizeof comment, "acal-sim --points %d --motions %s --distortion M%d --noise %g --seed %llu%s",
+  snprintf(comment, sizeof comment, "acal-sim --points %d --motions %s --distortion M%d --noise %g --seed %llu%s%s",
            c.points, c.motions == SIM_MINIMAL ? "minimal" : c.motions == SIM_INITIAL ? "initial" : c.motions == SIM_ROTATED ? "rotated" : "large",
-           (int)c.model, c.noise_px, (unsigned long long)c.seed, images ? " --images (tracked centres)" : "");
+           (int)c.model, c.noise_px, (unsigned long long)c.seed, images ? " --images (tracked centres)" : "", as_target ? " --target" : "");
   if (c.lens == ACAL_LENS_OPENCV) /* the lens actually simulated */
     snprintf(comment + strlen(comment), sizeof comment - strlen(comment), " --opencv-coeffs %g,%g,%g,%g,%g", c.opencv[0],
              c.opencv[1], c.opencv[2], c.opencv[3], c.opencv[4]);
