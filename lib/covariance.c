@@ -360,6 +360,9 @@ static acal_status cluster_terms(const acal_problem *p, acal_workspace *ws, acal
     memset(res->cov_X[i], 0, sizeof res->cov_X[i]);
     for (int c = 0; c < 3; c++) ws->dX[i][c] = ws->Xtrial[i][c] = 0; /* per-point scores, plain and leave-out */
   }
+#if ACAL_MAX_TARGETS
+  memset(res->cov_target, 0, sizeof res->cov_target); /* the targets' own terms, summed in the solve's unknowns */
+#endif
   ws->num_uncorrected = 0;
   acal_station_frame f;
   int last = -1;
@@ -375,11 +378,23 @@ static acal_status cluster_terms(const acal_problem *p, acal_workspace *ws, acal
     }
     if (cr3) for (int a = 0; a < m; a++) h1[a] = h3[a];
     sym_add(C0, m, h1, h3, 1);
+#if ACAL_MAX_TARGETS
+    acal_real gT[ACAL_MAX_TARGETS][2][ACAL_TARGET_UNKNOWNS]; /* the targets' scores at the station */
+    memset(gT, 0, sizeof gT);
+#endif
     for (int q = lo; q < hi; q++) { /* sym(a1 a3^T - a1 b3^T - b1 a3^T) of the points seen here */
       const int i = p->obs[ws->obs_order[q]].point;
       acal_real *g1 = ws->dX[i], *g3 = ws->Xtrial[i];
       if (g1[0] == 0 && g1[1] == 0 && g1[2] == 0 && g3[0] == 0 && g3[1] == 0 && g3[2] == 0) continue; /* done */
       if (cr3) for (int c = 0; c < 3; c++) g1[c] = g3[c];
+#if ACAL_MAX_TARGETS
+      if (ACAL_ON_TARGET(&ws->pt[i])) { /* its target's score instead: the target is the unknown */
+        acal_target_point_score(ws, i, g1, gT[ws->pt[i].target][0]);
+        acal_target_point_score(ws, i, g3, gT[ws->pt[i].target][1]);
+        for (int c = 0; c < 3; c++) g1[c] = g3[c] = 0;
+        continue;
+      }
+#endif
       acal_refine_ainv_b(ws, i, T);
       acal_real a1[3], a3[3], b1[3], b3[3];
       acal_mat3_vec(ws->pt[i].Ainv, g1, a1);
@@ -393,6 +408,10 @@ static acal_status cluster_terms(const acal_problem *p, acal_workspace *ws, acal
       sym_add(res->cov_X[i], 3, b1, a3, -1);
       for (int c = 0; c < 3; c++) g1[c] = g3[c] = 0;
     }
+#if ACAL_MAX_TARGETS
+    for (int k = 0; k < ACAL_MAX_TARGETS; k++)
+      if (ws->tg[k].n) acal_target_cluster_station(ws, k, gT[k][0], gT[k][1], h1, h3, res->cov_target[k]);
+#endif
   }
   *kappa = sums[1] / sums[0];
   return ACAL_OK;
@@ -490,6 +509,9 @@ acal_status acal_covariance_station_robust(const acal_problem *p, acal_workspace
     ws->cluster_cr3 = cr3;
     if (positive) break;
   }
+#if ACAL_MAX_TARGETS
+  acal_target_cluster_finish(ws, res, N, corr, C0); /* C0 still m x m */
+#endif
   spread(ws, res, N, corr);
   return ACAL_OK;
 }

@@ -276,6 +276,68 @@ void acal_target_covariance(acal_workspace *ws, acal_result *res, acal_real s2) 
   }
 }
 
+void acal_target_point_score(const acal_workspace *ws, int i, const acal_real g[3], acal_real *gT) {
+  const acal_target_block *tb = &ws->tg[ws->pt[i].target];
+  acal_real D[3 * NT];
+  point_jacobian(ws->pt[i].rel, tb, D);
+  for (int a = 0; a < tb->n; a++) gT[a] += D[a] * g[0] + D[NT + a] * g[1] + D[2 * NT + a] * g[2];
+}
+
+void acal_target_cluster_station(const acal_workspace *ws, int k, const acal_real *g1, const acal_real *g3,
+                                 const acal_real *h1, const acal_real *h3, acal_real *C) {
+  const acal_target_block *tb = &ws->tg[k];
+  const int n = tb->n, m = ws->m;
+  acal_real a1[NT], a3[NT], b1[NT], b3[NT];
+  for (int a = 0; a < n; a++) {
+    a1[a] = a3[a] = b1[a] = b3[a] = 0;
+    for (int c = 0; c < n; c++) { a1[a] += tb->Ainv[a * NT + c] * g1[c]; a3[a] += tb->Ainv[a * NT + c] * g3[c]; }
+    for (int d = 0; d < m; d++) {
+      b1[a] += tb->AinvB[a * ACAL_NUM_GLOBAL + d] * h1[d];
+      b3[a] += tb->AinvB[a * ACAL_NUM_GLOBAL + d] * h3[d];
+    }
+    b3[a] = a3[a] - b3[a];
+  }
+  for (int a = 0; a < n; a++)
+    for (int c = 0; c < n; c++)
+      C[a * NT + c] += (a1[a] * b3[c] + b3[a] * a1[c]) / 2 - (b1[a] * a3[c] + a3[a] * b1[c]) / 2;
+}
+
+void acal_target_cluster_finish(acal_workspace *ws, acal_result *res, int N, acal_real corr, const acal_real *C0) {
+  const int m = ws->m;
+  for (int k = 0; k < ACAL_MAX_TARGETS; k++) {
+    const acal_target_block *tb = &ws->tg[k];
+    const int n = tb->n;
+    acal_real *C = res->cov_target[k];
+    if (!n) { memset(C, 0, sizeof res->cov_target[k]); continue; }
+    for (int a = 0; a < n; a++)
+      for (int c = 0; c < n; c++) {
+        acal_real v = C[a * NT + c];
+        for (int d = 0; d < m; d++)
+          for (int e = 0; e < m; e++) v += tb->AinvB[a * ACAL_NUM_GLOBAL + d] * C0[d * m + e] * tb->AinvB[c * ACAL_NUM_GLOBAL + e];
+        C[a * NT + c] = corr * v;
+      }
+    for (int i = 0; i < N; i++) { /* the target's points move with it */
+      if (ws->pt[i].target != k) continue;
+      acal_real D[3 * NT];
+      point_jacobian(ws->pt[i].rel, tb, D);
+      for (int r = 0; r < 3; r++)
+        for (int q = 0; q < 3; q++) {
+          acal_real v = 0;
+          for (int a = 0; a < n; a++)
+            for (int c = 0; c < n; c++) v += D[r * NT + a] * C[a * NT + c] * D[q * NT + c];
+          res->cov_X[i][3 * r + q] = v;
+        }
+    }
+    acal_real T[NT * NT];
+    acal_target_origin_rows(ws, k, C, n, NT);
+    for (int a = 0; a < NT; a++)
+      for (int c = 0; c < NT; c++) T[c * NT + a] = C[a * NT + c];
+    acal_target_origin_rows(ws, k, T, n, NT);
+    memcpy(C, T, sizeof T);
+    for (int a = 0; a < NT; a++) res->sigma_target[k][a] = a < n ? R_SQRT(C[a * NT + a] > 0 ? C[a * NT + a] : 0) : 0;
+  }
+}
+
 /* Umeyama's fit of s R x + t to the points X of target k: the rotation from
  * the cross-covariance's singular vectors, u3 = u1 x u2 making it proper
  * for a flat target too (rank 2). */

@@ -49,6 +49,17 @@ void acal_target_covariance(acal_workspace *ws, acal_result *res, acal_real s2);
  * solve's unknowns (translation at the pivot) turned into those of the
  * target's origin, the unknowns acal_result.cov_target is in. */
 void acal_target_origin_rows(const acal_workspace *ws, int k, acal_real *M, int cols, int stride);
+/* The station-clustered covariance of the targets (lib/covariance.c): gT
+ * += D_i^T g, a point's score carried to its target's; one station's
+ * sym(a1 (a3 - b3)^T) - sym(b1 a3^T) with a = A_T^-1 gT, b = A_T^-1 B_T h
+ * into C (7x7, the solve's unknowns); and at the end C times corr plus the
+ * globals' share (A_T^-1 B_T) C0 (A_T^-1 B_T)^T (C0 m x m), the targets'
+ * points' cov_X from it, and res->cov_target and sigma_target in the
+ * origin's unknowns. */
+void acal_target_point_score(const acal_workspace *ws, int i, const acal_real g[3], acal_real *gT);
+void acal_target_cluster_station(const acal_workspace *ws, int k, const acal_real *g1, const acal_real *g3,
+                                 const acal_real *h1, const acal_real *h3, acal_real *C);
+void acal_target_cluster_finish(acal_workspace *ws, acal_result *res, int N, acal_real corr, const acal_real *C0);
 /* D_i A_T^-1 D_k^T for points i and k of one target. */
 void acal_target_point_cross(const acal_workspace *ws, int i, int k, acal_real out[9]);
 #endif

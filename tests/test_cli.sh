@@ -339,7 +339,7 @@ fi
 # target's pose in the JSON; a non-planar target refused by the decoupled estimate by name
 t sim-target 0 "$bin/acal-sim" --points 12 --motions large --target --seed 4 -o "$tmp/simt.acal" --truth "$tmp/simt-truth.json"
 has sim-target-lines "$tmp/simt.acal" "^tpoint 0 11 "
-t sim-target-calibrates 0 "$bin/acal-calibrate" "$tmp/simt.acal" --robot-sigma --truth "$tmp/simt-truth.json" -o "$tmp/simt.json"
+t sim-target-calibrates 0 "$bin/acal-calibrate" "$tmp/simt.acal" --station-sigma --truth "$tmp/simt-truth.json" -o "$tmp/simt.json"
 has sim-target-pose "$tmp/out" "^target 0 'sim' (12 points) in the base frame"
 if /usr/bin/python3 - "$tmp/simt.json" "$tmp/simt-truth.json" > "$tmp/simtcmp" 2>&1 <<'PY'
 import json, sys
@@ -348,8 +348,10 @@ for k in ('fx', 'fy', 'u0', 'v0'):
     assert abs(r['camera'][k] - tr['camera'][k]) < 4 * r['sigma'][k], k
 for a, b, s in zip(r['hand_eye']['t'], tr['hand_eye']['t'], r['sigma']['t']):
     assert abs(a - b) < 4 * s, (a, b, s)
-g, h = r['targets'][0], tr['targets'][0]  # its own sigma part is Gauss-Markov (docs/algorithm.md, Targets)
-assert g['name'] == 'sim' and all(abs(a - b) < 2 for a, b in zip(g['t'], h['t'])), (g['t'], h['t'])
+g, h = r['targets'][0], tr['targets'][0]
+assert g['name'] == 'sim', g['name']
+for a, b, s in zip(g['t'], h['t'], g['sigma']['t']):
+    assert abs(a - b) < 4 * s, ('target', a, b, s)
 PY
 then echo "PASS cli/sim-target-near-truth"; else echo "FAIL cli/sim-target-near-truth: $(cat "$tmp/simtcmp")"; fi
 t sim-target-decoupled-not-planar 1 "$bin/acal-calibrate" "$tmp/simt.acal" --decoupled

@@ -285,7 +285,7 @@ static void test_covariance_cells(void) {
  * ones are far too small there). */
 static void test_covariance_robot(void) {
   enum { RUNS = ACAL_REAL_IS_FLOAT ? 60 : 100, K = 4, KINDS = 3 };
-  double sum[K] = {0}, sum2[K] = {0}, sig[KINDS][K] = {{0}};
+  double sum[K] = {0}, sum2[K] = {0}, sig[KINDS][K] = {{0}}, tsum = 0, tsum2 = 0, tsig = 0;
   int n = 0;
   for (int s = 0; s < RUNS; s++) {
     sim_config c;
@@ -303,6 +303,10 @@ static void test_covariance_robot(void) {
       ok = acal_calibrate(&P, &o, &WS, &RES) == ACAL_OK;
       double g[K] = {RES.sigma_camera[ACAL_P_FX], RES.sigma_camera[ACAL_P_U0], RES.sigma_t[0], RES.sigma_t[2]};
       for (int k = 0; k < K; k++) sig[kind][k] += g[k];
+      if (ok && kind == ACAL_SIGMA_STATION_CLUSTERED) { /* the target's own depth (its t_z in <c0>) */
+        double e = RES.target[0].t[2] - TRUTH.target[0].t[2];
+        tsum += e; tsum2 += e * e; tsig += RES.sigma_target[0][5];
+      }
     }
     if (!ok) continue;
     double e[K] = {RES.camera.fx - TRUTH.camera.fx, RES.camera.u0 - TRUTH.camera.u0, RES.t_cg[0] - TRUTH.t_cg[0],
@@ -311,6 +315,11 @@ static void test_covariance_robot(void) {
     n++;
   }
   CHECK(n == RUNS, "%d of %d runs calibrated", n, RUNS);
+  {
+    double mc = sqrt(tsum2 / n - pow(tsum / n, 2)), r = tsig / n / mc;
+    printf("    target t_z Monte-Carlo %.4g; station-clustered sigma / spread %.2f\n", mc, r);
+    CHECK(r > 0.75 && r < 1.33, "target t_z: station-clustered sigma %.2f of the spread", r);
+  }
   static const char *name[K] = {"fx", "u0", "t_x", "t_z"};
   for (int k = 0; k < K; k++) {
     double mc = sqrt(sum2[k] / n - pow(sum[k] / n, 2));
