@@ -248,6 +248,7 @@ bench: deps
 	build/bin/acal-collect --speed --features charuco:5x7:DICT_6X6_250 --mount eye-to-hand --poses $(ACAL_DATA)/ic-charuco \
 	  --pose-format ic-yaml --units m -o /dev/null 2>&1 | grep images/s
 	sh tools/bench_collect.sh build/bin build/bench-collect
+	sh tools/bench_targets.sh build/bin $(ACAL_DATA)
 
 # ---- install: static and shared library of both precisions, headers,
 # pkg-config files (activecal, activecal-float), the tools ----

@@ -354,43 +354,56 @@ static int views_normal(const acal_problem *p, int k, const acal_camera *cam, co
                         acal_target_start_work *w, const acal_real xbar[3], acal_real lambda, acal_real *S,
                         acal_real *rhs, acal_real *cost) {
   acal_real c = 0;
-  if (S) { memset(S, 0, sizeof(acal_real) * (size_t)(mc * mc)); memset(rhs, 0, sizeof(acal_real) * (size_t)mc); }
-  for (int j = 0; j < p->num_stations; j++) {
-    if (w->npt[j] < 4) continue;
+  const int NS = p->num_stations;
+  if (S) {
+    memset(S, 0, sizeof(acal_real) * (size_t)(mc * mc));
+    memset(rhs, 0, sizeof(acal_real) * (size_t)mc);
+    for (int j = 0; j < NS; j++) { /* the views' blocks: A_j into aB's first 36, B_j into Bv, e_j into ae */
+      memset(w->Av[j], 0, sizeof w->Av[j]);
+      memset(w->Bv[j], 0, sizeof w->Bv[j]);
+      memset(w->ae[j], 0, sizeof w->ae[j]);
+    }
+  }
+  /* one pass over the observations, the views' poses and frames made as they come */
+  for (int q = 0; q < p->num_obs; q++) {
+    const acal_obs *o = &p->obs[q];
+    const int j = o->station;
+    if (w->npt[j] < 4 || acal_point_target(p, o->point) != k) continue;
     acal_station_frame f;
     acal_pose_copy(w->R[j], w->t[j], f.W, f.b);
     memset(f.C, 0, sizeof f.C);
-    acal_real cj[3], A[36] = {0}, B[6 * ACAL_NUM_CAMERA] = {0}, e[6] = {0};
-    acal_mat3_vec_add(w->R[j], xbar, w->t[j], cj);
-    for (int q = 0; q < p->num_obs; q++) {
-      const acal_obs *o = &p->obs[q];
-      if (o->station != j || acal_point_target(p, o->point) != k) continue;
-      acal_real r[2], Jg[2 * ACAL_NUM_GLOBAL], Jx[6], Xc[3], d[3];
-      if (acal_residual(cam, &f, p->tpoint[o->point], o->u, o->v, r, Jg, Jx)) return -1;
-      c += r[0] * r[0] + r[1] * r[1];
-      if (!S) continue;
-      acal_mat3_vec_add(w->R[j], p->tpoint[o->point], w->t[j], Xc);
-      acal_vec3_sub(Xc, cj, d);
-      acal_real Jv[2][6];
-      for (int row = 0; row < 2; row++) { /* dr/dX_c = Jx W^T, times [-[d]x | I] */
-        acal_real g[3];
-        acal_mat3_vec(w->R[j], Jx + 3 * row, g);
-        acal_vec3_cross(d, g, Jv[row]); /* g^T (-[d]x) = (d x g)^T */
-        for (int a = 0; a < 3; a++) Jv[row][3 + a] = g[a];
-      }
-      for (int a = 0; a < 6; a++) {
-        for (int b = 0; b < 6; b++) A[6 * a + b] += Jv[0][a] * Jv[0][b] + Jv[1][a] * Jv[1][b];
-        for (int b = 0; b < mc; b++) B[mc * a + b] += Jv[0][a] * Jg[act[b]] + Jv[1][a] * Jg[ACAL_NUM_GLOBAL + act[b]];
-        e[a] -= Jv[0][a] * r[0] + Jv[1][a] * r[1];
-      }
-      for (int a = 0; a < mc; a++) {
-        for (int b = 0; b < mc; b++)
-          S[mc * a + b] += Jg[act[a]] * Jg[act[b]] + Jg[ACAL_NUM_GLOBAL + act[a]] * Jg[ACAL_NUM_GLOBAL + act[b]];
-        rhs[a] -= Jg[act[a]] * r[0] + Jg[ACAL_NUM_GLOBAL + act[a]] * r[1];
-      }
-    }
+    acal_real r[2], Jg[2 * ACAL_NUM_GLOBAL], Jx[6], Xc[3], d[3], cj[3];
+    if (acal_residual(cam, &f, p->tpoint[o->point], o->u, o->v, r, Jg, Jx)) return -1;
+    c += r[0] * r[0] + r[1] * r[1];
     if (!S) continue;
-    acal_real Ai[36], work[36];
+    acal_mat3_vec_add(w->R[j], xbar, w->t[j], cj);
+    acal_mat3_vec_add(w->R[j], p->tpoint[o->point], w->t[j], Xc);
+    acal_vec3_sub(Xc, cj, d);
+    acal_real Jv[2][6];
+    for (int row = 0; row < 2; row++) { /* dr/dX_c = Jx W^T, times [-[d]x | I] */
+      acal_real g[3];
+      acal_mat3_vec(w->R[j], Jx + 3 * row, g);
+      acal_vec3_cross(d, g, Jv[row]); /* g^T (-[d]x) = (d x g)^T */
+      for (int a = 0; a < 3; a++) Jv[row][3 + a] = g[a];
+    }
+    acal_real *A = w->Av[j], *B = w->Bv[j], *e = w->ae[j];
+    for (int a = 0; a < 6; a++) {
+      for (int b = 0; b < 6; b++) A[6 * a + b] += Jv[0][a] * Jv[0][b] + Jv[1][a] * Jv[1][b];
+      for (int b = 0; b < mc; b++) B[mc * a + b] += Jv[0][a] * Jg[act[b]] + Jv[1][a] * Jg[ACAL_NUM_GLOBAL + act[b]];
+      e[a] -= Jv[0][a] * r[0] + Jv[1][a] * r[1];
+    }
+    for (int a = 0; a < mc; a++) {
+      for (int b = 0; b < mc; b++)
+        S[mc * a + b] += Jg[act[a]] * Jg[act[b]] + Jg[ACAL_NUM_GLOBAL + act[a]] * Jg[ACAL_NUM_GLOBAL + act[b]];
+      rhs[a] -= Jg[act[a]] * r[0] + Jg[ACAL_NUM_GLOBAL + act[a]] * r[1];
+    }
+  }
+  *cost = c;
+  if (!S) return 0;
+  for (int j = 0; j < NS; j++) { /* each view eliminated: S -= B^T A^-1 B, rhs -= B^T A^-1 e */
+    if (w->npt[j] < 4) continue;
+    acal_real *A = w->Av[j], *B = w->Bv[j], Ai[36], work[36], e[6];
+    memcpy(e, w->ae[j], sizeof e);
     for (int a = 0; a < 6; a++) A[7 * a] *= 1 + lambda;
     if (acal_spd_inverse(6, A, Ai, work)) return -1;
     for (int a = 0; a < 6; a++) {
@@ -402,13 +415,12 @@ static int views_normal(const acal_problem *p, int k, const acal_camera *cam, co
         w->aB[j][mc * a + d] = v;
       }
     }
-    for (int a = 0; a < mc; a++) { /* S -= B^T A^-1 B, rhs -= B^T A^-1 e */
+    for (int a = 0; a < mc; a++) {
       for (int d = 0; d < mc; d++)
         for (int b = 0; b < 6; b++) S[mc * a + d] -= B[mc * b + a] * w->aB[j][mc * b + d];
       for (int b = 0; b < 6; b++) rhs[a] -= B[mc * b + a] * w->ae[j][b];
     }
   }
-  *cost = c;
   return 0;
 }
 
@@ -417,7 +429,7 @@ static int views_normal(const acal_problem *p, int k, const acal_camera *cam, co
  * over the camera, each view's 6x6 block eliminated as a point's 3x3 is in
  * (22)-(23)). */
 static acal_status views_refine(const acal_problem *p, int k, acal_model model, acal_workspace *ws,
-                                acal_target_start_work *w, acal_camera *cam) {
+                                acal_target_start_work *w, acal_camera *cam, int max_iterations) {
   acal_workspace_set_model(ws, model);
   int act[ACAL_NUM_CAMERA], mc = 0;
   for (int a = 0; a < ws->m; a++)
@@ -428,8 +440,9 @@ static acal_status views_refine(const acal_problem *p, int k, acal_model model, 
     if (acal_point_target(p, i) == k) { acal_vec3_add(xbar, p->tpoint[i], xbar); n++; }
   acal_vec3_div(xbar, (acal_real)n, xbar);
   acal_real S[ACAL_NUM_CAMERA * ACAL_NUM_CAMERA], rhs[ACAL_NUM_CAMERA], dc[ACAL_NUM_CAMERA], cost, lambda = R_C(1e-4);
+  int failed = 0;
   if (views_normal(p, k, cam, act, mc, w, xbar, 0, NULL, NULL, &cost)) return ACAL_ERR_POINT_BEHIND;
-  for (int it = 0; it < 50; it++) {
+  for (int it = 0; it < max_iterations; it++) {
     if (views_normal(p, k, cam, act, mc, w, xbar, lambda, S, rhs, &cost)) return ACAL_ERR_POINT_BEHIND;
     for (int a = 0; a < mc; a++) S[(mc + 1) * a] *= 1 + lambda;
     if (acal_spd_solve(mc, S, rhs, dc)) return ACAL_ERR_SINGULAR;
@@ -457,8 +470,9 @@ static acal_status views_refine(const acal_problem *p, int k, acal_model model, 
     }
     if (!views_normal(p, k, &trial, act, mc, w, xbar, 0, NULL, NULL, &newc) && newc < cost) {
       *cam = trial;
+      failed = 0;
       lambda = lambda > R_C(1e-9) ? lambda / 3 : lambda;
-      if (cost - newc < R_C(1e-10) * cost + ACAL_EPS) break;
+      if (cost - newc < R_C(1e-8) * cost + ACAL_EPS) break; /* far below a sigma's change of the cost */
       continue;
     }
     for (int j = 0; j < p->num_stations; j++) { /* undo: the inverse of each view's step */
@@ -473,8 +487,9 @@ static acal_status views_refine(const acal_problem *p, int k, acal_model model, 
       acal_mat3_vec(E, y, z);
       for (int a = 0; a < 3; a++) t->t[j][a] = z[a] + cj[a];
     }
+    /* at the minimum every step fails: a few at growing damping say so */
     lambda *= 10;
-    if (lambda > R_C(1e8)) break;
+    if (++failed >= 4) break;
   }
   return ACAL_OK;
 }
@@ -542,7 +557,10 @@ static acal_status decoupled_jackknife(const acal_problem *p, const acal_options
     const uint16_t keep = w->npt[j];
     w->npt[j] = 0;
     acal_camera cam = cam0;
-    st = views_refine(p, k, o->model, ws, w, &cam);
+    /* to convergence (3-6 iterations from the full data's optimum): two
+     * steps alone understate the spread (u0's halves' difference 2.8 of the
+     * combined sigma on rwhe-kuka1, 1.7 converged) */
+    st = views_refine(p, k, o->model, ws, w, &cam, 50);
     if (st == ACAL_OK) st = hand_eye(p, o, w, res, &s, &misfit);
     w->npt[j] = keep;
     memcpy(w->R, w->R0, sizeof(w->R[0]) * (size_t)S);
@@ -634,7 +652,7 @@ acal_status acal_start_target(const acal_problem *p, const acal_options *o, acal
   if (o->decoupled) {
     acal_camera_restrict(cam, o->model);
     cam->residual = ACAL_RESIDUAL_IMAGE;
-    st = views_refine(p, k, o->model, ws, w, cam);
+    st = views_refine(p, k, o->model, ws, w, cam, 50);
     if (st) return st;
   }
 

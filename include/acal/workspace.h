@@ -88,6 +88,7 @@ typedef struct acal_target_start_work {
   /* the views' refinement (acal_options.decoupled): each view's A_j^-1 e_j
    * and A_j^-1 B_j, its 6x6 block eliminated beside the camera's */
   acal_real ae[ACAL_MAX_STATIONS][6], aB[ACAL_MAX_STATIONS][6 * ACAL_NUM_CAMERA];
+  acal_real Av[ACAL_MAX_STATIONS][36], Bv[ACAL_MAX_STATIONS][6 * ACAL_NUM_CAMERA]; /* the blocks while summed */
   /* its jackknife over the stations: the full data's views, and the
    * globals of each leave-one-station-out estimate */
   acal_real R0[ACAL_MAX_STATIONS][9], t0[ACAL_MAX_STATIONS][3], sample[ACAL_MAX_STATIONS][ACAL_NUM_GLOBAL];
