@@ -33,3 +33,13 @@ if [ -f "$data/ic-charuco/session.acal" ] && "$bin/acal-calibrate" "$data/ic-cha
    grep -q "^5 folds (station j in fold j mod 5).* Held out, over 290 observations: rms [0-9.]* px" "$tmp/xv/report.md" &&
    grep -q "^| 14 | 4 | [0-9]* | " "$tmp/xv/report.md"; then echo "PASS report/cross-validation"
 else echo "FAIL report/cross-validation: no section, or no row of station 14 ($(tail -2 "$tmp/log"))"; fi
+# a session with its board as a target: the targets' section, its row with the frame and sigmas
+if [ -f "$data/ic-charuco/session.acal" ] &&
+   awk 'NR==1{print; print "target 0 charuco"; for(i=0;i<24;i++) printf "tpoint 0 %d %g %g 0\n", i, (i%4+1)*36.195, (int(i/4)+1)*36.195; next}{print}' \
+     "$data/ic-charuco/session.acal" > "$tmp/board.acal" &&
+   "$bin/acal-calibrate" "$tmp/board.acal" --target-scale free -o "$tmp/board.json" >/dev/null 2>&1 &&
+   "$bin/acal-report" "$tmp/board.acal" "$tmp/board.json" -o "$tmp/board" >"$tmp/log" 2>&1 &&
+   grep -q "^## Targets" "$tmp/board/report.md" &&
+   grep -q "^| 0 charuco | gripper | 24 | [-0-9. ]* | [0-9.e -]* | [0-9.e -]* | [0-9.]* +- [0-9.]* |" "$tmp/board/report.md"; then
+  echo "PASS report/targets"
+else echo "FAIL report/targets: no targets' section or row ($(tail -2 "$tmp/log"; grep -A5 '## Targets' "$tmp/board/report.md" 2>/dev/null))"; fi

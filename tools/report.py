@@ -152,6 +152,16 @@ md += ["", (f"{len(good)} observations: the residuals are shown as the mean vect
        f"(95th percentile of the lengths {p95:.3g} px).", "", "![histogram](histogram.png)", "", "![per-station rms](stations.png)", "", "![coverage](coverage.png)", "", "![parameters](parameters.png)", ""]
 if idf:
     md += [f"{test}: F1 {idf['F1']:.3g} (critical {idf['F1_crit']:.3g}), F2 {idf['F2']:.3g} (critical {idf['F2_crit']:.3g}) -> {idf['chosen']}", "", f"![{test}](ftest.png)", ""]
+if res.get("targets"):  # sessions with target/tpoint lines
+    md += ["## Targets", "", "Each target's pose where it is fixed (X = scale R x + t), with its sigmas.", "",
+           "| target | frame | points | t (mm) | sigma t (mm) | sigma rotation (deg) | scale |", "| --- | --- | ---: | --- | --- | --- | --- |"]
+    for g in res["targets"]:
+        sg = g.get("sigma", {})
+        fmt = lambda v, f: "-" if v is None else " ".join(format(x, f) for x in v)
+        sc = f"{g['scale']:.6f}" + (f" +- {sg['scale']:.6f}" if g.get("scale_estimated") and "scale" in sg else "")
+        md.append(f"| {g['id']} {g['name']} | {g['frame']} | {g['points']} | {fmt(g['t'], '.3f')} | {fmt(sg.get('t'), '.3g')} | "
+                  f"{fmt(sg.get('rotation_deg'), '.3g')} | {sc} |")
+    md.append("")
 xv = res.get("cross_validation")  # acal-calibrate --cross-validate K
 if xv:
     fig = lambda v, f=".3f": "-" if v is None else format(v, f)
