@@ -30,6 +30,7 @@ static void sym3_eigenvalues(const double A[9], double w[3]) {
  * the outer ring of cells, and the points' depths. */
 typedef struct recording_figures {
   int translations;
+  int board;                  /* a target in the solve: the hand-eye's rotation comes from rotated views, not translations */
   double span_mm[3];          /* ascending */
   double max_rotation_deg, axis_spread_deg;
   double coverage, edge_coverage;
@@ -38,6 +39,7 @@ typedef struct recording_figures {
 
 static void recording_figures_of(const acal_problem *p, const acal_result *r, recording_figures *g) {
   memset(g, 0, sizeof *g);
+  g->board = r->num_targets > 0;
   const double thr = 0.05 * TOOL_PI / 180; /* acal_options.translation_max_deg's default */
   int ref = 0, best = -1, ns = p->num_stations;
   for (int a = 0; a < ns; a++) {
@@ -139,7 +141,7 @@ static int motion_advice(const recording_figures *g, int k, char *buf, size_t le
       return snprintf(buf, len, "stations that bring the points near the image edges and corners (they reach %.0f%% of the border cells)",
                       100 * g->edge_coverage), 1;
     snprintf(buf, len, "more stations with points at the image border (it is %.0f%% covered)", 100 * g->edge_coverage);
-  } else if (pi->kind == ACAL_PARAM_ROTATION) {
+  } else if (pi->kind == ACAL_PARAM_ROTATION && !g->board) {
     if (g->translations < 3)
       return snprintf(buf, len, "at least 3 pure translations in three non-coplanar directions (the recording has %d)", g->translations), 1;
     if (g->span_mm[0] < 0.1 * g->span_mm[2])
