@@ -50,20 +50,22 @@ acal_status acal_target_check(const acal_problem *p, acal_workspace *ws, const a
   *unknowns = 0;
   for (int k = 0; k < ACAL_MAX_TARGETS; k++) ws->tg[k].n = 0;
   if (res->num_targets <= 0) return ACAL_OK;
+  uint8_t seen[ACAL_MAX_POINTS]; /* observed, not rejected */
+  memset(seen, 0, sizeof seen);
+  for (int q = 0; q < p->num_obs; q++)
+    if (!acal_obs_rejected(ws, q)) seen[p->obs[q].point] = 1;
   for (int k = 0; k < res->num_targets && k < ACAL_MAX_TARGETS; k++) {
     if (!res->target[k].used) continue;
     /* observed points of k: the first, the farthest from it, and the largest
      * distance from the line through both (relative to their distance) */
     const acal_real *x0 = NULL, *x1 = NULL;
     acal_real far = 0, off = 0;
-    int npt = 0;
+    int npt = 0, all = 0;
     for (int pass = 0; pass < 3; pass++)
       for (int i = 0; i < p->num_points; i++) {
         if (acal_point_target(p, i) != k) continue;
-        int seen = 0;
-        for (int q = 0; q < p->num_obs && !seen; q++)
-          seen = p->obs[q].point == i && !acal_obs_rejected(ws, q);
-        if (!seen) continue;
+        if (pass == 0) all++;
+        if (!seen[i]) continue;
         const acal_real *x = p->tpoint[i];
         if (pass == 0) { npt++; if (!x0) x0 = x; continue; }
         acal_real d[3], c[3];
@@ -77,7 +79,7 @@ acal_status acal_target_check(const acal_problem *p, acal_workspace *ws, const a
       }
     if (npt < 3 || !(far > 0) || !(off > R_C(1e-3))) return ACAL_ERR_TARGET_DEGENERATE;
     ws->tg[k].n = ws->target_scale_free ? NT : NT - 1;
-    *unknowns += ws->tg[k].n - 3 * npt;
+    *unknowns += ws->tg[k].n - 3 * all; /* its points, observed or not, are no unknowns of their own */
   }
   return ACAL_OK;
 }
