@@ -57,7 +57,7 @@ static void target_plane(const acal_problem *p, int k, plane_frame *pl) {
       for (int b = 0; b < 3; b++) C[3 * a + b] += d[a] * d[b];
   }
   acal_sym_eig(3, C, w, V); /* ascending */
-  acal_real e[3][3];
+  acal_real e[3][3] = {{0}};
   for (int a = 0; a < 3; a++) { e[0][a] = V[3 * a + 2]; e[1][a] = V[3 * a + 1]; }
   acal_vec3_cross(e[0], e[1], e[2]);
   for (int a = 0; a < 3; a++)
@@ -218,7 +218,7 @@ static int view_pose(const acal_problem *p, int k, int j, const plane_frame *pl,
   acal_real l = 2 / (acal_vec3_norm(m[0]) + acal_vec3_norm(m[1]));
   if (!acal_isfinite(l)) return -1;
   if (m[2][2] < 0) l = -l; /* the target in front */
-  acal_real r[3][3], Rp[9];
+  acal_real r[3][3] = {{0}}, Rp[9];
   for (int a = 0; a < 3; a++) { r[0][a] = l * m[0][a]; r[1][a] = l * m[1][a]; t[a] = l * m[2][a]; }
   acal_vec3_cross(r[0], r[1], r[2]);
   for (int a = 0; a < 3; a++)
