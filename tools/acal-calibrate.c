@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "common.h"
+#include "stations.h"
 
 static const char synopsis[] =
   "usage: acal-calibrate SESSION [options]\n"
@@ -38,6 +39,7 @@ enum {
   OPT_TARGET_SCALE,
   OPT_DECOUPLED,
   OPT_CROSS_VALIDATE,
+  OPT_REJECT_STATIONS,
 };
 static const tool_opt options[] = {
   {"model", "M", OPT_MODEL,
@@ -90,8 +92,16 @@ static const tool_opt options[] = {
    "with a planar target: the decoupled estimate instead of the\njoint one: camera and lens from the target's views alone,\nthe hand-eye by AX = XB from the views and the robot's\nmotions, the target's pose averaged over the stations\n(docs/algorithm.md, Targets)"},
   {"cross-validate", "K", OPT_CROSS_VALIDATE,
    "also calibrate K times (2 <= K <= stations), each time\nwithout one fold of the stations (station j is in\nfold j mod K), with the options given, and predict the\nheld-out stations' pixels from their robot poses: rms\nand 95th percentile of the 2-D error in px and in mm\nat the point's depth, per station and overall (the\nJSON's cross_validation); a fold that fails is\nreported, the exit status stays the main calibration's"},
+  {"reject-stations", NULL, OPT_REJECT_STATIONS,
+   "drop the stations whose image does not fit their robot pose\n(the station tests below) and calibrate again, up to 3\nrounds; the dropped stations are listed (the JSON's\nrejected_stations)"},
   TOOL_OPT_END};
 static const char epilog[] =
+  "After the calibration each station is tested against its pose: the flange\n"
+  "correction (mm, deg) that best fits its image, everything else held, by a\n"
+  "chi-square test (6 dof) against the image noise and the robot's estimated\n"
+  "flange noise at --alpha over all stations (Bonferroni); the failing ones are\n"
+  "listed worst first with the likely cause (swapped poses, poses shifted by\n"
+  "one, a single wrong pose).\n"
   "A fit that hits the iteration limit, or gives an implausible focal length or\n"
   "principal point, fails too, with the likely causes named (pose convention,\n"
   "quaternion order, units, correspondences).\n"
@@ -107,6 +117,9 @@ static acal_problem session_problem, train;
 static acal_workspace ws_fold;
 static acal_result res_fold;
 static tool_xval xval;
+static tool_station_tests stests;
+static int station_of[ACAL_MAX_STATIONS], new_of[ACAL_MAX_STATIONS], orig_round[ACAL_MAX_POINTS];
+static uint8_t keep_station[ACAL_MAX_STATIONS];
 
 /* What f (a memory stream) holds: the text after "calibration failed: " or
  * after the program's name, up to the first ".  " or newline, into why. */
@@ -210,7 +223,7 @@ static void print_test_changed(int gm_chosen, int sigma_kind) {
 
 int main(int argc, char **argv) {
   const char *prog = "acal-calibrate", *session = NULL, *out = NULL, *truth_path = NULL;
-  int json = 0, identify = 1, min_views = 2, folds = 0;
+  int json = 0, identify = 1, min_views = 2, folds = 0, reject_stations = 0;
   const char *model_arg = NULL; /* parsed once the lens is known */
   acal_lens lens = ACAL_LENS_PAPER;
   double alpha = 0.01, max_sigma0 = 5;
@@ -252,6 +265,7 @@ int main(int argc, char **argv) {
     case OPT_MAX_ITERATIONS: o.max_iterations = (int)tool_arg_long(prog, a, v, 0, 100000); break;
     case OPT_TRANSLATION_DEG: o.translation_max_deg = (acal_real)tool_arg_double(prog, a, v); break;
     case OPT_REJECT_OUTLIERS: o.reject_outliers = 1; break;
+    case OPT_REJECT_STATIONS: reject_stations = 1; break;
     case OPT_W_CRITICAL: o.w_critical = (acal_real)tool_arg_double(prog, a, v); break;
     case OPT_MIN_VIEWS: min_views = (int)tool_arg_long(prog, a, v, 1, ACAL_MAX_STATIONS); break;
     case OPT_MAX_SIGMA0: max_sigma0 = tool_arg_double(prog, a, v); break;
@@ -325,7 +339,45 @@ int main(int argc, char **argv) {
     }
     return 1;
   }
-  if (!o.skip_refinement && tool_check_fit(stderr, prog, session, &problem, &res, max_sigma0)) return 1;
+  if (!dropped)
+    for (int i = 0; i < problem.num_points; i++) orig_id[i] = i;
+  for (int j = 0; j < problem.num_stations; j++) station_of[j] = j;
+  /* the station tests before the fit's check: a wrong pose is a common
+   * reason for a poor fit, and --reject-stations may mend it */
+  if (!o.skip_refinement) tool_station_tests_run(&problem, &ws, &res, &o, alpha, station_of, &stests);
+  if (!o.skip_refinement && !(reject_stations && stests.failing) && tool_check_fit(stderr, prog, session, &problem, &res, max_sigma0)) {
+    if (stests.failing) tool_station_tests_print(stderr, &stests);
+    return 1;
+  }
+  /* --reject-stations: the failing stations dropped (all their observations),
+   * the rest renumbered, calibrated again with the same options */
+  for (int round = 0; reject_stations && !o.skip_refinement && stests.failing && round < 3; round++) {
+    for (int j = 0; j < problem.num_stations; j++) {
+      keep_station[j] = !stests.t[j].fails;
+      if (!keep_station[j]) stests.rejected[stests.num_rejected++] = station_of[j];
+    }
+    st = tool_problem_stations(&problem, keep_station, &train, new_of);
+    if (st) { fprintf(stderr, "%s: %s: --reject-stations: %s\n", prog, session, acal_strerror(st)); return 1; }
+    for (int j = 0; j < train.num_stations; j++) new_of[j] = station_of[new_of[j]];
+    memcpy(station_of, new_of, sizeof station_of);
+    int d2 = tool_drop_rare_points(stderr, prog, &train, min_views, orig_round);
+    if (d2 < 0) return 1;
+    if (d2 > 0) {
+      for (int i = 0; i < train.num_points; i++) orig_id[i] = orig_id[orig_round[i]];
+      dropped += d2;
+    }
+    problem = train;
+    fprintf(stderr, "%s: %s: --reject-stations: %d station%s dropped, calibrating again\n", prog, session, stests.failing,
+            stests.failing > 1 ? "s" : "");
+    st = identify ? acal_identify(&problem, &o, (acal_real)alpha, &ws, &res, &id) : acal_calibrate(&problem, &o, &ws, &res);
+    if (st) { fprintf(stderr, "%s: %s: calibration failed after --reject-stations: %s\n", prog, session, acal_strerror(st)); return 1; }
+    tool_station_tests_run(&problem, &ws, &res, &o, alpha, station_of, &stests);
+    if ((round == 2 || !stests.failing) && tool_check_fit(stderr, prog, session, &problem, &res, max_sigma0)) {
+      if (stests.failing) tool_station_tests_print(stderr, &stests);
+      return 1;
+    }
+  }
+  tool_result_station_tests = o.skip_refinement ? NULL : &stests;
   if (folds) cross_validate(prog, &session_problem, folds, &o, identify, alpha, min_views, max_sigma0, &xval);
   const tool_xval *xv = folds ? &xval : NULL;
   if (dropped > 0) { /* back to the session's point ids; the dropped points are null */
@@ -355,6 +407,7 @@ int main(int argc, char **argv) {
   printf("  stations: %d translations + %d compound + station 0; %d observations of %d points\n",
          s->translations, s->compounds, problem.num_obs, (int)problem.num_points);
   print_start(stdout, &res, ACAL_OK);
+  if (!o.skip_refinement) tool_station_tests_print(stdout, &stests);
   printf("  refinement: %d iterations (%s), rms %.4f px per coordinate (%.4f px per point, 2-D), sigma0 %.4f px, n = %d, m = %d\n",
          s->iterations, acal_stop_name(s->stop), (double)s->rms_px, tool_rms_2d(&res), (double)s->sigma0_px, s->equations, s->unknowns);
   printf("  condition of the reduced system %.3g; %d observations rejected as outliers\n", (double)s->condition, s->rejected);

@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: Apache-2.0 */
 /* The result JSON (docs/formats.md) the tools write. */
 #include "common.h"
+#include "stations.h"
 #include <math.h>
 #include <string.h>
 
@@ -78,6 +79,29 @@ static void jcamera(FILE *f, const acal_result *r, int sigma) {
     jnum(f, sigma ? r->sigma_camera[opencv_order[i]] : acal_param_value(r, opencv_order[i]));
   }
   fprintf(f, "}");
+}
+
+/* stations.h */
+void tool_station_tests_json(FILE *f, const tool_station_tests *x) {
+  fprintf(f, ",\n  \"station_tests\": [");
+  for (int j = 0, n = 0; j < x->num; j++) {
+    const tool_station_test *q = &x->t[j];
+    if (!q->obs) continue;
+    fprintf(f, "%s\n    {\"station\": %d, \"mm\": ", n++ ? "," : "", q->station);
+    jnum(f, q->mm);
+    fprintf(f, ", \"deg\": ");
+    jnum(f, q->deg);
+    fprintf(f, ", \"chi2\": ");
+    jnum(f, q->chi2);
+    fprintf(f, ", \"critical\": ");
+    jnum(f, x->critical);
+    fprintf(f, ", \"fails\": %s", q->fails ? "true" : "false");
+    if (q->fails) fprintf(f, ", \"cause\": \"%s\"", q->cause);
+    fprintf(f, "}");
+  }
+  fprintf(f, "\n  ],\n  \"rejected_stations\": [");
+  for (int k = 0; k < x->num_rejected; k++) fprintf(f, "%s%d", k ? ", " : "", x->rejected[k]);
+  fprintf(f, "]");
 }
 
 void tool_write_result_json(FILE *f, const acal_result *r, const acal_problem *p, const acal_workspace *ws,
@@ -244,6 +268,7 @@ void tool_write_result_json_xval(FILE *f, const acal_result *r, const acal_probl
     jnum(f, proc->robot_seconds);
     fprintf(f, "}");
   }
+  if (tool_result_station_tests) tool_station_tests_json(f, tool_result_station_tests);
   if (xval) {
     fprintf(f, ",\n  \"cross_validation\": ");
     tool_xval_json(f, xval);

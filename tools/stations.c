@@ -1,0 +1,242 @@
+/* SPDX-License-Identifier: Apache-2.0 */
+/* Each station tested against its robot pose (stations.h). */
+#include "stations.h"
+#include <math.h>
+#include <string.h>
+#include "common.h"
+#include "xval.h"
+
+static acal_real Xu[ACAL_MAX_POINTS][3];
+static uint8_t known[ACAL_MAX_POINTS];
+static acal_problem shifted;
+static acal_workspace ws_shift;
+static acal_result res_shift;
+
+/* The pose T_bg exp(xi) (xi = t mm, w rad; the flange's axes). */
+static void perturbed(const acal_real R[9], const acal_real t[3], const double xi[6], acal_real Rp[9], acal_real tp[3]) {
+  acal_real w[3] = {(acal_real)xi[3], (acal_real)xi[4], (acal_real)xi[5]}, E[9], d[3] = {(acal_real)xi[0], (acal_real)xi[1], (acal_real)xi[2]}, u[3];
+  acal_rot_from_axis_angle(w, E);
+  acal_mat3_mul(R, E, Rp);
+  acal_mat3_vec(R, d, u);
+  for (int e = 0; e < 3; e++) tp[e] = t[e] + u[e];
+}
+
+/* The residuals (predicted - measured, px) of station s's observations of
+ * known points with the flange at T_bg exp(xi) into rr; their count, or -1
+ * if a point is behind the camera. */
+static int residuals(const acal_problem *p, const acal_result *r, int s, const acal_real R[9], const acal_real t[3],
+                     const double xi[6], double *rr) {
+  acal_real Rp[9], tp[3], u, v, z;
+  perturbed(R, t, xi, Rp, tp);
+  int n = 0;
+  for (int k = 0; k < p->num_obs; k++) {
+    const acal_obs *o = &p->obs[k];
+    if (o->station != s || !known[o->point]) continue;
+    if (tool_predict_pixel(&r->camera, p->mount, r->R_cg, r->t_cg, Xu[o->point], Rp, tp, &u, &v, &z)) return -1;
+    rr[n++] = (double)(u - o->u);
+    rr[n++] = (double)(v - o->v);
+  }
+  return n;
+}
+
+static double rr0[2 * ACAL_MAX_OBS], rr1[2 * ACAL_MAX_OBS], J[2 * ACAL_MAX_OBS][6];
+
+/* The correction xi of the pose (R, t) that best fits station s's image
+ * (Gauss-Newton, the Jacobian by central differences), and its chi-square
+ * against C = sigma_px^2 (J^T J)^-1 + diag(sigma_mm^2 I, sigma_rad^2 I).
+ * The observations' count (2 per point), or -1. */
+static int fit_station(const acal_problem *p, const acal_result *r, int s, const acal_real R[9], const acal_real t[3],
+                       const double sig[3], double xi[6], double *chi2) {
+  const double h[6] = {ACAL_REAL_IS_FLOAT ? 1e-2 : 1e-4, 0, 0, ACAL_REAL_IS_FLOAT ? 1e-4 : 1e-6, 0, 0};
+  double N[36], g[6];
+  int n = 0;
+  memset(xi, 0, 6 * sizeof *xi);
+  for (int it = 0; it < 6; it++) {
+    if ((n = residuals(p, r, s, R, t, xi, rr0)) < 8) return -1; /* 4 points: 2 equations to spare */
+    for (int a = 0; a < 6; a++) {
+      double x1[6], x2[6], ha = h[a < 3 ? 0 : 3];
+      memcpy(x1, xi, sizeof x1);
+      memcpy(x2, xi, sizeof x2);
+      x1[a] += ha;
+      x2[a] -= ha;
+      if (residuals(p, r, s, R, t, x1, rr1) != n) return -1;
+      for (int k = 0; k < n; k++) J[k][a] = rr1[k];
+      if (residuals(p, r, s, R, t, x2, rr1) != n) return -1;
+      for (int k = 0; k < n; k++) J[k][a] = (J[k][a] - rr1[k]) / (2 * ha);
+    }
+    memset(N, 0, sizeof N);
+    memset(g, 0, sizeof g);
+    for (int k = 0; k < n; k++)
+      for (int a = 0; a < 6; a++) {
+        g[a] -= J[k][a] * rr0[k];
+        for (int b = 0; b < 6; b++) N[6 * a + b] += J[k][a] * J[k][b];
+      }
+    double A[36], step = 0;
+    memcpy(A, N, sizeof A);
+    if (tool_solve(6, A, g)) return -1;
+    for (int a = 0; a < 6; a++) { xi[a] += g[a]; step += g[a] * g[a] * (a < 3 ? 1 : 1e6); }
+    if (step < 1e-12) break;
+  }
+  /* C = s_px^2 N^-1 + D; chi2 = xi^T C^-1 xi */
+  double C[36], Ni[36];
+  for (int b = 0; b < 6; b++) {
+    double A[36], e[6] = {0};
+    e[b] = 1;
+    memcpy(A, N, sizeof A);
+    if (tool_solve(6, A, e)) return -1;
+    for (int a = 0; a < 6; a++) Ni[6 * a + b] = e[a];
+  }
+  for (int a = 0; a < 36; a++) C[a] = sig[0] * sig[0] * Ni[a];
+  for (int a = 0; a < 6; a++) C[7 * a] += a < 3 ? sig[1] * sig[1] : sig[2] * sig[2];
+  double y[6];
+  memcpy(y, xi, sizeof y);
+  if (tool_solve(6, C, y)) return -1;
+  *chi2 = 0;
+  for (int a = 0; a < 6; a++) *chi2 += xi[a] * y[a];
+  return n;
+}
+
+static double chi2_of(const acal_problem *p, const acal_result *r, int s, int pose_of, const double sig[3]) {
+  acal_real R[9], t[3];
+  double xi[6], c2;
+  if (acal_problem_pose(p, pose_of, R, t) || fit_station(p, r, s, R, t, sig, xi, &c2) < 0) return NAN;
+  return c2;
+}
+
+/* sigma0 of p recalibrated with station j's image at pose j + d; NaN if it fails. */
+static double shifted_sigma0(const acal_problem *p, const acal_options *o, acal_model model, int d) {
+  static int newid[ACAL_MAX_STATIONS];
+  shifted = *p;
+  shifted.num_stations = shifted.num_obs = shifted.num_points = 0;
+  shifted.finished = 0;
+  memset(shifted.stations, 0, sizeof shifted.stations);
+  memset(shifted.seen, 0, sizeof shifted.seen);
+  int n = 0;
+  acal_status st = ACAL_OK;
+  for (int j = 0; j < p->num_stations && !st; j++) {
+    acal_real R[9], t[3];
+    newid[j] = -1;
+    if (j + d < 0 || j + d >= p->num_stations || acal_problem_pose(p, j + d, R, t)) continue;
+    newid[j] = n;
+    st = acal_problem_add_pose_matrix(&shifted, n++, R, t);
+  }
+  for (int k = 0; k < p->num_obs && !st; k++)
+    if (newid[p->obs[k].station] >= 0) st = acal_problem_add_obs(&shifted, newid[p->obs[k].station], p->obs[k].point, p->obs[k].u, p->obs[k].v);
+  if (st || acal_problem_finish(&shifted)) return NAN;
+  acal_options oo = *o;
+  oo.model = model;
+  oo.reject_outliers = 0;
+  if (acal_calibrate(&shifted, &oo, &ws_shift, &res_shift)) return NAN;
+  return (double)res_shift.summary.sigma0_px;
+}
+
+void tool_station_tests_run(const acal_problem *p, acal_workspace *ws, const acal_result *r, const acal_options *o,
+                            double alpha, const int *station_of, tool_station_tests *x) {
+  static acal_result rc;
+  int rej = x->num_rejected;
+  static int rejected[ACAL_MAX_STATIONS];
+  memcpy(rejected, x->rejected, sizeof rejected);
+  memset(x, 0, sizeof *x);
+  x->num_rejected = rej;
+  memcpy(x->rejected, rejected, sizeof rejected);
+  x->alpha = alpha;
+  /* the robot model's flange noise: the result's if estimated, else from a copy */
+  const acal_summary *s = &r->summary;
+  x->sigma_px = s->sigma0_px;
+  if (s->robot_sigma_px > 0) {
+    x->sigma_px = s->robot_sigma_px; x->sigma_mm = s->robot_sigma_mm; x->sigma_deg = s->robot_sigma_deg;
+  } else {
+    rc = *r;
+    if (acal_covariance_robot_noise(p, ws, &rc) == ACAL_OK && rc.summary.robot_sigma_px > 0) {
+      x->sigma_px = rc.summary.robot_sigma_px; x->sigma_mm = rc.summary.robot_sigma_mm; x->sigma_deg = rc.summary.robot_sigma_deg;
+    }
+  }
+  const double sig[3] = {x->sigma_px, x->sigma_mm, x->sigma_deg * ACAL_DEG2RAD};
+  memset(known, 0, sizeof known);
+  for (int i = 0; i < r->num_points && i < p->num_points; i++)
+    known[i] = acal_point_user_frame(p, NULL, r, i, Xu[i], NULL) == ACAL_OK && isfinite((double)Xu[i][0]);
+  x->num = p->num_stations;
+  for (int j = 0; j < p->num_stations; j++) {
+    tool_station_test *q = &x->t[j];
+    acal_real R[9], t[3];
+    double xi[6];
+    q->station = station_of ? station_of[j] : j;
+    q->chi2 = q->mm = q->deg = NAN;
+    if (acal_problem_pose(p, j, R, t)) continue;
+    q->obs = fit_station(p, r, j, R, t, sig, xi, &q->chi2) / 2;
+    if (q->obs <= 0) { q->obs = 0; q->chi2 = NAN; continue; }
+    q->mm = sqrt(xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2]);
+    q->deg = sqrt(xi[3] * xi[3] + xi[4] * xi[4] + xi[5] * xi[5]) * ACAL_RAD2DEG;
+    x->tested++;
+  }
+  if (!x->tested) return;
+  /* Bonferroni: alpha over the stations tested; chi2_6 = 6 F(6, inf) */
+  x->critical = 6 * (double)acal_f_quantile((acal_real)(1 - alpha / x->tested), 6, (acal_real)1e7);
+  for (int j = 0; j < x->num; j++) {
+    x->t[j].fails = x->t[j].chi2 > x->critical;
+    x->failing += x->t[j].fails;
+  }
+  if (!x->failing) return;
+  /* poses shifted by one: most stations fail and a shifted recalibration fits far better */
+  if (2 * x->failing > x->tested && x->tested >= 4) {
+    double s0 = (double)s->sigma0_px, sp = shifted_sigma0(p, o, r->model, 1), sm = shifted_sigma0(p, o, r->model, -1);
+    int d = sp < sm || isnan(sm) ? 1 : -1;
+    double best = d > 0 ? sp : sm;
+    if (best < 0.5 * s0) {
+      for (int j = 0; j < x->num; j++)
+        if (x->t[j].fails)
+          snprintf(x->t[j].cause, TOOL_STATION_CAUSE, "the poses are shifted by one against the images (image j fits pose j%+d;"
+                   " sigma0 %.3g px instead of %.3g)", d, best, s0);
+      return;
+    }
+  }
+  /* swapped pairs: each one's image fits the other's pose (the partner may
+   * pass its own test, the flange noise estimated with the pair inflated) */
+  for (int a = 0; a < x->num; a++) {
+    if (!x->t[a].fails || x->t[a].cause[0]) continue;
+    int best = -1;
+    double bab = 0, bba = 0;
+    for (int b = 0; b < x->num; b++) {
+      if (b == a || x->t[b].cause[0] || !(x->t[b].obs > 0)) continue;
+      double ab = chi2_of(p, r, a, b, sig), ba;
+      if (!(ab <= x->critical)) continue;
+      ba = chi2_of(p, r, b, a, sig);
+      if (!(ba <= x->critical) || !(x->t[b].fails || ba < x->t[b].chi2)) continue;
+      if (best < 0 || ab + ba < bab + bba) { best = b; bab = ab; bba = ba; }
+    }
+    if (best < 0) continue;
+    if (!x->t[best].fails) { x->t[best].fails = 1; x->failing++; }
+    int lo = a < best ? a : best, hi = a < best ? best : a;
+    for (int k = 0; k < 2; k++)
+      snprintf(x->t[k ? best : a].cause, TOOL_STATION_CAUSE, "images of stations %d and %d paired with each other's poses"
+               " (chi2 %.3g and %.3g there)", x->t[lo].station, x->t[hi].station, a == lo ? bab : bba, a == lo ? bba : bab);
+  }
+  for (int j = 0; j < x->num; j++)
+    if (x->t[j].fails && !x->t[j].cause[0])
+      snprintf(x->t[j].cause, TOOL_STATION_CAUSE, "its image does not fit its pose: the robot not settled, or a wrong pose");
+}
+
+void tool_station_tests_print(FILE *f, const tool_station_tests *x) {
+  static uint8_t done[ACAL_MAX_STATIONS];
+  fprintf(f, "  station tests (chi2, 6 dof, alpha %g over %d stations: critical %.1f; image %.3g px, flange %.3g mm %.3g deg):"
+          " %d fail%s\n", x->alpha, x->tested, x->critical, x->sigma_px, x->sigma_mm, x->sigma_deg, x->failing,
+          x->failing ? ", worst first" : "");
+  memset(done, 0, sizeof done);
+  for (int n = 0; n < x->failing; n++) {
+    int w = -1;
+    for (int j = 0; j < x->num; j++)
+      if (x->t[j].fails && !done[j] && (w < 0 || x->t[j].chi2 > x->t[w].chi2)) w = j;
+    if (w < 0) break;
+    done[w] = 1;
+    const tool_station_test *q = &x->t[w];
+    fprintf(f, "    station %d: %.2f mm, %.2f deg off its pose (chi2 %.1f > %.1f): %s\n", q->station, q->mm, q->deg,
+            q->chi2, x->critical, q->cause);
+  }
+  if (x->num_rejected) {
+    fprintf(f, "  stations rejected (--reject-stations):");
+    for (int k = 0; k < x->num_rejected; k++) fprintf(f, " %d", x->rejected[k]);
+    fprintf(f, "\n");
+  }
+}
+
+const tool_station_tests *tool_result_station_tests;
