@@ -210,6 +210,18 @@ static void print_start(FILE *f, const acal_result *r, acal_status st) {
   if (add) fprintf(f, "    add %s\n", add);
 }
 
+/* After a failed calibration: whether the poses shifted by one against the
+ * images calibrate (the whole pose list one line off). */
+static void print_shift(FILE *f, const acal_problem *p, const acal_options *o, double max_sigma0) {
+  for (int d = 1; d >= -1; d -= 2) {
+    double s0 = tool_shifted_sigma0(p, o, o->model, d);
+    if (s0 <= max_sigma0) {
+      fprintf(f, "  the poses are shifted by one against the images (image j fits pose j%+d: sigma0 %.3g px so)\n", d, s0);
+      return;
+    }
+  }
+}
+
 static void row(const char *name, double v, double s, int has_truth, double t, const char *unit) {
   printf("  %-8s %14.6g  +- %-11.4g", name, v, s);
   if (has_truth) printf(" true %14.6g  err %+.4g", t, v - t);
@@ -329,6 +341,7 @@ int main(int argc, char **argv) {
     print_start(stderr, &res, st);
     if (st == ACAL_ERR_ILL_CONDITIONED) tool_print_weak(stderr, &problem, &res);
     tool_explain_failure(stderr, &problem, &o, st);
+    print_shift(stderr, &problem, &o, max_sigma0);
     if (o.start == ACAL_START_AUTO && st >= ACAL_ERR_START_FEW_COMMON_POINTS && st <= ACAL_ERR_START_INCONSISTENT) {
       /* the rotated start was the fallback: say why the closed form did not apply too */
       acal_status sc = acal_initial_estimate(&problem, &o, &ws, &res);

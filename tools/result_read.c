@@ -364,6 +364,49 @@ static int read_xval(const jctx *c, const jv *x, tool_result_file *info) {
   return 0;
 }
 
+/* "station_tests" and "rejected_stations" (docs/formats.md): every key
+ * known, every value checked; a cause exactly where a station fails. */
+static int read_station_tests(const jctx *c, const jv *root) {
+  static const char *const keys[] = {"station", "mm", "deg", "chi2", "critical", "fails", "cause", NULL};
+  static const char *const figures[] = {"mm", "deg", "chi2", "critical"};
+  char path[64];
+  int n;
+  acal_real fig = 0;
+  const jv *x = jget(root, "station_tests"), *rj = jget(root, "rejected_stations");
+  if (x) {
+    if (x->type != 'a') return jbad(c, x, "station_tests", "not an array");
+    for (int k = 0; k < x->count; k++) {
+      const jv *e = x->items[k], *fails, *cause;
+      snprintf(path, sizeof path, "station_tests[%d]", k);
+      if (e->type != 'o') return jbad(c, e, path, "not an object");
+      if (jkeys(c, e, path, keys)) return -1;
+      snprintf(path, sizeof path, "station_tests[%d].station", k);
+      if (jint(c, e, jget(e, "station"), path, 0, ACAL_MAX_STATIONS - 1, &n)) return -1;
+      for (int f = 0; f < 4; f++) {
+        const jv *v = jget(e, figures[f]);
+        snprintf(path, sizeof path, "station_tests[%d].%s", k, figures[f]);
+        if (!v) return jbad(c, e, path, "missing");
+        if (jsigma(c, v, path, &fig) < 0) return -1;
+      }
+      fails = jget(e, "fails");
+      cause = jget(e, "cause");
+      snprintf(path, sizeof path, "station_tests[%d].fails", k);
+      if (!fails || fails->type != 'b') return jbad(c, fails ? fails : e, path, fails ? "not true or false" : "missing");
+      snprintf(path, sizeof path, "station_tests[%d].cause", k);
+      if (fails->num && (!cause || cause->type != 's')) return jbad(c, cause ? cause : e, path, cause ? "not a string" : "missing for a failing station");
+      if (!fails->num && cause) return jbad(c, cause, path, "given for a station that passes");
+    }
+  }
+  if (rj) {
+    if (rj->type != 'a') return jbad(c, rj, "rejected_stations", "not an array");
+    for (int k = 0; k < rj->count; k++) {
+      snprintf(path, sizeof path, "rejected_stations[%d]", k);
+      if (jint(c, rj, rj->items[k], path, 0, ACAL_MAX_STATIONS - 1, &n)) return -1;
+    }
+  }
+  return 0;
+}
+
 int tool_read_result_json_image(const char *path, acal_result *r, int *w, int *h) {
   *w = *h = 0;
   return tool_read_result_json_ex(path, r, w, h);
@@ -553,6 +596,7 @@ static int read_result(const jctx *c, const jv *root, acal_result *r, tool_resul
   }
   const jv *xv = jget(root, "cross_validation");
   if (xv && read_xval(c, xv, info)) return -1;
+  if (read_station_tests(c, root)) return -1;
   return 0;
 }
 

@@ -103,8 +103,9 @@ static double chi2_of(const acal_problem *p, const acal_result *r, int s, int po
   return c2;
 }
 
+/* stations.h */
 /* sigma0 of p recalibrated with station j's image at pose j + d; NaN if it fails. */
-static double shifted_sigma0(const acal_problem *p, const acal_options *o, acal_model model, int d) {
+double tool_shifted_sigma0(const acal_problem *p, const acal_options *o, acal_model model, int d) {
   static int newid[ACAL_MAX_STATIONS];
   shifted = *p;
   shifted.num_stations = shifted.num_obs = shifted.num_points = 0;
@@ -130,40 +131,44 @@ static double shifted_sigma0(const acal_problem *p, const acal_options *o, acal_
   return (double)res_shift.summary.sigma0_px;
 }
 
-void tool_station_tests_run(const acal_problem *p, acal_workspace *ws, const acal_result *r, const acal_options *o,
-                            double alpha, const int *station_of, tool_station_tests *x) {
+/* The noise the tests assume, from q calibrated as rr (with w): the image's
+ * and the flange's of the robot-noise model (estimated on a copy unless rr
+ * has them), and the points in their user frame (Xu, known). */
+static void noise_and_points(const acal_problem *q, acal_workspace *w, const acal_result *rr, tool_station_tests *x) {
   static acal_result rc;
-  int rej = x->num_rejected;
-  static int rejected[ACAL_MAX_STATIONS];
-  memcpy(rejected, x->rejected, sizeof rejected);
-  memset(x, 0, sizeof *x);
-  x->num_rejected = rej;
-  memcpy(x->rejected, rejected, sizeof rejected);
-  x->alpha = alpha;
-  /* the robot model's flange noise: the result's if estimated, else from a copy */
-  const acal_summary *s = &r->summary;
+  const acal_summary *s = &rr->summary;
   x->sigma_px = s->sigma0_px;
+  x->sigma_mm = x->sigma_deg = 0;
   if (s->robot_sigma_px > 0) {
     x->sigma_px = s->robot_sigma_px; x->sigma_mm = s->robot_sigma_mm; x->sigma_deg = s->robot_sigma_deg;
   } else {
-    rc = *r;
-    if (acal_covariance_robot_noise(p, ws, &rc) == ACAL_OK && rc.summary.robot_sigma_px > 0) {
+    rc = *rr;
+    if (acal_covariance_robot_noise(q, w, &rc) == ACAL_OK && rc.summary.robot_sigma_px > 0) {
       x->sigma_px = rc.summary.robot_sigma_px; x->sigma_mm = rc.summary.robot_sigma_mm; x->sigma_deg = rc.summary.robot_sigma_deg;
     }
   }
-  const double sig[3] = {x->sigma_px, x->sigma_mm, x->sigma_deg * ACAL_DEG2RAD};
   memset(known, 0, sizeof known);
-  for (int i = 0; i < r->num_points && i < p->num_points; i++)
-    known[i] = acal_point_user_frame(p, NULL, r, i, Xu[i], NULL) == ACAL_OK && isfinite((double)Xu[i][0]);
+  for (int i = 0; i < rr->num_points && i < q->num_points; i++)
+    known[i] = acal_point_user_frame(q, NULL, rr, i, Xu[i], NULL) == ACAL_OK && isfinite((double)Xu[i][0]);
+}
+
+/* Every station of p tested with rr's camera and hand-eye and the points
+ * Xu: x->t[], tested, critical, fails and failing (of the stations not
+ * dropped: *failing_kept). */
+static void test_stations(const acal_problem *p, const acal_result *rr, const uint8_t *dropped, tool_station_tests *x,
+                          int *failing_kept) {
+  const double sig[3] = {x->sigma_px, x->sigma_mm, x->sigma_deg * ACAL_DEG2RAD};
   x->num = p->num_stations;
+  x->tested = x->failing = *failing_kept = 0;
   for (int j = 0; j < p->num_stations; j++) {
     tool_station_test *q = &x->t[j];
     acal_real R[9], t[3];
     double xi[6];
-    q->station = station_of ? station_of[j] : j;
+    q->obs = q->fails = 0;
+    q->cause[0] = 0;
     q->chi2 = q->mm = q->deg = NAN;
     if (acal_problem_pose(p, j, R, t)) continue;
-    q->obs = fit_station(p, r, j, R, t, sig, xi, &q->chi2) / 2;
+    q->obs = fit_station(p, rr, j, R, t, sig, xi, &q->chi2) / 2;
     if (q->obs <= 0) { q->obs = 0; q->chi2 = NAN; continue; }
     q->mm = sqrt(xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2]);
     q->deg = sqrt(xi[3] * xi[3] + xi[4] * xi[4] + xi[5] * xi[5]) * ACAL_RAD2DEG;
@@ -171,15 +176,55 @@ void tool_station_tests_run(const acal_problem *p, acal_workspace *ws, const aca
   }
   if (!x->tested) return;
   /* Bonferroni: alpha over the stations tested; chi2_6 = 6 F(6, inf) */
-  x->critical = 6 * (double)acal_f_quantile((acal_real)(1 - alpha / x->tested), 6, (acal_real)1e7);
+  x->critical = 6 * (double)acal_f_quantile((acal_real)(1 - x->alpha / x->tested), 6, (acal_real)1e7);
   for (int j = 0; j < x->num; j++) {
     x->t[j].fails = x->t[j].chi2 > x->critical;
     x->failing += x->t[j].fails;
+    *failing_kept += x->t[j].fails && !dropped[j];
   }
+}
+
+void tool_station_tests_run(const acal_problem *p, acal_workspace *ws, const acal_result *r, const acal_options *o,
+                            double alpha, const int *station_of, tool_station_tests *x) {
+  static int rejected[ACAL_MAX_STATIONS], of[ACAL_MAX_STATIONS];
+  static uint8_t dropped[ACAL_MAX_STATIONS], keep[ACAL_MAX_STATIONS];
+  static acal_problem held;
+  static acal_workspace ws_held;
+  static acal_result res_held;
+  int rej = x->num_rejected, failing_kept;
+  memcpy(rejected, x->rejected, sizeof rejected);
+  memset(x, 0, sizeof *x);
+  x->num_rejected = rej;
+  memcpy(x->rejected, rejected, sizeof rejected);
+  x->alpha = alpha;
+  memset(dropped, 0, sizeof dropped);
+  noise_and_points(p, ws, r, x);
+  test_stations(p, r, dropped, x, &failing_kept);
+  /* A wrong pose drags the whole fit (and the flange noise) with it: while
+   * stations fail, calibrate again without the worst (a few), and test all
+   * against that fit. */
+  const acal_result *cur = r;
+  acal_options oo = *o;
+  oo.model = r->model;
+  oo.reject_outliers = 0;
+  for (int round = 0; round < 4 && failing_kept && x->tested >= 8; round++) {
+    int w = -1;
+    for (int j = 0; j < x->num; j++)
+      if (x->t[j].fails && !dropped[j] && (w < 0 || x->t[j].chi2 > x->t[w].chi2)) w = j;
+    dropped[w] = 1;
+    for (int j = 0; j < p->num_stations; j++) keep[j] = !dropped[j];
+    if (tool_problem_stations(p, keep, &held, of) || acal_calibrate(&held, &oo, &ws_held, &res_held)) break;
+    noise_and_points(&held, &ws_held, &res_held, x);
+    test_stations(p, &res_held, dropped, x, &failing_kept);
+    cur = &res_held;
+  }
+  for (int j = 0; j < x->num; j++) x->t[j].station = station_of ? station_of[j] : j;
+  const double sig[3] = {x->sigma_px, x->sigma_mm, x->sigma_deg * ACAL_DEG2RAD};
+  const acal_summary *s = &r->summary;
   if (!x->failing) return;
   /* poses shifted by one: most stations fail and a shifted recalibration fits far better */
   if (2 * x->failing > x->tested && x->tested >= 4) {
-    double s0 = (double)s->sigma0_px, sp = shifted_sigma0(p, o, r->model, 1), sm = shifted_sigma0(p, o, r->model, -1);
+    double s0 = (double)s->sigma0_px, sp = tool_shifted_sigma0(p, o, r->model, 1), sm = tool_shifted_sigma0(p, o, r->model, -1);
     int d = sp < sm || isnan(sm) ? 1 : -1;
     double best = d > 0 ? sp : sm;
     if (best < 0.5 * s0) {
@@ -198,9 +243,9 @@ void tool_station_tests_run(const acal_problem *p, acal_workspace *ws, const aca
     double bab = 0, bba = 0;
     for (int b = 0; b < x->num; b++) {
       if (b == a || x->t[b].cause[0] || !(x->t[b].obs > 0)) continue;
-      double ab = chi2_of(p, r, a, b, sig), ba;
+      double ab = chi2_of(p, cur, a, b, sig), ba;
       if (!(ab <= x->critical)) continue;
-      ba = chi2_of(p, r, b, a, sig);
+      ba = chi2_of(p, cur, b, a, sig);
       if (!(ba <= x->critical) || !(x->t[b].fails || ba < x->t[b].chi2)) continue;
       if (best < 0 || ab + ba < bab + bba) { best = b; bab = ab; bba = ba; }
     }

@@ -32,6 +32,9 @@ typedef struct tool_station_tests {
  * station).  Recalibrations with o and r's model test the shift. */
 void tool_station_tests_run(const acal_problem *p, acal_workspace *ws, const acal_result *r, const acal_options *o,
                             double alpha, const int *station_of, tool_station_tests *x);
+/* sigma0 (px) of p calibrated with options o and model with station j's
+ * image at the pose of station j + d (d = +1 or -1); NaN if that fails. */
+double tool_shifted_sigma0(const acal_problem *p, const acal_options *o, acal_model model, int d);
 /* The tests the result JSON writes (station_tests, rejected_stations),
  * if set. */
 extern const tool_station_tests *tool_result_station_tests;
