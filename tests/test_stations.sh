@@ -4,7 +4,8 @@
 # motions, 0.2 px): two stations' poses swapped are named as swapped; the
 # whole pose list shifted by one is named as a shift; clean sessions give
 # false alarms in at most 1% of the station-runs; --reject-stations on a swap
-# calibrates to the truth within 4 sigmas.  SEEDS (default 20) seeds each.
+# drops both (and maybe a false alarm) and calibrates to the truth within 4
+# sigmas.  SEEDS (default 20) seeds each.
 bin=$1
 seeds=${SEEDS:-20}
 tmp=$(mktemp -d)
@@ -19,10 +20,12 @@ shift_poses() { awk '$1 == "pose" { P[$2] = $0; n = $2 > n ? $2 : n; L[NR] = "PO
         sub(/^pose [0-9]+/, "pose " j, s); print s } else print L[i] }' "$tmp/s.acal" > "$tmp/x.acal"; }
 named=0 shifted=0 alarms=0 station_runs=0 agree=0
 for seed in $(seq 1 "$seeds"); do
-  a=$((1 + seed * 37 % 138)) b=$((1 + (seed * 91 + 5) % 138))
-  [ "$a" != "$b" ] || b=$((a + 1))
-  lo=$((a < b ? a : b)) hi=$((a < b ? b : a))
   sim "$seed"
+  # two stations that see 4 or more points (fewer leave no equation to test a pose with)
+  set -- $(awk '$1 == "obs" { n[$2]++ } END { for (j in n) if (n[j] >= 4 && j > 0) print j }' "$tmp/s.acal" | sort -n)
+  a=$(eval echo "\${$((1 + seed * 37 % $#))}") b=$(eval echo "\${$((1 + (seed * 91 + 5) % $#))}")
+  [ "$a" != "$b" ] || b=$(eval echo "\${$((1 + (seed * 91 + 6) % $#))}")
+  lo=$((a < b ? a : b)) hi=$((a < b ? b : a))
   "$bin/acal-calibrate" "$tmp/s.acal" --json > "$tmp/c.json" 2>/dev/null
   alarms=$((alarms + $(grep -c '"fails": true' "$tmp/c.json")))
   station_runs=$((station_runs + $(grep -c '"station": ' "$tmp/c.json")))
@@ -39,7 +42,7 @@ for seed in $(seq 1 "$seeds"); do
   # every parameter within 4 of its sigmas of the truth (no robot noise: the Gauss-Markov sigmas hold)
   "$bin/acal-calibrate" "$tmp/x.acal" --reject-stations --truth "$tmp/t.json" -o "$tmp/r.json" > "$tmp/out" 2>&1
   if awk '$3 == "+-" && $5 == "true" { e = $8 < 0 ? -$8 : $8; n++; if (e > 4 * $4 && e > 1e-9) bad++ } END { exit !(n > 0 && !bad) }' "$tmp/out" &&
-     grep -q "\"rejected_stations\": \[$lo, $hi\]" "$tmp/r.json"; then agree=$((agree + 1))
+     grep -q "\"rejected_stations\": \[.*\b$lo, .*\b$hi\b" "$tmp/r.json"; then agree=$((agree + 1))
   else echo "  seed $seed: --reject-stations: $(grep -o '"rejected_stations": [^]]*]' "$tmp/r.json") $(grep ' true ' "$tmp/out" | head -3)"; fi
 done
 ok() { if [ "$2" ]; then echo "PASS stations/$1"; else echo "FAIL stations/$1"; fi; }

@@ -207,15 +207,23 @@ void tool_station_tests_run(const acal_problem *p, acal_workspace *ws, const aca
   acal_options oo = *o;
   oo.model = r->model;
   oo.reject_outliers = 0;
-  for (int round = 0; round < 4 && failing_kept && x->tested >= 8; round++) {
+  /* dragged: the last drop halved sigma0, the noise the rest passed against
+   * was the wrong pose's too: the worst of the rest goes next */
+  double prev_sigma0 = (double)r->summary.sigma0_px;
+  int dragged = 0;
+  for (int round = 0; round < 4 && (failing_kept || dragged) && x->tested >= 8; round++) {
     int w = -1;
     for (int j = 0; j < x->num; j++)
-      if (x->t[j].fails && !dropped[j] && (w < 0 || x->t[j].chi2 > x->t[w].chi2)) w = j;
+      if (!dropped[j] && x->t[j].obs && (x->t[j].fails || !failing_kept) &&
+          (w < 0 || x->t[j].chi2 > x->t[w].chi2)) w = j;
+    if (w < 0) break;
     dropped[w] = 1;
     for (int j = 0; j < p->num_stations; j++) keep[j] = !dropped[j];
     if (tool_problem_stations(p, keep, &held, of) || acal_calibrate(&held, &oo, &ws_held, &res_held)) break;
     noise_and_points(&held, &ws_held, &res_held, x);
     test_stations(p, &res_held, dropped, x, &failing_kept);
+    dragged = (double)res_held.summary.sigma0_px < 0.5 * prev_sigma0;
+    prev_sigma0 = (double)res_held.summary.sigma0_px;
     cur = &res_held;
   }
   for (int j = 0; j < x->num; j++) x->t[j].station = station_of ? station_of[j] : j;
