@@ -376,9 +376,16 @@ t rt-calibrate-opencv 0 "$bin/acal-calibrate" "$tmp/rt.acal" --lens opencv -o "$
 t rt-e2h-sim 0 "$bin/acal-sim" --mount eye-to-hand --points 8 --seed 3 -o "$tmp/rt-e2h.acal" --truth "$tmp/rt-e2h-truth.json"
 t rt-e2h-calibrate 0 "$bin/acal-calibrate" "$tmp/rt-e2h.acal" -o "$tmp/rt-e2h.json"
 t rt-calibrate-xval 0 "$bin/acal-calibrate" "$tmp/rt.acal" --cross-validate 3 -o "$tmp/rt-xv.json"
+"$bin/acal-sim" --points 20 --motions large --noise 0.2 --seed 3 -o "$tmp/rt-rej-clean.acal" >/dev/null 2>&1
+awk '$1 == "pose" && ($2 == 5 || $2 == 40) { p[$2] = $0; L[NR] = "P" $2; next } { L[NR] = $0 }
+  END { for (i = 1; i <= NR; i++) if (L[i] == "P5") { s = p[40]; sub(/^pose 40/, "pose 5", s); print s }
+        else if (L[i] == "P40") { s = p[5]; sub(/^pose 5/, "pose 40", s); print s } else print L[i] }' "$tmp/rt-rej-clean.acal" > "$tmp/rt-rej.acal"
+t rt-calibrate-reject-stations 0 "$bin/acal-calibrate" "$tmp/rt-rej.acal" --reject-stations -o "$tmp/rt-rej.json"
+has rt-reject-stations-written "$tmp/rt-rej.json" '"rejected_stations": \[5, 40\]'
+has rt-reject-stations-named "$tmp/err" "images of stations 5 and 40 paired with each other's poses"
 t rt-e2h-calibrate-xval 0 "$bin/acal-calibrate" "$tmp/rt-e2h.acal" --cross-validate 3 -o "$tmp/rt-e2h-xv.json"
 has rt-xval-written "$tmp/rt-xv.json" '"cross_validation": {"folds": 3,'
-for r in rt-drop:rt-drop rt:rt rt-rn:rt rt-cv:rt rt-truth:rt rt-e2h:rt-e2h rt-e2h-truth:rt-e2h rt-xv:rt rt-e2h-xv:rt-e2h active: e2ha:; do
+for r in rt-drop:rt-drop rt:rt rt-rej: rt-rn:rt rt-cv:rt rt-truth:rt rt-e2h:rt-e2h rt-e2h-truth:rt-e2h rt-xv:rt rt-e2h-xv:rt-e2h active: e2ha:; do
   j=${r%%:*} s=${r#*:}
   for f in opencv ros ros-handeye tf urdf json; do t "rt-export-$j-$f" 0 "$bin/acal-export" "$tmp/$j.json" --format $f -o "$tmp/rt.out"; done
   case $j in *truth) t "rt-compare-$j-refused" 2 "$bin/acal-compare" "$tmp/$j.json" "$tmp/$j.json";; # no sigmas
@@ -423,6 +430,12 @@ bad xval-unknown-key 's/"unpredicted_obs": /"spare": 1, "unpredicted_obs": /' 'c
 bad xval-fold-range 's/"fold": 0,/"fold": 3,/' 'cross_validation.per_station\[0\].fold: not an integer in 0..2' rt-xv
 bad xval-negative-rms 's/"p95_mm": /"p95_mm": -/' 'cross_validation.p95_mm: not a number >= 0 or null' rt-xv
 bad xval-folds-missing 's/"folds": 3, //' 'cross_validation.folds: missing' rt-xv
+bad station-tests-unknown-key '0,/"fails": false}/s//"fails": false, "bogus": 1}/' 'station_tests\[0\]: unknown key "bogus"'
+bad station-tests-fails-not-bool '0,/"fails": false/s//"fails": 0/' 'station_tests\[0\].fails: not true or false'
+bad station-tests-cause-of-a-pass '0,/"fails": false}/s//"fails": false, "cause": "x"}/' 'station_tests\[0\].cause: given for a station that passes'
+bad station-tests-chi2-negative '0,/"chi2": /s//"chi2": -/' 'station_tests\[0\].chi2: not a number >= 0'
+bad station-tests-missing-cause '0,/"fails": false/s//"fails": true/' 'station_tests\[0\].cause: missing for a failing station'
+bad rejected-stations-range 's/"rejected_stations": \[\]/"rejected_stations": [-1]/' 'rejected_stations\[0\]: not an integer'
 head -c 17000000 /dev/zero | tr '\0' ' ' > "$tmp/big.json"
 t json-too-large 2 "$bin/acal-export" "$tmp/big.json" --format tf
 has json-too-large-says "$tmp/err" "big.json: larger than 16 MiB"

@@ -365,6 +365,7 @@ int main(int argc, char **argv) {
   /* --reject-stations: the failing stations dropped (all their observations),
    * the rest renumbered, calibrated again with the same options */
   for (int round = 0; reject_stations && !o.skip_refinement && stests.failing && round < 3; round++) {
+    tool_station_tests_print(stderr, &stests);
     for (int j = 0; j < problem.num_stations; j++) {
       keep_station[j] = !stests.t[j].fails;
       if (!keep_station[j]) stests.rejected[stests.num_rejected++] = station_of[j];
