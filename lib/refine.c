@@ -225,7 +225,6 @@ acal_status acal_refine_check_sizes(const acal_problem *p, acal_workspace *ws, a
   s->equations = 2 * (p->num_obs - ws->num_rejected);
   s->unknowns = ws->m + 3 * p->num_points;
 #if ACAL_MAX_TARGETS
-  ws->target_scale_free = res->target_scale_free;
   int extra;
   acal_status st = acal_target_check(p, ws, res, &extra);
   if (st) return st;

@@ -524,7 +524,6 @@ static acal_status target_through_chain(const acal_problem *p, const acal_option
   int extra;
   acal_workspace_set_model(ws, o->model);
   res->camera.residual = ACAL_RESIDUAL_IMAGE;
-  ws->target_scale_free = res->target_scale_free;
   acal_status st = acal_target_check(p, ws, res, &extra);
   for (int it = 0; it < 10 && st == ACAL_OK; it++) {
     st = acal_normal_equations(p, res, ws, &cost);

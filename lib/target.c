@@ -78,7 +78,7 @@ acal_status acal_target_check(const acal_problem *p, acal_workspace *ws, const a
         if (l > off) off = l;
       }
     if (npt < 3 || !(far > 0) || !(off > R_C(1e-3))) return ACAL_ERR_TARGET_DEGENERATE;
-    ws->tg[k].n = ws->target_scale_free ? NT : NT - 1;
+    ws->tg[k].n = res->target_scale_free ? NT : NT - 1;
     *unknowns += ws->tg[k].n - 3 * all; /* its points, observed or not, are no unknowns of their own */
   }
   return ACAL_OK;

@@ -105,7 +105,6 @@ typedef struct acal_workspace {
   acal_real Xtrial[ACAL_MAX_POINTS][3];
 #if ACAL_MAX_TARGETS
   acal_target_block tg[ACAL_MAX_TARGETS];
-  int32_t target_scale_free;                        /* 1: the targets' unknowns include their scale */
 #endif
   int32_t active[ACAL_NUM_GLOBAL];                  /* active global indices */
   int32_t m;                                        /* their count */
