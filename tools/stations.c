@@ -8,6 +8,10 @@
 
 static acal_real Xu[ACAL_MAX_POINTS][3];
 static uint8_t known[ACAL_MAX_POINTS];
+/* p's observations by station: st_obs[st_first[s] .. st_first[s + 1]) */
+static int st_first[ACAL_MAX_STATIONS + 1], st_obs[ACAL_MAX_OBS];
+/* each station's fitted correction and its covariance C (fit_station()) */
+static double fit_xi[ACAL_MAX_STATIONS][6], fit_C[ACAL_MAX_STATIONS][36];
 static acal_problem shifted;
 static acal_workspace ws_shift;
 static acal_result res_shift;
@@ -29,9 +33,9 @@ static int residuals(const acal_problem *p, const acal_result *r, int s, const a
   acal_real Rp[9], tp[3], u, v, z;
   perturbed(R, t, xi, Rp, tp);
   int n = 0;
-  for (int k = 0; k < p->num_obs; k++) {
-    const acal_obs *o = &p->obs[k];
-    if (o->station != s || !known[o->point]) continue;
+  for (int q = st_first[s]; q < st_first[s + 1]; q++) {
+    const acal_obs *o = &p->obs[st_obs[q]];
+    if (!known[o->point]) continue;
     if (tool_predict_pixel(&r->camera, p->mount, r->R_cg, r->t_cg, Xu[o->point], Rp, tp, &u, &v, &z)) return -1;
     rr[n++] = (double)(u - o->u);
     rr[n++] = (double)(v - o->v);
@@ -39,21 +43,33 @@ static int residuals(const acal_problem *p, const acal_result *r, int s, const a
   return n;
 }
 
+static void index_obs(const acal_problem *p) {
+  memset(st_first, 0, sizeof st_first);
+  for (int k = 0; k < p->num_obs; k++) st_first[p->obs[k].station + 1]++;
+  for (int s = 0; s < p->num_stations; s++) st_first[s + 1] += st_first[s];
+  static int next[ACAL_MAX_STATIONS];
+  memcpy(next, st_first, sizeof next);
+  for (int k = 0; k < p->num_obs; k++) st_obs[next[p->obs[k].station]++] = k;
+}
+
 static double rr0[2 * ACAL_MAX_OBS], rr1[2 * ACAL_MAX_OBS], J[2 * ACAL_MAX_OBS][6];
 
 /* The correction xi of the pose (R, t) that best fits station s's image
- * (Gauss-Newton, the Jacobian by central differences), and its chi-square
- * against C = sigma_px^2 (J^T J)^-1 + diag(sigma_mm^2 I, sigma_rad^2 I).
- * The observations' count (2 per point), or -1. */
+ * (Gauss-Newton, the Jacobian by central differences, kept once the steps
+ * are below 0.1 mm or 0.1 mrad: the residuals still converge), and
+ * its chi-square against C = sigma_px^2 (J^T J)^-1 + diag(sigma_mm^2 I,
+ * sigma_rad^2 I) (into C if not NULL).  The observations' count (2 per
+ * point), or -1. */
 static int fit_station(const acal_problem *p, const acal_result *r, int s, const acal_real R[9], const acal_real t[3],
-                       const double sig[3], double xi[6], double *chi2) {
+                       const double sig[3], double xi[6], double *chi2, double *Cout) {
   const double h[6] = {ACAL_REAL_IS_FLOAT ? 1e-2 : 1e-4, 0, 0, ACAL_REAL_IS_FLOAT ? 1e-4 : 1e-6, 0, 0};
   double N[36], g[6];
   int n = 0;
+  double step = 1;
   memset(xi, 0, 6 * sizeof *xi);
-  for (int it = 0; it < 6; it++) {
+  for (int it = 0; it < 12; it++) {
     if ((n = residuals(p, r, s, R, t, xi, rr0)) < 8) return -1; /* 4 points: 2 equations to spare */
-    for (int a = 0; a < 6; a++) {
+    for (int a = 0; a < 6 && step > 1e-2; a++) {
       double x1[6], x2[6], ha = h[a < 3 ? 0 : 3];
       memcpy(x1, xi, sizeof x1);
       memcpy(x2, xi, sizeof x2);
@@ -71,8 +87,9 @@ static int fit_station(const acal_problem *p, const acal_result *r, int s, const
         g[a] -= J[k][a] * rr0[k];
         for (int b = 0; b < 6; b++) N[6 * a + b] += J[k][a] * J[k][b];
       }
-    double A[36], step = 0;
+    double A[36];
     memcpy(A, N, sizeof A);
+    step = 0;
     if (tool_solve(6, A, g)) return -1;
     for (int a = 0; a < 6; a++) { xi[a] += g[a]; step += g[a] * g[a] * (a < 3 ? 1 : 1e6); }
     if (step < 1e-12) break;
@@ -90,6 +107,7 @@ static int fit_station(const acal_problem *p, const acal_result *r, int s, const
   for (int a = 0; a < 6; a++) C[7 * a] += a < 3 ? sig[1] * sig[1] : sig[2] * sig[2];
   double y[6];
   memcpy(y, xi, sizeof y);
+  if (Cout) memcpy(Cout, C, sizeof C);
   if (tool_solve(6, C, y)) return -1;
   *chi2 = 0;
   for (int a = 0; a < 6; a++) *chi2 += xi[a] * y[a];
@@ -99,8 +117,36 @@ static int fit_station(const acal_problem *p, const acal_result *r, int s, const
 static double chi2_of(const acal_problem *p, const acal_result *r, int s, int pose_of, const double sig[3]) {
   acal_real R[9], t[3];
   double xi[6], c2;
-  if (acal_problem_pose(p, pose_of, R, t) || fit_station(p, r, s, R, t, sig, xi, &c2) < 0) return NAN;
+  if (acal_problem_pose(p, pose_of, R, t) || fit_station(p, r, s, R, t, sig, xi, &c2, NULL) < 0) return NAN;
   return c2;
+}
+
+/* chi2_of()'s chi2 of station a's image at station b's pose, to first
+ * order from a's fit: the correction from b's pose to the flange pose a's
+ * image shows, against a's C.  A cheap screen for the swapped pairs. */
+static double chi2_linear(const acal_problem *p, int a, int b) {
+  acal_real Ra[9], ta[3], Rb[9], tb[3], Rp[9], tp[3], Rd[9], w[3], d[3], u[3];
+  if (acal_problem_pose(p, a, Ra, ta) || acal_problem_pose(p, b, Rb, tb)) return NAN;
+  perturbed(Ra, ta, fit_xi[a], Rp, tp);
+  acal_mat3_tmul(Rb, Rp, Rd);
+  acal_rot_to_axis_angle(Rd, w);
+  for (int e = 0; e < 3; e++) u[e] = tp[e] - tb[e];
+  acal_mat3_tvec(Rb, u, d);
+  double x[6] = {(double)d[0], (double)d[1], (double)d[2], (double)w[0], (double)w[1], (double)w[2]}, y[6], C[36], c2 = 0;
+  memcpy(y, x, sizeof y);
+  memcpy(C, fit_C[a], sizeof C);
+  if (tool_solve(6, C, y)) return NAN;
+  for (int e = 0; e < 6; e++) c2 += x[e] * y[e];
+  return c2;
+}
+
+/* q calibrated with o for the tests, which need the estimate, not its
+ * sigmas: the decoupled estimate without its jackknife (a calibration per
+ * station). */
+static acal_status recalibrate(const acal_problem *q, const acal_options *o, acal_workspace *w, acal_result *r) {
+  if (!o->decoupled) return acal_calibrate(q, o, w, r);
+  acal_status st = acal_start_target(q, o, w, r);
+  return st ? st : acal_covariance(q, w, r);
 }
 
 /* stations.h */
@@ -127,7 +173,7 @@ double tool_shifted_sigma0(const acal_problem *p, const acal_options *o, acal_mo
   acal_options oo = *o;
   oo.model = model;
   oo.reject_outliers = 0;
-  if (acal_calibrate(&shifted, &oo, &ws_shift, &res_shift)) return NAN;
+  if (recalibrate(&shifted, &oo, &ws_shift, &res_shift)) return NAN;
   return (double)res_shift.summary.sigma0_px;
 }
 
@@ -168,7 +214,8 @@ static void test_stations(const acal_problem *p, const acal_result *rr, const ui
     q->cause[0] = 0;
     q->chi2 = q->mm = q->deg = NAN;
     if (acal_problem_pose(p, j, R, t)) continue;
-    q->obs = fit_station(p, rr, j, R, t, sig, xi, &q->chi2) / 2;
+    q->obs = fit_station(p, rr, j, R, t, sig, fit_xi[j], &q->chi2, fit_C[j]) / 2;
+    memcpy(xi, fit_xi[j], sizeof xi);
     if (q->obs <= 0) { q->obs = 0; q->chi2 = NAN; continue; }
     q->mm = sqrt(xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2]);
     q->deg = sqrt(xi[3] * xi[3] + xi[4] * xi[4] + xi[5] * xi[5]) * ACAL_RAD2DEG;
@@ -198,6 +245,7 @@ void tool_station_tests_run(const acal_problem *p, acal_workspace *ws, const aca
   memcpy(x->rejected, rejected, sizeof rejected);
   x->alpha = alpha;
   memset(dropped, 0, sizeof dropped);
+  index_obs(p);
   noise_and_points(p, ws, r, x);
   test_stations(p, r, dropped, x, &failing_kept);
   /* A wrong pose drags the whole fit (and the flange noise) with it: while
@@ -219,7 +267,7 @@ void tool_station_tests_run(const acal_problem *p, acal_workspace *ws, const aca
     if (w < 0) break;
     dropped[w] = 1;
     for (int j = 0; j < p->num_stations; j++) keep[j] = !dropped[j];
-    if (tool_problem_stations(p, keep, &held, of) || acal_calibrate(&held, &oo, &ws_held, &res_held)) break;
+    if (tool_problem_stations(p, keep, &held, of) || recalibrate(&held, &oo, &ws_held, &res_held)) break;
     noise_and_points(&held, &ws_held, &res_held, x);
     test_stations(p, &res_held, dropped, x, &failing_kept);
     dragged = (double)res_held.summary.sigma0_px < 0.5 * prev_sigma0;
@@ -251,6 +299,9 @@ void tool_station_tests_run(const acal_problem *p, acal_workspace *ws, const aca
     double bab = 0, bba = 0;
     for (int b = 0; b < x->num; b++) {
       if (b == a || x->t[b].cause[0] || !(x->t[b].obs > 0)) continue;
+      /* the screen passes 4 times the critical value: the exact tests decide */
+      double la = chi2_linear(p, a, b), lb = chi2_linear(p, b, a);
+      if (!(la <= 4 * x->critical) || !(lb <= 4 * x->critical)) continue;
       double ab = chi2_of(p, cur, a, b, sig), ba;
       if (!(ab <= x->critical)) continue;
       ba = chi2_of(p, cur, b, a, sig);
