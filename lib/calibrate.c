@@ -33,6 +33,7 @@ void acal_options_default(acal_options *o) {
   o->w_critical = R_C(3.29);
   o->max_sigma_px = 2;
   o->station_robust_sigma = 0;
+  o->f_test = 0;
   o->skip_refinement = 0;
   o->start = ACAL_START_AUTO;
   o->focal_hint_px = 0;

@@ -72,6 +72,7 @@ acal_status acal_covariance(const acal_problem *p, acal_workspace *ws, acal_resu
   s->rms_px = R_SQRT(cost / (acal_real)s->equations);
   s->sigma0_px = R_SQRT(s2);
   s->robot_sigma_px = s->robot_sigma_mm = s->robot_sigma_deg = 0;
+  s->sigma_kind = ACAL_SIGMA_GAUSS_MARKOV;
   for (int k = 0; k < ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL; k++) res->cov_global[k] = 0;
   for (int a = 0; a < m; a++) /* eq. (25) */
     for (int d = 0; d < m; d++)
@@ -513,6 +514,7 @@ acal_status acal_covariance_station_robust(const acal_problem *p, acal_workspace
   acal_target_cluster_finish(ws, res, N, corr, C0); /* C0 still m x m */
 #endif
   spread(ws, res, N, corr);
+  res->summary.sigma_kind = ACAL_SIGMA_STATION_CLUSTERED;
   return ACAL_OK;
 }
 
@@ -637,5 +639,6 @@ acal_status acal_covariance_robot_noise(const acal_problem *p, acal_workspace *w
   res->summary.robot_sigma_px = R_SQRT(x[0]);
   res->summary.robot_sigma_mm = R_SQRT(x[1]);
   res->summary.robot_sigma_deg = R_SQRT(x[2]) * (acal_real)ACAL_RAD2DEG;
+  res->summary.sigma_kind = ACAL_SIGMA_ROBOT_NOISE;
   return ACAL_OK;
 }

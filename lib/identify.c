@@ -149,7 +149,7 @@ static acal_status identify_nested(const acal_problem *p, const acal_options *o,
   if (top < 0) return id->run_status[nm - 1];
   int chosen = top, G = ws->num_clusters, tested = 0;
   const uint32_t mtop = acal_model_mask(chain[top]);
-  if (o->station_robust_sigma && top == nm - 1 && G > 2) {
+  if (o->station_robust_sigma && !o->f_test && top == nm - 1 && G > 2) {
     /* res holds the full model's run with its station-robust covariance */
     id->station_robust = o->station_robust_sigma;
     id->dof = G - 1;
@@ -217,7 +217,7 @@ acal_status acal_identify(const acal_problem *p, const acal_options *o, acal_rea
   /* G: the stations of the full model's station-clustered covariance, which
    * acal_calibrate() just computed (ok_full implies it succeeded) */
   int G = ws->num_clusters;
-  if (o->station_robust_sigma && ok_full && G > 2 && !wald(res, 0, 3, &W1) && !wald(res, 1, 2, &W2)) {
+  if (o->station_robust_sigma && !o->f_test && ok_full && G > 2 && !wald(res, 0, 3, &W1) && !wald(res, 1, 2, &W2)) {
     /* robot errors shared by a station's points: the F-test's independent
      * noise does not hold, the station-robust covariance does */
     id->station_robust = o->station_robust_sigma;

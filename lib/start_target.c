@@ -588,6 +588,7 @@ static acal_status decoupled_jackknife(const acal_problem *p, const acal_options
       res->cov_global[ga * ACAL_NUM_GLOBAL + gb] = c * (acal_real)(n - 1) / (acal_real)n;
     }
   acal_covariance_global_sigmas(res);
+  res->summary.sigma_kind = ACAL_SIGMA_JACKKNIFE;
   return ACAL_OK;
 }
 

@@ -7,6 +7,9 @@
 #include "common.h"
 #include "stations.h"
 
+/* the stations from which the sigmas are clustered by station by default */
+#define TOOL_CLUSTERED_MIN_STATIONS 3
+
 static const char synopsis[] =
   "usage: acal-calibrate SESSION [options]\n"
   "Closed-form start and Gauss-Newton refinement of the camera's intrinsics,\n"
@@ -28,6 +31,7 @@ enum {
   OPT_TARGET_START,
   OPT_STATION_SIGMA,
   OPT_ROBOT_SIGMA,
+  OPT_GM_SIGMA,
   OPT_MAX_ITERATIONS,
   OPT_TRANSLATION_DEG,
   OPT_LOSS,
@@ -70,6 +74,8 @@ static const tool_opt options[] = {
    "sigmas clustered by station (robot pose errors shared\nby all points of a station) instead of Gauss-Markov;\nwith --model auto, the matching Wald test instead of\nthe F-test"},
   {"robot-sigma", NULL, OPT_ROBOT_SIGMA,
    "sigmas with the robot's pose noise modelled (image\nnoise plus the flange's translation and rotation\nnoise, estimated from all stations) instead of\nGauss-Markov; the estimates are printed and in the\nJSON's robot_noise; with --model auto the Wald test\nwith this covariance"},
+  {"gm-sigma", NULL, OPT_GM_SIGMA,
+   "Gauss-Markov sigmas (independent image noise), the\ndefault below 10 stations"},
   {"max-iterations", "N", OPT_MAX_ITERATIONS,
    "refinement limit (default 50)"},
   {"translation-deg", "D", OPT_TRANSLATION_DEG,
@@ -235,7 +241,7 @@ static void print_test_changed(int gm_chosen, int sigma_kind) {
 
 int main(int argc, char **argv) {
   const char *prog = "acal-calibrate", *session = NULL, *out = NULL, *truth_path = NULL;
-  int json = 0, identify = 1, min_views = 2, folds = 0, reject_stations = 0;
+  int json = 0, identify = 1, min_views = 2, folds = 0, reject_stations = 0, sigma_given = 0;
   const char *model_arg = NULL; /* parsed once the lens is known */
   acal_lens lens = ACAL_LENS_PAPER;
   double alpha = 0.01, max_sigma0 = 5;
@@ -270,8 +276,9 @@ int main(int argc, char **argv) {
     case OPT_ROTATED_START: o.start = ACAL_START_ROTATED; break;
     case OPT_CLOSED_FORM_START: o.start = ACAL_START_CLOSED_FORM; break;
     case OPT_TARGET_START: o.start = ACAL_START_TARGET; break;
-    case OPT_STATION_SIGMA: o.station_robust_sigma = ACAL_SIGMA_STATION_CLUSTERED; break;
-    case OPT_ROBOT_SIGMA: o.station_robust_sigma = ACAL_SIGMA_ROBOT_NOISE; break;
+    case OPT_STATION_SIGMA: o.station_robust_sigma = ACAL_SIGMA_STATION_CLUSTERED; sigma_given = 1; break;
+    case OPT_ROBOT_SIGMA: o.station_robust_sigma = ACAL_SIGMA_ROBOT_NOISE; sigma_given = 1; break;
+    case OPT_GM_SIGMA: o.station_robust_sigma = ACAL_SIGMA_GAUSS_MARKOV; sigma_given = 1; break;
     case OPT_OUT: out = v; break;
     case OPT_TRUTH: truth_path = v; break;
     case OPT_MAX_ITERATIONS: o.max_iterations = (int)tool_arg_long(prog, a, v, 0, 100000); break;
@@ -312,6 +319,16 @@ int main(int argc, char **argv) {
   if (model_arg && strcmp(model_arg, "auto")) { identify = 0; o.model = tool_arg_model(prog, "--model", model_arg, lens, "auto"); }
   if (identify) o.model = acal_lens_full_model(lens);
   if (tool_load_session(session, &problem)) return 2;
+  /* The default sigmas: a real robot's pose errors, shared by a station's
+   * points, dominate its data (rwhe-kuka1: the Gauss-Markov sigmas are up
+   * to 18 times too small against its split halves, the clustered ones
+   * within 1.3), so clustered by station where the stations are enough for
+   * it; the model still by the F-test, whose lens predicts held-out
+   * stations better (docs/results.md). */
+  if (!sigma_given && problem.num_stations >= TOOL_CLUSTERED_MIN_STATIONS) {
+    o.station_robust_sigma = ACAL_SIGMA_STATION_CLUSTERED;
+    o.f_test = 1;
+  }
   if (folds) {
     if (tool_xval_check_folds(prog, session, &problem, folds)) return 2;
     session_problem = problem;
@@ -329,7 +346,7 @@ int main(int argc, char **argv) {
    * of the F-test), and with it, maybe, the model: run the F-test first (the
    * main run then owns ws and res) to say so */
   int gm_chosen = -1;
-  if (identify && o.station_robust_sigma) {
+  if (identify && o.station_robust_sigma && !o.f_test) {
     acal_options og = o;
     og.station_robust_sigma = ACAL_SIGMA_GAUSS_MARKOV;
     if (acal_identify(&problem, &og, (acal_real)alpha, &ws, &res, &id) == ACAL_OK) gm_chosen = id.chosen;
@@ -357,7 +374,7 @@ int main(int argc, char **argv) {
   for (int j = 0; j < problem.num_stations; j++) station_of[j] = j;
   /* the station tests before the fit's check: a wrong pose is a common
    * reason for a poor fit, and --reject-stations may mend it */
-  if (!o.skip_refinement) tool_station_tests_run(&problem, &ws, &res, &o, alpha, station_of, &stests);
+  if (!o.skip_refinement) tool_station_tests_run(&problem, &res, &o, alpha, station_of, &stests);
   if (!o.skip_refinement && !(reject_stations && stests.failing) && tool_check_fit(stderr, prog, session, &problem, &res, max_sigma0)) {
     if (stests.failing) tool_station_tests_print(stderr, &stests);
     return 1;
@@ -385,7 +402,7 @@ int main(int argc, char **argv) {
             stests.failing > 1 ? "s" : "");
     st = identify ? acal_identify(&problem, &o, (acal_real)alpha, &ws, &res, &id) : acal_calibrate(&problem, &o, &ws, &res);
     if (st) { fprintf(stderr, "%s: %s: calibration failed after --reject-stations: %s\n", prog, session, acal_strerror(st)); return 1; }
-    tool_station_tests_run(&problem, &ws, &res, &o, alpha, station_of, &stests);
+    tool_station_tests_run(&problem, &res, &o, alpha, station_of, &stests);
     if ((round == 2 || !stests.failing) && tool_check_fit(stderr, prog, session, &problem, &res, max_sigma0)) {
       if (stests.failing) tool_station_tests_print(stderr, &stests);
       return 1;
@@ -425,6 +442,7 @@ int main(int argc, char **argv) {
   printf("  refinement: %d iterations (%s), rms %.4f px per coordinate (%.4f px per point, 2-D), sigma0 %.4f px, n = %d, m = %d\n",
          s->iterations, acal_stop_name(s->stop), (double)s->rms_px, tool_rms_2d(&res), (double)s->sigma0_px, s->equations, s->unknowns);
   printf("  condition of the reduced system %.3g; %d observations rejected as outliers\n", (double)s->condition, s->rejected);
+  printf("  sigmas: %s\n", tool_sigma_kind_text(s->sigma_kind));
   if (s->robot_sigma_px > 0)
     printf("  robot noise estimated: image %.4f px, flange %.4f mm and %.4f deg per axis\n", (double)s->robot_sigma_px,
            (double)s->robot_sigma_mm, (double)s->robot_sigma_deg);

@@ -95,6 +95,16 @@ double tool_seconds(void) {
   return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
+const char *tool_sigma_kind_text(int kind) {
+  switch (kind) {
+  case ACAL_SIGMA_GAUSS_MARKOV: return "gauss-markov (independent image noise only)";
+  case ACAL_SIGMA_STATION_CLUSTERED: return "station-clustered (the robot's pose errors, shared by a station's points, included)";
+  case ACAL_SIGMA_ROBOT_NOISE: return "robot-noise (image and flange noise modelled, components estimated)";
+  case ACAL_SIGMA_JACKKNIFE: return "jackknife over the stations (the globals; points and targets gauss-markov)";
+  }
+  return "unknown";
+}
+
 const char *tool_test_name(int station_robust, int label) {
   static char buf[ACAL_SIGMA_LAST + 1][40];
   const int kind = station_robust == ACAL_SIGMA_ROBOT_NOISE ? ACAL_SIGMA_ROBOT_NOISE : station_robust != 0;

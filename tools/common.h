@@ -30,6 +30,8 @@ int tool_load_session(const char *path, acal_problem *p);
  * "F", "station-clustered Wald" or "robot-noise Wald" (the result JSON's
  * "test"); with label, "F-test" or "... Wald test" for the tools' lines. */
 const char *tool_test_name(int station_robust, int label);
+/* The sigmas' kind (acal_summary.sigma_kind) in a phrase for the text output. */
+const char *tool_sigma_kind_text(int kind);
 /* Solve the n x n system A x = b in place (Gaussian elimination, partial
  * pivoting): 0, or -1 if singular.  x is left in b. */
 int tool_solve(int n, double *A, double *b);

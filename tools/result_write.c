@@ -196,6 +196,7 @@ void tool_write_result_json_xval(FILE *f, const acal_result *r, const acal_probl
     }
     fprintf(f, "]");
     fprintf(f, ",\n  \"sigma0_px\": "); jnum(f, r->summary.sigma0_px);
+    fprintf(f, ",\n  \"sigma_kind\": \"%s\"", acal_sigma_kind_name(r->summary.sigma_kind));
     if (r->summary.robot_sigma_px > 0) { /* the sigmas are acal_covariance_robot_noise()'s */
       fprintf(f, ",\n  \"robot_noise\": {\"sigma_px\": "); jnum(f, r->summary.robot_sigma_px);
       fprintf(f, ", \"sigma_t_mm\": "); jnum(f, r->summary.robot_sigma_mm);

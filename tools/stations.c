@@ -10,8 +10,8 @@ static acal_real Xu[ACAL_MAX_POINTS][3];
 static uint8_t known[ACAL_MAX_POINTS];
 /* p's observations by station: st_obs[st_first[s] .. st_first[s + 1]) */
 static int st_first[ACAL_MAX_STATIONS + 1], st_obs[ACAL_MAX_OBS];
-/* each station's fitted correction and its covariance C (fit_station()) */
-static double fit_xi[ACAL_MAX_STATIONS][6], fit_C[ACAL_MAX_STATIONS][36];
+/* each station's fitted correction, its (J^T J)^-1 and its covariance C (test_stations()) */
+static double fit_xi[ACAL_MAX_STATIONS][6], fit_Ni[ACAL_MAX_STATIONS][36], fit_C[ACAL_MAX_STATIONS][36];
 static acal_problem shifted;
 static acal_workspace ws_shift;
 static acal_result res_shift;
@@ -56,12 +56,11 @@ static double rr0[2 * ACAL_MAX_OBS], rr1[2 * ACAL_MAX_OBS], J[2 * ACAL_MAX_OBS][
 
 /* The correction xi of the pose (R, t) that best fits station s's image
  * (Gauss-Newton, the Jacobian by central differences, kept once the steps
- * are below 0.1 mm or 0.1 mrad: the residuals still converge), and
- * its chi-square against C = sigma_px^2 (J^T J)^-1 + diag(sigma_mm^2 I,
- * sigma_rad^2 I) (into C if not NULL).  The observations' count (2 per
- * point), or -1. */
+ * are below 0.1 mm or 0.1 mrad: the residuals still converge), (J^T J)^-1
+ * into Ni and the residuals' sum of squares there into *rss.  The
+ * observations' count (2 per point), or -1. */
 static int fit_station(const acal_problem *p, const acal_result *r, int s, const acal_real R[9], const acal_real t[3],
-                       const double sig[3], double xi[6], double *chi2, double *Cout) {
+                       double xi[6], double Ni[36], double *rss) {
   const double h[6] = {ACAL_REAL_IS_FLOAT ? 1e-2 : 1e-4, 0, 0, ACAL_REAL_IS_FLOAT ? 1e-4 : 1e-6, 0, 0};
   double N[36], g[6];
   int n = 0;
@@ -94,8 +93,9 @@ static int fit_station(const acal_problem *p, const acal_result *r, int s, const
     for (int a = 0; a < 6; a++) { xi[a] += g[a]; step += g[a] * g[a] * (a < 3 ? 1 : 1e6); }
     if (step < 1e-12) break;
   }
-  /* C = s_px^2 N^-1 + D; chi2 = xi^T C^-1 xi */
-  double C[36], Ni[36];
+  if (residuals(p, r, s, R, t, xi, rr0) != n) return -1;
+  *rss = 0;
+  for (int k = 0; k < n; k++) *rss += rr0[k] * rr0[k];
   for (int b = 0; b < 6; b++) {
     double A[36], e[6] = {0};
     e[b] = 1;
@@ -103,22 +103,27 @@ static int fit_station(const acal_problem *p, const acal_result *r, int s, const
     if (tool_solve(6, A, e)) return -1;
     for (int a = 0; a < 6; a++) Ni[6 * a + b] = e[a];
   }
+  return n;
+}
+
+/* xi's chi-square against C = sigma_px^2 Ni + diag(sigma_mm^2 I,
+ * sigma_rad^2 I) (into C if not NULL); NaN if C is singular. */
+static double chi2_against(const double xi[6], const double Ni[36], const double sig[3], double *Cout) {
+  double C[36], y[6], c2 = 0;
   for (int a = 0; a < 36; a++) C[a] = sig[0] * sig[0] * Ni[a];
   for (int a = 0; a < 6; a++) C[7 * a] += a < 3 ? sig[1] * sig[1] : sig[2] * sig[2];
-  double y[6];
-  memcpy(y, xi, sizeof y);
   if (Cout) memcpy(Cout, C, sizeof C);
-  if (tool_solve(6, C, y)) return -1;
-  *chi2 = 0;
-  for (int a = 0; a < 6; a++) *chi2 += xi[a] * y[a];
-  return n;
+  memcpy(y, xi, sizeof y);
+  if (tool_solve(6, C, y)) return NAN;
+  for (int a = 0; a < 6; a++) c2 += xi[a] * y[a];
+  return c2;
 }
 
 static double chi2_of(const acal_problem *p, const acal_result *r, int s, int pose_of, const double sig[3]) {
   acal_real R[9], t[3];
-  double xi[6], c2;
-  if (acal_problem_pose(p, pose_of, R, t) || fit_station(p, r, s, R, t, sig, xi, &c2, NULL) < 0) return NAN;
-  return c2;
+  double xi[6], Ni[36], rss;
+  if (acal_problem_pose(p, pose_of, R, t) || fit_station(p, r, s, R, t, xi, Ni, &rss) < 0) return NAN;
+  return chi2_against(xi, Ni, sig, NULL);
 }
 
 /* chi2_of()'s chi2 of station a's image at station b's pose, to first
@@ -177,53 +182,111 @@ double tool_shifted_sigma0(const acal_problem *p, const acal_options *o, acal_mo
   return (double)res_shift.summary.sigma0_px;
 }
 
-/* The noise the tests assume, from q calibrated as rr (with w): the image's
- * and the flange's of the robot-noise model (estimated on a copy unless rr
- * has them), and the points in their user frame (Xu, known). */
-static void noise_and_points(const acal_problem *q, acal_workspace *w, const acal_result *rr, tool_station_tests *x) {
-  static acal_result rc;
-  const acal_summary *s = &rr->summary;
-  x->sigma_px = s->sigma0_px;
-  x->sigma_mm = x->sigma_deg = 0;
-  if (s->robot_sigma_px > 0) {
-    x->sigma_px = s->robot_sigma_px; x->sigma_mm = s->robot_sigma_mm; x->sigma_deg = s->robot_sigma_deg;
-  } else {
-    rc = *rr;
-    if (acal_covariance_robot_noise(q, w, &rc) == ACAL_OK && rc.summary.robot_sigma_px > 0) {
-      x->sigma_px = rc.summary.robot_sigma_px; x->sigma_mm = rc.summary.robot_sigma_mm; x->sigma_deg = rc.summary.robot_sigma_deg;
-    }
-  }
+/* The points of q calibrated as rr in their user frame (Xu, known). */
+static void user_points(const acal_problem *q, const acal_result *rr) {
   memset(known, 0, sizeof known);
   for (int i = 0; i < rr->num_points && i < q->num_points; i++)
     known[i] = acal_point_user_frame(q, NULL, rr, i, Xu[i], NULL) == ACAL_OK && isfinite((double)Xu[i][0]);
 }
 
+/* The flange noise (variances d[0] mm^2 per translation axis, d[1] rad^2
+ * per rotation axis) that the corrections fit_xi[j] of the stations in[]
+ * show beside their image noise s2 fit_Ni[j]: maximum likelihood, xi_j ~
+ * N(0, s2 Ni_j + D), by the fixed point d_k <- d_k sum u^T E_k u / sum
+ * tr(V^-1 E_k) (u = V^-1 xi; it keeps d_k >= 0), from the moments. */
+static void flange_noise(int num, const uint8_t *in, double s2, double d[2]) {
+  double m[2] = {0, 0};
+  int n = 0;
+  for (int j = 0; j < num; j++) {
+    if (!in[j]) continue;
+    for (int a = 0; a < 6; a++) m[a / 3] += fit_xi[j][a] * fit_xi[j][a] - s2 * fit_Ni[j][7 * a];
+    n++;
+  }
+  for (int k = 0; k < 2; k++) d[k] = n ? fmax(m[k] / (3.0 * n), k ? 1e-14 : 1e-8) : 0;
+  for (int it = 0; it < 200 && n; it++) {
+    double num_k[2] = {0, 0}, den_k[2] = {0, 0};
+    for (int j = 0; j < num; j++) {
+      if (!in[j]) continue;
+      double V[36], u[6], Vi[36];
+      for (int a = 0; a < 36; a++) V[a] = s2 * fit_Ni[j][a];
+      for (int a = 0; a < 6; a++) V[7 * a] += d[a / 3];
+      for (int c = 0; c < 6; c++) {
+        double A[36], e[6] = {0};
+        e[c] = 1;
+        memcpy(A, V, sizeof A);
+        if (tool_solve(6, A, e)) return;
+        for (int a = 0; a < 6; a++) Vi[6 * a + c] = e[a];
+      }
+      for (int a = 0; a < 6; a++) {
+        u[a] = 0;
+        for (int c = 0; c < 6; c++) u[a] += Vi[6 * a + c] * fit_xi[j][c];
+        num_k[a / 3] += u[a] * u[a];
+        den_k[a / 3] += Vi[7 * a];
+      }
+    }
+    double change = 0;
+    for (int k = 0; k < 2; k++) {
+      double nd = den_k[k] > 0 ? d[k] * num_k[k] / den_k[k] : d[k];
+      change = fmax(change, fabs(nd - d[k]) / (d[k] + (k ? 1e-14 : 1e-8)));
+      d[k] = nd;
+    }
+    if (change < 1e-6) break;
+  }
+}
+
 /* Every station of p tested with rr's camera and hand-eye and the points
- * Xu: x->t[], tested, critical, fails and failing (of the stations not
- * dropped: *failing_kept). */
+ * Xu: x->t[], the noise (x->sigma_*), tested, critical, fails and failing
+ * (of the stations not dropped: *failing_kept).  The image noise from the
+ * residuals of the stations' own fits, the flange's from their corrections
+ * (flange_noise()), estimated again without the failing stations until
+ * those stay the same: the robot's own noise, not a wrong pose's. */
 static void test_stations(const acal_problem *p, const acal_result *rr, const uint8_t *dropped, tool_station_tests *x,
                           int *failing_kept) {
-  const double sig[3] = {x->sigma_px, x->sigma_mm, x->sigma_deg * ACAL_DEG2RAD};
+  static uint8_t in[ACAL_MAX_STATIONS];
+  double rss_sum = 0, dof = 0;
   x->num = p->num_stations;
   x->tested = x->failing = *failing_kept = 0;
   for (int j = 0; j < p->num_stations; j++) {
     tool_station_test *q = &x->t[j];
     acal_real R[9], t[3];
-    double xi[6];
+    double rss;
+    in[j] = 0;
     q->obs = q->fails = 0;
     q->cause[0] = 0;
     q->chi2 = q->mm = q->deg = NAN;
     if (acal_problem_pose(p, j, R, t)) continue;
-    q->obs = fit_station(p, rr, j, R, t, sig, fit_xi[j], &q->chi2, fit_C[j]) / 2;
-    memcpy(xi, fit_xi[j], sizeof xi);
-    if (q->obs <= 0) { q->obs = 0; q->chi2 = NAN; continue; }
+    const int n = fit_station(p, rr, j, R, t, fit_xi[j], fit_Ni[j], &rss);
+    if (n <= 0) continue;
+    q->obs = n / 2;
+    const double *xi = fit_xi[j];
     q->mm = sqrt(xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2]);
     q->deg = sqrt(xi[3] * xi[3] + xi[4] * xi[4] + xi[5] * xi[5]) * ACAL_RAD2DEG;
+    rss_sum += rss;
+    dof += n - 6;
+    in[j] = 1;
     x->tested++;
   }
   if (!x->tested) return;
   /* Bonferroni: alpha over the stations tested; chi2_6 = 6 F(6, inf) */
   x->critical = 6 * (double)acal_f_quantile((acal_real)(1 - x->alpha / x->tested), 6, (acal_real)1e7);
+  const double s2 = rss_sum / dof;
+  double d[2] = {0, 0};
+  for (int round = 0; round < 8; round++) {
+    flange_noise(x->num, in, s2, d);
+    const double sig[3] = {sqrt(s2), sqrt(d[0]), sqrt(d[1])};
+    int changed = 0;
+    for (int j = 0; j < x->num; j++) {
+      if (!x->t[j].obs) continue;
+      x->t[j].chi2 = chi2_against(fit_xi[j], fit_Ni[j], sig, fit_C[j]);
+      const uint8_t keep = x->t[j].chi2 <= x->critical;
+      changed |= keep != in[j];
+      in[j] = keep;
+    }
+    if (!changed) break;
+  }
+  x->sigma_px = sqrt(s2);
+  x->sigma_mm = sqrt(d[0]);
+  x->sigma_deg = sqrt(d[1]) * ACAL_RAD2DEG;
   for (int j = 0; j < x->num; j++) {
     x->t[j].fails = x->t[j].chi2 > x->critical;
     x->failing += x->t[j].fails;
@@ -231,7 +294,7 @@ static void test_stations(const acal_problem *p, const acal_result *rr, const ui
   }
 }
 
-void tool_station_tests_run(const acal_problem *p, acal_workspace *ws, const acal_result *r, const acal_options *o,
+void tool_station_tests_run(const acal_problem *p, const acal_result *r, const acal_options *o,
                             double alpha, const int *station_of, tool_station_tests *x) {
   static int rejected[ACAL_MAX_STATIONS], of[ACAL_MAX_STATIONS];
   static uint8_t dropped[ACAL_MAX_STATIONS], keep[ACAL_MAX_STATIONS];
@@ -246,7 +309,7 @@ void tool_station_tests_run(const acal_problem *p, acal_workspace *ws, const aca
   x->alpha = alpha;
   memset(dropped, 0, sizeof dropped);
   index_obs(p);
-  noise_and_points(p, ws, r, x);
+  user_points(p, r);
   test_stations(p, r, dropped, x, &failing_kept);
   /* A wrong pose drags the whole fit (and the flange noise) with it: while
    * stations fail, calibrate again without the worst (a few), and test all
@@ -268,7 +331,7 @@ void tool_station_tests_run(const acal_problem *p, acal_workspace *ws, const aca
     dropped[w] = 1;
     for (int j = 0; j < p->num_stations; j++) keep[j] = !dropped[j];
     if (tool_problem_stations(p, keep, &held, of) || recalibrate(&held, &oo, &ws_held, &res_held)) break;
-    noise_and_points(&held, &ws_held, &res_held, x);
+    user_points(&held, &res_held);
     test_stations(p, &res_held, dropped, x, &failing_kept);
     dragged = (double)res_held.summary.sigma0_px < 0.5 * prev_sigma0;
     prev_sigma0 = (double)res_held.summary.sigma0_px;
@@ -292,20 +355,24 @@ void tool_station_tests_run(const acal_problem *p, acal_workspace *ws, const aca
     }
   }
   /* swapped pairs: each one's image fits the other's pose (the partner may
-   * pass its own test, the flange noise estimated with the pair inflated) */
+   * pass its own test, the flange noise estimated with the pair inflated).
+   * The pair is confirmed at twice the critical value: the flange noise is
+   * estimated from stations inside the fit, which absorbs part of their
+   * errors; a dropped pair's also carries the fit's own. */
+  const double confirm = 2 * x->critical;
   for (int a = 0; a < x->num; a++) {
     if (!x->t[a].fails || x->t[a].cause[0]) continue;
     int best = -1;
     double bab = 0, bba = 0;
     for (int b = 0; b < x->num; b++) {
       if (b == a || x->t[b].cause[0] || !(x->t[b].obs > 0)) continue;
-      /* the screen passes 4 times the critical value: the exact tests decide */
+      /* the screen passes 4 times that: the exact tests decide */
       double la = chi2_linear(p, a, b), lb = chi2_linear(p, b, a);
-      if (!(la <= 4 * x->critical) || !(lb <= 4 * x->critical)) continue;
+      if (!(la <= 4 * confirm) || !(lb <= 4 * confirm)) continue;
       double ab = chi2_of(p, cur, a, b, sig), ba;
-      if (!(ab <= x->critical)) continue;
+      if (!(ab <= confirm)) continue;
       ba = chi2_of(p, cur, b, a, sig);
-      if (!(ba <= x->critical) || !(x->t[b].fails || ba < x->t[b].chi2)) continue;
+      if (!(ba <= confirm) || !(x->t[b].fails || ba < x->t[b].chi2)) continue;
       if (best < 0 || ab + ba < bab + bba) { best = b; bab = ab; bba = ba; }
     }
     if (best < 0) continue;

@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: Apache-2.0 */
 /* Each station tested against its robot pose: the flange-pose correction
  * that best explains its image, everything else held, and its chi-square
- * against the image noise and the robot's estimated flange noise. */
+ * against the image noise and the flange noise that the stations show. */
 #ifndef ACAL_TOOLS_STATIONS_H
 #define ACAL_TOOLS_STATIONS_H
 #include <stdio.h>
@@ -26,11 +26,11 @@ typedef struct tool_station_tests {
   int rejected[ACAL_MAX_STATIONS];   /* session station numbers, by --reject-stations */
 } tool_station_tests;
 
-/* The test of every station of p (calibrated as r with ws and options o,
+/* The test of every station of p (calibrated as r with options o,
  * station_of[j] its session number) at significance alpha; the causes of
  * the failures named (swapped poses, poses shifted by one, a single
  * station).  Recalibrations with o and r's model test the shift. */
-void tool_station_tests_run(const acal_problem *p, acal_workspace *ws, const acal_result *r, const acal_options *o,
+void tool_station_tests_run(const acal_problem *p, const acal_result *r, const acal_options *o,
                             double alpha, const int *station_of, tool_station_tests *x);
 /* sigma0 (px) of p calibrated with options o and model with station j's
  * image at the pose of station j + d (d = +1 or -1); NaN if that fails. */

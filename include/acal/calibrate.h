@@ -37,7 +37,12 @@ typedef enum acal_sigma_kind {
   ACAL_SIGMA_ROBOT_NOISE = 2         /* acal_covariance_robot_noise() */
 } acal_sigma_kind;
 #define ACAL_SIGMA_LAST ACAL_SIGMA_ROBOT_NOISE
-/* "gauss-markov", "station-clustered", "robot-noise"; NULL for an invalid kind. */
+/* acal_summary.sigma_kind of the decoupled estimate (options.decoupled):
+ * its globals' covariance is the jackknife over the stations (never an
+ * option value). */
+#define ACAL_SIGMA_JACKKNIFE (ACAL_SIGMA_LAST + 1)
+/* "gauss-markov", "station-clustered", "robot-noise" ("jackknife" for
+ * ACAL_SIGMA_JACKKNIFE); NULL for an invalid kind. */
 const char *acal_sigma_kind_name(int kind);
 /* The model test of the kind's sigmas (acal_identification.station_robust):
  * "F", "station-clustered Wald", "robot-noise Wald" (the result JSON's
@@ -96,8 +101,13 @@ typedef struct acal_options {
    * acal_covariance()'s, ACAL_SIGMA_STATION_CLUSTERED (1)
    * acal_covariance_station_robust()'s, ACAL_SIGMA_ROBOT_NOISE (2)
    * acal_covariance_robot_noise()'s.  Any nonzero value also makes
-   * acal_identify() use the Wald test (with that covariance). */
+   * acal_identify() use the Wald test (with that covariance), unless
+   * f_test is set. */
   int station_robust_sigma;
+  /* 1: acal_identify() chooses the model by the F-test whatever the sigmas
+   * (the Wald test with few stations is the weaker test: it chose too
+   * simple a lens on ic-10x10, docs/results.md); default 0. */
+  int f_test;
   /* The start (acal_start_kind): AUTO (default) takes the closed-form start
    * when Lemma 1 a) holds for some group of pure translations, else the
    * start from rotated stations; GUESS refines from guess_camera and
@@ -181,6 +191,9 @@ typedef struct acal_summary {
    * image noise (px), the flange's translation (mm) and rotation (deg) per
    * axis; 0 from the other covariances. */
   acal_real robot_sigma_px, robot_sigma_mm, robot_sigma_deg;
+  /* The covariance the sigmas come from: the acal_sigma_kind (or
+   * ACAL_SIGMA_JACKKNIFE) of the last covariance computed into the result. */
+  int sigma_kind;
 } acal_summary;
 
 /* A target's pose in <c0>: X_c0 = scale R x + t for its point at x. */
