@@ -3,6 +3,7 @@
 #include "acal/mount.h"
 #include "acal/geometry.h"
 #include "acal/stages.h"
+#include "refine.h"
 #include "target.h"
 
 /* X_u = M (R_cg X_c0 + d) + m: the user frame from <c0> */
@@ -51,12 +52,40 @@ acal_status acal_point_user_frame(const acal_problem *p, const acal_workspace *w
     for (int b = 0; b < 6; b++) S[a][3 + b] = S[3 + b][a] = C[a * ACAL_NUM_GLOBAL + g[b]];
   for (int a = 0; a < 6; a++)
     for (int b = 0; b < 6; b++) S[3 + a][3 + b] = res->cov_global[g[a] * ACAL_NUM_GLOBAL + g[b]];
+  /* The clustered and robot-noise sigmas replace cov_X and cov_global but
+   * have no cross term, and Gauss-Markov's beside them is inconsistent (a
+   * negative variance in the base frame): the whole Gauss-Markov matrix,
+   * scaled by the point's variance ratio, trace(cov_X) / its Gauss-Markov
+   * trace. */
+  acal_real scale = 1;
+  if (res->summary.sigma_kind != ACAL_SIGMA_GAUSS_MARKOV) {
+    const int m = ws->m;
+    const acal_real s2 = res->summary.sigma0_px * res->summary.sigma0_px;
+    acal_real T[3 * ACAL_NUM_GLOBAL], gm_trace = 0, trace = 0;
+    int at[6];
+    acal_refine_ainv_b(ws, i, T);
+    for (int a = 0; a < 3; a++)
+      for (int b = 0; b < 3; b++) {
+        acal_real v = ws->pt[i].Ainv[3 * a + b];
+        for (int e = 0; e < m; e++)
+          for (int h = 0; h < m; h++) v += T[a * m + e] * ws->D[e * m + h] * T[b * m + h];
+        S[a][b] = s2 * v;
+      }
+    for (int a = 0; a < 6; a++) {
+      at[a] = -1;
+      for (int e = 0; e < m; e++) if (ws->active[e] == g[a]) at[a] = e;
+    }
+    for (int a = 0; a < 6; a++)
+      for (int b = 0; b < 6; b++) S[3 + a][3 + b] = at[a] < 0 || at[b] < 0 ? 0 : s2 * ws->D[at[a] * m + at[b]];
+    for (int a = 0; a < 3; a++) { gm_trace += S[a][a]; trace += res->cov_X[i][4 * a]; }
+    scale = gm_trace > 0 ? trace / gm_trace : 0;
+  }
   for (int r = 0; r < 3; r++)
     for (int s = 0; s < 3; s++) {
       acal_real v = 0;
       for (int a = 0; a < 9; a++)
         for (int b = 0; b < 9; b++) v += J[r][a] * S[a][b] * J[s][b];
-      cov[3 * r + s] = v;
+      cov[3 * r + s] = scale * v;
     }
   return ACAL_OK;
 }
