@@ -71,7 +71,7 @@ static const tool_opt options[] = {
   {"target-start", NULL, OPT_TARGET_START,
    "only the start from a planar target (its homographies,\nZhang's intrinsics, AX = XB; any motions), which the\ndefault takes first where a target is seen at 3 stations\nby 4 points each"},
   {"station-sigma", NULL, OPT_STATION_SIGMA,
-   "sigmas clustered by station (robot pose errors shared\nby all points of a station) instead of Gauss-Markov;\nwith --model auto, the matching Wald test instead of\nthe F-test"},
+   "sigmas clustered by station (robot pose errors shared\nby all points of a station), as the default, and with\n--model auto the matching Wald test instead of the\nF-test"},
   {"robot-sigma", NULL, OPT_ROBOT_SIGMA,
    "sigmas with the robot's pose noise modelled (image\nnoise plus the flange's translation and rotation\nnoise, estimated from all stations) instead of\nGauss-Markov; the estimates are printed and in the\nJSON's robot_noise; with --model auto the Wald test\nwith this covariance"},
   {"gm-sigma", NULL, OPT_GM_SIGMA,
@@ -104,10 +104,12 @@ static const tool_opt options[] = {
 static const char epilog[] =
   "After the calibration each station is tested against its pose: the flange\n"
   "correction (mm, deg) that best fits its image, everything else held, by a\n"
-  "chi-square test (6 dof) against the image noise and the robot's estimated\n"
-  "flange noise at --alpha over all stations (Bonferroni); the failing ones are\n"
+  "chi-square test (6 dof) against the image noise and the flange noise the\n"
+  "stations' own fits show, at --alpha over all stations (Bonferroni); the failing ones are\n"
   "listed worst first with the likely cause (swapped poses, poses shifted by\n"
   "one, a single wrong pose).\n"
+  "The sigmas are clustered by station (the robot's pose errors included) from\n"
+  "3 stations, Gauss-Markov below or with --gm-sigma; the output says which.\n"
   "A fit that hits the iteration limit, or gives an implausible focal length or\n"
   "principal point, fails too, with the likely causes named (pose convention,\n"
   "quaternion order, units, correspondences).\n"
