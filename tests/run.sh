@@ -65,6 +65,7 @@ if [ "${1:-}" = check ]; then
   [ "$fail" = 0 ]; exit
 fi
 run "readme-example" sh tests/test_readme.sh
+run "python" sh tests/test_python.sh
 run "no-heap" sh tests/test_noheap.sh build/libactivecal.a build-float/libactivecal.a
 for b in build build-float; do
   for t in $(list FUZZ_TARGETS); do run "fuzz-smoke $b $t" sh tests/fuzz/run.sh "$b/fuzz/fuzz_$t" "$t" "${FUZZ_SMOKE_SECONDS:-5}"; done
