@@ -408,8 +408,9 @@ static PyObject *py_calibrate(PyObject *self, PyObject *args) {
     return NULL;
   const acal_problem *src = problem_of(cap);
   if (!src) return NULL;
-  calib_state *s = malloc(sizeof *s);
-  if (!s) return PyErr_NoMemory();
+  /* one state, kept: its 8 MB are not faulted in again on every call */
+  static calib_state *s;
+  if (!s && !(s = malloc(sizeof *s))) return PyErr_NoMemory();
   acal_options o;
   acal_options_default(&o);
   o.model = (acal_model)model; o.loss = (acal_loss)loss; o.loss_width = loss_width; o.reject_outliers = reject;
@@ -417,17 +418,23 @@ static PyObject *py_calibrate(PyObject *self, PyObject *args) {
   o.start = start; o.focal_hint_px = focal; o.residual = residual; o.target_scale_free = scale_free; o.decoupled = decoupled;
   o.max_condition = max_cond; o.skip_refinement = skip;
   capture c;
-  if (capture_begin(&c)) { free(s); return NULL; }
-  s->p = *src;
+  if (capture_begin(&c)) {  return NULL; }
+  /* the problem without its unused observations (most of its size) */
+  memcpy(&s->p, src, offsetof(acal_problem, obs));
+  memcpy(s->p.obs, src->obs, sizeof src->obs[0] * (size_t)src->num_obs);
+  memcpy(s->p.seen, src->seen, sizeof src->seen);
   acal_problem *p = &s->p;
   acal_result *r = &s->r;
   int n_session_points = p->num_points, status = 0;
   PyObject *out = NULL, *json = NULL;
   acal_real *resid = NULL;
   int n_resid = 0;
+  double seconds = 0;
   int dropped = tool_drop_rare_points(acal_py_err, "activecal", p, min_views, s->orig);
   if (dropped < 0) { status = -1; goto end; }
+  double t0 = tool_seconds();
   acal_status st = identify ? acal_identify(p, &o, (acal_real)alpha, &s->ws, r, &s->id) : acal_calibrate(p, &o, &s->ws, r);
+  seconds = tool_seconds() - t0;
   if (st) {
     fprintf(acal_py_err, "activecal: %s: calibration failed: %s\n", name, acal_strerror(st));
     if (st == ACAL_ERR_ILL_CONDITIONED) tool_print_weak(acal_py_err, p, r);
@@ -479,16 +486,16 @@ static PyObject *py_calibrate(PyObject *self, PyObject *args) {
   }
 end:;
   PyObject *msg = capture_end(&c);
-  if (!msg || PyErr_Occurred()) { Py_XDECREF(msg); Py_XDECREF(json); free(resid); free(s); return NULL; }
+  if (!msg || PyErr_Occurred()) { Py_XDECREF(msg); Py_XDECREF(json); free(resid);  return NULL; }
   if (status) {
     out = Py_BuildValue("{s:i,s:N}", "status", status, "messages", msg);
     free(resid);
-    free(s);
+    
     return out;
   }
   const int n = r->num_points;
   acal_real *user = malloc(sizeof(acal_real) * (size_t)(12 * (n ? n : 1)));
-  if (!user) { Py_DECREF(msg); Py_DECREF(json); free(resid); free(s); return PyErr_NoMemory(); }
+  if (!user) { Py_DECREF(msg); Py_DECREF(json); free(resid);  return PyErr_NoMemory(); }
   acal_real *ucov = user + 3 * n;
   for (int i = 0; i < n; i++) { /* the frame the points are fixed in; their covariance with the hand-eye's share (eq. 28) */
     acal_point_user_frame(p, NULL, r, i, user + 3 * i, NULL);
@@ -520,7 +527,7 @@ end:;
 #endif
   PyObject *ident = identify ? identification_dict(&s->id) : new_none();
   if (rejected && targets && ident)
-    out = Py_BuildValue("{s:i,s:N,s:N,s:s,s:s,s:i,s:s,s:N,s:N,s:N,s:N,s:N,s:N,s:N,s:N,s:N,s:N,s:N,s:N,s:N,s:i,s:N,s:N,s:N,s:N,s:i,s:i,s:i,s:i,s:N}",
+    out = Py_BuildValue("{s:i,s:N,s:N,s:s,s:s,s:i,s:s,s:N,s:N,s:N,s:N,s:N,s:N,s:N,s:N,s:N,s:N,s:N,s:N,s:N,s:i,s:N,s:N,s:N,s:N,s:i,s:i,s:i,s:i,s:N,s:d}",
                         "status", 0, "messages", msg, "json", json, "model", acal_model_name(r->model), "lens",
                         acal_lens_name((acal_lens)r->camera.lens), "residual", r->camera.residual, "mount",
                         acal_mount_name(p->mount), "camera", doubles(cam, ACAL_NUM_CAMERA), "sigma_camera",
@@ -531,11 +538,11 @@ end:;
                         "cov_global", doubles(r->cov_global, ACAL_NUM_GLOBAL * ACAL_NUM_GLOBAL), "has_covariance",
                         r->has_covariance, "summary", summary_dict(r), "identification", ident, "rejected", rejected,
                         "targets", targets, "width", (int)p->width, "height", (int)p->height, "observations",
-                        (int)p->num_obs, "dropped", dropped, "residuals", doubles(resid, 6 * n_resid));
+                        (int)p->num_obs, "dropped", dropped, "residuals", doubles(resid, 6 * n_resid), "seconds", seconds);
   else { Py_XDECREF(msg); Py_XDECREF(json); Py_XDECREF(rejected); Py_XDECREF(targets); Py_XDECREF(ident); }
   free(user);
   free(resid);
-  free(s);
+  
   return out;
 }
 

@@ -413,6 +413,8 @@ class Summary:
     robot_sigma_px: float = 0.0
     robot_sigma_mm: float = 0.0
     robot_sigma_deg: float = 0.0
+    #: wall time of the library's acal_identify() / acal_calibrate() call (calibrate() only)
+    seconds: Optional[float] = None
 
 
 @dataclass(frozen=True)
@@ -671,7 +673,7 @@ def calibrate(session: Session, model: str = "auto", lens: str = "paper", sigma:
     summary = Summary(s["iterations"], s["stop"], s["rms_px"], s["rms_px_2d"], s["sigma0_px"], s["condition"], s["equations"],
                       s["unknowns"], s["translations"], s["compounds"], s["rejected"], s["reference_station"],
                       _START_NAMES.get(s["start_used"], str(s["start_used"])), s["initial_cost"], s["final_cost"],
-                      s["robot_sigma_px"], s["robot_sigma_mm"], s["robot_sigma_deg"])
+                      s["robot_sigma_px"], s["robot_sigma_mm"], s["robot_sigma_deg"], d["seconds"])
     sigma_obj = None
     if d["has_covariance"] and r.sigma is not None:
         sigma_obj = Sigmas({k: float(sc[_CAMERA_KEYS.index(k)]) for k in r.sigma.camera},
