@@ -8,6 +8,7 @@ import re
 import shutil
 
 from setuptools import Extension, setup
+from setuptools.command.build_clib import build_clib
 from setuptools.command.sdist import sdist
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -32,8 +33,17 @@ redirect = os.path.join(HERE, "csrc", "redirect.h")
 # the tools' flags (Makefile TOOL_CFLAGS, -O2): the same code as the tools'
 cflags = ["-std=c11", "-O2", "-Wall", "-Wextra", "-include", redirect]
 sources = sorted(glob.glob(os.path.join(ROOT, "lib", "*.c"))) + [os.path.join(ROOT, "tools", h + ".c") for h in helpers]
-acal = ("acal", {"sources": sources, "include_dirs": inc,
+# relative to this directory: setuptools refuses absolute source paths
+acal = ("acal", {"sources": [os.path.relpath(s, HERE) for s in sources], "include_dirs": inc,
                  "macros": macros + [("_POSIX_C_SOURCE", "200809L")], "cflags": cflags})
+
+
+class BuildClibOutside(build_clib):
+    """The library's sources lie outside this directory: not listed in the
+    egg-info's SOURCES (which refuses such paths); the sdist copies them."""
+
+    def get_source_files(self):
+        return []
 
 
 class SdistWithSources(sdist):
@@ -53,5 +63,5 @@ setup(
     libraries=[acal],
     ext_modules=[Extension("activecal._core", sources=["csrc/_core.c"], include_dirs=inc + [os.path.join(HERE, "csrc")],
                            define_macros=macros + [("_POSIX_C_SOURCE", "200809L")], extra_compile_args=["-std=c11", "-Wall", "-Wextra", "-include", redirect])],
-    cmdclass={"sdist": SdistWithSources},
+    cmdclass={"sdist": SdistWithSources, "build_clib": BuildClibOutside},
 )

@@ -6,7 +6,7 @@
 # missing prerequisite is a FAIL naming it.
 top=$(cd "$(dirname "$0")/.." && pwd)
 cd "$top" || exit 1
-venv=build/pyvenv py=build/pyvenv/bin/python
+venv=build/pyvenv py=$top/build/pyvenv/bin/python
 log=$(mktemp)
 trap 'rm -f "$log"' EXIT
 fail() { echo "FAIL python/$1"; exit 1; }
