@@ -417,6 +417,10 @@ static PyObject *py_calibrate(PyObject *self, PyObject *args) {
   o.w_critical = w_crit; o.station_robust_sigma = sigma; o.max_iterations = max_it; o.translation_max_deg = trans_deg;
   o.start = start; o.focal_hint_px = focal; o.residual = residual; o.target_scale_free = scale_free; o.decoupled = decoupled;
   o.max_condition = max_cond; o.skip_refinement = skip;
+  if (sigma < 0) { /* acal-calibrate's default: clustered by station from 3 stations, the model by the F-test */
+    o.station_robust_sigma = src->num_stations >= 3 ? ACAL_SIGMA_STATION_CLUSTERED : ACAL_SIGMA_GAUSS_MARKOV;
+    o.f_test = 1;
+  }
   capture c;
   if (capture_begin(&c)) {  return NULL; }
   /* the problem without its unused observations (most of its size) */

@@ -214,7 +214,7 @@ def test_quaternion_errors():
     (dict(model="cubic"), "model expects auto, none, radial, radial\\+tangential or full, not 'cubic'"),
     (dict(model="k1"), "model 'k1' needs lens='opencv'"),
     (dict(lens="fisheye"), "lens expects paper or opencv"),
-    (dict(sigma="bootstrap"), "sigma expects gauss-markov, station"),
+    (dict(sigma="bootstrap"), "sigma expects auto, gauss-markov, station"),
     (dict(loss="l1"), "loss expects none, huber, cauchy"),
     (dict(alpha=1.5), r"alpha must be in \(0, 1\)"),
     (dict(min_views=0), "min_views must be in"),

@@ -455,7 +455,7 @@ class Sigmas:
 
 _STARTS = {"auto": 0, "closed-form": 1, "rotated": 2, "target": 4}
 _START_NAMES = {0: "none", 1: "closed-form", 2: "rotated", 3: "guess", 4: "target"}
-_SIGMAS = {"gauss-markov": 0, "station": 1, "station-clustered": 1, "robot": 2, "robot-noise": 2}
+_SIGMAS = {"auto": -1, "gauss-markov": 0, "station": 1, "station-clustered": 1, "robot": 2, "robot-noise": 2}
 _LOSSES = {"none": 0, "huber": 1, "cauchy": 2}
 _RESIDUALS = {"image": 0, "compensated": 1}
 _CAMERA_KEYS = ("u0", "v0", "fx", "fy", "k1", "p1", "p2", "k2", "k3")
@@ -625,7 +625,7 @@ def _model(model: str, lens: str) -> Tuple[bool, int]:
 _DEFAULTS = _core.default_options()
 
 
-def calibrate(session: Session, model: str = "auto", lens: str = "paper", sigma: str = "gauss-markov", loss: str = "none",
+def calibrate(session: Session, model: str = "auto", lens: str = "paper", sigma: str = "auto", loss: str = "none",
               *, alpha: float = 0.01, reject_outliers: bool = False, w_critical: Optional[float] = None,
               loss_width: Optional[float] = None, min_views: int = 2, max_sigma0: float = 5.0,
               max_iterations: Optional[int] = None, translation_deg: Optional[float] = None, start: str = "auto",
@@ -633,7 +633,9 @@ def calibrate(session: Session, model: str = "auto", lens: str = "paper", sigma:
               decoupled: bool = False, max_condition: Optional[float] = None, start_only: bool = False) -> Result:
     """Calibrate as ``acal-calibrate`` does (its options by the same names:
     ``model`` auto | none | radial | full | ... with ``lens`` paper | opencv;
-    ``sigma`` gauss-markov | station | robot; ``loss`` none | huber |
+    ``sigma`` auto (the tool's default: clustered by station from 3
+    stations, the model by the F-test) | gauss-markov | station | robot;
+    ``loss`` none | huber |
     cauchy; ...), without its per-station pose tests.  ``model="auto"``
     identifies the distortion model (``acal_identify``), else
     ``acal_calibrate``.  Raises ``CalibrationError`` where the tool exits 1
