@@ -373,7 +373,10 @@ static void test_names_round_trip(void) {
   int sk;
   CHECK(!strcmp(acal_sigma_kind_test(ACAL_SIGMA_ROBOT_NOISE), "robot-noise Wald") &&
         !strcmp(acal_sigma_kind_test(ACAL_SIGMA_GAUSS_MARKOV), "F") && acal_sigma_kind_parse("Wald", &sk) &&
-        !acal_sigma_kind_name(3), "sigma kinds");
+        !acal_sigma_kind_name(ACAL_SIGMA_JACKKNIFE + 1), "sigma kinds");
+  /* the decoupled estimate's kind is named but is no option */
+  CHECK(!strcmp(acal_sigma_kind_name(ACAL_SIGMA_JACKKNIFE), "jackknife") && acal_sigma_kind_parse("jackknife", &sk) &&
+        !acal_sigma_kind_test(ACAL_SIGMA_JACKKNIFE), "jackknife kind");
 }
 
 int main(int argc, char **argv) {
