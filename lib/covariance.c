@@ -241,8 +241,8 @@ static acal_status station_obs(const acal_problem *p, const acal_workspace *ws, 
  * point's scores, Jx^T r = Ur into ws->dX and Jx^T r* = (I + UU Mi)(Ur + UE y)
  * into ws->Xtrial (r* = Q^-1 (r + E y); Mi = 0 if not corrected).  With mom
  * (the robot-noise moments, acal_covariance_robot_noise()): the first pass
- * adds G^T G, G^T r and the residuals' count to mom[0..35], mom[36..41],
- * mom[49], the second G^T r* (r* = r + E y + Jx Mi u) and r^T r* to
+ * adds G^T G, G^T r, the residuals' count and r^T r to mom[0..35],
+ * mom[36..41], mom[49], mom[50], the second G^T r* (r* = r + E y + Jx Mi u) and r^T r* to
  * mom[42..47], mom[48]. */
 static int point_at_station(const acal_problem *p, acal_workspace *ws, const acal_result *res, int s, int q0, int q1,
                             const acal_real *y, int corrected, acal_station_frame *f, int *last, acal_real *K,
@@ -269,6 +269,7 @@ static int point_at_station(const acal_problem *p, acal_workspace *ws, const aca
       if (ACAL_ROBOT_NOISE && mom) {
         acc_tn(mom, 6, 6, 6, 2, G, 6, G, 6, 1);
         acc_tn(mom + 36, 1, 6, 1, 2, G, 6, Er + m, m1, 1);
+        acc_tn(mom + 50, 1, 1, 1, 2, Er + m, m1, Er + m, m1, 1);
         mom[49] += 2;
       }
     } else if (ACAL_ROBOT_NOISE && mom) { /* e = r + E y */
@@ -521,7 +522,7 @@ acal_status acal_covariance_station_robust(const acal_problem *p, acal_workspace
 /* The robot-noise model's variance components: the image's, the flange's
  * translation per axis and its rotation per axis (ROBOT_GROUP maps G's
  * columns t_x t_y t_z w_x w_y w_z onto them after the image's). */
-enum { ROBOT_NC = 3 };
+enum { ROBOT_NC = 3, ROBOT_PASSES = 5 }; /* the moments' pass, then four scoring steps */
 static const unsigned char ROBOT_GROUP[7] = {0, 1, 1, 1, 2, 2, 2};
 
 /* Station s's share of the robot-noise term with the flange components c
@@ -567,62 +568,135 @@ static acal_status robot_station(const acal_problem *p, acal_workspace *ws, acal
   return ACAL_OK;
 }
 
+/* Station s's figures for the variance components from mom (point_at_station()):
+ * the flange correction the station's leave-out residuals show, xi* = -N^-1
+ * G^T r* (N = G^T G), N^-1, and the residuals' sum of squares left after
+ * the station's own correction, r^T r - r^T G N^-1 G^T r.  0, or -1 if N is
+ * singular (a station that sees too little to correct its pose). */
+static int station_correction(const acal_real mom[51], acal_real xi[6], acal_real x1[6], acal_real Ni[36], acal_real *rss) {
+  acal_real work[36];
+  if (acal_spd_inverse(6, mom, Ni, work)) return -1;
+  *rss = mom[50];
+  for (int a = 0; a < 6; a++) {
+    xi[a] = x1[a] = 0;
+    for (int b = 0; b < 6; b++) { xi[a] -= Ni[6 * a + b] * mom[42 + b]; x1[a] -= Ni[6 * a + b] * mom[36 + b]; }
+  }
+  for (int a = 0; a < 6; a++) *rss += mom[36 + a] * x1[a];
+  return 0;
+}
+
 /* Covariance with the robot's pose noise modelled (docs/algorithm.md, "The
  * robot's pose noise"): V_s = s_px I + G_s C G_s^T for station s's weighted
  * residuals, G_s = d r_s / d(flange pose error) (station_obs()), C =
  * diag(s_t I3, s_r I3) in the flange's axes; Cov = kappa^-2 N^-1 (sum_s
  * J_s^T V_s J_s) N^-1 = kappa^-2 (s_px N^-1 + N^-1 sum_s B_s C B_s^T N^-1),
- * B_s = J_s^T G_s.  The components by moments unbiased under leverage:
- * E[sym(r*_s r_s^T)] = V_s with the leave-station-out residuals r*_s of the
- * station-clustered covariance (exactly under independent noise), so the
- * fit min sum_s ||sym(r*_s r_s^T) - V_s||_F^2 over (s_px, s_t, s_r) >= 0 is
- * linear in them: the Frobenius products of I and g_k g_k^T (g_k column k
- * of G_s) with each other and with sym(r* r^T) are 2 n_s (the residuals), |g_k|^2, (g_k^T
- * g_l)^2, r*^T r, (g_k^T r*)(g_k^T r).  Non-negative least squares by
- * trying the supports (s_px always in; s_px >= 0 always fits, r^T r* >= 0). */
+ * B_s = J_s^T G_s.
+ *
+ * The components from the stations' own pose corrections (variance
+ * components at the station level, REML-like in that the image noise's
+ * degrees of freedom leave out what the fit and the corrections took):
+ * - s_px from the residuals left after each station's own 6-DoF correction
+ *   (which the flange noise cannot reach): sum_s rss_s / (n - m - 6 S + 6),
+ *   the 6 a common correction the hand-eye already took;
+ * - the flange's from the corrections the station's residuals show, xi_s
+ *   = -N_s^-1 G_s^T r_s, and those its leave-station-out residuals r*_s =
+ *   (I - H_ss)^-1 r_s show (station_scores()), xi*_s: the fit pulls xi_s
+ *   towards 0 by what it absorbs, xi*_s carries the fit's own error, and
+ *   their cross product has E[sym(xi_s xi*_s^T)] = s_px N_s^-1 + C to first
+ *   order in the leverage (as E[r r*] = sigma^2 for one observation).  With
+ *   it in place of xi xi^T: first the moments, sum xi_t . xi*_t - s_px
+ *   tr(N^-1)_tt over 3 S, then four steps of Fisher scoring of the Gaussian
+ *   likelihood in (s_t, s_r), each a pass over the observations (nothing
+ *   per station is kept: no memory beyond the sums), each without the
+ *   stations whose chi-square against the last components is beyond
+ *   chi2_6(0.999).
+ * The moment fit of sym(r* r^T) over the observations this replaces
+ * confused the components where the robot dominates (20 points, large
+ * motions, 0.1 px: 0.77 of a 0.2 mm flange noise; 3.8 times the image noise
+ * and 0.68 of a 0.2 deg one).  What remains: under rotation noise the fit
+ * bends the camera and points with it, which no station's rigid correction
+ * undoes (1.38 times the image noise eye-in-hand, and a translation noise
+ * of 0.28 mm that is not there; docs/results.md). */
 acal_status acal_covariance_robot_noise(const acal_problem *p, acal_workspace *ws, acal_result *res) {
   if (!ACAL_ROBOT_NOISE) return ACAL_ERR_NOT_BUILT;
   if (!p || !ws || !res || !res->has_covariance) return ACAL_ERR_ARGUMENT;
   const int m = ws->m, N = p->num_points;
   if (order_by_station(p, ws) < 2) return ACAL_ERR_NO_REDUNDANCY;
-  acal_real M[ROBOT_NC * ROBOT_NC] = {0}, v[ROBOT_NC] = {0}, sums[2] = {0, 0}, x[ROBOT_NC] = {0}, best = R_HUGE;
+  acal_real sums[2] = {0, 0}, x[ROBOT_NC] = {0}, rss = 0, obs = 0, mt[2] = {0, 0}, tr[2] = {0, 0}, wt[2] = {0, 0};
   acal_station_frame f;
-  int last = -1;
+  int last = -1, used = 0;
   ws->num_uncorrected = 0;
-  for (int s = 0; s < p->num_stations; s++) {
-    const int lo = ws->station_start[s], hi = ws->station_start[s + 1];
-    acal_real mom[50] = {0}, h1[ACAL_NUM_GLOBAL], h3[ACAL_NUM_GLOBAL];
-    acal_status st;
-    if (lo == hi) continue;
-    if (!station_scores(p, ws, res, s, lo, hi, &f, &last, sums, mom, h1, h3, &st)) {
-      if (st) return st;
-      ws->num_uncorrected++;
+  /* a station beyond chi2_6 at 0.999 against the last components is left out of the next step: a wrong pose is not the robot's noise */
+  const acal_real wild = R_C(22.458); /* chi2_6 at 0.999 */
+  acal_real U0[2] = {0, 0}, I0[2] = {0, 0};
+  for (int pass = 0; pass < ROBOT_PASSES; pass++) {
+    acal_real F[4] = {0}, g[2] = {0}, dummy[2];
+    for (int s = 0; s < p->num_stations; s++) {
+      const int lo = ws->station_start[s], hi = ws->station_start[s + 1];
+      acal_real mom[51] = {0}, h1[ACAL_NUM_GLOBAL], h3[ACAL_NUM_GLOBAL], xi[6], x1[6], Ni[36], r2;
+      acal_status st;
+      if (lo == hi) continue;
+      if (!station_scores(p, ws, res, s, lo, hi, &f, &last, pass ? dummy : sums, mom, h1, h3, &st)) {
+        if (st) return st;
+        if (!pass) ws->num_uncorrected++;
+      }
+      if (!pass) obs += mom[49];
+      if (station_correction(mom, xi, x1, Ni, &r2)) continue;
+      if (!pass) {
+        rss += r2;
+        used++;
+        for (int a = 0; a < 6; a++) { /* each axis weighted by its information squared: the weakly seen directions are noise */
+          const acal_real w = 1 / (Ni[7 * a] * Ni[7 * a]);
+          mt[a / 3] += w * xi[a] * x1[a]; tr[a / 3] += w * Ni[7 * a]; wt[a / 3] += w;
+        }
+        continue;
+      }
+      /* scoring: V = s_px Ni + C, score_k = (u^T E_k u - tr(V^-1 E_k)) / 2,
+       * F_kl = tr(V^-1 E_k V^-1 E_l) / 2 with u = V^-1 xi, E_k the axes of k */
+      acal_real V[36], Vi[36], work[36], u[6], u1[6];
+      for (int a = 0; a < 36; a++) V[a] = x[0] * Ni[a];
+      for (int a = 0; a < 6; a++) V[7 * a] += x[1 + a / 3];
+      if (acal_spd_inverse(6, V, Vi, work)) continue;
+      acal_real c2 = 0;
+      for (int a = 0; a < 6; a++) {
+        u[a] = u1[a] = 0;
+        for (int b = 0; b < 6; b++) { u[a] += Vi[6 * a + b] * xi[b]; u1[a] += Vi[6 * a + b] * x1[b]; }
+        c2 += u[a] * x1[a];
+      }
+      if (c2 > wild) continue;
+      for (int a = 0; a < 6; a++) {
+        g[a / 3] += (u[a] * u1[a] - Vi[7 * a]) / 2;
+        for (int b = 0; b < 6; b++) F[2 * (a / 3) + b / 3] += Vi[6 * a + b] * Vi[6 * a + b] / 2;
+      }
+      for (int k = 0; pass == ROBOT_PASSES - 1 && k < 2; k++) { /* the score test of component k at 0 */
+        acal_real V0[36];
+        memcpy(V0, V, sizeof V0);
+        for (int a = 3 * k; a < 3 * k + 3; a++) V0[7 * a] -= x[1 + k];
+        if (acal_spd_inverse(6, V0, Vi, work)) continue;
+        for (int a = 3 * k; a < 3 * k + 3; a++) {
+          acal_real ua = 0, u1a = 0;
+          for (int b = 0; b < 6; b++) { ua += Vi[6 * a + b] * xi[b]; u1a += Vi[6 * a + b] * x1[b]; }
+          U0[k] += (ua * u1a - Vi[7 * a]) / 2;
+          for (int b = 3 * k; b < 3 * k + 3; b++) I0[k] += Vi[6 * a + b] * Vi[6 * a + b] / 2;
+        }
+      }
     }
-    M[0] += mom[49];
-    v[0] += mom[48];
-    for (int k = 0; k < 6; k++) {
-      const int g = ROBOT_GROUP[k + 1];
-      M[g] += mom[7 * k];
-      M[g * ROBOT_NC] += mom[7 * k];
-      v[g] += mom[36 + k] * mom[42 + k];
-      for (int l = 0; l < 6; l++) M[g * ROBOT_NC + ROBOT_GROUP[l + 1]] += mom[6 * k + l] * mom[6 * k + l];
+    if (!pass) {
+      const acal_real dof = obs - (acal_real)(m + 3 * N) - 6 * (acal_real)used + 6;
+      if (used < 2 || !(dof > 0)) return ACAL_ERR_NO_REDUNDANCY;
+      x[0] = rss / dof;
+      for (int k = 0; k < 2; k++) { const acal_real d = (mt[k] - x[0] * tr[k]) / wt[k]; x[1 + k] = d > 0 ? d : 0; }
+      continue;
     }
+    acal_real step[2];
+    if (acal_spd_solve(2, F, g, step)) break;
+    for (int k = 0; k < 2; k++) x[1 + k] = x[1 + k] + step[k] > 0 ? x[1 + k] + step[k] : 0;
   }
-  for (int mask = 1; mask < 1 << ROBOT_NC; mask += 2) { /* the support with the least cost -v^T x */
-    acal_real A[ROBOT_NC * ROBOT_NC], b[ROBOT_NC], y[ROBOT_NC], cost = 0;
-    int n = 0, id[ROBOT_NC] = {0}, ok = 1;
-    for (int a = 0; a < ROBOT_NC; a++) if (mask >> a & 1) id[n++] = a;
-    for (int a = 0; a < n; a++) {
-      b[a] = v[id[a]];
-      for (int d = 0; d < n; d++) A[a * n + d] = M[id[a] * ROBOT_NC + id[d]];
-    }
-    if (acal_spd_solve(n, A, b, y)) continue;
-    for (int a = 0; a < n; a++) { ok &= y[a] >= 0; cost -= v[id[a]] * y[a]; }
-    if (!ok || cost >= best) continue;
-    best = cost;
-    for (int a = 0; a < ROBOT_NC; a++) x[a] = 0;
-    for (int a = 0; a < n; a++) x[id[a]] = y[a];
-  }
+  /* A component the data do not show (its score at 0 within one-sided 5%)
+   * is 0: the estimate, kept >= 0, is biased up where it is 0, and a few
+   * hundredths of a mm of it raised the sigmas of a 10-point cell by 40%. */
+  for (int k = 0; k < 2; k++)
+    if (!(U0[k] > R_C(1.645) * R_SQRT(I0[k]))) x[1 + k] = 0;
   acal_real c[6], *C0 = res->cov_global;
   for (int k = 0; k < 6; k++) c[k] = x[ROBOT_GROUP[k + 1]];
   for (int a = 0; a < m * m; a++) C0[a] = x[0] * ws->D[a]; /* s_px N^-1 */

@@ -213,8 +213,9 @@ static void test_station_clustered_matches_dense() {
 // flange's pose errors act through the dual poses) against the dense model:
 // G_s by central differences of the residuals in the flange pose error
 // T_bg exp(t, w) (acal_station_frame_mount on the perturbed pose, as acal-sim
-// applies its robot noise), the moments over sym(r*_s r_s^T) with r*_s =
-// (I - H_ss)^-1 r_s, and N^-1 (sum_s J_s^T V_s J_s) N^-1.
+// applies its robot noise), the stations' corrections from r_s and from
+// r*_s = (I - H_ss)^-1 r_s, the components from them, and N^-1 (sum_s
+// J_s^T V_s J_s) N^-1.
 static void test_robot_noise_matches_dense() {
   sim_config c;
   sim_config_static_camera(&c);
@@ -235,8 +236,9 @@ static void test_robot_noise_matches_dense() {
   Mat N = J.transpose() * J;
   Vec d = N.diagonal().cwiseSqrt().cwiseInverse();
   Mat Ninv = d.asDiagonal() * (d.asDiagonal() * N * d.asDiagonal()).ldlt().solve(Mat::Identity(cols, cols)) * d.asDiagonal();
-  Eigen::Matrix3d Mm = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d v = Eigen::Vector3d::Zero();
+  std::vector<Mat> Nis;       // each station's (G^T G)^-1
+  std::vector<Vec> xis, x1s;  // its corrections from the leave-out and from the plain residuals
+  double rss = 0, nobs = 0;
   std::vector<Mat> Bt, Bw;  // J_s^T G_s, translation and rotation columns
   for (int s = 0; s < P.num_stations; s++) {
     std::vector<int> obs;
@@ -283,17 +285,63 @@ static void test_robot_noise_matches_dense() {
       for (int a = 0; a < 2; a++) { Js.row(2 * q + a) = J.row(2 * obs[q] + a); rs(2 * q + a) = r(2 * obs[q] + a); }
     Mat H = Js * Ninv * Js.transpose();
     Vec rl = (Mat::Identity(n, n) - H).partialPivLu().solve(rs);
-    Mat Sy = (rl * rs.transpose() + rs * rl.transpose()) / 2;
-    Mat Bk[3] = {Mat::Identity(n, n), G.leftCols(3) * G.leftCols(3).transpose(), G.rightCols(3) * G.rightCols(3).transpose()};
-    for (int a = 0; a < 3; a++) {
-      v(a) += (Sy.array() * Bk[a].array()).sum();
-      for (int b = 0; b < 3; b++) Mm(a, b) += (Bk[a].array() * Bk[b].array()).sum();
-    }
+    Mat Ns = G.transpose() * G, Nsi = Ns.inverse();
+    Vec x1 = -Nsi * (G.transpose() * rs);
+    nobs += n;
+    rss += rs.squaredNorm() + (G.transpose() * rs).dot(x1);
+    Nis.push_back(Nsi);
+    xis.push_back(-Nsi * (G.transpose() * rl));
+    x1s.push_back(x1);
     Bt.push_back(Js.transpose() * G.leftCols(3));
     Bw.push_back(Js.transpose() * G.rightCols(3));
   }
-  Eigen::Vector3d x = Mm.ldlt().solve(v);
-  CHECK(x.minCoeff() > 0, "a variance component is not positive (%g %g %g): the constrained fit is not tested here",
+  // the components as lib/covariance.c defines them: the image's from the
+  // residuals left after each station's own correction, the flange's by the
+  // weighted moments of xi . xi1, then four scoring steps without the
+  // stations beyond chi2_6(0.999), and the score test at 0
+  const int S = (int)Nis.size();
+  Eigen::Vector3d x;
+  x(0) = rss / (nobs - cols - 6.0 * S + 6);
+  for (int k = 0; k < 2; k++) {  // the moments, each axis weighted by 1 / Ni_aa^2
+    double mt = 0, tr = 0, wt = 0;
+    for (int s = 0; s < S; s++)
+      for (int a = 3 * k; a < 3 * k + 3; a++) {
+        const double w = 1 / (Nis[s](a, a) * Nis[s](a, a));
+        mt += w * xis[s](a) * x1s[s](a); tr += w * Nis[s](a, a); wt += w;
+      }
+    x(1 + k) = std::fmax(0, (mt - x(0) * tr) / wt);
+  }
+  Eigen::Vector2d U0 = Eigen::Vector2d::Zero(), I0 = Eigen::Vector2d::Zero();  // the score at 0, last step
+  for (int it = 0; it < 4; it++) {
+    Eigen::Matrix2d F = Eigen::Matrix2d::Zero();
+    Eigen::Vector2d g = Eigen::Vector2d::Zero();
+    for (int s = 0; s < S; s++) {
+      Mat V = x(0) * Nis[s];
+      for (int a = 0; a < 6; a++) V(a, a) += x(1 + a / 3);
+      Mat Vi = V.inverse();
+      Vec u = Vi * xis[s], u1 = Vi * x1s[s];
+      if (u.dot(x1s[s]) > 22.458) continue;
+      for (int a = 0; a < 6; a++) {
+        g(a / 3) += (u(a) * u1(a) - Vi(a, a)) / 2;
+        for (int b = 0; b < 6; b++) F(a / 3, b / 3) += Vi(a, b) * Vi(a, b) / 2;
+      }
+      for (int k = 0; it == 3 && k < 2; k++) {
+        Mat V0 = V;
+        for (int a = 3 * k; a < 3 * k + 3; a++) V0(a, a) -= x(1 + k);
+        Mat V0i = V0.inverse();
+        Vec w = V0i * xis[s], w1 = V0i * x1s[s];
+        for (int a = 3 * k; a < 3 * k + 3; a++) {
+          U0(k) += (w(a) * w1(a) - V0i(a, a)) / 2;
+          for (int b = 3 * k; b < 3 * k + 3; b++) I0(k) += V0i(a, b) * V0i(a, b) / 2;
+        }
+      }
+    }
+    Eigen::Vector2d step = F.ldlt().solve(g);
+    for (int k = 0; k < 2; k++) x(1 + k) = std::fmax(0, x(1 + k) + step(k));
+  }
+  for (int k = 0; k < 2; k++)
+    if (!(U0(k) > 1.645 * std::sqrt(I0(k)))) x(1 + k) = 0;
+  CHECK(x.minCoeff() > 0, "a variance component is not positive (%g %g %g): the clamp is not tested here",
         x(0), x(1), x(2));
   double dpx = std::fabs(std::sqrt(x(0)) / (double)RES.summary.robot_sigma_px - 1);
   double dmm = std::fabs(std::sqrt(x(1)) / (double)RES.summary.robot_sigma_mm - 1);

@@ -477,26 +477,30 @@ static void test_covariance_robot_noise_recovers(void) {
   }
 }
 
-/* A documented limitation (docs/algorithm.md, "robot noise dominates"): when
- * the flange's noise dominates the image's, the moment estimator splits it
- * wrongly among the three components: translation noise alone comes out at
- * 0.49 of the truth (acal-mc --runs 100: 0.49-0.56 over other seeds),
- * rotation noise alone makes 5.3x the image noise (4.9-6.7).  The bands are the doc's; a better estimator moves
- * the figures towards 1 and out of them. */
+/* The variance components where the flange's noise dominates the image's
+ * and where the image's does (acal-mc --runs 100 --points 10
+ * --robot-noise-axes all --robot-sigma, the same seeds): each within 10% of
+ * the truth, but the image noise under rotation noise, which the fit's
+ * bending of camera and points inflates (docs/algorithm.md, "robot noise
+ * dominates": 1.45 here; the moment fit before gave 5.3 and split a
+ * translation noise 0.49 of the truth). */
 static void test_covariance_robot_noise_dominated_bias(void) {
   enum { RUNS = 100 };
-  static const struct { double t_mm, r_deg; int k; double lo, hi; const char *what; } cases[] = {
-    {0.2, 0, 1, 0.35, 0.75, "flange translation 0.2 mm (0.1 px): flange mm"},
-    {0, 0.2, 0, 3.0, 8.0, "flange rotation 0.2 deg (0.1 px): image px"},
+  static const struct { double px, t_mm, r_deg; int k; double lo, hi; const char *what; } cases[] = {
+    {0.1, 0.2, 0, 1, 0.9, 1.1, "flange translation 0.2 mm (0.1 px): flange mm"},
+    {0.1, 0.2, 0, 0, 0.9, 1.1, "flange translation 0.2 mm (0.1 px): image px"},
+    {0.1, 0, 0.2, 2, 0.9, 1.1, "flange rotation 0.2 deg (0.1 px): flange deg"},
+    {0.1, 0, 0.2, 0, 1.2, 1.7, "flange rotation 0.2 deg (0.1 px): image px"},
+    {0.5, 0.05, 0.03, 0, 0.95, 1.05, "image 0.5 px (flange 0.05 mm, 0.03 deg): image px"},
   };
-  for (int q = 0; q < 2; q++) {
+  for (int q = 0; q < (int)(sizeof cases / sizeof cases[0]); q++) {
     double sum[3] = {0};
     int n = 0;
     sim_config c;
     for (int s = 0; s < RUNS; s++) {
       sim_config_default(&c);
       c.points = 10;
-      c.noise_px = 0.1;
+      c.noise_px = cases[q].px;
       c.robot_all_axes = 1;
       c.robot_t_mm = cases[q].t_mm;
       c.robot_r_deg = cases[q].r_deg;
@@ -515,9 +519,9 @@ static void test_covariance_robot_noise_dominated_bias(void) {
     CHECK(n == RUNS, "%d of %d calibrated", n, RUNS);
     const double truth[3] = {c.noise_px, c.robot_t_mm, c.robot_r_deg};
     const double ratio = sum[cases[q].k] / n / truth[cases[q].k];
-    printf("    %d runs, %s estimated %.3f of the truth (documented band %.2f-%.2f); means %.4f px, %.4f mm, %.4f deg\n", n,
+    printf("    %d runs, %s estimated %.3f of the truth (band %.2f-%.2f); means %.4f px, %.4f mm, %.4f deg\n", n,
            cases[q].what, ratio, cases[q].lo, cases[q].hi, sum[0] / n, sum[1] / n, sum[2] / n);
-    CHECK(ratio >= cases[q].lo && ratio <= cases[q].hi, "%s: %.3f of the truth, outside the documented %.2f-%.2f", cases[q].what,
+    CHECK(ratio >= cases[q].lo && ratio <= cases[q].hi, "%s: %.3f of the truth, outside %.2f-%.2f", cases[q].what,
           ratio, cases[q].lo, cases[q].hi);
   }
 }
