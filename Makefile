@@ -87,10 +87,22 @@ $(B)/bin/acal-opencv: tools/acal-opencv.cpp $(TOOL_HDR) $(TOOL_LIB) $(B)/libacti
 # ---- the Linux port layer and the programs that use it (libgpiod 1.6) ----
 PORT_SRC := $(wildcard port/linux/*.c)
 PORT_HDR := port/linux/acal_linux.h
+# GenICam cameras through Aravis 0.8 (port/linux/aravis.c); its GLib headers
+# as system headers, out of -Werror's reach
+ARAVIS_CFLAGS := -DACAL_HAVE_ARAVIS $(patsubst -I%,-isystem %,$(shell pkg-config --cflags aravis-0.8 2>/dev/null))
+ARAVIS_LIBS := $(shell pkg-config --libs aravis-0.8 2>/dev/null)
+ARAVIS_NEEDED = @test -n "$(ARAVIS_LIBS)" || { echo "$@ needs Aravis: pkg-config aravis-0.8 failed (Debian: libaravis-dev libusb-1.0-0-dev; make deps)"; exit 1; }
 $(DAEMONS:%=$(B)/bin/%): $(B)/bin/%: tools/%.c $(PORT_SRC) $(PORT_HDR) $(TOOL_HDR) $(TOOL_LIB) $(B)/libactivecal.a
 	@mkdir -p $(dir $@)
 	@test -f /usr/include/gpiod.h || { echo "$@ needs libgpiod: /usr/include/gpiod.h not found (Debian: libgpiod-dev; make deps)"; exit 1; }
-	$(CC) $(CFLAGS) $(TOOL_CFLAGS) -D_DEFAULT_SOURCE -Iport/linux $< $(PORT_SRC) $(TOOL_LIB) $(B)/libactivecal.a -lgpiod -lm -o $@
+	$(ARAVIS_NEEDED)
+	$(CC) $(CFLAGS) $(TOOL_CFLAGS) -D_DEFAULT_SOURCE -Iport/linux $(ARAVIS_CFLAGS) $< $(PORT_SRC) $(TOOL_LIB) $(B)/libactivecal.a -lgpiod $(ARAVIS_LIBS) -lm -o $@
+# the backend against Aravis' simulated camera (tests/test_aravis.sh runs it)
+$(B)/san/test/test_aravis: tests/test_aravis.c tests/check.c tests/check.h port/linux/aravis.c $(PORT_HDR) $(TOOL_HDR) $(SAN_TOOL_LIB) $(B)/san/libactivecal.a
+	@mkdir -p $(dir $@)
+	$(ARAVIS_NEEDED)
+	$(CC) -O1 -g $(SAN) $(TOOL_CFLAGS) -D_DEFAULT_SOURCE -Itests -Iport/linux $(ARAVIS_CFLAGS) $< tests/check.c port/linux/aravis.c \
+	  $(SAN_TOOL_LIB) $(B)/san/libactivecal.a $(ARAVIS_LIBS) -lm -o $@
 ACAL_DATA ?= $(CURDIR)/../shared/data
 REPORT_PY := -DACAL_REPORT_PY='"$(CURDIR)/tools/report.py"'
 # acal-render draws AprilTags from the AprilTag library's family tables
@@ -157,7 +169,7 @@ $(B)/san-clang/test/%: tests/%.c tests/check.c tests/check.h $(TOOL_HDR) $(B)/sa
 
 TEST_BINS := $(UNIT_TESTS:%=$(B)/san/test/%) $(UNIT_TESTS:%=$(B)/san-clang/test/%) $(C_TOOLS:%=$(B)/san/bin/%) $(B)/test/test_noalloc
 ifeq ($(REAL),double)
-  TEST_BINS += $(B)/san/test/test_eigen
+  TEST_BINS += $(B)/san/test/test_eigen $(B)/san/test/test_aravis
 endif
 
 # Build the test binaries of one precision (used by `make test`).

@@ -31,7 +31,7 @@ static const char synopsis[] =
   ;
 enum { OPT_CAN = 1, OPT_BASE, OPT_NODE, OPT_RESULT, OPT_CAMERA, OPT_IMAGE, OPT_DISC_NORMAL, OPT_NO_PERSPECTIVE_CORRECTION,
        OPT_STEPS, OPT_LEVELS, OPT_PLANNER, OPT_MARGIN_PX, OPT_GM_SIGMA, OPT_MOUNT, OPT_TIMEOUT_MS, OPT_RETRIES,
-       OPT_HEARTBEAT_MS, OPT_GPIO_TRIGGER, OPT_GPIO_BUSY, OPT_GPIO_OK, OPT_GPIO_START, OPT_ONCE, OPT_VERBOSE };
+       OPT_HEARTBEAT_MS, OPT_PIXEL_FORMAT, OPT_EXPOSURE_US, OPT_CAMERA_TRIGGER, OPT_GPIO_TRIGGER, OPT_GPIO_BUSY, OPT_GPIO_OK, OPT_GPIO_START, OPT_ONCE, OPT_VERBOSE };
 /* The simulated cell's options are the sim group's (ids TOOL_OPT_*) but
  * --mount, which is the button's: the cell of each mount is made. */
 static const tool_opt acald_opts[] = {
@@ -42,7 +42,9 @@ static const tool_opt acald_opts[] = {
    "result JSON, replaced atomically only by a successful\ncalibration (default acal-result.json)"},
   {"camera", "SRC", OPT_CAMERA,
    "sim (default): the simulated cell rendered where the\nrobot was sent (its report carries its measurement\n"
-   "error) and tracked (acal-render's scene); or a V4L2\ndevice such as /dev/video0"},
+   "error) and tracked (acal-render's scene); a V4L2\ndevice such as /dev/video0; or aravis:NAME, a GenICam\n"
+   "camera (GigE Vision, USB3 Vision) through Aravis by its\ndevice id (aravis: the first found; aravis:Fake_1\n"
+   "Aravis' simulated camera)"},
   {"image", "WxH", OPT_IMAGE,
    "frame size (default 640x480; V4L2 may negotiate another;\na camera mode beyond this build's ACAL_MAX_FRAME_WIDTH x\n"
    "ACAL_MAX_FRAME_HEIGHT is refused at the start)"},
@@ -82,6 +84,13 @@ static const tool_opt acald_opts[] = {
   {"timeout-ms", "MS", OPT_TIMEOUT_MS, "wait for each pose report (default 5000)"},
   {"retries", "N", OPT_RETRIES, "motion requests re-sent per station before failing\n(default 5)"},
   {"heartbeat-ms", "MS", OPT_HEARTBEAT_MS, "heartbeat period (default 1000; 0 off)"},
+  {"pixel-format", "F", OPT_PIXEL_FORMAT,
+   "aravis: Mono8 (default if offered, else the deepest),\nMono10, Mono10p, Mono10Packed, Mono12, Mono12p,\n"
+   "Mono12Packed or Mono16; read as their top 8 bits"},
+  {"exposure-us", "US", OPT_EXPOSURE_US, "aravis: exposure time (default: the camera's)"},
+  {"camera-trigger", "SRC", OPT_CAMERA_TRIGGER,
+   "aravis: Software (default: a frame triggered after the\nrobot reported its pose), free (free-running) or an\n"
+   "input line such as Line0 (pulsed by --gpio-trigger)"},
   {"gpio-trigger", "C:L", OPT_GPIO_TRIGGER, "camera trigger/strobe output, pulsed per capture"},
   {"gpio-busy", "C:L", OPT_GPIO_BUSY, "status output: 1 while a calibration runs"},
   {"gpio-ok", "C:L", OPT_GPIO_OK, "status output: 1 after a successful calibration,\n0 after a failed or aborted one"},
@@ -96,6 +105,8 @@ static const char epilog[] =
 
 typedef struct options {
   const char *can, *result, *camera;
+  const char *pixel_format, *camera_trigger; /* aravis: */
+  double exposure_us;                        /* aravis:; 0 the camera's */
   int width, height, steps, levels, optimal, gm_sigma, timeout_ms, retries, heartbeat_ms, once, verbose;
   int mount;               /* acal_mount of a start by the button (CAN commands carry their own) */
   double margin_px;        /* --margin-px; < 0: the procedure's (the k3 plan's 14) */
@@ -113,6 +124,8 @@ static sim_camera simcam;
 static acal_tracker tracker;
 static acal_detect_work work;
 static acal_v4l2 cam;
+static acal_aravis gcam;   /* --camera aravis:NAME */
+static int is_aravis(const char *camera) { return !strncmp(camera, "aravis:", 7); }
 static uint8_t gray[ACAL_MAX_FRAME_WIDTH * ACAL_MAX_FRAME_HEIGHT];
 static acal_gpio_line gpio[4];
 /* the blob behind each observation, for the perspective correction */
@@ -273,6 +286,9 @@ static void publish(void) {
 /* The points at the station the robot reported: the simulated camera renders
  * and tracks; a V4L2 camera is triggered, grabbed and tracked. */
 static int capture(uint16_t *pt, acal_real *u, acal_real *v, acal_blob *blob, acal_status *why) {
+  /* a GenICam camera's frames from before the robot settled are dropped
+   * before the trigger pulse: the frame it exposes is kept */
+  int flushed = is_aravis(opt.camera) ? acal_aravis_flush(&gcam) : 0;
   if (have_gpio[G_TRIGGER]) acal_gpio_pulse(&gpio[G_TRIGGER], 100);
   static int ip[ACAL_MAX_POINTS];
   int n = 0;
@@ -292,16 +308,25 @@ static int capture(uint16_t *pt, acal_real *u, acal_real *v, acal_blob *blob, ac
     for (int k = 0; k < n; k++) blob[k] = simcam.tr.track[ip[k]].blob;
   } else {
     char err[256];
-    int r = acal_v4l2_flush(&cam); /* frames from before the robot settled */
-    if (r >= 0) r = acal_v4l2_grab(&cam, gray, sizeof gray, 2000, err, sizeof err);
-    else snprintf(err, sizeof err, "%s: device gone", cam.path);
-    if (r == -EAGAIN) r = acal_v4l2_grab(&cam, gray, sizeof gray, 2000, err, sizeof err);
+    int r, w = cam.width, h = cam.height;
+    if (is_aravis(opt.camera)) { /* a software trigger fires in the grab */
+      w = gcam.width; h = gcam.height;
+      r = flushed;
+      if (r >= 0) r = acal_aravis_grab(&gcam, gray, sizeof gray, 2000, err, sizeof err);
+      else snprintf(err, sizeof err, "aravis:%s: camera unplugged", gcam.name);
+      if (r == -EAGAIN) r = acal_aravis_grab(&gcam, gray, sizeof gray, 2000, err, sizeof err);
+    } else {
+      r = acal_v4l2_flush(&cam); /* frames from before the robot settled */
+      if (r >= 0) r = acal_v4l2_grab(&cam, gray, sizeof gray, 2000, err, sizeof err);
+      else snprintf(err, sizeof err, "%s: device gone", cam.path);
+      if (r == -EAGAIN) r = acal_v4l2_grab(&cam, gray, sizeof gray, 2000, err, sizeof err);
+    }
     if (r) {
       fprintf(stderr, "acald: camera: %s\n", err);
       *why = r == -ETIMEDOUT ? ACAL_ERR_TIMEOUT : r == -EOVERFLOW ? ACAL_ERR_LIMIT : ACAL_ERR_DEVICE;
       return -1;
     }
-    acal_frame fr = {gray, cam.width, cam.height, cam.width, 0, 0};
+    acal_frame fr = {gray, w, h, w, 0, 0};
     static acal_blob blobs[ACAL_MAX_TRACKS];
     int nb = 0;
     if (D.capture_index++ == 0) {
@@ -550,6 +575,12 @@ int main(int argc, char **argv) {
     case OPT_TIMEOUT_MS: opt.timeout_ms = (int)tool_arg_long(prog, "--timeout-ms", v, 10, 3600000); break;
     case OPT_RETRIES: opt.retries = (int)tool_arg_long(prog, "--retries", v, 0, 100); break;
     case OPT_HEARTBEAT_MS: opt.heartbeat_ms = (int)tool_arg_long(prog, "--heartbeat-ms", v, 0, 3600000); break;
+    case OPT_PIXEL_FORMAT: opt.pixel_format = v; break;
+    case OPT_EXPOSURE_US:
+      opt.exposure_us = tool_arg_double(prog, "--exposure-us", v);
+      if (!(opt.exposure_us > 0)) { fprintf(stderr, "%s: --exposure-us must be > 0\n", prog); return 2; }
+      break;
+    case OPT_CAMERA_TRIGGER: opt.camera_trigger = v; break;
     case OPT_GPIO_TRIGGER: opt.gpio[G_TRIGGER] = v; break;
     case OPT_GPIO_BUSY: opt.gpio[G_BUSY] = v; break;
     case OPT_GPIO_OK: opt.gpio[G_OK] = v; break;
@@ -570,21 +601,34 @@ int main(int argc, char **argv) {
         fprintf(stderr, "%s: simulated %s cell: %s\n", prog, acal_mount_name(m), err); return 2;
       }
     }
+  } else if (!is_aravis(opt.camera) && (opt.pixel_format || opt.exposure_us > 0 || opt.camera_trigger)) {
+    fprintf(stderr, "%s: --pixel-format, --exposure-us and --camera-trigger are for --camera aravis:NAME\n", prog); return 2;
   } else {
-    int r = acal_v4l2_open(&cam, opt.camera, opt.width, opt.height, 0, 25, err, sizeof err);
-    if (r) { fprintf(stderr, "%s: %s\n", prog, err); return 2; }
+    int r, w, h;
+    if (is_aravis(opt.camera)) {
+      const char *trig = opt.camera_trigger ? opt.camera_trigger : "Software";
+      r = acal_aravis_open(&gcam, opt.camera + 7, opt.width, opt.height, opt.pixel_format, err, sizeof err);
+      if (!r && opt.exposure_us > 0) r = acal_aravis_set_exposure(&gcam, opt.exposure_us, err, sizeof err) < 0 ? -1 : 0;
+      if (!r && strcmp(trig, "free")) r = acal_aravis_set_trigger(&gcam, trig, err, sizeof err);
+      if (r) { fprintf(stderr, "%s: %s\n", prog, err); acal_aravis_close(&gcam); return 2; }
+      w = gcam.width; h = gcam.height;
+    } else {
+      r = acal_v4l2_open(&cam, opt.camera, opt.width, opt.height, 0, 25, err, sizeof err);
+      if (r) { fprintf(stderr, "%s: %s\n", prog, err); return 2; }
+      w = cam.width; h = cam.height;
+    }
     /* the driver may only offer modes larger than asked: the frame buffer
      * and the detector's tables are sized at compile time */
-    if (cam.width > ACAL_MAX_FRAME_WIDTH || cam.height > ACAL_MAX_FRAME_HEIGHT) {
+    if (w > ACAL_MAX_FRAME_WIDTH || h > ACAL_MAX_FRAME_HEIGHT) {
       fprintf(stderr, "%s: camera %s delivers %dx%d frames (asked for %dx%d), larger than the %dx%d this build holds: "
               "choose a smaller camera mode, or rebuild the library and the tools with -DACAL_MAX_FRAME_WIDTH=%d -DACAL_MAX_FRAME_HEIGHT=%d\n",
-              prog, opt.camera, cam.width, cam.height, opt.width, opt.height, ACAL_MAX_FRAME_WIDTH, ACAL_MAX_FRAME_HEIGHT,
-              cam.width > ACAL_MAX_FRAME_WIDTH ? cam.width : ACAL_MAX_FRAME_WIDTH,
-              cam.height > ACAL_MAX_FRAME_HEIGHT ? cam.height : ACAL_MAX_FRAME_HEIGHT);
-      acal_v4l2_close(&cam);
+              prog, opt.camera, w, h, opt.width, opt.height, ACAL_MAX_FRAME_WIDTH, ACAL_MAX_FRAME_HEIGHT,
+              w > ACAL_MAX_FRAME_WIDTH ? w : ACAL_MAX_FRAME_WIDTH, h > ACAL_MAX_FRAME_HEIGHT ? h : ACAL_MAX_FRAME_HEIGHT);
+      if (is_aravis(opt.camera)) acal_aravis_close(&gcam);
+      else acal_v4l2_close(&cam);
       return 2;
     }
-    opt.width = cam.width; opt.height = cam.height;
+    opt.width = w; opt.height = h;
   }
   if (open_gpio()) return 2;
   int r = acal_socketcan_open(&D.can, opt.can, &D.ids, err, sizeof err);
@@ -651,7 +695,8 @@ int main(int argc, char **argv) {
           (unsigned)D.pose_rx.stats.accepted, (unsigned)D.pose_rx.stats.bad_length, (unsigned)D.pose_rx.stats.bad_crc,
           (unsigned)D.pose_rx.stats.out_of_order, (unsigned)D.pose_rx.stats.duplicate, (unsigned)D.pose_rx.stats.stale);
   acal_socketcan_close(&D.can);
-  if (strcmp(opt.camera, "sim")) acal_v4l2_close(&cam);
+  if (is_aravis(opt.camera)) acal_aravis_close(&gcam);
+  else if (strcmp(opt.camera, "sim")) acal_v4l2_close(&cam);
   for (int k = 0; k < 4; k++) if (have_gpio[k]) acal_gpio_close(&gpio[k]);
   return exit_status;
 }

@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: Apache-2.0 */
-/* activecal's Linux port layer: SocketCAN, V4L2 capture and GPIO lines
- * (libgpiod 1.6).  The only place of the project that makes OS calls.
+/* activecal's Linux port layer: SocketCAN, V4L2 capture, GenICam capture
+ * (Aravis 0.8) and GPIO lines (libgpiod 1.6).  The only place of the project that makes OS calls.
  * Functions return 0 on success and a negative errno on failure; err (if not
  * NULL) receives a sentence naming the device and what went wrong. */
 #ifndef ACAL_LINUX_H
@@ -67,6 +67,75 @@ int acal_v4l2_flush(acal_v4l2 *s);
 void acal_v4l2_close(acal_v4l2 *s);
 /* Convert one frame to grey; -EINVAL for a format we do not read. */
 int acal_to_gray(uint32_t fourcc, const uint8_t *src, int width, int height, int bytesperline, uint8_t *gray);
+
+/* ---- GenICam capture (GigE Vision, USB3 Vision) through Aravis 0.8 ----
+ * Built with -DACAL_HAVE_ARAVIS (the Makefile's, when pkg-config finds
+ * aravis-0.8); without it every call fails with -ENOTSUP and says so. */
+enum { ACAL_ARAVIS_BUFFERS = 4 };
+/* GenICam PFNC pixel formats read (Mono10p, Mono12p: Aravis 0.8 has no names) */
+enum { ACAL_PFNC_MONO8 = 0x01080001, ACAL_PFNC_MONO10 = 0x01100003, ACAL_PFNC_MONO10_PACKED = 0x010c0004,
+       ACAL_PFNC_MONO12 = 0x01100005, ACAL_PFNC_MONO12_PACKED = 0x010c0006, ACAL_PFNC_MONO16 = 0x01100007,
+       ACAL_PFNC_MONO10P = 0x010a0046, ACAL_PFNC_MONO12P = 0x010c0047 };
+struct _ArvCamera;
+struct _ArvStream;
+typedef void (*acal_aravis_fill_fn)(void *ctx, uint8_t *px, size_t size, int width, int height, uint32_t pixelformat);
+typedef struct acal_aravis {
+  struct _ArvCamera *camera;
+  struct _ArvStream *stream;
+  char name[128];          /* the device id ("Fake_1", "Basler-21234567", ...) */
+  int width, height;
+  int bits;                /* significant bits of a pixel: 8, 10, 12 or 16 */
+  uint32_t pixelformat;    /* PFNC value (ACAL_PFNC_*) */
+  char format[24];         /* its GenICam name */
+  int streaming;
+  int software_trigger;    /* acal_aravis_grab() fires TriggerSoftware first */
+  volatile int lost;       /* the device's control was lost (unplugged) */
+  uint32_t frames, frame_gaps;
+  uint64_t last_frame_id;
+  uint64_t last_timestamp_us;        /* host clock (CLOCK_REALTIME) when the frame arrived */
+  uint64_t last_device_timestamp_ns; /* the camera's own clock (0 if it has none) */
+  acal_aravis_fill_fn fill; /* acal_aravis_fake_fill()'s */
+  void *fill_ctx;
+} acal_aravis;
+
+/* Open the camera `name` (NULL or "": the first one found; "Fake_1": Aravis'
+ * in-process simulated camera), set width x height (clamped to what it
+ * offers: check s->width x s->height) and the pixel format named `format`
+ * (NULL: Mono8 if offered, else the deepest Mono it offers), free-running,
+ * and start streaming.  -ENODEV: no such camera (named, with the cameras
+ * found); -ENOTSUP: a format it does not offer or we do not read. */
+int acal_aravis_open(acal_aravis *s, const char *name, int width, int height, const char *format, char *err, size_t errlen);
+/* Exposure time in microseconds (automatic exposure off): the value set, or
+ * -errno. */
+int acal_aravis_set_exposure(acal_aravis *s, double us, char *err, size_t errlen);
+/* The frame trigger: NULL free-running; "Software": each grab fires
+ * TriggerSoftware and waits for that frame; a line ("Line0", ...): the
+ * camera waits for its input, pulsed outside (acald's --gpio-trigger).
+ * -ENOTSUP with the sources offered when it has no such source. */
+int acal_aravis_set_trigger(acal_aravis *s, const char *source, char *err, size_t errlen);
+/* The next frame as 8-bit grey (the top 8 of s->bits bits) into gray, which
+ * holds `capacity` bytes (stride width): 0; -EOVERFLOW, before waiting, when
+ * it does not fit; -ETIMEDOUT; -ENODEV when the camera was unplugged;
+ * -EAGAIN for an incomplete frame (dropped); -EIO otherwise. */
+int acal_aravis_grab(acal_aravis *s, uint8_t *gray, size_t capacity, int timeout_ms, char *err, size_t errlen);
+/* The same with the camera's full precision: values 0 .. 2^s->bits - 1 in
+ * px, which holds `capacity` pixels. */
+int acal_aravis_grab16(acal_aravis *s, uint16_t *px, size_t capacity, int timeout_ms, char *err, size_t errlen);
+/* Drop the frames already delivered (as acal_v4l2_flush): the number
+ * dropped, or -ENODEV. */
+int acal_aravis_flush(acal_aravis *s);
+/* Stop streaming and release the camera (safe after a failure and twice). */
+void acal_aravis_close(acal_aravis *s);
+/* For Aravis' in-process simulated camera ("Fake_N") only: fill each frame
+ * with fill(ctx, pixels, bytes, width, height, pfnc) instead of its test
+ * pattern (called from Aravis' stream thread).  -ENOTSUP for other cameras. */
+int acal_aravis_fake_fill(acal_aravis *s, acal_aravis_fill_fn fill, void *ctx, char *err, size_t errlen);
+/* One frame of a Mono format (ACAL_PFNC_*; rows not padded, packed formats
+ * a continuous bit stream) of `size` bytes into 8-bit grey (gray, if not
+ * NULL) and/or full-precision px (if not NULL), width x height each:
+ * the bits per pixel, -EINVAL for another format, -EOVERFLOW when size is
+ * short of the frame. */
+int acal_mono_unpack(uint32_t pixelformat, const uint8_t *src, size_t size, int width, int height, uint8_t *gray, uint16_t *px);
 
 /* ---- GPIO lines (libgpiod 1.6) ---- */
 struct gpiod_chip;
