@@ -94,6 +94,7 @@ typedef struct acal_aravis {
   uint64_t last_frame_id;
   uint64_t last_timestamp_us;        /* host clock (CLOCK_REALTIME) when the frame arrived */
   uint64_t last_device_timestamp_ns; /* the camera's own clock (0 if it has none) */
+  size_t payload;          /* bytes a frame */
   acal_aravis_fill_fn fill; /* acal_aravis_fake_fill()'s */
   void *fill_ctx;
 } acal_aravis;

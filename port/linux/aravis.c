@@ -173,9 +173,15 @@ int acal_aravis_open(acal_aravis *s, const char *name, int width, int height, co
   g_clear_error(&e);
   guint payload = arv_camera_get_payload(c, &e);
   if (e) { acal_aravis_close(s); return failed(s, &e, -EIO, "PayloadSize", err, errlen); }
+  ArvDevice *dev = arv_camera_get_device(c);
+  if (ARV_IS_GV_DEVICE(dev)) { /* the kernel's packet socket sees no loopback stream (a simulated GigE camera) */
+    GInetAddress *ip = g_inet_socket_address_get_address(G_INET_SOCKET_ADDRESS(arv_gv_device_get_device_address(ARV_GV_DEVICE(dev))));
+    if (g_inet_address_get_is_loopback(ip)) arv_gv_device_set_stream_options(ARV_GV_DEVICE(dev), ARV_GV_STREAM_OPTION_PACKET_SOCKET_DISABLED);
+  }
   ArvStream *st = arv_camera_create_stream(c, NULL, NULL, &e);
   if (!st) { acal_aravis_close(s); return failed(s, &e, -EIO, "stream", err, errlen); }
   s->stream = st;
+  s->payload = payload;
   for (int k = 0; k < ACAL_ARAVIS_BUFFERS; k++) arv_stream_push_buffer(st, arv_buffer_new_allocate(payload));
   int r = start(s, err, errlen);
   if (r) acal_aravis_close(s);
@@ -243,6 +249,7 @@ static int grab(acal_aravis *s, uint8_t *gray, uint16_t *px, size_t capacity, in
   } else {
     size_t size = 0;
     const uint8_t *d = arv_buffer_get_data(b, &size);
+    if (!size && s->fill) size = s->payload; /* the simulated camera counts only its own patterns' bytes */
     int w = arv_buffer_get_image_width(b), h = arv_buffer_get_image_height(b);
     uint32_t pf = (uint32_t)arv_buffer_get_image_pixel_format(b);
     if (w != s->width || h != s->height || pf != s->pixelformat) {
@@ -294,9 +301,8 @@ void acal_aravis_close(acal_aravis *s) {
 static void fill_trampoline(ArvBuffer *b, void *data, guint32 exposure_us, guint32 gain, ArvPixelFormat pf) {
   (void)exposure_us; (void)gain;
   acal_aravis *s = data;
-  size_t size = 0;
-  uint8_t *px = (uint8_t *)arv_buffer_get_data(b, &size); /* the frame being filled: ours to write */
-  s->fill(s->fill_ctx, px, size, arv_buffer_get_image_width(b), arv_buffer_get_image_height(b), (uint32_t)pf);
+  uint8_t *px = (uint8_t *)arv_buffer_get_data(b, NULL); /* the frame being filled, one of ours: payload bytes */
+  s->fill(s->fill_ctx, px, s->payload, arv_buffer_get_image_width(b), arv_buffer_get_image_height(b), (uint32_t)pf);
 }
 
 int acal_aravis_fake_fill(acal_aravis *s, acal_aravis_fill_fn fill, void *ctx, char *err, size_t errlen) {
