@@ -585,6 +585,31 @@ static int station_correction(const acal_real mom[51], acal_real xi[6], acal_rea
   return 0;
 }
 
+/* The components by the moments of the residuals, for cells whose stations
+ * see too few points to correct their poses (the paper's two points): min
+ * sum_s ||sym(r*_s r_s^T) - V_s||_F^2 over (s_px, s_t, s_r) >= 0, linear in
+ * them (M x = v, M and v the Frobenius products of I, g_k g_k^T and sym(r*
+ * r^T): 2 n_s, |g_k|^2, (g_k^T g_l)^2, r*^T r, (g_k^T r*)(g_k^T r)), by
+ * trying the supports with s_px in. */
+static void robot_moments_fit(const acal_real M[ROBOT_NC * ROBOT_NC], const acal_real v[ROBOT_NC], acal_real x[ROBOT_NC]) {
+  acal_real best = R_HUGE;
+  for (int mask = 1; mask < 1 << ROBOT_NC; mask += 2) { /* the support with the least cost -v^T x */
+    acal_real A[ROBOT_NC * ROBOT_NC], b[ROBOT_NC], y[ROBOT_NC], cost = 0;
+    int n = 0, id[ROBOT_NC] = {0}, ok = 1;
+    for (int a = 0; a < ROBOT_NC; a++) if (mask >> a & 1) id[n++] = a;
+    for (int a = 0; a < n; a++) {
+      b[a] = v[id[a]];
+      for (int d = 0; d < n; d++) A[a * n + d] = M[id[a] * ROBOT_NC + id[d]];
+    }
+    if (acal_spd_solve(n, A, b, y)) continue;
+    for (int a = 0; a < n; a++) { ok &= y[a] >= 0; cost -= v[id[a]] * y[a]; }
+    if (!ok || cost >= best) continue;
+    best = cost;
+    for (int a = 0; a < ROBOT_NC; a++) x[a] = 0;
+    for (int a = 0; a < n; a++) x[id[a]] = y[a];
+  }
+}
+
 /* Covariance with the robot's pose noise modelled (docs/algorithm.md, "The
  * robot's pose noise"): V_s = s_px I + G_s C G_s^T for station s's weighted
  * residuals, G_s = d r_s / d(flange pose error) (station_obs()), C =
@@ -596,8 +621,10 @@ static int station_correction(const acal_real mom[51], acal_real xi[6], acal_rea
  * components at the station level, REML-like in that the image noise's
  * degrees of freedom leave out what the fit and the corrections took):
  * - s_px from the residuals left after each station's own 6-DoF correction
- *   (which the flange noise cannot reach): sum_s rss_s / (n - m - 6 S + 6),
- *   the 6 a common correction the hand-eye already took;
+ *   (which the flange noise cannot reach): sum_s rss_s / (n - 6 S - (m -
+ *   6) n / n_all), the fit's unknowns but the 6 of a common correction (a
+ *   hand-eye change) by the share of the observations at the stations
+ *   corrected;
  * - the flange's from the corrections the station's residuals show, xi_s
  *   = -N_s^-1 G_s^T r_s, and those its leave-station-out residuals r*_s =
  *   (I - H_ss)^-1 r_s show (station_scores()), xi*_s: the fit pulls xi_s
@@ -616,15 +643,21 @@ static int station_correction(const acal_real mom[51], acal_real xi[6], acal_rea
  * and 0.68 of a 0.2 deg one).  What remains: under rotation noise the fit
  * bends the camera and points with it, which no station's rigid correction
  * undoes (1.38 times the image noise eye-in-hand, and a translation noise
- * of 0.28 mm that is not there; docs/results.md). */
+ * of 0.28 mm that is not there; docs/algorithm.md).  Where fewer than 3
+ * stations, or fewer than half of them, see enough points to correct their
+ * pose (the paper's two points give 4 equations for 6), or the image noise
+ * would keep less than a fifth of their equations (three points: none),
+ * that moment fit gives the components (robot_moments_fit()). */
 acal_status acal_covariance_robot_noise(const acal_problem *p, acal_workspace *ws, acal_result *res) {
   if (!ACAL_ROBOT_NOISE) return ACAL_ERR_NOT_BUILT;
   if (!p || !ws || !res || !res->has_covariance) return ACAL_ERR_ARGUMENT;
   const int m = ws->m, N = p->num_points;
   if (order_by_station(p, ws) < 2) return ACAL_ERR_NO_REDUNDANCY;
   acal_real sums[2] = {0, 0}, x[ROBOT_NC] = {0}, rss = 0, obs = 0, mt[2] = {0, 0}, tr[2] = {0, 0}, wt[2] = {0, 0};
+  acal_real M[ROBOT_NC * ROBOT_NC] = {0}, v[ROBOT_NC] = {0}, all = 0;
+  int seen = 0;
   acal_station_frame f;
-  int last = -1, used = 0;
+  int last = -1, used = 0, by_stations = 1;
   ws->num_uncorrected = 0;
   /* a station beyond chi2_6 at 0.999 against the last components is left out of the next step: a wrong pose is not the robot's noise */
   const acal_real wild = R_C(22.458); /* chi2_6 at 0.999 */
@@ -640,10 +673,23 @@ acal_status acal_covariance_robot_noise(const acal_problem *p, acal_workspace *w
         if (st) return st;
         if (!pass) ws->num_uncorrected++;
       }
-      if (!pass) obs += mom[49];
+      if (!pass) {
+        all += mom[49];
+        M[0] += mom[49];
+        v[0] += mom[48];
+        for (int k = 0; k < 6; k++) {
+          const int g = ROBOT_GROUP[k + 1];
+          M[g] += mom[7 * k];
+          M[g * ROBOT_NC] += mom[7 * k];
+          v[g] += mom[36 + k] * mom[42 + k];
+          for (int l = 0; l < 6; l++) M[g * ROBOT_NC + ROBOT_GROUP[l + 1]] += mom[6 * k + l] * mom[6 * k + l];
+        }
+        seen++;
+      }
       if (station_correction(mom, xi, x1, Ni, &r2)) continue;
       if (!pass) {
         rss += r2;
+        obs += mom[49];
         used++;
         for (int a = 0; a < 6; a++) { /* each axis weighted by its information squared: the weakly seen directions are noise */
           const acal_real w = 1 / (Ni[7 * a] * Ni[7 * a]);
@@ -682,8 +728,13 @@ acal_status acal_covariance_robot_noise(const acal_problem *p, acal_workspace *w
       }
     }
     if (!pass) {
-      const acal_real dof = obs - (acal_real)(m + 3 * N) - 6 * (acal_real)used + 6;
-      if (used < 2 || !(dof > 0)) return ACAL_ERR_NO_REDUNDANCY;
+      /* the fit's unknowns but the hand-eye's 6 by the corrected stations' share of the observations */
+      const acal_real dof = obs - 6 * (acal_real)used - (acal_real)(m + 3 * N - 6) * (all > 0 ? obs / all : 0);
+      if (used < 3 || 2 * used < seen || !(dof > R_C(0.2) * obs)) { /* too few points a station to correct its pose */
+        robot_moments_fit(M, v, x);
+        by_stations = 0;
+        break;
+      }
       x[0] = rss / dof;
       for (int k = 0; k < 2; k++) { const acal_real d = (mt[k] - x[0] * tr[k]) / wt[k]; x[1 + k] = d > 0 ? d : 0; }
       continue;
@@ -695,7 +746,7 @@ acal_status acal_covariance_robot_noise(const acal_problem *p, acal_workspace *w
   /* A component the data do not show (its score at 0 within one-sided 5%)
    * is 0: the estimate, kept >= 0, is biased up where it is 0, and a few
    * hundredths of a mm of it raised the sigmas of a 10-point cell by 40%. */
-  for (int k = 0; k < 2; k++)
+  for (int k = 0; by_stations && k < 2; k++)
     if (!(U0[k] > R_C(1.645) * R_SQRT(I0[k]))) x[1 + k] = 0;
   acal_real c[6], *C0 = res->cov_global;
   for (int k = 0; k < 6; k++) c[k] = x[ROBOT_GROUP[k + 1]];

@@ -102,9 +102,9 @@ if [ -f "$data/ic-10x10/session.acal" ]; then
   # the advice follows from the data: the flat translations named as such,
   # and a parameter the motions determine (low inflation) is noise-limited
   t ic-10x10-robot-sigma 0 "$bin/acal-calibrate" "$data/ic-10x10/session.acal" --robot-sigma
-  has ic-10x10-robot-sigma-fx "$tmp/out" "fx              524.7.*+- 5.88"
+  has ic-10x10-robot-sigma-fx "$tmp/out" "fx              532.0.*+- 89.4"
   has ic-10x10-advice-out-of-plane "$tmp/err" "warning: rot_x .* add pure translations out of the plane of the 4 present"
-  has ic-10x10-noise-limited "$tmp/err" "note: t_x: .*variance inflation 4), the noise limits it"
+  has ic-10x10-noise-limited "$tmp/err" "note: t_x: .*variance inflation 3.77), the noise limits it"
   if grep -q "warning: t_x" "$tmp/err"; then echo "FAIL cli/ic-10x10-no-motion-advice-at-low-inflation: $(grep 'warning: t_x' "$tmp/err")"
   else echo "PASS cli/ic-10x10-no-motion-advice-at-low-inflation"; fi
 else
