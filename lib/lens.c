@@ -20,11 +20,12 @@ static const char *const model_names[ACAL_MODEL_LAST + 1][2] = {
 };
 
 static const char *const mount_names[ACAL_MOUNT_LAST + 1] = {"eye-in-hand", "eye-to-hand"};
-static const char *const sigma_names[2 * (ACAL_SIGMA_JACKKNIFE + 1)] = { /* each kind's name, then the JSON's test */
+static const char *const sigma_names[2 * (ACAL_SIGMA_ROBOT_MODEL + 1)] = { /* each kind's name, then the JSON's test */
   [2 * ACAL_SIGMA_GAUSS_MARKOV] = "gauss-markov", "F",
   [2 * ACAL_SIGMA_STATION_CLUSTERED] = "station-clustered", "station-clustered Wald",
   [2 * ACAL_SIGMA_ROBOT_NOISE] = "robot-noise", "robot-noise Wald",
   [2 * ACAL_SIGMA_JACKKNIFE] = "jackknife", "", /* a result's kind, no option: not parsed */
+  [2 * ACAL_SIGMA_ROBOT_MODEL] = "robot-model", "",
 };
 
 /* strcmp() == 0 without libc's strcmp (the firmware links only the memory functions) */
@@ -87,7 +88,7 @@ int acal_mount_parse(const char *name, int32_t *out) {
   return m < 0 ? -1 : 0;
 }
 
-const char *acal_sigma_kind_name(int kind) { return kind >= 0 && kind <= ACAL_SIGMA_JACKKNIFE ? sigma_names[2 * kind] : 0; }
+const char *acal_sigma_kind_name(int kind) { return kind >= 0 && kind <= ACAL_SIGMA_ROBOT_MODEL ? sigma_names[2 * kind] : 0; }
 
 const char *acal_sigma_kind_test(int kind) { return kind >= 0 && kind <= ACAL_SIGMA_LAST ? sigma_names[2 * kind + 1] : 0; }
 

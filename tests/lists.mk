@@ -12,7 +12,7 @@ BENCH_TOOLS = acal-bench-track
 # Programs on the Linux port layer (libgpiod).
 DAEMONS = acald acal-robotsim
 # tools/NAME.c helpers linked into every tool, built once into libacaltools.a.
-TOOL_HELPERS = common result_write result_read args checks sim plan_io tsai render poses options xval stations
+TOOL_HELPERS = common result_write result_read args checks sim plan_io tsai render poses options xval stations robot_model
 # Unit test programs tests/NAME.c (sanitized); one with a tests/NAME.sh runs through it.
 UNIT_TESTS = test_model test_session test_mount test_solver test_target_solve test_start test_target test_reliability test_identify test_plan test_active test_blob test_can
 # libFuzzer targets tests/fuzz/fuzz_NAME.c.

@@ -373,7 +373,9 @@ static void test_names_round_trip(void) {
   int sk;
   CHECK(!strcmp(acal_sigma_kind_test(ACAL_SIGMA_ROBOT_NOISE), "robot-noise Wald") &&
         !strcmp(acal_sigma_kind_test(ACAL_SIGMA_GAUSS_MARKOV), "F") && acal_sigma_kind_parse("Wald", &sk) &&
-        !acal_sigma_kind_name(ACAL_SIGMA_JACKKNIFE + 1), "sigma kinds");
+        !acal_sigma_kind_name(ACAL_SIGMA_ROBOT_MODEL + 1), "sigma kinds");
+  CHECK(!strcmp(acal_sigma_kind_name(ACAL_SIGMA_ROBOT_MODEL), "robot-model") && acal_sigma_kind_parse("robot-model", &sk) &&
+        !acal_sigma_kind_test(ACAL_SIGMA_ROBOT_MODEL), "robot-model kind");
   /* the decoupled estimate's kind is named but is no option */
   CHECK(!strcmp(acal_sigma_kind_name(ACAL_SIGMA_JACKKNIFE), "jackknife") && acal_sigma_kind_parse("jackknife", &sk) &&
         !acal_sigma_kind_test(ACAL_SIGMA_JACKKNIFE), "jackknife kind");

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "common.h"
+#include "robot_model.h"
 #include "stations.h"
 
 /* the stations from which the sigmas are clustered by station by default */
@@ -44,6 +45,7 @@ enum {
   OPT_DECOUPLED,
   OPT_CROSS_VALIDATE,
   OPT_REJECT_STATIONS,
+  OPT_ROBOT_MODEL,
 };
 static const tool_opt options[] = {
   {"model", "M", OPT_MODEL,
@@ -100,6 +102,8 @@ static const tool_opt options[] = {
    "also calibrate K times (2 <= K <= stations), each time\nwithout one fold of the stations (station j is in\nfold j mod K), with the options given, and predict the\nheld-out stations' pixels from their robot poses: rms\nand 95th percentile of the 2-D error in px and in mm\nat the point's depth, per station and overall (the\nJSON's cross_validation); a fold that fails is\nreported, the exit status stays the main calibration's"},
   {"reject-stations", NULL, OPT_REJECT_STATIONS,
    "drop the stations whose image does not fit their robot pose\n(the station tests below) and calibrate again, up to 3\nrounds; the dropped stations are listed (the JSON's\nrejected_stations)"},
+  {"robot-model", "auto|MM,DEG", OPT_ROBOT_MODEL,
+   "the estimate under the robot model: each station's flange\npose corrected, T exp(xi), xi ~ N(0, noise), jointly with\nthe rest (maximum likelihood; the corrections in the\nJSON's station_corrections); the flange noise per axis\nestimated (auto) or given (MM,DEG), the image noise the\nstations' own fits show; sigmas from the model (kind\nrobot-model).  Not the default: it can predict held-out\nstations worse (docs/results.md); not with targets"},
   TOOL_OPT_END};
 static const char epilog[] =
   "After the calibration each station is tested against its pose: the flange\n"
@@ -126,6 +130,8 @@ static acal_workspace ws_fold;
 static acal_result res_fold;
 static tool_xval xval;
 static tool_station_tests stests;
+static tool_robot_model rmodel, rm_fold;
+static acal_problem rm_problem, train_rm;
 static int station_of[ACAL_MAX_STATIONS], new_of[ACAL_MAX_STATIONS], orig_round[ACAL_MAX_POINTS];
 static uint8_t keep_station[ACAL_MAX_STATIONS];
 
@@ -148,7 +154,7 @@ static void stream_reason(FILE *f, char **buf, const char *prog, char *why, size
  * each fold's stations predicted by a calibration on the others, the points
  * its training sees too rarely dropped for that fold (and counted). */
 static void cross_validate(const char *prog, const acal_problem *p, int folds, const acal_options *o, int identify,
-                           double alpha, int min_views, double max_sigma0, tool_xval *x) {
+                           double alpha, int min_views, double max_sigma0, const tool_robot_model *rm, tool_xval *x) {
   static uint8_t keep[ACAL_MAX_STATIONS], known[ACAL_MAX_POINTS];
   static int station_of[ACAL_MAX_STATIONS], orig[ACAL_MAX_POINTS];
   static acal_real Xu[ACAL_MAX_POINTS][3];
@@ -180,9 +186,14 @@ static void cross_validate(const char *prog, const acal_problem *p, int folds, c
     }
     fclose(m);
     free(buf);
+    if (rm) { /* the fold's estimate under the robot model too; its points placed by the corrected station 0 */
+      rm_fold = *rm;
+      st = tool_robot_model_run(&train, o, &train_rm, &ws_fold, &res_fold, NULL, &rm_fold);
+      if (st) { tool_xval_fail(x, k, acal_strerror(st)); continue; }
+    }
     memset(known, 0, sizeof known);
     for (int i = 0; i < res_fold.num_points; i++)
-      if (acal_point_user_frame(&train, NULL, &res_fold, i, Xu[orig[i]], NULL) == ACAL_OK) known[orig[i]] = 1;
+      if (acal_point_user_frame(rm ? &train_rm : &train, NULL, &res_fold, i, Xu[orig[i]], NULL) == ACAL_OK) known[orig[i]] = 1;
     for (int j = 0; j < p->num_stations; j++)
       if (!keep[j]) tool_xval_add_station(x, p, j, k, &res_fold.camera, res_fold.R_cg, res_fold.t_cg, Xu, known);
   }
@@ -243,7 +254,7 @@ static void print_test_changed(int gm_chosen, int sigma_kind) {
 
 int main(int argc, char **argv) {
   const char *prog = "acal-calibrate", *session = NULL, *out = NULL, *truth_path = NULL;
-  int json = 0, identify = 1, min_views = 2, folds = 0, reject_stations = 0, sigma_given = 0;
+  int json = 0, identify = 1, min_views = 2, folds = 0, reject_stations = 0, sigma_given = 0, robot_model = 0;
   const char *model_arg = NULL; /* parsed once the lens is known */
   acal_lens lens = ACAL_LENS_PAPER;
   double alpha = 0.01, max_sigma0 = 5;
@@ -287,6 +298,10 @@ int main(int argc, char **argv) {
     case OPT_TRANSLATION_DEG: o.translation_max_deg = (acal_real)tool_arg_double(prog, a, v); break;
     case OPT_REJECT_OUTLIERS: o.reject_outliers = 1; break;
     case OPT_REJECT_STATIONS: reject_stations = 1; break;
+    case OPT_ROBOT_MODEL:
+      if (tool_robot_model_parse(prog, v, &rmodel)) return 2;
+      robot_model = 1;
+      break;
     case OPT_W_CRITICAL: o.w_critical = (acal_real)tool_arg_double(prog, a, v); break;
     case OPT_MIN_VIEWS: min_views = (int)tool_arg_long(prog, a, v, 1, ACAL_MAX_STATIONS); break;
     case OPT_MAX_SIGMA0: max_sigma0 = tool_arg_double(prog, a, v); break;
@@ -321,6 +336,11 @@ int main(int argc, char **argv) {
   if (model_arg && strcmp(model_arg, "auto")) { identify = 0; o.model = tool_arg_model(prog, "--model", model_arg, lens, "auto"); }
   if (identify) o.model = acal_lens_full_model(lens);
   if (tool_load_session(session, &problem)) return 2;
+  if (robot_model && (o.skip_refinement || o.decoupled || problem.num_targets)) {
+    fprintf(stderr, "%s: --robot-model: not with %s\n", prog, o.skip_refinement ? "--start-only" : o.decoupled ? "--decoupled"
+            : "a session's targets (its target lines): their points are no free points");
+    return 2;
+  }
   /* The default sigmas: a real robot's pose errors, shared by a station's
    * points, dominate its data (rwhe-kuka1: the Gauss-Markov sigmas are up
    * to 18 times too small against its split halves, the clustered ones
@@ -411,7 +431,14 @@ int main(int argc, char **argv) {
     }
   }
   tool_result_station_tests = o.skip_refinement ? NULL : &stests;
-  if (folds) cross_validate(prog, &session_problem, folds, &o, identify, alpha, min_views, max_sigma0, &xval);
+  if (robot_model) {
+    st = tool_robot_model_run(&problem, &o, &rm_problem, &ws, &res, station_of, &rmodel);
+    if (st) { fprintf(stderr, "%s: %s: --robot-model: calibration failed: %s\n", prog, session, acal_strerror(st)); return 1; }
+    problem = rm_problem; /* the points placed by the corrected station 0 */
+    tool_result_robot_model = &rmodel;
+  }
+  if (folds)
+    cross_validate(prog, &session_problem, folds, &o, identify, alpha, min_views, max_sigma0, robot_model ? &rmodel : NULL, &xval);
   const tool_xval *xv = folds ? &xval : NULL;
   if (dropped > 0) { /* back to the session's point ids; the dropped points are null */
     for (int i = n_session_points - 1, k = res.num_points - 1; i >= 0; i--) {
@@ -441,6 +468,7 @@ int main(int argc, char **argv) {
          s->translations, s->compounds, problem.num_obs, (int)problem.num_points);
   print_start(stdout, &res, ACAL_OK);
   if (!o.skip_refinement) tool_station_tests_print(stdout, &stests);
+  if (robot_model) tool_robot_model_print(stdout, &rmodel);
   printf("  refinement: %d iterations (%s), rms %.4f px per coordinate (%.4f px per point, 2-D), sigma0 %.4f px, n = %d, m = %d\n",
          s->iterations, acal_stop_name(s->stop), (double)s->rms_px, tool_rms_2d(&res), (double)s->sigma0_px, s->equations, s->unknowns);
   printf("  condition of the reduced system %.3g; %d observations rejected as outliers\n", (double)s->condition, s->rejected);

@@ -101,6 +101,7 @@ const char *tool_sigma_kind_text(int kind) {
   case ACAL_SIGMA_STATION_CLUSTERED: return "station-clustered (the robot's pose errors, shared by a station's points, included)";
   case ACAL_SIGMA_ROBOT_NOISE: return "robot-noise (image and flange noise modelled, components estimated)";
   case ACAL_SIGMA_JACKKNIFE: return "jackknife over the stations (the globals; points and targets gauss-markov)";
+  case ACAL_SIGMA_ROBOT_MODEL: return "robot-model (each station's flange correction an unknown under its prior)";
   }
   return "unknown";
 }

@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: Apache-2.0 */
 /* The result JSON (docs/formats.md) the tools write. */
 #include "common.h"
+#include "robot_model.h"
 #include "stations.h"
 #include <math.h>
 #include <string.h>
@@ -270,6 +271,7 @@ void tool_write_result_json_xval(FILE *f, const acal_result *r, const acal_probl
     fprintf(f, "}");
   }
   if (tool_result_station_tests) tool_station_tests_json(f, tool_result_station_tests);
+  if (tool_result_robot_model) tool_robot_model_json(f, tool_result_robot_model);
   if (xval) {
     fprintf(f, ",\n  \"cross_validation\": ");
     tool_xval_json(f, xval);

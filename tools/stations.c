@@ -16,8 +16,8 @@ static acal_problem shifted;
 static acal_workspace ws_shift;
 static acal_result res_shift;
 
-/* The pose T_bg exp(xi) (xi = t mm, w rad; the flange's axes). */
-static void perturbed(const acal_real R[9], const acal_real t[3], const double xi[6], acal_real Rp[9], acal_real tp[3]) {
+/* stations.h */
+void tool_flange_corrected(const acal_real R[9], const acal_real t[3], const double xi[6], acal_real Rp[9], acal_real tp[3]) {
   acal_real w[3] = {(acal_real)xi[3], (acal_real)xi[4], (acal_real)xi[5]}, E[9], d[3] = {(acal_real)xi[0], (acal_real)xi[1], (acal_real)xi[2]}, u[3];
   acal_rot_from_axis_angle(w, E);
   acal_mat3_mul(R, E, Rp);
@@ -31,7 +31,7 @@ static void perturbed(const acal_real R[9], const acal_real t[3], const double x
 static int residuals(const acal_problem *p, const acal_result *r, int s, const acal_real R[9], const acal_real t[3],
                      const double xi[6], double *rr) {
   acal_real Rp[9], tp[3], u, v, z;
-  perturbed(R, t, xi, Rp, tp);
+  tool_flange_corrected(R, t, xi, Rp, tp);
   int n = 0;
   for (int q = st_first[s]; q < st_first[s + 1]; q++) {
     const acal_obs *o = &p->obs[st_obs[q]];
@@ -57,17 +57,19 @@ static double rr0[2 * ACAL_MAX_OBS], rr1[2 * ACAL_MAX_OBS], J[2 * ACAL_MAX_OBS][
 /* The correction xi of the pose (R, t) that best fits station s's image
  * (Gauss-Newton, the Jacobian by central differences, kept once the steps
  * are below 0.1 mm or 0.1 mrad: the residuals still converge), (J^T J)^-1
- * into Ni and the residuals' sum of squares there into *rss.  The
- * observations' count (2 per point), or -1. */
+ * into Ni and the residuals' sum of squares there into *rss.  With prior
+ * (not NULL) the fit minimizes |r|^2 + sum_a prior[a] xi_a^2 instead (a
+ * correction a priori N(0, s2 / prior[a]) against image noise s2), and one
+ * point is enough.  The observations' count (2 per point), or -1. */
 static int fit_station(const acal_problem *p, const acal_result *r, int s, const acal_real R[9], const acal_real t[3],
-                       double xi[6], double Ni[36], double *rss) {
+                       const double *prior, double xi[6], double Ni[36], double *rss) {
   const double h[6] = {ACAL_REAL_IS_FLOAT ? 1e-2 : 1e-4, 0, 0, ACAL_REAL_IS_FLOAT ? 1e-4 : 1e-6, 0, 0};
   double N[36], g[6];
   int n = 0;
   double step = 1;
   memset(xi, 0, 6 * sizeof *xi);
   for (int it = 0; it < 12; it++) {
-    if ((n = residuals(p, r, s, R, t, xi, rr0)) < 8) return -1; /* 4 points: 2 equations to spare */
+    if ((n = residuals(p, r, s, R, t, xi, rr0)) < (prior ? 2 : 8)) return -1; /* 4 points: 2 equations to spare */
     for (int a = 0; a < 6 && step > 1e-2; a++) {
       double x1[6], x2[6], ha = h[a < 3 ? 0 : 3];
       memcpy(x1, xi, sizeof x1);
@@ -86,6 +88,7 @@ static int fit_station(const acal_problem *p, const acal_result *r, int s, const
         g[a] -= J[k][a] * rr0[k];
         for (int b = 0; b < 6; b++) N[6 * a + b] += J[k][a] * J[k][b];
       }
+    for (int a = 0; a < 6 && prior; a++) { N[7 * a] += prior[a]; g[a] -= prior[a] * xi[a]; }
     double A[36];
     memcpy(A, N, sizeof A);
     step = 0;
@@ -122,7 +125,7 @@ static double chi2_against(const double xi[6], const double Ni[36], const double
 static double chi2_of(const acal_problem *p, const acal_result *r, int s, int pose_of, const double sig[3]) {
   acal_real R[9], t[3];
   double xi[6], Ni[36], rss;
-  if (acal_problem_pose(p, pose_of, R, t) || fit_station(p, r, s, R, t, xi, Ni, &rss) < 0) return NAN;
+  if (acal_problem_pose(p, pose_of, R, t) || fit_station(p, r, s, R, t, NULL, xi, Ni, &rss) < 0) return NAN;
   return chi2_against(xi, Ni, sig, NULL);
 }
 
@@ -132,7 +135,7 @@ static double chi2_of(const acal_problem *p, const acal_result *r, int s, int po
 static double chi2_linear(const acal_problem *p, int a, int b) {
   acal_real Ra[9], ta[3], Rb[9], tb[3], Rp[9], tp[3], Rd[9], w[3], d[3], u[3];
   if (acal_problem_pose(p, a, Ra, ta) || acal_problem_pose(p, b, Rb, tb)) return NAN;
-  perturbed(Ra, ta, fit_xi[a], Rp, tp);
+  tool_flange_corrected(Ra, ta, fit_xi[a], Rp, tp);
   acal_mat3_tmul(Rb, Rp, Rd);
   acal_rot_to_axis_angle(Rd, w);
   for (int e = 0; e < 3; e++) u[e] = tp[e] - tb[e];
@@ -255,7 +258,7 @@ static void test_stations(const acal_problem *p, const acal_result *rr, const ui
     q->cause[0] = 0;
     q->chi2 = q->mm = q->deg = NAN;
     if (acal_problem_pose(p, j, R, t)) continue;
-    const int n = fit_station(p, rr, j, R, t, fit_xi[j], fit_Ni[j], &rss);
+    const int n = fit_station(p, rr, j, R, t, NULL, fit_xi[j], fit_Ni[j], &rss);
     if (n <= 0) continue;
     q->obs = n / 2;
     const double *xi = fit_xi[j];
@@ -385,6 +388,38 @@ void tool_station_tests_run(const acal_problem *p, const acal_result *r, const a
   for (int j = 0; j < x->num; j++)
     if (x->t[j].fails && !x->t[j].cause[0])
       snprintf(x->t[j].cause, TOOL_STATION_CAUSE, "its image does not fit its pose: the robot not settled, or a wrong pose");
+}
+
+/* stations.h */
+int tool_station_noise(const acal_problem *frame, const acal_result *r, const acal_problem *p, double sig[3]) {
+  static tool_station_tests x;
+  static uint8_t none[ACAL_MAX_STATIONS];
+  int failing_kept;
+  x.alpha = 0.01;
+  index_obs(p);
+  user_points(frame, r);
+  test_stations(p, r, none, &x, &failing_kept);
+  sig[0] = x.sigma_px;
+  sig[1] = x.sigma_mm;
+  sig[2] = x.sigma_deg * ACAL_DEG2RAD;
+  return x.tested ? 0 : -1;
+}
+
+int tool_station_corrections(const acal_problem *frame, const acal_result *r, const acal_problem *p, const double sig[3],
+                             double (*xi)[6]) {
+  const double s2 = sig[0] * sig[0], prior[6] = {s2 / (sig[1] * sig[1]), s2 / (sig[1] * sig[1]), s2 / (sig[1] * sig[1]),
+                                                 s2 / (sig[2] * sig[2]), s2 / (sig[2] * sig[2]), s2 / (sig[2] * sig[2])};
+  int fitted = 0;
+  index_obs(p);
+  user_points(frame, r);
+  for (int j = 0; j < p->num_stations; j++) {
+    acal_real R[9], t[3];
+    double Ni[36], rss;
+    const int ok = !acal_problem_pose(p, j, R, t) && fit_station(p, r, j, R, t, prior, xi[j], Ni, &rss) > 0;
+    if (!ok) memset(xi[j], 0, sizeof xi[j]);
+    fitted += ok;
+  }
+  return fitted;
 }
 
 void tool_station_tests_print(FILE *f, const tool_station_tests *x) {

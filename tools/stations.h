@@ -42,4 +42,21 @@ extern const tool_station_tests *tool_result_station_tests;
 void tool_station_tests_json(FILE *f, const tool_station_tests *x);
 /* The failing stations, worst first, one line each. */
 void tool_station_tests_print(FILE *f, const tool_station_tests *x);
+/* The pose T_bg exp(xi) (xi = t mm, w rad about the flange's axes): the
+ * flange corrected by xi. */
+void tool_flange_corrected(const acal_real R[9], const acal_real t[3], const double xi[6], acal_real Rp[9], acal_real tp[3]);
+/* The noise the station tests find (sig: image px, flange mm and rad per
+ * axis) with r's camera, hand-eye and points (r calibrated on frame, whose
+ * station 0 places the points) at the measured poses of p (frame's
+ * stations and observations): the image noise from the stations' own fits,
+ * the flange's by maximum likelihood from their corrections.  0, or -1 if
+ * no station could be fitted. */
+int tool_station_noise(const acal_problem *frame, const acal_result *r, const acal_problem *p, double sig[3]);
+/* Each station's correction xi[j] of p's pose (as tool_flange_corrected())
+ * that best fits its image with r and the points as above under the prior
+ * N(0, diag(sig[1]^2 I, sig[2]^2 I)) against image noise sig[0]: Gauss-
+ * Newton on its observations plus the prior; zero where a station sees no
+ * known point.  The stations corrected. */
+int tool_station_corrections(const acal_problem *frame, const acal_result *r, const acal_problem *p, const double sig[3],
+                             double (*xi)[6]);
 #endif

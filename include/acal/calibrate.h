@@ -41,8 +41,13 @@ typedef enum acal_sigma_kind {
  * its globals' covariance is the jackknife over the stations (never an
  * option value). */
 #define ACAL_SIGMA_JACKKNIFE (ACAL_SIGMA_LAST + 1)
+/* acal_summary.sigma_kind of the estimate under the robot model (the
+ * tools' --robot-model): the globals' covariance with each station's flange
+ * correction an unknown under its prior (never an option value). */
+#define ACAL_SIGMA_ROBOT_MODEL (ACAL_SIGMA_LAST + 2)
 /* "gauss-markov", "station-clustered", "robot-noise" ("jackknife" for
- * ACAL_SIGMA_JACKKNIFE); NULL for an invalid kind. */
+ * ACAL_SIGMA_JACKKNIFE, "robot-model" for ACAL_SIGMA_ROBOT_MODEL); NULL for
+ * an invalid kind. */
 const char *acal_sigma_kind_name(int kind);
 /* The model test of the kind's sigmas (acal_identification.station_robust):
  * "F", "station-clustered Wald", "robot-noise Wald" (the result JSON's

@@ -52,6 +52,9 @@ acal_status acal_refine(const acal_problem *p, const acal_options *o,
 
 /* Gauss-Markov covariances at res, eqs. (21), (24)-(26). */
 acal_status acal_covariance(const acal_problem *p, acal_workspace *ws, acal_result *res);
+/* sigma_camera, sigma_rpy and sigma_t from res->cov_global (for a
+ * covariance computed elsewhere). */
+void acal_covariance_global_sigmas(acal_result *res);
 
 /* Station-clustered covariance (a "sandwich" with one cluster per station):
  * replaces cov_global, cov_X and the sigmas computed by acal_covariance() (call
