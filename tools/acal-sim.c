@@ -6,6 +6,7 @@
 #include "common.h"
 #include "sim.h"
 #include "plan_io.h"
+#include "robot_model.h"
 #include "render.h"
 
 static const char synopsis[] =
@@ -34,6 +35,7 @@ static const char epilog[] = "Exit status: 0 written, 2 bad arguments or output 
 static acal_problem problem;
 static acal_plan plan;
 static acal_result truth;
+static tool_robot_model pose_errors; /* the truth's station_corrections */
 static sim_camera camera;
 
 int main(int argc, char **argv) {
@@ -82,6 +84,7 @@ int main(int argc, char **argv) {
     c.observe_ctx = &camera;
   }
   char err[256];
+  c.pose_error = pose_errors.xi;
   if (sim_generate(&c, &problem, &truth, err, sizeof err)) {
     fprintf(stderr, "%s: %s%s%s\n", prog, err, camera.err[0] ? ": " : "", camera.err); return 2;
   }
@@ -113,7 +116,11 @@ int main(int argc, char **argv) {
   if (truth_path) {
     FILE *t = fopen(truth_path, "w");
     if (!t) { perror(truth_path); return 2; }
+    pose_errors.num = problem.num_stations;
+    for (int j = 0; j < problem.num_stations; j++) pose_errors.station[j] = j, pose_errors.has[j] = 1;
+    tool_result_robot_model = &pose_errors;
     tool_write_result_json(t, &truth, &problem, NULL, NULL, 0);
+    tool_result_robot_model = NULL;
     if (fclose(t)) { perror(truth_path); return 2; }
   }
   return 0;

@@ -407,6 +407,46 @@ static int read_station_tests(const jctx *c, const jv *root) {
   return 0;
 }
 
+/* "robot_model" and "station_corrections" (docs/formats.md): every key
+ * known, every value checked. */
+static int read_robot_model(const jctx *c, const jv *root) {
+  static const char *const keys[] = {"station", "mm", "deg", "t_mm", "w_deg", NULL};
+  static const char *const model_keys[] = {"noise", "iterations", "rounds", "objective", NULL};
+  char path[64];
+  int n;
+  acal_real v[3];
+  const jv *x = jget(root, "station_corrections"), *rm = jget(root, "robot_model");
+  if (rm) {
+    const jv *noise = rm->type == 'o' ? jget(rm, "noise") : NULL;
+    if (rm->type != 'o') return jbad(c, rm, "robot_model", "not an object");
+    if (jkeys(c, rm, "robot_model", model_keys)) return -1;
+    if (!noise || noise->type != 's' || (strcmp(noise->str, "estimated") && strcmp(noise->str, "given")))
+      return jbad(c, noise ? noise : rm, "robot_model.noise", "not \"estimated\" or \"given\"");
+    if (jint(c, rm, jget(rm, "iterations"), "robot_model.iterations", 0, 1000000, &n) ||
+        jint(c, rm, jget(rm, "rounds"), "robot_model.rounds", 1, 1000000, &n) ||
+        jreal(c, rm, jget(rm, "objective"), "robot_model.objective", v)) return -1;
+  }
+  if (!x) return 0;
+  if (x->type != 'a') return jbad(c, x, "station_corrections", "not an array");
+  for (int k = 0; k < x->count; k++) {
+    const jv *e = x->items[k];
+    snprintf(path, sizeof path, "station_corrections[%d]", k);
+    if (e->type != 'o') return jbad(c, e, path, "not an object");
+    if (jkeys(c, e, path, keys)) return -1;
+    snprintf(path, sizeof path, "station_corrections[%d].station", k);
+    if (jint(c, e, jget(e, "station"), path, 0, ACAL_MAX_STATIONS - 1, &n)) return -1;
+    for (int f = 0; f < 2; f++) {
+      snprintf(path, sizeof path, "station_corrections[%d].%s", k, f ? "deg" : "mm");
+      const jv *s = jget(e, f ? "deg" : "mm");
+      if (!s) return jbad(c, e, path, "missing");
+      if (jsigma(c, s, path, v) < 0) return -1;
+      snprintf(path, sizeof path, "station_corrections[%d].%s", k, f ? "w_deg" : "t_mm");
+      if (jvec(c, e, jget(e, f ? "w_deg" : "t_mm"), path, 3, v, 0)) return -1;
+    }
+  }
+  return 0;
+}
+
 int tool_read_result_json_image(const char *path, acal_result *r, int *w, int *h) {
   *w = *h = 0;
   return tool_read_result_json_ex(path, r, w, h);
@@ -597,6 +637,7 @@ static int read_result(const jctx *c, const jv *root, acal_result *r, tool_resul
   const jv *xv = jget(root, "cross_validation");
   if (xv && read_xval(c, xv, info)) return -1;
   if (read_station_tests(c, root)) return -1;
+  if (read_robot_model(c, root)) return -1;
   return 0;
 }
 

@@ -427,7 +427,8 @@ void tool_robot_model_print(FILE *f, const tool_robot_model *x) {
 }
 
 void tool_robot_model_json(FILE *f, const tool_robot_model *x) {
-  fprintf(f, ",\n  \"robot_model\": {\"noise\": \"%s\", \"iterations\": %d, \"rounds\": %d, \"objective\": %.10g}",
+  if (x->rounds) /* an estimate's (a simulation's truth has only the corrections) */
+    fprintf(f, ",\n  \"robot_model\": {\"noise\": \"%s\", \"iterations\": %d, \"rounds\": %d, \"objective\": %.10g}",
           isnan(x->given_mm) ? "estimated" : "given", x->iterations, x->rounds, x->objective);
   fprintf(f, ",\n  \"station_corrections\": [");
   for (int j = 0, n = 0; j < x->num; j++) {

@@ -277,7 +277,11 @@ int sim_observe(const sim_config *c, const acal_result *truth, sim_rng *rng, con
     acal_mat3_mul(Rj, Rn, Rt);
     acal_mat3_vec(Rj, dn, dt);
     for (int k = 0; k < 3; k++) tt[k] += dt[k];
-  }
+    for (int k = 0; c->pose_error && k < 3; k++) {
+      c->pose_error[station][k] = (double)dn[k];
+      c->pose_error[station][3 + k] = wn[k];
+    }
+  } else if (c->pose_error) memset(c->pose_error[0], 0, sizeof c->pose_error[0]);
   acal_station_frame f;
   sim_station_frame(c->mount, truth, Rt, tt, &f);
   if (c->observe) return c->observe(c->observe_ctx, truth, &f, station, point, u, v);

@@ -49,6 +49,9 @@ typedef struct sim_config {
   int (*observe)(void *ctx, const acal_result *truth, const acal_station_frame *f, int station,
                  int *point, acal_real *u, acal_real *v);
   void *observe_ctx;
+  /* not NULL: each station's true flange error, pose_error[station] = (t mm,
+   * w rad) with the robot at T_bg exp(xi) (tool_flange_corrected()) */
+  double (*pose_error)[6];
 } sim_config;
 
 /* Deterministic random numbers (splitmix64 + Box-Muller). */
