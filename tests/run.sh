@@ -88,6 +88,7 @@ run "frames" sh tests/test_frames.sh
 run "images" sh tests/test_images.sh build/bin
 run "poses" sh tests/test_poses.sh build/bin
 run "stations" sh tests/test_stations.sh build/bin
+run "robot model" sh tests/test_robot_model.sh build/bin
 run "sigmas" sh tests/test_sigmas.sh build/bin
 run "collect" sh tests/test_collect.sh build/bin
 run "opencv" sh tests/test_opencv.sh build/bin
