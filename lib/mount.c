@@ -34,58 +34,45 @@ acal_status acal_point_user_frame(const acal_problem *p, const acal_workspace *w
   const acal_real *c = res->X[i];
   acal_real Xx[9] = {0, -c[2], c[1], c[2], 0, -c[0], -c[1], c[0], 0}, Jw[9];
   acal_mat3_mul(MR, Xx, Jw);
-  acal_real J[3][9];
+  /* Cov = J_X Own J_X^T + K C0 K^T, K = J_X T - J_g over the active
+   * globals (T = A_i^-1 B_i, J_g the hand-eye's columns [-Jw, M]), C0 =
+   * cov_global, Own the point's own share, cov_X - T C0 T^T.  For
+   * Gauss-Markov that is eqs. (26)-(28), Own = s2 A_i^-1 (the point-global
+   * term is -T C0).  The clustered and robot-noise covariances keep no
+   * point-global term: the same form with their C0, and s2 A_i^-1 scaled to
+   * their Own's trace, stays a covariance (their own Own need not). */
+  const int m = ws->m;
+  const acal_real s2 = res->summary.sigma0_px * res->summary.sigma0_px;
+  acal_real T[3 * ACAL_NUM_GLOBAL], K[3 * ACAL_NUM_GLOBAL], KC[3 * ACAL_NUM_GLOBAL], own = 0, ainv = 0, JA[9];
+  acal_refine_ainv_b(ws, i, T);
   for (int r = 0; r < 3; r++)
-    for (int k = 0; k < 3; k++) {
-      J[r][k] = MR[3 * r + k];
-      J[r][3 + k] = -Jw[3 * r + k];
-      J[r][6 + k] = M[3 * r + k];
-    }
-  /* joint covariance of [X, w, t]: cov_X, eq. (28), and the globals' block */
-  acal_real C[3 * ACAL_NUM_GLOBAL], S[9][9];
-  acal_status st = acal_covariance_point_global(ws, res, i, C);
-  if (st != ACAL_OK) return st;
-  const int g[6] = {ACAL_P_W1, ACAL_P_W2, ACAL_P_W3, ACAL_P_T1, ACAL_P_T2, ACAL_P_T3};
-  for (int a = 0; a < 3; a++)
-    for (int b = 0; b < 3; b++) S[a][b] = res->cov_X[i][3 * a + b];
-  for (int a = 0; a < 3; a++)
-    for (int b = 0; b < 6; b++) S[a][3 + b] = S[3 + b][a] = C[a * ACAL_NUM_GLOBAL + g[b]];
-  for (int a = 0; a < 6; a++)
-    for (int b = 0; b < 6; b++) S[3 + a][3 + b] = res->cov_global[g[a] * ACAL_NUM_GLOBAL + g[b]];
-  /* The clustered and robot-noise sigmas replace cov_X and cov_global but
-   * have no cross term, and Gauss-Markov's beside them is inconsistent (a
-   * negative variance in the base frame): the whole Gauss-Markov matrix,
-   * scaled by the point's variance ratio, trace(cov_X) / its Gauss-Markov
-   * trace. */
-  acal_real scale = 1;
-  if (res->summary.sigma_kind != ACAL_SIGMA_GAUSS_MARKOV) {
-    const int m = ws->m;
-    const acal_real s2 = res->summary.sigma0_px * res->summary.sigma0_px;
-    acal_real T[3 * ACAL_NUM_GLOBAL], gm_trace = 0, trace = 0;
-    int at[6];
-    acal_refine_ainv_b(ws, i, T);
-    for (int a = 0; a < 3; a++)
-      for (int b = 0; b < 3; b++) {
-        acal_real v = ws->pt[i].Ainv[3 * a + b];
-        for (int e = 0; e < m; e++)
-          for (int h = 0; h < m; h++) v += T[a * m + e] * ws->D[e * m + h] * T[b * m + h];
-        S[a][b] = s2 * v;
-      }
-    for (int a = 0; a < 6; a++) {
-      at[a] = -1;
-      for (int e = 0; e < m; e++) if (ws->active[e] == g[a]) at[a] = e;
-    }
-    for (int a = 0; a < 6; a++)
-      for (int b = 0; b < 6; b++) S[3 + a][3 + b] = at[a] < 0 || at[b] < 0 ? 0 : s2 * ws->D[at[a] * m + at[b]];
-    for (int a = 0; a < 3; a++) { gm_trace += S[a][a]; trace += res->cov_X[i][4 * a]; }
-    scale = gm_trace > 0 ? trace / gm_trace : 0;
-  }
-  for (int r = 0; r < 3; r++)
-    for (int s = 0; s < 3; s++) {
+    for (int e = 0; e < m; e++) {
+      const int g = ws->active[e];
       acal_real v = 0;
-      for (int a = 0; a < 9; a++)
-        for (int b = 0; b < 9; b++) v += J[r][a] * S[a][b] * J[s][b];
-      cov[3 * r + s] = scale * v;
+      for (int k = 0; k < 3; k++) v += MR[3 * r + k] * T[k * m + e];
+      if (g >= ACAL_P_W1 && g <= ACAL_P_W3) v += Jw[3 * r + g - ACAL_P_W1];
+      if (g >= ACAL_P_T1 && g <= ACAL_P_T3) v -= M[3 * r + g - ACAL_P_T1];
+      K[r * m + e] = v;
+    }
+  for (int r = 0; r < 3; r++) {
+    for (int e = 0; e < m; e++) {
+      KC[r * m + e] = 0;
+      for (int h = 0; h < m; h++) KC[r * m + e] += K[r * m + h] * res->cov_global[ws->active[h] * ACAL_NUM_GLOBAL + ws->active[e]];
+    }
+    acal_real tct = 0; /* (T C0 T^T)_rr */
+    for (int e = 0; e < m; e++)
+      for (int h = 0; h < m; h++) tct += T[r * m + e] * res->cov_global[ws->active[e] * ACAL_NUM_GLOBAL + ws->active[h]] * T[r * m + h];
+    own += res->cov_X[i][4 * r] - tct;
+    ainv += s2 * ws->pt[i].Ainv[4 * r];
+  }
+  const acal_real f = own > 0 && ainv > 0 ? own / ainv * s2 : 0;
+  acal_mat3_mul(MR, ws->pt[i].Ainv, JA);
+  for (int r = 0; r < 3; r++)
+    for (int q = 0; q < 3; q++) {
+      acal_real v = 0;
+      for (int k = 0; k < 3; k++) v += f * JA[3 * r + k] * MR[3 * q + k];
+      for (int e = 0; e < m; e++) v += KC[r * m + e] * K[q * m + e];
+      cov[3 * r + q] = v;
     }
   return ACAL_OK;
 }

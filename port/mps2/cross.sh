@@ -73,23 +73,23 @@ for cfg in m4f-float-Os m4f-float-O2 m7-double-Os m7-double-O2 m4f-float-Os-clos
   echo "external symbols: $(echo $ext)" >> "$report"
   if [ -n "$extra" ]; then echo "FAIL $cfg: the library needs $(echo $extra)" >> "$report"; status=1; fi
   flash=$(arm-none-eabi-size "$d"/*.o | awk 'NR > 1 {t += $1 + $2} END {print t}')
-  # the budget: M4F float -Os, flash 48 KiB, static RAM 64 KiB
+  # the budget: M4F float -Os, the whole library (without targets) linked
+  # within 96 KiB of flash and its static RAM within 64 KiB; the procedure's
+  # firmware (closed) within a 64 KiB-flash part (docs/firmware.md)
   case $cfg in
-    m4f-float-Os-closed)
-      # the procedure's firmware: held to the budget
-      if [ "$flash" -gt 49152 ]; then echo "FAIL budget $cfg: flash $flash > 49152" >> "$report"; status=1; fi
-      if [ "$ram" -gt 65536 ]; then echo "FAIL budget $cfg: static RAM $ram > 65536" >> "$report"; status=1; fi
-      echo "budget $cfg (the procedure's firmware without the rotated start and the next-best-station planner: it plans by the grid): $(against flash "$flash" 49152); $(against "static RAM" "$ram" 65536)" >> "$report";;
-    m4f-float-Os-planner)
-      # with the next-best-station planner: RAM is checked; its flash is
-      # reported with the excess until it fits (docs/firmware.md)
-      if [ "$ram" -gt 65536 ]; then echo "FAIL budget $cfg: static RAM $ram > 65536" >> "$report"; status=1; fi
-      echo "budget $cfg (the procedure's firmware with the next-best-station planner, without the rotated start): $(against flash "$flash" 49152); $(against "static RAM" "$ram" 65536)" >> "$report";;
     m4f-float-Os)
-      # the whole library: RAM is checked; its flash is over the budget (see
-      # docs/firmware.md) and reported with the excess until it fits
+      if [ "$linked" -gt 98304 ]; then echo "FAIL budget $cfg: flash $linked > 98304 linked" >> "$report"; status=1; fi
       if [ "$ram" -gt 65536 ]; then echo "FAIL budget $cfg: static RAM $ram > 65536" >> "$report"; status=1; fi
-      echo "budget $cfg (the whole library): $(against flash "$flash" 49152); $(against "static RAM" "$ram" 65536)" >> "$report";;
+      echo "budget $cfg (the whole library): $(against "flash (linked)" "$linked" 98304); $(against "static RAM" "$ram" 65536)" >> "$report";;
+    m4f-float-Os-closed)
+      if [ "$linked" -gt 65536 ]; then echo "FAIL budget $cfg: flash $linked > 65536 linked" >> "$report"; status=1; fi
+      if [ "$ram" -gt 65536 ]; then echo "FAIL budget $cfg: static RAM $ram > 65536" >> "$report"; status=1; fi
+      echo "budget $cfg (the procedure's firmware without the rotated start, the next-best-station planner and the robot-noise covariance, for a part with 64 KiB of flash): $(against "flash (linked)" "$linked" 65536); $(against "static RAM" "$ram" 65536); the library's objects $flash B against the former 48 KiB: $(against flash "$flash" 49152)" >> "$report";;
+    m4f-float-Os-planner)
+      if [ "$ram" -gt 65536 ]; then echo "FAIL budget $cfg: static RAM $ram > 65536" >> "$report"; status=1; fi
+      echo "budget $cfg (the procedure's firmware with the next-best-station planner, without the rotated start): $(against "flash (linked)" "$linked" 65536); $(against "static RAM" "$ram" 65536)" >> "$report";;
+    m4f-float-Os-targets)
+      echo "budget $cfg (the whole library with one target, reported): $(against "flash (linked)" "$linked" 98304); $(against "static RAM" "$ram" 65536)" >> "$report";;
   esac
   echo >> "$report"
 done
