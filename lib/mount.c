@@ -36,14 +36,17 @@ acal_status acal_point_user_frame(const acal_problem *p, const acal_workspace *w
   acal_mat3_mul(MR, Xx, Jw);
   /* Cov = J_X Own J_X^T + K C0 K^T, K = J_X T - J_g over the active
    * globals (T = A_i^-1 B_i, J_g the hand-eye's columns [-Jw, M]), C0 =
-   * cov_global, Own the point's own share, cov_X - T C0 T^T.  For
-   * Gauss-Markov that is eqs. (26)-(28), Own = s2 A_i^-1 (the point-global
-   * term is -T C0).  The clustered and robot-noise covariances keep no
-   * point-global term: the same form with their C0, and s2 A_i^-1 scaled to
-   * their Own's trace, stays a covariance (their own Own need not). */
-  const int m = ws->m;
+   * s2 D the globals' covariance and Own = cov_X - s2 T D T^T the point's
+   * own share: eqs. (26)-(28), the point-global term being -s2 T D.  The
+   * clustered and robot-noise covariances keep no point-global term, and
+   * Gauss-Markov's beside their variances is no covariance (a negative
+   * variance in the base frame): the Gauss-Markov matrix (Own = s2 A_i^-1)
+   * scaled by the point's variance ratio, trace(cov_X) over its
+   * Gauss-Markov trace. */
+  const int m = ws->m, gm = res->summary.sigma_kind == ACAL_SIGMA_GAUSS_MARKOV;
   const acal_real s2 = res->summary.sigma0_px * res->summary.sigma0_px;
-  acal_real T[3 * ACAL_NUM_GLOBAL], K[3 * ACAL_NUM_GLOBAL], KC[3 * ACAL_NUM_GLOBAL], own = 0, ainv = 0, JA[9];
+  acal_real T[3 * ACAL_NUM_GLOBAL], K[3 * ACAL_NUM_GLOBAL], KD[3 * ACAL_NUM_GLOBAL], TD[3 * ACAL_NUM_GLOBAL];
+  acal_real own[9], JO[9], tr_gm = 0, tr = 0;
   acal_refine_ainv_b(ws, i, T);
   for (int r = 0; r < 3; r++)
     for (int e = 0; e < m; e++) {
@@ -53,26 +56,26 @@ acal_status acal_point_user_frame(const acal_problem *p, const acal_workspace *w
       if (g >= ACAL_P_W1 && g <= ACAL_P_W3) v += Jw[3 * r + g - ACAL_P_W1];
       if (g >= ACAL_P_T1 && g <= ACAL_P_T3) v -= M[3 * r + g - ACAL_P_T1];
       K[r * m + e] = v;
+      KD[r * m + e] = TD[r * m + e] = 0;
     }
-  for (int r = 0; r < 3; r++) {
-    for (int e = 0; e < m; e++) {
-      KC[r * m + e] = 0;
-      for (int h = 0; h < m; h++) KC[r * m + e] += K[r * m + h] * res->cov_global[ws->active[h] * ACAL_NUM_GLOBAL + ws->active[e]];
-    }
-    acal_real tct = 0; /* (T C0 T^T)_rr */
+  for (int r = 0; r < 3; r++)
     for (int e = 0; e < m; e++)
-      for (int h = 0; h < m; h++) tct += T[r * m + e] * res->cov_global[ws->active[e] * ACAL_NUM_GLOBAL + ws->active[h]] * T[r * m + h];
-    own += res->cov_X[i][4 * r] - tct;
-    ainv += s2 * ws->pt[i].Ainv[4 * r];
-  }
-  const acal_real f = own > 0 && ainv > 0 ? own / ainv * s2 : 0;
-  acal_mat3_mul(MR, ws->pt[i].Ainv, JA);
+      for (int h = 0; h < m; h++) { KD[r * m + e] += K[r * m + h] * ws->D[h * m + e]; TD[r * m + e] += T[r * m + h] * ws->D[h * m + e]; }
+  for (int a = 0; a < 3; a++)
+    for (int b = 0; b < 3; b++) {
+      acal_real tdt = 0;
+      for (int e = 0; e < m; e++) tdt += TD[a * m + e] * T[b * m + e];
+      own[3 * a + b] = gm ? res->cov_X[i][3 * a + b] - s2 * tdt : s2 * ws->pt[i].Ainv[3 * a + b];
+      if (a == b) { tr_gm += s2 * (ws->pt[i].Ainv[4 * a] + tdt); tr += res->cov_X[i][4 * a]; }
+    }
+  const acal_real scale = gm ? 1 : tr_gm > 0 ? tr / tr_gm : 0;
+  acal_mat3_mul(MR, own, JO);
   for (int r = 0; r < 3; r++)
     for (int q = 0; q < 3; q++) {
       acal_real v = 0;
-      for (int k = 0; k < 3; k++) v += f * JA[3 * r + k] * MR[3 * q + k];
-      for (int e = 0; e < m; e++) v += KC[r * m + e] * K[q * m + e];
-      cov[3 * r + q] = v;
+      for (int k = 0; k < 3; k++) v += JO[3 * r + k] * MR[3 * q + k];
+      for (int e = 0; e < m; e++) v += s2 * KD[r * m + e] * K[q * m + e];
+      cov[3 * r + q] = scale * v;
     }
   return ACAL_OK;
 }
