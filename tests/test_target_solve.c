@@ -326,9 +326,12 @@ static void test_covariance_robot(void) {
     printf("    %-4s Monte-Carlo %.4g; sigma / spread: Gauss-Markov %.2f, station-clustered %.2f, robot-noise %.2f\n", name[k], mc,
            sig[0][k] / n / mc, sig[1][k] / n / mc, sig[2][k] / n / mc);
     CHECK(sig[0][k] / n / mc < 0.7, "%s: Gauss-Markov %.2f of the spread: the robot noise should dominate", name[k], sig[0][k] / n / mc);
+    /* the robot-noise components err on the safe side (docs/algorithm.md:
+     * 1.00-1.16 of the spread at this noise without a target); 60 float
+     * runs estimate the spread to about 9% */
     for (int kind = 1; kind < KINDS; kind++)
-      CHECK(sig[kind][k] / n / mc > 0.75 && sig[kind][k] / n / mc < 1.33, "%s: kind %d sigma %.2f of the spread", name[k], kind,
-            sig[kind][k] / n / mc);
+      CHECK(sig[kind][k] / n / mc > 0.75 && sig[kind][k] / n / mc < (kind == ACAL_SIGMA_ROBOT_NOISE ? 1.45 : 1.33),
+            "%s: kind %d sigma %.2f of the spread", name[k], kind, sig[kind][k] / n / mc);
   }
 }
 
