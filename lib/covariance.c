@@ -663,7 +663,7 @@ acal_status acal_covariance_robot_noise(const acal_problem *p, acal_workspace *w
   const acal_real wild = R_C(22.458); /* chi2_6 at 0.999 */
   acal_real U0[2] = {0, 0}, I0[2] = {0, 0};
   for (int pass = 0; pass < ROBOT_PASSES; pass++) {
-    acal_real F[4] = {0}, g[2] = {0}, dummy[2];
+    acal_real F[4] = {0}, g[2] = {0}, dummy[2] = {0, 0};
     for (int s = 0; s < p->num_stations; s++) {
       const int lo = ws->station_start[s], hi = ws->station_start[s + 1];
       acal_real mom[51] = {0}, h1[ACAL_NUM_GLOBAL], h3[ACAL_NUM_GLOBAL], xi[6], x1[6], Ni[36], r2;

@@ -55,7 +55,7 @@ static void say(char *err, size_t errlen, const char *fmt, ...) {
   if (!err || !errlen) return;
   va_list a;
   va_start(a, fmt);
-  vsnprintf(err, errlen, fmt, a);
+  vsnprintf(err, errlen, fmt, a); /* NOLINT(clang-analyzer-valist.Uninitialized): va_start above; the analyzer misses it here */
   va_end(a);
 }
 
